@@ -1,0 +1,95 @@
+"""`kinegen generate | check | validate`: the only writer of files.
+
+Exit status: 0 success, 1 stale output (check), 2 bad input or usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from . import __version__, model, pipeline, spec
+from .errors import SpecError
+from .output import stale, write_directory
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="kinegen", description="DH tables to simplified, verified kinematics code.")
+    parser.add_argument("--version", action="version", version=f"kinegen {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, help_text in (("generate", "derive and write code for each robot"),
+                            ("check", "exit 1 with a diff when the output is stale")):
+        cmd = sub.add_parser(name, help=help_text)
+        cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
+        cmd.add_argument("--out", default="generated", metavar="DIR",
+                         help="output root; each robot gets DIR/<name>/ (default: generated)")
+        cmd.add_argument("--params", choices=pipeline.PARAM_MODES, default="const",
+                         help="const: parameters as constants in the code (default); "
+                              "struct: a const parameter struct argument, for calibration")
+        if name == "generate":
+            cmd.add_argument("--timings", action="store_true", help="print time per stage")
+    cmd = sub.add_parser("validate", help="check robot files without generating")
+    cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
+    return parser
+
+
+def _load_all(paths) -> list[spec.RobotSpec]:
+    specs = [spec.load(path) for path in paths]
+    seen = {}
+    for path, robot in zip(paths, specs):
+        if robot.name in seen:
+            raise SpecError(f"robot name '{robot.name}' is also used by {seen[robot.name]}",
+                            file=path, field="name")
+        seen[robot.name] = path
+    return specs
+
+
+def _generate_all(specs, options) -> list[pipeline.Result]:
+    return [pipeline.run(robot, options) for robot in specs]
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        specs = _load_all(args.robots)
+        if args.command == "validate":
+            for robot in specs:
+                model.build(robot)
+                print(f"ok: {robot.source_name}: '{robot.name}', {robot.ndof} joints, "
+                      f"{robot.convention} DH")
+            return 0
+        options = pipeline.Options(params=args.params)
+        start = time.perf_counter()
+        results = _generate_all(specs, options)
+        elapsed = time.perf_counter() - start
+    except SpecError as exc:
+        print(f"kinegen: error: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    if args.command == "check":
+        status = 0
+        for robot, result in zip(specs, results):
+            diffs = stale(out / robot.name, result.files)
+            if diffs:
+                status = 1
+                print(f"stale: {out / robot.name} differs from {robot.source_name}:")
+                sys.stdout.writelines(diffs)
+            else:
+                print(f"up to date: {out / robot.name}")
+        return status
+    for robot, result in zip(specs, results):
+        write_directory(out / robot.name, result.files)
+        print(f"wrote {out / robot.name}/ ({', '.join(sorted(result.files))})")
+        if args.timings:
+            stages = ", ".join(f"{k} {v * 1000:.1f} ms" for k, v in result.timings.items())
+            print(f"  {stages}")
+    if args.timings:
+        print(f"total generation {elapsed * 1000:.1f} ms for {len(specs)} robot(s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

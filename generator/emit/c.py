@@ -1,0 +1,48 @@
+"""The C99 backend: a header and a source file per robot."""
+
+from __future__ import annotations
+
+from .backend import Backend
+from .env import render
+from .printers import CPrinter, float_text
+
+
+class CBackend(Backend):
+    name = "c"
+
+    def __init__(self, context):
+        super().__init__(context)
+        self.prefix = context.robot
+        self.upper = context.robot.upper()
+        self.real = f"{context.robot}_real"
+        self.declaration = "const " + self.real + " {name} = {value};"
+        self.output = "{array}[{index}] = {value};"
+        self.struct_read = "params->{name}"
+
+    def make_printer(self):
+        return CPrinter(self.context.robot)
+
+    def signature(self, opt) -> str:
+        args = [f"const {self.real} {a.name}[{a.size}]" for a in opt.routine.inputs]
+        if self.context.params_mode == "struct":
+            args.append(f"const {self.prefix}_params *params")
+        out = opt.routine.output
+        args.append(f"{self.real} {out.name}[{out.size}]")
+        return f"void {self.prefix}_{opt.routine.name}({', '.join(args)})"
+
+    def function(self, opt) -> dict:
+        body = self.body(opt)
+        if self.context.params_mode == "struct" and not opt.parameters:
+            body.insert(0, "(void)params;")
+        return dict(routine=opt.routine, signature=self.signature(opt), body=body,
+                    outputs=self.outputs(opt), ops=opt.ops)
+
+    def files(self, optimized) -> dict[str, str]:
+        functions = [self.function(opt) for opt in optimized]
+        context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix,
+                       real=self.real, functions=functions,
+                       parameter_literals=[self.printer.literal.format(float_text(p.number))
+                                           for p in self.context.parameters])
+        robot = self.context.robot
+        return {f"{robot}.h": render("c/robot.h.j2", **context),
+                f"{robot}.c": render("c/robot.c.j2", **context)}

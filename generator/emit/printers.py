@@ -1,0 +1,111 @@
+"""Expression printers: SymPy printer subclasses, one per language.
+
+Language differences are class attributes (how a literal, a function and a
+joint variable are written); the visitor logic is shared in `_KinegenMixin`.
+"""
+
+from __future__ import annotations
+
+import re
+
+import sympy
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.precedence import PRECEDENCE, precedence
+from sympy.printing.pycode import PythonCodePrinter
+
+_JOINT = re.compile(r"q(\d+)\Z")
+_FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt")
+
+
+def float_text(value: float) -> str:
+    """Shortest text that reads back as the same double, always a float literal."""
+    text = repr(float(value))
+    if "e" not in text and "." not in text and "inf" not in text and "nan" not in text:
+        text += ".0"
+    return text
+
+
+def numeric(expr: sympy.Expr) -> sympy.Expr:
+    """Fold exact non-integer constants (pi/2, sqrt(2)/2, 1/3) into Floats."""
+    if expr.is_Atom:
+        if expr.is_Rational and not expr.is_Integer or isinstance(expr, sympy.NumberSymbol):
+            return sympy.Float(sympy.N(expr, 30), 30)
+        return expr
+    if expr.is_number and not expr.is_Integer:
+        return sympy.Float(sympy.N(expr, 30), 30)
+    return expr.func(*[numeric(arg) for arg in expr.args])
+
+
+class _KinegenMixin:
+    literal = "{}"            # how a floating literal is wrapped
+    function = "{}"           # how a math function name is written
+    joint_index = "q[{}]"     # how joint variable i (0-based) is read
+
+    def _print_Symbol(self, expr):
+        match = _JOINT.match(expr.name)
+        if match:
+            return self.joint_index.format(int(match.group(1)) - 1)
+        return expr.name
+
+    def _print_Float(self, expr):
+        return self.literal.format(float_text(float(expr)))
+
+    def _print_Rational(self, expr):
+        return self._print_Float(sympy.Float(expr, 30))
+
+    def _print_Integer(self, expr):
+        return str(int(expr))
+
+    def _call(self, name, *args):
+        return f"{self.function.format(name)}({', '.join(self._print(a) for a in args)})"
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp == 2:
+            text = self.parenthesize(base, PRECEDENCE["Mul"], strict=False)
+            return f"{text}*{text}"
+        if exp == -1:
+            return f"{self.literal.format('1.0')}/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
+        if exp == sympy.Rational(1, 2):
+            return self._call("sqrt", base)
+        return self._call("pow", base, exp)
+
+
+for _name in _FUNCTIONS:
+    setattr(_KinegenMixin, f"_print_{_name}",
+            lambda self, expr, _n=_name: self._call(_n, *expr.args))
+
+
+class CPrinter(_KinegenMixin, C99CodePrinter):
+    """C99 with a per-robot scalar: literals and functions go through macros."""
+
+    def __init__(self, prefix: str):
+        super().__init__()
+        upper = prefix.upper()
+        self.literal = upper + "_R({})"
+        self.function = upper + "_{}"
+        self.function_names = {n: f"{upper}_{n.upper()}" for n in _FUNCTIONS + ("pow",)}
+
+    def _call(self, name, *args):
+        return f"{self.function_names[name]}({', '.join(self._print(a) for a in args)})"
+
+
+class PyPrinter(_KinegenMixin, PythonCodePrinter):
+    """Python with `from math import ...` names."""
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp == -1:
+            return f"1.0/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
+        return super()._print_Pow(expr)
+
+
+def c_printer(prefix: str) -> CPrinter:
+    return CPrinter(prefix)
+
+
+def py_printer() -> PyPrinter:
+    return PyPrinter()
+
+
+__all__ = ["CPrinter", "PyPrinter", "numeric", "float_text", "precedence"]

@@ -1,0 +1,30 @@
+"""The Python backend: one module per robot, `math` for scalars, NumPy arrays out."""
+
+from __future__ import annotations
+
+from .backend import Backend
+from .env import render
+from .printers import PyPrinter, float_text
+
+
+class PythonBackend(Backend):
+    name = "python"
+    declaration = "{name} = {value}"
+    struct_read = "params.{name}"
+
+    def make_printer(self):
+        return PyPrinter()
+
+    def function(self, opt) -> dict:
+        args = [a.name for a in opt.routine.inputs]
+        if self.context.params_mode == "struct":
+            args.append("params=DEFAULT_PARAMS")
+        values = [self.text(v) for v in opt.outputs]
+        return dict(routine=opt.routine, args=", ".join(args), body=self.body(opt),
+                    entries=values, shape=opt.routine.output.shape, ops=opt.ops)
+
+    def files(self, optimized) -> dict[str, str]:
+        functions = [self.function(opt) for opt in optimized]
+        text = render("python/robot.py.j2", ctx=self.context, functions=functions,
+                      parameter_literals=[float_text(p.number) for p in self.context.parameters])
+        return {f"{self.context.robot}.py": text}

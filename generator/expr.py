@@ -1,0 +1,166 @@
+"""Value expressions from robot files (`pi/2`, `-d4`, `l3 + 0.05`).
+
+A small recursive-descent parser of our own: numbers, declared names, `pi`,
+`+ - * /`, unary signs, parentheses and a few functions. It builds SymPy
+objects directly, so text from a file never reaches `eval`, `sympify` or
+`parse_expr`; anything outside the grammar is an error.
+"""
+
+from __future__ import annotations
+
+import re
+from fractions import Fraction
+from typing import Mapping
+
+import sympy
+
+MAX_LENGTH = 200
+MAX_DEPTH = 24
+MAX_EXPONENT = 300
+
+FUNCTIONS = {
+    "sqrt": (sympy.sqrt, 1),
+    "sin": (sympy.sin, 1),
+    "cos": (sympy.cos, 1),
+    "tan": (sympy.tan, 1),
+    "asin": (sympy.asin, 1),
+    "acos": (sympy.acos, 1),
+    "atan": (sympy.atan, 1),
+    "atan2": (sympy.atan2, 2),
+}
+CONSTANTS = {"pi": sympy.pi}
+
+_TOKEN = re.compile(r"""
+    (?P<space>[ \t]+)
+  | (?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)
+  | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
+  | (?P<op>[-+*/(),])
+""", re.VERBOSE)
+
+
+class ExprError(ValueError):
+    """An expression outside the grammar; the caller adds the location."""
+
+
+def _tokens(text: str) -> list[tuple[str, str]]:
+    out, pos = [], 0
+    while pos < len(text):
+        match = _TOKEN.match(text, pos)
+        if match is None:
+            raise ExprError(f"unexpected character {text[pos]!r} at column {pos + 1} "
+                            f"in expression {text!r}")
+        kind = match.lastgroup
+        if kind != "space":
+            out.append((kind, match.group()))
+        pos = match.end()
+    return out
+
+
+def _number(token: str) -> sympy.Expr:
+    mantissa, _, exponent = token.lower().partition("e")
+    if len(mantissa) > 1 and mantissa[0] == "0" and mantissa[1].isdigit():
+        raise ExprError(f"number {token!r} has a leading zero (YAML 1.1 would read it as octal)")
+    if exponent and abs(int(exponent)) > MAX_EXPONENT:
+        raise ExprError(f"exponent of {token!r} is out of range")
+    value = Fraction(mantissa) * Fraction(10) ** int(exponent or 0)
+    return sympy.Rational(value.numerator, value.denominator)
+
+
+class _Parser:
+    def __init__(self, text: str, names: Mapping[str, sympy.Expr]):
+        self.text = text
+        self.names = names
+        self.toks = _tokens(text)
+        self.pos = 0
+        self.depth = 0
+
+    def peek(self) -> tuple[str, str] | None:
+        return self.toks[self.pos] if self.pos < len(self.toks) else None
+
+    def take(self, value: str | None = None) -> tuple[str, str]:
+        tok = self.peek()
+        if tok is None or (value is not None and tok[1] != value):
+            want = repr(value) if value else "a value"
+            got = repr(tok[1]) if tok else "end of expression"
+            raise ExprError(f"expected {want}, found {got} in expression {self.text!r}")
+        self.pos += 1
+        return tok
+
+    def expr(self) -> sympy.Expr:
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise ExprError(f"expression {self.text!r} is nested too deeply")
+        value = self.term()
+        while (tok := self.peek()) and tok[1] in "+-":
+            self.pos += 1
+            rhs = self.term()
+            value = value + rhs if tok[1] == "+" else value - rhs
+        self.depth -= 1
+        return value
+
+    def term(self) -> sympy.Expr:
+        value = self.unary()
+        while (tok := self.peek()) and tok[1] in "*/":
+            self.pos += 1
+            rhs = self.unary()
+            if tok[1] == "*":
+                value = value * rhs
+            else:
+                if rhs.is_zero:
+                    raise ExprError(f"division by zero in expression {self.text!r}")
+                value = value / rhs
+        return value
+
+    def unary(self) -> sympy.Expr:
+        tok = self.peek()
+        if tok and tok[1] in "+-":
+            self.pos += 1
+            self.depth += 1
+            if self.depth > MAX_DEPTH:
+                raise ExprError(f"expression {self.text!r} is nested too deeply")
+            value = self.unary()
+            self.depth -= 1
+            return -value if tok[1] == "-" else value
+        return self.atom()
+
+    def atom(self) -> sympy.Expr:
+        kind, value = self.take()
+        if kind == "number":
+            return _number(value)
+        if kind == "name":
+            if value in FUNCTIONS:
+                func, arity = FUNCTIONS[value]
+                self.take("(")
+                args = [self.expr()]
+                while self.peek() and self.peek()[1] == ",":
+                    self.pos += 1
+                    args.append(self.expr())
+                self.take(")")
+                if len(args) != arity:
+                    raise ExprError(f"{value}() takes {arity} argument(s), got {len(args)} "
+                                    f"in expression {self.text!r}")
+                return func(*args)
+            if value in CONSTANTS:
+                return CONSTANTS[value]
+            if value in self.names:
+                return self.names[value]
+            raise ExprError(f"unknown name {value!r} in expression {self.text!r} "
+                            f"(declare it under 'parameters')")
+        if value == "(":
+            inner = self.expr()
+            self.take(")")
+            return inner
+        raise ExprError(f"unexpected {value!r} in expression {self.text!r}")
+
+
+def parse(text: str, names: Mapping[str, sympy.Expr]) -> sympy.Expr:
+    """Parse `text` into an exact SymPy expression over the given names."""
+    if len(text) > MAX_LENGTH:
+        raise ExprError(f"expression is longer than {MAX_LENGTH} characters")
+    parser = _Parser(text, names)
+    if not parser.toks:
+        raise ExprError("empty expression")
+    value = parser.expr()
+    if parser.peek() is not None:
+        raise ExprError(f"unexpected {parser.peek()[1]!r} in expression {text!r}")
+    return value

@@ -1,0 +1,84 @@
+"""Symbols and elementary transforms for a `RobotSpec`, in both DH conventions.
+
+A chain is a list of elementary operations (Rot/Trans about X, Y, Z). The
+modified convention (eq. 19.24) gives each link Rot(X, alpha) Trans(X, a)
+Rot(Z, theta) Trans(Z, d); the standard one Rot(Z, theta) Trans(Z, d)
+Trans(X, a) Rot(X, alpha). Joint variables enter through eq. 19.26.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+
+from .spec import Joint, RobotSpec, Transform
+from .trig import Angle, TrigTable, quarter_turns
+
+PLANAR = ("tx", "ty", "tz", "rz")   # operations that keep the Z axis fixed
+
+
+@dataclass(frozen=True)
+class Op:
+    kind: str          # tx ty tz: translation; rz: Angle about Z; rx ry rzc: constant rotation
+    value: object      # sympy.Expr, or Angle for rz
+
+
+def joint_symbol(index: int) -> sympy.Symbol:
+    return sympy.Symbol(f"q{index}", real=True)
+
+
+def _z_rotation(angle: sympy.Expr) -> Op:
+    k, rest = quarter_turns(angle)
+    return Op("rz", Angle((), k)) if rest == 0 else Op("rzc", angle)
+
+
+def _dh_ops(convention: str, alpha, a, rz: Op, d) -> list[Op]:
+    if convention == "modified":
+        return [Op("rx", alpha), Op("tx", a), rz, Op("tz", d)]
+    return [rz, Op("tz", d), Op("tx", a), Op("rx", alpha)]
+
+
+def _fixed_ops(convention: str, transform: Transform | None) -> list[Op]:
+    if transform is None:
+        return []
+    if transform.kind == "dh":
+        return _dh_ops(convention, transform.alpha, transform.a,
+                       _z_rotation(transform.theta), transform.d)
+    (x, y, z), (roll, pitch, yaw) = transform.xyz, transform.rpy
+    # URDF fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll).
+    return [Op("tx", x), Op("ty", y), Op("tz", z), _z_rotation(yaw),
+            Op("ry", pitch), Op("rx", roll)]
+
+
+@dataclass(frozen=True)
+class KinematicModel:
+    spec: RobotSpec
+    q: tuple[sympy.Symbol, ...]
+    trig: TrigTable
+    links: tuple[tuple[Op, ...], ...]    # i-1 T i, i = 1..n
+    base: tuple[Op, ...]                 # b T 0
+    tool: tuple[Op, ...]                 # n T e
+
+    @property
+    def ndof(self) -> int:
+        return len(self.q)
+
+
+def _link_ops(spec: RobotSpec, joint: Joint, q: sympy.Symbol, theta: dict) -> list[Op]:
+    if joint.revolute:
+        k, rest = quarter_turns(joint.offset)
+        theta[joint.index] = q + rest
+        rz, d = Op("rz", Angle((joint.index,), k)), joint.d
+    else:
+        rz, d = _z_rotation(joint.theta), q + joint.offset
+    return _dh_ops(spec.convention, joint.alpha, joint.a, rz, d)
+
+
+def build(spec: RobotSpec) -> KinematicModel:
+    q = tuple(joint_symbol(j.index) for j in spec.joints)
+    theta: dict[int, sympy.Expr] = {}
+    links = tuple(tuple(_link_ops(spec, j, q[j.index - 1], theta)) for j in spec.joints)
+    return KinematicModel(spec=spec, q=q, trig=TrigTable(theta), links=links,
+                          base=tuple(_fixed_ops(spec.convention, spec.base)),
+                          tool=tuple(_fixed_ops(spec.convention, spec.tool)))

@@ -1,0 +1,66 @@
+"""Language-neutral routines: what each emitted function computes and says."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy
+
+
+@dataclass(frozen=True)
+class Argument:
+    name: str
+    shape: tuple[int, ...]
+    doc: str
+
+    @property
+    def size(self) -> int:
+        size = 1
+        for extent in self.shape:
+            size *= extent
+        return size
+
+
+@dataclass(frozen=True)
+class Routine:
+    """One function: inputs, one output array and its entries (row-major)."""
+    name: str                       # without the robot prefix, e.g. "fk"
+    summary: str
+    details: tuple[str, ...]        # layout, frame, reference point, equation
+    inputs: tuple[Argument, ...]
+    output: Argument
+    entries: tuple[sympy.Expr, ...]
+
+
+@dataclass(frozen=True)
+class Assignment:
+    symbol: sympy.Symbol
+    value: sympy.Expr
+
+
+@dataclass(frozen=True)
+class OpCount:
+    mul: int = 0
+    add: int = 0
+    neg: int = 0
+    div: int = 0
+    trig: int = 0
+    call: int = 0
+
+    @property
+    def arithmetic(self) -> int:
+        return self.mul + self.add + self.neg + self.div
+
+    def as_dict(self) -> dict:
+        return {"mul": self.mul, "add": self.add, "neg": self.neg, "div": self.div,
+                "trig": self.trig, "call": self.call, "arithmetic": self.arithmetic}
+
+
+@dataclass(frozen=True)
+class OptimizedRoutine:
+    routine: Routine
+    parameters: tuple                  # spec.Parameter, those the body uses
+    trig: tuple[Assignment, ...]       # c1 = cos(q1), c23 = c2*c3 - s2*s3, ...
+    temporaries: tuple[Assignment, ...]
+    outputs: tuple[sympy.Expr, ...]
+    ops: OpCount = field(default_factory=OpCount)

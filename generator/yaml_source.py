@@ -1,0 +1,118 @@
+"""Safe YAML reading that keeps line numbers and refuses YAML's surprises.
+
+Documents are composed into nodes (never constructed), so no tag can run
+code. Anchors, aliases and merge keys are refused outright (an alias bomb
+cannot expand), as are explicit tags and duplicate keys.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+import yaml
+
+from .errors import SpecError
+
+MAX_BYTES = 1 << 20
+
+_PLAIN_TAGS = {
+    "tag:yaml.org,2002:str": "str",
+    "tag:yaml.org,2002:int": "int",
+    "tag:yaml.org,2002:float": "float",
+    "tag:yaml.org,2002:bool": "bool",
+    "tag:yaml.org,2002:null": "null",
+}
+
+
+@dataclass(frozen=True)
+class Scalar:
+    text: str
+    kind: str  # str | int | float | bool | null
+    line: int
+
+
+@dataclass(frozen=True)
+class Mapping:
+    items: dict
+    key_lines: dict
+    line: int
+
+
+@dataclass(frozen=True)
+class Sequence:
+    items: list
+    line: int
+
+
+Node = Union[Scalar, Mapping, Sequence]
+
+
+def _line(node: yaml.Node) -> int:
+    return node.start_mark.line + 1
+
+
+class _Reader:
+    def __init__(self, path: str):
+        self.path = path
+        self.seen: set[int] = set()
+
+    def fail(self, message: str, line: int | None) -> SpecError:
+        return SpecError(message, file=self.path, line=line)
+
+    def convert(self, node: yaml.Node) -> Node:
+        if id(node) in self.seen:
+            raise self.fail("anchors and aliases are not supported", _line(node))
+        self.seen.add(id(node))
+        if isinstance(node, yaml.ScalarNode):
+            kind = _PLAIN_TAGS.get(node.tag)
+            if kind is None:
+                raise self.fail(f"YAML tag {node.tag!r} is not allowed", _line(node))
+            return Scalar(node.value, kind, _line(node))
+        if isinstance(node, yaml.SequenceNode):
+            if node.tag != "tag:yaml.org,2002:seq":
+                raise self.fail(f"YAML tag {node.tag!r} is not allowed", _line(node))
+            return Sequence([self.convert(item) for item in node.value], _line(node))
+        if isinstance(node, yaml.MappingNode):
+            if node.tag != "tag:yaml.org,2002:map":
+                raise self.fail(f"YAML tag {node.tag!r} is not allowed", _line(node))
+            items, key_lines = {}, {}
+            for key_node, value_node in node.value:
+                if not isinstance(key_node, yaml.ScalarNode) or key_node.tag == "tag:yaml.org,2002:merge":
+                    raise self.fail("keys must be plain names (merge keys are not supported)",
+                                    _line(key_node))
+                key = key_node.value
+                if key in items:
+                    raise self.fail(f"duplicate key '{key}' (first on line {key_lines[key]})",
+                                    _line(key_node))
+                key_lines[key] = _line(key_node)
+                items[key] = self.convert(value_node)
+            return Mapping(items, key_lines, _line(node))
+        raise self.fail("unsupported YAML node", _line(node))
+
+
+def read(path: str) -> tuple[Node, bytes]:
+    """The document in `path` as located nodes, and the file's bytes."""
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_BYTES + 1)
+    except OSError as exc:
+        raise SpecError(f"cannot read file: {exc.strerror}", file=path) from None
+    if len(data) > MAX_BYTES:
+        raise SpecError(f"file is larger than {MAX_BYTES} bytes", file=path)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"file is not UTF-8 (byte {exc.start})", file=path) from None
+    try:
+        documents = list(yaml.compose_all(text, Loader=yaml.SafeLoader))
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark else None
+        raise SpecError(f"invalid YAML: {exc.problem or exc.context}", file=path,
+                        line=line) from None
+    except yaml.YAMLError as exc:
+        raise SpecError(f"invalid YAML: {exc}", file=path) from None
+    if len(documents) != 1 or documents[0] is None:
+        raise SpecError("file must hold exactly one YAML document", file=path)
+    return _Reader(path).convert(documents[0]), data
