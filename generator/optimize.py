@@ -19,11 +19,54 @@ def _normal(expr: sympy.Expr) -> tuple[sympy.Expr, int]:
     return expr, 1
 
 
+def _is_constant(expr: sympy.Expr, parameters: set) -> bool:
+    """A function of parameters only that is worth naming (cos(alpha), sqrt(2))."""
+    if not expr.free_symbols <= parameters:
+        return False
+    return isinstance(expr, sympy.Function) or (expr.is_Pow and not expr.exp.is_Integer) \
+        or isinstance(expr, sympy.NumberSymbol)
+
+
+def name_constants(entries, parameters: set) -> tuple[list[Assignment], list[sympy.Expr]]:
+    """Replace constant functions of parameters by symbols k0, k1, ...
+
+    A name keeps SymPy from distributing a numeric value over sums, and lets
+    the backend print either the value (parameters as constants) or the
+    expression (parameters as a run-time struct).
+    """
+    named: dict[sympy.Expr, sympy.Symbol] = {}
+    constants: list[Assignment] = []
+
+    def name(expr):
+        if expr not in named:
+            symbol = sympy.Symbol(f"k{len(constants)}", real=True)
+            named[expr] = symbol
+            constants.append(Assignment(symbol, expr))
+        return named[expr]
+
+    def walk(expr):
+        if expr.is_Atom and not isinstance(expr, sympy.NumberSymbol):
+            return expr
+        if _is_constant(expr, parameters):
+            return name(expr)
+        if expr.is_Mul:
+            special = [a for a in expr.args if _is_constant(a, parameters)]
+            if special:
+                coeff = sympy.Mul(*[a for a in expr.args if a.is_Rational])
+                others = [walk(a) for a in expr.args
+                          if not a.is_Rational and not _is_constant(a, parameters)]
+                sign = -1 if coeff < 0 else 1
+                return sign * sympy.Mul(name(abs(coeff) * sympy.Mul(*special)), *others)
+        return expr.func(*[walk(arg) for arg in expr.args])
+
+    return constants, [walk(e) for e in entries]
+
+
 def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
     counts: dict[sympy.Expr, int] = {}
 
     def visit(expr):
-        if expr.is_Atom:
+        if expr.is_Atom or expr.is_number:
             return
         key, _ = _normal(expr)
         if key.is_Atom:
@@ -40,7 +83,7 @@ def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
     named: dict[sympy.Expr, sympy.Symbol] = {}
 
     def rebuild(expr):
-        if expr.is_Atom:
+        if expr.is_Atom or expr.is_number:
             return expr
         key, sign = _normal(expr)
         if key.is_Atom:
@@ -132,14 +175,21 @@ def _trig_closure(used: set, trig: TrigTable) -> list[Assignment]:
 
 
 def optimize(routine: Routine, trig: TrigTable, parameters) -> OptimizedRoutine:
-    temps, outputs = cse(routine.entries)
+    constants, entries = name_constants(routine.entries, {p.symbol for p in parameters})
+    temps, outputs = cse(entries)
     used = set()
     for value in [a.value for a in temps] + outputs:
         used |= value.free_symbols
+    constants = [a for a in constants if a.symbol in used]
     trig_defs = _trig_closure(used, trig)
     for a in trig_defs:
         used |= a.value.free_symbols
+    in_constants = set().union(*[a.value.free_symbols for a in constants])
     params = tuple(p for p in parameters if p.symbol in used)
+    constant_params = tuple(p for p in parameters if p.symbol in in_constants - used)
+    # Constants are not counted: with parameters as constants they are literals.
     ops = count_ops([a.value for a in trig_defs] + [a.value for a in temps] + outputs)
-    return OptimizedRoutine(routine=routine, parameters=params, trig=tuple(trig_defs),
+    return OptimizedRoutine(routine=routine, parameters=params,
+                            constant_parameters=constant_params, constants=tuple(constants),
+                            trig=tuple(trig_defs),
                             temporaries=tuple(temps), outputs=tuple(outputs), ops=ops)

@@ -60,6 +60,8 @@ class OpCount:
 class OptimizedRoutine:
     routine: Routine
     parameters: tuple                  # spec.Parameter, those the body uses
+    constant_parameters: tuple         # those only the constants use
+    constants: tuple[Assignment, ...]  # k0 = cos(alpha2), ...: functions of parameters
     trig: tuple[Assignment, ...]       # c1 = cos(q1), c23 = c2*c3 - s2*s3, ...
     temporaries: tuple[Assignment, ...]
     outputs: tuple[sympy.Expr, ...]

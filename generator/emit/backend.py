@@ -33,6 +33,7 @@ class Backend:
     declaration = "{name} = {value}"
     output = "{array}[{index}] = {value}"
     struct_read = "params.{name}"
+    comment = "  # {}"
 
     def __init__(self, context: EmitContext):
         self.context = context
@@ -49,9 +50,25 @@ class Backend:
             return self.struct_read.format(name=parameter.name)
         return self.printer.literal.format(float_text(parameter.number))
 
+    def constant_value(self, definition: sympy.Expr) -> str:
+        if self.context.params_mode == "struct":
+            return self.text(definition)
+        values = {p.symbol: p.value for p in self.context.parameters}
+        number = float(sympy.N(definition.xreplace(values), 30))
+        return self.printer.literal.format(float_text(number))
+
     def body(self, opt: OptimizedRoutine) -> list[str]:
+        declared = opt.parameters
+        if self.context.params_mode == "struct":
+            # Constants are then computed at run time from the parameters.
+            wanted = set(opt.parameters) | set(opt.constant_parameters)
+            declared = tuple(p for p in self.context.parameters if p in wanted)
         lines = [self.declaration.format(name=p.name, value=self.parameter_value(p))
-                 for p in opt.parameters]
+                 for p in declared]
+        for constant in opt.constants:
+            line = self.declaration.format(name=constant.symbol.name,
+                                           value=self.constant_value(constant.value))
+            lines.append(line + self.comment.format(sympy.sstr(constant.value)))
         for assignment in opt.trig + opt.temporaries:
             lines.append(self.declaration.format(name=assignment.symbol.name,
                                                  value=self.text(assignment.value)))

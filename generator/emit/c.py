@@ -18,6 +18,7 @@ class CBackend(Backend):
         self.declaration = "const " + self.real + " {name} = {value};"
         self.output = "{array}[{index}] = {value};"
         self.struct_read = "params->{name}"
+        self.comment = " /* {} */"
 
     def make_printer(self):
         return CPrinter(self.context.robot)
@@ -32,7 +33,7 @@ class CBackend(Backend):
 
     def function(self, opt) -> dict:
         body = self.body(opt)
-        if self.context.params_mode == "struct" and not opt.parameters:
+        if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
             body.insert(0, "(void)params;")
         return dict(routine=opt.routine, signature=self.signature(opt), body=body,
                     outputs=self.outputs(opt), ops=opt.ops)

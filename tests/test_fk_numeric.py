@@ -1,0 +1,73 @@
+"""Emitted C (double and float) and Python against the NumPy DH product."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import ALL_ROBOTS, CRobot, compile_shared, load_module, robot_id
+from dh_reference import Robot
+
+SAMPLES = 200
+
+
+def _reference(path, q):
+    robot = Robot(path)
+    inv = lambda t: np.linalg.inv(t)  # noqa: E731
+    return dict(
+        fk=np.array([robot.fk(x).ravel() for x in q]),
+        fk_0n=np.array([robot.fk_0n(x).ravel() for x in q]),
+        link_transforms=np.array([np.concatenate([robot.link(i, x[i]).ravel()
+                                                  for i in range(robot.ndof)]) for x in q]),
+        link_inverses=np.array([np.concatenate([inv(robot.link(i, x[i])).ravel()
+                                                for i in range(robot.ndof)]) for x in q]),
+    )
+
+
+def _samples(path):
+    robot = Robot(path)
+    return robot, robot.random_q(np.random.default_rng(20261212), SAMPLES)
+
+
+def _split_error(got, want, reach):
+    """Largest rotation-entry error, and largest translation error relative to reach."""
+    got = got.reshape(len(got), -1, 4, 4)
+    want = want.reshape(len(want), -1, 4, 4)
+    rot = np.max(np.abs(got[..., :3, :3] - want[..., :3, :3]))
+    pos = np.max(np.abs(got[..., :3, 3] - want[..., :3, 3])) / reach
+    bottom = np.max(np.abs(got[..., 3, :] - want[..., 3, :]))
+    return max(rot, bottom), pos
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
+def test_c_matches_dh_product(path, precision, generated, tmp_path):
+    robot, q = _samples(path)
+    source = generated / robot.name / f"{robot.name}.c"
+    defines = ["KINEGEN_USE_FLOAT"] if precision == "float" else []
+    lib = compile_shared([source], tmp_path / f"{robot.name}_{precision}.so", defines)
+    real = np.float32 if precision == "float" else np.float64
+    c = CRobot(lib, robot.name, robot.ndof, real)
+    want = _reference(path, q)
+    sizes = dict(fk=16, fk_0n=16, link_transforms=16 * robot.ndof, link_inverses=16 * robot.ndof)
+    for function, size in sizes.items():
+        got = np.array([c.call(function, x, size) for x in q])
+        rot, pos = _split_error(got, want[function], robot.reach())
+        if precision == "double":
+            assert rot < 1e-12 and pos < 1e-12, (function, rot, pos)
+        else:
+            assert rot < 1e-5 and pos < 1e-5, (function, rot, pos)
+
+
+@pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
+def test_python_matches_dh_product(path, generated):
+    robot, q = _samples(path)
+    module = load_module(generated / robot.name / f"{robot.name}.py")
+    want = _reference(path, q)
+    assert module.NDOF == robot.ndof
+    for function in want:
+        got = np.array([getattr(module, function)(x).ravel() for x in q])
+        rot, pos = _split_error(got, want[function], robot.reach())
+        assert rot < 1e-12 and pos < 1e-12, (function, rot, pos)
+    assert getattr(module, "fk")(q[0]).shape == (4, 4)
+    assert getattr(module, "link_transforms")(q[0]).shape == (robot.ndof, 4, 4)
