@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import sympy
 
 from .model import PLANAR, KinematicModel, Op
-from .trig import Angle, TrigTable, constant_cos_sin, is_full_turn, pythagorean
+from .trig import Angle, TrigTable, constant_cos_sin, hoist_signs, is_full_turn, pythagorean
 
 ZERO, ONE = sympy.Integer(0), sympy.Integer(1)
 Rows = list  # 3 rows of 4 entries; the fourth row is [0, 0, 0, 1]
@@ -92,7 +92,7 @@ def _tidy(rows: Rows, trig: TrigTable) -> Rows:
         new = []
         for entry in row:
             consts = [(sympy.cos(f.args[0]), sympy.sin(f.args[0])) for f in entry.atoms(sympy.cos)]
-            new.append(pythagorean(entry, pairs + consts))
+            new.append(hoist_signs(pythagorean(entry, pairs + consts)))
         out.append(new)
     return out
 

@@ -121,3 +121,22 @@ def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
             if sympy.count_ops(candidate) < sympy.count_ops(best):
                 best = candidate
     return best
+
+
+def hoist_signs(expr: sympy.Expr) -> sympy.Expr:
+    """c23 (-a - b) -> -c23 (a + b): one negation instead of one per term.
+
+    Only sums with more negative than positive terms are flipped, so the
+    number of negations never grows.
+    """
+    if expr.is_Atom:
+        return expr
+    args = [hoist_signs(arg) for arg in expr.args]
+    if expr.is_Mul:
+        sign = 1
+        for i, arg in enumerate(args):
+            negative = sum(1 for t in arg.args if t.could_extract_minus_sign()) if arg.is_Add else 0
+            if arg.is_Add and 2 * negative > len(arg.args):
+                args[i], sign = -arg, -sign
+        return sign * sympy.Mul(*args)
+    return expr.func(*args)

@@ -22,7 +22,7 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 54 mul, 20 add, 2 neg, 0 div, 12 sin/cos. */
+ * Cost: 54 mul, 20 add, 3 neg, 0 div, 12 sin/cos. */
 void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[16])
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
@@ -45,16 +45,16 @@ void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[
     const anthropomorphic_real t1 = c23*t0 - c6*s23*s5;
     const anthropomorphic_real t2 = c4*s6 + c5*c6*s4;
     const anthropomorphic_real t3 = c4*c5*s6 + c6*s4;
-    const anthropomorphic_real t4 = -c23*t3 + s23*s5*s6;
+    const anthropomorphic_real t4 = c23*t3 - s23*s5*s6;
     const anthropomorphic_real t5 = c4*c6 - c5*s4*s6;
     const anthropomorphic_real t6 = c23*c4*s5 + c5*s23;
     const anthropomorphic_real t7 = c2*l3 - d4*s23;
     T[0] = c1*t1 - s1*t2;
-    T[1] = c1*t4 - s1*t5;
+    T[1] = -c1*t4 - s1*t5;
     T[2] = -c1*t6 + s1*s4*s5;
     T[3] = c1*t7;
     T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 + s1*t4;
+    T[5] = c1*t5 - s1*t4;
     T[6] = -c1*s4*s5 - s1*t6;
     T[7] = s1*t7;
     T[8] = c23*c6*s5 + s23*t0;
@@ -68,7 +68,7 @@ void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[
 }
 
 /* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Cost: 54 mul, 20 add, 2 neg, 0 div, 12 sin/cos. */
+ * Cost: 54 mul, 20 add, 3 neg, 0 div, 12 sin/cos. */
 void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real T[16])
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
@@ -91,16 +91,16 @@ void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real
     const anthropomorphic_real t1 = c23*t0 - c6*s23*s5;
     const anthropomorphic_real t2 = c4*s6 + c5*c6*s4;
     const anthropomorphic_real t3 = c4*c5*s6 + c6*s4;
-    const anthropomorphic_real t4 = -c23*t3 + s23*s5*s6;
+    const anthropomorphic_real t4 = c23*t3 - s23*s5*s6;
     const anthropomorphic_real t5 = c4*c6 - c5*s4*s6;
     const anthropomorphic_real t6 = c23*c4*s5 + c5*s23;
     const anthropomorphic_real t7 = c2*l3 - d4*s23;
     T[0] = c1*t1 - s1*t2;
-    T[1] = c1*t4 - s1*t5;
+    T[1] = -c1*t4 - s1*t5;
     T[2] = -c1*t6 + s1*s4*s5;
     T[3] = c1*t7;
     T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 + s1*t4;
+    T[5] = c1*t5 - s1*t4;
     T[6] = -c1*s4*s5 - s1*t6;
     T[7] = s1*t7;
     T[8] = c23*c6*s5 + s23*t0;

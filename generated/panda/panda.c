@@ -58,7 +58,7 @@ void panda_fk(const panda_real q[7], panda_real T[16])
     const panda_real t10 = c3*t8 + s3*t9;
     const panda_real t11 = c4*s6*s7 + s4*t7;
     const panda_real t12 = c2*t10 - s2*t11;
-    const panda_real t13 = -c3*t9 + s3*t8;
+    const panda_real t13 = c3*t9 - s3*t8;
     const panda_real t14 = c4*c5*s6 + c6*s4;
     const panda_real t15 = c3*t14 - s3*s5*s6;
     const panda_real t16 = c4*c6 - c5*s4*s6;
@@ -73,11 +73,11 @@ void panda_fk(const panda_real q[7], panda_real T[16])
     const panda_real t25 = c2*t23 + s2*t24;
     const panda_real t26 = c3*s5*t19 + s3*t22;
     T[0] = c1*t5 - s1*t6;
-    T[1] = c1*t12 - s1*t13;
+    T[1] = c1*t12 + s1*t13;
     T[2] = c1*t17 - s1*t18;
     T[3] = c1*t25 - s1*t26;
     T[4] = c1*t6 + s1*t5;
-    T[5] = c1*t13 + s1*t12;
+    T[5] = -c1*t13 + s1*t12;
     T[6] = c1*t18 + s1*t17;
     T[7] = c1*t26 + s1*t25;
     T[8] = c2*t4 - s2*t3;
@@ -126,7 +126,7 @@ void panda_fk_0n(const panda_real q[7], panda_real T[16])
     const panda_real t10 = c3*t8 + s3*t9;
     const panda_real t11 = c4*s6*s7 + s4*t7;
     const panda_real t12 = c2*t10 - s2*t11;
-    const panda_real t13 = -c3*t9 + s3*t8;
+    const panda_real t13 = c3*t9 - s3*t8;
     const panda_real t14 = c4*c5*s6 + c6*s4;
     const panda_real t15 = c3*t14 - s3*s5*s6;
     const panda_real t16 = c4*c6 - c5*s4*s6;
@@ -140,11 +140,11 @@ void panda_fk_0n(const panda_real q[7], panda_real T[16])
     const panda_real t24 = -c2*t22 + s2*t23;
     const panda_real t25 = a7*c3*c6*s5 + s3*t21;
     T[0] = c1*t5 - s1*t6;
-    T[1] = c1*t12 - s1*t13;
+    T[1] = c1*t12 + s1*t13;
     T[2] = c1*t17 - s1*t18;
     T[3] = c1*t24 - s1*t25;
     T[4] = c1*t6 + s1*t5;
-    T[5] = c1*t13 + s1*t12;
+    T[5] = -c1*t13 + s1*t12;
     T[6] = c1*t18 + s1*t17;
     T[7] = c1*t25 + s1*t24;
     T[8] = c2*t4 - s2*t3;

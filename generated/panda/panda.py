@@ -63,7 +63,7 @@ def fk(q):
     t10 = c3*t8 + s3*t9
     t11 = c4*s6*s7 + s4*t7
     t12 = c2*t10 - s2*t11
-    t13 = -c3*t9 + s3*t8
+    t13 = c3*t9 - s3*t8
     t14 = c4*c5*s6 + c6*s4
     t15 = c3*t14 - s3*s5*s6
     t16 = c4*c6 - c5*s4*s6
@@ -79,11 +79,11 @@ def fk(q):
     t26 = c3*s5*t19 + s3*t22
     return np.array([
         c1*t5 - s1*t6,
-        c1*t12 - s1*t13,
+        c1*t12 + s1*t13,
         c1*t17 - s1*t18,
         c1*t25 - s1*t26,
         c1*t6 + s1*t5,
-        c1*t13 + s1*t12,
+        -c1*t13 + s1*t12,
         c1*t18 + s1*t17,
         c1*t26 + s1*t25,
         c2*t4 - s2*t3,
@@ -137,7 +137,7 @@ def fk_0n(q):
     t10 = c3*t8 + s3*t9
     t11 = c4*s6*s7 + s4*t7
     t12 = c2*t10 - s2*t11
-    t13 = -c3*t9 + s3*t8
+    t13 = c3*t9 - s3*t8
     t14 = c4*c5*s6 + c6*s4
     t15 = c3*t14 - s3*s5*s6
     t16 = c4*c6 - c5*s4*s6
@@ -152,11 +152,11 @@ def fk_0n(q):
     t25 = a7*c3*c6*s5 + s3*t21
     return np.array([
         c1*t5 - s1*t6,
-        c1*t12 - s1*t13,
+        c1*t12 + s1*t13,
         c1*t17 - s1*t18,
         c1*t24 - s1*t25,
         c1*t6 + s1*t5,
-        c1*t13 + s1*t12,
+        -c1*t13 + s1*t12,
         c1*t18 + s1*t17,
         c1*t25 + s1*t24,
         c2*t4 - s2*t3,

@@ -27,7 +27,7 @@ def fk(q):
     Reference point: origin of frame e. Frame: base frame b; at q = 0 with no base/tool this is frame 0.
     q: joint positions, shape (6,), rad or m
     Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
-    Cost: 58 mul, 24 add, 3 neg, 0 div, 12 sin/cos.
+    Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -51,17 +51,17 @@ def fk(q):
     t1 = c23*t0 - c6*s23*s5
     t2 = c4*s6 + c5*c6*s4
     t3 = c4*c5*s6 + c6*s4
-    t4 = -c23*t3 + s23*s5*s6
+    t4 = c23*t3 - s23*s5*s6
     t5 = c4*c6 - c5*s4*s6
     t6 = c23*c4*s5 + c5*s23
     t7 = a2*c2 + a3*c23 - d4*s23
     return np.array([
         c1*t1 + s1*t2,
-        c1*t4 + s1*t5,
+        -c1*t4 + s1*t5,
         -c1*t6 - s1*s4*s5,
         c1*t7 - d3*s1,
         -c1*t2 + s1*t1,
-        -c1*t5 + s1*t4,
+        -c1*t5 - s1*t4,
         c1*s4*s5 - s1*t6,
         c1*d3 + s1*t7,
         -c23*c6*s5 - s23*t0,
@@ -81,7 +81,7 @@ def fk_0n(q):
     Pose of link frame n in frame 0, without base and tool transforms.
     q: joint positions, shape (6,), rad or m
     Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
-    Cost: 58 mul, 24 add, 3 neg, 0 div, 12 sin/cos.
+    Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -105,17 +105,17 @@ def fk_0n(q):
     t1 = c23*t0 - c6*s23*s5
     t2 = c4*s6 + c5*c6*s4
     t3 = c4*c5*s6 + c6*s4
-    t4 = -c23*t3 + s23*s5*s6
+    t4 = c23*t3 - s23*s5*s6
     t5 = c4*c6 - c5*s4*s6
     t6 = c23*c4*s5 + c5*s23
     t7 = a2*c2 + a3*c23 - d4*s23
     return np.array([
         c1*t1 + s1*t2,
-        c1*t4 + s1*t5,
+        -c1*t4 + s1*t5,
         -c1*t6 - s1*s4*s5,
         c1*t7 - d3*s1,
         -c1*t2 + s1*t1,
-        -c1*t5 + s1*t4,
+        -c1*t5 - s1*t4,
         c1*s4*s5 - s1*t6,
         c1*d3 + s1*t7,
         -c23*c6*s5 - s23*t0,

@@ -22,7 +22,7 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 59 mul, 23 add, 1 neg, 0 div, 10 sin/cos. */
+ * Cost: 59 mul, 23 add, 2 neg, 0 div, 10 sin/cos. */
 void stanford_fk(const stanford_real q[6], stanford_real T[16])
 {
     const stanford_real d1 = STANFORD_R(0.412);
@@ -42,18 +42,18 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16])
     const stanford_real t1 = c2*t0 - c6*s2*s5;
     const stanford_real t2 = c4*s6 + c5*c6*s4;
     const stanford_real t3 = c4*c5*s6 + c6*s4;
-    const stanford_real t4 = -c2*t3 + s2*s5*s6;
+    const stanford_real t4 = c2*t3 - s2*s5*s6;
     const stanford_real t5 = c4*c6 - c5*s4*s6;
     const stanford_real t6 = c2*c4*s5 + c5*s2;
     const stanford_real t7 = c5*d6 + q[2];
     const stanford_real t8 = c2*c4*d6*s5 + s2*t7;
     const stanford_real t9 = d2 + d6*s4*s5;
     T[0] = c1*t1 - s1*t2;
-    T[1] = c1*t4 - s1*t5;
+    T[1] = -c1*t4 - s1*t5;
     T[2] = c1*t6 - s1*s4*s5;
     T[3] = c1*t8 - s1*t9;
     T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 + s1*t4;
+    T[5] = c1*t5 - s1*t4;
     T[6] = c1*s4*s5 + s1*t6;
     T[7] = c1*t9 + s1*t8;
     T[8] = -c2*c6*s5 - s2*t0;
@@ -67,7 +67,7 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16])
 }
 
 /* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Cost: 51 mul, 19 add, 1 neg, 0 div, 10 sin/cos. */
+ * Cost: 51 mul, 19 add, 2 neg, 0 div, 10 sin/cos. */
 void stanford_fk_0n(const stanford_real q[6], stanford_real T[16])
 {
     const stanford_real d1 = STANFORD_R(0.412);
@@ -86,15 +86,15 @@ void stanford_fk_0n(const stanford_real q[6], stanford_real T[16])
     const stanford_real t1 = c2*t0 - c6*s2*s5;
     const stanford_real t2 = c4*s6 + c5*c6*s4;
     const stanford_real t3 = c4*c5*s6 + c6*s4;
-    const stanford_real t4 = -c2*t3 + s2*s5*s6;
+    const stanford_real t4 = c2*t3 - s2*s5*s6;
     const stanford_real t5 = c4*c6 - c5*s4*s6;
     const stanford_real t6 = c2*c4*s5 + c5*s2;
     T[0] = c1*t1 - s1*t2;
-    T[1] = c1*t4 - s1*t5;
+    T[1] = -c1*t4 - s1*t5;
     T[2] = c1*t6 - s1*s4*s5;
     T[3] = c1*q[2]*s2 - d2*s1;
     T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 + s1*t4;
+    T[5] = c1*t5 - s1*t4;
     T[6] = c1*s4*s5 + s1*t6;
     T[7] = c1*d2 + q[2]*s1*s2;
     T[8] = -c2*c6*s5 - s2*t0;

@@ -27,7 +27,7 @@ def fk(q):
     Reference point: origin of frame e. Frame: base frame b; at q = 0 with no base/tool this is frame 0.
     q: joint positions, shape (6,), rad or m
     Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
-    Cost: 59 mul, 23 add, 1 neg, 0 div, 10 sin/cos.
+    Cost: 59 mul, 23 add, 2 neg, 0 div, 10 sin/cos.
     """
     d1 = 0.412
     d2 = 0.154
@@ -46,7 +46,7 @@ def fk(q):
     t1 = c2*t0 - c6*s2*s5
     t2 = c4*s6 + c5*c6*s4
     t3 = c4*c5*s6 + c6*s4
-    t4 = -c2*t3 + s2*s5*s6
+    t4 = c2*t3 - s2*s5*s6
     t5 = c4*c6 - c5*s4*s6
     t6 = c2*c4*s5 + c5*s2
     t7 = c5*d6 + q[2]
@@ -54,11 +54,11 @@ def fk(q):
     t9 = d2 + d6*s4*s5
     return np.array([
         c1*t1 - s1*t2,
-        c1*t4 - s1*t5,
+        -c1*t4 - s1*t5,
         c1*t6 - s1*s4*s5,
         c1*t8 - s1*t9,
         c1*t2 + s1*t1,
-        c1*t5 + s1*t4,
+        c1*t5 - s1*t4,
         c1*s4*s5 + s1*t6,
         c1*t9 + s1*t8,
         -c2*c6*s5 - s2*t0,
@@ -78,7 +78,7 @@ def fk_0n(q):
     Pose of link frame n in frame 0, without base and tool transforms.
     q: joint positions, shape (6,), rad or m
     Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
-    Cost: 51 mul, 19 add, 1 neg, 0 div, 10 sin/cos.
+    Cost: 51 mul, 19 add, 2 neg, 0 div, 10 sin/cos.
     """
     d1 = 0.412
     d2 = 0.154
@@ -96,16 +96,16 @@ def fk_0n(q):
     t1 = c2*t0 - c6*s2*s5
     t2 = c4*s6 + c5*c6*s4
     t3 = c4*c5*s6 + c6*s4
-    t4 = -c2*t3 + s2*s5*s6
+    t4 = c2*t3 - s2*s5*s6
     t5 = c4*c6 - c5*s4*s6
     t6 = c2*c4*s5 + c5*s2
     return np.array([
         c1*t1 - s1*t2,
-        c1*t4 - s1*t5,
+        -c1*t4 - s1*t5,
         c1*t6 - s1*s4*s5,
         c1*q[2]*s2 - d2*s1,
         c1*t2 + s1*t1,
-        c1*t5 + s1*t4,
+        c1*t5 - s1*t4,
         c1*s4*s5 + s1*t6,
         c1*d2 + q[2]*s1*s2,
         -c2*c6*s5 - s2*t0,
