@@ -105,6 +105,11 @@ def read(path: str) -> tuple[Node, bytes]:
     except UnicodeDecodeError as exc:
         raise SpecError(f"file is not UTF-8 (byte {exc.start})", file=path) from None
     try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            # Refused before composing, so an alias bomb is never built.
+            if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
+                raise SpecError("anchors and aliases are not supported", file=path,
+                                line=event.start_mark.line + 1)
         documents = list(yaml.compose_all(text, Loader=yaml.SafeLoader))
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark

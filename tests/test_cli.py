@@ -1,0 +1,75 @@
+"""The command line: generate, check, validate; determinism; atomic output."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from conftest import ALL_ROBOTS, ROOT, SHIPPED, run_cli
+
+
+def _tree(root: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def test_committed_output_is_current(capsys):
+    """generated/ in the repository is what the current generator writes."""
+    assert run_cli("check", *SHIPPED, "--out", ROOT / "generated") == 0, capsys.readouterr().out
+
+
+def test_every_shipped_robot_has_committed_output():
+    for path in SHIPPED:
+        files = sorted(p.name for p in (ROOT / "generated" / path.stem).iterdir())
+        assert files == sorted(f"{path.stem}.{ext}" for ext in ("c", "h", "json", "py"))
+
+
+def test_check_reports_stale_output_with_a_diff(tmp_path, capsys):
+    robot = ROOT / "robots" / "planar3r.yaml"
+    assert run_cli("generate", robot, "--out", tmp_path) == 0
+    assert run_cli("check", robot, "--out", tmp_path) == 0
+    source = tmp_path / "planar3r" / "planar3r.c"
+    source.write_text(source.read_text().replace("c123*l3", "c12*l3"))
+    capsys.readouterr()
+    assert run_cli("check", robot, "--out", tmp_path) == 1
+    out = capsys.readouterr().out
+    assert "stale" in out and "-    T[3] = c1*l1 + c12*l2 + c12*l3;" in out
+    assert "+    T[3] = c1*l1 + c12*l2 + c123*l3;" in out
+
+
+def test_check_reports_missing_output(tmp_path, capsys):
+    assert run_cli("check", ROOT / "robots" / "planar3r.yaml", "--out", tmp_path) == 1
+
+
+def test_validate(capsys):
+    assert run_cli("validate", *SHIPPED) == 0
+    assert "ok: panda.yaml: 'panda', 7 joints" in capsys.readouterr().out
+
+
+def test_byte_identical_across_hash_seeds_and_directories(tmp_path):
+    trees = []
+    for seed, cwd in (("0", ROOT), ("4242", tmp_path)):
+        out = tmp_path / f"out{seed}"
+        env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
+        result = subprocess.run([sys.executable, "-m", "generator", "generate",
+                                 *map(str, ALL_ROBOTS), "--out", str(out)],
+                                cwd=cwd, env=env, capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+        trees.append(_tree(out))
+    assert trees[0] == trees[1]
+    banner = trees[0]["panda/panda.c"].decode().splitlines()[0]
+    assert "panda.yaml (sha256 " in banner and str(tmp_path) not in banner
+    for text in trees[0].values():
+        assert str(ROOT).encode() not in text and str(tmp_path).encode() not in text
+
+
+def test_regeneration_replaces_the_directory_exactly(tmp_path):
+    robot = ROOT / "robots" / "planar3r.yaml"
+    target = tmp_path / "planar3r"
+    target.mkdir()
+    (target / "orphan.txt").write_text("old")
+    assert run_cli("generate", robot, "--out", tmp_path) == 0
+    assert sorted(p.name for p in target.iterdir()) == [
+        "planar3r.c", "planar3r.h", "planar3r.json", "planar3r.py"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["planar3r"]   # no staging left
