@@ -44,28 +44,26 @@ def _joint_docs(spec: RobotSpec) -> tuple[str, ...]:
 
 
 def routines(kin: kinematics.Kinematics) -> list[Routine]:
+    spec = kin.model.spec
     n = kin.model.ndof
-    q = Argument("q", (n,), f"joint positions, shape ({n},), rad or m")
-    frame = "base frame b; at q = 0 with no base/tool this is frame 0"
+    q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
+    base = "b (the robot file's base:)" if spec.base else "b = frame 0 (no base: given)"
+    tool = "e (the robot file's tool:)" if spec.tool else "e = frame n (no tool: given)"
+    pose = "4x4 homogeneous transform [R p; 0 0 0 1]"
     return [
         Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
-                ("Pose of the end-effector frame e (tool included) in the base frame b.",
-                 f"Reference point: origin of frame e. Frame: {frame}."),
-                (q,), Argument("T", (4, 4), "4x4 homogeneous transform, row-major: T[4*r + c]"),
-                _flat([kin.fk])),
+                (f"Pose of end-effector frame {tool}", f"in base frame {base}."),
+                (q,), Argument("T", (4, 4), pose), _flat([kin.fk])),
         Routine("fk_0n", "Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).",
                 ("Pose of link frame n in frame 0, without base and tool transforms.",),
-                (q,), Argument("T", (4, 4), "4x4 homogeneous transform, row-major: T[4*r + c]"),
-                _flat([kin.fk_0n])),
+                (q,), Argument("T", (4, 4), pose), _flat([kin.fk_0n])),
         Routine("link_transforms", "Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).",
-                ("Pose of frame i in frame i-1, one 4x4 matrix per joint, in joint order.",),
-                (q,), Argument("T", (n, 4, 4),
-                               f"{n} row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is i-1Ti"),
+                ("Pose of frame i in frame i-1, one matrix per joint, in joint order.",),
+                (q,), Argument("T", (n, 4, 4), f"{n} transforms i-1Ti, i = 1..{n}"),
                 _flat(kin.links)),
         Routine("link_inverses", "Inverse link transforms iTi-1(q_i), i = 1..n (eq. 19.25).",
-                ("Pose of frame i-1 in frame i, one 4x4 matrix per joint, in joint order.",),
-                (q,), Argument("T", (n, 4, 4),
-                               f"{n} row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is iTi-1"),
+                ("Pose of frame i-1 in frame i, one matrix per joint, in joint order.",),
+                (q,), Argument("T", (n, 4, 4), f"{n} inverse transforms iTi-1, i = 1..{n}"),
                 _flat(kin.inverses)),
     ]
 

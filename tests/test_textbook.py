@@ -87,3 +87,14 @@ def test_link_inverse_has_the_form_of_eq_19_25(tmp_path):
     inv = kin.inverses[0]
     assert list(inv[:3, 3]) == [-l * c1, l * s1, -dd]          # needs c^2 + s^2 = 1
     assert inv[:3, :3] == kin.links[0][:3, :3].T
+
+
+def test_eq_19_24_printed_matrix():
+    """The printed link transform equals the product of its four factors."""
+    from dh_reference import dh
+    rng = np.random.default_rng(11)
+    for alpha, a, theta, d in rng.uniform(-3, 3, (200, 4)):
+        ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
+        printed = np.array([[ct, -st, 0, a], [ca * st, ca * ct, -sa, -d * sa],
+                            [sa * st, sa * ct, ca, d * ca], [0, 0, 0, 1]])
+        assert np.allclose(printed, dh("modified", alpha, a, theta, d), atol=1e-14)

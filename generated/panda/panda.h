@@ -33,34 +33,38 @@ extern "C" {
 
 /*
  * Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Pose of the end-effector frame e (tool included) in the base frame b.
- * Reference point: origin of frame e. Frame: base frame b; at q = 0 with no base/tool this is frame 0.
- * q: in, joint positions, shape (7,), rad or m
- * T: out, 4x4 homogeneous transform, row-major: T[4*r + c]
+ * Pose of end-effector frame e (the robot file's tool:)
+ * in base frame b = frame 0 (no base: given).
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
+ *     4x4 row-major, T[4*r + c]
  */
 void panda_fk(const panda_real q[7], panda_real T[16]);
 
 /*
  * Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
  * Pose of link frame n in frame 0, without base and tool transforms.
- * q: in, joint positions, shape (7,), rad or m
- * T: out, 4x4 homogeneous transform, row-major: T[4*r + c]
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
+ *     4x4 row-major, T[4*r + c]
  */
 void panda_fk_0n(const panda_real q[7], panda_real T[16]);
 
 /*
  * Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).
- * Pose of frame i in frame i-1, one 4x4 matrix per joint, in joint order.
- * q: in, joint positions, shape (7,), rad or m
- * T: out, 7 row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is i-1Ti
+ * Pose of frame i in frame i-1, one matrix per joint, in joint order.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * T: out, 7 transforms i-1Ti, i = 1..7;
+ *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
 void panda_link_transforms(const panda_real q[7], panda_real T[112]);
 
 /*
  * Inverse link transforms iTi-1(q_i), i = 1..n (eq. 19.25).
- * Pose of frame i-1 in frame i, one 4x4 matrix per joint, in joint order.
- * q: in, joint positions, shape (7,), rad or m
- * T: out, 7 row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is iTi-1
+ * Pose of frame i-1 in frame i, one matrix per joint, in joint order.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * T: out, 7 inverse transforms iTi-1, i = 1..7;
+ *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
 void panda_link_inverses(const panda_real q[7], panda_real T[112]);
 

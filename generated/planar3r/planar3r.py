@@ -20,10 +20,11 @@ NDOF = 3
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of the end-effector frame e (tool included) in the base frame b.
-    Reference point: origin of frame e. Frame: base frame b; at q = 0 with no base/tool this is frame 0.
-    q: joint positions, shape (3,), rad or m
-    Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
+    Pose of end-effector frame e (the robot file's tool:)
+    in base frame b = frame 0 (no base: given).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
+        numpy array of shape (4, 4), T[r, c]
     Cost: 14 mul, 8 add, 1 neg, 0 div, 6 sin/cos.
     """
     l1 = 0.5
@@ -63,8 +64,9 @@ def fk_0n(q):
     """Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
 
     Pose of link frame n in frame 0, without base and tool transforms.
-    q: joint positions, shape (3,), rad or m
-    Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
+        numpy array of shape (4, 4), T[r, c]
     Cost: 12 mul, 6 add, 1 neg, 0 div, 6 sin/cos.
     """
     l1 = 0.5
@@ -102,9 +104,10 @@ def fk_0n(q):
 def link_transforms(q):
     """Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).
 
-    Pose of frame i in frame i-1, one 4x4 matrix per joint, in joint order.
-    q: joint positions, shape (3,), rad or m
-    Returns T: 3 row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is i-1Ti
+    Pose of frame i in frame i-1, one matrix per joint, in joint order.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns T: 3 transforms i-1Ti, i = 1..3;
+        numpy array of shape (3, 4, 4), T[k, r, c]
     Cost: 0 mul, 0 add, 3 neg, 0 div, 6 sin/cos.
     """
     l1 = 0.5
@@ -170,9 +173,10 @@ def link_transforms(q):
 def link_inverses(q):
     """Inverse link transforms iTi-1(q_i), i = 1..n (eq. 19.25).
 
-    Pose of frame i-1 in frame i, one 4x4 matrix per joint, in joint order.
-    q: joint positions, shape (3,), rad or m
-    Returns T: 3 row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is iTi-1
+    Pose of frame i-1 in frame i, one matrix per joint, in joint order.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns T: 3 inverse transforms iTi-1, i = 1..3;
+        numpy array of shape (3, 4, 4), T[k, r, c]
     Cost: 4 mul, 0 add, 5 neg, 0 div, 6 sin/cos.
     """
     l1 = 0.5

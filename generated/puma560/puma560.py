@@ -23,10 +23,11 @@ NDOF = 6
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of the end-effector frame e (tool included) in the base frame b.
-    Reference point: origin of frame e. Frame: base frame b; at q = 0 with no base/tool this is frame 0.
-    q: joint positions, shape (6,), rad or m
-    Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
+    Pose of end-effector frame e = frame n (no tool: given)
+    in base frame b = frame 0 (no base: given).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
+        numpy array of shape (4, 4), T[r, c]
     Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
@@ -79,8 +80,9 @@ def fk_0n(q):
     """Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
 
     Pose of link frame n in frame 0, without base and tool transforms.
-    q: joint positions, shape (6,), rad or m
-    Returns T: 4x4 homogeneous transform, row-major: T[4*r + c]
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
+        numpy array of shape (4, 4), T[r, c]
     Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
@@ -132,9 +134,10 @@ def fk_0n(q):
 def link_transforms(q):
     """Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).
 
-    Pose of frame i in frame i-1, one 4x4 matrix per joint, in joint order.
-    q: joint positions, shape (6,), rad or m
-    Returns T: 6 row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is i-1Ti
+    Pose of frame i in frame i-1, one matrix per joint, in joint order.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: 6 transforms i-1Ti, i = 1..6;
+        numpy array of shape (6, 4, 4), T[k, r, c]
     Cost: 0 mul, 0 add, 12 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
@@ -256,9 +259,10 @@ def link_transforms(q):
 def link_inverses(q):
     """Inverse link transforms iTi-1(q_i), i = 1..n (eq. 19.25).
 
-    Pose of frame i-1 in frame i, one 4x4 matrix per joint, in joint order.
-    q: joint positions, shape (6,), rad or m
-    Returns T: 6 row-major 4x4 matrices: T[16*(i-1) + 4*r + c] is iTi-1
+    Pose of frame i-1 in frame i, one matrix per joint, in joint order.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: 6 inverse transforms iTi-1, i = 1..6;
+        numpy array of shape (6, 4, 4), T[k, r, c]
     Cost: 4 mul, 0 add, 16 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318

@@ -50,6 +50,10 @@ class Backend:
             return self.struct_read.format(name=parameter.name)
         return self.printer.literal.format(float_text(parameter.number))
 
+    def layout(self, argument) -> str:
+        """How an array argument is laid out, in this language's terms."""
+        raise NotImplementedError
+
     def constant_value(self, definition: sympy.Expr) -> str:
         if self.context.params_mode == "struct":
             return self.text(definition)

@@ -23,6 +23,16 @@ class CBackend(Backend):
     def make_printer(self):
         return CPrinter(self.context.robot)
 
+    def layout(self, argument) -> str:
+        name, shape = argument.name, argument.shape
+        if len(shape) == 1:
+            return f"{name}[i], i = 0..{shape[0] - 1}"
+        if len(shape) == 2:
+            return f"{shape[0]}x{shape[1]} row-major, {name}[{shape[1]}*r + c]"
+        block = shape[1] * shape[2]
+        return (f"{shape[0]} row-major {shape[1]}x{shape[2]} blocks, "
+                f"{name}[{block}*k + {shape[2]}*r + c] for block k = 0..{shape[0] - 1}")
+
     def signature(self, opt) -> str:
         args = [f"const {self.real} {a.name}[{a.size}]" for a in opt.routine.inputs]
         if self.context.params_mode == "struct":
@@ -36,6 +46,7 @@ class CBackend(Backend):
         if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
             body.insert(0, "(void)params;")
         return dict(routine=opt.routine, signature=self.signature(opt), body=body,
+                    layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
                     outputs=self.outputs(opt), ops=opt.ops)
 
     def files(self, optimized) -> dict[str, str]:

@@ -15,12 +15,18 @@ class PythonBackend(Backend):
     def make_printer(self):
         return PyPrinter()
 
+    def layout(self, argument) -> str:
+        if len(argument.shape) == 1:
+            return f"sequence of {argument.shape[0]} floats"
+        return f"numpy array of shape {argument.shape}, {argument.name}[{', '.join('krc'[-len(argument.shape):])}]"
+
     def function(self, opt) -> dict:
         args = [a.name for a in opt.routine.inputs]
         if self.context.params_mode == "struct":
             args.append("params=DEFAULT_PARAMS")
         values = [self.text(v) for v in opt.outputs]
         return dict(routine=opt.routine, args=", ".join(args), body=self.body(opt),
+                    layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
                     entries=values, shape=opt.routine.output.shape, ops=opt.ops)
 
     def files(self, optimized) -> dict[str, str]:

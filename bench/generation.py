@@ -1,0 +1,89 @@
+"""Generation time per robot and per stage (a benchmark, not a test).
+
+    python bench/generation.py [--repeat 5] [--with-trigsimp]
+
+Prints the median over --repeat runs of each stage of the pipeline for each
+shipped robot, the wall time of one `kinegen generate` process for all of
+them (SymPy's import included), and, with --with-trigsimp, the time SymPy's
+general trigsimp takes on the same anthropomorphic FK, side by side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from generator import pipeline, spec  # noqa: E402
+
+
+def stage_table(repeat: int) -> None:
+    print(f"{'robot':16} {'n':>2} {'load':>8} {'model':>8} {'derive':>8} {'optimize':>9} "
+          f"{'emit':>8} {'total':>8}   (ms, median of {repeat})")
+    for path in sorted((ROOT / "robots").glob("*.yaml")):
+        rows = []
+        for _ in range(repeat):
+            start = time.perf_counter()
+            robot = spec.load(str(path))
+            load = time.perf_counter() - start
+            result = pipeline.run(robot)
+            rows.append(dict(load=load, **result.timings))
+        med = {k: statistics.median(r[k] for r in rows) * 1000 for k in rows[0]}
+        total = sum(med.values())
+        print(f"{path.stem:16} {robot.ndof:>2} {med['load']:8.1f} {med['model']:8.1f} "
+              f"{med['derive']:8.1f} {med['optimize']:9.1f} {med['emit']:8.1f} {total:8.1f}")
+
+
+def process_time() -> None:
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "generator", "generate",
+                        *map(str, sorted((ROOT / "robots").glob("*.yaml"))), "--out", out],
+                       check=True, cwd=ROOT, capture_output=True)
+        print(f"one 'kinegen generate' process, all shipped robots: "
+              f"{(time.perf_counter() - start) * 1000:.0f} ms wall (imports included)")
+
+
+def trigsimp_baseline() -> None:
+    import sympy
+    from generator import kinematics, model
+    robot = spec.load(str(ROOT / "robots" / "anthropomorphic.yaml"))
+    start = time.perf_counter()
+    kinematics.derive(model.build(robot))
+    ours = time.perf_counter() - start
+    q = sympy.symbols("q1:7", real=True)
+    l3, d4 = sympy.symbols("l3 d4", real=True)
+    rows = [(0, 0, 0), (sympy.pi / 2, 0, 0), (0, l3, 0), (-sympy.pi / 2, 0, d4),
+            (sympy.pi / 2, 0, 0), (-sympy.pi / 2, 0, 0)]
+    start = time.perf_counter()
+    t = sympy.eye(4)
+    for (alpha, a, d), qi in zip(rows, q):
+        ca, sa, ct, st = sympy.cos(alpha), sympy.sin(alpha), sympy.cos(qi), sympy.sin(qi)
+        t = t * sympy.Matrix([[ct, -st, 0, a], [ca * st, ca * ct, -sa, -d * sa],
+                              [sa * st, sa * ct, ca, d * ca], [0, 0, 0, 1]])
+    t = t.applyfunc(sympy.trigsimp)
+    naive = time.perf_counter() - start
+    print(f"anthropomorphic FK derivation: kinegen {ours * 1000:.1f} ms, "
+          f"SymPy product + trigsimp {naive * 1000:.0f} ms (ratio {naive / ours:.0f}x, same run)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--with-trigsimp", action="store_true")
+    args = parser.parse_args()
+    stage_table(args.repeat)
+    process_time()
+    if args.with_trigsimp:
+        trigsimp_baseline()
+
+
+if __name__ == "__main__":
+    main()
