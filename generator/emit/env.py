@@ -3,27 +3,24 @@
 from __future__ import annotations
 
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
 
 import jinja2
 
 
-def _template_root() -> Path:
+def _loader() -> jinja2.BaseLoader:
     try:
-        installed = Path(str(resources.files("generator.templates")))
-        if (installed / "c").is_dir():
-            return installed
-    except ModuleNotFoundError:
-        pass
-    # Running from a source checkout: templates/ beside generator/.
-    return Path(__file__).resolve().parents[2] / "templates"
+        # Installed: pyproject maps templates/ to generator/templates.
+        return jinja2.PackageLoader("generator", "templates")
+    except ValueError:
+        # A source checkout: templates/ beside generator/.
+        return jinja2.FileSystemLoader(str(Path(__file__).resolve().parents[2] / "templates"))
 
 
 @lru_cache(maxsize=1)
 def environment() -> jinja2.Environment:
     return jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(_template_root())),
+        loader=_loader(),
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
