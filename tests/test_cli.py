@@ -73,3 +73,20 @@ def test_regeneration_replaces_the_directory_exactly(tmp_path):
     assert sorted(p.name for p in target.iterdir()) == [
         "planar3r.c", "planar3r.h", "planar3r.json", "planar3r.py"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["planar3r"]   # no staging left
+
+
+def test_installed_package_generates_outside_the_source_tree(tmp_path):
+    """`pip install .` carries the templates: the installed command works anywhere."""
+    probe = subprocess.run([sys.executable, "-c", "import generator; print(generator.__file__)"],
+                           cwd=tmp_path, capture_output=True, text=True,
+                           env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
+    if probe.returncode != 0:
+        import pytest
+        pytest.skip("kinegen is not installed in this interpreter")
+    assert str(ROOT / "generator") not in probe.stdout or "site-packages" in probe.stdout
+    robot = ROOT / "robots" / "panda.yaml"
+    result = subprocess.run([sys.executable, "-m", "generator", "generate", str(robot),
+                             "--out", str(tmp_path / "out")], cwd=tmp_path,
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert _tree(tmp_path / "out" / "panda") == _tree(ROOT / "generated" / "panda")
