@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import sympy
 
 from .model import PLANAR, KinematicModel, Op
+from .exprtools import collect
 from .trig import Angle, TrigTable, constant_cos_sin, hoist_signs, is_full_turn, pythagorean
 
 ZERO, ONE = sympy.Integer(0), sympy.Integer(1)
@@ -86,15 +87,11 @@ def _multiply(left: Rows, right: Rows) -> Rows:
 
 
 def _tidy(rows: Rows, trig: TrigTable) -> Rows:
-    pairs = trig.trig_pairs()
-    out = []
-    for row in rows:
-        new = []
-        for entry in row:
-            consts = [(sympy.cos(f.args[0]), sympy.sin(f.args[0])) for f in entry.atoms(sympy.cos)]
-            new.append(hoist_signs(pythagorean(entry, pairs + consts)))
-        out.append(new)
-    return out
+    entries = [entry for row in rows for entry in row]
+    functions = collect(entries, lambda e: isinstance(e, sympy.cos))
+    pairs = trig.trig_pairs() + [(f, sympy.sin(f.args[0])) for f in functions]
+    entries = hoist_signs([pythagorean(entry, pairs) for entry in entries])
+    return [entries[4 * r: 4 * r + 4] for r in range(3)]
 
 
 def _matrix(rows: Rows) -> sympy.ImmutableMatrix:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import sympy
 
+from .exprtools import Walker, rebuild
 from .routine import Assignment, OpCount, OptimizedRoutine, Routine
 from .trig import TrigTable
 
@@ -19,14 +20,6 @@ def _normal(expr: sympy.Expr) -> tuple[sympy.Expr, int]:
     return expr, 1
 
 
-def _is_constant(expr: sympy.Expr, parameters: set) -> bool:
-    """A function of parameters only that is worth naming (cos(alpha), sqrt(2))."""
-    if not expr.free_symbols <= parameters:
-        return False
-    return isinstance(expr, sympy.Function) or (expr.is_Pow and not expr.exp.is_Integer) \
-        or isinstance(expr, sympy.NumberSymbol)
-
-
 def name_constants(entries, parameters: set) -> tuple[list[Assignment], list[sympy.Expr]]:
     """Replace constant functions of parameters by symbols k0, k1, ...
 
@@ -34,8 +27,15 @@ def name_constants(entries, parameters: set) -> tuple[list[Assignment], list[sym
     the backend print either the value (parameters as constants) or the
     expression (parameters as a run-time struct).
     """
+    walker = Walker()
     named: dict[sympy.Expr, sympy.Symbol] = {}
     constants: list[Assignment] = []
+
+    def is_constant(expr):
+        if not walker.free_symbols(expr) <= parameters:
+            return False
+        return isinstance(expr, (sympy.Function, sympy.NumberSymbol)) or \
+            (expr.is_Pow and not expr.exp.is_Integer)
 
     def name(expr):
         if expr not in named:
@@ -44,20 +44,24 @@ def name_constants(entries, parameters: set) -> tuple[list[Assignment], list[sym
             constants.append(Assignment(symbol, expr))
         return named[expr]
 
+    done: dict[sympy.Expr, sympy.Expr] = {}
+
     def walk(expr):
-        if expr.is_Atom and not isinstance(expr, sympy.NumberSymbol):
-            return expr
-        if _is_constant(expr, parameters):
-            return name(expr)
-        if expr.is_Mul:
-            special = [a for a in expr.args if _is_constant(a, parameters)]
-            if special:
-                coeff = sympy.Mul(*[a for a in expr.args if a.is_Rational])
-                others = [walk(a) for a in expr.args
-                          if not a.is_Rational and not _is_constant(a, parameters)]
-                sign = -1 if coeff < 0 else 1
-                return sign * sympy.Mul(name(abs(coeff) * sympy.Mul(*special)), *others)
-        return expr.func(*[walk(arg) for arg in expr.args])
+        # Top-down, so that sqrt(2)/2 is named whole before sqrt(2) alone.
+        if expr in done:
+            return done[expr]
+        if is_constant(expr):
+            result = name(expr)
+        elif expr.is_Mul and any(is_constant(a) for a in expr.args):
+            coeff = sympy.Mul(*[a for a in expr.args if a.is_Rational])
+            special = sympy.Mul(*[a for a in expr.args if is_constant(a)])
+            others = [walk(a) for a in expr.args if not a.is_Rational and not is_constant(a)]
+            sign = -1 if coeff < 0 else 1
+            result = sign * sympy.Mul(name(abs(coeff) * special), *others)
+        else:
+            result = rebuild(expr, tuple(walk(a) for a in expr.args))
+        done[expr] = result
+        return result
 
     return constants, [walk(e) for e in entries]
 

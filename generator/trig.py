@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import sympy
 
+from .exprtools import collect, rebuild, rewrite
+
 HALF_PI = sympy.pi / 2
 
 
@@ -109,8 +111,14 @@ class TrigTable:
 
 
 def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
-    """Use c^2 + s^2 = 1 for each (c, s) pair where that shortens `expr`."""
-    if not expr.has(sympy.Pow):
+    """Use c^2 + s^2 = 1 for each (c, s) pair where that shortens `expr`.
+
+    Only entries that hold a square of a pair's member are expanded, so the
+    nested FK entries (which have none) are never touched.
+    """
+    members = {m for pair in pairs for m in pair}
+    squares = collect([expr], lambda e: e.is_Pow and e.exp == 2 and e.base in members)
+    if not squares:
         return expr
     best = expr
     for c, s in pairs:
@@ -123,20 +131,23 @@ def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
     return best
 
 
-def hoist_signs(expr: sympy.Expr) -> sympy.Expr:
+def _hoist(expr: sympy.Basic, args: tuple) -> sympy.Basic:
+    if expr.is_Mul:
+        args, sign = list(args), 1
+        for i, arg in enumerate(args):
+            negative = sum(1 for t in arg.args if t.could_extract_minus_sign()) if arg.is_Add else 0
+            if arg.is_Add and 2 * negative > len(arg.args):
+                args[i], sign = -arg, -sign
+        if sign == 1:
+            return rebuild(expr, tuple(args))
+        return -sympy.Mul(*args)
+    return rebuild(expr, args)
+
+
+def hoist_signs(exprs) -> list:
     """c23 (-a - b) -> -c23 (a + b): one negation instead of one per term.
 
     Only sums with more negative than positive terms are flipped, so the
     number of negations never grows.
     """
-    if expr.is_Atom:
-        return expr
-    args = [hoist_signs(arg) for arg in expr.args]
-    if expr.is_Mul:
-        sign = 1
-        for i, arg in enumerate(args):
-            negative = sum(1 for t in arg.args if t.could_extract_minus_sign()) if arg.is_Add else 0
-            if arg.is_Add and 2 * negative > len(arg.args):
-                args[i], sign = -arg, -sign
-        return sign * sympy.Mul(*args)
-    return expr.func(*args)
+    return rewrite(exprs, _hoist)

@@ -1,0 +1,74 @@
+"""Tree walks that visit each distinct subexpression once.
+
+Kinematic entries are DAGs: the tip-to-base product reuses every inner
+entry in several outer ones, so a plain recursive walk (or SymPy's uncached
+`free_symbols`, `has`, `atoms`) is exponential in the number of joints.
+These helpers memoise on the subexpression, which makes them linear.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import sympy
+
+
+class Walker:
+    """Memoised bottom-up rewriting and free-symbol queries."""
+
+    def __init__(self):
+        self._symbols: dict[sympy.Basic, frozenset] = {}
+
+    def free_symbols(self, expr: sympy.Basic) -> frozenset:
+        found = self._symbols.get(expr)
+        if found is None:
+            if expr.is_Symbol:
+                found = frozenset((expr,))
+            elif not expr.args:
+                found = frozenset()
+            else:
+                found = frozenset().union(*(self.free_symbols(a) for a in expr.args))
+            self._symbols[expr] = found
+        return found
+
+
+def rewrite(exprs, node: Callable[[sympy.Basic, tuple], sympy.Basic]) -> list:
+    """Apply `node(original, new_args)` bottom-up to every distinct subexpression."""
+    cache: dict[sympy.Basic, sympy.Basic] = {}
+
+    def walk(expr):
+        done = cache.get(expr)
+        if done is not None:
+            return done
+        args = tuple(walk(a) for a in expr.args)
+        result = node(expr, args)
+        cache[expr] = result
+        return result
+
+    return [walk(e) for e in exprs]
+
+
+def rebuild(expr: sympy.Basic, args: tuple) -> sympy.Basic:
+    """`expr` with new arguments, or `expr` itself when they did not change."""
+    if all(a is b for a, b in zip(args, expr.args)):
+        return expr
+    return expr.func(*args)
+
+
+def collect(exprs, predicate: Callable[[sympy.Basic], bool]) -> list:
+    """Distinct subexpressions satisfying `predicate`, in first-visit order."""
+    seen: set = set()
+    found: list = []
+
+    def walk(expr):
+        if expr in seen:
+            return
+        seen.add(expr)
+        if predicate(expr):
+            found.append(expr)
+        for a in expr.args:
+            walk(a)
+
+    for e in exprs:
+        walk(e)
+    return found
