@@ -8,6 +8,7 @@ objects directly, so text from a file never reaches `eval`, `sympify` or
 
 from __future__ import annotations
 
+import difflib
 import re
 from fractions import Fraction
 from typing import Mapping
@@ -144,8 +145,10 @@ class _Parser:
                 return CONSTANTS[value]
             if value in self.names:
                 return self.names[value]
+            close = difflib.get_close_matches(value, sorted(self.names), n=1)
+            hint = f"did you mean {close[0]!r}? " if close else ""
             raise ExprError(f"unknown name {value!r} in expression {self.text!r} "
-                            f"(declare it under 'parameters')")
+                            f"({hint}declare it under 'parameters')")
         if value == "(":
             inner = self.expr()
             self.take(")")

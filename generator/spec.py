@@ -7,6 +7,7 @@ declared parameter symbols.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import math
 import os
@@ -106,8 +107,9 @@ class _Loader:
     def check_fields(self, node: Mapping, allowed: set, required: set, joint=None):
         for key in node.items:
             if key not in allowed:
-                hint = ", ".join(sorted(allowed))
-                raise self.fail(f"unknown field '{key}' (allowed: {hint})",
+                close = difflib.get_close_matches(key, sorted(allowed), n=1)
+                hint = f"did you mean '{close[0]}'? " if close else ""
+                raise self.fail(f"unknown field '{key}' ({hint}allowed: {', '.join(sorted(allowed))})",
                                 node.key_lines[key], joint, key)
         for key in sorted(required):
             if key not in node.items:

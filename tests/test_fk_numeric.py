@@ -71,3 +71,20 @@ def test_python_matches_dh_product(path, generated):
         assert rot < 1e-12 and pos < 1e-12, (function, rot, pos)
     assert getattr(module, "fk")(q[0]).shape == (4, 4)
     assert getattr(module, "link_transforms")(q[0]).shape == (robot.ndof, 4, 4)
+
+
+@pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
+def test_c_compiles_as_cxx(path, generated, tmp_path):
+    """Firmware teams build the C inside C++ projects too."""
+    import shutil
+    import subprocess
+    cxx = shutil.which("g++") or shutil.which("c++")
+    if cxx is None:
+        pytest.skip("no C++ compiler")
+    name = Robot(path).name
+    for define in ([], ["-DKINEGEN_USE_FLOAT"]):
+        cmd = [cxx, "-x", "c++", "-std=c++11", "-pedantic-errors", "-Wall", "-Wextra", "-Werror",
+               "-Wconversion", "-Wdouble-promotion", "-Wshadow", "-O2", "-c", *define,
+               str(generated / name / f"{name}.c"), "-o", str(tmp_path / f"{name}.o")]
+        result = subprocess.run(cmd, capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr

@@ -7,11 +7,10 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import ROOT, TEST_ROBOTS, CRobot, compile_shared, load_module, run_cli
+from conftest import ALL_ROBOTS, ROOT, TEST_ROBOTS, CRobot, compile_shared, load_module, run_cli
 from dh_reference import Robot
 
-ROBOTS = [ROOT / "robots" / "ur5.yaml", ROOT / "robots" / "stanford.yaml"] + \
-    [p for p in TEST_ROBOTS if p.stem == "generic"]
+ROBOTS = ALL_ROBOTS
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +34,9 @@ def test_struct_parameters_in_c(path, precision, struct_out, tmp_path):
     lib = compile_shared([struct_out / name / f"{name}.c"], tmp_path / f"{name}.so",
                          ["KINEGEN_USE_FLOAT"] if precision == "float" else [])
     real = ctypes.c_float if precision == "float" else ctypes.c_double
-    names = list(nominal.data["parameters"])
+    names = list(nominal.data.get("parameters") or {})
+    if not names:
+        pytest.skip("robot without parameters")
 
     class Params(ctypes.Structure):
         _fields_ = [(n, real) for n in names]
