@@ -145,8 +145,9 @@ class _Parser:
                 return CONSTANTS[value]
             if value in self.names:
                 return self.names[value]
-            close = difflib.get_close_matches(value, sorted(self.names), n=1)
-            hint = f"did you mean {close[0]!r}? " if close else ""
+            lowered = {n.lower(): n for n in sorted(self.names)}
+            close = difflib.get_close_matches(value.lower(), list(lowered), n=1)
+            hint = f"did you mean {lowered[close[0]]!r}? " if close else ""
             raise ExprError(f"unknown name {value!r} in expression {self.text!r} "
                             f"({hint}declare it under 'parameters')")
         if value == "(":
