@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import dataclass, field
@@ -79,7 +80,16 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     timings["derive"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    optimized = [optimize.optimize(r, kmodel.trig, spec.parameters) for r in routines(kin)]
+    optimized, seen = [], {}
+    for routine in routines(kin):
+        key = (routine.entries, routine.inputs, routine.output.shape)
+        if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
+            earlier = seen[key]
+            optimized.append(dataclasses.replace(earlier, routine=routine,
+                                                 delegate=earlier.routine.name))
+            continue
+        seen[key] = optimize.optimize(routine, kmodel.trig, spec.parameters)
+        optimized.append(seen[key])
     timings["optimize"] = time.perf_counter() - start
 
     start = time.perf_counter()

@@ -66,3 +66,4 @@ class OptimizedRoutine:
     temporaries: tuple[Assignment, ...]
     outputs: tuple[sympy.Expr, ...]
     ops: OpCount = field(default_factory=OpCount)
+    delegate: str | None = None        # same entries as this earlier routine: call it

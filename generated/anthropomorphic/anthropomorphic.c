@@ -68,49 +68,10 @@ void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[
 }
 
 /* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Cost: 54 mul, 20 add, 3 neg, 0 div, 12 sin/cos. */
+ * Identical to anthropomorphic_fk for this robot, so it calls it. */
 void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real T[16])
 {
-    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
-    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
-    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
-    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
-    const anthropomorphic_real c23 = c2*c3 - s2*s3;
-    const anthropomorphic_real s23 = c2*s3 + c3*s2;
-    const anthropomorphic_real t0 = c4*c5*c6 - s4*s6;
-    const anthropomorphic_real t1 = c23*t0 - c6*s23*s5;
-    const anthropomorphic_real t2 = c4*s6 + c5*c6*s4;
-    const anthropomorphic_real t3 = c4*c5*s6 + c6*s4;
-    const anthropomorphic_real t4 = c23*t3 - s23*s5*s6;
-    const anthropomorphic_real t5 = c4*c6 - c5*s4*s6;
-    const anthropomorphic_real t6 = c23*c4*s5 + c5*s23;
-    const anthropomorphic_real t7 = c2*l3 - d4*s23;
-    T[0] = c1*t1 - s1*t2;
-    T[1] = -c1*t4 - s1*t5;
-    T[2] = -c1*t6 + s1*s4*s5;
-    T[3] = c1*t7;
-    T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 - s1*t4;
-    T[6] = -c1*s4*s5 - s1*t6;
-    T[7] = s1*t7;
-    T[8] = c23*c6*s5 + s23*t0;
-    T[9] = -c23*s5*s6 - s23*t3;
-    T[10] = c23*c5 - c4*s23*s5;
-    T[11] = c23*d4 + l3*s2;
-    T[12] = 0;
-    T[13] = 0;
-    T[14] = 0;
-    T[15] = 1;
+    anthropomorphic_fk(q, T);
 }
 
 /* Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).

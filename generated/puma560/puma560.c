@@ -70,51 +70,10 @@ void puma560_fk(const puma560_real q[6], puma560_real T[16])
 }
 
 /* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos. */
+ * Identical to puma560_fk for this robot, so it calls it. */
 void puma560_fk_0n(const puma560_real q[6], puma560_real T[16])
 {
-    const puma560_real a2 = PUMA560_R(0.4318);
-    const puma560_real a3 = PUMA560_R(0.0203);
-    const puma560_real d3 = PUMA560_R(0.15005);
-    const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
-    const puma560_real c6 = PUMA560_COS(q[5]);
-    const puma560_real s6 = PUMA560_SIN(q[5]);
-    const puma560_real c23 = c2*c3 - s2*s3;
-    const puma560_real s23 = c2*s3 + c3*s2;
-    const puma560_real t0 = c4*c5*c6 - s4*s6;
-    const puma560_real t1 = c23*t0 - c6*s23*s5;
-    const puma560_real t2 = c4*s6 + c5*c6*s4;
-    const puma560_real t3 = c4*c5*s6 + c6*s4;
-    const puma560_real t4 = c23*t3 - s23*s5*s6;
-    const puma560_real t5 = c4*c6 - c5*s4*s6;
-    const puma560_real t6 = c23*c4*s5 + c5*s23;
-    const puma560_real t7 = a2*c2 + a3*c23 - d4*s23;
-    T[0] = c1*t1 + s1*t2;
-    T[1] = -c1*t4 + s1*t5;
-    T[2] = -c1*t6 - s1*s4*s5;
-    T[3] = c1*t7 - d3*s1;
-    T[4] = -c1*t2 + s1*t1;
-    T[5] = -c1*t5 - s1*t4;
-    T[6] = c1*s4*s5 - s1*t6;
-    T[7] = c1*d3 + s1*t7;
-    T[8] = -c23*c6*s5 - s23*t0;
-    T[9] = c23*s5*s6 + s23*t3;
-    T[10] = -c23*c5 + c4*s23*s5;
-    T[11] = -a2*s2 - a3*s23 - c23*d4;
-    T[12] = 0;
-    T[13] = 0;
-    T[14] = 0;
-    T[15] = 1;
+    puma560_fk(q, T);
 }
 
 /* Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).

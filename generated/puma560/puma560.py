@@ -83,52 +83,9 @@ def fk_0n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos.
+    Identical to fk(q) for this robot, so it calls it.
     """
-    a2 = 0.4318
-    a3 = 0.0203
-    d3 = 0.15005
-    d4 = 0.4318
-    c1 = cos(q[0])
-    s1 = sin(q[0])
-    c2 = cos(q[1])
-    s2 = sin(q[1])
-    c3 = cos(q[2])
-    s3 = sin(q[2])
-    c4 = cos(q[3])
-    s4 = sin(q[3])
-    c5 = cos(q[4])
-    s5 = sin(q[4])
-    c6 = cos(q[5])
-    s6 = sin(q[5])
-    c23 = c2*c3 - s2*s3
-    s23 = c2*s3 + c3*s2
-    t0 = c4*c5*c6 - s4*s6
-    t1 = c23*t0 - c6*s23*s5
-    t2 = c4*s6 + c5*c6*s4
-    t3 = c4*c5*s6 + c6*s4
-    t4 = c23*t3 - s23*s5*s6
-    t5 = c4*c6 - c5*s4*s6
-    t6 = c23*c4*s5 + c5*s23
-    t7 = a2*c2 + a3*c23 - d4*s23
-    return np.array([
-        c1*t1 + s1*t2,
-        -c1*t4 + s1*t5,
-        -c1*t6 - s1*s4*s5,
-        c1*t7 - d3*s1,
-        -c1*t2 + s1*t1,
-        -c1*t5 - s1*t4,
-        c1*s4*s5 - s1*t6,
-        c1*d3 + s1*t7,
-        -c23*c6*s5 - s23*t0,
-        c23*s5*s6 + s23*t3,
-        -c23*c5 + c4*s23*s5,
-        -a2*s2 - a3*s23 - c23*d4,
-        0,
-        0,
-        0,
-        1,
-    ]).reshape((4, 4))
+    return fk(q)
 
 
 def link_transforms(q):

@@ -70,51 +70,10 @@ void ur5_fk(const ur5_real q[6], ur5_real T[16])
 }
 
 /* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Cost: 54 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
+ * Identical to ur5_fk for this robot, so it calls it. */
 void ur5_fk_0n(const ur5_real q[6], ur5_real T[16])
 {
-    const ur5_real d1 = UR5_R(0.089159);
-    const ur5_real a2 = UR5_R(-0.425);
-    const ur5_real a3 = UR5_R(-0.39225);
-    const ur5_real d4 = UR5_R(0.10915);
-    const ur5_real d5 = UR5_R(0.09465);
-    const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
-    const ur5_real c6 = UR5_COS(q[5]);
-    const ur5_real s6 = UR5_SIN(q[5]);
-    const ur5_real c23 = c2*c3 - s2*s3;
-    const ur5_real s23 = c2*s3 + c3*s2;
-    const ur5_real c234 = c23*c4 - s23*s4;
-    const ur5_real s234 = c23*s4 + c4*s23;
-    const ur5_real t0 = c234*c5*c6 - s234*s6;
-    const ur5_real t1 = c234*c5*s6 + c6*s234;
-    const ur5_real t2 = a2*c2 + a3*c23 - c234*d6*s5 + d5*s234;
-    const ur5_real t3 = c5*d6 + d4;
-    T[0] = c1*t0 + c6*s1*s5;
-    T[1] = -c1*t1 - s1*s5*s6;
-    T[2] = -c1*c234*s5 + c5*s1;
-    T[3] = c1*t2 + s1*t3;
-    T[4] = -c1*c6*s5 + s1*t0;
-    T[5] = c1*s5*s6 - s1*t1;
-    T[6] = -c1*c5 - c234*s1*s5;
-    T[7] = -c1*t3 + s1*t2;
-    T[8] = c234*s6 + c5*c6*s234;
-    T[9] = c234*c6 - c5*s234*s6;
-    T[10] = -s234*s5;
-    T[11] = a2*s2 + a3*s23 - c234*d5 + d1 - d6*s234*s5;
-    T[12] = 0;
-    T[13] = 0;
-    T[14] = 0;
-    T[15] = 1;
+    ur5_fk(q, T);
 }
 
 /* Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).

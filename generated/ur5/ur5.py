@@ -83,52 +83,9 @@ def fk_0n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 54 mul, 24 add, 3 neg, 0 div, 12 sin/cos.
+    Identical to fk(q) for this robot, so it calls it.
     """
-    d1 = 0.089159
-    a2 = -0.425
-    a3 = -0.39225
-    d4 = 0.10915
-    d5 = 0.09465
-    d6 = 0.0823
-    c1 = cos(q[0])
-    s1 = sin(q[0])
-    c2 = cos(q[1])
-    s2 = sin(q[1])
-    c3 = cos(q[2])
-    s3 = sin(q[2])
-    c4 = cos(q[3])
-    s4 = sin(q[3])
-    c5 = cos(q[4])
-    s5 = sin(q[4])
-    c6 = cos(q[5])
-    s6 = sin(q[5])
-    c23 = c2*c3 - s2*s3
-    s23 = c2*s3 + c3*s2
-    c234 = c23*c4 - s23*s4
-    s234 = c23*s4 + c4*s23
-    t0 = c234*c5*c6 - s234*s6
-    t1 = c234*c5*s6 + c6*s234
-    t2 = a2*c2 + a3*c23 - c234*d6*s5 + d5*s234
-    t3 = c5*d6 + d4
-    return np.array([
-        c1*t0 + c6*s1*s5,
-        -c1*t1 - s1*s5*s6,
-        -c1*c234*s5 + c5*s1,
-        c1*t2 + s1*t3,
-        -c1*c6*s5 + s1*t0,
-        c1*s5*s6 - s1*t1,
-        -c1*c5 - c234*s1*s5,
-        -c1*t3 + s1*t2,
-        c234*s6 + c5*c6*s234,
-        c234*c6 - c5*s234*s6,
-        -s234*s5,
-        a2*s2 + a3*s23 - c234*d5 + d1 - d6*s234*s5,
-        0,
-        0,
-        0,
-        1,
-    ]).reshape((4, 4))
+    return fk(q)
 
 
 def link_transforms(q):

@@ -42,12 +42,21 @@ class CBackend(Backend):
         return f"void {self.prefix}_{opt.routine.name}({', '.join(args)})"
 
     def function(self, opt) -> dict:
+        if opt.delegate:
+            args = [a.name for a in opt.routine.inputs]
+            if self.context.params_mode == "struct":
+                args.append("params")
+            args.append(opt.routine.output.name)
+            body, outputs = [f"{self.prefix}_{opt.delegate}({', '.join(args)});"], []
+            return dict(routine=opt.routine, signature=self.signature(opt), body=body,
+                        layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
+                        outputs=outputs, ops=opt.ops, delegate=opt.delegate)
         body = self.body(opt)
         if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
             body.insert(0, "(void)params;")
         return dict(routine=opt.routine, signature=self.signature(opt), body=body,
                     layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
-                    outputs=self.outputs(opt), ops=opt.ops)
+                    outputs=self.outputs(opt), ops=opt.ops, delegate=None)
 
     def files(self, optimized) -> dict[str, str]:
         functions = [self.function(opt) for opt in optimized]

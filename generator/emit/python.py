@@ -24,10 +24,17 @@ class PythonBackend(Backend):
         args = [a.name for a in opt.routine.inputs]
         if self.context.params_mode == "struct":
             args.append("params=DEFAULT_PARAMS")
+        if opt.delegate:
+            call = ", ".join(a.name for a in opt.routine.inputs) + \
+                (", params" if self.context.params_mode == "struct" else "")
+            return dict(routine=opt.routine, args=", ".join(args), body=[],
+                        layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
+                        entries=[], shape=opt.routine.output.shape, ops=opt.ops,
+                        delegate=f"{opt.delegate}({call})")
         values = [self.text(v) for v in opt.outputs]
         return dict(routine=opt.routine, args=", ".join(args), body=self.body(opt),
                     layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
-                    entries=values, shape=opt.routine.output.shape, ops=opt.ops)
+                    entries=values, shape=opt.routine.output.shape, ops=opt.ops, delegate=None)
 
     def files(self, optimized) -> dict[str, str]:
         functions = [self.function(opt) for opt in optimized]
