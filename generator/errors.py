@@ -20,14 +20,6 @@ class SpecError(Exception):
         self.field = field
         super().__init__(str(self))
 
-    def located(self, **where) -> "SpecError":
-        """A copy with the missing location parts filled in."""
-        parts = {k: getattr(self, k) for k in ("file", "line", "joint", "field")}
-        for key, value in where.items():
-            if parts.get(key) is None:
-                parts[key] = value
-        return SpecError(self.message, **parts)
-
     def __str__(self) -> str:
         where = self.file or "<input>"
         if self.line is not None:

@@ -45,7 +45,7 @@ MATH_H = set(_MATH_BASE) | {n + "f" for n in _MATH_BASE} | {n + "l" for n in _MA
 
 # Names the generator itself emits: joint variables, trig shorthands,
 # common-subexpression temporaries, arguments and the expression grammar.
-GENERATED = re.compile(r"(q\d*|[cs][0-9_]+|[tk]\d+|T|J|R|p|q|params|pi|out|[cs]a\d+)\Z")
+GENERATED = re.compile(r"(q\d*|[cs][0-9_]+|[tk]\d+|T|J|p|params)\Z")
 GRAMMAR = {"pi", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2"}
 
 

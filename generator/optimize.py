@@ -109,8 +109,6 @@ def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
 def _count(expr, tally: dict, absorbed: bool = False) -> None:
     """Operations as the printers write `expr`; a negated term of a sum is a subtraction."""
     if expr.is_Atom:
-        if expr.is_Number and expr.is_negative and not absorbed:
-            return  # a negative literal costs nothing
         return
     if expr.is_Add:
         tally["add"] += len(expr.args) - 1

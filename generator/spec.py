@@ -185,7 +185,7 @@ class _Loader:
             out.append(Parameter(key, symbol, exact, self.number(exact, line, None, key)))
         return tuple(out)
 
-    def joint(self, node, index: int, convention: str) -> Joint:
+    def joint(self, node, index: int) -> Joint:
         label = str(index)
         if not isinstance(node, Mapping):
             raise self.fail("each joint must be a mapping", getattr(node, "line", None), label)
@@ -286,7 +286,7 @@ class _Loader:
         if len(joints_node.items) > MAX_JOINTS:
             raise self.fail(f"{len(joints_node.items)} joints; at most {MAX_JOINTS} are supported",
                             joints_node.line, field="joints")
-        joints = tuple(self.joint(node, i + 1, convention) for i, node in enumerate(joints_node.items))
+        joints = tuple(self.joint(node, i + 1) for i, node in enumerate(joints_node.items))
         seen = {p.name: "parameter" for p in parameters}
         for joint in joints:
             if joint.name in seen:

@@ -101,14 +101,6 @@ class TrigTable:
     def trig_pairs(self) -> list[tuple[sympy.Symbol, sympy.Symbol]]:
         return list(self.pairs.values())
 
-    def full(self, expr: sympy.Expr) -> sympy.Expr:
-        """`expr` with every trig symbol replaced by cos/sin of joint angles."""
-        subs = {}
-        for (c, s), atoms in ((v, k) for k, v in self.pairs.items()):
-            total = sum((self.theta[i] for i in atoms), sympy.Integer(0))
-            subs[c], subs[s] = sympy.cos(total), sympy.sin(total)
-        return expr.xreplace(subs)
-
 
 def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
     """Use c^2 + s^2 = 1 for each (c, s) pair where that shortens `expr`.

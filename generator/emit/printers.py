@@ -10,7 +10,7 @@ import re
 
 import sympy
 from sympy.printing.c import C99CodePrinter
-from sympy.printing.precedence import PRECEDENCE, precedence
+from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
 
 _JOINT = re.compile(r"q(\d+)\Z")
@@ -98,14 +98,3 @@ class PyPrinter(_KinegenMixin, PythonCodePrinter):
         if exp == -1:
             return f"1.0/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
         return super()._print_Pow(expr)
-
-
-def c_printer(prefix: str) -> CPrinter:
-    return CPrinter(prefix)
-
-
-def py_printer() -> PyPrinter:
-    return PyPrinter()
-
-
-__all__ = ["CPrinter", "PyPrinter", "numeric", "float_text", "precedence"]
