@@ -82,3 +82,18 @@ class Backend:
         name = opt.routine.output.name
         return [self.output.format(array=name, index=i, value=self.text(v))
                 for i, v in enumerate(opt.outputs)]
+
+    def call_arguments(self, opt: OptimizedRoutine, with_output: bool) -> list[str]:
+        args = [a.name for a in opt.routine.inputs]
+        if self.context.params_mode == "struct":
+            args.append("params")
+        return args + ([opt.routine.output.name] if with_output else [])
+
+    def function(self, opt: OptimizedRoutine) -> dict:
+        """What a template needs to write one routine."""
+        routine = opt.routine
+        common = dict(routine=routine, ops=opt.ops, delegate=opt.delegate,
+                      layouts={a.name: self.layout(a) for a in routine.inputs + (routine.output,)})
+        if opt.delegate:
+            return dict(common, body=[], outputs=[])
+        return dict(common, body=self.body(opt), outputs=self.outputs(opt))

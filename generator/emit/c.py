@@ -9,6 +9,9 @@ from .printers import CPrinter, float_text
 
 class CBackend(Backend):
     name = "c"
+    output = "{array}[{index}] = {value};"
+    struct_read = "params->{name}"
+    comment = " /* {} */"
 
     def __init__(self, context):
         super().__init__(context)
@@ -16,9 +19,6 @@ class CBackend(Backend):
         self.upper = context.robot.upper()
         self.real = f"{context.robot}_real"
         self.declaration = "const " + self.real + " {name} = {value};"
-        self.output = "{array}[{index}] = {value};"
-        self.struct_read = "params->{name}"
-        self.comment = " /* {} */"
 
     def make_printer(self):
         return CPrinter(self.context.robot)
@@ -42,26 +42,17 @@ class CBackend(Backend):
         return f"void {self.prefix}_{opt.routine.name}({', '.join(args)})"
 
     def function(self, opt) -> dict:
+        out = super().function(opt)
         if opt.delegate:
-            args = [a.name for a in opt.routine.inputs]
-            if self.context.params_mode == "struct":
-                args.append("params")
-            args.append(opt.routine.output.name)
-            body, outputs = [f"{self.prefix}_{opt.delegate}({', '.join(args)});"], []
-            return dict(routine=opt.routine, signature=self.signature(opt), body=body,
-                        layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
-                        outputs=outputs, ops=opt.ops, delegate=opt.delegate)
-        body = self.body(opt)
-        if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
-            body.insert(0, "(void)params;")
-        return dict(routine=opt.routine, signature=self.signature(opt), body=body,
-                    layouts={a.name: self.layout(a) for a in opt.routine.inputs + (opt.routine.output,)},
-                    outputs=self.outputs(opt), ops=opt.ops, delegate=None)
+            out["body"] = [f"{self.prefix}_{opt.delegate}"
+                           f"({', '.join(self.call_arguments(opt, True))});"]
+        elif self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
+            out["body"].insert(0, "(void)params;")
+        return dict(out, signature=self.signature(opt))
 
     def files(self, optimized) -> dict[str, str]:
-        functions = [self.function(opt) for opt in optimized]
-        context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix,
-                       real=self.real, functions=functions,
+        context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real,
+                       functions=[self.function(opt) for opt in optimized],
                        parameter_literals=[self.printer.literal.format(float_text(p.number))
                                            for p in self.context.parameters])
         robot = self.context.robot
