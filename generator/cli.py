@@ -29,11 +29,41 @@ def _parser() -> argparse.ArgumentParser:
         cmd.add_argument("--params", choices=pipeline.PARAM_MODES, default="const",
                          help="const: parameters as constants in the code (default); "
                               "struct: a const parameter struct argument, for calibration")
+        cmd.add_argument("--renaud", metavar="I,H", type=_pair,
+                         help="frames (i, h) of Renaud's factor iJ_{n,h} (default: robot file, "
+                              "else i = n/2, h = i + 1)")
+        cmd.add_argument("--jacobian-frames", metavar="K,...", type=_indices,
+                         help="link frames to emit the end-effector Jacobian in "
+                              "(default: robot file, else Renaud's frame i)")
         if name == "generate":
             cmd.add_argument("--timings", action="store_true", help="print time per stage")
     cmd = sub.add_parser("validate", help="check robot files without generating")
     cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
     return parser
+
+
+def _indices(text: str) -> tuple[int, ...]:
+    try:
+        values = tuple(sorted({int(v) for v in text.split(",") if v.strip()}))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated frame indices, got {text!r}")
+    if any(v < 0 for v in values):
+        raise argparse.ArgumentTypeError("frame indices are 0..n")
+    return values
+
+
+def _pair(text: str) -> tuple[int, int]:
+    values = tuple(int(v) for v in text.split(",")) if text.replace(",", "").isdigit() else ()
+    if len(values) != 2:
+        raise argparse.ArgumentTypeError(f"expected I,H (two frame indices), got {text!r}")
+    return values
+
+
+def _check_frames(robot: spec.RobotSpec, options: pipeline.Options) -> None:
+    frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
+    if any(f > robot.ndof for f in frames):
+        raise SpecError(f"frame index out of range 0..{robot.ndof} (from the command line)",
+                        file=robot.source_name)
 
 
 def _load_all(paths) -> list[spec.RobotSpec]:
@@ -61,7 +91,10 @@ def main(argv=None) -> int:
                 print(f"ok: {robot.source_name}: '{robot.name}', {robot.ndof} joints, "
                       f"{robot.convention} DH")
             return 0
-        options = pipeline.Options(params=args.params)
+        options = pipeline.Options(params=args.params, renaud=args.renaud,
+                                   jacobian_frames=args.jacobian_frames)
+        for robot in specs:
+            _check_frames(robot, options)
         start = time.perf_counter()
         results = _generate_all(specs, options)
         elapsed = time.perf_counter() - start

@@ -109,6 +109,25 @@ def chain_product(ops, trig: TrigTable) -> sympy.ImmutableMatrix:
     return _matrix(_tidy(result, trig))
 
 
+def rotate_vectors(ops, trig: TrigTable, vectors) -> list[list[sympy.Expr]]:
+    """R v for each 3-vector v, R being the rotation of `ops`, one factor at a time.
+
+    Applying Rz(phi), then Rx(pi/2), ... in turn (innermost first) costs at
+    most 4 mul + 2 add per planar factor and nothing for quarter turns, less
+    than a full 3x3 product, and it keeps the chapter's nesting.
+    """
+    rotations = [op for op in ops if op.kind not in ("tx", "ty", "tz")]
+    elements = _elements(rotations, trig)
+    out = []
+    for vector in vectors:
+        v = list(vector)
+        for element in reversed(elements):
+            v = [sympy.Add(*[element[r][k] * v[k] for k in range(3)
+                             if element[r][k] != 0 and v[k] != 0]) for r in range(3)]
+        out.append(v)
+    return out
+
+
 def inverse(transform: sympy.ImmutableMatrix, trig: TrigTable) -> sympy.ImmutableMatrix:
     """[R^T, -R^T p] (eq. 19.25), tidied with c^2 + s^2 = 1."""
     rot = transform[:3, :3].T

@@ -82,3 +82,20 @@ def build(spec: RobotSpec) -> KinematicModel:
     return KinematicModel(spec=spec, q=q, trig=TrigTable(theta), links=links,
                           base=tuple(_fixed_ops(spec.convention, spec.base)),
                           tool=tuple(_fixed_ops(spec.convention, spec.tool)))
+
+
+def inverse_ops(ops) -> list[Op]:
+    """The operations of the inverse transform: reversed, each negated (eq. 19.25)."""
+    return [Op(op.kind, -op.value) for op in reversed(ops)]
+
+
+def frame_ops(kmodel: KinematicModel, i: int, k: int) -> list[Op]:
+    """Operations taking link frame i to link frame k (0..n), so that their product is iTk."""
+    if i <= k:
+        return [op for ops in kmodel.links[i:k] for op in ops]
+    return inverse_ops(frame_ops(kmodel, k, i))
+
+
+def axis_frame(kmodel: KinematicModel, joint: int) -> int:
+    """The link frame whose Z axis is joint `joint`'s axis (1-based joint)."""
+    return joint if kmodel.spec.convention == "modified" else joint - 1

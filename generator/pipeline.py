@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from . import __version__, kinematics, model, optimize
+from . import __version__, jacobian, kinematics, model, optimize
 from .emit.backend import EmitContext
 from .emit.c import CBackend
 from .emit.python import PythonBackend
@@ -23,6 +23,8 @@ PARAM_MODES = ("const", "struct")
 @dataclass(frozen=True)
 class Options:
     params: str = "const"     # const: numbers in the code; struct: a run-time argument
+    renaud: tuple[int, int] | None = None        # overrides the robot file's jacobian.renaud
+    jacobian_frames: tuple[int, ...] | None = None
 
 
 @dataclass
@@ -48,8 +50,8 @@ def routines(kin: kinematics.Kinematics) -> list[Routine]:
     spec = kin.model.spec
     n = kin.model.ndof
     q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
-    base = "b (the robot file's base:)" if spec.base else "b = frame 0 (no base: given)"
-    tool = "e (the robot file's tool:)" if spec.tool else "e = frame n (no tool: given)"
+    base = "b (the robot file's base)" if spec.base else "b (here frame 0: the robot file has no base)"
+    tool = "e (the robot file's tool)" if spec.tool else "e (here frame n: the robot file has no tool)"
     pose = "4x4 homogeneous transform [R p; 0 0 0 1]"
     return [
         Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
@@ -69,6 +71,62 @@ def routines(kin: kinematics.Kinematics) -> list[Routine]:
     ]
 
 
+def _matrix_entries(m) -> tuple[sympy.Expr, ...]:
+    return tuple(m[r, c] for r in range(m.shape[0]) for c in range(m.shape[1]))
+
+
+def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str) -> list[Routine]:
+    spec, n = kmodel.spec, kmodel.ndof
+    q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
+    six = f"6x{n} matrix, rows vx vy vz wx wy wz, column k for joint k+1"
+    base = "base frame b" + ("" if spec.base else " (here frame 0: the robot file has no base)")
+    point = "origin of the end-effector frame e" + (
+        "" if spec.tool else " (here frame n: the robot file has no tool)")
+    out = [
+        Routine("jacobian", "Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.",
+                (f"Reference point: {point}. Frame: {base}.",
+                 f"Evaluated as {form}: the cheapest of the forms kinegen derives."),
+                (q,), Argument("J", (6, n), six), _matrix_entries(jac.base[form])),
+        Routine("jacobian_n", f"Geometric Jacobian 0J{n} of link frame {n} (eq. 19.57).",
+                (f"Reference point: origin of frame {n}. Frame: link frame 0; no base or tool.",),
+                (q,), Argument("J", (6, n), six), _matrix_entries(jac.link_n)),
+        Routine("jacobian_renaud",
+                f"Renaud's simple factor {jac.i}J_{{{n},{jac.h}}} (eq. 19.62, 19.65).",
+                (f"Velocity of the point of link {n} at the origin of frame {jac.h}, "
+                 f"expressed in link frame {jac.i}.",
+                 "Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6)."),
+                (q,), Argument("J", (6, n), six), _matrix_entries(jac.renaud)),
+    ]
+    for k, matrix in sorted(jac.in_frames.items()):
+        out.append(Routine(f"jacobian_frame{k}", f"Geometric Jacobian {k}Je in link frame {k} (eq. 19.60).",
+                           (f"Reference point: {point}. Frame: link frame {k}.",),
+                           (q,), Argument("J", (6, n), six), _matrix_entries(matrix)))
+    if det is not None:
+        formula = " * ".join([sympy.sstr(det.constant)] + [
+            f"f[{k}]" + (f"^{f.multiplicity}" if f.multiplicity > 1 else "")
+            for k, f in enumerate(det.factors)])
+        out.append(Routine("jacobian_det", "Determinant of the geometric Jacobian (n = 6).",
+                           ("det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit "
+                            "determinant, so it depends on neither frame nor reference point.",
+                            f"det J = {formula}, with f from singularity_factors."),
+                           (q,), Argument("det", (), "det J"), (det.expr,), returns="scalar"))
+        docs = tuple(f"f[{k}]: {f.kind} singularity when {f.condition}" +
+                     (f" (multiplicity {f.multiplicity})" if f.multiplicity > 1 else "")
+                     for k, f in enumerate(det.factors))
+        out.append(Routine("singularity_factors", "Factors of det J; J loses rank where one is 0.",
+                           docs, (q,), Argument("f", (len(det.factors),),
+                                                f"{len(det.factors)} factor values"),
+                           tuple(f.expr for f in det.factors)))
+    else:
+        g = jacobian.gram(jac, kmodel)
+        which = "J J^T (6x6)" if n > 6 else f"J^T J ({n}x{n}: J J^T is singular for n < 6)"
+        out.append(Routine("manipulability", "Manipulability measure (eq. 19.82).",
+                           (f"sqrt(det({which})), computed on Renaud's factor; 0 at singularities.",),
+                           (q,), Argument("G", g.shape, "Gram matrix"), _matrix_entries(g),
+                           returns="sqrt_det"))
+    return out
+
+
 def run(spec: RobotSpec, options: Options = Options()) -> Result:
     timings = {}
     start = time.perf_counter()
@@ -80,8 +138,23 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     timings["derive"] = time.perf_counter() - start
 
     start = time.perf_counter()
+    split = options.renaud or spec.renaud
+    frames = options.jacobian_frames if options.jacobian_frames is not None else spec.jacobian_frames
+    split = split or jacobian.default_split(spec.ndof)
+    jac = jacobian.derive(kmodel, split, frames if frames is not None else (split[0],))
+    det = jacobian.determinant(kmodel, jac) if spec.ndof == 6 else None
+    timings["jacobian"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    form_ops = {}
+    for label, matrix in jac.base.items():
+        probe = Routine("jacobian", "", (), (), Argument("J", (6, spec.ndof), ""),
+                        _matrix_entries(matrix))
+        form_ops[label] = optimize.optimize(probe, kmodel.trig, spec.parameters).ops
+    # Ties go to the first form: Renaud's product with the chapter's split.
+    form = min(form_ops, key=lambda label: form_ops[label].arithmetic)
     optimized, seen = [], {}
-    for routine in routines(kin):
+    for routine in routines(kin) + jacobian_routines(kmodel, jac, det, form):
         key = (routine.entries, routine.inputs, routine.output.shape)
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
             earlier = seen[key]
@@ -99,12 +172,12 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
-    files[f"{spec.name}.json"] = _metadata(spec, options, optimized)
+    files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops)
     timings["emit"] = time.perf_counter() - start
     return Result(files=files, timings=timings)
 
 
-def _metadata(spec: RobotSpec, options: Options, optimized) -> str:
+def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form_ops) -> str:
     data = {
         "robot": spec.name,
         "generator": f"kinegen {__version__}",
@@ -114,5 +187,14 @@ def _metadata(spec: RobotSpec, options: Options, optimized) -> str:
         "convention": spec.convention,
         "params": options.params,
         "functions": {opt.routine.name: opt.ops.as_dict() for opt in optimized},
+        # bJe by every form derived; the cheapest is emitted as `jacobian`.
+        "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},
+        "jacobian_form": form,
+        "renaud": {"i": jac.i, "h": jac.h},
     }
+    if det is not None:
+        data["singularities"] = [
+            {"factor": sympy.sstr(f.expr), "kind": f.kind, "multiplicity": f.multiplicity,
+             "joints": list(f.joints)} for f in det.factors]
+        data["determinant_constant"] = sympy.sstr(det.constant)
     return json.dumps(data, indent=2, sort_keys=True) + "\n"

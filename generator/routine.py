@@ -30,6 +30,8 @@ class Routine:
     inputs: tuple[Argument, ...]
     output: Argument
     entries: tuple[sympy.Expr, ...]
+    returns: str = "array"          # array: fills `output`; scalar: returns entries[0];
+                                    # sqrt_det: fills a local matrix, returns sqrt(det)
 
 
 @dataclass(frozen=True)

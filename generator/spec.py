@@ -24,7 +24,8 @@ CONVENTIONS = ("modified", "standard")
 JOINT_TYPES = ("revolute", "prismatic")
 ANGLE_UNITS = ("rad", "deg")
 TOP_FIELDS = {"name", "description", "convention", "angle_unit", "parameters",
-              "joints", "base", "tool"}
+              "joints", "base", "tool", "jacobian"}
+JACOBIAN_FIELDS = {"renaud", "frames"}
 JOINT_FIELDS = {"name", "type", "alpha", "a", "d", "theta", "offset", "limits"}
 POSE_FIELDS = {"xyz", "rpy"}
 DH_FIELDS = {"alpha", "a", "theta", "d"}
@@ -83,6 +84,8 @@ class RobotSpec:
     tool: Transform | None
     source_name: str    # file name only: no machine paths in output
     sha256: str
+    renaud: tuple[int, int] | None = None      # (i, h) of iJ_{n,h}; None: the chapter's default
+    jacobian_frames: tuple[int, ...] | None = None  # link frames to express bJe in
 
     @property
     def ndof(self) -> int:
@@ -262,6 +265,33 @@ class _Loader:
         raise self.fail(f"field '{bad[0]}' does not fit: give either xyz/rpy or alpha/a/theta/d",
                         node.key_lines[bad[0]], field=field)
 
+    def frame_index(self, node, ndof, field) -> int:
+        if not isinstance(node, Scalar) or node.kind != "int" or not 0 <= int(node.text) <= ndof:
+            shown = node.text if isinstance(node, Scalar) else type(node).__name__.lower()
+            raise self.fail(f"'{shown}' is not a link frame index 0..{ndof}",
+                            getattr(node, "line", None), field=field)
+        return int(node.text)
+
+    def jacobian(self, node, ndof):
+        if node is None:
+            return None, None
+        node = self.mapping(node, "'jacobian'", field="jacobian")
+        self.check_fields(node, JACOBIAN_FIELDS, set())
+        renaud = frames = None
+        if "renaud" in node.items:
+            pair = node.items["renaud"]
+            if not isinstance(pair, Sequence) or len(pair.items) != 2:
+                raise self.fail("renaud must be a list [i, h]", node.key_lines["renaud"],
+                                field="jacobian.renaud")
+            renaud = tuple(self.frame_index(v, ndof, "jacobian.renaud") for v in pair.items)
+        if "frames" in node.items:
+            items = node.items["frames"]
+            if not isinstance(items, Sequence):
+                raise self.fail("frames must be a list of link frame indices",
+                                node.key_lines["frames"], field="jacobian.frames")
+            frames = tuple(sorted({self.frame_index(v, ndof, "jacobian.frames") for v in items.items}))
+        return renaud, frames
+
     def robot(self, root) -> dict:
         root = self.mapping(root, "the robot file")
         self.check_fields(root, TOP_FIELDS, {"name", "convention", "joints"})
@@ -293,8 +323,9 @@ class _Loader:
                 raise self.fail(f"name '{joint.name}' is already used by a {seen[joint.name]}",
                                 joint.line, str(joint.index), "name")
             seen[joint.name] = "joint"
+        renaud, frames = self.jacobian(root.items.get("jacobian"), len(joints))
         return dict(name=robot_name, description=description, convention=convention,
-                    parameters=parameters, joints=joints,
+                    parameters=parameters, joints=joints, renaud=renaud, jacobian_frames=frames,
                     base=self.transform(root.items.get("base"), "base"),
                     tool=self.transform(root.items.get("tool"), "tool"))
 

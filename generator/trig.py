@@ -20,11 +20,24 @@ HALF_PI = sympy.pi / 2
 
 @dataclass(frozen=True)
 class Angle:
-    atoms: tuple[int, ...] = ()   # revolute joints (1-based) whose angles add up here
-    quarter: int = 0              # plus quarter * pi/2, modulo 4
+    """sign * (sum of joint angles) + quarter * pi/2.
+
+    Inverse chains (eq. 19.25) subtract joint angles, so an angle may be a
+    negated sum; a sum never mixes signs.
+    """
+    atoms: tuple[int, ...] = ()   # revolute joints (1-based), sorted
+    quarter: int = 0              # modulo 4
+    negative: bool = False
 
     def __add__(self, other: "Angle") -> "Angle":
-        return Angle(self.atoms + other.atoms, (self.quarter + other.quarter) % 4)
+        if self.atoms and other.atoms and self.negative != other.negative:
+            raise ValueError("an angle sum mixes added and subtracted joint angles")
+        negative = self.negative if self.atoms else other.negative
+        return Angle(tuple(sorted(self.atoms + other.atoms)),
+                     (self.quarter + other.quarter) % 4, negative)
+
+    def __neg__(self) -> "Angle":
+        return Angle(self.atoms, (-self.quarter) % 4, not self.negative and bool(self.atoms))
 
 
 def quarter_turns(angle: sympy.Expr) -> tuple[int, sympy.Expr]:
@@ -94,6 +107,8 @@ class TrigTable:
     def cos_sin(self, angle: Angle) -> tuple[sympy.Expr, sympy.Expr]:
         if angle.atoms:
             c, s = self.pair(angle.atoms)
+            if angle.negative:
+                s = -s
         else:
             c, s = sympy.Integer(1), sympy.Integer(0)
         return rotate_quarter(c, s, angle.quarter)
@@ -143,3 +158,64 @@ def hoist_signs(exprs) -> list:
     number of negations never grows.
     """
     return rewrite(exprs, _hoist)
+
+
+def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
+    """Angle-sum identities on an expanded polynomial, where the result has a name.
+
+    c_P c_Q - s_P s_Q = c_{P+Q}, s_P c_Q + c_P s_Q = s_{P+Q}, and the
+    differences c_{P-Q}, s_{P-Q}; P +- Q must be a sum kinegen already uses
+    (c23 from c2, c3) or a single joint (s3 from s23 and s2).
+    """
+    pairs = dict(trig.pairs)
+    options = []
+    for p, (cp, sp) in pairs.items():
+        for q, (cq, sq) in pairs.items():
+            if p >= q:
+                continue
+            union = tuple(sorted(p + q))
+            if not set(p) & set(q) and union in pairs:
+                cr, sr = pairs[union]
+                options += [((cp, cq), (sp, sq), -1, cr), ((sp, cq), (cp, sq), 1, sr)]
+            for big, small, (cb, sb), (cs, ss) in ((p, q, (cp, sp), (cq, sq)), (q, p, (cq, sq), (cp, sp))):
+                rest = tuple(a for a in big if a not in small)
+                if set(small) < set(big) and rest in pairs:
+                    cr, sr = pairs[rest]
+                    options += [((cb, cs), (sb, ss), 1, cr), ((sb, cs), (cb, ss), -1, sr)]
+    terms = dict(sympy.expand(expr).as_coefficients_dict())
+    changed = True
+    while changed:
+        changed = False
+        for (a1, a2), (b1, b2), sign, result in options:
+            for mono, coeff in list(terms.items()):
+                if mono not in terms:
+                    continue
+                factors = sympy.Mul.make_args(mono)
+                if a1 not in factors or a2 not in factors:
+                    continue
+                rest = mono / (a1 * a2)
+                partner = rest * b1 * b2
+                if partner == mono or terms.get(partner) != sign * coeff:
+                    continue
+                del terms[mono], terms[partner]
+                new = rest * result
+                terms[new] = terms.get(new, 0) + coeff
+                if terms[new] == 0:
+                    del terms[new]
+                changed = True
+    return sympy.Add(*[c * m for m, c in terms.items()])
+
+
+def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
+    """`expr`, or a shorter form from expansion, c^2 + s^2 = 1 and angle sums.
+
+    For short entries (the Renaud factor's), where products of a rotation
+    and a position leave d4 (s3^2 + c3^2) or a2 (c2 s23 - c23 s2) behind.
+    """
+    expanded = sympy.expand(expr)
+    reduced = contract_sums(pythagorean(expanded, trig.trig_pairs()), trig)
+    best = expr
+    for candidate in (reduced, sympy.factor_terms(reduced)):
+        if sympy.count_ops(candidate) < sympy.count_ops(best):
+            best = candidate
+    return best

@@ -98,3 +98,68 @@ def test_eq_19_24_printed_matrix():
         printed = np.array([[ct, -st, 0, a], [ca * st, ca * ct, -sa, -d * sa],
                             [sa * st, sa * ct, ca, d * ca], [0, 0, 0, 1]])
         assert np.allclose(printed, dh("modified", alpha, a, theta, d), atol=1e-14)
+
+
+def _book_3J6(q, l3, d4):
+    """Eq. 19.66 as printed."""
+    s = {k: math.sin(v) for k, v in zip((2, 3, 4, 5), q[1:5])}
+    c = {k: math.cos(v) for k, v in zip((2, 3, 4, 5), q[1:5])}
+    s23, c23 = math.sin(q[1] + q[2]), math.cos(q[1] + q[2])
+    return np.array([
+        [0, l3 * s[3] - d4, -d4, 0, 0, 0],
+        [0, l3 * c[3], 0, 0, 0, 0],
+        [-l3 * c[2] + d4 * s23, 0, 0, 0, 0, 0],
+        [s23, 0, 0, 0, s[4], -c[4] * s[5]],
+        [c23, 0, 0, 1, 0, c[5]],
+        [0, 1, 1, 0, c[4], s[4] * s[5]]])
+
+
+def _fd_0J6(robot, q, step=1e-6):
+    t0 = robot.fk_0n(q)
+    cols = []
+    for k in range(6):
+        dq = np.zeros(6)
+        dq[k] = step
+        d = (robot.fk_0n(q + dq) - robot.fk_0n(q - dq)) / (2 * step)
+        w = d[:3, :3] @ t0[:3, :3].T
+        cols.append(np.concatenate([d[:3, 3], [w[2, 1], w[0, 2], w[1, 0]]]))
+    return np.array(cols).T
+
+
+def test_eq_19_66_holds_numerically_and_is_our_renaud_factor():
+    robot = Robot(ANTHRO)
+    l3, d4 = robot.names["l3"], robot.names["d4"]
+    for q in robot.random_q(np.random.default_rng(12), 50):
+        r03 = np.eye(4)
+        for i in range(3):
+            r03 = r03 @ robot.link(i, q[i])
+        rot = np.zeros((6, 6))
+        rot[:3, :3] = rot[3:, 3:] = r03[:3, :3].T
+        assert np.allclose(rot @ _fd_0J6(robot, q), _book_3J6(q, l3, d4), atol=1e-8)
+    from generator import jacobian
+    kin_model = model.build(spec.load(str(ANTHRO)))
+    ours = jacobian.derive(kin_model).renaud
+    c2, s3, c3, s4, c4, s5, c5, s23, c23, L3, D4 = (S[k] for k in
+                                                    "c2 s1 c1 s4 c4 s5 c5 s23 c23 l3 d4".split())
+    s3, c3 = sympy.Symbol("s3", real=True), sympy.Symbol("c3", real=True)
+    book = sympy.Matrix([[0, L3 * s3 - D4, -D4, 0, 0, 0], [0, L3 * c3, 0, 0, 0, 0],
+                         [-L3 * c2 + D4 * s23, 0, 0, 0, 0, 0], [s23, 0, 0, 0, s4, -c4 * s5],
+                         [c23, 0, 0, 1, 0, c5], [0, 1, 1, 0, c4, s4 * s5]])
+    assert (ours - book).expand() == sympy.zeros(6, 6)
+
+
+def test_eq_19_70_sign():
+    """The printed det(3J6) has the wrong sign: det(eq. 19.66) = -(eq. 19.70)."""
+    robot = Robot(ANTHRO)
+    l3, d4 = robot.names["l3"], robot.names["d4"]
+    for q in robot.random_q(np.random.default_rng(13), 50):
+        printed = l3 * d4 * math.cos(q[2]) * math.sin(q[4]) * (
+            d4 * math.sin(q[1] + q[2]) - l3 * math.cos(q[1]))
+        assert abs(np.linalg.det(_book_3J6(q, l3, d4)) + printed) < 1e-12
+    from generator import jacobian
+    kin_model = model.build(spec.load(str(ANTHRO)))
+    det = jacobian.determinant(kin_model, jacobian.derive(kin_model))
+    c2, c3, s5, s23, L3, D4 = (sympy.Symbol(n, real=True) for n in "c2 c3 s5 s23 l3 d4".split())
+    assert sympy.expand(det.expr - L3 * D4 * c3 * s5 * (L3 * c2 - D4 * s23)) == 0
+    assert [f.kind for f in det.factors] == ["shoulder", "elbow", "wrist"]
+    assert [f.expr for f in det.factors] == [L3 * c2 - D4 * s23, c3, s5]

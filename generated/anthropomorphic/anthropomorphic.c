@@ -11,6 +11,10 @@
 #define ANTHROPOMORPHIC_SQRT sqrtf
 #define ANTHROPOMORPHIC_ATAN2 atan2f
 #define ANTHROPOMORPHIC_POW powf
+#define ANTHROPOMORPHIC_FABS fabsf
+#ifndef ANTHROPOMORPHIC_EULER_EPS
+#define ANTHROPOMORPHIC_EULER_EPS 1e-4f
+#endif
 #else
 #define ANTHROPOMORPHIC_R(x) x
 #define ANTHROPOMORPHIC_COS cos
@@ -19,6 +23,10 @@
 #define ANTHROPOMORPHIC_SQRT sqrt
 #define ANTHROPOMORPHIC_ATAN2 atan2
 #define ANTHROPOMORPHIC_POW pow
+#define ANTHROPOMORPHIC_FABS fabs
+#ifndef ANTHROPOMORPHIC_EULER_EPS
+#define ANTHROPOMORPHIC_EULER_EPS 1e-9
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -304,4 +312,248 @@ void anthropomorphic_link_inverses(const anthropomorphic_real q[6], anthropomorp
     T[93] = 0;
     T[94] = 0;
     T[95] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 37 mul, 10 add, 11 neg, 0 div, 10 sin/cos. */
+void anthropomorphic_jacobian(const anthropomorphic_real q[6], anthropomorphic_real J[36])
+{
+    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
+    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
+    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
+    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
+    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
+    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
+    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
+    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
+    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
+    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real c23 = c2*c3 - s2*s3;
+    const anthropomorphic_real s23 = c2*s3 + c3*s2;
+    const anthropomorphic_real t0 = d4*s23;
+    const anthropomorphic_real t1 = c2*l3 - t0;
+    const anthropomorphic_real t2 = c23*d4 + l3*s2;
+    const anthropomorphic_real t3 = c23*c4*s5 + c5*s23;
+    J[0] = -s1*t1;
+    J[1] = -c1*t2;
+    J[2] = -c1*c23*d4;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = c1*t1;
+    J[7] = -s1*t2;
+    J[8] = -c23*d4*s1;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = t1;
+    J[14] = -t0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = s1;
+    J[20] = s1;
+    J[21] = -c1*s23;
+    J[22] = c1*c23*s4 + c4*s1;
+    J[23] = -c1*t3 + s1*s4*s5;
+    J[24] = 0;
+    J[25] = -c1;
+    J[26] = -c1;
+    J[27] = -s1*s23;
+    J[28] = -c1*c4 + c23*s1*s4;
+    J[29] = -c1*s4*s5 - s1*t3;
+    J[30] = 1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = c23;
+    J[34] = s23*s4;
+    J[35] = c23*c5 - c4*s23*s5;
+}
+
+/* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+ * Cost: 44 mul, 13 add, 10 neg, 0 div, 10 sin/cos. */
+void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic_real J[36])
+{
+    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
+    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
+    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
+    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
+    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
+    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
+    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
+    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
+    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
+    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real c23 = c2*c3 - s2*s3;
+    const anthropomorphic_real s23 = c2*s3 + c3*s2;
+    const anthropomorphic_real t0 = d4*s23;
+    const anthropomorphic_real t1 = c2*l3 - t0;
+    const anthropomorphic_real t2 = d4 - l3*s3;
+    const anthropomorphic_real t3 = -c23*t2 - c3*l3*s23;
+    const anthropomorphic_real t4 = c23*c4*s5 + c5*s23;
+    J[0] = -s1*t1;
+    J[1] = c1*t3;
+    J[2] = -c1*c23*d4;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = c1*t1;
+    J[7] = s1*t3;
+    J[8] = -c23*d4*s1;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = c23*c3*l3 - s23*t2;
+    J[14] = -t0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = s1;
+    J[20] = s1;
+    J[21] = -c1*s23;
+    J[22] = c1*c23*s4 + c4*s1;
+    J[23] = -c1*t4 + s1*s4*s5;
+    J[24] = 0;
+    J[25] = -c1;
+    J[26] = -c1;
+    J[27] = -s1*s23;
+    J[28] = -c1*c4 + c23*s1*s4;
+    J[29] = -c1*s4*s5 - s1*t4;
+    J[30] = c23*c23 + s23*s23;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = c23;
+    J[34] = s23*s4;
+    J[35] = c23*c5 - c4*s23*s5;
+}
+
+/* Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+ * Cost: 10 mul, 4 add, 2 neg, 0 div, 8 sin/cos. */
+void anthropomorphic_jacobian_renaud(const anthropomorphic_real q[6], anthropomorphic_real J[36])
+{
+    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
+    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
+    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
+    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
+    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
+    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
+    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
+    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real c23 = c2*c3 - s2*s3;
+    const anthropomorphic_real s23 = c2*s3 + c3*s2;
+    J[0] = 0;
+    J[1] = -d4 + l3*s3;
+    J[2] = -d4;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = 0;
+    J[7] = c3*l3;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = -c2*l3 + d4*s23;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = s23;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = s4;
+    J[23] = -c4*s5;
+    J[24] = c23;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 1;
+    J[28] = 0;
+    J[29] = c5;
+    J[30] = 0;
+    J[31] = 1;
+    J[32] = 1;
+    J[33] = 0;
+    J[34] = c4;
+    J[35] = s4*s5;
+}
+
+/* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Identical to anthropomorphic_jacobian_renaud for this robot, so it calls it. */
+void anthropomorphic_jacobian_frame3(const anthropomorphic_real q[6], anthropomorphic_real J[36])
+{
+    anthropomorphic_jacobian_renaud(q, J);
+}
+
+/* Determinant of the geometric Jacobian (n = 6).
+ * Cost: 8 mul, 2 add, 0 neg, 0 div, 5 sin/cos. */
+anthropomorphic_real anthropomorphic_jacobian_det(const anthropomorphic_real q[6])
+{
+    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
+    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
+    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
+    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
+    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
+    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real s23 = c2*s3 + c3*s2;
+    return c3*d4*l3*s5*(c2*l3 - d4*s23);
+}
+
+/* Factors of det J; J loses rank where one is 0.
+ * Cost: 4 mul, 2 add, 0 neg, 0 div, 5 sin/cos. */
+void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthropomorphic_real f[3])
+{
+    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
+    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
+    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
+    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
+    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
+    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real s23 = c2*s3 + c3*s2;
+    f[0] = c2*l3 - d4*s23;
+    f[1] = c3;
+    f[2] = s5;
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < ANTHROPOMORPHIC_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int anthropomorphic_jacobian_analytical(const anthropomorphic_real q[6], anthropomorphic_real Ja[36])
+{
+    anthropomorphic_real T[16];
+    anthropomorphic_real cb, sa, ca, sb;
+    int k;
+    anthropomorphic_fk(q, T);
+    anthropomorphic_jacobian(q, Ja);
+    cb = ANTHROPOMORPHIC_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < ANTHROPOMORPHIC_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 6; ++k) {
+        const anthropomorphic_real wx = Ja[18 + k];
+        const anthropomorphic_real wy = Ja[24 + k];
+        const anthropomorphic_real wz = Ja[30 + k];
+        Ja[18 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[24 + k] = ca*wy + sa*wz;
+        Ja[30 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

@@ -18,13 +18,18 @@ from math import cos, sin, sqrt, tan, atan2  # noqa: F401
 import numpy as np
 
 NDOF = 6
+EULER_EPS = 1e-9
+
+
+class RepresentationSingularity(ValueError):
+    """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of end-effector frame e = frame n (no tool: given)
-    in base frame b = frame 0 (no base: given).
+    Pose of end-effector frame e (here frame n: the robot file has no tool)
+    in base frame b (here frame 0: the robot file has no base).
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -330,3 +335,281 @@ def link_inverses(q):
         0,
         1,
     ]).reshape((6, 4, 4))
+
+
+def jacobian(q):
+    """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+
+    Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: base frame b (here frame 0: the robot file has no base).
+    Evaluated as renaud 1J_{6,e}: the cheapest of the forms kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 37 mul, 10 add, 11 neg, 0 div, 10 sin/cos.
+    """
+    l3 = 0.45
+    d4 = 0.4
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = d4*s23
+    t1 = c2*l3 - t0
+    t2 = c23*d4 + l3*s2
+    t3 = c23*c4*s5 + c5*s23
+    return np.array([
+        -s1*t1,
+        -c1*t2,
+        -c1*c23*d4,
+        0,
+        0,
+        0,
+        c1*t1,
+        -s1*t2,
+        -c23*d4*s1,
+        0,
+        0,
+        0,
+        0,
+        t1,
+        -t0,
+        0,
+        0,
+        0,
+        0,
+        s1,
+        s1,
+        -c1*s23,
+        c1*c23*s4 + c4*s1,
+        -c1*t3 + s1*s4*s5,
+        0,
+        -c1,
+        -c1,
+        -s1*s23,
+        -c1*c4 + c23*s1*s4,
+        -c1*s4*s5 - s1*t3,
+        1,
+        0,
+        0,
+        c23,
+        s23*s4,
+        c23*c5 - c4*s23*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_n(q):
+    """Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+
+    Reference point: origin of frame 6. Frame: link frame 0; no base or tool.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 44 mul, 13 add, 10 neg, 0 div, 10 sin/cos.
+    """
+    l3 = 0.45
+    d4 = 0.4
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = d4*s23
+    t1 = c2*l3 - t0
+    t2 = d4 - l3*s3
+    t3 = -c23*t2 - c3*l3*s23
+    t4 = c23*c4*s5 + c5*s23
+    return np.array([
+        -s1*t1,
+        c1*t3,
+        -c1*c23*d4,
+        0,
+        0,
+        0,
+        c1*t1,
+        s1*t3,
+        -c23*d4*s1,
+        0,
+        0,
+        0,
+        0,
+        c23*c3*l3 - s23*t2,
+        -t0,
+        0,
+        0,
+        0,
+        0,
+        s1,
+        s1,
+        -c1*s23,
+        c1*c23*s4 + c4*s1,
+        -c1*t4 + s1*s4*s5,
+        0,
+        -c1,
+        -c1,
+        -s1*s23,
+        -c1*c4 + c23*s1*s4,
+        -c1*s4*s5 - s1*t4,
+        c23*c23 + s23*s23,
+        0,
+        0,
+        c23,
+        s23*s4,
+        c23*c5 - c4*s23*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_renaud(q):
+    """Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+
+    Velocity of the point of link 6 at the origin of frame 4, expressed in link frame 3.
+    Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 10 mul, 4 add, 2 neg, 0 div, 8 sin/cos.
+    """
+    l3 = 0.45
+    d4 = 0.4
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    return np.array([
+        0,
+        -d4 + l3*s3,
+        -d4,
+        0,
+        0,
+        0,
+        0,
+        c3*l3,
+        0,
+        0,
+        0,
+        0,
+        -c2*l3 + d4*s23,
+        0,
+        0,
+        0,
+        0,
+        0,
+        s23,
+        0,
+        0,
+        0,
+        s4,
+        -c4*s5,
+        c23,
+        0,
+        0,
+        1,
+        0,
+        c5,
+        0,
+        1,
+        1,
+        0,
+        c4,
+        s4*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_frame3(q):
+    """Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+
+    Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: link frame 3.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Identical to jacobian_renaud(q) for this robot, so it calls it.
+    """
+    return jacobian_renaud(q)
+
+
+def jacobian_det(q):
+    """Determinant of the geometric Jacobian (n = 6).
+
+    det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit determinant, so it depends on neither frame nor reference point.
+    det J = d4*l3 * f[0] * f[1] * f[2], with f from singularity_factors.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns a float.
+    Cost: 8 mul, 2 add, 0 neg, 0 div, 5 sin/cos.
+    """
+    l3 = 0.45
+    d4 = 0.4
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    s5 = sin(q[4])
+    s23 = c2*s3 + c3*s2
+    return c3*d4*l3*s5*(c2*l3 - d4*s23)
+
+
+def singularity_factors(q):
+    """Factors of det J; J loses rank where one is 0.
+
+    f[0]: shoulder singularity when c2*l3 - d4*s23 = 0
+    f[1]: elbow singularity when c3 = 0
+    f[2]: wrist singularity when s5 = 0
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns f: 3 factor values;
+        sequence of 3 floats
+    Cost: 4 mul, 2 add, 0 neg, 0 div, 5 sin/cos.
+    """
+    l3 = 0.45
+    d4 = 0.4
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    s5 = sin(q[4])
+    s23 = c2*s3 + c3*s2
+    return np.array([
+        c2*l3 - d4*s23,
+        c3,
+        s5,
+    ]).reshape((3,))
+
+
+def jacobian_analytical(q):
+    """Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+
+    x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+    (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+    Reference point and frame as jacobian().
+    Returns Ja: numpy array of shape (6, 6).
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    """
+    T = fk(q)
+    Ja = jacobian(q)
+    cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
+    if cb < EULER_EPS:
+        raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
+    sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
+    wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
+    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[4] = ca*wy + sa*wz
+    Ja[5] = (ca*wz - sa*wy)/cb
+    return Ja

@@ -11,6 +11,10 @@
 #define PANDA_SQRT sqrtf
 #define PANDA_ATAN2 atan2f
 #define PANDA_POW powf
+#define PANDA_FABS fabsf
+#ifndef PANDA_EULER_EPS
+#define PANDA_EULER_EPS 1e-4f
+#endif
 #else
 #define PANDA_R(x) x
 #define PANDA_COS cos
@@ -19,7 +23,47 @@
 #define PANDA_SQRT sqrt
 #define PANDA_ATAN2 atan2
 #define PANDA_POW pow
+#define PANDA_FABS fabs
+#ifndef PANDA_EULER_EPS
+#define PANDA_EULER_EPS 1e-9
 #endif
+#endif
+
+/* Determinant of an n x n symmetric positive semi-definite matrix (row-major,
+ * overwritten) by Gaussian elimination with partial pivoting; rounding can
+ * make it slightly negative near singularities, so it is clamped at 0. */
+static panda_real panda_gram_det(panda_real *a, int n)
+{
+    panda_real det = 1;
+    int i, j, k;
+    for (k = 0; k < n; ++k) {
+        int pivot = k;
+        for (i = k + 1; i < n; ++i) {
+            if (PANDA_FABS(a[i * n + k]) > PANDA_FABS(a[pivot * n + k])) {
+                pivot = i;
+            }
+        }
+        if (a[pivot * n + k] == 0) {
+            return 0;
+        }
+        if (pivot != k) {
+            for (j = 0; j < n; ++j) {
+                const panda_real swap = a[k * n + j];
+                a[k * n + j] = a[pivot * n + j];
+                a[pivot * n + j] = swap;
+            }
+            det = -det;
+        }
+        det *= a[k * n + k];
+        for (i = k + 1; i < n; ++i) {
+            const panda_real factor = a[i * n + k] / a[k * n + k];
+            for (j = k + 1; j < n; ++j) {
+                a[i * n + j] -= factor * a[k * n + j];
+            }
+        }
+    }
+    return det > 0 ? det : 0;
+}
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 91 mul, 43 add, 2 neg, 0 div, 14 sin/cos. */
@@ -429,4 +473,482 @@ void panda_link_inverses(const panda_real q[7], panda_real T[112])
     T[109] = 0;
     T[110] = 0;
     T[111] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 153 mul, 60 add, 11 neg, 0 div, 12 sin/cos. */
+void panda_jacobian(const panda_real q[7], panda_real J[42])
+{
+    const panda_real d3 = PANDA_R(0.316);
+    const panda_real a4 = PANDA_R(0.0825);
+    const panda_real d5 = PANDA_R(0.384);
+    const panda_real a7 = PANDA_R(0.088);
+    const panda_real df = PANDA_R(0.107);
+    const panda_real c1 = PANDA_COS(q[0]);
+    const panda_real s1 = PANDA_SIN(q[0]);
+    const panda_real c2 = PANDA_COS(q[1]);
+    const panda_real s2 = PANDA_SIN(q[1]);
+    const panda_real c3 = PANDA_COS(q[2]);
+    const panda_real s3 = PANDA_SIN(q[2]);
+    const panda_real c4 = PANDA_COS(q[3]);
+    const panda_real s4 = PANDA_SIN(q[3]);
+    const panda_real c5 = PANDA_COS(q[4]);
+    const panda_real s5 = PANDA_SIN(q[4]);
+    const panda_real c6 = PANDA_COS(q[5]);
+    const panda_real s6 = PANDA_SIN(q[5]);
+    const panda_real t0 = a7*c6 + df*s6;
+    const panda_real t1 = a4 - c5*t0;
+    const panda_real t2 = a7*s6 - c6*df + d5;
+    const panda_real t3 = a4 - c4*t1 - s4*t2;
+    const panda_real t4 = c3*s5*t0 + s3*t3;
+    const panda_real t5 = c3*t3 - s3*s5*t0;
+    const panda_real t6 = c4*t2 + d3 - s4*t1;
+    const panda_real t7 = c2*t5 + s2*t6;
+    const panda_real t8 = c2*t6 - s2*t5;
+    const panda_real t9 = c2*c3*s5*t0 + c2*s3*t3;
+    const panda_real t10 = c2*c3*s4 - c4*s2;
+    const panda_real t11 = t1*t10 - t2*(c2*c3*c4 + s2*s4);
+    const panda_real t12 = c4*s3*t2 - s3*s4*t1;
+    const panda_real t13 = c3*c4*s5 + c5*s3;
+    const panda_real t14 = c2*t13 + s2*s4*s5;
+    const panda_real t15 = c3*c5 - c4*s3*s5;
+    const panda_real t16 = c4*c5*s6 + c6*s4;
+    const panda_real t17 = c3*t16 - s3*s5*s6;
+    const panda_real t18 = c4*c6 - c5*s4*s6;
+    const panda_real t19 = c4*c5*c6 - s4*s6;
+    const panda_real t20 = c3*t19 - c6*s3*s5;
+    const panda_real t21 = c4*s6 + c5*c6*s4;
+    const panda_real t22 = a7*(-c2*t17 + s2*t18) + df*(c2*t20 + s2*t21);
+    const panda_real t23 = c3*s5*s6 + s3*t16;
+    const panda_real t24 = a7*t23 - df*(c3*c6*s5 + s3*t19);
+    const panda_real t25 = c2*c4 + c3*s2*s4;
+    const panda_real t26 = c2*s4*s5 - s2*t13;
+    const panda_real t27 = c2*t17 - s2*t18;
+    J[0] = -c1*t4 - s1*t7;
+    J[1] = c1*t8;
+    J[2] = -c1*t9 - s1*t5;
+    J[3] = c1*t11 + s1*t12;
+    J[4] = -c1*t0*t14 - s1*t0*t15;
+    J[5] = c1*t22 + s1*t24;
+    J[6] = 0;
+    J[7] = c1*t7 - s1*t4;
+    J[8] = s1*t8;
+    J[9] = c1*t5 - s1*t9;
+    J[10] = -c1*t12 + s1*t11;
+    J[11] = c1*t0*t15 - s1*t0*t14;
+    J[12] = -c1*t24 + s1*t22;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = -t7;
+    J[16] = c3*s2*s5*t0 + s2*s3*t3;
+    J[17] = -t1*t25 - t2*(c2*s4 - c3*c4*s2);
+    J[18] = -t0*t26;
+    J[19] = -a7*(-c2*t18 - s2*t17) + df*(c2*t21 - s2*t20);
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = -s1;
+    J[23] = c1*s2;
+    J[24] = c1*c2*s3 + c3*s1;
+    J[25] = -c1*t10 + s1*s3*s4;
+    J[26] = c1*t14 + s1*t15;
+    J[27] = c1*t27 - s1*t23;
+    J[28] = 0;
+    J[29] = c1;
+    J[30] = s1*s2;
+    J[31] = -c1*c3 + c2*s1*s3;
+    J[32] = -c1*s3*s4 - s1*t10;
+    J[33] = -c1*t15 + s1*t14;
+    J[34] = c1*t23 + s1*t27;
+    J[35] = 1;
+    J[36] = 0;
+    J[37] = c2;
+    J[38] = -s2*s3;
+    J[39] = t25;
+    J[40] = t26;
+    J[41] = -c2*t18 - s2*t17;
+}
+
+/* Geometric Jacobian 0J7 of link frame 7 (eq. 19.57).
+ * Cost: 296 mul, 129 add, 11 neg, 0 div, 12 sin/cos. */
+void panda_jacobian_n(const panda_real q[7], panda_real J[42])
+{
+    const panda_real d3 = PANDA_R(0.316);
+    const panda_real a4 = PANDA_R(0.0825);
+    const panda_real d5 = PANDA_R(0.384);
+    const panda_real a7 = PANDA_R(0.088);
+    const panda_real df = PANDA_R(0.107);
+    const panda_real c1 = PANDA_COS(q[0]);
+    const panda_real s1 = PANDA_SIN(q[0]);
+    const panda_real c2 = PANDA_COS(q[1]);
+    const panda_real s2 = PANDA_SIN(q[1]);
+    const panda_real c3 = PANDA_COS(q[2]);
+    const panda_real s3 = PANDA_SIN(q[2]);
+    const panda_real c4 = PANDA_COS(q[3]);
+    const panda_real s4 = PANDA_SIN(q[3]);
+    const panda_real c5 = PANDA_COS(q[4]);
+    const panda_real s5 = PANDA_SIN(q[4]);
+    const panda_real c6 = PANDA_COS(q[5]);
+    const panda_real s6 = PANDA_SIN(q[5]);
+    const panda_real t0 = a7*s6 - c6*df + d5;
+    const panda_real t1 = c4*t0;
+    const panda_real t2 = a7*c6 + df*s6;
+    const panda_real t3 = a4 - c5*t2;
+    const panda_real t4 = -s4*t3;
+    const panda_real t5 = t1 + t4;
+    const panda_real t6 = c4*c6 - c5*s4*s6;
+    const panda_real t7 = c2*df*s5*s6 - c2*s5*t2 + d3*s2*s3 + df*s2*s3*t6 + s2*s3*t5;
+    const panda_real t8 = -c4*t3;
+    const panda_real t9 = s4*t0;
+    const panda_real t10 = t8 - t9;
+    const panda_real t11 = c4*c5*s6 + c6*s4;
+    const panda_real t12 = a4*c2 - c2*df*t11 + c2*t10 + c3*d3*s2 + c3*df*s2*t6 + c3*s2*t5;
+    const panda_real t13 = c3*t7 - s3*t12;
+    const panda_real t14 = a4*s2*s3 - c3*df*s2*s5*s6 + c3*s2*s5*t2 - df*s2*s3*t11 + s2*s3*t10;
+    const panda_real t15 = c2*t13 - s2*t14;
+    const panda_real t16 = c3*t12 + s3*t7;
+    const panda_real t17 = c3*d3 + c3*df*t6 + c3*t5;
+    const panda_real t18 = d3*s3 + df*s3*t6 + s3*t5;
+    const panda_real t19 = c3*t17 + s3*t18;
+    const panda_real t20 = a4*c3 - c3*df*t11 + c3*t10 + df*s3*s5*s6 - s3*s5*t2;
+    const panda_real t21 = c2*t19 - s2*t20;
+    const panda_real t22 = c3*t18 - s3*t17;
+    const panda_real t23 = df*t11;
+    const panda_real t24 = a4 - t23 + t8 - t9;
+    const panda_real t25 = df*s5*s6 - s5*t2;
+    const panda_real t26 = c3*t24 + s3*t25;
+    const panda_real t27 = c3*t25 - s3*t24;
+    const panda_real t28 = t23 - t8 + t9;
+    const panda_real t29 = df*t6 + t1 + t4;
+    const panda_real t30 = c2*c3*t29 + s2*t28;
+    const panda_real t31 = c4*df*s5*s6 - c4*s5*t2;
+    const panda_real t32 = a4 - c4*df*t11 + c4*t10 + df*s4*t6 + s4*t5;
+    const panda_real t33 = c3*t31 - s3*t32;
+    const panda_real t34 = df*s4*s5*s6 - s4*s5*t2;
+    const panda_real t35 = c2*t33 + s2*t34;
+    const panda_real t36 = c3*t32 + s3*t31;
+    const panda_real t37 = s5*s5;
+    const panda_real t38 = -c5*df*t6 - c5*t5 + c5*(-a4*s4 + c4*d5) + df*s4*s6*t37 - s4*t2*t37;
+    const panda_real t39 = -c4*df*s5*t6 - c4*s5*t5 + d5*s5 - df*s4*s5*t11 + s4*s5*t10;
+    const panda_real t40 = c3*t38 - s3*t39;
+    const panda_real t41 = -c4*df*s6*t37 + c4*t2*t37 - c5*df*t11 + c5*t10 + c5*(a4*c4 + d5*s4);
+    const panda_real t42 = c2*t40 + s2*t41;
+    const panda_real t43 = c3*t39 + s3*t38;
+    const panda_real t44 = -s5*s6*t5 - s5*t2*t6 + s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6);
+    const panda_real t45 = -a4*c6 + a7*c5 + c5*d5*s6 - t10*t6 - t11*t5;
+    const panda_real t46 = c3*t44 + s3*t45;
+    const panda_real t47 = s5*s6*t10 - s5*t11*t2 + s5*(a4*c4*s6 + a7*s4 + d5*s4*s6);
+    const panda_real t48 = c2*t46 + s2*t47;
+    const panda_real t49 = c3*t45 - s3*t44;
+    const panda_real t50 = c3*c3;
+    const panda_real t51 = s3*s3;
+    const panda_real t52 = s2*t50 + s2*t51;
+    const panda_real t53 = c2*s2 - c2*t52;
+    const panda_real t54 = t50 + t51;
+    const panda_real t55 = c2*c3*s4 - c4*s2;
+    const panda_real t56 = c3*c4*s5 + c5*s3;
+    const panda_real t57 = c2*t56 + s2*s4*s5;
+    const panda_real t58 = c3*c5 - c4*s3*s5;
+    const panda_real t59 = c3*t11 - s3*s5*s6;
+    const panda_real t60 = c2*t59 - s2*t6;
+    const panda_real t61 = c3*s5*s6 + s3*t11;
+    J[0] = c1*t15 - s1*t16;
+    J[1] = c1*t21 + s1*t22;
+    J[2] = c1*c2*t27 - s1*t26;
+    J[3] = -c1*t30 + s1*s3*t29;
+    J[4] = c1*t35 - s1*t36;
+    J[5] = c1*t42 - s1*t43;
+    J[6] = -c1*t48 - s1*t49;
+    J[7] = c1*t16 + s1*t15;
+    J[8] = -c1*t22 + s1*t21;
+    J[9] = c1*t26 + c2*s1*t27;
+    J[10] = -c1*s3*t29 - s1*t30;
+    J[11] = c1*t36 + s1*t35;
+    J[12] = c1*t43 + s1*t42;
+    J[13] = c1*t49 - s1*t48;
+    J[14] = -c2*t14 - s2*t13;
+    J[15] = -c2*t20 - s2*t19;
+    J[16] = -s2*t27;
+    J[17] = -c2*t28 + c3*s2*t29;
+    J[18] = c2*t34 - s2*t33;
+    J[19] = c2*t41 - s2*t40;
+    J[20] = -c2*t47 + s2*t46;
+    J[21] = c1*t53;
+    J[22] = -s1*t54;
+    J[23] = c1*s2;
+    J[24] = c1*c2*s3 + c3*s1;
+    J[25] = -c1*t55 + s1*s3*s4;
+    J[26] = c1*t57 + s1*t58;
+    J[27] = c1*t60 - s1*t61;
+    J[28] = s1*t53;
+    J[29] = c1*t54;
+    J[30] = s1*s2;
+    J[31] = -c1*c3 + c2*s1*s3;
+    J[32] = -c1*s3*s4 - s1*t55;
+    J[33] = -c1*t58 + s1*t57;
+    J[34] = c1*t61 + s1*t60;
+    J[35] = c2*c2 + s2*t52;
+    J[36] = 0;
+    J[37] = c2;
+    J[38] = -s2*s3;
+    J[39] = c2*c4 + c3*s2*s4;
+    J[40] = c2*s4*s5 - s2*t56;
+    J[41] = -c2*t6 - s2*t59;
+}
+
+/* Renaud's simple factor 3J_{7,4} (eq. 19.62, 19.65).
+ * Cost: 44 mul, 11 add, 8 neg, 0 div, 10 sin/cos. */
+void panda_jacobian_renaud(const panda_real q[7], panda_real J[42])
+{
+    const panda_real d3 = PANDA_R(0.316);
+    const panda_real a4 = PANDA_R(0.0825);
+    const panda_real d5 = PANDA_R(0.384);
+    const panda_real a7 = PANDA_R(0.088);
+    const panda_real c2 = PANDA_COS(q[1]);
+    const panda_real s2 = PANDA_SIN(q[1]);
+    const panda_real c3 = PANDA_COS(q[2]);
+    const panda_real s3 = PANDA_SIN(q[2]);
+    const panda_real c4 = PANDA_COS(q[3]);
+    const panda_real s4 = PANDA_SIN(q[3]);
+    const panda_real c5 = PANDA_COS(q[4]);
+    const panda_real s5 = PANDA_SIN(q[4]);
+    const panda_real c6 = PANDA_COS(q[5]);
+    const panda_real s6 = PANDA_SIN(q[5]);
+    J[0] = d3*s2*s3;
+    J[1] = c3*d3;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = c5*(-a4*s4 + c4*d5);
+    J[6] = -s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6);
+    J[7] = a4*c2 + c3*d3*s2;
+    J[8] = -d3*s3;
+    J[9] = a4;
+    J[10] = 0;
+    J[11] = a4;
+    J[12] = d5*s5;
+    J[13] = -a4*c6 + a7*c5 + c5*d5*s6;
+    J[14] = -a4*s2*s3;
+    J[15] = -a4*c3;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = c5*(a4*c4 + d5*s4);
+    J[20] = -s5*(a4*c4*s6 + a7*s4 + d5*s4*s6);
+    J[21] = -c3*s2;
+    J[22] = s3;
+    J[23] = 0;
+    J[24] = 0;
+    J[25] = -s4;
+    J[26] = c4*s5;
+    J[27] = c4*c5*s6 + c6*s4;
+    J[28] = s2*s3;
+    J[29] = c3;
+    J[30] = 0;
+    J[31] = -1;
+    J[32] = 0;
+    J[33] = -c5;
+    J[34] = s5*s6;
+    J[35] = c2;
+    J[36] = 0;
+    J[37] = 1;
+    J[38] = 0;
+    J[39] = c4;
+    J[40] = s4*s5;
+    J[41] = -c4*c6 + c5*s4*s6;
+}
+
+/* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Cost: 98 mul, 43 add, 11 neg, 0 div, 10 sin/cos. */
+void panda_jacobian_frame3(const panda_real q[7], panda_real J[42])
+{
+    const panda_real d3 = PANDA_R(0.316);
+    const panda_real a4 = PANDA_R(0.0825);
+    const panda_real d5 = PANDA_R(0.384);
+    const panda_real a7 = PANDA_R(0.088);
+    const panda_real df = PANDA_R(0.107);
+    const panda_real c2 = PANDA_COS(q[1]);
+    const panda_real s2 = PANDA_SIN(q[1]);
+    const panda_real c3 = PANDA_COS(q[2]);
+    const panda_real s3 = PANDA_SIN(q[2]);
+    const panda_real c4 = PANDA_COS(q[3]);
+    const panda_real s4 = PANDA_SIN(q[3]);
+    const panda_real c5 = PANDA_COS(q[4]);
+    const panda_real s5 = PANDA_SIN(q[4]);
+    const panda_real c6 = PANDA_COS(q[5]);
+    const panda_real s6 = PANDA_SIN(q[5]);
+    const panda_real t0 = a7*s6 - c6*df + d5;
+    const panda_real t1 = a7*c6 + df*s6;
+    const panda_real t2 = a4 - c5*t1;
+    const panda_real t3 = c4*t0 - s4*t2;
+    const panda_real t4 = s5*s5;
+    const panda_real t5 = c4*c6 - c5*s4*s6;
+    const panda_real t6 = -c4*t2;
+    const panda_real t7 = s4*t0;
+    const panda_real t8 = t6 - t7;
+    const panda_real t9 = c4*c5*s6 + c6*s4;
+    J[0] = -c2*s5*t1 + d3*s2*s3 + s2*s3*t3;
+    J[1] = c3*d3 + c3*t3;
+    J[2] = -s5*t1;
+    J[3] = -t3;
+    J[4] = -c4*s5*t1;
+    J[5] = -c5*t3 + c5*(-a4*s4 + c4*d5) - s4*t1*t4;
+    J[6] = s5*s6*t3 + s5*t1*t5 - s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6);
+    J[7] = a4*c2 + c2*t8 + c3*d3*s2 + c3*s2*t3;
+    J[8] = -d3*s3 - s3*t3;
+    J[9] = a4 + t6 - t7;
+    J[10] = 0;
+    J[11] = a4 + c4*t8 + s4*t3;
+    J[12] = -c4*s5*t3 + d5*s5 + s4*s5*t8;
+    J[13] = -a4*c6 + a7*c5 + c5*d5*s6 - t3*t9 - t5*t8;
+    J[14] = -a4*s2*s3 - c3*s2*s5*t1 - s2*s3*t8;
+    J[15] = -a4*c3 - c3*t8 + s3*s5*t1;
+    J[16] = 0;
+    J[17] = t8;
+    J[18] = -s4*s5*t1;
+    J[19] = c4*t1*t4 + c5*t8 + c5*(a4*c4 + d5*s4);
+    J[20] = -s5*s6*t8 + s5*t1*t9 - s5*(a4*c4*s6 + a7*s4 + d5*s4*s6);
+    J[21] = -c3*s2;
+    J[22] = s3;
+    J[23] = 0;
+    J[24] = 0;
+    J[25] = -s4;
+    J[26] = c4*s5;
+    J[27] = t9;
+    J[28] = s2*s3;
+    J[29] = c3;
+    J[30] = 0;
+    J[31] = -1;
+    J[32] = 0;
+    J[33] = -c5;
+    J[34] = s5*s6;
+    J[35] = c2;
+    J[36] = 0;
+    J[37] = 1;
+    J[38] = 0;
+    J[39] = c4;
+    J[40] = s4*s5;
+    J[41] = -t5;
+}
+
+/* Manipulability measure (eq. 19.82).
+ * Cost: 178 mul, 77 add, 18 neg, 0 div, 10 sin/cos. */
+panda_real panda_manipulability(const panda_real q[7])
+{
+    const panda_real d3 = PANDA_R(0.316);
+    const panda_real a4 = PANDA_R(0.0825);
+    const panda_real d5 = PANDA_R(0.384);
+    const panda_real a7 = PANDA_R(0.088);
+    const panda_real c2 = PANDA_COS(q[1]);
+    const panda_real s2 = PANDA_SIN(q[1]);
+    const panda_real c3 = PANDA_COS(q[2]);
+    const panda_real s3 = PANDA_SIN(q[2]);
+    const panda_real c4 = PANDA_COS(q[3]);
+    const panda_real s4 = PANDA_SIN(q[3]);
+    const panda_real c5 = PANDA_COS(q[4]);
+    const panda_real s5 = PANDA_SIN(q[4]);
+    const panda_real c6 = PANDA_COS(q[5]);
+    const panda_real s6 = PANDA_SIN(q[5]);
+    const panda_real t0 = c3*c3;
+    const panda_real t1 = d3*d3;
+    const panda_real t2 = c5*c5;
+    const panda_real t3 = a4*s4;
+    const panda_real t4 = -c4*d5 + t3;
+    const panda_real t5 = s5*s5;
+    const panda_real t6 = -a4*s4*s6 + a7*c4 + c4*d5*s6;
+    const panda_real t7 = s2*s2;
+    const panda_real t8 = s3*s3;
+    const panda_real t9 = -a4*c6 + a7*c5 + c5*d5*s6;
+    const panda_real t10 = a4*c2 + c3*d3*s2;
+    const panda_real t11 = c3*s3*t1 + c5*d5*s5*t4 - d3*s2*s3*t10 + s5*t6*t9;
+    const panda_real t12 = a4*c4;
+    const panda_real t13 = d5*s4 + t12;
+    const panda_real t14 = a4*c4*s6 + a7*s4 + d5*s4*s6;
+    const panda_real t15 = a4*d3*t0 + a4*d3*t7*t8 + t13*t2*t4 - t14*t5*t6;
+    const panda_real t16 = c4*c5*s6 + c6*s4;
+    const panda_real t17 = c3*d3*s3;
+    const panda_real t18 = c3*d3*s3*t7 + c4*c5*s5*t4 + s5*t16*t6 - t17;
+    const panda_real t19 = d3*t0 + d3*t7*t8 - s6*t5*t6 + t2*t4;
+    const panda_real t20 = c4*c6 - c5*s4*s6;
+    const panda_real t21 = c2*d3*s2*s3 - c5*s4*s5*t4 + s5*t20*t6;
+    const panda_real t22 = a4*a4;
+    const panda_real t23 = a4*c3*d3*s3 - a4*s2*s3*t10 + c5*d5*s5*t13 - s5*t14*t9;
+    const panda_real t24 = c3*s2*t10 - c4*d5*t5 + d3*t8 - t16*t9 + t3;
+    const panda_real t25 = c5*d5*s5 - s2*s3*t10 - s5*s6*t9 + t17;
+    const panda_real t26 = a4 + c2*t10 + d5*s4*t5 + t12 - t20*t9;
+    const panda_real t27 = a4*c3*s3*t7 - a4*c3*s3 + c4*c5*s5*t13 - s5*t14*t16;
+    const panda_real t28 = a4*t0 + a4*t7*t8 + s6*t14*t5 + t13*t2;
+    const panda_real t29 = a4*c2*s2*s3 - c5*s4*s5*t13 - s5*t14*t20;
+    const panda_real t30 = s4*s4;
+    const panda_real t31 = c4*c4;
+    const panda_real t32 = c3*s3*t7 - c3*s3 + c4*c5*s5 - s5*s6*t16;
+    const panda_real t33 = c2*c3*s2 - c4*s4*t5 + c4*s4 + t16*t20;
+    const panda_real t34 = c2*s2*s3 - c5*s4*s5 - s5*s6*t20;
+    panda_real G[36];
+    G[0] = t0*t1 + t1*t7*t8 + t2*t4*t4 + t5*t6*t6;
+    G[1] = -t11;
+    G[2] = -t15;
+    G[3] = -t18;
+    G[4] = t19;
+    G[5] = t21;
+    G[6] = -t11;
+    G[7] = d5*d5*t5 + t1*t8 + t10*t10 + 2*t22 + t9*t9;
+    G[8] = t23;
+    G[9] = -t24;
+    G[10] = -t25;
+    G[11] = t26;
+    G[12] = -t15;
+    G[13] = t23;
+    G[14] = t0*t22 + t13*t13*t2 + t14*t14*t5 + t22*t7*t8;
+    G[15] = t27;
+    G[16] = -t28;
+    G[17] = -t29;
+    G[18] = -t18;
+    G[19] = -t24;
+    G[20] = t27;
+    G[21] = t0*t7 + t16*t16 + t30 + t31*t5 + t8;
+    G[22] = -t32;
+    G[23] = -t33;
+    G[24] = t19;
+    G[25] = -t25;
+    G[26] = -t28;
+    G[27] = -t32;
+    G[28] = s6*s6*t5 + t0 + t2 + t7*t8 + 1;
+    G[29] = t34;
+    G[30] = t21;
+    G[31] = t26;
+    G[32] = -t29;
+    G[33] = -t33;
+    G[34] = t34;
+    G[35] = c2*c2 + t20*t20 + t30*t5 + t31 + 1;
+    return PANDA_SQRT(panda_gram_det(G, 6));
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < PANDA_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42])
+{
+    panda_real T[16];
+    panda_real cb, sa, ca, sb;
+    int k;
+    panda_fk(q, T);
+    panda_jacobian(q, Ja);
+    cb = PANDA_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < PANDA_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 7; ++k) {
+        const panda_real wx = Ja[21 + k];
+        const panda_real wy = Ja[28 + k];
+        const panda_real wz = Ja[35 + k];
+        Ja[21 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[28 + k] = ca*wy + sa*wz;
+        Ja[35 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

@@ -33,8 +33,8 @@ extern "C" {
 
 /*
  * Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Pose of end-effector frame e (the robot file's tool:)
- * in base frame b = frame 0 (no base: given).
+ * Pose of end-effector frame e (the robot file's tool)
+ * in base frame b (here frame 0: the robot file has no base).
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
@@ -67,6 +67,62 @@ void panda_link_transforms(const panda_real q[7], panda_real T[112]);
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
 void panda_link_inverses(const panda_real q[7], panda_real T[112]);
+
+/*
+ * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+ * Evaluated as renaud 1J_{7,e}: the cheapest of the forms kinegen derives.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x7 row-major, J[7*r + c]
+ */
+void panda_jacobian(const panda_real q[7], panda_real J[42]);
+
+/*
+ * Geometric Jacobian 0J7 of link frame 7 (eq. 19.57).
+ * Reference point: origin of frame 7. Frame: link frame 0; no base or tool.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x7 row-major, J[7*r + c]
+ */
+void panda_jacobian_n(const panda_real q[7], panda_real J[42]);
+
+/*
+ * Renaud's simple factor 3J_{7,4} (eq. 19.62, 19.65).
+ * Velocity of the point of link 7 at the origin of frame 4, expressed in link frame 3.
+ * Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x7 row-major, J[7*r + c]
+ */
+void panda_jacobian_renaud(const panda_real q[7], panda_real J[42]);
+
+/*
+ * Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Reference point: origin of the end-effector frame e. Frame: link frame 3.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x7 row-major, J[7*r + c]
+ */
+void panda_jacobian_frame3(const panda_real q[7], panda_real J[42]);
+
+/*
+ * Manipulability measure (eq. 19.82).
+ * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ */
+panda_real panda_manipulability(const panda_real q[7]);
+
+/*
+ * Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+ * x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+ * (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+ * Reference point and frame as panda_jacobian.
+ * q: in, joint positions; Ja: out, 6x7 row-major, Ja[7*r + c].
+ * Returns 0, or 1 at a representation singularity (|cos beta| < PANDA_EULER_EPS,
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ */
+int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
 
 #ifdef __cplusplus
 }

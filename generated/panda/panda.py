@@ -19,13 +19,18 @@ from math import cos, sin, sqrt, tan, atan2  # noqa: F401
 import numpy as np
 
 NDOF = 7
+EULER_EPS = 1e-9
+
+
+class RepresentationSingularity(ValueError):
+    """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of end-effector frame e (the robot file's tool:)
-    in base frame b = frame 0 (no base: given).
+    Pose of end-effector frame e (the robot file's tool)
+    in base frame b (here frame 0: the robot file has no base).
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -458,3 +463,508 @@ def link_inverses(q):
         0,
         1,
     ]).reshape((7, 4, 4))
+
+
+def jacobian(q):
+    """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+
+    Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+    Evaluated as renaud 1J_{7,e}: the cheapest of the forms kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
+    Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 7), J[r, c]
+    Cost: 153 mul, 60 add, 11 neg, 0 div, 12 sin/cos.
+    """
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    df = 0.107
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    t0 = a7*c6 + df*s6
+    t1 = a4 - c5*t0
+    t2 = a7*s6 - c6*df + d5
+    t3 = a4 - c4*t1 - s4*t2
+    t4 = c3*s5*t0 + s3*t3
+    t5 = c3*t3 - s3*s5*t0
+    t6 = c4*t2 + d3 - s4*t1
+    t7 = c2*t5 + s2*t6
+    t8 = c2*t6 - s2*t5
+    t9 = c2*c3*s5*t0 + c2*s3*t3
+    t10 = c2*c3*s4 - c4*s2
+    t11 = t1*t10 - t2*(c2*c3*c4 + s2*s4)
+    t12 = c4*s3*t2 - s3*s4*t1
+    t13 = c3*c4*s5 + c5*s3
+    t14 = c2*t13 + s2*s4*s5
+    t15 = c3*c5 - c4*s3*s5
+    t16 = c4*c5*s6 + c6*s4
+    t17 = c3*t16 - s3*s5*s6
+    t18 = c4*c6 - c5*s4*s6
+    t19 = c4*c5*c6 - s4*s6
+    t20 = c3*t19 - c6*s3*s5
+    t21 = c4*s6 + c5*c6*s4
+    t22 = a7*(-c2*t17 + s2*t18) + df*(c2*t20 + s2*t21)
+    t23 = c3*s5*s6 + s3*t16
+    t24 = a7*t23 - df*(c3*c6*s5 + s3*t19)
+    t25 = c2*c4 + c3*s2*s4
+    t26 = c2*s4*s5 - s2*t13
+    t27 = c2*t17 - s2*t18
+    return np.array([
+        -c1*t4 - s1*t7,
+        c1*t8,
+        -c1*t9 - s1*t5,
+        c1*t11 + s1*t12,
+        -c1*t0*t14 - s1*t0*t15,
+        c1*t22 + s1*t24,
+        0,
+        c1*t7 - s1*t4,
+        s1*t8,
+        c1*t5 - s1*t9,
+        -c1*t12 + s1*t11,
+        c1*t0*t15 - s1*t0*t14,
+        -c1*t24 + s1*t22,
+        0,
+        0,
+        -t7,
+        c3*s2*s5*t0 + s2*s3*t3,
+        -t1*t25 - t2*(c2*s4 - c3*c4*s2),
+        -t0*t26,
+        -a7*(-c2*t18 - s2*t17) + df*(c2*t21 - s2*t20),
+        0,
+        0,
+        -s1,
+        c1*s2,
+        c1*c2*s3 + c3*s1,
+        -c1*t10 + s1*s3*s4,
+        c1*t14 + s1*t15,
+        c1*t27 - s1*t23,
+        0,
+        c1,
+        s1*s2,
+        -c1*c3 + c2*s1*s3,
+        -c1*s3*s4 - s1*t10,
+        -c1*t15 + s1*t14,
+        c1*t23 + s1*t27,
+        1,
+        0,
+        c2,
+        -s2*s3,
+        t25,
+        t26,
+        -c2*t18 - s2*t17,
+    ]).reshape((6, 7))
+
+
+def jacobian_n(q):
+    """Geometric Jacobian 0J7 of link frame 7 (eq. 19.57).
+
+    Reference point: origin of frame 7. Frame: link frame 0; no base or tool.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
+    Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 7), J[r, c]
+    Cost: 296 mul, 129 add, 11 neg, 0 div, 12 sin/cos.
+    """
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    df = 0.107
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    t0 = a7*s6 - c6*df + d5
+    t1 = c4*t0
+    t2 = a7*c6 + df*s6
+    t3 = a4 - c5*t2
+    t4 = -s4*t3
+    t5 = t1 + t4
+    t6 = c4*c6 - c5*s4*s6
+    t7 = c2*df*s5*s6 - c2*s5*t2 + d3*s2*s3 + df*s2*s3*t6 + s2*s3*t5
+    t8 = -c4*t3
+    t9 = s4*t0
+    t10 = t8 - t9
+    t11 = c4*c5*s6 + c6*s4
+    t12 = a4*c2 - c2*df*t11 + c2*t10 + c3*d3*s2 + c3*df*s2*t6 + c3*s2*t5
+    t13 = c3*t7 - s3*t12
+    t14 = a4*s2*s3 - c3*df*s2*s5*s6 + c3*s2*s5*t2 - df*s2*s3*t11 + s2*s3*t10
+    t15 = c2*t13 - s2*t14
+    t16 = c3*t12 + s3*t7
+    t17 = c3*d3 + c3*df*t6 + c3*t5
+    t18 = d3*s3 + df*s3*t6 + s3*t5
+    t19 = c3*t17 + s3*t18
+    t20 = a4*c3 - c3*df*t11 + c3*t10 + df*s3*s5*s6 - s3*s5*t2
+    t21 = c2*t19 - s2*t20
+    t22 = c3*t18 - s3*t17
+    t23 = df*t11
+    t24 = a4 - t23 + t8 - t9
+    t25 = df*s5*s6 - s5*t2
+    t26 = c3*t24 + s3*t25
+    t27 = c3*t25 - s3*t24
+    t28 = t23 - t8 + t9
+    t29 = df*t6 + t1 + t4
+    t30 = c2*c3*t29 + s2*t28
+    t31 = c4*df*s5*s6 - c4*s5*t2
+    t32 = a4 - c4*df*t11 + c4*t10 + df*s4*t6 + s4*t5
+    t33 = c3*t31 - s3*t32
+    t34 = df*s4*s5*s6 - s4*s5*t2
+    t35 = c2*t33 + s2*t34
+    t36 = c3*t32 + s3*t31
+    t37 = s5*s5
+    t38 = -c5*df*t6 - c5*t5 + c5*(-a4*s4 + c4*d5) + df*s4*s6*t37 - s4*t2*t37
+    t39 = -c4*df*s5*t6 - c4*s5*t5 + d5*s5 - df*s4*s5*t11 + s4*s5*t10
+    t40 = c3*t38 - s3*t39
+    t41 = -c4*df*s6*t37 + c4*t2*t37 - c5*df*t11 + c5*t10 + c5*(a4*c4 + d5*s4)
+    t42 = c2*t40 + s2*t41
+    t43 = c3*t39 + s3*t38
+    t44 = -s5*s6*t5 - s5*t2*t6 + s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6)
+    t45 = -a4*c6 + a7*c5 + c5*d5*s6 - t10*t6 - t11*t5
+    t46 = c3*t44 + s3*t45
+    t47 = s5*s6*t10 - s5*t11*t2 + s5*(a4*c4*s6 + a7*s4 + d5*s4*s6)
+    t48 = c2*t46 + s2*t47
+    t49 = c3*t45 - s3*t44
+    t50 = c3*c3
+    t51 = s3*s3
+    t52 = s2*t50 + s2*t51
+    t53 = c2*s2 - c2*t52
+    t54 = t50 + t51
+    t55 = c2*c3*s4 - c4*s2
+    t56 = c3*c4*s5 + c5*s3
+    t57 = c2*t56 + s2*s4*s5
+    t58 = c3*c5 - c4*s3*s5
+    t59 = c3*t11 - s3*s5*s6
+    t60 = c2*t59 - s2*t6
+    t61 = c3*s5*s6 + s3*t11
+    return np.array([
+        c1*t15 - s1*t16,
+        c1*t21 + s1*t22,
+        c1*c2*t27 - s1*t26,
+        -c1*t30 + s1*s3*t29,
+        c1*t35 - s1*t36,
+        c1*t42 - s1*t43,
+        -c1*t48 - s1*t49,
+        c1*t16 + s1*t15,
+        -c1*t22 + s1*t21,
+        c1*t26 + c2*s1*t27,
+        -c1*s3*t29 - s1*t30,
+        c1*t36 + s1*t35,
+        c1*t43 + s1*t42,
+        c1*t49 - s1*t48,
+        -c2*t14 - s2*t13,
+        -c2*t20 - s2*t19,
+        -s2*t27,
+        -c2*t28 + c3*s2*t29,
+        c2*t34 - s2*t33,
+        c2*t41 - s2*t40,
+        -c2*t47 + s2*t46,
+        c1*t53,
+        -s1*t54,
+        c1*s2,
+        c1*c2*s3 + c3*s1,
+        -c1*t55 + s1*s3*s4,
+        c1*t57 + s1*t58,
+        c1*t60 - s1*t61,
+        s1*t53,
+        c1*t54,
+        s1*s2,
+        -c1*c3 + c2*s1*s3,
+        -c1*s3*s4 - s1*t55,
+        -c1*t58 + s1*t57,
+        c1*t61 + s1*t60,
+        c2*c2 + s2*t52,
+        0,
+        c2,
+        -s2*s3,
+        c2*c4 + c3*s2*s4,
+        c2*s4*s5 - s2*t56,
+        -c2*t6 - s2*t59,
+    ]).reshape((6, 7))
+
+
+def jacobian_renaud(q):
+    """Renaud's simple factor 3J_{7,4} (eq. 19.62, 19.65).
+
+    Velocity of the point of link 7 at the origin of frame 4, expressed in link frame 3.
+    Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
+    Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 7), J[r, c]
+    Cost: 44 mul, 11 add, 8 neg, 0 div, 10 sin/cos.
+    """
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    return np.array([
+        d3*s2*s3,
+        c3*d3,
+        0,
+        0,
+        0,
+        c5*(-a4*s4 + c4*d5),
+        -s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6),
+        a4*c2 + c3*d3*s2,
+        -d3*s3,
+        a4,
+        0,
+        a4,
+        d5*s5,
+        -a4*c6 + a7*c5 + c5*d5*s6,
+        -a4*s2*s3,
+        -a4*c3,
+        0,
+        0,
+        0,
+        c5*(a4*c4 + d5*s4),
+        -s5*(a4*c4*s6 + a7*s4 + d5*s4*s6),
+        -c3*s2,
+        s3,
+        0,
+        0,
+        -s4,
+        c4*s5,
+        c4*c5*s6 + c6*s4,
+        s2*s3,
+        c3,
+        0,
+        -1,
+        0,
+        -c5,
+        s5*s6,
+        c2,
+        0,
+        1,
+        0,
+        c4,
+        s4*s5,
+        -c4*c6 + c5*s4*s6,
+    ]).reshape((6, 7))
+
+
+def jacobian_frame3(q):
+    """Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+
+    Reference point: origin of the end-effector frame e. Frame: link frame 3.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
+    Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 7), J[r, c]
+    Cost: 98 mul, 43 add, 11 neg, 0 div, 10 sin/cos.
+    """
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    df = 0.107
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    t0 = a7*s6 - c6*df + d5
+    t1 = a7*c6 + df*s6
+    t2 = a4 - c5*t1
+    t3 = c4*t0 - s4*t2
+    t4 = s5*s5
+    t5 = c4*c6 - c5*s4*s6
+    t6 = -c4*t2
+    t7 = s4*t0
+    t8 = t6 - t7
+    t9 = c4*c5*s6 + c6*s4
+    return np.array([
+        -c2*s5*t1 + d3*s2*s3 + s2*s3*t3,
+        c3*d3 + c3*t3,
+        -s5*t1,
+        -t3,
+        -c4*s5*t1,
+        -c5*t3 + c5*(-a4*s4 + c4*d5) - s4*t1*t4,
+        s5*s6*t3 + s5*t1*t5 - s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6),
+        a4*c2 + c2*t8 + c3*d3*s2 + c3*s2*t3,
+        -d3*s3 - s3*t3,
+        a4 + t6 - t7,
+        0,
+        a4 + c4*t8 + s4*t3,
+        -c4*s5*t3 + d5*s5 + s4*s5*t8,
+        -a4*c6 + a7*c5 + c5*d5*s6 - t3*t9 - t5*t8,
+        -a4*s2*s3 - c3*s2*s5*t1 - s2*s3*t8,
+        -a4*c3 - c3*t8 + s3*s5*t1,
+        0,
+        t8,
+        -s4*s5*t1,
+        c4*t1*t4 + c5*t8 + c5*(a4*c4 + d5*s4),
+        -s5*s6*t8 + s5*t1*t9 - s5*(a4*c4*s6 + a7*s4 + d5*s4*s6),
+        -c3*s2,
+        s3,
+        0,
+        0,
+        -s4,
+        c4*s5,
+        t9,
+        s2*s3,
+        c3,
+        0,
+        -1,
+        0,
+        -c5,
+        s5*s6,
+        c2,
+        0,
+        1,
+        0,
+        c4,
+        s4*s5,
+        -t5,
+    ]).reshape((6, 7))
+
+
+def manipulability(q):
+    """Manipulability measure (eq. 19.82).
+
+    sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
+    Returns a float.
+    Cost: 178 mul, 77 add, 18 neg, 0 div, 10 sin/cos.
+    """
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    t0 = c3*c3
+    t1 = d3*d3
+    t2 = c5*c5
+    t3 = a4*s4
+    t4 = -c4*d5 + t3
+    t5 = s5*s5
+    t6 = -a4*s4*s6 + a7*c4 + c4*d5*s6
+    t7 = s2*s2
+    t8 = s3*s3
+    t9 = -a4*c6 + a7*c5 + c5*d5*s6
+    t10 = a4*c2 + c3*d3*s2
+    t11 = c3*s3*t1 + c5*d5*s5*t4 - d3*s2*s3*t10 + s5*t6*t9
+    t12 = a4*c4
+    t13 = d5*s4 + t12
+    t14 = a4*c4*s6 + a7*s4 + d5*s4*s6
+    t15 = a4*d3*t0 + a4*d3*t7*t8 + t13*t2*t4 - t14*t5*t6
+    t16 = c4*c5*s6 + c6*s4
+    t17 = c3*d3*s3
+    t18 = c3*d3*s3*t7 + c4*c5*s5*t4 + s5*t16*t6 - t17
+    t19 = d3*t0 + d3*t7*t8 - s6*t5*t6 + t2*t4
+    t20 = c4*c6 - c5*s4*s6
+    t21 = c2*d3*s2*s3 - c5*s4*s5*t4 + s5*t20*t6
+    t22 = a4*a4
+    t23 = a4*c3*d3*s3 - a4*s2*s3*t10 + c5*d5*s5*t13 - s5*t14*t9
+    t24 = c3*s2*t10 - c4*d5*t5 + d3*t8 - t16*t9 + t3
+    t25 = c5*d5*s5 - s2*s3*t10 - s5*s6*t9 + t17
+    t26 = a4 + c2*t10 + d5*s4*t5 + t12 - t20*t9
+    t27 = a4*c3*s3*t7 - a4*c3*s3 + c4*c5*s5*t13 - s5*t14*t16
+    t28 = a4*t0 + a4*t7*t8 + s6*t14*t5 + t13*t2
+    t29 = a4*c2*s2*s3 - c5*s4*s5*t13 - s5*t14*t20
+    t30 = s4*s4
+    t31 = c4*c4
+    t32 = c3*s3*t7 - c3*s3 + c4*c5*s5 - s5*s6*t16
+    t33 = c2*c3*s2 - c4*s4*t5 + c4*s4 + t16*t20
+    t34 = c2*s2*s3 - c5*s4*s5 - s5*s6*t20
+    G = np.array([
+        t0*t1 + t1*t7*t8 + t2*t4*t4 + t5*t6*t6,
+        -t11,
+        -t15,
+        -t18,
+        t19,
+        t21,
+        -t11,
+        d5*d5*t5 + t1*t8 + t10*t10 + 2*t22 + t9*t9,
+        t23,
+        -t24,
+        -t25,
+        t26,
+        -t15,
+        t23,
+        t0*t22 + t13*t13*t2 + t14*t14*t5 + t22*t7*t8,
+        t27,
+        -t28,
+        -t29,
+        -t18,
+        -t24,
+        t27,
+        t0*t7 + t16*t16 + t30 + t31*t5 + t8,
+        -t32,
+        -t33,
+        t19,
+        -t25,
+        -t28,
+        -t32,
+        s6*s6*t5 + t0 + t2 + t7*t8 + 1,
+        t34,
+        t21,
+        t26,
+        -t29,
+        -t33,
+        t34,
+        c2*c2 + t20*t20 + t30*t5 + t31 + 1,
+    ]).reshape((6, 6))
+    return sqrt(max(np.linalg.det(G), 0.0))
+
+
+def jacobian_analytical(q):
+    """Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+
+    x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+    (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+    Reference point and frame as jacobian().
+    Returns Ja: numpy array of shape (6, 7).
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    """
+    T = fk(q)
+    Ja = jacobian(q)
+    cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
+    if cb < EULER_EPS:
+        raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
+    sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
+    wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
+    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[4] = ca*wy + sa*wz
+    Ja[5] = (ca*wz - sa*wy)/cb
+    return Ja

@@ -11,6 +11,10 @@
 #define PLANAR3R_SQRT sqrtf
 #define PLANAR3R_ATAN2 atan2f
 #define PLANAR3R_POW powf
+#define PLANAR3R_FABS fabsf
+#ifndef PLANAR3R_EULER_EPS
+#define PLANAR3R_EULER_EPS 1e-4f
+#endif
 #else
 #define PLANAR3R_R(x) x
 #define PLANAR3R_COS cos
@@ -19,7 +23,47 @@
 #define PLANAR3R_SQRT sqrt
 #define PLANAR3R_ATAN2 atan2
 #define PLANAR3R_POW pow
+#define PLANAR3R_FABS fabs
+#ifndef PLANAR3R_EULER_EPS
+#define PLANAR3R_EULER_EPS 1e-9
 #endif
+#endif
+
+/* Determinant of an n x n symmetric positive semi-definite matrix (row-major,
+ * overwritten) by Gaussian elimination with partial pivoting; rounding can
+ * make it slightly negative near singularities, so it is clamped at 0. */
+static planar3r_real planar3r_gram_det(planar3r_real *a, int n)
+{
+    planar3r_real det = 1;
+    int i, j, k;
+    for (k = 0; k < n; ++k) {
+        int pivot = k;
+        for (i = k + 1; i < n; ++i) {
+            if (PLANAR3R_FABS(a[i * n + k]) > PLANAR3R_FABS(a[pivot * n + k])) {
+                pivot = i;
+            }
+        }
+        if (a[pivot * n + k] == 0) {
+            return 0;
+        }
+        if (pivot != k) {
+            for (j = 0; j < n; ++j) {
+                const planar3r_real swap = a[k * n + j];
+                a[k * n + j] = a[pivot * n + j];
+                a[pivot * n + j] = swap;
+            }
+            det = -det;
+        }
+        det *= a[k * n + k];
+        for (i = k + 1; i < n; ++i) {
+            const planar3r_real factor = a[i * n + k] / a[k * n + k];
+            for (j = k + 1; j < n; ++j) {
+                a[i * n + j] -= factor * a[k * n + j];
+            }
+        }
+    }
+    return det > 0 ? det : 0;
+}
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 14 mul, 8 add, 1 neg, 0 div, 6 sin/cos. */
@@ -212,4 +256,228 @@ void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48])
     T[45] = 0;
     T[46] = 0;
     T[47] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 14 mul, 10 add, 3 neg, 0 div, 6 sin/cos. */
+void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18])
+{
+    const planar3r_real l1 = PLANAR3R_R(0.5);
+    const planar3r_real l2 = PLANAR3R_R(0.4);
+    const planar3r_real l3 = PLANAR3R_R(0.2);
+    const planar3r_real c1 = PLANAR3R_COS(q[0]);
+    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
+    const planar3r_real c2 = PLANAR3R_COS(q[1]);
+    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    const planar3r_real c3 = PLANAR3R_COS(q[2]);
+    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    const planar3r_real c12 = c1*c2 - s1*s2;
+    const planar3r_real s12 = c1*s2 + c2*s1;
+    const planar3r_real c123 = c12*c3 - s12*s3;
+    const planar3r_real s123 = c12*s3 + c3*s12;
+    const planar3r_real t0 = l2*s12;
+    const planar3r_real t1 = l3*s123;
+    const planar3r_real t2 = c12*l2;
+    const planar3r_real t3 = c123*l3;
+    J[0] = -l1*s1 - t0 - t1;
+    J[1] = -t0 - t1;
+    J[2] = -t1;
+    J[3] = c1*l1 + t2 + t3;
+    J[4] = t2 + t3;
+    J[5] = t3;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* Geometric Jacobian 0J3 of link frame 3 (eq. 19.57).
+ * Cost: 25 mul, 22 add, 3 neg, 0 div, 6 sin/cos. */
+void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18])
+{
+    const planar3r_real l1 = PLANAR3R_R(0.5);
+    const planar3r_real l2 = PLANAR3R_R(0.4);
+    const planar3r_real l3 = PLANAR3R_R(0.2);
+    const planar3r_real c1 = PLANAR3R_COS(q[0]);
+    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
+    const planar3r_real c2 = PLANAR3R_COS(q[1]);
+    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    const planar3r_real c3 = PLANAR3R_COS(q[2]);
+    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    const planar3r_real c23 = c2*c3 - s2*s3;
+    const planar3r_real s23 = c2*s3 + c3*s2;
+    const planar3r_real t0 = c3*l3 + l2;
+    const planar3r_real t1 = s2*t0;
+    const planar3r_real t2 = l3*s23;
+    const planar3r_real t3 = c2*l3*s3;
+    const planar3r_real t4 = t1 - t2 + t3;
+    const planar3r_real t5 = c1*t4;
+    const planar3r_real t6 = c2*t0;
+    const planar3r_real t7 = c23*l3;
+    const planar3r_real t8 = l3*s2*s3;
+    const planar3r_real t9 = l1 + t6 - t7 - t8;
+    const planar3r_real t10 = -t6 + t7 + t8;
+    const planar3r_real t11 = -l2*s2 + t1 - t2 + t3;
+    const planar3r_real t12 = c2*l2 - t6 + t7 + t8;
+    const planar3r_real t13 = s1*t4;
+    J[0] = -s1*t9 - t5;
+    J[1] = s1*t10 - t5;
+    J[2] = -c1*t11 + s1*t12;
+    J[3] = c1*t9 - t13;
+    J[4] = -c1*t10 - t13;
+    J[5] = -c1*t12 - s1*t11;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* Renaud's simple factor 1J_{3,2} (eq. 19.62, 19.65).
+ * Cost: 2 mul, 0 add, 1 neg, 0 div, 2 sin/cos. */
+void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18])
+{
+    const planar3r_real l1 = PLANAR3R_R(0.5);
+    const planar3r_real l2 = PLANAR3R_R(0.4);
+    const planar3r_real c2 = PLANAR3R_COS(q[1]);
+    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    J[0] = 0;
+    J[1] = 0;
+    J[2] = l2*s2;
+    J[3] = l1;
+    J[4] = 0;
+    J[5] = -c2*l2;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* Geometric Jacobian 1Je in link frame 1 (eq. 19.60).
+ * Cost: 9 mul, 9 add, 2 neg, 0 div, 4 sin/cos. */
+void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18])
+{
+    const planar3r_real l1 = PLANAR3R_R(0.5);
+    const planar3r_real l2 = PLANAR3R_R(0.4);
+    const planar3r_real l3 = PLANAR3R_R(0.2);
+    const planar3r_real c2 = PLANAR3R_COS(q[1]);
+    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    const planar3r_real c3 = PLANAR3R_COS(q[2]);
+    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    const planar3r_real t0 = c3*l3 + l2;
+    const planar3r_real t1 = s2*t0;
+    const planar3r_real t2 = c2*l3*s3;
+    const planar3r_real t3 = t1 + t2;
+    const planar3r_real t4 = c2*t0;
+    const planar3r_real t5 = l3*s2*s3;
+    J[0] = -t3;
+    J[1] = -t3;
+    J[2] = l2*s2 - t1 - t2;
+    J[3] = l1 + t4 - t5;
+    J[4] = t4 - t5;
+    J[5] = -c2*l2 + t4 - t5;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* Manipulability measure (eq. 19.82).
+ * Cost: 18 mul, 21 add, 0 neg, 0 div, 4 sin/cos. */
+planar3r_real planar3r_manipulability(const planar3r_real q[3])
+{
+    const planar3r_real l1 = PLANAR3R_R(0.5);
+    const planar3r_real l2 = PLANAR3R_R(0.4);
+    const planar3r_real l3 = PLANAR3R_R(0.2);
+    const planar3r_real c2 = PLANAR3R_COS(q[1]);
+    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    const planar3r_real c3 = PLANAR3R_COS(q[2]);
+    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    const planar3r_real t0 = c3*l3 + l2;
+    const planar3r_real t1 = s2*t0;
+    const planar3r_real t2 = c2*l3*s3;
+    const planar3r_real t3 = t1 + t2;
+    const planar3r_real t4 = t3*t3;
+    const planar3r_real t5 = c2*t0;
+    const planar3r_real t6 = l3*s2*s3;
+    const planar3r_real t7 = l1 + t5 - t6;
+    const planar3r_real t8 = t5 - t6;
+    const planar3r_real t9 = t4 + t7*t8 + 1;
+    const planar3r_real t10 = -l2*s2 + t1 + t2;
+    const planar3r_real t11 = t10*t3;
+    const planar3r_real t12 = c2*l2 - t5 + t6;
+    const planar3r_real t13 = t11 - t12*t7 + 1;
+    const planar3r_real t14 = t11 - t12*t8 + 1;
+    planar3r_real G[9];
+    G[0] = t4 + t7*t7 + 1;
+    G[1] = t9;
+    G[2] = t13;
+    G[3] = t9;
+    G[4] = t4 + t8*t8 + 1;
+    G[5] = t14;
+    G[6] = t13;
+    G[7] = t14;
+    G[8] = t10*t10 + t12*t12 + 1;
+    return PLANAR3R_SQRT(planar3r_gram_det(G, 3));
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < PLANAR3R_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18])
+{
+    planar3r_real T[16];
+    planar3r_real cb, sa, ca, sb;
+    int k;
+    planar3r_fk(q, T);
+    planar3r_jacobian(q, Ja);
+    cb = PLANAR3R_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < PLANAR3R_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 3; ++k) {
+        const planar3r_real wx = Ja[9 + k];
+        const planar3r_real wy = Ja[12 + k];
+        const planar3r_real wz = Ja[15 + k];
+        Ja[9 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[12 + k] = ca*wy + sa*wz;
+        Ja[15 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

@@ -29,8 +29,8 @@ extern "C" {
 
 /*
  * Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Pose of end-effector frame e (the robot file's tool:)
- * in base frame b = frame 0 (no base: given).
+ * Pose of end-effector frame e (the robot file's tool)
+ * in base frame b (here frame 0: the robot file has no base).
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
@@ -63,6 +63,62 @@ void planar3r_link_transforms(const planar3r_real q[3], planar3r_real T[48]);
  *     3 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..2
  */
 void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48]);
+
+/*
+ * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+ * Evaluated as renaud 0J_{3,e}: the cheapest of the forms kinegen derives.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
+ * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x3 row-major, J[3*r + c]
+ */
+void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18]);
+
+/*
+ * Geometric Jacobian 0J3 of link frame 3 (eq. 19.57).
+ * Reference point: origin of frame 3. Frame: link frame 0; no base or tool.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
+ * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x3 row-major, J[3*r + c]
+ */
+void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18]);
+
+/*
+ * Renaud's simple factor 1J_{3,2} (eq. 19.62, 19.65).
+ * Velocity of the point of link 3 at the origin of frame 2, expressed in link frame 1.
+ * Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
+ * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x3 row-major, J[3*r + c]
+ */
+void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18]);
+
+/*
+ * Geometric Jacobian 1Je in link frame 1 (eq. 19.60).
+ * Reference point: origin of the end-effector frame e. Frame: link frame 1.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
+ * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x3 row-major, J[3*r + c]
+ */
+void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18]);
+
+/*
+ * Manipulability measure (eq. 19.82).
+ * sqrt(det(J^T J (3x3: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
+ */
+planar3r_real planar3r_manipulability(const planar3r_real q[3]);
+
+/*
+ * Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+ * x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+ * (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+ * Reference point and frame as planar3r_jacobian.
+ * q: in, joint positions; Ja: out, 6x3 row-major, Ja[3*r + c].
+ * Returns 0, or 1 at a representation singularity (|cos beta| < PLANAR3R_EULER_EPS,
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ */
+int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18]);
 
 #ifdef __cplusplus
 }

@@ -15,13 +15,18 @@ from math import cos, sin, sqrt, tan, atan2  # noqa: F401
 import numpy as np
 
 NDOF = 3
+EULER_EPS = 1e-9
+
+
+class RepresentationSingularity(ValueError):
+    """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of end-effector frame e (the robot file's tool:)
-    in base frame b = frame 0 (no base: given).
+    Pose of end-effector frame e (the robot file's tool)
+    in base frame b (here frame 0: the robot file has no base).
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -237,3 +242,254 @@ def link_inverses(q):
         0,
         1,
     ]).reshape((3, 4, 4))
+
+
+def jacobian(q):
+    """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+
+    Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+    Evaluated as renaud 0J_{3,e}: the cheapest of the forms kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns J: 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 3), J[r, c]
+    Cost: 14 mul, 10 add, 3 neg, 0 div, 6 sin/cos.
+    """
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c123 = c12*c3 - s12*s3
+    s123 = c12*s3 + c3*s12
+    t0 = l2*s12
+    t1 = l3*s123
+    t2 = c12*l2
+    t3 = c123*l3
+    return np.array([
+        -l1*s1 - t0 - t1,
+        -t0 - t1,
+        -t1,
+        c1*l1 + t2 + t3,
+        t2 + t3,
+        t3,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        1,
+    ]).reshape((6, 3))
+
+
+def jacobian_n(q):
+    """Geometric Jacobian 0J3 of link frame 3 (eq. 19.57).
+
+    Reference point: origin of frame 3. Frame: link frame 0; no base or tool.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns J: 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 3), J[r, c]
+    Cost: 25 mul, 22 add, 3 neg, 0 div, 6 sin/cos.
+    """
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c3*l3 + l2
+    t1 = s2*t0
+    t2 = l3*s23
+    t3 = c2*l3*s3
+    t4 = t1 - t2 + t3
+    t5 = c1*t4
+    t6 = c2*t0
+    t7 = c23*l3
+    t8 = l3*s2*s3
+    t9 = l1 + t6 - t7 - t8
+    t10 = -t6 + t7 + t8
+    t11 = -l2*s2 + t1 - t2 + t3
+    t12 = c2*l2 - t6 + t7 + t8
+    t13 = s1*t4
+    return np.array([
+        -s1*t9 - t5,
+        s1*t10 - t5,
+        -c1*t11 + s1*t12,
+        c1*t9 - t13,
+        -c1*t10 - t13,
+        -c1*t12 - s1*t11,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        1,
+    ]).reshape((6, 3))
+
+
+def jacobian_renaud(q):
+    """Renaud's simple factor 1J_{3,2} (eq. 19.62, 19.65).
+
+    Velocity of the point of link 3 at the origin of frame 2, expressed in link frame 1.
+    Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns J: 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 3), J[r, c]
+    Cost: 2 mul, 0 add, 1 neg, 0 div, 2 sin/cos.
+    """
+    l1 = 0.5
+    l2 = 0.4
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    return np.array([
+        0,
+        0,
+        l2*s2,
+        l1,
+        0,
+        -c2*l2,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        1,
+    ]).reshape((6, 3))
+
+
+def jacobian_frame1(q):
+    """Geometric Jacobian 1Je in link frame 1 (eq. 19.60).
+
+    Reference point: origin of the end-effector frame e. Frame: link frame 1.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns J: 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 3), J[r, c]
+    Cost: 9 mul, 9 add, 2 neg, 0 div, 4 sin/cos.
+    """
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    t0 = c3*l3 + l2
+    t1 = s2*t0
+    t2 = c2*l3*s3
+    t3 = t1 + t2
+    t4 = c2*t0
+    t5 = l3*s2*s3
+    return np.array([
+        -t3,
+        -t3,
+        l2*s2 - t1 - t2,
+        l1 + t4 - t5,
+        t4 - t5,
+        -c2*l2 + t4 - t5,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        1,
+    ]).reshape((6, 3))
+
+
+def manipulability(q):
+    """Manipulability measure (eq. 19.82).
+
+    sqrt(det(J^T J (3x3: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns a float.
+    Cost: 18 mul, 21 add, 0 neg, 0 div, 4 sin/cos.
+    """
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    t0 = c3*l3 + l2
+    t1 = s2*t0
+    t2 = c2*l3*s3
+    t3 = t1 + t2
+    t4 = t3*t3
+    t5 = c2*t0
+    t6 = l3*s2*s3
+    t7 = l1 + t5 - t6
+    t8 = t5 - t6
+    t9 = t4 + t7*t8 + 1
+    t10 = -l2*s2 + t1 + t2
+    t11 = t10*t3
+    t12 = c2*l2 - t5 + t6
+    t13 = t11 - t12*t7 + 1
+    t14 = t11 - t12*t8 + 1
+    G = np.array([
+        t4 + t7*t7 + 1,
+        t9,
+        t13,
+        t9,
+        t4 + t8*t8 + 1,
+        t14,
+        t13,
+        t14,
+        t10*t10 + t12*t12 + 1,
+    ]).reshape((3, 3))
+    return sqrt(max(np.linalg.det(G), 0.0))
+
+
+def jacobian_analytical(q):
+    """Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+
+    x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+    (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+    Reference point and frame as jacobian().
+    Returns Ja: numpy array of shape (6, 3).
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    """
+    T = fk(q)
+    Ja = jacobian(q)
+    cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
+    if cb < EULER_EPS:
+        raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
+    sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
+    wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
+    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[4] = ca*wy + sa*wz
+    Ja[5] = (ca*wz - sa*wy)/cb
+    return Ja

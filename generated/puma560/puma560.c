@@ -11,6 +11,10 @@
 #define PUMA560_SQRT sqrtf
 #define PUMA560_ATAN2 atan2f
 #define PUMA560_POW powf
+#define PUMA560_FABS fabsf
+#ifndef PUMA560_EULER_EPS
+#define PUMA560_EULER_EPS 1e-4f
+#endif
 #else
 #define PUMA560_R(x) x
 #define PUMA560_COS cos
@@ -19,6 +23,10 @@
 #define PUMA560_SQRT sqrt
 #define PUMA560_ATAN2 atan2
 #define PUMA560_POW pow
+#define PUMA560_FABS fabs
+#ifndef PUMA560_EULER_EPS
+#define PUMA560_EULER_EPS 1e-9
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -310,4 +318,268 @@ void puma560_link_inverses(const puma560_real q[6], puma560_real T[96])
     T[93] = 0;
     T[94] = 0;
     T[95] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 39 mul, 16 add, 13 neg, 0 div, 10 sin/cos. */
+void puma560_jacobian(const puma560_real q[6], puma560_real J[36])
+{
+    const puma560_real a2 = PUMA560_R(0.4318);
+    const puma560_real a3 = PUMA560_R(0.0203);
+    const puma560_real d3 = PUMA560_R(0.15005);
+    const puma560_real d4 = PUMA560_R(0.4318);
+    const puma560_real c1 = PUMA560_COS(q[0]);
+    const puma560_real s1 = PUMA560_SIN(q[0]);
+    const puma560_real c2 = PUMA560_COS(q[1]);
+    const puma560_real s2 = PUMA560_SIN(q[1]);
+    const puma560_real c3 = PUMA560_COS(q[2]);
+    const puma560_real s3 = PUMA560_SIN(q[2]);
+    const puma560_real c4 = PUMA560_COS(q[3]);
+    const puma560_real s4 = PUMA560_SIN(q[3]);
+    const puma560_real c5 = PUMA560_COS(q[4]);
+    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real c23 = c2*c3 - s2*s3;
+    const puma560_real s23 = c2*s3 + c3*s2;
+    const puma560_real t0 = a3*c23;
+    const puma560_real t1 = d4*s23;
+    const puma560_real t2 = a2*c2 + t0 - t1;
+    const puma560_real t3 = a3*s23;
+    const puma560_real t4 = c23*d4;
+    const puma560_real t5 = a2*s2 + t3 + t4;
+    const puma560_real t6 = t3 + t4;
+    const puma560_real t7 = c23*c4*s5 + c5*s23;
+    J[0] = -c1*d3 - s1*t2;
+    J[1] = -c1*t5;
+    J[2] = -c1*t6;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = c1*t2 - d3*s1;
+    J[7] = -s1*t5;
+    J[8] = -s1*t6;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = -t2;
+    J[14] = -t0 + t1;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = -s1;
+    J[20] = -s1;
+    J[21] = -c1*s23;
+    J[22] = c1*c23*s4 - c4*s1;
+    J[23] = -c1*t7 - s1*s4*s5;
+    J[24] = 0;
+    J[25] = c1;
+    J[26] = c1;
+    J[27] = -s1*s23;
+    J[28] = c1*c4 + c23*s1*s4;
+    J[29] = c1*s4*s5 - s1*t7;
+    J[30] = 1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = -c23;
+    J[34] = -s23*s4;
+    J[35] = -c23*c5 + c4*s23*s5;
+}
+
+/* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+ * Cost: 48 mul, 20 add, 11 neg, 0 div, 10 sin/cos. */
+void puma560_jacobian_n(const puma560_real q[6], puma560_real J[36])
+{
+    const puma560_real a2 = PUMA560_R(0.4318);
+    const puma560_real a3 = PUMA560_R(0.0203);
+    const puma560_real d3 = PUMA560_R(0.15005);
+    const puma560_real d4 = PUMA560_R(0.4318);
+    const puma560_real c1 = PUMA560_COS(q[0]);
+    const puma560_real s1 = PUMA560_SIN(q[0]);
+    const puma560_real c2 = PUMA560_COS(q[1]);
+    const puma560_real s2 = PUMA560_SIN(q[1]);
+    const puma560_real c3 = PUMA560_COS(q[2]);
+    const puma560_real s3 = PUMA560_SIN(q[2]);
+    const puma560_real c4 = PUMA560_COS(q[3]);
+    const puma560_real s4 = PUMA560_SIN(q[3]);
+    const puma560_real c5 = PUMA560_COS(q[4]);
+    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real c23 = c2*c3 - s2*s3;
+    const puma560_real s23 = c2*s3 + c3*s2;
+    const puma560_real t0 = c23*c23;
+    const puma560_real t1 = s23*s23;
+    const puma560_real t2 = d3*t0 + d3*t1;
+    const puma560_real t3 = a3*c23;
+    const puma560_real t4 = d4*s23;
+    const puma560_real t5 = a2*c2 + t3 - t4;
+    const puma560_real t6 = a2*s3 - d4;
+    const puma560_real t7 = a2*c3 + a3;
+    const puma560_real t8 = c23*t6 - s23*t7;
+    const puma560_real t9 = a3*s23 + c23*d4;
+    const puma560_real t10 = c23*c4*s5 + c5*s23;
+    J[0] = -c1*t2 - s1*t5;
+    J[1] = c1*t8;
+    J[2] = -c1*t9;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = c1*t5 - s1*t2;
+    J[7] = s1*t8;
+    J[8] = -s1*t9;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = -c23*t7 - s23*t6;
+    J[14] = -t3 + t4;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = -s1;
+    J[20] = -s1;
+    J[21] = -c1*s23;
+    J[22] = c1*c23*s4 - c4*s1;
+    J[23] = -c1*t10 - s1*s4*s5;
+    J[24] = 0;
+    J[25] = c1;
+    J[26] = c1;
+    J[27] = -s1*s23;
+    J[28] = c1*c4 + c23*s1*s4;
+    J[29] = c1*s4*s5 - s1*t10;
+    J[30] = t0 + t1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = -c23;
+    J[34] = -s23*s4;
+    J[35] = -c23*c5 + c4*s23*s5;
+}
+
+/* Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+ * Cost: 13 mul, 6 add, 5 neg, 0 div, 8 sin/cos. */
+void puma560_jacobian_renaud(const puma560_real q[6], puma560_real J[36])
+{
+    const puma560_real a2 = PUMA560_R(0.4318);
+    const puma560_real a3 = PUMA560_R(0.0203);
+    const puma560_real d3 = PUMA560_R(0.15005);
+    const puma560_real d4 = PUMA560_R(0.4318);
+    const puma560_real c2 = PUMA560_COS(q[1]);
+    const puma560_real s2 = PUMA560_SIN(q[1]);
+    const puma560_real c3 = PUMA560_COS(q[2]);
+    const puma560_real s3 = PUMA560_SIN(q[2]);
+    const puma560_real c4 = PUMA560_COS(q[3]);
+    const puma560_real s4 = PUMA560_SIN(q[3]);
+    const puma560_real c5 = PUMA560_COS(q[4]);
+    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real c23 = c2*c3 - s2*s3;
+    const puma560_real s23 = c2*s3 + c3*s2;
+    J[0] = -c23*d3;
+    J[1] = a2*s3 - d4;
+    J[2] = -d4;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = d3*s23;
+    J[7] = a2*c3 + a3;
+    J[8] = a3;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = a2*c2 + a3*c23 - d4*s23;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = -s23;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = s4;
+    J[23] = -c4*s5;
+    J[24] = -c23;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 1;
+    J[28] = 0;
+    J[29] = c5;
+    J[30] = 0;
+    J[31] = 1;
+    J[32] = 1;
+    J[33] = 0;
+    J[34] = c4;
+    J[35] = s4*s5;
+}
+
+/* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Identical to puma560_jacobian_renaud for this robot, so it calls it. */
+void puma560_jacobian_frame3(const puma560_real q[6], puma560_real J[36])
+{
+    puma560_jacobian_renaud(q, J);
+}
+
+/* Determinant of the geometric Jacobian (n = 6).
+ * Cost: 12 mul, 5 add, 1 neg, 0 div, 5 sin/cos. */
+puma560_real puma560_jacobian_det(const puma560_real q[6])
+{
+    const puma560_real a2 = PUMA560_R(0.4318);
+    const puma560_real a3 = PUMA560_R(0.0203);
+    const puma560_real d4 = PUMA560_R(0.4318);
+    const puma560_real c2 = PUMA560_COS(q[1]);
+    const puma560_real s2 = PUMA560_SIN(q[1]);
+    const puma560_real c3 = PUMA560_COS(q[2]);
+    const puma560_real s3 = PUMA560_SIN(q[2]);
+    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real c23 = c2*c3 - s2*s3;
+    const puma560_real s23 = c2*s3 + c3*s2;
+    return -a2*s5*(a3*s3 + c3*d4)*(a2*c2 + a3*c23 - d4*s23);
+}
+
+/* Factors of det J; J loses rank where one is 0.
+ * Cost: 9 mul, 5 add, 0 neg, 0 div, 5 sin/cos. */
+void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3])
+{
+    const puma560_real a2 = PUMA560_R(0.4318);
+    const puma560_real a3 = PUMA560_R(0.0203);
+    const puma560_real d4 = PUMA560_R(0.4318);
+    const puma560_real c2 = PUMA560_COS(q[1]);
+    const puma560_real s2 = PUMA560_SIN(q[1]);
+    const puma560_real c3 = PUMA560_COS(q[2]);
+    const puma560_real s3 = PUMA560_SIN(q[2]);
+    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real c23 = c2*c3 - s2*s3;
+    const puma560_real s23 = c2*s3 + c3*s2;
+    f[0] = a2*c2 + a3*c23 - d4*s23;
+    f[1] = a3*s3 + c3*d4;
+    f[2] = s5;
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < PUMA560_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int puma560_jacobian_analytical(const puma560_real q[6], puma560_real Ja[36])
+{
+    puma560_real T[16];
+    puma560_real cb, sa, ca, sb;
+    int k;
+    puma560_fk(q, T);
+    puma560_jacobian(q, Ja);
+    cb = PUMA560_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < PUMA560_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 6; ++k) {
+        const puma560_real wx = Ja[18 + k];
+        const puma560_real wy = Ja[24 + k];
+        const puma560_real wz = Ja[30 + k];
+        Ja[18 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[24 + k] = ca*wy + sa*wz;
+        Ja[30 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

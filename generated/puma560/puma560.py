@@ -18,13 +18,18 @@ from math import cos, sin, sqrt, tan, atan2  # noqa: F401
 import numpy as np
 
 NDOF = 6
+EULER_EPS = 1e-9
+
+
+class RepresentationSingularity(ValueError):
+    """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of end-effector frame e = frame n (no tool: given)
-    in base frame b = frame 0 (no base: given).
+    Pose of end-effector frame e (here frame n: the robot file has no tool)
+    in base frame b (here frame 0: the robot file has no base).
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -336,3 +341,301 @@ def link_inverses(q):
         0,
         1,
     ]).reshape((6, 4, 4))
+
+
+def jacobian(q):
+    """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+
+    Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: base frame b (here frame 0: the robot file has no base).
+    Evaluated as renaud 1J_{6,e}: the cheapest of the forms kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 39 mul, 16 add, 13 neg, 0 div, 10 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = a3*c23
+    t1 = d4*s23
+    t2 = a2*c2 + t0 - t1
+    t3 = a3*s23
+    t4 = c23*d4
+    t5 = a2*s2 + t3 + t4
+    t6 = t3 + t4
+    t7 = c23*c4*s5 + c5*s23
+    return np.array([
+        -c1*d3 - s1*t2,
+        -c1*t5,
+        -c1*t6,
+        0,
+        0,
+        0,
+        c1*t2 - d3*s1,
+        -s1*t5,
+        -s1*t6,
+        0,
+        0,
+        0,
+        0,
+        -t2,
+        -t0 + t1,
+        0,
+        0,
+        0,
+        0,
+        -s1,
+        -s1,
+        -c1*s23,
+        c1*c23*s4 - c4*s1,
+        -c1*t7 - s1*s4*s5,
+        0,
+        c1,
+        c1,
+        -s1*s23,
+        c1*c4 + c23*s1*s4,
+        c1*s4*s5 - s1*t7,
+        1,
+        0,
+        0,
+        -c23,
+        -s23*s4,
+        -c23*c5 + c4*s23*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_n(q):
+    """Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+
+    Reference point: origin of frame 6. Frame: link frame 0; no base or tool.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 48 mul, 20 add, 11 neg, 0 div, 10 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c23*c23
+    t1 = s23*s23
+    t2 = d3*t0 + d3*t1
+    t3 = a3*c23
+    t4 = d4*s23
+    t5 = a2*c2 + t3 - t4
+    t6 = a2*s3 - d4
+    t7 = a2*c3 + a3
+    t8 = c23*t6 - s23*t7
+    t9 = a3*s23 + c23*d4
+    t10 = c23*c4*s5 + c5*s23
+    return np.array([
+        -c1*t2 - s1*t5,
+        c1*t8,
+        -c1*t9,
+        0,
+        0,
+        0,
+        c1*t5 - s1*t2,
+        s1*t8,
+        -s1*t9,
+        0,
+        0,
+        0,
+        0,
+        -c23*t7 - s23*t6,
+        -t3 + t4,
+        0,
+        0,
+        0,
+        0,
+        -s1,
+        -s1,
+        -c1*s23,
+        c1*c23*s4 - c4*s1,
+        -c1*t10 - s1*s4*s5,
+        0,
+        c1,
+        c1,
+        -s1*s23,
+        c1*c4 + c23*s1*s4,
+        c1*s4*s5 - s1*t10,
+        t0 + t1,
+        0,
+        0,
+        -c23,
+        -s23*s4,
+        -c23*c5 + c4*s23*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_renaud(q):
+    """Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+
+    Velocity of the point of link 6 at the origin of frame 4, expressed in link frame 3.
+    Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 13 mul, 6 add, 5 neg, 0 div, 8 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    return np.array([
+        -c23*d3,
+        a2*s3 - d4,
+        -d4,
+        0,
+        0,
+        0,
+        d3*s23,
+        a2*c3 + a3,
+        a3,
+        0,
+        0,
+        0,
+        a2*c2 + a3*c23 - d4*s23,
+        0,
+        0,
+        0,
+        0,
+        0,
+        -s23,
+        0,
+        0,
+        0,
+        s4,
+        -c4*s5,
+        -c23,
+        0,
+        0,
+        1,
+        0,
+        c5,
+        0,
+        1,
+        1,
+        0,
+        c4,
+        s4*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_frame3(q):
+    """Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+
+    Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: link frame 3.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Identical to jacobian_renaud(q) for this robot, so it calls it.
+    """
+    return jacobian_renaud(q)
+
+
+def jacobian_det(q):
+    """Determinant of the geometric Jacobian (n = 6).
+
+    det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit determinant, so it depends on neither frame nor reference point.
+    det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns a float.
+    Cost: 12 mul, 5 add, 1 neg, 0 div, 5 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d4 = 0.4318
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    return -a2*s5*(a3*s3 + c3*d4)*(a2*c2 + a3*c23 - d4*s23)
+
+
+def singularity_factors(q):
+    """Factors of det J; J loses rank where one is 0.
+
+    f[0]: shoulder singularity when a2*c2 + a3*c23 - d4*s23 = 0
+    f[1]: elbow singularity when a3*s3 + c3*d4 = 0
+    f[2]: wrist singularity when s5 = 0
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns f: 3 factor values;
+        sequence of 3 floats
+    Cost: 9 mul, 5 add, 0 neg, 0 div, 5 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d4 = 0.4318
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    s5 = sin(q[4])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    return np.array([
+        a2*c2 + a3*c23 - d4*s23,
+        a3*s3 + c3*d4,
+        s5,
+    ]).reshape((3,))
+
+
+def jacobian_analytical(q):
+    """Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+
+    x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+    (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+    Reference point and frame as jacobian().
+    Returns Ja: numpy array of shape (6, 6).
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    """
+    T = fk(q)
+    Ja = jacobian(q)
+    cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
+    if cb < EULER_EPS:
+        raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
+    sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
+    wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
+    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[4] = ca*wy + sa*wz
+    Ja[5] = (ca*wz - sa*wy)/cb
+    return Ja

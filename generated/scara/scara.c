@@ -11,6 +11,10 @@
 #define SCARA_SQRT sqrtf
 #define SCARA_ATAN2 atan2f
 #define SCARA_POW powf
+#define SCARA_FABS fabsf
+#ifndef SCARA_EULER_EPS
+#define SCARA_EULER_EPS 1e-4f
+#endif
 #else
 #define SCARA_R(x) x
 #define SCARA_COS cos
@@ -19,7 +23,47 @@
 #define SCARA_SQRT sqrt
 #define SCARA_ATAN2 atan2
 #define SCARA_POW pow
+#define SCARA_FABS fabs
+#ifndef SCARA_EULER_EPS
+#define SCARA_EULER_EPS 1e-9
 #endif
+#endif
+
+/* Determinant of an n x n symmetric positive semi-definite matrix (row-major,
+ * overwritten) by Gaussian elimination with partial pivoting; rounding can
+ * make it slightly negative near singularities, so it is clamped at 0. */
+static scara_real scara_gram_det(scara_real *a, int n)
+{
+    scara_real det = 1;
+    int i, j, k;
+    for (k = 0; k < n; ++k) {
+        int pivot = k;
+        for (i = k + 1; i < n; ++i) {
+            if (SCARA_FABS(a[i * n + k]) > SCARA_FABS(a[pivot * n + k])) {
+                pivot = i;
+            }
+        }
+        if (a[pivot * n + k] == 0) {
+            return 0;
+        }
+        if (pivot != k) {
+            for (j = 0; j < n; ++j) {
+                const scara_real swap = a[k * n + j];
+                a[k * n + j] = a[pivot * n + j];
+                a[pivot * n + j] = swap;
+            }
+            det = -det;
+        }
+        det *= a[k * n + k];
+        for (i = k + 1; i < n; ++i) {
+            const scara_real factor = a[i * n + k] / a[k * n + k];
+            for (j = k + 1; j < n; ++j) {
+                a[i * n + j] -= factor * a[k * n + j];
+            }
+        }
+    }
+    return det > 0 ? det : 0;
+}
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 12 mul, 8 add, 1 neg, 0 div, 6 sin/cos. */
@@ -248,4 +292,184 @@ void scara_link_inverses(const scara_real q[4], scara_real T[64])
     T[61] = 0;
     T[62] = 0;
     T[63] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 8 mul, 4 add, 2 neg, 0 div, 4 sin/cos. */
+void scara_jacobian(const scara_real q[4], scara_real J[24])
+{
+    const scara_real l1 = SCARA_R(0.325);
+    const scara_real l2 = SCARA_R(0.225);
+    const scara_real c1 = SCARA_COS(q[0]);
+    const scara_real s1 = SCARA_SIN(q[0]);
+    const scara_real c2 = SCARA_COS(q[1]);
+    const scara_real s2 = SCARA_SIN(q[1]);
+    const scara_real c12 = c1*c2 - s1*s2;
+    const scara_real s12 = c1*s2 + c2*s1;
+    const scara_real t0 = l2*s12;
+    const scara_real t1 = c12*l2;
+    J[0] = -l1*s1 - t0;
+    J[1] = -t0;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = c1*l1 + t1;
+    J[5] = t1;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 1;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = 0;
+    J[20] = 1;
+    J[21] = 1;
+    J[22] = 0;
+    J[23] = 1;
+}
+
+/* Geometric Jacobian 0J4 of link frame 4 (eq. 19.57).
+ * Cost: 13 mul, 5 add, 1 neg, 0 div, 4 sin/cos. */
+void scara_jacobian_n(const scara_real q[4], scara_real J[24])
+{
+    const scara_real l1 = SCARA_R(0.325);
+    const scara_real l2 = SCARA_R(0.225);
+    const scara_real c1 = SCARA_COS(q[0]);
+    const scara_real s1 = SCARA_SIN(q[0]);
+    const scara_real c2 = SCARA_COS(q[1]);
+    const scara_real s2 = SCARA_SIN(q[1]);
+    const scara_real c12 = c1*c2 - s1*s2;
+    const scara_real s12 = c1*s2 + c2*s1;
+    const scara_real t0 = c2*l1 + l2;
+    J[0] = c12*l1*s2 - s12*t0;
+    J[1] = -l2*s12;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = c12*t0 + l1*s12*s2;
+    J[5] = c12*l2;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 1;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = 0;
+    J[20] = 1;
+    J[21] = 1;
+    J[22] = 0;
+    J[23] = 1;
+}
+
+/* Renaud's simple factor 2J_{4,3} (eq. 19.62, 19.65).
+ * Cost: 2 mul, 1 add, 0 neg, 0 div, 2 sin/cos. */
+void scara_jacobian_renaud(const scara_real q[4], scara_real J[24])
+{
+    const scara_real l1 = SCARA_R(0.325);
+    const scara_real l2 = SCARA_R(0.225);
+    const scara_real c2 = SCARA_COS(q[1]);
+    const scara_real s2 = SCARA_SIN(q[1]);
+    J[0] = l1*s2;
+    J[1] = 0;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = c2*l1 + l2;
+    J[5] = l2;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 1;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = 0;
+    J[20] = 1;
+    J[21] = 1;
+    J[22] = 0;
+    J[23] = 1;
+}
+
+/* Geometric Jacobian 2Je in link frame 2 (eq. 19.60).
+ * Identical to scara_jacobian_renaud for this robot, so it calls it. */
+void scara_jacobian_frame2(const scara_real q[4], scara_real J[24])
+{
+    scara_jacobian_renaud(q, J);
+}
+
+/* Manipulability measure (eq. 19.82).
+ * Cost: 7 mul, 5 add, 0 neg, 0 div, 2 sin/cos. */
+scara_real scara_manipulability(const scara_real q[4])
+{
+    const scara_real l1 = SCARA_R(0.325);
+    const scara_real l2 = SCARA_R(0.225);
+    const scara_real c2 = SCARA_COS(q[1]);
+    const scara_real s2 = SCARA_SIN(q[1]);
+    const scara_real t0 = c2*l1 + l2;
+    const scara_real t1 = l2*t0 + 1;
+    scara_real G[16];
+    G[0] = l1*l1*s2*s2 + t0*t0 + 1;
+    G[1] = t1;
+    G[2] = 0;
+    G[3] = 1;
+    G[4] = t1;
+    G[5] = l2*l2 + 1;
+    G[6] = 0;
+    G[7] = 1;
+    G[8] = 0;
+    G[9] = 0;
+    G[10] = 1;
+    G[11] = 0;
+    G[12] = 1;
+    G[13] = 1;
+    G[14] = 0;
+    G[15] = 1;
+    return SCARA_SQRT(scara_gram_det(G, 4));
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < SCARA_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24])
+{
+    scara_real T[16];
+    scara_real cb, sa, ca, sb;
+    int k;
+    scara_fk(q, T);
+    scara_jacobian(q, Ja);
+    cb = SCARA_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < SCARA_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 4; ++k) {
+        const scara_real wx = Ja[12 + k];
+        const scara_real wy = Ja[16 + k];
+        const scara_real wz = Ja[20 + k];
+        Ja[12 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[16 + k] = ca*wy + sa*wz;
+        Ja[20 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

@@ -30,8 +30,8 @@ extern "C" {
 
 /*
  * Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Pose of end-effector frame e (the robot file's tool:)
- * in base frame b = frame 0 (no base: given).
+ * Pose of end-effector frame e (the robot file's tool)
+ * in base frame b (here frame 0: the robot file has no base).
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
@@ -64,6 +64,62 @@ void scara_link_transforms(const scara_real q[4], scara_real T[64]);
  *     4 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..3
  */
 void scara_link_inverses(const scara_real q[4], scara_real T[64]);
+
+/*
+ * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+ * Evaluated as renaud 0J_{4,e}: the cheapest of the forms kinegen derives.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
+ * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x4 row-major, J[4*r + c]
+ */
+void scara_jacobian(const scara_real q[4], scara_real J[24]);
+
+/*
+ * Geometric Jacobian 0J4 of link frame 4 (eq. 19.57).
+ * Reference point: origin of frame 4. Frame: link frame 0; no base or tool.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
+ * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x4 row-major, J[4*r + c]
+ */
+void scara_jacobian_n(const scara_real q[4], scara_real J[24]);
+
+/*
+ * Renaud's simple factor 2J_{4,3} (eq. 19.62, 19.65).
+ * Velocity of the point of link 4 at the origin of frame 3, expressed in link frame 2.
+ * Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
+ * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x4 row-major, J[4*r + c]
+ */
+void scara_jacobian_renaud(const scara_real q[4], scara_real J[24]);
+
+/*
+ * Geometric Jacobian 2Je in link frame 2 (eq. 19.60).
+ * Reference point: origin of the end-effector frame e. Frame: link frame 2.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
+ * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x4 row-major, J[4*r + c]
+ */
+void scara_jacobian_frame2(const scara_real q[4], scara_real J[24]);
+
+/*
+ * Manipulability measure (eq. 19.82).
+ * sqrt(det(J^T J (4x4: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
+ */
+scara_real scara_manipulability(const scara_real q[4]);
+
+/*
+ * Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+ * x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+ * (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+ * Reference point and frame as scara_jacobian.
+ * q: in, joint positions; Ja: out, 6x4 row-major, Ja[4*r + c].
+ * Returns 0, or 1 at a representation singularity (|cos beta| < SCARA_EULER_EPS,
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ */
+int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24]);
 
 #ifdef __cplusplus
 }

@@ -16,13 +16,18 @@ from math import cos, sin, sqrt, tan, atan2  # noqa: F401
 import numpy as np
 
 NDOF = 4
+EULER_EPS = 1e-9
+
+
+class RepresentationSingularity(ValueError):
+    """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of end-effector frame e (the robot file's tool:)
-    in base frame b = frame 0 (no base: given).
+    Pose of end-effector frame e (the robot file's tool)
+    in base frame b (here frame 0: the robot file has no base).
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -274,3 +279,208 @@ def link_inverses(q):
         0,
         1,
     ]).reshape((4, 4, 4))
+
+
+def jacobian(q):
+    """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+
+    Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+    Evaluated as renaud 0J_{4,e}: the cheapest of the forms kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
+    Returns J: 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 4), J[r, c]
+    Cost: 8 mul, 4 add, 2 neg, 0 div, 4 sin/cos.
+    """
+    l1 = 0.325
+    l2 = 0.225
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    t0 = l2*s12
+    t1 = c12*l2
+    return np.array([
+        -l1*s1 - t0,
+        -t0,
+        0,
+        0,
+        c1*l1 + t1,
+        t1,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        0,
+        1,
+    ]).reshape((6, 4))
+
+
+def jacobian_n(q):
+    """Geometric Jacobian 0J4 of link frame 4 (eq. 19.57).
+
+    Reference point: origin of frame 4. Frame: link frame 0; no base or tool.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
+    Returns J: 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 4), J[r, c]
+    Cost: 13 mul, 5 add, 1 neg, 0 div, 4 sin/cos.
+    """
+    l1 = 0.325
+    l2 = 0.225
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    t0 = c2*l1 + l2
+    return np.array([
+        c12*l1*s2 - s12*t0,
+        -l2*s12,
+        0,
+        0,
+        c12*t0 + l1*s12*s2,
+        c12*l2,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        0,
+        1,
+    ]).reshape((6, 4))
+
+
+def jacobian_renaud(q):
+    """Renaud's simple factor 2J_{4,3} (eq. 19.62, 19.65).
+
+    Velocity of the point of link 4 at the origin of frame 3, expressed in link frame 2.
+    Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
+    Returns J: 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 4), J[r, c]
+    Cost: 2 mul, 1 add, 0 neg, 0 div, 2 sin/cos.
+    """
+    l1 = 0.325
+    l2 = 0.225
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    return np.array([
+        l1*s2,
+        0,
+        0,
+        0,
+        c2*l1 + l2,
+        l2,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        0,
+        1,
+    ]).reshape((6, 4))
+
+
+def jacobian_frame2(q):
+    """Geometric Jacobian 2Je in link frame 2 (eq. 19.60).
+
+    Reference point: origin of the end-effector frame e. Frame: link frame 2.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
+    Returns J: 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 4), J[r, c]
+    Identical to jacobian_renaud(q) for this robot, so it calls it.
+    """
+    return jacobian_renaud(q)
+
+
+def manipulability(q):
+    """Manipulability measure (eq. 19.82).
+
+    sqrt(det(J^T J (4x4: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
+    Returns a float.
+    Cost: 7 mul, 5 add, 0 neg, 0 div, 2 sin/cos.
+    """
+    l1 = 0.325
+    l2 = 0.225
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    t0 = c2*l1 + l2
+    t1 = l2*t0 + 1
+    G = np.array([
+        l1*l1*s2*s2 + t0*t0 + 1,
+        t1,
+        0,
+        1,
+        t1,
+        l2*l2 + 1,
+        0,
+        1,
+        0,
+        0,
+        1,
+        0,
+        1,
+        1,
+        0,
+        1,
+    ]).reshape((4, 4))
+    return sqrt(max(np.linalg.det(G), 0.0))
+
+
+def jacobian_analytical(q):
+    """Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+
+    x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+    (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+    Reference point and frame as jacobian().
+    Returns Ja: numpy array of shape (6, 4).
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    """
+    T = fk(q)
+    Ja = jacobian(q)
+    cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
+    if cb < EULER_EPS:
+        raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
+    sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
+    wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
+    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[4] = ca*wy + sa*wz
+    Ja[5] = (ca*wz - sa*wy)/cb
+    return Ja

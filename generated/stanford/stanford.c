@@ -11,6 +11,10 @@
 #define STANFORD_SQRT sqrtf
 #define STANFORD_ATAN2 atan2f
 #define STANFORD_POW powf
+#define STANFORD_FABS fabsf
+#ifndef STANFORD_EULER_EPS
+#define STANFORD_EULER_EPS 1e-4f
+#endif
 #else
 #define STANFORD_R(x) x
 #define STANFORD_COS cos
@@ -19,6 +23,10 @@
 #define STANFORD_SQRT sqrt
 #define STANFORD_ATAN2 atan2
 #define STANFORD_POW pow
+#define STANFORD_FABS fabs
+#ifndef STANFORD_EULER_EPS
+#define STANFORD_EULER_EPS 1e-9
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -333,4 +341,276 @@ void stanford_link_inverses(const stanford_real q[6], stanford_real T[96])
     T[93] = 0;
     T[94] = 0;
     T[95] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 65 mul, 20 add, 5 neg, 0 div, 8 sin/cos. */
+void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
+{
+    const stanford_real d2 = STANFORD_R(0.154);
+    const stanford_real d6 = STANFORD_R(0.263);
+    const stanford_real c1 = STANFORD_COS(q[0]);
+    const stanford_real s1 = STANFORD_SIN(q[0]);
+    const stanford_real c2 = STANFORD_COS(q[1]);
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real c4 = STANFORD_COS(q[3]);
+    const stanford_real s4 = STANFORD_SIN(q[3]);
+    const stanford_real c5 = STANFORD_COS(q[4]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    const stanford_real t0 = c2*c4*s5 + c5*s2;
+    const stanford_real t1 = c1*s4*s5 + s1*t0;
+    const stanford_real t2 = d6*t1;
+    const stanford_real t3 = q[2]*s1*s2;
+    const stanford_real t4 = c2*c5 - c4*s2*s5;
+    const stanford_real t5 = c2*q[2] + d6*t4;
+    const stanford_real t6 = c1*s2;
+    const stanford_real t7 = c1*c4 - c2*s1*s4;
+    const stanford_real t8 = c1*t0 - s1*s4*s5;
+    const stanford_real t9 = d6*t8;
+    const stanford_real t10 = c1*q[2]*s2;
+    const stanford_real t11 = s1*s2;
+    const stanford_real t12 = c1*c2*s4 + c4*s1;
+    J[0] = -c1*d2 - t2 - t3;
+    J[1] = c1*t5;
+    J[2] = t6;
+    J[3] = -c2*d6*t1 + d6*s1*s2*t4;
+    J[4] = -d6*s2*s4*t1 + d6*t4*t7;
+    J[5] = 0;
+    J[6] = -d2*s1 + t10 + t9;
+    J[7] = s1*t5;
+    J[8] = t11;
+    J[9] = -c1*d6*s2*t4 + c2*d6*t8;
+    J[10] = d6*s2*s4*t8 + d6*t12*t4;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = -c1*(t10 + t9) - s1*(t2 + t3);
+    J[14] = c2;
+    J[15] = c1*d6*s2*t1 - d6*s1*s2*t8;
+    J[16] = -d6*t1*t12 - d6*t7*t8;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = -s1;
+    J[20] = 0;
+    J[21] = t6;
+    J[22] = -t12;
+    J[23] = t8;
+    J[24] = 0;
+    J[25] = c1;
+    J[26] = 0;
+    J[27] = t11;
+    J[28] = t7;
+    J[29] = t1;
+    J[30] = 1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = c2;
+    J[34] = s2*s4;
+    J[35] = t4;
+}
+
+/* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+ * Cost: 36 mul, 10 add, 4 neg, 0 div, 8 sin/cos. */
+void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36])
+{
+    const stanford_real d2 = STANFORD_R(0.154);
+    const stanford_real c1 = STANFORD_COS(q[0]);
+    const stanford_real s1 = STANFORD_SIN(q[0]);
+    const stanford_real c2 = STANFORD_COS(q[1]);
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real c4 = STANFORD_COS(q[3]);
+    const stanford_real s4 = STANFORD_SIN(q[3]);
+    const stanford_real c5 = STANFORD_COS(q[4]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    const stanford_real t0 = c2*c2;
+    const stanford_real t1 = s2*s2;
+    const stanford_real t2 = d2*t0 + d2*t1;
+    const stanford_real t3 = c1*s2;
+    const stanford_real t4 = s1*s2;
+    const stanford_real t5 = c2*c4*s5 + c5*s2;
+    J[0] = -c1*t2 - q[2]*s1*s2;
+    J[1] = c1*c2*q[2];
+    J[2] = t3;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = c1*q[2]*s2 - s1*t2;
+    J[7] = c2*q[2]*s1;
+    J[8] = t4;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = -q[2]*s2;
+    J[14] = c2;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = -s1;
+    J[20] = 0;
+    J[21] = t3;
+    J[22] = -c1*c2*s4 - c4*s1;
+    J[23] = c1*t5 - s1*s4*s5;
+    J[24] = 0;
+    J[25] = c1;
+    J[26] = 0;
+    J[27] = t4;
+    J[28] = c1*c4 - c2*s1*s4;
+    J[29] = c1*s4*s5 + s1*t5;
+    J[30] = t0 + t1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = c2;
+    J[34] = s2*s4;
+    J[35] = c2*c5 - c4*s2*s5;
+}
+
+/* Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+ * Cost: 5 mul, 0 add, 4 neg, 0 div, 6 sin/cos. */
+void stanford_jacobian_renaud(const stanford_real q[6], stanford_real J[36])
+{
+    const stanford_real d2 = STANFORD_R(0.154);
+    const stanford_real c2 = STANFORD_COS(q[1]);
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real c4 = STANFORD_COS(q[3]);
+    const stanford_real s4 = STANFORD_SIN(q[3]);
+    const stanford_real c5 = STANFORD_COS(q[4]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    J[0] = -c2*d2;
+    J[1] = q[2];
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = q[2]*s2;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = -d2*s2;
+    J[13] = 0;
+    J[14] = 1;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = -s2;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = -s4;
+    J[23] = c4*s5;
+    J[24] = 0;
+    J[25] = 1;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = c4;
+    J[29] = s4*s5;
+    J[30] = c2;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 1;
+    J[34] = 0;
+    J[35] = c5;
+}
+
+/* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Cost: 31 mul, 6 add, 7 neg, 0 div, 6 sin/cos. */
+void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36])
+{
+    const stanford_real d2 = STANFORD_R(0.154);
+    const stanford_real d6 = STANFORD_R(0.263);
+    const stanford_real c2 = STANFORD_COS(q[1]);
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real c4 = STANFORD_COS(q[3]);
+    const stanford_real s4 = STANFORD_SIN(q[3]);
+    const stanford_real c5 = STANFORD_COS(q[4]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    const stanford_real t0 = c4*d6*s5;
+    J[0] = -c2*d2 - c2*d6*s4*s5;
+    J[1] = c5*d6 + q[2];
+    J[2] = 0;
+    J[3] = -d6*s4*s5;
+    J[4] = c4*c5*d6;
+    J[5] = 0;
+    J[6] = c2*c4*d6*s5 + c5*d6*s2 + q[2]*s2;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = t0;
+    J[10] = c5*d6*s4;
+    J[11] = 0;
+    J[12] = -d2*s2 - d6*s2*s4*s5;
+    J[13] = -t0;
+    J[14] = 1;
+    J[15] = 0;
+    J[16] = -c4*c4*d6*s5 - d6*s4*s4*s5;
+    J[17] = 0;
+    J[18] = -s2;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = -s4;
+    J[23] = c4*s5;
+    J[24] = 0;
+    J[25] = 1;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = c4;
+    J[29] = s4*s5;
+    J[30] = c2;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 1;
+    J[34] = 0;
+    J[35] = c5;
+}
+
+/* Determinant of the geometric Jacobian (n = 6).
+ * Cost: 3 mul, 0 add, 0 neg, 0 div, 2 sin/cos. */
+stanford_real stanford_jacobian_det(const stanford_real q[6])
+{
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    return q[2]*q[2]*s2*s5;
+}
+
+/* Factors of det J; J loses rank where one is 0.
+ * Cost: 0 mul, 0 add, 0 neg, 0 div, 2 sin/cos. */
+void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3])
+{
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    f[0] = s2;
+    f[1] = q[2];
+    f[2] = s5;
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < STANFORD_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int stanford_jacobian_analytical(const stanford_real q[6], stanford_real Ja[36])
+{
+    stanford_real T[16];
+    stanford_real cb, sa, ca, sb;
+    int k;
+    stanford_fk(q, T);
+    stanford_jacobian(q, Ja);
+    cb = STANFORD_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < STANFORD_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 6; ++k) {
+        const stanford_real wx = Ja[18 + k];
+        const stanford_real wy = Ja[24 + k];
+        const stanford_real wz = Ja[30 + k];
+        Ja[18 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[24 + k] = ca*wy + sa*wz;
+        Ja[30 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

@@ -32,8 +32,8 @@ extern "C" {
 
 /*
  * Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Pose of end-effector frame e (the robot file's tool:)
- * in base frame b = frame 0 (no base: given).
+ * Pose of end-effector frame e (the robot file's tool)
+ * in base frame b (here frame 0: the robot file has no base).
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
@@ -66,6 +66,74 @@ void stanford_link_transforms(const stanford_real q[6], stanford_real T[96]);
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
 void stanford_link_inverses(const stanford_real q[6], stanford_real T[96]);
+
+/*
+ * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+ * Evaluated as direct eq. 19.57: the cheapest of the forms kinegen derives.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x6 row-major, J[6*r + c]
+ */
+void stanford_jacobian(const stanford_real q[6], stanford_real J[36]);
+
+/*
+ * Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+ * Reference point: origin of frame 6. Frame: link frame 0; no base or tool.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x6 row-major, J[6*r + c]
+ */
+void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36]);
+
+/*
+ * Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+ * Velocity of the point of link 6 at the origin of frame 4, expressed in link frame 3.
+ * Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x6 row-major, J[6*r + c]
+ */
+void stanford_jacobian_renaud(const stanford_real q[6], stanford_real J[36]);
+
+/*
+ * Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Reference point: origin of the end-effector frame e. Frame: link frame 3.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+ *     6x6 row-major, J[6*r + c]
+ */
+void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36]);
+
+/*
+ * Determinant of the geometric Jacobian (n = 6).
+ * det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit determinant, so it depends on neither frame nor reference point.
+ * det J = 1 * f[0] * f[1]^2 * f[2], with f from singularity_factors.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ */
+stanford_real stanford_jacobian_det(const stanford_real q[6]);
+
+/*
+ * Factors of det J; J loses rank where one is 0.
+ * f[0]: shoulder singularity when s2 = 0
+ * f[1]: elbow singularity when q3 = 0 (multiplicity 2)
+ * f[2]: wrist singularity when s5 = 0
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * f: out, 3 factor values;
+ *     f[i], i = 0..2
+ */
+void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3]);
+
+/*
+ * Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+ * x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+ * (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+ * Reference point and frame as stanford_jacobian.
+ * q: in, joint positions; Ja: out, 6x6 row-major, Ja[6*r + c].
+ * Returns 0, or 1 at a representation singularity (|cos beta| < STANFORD_EULER_EPS,
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ */
+int stanford_jacobian_analytical(const stanford_real q[6], stanford_real Ja[36]);
 
 #ifdef __cplusplus
 }

@@ -18,13 +18,18 @@ from math import cos, sin, sqrt, tan, atan2  # noqa: F401
 import numpy as np
 
 NDOF = 6
+EULER_EPS = 1e-9
+
+
+class RepresentationSingularity(ValueError):
+    """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
-    Pose of end-effector frame e (the robot file's tool:)
-    in base frame b = frame 0 (no base: given).
+    Pose of end-effector frame e (the robot file's tool)
+    in base frame b (here frame 0: the robot file has no base).
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -361,3 +366,311 @@ def link_inverses(q):
         0,
         1,
     ]).reshape((6, 4, 4))
+
+
+def jacobian(q):
+    """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+
+    Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
+    Evaluated as direct eq. 19.57: the cheapest of the forms kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 65 mul, 20 add, 5 neg, 0 div, 8 sin/cos.
+    """
+    d2 = 0.154
+    d6 = 0.263
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    t0 = c2*c4*s5 + c5*s2
+    t1 = c1*s4*s5 + s1*t0
+    t2 = d6*t1
+    t3 = q[2]*s1*s2
+    t4 = c2*c5 - c4*s2*s5
+    t5 = c2*q[2] + d6*t4
+    t6 = c1*s2
+    t7 = c1*c4 - c2*s1*s4
+    t8 = c1*t0 - s1*s4*s5
+    t9 = d6*t8
+    t10 = c1*q[2]*s2
+    t11 = s1*s2
+    t12 = c1*c2*s4 + c4*s1
+    return np.array([
+        -c1*d2 - t2 - t3,
+        c1*t5,
+        t6,
+        -c2*d6*t1 + d6*s1*s2*t4,
+        -d6*s2*s4*t1 + d6*t4*t7,
+        0,
+        -d2*s1 + t10 + t9,
+        s1*t5,
+        t11,
+        -c1*d6*s2*t4 + c2*d6*t8,
+        d6*s2*s4*t8 + d6*t12*t4,
+        0,
+        0,
+        -c1*(t10 + t9) - s1*(t2 + t3),
+        c2,
+        c1*d6*s2*t1 - d6*s1*s2*t8,
+        -d6*t1*t12 - d6*t7*t8,
+        0,
+        0,
+        -s1,
+        0,
+        t6,
+        -t12,
+        t8,
+        0,
+        c1,
+        0,
+        t11,
+        t7,
+        t1,
+        1,
+        0,
+        0,
+        c2,
+        s2*s4,
+        t4,
+    ]).reshape((6, 6))
+
+
+def jacobian_n(q):
+    """Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+
+    Reference point: origin of frame 6. Frame: link frame 0; no base or tool.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 36 mul, 10 add, 4 neg, 0 div, 8 sin/cos.
+    """
+    d2 = 0.154
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    t0 = c2*c2
+    t1 = s2*s2
+    t2 = d2*t0 + d2*t1
+    t3 = c1*s2
+    t4 = s1*s2
+    t5 = c2*c4*s5 + c5*s2
+    return np.array([
+        -c1*t2 - q[2]*s1*s2,
+        c1*c2*q[2],
+        t3,
+        0,
+        0,
+        0,
+        c1*q[2]*s2 - s1*t2,
+        c2*q[2]*s1,
+        t4,
+        0,
+        0,
+        0,
+        0,
+        -q[2]*s2,
+        c2,
+        0,
+        0,
+        0,
+        0,
+        -s1,
+        0,
+        t3,
+        -c1*c2*s4 - c4*s1,
+        c1*t5 - s1*s4*s5,
+        0,
+        c1,
+        0,
+        t4,
+        c1*c4 - c2*s1*s4,
+        c1*s4*s5 + s1*t5,
+        t0 + t1,
+        0,
+        0,
+        c2,
+        s2*s4,
+        c2*c5 - c4*s2*s5,
+    ]).reshape((6, 6))
+
+
+def jacobian_renaud(q):
+    """Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+
+    Velocity of the point of link 6 at the origin of frame 4, expressed in link frame 3.
+    Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6).
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 5 mul, 0 add, 4 neg, 0 div, 6 sin/cos.
+    """
+    d2 = 0.154
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    return np.array([
+        -c2*d2,
+        q[2],
+        0,
+        0,
+        0,
+        0,
+        q[2]*s2,
+        0,
+        0,
+        0,
+        0,
+        0,
+        -d2*s2,
+        0,
+        1,
+        0,
+        0,
+        0,
+        -s2,
+        0,
+        0,
+        0,
+        -s4,
+        c4*s5,
+        0,
+        1,
+        0,
+        0,
+        c4,
+        s4*s5,
+        c2,
+        0,
+        0,
+        1,
+        0,
+        c5,
+    ]).reshape((6, 6))
+
+
+def jacobian_frame3(q):
+    """Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+
+    Reference point: origin of the end-effector frame e. Frame: link frame 3.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
+        numpy array of shape (6, 6), J[r, c]
+    Cost: 31 mul, 6 add, 7 neg, 0 div, 6 sin/cos.
+    """
+    d2 = 0.154
+    d6 = 0.263
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    t0 = c4*d6*s5
+    return np.array([
+        -c2*d2 - c2*d6*s4*s5,
+        c5*d6 + q[2],
+        0,
+        -d6*s4*s5,
+        c4*c5*d6,
+        0,
+        c2*c4*d6*s5 + c5*d6*s2 + q[2]*s2,
+        0,
+        0,
+        t0,
+        c5*d6*s4,
+        0,
+        -d2*s2 - d6*s2*s4*s5,
+        -t0,
+        1,
+        0,
+        -c4*c4*d6*s5 - d6*s4*s4*s5,
+        0,
+        -s2,
+        0,
+        0,
+        0,
+        -s4,
+        c4*s5,
+        0,
+        1,
+        0,
+        0,
+        c4,
+        s4*s5,
+        c2,
+        0,
+        0,
+        1,
+        0,
+        c5,
+    ]).reshape((6, 6))
+
+
+def jacobian_det(q):
+    """Determinant of the geometric Jacobian (n = 6).
+
+    det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit determinant, so it depends on neither frame nor reference point.
+    det J = 1 * f[0] * f[1]^2 * f[2], with f from singularity_factors.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns a float.
+    Cost: 3 mul, 0 add, 0 neg, 0 div, 2 sin/cos.
+    """
+    s2 = sin(q[1])
+    s5 = sin(q[4])
+    return q[2]*q[2]*s2*s5
+
+
+def singularity_factors(q):
+    """Factors of det J; J loses rank where one is 0.
+
+    f[0]: shoulder singularity when s2 = 0
+    f[1]: elbow singularity when q3 = 0 (multiplicity 2)
+    f[2]: wrist singularity when s5 = 0
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns f: 3 factor values;
+        sequence of 3 floats
+    Cost: 0 mul, 0 add, 0 neg, 0 div, 2 sin/cos.
+    """
+    s2 = sin(q[1])
+    s5 = sin(q[4])
+    return np.array([
+        s2,
+        q[2],
+        s5,
+    ]).reshape((3,))
+
+
+def jacobian_analytical(q):
+    """Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69).
+
+    x = [p; alpha; beta; gamma] with bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in
+    (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
+    Reference point and frame as jacobian().
+    Returns Ja: numpy array of shape (6, 6).
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    """
+    T = fk(q)
+    Ja = jacobian(q)
+    cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
+    if cb < EULER_EPS:
+        raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
+    sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
+    wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
+    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[4] = ca*wy + sa*wz
+    Ja[5] = (ca*wz - sa*wy)/cb
+    return Ja

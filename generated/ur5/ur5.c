@@ -11,6 +11,10 @@
 #define UR5_SQRT sqrtf
 #define UR5_ATAN2 atan2f
 #define UR5_POW powf
+#define UR5_FABS fabsf
+#ifndef UR5_EULER_EPS
+#define UR5_EULER_EPS 1e-4f
+#endif
 #else
 #define UR5_R(x) x
 #define UR5_COS cos
@@ -19,6 +23,10 @@
 #define UR5_SQRT sqrt
 #define UR5_ATAN2 atan2
 #define UR5_POW pow
+#define UR5_FABS fabs
+#ifndef UR5_EULER_EPS
+#define UR5_EULER_EPS 1e-9
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -314,4 +322,353 @@ void ur5_link_inverses(const ur5_real q[6], ur5_real T[96])
     T[93] = 0;
     T[94] = 0;
     T[95] = 1;
+}
+
+/* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
+ * Cost: 48 mul, 23 add, 10 neg, 0 div, 10 sin/cos. */
+void ur5_jacobian(const ur5_real q[6], ur5_real J[36])
+{
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d4 = UR5_R(0.10915);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real d6 = UR5_R(0.0823);
+    const ur5_real c1 = UR5_COS(q[0]);
+    const ur5_real s1 = UR5_SIN(q[0]);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real c5 = UR5_COS(q[4]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real c234 = c23*c4 - s23*s4;
+    const ur5_real s234 = c23*s4 + c4*s23;
+    const ur5_real t0 = c5*d6 + d4;
+    const ur5_real t1 = a3*c23;
+    const ur5_real t2 = d5*s234;
+    const ur5_real t3 = c234*d6*s5;
+    const ur5_real t4 = a2*c2 + t1 + t2 - t3;
+    const ur5_real t5 = a3*s23;
+    const ur5_real t6 = c234*d5;
+    const ur5_real t7 = d6*s234*s5;
+    const ur5_real t8 = a2*s2 + t5 - t6 - t7;
+    const ur5_real t9 = -t5 + t6 + t7;
+    const ur5_real t10 = t6 + t7;
+    J[0] = c1*t0 - s1*t4;
+    J[1] = -c1*t8;
+    J[2] = c1*t9;
+    J[3] = c1*t10;
+    J[4] = -d6*(c1*c234*c5 + s1*s5);
+    J[5] = 0;
+    J[6] = c1*t4 + s1*t0;
+    J[7] = -s1*t8;
+    J[8] = s1*t9;
+    J[9] = s1*t10;
+    J[10] = d6*(c1*s5 - c234*c5*s1);
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = t4;
+    J[14] = t1 + t2 - t3;
+    J[15] = t2 - t3;
+    J[16] = -c5*d6*s234;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = s1;
+    J[20] = s1;
+    J[21] = s1;
+    J[22] = c1*s234;
+    J[23] = -c1*c234*s5 + c5*s1;
+    J[24] = 0;
+    J[25] = -c1;
+    J[26] = -c1;
+    J[27] = -c1;
+    J[28] = s1*s234;
+    J[29] = -c1*c5 - c234*s1*s5;
+    J[30] = 1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 0;
+    J[34] = -c234;
+    J[35] = -s234*s5;
+}
+
+/* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
+ * Cost: 107 mul, 48 add, 10 neg, 0 div, 10 sin/cos. */
+void ur5_jacobian_n(const ur5_real q[6], ur5_real J[36])
+{
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d4 = UR5_R(0.10915);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real d6 = UR5_R(0.0823);
+    const ur5_real c1 = UR5_COS(q[0]);
+    const ur5_real s1 = UR5_SIN(q[0]);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real c5 = UR5_COS(q[4]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real t0 = c23*c5*d6 + c23*d4;
+    const ur5_real t1 = c5*d6*s23 + d4*s23;
+    const ur5_real t2 = c23*t0 + s23*t1;
+    const ur5_real t3 = d5*s4;
+    const ur5_real t4 = c4*d6*s5;
+    const ur5_real t5 = -t3 + t4;
+    const ur5_real t6 = -c23*t5;
+    const ur5_real t7 = c4*d5;
+    const ur5_real t8 = d6*s4*s5;
+    const ur5_real t9 = t7 + t8;
+    const ur5_real t10 = s23*t9;
+    const ur5_real t11 = a2*c2 + a3*c23 + t10 + t6;
+    const ur5_real t12 = a2*s3 + t7 + t8;
+    const ur5_real t13 = a2*c3 + a3 + t3 - t4;
+    const ur5_real t14 = c23*t12 - s23*t13;
+    const ur5_real t15 = c23*t9;
+    const ur5_real t16 = a3 + t3 - t4;
+    const ur5_real t17 = -s23*t16 + t15;
+    const ur5_real t18 = s23*t5 + t15;
+    const ur5_real t19 = c23*c4*c5*d6 - c5*d6*s23*s4;
+    const ur5_real t20 = -c4*t5 - s4*t9;
+    const ur5_real t21 = c4*c5*d5 + c5*d6*s4*s5 - c5*t9;
+    const ur5_real t22 = c4*c5*d6*s5 - c5*d5*s4 - c5*t5;
+    const ur5_real t23 = c23*t21 + s23*t22;
+    const ur5_real t24 = c4*s5*t9 - d5*s5 - s4*s5*t5;
+    const ur5_real t25 = c23*s4 + c4*s23;
+    const ur5_real t26 = c23*c4*s5 - s23*s4*s5;
+    J[0] = c1*t2 - s1*t11;
+    J[1] = c1*t14;
+    J[2] = c1*t17;
+    J[3] = c1*t18;
+    J[4] = -c1*t19 + s1*t20;
+    J[5] = -c1*t23 + s1*t24;
+    J[6] = c1*t11 + s1*t2;
+    J[7] = s1*t14;
+    J[8] = s1*t17;
+    J[9] = s1*t18;
+    J[10] = -c1*t20 - s1*t19;
+    J[11] = -c1*t24 - s1*t23;
+    J[12] = -c23*t1 + s23*t0;
+    J[13] = c23*t13 + s23*t12;
+    J[14] = c23*t16 + t10;
+    J[15] = t10 + t6;
+    J[16] = -c23*c5*d6*s4 - c4*c5*d6*s23;
+    J[17] = c23*t22 - s23*t21;
+    J[18] = 0;
+    J[19] = s1;
+    J[20] = s1;
+    J[21] = s1;
+    J[22] = c1*t25;
+    J[23] = -c1*t26 + c5*s1;
+    J[24] = 0;
+    J[25] = -c1;
+    J[26] = -c1;
+    J[27] = -c1;
+    J[28] = s1*t25;
+    J[29] = -c1*c5 - s1*t26;
+    J[30] = c23*c23 + s23*s23;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 0;
+    J[34] = -c23*c4 + s23*s4;
+    J[35] = -c23*s4*s5 - c4*s23*s5;
+}
+
+/* Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
+ * Cost: 17 mul, 4 add, 8 neg, 0 div, 8 sin/cos. */
+void ur5_jacobian_renaud(const ur5_real q[6], ur5_real J[36])
+{
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d4 = UR5_R(0.10915);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real c5 = UR5_COS(q[4]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    J[0] = c23*d4;
+    J[1] = a2*s3;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = -c4*c5*d5;
+    J[6] = -d4*s23;
+    J[7] = a2*c3 + a3;
+    J[8] = a3;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = -c5*d5*s4;
+    J[12] = -a2*c2 - a3*c23;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = -d5*s5;
+    J[18] = s23;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = s4;
+    J[23] = -c4*s5;
+    J[24] = c23;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = -c4;
+    J[29] = -s4*s5;
+    J[30] = 0;
+    J[31] = 1;
+    J[32] = 1;
+    J[33] = 1;
+    J[34] = 0;
+    J[35] = c5;
+}
+
+/* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
+ * Cost: 47 mul, 23 add, 8 neg, 0 div, 8 sin/cos. */
+void ur5_jacobian_frame3(const ur5_real q[6], ur5_real J[36])
+{
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d4 = UR5_R(0.10915);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real d6 = UR5_R(0.0823);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real c5 = UR5_COS(q[4]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real t0 = c4*d5;
+    const ur5_real t1 = d6*s4*s5;
+    const ur5_real t2 = t0 + t1;
+    const ur5_real t3 = d5*s4;
+    const ur5_real t4 = c4*d6*s5;
+    const ur5_real t5 = -t3 + t4;
+    J[0] = c23*c5*d6 + c23*d4;
+    J[1] = a2*s3 + t0 + t1;
+    J[2] = t2;
+    J[3] = t2;
+    J[4] = -c4*c5*d6;
+    J[5] = -c4*c5*d5 - c5*d6*s4*s5 + c5*t2;
+    J[6] = -c5*d6*s23 - d4*s23;
+    J[7] = a2*c3 + a3 + t3 - t4;
+    J[8] = a3 + t3 - t4;
+    J[9] = -t5;
+    J[10] = -c5*d6*s4;
+    J[11] = c4*c5*d6*s5 - c5*d5*s4 - c5*t5;
+    J[12] = -a2*c2 - a3*c23 + c23*t5 - s23*t2;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = -c4*t5 - s4*t2;
+    J[17] = c4*s5*t2 - d5*s5 - s4*s5*t5;
+    J[18] = s23;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = s4;
+    J[23] = -c4*s5;
+    J[24] = c23;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = -c4;
+    J[29] = -s4*s5;
+    J[30] = 0;
+    J[31] = 1;
+    J[32] = 1;
+    J[33] = 1;
+    J[34] = 0;
+    J[35] = c5;
+}
+
+/* Determinant of the geometric Jacobian (n = 6).
+ * Cost: 13 mul, 5 add, 0 neg, 0 div, 7 sin/cos. */
+ur5_real ur5_jacobian_det(const ur5_real q[6])
+{
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real s234 = c23*s4 + c4*s23;
+    return a2*a3*s3*s5*(a2*c2 + a3*c23 + d5*s234);
+}
+
+/* Factors of det J; J loses rank where one is 0.
+ * Cost: 9 mul, 5 add, 0 neg, 0 div, 7 sin/cos. */
+void ur5_singularity_factors(const ur5_real q[6], ur5_real f[3])
+{
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real s234 = c23*s4 + c4*s23;
+    f[0] = a2*c2 + a3*c23 + d5*s234;
+    f[1] = s3;
+    f[2] = s5;
+}
+
+/* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
+ * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
+ * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
+ * Returns 0, or 1 at a representation singularity (|cos beta| < UR5_EULER_EPS),
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+int ur5_jacobian_analytical(const ur5_real q[6], ur5_real Ja[36])
+{
+    ur5_real T[16];
+    ur5_real cb, sa, ca, sb;
+    int k;
+    ur5_fk(q, T);
+    ur5_jacobian(q, Ja);
+    cb = UR5_SQRT(T[0]*T[0] + T[1]*T[1]);
+    if (cb < UR5_EULER_EPS) {
+        return 1;
+    }
+    sb = T[2];
+    sa = -T[6]/cb;
+    ca = T[10]/cb;
+    for (k = 0; k < 6; ++k) {
+        const ur5_real wx = Ja[18 + k];
+        const ur5_real wy = Ja[24 + k];
+        const ur5_real wz = Ja[30 + k];
+        Ja[18 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[24 + k] = ca*wy + sa*wz;
+        Ja[30 + k] = (ca*wz - sa*wy)/cb;
+    }
+    return 0;
 }

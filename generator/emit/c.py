@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import re
+
 from .backend import Backend
 from .env import render
 from .printers import CPrinter, float_text
+
+_JOINT = re.compile(r"q\d+\Z")
 
 
 class CBackend(Backend):
@@ -25,6 +29,8 @@ class CBackend(Backend):
 
     def layout(self, argument) -> str:
         name, shape = argument.name, argument.shape
+        if not shape:
+            return "the return value"
         if len(shape) == 1:
             return f"{name}[i], i = 0..{shape[0] - 1}"
         if len(shape) == 2:
@@ -38,20 +44,34 @@ class CBackend(Backend):
         if self.context.params_mode == "struct":
             args.append(f"const {self.prefix}_params *params")
         out = opt.routine.output
-        args.append(f"{self.real} {out.name}[{out.size}]")
-        return f"void {self.prefix}_{opt.routine.name}({', '.join(args)})"
+        if opt.routine.returns == "array":
+            args.append(f"{self.real} {out.name}[{out.size}]")
+            return f"void {self.prefix}_{opt.routine.name}({', '.join(args)})"
+        return f"{self.real} {self.prefix}_{opt.routine.name}({', '.join(args)})"
 
     def function(self, opt) -> dict:
         out = super().function(opt)
         if opt.delegate:
             out["body"] = [f"{self.prefix}_{opt.delegate}"
                            f"({', '.join(self.call_arguments(opt, True))});"]
-        elif self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
-            out["body"].insert(0, "(void)params;")
+        else:
+            if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
+                out["body"].insert(0, "(void)params;")
+            values = [a.value for a in opt.trig + opt.temporaries] + list(opt.outputs)
+            if not any(_JOINT.match(s.name) for v in values for s in v.free_symbols):
+                out["body"].insert(0, "(void)q;  /* constant for this robot */")
+        routine = opt.routine
+        if routine.returns == "scalar":
+            out["outputs"] = [f"return {self.text(opt.outputs[0])};"]
+        elif routine.returns == "sqrt_det":
+            g = routine.output
+            out["outputs"] = [f"{self.real} {g.name}[{g.size}];"] + out["outputs"] + [
+                f"return {self.upper}_SQRT({self.prefix}_gram_det({g.name}, {g.shape[0]}));"]
         return dict(out, signature=self.signature(opt))
 
     def files(self, optimized) -> dict[str, str]:
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real,
+                       needs_gram_det=any(o.routine.returns == "sqrt_det" for o in optimized),
                        functions=[self.function(opt) for opt in optimized],
                        parameter_literals=[self.printer.literal.format(float_text(p.number))
                                            for p in self.context.parameters])

@@ -16,6 +16,8 @@ class PythonBackend(Backend):
         return PyPrinter()
 
     def layout(self, argument) -> str:
+        if not argument.shape:
+            return "float"
         if len(argument.shape) == 1:
             return f"sequence of {argument.shape[0]} floats"
         index = ", ".join("krc"[-len(argument.shape):])
@@ -26,7 +28,11 @@ class PythonBackend(Backend):
         params = ["params=DEFAULT_PARAMS"] if self.context.params_mode == "struct" else []
         args = [a.name for a in opt.routine.inputs] + params
         call = f"{opt.delegate}({', '.join(self.call_arguments(opt, False))})" if opt.delegate else None
-        return dict(out, args=", ".join(args), call=call, shape=opt.routine.output.shape)
+        returns = opt.routine.returns
+        if returns == "scalar" and not opt.delegate:
+            out["outputs"] = [f"return {self.text(opt.outputs[0])}"]
+        return dict(out, args=", ".join(args), call=call, shape=opt.routine.output.shape,
+                    returns=returns)
 
     def files(self, optimized) -> dict[str, str]:
         text = render("python/robot.py.j2", ctx=self.context,

@@ -1,0 +1,246 @@
+"""Geometric Jacobians in any frame, Renaud's decomposition (eq. 19.57-19.65).
+
+The simple factor iJ_{n,h} is built column by column from eq. 19.59: in
+the frame of joint k's axis, a revolute column's linear part is
+z x p = (-p_y, p_x, 0), with p the position of frame h's origin; it is
+then rotated into frame i. Every factor comes from short chain products,
+so entries stay as nested and short as the FK's. The full Jacobian is the
+three-factor product of eq. 19.65, with the tool's offset as in eq. 19.61.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+
+from .kinematics import chain_product, rotate_vectors
+from .model import KinematicModel, axis_frame, frame_ops
+from .trig import hoist_signs, shortest
+
+ZERO = sympy.Integer(0)
+
+
+def default_split(ndof: int) -> tuple[int, int]:
+    """The chapter's choice i = int(n/2), h = int(n/2) + 1, kept inside 0..n."""
+    i = ndof // 2
+    return i, min(i + 1, ndof)
+
+
+class Frames:
+    """Memoised iTk between link frames of one model."""
+
+    def __init__(self, kmodel: KinematicModel):
+        self.model = kmodel
+        self.cache: dict[tuple[int, int], sympy.ImmutableMatrix] = {}
+
+    def __call__(self, i: int, k: int) -> sympy.ImmutableMatrix:
+        if (i, k) not in self.cache:
+            if i > k:
+                # iRk is the transpose of kRi; the position needs the inverse chain.
+                forward = self(k, i)
+                position = chain_product(frame_ops(self.model, i, k), self.model.trig)[:3, 3]
+                rotation = forward[:3, :3].T
+                self.cache[(i, k)] = sympy.ImmutableMatrix(
+                    rotation.row_join(position).col_join(sympy.Matrix([[0, 0, 0, 1]])))
+            else:
+                self.cache[(i, k)] = chain_product(frame_ops(self.model, i, k), self.model.trig)
+        return self.cache[(i, k)]
+
+    def point(self, a: int, h: int) -> sympy.Matrix:
+        """Origin of frame h in frame a; h = n + 1 stands for the end-effector frame e."""
+        if h > self.model.ndof:
+            return self.tool(a)[:3, 3]
+        return self(a, h)[:3, 3]
+
+    def tool(self, h: int) -> sympy.ImmutableMatrix:
+        """hTe: frame h to the end-effector frame, tool included."""
+        ops = frame_ops(self.model, h, self.model.ndof) + list(self.model.tool)
+        return chain_product(ops, self.model.trig)
+
+    def base(self, i: int) -> sympy.ImmutableMatrix:
+        """bTi: the base frame to link frame i."""
+        ops = list(self.model.base) + frame_ops(self.model, 0, i)
+        return chain_product(ops, self.model.trig)
+
+
+def renaud_factor(frames: Frames, i: int, h: int) -> sympy.ImmutableMatrix:
+    """iJ_{n,h} (eq. 19.62): velocity of the point of link n at frame h's origin, in frame i."""
+    kmodel = frames.model
+    columns = []
+    for joint in kmodel.spec.joints:
+        a = axis_frame(kmodel, joint.index)
+        rot = frames(i, a)[:3, :3]
+        if joint.revolute:
+            p = frames.point(a, h)
+            linear = [-p[1] * rot[r, 0] + p[0] * rot[r, 1] for r in range(3)]
+            angular = [rot[r, 2] for r in range(3)]
+        else:
+            linear = [rot[r, 2] for r in range(3)]
+            angular = [ZERO] * 3
+        columns.append(hoist_signs([shortest(e, kmodel.trig) for e in linear + angular]))
+    return sympy.ImmutableMatrix(columns).T
+
+
+def shift(jac: sympy.Matrix, offset) -> sympy.ImmutableMatrix:
+    """[I -S(p); O I] J (eq. 19.61/19.63): move the reference point by p."""
+    rows = [list(jac.row(r)) for r in range(6)]
+    px, py, pz = offset
+    out = []
+    for c in range(jac.shape[1]):
+        wx, wy, wz = rows[3][c], rows[4][c], rows[5][c]
+        # v + w x p
+        out.append([rows[0][c] + wy * pz - wz * py, rows[1][c] + wz * px - wx * pz,
+                    rows[2][c] + wx * py - wy * px, wx, wy, wz])
+    return sympy.ImmutableMatrix(out).T
+
+
+def rotate(ops, trig, jac: sympy.Matrix) -> sympy.ImmutableMatrix:
+    """blockdiag(R, R) J (eq. 19.60), R the rotation of the chain `ops`."""
+    vectors = []
+    for c in range(jac.shape[1]):
+        vectors += [list(jac[:3, c]), list(jac[3:, c])]
+    rotated = hoist_signs([e for v in rotate_vectors(ops, trig, vectors) for e in v])
+    columns = [rotated[6 * c: 6 * c + 6] for c in range(jac.shape[1])]
+    return sympy.ImmutableMatrix(columns).T
+
+
+def _rotated_offset(rotation, position) -> list:
+    return list(rotation * sympy.Matrix(position))
+
+
+@dataclass(frozen=True)
+class Jacobians:
+    i: int
+    h: int
+    renaud: sympy.ImmutableMatrix       # iJ_{n,h}
+    at_e: sympy.ImmutableMatrix         # iJ_e: end-effector origin, frame i
+    base: dict                          # form -> bJ_e (end-effector origin, base frame), by
+                                        # eq. 19.65 with several splits and by eq. 19.57
+    link_n: sympy.ImmutableMatrix       # 0J_n: origin of frame n, frame 0 (eq. 19.57)
+    in_frames: dict                     # k -> kJ_e, end-effector origin, link frame k
+
+
+def derive(kmodel: KinematicModel, split: tuple[int, int] | None = None,
+           frames_wanted=()) -> Jacobians:
+    n = kmodel.ndof
+    i, h = split or default_split(n)
+    frames = Frames(kmodel)
+    renaud = renaud_factor(frames, i, h)
+    # End-effector point: i p_he = iRh hp_e (eq. 19.64); h = n + 1 is e itself.
+    at_e = renaud if h > n else shift(renaud, _rotated_offset(frames(i, h)[:3, :3],
+                                                               frames.tool(h)[:3, 3]))
+    at_n = shift(at_e, _rotated_offset(frames(i, n)[:3, :3], -frames.tool(n)[:3, 3]))
+    trig = kmodel.trig
+    in_frames = {k: rotate(frame_ops(kmodel, k, i), trig, at_e) for k in frames_wanted}
+    base_ops = list(kmodel.base)
+    forms = {f"renaud {i}J_{{{n},{h}}}": rotate(base_ops + frame_ops(kmodel, 0, i), trig, at_e)}
+    # Renaud's product with the reference point at e itself (no shift factor) and a
+    # frame near the base (a short front rotation) is often cheaper to evaluate.
+    for k in sorted({0, min(1, n)}):
+        label = f"renaud {k}J_{{{n},e}}"
+        if label not in forms:
+            forms[label] = rotate(base_ops + frame_ops(kmodel, 0, k), trig,
+                                  renaud_factor(frames, k, n + 1))
+    forms["direct eq. 19.57"] = direct_base_jacobian(kmodel, frames)
+    return Jacobians(i=i, h=h, renaud=renaud, at_e=at_e, base=forms,
+                     link_n=rotate(frame_ops(kmodel, 0, i), trig, at_n), in_frames=in_frames)
+
+
+def direct_base_jacobian(kmodel: KinematicModel, frames: Frames) -> sympy.ImmutableMatrix:
+    """bJ_e from eq. 19.57 with every vector in the base frame (no decomposition)."""
+    pe = [frames.base(0) * frames(0, kmodel.ndof) * frames.tool(kmodel.ndof)][0][:3, 3]
+    columns = []
+    for joint in kmodel.spec.joints:
+        t = frames.base(axis_frame(kmodel, joint.index))
+        z, p = t[:3, 2], t[:3, 3]
+        if joint.revolute:
+            d = pe - p
+            linear = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]]
+            columns.append(linear + list(z))
+        else:
+            columns.append(list(z) + [ZERO] * 3)
+    return sympy.ImmutableMatrix(columns).T
+
+
+@dataclass(frozen=True)
+class Factor:
+    expr: sympy.Expr
+    multiplicity: int
+    kind: str              # shoulder | elbow | wrist | mixed
+    joints: tuple[int, ...]
+
+    @property
+    def condition(self) -> str:
+        return f"{sympy.sstr(self.expr)} = 0"
+
+
+@dataclass(frozen=True)
+class Determinant:
+    """det J = det iJ_{n,h} = constant * prod(factor ** multiplicity) (eq. 19.65, 19.70)."""
+    constant: sympy.Expr
+    factors: tuple[Factor, ...]
+
+    @property
+    def expr(self) -> sympy.Expr:
+        return self.constant * sympy.Mul(*[f.expr ** f.multiplicity for f in self.factors])
+
+
+def _joints_of(expr: sympy.Expr, kmodel: KinematicModel) -> tuple[int, ...]:
+    atoms = {a: pair for a, pair in kmodel.trig.pairs.items()}
+    by_symbol = {s: a for a, pair in atoms.items() for s in pair}
+    joints = set()
+    for symbol in expr.free_symbols:
+        if symbol in by_symbol:
+            joints |= set(by_symbol[symbol])
+        elif symbol in kmodel.q:
+            joints.add(kmodel.q.index(symbol) + 1)
+    return tuple(sorted(joints))
+
+
+def _kind(joints: tuple[int, ...], i: int) -> str:
+    """Section 19.5.3's names: the wrist's joints come after frame i, the elbow is joint i."""
+    if all(j > i for j in joints):
+        return "wrist"
+    if joints == (i,):
+        return "elbow"
+    if all(1 < j for j in joints) and any(j < i for j in joints):
+        return "shoulder"
+    return "mixed"
+
+
+def determinant(kmodel: KinematicModel, jac: Jacobians) -> Determinant:
+    """Factored det of the simple factor (both front factors of eq. 19.65 have det 1)."""
+    from .trig import contract_sums, pythagorean
+    det = sympy.expand(jac.renaud.det(method="berkowitz"))
+    det = contract_sums(pythagorean(det, kmodel.trig.trig_pairs()), kmodel.trig)
+    constant, factors = sympy.factor_list(det)
+    out, const = [], sympy.Integer(constant)
+    order = {"shoulder": 0, "elbow": 1, "wrist": 2, "mixed": 3}
+    for factor, multiplicity in factors:
+        joints = _joints_of(factor, kmodel)
+        if not joints:
+            const *= factor ** multiplicity
+            continue
+        factor = shortest(factor, kmodel.trig)
+        if factor.could_extract_minus_sign():
+            factor, const = -factor, const * (-1) ** multiplicity
+        out.append(Factor(factor, int(multiplicity), _kind(joints, jac.i), joints))
+    out.sort(key=lambda f: (order[f.kind], f.joints, sympy.default_sort_key(f.expr)))
+    return Determinant(constant=const, factors=tuple(out))
+
+
+def gram(jac: Jacobians, kmodel: KinematicModel) -> sympy.ImmutableMatrix:
+    """The matrix whose determinant is the squared manipulability (eq. 19.82).
+
+    n > 6: J J^T = A iJ iJ^T A^T with det A = 1, so iJ_{n,h} iJ_{n,h}^T will do.
+    n < 6: J J^T is singular everywhere (rank n < 6); the measure is then
+    sqrt(det(J^T J)), and J^T J = iJ_e^T iJ_e (rotations drop out) at the
+    end-effector point.
+    """
+    if kmodel.ndof > 6:
+        m = jac.renaud
+        return sympy.ImmutableMatrix(6, 6, lambda r, c: sum(m[r, k] * m[c, k] for k in range(m.shape[1])))
+    m = jac.at_e
+    n = m.shape[1]
+    return sympy.ImmutableMatrix(n, n, lambda r, c: sum(m[k, r] * m[k, c] for k in range(6)))
