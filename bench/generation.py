@@ -25,8 +25,7 @@ from generator import pipeline, spec  # noqa: E402
 
 
 def stage_table(repeat: int) -> None:
-    print(f"{'robot':16} {'n':>2} {'load':>8} {'model':>8} {'derive':>8} {'optimize':>9} "
-          f"{'emit':>8} {'total':>8}   (ms, median of {repeat})")
+    rows_out = []
     for path in sorted((ROOT / "robots").glob("*.yaml")):
         rows = []
         for _ in range(repeat):
@@ -36,9 +35,13 @@ def stage_table(repeat: int) -> None:
             result = pipeline.run(robot)
             rows.append(dict(load=load, **result.timings))
         med = {k: statistics.median(r[k] for r in rows) * 1000 for k in rows[0]}
-        total = sum(med.values())
-        print(f"{path.stem:16} {robot.ndof:>2} {med['load']:8.1f} {med['model']:8.1f} "
-              f"{med['derive']:8.1f} {med['optimize']:9.1f} {med['emit']:8.1f} {total:8.1f}")
+        rows_out.append((path.stem, robot.ndof, med))
+    stages = list(rows_out[0][2])
+    print(f"{'robot':16} {'n':>2} " + " ".join(f"{s:>9}" for s in stages) +
+          f" {'total':>9}   (ms, median of {repeat})")
+    for name, ndof, med in rows_out:
+        print(f"{name:16} {ndof:>2} " + " ".join(f"{med[s]:9.1f}" for s in stages) +
+              f" {sum(med.values()):9.1f}")
 
 
 def process_time() -> None:

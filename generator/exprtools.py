@@ -72,3 +72,12 @@ def collect(exprs, predicate: Callable[[sympy.Basic], bool]) -> list:
     for e in exprs:
         walk(e)
     return found
+
+
+def size(expr: sympy.Basic) -> int:
+    """Operations in `expr` as a tree (n-ary sums and products count n - 1): a fast
+    stand-in for sympy.count_ops when comparing two forms of one entry."""
+    if not expr.args:
+        return 0
+    own = len(expr.args) - 1 if (expr.is_Add or expr.is_Mul) else 1
+    return own + sum(size(a) for a in expr.args)

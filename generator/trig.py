@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .exprtools import collect, rebuild, rewrite
+from .exprtools import collect, rebuild, rewrite, size
 
 HALF_PI = sympy.pi / 2
 
@@ -133,7 +133,7 @@ def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
             continue
         for square, other in ((s ** 2, 1 - c ** 2), (c ** 2, 1 - s ** 2)):
             candidate = sympy.expand(sympy.expand(best).subs(square, other))
-            if sympy.count_ops(candidate) < sympy.count_ops(best):
+            if size(candidate) < size(best):
                 best = candidate
     return best
 
@@ -216,6 +216,6 @@ def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     reduced = contract_sums(pythagorean(expanded, trig.trig_pairs()), trig)
     best = expr
     for candidate in (reduced, sympy.factor_terms(reduced)):
-        if sympy.count_ops(candidate) < sympy.count_ops(best):
+        if size(candidate) < size(best):
             best = candidate
     return best

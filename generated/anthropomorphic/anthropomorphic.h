@@ -70,7 +70,7 @@ void anthropomorphic_link_inverses(const anthropomorphic_real q[6], anthropomorp
 /*
  * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
  * Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: base frame b (here frame 0: the robot file has no base).
- * Evaluated as renaud 1J_{6,e}: the cheapest of the forms kinegen derives.
+ * Evaluated as renaud 0J_{6,e}: the cheapest of the forms kinegen derives.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]

@@ -347,7 +347,7 @@ def jacobian(q):
     """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
 
     Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: base frame b (here frame 0: the robot file has no base).
-    Evaluated as renaud 1J_{6,e}: the cheapest of the forms kinegen derives.
+    Evaluated as renaud 0J_{6,e}: the cheapest of the forms kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]

@@ -344,7 +344,7 @@ void stanford_link_inverses(const stanford_real q[6], stanford_real T[96])
 }
 
 /* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
- * Cost: 65 mul, 20 add, 5 neg, 0 div, 8 sin/cos. */
+ * Cost: 66 mul, 17 add, 6 neg, 0 div, 8 sin/cos. */
 void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
@@ -357,55 +357,51 @@ void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
     const stanford_real s4 = STANFORD_SIN(q[3]);
     const stanford_real c5 = STANFORD_COS(q[4]);
     const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real t0 = c2*c4*s5 + c5*s2;
-    const stanford_real t1 = c1*s4*s5 + s1*t0;
-    const stanford_real t2 = d6*t1;
-    const stanford_real t3 = q[2]*s1*s2;
-    const stanford_real t4 = c2*c5 - c4*s2*s5;
-    const stanford_real t5 = c2*q[2] + d6*t4;
-    const stanford_real t6 = c1*s2;
+    const stanford_real t0 = d2 + d6*s4*s5;
+    const stanford_real t1 = c5*d6 + q[2];
+    const stanford_real t2 = c2*c4*d6*s5 + s2*t1;
+    const stanford_real t3 = c1*s2;
+    const stanford_real t4 = c1*c2*s4 + c4*s1;
+    const stanford_real t5 = c2*c4*c5 - s2*s5;
+    const stanford_real t6 = s1*s2;
     const stanford_real t7 = c1*c4 - c2*s1*s4;
-    const stanford_real t8 = c1*t0 - s1*s4*s5;
-    const stanford_real t9 = d6*t8;
-    const stanford_real t10 = c1*q[2]*s2;
-    const stanford_real t11 = s1*s2;
-    const stanford_real t12 = c1*c2*s4 + c4*s1;
-    J[0] = -c1*d2 - t2 - t3;
-    J[1] = c1*t5;
-    J[2] = t6;
-    J[3] = -c2*d6*t1 + d6*s1*s2*t4;
-    J[4] = -d6*s2*s4*t1 + d6*t4*t7;
+    const stanford_real t8 = c2*c4*s5 + c5*s2;
+    J[0] = -c1*t0 - s1*t2;
+    J[1] = c1*c2*t1 - c1*c4*d6*s2*s5;
+    J[2] = t3;
+    J[3] = -d6*s5*t4;
+    J[4] = d6*(c1*t5 - c5*s1*s4);
     J[5] = 0;
-    J[6] = -d2*s1 + t10 + t9;
-    J[7] = s1*t5;
-    J[8] = t11;
-    J[9] = -c1*d6*s2*t4 + c2*d6*t8;
-    J[10] = d6*s2*s4*t8 + d6*t12*t4;
+    J[6] = c1*t2 - s1*t0;
+    J[7] = c2*s1*t1 - c4*d6*s1*s2*s5;
+    J[8] = t6;
+    J[9] = d6*s5*t7;
+    J[10] = d6*(c1*c5*s4 + s1*t5);
     J[11] = 0;
     J[12] = 0;
-    J[13] = -c1*(t10 + t9) - s1*(t2 + t3);
+    J[13] = -t2;
     J[14] = c2;
-    J[15] = c1*d6*s2*t1 - d6*s1*s2*t8;
-    J[16] = -d6*t1*t12 - d6*t7*t8;
+    J[15] = d6*s2*s4*s5;
+    J[16] = -d6*(c2*s5 + c4*c5*s2);
     J[17] = 0;
     J[18] = 0;
     J[19] = -s1;
     J[20] = 0;
-    J[21] = t6;
-    J[22] = -t12;
-    J[23] = t8;
+    J[21] = t3;
+    J[22] = -t4;
+    J[23] = c1*t8 - s1*s4*s5;
     J[24] = 0;
     J[25] = c1;
     J[26] = 0;
-    J[27] = t11;
+    J[27] = t6;
     J[28] = t7;
-    J[29] = t1;
+    J[29] = c1*s4*s5 + s1*t8;
     J[30] = 1;
     J[31] = 0;
     J[32] = 0;
     J[33] = c2;
     J[34] = s2*s4;
-    J[35] = t4;
+    J[35] = c2*c5 - c4*s2*s5;
 }
 
 /* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).

@@ -70,7 +70,7 @@ void stanford_link_inverses(const stanford_real q[6], stanford_real T[96]);
 /*
  * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
  * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
- * Evaluated as direct eq. 19.57: the cheapest of the forms kinegen derives.
+ * Evaluated as renaud 0J_{6,e}: the cheapest of the forms kinegen derives.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]

@@ -372,11 +372,11 @@ def jacobian(q):
     """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
 
     Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
-    Evaluated as direct eq. 19.57: the cheapest of the forms kinegen derives.
+    Evaluated as renaud 0J_{6,e}: the cheapest of the forms kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 65 mul, 20 add, 5 neg, 0 div, 8 sin/cos.
+    Cost: 66 mul, 17 add, 6 neg, 0 div, 8 sin/cos.
     """
     d2 = 0.154
     d6 = 0.263
@@ -388,56 +388,52 @@ def jacobian(q):
     s4 = sin(q[3])
     c5 = cos(q[4])
     s5 = sin(q[4])
-    t0 = c2*c4*s5 + c5*s2
-    t1 = c1*s4*s5 + s1*t0
-    t2 = d6*t1
-    t3 = q[2]*s1*s2
-    t4 = c2*c5 - c4*s2*s5
-    t5 = c2*q[2] + d6*t4
-    t6 = c1*s2
+    t0 = d2 + d6*s4*s5
+    t1 = c5*d6 + q[2]
+    t2 = c2*c4*d6*s5 + s2*t1
+    t3 = c1*s2
+    t4 = c1*c2*s4 + c4*s1
+    t5 = c2*c4*c5 - s2*s5
+    t6 = s1*s2
     t7 = c1*c4 - c2*s1*s4
-    t8 = c1*t0 - s1*s4*s5
-    t9 = d6*t8
-    t10 = c1*q[2]*s2
-    t11 = s1*s2
-    t12 = c1*c2*s4 + c4*s1
+    t8 = c2*c4*s5 + c5*s2
     return np.array([
-        -c1*d2 - t2 - t3,
-        c1*t5,
+        -c1*t0 - s1*t2,
+        c1*c2*t1 - c1*c4*d6*s2*s5,
+        t3,
+        -d6*s5*t4,
+        d6*(c1*t5 - c5*s1*s4),
+        0,
+        c1*t2 - s1*t0,
+        c2*s1*t1 - c4*d6*s1*s2*s5,
         t6,
-        -c2*d6*t1 + d6*s1*s2*t4,
-        -d6*s2*s4*t1 + d6*t4*t7,
-        0,
-        -d2*s1 + t10 + t9,
-        s1*t5,
-        t11,
-        -c1*d6*s2*t4 + c2*d6*t8,
-        d6*s2*s4*t8 + d6*t12*t4,
+        d6*s5*t7,
+        d6*(c1*c5*s4 + s1*t5),
         0,
         0,
-        -c1*(t10 + t9) - s1*(t2 + t3),
+        -t2,
         c2,
-        c1*d6*s2*t1 - d6*s1*s2*t8,
-        -d6*t1*t12 - d6*t7*t8,
+        d6*s2*s4*s5,
+        -d6*(c2*s5 + c4*c5*s2),
         0,
         0,
         -s1,
         0,
-        t6,
-        -t12,
-        t8,
+        t3,
+        -t4,
+        c1*t8 - s1*s4*s5,
         0,
         c1,
         0,
-        t11,
+        t6,
         t7,
-        t1,
+        c1*s4*s5 + s1*t8,
         1,
         0,
         0,
         c2,
         s2*s4,
-        t4,
+        c2*c5 - c4*s2*s5,
     ]).reshape((6, 6))
 
 
