@@ -89,3 +89,16 @@ def test_installed_package_generates_outside_the_source_tree(tmp_path):
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert _tree(tmp_path / "out" / "panda") == _tree(ROOT / "generated" / "panda")
+
+
+def test_renaud_split_and_frames_from_the_command_line(tmp_path, capsys):
+    import json
+    robot = ROOT / "robots" / "puma560.yaml"
+    assert run_cli("generate", robot, "--out", tmp_path, "--renaud", "2,3",
+                   "--jacobian-frames", "0,6") == 0
+    meta = json.loads((tmp_path / "puma560" / "puma560.json").read_text())
+    assert meta["renaud"] == {"i": 2, "h": 3}
+    assert {"jacobian_frame0", "jacobian_frame6"} <= set(meta["functions"])
+    assert "jacobian_frame2" not in meta["functions"]
+    assert run_cli("generate", robot, "--out", tmp_path, "--renaud", "2,9") == 2
+    assert "frame index out of range 0..6" in capsys.readouterr().err

@@ -77,6 +77,12 @@ CASES = [
      7, None, None, "YAML tag"),
     ("leading-zero", GOOD_HEAD + "  - {type: revolute, alpha: 0, a: 017, d: 0}\n",
      7, "2", "a", "leading zero"),
+    ("jacobian-frame-range", GOOD_HEAD + "jacobian: {renaud: [1, 4]}\n",
+     7, None, "jacobian.renaud", "'4' is not a link frame index 0..1"),
+    ("jacobian-frames-type", GOOD_HEAD + "jacobian: {frames: 1}\n",
+     7, None, "jacobian.frames", "frames must be a list"),
+    ("jacobian-unknown", GOOD_HEAD + "jacobian: {split: [0, 1]}\n",
+     7, None, "split", "unknown field 'split'"),
     ("alias", GOOD_HEAD + "  - &j {type: revolute, alpha: 0, a: 0, d: 0}\n  - *j\n",
      7, None, None, "anchors and aliases are not supported"),
 ]

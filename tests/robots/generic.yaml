@@ -16,3 +16,4 @@ joints:
   - {type: revolute,  alpha: 180,  a: 0,   d: 0.05}
 base: {xyz: [0.1, -0.2, 0.3], rpy: [10, -20, 30]}
 tool: {xyz: [0, 0.02, 0.1], rpy: [90, 0, 45]}
+jacobian: {renaud: [1, 3], frames: [0, 2, 5]}
