@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .kinematics import chain_product, rotate_vectors
+from .kinematics import chain_product, forward_frames, rotate_vectors
 from .model import KinematicModel, axis_frame, frame_ops
 from .trig import hoist_signs, shortest
 
@@ -119,6 +119,7 @@ class Jacobians:
                                         # eq. 19.65 with several splits and by eq. 19.57
     link_n: sympy.ImmutableMatrix       # 0J_n: origin of frame n, frame 0 (eq. 19.57)
     in_frames: dict                     # k -> kJ_e, end-effector origin, link frame k
+    forward: tuple                      # bT0, bT1, ..., bTn, bTe by prefix products
 
 
 def derive(kmodel: KinematicModel, split: tuple[int, int] | None = None,
@@ -143,8 +144,26 @@ def derive(kmodel: KinematicModel, split: tuple[int, int] | None = None,
             forms[label] = rotate(base_ops + frame_ops(kmodel, 0, k), trig,
                                   renaud_factor(frames, k, n + 1))
     forms["direct eq. 19.57"] = direct_base_jacobian(kmodel, frames)
-    return Jacobians(i=i, h=h, renaud=renaud, at_e=at_e, base=forms,
+    forward = forward_frames([kmodel.base] + list(kmodel.links) + [kmodel.tool], trig)
+    forms["direct eq. 19.57, forward frames"] = geometric_from_frames(kmodel, forward)
+    return Jacobians(i=i, h=h, renaud=renaud, at_e=at_e, base=forms, forward=tuple(forward),
                      link_n=rotate(frame_ops(kmodel, 0, i), trig, at_n), in_frames=in_frames)
+
+
+def geometric_from_frames(kmodel: KinematicModel, forward) -> sympy.ImmutableMatrix:
+    """bJe by eq. 19.57 from the prefix frames bT0..bTn, bTe (axis z_k, origin p_k)."""
+    pe = forward[-1][:3, 3]
+    columns = []
+    for joint in kmodel.spec.joints:
+        t = forward[axis_frame(kmodel, joint.index)]
+        z, p = t[:3, 2], t[:3, 3]
+        if joint.revolute:
+            d = pe - p
+            linear = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]]
+            columns.append(linear + list(z))
+        else:
+            columns.append(list(z) + [ZERO] * 3)
+    return sympy.ImmutableMatrix(columns).T
 
 
 def direct_base_jacobian(kmodel: KinematicModel, frames: Frames) -> sympy.ImmutableMatrix:

@@ -109,6 +109,32 @@ def chain_product(ops, trig: TrigTable) -> sympy.ImmutableMatrix:
     return _matrix(_tidy(result, trig))
 
 
+def forward_frames(segments, trig: TrigTable) -> list[sympy.ImmutableMatrix]:
+    """Prefix products, base to tip: frame k = frame k-1 times segment k.
+
+    Each frame's entries are built from the previous frame's, so an FK and a
+    Jacobian (eq. 19.57) evaluated on these frames share every product, the
+    way a forward recursion does. Runs of operations about one Z axis are
+    still folded into angle sums, also across frame boundaries.
+    """
+    frames, done, run = [], _identity(), []
+
+    def current():
+        return _multiply(done, _planar(run, trig)) if run else done
+
+    for ops in segments:
+        for op in ops:
+            if op.kind in PLANAR:
+                run.append(op)
+                continue
+            if op.kind in ("rx", "ry") and is_full_turn(op.value):
+                continue
+            done = _multiply(current(), _rotation(op.kind, op.value))
+            run = []
+        frames.append(_matrix(current()))
+    return frames
+
+
 def rotate_vectors(ops, trig: TrigTable, vectors) -> list[list[sympy.Expr]]:
     """R v for each 3-vector v, R being the rotation of `ops`, one factor at a time.
 

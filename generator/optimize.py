@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy
 
-from .exprtools import Walker, rebuild
+from .exprtools import Walker, collect, rebuild
 from .routine import Assignment, OpCount, OptimizedRoutine, Routine
 from .trig import TrigTable
 
@@ -106,6 +106,103 @@ def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
     return temps, outputs
 
 
+def _factors(mul: sympy.Expr) -> list:
+    """The non-numeric factors of a product, each with power one."""
+    return [f for f in mul.args if not f.is_Number and not (f.is_Pow and f.exp != 1)]
+
+
+def share_products(temps: list[Assignment], outputs: list) -> tuple[list[Assignment], list]:
+    """Name products of two factors that several products contain (c4*c5 in
+    c4*c5*c6 and c4*c5*s6), most frequent first: a CSE that looks inside
+    SymPy's flat n-ary products."""
+    temps, outputs = list(temps), list(outputs)
+    fresh = 0
+    while True:
+        values = [t.value for t in temps] + outputs
+        muls = collect(values, lambda e: e.is_Mul and len(_factors(e)) >= 2)
+        counts: dict = {}
+        for mul in muls:
+            factors = sorted(set(_factors(mul)), key=sympy.default_sort_key)
+            if len(factors) < 3 and mul in counts:
+                continue
+            for i, a in enumerate(factors):
+                for b in factors[i + 1:]:
+                    counts[(a, b)] = counts.get((a, b), 0) + 1
+        best = [(n, pair) for pair, n in counts.items() if n >= 2]
+        if not best:
+            return temps, outputs
+        # Most frequent pair; ties broken by the factors' canonical order.
+        _, (a, b) = min(best, key=lambda item: (-item[0], sympy.default_sort_key(item[1])))
+        symbol = sympy.Symbol(f"u{fresh}", real=True)
+        fresh += 1
+        product = a * b
+        swap = {}
+        for mul in muls:
+            factors = mul.args
+            if a in factors and b in factors and mul != product:
+                rest = list(factors)
+                rest.remove(a)
+                rest.remove(b)
+                swap[mul] = sympy.Mul(symbol, *rest)
+        if not swap:
+            return temps, outputs
+        existing = [t for t in temps if t.value == product]
+        temps = [Assignment(t.symbol, t.value.xreplace(swap)) for t in temps]
+        outputs = [o.xreplace(swap) for o in outputs]
+        if existing:
+            temps = [Assignment(t.symbol, t.value.xreplace({symbol: existing[0].symbol}))
+                     for t in temps]
+            outputs = [o.xreplace({symbol: existing[0].symbol}) for o in outputs]
+        else:
+            temps.append(Assignment(symbol, product))
+
+
+def order_and_name(temps: list[Assignment], outputs: list):
+    """Dependencies first (stable), then temporaries renamed t0, t1, ... in order."""
+    by_symbol = {t.symbol: t for t in temps}
+    done, ordered = set(), []
+
+    def place(t):
+        if t.symbol in done:
+            return
+        done.add(t.symbol)
+        for s in sorted(t.value.free_symbols, key=lambda x: x.name):
+            if s in by_symbol:
+                place(by_symbol[s])
+        ordered.append(t)
+
+    for t in temps:
+        place(t)
+    names = {t.symbol: sympy.Symbol(f"t{i}", real=True) for i, t in enumerate(ordered)}
+    renamed = [Assignment(names[t.symbol], t.value.xreplace(names)) for t in ordered]
+    return renamed, [o.xreplace(names) for o in outputs]
+
+
+def choose_signs(temps: list[Assignment], outputs: list) -> tuple[list[Assignment], list]:
+    """Store the negation of a temporary sum where that saves negations
+    (T[1] = -c1*t7 - s1*t8 becomes c1*t7 - s1*t8 with t7 negated)."""
+    exprs = [t.value for t in temps] + list(outputs)
+    users: dict = {}
+    for k, e in enumerate(exprs):
+        for sym in e.free_symbols:
+            users.setdefault(sym, []).append(k)
+    cost = [count_ops([e]).arithmetic for e in exprs]
+    for k, t in enumerate(temps):
+        if not exprs[k].is_Add:
+            continue
+        affected = [k] + [j for j in users.get(t.symbol, []) if j != k]
+        trial = {k: -exprs[k]}
+        swap = {t.symbol: -t.symbol}
+        for j in affected[1:]:
+            trial[j] = exprs[j].xreplace(swap)
+        new_cost = {j: count_ops([trial[j]]).arithmetic for j in affected}
+        if sum(new_cost.values()) < sum(cost[j] for j in affected):
+            for j in affected:
+                exprs[j], cost[j] = trial[j], new_cost[j]
+    n = len(temps)
+    return [Assignment(t.symbol, exprs[k]) for k, t in enumerate(temps)], exprs[n:]
+
+
 def _count(expr, tally: dict, absorbed: bool = False) -> None:
     """Operations as the printers write `expr`; a negated term of a sum is a subtraction."""
     if expr.is_Atom:
@@ -179,6 +276,9 @@ def _trig_closure(used: set, trig: TrigTable) -> list[Assignment]:
 def optimize(routine: Routine, trig: TrigTable, parameters) -> OptimizedRoutine:
     constants, entries = name_constants(routine.entries, {p.symbol for p in parameters})
     temps, outputs = cse(entries)
+    temps, outputs = share_products(temps, outputs)
+    temps, outputs = order_and_name(temps, outputs)
+    temps, outputs = choose_signs(temps, outputs)
     used = set()
     for value in [a.value for a in temps] + outputs:
         used |= value.free_symbols

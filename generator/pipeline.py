@@ -46,7 +46,7 @@ def _joint_docs(spec: RobotSpec) -> tuple[str, ...]:
     return tuple(docs)
 
 
-def routines(kin: kinematics.Kinematics) -> list[Routine]:
+def routines(kin: kinematics.Kinematics, fk_entries) -> list[Routine]:
     spec = kin.model.spec
     n = kin.model.ndof
     q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
@@ -56,7 +56,7 @@ def routines(kin: kinematics.Kinematics) -> list[Routine]:
     return [
         Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
                 (f"Pose of end-effector frame {tool}", f"in base frame {base}."),
-                (q,), Argument("T", (4, 4), pose), _flat([kin.fk])),
+                (q,), Argument("T", (4, 4), pose), fk_entries),
         Routine("fk_0n", "Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).",
                 ("Pose of link frame n in frame 0, without base and tool transforms.",),
                 (q,), Argument("T", (4, 4), pose), _flat([kin.fk_0n])),
@@ -75,7 +75,7 @@ def _matrix_entries(m) -> tuple[sympy.Expr, ...]:
     return tuple(m[r, c] for r in range(m.shape[0]) for c in range(m.shape[1]))
 
 
-def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str) -> list[Routine]:
+def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined) -> list[Routine]:
     spec, n = kmodel.spec, kmodel.ndof
     q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
     six = f"6x{n} matrix, rows vx vy vz wx wy wz, column k for joint k+1"
@@ -101,6 +101,16 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str) -> list[R
         out.append(Routine(f"jacobian_frame{k}", f"Geometric Jacobian {k}Je in link frame {k} (eq. 19.60).",
                            (f"Reference point: {point}. Frame: link frame {k}.",),
                            (q,), Argument("J", (6, n), six), _matrix_entries(matrix)))
+    outputs = [Argument("T", (4, 4), "bTe, as fk"), Argument("J", (6, n), "bJe, as jacobian")]
+    entries = combined
+    if det is not None:
+        outputs.append(Argument("det", (), "det J, as jacobian_det"))
+        entries += (det.expr,)
+    out.append(Routine("kinematics", "FK, Jacobian" + (" and its determinant" if det else "") +
+                       " in one call: each joint's sine and cosine computed once.",
+                       ("The same values as fk, jacobian" + (" and jacobian_det" if det else "") +
+                        ", sharing every common subexpression.",),
+                       (q,), outputs[0], entries, more=tuple(outputs[1:])))
     if det is not None:
         formula = " * ".join([sympy.sstr(det.constant)] + [
             f"f[{k}]" + (f"^{f.multiplicity}" if f.multiplicity > 1 else "")
@@ -125,6 +135,24 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str) -> list[R
                            (q,), Argument("G", g.shape, "Gram matrix"), _matrix_entries(g),
                            returns="sqrt_det"))
     return out
+
+
+def _cheapest(kmodel, candidates) -> tuple:
+    """The candidate entry list that costs fewest operations after CSE (first on ties)."""
+    costs = []
+    for entries in candidates:
+        probe = Routine("probe", "", (), (), Argument("out", (len(entries),), ""), entries)
+        costs.append(optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters).ops.arithmetic)
+    return candidates[costs.index(min(costs))]
+
+
+def _cheapest_combination(kmodel, kin, jac, form, det) -> tuple:
+    """Entries of FK + J (+ det) for `kinematics`: the nested FK with the cheapest J,
+    or FK and J both on the prefix frames, whichever costs less after CSE."""
+    tail = (det.expr,) if det is not None else ()
+    return _cheapest(kmodel, [
+        _flat([kin.fk]) + _matrix_entries(jac.base[form]) + tail,
+        _flat([jac.forward[-1]]) + _matrix_entries(jac.base["direct eq. 19.57, forward frames"]) + tail])
 
 
 def run(spec: RobotSpec, options: Options = Options()) -> Result:
@@ -153,9 +181,12 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
         form_ops[label] = optimize.optimize(probe, kmodel.trig, spec.parameters).ops
     # Ties go to the first form: Renaud's product with the chapter's split.
     form = min(form_ops, key=lambda label: form_ops[label].arithmetic)
+    combined = _cheapest_combination(kmodel, kin, jac, form, det)
     optimized, seen = [], {}
-    for routine in routines(kin) + jacobian_routines(kmodel, jac, det, form):
-        key = (routine.entries, routine.inputs, routine.output.shape)
+    # The chapter's nested FK unless the prefix product is cheaper.
+    fk_entries = _cheapest(kmodel, [_flat([kin.fk]), _flat([jac.forward[-1]])])
+    for routine in routines(kin, fk_entries) + jacobian_routines(kmodel, jac, det, form, combined):
+        key = (routine.entries, routine.inputs, tuple(a.shape for a in routine.outputs))
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
             earlier = seen[key]
             optimized.append(dataclasses.replace(earlier, routine=routine,

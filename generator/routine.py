@@ -32,6 +32,12 @@ class Routine:
     entries: tuple[sympy.Expr, ...]
     returns: str = "array"          # array: fills `output`; scalar: returns entries[0];
                                     # sqrt_det: fills a local matrix, returns sqrt(det)
+    more: tuple[Argument, ...] = () # further outputs (arrays, or () for one value), filled
+                                    # from the entries after `output`'s, in order
+
+    @property
+    def outputs(self) -> tuple[Argument, ...]:
+        return (self.output,) + self.more
 
 
 @dataclass(frozen=True)

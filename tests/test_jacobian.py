@@ -261,6 +261,8 @@ def test_python_module_matches_c(path, libs, generated):
     scale = max(1.0, robot.reach()) ** 6
     for q in robot.random_q(np.random.default_rng(8), 50):
         for name in meta["functions"]:
+            if name == "kinematics":
+                continue   # several outputs: test_kinematics_equals_the_separate_functions
             if name == "jacobian_det":
                 assert abs(module.jacobian_det(q) - _double(c, name)(q)) < 1e-11 * scale
                 continue
@@ -293,3 +295,27 @@ def test_float_jacobian_tracks_double(path, libs, generated, tmp_path):
         for name in ("jacobian", "jacobian_renaud", "jacobian_n"):
             err = np.abs(single.call(name, q32, 6 * robot.ndof) - c.call(name, q32, 6 * robot.ndof))
             assert np.max(err) < 1e-5 * max(1.0, robot.reach()), name
+
+
+@pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
+def test_kinematics_equals_the_separate_functions(path, libs, generated):
+    from conftest import load_module
+    robot, c, meta = libs(path)
+    n = robot.ndof
+    fn = getattr(c.lib, f"{robot.name}_kinematics")
+    module = load_module(generated / robot.name / f"{robot.name}.py")
+    ptr = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))  # noqa: E731
+    scale = max(1.0, robot.reach()) ** 6
+    for q in robot.random_q(np.random.default_rng(10), SAMPLES):
+        qa = np.ascontiguousarray(q)
+        t, j, det = np.zeros(16), np.zeros(6 * n), ctypes.c_double(0.0)
+        args = [ptr(qa), ptr(t), ptr(j)] + ([ctypes.byref(det)] if n == 6 else [])
+        fn(*args)
+        assert np.max(np.abs(t - c.call("fk", q, 16))) < 1e-12 * scale
+        assert np.max(np.abs(j - c.call("jacobian", q, 6 * n))) < 1e-12 * scale
+        outputs = module.kinematics(q)
+        assert np.max(np.abs(outputs[0].ravel() - t)) < 1e-12 * scale
+        assert np.max(np.abs(outputs[1].ravel() - j)) < 1e-12 * scale
+        if n == 6:
+            assert abs(det.value - _double(c, "jacobian_det")(q)) < 1e-11 * scale
+            assert abs(outputs[2] - det.value) < 1e-11 * scale

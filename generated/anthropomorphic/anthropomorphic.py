@@ -33,7 +33,7 @@ def fk(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 54 mul, 20 add, 3 neg, 0 div, 12 sin/cos.
+    Cost: 47 mul, 20 add, 2 neg, 0 div, 12 sin/cos.
     """
     l3 = 0.45
     d4 = 0.4
@@ -51,26 +51,31 @@ def fk(q):
     s6 = sin(q[5])
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
-    t0 = c4*c5*c6 - s4*s6
-    t1 = c23*t0 - c6*s23*s5
-    t2 = c4*s6 + c5*c6*s4
-    t3 = c4*c5*s6 + c6*s4
-    t4 = c23*t3 - s23*s5*s6
-    t5 = c4*c6 - c5*s4*s6
-    t6 = c23*c4*s5 + c5*s23
-    t7 = c2*l3 - d4*s23
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s23*s5
+    t3 = c23*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c23*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c23*s5
+    t10 = c4*t9 + c5*s23
+    t11 = c2*l3 - d4*s23
+    t12 = s4*s5
     return np.array([
-        c1*t1 - s1*t2,
-        -c1*t4 - s1*t5,
-        -c1*t6 + s1*s4*s5,
-        c1*t7,
-        c1*t2 + s1*t1,
-        c1*t5 - s1*t4,
-        -c1*s4*s5 - s1*t6,
-        s1*t7,
-        c23*c6*s5 + s23*t0,
-        -c23*s5*s6 - s23*t3,
-        c23*c5 - c4*s23*s5,
+        c1*t3 - s1*t5,
+        c1*t7 - s1*t8,
+        -c1*t10 + s1*t12,
+        c1*t11,
+        c1*t5 + s1*t3,
+        c1*t8 + s1*t7,
+        -c1*t12 - s1*t10,
+        s1*t11,
+        c6*t9 + s23*t1,
+        -s23*t6 - s6*t9,
+        c23*c5 - c4*t2,
         c23*d4 + l3*s2,
         0,
         0,
@@ -345,7 +350,7 @@ def jacobian(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 37 mul, 10 add, 11 neg, 0 div, 10 sin/cos.
+    Cost: 33 mul, 10 add, 10 neg, 0 div, 10 sin/cos.
     """
     l3 = 0.45
     d4 = 0.4
@@ -363,18 +368,22 @@ def jacobian(q):
     s23 = c2*s3 + c3*s2
     t0 = d4*s23
     t1 = c2*l3 - t0
-    t2 = c23*d4 + l3*s2
-    t3 = c23*c4*s5 + c5*s23
+    t2 = -c23*d4 - l3*s2
+    t3 = c4*s5
+    t4 = c23*t3 + c5*s23
+    t5 = c23*d4
+    t6 = c1*s4
+    t7 = s1*s4
     return np.array([
         -s1*t1,
-        -c1*t2,
-        -c1*c23*d4,
+        c1*t2,
+        -c1*t5,
         0,
         0,
         0,
         c1*t1,
-        -s1*t2,
-        -c23*d4*s1,
+        s1*t2,
+        -s1*t5,
         0,
         0,
         0,
@@ -388,20 +397,20 @@ def jacobian(q):
         s1,
         s1,
         -c1*s23,
-        c1*c23*s4 + c4*s1,
-        -c1*t3 + s1*s4*s5,
+        c23*t6 + c4*s1,
+        -c1*t4 + s5*t7,
         0,
         -c1,
         -c1,
         -s1*s23,
-        -c1*c4 + c23*s1*s4,
-        -c1*s4*s5 - s1*t3,
+        -c1*c4 + c23*t7,
+        -s1*t4 - s5*t6,
         1,
         0,
         0,
         c23,
         s23*s4,
-        c23*c5 - c4*s23*s5,
+        c23*c5 - s23*t3,
     ]).reshape((6, 6))
 
 
@@ -412,7 +421,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 44 mul, 13 add, 10 neg, 0 div, 10 sin/cos.
+    Cost: 39 mul, 13 add, 9 neg, 0 div, 10 sin/cos.
     """
     l3 = 0.45
     d4 = 0.4
@@ -430,24 +439,29 @@ def jacobian_n(q):
     s23 = c2*s3 + c3*s2
     t0 = d4*s23
     t1 = c2*l3 - t0
-    t2 = d4 - l3*s3
-    t3 = -c23*t2 - c3*l3*s23
-    t4 = c23*c4*s5 + c5*s23
+    t2 = -d4 + l3*s3
+    t3 = c3*l3
+    t4 = c23*t2 - s23*t3
+    t5 = c4*s5
+    t6 = c23*t5 + c5*s23
+    t7 = c1*c23
+    t8 = c23*s1
+    t9 = s4*s5
     return np.array([
         -s1*t1,
-        c1*t3,
-        -c1*c23*d4,
+        c1*t4,
+        -d4*t7,
         0,
         0,
         0,
         c1*t1,
-        s1*t3,
-        -c23*d4*s1,
+        s1*t4,
+        -d4*t8,
         0,
         0,
         0,
         0,
-        c23*c3*l3 - s23*t2,
+        c23*t3 + s23*t2,
         -t0,
         0,
         0,
@@ -456,20 +470,20 @@ def jacobian_n(q):
         s1,
         s1,
         -c1*s23,
-        c1*c23*s4 + c4*s1,
-        -c1*t4 + s1*s4*s5,
+        c4*s1 + s4*t7,
+        -c1*t6 + s1*t9,
         0,
         -c1,
         -c1,
         -s1*s23,
-        -c1*c4 + c23*s1*s4,
-        -c1*s4*s5 - s1*t4,
+        -c1*c4 + s4*t8,
+        -c1*t9 - s1*t6,
         c23*c23 + s23*s23,
         0,
         0,
         c23,
         s23*s4,
-        c23*c5 - c4*s23*s5,
+        c23*c5 - s23*t5,
     ]).reshape((6, 6))
 
 
@@ -545,6 +559,118 @@ def jacobian_frame3(q):
     Identical to jacobian_renaud(q) for this robot, so it calls it.
     """
     return jacobian_renaud(q)
+
+
+def kinematics(q):
+    """FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian and jacobian_det, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 6), J[r, c]
+    Returns det: det J, as jacobian_det;
+        float
+    Cost: 65 mul, 22 add, 12 neg, 0 div, 12 sin/cos.
+    """
+    l3 = 0.45
+    d4 = 0.4
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s23*s5
+    t3 = c23*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c23*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c23*s5
+    t10 = c4*t9 + c5*s23
+    t11 = s1*s4
+    t12 = -c1*t10 + s5*t11
+    t13 = d4*s23
+    t14 = c2*l3 - t13
+    t15 = c1*t14
+    t16 = c1*s4
+    t17 = -s1*t10 - s5*t16
+    t18 = c23*c5 - c4*t2
+    t19 = c23*d4 + l3*s2
+    t20 = c3*d4*l3*s5*t14
+    t21 = c23*d4
+    t22 = s1*t14
+    T = np.array([
+        c1*t3 - s1*t5,
+        c1*t7 - s1*t8,
+        t12,
+        t15,
+        c1*t5 + s1*t3,
+        c1*t8 + s1*t7,
+        t17,
+        s1*t14,
+        c6*t9 + s23*t1,
+        -s23*t6 - s6*t9,
+        t18,
+        t19,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        -t22,
+        -c1*t19,
+        -c1*t21,
+        0,
+        0,
+        0,
+        t15,
+        -s1*t19,
+        -s1*t21,
+        0,
+        0,
+        0,
+        0,
+        t14,
+        -t13,
+        0,
+        0,
+        0,
+        0,
+        s1,
+        s1,
+        -c1*s23,
+        c23*t16 + c4*s1,
+        t12,
+        0,
+        -c1,
+        -c1,
+        -s1*s23,
+        -c1*c4 + c23*t11,
+        t17,
+        1,
+        0,
+        0,
+        c23,
+        s23*s4,
+        t18,
+    ]).reshape((6, 6))
+    det = t20
+    return T, J, det
 
 
 def jacobian_det(q):

@@ -71,7 +71,7 @@ void panda_link_inverses(const panda_real q[7], panda_real T[112]);
 /*
  * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
  * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
- * Evaluated as renaud 1J_{7,e}: the cheapest of the forms kinegen derives.
+ * Evaluated as direct eq. 19.57, forward frames: the cheapest of the forms kinegen derives.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
@@ -105,6 +105,17 @@ void panda_jacobian_renaud(const panda_real q[7], panda_real J[42]);
  *     6x7 row-major, J[7*r + c]
  */
 void panda_jacobian_frame3(const panda_real q[7], panda_real J[42]);
+
+/*
+ * FK, Jacobian in one call: each joint's sine and cosine computed once.
+ * The same values as fk, jacobian, sharing every common subexpression.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
+ * T: out, bTe, as fk;
+ *     4x4 row-major, T[4*r + c]
+ * J: out, bJe, as jacobian;
+ *     6x7 row-major, J[7*r + c]
+ */
+void panda_kinematics(const panda_real q[7], panda_real T[16], panda_real J[42]);
 
 /*
  * Manipulability measure (eq. 19.82).

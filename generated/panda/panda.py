@@ -34,7 +34,7 @@ def fk(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 91 mul, 43 add, 2 neg, 0 div, 14 sin/cos.
+    Cost: 80 mul, 44 add, 0 neg, 0 div, 14 sin/cos.
     """
     d1 = 0.333
     d3 = 0.316
@@ -56,46 +56,47 @@ def fk(q):
     s6 = sin(q[5])
     c7 = cos(q[6])
     s7 = sin(q[6])
-    t0 = c5*c6*c7 + s5*s7
-    t1 = c4*t0 - c7*s4*s6
-    t2 = c5*s7 - c6*c7*s5
-    t3 = c3*t1 + s3*t2
-    t4 = c4*c7*s6 + s4*t0
-    t5 = c2*t3 + s2*t4
-    t6 = -c3*t2 + s3*t1
-    t7 = c5*c6*s7 - c7*s5
-    t8 = -c4*t7 + s4*s6*s7
-    t9 = c5*c7 + c6*s5*s7
-    t10 = c3*t8 + s3*t9
-    t11 = c4*s6*s7 + s4*t7
-    t12 = c2*t10 - s2*t11
-    t13 = c3*t9 - s3*t8
-    t14 = c4*c5*s6 + c6*s4
-    t15 = c3*t14 - s3*s5*s6
-    t16 = c4*c6 - c5*s4*s6
-    t17 = c2*t15 - s2*t16
-    t18 = c3*s5*s6 + s3*t14
-    t19 = a7*c6 + df*s6
-    t20 = a4 - c5*t19
-    t21 = a7*s6 - c6*df + d5
-    t22 = a4 - c4*t20 - s4*t21
-    t23 = c3*t22 - s3*s5*t19
-    t24 = c4*t21 + d3 - s4*t20
-    t25 = c2*t23 + s2*t24
-    t26 = c3*s5*t19 + s3*t22
+    t0 = c1*c2
+    t1 = c3*t0 - s1*s3
+    t2 = c1*s2
+    t3 = c4*t1 + s4*t2
+    t4 = c3*s1 + s3*t0
+    t5 = c5*t3 - s5*t4
+    t6 = c4*t2 - s4*t1
+    t7 = c6*t5 + s6*t6
+    t8 = c5*t4 + s5*t3
+    t9 = -c6*t6 + s6*t5
+    t10 = c2*s1
+    t11 = c1*s3 + c3*t10
+    t12 = s1*s2
+    t13 = c4*t11 + s4*t12
+    t14 = c1*c3 - s3*t10
+    t15 = c5*t13 + s5*t14
+    t16 = c4*t12 - s4*t11
+    t17 = c6*t15 + s6*t16
+    t18 = -c5*t14 + s5*t13
+    t19 = -c6*t16 + s6*t15
+    t20 = c3*s2
+    t21 = c2*s4 - c4*t20
+    t22 = s2*s3
+    t23 = c5*t21 + s5*t22
+    t24 = c2*c4 + s4*t20
+    t25 = c6*t23 + s6*t24
+    t26 = -c5*t22 + s5*t21
+    t27 = -c6*t24 + s6*t23
     return np.array([
-        c1*t5 - s1*t6,
-        c1*t12 + s1*t13,
-        c1*t17 - s1*t18,
-        c1*t25 - s1*t26,
-        c1*t6 + s1*t5,
-        -c1*t13 + s1*t12,
-        c1*t18 + s1*t17,
-        c1*t26 + s1*t25,
-        c2*t4 - s2*t3,
-        -c2*t11 - s2*t10,
-        -c2*t16 - s2*t15,
-        c2*t24 + d1 - s2*t23,
+        c7*t7 + s7*t8,
+        c7*t8 - s7*t7,
+        t9,
+        a4*t1 - a4*t3 + a7*t7 + d3*t2 + d5*t6 + df*t9,
+        c7*t17 + s7*t18,
+        c7*t18 - s7*t17,
+        t19,
+        a4*t11 - a4*t13 + a7*t17 + d3*t12 + d5*t16 + df*t19,
+        c7*t25 + s7*t26,
+        c7*t26 - s7*t25,
+        t27,
+        -a4*t20 - a4*t21 + a7*t25 + c2*d3 + d1 + d5*t24 + df*t27,
         0,
         0,
         0,
@@ -110,7 +111,7 @@ def fk_0n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 91 mul, 41 add, 2 neg, 0 div, 14 sin/cos.
+    Cost: 80 mul, 41 add, 1 neg, 0 div, 14 sin/cos.
     """
     d1 = 0.333
     d3 = 0.316
@@ -131,45 +132,51 @@ def fk_0n(q):
     s6 = sin(q[5])
     c7 = cos(q[6])
     s7 = sin(q[6])
-    t0 = c5*c6*c7 + s5*s7
-    t1 = c4*t0 - c7*s4*s6
-    t2 = c5*s7 - c6*c7*s5
-    t3 = c3*t1 + s3*t2
-    t4 = c4*c7*s6 + s4*t0
-    t5 = c2*t3 + s2*t4
-    t6 = -c3*t2 + s3*t1
-    t7 = c5*c6*s7 - c7*s5
-    t8 = -c4*t7 + s4*s6*s7
-    t9 = c5*c7 + c6*s5*s7
-    t10 = c3*t8 + s3*t9
-    t11 = c4*s6*s7 + s4*t7
-    t12 = c2*t10 - s2*t11
-    t13 = c3*t9 - s3*t8
-    t14 = c4*c5*s6 + c6*s4
-    t15 = c3*t14 - s3*s5*s6
-    t16 = c4*c6 - c5*s4*s6
-    t17 = c2*t15 - s2*t16
-    t18 = c3*s5*s6 + s3*t14
-    t19 = a4 - a7*c5*c6
-    t20 = a7*s6 + d5
-    t21 = a4 - c4*t19 - s4*t20
-    t22 = a7*c6*s3*s5 - c3*t21
-    t23 = c4*t20 + d3 - s4*t19
-    t24 = -c2*t22 + s2*t23
-    t25 = a7*c3*c6*s5 + s3*t21
+    t0 = c5*c6
+    t1 = c7*t0 + s5*s7
+    t2 = s4*s6
+    t3 = c4*t1 - c7*t2
+    t4 = c6*s5
+    t5 = c5*s7 - c7*t4
+    t6 = c3*t3 + s3*t5
+    t7 = c4*s6
+    t8 = c7*t7 + s4*t1
+    t9 = c2*t6 + s2*t8
+    t10 = -c3*t5 + s3*t3
+    t11 = -c7*s5 + s7*t0
+    t12 = -c4*t11 + s7*t2
+    t13 = c5*c7 + s7*t4
+    t14 = c3*t12 + s3*t13
+    t15 = s4*t11 + s7*t7
+    t16 = c2*t14 - s2*t15
+    t17 = c3*t13 - s3*t12
+    t18 = c5*t7 + c6*s4
+    t19 = s5*s6
+    t20 = c3*t18 - s3*t19
+    t21 = -c4*c6 + c5*t2
+    t22 = c2*t20 + s2*t21
+    t23 = c3*t19 + s3*t18
+    t24 = a4 - a7*t0
+    t25 = a7*s6 + d5
+    t26 = a4 - c4*t24 - s4*t25
+    t27 = a7*t4
+    t28 = -c3*t26 + s3*t27
+    t29 = c4*t25 + d3 - s4*t24
+    t30 = -c2*t28 + s2*t29
+    t31 = c3*t27 + s3*t26
     return np.array([
-        c1*t5 - s1*t6,
-        c1*t12 + s1*t13,
-        c1*t17 - s1*t18,
-        c1*t24 - s1*t25,
-        c1*t6 + s1*t5,
-        -c1*t13 + s1*t12,
-        c1*t18 + s1*t17,
-        c1*t25 + s1*t24,
-        c2*t4 - s2*t3,
-        -c2*t11 - s2*t10,
-        -c2*t16 - s2*t15,
-        c2*t23 + d1 + s2*t22,
+        c1*t9 - s1*t10,
+        c1*t16 + s1*t17,
+        c1*t22 - s1*t23,
+        c1*t30 - s1*t31,
+        c1*t10 + s1*t9,
+        -c1*t17 + s1*t16,
+        c1*t23 + s1*t22,
+        c1*t31 + s1*t30,
+        c2*t8 - s2*t6,
+        -c2*t15 - s2*t14,
+        c2*t21 - s2*t20,
+        c2*t29 + d1 + s2*t28,
         0,
         0,
         0,
@@ -469,11 +476,11 @@ def jacobian(q):
     """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
 
     Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
-    Evaluated as renaud 1J_{7,e}: the cheapest of the forms kinegen derives.
+    Evaluated as direct eq. 19.57, forward frames: the cheapest of the forms kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
-    Cost: 153 mul, 60 add, 11 neg, 0 div, 12 sin/cos.
+    Cost: 98 mul, 74 add, 6 neg, 0 div, 12 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -492,77 +499,101 @@ def jacobian(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = a7*c6 + df*s6
-    t1 = a4 - c5*t0
-    t2 = a7*s6 - c6*df + d5
-    t3 = a4 - c4*t1 - s4*t2
-    t4 = c3*s5*t0 + s3*t3
-    t5 = c3*t3 - s3*s5*t0
-    t6 = c4*t2 + d3 - s4*t1
-    t7 = c2*t5 + s2*t6
-    t8 = c2*t6 - s2*t5
-    t9 = c2*c3*s5*t0 + c2*s3*t3
-    t10 = c2*c3*s4 - c4*s2
-    t11 = t1*t10 - t2*(c2*c3*c4 + s2*s4)
-    t12 = c4*s3*t2 - s3*s4*t1
-    t13 = c3*c4*s5 + c5*s3
-    t14 = c2*t13 + s2*s4*s5
-    t15 = c3*c5 - c4*s3*s5
-    t16 = c4*c5*s6 + c6*s4
-    t17 = c3*t16 - s3*s5*s6
-    t18 = c4*c6 - c5*s4*s6
-    t19 = c4*c5*c6 - s4*s6
-    t20 = c3*t19 - c6*s3*s5
-    t21 = c4*s6 + c5*c6*s4
-    t22 = a7*(-c2*t17 + s2*t18) + df*(c2*t20 + s2*t21)
-    t23 = c3*s5*s6 + s3*t16
-    t24 = a7*t23 - df*(c3*c6*s5 + s3*t19)
-    t25 = c2*c4 + c3*s2*s4
-    t26 = c2*s4*s5 - s2*t13
-    t27 = c2*t17 - s2*t18
+    t0 = c2*s1
+    t1 = c1*s3 + c3*t0
+    t2 = a4*t1
+    t3 = s1*s2
+    t4 = c4*t1 + s4*t3
+    t5 = c1*c3 - s3*t0
+    t6 = c5*t4 + s5*t5
+    t7 = c4*t3 - s4*t1
+    t8 = a7*(c6*t6 + s6*t7)
+    t9 = d5*t7
+    t10 = -c6*t7 + s6*t6
+    t11 = df*t10
+    t12 = a4*t4
+    t13 = -d3*t3 - t11 + t12 - t2 - t8 - t9
+    t14 = c3*s2
+    t15 = c2*s4 - c4*t14
+    t16 = s2*s3
+    t17 = c5*t15 + s5*t16
+    t18 = c2*c4 + s4*t14
+    t19 = a7*(c6*t17 + s6*t18)
+    t20 = d5*t18
+    t21 = -c6*t18 + s6*t17
+    t22 = df*t21
+    t23 = a4*t15
+    t24 = a4*t14
+    t25 = c2*d3 + t19 + t20 + t22 - t23 - t24
+    t26 = t11 - t12 + t2 + t8 + t9
+    t27 = t19 + t20 + t22 - t23 - t24
+    t28 = -t19 - t20 - t22 + t23
+    t29 = t11 - t12 + t8 + t9
+    t30 = t19 + t22
+    t31 = t11 + t8
+    t32 = c5*t5 - s5*t4
+    t33 = c5*t16 - s5*t15
+    t34 = c1*c2
+    t35 = c3*t34 - s1*s3
+    t36 = a4*t35
+    t37 = c1*s2
+    t38 = c4*t35 + s4*t37
+    t39 = c3*s1 + s3*t34
+    t40 = c5*t38 - s5*t39
+    t41 = c4*t37 - s4*t35
+    t42 = a7*(c6*t40 + s6*t41)
+    t43 = d5*t41
+    t44 = -c6*t41 + s6*t40
+    t45 = df*t44
+    t46 = a4*t38
+    t47 = d3*t37 + t36 + t42 + t43 + t45 - t46
+    t48 = t36 + t42 + t43 + t45 - t46
+    t49 = t42 + t43 + t45 - t46
+    t50 = t42 + t45
+    t51 = c5*t39 + s5*t38
     return np.array([
-        -c1*t4 - s1*t7,
-        c1*t8,
-        -c1*t9 - s1*t5,
-        c1*t11 + s1*t12,
-        -c1*t0*t14 - s1*t0*t15,
-        c1*t22 + s1*t24,
+        t13,
+        c1*t25,
+        -c2*t26 + t27*t3,
+        t16*t29 + t28*t5,
+        -t18*t31 + t30*t7,
+        -t30*t32 + t31*t33,
         0,
-        c1*t7 - s1*t4,
-        s1*t8,
-        c1*t5 - s1*t9,
-        -c1*t12 + s1*t11,
-        c1*t0*t15 - s1*t0*t14,
-        -c1*t24 + s1*t22,
+        t47,
+        s1*t25,
+        c2*t48 - t27*t37,
+        -t16*t49 + t28*t39,
+        t18*t50 - t30*t41,
+        -t30*t51 - t33*t50,
         0,
         0,
-        -t7,
-        c3*s2*s5*t0 + s2*s3*t3,
-        -t1*t25 - t2*(c2*s4 - c3*c4*s2),
-        -t0*t26,
-        -a7*(-c2*t18 - s2*t17) + df*(c2*t21 - s2*t20),
+        -c1*t47 + s1*t13,
+        t26*t37 - t3*t48,
+        t29*t39 + t49*t5,
+        t31*t41 - t50*t7,
+        t31*t51 + t32*t50,
         0,
         0,
         -s1,
         c1*s2,
-        c1*c2*s3 + c3*s1,
-        -c1*t10 + s1*s3*s4,
-        c1*t14 + s1*t15,
-        c1*t27 - s1*t23,
+        t39,
+        t41,
+        t51,
+        t44,
         0,
         c1,
         s1*s2,
-        -c1*c3 + c2*s1*s3,
-        -c1*s3*s4 - s1*t10,
-        -c1*t15 + s1*t14,
-        c1*t23 + s1*t27,
+        -t5,
+        t7,
+        -t32,
+        t10,
         1,
         0,
         c2,
-        -s2*s3,
-        t25,
-        t26,
-        -c2*t18 - s2*t17,
+        -t16,
+        t18,
+        -t33,
+        t21,
     ]).reshape((6, 7))
 
 
@@ -573,7 +604,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
-    Cost: 296 mul, 129 add, 11 neg, 0 div, 12 sin/cos.
+    Cost: 232 mul, 129 add, 6 neg, 0 div, 12 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -595,108 +626,124 @@ def jacobian_n(q):
     t0 = a7*s6 - c6*df + d5
     t1 = c4*t0
     t2 = a7*c6 + df*s6
-    t3 = a4 - c5*t2
-    t4 = -s4*t3
+    t3 = -a4 + c5*t2
+    t4 = s4*t3
     t5 = t1 + t4
-    t6 = c4*c6 - c5*s4*s6
-    t7 = c2*df*s5*s6 - c2*s5*t2 + d3*s2*s3 + df*s2*s3*t6 + s2*s3*t5
-    t8 = -c4*t3
-    t9 = s4*t0
-    t10 = t8 - t9
-    t11 = c4*c5*s6 + c6*s4
-    t12 = a4*c2 - c2*df*t11 + c2*t10 + c3*d3*s2 + c3*df*s2*t6 + c3*s2*t5
-    t13 = c3*t7 - s3*t12
-    t14 = a4*s2*s3 - c3*df*s2*s5*s6 + c3*s2*s5*t2 - df*s2*s3*t11 + s2*s3*t10
-    t15 = c2*t13 - s2*t14
-    t16 = c3*t12 + s3*t7
-    t17 = c3*d3 + c3*df*t6 + c3*t5
-    t18 = d3*s3 + df*s3*t6 + s3*t5
-    t19 = c3*t17 + s3*t18
-    t20 = a4*c3 - c3*df*t11 + c3*t10 + df*s3*s5*s6 - s3*s5*t2
-    t21 = c2*t19 - s2*t20
-    t22 = c3*t18 - s3*t17
-    t23 = df*t11
-    t24 = a4 - t23 + t8 - t9
-    t25 = df*s5*s6 - s5*t2
-    t26 = c3*t24 + s3*t25
-    t27 = c3*t25 - s3*t24
-    t28 = t23 - t8 + t9
-    t29 = df*t6 + t1 + t4
-    t30 = c2*c3*t29 + s2*t28
-    t31 = c4*df*s5*s6 - c4*s5*t2
-    t32 = a4 - c4*df*t11 + c4*t10 + df*s4*t6 + s4*t5
-    t33 = c3*t31 - s3*t32
-    t34 = df*s4*s5*s6 - s4*s5*t2
-    t35 = c2*t33 + s2*t34
-    t36 = c3*t32 + s3*t31
-    t37 = s5*s5
-    t38 = -c5*df*t6 - c5*t5 + c5*(-a4*s4 + c4*d5) + df*s4*s6*t37 - s4*t2*t37
-    t39 = -c4*df*s5*t6 - c4*s5*t5 + d5*s5 - df*s4*s5*t11 + s4*s5*t10
-    t40 = c3*t38 - s3*t39
-    t41 = -c4*df*s6*t37 + c4*t2*t37 - c5*df*t11 + c5*t10 + c5*(a4*c4 + d5*s4)
-    t42 = c2*t40 + s2*t41
-    t43 = c3*t39 + s3*t38
-    t44 = -s5*s6*t5 - s5*t2*t6 + s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6)
-    t45 = -a4*c6 + a7*c5 + c5*d5*s6 - t10*t6 - t11*t5
-    t46 = c3*t44 + s3*t45
-    t47 = s5*s6*t10 - s5*t11*t2 + s5*(a4*c4*s6 + a7*s4 + d5*s4*s6)
-    t48 = c2*t46 + s2*t47
-    t49 = c3*t45 - s3*t44
-    t50 = c3*c3
-    t51 = s3*s3
-    t52 = s2*t50 + s2*t51
-    t53 = c2*s2 - c2*t52
-    t54 = t50 + t51
-    t55 = c2*c3*s4 - c4*s2
-    t56 = c3*c4*s5 + c5*s3
-    t57 = c2*t56 + s2*s4*s5
-    t58 = c3*c5 - c4*s3*s5
-    t59 = c3*t11 - s3*s5*s6
-    t60 = c2*t59 - s2*t6
-    t61 = c3*s5*s6 + s3*t11
+    t6 = s4*s6
+    t7 = c4*c6 - c5*t6
+    t8 = df*t7
+    t9 = s5*t2
+    t10 = s2*s3
+    t11 = s5*s6
+    t12 = df*t11
+    t13 = c2*t12 - c2*t9 + d3*t10 + t10*t5 + t10*t8
+    t14 = c4*t3
+    t15 = s4*t0
+    t16 = t14 - t15
+    t17 = c4*s6
+    t18 = c5*t17 + c6*s4
+    t19 = df*t18
+    t20 = c3*s2
+    t21 = a4*c2 + c2*t16 - c2*t19 + d3*t20 + t20*t5 + t20*t8
+    t22 = c3*t13 - s3*t21
+    t23 = -a4*t10 - t10*t16 + t10*t19 + t12*t20 - t20*t9
+    t24 = c2*t22 + s2*t23
+    t25 = c3*t21 + s3*t13
+    t26 = c3*d3 + c3*t5 + c3*t8
+    t27 = d3*s3 + s3*t5 + s3*t8
+    t28 = c3*t26 + s3*t27
+    t29 = -a4*c3 - c3*t16 + c3*t19 - s3*t12 + s3*t9
+    t30 = c2*t28 + s2*t29
+    t31 = c3*t27 - s3*t26
+    t32 = a4 + t14 - t15 - t19
+    t33 = df*t11 - t9
+    t34 = c3*t32 + s3*t33
+    t35 = c3*t33 - s3*t32
+    t36 = -t14 + t15 + t19
+    t37 = df*t7 + t1 + t4
+    t38 = c2*c3
+    t39 = s2*t36 + t37*t38
+    t40 = c4*t12 - c4*t9
+    t41 = a4 + c4*t16 - c4*t19 + s4*t5 + s4*t8
+    t42 = c3*t40 - s3*t41
+    t43 = s4*t12 - s4*t9
+    t44 = c2*t42 + s2*t43
+    t45 = c3*t41 + s3*t40
+    t46 = s5*s5
+    t47 = df*t46
+    t48 = t2*t46
+    t49 = -c5*t5 - c5*t8 + c5*(-a4*s4 + c4*d5) - s4*t48 + t47*t6
+    t50 = c4*s5
+    t51 = s4*s5
+    t52 = d5*s5 + t16*t51 - t19*t51 - t5*t50 - t50*t8
+    t53 = c3*t49 - s3*t52
+    t54 = c4*t48 + c5*t16 - c5*t19 + c5*(a4*c4 + d5*s4) - t17*t47
+    t55 = c2*t53 + s2*t54
+    t56 = c3*t52 + s3*t49
+    t57 = s5*(-a4*t6 + a7*c4 + d5*t17) - t11*t5 - t7*t9
+    t58 = -a4*c6 + a7*c5 + c5*d5*s6 - t16*t7 - t18*t5
+    t59 = c3*t57 + s3*t58
+    t60 = s5*(a4*t17 + a7*s4 + d5*t6) + t11*t16 - t18*t9
+    t61 = c2*t59 + s2*t60
+    t62 = c3*t58 - s3*t57
+    t63 = c3*c3
+    t64 = s3*s3
+    t65 = s2*t63 + s2*t64
+    t66 = c2*s2 - c2*t65
+    t67 = t63 + t64
+    t68 = c4*s2 - s4*t38
+    t69 = c3*t50 + c5*s3
+    t70 = c2*t69 + s2*t51
+    t71 = c3*c5 - s3*t50
+    t72 = c3*t18 - s3*t11
+    t73 = c2*t72 - s2*t7
+    t74 = c3*t11 + s3*t18
+    t75 = c1*s3
+    t76 = s1*s3
+    t77 = c2*t35
     return np.array([
-        c1*t15 - s1*t16,
-        c1*t21 + s1*t22,
-        c1*c2*t27 - s1*t26,
-        -c1*t30 + s1*s3*t29,
-        c1*t35 - s1*t36,
-        c1*t42 - s1*t43,
-        -c1*t48 - s1*t49,
-        c1*t16 + s1*t15,
-        -c1*t22 + s1*t21,
-        c1*t26 + c2*s1*t27,
-        -c1*s3*t29 - s1*t30,
-        c1*t36 + s1*t35,
-        c1*t43 + s1*t42,
-        c1*t49 - s1*t48,
-        -c2*t14 - s2*t13,
-        -c2*t20 - s2*t19,
-        -s2*t27,
-        -c2*t28 + c3*s2*t29,
-        c2*t34 - s2*t33,
-        c2*t41 - s2*t40,
-        -c2*t47 + s2*t46,
-        c1*t53,
-        -s1*t54,
+        c1*t24 - s1*t25,
+        c1*t30 + s1*t31,
+        c1*t77 - s1*t34,
+        -c1*t39 + t37*t76,
+        c1*t44 - s1*t45,
+        c1*t55 - s1*t56,
+        -c1*t61 - s1*t62,
+        c1*t25 + s1*t24,
+        -c1*t31 + s1*t30,
+        c1*t34 + s1*t77,
+        -s1*t39 - t37*t75,
+        c1*t45 + s1*t44,
+        c1*t56 + s1*t55,
+        c1*t62 - s1*t61,
+        c2*t23 - s2*t22,
+        c2*t29 - s2*t28,
+        -s2*t35,
+        -c2*t36 + t20*t37,
+        c2*t43 - s2*t42,
+        c2*t54 - s2*t53,
+        -c2*t60 + s2*t59,
+        c1*t66,
+        -s1*t67,
         c1*s2,
-        c1*c2*s3 + c3*s1,
-        -c1*t55 + s1*s3*s4,
-        c1*t57 + s1*t58,
-        c1*t60 - s1*t61,
-        s1*t53,
-        c1*t54,
+        c2*t75 + c3*s1,
+        c1*t68 + s4*t76,
+        c1*t70 + s1*t71,
+        c1*t73 - s1*t74,
+        s1*t66,
+        c1*t67,
         s1*s2,
-        -c1*c3 + c2*s1*s3,
-        -c1*s3*s4 - s1*t55,
-        -c1*t58 + s1*t57,
-        c1*t61 + s1*t60,
-        c2*c2 + s2*t52,
+        -c1*c3 + c2*t76,
+        s1*t68 - s4*t75,
+        -c1*t71 + s1*t70,
+        c1*t74 + s1*t73,
+        c2*c2 + s2*t65,
         0,
         c2,
-        -s2*s3,
-        c2*c4 + c3*s2*s4,
-        c2*s4*s5 - s2*t56,
-        -c2*t6 - s2*t59,
+        -t10,
+        c2*c4 + s4*t20,
+        c2*t51 - s2*t69,
+        -c2*t7 - s2*t72,
     ]).reshape((6, 7))
 
 
@@ -708,7 +755,7 @@ def jacobian_renaud(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
-    Cost: 44 mul, 11 add, 8 neg, 0 div, 10 sin/cos.
+    Cost: 39 mul, 11 add, 8 neg, 0 div, 10 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -724,35 +771,39 @@ def jacobian_renaud(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
+    t0 = c4*s6
+    t1 = s2*s3
+    t2 = s4*s6
+    t3 = c3*d3
     return np.array([
-        d3*s2*s3,
+        d3*t1,
         c3*d3,
         0,
         0,
         0,
         c5*(-a4*s4 + c4*d5),
-        -s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6),
-        a4*c2 + c3*d3*s2,
+        -s5*(-a4*t2 + a7*c4 + d5*t0),
+        a4*c2 + s2*t3,
         -d3*s3,
         a4,
         0,
         a4,
         d5*s5,
         -a4*c6 + a7*c5 + c5*d5*s6,
-        -a4*s2*s3,
+        -a4*t1,
         -a4*c3,
         0,
         0,
         0,
         c5*(a4*c4 + d5*s4),
-        -s5*(a4*c4*s6 + a7*s4 + d5*s4*s6),
+        -s5*(a4*t0 + a7*s4 + d5*t2),
         -c3*s2,
         s3,
         0,
         0,
         -s4,
         c4*s5,
-        c4*c5*s6 + c6*s4,
+        c5*t0 + c6*s4,
         s2*s3,
         c3,
         0,
@@ -766,7 +817,7 @@ def jacobian_renaud(q):
         0,
         c4,
         s4*s5,
-        -c4*c6 + c5*s4*s6,
+        -c4*c6 + c5*t2,
     ]).reshape((6, 7))
 
 
@@ -777,7 +828,7 @@ def jacobian_frame3(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
-    Cost: 98 mul, 43 add, 11 neg, 0 div, 10 sin/cos.
+    Cost: 79 mul, 43 add, 9 neg, 0 div, 10 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -796,43 +847,52 @@ def jacobian_frame3(q):
     s6 = sin(q[5])
     t0 = a7*s6 - c6*df + d5
     t1 = a7*c6 + df*s6
-    t2 = a4 - c5*t1
-    t3 = c4*t0 - s4*t2
+    t2 = -a4 + c5*t1
+    t3 = -c4*t0 - s4*t2
     t4 = s5*s5
-    t5 = c4*c6 - c5*s4*s6
-    t6 = -c4*t2
-    t7 = s4*t0
-    t8 = t6 - t7
-    t9 = c4*c5*s6 + c6*s4
+    t5 = s4*s6
+    t6 = c4*c6 - c5*t5
+    t7 = c4*t2
+    t8 = s4*t0
+    t9 = t7 - t8
+    t10 = c4*s6
+    t11 = c5*t10 + c6*s4
+    t12 = s5*t1
+    t13 = s2*s3
+    t14 = c3*s2
+    t15 = s5*s6
+    t16 = c4*s5
+    t17 = s4*s5
+    t18 = t1*t4
     return np.array([
-        -c2*s5*t1 + d3*s2*s3 + s2*s3*t3,
-        c3*d3 + c3*t3,
-        -s5*t1,
-        -t3,
-        -c4*s5*t1,
-        -c5*t3 + c5*(-a4*s4 + c4*d5) - s4*t1*t4,
-        s5*s6*t3 + s5*t1*t5 - s5*(-a4*s4*s6 + a7*c4 + c4*d5*s6),
-        a4*c2 + c2*t8 + c3*d3*s2 + c3*s2*t3,
-        -d3*s3 - s3*t3,
-        a4 + t6 - t7,
+        -c2*t12 + d3*t13 - t13*t3,
+        c3*d3 - c3*t3,
+        -t12,
+        t3,
+        -c4*t12,
+        c5*t3 + c5*(-a4*s4 + c4*d5) - s4*t18,
+        -s5*(-a4*t5 + a7*c4 + d5*t10) + t12*t6 - t15*t3,
+        a4*c2 + c2*t9 + d3*t14 - t14*t3,
+        -d3*s3 + s3*t3,
+        a4 + t7 - t8,
         0,
-        a4 + c4*t8 + s4*t3,
-        -c4*s5*t3 + d5*s5 + s4*s5*t8,
-        -a4*c6 + a7*c5 + c5*d5*s6 - t3*t9 - t5*t8,
-        -a4*s2*s3 - c3*s2*s5*t1 - s2*s3*t8,
-        -a4*c3 - c3*t8 + s3*s5*t1,
+        a4 + c4*t9 - s4*t3,
+        d5*s5 + t16*t3 + t17*t9,
+        -a4*c6 + a7*c5 + c5*d5*s6 + t11*t3 - t6*t9,
+        -a4*t13 - t12*t14 - t13*t9,
+        -a4*c3 - c3*t9 + s3*t12,
         0,
-        t8,
-        -s4*s5*t1,
-        c4*t1*t4 + c5*t8 + c5*(a4*c4 + d5*s4),
-        -s5*s6*t8 + s5*t1*t9 - s5*(a4*c4*s6 + a7*s4 + d5*s4*s6),
-        -c3*s2,
+        t9,
+        -s4*t12,
+        c4*t18 + c5*t9 + c5*(a4*c4 + d5*s4),
+        -s5*(a4*t10 + a7*s4 + d5*t5) + t11*t12 - t15*t9,
+        -t14,
         s3,
         0,
         0,
         -s4,
         c4*s5,
-        t9,
+        t11,
         s2*s3,
         c3,
         0,
@@ -846,8 +906,160 @@ def jacobian_frame3(q):
         0,
         c4,
         s4*s5,
-        -t5,
+        -t6,
     ]).reshape((6, 7))
+
+
+def kinematics(q):
+    """FK, Jacobian in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 7), J[r, c]
+    Cost: 110 mul, 86 add, 4 neg, 0 div, 14 sin/cos.
+    """
+    d1 = 0.333
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    df = 0.107
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    c7 = cos(q[6])
+    s7 = sin(q[6])
+    t0 = c1*c2
+    t1 = c3*t0 - s1*s3
+    t2 = c1*s2
+    t3 = c4*t1 + s4*t2
+    t4 = c3*s1 + s3*t0
+    t5 = c5*t3 - s5*t4
+    t6 = c4*t2 - s4*t1
+    t7 = c6*t5 + s6*t6
+    t8 = c5*t4 + s5*t3
+    t9 = -c6*t6 + s6*t5
+    t10 = a4*t1
+    t11 = a7*t7
+    t12 = d5*t6
+    t13 = df*t9
+    t14 = a4*t3
+    t15 = d3*t2 + t10 + t11 + t12 + t13 - t14
+    t16 = c2*s1
+    t17 = c1*s3 + c3*t16
+    t18 = s1*s2
+    t19 = c4*t17 + s4*t18
+    t20 = c1*c3 - s3*t16
+    t21 = c5*t19 + s5*t20
+    t22 = c4*t18 - s4*t17
+    t23 = c6*t21 + s6*t22
+    t24 = -c5*t20 + s5*t19
+    t25 = -c6*t22 + s6*t21
+    t26 = a4*t17
+    t27 = a7*t23
+    t28 = d5*t22
+    t29 = df*t25
+    t30 = a4*t19
+    t31 = -d3*t18 - t26 - t27 - t28 - t29 + t30
+    t32 = c3*s2
+    t33 = c2*s4 - c4*t32
+    t34 = s2*s3
+    t35 = c5*t33 + s5*t34
+    t36 = c2*c4 + s4*t32
+    t37 = c6*t35 + s6*t36
+    t38 = -c5*t34 + s5*t33
+    t39 = -c6*t36 + s6*t35
+    t40 = a7*t37
+    t41 = c2*d3
+    t42 = d5*t36
+    t43 = df*t39
+    t44 = a4*t33
+    t45 = a4*t32
+    t46 = t40 + t41 + t42 + t43 - t44 - t45
+    t47 = t26 + t27 + t28 + t29 - t30
+    t48 = t40 + t42 + t43 - t44 - t45
+    t49 = -t40 - t42 - t43 + t44
+    t50 = t27 + t28 + t29 - t30
+    t51 = t40 + t43
+    t52 = t27 + t29
+    t53 = t10 + t11 + t12 + t13 - t14
+    t54 = t11 + t12 + t13 - t14
+    t55 = t11 + t13
+    T = np.array([
+        c7*t7 + s7*t8,
+        c7*t8 - s7*t7,
+        t9,
+        t15,
+        c7*t23 + s7*t24,
+        c7*t24 - s7*t23,
+        t25,
+        -t31,
+        c7*t37 + s7*t38,
+        c7*t38 - s7*t37,
+        t39,
+        d1 + t40 + t41 + t42 + t43 - t44 - t45,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        t31,
+        c1*t46,
+        -c2*t47 + t18*t48,
+        t20*t49 + t34*t50,
+        t22*t51 - t36*t52,
+        t24*t51 - t38*t52,
+        0,
+        t15,
+        s1*t46,
+        c2*t53 - t2*t48,
+        -t34*t54 + t4*t49,
+        t36*t55 - t51*t6,
+        t38*t55 - t51*t8,
+        0,
+        0,
+        -c1*t15 + s1*t31,
+        -t18*t53 + t2*t47,
+        t20*t54 + t4*t50,
+        -t22*t55 + t52*t6,
+        -t24*t55 + t52*t8,
+        0,
+        0,
+        -s1,
+        c1*s2,
+        t4,
+        t6,
+        t8,
+        t9,
+        0,
+        c1,
+        s1*s2,
+        -t20,
+        t22,
+        t24,
+        t25,
+        1,
+        0,
+        c2,
+        -t34,
+        t36,
+        t38,
+        t39,
+    ]).reshape((6, 7))
+    return T, J
 
 
 def manipulability(q):
@@ -856,7 +1068,7 @@ def manipulability(q):
     sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns a float.
-    Cost: 178 mul, 77 add, 18 neg, 0 div, 10 sin/cos.
+    Cost: 128 mul, 77 add, 1 neg, 0 div, 10 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -876,74 +1088,95 @@ def manipulability(q):
     t1 = d3*d3
     t2 = c5*c5
     t3 = a4*s4
-    t4 = -c4*d5 + t3
-    t5 = s5*s5
-    t6 = -a4*s4*s6 + a7*c4 + c4*d5*s6
-    t7 = s2*s2
-    t8 = s3*s3
-    t9 = -a4*c6 + a7*c5 + c5*d5*s6
-    t10 = a4*c2 + c3*d3*s2
-    t11 = c3*s3*t1 + c5*d5*s5*t4 - d3*s2*s3*t10 + s5*t6*t9
-    t12 = a4*c4
-    t13 = d5*s4 + t12
-    t14 = a4*c4*s6 + a7*s4 + d5*s4*s6
-    t15 = a4*d3*t0 + a4*d3*t7*t8 + t13*t2*t4 - t14*t5*t6
-    t16 = c4*c5*s6 + c6*s4
-    t17 = c3*d3*s3
-    t18 = c3*d3*s3*t7 + c4*c5*s5*t4 + s5*t16*t6 - t17
-    t19 = d3*t0 + d3*t7*t8 - s6*t5*t6 + t2*t4
-    t20 = c4*c6 - c5*s4*s6
-    t21 = c2*d3*s2*s3 - c5*s4*s5*t4 + s5*t20*t6
-    t22 = a4*a4
-    t23 = a4*c3*d3*s3 - a4*s2*s3*t10 + c5*d5*s5*t13 - s5*t14*t9
-    t24 = c3*s2*t10 - c4*d5*t5 + d3*t8 - t16*t9 + t3
-    t25 = c5*d5*s5 - s2*s3*t10 - s5*s6*t9 + t17
-    t26 = a4 + c2*t10 + d5*s4*t5 + t12 - t20*t9
-    t27 = a4*c3*s3*t7 - a4*c3*s3 + c4*c5*s5*t13 - s5*t14*t16
-    t28 = a4*t0 + a4*t7*t8 + s6*t14*t5 + t13*t2
-    t29 = a4*c2*s2*s3 - c5*s4*s5*t13 - s5*t14*t20
-    t30 = s4*s4
-    t31 = c4*c4
-    t32 = c3*s3*t7 - c3*s3 + c4*c5*s5 - s5*s6*t16
-    t33 = c2*c3*s2 - c4*s4*t5 + c4*s4 + t16*t20
-    t34 = c2*s2*s3 - c5*s4*s5 - s5*s6*t20
+    t4 = c4*d5
+    t5 = t3 - t4
+    t6 = s5*s5
+    t7 = a7*c4 - s6*t3 + s6*t4
+    t8 = s2*s2
+    t9 = s3*s3
+    t10 = c5*s6
+    t11 = -a4*c6 + a7*c5 + d5*t10
+    t12 = c3*s2
+    t13 = a4*c2 + d3*t12
+    t14 = c3*s3
+    t15 = c5*s5
+    t16 = d5*t15
+    t17 = s5*t7
+    t18 = s2*s3
+    t19 = t13*t18
+    t20 = d3*t19 - t1*t14 - t11*t17 - t16*t5
+    t21 = a4*c4
+    t22 = d5*s4 + t21
+    t23 = d5*s4
+    t24 = a7*s4 + s6*t21 + s6*t23
+    t25 = t2*t22
+    t26 = t8*t9
+    t27 = a4*d3
+    t28 = -t0*t27 + t24*t6*t7 - t25*t5 - t26*t27
+    t29 = c4*t10 + c6*s4
+    t30 = d3*t14
+    t31 = t14*t8
+    t32 = c4*t15
+    t33 = -d3*t31 - t17*t29 + t30 - t32*t5
+    t34 = s6*t6
+    t35 = d3*t0 + d3*t26 + t2*t5 - t34*t7
+    t36 = c4*c6 - s4*t10
+    t37 = s4*t15
+    t38 = c2*t18
+    t39 = d3*t38 + t17*t36 - t37*t5
+    t40 = a4*a4
+    t41 = s5*t24
+    t42 = -a4*t19 - t11*t41 + t14*t27 + t16*t22
+    t43 = -d3*t9 + t11*t29 - t12*t13 - t3 + t4*t6
+    t44 = s5*s6
+    t45 = -d5*t15 + t11*t44 + t19 - t30
+    t46 = a4 + c2*t13 - t11*t36 + t21 + t23*t6
+    t47 = -a4*t14 + a4*t31 + t22*t32 - t29*t41
+    t48 = -a4*t0 - a4*t26 - t2*t22 - t24*t34
+    t49 = -a4*t38 + t22*t37 + t36*t41
+    t50 = s4*s4
+    t51 = c4*c4
+    t52 = -c4*t15 - t14*t8 + t14 + t29*t44
+    t53 = c4*s4
+    t54 = -c2*t12 - c4*s4 - t29*t36 + t53*t6
+    t55 = c2*t18 - t36*t44 - t37
     G = np.array([
-        t0*t1 + t1*t7*t8 + t2*t4*t4 + t5*t6*t6,
-        -t11,
-        -t15,
-        -t18,
-        t19,
-        t21,
-        -t11,
-        d5*d5*t5 + t1*t8 + t10*t10 + 2*t22 + t9*t9,
-        t23,
-        -t24,
-        -t25,
-        t26,
-        -t15,
-        t23,
-        t0*t22 + t13*t13*t2 + t14*t14*t5 + t22*t7*t8,
-        t27,
-        -t28,
-        -t29,
-        -t18,
-        -t24,
-        t27,
-        t0*t7 + t16*t16 + t30 + t31*t5 + t8,
-        -t32,
-        -t33,
-        t19,
-        -t25,
-        -t28,
-        -t32,
-        s6*s6*t5 + t0 + t2 + t7*t8 + 1,
-        t34,
-        t21,
-        t26,
-        -t29,
-        -t33,
-        t34,
-        c2*c2 + t20*t20 + t30*t5 + t31 + 1,
+        t0*t1 + t1*t26 + t2*t5*t5 + t6*t7*t7,
+        t20,
+        t28,
+        t33,
+        t35,
+        t39,
+        t20,
+        d5*d5*t6 + t1*t9 + t11*t11 + t13*t13 + 2*t40,
+        t42,
+        t43,
+        t45,
+        t46,
+        t28,
+        t42,
+        t0*t40 + t2*t22*t22 + t24*t24*t6 + t26*t40,
+        t47,
+        t48,
+        t49,
+        t33,
+        t43,
+        t47,
+        t0*t8 + t29*t29 + t50 + t51*t6 + t9,
+        t52,
+        t54,
+        t35,
+        t45,
+        t48,
+        t52,
+        s6*s6*t6 + t0 + t2 + t8*t9 + 1,
+        t55,
+        t39,
+        t46,
+        t49,
+        t54,
+        t55,
+        c2*c2 + t36*t36 + t50*t6 + t51 + 1,
     ]).reshape((6, 6))
     return sqrt(max(np.linalg.det(G), 0.0))
 

@@ -300,7 +300,7 @@ void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18])
 }
 
 /* Geometric Jacobian 0J3 of link frame 3 (eq. 19.57).
- * Cost: 25 mul, 22 add, 3 neg, 0 div, 6 sin/cos. */
+ * Cost: 24 mul, 22 add, 2 neg, 0 div, 6 sin/cos. */
 void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
@@ -317,23 +317,24 @@ void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18])
     const planar3r_real t0 = c3*l3 + l2;
     const planar3r_real t1 = s2*t0;
     const planar3r_real t2 = l3*s23;
-    const planar3r_real t3 = c2*l3*s3;
-    const planar3r_real t4 = t1 - t2 + t3;
-    const planar3r_real t5 = c1*t4;
-    const planar3r_real t6 = c2*t0;
-    const planar3r_real t7 = c23*l3;
-    const planar3r_real t8 = l3*s2*s3;
-    const planar3r_real t9 = l1 + t6 - t7 - t8;
-    const planar3r_real t10 = -t6 + t7 + t8;
-    const planar3r_real t11 = -l2*s2 + t1 - t2 + t3;
-    const planar3r_real t12 = c2*l2 - t6 + t7 + t8;
-    const planar3r_real t13 = s1*t4;
-    J[0] = -s1*t9 - t5;
-    J[1] = s1*t10 - t5;
-    J[2] = -c1*t11 + s1*t12;
-    J[3] = c1*t9 - t13;
-    J[4] = -c1*t10 - t13;
-    J[5] = -c1*t12 - s1*t11;
+    const planar3r_real t3 = l3*s3;
+    const planar3r_real t4 = c2*t3;
+    const planar3r_real t5 = t1 - t2 + t4;
+    const planar3r_real t6 = c1*t5;
+    const planar3r_real t7 = c2*t0;
+    const planar3r_real t8 = c23*l3;
+    const planar3r_real t9 = s2*t3;
+    const planar3r_real t10 = l1 + t7 - t8 - t9;
+    const planar3r_real t11 = -t7 + t8 + t9;
+    const planar3r_real t12 = l2*s2 - t1 + t2 - t4;
+    const planar3r_real t13 = c2*l2 - t7 + t8 + t9;
+    const planar3r_real t14 = s1*t5;
+    J[0] = -s1*t10 - t6;
+    J[1] = s1*t11 - t6;
+    J[2] = c1*t12 + s1*t13;
+    J[3] = c1*t10 - t14;
+    J[4] = -c1*t11 - t14;
+    J[5] = -c1*t13 + s1*t12;
     J[6] = 0;
     J[7] = 0;
     J[8] = 0;
@@ -377,7 +378,7 @@ void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18])
 }
 
 /* Geometric Jacobian 1Je in link frame 1 (eq. 19.60).
- * Cost: 9 mul, 9 add, 2 neg, 0 div, 4 sin/cos. */
+ * Cost: 8 mul, 9 add, 1 neg, 0 div, 4 sin/cos. */
 void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
@@ -389,16 +390,76 @@ void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18])
     const planar3r_real s3 = PLANAR3R_SIN(q[2]);
     const planar3r_real t0 = c3*l3 + l2;
     const planar3r_real t1 = s2*t0;
-    const planar3r_real t2 = c2*l3*s3;
-    const planar3r_real t3 = t1 + t2;
-    const planar3r_real t4 = c2*t0;
-    const planar3r_real t5 = l3*s2*s3;
-    J[0] = -t3;
-    J[1] = -t3;
-    J[2] = l2*s2 - t1 - t2;
-    J[3] = l1 + t4 - t5;
-    J[4] = t4 - t5;
-    J[5] = -c2*l2 + t4 - t5;
+    const planar3r_real t2 = l3*s3;
+    const planar3r_real t3 = c2*t2;
+    const planar3r_real t4 = -t1 - t3;
+    const planar3r_real t5 = c2*t0;
+    const planar3r_real t6 = s2*t2;
+    J[0] = t4;
+    J[1] = t4;
+    J[2] = l2*s2 - t1 - t3;
+    J[3] = l1 + t5 - t6;
+    J[4] = t5 - t6;
+    J[5] = -c2*l2 + t5 - t6;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* FK, Jacobian in one call: each joint's sine and cosine computed once.
+ * Cost: 14 mul, 10 add, 4 neg, 0 div, 6 sin/cos. */
+void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r_real J[18])
+{
+    const planar3r_real l1 = PLANAR3R_R(0.5);
+    const planar3r_real l2 = PLANAR3R_R(0.4);
+    const planar3r_real l3 = PLANAR3R_R(0.2);
+    const planar3r_real c1 = PLANAR3R_COS(q[0]);
+    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
+    const planar3r_real c2 = PLANAR3R_COS(q[1]);
+    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    const planar3r_real c3 = PLANAR3R_COS(q[2]);
+    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    const planar3r_real c12 = c1*c2 - s1*s2;
+    const planar3r_real s12 = c1*s2 + c2*s1;
+    const planar3r_real c123 = c12*c3 - s12*s3;
+    const planar3r_real s123 = c12*s3 + c3*s12;
+    const planar3r_real t0 = c12*l2;
+    const planar3r_real t1 = c123*l3;
+    const planar3r_real t2 = c1*l1 + t0 + t1;
+    const planar3r_real t3 = l2*s12;
+    const planar3r_real t4 = l3*s123;
+    const planar3r_real t5 = l1*s1 + t3 + t4;
+    T[0] = c123;
+    T[1] = -s123;
+    T[2] = 0;
+    T[3] = t2;
+    T[4] = s123;
+    T[5] = c123;
+    T[6] = 0;
+    T[7] = t5;
+    T[8] = 0;
+    T[9] = 0;
+    T[10] = 1;
+    T[11] = 0;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+    J[0] = -t5;
+    J[1] = -t3 - t4;
+    J[2] = -t4;
+    J[3] = t2;
+    J[4] = t0 + t1;
+    J[5] = t1;
     J[6] = 0;
     J[7] = 0;
     J[8] = 0;
@@ -414,7 +475,7 @@ void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18])
 }
 
 /* Manipulability measure (eq. 19.82).
- * Cost: 18 mul, 21 add, 0 neg, 0 div, 4 sin/cos. */
+ * Cost: 17 mul, 21 add, 0 neg, 0 div, 4 sin/cos. */
 planar3r_real planar3r_manipulability(const planar3r_real q[3])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
@@ -426,29 +487,30 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3])
     const planar3r_real s3 = PLANAR3R_SIN(q[2]);
     const planar3r_real t0 = c3*l3 + l2;
     const planar3r_real t1 = s2*t0;
-    const planar3r_real t2 = c2*l3*s3;
-    const planar3r_real t3 = t1 + t2;
-    const planar3r_real t4 = t3*t3;
-    const planar3r_real t5 = c2*t0;
-    const planar3r_real t6 = l3*s2*s3;
-    const planar3r_real t7 = l1 + t5 - t6;
-    const planar3r_real t8 = t5 - t6;
-    const planar3r_real t9 = t4 + t7*t8 + 1;
-    const planar3r_real t10 = -l2*s2 + t1 + t2;
-    const planar3r_real t11 = t10*t3;
-    const planar3r_real t12 = c2*l2 - t5 + t6;
-    const planar3r_real t13 = t11 - t12*t7 + 1;
-    const planar3r_real t14 = t11 - t12*t8 + 1;
+    const planar3r_real t2 = l3*s3;
+    const planar3r_real t3 = c2*t2;
+    const planar3r_real t4 = t1 + t3;
+    const planar3r_real t5 = t4*t4;
+    const planar3r_real t6 = c2*t0;
+    const planar3r_real t7 = s2*t2;
+    const planar3r_real t8 = l1 + t6 - t7;
+    const planar3r_real t9 = t6 - t7;
+    const planar3r_real t10 = t5 + t8*t9 + 1;
+    const planar3r_real t11 = -l2*s2 + t1 + t3;
+    const planar3r_real t12 = t11*t4;
+    const planar3r_real t13 = c2*l2 - t6 + t7;
+    const planar3r_real t14 = t12 - t13*t8 + 1;
+    const planar3r_real t15 = t12 - t13*t9 + 1;
     planar3r_real G[9];
-    G[0] = t4 + t7*t7 + 1;
-    G[1] = t9;
-    G[2] = t13;
-    G[3] = t9;
-    G[4] = t4 + t8*t8 + 1;
-    G[5] = t14;
-    G[6] = t13;
-    G[7] = t14;
-    G[8] = t10*t10 + t12*t12 + 1;
+    G[0] = t5 + t8*t8 + 1;
+    G[1] = t10;
+    G[2] = t14;
+    G[3] = t10;
+    G[4] = t5 + t9*t9 + 1;
+    G[5] = t15;
+    G[6] = t14;
+    G[7] = t15;
+    G[8] = t11*t11 + t13*t13 + 1;
     return PLANAR3R_SQRT(planar3r_gram_det(G, 3));
 }
 

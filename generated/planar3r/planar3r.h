@@ -103,6 +103,17 @@ void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18]);
 void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
+ * FK, Jacobian in one call: each joint's sine and cosine computed once.
+ * The same values as fk, jacobian, sharing every common subexpression.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
+ * T: out, bTe, as fk;
+ *     4x4 row-major, T[4*r + c]
+ * J: out, bJe, as jacobian;
+ *     6x3 row-major, J[3*r + c]
+ */
+void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r_real J[18]);
+
+/*
  * Manipulability measure (eq. 19.82).
  * sqrt(det(J^T J (3x3: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2

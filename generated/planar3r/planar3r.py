@@ -300,7 +300,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
     Returns J: 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 3), J[r, c]
-    Cost: 25 mul, 22 add, 3 neg, 0 div, 6 sin/cos.
+    Cost: 24 mul, 22 add, 2 neg, 0 div, 6 sin/cos.
     """
     l1 = 0.5
     l2 = 0.4
@@ -316,24 +316,25 @@ def jacobian_n(q):
     t0 = c3*l3 + l2
     t1 = s2*t0
     t2 = l3*s23
-    t3 = c2*l3*s3
-    t4 = t1 - t2 + t3
-    t5 = c1*t4
-    t6 = c2*t0
-    t7 = c23*l3
-    t8 = l3*s2*s3
-    t9 = l1 + t6 - t7 - t8
-    t10 = -t6 + t7 + t8
-    t11 = -l2*s2 + t1 - t2 + t3
-    t12 = c2*l2 - t6 + t7 + t8
-    t13 = s1*t4
+    t3 = l3*s3
+    t4 = c2*t3
+    t5 = t1 - t2 + t4
+    t6 = c1*t5
+    t7 = c2*t0
+    t8 = c23*l3
+    t9 = s2*t3
+    t10 = l1 + t7 - t8 - t9
+    t11 = -t7 + t8 + t9
+    t12 = l2*s2 - t1 + t2 - t4
+    t13 = c2*l2 - t7 + t8 + t9
+    t14 = s1*t5
     return np.array([
-        -s1*t9 - t5,
-        s1*t10 - t5,
-        -c1*t11 + s1*t12,
-        c1*t9 - t13,
-        -c1*t10 - t13,
-        -c1*t12 - s1*t11,
+        -s1*t10 - t6,
+        s1*t11 - t6,
+        c1*t12 + s1*t13,
+        c1*t10 - t14,
+        -c1*t11 - t14,
+        -c1*t13 + s1*t12,
         0,
         0,
         0,
@@ -392,7 +393,7 @@ def jacobian_frame1(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
     Returns J: 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 3), J[r, c]
-    Cost: 9 mul, 9 add, 2 neg, 0 div, 4 sin/cos.
+    Cost: 8 mul, 9 add, 1 neg, 0 div, 4 sin/cos.
     """
     l1 = 0.5
     l2 = 0.4
@@ -403,17 +404,18 @@ def jacobian_frame1(q):
     s3 = sin(q[2])
     t0 = c3*l3 + l2
     t1 = s2*t0
-    t2 = c2*l3*s3
-    t3 = t1 + t2
-    t4 = c2*t0
-    t5 = l3*s2*s3
+    t2 = l3*s3
+    t3 = c2*t2
+    t4 = -t1 - t3
+    t5 = c2*t0
+    t6 = s2*t2
     return np.array([
-        -t3,
-        -t3,
-        l2*s2 - t1 - t2,
-        l1 + t4 - t5,
-        t4 - t5,
-        -c2*l2 + t4 - t5,
+        t4,
+        t4,
+        l2*s2 - t1 - t3,
+        l1 + t5 - t6,
+        t5 - t6,
+        -c2*l2 + t5 - t6,
         0,
         0,
         0,
@@ -429,13 +431,84 @@ def jacobian_frame1(q):
     ]).reshape((6, 3))
 
 
+def kinematics(q):
+    """FK, Jacobian in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 3), J[r, c]
+    Cost: 14 mul, 10 add, 4 neg, 0 div, 6 sin/cos.
+    """
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c123 = c12*c3 - s12*s3
+    s123 = c12*s3 + c3*s12
+    t0 = c12*l2
+    t1 = c123*l3
+    t2 = c1*l1 + t0 + t1
+    t3 = l2*s12
+    t4 = l3*s123
+    t5 = l1*s1 + t3 + t4
+    T = np.array([
+        c123,
+        -s123,
+        0,
+        t2,
+        s123,
+        c123,
+        0,
+        t5,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        -t5,
+        -t3 - t4,
+        -t4,
+        t2,
+        t0 + t1,
+        t1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        1,
+    ]).reshape((6, 3))
+    return T, J
+
+
 def manipulability(q):
     """Manipulability measure (eq. 19.82).
 
     sqrt(det(J^T J (3x3: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 3 floats
     Returns a float.
-    Cost: 18 mul, 21 add, 0 neg, 0 div, 4 sin/cos.
+    Cost: 17 mul, 21 add, 0 neg, 0 div, 4 sin/cos.
     """
     l1 = 0.5
     l2 = 0.4
@@ -446,29 +519,30 @@ def manipulability(q):
     s3 = sin(q[2])
     t0 = c3*l3 + l2
     t1 = s2*t0
-    t2 = c2*l3*s3
-    t3 = t1 + t2
-    t4 = t3*t3
-    t5 = c2*t0
-    t6 = l3*s2*s3
-    t7 = l1 + t5 - t6
-    t8 = t5 - t6
-    t9 = t4 + t7*t8 + 1
-    t10 = -l2*s2 + t1 + t2
-    t11 = t10*t3
-    t12 = c2*l2 - t5 + t6
-    t13 = t11 - t12*t7 + 1
-    t14 = t11 - t12*t8 + 1
+    t2 = l3*s3
+    t3 = c2*t2
+    t4 = t1 + t3
+    t5 = t4*t4
+    t6 = c2*t0
+    t7 = s2*t2
+    t8 = l1 + t6 - t7
+    t9 = t6 - t7
+    t10 = t5 + t8*t9 + 1
+    t11 = -l2*s2 + t1 + t3
+    t12 = t11*t4
+    t13 = c2*l2 - t6 + t7
+    t14 = t12 - t13*t8 + 1
+    t15 = t12 - t13*t9 + 1
     G = np.array([
-        t4 + t7*t7 + 1,
-        t9,
-        t13,
-        t9,
-        t4 + t8*t8 + 1,
+        t5 + t8*t8 + 1,
+        t10,
         t14,
-        t13,
+        t10,
+        t5 + t9*t9 + 1,
+        t15,
         t14,
-        t10*t10 + t12*t12 + 1,
+        t15,
+        t11*t11 + t13*t13 + 1,
     ]).reshape((3, 3))
     return sqrt(max(np.linalg.det(G), 0.0))
 

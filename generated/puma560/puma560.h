@@ -106,6 +106,19 @@ void puma560_jacobian_renaud(const puma560_real q[6], puma560_real J[36]);
 void puma560_jacobian_frame3(const puma560_real q[6], puma560_real J[36]);
 
 /*
+ * FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+ * The same values as fk, jacobian and jacobian_det, sharing every common subexpression.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * T: out, bTe, as fk;
+ *     4x4 row-major, T[4*r + c]
+ * J: out, bJe, as jacobian;
+ *     6x6 row-major, J[6*r + c]
+ * det: out, det J, as jacobian_det;
+ *     one value, *det
+ */
+void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_real J[36], puma560_real *det);
+
+/*
  * Determinant of the geometric Jacobian (n = 6).
  * det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit determinant, so it depends on neither frame nor reference point.
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.

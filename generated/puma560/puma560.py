@@ -33,7 +33,7 @@ def fk(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 58 mul, 24 add, 4 neg, 0 div, 12 sin/cos.
+    Cost: 51 mul, 24 add, 3 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -53,26 +53,31 @@ def fk(q):
     s6 = sin(q[5])
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
-    t0 = c4*c5*c6 - s4*s6
-    t1 = c23*t0 - c6*s23*s5
-    t2 = c4*s6 + c5*c6*s4
-    t3 = c4*c5*s6 + c6*s4
-    t4 = c23*t3 - s23*s5*s6
-    t5 = c4*c6 - c5*s4*s6
-    t6 = c23*c4*s5 + c5*s23
-    t7 = a2*c2 + a3*c23 - d4*s23
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s23*s5
+    t3 = c23*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c23*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c23*s5
+    t10 = c4*t9 + c5*s23
+    t11 = a2*c2 + a3*c23 - d4*s23
+    t12 = s4*s5
     return np.array([
-        c1*t1 + s1*t2,
-        -c1*t4 + s1*t5,
-        -c1*t6 - s1*s4*s5,
-        c1*t7 - d3*s1,
-        -c1*t2 + s1*t1,
-        -c1*t5 - s1*t4,
-        c1*s4*s5 - s1*t6,
-        c1*d3 + s1*t7,
-        -c23*c6*s5 - s23*t0,
-        c23*s5*s6 + s23*t3,
-        -c23*c5 + c4*s23*s5,
+        c1*t3 + s1*t5,
+        c1*t7 + s1*t8,
+        -c1*t10 - s1*t12,
+        c1*t11 - d3*s1,
+        -c1*t5 + s1*t3,
+        -c1*t8 + s1*t7,
+        c1*t12 - s1*t10,
+        c1*d3 + s1*t11,
+        -c6*t9 - s23*t1,
+        s23*t6 + s6*t9,
+        -c23*c5 + c4*t2,
         -a2*s2 - a3*s23 - c23*d4,
         0,
         0,
@@ -351,7 +356,7 @@ def jacobian(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 39 mul, 16 add, 13 neg, 0 div, 10 sin/cos.
+    Cost: 36 mul, 16 add, 10 neg, 0 div, 10 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -371,27 +376,30 @@ def jacobian(q):
     s23 = c2*s3 + c3*s2
     t0 = a3*c23
     t1 = d4*s23
-    t2 = a2*c2 + t0 - t1
+    t2 = -a2*c2 - t0 + t1
     t3 = a3*s23
     t4 = c23*d4
-    t5 = a2*s2 + t3 + t4
-    t6 = t3 + t4
-    t7 = c23*c4*s5 + c5*s23
+    t5 = -a2*s2 - t3 - t4
+    t6 = -t3 - t4
+    t7 = c4*s5
+    t8 = c23*t7 + c5*s23
+    t9 = c1*s4
+    t10 = s1*s4
     return np.array([
-        -c1*d3 - s1*t2,
-        -c1*t5,
-        -c1*t6,
+        -c1*d3 + s1*t2,
+        c1*t5,
+        c1*t6,
         0,
         0,
         0,
-        c1*t2 - d3*s1,
-        -s1*t5,
-        -s1*t6,
+        -c1*t2 - d3*s1,
+        s1*t5,
+        s1*t6,
         0,
         0,
         0,
         0,
-        -t2,
+        t2,
         -t0 + t1,
         0,
         0,
@@ -400,20 +408,20 @@ def jacobian(q):
         -s1,
         -s1,
         -c1*s23,
-        c1*c23*s4 - c4*s1,
-        -c1*t7 - s1*s4*s5,
+        c23*t9 - c4*s1,
+        -c1*t8 - s5*t10,
         0,
         c1,
         c1,
         -s1*s23,
-        c1*c4 + c23*s1*s4,
-        c1*s4*s5 - s1*t7,
+        c1*c4 + c23*t10,
+        -s1*t8 + s5*t9,
         1,
         0,
         0,
         -c23,
         -s23*s4,
-        -c23*c5 + c4*s23*s5,
+        -c23*c5 + s23*t7,
     ]).reshape((6, 6))
 
 
@@ -424,7 +432,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 48 mul, 20 add, 11 neg, 0 div, 10 sin/cos.
+    Cost: 45 mul, 20 add, 10 neg, 0 div, 10 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -451,18 +459,21 @@ def jacobian_n(q):
     t6 = a2*s3 - d4
     t7 = a2*c3 + a3
     t8 = c23*t6 - s23*t7
-    t9 = a3*s23 + c23*d4
-    t10 = c23*c4*s5 + c5*s23
+    t9 = -a3*s23 - c23*d4
+    t10 = c4*s5
+    t11 = c23*t10 + c5*s23
+    t12 = c1*s4
+    t13 = s1*s4
     return np.array([
         -c1*t2 - s1*t5,
         c1*t8,
-        -c1*t9,
+        c1*t9,
         0,
         0,
         0,
         c1*t5 - s1*t2,
         s1*t8,
-        -s1*t9,
+        s1*t9,
         0,
         0,
         0,
@@ -476,20 +487,20 @@ def jacobian_n(q):
         -s1,
         -s1,
         -c1*s23,
-        c1*c23*s4 - c4*s1,
-        -c1*t10 - s1*s4*s5,
+        c23*t12 - c4*s1,
+        -c1*t11 - s5*t13,
         0,
         c1,
         c1,
         -s1*s23,
-        c1*c4 + c23*s1*s4,
-        c1*s4*s5 - s1*t10,
+        c1*c4 + c23*t13,
+        -s1*t11 + s5*t12,
         t0 + t1,
         0,
         0,
         -c23,
         -s23*s4,
-        -c23*c5 + c4*s23*s5,
+        -c23*c5 + s23*t10,
     ]).reshape((6, 6))
 
 
@@ -567,6 +578,123 @@ def jacobian_frame3(q):
     Identical to jacobian_renaud(q) for this robot, so it calls it.
     """
     return jacobian_renaud(q)
+
+
+def kinematics(q):
+    """FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian and jacobian_det, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 6), J[r, c]
+    Returns det: det J, as jacobian_det;
+        float
+    Cost: 68 mul, 29 add, 14 neg, 0 div, 12 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s23*s5
+    t3 = c23*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c23*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c23*s5
+    t10 = c4*t9 + c5*s23
+    t11 = s1*s4
+    t12 = -c1*t10 - s5*t11
+    t13 = a3*c23
+    t14 = d4*s23
+    t15 = a2*c2 + t13 - t14
+    t16 = c1*t15 - d3*s1
+    t17 = c1*s4
+    t18 = -s1*t10 + s5*t17
+    t19 = c1*d3 + s1*t15
+    t20 = -c23*c5 + c4*t2
+    t21 = a3*s23
+    t22 = c23*d4
+    t23 = -a2*s2 - t21 - t22
+    t24 = -t21 - t22
+    t25 = a2*s5*t15*(a3*s3 + c3*d4)
+    T = np.array([
+        c1*t3 + s1*t5,
+        c1*t7 + s1*t8,
+        t12,
+        t16,
+        -c1*t5 + s1*t3,
+        -c1*t8 + s1*t7,
+        t18,
+        t19,
+        -c6*t9 - s23*t1,
+        s23*t6 + s6*t9,
+        t20,
+        t23,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        -t19,
+        c1*t23,
+        c1*t24,
+        0,
+        0,
+        0,
+        t16,
+        s1*t23,
+        s1*t24,
+        0,
+        0,
+        0,
+        0,
+        -t15,
+        -t13 + t14,
+        0,
+        0,
+        0,
+        0,
+        -s1,
+        -s1,
+        -c1*s23,
+        c23*t17 - c4*s1,
+        t12,
+        0,
+        c1,
+        c1,
+        -s1*s23,
+        c1*c4 + c23*t11,
+        t18,
+        1,
+        0,
+        0,
+        -c23,
+        -s23*s4,
+        t20,
+    ]).reshape((6, 6))
+    det = -t25
+    return T, J, det
 
 
 def jacobian_det(q):

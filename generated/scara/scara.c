@@ -335,7 +335,7 @@ void scara_jacobian(const scara_real q[4], scara_real J[24])
 }
 
 /* Geometric Jacobian 0J4 of link frame 4 (eq. 19.57).
- * Cost: 13 mul, 5 add, 1 neg, 0 div, 4 sin/cos. */
+ * Cost: 12 mul, 5 add, 1 neg, 0 div, 4 sin/cos. */
 void scara_jacobian_n(const scara_real q[4], scara_real J[24])
 {
     const scara_real l1 = SCARA_R(0.325);
@@ -347,11 +347,12 @@ void scara_jacobian_n(const scara_real q[4], scara_real J[24])
     const scara_real c12 = c1*c2 - s1*s2;
     const scara_real s12 = c1*s2 + c2*s1;
     const scara_real t0 = c2*l1 + l2;
-    J[0] = c12*l1*s2 - s12*t0;
+    const scara_real t1 = l1*s2;
+    J[0] = c12*t1 - s12*t0;
     J[1] = -l2*s12;
     J[2] = 0;
     J[3] = 0;
-    J[4] = c12*t0 + l1*s12*s2;
+    J[4] = c12*t0 + s12*t1;
     J[5] = c12*l2;
     J[6] = 0;
     J[7] = 0;
@@ -412,6 +413,70 @@ void scara_jacobian_renaud(const scara_real q[4], scara_real J[24])
 void scara_jacobian_frame2(const scara_real q[4], scara_real J[24])
 {
     scara_jacobian_renaud(q, J);
+}
+
+/* FK, Jacobian in one call: each joint's sine and cosine computed once.
+ * Cost: 12 mul, 8 add, 3 neg, 0 div, 6 sin/cos. */
+void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24])
+{
+    const scara_real d1 = SCARA_R(0.4);
+    const scara_real l1 = SCARA_R(0.325);
+    const scara_real l2 = SCARA_R(0.225);
+    const scara_real dt = SCARA_R(0.05);
+    const scara_real c1 = SCARA_COS(q[0]);
+    const scara_real s1 = SCARA_SIN(q[0]);
+    const scara_real c2 = SCARA_COS(q[1]);
+    const scara_real s2 = SCARA_SIN(q[1]);
+    const scara_real c4 = SCARA_COS(q[3]);
+    const scara_real s4 = SCARA_SIN(q[3]);
+    const scara_real c12 = c1*c2 - s1*s2;
+    const scara_real s12 = c1*s2 + c2*s1;
+    const scara_real c124 = c12*c4 - s12*s4;
+    const scara_real s124 = c12*s4 + c4*s12;
+    const scara_real t0 = c12*l2;
+    const scara_real t1 = c1*l1 + t0;
+    const scara_real t2 = l2*s12;
+    const scara_real t3 = l1*s1 + t2;
+    T[0] = c124;
+    T[1] = s124;
+    T[2] = 0;
+    T[3] = t1;
+    T[4] = s124;
+    T[5] = -c124;
+    T[6] = 0;
+    T[7] = t3;
+    T[8] = 0;
+    T[9] = 0;
+    T[10] = -1;
+    T[11] = d1 - dt + q[2];
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+    J[0] = -t3;
+    J[1] = -t2;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = t1;
+    J[5] = t0;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 1;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = 0;
+    J[20] = 1;
+    J[21] = 1;
+    J[22] = 0;
+    J[23] = 1;
 }
 
 /* Manipulability measure (eq. 19.82).

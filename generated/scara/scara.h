@@ -104,6 +104,17 @@ void scara_jacobian_renaud(const scara_real q[4], scara_real J[24]);
 void scara_jacobian_frame2(const scara_real q[4], scara_real J[24]);
 
 /*
+ * FK, Jacobian in one call: each joint's sine and cosine computed once.
+ * The same values as fk, jacobian, sharing every common subexpression.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
+ * T: out, bTe, as fk;
+ *     4x4 row-major, T[4*r + c]
+ * J: out, bJe, as jacobian;
+ *     6x4 row-major, J[4*r + c]
+ */
+void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24]);
+
+/*
  * Manipulability measure (eq. 19.82).
  * sqrt(det(J^T J (4x4: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3

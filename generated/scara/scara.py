@@ -336,7 +336,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
     Returns J: 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 4), J[r, c]
-    Cost: 13 mul, 5 add, 1 neg, 0 div, 4 sin/cos.
+    Cost: 12 mul, 5 add, 1 neg, 0 div, 4 sin/cos.
     """
     l1 = 0.325
     l2 = 0.225
@@ -347,12 +347,13 @@ def jacobian_n(q):
     c12 = c1*c2 - s1*s2
     s12 = c1*s2 + c2*s1
     t0 = c2*l1 + l2
+    t1 = l1*s2
     return np.array([
-        c12*l1*s2 - s12*t0,
+        c12*t1 - s12*t0,
         -l2*s12,
         0,
         0,
-        c12*t0 + l1*s12*s2,
+        c12*t0 + s12*t1,
         c12*l2,
         0,
         0,
@@ -427,6 +428,82 @@ def jacobian_frame2(q):
     Identical to jacobian_renaud(q) for this robot, so it calls it.
     """
     return jacobian_renaud(q)
+
+
+def kinematics(q):
+    """FK, Jacobian in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 4), J[r, c]
+    Cost: 12 mul, 8 add, 3 neg, 0 div, 6 sin/cos.
+    """
+    d1 = 0.4
+    l1 = 0.325
+    l2 = 0.225
+    dt = 0.05
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c124 = c12*c4 - s12*s4
+    s124 = c12*s4 + c4*s12
+    t0 = c12*l2
+    t1 = c1*l1 + t0
+    t2 = l2*s12
+    t3 = l1*s1 + t2
+    T = np.array([
+        c124,
+        s124,
+        0,
+        t1,
+        s124,
+        -c124,
+        0,
+        t3,
+        0,
+        0,
+        -1,
+        d1 - dt + q[2],
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        -t3,
+        -t2,
+        0,
+        0,
+        t1,
+        t0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        1,
+        1,
+        0,
+        1,
+    ]).reshape((6, 4))
+    return T, J
 
 
 def manipulability(q):

@@ -30,7 +30,7 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 59 mul, 23 add, 2 neg, 0 div, 10 sin/cos. */
+ * Cost: 46 mul, 22 add, 1 neg, 0 div, 10 sin/cos. */
 void stanford_fk(const stanford_real q[6], stanford_real T[16])
 {
     const stanford_real d1 = STANFORD_R(0.412);
@@ -46,28 +46,34 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16])
     const stanford_real s5 = STANFORD_SIN(q[4]);
     const stanford_real c6 = STANFORD_COS(q[5]);
     const stanford_real s6 = STANFORD_SIN(q[5]);
-    const stanford_real t0 = c4*c5*c6 - s4*s6;
-    const stanford_real t1 = c2*t0 - c6*s2*s5;
-    const stanford_real t2 = c4*s6 + c5*c6*s4;
-    const stanford_real t3 = c4*c5*s6 + c6*s4;
-    const stanford_real t4 = c2*t3 - s2*s5*s6;
-    const stanford_real t5 = c4*c6 - c5*s4*s6;
-    const stanford_real t6 = c2*c4*s5 + c5*s2;
-    const stanford_real t7 = c5*d6 + q[2];
-    const stanford_real t8 = c2*c4*d6*s5 + s2*t7;
-    const stanford_real t9 = d2 + d6*s4*s5;
-    T[0] = c1*t1 - s1*t2;
-    T[1] = -c1*t4 - s1*t5;
-    T[2] = c1*t6 - s1*s4*s5;
-    T[3] = c1*t8 - s1*t9;
-    T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 - s1*t4;
-    T[6] = c1*s4*s5 + s1*t6;
-    T[7] = c1*t9 + s1*t8;
-    T[8] = -c2*c6*s5 - s2*t0;
-    T[9] = c2*s5*s6 + s2*t3;
-    T[10] = c2*c5 - c4*s2*s5;
-    T[11] = c2*t7 - c4*d6*s2*s5 + d1;
+    const stanford_real t0 = c1*c2;
+    const stanford_real t1 = c4*t0 - s1*s4;
+    const stanford_real t2 = c1*s2;
+    const stanford_real t3 = -c5*t1 + s5*t2;
+    const stanford_real t4 = c4*s1 + s4*t0;
+    const stanford_real t5 = c5*t2 + s5*t1;
+    const stanford_real t6 = c2*s1;
+    const stanford_real t7 = c1*s4 + c4*t6;
+    const stanford_real t8 = s1*s2;
+    const stanford_real t9 = c5*t7 - s5*t8;
+    const stanford_real t10 = c1*c4 - s4*t6;
+    const stanford_real t11 = c5*t8 + s5*t7;
+    const stanford_real t12 = c4*s2;
+    const stanford_real t13 = c2*s5 + c5*t12;
+    const stanford_real t14 = c2*c5 - s5*t12;
+    const stanford_real t15 = s2*s4;
+    T[0] = -c6*t3 - s6*t4;
+    T[1] = -c6*t4 + s6*t3;
+    T[2] = t5;
+    T[3] = -d2*s1 + d6*t5 + q[2]*t2;
+    T[4] = c6*t9 + s6*t10;
+    T[5] = c6*t10 - s6*t9;
+    T[6] = t11;
+    T[7] = c1*d2 + d6*t11 + q[2]*t8;
+    T[8] = -c6*t13 + s6*t15;
+    T[9] = c6*t15 + s6*t13;
+    T[10] = t14;
+    T[11] = c2*q[2] + d1 + d6*t14;
     T[12] = 0;
     T[13] = 0;
     T[14] = 0;
@@ -75,7 +81,7 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16])
 }
 
 /* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Cost: 51 mul, 19 add, 2 neg, 0 div, 10 sin/cos. */
+ * Cost: 43 mul, 19 add, 1 neg, 0 div, 10 sin/cos. */
 void stanford_fk_0n(const stanford_real q[6], stanford_real T[16])
 {
     const stanford_real d1 = STANFORD_R(0.412);
@@ -90,24 +96,30 @@ void stanford_fk_0n(const stanford_real q[6], stanford_real T[16])
     const stanford_real s5 = STANFORD_SIN(q[4]);
     const stanford_real c6 = STANFORD_COS(q[5]);
     const stanford_real s6 = STANFORD_SIN(q[5]);
-    const stanford_real t0 = c4*c5*c6 - s4*s6;
-    const stanford_real t1 = c2*t0 - c6*s2*s5;
-    const stanford_real t2 = c4*s6 + c5*c6*s4;
-    const stanford_real t3 = c4*c5*s6 + c6*s4;
-    const stanford_real t4 = c2*t3 - s2*s5*s6;
-    const stanford_real t5 = c4*c6 - c5*s4*s6;
-    const stanford_real t6 = c2*c4*s5 + c5*s2;
-    T[0] = c1*t1 - s1*t2;
-    T[1] = -c1*t4 - s1*t5;
-    T[2] = c1*t6 - s1*s4*s5;
-    T[3] = c1*q[2]*s2 - d2*s1;
-    T[4] = c1*t2 + s1*t1;
-    T[5] = c1*t5 - s1*t4;
-    T[6] = c1*s4*s5 + s1*t6;
-    T[7] = c1*d2 + q[2]*s1*s2;
-    T[8] = -c2*c6*s5 - s2*t0;
-    T[9] = c2*s5*s6 + s2*t3;
-    T[10] = c2*c5 - c4*s2*s5;
+    const stanford_real t0 = c4*c5;
+    const stanford_real t1 = c6*t0 - s4*s6;
+    const stanford_real t2 = s2*s5;
+    const stanford_real t3 = c2*t1 - c6*t2;
+    const stanford_real t4 = c5*s4;
+    const stanford_real t5 = c4*s6 + c6*t4;
+    const stanford_real t6 = c6*s4 + s6*t0;
+    const stanford_real t7 = -c2*t6 + s6*t2;
+    const stanford_real t8 = c4*c6 - s6*t4;
+    const stanford_real t9 = c2*s5;
+    const stanford_real t10 = c4*t9 + c5*s2;
+    const stanford_real t11 = q[2]*s2;
+    const stanford_real t12 = s4*s5;
+    T[0] = c1*t3 - s1*t5;
+    T[1] = c1*t7 - s1*t8;
+    T[2] = c1*t10 - s1*t12;
+    T[3] = c1*t11 - d2*s1;
+    T[4] = c1*t5 + s1*t3;
+    T[5] = c1*t8 + s1*t7;
+    T[6] = c1*t12 + s1*t10;
+    T[7] = c1*d2 + s1*t11;
+    T[8] = -c6*t9 - s2*t1;
+    T[9] = s2*t6 + s6*t9;
+    T[10] = c2*c5 - c4*t2;
     T[11] = c2*q[2] + d1;
     T[12] = 0;
     T[13] = 0;
@@ -344,7 +356,7 @@ void stanford_link_inverses(const stanford_real q[6], stanford_real T[96])
 }
 
 /* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
- * Cost: 66 mul, 17 add, 6 neg, 0 div, 8 sin/cos. */
+ * Cost: 49 mul, 17 add, 5 neg, 0 div, 8 sin/cos. */
 void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
@@ -357,55 +369,63 @@ void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
     const stanford_real s4 = STANFORD_SIN(q[3]);
     const stanford_real c5 = STANFORD_COS(q[4]);
     const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real t0 = d2 + d6*s4*s5;
-    const stanford_real t1 = c5*d6 + q[2];
-    const stanford_real t2 = c2*c4*d6*s5 + s2*t1;
-    const stanford_real t3 = c1*s2;
-    const stanford_real t4 = c1*c2*s4 + c4*s1;
-    const stanford_real t5 = c2*c4*c5 - s2*s5;
-    const stanford_real t6 = s1*s2;
-    const stanford_real t7 = c1*c4 - c2*s1*s4;
-    const stanford_real t8 = c2*c4*s5 + c5*s2;
-    J[0] = -c1*t0 - s1*t2;
-    J[1] = c1*c2*t1 - c1*c4*d6*s2*s5;
-    J[2] = t3;
-    J[3] = -d6*s5*t4;
-    J[4] = d6*(c1*t5 - c5*s1*s4);
+    const stanford_real t0 = d6*s5;
+    const stanford_real t1 = d2 + s4*t0;
+    const stanford_real t2 = c5*d6 + q[2];
+    const stanford_real t3 = c2*c4;
+    const stanford_real t4 = s2*t2 + t0*t3;
+    const stanford_real t5 = c1*s2;
+    const stanford_real t6 = c1*s4;
+    const stanford_real t7 = -c2*t6 - c4*s1;
+    const stanford_real t8 = c5*t3 - s2*s5;
+    const stanford_real t9 = s1*s2;
+    const stanford_real t10 = s1*s4;
+    const stanford_real t11 = c1*c4 - c2*t10;
+    const stanford_real t12 = c5*s2 + s5*t3;
+    const stanford_real t13 = c4*s2;
+    const stanford_real t14 = c2*t2;
+    const stanford_real t15 = s2*s4;
+    const stanford_real t16 = t0*t13;
+    J[0] = -c1*t1 - s1*t4;
+    J[1] = c1*t14 - c1*t16;
+    J[2] = t5;
+    J[3] = t0*t7;
+    J[4] = d6*(c1*t8 - c5*t10);
     J[5] = 0;
-    J[6] = c1*t2 - s1*t0;
-    J[7] = c2*s1*t1 - c4*d6*s1*s2*s5;
-    J[8] = t6;
-    J[9] = d6*s5*t7;
-    J[10] = d6*(c1*c5*s4 + s1*t5);
+    J[6] = c1*t4 - s1*t1;
+    J[7] = s1*t14 - s1*t16;
+    J[8] = t9;
+    J[9] = t0*t11;
+    J[10] = d6*(c5*t6 + s1*t8);
     J[11] = 0;
     J[12] = 0;
-    J[13] = -t2;
+    J[13] = -t4;
     J[14] = c2;
-    J[15] = d6*s2*s4*s5;
-    J[16] = -d6*(c2*s5 + c4*c5*s2);
+    J[15] = t0*t15;
+    J[16] = -d6*(c2*s5 + c5*t13);
     J[17] = 0;
     J[18] = 0;
     J[19] = -s1;
     J[20] = 0;
-    J[21] = t3;
-    J[22] = -t4;
-    J[23] = c1*t8 - s1*s4*s5;
+    J[21] = t5;
+    J[22] = t7;
+    J[23] = c1*t12 - s5*t10;
     J[24] = 0;
     J[25] = c1;
     J[26] = 0;
-    J[27] = t6;
-    J[28] = t7;
-    J[29] = c1*s4*s5 + s1*t8;
+    J[27] = t9;
+    J[28] = t11;
+    J[29] = s1*t12 + s5*t6;
     J[30] = 1;
     J[31] = 0;
     J[32] = 0;
     J[33] = c2;
     J[34] = s2*s4;
-    J[35] = c2*c5 - c4*s2*s5;
+    J[35] = c2*c5 - s5*t13;
 }
 
 /* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
- * Cost: 36 mul, 10 add, 4 neg, 0 div, 8 sin/cos. */
+ * Cost: 30 mul, 10 add, 4 neg, 0 div, 8 sin/cos. */
 void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
@@ -422,21 +442,26 @@ void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36])
     const stanford_real t2 = d2*t0 + d2*t1;
     const stanford_real t3 = c1*s2;
     const stanford_real t4 = s1*s2;
-    const stanford_real t5 = c2*c4*s5 + c5*s2;
-    J[0] = -c1*t2 - q[2]*s1*s2;
-    J[1] = c1*c2*q[2];
+    const stanford_real t5 = c4*s5;
+    const stanford_real t6 = c2*t5 + c5*s2;
+    const stanford_real t7 = q[2]*s2;
+    const stanford_real t8 = c1*c2;
+    const stanford_real t9 = c2*s1;
+    const stanford_real t10 = s4*s5;
+    J[0] = -c1*t2 - s1*t7;
+    J[1] = q[2]*t8;
     J[2] = t3;
     J[3] = 0;
     J[4] = 0;
     J[5] = 0;
-    J[6] = c1*q[2]*s2 - s1*t2;
-    J[7] = c2*q[2]*s1;
+    J[6] = c1*t7 - s1*t2;
+    J[7] = q[2]*t9;
     J[8] = t4;
     J[9] = 0;
     J[10] = 0;
     J[11] = 0;
     J[12] = 0;
-    J[13] = -q[2]*s2;
+    J[13] = -t7;
     J[14] = c2;
     J[15] = 0;
     J[16] = 0;
@@ -445,20 +470,20 @@ void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36])
     J[19] = -s1;
     J[20] = 0;
     J[21] = t3;
-    J[22] = -c1*c2*s4 - c4*s1;
-    J[23] = c1*t5 - s1*s4*s5;
+    J[22] = -c4*s1 - s4*t8;
+    J[23] = c1*t6 - s1*t10;
     J[24] = 0;
     J[25] = c1;
     J[26] = 0;
     J[27] = t4;
-    J[28] = c1*c4 - c2*s1*s4;
-    J[29] = c1*s4*s5 + s1*t5;
+    J[28] = c1*c4 - s4*t9;
+    J[29] = c1*t10 + s1*t6;
     J[30] = t0 + t1;
     J[31] = 0;
     J[32] = 0;
     J[33] = c2;
     J[34] = s2*s4;
-    J[35] = c2*c5 - c4*s2*s5;
+    J[35] = c2*c5 - s2*t5;
 }
 
 /* Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
@@ -511,7 +536,7 @@ void stanford_jacobian_renaud(const stanford_real q[6], stanford_real J[36])
 }
 
 /* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
- * Cost: 31 mul, 6 add, 7 neg, 0 div, 6 sin/cos. */
+ * Cost: 20 mul, 6 add, 7 neg, 0 div, 6 sin/cos. */
 void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
@@ -522,24 +547,27 @@ void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36])
     const stanford_real s4 = STANFORD_SIN(q[3]);
     const stanford_real c5 = STANFORD_COS(q[4]);
     const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real t0 = c4*d6*s5;
-    J[0] = -c2*d2 - c2*d6*s4*s5;
+    const stanford_real t0 = d6*s5;
+    const stanford_real t1 = c4*t0;
+    const stanford_real t2 = c5*d6;
+    const stanford_real t3 = s4*t0;
+    J[0] = -c2*d2 - c2*t3;
     J[1] = c5*d6 + q[2];
     J[2] = 0;
-    J[3] = -d6*s4*s5;
-    J[4] = c4*c5*d6;
+    J[3] = -t3;
+    J[4] = c4*t2;
     J[5] = 0;
-    J[6] = c2*c4*d6*s5 + c5*d6*s2 + q[2]*s2;
+    J[6] = c2*t1 + q[2]*s2 + s2*t2;
     J[7] = 0;
     J[8] = 0;
-    J[9] = t0;
-    J[10] = c5*d6*s4;
+    J[9] = t1;
+    J[10] = s4*t2;
     J[11] = 0;
-    J[12] = -d2*s2 - d6*s2*s4*s5;
-    J[13] = -t0;
+    J[12] = -d2*s2 - s2*t3;
+    J[13] = -t1;
     J[14] = 1;
     J[15] = 0;
-    J[16] = -c4*c4*d6*s5 - d6*s4*s4*s5;
+    J[16] = -c4*c4*t0 - s4*s4*t0;
     J[17] = 0;
     J[18] = -s2;
     J[19] = 0;
@@ -559,6 +587,104 @@ void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36])
     J[33] = 1;
     J[34] = 0;
     J[35] = c5;
+}
+
+/* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+ * Cost: 66 mul, 32 add, 4 neg, 0 div, 10 sin/cos. */
+void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford_real J[36], stanford_real *det)
+{
+    const stanford_real d1 = STANFORD_R(0.412);
+    const stanford_real d2 = STANFORD_R(0.154);
+    const stanford_real d6 = STANFORD_R(0.263);
+    const stanford_real c1 = STANFORD_COS(q[0]);
+    const stanford_real s1 = STANFORD_SIN(q[0]);
+    const stanford_real c2 = STANFORD_COS(q[1]);
+    const stanford_real s2 = STANFORD_SIN(q[1]);
+    const stanford_real c4 = STANFORD_COS(q[3]);
+    const stanford_real s4 = STANFORD_SIN(q[3]);
+    const stanford_real c5 = STANFORD_COS(q[4]);
+    const stanford_real s5 = STANFORD_SIN(q[4]);
+    const stanford_real c6 = STANFORD_COS(q[5]);
+    const stanford_real s6 = STANFORD_SIN(q[5]);
+    const stanford_real t0 = c1*c2;
+    const stanford_real t1 = c4*t0 - s1*s4;
+    const stanford_real t2 = c1*s2;
+    const stanford_real t3 = -c5*t1 + s5*t2;
+    const stanford_real t4 = -c4*s1 - s4*t0;
+    const stanford_real t5 = c5*t2 + s5*t1;
+    const stanford_real t6 = d6*t5;
+    const stanford_real t7 = q[2]*t2;
+    const stanford_real t8 = -d2*s1 + t6 + t7;
+    const stanford_real t9 = c2*s1;
+    const stanford_real t10 = c1*s4 + c4*t9;
+    const stanford_real t11 = s1*s2;
+    const stanford_real t12 = c5*t10 - s5*t11;
+    const stanford_real t13 = c1*c4 - s4*t9;
+    const stanford_real t14 = c5*t11 + s5*t10;
+    const stanford_real t15 = d6*t14;
+    const stanford_real t16 = q[2]*t11;
+    const stanford_real t17 = c1*d2 + t15 + t16;
+    const stanford_real t18 = c4*s2;
+    const stanford_real t19 = c2*s5 + c5*t18;
+    const stanford_real t20 = c2*c5 - s5*t18;
+    const stanford_real t21 = c2*q[2];
+    const stanford_real t22 = d6*t20;
+    const stanford_real t23 = t21 + t22;
+    const stanford_real t24 = q[2]*q[2]*s2*s5;
+    const stanford_real t25 = s2*s4;
+    T[0] = -c6*t3 + s6*t4;
+    T[1] = c6*t4 + s6*t3;
+    T[2] = t5;
+    T[3] = t8;
+    T[4] = c6*t12 + s6*t13;
+    T[5] = c6*t13 - s6*t12;
+    T[6] = t14;
+    T[7] = t17;
+    T[8] = -c6*t19 + s6*t25;
+    T[9] = c6*t25 + s6*t19;
+    T[10] = t20;
+    T[11] = d1 + t21 + t22;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+    J[0] = -t17;
+    J[1] = c1*t23;
+    J[2] = t2;
+    J[3] = -c2*t15 + t11*t22;
+    J[4] = t13*t22 - t15*t25;
+    J[5] = 0;
+    J[6] = t8;
+    J[7] = s1*t23;
+    J[8] = t11;
+    J[9] = c2*t6 - t2*t22;
+    J[10] = -t22*t4 + t25*t6;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = -c1*(t6 + t7) - s1*(t15 + t16);
+    J[14] = c2;
+    J[15] = -t11*t6 + t15*t2;
+    J[16] = -t13*t6 + t15*t4;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = -s1;
+    J[20] = 0;
+    J[21] = t2;
+    J[22] = t4;
+    J[23] = t5;
+    J[24] = 0;
+    J[25] = c1;
+    J[26] = 0;
+    J[27] = t11;
+    J[28] = t13;
+    J[29] = t14;
+    J[30] = 1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = c2;
+    J[34] = s2*s4;
+    J[35] = t20;
+    *det = t24;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -33,7 +33,7 @@ def fk(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 59 mul, 23 add, 2 neg, 0 div, 10 sin/cos.
+    Cost: 46 mul, 22 add, 1 neg, 0 div, 10 sin/cos.
     """
     d1 = 0.412
     d2 = 0.154
@@ -48,29 +48,35 @@ def fk(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = c4*c5*c6 - s4*s6
-    t1 = c2*t0 - c6*s2*s5
-    t2 = c4*s6 + c5*c6*s4
-    t3 = c4*c5*s6 + c6*s4
-    t4 = c2*t3 - s2*s5*s6
-    t5 = c4*c6 - c5*s4*s6
-    t6 = c2*c4*s5 + c5*s2
-    t7 = c5*d6 + q[2]
-    t8 = c2*c4*d6*s5 + s2*t7
-    t9 = d2 + d6*s4*s5
+    t0 = c1*c2
+    t1 = c4*t0 - s1*s4
+    t2 = c1*s2
+    t3 = -c5*t1 + s5*t2
+    t4 = c4*s1 + s4*t0
+    t5 = c5*t2 + s5*t1
+    t6 = c2*s1
+    t7 = c1*s4 + c4*t6
+    t8 = s1*s2
+    t9 = c5*t7 - s5*t8
+    t10 = c1*c4 - s4*t6
+    t11 = c5*t8 + s5*t7
+    t12 = c4*s2
+    t13 = c2*s5 + c5*t12
+    t14 = c2*c5 - s5*t12
+    t15 = s2*s4
     return np.array([
-        c1*t1 - s1*t2,
-        -c1*t4 - s1*t5,
-        c1*t6 - s1*s4*s5,
-        c1*t8 - s1*t9,
-        c1*t2 + s1*t1,
-        c1*t5 - s1*t4,
-        c1*s4*s5 + s1*t6,
-        c1*t9 + s1*t8,
-        -c2*c6*s5 - s2*t0,
-        c2*s5*s6 + s2*t3,
-        c2*c5 - c4*s2*s5,
-        c2*t7 - c4*d6*s2*s5 + d1,
+        -c6*t3 - s6*t4,
+        -c6*t4 + s6*t3,
+        t5,
+        -d2*s1 + d6*t5 + q[2]*t2,
+        c6*t9 + s6*t10,
+        c6*t10 - s6*t9,
+        t11,
+        c1*d2 + d6*t11 + q[2]*t8,
+        -c6*t13 + s6*t15,
+        c6*t15 + s6*t13,
+        t14,
+        c2*q[2] + d1 + d6*t14,
         0,
         0,
         0,
@@ -85,7 +91,7 @@ def fk_0n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 51 mul, 19 add, 2 neg, 0 div, 10 sin/cos.
+    Cost: 43 mul, 19 add, 1 neg, 0 div, 10 sin/cos.
     """
     d1 = 0.412
     d2 = 0.154
@@ -99,25 +105,31 @@ def fk_0n(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = c4*c5*c6 - s4*s6
-    t1 = c2*t0 - c6*s2*s5
-    t2 = c4*s6 + c5*c6*s4
-    t3 = c4*c5*s6 + c6*s4
-    t4 = c2*t3 - s2*s5*s6
-    t5 = c4*c6 - c5*s4*s6
-    t6 = c2*c4*s5 + c5*s2
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s2*s5
+    t3 = c2*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c2*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c2*s5
+    t10 = c4*t9 + c5*s2
+    t11 = q[2]*s2
+    t12 = s4*s5
     return np.array([
-        c1*t1 - s1*t2,
-        -c1*t4 - s1*t5,
-        c1*t6 - s1*s4*s5,
-        c1*q[2]*s2 - d2*s1,
-        c1*t2 + s1*t1,
-        c1*t5 - s1*t4,
-        c1*s4*s5 + s1*t6,
-        c1*d2 + q[2]*s1*s2,
-        -c2*c6*s5 - s2*t0,
-        c2*s5*s6 + s2*t3,
-        c2*c5 - c4*s2*s5,
+        c1*t3 - s1*t5,
+        c1*t7 - s1*t8,
+        c1*t10 - s1*t12,
+        c1*t11 - d2*s1,
+        c1*t5 + s1*t3,
+        c1*t8 + s1*t7,
+        c1*t12 + s1*t10,
+        c1*d2 + s1*t11,
+        -c6*t9 - s2*t1,
+        s2*t6 + s6*t9,
+        c2*c5 - c4*t2,
         c2*q[2] + d1,
         0,
         0,
@@ -376,7 +388,7 @@ def jacobian(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 66 mul, 17 add, 6 neg, 0 div, 8 sin/cos.
+    Cost: 49 mul, 17 add, 5 neg, 0 div, 8 sin/cos.
     """
     d2 = 0.154
     d6 = 0.263
@@ -388,52 +400,60 @@ def jacobian(q):
     s4 = sin(q[3])
     c5 = cos(q[4])
     s5 = sin(q[4])
-    t0 = d2 + d6*s4*s5
-    t1 = c5*d6 + q[2]
-    t2 = c2*c4*d6*s5 + s2*t1
-    t3 = c1*s2
-    t4 = c1*c2*s4 + c4*s1
-    t5 = c2*c4*c5 - s2*s5
-    t6 = s1*s2
-    t7 = c1*c4 - c2*s1*s4
-    t8 = c2*c4*s5 + c5*s2
+    t0 = d6*s5
+    t1 = d2 + s4*t0
+    t2 = c5*d6 + q[2]
+    t3 = c2*c4
+    t4 = s2*t2 + t0*t3
+    t5 = c1*s2
+    t6 = c1*s4
+    t7 = -c2*t6 - c4*s1
+    t8 = c5*t3 - s2*s5
+    t9 = s1*s2
+    t10 = s1*s4
+    t11 = c1*c4 - c2*t10
+    t12 = c5*s2 + s5*t3
+    t13 = c4*s2
+    t14 = c2*t2
+    t15 = s2*s4
+    t16 = t0*t13
     return np.array([
-        -c1*t0 - s1*t2,
-        c1*c2*t1 - c1*c4*d6*s2*s5,
-        t3,
-        -d6*s5*t4,
-        d6*(c1*t5 - c5*s1*s4),
+        -c1*t1 - s1*t4,
+        c1*t14 - c1*t16,
+        t5,
+        t0*t7,
+        d6*(c1*t8 - c5*t10),
         0,
-        c1*t2 - s1*t0,
-        c2*s1*t1 - c4*d6*s1*s2*s5,
-        t6,
-        d6*s5*t7,
-        d6*(c1*c5*s4 + s1*t5),
+        c1*t4 - s1*t1,
+        s1*t14 - s1*t16,
+        t9,
+        t0*t11,
+        d6*(c5*t6 + s1*t8),
         0,
         0,
-        -t2,
+        -t4,
         c2,
-        d6*s2*s4*s5,
-        -d6*(c2*s5 + c4*c5*s2),
+        t0*t15,
+        -d6*(c2*s5 + c5*t13),
         0,
         0,
         -s1,
         0,
-        t3,
-        -t4,
-        c1*t8 - s1*s4*s5,
+        t5,
+        t7,
+        c1*t12 - s5*t10,
         0,
         c1,
         0,
-        t6,
-        t7,
-        c1*s4*s5 + s1*t8,
+        t9,
+        t11,
+        s1*t12 + s5*t6,
         1,
         0,
         0,
         c2,
         s2*s4,
-        c2*c5 - c4*s2*s5,
+        c2*c5 - s5*t13,
     ]).reshape((6, 6))
 
 
@@ -444,7 +464,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 36 mul, 10 add, 4 neg, 0 div, 8 sin/cos.
+    Cost: 30 mul, 10 add, 4 neg, 0 div, 8 sin/cos.
     """
     d2 = 0.154
     c1 = cos(q[0])
@@ -460,22 +480,27 @@ def jacobian_n(q):
     t2 = d2*t0 + d2*t1
     t3 = c1*s2
     t4 = s1*s2
-    t5 = c2*c4*s5 + c5*s2
+    t5 = c4*s5
+    t6 = c2*t5 + c5*s2
+    t7 = q[2]*s2
+    t8 = c1*c2
+    t9 = c2*s1
+    t10 = s4*s5
     return np.array([
-        -c1*t2 - q[2]*s1*s2,
-        c1*c2*q[2],
+        -c1*t2 - s1*t7,
+        q[2]*t8,
         t3,
         0,
         0,
         0,
-        c1*q[2]*s2 - s1*t2,
-        c2*q[2]*s1,
+        c1*t7 - s1*t2,
+        q[2]*t9,
         t4,
         0,
         0,
         0,
         0,
-        -q[2]*s2,
+        -t7,
         c2,
         0,
         0,
@@ -484,20 +509,20 @@ def jacobian_n(q):
         -s1,
         0,
         t3,
-        -c1*c2*s4 - c4*s1,
-        c1*t5 - s1*s4*s5,
+        -c4*s1 - s4*t8,
+        c1*t6 - s1*t10,
         0,
         c1,
         0,
         t4,
-        c1*c4 - c2*s1*s4,
-        c1*s4*s5 + s1*t5,
+        c1*c4 - s4*t9,
+        c1*t10 + s1*t6,
         t0 + t1,
         0,
         0,
         c2,
         s2*s4,
-        c2*c5 - c4*s2*s5,
+        c2*c5 - s2*t5,
     ]).reshape((6, 6))
 
 
@@ -565,7 +590,7 @@ def jacobian_frame3(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 31 mul, 6 add, 7 neg, 0 div, 6 sin/cos.
+    Cost: 20 mul, 6 add, 7 neg, 0 div, 6 sin/cos.
     """
     d2 = 0.154
     d6 = 0.263
@@ -575,25 +600,28 @@ def jacobian_frame3(q):
     s4 = sin(q[3])
     c5 = cos(q[4])
     s5 = sin(q[4])
-    t0 = c4*d6*s5
+    t0 = d6*s5
+    t1 = c4*t0
+    t2 = c5*d6
+    t3 = s4*t0
     return np.array([
-        -c2*d2 - c2*d6*s4*s5,
+        -c2*d2 - c2*t3,
         c5*d6 + q[2],
         0,
-        -d6*s4*s5,
-        c4*c5*d6,
+        -t3,
+        c4*t2,
         0,
-        c2*c4*d6*s5 + c5*d6*s2 + q[2]*s2,
+        c2*t1 + q[2]*s2 + s2*t2,
         0,
         0,
-        t0,
-        c5*d6*s4,
+        t1,
+        s4*t2,
         0,
-        -d2*s2 - d6*s2*s4*s5,
-        -t0,
+        -d2*s2 - s2*t3,
+        -t1,
         1,
         0,
-        -c4*c4*d6*s5 - d6*s4*s4*s5,
+        -c4*c4*t0 - s4*s4*t0,
         0,
         -s2,
         0,
@@ -614,6 +642,118 @@ def jacobian_frame3(q):
         0,
         c5,
     ]).reshape((6, 6))
+
+
+def kinematics(q):
+    """FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian and jacobian_det, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 6), J[r, c]
+    Returns det: det J, as jacobian_det;
+        float
+    Cost: 66 mul, 32 add, 4 neg, 0 div, 10 sin/cos.
+    """
+    d1 = 0.412
+    d2 = 0.154
+    d6 = 0.263
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    t0 = c1*c2
+    t1 = c4*t0 - s1*s4
+    t2 = c1*s2
+    t3 = -c5*t1 + s5*t2
+    t4 = -c4*s1 - s4*t0
+    t5 = c5*t2 + s5*t1
+    t6 = d6*t5
+    t7 = q[2]*t2
+    t8 = -d2*s1 + t6 + t7
+    t9 = c2*s1
+    t10 = c1*s4 + c4*t9
+    t11 = s1*s2
+    t12 = c5*t10 - s5*t11
+    t13 = c1*c4 - s4*t9
+    t14 = c5*t11 + s5*t10
+    t15 = d6*t14
+    t16 = q[2]*t11
+    t17 = c1*d2 + t15 + t16
+    t18 = c4*s2
+    t19 = c2*s5 + c5*t18
+    t20 = c2*c5 - s5*t18
+    t21 = c2*q[2]
+    t22 = d6*t20
+    t23 = t21 + t22
+    t24 = q[2]*q[2]*s2*s5
+    t25 = s2*s4
+    T = np.array([
+        -c6*t3 + s6*t4,
+        c6*t4 + s6*t3,
+        t5,
+        t8,
+        c6*t12 + s6*t13,
+        c6*t13 - s6*t12,
+        t14,
+        t17,
+        -c6*t19 + s6*t25,
+        c6*t25 + s6*t19,
+        t20,
+        d1 + t21 + t22,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        -t17,
+        c1*t23,
+        t2,
+        -c2*t15 + t11*t22,
+        t13*t22 - t15*t25,
+        0,
+        t8,
+        s1*t23,
+        t11,
+        c2*t6 - t2*t22,
+        -t22*t4 + t25*t6,
+        0,
+        0,
+        -c1*(t6 + t7) - s1*(t15 + t16),
+        c2,
+        -t11*t6 + t15*t2,
+        -t13*t6 + t15*t4,
+        0,
+        0,
+        -s1,
+        0,
+        t2,
+        t4,
+        t5,
+        0,
+        c1,
+        0,
+        t11,
+        t13,
+        t14,
+        1,
+        0,
+        0,
+        c2,
+        s2*s4,
+        t20,
+    ]).reshape((6, 6))
+    det = t24
+    return T, J, det
 
 
 def jacobian_det(q):

@@ -30,7 +30,7 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 54 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
+ * Cost: 47 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
 void ur5_fk(const ur5_real q[6], ur5_real T[16])
 {
     const ur5_real d1 = UR5_R(0.089159);
@@ -55,22 +55,27 @@ void ur5_fk(const ur5_real q[6], ur5_real T[16])
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real c234 = c23*c4 - s23*s4;
     const ur5_real s234 = c23*s4 + c4*s23;
-    const ur5_real t0 = c234*c5*c6 - s234*s6;
-    const ur5_real t1 = c234*c5*s6 + c6*s234;
-    const ur5_real t2 = a2*c2 + a3*c23 - c234*d6*s5 + d5*s234;
-    const ur5_real t3 = c5*d6 + d4;
-    T[0] = c1*t0 + c6*s1*s5;
-    T[1] = -c1*t1 - s1*s5*s6;
-    T[2] = -c1*c234*s5 + c5*s1;
-    T[3] = c1*t2 + s1*t3;
-    T[4] = -c1*c6*s5 + s1*t0;
-    T[5] = c1*s5*s6 - s1*t1;
-    T[6] = -c1*c5 - c234*s1*s5;
-    T[7] = -c1*t3 + s1*t2;
-    T[8] = c234*s6 + c5*c6*s234;
-    T[9] = c234*c6 - c5*s234*s6;
+    const ur5_real t0 = c234*c5;
+    const ur5_real t1 = c6*t0 - s234*s6;
+    const ur5_real t2 = c6*s234 + s6*t0;
+    const ur5_real t3 = d6*s5;
+    const ur5_real t4 = a2*c2 + a3*c23 - c234*t3 + d5*s234;
+    const ur5_real t5 = c5*d6 + d4;
+    const ur5_real t6 = c1*s5;
+    const ur5_real t7 = s1*s5;
+    const ur5_real t8 = c5*s234;
+    T[0] = c1*t1 + c6*t7;
+    T[1] = -c1*t2 - s6*t7;
+    T[2] = -c234*t6 + c5*s1;
+    T[3] = c1*t4 + s1*t5;
+    T[4] = -c6*t6 + s1*t1;
+    T[5] = -s1*t2 + s6*t6;
+    T[6] = -c1*c5 - c234*t7;
+    T[7] = -c1*t5 + s1*t4;
+    T[8] = c234*s6 + c6*t8;
+    T[9] = c234*c6 - s6*t8;
     T[10] = -s234*s5;
-    T[11] = a2*s2 + a3*s23 - c234*d5 + d1 - d6*s234*s5;
+    T[11] = a2*s2 + a3*s23 - c234*d5 + d1 - s234*t3;
     T[12] = 0;
     T[13] = 0;
     T[14] = 0;
@@ -325,7 +330,7 @@ void ur5_link_inverses(const ur5_real q[6], ur5_real T[96])
 }
 
 /* Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
- * Cost: 48 mul, 23 add, 10 neg, 0 div, 10 sin/cos. */
+ * Cost: 43 mul, 23 add, 8 neg, 0 div, 10 sin/cos. */
 void ur5_jacobian(const ur5_real q[6], ur5_real J[36])
 {
     const ur5_real a2 = UR5_R(-0.425);
@@ -350,44 +355,48 @@ void ur5_jacobian(const ur5_real q[6], ur5_real J[36])
     const ur5_real t0 = c5*d6 + d4;
     const ur5_real t1 = a3*c23;
     const ur5_real t2 = d5*s234;
-    const ur5_real t3 = c234*d6*s5;
-    const ur5_real t4 = a2*c2 + t1 + t2 - t3;
-    const ur5_real t5 = a3*s23;
-    const ur5_real t6 = c234*d5;
-    const ur5_real t7 = d6*s234*s5;
-    const ur5_real t8 = a2*s2 + t5 - t6 - t7;
-    const ur5_real t9 = -t5 + t6 + t7;
-    const ur5_real t10 = t6 + t7;
-    J[0] = c1*t0 - s1*t4;
-    J[1] = -c1*t8;
-    J[2] = c1*t9;
-    J[3] = c1*t10;
-    J[4] = -d6*(c1*c234*c5 + s1*s5);
+    const ur5_real t3 = d6*s5;
+    const ur5_real t4 = c234*t3;
+    const ur5_real t5 = a2*c2 + t1 + t2 - t4;
+    const ur5_real t6 = a3*s23;
+    const ur5_real t7 = c234*d5;
+    const ur5_real t8 = s234*t3;
+    const ur5_real t9 = -a2*s2 - t6 + t7 + t8;
+    const ur5_real t10 = -t6 + t7 + t8;
+    const ur5_real t11 = t7 + t8;
+    const ur5_real t12 = c5*d6;
+    const ur5_real t13 = c1*c234;
+    const ur5_real t14 = c234*s1;
+    J[0] = c1*t0 - s1*t5;
+    J[1] = c1*t9;
+    J[2] = c1*t10;
+    J[3] = c1*t11;
+    J[4] = -s1*t3 - t12*t13;
     J[5] = 0;
-    J[6] = c1*t4 + s1*t0;
-    J[7] = -s1*t8;
-    J[8] = s1*t9;
-    J[9] = s1*t10;
-    J[10] = d6*(c1*s5 - c234*c5*s1);
+    J[6] = c1*t5 + s1*t0;
+    J[7] = s1*t9;
+    J[8] = s1*t10;
+    J[9] = s1*t11;
+    J[10] = c1*t3 - t12*t14;
     J[11] = 0;
     J[12] = 0;
-    J[13] = t4;
-    J[14] = t1 + t2 - t3;
-    J[15] = t2 - t3;
-    J[16] = -c5*d6*s234;
+    J[13] = t5;
+    J[14] = t1 + t2 - t4;
+    J[15] = t2 - t4;
+    J[16] = -s234*t12;
     J[17] = 0;
     J[18] = 0;
     J[19] = s1;
     J[20] = s1;
     J[21] = s1;
     J[22] = c1*s234;
-    J[23] = -c1*c234*s5 + c5*s1;
+    J[23] = c5*s1 - s5*t13;
     J[24] = 0;
     J[25] = -c1;
     J[26] = -c1;
     J[27] = -c1;
     J[28] = s1*s234;
-    J[29] = -c1*c5 - c234*s1*s5;
+    J[29] = -c1*c5 - s5*t14;
     J[30] = 1;
     J[31] = 0;
     J[32] = 0;
@@ -397,7 +406,7 @@ void ur5_jacobian(const ur5_real q[6], ur5_real J[36])
 }
 
 /* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
- * Cost: 107 mul, 48 add, 10 neg, 0 div, 10 sin/cos. */
+ * Cost: 88 mul, 48 add, 6 neg, 0 div, 10 sin/cos. */
 void ur5_jacobian_n(const ur5_real q[6], ur5_real J[36])
 {
     const ur5_real a2 = UR5_R(-0.425);
@@ -417,73 +426,78 @@ void ur5_jacobian_n(const ur5_real q[6], ur5_real J[36])
     const ur5_real s5 = UR5_SIN(q[4]);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
-    const ur5_real t0 = c23*c5*d6 + c23*d4;
-    const ur5_real t1 = c5*d6*s23 + d4*s23;
-    const ur5_real t2 = c23*t0 + s23*t1;
-    const ur5_real t3 = d5*s4;
-    const ur5_real t4 = c4*d6*s5;
-    const ur5_real t5 = -t3 + t4;
-    const ur5_real t6 = -c23*t5;
-    const ur5_real t7 = c4*d5;
-    const ur5_real t8 = d6*s4*s5;
-    const ur5_real t9 = t7 + t8;
-    const ur5_real t10 = s23*t9;
-    const ur5_real t11 = a2*c2 + a3*c23 + t10 + t6;
-    const ur5_real t12 = a2*s3 + t7 + t8;
-    const ur5_real t13 = a2*c3 + a3 + t3 - t4;
-    const ur5_real t14 = c23*t12 - s23*t13;
-    const ur5_real t15 = c23*t9;
-    const ur5_real t16 = a3 + t3 - t4;
-    const ur5_real t17 = -s23*t16 + t15;
-    const ur5_real t18 = s23*t5 + t15;
-    const ur5_real t19 = c23*c4*c5*d6 - c5*d6*s23*s4;
-    const ur5_real t20 = -c4*t5 - s4*t9;
-    const ur5_real t21 = c4*c5*d5 + c5*d6*s4*s5 - c5*t9;
-    const ur5_real t22 = c4*c5*d6*s5 - c5*d5*s4 - c5*t5;
-    const ur5_real t23 = c23*t21 + s23*t22;
-    const ur5_real t24 = c4*s5*t9 - d5*s5 - s4*s5*t5;
-    const ur5_real t25 = c23*s4 + c4*s23;
-    const ur5_real t26 = c23*c4*s5 - s23*s4*s5;
-    J[0] = c1*t2 - s1*t11;
-    J[1] = c1*t14;
-    J[2] = c1*t17;
-    J[3] = c1*t18;
-    J[4] = -c1*t19 + s1*t20;
-    J[5] = -c1*t23 + s1*t24;
-    J[6] = c1*t11 + s1*t2;
-    J[7] = s1*t14;
-    J[8] = s1*t17;
-    J[9] = s1*t18;
-    J[10] = -c1*t20 - s1*t19;
-    J[11] = -c1*t24 - s1*t23;
-    J[12] = -c23*t1 + s23*t0;
-    J[13] = c23*t13 + s23*t12;
-    J[14] = c23*t16 + t10;
-    J[15] = t10 + t6;
-    J[16] = -c23*c5*d6*s4 - c4*c5*d6*s23;
-    J[17] = c23*t22 - s23*t21;
+    const ur5_real t0 = c5*d6;
+    const ur5_real t1 = c23*d4 + c23*t0;
+    const ur5_real t2 = d4*s23 + s23*t0;
+    const ur5_real t3 = c23*t1 + s23*t2;
+    const ur5_real t4 = d5*s4;
+    const ur5_real t5 = c4*s5;
+    const ur5_real t6 = d6*t5;
+    const ur5_real t7 = t4 - t6;
+    const ur5_real t8 = c23*t7;
+    const ur5_real t9 = c4*d5;
+    const ur5_real t10 = s4*s5;
+    const ur5_real t11 = d6*t10;
+    const ur5_real t12 = t11 + t9;
+    const ur5_real t13 = s23*t12;
+    const ur5_real t14 = a2*c2 + a3*c23 + t13 + t8;
+    const ur5_real t15 = a2*s3 + t11 + t9;
+    const ur5_real t16 = a2*c3 + a3 + t4 - t6;
+    const ur5_real t17 = c23*t15 - s23*t16;
+    const ur5_real t18 = c23*t12;
+    const ur5_real t19 = a3 + t4 - t6;
+    const ur5_real t20 = -s23*t19 + t18;
+    const ur5_real t21 = -s23*t7 + t18;
+    const ur5_real t22 = c23*t0;
+    const ur5_real t23 = s23*t0;
+    const ur5_real t24 = -c4*t22 + s4*t23;
+    const ur5_real t25 = c4*t7 - s4*t12;
+    const ur5_real t26 = -c5*t12 + c5*t9 + t0*t10;
+    const ur5_real t27 = -c5*t4 + c5*t7 + t0*t5;
+    const ur5_real t28 = c23*t26 + s23*t27;
+    const ur5_real t29 = -d5*s5 + t10*t7 + t12*t5;
+    const ur5_real t30 = c23*s4 + c4*s23;
+    const ur5_real t31 = -c23*t5 + s23*t10;
+    J[0] = c1*t3 - s1*t14;
+    J[1] = c1*t17;
+    J[2] = c1*t20;
+    J[3] = c1*t21;
+    J[4] = c1*t24 + s1*t25;
+    J[5] = -c1*t28 + s1*t29;
+    J[6] = c1*t14 + s1*t3;
+    J[7] = s1*t17;
+    J[8] = s1*t20;
+    J[9] = s1*t21;
+    J[10] = -c1*t25 + s1*t24;
+    J[11] = -c1*t29 - s1*t28;
+    J[12] = -c23*t2 + s23*t1;
+    J[13] = c23*t16 + s23*t15;
+    J[14] = c23*t19 + t13;
+    J[15] = t13 + t8;
+    J[16] = -c4*t23 - s4*t22;
+    J[17] = c23*t27 - s23*t26;
     J[18] = 0;
     J[19] = s1;
     J[20] = s1;
     J[21] = s1;
-    J[22] = c1*t25;
-    J[23] = -c1*t26 + c5*s1;
+    J[22] = c1*t30;
+    J[23] = c1*t31 + c5*s1;
     J[24] = 0;
     J[25] = -c1;
     J[26] = -c1;
     J[27] = -c1;
-    J[28] = s1*t25;
-    J[29] = -c1*c5 - s1*t26;
+    J[28] = s1*t30;
+    J[29] = -c1*c5 + s1*t31;
     J[30] = c23*c23 + s23*s23;
     J[31] = 0;
     J[32] = 0;
     J[33] = 0;
     J[34] = -c23*c4 + s23*s4;
-    J[35] = -c23*s4*s5 - c4*s23*s5;
+    J[35] = -c23*t10 - s23*t5;
 }
 
 /* Renaud's simple factor 3J_{6,4} (eq. 19.62, 19.65).
- * Cost: 17 mul, 4 add, 8 neg, 0 div, 8 sin/cos. */
+ * Cost: 16 mul, 4 add, 8 neg, 0 div, 8 sin/cos. */
 void ur5_jacobian_renaud(const ur5_real q[6], ur5_real J[36])
 {
     const ur5_real a2 = UR5_R(-0.425);
@@ -500,18 +514,19 @@ void ur5_jacobian_renaud(const ur5_real q[6], ur5_real J[36])
     const ur5_real s5 = UR5_SIN(q[4]);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real t0 = c5*d5;
     J[0] = c23*d4;
     J[1] = a2*s3;
     J[2] = 0;
     J[3] = 0;
     J[4] = 0;
-    J[5] = -c4*c5*d5;
+    J[5] = -c4*t0;
     J[6] = -d4*s23;
     J[7] = a2*c3 + a3;
     J[8] = a3;
     J[9] = 0;
     J[10] = 0;
-    J[11] = -c5*d5*s4;
+    J[11] = -s4*t0;
     J[12] = -a2*c2 - a3*c23;
     J[13] = 0;
     J[14] = 0;
@@ -539,7 +554,7 @@ void ur5_jacobian_renaud(const ur5_real q[6], ur5_real J[36])
 }
 
 /* Geometric Jacobian 3Je in link frame 3 (eq. 19.60).
- * Cost: 47 mul, 23 add, 8 neg, 0 div, 8 sin/cos. */
+ * Cost: 34 mul, 23 add, 7 neg, 0 div, 8 sin/cos. */
 void ur5_jacobian_frame3(const ur5_real q[6], ur5_real J[36])
 {
     const ur5_real a2 = UR5_R(-0.425);
@@ -558,47 +573,158 @@ void ur5_jacobian_frame3(const ur5_real q[6], ur5_real J[36])
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real t0 = c4*d5;
-    const ur5_real t1 = d6*s4*s5;
-    const ur5_real t2 = t0 + t1;
-    const ur5_real t3 = d5*s4;
-    const ur5_real t4 = c4*d6*s5;
-    const ur5_real t5 = -t3 + t4;
-    J[0] = c23*c5*d6 + c23*d4;
-    J[1] = a2*s3 + t0 + t1;
-    J[2] = t2;
-    J[3] = t2;
-    J[4] = -c4*c5*d6;
-    J[5] = -c4*c5*d5 - c5*d6*s4*s5 + c5*t2;
-    J[6] = -c5*d6*s23 - d4*s23;
-    J[7] = a2*c3 + a3 + t3 - t4;
-    J[8] = a3 + t3 - t4;
-    J[9] = -t5;
-    J[10] = -c5*d6*s4;
-    J[11] = c4*c5*d6*s5 - c5*d5*s4 - c5*t5;
-    J[12] = -a2*c2 - a3*c23 + c23*t5 - s23*t2;
+    const ur5_real t1 = s4*s5;
+    const ur5_real t2 = d6*t1;
+    const ur5_real t3 = t0 + t2;
+    const ur5_real t4 = d5*s4;
+    const ur5_real t5 = c4*s5;
+    const ur5_real t6 = d6*t5;
+    const ur5_real t7 = t4 - t6;
+    const ur5_real t8 = c5*d6;
+    J[0] = c23*d4 + c23*t8;
+    J[1] = a2*s3 + t0 + t2;
+    J[2] = t3;
+    J[3] = t3;
+    J[4] = -c4*t8;
+    J[5] = -c5*t0 + c5*t3 - t1*t8;
+    J[6] = -d4*s23 - s23*t8;
+    J[7] = a2*c3 + a3 + t4 - t6;
+    J[8] = a3 + t4 - t6;
+    J[9] = t7;
+    J[10] = -s4*t8;
+    J[11] = -c5*t4 + c5*t7 + t5*t8;
+    J[12] = -a2*c2 - a3*c23 - c23*t7 - s23*t3;
     J[13] = 0;
     J[14] = 0;
     J[15] = 0;
-    J[16] = -c4*t5 - s4*t2;
-    J[17] = c4*s5*t2 - d5*s5 - s4*s5*t5;
+    J[16] = c4*t7 - s4*t3;
+    J[17] = -d5*s5 + t1*t7 + t3*t5;
     J[18] = s23;
     J[19] = 0;
     J[20] = 0;
     J[21] = 0;
     J[22] = s4;
-    J[23] = -c4*s5;
+    J[23] = -t5;
     J[24] = c23;
     J[25] = 0;
     J[26] = 0;
     J[27] = 0;
     J[28] = -c4;
-    J[29] = -s4*s5;
+    J[29] = -t1;
     J[30] = 0;
     J[31] = 1;
     J[32] = 1;
     J[33] = 1;
     J[34] = 0;
     J[35] = c5;
+}
+
+/* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+ * Cost: 65 mul, 37 add, 11 neg, 0 div, 12 sin/cos. */
+void ur5_kinematics(const ur5_real q[6], ur5_real T[16], ur5_real J[36], ur5_real *det)
+{
+    const ur5_real d1 = UR5_R(0.089159);
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d4 = UR5_R(0.10915);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real d6 = UR5_R(0.0823);
+    const ur5_real c1 = UR5_COS(q[0]);
+    const ur5_real s1 = UR5_SIN(q[0]);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real c5 = UR5_COS(q[4]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c6 = UR5_COS(q[5]);
+    const ur5_real s6 = UR5_SIN(q[5]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real c234 = c23*c4 - s23*s4;
+    const ur5_real s234 = c23*s4 + c4*s23;
+    const ur5_real t0 = c234*c5;
+    const ur5_real t1 = c6*t0 - s234*s6;
+    const ur5_real t2 = c6*s234 + s6*t0;
+    const ur5_real t3 = c1*s5;
+    const ur5_real t4 = -c234*t3 + c5*s1;
+    const ur5_real t5 = a2*c2;
+    const ur5_real t6 = a3*c23;
+    const ur5_real t7 = d5*s234;
+    const ur5_real t8 = d6*s5;
+    const ur5_real t9 = c234*t8;
+    const ur5_real t10 = t5 + t6 + t7 - t9;
+    const ur5_real t11 = c5*d6 + d4;
+    const ur5_real t12 = c1*t10 + s1*t11;
+    const ur5_real t13 = s1*s5;
+    const ur5_real t14 = -c1*c5 - c234*t13;
+    const ur5_real t15 = c1*t11 - s1*t10;
+    const ur5_real t16 = s234*s5;
+    const ur5_real t17 = a2*s2;
+    const ur5_real t18 = a3*s23;
+    const ur5_real t19 = c234*d5;
+    const ur5_real t20 = s234*t8;
+    const ur5_real t21 = -t17 - t18 + t19 + t20;
+    const ur5_real t22 = -t18 + t19 + t20;
+    const ur5_real t23 = t19 + t20;
+    const ur5_real t24 = a2*a3*s3*s5*(t5 + t6 + t7);
+    const ur5_real t25 = c5*s234;
+    const ur5_real t26 = d6*t0;
+    T[0] = c1*t1 + c6*t13;
+    T[1] = -c1*t2 - s6*t13;
+    T[2] = t4;
+    T[3] = t12;
+    T[4] = -c6*t3 + s1*t1;
+    T[5] = -s1*t2 + s6*t3;
+    T[6] = t14;
+    T[7] = -t15;
+    T[8] = c234*s6 + c6*t25;
+    T[9] = c234*c6 - s6*t25;
+    T[10] = -t16;
+    T[11] = d1 + t17 + t18 - t19 - t20;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+    J[0] = t15;
+    J[1] = c1*t21;
+    J[2] = c1*t22;
+    J[3] = c1*t23;
+    J[4] = -c1*t26 - d6*t13;
+    J[5] = 0;
+    J[6] = t12;
+    J[7] = s1*t21;
+    J[8] = s1*t22;
+    J[9] = s1*t23;
+    J[10] = d6*t3 - s1*t26;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = t10;
+    J[14] = t6 + t7 - t9;
+    J[15] = t7 - t9;
+    J[16] = -d6*t25;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = s1;
+    J[20] = s1;
+    J[21] = s1;
+    J[22] = c1*s234;
+    J[23] = t4;
+    J[24] = 0;
+    J[25] = -c1;
+    J[26] = -c1;
+    J[27] = -c1;
+    J[28] = s1*s234;
+    J[29] = t14;
+    J[30] = 1;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 0;
+    J[34] = -c234;
+    J[35] = -t16;
+    *det = t24;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

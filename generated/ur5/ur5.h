@@ -70,7 +70,7 @@ void ur5_link_inverses(const ur5_real q[6], ur5_real T[96]);
 /*
  * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
  * Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: base frame b (here frame 0: the robot file has no base).
- * Evaluated as renaud 0J_{6,e}: the cheapest of the forms kinegen derives.
+ * Evaluated as renaud 1J_{6,e}: the cheapest of the forms kinegen derives.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
@@ -104,6 +104,19 @@ void ur5_jacobian_renaud(const ur5_real q[6], ur5_real J[36]);
  *     6x6 row-major, J[6*r + c]
  */
 void ur5_jacobian_frame3(const ur5_real q[6], ur5_real J[36]);
+
+/*
+ * FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+ * The same values as fk, jacobian and jacobian_det, sharing every common subexpression.
+ * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
+ * T: out, bTe, as fk;
+ *     4x4 row-major, T[4*r + c]
+ * J: out, bJe, as jacobian;
+ *     6x6 row-major, J[6*r + c]
+ * det: out, det J, as jacobian_det;
+ *     one value, *det
+ */
+void ur5_kinematics(const ur5_real q[6], ur5_real T[16], ur5_real J[36], ur5_real *det);
 
 /*
  * Determinant of the geometric Jacobian (n = 6).

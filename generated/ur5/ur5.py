@@ -33,7 +33,7 @@ def fk(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 54 mul, 24 add, 3 neg, 0 div, 12 sin/cos.
+    Cost: 47 mul, 24 add, 3 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.089159
     a2 = -0.425
@@ -57,23 +57,28 @@ def fk(q):
     s23 = c2*s3 + c3*s2
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
-    t0 = c234*c5*c6 - s234*s6
-    t1 = c234*c5*s6 + c6*s234
-    t2 = a2*c2 + a3*c23 - c234*d6*s5 + d5*s234
-    t3 = c5*d6 + d4
+    t0 = c234*c5
+    t1 = c6*t0 - s234*s6
+    t2 = c6*s234 + s6*t0
+    t3 = d6*s5
+    t4 = a2*c2 + a3*c23 - c234*t3 + d5*s234
+    t5 = c5*d6 + d4
+    t6 = c1*s5
+    t7 = s1*s5
+    t8 = c5*s234
     return np.array([
-        c1*t0 + c6*s1*s5,
-        -c1*t1 - s1*s5*s6,
-        -c1*c234*s5 + c5*s1,
-        c1*t2 + s1*t3,
-        -c1*c6*s5 + s1*t0,
-        c1*s5*s6 - s1*t1,
-        -c1*c5 - c234*s1*s5,
-        -c1*t3 + s1*t2,
-        c234*s6 + c5*c6*s234,
-        c234*c6 - c5*s234*s6,
+        c1*t1 + c6*t7,
+        -c1*t2 - s6*t7,
+        -c234*t6 + c5*s1,
+        c1*t4 + s1*t5,
+        -c6*t6 + s1*t1,
+        -s1*t2 + s6*t6,
+        -c1*c5 - c234*t7,
+        -c1*t5 + s1*t4,
+        c234*s6 + c6*t8,
+        c234*c6 - s6*t8,
         -s234*s5,
-        a2*s2 + a3*s23 - c234*d5 + d1 - d6*s234*s5,
+        a2*s2 + a3*s23 - c234*d5 + d1 - s234*t3,
         0,
         0,
         0,
@@ -351,11 +356,11 @@ def jacobian(q):
     """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
 
     Reference point: origin of the end-effector frame e (here frame n: the robot file has no tool). Frame: base frame b (here frame 0: the robot file has no base).
-    Evaluated as renaud 0J_{6,e}: the cheapest of the forms kinegen derives.
+    Evaluated as renaud 1J_{6,e}: the cheapest of the forms kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 48 mul, 23 add, 10 neg, 0 div, 10 sin/cos.
+    Cost: 43 mul, 23 add, 8 neg, 0 div, 10 sin/cos.
     """
     a2 = -0.425
     a3 = -0.39225
@@ -379,45 +384,49 @@ def jacobian(q):
     t0 = c5*d6 + d4
     t1 = a3*c23
     t2 = d5*s234
-    t3 = c234*d6*s5
-    t4 = a2*c2 + t1 + t2 - t3
-    t5 = a3*s23
-    t6 = c234*d5
-    t7 = d6*s234*s5
-    t8 = a2*s2 + t5 - t6 - t7
-    t9 = -t5 + t6 + t7
-    t10 = t6 + t7
+    t3 = d6*s5
+    t4 = c234*t3
+    t5 = a2*c2 + t1 + t2 - t4
+    t6 = a3*s23
+    t7 = c234*d5
+    t8 = s234*t3
+    t9 = -a2*s2 - t6 + t7 + t8
+    t10 = -t6 + t7 + t8
+    t11 = t7 + t8
+    t12 = c5*d6
+    t13 = c1*c234
+    t14 = c234*s1
     return np.array([
-        c1*t0 - s1*t4,
-        -c1*t8,
+        c1*t0 - s1*t5,
         c1*t9,
         c1*t10,
-        -d6*(c1*c234*c5 + s1*s5),
+        c1*t11,
+        -s1*t3 - t12*t13,
         0,
-        c1*t4 + s1*t0,
-        -s1*t8,
+        c1*t5 + s1*t0,
         s1*t9,
         s1*t10,
-        d6*(c1*s5 - c234*c5*s1),
+        s1*t11,
+        c1*t3 - t12*t14,
         0,
         0,
-        t4,
-        t1 + t2 - t3,
-        t2 - t3,
-        -c5*d6*s234,
+        t5,
+        t1 + t2 - t4,
+        t2 - t4,
+        -s234*t12,
         0,
         0,
         s1,
         s1,
         s1,
         c1*s234,
-        -c1*c234*s5 + c5*s1,
+        c5*s1 - s5*t13,
         0,
         -c1,
         -c1,
         -c1,
         s1*s234,
-        -c1*c5 - c234*s1*s5,
+        -c1*c5 - s5*t14,
         1,
         0,
         0,
@@ -434,7 +443,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 107 mul, 48 add, 10 neg, 0 div, 10 sin/cos.
+    Cost: 88 mul, 48 add, 6 neg, 0 div, 10 sin/cos.
     """
     a2 = -0.425
     a3 = -0.39225
@@ -453,70 +462,75 @@ def jacobian_n(q):
     s5 = sin(q[4])
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
-    t0 = c23*c5*d6 + c23*d4
-    t1 = c5*d6*s23 + d4*s23
-    t2 = c23*t0 + s23*t1
-    t3 = d5*s4
-    t4 = c4*d6*s5
-    t5 = -t3 + t4
-    t6 = -c23*t5
-    t7 = c4*d5
-    t8 = d6*s4*s5
-    t9 = t7 + t8
-    t10 = s23*t9
-    t11 = a2*c2 + a3*c23 + t10 + t6
-    t12 = a2*s3 + t7 + t8
-    t13 = a2*c3 + a3 + t3 - t4
-    t14 = c23*t12 - s23*t13
-    t15 = c23*t9
-    t16 = a3 + t3 - t4
-    t17 = -s23*t16 + t15
-    t18 = s23*t5 + t15
-    t19 = c23*c4*c5*d6 - c5*d6*s23*s4
-    t20 = -c4*t5 - s4*t9
-    t21 = c4*c5*d5 + c5*d6*s4*s5 - c5*t9
-    t22 = c4*c5*d6*s5 - c5*d5*s4 - c5*t5
-    t23 = c23*t21 + s23*t22
-    t24 = c4*s5*t9 - d5*s5 - s4*s5*t5
-    t25 = c23*s4 + c4*s23
-    t26 = c23*c4*s5 - s23*s4*s5
+    t0 = c5*d6
+    t1 = c23*d4 + c23*t0
+    t2 = d4*s23 + s23*t0
+    t3 = c23*t1 + s23*t2
+    t4 = d5*s4
+    t5 = c4*s5
+    t6 = d6*t5
+    t7 = t4 - t6
+    t8 = c23*t7
+    t9 = c4*d5
+    t10 = s4*s5
+    t11 = d6*t10
+    t12 = t11 + t9
+    t13 = s23*t12
+    t14 = a2*c2 + a3*c23 + t13 + t8
+    t15 = a2*s3 + t11 + t9
+    t16 = a2*c3 + a3 + t4 - t6
+    t17 = c23*t15 - s23*t16
+    t18 = c23*t12
+    t19 = a3 + t4 - t6
+    t20 = -s23*t19 + t18
+    t21 = -s23*t7 + t18
+    t22 = c23*t0
+    t23 = s23*t0
+    t24 = -c4*t22 + s4*t23
+    t25 = c4*t7 - s4*t12
+    t26 = -c5*t12 + c5*t9 + t0*t10
+    t27 = -c5*t4 + c5*t7 + t0*t5
+    t28 = c23*t26 + s23*t27
+    t29 = -d5*s5 + t10*t7 + t12*t5
+    t30 = c23*s4 + c4*s23
+    t31 = -c23*t5 + s23*t10
     return np.array([
-        c1*t2 - s1*t11,
-        c1*t14,
+        c1*t3 - s1*t14,
         c1*t17,
-        c1*t18,
-        -c1*t19 + s1*t20,
-        -c1*t23 + s1*t24,
-        c1*t11 + s1*t2,
-        s1*t14,
+        c1*t20,
+        c1*t21,
+        c1*t24 + s1*t25,
+        -c1*t28 + s1*t29,
+        c1*t14 + s1*t3,
         s1*t17,
-        s1*t18,
-        -c1*t20 - s1*t19,
-        -c1*t24 - s1*t23,
-        -c23*t1 + s23*t0,
-        c23*t13 + s23*t12,
-        c23*t16 + t10,
-        t10 + t6,
-        -c23*c5*d6*s4 - c4*c5*d6*s23,
-        c23*t22 - s23*t21,
+        s1*t20,
+        s1*t21,
+        -c1*t25 + s1*t24,
+        -c1*t29 - s1*t28,
+        -c23*t2 + s23*t1,
+        c23*t16 + s23*t15,
+        c23*t19 + t13,
+        t13 + t8,
+        -c4*t23 - s4*t22,
+        c23*t27 - s23*t26,
         0,
         s1,
         s1,
         s1,
-        c1*t25,
-        -c1*t26 + c5*s1,
+        c1*t30,
+        c1*t31 + c5*s1,
         0,
         -c1,
         -c1,
         -c1,
-        s1*t25,
-        -c1*c5 - s1*t26,
+        s1*t30,
+        -c1*c5 + s1*t31,
         c23*c23 + s23*s23,
         0,
         0,
         0,
         -c23*c4 + s23*s4,
-        -c23*s4*s5 - c4*s23*s5,
+        -c23*t10 - s23*t5,
     ]).reshape((6, 6))
 
 
@@ -528,7 +542,7 @@ def jacobian_renaud(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 17 mul, 4 add, 8 neg, 0 div, 8 sin/cos.
+    Cost: 16 mul, 4 add, 8 neg, 0 div, 8 sin/cos.
     """
     a2 = -0.425
     a3 = -0.39225
@@ -544,19 +558,20 @@ def jacobian_renaud(q):
     s5 = sin(q[4])
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
+    t0 = c5*d5
     return np.array([
         c23*d4,
         a2*s3,
         0,
         0,
         0,
-        -c4*c5*d5,
+        -c4*t0,
         -d4*s23,
         a2*c3 + a3,
         a3,
         0,
         0,
-        -c5*d5*s4,
+        -s4*t0,
         -a2*c2 - a3*c23,
         0,
         0,
@@ -591,7 +606,7 @@ def jacobian_frame3(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 47 mul, 23 add, 8 neg, 0 div, 8 sin/cos.
+    Cost: 34 mul, 23 add, 7 neg, 0 div, 8 sin/cos.
     """
     a2 = -0.425
     a3 = -0.39225
@@ -609,42 +624,45 @@ def jacobian_frame3(q):
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
     t0 = c4*d5
-    t1 = d6*s4*s5
-    t2 = t0 + t1
-    t3 = d5*s4
-    t4 = c4*d6*s5
-    t5 = -t3 + t4
+    t1 = s4*s5
+    t2 = d6*t1
+    t3 = t0 + t2
+    t4 = d5*s4
+    t5 = c4*s5
+    t6 = d6*t5
+    t7 = t4 - t6
+    t8 = c5*d6
     return np.array([
-        c23*c5*d6 + c23*d4,
-        a2*s3 + t0 + t1,
-        t2,
-        t2,
-        -c4*c5*d6,
-        -c4*c5*d5 - c5*d6*s4*s5 + c5*t2,
-        -c5*d6*s23 - d4*s23,
-        a2*c3 + a3 + t3 - t4,
-        a3 + t3 - t4,
-        -t5,
-        -c5*d6*s4,
-        c4*c5*d6*s5 - c5*d5*s4 - c5*t5,
-        -a2*c2 - a3*c23 + c23*t5 - s23*t2,
+        c23*d4 + c23*t8,
+        a2*s3 + t0 + t2,
+        t3,
+        t3,
+        -c4*t8,
+        -c5*t0 + c5*t3 - t1*t8,
+        -d4*s23 - s23*t8,
+        a2*c3 + a3 + t4 - t6,
+        a3 + t4 - t6,
+        t7,
+        -s4*t8,
+        -c5*t4 + c5*t7 + t5*t8,
+        -a2*c2 - a3*c23 - c23*t7 - s23*t3,
         0,
         0,
         0,
-        -c4*t5 - s4*t2,
-        c4*s5*t2 - d5*s5 - s4*s5*t5,
+        c4*t7 - s4*t3,
+        -d5*s5 + t1*t7 + t3*t5,
         s23,
         0,
         0,
         0,
         s4,
-        -c4*s5,
+        -t5,
         c23,
         0,
         0,
         0,
         -c4,
-        -s4*s5,
+        -t1,
         0,
         1,
         1,
@@ -652,6 +670,128 @@ def jacobian_frame3(q):
         0,
         c5,
     ]).reshape((6, 6))
+
+
+def kinematics(q):
+    """FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
+
+    The same values as fk, jacobian and jacobian_det, sharing every common subexpression.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: bTe, as fk;
+        numpy array of shape (4, 4), T[r, c]
+    Returns J: bJe, as jacobian;
+        numpy array of shape (6, 6), J[r, c]
+    Returns det: det J, as jacobian_det;
+        float
+    Cost: 65 mul, 37 add, 11 neg, 0 div, 12 sin/cos.
+    """
+    d1 = 0.089159
+    a2 = -0.425
+    a3 = -0.39225
+    d4 = 0.10915
+    d5 = 0.09465
+    d6 = 0.0823
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    c234 = c23*c4 - s23*s4
+    s234 = c23*s4 + c4*s23
+    t0 = c234*c5
+    t1 = c6*t0 - s234*s6
+    t2 = c6*s234 + s6*t0
+    t3 = c1*s5
+    t4 = -c234*t3 + c5*s1
+    t5 = a2*c2
+    t6 = a3*c23
+    t7 = d5*s234
+    t8 = d6*s5
+    t9 = c234*t8
+    t10 = t5 + t6 + t7 - t9
+    t11 = c5*d6 + d4
+    t12 = c1*t10 + s1*t11
+    t13 = s1*s5
+    t14 = -c1*c5 - c234*t13
+    t15 = c1*t11 - s1*t10
+    t16 = s234*s5
+    t17 = a2*s2
+    t18 = a3*s23
+    t19 = c234*d5
+    t20 = s234*t8
+    t21 = -t17 - t18 + t19 + t20
+    t22 = -t18 + t19 + t20
+    t23 = t19 + t20
+    t24 = a2*a3*s3*s5*(t5 + t6 + t7)
+    t25 = c5*s234
+    t26 = d6*t0
+    T = np.array([
+        c1*t1 + c6*t13,
+        -c1*t2 - s6*t13,
+        t4,
+        t12,
+        -c6*t3 + s1*t1,
+        -s1*t2 + s6*t3,
+        t14,
+        -t15,
+        c234*s6 + c6*t25,
+        c234*c6 - s6*t25,
+        -t16,
+        d1 + t17 + t18 - t19 - t20,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+    J = np.array([
+        t15,
+        c1*t21,
+        c1*t22,
+        c1*t23,
+        -c1*t26 - d6*t13,
+        0,
+        t12,
+        s1*t21,
+        s1*t22,
+        s1*t23,
+        d6*t3 - s1*t26,
+        0,
+        0,
+        t10,
+        t6 + t7 - t9,
+        t7 - t9,
+        -d6*t25,
+        0,
+        0,
+        s1,
+        s1,
+        s1,
+        c1*s234,
+        t4,
+        0,
+        -c1,
+        -c1,
+        -c1,
+        s1*s234,
+        t14,
+        1,
+        0,
+        0,
+        0,
+        -c234,
+        -t16,
+    ]).reshape((6, 6))
+    det = t24
+    return T, J, det
 
 
 def jacobian_det(q):

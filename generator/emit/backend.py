@@ -78,22 +78,30 @@ class Backend:
                                                  value=self.text(assignment.value)))
         return lines
 
+    def groups(self, opt: OptimizedRoutine) -> list[tuple]:
+        """(output argument, printed entries) for each output, in order."""
+        out, start = [], 0
+        for argument in opt.routine.outputs:
+            values = opt.outputs[start:start + argument.size]
+            out.append((argument, [self.text(v) for v in values]))
+            start += argument.size
+        return out
+
     def outputs(self, opt: OptimizedRoutine) -> list[str]:
-        name = opt.routine.output.name
-        return [self.output.format(array=name, index=i, value=self.text(v))
-                for i, v in enumerate(opt.outputs)]
+        return [self.output.format(array=argument.name, index=i, value=value)
+                for argument, values in self.groups(opt) for i, value in enumerate(values)]
 
     def call_arguments(self, opt: OptimizedRoutine, with_output: bool) -> list[str]:
         args = [a.name for a in opt.routine.inputs]
         if self.context.params_mode == "struct":
             args.append("params")
-        return args + ([opt.routine.output.name] if with_output else [])
+        return args + ([a.name for a in opt.routine.outputs] if with_output else [])
 
     def function(self, opt: OptimizedRoutine) -> dict:
         """What a template needs to write one routine."""
         routine = opt.routine
         common = dict(routine=routine, ops=opt.ops, delegate=opt.delegate,
-                      layouts={a.name: self.layout(a) for a in routine.inputs + (routine.output,)})
+                      layouts={a.name: self.layout(a) for a in routine.inputs + routine.outputs})
         if opt.delegate:
             return dict(common, body=[], outputs=[])
         return dict(common, body=self.body(opt), outputs=self.outputs(opt))

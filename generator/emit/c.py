@@ -30,7 +30,7 @@ class CBackend(Backend):
     def layout(self, argument) -> str:
         name, shape = argument.name, argument.shape
         if not shape:
-            return "the return value"
+            return f"one value, *{name}"
         if len(shape) == 1:
             return f"{name}[i], i = 0..{shape[0] - 1}"
         if len(shape) == 2:
@@ -39,13 +39,23 @@ class CBackend(Backend):
         return (f"{shape[0]} row-major {shape[1]}x{shape[2]} blocks, "
                 f"{name}[{block}*k + {shape[2]}*r + c] for block k = 0..{shape[0] - 1}")
 
+    def outputs(self, opt) -> list[str]:
+        lines = []
+        for argument, values in self.groups(opt):
+            if argument.shape:
+                lines += [f"{argument.name}[{i}] = {v};" for i, v in enumerate(values)]
+            else:
+                lines.append(f"*{argument.name} = {values[0]};")
+        return lines
+
     def signature(self, opt) -> str:
         args = [f"const {self.real} {a.name}[{a.size}]" for a in opt.routine.inputs]
         if self.context.params_mode == "struct":
             args.append(f"const {self.prefix}_params *params")
-        out = opt.routine.output
         if opt.routine.returns == "array":
-            args.append(f"{self.real} {out.name}[{out.size}]")
+            for out in opt.routine.outputs:
+                args.append(f"{self.real} {out.name}[{out.size}]" if out.shape
+                            else f"{self.real} *{out.name}")
             return f"void {self.prefix}_{opt.routine.name}({', '.join(args)})"
         return f"{self.real} {self.prefix}_{opt.routine.name}({', '.join(args)})"
 

@@ -31,8 +31,10 @@ class PythonBackend(Backend):
         returns = opt.routine.returns
         if returns == "scalar" and not opt.delegate:
             out["outputs"] = [f"return {self.text(opt.outputs[0])}"]
+        groups = [] if opt.delegate else [
+            dict(name=a.name, shape=a.shape, entries=values) for a, values in self.groups(opt)]
         return dict(out, args=", ".join(args), call=call, shape=opt.routine.output.shape,
-                    returns=returns)
+                    returns=returns, groups=groups)
 
     def files(self, optimized) -> dict[str, str]:
         text = render("python/robot.py.j2", ctx=self.context,
