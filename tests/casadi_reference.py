@@ -79,6 +79,6 @@ def op_counts(function: ca.Function) -> dict:
             "trig": sum(op in TRIG for op in ops)}
 
 
-def functions(path):
+def functions(path, prefix=""):
     q, t, j = model(path)
-    return (ca.Function("fk", [q], [t]), ca.Function("fk_jac", [q], [t, j]))
+    return (ca.Function(f"{prefix}fk", [q], [t]), ca.Function(f"{prefix}fk_jac", [q], [t, j]))
