@@ -319,3 +319,20 @@ def test_kinematics_equals_the_separate_functions(path, libs, generated):
         if n == 6:
             assert abs(det.value - _double(c, "jacobian_det")(q)) < 1e-11 * scale
             assert abs(outputs[2] - det.value) < 1e-11 * scale
+
+
+@pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
+def test_batch_functions_match_the_scalar_ones(path, generated):
+    from conftest import load_module
+    robot = Robot(path)
+    module = load_module(generated / robot.name / f"{robot.name}.py")
+    module.BATCH_BLOCK = 64          # several blocks and a ragged last one
+    q = robot.random_q(np.random.default_rng(11), SAMPLES)
+    t = module.fk_batch(q)
+    outputs = module.kinematics_batch(q)
+    assert t.shape == (SAMPLES, 4, 4) and outputs[1].shape == (SAMPLES, 6, robot.ndof)
+    scale = max(1.0, robot.reach()) ** 6
+    for k in range(SAMPLES):
+        assert np.max(np.abs(t[k] - module.fk(q[k]))) < 1e-12 * scale
+        for batch, scalar in zip(outputs, module.kinematics(q[k])):
+            assert np.max(np.abs(np.asarray(batch[k]) - np.asarray(scalar))) < 1e-11 * scale

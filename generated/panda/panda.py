@@ -20,6 +20,7 @@ import numpy as np
 
 NDOF = 7
 EULER_EPS = 1e-9
+BATCH_BLOCK = 4096
 
 
 class RepresentationSingularity(ValueError):
@@ -1201,3 +1202,251 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+def _fk_batch_block(QT):
+    """fk() on a block: QT of shape (7, N) -> (16, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.333
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    df = 0.107
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    c7 = C[6]
+    s7 = S[6]
+    t0 = c1*c2
+    t1 = c3*t0 - s1*s3
+    t2 = c1*s2
+    t3 = c4*t1 + s4*t2
+    t4 = c3*s1 + s3*t0
+    t5 = c5*t3 - s5*t4
+    t6 = c4*t2 - s4*t1
+    t7 = c6*t5 + s6*t6
+    t8 = c5*t4 + s5*t3
+    t9 = -c6*t6 + s6*t5
+    t10 = c2*s1
+    t11 = c1*s3 + c3*t10
+    t12 = s1*s2
+    t13 = c4*t11 + s4*t12
+    t14 = c1*c3 - s3*t10
+    t15 = c5*t13 + s5*t14
+    t16 = c4*t12 - s4*t11
+    t17 = c6*t15 + s6*t16
+    t18 = -c5*t14 + s5*t13
+    t19 = -c6*t16 + s6*t15
+    t20 = c3*s2
+    t21 = c2*s4 - c4*t20
+    t22 = s2*s3
+    t23 = c5*t21 + s5*t22
+    t24 = c2*c4 + s4*t20
+    t25 = c6*t23 + s6*t24
+    t26 = -c5*t22 + s5*t21
+    t27 = -c6*t24 + s6*t23
+    out = np.empty((16, N))
+    out[0] = c7*t7 + s7*t8
+    out[1] = c7*t8 - s7*t7
+    out[2] = t9
+    out[3] = a4*t1 - a4*t3 + a7*t7 + d3*t2 + d5*t6 + df*t9
+    out[4] = c7*t17 + s7*t18
+    out[5] = c7*t18 - s7*t17
+    out[6] = t19
+    out[7] = a4*t11 - a4*t13 + a7*t17 + d3*t12 + d5*t16 + df*t19
+    out[8] = c7*t25 + s7*t26
+    out[9] = c7*t26 - s7*t25
+    out[10] = t27
+    out[11] = -a4*t20 - a4*t21 + a7*t25 + c2*d3 + d1 + d5*t24 + df*t27
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    return out
+
+
+def fk_batch(Q):
+    """fk() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 7), one configuration per row.
+    Returns T of shape (N, 4, 4):
+    row k is fk(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 16))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _fk_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4))
+
+
+def _kinematics_batch_block(QT):
+    """kinematics() on a block: QT of shape (7, N) -> (16 + 42, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.333
+    d3 = 0.316
+    a4 = 0.0825
+    d5 = 0.384
+    a7 = 0.088
+    df = 0.107
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    c7 = C[6]
+    s7 = S[6]
+    t0 = c1*c2
+    t1 = c3*t0 - s1*s3
+    t2 = c1*s2
+    t3 = c4*t1 + s4*t2
+    t4 = c3*s1 + s3*t0
+    t5 = c5*t3 - s5*t4
+    t6 = c4*t2 - s4*t1
+    t7 = c6*t5 + s6*t6
+    t8 = c5*t4 + s5*t3
+    t9 = -c6*t6 + s6*t5
+    t10 = a4*t1
+    t11 = a7*t7
+    t12 = d5*t6
+    t13 = df*t9
+    t14 = a4*t3
+    t15 = d3*t2 + t10 + t11 + t12 + t13 - t14
+    t16 = c2*s1
+    t17 = c1*s3 + c3*t16
+    t18 = s1*s2
+    t19 = c4*t17 + s4*t18
+    t20 = c1*c3 - s3*t16
+    t21 = c5*t19 + s5*t20
+    t22 = c4*t18 - s4*t17
+    t23 = c6*t21 + s6*t22
+    t24 = -c5*t20 + s5*t19
+    t25 = -c6*t22 + s6*t21
+    t26 = a4*t17
+    t27 = a7*t23
+    t28 = d5*t22
+    t29 = df*t25
+    t30 = a4*t19
+    t31 = -d3*t18 - t26 - t27 - t28 - t29 + t30
+    t32 = c3*s2
+    t33 = c2*s4 - c4*t32
+    t34 = s2*s3
+    t35 = c5*t33 + s5*t34
+    t36 = c2*c4 + s4*t32
+    t37 = c6*t35 + s6*t36
+    t38 = -c5*t34 + s5*t33
+    t39 = -c6*t36 + s6*t35
+    t40 = a7*t37
+    t41 = c2*d3
+    t42 = d5*t36
+    t43 = df*t39
+    t44 = a4*t33
+    t45 = a4*t32
+    t46 = t40 + t41 + t42 + t43 - t44 - t45
+    t47 = t26 + t27 + t28 + t29 - t30
+    t48 = t40 + t42 + t43 - t44 - t45
+    t49 = -t40 - t42 - t43 + t44
+    t50 = t27 + t28 + t29 - t30
+    t51 = t40 + t43
+    t52 = t27 + t29
+    t53 = t10 + t11 + t12 + t13 - t14
+    t54 = t11 + t12 + t13 - t14
+    t55 = t11 + t13
+    out = np.empty((58, N))
+    out[0] = c7*t7 + s7*t8
+    out[1] = c7*t8 - s7*t7
+    out[2] = t9
+    out[3] = t15
+    out[4] = c7*t23 + s7*t24
+    out[5] = c7*t24 - s7*t23
+    out[6] = t25
+    out[7] = -t31
+    out[8] = c7*t37 + s7*t38
+    out[9] = c7*t38 - s7*t37
+    out[10] = t39
+    out[11] = d1 + t40 + t41 + t42 + t43 - t44 - t45
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    out[16] = t31
+    out[17] = c1*t46
+    out[18] = -c2*t47 + t18*t48
+    out[19] = t20*t49 + t34*t50
+    out[20] = t22*t51 - t36*t52
+    out[21] = t24*t51 - t38*t52
+    out[22] = 0
+    out[23] = t15
+    out[24] = s1*t46
+    out[25] = c2*t53 - t2*t48
+    out[26] = -t34*t54 + t4*t49
+    out[27] = t36*t55 - t51*t6
+    out[28] = t38*t55 - t51*t8
+    out[29] = 0
+    out[30] = 0
+    out[31] = -c1*t15 + s1*t31
+    out[32] = -t18*t53 + t2*t47
+    out[33] = t20*t54 + t4*t50
+    out[34] = -t22*t55 + t52*t6
+    out[35] = -t24*t55 + t52*t8
+    out[36] = 0
+    out[37] = 0
+    out[38] = -s1
+    out[39] = c1*s2
+    out[40] = t4
+    out[41] = t6
+    out[42] = t8
+    out[43] = t9
+    out[44] = 0
+    out[45] = c1
+    out[46] = s1*s2
+    out[47] = -t20
+    out[48] = t22
+    out[49] = t24
+    out[50] = t25
+    out[51] = 1
+    out[52] = 0
+    out[53] = c2
+    out[54] = -t34
+    out[55] = t36
+    out[56] = t38
+    out[57] = t39
+    return out
+
+
+def kinematics_batch(Q):
+    """kinematics() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 7), one configuration per row.
+    Returns T of shape (N, 4, 4), J of shape (N, 6, 7):
+    row k is kinematics(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 58))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:58].reshape((N, 6, 7))

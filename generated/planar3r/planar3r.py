@@ -16,6 +16,7 @@ import numpy as np
 
 NDOF = 3
 EULER_EPS = 1e-9
+BATCH_BLOCK = 4096
 
 
 class RepresentationSingularity(ValueError):
@@ -567,3 +568,135 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+def _fk_batch_block(QT):
+    """fk() on a block: QT of shape (3, N) -> (16, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c123 = c12*c3 - s12*s3
+    s123 = c12*s3 + c3*s12
+    out = np.empty((16, N))
+    out[0] = c123
+    out[1] = -s123
+    out[2] = 0
+    out[3] = c1*l1 + c12*l2 + c123*l3
+    out[4] = s123
+    out[5] = c123
+    out[6] = 0
+    out[7] = l1*s1 + l2*s12 + l3*s123
+    out[8] = 0
+    out[9] = 0
+    out[10] = 1
+    out[11] = 0
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    return out
+
+
+def fk_batch(Q):
+    """fk() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 3), one configuration per row.
+    Returns T of shape (N, 4, 4):
+    row k is fk(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 16))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _fk_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4))
+
+
+def _kinematics_batch_block(QT):
+    """kinematics() on a block: QT of shape (3, N) -> (16 + 18, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    l1 = 0.5
+    l2 = 0.4
+    l3 = 0.2
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c123 = c12*c3 - s12*s3
+    s123 = c12*s3 + c3*s12
+    t0 = c12*l2
+    t1 = c123*l3
+    t2 = c1*l1 + t0 + t1
+    t3 = l2*s12
+    t4 = l3*s123
+    t5 = l1*s1 + t3 + t4
+    out = np.empty((34, N))
+    out[0] = c123
+    out[1] = -s123
+    out[2] = 0
+    out[3] = t2
+    out[4] = s123
+    out[5] = c123
+    out[6] = 0
+    out[7] = t5
+    out[8] = 0
+    out[9] = 0
+    out[10] = 1
+    out[11] = 0
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    out[16] = -t5
+    out[17] = -t3 - t4
+    out[18] = -t4
+    out[19] = t2
+    out[20] = t0 + t1
+    out[21] = t1
+    out[22] = 0
+    out[23] = 0
+    out[24] = 0
+    out[25] = 0
+    out[26] = 0
+    out[27] = 0
+    out[28] = 0
+    out[29] = 0
+    out[30] = 0
+    out[31] = 1
+    out[32] = 1
+    out[33] = 1
+    return out
+
+
+def kinematics_batch(Q):
+    """kinematics() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 3), one configuration per row.
+    Returns T of shape (N, 4, 4), J of shape (N, 6, 3):
+    row k is kinematics(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 34))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:34].reshape((N, 6, 3))

@@ -19,6 +19,7 @@ import numpy as np
 
 NDOF = 6
 EULER_EPS = 1e-9
+BATCH_BLOCK = 4096
 
 
 class RepresentationSingularity(ValueError):
@@ -767,3 +768,197 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+def _fk_batch_block(QT):
+    """fk() on a block: QT of shape (6, N) -> (16, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s23*s5
+    t3 = c23*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c23*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c23*s5
+    t10 = c4*t9 + c5*s23
+    t11 = a2*c2 + a3*c23 - d4*s23
+    t12 = s4*s5
+    out = np.empty((16, N))
+    out[0] = c1*t3 + s1*t5
+    out[1] = c1*t7 + s1*t8
+    out[2] = -c1*t10 - s1*t12
+    out[3] = c1*t11 - d3*s1
+    out[4] = -c1*t5 + s1*t3
+    out[5] = -c1*t8 + s1*t7
+    out[6] = c1*t12 - s1*t10
+    out[7] = c1*d3 + s1*t11
+    out[8] = -c6*t9 - s23*t1
+    out[9] = s23*t6 + s6*t9
+    out[10] = -c23*c5 + c4*t2
+    out[11] = -a2*s2 - a3*s23 - c23*d4
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    return out
+
+
+def fk_batch(Q):
+    """fk() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 6), one configuration per row.
+    Returns T of shape (N, 4, 4):
+    row k is fk(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 16))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _fk_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4))
+
+
+def _kinematics_batch_block(QT):
+    """kinematics() on a block: QT of shape (6, N) -> (16 + 36 + 1, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c4*c5
+    t1 = c6*t0 - s4*s6
+    t2 = s23*s5
+    t3 = c23*t1 - c6*t2
+    t4 = c5*s4
+    t5 = c4*s6 + c6*t4
+    t6 = c6*s4 + s6*t0
+    t7 = -c23*t6 + s6*t2
+    t8 = c4*c6 - s6*t4
+    t9 = c23*s5
+    t10 = c4*t9 + c5*s23
+    t11 = s1*s4
+    t12 = -c1*t10 - s5*t11
+    t13 = a3*c23
+    t14 = d4*s23
+    t15 = a2*c2 + t13 - t14
+    t16 = c1*t15 - d3*s1
+    t17 = c1*s4
+    t18 = -s1*t10 + s5*t17
+    t19 = c1*d3 + s1*t15
+    t20 = -c23*c5 + c4*t2
+    t21 = a3*s23
+    t22 = c23*d4
+    t23 = -a2*s2 - t21 - t22
+    t24 = -t21 - t22
+    t25 = a2*s5*t15*(a3*s3 + c3*d4)
+    out = np.empty((53, N))
+    out[0] = c1*t3 + s1*t5
+    out[1] = c1*t7 + s1*t8
+    out[2] = t12
+    out[3] = t16
+    out[4] = -c1*t5 + s1*t3
+    out[5] = -c1*t8 + s1*t7
+    out[6] = t18
+    out[7] = t19
+    out[8] = -c6*t9 - s23*t1
+    out[9] = s23*t6 + s6*t9
+    out[10] = t20
+    out[11] = t23
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    out[16] = -t19
+    out[17] = c1*t23
+    out[18] = c1*t24
+    out[19] = 0
+    out[20] = 0
+    out[21] = 0
+    out[22] = t16
+    out[23] = s1*t23
+    out[24] = s1*t24
+    out[25] = 0
+    out[26] = 0
+    out[27] = 0
+    out[28] = 0
+    out[29] = -t15
+    out[30] = -t13 + t14
+    out[31] = 0
+    out[32] = 0
+    out[33] = 0
+    out[34] = 0
+    out[35] = -s1
+    out[36] = -s1
+    out[37] = -c1*s23
+    out[38] = c23*t17 - c4*s1
+    out[39] = t12
+    out[40] = 0
+    out[41] = c1
+    out[42] = c1
+    out[43] = -s1*s23
+    out[44] = c1*c4 + c23*t11
+    out[45] = t18
+    out[46] = 1
+    out[47] = 0
+    out[48] = 0
+    out[49] = -c23
+    out[50] = -s23*s4
+    out[51] = t20
+    out[52] = -t25
+    return out
+
+
+def kinematics_batch(Q):
+    """kinematics() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 6), one configuration per row.
+    Returns T of shape (N, 4, 4), J of shape (N, 6, 6), det of shape (N,):
+    row k is kinematics(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 53))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:52].reshape((N, 6, 6)), out[:, 52:53].reshape((N,))

@@ -17,6 +17,7 @@ import numpy as np
 
 NDOF = 4
 EULER_EPS = 1e-9
+BATCH_BLOCK = 4096
 
 
 class RepresentationSingularity(ValueError):
@@ -561,3 +562,141 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+def _fk_batch_block(QT):
+    """fk() on a block: QT of shape (4, N) -> (16, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.4
+    l1 = 0.325
+    l2 = 0.225
+    dt = 0.05
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c4 = C[3]
+    s4 = S[3]
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c124 = c12*c4 - s12*s4
+    s124 = c12*s4 + c4*s12
+    out = np.empty((16, N))
+    out[0] = c124
+    out[1] = s124
+    out[2] = 0
+    out[3] = c1*l1 + c12*l2
+    out[4] = s124
+    out[5] = -c124
+    out[6] = 0
+    out[7] = l1*s1 + l2*s12
+    out[8] = 0
+    out[9] = 0
+    out[10] = -1
+    out[11] = d1 - dt + QT[2]
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    return out
+
+
+def fk_batch(Q):
+    """fk() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 4), one configuration per row.
+    Returns T of shape (N, 4, 4):
+    row k is fk(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 16))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _fk_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4))
+
+
+def _kinematics_batch_block(QT):
+    """kinematics() on a block: QT of shape (4, N) -> (16 + 24, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.4
+    l1 = 0.325
+    l2 = 0.225
+    dt = 0.05
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c4 = C[3]
+    s4 = S[3]
+    c12 = c1*c2 - s1*s2
+    s12 = c1*s2 + c2*s1
+    c124 = c12*c4 - s12*s4
+    s124 = c12*s4 + c4*s12
+    t0 = c12*l2
+    t1 = c1*l1 + t0
+    t2 = l2*s12
+    t3 = l1*s1 + t2
+    out = np.empty((40, N))
+    out[0] = c124
+    out[1] = s124
+    out[2] = 0
+    out[3] = t1
+    out[4] = s124
+    out[5] = -c124
+    out[6] = 0
+    out[7] = t3
+    out[8] = 0
+    out[9] = 0
+    out[10] = -1
+    out[11] = d1 - dt + QT[2]
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    out[16] = -t3
+    out[17] = -t2
+    out[18] = 0
+    out[19] = 0
+    out[20] = t1
+    out[21] = t0
+    out[22] = 0
+    out[23] = 0
+    out[24] = 0
+    out[25] = 0
+    out[26] = 1
+    out[27] = 0
+    out[28] = 0
+    out[29] = 0
+    out[30] = 0
+    out[31] = 0
+    out[32] = 0
+    out[33] = 0
+    out[34] = 0
+    out[35] = 0
+    out[36] = 1
+    out[37] = 1
+    out[38] = 0
+    out[39] = 1
+    return out
+
+
+def kinematics_batch(Q):
+    """kinematics() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 4), one configuration per row.
+    Returns T of shape (N, 4, 4), J of shape (N, 6, 4):
+    row k is kinematics(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 40))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:40].reshape((N, 6, 4))

@@ -19,6 +19,7 @@ import numpy as np
 
 NDOF = 6
 EULER_EPS = 1e-9
+BATCH_BLOCK = 4096
 
 
 class RepresentationSingularity(ValueError):
@@ -810,3 +811,190 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+def _fk_batch_block(QT):
+    """fk() on a block: QT of shape (6, N) -> (16, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.412
+    d2 = 0.154
+    d6 = 0.263
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    t0 = c1*c2
+    t1 = c4*t0 - s1*s4
+    t2 = c1*s2
+    t3 = -c5*t1 + s5*t2
+    t4 = c4*s1 + s4*t0
+    t5 = c5*t2 + s5*t1
+    t6 = c2*s1
+    t7 = c1*s4 + c4*t6
+    t8 = s1*s2
+    t9 = c5*t7 - s5*t8
+    t10 = c1*c4 - s4*t6
+    t11 = c5*t8 + s5*t7
+    t12 = c4*s2
+    t13 = c2*s5 + c5*t12
+    t14 = c2*c5 - s5*t12
+    t15 = s2*s4
+    out = np.empty((16, N))
+    out[0] = -c6*t3 - s6*t4
+    out[1] = -c6*t4 + s6*t3
+    out[2] = t5
+    out[3] = -d2*s1 + d6*t5 + QT[2]*t2
+    out[4] = c6*t9 + s6*t10
+    out[5] = c6*t10 - s6*t9
+    out[6] = t11
+    out[7] = c1*d2 + d6*t11 + QT[2]*t8
+    out[8] = -c6*t13 + s6*t15
+    out[9] = c6*t15 + s6*t13
+    out[10] = t14
+    out[11] = c2*QT[2] + d1 + d6*t14
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    return out
+
+
+def fk_batch(Q):
+    """fk() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 6), one configuration per row.
+    Returns T of shape (N, 4, 4):
+    row k is fk(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 16))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _fk_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4))
+
+
+def _kinematics_batch_block(QT):
+    """kinematics() on a block: QT of shape (6, N) -> (16 + 36 + 1, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.412
+    d2 = 0.154
+    d6 = 0.263
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    t0 = c1*c2
+    t1 = c4*t0 - s1*s4
+    t2 = c1*s2
+    t3 = -c5*t1 + s5*t2
+    t4 = -c4*s1 - s4*t0
+    t5 = c5*t2 + s5*t1
+    t6 = d6*t5
+    t7 = QT[2]*t2
+    t8 = -d2*s1 + t6 + t7
+    t9 = c2*s1
+    t10 = c1*s4 + c4*t9
+    t11 = s1*s2
+    t12 = c5*t10 - s5*t11
+    t13 = c1*c4 - s4*t9
+    t14 = c5*t11 + s5*t10
+    t15 = d6*t14
+    t16 = QT[2]*t11
+    t17 = c1*d2 + t15 + t16
+    t18 = c4*s2
+    t19 = c2*s5 + c5*t18
+    t20 = c2*c5 - s5*t18
+    t21 = c2*QT[2]
+    t22 = d6*t20
+    t23 = t21 + t22
+    t24 = QT[2]*QT[2]*s2*s5
+    t25 = s2*s4
+    out = np.empty((53, N))
+    out[0] = -c6*t3 + s6*t4
+    out[1] = c6*t4 + s6*t3
+    out[2] = t5
+    out[3] = t8
+    out[4] = c6*t12 + s6*t13
+    out[5] = c6*t13 - s6*t12
+    out[6] = t14
+    out[7] = t17
+    out[8] = -c6*t19 + s6*t25
+    out[9] = c6*t25 + s6*t19
+    out[10] = t20
+    out[11] = d1 + t21 + t22
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    out[16] = -t17
+    out[17] = c1*t23
+    out[18] = t2
+    out[19] = -c2*t15 + t11*t22
+    out[20] = t13*t22 - t15*t25
+    out[21] = 0
+    out[22] = t8
+    out[23] = s1*t23
+    out[24] = t11
+    out[25] = c2*t6 - t2*t22
+    out[26] = -t22*t4 + t25*t6
+    out[27] = 0
+    out[28] = 0
+    out[29] = -c1*(t6 + t7) - s1*(t15 + t16)
+    out[30] = c2
+    out[31] = -t11*t6 + t15*t2
+    out[32] = -t13*t6 + t15*t4
+    out[33] = 0
+    out[34] = 0
+    out[35] = -s1
+    out[36] = 0
+    out[37] = t2
+    out[38] = t4
+    out[39] = t5
+    out[40] = 0
+    out[41] = c1
+    out[42] = 0
+    out[43] = t11
+    out[44] = t13
+    out[45] = t14
+    out[46] = 1
+    out[47] = 0
+    out[48] = 0
+    out[49] = c2
+    out[50] = s2*s4
+    out[51] = t20
+    out[52] = t24
+    return out
+
+
+def kinematics_batch(Q):
+    """kinematics() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 6), one configuration per row.
+    Returns T of shape (N, 4, 4), J of shape (N, 6, 6), det of shape (N,):
+    row k is kinematics(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 53))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:52].reshape((N, 6, 6)), out[:, 52:53].reshape((N,))

@@ -19,6 +19,7 @@ import numpy as np
 
 NDOF = 6
 EULER_EPS = 1e-9
+BATCH_BLOCK = 4096
 
 
 class RepresentationSingularity(ValueError):
@@ -870,3 +871,202 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+def _fk_batch_block(QT):
+    """fk() on a block: QT of shape (6, N) -> (16, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.089159
+    a2 = -0.425
+    a3 = -0.39225
+    d4 = 0.10915
+    d5 = 0.09465
+    d6 = 0.0823
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    c234 = c23*c4 - s23*s4
+    s234 = c23*s4 + c4*s23
+    t0 = c234*c5
+    t1 = c6*t0 - s234*s6
+    t2 = c6*s234 + s6*t0
+    t3 = d6*s5
+    t4 = a2*c2 + a3*c23 - c234*t3 + d5*s234
+    t5 = c5*d6 + d4
+    t6 = c1*s5
+    t7 = s1*s5
+    t8 = c5*s234
+    out = np.empty((16, N))
+    out[0] = c1*t1 + c6*t7
+    out[1] = -c1*t2 - s6*t7
+    out[2] = -c234*t6 + c5*s1
+    out[3] = c1*t4 + s1*t5
+    out[4] = -c6*t6 + s1*t1
+    out[5] = -s1*t2 + s6*t6
+    out[6] = -c1*c5 - c234*t7
+    out[7] = -c1*t5 + s1*t4
+    out[8] = c234*s6 + c6*t8
+    out[9] = c234*c6 - s6*t8
+    out[10] = -s234*s5
+    out[11] = a2*s2 + a3*s23 - c234*d5 + d1 - s234*t3
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    return out
+
+
+def fk_batch(Q):
+    """fk() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 6), one configuration per row.
+    Returns T of shape (N, 4, 4):
+    row k is fk(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 16))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _fk_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4))
+
+
+def _kinematics_batch_block(QT):
+    """kinematics() on a block: QT of shape (6, N) -> (16 + 36 + 1, N)."""
+    N = QT.shape[1]
+    C, S = np.cos(QT), np.sin(QT)
+    d1 = 0.089159
+    a2 = -0.425
+    a3 = -0.39225
+    d4 = 0.10915
+    d5 = 0.09465
+    d6 = 0.0823
+    c1 = C[0]
+    s1 = S[0]
+    c2 = C[1]
+    s2 = S[1]
+    c3 = C[2]
+    s3 = S[2]
+    c4 = C[3]
+    s4 = S[3]
+    c5 = C[4]
+    s5 = S[4]
+    c6 = C[5]
+    s6 = S[5]
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    c234 = c23*c4 - s23*s4
+    s234 = c23*s4 + c4*s23
+    t0 = c234*c5
+    t1 = c6*t0 - s234*s6
+    t2 = c6*s234 + s6*t0
+    t3 = c1*s5
+    t4 = -c234*t3 + c5*s1
+    t5 = a2*c2
+    t6 = a3*c23
+    t7 = d5*s234
+    t8 = d6*s5
+    t9 = c234*t8
+    t10 = t5 + t6 + t7 - t9
+    t11 = c5*d6 + d4
+    t12 = c1*t10 + s1*t11
+    t13 = s1*s5
+    t14 = -c1*c5 - c234*t13
+    t15 = c1*t11 - s1*t10
+    t16 = s234*s5
+    t17 = a2*s2
+    t18 = a3*s23
+    t19 = c234*d5
+    t20 = s234*t8
+    t21 = -t17 - t18 + t19 + t20
+    t22 = -t18 + t19 + t20
+    t23 = t19 + t20
+    t24 = a2*a3*s3*s5*(t5 + t6 + t7)
+    t25 = c5*s234
+    t26 = d6*t0
+    out = np.empty((53, N))
+    out[0] = c1*t1 + c6*t13
+    out[1] = -c1*t2 - s6*t13
+    out[2] = t4
+    out[3] = t12
+    out[4] = -c6*t3 + s1*t1
+    out[5] = -s1*t2 + s6*t3
+    out[6] = t14
+    out[7] = -t15
+    out[8] = c234*s6 + c6*t25
+    out[9] = c234*c6 - s6*t25
+    out[10] = -t16
+    out[11] = d1 + t17 + t18 - t19 - t20
+    out[12] = 0
+    out[13] = 0
+    out[14] = 0
+    out[15] = 1
+    out[16] = t15
+    out[17] = c1*t21
+    out[18] = c1*t22
+    out[19] = c1*t23
+    out[20] = -c1*t26 - d6*t13
+    out[21] = 0
+    out[22] = t12
+    out[23] = s1*t21
+    out[24] = s1*t22
+    out[25] = s1*t23
+    out[26] = d6*t3 - s1*t26
+    out[27] = 0
+    out[28] = 0
+    out[29] = t10
+    out[30] = t6 + t7 - t9
+    out[31] = t7 - t9
+    out[32] = -d6*t25
+    out[33] = 0
+    out[34] = 0
+    out[35] = s1
+    out[36] = s1
+    out[37] = s1
+    out[38] = c1*s234
+    out[39] = t4
+    out[40] = 0
+    out[41] = -c1
+    out[42] = -c1
+    out[43] = -c1
+    out[44] = s1*s234
+    out[45] = t14
+    out[46] = 1
+    out[47] = 0
+    out[48] = 0
+    out[49] = 0
+    out[50] = -c234
+    out[51] = -t16
+    out[52] = t24
+    return out
+
+
+def kinematics_batch(Q):
+    """kinematics() for many configurations at once, vectorised with NumPy.
+
+    Q: joint positions, array of shape (N, 6), one configuration per row.
+    Returns T of shape (N, 4, 4), J of shape (N, 6, 6), det of shape (N,):
+    row k is kinematics(Q[k]). Works in blocks of BATCH_BLOCK rows, which
+    keep the temporaries in cache.
+    """
+    Q = np.asarray(Q, dtype=float)
+    N = Q.shape[0]
+    out = np.empty((N, 53))
+    for start in range(0, N, BATCH_BLOCK):
+        block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
+        out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
+    return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:52].reshape((N, 6, 6)), out[:, 52:53].reshape((N,))

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from .backend import Backend
 from .env import render
-from .printers import PyPrinter, float_text
+from .printers import PyBatchPrinter, PyPrinter, float_text
+
+BATCHED = ("fk", "kinematics")   # also emitted as NumPy functions over many configurations
 
 
 class PythonBackend(Backend):
@@ -36,8 +38,28 @@ class PythonBackend(Backend):
         return dict(out, args=", ".join(args), call=call, shape=opt.routine.output.shape,
                     returns=returns, groups=groups)
 
+    def batch(self, opt) -> dict:
+        """`opt` over a batch Q of shape (N, n): the same body on NumPy columns."""
+        scalar_printer = self.printer
+        self.printer = PyBatchPrinter()
+        try:
+            body = self.body(opt)
+            groups, entries, offset = [], [], 0
+            for a, values in self.groups(opt):
+                shape = "(N, " + ", ".join(map(str, a.shape)) + ")" if a.shape else "(N,)"
+                groups.append(dict(name=a.name, shape=shape, offset=offset, size=len(values)))
+                entries += values
+                offset += len(values)
+        finally:
+            self.printer = scalar_printer
+        params = ", params=DEFAULT_PARAMS" if self.context.params_mode == "struct" else ""
+        return dict(name=f"{opt.routine.name}_batch", scalar=opt.routine.name, args="Q" + params,
+                    body=body, groups=groups, entries=entries, total=len(entries), ops=opt.ops)
+
     def files(self, optimized) -> dict[str, str]:
-        text = render("python/robot.py.j2", ctx=self.context,
+        batches = [self.batch(opt) for opt in optimized
+                   if opt.routine.name in BATCHED and not opt.delegate]
+        text = render("python/robot.py.j2", ctx=self.context, batches=batches,
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.py": text}
