@@ -77,15 +77,37 @@ def trigsimp_baseline() -> None:
           f"SymPy product + trigsimp {naive * 1000:.0f} ms (ratio {naive / ours:.0f}x, same run)")
 
 
+def chain_table(sizes) -> None:
+    """Generation time against joint count: a serial chain with alternating
+    +-pi/2 twists, link lengths and offsets (every joint's axis skew to the next)."""
+    print(f"{'joints':>6} {'total ms':>9}  stages (ms)")
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in sizes:
+            rows = [f"  - {{type: revolute, alpha: {'pi/2' if k % 2 else '-pi/2' if k else 0}, "
+                    f"a: {0.1 + 0.01 * k}, d: {0.05 * k}}}" for k in range(n)]
+            path = Path(tmp) / f"chain{n}.yaml"
+            path.write_text(f"name: chain{n}\nconvention: modified\njoints:\n" + "\n".join(rows) + "\n")
+            robot = spec.load(str(path))
+            start = time.perf_counter()
+            result = pipeline.run(robot)
+            total = time.perf_counter() - start
+            stages = ", ".join(f"{k} {v * 1000:.0f}" for k, v in result.timings.items())
+            print(f"{n:>6} {total * 1000:9.0f}  {stages}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--with-trigsimp", action="store_true")
+    parser.add_argument("--chains", type=int, nargs=2, metavar=("MIN", "MAX"),
+                        help="also time generic chains of MIN..MAX joints")
     args = parser.parse_args()
     stage_table(args.repeat)
     process_time()
     if args.with_trigsimp:
         trigsimp_baseline()
+    if args.chains:
+        chain_table(range(args.chains[0], args.chains[1] + 1))
 
 
 if __name__ == "__main__":

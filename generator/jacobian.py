@@ -143,9 +143,9 @@ def derive(kmodel: KinematicModel, split: tuple[int, int] | None = None,
         if label not in forms:
             forms[label] = rotate(base_ops + frame_ops(kmodel, 0, k), trig,
                                   renaud_factor(frames, k, n + 1))
-    forms["direct eq. 19.57"] = direct_base_jacobian(kmodel, frames)
+    # Eq. 19.57 directly in the base frame, on prefix frames shared along the chain.
     forward = forward_frames([kmodel.base] + list(kmodel.links) + [kmodel.tool], trig)
-    forms["direct eq. 19.57, forward frames"] = geometric_from_frames(kmodel, forward)
+    forms["direct eq. 19.57"] = geometric_from_frames(kmodel, forward)
     return Jacobians(i=i, h=h, renaud=renaud, at_e=at_e, base=forms, forward=tuple(forward),
                      link_n=rotate(frame_ops(kmodel, 0, i), trig, at_n), in_frames=in_frames)
 
@@ -165,21 +165,6 @@ def geometric_from_frames(kmodel: KinematicModel, forward) -> sympy.ImmutableMat
             columns.append(list(z) + [ZERO] * 3)
     return sympy.ImmutableMatrix(columns).T
 
-
-def direct_base_jacobian(kmodel: KinematicModel, frames: Frames) -> sympy.ImmutableMatrix:
-    """bJ_e from eq. 19.57 with every vector in the base frame (no decomposition)."""
-    pe = [frames.base(0) * frames(0, kmodel.ndof) * frames.tool(kmodel.ndof)][0][:3, 3]
-    columns = []
-    for joint in kmodel.spec.joints:
-        t = frames.base(axis_frame(kmodel, joint.index))
-        z, p = t[:3, 2], t[:3, 3]
-        if joint.revolute:
-            d = pe - p
-            linear = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]]
-            columns.append(linear + list(z))
-        else:
-            columns.append(list(z) + [ZERO] * 3)
-    return sympy.ImmutableMatrix(columns).T
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,8 @@ on hash order), and an expression and its negation share one temporary.
 
 from __future__ import annotations
 
+import dataclasses
+
 import sympy
 
 from .exprtools import Walker, collect, rebuild
@@ -273,7 +275,16 @@ def _trig_closure(used: set, trig: TrigTable) -> list[Assignment]:
     return [Assignment(s, trig.definitions[s]) for s in order if s in needed]
 
 
-def optimize(routine: Routine, trig: TrigTable, parameters) -> OptimizedRoutine:
+def optimize(routine: Routine, trig: TrigTable, parameters, cache: dict | None = None) -> OptimizedRoutine:
+    """CSE, constants, trig closure and op counts of one routine.
+
+    `cache` (entries -> result) lets a caller that costs candidate forms reuse
+    the work when it emits the chosen one.
+    """
+    if cache is not None:
+        if routine.entries not in cache:
+            cache[routine.entries] = optimize(routine, trig, parameters)
+        return dataclasses.replace(cache[routine.entries], routine=routine)
     constants, entries = name_constants(routine.entries, {p.symbol for p in parameters})
     temps, outputs = cse(entries)
     temps, outputs = share_products(temps, outputs)

@@ -137,22 +137,22 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined)
     return out
 
 
-def _cheapest(kmodel, candidates) -> tuple:
+def _cheapest(kmodel, candidates, cache) -> tuple:
     """The candidate entry list that costs fewest operations after CSE (first on ties)."""
     costs = []
     for entries in candidates:
         probe = Routine("probe", "", (), (), Argument("out", (len(entries),), ""), entries)
-        costs.append(optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters).ops.arithmetic)
+        costs.append(optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters, cache).ops.arithmetic)
     return candidates[costs.index(min(costs))]
 
 
-def _cheapest_combination(kmodel, kin, jac, form, det) -> tuple:
+def _cheapest_combination(kmodel, kin, jac, form, det, cache) -> tuple:
     """Entries of FK + J (+ det) for `kinematics`: the nested FK with the cheapest J,
     or FK and J both on the prefix frames, whichever costs less after CSE."""
     tail = (det.expr,) if det is not None else ()
     return _cheapest(kmodel, [
         _flat([kin.fk]) + _matrix_entries(jac.base[form]) + tail,
-        _flat([jac.forward[-1]]) + _matrix_entries(jac.base["direct eq. 19.57, forward frames"]) + tail])
+        _flat([jac.forward[-1]]) + _matrix_entries(jac.base["direct eq. 19.57"]) + tail], cache)
 
 
 def run(spec: RobotSpec, options: Options = Options()) -> Result:
@@ -174,17 +174,17 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     timings["jacobian"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    form_ops = {}
+    form_ops, cache = {}, {}
     for label, matrix in jac.base.items():
         probe = Routine("jacobian", "", (), (), Argument("J", (6, spec.ndof), ""),
                         _matrix_entries(matrix))
-        form_ops[label] = optimize.optimize(probe, kmodel.trig, spec.parameters).ops
+        form_ops[label] = optimize.optimize(probe, kmodel.trig, spec.parameters, cache).ops
     # Ties go to the first form: Renaud's product with the chapter's split.
     form = min(form_ops, key=lambda label: form_ops[label].arithmetic)
-    combined = _cheapest_combination(kmodel, kin, jac, form, det)
+    combined = _cheapest_combination(kmodel, kin, jac, form, det, cache)
     optimized, seen = [], {}
     # The chapter's nested FK unless the prefix product is cheaper.
-    fk_entries = _cheapest(kmodel, [_flat([kin.fk]), _flat([jac.forward[-1]])])
+    fk_entries = _cheapest(kmodel, [_flat([kin.fk]), _flat([jac.forward[-1]])], cache)
     for routine in routines(kin, fk_entries) + jacobian_routines(kmodel, jac, det, form, combined):
         key = (routine.entries, routine.inputs, tuple(a.shape for a in routine.outputs))
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
@@ -192,7 +192,7 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
             optimized.append(dataclasses.replace(earlier, routine=routine,
                                                  delegate=earlier.routine.name))
             continue
-        seen[key] = optimize.optimize(routine, kmodel.trig, spec.parameters)
+        seen[key] = optimize.optimize(routine, kmodel.trig, spec.parameters, cache)
         optimized.append(seen[key])
     timings["optimize"] = time.perf_counter() - start
 

@@ -71,7 +71,7 @@ void panda_link_inverses(const panda_real q[7], panda_real T[112]);
 /*
  * Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
  * Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
- * Evaluated as direct eq. 19.57, forward frames: the cheapest of the forms kinegen derives.
+ * Evaluated as direct eq. 19.57: the cheapest of the forms kinegen derives.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]

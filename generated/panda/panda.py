@@ -477,7 +477,7 @@ def jacobian(q):
     """Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.
 
     Reference point: origin of the end-effector frame e. Frame: base frame b (here frame 0: the robot file has no base).
-    Evaluated as direct eq. 19.57, forward frames: the cheapest of the forms kinegen derives.
+    Evaluated as direct eq. 19.57: the cheapest of the forms kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
