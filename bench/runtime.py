@@ -36,6 +36,7 @@ FLAGS = ["-O3", "-march=native", "-DNDEBUG"]
 REPS = 9
 
 TIMING = r"""
+#include <math.h>  /* sincos: the GNU extension every compiled call reduces to */
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -176,8 +177,9 @@ int main() {{
   std::vector<std::pair<std::string, std::function<double()>>> impls;
   double T[16], J[{6 * n}], A[36], w[{sz_w}], s[NDOF], c[NDOF]; {det}
   long long int iw[{sz_iw}]; const double *arg[1]; double *res[2] = {{T, J}};
+  /* The floor: n libm sincos calls, as many as any closed form needs. */
   impls.push_back({{"floor sincos", [&]() {{ return TIME_ONCE(R,
-       for (int k = 0; k < NDOF; ++k) {{ s[k] = std::sin(q[k]); c[k] = std::cos(q[k]); }}
+       for (int k = 0; k < NDOF; ++k) sincos(q[k], &s[k], &c[k]);
        double acc = 0; for (int k = 0; k < NDOF; ++k) acc += s[k] * c[k]; sink += acc); }}}});
   impls.push_back({{"kinegen fk", [&]() {{ return TIME_ONCE(R, {name}_fk(q, T); sink += T[3]); }}}});
   impls.push_back({{"kinegen fk_j", [&]() {{ return TIME_ONCE(R, {name}_kinematics(q, T, J{det_arg}); sink += J[0]); }}}});
