@@ -125,38 +125,40 @@ def share_products(temps: list[Assignment], outputs: list) -> tuple[list[Assignm
         counts: dict = {}
         for mul in muls:
             factors = sorted(set(_factors(mul)), key=sympy.default_sort_key)
-            if len(factors) < 3 and mul in counts:
-                continue
             for i, a in enumerate(factors):
                 for b in factors[i + 1:]:
                     counts[(a, b)] = counts.get((a, b), 0) + 1
-        best = [(n, pair) for pair, n in counts.items() if n >= 2]
+        best = sorted(((n, pair) for pair, n in counts.items() if n >= 2),
+                      key=lambda item: (-item[0], sympy.default_sort_key(item[1])))
         if not best:
             return temps, outputs
-        # Most frequent pair; ties broken by the factors' canonical order.
-        _, (a, b) = min(best, key=lambda item: (-item[0], sympy.default_sort_key(item[1])))
-        symbol = sympy.Symbol(f"u{fresh}", real=True)
-        fresh += 1
-        product = a * b
-        swap = {}
-        for mul in muls:
-            factors = mul.args
-            if a in factors and b in factors and mul != product:
-                rest = list(factors)
-                rest.remove(a)
-                rest.remove(b)
-                swap[mul] = sympy.Mul(symbol, *rest)
+        # Most frequent pairs first (ties by canonical order); several per round when
+        # they share no factor, so that one round's rewrites cannot conflict.
+        chosen, used = [], set()
+        for _, (a, b) in best:
+            if a not in used and b not in used:
+                chosen.append((a, b))
+                used |= {a, b}
+        existing = {t.value: t.symbol for t in temps}
+        swap, new_temps = {}, []
+        for a, b in chosen:
+            product = a * b
+            symbol = existing.get(product)
+            if symbol is None:
+                symbol = sympy.Symbol(f"u{fresh}", real=True)
+                fresh += 1
+                new_temps.append(Assignment(symbol, product))
+            for mul in muls:
+                factors = swap[mul].args if mul in swap else mul.args
+                if a in factors and b in factors and mul != product:
+                    rest = list(factors)
+                    rest.remove(a)
+                    rest.remove(b)
+                    swap[mul] = sympy.Mul(symbol, *rest)
         if not swap:
             return temps, outputs
-        existing = [t for t in temps if t.value == product]
-        temps = [Assignment(t.symbol, t.value.xreplace(swap)) for t in temps]
+        temps = [Assignment(t.symbol, t.value.xreplace(swap)) for t in temps] + new_temps
         outputs = [o.xreplace(swap) for o in outputs]
-        if existing:
-            temps = [Assignment(t.symbol, t.value.xreplace({symbol: existing[0].symbol}))
-                     for t in temps]
-            outputs = [o.xreplace({symbol: existing[0].symbol}) for o in outputs]
-        else:
-            temps.append(Assignment(symbol, product))
 
 
 def order_and_name(temps: list[Assignment], outputs: list):

@@ -50,29 +50,30 @@ void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     const anthropomorphic_real t0 = c4*c5;
-    const anthropomorphic_real t1 = c6*t0 - s4*s6;
-    const anthropomorphic_real t2 = s23*s5;
-    const anthropomorphic_real t3 = c23*t1 - c6*t2;
-    const anthropomorphic_real t4 = c5*s4;
-    const anthropomorphic_real t5 = c4*s6 + c6*t4;
-    const anthropomorphic_real t6 = c6*s4 + s6*t0;
-    const anthropomorphic_real t7 = -c23*t6 + s6*t2;
-    const anthropomorphic_real t8 = c4*c6 - s6*t4;
-    const anthropomorphic_real t9 = c23*s5;
-    const anthropomorphic_real t10 = c4*t9 + c5*s23;
-    const anthropomorphic_real t11 = c2*l3 - d4*s23;
-    const anthropomorphic_real t12 = s4*s5;
-    T[0] = c1*t3 - s1*t5;
-    T[1] = c1*t7 - s1*t8;
-    T[2] = -c1*t10 + s1*t12;
-    T[3] = c1*t11;
-    T[4] = c1*t5 + s1*t3;
-    T[5] = c1*t8 + s1*t7;
-    T[6] = -c1*t12 - s1*t10;
-    T[7] = s1*t11;
-    T[8] = c6*t9 + s23*t1;
-    T[9] = -s23*t6 - s6*t9;
-    T[10] = c23*c5 - c4*t2;
+    const anthropomorphic_real t1 = s4*s6;
+    const anthropomorphic_real t2 = c6*t0 - t1;
+    const anthropomorphic_real t3 = s23*s5;
+    const anthropomorphic_real t4 = c23*t2 - c6*t3;
+    const anthropomorphic_real t5 = c6*s4;
+    const anthropomorphic_real t6 = c4*s6 + c5*t5;
+    const anthropomorphic_real t7 = c6*s4 + s6*t0;
+    const anthropomorphic_real t8 = -c23*t7 + s6*t3;
+    const anthropomorphic_real t9 = c4*c6 - c5*t1;
+    const anthropomorphic_real t10 = c23*s5;
+    const anthropomorphic_real t11 = c4*t10 + c5*s23;
+    const anthropomorphic_real t12 = c2*l3 - d4*s23;
+    const anthropomorphic_real t13 = s4*s5;
+    T[0] = c1*t4 - s1*t6;
+    T[1] = c1*t8 - s1*t9;
+    T[2] = -c1*t11 + s1*t13;
+    T[3] = c1*t12;
+    T[4] = c1*t6 + s1*t4;
+    T[5] = c1*t9 + s1*t8;
+    T[6] = -c1*t13 - s1*t11;
+    T[7] = s1*t12;
+    T[8] = c6*t10 + s23*t2;
+    T[9] = -s23*t7 - s6*t10;
+    T[10] = c23*c5 - c4*t3;
     T[11] = c23*d4 + l3*s2;
     T[12] = 0;
     T[13] = 0;
@@ -384,7 +385,7 @@ void anthropomorphic_jacobian(const anthropomorphic_real q[6], anthropomorphic_r
 }
 
 /* Geometric Jacobian 0J6 of link frame 6 (eq. 19.57).
- * Cost: 39 mul, 13 add, 9 neg, 0 div, 10 sin/cos. */
+ * Cost: 40 mul, 13 add, 9 neg, 0 div, 10 sin/cos. */
 void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic_real J[36])
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
@@ -409,8 +410,7 @@ void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic
     const anthropomorphic_real t5 = c4*s5;
     const anthropomorphic_real t6 = c23*t5 + c5*s23;
     const anthropomorphic_real t7 = c1*c23;
-    const anthropomorphic_real t8 = c23*s1;
-    const anthropomorphic_real t9 = s4*s5;
+    const anthropomorphic_real t8 = s1*s4;
     J[0] = -s1*t1;
     J[1] = c1*t4;
     J[2] = -d4*t7;
@@ -419,7 +419,7 @@ void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic
     J[5] = 0;
     J[6] = c1*t1;
     J[7] = s1*t4;
-    J[8] = -d4*t8;
+    J[8] = -c23*d4*s1;
     J[9] = 0;
     J[10] = 0;
     J[11] = 0;
@@ -434,13 +434,13 @@ void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic
     J[20] = s1;
     J[21] = -c1*s23;
     J[22] = c4*s1 + s4*t7;
-    J[23] = -c1*t6 + s1*t9;
+    J[23] = -c1*t6 + s5*t8;
     J[24] = 0;
     J[25] = -c1;
     J[26] = -c1;
     J[27] = -s1*s23;
-    J[28] = -c1*c4 + s4*t8;
-    J[29] = -c1*t9 - s1*t6;
+    J[28] = -c1*c4 + c23*t8;
+    J[29] = -c1*s4*s5 - s1*t6;
     J[30] = c23*c23 + s23*s23;
     J[31] = 0;
     J[32] = 0;

@@ -53,30 +53,31 @@ def fk(q):
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
     t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s23*s5
-    t3 = c23*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c23*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c23*s5
-    t10 = c4*t9 + c5*s23
-    t11 = c2*l3 - d4*s23
-    t12 = s4*s5
+    t1 = s4*s6
+    t2 = c6*t0 - t1
+    t3 = s23*s5
+    t4 = c23*t2 - c6*t3
+    t5 = c6*s4
+    t6 = c4*s6 + c5*t5
+    t7 = c6*s4 + s6*t0
+    t8 = -c23*t7 + s6*t3
+    t9 = c4*c6 - c5*t1
+    t10 = c23*s5
+    t11 = c4*t10 + c5*s23
+    t12 = c2*l3 - d4*s23
+    t13 = s4*s5
     return np.array([
-        c1*t3 - s1*t5,
-        c1*t7 - s1*t8,
-        -c1*t10 + s1*t12,
-        c1*t11,
-        c1*t5 + s1*t3,
-        c1*t8 + s1*t7,
-        -c1*t12 - s1*t10,
-        s1*t11,
-        c6*t9 + s23*t1,
-        -s23*t6 - s6*t9,
-        c23*c5 - c4*t2,
+        c1*t4 - s1*t6,
+        c1*t8 - s1*t9,
+        -c1*t11 + s1*t13,
+        c1*t12,
+        c1*t6 + s1*t4,
+        c1*t9 + s1*t8,
+        -c1*t13 - s1*t11,
+        s1*t12,
+        c6*t10 + s23*t2,
+        -s23*t7 - s6*t10,
+        c23*c5 - c4*t3,
         c23*d4 + l3*s2,
         0,
         0,
@@ -422,7 +423,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 39 mul, 13 add, 9 neg, 0 div, 10 sin/cos.
+    Cost: 40 mul, 13 add, 9 neg, 0 div, 10 sin/cos.
     """
     l3 = 0.45
     d4 = 0.4
@@ -446,8 +447,7 @@ def jacobian_n(q):
     t5 = c4*s5
     t6 = c23*t5 + c5*s23
     t7 = c1*c23
-    t8 = c23*s1
-    t9 = s4*s5
+    t8 = s1*s4
     return np.array([
         -s1*t1,
         c1*t4,
@@ -457,7 +457,7 @@ def jacobian_n(q):
         0,
         c1*t1,
         s1*t4,
-        -d4*t8,
+        -c23*d4*s1,
         0,
         0,
         0,
@@ -472,13 +472,13 @@ def jacobian_n(q):
         s1,
         -c1*s23,
         c4*s1 + s4*t7,
-        -c1*t6 + s1*t9,
+        -c1*t6 + s5*t8,
         0,
         -c1,
         -c1,
         -s1*s23,
-        -c1*c4 + s4*t8,
-        -c1*t9 - s1*t6,
+        -c1*c4 + c23*t8,
+        -c1*s4*s5 - s1*t6,
         c23*c23 + s23*s23,
         0,
         0,
@@ -763,30 +763,31 @@ def _fk_batch_block(QT):
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
     t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s23*s5
-    t3 = c23*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c23*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c23*s5
-    t10 = c4*t9 + c5*s23
-    t11 = c2*l3 - d4*s23
-    t12 = s4*s5
+    t1 = s4*s6
+    t2 = c6*t0 - t1
+    t3 = s23*s5
+    t4 = c23*t2 - c6*t3
+    t5 = c6*s4
+    t6 = c4*s6 + c5*t5
+    t7 = c6*s4 + s6*t0
+    t8 = -c23*t7 + s6*t3
+    t9 = c4*c6 - c5*t1
+    t10 = c23*s5
+    t11 = c4*t10 + c5*s23
+    t12 = c2*l3 - d4*s23
+    t13 = s4*s5
     out = np.empty((16, N))
-    out[0] = c1*t3 - s1*t5
-    out[1] = c1*t7 - s1*t8
-    out[2] = -c1*t10 + s1*t12
-    out[3] = c1*t11
-    out[4] = c1*t5 + s1*t3
-    out[5] = c1*t8 + s1*t7
-    out[6] = -c1*t12 - s1*t10
-    out[7] = s1*t11
-    out[8] = c6*t9 + s23*t1
-    out[9] = -s23*t6 - s6*t9
-    out[10] = c23*c5 - c4*t2
+    out[0] = c1*t4 - s1*t6
+    out[1] = c1*t8 - s1*t9
+    out[2] = -c1*t11 + s1*t13
+    out[3] = c1*t12
+    out[4] = c1*t6 + s1*t4
+    out[5] = c1*t9 + s1*t8
+    out[6] = -c1*t13 - s1*t11
+    out[7] = s1*t12
+    out[8] = c6*t10 + s23*t2
+    out[9] = -s23*t7 - s6*t10
+    out[10] = c23*c5 - c4*t3
     out[11] = c23*d4 + l3*s2
     out[12] = 0
     out[13] = 0

@@ -57,47 +57,48 @@ def fk(q):
     s6 = sin(q[5])
     c7 = cos(q[6])
     s7 = sin(q[6])
-    t0 = c1*c2
-    t1 = c3*t0 - s1*s3
-    t2 = c1*s2
-    t3 = c4*t1 + s4*t2
-    t4 = c3*s1 + s3*t0
-    t5 = c5*t3 - s5*t4
-    t6 = c4*t2 - s4*t1
-    t7 = c6*t5 + s6*t6
-    t8 = c5*t4 + s5*t3
-    t9 = -c6*t6 + s6*t5
-    t10 = c2*s1
-    t11 = c1*s3 + c3*t10
-    t12 = s1*s2
-    t13 = c4*t11 + s4*t12
-    t14 = c1*c3 - s3*t10
-    t15 = c5*t13 + s5*t14
-    t16 = c4*t12 - s4*t11
-    t17 = c6*t15 + s6*t16
-    t18 = -c5*t14 + s5*t13
-    t19 = -c6*t16 + s6*t15
-    t20 = c3*s2
-    t21 = c2*s4 - c4*t20
-    t22 = s2*s3
-    t23 = c5*t21 + s5*t22
-    t24 = c2*c4 + s4*t20
-    t25 = c6*t23 + s6*t24
-    t26 = -c5*t22 + s5*t21
-    t27 = -c6*t24 + s6*t23
+    t0 = c2*c3
+    t1 = s1*s3
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = c4*t2 + s4*t3
+    t5 = c1*s3
+    t6 = c2*t5 + c3*s1
+    t7 = c5*t4 - s5*t6
+    t8 = c4*t3 - s4*t2
+    t9 = c6*t7 + s6*t8
+    t10 = c5*t6 + s5*t4
+    t11 = -c6*t8 + s6*t7
+    t12 = c1*s3 + s1*t0
+    t13 = s1*s2
+    t14 = c4*t12 + s4*t13
+    t15 = c1*c3 - c2*t1
+    t16 = c5*t14 + s5*t15
+    t17 = c4*t13 - s4*t12
+    t18 = c6*t16 + s6*t17
+    t19 = -c5*t15 + s5*t14
+    t20 = -c6*t17 + s6*t16
+    t21 = c3*s2
+    t22 = c2*s4 - c4*t21
+    t23 = s2*s3
+    t24 = c5*t22 + s5*t23
+    t25 = c2*c4 + s4*t21
+    t26 = c6*t24 + s6*t25
+    t27 = -c5*t23 + s5*t22
+    t28 = -c6*t25 + s6*t24
     return np.array([
-        c7*t7 + s7*t8,
-        c7*t8 - s7*t7,
-        t9,
-        a4*t1 - a4*t3 + a7*t7 + d3*t2 + d5*t6 + df*t9,
-        c7*t17 + s7*t18,
-        c7*t18 - s7*t17,
-        t19,
-        a4*t11 - a4*t13 + a7*t17 + d3*t12 + d5*t16 + df*t19,
-        c7*t25 + s7*t26,
-        c7*t26 - s7*t25,
-        t27,
-        -a4*t20 - a4*t21 + a7*t25 + c2*d3 + d1 + d5*t24 + df*t27,
+        c7*t9 + s7*t10,
+        c7*t10 - s7*t9,
+        t11,
+        a4*t2 - a4*t4 + a7*t9 + d3*t3 + d5*t8 + df*t11,
+        c7*t18 + s7*t19,
+        c7*t19 - s7*t18,
+        t20,
+        a4*t12 - a4*t14 + a7*t18 + d3*t13 + d5*t17 + df*t20,
+        c7*t26 + s7*t27,
+        c7*t27 - s7*t26,
+        t28,
+        -a4*t21 - a4*t22 + a7*t26 + c2*d3 + d1 + d5*t25 + df*t28,
         0,
         0,
         0,
@@ -112,7 +113,7 @@ def fk_0n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 80 mul, 41 add, 1 neg, 0 div, 14 sin/cos.
+    Cost: 81 mul, 41 add, 1 neg, 0 div, 14 sin/cos.
     """
     d1 = 0.333
     d3 = 0.316
@@ -133,8 +134,8 @@ def fk_0n(q):
     s6 = sin(q[5])
     c7 = cos(q[6])
     s7 = sin(q[6])
-    t0 = c5*c6
-    t1 = c7*t0 + s5*s7
+    t0 = c5*c7
+    t1 = c6*t0 + s5*s7
     t2 = s4*s6
     t3 = c4*t1 - c7*t2
     t4 = c6*s5
@@ -144,40 +145,41 @@ def fk_0n(q):
     t8 = c7*t7 + s4*t1
     t9 = c2*t6 + s2*t8
     t10 = -c3*t5 + s3*t3
-    t11 = -c7*s5 + s7*t0
-    t12 = -c4*t11 + s7*t2
-    t13 = c5*c7 + s7*t4
-    t14 = c3*t12 + s3*t13
-    t15 = s4*t11 + s7*t7
-    t16 = c2*t14 - s2*t15
-    t17 = c3*t13 - s3*t12
-    t18 = c5*t7 + c6*s4
-    t19 = s5*s6
-    t20 = c3*t18 - s3*t19
-    t21 = -c4*c6 + c5*t2
-    t22 = c2*t20 + s2*t21
-    t23 = c3*t19 + s3*t18
-    t24 = a4 - a7*t0
-    t25 = a7*s6 + d5
-    t26 = a4 - c4*t24 - s4*t25
-    t27 = a7*t4
-    t28 = -c3*t26 + s3*t27
-    t29 = c4*t25 + d3 - s4*t24
-    t30 = -c2*t28 + s2*t29
-    t31 = c3*t27 + s3*t26
+    t11 = c5*c6
+    t12 = -c7*s5 + s7*t11
+    t13 = -c4*t12 + s7*t2
+    t14 = c5*c7 + s7*t4
+    t15 = c3*t13 + s3*t14
+    t16 = s4*t12 + s7*t7
+    t17 = c2*t15 - s2*t16
+    t18 = c3*t14 - s3*t13
+    t19 = c5*t7 + c6*s4
+    t20 = s5*s6
+    t21 = c3*t19 - s3*t20
+    t22 = -c4*c6 + c5*t2
+    t23 = c2*t21 + s2*t22
+    t24 = c3*t20 + s3*t19
+    t25 = a4 - a7*t11
+    t26 = a7*s6 + d5
+    t27 = a4 - c4*t25 - s4*t26
+    t28 = a7*t4
+    t29 = -c3*t27 + s3*t28
+    t30 = c4*t26 + d3 - s4*t25
+    t31 = -c2*t29 + s2*t30
+    t32 = c3*t28 + s3*t27
     return np.array([
         c1*t9 - s1*t10,
-        c1*t16 + s1*t17,
-        c1*t22 - s1*t23,
-        c1*t30 - s1*t31,
+        c1*t17 + s1*t18,
+        c1*t23 - s1*t24,
+        c1*t31 - s1*t32,
         c1*t10 + s1*t9,
-        -c1*t17 + s1*t16,
-        c1*t23 + s1*t22,
-        c1*t31 + s1*t30,
+        -c1*t18 + s1*t17,
+        c1*t24 + s1*t23,
+        c1*t32 + s1*t31,
         c2*t8 - s2*t6,
-        -c2*t15 - s2*t14,
-        c2*t21 - s2*t20,
-        c2*t29 + d1 + s2*t28,
+        -c2*t16 - s2*t15,
+        c2*t22 - s2*t21,
+        c2*t30 + d1 + s2*t29,
         0,
         0,
         0,
@@ -500,101 +502,102 @@ def jacobian(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = c2*s1
-    t1 = c1*s3 + c3*t0
+    t0 = c2*c3
+    t1 = c1*s3 + s1*t0
     t2 = a4*t1
     t3 = s1*s2
     t4 = c4*t1 + s4*t3
-    t5 = c1*c3 - s3*t0
-    t6 = c5*t4 + s5*t5
-    t7 = c4*t3 - s4*t1
-    t8 = a7*(c6*t6 + s6*t7)
-    t9 = d5*t7
-    t10 = -c6*t7 + s6*t6
-    t11 = df*t10
-    t12 = a4*t4
-    t13 = -d3*t3 - t11 + t12 - t2 - t8 - t9
-    t14 = c3*s2
-    t15 = c2*s4 - c4*t14
-    t16 = s2*s3
-    t17 = c5*t15 + s5*t16
-    t18 = c2*c4 + s4*t14
-    t19 = a7*(c6*t17 + s6*t18)
-    t20 = d5*t18
-    t21 = -c6*t18 + s6*t17
-    t22 = df*t21
-    t23 = a4*t15
-    t24 = a4*t14
-    t25 = c2*d3 + t19 + t20 + t22 - t23 - t24
-    t26 = t11 - t12 + t2 + t8 + t9
-    t27 = t19 + t20 + t22 - t23 - t24
-    t28 = -t19 - t20 - t22 + t23
-    t29 = t11 - t12 + t8 + t9
-    t30 = t19 + t22
-    t31 = t11 + t8
-    t32 = c5*t5 - s5*t4
-    t33 = c5*t16 - s5*t15
-    t34 = c1*c2
-    t35 = c3*t34 - s1*s3
+    t5 = s1*s3
+    t6 = c1*c3 - c2*t5
+    t7 = c5*t4 + s5*t6
+    t8 = c4*t3 - s4*t1
+    t9 = a7*(c6*t7 + s6*t8)
+    t10 = d5*t8
+    t11 = -c6*t8 + s6*t7
+    t12 = df*t11
+    t13 = a4*t4
+    t14 = -d3*t3 - t10 - t12 + t13 - t2 - t9
+    t15 = c3*s2
+    t16 = c2*s4 - c4*t15
+    t17 = s2*s3
+    t18 = c5*t16 + s5*t17
+    t19 = c2*c4 + s4*t15
+    t20 = a7*(c6*t18 + s6*t19)
+    t21 = d5*t19
+    t22 = -c6*t19 + s6*t18
+    t23 = df*t22
+    t24 = a4*t16
+    t25 = a4*t15
+    t26 = c2*d3 + t20 + t21 + t23 - t24 - t25
+    t27 = t10 + t12 - t13 + t2 + t9
+    t28 = t20 + t21 + t23 - t24 - t25
+    t29 = -t20 - t21 - t23 + t24
+    t30 = t10 + t12 - t13 + t9
+    t31 = t20 + t23
+    t32 = t12 + t9
+    t33 = c5*t6 - s5*t4
+    t34 = c5*t17 - s5*t16
+    t35 = c1*t0 - t5
     t36 = a4*t35
     t37 = c1*s2
     t38 = c4*t35 + s4*t37
-    t39 = c3*s1 + s3*t34
-    t40 = c5*t38 - s5*t39
-    t41 = c4*t37 - s4*t35
-    t42 = a7*(c6*t40 + s6*t41)
-    t43 = d5*t41
-    t44 = -c6*t41 + s6*t40
-    t45 = df*t44
-    t46 = a4*t38
-    t47 = d3*t37 + t36 + t42 + t43 + t45 - t46
-    t48 = t36 + t42 + t43 + t45 - t46
-    t49 = t42 + t43 + t45 - t46
-    t50 = t42 + t45
-    t51 = c5*t39 + s5*t38
+    t39 = c1*s3
+    t40 = c2*t39 + c3*s1
+    t41 = c5*t38 - s5*t40
+    t42 = c4*t37 - s4*t35
+    t43 = a7*(c6*t41 + s6*t42)
+    t44 = d5*t42
+    t45 = -c6*t42 + s6*t41
+    t46 = df*t45
+    t47 = a4*t38
+    t48 = d3*t37 + t36 + t43 + t44 + t46 - t47
+    t49 = t36 + t43 + t44 + t46 - t47
+    t50 = t43 + t44 + t46 - t47
+    t51 = t43 + t46
+    t52 = c5*t40 + s5*t38
     return np.array([
-        t13,
-        c1*t25,
-        -c2*t26 + t27*t3,
-        t16*t29 + t28*t5,
-        -t18*t31 + t30*t7,
-        -t30*t32 + t31*t33,
+        t14,
+        c1*t26,
+        -c2*t27 + t28*t3,
+        t17*t30 + t29*t6,
+        -t19*t32 + t31*t8,
+        -t31*t33 + t32*t34,
         0,
-        t47,
-        s1*t25,
-        c2*t48 - t27*t37,
-        -t16*t49 + t28*t39,
-        t18*t50 - t30*t41,
-        -t30*t51 - t33*t50,
+        t48,
+        s1*t26,
+        c2*t49 - t28*t37,
+        -t17*t50 + t29*t40,
+        t19*t51 - t31*t42,
+        -t31*t52 - t34*t51,
         0,
         0,
-        -c1*t47 + s1*t13,
-        t26*t37 - t3*t48,
-        t29*t39 + t49*t5,
-        t31*t41 - t50*t7,
-        t31*t51 + t32*t50,
+        -c1*t48 + s1*t14,
+        t27*t37 - t3*t49,
+        t30*t40 + t50*t6,
+        t32*t42 - t51*t8,
+        t32*t52 + t33*t51,
         0,
         0,
         -s1,
         c1*s2,
-        t39,
-        t41,
-        t51,
-        t44,
+        t40,
+        t42,
+        t52,
+        t45,
         0,
         c1,
         s1*s2,
-        -t5,
-        t7,
-        -t32,
-        t10,
+        -t6,
+        t8,
+        -t33,
+        t11,
         1,
         0,
         c2,
-        -t16,
-        t18,
-        -t33,
-        t21,
+        -t17,
+        t19,
+        -t34,
+        t22,
     ]).reshape((6, 7))
 
 
@@ -605,7 +608,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
-    Cost: 232 mul, 129 add, 6 neg, 0 div, 12 sin/cos.
+    Cost: 236 mul, 129 add, 6 neg, 0 div, 12 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -630,14 +633,14 @@ def jacobian_n(q):
     t3 = -a4 + c5*t2
     t4 = s4*t3
     t5 = t1 + t4
-    t6 = s4*s6
-    t7 = c4*c6 - c5*t6
+    t6 = c5*s6
+    t7 = c4*c6 - s4*t6
     t8 = df*t7
-    t9 = s5*t2
-    t10 = s2*s3
-    t11 = s5*s6
-    t12 = df*t11
-    t13 = c2*t12 - c2*t9 + d3*t10 + t10*t5 + t10*t8
+    t9 = s5*s6
+    t10 = df*t9
+    t11 = s5*t2
+    t12 = s2*s3
+    t13 = c2*t10 - c2*t11 + d3*t12 + t12*t5 + t12*t8
     t14 = c4*t3
     t15 = s4*t0
     t16 = t14 - t15
@@ -647,104 +650,107 @@ def jacobian_n(q):
     t20 = c3*s2
     t21 = a4*c2 + c2*t16 - c2*t19 + d3*t20 + t20*t5 + t20*t8
     t22 = c3*t13 - s3*t21
-    t23 = -a4*t10 - t10*t16 + t10*t19 + t12*t20 - t20*t9
+    t23 = -a4*t12 + t10*t20 - t11*t20 - t12*t16 + t12*t19
     t24 = c2*t22 + s2*t23
     t25 = c3*t21 + s3*t13
     t26 = c3*d3 + c3*t5 + c3*t8
     t27 = d3*s3 + s3*t5 + s3*t8
     t28 = c3*t26 + s3*t27
-    t29 = -a4*c3 - c3*t16 + c3*t19 - s3*t12 + s3*t9
+    t29 = -a4*c3 - c3*t16 + c3*t19 - s3*t10 + s3*t11
     t30 = c2*t28 + s2*t29
     t31 = c3*t27 - s3*t26
     t32 = a4 + t14 - t15 - t19
-    t33 = df*t11 - t9
+    t33 = df*t9 - t11
     t34 = c3*t32 + s3*t33
     t35 = c3*t33 - s3*t32
     t36 = -t14 + t15 + t19
     t37 = df*t7 + t1 + t4
     t38 = c2*c3
     t39 = s2*t36 + t37*t38
-    t40 = c4*t12 - c4*t9
+    t40 = c4*t10 - c4*t11
     t41 = a4 + c4*t16 - c4*t19 + s4*t5 + s4*t8
     t42 = c3*t40 - s3*t41
-    t43 = s4*t12 - s4*t9
+    t43 = s4*t10 - s4*t11
     t44 = c2*t42 + s2*t43
     t45 = c3*t41 + s3*t40
     t46 = s5*s5
-    t47 = df*t46
-    t48 = t2*t46
-    t49 = -c5*t5 - c5*t8 + c5*(-a4*s4 + c4*d5) - s4*t48 + t47*t6
-    t50 = c4*s5
-    t51 = s4*s5
-    t52 = d5*s5 + t16*t51 - t19*t51 - t5*t50 - t50*t8
-    t53 = c3*t49 - s3*t52
-    t54 = c4*t48 + c5*t16 - c5*t19 + c5*(a4*c4 + d5*s4) - t17*t47
-    t55 = c2*t53 + s2*t54
-    t56 = c3*t52 + s3*t49
-    t57 = s5*(-a4*t6 + a7*c4 + d5*t17) - t11*t5 - t7*t9
-    t58 = -a4*c6 + a7*c5 + c5*d5*s6 - t16*t7 - t18*t5
-    t59 = c3*t57 + s3*t58
-    t60 = s5*(a4*t17 + a7*s4 + d5*t6) + t11*t16 - t18*t9
-    t61 = c2*t59 + s2*t60
-    t62 = c3*t58 - s3*t57
-    t63 = c3*c3
-    t64 = s3*s3
-    t65 = s2*t63 + s2*t64
-    t66 = c2*s2 - c2*t65
-    t67 = t63 + t64
-    t68 = c4*s2 - s4*t38
-    t69 = c3*t50 + c5*s3
-    t70 = c2*t69 + s2*t51
-    t71 = c3*c5 - s3*t50
-    t72 = c3*t18 - s3*t11
-    t73 = c2*t72 - s2*t7
-    t74 = c3*t11 + s3*t18
-    t75 = c1*s3
-    t76 = s1*s3
-    t77 = c2*t35
+    t47 = a4*s4
+    t48 = df*s6
+    t49 = t2*t46
+    t50 = -c5*t5 - c5*t8 + c5*(c4*d5 - t47) + s4*t46*t48 - s4*t49
+    t51 = c4*s5
+    t52 = s4*s5
+    t53 = d5*s5 + t16*t52 - t19*t52 - t5*t51 - t51*t8
+    t54 = c3*t50 - s3*t53
+    t55 = c4*t49 + c5*t16 - c5*t19 + c5*(a4*c4 + d5*s4) - df*t17*t46
+    t56 = c2*t54 + s2*t55
+    t57 = c3*t53 + s3*t50
+    t58 = s5*(a7*c4 + d5*t17 - s6*t47) - t11*t7 - t5*t9
+    t59 = -a4*c6 + a7*c5 + d5*t6 - t16*t7 - t18*t5
+    t60 = c3*t58 + s3*t59
+    t61 = a4*c4
+    t62 = d5*s4
+    t63 = s5*(a7*s4 + s6*t61 + s6*t62) - t11*t18 + t16*t9
+    t64 = c2*t60 + s2*t63
+    t65 = c3*t59 - s3*t58
+    t66 = c3*c3
+    t67 = s3*s3
+    t68 = s2*t66 + s2*t67
+    t69 = c2*s2 - c2*t68
+    t70 = t66 + t67
+    t71 = c4*s2 - s4*t38
+    t72 = c3*t51 + c5*s3
+    t73 = c2*t72 + s2*t52
+    t74 = c3*c5 - s3*t51
+    t75 = c3*t18 - s3*t9
+    t76 = c2*t75 - s2*t7
+    t77 = c3*t9 + s3*t18
+    t78 = c1*s3
+    t79 = c2*s1
+    t80 = s1*s3
     return np.array([
         c1*t24 - s1*t25,
         c1*t30 + s1*t31,
-        c1*t77 - s1*t34,
-        -c1*t39 + t37*t76,
+        c1*c2*t35 - s1*t34,
+        -c1*t39 + t37*t80,
         c1*t44 - s1*t45,
-        c1*t55 - s1*t56,
-        -c1*t61 - s1*t62,
+        c1*t56 - s1*t57,
+        -c1*t64 - s1*t65,
         c1*t25 + s1*t24,
         -c1*t31 + s1*t30,
-        c1*t34 + s1*t77,
-        -s1*t39 - t37*t75,
+        c1*t34 + t35*t79,
+        -s1*t39 - t37*t78,
         c1*t45 + s1*t44,
-        c1*t56 + s1*t55,
-        c1*t62 - s1*t61,
+        c1*t57 + s1*t56,
+        c1*t65 - s1*t64,
         c2*t23 - s2*t22,
         c2*t29 - s2*t28,
         -s2*t35,
         -c2*t36 + t20*t37,
         c2*t43 - s2*t42,
-        c2*t54 - s2*t53,
-        -c2*t60 + s2*t59,
-        c1*t66,
-        -s1*t67,
+        c2*t55 - s2*t54,
+        -c2*t63 + s2*t60,
+        c1*t69,
+        -s1*t70,
         c1*s2,
-        c2*t75 + c3*s1,
-        c1*t68 + s4*t76,
-        c1*t70 + s1*t71,
-        c1*t73 - s1*t74,
-        s1*t66,
-        c1*t67,
+        c2*t78 + c3*s1,
+        c1*t71 + s4*t80,
+        c1*t73 + s1*t74,
+        c1*t76 - s1*t77,
+        s1*t69,
+        c1*t70,
         s1*s2,
-        -c1*c3 + c2*t76,
-        s1*t68 - s4*t75,
-        -c1*t71 + s1*t70,
-        c1*t74 + s1*t73,
-        c2*c2 + s2*t65,
+        -c1*c3 + s3*t79,
+        s1*t71 - s4*t78,
+        -c1*t74 + s1*t73,
+        c1*t77 + s1*t76,
+        c2*c2 + s2*t68,
         0,
         c2,
-        -t10,
+        -t12,
         c2*c4 + s4*t20,
-        c2*t51 - s2*t69,
-        -c2*t7 - s2*t72,
+        c2*t52 - s2*t72,
+        -c2*t7 - s2*t75,
     ]).reshape((6, 7))
 
 
@@ -774,30 +780,32 @@ def jacobian_renaud(q):
     s6 = sin(q[5])
     t0 = c4*s6
     t1 = s2*s3
-    t2 = s4*s6
+    t2 = a4*s4
     t3 = c3*d3
+    t4 = c5*s6
+    t5 = d5*s4
     return np.array([
         d3*t1,
         c3*d3,
         0,
         0,
         0,
-        c5*(-a4*s4 + c4*d5),
-        -s5*(-a4*t2 + a7*c4 + d5*t0),
+        c5*(c4*d5 - t2),
+        -s5*(a7*c4 + d5*t0 - s6*t2),
         a4*c2 + s2*t3,
         -d3*s3,
         a4,
         0,
         a4,
         d5*s5,
-        -a4*c6 + a7*c5 + c5*d5*s6,
+        -a4*c6 + a7*c5 + d5*t4,
         -a4*t1,
         -a4*c3,
         0,
         0,
         0,
         c5*(a4*c4 + d5*s4),
-        -s5*(a4*t0 + a7*s4 + d5*t2),
+        -s5*(a4*t0 + a7*s4 + s6*t5),
         -c3*s2,
         s3,
         0,
@@ -818,7 +826,7 @@ def jacobian_renaud(q):
         0,
         c4,
         s4*s5,
-        -c4*c6 + c5*t2,
+        -c4*c6 + s4*t4,
     ]).reshape((6, 7))
 
 
@@ -829,7 +837,7 @@ def jacobian_frame3(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns J: 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 7), J[r, c]
-    Cost: 79 mul, 43 add, 9 neg, 0 div, 10 sin/cos.
+    Cost: 80 mul, 43 add, 9 neg, 0 div, 10 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -851,8 +859,8 @@ def jacobian_frame3(q):
     t2 = -a4 + c5*t1
     t3 = -c4*t0 - s4*t2
     t4 = s5*s5
-    t5 = s4*s6
-    t6 = c4*c6 - c5*t5
+    t5 = c5*s6
+    t6 = c4*c6 - s4*t5
     t7 = c4*t2
     t8 = s4*t0
     t9 = t7 - t8
@@ -860,34 +868,37 @@ def jacobian_frame3(q):
     t11 = c5*t10 + c6*s4
     t12 = s5*t1
     t13 = s2*s3
-    t14 = c3*s2
-    t15 = s5*s6
-    t16 = c4*s5
-    t17 = s4*s5
-    t18 = t1*t4
+    t14 = a4*s4
+    t15 = c3*d3
+    t16 = c3*s2
+    t17 = s5*s6
+    t18 = d5*s4
+    t19 = t1*t4
+    t20 = c4*s5
+    t21 = s4*s5
     return np.array([
         -c2*t12 + d3*t13 - t13*t3,
         c3*d3 - c3*t3,
         -t12,
         t3,
         -c4*t12,
-        c5*t3 + c5*(-a4*s4 + c4*d5) - s4*t18,
-        -s5*(-a4*t5 + a7*c4 + d5*t10) + t12*t6 - t15*t3,
-        a4*c2 + c2*t9 + d3*t14 - t14*t3,
+        c5*t3 + c5*(c4*d5 - t14) - s4*t19,
+        -s5*(a7*c4 + d5*t10 - s6*t14) + t12*t6 - t17*t3,
+        a4*c2 + c2*t9 + s2*t15 - t16*t3,
         -d3*s3 + s3*t3,
         a4 + t7 - t8,
         0,
         a4 + c4*t9 - s4*t3,
-        d5*s5 + t16*t3 + t17*t9,
-        -a4*c6 + a7*c5 + c5*d5*s6 + t11*t3 - t6*t9,
-        -a4*t13 - t12*t14 - t13*t9,
+        d5*s5 + t20*t3 + t21*t9,
+        -a4*c6 + a7*c5 + d5*t5 + t11*t3 - t6*t9,
+        -a4*t13 - t12*t16 - t13*t9,
         -a4*c3 - c3*t9 + s3*t12,
         0,
         t9,
         -s4*t12,
-        c4*t18 + c5*t9 + c5*(a4*c4 + d5*s4),
-        -s5*(a4*t10 + a7*s4 + d5*t5) + t11*t12 - t15*t9,
-        -t14,
+        c4*t19 + c5*t9 + c5*(a4*c4 + d5*s4),
+        -s5*(a4*t10 + a7*s4 + s6*t18) + t11*t12 - t17*t9,
+        -t16,
         s3,
         0,
         0,
@@ -942,123 +953,124 @@ def kinematics(q):
     s6 = sin(q[5])
     c7 = cos(q[6])
     s7 = sin(q[6])
-    t0 = c1*c2
-    t1 = c3*t0 - s1*s3
-    t2 = c1*s2
-    t3 = c4*t1 + s4*t2
-    t4 = c3*s1 + s3*t0
-    t5 = c5*t3 - s5*t4
-    t6 = c4*t2 - s4*t1
-    t7 = c6*t5 + s6*t6
-    t8 = c5*t4 + s5*t3
-    t9 = -c6*t6 + s6*t5
-    t10 = a4*t1
-    t11 = a7*t7
-    t12 = d5*t6
-    t13 = df*t9
-    t14 = a4*t3
-    t15 = d3*t2 + t10 + t11 + t12 + t13 - t14
-    t16 = c2*s1
-    t17 = c1*s3 + c3*t16
-    t18 = s1*s2
-    t19 = c4*t17 + s4*t18
-    t20 = c1*c3 - s3*t16
-    t21 = c5*t19 + s5*t20
-    t22 = c4*t18 - s4*t17
-    t23 = c6*t21 + s6*t22
-    t24 = -c5*t20 + s5*t19
-    t25 = -c6*t22 + s6*t21
-    t26 = a4*t17
-    t27 = a7*t23
-    t28 = d5*t22
-    t29 = df*t25
-    t30 = a4*t19
-    t31 = -d3*t18 - t26 - t27 - t28 - t29 + t30
-    t32 = c3*s2
-    t33 = c2*s4 - c4*t32
-    t34 = s2*s3
-    t35 = c5*t33 + s5*t34
-    t36 = c2*c4 + s4*t32
-    t37 = c6*t35 + s6*t36
-    t38 = -c5*t34 + s5*t33
-    t39 = -c6*t36 + s6*t35
-    t40 = a7*t37
-    t41 = c2*d3
-    t42 = d5*t36
-    t43 = df*t39
-    t44 = a4*t33
-    t45 = a4*t32
-    t46 = t40 + t41 + t42 + t43 - t44 - t45
-    t47 = t26 + t27 + t28 + t29 - t30
-    t48 = t40 + t42 + t43 - t44 - t45
-    t49 = -t40 - t42 - t43 + t44
-    t50 = t27 + t28 + t29 - t30
-    t51 = t40 + t43
-    t52 = t27 + t29
-    t53 = t10 + t11 + t12 + t13 - t14
-    t54 = t11 + t12 + t13 - t14
-    t55 = t11 + t13
+    t0 = c2*c3
+    t1 = s1*s3
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = c4*t2 + s4*t3
+    t5 = c1*s3
+    t6 = c2*t5 + c3*s1
+    t7 = c5*t4 - s5*t6
+    t8 = c4*t3 - s4*t2
+    t9 = c6*t7 + s6*t8
+    t10 = c5*t6 + s5*t4
+    t11 = -c6*t8 + s6*t7
+    t12 = a4*t2
+    t13 = a7*t9
+    t14 = d5*t8
+    t15 = df*t11
+    t16 = a4*t4
+    t17 = d3*t3 + t12 + t13 + t14 + t15 - t16
+    t18 = c1*s3 + s1*t0
+    t19 = s1*s2
+    t20 = c4*t18 + s4*t19
+    t21 = c1*c3 - c2*t1
+    t22 = c5*t20 + s5*t21
+    t23 = c4*t19 - s4*t18
+    t24 = c6*t22 + s6*t23
+    t25 = -c5*t21 + s5*t20
+    t26 = -c6*t23 + s6*t22
+    t27 = a4*t18
+    t28 = a7*t24
+    t29 = d5*t23
+    t30 = df*t26
+    t31 = a4*t20
+    t32 = -d3*t19 - t27 - t28 - t29 - t30 + t31
+    t33 = c3*s2
+    t34 = c2*s4 - c4*t33
+    t35 = s2*s3
+    t36 = c5*t34 + s5*t35
+    t37 = c2*c4 + s4*t33
+    t38 = c6*t36 + s6*t37
+    t39 = -c5*t35 + s5*t34
+    t40 = -c6*t37 + s6*t36
+    t41 = a7*t38
+    t42 = c2*d3
+    t43 = d5*t37
+    t44 = df*t40
+    t45 = a4*t34
+    t46 = a4*t33
+    t47 = t41 + t42 + t43 + t44 - t45 - t46
+    t48 = t27 + t28 + t29 + t30 - t31
+    t49 = t41 + t43 + t44 - t45 - t46
+    t50 = -t41 - t43 - t44 + t45
+    t51 = t28 + t29 + t30 - t31
+    t52 = t41 + t44
+    t53 = t28 + t30
+    t54 = t12 + t13 + t14 + t15 - t16
+    t55 = t13 + t14 + t15 - t16
+    t56 = t13 + t15
     T = np.array([
-        c7*t7 + s7*t8,
-        c7*t8 - s7*t7,
-        t9,
-        t15,
-        c7*t23 + s7*t24,
-        c7*t24 - s7*t23,
-        t25,
-        -t31,
-        c7*t37 + s7*t38,
-        c7*t38 - s7*t37,
-        t39,
-        d1 + t40 + t41 + t42 + t43 - t44 - t45,
+        c7*t9 + s7*t10,
+        c7*t10 - s7*t9,
+        t11,
+        t17,
+        c7*t24 + s7*t25,
+        c7*t25 - s7*t24,
+        t26,
+        -t32,
+        c7*t38 + s7*t39,
+        c7*t39 - s7*t38,
+        t40,
+        d1 + t41 + t42 + t43 + t44 - t45 - t46,
         0,
         0,
         0,
         1,
     ]).reshape((4, 4))
     J = np.array([
-        t31,
-        c1*t46,
-        -c2*t47 + t18*t48,
-        t20*t49 + t34*t50,
-        t22*t51 - t36*t52,
-        t24*t51 - t38*t52,
+        t32,
+        c1*t47,
+        -c2*t48 + t19*t49,
+        t21*t50 + t35*t51,
+        t23*t52 - t37*t53,
+        t25*t52 - t39*t53,
         0,
-        t15,
-        s1*t46,
-        c2*t53 - t2*t48,
-        -t34*t54 + t4*t49,
-        t36*t55 - t51*t6,
-        t38*t55 - t51*t8,
+        t17,
+        s1*t47,
+        c2*t54 - t3*t49,
+        -t35*t55 + t50*t6,
+        t37*t56 - t52*t8,
+        -t10*t52 + t39*t56,
         0,
         0,
-        -c1*t15 + s1*t31,
-        -t18*t53 + t2*t47,
-        t20*t54 + t4*t50,
-        -t22*t55 + t52*t6,
-        -t24*t55 + t52*t8,
+        -c1*t17 + s1*t32,
+        -t19*t54 + t3*t48,
+        t21*t55 + t51*t6,
+        -t23*t56 + t53*t8,
+        t10*t53 - t25*t56,
         0,
         0,
         -s1,
         c1*s2,
-        t4,
         t6,
         t8,
-        t9,
+        t10,
+        t11,
         0,
         c1,
         s1*s2,
-        -t20,
-        t22,
-        t24,
+        -t21,
+        t23,
         t25,
+        t26,
         1,
         0,
         c2,
-        -t34,
-        t36,
-        t38,
+        -t35,
+        t37,
         t39,
+        t40,
     ]).reshape((6, 7))
     return T, J
 
@@ -1069,7 +1081,7 @@ def manipulability(q):
     sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns a float.
-    Cost: 128 mul, 77 add, 1 neg, 0 div, 10 sin/cos.
+    Cost: 130 mul, 77 add, 1 neg, 0 div, 10 sin/cos.
     """
     d3 = 0.316
     a4 = 0.0825
@@ -1092,92 +1104,93 @@ def manipulability(q):
     t4 = c4*d5
     t5 = t3 - t4
     t6 = s5*s5
-    t7 = a7*c4 - s6*t3 + s6*t4
-    t8 = s2*s2
-    t9 = s3*s3
-    t10 = c5*s6
-    t11 = -a4*c6 + a7*c5 + d5*t10
-    t12 = c3*s2
-    t13 = a4*c2 + d3*t12
+    t7 = s4*s6
+    t8 = -a4*t7 + a7*c4 + s6*t4
+    t9 = s2*s2
+    t10 = s3*s3
+    t11 = c5*s6
+    t12 = -a4*c6 + a7*c5 + d5*t11
+    t13 = a4*c2 + c3*d3*s2
     t14 = c3*s3
     t15 = c5*s5
     t16 = d5*t15
-    t17 = s5*t7
-    t18 = s2*s3
-    t19 = t13*t18
-    t20 = d3*t19 - t1*t14 - t11*t17 - t16*t5
+    t17 = s2*t13
+    t18 = s3*t17
+    t19 = s5*t8
+    t20 = d3*t18 - t1*t14 - t12*t19 - t16*t5
     t21 = a4*c4
     t22 = d5*s4 + t21
-    t23 = d5*s4
-    t24 = a7*s4 + s6*t21 + s6*t23
-    t25 = t2*t22
-    t26 = t8*t9
-    t27 = a4*d3
-    t28 = -t0*t27 + t24*t6*t7 - t25*t5 - t26*t27
-    t29 = c4*t10 + c6*s4
+    t23 = a7*s4 + d5*t7 + s6*t21
+    t24 = t10*t9
+    t25 = a4*d3
+    t26 = t2*t22
+    t27 = t23*t6
+    t28 = -t0*t25 - t24*t25 - t26*t5 + t27*t8
+    t29 = c4*t11 + c6*s4
     t30 = d3*t14
-    t31 = t14*t8
-    t32 = c4*t15
-    t33 = -d3*t31 - t17*t29 + t30 - t32*t5
-    t34 = s6*t6
-    t35 = d3*t0 + d3*t26 + t2*t5 - t34*t7
-    t36 = c4*c6 - s4*t10
-    t37 = s4*t15
-    t38 = c2*t18
-    t39 = d3*t38 + t17*t36 - t37*t5
+    t31 = c4*t15
+    t32 = t14*t9
+    t33 = -d3*t32 - t19*t29 + t30 - t31*t5
+    t34 = d3*t0 + d3*t24 - s6*t6*t8 + t2*t5
+    t35 = c4*c6 - c5*t7
+    t36 = c2*s2
+    t37 = s3*t36
+    t38 = s4*t15
+    t39 = d3*t37 + t19*t35 - t38*t5
     t40 = a4*a4
-    t41 = s5*t24
-    t42 = -a4*t19 - t11*t41 + t14*t27 + t16*t22
-    t43 = -d3*t9 + t11*t29 - t12*t13 - t3 + t4*t6
+    t41 = s5*t23
+    t42 = -a4*t18 - t12*t41 + t14*t25 + t16*t22
+    t43 = -c3*t17 - d3*t10 + t12*t29 - t3 + t4*t6
     t44 = s5*s6
-    t45 = -d5*t15 + t11*t44 + t19 - t30
-    t46 = a4 + c2*t13 - t11*t36 + t21 + t23*t6
-    t47 = -a4*t14 + a4*t31 + t22*t32 - t29*t41
-    t48 = -a4*t0 - a4*t26 - t2*t22 - t24*t34
-    t49 = -a4*t38 + t22*t37 + t36*t41
-    t50 = s4*s4
-    t51 = c4*c4
-    t52 = -c4*t15 - t14*t8 + t14 + t29*t44
-    t53 = c4*s4
-    t54 = -c2*t12 - c4*s4 - t29*t36 + t53*t6
-    t55 = c2*t18 - t36*t44 - t37
+    t45 = -d5*t15 + t12*t44 + t18 - t30
+    t46 = d5*s4
+    t47 = a4 + c2*t13 - t12*t35 + t21 + t46*t6
+    t48 = -a4*t14 + a4*t32 + t22*t31 - t29*t41
+    t49 = -a4*t0 - a4*t24 - s6*t27 - t2*t22
+    t50 = -a4*t37 + t22*t38 + t35*t41
+    t51 = s4*s4
+    t52 = c4*c4
+    t53 = -c4*t15 - t14*t9 + t14 + t29*t44
+    t54 = c4*s4
+    t55 = -c3*t36 - c4*s4 - t29*t35 + t54*t6
+    t56 = s3*t36 - t35*t44 - t38
     G = np.array([
-        t0*t1 + t1*t26 + t2*t5*t5 + t6*t7*t7,
+        t0*t1 + t1*t24 + t2*t5*t5 + t6*t8*t8,
         t20,
         t28,
         t33,
-        t35,
+        t34,
         t39,
         t20,
-        d5*d5*t6 + t1*t9 + t11*t11 + t13*t13 + 2*t40,
+        d5*d5*t6 + t1*t10 + t12*t12 + t13*t13 + 2*t40,
         t42,
         t43,
         t45,
-        t46,
+        t47,
         t28,
         t42,
-        t0*t40 + t2*t22*t22 + t24*t24*t6 + t26*t40,
-        t47,
+        t0*t40 + t2*t22*t22 + t23*t23*t6 + t24*t40,
         t48,
         t49,
+        t50,
         t33,
         t43,
-        t47,
-        t0*t8 + t29*t29 + t50 + t51*t6 + t9,
-        t52,
-        t54,
-        t35,
-        t45,
         t48,
-        t52,
-        s6*s6*t6 + t0 + t2 + t8*t9 + 1,
+        t0*t9 + t10 + t29*t29 + t51 + t52*t6,
+        t53,
         t55,
-        t39,
-        t46,
+        t34,
+        t45,
         t49,
-        t54,
+        t53,
+        s6*s6*t6 + t0 + t10*t9 + t2 + 1,
+        t56,
+        t39,
+        t47,
+        t50,
         t55,
-        c2*c2 + t36*t36 + t50*t6 + t51 + 1,
+        t56,
+        c2*c2 + t35*t35 + t51*t6 + t52 + 1,
     ]).reshape((6, 6))
     return sqrt(max(np.linalg.det(G), 0.0))
 
@@ -1228,47 +1241,48 @@ def _fk_batch_block(QT):
     s6 = S[5]
     c7 = C[6]
     s7 = S[6]
-    t0 = c1*c2
-    t1 = c3*t0 - s1*s3
-    t2 = c1*s2
-    t3 = c4*t1 + s4*t2
-    t4 = c3*s1 + s3*t0
-    t5 = c5*t3 - s5*t4
-    t6 = c4*t2 - s4*t1
-    t7 = c6*t5 + s6*t6
-    t8 = c5*t4 + s5*t3
-    t9 = -c6*t6 + s6*t5
-    t10 = c2*s1
-    t11 = c1*s3 + c3*t10
-    t12 = s1*s2
-    t13 = c4*t11 + s4*t12
-    t14 = c1*c3 - s3*t10
-    t15 = c5*t13 + s5*t14
-    t16 = c4*t12 - s4*t11
-    t17 = c6*t15 + s6*t16
-    t18 = -c5*t14 + s5*t13
-    t19 = -c6*t16 + s6*t15
-    t20 = c3*s2
-    t21 = c2*s4 - c4*t20
-    t22 = s2*s3
-    t23 = c5*t21 + s5*t22
-    t24 = c2*c4 + s4*t20
-    t25 = c6*t23 + s6*t24
-    t26 = -c5*t22 + s5*t21
-    t27 = -c6*t24 + s6*t23
+    t0 = c2*c3
+    t1 = s1*s3
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = c4*t2 + s4*t3
+    t5 = c1*s3
+    t6 = c2*t5 + c3*s1
+    t7 = c5*t4 - s5*t6
+    t8 = c4*t3 - s4*t2
+    t9 = c6*t7 + s6*t8
+    t10 = c5*t6 + s5*t4
+    t11 = -c6*t8 + s6*t7
+    t12 = c1*s3 + s1*t0
+    t13 = s1*s2
+    t14 = c4*t12 + s4*t13
+    t15 = c1*c3 - c2*t1
+    t16 = c5*t14 + s5*t15
+    t17 = c4*t13 - s4*t12
+    t18 = c6*t16 + s6*t17
+    t19 = -c5*t15 + s5*t14
+    t20 = -c6*t17 + s6*t16
+    t21 = c3*s2
+    t22 = c2*s4 - c4*t21
+    t23 = s2*s3
+    t24 = c5*t22 + s5*t23
+    t25 = c2*c4 + s4*t21
+    t26 = c6*t24 + s6*t25
+    t27 = -c5*t23 + s5*t22
+    t28 = -c6*t25 + s6*t24
     out = np.empty((16, N))
-    out[0] = c7*t7 + s7*t8
-    out[1] = c7*t8 - s7*t7
-    out[2] = t9
-    out[3] = a4*t1 - a4*t3 + a7*t7 + d3*t2 + d5*t6 + df*t9
-    out[4] = c7*t17 + s7*t18
-    out[5] = c7*t18 - s7*t17
-    out[6] = t19
-    out[7] = a4*t11 - a4*t13 + a7*t17 + d3*t12 + d5*t16 + df*t19
-    out[8] = c7*t25 + s7*t26
-    out[9] = c7*t26 - s7*t25
-    out[10] = t27
-    out[11] = -a4*t20 - a4*t21 + a7*t25 + c2*d3 + d1 + d5*t24 + df*t27
+    out[0] = c7*t9 + s7*t10
+    out[1] = c7*t10 - s7*t9
+    out[2] = t11
+    out[3] = a4*t2 - a4*t4 + a7*t9 + d3*t3 + d5*t8 + df*t11
+    out[4] = c7*t18 + s7*t19
+    out[5] = c7*t19 - s7*t18
+    out[6] = t20
+    out[7] = a4*t12 - a4*t14 + a7*t18 + d3*t13 + d5*t17 + df*t20
+    out[8] = c7*t26 + s7*t27
+    out[9] = c7*t27 - s7*t26
+    out[10] = t28
+    out[11] = -a4*t21 - a4*t22 + a7*t26 + c2*d3 + d1 + d5*t25 + df*t28
     out[12] = 0
     out[13] = 0
     out[14] = 0
@@ -1317,121 +1331,122 @@ def _kinematics_batch_block(QT):
     s6 = S[5]
     c7 = C[6]
     s7 = S[6]
-    t0 = c1*c2
-    t1 = c3*t0 - s1*s3
-    t2 = c1*s2
-    t3 = c4*t1 + s4*t2
-    t4 = c3*s1 + s3*t0
-    t5 = c5*t3 - s5*t4
-    t6 = c4*t2 - s4*t1
-    t7 = c6*t5 + s6*t6
-    t8 = c5*t4 + s5*t3
-    t9 = -c6*t6 + s6*t5
-    t10 = a4*t1
-    t11 = a7*t7
-    t12 = d5*t6
-    t13 = df*t9
-    t14 = a4*t3
-    t15 = d3*t2 + t10 + t11 + t12 + t13 - t14
-    t16 = c2*s1
-    t17 = c1*s3 + c3*t16
-    t18 = s1*s2
-    t19 = c4*t17 + s4*t18
-    t20 = c1*c3 - s3*t16
-    t21 = c5*t19 + s5*t20
-    t22 = c4*t18 - s4*t17
-    t23 = c6*t21 + s6*t22
-    t24 = -c5*t20 + s5*t19
-    t25 = -c6*t22 + s6*t21
-    t26 = a4*t17
-    t27 = a7*t23
-    t28 = d5*t22
-    t29 = df*t25
-    t30 = a4*t19
-    t31 = -d3*t18 - t26 - t27 - t28 - t29 + t30
-    t32 = c3*s2
-    t33 = c2*s4 - c4*t32
-    t34 = s2*s3
-    t35 = c5*t33 + s5*t34
-    t36 = c2*c4 + s4*t32
-    t37 = c6*t35 + s6*t36
-    t38 = -c5*t34 + s5*t33
-    t39 = -c6*t36 + s6*t35
-    t40 = a7*t37
-    t41 = c2*d3
-    t42 = d5*t36
-    t43 = df*t39
-    t44 = a4*t33
-    t45 = a4*t32
-    t46 = t40 + t41 + t42 + t43 - t44 - t45
-    t47 = t26 + t27 + t28 + t29 - t30
-    t48 = t40 + t42 + t43 - t44 - t45
-    t49 = -t40 - t42 - t43 + t44
-    t50 = t27 + t28 + t29 - t30
-    t51 = t40 + t43
-    t52 = t27 + t29
-    t53 = t10 + t11 + t12 + t13 - t14
-    t54 = t11 + t12 + t13 - t14
-    t55 = t11 + t13
+    t0 = c2*c3
+    t1 = s1*s3
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = c4*t2 + s4*t3
+    t5 = c1*s3
+    t6 = c2*t5 + c3*s1
+    t7 = c5*t4 - s5*t6
+    t8 = c4*t3 - s4*t2
+    t9 = c6*t7 + s6*t8
+    t10 = c5*t6 + s5*t4
+    t11 = -c6*t8 + s6*t7
+    t12 = a4*t2
+    t13 = a7*t9
+    t14 = d5*t8
+    t15 = df*t11
+    t16 = a4*t4
+    t17 = d3*t3 + t12 + t13 + t14 + t15 - t16
+    t18 = c1*s3 + s1*t0
+    t19 = s1*s2
+    t20 = c4*t18 + s4*t19
+    t21 = c1*c3 - c2*t1
+    t22 = c5*t20 + s5*t21
+    t23 = c4*t19 - s4*t18
+    t24 = c6*t22 + s6*t23
+    t25 = -c5*t21 + s5*t20
+    t26 = -c6*t23 + s6*t22
+    t27 = a4*t18
+    t28 = a7*t24
+    t29 = d5*t23
+    t30 = df*t26
+    t31 = a4*t20
+    t32 = -d3*t19 - t27 - t28 - t29 - t30 + t31
+    t33 = c3*s2
+    t34 = c2*s4 - c4*t33
+    t35 = s2*s3
+    t36 = c5*t34 + s5*t35
+    t37 = c2*c4 + s4*t33
+    t38 = c6*t36 + s6*t37
+    t39 = -c5*t35 + s5*t34
+    t40 = -c6*t37 + s6*t36
+    t41 = a7*t38
+    t42 = c2*d3
+    t43 = d5*t37
+    t44 = df*t40
+    t45 = a4*t34
+    t46 = a4*t33
+    t47 = t41 + t42 + t43 + t44 - t45 - t46
+    t48 = t27 + t28 + t29 + t30 - t31
+    t49 = t41 + t43 + t44 - t45 - t46
+    t50 = -t41 - t43 - t44 + t45
+    t51 = t28 + t29 + t30 - t31
+    t52 = t41 + t44
+    t53 = t28 + t30
+    t54 = t12 + t13 + t14 + t15 - t16
+    t55 = t13 + t14 + t15 - t16
+    t56 = t13 + t15
     out = np.empty((58, N))
-    out[0] = c7*t7 + s7*t8
-    out[1] = c7*t8 - s7*t7
-    out[2] = t9
-    out[3] = t15
-    out[4] = c7*t23 + s7*t24
-    out[5] = c7*t24 - s7*t23
-    out[6] = t25
-    out[7] = -t31
-    out[8] = c7*t37 + s7*t38
-    out[9] = c7*t38 - s7*t37
-    out[10] = t39
-    out[11] = d1 + t40 + t41 + t42 + t43 - t44 - t45
+    out[0] = c7*t9 + s7*t10
+    out[1] = c7*t10 - s7*t9
+    out[2] = t11
+    out[3] = t17
+    out[4] = c7*t24 + s7*t25
+    out[5] = c7*t25 - s7*t24
+    out[6] = t26
+    out[7] = -t32
+    out[8] = c7*t38 + s7*t39
+    out[9] = c7*t39 - s7*t38
+    out[10] = t40
+    out[11] = d1 + t41 + t42 + t43 + t44 - t45 - t46
     out[12] = 0
     out[13] = 0
     out[14] = 0
     out[15] = 1
-    out[16] = t31
-    out[17] = c1*t46
-    out[18] = -c2*t47 + t18*t48
-    out[19] = t20*t49 + t34*t50
-    out[20] = t22*t51 - t36*t52
-    out[21] = t24*t51 - t38*t52
+    out[16] = t32
+    out[17] = c1*t47
+    out[18] = -c2*t48 + t19*t49
+    out[19] = t21*t50 + t35*t51
+    out[20] = t23*t52 - t37*t53
+    out[21] = t25*t52 - t39*t53
     out[22] = 0
-    out[23] = t15
-    out[24] = s1*t46
-    out[25] = c2*t53 - t2*t48
-    out[26] = -t34*t54 + t4*t49
-    out[27] = t36*t55 - t51*t6
-    out[28] = t38*t55 - t51*t8
+    out[23] = t17
+    out[24] = s1*t47
+    out[25] = c2*t54 - t3*t49
+    out[26] = -t35*t55 + t50*t6
+    out[27] = t37*t56 - t52*t8
+    out[28] = -t10*t52 + t39*t56
     out[29] = 0
     out[30] = 0
-    out[31] = -c1*t15 + s1*t31
-    out[32] = -t18*t53 + t2*t47
-    out[33] = t20*t54 + t4*t50
-    out[34] = -t22*t55 + t52*t6
-    out[35] = -t24*t55 + t52*t8
+    out[31] = -c1*t17 + s1*t32
+    out[32] = -t19*t54 + t3*t48
+    out[33] = t21*t55 + t51*t6
+    out[34] = -t23*t56 + t53*t8
+    out[35] = t10*t53 - t25*t56
     out[36] = 0
     out[37] = 0
     out[38] = -s1
     out[39] = c1*s2
-    out[40] = t4
-    out[41] = t6
-    out[42] = t8
-    out[43] = t9
+    out[40] = t6
+    out[41] = t8
+    out[42] = t10
+    out[43] = t11
     out[44] = 0
     out[45] = c1
     out[46] = s1*s2
-    out[47] = -t20
-    out[48] = t22
-    out[49] = t24
-    out[50] = t25
+    out[47] = -t21
+    out[48] = t23
+    out[49] = t25
+    out[50] = t26
     out[51] = 1
     out[52] = 0
     out[53] = c2
-    out[54] = -t34
-    out[55] = t36
-    out[56] = t38
-    out[57] = t39
+    out[54] = -t35
+    out[55] = t37
+    out[56] = t39
+    out[57] = t40
     return out
 
 

@@ -55,30 +55,31 @@ def fk(q):
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
     t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s23*s5
-    t3 = c23*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c23*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c23*s5
-    t10 = c4*t9 + c5*s23
-    t11 = a2*c2 + a3*c23 - d4*s23
-    t12 = s4*s5
+    t1 = s4*s6
+    t2 = c6*t0 - t1
+    t3 = s23*s5
+    t4 = c23*t2 - c6*t3
+    t5 = c6*s4
+    t6 = c4*s6 + c5*t5
+    t7 = c6*s4 + s6*t0
+    t8 = -c23*t7 + s6*t3
+    t9 = c4*c6 - c5*t1
+    t10 = c23*s5
+    t11 = c4*t10 + c5*s23
+    t12 = a2*c2 + a3*c23 - d4*s23
+    t13 = s4*s5
     return np.array([
-        c1*t3 + s1*t5,
-        c1*t7 + s1*t8,
-        -c1*t10 - s1*t12,
-        c1*t11 - d3*s1,
-        -c1*t5 + s1*t3,
-        -c1*t8 + s1*t7,
-        c1*t12 - s1*t10,
-        c1*d3 + s1*t11,
-        -c6*t9 - s23*t1,
-        s23*t6 + s6*t9,
-        -c23*c5 + c4*t2,
+        c1*t4 + s1*t6,
+        c1*t8 + s1*t9,
+        -c1*t11 - s1*t13,
+        c1*t12 - d3*s1,
+        -c1*t6 + s1*t4,
+        -c1*t9 + s1*t8,
+        c1*t13 - s1*t11,
+        c1*d3 + s1*t12,
+        -c6*t10 - s23*t2,
+        s23*t7 + s6*t10,
+        -c23*c5 + c4*t3,
         -a2*s2 - a3*s23 - c23*d4,
         0,
         0,
@@ -793,30 +794,31 @@ def _fk_batch_block(QT):
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
     t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s23*s5
-    t3 = c23*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c23*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c23*s5
-    t10 = c4*t9 + c5*s23
-    t11 = a2*c2 + a3*c23 - d4*s23
-    t12 = s4*s5
+    t1 = s4*s6
+    t2 = c6*t0 - t1
+    t3 = s23*s5
+    t4 = c23*t2 - c6*t3
+    t5 = c6*s4
+    t6 = c4*s6 + c5*t5
+    t7 = c6*s4 + s6*t0
+    t8 = -c23*t7 + s6*t3
+    t9 = c4*c6 - c5*t1
+    t10 = c23*s5
+    t11 = c4*t10 + c5*s23
+    t12 = a2*c2 + a3*c23 - d4*s23
+    t13 = s4*s5
     out = np.empty((16, N))
-    out[0] = c1*t3 + s1*t5
-    out[1] = c1*t7 + s1*t8
-    out[2] = -c1*t10 - s1*t12
-    out[3] = c1*t11 - d3*s1
-    out[4] = -c1*t5 + s1*t3
-    out[5] = -c1*t8 + s1*t7
-    out[6] = c1*t12 - s1*t10
-    out[7] = c1*d3 + s1*t11
-    out[8] = -c6*t9 - s23*t1
-    out[9] = s23*t6 + s6*t9
-    out[10] = -c23*c5 + c4*t2
+    out[0] = c1*t4 + s1*t6
+    out[1] = c1*t8 + s1*t9
+    out[2] = -c1*t11 - s1*t13
+    out[3] = c1*t12 - d3*s1
+    out[4] = -c1*t6 + s1*t4
+    out[5] = -c1*t9 + s1*t8
+    out[6] = c1*t13 - s1*t11
+    out[7] = c1*d3 + s1*t12
+    out[8] = -c6*t10 - s23*t2
+    out[9] = s23*t7 + s6*t10
+    out[10] = -c23*c5 + c4*t3
     out[11] = -a2*s2 - a3*s23 - c23*d4
     out[12] = 0
     out[13] = 0

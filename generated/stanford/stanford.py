@@ -49,35 +49,36 @@ def fk(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = c1*c2
-    t1 = c4*t0 - s1*s4
-    t2 = c1*s2
-    t3 = -c5*t1 + s5*t2
-    t4 = c4*s1 + s4*t0
-    t5 = c5*t2 + s5*t1
-    t6 = c2*s1
-    t7 = c1*s4 + c4*t6
-    t8 = s1*s2
-    t9 = c5*t7 - s5*t8
-    t10 = c1*c4 - s4*t6
-    t11 = c5*t8 + s5*t7
-    t12 = c4*s2
-    t13 = c2*s5 + c5*t12
-    t14 = c2*c5 - s5*t12
-    t15 = s2*s4
+    t0 = c2*c4
+    t1 = s1*s4
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = -c5*t2 + s5*t3
+    t5 = c1*s4
+    t6 = c2*t5 + c4*s1
+    t7 = c5*t3 + s5*t2
+    t8 = c1*s4 + s1*t0
+    t9 = s1*s2
+    t10 = c5*t8 - s5*t9
+    t11 = c1*c4 - c2*t1
+    t12 = c5*t9 + s5*t8
+    t13 = c4*s2
+    t14 = c2*s5 + c5*t13
+    t15 = c2*c5 - s5*t13
+    t16 = s2*s4
     return np.array([
-        -c6*t3 - s6*t4,
-        -c6*t4 + s6*t3,
-        t5,
-        -d2*s1 + d6*t5 + q[2]*t2,
-        c6*t9 + s6*t10,
-        c6*t10 - s6*t9,
-        t11,
-        c1*d2 + d6*t11 + q[2]*t8,
-        -c6*t13 + s6*t15,
-        c6*t15 + s6*t13,
-        t14,
-        c2*q[2] + d1 + d6*t14,
+        -c6*t4 - s6*t6,
+        -c6*t6 + s6*t4,
+        t7,
+        -d2*s1 + d6*t7 + q[2]*t3,
+        c6*t10 + s6*t11,
+        c6*t11 - s6*t10,
+        t12,
+        c1*d2 + d6*t12 + q[2]*t9,
+        -c6*t14 + s6*t16,
+        c6*t16 + s6*t14,
+        t15,
+        c2*q[2] + d1 + d6*t15,
         0,
         0,
         0,
@@ -107,30 +108,31 @@ def fk_0n(q):
     c6 = cos(q[5])
     s6 = sin(q[5])
     t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s2*s5
-    t3 = c2*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c2*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c2*s5
-    t10 = c4*t9 + c5*s2
-    t11 = q[2]*s2
-    t12 = s4*s5
+    t1 = s4*s6
+    t2 = c6*t0 - t1
+    t3 = s2*s5
+    t4 = c2*t2 - c6*t3
+    t5 = c6*s4
+    t6 = c4*s6 + c5*t5
+    t7 = c6*s4 + s6*t0
+    t8 = -c2*t7 + s6*t3
+    t9 = c4*c6 - c5*t1
+    t10 = c2*s5
+    t11 = c4*t10 + c5*s2
+    t12 = q[2]*s2
+    t13 = s4*s5
     return np.array([
-        c1*t3 - s1*t5,
-        c1*t7 - s1*t8,
-        c1*t10 - s1*t12,
-        c1*t11 - d2*s1,
-        c1*t5 + s1*t3,
-        c1*t8 + s1*t7,
-        c1*t12 + s1*t10,
-        c1*d2 + s1*t11,
-        -c6*t9 - s2*t1,
-        s2*t6 + s6*t9,
-        c2*c5 - c4*t2,
+        c1*t4 - s1*t6,
+        c1*t8 - s1*t9,
+        c1*t11 - s1*t13,
+        c1*t12 - d2*s1,
+        c1*t6 + s1*t4,
+        c1*t9 + s1*t8,
+        c1*t13 + s1*t11,
+        c1*d2 + s1*t12,
+        -c6*t10 - s2*t2,
+        s2*t7 + s6*t10,
+        c2*c5 - c4*t3,
         c2*q[2] + d1,
         0,
         0,
@@ -389,7 +391,7 @@ def jacobian(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 49 mul, 17 add, 5 neg, 0 div, 8 sin/cos.
+    Cost: 50 mul, 17 add, 5 neg, 0 div, 8 sin/cos.
     """
     d2 = 0.154
     d6 = 0.263
@@ -409,52 +411,53 @@ def jacobian(q):
     t5 = c1*s2
     t6 = c1*s4
     t7 = -c2*t6 - c4*s1
-    t8 = c5*t3 - s2*s5
-    t9 = s1*s2
-    t10 = s1*s4
-    t11 = c1*c4 - c2*t10
-    t12 = c5*s2 + s5*t3
-    t13 = c4*s2
-    t14 = c2*t2
-    t15 = s2*s4
-    t16 = t0*t13
+    t8 = c2*c5
+    t9 = c4*t8 - s2*s5
+    t10 = s1*s2
+    t11 = s1*s4
+    t12 = c1*c4 - c2*t11
+    t13 = c5*s2 + s5*t3
+    t14 = c4*s2
+    t15 = t0*t14
+    t16 = c2*t2
+    t17 = s2*s4
     return np.array([
         -c1*t1 - s1*t4,
-        c1*t14 - c1*t16,
+        -c1*t15 + c1*t16,
         t5,
         t0*t7,
-        d6*(c1*t8 - c5*t10),
+        d6*(c1*t9 - c5*t11),
         0,
         c1*t4 - s1*t1,
-        s1*t14 - s1*t16,
-        t9,
-        t0*t11,
-        d6*(c5*t6 + s1*t8),
+        -s1*t15 + s1*t16,
+        t10,
+        t0*t12,
+        d6*(c5*t6 + s1*t9),
         0,
         0,
         -t4,
         c2,
-        t0*t15,
-        -d6*(c2*s5 + c5*t13),
+        t0*t17,
+        -d6*(c2*s5 + c5*t14),
         0,
         0,
         -s1,
         0,
         t5,
         t7,
-        c1*t12 - s5*t10,
+        c1*t13 - s5*t11,
         0,
         c1,
         0,
-        t9,
-        t11,
-        s1*t12 + s5*t6,
+        t10,
+        t12,
+        s1*t13 + s5*t6,
         1,
         0,
         0,
         c2,
         s2*s4,
-        c2*c5 - s5*t13,
+        c2*c5 - s5*t14,
     ]).reshape((6, 6))
 
 
@@ -465,7 +468,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 30 mul, 10 add, 4 neg, 0 div, 8 sin/cos.
+    Cost: 31 mul, 10 add, 4 neg, 0 div, 8 sin/cos.
     """
     d2 = 0.154
     c1 = cos(q[0])
@@ -485,8 +488,7 @@ def jacobian_n(q):
     t6 = c2*t5 + c5*s2
     t7 = q[2]*s2
     t8 = c1*c2
-    t9 = c2*s1
-    t10 = s4*s5
+    t9 = s1*s4
     return np.array([
         -c1*t2 - s1*t7,
         q[2]*t8,
@@ -495,7 +497,7 @@ def jacobian_n(q):
         0,
         0,
         c1*t7 - s1*t2,
-        q[2]*t9,
+        c2*q[2]*s1,
         t4,
         0,
         0,
@@ -511,13 +513,13 @@ def jacobian_n(q):
         0,
         t3,
         -c4*s1 - s4*t8,
-        c1*t6 - s1*t10,
+        c1*t6 - s5*t9,
         0,
         c1,
         0,
         t4,
-        c1*c4 - s4*t9,
-        c1*t10 + s1*t6,
+        c1*c4 - c2*t9,
+        c1*s4*s5 + s1*t6,
         t0 + t1,
         0,
         0,
@@ -671,89 +673,90 @@ def kinematics(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = c1*c2
-    t1 = c4*t0 - s1*s4
-    t2 = c1*s2
-    t3 = -c5*t1 + s5*t2
-    t4 = -c4*s1 - s4*t0
-    t5 = c5*t2 + s5*t1
-    t6 = d6*t5
-    t7 = q[2]*t2
-    t8 = -d2*s1 + t6 + t7
-    t9 = c2*s1
-    t10 = c1*s4 + c4*t9
-    t11 = s1*s2
-    t12 = c5*t10 - s5*t11
-    t13 = c1*c4 - s4*t9
-    t14 = c5*t11 + s5*t10
-    t15 = d6*t14
-    t16 = q[2]*t11
-    t17 = c1*d2 + t15 + t16
-    t18 = c4*s2
-    t19 = c2*s5 + c5*t18
-    t20 = c2*c5 - s5*t18
-    t21 = c2*q[2]
-    t22 = d6*t20
-    t23 = t21 + t22
-    t24 = q[2]*q[2]*s2*s5
-    t25 = s2*s4
+    t0 = c2*c4
+    t1 = s1*s4
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = -c5*t2 + s5*t3
+    t5 = c1*s4
+    t6 = -c2*t5 - c4*s1
+    t7 = c5*t3 + s5*t2
+    t8 = d6*t7
+    t9 = q[2]*t3
+    t10 = -d2*s1 + t8 + t9
+    t11 = c1*s4 + s1*t0
+    t12 = s1*s2
+    t13 = c5*t11 - s5*t12
+    t14 = c1*c4 - c2*t1
+    t15 = c5*t12 + s5*t11
+    t16 = d6*t15
+    t17 = q[2]*t12
+    t18 = c1*d2 + t16 + t17
+    t19 = c4*s2
+    t20 = c2*s5 + c5*t19
+    t21 = c2*c5 - s5*t19
+    t22 = c2*q[2]
+    t23 = d6*t21
+    t24 = t22 + t23
+    t25 = q[2]*q[2]*s2*s5
+    t26 = s2*s4
     T = np.array([
-        -c6*t3 + s6*t4,
-        c6*t4 + s6*t3,
-        t5,
-        t8,
-        c6*t12 + s6*t13,
-        c6*t13 - s6*t12,
-        t14,
-        t17,
-        -c6*t19 + s6*t25,
-        c6*t25 + s6*t19,
-        t20,
-        d1 + t21 + t22,
+        -c6*t4 + s6*t6,
+        c6*t6 + s6*t4,
+        t7,
+        t10,
+        c6*t13 + s6*t14,
+        c6*t14 - s6*t13,
+        t15,
+        t18,
+        -c6*t20 + s6*t26,
+        c6*t26 + s6*t20,
+        t21,
+        d1 + t22 + t23,
         0,
         0,
         0,
         1,
     ]).reshape((4, 4))
     J = np.array([
-        -t17,
-        c1*t23,
-        t2,
-        -c2*t15 + t11*t22,
-        t13*t22 - t15*t25,
+        -t18,
+        c1*t24,
+        t3,
+        -c2*t16 + t12*t23,
+        t14*t23 - t16*t26,
         0,
-        t8,
-        s1*t23,
-        t11,
-        c2*t6 - t2*t22,
-        -t22*t4 + t25*t6,
+        t10,
+        s1*t24,
+        t12,
+        c2*t8 - t23*t3,
+        -t23*t6 + t26*t8,
         0,
         0,
-        -c1*(t6 + t7) - s1*(t15 + t16),
+        -c1*(t8 + t9) - s1*(t16 + t17),
         c2,
-        -t11*t6 + t15*t2,
-        -t13*t6 + t15*t4,
+        -t12*t8 + t16*t3,
+        -t14*t8 + t16*t6,
         0,
         0,
         -s1,
         0,
-        t2,
-        t4,
-        t5,
+        t3,
+        t6,
+        t7,
         0,
         c1,
         0,
-        t11,
-        t13,
+        t12,
         t14,
+        t15,
         1,
         0,
         0,
         c2,
         s2*s4,
-        t20,
+        t21,
     ]).reshape((6, 6))
-    det = t24
+    det = t25
     return T, J, det
 
 
@@ -830,35 +833,36 @@ def _fk_batch_block(QT):
     s5 = S[4]
     c6 = C[5]
     s6 = S[5]
-    t0 = c1*c2
-    t1 = c4*t0 - s1*s4
-    t2 = c1*s2
-    t3 = -c5*t1 + s5*t2
-    t4 = c4*s1 + s4*t0
-    t5 = c5*t2 + s5*t1
-    t6 = c2*s1
-    t7 = c1*s4 + c4*t6
-    t8 = s1*s2
-    t9 = c5*t7 - s5*t8
-    t10 = c1*c4 - s4*t6
-    t11 = c5*t8 + s5*t7
-    t12 = c4*s2
-    t13 = c2*s5 + c5*t12
-    t14 = c2*c5 - s5*t12
-    t15 = s2*s4
+    t0 = c2*c4
+    t1 = s1*s4
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = -c5*t2 + s5*t3
+    t5 = c1*s4
+    t6 = c2*t5 + c4*s1
+    t7 = c5*t3 + s5*t2
+    t8 = c1*s4 + s1*t0
+    t9 = s1*s2
+    t10 = c5*t8 - s5*t9
+    t11 = c1*c4 - c2*t1
+    t12 = c5*t9 + s5*t8
+    t13 = c4*s2
+    t14 = c2*s5 + c5*t13
+    t15 = c2*c5 - s5*t13
+    t16 = s2*s4
     out = np.empty((16, N))
-    out[0] = -c6*t3 - s6*t4
-    out[1] = -c6*t4 + s6*t3
-    out[2] = t5
-    out[3] = -d2*s1 + d6*t5 + QT[2]*t2
-    out[4] = c6*t9 + s6*t10
-    out[5] = c6*t10 - s6*t9
-    out[6] = t11
-    out[7] = c1*d2 + d6*t11 + QT[2]*t8
-    out[8] = -c6*t13 + s6*t15
-    out[9] = c6*t15 + s6*t13
-    out[10] = t14
-    out[11] = c2*QT[2] + d1 + d6*t14
+    out[0] = -c6*t4 - s6*t6
+    out[1] = -c6*t6 + s6*t4
+    out[2] = t7
+    out[3] = -d2*s1 + d6*t7 + QT[2]*t3
+    out[4] = c6*t10 + s6*t11
+    out[5] = c6*t11 - s6*t10
+    out[6] = t12
+    out[7] = c1*d2 + d6*t12 + QT[2]*t9
+    out[8] = -c6*t14 + s6*t16
+    out[9] = c6*t16 + s6*t14
+    out[10] = t15
+    out[11] = c2*QT[2] + d1 + d6*t15
     out[12] = 0
     out[13] = 0
     out[14] = 0
@@ -900,86 +904,87 @@ def _kinematics_batch_block(QT):
     s5 = S[4]
     c6 = C[5]
     s6 = S[5]
-    t0 = c1*c2
-    t1 = c4*t0 - s1*s4
-    t2 = c1*s2
-    t3 = -c5*t1 + s5*t2
-    t4 = -c4*s1 - s4*t0
-    t5 = c5*t2 + s5*t1
-    t6 = d6*t5
-    t7 = QT[2]*t2
-    t8 = -d2*s1 + t6 + t7
-    t9 = c2*s1
-    t10 = c1*s4 + c4*t9
-    t11 = s1*s2
-    t12 = c5*t10 - s5*t11
-    t13 = c1*c4 - s4*t9
-    t14 = c5*t11 + s5*t10
-    t15 = d6*t14
-    t16 = QT[2]*t11
-    t17 = c1*d2 + t15 + t16
-    t18 = c4*s2
-    t19 = c2*s5 + c5*t18
-    t20 = c2*c5 - s5*t18
-    t21 = c2*QT[2]
-    t22 = d6*t20
-    t23 = t21 + t22
-    t24 = QT[2]*QT[2]*s2*s5
-    t25 = s2*s4
+    t0 = c2*c4
+    t1 = s1*s4
+    t2 = c1*t0 - t1
+    t3 = c1*s2
+    t4 = -c5*t2 + s5*t3
+    t5 = c1*s4
+    t6 = -c2*t5 - c4*s1
+    t7 = c5*t3 + s5*t2
+    t8 = d6*t7
+    t9 = QT[2]*t3
+    t10 = -d2*s1 + t8 + t9
+    t11 = c1*s4 + s1*t0
+    t12 = s1*s2
+    t13 = c5*t11 - s5*t12
+    t14 = c1*c4 - c2*t1
+    t15 = c5*t12 + s5*t11
+    t16 = d6*t15
+    t17 = QT[2]*t12
+    t18 = c1*d2 + t16 + t17
+    t19 = c4*s2
+    t20 = c2*s5 + c5*t19
+    t21 = c2*c5 - s5*t19
+    t22 = c2*QT[2]
+    t23 = d6*t21
+    t24 = t22 + t23
+    t25 = QT[2]*QT[2]*s2*s5
+    t26 = s2*s4
     out = np.empty((53, N))
-    out[0] = -c6*t3 + s6*t4
-    out[1] = c6*t4 + s6*t3
-    out[2] = t5
-    out[3] = t8
-    out[4] = c6*t12 + s6*t13
-    out[5] = c6*t13 - s6*t12
-    out[6] = t14
-    out[7] = t17
-    out[8] = -c6*t19 + s6*t25
-    out[9] = c6*t25 + s6*t19
-    out[10] = t20
-    out[11] = d1 + t21 + t22
+    out[0] = -c6*t4 + s6*t6
+    out[1] = c6*t6 + s6*t4
+    out[2] = t7
+    out[3] = t10
+    out[4] = c6*t13 + s6*t14
+    out[5] = c6*t14 - s6*t13
+    out[6] = t15
+    out[7] = t18
+    out[8] = -c6*t20 + s6*t26
+    out[9] = c6*t26 + s6*t20
+    out[10] = t21
+    out[11] = d1 + t22 + t23
     out[12] = 0
     out[13] = 0
     out[14] = 0
     out[15] = 1
-    out[16] = -t17
-    out[17] = c1*t23
-    out[18] = t2
-    out[19] = -c2*t15 + t11*t22
-    out[20] = t13*t22 - t15*t25
+    out[16] = -t18
+    out[17] = c1*t24
+    out[18] = t3
+    out[19] = -c2*t16 + t12*t23
+    out[20] = t14*t23 - t16*t26
     out[21] = 0
-    out[22] = t8
-    out[23] = s1*t23
-    out[24] = t11
-    out[25] = c2*t6 - t2*t22
-    out[26] = -t22*t4 + t25*t6
+    out[22] = t10
+    out[23] = s1*t24
+    out[24] = t12
+    out[25] = c2*t8 - t23*t3
+    out[26] = -t23*t6 + t26*t8
     out[27] = 0
     out[28] = 0
-    out[29] = -c1*(t6 + t7) - s1*(t15 + t16)
+    out[29] = -c1*(t8 + t9) - s1*(t16 + t17)
     out[30] = c2
-    out[31] = -t11*t6 + t15*t2
-    out[32] = -t13*t6 + t15*t4
+    out[31] = -t12*t8 + t16*t3
+    out[32] = -t14*t8 + t16*t6
     out[33] = 0
     out[34] = 0
     out[35] = -s1
     out[36] = 0
-    out[37] = t2
-    out[38] = t4
-    out[39] = t5
+    out[37] = t3
+    out[38] = t6
+    out[39] = t7
     out[40] = 0
     out[41] = c1
     out[42] = 0
-    out[43] = t11
-    out[44] = t13
-    out[45] = t14
+    out[43] = t12
+    out[44] = t14
+    out[45] = t15
     out[46] = 1
     out[47] = 0
     out[48] = 0
     out[49] = c2
     out[50] = s2*s4
-    out[51] = t20
-    out[52] = t24
+    out[51] = t21
+    out[52] = t25
     return out
 
 

@@ -59,27 +59,28 @@ def fk(q):
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
     t0 = c234*c5
-    t1 = c6*t0 - s234*s6
-    t2 = c6*s234 + s6*t0
-    t3 = d6*s5
-    t4 = a2*c2 + a3*c23 - c234*t3 + d5*s234
-    t5 = c5*d6 + d4
-    t6 = c1*s5
-    t7 = s1*s5
-    t8 = c5*s234
+    t1 = s234*s6
+    t2 = c6*t0 - t1
+    t3 = c6*s234 + s6*t0
+    t4 = d6*s5
+    t5 = a2*c2 + a3*c23 - c234*t4 + d5*s234
+    t6 = c5*d6 + d4
+    t7 = c1*s5
+    t8 = c6*s234
+    t9 = s1*s5
     return np.array([
-        c1*t1 + c6*t7,
-        -c1*t2 - s6*t7,
-        -c234*t6 + c5*s1,
-        c1*t4 + s1*t5,
-        -c6*t6 + s1*t1,
-        -s1*t2 + s6*t6,
-        -c1*c5 - c234*t7,
-        -c1*t5 + s1*t4,
-        c234*s6 + c6*t8,
-        c234*c6 - s6*t8,
+        c1*t2 + c6*t9,
+        -c1*t3 - s6*t9,
+        -c234*t7 + c5*s1,
+        c1*t5 + s1*t6,
+        -c6*t7 + s1*t2,
+        -s1*t3 + s6*t7,
+        -c1*c5 - c234*t9,
+        -c1*t6 + s1*t5,
+        c234*s6 + c5*t8,
+        c234*c6 - c5*t1,
         -s234*s5,
-        a2*s2 + a3*s23 - c234*d5 + d1 - s234*t3,
+        a2*s2 + a3*s23 - c234*d5 + d1 - s234*t4,
         0,
         0,
         0,
@@ -385,49 +386,49 @@ def jacobian(q):
     t0 = c5*d6 + d4
     t1 = a3*c23
     t2 = d5*s234
-    t3 = d6*s5
-    t4 = c234*t3
+    t3 = c234*s5
+    t4 = d6*t3
     t5 = a2*c2 + t1 + t2 - t4
     t6 = a3*s23
     t7 = c234*d5
-    t8 = s234*t3
-    t9 = -a2*s2 - t6 + t7 + t8
-    t10 = -t6 + t7 + t8
-    t11 = t7 + t8
-    t12 = c5*d6
-    t13 = c1*c234
-    t14 = c234*s1
+    t8 = d6*s5
+    t9 = s234*t8
+    t10 = -a2*s2 - t6 + t7 + t9
+    t11 = -t6 + t7 + t9
+    t12 = t7 + t9
+    t13 = c5*d6
+    t14 = c234*t13
     return np.array([
         c1*t0 - s1*t5,
-        c1*t9,
         c1*t10,
         c1*t11,
-        -s1*t3 - t12*t13,
+        c1*t12,
+        -c1*t14 - s1*t8,
         0,
         c1*t5 + s1*t0,
-        s1*t9,
         s1*t10,
         s1*t11,
-        c1*t3 - t12*t14,
+        s1*t12,
+        c1*t8 - s1*t14,
         0,
         0,
         t5,
         t1 + t2 - t4,
         t2 - t4,
-        -s234*t12,
+        -s234*t13,
         0,
         0,
         s1,
         s1,
         s1,
         c1*s234,
-        c5*s1 - s5*t13,
+        -c1*t3 + c5*s1,
         0,
         -c1,
         -c1,
         -c1,
         s1*s234,
-        -c1*c5 - s5*t14,
+        -c1*c5 - s1*t3,
         1,
         0,
         0,
@@ -444,7 +445,7 @@ def jacobian_n(q):
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns J: 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
         numpy array of shape (6, 6), J[r, c]
-    Cost: 88 mul, 48 add, 6 neg, 0 div, 10 sin/cos.
+    Cost: 89 mul, 48 add, 6 neg, 0 div, 10 sin/cos.
     """
     a2 = -0.425
     a3 = -0.39225
@@ -485,53 +486,55 @@ def jacobian_n(q):
     t19 = a3 + t4 - t6
     t20 = -s23*t19 + t18
     t21 = -s23*t7 + t18
-    t22 = c23*t0
-    t23 = s23*t0
-    t24 = -c4*t22 + s4*t23
+    t22 = s23*t0
+    t23 = c23*c4
+    t24 = s4*t22 - t0*t23
     t25 = c4*t7 - s4*t12
-    t26 = -c5*t12 + c5*t9 + t0*t10
-    t27 = -c5*t4 + c5*t7 + t0*t5
-    t28 = c23*t26 + s23*t27
-    t29 = -d5*s5 + t10*t7 + t12*t5
-    t30 = c23*s4 + c4*s23
-    t31 = -c23*t5 + s23*t10
+    t26 = c5*d5
+    t27 = c4*t26 - c5*t12 + t0*t10
+    t28 = c5*t7 - s4*t26 + t0*t5
+    t29 = c23*t27 + s23*t28
+    t30 = -d5*s5 + t10*t7 + t12*t5
+    t31 = c23*s4 + c4*s23
+    t32 = -c23*t5 + s23*t10
+    t33 = c23*s4
     return np.array([
         c1*t3 - s1*t14,
         c1*t17,
         c1*t20,
         c1*t21,
         c1*t24 + s1*t25,
-        -c1*t28 + s1*t29,
+        -c1*t29 + s1*t30,
         c1*t14 + s1*t3,
         s1*t17,
         s1*t20,
         s1*t21,
         -c1*t25 + s1*t24,
-        -c1*t29 - s1*t28,
+        -c1*t30 - s1*t29,
         -c23*t2 + s23*t1,
         c23*t16 + s23*t15,
         c23*t19 + t13,
         t13 + t8,
-        -c4*t23 - s4*t22,
-        c23*t27 - s23*t26,
+        -c4*t22 - t0*t33,
+        c23*t28 - s23*t27,
         0,
         s1,
         s1,
         s1,
-        c1*t30,
-        c1*t31 + c5*s1,
+        c1*t31,
+        c1*t32 + c5*s1,
         0,
         -c1,
         -c1,
         -c1,
-        s1*t30,
-        -c1*c5 + s1*t31,
+        s1*t31,
+        -c1*c5 + s1*t32,
         c23*c23 + s23*s23,
         0,
         0,
         0,
-        -c23*c4 + s23*s4,
-        -c23*t10 - s23*t5,
+        s23*s4 - t23,
+        -s23*t5 - s5*t33,
     ]).reshape((6, 6))
 
 
@@ -684,7 +687,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 65 mul, 37 add, 11 neg, 0 div, 12 sin/cos.
+    Cost: 67 mul, 37 add, 11 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.089159
     a2 = -0.425
@@ -709,89 +712,91 @@ def kinematics(q):
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
     t0 = c234*c5
-    t1 = c6*t0 - s234*s6
-    t2 = c6*s234 + s6*t0
-    t3 = c1*s5
-    t4 = -c234*t3 + c5*s1
-    t5 = a2*c2
-    t6 = a3*c23
-    t7 = d5*s234
-    t8 = d6*s5
-    t9 = c234*t8
-    t10 = t5 + t6 + t7 - t9
-    t11 = c5*d6 + d4
-    t12 = c1*t10 + s1*t11
-    t13 = s1*s5
-    t14 = -c1*c5 - c234*t13
-    t15 = c1*t11 - s1*t10
-    t16 = s234*s5
-    t17 = a2*s2
-    t18 = a3*s23
-    t19 = c234*d5
-    t20 = s234*t8
-    t21 = -t17 - t18 + t19 + t20
-    t22 = -t18 + t19 + t20
-    t23 = t19 + t20
-    t24 = a2*a3*s3*s5*(t5 + t6 + t7)
-    t25 = c5*s234
-    t26 = d6*t0
+    t1 = s234*s6
+    t2 = c6*t0 - t1
+    t3 = c6*s234 + s6*t0
+    t4 = c1*s5
+    t5 = -c234*t4 + c5*s1
+    t6 = a2*c2
+    t7 = a3*c23
+    t8 = d5*s234
+    t9 = d6*s5
+    t10 = c234*t9
+    t11 = -t10 + t6 + t7 + t8
+    t12 = c5*d6 + d4
+    t13 = c1*t11 + s1*t12
+    t14 = s1*s5
+    t15 = -c1*c5 - c234*t14
+    t16 = c1*t12 - s1*t11
+    t17 = s234*s5
+    t18 = a2*s2
+    t19 = a3*s23
+    t20 = c234*d5
+    t21 = s234*t9
+    t22 = -t18 - t19 + t20 + t21
+    t23 = -t19 + t20 + t21
+    t24 = t20 + t21
+    t25 = a2*a3*s3*s5*(t6 + t7 + t8)
+    t26 = c6*s234
+    t27 = d6*s1
+    t28 = c5*d6
     T = np.array([
-        c1*t1 + c6*t13,
-        -c1*t2 - s6*t13,
-        t4,
-        t12,
-        -c6*t3 + s1*t1,
-        -s1*t2 + s6*t3,
-        t14,
-        -t15,
-        c234*s6 + c6*t25,
-        c234*c6 - s6*t25,
+        c1*t2 + c6*t14,
+        -c1*t3 - s6*t14,
+        t5,
+        t13,
+        -c6*t4 + s1*t2,
+        -s1*t3 + s6*t4,
+        t15,
         -t16,
-        d1 + t17 + t18 - t19 - t20,
+        c234*s6 + c5*t26,
+        c234*c6 - c5*t1,
+        -t17,
+        d1 + t18 + t19 - t20 - t21,
         0,
         0,
         0,
         1,
     ]).reshape((4, 4))
     J = np.array([
-        t15,
-        c1*t21,
+        t16,
         c1*t22,
         c1*t23,
-        -c1*t26 - d6*t13,
+        c1*t24,
+        -c1*d6*t0 - s5*t27,
         0,
-        t12,
-        s1*t21,
+        t13,
         s1*t22,
         s1*t23,
-        d6*t3 - s1*t26,
+        s1*t24,
+        d6*t4 - t0*t27,
         0,
         0,
-        t10,
-        t6 + t7 - t9,
-        t7 - t9,
-        -d6*t25,
+        t11,
+        -t10 + t7 + t8,
+        -t10 + t8,
+        -s234*t28,
         0,
         0,
         s1,
         s1,
         s1,
         c1*s234,
-        t4,
+        t5,
         0,
         -c1,
         -c1,
         -c1,
         s1*s234,
-        t14,
+        t15,
         1,
         0,
         0,
         0,
         -c234,
-        -t16,
+        -t17,
     ]).reshape((6, 6))
-    det = t24
+    det = t25
     return T, J, det
 
 
@@ -900,27 +905,28 @@ def _fk_batch_block(QT):
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
     t0 = c234*c5
-    t1 = c6*t0 - s234*s6
-    t2 = c6*s234 + s6*t0
-    t3 = d6*s5
-    t4 = a2*c2 + a3*c23 - c234*t3 + d5*s234
-    t5 = c5*d6 + d4
-    t6 = c1*s5
-    t7 = s1*s5
-    t8 = c5*s234
+    t1 = s234*s6
+    t2 = c6*t0 - t1
+    t3 = c6*s234 + s6*t0
+    t4 = d6*s5
+    t5 = a2*c2 + a3*c23 - c234*t4 + d5*s234
+    t6 = c5*d6 + d4
+    t7 = c1*s5
+    t8 = c6*s234
+    t9 = s1*s5
     out = np.empty((16, N))
-    out[0] = c1*t1 + c6*t7
-    out[1] = -c1*t2 - s6*t7
-    out[2] = -c234*t6 + c5*s1
-    out[3] = c1*t4 + s1*t5
-    out[4] = -c6*t6 + s1*t1
-    out[5] = -s1*t2 + s6*t6
-    out[6] = -c1*c5 - c234*t7
-    out[7] = -c1*t5 + s1*t4
-    out[8] = c234*s6 + c6*t8
-    out[9] = c234*c6 - s6*t8
+    out[0] = c1*t2 + c6*t9
+    out[1] = -c1*t3 - s6*t9
+    out[2] = -c234*t7 + c5*s1
+    out[3] = c1*t5 + s1*t6
+    out[4] = -c6*t7 + s1*t2
+    out[5] = -s1*t3 + s6*t7
+    out[6] = -c1*c5 - c234*t9
+    out[7] = -c1*t6 + s1*t5
+    out[8] = c234*s6 + c5*t8
+    out[9] = c234*c6 - c5*t1
     out[10] = -s234*s5
-    out[11] = a2*s2 + a3*s23 - c234*d5 + d1 - s234*t3
+    out[11] = a2*s2 + a3*s23 - c234*d5 + d1 - s234*t4
     out[12] = 0
     out[13] = 0
     out[14] = 0
@@ -972,86 +978,88 @@ def _kinematics_batch_block(QT):
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
     t0 = c234*c5
-    t1 = c6*t0 - s234*s6
-    t2 = c6*s234 + s6*t0
-    t3 = c1*s5
-    t4 = -c234*t3 + c5*s1
-    t5 = a2*c2
-    t6 = a3*c23
-    t7 = d5*s234
-    t8 = d6*s5
-    t9 = c234*t8
-    t10 = t5 + t6 + t7 - t9
-    t11 = c5*d6 + d4
-    t12 = c1*t10 + s1*t11
-    t13 = s1*s5
-    t14 = -c1*c5 - c234*t13
-    t15 = c1*t11 - s1*t10
-    t16 = s234*s5
-    t17 = a2*s2
-    t18 = a3*s23
-    t19 = c234*d5
-    t20 = s234*t8
-    t21 = -t17 - t18 + t19 + t20
-    t22 = -t18 + t19 + t20
-    t23 = t19 + t20
-    t24 = a2*a3*s3*s5*(t5 + t6 + t7)
-    t25 = c5*s234
-    t26 = d6*t0
+    t1 = s234*s6
+    t2 = c6*t0 - t1
+    t3 = c6*s234 + s6*t0
+    t4 = c1*s5
+    t5 = -c234*t4 + c5*s1
+    t6 = a2*c2
+    t7 = a3*c23
+    t8 = d5*s234
+    t9 = d6*s5
+    t10 = c234*t9
+    t11 = -t10 + t6 + t7 + t8
+    t12 = c5*d6 + d4
+    t13 = c1*t11 + s1*t12
+    t14 = s1*s5
+    t15 = -c1*c5 - c234*t14
+    t16 = c1*t12 - s1*t11
+    t17 = s234*s5
+    t18 = a2*s2
+    t19 = a3*s23
+    t20 = c234*d5
+    t21 = s234*t9
+    t22 = -t18 - t19 + t20 + t21
+    t23 = -t19 + t20 + t21
+    t24 = t20 + t21
+    t25 = a2*a3*s3*s5*(t6 + t7 + t8)
+    t26 = c6*s234
+    t27 = d6*s1
+    t28 = c5*d6
     out = np.empty((53, N))
-    out[0] = c1*t1 + c6*t13
-    out[1] = -c1*t2 - s6*t13
-    out[2] = t4
-    out[3] = t12
-    out[4] = -c6*t3 + s1*t1
-    out[5] = -s1*t2 + s6*t3
-    out[6] = t14
-    out[7] = -t15
-    out[8] = c234*s6 + c6*t25
-    out[9] = c234*c6 - s6*t25
-    out[10] = -t16
-    out[11] = d1 + t17 + t18 - t19 - t20
+    out[0] = c1*t2 + c6*t14
+    out[1] = -c1*t3 - s6*t14
+    out[2] = t5
+    out[3] = t13
+    out[4] = -c6*t4 + s1*t2
+    out[5] = -s1*t3 + s6*t4
+    out[6] = t15
+    out[7] = -t16
+    out[8] = c234*s6 + c5*t26
+    out[9] = c234*c6 - c5*t1
+    out[10] = -t17
+    out[11] = d1 + t18 + t19 - t20 - t21
     out[12] = 0
     out[13] = 0
     out[14] = 0
     out[15] = 1
-    out[16] = t15
-    out[17] = c1*t21
-    out[18] = c1*t22
-    out[19] = c1*t23
-    out[20] = -c1*t26 - d6*t13
+    out[16] = t16
+    out[17] = c1*t22
+    out[18] = c1*t23
+    out[19] = c1*t24
+    out[20] = -c1*d6*t0 - s5*t27
     out[21] = 0
-    out[22] = t12
-    out[23] = s1*t21
-    out[24] = s1*t22
-    out[25] = s1*t23
-    out[26] = d6*t3 - s1*t26
+    out[22] = t13
+    out[23] = s1*t22
+    out[24] = s1*t23
+    out[25] = s1*t24
+    out[26] = d6*t4 - t0*t27
     out[27] = 0
     out[28] = 0
-    out[29] = t10
-    out[30] = t6 + t7 - t9
-    out[31] = t7 - t9
-    out[32] = -d6*t25
+    out[29] = t11
+    out[30] = -t10 + t7 + t8
+    out[31] = -t10 + t8
+    out[32] = -s234*t28
     out[33] = 0
     out[34] = 0
     out[35] = s1
     out[36] = s1
     out[37] = s1
     out[38] = c1*s234
-    out[39] = t4
+    out[39] = t5
     out[40] = 0
     out[41] = -c1
     out[42] = -c1
     out[43] = -c1
     out[44] = s1*s234
-    out[45] = t14
+    out[45] = t15
     out[46] = 1
     out[47] = 0
     out[48] = 0
     out[49] = 0
     out[50] = -c234
-    out[51] = -t16
-    out[52] = t24
+    out[51] = -t17
+    out[52] = t25
     return out
 
 
