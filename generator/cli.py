@@ -124,5 +124,14 @@ def main(argv=None) -> int:
     return 0
 
 
+def entry() -> int:
+    """The console script: a closed pipe (`kinegen validate ... | head`) is not an error."""
+    try:
+        return main()
+    except BrokenPipeError:
+        sys.stderr.close()
+        return 0
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(entry())
