@@ -46,7 +46,7 @@ def _joint_docs(spec: RobotSpec) -> tuple[str, ...]:
     return tuple(docs)
 
 
-def routines(kin: kinematics.Kinematics, fk_entries) -> list[Routine]:
+def routines(kin: kinematics.Kinematics, fk_entries, fk_form: str) -> list[Routine]:
     spec = kin.model.spec
     n = kin.model.ndof
     q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
@@ -55,7 +55,8 @@ def routines(kin: kinematics.Kinematics, fk_entries) -> list[Routine]:
     pose = "4x4 homogeneous transform [R p; 0 0 0 1]"
     return [
         Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
-                (f"Pose of end-effector frame {tool}", f"in base frame {base}."),
+                (f"Pose of end-effector frame {tool}", f"in base frame {base}.",
+                 f"Evaluated as {fk_form}: the cheapest form kinegen derives."),
                 (q,), Argument("T", (4, 4), pose), fk_entries),
         Routine("fk_0n", "Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).",
                 ("Pose of link frame n in frame 0, without base and tool transforms.",),
@@ -137,6 +138,32 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined)
     return out
 
 
+def _with_cross_column(matrix, k: int) -> sympy.ImmutableMatrix:
+    """The pose with rotation column k rebuilt from the other two (n = s x a,
+    s = a x n, a = n x s): an orthonormal right-handed frame allows it, and
+    nine operations can undercut computing the column itself."""
+    u, v = matrix[:3, (k + 1) % 3], matrix[:3, (k + 2) % 3]
+    cross = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    m = sympy.Matrix(matrix)
+    for r in range(3):
+        m[r, k] = cross[r]
+    return sympy.ImmutableMatrix(m)
+
+
+FK_FORMS = tuple(f"{product}{column}" for product in (
+    "the chapter's nested product (tip to base)", "prefix products (base to tip)")
+    for column in ("", ", with n = s x a", ", with s = a x n", ", with a = n x s"))
+
+
+def _fk_forms(kin, jac) -> list[tuple]:
+    """FK entry lists to choose from, in the order of FK_FORMS."""
+    forms = []
+    for matrix in (kin.fk, jac.forward[-1]):
+        forms.append(_flat([matrix]))
+        forms += [_flat([_with_cross_column(matrix, k)]) for k in range(3)]
+    return forms
+
+
 def _cheapest(kmodel, candidates, cache) -> tuple:
     """The candidate entry list that costs fewest operations after CSE (first on ties)."""
     costs = []
@@ -146,13 +173,16 @@ def _cheapest(kmodel, candidates, cache) -> tuple:
     return candidates[costs.index(min(costs))]
 
 
-def _cheapest_combination(kmodel, kin, jac, form, det, cache) -> tuple:
-    """Entries of FK + J (+ det) for `kinematics`: the nested FK with the cheapest J,
-    or FK and J both on the prefix frames, whichever costs less after CSE."""
+def _cheapest_combination(kmodel, fk_forms, jac, form, det, cache) -> tuple:
+    """Entries of FK + J (+ det) for `kinematics`: the nested FK forms with the
+    cheapest J, or the prefix-frame FK forms with eq. 19.57 on the same frames
+    (which then share every product), whichever costs least after CSE."""
     tail = (det.expr,) if det is not None else ()
-    return _cheapest(kmodel, [
-        _flat([kin.fk]) + _matrix_entries(jac.base[form]) + tail,
-        _flat([jac.forward[-1]]) + _matrix_entries(jac.base["direct eq. 19.57"]) + tail], cache)
+    half = len(fk_forms) // 2
+    nested = _matrix_entries(jac.base[form])
+    direct = _matrix_entries(jac.base["direct eq. 19.57"])
+    return _cheapest(kmodel, [f + nested + tail for f in fk_forms[:half]] +
+                     [f + direct + tail for f in fk_forms[half:]], cache)
 
 
 def run(spec: RobotSpec, options: Options = Options()) -> Result:
@@ -181,11 +211,13 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
         form_ops[label] = optimize.optimize(probe, kmodel.trig, spec.parameters, cache).ops
     # Ties go to the first form: Renaud's product with the chapter's split.
     form = min(form_ops, key=lambda label: form_ops[label].arithmetic)
-    combined = _cheapest_combination(kmodel, kin, jac, form, det, cache)
+    fk_forms = _fk_forms(kin, jac)
+    combined = _cheapest_combination(kmodel, fk_forms, jac, form, det, cache)
     optimized, seen = [], {}
     # The chapter's nested FK unless the prefix product is cheaper.
-    fk_entries = _cheapest(kmodel, [_flat([kin.fk]), _flat([jac.forward[-1]])], cache)
-    for routine in routines(kin, fk_entries) + jacobian_routines(kmodel, jac, det, form, combined):
+    fk_entries = _cheapest(kmodel, fk_forms, cache)
+    fk_form = FK_FORMS[fk_forms.index(fk_entries)]
+    for routine in routines(kin, fk_entries, fk_form) + jacobian_routines(kmodel, jac, det, form, combined):
         key = (routine.entries, routine.inputs, tuple(a.shape for a in routine.outputs))
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
             earlier = seen[key]

@@ -45,3 +45,9 @@ def test_one_sine_and_cosine_per_revolute_joint(path):
     from dh_reference import Robot
     revolute = sum(j["revolute"] for j in Robot(path).joints)
     assert _meta(path)["functions"]["fk"]["trig"] == 2 * revolute
+
+
+def test_anthropomorphic_fk_within_the_hand_derived_closed_form():
+    """Issue 5's bound: the hand-derived closed form costs about 44 mul + 19 add = 63."""
+    fk = _meta(ROOT / "robots" / "anthropomorphic.yaml")["functions"]["fk"]
+    assert fk["arithmetic"] <= 63, fk

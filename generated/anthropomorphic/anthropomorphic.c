@@ -30,8 +30,61 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 47 mul, 20 add, 2 neg, 0 div, 12 sin/cos. */
+ * Cost: 40 mul, 17 add, 2 neg, 0 div, 12 sin/cos. */
 void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[16])
+{
+    const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
+    const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
+    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
+    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
+    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
+    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
+    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
+    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
+    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
+    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
+    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
+    const anthropomorphic_real c23 = c2*c3 - s2*s3;
+    const anthropomorphic_real s23 = c2*s3 + c3*s2;
+    const anthropomorphic_real t0 = c5*c6;
+    const anthropomorphic_real t1 = c4*t0 - s4*s6;
+    const anthropomorphic_real t2 = s23*s5;
+    const anthropomorphic_real t3 = c23*t1 - c6*t2;
+    const anthropomorphic_real t4 = c4*s6 + s4*t0;
+    const anthropomorphic_real t5 = c1*t3 - s1*t4;
+    const anthropomorphic_real t6 = c1*t4 + s1*t3;
+    const anthropomorphic_real t7 = c23*c5 - c4*t2;
+    const anthropomorphic_real t8 = c23*s5;
+    const anthropomorphic_real t9 = c6*t8 + s23*t1;
+    const anthropomorphic_real t10 = c4*t8 + c5*s23;
+    const anthropomorphic_real t11 = s4*s5;
+    const anthropomorphic_real t12 = c1*t11 + s1*t10;
+    const anthropomorphic_real t13 = -c1*t10 + s1*t11;
+    const anthropomorphic_real t14 = c2*l3 - d4*s23;
+    T[0] = t5;
+    T[1] = -t12*t9 - t6*t7;
+    T[2] = t13;
+    T[3] = c1*t14;
+    T[4] = t6;
+    T[5] = -t13*t9 + t5*t7;
+    T[6] = -t12;
+    T[7] = s1*t14;
+    T[8] = t9;
+    T[9] = t12*t5 + t13*t6;
+    T[10] = t7;
+    T[11] = c23*d4 + l3*s2;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+}
+
+/* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
+ * Cost: 47 mul, 20 add, 2 neg, 0 div, 12 sin/cos. */
+void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real T[16])
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
@@ -79,13 +132,6 @@ void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-}
-
-/* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Identical to anthropomorphic_fk for this robot, so it calls it. */
-void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real T[16])
-{
-    anthropomorphic_fk(q, T);
 }
 
 /* Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).
@@ -511,7 +557,7 @@ void anthropomorphic_jacobian_frame3(const anthropomorphic_real q[6], anthropomo
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 65 mul, 22 add, 12 neg, 0 div, 12 sin/cos. */
+ * Cost: 58 mul, 19 add, 11 neg, 0 div, 12 sin/cos. */
 void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic_real T[16], anthropomorphic_real J[36], anthropomorphic_real *det)
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
@@ -530,60 +576,59 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
     const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
-    const anthropomorphic_real t0 = c4*c5;
-    const anthropomorphic_real t1 = c6*t0 - s4*s6;
-    const anthropomorphic_real t2 = s23*s5;
-    const anthropomorphic_real t3 = c23*t1 - c6*t2;
-    const anthropomorphic_real t4 = c5*s4;
-    const anthropomorphic_real t5 = c4*s6 + c6*t4;
-    const anthropomorphic_real t6 = c6*s4 + s6*t0;
-    const anthropomorphic_real t7 = -c23*t6 + s6*t2;
-    const anthropomorphic_real t8 = c4*c6 - s6*t4;
-    const anthropomorphic_real t9 = c23*s5;
-    const anthropomorphic_real t10 = c4*t9 + c5*s23;
-    const anthropomorphic_real t11 = s1*s4;
-    const anthropomorphic_real t12 = -c1*t10 + s5*t11;
-    const anthropomorphic_real t13 = d4*s23;
-    const anthropomorphic_real t14 = c2*l3 - t13;
-    const anthropomorphic_real t15 = c1*t14;
-    const anthropomorphic_real t16 = c1*s4;
-    const anthropomorphic_real t17 = -s1*t10 - s5*t16;
-    const anthropomorphic_real t18 = c23*c5 - c4*t2;
-    const anthropomorphic_real t19 = c23*d4 + l3*s2;
-    const anthropomorphic_real t20 = c3*d4*l3*s5*t14;
-    const anthropomorphic_real t21 = c23*d4;
-    const anthropomorphic_real t22 = s1*t14;
-    T[0] = c1*t3 - s1*t5;
-    T[1] = c1*t7 - s1*t8;
-    T[2] = t12;
-    T[3] = t15;
-    T[4] = c1*t5 + s1*t3;
-    T[5] = c1*t8 + s1*t7;
-    T[6] = t17;
-    T[7] = s1*t14;
-    T[8] = c6*t9 + s23*t1;
-    T[9] = -s23*t6 - s6*t9;
-    T[10] = t18;
-    T[11] = t19;
+    const anthropomorphic_real t0 = c5*c6;
+    const anthropomorphic_real t1 = c4*t0 - s4*s6;
+    const anthropomorphic_real t2 = c6*s5;
+    const anthropomorphic_real t3 = c23*t1 - s23*t2;
+    const anthropomorphic_real t4 = c4*s6 + s4*t0;
+    const anthropomorphic_real t5 = c1*t3 - s1*t4;
+    const anthropomorphic_real t6 = c1*t4 + s1*t3;
+    const anthropomorphic_real t7 = c4*s5;
+    const anthropomorphic_real t8 = c23*c5 - s23*t7;
+    const anthropomorphic_real t9 = c23*t2 + s23*t1;
+    const anthropomorphic_real t10 = c23*t7 + c5*s23;
+    const anthropomorphic_real t11 = c1*s4;
+    const anthropomorphic_real t12 = -s1*t10 - s5*t11;
+    const anthropomorphic_real t13 = s1*s4;
+    const anthropomorphic_real t14 = -c1*t10 + s5*t13;
+    const anthropomorphic_real t15 = d4*s23;
+    const anthropomorphic_real t16 = c2*l3 - t15;
+    const anthropomorphic_real t17 = c1*t16;
+    const anthropomorphic_real t18 = c23*d4 + l3*s2;
+    const anthropomorphic_real t19 = c3*d4*l3*s5*t16;
+    const anthropomorphic_real t20 = c23*d4;
+    const anthropomorphic_real t21 = s1*t16;
+    T[0] = t5;
+    T[1] = t12*t9 - t6*t8;
+    T[2] = t14;
+    T[3] = t17;
+    T[4] = t6;
+    T[5] = -t14*t9 + t5*t8;
+    T[6] = t12;
+    T[7] = s1*t16;
+    T[8] = t9;
+    T[9] = -t12*t5 + t14*t6;
+    T[10] = t8;
+    T[11] = t18;
     T[12] = 0;
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-    J[0] = -t22;
-    J[1] = -c1*t19;
-    J[2] = -c1*t21;
+    J[0] = -t21;
+    J[1] = -c1*t18;
+    J[2] = -c1*t20;
     J[3] = 0;
     J[4] = 0;
     J[5] = 0;
-    J[6] = t15;
-    J[7] = -s1*t19;
-    J[8] = -s1*t21;
+    J[6] = t17;
+    J[7] = -s1*t18;
+    J[8] = -s1*t20;
     J[9] = 0;
     J[10] = 0;
     J[11] = 0;
     J[12] = 0;
-    J[13] = t14;
-    J[14] = -t13;
+    J[13] = t16;
+    J[14] = -t15;
     J[15] = 0;
     J[16] = 0;
     J[17] = 0;
@@ -591,21 +636,21 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
     J[19] = s1;
     J[20] = s1;
     J[21] = -c1*s23;
-    J[22] = c23*t16 + c4*s1;
-    J[23] = t12;
+    J[22] = c23*t11 + c4*s1;
+    J[23] = t14;
     J[24] = 0;
     J[25] = -c1;
     J[26] = -c1;
     J[27] = -s1*s23;
-    J[28] = -c1*c4 + c23*t11;
-    J[29] = t17;
+    J[28] = -c1*c4 + c23*t13;
+    J[29] = t12;
     J[30] = 1;
     J[31] = 0;
     J[32] = 0;
     J[33] = c23;
     J[34] = s23*s4;
-    J[35] = t18;
-    *det = t20;
+    J[35] = t8;
+    *det = t19;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -32,10 +32,11 @@ def fk(q):
 
     Pose of end-effector frame e (the robot file's tool)
     in base frame b (here frame 0: the robot file has no base).
+    Evaluated as the chapter's nested product (tip to base), with s = a x n: the cheapest form kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 7 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 80 mul, 44 add, 0 neg, 0 div, 14 sin/cos.
+    Cost: 68 mul, 36 add, 1 neg, 0 div, 14 sin/cos.
     """
     d1 = 0.333
     d3 = 0.316
@@ -57,48 +58,50 @@ def fk(q):
     s6 = sin(q[5])
     c7 = cos(q[6])
     s7 = sin(q[6])
-    t0 = c2*c3
-    t1 = s1*s3
-    t2 = c1*t0 - t1
-    t3 = c1*s2
-    t4 = c4*t2 + s4*t3
-    t5 = c1*s3
-    t6 = c2*t5 + c3*s1
-    t7 = c5*t4 - s5*t6
-    t8 = c4*t3 - s4*t2
-    t9 = c6*t7 + s6*t8
-    t10 = c5*t6 + s5*t4
-    t11 = -c6*t8 + s6*t7
-    t12 = c1*s3 + s1*t0
-    t13 = s1*s2
-    t14 = c4*t12 + s4*t13
-    t15 = c1*c3 - c2*t1
-    t16 = c5*t14 + s5*t15
-    t17 = c4*t13 - s4*t12
-    t18 = c6*t16 + s6*t17
-    t19 = -c5*t15 + s5*t14
-    t20 = -c6*t17 + s6*t16
-    t21 = c3*s2
-    t22 = c2*s4 - c4*t21
-    t23 = s2*s3
-    t24 = c5*t22 + s5*t23
-    t25 = c2*c4 + s4*t21
-    t26 = c6*t24 + s6*t25
-    t27 = -c5*t23 + s5*t22
-    t28 = -c6*t25 + s6*t24
+    t0 = c6*c7
+    t1 = c5*t0 + s5*s7
+    t2 = s4*s6
+    t3 = c4*t1 - c7*t2
+    t4 = c5*s7 - s5*t0
+    t5 = c3*t3 + s3*t4
+    t6 = c4*s6
+    t7 = c7*t6 + s4*t1
+    t8 = c2*t5 + s2*t7
+    t9 = -c3*t4 + s3*t3
+    t10 = c1*t8 - s1*t9
+    t11 = c1*t9 + s1*t8
+    t12 = c4*c6 - c5*t2
+    t13 = c5*t6 + c6*s4
+    t14 = s3*s5
+    t15 = c3*t13 - s6*t14
+    t16 = -c2*t12 - s2*t15
+    t17 = c3*s5
+    t18 = s3*t13 + s6*t17
+    t19 = c2*t15 - s2*t12
+    t20 = c1*t18 + s1*t19
+    t21 = c2*t7 - s2*t5
+    t22 = c1*t19 - s1*t18
+    t23 = a7*c6 + df*s6
+    t24 = a4 - c5*t23
+    t25 = a7*s6 - c6*df + d5
+    t26 = a4 - c4*t24 - s4*t25
+    t27 = c3*t26 - t14*t23
+    t28 = c4*t25 + d3 - s4*t24
+    t29 = c2*t27 + s2*t28
+    t30 = s3*t26 + t17*t23
     return np.array([
-        c7*t9 + s7*t10,
-        c7*t10 - s7*t9,
+        t10,
+        -t11*t16 + t20*t21,
+        t22,
+        c1*t29 - s1*t30,
         t11,
-        a4*t2 - a4*t4 + a7*t9 + d3*t3 + d5*t8 + df*t11,
-        c7*t18 + s7*t19,
-        c7*t19 - s7*t18,
+        t10*t16 - t21*t22,
         t20,
-        a4*t12 - a4*t14 + a7*t18 + d3*t13 + d5*t17 + df*t20,
-        c7*t26 + s7*t27,
-        c7*t27 - s7*t26,
-        t28,
-        -a4*t21 - a4*t22 + a7*t26 + c2*d3 + d1 + d5*t25 + df*t28,
+        c1*t30 + s1*t29,
+        t21,
+        -t10*t20 + t11*t22,
+        t16,
+        c2*t28 + d1 - s2*t27,
         0,
         0,
         0,
@@ -1241,48 +1244,50 @@ def _fk_batch_block(QT):
     s6 = S[5]
     c7 = C[6]
     s7 = S[6]
-    t0 = c2*c3
-    t1 = s1*s3
-    t2 = c1*t0 - t1
-    t3 = c1*s2
-    t4 = c4*t2 + s4*t3
-    t5 = c1*s3
-    t6 = c2*t5 + c3*s1
-    t7 = c5*t4 - s5*t6
-    t8 = c4*t3 - s4*t2
-    t9 = c6*t7 + s6*t8
-    t10 = c5*t6 + s5*t4
-    t11 = -c6*t8 + s6*t7
-    t12 = c1*s3 + s1*t0
-    t13 = s1*s2
-    t14 = c4*t12 + s4*t13
-    t15 = c1*c3 - c2*t1
-    t16 = c5*t14 + s5*t15
-    t17 = c4*t13 - s4*t12
-    t18 = c6*t16 + s6*t17
-    t19 = -c5*t15 + s5*t14
-    t20 = -c6*t17 + s6*t16
-    t21 = c3*s2
-    t22 = c2*s4 - c4*t21
-    t23 = s2*s3
-    t24 = c5*t22 + s5*t23
-    t25 = c2*c4 + s4*t21
-    t26 = c6*t24 + s6*t25
-    t27 = -c5*t23 + s5*t22
-    t28 = -c6*t25 + s6*t24
+    t0 = c6*c7
+    t1 = c5*t0 + s5*s7
+    t2 = s4*s6
+    t3 = c4*t1 - c7*t2
+    t4 = c5*s7 - s5*t0
+    t5 = c3*t3 + s3*t4
+    t6 = c4*s6
+    t7 = c7*t6 + s4*t1
+    t8 = c2*t5 + s2*t7
+    t9 = -c3*t4 + s3*t3
+    t10 = c1*t8 - s1*t9
+    t11 = c1*t9 + s1*t8
+    t12 = c4*c6 - c5*t2
+    t13 = c5*t6 + c6*s4
+    t14 = s3*s5
+    t15 = c3*t13 - s6*t14
+    t16 = -c2*t12 - s2*t15
+    t17 = c3*s5
+    t18 = s3*t13 + s6*t17
+    t19 = c2*t15 - s2*t12
+    t20 = c1*t18 + s1*t19
+    t21 = c2*t7 - s2*t5
+    t22 = c1*t19 - s1*t18
+    t23 = a7*c6 + df*s6
+    t24 = a4 - c5*t23
+    t25 = a7*s6 - c6*df + d5
+    t26 = a4 - c4*t24 - s4*t25
+    t27 = c3*t26 - t14*t23
+    t28 = c4*t25 + d3 - s4*t24
+    t29 = c2*t27 + s2*t28
+    t30 = s3*t26 + t17*t23
     out = np.empty((16, N))
-    out[0] = c7*t9 + s7*t10
-    out[1] = c7*t10 - s7*t9
-    out[2] = t11
-    out[3] = a4*t2 - a4*t4 + a7*t9 + d3*t3 + d5*t8 + df*t11
-    out[4] = c7*t18 + s7*t19
-    out[5] = c7*t19 - s7*t18
+    out[0] = t10
+    out[1] = -t11*t16 + t20*t21
+    out[2] = t22
+    out[3] = c1*t29 - s1*t30
+    out[4] = t11
+    out[5] = t10*t16 - t21*t22
     out[6] = t20
-    out[7] = a4*t12 - a4*t14 + a7*t18 + d3*t13 + d5*t17 + df*t20
-    out[8] = c7*t26 + s7*t27
-    out[9] = c7*t27 - s7*t26
-    out[10] = t28
-    out[11] = -a4*t21 - a4*t22 + a7*t26 + c2*d3 + d1 + d5*t25 + df*t28
+    out[7] = c1*t30 + s1*t29
+    out[8] = t21
+    out[9] = -t10*t20 + t11*t22
+    out[10] = t16
+    out[11] = c2*t28 + d1 - s2*t27
     out[12] = 0
     out[13] = 0
     out[14] = 0

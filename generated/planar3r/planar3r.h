@@ -31,6 +31,7 @@ extern "C" {
  * Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Pose of end-effector frame e (the robot file's tool)
  * in base frame b (here frame 0: the robot file has no base).
+ * Evaluated as the chapter's nested product (tip to base): the cheapest form kinegen derives.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]

@@ -30,8 +30,63 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 51 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
+ * Cost: 44 mul, 21 add, 2 neg, 0 div, 12 sin/cos. */
 void puma560_fk(const puma560_real q[6], puma560_real T[16])
+{
+    const puma560_real a2 = PUMA560_R(0.4318);
+    const puma560_real a3 = PUMA560_R(0.0203);
+    const puma560_real d3 = PUMA560_R(0.15005);
+    const puma560_real d4 = PUMA560_R(0.4318);
+    const puma560_real c1 = PUMA560_COS(q[0]);
+    const puma560_real s1 = PUMA560_SIN(q[0]);
+    const puma560_real c2 = PUMA560_COS(q[1]);
+    const puma560_real s2 = PUMA560_SIN(q[1]);
+    const puma560_real c3 = PUMA560_COS(q[2]);
+    const puma560_real s3 = PUMA560_SIN(q[2]);
+    const puma560_real c4 = PUMA560_COS(q[3]);
+    const puma560_real s4 = PUMA560_SIN(q[3]);
+    const puma560_real c5 = PUMA560_COS(q[4]);
+    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real c6 = PUMA560_COS(q[5]);
+    const puma560_real s6 = PUMA560_SIN(q[5]);
+    const puma560_real c23 = c2*c3 - s2*s3;
+    const puma560_real s23 = c2*s3 + c3*s2;
+    const puma560_real t0 = c5*s6;
+    const puma560_real t1 = c4*c6 - s4*t0;
+    const puma560_real t2 = c4*t0 + c6*s4;
+    const puma560_real t3 = s23*s5;
+    const puma560_real t4 = -c23*t2 + s6*t3;
+    const puma560_real t5 = -c1*t1 + s1*t4;
+    const puma560_real t6 = -c23*c5 + c4*t3;
+    const puma560_real t7 = c23*s5;
+    const puma560_real t8 = s23*t2 + s6*t7;
+    const puma560_real t9 = c4*t7 + c5*s23;
+    const puma560_real t10 = s4*s5;
+    const puma560_real t11 = c1*t10 - s1*t9;
+    const puma560_real t12 = c1*t4 + s1*t1;
+    const puma560_real t13 = -c1*t9 - s1*t10;
+    const puma560_real t14 = a2*c2 + a3*c23 - d4*s23;
+    T[0] = -t11*t8 + t5*t6;
+    T[1] = t12;
+    T[2] = t13;
+    T[3] = c1*t14 - d3*s1;
+    T[4] = -t12*t6 + t13*t8;
+    T[5] = t5;
+    T[6] = t11;
+    T[7] = c1*d3 + s1*t14;
+    T[8] = t11*t12 - t13*t5;
+    T[9] = t8;
+    T[10] = t6;
+    T[11] = -a2*s2 - a3*s23 - c23*d4;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+}
+
+/* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
+ * Cost: 51 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
+void puma560_fk_0n(const puma560_real q[6], puma560_real T[16])
 {
     const puma560_real a2 = PUMA560_R(0.4318);
     const puma560_real a3 = PUMA560_R(0.0203);
@@ -81,13 +136,6 @@ void puma560_fk(const puma560_real q[6], puma560_real T[16])
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-}
-
-/* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Identical to puma560_fk for this robot, so it calls it. */
-void puma560_fk_0n(const puma560_real q[6], puma560_real T[16])
-{
-    puma560_fk(q, T);
 }
 
 /* Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).
@@ -531,7 +579,7 @@ void puma560_jacobian_frame3(const puma560_real q[6], puma560_real J[36])
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 68 mul, 29 add, 14 neg, 0 div, 12 sin/cos. */
+ * Cost: 61 mul, 26 add, 13 neg, 0 div, 12 sin/cos. */
 void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_real J[36], puma560_real *det)
 {
     const puma560_real a2 = PUMA560_R(0.4318);
@@ -552,63 +600,62 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
     const puma560_real s6 = PUMA560_SIN(q[5]);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
-    const puma560_real t0 = c4*c5;
-    const puma560_real t1 = c6*t0 - s4*s6;
-    const puma560_real t2 = s23*s5;
-    const puma560_real t3 = c23*t1 - c6*t2;
-    const puma560_real t4 = c5*s4;
-    const puma560_real t5 = c4*s6 + c6*t4;
-    const puma560_real t6 = c6*s4 + s6*t0;
-    const puma560_real t7 = -c23*t6 + s6*t2;
-    const puma560_real t8 = c4*c6 - s6*t4;
-    const puma560_real t9 = c23*s5;
-    const puma560_real t10 = c4*t9 + c5*s23;
-    const puma560_real t11 = s1*s4;
-    const puma560_real t12 = -c1*t10 - s5*t11;
-    const puma560_real t13 = a3*c23;
-    const puma560_real t14 = d4*s23;
-    const puma560_real t15 = a2*c2 + t13 - t14;
-    const puma560_real t16 = c1*t15 - d3*s1;
-    const puma560_real t17 = c1*s4;
-    const puma560_real t18 = -s1*t10 + s5*t17;
-    const puma560_real t19 = c1*d3 + s1*t15;
-    const puma560_real t20 = -c23*c5 + c4*t2;
-    const puma560_real t21 = a3*s23;
-    const puma560_real t22 = c23*d4;
-    const puma560_real t23 = -a2*s2 - t21 - t22;
-    const puma560_real t24 = -t21 - t22;
-    const puma560_real t25 = a2*s5*t15*(a3*s3 + c3*d4);
-    T[0] = c1*t3 + s1*t5;
-    T[1] = c1*t7 + s1*t8;
-    T[2] = t12;
-    T[3] = t16;
-    T[4] = -c1*t5 + s1*t3;
-    T[5] = -c1*t8 + s1*t7;
-    T[6] = t18;
+    const puma560_real t0 = c5*s6;
+    const puma560_real t1 = c4*c6 - s4*t0;
+    const puma560_real t2 = c4*t0 + c6*s4;
+    const puma560_real t3 = s23*s5;
+    const puma560_real t4 = -c23*t2 + s6*t3;
+    const puma560_real t5 = -c1*t1 + s1*t4;
+    const puma560_real t6 = -c23*c5 + c4*t3;
+    const puma560_real t7 = c23*s5;
+    const puma560_real t8 = s23*t2 + s6*t7;
+    const puma560_real t9 = c4*t7 + c5*s23;
+    const puma560_real t10 = c1*s4;
+    const puma560_real t11 = -s1*t9 + s5*t10;
+    const puma560_real t12 = c1*t4 + s1*t1;
+    const puma560_real t13 = s1*s4;
+    const puma560_real t14 = -c1*t9 - s5*t13;
+    const puma560_real t15 = a3*c23;
+    const puma560_real t16 = d4*s23;
+    const puma560_real t17 = a2*c2 + t15 - t16;
+    const puma560_real t18 = c1*t17 - d3*s1;
+    const puma560_real t19 = c1*d3 + s1*t17;
+    const puma560_real t20 = a3*s23;
+    const puma560_real t21 = c23*d4;
+    const puma560_real t22 = -a2*s2 - t20 - t21;
+    const puma560_real t23 = -t20 - t21;
+    const puma560_real t24 = a2*s5*t17*(a3*s3 + c3*d4);
+    T[0] = -t11*t8 + t5*t6;
+    T[1] = t12;
+    T[2] = t14;
+    T[3] = t18;
+    T[4] = -t12*t6 + t14*t8;
+    T[5] = t5;
+    T[6] = t11;
     T[7] = t19;
-    T[8] = -c6*t9 - s23*t1;
-    T[9] = s23*t6 + s6*t9;
-    T[10] = t20;
-    T[11] = t23;
+    T[8] = t11*t12 - t14*t5;
+    T[9] = t8;
+    T[10] = t6;
+    T[11] = t22;
     T[12] = 0;
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
     J[0] = -t19;
-    J[1] = c1*t23;
-    J[2] = c1*t24;
+    J[1] = c1*t22;
+    J[2] = c1*t23;
     J[3] = 0;
     J[4] = 0;
     J[5] = 0;
-    J[6] = t16;
-    J[7] = s1*t23;
-    J[8] = s1*t24;
+    J[6] = t18;
+    J[7] = s1*t22;
+    J[8] = s1*t23;
     J[9] = 0;
     J[10] = 0;
     J[11] = 0;
     J[12] = 0;
-    J[13] = -t15;
-    J[14] = -t13 + t14;
+    J[13] = -t17;
+    J[14] = -t15 + t16;
     J[15] = 0;
     J[16] = 0;
     J[17] = 0;
@@ -616,21 +663,21 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
     J[19] = -s1;
     J[20] = -s1;
     J[21] = -c1*s23;
-    J[22] = c23*t17 - c4*s1;
-    J[23] = t12;
+    J[22] = c23*t10 - c4*s1;
+    J[23] = t14;
     J[24] = 0;
     J[25] = c1;
     J[26] = c1;
     J[27] = -s1*s23;
-    J[28] = c1*c4 + c23*t11;
-    J[29] = t18;
+    J[28] = c1*c4 + c23*t13;
+    J[29] = t11;
     J[30] = 1;
     J[31] = 0;
     J[32] = 0;
     J[33] = -c23;
     J[34] = -s23*s4;
-    J[35] = t20;
-    *det = -t25;
+    J[35] = t6;
+    *det = -t24;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -31,6 +31,69 @@ def fk(q):
 
     Pose of end-effector frame e (here frame n: the robot file has no tool)
     in base frame b (here frame 0: the robot file has no base).
+    Evaluated as the chapter's nested product (tip to base), with n = s x a: the cheapest form kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
+        numpy array of shape (4, 4), T[r, c]
+    Cost: 44 mul, 21 add, 2 neg, 0 div, 12 sin/cos.
+    """
+    a2 = 0.4318
+    a3 = 0.0203
+    d3 = 0.15005
+    d4 = 0.4318
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    t0 = c5*s6
+    t1 = c4*c6 - s4*t0
+    t2 = c4*t0 + c6*s4
+    t3 = s23*s5
+    t4 = -c23*t2 + s6*t3
+    t5 = -c1*t1 + s1*t4
+    t6 = -c23*c5 + c4*t3
+    t7 = c23*s5
+    t8 = s23*t2 + s6*t7
+    t9 = c4*t7 + c5*s23
+    t10 = s4*s5
+    t11 = c1*t10 - s1*t9
+    t12 = c1*t4 + s1*t1
+    t13 = -c1*t9 - s1*t10
+    t14 = a2*c2 + a3*c23 - d4*s23
+    return np.array([
+        -t11*t8 + t5*t6,
+        t12,
+        t13,
+        c1*t14 - d3*s1,
+        -t12*t6 + t13*t8,
+        t5,
+        t11,
+        c1*d3 + s1*t14,
+        t11*t12 - t13*t5,
+        t8,
+        t6,
+        -a2*s2 - a3*s23 - c23*d4,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+
+
+def fk_0n(q):
+    """Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
+
+    Pose of link frame n in frame 0, without base and tool transforms.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -86,18 +149,6 @@ def fk(q):
         0,
         1,
     ]).reshape((4, 4))
-
-
-def fk_0n(q):
-    """Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
-
-    Pose of link frame n in frame 0, without base and tool transforms.
-    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
-    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
-        numpy array of shape (4, 4), T[r, c]
-    Identical to fk(q) for this robot, so it calls it.
-    """
-    return fk(q)
 
 
 def link_transforms(q):
@@ -593,7 +644,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 68 mul, 29 add, 14 neg, 0 div, 12 sin/cos.
+    Cost: 61 mul, 26 add, 13 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -613,45 +664,44 @@ def kinematics(q):
     s6 = sin(q[5])
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
-    t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s23*s5
-    t3 = c23*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c23*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c23*s5
-    t10 = c4*t9 + c5*s23
-    t11 = s1*s4
-    t12 = -c1*t10 - s5*t11
-    t13 = a3*c23
-    t14 = d4*s23
-    t15 = a2*c2 + t13 - t14
-    t16 = c1*t15 - d3*s1
-    t17 = c1*s4
-    t18 = -s1*t10 + s5*t17
-    t19 = c1*d3 + s1*t15
-    t20 = -c23*c5 + c4*t2
-    t21 = a3*s23
-    t22 = c23*d4
-    t23 = -a2*s2 - t21 - t22
-    t24 = -t21 - t22
-    t25 = a2*s5*t15*(a3*s3 + c3*d4)
+    t0 = c5*s6
+    t1 = c4*c6 - s4*t0
+    t2 = c4*t0 + c6*s4
+    t3 = s23*s5
+    t4 = -c23*t2 + s6*t3
+    t5 = -c1*t1 + s1*t4
+    t6 = -c23*c5 + c4*t3
+    t7 = c23*s5
+    t8 = s23*t2 + s6*t7
+    t9 = c4*t7 + c5*s23
+    t10 = c1*s4
+    t11 = -s1*t9 + s5*t10
+    t12 = c1*t4 + s1*t1
+    t13 = s1*s4
+    t14 = -c1*t9 - s5*t13
+    t15 = a3*c23
+    t16 = d4*s23
+    t17 = a2*c2 + t15 - t16
+    t18 = c1*t17 - d3*s1
+    t19 = c1*d3 + s1*t17
+    t20 = a3*s23
+    t21 = c23*d4
+    t22 = -a2*s2 - t20 - t21
+    t23 = -t20 - t21
+    t24 = a2*s5*t17*(a3*s3 + c3*d4)
     T = np.array([
-        c1*t3 + s1*t5,
-        c1*t7 + s1*t8,
+        -t11*t8 + t5*t6,
         t12,
-        t16,
-        -c1*t5 + s1*t3,
-        -c1*t8 + s1*t7,
+        t14,
         t18,
+        -t12*t6 + t14*t8,
+        t5,
+        t11,
         t19,
-        -c6*t9 - s23*t1,
-        s23*t6 + s6*t9,
-        t20,
-        t23,
+        t11*t12 - t14*t5,
+        t8,
+        t6,
+        t22,
         0,
         0,
         0,
@@ -659,20 +709,20 @@ def kinematics(q):
     ]).reshape((4, 4))
     J = np.array([
         -t19,
+        c1*t22,
         c1*t23,
-        c1*t24,
         0,
         0,
         0,
-        t16,
+        t18,
+        s1*t22,
         s1*t23,
-        s1*t24,
         0,
         0,
         0,
         0,
-        -t15,
-        -t13 + t14,
+        -t17,
+        -t15 + t16,
         0,
         0,
         0,
@@ -680,22 +730,22 @@ def kinematics(q):
         -s1,
         -s1,
         -c1*s23,
-        c23*t17 - c4*s1,
-        t12,
+        c23*t10 - c4*s1,
+        t14,
         0,
         c1,
         c1,
         -s1*s23,
-        c1*c4 + c23*t11,
-        t18,
+        c1*c4 + c23*t13,
+        t11,
         1,
         0,
         0,
         -c23,
         -s23*s4,
-        t20,
+        t6,
     ]).reshape((6, 6))
-    det = -t25
+    det = -t24
     return T, J, det
 
 
@@ -793,32 +843,33 @@ def _fk_batch_block(QT):
     s6 = S[5]
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
-    t0 = c4*c5
-    t1 = s4*s6
-    t2 = c6*t0 - t1
+    t0 = c5*s6
+    t1 = c4*c6 - s4*t0
+    t2 = c4*t0 + c6*s4
     t3 = s23*s5
-    t4 = c23*t2 - c6*t3
-    t5 = c6*s4
-    t6 = c4*s6 + c5*t5
-    t7 = c6*s4 + s6*t0
-    t8 = -c23*t7 + s6*t3
-    t9 = c4*c6 - c5*t1
-    t10 = c23*s5
-    t11 = c4*t10 + c5*s23
-    t12 = a2*c2 + a3*c23 - d4*s23
-    t13 = s4*s5
+    t4 = -c23*t2 + s6*t3
+    t5 = -c1*t1 + s1*t4
+    t6 = -c23*c5 + c4*t3
+    t7 = c23*s5
+    t8 = s23*t2 + s6*t7
+    t9 = c4*t7 + c5*s23
+    t10 = s4*s5
+    t11 = c1*t10 - s1*t9
+    t12 = c1*t4 + s1*t1
+    t13 = -c1*t9 - s1*t10
+    t14 = a2*c2 + a3*c23 - d4*s23
     out = np.empty((16, N))
-    out[0] = c1*t4 + s1*t6
-    out[1] = c1*t8 + s1*t9
-    out[2] = -c1*t11 - s1*t13
-    out[3] = c1*t12 - d3*s1
-    out[4] = -c1*t6 + s1*t4
-    out[5] = -c1*t9 + s1*t8
-    out[6] = c1*t13 - s1*t11
-    out[7] = c1*d3 + s1*t12
-    out[8] = -c6*t10 - s23*t2
-    out[9] = s23*t7 + s6*t10
-    out[10] = -c23*c5 + c4*t3
+    out[0] = -t11*t8 + t5*t6
+    out[1] = t12
+    out[2] = t13
+    out[3] = c1*t14 - d3*s1
+    out[4] = -t12*t6 + t13*t8
+    out[5] = t5
+    out[6] = t11
+    out[7] = c1*d3 + s1*t14
+    out[8] = t11*t12 - t13*t5
+    out[9] = t8
+    out[10] = t6
     out[11] = -a2*s2 - a3*s23 - c23*d4
     out[12] = 0
     out[13] = 0
@@ -866,64 +917,63 @@ def _kinematics_batch_block(QT):
     s6 = S[5]
     c23 = c2*c3 - s2*s3
     s23 = c2*s3 + c3*s2
-    t0 = c4*c5
-    t1 = c6*t0 - s4*s6
-    t2 = s23*s5
-    t3 = c23*t1 - c6*t2
-    t4 = c5*s4
-    t5 = c4*s6 + c6*t4
-    t6 = c6*s4 + s6*t0
-    t7 = -c23*t6 + s6*t2
-    t8 = c4*c6 - s6*t4
-    t9 = c23*s5
-    t10 = c4*t9 + c5*s23
-    t11 = s1*s4
-    t12 = -c1*t10 - s5*t11
-    t13 = a3*c23
-    t14 = d4*s23
-    t15 = a2*c2 + t13 - t14
-    t16 = c1*t15 - d3*s1
-    t17 = c1*s4
-    t18 = -s1*t10 + s5*t17
-    t19 = c1*d3 + s1*t15
-    t20 = -c23*c5 + c4*t2
-    t21 = a3*s23
-    t22 = c23*d4
-    t23 = -a2*s2 - t21 - t22
-    t24 = -t21 - t22
-    t25 = a2*s5*t15*(a3*s3 + c3*d4)
+    t0 = c5*s6
+    t1 = c4*c6 - s4*t0
+    t2 = c4*t0 + c6*s4
+    t3 = s23*s5
+    t4 = -c23*t2 + s6*t3
+    t5 = -c1*t1 + s1*t4
+    t6 = -c23*c5 + c4*t3
+    t7 = c23*s5
+    t8 = s23*t2 + s6*t7
+    t9 = c4*t7 + c5*s23
+    t10 = c1*s4
+    t11 = -s1*t9 + s5*t10
+    t12 = c1*t4 + s1*t1
+    t13 = s1*s4
+    t14 = -c1*t9 - s5*t13
+    t15 = a3*c23
+    t16 = d4*s23
+    t17 = a2*c2 + t15 - t16
+    t18 = c1*t17 - d3*s1
+    t19 = c1*d3 + s1*t17
+    t20 = a3*s23
+    t21 = c23*d4
+    t22 = -a2*s2 - t20 - t21
+    t23 = -t20 - t21
+    t24 = a2*s5*t17*(a3*s3 + c3*d4)
     out = np.empty((53, N))
-    out[0] = c1*t3 + s1*t5
-    out[1] = c1*t7 + s1*t8
-    out[2] = t12
-    out[3] = t16
-    out[4] = -c1*t5 + s1*t3
-    out[5] = -c1*t8 + s1*t7
-    out[6] = t18
+    out[0] = -t11*t8 + t5*t6
+    out[1] = t12
+    out[2] = t14
+    out[3] = t18
+    out[4] = -t12*t6 + t14*t8
+    out[5] = t5
+    out[6] = t11
     out[7] = t19
-    out[8] = -c6*t9 - s23*t1
-    out[9] = s23*t6 + s6*t9
-    out[10] = t20
-    out[11] = t23
+    out[8] = t11*t12 - t14*t5
+    out[9] = t8
+    out[10] = t6
+    out[11] = t22
     out[12] = 0
     out[13] = 0
     out[14] = 0
     out[15] = 1
     out[16] = -t19
-    out[17] = c1*t23
-    out[18] = c1*t24
+    out[17] = c1*t22
+    out[18] = c1*t23
     out[19] = 0
     out[20] = 0
     out[21] = 0
-    out[22] = t16
-    out[23] = s1*t23
-    out[24] = s1*t24
+    out[22] = t18
+    out[23] = s1*t22
+    out[24] = s1*t23
     out[25] = 0
     out[26] = 0
     out[27] = 0
     out[28] = 0
-    out[29] = -t15
-    out[30] = -t13 + t14
+    out[29] = -t17
+    out[30] = -t15 + t16
     out[31] = 0
     out[32] = 0
     out[33] = 0
@@ -931,21 +981,21 @@ def _kinematics_batch_block(QT):
     out[35] = -s1
     out[36] = -s1
     out[37] = -c1*s23
-    out[38] = c23*t17 - c4*s1
-    out[39] = t12
+    out[38] = c23*t10 - c4*s1
+    out[39] = t14
     out[40] = 0
     out[41] = c1
     out[42] = c1
     out[43] = -s1*s23
-    out[44] = c1*c4 + c23*t11
-    out[45] = t18
+    out[44] = c1*c4 + c23*t13
+    out[45] = t11
     out[46] = 1
     out[47] = 0
     out[48] = 0
     out[49] = -c23
     out[50] = -s23*s4
-    out[51] = t20
-    out[52] = -t25
+    out[51] = t6
+    out[52] = -t24
     return out
 
 

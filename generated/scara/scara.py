@@ -29,6 +29,7 @@ def fk(q):
 
     Pose of end-effector frame e (the robot file's tool)
     in base frame b (here frame 0: the robot file has no base).
+    Evaluated as the chapter's nested product (tip to base): the cheapest form kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 4 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]

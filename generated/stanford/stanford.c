@@ -30,7 +30,7 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 46 mul, 22 add, 1 neg, 0 div, 10 sin/cos. */
+ * Cost: 41 mul, 20 add, 0 neg, 0 div, 10 sin/cos. */
 void stanford_fk(const stanford_real q[6], stanford_real T[16])
 {
     const stanford_real d1 = STANFORD_R(0.412);
@@ -46,35 +46,37 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16])
     const stanford_real s5 = STANFORD_SIN(q[4]);
     const stanford_real c6 = STANFORD_COS(q[5]);
     const stanford_real s6 = STANFORD_SIN(q[5]);
-    const stanford_real t0 = c2*c4;
-    const stanford_real t1 = s1*s4;
-    const stanford_real t2 = c1*t0 - t1;
-    const stanford_real t3 = c1*s2;
-    const stanford_real t4 = -c5*t2 + s5*t3;
-    const stanford_real t5 = c1*s4;
-    const stanford_real t6 = c2*t5 + c4*s1;
-    const stanford_real t7 = c5*t3 + s5*t2;
-    const stanford_real t8 = c1*s4 + s1*t0;
-    const stanford_real t9 = s1*s2;
-    const stanford_real t10 = c5*t8 - s5*t9;
-    const stanford_real t11 = c1*c4 - c2*t1;
-    const stanford_real t12 = c5*t9 + s5*t8;
-    const stanford_real t13 = c4*s2;
-    const stanford_real t14 = c2*s5 + c5*t13;
-    const stanford_real t15 = c2*c5 - s5*t13;
-    const stanford_real t16 = s2*s4;
-    T[0] = -c6*t4 - s6*t6;
-    T[1] = -c6*t6 + s6*t4;
-    T[2] = t7;
-    T[3] = -d2*s1 + d6*t7 + q[2]*t3;
-    T[4] = c6*t10 + s6*t11;
-    T[5] = c6*t11 - s6*t10;
-    T[6] = t12;
-    T[7] = c1*d2 + d6*t12 + q[2]*t9;
-    T[8] = -c6*t14 + s6*t16;
-    T[9] = c6*t16 + s6*t14;
-    T[10] = t15;
-    T[11] = c2*q[2] + d1 + d6*t15;
+    const stanford_real t0 = c5*s6;
+    const stanford_real t1 = c4*c6 - s4*t0;
+    const stanford_real t2 = c4*t0 + c6*s4;
+    const stanford_real t3 = s5*s6;
+    const stanford_real t4 = -c2*t2 + s2*t3;
+    const stanford_real t5 = c1*t1 + s1*t4;
+    const stanford_real t6 = c4*s5;
+    const stanford_real t7 = s2*t6;
+    const stanford_real t8 = c2*c5 - t7;
+    const stanford_real t9 = c2*t6 + c5*s2;
+    const stanford_real t10 = s4*s5;
+    const stanford_real t11 = c1*t10 + s1*t9;
+    const stanford_real t12 = c2*t3 + s2*t2;
+    const stanford_real t13 = c1*t4 - s1*t1;
+    const stanford_real t14 = c1*t9 - s1*t10;
+    const stanford_real t15 = c5*d6 + q[2];
+    const stanford_real t16 = c2*t6;
+    const stanford_real t17 = d6*t16 + s2*t15;
+    const stanford_real t18 = d2 + d6*t10;
+    T[0] = -t11*t12 + t5*t8;
+    T[1] = t13;
+    T[2] = t14;
+    T[3] = c1*t17 - s1*t18;
+    T[4] = t12*t14 - t13*t8;
+    T[5] = t5;
+    T[6] = t11;
+    T[7] = c1*t18 + s1*t17;
+    T[8] = t11*t13 - t14*t5;
+    T[9] = t12;
+    T[10] = t8;
+    T[11] = c2*t15 + d1 - d6*t7;
     T[12] = 0;
     T[13] = 0;
     T[14] = 0;

@@ -31,10 +31,11 @@ def fk(q):
 
     Pose of end-effector frame e (the robot file's tool)
     in base frame b (here frame 0: the robot file has no base).
+    Evaluated as the chapter's nested product (tip to base), with n = s x a: the cheapest form kinegen derives.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
-    Cost: 46 mul, 22 add, 1 neg, 0 div, 10 sin/cos.
+    Cost: 41 mul, 20 add, 0 neg, 0 div, 10 sin/cos.
     """
     d1 = 0.412
     d2 = 0.154
@@ -49,36 +50,38 @@ def fk(q):
     s5 = sin(q[4])
     c6 = cos(q[5])
     s6 = sin(q[5])
-    t0 = c2*c4
-    t1 = s1*s4
-    t2 = c1*t0 - t1
-    t3 = c1*s2
-    t4 = -c5*t2 + s5*t3
-    t5 = c1*s4
-    t6 = c2*t5 + c4*s1
-    t7 = c5*t3 + s5*t2
-    t8 = c1*s4 + s1*t0
-    t9 = s1*s2
-    t10 = c5*t8 - s5*t9
-    t11 = c1*c4 - c2*t1
-    t12 = c5*t9 + s5*t8
-    t13 = c4*s2
-    t14 = c2*s5 + c5*t13
-    t15 = c2*c5 - s5*t13
-    t16 = s2*s4
+    t0 = c5*s6
+    t1 = c4*c6 - s4*t0
+    t2 = c4*t0 + c6*s4
+    t3 = s5*s6
+    t4 = -c2*t2 + s2*t3
+    t5 = c1*t1 + s1*t4
+    t6 = c4*s5
+    t7 = s2*t6
+    t8 = c2*c5 - t7
+    t9 = c2*t6 + c5*s2
+    t10 = s4*s5
+    t11 = c1*t10 + s1*t9
+    t12 = c2*t3 + s2*t2
+    t13 = c1*t4 - s1*t1
+    t14 = c1*t9 - s1*t10
+    t15 = c5*d6 + q[2]
+    t16 = c2*t6
+    t17 = d6*t16 + s2*t15
+    t18 = d2 + d6*t10
     return np.array([
-        -c6*t4 - s6*t6,
-        -c6*t6 + s6*t4,
-        t7,
-        -d2*s1 + d6*t7 + q[2]*t3,
-        c6*t10 + s6*t11,
-        c6*t11 - s6*t10,
+        -t11*t12 + t5*t8,
+        t13,
+        t14,
+        c1*t17 - s1*t18,
+        t12*t14 - t13*t8,
+        t5,
+        t11,
+        c1*t18 + s1*t17,
+        t11*t13 - t14*t5,
         t12,
-        c1*d2 + d6*t12 + q[2]*t9,
-        -c6*t14 + s6*t16,
-        c6*t16 + s6*t14,
-        t15,
-        c2*q[2] + d1 + d6*t15,
+        t8,
+        c2*t15 + d1 - d6*t7,
         0,
         0,
         0,
@@ -833,36 +836,38 @@ def _fk_batch_block(QT):
     s5 = S[4]
     c6 = C[5]
     s6 = S[5]
-    t0 = c2*c4
-    t1 = s1*s4
-    t2 = c1*t0 - t1
-    t3 = c1*s2
-    t4 = -c5*t2 + s5*t3
-    t5 = c1*s4
-    t6 = c2*t5 + c4*s1
-    t7 = c5*t3 + s5*t2
-    t8 = c1*s4 + s1*t0
-    t9 = s1*s2
-    t10 = c5*t8 - s5*t9
-    t11 = c1*c4 - c2*t1
-    t12 = c5*t9 + s5*t8
-    t13 = c4*s2
-    t14 = c2*s5 + c5*t13
-    t15 = c2*c5 - s5*t13
-    t16 = s2*s4
+    t0 = c5*s6
+    t1 = c4*c6 - s4*t0
+    t2 = c4*t0 + c6*s4
+    t3 = s5*s6
+    t4 = -c2*t2 + s2*t3
+    t5 = c1*t1 + s1*t4
+    t6 = c4*s5
+    t7 = s2*t6
+    t8 = c2*c5 - t7
+    t9 = c2*t6 + c5*s2
+    t10 = s4*s5
+    t11 = c1*t10 + s1*t9
+    t12 = c2*t3 + s2*t2
+    t13 = c1*t4 - s1*t1
+    t14 = c1*t9 - s1*t10
+    t15 = c5*d6 + QT[2]
+    t16 = c2*t6
+    t17 = d6*t16 + s2*t15
+    t18 = d2 + d6*t10
     out = np.empty((16, N))
-    out[0] = -c6*t4 - s6*t6
-    out[1] = -c6*t6 + s6*t4
-    out[2] = t7
-    out[3] = -d2*s1 + d6*t7 + QT[2]*t3
-    out[4] = c6*t10 + s6*t11
-    out[5] = c6*t11 - s6*t10
-    out[6] = t12
-    out[7] = c1*d2 + d6*t12 + QT[2]*t9
-    out[8] = -c6*t14 + s6*t16
-    out[9] = c6*t16 + s6*t14
-    out[10] = t15
-    out[11] = c2*QT[2] + d1 + d6*t15
+    out[0] = -t11*t12 + t5*t8
+    out[1] = t13
+    out[2] = t14
+    out[3] = c1*t17 - s1*t18
+    out[4] = t12*t14 - t13*t8
+    out[5] = t5
+    out[6] = t11
+    out[7] = c1*t18 + s1*t17
+    out[8] = t11*t13 - t14*t5
+    out[9] = t12
+    out[10] = t8
+    out[11] = c2*t15 + d1 - d6*t7
     out[12] = 0
     out[13] = 0
     out[14] = 0

@@ -30,8 +30,64 @@
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
- * Cost: 47 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
+ * Cost: 43 mul, 23 add, 4 neg, 0 div, 12 sin/cos. */
 void ur5_fk(const ur5_real q[6], ur5_real T[16])
+{
+    const ur5_real d1 = UR5_R(0.089159);
+    const ur5_real a2 = UR5_R(-0.425);
+    const ur5_real a3 = UR5_R(-0.39225);
+    const ur5_real d4 = UR5_R(0.10915);
+    const ur5_real d5 = UR5_R(0.09465);
+    const ur5_real d6 = UR5_R(0.0823);
+    const ur5_real c1 = UR5_COS(q[0]);
+    const ur5_real s1 = UR5_SIN(q[0]);
+    const ur5_real c2 = UR5_COS(q[1]);
+    const ur5_real s2 = UR5_SIN(q[1]);
+    const ur5_real c3 = UR5_COS(q[2]);
+    const ur5_real s3 = UR5_SIN(q[2]);
+    const ur5_real c4 = UR5_COS(q[3]);
+    const ur5_real s4 = UR5_SIN(q[3]);
+    const ur5_real c5 = UR5_COS(q[4]);
+    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real c6 = UR5_COS(q[5]);
+    const ur5_real s6 = UR5_SIN(q[5]);
+    const ur5_real c23 = c2*c3 - s2*s3;
+    const ur5_real s23 = c2*s3 + c3*s2;
+    const ur5_real c234 = c23*c4 - s23*s4;
+    const ur5_real s234 = c23*s4 + c4*s23;
+    const ur5_real t0 = c5*s6;
+    const ur5_real t1 = c234*c6 - s234*t0;
+    const ur5_real t2 = c234*s5;
+    const ur5_real t3 = c1*c5 + s1*t2;
+    const ur5_real t4 = c234*t0 + c6*s234;
+    const ur5_real t5 = s5*s6;
+    const ur5_real t6 = c1*t5 - s1*t4;
+    const ur5_real t7 = -c1*t4 - s1*t5;
+    const ur5_real t8 = c1*t2 - c5*s1;
+    const ur5_real t9 = a2*c2 + a3*c23 + d5*s234 - d6*t2;
+    const ur5_real t10 = c5*d6 + d4;
+    const ur5_real t11 = s234*s5;
+    T[0] = t1*t3 - t11*t6;
+    T[1] = t7;
+    T[2] = -t8;
+    T[3] = c1*t9 + s1*t10;
+    T[4] = -t1*t8 + t11*t7;
+    T[5] = t6;
+    T[6] = -t3;
+    T[7] = -c1*t10 + s1*t9;
+    T[8] = -t3*t7 + t6*t8;
+    T[9] = t1;
+    T[10] = -t11;
+    T[11] = a2*s2 + a3*s23 - c234*d5 + d1 - d6*t11;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+}
+
+/* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
+ * Cost: 47 mul, 24 add, 3 neg, 0 div, 12 sin/cos. */
+void ur5_fk_0n(const ur5_real q[6], ur5_real T[16])
 {
     const ur5_real d1 = UR5_R(0.089159);
     const ur5_real a2 = UR5_R(-0.425);
@@ -81,13 +137,6 @@ void ur5_fk(const ur5_real q[6], ur5_real T[16])
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-}
-
-/* Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
- * Identical to ur5_fk for this robot, so it calls it. */
-void ur5_fk_0n(const ur5_real q[6], ur5_real T[16])
-{
-    ur5_fk(q, T);
 }
 
 /* Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).
@@ -623,7 +672,7 @@ void ur5_jacobian_frame3(const ur5_real q[6], ur5_real J[36])
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 67 mul, 37 add, 11 neg, 0 div, 12 sin/cos. */
+ * Cost: 63 mul, 36 add, 13 neg, 0 div, 12 sin/cos. */
 void ur5_kinematics(const ur5_real q[6], ur5_real T[16], ur5_real J[36], ur5_real *det)
 {
     const ur5_real d1 = UR5_R(0.089159);
@@ -648,67 +697,67 @@ void ur5_kinematics(const ur5_real q[6], ur5_real T[16], ur5_real J[36], ur5_rea
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real c234 = c23*c4 - s23*s4;
     const ur5_real s234 = c23*s4 + c4*s23;
-    const ur5_real t0 = c234*c5;
-    const ur5_real t1 = s234*s6;
-    const ur5_real t2 = c6*t0 - t1;
-    const ur5_real t3 = c6*s234 + s6*t0;
-    const ur5_real t4 = c1*s5;
-    const ur5_real t5 = -c234*t4 + c5*s1;
-    const ur5_real t6 = a2*c2;
-    const ur5_real t7 = a3*c23;
-    const ur5_real t8 = d5*s234;
-    const ur5_real t9 = d6*s5;
-    const ur5_real t10 = c234*t9;
-    const ur5_real t11 = -t10 + t6 + t7 + t8;
-    const ur5_real t12 = c5*d6 + d4;
-    const ur5_real t13 = c1*t11 + s1*t12;
-    const ur5_real t14 = s1*s5;
-    const ur5_real t15 = -c1*c5 - c234*t14;
-    const ur5_real t16 = c1*t12 - s1*t11;
-    const ur5_real t17 = s234*s5;
-    const ur5_real t18 = a2*s2;
-    const ur5_real t19 = a3*s23;
-    const ur5_real t20 = c234*d5;
-    const ur5_real t21 = s234*t9;
-    const ur5_real t22 = -t18 - t19 + t20 + t21;
-    const ur5_real t23 = -t19 + t20 + t21;
-    const ur5_real t24 = t20 + t21;
-    const ur5_real t25 = a2*a3*s3*s5*(t6 + t7 + t8);
-    const ur5_real t26 = c6*s234;
-    const ur5_real t27 = d6*s1;
+    const ur5_real t0 = c5*s6;
+    const ur5_real t1 = c234*c6 - s234*t0;
+    const ur5_real t2 = c234*s1;
+    const ur5_real t3 = c1*c5 + s5*t2;
+    const ur5_real t4 = c234*t0 + c6*s234;
+    const ur5_real t5 = s5*s6;
+    const ur5_real t6 = c1*t5 - s1*t4;
+    const ur5_real t7 = -c1*t4 - s1*t5;
+    const ur5_real t8 = c1*c234;
+    const ur5_real t9 = c5*s1 - s5*t8;
+    const ur5_real t10 = a2*c2;
+    const ur5_real t11 = a3*c23;
+    const ur5_real t12 = d5*s234;
+    const ur5_real t13 = d6*s5;
+    const ur5_real t14 = c234*t13;
+    const ur5_real t15 = t10 + t11 + t12 - t14;
+    const ur5_real t16 = c5*d6 + d4;
+    const ur5_real t17 = c1*t15 + s1*t16;
+    const ur5_real t18 = c1*t16 - s1*t15;
+    const ur5_real t19 = s234*s5;
+    const ur5_real t20 = a2*s2;
+    const ur5_real t21 = a3*s23;
+    const ur5_real t22 = c234*d5;
+    const ur5_real t23 = d6*t19;
+    const ur5_real t24 = -t20 - t21 + t22 + t23;
+    const ur5_real t25 = -t21 + t22 + t23;
+    const ur5_real t26 = t22 + t23;
+    const ur5_real t27 = a2*a3*s3*s5*(t10 + t11 + t12);
     const ur5_real t28 = c5*d6;
-    T[0] = c1*t2 + c6*t14;
-    T[1] = -c1*t3 - s6*t14;
-    T[2] = t5;
-    T[3] = t13;
-    T[4] = -c6*t4 + s1*t2;
-    T[5] = -s1*t3 + s6*t4;
-    T[6] = t15;
-    T[7] = -t16;
-    T[8] = c234*s6 + c5*t26;
-    T[9] = c234*c6 - c5*t1;
-    T[10] = -t17;
-    T[11] = d1 + t18 + t19 - t20 - t21;
+    T[0] = t1*t3 - t19*t6;
+    T[1] = t7;
+    T[2] = t9;
+    T[3] = t17;
+    T[4] = t1*t9 + t19*t7;
+    T[5] = t6;
+    T[6] = -t3;
+    T[7] = -t18;
+    T[8] = -t3*t7 - t6*t9;
+    T[9] = t1;
+    T[10] = -t19;
+    T[11] = d1 + t20 + t21 - t22 - t23;
     T[12] = 0;
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-    J[0] = t16;
-    J[1] = c1*t22;
-    J[2] = c1*t23;
-    J[3] = c1*t24;
-    J[4] = -c1*d6*t0 - s5*t27;
+    J[0] = t18;
+    J[1] = c1*t24;
+    J[2] = c1*t25;
+    J[3] = c1*t26;
+    J[4] = -s1*t13 - t28*t8;
     J[5] = 0;
-    J[6] = t13;
-    J[7] = s1*t22;
-    J[8] = s1*t23;
-    J[9] = s1*t24;
-    J[10] = d6*t4 - t0*t27;
+    J[6] = t17;
+    J[7] = s1*t24;
+    J[8] = s1*t25;
+    J[9] = s1*t26;
+    J[10] = c1*t13 - t2*t28;
     J[11] = 0;
     J[12] = 0;
-    J[13] = t11;
-    J[14] = -t10 + t7 + t8;
-    J[15] = -t10 + t8;
+    J[13] = t15;
+    J[14] = t11 + t12 - t14;
+    J[15] = t12 - t14;
     J[16] = -s234*t28;
     J[17] = 0;
     J[18] = 0;
@@ -716,20 +765,20 @@ void ur5_kinematics(const ur5_real q[6], ur5_real T[16], ur5_real J[36], ur5_rea
     J[20] = s1;
     J[21] = s1;
     J[22] = c1*s234;
-    J[23] = t5;
+    J[23] = t9;
     J[24] = 0;
     J[25] = -c1;
     J[26] = -c1;
     J[27] = -c1;
     J[28] = s1*s234;
-    J[29] = t15;
+    J[29] = -t3;
     J[30] = 1;
     J[31] = 0;
     J[32] = 0;
     J[33] = 0;
     J[34] = -c234;
-    J[35] = -t17;
-    *det = t25;
+    J[35] = -t19;
+    *det = t27;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

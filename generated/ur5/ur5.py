@@ -31,6 +31,70 @@ def fk(q):
 
     Pose of end-effector frame e (here frame n: the robot file has no tool)
     in base frame b (here frame 0: the robot file has no base).
+    Evaluated as the chapter's nested product (tip to base), with n = s x a: the cheapest form kinegen derives.
+    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
+    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
+        numpy array of shape (4, 4), T[r, c]
+    Cost: 43 mul, 23 add, 4 neg, 0 div, 12 sin/cos.
+    """
+    d1 = 0.089159
+    a2 = -0.425
+    a3 = -0.39225
+    d4 = 0.10915
+    d5 = 0.09465
+    d6 = 0.0823
+    c1 = cos(q[0])
+    s1 = sin(q[0])
+    c2 = cos(q[1])
+    s2 = sin(q[1])
+    c3 = cos(q[2])
+    s3 = sin(q[2])
+    c4 = cos(q[3])
+    s4 = sin(q[3])
+    c5 = cos(q[4])
+    s5 = sin(q[4])
+    c6 = cos(q[5])
+    s6 = sin(q[5])
+    c23 = c2*c3 - s2*s3
+    s23 = c2*s3 + c3*s2
+    c234 = c23*c4 - s23*s4
+    s234 = c23*s4 + c4*s23
+    t0 = c5*s6
+    t1 = c234*c6 - s234*t0
+    t2 = c234*s5
+    t3 = c1*c5 + s1*t2
+    t4 = c234*t0 + c6*s234
+    t5 = s5*s6
+    t6 = c1*t5 - s1*t4
+    t7 = -c1*t4 - s1*t5
+    t8 = c1*t2 - c5*s1
+    t9 = a2*c2 + a3*c23 + d5*s234 - d6*t2
+    t10 = c5*d6 + d4
+    t11 = s234*s5
+    return np.array([
+        t1*t3 - t11*t6,
+        t7,
+        -t8,
+        c1*t9 + s1*t10,
+        -t1*t8 + t11*t7,
+        t6,
+        -t3,
+        -c1*t10 + s1*t9,
+        -t3*t7 + t6*t8,
+        t1,
+        -t11,
+        a2*s2 + a3*s23 - c234*d5 + d1 - d6*t11,
+        0,
+        0,
+        0,
+        1,
+    ]).reshape((4, 4))
+
+
+def fk_0n(q):
+    """Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
+
+    Pose of link frame n in frame 0, without base and tool transforms.
     q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
     Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
         numpy array of shape (4, 4), T[r, c]
@@ -86,18 +150,6 @@ def fk(q):
         0,
         1,
     ]).reshape((4, 4))
-
-
-def fk_0n(q):
-    """Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).
-
-    Pose of link frame n in frame 0, without base and tool transforms.
-    q: joint positions (rad for revolute, m for prismatic joints); sequence of 6 floats
-    Returns T: 4x4 homogeneous transform [R p; 0 0 0 1];
-        numpy array of shape (4, 4), T[r, c]
-    Identical to fk(q) for this robot, so it calls it.
-    """
-    return fk(q)
 
 
 def link_transforms(q):
@@ -687,7 +739,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 67 mul, 37 add, 11 neg, 0 div, 12 sin/cos.
+    Cost: 63 mul, 36 add, 13 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.089159
     a2 = -0.425
@@ -711,70 +763,70 @@ def kinematics(q):
     s23 = c2*s3 + c3*s2
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
-    t0 = c234*c5
-    t1 = s234*s6
-    t2 = c6*t0 - t1
-    t3 = c6*s234 + s6*t0
-    t4 = c1*s5
-    t5 = -c234*t4 + c5*s1
-    t6 = a2*c2
-    t7 = a3*c23
-    t8 = d5*s234
-    t9 = d6*s5
-    t10 = c234*t9
-    t11 = -t10 + t6 + t7 + t8
-    t12 = c5*d6 + d4
-    t13 = c1*t11 + s1*t12
-    t14 = s1*s5
-    t15 = -c1*c5 - c234*t14
-    t16 = c1*t12 - s1*t11
-    t17 = s234*s5
-    t18 = a2*s2
-    t19 = a3*s23
-    t20 = c234*d5
-    t21 = s234*t9
-    t22 = -t18 - t19 + t20 + t21
-    t23 = -t19 + t20 + t21
-    t24 = t20 + t21
-    t25 = a2*a3*s3*s5*(t6 + t7 + t8)
-    t26 = c6*s234
-    t27 = d6*s1
+    t0 = c5*s6
+    t1 = c234*c6 - s234*t0
+    t2 = c234*s1
+    t3 = c1*c5 + s5*t2
+    t4 = c234*t0 + c6*s234
+    t5 = s5*s6
+    t6 = c1*t5 - s1*t4
+    t7 = -c1*t4 - s1*t5
+    t8 = c1*c234
+    t9 = c5*s1 - s5*t8
+    t10 = a2*c2
+    t11 = a3*c23
+    t12 = d5*s234
+    t13 = d6*s5
+    t14 = c234*t13
+    t15 = t10 + t11 + t12 - t14
+    t16 = c5*d6 + d4
+    t17 = c1*t15 + s1*t16
+    t18 = c1*t16 - s1*t15
+    t19 = s234*s5
+    t20 = a2*s2
+    t21 = a3*s23
+    t22 = c234*d5
+    t23 = d6*t19
+    t24 = -t20 - t21 + t22 + t23
+    t25 = -t21 + t22 + t23
+    t26 = t22 + t23
+    t27 = a2*a3*s3*s5*(t10 + t11 + t12)
     t28 = c5*d6
     T = np.array([
-        c1*t2 + c6*t14,
-        -c1*t3 - s6*t14,
-        t5,
-        t13,
-        -c6*t4 + s1*t2,
-        -s1*t3 + s6*t4,
-        t15,
-        -t16,
-        c234*s6 + c5*t26,
-        c234*c6 - c5*t1,
-        -t17,
-        d1 + t18 + t19 - t20 - t21,
+        t1*t3 - t19*t6,
+        t7,
+        t9,
+        t17,
+        t1*t9 + t19*t7,
+        t6,
+        -t3,
+        -t18,
+        -t3*t7 - t6*t9,
+        t1,
+        -t19,
+        d1 + t20 + t21 - t22 - t23,
         0,
         0,
         0,
         1,
     ]).reshape((4, 4))
     J = np.array([
-        t16,
-        c1*t22,
-        c1*t23,
+        t18,
         c1*t24,
-        -c1*d6*t0 - s5*t27,
+        c1*t25,
+        c1*t26,
+        -s1*t13 - t28*t8,
         0,
-        t13,
-        s1*t22,
-        s1*t23,
+        t17,
         s1*t24,
-        d6*t4 - t0*t27,
+        s1*t25,
+        s1*t26,
+        c1*t13 - t2*t28,
         0,
         0,
-        t11,
-        -t10 + t7 + t8,
-        -t10 + t8,
+        t15,
+        t11 + t12 - t14,
+        t12 - t14,
         -s234*t28,
         0,
         0,
@@ -782,21 +834,21 @@ def kinematics(q):
         s1,
         s1,
         c1*s234,
-        t5,
+        t9,
         0,
         -c1,
         -c1,
         -c1,
         s1*s234,
-        t15,
+        -t3,
         1,
         0,
         0,
         0,
         -c234,
-        -t17,
+        -t19,
     ]).reshape((6, 6))
-    det = t25
+    det = t27
     return T, J, det
 
 
@@ -904,29 +956,31 @@ def _fk_batch_block(QT):
     s23 = c2*s3 + c3*s2
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
-    t0 = c234*c5
-    t1 = s234*s6
-    t2 = c6*t0 - t1
-    t3 = c6*s234 + s6*t0
-    t4 = d6*s5
-    t5 = a2*c2 + a3*c23 - c234*t4 + d5*s234
-    t6 = c5*d6 + d4
-    t7 = c1*s5
-    t8 = c6*s234
-    t9 = s1*s5
+    t0 = c5*s6
+    t1 = c234*c6 - s234*t0
+    t2 = c234*s5
+    t3 = c1*c5 + s1*t2
+    t4 = c234*t0 + c6*s234
+    t5 = s5*s6
+    t6 = c1*t5 - s1*t4
+    t7 = -c1*t4 - s1*t5
+    t8 = c1*t2 - c5*s1
+    t9 = a2*c2 + a3*c23 + d5*s234 - d6*t2
+    t10 = c5*d6 + d4
+    t11 = s234*s5
     out = np.empty((16, N))
-    out[0] = c1*t2 + c6*t9
-    out[1] = -c1*t3 - s6*t9
-    out[2] = -c234*t7 + c5*s1
-    out[3] = c1*t5 + s1*t6
-    out[4] = -c6*t7 + s1*t2
-    out[5] = -s1*t3 + s6*t7
-    out[6] = -c1*c5 - c234*t9
-    out[7] = -c1*t6 + s1*t5
-    out[8] = c234*s6 + c5*t8
-    out[9] = c234*c6 - c5*t1
-    out[10] = -s234*s5
-    out[11] = a2*s2 + a3*s23 - c234*d5 + d1 - s234*t4
+    out[0] = t1*t3 - t11*t6
+    out[1] = t7
+    out[2] = -t8
+    out[3] = c1*t9 + s1*t10
+    out[4] = -t1*t8 + t11*t7
+    out[5] = t6
+    out[6] = -t3
+    out[7] = -c1*t10 + s1*t9
+    out[8] = -t3*t7 + t6*t8
+    out[9] = t1
+    out[10] = -t11
+    out[11] = a2*s2 + a3*s23 - c234*d5 + d1 - d6*t11
     out[12] = 0
     out[13] = 0
     out[14] = 0
@@ -977,68 +1031,68 @@ def _kinematics_batch_block(QT):
     s23 = c2*s3 + c3*s2
     c234 = c23*c4 - s23*s4
     s234 = c23*s4 + c4*s23
-    t0 = c234*c5
-    t1 = s234*s6
-    t2 = c6*t0 - t1
-    t3 = c6*s234 + s6*t0
-    t4 = c1*s5
-    t5 = -c234*t4 + c5*s1
-    t6 = a2*c2
-    t7 = a3*c23
-    t8 = d5*s234
-    t9 = d6*s5
-    t10 = c234*t9
-    t11 = -t10 + t6 + t7 + t8
-    t12 = c5*d6 + d4
-    t13 = c1*t11 + s1*t12
-    t14 = s1*s5
-    t15 = -c1*c5 - c234*t14
-    t16 = c1*t12 - s1*t11
-    t17 = s234*s5
-    t18 = a2*s2
-    t19 = a3*s23
-    t20 = c234*d5
-    t21 = s234*t9
-    t22 = -t18 - t19 + t20 + t21
-    t23 = -t19 + t20 + t21
-    t24 = t20 + t21
-    t25 = a2*a3*s3*s5*(t6 + t7 + t8)
-    t26 = c6*s234
-    t27 = d6*s1
+    t0 = c5*s6
+    t1 = c234*c6 - s234*t0
+    t2 = c234*s1
+    t3 = c1*c5 + s5*t2
+    t4 = c234*t0 + c6*s234
+    t5 = s5*s6
+    t6 = c1*t5 - s1*t4
+    t7 = -c1*t4 - s1*t5
+    t8 = c1*c234
+    t9 = c5*s1 - s5*t8
+    t10 = a2*c2
+    t11 = a3*c23
+    t12 = d5*s234
+    t13 = d6*s5
+    t14 = c234*t13
+    t15 = t10 + t11 + t12 - t14
+    t16 = c5*d6 + d4
+    t17 = c1*t15 + s1*t16
+    t18 = c1*t16 - s1*t15
+    t19 = s234*s5
+    t20 = a2*s2
+    t21 = a3*s23
+    t22 = c234*d5
+    t23 = d6*t19
+    t24 = -t20 - t21 + t22 + t23
+    t25 = -t21 + t22 + t23
+    t26 = t22 + t23
+    t27 = a2*a3*s3*s5*(t10 + t11 + t12)
     t28 = c5*d6
     out = np.empty((53, N))
-    out[0] = c1*t2 + c6*t14
-    out[1] = -c1*t3 - s6*t14
-    out[2] = t5
-    out[3] = t13
-    out[4] = -c6*t4 + s1*t2
-    out[5] = -s1*t3 + s6*t4
-    out[6] = t15
-    out[7] = -t16
-    out[8] = c234*s6 + c5*t26
-    out[9] = c234*c6 - c5*t1
-    out[10] = -t17
-    out[11] = d1 + t18 + t19 - t20 - t21
+    out[0] = t1*t3 - t19*t6
+    out[1] = t7
+    out[2] = t9
+    out[3] = t17
+    out[4] = t1*t9 + t19*t7
+    out[5] = t6
+    out[6] = -t3
+    out[7] = -t18
+    out[8] = -t3*t7 - t6*t9
+    out[9] = t1
+    out[10] = -t19
+    out[11] = d1 + t20 + t21 - t22 - t23
     out[12] = 0
     out[13] = 0
     out[14] = 0
     out[15] = 1
-    out[16] = t16
-    out[17] = c1*t22
-    out[18] = c1*t23
-    out[19] = c1*t24
-    out[20] = -c1*d6*t0 - s5*t27
+    out[16] = t18
+    out[17] = c1*t24
+    out[18] = c1*t25
+    out[19] = c1*t26
+    out[20] = -s1*t13 - t28*t8
     out[21] = 0
-    out[22] = t13
-    out[23] = s1*t22
-    out[24] = s1*t23
-    out[25] = s1*t24
-    out[26] = d6*t4 - t0*t27
+    out[22] = t17
+    out[23] = s1*t24
+    out[24] = s1*t25
+    out[25] = s1*t26
+    out[26] = c1*t13 - t2*t28
     out[27] = 0
     out[28] = 0
-    out[29] = t11
-    out[30] = -t10 + t7 + t8
-    out[31] = -t10 + t8
+    out[29] = t15
+    out[30] = t11 + t12 - t14
+    out[31] = t12 - t14
     out[32] = -s234*t28
     out[33] = 0
     out[34] = 0
@@ -1046,20 +1100,20 @@ def _kinematics_batch_block(QT):
     out[36] = s1
     out[37] = s1
     out[38] = c1*s234
-    out[39] = t5
+    out[39] = t9
     out[40] = 0
     out[41] = -c1
     out[42] = -c1
     out[43] = -c1
     out[44] = s1*s234
-    out[45] = t15
+    out[45] = -t3
     out[46] = 1
     out[47] = 0
     out[48] = 0
     out[49] = 0
     out[50] = -c234
-    out[51] = -t17
-    out[52] = t25
+    out[51] = -t19
+    out[52] = t27
     return out
 
 
