@@ -181,8 +181,11 @@ def _cheapest_combination(kmodel, fk_forms, jac, form, det, cache) -> tuple:
     half = len(fk_forms) // 2
     nested = _matrix_entries(jac.base[form])
     direct = _matrix_entries(jac.base["direct eq. 19.57"])
-    return _cheapest(kmodel, [f + nested + tail for f in fk_forms[:half]] +
-                     [f + direct + tail for f in fk_forms[half:]], cache)
+    # The rotation column rebuilt by a cross product is the one that pays for the FK.
+    best = fk_forms.index(_cheapest(kmodel, fk_forms, cache)) % half
+    return _cheapest(kmodel, [fk_forms[best] + nested + tail, fk_forms[0] + nested + tail,
+                              fk_forms[half + best] + direct + tail, fk_forms[half] + direct + tail],
+                     cache)
 
 
 def run(spec: RobotSpec, options: Options = Options()) -> Result:
