@@ -7,7 +7,7 @@ cannot expand), as are explicit tags and duplicate keys.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Union
 
 import yaml

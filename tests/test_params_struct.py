@@ -7,7 +7,7 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import ALL_ROBOTS, ROOT, TEST_ROBOTS, CRobot, compile_shared, load_module, run_cli
+from conftest import ALL_ROBOTS, ROOT, CRobot, compile_shared, load_module, run_cli
 from dh_reference import Robot
 
 ROBOTS = ALL_ROBOTS

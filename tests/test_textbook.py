@@ -8,7 +8,6 @@ entry has the same form (angle sums, nesting) and no more operations.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
