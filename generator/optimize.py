@@ -113,6 +113,11 @@ def _factors(mul: sympy.Expr) -> list:
     return [f for f in mul.args if not f.is_Number and not (f.is_Pow and f.exp != 1)]
 
 
+def _order(expr):
+    """A deterministic sort key, cheap for the symbols that most factors are."""
+    return (0, expr.name) if expr.is_Symbol else (1, sympy.default_sort_key(expr))
+
+
 def share_products(temps: list[Assignment], outputs: list) -> tuple[list[Assignment], list]:
     """Name products of two factors that several products contain (c4*c5 in
     c4*c5*c6 and c4*c5*s6), most frequent first: a CSE that looks inside
@@ -124,12 +129,12 @@ def share_products(temps: list[Assignment], outputs: list) -> tuple[list[Assignm
         muls = collect(values, lambda e: e.is_Mul and len(_factors(e)) >= 2)
         counts: dict = {}
         for mul in muls:
-            factors = sorted(set(_factors(mul)), key=sympy.default_sort_key)
+            factors = sorted(set(_factors(mul)), key=_order)
             for i, a in enumerate(factors):
                 for b in factors[i + 1:]:
                     counts[(a, b)] = counts.get((a, b), 0) + 1
         best = sorted(((n, pair) for pair, n in counts.items() if n >= 2),
-                      key=lambda item: (-item[0], sympy.default_sort_key(item[1])))
+                      key=lambda item: (-item[0], _order(item[1][0]), _order(item[1][1])))
         if not best:
             return temps, outputs
         # Most frequent pairs first (ties by canonical order); several per round when
