@@ -38,12 +38,17 @@ class Backend:
     def __init__(self, context: EmitContext):
         self.context = context
         self.printer = self.make_printer()
+        self._printed: dict = {}
 
     def make_printer(self):
         raise NotImplementedError
 
     def text(self, value: sympy.Expr) -> str:
-        return self.printer.doprint(numeric(value))
+        # Every routine repeats the trig definitions: print each expression once.
+        key = (type(self.printer), value)
+        if key not in self._printed:
+            self._printed[key] = self.printer.doprint(numeric(value))
+        return self._printed[key]
 
     def parameter_value(self, parameter) -> str:
         if self.context.params_mode == "struct":
