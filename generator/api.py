@@ -1,0 +1,118 @@
+"""The emitted API: each function's name, arguments, shapes and documentation.
+
+Builds language-neutral `Routine`s from the derived kinematics; which of
+several equivalent forms fills a routine is decided in `forms`.
+"""
+
+from __future__ import annotations
+
+import sympy
+
+from . import jacobian, kinematics
+from .routine import Argument, Routine
+from .spec import RobotSpec
+
+
+def flat(matrices) -> tuple[sympy.Expr, ...]:
+    return tuple(m[r, c] for m in matrices for r in range(4) for c in range(4))
+
+
+def matrix_entries(m) -> tuple[sympy.Expr, ...]:
+    return tuple(m[r, c] for r in range(m.shape[0]) for c in range(m.shape[1]))
+
+
+def joint_docs(spec: RobotSpec) -> tuple[str, ...]:
+    docs = [f"{spec.convention} DH (eq. 19.24{'' if spec.convention == 'modified' else ', classical form'})"]
+    for j in spec.joints:
+        unit = "rad" if j.revolute else "m"
+        limits = f", limits [{j.limits[0]:.6g}, {j.limits[1]:.6g}] {unit}" if j.limits else ""
+        docs.append(f"q[{j.index - 1}] = {j.name}: {j.type}, {unit}{limits}")
+    return tuple(docs)
+
+
+def routines(kin: kinematics.Kinematics, fk_entries, fk_form: str) -> list[Routine]:
+    spec = kin.model.spec
+    n = kin.model.ndof
+    q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
+    base = "b (the robot file's base)" if spec.base else "b (here frame 0: the robot file has no base)"
+    tool = "e (the robot file's tool)" if spec.tool else "e (here frame n: the robot file has no tool)"
+    pose = "4x4 homogeneous transform [R p; 0 0 0 1]"
+    return [
+        Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
+                (f"Pose of end-effector frame {tool}", f"in base frame {base}.",
+                 f"Evaluated as {fk_form}: the cheapest form kinegen derives."),
+                (q,), Argument("T", (4, 4), pose), fk_entries),
+        Routine("fk_0n", "Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).",
+                ("Pose of link frame n in frame 0, without base and tool transforms.",),
+                (q,), Argument("T", (4, 4), pose), flat([kin.fk_0n])),
+        Routine("link_transforms", "Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).",
+                ("Pose of frame i in frame i-1, one matrix per joint, in joint order.",),
+                (q,), Argument("T", (n, 4, 4), f"{n} transforms i-1Ti, i = 1..{n}"),
+                flat(kin.links)),
+        Routine("link_inverses", "Inverse link transforms iTi-1(q_i), i = 1..n (eq. 19.25).",
+                ("Pose of frame i-1 in frame i, one matrix per joint, in joint order.",),
+                (q,), Argument("T", (n, 4, 4), f"{n} inverse transforms iTi-1, i = 1..{n}"),
+                flat(kin.inverses)),
+    ]
+
+
+def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined) -> list[Routine]:
+    spec, n = kmodel.spec, kmodel.ndof
+    q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
+    six = f"6x{n} matrix, rows vx vy vz wx wy wz, column k for joint k+1"
+    base = "base frame b" + ("" if spec.base else " (here frame 0: the robot file has no base)")
+    point = "origin of the end-effector frame e" + (
+        "" if spec.tool else " (here frame n: the robot file has no tool)")
+    out = [
+        Routine("jacobian", "Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.",
+                (f"Reference point: {point}. Frame: {base}.",
+                 f"Evaluated as {form}: the cheapest of the forms kinegen derives."),
+                (q,), Argument("J", (6, n), six), matrix_entries(jac.base[form])),
+        Routine("jacobian_n", f"Geometric Jacobian 0J{n} of link frame {n} (eq. 19.57).",
+                (f"Reference point: origin of frame {n}. Frame: link frame 0; no base or tool.",),
+                (q,), Argument("J", (6, n), six), matrix_entries(jac.link_n)),
+        Routine("jacobian_renaud",
+                f"Renaud's simple factor {jac.i}J_{{{n},{jac.h}}} (eq. 19.62, 19.65).",
+                (f"Velocity of the point of link {n} at the origin of frame {jac.h}, "
+                 f"expressed in link frame {jac.i}.",
+                 "Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6)."),
+                (q,), Argument("J", (6, n), six), matrix_entries(jac.renaud)),
+    ]
+    for k, matrix in sorted(jac.in_frames.items()):
+        out.append(Routine(f"jacobian_frame{k}", f"Geometric Jacobian {k}Je in link frame {k} (eq. 19.60).",
+                           (f"Reference point: {point}. Frame: link frame {k}.",),
+                           (q,), Argument("J", (6, n), six), matrix_entries(matrix)))
+    outputs = [Argument("T", (4, 4), "bTe, as fk"), Argument("J", (6, n), "bJe, as jacobian")]
+    entries = combined
+    if det is not None:
+        outputs.append(Argument("det", (), "det J, as jacobian_det"))
+        entries += (det.expr,)
+    out.append(Routine("kinematics", "FK, Jacobian" + (" and its determinant" if det else "") +
+                       " in one call: each joint's sine and cosine computed once.",
+                       ("The same values as fk, jacobian" + (" and jacobian_det" if det else "") +
+                        ", sharing every common subexpression.",),
+                       (q,), outputs[0], entries, more=tuple(outputs[1:])))
+    if det is not None:
+        formula = " * ".join([sympy.sstr(det.constant)] + [
+            f"f[{k}]" + (f"^{f.multiplicity}" if f.multiplicity > 1 else "")
+            for k, f in enumerate(det.factors)])
+        out.append(Routine("jacobian_det", "Determinant of the geometric Jacobian (n = 6).",
+                           ("det J = det iJ_{n,h}: the front factors of eq. 19.65 have unit "
+                            "determinant, so it depends on neither frame nor reference point.",
+                            f"det J = {formula}, with f from singularity_factors."),
+                           (q,), Argument("det", (), "det J"), (det.expr,), returns="scalar"))
+        docs = tuple(f"f[{k}]: {f.kind} singularity when {f.condition}" +
+                     (f" (multiplicity {f.multiplicity})" if f.multiplicity > 1 else "")
+                     for k, f in enumerate(det.factors))
+        out.append(Routine("singularity_factors", "Factors of det J; J loses rank where one is 0.",
+                           docs, (q,), Argument("f", (len(det.factors),),
+                                                f"{len(det.factors)} factor values"),
+                           tuple(f.expr for f in det.factors)))
+    else:
+        g = jacobian.gram(jac, kmodel)
+        which = "J J^T (6x6)" if n > 6 else f"J^T J ({n}x{n}: J J^T is singular for n < 6)"
+        out.append(Routine("manipulability", "Manipulability measure (eq. 19.82).",
+                           (f"sqrt(det({which})), computed on Renaud's factor; 0 at singularities.",),
+                           (q,), Argument("G", g.shape, "Gram matrix"), matrix_entries(g),
+                           returns="sqrt_det"))
+    return out
