@@ -168,6 +168,8 @@ using namespace pinocchio;"""
 extern "C" {{
 #include "{name}.h"
 {cas_decl}
+void fast_{name}_fk(const double q[NDOF], double T[16]);
+void fast_{name}_kinematics(const double q[NDOF], double T[16], double J[{6 * n}]{', double *det' if n == 6 else ''});
 }}
 {TIMING}
 int main() {{
@@ -183,6 +185,9 @@ int main() {{
   impls.push_back({{"kinegen fk", [&]() {{ return TIME_ONCE(R, {name}_fk(q, T); sink += T[3]); }}}});
   impls.push_back({{"kinegen fk_j", [&]() {{ return TIME_ONCE(R, {name}_kinematics(q, T, J{det_arg}); sink += J[0]); }}}});
   impls.push_back({{"kinegen fk_j_det", [&]() {{ return TIME_ONCE(R, {name}_kinematics(q, T, J{det_arg}); sink += J[0] + det); }}}});
+  impls.push_back({{"kinegen_fast fk", [&]() {{ return TIME_ONCE(R, fast_{name}_fk(q, T); sink += T[3]); }}}});
+  impls.push_back({{"kinegen_fast fk_j", [&]() {{ return TIME_ONCE(R, fast_{name}_kinematics(q, T, J{det_arg}); sink += J[0]); }}}});
+  impls.push_back({{"kinegen_fast fk_j_det", [&]() {{ return TIME_ONCE(R, fast_{name}_kinematics(q, T, J{det_arg}); sink += J[0] + det); }}}});
   impls.push_back({{"casadi fk", [&]() {{ return TIME_ONCE(R, arg[0] = q; {cas}fk(arg, res, iw, w, 0); sink += T[3]); }}}});
   impls.push_back({{"casadi fk_j", [&]() {{ return TIME_ONCE(R, arg[0] = q; {cas}fk_jac(arg, res, iw, w, 0); sink += J[0]); }}}});
   impls.push_back({{"casadi fk_j_det", [&]() {{ return TIME_ONCE(R, arg[0] = q; {cas}fk_jac(arg, res, iw, w, 0); {transpose} sink += J[0]); }}}});
@@ -198,6 +203,12 @@ int main() {{
 """)
     objects = [_cc([gen / f"{name}.c"], work / f"{name}.o", compile_only=True),
                _cc([cas_src], work / f"{cas}gen.o", compile_only=True, extra=["-std=gnu11"])]
+    # The same emitted C with <ROBOT>_FAST_SINCOS, its functions renamed fast_*.
+    fast = _cc([gen / f"{name}.c"], work / f"{name}_fast.o", compile_only=True,
+               extra=[f"-D{name.upper()}_FAST_SINCOS"])
+    renames = [f"--redefine-sym={name}_{f}=fast_{name}_{f}" for f in ("fk", "kinematics", "fast_sincos")]
+    subprocess.run(["objcopy", *renames, str(fast)], check=True)
+    objects.append(fast)
     extra = [f"-I{gen}"]
     if pin:
         extra += ["-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
@@ -208,7 +219,7 @@ int main() {{
     values = {line.rsplit(" ", 1)[0]: float(line.rsplit(" ", 1)[1]) for line in text.splitlines()}
     result = {"floor": values["floor sincos"], "pinocchio": None,
               "pinocchio_fk_error": values.get("pinocchio_fk_error")}
-    for impl in ("kinegen", "casadi", "pinocchio"):
+    for impl in ("kinegen", "kinegen_fast", "casadi", "pinocchio"):
         if f"{impl} fk" in values:
             result[impl] = {k: values[f"{impl} {k}"] for k in ("fk", "fk_j", "fk_j_det")}
     return result
@@ -260,15 +271,16 @@ def main() -> None:
 
 
 def render(rows, gen) -> str:
-    lines = ["| robot | measure | sincos floor | kinegen | CasADi C | Pinocchio | kinegen / floor | "
-             "CasADi / kinegen | Pinocchio / kinegen |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| robot | measure | sincos floor | kinegen | kinegen, fast sincos | CasADi C | Pinocchio | "
+             "kinegen / floor | CasADi / kinegen | Pinocchio / kinegen | Pinocchio / fast |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         for key, label in (("fk", "FK"), ("fk_j", "FK + J"), ("fk_j_det", "FK + J + det")):
-            kg, cas = r["kinegen"][key], r["casadi"][key]
+            kg, fast, cas = r["kinegen"][key], r["kinegen_fast"][key], r["casadi"][key]
             pin = r["pinocchio"][key] if r["pinocchio"] else float("nan")
             lines.append(f"| {r['robot']} ({r['n']}) | {label} | {r['floor']:.0f} ns | {kg:.0f} ns | "
-                         f"{cas:.0f} ns | {pin:.0f} ns | {kg / r['floor']:.2f} | {cas / kg:.2f} | "
-                         f"{pin / kg:.2f} |")
+                         f"{fast:.0f} ns | {cas:.0f} ns | {pin:.0f} ns | {kg / r['floor']:.2f} | "
+                         f"{cas / kg:.2f} | {pin / kg:.2f} | {pin / fast:.2f} |")
     lines += ["", "| robot | kinegen FK ops | CasADi FK ops | kinegen FK+J+det ops | CasADi FK+J ops | "
               "generation (s, whole pipeline) |", "|---|---|---|---|---|---|"]
     for r in rows:
@@ -289,9 +301,10 @@ def plot(rows, path) -> None:
     fig, axes = plt.subplots(1, len(rows), figsize=(5 * len(rows), 4), squeeze=False)
     for ax, r in zip(axes[0], rows):
         keys = ["fk", "fk_j", "fk_j_det"]
-        width = 0.2
-        for k, (label, data) in enumerate((("kinegen", r["kinegen"]), ("CasADi C", r["casadi"]),
-                                           ("Pinocchio", r["pinocchio"]))):
+        width = 0.18
+        for k, (label, data) in enumerate((("kinegen", r["kinegen"]),
+                                           ("kinegen, fast sincos", r["kinegen_fast"]),
+                                           ("CasADi C", r["casadi"]), ("Pinocchio", r["pinocchio"]))):
             if data:
                 ax.bar([x + k * width for x in range(3)], [data[key] for key in keys], width, label=label)
         ax.axhline(r["floor"], color="k", linestyle="--", label="sincos floor")

@@ -39,13 +39,17 @@ def _split_error(got, want, reach):
     return max(rot, bottom), pos
 
 
-@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("precision", ["double", "float", "double-fast", "float-fast"])
 @pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
 def test_c_matches_dh_product(path, precision, generated, tmp_path):
+    """-fast: with <ROBOT>_FAST_SINCOS, the emitted polynomial sine and cosine."""
     robot, q = _samples(path)
     source = generated / robot.name / f"{robot.name}.c"
-    defines = ["KINEGEN_USE_FLOAT"] if precision == "float" else []
-    lib = compile_shared([source], tmp_path / f"{robot.name}_{precision}.so", defines)
+    defines = ["KINEGEN_USE_FLOAT"] if precision.startswith("float") else []
+    if precision.endswith("fast"):
+        defines.append(f"{robot.name.upper()}_FAST_SINCOS")
+    precision = precision.split("-")[0]
+    lib = compile_shared([source], tmp_path / f"{robot.name}_{'_'.join(defines)}.so", defines)
     real = np.float32 if precision == "float" else np.float64
     c = CRobot(lib, robot.name, robot.ndof, real)
     want = _reference(path, q)

@@ -29,24 +29,62 @@
 #endif
 #endif
 
+#if defined(ANTHROPOMORPHIC_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
+#define ANTHROPOMORPHIC_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define ANTHROPOMORPHIC_PIO2_1 1.5703125f
+#define ANTHROPOMORPHIC_PIO2_2 4.837512969970703125e-4f
+#define ANTHROPOMORPHIC_PIO2_3 7.54978995489188216e-8f
+#else
+#define ANTHROPOMORPHIC_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define ANTHROPOMORPHIC_PIO2_1 1.57079632673412561417e+00
+#define ANTHROPOMORPHIC_PIO2_2 6.07710050630396597660e-11
+#define ANTHROPOMORPHIC_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c)
+{
+    const long k = ANTHROPOMORPHIC_LROUND(x * ANTHROPOMORPHIC_R(0.63661977236758134));
+    const anthropomorphic_real kr = (anthropomorphic_real)k;
+    const anthropomorphic_real r = ((x - kr * ANTHROPOMORPHIC_PIO2_1) - kr * ANTHROPOMORPHIC_PIO2_2) - kr * ANTHROPOMORPHIC_PIO2_3;
+    const anthropomorphic_real z = r * r;
+    const anthropomorphic_real sr = r + r * z * (ANTHROPOMORPHIC_R(-1.6666666666666631e-01) + z * (ANTHROPOMORPHIC_R(8.3333333333322119e-03) + z * (ANTHROPOMORPHIC_R(-1.9841269829589539e-04) + z * (ANTHROPOMORPHIC_R(2.7557313621385722e-06) + z * (ANTHROPOMORPHIC_R(-2.5050747762857807e-08) + z * ANTHROPOMORPHIC_R(1.5896230157654657e-10))))));
+    const anthropomorphic_real cr = ANTHROPOMORPHIC_R(1.0) - ANTHROPOMORPHIC_R(0.5) * z + z * z * (ANTHROPOMORPHIC_R(4.1666666666666593e-02) + z * (ANTHROPOMORPHIC_R(-1.3888888888873056e-03) + z * (ANTHROPOMORPHIC_R(2.4801587288851704e-05) + z * (ANTHROPOMORPHIC_R(-2.7557314179296739e-07) + z * (ANTHROPOMORPHIC_R(2.0875700841974732e-09) + z * ANTHROPOMORPHIC_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const anthropomorphic_real sn = (quadrant & 1) ? cr : sr;
+    const anthropomorphic_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define ANTHROPOMORPHIC_SINCOS(x, s, c) anthropomorphic_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define ANTHROPOMORPHIC_SINCOS(x, s, c) (*(s) = ANTHROPOMORPHIC_SIN(x), *(c) = ANTHROPOMORPHIC_COS(x))
+#endif
+
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 40 mul, 17 add, 2 neg, 0 div, 12 sin/cos. */
 void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[16])
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
-    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
-    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
+    anthropomorphic_real c6, s6;
+    ANTHROPOMORPHIC_SINCOS(q[5], &s6, &c6);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     const anthropomorphic_real t0 = c5*c6;
@@ -88,18 +126,18 @@ void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
-    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
-    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
+    anthropomorphic_real c6, s6;
+    ANTHROPOMORPHIC_SINCOS(q[5], &s6, &c6);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     const anthropomorphic_real t0 = c4*c5;
@@ -140,18 +178,18 @@ void anthropomorphic_link_transforms(const anthropomorphic_real q[6], anthropomo
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
-    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
-    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
+    anthropomorphic_real c6, s6;
+    ANTHROPOMORPHIC_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = -s1;
     T[2] = 0;
@@ -256,18 +294,18 @@ void anthropomorphic_link_inverses(const anthropomorphic_real q[6], anthropomorp
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
-    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
-    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
+    anthropomorphic_real c6, s6;
+    ANTHROPOMORPHIC_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -372,16 +410,16 @@ void anthropomorphic_jacobian(const anthropomorphic_real q[6], anthropomorphic_r
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     const anthropomorphic_real t0 = d4*s23;
@@ -436,16 +474,16 @@ void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     const anthropomorphic_real t0 = d4*s23;
@@ -501,14 +539,14 @@ void anthropomorphic_jacobian_renaud(const anthropomorphic_real q[6], anthropomo
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     J[0] = 0;
@@ -562,18 +600,18 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(q[0]);
-    const anthropomorphic_real s1 = ANTHROPOMORPHIC_SIN(q[0]);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
-    const anthropomorphic_real c4 = ANTHROPOMORPHIC_COS(q[3]);
-    const anthropomorphic_real s4 = ANTHROPOMORPHIC_SIN(q[3]);
-    const anthropomorphic_real c5 = ANTHROPOMORPHIC_COS(q[4]);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
-    const anthropomorphic_real c6 = ANTHROPOMORPHIC_COS(q[5]);
-    const anthropomorphic_real s6 = ANTHROPOMORPHIC_SIN(q[5]);
+    anthropomorphic_real c1, s1;
+    ANTHROPOMORPHIC_SINCOS(q[0], &s1, &c1);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
+    anthropomorphic_real c4, s4;
+    ANTHROPOMORPHIC_SINCOS(q[3], &s4, &c4);
+    anthropomorphic_real c5, s5;
+    ANTHROPOMORPHIC_SINCOS(q[4], &s5, &c5);
+    anthropomorphic_real c6, s6;
+    ANTHROPOMORPHIC_SINCOS(q[5], &s6, &c6);
     const anthropomorphic_real c23 = c2*c3 - s2*s3;
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     const anthropomorphic_real t0 = c5*c6;
@@ -659,10 +697,10 @@ anthropomorphic_real anthropomorphic_jacobian_det(const anthropomorphic_real q[6
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
     const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     return c3*d4*l3*s5*(c2*l3 - d4*s23);
@@ -674,10 +712,10 @@ void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthro
 {
     const anthropomorphic_real l3 = ANTHROPOMORPHIC_R(0.45);
     const anthropomorphic_real d4 = ANTHROPOMORPHIC_R(0.4);
-    const anthropomorphic_real c2 = ANTHROPOMORPHIC_COS(q[1]);
-    const anthropomorphic_real s2 = ANTHROPOMORPHIC_SIN(q[1]);
-    const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(q[2]);
-    const anthropomorphic_real s3 = ANTHROPOMORPHIC_SIN(q[2]);
+    anthropomorphic_real c2, s2;
+    ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
+    anthropomorphic_real c3, s3;
+    ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
     const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     f[0] = c2*l3 - d4*s23;

@@ -26,6 +26,9 @@ typedef double anthropomorphic_real;
 
 #define ANTHROPOMORPHIC_NDOF 6
 
+/* Define ANTHROPOMORPHIC_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * anthropomorphic_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -148,6 +151,10 @@ void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthro
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int anthropomorphic_jacobian_analytical(const anthropomorphic_real q[6], anthropomorphic_real Ja[36]);
+
+#if defined(ANTHROPOMORPHIC_FAST_SINCOS)
+void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c);
+#endif
 
 #ifdef __cplusplus
 }

@@ -29,6 +29,44 @@
 #endif
 #endif
 
+#if defined(PANDA_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
+#define PANDA_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define PANDA_PIO2_1 1.5703125f
+#define PANDA_PIO2_2 4.837512969970703125e-4f
+#define PANDA_PIO2_3 7.54978995489188216e-8f
+#else
+#define PANDA_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define PANDA_PIO2_1 1.57079632673412561417e+00
+#define PANDA_PIO2_2 6.07710050630396597660e-11
+#define PANDA_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c)
+{
+    const long k = PANDA_LROUND(x * PANDA_R(0.63661977236758134));
+    const panda_real kr = (panda_real)k;
+    const panda_real r = ((x - kr * PANDA_PIO2_1) - kr * PANDA_PIO2_2) - kr * PANDA_PIO2_3;
+    const panda_real z = r * r;
+    const panda_real sr = r + r * z * (PANDA_R(-1.6666666666666631e-01) + z * (PANDA_R(8.3333333333322119e-03) + z * (PANDA_R(-1.9841269829589539e-04) + z * (PANDA_R(2.7557313621385722e-06) + z * (PANDA_R(-2.5050747762857807e-08) + z * PANDA_R(1.5896230157654657e-10))))));
+    const panda_real cr = PANDA_R(1.0) - PANDA_R(0.5) * z + z * z * (PANDA_R(4.1666666666666593e-02) + z * (PANDA_R(-1.3888888888873056e-03) + z * (PANDA_R(2.4801587288851704e-05) + z * (PANDA_R(-2.7557314179296739e-07) + z * (PANDA_R(2.0875700841974732e-09) + z * PANDA_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const panda_real sn = (quadrant & 1) ? cr : sr;
+    const panda_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define PANDA_SINCOS(x, s, c) panda_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define PANDA_SINCOS(x, s, c) (*(s) = PANDA_SIN(x), *(c) = PANDA_COS(x))
+#endif
+
 /* Determinant of an n x n symmetric positive semi-definite matrix (row-major,
  * overwritten) by Gaussian elimination with partial pivoting; rounding can
  * make it slightly negative near singularities, so it is clamped at 0. */
@@ -75,20 +113,20 @@ void panda_fk(const panda_real q[7], panda_real T[16])
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
     const panda_real df = PANDA_R(0.107);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
-    const panda_real c7 = PANDA_COS(q[6]);
-    const panda_real s7 = PANDA_SIN(q[6]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
+    panda_real c7, s7;
+    PANDA_SINCOS(q[6], &s7, &c7);
     const panda_real t0 = c6*c7;
     const panda_real t1 = c5*t0 + s5*s7;
     const panda_real t2 = s4*s6;
@@ -147,20 +185,20 @@ void panda_fk_0n(const panda_real q[7], panda_real T[16])
     const panda_real a4 = PANDA_R(0.0825);
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
-    const panda_real c7 = PANDA_COS(q[6]);
-    const panda_real s7 = PANDA_SIN(q[6]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
+    panda_real c7, s7;
+    PANDA_SINCOS(q[6], &s7, &c7);
     const panda_real t0 = c5*c7;
     const panda_real t1 = c6*t0 + s5*s7;
     const panda_real t2 = s4*s6;
@@ -221,20 +259,20 @@ void panda_link_transforms(const panda_real q[7], panda_real T[112])
     const panda_real a4 = PANDA_R(0.0825);
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
-    const panda_real c7 = PANDA_COS(q[6]);
-    const panda_real s7 = PANDA_SIN(q[6]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
+    panda_real c7, s7;
+    PANDA_SINCOS(q[6], &s7, &c7);
     T[0] = c1;
     T[1] = -s1;
     T[2] = 0;
@@ -358,20 +396,20 @@ void panda_link_inverses(const panda_real q[7], panda_real T[112])
     const panda_real a4 = PANDA_R(0.0825);
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
-    const panda_real c7 = PANDA_COS(q[6]);
-    const panda_real s7 = PANDA_SIN(q[6]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
+    panda_real c7, s7;
+    PANDA_SINCOS(q[6], &s7, &c7);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -495,18 +533,18 @@ void panda_jacobian(const panda_real q[7], panda_real J[42])
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
     const panda_real df = PANDA_R(0.107);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
     const panda_real t0 = c2*c3;
     const panda_real t1 = c1*s3 + s1*t0;
     const panda_real t2 = a4*t1;
@@ -613,18 +651,18 @@ void panda_jacobian_n(const panda_real q[7], panda_real J[42])
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
     const panda_real df = PANDA_R(0.107);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
     const panda_real t0 = a7*s6 - c6*df + d5;
     const panda_real t1 = c4*t0;
     const panda_real t2 = a7*c6 + df*s6;
@@ -758,16 +796,16 @@ void panda_jacobian_renaud(const panda_real q[7], panda_real J[42])
     const panda_real a4 = PANDA_R(0.0825);
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
     const panda_real t0 = c4*s6;
     const panda_real t1 = s2*s3;
     const panda_real t2 = a4*s4;
@@ -827,16 +865,16 @@ void panda_jacobian_frame3(const panda_real q[7], panda_real J[42])
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
     const panda_real df = PANDA_R(0.107);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
     const panda_real t0 = a7*s6 - c6*df + d5;
     const panda_real t1 = a7*c6 + df*s6;
     const panda_real t2 = -a4 + c5*t1;
@@ -913,20 +951,20 @@ void panda_kinematics(const panda_real q[7], panda_real T[16], panda_real J[42])
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
     const panda_real df = PANDA_R(0.107);
-    const panda_real c1 = PANDA_COS(q[0]);
-    const panda_real s1 = PANDA_SIN(q[0]);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
-    const panda_real c7 = PANDA_COS(q[6]);
-    const panda_real s7 = PANDA_SIN(q[6]);
+    panda_real c1, s1;
+    PANDA_SINCOS(q[0], &s1, &c1);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
+    panda_real c7, s7;
+    PANDA_SINCOS(q[6], &s7, &c7);
     const panda_real t0 = c2*c3;
     const panda_real t1 = s1*s3;
     const panda_real t2 = c1*t0 - t1;
@@ -1055,16 +1093,16 @@ panda_real panda_manipulability(const panda_real q[7])
     const panda_real a4 = PANDA_R(0.0825);
     const panda_real d5 = PANDA_R(0.384);
     const panda_real a7 = PANDA_R(0.088);
-    const panda_real c2 = PANDA_COS(q[1]);
-    const panda_real s2 = PANDA_SIN(q[1]);
-    const panda_real c3 = PANDA_COS(q[2]);
-    const panda_real s3 = PANDA_SIN(q[2]);
-    const panda_real c4 = PANDA_COS(q[3]);
-    const panda_real s4 = PANDA_SIN(q[3]);
-    const panda_real c5 = PANDA_COS(q[4]);
-    const panda_real s5 = PANDA_SIN(q[4]);
-    const panda_real c6 = PANDA_COS(q[5]);
-    const panda_real s6 = PANDA_SIN(q[5]);
+    panda_real c2, s2;
+    PANDA_SINCOS(q[1], &s2, &c2);
+    panda_real c3, s3;
+    PANDA_SINCOS(q[2], &s3, &c3);
+    panda_real c4, s4;
+    PANDA_SINCOS(q[3], &s4, &c4);
+    panda_real c5, s5;
+    PANDA_SINCOS(q[4], &s5, &c5);
+    panda_real c6, s6;
+    PANDA_SINCOS(q[5], &s6, &c6);
     const panda_real t0 = c3*c3;
     const panda_real t1 = d3*d3;
     const panda_real t2 = c5*c5;

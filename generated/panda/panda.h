@@ -27,6 +27,9 @@ typedef double panda_real;
 
 #define PANDA_NDOF 7
 
+/* Define PANDA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * panda_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -135,6 +138,10 @@ panda_real panda_manipulability(const panda_real q[7]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
+
+#if defined(PANDA_FAST_SINCOS)
+void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);
+#endif
 
 #ifdef __cplusplus
 }

@@ -29,6 +29,44 @@
 #endif
 #endif
 
+#if defined(PLANAR3R_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
+#define PLANAR3R_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define PLANAR3R_PIO2_1 1.5703125f
+#define PLANAR3R_PIO2_2 4.837512969970703125e-4f
+#define PLANAR3R_PIO2_3 7.54978995489188216e-8f
+#else
+#define PLANAR3R_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define PLANAR3R_PIO2_1 1.57079632673412561417e+00
+#define PLANAR3R_PIO2_2 6.07710050630396597660e-11
+#define PLANAR3R_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c)
+{
+    const long k = PLANAR3R_LROUND(x * PLANAR3R_R(0.63661977236758134));
+    const planar3r_real kr = (planar3r_real)k;
+    const planar3r_real r = ((x - kr * PLANAR3R_PIO2_1) - kr * PLANAR3R_PIO2_2) - kr * PLANAR3R_PIO2_3;
+    const planar3r_real z = r * r;
+    const planar3r_real sr = r + r * z * (PLANAR3R_R(-1.6666666666666631e-01) + z * (PLANAR3R_R(8.3333333333322119e-03) + z * (PLANAR3R_R(-1.9841269829589539e-04) + z * (PLANAR3R_R(2.7557313621385722e-06) + z * (PLANAR3R_R(-2.5050747762857807e-08) + z * PLANAR3R_R(1.5896230157654657e-10))))));
+    const planar3r_real cr = PLANAR3R_R(1.0) - PLANAR3R_R(0.5) * z + z * z * (PLANAR3R_R(4.1666666666666593e-02) + z * (PLANAR3R_R(-1.3888888888873056e-03) + z * (PLANAR3R_R(2.4801587288851704e-05) + z * (PLANAR3R_R(-2.7557314179296739e-07) + z * (PLANAR3R_R(2.0875700841974732e-09) + z * PLANAR3R_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const planar3r_real sn = (quadrant & 1) ? cr : sr;
+    const planar3r_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define PLANAR3R_SINCOS(x, s, c) planar3r_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define PLANAR3R_SINCOS(x, s, c) (*(s) = PLANAR3R_SIN(x), *(c) = PLANAR3R_COS(x))
+#endif
+
 /* Determinant of an n x n symmetric positive semi-definite matrix (row-major,
  * overwritten) by Gaussian elimination with partial pivoting; rounding can
  * make it slightly negative near singularities, so it is clamped at 0. */
@@ -72,12 +110,12 @@ void planar3r_fk(const planar3r_real q[3], planar3r_real T[16])
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
     const planar3r_real l3 = PLANAR3R_R(0.2);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real c12 = c1*c2 - s1*s2;
     const planar3r_real s12 = c1*s2 + c2*s1;
     const planar3r_real c123 = c12*c3 - s12*s3;
@@ -106,12 +144,12 @@ void planar3r_fk_0n(const planar3r_real q[3], planar3r_real T[16])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real c12 = c1*c2 - s1*s2;
     const planar3r_real s12 = c1*s2 + c2*s1;
     const planar3r_real c123 = c12*c3 - s12*s3;
@@ -140,12 +178,12 @@ void planar3r_link_transforms(const planar3r_real q[3], planar3r_real T[48])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     T[0] = c1;
     T[1] = -s1;
     T[2] = 0;
@@ -202,12 +240,12 @@ void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -265,12 +303,12 @@ void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18])
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
     const planar3r_real l3 = PLANAR3R_R(0.2);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real c12 = c1*c2 - s1*s2;
     const planar3r_real s12 = c1*s2 + c2*s1;
     const planar3r_real c123 = c12*c3 - s12*s3;
@@ -306,12 +344,12 @@ void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18])
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
     const planar3r_real l3 = PLANAR3R_R(0.2);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real c23 = c2*c3 - s2*s3;
     const planar3r_real s23 = c2*s3 + c3*s2;
     const planar3r_real t0 = c3*l3 + l2;
@@ -355,8 +393,8 @@ void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18])
 {
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
     J[0] = 0;
     J[1] = 0;
     J[2] = l2*s2;
@@ -384,10 +422,10 @@ void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18])
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
     const planar3r_real l3 = PLANAR3R_R(0.2);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real t0 = c3*l3 + l2;
     const planar3r_real t1 = s2*t0;
     const planar3r_real t2 = l3*s3;
@@ -422,12 +460,12 @@ void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
     const planar3r_real l3 = PLANAR3R_R(0.2);
-    const planar3r_real c1 = PLANAR3R_COS(q[0]);
-    const planar3r_real s1 = PLANAR3R_SIN(q[0]);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c1, s1;
+    PLANAR3R_SINCOS(q[0], &s1, &c1);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real c12 = c1*c2 - s1*s2;
     const planar3r_real s12 = c1*s2 + c2*s1;
     const planar3r_real c123 = c12*c3 - s12*s3;
@@ -481,10 +519,10 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3])
     const planar3r_real l1 = PLANAR3R_R(0.5);
     const planar3r_real l2 = PLANAR3R_R(0.4);
     const planar3r_real l3 = PLANAR3R_R(0.2);
-    const planar3r_real c2 = PLANAR3R_COS(q[1]);
-    const planar3r_real s2 = PLANAR3R_SIN(q[1]);
-    const planar3r_real c3 = PLANAR3R_COS(q[2]);
-    const planar3r_real s3 = PLANAR3R_SIN(q[2]);
+    planar3r_real c2, s2;
+    PLANAR3R_SINCOS(q[1], &s2, &c2);
+    planar3r_real c3, s3;
+    PLANAR3R_SINCOS(q[2], &s3, &c3);
     const planar3r_real t0 = c3*l3 + l2;
     const planar3r_real t1 = s2*t0;
     const planar3r_real t2 = l3*s3;

@@ -23,6 +23,9 @@ typedef double planar3r_real;
 
 #define PLANAR3R_NDOF 3
 
+/* Define PLANAR3R_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * planar3r_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -131,6 +134,10 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18]);
+
+#if defined(PLANAR3R_FAST_SINCOS)
+void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);
+#endif
 
 #ifdef __cplusplus
 }

@@ -29,6 +29,44 @@
 #endif
 #endif
 
+#if defined(PUMA560_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
+#define PUMA560_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define PUMA560_PIO2_1 1.5703125f
+#define PUMA560_PIO2_2 4.837512969970703125e-4f
+#define PUMA560_PIO2_3 7.54978995489188216e-8f
+#else
+#define PUMA560_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define PUMA560_PIO2_1 1.57079632673412561417e+00
+#define PUMA560_PIO2_2 6.07710050630396597660e-11
+#define PUMA560_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void puma560_fast_sincos(puma560_real x, puma560_real *s, puma560_real *c)
+{
+    const long k = PUMA560_LROUND(x * PUMA560_R(0.63661977236758134));
+    const puma560_real kr = (puma560_real)k;
+    const puma560_real r = ((x - kr * PUMA560_PIO2_1) - kr * PUMA560_PIO2_2) - kr * PUMA560_PIO2_3;
+    const puma560_real z = r * r;
+    const puma560_real sr = r + r * z * (PUMA560_R(-1.6666666666666631e-01) + z * (PUMA560_R(8.3333333333322119e-03) + z * (PUMA560_R(-1.9841269829589539e-04) + z * (PUMA560_R(2.7557313621385722e-06) + z * (PUMA560_R(-2.5050747762857807e-08) + z * PUMA560_R(1.5896230157654657e-10))))));
+    const puma560_real cr = PUMA560_R(1.0) - PUMA560_R(0.5) * z + z * z * (PUMA560_R(4.1666666666666593e-02) + z * (PUMA560_R(-1.3888888888873056e-03) + z * (PUMA560_R(2.4801587288851704e-05) + z * (PUMA560_R(-2.7557314179296739e-07) + z * (PUMA560_R(2.0875700841974732e-09) + z * PUMA560_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const puma560_real sn = (quadrant & 1) ? cr : sr;
+    const puma560_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define PUMA560_SINCOS(x, s, c) puma560_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define PUMA560_SINCOS(x, s, c) (*(s) = PUMA560_SIN(x), *(c) = PUMA560_COS(x))
+#endif
+
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 44 mul, 21 add, 2 neg, 0 div, 12 sin/cos. */
 void puma560_fk(const puma560_real q[6], puma560_real T[16])
@@ -37,18 +75,18 @@ void puma560_fk(const puma560_real q[6], puma560_real T[16])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
-    const puma560_real c6 = PUMA560_COS(q[5]);
-    const puma560_real s6 = PUMA560_SIN(q[5]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
+    puma560_real c6, s6;
+    PUMA560_SINCOS(q[5], &s6, &c6);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     const puma560_real t0 = c5*s6;
@@ -92,18 +130,18 @@ void puma560_fk_0n(const puma560_real q[6], puma560_real T[16])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
-    const puma560_real c6 = PUMA560_COS(q[5]);
-    const puma560_real s6 = PUMA560_SIN(q[5]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
+    puma560_real c6, s6;
+    PUMA560_SINCOS(q[5], &s6, &c6);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     const puma560_real t0 = c4*c5;
@@ -146,18 +184,18 @@ void puma560_link_transforms(const puma560_real q[6], puma560_real T[96])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
-    const puma560_real c6 = PUMA560_COS(q[5]);
-    const puma560_real s6 = PUMA560_SIN(q[5]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
+    puma560_real c6, s6;
+    PUMA560_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = -s1;
     T[2] = 0;
@@ -264,18 +302,18 @@ void puma560_link_inverses(const puma560_real q[6], puma560_real T[96])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
-    const puma560_real c6 = PUMA560_COS(q[5]);
-    const puma560_real s6 = PUMA560_SIN(q[5]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
+    puma560_real c6, s6;
+    PUMA560_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -382,16 +420,16 @@ void puma560_jacobian(const puma560_real q[6], puma560_real J[36])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     const puma560_real t0 = a3*c23;
@@ -451,16 +489,16 @@ void puma560_jacobian_n(const puma560_real q[6], puma560_real J[36])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     const puma560_real t0 = c23*c23;
@@ -523,14 +561,14 @@ void puma560_jacobian_renaud(const puma560_real q[6], puma560_real J[36])
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     J[0] = -c23*d3;
@@ -586,18 +624,18 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d3 = PUMA560_R(0.15005);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c1 = PUMA560_COS(q[0]);
-    const puma560_real s1 = PUMA560_SIN(q[0]);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
-    const puma560_real c4 = PUMA560_COS(q[3]);
-    const puma560_real s4 = PUMA560_SIN(q[3]);
-    const puma560_real c5 = PUMA560_COS(q[4]);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
-    const puma560_real c6 = PUMA560_COS(q[5]);
-    const puma560_real s6 = PUMA560_SIN(q[5]);
+    puma560_real c1, s1;
+    PUMA560_SINCOS(q[0], &s1, &c1);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
+    puma560_real c4, s4;
+    PUMA560_SINCOS(q[3], &s4, &c4);
+    puma560_real c5, s5;
+    PUMA560_SINCOS(q[4], &s5, &c5);
+    puma560_real c6, s6;
+    PUMA560_SINCOS(q[5], &s6, &c6);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     const puma560_real t0 = c5*s6;
@@ -687,10 +725,10 @@ puma560_real puma560_jacobian_det(const puma560_real q[6])
     const puma560_real a2 = PUMA560_R(0.4318);
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
     const puma560_real s5 = PUMA560_SIN(q[4]);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
@@ -704,10 +742,10 @@ void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3])
     const puma560_real a2 = PUMA560_R(0.4318);
     const puma560_real a3 = PUMA560_R(0.0203);
     const puma560_real d4 = PUMA560_R(0.4318);
-    const puma560_real c2 = PUMA560_COS(q[1]);
-    const puma560_real s2 = PUMA560_SIN(q[1]);
-    const puma560_real c3 = PUMA560_COS(q[2]);
-    const puma560_real s3 = PUMA560_SIN(q[2]);
+    puma560_real c2, s2;
+    PUMA560_SINCOS(q[1], &s2, &c2);
+    puma560_real c3, s3;
+    PUMA560_SINCOS(q[2], &s3, &c3);
     const puma560_real s5 = PUMA560_SIN(q[4]);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;

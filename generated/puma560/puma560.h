@@ -26,6 +26,9 @@ typedef double puma560_real;
 
 #define PUMA560_NDOF 6
 
+/* Define PUMA560_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * puma560_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -148,6 +151,10 @@ void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int puma560_jacobian_analytical(const puma560_real q[6], puma560_real Ja[36]);
+
+#if defined(PUMA560_FAST_SINCOS)
+void puma560_fast_sincos(puma560_real x, puma560_real *s, puma560_real *c);
+#endif
 
 #ifdef __cplusplus
 }

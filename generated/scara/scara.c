@@ -29,6 +29,44 @@
 #endif
 #endif
 
+#if defined(SCARA_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
+#define SCARA_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define SCARA_PIO2_1 1.5703125f
+#define SCARA_PIO2_2 4.837512969970703125e-4f
+#define SCARA_PIO2_3 7.54978995489188216e-8f
+#else
+#define SCARA_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define SCARA_PIO2_1 1.57079632673412561417e+00
+#define SCARA_PIO2_2 6.07710050630396597660e-11
+#define SCARA_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c)
+{
+    const long k = SCARA_LROUND(x * SCARA_R(0.63661977236758134));
+    const scara_real kr = (scara_real)k;
+    const scara_real r = ((x - kr * SCARA_PIO2_1) - kr * SCARA_PIO2_2) - kr * SCARA_PIO2_3;
+    const scara_real z = r * r;
+    const scara_real sr = r + r * z * (SCARA_R(-1.6666666666666631e-01) + z * (SCARA_R(8.3333333333322119e-03) + z * (SCARA_R(-1.9841269829589539e-04) + z * (SCARA_R(2.7557313621385722e-06) + z * (SCARA_R(-2.5050747762857807e-08) + z * SCARA_R(1.5896230157654657e-10))))));
+    const scara_real cr = SCARA_R(1.0) - SCARA_R(0.5) * z + z * z * (SCARA_R(4.1666666666666593e-02) + z * (SCARA_R(-1.3888888888873056e-03) + z * (SCARA_R(2.4801587288851704e-05) + z * (SCARA_R(-2.7557314179296739e-07) + z * (SCARA_R(2.0875700841974732e-09) + z * SCARA_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const scara_real sn = (quadrant & 1) ? cr : sr;
+    const scara_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define SCARA_SINCOS(x, s, c) scara_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define SCARA_SINCOS(x, s, c) (*(s) = SCARA_SIN(x), *(c) = SCARA_COS(x))
+#endif
+
 /* Determinant of an n x n symmetric positive semi-definite matrix (row-major,
  * overwritten) by Gaussian elimination with partial pivoting; rounding can
  * make it slightly negative near singularities, so it is clamped at 0. */
@@ -73,12 +111,12 @@ void scara_fk(const scara_real q[4], scara_real T[16])
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
     const scara_real dt = SCARA_R(0.05);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
-    const scara_real c4 = SCARA_COS(q[3]);
-    const scara_real s4 = SCARA_SIN(q[3]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
+    scara_real c4, s4;
+    SCARA_SINCOS(q[3], &s4, &c4);
     const scara_real c12 = c1*c2 - s1*s2;
     const scara_real s12 = c1*s2 + c2*s1;
     const scara_real c124 = c12*c4 - s12*s4;
@@ -108,12 +146,12 @@ void scara_fk_0n(const scara_real q[4], scara_real T[16])
     const scara_real d1 = SCARA_R(0.4);
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
-    const scara_real c4 = SCARA_COS(q[3]);
-    const scara_real s4 = SCARA_SIN(q[3]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
+    scara_real c4, s4;
+    SCARA_SINCOS(q[3], &s4, &c4);
     const scara_real c12 = c1*c2 - s1*s2;
     const scara_real s12 = c1*s2 + c2*s1;
     const scara_real c124 = c12*c4 - s12*s4;
@@ -143,12 +181,12 @@ void scara_link_transforms(const scara_real q[4], scara_real T[64])
     const scara_real d1 = SCARA_R(0.4);
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
-    const scara_real c4 = SCARA_COS(q[3]);
-    const scara_real s4 = SCARA_SIN(q[3]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
+    scara_real c4, s4;
+    SCARA_SINCOS(q[3], &s4, &c4);
     T[0] = c1;
     T[1] = -s1;
     T[2] = 0;
@@ -222,12 +260,12 @@ void scara_link_inverses(const scara_real q[4], scara_real T[64])
     const scara_real d1 = SCARA_R(0.4);
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
-    const scara_real c4 = SCARA_COS(q[3]);
-    const scara_real s4 = SCARA_SIN(q[3]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
+    scara_real c4, s4;
+    SCARA_SINCOS(q[3], &s4, &c4);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -300,10 +338,10 @@ void scara_jacobian(const scara_real q[4], scara_real J[24])
 {
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
     const scara_real c12 = c1*c2 - s1*s2;
     const scara_real s12 = c1*s2 + c2*s1;
     const scara_real t0 = l2*s12;
@@ -340,10 +378,10 @@ void scara_jacobian_n(const scara_real q[4], scara_real J[24])
 {
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
     const scara_real c12 = c1*c2 - s1*s2;
     const scara_real s12 = c1*s2 + c2*s1;
     const scara_real t0 = c2*l1 + l2;
@@ -380,8 +418,8 @@ void scara_jacobian_renaud(const scara_real q[4], scara_real J[24])
 {
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
     J[0] = l1*s2;
     J[1] = 0;
     J[2] = 0;
@@ -423,12 +461,12 @@ void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24])
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
     const scara_real dt = SCARA_R(0.05);
-    const scara_real c1 = SCARA_COS(q[0]);
-    const scara_real s1 = SCARA_SIN(q[0]);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
-    const scara_real c4 = SCARA_COS(q[3]);
-    const scara_real s4 = SCARA_SIN(q[3]);
+    scara_real c1, s1;
+    SCARA_SINCOS(q[0], &s1, &c1);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
+    scara_real c4, s4;
+    SCARA_SINCOS(q[3], &s4, &c4);
     const scara_real c12 = c1*c2 - s1*s2;
     const scara_real s12 = c1*s2 + c2*s1;
     const scara_real c124 = c12*c4 - s12*s4;
@@ -485,8 +523,8 @@ scara_real scara_manipulability(const scara_real q[4])
 {
     const scara_real l1 = SCARA_R(0.325);
     const scara_real l2 = SCARA_R(0.225);
-    const scara_real c2 = SCARA_COS(q[1]);
-    const scara_real s2 = SCARA_SIN(q[1]);
+    scara_real c2, s2;
+    SCARA_SINCOS(q[1], &s2, &c2);
     const scara_real t0 = c2*l1 + l2;
     const scara_real t1 = l2*t0 + 1;
     scara_real G[16];

@@ -24,6 +24,9 @@ typedef double scara_real;
 
 #define SCARA_NDOF 4
 
+/* Define SCARA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * scara_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -132,6 +135,10 @@ scara_real scara_manipulability(const scara_real q[4]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24]);
+
+#if defined(SCARA_FAST_SINCOS)
+void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);
+#endif
 
 #ifdef __cplusplus
 }

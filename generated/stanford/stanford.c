@@ -29,6 +29,44 @@
 #endif
 #endif
 
+#if defined(STANFORD_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
+#define STANFORD_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define STANFORD_PIO2_1 1.5703125f
+#define STANFORD_PIO2_2 4.837512969970703125e-4f
+#define STANFORD_PIO2_3 7.54978995489188216e-8f
+#else
+#define STANFORD_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define STANFORD_PIO2_1 1.57079632673412561417e+00
+#define STANFORD_PIO2_2 6.07710050630396597660e-11
+#define STANFORD_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c)
+{
+    const long k = STANFORD_LROUND(x * STANFORD_R(0.63661977236758134));
+    const stanford_real kr = (stanford_real)k;
+    const stanford_real r = ((x - kr * STANFORD_PIO2_1) - kr * STANFORD_PIO2_2) - kr * STANFORD_PIO2_3;
+    const stanford_real z = r * r;
+    const stanford_real sr = r + r * z * (STANFORD_R(-1.6666666666666631e-01) + z * (STANFORD_R(8.3333333333322119e-03) + z * (STANFORD_R(-1.9841269829589539e-04) + z * (STANFORD_R(2.7557313621385722e-06) + z * (STANFORD_R(-2.5050747762857807e-08) + z * STANFORD_R(1.5896230157654657e-10))))));
+    const stanford_real cr = STANFORD_R(1.0) - STANFORD_R(0.5) * z + z * z * (STANFORD_R(4.1666666666666593e-02) + z * (STANFORD_R(-1.3888888888873056e-03) + z * (STANFORD_R(2.4801587288851704e-05) + z * (STANFORD_R(-2.7557314179296739e-07) + z * (STANFORD_R(2.0875700841974732e-09) + z * STANFORD_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const stanford_real sn = (quadrant & 1) ? cr : sr;
+    const stanford_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define STANFORD_SINCOS(x, s, c) stanford_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define STANFORD_SINCOS(x, s, c) (*(s) = STANFORD_SIN(x), *(c) = STANFORD_COS(x))
+#endif
+
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 41 mul, 20 add, 0 neg, 0 div, 10 sin/cos. */
 void stanford_fk(const stanford_real q[6], stanford_real T[16])
@@ -36,16 +74,16 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16])
     const stanford_real d1 = STANFORD_R(0.412);
     const stanford_real d2 = STANFORD_R(0.154);
     const stanford_real d6 = STANFORD_R(0.263);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real c6 = STANFORD_COS(q[5]);
-    const stanford_real s6 = STANFORD_SIN(q[5]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
+    stanford_real c6, s6;
+    STANFORD_SINCOS(q[5], &s6, &c6);
     const stanford_real t0 = c5*s6;
     const stanford_real t1 = c4*c6 - s4*t0;
     const stanford_real t2 = c4*t0 + c6*s4;
@@ -89,16 +127,16 @@ void stanford_fk_0n(const stanford_real q[6], stanford_real T[16])
 {
     const stanford_real d1 = STANFORD_R(0.412);
     const stanford_real d2 = STANFORD_R(0.154);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real c6 = STANFORD_COS(q[5]);
-    const stanford_real s6 = STANFORD_SIN(q[5]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
+    stanford_real c6, s6;
+    STANFORD_SINCOS(q[5], &s6, &c6);
     const stanford_real t0 = c4*c5;
     const stanford_real t1 = s4*s6;
     const stanford_real t2 = c6*t0 - t1;
@@ -137,16 +175,16 @@ void stanford_link_transforms(const stanford_real q[6], stanford_real T[96])
 {
     const stanford_real d1 = STANFORD_R(0.412);
     const stanford_real d2 = STANFORD_R(0.154);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real c6 = STANFORD_COS(q[5]);
-    const stanford_real s6 = STANFORD_SIN(q[5]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
+    stanford_real c6, s6;
+    STANFORD_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = -s1;
     T[2] = 0;
@@ -251,16 +289,16 @@ void stanford_link_inverses(const stanford_real q[6], stanford_real T[96])
 {
     const stanford_real d1 = STANFORD_R(0.412);
     const stanford_real d2 = STANFORD_R(0.154);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real c6 = STANFORD_COS(q[5]);
-    const stanford_real s6 = STANFORD_SIN(q[5]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
+    stanford_real c6, s6;
+    STANFORD_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -365,14 +403,14 @@ void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
     const stanford_real d6 = STANFORD_R(0.263);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
     const stanford_real t0 = d6*s5;
     const stanford_real t1 = d2 + s4*t0;
     const stanford_real t2 = c5*d6 + q[2];
@@ -434,14 +472,14 @@ void stanford_jacobian(const stanford_real q[6], stanford_real J[36])
 void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
     const stanford_real t0 = c2*c2;
     const stanford_real t1 = s2*s2;
     const stanford_real t2 = d2*t0 + d2*t1;
@@ -495,12 +533,12 @@ void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36])
 void stanford_jacobian_renaud(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
     J[0] = -c2*d2;
     J[1] = q[2];
     J[2] = 0;
@@ -545,12 +583,12 @@ void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36])
 {
     const stanford_real d2 = STANFORD_R(0.154);
     const stanford_real d6 = STANFORD_R(0.263);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
     const stanford_real t0 = d6*s5;
     const stanford_real t1 = c4*t0;
     const stanford_real t2 = c5*d6;
@@ -600,16 +638,16 @@ void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford
     const stanford_real d1 = STANFORD_R(0.412);
     const stanford_real d2 = STANFORD_R(0.154);
     const stanford_real d6 = STANFORD_R(0.263);
-    const stanford_real c1 = STANFORD_COS(q[0]);
-    const stanford_real s1 = STANFORD_SIN(q[0]);
-    const stanford_real c2 = STANFORD_COS(q[1]);
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real c4 = STANFORD_COS(q[3]);
-    const stanford_real s4 = STANFORD_SIN(q[3]);
-    const stanford_real c5 = STANFORD_COS(q[4]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
-    const stanford_real c6 = STANFORD_COS(q[5]);
-    const stanford_real s6 = STANFORD_SIN(q[5]);
+    stanford_real c1, s1;
+    STANFORD_SINCOS(q[0], &s1, &c1);
+    stanford_real c2, s2;
+    STANFORD_SINCOS(q[1], &s2, &c2);
+    stanford_real c4, s4;
+    STANFORD_SINCOS(q[3], &s4, &c4);
+    stanford_real c5, s5;
+    STANFORD_SINCOS(q[4], &s5, &c5);
+    stanford_real c6, s6;
+    STANFORD_SINCOS(q[5], &s6, &c6);
     const stanford_real t0 = c2*c4;
     const stanford_real t1 = s1*s4;
     const stanford_real t2 = c1*t0 - t1;

@@ -26,6 +26,9 @@ typedef double stanford_real;
 
 #define STANFORD_NDOF 6
 
+/* Define STANFORD_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * stanford_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -148,6 +151,10 @@ void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int stanford_jacobian_analytical(const stanford_real q[6], stanford_real Ja[36]);
+
+#if defined(STANFORD_FAST_SINCOS)
+void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c);
+#endif
 
 #ifdef __cplusplus
 }

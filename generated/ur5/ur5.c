@@ -29,6 +29,44 @@
 #endif
 #endif
 
+#if defined(UR5_FAST_SINCOS)
+#if defined(KINEGEN_USE_FLOAT) || defined(UR5_USE_FLOAT)
+#define UR5_LROUND lroundf
+/* pi/2 in three parts whose products with k are exact in float */
+#define UR5_PIO2_1 1.5703125f
+#define UR5_PIO2_2 4.837512969970703125e-4f
+#define UR5_PIO2_3 7.54978995489188216e-8f
+#else
+#define UR5_LROUND lround
+/* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
+#define UR5_PIO2_1 1.57079632673412561417e+00
+#define UR5_PIO2_2 6.07710050630396597660e-11
+#define UR5_PIO2_3 2.02226624871116645580e-21
+#endif
+/* sin and cos of x together, without libm's general-purpose argument
+ * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
+ * minimax polynomials, quadrant chosen without branches. Meant for joint
+ * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py. */
+void ur5_fast_sincos(ur5_real x, ur5_real *s, ur5_real *c)
+{
+    const long k = UR5_LROUND(x * UR5_R(0.63661977236758134));
+    const ur5_real kr = (ur5_real)k;
+    const ur5_real r = ((x - kr * UR5_PIO2_1) - kr * UR5_PIO2_2) - kr * UR5_PIO2_3;
+    const ur5_real z = r * r;
+    const ur5_real sr = r + r * z * (UR5_R(-1.6666666666666631e-01) + z * (UR5_R(8.3333333333322119e-03) + z * (UR5_R(-1.9841269829589539e-04) + z * (UR5_R(2.7557313621385722e-06) + z * (UR5_R(-2.5050747762857807e-08) + z * UR5_R(1.5896230157654657e-10))))));
+    const ur5_real cr = UR5_R(1.0) - UR5_R(0.5) * z + z * z * (UR5_R(4.1666666666666593e-02) + z * (UR5_R(-1.3888888888873056e-03) + z * (UR5_R(2.4801587288851704e-05) + z * (UR5_R(-2.7557314179296739e-07) + z * (UR5_R(2.0875700841974732e-09) + z * UR5_R(-1.1358536521387682e-11))))));
+    const int quadrant = (int)(k & 3);
+    const ur5_real sn = (quadrant & 1) ? cr : sr;
+    const ur5_real cs = (quadrant & 1) ? sr : cr;
+    *s = (quadrant & 2) ? -sn : sn;
+    *c = ((quadrant + 1) & 2) ? -cs : cs;
+}
+#define UR5_SINCOS(x, s, c) ur5_fast_sincos((x), (s), (c))
+#else
+/* Compilers turn the pair into one libm sincos call. */
+#define UR5_SINCOS(x, s, c) (*(s) = UR5_SIN(x), *(c) = UR5_COS(x))
+#endif
+
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
  * Cost: 43 mul, 23 add, 4 neg, 0 div, 12 sin/cos. */
 void ur5_fk(const ur5_real q[6], ur5_real T[16])
@@ -39,18 +77,18 @@ void ur5_fk(const ur5_real q[6], ur5_real T[16])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
-    const ur5_real c6 = UR5_COS(q[5]);
-    const ur5_real s6 = UR5_SIN(q[5]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
+    ur5_real c6, s6;
+    UR5_SINCOS(q[5], &s6, &c6);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real c234 = c23*c4 - s23*s4;
@@ -95,18 +133,18 @@ void ur5_fk_0n(const ur5_real q[6], ur5_real T[16])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
-    const ur5_real c6 = UR5_COS(q[5]);
-    const ur5_real s6 = UR5_SIN(q[5]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
+    ur5_real c6, s6;
+    UR5_SINCOS(q[5], &s6, &c6);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real c234 = c23*c4 - s23*s4;
@@ -149,18 +187,18 @@ void ur5_link_transforms(const ur5_real q[6], ur5_real T[96])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
-    const ur5_real c6 = UR5_COS(q[5]);
-    const ur5_real s6 = UR5_SIN(q[5]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
+    ur5_real c6, s6;
+    UR5_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = 0;
     T[2] = s1;
@@ -269,18 +307,18 @@ void ur5_link_inverses(const ur5_real q[6], ur5_real T[96])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
-    const ur5_real c6 = UR5_COS(q[5]);
-    const ur5_real s6 = UR5_SIN(q[5]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
+    ur5_real c6, s6;
+    UR5_SINCOS(q[5], &s6, &c6);
     T[0] = c1;
     T[1] = s1;
     T[2] = 0;
@@ -388,16 +426,16 @@ void ur5_jacobian(const ur5_real q[6], ur5_real J[36])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real c234 = c23*c4 - s23*s4;
@@ -464,16 +502,16 @@ void ur5_jacobian_n(const ur5_real q[6], ur5_real J[36])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real t0 = c5*d6;
@@ -556,14 +594,14 @@ void ur5_jacobian_renaud(const ur5_real q[6], ur5_real J[36])
     const ur5_real a3 = UR5_R(-0.39225);
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real t0 = c5*d5;
@@ -614,14 +652,14 @@ void ur5_jacobian_frame3(const ur5_real q[6], ur5_real J[36])
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real t0 = c4*d5;
@@ -681,18 +719,18 @@ void ur5_kinematics(const ur5_real q[6], ur5_real T[16], ur5_real J[36], ur5_rea
     const ur5_real d4 = UR5_R(0.10915);
     const ur5_real d5 = UR5_R(0.09465);
     const ur5_real d6 = UR5_R(0.0823);
-    const ur5_real c1 = UR5_COS(q[0]);
-    const ur5_real s1 = UR5_SIN(q[0]);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
-    const ur5_real c5 = UR5_COS(q[4]);
-    const ur5_real s5 = UR5_SIN(q[4]);
-    const ur5_real c6 = UR5_COS(q[5]);
-    const ur5_real s6 = UR5_SIN(q[5]);
+    ur5_real c1, s1;
+    UR5_SINCOS(q[0], &s1, &c1);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
+    ur5_real c5, s5;
+    UR5_SINCOS(q[4], &s5, &c5);
+    ur5_real c6, s6;
+    UR5_SINCOS(q[5], &s6, &c6);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real c234 = c23*c4 - s23*s4;
@@ -788,12 +826,12 @@ ur5_real ur5_jacobian_det(const ur5_real q[6])
     const ur5_real a2 = UR5_R(-0.425);
     const ur5_real a3 = UR5_R(-0.39225);
     const ur5_real d5 = UR5_R(0.09465);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
     const ur5_real s5 = UR5_SIN(q[4]);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
@@ -808,12 +846,12 @@ void ur5_singularity_factors(const ur5_real q[6], ur5_real f[3])
     const ur5_real a2 = UR5_R(-0.425);
     const ur5_real a3 = UR5_R(-0.39225);
     const ur5_real d5 = UR5_R(0.09465);
-    const ur5_real c2 = UR5_COS(q[1]);
-    const ur5_real s2 = UR5_SIN(q[1]);
-    const ur5_real c3 = UR5_COS(q[2]);
-    const ur5_real s3 = UR5_SIN(q[2]);
-    const ur5_real c4 = UR5_COS(q[3]);
-    const ur5_real s4 = UR5_SIN(q[3]);
+    ur5_real c2, s2;
+    UR5_SINCOS(q[1], &s2, &c2);
+    ur5_real c3, s3;
+    UR5_SINCOS(q[2], &s3, &c3);
+    ur5_real c4, s4;
+    UR5_SINCOS(q[3], &s4, &c4);
     const ur5_real s5 = UR5_SIN(q[4]);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;

@@ -26,6 +26,9 @@ typedef double ur5_real;
 
 #define UR5_NDOF 6
 
+/* Define UR5_FAST_SINCOS to replace libm's sin/cos of the joint angles by
+ * ur5_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -148,6 +151,10 @@ void ur5_singularity_factors(const ur5_real q[6], ur5_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
  */
 int ur5_jacobian_analytical(const ur5_real q[6], ur5_real Ja[36]);
+
+#if defined(UR5_FAST_SINCOS)
+void ur5_fast_sincos(ur5_real x, ur5_real *s, ur5_real *c);
+#endif
 
 #ifdef __cplusplus
 }

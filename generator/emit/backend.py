@@ -78,10 +78,14 @@ class Backend:
             line = self.declaration.format(name=constant.symbol.name,
                                            value=self.constant_value(constant.value))
             lines.append(line + self.comment.format(sympy.sstr(constant.value)))
-        for assignment in opt.trig + opt.temporaries:
+        lines += self.trig_lines(opt.trig)
+        for assignment in opt.temporaries:
             lines.append(self.declaration.format(name=assignment.symbol.name,
                                                  value=self.text(assignment.value)))
         return lines
+
+    def trig_lines(self, trig) -> list[str]:
+        return [self.declaration.format(name=a.symbol.name, value=self.text(a.value)) for a in trig]
 
     def groups(self, opt: OptimizedRoutine) -> list[tuple]:
         """(output argument, printed entries) for each output, in order."""

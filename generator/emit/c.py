@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 
+import sympy
+
 from .backend import Backend
 from .env import render
 from .printers import CPrinter, float_text
@@ -26,6 +28,24 @@ class CBackend(Backend):
 
     def make_printer(self):
         return CPrinter(self.context.robot)
+
+    def trig_lines(self, trig) -> list[str]:
+        """A joint's cosine and sine from one <ROBOT>_SINCOS: libm's pair, or with
+        <ROBOT>_FAST_SINCOS the emitted polynomial routine."""
+        lines, k = [], 0
+        while k < len(trig):
+            a = trig[k]
+            b = trig[k + 1] if k + 1 < len(trig) else None
+            if isinstance(a.value, sympy.cos) and b is not None and \
+                    isinstance(b.value, sympy.sin) and a.value.args == b.value.args:
+                lines.append(f"{self.real} {a.symbol.name}, {b.symbol.name};")
+                lines.append(f"{self.upper}_SINCOS({self.text(a.value.args[0])}, "
+                             f"&{b.symbol.name}, &{a.symbol.name});")
+                k += 2
+                continue
+            lines += super().trig_lines([a])
+            k += 1
+        return lines
 
     def layout(self, argument) -> str:
         name, shape = argument.name, argument.shape
@@ -82,6 +102,7 @@ class CBackend(Backend):
     def files(self, optimized) -> dict[str, str]:
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real,
                        needs_gram_det=any(o.routine.returns == "sqrt_det" for o in optimized),
+                       uses_sincos=any(isinstance(a.value, sympy.cos) for o in optimized for a in o.trig),
                        functions=[self.function(opt) for opt in optimized],
                        parameter_literals=[self.printer.literal.format(float_text(p.number))
                                            for p in self.context.parameters])
