@@ -206,7 +206,9 @@ int main() {{
     # The same emitted C with <ROBOT>_FAST_SINCOS, its functions renamed fast_*.
     fast = _cc([gen / f"{name}.c"], work / f"{name}_fast.o", compile_only=True,
                extra=[f"-D{name.upper()}_FAST_SINCOS"])
-    renames = [f"--redefine-sym={name}_{f}=fast_{name}_{f}" for f in ("fk", "kinematics", "fast_sincos")]
+    exported = subprocess.run(["nm", "--defined-only", "-g", str(fast)], check=True,
+                              capture_output=True, text=True).stdout.split()[2::3]
+    renames = [f"--redefine-sym={sym}=fast_{sym}" for sym in exported if sym.startswith(name)]
     subprocess.run(["objcopy", *renames, str(fast)], check=True)
     objects.append(fast)
     extra = [f"-I{gen}"]
