@@ -12,18 +12,18 @@ import sympy
 
 from . import optimize
 from .api import flat, matrix_entries
-from .routine import Argument, Routine
+from .kinematics import cross
+from .routine import Argument, OpCount, Routine
 
 
 def _with_cross_column(matrix, k: int) -> sympy.ImmutableMatrix:
     """The pose with rotation column k rebuilt from the other two (n = s x a,
     s = a x n, a = n x s): an orthonormal right-handed frame allows it, and
     nine operations can undercut computing the column itself."""
-    u, v = matrix[:3, (k + 1) % 3], matrix[:3, (k + 2) % 3]
-    cross = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    column = cross(matrix[:3, (k + 1) % 3], matrix[:3, (k + 2) % 3])
     m = sympy.Matrix(matrix)
     for r in range(3):
-        m[r, k] = cross[r]
+        m[r, k] = column[r]
     return sympy.ImmutableMatrix(m)
 
 
@@ -41,16 +41,18 @@ def fk_forms(kin, jac) -> list[tuple]:
     return forms
 
 
-def cheapest(kmodel, candidates, cache) -> tuple:
-    """The candidate entry list that costs fewest operations after CSE (first on ties)."""
-    costs = []
-    for entries in candidates:
-        probe = Routine("probe", "", (), (), Argument("out", (len(entries),), ""), entries)
-        costs.append(optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters, cache).ops.arithmetic)
-    return candidates[costs.index(min(costs))]
+def _ops(kmodel, entries, cache) -> OpCount:
+    probe = Routine("probe", "", (), (), Argument("out", (len(entries),), ""), entries)
+    return optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters, cache).ops
 
 
-def cheapest_combination(kmodel, fk_forms, jac, form, det, cache) -> tuple:
+def cheapest(kmodel, candidates, cache) -> int:
+    """Index of the candidate entry list with fewest operations after CSE (first on ties)."""
+    costs = [_ops(kmodel, entries, cache).arithmetic for entries in candidates]
+    return costs.index(min(costs))
+
+
+def cheapest_combination(kmodel, fk_forms, fk_best: int, jac, form, det, cache) -> tuple:
     """Entries of FK + J (+ det) for `kinematics`: the nested FK forms with the
     cheapest J, or the prefix-frame FK forms with eq. 19.57 on the same frames
     (which then share every product), whichever costs least after CSE."""
@@ -59,18 +61,15 @@ def cheapest_combination(kmodel, fk_forms, jac, form, det, cache) -> tuple:
     nested = matrix_entries(jac.base[form])
     direct = matrix_entries(jac.base["direct eq. 19.57"])
     # The rotation column rebuilt by a cross product is the one that pays for the FK.
-    best = fk_forms.index(cheapest(kmodel, fk_forms, cache)) % half
-    return cheapest(kmodel, [fk_forms[best] + nested + tail, fk_forms[0] + nested + tail,
-                              fk_forms[half + best] + direct + tail, fk_forms[half] + direct + tail],
-                     cache)
+    best = fk_best % half
+    candidates = [fk_forms[best] + nested + tail, fk_forms[0] + nested + tail,
+                  fk_forms[half + best] + direct + tail, fk_forms[half] + direct + tail]
+    return candidates[cheapest(kmodel, candidates, cache)]
 
 
 def cheapest_jacobian(kmodel, jac, cache) -> tuple[str, dict]:
     """The label of the cheapest bJe form, and every form's op counts."""
-    form_ops = {}
-    for label, matrix in jac.base.items():
-        probe = Routine("jacobian", "", (), (), Argument("J", (6, kmodel.ndof), ""),
-                        matrix_entries(matrix))
-        form_ops[label] = optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters, cache).ops
+    form_ops = {label: _ops(kmodel, matrix_entries(matrix), cache)
+                for label, matrix in jac.base.items()}
     # Ties go to the first form: Renaud's product with the chapter's split.
     return min(form_ops, key=lambda label: form_ops[label].arithmetic), form_ops

@@ -4,8 +4,10 @@ The simple factor iJ_{n,h} is built column by column from eq. 19.59: in
 the frame of joint k's axis, a revolute column's linear part is
 z x p = (-p_y, p_x, 0), with p the position of frame h's origin; it is
 then rotated into frame i. Every factor comes from short chain products,
-so entries stay as nested and short as the FK's. The full Jacobian is the
-three-factor product of eq. 19.65, with the tool's offset as in eq. 19.61.
+so entries stay as nested and short as the FK's. The base-frame Jacobian
+is derived in several forms (eq. 19.65 with the tool's offset as in
+eq. 19.61, for a few splits, and eq. 19.57 on prefix frames); `forms`
+picks the cheapest.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .kinematics import chain_product, forward_frames, rotate_vectors
+from .kinematics import chain_product, cross, forward_frames, rotate_vectors
 from .model import KinematicModel, axis_frame, frame_ops
 from .trig import hoist_signs, shortest
 
@@ -58,11 +60,6 @@ class Frames:
         ops = frame_ops(self.model, h, self.model.ndof) + list(self.model.tool)
         return chain_product(ops, self.model.trig)
 
-    def base(self, i: int) -> sympy.ImmutableMatrix:
-        """bTi: the base frame to link frame i."""
-        ops = list(self.model.base) + frame_ops(self.model, 0, i)
-        return chain_product(ops, self.model.trig)
-
 
 def renaud_factor(frames: Frames, i: int, h: int) -> sympy.ImmutableMatrix:
     """iJ_{n,h} (eq. 19.62): velocity of the point of link n at frame h's origin, in frame i."""
@@ -84,14 +81,10 @@ def renaud_factor(frames: Frames, i: int, h: int) -> sympy.ImmutableMatrix:
 
 def shift(jac: sympy.Matrix, offset) -> sympy.ImmutableMatrix:
     """[I -S(p); O I] J (eq. 19.61/19.63): move the reference point by p."""
-    rows = [list(jac.row(r)) for r in range(6)]
-    px, py, pz = offset
     out = []
     for c in range(jac.shape[1]):
-        wx, wy, wz = rows[3][c], rows[4][c], rows[5][c]
-        # v + w x p
-        out.append([rows[0][c] + wy * pz - wz * py, rows[1][c] + wz * px - wx * pz,
-                    rows[2][c] + wx * py - wy * px, wx, wy, wz])
+        v, w = list(jac[:3, c]), list(jac[3:, c])
+        out.append([a + b for a, b in zip(v, cross(w, offset))] + w)   # v + w x p
     return sympy.ImmutableMatrix(out).T
 
 
@@ -158,13 +151,10 @@ def geometric_from_frames(kmodel: KinematicModel, forward) -> sympy.ImmutableMat
         t = forward[axis_frame(kmodel, joint.index)]
         z, p = t[:3, 2], t[:3, 3]
         if joint.revolute:
-            d = pe - p
-            linear = [z[1] * d[2] - z[2] * d[1], z[2] * d[0] - z[0] * d[2], z[0] * d[1] - z[1] * d[0]]
-            columns.append(linear + list(z))
+            columns.append(cross(z, pe - p) + list(z))
         else:
             columns.append(list(z) + [ZERO] * 3)
     return sympy.ImmutableMatrix(columns).T
-
 
 
 @dataclass(frozen=True)

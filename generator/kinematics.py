@@ -55,13 +55,22 @@ def _planar(ops: list[Op], trig: TrigTable) -> Rows:
     return [[c, -s, ZERO, x], [s, c, ZERO, y], [ZERO, ZERO, ONE, z]]
 
 
+def _is_identity(op: Op) -> bool:
+    return op.kind in ("rx", "ry") and is_full_turn(op.value)
+
+
+def cross(u, v) -> list:
+    """u x v for 3-vectors of expressions."""
+    return [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+
+
 def _elements(ops, trig: TrigTable) -> list[Rows]:
     out, run = [], []
     for op in ops:
         if op.kind in PLANAR:
             run.append(op)
             continue
-        if op.kind in ("rx", "ry") and is_full_turn(op.value):
+        if _is_identity(op):
             continue
         if run:
             out.append(_planar(run, trig))
@@ -127,7 +136,7 @@ def forward_frames(segments, trig: TrigTable) -> list[sympy.ImmutableMatrix]:
             if op.kind in PLANAR:
                 run.append(op)
                 continue
-            if op.kind in ("rx", "ry") and is_full_turn(op.value):
+            if _is_identity(op):
                 continue
             done = _multiply(current(), _rotation(op.kind, op.value))
             run = []

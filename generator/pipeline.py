@@ -54,9 +54,9 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     cache = {}   # entries -> optimized: candidates costed once, reused when emitted
     form, form_ops = forms.cheapest_jacobian(kmodel, jac, cache)
     fk_forms = forms.fk_forms(kin, jac)
-    fk_entries = forms.cheapest(kmodel, fk_forms, cache)
-    fk_form = forms.FK_FORMS[fk_forms.index(fk_entries)]
-    combined = forms.cheapest_combination(kmodel, fk_forms, jac, form, det, cache)
+    fk_best = forms.cheapest(kmodel, fk_forms, cache)
+    fk_entries, fk_form = fk_forms[fk_best], forms.FK_FORMS[fk_best]
+    combined = forms.cheapest_combination(kmodel, fk_forms, fk_best, jac, form, det, cache)
     optimized, seen = [], {}
     for routine in (api.routines(kin, fk_entries, fk_form) +
                     api.jacobian_routines(kmodel, jac, det, form, combined)):

@@ -90,7 +90,17 @@ class CPrinter(_KinegenMixin, C99CodePrinter):
         return f"{self.function_names[name]}({', '.join(self._print(a) for a in args)})"
 
 
-class PyBatchPrinter(_KinegenMixin, PythonCodePrinter):
+class PyPrinter(_KinegenMixin, PythonCodePrinter):
+    """Python with `from math import ...` names."""
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp == -1:
+            return f"1.0/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
+        return super()._print_Pow(expr)
+
+
+class PyBatchPrinter(PyPrinter):
     """NumPy over a batch: joint i of every configuration is the row QT[i] of the
     transposed batch, and cos/sin of a bare joint variable are rows of C and S,
     computed for all joints in one call each."""
@@ -108,19 +118,3 @@ class PyBatchPrinter(_KinegenMixin, PythonCodePrinter):
     def _call(self, name, *args):
         name = {"asin": "arcsin", "acos": "arccos", "atan": "arctan", "atan2": "arctan2"}.get(name, name)
         return f"np.{name}({', '.join(self._print(a) for a in args)})"
-
-    def _print_Pow(self, expr):
-        base, exp = expr.args
-        if exp == -1:
-            return f"1.0/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
-        return super()._print_Pow(expr)
-
-
-class PyPrinter(_KinegenMixin, PythonCodePrinter):
-    """Python with `from math import ...` names."""
-
-    def _print_Pow(self, expr):
-        base, exp = expr.args
-        if exp == -1:
-            return f"1.0/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
-        return super()._print_Pow(expr)
