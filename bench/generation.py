@@ -3,7 +3,7 @@
     python bench/generation.py [--repeat 5] [--with-trigsimp]
 
 Prints the median over --repeat runs of each stage of the pipeline for each
-shipped robot, the wall time of one `kinegen generate` process for all of
+shipped robot, each run in a fresh process so that no cache is warm, the wall time of one `kinegen generate` process for all of
 them (SymPy's import included), and, with --with-trigsimp, the time SymPy's
 general trigsimp takes on the same anthropomorphic FK, side by side.
 """
@@ -11,6 +11,7 @@ general trigsimp takes on the same anthropomorphic FK, side by side.
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import subprocess
 import sys
@@ -24,24 +25,41 @@ sys.path.insert(0, str(ROOT))
 from generator import pipeline, spec  # noqa: E402
 
 
+_WORKER = """
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+from generator import pipeline, spec
+start = time.perf_counter()
+robot = spec.load(sys.argv[2])
+load = time.perf_counter() - start
+result = pipeline.run(robot)
+print(json.dumps(dict(load=load, **result.timings)))
+"""
+
+
+def cold_run(path: Path) -> dict:
+    """Stage timings of one generation in a fresh process (SymPy imported, caches empty):
+    what a user waits for, SymPy's import aside."""
+    out = subprocess.run([sys.executable, "-c", _WORKER, str(ROOT), str(path)],
+                         check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
 def stage_table(repeat: int) -> None:
     rows_out = []
     for path in sorted((ROOT / "robots").glob("*.yaml")):
-        rows = []
-        for _ in range(repeat):
-            start = time.perf_counter()
-            robot = spec.load(str(path))
-            load = time.perf_counter() - start
-            result = pipeline.run(robot)
-            rows.append(dict(load=load, **result.timings))
+        rows = [cold_run(path) for _ in range(repeat)]
+        totals = [sum(r.values()) for r in rows]
         med = {k: statistics.median(r[k] for r in rows) * 1000 for k in rows[0]}
-        rows_out.append((path.stem, robot.ndof, med))
+        rows_out.append((path.stem, spec.load(str(path)).ndof, med,
+                         statistics.median(totals) * 1000, min(totals) * 1000))
     stages = list(rows_out[0][2])
+    print(f"cold generation, one fresh process per run (ms; median of {repeat}, min of total)")
     print(f"{'robot':16} {'n':>2} " + " ".join(f"{s:>9}" for s in stages) +
-          f" {'total':>9}   (ms, median of {repeat})")
-    for name, ndof, med in rows_out:
+          f" {'total':>9} {'min':>7}")
+    for name, ndof, med, total, low in rows_out:
         print(f"{name:16} {ndof:>2} " + " ".join(f"{med[s]:9.1f}" for s in stages) +
-              f" {sum(med.values()):9.1f}")
+              f" {total:9.1f} {low:7.1f}")
 
 
 def process_time() -> None:

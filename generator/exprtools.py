@@ -81,3 +81,11 @@ def size(expr: sympy.Basic) -> int:
         return 0
     own = len(expr.args) - 1 if (expr.is_Add or expr.is_Mul) else 1
     return own + sum(size(a) for a in expr.args)
+
+
+def expand(expr: sympy.Basic) -> sympy.Basic:
+    """Distribute products over sums (and integer powers of sums): all that
+    kinematic entries, polynomials in c_i, s_i and parameters, need; half the
+    time of sympy.expand's default hints."""
+    return sympy.expand(expr, deep=True, mul=True, multinomial=True,
+                        power_base=False, power_exp=False, log=False, basic=False)

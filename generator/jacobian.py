@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import sympy
 
+from .exprtools import expand
 from .kinematics import chain_product, cross, forward_frames, rotate_vectors
 from .model import KinematicModel, axis_frame, frame_ops
 from .trig import hoist_signs, shortest
@@ -206,7 +207,7 @@ def _kind(joints: tuple[int, ...], i: int) -> str:
 def determinant(kmodel: KinematicModel, jac: Jacobians) -> Determinant:
     """Factored det of the simple factor (both front factors of eq. 19.65 have det 1)."""
     from .trig import contract_sums, pythagorean
-    det = sympy.expand(jac.renaud.det(method="berkowitz"))
+    det = expand(jac.renaud.det(method="berkowitz"))
     det = contract_sums(pythagorean(det, kmodel.trig.trig_pairs()), kmodel.trig)
     constant, factors = sympy.factor_list(det)
     out, const = [], sympy.Integer(constant)

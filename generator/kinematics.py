@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import sympy
 
 from .model import PLANAR, KinematicModel, Op
-from .exprtools import collect
+from .exprtools import collect, expand
 from .trig import Angle, TrigTable, constant_cos_sin, hoist_signs, is_full_turn, pythagorean
 
 ZERO, ONE = sympy.Integer(0), sympy.Integer(1)
@@ -167,7 +167,7 @@ def inverse(transform: sympy.ImmutableMatrix, trig: TrigTable) -> sympy.Immutabl
     """[R^T, -R^T p] (eq. 19.25), tidied with c^2 + s^2 = 1."""
     rot = transform[:3, :3].T
     pos = -(rot * transform[:3, 3])
-    rows = [[rot[r, c] for c in range(3)] + [sympy.expand(pos[r])] for r in range(3)]
+    rows = [[rot[r, c] for c in range(3)] + [expand(pos[r])] for r in range(3)]
     return _matrix(_tidy(rows, trig))
 
 

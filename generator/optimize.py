@@ -8,6 +8,7 @@ on hash order), and an expression and its negation share one temporary.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import sympy
 
@@ -16,6 +17,8 @@ from .routine import Assignment, OpCount, OptimizedRoutine, Routine
 from .trig import TrigTable
 
 
+# Pure functions of an expression, memoised: candidate forms share most subtrees.
+@functools.lru_cache(maxsize=1 << 17)
 def _normal(expr: sympy.Expr) -> tuple[sympy.Expr, int]:
     if (expr.is_Add or expr.is_Mul) and expr.could_extract_minus_sign():
         return -expr, -1
@@ -88,7 +91,7 @@ def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
     temps: list[Assignment] = []
     named: dict[sympy.Expr, sympy.Symbol] = {}
 
-    def rebuild(expr):
+    def replace(expr):
         if expr.is_Atom or expr.is_number:
             return expr
         key, sign = _normal(expr)
@@ -96,7 +99,7 @@ def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
             return expr
         if key in named:
             return sign * named[key]
-        value = key.func(*[rebuild(arg) for arg in key.args])
+        value = rebuild(key, tuple(replace(arg) for arg in key.args))
         if counts[key] > 1:
             symbol = sympy.Symbol(f"t{len(temps)}", real=True)
             temps.append(Assignment(symbol, value))
@@ -104,7 +107,7 @@ def cse(entries) -> tuple[list[Assignment], list[sympy.Expr]]:
             return sign * symbol
         return sign * value
 
-    outputs = [rebuild(entry) for entry in entries]
+    outputs = [replace(entry) for entry in entries]
     return temps, outputs
 
 
@@ -212,58 +215,64 @@ def choose_signs(temps: list[Assignment], outputs: list) -> tuple[list[Assignmen
     return [Assignment(t.symbol, exprs[k]) for k, t in enumerate(temps)], exprs[n:]
 
 
-def _count(expr, tally: dict, absorbed: bool = False) -> None:
-    """Operations as the printers write `expr`; a negated term of a sum is a subtraction."""
+@functools.lru_cache(maxsize=1 << 17)
+def _minus(expr: sympy.Expr) -> bool:
+    return expr.could_extract_minus_sign()
+
+
+_KINDS = ("mul", "add", "neg", "div", "trig", "call")
+
+
+def _plus(*tallies) -> tuple:
+    return tuple(map(sum, zip(*tallies)))
+
+
+@functools.lru_cache(maxsize=1 << 17)
+def _count(expr, absorbed: bool = False) -> tuple:
+    """Operations as the printers write `expr`, in the order of _KINDS; a
+    negated term of a sum is a subtraction."""
+    mul = add = neg = div = trig = call = 0
+    parts = []
     if expr.is_Atom:
-        return
+        return (0,) * 6
     if expr.is_Add:
-        tally["add"] += len(expr.args) - 1
-        if all(arg.could_extract_minus_sign() for arg in expr.args):
-            tally["neg"] += 1
-        for arg in expr.args:
-            _count(-arg if arg.could_extract_minus_sign() else arg, tally, absorbed=True)
-        return
-    if expr.is_Mul:
+        add = len(expr.args) - 1
+        if all(_minus(arg) for arg in expr.args):
+            neg = 1
+        parts = [_count(-arg if _minus(arg) else arg, True) for arg in expr.args]
+    elif expr.is_Mul:
         coeff, rest = expr.as_coeff_Mul()
         factors = sympy.Mul.make_args(rest)
         if coeff == -1:
             if not absorbed:
-                tally["neg"] += 1
+                neg = 1
             coeff = sympy.Integer(1)
         numerators = [f for f in factors if not (f.is_Pow and f.exp.is_negative)]
         denominators = [f for f in factors if f.is_Pow and f.exp.is_negative]
-        n = len(numerators) + (0 if coeff == 1 else 1)
-        tally["mul"] += max(n - 1, 0)
-        tally["div"] += len(denominators)
-        for f in numerators:
-            _count(f, tally)
-        for f in denominators:
-            _count(1 / f, tally)
-        return
-    if expr.is_Pow:
+        mul = max(len(numerators) + (0 if coeff == 1 else 1) - 1, 0)
+        div = len(denominators)
+        parts = [_count(f) for f in numerators] + [_count(1 / f) for f in denominators]
+    elif expr.is_Pow:
         if expr.exp == sympy.Rational(1, 2):
-            tally["call"] += 1
+            call = 1
         elif expr.exp.is_Integer and expr.exp > 1:
-            tally["mul"] += int(expr.exp) - 1
+            mul = int(expr.exp) - 1
         elif expr.exp == -1:
-            tally["div"] += 1
+            div = 1
         else:
-            tally["call"] += 1
-        _count(expr.base, tally)
-        return
-    if isinstance(expr, (sympy.cos, sympy.sin, sympy.tan)):
-        tally["trig"] += 1
+            call = 1
+        parts = [_count(expr.base)]
     else:
-        tally["call"] += 1
-    for arg in expr.args:
-        _count(arg, tally)
+        if isinstance(expr, (sympy.cos, sympy.sin, sympy.tan)):
+            trig = 1
+        else:
+            call = 1
+        parts = [_count(arg) for arg in expr.args]
+    return _plus((mul, add, neg, div, trig, call), *parts)
 
 
 def count_ops(values) -> OpCount:
-    tally = dict(mul=0, add=0, neg=0, div=0, trig=0, call=0)
-    for value in values:
-        _count(value, tally)
-    return OpCount(**tally)
+    return OpCount(**dict(zip(_KINDS, _plus((0,) * 6, *[_count(v) for v in values]))))
 
 
 def _trig_closure(used: set, trig: TrigTable) -> list[Assignment]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .exprtools import collect, rebuild, rewrite, size
+from .exprtools import collect, expand, rebuild, rewrite, size
 
 HALF_PI = sympy.pi / 2
 
@@ -43,7 +43,7 @@ class Angle:
 def quarter_turns(angle: sympy.Expr) -> tuple[int, sympy.Expr]:
     """Split `angle` into k*pi/2 (k in 0..3) and an exact remainder."""
     k, rest = 0, sympy.Integer(0)
-    for term in sympy.Add.make_args(sympy.expand(angle)):
+    for term in sympy.Add.make_args(expand(angle)):
         ratio = term / HALF_PI
         if ratio.is_Integer:
             k += int(ratio)
@@ -132,7 +132,7 @@ def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
         if not (best.has(c ** 2) or best.has(s ** 2)):
             continue
         for square, other in ((s ** 2, 1 - c ** 2), (c ** 2, 1 - s ** 2)):
-            candidate = sympy.expand(sympy.expand(best).subs(square, other))
+            candidate = expand(expand(best).subs(square, other))
             if size(candidate) < size(best):
                 best = candidate
     return best
@@ -182,7 +182,7 @@ def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
                 if set(small) < set(big) and rest in pairs:
                     cr, sr = pairs[rest]
                     options += [((cb, cs), (sb, ss), 1, cr), ((sb, cs), (cb, ss), -1, sr)]
-    terms = dict(sympy.expand(expr).as_coefficients_dict())
+    terms = dict(expand(expr).as_coefficients_dict())
     changed = True
     while changed:
         changed = False
@@ -206,16 +206,35 @@ def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     return sympy.Add(*[c * m for m, c in terms.items()])
 
 
+def _common_factor(expr: sympy.Expr) -> bool:
+    """Whether the terms of an expanded sum share a factor, a sign or a numeric
+    content: factor_terms is slow, and a no-op otherwise."""
+    if not expr.is_Add:
+        return False
+    coeffs, common = [], None
+    for term in expr.args:
+        coeff, rest = term.as_coeff_Mul()
+        coeffs.append(coeff)
+        bases = {f.base if f.is_Pow else f for f in sympy.Mul.make_args(rest)}
+        common = bases if common is None else common & bases
+    if common or all(c < 0 for c in coeffs):
+        return True
+    if all(c.is_Rational for c in coeffs):
+        return sympy.gcd_list(coeffs) != 1 or any(c.q != 1 for c in coeffs)
+    return False
+
+
 def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     """`expr`, or a shorter form from expansion, c^2 + s^2 = 1 and angle sums.
 
     For short entries (the Renaud factor's), where products of a rotation
     and a position leave d4 (s3^2 + c3^2) or a2 (c2 s23 - c23 s2) behind.
     """
-    expanded = sympy.expand(expr)
+    expanded = expand(expr)
     reduced = contract_sums(pythagorean(expanded, trig.trig_pairs()), trig)
     best = expr
-    for candidate in (reduced, sympy.factor_terms(reduced)):
+    candidates = (reduced, sympy.factor_terms(reduced)) if _common_factor(reduced) else (reduced,)
+    for candidate in candidates:
         if size(candidate) < size(best):
             best = candidate
     return best

@@ -13,6 +13,8 @@ from sympy.printing.c import C99CodePrinter
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
 
+from ..exprtools import rebuild
+
 _JOINT = re.compile(r"q(\d+)\Z")
 _FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt")
 
@@ -33,7 +35,7 @@ def numeric(expr: sympy.Expr) -> sympy.Expr:
         return expr
     if expr.is_number and not expr.is_Integer:
         return sympy.Float(sympy.N(expr, 30), 30)
-    return expr.func(*[numeric(arg) for arg in expr.args])
+    return rebuild(expr, tuple(numeric(arg) for arg in expr.args))
 
 
 class _KinegenMixin:
