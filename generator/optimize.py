@@ -199,10 +199,14 @@ def choose_signs(temps: list[Assignment], outputs: list) -> tuple[list[Assignmen
         for sym in e.free_symbols:
             users.setdefault(sym, []).append(k)
     cost = [count_ops([e]).arithmetic for e in exprs]
+    negations = [_count(e)[_KINDS.index("neg")] for e in exprs]
     for k, t in enumerate(temps):
         if not exprs[k].is_Add:
             continue
         affected = [k] + [j for j in users.get(t.symbol, []) if j != k]
+        # A sign flip moves only negations, so where there are none it cannot pay.
+        if not any(negations[j] for j in affected):
+            continue
         trial = {k: -exprs[k]}
         swap = {t.symbol: -t.symbol}
         for j in affected[1:]:
@@ -211,6 +215,7 @@ def choose_signs(temps: list[Assignment], outputs: list) -> tuple[list[Assignmen
         if sum(new_cost.values()) < sum(cost[j] for j in affected):
             for j in affected:
                 exprs[j], cost[j] = trial[j], new_cost[j]
+                negations[j] = _count(exprs[j])[_KINDS.index("neg")]
     n = len(temps)
     return [Assignment(t.symbol, exprs[k]) for k, t in enumerate(temps)], exprs[n:]
 
