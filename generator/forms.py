@@ -47,9 +47,21 @@ def _ops(kmodel, entries, cache) -> OpCount:
 
 
 def cheapest(kmodel, candidates, cache) -> int:
-    """Index of the candidate entry list with fewest operations after CSE (first on ties)."""
-    costs = [_ops(kmodel, entries, cache).arithmetic for entries in candidates]
-    return costs.index(min(costs))
+    """Index of the candidate entry list with fewest operations after CSE (first on ties).
+
+    Branch and bound: each candidate's CSE gives a lower bound on its final
+    count, and only those whose bound can still beat the best are finished.
+    """
+    bounds = [optimize.lower_bound(entries, kmodel.trig, kmodel.spec.parameters, cache)
+              for entries in candidates]
+    best, best_cost = None, None
+    for index in sorted(range(len(candidates)), key=lambda k: (bounds[k], k)):
+        if best is not None and (bounds[index], index) >= (best_cost, best):
+            break
+        cost = _ops(kmodel, candidates[index], cache).arithmetic
+        if best is None or (cost, index) < (best_cost, best):
+            best, best_cost = index, cost
+    return best
 
 
 def cheapest_combination(kmodel, fk_forms, fk_best: int, jac, form, det, cache) -> tuple:

@@ -296,26 +296,63 @@ def _trig_closure(used: set, trig: TrigTable) -> list[Assignment]:
     return [Assignment(s, trig.definitions[s]) for s in order if s in needed]
 
 
+@dataclasses.dataclass(frozen=True)
+class Shared:
+    """A routine after CSE and product sharing, before naming and sign choice."""
+    constants: list
+    temps: list
+    outputs: list
+    trig: list
+    lower_bound: int
+
+
+def share(entries, trig: TrigTable, parameters) -> Shared:
+    constants, entries = name_constants(entries, {p.symbol for p in parameters})
+    temps, outputs = cse(entries)
+    temps, outputs = share_products(temps, outputs)
+    used = set()
+    for value in [a.value for a in temps] + outputs:
+        used |= value.free_symbols
+    trig_defs = _trig_closure(used, trig)
+    ops = count_ops([a.value for a in trig_defs] + [a.value for a in temps] + outputs)
+    # Naming and sign choice change negations only (a test holds this), so
+    # the other operations bound the final count from below.
+    return Shared(constants, temps, outputs, trig_defs, ops.arithmetic - ops.neg)
+
+
+def lower_bound(entries, trig: TrigTable, parameters, cache: dict) -> int:
+    """What `optimize(...).ops.arithmetic` of these entries is at least."""
+    return _shared(entries, trig, parameters, cache).lower_bound
+
+
+def _shared(entries, trig, parameters, cache) -> Shared:
+    key = ("shared", entries)
+    if key not in cache:
+        cache[key] = share(entries, trig, parameters)
+    return cache[key]
+
+
 def optimize(routine: Routine, trig: TrigTable, parameters, cache: dict | None = None) -> OptimizedRoutine:
     """CSE, constants, trig closure and op counts of one routine.
 
-    `cache` (entries -> result) lets a caller that costs candidate forms reuse
-    the work when it emits the chosen one.
+    `cache` lets a caller that costs candidate forms reuse the work when it
+    emits the chosen one.
     """
-    if cache is not None:
-        if routine.entries not in cache:
-            cache[routine.entries] = optimize(routine, trig, parameters)
-        return dataclasses.replace(cache[routine.entries], routine=routine)
-    constants, entries = name_constants(routine.entries, {p.symbol for p in parameters})
-    temps, outputs = cse(entries)
-    temps, outputs = share_products(temps, outputs)
-    temps, outputs = order_and_name(temps, outputs)
+    cache = {} if cache is None else cache
+    if routine.entries not in cache:
+        cache[routine.entries] = _finish(routine, trig, parameters,
+                                         _shared(routine.entries, trig, parameters, cache))
+    return dataclasses.replace(cache[routine.entries], routine=routine)
+
+
+def _finish(routine: Routine, trig: TrigTable, parameters, shared: Shared) -> OptimizedRoutine:
+    temps, outputs = order_and_name(shared.temps, shared.outputs)
     temps, outputs = choose_signs(temps, outputs)
     used = set()
     for value in [a.value for a in temps] + outputs:
         used |= value.free_symbols
-    constants = [a for a in constants if a.symbol in used]
-    trig_defs = _trig_closure(used, trig)
+    constants = [a for a in shared.constants if a.symbol in used]
+    trig_defs = shared.trig
     for a in trig_defs:
         used |= a.value.free_symbols
     in_constants = set().union(*[a.value.free_symbols for a in constants])

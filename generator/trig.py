@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy
+from sympy.core.mul import _keep_coeff
 
 from .exprtools import collect, expand, rebuild, rewrite, size
 
@@ -206,22 +207,32 @@ def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     return sympy.Add(*[c * m for m, c in terms.items()])
 
 
-def _common_factor(expr: sympy.Expr) -> bool:
-    """Whether the terms of an expanded sum share a factor, a sign or a numeric
-    content: factor_terms is slow, and a no-op otherwise."""
+def pull_common(expr: sympy.Expr) -> sympy.Expr:
+    """The content an expanded sum's terms share, pulled out: -2 z (x + 2 y) from
+    -2 x z - 4 y z (sympy.factor_terms on an expanded sum, in linear time)."""
     if not expr.is_Add:
-        return False
-    coeffs, common = [], None
+        return expr
+    coeffs, powers = [], []
     for term in expr.args:
         coeff, rest = term.as_coeff_Mul()
+        if not coeff.is_Rational:
+            return sympy.factor_terms(expr)
         coeffs.append(coeff)
-        bases = {f.base if f.is_Pow else f for f in sympy.Mul.make_args(rest)}
-        common = bases if common is None else common & bases
-    if common or all(c < 0 for c in coeffs):
-        return True
-    if all(c.is_Rational for c in coeffs):
-        return sympy.gcd_list(coeffs) != 1 or any(c.q != 1 for c in coeffs)
-    return False
+        powers.append({f.base if f.is_Pow else f: f.exp if f.is_Pow else sympy.Integer(1)
+                       for f in sympy.Mul.make_args(rest)})
+    common = set(powers[0]).intersection(*powers[1:])
+    monomial = {b: min(p[b] for p in powers) for b in common
+                if all(p[b].is_Integer and p[b] > 0 for p in powers)}
+    # As factor_terms: a common denominator comes out only if no term is whole.
+    denominator = 1 if any(c.is_Integer for c in coeffs) else sympy.ilcm(*[c.q for c in coeffs])
+    content = sympy.Rational(sympy.igcd(*[c.p for c in coeffs]), denominator)
+    if all(c < 0 for c in coeffs):
+        content = -content
+    if content == 1 and not monomial:
+        return expr
+    factor = content * sympy.Mul(*[b ** k for b, k in monomial.items()])
+    inner = sympy.Add(*[t / factor for t in expr.args])
+    return _keep_coeff(content, sympy.Mul(*[b ** k for b, k in monomial.items()]) * inner, sign=True)
 
 
 def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
@@ -233,8 +244,7 @@ def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     expanded = expand(expr)
     reduced = contract_sums(pythagorean(expanded, trig.trig_pairs()), trig)
     best = expr
-    candidates = (reduced, sympy.factor_terms(reduced)) if _common_factor(reduced) else (reduced,)
-    for candidate in candidates:
+    for candidate in (reduced, pull_common(reduced)):
         if size(candidate) < size(best):
             best = candidate
     return best

@@ -54,3 +54,32 @@ def test_constants_are_named_not_distributed():
     assert [k.value for k in constants] == [sympy.cos(p), sympy.sqrt(2) / 2]
     k0, k1 = (k.symbol for k in constants)
     assert out == k0 * (a + b) + k1 * c
+
+
+def test_lower_bound_holds_for_every_candidate_form():
+    """forms.cheapest prunes by optimize.lower_bound: naming and sign choice
+    may only change negations, so the bound must equal the final count less
+    its negations, for every form every shipped robot considers."""
+    import pathlib
+    from generator import forms, jacobian, kinematics, model, spec
+    for path in sorted((pathlib.Path(__file__).parents[1] / "robots").glob("*.yaml")):
+        kmodel = model.build(spec.load(str(path)))
+        kin = kinematics.derive(kmodel)
+        jac = jacobian.derive(kmodel)
+        candidates = forms.fk_forms(kin, jac) + [
+            forms.matrix_entries(m) for m in jac.base.values()]
+        cache: dict = {}
+        for entries in candidates:
+            bound = optimize.lower_bound(entries, kmodel.trig, kmodel.spec.parameters, cache)
+            ops = forms._ops(kmodel, entries, cache)
+            assert bound == ops.arithmetic - ops.neg, path.name
+
+
+def test_pruned_choice_equals_exhaustive_choice():
+    import pathlib
+    from generator import forms, jacobian, kinematics, model, spec
+    for path in sorted((pathlib.Path(__file__).parents[1] / "robots").glob("*.yaml")):
+        kmodel = model.build(spec.load(str(path)))
+        candidates = forms.fk_forms(kinematics.derive(kmodel), jacobian.derive(kmodel))
+        costs = [forms._ops(kmodel, c, {}).arithmetic for c in candidates]
+        assert forms.cheapest(kmodel, candidates, {}) == costs.index(min(costs)), path.name
