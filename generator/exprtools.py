@@ -8,7 +8,6 @@ These helpers memoise on the subexpression, which makes them linear.
 
 from __future__ import annotations
 
-from fractions import Fraction
 from typing import Callable
 
 import sympy
@@ -82,70 +81,3 @@ def size(expr: sympy.Basic) -> int:
         return 0
     own = len(expr.args) - 1 if (expr.is_Add or expr.is_Mul) else 1
     return own + sum(size(a) for a in expr.args)
-
-
-class _NotPolynomial(Exception):
-    pass
-
-
-def _terms(expr, memo: dict) -> dict:
-    """expr as {monomial: coefficient}; a monomial is a frozenset of (atom, power)."""
-    done = memo.get(expr)
-    if done is not None:
-        return done
-    if expr.is_Rational:
-        coeff = int(expr.p) if expr.q == 1 else Fraction(int(expr.p), int(expr.q))
-        result = {frozenset(): coeff} if coeff else {}
-    elif expr.is_Float:
-        raise _NotPolynomial
-    elif expr.is_Atom:
-        result = {frozenset(((expr, 1),)): 1}
-    elif not (expr.is_Add or expr.is_Mul or expr.is_Pow):   # cos(alpha): one factor
-        result = {frozenset(((rebuild(expr, tuple(expand(a) for a in expr.args)), 1),)): 1}
-    elif expr.is_Add:
-        result = {}
-        for arg in expr.args:
-            for mono, coeff in _terms(arg, memo).items():
-                result[mono] = result.get(mono, 0) + coeff
-        result = {m: c for m, c in result.items() if c != 0}
-    elif expr.is_Mul:
-        result = {frozenset(): 1}
-        for arg in expr.args:
-            result = _product(result, _terms(arg, memo))
-    elif expr.is_Pow and expr.exp.is_Integer and expr.exp > 0:
-        base = _terms(expr.base, memo)
-        result = {frozenset(): 1}
-        for _ in range(int(expr.exp)):
-            result = _product(result, base)
-    elif expr.is_Pow and expr.base.is_Atom and not expr.base.is_Float:
-        result = {frozenset(((expr, 1),)): 1}    # 1/x, sqrt(2): one factor
-    else:
-        raise _NotPolynomial
-    memo[expr] = result
-    return result
-
-
-def _product(left: dict, right: dict) -> dict:
-    result: dict = {}
-    for m1, c1 in left.items():
-        for m2, c2 in right.items():
-            powers = dict(m1)
-            for atom, k in m2:
-                powers[atom] = powers.get(atom, 0) + k
-            mono = frozenset(powers.items())
-            result[mono] = result.get(mono, 0) + c1 * c2
-    return {m: c for m, c in result.items() if c != 0}
-
-
-def expand(expr: sympy.Basic) -> sympy.Basic:
-    """Distribute products over sums and positive integer powers, as sympy.expand
-    does for kinematic entries (polynomials in c_i, s_i and parameters) but on
-    plain dictionaries: sympy.expand is most of a Jacobian's derivation time."""
-    try:
-        terms = _terms(expr, {})
-    except _NotPolynomial:
-        return sympy.expand(expr)
-    return sympy.Add(*[(sympy.Integer(c) if isinstance(c, int) else
-                        sympy.Rational(c.numerator, c.denominator)) *
-                       sympy.Mul(*[atom ** k for atom, k in mono])
-                       for mono, c in terms.items()])

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import sympy
 
-from .exprtools import expand
+from .poly import expand
 from .kinematics import chain_product, cross, forward_frames, rotate_vectors
 from .model import KinematicModel, axis_frame, frame_ops
 from .trig import hoist_signs, shortest

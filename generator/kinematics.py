@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import sympy
 
 from .model import PLANAR, KinematicModel, Op
-from .exprtools import collect, expand
+from .exprtools import collect
+from .poly import expand
 from .trig import Angle, TrigTable, constant_cos_sin, hoist_signs, is_full_turn, pythagorean
 
 ZERO, ONE = sympy.Integer(0), sympy.Integer(1)

@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import sympy
 from sympy.core.mul import _keep_coeff
 
-from .exprtools import collect, expand, rebuild, rewrite, size
+from . import poly
+from .exprtools import collect, rebuild, rewrite, size
+from .poly import expand
 
 HALF_PI = sympy.pi / 2
 
@@ -88,6 +90,7 @@ class TrigTable:
         self.theta = dict(theta)
         self.definitions: dict[sympy.Symbol, sympy.Expr] = {}
         self.pairs: dict[tuple[int, ...], tuple[sympy.Symbol, sympy.Symbol]] = {}
+        self._options, self._options_for = [], -1
 
     def pair(self, atoms: tuple[int, ...]) -> tuple[sympy.Symbol, sympy.Symbol]:
         if atoms in self.pairs:
@@ -117,6 +120,12 @@ class TrigTable:
     def trig_pairs(self) -> list[tuple[sympy.Symbol, sympy.Symbol]]:
         return list(self.pairs.values())
 
+    def sum_options(self) -> list:
+        """sum_options(self), kept until a new pair appears."""
+        if self._options_for != len(self.pairs):
+            self._options, self._options_for = sum_options(self), len(self.pairs)
+        return self._options
+
 
 def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
     """Use c^2 + s^2 = 1 for each (c, s) pair where that shortens `expr`.
@@ -125,18 +134,13 @@ def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
     nested FK entries (which have none) are never touched.
     """
     members = {m for pair in pairs for m in pair}
-    squares = collect([expr], lambda e: e.is_Pow and e.exp == 2 and e.base in members)
-    if not squares:
+    if not collect([expr], lambda e: e.is_Pow and e.exp == 2 and e.base in members):
         return expr
-    best = expr
-    for c, s in pairs:
-        if not (best.has(c ** 2) or best.has(s ** 2)):
-            continue
-        for square, other in ((s ** 2, 1 - c ** 2), (c ** 2, 1 - s ** 2)):
-            candidate = expand(expand(best).subs(square, other))
-            if size(candidate) < size(best):
-                best = candidate
-    return best
+    try:
+        best = poly.pythagorean(poly.terms(expr), pairs, size(expr))
+    except poly.NotPolynomial:
+        return expr
+    return expr if best is None else poly.to_expr(best)
 
 
 def _hoist(expr: sympy.Basic, args: tuple) -> sympy.Basic:
@@ -161,8 +165,9 @@ def hoist_signs(exprs) -> list:
     return rewrite(exprs, _hoist)
 
 
-def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
-    """Angle-sum identities on an expanded polynomial, where the result has a name.
+def sum_options(trig: "TrigTable") -> list:
+    """The angle-sum identities whose result has a name: ((a1, a2), (b1, b2), sign, r)
+    for a1 a2 + sign b1 b2 = r.
 
     c_P c_Q - s_P s_Q = c_{P+Q}, s_P c_Q + c_P s_Q = s_{P+Q}, and the
     differences c_{P-Q}, s_{P-Q}; P +- Q must be a sum kinegen already uses
@@ -183,28 +188,15 @@ def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
                 if set(small) < set(big) and rest in pairs:
                     cr, sr = pairs[rest]
                     options += [((cb, cs), (sb, ss), 1, cr), ((sb, cs), (cb, ss), -1, sr)]
-    terms = dict(expand(expr).as_coefficients_dict())
-    changed = True
-    while changed:
-        changed = False
-        for (a1, a2), (b1, b2), sign, result in options:
-            for mono, coeff in list(terms.items()):
-                if mono not in terms:
-                    continue
-                factors = sympy.Mul.make_args(mono)
-                if a1 not in factors or a2 not in factors:
-                    continue
-                rest = mono / (a1 * a2)
-                partner = rest * b1 * b2
-                if partner == mono or terms.get(partner) != sign * coeff:
-                    continue
-                del terms[mono], terms[partner]
-                new = rest * result
-                terms[new] = terms.get(new, 0) + coeff
-                if terms[new] == 0:
-                    del terms[new]
-                changed = True
-    return sympy.Add(*[c * m for m, c in terms.items()])
+    return options
+
+
+def contract_sums(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
+    """Angle-sum identities (sum_options) on the expansion of `expr`."""
+    try:
+        return poly.to_expr(poly.contract_sums(poly.terms(expr), sum_options(trig)))
+    except poly.NotPolynomial:
+        return expr
 
 
 def pull_common(expr: sympy.Expr) -> sympy.Expr:
@@ -241,8 +233,13 @@ def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     For short entries (the Renaud factor's), where products of a rotation
     and a position leave d4 (s3^2 + c3^2) or a2 (c2 s23 - c23 s2) behind.
     """
-    expanded = expand(expr)
-    reduced = contract_sums(pythagorean(expanded, trig.trig_pairs()), trig)
+    try:
+        expanded = poly.terms(expr)
+    except poly.NotPolynomial:
+        return expr
+    squared = poly.pythagorean(expanded, trig.trig_pairs(), poly.poly_size(expanded))
+    reduced = poly.to_expr(poly.contract_sums(expanded if squared is None else squared,
+                                              trig.sum_options()))
     best = expr
     for candidate in (reduced, pull_common(reduced)):
         if size(candidate) < size(best):
