@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import sysconfig
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -228,16 +227,11 @@ int main() {{
 
 
 def generation_times(robots) -> dict:
-    from generator import pipeline, spec
-    out = {}
-    for path in robots:
-        best = math.inf
-        for _ in range(3):
-            start = time.perf_counter()
-            pipeline.run(spec.load(str(path)))
-            best = min(best, time.perf_counter() - start)
-        out[path.stem] = best
-    return out
+    """Median of 3 cold generations (a fresh process each), as bench/generation.py."""
+    sys.path.insert(0, str(ROOT / "bench"))
+    from generation import cold_run
+    return {path.stem: statistics.median(sum(cold_run(path).values()) for _ in range(3))
+            for path in robots}
 
 
 def main() -> None:
@@ -274,17 +268,18 @@ def main() -> None:
 
 def render(rows, gen) -> str:
     lines = ["| robot | measure | sincos floor | kinegen | kinegen, fast sincos | CasADi C | Pinocchio | "
-             "kinegen / floor | CasADi / kinegen | Pinocchio / kinegen | Pinocchio / fast |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "kinegen / floor | CasADi / kinegen | CasADi / fast | Pinocchio / kinegen | "
+             "Pinocchio / fast |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         for key, label in (("fk", "FK"), ("fk_j", "FK + J"), ("fk_j_det", "FK + J + det")):
             kg, fast, cas = r["kinegen"][key], r["kinegen_fast"][key], r["casadi"][key]
             pin = r["pinocchio"][key] if r["pinocchio"] else float("nan")
             lines.append(f"| {r['robot']} ({r['n']}) | {label} | {r['floor']:.0f} ns | {kg:.0f} ns | "
                          f"{fast:.0f} ns | {cas:.0f} ns | {pin:.0f} ns | {kg / r['floor']:.2f} | "
-                         f"{cas / kg:.2f} | {pin / kg:.2f} | {pin / fast:.2f} |")
+                         f"{cas / kg:.2f} | {cas / fast:.2f} | {pin / kg:.2f} | {pin / fast:.2f} |")
     lines += ["", "| robot | kinegen FK ops | CasADi FK ops | kinegen FK+J+det ops | CasADi FK+J ops | "
-              "generation (s, whole pipeline) |", "|---|---|---|---|---|---|"]
+              "generation (s, whole pipeline, cold) |", "|---|---|---|---|---|---|"]
     for r in rows:
         o = r["ops"]
         lines.append(f"| {r['robot']} | {o['kinegen_fk']} | {o['casadi_fk']} | {o['kinegen_fk_j_det']} | "

@@ -238,8 +238,10 @@ def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
     except poly.NotPolynomial:
         return expr
     squared = poly.pythagorean(expanded, trig.trig_pairs(), poly.poly_size(expanded))
-    reduced = poly.to_expr(poly.contract_sums(expanded if squared is None else squared,
-                                              trig.sum_options()))
+    contracted = poly.contract_sums(expanded if squared is None else squared, trig.sum_options())
+    if len(contracted) - 1 >= size(expr):    # its additions alone: no form of it is shorter
+        return expr
+    reduced = poly.to_expr(contracted)
     best = expr
     for candidate in (reduced, pull_common(reduced)):
         if size(candidate) < size(best):

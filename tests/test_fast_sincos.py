@@ -7,7 +7,7 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import ROOT, compile_shared
+from conftest import compile_shared
 
 ROBOT = "anthropomorphic"
 # The accuracy the routine is documented to have (README): measured here at
