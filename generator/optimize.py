@@ -130,12 +130,13 @@ def share_products(temps: list[Assignment], outputs: list) -> tuple[list[Assignm
     while True:
         values = [t.value for t in temps] + outputs
         muls = collect(values, lambda e: e.is_Mul and len(_factors(e)) >= 2)
-        counts: dict = {}
+        where: dict = {}     # pair -> the products holding both factors
         for mul in muls:
             factors = sorted(set(_factors(mul)), key=_order)
             for i, a in enumerate(factors):
                 for b in factors[i + 1:]:
-                    counts[(a, b)] = counts.get((a, b), 0) + 1
+                    where.setdefault((a, b), []).append(mul)
+        counts = {pair: len(holders) for pair, holders in where.items()}
         best = sorted(((n, pair) for pair, n in counts.items() if n >= 2),
                       key=lambda item: (-item[0], _order(item[1][0]), _order(item[1][1])))
         if not best:
@@ -156,7 +157,7 @@ def share_products(temps: list[Assignment], outputs: list) -> tuple[list[Assignm
                 symbol = sympy.Symbol(f"u{fresh}", real=True)
                 fresh += 1
                 new_temps.append(Assignment(symbol, product))
-            for mul in muls:
+            for mul in where[(a, b)]:
                 factors = swap[mul].args if mul in swap else mul.args
                 if a in factors and b in factors and mul != product:
                     rest = list(factors)
