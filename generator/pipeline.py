@@ -11,11 +11,13 @@ import sympy
 
 from . import __version__, api, forms, jacobian, kinematics, model, optimize
 from .emit.backend import EmitContext
+from .emit import casadi_model
 from .emit.c import CBackend
+from .emit.cpp import CppBackend
 from .emit.python import PythonBackend
 from .spec import RobotSpec
 
-BACKENDS = (CBackend, PythonBackend)
+BACKENDS = (CBackend, CppBackend, PythonBackend)
 PARAM_MODES = ("const", "struct")
 
 
@@ -77,6 +79,7 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
+    files[f"{spec.name}.casadi"] = casadi_model.serialized(spec)
     files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops)
     timings["emit"] = time.perf_counter() - start
     return Result(files=files, timings=timings)

@@ -1235,3 +1235,202 @@ int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42])
     }
     return 0;
 }
+
+/* ---- Orientation (section 19.2): R is 3x3 row-major, R[3*r + c]. ---- */
+
+#define PANDA_PI PANDA_R(3.14159265358979323846)
+
+/* x wrapped into (-pi, pi], for x in (-3 pi, 3 pi]. */
+static panda_real panda_wrap(panda_real x)
+{
+    if (x > PANDA_PI) {
+        x -= 2 * PANDA_PI;
+    }
+    if (x <= -PANDA_PI) {
+        x += 2 * PANDA_PI;
+    }
+    return x;
+}
+
+void panda_rot_to_quat(const panda_real R[9], panda_real quat[4])
+{
+    /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
+     * goes under the square root and the rest come from sums and differences of
+     * off-diagonal terms, so no component is a small difference of large ones.
+     * Eq. 19.17 takes every component from a root and its sign from
+     * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
+    const panda_real tr = R[0] + R[4] + R[8];
+    panda_real w, x, y, z, f;
+    if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
+        w = PANDA_R(0.5) * PANDA_SQRT(1 + tr);
+        f = PANDA_R(0.25) / w;
+        x = (R[7] - R[5]) * f;
+        y = (R[2] - R[6]) * f;
+        z = (R[3] - R[1]) * f;
+    } else if (R[0] >= R[4] && R[0] >= R[8]) {
+        x = PANDA_R(0.5) * PANDA_SQRT(1 + R[0] - R[4] - R[8]);
+        f = PANDA_R(0.25) / x;
+        w = (R[7] - R[5]) * f;
+        y = (R[1] + R[3]) * f;
+        z = (R[2] + R[6]) * f;
+    } else if (R[4] >= R[8]) {
+        y = PANDA_R(0.5) * PANDA_SQRT(1 - R[0] + R[4] - R[8]);
+        f = PANDA_R(0.25) / y;
+        w = (R[2] - R[6]) * f;
+        x = (R[1] + R[3]) * f;
+        z = (R[5] + R[7]) * f;
+    } else {
+        z = PANDA_R(0.5) * PANDA_SQRT(1 - R[0] - R[4] + R[8]);
+        f = PANDA_R(0.25) / z;
+        w = (R[3] - R[1]) * f;
+        x = (R[2] + R[6]) * f;
+        y = (R[5] + R[7]) * f;
+    }
+    if (w < 0) {    /* q and -q are one rotation: keep eta >= 0 (eq. 19.14) */
+        w = -w;
+        x = -x;
+        y = -y;
+        z = -z;
+    }
+    quat[0] = w;
+    quat[1] = x;
+    quat[2] = y;
+    quat[3] = z;
+}
+
+void panda_quat_to_rot(const panda_real quat[4], panda_real R[9])
+{
+    /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
+     * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
+    const panda_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
+    const panda_real s = 2 / (w * w + x * x + y * y + z * z);
+    R[0] = 1 - s * (y * y + z * z);
+    R[1] = s * (x * y - w * z);
+    R[2] = s * (x * z + w * y);
+    R[3] = s * (x * y + w * z);
+    R[4] = 1 - s * (x * x + z * z);
+    R[5] = s * (y * z - w * x);
+    R[6] = s * (x * z - w * y);
+    R[7] = s * (y * z + w * x);
+    R[8] = 1 - s * (x * x + y * y);
+}
+
+int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_alt[3])
+{
+    const panda_real cb = PANDA_SQRT(R[0] * R[0] + R[1] * R[1]);
+    const panda_real beta = PANDA_ATAN2(R[2], cb);
+    panda_real alpha, gamma, e;
+    if (cb < PANDA_EULER_EPS) {
+        /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
+         * is defined, and atan2(r21, r22) is either; take alpha = 0. */
+        phi[0] = phi_alt[0] = 0;
+        phi[1] = phi_alt[1] = beta;
+        phi[2] = phi_alt[2] = PANDA_ATAN2(R[3], R[4]);
+        return 1;
+    }
+    alpha = PANDA_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
+    gamma = PANDA_ATAN2(-R[1], R[0]);
+    /* Near beta = +-pi/2, r23, r33, r11, r12 are O(cos beta) and give alpha and gamma
+     * to O(eps / cos beta) only, but alpha + gamma (or gamma - alpha) follows from
+     * O(1) terms: r21 + r32 = (1 + sb) sin(alpha + gamma), r22 - r31 = (1 + sb)
+     * cos(alpha + gamma), and with 1 - sb for the difference. Correct the sum. */
+    if (R[2] >= 0) {
+        e = panda_wrap(PANDA_ATAN2(R[3] + R[7], R[4] - R[6]) - panda_wrap(alpha + gamma));
+        alpha += e / 2;
+        gamma += e / 2;
+    } else {
+        e = panda_wrap(PANDA_ATAN2(R[3] - R[7], R[4] + R[6]) - panda_wrap(gamma - alpha));
+        alpha -= e / 2;
+        gamma += e / 2;
+    }
+    phi[0] = panda_wrap(alpha);
+    phi[1] = beta;
+    phi[2] = panda_wrap(gamma);
+    /* Eq. 19.20, beta in (pi/2, 3 pi/2): Rx(a + pi) Ry(pi - b) Rz(g + pi) is the same R. */
+    phi_alt[0] = panda_wrap(phi[0] + PANDA_PI);
+    phi_alt[1] = panda_wrap(PANDA_PI - beta);
+    phi_alt[2] = panda_wrap(phi[2] + PANDA_PI);
+    return 0;
+}
+
+void panda_euler_to_rot(const panda_real phi[3], panda_real R[9])
+{
+    const panda_real ca = PANDA_COS(phi[0]), sa = PANDA_SIN(phi[0]);
+    const panda_real cb = PANDA_COS(phi[1]), sb = PANDA_SIN(phi[1]);
+    const panda_real cg = PANDA_COS(phi[2]), sg = PANDA_SIN(phi[2]);
+    R[0] = cb * cg;                             /* eq. 19.18 */
+    R[1] = -cb * sg;
+    R[2] = sb;
+    R[3] = sa * sb * cg + ca * sg;
+    R[4] = -sa * sb * sg + ca * cg;
+    R[5] = -sa * cb;
+    R[6] = -ca * sb * cg + sa * sg;
+    R[7] = ca * sb * sg + sa * cg;
+    R[8] = ca * cb;
+}
+
+int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_real *theta)
+{
+    /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
+     * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
+    panda_real quat[4], n;
+    panda_rot_to_quat(R, quat);
+    n = PANDA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
+    *theta = 2 * PANDA_ATAN2(n, quat[0]);
+    if (n == 0) {
+        axis[0] = 0;
+        axis[1] = 0;
+        axis[2] = 1;
+        return 1;
+    }
+    axis[0] = quat[1] / n;
+    axis[1] = quat[2] / n;
+    axis[2] = quat[3] / n;
+    return 0;
+}
+
+void panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9])
+{
+    /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
+    const panda_real n = PANDA_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    /* A zero axis is no rotation: theta then counts for nothing. */
+    const panda_real c = n > 0 ? PANDA_COS(theta) : 1, s = n > 0 ? PANDA_SIN(theta) : 0;
+    const panda_real v = 1 - c;
+    const panda_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    R[0] = c + v * x * x;
+    R[1] = v * x * y - s * z;
+    R[2] = v * x * z + s * y;
+    R[3] = v * x * y + s * z;
+    R[4] = c + v * y * y;
+    R[5] = v * y * z - s * x;
+    R[6] = v * x * z - s * y;
+    R[7] = v * y * z + s * x;
+    R[8] = c + v * z * z;
+}
+
+static void panda_pose_of(const panda_real T[16], panda_real p[3], panda_real R[9])
+{
+    int r;
+    for (r = 0; r < 3; ++r) {
+        p[r] = T[4 * r + 3];
+        R[3 * r] = T[4 * r];
+        R[3 * r + 1] = T[4 * r + 1];
+        R[3 * r + 2] = T[4 * r + 2];
+    }
+}
+
+void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4])
+{
+    panda_real T[16], R[9];
+    panda_fk(q, T);
+    panda_pose_of(T, p, R);
+    panda_rot_to_quat(R, quat);
+}
+
+int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3])
+{
+    panda_real T[16], R[9], phi_alt[3];
+    panda_fk(q, T);
+    panda_pose_of(T, p, R);
+    return panda_rot_to_euler(R, phi, phi_alt);
+}

@@ -139,6 +139,56 @@ panda_real panda_manipulability(const panda_real q[7]);
  */
 int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
 
+/*
+ * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
+ * scalar first, eta >= 0 (eq. 19.13-19.14).
+ * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
+ */
+
+/* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+void panda_rot_to_quat(const panda_real R[9], panda_real quat[4]);
+
+/* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+void panda_quat_to_rot(const panda_real quat[4], panda_real R[9]);
+
+/*
+ * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
+ * beta in (pi/2, 3 pi/2), wrapped to (-pi, pi] (eq. 19.20); all angles in (-pi, pi].
+ * Returns 0, or 1 when |cos beta| < PANDA_EULER_EPS: then only alpha + gamma
+ * (beta = pi/2) or gamma - alpha (beta = -pi/2) is defined (eq. 19.21), and both
+ * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
+ * Elsewhere the angles reproduce R to rounding, also close to the singularity.
+ */
+int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_alt[3]);
+
+/* Rotation of XYZ Euler angles (eq. 19.18). */
+void panda_euler_to_rot(const panda_real phi[3], panda_real R[9]);
+
+/*
+ * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
+ * Returns 0, or 1 when theta = 0 (no rotation; the axis is arbitrary and set to
+ * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
+ * has the sign of the quaternion's largest component.
+ */
+int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_real *theta);
+
+/* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+void panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9]);
+
+/*
+ * End-effector pose as position and quaternion: p = bpe (m, base frame),
+ * quat = the unit quaternion of bRe (eta >= 0), from panda_fk.
+ */
+void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
+
+/*
+ * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
+ * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
+ * representation singularity (see panda_rot_to_euler), else 0.
+ */
+int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
+
 #if defined(PANDA_FAST_SINCOS)
 void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);
 #endif

@@ -10,7 +10,7 @@ Joint positions are in rad (revolute) and m (prismatic); matrices are NumPy
 arrays indexed [row, column].
 """
 
-from math import cos, sin, sqrt, tan, atan2  # noqa: F401
+from math import atan2, cos, pi, sin, sqrt, tan  # noqa: F401
 
 import numpy as np
 
@@ -569,6 +569,146 @@ def jacobian_analytical(q):
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
+
+
+# Orientation (section 19.2). R: 3x3 rotation (a 4x4 pose is accepted: its
+# rotation block is used). quat: (eta, eps_x, eps_y, eps_z), scalar first,
+# eta >= 0. phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma).
+
+
+def _wrap(x):
+    """x wrapped into (-pi, pi], for x in (-3 pi, 3 pi]."""
+    if x > pi:
+        x -= 2 * pi
+    if x <= -pi:
+        x += 2 * pi
+    return x
+
+
+def rot_to_quat(R):
+    """Unit quaternion of R, eta >= 0 (eq. 19.13-19.17), by Shepperd's method:
+    robust for every rotation, where eq. 19.17 loses the signs at theta = pi.
+
+    Returns a numpy array of 4 floats (eta, eps_x, eps_y, eps_z).
+    """
+    R = np.asarray(R, dtype=float)[:3, :3]
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    if tr >= R[0, 0] and tr >= R[1, 1] and tr >= R[2, 2]:
+        w = 0.5 * sqrt(1 + tr)
+        f = 0.25 / w
+        x, y, z = (R[2, 1] - R[1, 2]) * f, (R[0, 2] - R[2, 0]) * f, (R[1, 0] - R[0, 1]) * f
+    elif R[0, 0] >= R[1, 1] and R[0, 0] >= R[2, 2]:
+        x = 0.5 * sqrt(1 + R[0, 0] - R[1, 1] - R[2, 2])
+        f = 0.25 / x
+        w, y, z = (R[2, 1] - R[1, 2]) * f, (R[0, 1] + R[1, 0]) * f, (R[0, 2] + R[2, 0]) * f
+    elif R[1, 1] >= R[2, 2]:
+        y = 0.5 * sqrt(1 - R[0, 0] + R[1, 1] - R[2, 2])
+        f = 0.25 / y
+        w, x, z = (R[0, 2] - R[2, 0]) * f, (R[0, 1] + R[1, 0]) * f, (R[1, 2] + R[2, 1]) * f
+    else:
+        z = 0.5 * sqrt(1 - R[0, 0] - R[1, 1] + R[2, 2])
+        f = 0.25 / z
+        w, x, y = (R[1, 0] - R[0, 1]) * f, (R[0, 2] + R[2, 0]) * f, (R[1, 2] + R[2, 1]) * f
+    quat = np.array([w, x, y, z])
+    return -quat if w < 0 else quat
+
+
+def quat_to_rot(quat):
+    """Rotation of a quaternion (eq. 19.16, with +2 eta S(eps); the chapter prints -).
+    Any non-zero quaternion: it is normalised first. Returns a 3x3 numpy array."""
+    w, x, y, z = (float(v) for v in quat)
+    s = 2 / (w * w + x * x + y * y + z * z)
+    return np.array([
+        [1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)],
+        [s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x)],
+        [s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)]])
+
+
+def rot_to_euler(R):
+    """XYZ Euler angles of R, both solutions (eq. 19.19-19.21).
+
+    Returns (phi, phi_alt, degenerate): phi with beta in [-pi/2, pi/2], phi_alt
+    with beta in (pi/2, 3 pi/2) wrapped to (-pi, pi]; numpy arrays of 3 floats.
+    degenerate is True when |cos beta| < EULER_EPS: only alpha + gamma (beta =
+    pi/2) or gamma - alpha (beta = -pi/2) is defined, and both solutions hold
+    alpha = 0, gamma = atan2(r21, r22).
+    """
+    R = np.asarray(R, dtype=float)[:3, :3]
+    cb = sqrt(R[0, 0] ** 2 + R[0, 1] ** 2)
+    beta = atan2(R[0, 2], cb)
+    if cb < EULER_EPS:
+        phi = np.array([0.0, beta, atan2(R[1, 0], R[1, 1])])
+        return phi, phi.copy(), True
+    alpha = atan2(-R[1, 2], R[2, 2])
+    gamma = atan2(-R[0, 1], R[0, 0])
+    # alpha + gamma (or gamma - alpha) from O(1) entries: accurate near beta = +-pi/2.
+    if R[0, 2] >= 0:
+        e = _wrap(atan2(R[1, 0] + R[2, 1], R[1, 1] - R[2, 0]) - _wrap(alpha + gamma))
+        alpha, gamma = alpha + e / 2, gamma + e / 2
+    else:
+        e = _wrap(atan2(R[1, 0] - R[2, 1], R[1, 1] + R[2, 0]) - _wrap(gamma - alpha))
+        alpha, gamma = alpha - e / 2, gamma + e / 2
+    phi = np.array([_wrap(alpha), beta, _wrap(gamma)])
+    alt = np.array([_wrap(phi[0] + pi), _wrap(pi - beta), _wrap(phi[2] + pi)])
+    return phi, alt, False
+
+
+def euler_to_rot(phi):
+    """Rotation of XYZ Euler angles (eq. 19.18). Returns a 3x3 numpy array."""
+    ca, sa = cos(phi[0]), sin(phi[0])
+    cb, sb = cos(phi[1]), sin(phi[1])
+    cg, sg = cos(phi[2]), sin(phi[2])
+    return np.array([
+        [cb * cg, -cb * sg, sb],
+        [sa * sb * cg + ca * sg, -sa * sb * sg + ca * cg, -sa * cb],
+        [-ca * sb * cg + sa * sg, ca * sb * sg + sa * cg, ca * cb]])
+
+
+def rot_to_axis_angle(R):
+    """Angle and axis of R (eq. 19.11-19.12), through the quaternion.
+
+    Returns (axis, theta): a unit numpy array of 3 floats and theta in [0, pi].
+    For theta = 0 the axis is arbitrary and returned as (0, 0, 1); at theta = pi,
+    axis and -axis are one rotation.
+    """
+    quat = rot_to_quat(R)
+    n = sqrt(quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2)
+    theta = 2 * atan2(n, quat[0])
+    if n == 0:
+        return np.array([0.0, 0.0, 1.0]), theta
+    return quat[1:] / n, theta
+
+
+def axis_angle_to_rot(axis, theta):
+    """Rotation by theta about axis (eq. 19.9 with +s S(r); the chapter prints -).
+    The axis need not be unit (zero gives the identity). Returns a 3x3 numpy array."""
+    axis = np.asarray(axis, dtype=float)
+    n = sqrt(float(axis @ axis))
+    if n == 0:
+        return np.eye(3)
+    x, y, z = axis / n
+    c, s = cos(theta), sin(theta)
+    v = 1 - c
+    return np.array([
+        [c + v * x * x, v * x * y - s * z, v * x * z + s * y],
+        [v * x * y + s * z, c + v * y * y, v * y * z - s * x],
+        [v * x * z - s * y, v * y * z + s * x, c + v * z * z]])
+
+
+def fk_quat(q):
+    """End-effector pose as (p, quat): p = bpe (m, base frame), quat the unit
+    quaternion of bRe (eta >= 0), from fk(). Numpy arrays of 3 and 4 floats."""
+    T = fk(q)
+    return T[:3, 3].copy(), rot_to_quat(T)
+
+
+def fk_euler(q):
+    """End-effector pose as (p, phi, degenerate): p = bpe (m, base frame), phi the
+    XYZ Euler angles of bRe with beta in [-pi/2, pi/2] (eq. 19.19); degenerate as
+    in rot_to_euler()."""
+    T = fk(q)
+    phi, _, degenerate = rot_to_euler(T)
+    return T[:3, 3].copy(), phi, degenerate
 
 
 def _fk_batch_block(QT):

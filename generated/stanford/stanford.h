@@ -152,6 +152,56 @@ void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3]);
  */
 int stanford_jacobian_analytical(const stanford_real q[6], stanford_real Ja[36]);
 
+/*
+ * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
+ * scalar first, eta >= 0 (eq. 19.13-19.14).
+ * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
+ */
+
+/* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+void stanford_rot_to_quat(const stanford_real R[9], stanford_real quat[4]);
+
+/* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+void stanford_quat_to_rot(const stanford_real quat[4], stanford_real R[9]);
+
+/*
+ * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
+ * beta in (pi/2, 3 pi/2), wrapped to (-pi, pi] (eq. 19.20); all angles in (-pi, pi].
+ * Returns 0, or 1 when |cos beta| < STANFORD_EULER_EPS: then only alpha + gamma
+ * (beta = pi/2) or gamma - alpha (beta = -pi/2) is defined (eq. 19.21), and both
+ * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
+ * Elsewhere the angles reproduce R to rounding, also close to the singularity.
+ */
+int stanford_rot_to_euler(const stanford_real R[9], stanford_real phi[3], stanford_real phi_alt[3]);
+
+/* Rotation of XYZ Euler angles (eq. 19.18). */
+void stanford_euler_to_rot(const stanford_real phi[3], stanford_real R[9]);
+
+/*
+ * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
+ * Returns 0, or 1 when theta = 0 (no rotation; the axis is arbitrary and set to
+ * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
+ * has the sign of the quaternion's largest component.
+ */
+int stanford_rot_to_axis_angle(const stanford_real R[9], stanford_real axis[3], stanford_real *theta);
+
+/* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+void stanford_axis_angle_to_rot(const stanford_real axis[3], stanford_real theta, stanford_real R[9]);
+
+/*
+ * End-effector pose as position and quaternion: p = bpe (m, base frame),
+ * quat = the unit quaternion of bRe (eta >= 0), from stanford_fk.
+ */
+void stanford_fk_quat(const stanford_real q[6], stanford_real p[3], stanford_real quat[4]);
+
+/*
+ * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
+ * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
+ * representation singularity (see stanford_rot_to_euler), else 0.
+ */
+int stanford_fk_euler(const stanford_real q[6], stanford_real p[3], stanford_real phi[3]);
+
 #if defined(STANFORD_FAST_SINCOS)
 void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c);
 #endif

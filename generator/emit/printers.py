@@ -120,3 +120,19 @@ class PyBatchPrinter(PyPrinter):
     def _call(self, name, *args):
         name = {"asin": "arcsin", "acos": "arccos", "atan": "arctan", "atan2": "arctan2"}.get(name, name)
         return f"np.{name}({', '.join(self._print(a) for a in args)})"
+
+
+class CppPrinter(_KinegenMixin, C99CodePrinter):
+    """C++ templated on Scalar: literals are Scalar(...), functions are found
+    by `using std::cos; ...` and argument-dependent lookup (autodiff scalars)."""
+    literal = "Scalar({})"
+    joint_index = "q({})"
+
+    def _call(self, name, *args):
+        return f"{name}({', '.join(self._print(a) for a in args)})"
+
+    def _print_Pow(self, expr):
+        base, exp = expr.args
+        if exp == -1:
+            return f"Scalar(1)/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
+        return super()._print_Pow(expr)

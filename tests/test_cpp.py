@@ -1,0 +1,138 @@
+"""The C++17/Eigen header: strict compile in float and double, same numbers as the C.
+
+Each shipped robot's header is compiled into a shared library together with
+extern "C" shims (written here from the C header's declarations), and every
+function that takes q is compared with the C library's at random q.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import SHIPPED, compile_shared, robot_id
+
+CXX = shutil.which("g++") or shutil.which("c++")
+CXX_STRICT = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+
+
+def eigen_include() -> Path:
+    """Eigen's headers: PyPI's cmeel-eigen (the test extra), or the system's."""
+    candidates = [Path(p) / "cmeel.prefix" / "include" / "eigen3" for p in sys.path if p]
+    candidates += [Path("/usr/include/eigen3"), Path("/usr/local/include/eigen3")]
+    for path in candidates:
+        if (path / "Eigen" / "Core").is_file():
+            return path
+    pytest.fail("Eigen headers not found: pip install cmeel-eigen (in the test extra)")
+
+
+def declarations(header: str, prefix: str) -> list[tuple[str, str, list[tuple[str, int]]]]:
+    """(return type, name, outputs) of every C function whose first argument is q."""
+    out = []
+    pattern = re.compile(rf"^(void|int|{prefix}_real) {prefix}_(\w+)\(const {prefix}_real q\[\d+\](.*)\);$",
+                         re.M)
+    for kind, name, rest in pattern.findall(header):
+        outputs = []
+        for arg in filter(None, (a.strip() for a in rest.split(","))):
+            m = re.fullmatch(rf"{prefix}_real (\*?)(\w+)(?:\[(\d+)\])?", arg)
+            assert m, arg
+            outputs.append((m.group(2), int(m.group(3) or 1)))
+        out.append(("real" if kind.endswith("_real") else kind, name, outputs))
+    return out
+
+
+SHIM_HEAD = """
+#include <array>
+#include <cstddef>
+#include "{robot}.hpp"
+using S = SCALAR;
+template <typename M> static void put(const M& m, double* out) {{
+    for (int r = 0; r < m.rows(); ++r) for (int c = 0; c < m.cols(); ++c) *out++ = double(m(r, c)); }}
+template <typename M, std::size_t K> static void put(const std::array<M, K>& a, double* out) {{
+    for (const M& m : a) {{ put(m, out); out += m.size(); }} }}
+[[maybe_unused]] static void put(S x, double* out) {{ *out = double(x); }}
+static {robot}::Joints<S> joints(const double* q) {{
+    {robot}::Joints<S> v; for (int i = 0; i < {robot}::ndof; ++i) v(i) = S(q[i]); return v; }}
+"""
+
+
+def shim(robot: str, decls) -> str:
+    lines = [SHIM_HEAD.format(robot=robot)]
+    for kind, name, outputs in decls:
+        params = ", ".join(["const double* q"] + [f"double* {o}" for o, _ in outputs])
+        call = f"{robot}::{name}<S>(joints(q))"
+        if name == "jacobian_analytical":
+            body = [f"bool singular = false; put({robot}::{name}<S>(joints(q), &singular), Ja);",
+                    "return singular ? 1 : 0;"]
+        elif name == "fk_euler":
+            body = [f"const auto r = {call};", "put(r.p, p); put(r.phi, phi);",
+                    "return r.degenerate ? 1 : 0;"]
+        elif kind == "real":
+            body = [f"return double({call});"]
+        elif len(outputs) == 1:
+            body = [f"put({call}, {outputs[0][0]});"]
+        else:
+            body = [f"const auto r = {call};"] + [f"put(r.{o}, {o});" for o, _ in outputs]
+        result = {"real": "double", "int": "int", "void": "void"}[kind]
+        lines.append(f'extern "C" {result} cpp_{name}({params}) {{ {" ".join(body)} }}')
+    return "\n".join(lines) + "\n"
+
+
+def build(robot_dir: Path, robot: str, scalar: str, out: Path, decls) -> Path:
+    if CXX is None:
+        pytest.skip("no C++ compiler")
+    source = out.with_suffix(".cpp")
+    source.write_text(shim(robot, decls))
+    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-DSCALAR={scalar}",
+           f"-I{robot_dir}", "-isystem", str(eigen_include()), str(source), "-o", str(out)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stderr[-4000:]}"
+    return out
+
+
+def call(lib, prefix: str, kind: str, name: str, outputs, q, real):
+    ctype = ctypes.c_float if real == np.float32 else ctypes.c_double
+    fn = getattr(lib, f"{prefix}{name}")
+    arrays = [np.zeros(size, dtype=real) for _, size in outputs]
+    qa = np.ascontiguousarray(q, dtype=real)
+    fn.restype = {"real": ctype, "int": ctypes.c_int, "void": None}[kind]
+    value = fn(qa.ctypes.data_as(ctypes.POINTER(ctype)),
+               *[a.ctypes.data_as(ctypes.POINTER(ctype)) for a in arrays])
+    return [float(value)] if kind != "void" else [], [a.astype(float) for a in arrays]
+
+
+@pytest.mark.parametrize("scalar", ["double", "float"])
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_cpp_matches_c(path, scalar, generated, tmp_path):
+    robot = path.stem
+    robot_dir = generated / robot
+    decls = declarations((robot_dir / f"{robot}.h").read_text(), robot)
+    names = {name for _, name, _ in decls}
+    assert {"fk", "jacobian", "kinematics", "fk_quat", "fk_euler", "jacobian_analytical"} <= names
+    cpp = ctypes.CDLL(str(build(robot_dir, robot, scalar, tmp_path / f"{robot}_{scalar}.so", decls)))
+    defines = ["KINEGEN_USE_FLOAT"] if scalar == "float" else []
+    c = ctypes.CDLL(str(compile_shared([robot_dir / f"{robot}.c"], tmp_path / "c.so", defines)))
+    real = np.float32 if scalar == "float" else np.float64
+    tol = 1e-12 if scalar == "double" else 2e-5
+    rng = np.random.default_rng(4)
+    ndof = int(re.search(r"#define \w+_NDOF (\d+)", (robot_dir / f"{robot}.h").read_text()).group(1))
+    for q in rng.uniform(-np.pi, np.pi, size=(100, ndof)):
+        q = q.astype(real).astype(float)
+        for kind, name, outputs in decls:
+            value_c, arrays_c = call(c, f"{robot}_", kind, name, outputs, q, real)
+            value_cpp, arrays_cpp = call(cpp, "cpp_", kind, name, outputs, np.asarray(q, float), np.float64)
+            scale = 1 + max([abs(v) for v in value_c] + [np.abs(a).max() for a in arrays_c])
+            if name == "manipulability":
+                # sqrt(det) turns a rounding difference d of the determinant into
+                # sqrt(d) near a singularity: compare the determinants themselves.
+                value_c, value_cpp = [v * v for v in value_c], [v * v for v in value_cpp]
+            assert value_c == value_cpp or abs(value_c[0] - value_cpp[0]) <= tol * scale, name
+            for a, b in zip(arrays_c, arrays_cpp):
+                assert np.abs(a - b).max() <= tol * scale, (name, np.abs(a - b).max())

@@ -1,0 +1,240 @@
+"""Orientation conversions (section 19.2), emitted in C, C++ and Python.
+
+Oracles: rotations built here with NumPy (Rodrigues' formula, Rx Ry Rz
+products, the quaternion product formula), and identities (round trips,
+unit norm, eta >= 0, both Euler branches giving one R).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+
+import numpy as np
+import pytest
+
+from conftest import SHIPPED, compile_shared, load_module, robot_id
+
+TOL = 1e-12
+ROBOT = "puma560"
+
+
+def skew(a):
+    return np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+
+
+def rodrigues(axis, theta):
+    """exp(theta S(r)) by the series' closed form, r normalised."""
+    r = np.asarray(axis, dtype=float)
+    r = r / np.linalg.norm(r)
+    k = skew(r)
+    return np.eye(3) + math.sin(theta) * k + (1 - math.cos(theta)) * k @ k
+
+
+def rx(a):
+    return np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+
+
+def ry(a):
+    return np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+
+
+def rz(a):
+    return np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+
+
+def random_rotations(n, seed=0):
+    rng = np.random.default_rng(seed)
+    quats = rng.normal(size=(n, 4))
+    quats /= np.linalg.norm(quats, axis=1, keepdims=True)
+    out = []
+    for w, x, y, z in quats:    # the textbook product formula, with an independent layout
+        e = np.array([x, y, z])
+        out.append((w * w - e @ e) * np.eye(3) + 2 * np.outer(e, e) + 2 * w * skew(e))
+    return out
+
+
+def edge_rotations():
+    """Identity, half turns about the axes and diagonals, beta = +-pi/2 and just off it."""
+    rots = [np.eye(3)]
+    for axis in ([1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1], [1, -1, 0], [0, 1, -1], [-1, 2, 3]):
+        rots += [rodrigues(axis, math.pi), rodrigues(axis, math.pi - 1e-9),
+                 rodrigues(axis, 1e-9), rodrigues(axis, 1e-300 + 1e-15)]
+    for beta in (math.pi / 2, -math.pi / 2):
+        for off in (0.0, 1e-13, -1e-13, 1e-10, 1e-7, -1e-7, 1e-4):
+            for a, g in ((0.3, 1.1), (-2.0, 2.9), (math.pi, -math.pi / 2), (0.0, 0.0)):
+                rots.append(rx(a) @ ry(beta + off) @ rz(g))
+    return rots
+
+
+ALL = random_rotations(2000) + edge_rotations()
+
+
+@pytest.fixture(scope="module")
+def py(generated):
+    return load_module(generated / ROBOT / f"{ROBOT}.py")
+
+
+def test_quaternion_round_trip_and_form(py):
+    for R in ALL:
+        quat = py.rot_to_quat(R)
+        assert abs(np.linalg.norm(quat) - 1) < TOL
+        assert quat[0] >= 0
+        assert np.abs(py.quat_to_rot(quat) - R).max() < TOL
+        assert np.abs(py.quat_to_rot(3.5 * quat) - R).max() < TOL      # normalised
+
+
+def test_quaternion_matches_its_definition(py):
+    """eta = cos(theta/2), eps = sin(theta/2) r (eq. 19.14) for rotations built from (theta, r)."""
+    rng = np.random.default_rng(1)
+    for _ in range(500):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        theta = rng.uniform(0, math.pi)
+        expected = np.concatenate([[math.cos(theta / 2)], math.sin(theta / 2) * axis])
+        assert np.abs(py.rot_to_quat(rodrigues(axis, theta)) - expected).max() < TOL
+
+
+def test_euler_both_branches(py):
+    for R in ALL:
+        phi, alt, degenerate = py.rot_to_euler(R)
+        cb = math.hypot(R[0, 0], R[0, 1])
+        # In the degenerate band alpha = 0 (eq. 19.21) moves R's O(cos beta) entries
+        # by up to pi cos beta: 2e-16 at beta = +-pi/2 itself.
+        bound = TOL + (math.pi * cb if degenerate else 0)
+        assert np.abs(py.euler_to_rot(phi) - R).max() < bound
+        assert np.abs(py.euler_to_rot(alt) - R).max() < bound
+        assert all(-math.pi < v <= math.pi for v in list(phi) + list(alt))
+        assert -math.pi / 2 <= phi[1] <= math.pi / 2
+        assert degenerate == (cb < py.EULER_EPS)
+        if not degenerate:
+            assert abs(alt[1]) >= math.pi / 2
+
+
+def test_euler_recovers_the_angles(py):
+    rng = np.random.default_rng(2)
+    for _ in range(500):
+        a, b, g = rng.uniform(-math.pi, math.pi), rng.uniform(-1.5, 1.5), rng.uniform(-math.pi, math.pi)
+        phi, alt, degenerate = py.rot_to_euler(rx(a) @ ry(b) @ rz(g))
+        assert not degenerate
+        assert np.abs(phi - [a, b, g]).max() < 1e-11
+        # eq. 19.20's branch: (a + pi, pi - b, g + pi), wrapped
+        wrap = lambda x: math.atan2(math.sin(x), math.cos(x))    # noqa: E731
+        assert np.abs(np.array([wrap(v) for v in alt - [a + math.pi, math.pi - b, g + math.pi]])).max() < 1e-11
+
+
+def test_euler_degenerate_case(py):
+    """Eq. 19.21 as corrected: alpha + gamma at beta = pi/2, gamma - alpha at -pi/2."""
+    for beta, combined in ((math.pi / 2, lambda a, g: a + g), (-math.pi / 2, lambda a, g: g - a)):
+        for a, g in ((0.3, 1.1), (-2.0, 0.4)):
+            phi, alt, degenerate = py.rot_to_euler(rx(a) @ ry(beta) @ rz(g))
+            assert degenerate and phi[0] == 0 and np.array_equal(phi, alt)
+            assert abs(math.remainder(phi[2] - combined(a, g), 2 * math.pi)) < TOL
+
+
+def test_axis_angle_round_trip(py):
+    for R in ALL:
+        axis, theta = py.rot_to_axis_angle(R)
+        assert 0 <= theta <= math.pi
+        assert abs(np.linalg.norm(axis) - 1) < TOL
+        assert np.abs(py.axis_angle_to_rot(axis, theta) - R).max() < TOL
+        assert np.abs(py.axis_angle_to_rot(2 * axis, theta) - R).max() < TOL
+    axis, theta = py.rot_to_axis_angle(np.eye(3))
+    assert theta == 0 and list(axis) == [0, 0, 1]
+    axis, theta = py.rot_to_axis_angle(rodrigues([0, 1, 0], math.pi))
+    assert abs(theta - math.pi) < TOL and np.abs(np.abs(axis) - [0, 1, 0]).max() < TOL
+    assert np.abs(py.axis_angle_to_rot([0, 0, 0], 1.0) - np.eye(3)).max() == 0
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_fk_quat_and_euler_agree_with_fk(path, generated):
+    module = load_module(generated / path.stem / f"{path.stem}.py")
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-math.pi, math.pi, size=(50, module.NDOF)):
+        T = module.fk(q)
+        p, quat = module.fk_quat(q)
+        assert np.abs(p - T[:3, 3]).max() == 0
+        assert np.abs(rodrigues_quat(quat) - T[:3, :3]).max() < TOL
+        p2, phi, degenerate = module.fk_euler(q)
+        assert not degenerate and np.abs(rx(phi[0]) @ ry(phi[1]) @ rz(phi[2]) - T[:3, :3]).max() < TOL
+
+
+def rodrigues_quat(quat):
+    """R from a unit quaternion via the angle/axis it encodes (eq. 19.14 inverted)."""
+    w, e = quat[0], np.asarray(quat[1:])
+    n = np.linalg.norm(e)
+    return np.eye(3) if n == 0 else rodrigues(e / n, 2 * math.atan2(n, w))
+
+
+class COrientation:
+    def __init__(self, lib, prefix, ctype):
+        self.lib, self.prefix, self.ctype = lib, prefix, ctype
+        self.real = np.float32 if ctype is ctypes.c_float else np.float64
+
+    def _ptr(self, array):
+        return array.ctypes.data_as(ctypes.POINTER(self.ctype))
+
+    def _fn(self, name):
+        return getattr(self.lib, f"{self.prefix}_{name}")
+
+    def rot_to_quat(self, R):
+        R = np.ascontiguousarray(R, dtype=self.real).ravel()
+        out = np.zeros(4, dtype=self.real)
+        self._fn("rot_to_quat")(self._ptr(R), self._ptr(out))
+        return out.astype(float)
+
+    def quat_to_rot(self, quat):
+        quat = np.ascontiguousarray(quat, dtype=self.real)
+        out = np.zeros(9, dtype=self.real)
+        self._fn("quat_to_rot")(self._ptr(quat), self._ptr(out))
+        return out.astype(float).reshape(3, 3)
+
+    def rot_to_euler(self, R):
+        R = np.ascontiguousarray(R, dtype=self.real).ravel()
+        phi, alt = np.zeros(3, dtype=self.real), np.zeros(3, dtype=self.real)
+        status = self._fn("rot_to_euler")(self._ptr(R), self._ptr(phi), self._ptr(alt))
+        return phi.astype(float), alt.astype(float), bool(status)
+
+    def euler_to_rot(self, phi):
+        phi = np.ascontiguousarray(phi, dtype=self.real)
+        out = np.zeros(9, dtype=self.real)
+        self._fn("euler_to_rot")(self._ptr(phi), self._ptr(out))
+        return out.astype(float).reshape(3, 3)
+
+    def rot_to_axis_angle(self, R):
+        R = np.ascontiguousarray(R, dtype=self.real).ravel()
+        axis, theta = np.zeros(3, dtype=self.real), self.ctype()
+        self._fn("rot_to_axis_angle")(self._ptr(R), self._ptr(axis), ctypes.byref(theta))
+        return axis.astype(float), theta.value
+
+    def axis_angle_to_rot(self, axis, theta):
+        axis = np.ascontiguousarray(axis, dtype=self.real)
+        out = np.zeros(9, dtype=self.real)
+        fn = self._fn("axis_angle_to_rot")
+        fn.argtypes = [ctypes.POINTER(self.ctype), self.ctype, ctypes.POINTER(self.ctype)]
+        fn(self._ptr(axis), theta, self._ptr(out))
+        return out.astype(float).reshape(3, 3)
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_c_conversions(precision, generated, py, tmp_path):
+    defines = ["KINEGEN_USE_FLOAT"] if precision == "float" else []
+    lib = ctypes.CDLL(str(compile_shared([generated / ROBOT / f"{ROBOT}.c"],
+                                         tmp_path / "orient.so", defines)))
+    c = COrientation(lib, ROBOT, ctypes.c_float if precision == "float" else ctypes.c_double)
+    tol = TOL if precision == "double" else 2e-6
+    for R in ALL:
+        if precision == "float":
+            R = R.astype(np.float32).astype(float)
+        quat = c.rot_to_quat(R)
+        assert quat[0] >= 0 and abs(np.linalg.norm(quat) - 1) < tol
+        assert np.abs(c.quat_to_rot(quat) - R).max() < tol
+        phi, alt, degenerate = c.rot_to_euler(R)
+        bound = 10 * tol + (math.pi * math.hypot(R[0, 0], R[0, 1]) if degenerate else 0)
+        assert np.abs(c.euler_to_rot(phi) - R).max() < bound
+        assert np.abs(c.euler_to_rot(alt) - R).max() < bound
+        axis, theta = c.rot_to_axis_angle(R)
+        assert np.abs(c.axis_angle_to_rot(axis, theta) - R).max() < 10 * tol
+        if precision == "double":       # the same algorithm as the Python module
+            assert np.abs(quat - py.rot_to_quat(R)).max() < TOL
+            assert np.abs(phi - py.rot_to_euler(R)[0]).max() < 1e-9
