@@ -14,6 +14,7 @@ import pytest
 import sympy
 
 from conftest import ROOT
+import dh_reference
 from dh_reference import Robot
 from generator import kinematics, model, spec
 
@@ -162,3 +163,32 @@ def test_eq_19_70_sign():
     assert sympy.expand(det.expr - L3 * D4 * c3 * s5 * (L3 * c2 - D4 * s23)) == 0
     assert [f.kind for f in det.factors] == ["shoulder", "elbow", "wrist"]
     assert [f.expr for f in det.factors] == [L3 * c2 - D4 * s23, c3, s5]
+
+
+def test_orientation_formulas():
+    """Eq. 19.8, 19.9 and 19.16 as corrected in docs/errata.md (the printed signs
+    fail), and eq. 19.18 as printed, against Rodrigues' formula and Rx Ry Rz."""
+    def skew(a):
+        return np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+
+    rng = np.random.default_rng(7)
+    r = rng.normal(size=3)
+    r /= np.linalg.norm(r)
+    theta = 0.7
+    c, s = np.cos(theta), np.sin(theta)
+    exact = np.eye(3) + s * skew(r) + (1 - c) * skew(r) @ skew(r)
+    printed_19_9 = c * np.eye(3) + (1 - c) * np.outer(r, r) - s * skew(r)
+    assert np.abs(printed_19_9 - exact).max() > 0.1
+    assert np.abs(c * np.eye(3) + (1 - c) * np.outer(r, r) + s * skew(r) - exact).max() < 1e-15
+    eta, eps = np.cos(theta / 2), np.sin(theta / 2) * r
+    base = (eta ** 2 - eps @ eps) * np.eye(3) + 2 * np.outer(eps, eps)
+    assert np.abs(base - 2 * eta * skew(eps) - exact).max() > 0.1
+    assert np.abs(base + 2 * eta * skew(eps) - exact).max() < 1e-15
+    a, b, g = 0.3, -0.8, 1.9
+    ca, sa, cb, sb, cg, sg = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(g), np.sin(g)
+    printed_19_18 = np.array([
+        [cb * cg, -cb * sg, sb],
+        [sa * sb * cg + ca * sg, -sa * sb * sg + ca * cg, -sa * cb],
+        [-ca * sb * cg + sa * sg, ca * sb * sg + sa * cg, ca * cb]])
+    product = (dh_reference.rot_x(a) @ dh_reference.rot_y(b) @ dh_reference.rot_z(g))[:3, :3]
+    assert np.abs(printed_19_18 - product).max() < 1e-15
