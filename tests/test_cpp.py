@@ -136,3 +136,41 @@ def test_cpp_matches_c(path, scalar, generated, tmp_path):
             assert value_c == value_cpp or abs(value_c[0] - value_cpp[0]) <= tol * scale, name
             for a, b in zip(arrays_c, arrays_cpp):
                 assert np.abs(a - b).max() <= tol * scale, (name, np.abs(a - b).max())
+
+
+@pytest.mark.parametrize("scalar", ["double", "float"])
+def test_struct_parameters_compile_and_match_defaults(scalar, tmp_path):
+    """--params struct: Params<Scalar> holds the nominal values, so calls with a
+    default Params equal the constant-parameter header's."""
+    from conftest import ROOT, run_cli
+    robot = "ur5"
+    assert run_cli("generate", ROOT / "robots" / f"{robot}.yaml", "--out", tmp_path / "s",
+                   "--params", "struct") == 0
+    source = tmp_path / "main.cpp"
+    source.write_text(f"""
+#include <cstdio>
+#include "{robot}.hpp"
+int main() {{
+    {robot}::Params<{scalar}> params;
+    {robot}::Joints<{scalar}> q;
+    q << {scalar}(0.1), {scalar}(-0.4), {scalar}(0.7), {scalar}(0.2), {scalar}(1.1), {scalar}(-0.3);
+    const auto k = {robot}::kinematics<{scalar}>(q, params);
+    const auto e = {robot}::fk_euler<{scalar}>(q, params);
+    std::printf("%.17g %.17g %.17g\\n", double(k.T(0, 3)), double(k.det), double(e.phi(0)));
+    return 0;
+}}
+""")
+    exe = tmp_path / "main"
+    cmd = [CXX, *CXX_STRICT, f"-I{tmp_path / 's' / robot}", "-isystem", str(eigen_include()),
+           str(source), "-o", str(exe)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-4000:]
+    values = [float(v) for v in subprocess.run([str(exe)], capture_output=True, text=True,
+                                                check=True).stdout.split()]
+    from conftest import load_module
+    module = load_module(ROOT / "generated" / robot / f"{robot}.py")
+    q = [0.1, -0.4, 0.7, 0.2, 1.1, -0.3]
+    T, _, det = module.kinematics(q)
+    expected = [T[0, 3], det, module.fk_euler(q)[1][0]]
+    tol = 1e-12 if scalar == "double" else 1e-5
+    assert np.abs(np.array(values) - expected).max() < tol
