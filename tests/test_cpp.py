@@ -174,3 +174,38 @@ int main() {{
     expected = [T[0, 3], det, module.fk_euler(q)[1][0]]
     tol = 1e-12 if scalar == "double" else 1e-5
     assert np.abs(np.array(values) - expected).max() < tol
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_no_heap_allocation(path, generated, tmp_path):
+    """Every function of the header under EIGEN_RUNTIME_NO_MALLOC with allocation
+    forbidden: Eigen asserts (and the program aborts) on any heap allocation."""
+    robot = path.stem
+    robot_dir = generated / robot
+    decls = declarations((robot_dir / f"{robot}.h").read_text(), robot)
+    calls = "\n".join(f"    (void){robot}::{name}<double>(q);" for kind, name, _ in decls
+                      if name != "jacobian_analytical")
+    source = tmp_path / "nomalloc.cpp"
+    source.write_text(f"""
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <cstdio>
+#include "{robot}.hpp"
+int main() {{
+    {robot}::Joints<double> q = {robot}::Joints<double>::Constant(0.3);
+    Eigen::internal::set_is_malloc_allowed(false);
+{calls}
+    bool singular = false;
+    (void){robot}::jacobian_analytical<double>(q, &singular);
+    (void){robot}::rot_to_euler<double>({robot}::Rotation<double>::Identity());
+    (void){robot}::rot_to_axis_angle<double>({robot}::Rotation<double>::Identity());
+    std::puts("ok");
+    return 0;
+}}
+""")
+    exe = tmp_path / "nomalloc"
+    cmd = [CXX, *CXX_STRICT, "-O1", f"-I{robot_dir}", "-isystem", str(eigen_include()),
+           str(source), "-o", str(exe)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-4000:]
+    run = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert run.returncode == 0 and run.stdout.strip() == "ok", run.stderr
