@@ -47,6 +47,10 @@ MATH_H = set(_MATH_BASE) | {n + "f" for n in _MATH_BASE} | {n + "l" for n in _MA
 # common-subexpression temporaries, arguments and the expression grammar.
 GENERATED = re.compile(r"(q\d*|[cs][0-9_]+|[tk]\d+|T|J|p|params)\Z")
 GRAMMAR = {"pi", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2"}
+# Locals and types of the emitted bodies, beside which parameters are declared:
+# the C++ template's scalar and result structs, the NumPy batch blocks' arrays.
+BODY_LOCALS = {"Scalar", "Joints", "Params", "Eigen", "Rotation", "result", "gram_det",
+               "out", "N", "C", "S", "Q", "QT", "G", "f", "det"}
 
 
 def clash(name: str) -> str | None:
@@ -65,6 +69,6 @@ def clash(name: str) -> str | None:
         return "clashes with a name from <math.h>"
     if name in GRAMMAR:
         return "is a function or constant of the expression grammar"
-    if GENERATED.match(name):
-        return "is reserved for names the generator emits (q1, c1, s23, t0, ...)"
+    if GENERATED.match(name) or name in BODY_LOCALS:
+        return "is reserved for names the generator emits (q1, c1, s23, t0, Scalar, result, ...)"
     return None
