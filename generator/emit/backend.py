@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy
 
@@ -20,6 +20,9 @@ class EmitContext:
     params_mode: str            # const | struct
     parameters: tuple           # spec.Parameter, all of them
     joint_docs: tuple[str, ...]
+    # (printer type, expression) -> text, shared by the backends of one run:
+    # C++ reuses the C printer's text (see emit/cpp.py).
+    printed: dict = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def banner(self) -> str:
@@ -38,7 +41,6 @@ class Backend:
     def __init__(self, context: EmitContext):
         self.context = context
         self.printer = self.make_printer()
-        self._printed: dict = {}
 
     def make_printer(self):
         raise NotImplementedError
@@ -46,9 +48,10 @@ class Backend:
     def text(self, value: sympy.Expr) -> str:
         # Every routine repeats the trig definitions: print each expression once.
         key = (type(self.printer), value)
-        if key not in self._printed:
-            self._printed[key] = self.printer.doprint(numeric(value))
-        return self._printed[key]
+        printed = self.context.printed
+        if key not in printed:
+            printed[key] = self.printer.doprint(numeric(value))
+        return printed[key]
 
     def parameter_value(self, parameter) -> str:
         if self.context.params_mode == "struct":

@@ -122,17 +122,22 @@ class PyBatchPrinter(PyPrinter):
         return f"np.{name}({', '.join(self._print(a) for a in args)})"
 
 
-class CppPrinter(_KinegenMixin, C99CodePrinter):
-    """C++ templated on Scalar: literals are Scalar(...), functions are found
-    by `using std::cos; ...` and argument-dependent lookup (autodiff scalars)."""
-    literal = "Scalar({})"
-    joint_index = "q({})"
+# C99 expression text is valid C++ and, but for three tokens, Python: the
+# other backends print with CPrinter (sharing its memo, so each expression
+# is printed once per run) and rewrite those tokens. SymPy's printers are
+# most of the emit stage. The Python rewrite gives byte for byte what
+# PyPrinter prints on every shipped and test robot (tests/test_emit_text.py).
 
-    def _call(self, name, *args):
-        return f"{name}({', '.join(self._print(a) for a in args)})"
+def c_to_cpp(text: str, prefix: str) -> str:
+    upper = prefix.upper()
+    text = re.sub(rf"\b{upper}_R\(", "Scalar(", text)
+    text = re.sub(rf"\b{upper}_([A-Z0-9]+)\(", lambda m: m.group(1).lower() + "(", text)
+    return re.sub(r"\bq\[(\d+)\]", r"q(\1)", text)
 
-    def _print_Pow(self, expr):
-        base, exp = expr.args
-        if exp == -1:
-            return f"Scalar(1)/{self.parenthesize(base, PRECEDENCE['Mul'], strict=True)}"
-        return super()._print_Pow(expr)
+
+def c_to_python(text: str, prefix: str) -> str:
+    upper = prefix.upper()
+    text = re.sub(rf"\b{upper}_R\(([^()]*)\)", r"\1", text)
+    text = re.sub(rf"\b{upper}_([A-Z0-9]+)\(", lambda m: m.group(1).lower() + "(", text)
+    return re.sub(r"\+ -(?=[0-9.])", "- ", text)
+

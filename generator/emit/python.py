@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from .backend import Backend
 from .env import render
-from .printers import PyBatchPrinter, PyPrinter, float_text
+from .printers import CPrinter, PyBatchPrinter, c_to_python, float_text
 
 BATCHED = ("fk", "kinematics")   # also emitted as NumPy functions over many configurations
 
@@ -15,7 +15,16 @@ class PythonBackend(Backend):
     struct_read = "params.{name}"
 
     def make_printer(self):
-        return PyPrinter()
+        return CPrinter(self.context.robot)    # its text, rewritten (printers.c_to_python)
+
+    def text(self, value) -> str:
+        return c_to_python(super().text(value), self.context.robot)
+
+    def parameter_value(self, parameter) -> str:
+        return c_to_python(super().parameter_value(parameter), self.context.robot)
+
+    def constant_value(self, definition) -> str:
+        return c_to_python(super().constant_value(definition), self.context.robot)
 
     def layout(self, argument) -> str:
         if not argument.shape:
