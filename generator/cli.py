@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import __version__, model, pipeline, spec
+from . import __version__, checks, model, pipeline, spec
 from .errors import SpecError
 from .output import stale, write_directory
 
@@ -68,6 +68,9 @@ def _check_frames(robot: spec.RobotSpec, options: pipeline.Options) -> None:
 
 def _load_all(paths) -> list[spec.RobotSpec]:
     specs = [spec.load(path) for path in paths]
+    for path, robot in zip(paths, specs):
+        for warning in robot.warnings + tuple(checks.geometry_warnings(robot, path)):
+            print(f"kinegen: warning: {warning}", file=sys.stderr)
     seen = {}
     for path, robot in zip(paths, specs):
         if robot.name in seen:

@@ -86,6 +86,7 @@ class RobotSpec:
     sha256: str
     renaud: tuple[int, int] | None = None      # (i, h) of iJ_{n,h}; None: the chapter's default
     jacobian_frames: tuple[int, ...] | None = None  # link frames to express bJe in
+    warnings: tuple[str, ...] = ()  # located like errors; printed, never fatal
 
     @property
     def ndof(self) -> int:
@@ -102,6 +103,12 @@ class _Loader:
         self.unit = "rad"
         self.symbols: dict[str, sympy.Symbol] = {}
         self.values: dict[sympy.Symbol, sympy.Expr] = {}
+        self.warnings: list[str] = []
+
+    def warn(self, message, line=None, joint=None, field=None) -> None:
+        # Same location format as errors; the run goes on.
+        self.warnings.append(str(SpecError(message, file=self.path, line=line, joint=joint,
+                                           field=field)))
 
     def fail(self, message, line=None, joint=None, field=None) -> SpecError:
         return SpecError(message, file=self.path, line=line, joint=joint, field=field)
@@ -151,7 +158,28 @@ class _Loader:
         self.number(result, line, joint, field)
         if angle and self.unit == "deg":
             result = result * sympy.pi / 180
+        if angle:
+            self.check_angle(result, node.text, line, joint, field)
         return result
+
+    def check_angle(self, value: sympy.Expr, text: str, line, joint, field) -> None:
+        """Warn about angles that are probably not what the user meant."""
+        radians = self.number(value, line, joint, field)
+        if self.unit == "rad" and abs(radians) > 2 * math.pi + 1e-9:
+            self.warn(f"{text} rad is more than a full turn: an angle in degrees? "
+                      f"(angle_unit is rad; write angle_unit: deg)", line, joint, field)
+            return
+        quarter = round(radians / (math.pi / 2))
+        off = abs(radians - quarter * math.pi / 2)
+        if off >= 1e-3:
+            return
+        exact = sympy.N(value.xreplace(self.values) - quarter * sympy.pi / 2, 50) == 0
+        if not exact:
+            multiple = {0: "0", 1: "pi/2", -1: "-pi/2", 2: "pi", -2: "-pi"}.get(
+                quarter, f"{quarter}*pi/2")
+            self.warn(f"{text} is {off:.2g} rad from {multiple}: write {multiple} for an exact "
+                      f"quarter turn (kinegen then simplifies its sine and cosine)",
+                      line, joint, field)
 
     def number(self, value: sympy.Expr, line, joint, field) -> float:
         try:
@@ -333,6 +361,7 @@ class _Loader:
 def load(path: str) -> RobotSpec:
     """Read and validate one robot file; raises `SpecError` on any problem."""
     root, data = read(path)
-    fields = _Loader(path).robot(root)
+    loader = _Loader(path)
+    fields = loader.robot(root)
     return RobotSpec(**fields, source_name=os.path.basename(path),
-                     sha256=hashlib.sha256(data).hexdigest())
+                     sha256=hashlib.sha256(data).hexdigest(), warnings=tuple(loader.warnings))
