@@ -1,0 +1,13 @@
+# kinegen must reject this file with exit status 2, writing nothing:
+# expect: line 12, joint -, field -: duplicate key 'alpha' (first on line 10)
+name: arm
+convention: modified
+parameters:
+  l1: 0.5
+joints:
+  - {type: revolute, alpha: 0, a: 0, d: 0}
+  - type: revolute
+    alpha: 0
+    a: l1
+    alpha: 1
+    d: 0

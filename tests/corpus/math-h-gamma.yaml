@@ -1,0 +1,8 @@
+# kinegen must reject this file with exit status 2, writing nothing:
+# expect: line 6, joint -, field parameters: 'gamma' clashes with a name from <math.h>
+name: arm
+convention: modified
+parameters:
+  gamma: 0.5
+joints:
+  - {type: revolute, alpha: 0, a: 0, d: 0}

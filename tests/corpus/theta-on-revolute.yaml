@@ -1,0 +1,9 @@
+# kinegen must reject this file with exit status 2, writing nothing:
+# expect: line 9, joint 2, field theta: 'theta' is the joint variable of a revolute joint
+name: arm
+convention: modified
+parameters:
+  l1: 0.5
+joints:
+  - {type: revolute, alpha: 0, a: 0, d: 0}
+  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 1}

@@ -1,0 +1,6 @@
+# kinegen must reject this file with exit status 2, writing nothing:
+# expect: line 4, joint -, field convention: 'craig' is not one of: modified, standard
+name: arm
+convention: craig
+joints:
+  - {type: revolute, alpha: 0, a: 0, d: 0}
