@@ -2,21 +2,48 @@
 
 from __future__ import annotations
 
+import ctypes
 import difflib
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
 
-def write_directory(target: Path, files: dict[str, str]) -> None:
-    """Replace `target` by exactly `files`; a failure leaves the old one intact.
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two directories in one atomic step (Linux renameat2 RENAME_EXCHANGE);
+    False where the system or file system cannot."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    return renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0
 
-    The new tree is written beside the old one and swapped in with renames,
-    so a reader never sees a half-written directory.
+
+def _clean_leftovers(target: Path) -> None:
+    """Remove what a run killed half-way left beside `target` (never `target` itself)."""
+    for pattern in (f".{target.name}.new-*", f".{target.name}.old-*"):
+        for leftover in target.parent.glob(pattern):
+            shutil.rmtree(leftover, ignore_errors=True)
+
+
+def write_directory(target: Path, files: dict[str, str]) -> None:
+    """Replace `target` by exactly `files`; a failure or a kill leaves the old one intact.
+
+    The new tree is written beside the old one (hidden) and swapped in with one
+    atomic exchange of the two directories, so `target` is always either the
+    complete old tree or the complete new one. Where the exchange is not
+    available, two renames are used, with a window in which `target` is
+    missing. Leftovers of a killed run are removed by the next one.
     """
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
+    _clean_leftovers(target)
     staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.new-", dir=target.parent))
     try:
         for name, text in sorted(files.items()):
@@ -24,6 +51,9 @@ def write_directory(target: Path, files: dict[str, str]) -> None:
                 handle.write(text)
                 handle.flush()
                 os.fsync(handle.fileno())
+        if target.exists() and _exchange(staging, target):
+            shutil.rmtree(staging)       # now the old tree
+            return
         retired = None
         if target.exists():
             retired = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
