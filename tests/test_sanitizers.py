@@ -60,7 +60,7 @@ def configurations(path, generated) -> np.ndarray:
 
 def harness(robot: str, ndof: int, decls) -> str:
     real = f"{robot}_real"
-    lines = [f'#include <math.h>', '#include <stdio.h>', f'#include "{robot}.h"', "",
+    lines = ['#include <math.h>', '#include <stdio.h>', f'#include "{robot}.h"', "",
              "static int bad = 0;",
              f"static void check(const char *name, const {real} *v, int n, long k)",
              "{", "    int i;", "    for (i = 0; i < n; ++i) {",
