@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from . import __version__, api, forms, jacobian, kinematics, model, optimize
+from . import __version__, api, forms, ik, jacobian, kinematics, model, optimize
 from .emit.backend import EmitContext
 from .emit import casadi_model
 from .emit.c import CBackend
@@ -75,7 +75,8 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     start = time.perf_counter()
     context = EmitContext(robot=spec.name, ndof=spec.ndof, source_name=spec.source_name,
                           sha256=spec.sha256, params_mode=options.params,
-                          parameters=spec.parameters, joint_docs=api.joint_docs(spec))
+                          parameters=spec.parameters, joint_docs=api.joint_docs(spec),
+                          kmodel=kmodel, ik_plan=ik.plan(kmodel))
     files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))

@@ -23,6 +23,14 @@ class EmitContext:
     # (printer type, expression) -> text, shared by the backends of one run:
     # C++ reuses the C printer's text (see emit/cpp.py).
     printed: dict = field(default_factory=dict, compare=False, repr=False)
+    kmodel: object = field(default=None, compare=False, repr=False)
+    ik_plan: object = field(default=None, compare=False, repr=False)   # ik.Plan
+
+    @property
+    def has_ik(self) -> bool:
+        """Closed-form IK is emitted (parameters as constants only, so far)."""
+        return self.ik_plan is not None and self.ik_plan.reason is None and \
+            self.params_mode == "const"
 
     @property
     def banner(self) -> str:

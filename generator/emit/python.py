@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from .backend import Backend
 from .env import render
-from .printers import CPrinter, PyBatchPrinter, c_to_python, float_text
+from . import ik_code
+from .printers import CPrinter, PyBatchPrinter, PyPrinter, c_to_python, float_text
 
 BATCHED = ("fk", "kinematics")   # also emitted as NumPy functions over many configurations
 
@@ -68,7 +69,11 @@ class PythonBackend(Backend):
     def files(self, optimized) -> dict[str, str]:
         batches = [self.batch(opt) for opt in optimized
                    if opt.routine.name in BATCHED and not opt.delegate]
-        text = render("python/robot.py.j2", ctx=self.context, batches=batches,
+        ik = None
+        if self.context.has_ik:
+            ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
+                                 text=lambda e: PyPrinter().doprint(e), literal="{}")
+        text = render("python/robot.py.j2", ctx=self.context, batches=batches, ik=ik,
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.py": text}

@@ -1,0 +1,75 @@
+"""What the IK templates need from an `ik.Plan`: numbers and printed expressions."""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy
+
+from ..ik import Plan
+from ..kinematics import chain_product
+from ..model import KinematicModel
+from .printers import float_text
+
+
+def _numeric(matrix, values) -> np.ndarray:
+    return np.array(sympy.N(sympy.Matrix(matrix).xreplace(values), 30), dtype=float)
+
+
+def _literals(array, literal: str) -> list[str]:
+    return [literal.format(float_text(v)) for v in np.asarray(array, dtype=float).ravel()]
+
+
+def _inverse(t: np.ndarray) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, :3] = t[:3, :3].T
+    out[:3, 3] = -t[:3, :3].T @ t[:3, 3]
+    return out
+
+
+def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
+    """Template values; `text` prints an expression, `literal` wraps a number."""
+    spec = kmodel.spec
+    values = {p.symbol: p.value for p in spec.parameters}
+
+    def show(expr):
+        return text(sympy.N(sympy.sympify(expr).xreplace(values), 30))
+
+    def number(expr) -> float:
+        return float(sympy.N(sympy.sympify(expr).xreplace(values), 30))
+
+    base = _numeric(chain_product(list(kmodel.base), kmodel.trig), values)
+    tool = _numeric(chain_product(list(kmodel.tool), kmodel.trig), values)
+    j1 = spec.joints[0]
+    ca, sa, a1 = np.cos(number(j1.alpha)), np.sin(number(j1.alpha)), number(j1.a)
+    front = np.array([[1, 0, 0, a1], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
+    dsym = plan.g.get("d")
+    q3 = kmodel.q[2]
+
+    def in_d3(expr):
+        expr = sympy.sympify(expr)
+        return expr.xreplace({q3: dsym - spec.joints[2].offset}) if dsym is not None else expr
+
+    a6 = number(plan.alpha6)
+    rx6 = np.array([[1, 0, 0], [0, np.cos(a6), -np.sin(a6)], [0, np.sin(a6), np.cos(a6)]])
+    rx6[np.abs(rx6) < 1e-15] = 0.0
+    wrist = plan.wrist
+    return dict(
+        tb_inv=None if np.allclose(base, np.eye(4), atol=0) else _literals(_inverse(base), literal),
+        tt_inv=None if np.allclose(tool, np.eye(4), atol=0) else _literals(_inverse(tool), literal),
+        front_inv=None if np.allclose(front, np.eye(4), atol=0) else _literals(_inverse(front), literal),
+        row=plan.q1_row, k1=literal.format(float_text(number(plan.q1_const))),
+        d1=literal.format(float_text(number(plan.d1))),
+        prismatic3=plan.prismatic3,
+        g={k: literal.format(float_text(number(plan.g[k]))) for k in ("K0", "K1", "K2")},
+        linear={name: [show(in_d3(e)) for e in coeffs] for name, coeffs in plan.linear2.items()},
+        r03=[show(in_d3(e)) for e in plan.r03],
+        r35=[show(e) for e in plan.r35_flat],
+        rx6=_literals(rx6, literal),
+        wrist=dict(i=wrist["i"], k=wrist["k"], sign=wrist["sign"],
+                   c4=wrist["column"]["c4"], s4=wrist["column"]["s4"],
+                   c6=wrist["row"]["c6"], s6=wrist["row"]["s6"]),
+        offsets=[literal.format(float_text(number(j.offset))) for j in spec.joints],
+        revolute=[j.revolute for j in spec.joints],
+        limits=[(literal.format(float_text(j.limits[0])), literal.format(float_text(j.limits[1])))
+                if j.limits else None for j in spec.joints],
+    )
