@@ -13,8 +13,10 @@ solved by equation types rather than by formulas for one robot:
      d3 for a prismatic one (two solutions).
   3. f_i and f_z are linear in (c2, s2): a 2x2 system gives theta2.
   4. The wrist: M = 0R3^T 0R6 = 3R6(q4, q5, q6); the entry of 3R6 that is +-c5
-     gives q5 (two branches), its row and column give q4 and q6 (eq. 19.44-19.52);
-     where s5 = 0 only q4 +- q6 is defined: q4 is set to 0 and reported.
+     gives c5, its column s5 (c4, s4): q5 (two branches, s5 from the column's norm,
+     accurate near 0) and q4 (eq. 19.44-19.52); q6 then from Rz(q6) = Rx(alpha6)^T
+     3R5(q4, q5)^T M, which stays exact near s5 = 0, where the row would not. Where
+     s5 = 0 only q4 +- q6 is defined: q4 is set to 0 and it is reported.
 
 Anything else gets a plan with the reason, and no IK is emitted.
 """
@@ -45,7 +47,7 @@ class Plan:
     linear2: dict = field(default_factory=dict)  # f_i, f_z = a c2 + b s2 + e, coefficients
     r03: sympy.Matrix | None = None            # 0R3 in c1, s1, c2, s2, c3, s3 (d3)
     wrist: dict = field(default_factory=dict)
-    r35_flat: sympy.Matrix | None = None       # 3R5 with theta4 = 0, in c5, s5
+    r35: sympy.Matrix | None = None            # 3R5 in c4, s4, c5, s5
     alpha6: sympy.Expr | None = None
     offsets: tuple = ()
     symbols: dict = field(default_factory=dict)
@@ -177,7 +179,7 @@ def plan(kmodel: KinematicModel) -> Plan:
         out.reason = "the wrist's row and column of c5 are not s5 (c4, s4) and s5 (c6, s6)"
         return out
     out.wrist = {"i": i, "k": k, "sign": sign, "column": column, "row": row}
-    out.r35_flat = sympy.Matrix(frames(3, 5)[:3, :3]).xreplace({c4: 1, s4: 0})
+    out.r35 = sympy.Matrix(frames(3, 5)[:3, :3])
     out.alpha6 = j[5].alpha
     out.offsets = tuple(x.offset for x in j)
     out.front = None

@@ -81,12 +81,14 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
     files[f"{spec.name}.casadi"] = casadi_model.serialized(spec)
-    files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops)
+    files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops,
+                                           context)
     timings["emit"] = time.perf_counter() - start
     return Result(files=files, timings=timings)
 
 
-def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form_ops) -> str:
+def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form_ops,
+              context: EmitContext) -> str:
     data = {
         "robot": spec.name,
         "generator": f"kinegen {__version__}",
@@ -100,6 +102,9 @@ def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form
         "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},
         "jacobian_form": form,
         "renaud": {"i": jac.i, "h": jac.h},
+        "ik": {"closed_form": True, "method": "decoupled, spherical wrist"} if context.has_ik else
+              {"closed_form": False, "reason": context.ik_plan.reason or
+               "closed-form IK is emitted with parameters as constants only"},
     }
     if det is not None:
         data["singularities"] = [

@@ -1,7 +1,8 @@
 """The emitted C under AddressSanitizer and UndefinedBehaviorSanitizer, as C and as C++.
 
 A harness written from the header calls every function that takes q, and
-the orientation conversions on each FK rotation, over 10,000 configurations:
+the orientation conversions on each FK rotation and the closed-form IK on
+each FK pose (where the robot has one), over 10,000 configurations:
 random ones, quarter-turn combinations (the wrist and elbow singularities of
 the shipped arms lie there), configurations bisected onto each factor of
 det J (shoulder, elbow, wrist) and very large angles. Any sanitizer report
@@ -58,7 +59,7 @@ def configurations(path, generated) -> np.ndarray:
     return np.vstack([fixed, random])
 
 
-def harness(robot: str, ndof: int, decls) -> str:
+def harness(robot: str, ndof: int, decls, with_ik: bool) -> str:
     real = f"{robot}_real"
     lines = ['#include <math.h>', '#include <stdio.h>', f'#include "{robot}.h"', "",
              "static int bad = 0;",
@@ -99,6 +100,13 @@ def harness(robot: str, ndof: int, decls) -> str:
               f"        (void){robot}_rot_to_axis_angle(R, axis, &theta);",
               f"        {robot}_axis_angle_to_rot(axis, theta, back);",
               '        check("rot_to_axis_angle", axis, 3, k);', '        check("axis_angle_to_rot", back, 9, k);',
+              *(["        {",
+                 f"            {real} sols[{8 * ndof}];",
+                 "            int flags[8];",
+                 f"            const int count = {robot}_ik(T, sols, flags);",
+                 '            check("ik", sols, count * ' + str(ndof) + ', k);',
+                 f"            (void){robot}_ik_nearest(T, q, sols);",
+                 "        }"] if with_ik else []),
               "        ++k;", "    }", "    fclose(file);", '    printf("%ld\\n", k);', "    return bad;", "}"]
     return "\n".join(lines) + "\n"
 
@@ -115,7 +123,7 @@ def test_sanitized_run(path, language, generated, tmp_path):
     decls = declarations(header, robot)
     ndof = Robot(path).ndof
     source = tmp_path / "harness.c"
-    source.write_text(harness(robot, ndof, decls))
+    source.write_text(harness(robot, ndof, decls, f"int {robot}_ik(" in header))
     std = ["-std=c99", "-pedantic-errors"] if language == "c" else ["-x", "c++", "-std=c++11", "-pedantic"]
     exe = tmp_path / "harness"
     cmd = [compiler, *std, "-Wall", "-Wextra", "-Werror", *SANITIZE, f"-I{robot_dir}",

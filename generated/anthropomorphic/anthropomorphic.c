@@ -957,3 +957,214 @@ int anthropomorphic_fk_euler(const anthropomorphic_real q[6], anthropomorphic_re
     anthropomorphic_pose_of(T, p, R);
     return anthropomorphic_rot_to_euler(R, phi, phi_alt);
 }
+
+/* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
+
+#define ANTHROPOMORPHIC_IK_EPS ANTHROPOMORPHIC_R(1e-10)
+#define ANTHROPOMORPHIC_IK_WRIST_EPS ANTHROPOMORPHIC_R(1e-9)   /* s5 below this: the wrist singularity */
+
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
+ * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real t[2], int *special)
+{
+    const anthropomorphic_real r2 = X * X + Y * Y;
+    anthropomorphic_real disc, root, beta;
+    *special = 0;
+    if (r2 < ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_EPS) {
+        if (ANTHROPOMORPHIC_FABS(Z) < ANTHROPOMORPHIC_IK_EPS) {
+            t[0] = 0;
+            *special = 1;
+            return 1;
+        }
+        return 0;
+    }
+    disc = r2 - Z * Z;
+    if (disc < -ANTHROPOMORPHIC_IK_EPS * r2) {
+        return 0;
+    }
+    *special = disc <= ANTHROPOMORPHIC_IK_EPS * r2;
+    root = ANTHROPOMORPHIC_ATAN2(ANTHROPOMORPHIC_SQRT(disc > 0 ? disc : 0), Z);
+    beta = ANTHROPOMORPHIC_ATAN2(X, Y);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+static anthropomorphic_real anthropomorphic_angle(anthropomorphic_real x)
+{
+    return ANTHROPOMORPHIC_ATAN2(ANTHROPOMORPHIC_SIN(x), ANTHROPOMORPHIC_COS(x));
+}
+
+
+int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
+{
+    anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    int n1, b1, sing1, count = 0, r;
+    for (r = 0; r < 16; ++r) {
+        T06[r] = T[r];
+    }
+    for (r = 0; r < 9; ++r) {
+        R06[r] = T06[4 * (r / 3) + r % 3];
+    }
+    ux = T06[3];
+    uy = T06[7];
+    uz = T06[11];
+    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), thetas1, &sing1);
+    for (b1 = 0; b1 < n1; ++b1) {
+        const anthropomorphic_real theta1 = thetas1[b1];
+        const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(theta1), s1 = ANTHROPOMORPHIC_SIN(theta1);
+        const anthropomorphic_real A = c1 * ux + s1 * uy;
+        const anthropomorphic_real B = uz - ANTHROPOMORPHIC_R(0.0);
+        int n3, b3, sing3 = 0;
+        n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625), roots3, &sing3);
+        for (b3 = 0; b3 < n3; ++b3) {
+            const anthropomorphic_real v3 = roots3[b3];
+            const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(v3), s3 = ANTHROPOMORPHIC_SIN(v3);
+            const anthropomorphic_real a11 = ANTHROPOMORPHIC_R(0.45) - ANTHROPOMORPHIC_R(0.4)*s3, a12 = -ANTHROPOMORPHIC_R(0.4)*c3, a13 = 0;
+            const anthropomorphic_real a21 = ANTHROPOMORPHIC_R(0.4)*c3, a22 = ANTHROPOMORPHIC_R(0.45) - ANTHROPOMORPHIC_R(0.4)*s3, a23 = 0;
+            const anthropomorphic_real det = a11 * a22 - a12 * a21;
+            anthropomorphic_real theta2, c2, s2, R03[9], M[9];
+            int b5, i, k;
+            if (ANTHROPOMORPHIC_FABS(det) <= ANTHROPOMORPHIC_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
+                /* theta2 is free where both right-hand sides vanish (the wrist centre on
+                 * axis 2), else this branch has no solution. */
+                if (ANTHROPOMORPHIC_FABS(A - a13) > ANTHROPOMORPHIC_IK_EPS || ANTHROPOMORPHIC_FABS(B - a23) > ANTHROPOMORPHIC_IK_EPS) {
+                    continue;
+                }
+                theta2 = 0;
+                sing3 = 1;
+            } else {
+                theta2 = ANTHROPOMORPHIC_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
+                    theta2 = anthropomorphic_angle(theta2 + ANTHROPOMORPHIC_PI);
+                }
+            }
+            c2 = ANTHROPOMORPHIC_COS(theta2);
+            s2 = ANTHROPOMORPHIC_SIN(theta2);
+            R03[0] = c1*c2*c3 - c1*s2*s3;
+            R03[1] = -c1*c2*s3 - c1*c3*s2;
+            R03[2] = s1;
+            R03[3] = c2*c3*s1 - s1*s2*s3;
+            R03[4] = -c2*s1*s3 - c3*s1*s2;
+            R03[5] = -c1;
+            R03[6] = c2*s3 + c3*s2;
+            R03[7] = c2*c3 - s2*s3;
+            R03[8] = 0;
+            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                for (k = 0; k < 3; ++k) {
+                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+                }
+            }
+            for (b5 = 0; b5 < 2; ++b5) {
+                static const anthropomorphic_real rx6[9] = { ANTHROPOMORPHIC_R(1.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(1.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(-1.0), ANTHROPOMORPHIC_R(0.0) };
+                const anthropomorphic_real mc4 = -1 * M[2];    /* s5 c4 */
+                const anthropomorphic_real ms4 = 1 * M[8];    /* s5 s4 */
+                const anthropomorphic_real norm5 = ANTHROPOMORPHIC_SQRT(mc4 * mc4 + ms4 * ms4);
+                const anthropomorphic_real sign5 = b5 ? -ANTHROPOMORPHIC_R(1.0) : ANTHROPOMORPHIC_R(1.0);
+                anthropomorphic_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
+                int f = b1 * ANTHROPOMORPHIC_IK_BRANCH_SHOULDER + b3 * ANTHROPOMORPHIC_IK_BRANCH_ELBOW +
+                        b5 * ANTHROPOMORPHIC_IK_BRANCH_WRIST + (sing1 ? ANTHROPOMORPHIC_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? ANTHROPOMORPHIC_IK_ELBOW_SINGULAR : 0);
+                theta5 = ANTHROPOMORPHIC_ATAN2(sign5 * norm5, 1 * M[5]);
+                if (norm5 < ANTHROPOMORPHIC_IK_WRIST_EPS) {
+                    if (b5) {
+                        continue;    /* one solution family, reported once */
+                    }
+                    theta4 = 0;
+                    f += ANTHROPOMORPHIC_IK_WRIST_SINGULAR;
+                } else {
+                    theta4 = ANTHROPOMORPHIC_ATAN2(sign5 * ms4, sign5 * mc4);
+                }
+                c4 = ANTHROPOMORPHIC_COS(theta4);
+                s4 = ANTHROPOMORPHIC_SIN(theta4);
+                c5 = ANTHROPOMORPHIC_COS(theta5);
+                s5 = ANTHROPOMORPHIC_SIN(theta5);
+                /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
+                R35[0] = c4*c5;
+                R35[1] = -c4*s5;
+                R35[2] = s4;
+                R35[3] = s5;
+                R35[4] = c5;
+                R35[5] = 0;
+                R35[6] = -c5*s4;
+                R35[7] = s4*s5;
+                R35[8] = c4;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
+                    }
+                }
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
+                    }
+                }
+                theta6 = ANTHROPOMORPHIC_ATAN2(K[3], K[0]);
+                values[0] = theta1;
+                values[1] = theta2;
+                values[2] = v3;
+                values[3] = theta4;
+                values[4] = theta5;
+                values[5] = theta6;
+                q[6 * count + 0] = anthropomorphic_angle(values[0] - ANTHROPOMORPHIC_R(0.0));
+                q[6 * count + 1] = anthropomorphic_angle(values[1] - ANTHROPOMORPHIC_R(0.0));
+                q[6 * count + 2] = anthropomorphic_angle(values[2] - ANTHROPOMORPHIC_R(0.0));
+                q[6 * count + 3] = anthropomorphic_angle(values[3] - ANTHROPOMORPHIC_R(0.0));
+                q[6 * count + 4] = anthropomorphic_angle(values[4] - ANTHROPOMORPHIC_R(0.0));
+                q[6 * count + 5] = anthropomorphic_angle(values[5] - ANTHROPOMORPHIC_R(0.0));
+                if (q[6 * count + 0] < ANTHROPOMORPHIC_R(-3.141592653589793) || q[6 * count + 0] > ANTHROPOMORPHIC_R(3.141592653589793)) {
+                    f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 1] < ANTHROPOMORPHIC_R(-3.141592653589793) || q[6 * count + 1] > ANTHROPOMORPHIC_R(3.141592653589793)) {
+                    f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 2] < ANTHROPOMORPHIC_R(-3.141592653589793) || q[6 * count + 2] > ANTHROPOMORPHIC_R(3.141592653589793)) {
+                    f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 3] < ANTHROPOMORPHIC_R(-3.141592653589793) || q[6 * count + 3] > ANTHROPOMORPHIC_R(3.141592653589793)) {
+                    f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 4] < ANTHROPOMORPHIC_R(-3.141592653589793) || q[6 * count + 4] > ANTHROPOMORPHIC_R(3.141592653589793)) {
+                    f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 5] < ANTHROPOMORPHIC_R(-3.141592653589793) || q[6 * count + 5] > ANTHROPOMORPHIC_R(3.141592653589793)) {
+                    f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropomorphic_real q_ref[6], anthropomorphic_real q[6])
+{
+    static const int revolute[6] = { 1, 1, 1, 1, 1, 1 };
+    anthropomorphic_real sols[48], best = 0;
+    int flags[8], n = anthropomorphic_ik(T, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            anthropomorphic_real dist = 0;
+            if (pass == 0 && (flags[s] & ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                const anthropomorphic_real d = sols[6 * s + j] - q_ref[j];
+                const anthropomorphic_real w = revolute[j] ? anthropomorphic_angle(d) : d;
+                dist += w * w;
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = sols[6 * pick + j];
+    }
+    return flags[pick];
+}

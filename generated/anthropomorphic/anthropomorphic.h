@@ -202,6 +202,34 @@ void anthropomorphic_fk_quat(const anthropomorphic_real q[6], anthropomorphic_re
  */
 int anthropomorphic_fk_euler(const anthropomorphic_real q[6], anthropomorphic_real p[3], anthropomorphic_real phi[3]);
 
+/*
+ * Closed-form inverse kinematics (section 19.4): the spherical wrist decouples
+ * position from orientation; theta1, joint 3 and theta2 come from equation types
+ * (X s + Y c = Z, eq. 19.41-19.42), the wrist from 0R3^T 0R6 (eq. 19.44-19.52).
+ */
+#define ANTHROPOMORPHIC_IK_MAX 8
+#define ANTHROPOMORPHIC_IK_BRANCH_SHOULDER 1    /* the second solution for theta1 */
+#define ANTHROPOMORPHIC_IK_BRANCH_ELBOW 2       /* the second solution for joint 3 */
+#define ANTHROPOMORPHIC_IK_BRANCH_WRIST 4       /* s5 < 0 */
+#define ANTHROPOMORPHIC_IK_SHOULDER_SINGULAR 8  /* wrist centre on axis 1: theta1 free, set to 0 */
+#define ANTHROPOMORPHIC_IK_ELBOW_SINGULAR 16    /* a double root for joint 3, or theta2 free (set to 0) */
+#define ANTHROPOMORPHIC_IK_WRIST_SINGULAR 32    /* s5 = 0: only q4 +- q6 defined; theta4 set to 0 */
+#define ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
+
+/*
+ * All joint solutions for the end-effector pose T = bTe (4x4 row-major, base frame).
+ * q: out, up to 8 solutions, row-major 8 x 6: solution s is q[6*s + j]
+ *    (revolute angles in (-pi, pi]); flags: out, one sum of ANTHROPOMORPHIC_IK_* bits per solution.
+ * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ */
+int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8]);
+
+/*
+ * The solution of anthropomorphic_ik nearest to q_ref (joint-space distance, angles wrapped),
+ * inside the joint limits if any is. q: out. Returns its flags, or -1 if out of reach.
+ */
+int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropomorphic_real q_ref[6], anthropomorphic_real q[6]);
+
 #if defined(ANTHROPOMORPHIC_FAST_SINCOS)
 void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c);
 #endif

@@ -988,3 +988,214 @@ int puma560_fk_euler(const puma560_real q[6], puma560_real p[3], puma560_real ph
     puma560_pose_of(T, p, R);
     return puma560_rot_to_euler(R, phi, phi_alt);
 }
+
+/* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
+
+#define PUMA560_IK_EPS PUMA560_R(1e-10)
+#define PUMA560_IK_WRIST_EPS PUMA560_R(1e-9)   /* s5 below this: the wrist singularity */
+
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
+ * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real t[2], int *special)
+{
+    const puma560_real r2 = X * X + Y * Y;
+    puma560_real disc, root, beta;
+    *special = 0;
+    if (r2 < PUMA560_IK_EPS * PUMA560_IK_EPS) {
+        if (PUMA560_FABS(Z) < PUMA560_IK_EPS) {
+            t[0] = 0;
+            *special = 1;
+            return 1;
+        }
+        return 0;
+    }
+    disc = r2 - Z * Z;
+    if (disc < -PUMA560_IK_EPS * r2) {
+        return 0;
+    }
+    *special = disc <= PUMA560_IK_EPS * r2;
+    root = PUMA560_ATAN2(PUMA560_SQRT(disc > 0 ? disc : 0), Z);
+    beta = PUMA560_ATAN2(X, Y);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+static puma560_real puma560_angle(puma560_real x)
+{
+    return PUMA560_ATAN2(PUMA560_SIN(x), PUMA560_COS(x));
+}
+
+
+int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
+{
+    puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    int n1, b1, sing1, count = 0, r;
+    for (r = 0; r < 16; ++r) {
+        T06[r] = T[r];
+    }
+    for (r = 0; r < 9; ++r) {
+        R06[r] = T06[4 * (r / 3) + r % 3];
+    }
+    ux = T06[3];
+    uy = T06[7];
+    uz = T06[11];
+    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), thetas1, &sing1);
+    for (b1 = 0; b1 < n1; ++b1) {
+        const puma560_real theta1 = thetas1[b1];
+        const puma560_real c1 = PUMA560_COS(theta1), s1 = PUMA560_SIN(theta1);
+        const puma560_real A = c1 * ux + s1 * uy;
+        const puma560_real B = uz - PUMA560_R(0.0);
+        int n3, b3, sing3 = 0;
+        n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457), roots3, &sing3);
+        for (b3 = 0; b3 < n3; ++b3) {
+            const puma560_real v3 = roots3[b3];
+            const puma560_real c3 = PUMA560_COS(v3), s3 = PUMA560_SIN(v3);
+            const puma560_real a11 = PUMA560_R(0.0203)*c3 - PUMA560_R(0.4318)*s3 + PUMA560_R(0.4318), a12 = -PUMA560_R(0.4318)*c3 - PUMA560_R(0.0203)*s3, a13 = 0;
+            const puma560_real a21 = -PUMA560_R(0.4318)*c3 - PUMA560_R(0.0203)*s3, a22 = -PUMA560_R(0.0203)*c3 + PUMA560_R(0.4318)*s3 + PUMA560_R(-0.4318), a23 = 0;
+            const puma560_real det = a11 * a22 - a12 * a21;
+            puma560_real theta2, c2, s2, R03[9], M[9];
+            int b5, i, k;
+            if (PUMA560_FABS(det) <= PUMA560_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
+                /* theta2 is free where both right-hand sides vanish (the wrist centre on
+                 * axis 2), else this branch has no solution. */
+                if (PUMA560_FABS(A - a13) > PUMA560_IK_EPS || PUMA560_FABS(B - a23) > PUMA560_IK_EPS) {
+                    continue;
+                }
+                theta2 = 0;
+                sing3 = 1;
+            } else {
+                theta2 = PUMA560_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
+                    theta2 = puma560_angle(theta2 + PUMA560_PI);
+                }
+            }
+            c2 = PUMA560_COS(theta2);
+            s2 = PUMA560_SIN(theta2);
+            R03[0] = c1*c2*c3 - c1*s2*s3;
+            R03[1] = -c1*c2*s3 - c1*c3*s2;
+            R03[2] = -s1;
+            R03[3] = c2*c3*s1 - s1*s2*s3;
+            R03[4] = -c2*s1*s3 - c3*s1*s2;
+            R03[5] = c1;
+            R03[6] = -c2*s3 - c3*s2;
+            R03[7] = -c2*c3 + s2*s3;
+            R03[8] = 0;
+            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                for (k = 0; k < 3; ++k) {
+                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+                }
+            }
+            for (b5 = 0; b5 < 2; ++b5) {
+                static const puma560_real rx6[9] = { PUMA560_R(1.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(1.0), PUMA560_R(0.0), PUMA560_R(-1.0), PUMA560_R(0.0) };
+                const puma560_real mc4 = -1 * M[2];    /* s5 c4 */
+                const puma560_real ms4 = 1 * M[8];    /* s5 s4 */
+                const puma560_real norm5 = PUMA560_SQRT(mc4 * mc4 + ms4 * ms4);
+                const puma560_real sign5 = b5 ? -PUMA560_R(1.0) : PUMA560_R(1.0);
+                puma560_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
+                int f = b1 * PUMA560_IK_BRANCH_SHOULDER + b3 * PUMA560_IK_BRANCH_ELBOW +
+                        b5 * PUMA560_IK_BRANCH_WRIST + (sing1 ? PUMA560_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? PUMA560_IK_ELBOW_SINGULAR : 0);
+                theta5 = PUMA560_ATAN2(sign5 * norm5, 1 * M[5]);
+                if (norm5 < PUMA560_IK_WRIST_EPS) {
+                    if (b5) {
+                        continue;    /* one solution family, reported once */
+                    }
+                    theta4 = 0;
+                    f += PUMA560_IK_WRIST_SINGULAR;
+                } else {
+                    theta4 = PUMA560_ATAN2(sign5 * ms4, sign5 * mc4);
+                }
+                c4 = PUMA560_COS(theta4);
+                s4 = PUMA560_SIN(theta4);
+                c5 = PUMA560_COS(theta5);
+                s5 = PUMA560_SIN(theta5);
+                /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
+                R35[0] = c4*c5;
+                R35[1] = -c4*s5;
+                R35[2] = s4;
+                R35[3] = s5;
+                R35[4] = c5;
+                R35[5] = 0;
+                R35[6] = -c5*s4;
+                R35[7] = s4*s5;
+                R35[8] = c4;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
+                    }
+                }
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
+                    }
+                }
+                theta6 = PUMA560_ATAN2(K[3], K[0]);
+                values[0] = theta1;
+                values[1] = theta2;
+                values[2] = v3;
+                values[3] = theta4;
+                values[4] = theta5;
+                values[5] = theta6;
+                q[6 * count + 0] = puma560_angle(values[0] - PUMA560_R(0.0));
+                q[6 * count + 1] = puma560_angle(values[1] - PUMA560_R(0.0));
+                q[6 * count + 2] = puma560_angle(values[2] - PUMA560_R(0.0));
+                q[6 * count + 3] = puma560_angle(values[3] - PUMA560_R(0.0));
+                q[6 * count + 4] = puma560_angle(values[4] - PUMA560_R(0.0));
+                q[6 * count + 5] = puma560_angle(values[5] - PUMA560_R(0.0));
+                if (q[6 * count + 0] < PUMA560_R(-2.792526803190927) || q[6 * count + 0] > PUMA560_R(2.792526803190927)) {
+                    f |= PUMA560_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 1] < PUMA560_R(-3.9269908169872414) || q[6 * count + 1] > PUMA560_R(0.7853981633974483)) {
+                    f |= PUMA560_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 2] < PUMA560_R(-0.7853981633974483) || q[6 * count + 2] > PUMA560_R(3.9269908169872414)) {
+                    f |= PUMA560_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 3] < PUMA560_R(-1.9198621771937625) || q[6 * count + 3] > PUMA560_R(2.9670597283903604)) {
+                    f |= PUMA560_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 4] < PUMA560_R(-1.7453292519943295) || q[6 * count + 4] > PUMA560_R(1.7453292519943295)) {
+                    f |= PUMA560_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 5] < PUMA560_R(-4.642575810304916) || q[6 * count + 5] > PUMA560_R(4.642575810304916)) {
+                    f |= PUMA560_IK_OUTSIDE_LIMITS;
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+int puma560_ik_nearest(const puma560_real T[16], const puma560_real q_ref[6], puma560_real q[6])
+{
+    static const int revolute[6] = { 1, 1, 1, 1, 1, 1 };
+    puma560_real sols[48], best = 0;
+    int flags[8], n = puma560_ik(T, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            puma560_real dist = 0;
+            if (pass == 0 && (flags[s] & PUMA560_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                const puma560_real d = sols[6 * s + j] - q_ref[j];
+                const puma560_real w = revolute[j] ? puma560_angle(d) : d;
+                dist += w * w;
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = sols[6 * pick + j];
+    }
+    return flags[pick];
+}

@@ -984,3 +984,244 @@ int stanford_fk_euler(const stanford_real q[6], stanford_real p[3], stanford_rea
     stanford_pose_of(T, p, R);
     return stanford_rot_to_euler(R, phi, phi_alt);
 }
+
+/* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
+
+#define STANFORD_IK_EPS STANFORD_R(1e-10)
+#define STANFORD_IK_WRIST_EPS STANFORD_R(1e-9)   /* s5 below this: the wrist singularity */
+
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
+ * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real t[2], int *special)
+{
+    const stanford_real r2 = X * X + Y * Y;
+    stanford_real disc, root, beta;
+    *special = 0;
+    if (r2 < STANFORD_IK_EPS * STANFORD_IK_EPS) {
+        if (STANFORD_FABS(Z) < STANFORD_IK_EPS) {
+            t[0] = 0;
+            *special = 1;
+            return 1;
+        }
+        return 0;
+    }
+    disc = r2 - Z * Z;
+    if (disc < -STANFORD_IK_EPS * r2) {
+        return 0;
+    }
+    *special = disc <= STANFORD_IK_EPS * r2;
+    root = STANFORD_ATAN2(STANFORD_SQRT(disc > 0 ? disc : 0), Z);
+    beta = STANFORD_ATAN2(X, Y);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+static stanford_real stanford_angle(stanford_real x)
+{
+    return STANFORD_ATAN2(STANFORD_SIN(x), STANFORD_COS(x));
+}
+
+static void stanford_mul4(stanford_real out[16], const stanford_real a[16], const stanford_real b[16])
+{
+    int r, c, k;
+    for (r = 0; r < 4; ++r) {
+        for (c = 0; c < 4; ++c) {
+            stanford_real sum = 0;
+            for (k = 0; k < 4; ++k) {
+                sum += a[4 * r + k] * b[4 * k + c];
+            }
+            out[4 * r + c] = sum;
+        }
+    }
+}
+
+int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
+{
+    stanford_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    int n1, b1, sing1, count = 0, r;
+    stanford_real work[16];
+    static const stanford_real tt_inv[16] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(-0.263), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0) };
+    for (r = 0; r < 16; ++r) {
+        T06[r] = T[r];
+    }
+    stanford_mul4(work, T06, tt_inv);
+    for (r = 0; r < 16; ++r) {
+        T06[r] = work[r];
+    }
+    for (r = 0; r < 9; ++r) {
+        R06[r] = T06[4 * (r / 3) + r % 3];
+    }
+    ux = T06[3];
+    uy = T06[7];
+    uz = T06[11];
+    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), thetas1, &sing1);
+    for (b1 = 0; b1 < n1; ++b1) {
+        const stanford_real theta1 = thetas1[b1];
+        const stanford_real c1 = STANFORD_COS(theta1), s1 = STANFORD_SIN(theta1);
+        const stanford_real A = c1 * ux + s1 * uy;
+        const stanford_real B = uz - STANFORD_R(0.412);
+        int n3, b3, sing3 = 0;
+        const stanford_real qa = STANFORD_R(1.0), qb = STANFORD_R(0.0), qc = STANFORD_R(0.0) - (A * A + B * B);
+        if (STANFORD_FABS(qa) < STANFORD_IK_EPS) {
+            n3 = STANFORD_FABS(qb) > STANFORD_IK_EPS;
+            roots3[0] = n3 ? -qc / qb : 0;
+        } else {
+            const stanford_real disc = qb * qb - 4 * qa * qc;
+            const stanford_real w = STANFORD_SQRT(disc > 0 ? disc : 0);
+            n3 = disc < -STANFORD_IK_EPS ? 0 : 2;
+            sing3 = disc <= STANFORD_IK_EPS;
+            roots3[0] = (-qb + w) / (2 * qa);
+            roots3[1] = (-qb - w) / (2 * qa);
+        }
+        for (b3 = 0; b3 < n3; ++b3) {
+            const stanford_real v3 = roots3[b3];
+            const stanford_real d3v = v3;
+            const stanford_real a11 = 0, a12 = d3v, a13 = 0;
+            const stanford_real a21 = d3v, a22 = 0, a23 = 0;
+            const stanford_real det = a11 * a22 - a12 * a21;
+            stanford_real theta2, c2, s2, R03[9], M[9];
+            int b5, i, k;
+            if (STANFORD_FABS(det) <= STANFORD_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
+                /* theta2 is free where both right-hand sides vanish (the wrist centre on
+                 * axis 2), else this branch has no solution. */
+                if (STANFORD_FABS(A - a13) > STANFORD_IK_EPS || STANFORD_FABS(B - a23) > STANFORD_IK_EPS) {
+                    continue;
+                }
+                theta2 = 0;
+                sing3 = 1;
+            } else {
+                theta2 = STANFORD_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
+                    theta2 = stanford_angle(theta2 + STANFORD_PI);
+                }
+            }
+            c2 = STANFORD_COS(theta2);
+            s2 = STANFORD_SIN(theta2);
+            R03[0] = c1*c2;
+            R03[1] = -s1;
+            R03[2] = c1*s2;
+            R03[3] = c2*s1;
+            R03[4] = c1;
+            R03[5] = s1*s2;
+            R03[6] = -s2;
+            R03[7] = 0;
+            R03[8] = c2;
+            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                for (k = 0; k < 3; ++k) {
+                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+                }
+            }
+            for (b5 = 0; b5 < 2; ++b5) {
+                static const stanford_real rx6[9] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(-1.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0) };
+                const stanford_real mc4 = 1 * M[2];    /* s5 c4 */
+                const stanford_real ms4 = 1 * M[5];    /* s5 s4 */
+                const stanford_real norm5 = STANFORD_SQRT(mc4 * mc4 + ms4 * ms4);
+                const stanford_real sign5 = b5 ? -STANFORD_R(1.0) : STANFORD_R(1.0);
+                stanford_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
+                int f = b1 * STANFORD_IK_BRANCH_SHOULDER + b3 * STANFORD_IK_BRANCH_ELBOW +
+                        b5 * STANFORD_IK_BRANCH_WRIST + (sing1 ? STANFORD_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? STANFORD_IK_ELBOW_SINGULAR : 0);
+                theta5 = STANFORD_ATAN2(sign5 * norm5, 1 * M[8]);
+                if (norm5 < STANFORD_IK_WRIST_EPS) {
+                    if (b5) {
+                        continue;    /* one solution family, reported once */
+                    }
+                    theta4 = 0;
+                    f += STANFORD_IK_WRIST_SINGULAR;
+                } else {
+                    theta4 = STANFORD_ATAN2(sign5 * ms4, sign5 * mc4);
+                }
+                c4 = STANFORD_COS(theta4);
+                s4 = STANFORD_SIN(theta4);
+                c5 = STANFORD_COS(theta5);
+                s5 = STANFORD_SIN(theta5);
+                /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
+                R35[0] = c4*c5;
+                R35[1] = -c4*s5;
+                R35[2] = -s4;
+                R35[3] = c5*s4;
+                R35[4] = -s4*s5;
+                R35[5] = c4;
+                R35[6] = -s5;
+                R35[7] = -c5;
+                R35[8] = 0;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
+                    }
+                }
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
+                    }
+                }
+                theta6 = STANFORD_ATAN2(K[3], K[0]);
+                values[0] = theta1;
+                values[1] = theta2;
+                values[2] = v3;
+                values[3] = theta4;
+                values[4] = theta5;
+                values[5] = theta6;
+                q[6 * count + 0] = stanford_angle(values[0] - STANFORD_R(0.0));
+                q[6 * count + 1] = stanford_angle(values[1] - STANFORD_R(0.0));
+                q[6 * count + 2] = values[2] - STANFORD_R(0.0);
+                q[6 * count + 3] = stanford_angle(values[3] - STANFORD_R(0.0));
+                q[6 * count + 4] = stanford_angle(values[4] - STANFORD_R(0.0));
+                q[6 * count + 5] = stanford_angle(values[5] - STANFORD_R(0.0));
+                if (q[6 * count + 0] < STANFORD_R(-3.141592653589793) || q[6 * count + 0] > STANFORD_R(3.141592653589793)) {
+                    f |= STANFORD_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 1] < STANFORD_R(-1.5707963267948966) || q[6 * count + 1] > STANFORD_R(1.5707963267948966)) {
+                    f |= STANFORD_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 2] < STANFORD_R(0.3) || q[6 * count + 2] > STANFORD_R(1.2)) {
+                    f |= STANFORD_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 3] < STANFORD_R(-3.141592653589793) || q[6 * count + 3] > STANFORD_R(3.141592653589793)) {
+                    f |= STANFORD_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 4] < STANFORD_R(-1.5707963267948966) || q[6 * count + 4] > STANFORD_R(1.5707963267948966)) {
+                    f |= STANFORD_IK_OUTSIDE_LIMITS;
+                }
+                if (q[6 * count + 5] < STANFORD_R(-3.141592653589793) || q[6 * count + 5] > STANFORD_R(3.141592653589793)) {
+                    f |= STANFORD_IK_OUTSIDE_LIMITS;
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6], stanford_real q[6])
+{
+    static const int revolute[6] = { 1, 1, 0, 1, 1, 1 };
+    stanford_real sols[48], best = 0;
+    int flags[8], n = stanford_ik(T, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            stanford_real dist = 0;
+            if (pass == 0 && (flags[s] & STANFORD_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                const stanford_real d = sols[6 * s + j] - q_ref[j];
+                const stanford_real w = revolute[j] ? stanford_angle(d) : d;
+                dist += w * w;
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = sols[6 * pick + j];
+    }
+    return flags[pick];
+}

@@ -202,6 +202,34 @@ void stanford_fk_quat(const stanford_real q[6], stanford_real p[3], stanford_rea
  */
 int stanford_fk_euler(const stanford_real q[6], stanford_real p[3], stanford_real phi[3]);
 
+/*
+ * Closed-form inverse kinematics (section 19.4): the spherical wrist decouples
+ * position from orientation; theta1, joint 3 and theta2 come from equation types
+ * (X s + Y c = Z, eq. 19.41-19.42), the wrist from 0R3^T 0R6 (eq. 19.44-19.52).
+ */
+#define STANFORD_IK_MAX 8
+#define STANFORD_IK_BRANCH_SHOULDER 1    /* the second solution for theta1 */
+#define STANFORD_IK_BRANCH_ELBOW 2       /* the second solution for joint 3 */
+#define STANFORD_IK_BRANCH_WRIST 4       /* s5 < 0 */
+#define STANFORD_IK_SHOULDER_SINGULAR 8  /* wrist centre on axis 1: theta1 free, set to 0 */
+#define STANFORD_IK_ELBOW_SINGULAR 16    /* a double root for joint 3, or theta2 free (set to 0) */
+#define STANFORD_IK_WRIST_SINGULAR 32    /* s5 = 0: only q4 +- q6 defined; theta4 set to 0 */
+#define STANFORD_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
+
+/*
+ * All joint solutions for the end-effector pose T = bTe (4x4 row-major, base frame).
+ * q: out, up to 8 solutions, row-major 8 x 6: solution s is q[6*s + j]
+ *    (revolute angles in (-pi, pi]); flags: out, one sum of STANFORD_IK_* bits per solution.
+ * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ */
+int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8]);
+
+/*
+ * The solution of stanford_ik nearest to q_ref (joint-space distance, angles wrapped),
+ * inside the joint limits if any is. q: out. Returns its flags, or -1 if out of reach.
+ */
+int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6], stanford_real q[6]);
+
 #if defined(STANFORD_FAST_SINCOS)
 void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c);
 #endif

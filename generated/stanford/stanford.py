@@ -959,6 +959,150 @@ def fk_euler(q):
     return T[:3, 3].copy(), phi, degenerate
 
 
+# Closed-form inverse kinematics (section 19.4): spherical wrist, decoupled.
+IK_MAX = 8
+IK_BRANCH_SHOULDER = 1    # the second solution for theta1
+IK_BRANCH_ELBOW = 2       # the second solution for joint 3
+IK_BRANCH_WRIST = 4       # s5 < 0
+IK_SHOULDER_SINGULAR = 8  # wrist centre on axis 1: theta1 undetermined, set to 0
+IK_ELBOW_SINGULAR = 16    # a double root for joint 3, or theta2 free (set to 0)
+IK_WRIST_SINGULAR = 32    # s5 = 0: only q4 +- q6 is defined; q4 set to its zero angle
+IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
+IK_EPS = 1e-10
+IK_WRIST_EPS = 1e-9       # s5 below this: the wrist singularity
+
+
+def _x_sin_y_cos(X, Y, Z):
+    """Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): 0, 1 or 2, and
+    whether the equation was degenerate (X = Y = 0) or had a double root."""
+    r2 = X * X + Y * Y
+    if r2 < IK_EPS * IK_EPS:
+        return ([0.0], True) if abs(Z) < IK_EPS else ([], False)
+    disc = r2 - Z * Z
+    if disc < -IK_EPS * r2:
+        return [], False
+    root = atan2(sqrt(max(disc, 0.0)), Z)
+    beta = atan2(X, Y)
+    return [beta + root, beta - root], disc <= IK_EPS * r2
+
+
+def _angle(x):
+    return atan2(sin(x), cos(x))
+
+
+def _mat(values, rows):
+    return np.array([float(v) for v in values]).reshape(rows, -1)
+
+
+def ik(T):
+    """All joint solutions for the end-effector pose T = bTe (4x4, base frame).
+
+    Decoupled (spherical wrist): wrist centre -> theta1, joint 3, theta2 by
+    equation types, then the wrist from 0R3^T 0R6 (eq. 19.44-19.52).
+    Returns a list of (q, flags), at most IK_MAX: q a numpy array of 6 joint
+    positions (revolute angles in (-pi, pi]), flags a sum of IK_* bits. An empty
+    list means the pose is out of reach.
+    """
+    T = np.asarray(T, dtype=float)
+    T = T @ _mat([1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -0.263, 0.0, 0.0, 0.0, 1.0], 4)
+    R06, p = T[:3, :3], T[:3, 3]
+    ux, uy, uz = float(p[0]), float(p[1]), float(p[2])
+    out = []
+    thetas1, sing1 = _x_sin_y_cos(-ux, uy, 0.154)
+    for b1, theta1 in enumerate(thetas1):
+        c1, s1 = cos(theta1), sin(theta1)
+        A = c1 * ux + s1 * uy
+        B = uz - 0.412
+        # 1.0 d3^2 + 0.0 d3 + 0.0 = A^2 + B^2
+        qa, qb, qc = 1.0, 0.0, 0.0 - (A * A + B * B)
+        if abs(qa) < IK_EPS:
+            roots3, sing3 = ([-qc / qb], False) if abs(qb) > IK_EPS else ([], False)
+        else:
+            disc = qb * qb - 4 * qa * qc
+            if disc < -IK_EPS:
+                continue
+            w = sqrt(max(disc, 0.0))
+            roots3, sing3 = [(-qb + w) / (2 * qa), (-qb - w) / (2 * qa)], disc <= IK_EPS
+        for b3, v3 in enumerate(roots3):
+            d3v = v3
+            a11, a12, a13 = 0, d3v, 0
+            a21, a22, a23 = d3v, 0, 0
+            det = a11 * a22 - a12 * a21
+            if abs(det) <= IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22):
+                # theta2 is free where both right-hand sides vanish (the wrist centre
+                # on axis 2), else this branch has no solution.
+                if abs(A - a13) > IK_EPS or abs(B - a23) > IK_EPS:
+                    continue
+                theta2, sing3 = 0.0, True
+            else:
+                theta2 = atan2((a11 * (B - a23) - (A - a13) * a21) / det,
+                               ((A - a13) * a22 - a12 * (B - a23)) / det)
+            c2, s2 = cos(theta2), sin(theta2)
+            R03 = _mat([c1*c2, -s1, c1*s2, c2*s1, c1, s1*s2, -s2, 0, c2], 3)
+            M = R03.T @ R06
+            c5 = 1 * M[2, 2]
+            mc4 = 1 * M[0, 2]     # s5 c4
+            ms4 = 1 * M[1, 2]     # s5 s4
+            norm5 = sqrt(mc4 * mc4 + ms4 * ms4)
+            for b5, sign5 in enumerate((1.0, -1.0)):
+                flags = (IK_BRANCH_SHOULDER * b1 + IK_BRANCH_ELBOW * b3 + IK_BRANCH_WRIST * b5 +
+                         (IK_SHOULDER_SINGULAR if sing1 else 0) + (IK_ELBOW_SINGULAR if sing3 else 0))
+                s5 = sign5 * norm5
+                theta5 = atan2(s5, c5)
+                if norm5 < IK_WRIST_EPS:
+                    if b5:
+                        continue        # one solution family, reported once
+                    theta4 = 0.0
+                    flags += IK_WRIST_SINGULAR
+                else:
+                    theta4 = atan2(sign5 * ms4, sign5 * mc4)
+                c4, s4, c5, s5 = cos(theta4), sin(theta4), cos(theta5), sin(theta5)
+                # Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small.
+                K = _mat([1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0], 3).T @ _mat([c4*c5, -c4*s5, -s4, c5*s4, -s4*s5, c4, -s5, -c5, 0], 3).T @ M
+                theta6 = atan2(K[1, 0], K[0, 0])
+                values = (theta1, theta2, v3, theta4, theta5, theta6)
+                q = np.array([
+                    _angle(values[0] - 0.0),
+                    _angle(values[1] - 0.0),
+                    values[2] - 0.0,
+                    _angle(values[3] - 0.0),
+                    _angle(values[4] - 0.0),
+                    _angle(values[5] - 0.0),
+                ])
+                if not -3.141592653589793 <= q[0] <= 3.141592653589793:
+                    flags |= IK_OUTSIDE_LIMITS
+                if not -1.5707963267948966 <= q[1] <= 1.5707963267948966:
+                    flags |= IK_OUTSIDE_LIMITS
+                if not 0.3 <= q[2] <= 1.2:
+                    flags |= IK_OUTSIDE_LIMITS
+                if not -3.141592653589793 <= q[3] <= 3.141592653589793:
+                    flags |= IK_OUTSIDE_LIMITS
+                if not -1.5707963267948966 <= q[4] <= 1.5707963267948966:
+                    flags |= IK_OUTSIDE_LIMITS
+                if not -3.141592653589793 <= q[5] <= 3.141592653589793:
+                    flags |= IK_OUTSIDE_LIMITS
+                out.append((q, flags))
+    return out[:IK_MAX]
+
+
+def ik_nearest(T, q_ref, within_limits=True):
+    """The solution of ik(T) nearest to q_ref (joint-space distance, angles wrapped),
+    preferring solutions inside the joint limits. Returns (q, flags) or None."""
+    q_ref = np.asarray(q_ref, dtype=float)
+    sols = ik(T)
+    if within_limits and any(not f & IK_OUTSIDE_LIMITS for _, f in sols):
+        sols = [s for s in sols if not s[1] & IK_OUTSIDE_LIMITS]
+    if not sols:
+        return None
+    revolute = np.array([1, 1, 0, 1, 1, 1], dtype=bool)
+
+    def distance(q):
+        d = q - q_ref
+        d[revolute] = np.arctan2(np.sin(d[revolute]), np.cos(d[revolute]))
+        return float(d @ d)
+    return min(sols, key=lambda s: distance(s[0]))
+
+
 def _fk_batch_block(QT):
     """fk() on a block: QT of shape (6, N) -> (16, N)."""
     N = QT.shape[1]

@@ -6,6 +6,7 @@ import re
 
 import sympy
 
+from . import ik_code
 from .backend import Backend
 from .env import render
 from .printers import CPrinter, float_text
@@ -100,7 +101,11 @@ class CBackend(Backend):
         return dict(out, signature=self.signature(opt))
 
     def files(self, optimized) -> dict[str, str]:
-        context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real,
+        ik = None
+        if self.context.has_ik:
+            ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
+                                 text=lambda e: self.printer.doprint(e), literal=self.printer.literal)
+        context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
                        needs_gram_det=any(o.routine.returns == "sqrt_det" for o in optimized),
                        uses_sincos=any(isinstance(a.value, sympy.cos) for o in optimized for a in o.trig),
                        functions=[self.function(opt) for opt in optimized],

@@ -63,7 +63,7 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
         g={k: literal.format(float_text(number(plan.g[k]))) for k in ("K0", "K1", "K2")},
         linear={name: [show(in_d3(e)) for e in coeffs] for name, coeffs in plan.linear2.items()},
         r03=[show(in_d3(e)) for e in plan.r03],
-        r35=[show(e) for e in plan.r35_flat],
+        r35=[show(e) for e in plan.r35],
         rx6=_literals(rx6, literal),
         wrist=dict(i=wrist["i"], k=wrist["k"], sign=wrist["sign"],
                    c4=wrist["column"]["c4"], s4=wrist["column"]["s4"],
