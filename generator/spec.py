@@ -173,8 +173,8 @@ class _Loader:
         off = abs(radians - quarter * math.pi / 2)
         if off >= 1e-3:
             return
-        exact = sympy.N(value.xreplace(self.values) - quarter * sympy.pi / 2, 50) == 0
-        if not exact:
+        diff = value.xreplace(self.values) - quarter * sympy.pi / 2
+        if diff != 0 and sympy.N(diff, 50) != 0:     # pi/2 - pi/2 is 0 without N
             multiple = {0: "0", 1: "pi/2", -1: "-pi/2", 2: "pi", -2: "-pi"}.get(
                 quarter, f"{quarter}*pi/2")
             self.warn(f"{text} is {off:.2g} rad from {multiple}: write {multiple} for an exact "
