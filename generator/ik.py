@@ -38,10 +38,12 @@ class Plan:
     ux: sympy.Symbol = sympy.Symbol("ux", real=True)
     uy: sympy.Symbol = sympy.Symbol("uy", real=True)
     uz: sympy.Symbol = sympy.Symbol("uz", real=True)
-    front: sympy.Matrix | None = None          # Rx(alpha1) Tx(a1): u = front^-1 p
+    front: tuple | None = None                 # (alpha1, a1) of Rx Tx before Rz(theta1), modified DH
+    standard: bool = False
+    p64: list = field(default_factory=list)    # wrist centre in frame 6 (constant)
+    shoulder: tuple = ()                       # constants subtracted from A, B
     q1_row: str = ""                           # "x" or "y": the row with a constant
     q1_const: sympy.Expr | None = None         # f_y (or f_x), the constant
-    d1: sympy.Expr | None = None
     g: dict = field(default_factory=dict)      # A^2 + B^2 = K0 + K1 s3 + K2 c3 (or in d3)
     prismatic3: bool = False
     linear2: dict = field(default_factory=dict)  # f_i, f_z = a c2 + b s2 + e, coefficients
@@ -95,16 +97,30 @@ def plan(kmodel: KinematicModel) -> Plan:
     if not all(x.revolute for x in j[3:]) or not spherical:
         out.reason = "no spherical wrist: axes 4, 5, 6 do not meet in one point (eq. 19.37)"
         return out
-    if spec.convention != "modified":
-        out.reason = "standard DH: the decoupled solver handles modified DH tables so far"
-        return out
     if not (j[0].revolute and j[1].revolute):
         out.reason = "joints 1 and 2 must be revolute for the decoupled solver"
         return out
     frames = Frames(kmodel)
-    f = [_single(kmodel, e) for e in frames(1, 4)[:3, 3]]
+    out.standard = spec.convention == "standard"
+    p64 = [_single(kmodel, e) for e in frames(6, 4)[:3, 3]]
+    if any(e.free_symbols & set(kmodel.trig.definitions) for e in p64):
+        out.reason = "the wrist centre moves with q5 or q6 (a6 != 0): no spherical wrist"
+        return out
+    out.p64 = p64
+    # 0T1 = Front Rz(theta1) Back: modified Rx(a1) Tx(a1) | Rz | Tz(d1); standard
+    # Rz | Tz(d1) Tx(a1) Rx(alpha1). With u = Front^-1 pw: Rz(theta1)^T u = Back f = g.
+    ca, sa = sympy.cos(j[0].alpha), sympy.sin(j[0].alpha)
+    rx = sympy.Matrix([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
+    f = sympy.Matrix([_single(kmodel, e) for e in frames(1, 4)[:3, 3]])
+    if out.standard:
+        out.front = None
+        g = sympy.Matrix([j[0].a, 0, j[0].d]) + rx * f
+    else:
+        out.front = (j[0].alpha, j[0].a)
+        g = f + sympy.Matrix([0, 0, j[0].d])
+    g = [expand(e) for e in g]
     q23 = {*_pair(kmodel, 2)} | ({*_pair(kmodel, 3)} if j[2].revolute else {kmodel.q[2]})
-    free = [bool(e.free_symbols & q23) for e in f]
+    free = [bool(e.free_symbols & q23) for e in g]
     if not free[1]:
         out.q1_row, other = "y", 0
     elif not free[0]:
@@ -113,9 +129,16 @@ def plan(kmodel: KinematicModel) -> Plan:
         out.reason = "the wrist centre has no coordinate in frame 1 that q2, q3 leave " \
                      "constant: the first joint does not decouple"
         return out
-    out.q1_const = f[0] if out.q1_row == "x" else f[1]
+    out.q1_const = g[0] if out.q1_row == "x" else g[1]
     c2, s2 = _pair(kmodel, 2)
-    fa, fz = f[other], f[2]
+
+    def split(e):       # (constant part, the part that moves with q2, q3)
+        terms = sympy.Add.make_args(e)
+        const = sympy.Add(*[t for t in terms if not t.free_symbols & q23])
+        return const, expand(e - const)
+
+    (ka, fa), (kz, fz) = split(g[other]), split(g[2])
+    out.shoulder = (ka, kz)     # A - ka, B - kz: relative to the shoulder point
     g = _reduce_square(fa ** 2 + fz ** 2, c2, s2)
     if g.free_symbols & {c2, s2}:
         out.reason = "A^2 + B^2 depends on q2: joints 2 and 3 do not act in one plane"
@@ -182,8 +205,6 @@ def plan(kmodel: KinematicModel) -> Plan:
     out.r35 = sympy.Matrix(frames(3, 5)[:3, :3])
     out.alpha6 = j[5].alpha
     out.offsets = tuple(x.offset for x in j)
-    out.front = None
-    out.d1 = j[0].d
     out.symbols = {"c": [_pair(kmodel, k)[0] if j[k - 1].revolute else None for k in range(1, 7)],
                    "s": [_pair(kmodel, k)[1] if j[k - 1].revolute else None for k in range(1, 7)]}
     return out

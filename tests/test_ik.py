@@ -14,7 +14,7 @@ from conftest import SHIPPED, compile_shared, load_module, robot_id
 from dh_reference import Robot
 from test_jacobian import _singular_configuration
 
-WITH_IK = [p for p in SHIPPED if p.stem in ("anthropomorphic", "puma560", "stanford")]
+WITH_IK = [p for p in SHIPPED if p.stem in ("anthropomorphic", "puma560", "stanford", "kr6")]
 POSES = 1000
 
 
@@ -31,6 +31,27 @@ def _distance(a, b, revolute):
     d = np.asarray(a, float) - np.asarray(b, float)
     d[revolute] = np.arctan2(np.sin(d[revolute]), np.cos(d[revolute]))
     return float(np.abs(d).max())
+
+
+def _expected_count(path, T) -> int:
+    """How many solutions a pose has, from the geometry alone: 2 wrist x 2 elbow per
+    shoulder branch that reaches the wrist centre. Without a shoulder offset a1
+    both branches see the wrist centre at the same distance (8); the KR 6's a1
+    moves the shoulder with theta1, so the branch reaching back over the base may
+    fall short (4)."""
+    if path.stem != "kr6":
+        return 8
+    robot = Robot(path)
+    j = robot.joints
+    a1, d1, a2, a3, d4 = j[0]["a"], j[0]["d"], j[1]["a"], j[2]["a"], j[3]["d"]
+    centre = T[:3, 3] - T[:3, 2] * j[5]["d"]          # back along z6 by d6
+    reach = math.hypot(a3, d4)
+    count = 0
+    for theta1 in (math.atan2(centre[1], centre[0]), math.atan2(centre[1], centre[0]) + math.pi):
+        shoulder = np.array([a1 * math.cos(theta1), a1 * math.sin(theta1), d1])
+        rho = np.linalg.norm(centre - shoulder)
+        count += 4 if abs(a2 - reach) <= rho <= a2 + reach else 0
+    return count
 
 
 class CIK:
@@ -76,13 +97,13 @@ def test_every_solution_reaches_the_pose_and_the_original_is_among_them(path, la
     for q in _random_q(path, rng, POSES):
         T = module.fk(q)
         sols = solve(T)
-        assert len(sols) == 8
+        assert len(sols) == _expected_count(path, T)
         for s, _ in sols:
             assert np.all(np.isfinite(s))
             assert np.abs(module.fk(s) - T).max() < 1e-10
         assert min(_distance(s, q, revolute) for s, _ in sols) < 1e-8
         gaps = [_distance(a, b, revolute) for i, (a, _) in enumerate(sols) for b, _ in sols[i + 1:]]
-        assert min(gaps) > 1e-6, "generic poses have 8 distinct solutions"
+        assert min(gaps) > 1e-6, "generic poses have distinct solutions"
 
 
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)

@@ -1013,7 +1013,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     for (b1 = 0; b1 < n1; ++b1) {
         const anthropomorphic_real theta1 = thetas1[b1];
         const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(theta1), s1 = ANTHROPOMORPHIC_SIN(theta1);
-        const anthropomorphic_real A = c1 * ux + s1 * uy;
+        const anthropomorphic_real A = c1 * ux + s1 * uy - ANTHROPOMORPHIC_R(0.0);
         const anthropomorphic_real B = uz - ANTHROPOMORPHIC_R(0.0);
         int n3, b3, sing3 = 0;
         n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625), roots3, &sing3);
@@ -1089,12 +1089,12 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 R35[6] = -c5*s4;
                 R35[7] = s4*s5;
                 R35[8] = c4;
-                for (i = 0; i < 3; ++i) {
+                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
                     for (k = 0; k < 3; ++k) {
                         N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
                     }
                 }
-                for (i = 0; i < 3; ++i) {
+                for (i = 0; i < 3; ++i) {      /* K = Rx(alpha6)^T N */
                     for (k = 0; k < 3; ++k) {
                         K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
                     }

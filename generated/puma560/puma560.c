@@ -1044,7 +1044,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     for (b1 = 0; b1 < n1; ++b1) {
         const puma560_real theta1 = thetas1[b1];
         const puma560_real c1 = PUMA560_COS(theta1), s1 = PUMA560_SIN(theta1);
-        const puma560_real A = c1 * ux + s1 * uy;
+        const puma560_real A = c1 * ux + s1 * uy - PUMA560_R(0.0);
         const puma560_real B = uz - PUMA560_R(0.0);
         int n3, b3, sing3 = 0;
         n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457), roots3, &sing3);
@@ -1120,12 +1120,12 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 R35[6] = -c5*s4;
                 R35[7] = s4*s5;
                 R35[8] = c4;
-                for (i = 0; i < 3; ++i) {
+                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
                     for (k = 0; k < 3; ++k) {
                         N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
                     }
                 }
-                for (i = 0; i < 3; ++i) {
+                for (i = 0; i < 3; ++i) {      /* K = Rx(alpha6)^T N */
                     for (k = 0; k < 3; ++k) {
                         K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
                     }

@@ -1059,7 +1059,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     for (b1 = 0; b1 < n1; ++b1) {
         const stanford_real theta1 = thetas1[b1];
         const stanford_real c1 = STANFORD_COS(theta1), s1 = STANFORD_SIN(theta1);
-        const stanford_real A = c1 * ux + s1 * uy;
+        const stanford_real A = c1 * ux + s1 * uy - STANFORD_R(0.0);
         const stanford_real B = uz - STANFORD_R(0.412);
         int n3, b3, sing3 = 0;
         const stanford_real qa = STANFORD_R(1.0), qb = STANFORD_R(0.0), qc = STANFORD_R(0.0) - (A * A + B * B);
@@ -1146,12 +1146,12 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 R35[6] = -s5;
                 R35[7] = -c5;
                 R35[8] = 0;
-                for (i = 0; i < 3; ++i) {
+                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
                     for (k = 0; k < 3; ++k) {
                         N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
                     }
                 }
-                for (i = 0; i < 3; ++i) {
+                for (i = 0; i < 3; ++i) {      /* K = Rx(alpha6)^T N */
                     for (k = 0; k < 3; ++k) {
                         K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
                     }

@@ -39,9 +39,13 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
 
     base = _numeric(chain_product(list(kmodel.base), kmodel.trig), values)
     tool = _numeric(chain_product(list(kmodel.tool), kmodel.trig), values)
-    j1 = spec.joints[0]
-    ca, sa, a1 = np.cos(number(j1.alpha)), np.sin(number(j1.alpha)), number(j1.a)
-    front = np.array([[1, 0, 0, a1], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
+    front = np.eye(4)
+    if plan.front is not None:      # modified DH: Rx(alpha1) Tx(a1) before Rz(theta1)
+        alpha1, a1 = number(plan.front[0]), number(plan.front[1])
+        ca, sa = np.cos(alpha1), np.sin(alpha1)
+        front = np.array([[1, 0, 0, a1], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
+        front[np.abs(front) < 1e-15] = 0.0
+    p64 = np.array([number(e) for e in plan.p64])
     dsym = plan.g.get("d")
     q3 = kmodel.q[2]
 
@@ -58,7 +62,10 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
         tt_inv=None if np.allclose(tool, np.eye(4), atol=0) else _literals(_inverse(tool), literal),
         front_inv=None if np.allclose(front, np.eye(4), atol=0) else _literals(_inverse(front), literal),
         row=plan.q1_row, k1=literal.format(float_text(number(plan.q1_const))),
-        d1=literal.format(float_text(number(plan.d1))),
+        ka=literal.format(float_text(number(plan.shoulder[0]))),
+        kz=literal.format(float_text(number(plan.shoulder[1]))),
+        p64=None if not p64.any() else _literals(p64, literal),
+        standard=plan.standard,
         prismatic3=plan.prismatic3,
         g={k: literal.format(float_text(number(plan.g[k]))) for k in ("K0", "K1", "K2")},
         linear={name: [show(in_d3(e)) for e in coeffs] for name, coeffs in plan.linear2.items()},
