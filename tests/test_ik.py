@@ -166,7 +166,7 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
                 assert sols, f"no solution at a {factor['kind']} singularity"
                 for s, flags in sols:
                     assert np.all(np.isfinite(s))
-                    assert np.abs(module.fk(s) - T).max() < 1e-7
+                    assert np.abs(module.fk(s) - T).max() < 1e-10
             kinds.add(factor["kind"])
     # the wrist singularity is flagged, with q4 free
     q = _random_q(path, rng, 1)[0]
