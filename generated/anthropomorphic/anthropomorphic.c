@@ -1013,8 +1013,8 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     for (b1 = 0; b1 < n1; ++b1) {
         const anthropomorphic_real theta1 = thetas1[b1];
         const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(theta1), s1 = ANTHROPOMORPHIC_SIN(theta1);
-        const anthropomorphic_real A = c1 * ux + s1 * uy - ANTHROPOMORPHIC_R(0.0);
-        const anthropomorphic_real B = uz - ANTHROPOMORPHIC_R(0.0);
+        const anthropomorphic_real A = c1 * ux + s1 * uy;
+        const anthropomorphic_real B = uz;
         int n3, b3, sing3 = 0;
         n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625), roots3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {

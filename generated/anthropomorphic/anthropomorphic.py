@@ -981,8 +981,8 @@ def ik(T):
     thetas1, sing1 = _x_sin_y_cos(-ux, uy, 0.0)
     for b1, theta1 in enumerate(thetas1):
         c1, s1 = cos(theta1), sin(theta1)
-        A = c1 * ux + s1 * uy - 0.0
-        B = uz - 0.0
+        A = c1 * ux + s1 * uy
+        B = uz
         roots3, sing3 = _x_sin_y_cos(-0.36, 0.0, A * A + B * B - 0.3625)
         for b3, v3 in enumerate(roots3):
             c3, s3 = cos(v3), sin(v3)

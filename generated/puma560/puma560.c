@@ -1044,8 +1044,8 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     for (b1 = 0; b1 < n1; ++b1) {
         const puma560_real theta1 = thetas1[b1];
         const puma560_real c1 = PUMA560_COS(theta1), s1 = PUMA560_SIN(theta1);
-        const puma560_real A = c1 * ux + s1 * uy - PUMA560_R(0.0);
-        const puma560_real B = uz - PUMA560_R(0.0);
+        const puma560_real A = c1 * ux + s1 * uy;
+        const puma560_real B = uz;
         int n3, b3, sing3 = 0;
         n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457), roots3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {

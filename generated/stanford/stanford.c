@@ -1059,7 +1059,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     for (b1 = 0; b1 < n1; ++b1) {
         const stanford_real theta1 = thetas1[b1];
         const stanford_real c1 = STANFORD_COS(theta1), s1 = STANFORD_SIN(theta1);
-        const stanford_real A = c1 * ux + s1 * uy - STANFORD_R(0.0);
+        const stanford_real A = c1 * ux + s1 * uy;
         const stanford_real B = uz - STANFORD_R(0.412);
         int n3, b3, sing3 = 0;
         const stanford_real qa = STANFORD_R(1.0), qb = STANFORD_R(0.0), qc = STANFORD_R(0.0) - (A * A + B * B);

@@ -1011,7 +1011,7 @@ def ik(T):
     thetas1, sing1 = _x_sin_y_cos(-ux, uy, 0.154)
     for b1, theta1 in enumerate(thetas1):
         c1, s1 = cos(theta1), sin(theta1)
-        A = c1 * ux + s1 * uy - 0.0
+        A = c1 * ux + s1 * uy
         B = uz - 0.412
         # 1.0 d3^2 + 0.0 d3 + 0.0 = A^2 + B^2
         qa, qb, qc = 1.0, 0.0, 0.0 - (A * A + B * B)

@@ -62,8 +62,9 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
         tt_inv=None if np.allclose(tool, np.eye(4), atol=0) else _literals(_inverse(tool), literal),
         front_inv=None if np.allclose(front, np.eye(4), atol=0) else _literals(_inverse(front), literal),
         row=plan.q1_row, k1=literal.format(float_text(number(plan.q1_const))),
-        ka=literal.format(float_text(number(plan.shoulder[0]))),
-        kz=literal.format(float_text(number(plan.shoulder[1]))),
+        # " - k" after A and B, or nothing where the shoulder constant is 0
+        ka=f" - {literal.format(float_text(number(plan.shoulder[0])))}" if number(plan.shoulder[0]) else "",
+        kz=f" - {literal.format(float_text(number(plan.shoulder[1])))}" if number(plan.shoulder[1]) else "",
         p64=None if not p64.any() else _literals(p64, literal),
         standard=plan.standard,
         prismatic3=plan.prismatic3,
