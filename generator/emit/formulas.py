@@ -1,0 +1,44 @@
+"""The canonical formula file, `<robot>.formulas`: one entry a line, for `git diff`.
+
+Each line is one output entry of one emitted function as SymPy prints it,
+before CSE, in the textbook's symbols. The trig shorthands (c1, s23) and
+the parameters are defined on lines of their own. Lines come in a fixed
+order (parameters, trig shorthands by length and name, then each function of
+the header, its outputs and their indices row-major), so a changed DH table
+or generator shows up in a diff as exactly the entries that changed.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import sympy
+
+from .backend import EmitContext
+from .printers import float_text
+
+
+def _indices(shape: tuple[int, ...]):
+    return itertools.product(*[range(n) for n in shape]) if shape else [()]
+
+
+def text(context: EmitContext, optimized) -> str:
+    lines = [f"# {context.banner}",
+             "# One entry a line, before common-subexpression elimination; see README."]
+    lines += [f"param {p.name} = {float_text(p.number)}  # {sympy.sstr(p.value)}"
+              for p in context.parameters]
+    trig = {}
+    for opt in optimized:
+        for a in opt.trig:
+            trig[a.symbol.name] = a.value
+    lines += [f"trig {name} = {sympy.sstr(trig[name])}"
+              for name in sorted(trig, key=lambda n: (len(n), n))]
+    for opt in optimized:
+        routine, start = opt.routine, 0
+        for argument in routine.outputs:
+            for index in _indices(argument.shape):
+                label = "".join(f"[{i}]" for i in index)
+                lines.append(f"{routine.name}.{argument.name}{label} = "
+                             f"{sympy.sstr(routine.entries[start])}")
+                start += 1
+    return "\n".join(lines) + "\n"
