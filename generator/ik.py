@@ -35,9 +35,6 @@ from .poly import expand
 @dataclass
 class Plan:
     reason: str | None = None                  # why there is no closed form, or None
-    ux: sympy.Symbol = sympy.Symbol("ux", real=True)
-    uy: sympy.Symbol = sympy.Symbol("uy", real=True)
-    uz: sympy.Symbol = sympy.Symbol("uz", real=True)
     front: tuple | None = None                 # (alpha1, a1) of Rx Tx before Rz(theta1), modified DH
     standard: bool = False
     p64: list = field(default_factory=list)    # wrist centre in frame 6 (constant)
@@ -51,8 +48,6 @@ class Plan:
     wrist: dict = field(default_factory=dict)
     r35: sympy.Matrix | None = None            # 3R5 in c4, s4, c5, s5
     alpha6: sympy.Expr | None = None
-    offsets: tuple = ()
-    symbols: dict = field(default_factory=dict)
 
 
 def _single(kmodel: KinematicModel, expr: sympy.Expr) -> sympy.Expr:
@@ -151,7 +146,9 @@ def plan(kmodel: KinematicModel) -> Plan:
             out.reason = "the prismatic joint 3 does not enter A^2 + B^2 as a quadratic"
             return out
         coeffs = dict(zip(range(poly.degree(), -1, -1), poly.all_coeffs()))
-        out.g = {"K0": coeffs.get(0, 0), "K1": coeffs.get(1, 0), "K2": coeffs.get(2, 0), "d": dsym}
+        zero = sympy.Integer(0)
+        out.g = {"K0": coeffs.get(0, zero), "K1": coeffs.get(1, zero), "K2": coeffs.get(2, zero),
+                 "d": dsym}
     else:
         c3, s3 = _pair(kmodel, 3)
         g = _reduce_square(g, c3, s3)
@@ -204,7 +201,4 @@ def plan(kmodel: KinematicModel) -> Plan:
     out.wrist = {"i": i, "k": k, "sign": sign, "column": column, "row": row}
     out.r35 = sympy.Matrix(frames(3, 5)[:3, :3])
     out.alpha6 = j[5].alpha
-    out.offsets = tuple(x.offset for x in j)
-    out.symbols = {"c": [_pair(kmodel, k)[0] if j[k - 1].revolute else None for k in range(1, 7)],
-                   "s": [_pair(kmodel, k)[1] if j[k - 1].revolute else None for k in range(1, 7)]}
     return out

@@ -12,7 +12,7 @@ import pytest
 
 from conftest import SHIPPED, compile_shared, load_module, robot_id
 from dh_reference import Robot
-from test_jacobian import _singular_configuration
+from test_jacobian import PythonFactors, _singular_configuration
 
 WITH_IK = [p for p in SHIPPED if p.stem in ("anthropomorphic", "puma560", "stanford", "kr6")]
 POSES = 1000
@@ -151,15 +151,11 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
     meta = json.loads((generated / path.stem / f"{path.stem}.json").read_text())
     robot.singular_joints = [f["joints"] for f in meta["singularities"]]
 
-    class Factors:
-        def call(self, name, q, size):
-            return np.asarray(module.singularity_factors(q), dtype=float)
-
     rng = np.random.default_rng(13)
     kinds = set()
     for index, factor in enumerate(meta["singularities"]):
         for _ in range(10):
-            q = _singular_configuration(robot, Factors(), index, len(meta["singularities"]), rng)
+            q = _singular_configuration(robot, PythonFactors(module), index, len(meta["singularities"]), rng)
             T = module.fk(q)
             for solve in (module.ik, c.ik):
                 sols = solve(T)

@@ -137,6 +137,17 @@ def test_determinant_and_factors(path, libs):
         assert abs(product - want) < 1e-11 * max(1, robot.reach()) ** 6
 
 
+class PythonFactors:
+    """An emitted Python module's singularity_factors behind the .call() that
+    _singular_configuration uses on a C library."""
+
+    def __init__(self, module):
+        self.module = module
+
+    def call(self, name, q, size):
+        return np.asarray(getattr(self.module, name)(q), dtype=float)
+
+
 def _singular_configuration(robot, c, index, count, rng):
     """Random q with factor `index` driven to zero along its last joint (bisection)."""
     joint = None

@@ -22,21 +22,11 @@ import pytest
 from conftest import SHIPPED, load_module, robot_id
 from dh_reference import Robot
 from test_cpp import declarations
-from test_jacobian import _singular_configuration
+from test_jacobian import PythonFactors, _singular_configuration
 
 SANITIZE = ["-fsanitize=address,undefined,float-divide-by-zero", "-fno-sanitize-recover=all",
             "-fno-omit-frame-pointer", "-g", "-O1"]
 CONFIGURATIONS = 10_000
-
-
-class _Factors:
-    """The emitted Python's singularity_factors in the shape _singular_configuration wants."""
-
-    def __init__(self, module):
-        self.module = module
-
-    def call(self, name, q, size):
-        return np.asarray(getattr(self.module, name)(q), dtype=float)
 
 
 def configurations(path, generated) -> np.ndarray:
@@ -47,7 +37,7 @@ def configurations(path, generated) -> np.ndarray:
     meta = json.loads((generated / path.stem / f"{path.stem}.json").read_text())
     if "singularities" in meta:
         robot.singular_joints = [f["joints"] for f in meta["singularities"]]
-        module = _Factors(load_module(generated / path.stem / f"{path.stem}.py"))
+        module = PythonFactors(load_module(generated / path.stem / f"{path.stem}.py"))
         for index in range(len(meta["singularities"])):
             singular += [_singular_configuration(robot, module, index, len(meta["singularities"]), rng)
                          for _ in range(20)]

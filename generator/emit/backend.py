@@ -8,7 +8,7 @@ import sympy
 
 from .. import __version__
 from ..routine import OptimizedRoutine
-from .printers import float_text, numeric
+from .printers import JOINT, float_text, numeric
 
 
 @dataclass(frozen=True)
@@ -110,6 +110,19 @@ class Backend:
     def outputs(self, opt: OptimizedRoutine) -> list[str]:
         return [self.output.format(array=argument.name, index=i, value=value)
                 for argument, values in self.groups(opt) for i, value in enumerate(values)]
+
+    def unread(self, opt: OptimizedRoutine) -> set[str]:
+        """Arguments ('q', 'params') the body of `opt` never reads: the C-family
+        backends cast them to void. Nothing for a routine that delegates."""
+        if opt.delegate:
+            return set()
+        values = [a.value for a in opt.trig + opt.temporaries] + list(opt.outputs)
+        out = set()
+        if not any(JOINT.match(s.name) for v in values for s in v.free_symbols):
+            out.add("q")
+        if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
+            out.add("params")
+        return out
 
     def call_arguments(self, opt: OptimizedRoutine, with_output: bool) -> list[str]:
         args = [a.name for a in opt.routine.inputs]

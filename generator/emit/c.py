@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 
 import sympy
 
@@ -11,7 +10,6 @@ from .backend import Backend
 from .env import render
 from .printers import CPrinter, float_text
 
-_JOINT = re.compile(r"q\d+\Z")
 
 
 class CBackend(Backend):
@@ -86,10 +84,10 @@ class CBackend(Backend):
             out["body"] = [f"{self.prefix}_{opt.delegate}"
                            f"({', '.join(self.call_arguments(opt, True))});"]
         else:
-            if self.context.params_mode == "struct" and not (opt.parameters or opt.constant_parameters):
+            unread = self.unread(opt)
+            if "params" in unread:
                 out["body"].insert(0, "(void)params;")
-            values = [a.value for a in opt.trig + opt.temporaries] + list(opt.outputs)
-            if not any(_JOINT.match(s.name) for v in values for s in v.free_symbols):
+            if "q" in unread:
                 out["body"].insert(0, "(void)q;  /* constant for this robot */")
         routine = opt.routine
         if routine.returns == "scalar":

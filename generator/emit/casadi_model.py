@@ -9,6 +9,7 @@ tests hold the emitted Jacobians to.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import tempfile
@@ -71,6 +72,7 @@ def _fixed(ca, spec: RobotSpec, transform, values):
         _rot_x(ca, n(roll))
 
 
+@functools.lru_cache(maxsize=16)     # the CLI's geometry check builds it too
 def function(spec: RobotSpec):
     """casadi.Function `<robot>`: q (n) -> T = bTe (4x4), J = bJe (6xn, geometric,
     end-effector origin, base frame; by automatic differentiation)."""

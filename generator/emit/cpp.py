@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import re
 
 from .backend import Backend
 from .env import render
 from .printers import CPrinter, c_to_cpp, float_text
 
-_JOINT = re.compile(r"q\d+\Z")
 
 
 def matrix_type(shape: tuple[int, ...]) -> str:
@@ -113,12 +111,10 @@ class CppBackend(Backend):
             lines = [f"{result} {argument.name};"]
             lines += self.assign(argument.name, argument.shape, values)
             lines.append(f"return {argument.name};")
-        if not opt.delegate and not any(
-                _JOINT.match(s.name) for v in [a.value for a in opt.trig + opt.temporaries] +
-                list(opt.outputs) for s in v.free_symbols):
+        unread = self.unread(opt)
+        if "q" in unread:
             lines.insert(0, "(void)q;  // constant for this robot")
-        if self.context.params_mode == "struct" and not opt.delegate and \
-                not (opt.parameters or opt.constant_parameters):
+        if "params" in unread:
             lines.insert(0, "(void)params;")
         members = [(a.name, matrix_type(a.shape), a.doc) for a in routine.outputs] if multi else []
         return dict(out, result=result, args=args, outputs=lines,

@@ -32,10 +32,10 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
     values = {p.symbol: p.value for p in spec.parameters}
 
     def show(expr):
-        return text(sympy.N(sympy.sympify(expr).xreplace(values), 30))
+        return text(sympy.N(expr.xreplace(values), 30))
 
     def number(expr) -> float:
-        return float(sympy.N(sympy.sympify(expr).xreplace(values), 30))
+        return float(sympy.N(expr.xreplace(values), 30))
 
     base = _numeric(chain_product(list(kmodel.base), kmodel.trig), values)
     tool = _numeric(chain_product(list(kmodel.tool), kmodel.trig), values)
@@ -50,7 +50,6 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
     q3 = kmodel.q[2]
 
     def in_d3(expr):
-        expr = sympy.sympify(expr)
         return expr.xreplace({q3: dsym - spec.joints[2].offset}) if dsym is not None else expr
 
     a6 = number(plan.alpha6)
@@ -58,9 +57,9 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
     rx6[np.abs(rx6) < 1e-15] = 0.0
     wrist = plan.wrist
     return dict(
-        tb_inv=None if np.allclose(base, np.eye(4), atol=0) else _literals(_inverse(base), literal),
-        tt_inv=None if np.allclose(tool, np.eye(4), atol=0) else _literals(_inverse(tool), literal),
-        front_inv=None if np.allclose(front, np.eye(4), atol=0) else _literals(_inverse(front), literal),
+        tb_inv=None if np.array_equal(base, np.eye(4)) else _literals(_inverse(base), literal),
+        tt_inv=None if np.array_equal(tool, np.eye(4)) else _literals(_inverse(tool), literal),
+        front_inv=None if np.array_equal(front, np.eye(4)) else _literals(_inverse(front), literal),
         row=plan.q1_row, k1=literal.format(float_text(number(plan.q1_const))),
         # " - k" after A and B, or nothing where the shoulder constant is 0
         ka=f" - {literal.format(float_text(number(plan.shoulder[0])))}" if number(plan.shoulder[0]) else "",

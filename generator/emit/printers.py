@@ -15,7 +15,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from ..exprtools import rebuild
 
-_JOINT = re.compile(r"q(\d+)\Z")
+JOINT = re.compile(r"q(\d+)\Z")     # a joint variable's symbol
 _FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sqrt")
 
 
@@ -44,7 +44,7 @@ class _KinegenMixin:
     joint_index = "q[{}]"     # how joint variable i (0-based) is read
 
     def _print_Symbol(self, expr):
-        match = _JOINT.match(expr.name)
+        match = JOINT.match(expr.name)
         if match:
             return self.joint_index.format(int(match.group(1)) - 1)
         return expr.name
@@ -110,11 +110,11 @@ class PyBatchPrinter(PyPrinter):
     function = "np.{}"
 
     def _print_cos(self, expr):
-        match = _JOINT.match(getattr(expr.args[0], "name", ""))
+        match = JOINT.match(getattr(expr.args[0], "name", ""))
         return f"C[{int(match.group(1)) - 1}]" if match else self._call("cos", *expr.args)
 
     def _print_sin(self, expr):
-        match = _JOINT.match(getattr(expr.args[0], "name", ""))
+        match = JOINT.match(getattr(expr.args[0], "name", ""))
         return f"S[{int(match.group(1)) - 1}]" if match else self._call("sin", *expr.args)
 
     def _call(self, name, *args):
