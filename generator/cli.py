@@ -10,9 +10,9 @@ import sys
 import time
 from pathlib import Path
 
-from . import __version__, checks, model, pipeline, spec
+from . import __version__, checks, diff, diff_view, model, pipeline, spec
 from .errors import SpecError
-from .output import stale, write_directory
+from .output import stale, write_directory, write_file
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -39,7 +39,26 @@ def _parser() -> argparse.ArgumentParser:
             cmd.add_argument("--timings", action="store_true", help="print time per stage")
     cmd = sub.add_parser("validate", help="check robot files without generating")
     cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
+    cmd = sub.add_parser(
+        "diff", help="compare two versions' formulas entry by entry; exit 1 if any changed",
+        description="OLD and NEW are each a robot file, a .formulas file, a robot's output "
+                    "directory or an output root. Exit 0: nothing changed in meaning; "
+                    "1: some entry changed, was added or removed; 2: bad input.")
+    cmd.add_argument("old", metavar="OLD")
+    cmd.add_argument("new", metavar="NEW")
+    cmd.add_argument("--format", choices=("text", "markdown"), default="text")
+    cmd.add_argument("--all", action="store_true", help="list identical entries too")
+    cmd.add_argument("--only", metavar="FUNCTION,...", type=_names,
+                     help="compare only these functions' entries (e.g. fk,jacobian)")
+    cmd.add_argument("-o", "--output", metavar="FILE", help="write the report here, not stdout")
     return parser
+
+
+def _names(text: str) -> frozenset[str]:
+    names = frozenset(n.strip() for n in text.split(",") if n.strip())
+    if not names:
+        raise argparse.ArgumentTypeError("expected comma-separated function names")
+    return names
 
 
 def _indices(text: str) -> tuple[int, ...]:
@@ -84,8 +103,29 @@ def _generate_all(specs, options) -> list[pipeline.Result]:
     return [pipeline.run(robot, options) for robot in specs]
 
 
+def _diff(args) -> int:
+    options = pipeline.Options()
+    old, new = diff_view.side(args.old, options), diff_view.side(args.new, options)
+    diff_view.check_functions(args.only, (old, new))
+    paired, only_old, only_new = diff_view.pairs(old, new)
+    results = [diff.compare(a, b, args.only) for a, b in paired]
+    render = diff_view.markdown if args.format == "markdown" else diff_view.text
+    report = render(results, only_old, only_new, args.all)
+    if args.output:
+        write_file(Path(args.output), report)
+    else:
+        sys.stdout.write(report)
+    return 1 if diff_view.meaningful(results, only_old, only_new) else 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "diff":
+        try:
+            return _diff(args)
+        except SpecError as exc:
+            print(f"kinegen: error: {exc}", file=sys.stderr)
+            return 2
     try:
         specs = _load_all(args.robots)
         if args.command == "validate":

@@ -18,6 +18,7 @@ import sympy
 MAX_LENGTH = 200
 MAX_DEPTH = 24
 MAX_EXPONENT = 300
+MAX_POWER = 16
 
 FUNCTIONS = {
     "sqrt": (sympy.sqrt, 1),
@@ -35,7 +36,7 @@ _TOKEN = re.compile(r"""
     (?P<space>[ \t]+)
   | (?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)
   | (?P<name>[A-Za-z_][A-Za-z0-9_]*)
-  | (?P<op>[-+*/(),])
+  | (?P<op>\*\*|[-+*/(),])
 """, re.VERBOSE)
 
 
@@ -68,12 +69,15 @@ def _number(token: str) -> sympy.Expr:
 
 
 class _Parser:
-    def __init__(self, text: str, names: Mapping[str, sympy.Expr]):
+    def __init__(self, text: str, names: Mapping[str, sympy.Expr], max_depth: int,
+                 powers: bool):
         self.text = text
         self.names = names
         self.toks = _tokens(text)
         self.pos = 0
         self.depth = 0
+        self.max_depth = max_depth
+        self.powers = powers
 
     def peek(self) -> tuple[str, str] | None:
         return self.toks[self.pos] if self.pos < len(self.toks) else None
@@ -89,7 +93,7 @@ class _Parser:
 
     def expr(self) -> sympy.Expr:
         self.depth += 1
-        if self.depth > MAX_DEPTH:
+        if self.depth > self.max_depth:
             raise ExprError(f"expression {self.text!r} is nested too deeply")
         value = self.term()
         while (tok := self.peek()) and tok[1] in "+-":
@@ -117,12 +121,26 @@ class _Parser:
         if tok and tok[1] in "+-":
             self.pos += 1
             self.depth += 1
-            if self.depth > MAX_DEPTH:
+            if self.depth > self.max_depth:
                 raise ExprError(f"expression {self.text!r} is nested too deeply")
             value = self.unary()
             self.depth -= 1
             return -value if tok[1] == "-" else value
-        return self.atom()
+        value = self.atom()
+        if self.peek() and self.peek()[1] == "**":
+            value = self.power(value)
+        return value
+
+    def power(self, base: sympy.Expr) -> sympy.Expr:
+        """`x**k`, a small positive integer k: only in formula files (SymPy's printing)."""
+        if not self.powers:
+            raise ExprError(f"'**' is not allowed in expression {self.text!r}")
+        self.pos += 1
+        kind, value = self.take()
+        if kind != "number" or not value.isdigit() or not 1 <= int(value) <= MAX_POWER:
+            raise ExprError(f"exponent {value!r} is not an integer 1..{MAX_POWER} "
+                            f"in expression {self.text!r}")
+        return base ** int(value)
 
     def atom(self) -> sympy.Expr:
         kind, value = self.take()
@@ -157,11 +175,16 @@ class _Parser:
         raise ExprError(f"unexpected {value!r} in expression {self.text!r}")
 
 
-def parse(text: str, names: Mapping[str, sympy.Expr]) -> sympy.Expr:
-    """Parse `text` into an exact SymPy expression over the given names."""
-    if len(text) > MAX_LENGTH:
-        raise ExprError(f"expression is longer than {MAX_LENGTH} characters")
-    parser = _Parser(text, names)
+def parse(text: str, names: Mapping[str, sympy.Expr], *, max_length: int = MAX_LENGTH,
+          max_depth: int = MAX_DEPTH, powers: bool = False) -> sympy.Expr:
+    """Parse `text` into an exact SymPy expression over the given names.
+
+    The defaults are those of robot-file values; formula files (read by
+    `kinegen diff`) allow longer, deeper text and `x**k`.
+    """
+    if len(text) > max_length:
+        raise ExprError(f"expression is longer than {max_length} characters")
+    parser = _Parser(text, names, max_depth, powers)
     if not parser.toks:
         raise ExprError("empty expression")
     value = parser.expr()

@@ -82,3 +82,20 @@ def stale(target: Path, files: dict[str, str]) -> list[str]:
                 fromfile=f"{path} (committed)" if name in on_disk else "/dev/null",
                 tofile=f"{path} (generated)" if name in files else "/dev/null")))
     return diffs
+
+
+def write_file(target: Path, text: str) -> None:
+    """Replace one file atomically (written beside it, then renamed over it)."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    handle = tempfile.NamedTemporaryFile("w", encoding="utf-8", newline="\n", delete=False,
+                                         dir=target.parent, prefix=f".{target.name}.new-")
+    try:
+        with handle:
+            handle.write(text)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(handle.name, target)
+    except BaseException:
+        Path(handle.name).unlink(missing_ok=True)
+        raise

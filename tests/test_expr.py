@@ -39,7 +39,7 @@ def test_decimals_are_exact():
     ("l3.real", "unexpected character"),
     ("lambda: 1", "unexpected character"),
     ("'abc'", "unexpected character"),
-    ("2**3", "unexpected '*'"),
+    ("2**3", "'**' is not allowed"),
     ("exec(1)", "unknown name 'exec'"),
     ("l3 +", "expected a value"),
     ("(l3", "expected ')'"),

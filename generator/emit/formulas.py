@@ -1,11 +1,12 @@
 """The canonical formula file, `<robot>.formulas`: one entry a line, for `git diff`.
 
 Each line is one output entry of one emitted function as SymPy prints it,
-before CSE, in the textbook's symbols. The trig shorthands (c1, s23) and
-the parameters are defined on lines of their own. Lines come in a fixed
-order (parameters, trig shorthands by length and name, then each function of
-the header, its outputs and their indices row-major), so a changed DH table
-or generator shows up in a diff as exactly the entries that changed.
+before CSE, in the textbook's symbols. The joint variables, the parameters
+and the trig shorthands (c1, s23) are defined on lines of their own. Lines
+come in a fixed order (joints in order, parameters, trig shorthands by
+length and name, then each function of the header, its outputs and their
+indices row-major), so a changed DH table or generator shows up in a diff as
+exactly the entries that changed. `generator.formula_file` reads it back.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ def _indices(shape: tuple[int, ...]):
 def text(context: EmitContext, optimized) -> str:
     lines = [f"# {context.banner}",
              "# One entry a line, before common-subexpression elimination; see README."]
+    lines += [f"joint {j.name} {j.type}" for j in context.kmodel.spec.joints]
     lines += [f"param {p.name} = {float_text(p.number)}  # {sympy.sstr(p.value)}"
               for p in context.parameters]
     trig = {}

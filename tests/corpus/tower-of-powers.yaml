@@ -1,5 +1,5 @@
 # kinegen must reject this file with exit status 2, writing nothing:
-# expect: line 9, joint 2, field a: unexpected '*'
+# expect: line 9, joint 2, field a: '**' is not allowed
 name: arm
 convention: modified
 parameters:

@@ -1,0 +1,239 @@
+"""`kinegen diff`: which formula entries changed in meaning between two versions.
+
+Per entry label (`fk.T[0][3]`) the verdict is one of
+- identical: the same text over the same definitions (joint, parameter and
+  trig lines it uses, followed through);
+- equivalent, proved symbolically: both sides reduce to the same normal form,
+  a polynomial in c_k, s_k, prismatic q_k with exact parameter values and
+  s_k^2 rewritten as 1 - c_k^2 (a canonical form modulo c_k^2 + s_k^2 = 1),
+  whose constant coefficients (sqrt(3)/2, pi) SymPy proves equal;
+- equivalent, numerically: where no such proof is found (an entry that is
+  not a polynomial, a coefficient SymPy cannot decide), the two agree to
+  TOLERANCE relative at SAMPLES random configurations;
+- changed: otherwise, with the largest deviation found and where;
+- added / removed: the entry exists on one side only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy
+
+from . import poly
+from .formula_file import FormulaFile, NAME, joint_symbol, trig_symbols
+
+SAMPLES = 256
+TOLERANCE = 1e-9
+SEED = 20261213
+
+IDENTICAL, EQUIVALENT, CHANGED, ADDED, REMOVED = (
+    "identical", "equivalent", "changed", "added", "removed")
+
+
+@dataclass(frozen=True)
+class Verdict:
+    label: str
+    status: str
+    how: str = ""                     # symbolic | numeric, for equivalent and changed
+    deviation: float | None = None    # largest |new - old| over the samples
+    where: tuple[float, ...] = ()     # the configuration where it occurred
+
+    @property
+    def meaningful(self) -> bool:
+        return self.status in (CHANGED, ADDED, REMOVED)
+
+
+@dataclass(frozen=True)
+class RobotDiff:
+    old_name: str
+    new_name: str
+    verdicts: tuple[Verdict, ...]
+    definitions: tuple[str, ...]      # joint / param / trig lines that differ, for context
+
+    def count(self, status: str, how: str | None = None) -> int:
+        return sum(v.status == status and (how is None or v.how == how) for v in self.verdicts)
+
+    @property
+    def meaningful(self) -> bool:
+        return any(v.meaningful for v in self.verdicts)
+
+
+def _uses_same_definitions(label: str, old: FormulaFile, new: FormulaFile) -> bool:
+    names = set(NAME.findall(old.entries[label][0]))
+    return all(old.definition(n) == new.definition(n) for n in names)
+
+
+class _Side:
+    """One file's entries as normal forms and as sampled values."""
+
+    def __init__(self, formulas: FormulaFile, samples: np.ndarray):
+        self.file = formulas
+        self.params = formulas.param_values()
+        self.trig = formulas.trig_exprs()
+        self.env = {joint_symbol(k + 1): samples[:, k] for k in range(samples.shape[1])}
+        for k in range(samples.shape[1]):
+            c, s = trig_symbols(k + 1)
+            self.env[c], self.env[s] = np.cos(samples[:, k]), np.sin(samples[:, k])
+        self.memo: dict = {}
+
+    def normal_form(self, label: str) -> dict | None:
+        """{monomial in joint atoms: exact constant coefficient}, or None where the
+        entry is not a polynomial in them (then only sampling can compare)."""
+        value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
+        try:
+            terms = poly.terms(value)
+        except poly.NotPolynomial:
+            return None
+        ndof = len(self.file.joints)
+        reduced = _reduce_squares(terms, [trig_symbols(k) for k in range(1, ndof + 1)])
+        joint_atoms = {joint_symbol(k) for k in range(1, ndof + 1)}
+        joint_atoms |= {x for k in range(1, ndof + 1) for x in trig_symbols(k)}
+        form: dict = {}
+        for mono, coeff in reduced.items():
+            variables = frozenset((a, e) for a, e in mono if a in joint_atoms)
+            constant = sympy.Mul(*[a ** e for a, e in mono if a not in joint_atoms])
+            if constant.free_symbols:
+                return None        # e.g. cos(2 q1) left whole: not a polynomial in c1, s1
+            form[variables] = form.get(variables, 0) + poly.to_expr({poly.ONE: coeff}) * constant
+        return form
+
+    def values(self, label: str) -> np.ndarray:
+        value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
+        result = _evaluate(value, self.env, self.memo)
+        return np.broadcast_to(np.asarray(result, dtype=float), (len(next(iter(self.env.values()))),))
+
+
+def _reduce_squares(terms: dict, pairs) -> dict:
+    """Every s^k with k >= 2 written as s^(k mod 2) (1 - c^2)^(k div 2)."""
+    result = dict(terms)
+    for c, s in pairs:
+        todo, result = result, {}
+        for mono, coeff in todo.items():
+            k = dict(mono).get(s, 0)
+            pieces = {mono: coeff}
+            if k >= 2:
+                rest = frozenset((a, e) for a, e in mono if a != s)
+                rest = poly.times(rest, frozenset(((s, 1),))) if k % 2 else rest
+                pieces = {rest: coeff}
+                for _ in range(k // 2):
+                    pieces = poly.product(pieces, {poly.ONE: 1, frozenset(((c, 2),)): -1})
+            for m, v in pieces.items():
+                result[m] = result.get(m, 0) + v
+        result = {m: v for m, v in result.items() if v != 0}
+    return result
+
+
+_FUNCTIONS = {sympy.cos: np.cos, sympy.sin: np.sin, sympy.tan: np.tan, sympy.asin: np.arcsin,
+              sympy.acos: np.arccos, sympy.atan: np.arctan, sympy.atan2: np.arctan2}
+
+
+def _evaluate(expr: sympy.Expr, env: dict, memo: dict):
+    """A SymPy tree of the formula grammar at every sample, with NumPy: no code is built."""
+    done = memo.get(expr)
+    if done is not None:
+        return done
+    if expr in env:
+        value = env[expr]
+    elif expr.is_Number or expr.is_NumberSymbol:
+        value = float(expr)
+    elif expr.is_Add:
+        value = sum(_evaluate(a, env, memo) for a in expr.args)
+    elif expr.is_Mul:
+        value = 1.0
+        for a in expr.args:
+            value = value * _evaluate(a, env, memo)
+    elif expr.is_Pow:
+        value = np.power(_evaluate(expr.base, env, memo), float(expr.exp))
+    elif expr.func in _FUNCTIONS:
+        value = _FUNCTIONS[expr.func](*[_evaluate(a, env, memo) for a in expr.args])
+    else:
+        raise ValueError(f"cannot evaluate {expr.func.__name__} in a formula")
+    memo[expr] = value
+    return value
+
+
+def samples(old: FormulaFile, new: FormulaFile) -> np.ndarray:
+    """Random configurations: revolute in [-pi, pi] rad, prismatic in [-1, 1] m."""
+    n = max(len(old.joints), len(new.joints))
+    kinds = [(old.joints + new.joints[len(old.joints):])[k][1] for k in range(n)]
+    rng = np.random.default_rng(SEED)
+    span = np.array([np.pi if kind == "revolute" else 1.0 for kind in kinds])
+    return rng.uniform(-1.0, 1.0, (SAMPLES, n)) * span
+
+
+def compare(old: FormulaFile, new: FormulaFile, only: frozenset[str] | None = None) -> RobotDiff:
+    """Every entry of both files, or only those of the functions named in `only`."""
+    points = samples(old, new)
+    left, right = _Side(old, points), _Side(new, points)
+    verdicts = []
+    labels = list(old.entries) + [label for label in new.entries if label not in old.entries]
+    if only is not None:
+        labels = [label for label in labels if label.split(".")[0] in only]
+    for label in labels:
+        if label not in new.entries:
+            verdicts.append(Verdict(label, REMOVED))
+        elif label not in old.entries:
+            verdicts.append(Verdict(label, ADDED))
+        elif (old.entries[label][0] == new.entries[label][0]
+              and _uses_same_definitions(label, old, new)):
+            verdicts.append(Verdict(label, IDENTICAL))
+        else:
+            verdicts.append(_judge(label, left, right, points))
+    return RobotDiff(old_name=old.path, new_name=new.path, verdicts=tuple(verdicts),
+                     definitions=_changed_definitions(old, new))
+
+
+def _same_form(a: dict | None, b: dict | None) -> bool | None:
+    """True: proved equal; False: proved different; None: not decided exactly."""
+    if a is None or b is None:
+        return None
+    decided = True
+    for mono in set(a) | set(b):
+        difference = sympy.expand(a.get(mono, 0) - b.get(mono, 0))
+        if difference != 0:
+            difference = sympy.simplify(difference)      # exact: sqrt(3)**2, cos(pi/3)
+        if difference == 0:
+            continue
+        if difference.is_zero is False:
+            return False
+        decided = False
+    return True if decided else None
+
+
+def _judge(label: str, left: _Side, right: _Side, points: np.ndarray) -> Verdict:
+    same = _same_form(left.normal_form(label), right.normal_form(label))
+    if same:
+        return Verdict(label, EQUIVALENT, "symbolic")
+    symbolic = same is False
+    x, y = left.values(label), right.values(label)
+    error = np.abs(y - x)
+    worst = int(np.argmax(error))
+    scale = max(1.0, float(np.max(np.abs(x))), float(np.max(np.abs(y))))
+    where = tuple(float(v) for v in points[worst])
+    if symbolic or not error[worst] <= TOLERANCE * scale:
+        return Verdict(label, CHANGED, "symbolic" if symbolic else "numeric",
+                       float(error[worst]), where)
+    return Verdict(label, EQUIVALENT, "numeric", float(error[worst]), where)
+
+
+def _changed_definitions(old: FormulaFile, new: FormulaFile) -> tuple[str, ...]:
+    lines = []
+    for k in range(max(len(old.joints), len(new.joints))):
+        a = old.joints[k] if k < len(old.joints) else None
+        b = new.joints[k] if k < len(new.joints) else None
+        if a != b:
+            lines.append(f"joint {k + 1}: {_show(a)} -> {_show(b)}")
+    for kind, table_old, table_new in (("param", old.params, new.params),
+                                       ("trig", old.trig, new.trig)):
+        for name in list(table_old) + [n for n in table_new if n not in table_old]:
+            a, b = table_old.get(name), table_new.get(name)
+            if (a and a[0]) != (b and b[0]):
+                lines.append(f"{kind} {name}: {a[0] if a else '(none)'} -> "
+                             f"{b[0] if b else '(none)'}")
+    return tuple(lines)
+
+
+def _show(joint) -> str:
+    return f"{joint[0]} ({joint[1]})" if joint else "(none)"

@@ -1,0 +1,199 @@
+"""`kinegen diff`: verdicts against an oracle that never reads a formula file.
+
+The oracle generates both versions of a robot, loads their emitted Python and
+evaluates every function at random configurations: an entry whose values
+differ has changed in meaning, any other has not. The diff reaches its
+verdicts from the `.formulas` text alone (its own parser, normal forms and
+sampling), so the two can disagree.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, load_module, run_cli
+from generator import diff, formula_file, pipeline, spec
+
+LABEL = re.compile(r"^(\w+)\.(\w+)((?:\[\d+\])*)$")
+
+
+def _variant(tmp_path, name: str, edit=None) -> tuple:
+    """A robot file rewritten by `edit`, its formula file and its emitted Python."""
+    source = (ROOT / "robots" / f"{name}.yaml").read_text()
+    text = edit(source) if edit else source
+    assert edit is None or text != source, "the edit did not apply"
+    path = tmp_path / f"{name}_{abs(hash(text)) % 10**8}.yaml"
+    path.write_text(text)
+    robot = spec.load(str(path))
+    files = pipeline.run(robot).files
+    module_path = tmp_path / f"{robot.name}_{path.stem}.py"
+    module_path.write_text(files[f"{robot.name}.py"])
+    return (path, formula_file.read(files[f"{robot.name}.formulas"], str(path)),
+            load_module(module_path))
+
+
+def _oracle_changed(formulas, module_a, module_b, ndof: int) -> set[str]:
+    """Labels whose emitted values differ between the two versions at random q."""
+    outputs: dict[str, list[str]] = {}
+    for label in formulas.entries:
+        fn, out, _ = LABEL.match(label).groups()
+        outputs.setdefault(fn, [])
+        if out not in outputs[fn]:
+            outputs[fn].append(out)
+    changed = set()
+    rng = np.random.default_rng(7)
+    for q in rng.uniform(-np.pi, np.pi, (12, ndof)):
+        results = {}
+        for label in formulas.entries:
+            fn, out, index = LABEL.match(label).groups()
+            if fn not in results:
+                results[fn] = (getattr(module_a, fn)(q), getattr(module_b, fn)(q))
+            pair = []
+            for value in results[fn]:
+                if isinstance(value, tuple):
+                    value = value[outputs[fn].index(out)]
+                idx = tuple(int(i) for i in re.findall(r"\d+", index))
+                pair.append(float(np.asarray(value)[idx]) if idx else float(value))
+            if abs(pair[0] - pair[1]) > 1e-12 * (1 + abs(pair[0])):
+                changed.add(label)
+    return changed
+
+
+def _verdicts(result: diff.RobotDiff, *statuses) -> set[str]:
+    return {v.label for v in result.verdicts if v.status in statuses}
+
+
+@pytest.mark.parametrize("robot, parameter", [("anthropomorphic", "l3"), ("stanford", "d2"),
+                                              ("stanford", "d6")])
+def test_one_parameter_changes_exactly_the_entries_that_depend_on_it(tmp_path, robot, parameter):
+    def bump(text):
+        return re.sub(rf"(?m)^(  {parameter}: )([0-9.]+)",
+                      lambda m: f"{m.group(1)}{float(m.group(2)) + 0.05!r}", text, count=1)
+    _, old, module_old = _variant(tmp_path, robot)
+    _, new, module_new = _variant(tmp_path, robot, bump)
+    expected = _oracle_changed(old, module_old, module_new, len(old.joints))
+    result = diff.compare(old, new)
+    assert 0 < len(expected) < len(old.entries)
+    assert _verdicts(result, diff.CHANGED) == expected
+    assert _verdicts(result, diff.IDENTICAL) == set(old.entries) - expected
+    assert all(v.how == "symbolic" and v.deviation > 1e-3 for v in result.verdicts
+               if v.status == diff.CHANGED)
+    assert result.definitions and all(line.startswith("param ") for line in result.definitions)
+
+
+FIRST_JOINT = "  - {type: revolute, alpha: 0,     a: 0,  d: 0,  limits: [-pi, pi]}\n"
+SAME_ROBOT = [
+    # joint 1's angle offset pi/3 moved into the base as a yaw of pi/3
+    ("rotation", lambda t: t.replace(FIRST_JOINT, FIRST_JOINT.replace("d: 0,", "d: 0, offset: pi/3,"), 1),
+     lambda t: t.replace("joints:", "base: {xyz: [0, 0, 0], rpy: [0, 0, pi/3]}\njoints:")),
+    # joint 1's d = 0.3 moved into the base as a lift of 0.3 m, with an irrational yaw too
+    ("translation", lambda t: t.replace(FIRST_JOINT, FIRST_JOINT.replace("d: 0,", "d: 0.3, offset: 0.4,"), 1),
+     lambda t: t.replace("joints:", "base: {xyz: [0, 0, 0.3], rpy: [0, 0, 0.4]}\njoints:")),
+]
+WORLD_FUNCTIONS = ("fk", "jacobian", "kinematics", "jacobian_det", "singularity_factors",
+                   "jacobian_renaud", "jacobian_frame3")
+
+
+@pytest.mark.parametrize("case, edit_old, edit_new", SAME_ROBOT, ids=[c[0] for c in SAME_ROBOT])
+def test_an_offset_moved_into_the_base_is_equivalent(tmp_path, case, edit_old, edit_new):
+    path_old, old, module_old = _variant(tmp_path, "anthropomorphic", edit_old)
+    path_new, new, module_new = _variant(tmp_path, "anthropomorphic", edit_new)
+    result = diff.compare(old, new)
+    # frame 0 itself moved, so what is expressed in it (0Tn, 0T1, 0Jn) does change:
+    expected = _oracle_changed(old, module_old, module_new, 6)
+    assert _verdicts(result, diff.CHANGED) == expected
+    assert {label.split(".")[0] for label in expected} <= {
+        "fk_0n", "link_transforms", "link_inverses", "jacobian_n"}
+    world = [v for v in result.verdicts if v.label.split(".")[0] in WORLD_FUNCTIONS]
+    assert all(v.status in (diff.IDENTICAL, diff.EQUIVALENT) for v in world)
+    assert any(v.label.startswith("fk.T[0]") and v.status == diff.EQUIVALENT for v in world)
+    assert {v.how for v in world if v.status == diff.EQUIVALENT} == {"symbolic"}
+    only = ",".join(WORLD_FUNCTIONS)
+    assert run_cli("diff", path_old, path_new, "--only", only) == 0
+    assert run_cli("diff", path_old, path_new) == 1
+
+
+def _file(text: str, joints="joint q1 revolute\njoint q2 prismatic\n"):
+    return formula_file.read(joints + "param l = 0.5  # 1/2\ntrig c1 = cos(q1)\n"
+                             "trig s1 = sin(q1)\n" + text, "test.formulas")
+
+
+@pytest.mark.parametrize("old, new, status, how", [
+    ("f.x = c1**2", "f.x = 1 - s1**2", diff.EQUIVALENT, "symbolic"),
+    ("f.x = l*c1*s1**3", "f.x = (1 - c1**2)*s1*c1/2", diff.EQUIVALENT, "symbolic"),
+    ("f.x = q2*l", "f.x = q2/2", diff.EQUIVALENT, "symbolic"),
+    ("f.x = c1*sqrt(3)/2", "f.x = c1*sqrt(3)*sqrt(3)/(2*sqrt(3))", diff.EQUIVALENT, "symbolic"),
+    ("f.x = sqrt(c1**2 + s1**2)", "f.x = 1", diff.EQUIVALENT, "numeric"),
+    ("f.x = atan2(s1, c1)", "f.x = atan2(2*s1, 2*c1)", diff.EQUIVALENT, "numeric"),
+    ("f.x = c1", "f.x = c1 + 1/1000000000000000", diff.CHANGED, "symbolic"),
+    ("f.x = sqrt(1 + c1**2)", "f.x = sqrt(1 + c1**2) + q2/1000", diff.CHANGED, "numeric"),
+])
+def test_verdict_and_how_it_was_reached(old, new, status, how):
+    (verdict,) = diff.compare(_file(old + "\n"), _file(new + "\n")).verdicts
+    assert (verdict.status, verdict.how) == (status, how)
+    if status == diff.CHANGED:
+        assert verdict.deviation > 0 and len(verdict.where) == 2
+
+
+def test_joints_are_compared_by_position_not_name():
+    renamed = "joint theta1 revolute\njoint d2 prismatic\n"
+    old = _file("f.x = l*c1 + q2\n")
+    new = formula_file.read(renamed + "param l = 0.5  # 1/2\ntrig c1 = cos(theta1)\n"
+                            "trig s1 = sin(theta1)\nf.x = l*c1 + d2\n", "new.formulas")
+    (verdict,) = diff.compare(old, new).verdicts
+    assert verdict.status == diff.EQUIVALENT and verdict.how == "symbolic"
+
+
+def test_added_and_removed_entries():
+    result = diff.compare(_file("f.x = c1\nf.y = s1\n"), _file("f.x = c1\ng.z = 1\n"))
+    assert [(v.label, v.status) for v in result.verdicts] == [
+        ("f.x", diff.IDENTICAL), ("f.y", diff.REMOVED), ("g.z", diff.ADDED)]
+    assert result.meaningful
+
+
+@pytest.mark.parametrize("line, message", [
+    ("f.x = __import__('os').system('touch MARKER')", "unexpected character"),
+    ("f.x = c1.__class__", "unexpected character"),
+    ("f.x = c1**q2", "exponent"),
+    ("f.x = unknown_name", "unknown name"),
+    ("import os", "not a formula line"),
+])
+def test_a_hostile_formula_file_is_refused_with_its_line(tmp_path, capsys, monkeypatch,
+                                                         line, message):
+    monkeypatch.chdir(tmp_path)
+    good = ROOT / "generated" / "planar3r" / "planar3r.formulas"
+    bad = tmp_path / "planar3r.formulas"
+    lines = good.read_text().splitlines()
+    lines.insert(10, line)
+    bad.write_text("\n".join(lines) + "\n")
+    assert run_cli("diff", good, bad) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}:11" in err and message in err and not (tmp_path / "MARKER").exists()
+
+
+def test_generated_trees_are_paired_by_robot(tmp_path, capsys):
+    old, new = tmp_path / "old", tmp_path / "new"
+    for robot in ("planar3r", "scara"):
+        shutil.copytree(ROOT / "generated" / robot, old / robot)
+    shutil.copytree(ROOT / "generated" / "planar3r", new / "planar3r")
+    assert run_cli("diff", old, new) == 1                     # scara was removed
+    out = capsys.readouterr().out
+    assert "robot only in OLD: scara" in out and "0 changed" in out
+    assert run_cli("diff", old / "planar3r", new / "planar3r", "--all") == 0
+    out = capsys.readouterr().out
+    assert "identical" in out and "result: no change in meaning" in out
+
+
+def test_markdown_report_to_a_file(tmp_path):
+    planar = ROOT / "robots" / "planar3r.yaml"
+    longer = tmp_path / "planar3r.yaml"
+    longer.write_text(planar.read_text().replace("l3: ", "l3: 0.1 + ", 1))
+    report = tmp_path / "diff.md"
+    assert run_cli("diff", planar, longer, "--format", "markdown", "-o", report) == 1
+    text = report.read_text()
+    assert text.startswith("# kinegen diff") and "| `fk.T[0][3]` | changed |" in text
+    assert "**result: the formulas changed in meaning**" in text
