@@ -21,7 +21,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"kinegen {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name, help_text in (("generate", "derive and write code for each robot"),
-                            ("check", "exit 1 with a diff when the output is stale")):
+                            ("check", "exit 1 with a diff when the output is stale"),
+                            ("report", "write only DIR/<name>/<name>.md, the formulas "
+                                       "in the chapter's notation")):
         cmd = sub.add_parser(name, help=help_text)
         cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
         cmd.add_argument("--out", default="generated", metavar="DIR",
@@ -145,6 +147,12 @@ def main(argv=None) -> int:
         print(f"kinegen: error: {exc}", file=sys.stderr)
         return 2
     out = Path(args.out)
+    if args.command == "report":
+        for robot, result in zip(specs, results):
+            name = f"{robot.name}.md"
+            write_file(out / robot.name / name, result.files[name])
+            print(f"wrote {out / robot.name / name}")
+        return 0
     if args.command == "check":
         status = 0
         for robot, result in zip(specs, results):

@@ -11,7 +11,7 @@ import sympy
 
 from . import __version__, api, forms, ik, jacobian, kinematics, model, optimize
 from .emit.backend import EmitContext
-from .emit import casadi_model, formulas
+from .emit import casadi_model, formulas, report
 from .emit.c import CBackend
 from .emit.cpp import CppBackend
 from .emit.python import PythonBackend
@@ -82,6 +82,7 @@ def run(spec: RobotSpec, options: Options = Options()) -> Result:
         files.update(backend(context).files(optimized))
     files[f"{spec.name}.casadi"] = casadi_model.serialized(spec)
     files[f"{spec.name}.formulas"] = formulas.text(context, optimized)
+    files[f"{spec.name}.md"] = report.text(context, kin, jac, form, det, optimized)
     files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops,
                                            context)
     timings["emit"] = time.perf_counter() - start

@@ -22,7 +22,7 @@ def test_committed_output_is_current(capsys):
 def test_every_shipped_robot_has_committed_output():
     for path in SHIPPED:
         files = sorted(p.name for p in (ROOT / "generated" / path.stem).iterdir())
-        assert files == sorted(f"{path.stem}.{ext}" for ext in ("c", "h", "hpp", "casadi", "formulas", "json", "py"))
+        assert files == sorted(f"{path.stem}.{ext}" for ext in ("c", "h", "hpp", "casadi", "formulas", "json", "md", "py"))
 
 
 def test_check_reports_stale_output_with_a_diff(tmp_path, capsys):
@@ -72,7 +72,7 @@ def test_regeneration_replaces_the_directory_exactly(tmp_path):
     assert run_cli("generate", robot, "--out", tmp_path) == 0
     assert sorted(p.name for p in target.iterdir()) == [
         "planar3r.c", "planar3r.casadi", "planar3r.formulas", "planar3r.h", "planar3r.hpp",
-        "planar3r.json", "planar3r.py"]
+        "planar3r.json", "planar3r.md", "planar3r.py"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["planar3r"]   # no staging left
 
 

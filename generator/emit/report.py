@@ -1,0 +1,215 @@
+"""`<robot>.md`: the robot's formulas as a reader checks them, in the chapter's notation.
+
+Markdown with LaTeX in ```math blocks (rendered by GitHub and GitLab): the
+DH table, link transforms (eq. 19.24), the direct kinematics by columns n, s,
+a, p (eq. 19.29), the Jacobian in the base frame (eq. 19.57), Renaud's factor
+(eq. 19.62), det J with its singularity factors (eq. 19.70), the IK plan and
+operation counts. Every matrix entry is one `&`-separated cell, so that a
+test can read each back and evaluate it (tests/test_report.py).
+"""
+
+from __future__ import annotations
+
+import re
+
+import sympy
+
+from ..kinematics import chain_product
+from .backend import EmitContext
+from .latex import LatexPrinter
+
+_NAME = re.compile(r"^([A-Za-z]+)(\d+)$")
+
+
+def symbol_names(context: EmitContext) -> dict:
+    """c23 -> c_{23}, l3 -> \\ell_{3} (the chapter's), q1 -> q_{1}, other names as SymPy does."""
+    kmodel = context.kmodel
+    symbols = list(kmodel.q) + [p.symbol for p in context.parameters]
+    symbols += [s for pair in kmodel.trig.pairs.values() for s in pair]
+    names = {}
+    for symbol in symbols:
+        match = _NAME.match(symbol.name)
+        if match:
+            head = r"\ell" if match.group(1) == "l" else match.group(1)
+            names[symbol] = f"{head}_{{{match.group(2)}}}"
+    return names
+
+
+class _Latex:
+    def __init__(self, context: EmitContext):
+        self.printer = LatexPrinter(symbol_names(context))
+
+    def __call__(self, value) -> str:
+        return self.printer(value)
+
+    def matrix(self, rows) -> str:
+        body = r" \\ ".join(" & ".join(self(v) for v in row) for row in rows)
+        return rf"\begin{{bmatrix}} {body} \end{{bmatrix}}"
+
+    def column(self, values) -> str:
+        return self.matrix([[v] for v in values])
+
+
+def _math(*lines: str) -> list[str]:
+    return ["```math", *lines, "```", ""]
+
+
+def _dh_table(context: EmitContext, tex: _Latex) -> list[str]:
+    spec = context.kmodel.spec
+    if spec.convention == "modified":
+        formula = (r"{}^{i-1}T_i = \mathrm{Rot}_x(\alpha_i)\,\mathrm{Trans}_x(a_i)\,"
+                   r"\mathrm{Rot}_z(\vartheta_i)\,\mathrm{Trans}_z(d_i)")
+        title = "modified (eq. 19.24)"
+    else:
+        formula = (r"{}^{i-1}T_i = \mathrm{Rot}_z(\vartheta_i)\,\mathrm{Trans}_z(d_i)\,"
+                   r"\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i)")
+        title = "standard (classical)"
+    lines = [f"## Denavit-Hartenberg table: {title} convention", ""] + _math(formula)
+    lines += ["| $i$ | joint | type | $\\alpha_i$ | $a_i$ | $\\vartheta_i$ | $d_i$ | limits |",
+              "|---|---|---|---|---|---|---|---|"]
+    for joint, q in zip(spec.joints, context.kmodel.q):
+        theta = q + joint.offset if joint.revolute else joint.theta
+        d = joint.d if joint.revolute else q + joint.offset
+        unit = "rad" if joint.revolute else "m"
+        limits = f"[{joint.limits[0]:.6g}, {joint.limits[1]:.6g}] {unit}" if joint.limits else ""
+        lines.append(f"| {joint.index} | `{joint.name}` | {joint.type} | ${tex(joint.alpha)}$ | "
+                     f"${tex(joint.a)}$ | ${tex(theta)}$ | ${tex(d)}$ | {limits} |")
+    lines.append("")
+    if context.parameters:
+        lines += ["| parameter | value |", "|---|---|"]
+        lines += [f"| ${tex(p.symbol)}$ | ${tex(p.value)}$ = {p.number:.10g} |"
+                  for p in context.parameters]
+        lines.append("")
+    return lines
+
+
+def _shorthands(context: EmitContext, tex: _Latex) -> list[str]:
+    trig = context.kmodel.trig
+    lines = []
+    for atoms, (c, s) in sorted(trig.pairs.items(), key=lambda kv: (len(kv[0]), kv[0])):
+        angle = sympy.Add(*[trig.theta[k] for k in atoms])
+        lines.append(rf"{tex(c)} = {tex(sympy.cos(angle))}, \quad {tex(s)} = {tex(sympy.sin(angle))}")
+    if not lines:
+        return []
+    return (["Shorthands, as in the chapter (an angle sum where consecutive axes are "
+             "parallel):", ""] + _math(r" \\ ".join(lines).join([r"\begin{gathered} ",
+                                                                  r" \end{gathered}"])))
+
+
+def _transform(label: str, matrix, tex: _Latex) -> list[str]:
+    rows = [[matrix[r, c] for c in range(4)] for r in range(4)]
+    return _math(f"{label} = {tex.matrix(rows)}")
+
+
+def _kinematics(context: EmitContext, kin, jac, tex: _Latex) -> list[str]:
+    kmodel, n = context.kmodel, context.ndof
+    spec = kmodel.spec
+    lines = ["## Link transforms (eq. 19.24)", ""]
+    for i, link in enumerate(kin.links, start=1):
+        lines += _transform(f"{{}}^{{{i - 1}}}T_{{{i}}}", link, tex)
+    for label, ops, present in ((r"{}^{b}T_{0}", kmodel.base, spec.base),
+                                (f"{{}}^{{{n}}}T_{{e}}", kmodel.tool, spec.tool)):
+        if present:
+            lines += _transform(label, chain_product(list(ops), kmodel.trig), tex)
+    lines += ["## Direct kinematics (eq. 19.28, 19.29)", "",
+              f"${{}}^bT_e = {{}}^bT_0\\,{{}}^0T_{n}(\\mathbf{{q}})\\,{{}}^{n}T_e = "
+              r"\begin{bmatrix} \mathbf{n} & \mathbf{s} & \mathbf{a} & \mathbf{p} \\ "
+              r"0 & 0 & 0 & 1 \end{bmatrix}$" +
+              ("" if spec.base else "; here b = 0 (no base)") +
+              ("" if spec.tool else f", e = {n} (no tool)") + ".", ""]
+    for k, name in enumerate("nsap"):
+        values = [kin.fk[r, k] for r in range(3)]
+        lines += _math(rf"{{}}^b\mathbf{{{name}}}_e = {tex.column(values)}")
+    lines += _shorthands(context, tex)
+    return lines
+
+
+def _jacobians(context: EmitContext, jac, form: str, det, tex: _Latex) -> list[str]:
+    n = context.ndof
+    base = jac.base[form]
+    lines = ["## Geometric Jacobian in the base frame (eq. 19.57)", "",
+             r"$\mathbf{v}_e = [\dot{\mathbf{p}}_e;\ \boldsymbol{\omega}_e] = "
+             r"{}^bJ_e(\mathbf{q})\,\dot{\mathbf{q}}$, at the origin of frame e, "
+             f"column $k$ for joint $k$, as emitted (form `{form}`):", ""]
+    for k in range(n):
+        lines += _math(rf"\mathbf{{j}}_{{{k + 1}}} = {tex.column(base[:, k])}")
+    i, h = jac.i, jac.h
+    h_label = "e" if h > n else str(h)
+    lines += [f"## Renaud's form ${{}}^{{{i}}}J_{{{n},{h_label}}}$ (eq. 19.62, 19.65)", "",
+              f"Velocity of the point of link {n} at the origin of frame {h_label}, "
+              f"in link frame {i}; the same rank as ${{}}^bJ_e$ and the shortest entries.", ""]
+    rows = [[jac.renaud[r, c] for c in range(n)] for r in range(6)]
+    lines += _math(f"{{}}^{{{i}}}J_{{{n},{h_label}}} = {tex.matrix(rows)}")
+    lines += ["## Determinant and singularities (section 19.5.3)", ""]
+    if det is None:
+        lines += [f"With {n} joints the Jacobian is not square: there is no determinant. "
+                  "Singularities are where $\\det(J J^T)$ (or $J^T J$) vanishes; "
+                  "`manipulability` computes its square root.", ""]
+        return lines
+    lines += _math(rf"\det J = \det {{}}^{{{i}}}J_{{{n},{h_label}}} = {tex(det.expr)}")
+    lines += ["| factor $= 0$ | kind | joints | multiplicity |", "|---|---|---|---|"]
+    lines += [f"| ${tex(f.expr)} = 0$ | {f.kind} | {', '.join(map(str, f.joints))} | "
+              f"{f.multiplicity} |" for f in det.factors]
+    lines.append("")
+    return lines
+
+
+def _ik(context: EmitContext, tex: _Latex) -> list[str]:
+    plan = context.ik_plan
+    lines = ["## Inverse kinematics (section 19.4)", ""]
+    if plan is None or plan.reason is not None:
+        return lines + [f"No closed form: {plan.reason if plan else 'not analysed'}.", ""]
+    kmodel = context.kmodel
+    c2, s2 = kmodel.trig.pairs[(2,)]
+    k0, k1, k2 = plan.g["K0"], plan.g["K1"], plan.g["K2"]
+    var = plan.g.get("d")
+    if var is not None:
+        tex.printer.names[var] = r"d_{3}"      # the prismatic joint's d3 = q3 + offset
+    relation = (tex(k0 + k1 * var + k2 * var ** 2) if plan.prismatic3 else
+                tex(k0 + k1 * kmodel.trig.pairs[(3,)][1] + k2 * kmodel.trig.pairs[(3,)][0]))
+    (ac, as_, ae), (zc, zs, ze) = plan.linear2["a"], plan.linear2["z"]
+    lines += ["Decoupled, spherical wrist (eq. 19.37): the wrist centre "
+              r"$\mathbf{p}_w = {}^0\mathbf{p}_6 + {}^0R_6\,{}^6\mathbf{p}_w$ depends on "
+              "$q_1, q_2, q_3$ only; up to 8 solutions.", ""]
+    lines += _math(rf"{{}}^6\mathbf{{p}}_w = {tex.column(plan.p64)}")
+    lines += [f"1. $q_1$: in frame 1 the wrist centre's {plan.q1_row} coordinate is the "
+              f"constant ${tex(plan.q1_const)}$: an equation $X s_1 + Y c_1 = Z$, "
+              "two solutions.",
+              "2. " + ("$d_3$" if plan.prismatic3 else "$q_3$") + ": with $A$, $B$ the "
+              "other two coordinates relative to the shoulder point, "
+              f"$A^2 + B^2 = {relation}$" + (" (eq. 19.41, 19.42), two solutions." if not
+                                               plan.prismatic3 else ", two solutions."),
+              f"3. $q_2$: $A = {tex(ac * c2 + as_ * s2 + ae)}$ and "
+              f"$B = {tex(zc * c2 + zs * s2 + ze)}$, a 2x2 linear system in "
+              f"$({tex(c2)}, {tex(s2)})$.",
+              "4. $q_4, q_5, q_6$ from ${}^3R_6 = {}^0R_3^T\\,R$ (eq. 19.45-19.52): "
+              "$c_5$ is one of its entries, two branches $\\pm s_5$; at $s_5 = 0$ only "
+              "$q_4 \\pm q_6$ is defined, $q_4 = 0$ is chosen and reported.", ""]
+    return lines
+
+
+def _op_counts(optimized) -> list[str]:
+    lines = ["## Operation counts (after common-subexpression elimination)", "",
+             "| function | mul | add | neg | div | sin/cos | other calls | arithmetic |",
+             "|---|---|---|---|---|---|---|---|"]
+    for opt in optimized:
+        ops = opt.ops
+        lines.append(f"| `{opt.routine.name}` | {ops.mul} | {ops.add} | {ops.neg} | {ops.div} | "
+                     f"{ops.trig} | {ops.call} | {ops.arithmetic} |")
+    return lines + [""]
+
+
+def text(context: EmitContext, kin, jac, form: str, det, optimized) -> str:
+    spec = context.kmodel.spec
+    tex = _Latex(context)
+    lines = [f"# {spec.name}: kinematics", "", f"<!-- {context.banner} -->", ""]
+    if spec.description:
+        lines += [f"{spec.description.rstrip('.')}.", ""]
+    lines += [f"{spec.ndof} joints, {spec.convention} DH. Equation numbers are the "
+              "chapter's; the functions named are those of the emitted C, C++ and Python.", ""]
+    lines += _dh_table(context, tex)
+    lines += _kinematics(context, kin, jac, tex)
+    lines += _jacobians(context, jac, form, det, tex)
+    lines += _ik(context, tex)
+    lines += _op_counts(optimized)
+    return "\n".join(lines)
