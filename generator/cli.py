@@ -6,11 +6,12 @@ Exit status: 0 success, 1 stale output (check), 2 bad input or usage.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
 
-from . import __version__, checks, diff, diff_view, model, pipeline, spec
+from . import __version__, checks, diff, diff_view, draw, model, pipeline, spec
 from .errors import SpecError
 from .output import stale, write_directory, write_file
 
@@ -53,7 +54,23 @@ def _parser() -> argparse.ArgumentParser:
     cmd.add_argument("--only", metavar="FUNCTION,...", type=_names,
                      help="compare only these functions' entries (e.g. fk,jacobian)")
     cmd.add_argument("-o", "--output", metavar="FILE", help="write the report here, not stdout")
+    cmd = sub.add_parser("draw", help="a PNG of the links and every DH frame at q")
+    cmd.add_argument("robot", metavar="ROBOT.yaml")
+    cmd.add_argument("--q", type=_numbers, metavar="Q1,Q2,...",
+                     help="joint values, rad or m (default: all zero)")
+    cmd.add_argument("--deg", action="store_true", help="revolute values of --q in degrees")
+    cmd.add_argument("-o", "--output", metavar="FILE", help="default: <name>_frames.png")
     return parser
+
+
+def _numbers(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}")
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"joint values must be finite, got {text!r}")
+    return values
 
 
 def _names(text: str) -> frozenset[str]:
@@ -120,11 +137,25 @@ def _diff(args) -> int:
     return 1 if diff_view.meaningful(results, only_old, only_new) else 0
 
 
+def _draw(args) -> int:
+    robot = _load_all([args.robot])[0]
+    q = args.q if args.q is not None else (0.0,) * robot.ndof
+    if len(q) != robot.ndof:
+        raise SpecError(f"--q has {len(q)} values; '{robot.name}' has {robot.ndof} joints",
+                        file="(command line)", field="--q")
+    if args.deg:
+        q = tuple(math.radians(v) if j.revolute else v for v, j in zip(q, robot.joints))
+    target = Path(args.output or f"{robot.name}_frames.png")
+    write_file(target, draw.png(robot, q))
+    print(f"wrote {target}")
+    return 0
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    if args.command == "diff":
+    if args.command in ("diff", "draw"):
         try:
-            return _diff(args)
+            return _diff(args) if args.command == "diff" else _draw(args)
         except SpecError as exc:
             print(f"kinegen: error: {exc}", file=sys.stderr)
             return 2

@@ -84,12 +84,14 @@ def stale(target: Path, files: dict[str, str]) -> list[str]:
     return diffs
 
 
-def write_file(target: Path, text: str) -> None:
+def write_file(target: Path, text: str | bytes) -> None:
     """Replace one file atomically (written beside it, then renamed over it)."""
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    handle = tempfile.NamedTemporaryFile("w", encoding="utf-8", newline="\n", delete=False,
-                                         dir=target.parent, prefix=f".{target.name}.new-")
+    mode = {"mode": "wb"} if isinstance(text, bytes) else {"mode": "w", "encoding": "utf-8",
+                                                             "newline": "\n"}
+    handle = tempfile.NamedTemporaryFile(**mode, delete=False, dir=target.parent,
+                                         prefix=f".{target.name}.new-")
     try:
         with handle:
             handle.write(text)
