@@ -70,7 +70,7 @@ def _number(token: str) -> sympy.Expr:
 
 class _Parser:
     def __init__(self, text: str, names: Mapping[str, sympy.Expr], max_depth: int,
-                 powers: bool):
+                 powers: bool, unknown_hint: str):
         self.text = text
         self.names = names
         self.toks = _tokens(text)
@@ -78,6 +78,7 @@ class _Parser:
         self.depth = 0
         self.max_depth = max_depth
         self.powers = powers
+        self.unknown_hint = unknown_hint
 
     def peek(self) -> tuple[str, str] | None:
         return self.toks[self.pos] if self.pos < len(self.toks) else None
@@ -167,7 +168,7 @@ class _Parser:
             close = difflib.get_close_matches(value.lower(), list(lowered), n=1)
             hint = f"did you mean {lowered[close[0]]!r}? " if close else ""
             raise ExprError(f"unknown name {value!r} in expression {self.text!r} "
-                            f"({hint}declare it under 'parameters')")
+                            f"({hint}{self.unknown_hint})")
         if value == "(":
             inner = self.expr()
             self.take(")")
@@ -176,7 +177,8 @@ class _Parser:
 
 
 def parse(text: str, names: Mapping[str, sympy.Expr], *, max_length: int = MAX_LENGTH,
-          max_depth: int = MAX_DEPTH, powers: bool = False) -> sympy.Expr:
+          max_depth: int = MAX_DEPTH, powers: bool = False,
+          unknown_hint: str = "declare it under 'parameters'") -> sympy.Expr:
     """Parse `text` into an exact SymPy expression over the given names.
 
     The defaults are those of robot-file values; formula files (read by
@@ -184,7 +186,7 @@ def parse(text: str, names: Mapping[str, sympy.Expr], *, max_length: int = MAX_L
     """
     if len(text) > max_length:
         raise ExprError(f"expression is longer than {max_length} characters")
-    parser = _Parser(text, names, max_depth, powers)
+    parser = _Parser(text, names, max_depth, powers, unknown_hint)
     if not parser.toks:
         raise ExprError("empty expression")
     value = parser.expr()

@@ -19,7 +19,7 @@ from .errors import SpecError
 MAX_LINE = 200_000
 MAX_DEPTH = 200
 _ENTRY = re.compile(r"^(\w+\.\w+(?:\[\d+\])*) = (.+)$")
-_JOINT = re.compile(r"^joint (\w+) (revolute|prismatic)$")
+_JOINT = re.compile(r"^joint (\w+) (revolute|prismatic)(?:  # \w+)?$")
 _PARAM = re.compile(r"^param (\w+) = \S+  # (.+)$")
 _TRIG = re.compile(r"^trig (\w+) = (.+)$")
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
@@ -68,7 +68,8 @@ class FormulaFile:
     # -- parsing ---------------------------------------------------------------------
     def _parse(self, text: str, line: int, names: dict, label: str) -> sympy.Expr:
         try:
-            return expr.parse(text, names, max_length=MAX_LINE, max_depth=MAX_DEPTH, powers=True)
+            return expr.parse(text, names, max_length=MAX_LINE, max_depth=MAX_DEPTH, powers=True,
+                              unknown_hint="not a joint, param or trig line of this file")
         except expr.ExprError as exc:
             raise self.error(str(exc), line, label) from None
 

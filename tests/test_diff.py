@@ -68,7 +68,7 @@ def _verdicts(result: diff.RobotDiff, *statuses) -> set[str]:
 
 
 @pytest.mark.parametrize("robot, parameter", [("anthropomorphic", "l3"), ("stanford", "d2"),
-                                              ("stanford", "d6")])
+                                              ("stanford", "d6"), ("puma560", "a3")])
 def test_one_parameter_changes_exactly_the_entries_that_depend_on_it(tmp_path, robot, parameter):
     def bump(text):
         return re.sub(rf"(?m)^(  {parameter}: )([0-9.]+)",

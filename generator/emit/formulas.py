@@ -26,7 +26,9 @@ def _indices(shape: tuple[int, ...]):
 def text(context: EmitContext, optimized) -> str:
     lines = [f"# {context.banner}",
              "# One entry a line, before common-subexpression elimination; see README."]
-    lines += [f"joint {j.name} {j.type}" for j in context.kmodel.spec.joints]
+    # The formulas' variable (q1 ...), whatever the joint's name in the robot file.
+    lines += [f"joint {q.name} {j.type}  # {j.name}"
+              for q, j in zip(context.kmodel.q, context.kmodel.spec.joints)]
     lines += [f"param {p.name} = {float_text(p.number)}  # {sympy.sstr(p.value)}"
               for p in context.parameters]
     trig = {}
