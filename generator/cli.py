@@ -11,7 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import __version__, checks, diff, diff_view, draw, model, pipeline, spec
+from . import __version__, checks, diff, diff_view, draw, model, orphans, pipeline, spec
 from .errors import SpecError
 from .output import stale, write_directory, write_file
 
@@ -22,7 +22,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"kinegen {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name, help_text in (("generate", "derive and write code for each robot"),
-                            ("check", "exit 1 with a diff when the output is stale"),
+                            ("check", "exit 1 with a diff when the output is stale or holds orphaned files"),
                             ("report", "write only DIR/<name>/<name>.md, the formulas "
                                        "in the chapter's notation")):
         cmd = sub.add_parser(name, help=help_text)
@@ -194,6 +194,11 @@ def main(argv=None) -> int:
                 sys.stdout.writelines(diffs)
             else:
                 print(f"up to date: {out / robot.name}")
+        found = orphans.find(out, {r.name: set(res.files) for r, res in zip(specs, results)},
+                             args.robots)
+        if found:
+            status = 1
+            print("\n".join(found))
         return status
     for robot, result in zip(specs, results):
         write_directory(out / robot.name, result.files)

@@ -68,19 +68,19 @@ def write_directory(target: Path, files: dict[str, str]) -> None:
 
 
 def stale(target: Path, files: dict[str, str]) -> list[str]:
-    """Unified diffs between what is on disk in `target` and `files`."""
+    """Unified diffs between what is on disk in `target` and `files` (files on
+    disk that kinegen does not write are `orphans.find`'s business)."""
     target = Path(target)
     diffs = []
-    on_disk = {p.name for p in target.iterdir() if p.is_file()} if target.is_dir() else set()
-    for name in sorted(set(files) | on_disk):
+    for name in sorted(files):
         path = target / name
-        old = path.read_text(encoding="utf-8") if path.is_file() else ""
-        new = files.get(name, "")
-        if old != new:
+        on_disk = path.is_file()
+        old = path.read_text(encoding="utf-8") if on_disk else ""
+        if old != files[name]:
             diffs.append("".join(difflib.unified_diff(
-                old.splitlines(keepends=True), new.splitlines(keepends=True),
-                fromfile=f"{path} (committed)" if name in on_disk else "/dev/null",
-                tofile=f"{path} (generated)" if name in files else "/dev/null")))
+                old.splitlines(keepends=True), files[name].splitlines(keepends=True),
+                fromfile=f"{path} (committed)" if on_disk else "/dev/null",
+                tofile=f"{path} (generated)")))
     return diffs
 
 

@@ -38,6 +38,36 @@ def test_check_reports_stale_output_with_a_diff(tmp_path, capsys):
     assert "+    T[3] = c1*l1 + c12*l2 + c123*l3;" in out
 
 
+def test_check_reports_orphaned_files_and_directories(tmp_path, capsys):
+    """A file kinegen does not write, and the output of a robot whose file is gone."""
+    robots, out = tmp_path / "robots", tmp_path / "out"
+    robots.mkdir()
+    for name in ("planar3r", "scara"):
+        (robots / f"{name}.yaml").write_bytes((ROOT / "robots" / f"{name}.yaml").read_bytes())
+    assert run_cli("generate", robots / "planar3r.yaml", robots / "scara.yaml", "--out", out) == 0
+    capsys.readouterr()
+    # Checking one robot does not accuse the other, whose file is still beside it.
+    assert run_cli("check", robots / "planar3r.yaml", "--out", out) == 0
+    assert not [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("orphaned")]
+
+    (out / "planar3r" / "notes.txt").write_text("hand edit")
+    (robots / "scara.yaml").rename(robots / "scara_v2.yaml")
+    (out / "scratch").mkdir()
+    (out / "README").write_text("x")
+    assert run_cli("check", robots / "planar3r.yaml", "--out", out) == 1
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("orphaned")]
+    assert lines == [
+        f"orphaned: {out / 'README'} (not a robot's output directory)",
+        f"orphaned: {out / 'planar3r' / 'notes.txt'} (kinegen does not write it; "
+        "regenerating deletes it)",
+        f"orphaned: {out / 'scara'}/ (generated from scara.yaml, which is not beside the "
+        "robot files checked: removed or renamed?)",
+        f"orphaned: {out / 'scratch'}/ (not kinegen output)"]
+    # The robot's own files are current: only the orphans made it fail.
+    assert run_cli("generate", robots / "planar3r.yaml", "--out", out) == 0
+    assert not (out / "planar3r" / "notes.txt").exists()
+
+
 def test_check_reports_missing_output(tmp_path, capsys):
     assert run_cli("check", ROOT / "robots" / "planar3r.yaml", "--out", tmp_path) == 1
 

@@ -1,0 +1,54 @@
+"""Files in an output directory that no robot being checked would write.
+
+Two kinds: a file or folder inside a checked robot's directory that kinegen
+does not emit (regenerating would delete it), and an entry of the output root
+that no checked robot owns. A root entry that is another robot's kinegen output
+is left alone when that robot's file (named in its `.json`) lies beside one of
+the files checked, so `kinegen check robots/panda.yaml` does not accuse the
+other shipped robots; it is orphaned when that file is gone or renamed.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+
+def _recorded_source(directory: Path) -> str | None:
+    """The robot file name a kinegen output directory says it came from."""
+    meta = directory / f"{directory.name}.json"
+    try:
+        data = json.loads(meta.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or not str(data.get("generator", "")).startswith("kinegen"):
+        return None
+    source = data.get("source")
+    return source if isinstance(source, str) else None
+
+
+def find(out_root: Path, emitted: dict[str, set[str]], robot_files: list[Path]) -> list[str]:
+    """One line per orphan. `emitted` maps each checked robot's directory name to
+    the file names kinegen writes there; `robot_files` are the files checked."""
+    out_root = Path(out_root)
+    if not out_root.is_dir():
+        return []
+    beside = {p.parent.resolve() for p in map(Path, robot_files)}
+    lines = []
+    for entry in sorted(out_root.iterdir()):
+        if entry.name in emitted and entry.is_dir():
+            for inner in sorted(entry.iterdir()):
+                if inner.name not in emitted[entry.name]:
+                    lines.append(f"orphaned: {inner}{'/' if inner.is_dir() else ''} "
+                                 f"(kinegen does not write it; regenerating deletes it)")
+            continue
+        if not entry.is_dir():
+            lines.append(f"orphaned: {entry} (not a robot's output directory)")
+            continue
+        source = _recorded_source(entry)
+        if source is None:
+            lines.append(f"orphaned: {entry}/ (not kinegen output)")
+        elif not any((folder / source).is_file() for folder in beside):
+            lines.append(f"orphaned: {entry}/ (generated from {source}, which is not beside "
+                         f"the robot files checked: removed or renamed?)")
+    return lines
