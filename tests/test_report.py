@@ -236,8 +236,14 @@ def test_dh_table_states_the_robot_file(name, reports):
 def test_latex_is_well_formed(name, reports):
     """Balanced groups and environments, and only commands GitHub's MathJax knows."""
     text = reports[name]
-    maths = _blocks(text) + re.findall(r"\$([^$\n]+)\$", text)
+    fenced = re.findall(r"\$`([^`\n]+)`\$", text)      # GitHub's $`...`$: taken verbatim
+    bare = re.findall(r"\$([^$`\n]+)\$", re.sub(r"\$`[^`\n]+`\$", "", text))
+    maths = _blocks(text) + fenced + bare
     assert len(maths) > 20
+    for math in bare:
+        # GitHub applies Markdown's backslash escapes inside $...$ (\, becomes ",",
+        # \\ becomes "\"): such math must be a ```math block or $`...`$.
+        assert not re.search(r"\\[!-/:-@\[-`{-~]", math), math
     for math in maths:
         assert math.count("{") == math.count("}"), math
         assert math.count(r"\left(") == math.count(r"\right)"), math

@@ -19,6 +19,9 @@ from .backend import EmitContext
 from .latex import LatexPrinter
 
 _NAME = re.compile(r"^([A-Za-z]+)(\d+)$")
+_GREEK = frozenset("""alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi
+    pi rho sigma tau upsilon phi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Upsilon
+    Phi Psi Omega""".split())
 
 
 def symbol_names(context: EmitContext) -> dict:
@@ -30,7 +33,8 @@ def symbol_names(context: EmitContext) -> dict:
     for symbol in symbols:
         match = _NAME.match(symbol.name)
         if match:
-            head = r"\ell" if match.group(1) == "l" else match.group(1)
+            head = match.group(1)
+            head = r"\ell" if head == "l" else "\\" + head if head in _GREEK else head
             names[symbol] = f"{head}_{{{match.group(2)}}}"
     return names
 
@@ -104,7 +108,8 @@ def _transform(label: str, matrix, tex: _Latex) -> list[str]:
 def _kinematics(context: EmitContext, kin, jac, tex: _Latex) -> list[str]:
     kmodel, n = context.kmodel, context.ndof
     spec = kmodel.spec
-    lines = ["## Link transforms (eq. 19.24)", ""]
+    lines = ["## Link transforms " + ("(eq. 19.24)" if spec.convention == "modified"
+                                       else "(classical DH, as in the table above)"), ""]
     for i, link in enumerate(kin.links, start=1):
         lines += _transform(f"{{}}^{{{i - 1}}}T_{{{i}}}", link, tex)
     for label, ops, present in ((r"{}^{b}T_{0}", kmodel.base, spec.base),
@@ -112,11 +117,12 @@ def _kinematics(context: EmitContext, kin, jac, tex: _Latex) -> list[str]:
         if present:
             lines += _transform(label, chain_product(list(ops), kmodel.trig), tex)
     lines += ["## Direct kinematics (eq. 19.28, 19.29)", "",
-              f"${{}}^bT_e = {{}}^bT_0\\,{{}}^0T_{n}(\\mathbf{{q}})\\,{{}}^{n}T_e = "
-              r"\begin{bmatrix} \mathbf{n} & \mathbf{s} & \mathbf{a} & \mathbf{p} \\ "
-              r"0 & 0 & 0 & 1 \end{bmatrix}$" +
+              "In the chapter's notation" +
               ("" if spec.base else "; here b = 0 (no base)") +
-              ("" if spec.tool else f", e = {n} (no tool)") + ".", ""]
+              ("" if spec.tool else f", e = {n} (no tool)") + ":", ""]
+    lines += _math(f"{{}}^bT_e = {{}}^bT_0\\,{{}}^0T_{{{n}}}(\\mathbf{{q}})\\,{{}}^{{{n}}}T_e = "
+                   r"\begin{bmatrix} \mathbf{n} & \mathbf{s} & \mathbf{a} & \mathbf{p} \\ "
+                   r"0 & 0 & 0 & 1 \end{bmatrix}")
     for k, name in enumerate("nsap"):
         values = [kin.fk[r, k] for r in range(3)]
         lines += _math(rf"{{}}^b\mathbf{{{name}}}_e = {tex.column(values)}")
@@ -128,8 +134,8 @@ def _jacobians(context: EmitContext, jac, form: str, det, tex: _Latex) -> list[s
     n = context.ndof
     base = jac.base[form]
     lines = ["## Geometric Jacobian in the base frame (eq. 19.57)", "",
-             r"$\mathbf{v}_e = [\dot{\mathbf{p}}_e;\ \boldsymbol{\omega}_e] = "
-             r"{}^bJ_e(\mathbf{q})\,\dot{\mathbf{q}}$, at the origin of frame e, "
+             r"$`\mathbf{v}_e = [\dot{\mathbf{p}}_e;\ \boldsymbol{\omega}_e] = "
+             r"{}^bJ_e(\mathbf{q})\,\dot{\mathbf{q}}`$, at the origin of frame e, "
              f"column $k$ for joint $k$, as emitted (form `{form}`):", ""]
     for k in range(n):
         lines += _math(rf"\mathbf{{j}}_{{{k + 1}}} = {tex.column(base[:, k])}")
@@ -169,7 +175,7 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
                 tex(k0 + k1 * kmodel.trig.pairs[(3,)][1] + k2 * kmodel.trig.pairs[(3,)][0]))
     (ac, as_, ae), (zc, zs, ze) = plan.linear2["a"], plan.linear2["z"]
     lines += ["Decoupled, spherical wrist (eq. 19.37): the wrist centre "
-              r"$\mathbf{p}_w = {}^0\mathbf{p}_6 + {}^0R_6\,{}^6\mathbf{p}_w$ depends on "
+              r"$`\mathbf{p}_w = {}^0\mathbf{p}_6 + {}^0R_6\,{}^6\mathbf{p}_w`$ depends on "
               "$q_1, q_2, q_3$ only; up to 8 solutions.", ""]
     lines += _math(rf"{{}}^6\mathbf{{p}}_w = {tex.column(plan.p64)}")
     lines += [f"1. $q_1$: in frame 1 the wrist centre's {plan.q1_row} coordinate is the "
@@ -182,7 +188,7 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
               f"3. $q_2$: $A = {tex(ac * c2 + as_ * s2 + ae)}$ and "
               f"$B = {tex(zc * c2 + zs * s2 + ze)}$, a 2x2 linear system in "
               f"$({tex(c2)}, {tex(s2)})$.",
-              "4. $q_4, q_5, q_6$ from ${}^3R_6 = {}^0R_3^T\\,R$ (eq. 19.45-19.52): "
+              "4. $q_4, q_5, q_6$ from $`{}^3R_6 = {}^0R_3^T\\,R`$ (eq. 19.45-19.52): "
               "$c_5$ is one of its entries, two branches $\\pm s_5$; at $s_5 = 0$ only "
               "$q_4 \\pm q_6$ is defined, $q_4 = 0$ is chosen and reported.", ""]
     return lines
@@ -204,7 +210,9 @@ def text(context: EmitContext, kin, jac, form: str, det, optimized) -> str:
     tex = _Latex(context)
     lines = [f"# {spec.name}: kinematics", "", f"<!-- {context.banner} -->", ""]
     if spec.description:
-        lines += [f"{spec.description.rstrip('.')}.", ""]
+        # The user's prose, not Markdown: no math, emphasis, links or HTML from it.
+        prose = re.sub(r"([\\`*_{}\[\]<>#|$~])", r"\\\1", spec.description.rstrip("."))
+        lines += [f"{prose}.", ""]
     lines += [f"{spec.ndof} joints, {spec.convention} DH. Equation numbers are the "
               "chapter's; the functions named are those of the emitted C, C++ and Python.", ""]
     lines += _dh_table(context, tex)
