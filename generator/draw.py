@@ -10,6 +10,7 @@ same point are joined ("z5=z6", "{4,5,6}") so that coincident ones stay readable
 from __future__ import annotations
 
 import io
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,9 +61,7 @@ def axis_length(found: Frames) -> float:
 
 def figure(spec: RobotSpec, q, found: Frames | None = None):
     """The matplotlib figure: links as one polyline through the origins, then the axes."""
-    import matplotlib
-    matplotlib.use("Agg", force=True)
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure   # no pyplot: the caller's backend is left alone
 
     found = found or frames(spec, q)
     fig = Figure(figsize=(8, 8), dpi=100)
@@ -96,7 +95,8 @@ def figure(spec: RobotSpec, q, found: Frames | None = None):
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
-    q_text = ", ".join(f"{v:.4g}" for v in q)
+    q_text = ", ".join(f"{math.degrees(v):.4g}°" if joint.revolute else f"{v:.4g} m"
+                       for v, joint in zip(q, spec.joints))
     ax.set_title(f"{spec.name}: {spec.convention} DH frames at q = ({q_text})", fontsize=10)
     return fig
 

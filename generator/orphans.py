@@ -11,7 +11,10 @@ other shipped robots; it is orphaned when that file is gone or renamed.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
+
+_LEFTOVER = re.compile(r"^\..+\.(new|old)-")      # output.write_directory's staging names
 
 
 def _recorded_source(directory: Path) -> str | None:
@@ -27,13 +30,14 @@ def _recorded_source(directory: Path) -> str | None:
     return source if isinstance(source, str) else None
 
 
-def find(out_root: Path, emitted: dict[str, set[str]], robot_files: list[Path]) -> list[str]:
+def find(out_root: Path, emitted: dict[str, set[str]], robots: list[tuple[Path, str]]) -> list[str]:
     """One line per orphan. `emitted` maps each checked robot's directory name to
-    the file names kinegen writes there; `robot_files` are the files checked."""
+    the file names kinegen writes there; `robots` are the (file, robot name) checked."""
     out_root = Path(out_root)
     if not out_root.is_dir():
         return []
-    beside = {p.parent.resolve() for p in map(Path, robot_files)}
+    checked = {Path(path).resolve(): name for path, name in robots}
+    beside = {path.parent for path in checked}
     lines = []
     for entry in sorted(out_root.iterdir()):
         if entry.name in emitted and entry.is_dir():
@@ -42,13 +46,23 @@ def find(out_root: Path, emitted: dict[str, set[str]], robot_files: list[Path]) 
                     lines.append(f"orphaned: {inner}{'/' if inner.is_dir() else ''} "
                                  f"(kinegen does not write it; regenerating deletes it)")
             continue
+        if entry.name.startswith("."):
+            if _LEFTOVER.match(entry.name):
+                lines.append(f"orphaned: {entry} (left by an interrupted run; the next "
+                             f"`generate` of that robot removes it)")
+            continue                     # .gitattributes and the like are not ours to judge
         if not entry.is_dir():
             lines.append(f"orphaned: {entry} (not a robot's output directory)")
             continue
         source = _recorded_source(entry)
         if source is None:
             lines.append(f"orphaned: {entry}/ (not kinegen output)")
-        elif not any((folder / source).is_file() for folder in beside):
+            continue
+        files = [folder / source for folder in beside if (folder / source).is_file()]
+        if not files:
             lines.append(f"orphaned: {entry}/ (generated from {source}, which is not beside "
                          f"the robot files checked: removed or renamed?)")
+        elif any(checked.get(f.resolve()) not in (None, entry.name) for f in files):
+            lines.append(f"orphaned: {entry}/ (generated from {source}, whose robot is now "
+                         f"named '{checked[files[0].resolve()]}')")
     return lines

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ctypes
 import difflib
+import errno
 import os
 import shutil
 import sys
@@ -85,19 +86,43 @@ def stale(target: Path, files: dict[str, str]) -> list[str]:
 
 
 def write_file(target: Path, text: str | bytes) -> None:
-    """Replace one file atomically (written beside it, then renamed over it)."""
+    """Replace one file atomically (written beside it, then renamed over it).
+    An OSError names `target`, never the temporary file."""
     target = Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    if target.is_dir():
+        raise IsADirectoryError(errno.EISDIR, "is a directory, not a file", str(target))
+    for folder in target.parents:
+        if folder.exists():
+            if not folder.is_dir():
+                raise NotADirectoryError(errno.ENOTDIR, "is a file, not a directory",
+                                         str(folder))
+            break
     mode = {"mode": "wb"} if isinstance(text, bytes) else {"mode": "w", "encoding": "utf-8",
                                                              "newline": "\n"}
-    handle = tempfile.NamedTemporaryFile(**mode, delete=False, dir=target.parent,
-                                         prefix=f".{target.name}.new-")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        handle = tempfile.NamedTemporaryFile(**mode, delete=False, dir=target.parent,
+                                             prefix=f".{target.name}.new-")
+    except OSError as exc:
+        raise type(exc)(exc.errno, exc.strerror, str(target)) from None
     try:
         with handle:
             handle.write(text)
             handle.flush()
             os.fsync(handle.fileno())
+            os.chmod(handle.name, _mode_for(target))   # not the temporary file's 0600
         os.replace(handle.name, target)
     except BaseException:
         Path(handle.name).unlink(missing_ok=True)
         raise
+
+
+def _mode_for(target: Path) -> int:
+    """The mode a plain `open(target, "w")` would give: the existing file's, else
+    0666 less the umask."""
+    try:
+        return target.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -66,6 +67,16 @@ def test_check_reports_orphaned_files_and_directories(tmp_path, capsys):
     # The robot's own files are current: only the orphans made it fail.
     assert run_cli("generate", robots / "planar3r.yaml", "--out", out) == 0
     assert not (out / "planar3r" / "notes.txt").exists()
+    # Renaming the robot inside its file leaves the old directory behind.
+    for stray in ("scara", "scratch", "README"):
+        shutil.rmtree(out / stray) if (out / stray).is_dir() else (out / stray).unlink()
+    robot = robots / "planar3r.yaml"
+    robot.write_text(robot.read_text().replace("name: planar3r", "name: planar"))
+    assert run_cli("generate", robot, "--out", out) == 0
+    capsys.readouterr()
+    assert run_cli("check", robot, "--out", out) == 1
+    assert f"orphaned: {out / 'planar3r'}/ (generated from planar3r.yaml, whose robot is now " \
+           "named 'planar')" in capsys.readouterr().out
 
 
 def test_check_reports_missing_output(tmp_path, capsys):

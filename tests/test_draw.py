@@ -7,6 +7,8 @@ from the function that computed them.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -92,3 +94,37 @@ def test_bad_input_writes_nothing(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         run_cli("draw", ROOT / "robots" / "puma560.yaml", "--q", "0,nan,0,0,0,0")
     assert exc.value.code == 2
+
+
+def test_unwritable_or_wrong_output_paths_exit_2(tmp_path, capsys):
+    robot = ROOT / "robots" / "planar3r.yaml"
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    assert run_cli("draw", robot, "-o", blocker / "frames.png") == 2
+    assert f"{blocker}: is a file, not a directory" in capsys.readouterr().err
+    assert run_cli("draw", robot, "-o", tmp_path / "frames.jpg") == 2
+    assert "name the file *.png" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]
+
+
+def test_out_of_limit_values_are_drawn_with_a_warning(tmp_path, capsys):
+    out = tmp_path / "stanford.png"
+    assert run_cli("draw", ROOT / "robots" / "stanford.yaml", "--q=0,0,-5,0,0,0", "-o", out) == 0
+    assert "joint 3 'q3' at -5 is outside its limits" in capsys.readouterr().err
+    assert out.read_bytes().startswith(b"\x89PNG")
+
+
+def test_written_files_get_the_usual_mode(tmp_path):
+    """Atomic writes go through a temporary file (mode 0600); the result must not."""
+    from generator.output import write_file
+    old = os.umask(0o022)
+    try:
+        write_file(tmp_path / "new.txt", "x")
+        existing = tmp_path / "shared.txt"
+        existing.write_text("old")
+        existing.chmod(0o664)
+        write_file(existing, "new")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "new.txt").stat().st_mode & 0o777 == 0o644
+    assert existing.stat().st_mode & 0o777 == 0o664 and existing.read_text() == "new"
