@@ -1,6 +1,7 @@
 """`kinegen generate | check | validate`: the only writer of files.
 
-Exit status: 0 success, 1 stale output (check), 2 bad input or usage.
+Exit status: 0 success, 1 stale output (check) or a change in meaning (diff),
+2 bad input, usage or an unwritable path, 3 an internal error.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ import argparse
 import math
 import sys
 import time
+import traceback
 from pathlib import Path
 
 from . import __version__, checks, diff, diff_view, draw, model, orphans, pipeline, spec
@@ -54,10 +56,16 @@ def _parser() -> argparse.ArgumentParser:
     cmd.add_argument("--only", metavar="FUNCTION,...", type=_names,
                      help="compare only these functions' entries (e.g. fk,jacobian)")
     cmd.add_argument("-o", "--output", metavar="FILE", help="write the report here, not stdout")
+    cmd.add_argument("--renaud", metavar="I,H", type=_pair,
+                     help="for a robot-file side (default: as the other side's .json records, "
+                          "else as `generate`)")
+    cmd.add_argument("--jacobian-frames", metavar="K,...", type=_indices,
+                     help="for a robot-file side (default: as --renaud)")
     cmd = sub.add_parser("draw", help="a PNG of the links and every DH frame at q")
     cmd.add_argument("robot", metavar="ROBOT.yaml")
     cmd.add_argument("--q", type=_numbers, metavar="Q1,Q2,...",
-                     help="joint values, rad or m (default: all zero)")
+                     help="joint values, rad or m (default: all zero); a leading minus "
+                          "needs --q=-0.5,...")
     cmd.add_argument("--deg", action="store_true", help="revolute values of --q in degrees")
     cmd.add_argument("-o", "--output", metavar="FILE", help="default: <name>_frames.png")
     return parser
@@ -123,8 +131,17 @@ def _generate_all(specs, options) -> list[pipeline.Result]:
 
 
 def _diff(args) -> int:
-    options = pipeline.Options()
-    old, new = diff_view.side(args.old, options), diff_view.side(args.new, options)
+    given = None
+    if args.renaud or args.jacobian_frames:
+        given = pipeline.Options(renaud=args.renaud, jacobian_frames=args.jacobian_frames)
+    # A robot file is generated the way the other side's output was (its .json):
+    # read the side that is not a robot file first.
+    if Path(args.old).suffix in (".yaml", ".yml"):
+        new = diff_view.side(args.new, given)
+        old = diff_view.side(args.old, given, new.options)
+    else:
+        old = diff_view.side(args.old, given)
+        new = diff_view.side(args.new, given, old.options)
     diff_view.check_functions(args.only, (old, new))
     paired, only_old, only_new = diff_view.pairs(old, new)
     results = [diff.compare(a, b, args.only) for a, b in paired]
@@ -145,7 +162,15 @@ def _draw(args) -> int:
                         file="(command line)", field="--q")
     if args.deg:
         q = tuple(math.radians(v) if j.revolute else v for v, j in zip(q, robot.joints))
+    for value, joint in zip(q, robot.joints):
+        if joint.limits and not joint.limits[0] <= value <= joint.limits[1]:
+            print(f"kinegen: warning: joint {joint.index} '{joint.name}' at {value:.6g} is "
+                  f"outside its limits [{joint.limits[0]:.6g}, {joint.limits[1]:.6g}] "
+                  f"({'rad' if joint.revolute else 'm'})", file=sys.stderr)
     target = Path(args.output or f"{robot.name}_frames.png")
+    if target.suffix.lower() != ".png":
+        raise SpecError("the picture is a PNG: name the file *.png", file="(command line)",
+                        field="-o")
     write_file(target, draw.png(robot, q))
     print(f"wrote {target}")
     return 0
@@ -153,30 +178,41 @@ def _draw(args) -> int:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    if args.command in ("diff", "draw"):
-        try:
-            return _diff(args) if args.command == "diff" else _draw(args)
-        except SpecError as exc:
-            print(f"kinegen: error: {exc}", file=sys.stderr)
-            return 2
     try:
-        specs = _load_all(args.robots)
-        if args.command == "validate":
-            for robot in specs:
-                model.build(robot)
-                print(f"ok: {robot.source_name}: '{robot.name}', {robot.ndof} joints, "
-                      f"{robot.convention} DH")
-            return 0
-        options = pipeline.Options(params=args.params, renaud=args.renaud,
-                                   jacobian_frames=args.jacobian_frames)
-        for robot in specs:
-            _check_frames(robot, options)
-        start = time.perf_counter()
-        results = _generate_all(specs, options)
-        elapsed = time.perf_counter() - start
+        return _run(args)
     except SpecError as exc:
         print(f"kinegen: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        raise
+    except OSError as exc:        # an output path that cannot be written, a file gone
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"kinegen: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except Exception:             # never exit 1, which means "stale" or "changed"
+        traceback.print_exc()
+        print("kinegen: internal error (a bug in kinegen; please report it with the input)",
+              file=sys.stderr)
+        return 3
+
+
+def _run(args) -> int:
+    if args.command in ("diff", "draw"):
+        return _diff(args) if args.command == "diff" else _draw(args)
+    specs = _load_all(args.robots)
+    if args.command == "validate":
+        for robot in specs:
+            model.build(robot)
+            print(f"ok: {robot.source_name}: '{robot.name}', {robot.ndof} joints, "
+                  f"{robot.convention} DH")
+        return 0
+    options = pipeline.Options(params=args.params, renaud=args.renaud,
+                               jacobian_frames=args.jacobian_frames)
+    for robot in specs:
+        _check_frames(robot, options)
+    start = time.perf_counter()
+    results = _generate_all(specs, options)
+    elapsed = time.perf_counter() - start
     out = Path(args.out)
     if args.command == "report":
         for robot, result in zip(specs, results):
@@ -195,7 +231,7 @@ def main(argv=None) -> int:
             else:
                 print(f"up to date: {out / robot.name}")
         found = orphans.find(out, {r.name: set(res.files) for r, res in zip(specs, results)},
-                             args.robots)
+                             [(Path(p), r.name) for p, r in zip(args.robots, specs)])
         if found:
             status = 1
             print("\n".join(found))

@@ -8,8 +8,10 @@ Per entry label (`fk.T[0][3]`) the verdict is one of
   s_k^2 rewritten as 1 - c_k^2 (a canonical form modulo c_k^2 + s_k^2 = 1),
   whose constant coefficients (sqrt(3)/2, pi) SymPy proves equal;
 - equivalent, numerically: where no such proof is found (an entry that is
-  not a polynomial, a coefficient SymPy cannot decide), the two agree to
-  TOLERANCE relative at SAMPLES random configurations;
+  not a polynomial, too large to expand, a coefficient SymPy cannot decide),
+  the two agree at SAMPLES random configurations, each within TOLERANCE
+  relative to max(1, |old|, |new|) there (NaN on both sides agrees; finite on
+  one side only is a change);
 - changed: otherwise, with the largest deviation found and where;
 - added / removed: the entry exists on one side only.
 """
@@ -22,11 +24,12 @@ import numpy as np
 import sympy
 
 from . import poly
-from .formula_file import FormulaFile, NAME, joint_symbol, trig_symbols
+from .formula_file import EXPANSION_BUDGET, NAME, FormulaFile, joint_symbol, trig_symbols
 
 SAMPLES = 256
 TOLERANCE = 1e-9
 SEED = 20261213
+MAX_SIMPLIFY_OPS = 60      # larger constant coefficients are left to sampling (simplify is slow)
 
 IDENTICAL, EQUIVALENT, CHANGED, ADDED, REMOVED = (
     "identical", "equivalent", "changed", "added", "removed")
@@ -39,6 +42,7 @@ class Verdict:
     how: str = ""                     # symbolic | numeric, for equivalent and changed
     deviation: float | None = None    # largest |new - old| over the samples
     where: tuple[float, ...] = ()     # the configuration where it occurred
+    note: str = ""                    # why a numeric verdict is what it is, where not plain
 
     @property
     def meaningful(self) -> bool:
@@ -72,6 +76,7 @@ class _Side:
         self.file = formulas
         self.params = formulas.param_values()
         self.trig = formulas.trig_exprs()
+        self.count = samples.shape[0]
         self.env = {joint_symbol(k + 1): samples[:, k] for k in range(samples.shape[1])}
         for k in range(samples.shape[1]):
             c, s = trig_symbols(k + 1)
@@ -82,10 +87,12 @@ class _Side:
         """{monomial in joint atoms: exact constant coefficient}, or None where the
         entry is not a polynomial in them (then only sampling can compare)."""
         value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
+        if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+            return None            # a shorthand cancelled a denominator: sampling tells
         try:
-            terms = poly.terms(value)
+            terms = poly.terms(value, budget=EXPANSION_BUDGET)
         except poly.NotPolynomial:
-            return None
+            return None            # not a polynomial, or too large to expand: sample
         ndof = len(self.file.joints)
         reduced = _reduce_squares(terms, [trig_symbols(k) for k in range(1, ndof + 1)])
         joint_atoms = {joint_symbol(k) for k in range(1, ndof + 1)}
@@ -101,8 +108,9 @@ class _Side:
 
     def values(self, label: str) -> np.ndarray:
         value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
-        result = _evaluate(value, self.env, self.memo)
-        return np.broadcast_to(np.asarray(result, dtype=float), (len(next(iter(self.env.values()))),))
+        with np.errstate(all="ignore"):     # NaN and inf are judged in _judge
+            result = _evaluate(value, self.env, self.memo)
+        return np.broadcast_to(np.asarray(result, dtype=float), (self.count,))
 
 
 def _reduce_squares(terms: dict, pairs) -> dict:
@@ -126,7 +134,8 @@ def _reduce_squares(terms: dict, pairs) -> dict:
 
 
 _FUNCTIONS = {sympy.cos: np.cos, sympy.sin: np.sin, sympy.tan: np.tan, sympy.asin: np.arcsin,
-              sympy.acos: np.arccos, sympy.atan: np.arctan, sympy.atan2: np.arctan2}
+              sympy.acos: np.arccos, sympy.atan: np.arctan, sympy.atan2: np.arctan2,
+              sympy.Abs: np.abs}       # SymPy writes sqrt(x**2) of a real x as Abs(x)
 
 
 def _evaluate(expr: sympy.Expr, env: dict, memo: dict):
@@ -136,6 +145,8 @@ def _evaluate(expr: sympy.Expr, env: dict, memo: dict):
         return done
     if expr in env:
         value = env[expr]
+    elif expr is sympy.zoo:              # 1/0 once a shorthand is substituted
+        value = np.nan
     elif expr.is_Number or expr.is_NumberSymbol:
         value = float(expr)
     elif expr.is_Add:
@@ -192,7 +203,7 @@ def _same_form(a: dict | None, b: dict | None) -> bool | None:
     decided = True
     for mono in set(a) | set(b):
         difference = sympy.expand(a.get(mono, 0) - b.get(mono, 0))
-        if difference != 0:
+        if difference != 0 and sympy.count_ops(difference) <= MAX_SIMPLIFY_OPS:
             difference = sympy.simplify(difference)      # exact: sqrt(3)**2, cos(pi/3)
         if difference == 0:
             continue
@@ -206,16 +217,34 @@ def _judge(label: str, left: _Side, right: _Side, points: np.ndarray) -> Verdict
     same = _same_form(left.normal_form(label), right.normal_form(label))
     if same:
         return Verdict(label, EQUIVALENT, "symbolic")
-    symbolic = same is False
+    how = "symbolic" if same is False else "numeric"
     x, y = left.values(label), right.values(label)
-    error = np.abs(y - x)
-    worst = int(np.argmax(error))
-    scale = max(1.0, float(np.max(np.abs(x))), float(np.max(np.abs(y))))
-    where = tuple(float(v) for v in points[worst])
-    if symbolic or not error[worst] <= TOLERANCE * scale:
-        return Verdict(label, CHANGED, "symbolic" if symbolic else "numeric",
-                       float(error[worst]), where)
-    return Verdict(label, EQUIVALENT, "numeric", float(error[worst]), where)
+    finite = np.isfinite(x) & np.isfinite(y)
+    # NaN on both sides (sqrt of a negative, atan2(0, 0)) or the same infinity agree.
+    alike = (np.isnan(x) & np.isnan(y)) | (np.isinf(x) & (x == y))
+    lonely = ~finite & ~alike
+    if lonely.any():
+        k = int(np.argmax(lonely))
+        side = "old" if np.isfinite(y[k]) else "new" if np.isfinite(x[k]) else "each"
+        return Verdict(label, CHANGED, how, float(abs(y[k] - x[k])), _point(points, k),
+                       f"not finite on the {side} side only, at {int(lonely.sum())} of "
+                       f"{len(x)} samples")
+    if not finite.any():
+        return Verdict(label, CHANGED, how, None, (), f"undecided: not finite at any of "
+                       f"{len(x)} samples on either side")
+    # Per sample, relative to the values there: one huge value near a singularity
+    # must not loosen the test at every other configuration.
+    error = np.where(finite, np.abs(y - x), 0.0)
+    excess = error / np.maximum(1.0, np.maximum(np.abs(x), np.abs(y)))
+    k = int(np.argmax(excess)) if excess.max() > TOLERANCE else int(np.argmax(error))
+    note = "" if finite.all() else f"not finite on both sides at {int((~finite).sum())} samples"
+    if same is False or excess.max() > TOLERANCE:
+        return Verdict(label, CHANGED, how, float(error[k]), _point(points, k), note)
+    return Verdict(label, EQUIVALENT, "numeric", float(error[k]), _point(points, k), note)
+
+
+def _point(points: np.ndarray, k: int) -> tuple[float, ...]:
+    return tuple(float(v) for v in points[k])
 
 
 def _changed_definitions(old: FormulaFile, new: FormulaFile) -> tuple[str, ...]:

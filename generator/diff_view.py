@@ -8,6 +8,8 @@ by name; two single robots are paired whatever their names.
 
 from __future__ import annotations
 
+import json
+from dataclasses import dataclass
 from pathlib import Path
 
 from . import diff, formula_file, pipeline, spec
@@ -16,49 +18,99 @@ from .errors import SpecError
 MAX_FILE = 64 * 1024 * 1024
 
 
-def side(path_text: str, options: pipeline.Options) -> dict[str, formula_file.FormulaFile]:
+@dataclass
+class Side:
+    """One side of a diff: its robots' formula files by robot name."""
+    files: dict[str, formula_file.FormulaFile]
+    root: bool          # an output root: robots pair by name only
+    options: dict[str, pipeline.Options]   # what each robot's .json says it was generated with
+
+
+def side(path_text: str, options: pipeline.Options | None = None,
+         recorded: dict[str, pipeline.Options] | None = None) -> Side:
+    """Read one side. A robot file is generated with `options` when given, else with
+    the options `recorded` for a robot of its name (the other side's .json), else
+    the defaults."""
     path = Path(path_text)
     if path.is_dir():
-        files = sorted(path.glob("*.formulas")) or sorted(path.glob("*/*.formulas"))
+        top = sorted(path.glob("*.formulas"))
+        files = top or sorted(path.glob("*/*.formulas"))
         if not files:
             raise SpecError("no <robot>.formulas here, nor in its subdirectories "
                             "(run `kinegen generate` first)", file=path_text)
-        return {f.stem: _read(f) for f in files}
+        seen: dict[str, Path] = {}
+        for f in files:
+            if f.stem in seen:
+                raise SpecError(f"two formula files for robot '{f.stem}': {seen[f.stem]} and "
+                                f"{f}", file=path_text)
+            seen[f.stem] = f
+        return Side({f.stem: _read(f) for f in files}, root=not top,
+                    options={f.stem: _recorded_options(f) for f in files})
     if path.suffix == ".formulas":
-        return {path.stem: _read(path)}
+        return Side({path.stem: _read(path)}, root=False,
+                    options={path.stem: _recorded_options(path)})
     if path.suffix in (".yaml", ".yml"):
         robot = spec.load(path_text)
-        files = pipeline.run(robot, options).files
+        chosen = options or (recorded or {}).get(robot.name) or pipeline.Options()
+        _check_frames(robot, chosen)
+        files = pipeline.run(robot, chosen).files
         name = f"{robot.name}.formulas"
-        return {robot.name: formula_file.read(files[name], path_text)}
+        return Side({robot.name: formula_file.read(files[name], path_text)}, root=False,
+                    options={})
     if not path.exists():
         raise SpecError("no such file or directory", file=path_text)
     raise SpecError("expected a robot file (.yaml), a .formulas file or a directory",
                     file=path_text)
 
 
-def _read(path: Path) -> formula_file.FormulaFile:
-    if path.stat().st_size > MAX_FILE:
-        raise SpecError(f"file is larger than {MAX_FILE} bytes", file=str(path))
+def _check_frames(robot: spec.RobotSpec, options: pipeline.Options) -> None:
+    frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
+    if any(f > robot.ndof for f in frames):
+        raise SpecError(f"frame index out of range 0..{robot.ndof} (from --renaud, "
+                        f"--jacobian-frames or the other side's .json)", file=robot.source_name)
+
+
+def _recorded_options(formulas: Path) -> pipeline.Options | None:
+    """The options a robot's output was generated with, from the .json beside it, so
+    that a robot file diffed against it is generated the same way."""
     try:
+        meta = json.loads(formulas.with_suffix(".json").read_text(encoding="utf-8"))
+        renaud = (int(meta["renaud"]["i"]), int(meta["renaud"]["h"]))
+        frames = tuple(sorted(int(f[len("jacobian_frame"):]) for f in meta["functions"]
+                              if f.startswith("jacobian_frame")))
+        return pipeline.Options(params=str(meta.get("params", "const")), renaud=renaud,
+                                jacobian_frames=frames)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return None
+
+
+def _read(path: Path) -> formula_file.FormulaFile:
+    try:
+        if path.stat().st_size > MAX_FILE:
+            raise SpecError(f"file is larger than {MAX_FILE} bytes", file=str(path))
         text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(f"cannot read: {exc}", file=str(path)) from None
+    except OSError as exc:
+        raise SpecError(f"cannot read: {exc.strerror or exc}", file=str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise SpecError(f"not UTF-8 text (byte {exc.start})", file=str(path)) from None
     return formula_file.read(text, str(path))
 
 
 def check_functions(only, sides) -> None:
     """`--only` names must be functions of at least one side's files."""
-    known = {label.split(".")[0] for files in sides for f in files.values() for label in f.entries}
+    known = {label.split(".")[0] for one in sides for f in one.files.values()
+             for label in f.entries}
     unknown = sorted(set(only or ()) - known)
     if unknown:
         raise SpecError(f"no function {', '.join(unknown)} in these formula files; "
                         f"they have {', '.join(sorted(known))}", file="(command line)", field="--only")
 
 
-def pairs(old: dict, new: dict) -> tuple[list, list[str], list[str]]:
-    """(paired (old, new) files, robots only in old, robots only in new)."""
-    if len(old) == 1 and len(new) == 1:
+def pairs(old_side: Side, new_side: Side) -> tuple[list, list[str], list[str]]:
+    """(paired (old, new) files, robots only in old, robots only in new). Two single
+    robots pair whatever their names (a robot renamed); output roots pair by name."""
+    old, new = old_side.files, new_side.files
+    if len(old) == 1 and len(new) == 1 and not (old_side.root or new_side.root):
         return [(next(iter(old.values())), next(iter(new.values())))], [], []
     both = [(old[n], new[n]) for n in sorted(old) if n in new]
     return both, sorted(set(old) - set(new)), sorted(set(new) - set(old))
@@ -70,14 +122,17 @@ def _where(v: diff.Verdict) -> str:
 
 
 def _detail(v: diff.Verdict) -> str:
+    note = f" ({v.note})" if v.note else ""
     if v.status == diff.EQUIVALENT:
         if v.how == "symbolic":
             return "proved symbolically"
-        return (f"numerically: max |deviation| {v.deviation:.1e} over {diff.SAMPLES} "
-                f"random configurations (no symbolic proof)")
+        return (f"numerically: largest abs deviation {v.deviation:.1e} over {diff.SAMPLES} "
+                f"random configurations (no symbolic proof){note}")
     if v.status == diff.CHANGED:
         proof = "exact normal forms differ; " if v.how == "symbolic" else ""
-        return f"{proof}max |deviation| {v.deviation:.3e} {_where(v)}"
+        if v.deviation is None:
+            return f"{proof}{v.note}"
+        return f"{proof}largest abs deviation {v.deviation:.3e} {_where(v)}{note}"
     return ""
 
 

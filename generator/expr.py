@@ -68,6 +68,16 @@ def _number(token: str) -> sympy.Expr:
     return sympy.Rational(value.numerator, value.denominator)
 
 
+_NOT_FINITE = (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I)
+
+
+def _finite(value: sympy.Expr, text: str) -> sympy.Expr:
+    """tan(pi/2), sqrt(-1), atan2(0, 0): a constant that is not a finite real number."""
+    if not value.free_symbols and (value.has(*_NOT_FINITE) or value.is_extended_real is False):
+        raise ExprError(f"{value} is not a finite real number in expression {text!r}")
+    return value
+
+
 class _Parser:
     def __init__(self, text: str, names: Mapping[str, sympy.Expr], max_depth: int,
                  powers: bool, unknown_hint: str):
@@ -141,6 +151,10 @@ class _Parser:
         if kind != "number" or not value.isdigit() or not 1 <= int(value) <= MAX_POWER:
             raise ExprError(f"exponent {value!r} is not an integer 1..{MAX_POWER} "
                             f"in expression {self.text!r}")
+        nested = max((int(p.exp) for p in base.atoms(sympy.Pow) if p.exp.is_Integer), default=1)
+        if abs(nested) * int(value) > MAX_POWER:
+            raise ExprError(f"power of a power above degree {MAX_POWER} "
+                            f"in expression {self.text!r}")
         return base ** int(value)
 
     def atom(self) -> sympy.Expr:
@@ -159,7 +173,7 @@ class _Parser:
                 if len(args) != arity:
                     raise ExprError(f"{value}() takes {arity} argument(s), got {len(args)} "
                                     f"in expression {self.text!r}")
-                return func(*args)
+                return _finite(func(*args), self.text)
             if value in CONSTANTS:
                 return CONSTANTS[value]
             if value in self.names:

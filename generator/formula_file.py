@@ -8,6 +8,7 @@ joints are named differently still compare joint by joint.
 
 from __future__ import annotations
 
+import hashlib
 import re
 from dataclasses import dataclass, field
 
@@ -18,6 +19,9 @@ from .errors import SpecError
 
 MAX_LINE = 200_000
 MAX_DEPTH = 200
+MAX_NESTING = 200          # shorthands defined through shorthands (c123 from c12 ...)
+MAX_MULTIPLE = 16          # cos(k q) in a shorthand, |k| at most this
+EXPANSION_BUDGET = 200_000 # coefficient products per multiplication when expanding
 _ENTRY = re.compile(r"^(\w+\.\w+(?:\[\d+\])*) = (.+)$")
 _JOINT = re.compile(r"^joint (\w+) (revolute|prismatic)(?:  # \w+)?$")
 _PARAM = re.compile(r"^param (\w+) = \S+  # (.+)$")
@@ -52,18 +56,26 @@ class FormulaFile:
                 return k
         return None
 
-    def definition(self, name: str, seen: frozenset = frozenset()):
-        """What a name in an entry stands for, comparable between two files."""
+    def definition(self, name: str) -> str:
+        """What a name in an entry stands for, followed through the shorthands it uses,
+        as a digest comparable between two files (memoised: linear in the file)."""
+        memo = self.__dict__.setdefault("_definitions", {})
+        if name in memo:
+            return memo[name]
         k = self.joint_index(name)
         if k is not None:
-            return ("joint", k, self.joints[k - 1][1])
-        if name in self.params:
-            return ("param", self.params[name][0])
-        if name in self.trig and name not in seen:
-            text = self.trig[name][0]
-            return ("trig", text, tuple(self.definition(n, seen | {name})
-                                        for n in sorted(set(NAME.findall(text)))))
-        return ("function", name)   # cos, sqrt, pi: fixed by the grammar
+            text = f"joint {k} {self.joints[k - 1][1]}"
+        elif name in self.params:
+            text = f"param {self.params[name][0]}"
+        elif name in self.trig:
+            memo[name] = "cycle"        # trig_exprs has already refused cycles
+            body = self.trig[name][0]
+            text = "trig " + body + " " + " ".join(
+                self.definition(n) for n in sorted(set(NAME.findall(body))))
+        else:
+            text = f"function {name}"   # cos, sqrt, pi: fixed by the grammar
+        memo[name] = hashlib.sha256(text.encode()).hexdigest()
+        return memo[name]
 
     # -- parsing ---------------------------------------------------------------------
     def _parse(self, text: str, line: int, names: dict, label: str) -> sympy.Expr:
@@ -106,26 +118,65 @@ class FormulaFile:
             c, s = trig_symbols(k)
             joint_trig[sympy.cos(joint_symbol(k))] = c
             joint_trig[sympy.sin(joint_symbol(k))] = s
-        names, values, done = self._names(False), self.param_values(), {}
+        names, values, done, levels = self._names(False), self.param_values(), {}, {}
 
-        def resolve(name: str, depth: int = 0) -> sympy.Expr:
+        def resolve(name: str, chain: tuple = ()) -> sympy.Expr:
             if name in done:
                 return done[name]
             text, line = self.trig[name]
-            if depth > len(self.trig):
+            if name in chain:
                 raise self.error(f"trig shorthand '{name}' is defined through itself", line, name)
-            local = dict(names)
-            for other in set(NAME.findall(text)) & set(self.trig):
-                local[other] = resolve(other, depth + 1)
+            local, level = dict(names), 1
+            for other in sorted(set(NAME.findall(text)) & set(self.trig)):
+                local[other] = resolve(other, chain + (name,))
+                level = max(level, levels[other] + 1)
+            if level > MAX_NESTING:     # definition() follows these recursively
+                raise self.error(f"trig shorthands nest deeper than {MAX_NESTING}", line, name)
+            levels[name] = level
             value = self._parse(text, line, local, f"trig {name}").xreplace(values)
+            self._check_multiples(value, line, name)
             value = sympy.expand_trig(value).xreplace(joint_trig)
-            done[name] = poly.expand(value)
+            try:
+                done[name] = poly.to_expr(poly.terms(value, budget=EXPANSION_BUDGET))
+            except poly.NotPolynomial:
+                done[name] = value   # too large, or not a polynomial: compared by sampling
             return done[name]
 
         for name in self.trig:
             resolve(name)
         self._trig_exprs = {sympy.Symbol(n, real=True): v for n, v in done.items()}
         return self._trig_exprs
+
+
+    def _check_multiples(self, value: sympy.Expr, line: int, name: str) -> None:
+        """cos(2000 q1) would take SymPy's expand_trig minutes: no shorthand needs it."""
+        joints = {joint_symbol(k) for k in range(1, len(self.joints) + 1)}
+        for call in value.atoms(sympy.sin, sympy.cos, sympy.tan):
+            for atom, coeff in call.args[0].as_coefficients_dict().items():
+                if atom in joints and not (coeff.is_Integer and abs(coeff) <= MAX_MULTIPLE):
+                    raise self.error(f"{call} is not cos/sin of an integer multiple (at most "
+                                     f"{MAX_MULTIPLE}) of joint variables", line, name)
+
+
+def _legacy_joints(result: FormulaFile) -> None:
+    """Formula files written before `joint` lines existed (kinegen 0.1.0 of
+    2026-12-12): joint k is the argument of its `trig ck = cos(...)` line, or a
+    name `qk`; revolute where it has a cosine, prismatic otherwise."""
+    found: dict[int, list[str]] = {}
+    for name, (text, _) in result.trig.items():
+        match = re.fullmatch(r"[cs](\d+) = (?:cos|sin)\((\w+)\)", f"{name} = {text}")
+        if match:
+            found[int(match[1])] = [match[2], "revolute"]
+    lines = [text for text, _ in result.trig.values()] + [t for t, _ in result.entries.values()]
+    taken = {joint for joint, _ in found.values()}
+    for name in sorted(set(NAME.findall(" ".join(lines)))):
+        match = re.fullmatch(r"q(\d+)", name)
+        if match and name not in taken and int(match[1]) not in found:
+            found[int(match[1])] = [name, "prismatic"]
+    if found:
+        last = max(found)
+        for k in range(1, last + 1):
+            result.joints.append(tuple(found.get(k, (f"q{k}", "revolute"))))
 
 
 def read(text: str, path: str) -> FormulaFile:
@@ -156,5 +207,7 @@ def read(text: str, path: str) -> FormulaFile:
         table[name] = (value, number)
     if not result.entries:
         raise result.error("no formula entries in the file", None)
+    if not result.joints:
+        _legacy_joints(result)
     result.parse_all()
     return result

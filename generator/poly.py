@@ -21,11 +21,18 @@ class NotPolynomial(Exception):
     """A Float or a power this representation does not model: use SymPy."""
 
 
-def terms(expr, memo: dict | None = None) -> dict:
+class TooLarge(NotPolynomial):
+    """The expansion would exceed the caller's budget (`kinegen diff` of hostile text)."""
+
+
+def terms(expr, memo: dict | None = None, budget: int | None = None) -> dict:
+    """`budget`: the most coefficient products any one multiplication may take."""
     memo = {} if memo is None else memo
     done = memo.get(expr)
     if done is not None:
         return done
+    if budget is not None:
+        return _bounded_terms(expr, memo, budget)
     if expr.is_Rational:
         coeff = int(expr.p) if expr.q == 1 else Fraction(int(expr.p), int(expr.q))
         result = {ONE: coeff} if coeff else {}
@@ -55,6 +62,32 @@ def terms(expr, memo: dict | None = None) -> dict:
         result = {frozenset(((rebuild(expr, tuple(to_expr(terms(a)) for a in expr.args)), 1),)): 1}
     memo[expr] = result
     return result
+
+
+def _bounded_terms(expr, memo: dict, budget: int) -> dict:
+    """`terms` for the operations that can blow up (products, powers), within a budget."""
+    def times_within(left: dict, right: dict) -> dict:
+        if len(left) * len(right) > budget:
+            raise TooLarge
+        return product(left, right)
+
+    if expr.is_Mul or (expr.is_Pow and expr.exp.is_Integer and expr.exp > 0):
+        factors = (expr.args if expr.is_Mul
+                   else (expr.base,) * int(expr.exp))
+        result = {ONE: 1}
+        for arg in factors:
+            result = times_within(result, terms(arg, memo, budget))
+        memo[expr] = result
+        return result
+    if expr.is_Add:
+        result: dict = {}
+        for arg in expr.args:
+            for mono, coeff in terms(arg, memo, budget).items():
+                result[mono] = result.get(mono, 0) + coeff
+        result = {m: c for m, c in result.items() if c != 0}
+        memo[expr] = result
+        return result
+    return terms(expr, memo)
 
 
 def product(left: dict, right: dict) -> dict:

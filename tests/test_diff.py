@@ -131,12 +131,28 @@ def _file(text: str, joints="joint q1 revolute\njoint q2 prismatic\n"):
     ("f.x = atan2(s1, c1)", "f.x = atan2(2*s1, 2*c1)", diff.EQUIVALENT, "numeric"),
     ("f.x = c1", "f.x = c1 + 1/1000000000000000", diff.CHANGED, "symbolic"),
     ("f.x = sqrt(1 + c1**2)", "f.x = sqrt(1 + c1**2) + q2/1000", diff.CHANGED, "numeric"),
+    # NaN at the same samples on both sides (sqrt of a negative) agrees ...
+    ("f.x = sqrt(c1 - 1/2)", "f.x = sqrt(-1/2 + c1)*1", diff.EQUIVALENT, "numeric"),
+    # One huge value near a singularity must not hide a 1 mm change elsewhere.
+    ("f.x = s1/(c1 - q2)**2 + c1*l", "f.x = s1/(c1 - q2)**2 + c1*(l + 1/1000)",
+     diff.CHANGED, "numeric"),
 ])
 def test_verdict_and_how_it_was_reached(old, new, status, how):
     (verdict,) = diff.compare(_file(old + "\n"), _file(new + "\n")).verdicts
     assert (verdict.status, verdict.how) == (status, how)
     if status == diff.CHANGED:
         assert verdict.deviation > 0 and len(verdict.where) == 2
+
+
+def test_finite_on_one_side_only_is_a_change_and_says_where():
+    old, new = _file("f.x = sqrt(c1 - 1/2)\n"), _file("f.x = sqrt((c1 - 1/2)**2)\n")
+    (verdict,) = diff.compare(old, new).verdicts
+    assert verdict.status == diff.CHANGED and "not finite on the old side only" in verdict.note
+    assert np.cos(verdict.where[0]) < 0.5            # where the old one is NaN
+    # NaN everywhere on both sides proves nothing: a change, for a person to look at.
+    (verdict,) = diff.compare(_file("f.x = sqrt(-1 - c1**2)\n"),
+                              _file("f.x = sqrt(-2 - c1**2)\n")).verdicts
+    assert verdict.status == diff.CHANGED and verdict.note.startswith("undecided")
 
 
 def test_joints_are_compared_by_position_not_name():
@@ -161,6 +177,11 @@ def test_added_and_removed_entries():
     ("f.x = c1**q2", "exponent"),
     ("f.x = unknown_name", "unknown name"),
     ("import os", "not a formula line"),
+    ("f.x = c1*tan(pi/2)", "not a finite real number"),
+    ("f.x = c1*sqrt(-1)", "not a finite real number"),
+    ("f.x = atan2(0, 0)*c1", "not a finite real number"),
+    ("f.x = ((c1**16)**16)**16", "power of a power"),
+    ("trig c9 = cos(2000*q1)", "integer multiple"),
 ])
 def test_a_hostile_formula_file_is_refused_with_its_line(tmp_path, capsys, monkeypatch,
                                                          line, message):
@@ -197,3 +218,83 @@ def test_markdown_report_to_a_file(tmp_path):
     text = report.read_text()
     assert text.startswith("# kinegen diff") and "| `fk.T[0][3]` | changed |" in text
     assert "**result: the formulas changed in meaning**" in text
+    rows = [line for line in text.splitlines() if line.startswith("| `")]
+    assert rows and all(line.count("|") == 4 for line in rows)      # three cells, no stray |
+
+
+def _chain(levels: int, step) -> str:
+    """A formula file whose shorthands nest `levels` deep."""
+    lines = ["joint q1 revolute", "trig c1 = cos(q1)", "trig s1 = sin(q1)"]
+    for k in range(2, levels + 1):
+        lines += step(k)
+    return "\n".join(lines + [f"f.x = c{levels}"]) + "\n"
+
+
+def test_deep_shorthands_are_refused_and_shared_ones_are_linear(tmp_path, capsys):
+    deep = tmp_path / "deep.formulas"
+    deep.write_text(_chain(300, lambda k: [f"trig c{k} = c{k - 1}*c1"]))
+    assert run_cli("diff", deep, deep) == 2
+    assert "nest deeper than" in capsys.readouterr().err
+    # Each level uses the previous one twice, as c12...k of parallel axes does:
+    # followed naively that is 2^40 visits; kept whole it is sampled, not expanded.
+    dag = _chain(40, lambda k: [f"trig c{k} = c{k - 1}*c1 - s{k - 1}*s1",
+                                f"trig s{k} = s{k - 1}*c1 + c{k - 1}*s1"])
+    old, new = tmp_path / "old.formulas", tmp_path / "new.formulas"
+    old.write_text(dag)
+    new.write_text(dag.replace("f.x = c40", "f.x = c40*1"))
+    assert run_cli("diff", old, new) == 0
+    out = capsys.readouterr().out
+    assert "equivalent" in out and "result: no change in meaning" in out
+    (verdict,) = diff.compare(formula_file.read(dag, "a"),
+                              formula_file.read(dag.replace("= c40", "= c39"), "b")).verdicts
+    assert verdict.status == diff.CHANGED
+
+
+def test_formula_files_without_joint_lines_still_compare(tmp_path):
+    """kinegen 0.1.0 (2026-12-12) wrote no joint lines: joints come from the trig lines
+    and the bare names of prismatic joints (stanford's q3)."""
+    current = ROOT / "generated" / "stanford" / "stanford.formulas"
+    legacy = tmp_path / "stanford.formulas"
+    legacy.write_text("".join(line for line in current.read_text().splitlines(keepends=True)
+                              if not line.startswith("joint ")))
+    read = formula_file.read(legacy.read_text(), str(legacy))
+    assert [kind for _, kind in read.joints] == [kind for _, kind in
+                                                 formula_file.read(current.read_text(), "x").joints]
+    assert run_cli("diff", legacy, ROOT / "robots" / "stanford.yaml") == 0
+
+
+def test_bad_paths_exit_2_not_1(tmp_path, capsys):
+    good = ROOT / "generated" / "planar3r" / "planar3r.formulas"
+    assert run_cli("diff", tmp_path / "missing.formulas", good) == 2
+    assert "missing.formulas: cannot read: No such file or directory" in capsys.readouterr().err
+    assert run_cli("diff", good, good, "-o", tmp_path) == 2        # a directory
+    assert str(tmp_path) in capsys.readouterr().err
+    dangling = tmp_path / "gone" / "x.formulas"
+    dangling.parent.mkdir()
+    dangling.symlink_to(tmp_path / "nowhere.formulas")
+    assert run_cli("diff", dangling.parent, good) == 2
+
+
+def test_roots_pair_by_name_and_refuse_two_files_for_one_robot(tmp_path, capsys):
+    a, b = tmp_path / "a", tmp_path / "b"
+    shutil.copytree(ROOT / "generated" / "planar3r", a / "planar3r")
+    shutil.copytree(ROOT / "generated" / "scara", b / "scara")
+    assert run_cli("diff", a, b) == 1
+    out = capsys.readouterr().out
+    assert "robot only in OLD: planar3r" in out and "robot only in NEW: scara" in out
+    shutil.copytree(ROOT / "generated" / "planar3r", b / "again" )
+    (b / "again" / "planar3r.formulas").rename(b / "again" / "scara.formulas")
+    assert run_cli("diff", a, b) == 2
+    assert "two formula files for robot 'scara'" in capsys.readouterr().err
+
+
+def test_a_robot_file_is_generated_as_the_directory_was(tmp_path, capsys):
+    robot = ROOT / "robots" / "puma560.yaml"
+    assert run_cli("generate", robot, "--out", tmp_path, "--renaud", "2,3",
+                   "--jacobian-frames", "0,2") == 0
+    capsys.readouterr()
+    for old, new in ((tmp_path / "puma560", robot), (robot, tmp_path / "puma560")):
+        assert run_cli("diff", old, new) == 0, capsys.readouterr().out
+        assert "0 added, 0 removed" in capsys.readouterr().out
+    assert run_cli("diff", tmp_path / "puma560", robot, "--renaud", "3,4") == 1
+    assert "removed" in capsys.readouterr().out
