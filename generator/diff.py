@@ -166,11 +166,12 @@ def _evaluate(expr: sympy.Expr, env: dict, memo: dict):
 
 
 def samples(old: FormulaFile, new: FormulaFile) -> np.ndarray:
-    """Random configurations: revolute in [-pi, pi] rad, prismatic in [-1, 1] m."""
+    """Random configurations: revolute in [-pi, pi] rad, prismatic in [-1, 1] m (a joint
+    revolute on either side gets the wider range)."""
     n = max(len(old.joints), len(new.joints))
-    kinds = [(old.joints + new.joints[len(old.joints):])[k][1] for k in range(n)]
+    kinds = [{side.joints[k][1] for side in (old, new) if k < len(side.joints)} for k in range(n)]
     rng = np.random.default_rng(SEED)
-    span = np.array([np.pi if kind == "revolute" else 1.0 for kind in kinds])
+    span = np.array([np.pi if "revolute" in kind else 1.0 for kind in kinds])
     return rng.uniform(-1.0, 1.0, (SAMPLES, n)) * span
 
 

@@ -24,7 +24,7 @@ MAX_MULTIPLE = 16          # cos(k q) in a shorthand, |k| at most this
 EXPANSION_BUDGET = 200_000 # coefficient products per multiplication when expanding
 _ENTRY = re.compile(r"^(\w+\.\w+(?:\[\d+\])*) = (.+)$")
 _JOINT = re.compile(r"^joint (\w+) (revolute|prismatic)(?:  # \w+)?$")
-_PARAM = re.compile(r"^param (\w+) = \S+  # (.+)$")
+_PARAM = re.compile(r"^param (\w+) = (\S+  # .+)$")
 _TRIG = re.compile(r"^trig (\w+) = (.+)$")
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
@@ -93,10 +93,21 @@ class FormulaFile:
         return names
 
     def param_values(self) -> dict:
+        """Each parameter's exact value (after `#`); its number must agree with it, or
+        the file was edited by hand and it is unclear which one was meant."""
         if not hasattr(self, "_param_values"):
-            self._param_values = {
-                sympy.Symbol(p, real=True): self._parse(text, line, {}, f"param {p}")
-                for p, (text, line) in self.params.items()}
+            self._param_values = {}
+            for p, (text, line) in self.params.items():
+                number, exact = text.split("  # ", 1)
+                value = self._parse(exact, line, {}, f"param {p}")
+                try:
+                    agrees = abs(float(number) - float(value)) <= 1e-12 * max(1.0, abs(float(value)))
+                except ValueError:
+                    agrees = False
+                if not agrees:
+                    raise self.error(f"param {p}: the number {number} is not its exact value "
+                                     f"{exact}", line, p)
+                self._param_values[sympy.Symbol(p, real=True)] = value
         return self._param_values
 
     def entry(self, label: str) -> sympy.Expr:

@@ -155,6 +155,14 @@ def test_finite_on_one_side_only_is_a_change_and_says_where():
     assert verdict.status == diff.CHANGED and verdict.note.startswith("undecided")
 
 
+def test_a_joint_revolute_on_either_side_is_sampled_over_a_full_turn():
+    revolute, prismatic = _file("f.x = c1\n"), _file("f.x = q1\n", "joint q1 prismatic\n"
+                                                                "joint q2 prismatic\n")
+    for a, b in ((revolute, prismatic), (prismatic, revolute)):
+        assert np.abs(diff.samples(a, b)[:, 0]).max() > 3.0
+    assert np.abs(diff.samples(prismatic, prismatic)[:, 0]).max() <= 1.0
+
+
 def test_joints_are_compared_by_position_not_name():
     renamed = "joint theta1 revolute\njoint d2 prismatic\n"
     old = _file("f.x = l*c1 + q2\n")
@@ -182,6 +190,7 @@ def test_added_and_removed_entries():
     ("f.x = atan2(0, 0)*c1", "not a finite real number"),
     ("f.x = ((c1**16)**16)**16", "power of a power"),
     ("trig c9 = cos(2000*q1)", "integer multiple"),
+    ("param zz = 0.6  # 1/2", "the number 0.6 is not its exact value 1/2"),
 ])
 def test_a_hostile_formula_file_is_refused_with_its_line(tmp_path, capsys, monkeypatch,
                                                          line, message):

@@ -303,3 +303,16 @@ def test_latex_printer_reads_back_on_random_expressions():
         expected = float(expr.xreplace(values))
         got = _Reader(printer(expr), env).value()
         assert abs(got - expected) <= 1e-9 * (1 + abs(expected)), (expr, printer(expr))
+
+
+def test_greek_names_and_user_prose(tmp_path):
+    """A parameter named beta2 prints as the letter; the description is text, not Markdown."""
+    text = (ROOT / "robots" / "planar3r.yaml").read_text()
+    text = text.replace("l2", "beta2").replace(
+        "description: Planar 3R arm", "description: 'Arm *v2* costs $5 <b>_x_</b>'")
+    robot = tmp_path / "planar3r.yaml"
+    robot.write_text(text)
+    assert run_cli("report", robot, "--out", tmp_path) == 0
+    report = (tmp_path / "planar3r" / "planar3r.md").read_text()
+    assert r"\beta_{2}" in report and " beta_{2}" not in report
+    assert r"Arm \*v2\* costs \$5 \<b\>\_x\_\</b\>." in report
