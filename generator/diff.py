@@ -82,11 +82,17 @@ class _Side:
             c, s = trig_symbols(k + 1)
             self.env[c], self.env[s] = np.cos(samples[:, k]), np.sin(samples[:, k])
         self.memo: dict = {}
+        self.joint_trig = {}            # cos(q1) written out in an entry is c1
+        for k in range(1, len(formulas.joints) + 1):
+            c, s = trig_symbols(k)
+            self.joint_trig[sympy.cos(joint_symbol(k))] = c
+            self.joint_trig[sympy.sin(joint_symbol(k))] = s
 
     def normal_form(self, label: str) -> dict | None:
         """{monomial in joint atoms: exact constant coefficient}, or None where the
         entry is not a polynomial in them (then only sampling can compare)."""
         value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
+        value = value.xreplace(self.joint_trig)
         if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
             return None            # a shorthand cancelled a denominator: sampling tells
         try:
@@ -237,7 +243,7 @@ def _judge(label: str, left: _Side, right: _Side, points: np.ndarray) -> Verdict
     # must not loosen the test at every other configuration.
     error = np.where(finite, np.abs(y - x), 0.0)
     excess = error / np.maximum(1.0, np.maximum(np.abs(x), np.abs(y)))
-    k = int(np.argmax(excess)) if excess.max() > TOLERANCE else int(np.argmax(error))
+    k = int(np.argmax(error))           # reported: the largest deviation and where
     note = "" if finite.all() else f"not finite on both sides at {int((~finite).sum())} samples"
     if same is False or excess.max() > TOLERANCE:
         return Verdict(label, CHANGED, how, float(error[k]), _point(points, k), note)

@@ -126,6 +126,7 @@ def _file(text: str, joints="joint q1 revolute\njoint q2 prismatic\n"):
     ("f.x = c1**2", "f.x = 1 - s1**2", diff.EQUIVALENT, "symbolic"),
     ("f.x = l*c1*s1**3", "f.x = (1 - c1**2)*s1*c1/2", diff.EQUIVALENT, "symbolic"),
     ("f.x = q2*l", "f.x = q2/2", diff.EQUIVALENT, "symbolic"),
+    ("f.x = c1*s1", "f.x = cos(q1)*sin(q1)", diff.EQUIVALENT, "symbolic"),
     ("f.x = c1*sqrt(3)/2", "f.x = c1*sqrt(3)*sqrt(3)/(2*sqrt(3))", diff.EQUIVALENT, "symbolic"),
     ("f.x = sqrt(c1**2 + s1**2)", "f.x = 1", diff.EQUIVALENT, "numeric"),
     ("f.x = atan2(s1, c1)", "f.x = atan2(2*s1, 2*c1)", diff.EQUIVALENT, "numeric"),
@@ -153,6 +154,16 @@ def test_finite_on_one_side_only_is_a_change_and_says_where():
     (verdict,) = diff.compare(_file("f.x = sqrt(-1 - c1**2)\n"),
                               _file("f.x = sqrt(-2 - c1**2)\n")).verdicts
     assert verdict.status == diff.CHANGED and verdict.note.startswith("undecided")
+
+
+def test_the_reported_deviation_is_the_largest_over_the_samples():
+    old = _file("f.x = s1/(c1 - q2)**2 + c1*l\n")
+    new = _file("f.x = s1/(c1 - q2)**2 + c1*(l + 1/1000)\n")
+    (verdict,) = diff.compare(old, new).verdicts
+    points = diff.samples(old, new)
+    expected = np.abs(np.cos(points[:, 0])).max() / 1000        # the change is c1/1000
+    assert verdict.deviation == pytest.approx(expected, rel=1e-6)
+    assert abs(np.cos(verdict.where[0])) / 1000 == pytest.approx(expected, rel=1e-6)
 
 
 def test_a_joint_revolute_on_either_side_is_sampled_over_a_full_turn():
