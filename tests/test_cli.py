@@ -89,14 +89,18 @@ def test_validate(capsys):
 
 
 def test_byte_identical_across_hash_seeds_and_directories(tmp_path):
-    trees = []
-    for seed, cwd in (("0", ROOT), ("4242", tmp_path)):
+    runs = []
+    for seed, cwd in (("0", ROOT), ("4242", tmp_path)):     # side by side: 2 cores
         out = tmp_path / f"out{seed}"
         env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=str(ROOT))
-        result = subprocess.run([sys.executable, "-m", "generator", "generate",
-                                 *map(str, ALL_ROBOTS), "--out", str(out)],
-                                cwd=cwd, env=env, capture_output=True, text=True)
-        assert result.returncode == 0, result.stderr
+        runs.append((out, subprocess.Popen([sys.executable, "-m", "generator", "generate",
+                                            *map(str, ALL_ROBOTS), "--out", str(out)],
+                                           cwd=cwd, env=env, stdout=subprocess.DEVNULL,
+                                           stderr=subprocess.PIPE, text=True)))
+    trees = []
+    for out, process in runs:
+        _, err = process.communicate()
+        assert process.returncode == 0, err
         trees.append(_tree(out))
     assert trees[0] == trees[1]
     banner = trees[0]["panda/panda.c"].decode().splitlines()[0]
