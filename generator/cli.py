@@ -147,11 +147,13 @@ def _diff(args) -> int:
     results = [diff.compare(a, b, args.only) for a, b in paired]
     render = diff_view.markdown if args.format == "markdown" else diff_view.text
     report = render(results, only_old, only_new, args.all)
+    status = 1 if diff_view.meaningful(results, only_old, only_new) else 0
+    _PIPE_STATUS[0] = status
     if args.output:
         write_file(Path(args.output), report)
     else:
         sys.stdout.write(report)
-    return 1 if diff_view.meaningful(results, only_old, only_new) else 0
+    return status
 
 
 def _draw(args) -> int:
@@ -221,20 +223,20 @@ def _run(args) -> int:
             print(f"wrote {out / robot.name / name}")
         return 0
     if args.command == "check":
-        status = 0
+        lines, any_stale = [], False
         for robot, result in zip(specs, results):
             diffs = stale(out / robot.name, result.files)
+            any_stale = any_stale or bool(diffs)
             if diffs:
-                status = 1
-                print(f"stale: {out / robot.name} differs from {robot.source_name}:")
-                sys.stdout.writelines(diffs)
+                lines += [f"stale: {out / robot.name} differs from {robot.source_name}:\n", *diffs]
             else:
-                print(f"up to date: {out / robot.name}")
+                lines.append(f"up to date: {out / robot.name}\n")
         found = orphans.find(out, {r.name: set(res.files) for r, res in zip(specs, results)},
                              [(Path(p), r.name) for p, r in zip(args.robots, specs)])
-        if found:
-            status = 1
-            print("\n".join(found))
+        lines += [f"{line}\n" for line in found]
+        status = 1 if found or any_stale else 0
+        _PIPE_STATUS[0] = status          # known before printing: `| head` cannot hide it
+        sys.stdout.writelines(lines)
         return status
     for robot, result in zip(specs, results):
         write_directory(out / robot.name, result.files)
@@ -247,13 +249,18 @@ def _run(args) -> int:
     return 0
 
 
+# What a closed pipe exits with: 0, or the verdict of check / diff once it is known.
+_PIPE_STATUS = [0]
+
+
 def entry() -> int:
-    """The console script: a closed pipe (`kinegen validate ... | head`) is not an error."""
+    """The console script: a closed pipe (`kinegen validate ... | head`) is not an error,
+    but `kinegen check ... | head` still exits 1 for stale output."""
     try:
         return main()
     except BrokenPipeError:
         sys.stderr.close()
-        return 0
+        return _PIPE_STATUS[0]
 
 
 if __name__ == "__main__":

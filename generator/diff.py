@@ -93,10 +93,10 @@ class _Side:
         entry is not a polynomial in them (then only sampling can compare)."""
         value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
         value = value.xreplace(self.joint_trig)
-        if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
-            return None            # a shorthand cancelled a denominator: sampling tells
+        if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I):
+            return None            # 1/0 or sqrt(-1) once shorthands are in: sampling tells
         try:
-            terms = poly.terms(value, budget=EXPANSION_BUDGET)
+            terms = poly.terms(value, budget=poly.Budget(EXPANSION_BUDGET))
         except poly.NotPolynomial:
             return None            # not a polynomial, or too large to expand: sample
         ndof = len(self.file.joints)
@@ -155,6 +155,9 @@ def _evaluate(expr: sympy.Expr, env: dict, memo: dict):
         value = np.nan
     elif expr.is_Number or expr.is_NumberSymbol:
         value = float(expr)
+    elif expr.is_number:                 # a constant such as sqrt(-1) after substitution
+        z = complex(expr.evalf())
+        value = z.real if z.imag == 0 else np.nan
     elif expr.is_Add:
         value = sum(_evaluate(a, env, memo) for a in expr.args)
     elif expr.is_Mul:

@@ -71,17 +71,18 @@ def _check_frames(robot: spec.RobotSpec, options: pipeline.Options) -> None:
 
 
 def _recorded_options(formulas: Path) -> pipeline.Options | None:
-    """The options a robot's output was generated with, from the .json beside it, so
-    that a robot file diffed against it is generated the same way."""
+    """The command-line options a robot's output was generated with (its .json's
+    "overrides"), so that a robot file diffed against it is generated the same way;
+    the robot file's own `jacobian:` settings then still apply."""
     try:
         meta = json.loads(formulas.with_suffix(".json").read_text(encoding="utf-8"))
-        renaud = (int(meta["renaud"]["i"]), int(meta["renaud"]["h"]))
-        frames = tuple(sorted(int(f[len("jacobian_frame"):]) for f in meta["functions"]
-                              if f.startswith("jacobian_frame")))
-        return pipeline.Options(params=str(meta.get("params", "const")), renaud=renaud,
-                                jacobian_frames=frames)
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
-        return None
+        renaud, frames = meta["overrides"]["renaud"], meta["overrides"]["jacobian_frames"]
+        return pipeline.Options(
+            params=str(meta.get("params", "const")),
+            renaud=(int(renaud[0]), int(renaud[1])) if renaud is not None else None,
+            jacobian_frames=tuple(int(f) for f in frames) if frames is not None else None)
+    except (OSError, ValueError, KeyError, TypeError, IndexError):
+        return None           # no .json, or one older than "overrides": the defaults
 
 
 def _read(path: Path) -> formula_file.FormulaFile:

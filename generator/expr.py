@@ -151,7 +151,8 @@ class _Parser:
         if kind != "number" or not value.isdigit() or not 1 <= int(value) <= MAX_POWER:
             raise ExprError(f"exponent {value!r} is not an integer 1..{MAX_POWER} "
                             f"in expression {self.text!r}")
-        nested = max((int(p.exp) for p in base.atoms(sympy.Pow) if p.exp.is_Integer), default=1)
+        nested = max((abs(int(p.exp)) for p in base.atoms(sympy.Pow) if p.exp.is_Integer),
+                     default=1)
         if abs(nested) * int(value) > MAX_POWER:
             raise ExprError(f"power of a power above degree {MAX_POWER} "
                             f"in expression {self.text!r}")

@@ -21,7 +21,7 @@ MAX_LINE = 200_000
 MAX_DEPTH = 200
 MAX_NESTING = 200          # shorthands defined through shorthands (c123 from c12 ...)
 MAX_MULTIPLE = 16          # cos(k q) in a shorthand, |k| at most this
-EXPANSION_BUDGET = 200_000 # coefficient products per multiplication when expanding
+EXPANSION_BUDGET = 50_000  # products to expand one entry or shorthand (Panda: at most 387)
 _ENTRY = re.compile(r"^(\w+\.\w+(?:\[\d+\])*) = (.+)$")
 _JOINT = re.compile(r"^joint (\w+) (revolute|prismatic)(?:  # \w+)?$")
 _PARAM = re.compile(r"^param (\w+) = (\S+  # .+)$")
@@ -137,6 +137,8 @@ class FormulaFile:
             text, line = self.trig[name]
             if name in chain:
                 raise self.error(f"trig shorthand '{name}' is defined through itself", line, name)
+            if len(chain) >= MAX_NESTING:   # before recursing further: no RecursionError
+                raise self.error(f"trig shorthands nest deeper than {MAX_NESTING}", line, name)
             local, level = dict(names), 1
             for other in sorted(set(NAME.findall(text)) & set(self.trig)):
                 local[other] = resolve(other, chain + (name,))
@@ -148,7 +150,7 @@ class FormulaFile:
             self._check_multiples(value, line, name)
             value = sympy.expand_trig(value).xreplace(joint_trig)
             try:
-                done[name] = poly.to_expr(poly.terms(value, budget=EXPANSION_BUDGET))
+                done[name] = poly.to_expr(poly.terms(value, budget=poly.Budget(EXPANSION_BUDGET)))
             except poly.NotPolynomial:
                 done[name] = value   # too large, or not a polynomial: compared by sampling
             return done[name]

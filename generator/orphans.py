@@ -37,7 +37,7 @@ def find(out_root: Path, emitted: dict[str, set[str]], robots: list[tuple[Path, 
     if not out_root.is_dir():
         return []
     checked = {Path(path).resolve(): name for path, name in robots}
-    beside = {path.parent for path in checked}
+    beside = sorted({path.parent for path in checked})
     lines = []
     for entry in sorted(out_root.iterdir()):
         if entry.name in emitted and entry.is_dir():
@@ -59,10 +59,12 @@ def find(out_root: Path, emitted: dict[str, set[str]], robots: list[tuple[Path, 
             lines.append(f"orphaned: {entry}/ (not kinegen output)")
             continue
         files = [folder / source for folder in beside if (folder / source).is_file()]
+        renamed = [checked[f.resolve()] for f in files
+                   if checked.get(f.resolve()) not in (None, entry.name)]
         if not files:
             lines.append(f"orphaned: {entry}/ (generated from {source}, which is not beside "
                          f"the robot files checked: removed or renamed?)")
-        elif any(checked.get(f.resolve()) not in (None, entry.name) for f in files):
+        elif renamed and len(renamed) == len(files):   # every candidate source moved on
             lines.append(f"orphaned: {entry}/ (generated from {source}, whose robot is now "
-                         f"named '{checked[files[0].resolve()]}')")
+                         f"named '{renamed[0]}')")
     return lines

@@ -47,6 +47,7 @@ def write_directory(target: Path, files: dict[str, str]) -> None:
     _clean_leftovers(target)
     staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.new-", dir=target.parent))
     try:
+        os.chmod(staging, 0o777 & ~_umask())     # a plain mkdir's mode, not mkdtemp's 0700
         for name, text in sorted(files.items()):
             with open(staging / name, "w", encoding="utf-8", newline="\n") as handle:
                 handle.write(text)
@@ -76,8 +77,9 @@ def stale(target: Path, files: dict[str, str]) -> list[str]:
     for name in sorted(files):
         path = target / name
         on_disk = path.is_file()
-        old = path.read_text(encoding="utf-8") if on_disk else ""
-        if old != files[name]:
+        raw = path.read_bytes() if on_disk else b""
+        if raw != files[name].encode("utf-8"):
+            old = raw.decode("utf-8", errors="replace")    # a corrupt file is stale, shown
             diffs.append("".join(difflib.unified_diff(
                 old.splitlines(keepends=True), files[name].splitlines(keepends=True),
                 fromfile=f"{path} (committed)" if on_disk else "/dev/null",
@@ -112,9 +114,19 @@ def write_file(target: Path, text: str | bytes) -> None:
             os.fsync(handle.fileno())
             os.chmod(handle.name, _mode_for(target))   # not the temporary file's 0600
         os.replace(handle.name, target)
+    except OSError as exc:
+        Path(handle.name).unlink(missing_ok=True)
+        raise type(exc)(exc.errno, exc.strerror, str(target)) from None
     except BaseException:
         Path(handle.name).unlink(missing_ok=True)
         raise
+
+
+def _umask() -> int:
+    """The process's umask (read by setting and restoring it: kinegen is single-threaded)."""
+    umask = os.umask(0o022)
+    os.umask(umask)
+    return umask
 
 
 def _mode_for(target: Path) -> int:
@@ -123,6 +135,4 @@ def _mode_for(target: Path) -> int:
     try:
         return target.stat().st_mode & 0o7777
     except FileNotFoundError:
-        umask = os.umask(0)
-        os.umask(umask)
-        return 0o666 & ~umask
+        return 0o666 & ~_umask()

@@ -99,6 +99,11 @@ def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form
         "ndof": spec.ndof,
         "convention": spec.convention,
         "params": options.params,
+        # The command line's choices, so that `kinegen diff` regenerates a robot file
+        # the same way (the robot file's own settings it reads itself).
+        "overrides": {"renaud": list(options.renaud) if options.renaud else None,
+                      "jacobian_frames": (list(options.jacobian_frames)
+                                          if options.jacobian_frames is not None else None)},
         "functions": {opt.routine.name: opt.ops.as_dict() for opt in optimized},
         # bJe by every form derived; the cheapest is emitted as `jacobian`.
         "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},

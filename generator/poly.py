@@ -25,8 +25,19 @@ class TooLarge(NotPolynomial):
     """The expansion would exceed the caller's budget (`kinegen diff` of hostile text)."""
 
 
-def terms(expr, memo: dict | None = None, budget: int | None = None) -> dict:
-    """`budget`: the most coefficient products any one multiplication may take."""
+class Budget:
+    """Coefficient products one expansion may take in all, function arguments included."""
+
+    def __init__(self, products: int):
+        self.left = products
+
+    def spend(self, products: int) -> None:
+        self.left -= products
+        if self.left < 0:
+            raise TooLarge
+
+
+def terms(expr, memo: dict | None = None, budget: Budget | None = None) -> dict:
     memo = {} if memo is None else memo
     done = memo.get(expr)
     if done is not None:
@@ -64,30 +75,28 @@ def terms(expr, memo: dict | None = None, budget: int | None = None) -> dict:
     return result
 
 
-def _bounded_terms(expr, memo: dict, budget: int) -> dict:
-    """`terms` for the operations that can blow up (products, powers), within a budget."""
-    def times_within(left: dict, right: dict) -> dict:
-        if len(left) * len(right) > budget:
-            raise TooLarge
-        return product(left, right)
-
+def _bounded_terms(expr, memo: dict, budget: Budget) -> dict:
+    """`terms` with every multiplication paid for out of `budget`."""
     if expr.is_Mul or (expr.is_Pow and expr.exp.is_Integer and expr.exp > 0):
-        factors = (expr.args if expr.is_Mul
-                   else (expr.base,) * int(expr.exp))
+        factors = expr.args if expr.is_Mul else (expr.base,) * int(expr.exp)
         result = {ONE: 1}
         for arg in factors:
-            result = times_within(result, terms(arg, memo, budget))
-        memo[expr] = result
-        return result
-    if expr.is_Add:
-        result: dict = {}
+            factor = terms(arg, memo, budget)
+            budget.spend(len(result) * len(factor))
+            result = product(result, factor)
+    elif expr.is_Add:
+        result = {}
         for arg in expr.args:
             for mono, coeff in terms(arg, memo, budget).items():
                 result[mono] = result.get(mono, 0) + coeff
         result = {m: c for m, c in result.items() if c != 0}
-        memo[expr] = result
-        return result
-    return terms(expr, memo)
+    elif expr.is_Function:                             # cos(alpha): one factor
+        inner = tuple(to_expr(terms(a, {}, budget)) for a in expr.args)
+        result = {frozenset(((rebuild(expr, inner), 1),)): 1}
+    else:
+        return terms(expr, memo)                       # atoms, 1/x: nothing to expand
+    memo[expr] = result
+    return result
 
 
 def product(left: dict, right: dict) -> dict:

@@ -148,3 +148,50 @@ def test_renaud_split_and_frames_from_the_command_line(tmp_path, capsys):
     assert "jacobian_frame2" not in meta["functions"]
     assert run_cli("generate", robot, "--out", tmp_path, "--renaud", "2,9") == 2
     assert "frame index out of range 0..6" in capsys.readouterr().err
+
+
+def test_check_of_a_corrupt_file_is_stale_not_a_crash(tmp_path, capsys):
+    robot = ROOT / "robots" / "planar3r.yaml"
+    assert run_cli("generate", robot, "--out", tmp_path) == 0
+    (tmp_path / "planar3r" / "planar3r.c").write_bytes(b"\xff\xfe not UTF-8")
+    assert run_cli("check", robot, "--out", tmp_path) == 1
+    assert "stale" in capsys.readouterr().out
+
+
+def test_a_closed_pipe_does_not_hide_stale_output(tmp_path):
+    """`kinegen check ... | head -1` under pipefail: still exit 1."""
+    process = subprocess.Popen([sys.executable, "-m", "generator", "check",
+                                str(ROOT / "robots" / "panda.yaml"), "--out", str(tmp_path)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert process.stdout.readline().startswith(b"stale: ")
+    process.stdout.close()              # the reader goes away; the diff is far longer
+    process.wait()
+    assert process.returncode == 1, process.stderr.read().decode()
+
+
+def test_output_directories_get_the_usual_mode(tmp_path):
+    old = os.umask(0o022)
+    try:
+        assert run_cli("generate", ROOT / "robots" / "planar3r.yaml", "--out", tmp_path) == 0
+    finally:
+        os.umask(old)
+    assert (tmp_path / "planar3r").stat().st_mode & 0o777 == 0o755
+    assert (tmp_path / "planar3r" / "planar3r.c").stat().st_mode & 0o777 == 0o644
+
+
+def test_an_ambiguous_robot_file_name_is_not_a_crash(tmp_path, capsys):
+    """Two checked folders both hold the recorded source file name: no orphan claim."""
+    a, b, out = tmp_path / "a", tmp_path / "b", tmp_path / "out"
+    a.mkdir(), b.mkdir()
+    planar = (ROOT / "robots" / "planar3r.yaml").read_text()
+    (a / "planar3r.yaml").write_text(planar)
+    (b / "planar3r.yaml").write_text(planar)
+    (b / "scara.yaml").write_bytes((ROOT / "robots" / "scara.yaml").read_bytes())
+    assert run_cli("generate", a / "planar3r.yaml", b / "scara.yaml", "--out", out) == 0
+    (a / "planar3r.yaml").write_text(planar.replace("name: planar3r", "name: planar"))
+    assert run_cli("generate", a / "planar3r.yaml", "--out", out) == 0
+    capsys.readouterr()
+    assert run_cli("check", a / "planar3r.yaml", b / "scara.yaml", "--out", out) == 0
+    assert "orphaned" not in "".join(l for l in capsys.readouterr().out.splitlines()
+                                     if l.startswith("orphaned"))

@@ -133,7 +133,7 @@ def _file(text: str, joints="joint q1 revolute\njoint q2 prismatic\n"):
     ("f.x = c1", "f.x = c1 + 1/1000000000000000", diff.CHANGED, "symbolic"),
     ("f.x = sqrt(1 + c1**2)", "f.x = sqrt(1 + c1**2) + q2/1000", diff.CHANGED, "numeric"),
     # NaN at the same samples on both sides (sqrt of a negative) agrees ...
-    ("f.x = sqrt(c1 - 1/2)", "f.x = sqrt(-1/2 + c1)*1", diff.EQUIVALENT, "numeric"),
+    ("f.x = sqrt(c1 - 1/2)", "f.x = sqrt(2*c1 - 1)/sqrt(2)", diff.EQUIVALENT, "numeric"),
     # One huge value near a singularity must not hide a 1 mm change elsewhere.
     ("f.x = s1/(c1 - q2)**2 + c1*l", "f.x = s1/(c1 - q2)**2 + c1*(l + 1/1000)",
      diff.CHANGED, "numeric"),
@@ -200,6 +200,7 @@ def test_added_and_removed_entries():
     ("f.x = c1*sqrt(-1)", "not a finite real number"),
     ("f.x = atan2(0, 0)*c1", "not a finite real number"),
     ("f.x = ((c1**16)**16)**16", "power of a power"),
+    ("f.x = (c1**2 + 1/s1**16)**8", "power of a power"),
     ("trig c9 = cos(2000*q1)", "integer multiple"),
     ("param zz = 0.6  # 1/2", "the number 0.6 is not its exact value 1/2"),
 ])
@@ -261,6 +262,13 @@ def test_deep_shorthands_are_refused_and_shared_ones_are_linear(tmp_path, capsys
                                 f"trig s{k} = s{k - 1}*c1 + c{k - 1}*s1"])
     old, new = tmp_path / "old.formulas", tmp_path / "new.formulas"
     old.write_text(dag)
+    assert run_cli("diff", old, old) == 0           # identical: definitions followed through
+    capsys.readouterr()
+    reverse = tmp_path / "reverse.formulas"          # deepest first: no RecursionError
+    lines = deep.read_text().splitlines()
+    reverse.write_text("\n".join(lines[:3] + lines[3:-1][::-1] + lines[-1:]) + "\n")
+    assert run_cli("diff", reverse, reverse) == 2
+    assert "nest deeper than" in capsys.readouterr().err
     new.write_text(dag.replace("f.x = c40", "f.x = c40*1"))
     assert run_cli("diff", old, new) == 0
     out = capsys.readouterr().out
@@ -318,3 +326,33 @@ def test_a_robot_file_is_generated_as_the_directory_was(tmp_path, capsys):
         assert "0 added, 0 removed" in capsys.readouterr().out
     assert run_cli("diff", tmp_path / "puma560", robot, "--renaud", "3,4") == 1
     assert "removed" in capsys.readouterr().out
+
+
+def test_expansions_are_bounded_in_all_and_inside_functions():
+    """Sympy folds a repeated factor into one power; atan() hides a product: both are
+    left to sampling instead of expanding without end."""
+    for body in ("*".join(["(q1 + q2 + c1 + 1)"] * 80),
+                 "*".join(["atan((q2 + c1 + 1)**16*(q2 + s1 + 2)**16)"] * 3)):
+        old, new = _file(f"f.x = {body}\n"), _file(f"f.x = {body}*1\n")
+        (verdict,) = diff.compare(old, new).verdicts
+        assert (verdict.status, verdict.how) == (diff.EQUIVALENT, "numeric")
+
+
+def test_a_constant_that_becomes_imaginary_is_sampled_not_a_crash(tmp_path, capsys):
+    head = "joint q1 revolute\ntrig c1 = cos(q1)\ntrig t9 = 2*c1**2 + 2*(1 - c1**2)\n"
+    old, new = tmp_path / "old.formulas", tmp_path / "new.formulas"
+    old.write_text(head + "f.x = sqrt(t9 - 3)*c1\n")
+    new.write_text(head + "f.x = sqrt(t9 - 5)*c1\n")
+    assert run_cli("diff", old, new) == 1
+    assert "undecided" in capsys.readouterr().out
+
+
+def test_the_robot_files_own_jacobian_settings_count(tmp_path, capsys):
+    """The .json records command-line overrides only: a robot file that now asks for
+    other Jacobian frames is a change against output generated without them."""
+    robot = tmp_path / "planar3r.yaml"
+    robot.write_text((ROOT / "robots" / "planar3r.yaml").read_text()
+                     + "jacobian: {renaud: [2, 3], frames: [0, 2]}\n")
+    assert run_cli("diff", ROOT / "generated" / "planar3r", robot) == 1
+    out = capsys.readouterr().out
+    assert "added" in out and "jacobian_frame2" in out
