@@ -105,13 +105,6 @@ def _pair(text: str) -> tuple[int, int]:
     return values
 
 
-def _check_frames(robot: spec.RobotSpec, options: pipeline.Options) -> None:
-    frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
-    if any(f > robot.ndof for f in frames):
-        raise SpecError(f"frame index out of range 0..{robot.ndof} (from the command line)",
-                        file=robot.source_name)
-
-
 def _load_all(paths) -> list[spec.RobotSpec]:
     specs = [spec.load(path) for path in paths]
     for path, robot in zip(paths, specs):
@@ -211,7 +204,7 @@ def _run(args) -> int:
     options = pipeline.Options(params=args.params, renaud=args.renaud,
                                jacobian_frames=args.jacobian_frames)
     for robot in specs:
-        _check_frames(robot, options)
+        pipeline.check_frames(robot, options, "the command line")
     start = time.perf_counter()
     results = _generate_all(specs, options)
     elapsed = time.perf_counter() - start

@@ -24,7 +24,9 @@ import numpy as np
 import sympy
 
 from . import poly
-from .formula_file import EXPANSION_BUDGET, NAME, FormulaFile, joint_symbol, trig_symbols
+from .expr import NOT_FINITE
+from .formula_file import (EXPANSION_BUDGET, NAME, FormulaFile, joint_symbol,
+                           joint_trig_symbols, trig_symbols)
 
 SAMPLES = 256
 TOLERANCE = 1e-9
@@ -82,18 +84,14 @@ class _Side:
             c, s = trig_symbols(k + 1)
             self.env[c], self.env[s] = np.cos(samples[:, k]), np.sin(samples[:, k])
         self.memo: dict = {}
-        self.joint_trig = {}            # cos(q1) written out in an entry is c1
-        for k in range(1, len(formulas.joints) + 1):
-            c, s = trig_symbols(k)
-            self.joint_trig[sympy.cos(joint_symbol(k))] = c
-            self.joint_trig[sympy.sin(joint_symbol(k))] = s
+        self.joint_trig = joint_trig_symbols(len(formulas.joints))   # cos(q1) written out
 
     def normal_form(self, label: str) -> dict | None:
         """{monomial in joint atoms: exact constant coefficient}, or None where the
         entry is not a polynomial in them (then only sampling can compare)."""
         value = self.file.entry(label).xreplace(self.trig).xreplace(self.params)
         value = value.xreplace(self.joint_trig)
-        if value.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I):
+        if value.has(*NOT_FINITE):
             return None            # 1/0 or sqrt(-1) once shorthands are in: sampling tells
         try:
             terms = poly.terms(value, budget=poly.Budget(EXPANSION_BUDGET))

@@ -52,7 +52,8 @@ def side(path_text: str, options: pipeline.Options | None = None,
     if path.suffix in (".yaml", ".yml"):
         robot = spec.load(path_text)
         chosen = options or (recorded or {}).get(robot.name) or pipeline.Options()
-        _check_frames(robot, chosen)
+        pipeline.check_frames(robot, chosen, "--renaud, --jacobian-frames or the other "
+                                                    "side's .json")
         files = pipeline.run(robot, chosen).files
         name = f"{robot.name}.formulas"
         return Side({robot.name: formula_file.read(files[name], path_text)}, root=False,
@@ -61,13 +62,6 @@ def side(path_text: str, options: pipeline.Options | None = None,
         raise SpecError("no such file or directory", file=path_text)
     raise SpecError("expected a robot file (.yaml), a .formulas file or a directory",
                     file=path_text)
-
-
-def _check_frames(robot: spec.RobotSpec, options: pipeline.Options) -> None:
-    frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
-    if any(f > robot.ndof for f in frames):
-        raise SpecError(f"frame index out of range 0..{robot.ndof} (from --renaud, "
-                        f"--jacobian-frames or the other side's .json)", file=robot.source_name)
 
 
 def _recorded_options(formulas: Path) -> pipeline.Options | None:

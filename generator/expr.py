@@ -68,12 +68,12 @@ def _number(token: str) -> sympy.Expr:
     return sympy.Rational(value.numerator, value.denominator)
 
 
-_NOT_FINITE = (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I)
+NOT_FINITE = (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo, sympy.I)
 
 
 def _finite(value: sympy.Expr, text: str) -> sympy.Expr:
     """tan(pi/2), sqrt(-1), atan2(0, 0): a constant that is not a finite real number."""
-    if not value.free_symbols and (value.has(*_NOT_FINITE) or value.is_extended_real is False):
+    if not value.free_symbols and (value.has(*NOT_FINITE) or value.is_extended_real is False):
         raise ExprError(f"{value} is not a finite real number in expression {text!r}")
     return value
 
@@ -153,7 +153,7 @@ class _Parser:
                             f"in expression {self.text!r}")
         nested = max((abs(int(p.exp)) for p in base.atoms(sympy.Pow) if p.exp.is_Integer),
                      default=1)
-        if abs(nested) * int(value) > MAX_POWER:
+        if nested * int(value) > MAX_POWER:
             raise ExprError(f"power of a power above degree {MAX_POWER} "
                             f"in expression {self.text!r}")
         return base ** int(value)

@@ -37,6 +37,14 @@ def trig_symbols(k: int) -> tuple[sympy.Symbol, sympy.Symbol]:
     return sympy.Symbol(f"@c{k}", real=True), sympy.Symbol(f"@s{k}", real=True)
 
 
+def joint_trig_symbols(ndof: int) -> dict:
+    """{cos(@qk): @ck, sin(@qk): @sk}: a joint's cosine is its c_k however written."""
+    table = {}
+    for k in range(1, ndof + 1):
+        table[sympy.cos(joint_symbol(k))], table[sympy.sin(joint_symbol(k))] = trig_symbols(k)
+    return table
+
+
 @dataclass
 class FormulaFile:
     """One robot's formula file: definitions by name, entries by label, lines kept."""
@@ -101,7 +109,8 @@ class FormulaFile:
                 number, exact = text.split("  # ", 1)
                 value = self._parse(exact, line, {}, f"param {p}")
                 try:
-                    agrees = abs(float(number) - float(value)) <= 1e-12 * max(1.0, abs(float(value)))
+                    exact_value = float(value)
+                    agrees = abs(float(number) - exact_value) <= 1e-12 * max(1.0, abs(exact_value))
                 except ValueError:
                     agrees = False
                 if not agrees:
@@ -124,11 +133,7 @@ class FormulaFile:
         """Each shorthand as a polynomial in @c_k, @s_k (and @q_k), parameters exact."""
         if hasattr(self, "_trig_exprs"):
             return self._trig_exprs
-        joint_trig = {}
-        for k in range(1, len(self.joints) + 1):
-            c, s = trig_symbols(k)
-            joint_trig[sympy.cos(joint_symbol(k))] = c
-            joint_trig[sympy.sin(joint_symbol(k))] = s
+        joint_trig = joint_trig_symbols(len(self.joints))
         names, values, done, levels = self._names(False), self.param_values(), {}, {}
 
         def resolve(name: str, chain: tuple = ()) -> sympy.Expr:
@@ -159,7 +164,6 @@ class FormulaFile:
             resolve(name)
         self._trig_exprs = {sympy.Symbol(n, real=True): v for n, v in done.items()}
         return self._trig_exprs
-
 
     def _check_multiples(self, value: sympy.Expr, line: int, name: str) -> None:
         """cos(2000 q1) would take SymPy's expand_trig minutes: no shorthand needs it."""

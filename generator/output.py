@@ -101,24 +101,22 @@ def write_file(target: Path, text: str | bytes) -> None:
             break
     mode = {"mode": "wb"} if isinstance(text, bytes) else {"mode": "w", "encoding": "utf-8",
                                                              "newline": "\n"}
+    handle = None
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         handle = tempfile.NamedTemporaryFile(**mode, delete=False, dir=target.parent,
                                              prefix=f".{target.name}.new-")
-    except OSError as exc:
-        raise type(exc)(exc.errno, exc.strerror, str(target)) from None
-    try:
         with handle:
             handle.write(text)
             handle.flush()
             os.fsync(handle.fileno())
             os.chmod(handle.name, _mode_for(target))   # not the temporary file's 0600
         os.replace(handle.name, target)
-    except OSError as exc:
-        Path(handle.name).unlink(missing_ok=True)
-        raise type(exc)(exc.errno, exc.strerror, str(target)) from None
-    except BaseException:
-        Path(handle.name).unlink(missing_ok=True)
+    except BaseException as exc:
+        if handle is not None:
+            Path(handle.name).unlink(missing_ok=True)
+        if isinstance(exc, OSError):
+            raise type(exc)(exc.errno, exc.strerror, str(target)) from None
         raise
 
 

@@ -13,6 +13,7 @@ from . import __version__, api, forms, ik, jacobian, kinematics, model, optimize
 from .emit.backend import EmitContext
 from .emit import casadi_model, formulas, report
 from .emit.c import CBackend
+from .errors import SpecError
 from .emit.cpp import CppBackend
 from .emit.python import PythonBackend
 from .spec import RobotSpec
@@ -32,6 +33,14 @@ class Options:
 class Result:
     files: dict[str, str]
     timings: dict[str, float] = field(default_factory=dict)
+
+
+def check_frames(robot: RobotSpec, options: Options, origin: str) -> None:
+    """Frame indices given from outside the robot file (`origin`) must exist."""
+    frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
+    if any(f > robot.ndof for f in frames):
+        raise SpecError(f"frame index out of range 0..{robot.ndof} (from {origin})",
+                        file=robot.source_name)
 
 
 def run(spec: RobotSpec, options: Options = Options()) -> Result:

@@ -38,12 +38,12 @@ class Budget:
 
 
 def terms(expr, memo: dict | None = None, budget: Budget | None = None) -> dict:
+    """`budget`, where given, pays for every multiplication (`kinegen diff`)."""
     memo = {} if memo is None else memo
     done = memo.get(expr)
     if done is not None:
         return done
-    if budget is not None:
-        return _bounded_terms(expr, memo, budget)
+
     if expr.is_Rational:
         coeff = int(expr.p) if expr.q == 1 else Fraction(int(expr.p), int(expr.q))
         result = {ONE: coeff} if coeff else {}
@@ -54,49 +54,32 @@ def terms(expr, memo: dict | None = None, budget: Budget | None = None) -> dict:
     elif expr.is_Add:
         result = {}
         for arg in expr.args:
-            for mono, coeff in terms(arg, memo).items():
+            for mono, coeff in terms(arg, memo, budget).items():
                 result[mono] = result.get(mono, 0) + coeff
         result = {m: c for m, c in result.items() if c != 0}
     elif expr.is_Mul:
         result = {ONE: 1}
         for arg in expr.args:
-            result = product(result, terms(arg, memo))
+            result = _paid_product(budget, result, terms(arg, memo, budget))
     elif expr.is_Pow and expr.exp.is_Integer and expr.exp > 0:
-        base, result = terms(expr.base, memo), {ONE: 1}
+        base, result = terms(expr.base, memo, budget), {ONE: 1}
         for _ in range(int(expr.exp)):
-            result = product(result, base)
+            result = _paid_product(budget, result, base)
     elif expr.is_Pow and expr.base.is_Atom and not expr.base.is_Float:
         result = {frozenset(((expr, 1),)): 1}          # 1/x, sqrt(2): one factor
     elif expr.is_Pow:
         raise NotPolynomial
     else:                                              # cos(alpha): one factor
-        result = {frozenset(((rebuild(expr, tuple(to_expr(terms(a)) for a in expr.args)), 1),)): 1}
-    memo[expr] = result
-    return result
-
-
-def _bounded_terms(expr, memo: dict, budget: Budget) -> dict:
-    """`terms` with every multiplication paid for out of `budget`."""
-    if expr.is_Mul or (expr.is_Pow and expr.exp.is_Integer and expr.exp > 0):
-        factors = expr.args if expr.is_Mul else (expr.base,) * int(expr.exp)
-        result = {ONE: 1}
-        for arg in factors:
-            factor = terms(arg, memo, budget)
-            budget.spend(len(result) * len(factor))
-            result = product(result, factor)
-    elif expr.is_Add:
-        result = {}
-        for arg in expr.args:
-            for mono, coeff in terms(arg, memo, budget).items():
-                result[mono] = result.get(mono, 0) + coeff
-        result = {m: c for m, c in result.items() if c != 0}
-    elif expr.is_Function:                             # cos(alpha): one factor
-        inner = tuple(to_expr(terms(a, {}, budget)) for a in expr.args)
+        inner = tuple(to_expr(terms(a, None, budget)) for a in expr.args)
         result = {frozenset(((rebuild(expr, inner), 1),)): 1}
-    else:
-        return terms(expr, memo)                       # atoms, 1/x: nothing to expand
     memo[expr] = result
     return result
+
+
+def _paid_product(budget: Budget | None, left: dict, right: dict) -> dict:
+    if budget is not None:
+        budget.spend(len(left) * len(right))
+    return product(left, right)
 
 
 def product(left: dict, right: dict) -> dict:
