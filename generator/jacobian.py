@@ -200,6 +200,7 @@ class Determinant:
 
 
 DET_BUDGET = 2000       # products in the expansion (real arms: at most 48)
+GRAM_BUDGET = 20000     # products in expanding one Gram entry (real arms: at most 65)
 
 
 def expansion_bound(matrix) -> int:
@@ -344,7 +345,7 @@ def gram(jac: Jacobians, kmodel: KinematicModel, reduced: bool = False) -> sympy
         n = m.shape[1]
         g = sympy.ImmutableMatrix(n, n, lambda r, c: sum(m[k, r] * m[k, c] for k in range(6)))
     g = reduce_squares(list(g), kmodel.trig)
-    if reduced:
-        g = hoist_signs([shortest(e, kmodel.trig) for e in g])
+    if reduced:     # entries of long chains expand past any use: those stay as built
+        g = hoist_signs([shortest(e, kmodel.trig, GRAM_BUDGET) for e in g])
     size = kmodel.ndof if kmodel.ndof < 6 else 6
     return sympy.ImmutableMatrix(size, size, g)

@@ -8,6 +8,7 @@ a frozenset of (atom, power), and becomes a SymPy expression once, at the end.
 
 from __future__ import annotations
 
+import functools
 from fractions import Fraction
 
 import sympy
@@ -154,9 +155,14 @@ def poly_size(poly: dict) -> int:
     return total
 
 
+@functools.lru_cache(maxsize=1 << 16)
+def _name(atom) -> str:
+    return str(atom)     # printing is most of sorting: an atom is printed once
+
+
 def ordered(poly: dict) -> list:
     """Monomials in an order that depends on names only (never on hashes)."""
-    return sorted(poly, key=lambda mono: sorted((str(atom), k) for atom, k in mono))
+    return sorted(poly, key=lambda mono: sorted((_name(atom), k) for atom, k in mono))
 
 
 def expand(expr: sympy.Expr) -> sympy.Expr:

@@ -288,15 +288,16 @@ def pull_common(expr: sympy.Expr) -> sympy.Expr:
     return _keep_coeff(content, sympy.Mul(*[b ** k for b, k in monomial.items()]) * inner, sign=True)
 
 
-def shortest(expr: sympy.Expr, trig: "TrigTable") -> sympy.Expr:
+def shortest(expr: sympy.Expr, trig: "TrigTable", budget: int | None = None) -> sympy.Expr:
     """`expr`, or a shorter form from expansion, c^2 + s^2 = 1 and angle sums.
 
     For short entries (the Renaud factor's), where products of a rotation
     and a position leave d4 (s3^2 + c3^2) or a2 (c2 s23 - c23 s2) behind.
+    `budget`: coefficient products the expansion may take; past it, `expr`.
     """
     try:
-        expanded = poly.terms(expr)
-    except poly.NotPolynomial:
+        expanded = poly.terms(expr, budget=poly.Budget(budget) if budget else None)
+    except poly.NotPolynomial:       # TooLarge too
         return expr
     squared = poly.pythagorean(expanded, trig.trig_pairs(), poly.poly_size(expanded))
     contracted = poly.contract_sums(expanded if squared is None else squared, trig.sum_options())
