@@ -1044,7 +1044,8 @@ static const int anthropomorphic_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const anthropomorphic_real anthropomorphic_low[6] = { ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793) };
 static const anthropomorphic_real anthropomorphic_high[6] = { ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: ANTHROPOMORPHIC_IK_* bits per solution (see anthropomorphic.h). */
 int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
 {
     anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

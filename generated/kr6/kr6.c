@@ -1178,7 +1178,8 @@ static const int kr6_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const kr6_real kr6_low[6] = { KR6_R(-2.9670597283903604), KR6_R(-3.3161255787892263), KR6_R(-2.0943951023931957), KR6_R(-3.22885911618951), KR6_R(-2.0943951023931957), KR6_R(-6.1086523819801535) };
 static const kr6_real kr6_high[6] = { KR6_R(2.9670597283903604), KR6_R(0.7853981633974483), KR6_R(2.7227136331111543), KR6_R(3.22885911618951), KR6_R(2.0943951023931957), KR6_R(6.1086523819801535) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: KR6_IK_* bits per solution (see kr6.h). */
 int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
 {
     kr6_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

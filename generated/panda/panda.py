@@ -1450,7 +1450,6 @@ def fk_batch(Q):
     return out[:, 0:16].reshape((N, 4, 4))
 
 
-
 def _kinematics_batch_block(QT):
     """kinematics() on a block: QT of shape (7, N) -> (16 + 42, N)."""
     N = QT.shape[1]
@@ -1612,4 +1611,3 @@ def kinematics_batch(Q):
         block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
         out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
     return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:58].reshape((N, 6, 7))
-

@@ -762,7 +762,6 @@ def fk_batch(Q):
     return out[:, 0:16].reshape((N, 4, 4))
 
 
-
 def _kinematics_batch_block(QT):
     """kinematics() on a block: QT of shape (3, N) -> (16 + 18, N)."""
     N = QT.shape[1]
@@ -839,4 +838,3 @@ def kinematics_batch(Q):
         block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
         out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
     return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:34].reshape((N, 6, 3))
-

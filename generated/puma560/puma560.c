@@ -1072,7 +1072,8 @@ static const int puma560_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const puma560_real puma560_low[6] = { PUMA560_R(-2.792526803190927), PUMA560_R(-3.9269908169872414), PUMA560_R(-0.7853981633974483), PUMA560_R(-1.9198621771937625), PUMA560_R(-1.7453292519943295), PUMA560_R(-4.642575810304916) };
 static const puma560_real puma560_high[6] = { PUMA560_R(2.792526803190927), PUMA560_R(0.7853981633974483), PUMA560_R(3.9269908169872414), PUMA560_R(2.9670597283903604), PUMA560_R(1.7453292519943295), PUMA560_R(4.642575810304916) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: PUMA560_IK_* bits per solution (see puma560.h). */
 int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
 {
     puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1082,6 +1082,8 @@ static void stanford_mul4(stanford_real out[16], const stanford_real a[16], cons
     }
 }
 
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: STANFORD_IK_* bits per solution (see stanford.h). */
 int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
 {
     stanford_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1168,7 +1168,8 @@ static const int abb_irb120_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const abb_irb120_real abb_irb120_low[6] = { ABB_IRB120_R(-2.879793265790644), ABB_IRB120_R(-1.9198621771937625), ABB_IRB120_R(-1.9198621771937625), ABB_IRB120_R(-2.792526803190927), ABB_IRB120_R(-2.0943951023931957), ABB_IRB120_R(-6.981317007977318) };
 static const abb_irb120_real abb_irb120_high[6] = { ABB_IRB120_R(2.879793265790644), ABB_IRB120_R(1.9198621771937625), ABB_IRB120_R(1.2217304763960306), ABB_IRB120_R(2.792526803190927), ABB_IRB120_R(2.0943951023931957), ABB_IRB120_R(6.981317007977318) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: ABB_IRB120_IK_* bits per solution (see abb_irb120.h). */
 int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[8])
 {
     abb_irb120_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

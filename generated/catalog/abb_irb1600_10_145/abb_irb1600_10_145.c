@@ -1161,7 +1161,8 @@ static const int abb_irb1600_10_145_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const abb_irb1600_10_145_real abb_irb1600_10_145_low[6] = { ABB_IRB1600_10_145_R(-3.141592653589793), ABB_IRB1600_10_145_R(-1.5707963267948966), ABB_IRB1600_10_145_R(-4.276056667386108), ABB_IRB1600_10_145_R(-3.490658503988659), ABB_IRB1600_10_145_R(-2.007128639793479), ABB_IRB1600_10_145_R(-6.981317007977318) };
 static const abb_irb1600_10_145_real abb_irb1600_10_145_high[6] = { ABB_IRB1600_10_145_R(3.141592653589793), ABB_IRB1600_10_145_R(2.0943951023931957), ABB_IRB1600_10_145_R(1.1344640137963142), ABB_IRB1600_10_145_R(3.490658503988659), ABB_IRB1600_10_145_R(2.007128639793479), ABB_IRB1600_10_145_R(6.981317007977318) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: ABB_IRB1600_10_145_IK_* bits per solution (see abb_irb1600_10_145.h). */
 int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_145_real q[48], int flags[8])
 {
     abb_irb1600_10_145_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

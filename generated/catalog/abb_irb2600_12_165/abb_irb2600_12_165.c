@@ -1179,7 +1179,8 @@ static const int abb_irb2600_12_165_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const abb_irb2600_12_165_real abb_irb2600_12_165_low[6] = { ABB_IRB2600_12_165_R(-3.141592653589793), ABB_IRB2600_12_165_R(-1.6580627893946132), ABB_IRB2600_12_165_R(-3.141592653589793), ABB_IRB2600_12_165_R(-6.981317007977318), ABB_IRB2600_12_165_R(-2.0943951023931957), ABB_IRB2600_12_165_R(-6.981317007977318) };
 static const abb_irb2600_12_165_real abb_irb2600_12_165_high[6] = { ABB_IRB2600_12_165_R(3.141592653589793), ABB_IRB2600_12_165_R(2.705260340591211), ABB_IRB2600_12_165_R(1.3089969389957472), ABB_IRB2600_12_165_R(6.981317007977318), ABB_IRB2600_12_165_R(2.0943951023931957), ABB_IRB2600_12_165_R(6.981317007977318) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: ABB_IRB2600_12_165_IK_* bits per solution (see abb_irb2600_12_165.h). */
 int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_165_real q[48], int flags[8])
 {
     abb_irb2600_12_165_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1179,7 +1179,8 @@ static const int abb_irb6700_200_260_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const abb_irb6700_200_260_real abb_irb6700_200_260_low[6] = { ABB_IRB6700_200_260_R(-2.9670597283903604), ABB_IRB6700_200_260_R(-1.1344640137963142), ABB_IRB6700_200_260_R(-3.141592653589793), ABB_IRB6700_200_260_R(-5.235987755982989), ABB_IRB6700_200_260_R(-2.2689280275926285), ABB_IRB6700_200_260_R(-6.283185307179586) };
 static const abb_irb6700_200_260_real abb_irb6700_200_260_high[6] = { ABB_IRB6700_200_260_R(2.9670597283903604), ABB_IRB6700_200_260_R(1.4835298641951802), ABB_IRB6700_200_260_R(1.2217304763960306), ABB_IRB6700_200_260_R(5.235987755982989), ABB_IRB6700_200_260_R(2.2689280275926285), ABB_IRB6700_200_260_R(6.283185307179586) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: ABB_IRB6700_200_260_IK_* bits per solution (see abb_irb6700_200_260.h). */
 int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200_260_real q[48], int flags[8])
 {
     abb_irb6700_200_260_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1170,7 +1170,8 @@ static const int denso_vs060_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const denso_vs060_real denso_vs060_low[6] = { DENSO_VS060_R(-2.9670597283903604), DENSO_VS060_R(-2.0943951023931957), DENSO_VS060_R(-2.181661564992912), DENSO_VS060_R(-4.71238898038469), DENSO_VS060_R(-2.0943951023931957), DENSO_VS060_R(-6.283185307179586) };
 static const denso_vs060_real denso_vs060_high[6] = { DENSO_VS060_R(2.9670597283903604), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(2.705260340591211), DENSO_VS060_R(4.71238898038469), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(6.283185307179586) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: DENSO_VS060_IK_* bits per solution (see denso_vs060.h). */
 int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int flags[8])
 {
     denso_vs060_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

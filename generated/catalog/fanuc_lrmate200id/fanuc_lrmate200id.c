@@ -1249,6 +1249,8 @@ static void fanuc_lrmate200id_mul4(fanuc_lrmate200id_real out[16], const fanuc_l
     }
 }
 
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: FANUC_LRMATE200ID_IK_* bits per solution (see fanuc_lrmate200id.h). */
 int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_real q[48], int flags[8])
 {
     fanuc_lrmate200id_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

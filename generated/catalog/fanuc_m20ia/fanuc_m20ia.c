@@ -1249,6 +1249,8 @@ static void fanuc_m20ia_mul4(fanuc_m20ia_real out[16], const fanuc_m20ia_real a[
     }
 }
 
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: FANUC_M20IA_IK_* bits per solution (see fanuc_m20ia.h). */
 int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int flags[8])
 {
     fanuc_m20ia_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1365,7 +1365,6 @@ def fk_batch(Q):
     return out[:, 0:16].reshape((N, 4, 4))
 
 
-
 def _kinematics_batch_block(QT):
     """kinematics() on a block: QT of shape (6, N) -> (16 + 36 + 1, N)."""
     N = QT.shape[1]
@@ -1509,4 +1508,3 @@ def kinematics_batch(Q):
         block = np.ascontiguousarray(Q[start:start + BATCH_BLOCK].T)
         out[start:start + BATCH_BLOCK] = _kinematics_batch_block(block).T
     return out[:, 0:16].reshape((N, 4, 4)), out[:, 16:52].reshape((N, 6, 6)), out[:, 52:53].reshape((N,))
-

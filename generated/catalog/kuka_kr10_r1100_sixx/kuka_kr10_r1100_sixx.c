@@ -1196,6 +1196,8 @@ static void kuka_kr10_r1100_sixx_mul4(kuka_kr10_r1100_sixx_real out[16], const k
     }
 }
 
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: KUKA_KR10_R1100_SIXX_IK_* bits per solution (see kuka_kr10_r1100_sixx.h). */
 int kuka_kr10_r1100_sixx_ik(const kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r1100_sixx_real q[48], int flags[8])
 {
     kuka_kr10_r1100_sixx_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1196,6 +1196,8 @@ static void kuka_kr6_r900_sixx_mul4(kuka_kr6_r900_sixx_real out[16], const kuka_
     }
 }
 
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: KUKA_KR6_R900_SIXX_IK_* bits per solution (see kuka_kr6_r900_sixx.h). */
 int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_sixx_real q[48], int flags[8])
 {
     kuka_kr6_r900_sixx_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

@@ -1165,7 +1165,8 @@ static const int staubli_tx2_60_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const staubli_tx2_60_real staubli_tx2_60_low[6] = { STAUBLI_TX2_60_R(-3.141592653589793), STAUBLI_TX2_60_R(-2.2252947962927703), STAUBLI_TX2_60_R(-2.6616271092913526), STAUBLI_TX2_60_R(-4.71238898038469), STAUBLI_TX2_60_R(-2.111848394913139), STAUBLI_TX2_60_R(-4.71238898038469) };
 static const staubli_tx2_60_real staubli_tx2_60_high[6] = { STAUBLI_TX2_60_R(3.141592653589793), STAUBLI_TX2_60_R(2.2252947962927703), STAUBLI_TX2_60_R(2.6616271092913526), STAUBLI_TX2_60_R(4.71238898038469), STAUBLI_TX2_60_R(2.3125612588924866), STAUBLI_TX2_60_R(4.71238898038469) };
 
-
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: STAUBLI_TX2_60_IK_* bits per solution (see staubli_tx2_60.h). */
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8])
 {
     staubli_tx2_60_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];

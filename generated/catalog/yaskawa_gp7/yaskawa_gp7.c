@@ -1249,6 +1249,8 @@ static void yaskawa_gp7_mul4(yaskawa_gp7_real out[16], const yaskawa_gp7_real a[
     }
 }
 
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: YASKAWA_GP7_IK_* bits per solution (see yaskawa_gp7.h). */
 int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int flags[8])
 {
     yaskawa_gp7_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
