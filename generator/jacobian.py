@@ -200,7 +200,7 @@ class Determinant:
 
 
 DET_BUDGET = 2000       # products in the expansion (real arms: at most 48)
-GRAM_BUDGET = 20000     # products in expanding one Gram entry (real arms: at most 65)
+GRAM_BUDGET = 2000      # products in expanding one Gram entry (real arms: at most 65)
 
 
 def expansion_bound(matrix) -> int:
@@ -346,6 +346,10 @@ def gram(jac: Jacobians, kmodel: KinematicModel, reduced: bool = False) -> sympy
         g = sympy.ImmutableMatrix(n, n, lambda r, c: sum(m[k, r] * m[k, c] for k in range(6)))
     g = reduce_squares(list(g), kmodel.trig)
     if reduced:     # entries of long chains expand past any use: those stay as built
-        g = hoist_signs([shortest(e, kmodel.trig, GRAM_BUDGET) for e in g])
+        short = {}      # symmetric: each entry twice
+        for e in g:
+            if e not in short:
+                short[e] = shortest(e, kmodel.trig, GRAM_BUDGET)
+        g = hoist_signs([short[e] for e in g])
     size = kmodel.ndof if kmodel.ndof < 6 else 6
     return sympy.ImmutableMatrix(size, size, g)

@@ -4,13 +4,18 @@ Python computes (SymPy parses the generated text here, in the tests only)."""
 from __future__ import annotations
 
 import re
+from unittest import mock
 
 import numpy as np
 import pytest
 import sympy
+from hypothesis import given, note
 from sympy.parsing.sympy_parser import parse_expr
 
 from conftest import ROOT, load_module, robot_id
+from generator.emit import formulas
+from robotgen import generate
+from strategies import budget, robot_files
 
 ROBOTS = [ROOT / "robots" / f"{r}.yaml" for r in ("anthropomorphic", "panda", "stanford", "scara")]
 LINE = re.compile(r"^(\w+)\.(\w+)((?:\[\d+\])*) = (.*)$")
@@ -55,3 +60,19 @@ def test_every_formula_equals_the_emitted_function(path, generated):
             size = int(round(len(gram) ** 0.5))
             matrix = np.array([[gram[(r, c)] for c in range(size)] for r in range(size)])
             assert abs(np.sqrt(max(np.linalg.det(matrix), 0.0)) - module.manipulability(q)) < 1e-9
+
+
+@budget(12)
+@given(drawn=robot_files(max_joints=8))
+def test_shared_printer_writes_what_sympy_sstr_writes(drawn, tmp_path_factory):
+    """The formula file prints each distinct subexpression once (for speed); its
+    text must be byte for byte SymPy's own `sstr` of every entry."""
+    text, _ = drawn
+    note(text)
+    seen = []
+    original = formulas.text
+    with mock.patch.object(formulas, "text", lambda ctx, opt: seen.append((ctx, opt)) or original(ctx, opt)):
+        built = generate(tmp_path_factory.mktemp("shared"), text)
+    (context, optimized), = seen
+    with mock.patch.object(formulas.SharedStrPrinter, "doprint", lambda self, expr: sympy.sstr(expr)):
+        assert original(context, optimized) == built.files[f"{built.name}.formulas"]

@@ -14,9 +14,28 @@ from __future__ import annotations
 import itertools
 
 import sympy
+from sympy.printing.str import StrPrinter
 
 from .backend import EmitContext
 from .printers import float_text
+
+
+class SharedStrPrinter(StrPrinter):
+    """`sympy.sstr`, each distinct subexpression printed once: the entries of a
+    long chain share most of their subtrees, and sorting an Add's terms is
+    most of printing it (a generic 7R: 30 s as sstr, 0.2 s here; same text)."""
+
+    def __init__(self):
+        super().__init__()
+        self._memo = {}
+
+    def _print(self, expr, **kwargs):
+        if kwargs:
+            return super()._print(expr, **kwargs)
+        text = self._memo.get(expr)
+        if text is None:
+            text = self._memo[expr] = super()._print(expr)
+        return text
 
 
 def _indices(shape: tuple[int, ...]):
@@ -24,18 +43,19 @@ def _indices(shape: tuple[int, ...]):
 
 
 def text(context: EmitContext, optimized) -> str:
+    sstr = SharedStrPrinter().doprint
     lines = [f"# {context.banner}",
              "# One entry a line, before common-subexpression elimination; see README."]
     # The formulas' variable (q1 ...), whatever the joint's name in the robot file.
     lines += [f"joint {q.name} {j.type}  # {j.name}"
               for q, j in zip(context.kmodel.q, context.kmodel.spec.joints)]
-    lines += [f"param {p.name} = {float_text(p.number)}  # {sympy.sstr(p.value)}"
+    lines += [f"param {p.name} = {float_text(p.number)}  # {sstr(p.value)}"
               for p in context.parameters]
     trig = {}
     for opt in optimized:
         for a in opt.trig:
             trig[a.symbol.name] = a.value
-    lines += [f"trig {name} = {sympy.sstr(trig[name])}"
+    lines += [f"trig {name} = {sstr(trig[name])}"
               for name in sorted(trig, key=lambda n: (len(n), n))]
     for opt in optimized:
         routine, start = opt.routine, 0
@@ -43,6 +63,6 @@ def text(context: EmitContext, optimized) -> str:
             for index in _indices(argument.shape):
                 label = "".join(f"[{i}]" for i in index)
                 lines.append(f"{routine.name}.{argument.name}{label} = "
-                             f"{sympy.sstr(routine.entries[start])}")
+                             f"{sstr(routine.entries[start])}")
                 start += 1
     return "\n".join(lines) + "\n"
