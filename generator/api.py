@@ -106,7 +106,7 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
              f"Here the determinant of Renaud's factor {jac.i}J_{{{n},{jac.h}}} by LU with "
              f"partial pivoting: its symbolic expansion would take up to {det.bound} products "
              f"(kinegen's budget is {jacobian.DET_BUDGET}), so there are no singularity factors."),
-            (q,), Argument("J", (6, 6), f"Renaud's factor, as jacobian_renaud"),
+            (q,), Argument("J", (6, 6), "Renaud's factor, as jacobian_renaud"),
             matrix_entries(jac.renaud), returns="det"))
     elif det is not None:
         formula = " * ".join([sympy.sstr(det.constant)] + [

@@ -87,3 +87,21 @@ def size(expr: sympy.Basic) -> int:
         return 0
     own = len(expr.args) - 1 if (expr.is_Add or expr.is_Mul) else 1
     return own + sum(size(a) for a in expr.args)
+
+
+def minus_sign(expr: sympy.Basic) -> bool:
+    """expr.could_extract_minus_sign(), without its deep comparisons.
+
+    SymPy's Mul version first compares the product with its negation (only
+    zoo*x equals it, which kinematics never holds); on a long chain's nested
+    entries that comparison walks the whole tree. A sum keeps SymPy's rule:
+    more negative terms than positive, ties decided by sort_key.
+    """
+    if expr.is_Mul:
+        first = expr.args[0]
+        return bool(first.is_Number and first.is_extended_negative)
+    if expr.is_Add:
+        negative = sum(1 for t in expr.args if minus_sign(t))
+        if 2 * negative != len(expr.args):
+            return 2 * negative > len(expr.args)
+    return expr.could_extract_minus_sign()

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import sympy
 
 from . import poly
+from .exprtools import minus_sign
 from .poly import expand
 from .kinematics import chain_product, cross, forward_frames, rotate_vectors
 from .model import KinematicModel, axis_frame, frame_ops
@@ -200,7 +201,6 @@ class Determinant:
 
 
 DET_BUDGET = 2000       # products in the expansion (real arms: at most 48)
-GRAM_BUDGET = 2000      # products in expanding one Gram entry (real arms: at most 65)
 
 
 def expansion_bound(matrix) -> int:
@@ -213,7 +213,7 @@ def expansion_bound(matrix) -> int:
         row = []
         for c in range(n):
             try:
-                row.append(len(poly.terms(matrix[r, c])))
+                row.append(len(poly.terms(matrix[r, c], budget=poly.Budget(DET_BUDGET))))
             except poly.NotPolynomial:
                 row.append(DET_BUDGET + 1)
         counts.append(row)
@@ -287,7 +287,7 @@ def determinant(kmodel: KinematicModel, jac: Jacobians) -> Determinant:
             const *= factor ** multiplicity
             continue
         factor = shortest(factor, kmodel.trig)
-        if factor.could_extract_minus_sign():
+        if minus_sign(factor):
             factor, const = -factor, const * (-1) ** multiplicity
         out.append(Factor(factor, int(multiplicity), _kind(joints, kmodel.ndof), joints))
     out.sort(key=lambda f: (order[f.kind], f.joints, sympy.default_sort_key(f.expr)))
@@ -349,7 +349,7 @@ def gram(jac: Jacobians, kmodel: KinematicModel, reduced: bool = False) -> sympy
         short = {}      # symmetric: each entry twice
         for e in g:
             if e not in short:
-                short[e] = shortest(e, kmodel.trig, GRAM_BUDGET)
+                short[e] = shortest(e, kmodel.trig)
         g = hoist_signs([short[e] for e in g])
     size = kmodel.ndof if kmodel.ndof < 6 else 6
     return sympy.ImmutableMatrix(size, size, g)

@@ -12,7 +12,7 @@ import functools
 
 import sympy
 
-from .exprtools import Walker, collect, rebuild
+from .exprtools import Walker, collect, minus_sign, rebuild
 from .routine import Assignment, OpCount, OptimizedRoutine, Routine
 from .trig import TrigTable
 
@@ -20,7 +20,7 @@ from .trig import TrigTable
 # Pure functions of an expression, memoised: candidate forms share most subtrees.
 @functools.lru_cache(maxsize=1 << 17)
 def _normal(expr: sympy.Expr) -> tuple[sympy.Expr, int]:
-    if (expr.is_Add or expr.is_Mul) and expr.could_extract_minus_sign():
+    if (expr.is_Add or expr.is_Mul) and minus_sign(expr):
         return -expr, -1
     return expr, 1
 
@@ -236,7 +236,7 @@ def choose_signs(temps: list[Assignment], outputs: list) -> tuple[list[Assignmen
 
 @functools.lru_cache(maxsize=1 << 17)
 def _minus(expr: sympy.Expr) -> bool:
-    return expr.could_extract_minus_sign()
+    return minus_sign(expr)
 
 
 _KINDS = ("mul", "add", "neg", "div", "trig", "call")

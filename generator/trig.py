@@ -15,10 +15,14 @@ import sympy
 from sympy.core.mul import _keep_coeff
 
 from . import poly
-from .exprtools import collect, rebuild, rewrite, size
+from .exprtools import collect, minus_sign, rebuild, rewrite, size
 from .poly import expand
 
 HALF_PI = sympy.pi / 2
+# Coefficient products one entry's expansion may take when looking for a shorter
+# form (real arms: at most 117). Generic twists double an entry's terms at each
+# joint; past the budget the entry is kept as it is, nested and unexpanded.
+ENTRY_BUDGET = 2000
 
 
 @dataclass(frozen=True)
@@ -150,8 +154,9 @@ def pythagorean(expr: sympy.Expr, pairs) -> sympy.Expr:
     if not collect([expr], lambda e: e.is_Pow and e.exp == 2 and e.base in members):
         return expr
     try:
-        best = poly.pythagorean(poly.terms(expr), pairs, size(expr))
-    except poly.NotPolynomial:
+        best = poly.pythagorean(poly.terms(expr, budget=poly.Budget(ENTRY_BUDGET)), pairs,
+                                size(expr))
+    except poly.NotPolynomial:       # TooLarge too
         return expr
     return expr if best is None else poly.to_expr(best)
 
@@ -208,7 +213,7 @@ def _hoist(expr: sympy.Basic, args: tuple) -> sympy.Basic:
     if expr.is_Mul:
         args, sign = list(args), 1
         for i, arg in enumerate(args):
-            negative = sum(1 for t in arg.args if t.could_extract_minus_sign()) if arg.is_Add else 0
+            negative = sum(1 for t in arg.args if minus_sign(t)) if arg.is_Add else 0
             if arg.is_Add and 2 * negative > len(arg.args):
                 args[i], sign = -arg, -sign
         if sign == 1:
@@ -288,7 +293,7 @@ def pull_common(expr: sympy.Expr) -> sympy.Expr:
     return _keep_coeff(content, sympy.Mul(*[b ** k for b, k in monomial.items()]) * inner, sign=True)
 
 
-def shortest(expr: sympy.Expr, trig: "TrigTable", budget: int | None = None) -> sympy.Expr:
+def shortest(expr: sympy.Expr, trig: "TrigTable", budget: int = ENTRY_BUDGET) -> sympy.Expr:
     """`expr`, or a shorter form from expansion, c^2 + s^2 = 1 and angle sums.
 
     For short entries (the Renaud factor's), where products of a rotation
@@ -296,7 +301,7 @@ def shortest(expr: sympy.Expr, trig: "TrigTable", budget: int | None = None) -> 
     `budget`: coefficient products the expansion may take; past it, `expr`.
     """
     try:
-        expanded = poly.terms(expr, budget=poly.Budget(budget) if budget else None)
+        expanded = poly.terms(expr, budget=poly.Budget(budget))
     except poly.NotPolynomial:       # TooLarge too
         return expr
     squared = poly.pythagorean(expanded, trig.trig_pairs(), poly.poly_size(expanded))

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import itertools
 
-import sympy
 from sympy.printing.str import StrPrinter
 
 from .backend import EmitContext

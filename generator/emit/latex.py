@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import sympy
 
+from ..exprtools import minus_sign
+
 _FUNCTIONS = {sympy.cos: r"\cos", sympy.sin: r"\sin", sympy.tan: r"\tan",
               sympy.asin: r"\arcsin", sympy.acos: r"\arccos", sympy.atan: r"\arctan"}
 
@@ -54,7 +56,7 @@ class LatexPrinter:
     def _add(self, expr) -> str:
         terms = []
         for term in expr.args:
-            negative = term.could_extract_minus_sign()
+            negative = minus_sign(term)
             terms.append((self._factor(-term) if negative else self(term), negative))
         terms.sort()
         text = ("- " if terms[0][1] else "") + terms[0][0]
