@@ -14,7 +14,7 @@ import time
 import traceback
 from pathlib import Path
 
-from . import __version__, checks, diff, diff_view, draw, model, orphans, pipeline, spec
+from . import __version__, checks, diff, diff_view, draw, kinematics, model, orphans, pipeline, spec
 from .errors import SpecError
 from .output import check_replaceable, lock, stale, write_directory, write_file
 
@@ -222,7 +222,7 @@ def _run(args) -> int:
     specs = _load_all(args.robots)
     if args.command == "validate":
         for robot in specs:
-            model.build(robot)
+            pipeline.check_size(robot, kinematics.derive(model.build(robot)))
             print(f"ok: {robot.source_name}: '{robot.name}', {robot.ndof} joints, "
                   f"{robot.convention} DH")
         return 0

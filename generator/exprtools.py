@@ -105,3 +105,18 @@ def minus_sign(expr: sympy.Basic) -> bool:
         if 2 * negative != len(expr.args):
             return 2 * negative > len(expr.args)
     return expr.could_extract_minus_sign()
+
+
+def tree_size(exprs) -> int:
+    """Nodes of `exprs` written out as trees (every shared subtree counted each time
+    it occurs), computed in time linear in the distinct subexpressions."""
+    memo: dict[int, int] = {}
+
+    def count(expr):
+        key = id(expr)          # the objects stay alive while counted
+        found = memo.get(key)
+        if found is None:
+            found = memo[key] = 1 + sum(count(a) for a in expr.args)
+        return found
+
+    return sum(count(e) for e in exprs)

@@ -10,12 +10,12 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from . import __version__, api, forms, ik, jacobian, kinematics, model, optimize
+from . import __version__, api, forms, ik, jacobian, kinematics, model, optimize, trig
 from .emit.backend import EmitContext, shown_name
 from .emit import casadi_model, formulas, report
 from .emit.c import CBackend
 from .errors import SpecError
-from .exprtools import collect
+from .exprtools import collect, tree_size
 from .emit.cpp import CppBackend
 from .emit.python import PythonBackend
 from .spec import RobotSpec
@@ -45,6 +45,37 @@ def check_frames(robot: RobotSpec, options: Options, origin: str) -> None:
                         file=robot.source_name)
 
 
+# Nodes of bTe's entries written out as trees. Each joint whose twist is not a
+# quarter turn multiplies it by about 2.6, and time and memory of the later stages
+# follow it: 10 generic joints (0.57 M) generate in 30 s and 440 MB, 12 (3.9 M) pass
+# 2.5 GB. Real arms: at most 920; a PUMA 560 with all 24 values parameters: 18,416.
+TREE_BUDGET = 1_000_000
+
+
+def _runs(numbers: list[int]) -> str:
+    """[1, 2, 3, 5] -> '1-3, 5'."""
+    runs: list[list[int]] = []
+    for k in numbers:
+        if runs and k == runs[-1][-1] + 1:
+            runs[-1].append(k)
+        else:
+            runs.append([k])
+    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in runs)
+
+
+def check_size(spec: RobotSpec, kin) -> None:
+    """Refuse, before the costly stages, a robot whose formulas would not fit."""
+    written = tree_size(list(kin.fk))
+    if written <= TREE_BUDGET:
+        return
+    generic = [j.index for j in spec.joints if trig.quarter_turns(j.alpha)[1] != 0]
+    raise SpecError(
+        f"too large to generate: bTe written out has {written:,} nodes (budget "
+        f"{TREE_BUDGET:,}); each twist that is not a multiple of 90 deg (joints "
+        f"{_runs(generic) or 'none'}) multiplies that by about 2.6: at most about 10 fit",
+        file=spec.source_name, line=spec.joints[(generic or [1])[0] - 1].line, field="joints")
+
+
 def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
     """`on_stage(robot, stage)`, where given, is called as each stage begins."""
     def stage(name):
@@ -59,6 +90,7 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
     start = time.perf_counter()
     stage("derive")
     kin = kinematics.derive(kmodel)
+    check_size(spec, kin)
     timings["derive"] = time.perf_counter() - start
 
     start = time.perf_counter()

@@ -118,9 +118,10 @@ def robot_files(draw, max_joints: int = 16):
     n = draw(st.sampled_from([k for k in JOINT_COUNTS if k <= max_joints]))
     convention = draw(st.sampled_from(["modified", "standard"]))
     unit = draw(st.sampled_from(["rad", "deg"]))
-    # Until generation is bounded (the next issue), generic twists on chains of up
-    # to 3 joints and pi/3, pi/4 twists on up to 6: a 10-joint chain with pi/3
-    # twists takes over a minute to generate, one with quarter turns seconds.
+    # For the suite's time: generic twists on chains of up to 3 joints and pi/3, pi/4
+    # twists on up to 6 (a 10-joint chain of generic twists takes 30 s, one of quarter
+    # turns 7 s). Generic 6R arms are drawn by calibrated_arms; longer generic chains
+    # are refused by the size budget (tests/test_regressions.py).
     generic, quarters = n <= 3, n > 6
     params = draw(st.lists(st.sampled_from(["l1", "l2", "d3", "h"]), max_size=3, unique=True))
     lines = ["name: drawn", f"convention: {convention}", f"angle_unit: {unit}"]
@@ -195,4 +196,27 @@ def spherical_wrist_arms(draw):
         value = draw(_fixed(unit, []))
         if value is not None:
             lines.append(f"{key}: {value}")
+    return "\n".join(lines) + "\n"
+
+
+@st.composite
+def calibrated_arms(draw):
+    """A 6R as calibration leaves it: every twist a nominal quarter turn (or 0) plus a
+    small error, or a generic value; every a and d non-zero. Its det J is past the
+    symbolic budget, so it takes the numeric route."""
+    convention = draw(st.sampled_from(["modified", "standard"]))
+    unit = draw(st.sampled_from(["rad", "deg"]))
+    lines = ["name: calibrated", f"convention: {convention}", f"angle_unit: {unit}", "joints:"]
+    for k in range(6):
+        nominal = draw(st.sampled_from([0.0, 90.0, -90.0, None]))
+        error = draw(st.sampled_from([-1, 1])) * float(draw(_number(0.05, 2.0, 2)))
+        twist = draw(_number(-170, 170, 2).filter(lambda t: float(t) % 90)) \
+            if nominal is None else f"{nominal + error:g}"
+        if unit == "rad":
+            twist = f"{float(twist) * 3.141592653589793 / 180:.4f}"
+        fields = [f"type: revolute, alpha: {twist}, a: {draw(_positive(0.01, 0.5))}, "
+                  f"d: {draw(_positive(0.01, 0.5))}"]
+        if draw(st.sampled_from([False, False, True])):
+            fields.append(f"offset: {draw(_angle(unit, True))}")
+        lines.append(f"  - {{{', '.join(fields)}}}")
     return "\n".join(lines) + "\n"

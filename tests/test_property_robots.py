@@ -20,7 +20,7 @@ import verify
 from dh_reference import Robot
 from reduction import unreduced_sums
 from robotgen import generate
-from strategies import budget, robot_files
+from strategies import budget, calibrated_arms, robot_files
 from test_report import _Reader, _env, _matrix, _named
 
 SAMPLES = 6
@@ -66,3 +66,21 @@ def test_every_function_of_a_drawn_robot(drawn, tmp_path_factory):
                        built.meta)
     _check_report(built.files[f"{built.name}.md"], robot, qs)
     assert unreduced_sums(built.files[f"{built.name}.formulas"]) == []
+
+
+@budget(4)
+@given(text=calibrated_arms())
+def test_every_function_of_a_drawn_calibrated_arm(text, tmp_path_factory):
+    """Generic twists: det J (and every other function) on the routes taken past the
+    expansion budgets, against the same oracles."""
+    note(text)
+    built = generate(tmp_path_factory.mktemp(f"calibrated{next(_counter)}"), text)
+    robot, module, meta = Robot(built.path), built.module(), built.meta
+    assert meta["determinant"] == "numeric"
+    assert "singularity_factors" not in meta["functions"]
+    qs = _configurations(robot, np.random.default_rng(len(text)), SAMPLES)
+    verify.check_python(module, robot, meta, qs)
+    header = built.files[f"{built.name}.h"]
+    for precision, defines in (("double", ()), ("float", ("KINEGEN_USE_FLOAT",))):
+        verify.check_c(built.library(defines), header, built.name, module, robot, qs, precision,
+                       meta)

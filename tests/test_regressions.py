@@ -571,3 +571,45 @@ def test_det_j_of_generic_twists_is_evaluated_numerically_and_right(tmp_path):
                        meta)
     from test_cpp import compile_cpp_header
     compile_cpp_header(built.out / "generic.hpp", tmp_path)
+
+
+def _generic_chain(n: int) -> str:
+    twists = [0.3, 0.7, 1.1, 0.5, 0.9, 1.3, 0.2, 0.6, 1.0, 0.4, 0.8, 1.2, 0.35, 0.75, 1.15, 0.55]
+    rows = [f"  - {{type: revolute, alpha: {twists[k]}, a: 0.1, d: 0.05}}" for k in range(n)]
+    return "name: chain\nconvention: modified\njoints:\n" + "\n".join(rows) + "\n"
+
+
+def _naive_tree_size(expr) -> int:
+    return 1 + sum(_naive_tree_size(a) for a in expr.args)
+
+
+def test_tree_size_counts_every_occurrence():
+    kin = kinematics.derive(model.build(spec.load(str(ROOT / "robots" / "puma560.yaml"))))
+    from generator.exprtools import tree_size
+    assert tree_size(list(kin.fk)) == sum(_naive_tree_size(e) for e in kin.fk)
+
+
+def test_ten_generic_joints_fit_the_size_budget(tmp_path):
+    path = tmp_path / "chain.yaml"
+    path.write_text(_generic_chain(10))
+    robot = spec.load(str(path))
+    pipeline.check_size(robot, kinematics.derive(model.build(robot)))
+
+
+@pytest.mark.parametrize("n", [11, 16])
+def test_a_chain_past_the_size_budget_is_refused_at_once_and_changes_nothing(n, tmp_path):
+    """16 joints with generic twists ran for hours and past 6 GB (12 passed 2.5 GB):
+    now exit 2 after the direct kinematics, a located message, no file touched."""
+    path = tmp_path / "chain.yaml"
+    path.write_text(_generic_chain(n))
+    out = tmp_path / "out"
+    (out / "chain").mkdir(parents=True)
+    (out / "chain" / "chain.h").write_text("/* an earlier run's */\n")
+    run = subprocess.run([sys.executable, "-m", "generator", "generate", str(path), "--out",
+                          str(out)], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert run.returncode == 2, run.stderr
+    assert "chain.yaml:4: field 'joints': too large to generate" in run.stderr
+    assert f"(joints 1-{n})" in run.stderr and len(run.stderr) < 300
+    assert sorted(p.name for p in (out / "chain").iterdir()) == ["chain.h"]
+    assert (out / "chain" / "chain.h").read_text() == "/* an earlier run's */\n"
+    assert run_cli("validate", path) == 2      # validate says so too
