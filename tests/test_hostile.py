@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -201,3 +202,36 @@ def test_any_formula_text_reads_or_is_refused_with_a_located_error(text):
         formula_file.read(text, "fuzz.formulas")
     except SpecError as exc:
         assert str(exc).startswith("fuzz.formulas") and len(str(exc)) < 600
+
+
+_FILE_NAMES = st.text(st.characters(blacklist_characters="/\x00", blacklist_categories=("Cs",)),
+                      min_size=1, max_size=30).map(lambda s: s + ".yaml").filter(
+                          lambda s: len(os.fsencode(s)) < 250)
+
+
+@settings(max_examples=25, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(name=_FILE_NAMES)
+def test_any_file_name_changes_only_the_banner_and_shows_escaped(name, tmp_path_factory):
+    """Whatever a robot file is called, every emitted file is the one a plain name
+    gives, but for the name in its banner, shown in a plain alphabet that decodes
+    back to the real name: nothing of it can end a comment or become code."""
+    from generator import pipeline, spec
+    from generator.emit.backend import shown_name
+    directory = tmp_path_factory.mktemp("named")
+    (directory / "plain.yaml").write_text(TINY)
+    (directory / name).write_text(TINY)
+    plain = pipeline.run(spec.load(str(directory / "plain.yaml"))).files
+    named = pipeline.run(spec.load(str(directory / name))).files
+    shown = shown_name(name)
+    assert re.fullmatch(r"(?:[A-Za-z0-9 ._+=,~@()-]|\\x[0-9a-f]{2}|\\u[0-9a-f]{4}|\\U[0-9a-f]{8})*",
+                        shown), shown
+    assert "*/" not in shown and "-->" not in shown and "\n" not in shown
+    assert shown.encode("ascii").decode("unicode_escape") == name
+    assert sorted(named) == sorted(plain)
+    for file, text in named.items():
+        if file.endswith(".json"):
+            assert json.loads(text) == {**json.loads(plain[file]), "source": name}
+        else:
+            expected = plain[file].replace("from plain.yaml (sha256", f"from {shown} (sha256", 1)
+            assert text == expected, file

@@ -17,11 +17,16 @@ _SHOWN = re.compile(r"[A-Za-z0-9 ._+=,~@()-]")
 
 def shown_name(name: str) -> str:
     """A file name as the emitted comments and docstrings may show it: characters
-    outside a plain set written as \\xNN / \\uNNNN, so a newline cannot end a comment
-    and start code, nor '*/', '-->' or a line-splicing backslash end one."""
-    return "".join(ch if _SHOWN.match(ch) else
-                   (f"\\x{ord(ch):02x}" if ord(ch) < 0x100 else f"\\u{ord(ch):04x}")
-                   for ch in name)
+    outside a plain set written as \\xNN, \\uNNNN or \\UNNNNNNNN, so a newline cannot
+    end a comment and start code, nor '*/', '-->' or a line-splicing backslash end one."""
+    return "".join(ch if _SHOWN.match(ch) else _escape(ord(ch)) for ch in name)
+
+
+def _escape(code: int) -> str:
+    """Python's escapes, so that the shown name decodes back (unicode_escape)."""
+    if code < 0x100:
+        return f"\\x{code:02x}"
+    return f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
 
 
 @dataclass(frozen=True)
