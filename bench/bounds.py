@@ -45,7 +45,7 @@ def robots() -> dict[str, tuple[str, list[str]]]:
     out["puma560_calibrated"] = (_chain("puma560_calibrated", [
         f"  - {{type: revolute, alpha: alpha{k}, a: a{k}, d: d{k}, offset: o{k}}}"
         for k in range(1, 7)], f"angle_unit: deg\nparameters:\n{params}"), ["--params", "struct"])
-    for n in (7, 8, 10, 11, 16):
+    for n in (7, 8, 9, 16):
         out[f"generic{n}"] = (_chain(f"generic{n}", [
             f"  - {{type: revolute, alpha: {TWISTS[k]}, a: 0.1, d: 0.05}}" for k in range(n)]), [])
     quarter = ["pi/2", "-pi/2", "0", "pi/2"]
@@ -53,6 +53,9 @@ def robots() -> dict[str, tuple[str, list[str]]]:
         out[f"quarter{n}"] = (_chain(f"quarter{n}", [
             f"  - {{type: revolute, alpha: {quarter[k % 4]}, a: 0.1, d: 0.05}}"
             for k in range(n)]), [])
+    out["mixed16"] = (_chain("mixed16", [       # 3 generic twists, then quarter turns
+        f"  - {{type: revolute, alpha: {t}, a: 0.1, d: 0.05}}"
+        for t in TWISTS[:3] + quarter * 3 + ["0"]]), [])
     out["prismatic16"] = (_chain("prismatic16", [
         f"  - {{type: prismatic, alpha: {quarter[k % 4]}, a: 0.1, theta: {quarter[(k + 1) % 4]}}}"
         for k in range(16)]), [])

@@ -45,11 +45,13 @@ def check_frames(robot: RobotSpec, options: Options, origin: str) -> None:
                         file=robot.source_name)
 
 
-# Nodes of bTe's entries written out as trees. Each joint whose twist is not a
-# quarter turn multiplies it by about 2.6, and time and memory of the later stages
-# follow it: 10 generic joints (0.57 M) generate in 30 s and 440 MB, 12 (3.9 M) pass
-# 2.5 GB. Real arms: at most 920; a PUMA 560 with all 24 values parameters: 18,416.
-TREE_BUDGET = 1_000_000
+# The formula file and the report print every entry written out as a tree, about
+# 3 bytes a node, and time and memory of the later stages follow that size: 8 joints
+# with generic twists (2.1 M nodes) give a 6.5 MB formula file in 14 s, 10 of them
+# (17 M) 53 MB and a 47 MB report, 7 generic of 16 joints (262 M) 508 MB and 3 GB.
+# Real arms: at most 920 nodes in bTe and 20,000 in all forms of the Jacobian.
+FK_BUDGET = 200_000          # bTe, checked first: it is built in a fraction of a second
+WRITTEN_BUDGET = 3_000_000   # bTe and every form of the Jacobian
 
 
 def _runs(numbers: list[int]) -> str:
@@ -63,17 +65,27 @@ def _runs(numbers: list[int]) -> str:
     return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in runs)
 
 
-def check_size(spec: RobotSpec, kin) -> None:
-    """Refuse, before the costly stages, a robot whose formulas would not fit."""
-    written = tree_size(list(kin.fk))
-    if written <= TREE_BUDGET:
-        return
+def check_size(spec: RobotSpec, kin, jac=None) -> None:
+    """Refuse, before the costly stages, a robot whose formulas would not fit: bTe
+    alone (from the direct kinematics), then with every Jacobian form (`jac`)."""
     generic = [j.index for j in spec.joints if trig.quarter_turns(j.alpha)[1] != 0]
-    raise SpecError(
-        f"too large to generate: bTe written out has {written:,} nodes (budget "
-        f"{TREE_BUDGET:,}); each twist that is not a multiple of 90 deg (joints "
-        f"{_runs(generic) or 'none'}) multiplies that by about 2.6: at most about 10 fit",
-        file=spec.source_name, line=spec.joints[(generic or [1])[0] - 1].line, field="joints")
+    where = dict(file=spec.source_name, line=spec.joints[(generic or [1])[0] - 1].line,
+                 field="joints")
+    twists = f"twists that are not multiples of 90 deg (joints {_runs(generic) or 'none'})"
+    written = tree_size(list(kin.fk))
+    if written > FK_BUDGET:
+        raise SpecError(f"too large to generate: bTe written out has {written:,} nodes "
+                        f"(budget {FK_BUDGET:,}); each of its {twists} multiplies that by "
+                        f"about 2.6: at most about 8 fit", **where)
+    if jac is None:
+        return
+    matrices = [kin.fk, kin.fk_0n, jac.renaud, jac.at_e, jac.link_n, *jac.base.values(),
+                *jac.in_frames.values()]
+    written = tree_size([e for m in matrices for e in m])
+    if written > WRITTEN_BUDGET:
+        raise SpecError(f"too large to generate: its Jacobians written out have {written:,} "
+                        f"nodes (budget {WRITTEN_BUDGET:,}), about 3 bytes each in the formula "
+                        f"file and the report; {twists} and long chains make them grow", **where)
 
 
 def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
@@ -99,6 +111,7 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
     frames = options.jacobian_frames if options.jacobian_frames is not None else spec.jacobian_frames
     split = split or jacobian.default_split(spec.ndof)
     jac = jacobian.derive(kmodel, split, frames if frames is not None else (split[0],))
+    check_size(spec, kin, jac)
     det = jacobian.determinant(kmodel, jac) if spec.ndof == 6 else None
     timings["jacobian"] = time.perf_counter() - start
 

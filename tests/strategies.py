@@ -119,9 +119,9 @@ def robot_files(draw, max_joints: int = 16):
     convention = draw(st.sampled_from(["modified", "standard"]))
     unit = draw(st.sampled_from(["rad", "deg"]))
     # For the suite's time: generic twists on chains of up to 3 joints and pi/3, pi/4
-    # twists on up to 6 (a 10-joint chain of generic twists takes 30 s, one of quarter
-    # turns 7 s). Generic 6R arms are drawn by calibrated_arms; longer generic chains
-    # are refused by the size budget (tests/test_regressions.py).
+    # twists on up to 6 (an 8-joint chain of generic twists takes 14 s, 10 joints of
+    # quarter turns 5 s). Generic 6R arms are drawn by calibrated_arms; longer generic
+    # chains are refused by the size budgets (tests/test_regressions.py).
     generic, quarters = n <= 3, n > 6
     params = draw(st.lists(st.sampled_from(["l1", "l2", "d3", "h"]), max_size=3, unique=True))
     lines = ["name: drawn", f"convention: {convention}", f"angle_unit: {unit}"]

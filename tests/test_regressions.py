@@ -589,27 +589,48 @@ def test_tree_size_counts_every_occurrence():
     assert tree_size(list(kin.fk)) == sum(_naive_tree_size(e) for e in kin.fk)
 
 
-def test_ten_generic_joints_fit_the_size_budget(tmp_path):
+def test_eight_generic_joints_fit_the_size_budgets(tmp_path):
     path = tmp_path / "chain.yaml"
-    path.write_text(_generic_chain(10))
+    path.write_text(_generic_chain(8))
     robot = spec.load(str(path))
-    pipeline.check_size(robot, kinematics.derive(model.build(robot)))
+    kmodel = model.build(robot)
+    split = jacobian.default_split(8)
+    pipeline.check_size(robot, kinematics.derive(kmodel), jacobian.derive(kmodel, split, (split[0],)))
 
 
-@pytest.mark.parametrize("n", [11, 16])
-def test_a_chain_past_the_size_budget_is_refused_at_once_and_changes_nothing(n, tmp_path):
-    """16 joints with generic twists ran for hours and past 6 GB (12 passed 2.5 GB):
-    now exit 2 after the direct kinematics, a located message, no file touched."""
+def _generate_refused(text: str, tmp_path) -> str:
+    """generate's stderr for a robot it must refuse with exit 2, leaving an earlier
+    run's output as it was."""
     path = tmp_path / "chain.yaml"
-    path.write_text(_generic_chain(n))
+    path.write_text(text)
     out = tmp_path / "out"
     (out / "chain").mkdir(parents=True)
     (out / "chain" / "chain.h").write_text("/* an earlier run's */\n")
     run = subprocess.run([sys.executable, "-m", "generator", "generate", str(path), "--out",
                           str(out)], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert run.returncode == 2, run.stderr
-    assert "chain.yaml:4: field 'joints': too large to generate" in run.stderr
-    assert f"(joints 1-{n})" in run.stderr and len(run.stderr) < 300
     assert sorted(p.name for p in (out / "chain").iterdir()) == ["chain.h"]
     assert (out / "chain" / "chain.h").read_text() == "/* an earlier run's */\n"
-    assert run_cli("validate", path) == 2      # validate says so too
+    assert len(run.stderr) < 300
+    return run.stderr
+
+
+@pytest.mark.parametrize("n", [9, 16])
+def test_a_chain_past_the_size_budget_is_refused_at_once_and_changes_nothing(n, tmp_path):
+    """16 joints with generic twists ran for hours and past 6 GB (12 passed 2.5 GB, 10
+    wrote a 53 MB formula file): now exit 2 from the direct kinematics alone."""
+    stderr = _generate_refused(_generic_chain(n), tmp_path)
+    assert "chain.yaml:4: field 'joints': too large to generate: bTe written out" in stderr
+    assert f"(joints 1-{n})" in stderr and "at most about 8 fit" in stderr
+    assert run_cli("validate", tmp_path / "chain.yaml") == 2      # validate says so too
+
+
+def test_a_long_chain_whose_jacobians_are_past_the_budget_is_refused(tmp_path):
+    """3 generic twists among 16 joints: bTe is small, its Jacobians written out are
+    not (6.8 M nodes; 7 generic of 16 wrote a 508 MB formula file in 3 GB)."""
+    rows = [f"  - {{type: revolute, alpha: {t}, a: 0.1, d: 0.05}}" for t in
+            ["0.3", "0.7", "1.1"] + ["pi/2", "-pi/2", "0", "pi/2"] * 3 + ["0"]]
+    stderr = _generate_refused("name: chain\nconvention: modified\njoints:\n" +
+                               "\n".join(rows) + "\n", tmp_path)
+    assert "chain.yaml:4: field 'joints': too large to generate: its Jacobians" in stderr
+    assert "(joints 1-3)" in stderr
