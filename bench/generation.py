@@ -74,7 +74,7 @@ def process_time() -> None:
 
 def trigsimp_baseline() -> None:
     import sympy
-    from generator import kinematics, model
+    from generator.derive import kinematics, model
     robot = spec.load(str(ROOT / "robots" / "anthropomorphic.yaml"))
     start = time.perf_counter()
     kinematics.derive(model.build(robot))

@@ -14,7 +14,10 @@ import time
 import traceback
 from pathlib import Path
 
-from . import __version__, checks, diff, diff_view, draw, kinematics, model, orphans, pipeline, spec
+from . import __version__, pipeline, spec
+from .derive import geometry, kinematics, model
+from .formulas import compare
+from .commands import diff, draw, orphans
 from .errors import SpecError
 from .output import check_replaceable, lock, stale, write_directory, write_file
 
@@ -115,7 +118,7 @@ def _pair(text: str) -> tuple[int, int]:
 def _load_all(paths) -> list[spec.RobotSpec]:
     specs = [spec.load(path) for path in paths]
     for path, robot in zip(paths, specs):
-        for warning in robot.warnings + tuple(checks.geometry_warnings(robot, path)):
+        for warning in robot.warnings + tuple(geometry.geometry_warnings(robot, path)):
             print(f"kinegen: warning: {warning}", file=sys.stderr)
     seen = {}
     for path, robot in zip(paths, specs):
@@ -152,17 +155,17 @@ def _diff(args) -> int:
     # A robot file is generated the way the other side's output was (its .json):
     # read the side that is not a robot file first.
     if Path(args.old).suffix in (".yaml", ".yml"):
-        new = diff_view.side(args.new, given)
-        old = diff_view.side(args.old, given, new.options)
+        new = diff.side(args.new, given)
+        old = diff.side(args.old, given, new.options)
     else:
-        old = diff_view.side(args.old, given)
-        new = diff_view.side(args.new, given, old.options)
-    diff_view.check_functions(args.only, (old, new))
-    paired, only_old, only_new = diff_view.pairs(old, new)
-    results = [diff.compare(a, b, args.only) for a, b in paired]
-    render = diff_view.markdown if args.format == "markdown" else diff_view.text
+        old = diff.side(args.old, given)
+        new = diff.side(args.new, given, old.options)
+    diff.check_functions(args.only, (old, new))
+    paired, only_old, only_new = diff.pairs(old, new)
+    results = [compare.compare(a, b, args.only) for a, b in paired]
+    render = diff.markdown if args.format == "markdown" else diff.text
     report = render(results, only_old, only_new, args.all)
-    status = 1 if diff_view.meaningful(results, only_old, only_new) else 0
+    status = 1 if diff.meaningful(results, only_old, only_new) else 0
     _PIPE_STATUS[0] = status
     if args.output:
         write_file(Path(args.output), report)

@@ -10,12 +10,16 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from . import __version__, api, forms, ik, jacobian, kinematics, model, optimize, trig
+from . import __version__
+from .routines import catalog, forms, optimize
+from .derive import ik, jacobian, kinematics, model
+from .algebra import trig
 from .emit.backend import EmitContext, shown_name
-from .emit import casadi_model, formulas, report
+from .emit import casadi, report
+from .formulas import writer
 from .emit.c import CBackend
 from .errors import SpecError
-from .exprtools import collect, tree_size
+from .algebra.exprtools import collect, tree_size
 from .emit.cpp import CppBackend
 from .emit.python import PythonBackend
 from .spec import RobotSpec
@@ -125,8 +129,8 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
     combined = forms.cheapest_combination(kmodel, fk_forms, fk_best, jac, form, det, cache)
     gram = forms.cheapest_gram(kmodel, jac, cache) if det is None else None
     optimized, seen = [], {}
-    for routine in (api.routines(kin, fk_entries, fk_form) +
-                    api.jacobian_routines(kmodel, jac, det, form, combined, gram)):
+    for routine in (catalog.routines(kin, fk_entries, fk_form) +
+                    catalog.jacobian_routines(kmodel, jac, det, form, combined, gram)):
         key = (routine.entries, routine.inputs, tuple(a.shape for a in routine.outputs),
                routine.returns, routine.computed)
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
@@ -143,13 +147,13 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
     stage("emit")
     context = EmitContext(robot=spec.name, ndof=spec.ndof, source_name=shown_name(spec.source_name),
                           sha256=spec.sha256, params_mode=options.params,
-                          parameters=spec.parameters, joint_docs=api.joint_docs(spec),
+                          parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
                           kmodel=kmodel, ik_plan=ik.plan(kmodel))
     files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
-    files[f"{spec.name}.casadi"] = casadi_model.serialized(spec)
-    files[f"{spec.name}.formulas"] = formulas.text(context, optimized)
+    files[f"{spec.name}.casadi"] = casadi.serialized(spec)
+    files[f"{spec.name}.formulas"] = writer.text(context, optimized)
     files[f"{spec.name}.md"] = report.text(context, kin, jac, form, det, optimized)
     files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops,
                                            context, sorted(files) + [f"{spec.name}.json"])

@@ -30,8 +30,8 @@ def test_ad_jacobian_equals_symbolic_jacobian(path, generated):
 
 def test_saved_function_is_deterministic(generated):
     from generator import spec
-    from generator.emit import casadi_model
+    from generator.emit import casadi
     path = SHIPPED[0]
-    text = casadi_model.serialized(spec.load(str(path)))
+    text = casadi.serialized(spec.load(str(path)))
     assert text == (generated / path.stem / f"{path.stem}.casadi").read_text()
     assert text.isascii()

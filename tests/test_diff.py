@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, load_module, run_cli
-from generator import diff, formula_file, pipeline, spec
+from generator import pipeline, spec
+from generator.formulas import compare, reader
 
 LABEL = re.compile(r"^(\w+)\.(\w+)((?:\[\d+\])*)$")
 
@@ -32,7 +33,7 @@ def _variant(tmp_path, name: str, edit=None) -> tuple:
     files = pipeline.run(robot).files
     module_path = tmp_path / f"{robot.name}_{path.stem}.py"
     module_path.write_text(files[f"{robot.name}.py"])
-    return (path, formula_file.read(files[f"{robot.name}.formulas"], str(path)),
+    return (path, reader.read(files[f"{robot.name}.formulas"], str(path)),
             load_module(module_path))
 
 
@@ -63,7 +64,7 @@ def _oracle_changed(formulas, module_a, module_b, ndof: int) -> set[str]:
     return changed
 
 
-def _verdicts(result: diff.RobotDiff, *statuses) -> set[str]:
+def _verdicts(result: compare.RobotDiff, *statuses) -> set[str]:
     return {v.label for v in result.verdicts if v.status in statuses}
 
 
@@ -76,12 +77,12 @@ def test_one_parameter_changes_exactly_the_entries_that_depend_on_it(tmp_path, r
     _, old, module_old = _variant(tmp_path, robot)
     _, new, module_new = _variant(tmp_path, robot, bump)
     expected = _oracle_changed(old, module_old, module_new, len(old.joints))
-    result = diff.compare(old, new)
+    result = compare.compare(old, new)
     assert 0 < len(expected) < len(old.entries)
-    assert _verdicts(result, diff.CHANGED) == expected
-    assert _verdicts(result, diff.IDENTICAL) == set(old.entries) - expected
+    assert _verdicts(result, compare.CHANGED) == expected
+    assert _verdicts(result, compare.IDENTICAL) == set(old.entries) - expected
     assert all(v.how == "symbolic" and v.deviation > 1e-3 for v in result.verdicts
-               if v.status == diff.CHANGED)
+               if v.status == compare.CHANGED)
     assert result.definitions and all(line.startswith("param ") for line in result.definitions)
 
 
@@ -102,65 +103,65 @@ WORLD_FUNCTIONS = ("fk", "jacobian", "kinematics", "jacobian_det", "singularity_
 def test_an_offset_moved_into_the_base_is_equivalent(tmp_path, case, edit_old, edit_new):
     path_old, old, module_old = _variant(tmp_path, "anthropomorphic", edit_old)
     path_new, new, module_new = _variant(tmp_path, "anthropomorphic", edit_new)
-    result = diff.compare(old, new)
+    result = compare.compare(old, new)
     # frame 0 itself moved, so what is expressed in it (0Tn, 0T1, 0Jn) does change:
     expected = _oracle_changed(old, module_old, module_new, 6)
-    assert _verdicts(result, diff.CHANGED) == expected
+    assert _verdicts(result, compare.CHANGED) == expected
     assert {label.split(".")[0] for label in expected} <= {
         "fk_0n", "link_transforms", "link_inverses", "jacobian_n"}
     world = [v for v in result.verdicts if v.label.split(".")[0] in WORLD_FUNCTIONS]
-    assert all(v.status in (diff.IDENTICAL, diff.EQUIVALENT) for v in world)
-    assert any(v.label.startswith("fk.T[0]") and v.status == diff.EQUIVALENT for v in world)
-    assert {v.how for v in world if v.status == diff.EQUIVALENT} == {"symbolic"}
+    assert all(v.status in (compare.IDENTICAL, compare.EQUIVALENT) for v in world)
+    assert any(v.label.startswith("fk.T[0]") and v.status == compare.EQUIVALENT for v in world)
+    assert {v.how for v in world if v.status == compare.EQUIVALENT} == {"symbolic"}
     only = ",".join(WORLD_FUNCTIONS)
     assert run_cli("diff", path_old, path_new, "--only", only) == 0
     assert run_cli("diff", path_old, path_new) == 1
 
 
 def _file(text: str, joints="joint q1 revolute\njoint q2 prismatic\n"):
-    return formula_file.read(joints + "param l = 0.5  # 1/2\ntrig c1 = cos(q1)\n"
-                             "trig s1 = sin(q1)\n" + text, "test.formulas")
+    return reader.read(joints + "param l = 0.5  # 1/2\ntrig c1 = cos(q1)\n"
+                       "trig s1 = sin(q1)\n" + text, "test.formulas")
 
 
 @pytest.mark.parametrize("old, new, status, how", [
-    ("f.x = c1**2", "f.x = 1 - s1**2", diff.EQUIVALENT, "symbolic"),
-    ("f.x = l*c1*s1**3", "f.x = (1 - c1**2)*s1*c1/2", diff.EQUIVALENT, "symbolic"),
-    ("f.x = q2*l", "f.x = q2/2", diff.EQUIVALENT, "symbolic"),
-    ("f.x = c1*s1", "f.x = cos(q1)*sin(q1)", diff.EQUIVALENT, "symbolic"),
-    ("f.x = c1*sqrt(3)/2", "f.x = c1*sqrt(3)*sqrt(3)/(2*sqrt(3))", diff.EQUIVALENT, "symbolic"),
-    ("f.x = sqrt(c1**2 + s1**2)", "f.x = 1", diff.EQUIVALENT, "numeric"),
-    ("f.x = atan2(s1, c1)", "f.x = atan2(2*s1, 2*c1)", diff.EQUIVALENT, "numeric"),
-    ("f.x = c1", "f.x = c1 + 1/1000000000000000", diff.CHANGED, "symbolic"),
-    ("f.x = sqrt(1 + c1**2)", "f.x = sqrt(1 + c1**2) + q2/1000", diff.CHANGED, "numeric"),
+    ("f.x = c1**2", "f.x = 1 - s1**2", compare.EQUIVALENT, "symbolic"),
+    ("f.x = l*c1*s1**3", "f.x = (1 - c1**2)*s1*c1/2", compare.EQUIVALENT, "symbolic"),
+    ("f.x = q2*l", "f.x = q2/2", compare.EQUIVALENT, "symbolic"),
+    ("f.x = c1*s1", "f.x = cos(q1)*sin(q1)", compare.EQUIVALENT, "symbolic"),
+    ("f.x = c1*sqrt(3)/2", "f.x = c1*sqrt(3)*sqrt(3)/(2*sqrt(3))", compare.EQUIVALENT, "symbolic"),
+    ("f.x = sqrt(c1**2 + s1**2)", "f.x = 1", compare.EQUIVALENT, "numeric"),
+    ("f.x = atan2(s1, c1)", "f.x = atan2(2*s1, 2*c1)", compare.EQUIVALENT, "numeric"),
+    ("f.x = c1", "f.x = c1 + 1/1000000000000000", compare.CHANGED, "symbolic"),
+    ("f.x = sqrt(1 + c1**2)", "f.x = sqrt(1 + c1**2) + q2/1000", compare.CHANGED, "numeric"),
     # NaN at the same samples on both sides (sqrt of a negative) agrees ...
-    ("f.x = sqrt(c1 - 1/2)", "f.x = sqrt(2*c1 - 1)/sqrt(2)", diff.EQUIVALENT, "numeric"),
+    ("f.x = sqrt(c1 - 1/2)", "f.x = sqrt(2*c1 - 1)/sqrt(2)", compare.EQUIVALENT, "numeric"),
     # One huge value near a singularity must not hide a 1 mm change elsewhere.
     ("f.x = s1/(c1 - q2)**2 + c1*l", "f.x = s1/(c1 - q2)**2 + c1*(l + 1/1000)",
-     diff.CHANGED, "numeric"),
+     compare.CHANGED, "numeric"),
 ])
 def test_verdict_and_how_it_was_reached(old, new, status, how):
-    (verdict,) = diff.compare(_file(old + "\n"), _file(new + "\n")).verdicts
+    (verdict,) = compare.compare(_file(old + "\n"), _file(new + "\n")).verdicts
     assert (verdict.status, verdict.how) == (status, how)
-    if status == diff.CHANGED:
+    if status == compare.CHANGED:
         assert verdict.deviation > 0 and len(verdict.where) == 2
 
 
 def test_finite_on_one_side_only_is_a_change_and_says_where():
     old, new = _file("f.x = sqrt(c1 - 1/2)\n"), _file("f.x = sqrt((c1 - 1/2)**2)\n")
-    (verdict,) = diff.compare(old, new).verdicts
-    assert verdict.status == diff.CHANGED and "not finite on the old side only" in verdict.note
+    (verdict,) = compare.compare(old, new).verdicts
+    assert verdict.status == compare.CHANGED and "not finite on the old side only" in verdict.note
     assert np.cos(verdict.where[0]) < 0.5            # where the old one is NaN
     # NaN everywhere on both sides proves nothing: a change, for a person to look at.
-    (verdict,) = diff.compare(_file("f.x = sqrt(-1 - c1**2)\n"),
-                              _file("f.x = sqrt(-2 - c1**2)\n")).verdicts
-    assert verdict.status == diff.CHANGED and verdict.note.startswith("undecided")
+    (verdict,) = compare.compare(_file("f.x = sqrt(-1 - c1**2)\n"),
+                                 _file("f.x = sqrt(-2 - c1**2)\n")).verdicts
+    assert verdict.status == compare.CHANGED and verdict.note.startswith("undecided")
 
 
 def test_the_reported_deviation_is_the_largest_over_the_samples():
     old = _file("f.x = s1/(c1 - q2)**2 + c1*l\n")
     new = _file("f.x = s1/(c1 - q2)**2 + c1*(l + 1/1000)\n")
-    (verdict,) = diff.compare(old, new).verdicts
-    points = diff.samples(old, new)
+    (verdict,) = compare.compare(old, new).verdicts
+    points = compare.samples(old, new)
     expected = np.abs(np.cos(points[:, 0])).max() / 1000        # the change is c1/1000
     assert verdict.deviation == pytest.approx(expected, rel=1e-6)
     assert abs(np.cos(verdict.where[0])) / 1000 == pytest.approx(expected, rel=1e-6)
@@ -170,23 +171,23 @@ def test_a_joint_revolute_on_either_side_is_sampled_over_a_full_turn():
     revolute, prismatic = _file("f.x = c1\n"), _file("f.x = q1\n", "joint q1 prismatic\n"
                                                                 "joint q2 prismatic\n")
     for a, b in ((revolute, prismatic), (prismatic, revolute)):
-        assert np.abs(diff.samples(a, b)[:, 0]).max() > 3.0
-    assert np.abs(diff.samples(prismatic, prismatic)[:, 0]).max() <= 1.0
+        assert np.abs(compare.samples(a, b)[:, 0]).max() > 3.0
+    assert np.abs(compare.samples(prismatic, prismatic)[:, 0]).max() <= 1.0
 
 
 def test_joints_are_compared_by_position_not_name():
     renamed = "joint theta1 revolute\njoint d2 prismatic\n"
     old = _file("f.x = l*c1 + q2\n")
-    new = formula_file.read(renamed + "param l = 0.5  # 1/2\ntrig c1 = cos(theta1)\n"
-                            "trig s1 = sin(theta1)\nf.x = l*c1 + d2\n", "new.formulas")
-    (verdict,) = diff.compare(old, new).verdicts
-    assert verdict.status == diff.EQUIVALENT and verdict.how == "symbolic"
+    new = reader.read(renamed + "param l = 0.5  # 1/2\ntrig c1 = cos(theta1)\n"
+                      "trig s1 = sin(theta1)\nf.x = l*c1 + d2\n", "new.formulas")
+    (verdict,) = compare.compare(old, new).verdicts
+    assert verdict.status == compare.EQUIVALENT and verdict.how == "symbolic"
 
 
 def test_added_and_removed_entries():
-    result = diff.compare(_file("f.x = c1\nf.y = s1\n"), _file("f.x = c1\ng.z = 1\n"))
+    result = compare.compare(_file("f.x = c1\nf.y = s1\n"), _file("f.x = c1\ng.z = 1\n"))
     assert [(v.label, v.status) for v in result.verdicts] == [
-        ("f.x", diff.IDENTICAL), ("f.y", diff.REMOVED), ("g.z", diff.ADDED)]
+        ("f.x", compare.IDENTICAL), ("f.y", compare.REMOVED), ("g.z", compare.ADDED)]
     assert result.meaningful
 
 
@@ -273,9 +274,9 @@ def test_deep_shorthands_are_refused_and_shared_ones_are_linear(tmp_path, capsys
     assert run_cli("diff", old, new) == 0
     out = capsys.readouterr().out
     assert "equivalent" in out and "result: no change in meaning" in out
-    (verdict,) = diff.compare(formula_file.read(dag, "a"),
-                              formula_file.read(dag.replace("= c40", "= c39"), "b")).verdicts
-    assert verdict.status == diff.CHANGED
+    (verdict,) = compare.compare(reader.read(dag, "a"),
+                                 reader.read(dag.replace("= c40", "= c39"), "b")).verdicts
+    assert verdict.status == compare.CHANGED
 
 
 def test_formula_files_without_joint_lines_still_compare(tmp_path):
@@ -285,9 +286,9 @@ def test_formula_files_without_joint_lines_still_compare(tmp_path):
     legacy = tmp_path / "stanford.formulas"
     legacy.write_text("".join(line for line in current.read_text().splitlines(keepends=True)
                               if not line.startswith("joint ")))
-    read = formula_file.read(legacy.read_text(), str(legacy))
+    read = reader.read(legacy.read_text(), str(legacy))
     assert [kind for _, kind in read.joints] == [kind for _, kind in
-                                                 formula_file.read(current.read_text(), "x").joints]
+                                                 reader.read(current.read_text(), "x").joints]
     assert run_cli("diff", legacy, ROOT / "robots" / "stanford.yaml") == 0
 
 
@@ -334,8 +335,8 @@ def test_expansions_are_bounded_in_all_and_inside_functions():
     for body in ("*".join(["(q1 + q2 + c1 + 1)"] * 80),
                  "*".join(["atan((q2 + c1 + 1)**16*(q2 + s1 + 2)**16)"] * 3)):
         old, new = _file(f"f.x = {body}\n"), _file(f"f.x = {body}*1\n")
-        (verdict,) = diff.compare(old, new).verdicts
-        assert (verdict.status, verdict.how) == (diff.EQUIVALENT, "numeric")
+        (verdict,) = compare.compare(old, new).verdicts
+        assert (verdict.status, verdict.how) == (compare.EQUIVALENT, "numeric")
 
 
 def test_a_constant_that_becomes_imaginary_is_sampled_not_a_crash(tmp_path, capsys):

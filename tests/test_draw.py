@@ -14,7 +14,8 @@ import pytest
 
 from conftest import ROOT, run_cli
 from dh_reference import Robot
-from generator import draw, spec
+from generator import spec
+from generator.commands import draw
 
 ROBOTS = [ROOT / "robots" / f"{r}.yaml" for r in
           ("anthropomorphic", "stanford", "kr6", "panda", "planar3r", "scara")] + \

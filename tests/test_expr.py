@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import sympy
 
-from generator import expr
+from generator.spec import values
 
 L = sympy.Symbol("l3", real=True)
 NAMES = {"l3": L}
@@ -26,12 +26,12 @@ NAMES = {"l3": L}
     ("cos(pi)", sympy.Integer(-1)),
 ])
 def test_values(text, value):
-    assert sympy.simplify(expr.parse(text, NAMES) - value) == 0
+    assert sympy.simplify(values.parse(text, NAMES) - value) == 0
 
 
 def test_decimals_are_exact():
     # 90.0 degrees must become exactly pi/2, not a float near it.
-    assert expr.parse("90.0", {}) * sympy.pi / 180 == sympy.pi / 2
+    assert values.parse("90.0", {}) * sympy.pi / 180 == sympy.pi / 2
 
 
 @pytest.mark.parametrize("text,fragment", [
@@ -54,6 +54,6 @@ def test_decimals_are_exact():
     ("1+" * 150 + "1", "longer than"),
 ])
 def test_rejections(text, fragment):
-    with pytest.raises(expr.ExprError) as info:
-        expr.parse(text, NAMES)
+    with pytest.raises(values.ExprError) as info:
+        values.parse(text, NAMES)
     assert fragment in str(info.value)

@@ -13,7 +13,7 @@ from hypothesis import given, note
 from sympy.parsing.sympy_parser import parse_expr
 
 from conftest import ROOT, load_module, robot_id
-from generator.emit import formulas
+from generator.formulas import writer
 from robotgen import generate
 from strategies import budget, robot_files
 
@@ -70,9 +70,9 @@ def test_shared_printer_writes_what_sympy_sstr_writes(drawn, tmp_path_factory):
     text, _ = drawn
     note(text)
     seen = []
-    original = formulas.text
-    with mock.patch.object(formulas, "text", lambda ctx, opt: seen.append((ctx, opt)) or original(ctx, opt)):
+    original = writer.text
+    with mock.patch.object(writer, "text", lambda ctx, opt: seen.append((ctx, opt)) or original(ctx, opt)):
         built = generate(tmp_path_factory.mktemp("shared"), text)
     (context, optimized), = seen
-    with mock.patch.object(formulas.SharedStrPrinter, "doprint", lambda self, expr: sympy.sstr(expr)):
+    with mock.patch.object(writer.SharedStrPrinter, "doprint", lambda self, expr: sympy.sstr(expr)):
         assert original(context, optimized) == built.files[f"{built.name}.formulas"]

@@ -13,7 +13,8 @@ import sympy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from generator import expr, spec
+from generator import spec
+from generator.spec import values
 from generator.errors import SpecError
 
 FUZZ = settings(max_examples=1500, deadline=2000, derandomize=True, database=None,
@@ -31,8 +32,8 @@ EXPR_TOKENS = ["pi", "sqrt(", "atan2(", "l1", "d4", "1e308", "1e-400", "0.5", "0
                  st.lists(st.sampled_from(EXPR_TOKENS), max_size=30).map("".join)))
 def test_parser_returns_an_expression_or_its_error(text):
     try:
-        value = expr.parse(text, NAMES)
-    except expr.ExprError:
+        value = values.parse(text, NAMES)
+    except values.ExprError:
         return
     assert isinstance(value, sympy.Expr)
     assert value.free_symbols <= set(NAMES.values())

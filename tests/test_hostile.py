@@ -16,7 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conftest import ROOT, STRICT, compile_shared, load_module, run_cli
-from generator import formula_file
+from generator.formulas import reader
 from generator.errors import SpecError
 from test_cpp import compile_cpp_header
 
@@ -181,7 +181,8 @@ def test_a_hostile_formula_file(name, tmp_path):
 @given(text=st.text(max_size=300))
 def test_any_json_text_leaves_check_an_orphan_or_current(text, tmp_path_factory):
     """orphans' and output's .json readers: whatever the text, no exception escapes."""
-    from generator import orphans, output
+    from generator import output
+    from generator.commands import orphans
     folder = tmp_path_factory.mktemp("j") / "r"
     folder.mkdir()
     (folder / "r.json").write_text(text, encoding="utf-8", errors="surrogatepass")
@@ -199,7 +200,7 @@ LINE_TOKENS = ["fk.T[0][3] = ", "joint q1", "param l1 = 0.5", "trig c1 = cos(q1)
 @given(text=st.lists(st.sampled_from(LINE_TOKENS), max_size=40).map("".join))
 def test_any_formula_text_reads_or_is_refused_with_a_located_error(text):
     try:
-        formula_file.read(text, "fuzz.formulas")
+        reader.read(text, "fuzz.formulas")
     except SpecError as exc:
         assert str(exc).startswith("fuzz.formulas") and len(str(exc)) < 600
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy
 
-from generator import optimize
+from generator.routines import optimize
 
 a, b, c, d, e = sympy.symbols("a b c d e", real=True)
 
@@ -61,7 +61,9 @@ def test_lower_bound_holds_for_every_candidate_form():
     may only change negations, so the bound must equal the final count less
     its negations, for every form every shipped robot considers."""
     import pathlib
-    from generator import forms, jacobian, kinematics, model, spec
+    from generator import spec
+    from generator.derive import jacobian, kinematics, model
+    from generator.routines import forms
     for path in sorted((pathlib.Path(__file__).parents[1] / "robots").glob("*.yaml")):
         kmodel = model.build(spec.load(str(path)))
         kin = kinematics.derive(kmodel)
@@ -77,7 +79,9 @@ def test_lower_bound_holds_for_every_candidate_form():
 
 def test_pruned_choice_equals_exhaustive_choice():
     import pathlib
-    from generator import forms, jacobian, kinematics, model, spec
+    from generator import spec
+    from generator.derive import jacobian, kinematics, model
+    from generator.routines import forms
     for path in sorted((pathlib.Path(__file__).parents[1] / "robots").glob("*.yaml")):
         kmodel = model.build(spec.load(str(path)))
         candidates = forms.fk_forms(kinematics.derive(kmodel), jacobian.derive(kmodel))

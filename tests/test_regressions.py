@@ -16,7 +16,8 @@ import sympy
 
 from conftest import CC, ROOT, run_cli
 from dh_reference import Robot
-from generator import checks, ik, jacobian, kinematics, model, pipeline, spec
+from generator import pipeline, spec
+from generator.derive import geometry, ik, jacobian, kinematics, model
 from generator.errors import SpecError
 import verify
 from reduction import unreduced_sums
@@ -311,7 +312,7 @@ def test_a_robot_whose_det_j_is_identically_zero_gets_working_code(tmp_path):
 @pytest.mark.parametrize("name", ["FP_NAN", "HUGE_VALL", "M_PI_2", "M_E", "MAXFLOAT",
                                   "math_errhandling", "linux", "unix", "isnan", "errno"])
 def test_macros_of_the_included_headers_are_refused(name):
-    from generator import names
+    from generator.spec import names
     assert names.clash(name) is not None
 
 
@@ -327,7 +328,7 @@ def _macros(command, source):
 def test_every_macro_the_emitted_code_can_see_is_refused_as_a_name():
     """gcc's and g++'s own lists, for the headers the C and C++ code include, in
     strict and GNU modes; names with a leading underscore are refused by rule."""
-    from generator import names
+    from generator.spec import names
     from test_cpp import eigen_include
     if CC is None:
         pytest.skip("no C compiler")
@@ -406,7 +407,7 @@ def test_a_float_build_that_overflows_is_named(tmp_path, capsys):
 def test_ordinary_robots_have_no_range_warning():
     for path in sorted((ROOT / "robots").glob("*.yaml")):
         robot = spec.load(str(path))
-        assert checks.range_warnings(robot, 2.0, path.name) == []
+        assert geometry.range_warnings(robot, 2.0, path.name) == []
 
 
 # -- found by the drawn-robot property tests -------------------------------------
@@ -585,7 +586,7 @@ def _naive_tree_size(expr) -> int:
 
 def test_tree_size_counts_every_occurrence():
     kin = kinematics.derive(model.build(spec.load(str(ROOT / "robots" / "puma560.yaml"))))
-    from generator.exprtools import tree_size
+    from generator.algebra.exprtools import tree_size
     assert tree_size(list(kin.fk)) == sum(_naive_tree_size(e) for e in kin.fk)
 
 

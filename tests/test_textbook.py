@@ -16,7 +16,8 @@ import sympy
 from conftest import ROOT
 import dh_reference
 from dh_reference import Robot
-from generator import kinematics, model, spec
+from generator import spec
+from generator.derive import kinematics, model
 
 ANTHRO = ROOT / "robots" / "anthropomorphic.yaml"
 S = {name: sympy.Symbol(name, real=True) for name in
@@ -136,7 +137,7 @@ def test_eq_19_66_holds_numerically_and_is_our_renaud_factor():
         rot = np.zeros((6, 6))
         rot[:3, :3] = rot[3:, 3:] = r03[:3, :3].T
         assert np.allclose(rot @ _fd_0J6(robot, q), _book_3J6(q, l3, d4), atol=1e-8)
-    from generator import jacobian
+    from generator.derive import jacobian
     kin_model = model.build(spec.load(str(ANTHRO)))
     ours = jacobian.derive(kin_model).renaud
     c2, s3, c3, s4, c4, s5, c5, s23, c23, L3, D4 = (S[k] for k in
@@ -156,7 +157,7 @@ def test_eq_19_70_sign():
         printed = l3 * d4 * math.cos(q[2]) * math.sin(q[4]) * (
             d4 * math.sin(q[1] + q[2]) - l3 * math.cos(q[1]))
         assert abs(np.linalg.det(_book_3J6(q, l3, d4)) + printed) < 1e-12
-    from generator import jacobian
+    from generator.derive import jacobian
     kin_model = model.build(spec.load(str(ANTHRO)))
     det = jacobian.determinant(kin_model, jacobian.derive(kin_model))
     c2, c3, s5, s23, L3, D4 = (sympy.Symbol(n, real=True) for n in "c2 c3 s5 s23 l3 d4".split())

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import sympy
 
 from .. import __version__
-from ..routine import OptimizedRoutine
+from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import sympy
 
-from ..ik import Plan
-from ..kinematics import chain_product
-from ..model import KinematicModel
+from ..derive.ik import Plan
+from ..derive.kinematics import chain_product
+from ..derive.model import KinematicModel
 from .printers import float_text
 
 

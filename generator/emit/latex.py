@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sympy
 
-from ..exprtools import minus_sign
+from ..algebra.exprtools import minus_sign
 
 _FUNCTIONS = {sympy.cos: r"\cos", sympy.sin: r"\sin", sympy.tan: r"\tan",
               sympy.asin: r"\arcsin", sympy.acos: r"\arccos", sympy.atan: r"\arctan"}

@@ -13,7 +13,7 @@ from sympy.printing.c import C99CodePrinter
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
 
-from ..exprtools import rebuild
+from ..algebra.exprtools import rebuild
 
 JOINT = re.compile(r"q(\d+)\Z")     # a joint variable's symbol
 EXACT_IN_FLOAT = 2 ** 24

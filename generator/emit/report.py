@@ -14,8 +14,8 @@ import re
 
 import sympy
 
-from .. import jacobian
-from ..kinematics import chain_product
+from ..derive import jacobian
+from ..derive.kinematics import chain_product
 from .backend import EmitContext
 from .latex import LatexPrinter
 

@@ -12,9 +12,9 @@ import functools
 
 import sympy
 
-from .exprtools import Walker, collect, minus_sign, rebuild
+from ..algebra.exprtools import Walker, collect, minus_sign, rebuild
 from .routine import Assignment, OpCount, OptimizedRoutine, Routine
-from .trig import TrigTable
+from ..algebra.trig import TrigTable
 
 
 # Pure functions of an expression, memoised: candidate forms share most subtrees.

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import sympy
 
 from .model import PLANAR, KinematicModel, Op
-from .exprtools import collect
-from .poly import expand
-from .trig import Angle, TrigTable, constant_cos_sin, hoist_signs, is_full_turn, pythagorean
+from ..algebra.exprtools import collect
+from ..algebra.poly import expand
+from ..algebra.trig import Angle, TrigTable, constant_cos_sin, hoist_signs, is_full_turn, pythagorean
 
 ZERO, ONE = sympy.Integer(0), sympy.Integer(1)
 Rows = list  # 3 rows of 4 entries; the fourth row is [0, 0, 0, 1]

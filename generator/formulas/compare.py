@@ -23,10 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from . import poly
-from .expr import NOT_FINITE
-from .formula_file import (EXPANSION_BUDGET, NAME, FormulaFile, joint_symbol,
-                           joint_trig_symbols, trig_symbols)
+from ..algebra import poly
+from ..spec.values import NOT_FINITE
+from .reader import (EXPANSION_BUDGET, NAME, FormulaFile, joint_symbol, joint_trig_symbols,
+                     trig_symbols)
 
 SAMPLES = 256
 TOLERANCE = 1e-9

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kinematics, model
-from .spec import RobotSpec
+from ..derive import kinematics, model
+from ..spec import RobotSpec
 
 COLORS = {"x": "#d62728", "y": "#2ca02c", "z": "#1f77b4"}
 

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import sympy
 
-from . import expr, names
-from .errors import SpecError
+from . import names, values
+from ..errors import SpecError
 from .yaml_source import Mapping, Scalar, Sequence, read
 
 MAX_JOINTS = 16
@@ -158,8 +158,8 @@ class _Loader:
         if node.kind == "float" and node.text.lower().lstrip("+-") in (".inf", ".nan"):
             raise self.fail(f"non-finite value {node.text!r}", line, joint, field)
         try:
-            result = expr.parse(node.text, self.symbols)
-        except expr.ExprError as exc:
+            result = values.parse(node.text, self.symbols)
+        except values.ExprError as exc:
             raise self.fail(str(exc), line, joint, field) from None
         self.number(result, line, joint, field)
         if angle and self.unit == "deg":

@@ -1,6 +1,6 @@
 """Reading `<robot>.formulas` back (for `kinegen diff`), without eval.
 
-Every right-hand side goes through `expr.parse`, our own grammar, so a
+Every right-hand side goes through `values.parse`, our own grammar, so a
 formula file from anywhere (an old checkout, a pull request) is data only.
 Joint variables become positional symbols (`@q1` ...), so two files whose
 joints are named differently still compare joint by joint.
@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from . import expr, poly
-from .errors import SpecError
+from ..spec import values
+from ..algebra import poly
+from ..errors import SpecError
 
 MAX_LINE = 200_000
 MAX_DEPTH = 200
@@ -88,9 +89,9 @@ class FormulaFile:
     # -- parsing ---------------------------------------------------------------------
     def _parse(self, text: str, line: int, names: dict, label: str) -> sympy.Expr:
         try:
-            return expr.parse(text, names, max_length=MAX_LINE, max_depth=MAX_DEPTH, powers=True,
-                              unknown_hint="not a joint, param or trig line of this file")
-        except expr.ExprError as exc:
+            return values.parse(text, names, max_length=MAX_LINE, max_depth=MAX_DEPTH, powers=True,
+                                unknown_hint="not a joint, param or trig line of this file")
+        except values.ExprError as exc:
             raise self.error(str(exc), line, label) from None
 
     def _names(self, with_trig: bool) -> dict:

@@ -1,4 +1,5 @@
-"""The CasADi backend: the robot as CasADi SX expressions, saved as a casadi.Function.
+"""The robot as a CasADi function of q, built from the DH table alone: the
+`.casadi` file (emit/casadi.py) and the rank checks (derive/geometry.py).
 
 Built from the DH table alone (a plain product of the link matrices, eq.
 19.24 or its standard form), not from kinegen's symbolic formulas; the
@@ -11,8 +12,6 @@ from __future__ import annotations
 
 import functools
 import math
-import os
-import tempfile
 
 import sympy
 
@@ -97,12 +96,3 @@ def function(spec: RobotSpec):
         angular.append(ca.vertcat(skew[2, 1], skew[0, 2], skew[1, 0]))
     jac = ca.vertcat(linear, ca.horzcat(*angular))
     return ca.Function(spec.name, [q], [t, jac], ["q"], ["T", "J"])
-
-
-def serialized(spec: RobotSpec) -> str:
-    """The text casadi.Function.save writes (ASCII, deterministic for one CasADi version)."""
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, f"{spec.name}.casadi")
-        function(spec).save(path)
-        with open(path, encoding="ascii") as handle:
-            return handle.read()

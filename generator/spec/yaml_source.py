@@ -12,8 +12,8 @@ from typing import Union
 
 import yaml
 
-from .errors import SpecError
-from .files import read_input
+from ..errors import SpecError
+from ..files import read_input
 
 MAX_BYTES = 1 << 20
 MAX_DEPTH = 32      # a robot file needs 4

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import sympy
 
-from .spec import Joint, RobotSpec, Transform
-from .trig import Angle, TrigTable, is_full_turn, quarter_turns
+from ..spec import Joint, RobotSpec, Transform
+from ..algebra.trig import Angle, TrigTable, is_full_turn, quarter_turns
 
 PLANAR = ("tx", "ty", "tz", "rz")   # operations that keep the Z axis fixed
 

@@ -35,7 +35,7 @@ import sympy
 
 from .jacobian import Frames
 from .model import KinematicModel, build
-from .poly import expand
+from ..algebra.poly import expand
 
 
 @dataclass

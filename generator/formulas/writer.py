@@ -15,8 +15,8 @@ import itertools
 
 from sympy.printing.str import StrPrinter
 
-from .backend import EmitContext
-from .printers import float_text
+from ..emit.backend import EmitContext
+from ..emit.printers import float_text
 
 
 class SharedStrPrinter(StrPrinter):

@@ -11,8 +11,8 @@ from __future__ import annotations
 import sympy
 
 from . import optimize
-from .api import flat, matrix_entries
-from .kinematics import cross
+from .catalog import flat, matrix_entries
+from ..derive.kinematics import cross
 from .routine import Argument, OpCount, Routine
 
 
@@ -90,6 +90,6 @@ def cheapest_jacobian(kmodel, jac, cache) -> tuple[str, dict]:
 def cheapest_gram(kmodel, jac, cache):
     """The Gram matrix of manipulability as built or with every entry reduced by
     c^2 + s^2 = 1, whichever costs fewer operations after CSE (the first on ties)."""
-    from .jacobian import gram
+    from ..derive.jacobian import gram
     candidates = [gram(jac, kmodel), gram(jac, kmodel, reduced=True)]
     return candidates[cheapest(kmodel, [matrix_entries(g) for g in candidates], cache)]

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import sympy
 
-from . import jacobian, kinematics
+from ..derive import jacobian, kinematics
 from .routine import Argument, Routine
-from .spec import RobotSpec
+from ..spec import RobotSpec
 
 
 def flat(matrices) -> tuple[sympy.Expr, ...]:

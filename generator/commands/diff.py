@@ -12,9 +12,10 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import diff, formula_file, pipeline, spec
-from .errors import SpecError
-from .files import read_input
+from ..formulas import compare, reader
+from .. import pipeline, spec
+from ..errors import SpecError
+from ..files import read_input
 
 MAX_FILE = 64 * 1024 * 1024
 
@@ -22,7 +23,7 @@ MAX_FILE = 64 * 1024 * 1024
 @dataclass
 class Side:
     """One side of a diff: its robots' formula files by robot name."""
-    files: dict[str, formula_file.FormulaFile]
+    files: dict[str, reader.FormulaFile]
     root: bool          # an output root: robots pair by name only
     options: dict[str, pipeline.Options]   # what each robot's .json says it was generated with
 
@@ -57,7 +58,7 @@ def side(path_text: str, options: pipeline.Options | None = None,
                                                     "side's .json")
         files = pipeline.run(robot, chosen).files
         name = f"{robot.name}.formulas"
-        return Side({robot.name: formula_file.read(files[name], path_text)}, root=False,
+        return Side({robot.name: reader.read(files[name], path_text)}, root=False,
                     options={})
     if not path.exists():
         raise SpecError("no such file or directory", file=path_text)
@@ -80,12 +81,12 @@ def _recorded_options(formulas: Path) -> pipeline.Options | None:
         return None           # no .json, or one older than "overrides": the defaults
 
 
-def _read(path: Path) -> formula_file.FormulaFile:
+def _read(path: Path) -> reader.FormulaFile:
     try:
         text = read_input(path, MAX_FILE).decode("utf-8")
     except UnicodeDecodeError as exc:
         raise SpecError(f"not UTF-8 text (byte {exc.start})", file=str(path)) from None
-    return formula_file.read(text, str(path))
+    return reader.read(text, str(path))
 
 
 def check_functions(only, sides) -> None:
@@ -108,19 +109,19 @@ def pairs(old_side: Side, new_side: Side) -> tuple[list, list[str], list[str]]:
     return both, sorted(set(old) - set(new)), sorted(set(new) - set(old))
 
 
-def _where(v: diff.Verdict) -> str:
+def _where(v: compare.Verdict) -> str:
     q = ", ".join(f"{x:.3f}" for x in v.where)
     return f"at q = ({q})"
 
 
-def _detail(v: diff.Verdict) -> str:
+def _detail(v: compare.Verdict) -> str:
     note = f" ({v.note})" if v.note else ""
-    if v.status == diff.EQUIVALENT:
+    if v.status == compare.EQUIVALENT:
         if v.how == "symbolic":
             return "proved symbolically"
-        return (f"numerically: largest abs deviation {v.deviation:.1e} over {diff.SAMPLES} "
+        return (f"numerically: largest abs deviation {v.deviation:.1e} over {compare.SAMPLES} "
                 f"random configurations (no symbolic proof){note}")
-    if v.status == diff.CHANGED:
+    if v.status == compare.CHANGED:
         proof = "exact normal forms differ; " if v.how == "symbolic" else ""
         if v.deviation is None:
             return f"{proof}{v.note}"
@@ -128,17 +129,17 @@ def _detail(v: diff.Verdict) -> str:
     return ""
 
 
-def _summary(d: diff.RobotDiff) -> str:
-    return (f"{len(d.verdicts)} entries: {d.count(diff.IDENTICAL)} identical, "
-            f"{d.count(diff.EQUIVALENT)} equivalent ({d.count(diff.EQUIVALENT, 'symbolic')} "
-            f"symbolically, {d.count(diff.EQUIVALENT, 'numeric')} numerically), "
-            f"{d.count(diff.CHANGED)} changed, {d.count(diff.ADDED)} added, "
-            f"{d.count(diff.REMOVED)} removed")
+def _summary(d: compare.RobotDiff) -> str:
+    return (f"{len(d.verdicts)} entries: {d.count(compare.IDENTICAL)} identical, "
+            f"{d.count(compare.EQUIVALENT)} equivalent ({d.count(compare.EQUIVALENT, 'symbolic')} "
+            f"symbolically, {d.count(compare.EQUIVALENT, 'numeric')} numerically), "
+            f"{d.count(compare.CHANGED)} changed, {d.count(compare.ADDED)} added, "
+            f"{d.count(compare.REMOVED)} removed")
 
 
-def _shown(d: diff.RobotDiff, show_all: bool):
-    order = (diff.CHANGED, diff.REMOVED, diff.ADDED, diff.EQUIVALENT, diff.IDENTICAL)
-    chosen = [v for v in d.verdicts if show_all or v.status != diff.IDENTICAL]
+def _shown(d: compare.RobotDiff, show_all: bool):
+    order = (compare.CHANGED, compare.REMOVED, compare.ADDED, compare.EQUIVALENT, compare.IDENTICAL)
+    chosen = [v for v in d.verdicts if show_all or v.status != compare.IDENTICAL]
     return sorted(chosen, key=lambda v: order.index(v.status))   # stable: file order within
 
 

@@ -9,8 +9,9 @@ import math
 
 import numpy as np
 
-from .errors import SpecError
-from .spec import RobotSpec
+from . import numeric
+from ..errors import SpecError
+from ..spec import RobotSpec
 
 SAMPLES = 4
 FLT_MAX, FLT_MIN = 3.4028234663852886e38, 1.1754943508222875e-38
@@ -94,9 +95,8 @@ def range_warnings(robot: RobotSpec, length: float, path: str) -> list[str]:
 
 
 def geometry_warnings(robot: RobotSpec, path: str | None = None) -> list[str]:
-    from .emit import casadi_model
     path = path or robot.source_name
-    function = casadi_model.function(robot)
+    function = numeric.function(robot)
     rng = np.random.default_rng(0)     # fixed: the same warnings every run
     jacobians = [np.array(function(q)[1]) for q in rng.uniform(-np.pi, np.pi, (SAMPLES, robot.ndof))]
     length = max(np.abs(j[:3]).max() for j in jacobians)

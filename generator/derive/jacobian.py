@@ -17,12 +17,12 @@ from dataclasses import dataclass
 
 import sympy
 
-from . import poly
-from .exprtools import minus_sign
-from .poly import expand
+from ..algebra import poly
+from ..algebra.exprtools import minus_sign
+from ..algebra.poly import expand
 from .kinematics import chain_product, cross, forward_frames, rotate_vectors
 from .model import KinematicModel, axis_frame, frame_ops
-from .trig import hoist_signs, reduce_squares, shortest
+from ..algebra.trig import hoist_signs, reduce_squares, shortest
 
 ZERO = sympy.Integer(0)
 
@@ -295,7 +295,7 @@ def determinant(kmodel: KinematicModel, jac: Jacobians) -> Determinant:
 
 
 def _reduced_det(renaud, kmodel) -> sympy.Expr:
-    from .trig import contract_sums, pythagorean
+    from ..algebra.trig import contract_sums, pythagorean
     det = expand(renaud.det(method="berkowitz"))
     return contract_sums(pythagorean(det, kmodel.trig.trig_pairs()), kmodel.trig)
 

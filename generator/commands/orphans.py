@@ -16,7 +16,7 @@ import json
 import re
 from pathlib import Path
 
-from .output import read_regular
+from ..output import read_regular
 
 _LEFTOVER = re.compile(r"^\..+\.(new|old)-")      # output.write_directory's staging names
 
