@@ -13,7 +13,7 @@ import sympy
 from . import __version__
 from .routines import catalog, forms, optimize
 from .derive import ik, jacobian, kinematics, model
-from .algebra import trig
+from .algebra import exprtools, trig
 from .emit.backend import EmitContext, shown_name
 from .emit import casadi, report
 from .formulas import writer
@@ -164,14 +164,14 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
 def _check_representable(spec: RobotSpec, optimized) -> None:
     """Every number the emitted code would hold must be a finite double: lengths of
     1e300 make det J's constant 1e600, which no literal can write."""
-    values = {p.symbol: p.value for p in spec.parameters}
+    values = spec.values
     for opt in optimized:
         exprs = [a.value.xreplace(values) for a in opt.constants]
         exprs += [a.value for a in opt.trig + opt.temporaries] + list(opt.outputs)
         for expr in exprs:
             numbers = [expr] if expr.is_number else collect([expr], lambda e: e.is_Number)
             for number in numbers:
-                value = float(sympy.N(number, 30))
+                value = exprtools.number(number)
                 if not math.isfinite(value):
                     raise SpecError(
                         f"{opt.routine.name} needs the constant {sympy.N(number, 4)}, beyond the "

@@ -28,7 +28,8 @@ def test_ad_jacobian_equals_symbolic_jacobian(path, generated):
         assert np.abs(J - module.jacobian(q)).max() < 1e-12
 
 
-def test_saved_function_is_deterministic(generated):
+def test_saved_function_is_ascii_and_what_generate_wrote(generated):
+    """(Byte-identical across hash seeds and directories: test_cli.)"""
     from generator import spec
     from generator.emit import casadi
     path = SHIPPED[0]

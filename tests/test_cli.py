@@ -101,6 +101,10 @@ def test_a_nested_output_root_is_left_to_its_own_check(tmp_path, capsys):
 
 def test_check_reports_missing_output(tmp_path, capsys):
     assert run_cli("check", ROOT / "robots" / "planar3r.yaml", "--out", tmp_path) == 1
+    out = capsys.readouterr().out
+    assert out.startswith(f"stale: {tmp_path / 'planar3r'} differs from planar3r.yaml:")
+    for name in ("c", "h", "hpp", "py", "md", "formulas", "json", "casadi"):
+        assert f"--- /dev/null\n+++ {tmp_path / 'planar3r' / ('planar3r.' + name)} (generated)" in out
 
 
 def test_validate(capsys):

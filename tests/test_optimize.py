@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import sympy
 
+from conftest import ROOT
 from generator.routines import optimize
 
 a, b, c, d, e = sympy.symbols("a b c d e", real=True)
@@ -25,12 +30,20 @@ def test_cse_outputs_equal_inputs_and_share_negations():
     assert sympy.expand(temps[0].value - x) == 0
 
 
-def test_cse_names_are_stable():
-    entries = [(a + b) * c, (a + b) * d, (c + d) * (a + b)]
-    first = optimize.cse(entries)
-    second = optimize.cse(list(entries))
-    assert first == second
-    assert [t.symbol.name for t in first[0]] == ["t0"]
+def test_cse_names_are_stable_across_hash_seeds():
+    """Temporaries are named in an order that depends on the expressions only: the
+    same text under other hash seeds (sets and dicts of SymPy objects iterate in
+    hash order)."""
+    program = ("import sympy; from generator.routines import optimize; "
+               "a, b, c, d = sympy.symbols('a b c d'); "
+               "print(optimize.cse([(a + b) * c, (a + b) * d, (c + d) * (a + b), c + d]))")
+    runs = {subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
+                           check=True, cwd=ROOT, env=dict(os.environ, PYTHONHASHSEED=seed,
+                                                           PYTHONPATH=str(ROOT))).stdout
+            for seed in ("0", "1", "4242")}
+    assert len(runs) == 1
+    temps, _ = optimize.cse([(a + b) * c, (a + b) * d, (c + d) * (a + b), c + d])
+    assert [t.symbol.name for t in temps] == ["t0", "t1"]
 
 
 def test_counts_by_hand():

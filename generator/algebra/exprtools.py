@@ -120,3 +120,9 @@ def tree_size(exprs) -> int:
         return found
 
     return sum(count(e) for e in exprs)
+
+
+def number(expr: sympy.Expr, values: dict | None = None) -> float:
+    """`expr` with `values` substituted, as the nearest double (evaluated to 30 digits,
+    so that the last bit does not depend on the order of operations)."""
+    return float(sympy.N(expr.xreplace(values) if values else expr, 30))

@@ -38,7 +38,7 @@ def frames(spec: RobotSpec, q) -> Frames:
     """bT_b = I, bT0, bT1, ..., bTn and bTe (the last two equal without a tool)."""
     kmodel = model.build(spec)
     kin = kinematics.derive(kmodel)
-    values = {symbol: value for symbol, value in spec.values.items()}
+    values = dict(spec.values)
     values.update({symbol: float(v) for symbol, v in zip(kmodel.q, q)})
     for symbol, definition in kmodel.trig.definitions.items():   # sums after their parts
         values[symbol] = float(definition.xreplace(values).evalf())

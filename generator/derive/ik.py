@@ -97,7 +97,7 @@ def plan(robot: KinematicModel) -> Plan:
                      f"deficient ones need numerical IK)"
         return out
     j = spec.joints
-    values = {p.symbol: p.value for p in spec.parameters}
+    values = spec.values
 
     def zero(e):
         return sympy.simplify(e.xreplace(values)) == 0

@@ -13,15 +13,10 @@ from __future__ import annotations
 import functools
 import math
 
-import sympy
-
+from ..algebra.exprtools import number
 from ..spec import RobotSpec
 
 HALF_PI = math.pi / 2
-
-
-def _number(expr: sympy.Expr, values: dict) -> float:
-    return float(sympy.N(expr.xreplace(values), 30))
 
 
 def _cos_sin(ca, angle):
@@ -62,7 +57,7 @@ def _dh(ca, convention, alpha, a, theta, d):
 def _fixed(ca, spec: RobotSpec, transform, values):
     if transform is None:
         return ca.SX.eye(4)
-    n = lambda e: _number(e, values)    # noqa: E731
+    n = lambda e: number(e, values)    # noqa: E731
     if transform.kind == "dh":
         return _dh(ca, spec.convention, n(transform.alpha), n(transform.a),
                    n(transform.theta), n(transform.d))
@@ -76,11 +71,11 @@ def function(spec: RobotSpec):
     """casadi.Function `<robot>`: q (n) -> T = bTe (4x4), J = bJe (6xn, geometric,
     end-effector origin, base frame; by automatic differentiation)."""
     import casadi as ca
-    values = {p.symbol: p.value for p in spec.parameters}
+    values = spec.values
     q = ca.SX.sym("q", spec.ndof)
     t = _fixed(ca, spec, spec.base, values)
     for k, joint in enumerate(spec.joints):
-        n = lambda e: _number(e, values)    # noqa: E731
+        n = lambda e: number(e, values)    # noqa: E731
         if joint.revolute:
             theta, d = q[k] + n(joint.offset), n(joint.d)
         else:

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import sympy
 
 from .. import __version__
+from ..algebra import exprtools
 from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
 
@@ -92,8 +93,7 @@ class Backend:
         if self.context.params_mode == "struct":
             return self.text(definition)
         values = {p.symbol: p.value for p in self.context.parameters}
-        number = float(sympy.N(definition.xreplace(values), 30))
-        return self.printer.literal.format(float_text(number))
+        return self.printer.literal.format(float_text(exprtools.number(definition, values)))
 
     def body(self, opt: OptimizedRoutine) -> list[str]:
         declared = opt.parameters

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import sympy
 
+from ..algebra import exprtools
 from ..derive.ik import Plan
 from ..derive.kinematics import chain_product
 from ..derive.model import KinematicModel
@@ -29,13 +30,13 @@ def _inverse(t: np.ndarray) -> np.ndarray:
 def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
     """Template values; `text` prints an expression, `literal` wraps a number."""
     spec = kmodel.spec
-    values = {p.symbol: p.value for p in spec.parameters}
+    values = spec.values
 
     def show(expr):
         return text(sympy.N(expr.xreplace(values), 30))
 
     def number(expr) -> float:
-        return float(sympy.N(expr.xreplace(values), 30))
+        return exprtools.number(expr, values)
 
     base = _numeric(chain_product(list(kmodel.base), kmodel.trig), values)
     tool = _numeric(chain_product(list(kmodel.tool), kmodel.trig), values)
