@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Callable
 
+import numpy as np
 import sympy
 
 
@@ -126,3 +127,9 @@ def number(expr: sympy.Expr, values: dict | None = None) -> float:
     """`expr` with `values` substituted, as the nearest double (evaluated to 30 digits,
     so that the last bit does not depend on the order of operations)."""
     return float(sympy.N(expr.xreplace(values) if values else expr, 30))
+
+
+def numbers(matrix, values: dict):
+    """A matrix of expressions with `values` substituted, as a NumPy array of the
+    nearest doubles (30-digit evaluation, as `number`)."""
+    return np.array(sympy.N(sympy.Matrix(matrix).xreplace(values), 30), dtype=float)

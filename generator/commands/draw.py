@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..algebra import exprtools
 from ..derive import kinematics, model
 from ..spec import RobotSpec
 
@@ -30,10 +31,6 @@ class Frames:
         return self.poses[self.labels.index(label)][:3, 3]
 
 
-def _numeric(matrix, values: dict) -> np.ndarray:
-    return np.array(matrix.xreplace(values).evalf(), dtype=float)
-
-
 def frames(spec: RobotSpec, q) -> Frames:
     """bT_b = I, bT0, bT1, ..., bTn and bTe (the last two equal without a tool)."""
     kmodel = model.build(spec)
@@ -42,12 +39,12 @@ def frames(spec: RobotSpec, q) -> Frames:
     values.update({symbol: float(v) for symbol, v in zip(kmodel.q, q)})
     for symbol, definition in kmodel.trig.definitions.items():   # sums after their parts
         values[symbol] = float(definition.xreplace(values).evalf())
-    base = _numeric(kinematics.chain_product(list(kmodel.base), kmodel.trig), values)
-    tool = _numeric(kinematics.chain_product(list(kmodel.tool), kmodel.trig), values)
+    base = exprtools.numbers(kinematics.chain_product(list(kmodel.base), kmodel.trig), values)
+    tool = exprtools.numbers(kinematics.chain_product(list(kmodel.tool), kmodel.trig), values)
     labels, poses = ["b", "0"], [np.eye(4), base]
     for i, link in enumerate(kin.links, start=1):
         labels.append(str(i))
-        poses.append(poses[-1] @ _numeric(link, values))
+        poses.append(poses[-1] @ exprtools.numbers(link, values))
     labels.append("e")
     poses.append(poses[-1] @ tool)
     return Frames(tuple(labels), tuple(poses))

@@ -59,7 +59,6 @@ class EmitContext:
 
 class Backend:
     """One language. Subclasses set the printer and how lines are written."""
-    name = ""
     declaration = "{name} = {value}"
     output = "{array}[{index}] = {value}"
     struct_read = "params.{name}"

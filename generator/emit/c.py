@@ -13,7 +13,6 @@ from .printers import CPrinter, float_text
 
 
 class CBackend(Backend):
-    name = "c"
     output = "{array}[{index}] = {value};"
     struct_read = "params->{name}"
     comment = " /* {} */"

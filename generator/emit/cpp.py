@@ -27,7 +27,6 @@ def struct_name(routine_name: str) -> str:
 
 
 class CppBackend(Backend):
-    name = "cpp"
     declaration = "const Scalar {name} = {value};"
     struct_read = "params.{name}"
     comment = "  // {}"

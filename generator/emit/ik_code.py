@@ -12,10 +12,6 @@ from ..derive.model import KinematicModel
 from .printers import float_text
 
 
-def _numeric(matrix, values) -> np.ndarray:
-    return np.array(sympy.N(sympy.Matrix(matrix).xreplace(values), 30), dtype=float)
-
-
 def _literals(array, literal: str) -> list[str]:
     return [literal.format(float_text(v)) for v in np.asarray(array, dtype=float).ravel()]
 
@@ -38,8 +34,8 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
     def number(expr) -> float:
         return exprtools.number(expr, values)
 
-    base = _numeric(chain_product(list(kmodel.base), kmodel.trig), values)
-    tool = _numeric(chain_product(list(kmodel.tool), kmodel.trig), values)
+    base = exprtools.numbers(chain_product(list(kmodel.base), kmodel.trig), values)
+    tool = exprtools.numbers(chain_product(list(kmodel.tool), kmodel.trig), values)
     front = np.eye(4)
     if plan.front is not None:      # modified DH: Rx(alpha1) Tx(a1) before Rz(theta1)
         alpha1, a1 = number(plan.front[0]), number(plan.front[1])

@@ -13,7 +13,6 @@ BATCHED = ("fk", "kinematics")   # also emitted as NumPy functions over many con
 
 
 class PythonBackend(Backend):
-    name = "python"
     output = "{value},"
     struct_read = "params.{name}"
 
