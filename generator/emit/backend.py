@@ -39,8 +39,8 @@ class EmitContext:
     params_mode: str            # const | struct
     parameters: tuple           # spec.Parameter, all of them
     joint_docs: tuple[str, ...]
-    # (printer type, expression) -> text, shared by the backends of one run:
-    # C++ reuses the C printer's text (see emit/cpp.py).
+    # (printer type, expression) -> text: each routine repeats the trig definitions
+    # and shares subexpressions with the others, so each is printed once per printer.
     printed: dict = field(default_factory=dict, compare=False, repr=False)
     kmodel: object = field(default=None, compare=False, repr=False)
     ik_plan: object = field(default=None, compare=False, repr=False)   # ik.Plan

@@ -7,7 +7,7 @@ import re
 
 from .backend import Backend
 from .env import render
-from .printers import CPrinter, c_to_cpp, float_text
+from .printers import CppPrinter, float_text
 
 
 
@@ -32,19 +32,7 @@ class CppBackend(Backend):
     comment = "  // {}"
 
     def make_printer(self):
-        return CPrinter(self.context.robot)    # its text, rewritten (printers.c_to_cpp)
-
-    def _translate(self, text: str) -> str:
-        return c_to_cpp(text, self.context.robot)
-
-    def text(self, value) -> str:
-        return self._translate(super().text(value))
-
-    def parameter_value(self, parameter) -> str:
-        return self._translate(super().parameter_value(parameter))
-
-    def constant_value(self, definition) -> str:
-        return self._translate(super().constant_value(definition))
+        return CppPrinter(self.context.robot)
 
     def layout(self, argument) -> str:
         shape = argument.shape

@@ -97,6 +97,17 @@ class CPrinter(_KinegenMixin, C99CodePrinter):
         return f"{self.function_names[name]}({', '.join(self._print(a) for a in args)})"
 
 
+class CppPrinter(CPrinter):
+    """C++ templated on the scalar: `Scalar(0.5)`, unqualified `sin` (found for double,
+    float and, by argument-dependent lookup, autodiff types), `q(i)` of an Eigen vector."""
+    joint_index = "q({})"
+
+    def __init__(self, prefix: str):
+        super().__init__(prefix)
+        self.literal = "Scalar({})"
+        self.function_names = {n: n for n in _FUNCTIONS + ("pow",)}
+
+
 class PyPrinter(_KinegenMixin, PythonCodePrinter):
     """Python with `from math import ...` names."""
 
@@ -125,24 +136,3 @@ class PyBatchPrinter(PyPrinter):
     def _call(self, name, *args):
         name = {"asin": "arcsin", "acos": "arccos", "atan": "arctan", "atan2": "arctan2"}.get(name, name)
         return f"np.{name}({', '.join(self._print(a) for a in args)})"
-
-
-# C99 expression text is valid C++ and, but for three tokens, Python: the
-# other backends print with CPrinter (sharing its memo, so each expression
-# is printed once per run) and rewrite those tokens. SymPy's printers are
-# most of the emit stage. The Python rewrite gives byte for byte what
-# PyPrinter prints on every shipped and test robot (tests/test_emit_text.py).
-
-def c_to_cpp(text: str, prefix: str) -> str:
-    upper = prefix.upper()
-    text = re.sub(rf"\b{upper}_R\(", "Scalar(", text)
-    text = re.sub(rf"\b{upper}_([A-Z0-9]+)\(", lambda m: m.group(1).lower() + "(", text)
-    return re.sub(r"\bq\[(\d+)\]", r"q(\1)", text)
-
-
-def c_to_python(text: str, prefix: str) -> str:
-    upper = prefix.upper()
-    text = re.sub(rf"\b{upper}_R\(([^()]*)\)", r"\1", text)
-    text = re.sub(rf"\b{upper}_([A-Z0-9]+)\(", lambda m: m.group(1).lower() + "(", text)
-    return re.sub(r"\+ -(?=[0-9.])", "- ", text)
-

@@ -7,7 +7,7 @@ import re
 from .backend import Backend
 from .env import render
 from . import ik_code
-from .printers import CPrinter, PyBatchPrinter, PyPrinter, c_to_python, float_text
+from .printers import PyBatchPrinter, PyPrinter, float_text
 
 BATCHED = ("fk", "kinematics")   # also emitted as NumPy functions over many configurations
 
@@ -17,16 +17,7 @@ class PythonBackend(Backend):
     struct_read = "params.{name}"
 
     def make_printer(self):
-        return CPrinter(self.context.robot)    # its text, rewritten (printers.c_to_python)
-
-    def text(self, value) -> str:
-        return c_to_python(super().text(value), self.context.robot)
-
-    def parameter_value(self, parameter) -> str:
-        return c_to_python(super().parameter_value(parameter), self.context.robot)
-
-    def constant_value(self, definition) -> str:
-        return c_to_python(super().constant_value(definition), self.context.robot)
+        return PyPrinter()
 
     def layout(self, argument) -> str:
         if not argument.shape:
