@@ -92,8 +92,10 @@ def check_size(spec: RobotSpec, kin, jac=None) -> None:
                         f"file and the report; {twists} and long chains make them grow", **where)
 
 
-def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
-    """`on_stage(robot, stage)`, where given, is called as each stage begins."""
+def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
+        formulas_only: bool = False) -> Result:
+    """`on_stage(robot, stage)`, where given, is called as each stage begins.
+    `formulas_only`: emit the `.formulas` file alone (what `kinegen diff` reads)."""
     def stage(name):
         if on_stage is not None:
             on_stage(spec.name, name)
@@ -150,6 +152,10 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None) -> Result:
                           parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
                           kmodel=kmodel, ik_plan=ik.plan(kmodel))
     files = {}
+    if formulas_only:
+        files[f"{spec.name}.formulas"] = writer.text(context, optimized)
+        timings["emit"] = time.perf_counter() - start
+        return Result(files=files, timings=timings)
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
     files[f"{spec.name}.casadi"] = casadi.serialized(spec)

@@ -357,3 +357,21 @@ def test_the_robot_files_own_jacobian_settings_count(tmp_path, capsys):
     assert run_cli("diff", ROOT / "generated" / "planar3r", robot) == 1
     out = capsys.readouterr().out
     assert "added" in out and "jacobian_frame2" in out
+
+
+@pytest.mark.parametrize("robot", ["puma560", "scara"])
+def test_a_robot_file_is_compared_without_emitting_code(robot, monkeypatch, capsys):
+    """diff needs the formula file only: no backend runs, and the formulas are the
+    ones generate writes."""
+    path = ROOT / "robots" / f"{robot}.yaml"
+    full = pipeline.run(spec.load(str(path))).files[f"{robot}.formulas"]
+    from generator.emit import c, casadi, report
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("diff emitted code")
+    for target, name in ((c.CBackend, "files"), (casadi, "serialized"), (report, "text")):
+        monkeypatch.setattr(target, name, refuse)
+    only = pipeline.run(spec.load(str(path)), formulas_only=True).files
+    assert only == {f"{robot}.formulas": full}
+    assert run_cli("diff", path, ROOT / "generated" / robot / f"{robot}.formulas") == 0
+    assert "no change in meaning" in capsys.readouterr().out

@@ -56,7 +56,7 @@ def side(path_text: str, options: pipeline.Options | None = None,
         chosen = options or (recorded or {}).get(robot.name) or pipeline.Options()
         pipeline.check_frames(robot, chosen, "--renaud, --jacobian-frames or the other "
                                                     "side's .json")
-        files = pipeline.run(robot, chosen).files
+        files = pipeline.run(robot, chosen, formulas_only=True).files
         name = f"{robot.name}.formulas"
         return Side({robot.name: reader.read(files[name], path_text)}, root=False,
                     options={})
