@@ -8,11 +8,13 @@ import stat
 from .errors import SpecError
 
 
-def read_input(path, limit: int) -> bytes:
+def read_input(path, limit: int, follow: bool = True) -> bytes:
     """The bytes of `path`, at most `limit`. A FIFO, device or directory is refused
-    before anything is read (a FIFO would block forever), as is a larger file."""
+    before anything is read (a FIFO would block forever), as is a larger file, and,
+    unless `follow`, a symbolic link."""
+    flags = os.O_RDONLY | os.O_NONBLOCK | (0 if follow else getattr(os, "O_NOFOLLOW", 0))
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+        fd = os.open(path, flags)
     except OSError as exc:
         raise SpecError(f"cannot read file: {exc.strerror}", file=str(path)) from None
     with os.fdopen(fd, "rb") as handle:

@@ -10,12 +10,12 @@ import errno
 import json
 import os
 import shutil
-import stat
 import sys
 import tempfile
 from pathlib import Path
 
 from .errors import SpecError
+from .files import read_input
 
 try:
     import fcntl
@@ -46,7 +46,7 @@ def _clean_leftovers(target: Path) -> None:
             shutil.rmtree(leftover, ignore_errors=True)
 
 
-_held: dict[str, list] = {}     # output root -> [lock file descriptor, depth]
+_held: set[str] = set()     # output roots whose lock this process holds
 
 
 @contextlib.contextmanager
@@ -58,43 +58,46 @@ def lock(root: Path):
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
     key = str(root.resolve())
-    held = _held.get(key)
-    if held is not None or fcntl is None:
-        if held is not None:
-            held[1] += 1
-        try:
-            yield
-        finally:
-            if held is not None:
-                held[1] -= 1
+    if key in _held or fcntl is None:
+        yield
         return
     fd = os.open(root, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
     try:
         fcntl.flock(fd, fcntl.LOCK_EX)
-        _held[key] = [fd, 1]
+        _held.add(key)
         yield
     finally:
-        _held.pop(key, None)
+        _held.discard(key)
         os.close(fd)            # releases the lock
+
+
+def plain_name(name) -> bool:
+    """A file name in one directory: no path, not '.' or '..'."""
+    return (isinstance(name, str) and name not in ("", ".", "..")
+            and not any(c in name for c in "/\\\x00"))
+
+
+def read_meta(directory: Path) -> dict | None:
+    """The `.json` of kinegen output in `directory` (a regular file, links not
+    followed, at most 1 MiB), or None where there is none that kinegen wrote."""
+    if directory.is_symlink():
+        return None
+    try:
+        data = json.loads(read_regular(directory / f"{directory.name}.json", _MAX_JSON))
+    except (ValueError, RecursionError):
+        return None
+    if not isinstance(data, dict) or not str(data.get("generator", "")).startswith("kinegen"):
+        return None
+    return data
 
 
 def recorded_files(target: Path) -> set[str]:
     """The file names the `.json` of kinegen output in `target` says it wrote (a later
     version may write more files than this one knows); empty if there is none."""
-    meta = target / f"{target.name}.json"
-    try:
-        if not stat.S_ISREG(os.lstat(meta).st_mode) or os.lstat(meta).st_size > _MAX_JSON:
-            return set()
-        data = json.loads(meta.read_text(encoding="utf-8"))
-    except (OSError, ValueError, RecursionError):
-        return set()
-    if not isinstance(data, dict) or not str(data.get("generator", "")).startswith("kinegen"):
-        return set()
-    names = data.get("files")
+    names = (read_meta(target) or {}).get("files")
     if not isinstance(names, list):
         return set()
-    return {n for n in names if isinstance(n, str) and n and "/" not in n and "\\" not in n
-            and n not in (".", "..") and not n.startswith(".")}
+    return {n for n in names if plain_name(n) and not n.startswith(".")}   # never .git
 
 
 def _refuse(path: Path, message: str) -> SpecError:
@@ -208,18 +211,13 @@ def stale(target: Path, files: dict[str, str]) -> list[str]:
 MAX_OUTPUT_FILE = 64 << 20       # far above any emitted file
 
 
-def read_regular(path: Path) -> bytes:
+def read_regular(path: Path, limit: int = MAX_OUTPUT_FILE) -> bytes:
     """A regular file's bytes, opened without following links or blocking (a FIFO),
     and bounded in size; anything else reads as b"" and so compares as stale."""
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOFOLLOW", 0))
-    except OSError:
+        return read_input(path, limit, follow=False)
+    except SpecError:
         return b""
-    with os.fdopen(fd, "rb") as handle:
-        info = os.fstat(handle.fileno())
-        if not stat.S_ISREG(info.st_mode) or info.st_size > MAX_OUTPUT_FILE:
-            return b""
-        return handle.read(MAX_OUTPUT_FILE + 1)
 
 
 def write_file(target: Path, text: str | bytes) -> None:

@@ -71,17 +71,17 @@ def _runs(numbers: list[int]) -> str:
 
 def check_size(spec: RobotSpec, kin, jac=None) -> None:
     """Refuse, before the costly stages, a robot whose formulas would not fit: bTe
-    alone (from the direct kinematics), then with every Jacobian form (`jac`)."""
+    alone (as soon as it is built), or, given `jac`, bTe with every Jacobian form."""
     generic = [j.index for j in spec.joints if trig.quarter_turns(j.alpha)[1] != 0]
     where = dict(file=spec.source_name, line=spec.joints[(generic or [1])[0] - 1].line,
                  field="joints")
     twists = f"twists that are not multiples of 90 deg (joints {_runs(generic) or 'none'})"
-    written = tree_size(list(kin.fk))
-    if written > FK_BUDGET:
-        raise SpecError(f"too large to generate: bTe written out has {written:,} nodes "
-                        f"(budget {FK_BUDGET:,}); each of its {twists} multiplies that by "
-                        f"about 2.6: at most about 8 fit", **where)
     if jac is None:
+        written = tree_size(list(kin.fk))
+        if written > FK_BUDGET:
+            raise SpecError(f"too large to generate: bTe written out has {written:,} nodes "
+                            f"(budget {FK_BUDGET:,}); each of its {twists} multiplies that by "
+                            f"about 2.6: at most about 8 fit", **where)
         return
     matrices = [kin.fk, kin.fk_0n, jac.renaud, jac.at_e, jac.link_n, *jac.base.values(),
                 *jac.in_frames.values()]

@@ -12,11 +12,10 @@ directory that holds only robots' output directories is another output root
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 
-from ..output import read_regular
+from ..output import plain_name, read_meta
 
 _LEFTOVER = re.compile(r"^\..+\.(new|old)-")      # output.write_directory's staging names
 
@@ -24,19 +23,8 @@ _LEFTOVER = re.compile(r"^\..+\.(new|old)-")      # output.write_directory's sta
 def _recorded_source(directory: Path) -> str | None:
     """The robot file name a kinegen output directory says it came from: a plain file
     name (a '../../etc/passwd' there would hide the directory from this check)."""
-    if directory.is_symlink():
-        return None
-    try:
-        data = json.loads(read_regular(directory / f"{directory.name}.json").decode("utf-8"))
-    except (ValueError, RecursionError):
-        return None
-    if not isinstance(data, dict) or not str(data.get("generator", "")).startswith("kinegen"):
-        return None
-    source = data.get("source")
-    if not isinstance(source, str) or not source or "/" in source or "\\" in source \
-            or source in (".", "..") or "\x00" in source:
-        return None
-    return source
+    source = (read_meta(directory) or {}).get("source")
+    return source if plain_name(source) else None
 
 
 def _is_output_root(directory: Path) -> bool:

@@ -13,6 +13,7 @@ picks the cheapest.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from dataclasses import dataclass
 
 import sympy
@@ -206,7 +207,6 @@ DET_BUDGET = 2000       # products in the expansion (real arms: at most 48)
 def expansion_bound(matrix) -> int:
     """An upper bound on the products of monomials the expanded determinant of a
     square matrix takes: the permanent of its entries' term counts."""
-    import itertools
     n = matrix.shape[0]
     counts = []
     for r in range(n):

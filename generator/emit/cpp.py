@@ -70,9 +70,7 @@ class CppBackend(Backend):
         params = ", const Params<Scalar>& params" if self.context.params_mode == "struct" else ""
         args = ", ".join(f"const Joints<Scalar>& {a.name}" for a in routine.inputs) + params
         multi = len(routine.outputs) > 1
-        if routine.returns == "scalar":
-            result = "Scalar"
-        elif routine.returns in ("sqrt_det", "det"):
+        if routine.returns in ("scalar", "sqrt_det", "det"):
             result = "Scalar"
         elif multi:
             result = f"{struct_name(routine.name)}<Scalar>"

@@ -14,6 +14,7 @@ import re
 
 import sympy
 
+from ..algebra.exprtools import Walker
 from ..derive import jacobian
 from ..derive.kinematics import chain_product
 from .backend import EmitContext
@@ -136,10 +137,10 @@ def _kinematics(context: EmitContext, kin, jac, form: str, det, tex: _Latex) -> 
     for k, name in enumerate("nsap"):
         values = [kin.fk[r, k] for r in range(3)]
         lines += _math(rf"{{}}^b\mathbf{{{name}}}_e = {tex.column(values)}")
-    shown = set()
+    walker, shown = Walker(), set()     # memoised: SymPy's free_symbols is exponential here
     shown_det = [det.expr] if det is not None and not det.numeric else []
-    for matrix in [*kin.links, kin.fk, jac.base[form], jac.renaud] + shown_det:
-        shown |= sympy.sympify(matrix).free_symbols
+    for entry in [e for m in [*kin.links, kin.fk, jac.base[form], jac.renaud] for e in m] + shown_det:
+        shown |= walker.free_symbols(entry)
     lines += _shorthands(context, tex, shown)
     return lines
 
