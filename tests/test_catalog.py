@@ -2,7 +2,7 @@
 robots. The committed output is current (kinegen check), every arm's C is
 compiled once, all arms in one library per precision, and every function of
 every arm is checked numerically (tests/verify.py); arms with a closed-form IK
-get it checked at random poses."""
+get it checked at random poses, in Python, C and C++."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import pytest
 import verify
 from conftest import ROOT, compile_shared, load_module, run_cli
 from dh_reference import Robot
-from test_ik import CIK
+from test_ik import CIK, CppIK, cpp_ik_library
 from test_property_ik import in_limit_turn
 
 CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
@@ -66,17 +66,25 @@ def test_every_function_of_a_catalogue_arm(path, libraries):
 WITH_IK = [p for p in CATALOG if _meta(p)["ik"]["closed_form"]] if OUT.is_dir() else []
 
 
+@pytest.fixture(scope="module")
+def cpp_ik(tmp_path_factory):
+    """The C++ IK of every catalogue arm that has one, in one library."""
+    return cpp_ik_library([OUT / p.stem for p in WITH_IK], tmp_path_factory.mktemp("cpp") / "ik.so")
+
+
 @pytest.mark.parametrize("path", WITH_IK, ids=lambda p: p.stem)
-def test_closed_form_ik_of_a_catalogue_arm(path, libraries):
+def test_closed_form_ik_of_a_catalogue_arm(path, libraries, cpp_ik):
     name = path.stem
     robot, module = Robot(path), load_module(OUT / name / f"{name}.py")
-    c = CIK(libraries["double"], name, 6)
+    c, cpp = CIK(libraries["double"], name, 6), CppIK(cpp_ik, name, 6)
     limits = [j["limits"] for j in robot.joints]
     scale = max(1.0, robot.reach())
     for q in robot.random_q(np.random.default_rng(23), POSES):
         T = robot.fk(q)
         sols = module.ik(T)
-        assert [f for _, f in sols] == [f for _, f in c.ik(T)]
+        header = cpp.ik(T)
+        assert [f for _, f in sols] == [f for _, f in c.ik(T)] == [f for _, f in header]
+        assert all(np.abs(a - b).max() < 1e-9 for (a, _), (b, _) in zip(sols, header))
         for s, _ in sols:
             miss = np.abs(robot.fk(s) - T)
             assert miss[:3, :3].max() < 1e-10 and miss[:3, 3].max() < 1e-10 * scale
@@ -84,5 +92,6 @@ def test_closed_form_ik_of_a_catalogue_arm(path, libraries):
         assert min(np.abs(s - reported).max() for s, _ in sols) < 1e-8
         near, _ = module.ik_nearest(T, q)
         assert np.abs(near - q).max() < 1e-8
-        status, near = c.nearest(T, q)
-        assert status >= 0 and np.abs(near - q).max() < 1e-8
+        for nearest in (c.nearest, cpp.nearest):
+            status, near = nearest(T, q)
+            assert status >= 0 and np.abs(near - q).max() < 1e-8

@@ -199,6 +199,12 @@ def test_no_heap_allocation(path, generated, tmp_path):
     decls = declarations((robot_dir / f"{robot}.h").read_text(), robot)
     calls = "\n".join(f"    (void){robot}::{name}<double>(q);" for kind, name, _ in decls
                       if name != "jacobian_analytical")
+    ik_calls = ""
+    if "ik(" in (robot_dir / f"{robot}.h").read_text():
+        ik_calls = (f"    const auto T = {robot}::fk<double>(q);\n"
+                    f"    (void){robot}::ik<double>(T);\n"
+                    f"    {robot}::Joints<double> near;\n"
+                    f"    (void){robot}::ik_nearest<double>(T, q, near);\n")
     source = tmp_path / "nomalloc.cpp"
     source.write_text(f"""
 #define EIGEN_RUNTIME_NO_MALLOC
@@ -212,7 +218,7 @@ int main() {{
     (void){robot}::jacobian_analytical<double>(q, &singular);
     (void){robot}::rot_to_euler<double>({robot}::Rotation<double>::Identity());
     (void){robot}::rot_to_axis_angle<double>({robot}::Rotation<double>::Identity());
-    std::puts("ok");
+{ik_calls}    std::puts("ok");
     return 0;
 }}
 """)

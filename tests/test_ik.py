@@ -1,11 +1,13 @@
-"""Closed-form inverse kinematics, emitted C and Python, every shipped robot with a
-spherical wrist. Oracle: the emitted FK (itself held to the NumPy DH product)."""
+"""Closed-form inverse kinematics, emitted C, C++ and Python, every shipped robot with
+a spherical wrist. Oracle: the emitted FK (itself held to the NumPy DH product)."""
 
 from __future__ import annotations
 
 import ctypes
 import json
 import math
+import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -75,23 +77,70 @@ class CIK:
         return status, q
 
 
+CPP_IK_SHIM = """
+#include "{robot}.hpp"
+extern "C" int cpp_{robot}_ik(const double* T, double* q, int* flags) {{
+    Eigen::Matrix<SCALAR, 4, 4> m;
+    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = SCALAR(T[k]);
+    const {robot}::IkSolutions<SCALAR> sols = {robot}::ik<SCALAR>(m);
+    for (int s = 0; s < sols.count; ++s) {{
+        flags[s] = sols.flags[std::size_t(s)];
+        for (int j = 0; j < {robot}::ndof; ++j) q[{robot}::ndof * s + j] = double(sols.q[std::size_t(s)](j));
+    }}
+    return sols.count;
+}}
+extern "C" int cpp_{robot}_ik_nearest(const double* T, const double* q_ref, double* q) {{
+    Eigen::Matrix<SCALAR, 4, 4> m;
+    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = SCALAR(T[k]);
+    {robot}::Joints<SCALAR> ref, out = {robot}::Joints<SCALAR>::Zero();
+    for (int j = 0; j < {robot}::ndof; ++j) ref(j) = SCALAR(q_ref[j]);
+    const int status = {robot}::ik_nearest<SCALAR>(m, ref, out);
+    for (int j = 0; j < {robot}::ndof; ++j) q[j] = double(out(j));
+    return status;
+}}
+"""
+
+
+def cpp_ik_library(robot_dirs, out, scalar="double"):
+    """One shared library with the C++ headers' ik and ik_nearest of every robot in
+    `robot_dirs` (each in its own namespace) behind extern "C" shims."""
+    from test_cpp import CXX, CXX_STRICT, eigen_include
+    if CXX is None:
+        pytest.skip("no C++ compiler")
+    source = out.with_suffix(".cpp")
+    source.write_text("".join(CPP_IK_SHIM.format(robot=d.name) for d in robot_dirs))
+    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-DSCALAR={scalar}",
+           *[f"-I{d}" for d in robot_dirs], "-isystem", str(eigen_include()), str(source), "-o", str(out)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stderr[-4000:]}"
+    return out
+
+
+class CppIK(CIK):
+    """The C++ header's ik and ik_nearest through the shims: the same calls as CIK."""
+
+    def __init__(self, library, robot, ndof):
+        super().__init__(library, f"cpp_{robot}", ndof)
+
+
 @pytest.fixture(scope="module")
 def solvers(generated, tmp_path_factory):
     out = {}
+    cpp = cpp_ik_library([generated / p.stem for p in WITH_IK], tmp_path_factory.mktemp("cpp") / "ik.so")
     for path in WITH_IK:
         robot = path.stem
         module = load_module(generated / robot / f"{robot}.py")
         lib = compile_shared([generated / robot / f"{robot}.c"],
                              tmp_path_factory.mktemp(robot) / "ik.so")
-        out[robot] = (module, CIK(lib, robot, module.NDOF))
+        out[robot] = (module, CIK(lib, robot, module.NDOF), CppIK(cpp, robot, module.NDOF))
     return out
 
 
-@pytest.mark.parametrize("language", ["python", "c"])
+@pytest.mark.parametrize("language", ["python", "c", "cpp"])
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
 def test_every_solution_reaches_the_pose_and_the_original_is_among_them(path, language, solvers):
-    module, c = solvers[path.stem]
-    solve = module.ik if language == "python" else c.ik
+    module, c, cpp = solvers[path.stem]
+    solve = {"python": module.ik, "c": c.ik, "cpp": cpp.ik}[language]
     revolute = np.array([j["revolute"] for j in Robot(path).joints])
     rng = np.random.default_rng(11)
     for q in _random_q(path, rng, POSES):
@@ -107,24 +156,50 @@ def test_every_solution_reaches_the_pose_and_the_original_is_among_them(path, la
 
 
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
-def test_c_and_python_agree_and_nearest_picks_the_original(path, solvers):
-    module, c = solvers[path.stem]
+def test_c_cpp_and_python_agree_and_nearest_picks_the_original(path, solvers):
+    module, c, cpp = solvers[path.stem]
     revolute = np.array([j["revolute"] for j in Robot(path).joints])
     rng = np.random.default_rng(12)
     for q in _random_q(path, rng, 200):
         T = module.fk(q)
-        py, cc = module.ik(T), c.ik(T)
-        assert [f for _, f in py] == [f for _, f in cc]
+        py, cc, cx = module.ik(T), c.ik(T), cpp.ik(T)
+        assert [f for _, f in py] == [f for _, f in cc] == [f for _, f in cx]
         assert max(_distance(a, b, revolute) for (a, _), (b, _) in zip(py, cc)) < 1e-9
+        assert max(_distance(a, b, revolute) for (a, _), (b, _) in zip(cc, cx)) < 1e-9
         near_q, _ = module.ik_nearest(T, q, within_limits=False)
         assert _distance(near_q, q, revolute) < 1e-8
-        status, cq = c.nearest(T, q)
-        assert status >= 0
+        within_q, within_flags = module.ik_nearest(T, q)     # the limits first
+        for nearest in (c.nearest, cpp.nearest):
+            # The same distance (a flipped wrist's q6 is pi from q6 either way: a tie
+            # that rounding may break to either turn), the same flags, the pose.
+            status, nq = nearest(T, q)
+            assert status == within_flags
+            assert abs(np.sum((nq - q) ** 2) - np.sum((within_q - q) ** 2)) < 1e-9
+            assert np.abs(module.fk(nq) - T).max() < 1e-10
+
+
+@pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
+def test_cpp_ik_in_float_reaches_the_pose(path, solvers, generated, tmp_path):
+    """The header's solver instantiated for float: every solution reproduces the pose
+    to float's precision. (How often float misses a reachable pose: issue 19.)"""
+    module, _, cpp = solvers[path.stem]
+    library = cpp_ik_library([generated / path.stem], tmp_path / "ik_float.so", "float")
+    single = CppIK(library, path.stem, module.NDOF)
+    rng = np.random.default_rng(14)
+    found = 0
+    for q in _random_q(path, rng, 100):
+        T = module.fk(q).astype(np.float32).astype(float)
+        sols = single.ik(T)
+        found += bool(sols)
+        for s, _ in sols:
+            miss = np.abs(module.fk(s) - T)
+            assert miss[:3, :3].max() < 1e-4 and miss[:3, 3].max() < 1e-4 * (1 + np.abs(T[:3, 3]).max())
+    assert found >= 95
 
 
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
 def test_unreachable_pose_returns_no_solution(path, solvers):
-    module, c = solvers[path.stem]
+    module, c, cpp = solvers[path.stem]
     robot = Robot(path)
     far = module.fk(np.zeros(module.NDOF))
     far[:3, 3] *= 50.0
@@ -134,19 +209,21 @@ def test_unreachable_pose_returns_no_solution(path, solvers):
         # A prismatic joint reaches 50 times as far, but only outside its limits.
         assert all(f & module.IK_OUTSIDE_LIMITS for _, f in module.ik(far))
         assert all(f & module.IK_OUTSIDE_LIMITS for _, f in c.ik(far))
+        assert all(f & module.IK_OUTSIDE_LIMITS for _, f in cpp.ik(far))
         poses = []
     if path.stem in ("puma560", "stanford"):
         # Wrist centre on axis 1: inside the shoulder offset's cylinder.
         poses.append(np.eye(4) @ robot.tool)
     for T in poses:
-        assert module.ik(T) == [] and c.ik(T) == []
+        assert module.ik(T) == [] and c.ik(T) == [] and cpp.ik(T) == []
         assert module.ik_nearest(T, np.zeros(module.NDOF)) is None
         assert c.nearest(T, np.zeros(module.NDOF))[0] == -1
+        assert cpp.nearest(T, np.zeros(module.NDOF))[0] == -1
 
 
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
 def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
-    module, c = solvers[path.stem]
+    module, c, cpp = solvers[path.stem]
     robot = Robot(path)
     meta = json.loads((generated / path.stem / f"{path.stem}.json").read_text())
     robot.singular_joints = [f["joints"] for f in meta["singularities"]]
@@ -157,7 +234,7 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
         for _ in range(10):
             q = _singular_configuration(robot, PythonFactors(module), index, len(meta["singularities"]), rng)
             T = module.fk(q)
-            for solve in (module.ik, c.ik):
+            for solve in (module.ik, c.ik, cpp.ik):
                 sols = solve(T)
                 assert sols, f"no solution at a {factor['kind']} singularity"
                 for s, flags in sols:
@@ -167,8 +244,9 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
     # the wrist singularity is flagged, with q4 free
     q = _random_q(path, rng, 1)[0]
     q[4] = 0.0
-    sols = module.ik(module.fk(q))
-    assert any(f & module.IK_WRIST_SINGULAR for _, f in sols)
+    for solve in (module.ik, c.ik, cpp.ik):
+        sols = solve(module.fk(q))
+        assert any(f & module.IK_WRIST_SINGULAR for _, f in sols)
     assert {"wrist"} <= kinds
 
 
@@ -178,5 +256,8 @@ def test_robots_without_a_spherical_wrist_say_why(generated):
         module = load_module(generated / path.stem / f"{path.stem}.py")
         assert meta["ik"]["closed_form"] == (path in WITH_IK)
         assert hasattr(module, "ik") == (path in WITH_IK)
+        for name in (f"{path.stem}.h", f"{path.stem}.hpp"):     # C, C++: the same functions
+            text = (generated / path.stem / name).read_text()
+            assert (re.search(r"\b(\w+_)?ik(_nearest)?\(", text) is not None) == (path in WITH_IK), name
         if path not in WITH_IK:
             assert meta["ik"]["reason"]

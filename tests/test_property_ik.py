@@ -2,7 +2,7 @@
 wrist (random lengths, shoulder and elbow offsets, offsets on any joint, both
 conventions and units, limits past +-pi, base and tool).
 
-At random poses fk(q), in Python and in C: every solution reproduces the pose
+At random poses fk(q), in Python, C and C++: every solution reproduces the pose
 (NumPy DH product) to 1e-10, the solutions are distinct, the original q is among
 them as its in-limit turn nearest 0, a multi-start Newton solver written in the
 tests finds no solution the IK missed, and ik_nearest(fk(q), q) returns q.
@@ -20,7 +20,7 @@ import newton
 from dh_reference import Robot
 from robotgen import generate
 from strategies import budget, spherical_wrist_arms
-from test_ik import CIK
+from test_ik import CIK, CppIK, cpp_ik_library
 
 POSES = 25
 NEWTON_POSES = 2
@@ -51,15 +51,16 @@ def test_closed_form_ik_of_a_drawn_arm(text, tmp_path_factory):
     assert built.meta["ik"]["closed_form"], built.meta["ik"]
     robot, module = Robot(built.path), built.module()
     c = CIK(built.library(), built.name, 6)
+    cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, 6)
     limits = [j["limits"] for j in robot.joints]
     scale = max(1.0, robot.reach())
     rng = np.random.default_rng(len(text))
     for k, q in enumerate(robot.random_q(rng, POSES)):
         T = robot.fk(q)
-        python, compiled = module.ik(T), c.ik(T)
-        assert [f for _, f in python] == [f for _, f in compiled]
-        for (a, _), (b, _) in zip(python, compiled):
-            assert np.abs(a - b).max() < 1e-9
+        python, compiled, header = module.ik(T), c.ik(T), cpp.ik(T)
+        assert [f for _, f in python] == [f for _, f in compiled] == [f for _, f in header]
+        for (a, _), (b, _), (h, _) in zip(python, compiled, header):
+            assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
         assert python, "a reachable pose has solutions"
         for s, _ in python:
             miss = np.abs(robot.fk(s) - T)
@@ -68,7 +69,8 @@ def test_closed_form_ik_of_a_drawn_arm(text, tmp_path_factory):
         assert all(_wrapped_gap(a, b) > 1e-7 for a, b in itertools.combinations(sols, 2))
         reported = np.array([in_limit_turn(v, lim) for v, lim in zip(q, limits)])
         assert min(np.abs(s - reported).max() for s in sols) < 1e-8, (q, reported, sols)
-        for solve in (lambda: module.ik_nearest(T, q), lambda: c.nearest(T, q)[::-1]):
+        for solve in (lambda: module.ik_nearest(T, q), lambda: c.nearest(T, q)[::-1],
+                      lambda: cpp.nearest(T, q)[::-1]):
             near, flags = solve()
             assert flags >= 0 and np.abs(np.asarray(near) - q).max() < 1e-8, (q, near)
         if k < NEWTON_POSES:

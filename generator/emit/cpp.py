@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import re
 
-
+from . import ik_code
 from .backend import Backend
 from .env import render
 from .printers import CppPrinter, float_text
-
 
 
 def matrix_type(shape: tuple[int, ...]) -> str:
@@ -119,7 +118,11 @@ class CppBackend(Backend):
                     struct=struct_name(routine.name) if multi else None, members=members)
 
     def files(self, optimized) -> dict[str, str]:
-        text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(),
+        ik = None
+        if self.context.has_ik:
+            ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
+                                 text=self.printer.doprint, literal=self.printer.literal)
+        text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(), ik=ik,
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.hpp": text}

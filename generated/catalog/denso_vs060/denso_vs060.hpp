@@ -840,6 +840,279 @@ inline PoseEuler<Scalar> fk_euler(const Joints<Scalar>& q)
     return {T.template block<3, 1>(0, 3), euler.phi, euler.degenerate};
 }
 
+// ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ----
+// theta1, joint 3 and theta2 come from equation types (X s + Y c = Z, eq. 19.41-19.42),
+// the wrist from 0R3^T 0R6 (eq. 19.44-19.52). The same solver, branch order and flags
+// as denso_vs060_ik in denso_vs060.c. Scalar: float or double (the solver branches on
+// values, so an automatic-differentiation type is not supported here).
+
+constexpr int IK_MAX = 8;
+constexpr int IK_BRANCH_SHOULDER = 1;    // the second solution for theta1
+constexpr int IK_BRANCH_ELBOW = 2;       // the second solution for joint 3
+constexpr int IK_BRANCH_WRIST = 4;       // s5 < 0
+constexpr int IK_SHOULDER_SINGULAR = 8;  // wrist centre on axis 1: theta1 free, set to 0
+constexpr int IK_ELBOW_SINGULAR = 16;    // a double root for joint 3, or theta2 free (set to 0)
+constexpr int IK_WRIST_SINGULAR = 32;    // s5 = 0: only q4 +- q6 defined; theta4 set to 0
+constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
+
+// Tolerances of the solver, as the C's DENSO_VS060_IK_EPS and DENSO_VS060_IK_WRIST_EPS.
+template <typename Scalar>
+inline Scalar ik_eps()
+{
+    return Scalar(1e-10);
+}
+
+template <typename Scalar>
+inline Scalar ik_wrist_eps()    // s5 below this: the wrist singularity
+{
+    return Scalar(1e-9);
+}
+
+// Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count.
+template <typename Scalar>
+struct IkSolutions {
+    int count = 0;
+    std::array<Joints<Scalar>, IK_MAX> q;
+    std::array<int, IK_MAX> flags{};
+};
+
+namespace detail {
+
+// Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
+// in t; special is true when X = Y = 0 (t free, set to 0) or the roots coincide.
+template <typename Scalar>
+inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], bool& special)
+{
+    using std::abs;
+    using std::atan2;
+    using std::sqrt;
+    const Scalar eps = ik_eps<Scalar>();
+    const Scalar r2 = X * X + Y * Y;
+    special = false;
+    if (r2 < eps * eps) {
+        if (abs(Z) < eps) {
+            t[0] = Scalar(0);
+            special = true;
+            return 1;
+        }
+        return 0;
+    }
+    const Scalar disc = r2 - Z * Z;
+    if (disc < -eps * r2) {
+        return 0;
+    }
+    special = disc <= eps * r2;
+    const Scalar root = atan2(sqrt(disc > Scalar(0) ? disc : Scalar(0)), Z);
+    const Scalar beta = atan2(X, Y);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+template <typename Scalar>
+inline Scalar angle(Scalar x)
+{
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    return atan2(sin(x), cos(x));
+}
+
+// The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+// out is it and true is returned, or, where no turn of x is within, false and the
+// one nearest ref.
+template <typename Scalar>
+inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scalar ref, Scalar& out)
+{
+    using std::ceil;
+    using std::floor;
+    const Scalar two_pi = Scalar(6.283185307179586);
+    Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
+    if (!limited) {
+        out = x + two_pi * k;
+        return true;
+    }
+    const Scalar k_low = ceil((low - x) / two_pi);
+    const Scalar k_high = floor((high - x) / two_pi);
+    if (k_low > k_high) {
+        out = x + two_pi * k;
+        return false;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    out = x + two_pi * k;
+    if (out > high) {            // rounding at a limit
+        out -= two_pi;
+    } else if (out < low) {
+        out += two_pi;
+    }
+    return out >= low && out <= high;
+}
+
+// Joint types and the robot file's limits (6 joints).
+constexpr std::array<bool, 6> revolute = { true, true, true, true, true, true };
+constexpr std::array<bool, 6> limited = { true, true, true, true, true, true };
+
+template <typename Scalar>
+inline std::array<Scalar, 6> low()
+{
+    return { Scalar(-2.9670597283903604), Scalar(-2.0943951023931957), Scalar(-2.181661564992912), Scalar(-4.71238898038469), Scalar(-2.0943951023931957), Scalar(-6.283185307179586) };
+}
+
+template <typename Scalar>
+inline std::array<Scalar, 6> high()
+{
+    return { Scalar(2.9670597283903604), Scalar(2.0943951023931957), Scalar(2.705260340591211), Scalar(4.71238898038469), Scalar(2.0943951023931957), Scalar(6.283185307179586) };
+}
+
+}  // namespace detail
+
+// All joint solutions for the end-effector pose T = bTe (4x4, base frame).
+// Returns count solutions (0 when the pose is out of reach) in q[0..count): a
+// revolute angle in (-pi, pi] where that is within its limits, else the turn
+// q + 2 pi k within them nearest 0 (IK_OUTSIDE_LIMITS where no turn is within);
+// flags[s]: one sum of IK_* bits per solution. No heap.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
+{
+    using std::abs;
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const Scalar eps = ik_eps<Scalar>();
+    const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    IkSolutions<Scalar> out;
+    Eigen::Matrix<Scalar, 4, 4> T06 = T;
+    const Rotation<Scalar> R06 = T06.template topLeftCorner<3, 3>();
+    Eigen::Matrix<Scalar, 3, 1> p = T06.template topRightCorner<3, 1>();
+    p += R06 * Eigen::Matrix<Scalar, 3, 1>(Scalar(0.0), Scalar(0.0), Scalar(-0.07));    // the wrist centre: p + R06 6p4
+    const Scalar ux = p(0), uy = p(1), uz = p(2);
+    Scalar thetas1[2], roots3[2];
+    bool sing1 = false;
+    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.0), thetas1, sing1);
+    for (int b1 = 0; b1 < n1; ++b1) {
+        const Scalar theta1 = thetas1[b1];
+        const Scalar c1 = cos(theta1), s1 = sin(theta1);
+        const Scalar A = c1 * ux + s1 * uy;
+        const Scalar B = uz - Scalar(0.345);
+        int n3 = 0;
+        bool sing3 = false;
+        n3 = detail::x_sin_y_cos<Scalar>(Scalar(0.183), Scalar(-0.0061), A * A + B * B - Scalar(0.183125), roots3, sing3);
+        for (int b3 = 0; b3 < n3; ++b3) {
+            const Scalar v3 = roots3[b3];
+            const Scalar c3 = cos(v3), s3 = sin(v3);
+            const Scalar a11 = -Scalar(0.01)*c3 + Scalar(0.3)*s3 + Scalar(0.305), a12 = Scalar(0.3)*c3 + Scalar(0.01)*s3, a13 = 0;
+            const Scalar a21 = Scalar(0.3)*c3 + Scalar(0.01)*s3, a22 = Scalar(0.01)*c3 - Scalar(0.3)*s3 + Scalar(-0.305), a23 = 0;
+            const Scalar det = a11 * a22 - a12 * a21;
+            Scalar theta2;
+            if (abs(det) <= eps * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
+                // theta2 is free where both right-hand sides vanish (the wrist centre on
+                // axis 2), else this branch has no solution.
+                if (abs(A - a13) > eps || abs(B - a23) > eps) {
+                    continue;
+                }
+                theta2 = Scalar(0);
+                sing3 = true;
+            } else {
+                theta2 = atan2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                if (det < Scalar(0)) {    // atan2 of (s2 det, c2 det): undo the sign of det
+                    theta2 = detail::angle<Scalar>(theta2 + Scalar(3.141592653589793));
+                }
+            }
+            const Scalar c2 = cos(theta2), s2 = sin(theta2);
+            Rotation<Scalar> R03;
+            R03 << c1*c2*c3 - c1*s2*s3, -s1, c1*c2*s3 + c1*c3*s2, c2*c3*s1 - s1*s2*s3, c1, c2*s1*s3 + c3*s1*s2, -c2*s3 - c3*s2, 0, c2*c3 - s2*s3;
+            const Rotation<Scalar> M = R03.transpose() * R06;    // 3R6(q4, q5, q6)
+            const Rotation<Scalar> rx6 = (Rotation<Scalar>() << Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0)).finished();
+            const Scalar mc4 = 1 * M(0, 2);    // s5 c4
+            const Scalar ms4 = 1 * M(1, 2);    // s5 s4
+            const Scalar norm5 = sqrt(mc4 * mc4 + ms4 * ms4);
+            for (int b5 = 0; b5 < 2; ++b5) {
+                const Scalar sign5 = b5 ? Scalar(-1) : Scalar(1);
+                int f = b1 * IK_BRANCH_SHOULDER + b3 * IK_BRANCH_ELBOW + b5 * IK_BRANCH_WRIST +
+                        (sing1 ? IK_SHOULDER_SINGULAR : 0) + (sing3 ? IK_ELBOW_SINGULAR : 0);
+                const Scalar theta5 = atan2(sign5 * norm5, 1 * M(2, 2));
+                Scalar theta4;
+                if (norm5 < ik_wrist_eps<Scalar>()) {
+                    if (b5) {
+                        continue;    // one solution family, reported once
+                    }
+                    theta4 = Scalar(0);
+                    f += IK_WRIST_SINGULAR;
+                } else {
+                    theta4 = atan2(sign5 * ms4, sign5 * mc4);
+                }
+                const Scalar c4 = cos(theta4), s4 = sin(theta4), c5 = cos(theta5), s5 = sin(theta5);
+                // Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small.
+                Rotation<Scalar> R35;
+                R35 << c4*c5, -s4, c4*s5, c5*s4, c4, s4*s5, -s5, 0, c5;
+                const Rotation<Scalar> K = R35.transpose() * M * rx6.transpose();    // standard DH
+                const Scalar theta6 = atan2(K(1, 0), K(0, 0));
+                const Scalar values[6] = {theta1, theta2, v3, theta4, theta5, theta6};
+                const Scalar offsets[6] = { Scalar(0.0), Scalar(-1.5707963267948966), Scalar(1.5707963267948966), Scalar(0.0), Scalar(0.0), Scalar(0.0) };
+                Joints<Scalar>& q = out.q[std::size_t(out.count)];
+                for (int j = 0; j < 6; ++j) {
+                    const std::size_t u = std::size_t(j);
+                    q(j) = values[j] - offsets[j];
+                    if (detail::revolute[u]) {    // (-pi, pi], or the turn within the limits nearest 0
+                        if (!detail::representative<Scalar>(detail::angle<Scalar>(q(j)), detail::limited[u],
+                                                            low[u], high[u],
+                                                            Scalar(0), q(j))) {
+                            f |= IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (detail::limited[u] && (q(j) < low[u] || q(j) > high[u])) {
+                        f |= IK_OUTSIDE_LIMITS;
+                    }
+                }
+                out.flags[std::size_t(out.count)] = f;
+                ++out.count;
+            }
+        }
+    }
+    return out;
+}
+
+// The solution of ik(T) nearest to q_ref, inside the joint limits if any is. Each
+// revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+// limits (nearest q_ref at all for a joint without limits, so a continuous joint is
+// not wrapped back); the distance is the sum of squared joint differences.
+// q: out. Returns its flags, or -1 if out of reach (q then unchanged).
+template <typename Scalar>
+inline int ik_nearest(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>& q_ref, Joints<Scalar>& q)
+{
+    IkSolutions<Scalar> sols = ik<Scalar>(T);
+    const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    Scalar best = Scalar(0);
+    int pick = -1;
+    for (int pass = 0; pass < 2 && pick < 0; ++pass) {   // inside the limits first
+        for (int s = 0; s < sols.count; ++s) {
+            const std::size_t us = std::size_t(s);
+            if (pass == 0 && (sols.flags[us] & IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            Joints<Scalar>& v = sols.q[us];
+            Scalar dist = Scalar(0);
+            for (int j = 0; j < 6; ++j) {
+                const std::size_t u = std::size_t(j);
+                if (detail::revolute[u] &&
+                    !detail::representative<Scalar>(v(j), detail::limited[u], low[u], high[u], q_ref(j), v(j))) {
+                    detail::representative<Scalar>(v(j), false, Scalar(0), Scalar(0), q_ref(j), v(j));   // no turn within
+                }
+                dist += (v(j) - q_ref(j)) * (v(j) - q_ref(j));
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    q = sols.q[std::size_t(pick)];
+    return sols.flags[std::size_t(pick)];
+}
+
 }  // namespace denso_vs060
 
 #endif  // DENSO_VS060_KINEMATICS_HPP
