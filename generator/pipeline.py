@@ -133,8 +133,8 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     optimized, seen = [], {}
     for routine in (catalog.routines(kin, fk_entries, fk_form) +
                     catalog.jacobian_routines(kmodel, jac, det, form, combined, gram)):
-        key = (routine.entries, routine.inputs, tuple(a.shape for a in routine.outputs),
-               routine.returns, routine.computed)
+        key = (routine.entries, routine.inputs,
+               tuple((type(r), r.argument.shape) for r in routine.results))
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
             earlier = seen[key]
             optimized.append(dataclasses.replace(earlier, routine=routine,

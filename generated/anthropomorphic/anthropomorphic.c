@@ -645,9 +645,8 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
     const anthropomorphic_real t16 = c2*l3 - t15;
     const anthropomorphic_real t17 = c1*t16;
     const anthropomorphic_real t18 = c23*d4 + l3*s2;
-    const anthropomorphic_real t19 = c3*d4*l3*s5*t16;
-    const anthropomorphic_real t20 = c23*d4;
-    const anthropomorphic_real t21 = s1*t16;
+    const anthropomorphic_real t19 = c23*d4;
+    const anthropomorphic_real t20 = s1*t16;
     T[0] = t5;
     T[1] = t12*t9 - t6*t8;
     T[2] = t14;
@@ -664,15 +663,15 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-    J[0] = -t21;
+    J[0] = -t20;
     J[1] = -c1*t18;
-    J[2] = -c1*t20;
+    J[2] = -c1*t19;
     J[3] = 0;
     J[4] = 0;
     J[5] = 0;
     J[6] = t17;
     J[7] = -s1*t18;
-    J[8] = -s1*t20;
+    J[8] = -s1*t19;
     J[9] = 0;
     J[10] = 0;
     J[11] = 0;
@@ -700,7 +699,7 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
     J[33] = c23;
     J[34] = s23*s4;
     J[35] = t8;
-    *det = t19;
+    *det = c3*d4*l3*s5*t16;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

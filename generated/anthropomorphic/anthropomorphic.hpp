@@ -433,21 +433,20 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t16 = c2*l3 - t15;
     const Scalar t17 = c1*t16;
     const Scalar t18 = c23*d4 + l3*s2;
-    const Scalar t19 = c3*d4*l3*s5*t16;
-    const Scalar t20 = c23*d4;
-    const Scalar t21 = s1*t16;
+    const Scalar t19 = c23*d4;
+    const Scalar t20 = s1*t16;
     KinematicsResult<Scalar> result;
     result.T << t5, t12*t9 - t6*t8, t14, t17,
                 t6, -t14*t9 + t5*t8, t12, s1*t16,
                 t9, -t12*t5 + t14*t6, t8, t18,
                 0, 0, 0, 1;
-    result.J << -t21, -c1*t18, -c1*t20, 0, 0, 0,
-                t17, -s1*t18, -s1*t20, 0, 0, 0,
+    result.J << -t20, -c1*t18, -c1*t19, 0, 0, 0,
+                t17, -s1*t18, -s1*t19, 0, 0, 0,
                 0, t16, -t15, 0, 0, 0,
                 0, s1, s1, -c1*s23, c23*t11 + c4*s1, t14,
                 0, -c1, -c1, -s1*s23, -c1*c4 + c23*t13, t12,
                 1, 0, 0, c23, s23*s4, t8;
-    result.det = t19;
+    result.det = c3*d4*l3*s5*t16;
     return result;
 }
 

@@ -659,9 +659,8 @@ def kinematics(q):
     t16 = c2*l3 - t15
     t17 = c1*t16
     t18 = c23*d4 + l3*s2
-    t19 = c3*d4*l3*s5*t16
-    t20 = c23*d4
-    t21 = s1*t16
+    t19 = c23*d4
+    t20 = s1*t16
     T = np.array([
         t5,
         t12*t9 - t6*t8,
@@ -681,15 +680,15 @@ def kinematics(q):
         1,
     ], dtype=float).reshape((4, 4))
     J = np.array([
-        -t21,
+        -t20,
         -c1*t18,
-        -c1*t20,
+        -c1*t19,
         0,
         0,
         0,
         t17,
         -s1*t18,
-        -s1*t20,
+        -s1*t19,
         0,
         0,
         0,
@@ -718,7 +717,7 @@ def kinematics(q):
         s23*s4,
         t8,
     ], dtype=float).reshape((6, 6))
-    det = t19
+    det = c3*d4*l3*s5*t16
     return T, J, det
 
 
@@ -1195,9 +1194,8 @@ def _kinematics_batch_block(QT):
     t16 = c2*l3 - t15
     t17 = c1*t16
     t18 = c23*d4 + l3*s2
-    t19 = c3*d4*l3*s5*t16
-    t20 = c23*d4
-    t21 = s1*t16
+    t19 = c23*d4
+    t20 = s1*t16
     out = np.empty((53, N))
     out[0] = t5
     out[1] = t12*t9 - t6*t8
@@ -1215,15 +1213,15 @@ def _kinematics_batch_block(QT):
     out[13] = 0
     out[14] = 0
     out[15] = 1
-    out[16] = -t21
+    out[16] = -t20
     out[17] = -c1*t18
-    out[18] = -c1*t20
+    out[18] = -c1*t19
     out[19] = 0
     out[20] = 0
     out[21] = 0
     out[22] = t17
     out[23] = -s1*t18
-    out[24] = -s1*t20
+    out[24] = -s1*t19
     out[25] = 0
     out[26] = 0
     out[27] = 0
@@ -1251,7 +1249,7 @@ def _kinematics_batch_block(QT):
     out[49] = c23
     out[50] = s23*s4
     out[51] = t8
-    out[52] = t19
+    out[52] = c3*d4*l3*s5*t16
     return out
 
 

@@ -716,7 +716,7 @@ void kr6_jacobian_frame3(const kr6_real q[6], kr6_real J[36])
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 90 mul, 47 add, 11 neg, 0 div, 12 sin/cos. */
+ * Cost: 90 mul, 47 add, 10 neg, 0 div, 12 sin/cos. */
 void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_real *det)
 {
     const kr6_real d1 = KR6_R(0.4);
@@ -774,8 +774,7 @@ void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_rea
     const kr6_real t32 = c23*t11 - c4*s1;
     const kr6_real t33 = c1*c4 + c23*t14;
     const kr6_real t34 = d4*s23;
-    const kr6_real t35 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34);
-    const kr6_real t36 = c5*s23;
+    const kr6_real t35 = c5*s23;
     T[0] = -t12*t8 + t5*t6;
     T[1] = t13;
     T[2] = t15;
@@ -806,9 +805,9 @@ void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_rea
     J[11] = 0;
     J[12] = 0;
     J[13] = t21;
-    J[14] = d6*t36 - t17 + t20 + t34;
+    J[14] = d6*t35 - t17 + t20 + t34;
     J[15] = -s4*t27;
-    J[16] = d6*(c23*s5 + c4*t36);
+    J[16] = d6*(c23*s5 + c4*t35);
     J[17] = 0;
     J[18] = 0;
     J[19] = -s1;
@@ -828,7 +827,7 @@ void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_rea
     J[33] = -c23;
     J[34] = -s23*s4;
     J[35] = t6;
-    *det = -t35;
+    *det = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

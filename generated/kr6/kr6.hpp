@@ -475,7 +475,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 90 mul, 47 add, 11 neg, 0 div, 12 sin/cos.
+// Cost: 90 mul, 47 add, 10 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -537,8 +537,7 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t32 = c23*t11 - c4*s1;
     const Scalar t33 = c1*c4 + c23*t14;
     const Scalar t34 = d4*s23;
-    const Scalar t35 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34);
-    const Scalar t36 = c5*s23;
+    const Scalar t35 = c5*s23;
     KinematicsResult<Scalar> result;
     result.T << -t12*t8 + t5*t6, t13, t15, t22,
                 -t13*t6 + t15*t8, t5, t12, t23,
@@ -546,11 +545,11 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
                 0, 0, 0, 1;
     result.J << -t23, c1*t29, c1*t31, t19*t32, c1*t27 - t30*(c1*t9 + s1*s4), 0,
                 t22, s1*t29, s1*t31, t19*t33, d6*(-c5*s1*t9 + c5*t11 + s1*t3), 0,
-                0, t21, d6*t36 - t17 + t20 + t34, -s4*t27, d6*(c23*s5 + c4*t36), 0,
+                0, t21, d6*t35 - t17 + t20 + t34, -s4*t27, d6*(c23*s5 + c4*t35), 0,
                 0, -s1, -s1, -c1*s23, t32, t15,
                 0, c1, c1, -s1*s23, t33, t12,
                 1, 0, 0, -c23, -s23*s4, t6;
-    result.det = -t35;
+    result.det = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34);
     return result;
 }
 

@@ -733,7 +733,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 90 mul, 47 add, 11 neg, 0 div, 12 sin/cos.
+    Cost: 90 mul, 47 add, 10 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.4
     a1 = 0.025
@@ -790,8 +790,7 @@ def kinematics(q):
     t32 = c23*t11 - c4*s1
     t33 = c1*c4 + c23*t14
     t34 = d4*s23
-    t35 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34)
-    t36 = c5*s23
+    t35 = c5*s23
     T = np.array([
         -t12*t8 + t5*t6,
         t13,
@@ -825,9 +824,9 @@ def kinematics(q):
         0,
         0,
         t21,
-        d6*t36 - t17 + t20 + t34,
+        d6*t35 - t17 + t20 + t34,
         -s4*t27,
-        d6*(c23*s5 + c4*t36),
+        d6*(c23*s5 + c4*t35),
         0,
         0,
         -s1,
@@ -848,7 +847,7 @@ def kinematics(q):
         -s23*s4,
         t6,
     ], dtype=float).reshape((6, 6))
-    det = -t35
+    det = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34)
     return T, J, det
 
 
@@ -1362,8 +1361,7 @@ def _kinematics_batch_block(QT):
     t32 = c23*t11 - c4*s1
     t33 = c1*c4 + c23*t14
     t34 = d4*s23
-    t35 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34)
-    t36 = c5*s23
+    t35 = c5*s23
     out = np.empty((53, N))
     out[0] = -t12*t8 + t5*t6
     out[1] = t13
@@ -1395,9 +1393,9 @@ def _kinematics_batch_block(QT):
     out[27] = 0
     out[28] = 0
     out[29] = t21
-    out[30] = d6*t36 - t17 + t20 + t34
+    out[30] = d6*t35 - t17 + t20 + t34
     out[31] = -s4*t27
-    out[32] = d6*(c23*s5 + c4*t36)
+    out[32] = d6*(c23*s5 + c4*t35)
     out[33] = 0
     out[34] = 0
     out[35] = -s1
@@ -1417,7 +1415,7 @@ def _kinematics_batch_block(QT):
     out[49] = -c23
     out[50] = -s23*s4
     out[51] = t6
-    out[52] = -t35
+    out[52] = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 - t34)
     return out
 
 

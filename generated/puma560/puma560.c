@@ -626,7 +626,7 @@ void puma560_jacobian_frame3(const puma560_real q[6], puma560_real J[36])
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 61 mul, 26 add, 13 neg, 0 div, 12 sin/cos. */
+ * Cost: 61 mul, 26 add, 11 neg, 0 div, 12 sin/cos. */
 void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_real J[36], puma560_real *det)
 {
     const puma560_real a2 = PUMA560_R(0.4318);
@@ -664,14 +664,13 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
     const puma560_real t14 = -c1*t9 - s5*t13;
     const puma560_real t15 = a3*c23;
     const puma560_real t16 = d4*s23;
-    const puma560_real t17 = a2*c2 + t15 - t16;
-    const puma560_real t18 = c1*t17 - d3*s1;
-    const puma560_real t19 = c1*d3 + s1*t17;
+    const puma560_real t17 = -a2*c2 - t15 + t16;
+    const puma560_real t18 = -c1*t17 - d3*s1;
+    const puma560_real t19 = c1*d3 - s1*t17;
     const puma560_real t20 = a3*s23;
     const puma560_real t21 = c23*d4;
     const puma560_real t22 = -a2*s2 - t20 - t21;
     const puma560_real t23 = -t20 - t21;
-    const puma560_real t24 = a2*s5*t17*(a3*s3 + c3*d4);
     T[0] = -t11*t8 + t5*t6;
     T[1] = t12;
     T[2] = t14;
@@ -701,7 +700,7 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
     J[10] = 0;
     J[11] = 0;
     J[12] = 0;
-    J[13] = -t17;
+    J[13] = t17;
     J[14] = -t15 + t16;
     J[15] = 0;
     J[16] = 0;
@@ -724,7 +723,7 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
     J[33] = -c23;
     J[34] = -s23*s4;
     J[35] = t6;
-    *det = -t24;
+    *det = a2*s5*t17*(a3*s3 + c3*d4);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

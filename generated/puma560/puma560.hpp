@@ -410,7 +410,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 61 mul, 26 add, 13 neg, 0 div, 12 sin/cos.
+// Cost: 61 mul, 26 add, 11 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -452,14 +452,13 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t14 = -c1*t9 - s5*t13;
     const Scalar t15 = a3*c23;
     const Scalar t16 = d4*s23;
-    const Scalar t17 = a2*c2 + t15 - t16;
-    const Scalar t18 = c1*t17 - d3*s1;
-    const Scalar t19 = c1*d3 + s1*t17;
+    const Scalar t17 = -a2*c2 - t15 + t16;
+    const Scalar t18 = -c1*t17 - d3*s1;
+    const Scalar t19 = c1*d3 - s1*t17;
     const Scalar t20 = a3*s23;
     const Scalar t21 = c23*d4;
     const Scalar t22 = -a2*s2 - t20 - t21;
     const Scalar t23 = -t20 - t21;
-    const Scalar t24 = a2*s5*t17*(a3*s3 + c3*d4);
     KinematicsResult<Scalar> result;
     result.T << -t11*t8 + t5*t6, t12, t14, t18,
                 -t12*t6 + t14*t8, t5, t11, t19,
@@ -467,11 +466,11 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
                 0, 0, 0, 1;
     result.J << -t19, c1*t22, c1*t23, 0, 0, 0,
                 t18, s1*t22, s1*t23, 0, 0, 0,
-                0, -t17, -t15 + t16, 0, 0, 0,
+                0, t17, -t15 + t16, 0, 0, 0,
                 0, -s1, -s1, -c1*s23, c23*t10 - c4*s1, t14,
                 0, c1, c1, -s1*s23, c1*c4 + c23*t13, t11,
                 1, 0, 0, -c23, -s23*s4, t6;
-    result.det = -t24;
+    result.det = a2*s5*t17*(a3*s3 + c3*d4);
     return result;
 }
 

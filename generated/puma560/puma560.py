@@ -641,7 +641,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 61 mul, 26 add, 13 neg, 0 div, 12 sin/cos.
+    Cost: 61 mul, 26 add, 11 neg, 0 div, 12 sin/cos.
     """
     a2 = 0.4318
     a3 = 0.0203
@@ -678,14 +678,13 @@ def kinematics(q):
     t14 = -c1*t9 - s5*t13
     t15 = a3*c23
     t16 = d4*s23
-    t17 = a2*c2 + t15 - t16
-    t18 = c1*t17 - d3*s1
-    t19 = c1*d3 + s1*t17
+    t17 = -a2*c2 - t15 + t16
+    t18 = -c1*t17 - d3*s1
+    t19 = c1*d3 - s1*t17
     t20 = a3*s23
     t21 = c23*d4
     t22 = -a2*s2 - t20 - t21
     t23 = -t20 - t21
-    t24 = a2*s5*t17*(a3*s3 + c3*d4)
     T = np.array([
         -t11*t8 + t5*t6,
         t12,
@@ -718,7 +717,7 @@ def kinematics(q):
         0,
         0,
         0,
-        -t17,
+        t17,
         -t15 + t16,
         0,
         0,
@@ -742,7 +741,7 @@ def kinematics(q):
         -s23*s4,
         t6,
     ], dtype=float).reshape((6, 6))
-    det = -t24
+    det = a2*s5*t17*(a3*s3 + c3*d4)
     return T, J, det
 
 
@@ -1225,14 +1224,13 @@ def _kinematics_batch_block(QT):
     t14 = -c1*t9 - s5*t13
     t15 = a3*c23
     t16 = d4*s23
-    t17 = a2*c2 + t15 - t16
-    t18 = c1*t17 - d3*s1
-    t19 = c1*d3 + s1*t17
+    t17 = -a2*c2 - t15 + t16
+    t18 = -c1*t17 - d3*s1
+    t19 = c1*d3 - s1*t17
     t20 = a3*s23
     t21 = c23*d4
     t22 = -a2*s2 - t20 - t21
     t23 = -t20 - t21
-    t24 = a2*s5*t17*(a3*s3 + c3*d4)
     out = np.empty((53, N))
     out[0] = -t11*t8 + t5*t6
     out[1] = t12
@@ -1263,7 +1261,7 @@ def _kinematics_batch_block(QT):
     out[26] = 0
     out[27] = 0
     out[28] = 0
-    out[29] = -t17
+    out[29] = t17
     out[30] = -t15 + t16
     out[31] = 0
     out[32] = 0
@@ -1286,7 +1284,7 @@ def _kinematics_batch_block(QT):
     out[49] = -c23
     out[50] = -s23*s4
     out[51] = t6
-    out[52] = -t24
+    out[52] = a2*s5*t17*(a3*s3 + c3*d4)
     return out
 
 

@@ -336,7 +336,7 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 // Manipulability measure (eq. 19.82).
 // sqrt(det(J^T J (4x4: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
 // q: joint positions (rad for revolute, m for prismatic joints); 4-vector, q(i)
-// Returns G: Gram matrix; 4x4 matrix, G(r, c)
+// Returns w = sqrt(det G), the manipulability (G: the Gram matrix); Scalar
 // Cost: 7 mul, 5 add, 0 neg, 0 div, 2 sin/cos.
 template <typename Scalar>
 inline Scalar manipulability(const Joints<Scalar>& q)

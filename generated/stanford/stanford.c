@@ -682,8 +682,7 @@ void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford
     const stanford_real t22 = c2*q[2];
     const stanford_real t23 = d6*t21;
     const stanford_real t24 = t22 + t23;
-    const stanford_real t25 = q[2]*q[2]*s2*s5;
-    const stanford_real t26 = s2*s4;
+    const stanford_real t25 = s2*s4;
     T[0] = -c6*t4 + s6*t6;
     T[1] = c6*t6 + s6*t4;
     T[2] = t7;
@@ -692,8 +691,8 @@ void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford
     T[5] = c6*t14 - s6*t13;
     T[6] = t15;
     T[7] = t18;
-    T[8] = -c6*t20 + s6*t26;
-    T[9] = c6*t26 + s6*t20;
+    T[8] = -c6*t20 + s6*t25;
+    T[9] = c6*t25 + s6*t20;
     T[10] = t21;
     T[11] = d1 + t22 + t23;
     T[12] = 0;
@@ -704,13 +703,13 @@ void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford
     J[1] = c1*t24;
     J[2] = t3;
     J[3] = -c2*t16 + t12*t23;
-    J[4] = t14*t23 - t16*t26;
+    J[4] = t14*t23 - t16*t25;
     J[5] = 0;
     J[6] = t10;
     J[7] = s1*t24;
     J[8] = t12;
     J[9] = c2*t8 - t23*t3;
-    J[10] = -t23*t6 + t26*t8;
+    J[10] = -t23*t6 + t25*t8;
     J[11] = 0;
     J[12] = 0;
     J[13] = -c1*(t8 + t9) - s1*(t16 + t17);
@@ -736,7 +735,7 @@ void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford
     J[33] = c2;
     J[34] = s2*s4;
     J[35] = t21;
-    *det = t25;
+    *det = q[2]*q[2]*s2*s5;
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

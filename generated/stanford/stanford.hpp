@@ -445,20 +445,19 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t22 = c2*q(2);
     const Scalar t23 = d6*t21;
     const Scalar t24 = t22 + t23;
-    const Scalar t25 = q(2)*q(2)*s2*s5;
-    const Scalar t26 = s2*s4;
+    const Scalar t25 = s2*s4;
     KinematicsResult<Scalar> result;
     result.T << -c6*t4 + s6*t6, c6*t6 + s6*t4, t7, t10,
                 c6*t13 + s6*t14, c6*t14 - s6*t13, t15, t18,
-                -c6*t20 + s6*t26, c6*t26 + s6*t20, t21, d1 + t22 + t23,
+                -c6*t20 + s6*t25, c6*t25 + s6*t20, t21, d1 + t22 + t23,
                 0, 0, 0, 1;
-    result.J << -t18, c1*t24, t3, -c2*t16 + t12*t23, t14*t23 - t16*t26, 0,
-                t10, s1*t24, t12, c2*t8 - t23*t3, -t23*t6 + t26*t8, 0,
+    result.J << -t18, c1*t24, t3, -c2*t16 + t12*t23, t14*t23 - t16*t25, 0,
+                t10, s1*t24, t12, c2*t8 - t23*t3, -t23*t6 + t25*t8, 0,
                 0, -c1*(t8 + t9) - s1*(t16 + t17), c2, -t12*t8 + t16*t3, -t14*t8 + t16*t6, 0,
                 0, -s1, 0, t3, t6, t7,
                 0, c1, 0, t12, t14, t15,
                 1, 0, 0, c2, s2*s4, t21;
-    result.det = t25;
+    result.det = q(2)*q(2)*s2*s5;
     return result;
 }
 

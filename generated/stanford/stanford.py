@@ -698,8 +698,7 @@ def kinematics(q):
     t22 = c2*q[2]
     t23 = d6*t21
     t24 = t22 + t23
-    t25 = q[2]*q[2]*s2*s5
-    t26 = s2*s4
+    t25 = s2*s4
     T = np.array([
         -c6*t4 + s6*t6,
         c6*t6 + s6*t4,
@@ -709,8 +708,8 @@ def kinematics(q):
         c6*t14 - s6*t13,
         t15,
         t18,
-        -c6*t20 + s6*t26,
-        c6*t26 + s6*t20,
+        -c6*t20 + s6*t25,
+        c6*t25 + s6*t20,
         t21,
         d1 + t22 + t23,
         0,
@@ -723,13 +722,13 @@ def kinematics(q):
         c1*t24,
         t3,
         -c2*t16 + t12*t23,
-        t14*t23 - t16*t26,
+        t14*t23 - t16*t25,
         0,
         t10,
         s1*t24,
         t12,
         c2*t8 - t23*t3,
-        -t23*t6 + t26*t8,
+        -t23*t6 + t25*t8,
         0,
         0,
         -c1*(t8 + t9) - s1*(t16 + t17),
@@ -756,7 +755,7 @@ def kinematics(q):
         s2*s4,
         t21,
     ], dtype=float).reshape((6, 6))
-    det = t25
+    det = q[2]*q[2]*s2*s5
     return T, J, det
 
 
@@ -1235,8 +1234,7 @@ def _kinematics_batch_block(QT):
     t22 = c2*QT[2]
     t23 = d6*t21
     t24 = t22 + t23
-    t25 = QT[2]*QT[2]*s2*s5
-    t26 = s2*s4
+    t25 = s2*s4
     out = np.empty((53, N))
     out[0] = -c6*t4 + s6*t6
     out[1] = c6*t6 + s6*t4
@@ -1246,8 +1244,8 @@ def _kinematics_batch_block(QT):
     out[5] = c6*t14 - s6*t13
     out[6] = t15
     out[7] = t18
-    out[8] = -c6*t20 + s6*t26
-    out[9] = c6*t26 + s6*t20
+    out[8] = -c6*t20 + s6*t25
+    out[9] = c6*t25 + s6*t20
     out[10] = t21
     out[11] = d1 + t22 + t23
     out[12] = 0
@@ -1258,13 +1256,13 @@ def _kinematics_batch_block(QT):
     out[17] = c1*t24
     out[18] = t3
     out[19] = -c2*t16 + t12*t23
-    out[20] = t14*t23 - t16*t26
+    out[20] = t14*t23 - t16*t25
     out[21] = 0
     out[22] = t10
     out[23] = s1*t24
     out[24] = t12
     out[25] = c2*t8 - t23*t3
-    out[26] = -t23*t6 + t26*t8
+    out[26] = -t23*t6 + t25*t8
     out[27] = 0
     out[28] = 0
     out[29] = -c1*(t8 + t9) - s1*(t16 + t17)
@@ -1290,7 +1288,7 @@ def _kinematics_batch_block(QT):
     out[49] = c2
     out[50] = s2*s4
     out[51] = t21
-    out[52] = t25
+    out[52] = QT[2]*QT[2]*s2*s5
     return out
 
 

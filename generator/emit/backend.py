@@ -151,7 +151,8 @@ class Backend:
         """What a template needs to write one routine."""
         routine = opt.routine
         common = dict(routine=routine, ops=opt.ops, delegate=opt.delegate,
-                      layouts={a.name: self.layout(a) for a in routine.inputs + routine.outputs})
+                      layouts={a.name: self.layout(a) for a in
+                               routine.inputs + tuple(r.argument for r in routine.results)})
         if opt.delegate:
             return dict(common, body=[], outputs=[])
         return dict(common, body=self.body(opt), outputs=self.outputs(opt))

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-
 import sympy
 
 from . import ik_code
 from .backend import Backend
 from .env import render
+from ..routines.routine import Filled, NumericDet, Returned, ReturnedDet, ReturnedSqrtDet
 from .printers import CPrinter, float_text
 
+LU_RESULTS = (NumericDet, ReturnedDet, ReturnedSqrtDet)     # need <robot>_lu_det
 
 
 class CBackend(Backend):
@@ -58,19 +59,58 @@ class CBackend(Backend):
                 f"{name}[{block}*k + {shape[2]}*r + c] for block k = 0..{shape[0] - 1}")
 
     def outputs(self, opt) -> list[str]:
+        """Each result's statements, by the result's type."""
+        values = dict(self.groups(opt))
         lines = []
-        for argument, values in self.groups(opt):
-            if argument.shape:
-                lines += [f"{argument.name}[{i}] = {v};" for i, v in enumerate(values)]
-            else:
-                lines.append(f"*{argument.name} = {values[0]};")
+        for result in opt.routine.results:
+            lines += self.RESULTS[type(result)](self, opt, result, values.get(result.argument))
         return lines
+
+    def _fill(self, name: str, shape, values) -> list[str]:
+        if shape:
+            return [f"{name}[{i}] = {v};" for i, v in enumerate(values)]
+        return [f"*{name} = {values[0]};"]
+
+    def _filled(self, opt, result, values) -> list[str]:
+        return self._fill(result.argument.name, result.argument.shape, values)
+
+    def _numeric_det(self, opt, result, values) -> list[str]:
+        """The determinant of output `of`, by LU on a copy of it."""
+        of = next(a for a in opt.routine.outputs if a.name == result.of)
+        return [f"{{   /* det {of.name} by LU, on a copy of {of.name} */",
+                f"    {self.real} copy[{of.size}];",
+                "    int index;",
+                f"    for (index = 0; index < {of.size}; ++index) {{",
+                f"        copy[index] = {of.name}[index];",
+                "    }",
+                f"    *{result.argument.name} = {self.prefix}_lu_det(copy, {of.shape[0]});",
+                "}"]
+
+    def _returned(self, opt, result, values) -> list[str]:
+        return [f"return {values[0]};"]
+
+    def _local(self, result, values) -> list[str]:
+        g = result.argument
+        return [f"{self.real} {g.name}[{g.size}];"] + self._fill(g.name, g.shape, values)
+
+    def _returned_sqrt_det(self, opt, result, values) -> list[str]:
+        g = result.argument
+        return self._local(result, values) + [
+            f"const {self.real} det = {self.prefix}_lu_det({g.name}, {g.shape[0]});",
+            f"return det > 0 ? {self.upper}_SQRT(det) : 0;     /* rounding near 0 */"]
+
+    def _returned_det(self, opt, result, values) -> list[str]:
+        g = result.argument
+        return self._local(result, values) + [f"return {self.prefix}_lu_det({g.name}, {g.shape[0]});"]
+
+    RESULTS = {Filled: _filled, NumericDet: _numeric_det, Returned: _returned,
+               ReturnedSqrtDet: _returned_sqrt_det, ReturnedDet: _returned_det}
 
     def signature(self, opt) -> str:
         args = [f"const {self.real} {a.name}[{a.size}]" for a in opt.routine.inputs]
         if self.context.params_mode == "struct":
             args.append(f"const {self.prefix}_params *params")
-        if opt.routine.returns == "array":
+        if opt.routine.returned is None:
             for out in opt.routine.outputs:
                 args.append(f"{self.real} {out.name}[{out.size}]" if out.shape
                             else f"{self.real} *{out.name}")
@@ -88,27 +128,6 @@ class CBackend(Backend):
                 out["body"].insert(0, "(void)params;")
             if "q" in unread:
                 out["body"].insert(0, "(void)q;  /* constant for this robot */")
-        routine = opt.routine
-        if routine.returns == "scalar":
-            out["outputs"] = [f"return {self.text(opt.outputs[0])};"]
-        elif routine.returns == "sqrt_det":
-            g = routine.output
-            out["outputs"] = [f"{self.real} {g.name}[{g.size}];"] + out["outputs"] + [
-                f"const {self.real} det = {self.prefix}_lu_det({g.name}, {g.shape[0]});",
-                f"return det > 0 ? {self.upper}_SQRT(det) : 0;     /* rounding near 0 */"]
-        elif routine.returns == "det":
-            g = routine.output
-            out["outputs"] = [f"{self.real} {g.name}[{g.size}];"] + out["outputs"] + [
-                f"return {self.prefix}_lu_det({g.name}, {g.shape[0]});"]
-        if "det" in routine.computed:     # det of J, numerically, on a copy
-            out["outputs"] += ["{   /* det J by LU, on a copy of J */",
-                               f"    {self.real} copy[36];",
-                               "    int index;",
-                               "    for (index = 0; index < 36; ++index) {",
-                               "        copy[index] = J[index];",
-                               "    }",
-                               f"    *det = {self.prefix}_lu_det(copy, 6);",
-                               "}"]
         return dict(out, signature=self.signature(opt))
 
     def files(self, optimized) -> dict[str, str]:
@@ -117,8 +136,8 @@ class CBackend(Backend):
             ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
                                  text=lambda e: self.printer.doprint(e), literal=self.printer.literal)
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
-                       needs_lu_det=any(o.routine.returns in ("sqrt_det", "det") or
-                                        o.routine.computed for o in optimized),
+                       needs_lu_det=any(isinstance(r, LU_RESULTS) for o in optimized
+                                        for r in o.routine.results),
                        uses_sincos=any(isinstance(a.value, sympy.cos) for o in optimized for a in o.trig),
                        functions=[self.function(opt) for opt in optimized],
                        parameter_literals=[self.printer.literal.format(float_text(p.number))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 
 from . import ik_code
+from ..routines.routine import Filled, NumericDet, Returned, ReturnedDet, ReturnedSqrtDet
 from .backend import Backend
 from .env import render
 from .printers import CppPrinter, float_text
@@ -68,54 +69,73 @@ class CppBackend(Backend):
         routine = opt.routine
         params = ", const Params<Scalar>& params" if self.context.params_mode == "struct" else ""
         args = ", ".join(f"const Joints<Scalar>& {a.name}" for a in routine.inputs) + params
-        multi = len(routine.outputs) > 1
-        if routine.returns in ("scalar", "sqrt_det", "det"):
+        multi = len(routine.results) > 1
+        if routine.returned is not None:
             result = "Scalar"
         elif multi:
             result = f"{struct_name(routine.name)}<Scalar>"
         else:
-            result = matrix_type(routine.output.shape)
-        lines = []
+            result = matrix_type(routine.results[0].argument.shape)
         if opt.delegate:
             call_args = ", ".join(self.call_arguments(opt, False))
             lines = [f"return {opt.delegate}<Scalar>({call_args});"]
-        elif routine.returns == "scalar":
-            lines = [f"return {self.text(opt.outputs[0])};"]
-        elif routine.returns == "sqrt_det":
-            g = routine.output
-            lines = [f"{matrix_type(g.shape)} {g.name};"]
-            lines += self.assign(g.name, g.shape, [self.text(v) for v in opt.outputs])
-            lines += [f"const Scalar gram_det = {g.name}.determinant();",
-                      "return gram_det > Scalar(0) ? sqrt(gram_det) : Scalar(0);"]
-        elif routine.returns == "det":
-            g = routine.output
-            lines = [f"{matrix_type(g.shape)} {g.name};"]
-            lines += self.assign(g.name, g.shape, [self.text(v) for v in opt.outputs])
-            lines += [f"return {g.name}.determinant();    // LU: past kinegen's symbolic budget"]
-        elif multi:
-            lines = [f"{result} result;"]
-            for argument, values in self.groups(opt):
-                lines += self.assign(f"result.{argument.name}", argument.shape, values)
-            if "det" in routine.computed:
-                lines.append("result.det = result.J.determinant();    // LU, as jacobian_det")
-            lines.append("return result;")
         else:
-            (argument, values), = self.groups(opt)
-            lines = [f"{result} {argument.name};"]
-            lines += self.assign(argument.name, argument.shape, values)
-            lines.append(f"return {argument.name};")
+            values = dict(self.groups(opt))
+            target = "result." if multi else ""
+            lines = [f"{result} result;"] if multi else []
+            for r in routine.results:
+                lines += self.RESULTS[type(r)](self, r, values.get(r.argument), target)
+            if multi:
+                lines.append("return result;")
         unread = self.unread(opt)
         if "q" in unread:
             lines.insert(0, "(void)q;  // constant for this robot")
         if "params" in unread:
             lines.insert(0, "(void)params;")
-        members = [(a.name, matrix_type(a.shape), a.doc) for a in routine.outputs] if multi else []
+        members = [(r.argument.name, matrix_type(r.argument.shape), r.argument.doc)
+                   for r in routine.results] if multi else []
         # cos, sin, sqrt always; the others (an atan in an offset) where the body calls them.
         text = "\n".join(out["body"] + lines)
         usings = ["cos", "sin", "sqrt"] + [f for f in ("tan", "asin", "acos", "atan", "atan2", "pow")
                                            if re.search(rf"\b{f}\(", text)]
         return dict(out, result=result, args=args, outputs=lines, usings=usings,
-                    struct=struct_name(routine.name) if multi else None, members=members)
+                    struct=struct_name(routine.name) if multi else None, members=members,
+                    returned_doc=self.returned_doc(routine.returned))
+
+    @staticmethod
+    def returned_doc(r) -> str | None:
+        if r is None:
+            return None
+        return f"{r.argument.name}: {r.argument.doc}" if isinstance(r, Returned) else r.doc
+
+    # Statements for each kind of result; `target` is "result." inside a struct.
+    def _filled(self, r, values, target) -> list[str]:
+        a = r.argument
+        if target:
+            return self.assign(f"{target}{a.name}", a.shape, values)
+        return [f"{matrix_type(a.shape)} {a.name};"] + self.assign(a.name, a.shape, values) + [
+            f"return {a.name};"]
+
+    def _numeric_det(self, r, values, target) -> list[str]:
+        return [f"{target}{r.argument.name} = {target}{r.of}.determinant();    // LU, as jacobian_det"]
+
+    def _returned(self, r, values, target) -> list[str]:
+        return [f"return {values[0]};"]
+
+    def _local(self, r, values) -> list[str]:
+        g = r.argument
+        return [f"{matrix_type(g.shape)} {g.name};"] + self.assign(g.name, g.shape, values)
+
+    def _returned_sqrt_det(self, r, values, target) -> list[str]:
+        return self._local(r, values) + [f"const Scalar gram_det = {r.argument.name}.determinant();",
+                                         "return gram_det > Scalar(0) ? sqrt(gram_det) : Scalar(0);"]
+
+    def _returned_det(self, r, values, target) -> list[str]:
+        return self._local(r, values) + [
+            f"return {r.argument.name}.determinant();    // LU: past kinegen's symbolic budget"]
+
+    RESULTS = {Filled: _filled, NumericDet: _numeric_det, Returned: _returned,
+               ReturnedSqrtDet: _returned_sqrt_det, ReturnedDet: _returned_det}
 
     def files(self, optimized) -> dict[str, str]:
         ik = None

@@ -7,6 +7,7 @@ import re
 from .backend import Backend
 from .env import render
 from . import ik_code
+from ..routines.routine import NumericDet, Returned, ReturnedDet, ReturnedSqrtDet
 from .printers import PyBatchPrinter, PyPrinter, float_text
 
 BATCHED = ("fk", "kinematics")   # also emitted as NumPy functions over many configurations
@@ -29,19 +30,24 @@ class PythonBackend(Backend):
 
     def function(self, opt) -> dict:
         out = super().function(opt)
+        routine = opt.routine
         params = ["params=DEFAULT_PARAMS"] if self.context.params_mode == "struct" else []
-        args = [a.name for a in opt.routine.inputs] + params
+        args = [a.name for a in routine.inputs] + params
         call = f"{opt.delegate}({', '.join(self.call_arguments(opt, False))})" if opt.delegate else None
-        returns = opt.routine.returns
-        if returns == "scalar" and not opt.delegate:
-            out["outputs"] = [f"return {_float(self.text(opt.outputs[0]))}"]
-        groups = [] if opt.delegate else [
+        returned_lines = []
+        if routine.returned is not None and not opt.delegate:
+            (argument, values), = self.groups(opt)
+            returned_lines = RETURNED[type(routine.returned)](argument, values)
+        groups = [] if opt.delegate or returned_lines else [
             dict(name=a.name, shape=a.shape, entries=values if a.shape else [_float(values[0])])
             for a, values in self.groups(opt)]
-        names = [a.name for a in opt.routine.outputs]      # the returned tuple, in order
-        return dict(out, args=", ".join(args), call=call, shape=opt.routine.output.shape,
-                    returns=returns, groups=groups, names=names,
-                    computed=list(opt.routine.computed))
+        numeric = [r for r in routine.results if isinstance(r, NumericDet)]
+        names = [a.name for a in routine.outputs]      # the returned tuple, in order
+        return dict(out, args=", ".join(args), call=call, shape=routine.results[0].argument.shape,
+                    returned=routine.returned is not None, returned_lines=returned_lines,
+                    groups=groups, names=names,
+                    numeric_det=[f"{r.argument.name} = float(np.linalg.det({r.of}))    "
+                                 f"# LU: the symbolic det is past kinegen's budget" for r in numeric])
 
     def batch(self, opt) -> dict:
         """`opt` over a batch Q of shape (N, n): the same body on NumPy columns."""
@@ -60,7 +66,7 @@ class PythonBackend(Backend):
         params = ", params=DEFAULT_PARAMS" if self.context.params_mode == "struct" else ""
         return dict(name=f"{opt.routine.name}_batch", scalar=opt.routine.name, args="Q" + params,
                     body=body, groups=groups, entries=entries, total=len(entries), ops=opt.ops,
-                    computed=list(opt.routine.computed))
+                    numeric_det=any(isinstance(r, NumericDet) for r in opt.routine.results))
 
     def files(self, optimized) -> dict[str, str]:
         batches = [self.batch(opt) for opt in optimized
@@ -78,3 +84,24 @@ class PythonBackend(Backend):
 def _float(text: str) -> str:
     """A returned scalar is a float also where it is a constant (det J = 0)."""
     return f"{text}.0" if re.fullmatch(r"-?\d+", text) else text
+
+
+# The statements of a function whose value is its result, by the result's type.
+def _return_value(argument, values) -> list[str]:
+    return [f"return {_float(values[0])}"]
+
+
+def _local(argument, values) -> list[str]:
+    return [f"{argument.name} = np.array(["] + [f"    {v}," for v in values] + [
+        f"], dtype=float).reshape({argument.shape})"]
+
+
+def _return_sqrt_det(argument, values) -> list[str]:
+    return _local(argument, values) + [f"return sqrt(max(np.linalg.det({argument.name}), 0.0))"]
+
+
+def _return_det(argument, values) -> list[str]:
+    return _local(argument, values) + [f"return float(np.linalg.det({argument.name}))"]
+
+
+RETURNED = {Returned: _return_value, ReturnedSqrtDet: _return_sqrt_det, ReturnedDet: _return_det}

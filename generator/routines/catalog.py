@@ -9,7 +9,7 @@ from __future__ import annotations
 import sympy
 
 from ..derive import jacobian, kinematics
-from .routine import Argument, Routine
+from .routine import Argument, Filled, NumericDet, Returned, ReturnedDet, ReturnedSqrtDet, Routine
 from ..spec import RobotSpec
 
 
@@ -41,17 +41,17 @@ def routines(kin: kinematics.Kinematics, fk_entries, fk_form: str) -> list[Routi
         Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
                 (f"Pose of end-effector frame {tool}", f"in base frame {base}.",
                  f"Evaluated as {fk_form}: the cheapest form kinegen derives."),
-                (q,), Argument("T", (4, 4), pose), fk_entries),
+                (q,), (Filled(Argument("T", (4, 4), pose)),), fk_entries),
         Routine("fk_0n", "Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).",
                 ("Pose of link frame n in frame 0, without base and tool transforms.",),
-                (q,), Argument("T", (4, 4), pose), flat([kin.fk_0n])),
+                (q,), (Filled(Argument("T", (4, 4), pose)),), flat([kin.fk_0n])),
         Routine("link_transforms", "Link transforms i-1Ti(q_i), i = 1..n (eq. 19.24).",
                 ("Pose of frame i in frame i-1, one matrix per joint, in joint order.",),
-                (q,), Argument("T", (n, 4, 4), f"{n} transforms i-1Ti, i = 1..{n}"),
+                (q,), (Filled(Argument("T", (n, 4, 4), f"{n} transforms i-1Ti, i = 1..{n}")),),
                 flat(kin.links)),
         Routine("link_inverses", "Inverse link transforms iTi-1(q_i), i = 1..n (eq. 19.25).",
                 ("Pose of frame i-1 in frame i, one matrix per joint, in joint order.",),
-                (q,), Argument("T", (n, 4, 4), f"{n} inverse transforms iTi-1, i = 1..{n}"),
+                (q,), (Filled(Argument("T", (n, 4, 4), f"{n} inverse transforms iTi-1, i = 1..{n}")),),
                 flat(kin.inverses)),
     ]
 
@@ -69,35 +69,32 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
         Routine("jacobian", "Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.",
                 (f"Reference point: {point}. Frame: {base}.",
                  f"Evaluated as {form}: the cheapest of the forms kinegen derives."),
-                (q,), Argument("J", (6, n), six), matrix_entries(jac.base[form])),
+                (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(jac.base[form])),
         Routine("jacobian_n", f"Geometric Jacobian 0J{n} of link frame {n} (eq. 19.57).",
                 (f"Reference point: origin of frame {n}. Frame: link frame 0; no base or tool.",),
-                (q,), Argument("J", (6, n), six), matrix_entries(jac.link_n)),
+                (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(jac.link_n)),
         Routine("jacobian_renaud",
                 f"Renaud's simple factor {jac.i}J_{{{n},{jac.h}}} (eq. 19.62, 19.65).",
                 (f"Velocity of the point of link {n} at the origin of frame {jac.h}, "
                  f"expressed in link frame {jac.i}.",
                  "Same rank as the Jacobian, with the shortest entries; det equals det J (n = 6)."),
-                (q,), Argument("J", (6, n), six), matrix_entries(jac.renaud)),
+                (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(jac.renaud)),
     ]
     for k, matrix in sorted(jac.in_frames.items()):
         out.append(Routine(f"jacobian_frame{k}", f"Geometric Jacobian {k}Je in link frame {k} (eq. 19.60).",
                            (f"Reference point: {point}. Frame: link frame {k}.",),
-                           (q,), Argument("J", (6, n), six), matrix_entries(matrix)))
-    outputs = [Argument("T", (4, 4), "bTe, as fk"), Argument("J", (6, n), "bJe, as jacobian")]
-    entries = combined
-    if det is not None:
-        outputs.append(Argument("det", (), "det J, as jacobian_det"))
-        if not det.numeric:
-            entries += (det.expr,)
+                           (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(matrix)))
+    results = [Filled(Argument("T", (4, 4), "bTe, as fk")), Filled(Argument("J", (6, n), "bJe, as jacobian"))]
+    if det is not None:     # `combined` ends with det J's entry unless det is numeric
+        det_out = Argument("det", (), "det J, as jacobian_det")
+        results.append(NumericDet(det_out, of="J") if det.numeric else Filled(det_out))
     details = ["The same values as fk, jacobian" + (" and jacobian_det" if det else "") +
                ", sharing every common subexpression."]
     if det is not None and det.numeric:
         details.append("det is the determinant of J by LU with partial pivoting (see jacobian_det).")
     out.append(Routine("kinematics", "FK, Jacobian" + (" and its determinant" if det else "") +
                        " in one call: each joint's sine and cosine computed once.",
-                       tuple(details), (q,), outputs[0], entries, more=tuple(outputs[1:]),
-                       computed=("det",) if det is not None and det.numeric else ()))
+                       tuple(details), (q,), tuple(results), combined))
     if det is not None and det.numeric:
         out.append(Routine(
             "jacobian_det", "Determinant of the geometric Jacobian (n = 6), evaluated numerically.",
@@ -106,8 +103,9 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
              f"Here the determinant of Renaud's factor {jac.i}J_{{{n},{jac.h}}} by LU with "
              f"partial pivoting: its symbolic expansion would take up to {det.bound} products "
              f"(kinegen's budget is {jacobian.DET_BUDGET}), so there are no singularity factors."),
-            (q,), Argument("J", (6, 6), "Renaud's factor, as jacobian_renaud"),
-            matrix_entries(jac.renaud), returns="det"))
+            (q,), (ReturnedDet(Argument("J", (6, 6), "Renaud's factor, as jacobian_renaud"),
+                            "det J, by LU of Renaud's factor"),),
+            matrix_entries(jac.renaud)))
     elif det is not None:
         formula = " * ".join([sympy.sstr(det.constant)] + [
             f"f[{k}]" + (f"^{f.multiplicity}" if f.multiplicity > 1 else "")
@@ -123,21 +121,22 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
                             "have unit determinant, so it depends on neither frame nor "
                             "reference point.",
                             f"det J = {formula}."),
-                           (q,), Argument("det", (), "det J"), (det.expr,), returns="scalar"))
+                           (q,), (Returned(Argument("det", (), "det J")),), (det.expr,)))
         docs = tuple(f"f[{k}]: {f.kind} singularity when {f.condition}" +
                      (f" (multiplicity {f.multiplicity})" if f.multiplicity > 1 else "")
                      for k, f in enumerate(det.factors))
         if det.factors:    # a robot without factors has no array to fill
             out.append(Routine("singularity_factors",
                                "Factors of det J; J loses rank where one is 0.",
-                               docs, (q,), Argument("f", (len(det.factors),),
-                                                    f"{len(det.factors)} factor values"),
+                               docs, (q,), (Filled(Argument("f", (len(det.factors),),
+                                                           f"{len(det.factors)} factor values")),),
                                tuple(f.expr for f in det.factors)))
     else:
         g = gram if gram is not None else jacobian.gram(jac, kmodel)
         which = "J J^T (6x6)" if n > 6 else f"J^T J ({n}x{n}: J J^T is singular for n < 6)"
         out.append(Routine("manipulability", "Manipulability measure (eq. 19.82).",
                            (f"sqrt(det({which})), computed on Renaud's factor; 0 at singularities.",),
-                           (q,), Argument("G", g.shape, "Gram matrix"), matrix_entries(g),
-                           returns="sqrt_det"))
+                           (q,), (ReturnedSqrtDet(Argument("G", g.shape, "Gram matrix"),
+                                                  "w = sqrt(det G), the manipulability (G: the Gram matrix)"),),
+                           matrix_entries(g)))
     return out

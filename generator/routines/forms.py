@@ -13,7 +13,7 @@ import sympy
 from . import optimize
 from .catalog import flat, matrix_entries
 from ..derive.kinematics import cross
-from .routine import Argument, OpCount, Routine
+from .routine import Argument, Filled, OpCount, Routine
 
 
 def _with_cross_column(matrix, k: int) -> sympy.ImmutableMatrix:
@@ -42,7 +42,7 @@ def fk_forms(kin, jac) -> list[tuple]:
 
 
 def _ops(kmodel, entries, cache) -> OpCount:
-    probe = Routine("probe", "", (), (), Argument("out", (len(entries),), ""), entries)
+    probe = Routine("probe", "", (), (), (Filled(Argument("out", (len(entries),), "")),), entries)
     return optimize.optimize(probe, kmodel.trig, kmodel.spec.parameters, cache).ops
 
 

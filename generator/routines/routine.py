@@ -21,31 +21,81 @@ class Argument:
         return size
 
 
+# What a routine gives back, one type per kind (as SymPy codegen's OutputArgument and
+# Result): each backend dispatches on the type with a table of its own.
+
+@dataclass(frozen=True)
+class Filled:
+    """An output the caller receives (an array, or one value), filled from the entries."""
+    argument: Argument
+
+
+@dataclass(frozen=True)
+class NumericDet:
+    """An output the caller receives that no entry fills: the determinant of the
+    square output named `of`, by LU (det J past the symbolic budget)."""
+    argument: Argument
+    of: str
+
+
+@dataclass(frozen=True)
+class Returned:
+    """The function's value: its one entry."""
+    argument: Argument
+
+
+@dataclass(frozen=True)
+class ReturnedSqrtDet:
+    """The function's value: sqrt(det M), 0 where rounding makes det M negative; the
+    matrix M (`argument`, a local) is filled from the entries."""
+    argument: Argument
+    doc: str                        # what the value is
+
+
+@dataclass(frozen=True)
+class ReturnedDet:
+    """The function's value: det M by LU; the matrix M (`argument`, a local) is
+    filled from the entries."""
+    argument: Argument
+    doc: str
+
+
+RETURNED = (Returned, ReturnedSqrtDet, ReturnedDet)
+FROM_ENTRIES = (Filled,) + RETURNED
+
+
 @dataclass(frozen=True)
 class Routine:
-    """One function: inputs, one output array and its entries (row-major)."""
+    """One function: inputs, what it gives back, and the entries (row-major) that
+    fill its results in order."""
     name: str                       # without the robot prefix, e.g. "fk"
     summary: str
     details: tuple[str, ...]        # layout, frame, reference point, equation
     inputs: tuple[Argument, ...]
-    output: Argument
+    results: tuple                  # Filled | NumericDet | Returned | ReturnedSqrtDet | ReturnedDet
     entries: tuple[sympy.Expr, ...]
-    returns: str = "array"          # array: fills `output`; scalar: returns entries[0];
-                                    # sqrt_det: fills a local matrix, returns sqrt(det);
-                                    # det: fills a local 6x6 matrix, returns its det (LU)
-    more: tuple[Argument, ...] = () # further outputs (arrays, or () for one value), filled
-                                    # from the entries after `output`'s, in order
-    computed: tuple[str, ...] = ()  # outputs not filled from entries: the numeric det of
-                                    # the 6x6 output J (det J past the symbolic budget)
+
+    def __post_init__(self):
+        returned = [r for r in self.results if isinstance(r, RETURNED)]
+        if returned and len(self.results) != 1:
+            raise ValueError(f"{self.name}: a returned value is the routine's only result")
+        if sum(r.argument.size for r in self.results if isinstance(r, FROM_ENTRIES)) != len(self.entries):
+            raise ValueError(f"{self.name}: the entries do not match the results' sizes")
+
+    @property
+    def returned(self):
+        """The result that is the function's value, or None: it fills output arguments."""
+        return self.results[0] if isinstance(self.results[0], RETURNED) else None
 
     @property
     def outputs(self) -> tuple[Argument, ...]:
-        return (self.output,) + self.more
+        """The output arguments the caller receives, in order (none with a returned value)."""
+        return tuple(r.argument for r in self.results if isinstance(r, (Filled, NumericDet)))
 
     @property
     def filled(self) -> tuple[Argument, ...]:
-        """The outputs filled from `entries`, in order."""
-        return tuple(a for a in self.outputs if a.name not in self.computed)
+        """The arguments (outputs or a local matrix) filled from `entries`, in order."""
+        return tuple(r.argument for r in self.results if isinstance(r, FROM_ENTRIES))
 
 
 @dataclass(frozen=True)

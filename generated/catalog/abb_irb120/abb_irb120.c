@@ -708,7 +708,7 @@ void abb_irb120_jacobian_frame3(const abb_irb120_real q[6], abb_irb120_real J[36
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 90 mul, 44 add, 10 neg, 0 div, 12 sin/cos. */
+ * Cost: 90 mul, 44 add, 9 neg, 0 div, 12 sin/cos. */
 void abb_irb120_kinematics(const abb_irb120_real q[6], abb_irb120_real T[16], abb_irb120_real J[36], abb_irb120_real *det)
 {
     const abb_irb120_real d1 = ABB_IRB120_R(0.29);
@@ -764,10 +764,9 @@ void abb_irb120_kinematics(const abb_irb120_real q[6], abb_irb120_real T[16], ab
     const abb_irb120_real t31 = -c4*s1 + s23*t11;
     const abb_irb120_real t32 = c1*c4 + s23*t14;
     const abb_irb120_real t33 = c23*d4;
-    const abb_irb120_real t34 = a2*s5*(a3*s3 + c3*d4)*(t16 + t17 + t33);
-    const abb_irb120_real t35 = c23*s1;
-    const abb_irb120_real t36 = c23*s4;
-    const abb_irb120_real t37 = s23*t1;
+    const abb_irb120_real t34 = c23*s1;
+    const abb_irb120_real t35 = c23*s4;
+    const abb_irb120_real t36 = s23*t1;
     T[0] = -t12*t8 + t5*t6;
     T[1] = t13;
     T[2] = t15;
@@ -788,18 +787,18 @@ void abb_irb120_kinematics(const abb_irb120_real q[6], abb_irb120_real T[16], ab
     J[1] = c1*t28;
     J[2] = c1*t30;
     J[3] = t19*t31;
-    J[4] = -d6*(c1*t3 + c1*t37 + c5*t14);
+    J[4] = -d6*(c1*t3 + c1*t36 + c5*t14);
     J[5] = 0;
     J[6] = t22;
     J[7] = s1*t28;
     J[8] = s1*t30;
     J[9] = t19*t32;
-    J[10] = -d6*(-c5*t11 + s1*t37 + s5*t35);
+    J[10] = -d6*(-c5*t11 + s1*t36 + s5*t34);
     J[11] = 0;
     J[12] = 0;
     J[13] = -t21;
     J[14] = -c23*t29 - t17 + t20 - t33;
-    J[15] = t19*t36;
+    J[15] = t19*t35;
     J[16] = d6*(-c23*t1 + s23*s5);
     J[17] = 0;
     J[18] = 0;
@@ -820,7 +819,7 @@ void abb_irb120_kinematics(const abb_irb120_real q[6], abb_irb120_real T[16], ab
     J[33] = -s23;
     J[34] = c23*s4;
     J[35] = t6;
-    *det = -t34;
+    *det = -a2*s5*(a3*s3 + c3*d4)*(t16 + t17 + t33);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -705,7 +705,7 @@ void abb_irb1600_10_145_jacobian_frame3(const abb_irb1600_10_145_real q[6], abb_
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 89 mul, 40 add, 10 neg, 0 div, 12 sin/cos. */
+ * Cost: 89 mul, 40 add, 9 neg, 0 div, 12 sin/cos. */
 void abb_irb1600_10_145_kinematics(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real T[16], abb_irb1600_10_145_real J[36], abb_irb1600_10_145_real *det)
 {
     const abb_irb1600_10_145_real d1 = ABB_IRB1600_10_145_R(0.4865);
@@ -759,10 +759,9 @@ void abb_irb1600_10_145_kinematics(const abb_irb1600_10_145_real q[6], abb_irb16
     const abb_irb1600_10_145_real t29 = -c4*s1 + s23*t11;
     const abb_irb1600_10_145_real t30 = c1*c4 + s23*t14;
     const abb_irb1600_10_145_real t31 = c23*d4;
-    const abb_irb1600_10_145_real t32 = a2*c3*d4*s5*(a1 + t16 + t31);
-    const abb_irb1600_10_145_real t33 = c23*s1;
-    const abb_irb1600_10_145_real t34 = c23*s4;
-    const abb_irb1600_10_145_real t35 = s23*t1;
+    const abb_irb1600_10_145_real t32 = c23*s1;
+    const abb_irb1600_10_145_real t33 = c23*s4;
+    const abb_irb1600_10_145_real t34 = s23*t1;
     T[0] = -t12*t8 + t5*t6;
     T[1] = t13;
     T[2] = t15;
@@ -783,18 +782,18 @@ void abb_irb1600_10_145_kinematics(const abb_irb1600_10_145_real q[6], abb_irb16
     J[1] = c1*t26;
     J[2] = c1*t28;
     J[3] = t18*t29;
-    J[4] = -d6*(c1*t3 + c1*t35 + c5*t14);
+    J[4] = -d6*(c1*t3 + c1*t34 + c5*t14);
     J[5] = 0;
     J[6] = t21;
     J[7] = s1*t26;
     J[8] = s1*t28;
     J[9] = t18*t30;
-    J[10] = -d6*(-c5*t11 + s1*t35 + s5*t33);
+    J[10] = -d6*(-c5*t11 + s1*t34 + s5*t32);
     J[11] = 0;
     J[12] = 0;
     J[13] = t20;
     J[14] = -c23*t27 + t19 - t31;
-    J[15] = t18*t34;
+    J[15] = t18*t33;
     J[16] = d6*(-c23*t1 + s23*s5);
     J[17] = 0;
     J[18] = 0;
@@ -815,7 +814,7 @@ void abb_irb1600_10_145_kinematics(const abb_irb1600_10_145_real q[6], abb_irb16
     J[33] = -s23;
     J[34] = c23*s4;
     J[35] = t6;
-    *det = -t32;
+    *det = -a2*c3*d4*s5*(a1 + t16 + t31);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

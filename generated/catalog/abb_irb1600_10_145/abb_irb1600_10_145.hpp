@@ -464,7 +464,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 89 mul, 40 add, 10 neg, 0 div, 12 sin/cos.
+// Cost: 89 mul, 40 add, 9 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -522,22 +522,21 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t29 = -c4*s1 + s23*t11;
     const Scalar t30 = c1*c4 + s23*t14;
     const Scalar t31 = c23*d4;
-    const Scalar t32 = a2*c3*d4*s5*(a1 + t16 + t31);
-    const Scalar t33 = c23*s1;
-    const Scalar t34 = c23*s4;
-    const Scalar t35 = s23*t1;
+    const Scalar t32 = c23*s1;
+    const Scalar t33 = c23*s4;
+    const Scalar t34 = s23*t1;
     KinematicsResult<Scalar> result;
     result.T << -t12*t8 + t5*t6, t13, t15, t21,
                 -t13*t6 + t15*t8, t5, t12, t22,
                 t12*t13 - t15*t5, t8, t6, d1 + t23 - t24 - t25,
                 0, 0, 0, 1;
-    result.J << -t22, c1*t26, c1*t28, t18*t29, -d6*(c1*t3 + c1*t35 + c5*t14), 0,
-                t21, s1*t26, s1*t28, t18*t30, -d6*(-c5*t11 + s1*t35 + s5*t33), 0,
-                0, t20, -c23*t27 + t19 - t31, t18*t34, d6*(-c23*t1 + s23*s5), 0,
+    result.J << -t22, c1*t26, c1*t28, t18*t29, -d6*(c1*t3 + c1*t34 + c5*t14), 0,
+                t21, s1*t26, s1*t28, t18*t30, -d6*(-c5*t11 + s1*t34 + s5*t32), 0,
+                0, t20, -c23*t27 + t19 - t31, t18*t33, d6*(-c23*t1 + s23*s5), 0,
                 0, -s1, -s1, c1*c23, t29, t15,
                 0, c1, c1, c23*s1, t30, t12,
                 1, 0, 0, -s23, c23*s4, t6;
-    result.det = -t32;
+    result.det = -a2*c3*d4*s5*(a1 + t16 + t31);
     return result;
 }
 

@@ -722,7 +722,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 89 mul, 40 add, 10 neg, 0 div, 12 sin/cos.
+    Cost: 89 mul, 40 add, 9 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.4865
     a1 = 0.15
@@ -775,10 +775,9 @@ def kinematics(q):
     t29 = -c4*s1 + s23*t11
     t30 = c1*c4 + s23*t14
     t31 = c23*d4
-    t32 = a2*c3*d4*s5*(a1 + t16 + t31)
-    t33 = c23*s1
-    t34 = c23*s4
-    t35 = s23*t1
+    t32 = c23*s1
+    t33 = c23*s4
+    t34 = s23*t1
     T = np.array([
         -t12*t8 + t5*t6,
         t13,
@@ -802,18 +801,18 @@ def kinematics(q):
         c1*t26,
         c1*t28,
         t18*t29,
-        -d6*(c1*t3 + c1*t35 + c5*t14),
+        -d6*(c1*t3 + c1*t34 + c5*t14),
         0,
         t21,
         s1*t26,
         s1*t28,
         t18*t30,
-        -d6*(-c5*t11 + s1*t35 + s5*t33),
+        -d6*(-c5*t11 + s1*t34 + s5*t32),
         0,
         0,
         t20,
         -c23*t27 + t19 - t31,
-        t18*t34,
+        t18*t33,
         d6*(-c23*t1 + s23*s5),
         0,
         0,
@@ -835,7 +834,7 @@ def kinematics(q):
         c23*s4,
         t6,
     ], dtype=float).reshape((6, 6))
-    det = -t32
+    det = -a2*c3*d4*s5*(a1 + t16 + t31)
     return T, J, det
 
 
@@ -1340,10 +1339,9 @@ def _kinematics_batch_block(QT):
     t29 = -c4*s1 + s23*t11
     t30 = c1*c4 + s23*t14
     t31 = c23*d4
-    t32 = a2*c3*d4*s5*(a1 + t16 + t31)
-    t33 = c23*s1
-    t34 = c23*s4
-    t35 = s23*t1
+    t32 = c23*s1
+    t33 = c23*s4
+    t34 = s23*t1
     out = np.empty((53, N))
     out[0] = -t12*t8 + t5*t6
     out[1] = t13
@@ -1365,18 +1363,18 @@ def _kinematics_batch_block(QT):
     out[17] = c1*t26
     out[18] = c1*t28
     out[19] = t18*t29
-    out[20] = -d6*(c1*t3 + c1*t35 + c5*t14)
+    out[20] = -d6*(c1*t3 + c1*t34 + c5*t14)
     out[21] = 0
     out[22] = t21
     out[23] = s1*t26
     out[24] = s1*t28
     out[25] = t18*t30
-    out[26] = -d6*(-c5*t11 + s1*t35 + s5*t33)
+    out[26] = -d6*(-c5*t11 + s1*t34 + s5*t32)
     out[27] = 0
     out[28] = 0
     out[29] = t20
     out[30] = -c23*t27 + t19 - t31
-    out[31] = t18*t34
+    out[31] = t18*t33
     out[32] = d6*(-c23*t1 + s23*s5)
     out[33] = 0
     out[34] = 0
@@ -1397,7 +1395,7 @@ def _kinematics_batch_block(QT):
     out[49] = -s23
     out[50] = c23*s4
     out[51] = t6
-    out[52] = -t32
+    out[52] = -a2*c3*d4*s5*(a1 + t16 + t31)
     return out
 
 

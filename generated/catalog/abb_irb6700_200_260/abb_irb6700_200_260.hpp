@@ -475,7 +475,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 92 mul, 47 add, 9 neg, 0 div, 12 sin/cos.
+// Cost: 92 mul, 47 add, 8 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -536,22 +536,21 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t31 = -c4*s1 + s23*t11;
     const Scalar t32 = c1*c4 + s23*t14;
     const Scalar t33 = c23*d4;
-    const Scalar t34 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 + t33);
-    const Scalar t35 = c23*s1;
-    const Scalar t36 = c23*s4;
-    const Scalar t37 = s23*t1;
+    const Scalar t34 = c23*s1;
+    const Scalar t35 = c23*s4;
+    const Scalar t36 = s23*t1;
     KinematicsResult<Scalar> result;
     result.T << -t12*t8 + t5*t6, t13, t15, t22,
                 -t13*t6 + t15*t8, t5, t12, t23,
                 t12*t13 - t15*t5, t8, t6, d1 + t24 + t25 - t26 - t27,
                 0, 0, 0, 1;
-    result.J << -t23, c1*t28, c1*t30, t19*t31, -d6*(c1*t3 + c1*t37 + c5*t14), 0,
-                t22, s1*t28, s1*t30, t19*t32, -d6*(-c5*t11 + s1*t37 + s5*t35), 0,
-                0, t21, -c23*t29 - t17 + t20 - t33, t19*t36, d6*(-c23*t1 + s23*s5), 0,
+    result.J << -t23, c1*t28, c1*t30, t19*t31, -d6*(c1*t3 + c1*t36 + c5*t14), 0,
+                t22, s1*t28, s1*t30, t19*t32, -d6*(-c5*t11 + s1*t36 + s5*t34), 0,
+                0, t21, -c23*t29 - t17 + t20 - t33, t19*t35, d6*(-c23*t1 + s23*s5), 0,
                 0, -s1, -s1, c1*c23, t31, t15,
                 0, c1, c1, c23*s1, t32, t12,
                 1, 0, 0, -s23, c23*s4, t6;
-    result.det = -t34;
+    result.det = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 + t33);
     return result;
 }
 

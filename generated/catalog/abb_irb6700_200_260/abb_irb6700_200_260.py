@@ -733,7 +733,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 92 mul, 47 add, 9 neg, 0 div, 12 sin/cos.
+    Cost: 92 mul, 47 add, 8 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.78
     a1 = 0.32
@@ -789,10 +789,9 @@ def kinematics(q):
     t31 = -c4*s1 + s23*t11
     t32 = c1*c4 + s23*t14
     t33 = c23*d4
-    t34 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 + t33)
-    t35 = c23*s1
-    t36 = c23*s4
-    t37 = s23*t1
+    t34 = c23*s1
+    t35 = c23*s4
+    t36 = s23*t1
     T = np.array([
         -t12*t8 + t5*t6,
         t13,
@@ -816,18 +815,18 @@ def kinematics(q):
         c1*t28,
         c1*t30,
         t19*t31,
-        -d6*(c1*t3 + c1*t37 + c5*t14),
+        -d6*(c1*t3 + c1*t36 + c5*t14),
         0,
         t22,
         s1*t28,
         s1*t30,
         t19*t32,
-        -d6*(-c5*t11 + s1*t37 + s5*t35),
+        -d6*(-c5*t11 + s1*t36 + s5*t34),
         0,
         0,
         t21,
         -c23*t29 - t17 + t20 - t33,
-        t19*t36,
+        t19*t35,
         d6*(-c23*t1 + s23*s5),
         0,
         0,
@@ -849,7 +848,7 @@ def kinematics(q):
         c23*s4,
         t6,
     ], dtype=float).reshape((6, 6))
-    det = -t34
+    det = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 + t33)
     return T, J, det
 
 
@@ -1362,10 +1361,9 @@ def _kinematics_batch_block(QT):
     t31 = -c4*s1 + s23*t11
     t32 = c1*c4 + s23*t14
     t33 = c23*d4
-    t34 = a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 + t33)
-    t35 = c23*s1
-    t36 = c23*s4
-    t37 = s23*t1
+    t34 = c23*s1
+    t35 = c23*s4
+    t36 = s23*t1
     out = np.empty((53, N))
     out[0] = -t12*t8 + t5*t6
     out[1] = t13
@@ -1387,18 +1385,18 @@ def _kinematics_batch_block(QT):
     out[17] = c1*t28
     out[18] = c1*t30
     out[19] = t19*t31
-    out[20] = -d6*(c1*t3 + c1*t37 + c5*t14)
+    out[20] = -d6*(c1*t3 + c1*t36 + c5*t14)
     out[21] = 0
     out[22] = t22
     out[23] = s1*t28
     out[24] = s1*t30
     out[25] = t19*t32
-    out[26] = -d6*(-c5*t11 + s1*t37 + s5*t35)
+    out[26] = -d6*(-c5*t11 + s1*t36 + s5*t34)
     out[27] = 0
     out[28] = 0
     out[29] = t21
     out[30] = -c23*t29 - t17 + t20 - t33
-    out[31] = t19*t36
+    out[31] = t19*t35
     out[32] = d6*(-c23*t1 + s23*s5)
     out[33] = 0
     out[34] = 0
@@ -1419,7 +1417,7 @@ def _kinematics_batch_block(QT):
     out[49] = -s23
     out[50] = c23*s4
     out[51] = t6
-    out[52] = -t34
+    out[52] = -a2*s5*(a3*s3 + c3*d4)*(a1 + t16 + t17 + t33)
     return out
 
 

@@ -710,7 +710,7 @@ void denso_vs060_jacobian_frame3(const denso_vs060_real q[6], denso_vs060_real J
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 86 mul, 48 add, 9 neg, 0 div, 12 sin/cos. */
+ * Cost: 86 mul, 48 add, 8 neg, 0 div, 12 sin/cos. */
 void denso_vs060_kinematics(const denso_vs060_real q[6], denso_vs060_real T[16], denso_vs060_real J[36], denso_vs060_real *det)
 {
     const denso_vs060_real d1 = DENSO_VS060_R(0.345);
@@ -769,7 +769,6 @@ void denso_vs060_kinematics(const denso_vs060_real q[6], denso_vs060_real T[16],
     const denso_vs060_real t34 = d4*s23;
     const denso_vs060_real t35 = c5*s23;
     const denso_vs060_real t36 = d6*t35;
-    const denso_vs060_real t37 = a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34);
     T[0] = -t10*t12 + t5*t6;
     T[1] = t13;
     T[2] = t15;
@@ -822,7 +821,7 @@ void denso_vs060_kinematics(const denso_vs060_real q[6], denso_vs060_real T[16],
     J[33] = c23;
     J[34] = s23*s4;
     J[35] = t6;
-    *det = -t37;
+    *det = -a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -469,7 +469,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 86 mul, 48 add, 9 neg, 0 div, 12 sin/cos.
+// Cost: 86 mul, 48 add, 8 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -532,7 +532,6 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t34 = d4*s23;
     const Scalar t35 = c5*s23;
     const Scalar t36 = d6*t35;
-    const Scalar t37 = a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34);
     KinematicsResult<Scalar> result;
     result.T << -t10*t12 + t5*t6, t13, t15, t22,
                 t12*t15 - t13*t6, t5, t10, t23,
@@ -544,7 +543,7 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
                 0, -s1, -s1, c1*s23, t32, t15,
                 0, c1, c1, s1*s23, t33, t10,
                 1, 0, 0, c23, s23*s4, t6;
-    result.det = -t37;
+    result.det = -a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34);
     return result;
 }
 

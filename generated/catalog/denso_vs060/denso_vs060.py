@@ -727,7 +727,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 86 mul, 48 add, 9 neg, 0 div, 12 sin/cos.
+    Cost: 86 mul, 48 add, 8 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.345
     a2 = 0.305
@@ -785,7 +785,6 @@ def kinematics(q):
     t34 = d4*s23
     t35 = c5*s23
     t36 = d6*t35
-    t37 = a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34)
     T = np.array([
         -t10*t12 + t5*t6,
         t13,
@@ -842,7 +841,7 @@ def kinematics(q):
         s23*s4,
         t6,
     ], dtype=float).reshape((6, 6))
-    det = -t37
+    det = -a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34)
     return T, J, det
 
 
@@ -1354,7 +1353,6 @@ def _kinematics_batch_block(QT):
     t34 = d4*s23
     t35 = c5*s23
     t36 = d6*t35
-    t37 = a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34)
     out = np.empty((53, N))
     out[0] = -t10*t12 + t5*t6
     out[1] = t13
@@ -1408,7 +1406,7 @@ def _kinematics_batch_block(QT):
     out[49] = c23
     out[50] = s23*s4
     out[51] = t6
-    out[52] = -t37
+    out[52] = -a2*s5*(a3*c3 + d4*s3)*(t16 + t17 + t34)
     return out
 
 

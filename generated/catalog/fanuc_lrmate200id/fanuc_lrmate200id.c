@@ -763,7 +763,7 @@ void fanuc_lrmate200id_jacobian_frame3(const fanuc_lrmate200id_real q[6], fanuc_
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 100 mul, 75 add, 14 neg, 0 div, 12 sin/cos. */
+ * Cost: 100 mul, 75 add, 13 neg, 0 div, 12 sin/cos. */
 void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real T[16], fanuc_lrmate200id_real J[36], fanuc_lrmate200id_real *det)
 {
     const fanuc_lrmate200id_real d1 = FANUC_LRMATE200ID_R(0.33);
@@ -831,8 +831,7 @@ void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmat
     const fanuc_lrmate200id_real t44 = t24 + t25;
     const fanuc_lrmate200id_real t45 = t37 + t39;
     const fanuc_lrmate200id_real t46 = t10 + t11;
-    const fanuc_lrmate200id_real t47 = a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5);
-    const fanuc_lrmate200id_real t48 = s4*t32;
+    const fanuc_lrmate200id_real t47 = s4*t32;
     T[0] = c6*t7 - s6*t8;
     T[1] = c6*t8 + s6*t7;
     T[2] = -t9;
@@ -841,8 +840,8 @@ void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmat
     T[5] = c6*t22 + s6*t21;
     T[6] = -t23;
     T[7] = t30;
-    T[8] = c6*t34 - s6*t48;
-    T[9] = c6*t48 + s6*t34;
+    T[8] = c6*t34 - s6*t47;
+    T[9] = c6*t47 + s6*t34;
     T[10] = t35;
     T[11] = d1 + t36 - t37 - t39 + t40 + t41;
     T[12] = 0;
@@ -853,13 +852,13 @@ void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmat
     J[1] = c1*t42;
     J[2] = c1*t43;
     J[3] = -t20*t45 + t31*t44;
-    J[4] = t22*t38 + t25*t48;
+    J[4] = t22*t38 + t25*t47;
     J[5] = 0;
     J[6] = t17;
     J[7] = s1*t42;
     J[8] = s1*t43;
     J[9] = -t31*t46 + t45*t6;
-    J[10] = -t11*t48 - t38*t8;
+    J[10] = -t11*t47 - t38*t8;
     J[11] = 0;
     J[12] = 0;
     J[13] = -c1*(-t10 - t11 + t13 + t15 - t16) - s1*(-t24 - t25 + t26 + t28 - t29);
@@ -885,7 +884,7 @@ void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmat
     J[33] = t31;
     J[34] = s4*t32;
     J[35] = -t35;
-    *det = -t47;
+    *det = -a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -522,7 +522,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 100 mul, 75 add, 14 neg, 0 div, 12 sin/cos.
+// Cost: 100 mul, 75 add, 13 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -594,20 +594,19 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t44 = t24 + t25;
     const Scalar t45 = t37 + t39;
     const Scalar t46 = t10 + t11;
-    const Scalar t47 = a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5);
-    const Scalar t48 = s4*t32;
+    const Scalar t47 = s4*t32;
     KinematicsResult<Scalar> result;
     result.T << c6*t7 - s6*t8, c6*t8 + s6*t7, -t9, t17,
                 c6*t21 - s6*t22, c6*t22 + s6*t21, -t23, t30,
-                c6*t34 - s6*t48, c6*t48 + s6*t34, t35, d1 + t36 - t37 - t39 + t40 + t41,
+                c6*t34 - s6*t47, c6*t47 + s6*t34, t35, d1 + t36 - t37 - t39 + t40 + t41,
                 0, 0, 0, 1;
-    result.J << -t30, c1*t42, c1*t43, -t20*t45 + t31*t44, t22*t38 + t25*t48, 0,
-                t17, s1*t42, s1*t43, -t31*t46 + t45*t6, -t11*t48 - t38*t8, 0,
+    result.J << -t30, c1*t42, c1*t43, -t20*t45 + t31*t44, t22*t38 + t25*t47, 0,
+                t17, s1*t42, s1*t43, -t31*t46 + t45*t6, -t11*t47 - t38*t8, 0,
                 0, -c1*(-t10 - t11 + t13 + t15 - t16) - s1*(-t24 - t25 + t26 + t28 - t29), c1*(-t10 - t11 + t15 - t16) + s1*(-t24 - t25 + t28 - t29), t20*t46 - t44*t6, t11*t22 - t25*t8, 0,
                 0, -s1, s1, t6, t8, t9,
                 0, c1, -c1, t20, t22, t23,
                 1, 0, 0, t31, s4*t32, -t35;
-    result.det = -t47;
+    result.det = -a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5);
     return result;
 }
 

@@ -780,7 +780,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 100 mul, 75 add, 14 neg, 0 div, 12 sin/cos.
+    Cost: 100 mul, 75 add, 13 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.525
     a1 = 0.15
@@ -847,8 +847,7 @@ def kinematics(q):
     t44 = t24 + t25
     t45 = t37 + t39
     t46 = t10 + t11
-    t47 = a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5)
-    t48 = s4*t32
+    t47 = s4*t32
     T = np.array([
         c6*t7 - s6*t8,
         c6*t8 + s6*t7,
@@ -858,8 +857,8 @@ def kinematics(q):
         c6*t22 + s6*t21,
         -t23,
         t30,
-        c6*t34 - s6*t48,
-        c6*t48 + s6*t34,
+        c6*t34 - s6*t47,
+        c6*t47 + s6*t34,
         t35,
         d1 + t36 - t37 - t39 + t40 + t41,
         0,
@@ -872,13 +871,13 @@ def kinematics(q):
         c1*t42,
         c1*t43,
         -t20*t45 + t31*t44,
-        t22*t38 + t25*t48,
+        t22*t38 + t25*t47,
         0,
         t17,
         s1*t42,
         s1*t43,
         -t31*t46 + t45*t6,
-        -t11*t48 - t38*t8,
+        -t11*t47 - t38*t8,
         0,
         0,
         -c1*(-t10 - t11 + t13 + t15 - t16) - s1*(-t24 - t25 + t26 + t28 - t29),
@@ -905,7 +904,7 @@ def kinematics(q):
         s4*t32,
         -t35,
     ], dtype=float).reshape((6, 6))
-    det = -t47
+    det = -a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5)
     return T, J, det
 
 
@@ -1434,8 +1433,7 @@ def _kinematics_batch_block(QT):
     t44 = t24 + t25
     t45 = t37 + t39
     t46 = t10 + t11
-    t47 = a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5)
-    t48 = s4*t32
+    t47 = s4*t32
     out = np.empty((53, N))
     out[0] = c6*t7 - s6*t8
     out[1] = c6*t8 + s6*t7
@@ -1445,8 +1443,8 @@ def _kinematics_batch_block(QT):
     out[5] = c6*t22 + s6*t21
     out[6] = -t23
     out[7] = t30
-    out[8] = c6*t34 - s6*t48
-    out[9] = c6*t48 + s6*t34
+    out[8] = c6*t34 - s6*t47
+    out[9] = c6*t47 + s6*t34
     out[10] = t35
     out[11] = d1 + t36 - t37 - t39 + t40 + t41
     out[12] = 0
@@ -1457,13 +1455,13 @@ def _kinematics_batch_block(QT):
     out[17] = c1*t42
     out[18] = c1*t43
     out[19] = -t20*t45 + t31*t44
-    out[20] = t22*t38 + t25*t48
+    out[20] = t22*t38 + t25*t47
     out[21] = 0
     out[22] = t17
     out[23] = s1*t42
     out[24] = s1*t43
     out[25] = -t31*t46 + t45*t6
-    out[26] = -t11*t48 - t38*t8
+    out[26] = -t11*t47 - t38*t8
     out[27] = 0
     out[28] = 0
     out[29] = -c1*(-t10 - t11 + t13 + t15 - t16) - s1*(-t24 - t25 + t26 + t28 - t29)
@@ -1489,7 +1487,7 @@ def _kinematics_batch_block(QT):
     out[49] = t31
     out[50] = s4*t32
     out[51] = -t35
-    out[52] = -t47
+    out[52] = -a2*s5*(a3*s3 - c3*d4)*(a1 + a2*s2 - a3*t0 + a3*t1 + d4*t4 + d4*t5)
     return out
 
 

@@ -716,7 +716,7 @@ void kuka_kr10_r1100_sixx_jacobian_frame3(const kuka_kr10_r1100_sixx_real q[6], 
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 92 mul, 49 add, 15 neg, 0 div, 12 sin/cos. */
+ * Cost: 92 mul, 49 add, 14 neg, 0 div, 12 sin/cos. */
 void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r1100_sixx_real J[36], kuka_kr10_r1100_sixx_real *det)
 {
     const kuka_kr10_r1100_sixx_real d1 = KUKA_KR10_R1100_SIXX_R(0.4);
@@ -775,11 +775,10 @@ void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_
     const kuka_kr10_r1100_sixx_real t33 = -c4*s1 + s23*t11;
     const kuka_kr10_r1100_sixx_real t34 = c1*c4 + s23*t15;
     const kuka_kr10_r1100_sixx_real t35 = c23*d4;
-    const kuka_kr10_r1100_sixx_real t36 = a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35);
-    const kuka_kr10_r1100_sixx_real t37 = c23*s1;
-    const kuka_kr10_r1100_sixx_real t38 = c1*t10;
-    const kuka_kr10_r1100_sixx_real t39 = c23*s4;
-    const kuka_kr10_r1100_sixx_real t40 = s23*t1;
+    const kuka_kr10_r1100_sixx_real t36 = c23*s1;
+    const kuka_kr10_r1100_sixx_real t37 = c1*t10;
+    const kuka_kr10_r1100_sixx_real t38 = c23*s4;
+    const kuka_kr10_r1100_sixx_real t39 = s23*t1;
     T[0] = t13*t8 + t5*t6;
     T[1] = -t14;
     T[2] = t17;
@@ -800,18 +799,18 @@ void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_
     J[1] = -c1*t30;
     J[2] = -c1*t32;
     J[3] = t21*t33;
-    J[4] = -d6*(c1*t3 + c1*t40 + c5*t15);
+    J[4] = -d6*(c1*t3 + c1*t39 + c5*t15);
     J[5] = 0;
     J[6] = -t24;
     J[7] = s1*t30;
     J[8] = s1*t32;
     J[9] = -t21*t34;
-    J[10] = d6*(-c5*t11 + s1*t40 + s5*t37);
+    J[10] = d6*(-c5*t11 + s1*t39 + s5*t36);
     J[11] = 0;
     J[12] = 0;
     J[13] = t23;
     J[14] = -c23*t31 - t19 + t22 - t35;
-    J[15] = t21*t39;
+    J[15] = t21*t38;
     J[16] = -d6*(c23*t1 - t7);
     J[17] = 0;
     J[18] = 0;
@@ -819,7 +818,7 @@ void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_
     J[20] = s1;
     J[21] = -c1*c23;
     J[22] = -t33;
-    J[23] = t16 - t38;
+    J[23] = t16 - t37;
     J[24] = 0;
     J[25] = c1;
     J[26] = c1;
@@ -830,9 +829,9 @@ void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_
     J[31] = 0;
     J[32] = 0;
     J[33] = s23;
-    J[34] = -t39;
+    J[34] = -t38;
     J[35] = t6;
-    *det = -t36;
+    *det = -a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -475,7 +475,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 92 mul, 49 add, 15 neg, 0 div, 12 sin/cos.
+// Cost: 92 mul, 49 add, 14 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -538,23 +538,22 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t33 = -c4*s1 + s23*t11;
     const Scalar t34 = c1*c4 + s23*t15;
     const Scalar t35 = c23*d4;
-    const Scalar t36 = a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35);
-    const Scalar t37 = c23*s1;
-    const Scalar t38 = c1*t10;
-    const Scalar t39 = c23*s4;
-    const Scalar t40 = s23*t1;
+    const Scalar t36 = c23*s1;
+    const Scalar t37 = c1*t10;
+    const Scalar t38 = c23*s4;
+    const Scalar t39 = s23*t1;
     KinematicsResult<Scalar> result;
     result.T << t13*t8 + t5*t6, -t14, t17, t24,
                 -t14*t6 + t17*t8, -t5, -t13, t25,
                 t13*t14 + t17*t5, t8, -t6, d1 - t26 - t27 + t28 - t29,
                 0, 0, 0, 1;
-    result.J << t25, -c1*t30, -c1*t32, t21*t33, -d6*(c1*t3 + c1*t40 + c5*t15), 0,
-                -t24, s1*t30, s1*t32, -t21*t34, d6*(-c5*t11 + s1*t40 + s5*t37), 0,
-                0, t23, -c23*t31 - t19 + t22 - t35, t21*t39, -d6*(c23*t1 - t7), 0,
-                0, s1, s1, -c1*c23, -t33, t16 - t38,
+    result.J << t25, -c1*t30, -c1*t32, t21*t33, -d6*(c1*t3 + c1*t39 + c5*t15), 0,
+                -t24, s1*t30, s1*t32, -t21*t34, d6*(-c5*t11 + s1*t39 + s5*t36), 0,
+                0, t23, -c23*t31 - t19 + t22 - t35, t21*t38, -d6*(c23*t1 - t7), 0,
+                0, s1, s1, -c1*c23, -t33, t16 - t37,
                 0, c1, c1, c23*s1, t34, s1*t10 + t12,
-                -1, 0, 0, s23, -t39, t6;
-    result.det = -t36;
+                -1, 0, 0, s23, -t38, t6;
+    result.det = -a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35);
     return result;
 }
 

@@ -733,7 +733,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 92 mul, 49 add, 15 neg, 0 div, 12 sin/cos.
+    Cost: 92 mul, 49 add, 14 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.4
     a1 = 0.025
@@ -791,11 +791,10 @@ def kinematics(q):
     t33 = -c4*s1 + s23*t11
     t34 = c1*c4 + s23*t15
     t35 = c23*d4
-    t36 = a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35)
-    t37 = c23*s1
-    t38 = c1*t10
-    t39 = c23*s4
-    t40 = s23*t1
+    t36 = c23*s1
+    t37 = c1*t10
+    t38 = c23*s4
+    t39 = s23*t1
     T = np.array([
         t13*t8 + t5*t6,
         -t14,
@@ -819,18 +818,18 @@ def kinematics(q):
         -c1*t30,
         -c1*t32,
         t21*t33,
-        -d6*(c1*t3 + c1*t40 + c5*t15),
+        -d6*(c1*t3 + c1*t39 + c5*t15),
         0,
         -t24,
         s1*t30,
         s1*t32,
         -t21*t34,
-        d6*(-c5*t11 + s1*t40 + s5*t37),
+        d6*(-c5*t11 + s1*t39 + s5*t36),
         0,
         0,
         t23,
         -c23*t31 - t19 + t22 - t35,
-        t21*t39,
+        t21*t38,
         -d6*(c23*t1 - t7),
         0,
         0,
@@ -838,7 +837,7 @@ def kinematics(q):
         s1,
         -c1*c23,
         -t33,
-        t16 - t38,
+        t16 - t37,
         0,
         c1,
         c1,
@@ -849,10 +848,10 @@ def kinematics(q):
         0,
         0,
         s23,
-        -t39,
+        -t38,
         t6,
     ], dtype=float).reshape((6, 6))
-    det = -t36
+    det = -a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35)
     return T, J, det
 
 
@@ -1369,11 +1368,10 @@ def _kinematics_batch_block(QT):
     t33 = -c4*s1 + s23*t11
     t34 = c1*c4 + s23*t15
     t35 = c23*d4
-    t36 = a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35)
-    t37 = c23*s1
-    t38 = c1*t10
-    t39 = c23*s4
-    t40 = s23*t1
+    t36 = c23*s1
+    t37 = c1*t10
+    t38 = c23*s4
+    t39 = s23*t1
     out = np.empty((53, N))
     out[0] = t13*t8 + t5*t6
     out[1] = -t14
@@ -1395,18 +1393,18 @@ def _kinematics_batch_block(QT):
     out[17] = -c1*t30
     out[18] = -c1*t32
     out[19] = t21*t33
-    out[20] = -d6*(c1*t3 + c1*t40 + c5*t15)
+    out[20] = -d6*(c1*t3 + c1*t39 + c5*t15)
     out[21] = 0
     out[22] = -t24
     out[23] = s1*t30
     out[24] = s1*t32
     out[25] = -t21*t34
-    out[26] = d6*(-c5*t11 + s1*t40 + s5*t37)
+    out[26] = d6*(-c5*t11 + s1*t39 + s5*t36)
     out[27] = 0
     out[28] = 0
     out[29] = t23
     out[30] = -c23*t31 - t19 + t22 - t35
-    out[31] = t21*t39
+    out[31] = t21*t38
     out[32] = -d6*(c23*t1 - t7)
     out[33] = 0
     out[34] = 0
@@ -1414,7 +1412,7 @@ def _kinematics_batch_block(QT):
     out[36] = s1
     out[37] = -c1*c23
     out[38] = -t33
-    out[39] = t16 - t38
+    out[39] = t16 - t37
     out[40] = 0
     out[41] = c1
     out[42] = c1
@@ -1425,9 +1423,9 @@ def _kinematics_batch_block(QT):
     out[47] = 0
     out[48] = 0
     out[49] = s23
-    out[50] = -t39
+    out[50] = -t38
     out[51] = t6
-    out[52] = -t36
+    out[52] = -a2*s5*(a3*c3 - d4*s3)*(a1 + t18 + t19 + t35)
     return out
 
 

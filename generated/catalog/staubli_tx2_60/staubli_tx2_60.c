@@ -715,7 +715,7 @@ void staubli_tx2_60_jacobian_frame3(const staubli_tx2_60_real q[6], staubli_tx2_
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 83 mul, 41 add, 8 neg, 0 div, 12 sin/cos. */
+ * Cost: 83 mul, 41 add, 7 neg, 0 div, 12 sin/cos. */
 void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16], staubli_tx2_60_real J[36], staubli_tx2_60_real *det)
 {
     const staubli_tx2_60_real d1 = STAUBLI_TX2_60_R(0.375);
@@ -767,8 +767,7 @@ void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_re
     const staubli_tx2_60_real t27 = t24 + t25;
     const staubli_tx2_60_real t28 = t17 + t18;
     const staubli_tx2_60_real t29 = t8 + t9;
-    const staubli_tx2_60_real t30 = a2*d4*s3*s5*(a2*s2 + d4*s23);
-    const staubli_tx2_60_real t31 = s23*s4;
+    const staubli_tx2_60_real t30 = s23*s4;
     T[0] = -c6*t4 + s6*t6;
     T[1] = c6*t6 + s6*t4;
     T[2] = t7;
@@ -777,8 +776,8 @@ void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_re
     T[5] = c6*t15 - s6*t14;
     T[6] = t16;
     T[7] = t19;
-    T[8] = -c6*t21 + s6*t31;
-    T[9] = c6*t31 + s6*t21;
+    T[8] = -c6*t21 + s6*t30;
+    T[9] = c6*t30 + s6*t21;
     T[10] = t22;
     T[11] = d1 + t23 + t24 + t25;
     T[12] = 0;
@@ -789,13 +788,13 @@ void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_re
     J[1] = c1*t26;
     J[2] = c1*t27;
     J[3] = -c23*t28 + t13*t27;
-    J[4] = t15*t25 - t17*t31;
+    J[4] = t15*t25 - t17*t30;
     J[5] = 0;
     J[6] = t11;
     J[7] = s1*t26;
     J[8] = s1*t27;
     J[9] = c23*t29 - t27*t3;
-    J[10] = -t25*t6 + t31*t8;
+    J[10] = -t25*t6 + t30*t8;
     J[11] = 0;
     J[12] = 0;
     J[13] = -c1*t11 - s1*t19;
@@ -821,7 +820,7 @@ void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_re
     J[33] = c23;
     J[34] = s23*s4;
     J[35] = t22;
-    *det = -t30;
+    *det = -a2*d4*s3*s5*(a2*s2 + d4*s23);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -474,7 +474,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 83 mul, 41 add, 8 neg, 0 div, 12 sin/cos.
+// Cost: 83 mul, 41 add, 7 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -530,20 +530,19 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t27 = t24 + t25;
     const Scalar t28 = t17 + t18;
     const Scalar t29 = t8 + t9;
-    const Scalar t30 = a2*d4*s3*s5*(a2*s2 + d4*s23);
-    const Scalar t31 = s23*s4;
+    const Scalar t30 = s23*s4;
     KinematicsResult<Scalar> result;
     result.T << -c6*t4 + s6*t6, c6*t6 + s6*t4, t7, t11,
                 c6*t14 + s6*t15, c6*t15 - s6*t14, t16, t19,
-                -c6*t21 + s6*t31, c6*t31 + s6*t21, t22, d1 + t23 + t24 + t25,
+                -c6*t21 + s6*t30, c6*t30 + s6*t21, t22, d1 + t23 + t24 + t25,
                 0, 0, 0, 1;
-    result.J << -t19, c1*t26, c1*t27, -c23*t28 + t13*t27, t15*t25 - t17*t31, 0,
-                t11, s1*t26, s1*t27, c23*t29 - t27*t3, -t25*t6 + t31*t8, 0,
+    result.J << -t19, c1*t26, c1*t27, -c23*t28 + t13*t27, t15*t25 - t17*t30, 0,
+                t11, s1*t26, s1*t27, c23*t29 - t27*t3, -t25*t6 + t30*t8, 0,
                 0, -c1*t11 - s1*t19, -c1*t29 - s1*t28, -t13*t29 + t28*t3, -t15*t8 + t17*t6, 0,
                 0, -s1, -s1, c1*s23, t6, t7,
                 0, c1, c1, s1*s23, t15, t16,
                 1, 0, 0, c23, s23*s4, t22;
-    result.det = -t30;
+    result.det = -a2*d4*s3*s5*(a2*s2 + d4*s23);
     return result;
 }
 

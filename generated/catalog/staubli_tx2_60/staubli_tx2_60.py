@@ -732,7 +732,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 83 mul, 41 add, 8 neg, 0 div, 12 sin/cos.
+    Cost: 83 mul, 41 add, 7 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.375
     d2 = 0.02
@@ -783,8 +783,7 @@ def kinematics(q):
     t27 = t24 + t25
     t28 = t17 + t18
     t29 = t8 + t9
-    t30 = a2*d4*s3*s5*(a2*s2 + d4*s23)
-    t31 = s23*s4
+    t30 = s23*s4
     T = np.array([
         -c6*t4 + s6*t6,
         c6*t6 + s6*t4,
@@ -794,8 +793,8 @@ def kinematics(q):
         c6*t15 - s6*t14,
         t16,
         t19,
-        -c6*t21 + s6*t31,
-        c6*t31 + s6*t21,
+        -c6*t21 + s6*t30,
+        c6*t30 + s6*t21,
         t22,
         d1 + t23 + t24 + t25,
         0,
@@ -808,13 +807,13 @@ def kinematics(q):
         c1*t26,
         c1*t27,
         -c23*t28 + t13*t27,
-        t15*t25 - t17*t31,
+        t15*t25 - t17*t30,
         0,
         t11,
         s1*t26,
         s1*t27,
         c23*t29 - t27*t3,
-        -t25*t6 + t31*t8,
+        -t25*t6 + t30*t8,
         0,
         0,
         -c1*t11 - s1*t19,
@@ -841,7 +840,7 @@ def kinematics(q):
         s23*s4,
         t22,
     ], dtype=float).reshape((6, 6))
-    det = -t30
+    det = -a2*d4*s3*s5*(a2*s2 + d4*s23)
     return T, J, det
 
 
@@ -1341,8 +1340,7 @@ def _kinematics_batch_block(QT):
     t27 = t24 + t25
     t28 = t17 + t18
     t29 = t8 + t9
-    t30 = a2*d4*s3*s5*(a2*s2 + d4*s23)
-    t31 = s23*s4
+    t30 = s23*s4
     out = np.empty((53, N))
     out[0] = -c6*t4 + s6*t6
     out[1] = c6*t6 + s6*t4
@@ -1352,8 +1350,8 @@ def _kinematics_batch_block(QT):
     out[5] = c6*t15 - s6*t14
     out[6] = t16
     out[7] = t19
-    out[8] = -c6*t21 + s6*t31
-    out[9] = c6*t31 + s6*t21
+    out[8] = -c6*t21 + s6*t30
+    out[9] = c6*t30 + s6*t21
     out[10] = t22
     out[11] = d1 + t23 + t24 + t25
     out[12] = 0
@@ -1364,13 +1362,13 @@ def _kinematics_batch_block(QT):
     out[17] = c1*t26
     out[18] = c1*t27
     out[19] = -c23*t28 + t13*t27
-    out[20] = t15*t25 - t17*t31
+    out[20] = t15*t25 - t17*t30
     out[21] = 0
     out[22] = t11
     out[23] = s1*t26
     out[24] = s1*t27
     out[25] = c23*t29 - t27*t3
-    out[26] = -t25*t6 + t31*t8
+    out[26] = -t25*t6 + t30*t8
     out[27] = 0
     out[28] = 0
     out[29] = -c1*t11 - s1*t19
@@ -1396,7 +1394,7 @@ def _kinematics_batch_block(QT):
     out[49] = c23
     out[50] = s23*s4
     out[51] = t22
-    out[52] = -t30
+    out[52] = -a2*d4*s3*s5*(a2*s2 + d4*s23)
     return out
 
 

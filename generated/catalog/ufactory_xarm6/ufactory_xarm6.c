@@ -751,7 +751,7 @@ void ufactory_xarm6_jacobian_frame3(const ufactory_xarm6_real q[6], ufactory_xar
 }
 
 /* FK, Jacobian and its determinant in one call: each joint's sine and cosine computed once.
- * Cost: 106 mul, 68 add, 16 neg, 0 div, 12 sin/cos. */
+ * Cost: 106 mul, 68 add, 15 neg, 0 div, 12 sin/cos. */
 void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16], ufactory_xarm6_real J[36], ufactory_xarm6_real *det)
 {
     const ufactory_xarm6_real d1 = UFACTORY_XARM6_R(0.267);
@@ -820,11 +820,10 @@ void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_re
     const ufactory_xarm6_real t41 = t20 + t21;
     const ufactory_xarm6_real t42 = s4*s4;
     const ufactory_xarm6_real t43 = c3*d4;
-    const ufactory_xarm6_real t44 = s5*t43;
-    const ufactory_xarm6_real t45 = s3*s5;
-    const ufactory_xarm6_real t46 = a5*t42;
-    const ufactory_xarm6_real t47 = a3*t45;
-    const ufactory_xarm6_real t48 = a2*(a3*a3*c23*t45 + a3*c2*t46 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t46 - d4*s23*t47 + t22*t44 + t25*t44 + t25*t47);
+    const ufactory_xarm6_real t44 = s3*s5;
+    const ufactory_xarm6_real t45 = a5*t42;
+    const ufactory_xarm6_real t46 = a3*t44;
+    const ufactory_xarm6_real t47 = s5*t43;
     T[0] = -t12*t9 + t6*t8;
     T[1] = t18;
     T[2] = t19;
@@ -877,7 +876,7 @@ void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_re
     J[33] = -c23;
     J[34] = -t11;
     J[35] = t8;
-    *det = -t48;
+    *det = -a2*(a3*a3*c23*t44 + a3*c2*t45 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t45 - d4*s23*t46 + t22*t47 + t25*t46 + t25*t47);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

@@ -518,7 +518,7 @@ struct KinematicsResult {
 // Returns T: bTe, as fk; 4x4 matrix, T(r, c)
 // Returns J: bJe, as jacobian; 6x6 matrix, J(r, c)
 // Returns det: det J, as jacobian_det; Scalar
-// Cost: 106 mul, 68 add, 16 neg, 0 div, 12 sin/cos.
+// Cost: 106 mul, 68 add, 15 neg, 0 div, 12 sin/cos.
 template <typename Scalar>
 inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 {
@@ -592,11 +592,10 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t41 = t20 + t21;
     const Scalar t42 = s4*s4;
     const Scalar t43 = c3*d4;
-    const Scalar t44 = s5*t43;
-    const Scalar t45 = s3*s5;
-    const Scalar t46 = a5*t42;
-    const Scalar t47 = a3*t45;
-    const Scalar t48 = a2*(a3*a3*c23*t45 + a3*c2*t46 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t46 - d4*s23*t47 + t22*t44 + t25*t44 + t25*t47);
+    const Scalar t44 = s3*s5;
+    const Scalar t45 = a5*t42;
+    const Scalar t46 = a3*t44;
+    const Scalar t47 = s5*t43;
     KinematicsResult<Scalar> result;
     result.T << -t12*t9 + t6*t8, t18, t19, t26,
                 t12*t19 - t18*t8, t6, t9, -t31,
@@ -608,7 +607,7 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
                 0, -s1, -s1, -t16, t14, t19,
                 0, c1, c1, -t4, t1, t9,
                 1, 0, 0, -c23, -t11, t8;
-    result.det = -t48;
+    result.det = -a2*(a3*a3*c23*t44 + a3*c2*t45 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t45 - d4*s23*t46 + t22*t47 + t25*t46 + t25*t47);
     return result;
 }
 

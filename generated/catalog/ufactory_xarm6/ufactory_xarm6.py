@@ -768,7 +768,7 @@ def kinematics(q):
         numpy array of shape (6, 6), J[r, c]
     Returns det: det J, as jacobian_det;
         float
-    Cost: 106 mul, 68 add, 16 neg, 0 div, 12 sin/cos.
+    Cost: 106 mul, 68 add, 15 neg, 0 div, 12 sin/cos.
     """
     d1 = 0.267
     l2x = 0.0535
@@ -836,11 +836,10 @@ def kinematics(q):
     t41 = t20 + t21
     t42 = s4*s4
     t43 = c3*d4
-    t44 = s5*t43
-    t45 = s3*s5
-    t46 = a5*t42
-    t47 = a3*t45
-    t48 = a2*(a3*a3*c23*t45 + a3*c2*t46 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t46 - d4*s23*t47 + t22*t44 + t25*t44 + t25*t47)
+    t44 = s3*s5
+    t45 = a5*t42
+    t46 = a3*t44
+    t47 = s5*t43
     T = np.array([
         -t12*t9 + t6*t8,
         t18,
@@ -897,7 +896,7 @@ def kinematics(q):
         -t11,
         t8,
     ], dtype=float).reshape((6, 6))
-    det = -t48
+    det = -a2*(a3*a3*c23*t44 + a3*c2*t45 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t45 - d4*s23*t46 + t22*t47 + t25*t46 + t25*t47)
     return T, J, det
 
 
@@ -1287,11 +1286,10 @@ def _kinematics_batch_block(QT):
     t41 = t20 + t21
     t42 = s4*s4
     t43 = c3*d4
-    t44 = s5*t43
-    t45 = s3*s5
-    t46 = a5*t42
-    t47 = a3*t45
-    t48 = a2*(a3*a3*c23*t45 + a3*c2*t46 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t46 - d4*s23*t47 + t22*t44 + t25*t44 + t25*t47)
+    t44 = s3*s5
+    t45 = a5*t42
+    t46 = a3*t44
+    t47 = s5*t43
     out = np.empty((53, N))
     out[0] = -t12*t9 + t6*t8
     out[1] = t18
@@ -1345,7 +1343,7 @@ def _kinematics_batch_block(QT):
     out[49] = -c23
     out[50] = -t11
     out[51] = t8
-    out[52] = -t48
+    out[52] = -a2*(a3*a3*c23*t44 + a3*c2*t45 - a5*s23*t43 - a5*s3*t33 - c3*d4*d4*s23*s5 + c3*t25*t45 - d4*s23*t46 + t22*t47 + t25*t46 + t25*t47)
     return out
 
 

@@ -731,7 +731,7 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
 // Manipulability measure (eq. 19.82).
 // sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
 // q: joint positions (rad for revolute, m for prismatic joints); 7-vector, q(i)
-// Returns G: Gram matrix; 6x6 matrix, G(r, c)
+// Returns w = sqrt(det G), the manipulability (G: the Gram matrix); Scalar
 // Cost: 131 mul, 77 add, 0 neg, 0 div, 10 sin/cos.
 template <typename Scalar>
 inline Scalar manipulability(const Joints<Scalar>& q)

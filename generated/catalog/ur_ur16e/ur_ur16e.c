@@ -774,8 +774,7 @@ void ur_ur16e_kinematics(const ur_ur16e_real q[6], ur_ur16e_real T[16], ur_ur16e
     const ur_ur16e_real t24 = -t20 - t21 + t22 + t23;
     const ur_ur16e_real t25 = -t21 + t22 + t23;
     const ur_ur16e_real t26 = t22 + t23;
-    const ur_ur16e_real t27 = a2*a3*s3*s5*(t10 + t11 + t12);
-    const ur_ur16e_real t28 = c5*d6;
+    const ur_ur16e_real t27 = c5*d6;
     T[0] = t1*t3 - t19*t6;
     T[1] = t7;
     T[2] = t9;
@@ -796,19 +795,19 @@ void ur_ur16e_kinematics(const ur_ur16e_real q[6], ur_ur16e_real T[16], ur_ur16e
     J[1] = c1*t24;
     J[2] = c1*t25;
     J[3] = c1*t26;
-    J[4] = -s1*t13 - t28*t8;
+    J[4] = -s1*t13 - t27*t8;
     J[5] = 0;
     J[6] = t17;
     J[7] = s1*t24;
     J[8] = s1*t25;
     J[9] = s1*t26;
-    J[10] = c1*t13 - t2*t28;
+    J[10] = c1*t13 - t2*t27;
     J[11] = 0;
     J[12] = 0;
     J[13] = t15;
     J[14] = t11 + t12 - t14;
     J[15] = t12 - t14;
-    J[16] = -s234*t28;
+    J[16] = -s234*t27;
     J[17] = 0;
     J[18] = 0;
     J[19] = s1;
@@ -828,7 +827,7 @@ void ur_ur16e_kinematics(const ur_ur16e_real q[6], ur_ur16e_real T[16], ur_ur16e
     J[33] = 0;
     J[34] = -c234;
     J[35] = -t19;
-    *det = t27;
+    *det = a2*a3*s3*s5*(t10 + t11 + t12);
 }
 
 /* Determinant of the geometric Jacobian (n = 6).

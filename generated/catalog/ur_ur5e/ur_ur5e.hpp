@@ -537,20 +537,19 @@ inline KinematicsResult<Scalar> kinematics(const Joints<Scalar>& q)
     const Scalar t24 = -t20 - t21 + t22 + t23;
     const Scalar t25 = -t21 + t22 + t23;
     const Scalar t26 = t22 + t23;
-    const Scalar t27 = a2*a3*s3*s5*(t10 + t11 + t12);
-    const Scalar t28 = c5*d6;
+    const Scalar t27 = c5*d6;
     KinematicsResult<Scalar> result;
     result.T << t1*t3 - t19*t6, t7, t9, t17,
                 t1*t9 + t19*t7, t6, -t3, -t18,
                 -t3*t7 - t6*t9, t1, -t19, d1 + t20 + t21 - t22 - t23,
                 0, 0, 0, 1;
-    result.J << t18, c1*t24, c1*t25, c1*t26, -s1*t13 - t28*t8, 0,
-                t17, s1*t24, s1*t25, s1*t26, c1*t13 - t2*t28, 0,
-                0, t15, t11 + t12 - t14, t12 - t14, -s234*t28, 0,
+    result.J << t18, c1*t24, c1*t25, c1*t26, -s1*t13 - t27*t8, 0,
+                t17, s1*t24, s1*t25, s1*t26, c1*t13 - t2*t27, 0,
+                0, t15, t11 + t12 - t14, t12 - t14, -s234*t27, 0,
                 0, s1, s1, s1, c1*s234, t9,
                 0, -c1, -c1, -c1, s1*s234, -t3,
                 1, 0, 0, 0, -c234, -t19;
-    result.det = t27;
+    result.det = a2*a3*s3*s5*(t10 + t11 + t12);
     return result;
 }
 

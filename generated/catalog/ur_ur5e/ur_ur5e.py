@@ -790,8 +790,7 @@ def kinematics(q):
     t24 = -t20 - t21 + t22 + t23
     t25 = -t21 + t22 + t23
     t26 = t22 + t23
-    t27 = a2*a3*s3*s5*(t10 + t11 + t12)
-    t28 = c5*d6
+    t27 = c5*d6
     T = np.array([
         t1*t3 - t19*t6,
         t7,
@@ -815,19 +814,19 @@ def kinematics(q):
         c1*t24,
         c1*t25,
         c1*t26,
-        -s1*t13 - t28*t8,
+        -s1*t13 - t27*t8,
         0,
         t17,
         s1*t24,
         s1*t25,
         s1*t26,
-        c1*t13 - t2*t28,
+        c1*t13 - t2*t27,
         0,
         0,
         t15,
         t11 + t12 - t14,
         t12 - t14,
-        -s234*t28,
+        -s234*t27,
         0,
         0,
         s1,
@@ -848,7 +847,7 @@ def kinematics(q):
         -c234,
         -t19,
     ], dtype=float).reshape((6, 6))
-    det = t27
+    det = a2*a3*s3*s5*(t10 + t11 + t12)
     return T, J, det
 
 
@@ -1198,8 +1197,7 @@ def _kinematics_batch_block(QT):
     t24 = -t20 - t21 + t22 + t23
     t25 = -t21 + t22 + t23
     t26 = t22 + t23
-    t27 = a2*a3*s3*s5*(t10 + t11 + t12)
-    t28 = c5*d6
+    t27 = c5*d6
     out = np.empty((53, N))
     out[0] = t1*t3 - t19*t6
     out[1] = t7
@@ -1221,19 +1219,19 @@ def _kinematics_batch_block(QT):
     out[17] = c1*t24
     out[18] = c1*t25
     out[19] = c1*t26
-    out[20] = -s1*t13 - t28*t8
+    out[20] = -s1*t13 - t27*t8
     out[21] = 0
     out[22] = t17
     out[23] = s1*t24
     out[24] = s1*t25
     out[25] = s1*t26
-    out[26] = c1*t13 - t2*t28
+    out[26] = c1*t13 - t2*t27
     out[27] = 0
     out[28] = 0
     out[29] = t15
     out[30] = t11 + t12 - t14
     out[31] = t12 - t14
-    out[32] = -s234*t28
+    out[32] = -s234*t27
     out[33] = 0
     out[34] = 0
     out[35] = s1
@@ -1253,7 +1251,7 @@ def _kinematics_batch_block(QT):
     out[49] = 0
     out[50] = -c234
     out[51] = -t19
-    out[52] = t27
+    out[52] = a2*a3*s3*s5*(t10 + t11 + t12)
     return out
 
 
