@@ -13,6 +13,7 @@ import sympy
 from . import __version__
 from .routines import catalog, forms, optimize
 from .derive import ik, jacobian, kinematics, model
+from .derive.derived import Derived
 from .algebra import exprtools, trig
 from .emit.backend import EmitContext, shown_name
 from .emit import casadi, report
@@ -122,6 +123,11 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     timings["jacobian"] = time.perf_counter() - start
 
     start = time.perf_counter()
+    stage("ik")
+    derived = Derived(model=kmodel, kinematics=kin, jacobians=jac, det=det, ik=ik.plan(kmodel))
+    timings["ik"] = time.perf_counter() - start
+
+    start = time.perf_counter()
     stage("optimize")
     cache = {}   # entries -> optimized: candidates costed once, reused when emitted
     form, form_ops = forms.cheapest_jacobian(kmodel, jac, cache)
@@ -150,7 +156,7 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     context = EmitContext(robot=spec.name, ndof=spec.ndof, source_name=shown_name(spec.source_name),
                           sha256=spec.sha256, params_mode=options.params,
                           parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
-                          kmodel=kmodel, ik_plan=ik.plan(kmodel))
+                          derived=derived, jacobian_form=form)
     files = {}
     if formulas_only:
         files[f"{spec.name}.formulas"] = writer.text(context, optimized)
@@ -160,7 +166,7 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
         files.update(backend(context).files(optimized))
     files[f"{spec.name}.casadi"] = casadi.serialized(spec)
     files[f"{spec.name}.formulas"] = writer.text(context, optimized)
-    files[f"{spec.name}.md"] = report.text(context, kin, jac, form, det, optimized)
+    files[f"{spec.name}.md"] = report.text(context, optimized)
     files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops,
                                            context, sorted(files) + [f"{spec.name}.json"])
     timings["emit"] = time.perf_counter() - start
@@ -208,7 +214,7 @@ def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form
         "jacobian_form": form,
         "renaud": {"i": jac.i, "h": jac.h},
         "ik": {"closed_form": True, "method": "decoupled, spherical wrist"} if context.has_ik else
-              {"closed_form": False, "reason": context.ik_plan.reason or
+              {"closed_form": False, "reason": context.derived.ik.reason or
                "closed-form IK is emitted with parameters as constants only"},
     }
     if det is not None and det.numeric:

@@ -252,7 +252,7 @@ def test_a_long_run_shows_its_stages_on_a_terminal_unless_quiet(tmp_path):
     fast = {"KINEGEN_PROGRESS_AFTER": "0"}
     shown = _on_a_terminal("generate", robot, "--out", tmp_path / "a", env=fast)
     assert [line.strip() for line in shown.splitlines()] == [
-        f"kinegen: tiny: {stage}..." for stage in ("model", "derive", "jacobian", "optimize", "emit")]
+        f"kinegen: tiny: {stage}..." for stage in ("model", "derive", "jacobian", "ik", "optimize", "emit")]
     assert _on_a_terminal("generate", robot, "--out", tmp_path / "b", "--quiet", env=fast) == ""
     assert _on_a_terminal("generate", robot, "--out", tmp_path / "c") == ""     # under 2 s
     piped = subprocess.run([sys.executable, "-m", "generator", "generate", str(robot), "--out",

@@ -39,8 +39,8 @@ def frames(spec: RobotSpec, q) -> Frames:
     values.update({symbol: float(v) for symbol, v in zip(kmodel.q, q)})
     for symbol, definition in kmodel.trig.definitions.items():   # sums after their parts
         values[symbol] = float(definition.xreplace(values).evalf())
-    base = exprtools.numbers(kinematics.chain_product(list(kmodel.base), kmodel.trig), values)
-    tool = exprtools.numbers(kinematics.chain_product(list(kmodel.tool), kmodel.trig), values)
+    base = exprtools.numbers(kin.base, values)
+    tool = exprtools.numbers(kin.tool, values)
     labels, poses = ["b", "0"], [np.eye(4), base]
     for i, link in enumerate(kin.links, start=1):
         labels.append(str(i))

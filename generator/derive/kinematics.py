@@ -179,6 +179,8 @@ class Kinematics:
     inverses: tuple[sympy.ImmutableMatrix, ...]  # i T i-1
     fk_0n: sympy.ImmutableMatrix                 # 0 T n (eq. 19.28)
     fk: sympy.ImmutableMatrix                    # b T e (eq. 19.29)
+    base: sympy.ImmutableMatrix                  # b T 0 (identity without a base)
+    tool: sympy.ImmutableMatrix                  # n T e (identity without a tool)
 
 
 def derive(model: KinematicModel) -> Kinematics:
@@ -191,4 +193,6 @@ def derive(model: KinematicModel) -> Kinematics:
         inverses=tuple(inverse(t, trig) for t in links),
         fk_0n=chain_product(all_links, trig),
         fk=chain_product(list(model.base) + all_links + list(model.tool), trig),
+        base=chain_product(list(model.base), trig),
+        tool=chain_product(list(model.tool), trig),
     )

@@ -9,6 +9,7 @@ import sympy
 
 from .. import __version__
 from ..algebra import exprtools
+from ..derive.derived import Derived
 from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
 
@@ -42,13 +43,13 @@ class EmitContext:
     # (printer type, expression) -> text: each routine repeats the trig definitions
     # and shares subexpressions with the others, so each is printed once per printer.
     printed: dict = field(default_factory=dict, compare=False, repr=False)
-    kmodel: object = field(default=None, compare=False, repr=False)
-    ik_plan: object = field(default=None, compare=False, repr=False)   # ik.Plan
+    derived: Derived | None = field(default=None, compare=False, repr=False)
+    jacobian_form: str = ""     # the form `jacobian` is evaluated in
 
     @property
     def has_ik(self) -> bool:
         """Closed-form IK is emitted (parameters as constants only, so far)."""
-        return self.ik_plan is not None and self.ik_plan.reason is None and \
+        return self.derived is not None and self.derived.ik.reason is None and \
             self.params_mode == "const"
 
     @property

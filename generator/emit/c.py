@@ -133,7 +133,7 @@ class CBackend(Backend):
     def files(self, optimized) -> dict[str, str]:
         ik = None
         if self.context.has_ik:
-            ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
+            ik = ik_code.context(self.context.derived,
                                  text=lambda e: self.printer.doprint(e), literal=self.printer.literal)
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
                        needs_lu_det=any(isinstance(r, LU_RESULTS) for o in optimized

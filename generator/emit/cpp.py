@@ -140,7 +140,7 @@ class CppBackend(Backend):
     def files(self, optimized) -> dict[str, str]:
         ik = None
         if self.context.has_ik:
-            ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
+            ik = ik_code.context(self.context.derived,
                                  text=self.printer.doprint, literal=self.printer.literal)
         text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(), ik=ik,
                       functions=[self.function(opt) for opt in optimized],

@@ -1,4 +1,4 @@
-"""What the IK templates need from an `ik.Plan`: numbers and printed expressions."""
+"""What the IK templates need from the derived IK plan: numbers and printed expressions."""
 
 from __future__ import annotations
 
@@ -6,9 +6,7 @@ import numpy as np
 import sympy
 
 from ..algebra import exprtools
-from ..derive.ik import Plan
-from ..derive.kinematics import chain_product
-from ..derive.model import KinematicModel
+from ..derive.derived import Derived
 from .printers import float_text
 
 
@@ -23,9 +21,9 @@ def _inverse(t: np.ndarray) -> np.ndarray:
     return out
 
 
-def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
+def context(derived: Derived, text, literal: str) -> dict:
     """Template values; `text` prints an expression, `literal` wraps a number."""
-    spec = kmodel.spec
+    kmodel, plan, spec = derived.model, derived.ik, derived.spec
     values = spec.values
 
     def show(expr):
@@ -34,8 +32,8 @@ def context(kmodel: KinematicModel, plan: Plan, text, literal: str) -> dict:
     def number(expr) -> float:
         return exprtools.number(expr, values)
 
-    base = exprtools.numbers(chain_product(list(kmodel.base), kmodel.trig), values)
-    tool = exprtools.numbers(chain_product(list(kmodel.tool), kmodel.trig), values)
+    base = exprtools.numbers(derived.kinematics.base, values)
+    tool = exprtools.numbers(derived.kinematics.tool, values)
     front = np.eye(4)
     if plan.front is not None:      # modified DH: Rx(alpha1) Tx(a1) before Rz(theta1)
         alpha1, a1 = number(plan.front[0]), number(plan.front[1])

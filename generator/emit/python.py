@@ -73,7 +73,7 @@ class PythonBackend(Backend):
                    if opt.routine.name in BATCHED and not opt.delegate]
         ik = None
         if self.context.has_ik:
-            ik = ik_code.context(self.context.kmodel, self.context.ik_plan,
+            ik = ik_code.context(self.context.derived,
                                  text=lambda e: PyPrinter().doprint(e), literal="{}")
         text = render("python/robot.py.j2", ctx=self.context, batches=batches, ik=ik,
                       functions=[self.function(opt) for opt in optimized],

@@ -16,7 +16,6 @@ import sympy
 
 from ..algebra.exprtools import Walker
 from ..derive import jacobian
-from ..derive.kinematics import chain_product
 from .backend import EmitContext
 from .latex import LatexPrinter
 
@@ -29,7 +28,7 @@ _GREEK = frozenset("""alpha beta gamma delta epsilon zeta eta theta iota kappa l
 
 def symbol_names(context: EmitContext) -> dict:
     """c23 -> c_{23}, l3 -> \\ell_{3} (the chapter's), q1 -> q_{1}, other names as SymPy does."""
-    kmodel = context.kmodel
+    kmodel = context.derived.model
     symbols = list(kmodel.q) + [p.symbol for p in context.parameters]
     symbols += [s for pair in kmodel.trig.pairs.values() for s in pair]
     names = {}
@@ -66,7 +65,7 @@ def _math(*lines: str) -> list[str]:
 
 
 def _dh_table(context: EmitContext, tex: _Latex) -> list[str]:
-    spec = context.kmodel.spec
+    spec = context.derived.model.spec
     if spec.convention == "modified":
         formula = (r"{}^{i-1}T_i = \mathrm{Rot}_x(\alpha_i)\,\mathrm{Trans}_x(a_i)\,"
                    r"\mathrm{Rot}_z(\vartheta_i)\,\mathrm{Trans}_z(d_i)")
@@ -78,7 +77,7 @@ def _dh_table(context: EmitContext, tex: _Latex) -> list[str]:
     lines = [f"## Denavit-Hartenberg table: {title} convention", ""] + _math(formula)
     lines += ["| $i$ | joint | type | $\\alpha_i$ | $a_i$ | $\\vartheta_i$ | $d_i$ | limits |",
               "|---|---|---|---|---|---|---|---|"]
-    for joint, q in zip(spec.joints, context.kmodel.q):
+    for joint, q in zip(spec.joints, context.derived.model.q):
         theta = q + joint.offset if joint.revolute else joint.theta
         d = joint.d if joint.revolute else q + joint.offset
         unit = "rad" if joint.revolute else "m"
@@ -97,7 +96,7 @@ def _dh_table(context: EmitContext, tex: _Latex) -> list[str]:
 def _shorthands(context: EmitContext, tex: _Latex, shown) -> list[str]:
     """Each joint's c and s, and the angle sums the report's formulas use (`shown`:
     the symbols they hold; the model's table has every sum a chain could need)."""
-    trig = context.kmodel.trig
+    trig = context.derived.model.trig
     lines = []
     for atoms, (c, s) in sorted(trig.pairs.items(), key=lambda kv: (len(kv[0]), kv[0])):
         if len(atoms) > 1 and not {c, s} & shown:
@@ -116,17 +115,18 @@ def _transform(label: str, matrix, tex: _Latex) -> list[str]:
     return _math(f"{label} = {tex.matrix(rows)}")
 
 
-def _kinematics(context: EmitContext, kin, jac, form: str, det, tex: _Latex) -> list[str]:
-    kmodel, n = context.kmodel, context.ndof
+def _kinematics(context: EmitContext, tex: _Latex) -> list[str]:
+    derived, n, form = context.derived, context.ndof, context.jacobian_form
+    kmodel, kin, jac, det = derived.model, derived.kinematics, derived.jacobians, derived.det
     spec = kmodel.spec
     lines = ["## Link transforms " + ("(eq. 19.24)" if spec.convention == "modified"
                                        else "(classical DH, as in the table above)"), ""]
     for i, link in enumerate(kin.links, start=1):
         lines += _transform(f"{{}}^{{{i - 1}}}T_{{{i}}}", link, tex)
-    for label, ops, present in ((r"{}^{b}T_{0}", kmodel.base, spec.base),
-                                (f"{{}}^{{{n}}}T_{{e}}", kmodel.tool, spec.tool)):
+    for label, matrix, present in ((r"{}^{b}T_{0}", kin.base, spec.base),
+                                   (f"{{}}^{{{n}}}T_{{e}}", kin.tool, spec.tool)):
         if present:
-            lines += _transform(label, chain_product(list(ops), kmodel.trig), tex)
+            lines += _transform(label, matrix, tex)
     lines += ["## Direct kinematics (eq. 19.28, 19.29)", "",
               "In the chapter's notation" +
               ("" if spec.base else "; here b = 0 (no base)") +
@@ -145,7 +145,8 @@ def _kinematics(context: EmitContext, kin, jac, form: str, det, tex: _Latex) -> 
     return lines
 
 
-def _jacobians(context: EmitContext, jac, form: str, det, tex: _Latex) -> list[str]:
+def _jacobians(context: EmitContext, tex: _Latex) -> list[str]:
+    jac, det, form = context.derived.jacobians, context.derived.det, context.jacobian_form
     n = context.ndof
     base = jac.base[form]
     lines = ["## Geometric Jacobian in the base frame (eq. 19.57)", "",
@@ -191,11 +192,11 @@ def _jacobians(context: EmitContext, jac, form: str, det, tex: _Latex) -> list[s
 
 
 def _ik(context: EmitContext, tex: _Latex) -> list[str]:
-    plan = context.ik_plan
+    plan = context.derived.ik
     lines = ["## Inverse kinematics (section 19.4)", ""]
     if plan is None or plan.reason is not None:
         return lines + [f"No closed form: {plan.reason if plan else 'not analysed'}.", ""]
-    kmodel = context.kmodel
+    kmodel = context.derived.model
     c2, s2 = kmodel.trig.pairs[(2,)]
     k0, k1, k2 = plan.g["K0"], plan.g["K1"], plan.g["K2"]
     var = plan.g.get("d")
@@ -235,8 +236,8 @@ def _op_counts(optimized) -> list[str]:
     return lines + [""]
 
 
-def text(context: EmitContext, kin, jac, form: str, det, optimized) -> str:
-    spec = context.kmodel.spec
+def text(context: EmitContext, optimized) -> str:
+    spec = context.derived.model.spec
     tex = _Latex(context)
     lines = [f"# {spec.name}: kinematics", "", f"<!-- {context.banner} -->", ""]
     if spec.description:
@@ -246,8 +247,8 @@ def text(context: EmitContext, kin, jac, form: str, det, optimized) -> str:
     lines += [f"{spec.ndof} joints, {spec.convention} DH. Equation numbers are the "
               "chapter's; the functions named are those of the emitted C, C++ and Python.", ""]
     lines += _dh_table(context, tex)
-    lines += _kinematics(context, kin, jac, form, det, tex)
-    lines += _jacobians(context, jac, form, det, tex)
+    lines += _kinematics(context, tex)
+    lines += _jacobians(context, tex)
     lines += _ik(context, tex)
     lines += _op_counts(optimized)
     return "\n".join(lines)

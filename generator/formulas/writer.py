@@ -47,7 +47,7 @@ def text(context: EmitContext, optimized) -> str:
              "# One entry a line, before common-subexpression elimination; see README."]
     # The formulas' variable (q1 ...), whatever the joint's name in the robot file.
     lines += [f"joint {q.name} {j.type}  # {j.name}"
-              for q, j in zip(context.kmodel.q, context.kmodel.spec.joints)]
+              for q, j in zip(context.derived.model.q, context.derived.spec.joints)]
     lines += [f"param {p.name} = {float_text(p.number)}  # {sstr(p.value)}"
               for p in context.parameters]
     trig = {}
