@@ -130,15 +130,14 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     start = time.perf_counter()
     stage("optimize")
     cache = {}   # entries -> optimized: candidates costed once, reused when emitted
-    form, form_ops = forms.cheapest_jacobian(kmodel, jac, cache)
+    jac_form, form_ops = forms.cheapest_jacobian(kmodel, jac, cache)
     fk_forms = forms.fk_forms(kin, jac)
-    fk_best = forms.cheapest(kmodel, fk_forms, cache)
-    fk_entries, fk_form = fk_forms[fk_best], forms.FK_FORMS[fk_best]
-    combined = forms.cheapest_combination(kmodel, fk_forms, fk_best, jac, form, det, cache)
+    fk_form = forms.cheapest(kmodel, fk_forms, cache)
+    combined = forms.cheapest_combination(kmodel, fk_forms, fk_form, jac, jac_form, det, cache)
     gram = forms.cheapest_gram(kmodel, jac, cache) if det is None else None
     optimized, seen = [], {}
-    for routine in (catalog.routines(kin, fk_entries, fk_form) +
-                    catalog.jacobian_routines(kmodel, jac, det, form, combined, gram)):
+    for routine in (catalog.routines(kin, fk_form) +
+                    catalog.jacobian_routines(kmodel, jac, det, jac_form, combined, gram)):
         key = (routine.entries, routine.inputs,
                tuple((type(r), r.argument.shape) for r in routine.results))
         if key in seen:   # e.g. fk and fk_0n of a robot without base and tool
@@ -156,7 +155,7 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     context = EmitContext(robot=spec.name, ndof=spec.ndof, source_name=shown_name(spec.source_name),
                           sha256=spec.sha256, params_mode=options.params,
                           parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
-                          derived=derived, jacobian_form=form)
+                          derived=derived, jacobian_form=jac_form.label)
     files = {}
     if formulas_only:
         files[f"{spec.name}.formulas"] = writer.text(context, optimized)
@@ -167,7 +166,7 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     files[f"{spec.name}.casadi"] = casadi.serialized(spec)
     files[f"{spec.name}.formulas"] = writer.text(context, optimized)
     files[f"{spec.name}.md"] = report.text(context, optimized)
-    files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, form, form_ops,
+    files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, jac_form.label, form_ops,
                                            context, sorted(files) + [f"{spec.name}.json"])
     timings["emit"] = time.perf_counter() - start
     return Result(files=files, timings=timings)

@@ -81,10 +81,9 @@ def test_lower_bound_holds_for_every_candidate_form():
         kmodel = model.build(spec.load(str(path)))
         kin = kinematics.derive(kmodel)
         jac = jacobian.derive(kmodel)
-        candidates = forms.fk_forms(kin, jac) + [
-            forms.matrix_entries(m) for m in jac.base.values()]
+        candidates = forms.fk_forms(kin, jac) + forms.jacobian_forms(jac)
         cache: dict = {}
-        for entries in candidates:
+        for entries in (f.entries for f in candidates):
             bound = optimize.lower_bound(entries, kmodel.trig, kmodel.spec.parameters, cache)
             ops = forms._ops(kmodel, entries, cache)
             assert bound == ops.arithmetic - ops.neg, path.name
@@ -98,5 +97,5 @@ def test_pruned_choice_equals_exhaustive_choice():
     for path in sorted((pathlib.Path(__file__).parents[1] / "robots").glob("*.yaml")):
         kmodel = model.build(spec.load(str(path)))
         candidates = forms.fk_forms(kinematics.derive(kmodel), jacobian.derive(kmodel))
-        costs = [forms._ops(kmodel, c, {}).arithmetic for c in candidates]
-        assert forms.cheapest(kmodel, candidates, {}) == costs.index(min(costs)), path.name
+        costs = [forms._ops(kmodel, c.entries, {}).arithmetic for c in candidates]
+        assert forms.cheapest(kmodel, candidates, {}) == candidates[costs.index(min(costs))], path.name

@@ -115,6 +115,11 @@ def _rotated_offset(rotation, position) -> list:
     return list(rotation * sympy.Matrix(position))
 
 
+# The label of bJe by eq. 19.57 on the prefix frames bT0, bT1, ... (the forms'
+# other labels name Renaud's product and its split).
+DIRECT = "direct eq. 19.57"
+
+
 @dataclass(frozen=True)
 class Jacobians:
     i: int
@@ -153,7 +158,7 @@ def derive(kmodel: KinematicModel, split: tuple[int, int] | None = None,
     # Eq. 19.57 directly in the base frame, on prefix frames shared along the chain.
     forward = forward_frames([kmodel.base] + list(kmodel.links) + [kmodel.tool], trig)
     # Signs left as they are: this form shares its products with the prefix-frame FK.
-    forms["direct eq. 19.57"] = _reduced(geometric_from_frames(kmodel, forward), trig, hoist=False)
+    forms[DIRECT] = _reduced(geometric_from_frames(kmodel, forward), trig, hoist=False)
     return Jacobians(i=i, h=h, renaud=renaud, at_e=at_e, base=forms, forward=tuple(forward),
                      link_n=rotate(frame_ops(kmodel, 0, i), trig, at_n), in_frames=in_frames)
 

@@ -30,7 +30,8 @@ def joint_docs(spec: RobotSpec) -> tuple[str, ...]:
     return tuple(docs)
 
 
-def routines(kin: kinematics.Kinematics, fk_entries, fk_form: str) -> list[Routine]:
+def routines(kin: kinematics.Kinematics, fk_form) -> list[Routine]:
+    """`fk_form`: the `forms.Form` that `fk` is evaluated in."""
     spec = kin.model.spec
     n = kin.model.ndof
     q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
@@ -40,8 +41,8 @@ def routines(kin: kinematics.Kinematics, fk_entries, fk_form: str) -> list[Routi
     return [
         Routine("fk", "Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).",
                 (f"Pose of end-effector frame {tool}", f"in base frame {base}.",
-                 f"Evaluated as {fk_form}: the cheapest form kinegen derives."),
-                (q,), (Filled(Argument("T", (4, 4), pose)),), fk_entries),
+                 f"Evaluated as {fk_form.label}: the cheapest form kinegen derives."),
+                (q,), (Filled(Argument("T", (4, 4), pose)),), fk_form.entries),
         Routine("fk_0n", "Direct kinematics 0Tn(q) = 0T1 1T2 ... n-1Tn (eq. 19.28).",
                 ("Pose of link frame n in frame 0, without base and tool transforms.",),
                 (q,), (Filled(Argument("T", (4, 4), pose)),), flat([kin.fk_0n])),
@@ -56,9 +57,10 @@ def routines(kin: kinematics.Kinematics, fk_entries, fk_form: str) -> list[Routi
     ]
 
 
-def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
+def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
                       gram=None) -> list[Routine]:
-    """`gram`: the Gram matrix for manipulability (n != 6), as `forms` chose it."""
+    """`form`, `combined`: the `forms.Form`s of `jacobian` and `kinematics`; `gram`:
+    the Gram matrix for manipulability (n != 6), as `forms` chose it."""
     spec, n = kmodel.spec, kmodel.ndof
     q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
     six = f"6x{n} matrix, rows vx vy vz wx wy wz, column k for joint k+1"
@@ -68,8 +70,8 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
     out = [
         Routine("jacobian", "Geometric Jacobian bJe (eq. 19.57, 19.61): v = [p_dot; omega] = J q_dot.",
                 (f"Reference point: {point}. Frame: {base}.",
-                 f"Evaluated as {form}: the cheapest of the forms kinegen derives."),
-                (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(jac.base[form])),
+                 f"Evaluated as {form.label}: the cheapest of the forms kinegen derives."),
+                (q,), (Filled(Argument("J", (6, n), six)),), form.entries),
         Routine("jacobian_n", f"Geometric Jacobian 0J{n} of link frame {n} (eq. 19.57).",
                 (f"Reference point: origin of frame {n}. Frame: link frame 0; no base or tool.",),
                 (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(jac.link_n)),
@@ -94,7 +96,7 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form: str, combined,
         details.append("det is the determinant of J by LU with partial pivoting (see jacobian_det).")
     out.append(Routine("kinematics", "FK, Jacobian" + (" and its determinant" if det else "") +
                        " in one call: each joint's sine and cosine computed once.",
-                       tuple(details), (q,), tuple(results), combined))
+                       tuple(details), (q,), tuple(results), combined.entries))
     if det is not None and det.numeric:
         out.append(Routine(
             "jacobian_det", "Determinant of the geometric Jacobian (n = 6), evaluated numerically.",

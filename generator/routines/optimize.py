@@ -353,14 +353,23 @@ def optimize(routine: Routine, trig: TrigTable, parameters, cache: dict | None =
     `cache` lets a caller that costs candidate forms reuse the work when it
     emits the chosen one.
     """
+    return dataclasses.replace(_optimized(routine.entries, trig, parameters, cache), routine=routine)
+
+
+def cost(entries, trig: TrigTable, parameters, cache: dict | None = None) -> OpCount:
+    """The op counts `optimize` gives a routine of these entries."""
+    return _optimized(entries, trig, parameters, cache).ops
+
+
+def _optimized(entries, trig, parameters, cache) -> OptimizedRoutine:
+    """The optimised entries, for no routine yet (`routine` None), memoised in `cache`."""
     cache = {} if cache is None else cache
-    if routine.entries not in cache:
-        cache[routine.entries] = _finish(routine, trig, parameters,
-                                         _shared(routine.entries, trig, parameters, cache))
-    return dataclasses.replace(cache[routine.entries], routine=routine)
+    if entries not in cache:
+        cache[entries] = _finish(None, trig, parameters, _shared(entries, trig, parameters, cache))
+    return cache[entries]
 
 
-def _finish(routine: Routine, trig: TrigTable, parameters, shared: Shared) -> OptimizedRoutine:
+def _finish(routine: Routine | None, trig: TrigTable, parameters, shared: Shared) -> OptimizedRoutine:
     temps, outputs = order_and_name(shared.temps, shared.outputs)
     temps, outputs = choose_signs(temps, outputs)
     pruned = prune(temps, outputs)
