@@ -40,6 +40,7 @@ class Options:
 class Result:
     files: dict[str, str]
     timings: dict[str, float] = field(default_factory=dict)
+    formulas: writer.Lines | None = None      # the formula file's content, before text
 
 
 def check_frames(robot: RobotSpec, options: Options, origin: str) -> None:
@@ -96,7 +97,8 @@ def check_size(spec: RobotSpec, kin, jac=None) -> None:
 def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
         formulas_only: bool = False) -> Result:
     """`on_stage(robot, stage)`, where given, is called as each stage begins.
-    `formulas_only`: emit the `.formulas` file alone (what `kinegen diff` reads)."""
+    `formulas_only`: no files, only the formula file's content in `formulas` (what
+    `kinegen diff` of a robot file compares)."""
     def stage(name):
         if on_stage is not None:
             on_stage(spec.name, name)
@@ -156,15 +158,15 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
                           sha256=spec.sha256, params_mode=options.params,
                           parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
                           derived=derived, jacobian_form=jac_form.label)
-    files = {}
+    formulas = writer.lines(context, optimized)
     if formulas_only:
-        files[f"{spec.name}.formulas"] = writer.text(context, optimized)
         timings["emit"] = time.perf_counter() - start
-        return Result(files=files, timings=timings)
+        return Result(files={}, timings=timings, formulas=formulas)
+    files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
     files[f"{spec.name}.casadi"] = casadi.serialized(spec)
-    files[f"{spec.name}.formulas"] = writer.text(context, optimized)
+    files[f"{spec.name}.formulas"] = writer.serialized(formulas)
     files[f"{spec.name}.md"] = report.text(context, optimized)
     files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, jac_form.label, form_ops,
                                            context, sorted(files) + [f"{spec.name}.json"])

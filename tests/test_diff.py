@@ -15,9 +15,9 @@ import shutil
 import numpy as np
 import pytest
 
-from conftest import ROOT, load_module, run_cli
+from conftest import ROOT, SHIPPED, TEST_ROBOTS, load_module, robot_id, run_cli
 from generator import pipeline, spec
-from generator.formulas import compare, reader
+from generator.formulas import compare, reader, writer
 
 LABEL = re.compile(r"^(\w+)\.(\w+)((?:\[\d+\])*)$")
 
@@ -371,7 +371,27 @@ def test_a_robot_file_is_compared_without_emitting_code(robot, monkeypatch, caps
         raise AssertionError("diff emitted code")
     for target, name in ((c.CBackend, "files"), (casadi, "serialized"), (report, "text")):
         monkeypatch.setattr(target, name, refuse)
-    only = pipeline.run(spec.load(str(path)), formulas_only=True).files
-    assert only == {f"{robot}.formulas": full}
+    only = pipeline.run(spec.load(str(path)), formulas_only=True)
+    assert only.files == {} and writer.serialized(only.formulas) == full
     assert run_cli("diff", path, ROOT / "generated" / robot / f"{robot}.formulas") == 0
     assert "no change in meaning" in capsys.readouterr().out
+
+
+def same_formula_file(memory, text_file) -> None:
+    """An in-memory formula file is what reading its text gives: the same lines,
+    line numbers and, entry by entry, the same expression trees."""
+    assert memory.joints == text_file.joints
+    assert memory.params == text_file.params and memory.trig == text_file.trig
+    assert memory.entries == text_file.entries
+    for label in text_file.entries:
+        assert memory.entry(label) == text_file.entry(label), label
+
+
+@pytest.mark.parametrize("path", SHIPPED + TEST_ROBOTS, ids=robot_id)
+def test_a_robot_file_compares_as_its_formula_file_reads(path):
+    """`diff` of a robot file compares formulas built in memory: they must be what
+    the written file reads back as, or a robot file and its own .formulas would
+    compare differently."""
+    content = pipeline.run(spec.load(str(path)), formulas_only=True).formulas
+    same_formula_file(writer.formula_file(content, str(path)),
+                      reader.read(writer.serialized(content), str(path)))

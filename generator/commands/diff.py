@@ -12,7 +12,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..formulas import compare, reader
+from ..formulas import compare, reader, writer
 from .. import pipeline, spec
 from ..errors import SpecError
 from ..files import read_input
@@ -56,9 +56,8 @@ def side(path_text: str, options: pipeline.Options | None = None,
         chosen = options or (recorded or {}).get(robot.name) or pipeline.Options()
         pipeline.check_frames(robot, chosen, "--renaud, --jacobian-frames or the other "
                                                     "side's .json")
-        files = pipeline.run(robot, chosen, formulas_only=True).files
-        name = f"{robot.name}.formulas"
-        return Side({robot.name: reader.read(files[name], path_text)}, root=False,
+        content = pipeline.run(robot, chosen, formulas_only=True).formulas
+        return Side({robot.name: writer.formula_file(content, path_text)}, root=False,
                     options={})
     if not path.exists():
         raise SpecError("no such file or directory", file=path_text)
