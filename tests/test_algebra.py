@@ -149,3 +149,14 @@ def test_quarter_turns_split_an_angle():
     assert trig.quarter_turns(q + 3 * sympy.pi / 2) == (3, q)
     assert trig.quarter_turns(sympy.pi * 5 / 2 + sympy.Rational(1, 3)) == (1, sympy.Rational(1, 3))
     assert trig.constant_cos_sin(-sympy.pi / 2) == (0, -1)
+
+
+@ALGEBRA
+@given(_expressions(), st.booleans())
+def test_substitute_square_keeps_the_value(expr, odd):
+    """s1^2 -> 1 - c1^2 changes no value on the unit circle; with `odd` no power of
+    s1 above 1 is left."""
+    out = poly.substitute_square(poly.terms(expr), S1, {poly.ONE: 1, frozenset(((C1, 2),)): -1}, odd)
+    _same_value(expr, poly.to_expr(out))
+    powers = [e for mono in out for a, e in mono if a == S1]
+    assert all(e < 2 for e in powers) if odd else all(e < 2 or e % 2 for e in powers)

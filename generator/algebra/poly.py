@@ -177,16 +177,18 @@ def has_square(poly: dict, atom) -> bool:
     return any((atom, 2) in mono for mono in poly)
 
 
-def substitute_square(poly: dict, square, other: dict) -> dict:
-    """poly with square_atom**2 replaced by `other` (as SymPy's subs: even
-    powers are powers of the square, odd powers stay)."""
+def substitute_square(poly: dict, square, other: dict, odd: bool = False) -> dict:
+    """poly with square_atom**2 replaced by `other`. As SymPy's subs, even powers
+    are powers of the square and odd powers stay; with `odd`, x^(2j+1) is
+    x (x^2)^j too, so no power above 1 is left."""
     result: dict = {}
     for mono, coeff in poly.items():
         k = dict(mono).get(square, 0)
-        if k < 2 or k % 2:
+        if k < 2 or (k % 2 and not odd):
             pieces = {mono: coeff}
         else:
             rest = frozenset((a, e) for a, e in mono if a != square)
+            rest = times(rest, frozenset(((square, 1),))) if k % 2 else rest
             pieces = {rest: coeff}
             for _ in range(k // 2):
                 pieces = product(pieces, other)

@@ -119,22 +119,9 @@ class _Side:
 
 def _reduce_squares(terms: dict, pairs) -> dict:
     """Every s^k with k >= 2 written as s^(k mod 2) (1 - c^2)^(k div 2)."""
-    result = dict(terms)
     for c, s in pairs:
-        todo, result = result, {}
-        for mono, coeff in todo.items():
-            k = dict(mono).get(s, 0)
-            pieces = {mono: coeff}
-            if k >= 2:
-                rest = frozenset((a, e) for a, e in mono if a != s)
-                rest = poly.times(rest, frozenset(((s, 1),))) if k % 2 else rest
-                pieces = {rest: coeff}
-                for _ in range(k // 2):
-                    pieces = poly.product(pieces, {poly.ONE: 1, frozenset(((c, 2),)): -1})
-            for m, v in pieces.items():
-                result[m] = result.get(m, 0) + v
-        result = {m: v for m, v in result.items() if v != 0}
-    return result
+        terms = poly.substitute_square(terms, s, {poly.ONE: 1, frozenset(((c, 2),)): -1}, odd=True)
+    return terms
 
 
 _FUNCTIONS = {sympy.cos: np.cos, sympy.sin: np.sin, sympy.tan: np.tan, sympy.asin: np.arcsin,
