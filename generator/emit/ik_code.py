@@ -24,6 +24,7 @@ def _inverse(t: np.ndarray) -> np.ndarray:
 def context(derived: Derived, text, literal: str) -> dict:
     """Template values; `text` prints an expression, `literal` wraps a number."""
     kmodel, plan, spec = derived.model, derived.ik, derived.spec
+    arm, wrist = plan.arm, plan.wrist
     values = spec.values
 
     def show(expr):
@@ -32,45 +33,47 @@ def context(derived: Derived, text, literal: str) -> dict:
     def number(expr) -> float:
         return exprtools.number(expr, values)
 
+    def lit(expr) -> str:
+        return literal.format(float_text(number(expr)))
+
     base = exprtools.numbers(derived.kinematics.base, values)
     tool = exprtools.numbers(derived.kinematics.tool, values)
     front = np.eye(4)
-    if plan.front is not None:      # modified DH: Rx(alpha1) Tx(a1) before Rz(theta1)
-        alpha1, a1 = number(plan.front[0]), number(plan.front[1])
+    if arm.front is not None:      # modified DH: Rx(alpha1) Tx(a1) before Rz(theta1)
+        alpha1, a1 = number(arm.front[0]), number(arm.front[1])
         ca, sa = np.cos(alpha1), np.sin(alpha1)
         front = np.array([[1, 0, 0, a1], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
         front[np.abs(front) < 1e-15] = 0.0
-    p64 = np.array([number(e) for e in plan.p64])
-    dsym = plan.g.get("d")
+    p64 = np.array([number(e) for e in arm.p64])
     q3 = kmodel.q[2]
 
     def in_d3(expr):     # the plan's model has no offsets: its q3 is d3 itself
-        return expr.xreplace({q3: dsym}) if dsym is not None else expr
+        return expr.xreplace({q3: arm.d3}) if arm.prismatic3 else expr
 
-    a6 = number(plan.alpha6)
+    a6 = number(wrist.alpha6)
     rx6 = np.array([[1, 0, 0], [0, np.cos(a6), -np.sin(a6)], [0, np.sin(a6), np.cos(a6)]])
     rx6[np.abs(rx6) < 1e-15] = 0.0
-    wrist = plan.wrist
+    ka, kz = arm.shoulder
     return dict(
         tb_inv=None if np.array_equal(base, np.eye(4)) else _literals(_inverse(base), literal),
         tt_inv=None if np.array_equal(tool, np.eye(4)) else _literals(_inverse(tool), literal),
         front_inv=None if np.array_equal(front, np.eye(4)) else _literals(_inverse(front), literal),
-        row=plan.q1_row, k1=literal.format(float_text(number(plan.q1_const))),
+        row=arm.q1_row, k1=lit(arm.q1_const),
         # " - k" after A and B, or nothing where the shoulder constant is 0
-        ka=f" - {literal.format(float_text(number(plan.shoulder[0])))}" if number(plan.shoulder[0]) else "",
-        kz=f" - {literal.format(float_text(number(plan.shoulder[1])))}" if number(plan.shoulder[1]) else "",
+        ka=f" - {lit(ka)}" if number(ka) else "",
+        kz=f" - {lit(kz)}" if number(kz) else "",
         p64=None if not p64.any() else _literals(p64, literal),
         standard=plan.standard,
-        prismatic3=plan.prismatic3,
-        g={k: literal.format(float_text(number(plan.g[k]))) for k in ("K0", "K1", "K2")},
-        linear={name: [show(in_d3(e)) for e in coeffs] for name, coeffs in plan.linear2.items()},
-        r03=[show(in_d3(e)) for e in plan.r03],
-        r35=[show(e) for e in plan.r35],
+        prismatic3=arm.prismatic3,
+        g={"K0": lit(arm.k0), "K1": lit(arm.k1), "K2": lit(arm.k2)},
+        linear={name: [show(in_d3(e)) for e in (lin.c, lin.s, lin.e)]
+                for name, lin in (("a", arm.a), ("z", arm.z))},
+        r03=[show(in_d3(e)) for e in arm.r03],
+        r35=[show(e) for e in wrist.r35],
         rx6=_literals(rx6, literal),
-        wrist=dict(i=wrist["i"], k=wrist["k"], sign=wrist["sign"],
-                   c4=wrist["column"]["c4"], s4=wrist["column"]["s4"],
-                   c6=wrist["row"]["c6"], s6=wrist["row"]["s6"]),
-        offsets=[literal.format(float_text(number(j.offset))) for j in spec.joints],
+        wrist=dict(i=wrist.i, k=wrist.k, sign=wrist.sign, c4=wrist.c4, s4=wrist.s4,
+                   c6=wrist.c6, s6=wrist.s6),
+        offsets=[lit(j.offset) for j in spec.joints],
         revolute=[j.revolute for j in spec.joints],
         limited=[j.limits is not None for j in spec.joints],
         low=[literal.format(float_text(j.limits[0] if j.limits else 0.0)) for j in spec.joints],

@@ -196,26 +196,26 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
     lines = ["## Inverse kinematics (section 19.4)", ""]
     if plan is None or plan.reason is not None:
         return lines + [f"No closed form: {plan.reason if plan else 'not analysed'}.", ""]
-    kmodel = context.derived.model
+    kmodel, arm = context.derived.model, plan.arm
     c2, s2 = kmodel.trig.pairs[(2,)]
-    k0, k1, k2 = plan.g["K0"], plan.g["K1"], plan.g["K2"]
-    var = plan.g.get("d")
+    k0, k1, k2 = arm.k0, arm.k1, arm.k2
+    var = arm.d3
     if var is not None:
         tex.printer.names[var] = r"d_{3}"      # the prismatic joint's d3 = q3 + offset
-    relation = (tex(k0 + k1 * var + k2 * var ** 2) if plan.prismatic3 else
+    relation = (tex(k0 + k1 * var + k2 * var ** 2) if arm.prismatic3 else
                 tex(k0 + k1 * kmodel.trig.pairs[(3,)][1] + k2 * kmodel.trig.pairs[(3,)][0]))
-    (ac, as_, ae), (zc, zs, ze) = plan.linear2["a"], plan.linear2["z"]
+    (ac, as_, ae), (zc, zs, ze) = (arm.a.c, arm.a.s, arm.a.e), (arm.z.c, arm.z.s, arm.z.e)
     lines += ["Decoupled, spherical wrist (eq. 19.37): the wrist centre "
               r"$`\mathbf{p}_w = {}^0\mathbf{p}_6 + {}^0R_6\,{}^6\mathbf{p}_w`$ depends on "
               "$q_1, q_2, q_3$ only; up to 8 solutions.", ""]
-    lines += _math(rf"{{}}^6\mathbf{{p}}_w = {tex.column(plan.p64)}")
-    lines += [f"1. $q_1$: in frame 1 the wrist centre's {plan.q1_row} coordinate is the "
-              f"constant ${tex(plan.q1_const)}$: an equation $X s_1 + Y c_1 = Z$, "
+    lines += _math(rf"{{}}^6\mathbf{{p}}_w = {tex.column(arm.p64)}")
+    lines += [f"1. $q_1$: in frame 1 the wrist centre's {arm.q1_row} coordinate is the "
+              f"constant ${tex(arm.q1_const)}$: an equation $X s_1 + Y c_1 = Z$, "
               "two solutions.",
-              "2. " + ("$d_3$" if plan.prismatic3 else "$q_3$") + ": with $A$, $B$ the "
+              "2. " + ("$d_3$" if arm.prismatic3 else "$q_3$") + ": with $A$, $B$ the "
               "other two coordinates relative to the shoulder point, "
               f"$A^2 + B^2 = {relation}$" + (" (eq. 19.41, 19.42), two solutions." if not
-                                               plan.prismatic3 else ", two solutions."),
+                                               arm.prismatic3 else ", two solutions."),
               f"3. $q_2$: $A = {tex(ac * c2 + as_ * s2 + ae)}$ and "
               f"$B = {tex(zc * c2 + zs * s2 + ze)}$, a 2x2 linear system in "
               f"$({tex(c2)}, {tex(s2)})$.",

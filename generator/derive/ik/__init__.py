@@ -1,0 +1,86 @@
+"""Closed-form inverse kinematics by decoupling (section 19.4): the analysis.
+
+For a 6-joint arm whose last three axes meet in a point (a spherical wrist,
+eq. 19.37), the wrist centre depends on q1..q3 only. Its equations are solved
+by equation types rather than by formulas for one robot, one module per step:
+
+  `arm`    the wrist centre: theta1 from X s1 + Y c1 = Z, joint 3 from A^2 + B^2
+           (eq. 19.41-19.42, or a quadratic in d3), theta2 from a 2x2 linear system;
+  `wrist`  M = 0R3^T 0R6 = 3R6(q4, q5, q6): q5 from the entry +-c5 and its column,
+           q4, then q6 from Rz(q6) = Rx(alpha6)^T 3R5^T M (eq. 19.44-19.52).
+
+Joint offsets change no axis: the analysis runs on the same robot with every
+offset removed (`without_offsets`), so it solves for theta_i (d_i for a
+prismatic joint), and the emitted code subtracts each joint's whole offset. On
+the robot itself a quarter-turn offset would turn the wrist's c5 into s5 and
+hide the structure. Anything else gets a plan with the reason, and no IK is
+emitted. Every result is frozen.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import sympy
+
+from ..jacobian import Frames
+from ..model import KinematicModel, build
+from .arm import Arm, solve_arm
+from .wrist import Wrist, solve_wrist
+
+
+@dataclass(frozen=True)
+class Plan:
+    reason: str | None = None            # why there is no closed form, or None
+    model: KinematicModel | None = None  # the robot without offsets, analysed
+    standard: bool = False               # standard DH (else modified)
+    arm: Arm | None = None
+    wrist: Wrist | None = None
+
+
+def without_offsets(kmodel: KinematicModel) -> KinematicModel:
+    """The same robot with every joint offset 0: its joint variables are theta_i, d_i."""
+    spec = kmodel.spec
+    zero = sympy.Integer(0)
+    joints = tuple(dataclasses.replace(j, offset=zero) for j in spec.joints)
+    return build(dataclasses.replace(spec, joints=joints))
+
+
+def _spherical_wrist(kmodel: KinematicModel) -> str | None:
+    """Why the robot is not a 6R... arm with a spherical wrist, or None if it is."""
+    spec = kmodel.spec
+    if spec.ndof != 6:
+        return (f"{spec.ndof} joints: closed-form IK is for 6-joint arms (redundant and "
+                f"deficient ones need numerical IK)")
+    j, values = spec.joints, spec.values
+
+    def zero(e):
+        return sympy.simplify(e.xreplace(values)) == 0
+
+    if spec.convention == "modified":     # frames 4, 5, 6 share their origin
+        spherical = zero(j[4].a) and zero(j[4].d) and zero(j[5].a) and zero(j[5].d)
+    else:                                 # z3, z4, z5 meet at the origin of frame 4
+        spherical = zero(j[3].a) and zero(j[4].a) and zero(j[4].d)
+    if not all(x.revolute for x in j[3:]) or not spherical:
+        return "no spherical wrist: axes 4, 5, 6 do not meet in one point (eq. 19.37)"
+    if not (j[0].revolute and j[1].revolute):
+        return "joints 1 and 2 must be revolute for the decoupled solver"
+    return None
+
+
+def plan(robot: KinematicModel) -> Plan:
+    """The closed-form analysis of `robot`, done on `without_offsets(robot)`."""
+    kmodel = without_offsets(robot)
+    standard = kmodel.spec.convention == "standard"
+    reason = _spherical_wrist(kmodel)
+    if reason is not None:
+        return Plan(reason=reason, model=kmodel, standard=standard)
+    frames = Frames(kmodel)
+    arm = solve_arm(kmodel, frames)
+    if isinstance(arm, str):
+        return Plan(reason=arm, model=kmodel, standard=standard)
+    wrist = solve_wrist(kmodel, frames)
+    if isinstance(wrist, str):
+        return Plan(reason=wrist, model=kmodel, standard=standard)
+    return Plan(model=kmodel, standard=standard, arm=arm, wrist=wrist)
