@@ -70,9 +70,9 @@ def test_shared_printer_writes_what_sympy_sstr_writes(drawn, tmp_path_factory):
     text, _ = drawn
     note(text)
     seen = []
-    original = writer.text
-    with mock.patch.object(writer, "text", lambda ctx, opt: seen.append((ctx, opt)) or original(ctx, opt)):
+    original = writer.lines
+    with mock.patch.object(writer, "lines", lambda ctx, opt: seen.append((ctx, opt)) or original(ctx, opt)):
         built = generate(tmp_path_factory.mktemp("shared"), text)
     (context, optimized), = seen
     with mock.patch.object(writer.SharedStrPrinter, "doprint", lambda self, expr: sympy.sstr(expr)):
-        assert original(context, optimized) == built.files[f"{built.name}.formulas"]
+        assert writer.text(context, optimized) == built.files[f"{built.name}.formulas"]

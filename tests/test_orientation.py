@@ -238,3 +238,70 @@ def test_c_conversions(precision, generated, py, tmp_path):
         if precision == "double":       # the same algorithm as the Python module
             assert np.abs(quat - py.rot_to_quat(R)).max() < TOL
             assert np.abs(phi - py.rot_to_euler(R)[0]).max() < 1e-9
+
+
+CPP_ORIENTATION_SHIM = """
+#include "{robot}.hpp"
+namespace r = {robot};
+using V3 = Eigen::Matrix<double, 3, 1>;
+using V4 = Eigen::Matrix<double, 4, 1>;
+static r::Rotation<double> rot(const double* R) {{
+    r::Rotation<double> m; for (int k = 0; k < 9; ++k) m(k / 3, k % 3) = R[k]; return m; }}
+static void put(const r::Rotation<double>& m, double* out) {{
+    for (int k = 0; k < 9; ++k) out[k] = m(k / 3, k % 3); }}
+extern "C" void cpp_rot_to_quat(const double* R, double* quat) {{
+    const V4 v = r::rot_to_quat<double>(rot(R)); for (int k = 0; k < 4; ++k) quat[k] = v(k); }}
+extern "C" void cpp_quat_to_rot(const double* quat, double* R) {{
+    put(r::quat_to_rot<double>(V4(quat[0], quat[1], quat[2], quat[3])), R); }}
+extern "C" int cpp_rot_to_euler(const double* R, double* phi, double* alt) {{
+    const auto e = r::rot_to_euler<double>(rot(R));
+    for (int k = 0; k < 3; ++k) {{ phi[k] = e.phi(k); alt[k] = e.phi_alt(k); }}
+    return e.degenerate ? 1 : 0; }}
+extern "C" void cpp_euler_to_rot(const double* phi, double* R) {{
+    put(r::euler_to_rot<double>(V3(phi[0], phi[1], phi[2])), R); }}
+extern "C" int cpp_rot_to_axis_angle(const double* R, double* axis, double* theta) {{
+    const auto a = r::rot_to_axis_angle<double>(rot(R));
+    for (int k = 0; k < 3; ++k) axis[k] = a.axis(k);
+    *theta = a.theta; return a.identity ? 1 : 0; }}
+extern "C" void cpp_axis_angle_to_rot(const double* axis, double theta, double* R) {{
+    put(r::axis_angle_to_rot<double>(V3(axis[0], axis[1], axis[2]), theta), R); }}
+"""
+
+
+def test_c_cpp_and_python_conversions_agree(generated, py, tmp_path):
+    """The conversions' hand-written parts (Shepperd's pivot, the Euler branches,
+    the zero axis) live in one template per language: the three must agree, at
+    random rotations and at every edge case, on every output."""
+    import subprocess
+    from test_cpp import CXX, CXX_STRICT, eigen_include
+    if CXX is None:
+        pytest.skip("no C++ compiler")
+    source = tmp_path / "orientation.cpp"
+    source.write_text(CPP_ORIENTATION_SHIM.format(robot=ROBOT))
+    library = tmp_path / "orientation_cpp.so"
+    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-I{generated / ROBOT}", "-isystem",
+           str(eigen_include()), str(source), "-o", str(library)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-4000:]
+    cpp = COrientation(ctypes.CDLL(str(library)), "cpp", ctypes.c_double)
+    c = COrientation(ctypes.CDLL(str(compile_shared([generated / ROBOT / f"{ROBOT}.c"],
+                                                    tmp_path / "orient.so"))), ROBOT, ctypes.c_double)
+    rng = np.random.default_rng(5)
+    for R in ALL:
+        quats = [lang.rot_to_quat(R) for lang in (c, cpp)] + [np.asarray(py.rot_to_quat(R))]
+        eulers = [c.rot_to_euler(R), cpp.rot_to_euler(R), py.rot_to_euler(R)]
+        axes = [c.rot_to_axis_angle(R), cpp.rot_to_axis_angle(R), py.rot_to_axis_angle(R)]
+        for k in (1, 2):
+            assert np.abs(quats[k] - quats[0]).max() < 1e-15
+            assert eulers[k][2] == eulers[0][2]
+            for got, want in zip(eulers[k][:2], eulers[0][:2]):
+                assert np.abs(np.asarray(got) - want).max() < 1e-15
+            assert np.abs(np.asarray(axes[k][0]) - axes[0][0]).max() < 1e-15
+            assert abs(axes[k][1] - axes[0][1]) < 1e-15
+        quat, phi, (axis, theta) = rng.normal(size=4), rng.uniform(-4, 4, 3), axes[0]
+        for convert, args in (("quat_to_rot", (quat,)), ("euler_to_rot", (phi,)),
+                              ("axis_angle_to_rot", (rng.normal(size=3), theta)),
+                              ("axis_angle_to_rot", (np.zeros(3), theta))):
+            want = getattr(c, convert)(*args)
+            assert np.abs(getattr(cpp, convert)(*args) - want).max() < 1e-15, convert
+            assert np.abs(getattr(py, convert)(*args) - want).max() < 1e-15, convert

@@ -52,7 +52,5 @@ def test_kinematics_lists_det_once():
     temporary (and cost the PUMA 560 two negations). Routine now refuses entries
     that do not fill its results exactly, so generating raises if it recurs."""
     robot = spec.load(str(ROOT / "robots" / "anthropomorphic.yaml"))
-    result = pipeline.run(robot, pipeline.Options(), formulas_only=True)
-    text = result.files["anthropomorphic.formulas"]
-    block = text[text.index("kinematics"):]
-    assert block.count("kinematics.det") == 1
+    content = pipeline.run(robot, pipeline.Options(), formulas_only=True).formulas
+    assert [label for label, _ in content.entries].count("kinematics.det") == 1

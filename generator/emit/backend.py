@@ -10,6 +10,7 @@ import sympy
 from .. import __version__
 from ..algebra import exprtools
 from ..derive.derived import Derived
+from ..routines import orientation
 from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
 
@@ -84,6 +85,13 @@ class Backend:
         if self.context.params_mode == "struct":
             return self.struct_read.format(name=parameter.name)
         return self.printer.literal.format(float_text(parameter.number))
+
+    def orientation(self) -> dict[str, list[str]]:
+        """The orientation formulas (routines.orientation) in this language."""
+        return {name: [self.text(e) for e in formula()] for name, formula in
+                (("quat_to_rot", orientation.quat_to_rot), ("euler_to_rot", orientation.euler_to_rot),
+                 ("axis_angle_to_rot", orientation.axis_angle_to_rot),
+                 ("euler_rates", orientation.euler_rates))}
 
     def layout(self, argument) -> str:
         """How an array argument is laid out, in this language's terms."""

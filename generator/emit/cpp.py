@@ -143,6 +143,7 @@ class CppBackend(Backend):
             ik = ik_code.context(self.context.derived,
                                  text=self.printer.doprint, literal=self.printer.literal)
         text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(), ik=ik,
+                      orient=self.orientation(),
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.hpp": text}

@@ -76,6 +76,7 @@ class PythonBackend(Backend):
             ik = ik_code.context(self.context.derived,
                                  text=lambda e: PyPrinter().doprint(e), literal="{}")
         text = render("python/robot.py.j2", ctx=self.context, batches=batches, ik=ik,
+                      orient=self.orientation(),
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.py": text}

@@ -883,7 +883,7 @@ int denso_vs060_jacobian_analytical(const denso_vs060_real q[6], denso_vs060_rea
         const denso_vs060_real wx = Ja[18 + k];
         const denso_vs060_real wy = Ja[24 + k];
         const denso_vs060_real wz = Ja[30 + k];
-        Ja[18 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[18 + k] = wx - sb*(ca*wz - sa*wy)/cb;
         Ja[24 + k] = ca*wy + sa*wz;
         Ja[30 + k] = (ca*wz - sa*wy)/cb;
     }
@@ -958,15 +958,15 @@ void denso_vs060_quat_to_rot(const denso_vs060_real quat[4], denso_vs060_real R[
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const denso_vs060_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const denso_vs060_real s = 2 / (w * w + x * x + y * y + z * z);
-    R[0] = 1 - s * (y * y + z * z);
-    R[1] = s * (x * y - w * z);
-    R[2] = s * (x * z + w * y);
-    R[3] = s * (x * y + w * z);
-    R[4] = 1 - s * (x * x + z * z);
-    R[5] = s * (y * z - w * x);
-    R[6] = s * (x * z - w * y);
-    R[7] = s * (y * z + w * x);
-    R[8] = 1 - s * (x * x + y * y);
+    R[0] = s*(-y*y - z*z) + 1;
+    R[1] = s*(-w*z + x*y);
+    R[2] = s*(w*y + x*z);
+    R[3] = s*(w*z + x*y);
+    R[4] = s*(-x*x - z*z) + 1;
+    R[5] = s*(-w*x + y*z);
+    R[6] = s*(-w*y + x*z);
+    R[7] = s*(w*x + y*z);
+    R[8] = s*(-x*x - y*y) + 1;
 }
 
 int denso_vs060_rot_to_euler(const denso_vs060_real R[9], denso_vs060_real phi[3], denso_vs060_real phi_alt[3])
@@ -1012,15 +1012,16 @@ void denso_vs060_euler_to_rot(const denso_vs060_real phi[3], denso_vs060_real R[
     const denso_vs060_real ca = DENSO_VS060_COS(phi[0]), sa = DENSO_VS060_SIN(phi[0]);
     const denso_vs060_real cb = DENSO_VS060_COS(phi[1]), sb = DENSO_VS060_SIN(phi[1]);
     const denso_vs060_real cg = DENSO_VS060_COS(phi[2]), sg = DENSO_VS060_SIN(phi[2]);
-    R[0] = cb * cg;                             /* eq. 19.18 */
-    R[1] = -cb * sg;
+    /* eq. 19.18 */
+    R[0] = cb*cg;
+    R[1] = -cb*sg;
     R[2] = sb;
-    R[3] = sa * sb * cg + ca * sg;
-    R[4] = -sa * sb * sg + ca * cg;
-    R[5] = -sa * cb;
-    R[6] = -ca * sb * cg + sa * sg;
-    R[7] = ca * sb * sg + sa * cg;
-    R[8] = ca * cb;
+    R[3] = ca*sg + cg*sa*sb;
+    R[4] = ca*cg - sa*sb*sg;
+    R[5] = -cb*sa;
+    R[6] = -ca*cg*sb + sa*sg;
+    R[7] = ca*sb*sg + cg*sa;
+    R[8] = ca*cb;
 }
 
 int denso_vs060_rot_to_axis_angle(const denso_vs060_real R[9], denso_vs060_real axis[3], denso_vs060_real *theta)
@@ -1051,15 +1052,15 @@ void denso_vs060_axis_angle_to_rot(const denso_vs060_real axis[3], denso_vs060_r
     const denso_vs060_real c = n > 0 ? DENSO_VS060_COS(theta) : 1, s = n > 0 ? DENSO_VS060_SIN(theta) : 0;
     const denso_vs060_real v = 1 - c;
     const denso_vs060_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
-    R[0] = c + v * x * x;
-    R[1] = v * x * y - s * z;
-    R[2] = v * x * z + s * y;
-    R[3] = v * x * y + s * z;
-    R[4] = c + v * y * y;
-    R[5] = v * y * z - s * x;
-    R[6] = v * x * z - s * y;
-    R[7] = v * y * z + s * x;
-    R[8] = c + v * z * z;
+    R[0] = c + v*x*x;
+    R[1] = -s*z + v*x*y;
+    R[2] = s*y + v*x*z;
+    R[3] = s*z + v*x*y;
+    R[4] = c + v*y*y;
+    R[5] = -s*x + v*y*z;
+    R[6] = -s*y + v*x*z;
+    R[7] = s*x + v*y*z;
+    R[8] = c + v*z*z;
 }
 
 static void denso_vs060_pose_of(const denso_vs060_real T[16], denso_vs060_real p[3], denso_vs060_real R[9])

@@ -923,7 +923,7 @@ def jacobian_analytical(q):
         raise RepresentationSingularity(f"cos(beta) = {cb:.3g}: XYZ Euler angles are singular")
     sb, sa, ca = T[0, 2], -T[1, 2]/cb, T[2, 2]/cb
     wx, wy, wz = Ja[3].copy(), Ja[4].copy(), Ja[5].copy()
-    Ja[3] = wx + sb*(sa*wy - ca*wz)/cb
+    Ja[3] = wx - sb*(ca*wz - sa*wy)/cb
     Ja[4] = ca*wy + sa*wz
     Ja[5] = (ca*wz - sa*wy)/cb
     return Ja
@@ -977,9 +977,9 @@ def quat_to_rot(quat):
     w, x, y, z = (float(v) for v in quat)
     s = 2 / (w * w + x * x + y * y + z * z)
     return np.array([
-        [1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)],
-        [s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x)],
-        [s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)]])
+        [s*(-y*y - z*z) + 1, s*(-w*z + x*y), s*(w*y + x*z)],
+        [s*(w*z + x*y), s*(-x*x - z*z) + 1, s*(-w*x + y*z)],
+        [s*(-w*y + x*z), s*(w*x + y*z), s*(-x*x - y*y) + 1]])
 
 
 def rot_to_euler(R):
@@ -1017,9 +1017,9 @@ def euler_to_rot(phi):
     cb, sb = cos(phi[1]), sin(phi[1])
     cg, sg = cos(phi[2]), sin(phi[2])
     return np.array([
-        [cb * cg, -cb * sg, sb],
-        [sa * sb * cg + ca * sg, -sa * sb * sg + ca * cg, -sa * cb],
-        [-ca * sb * cg + sa * sg, ca * sb * sg + sa * cg, ca * cb]])
+        [cb*cg, -cb*sg, sb],
+        [ca*sg + cg*sa*sb, ca*cg - sa*sb*sg, -cb*sa],
+        [-ca*cg*sb + sa*sg, ca*sb*sg + cg*sa, ca*cb]])
 
 
 def rot_to_axis_angle(R):
@@ -1048,9 +1048,9 @@ def axis_angle_to_rot(axis, theta):
     c, s = cos(theta), sin(theta)
     v = 1 - c
     return np.array([
-        [c + v * x * x, v * x * y - s * z, v * x * z + s * y],
-        [v * x * y + s * z, c + v * y * y, v * y * z - s * x],
-        [v * x * z - s * y, v * y * z + s * x, c + v * z * z]])
+        [c + v*x*x, -s*z + v*x*y, s*y + v*x*z],
+        [s*z + v*x*y, c + v*y*y, -s*x + v*y*z],
+        [-s*y + v*x*z, s*x + v*y*z, c + v*z*z]])
 
 
 def fk_quat(q):

@@ -633,9 +633,9 @@ inline Eigen::Matrix<Scalar, 6, 6> jacobian_analytical(const Joints<Scalar>& q, 
     const Scalar sb = T(0, 2), sa = -T(1, 2) / cb, ca = T(2, 2) / cb;
     for (int k = 0; k < 6; ++k) {
         const Scalar wx = Ja(3, k), wy = Ja(4, k), wz = Ja(5, k);
-        Ja(3, k) = wx + sb * (sa * wy - ca * wz) / cb;
-        Ja(4, k) = ca * wy + sa * wz;
-        Ja(5, k) = (ca * wz - sa * wy) / cb;
+        Ja(3, k) = wx - sb*(ca*wz - sa*wy)/cb;
+        Ja(4, k) = ca*wy + sa*wz;
+        Ja(5, k) = (ca*wz - sa*wy)/cb;
     }
     return Ja;
 }
@@ -709,9 +709,9 @@ inline Rotation<Scalar> quat_to_rot(const Eigen::Matrix<Scalar, 4, 1>& quat)
     const Scalar w = quat(0), x = quat(1), y = quat(2), z = quat(3);
     const Scalar s = 2 / quat.squaredNorm();
     Rotation<Scalar> R;
-    R << 1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y),
-         s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x),
-         s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y);
+    R << s*(-y*y - z*z) + 1, s*(-w*z + x*y), s*(w*y + x*z),
+         s*(w*z + x*y), s*(-x*x - z*z) + 1, s*(-w*x + y*z),
+         s*(-w*y + x*z), s*(w*x + y*z), s*(-x*x - y*y) + 1;
     return R;
 }
 
@@ -769,9 +769,9 @@ inline Rotation<Scalar> euler_to_rot(const Eigen::Matrix<Scalar, 3, 1>& phi)
     const Scalar cb = cos(phi(1)), sb = sin(phi(1));
     const Scalar cg = cos(phi(2)), sg = sin(phi(2));
     Rotation<Scalar> R;
-    R << cb * cg, -cb * sg, sb,
-         sa * sb * cg + ca * sg, -sa * sb * sg + ca * cg, -sa * cb,
-         -ca * sb * cg + sa * sg, ca * sb * sg + sa * cg, ca * cb;
+    R << cb*cg, -cb*sg, sb,    // eq. 19.18
+         ca*sg + cg*sa*sb, ca*cg - sa*sb*sg, -cb*sa,
+         -ca*cg*sb + sa*sg, ca*sb*sg + cg*sa, ca*cb;
     return R;
 }
 
@@ -811,12 +811,12 @@ inline Rotation<Scalar> axis_angle_to_rot(const Eigen::Matrix<Scalar, 3, 1>& axi
     if (!(n > Scalar(0))) {    // a zero axis is no rotation
         return Rotation<Scalar>::Identity();
     }
-    const Eigen::Matrix<Scalar, 3, 1> r = axis / n;
+    const Scalar x = axis(0) / n, y = axis(1) / n, z = axis(2) / n;
     const Scalar c = cos(theta), s = sin(theta), v = 1 - c;
     Rotation<Scalar> R;
-    R << c + v * r(0) * r(0), v * r(0) * r(1) - s * r(2), v * r(0) * r(2) + s * r(1),
-         v * r(0) * r(1) + s * r(2), c + v * r(1) * r(1), v * r(1) * r(2) - s * r(0),
-         v * r(0) * r(2) - s * r(1), v * r(1) * r(2) + s * r(0), c + v * r(2) * r(2);
+    R << c + v*x*x, -s*z + v*x*y, s*y + v*x*z,
+         s*z + v*x*y, c + v*y*y, -s*x + v*y*z,
+         -s*y + v*x*z, s*x + v*y*z, c + v*z*z;
     return R;
 }
 

@@ -1168,7 +1168,7 @@ int kuka_lbr_iiwa7_r800_jacobian_analytical(const kuka_lbr_iiwa7_r800_real q[7],
         const kuka_lbr_iiwa7_r800_real wx = Ja[21 + k];
         const kuka_lbr_iiwa7_r800_real wy = Ja[28 + k];
         const kuka_lbr_iiwa7_r800_real wz = Ja[35 + k];
-        Ja[21 + k] = wx + sb*(sa*wy - ca*wz)/cb;
+        Ja[21 + k] = wx - sb*(ca*wz - sa*wy)/cb;
         Ja[28 + k] = ca*wy + sa*wz;
         Ja[35 + k] = (ca*wz - sa*wy)/cb;
     }
@@ -1243,15 +1243,15 @@ void kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuk
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const kuka_lbr_iiwa7_r800_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const kuka_lbr_iiwa7_r800_real s = 2 / (w * w + x * x + y * y + z * z);
-    R[0] = 1 - s * (y * y + z * z);
-    R[1] = s * (x * y - w * z);
-    R[2] = s * (x * z + w * y);
-    R[3] = s * (x * y + w * z);
-    R[4] = 1 - s * (x * x + z * z);
-    R[5] = s * (y * z - w * x);
-    R[6] = s * (x * z - w * y);
-    R[7] = s * (y * z + w * x);
-    R[8] = 1 - s * (x * x + y * y);
+    R[0] = s*(-y*y - z*z) + 1;
+    R[1] = s*(-w*z + x*y);
+    R[2] = s*(w*y + x*z);
+    R[3] = s*(w*z + x*y);
+    R[4] = s*(-x*x - z*z) + 1;
+    R[5] = s*(-w*x + y*z);
+    R[6] = s*(-w*y + x*z);
+    R[7] = s*(w*x + y*z);
+    R[8] = s*(-x*x - y*y) + 1;
 }
 
 int kuka_lbr_iiwa7_r800_rot_to_euler(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real phi_alt[3])
@@ -1297,15 +1297,16 @@ void kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuk
     const kuka_lbr_iiwa7_r800_real ca = KUKA_LBR_IIWA7_R800_COS(phi[0]), sa = KUKA_LBR_IIWA7_R800_SIN(phi[0]);
     const kuka_lbr_iiwa7_r800_real cb = KUKA_LBR_IIWA7_R800_COS(phi[1]), sb = KUKA_LBR_IIWA7_R800_SIN(phi[1]);
     const kuka_lbr_iiwa7_r800_real cg = KUKA_LBR_IIWA7_R800_COS(phi[2]), sg = KUKA_LBR_IIWA7_R800_SIN(phi[2]);
-    R[0] = cb * cg;                             /* eq. 19.18 */
-    R[1] = -cb * sg;
+    /* eq. 19.18 */
+    R[0] = cb*cg;
+    R[1] = -cb*sg;
     R[2] = sb;
-    R[3] = sa * sb * cg + ca * sg;
-    R[4] = -sa * sb * sg + ca * cg;
-    R[5] = -sa * cb;
-    R[6] = -ca * sb * cg + sa * sg;
-    R[7] = ca * sb * sg + sa * cg;
-    R[8] = ca * cb;
+    R[3] = ca*sg + cg*sa*sb;
+    R[4] = ca*cg - sa*sb*sg;
+    R[5] = -cb*sa;
+    R[6] = -ca*cg*sb + sa*sg;
+    R[7] = ca*sb*sg + cg*sa;
+    R[8] = ca*cb;
 }
 
 int kuka_lbr_iiwa7_r800_rot_to_axis_angle(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real *theta)
@@ -1336,15 +1337,15 @@ void kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3
     const kuka_lbr_iiwa7_r800_real c = n > 0 ? KUKA_LBR_IIWA7_R800_COS(theta) : 1, s = n > 0 ? KUKA_LBR_IIWA7_R800_SIN(theta) : 0;
     const kuka_lbr_iiwa7_r800_real v = 1 - c;
     const kuka_lbr_iiwa7_r800_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
-    R[0] = c + v * x * x;
-    R[1] = v * x * y - s * z;
-    R[2] = v * x * z + s * y;
-    R[3] = v * x * y + s * z;
-    R[4] = c + v * y * y;
-    R[5] = v * y * z - s * x;
-    R[6] = v * x * z - s * y;
-    R[7] = v * y * z + s * x;
-    R[8] = c + v * z * z;
+    R[0] = c + v*x*x;
+    R[1] = -s*z + v*x*y;
+    R[2] = s*y + v*x*z;
+    R[3] = s*z + v*x*y;
+    R[4] = c + v*y*y;
+    R[5] = -s*x + v*y*z;
+    R[6] = -s*y + v*x*z;
+    R[7] = s*x + v*y*z;
+    R[8] = c + v*z*z;
 }
 
 static void kuka_lbr_iiwa7_r800_pose_of(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real p[3], kuka_lbr_iiwa7_r800_real R[9])
