@@ -74,6 +74,28 @@ def generated(tmp_path_factory) -> Path:
     return out
 
 
+@pytest.fixture(scope="session")
+def python_module(generated):
+    """python_module(robot): the generated robot's Python module, loaded once per worker."""
+    loaded = {}
+
+    def load(robot: str):
+        if robot not in loaded:
+            loaded[robot] = load_module(generated / robot / f"{robot}.py")
+        return loaded[robot]
+    return load
+
+
+@pytest.fixture(scope="session")
+def c_library(generated, tmp_path_factory):
+    """c_library(robot, defines=()): the generated robot's C as a shared library under
+    the strict flags, compiled once per run (shared by the workers)."""
+    def build(robot: str, defines=()) -> Path:
+        return compile_shared([generated / robot / f"{robot}.c"],
+                              shared_dir(tmp_path_factory) / f"{robot}.so", defines)
+    return build
+
+
 def compile_shared(sources, output: Path, defines=(), flags=STRICT) -> Path:
     """A shared library of `sources`; the same sources, defines and flags are compiled
     once per run (the cached library is returned, `output` then unused)."""

@@ -10,16 +10,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import SHIPPED, load_module, robot_id
+from conftest import SHIPPED, robot_id
 
 casadi = pytest.importorskip("casadi")
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
-def test_ad_jacobian_equals_symbolic_jacobian(path, generated):
+def test_ad_jacobian_equals_symbolic_jacobian(path, generated, python_module):
     robot = path.stem
     function = casadi.Function.load(str(generated / robot / f"{robot}.casadi"))
-    module = load_module(generated / robot / f"{robot}.py")
+    module = python_module(robot)
     assert function.name_in() == ["q"] and function.name_out() == ["T", "J"]
     rng = np.random.default_rng(5)
     for q in rng.uniform(-np.pi, np.pi, size=(200, module.NDOF)):

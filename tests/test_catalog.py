@@ -15,7 +15,7 @@ import pytest
 import verify
 from conftest import ROOT, compile_shared, load_module, run_cli
 from dh_reference import Robot
-from test_ik import CIK, CppIK, cpp_ik_library
+from helpers import CIK, CppIK, cpp_ik_library
 from test_property_ik import in_limit_turn
 
 CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))

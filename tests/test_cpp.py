@@ -9,58 +9,14 @@ from __future__ import annotations
 
 import ctypes
 import re
-import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from conftest import SHIPPED, compile_shared, robot_id
-
-CXX = shutil.which("g++") or shutil.which("c++")
-CXX_STRICT = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"]
-
-
-def eigen_include() -> Path:
-    """Eigen's headers: PyPI's cmeel-eigen (the test extra), or the system's."""
-    candidates = [Path(p) / "cmeel.prefix" / "include" / "eigen3" for p in sys.path if p]
-    candidates += [Path("/usr/include/eigen3"), Path("/usr/local/include/eigen3")]
-    for path in candidates:
-        if (path / "Eigen" / "Core").is_file():
-            return path
-    pytest.fail("Eigen headers not found: pip install cmeel-eigen (in the test extra)")
-
-
-def compile_cpp_header(header: Path, work: Path, scalar: str = "double") -> None:
-    """The header alone, instantiated for `scalar`, under the strict flags."""
-    source = work / f"{header.stem}_{scalar}.cpp"
-    robot = header.stem
-    source.write_text(f'#include "{header.name}"\n'
-                      f"int main() {{\n"
-                      f"    const {robot}::Joints<{scalar}> q = {robot}::Joints<{scalar}>::Zero();\n"
-                      f"    return int({robot}::kinematics<{scalar}>(q).T(0, 0));\n}}\n")
-    cmd = [CXX, *CXX_STRICT, f"-I{header.parent}", "-isystem", str(eigen_include()),
-           "-fsyntax-only", str(source)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr[-4000:]
-
-
-def declarations(header: str, prefix: str) -> list[tuple[str, str, list[tuple[str, int]]]]:
-    """(return type, name, outputs) of every C function whose first argument is q."""
-    out = []
-    pattern = re.compile(rf"^(void|int|{prefix}_real) {prefix}_(\w+)\(const {prefix}_real q\[\d+\](.*)\);$",
-                         re.M)
-    for kind, name, rest in pattern.findall(header):
-        outputs = []
-        for arg in filter(None, (a.strip() for a in rest.split(","))):
-            m = re.fullmatch(rf"{prefix}_real (\*?)(\w+)(?:\[(\d+)\])?", arg)
-            assert m, arg
-            outputs.append((m.group(2), int(m.group(3) or 1)))
-        out.append(("real" if kind.endswith("_real") else kind, name, outputs))
-    return out
-
+from helpers import CXX, CXX_STRICT, declarations, eigen_include
 
 SHIM_HEAD = """
 #include <array>

@@ -7,7 +7,6 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import compile_shared
 
 ROBOT = "anthropomorphic"
 # The accuracy the routine is documented to have (README): measured here at
@@ -24,11 +23,10 @@ def _points():
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_fast_sincos_error(precision, generated, tmp_path, capsys):
+def test_fast_sincos_error(precision, c_library, capsys):
     upper = ROBOT.upper()
     defines = [f"{upper}_FAST_SINCOS"] + (["KINEGEN_USE_FLOAT"] if precision == "float" else [])
-    lib = ctypes.CDLL(str(compile_shared([generated / ROBOT / f"{ROBOT}.c"],
-                                         tmp_path / "fast.so", defines)))
+    lib = ctypes.CDLL(str(c_library(ROBOT, defines)))
     real = ctypes.c_float if precision == "float" else ctypes.c_double
     fn = getattr(lib, f"{ROBOT}_fast_sincos")
     fn.argtypes = [real, ctypes.POINTER(real), ctypes.POINTER(real)]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import ALL_ROBOTS, CRobot, compile_shared, load_module, robot_id
+from conftest import ALL_ROBOTS, CRobot, compile_shared, robot_id
 from dh_reference import Robot
 
 SAMPLES = 200
@@ -64,9 +64,9 @@ def test_c_matches_dh_product(path, precision, generated, tmp_path):
 
 
 @pytest.mark.parametrize("path", ALL_ROBOTS, ids=robot_id)
-def test_python_matches_dh_product(path, generated):
+def test_python_matches_dh_product(path, python_module):
     robot, q = _samples(path)
-    module = load_module(generated / robot.name / f"{robot.name}.py")
+    module = python_module(robot.name)
     want = _reference(path, q)
     assert module.NDOF == robot.ndof
     for function in want:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import SHIPPED, CRobot, compile_shared, robot_id
+from conftest import SHIPPED, CRobot, robot_id
 from dh_reference import Robot
 
 BOUND = {"position": 1e-6, "orthonormality": 4e-6, "jacobian_linear": 1e-6, "jacobian_angular": 1e-6}
@@ -21,12 +21,11 @@ SAMPLES = 10_000
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
-def test_float_accuracy(path, generated, tmp_path, capsys):
+def test_float_accuracy(path, c_library, capsys):
     robot = path.stem
     n = Robot(path).ndof
-    source = [generated / robot / f"{robot}.c"]
-    double = CRobot(compile_shared(source, tmp_path / "d.so"), robot, n, np.float64)
-    single = CRobot(compile_shared(source, tmp_path / "f.so", ["KINEGEN_USE_FLOAT"]), robot, n, np.float32)
+    double = CRobot(c_library(robot), robot, n, np.float64)
+    single = CRobot(c_library(robot, ["KINEGEN_USE_FLOAT"]), robot, n, np.float32)
     rng = np.random.default_rng(8)
     qs = rng.uniform(-np.pi, np.pi, (SAMPLES, n)).astype(np.float32).astype(np.float64)
     reach, worst = 0.0, dict.fromkeys(BOUND, 0.0)

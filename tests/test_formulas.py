@@ -12,7 +12,7 @@ import sympy
 from hypothesis import given, note
 from sympy.parsing.sympy_parser import parse_expr
 
-from conftest import ROOT, load_module, robot_id
+from conftest import ROOT, robot_id
 from generator.formulas import writer
 from robotgen import generate
 from strategies import budget, robot_files
@@ -22,11 +22,11 @@ LINE = re.compile(r"^(\w+)\.(\w+)((?:\[\d+\])*) = (.*)$")
 
 
 @pytest.mark.parametrize("path", ROBOTS, ids=robot_id)
-def test_every_formula_equals_the_emitted_function(path, generated):
+def test_every_formula_equals_the_emitted_function(path, generated, python_module):
     robot = path.stem
     lines = (generated / robot / f"{robot}.formulas").read_text().splitlines()
     assert lines == (ROOT / "generated" / robot / f"{robot}.formulas").read_text().splitlines()
-    module = load_module(generated / robot / f"{robot}.py")
+    module = python_module(robot)
     params = {m.group(1): float(m.group(2)) for m in
               (re.match(r"^param (\w+) = (\S+)", l) for l in lines) if m}
     trig = [(m.group(1), parse_expr(m.group(2))) for m in

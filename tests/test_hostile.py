@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from conftest import ROOT, STRICT, compile_shared, load_module, run_cli
 from generator.formulas import reader
 from generator.errors import SpecError
-from test_cpp import compile_cpp_header
+from helpers import compile_cpp_header
 
 TINY = (ROOT / "tests" / "robots" / "tiny.yaml").read_text()
 FUZZ = settings(max_examples=300, deadline=2000, derandomize=True, database=None,

@@ -3,16 +3,15 @@ a spherical wrist. Oracle: the emitted FK (itself held to the NumPy DH product).
 
 from __future__ import annotations
 
-import ctypes
 import json
 import math
 import re
-import subprocess
 
 import numpy as np
 import pytest
 
-from conftest import SHIPPED, compile_shared, load_module, robot_id
+from conftest import SHIPPED, robot_id
+from helpers import CIK, CppIK, cpp_ik_library
 from dh_reference import Robot
 from test_jacobian import PythonFactors, _singular_configuration
 
@@ -56,83 +55,14 @@ def _expected_count(path, T) -> int:
     return count
 
 
-class CIK:
-    def __init__(self, library, robot, ndof):
-        self.lib, self.robot, self.n = ctypes.CDLL(str(library)), robot, ndof
-        self.dp = ctypes.POINTER(ctypes.c_double)
-
-    def ik(self, T):
-        T = np.ascontiguousarray(T, dtype=float).ravel()
-        q = np.full(8 * self.n, np.nan)
-        flags = (ctypes.c_int * 8)()
-        count = getattr(self.lib, f"{self.robot}_ik")(T.ctypes.data_as(self.dp), q.ctypes.data_as(self.dp), flags)
-        return [(q[self.n * s:self.n * (s + 1)].copy(), flags[s]) for s in range(count)]
-
-    def nearest(self, T, q_ref):
-        T = np.ascontiguousarray(T, dtype=float).ravel()
-        q_ref = np.ascontiguousarray(q_ref, dtype=float)
-        q = np.zeros(self.n)
-        status = getattr(self.lib, f"{self.robot}_ik_nearest")(
-            T.ctypes.data_as(self.dp), q_ref.ctypes.data_as(self.dp), q.ctypes.data_as(self.dp))
-        return status, q
-
-
-CPP_IK_SHIM = """
-#include "{robot}.hpp"
-extern "C" int cpp_{robot}_ik(const double* T, double* q, int* flags) {{
-    Eigen::Matrix<SCALAR, 4, 4> m;
-    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = SCALAR(T[k]);
-    const {robot}::IkSolutions<SCALAR> sols = {robot}::ik<SCALAR>(m);
-    for (int s = 0; s < sols.count; ++s) {{
-        flags[s] = sols.flags[std::size_t(s)];
-        for (int j = 0; j < {robot}::ndof; ++j) q[{robot}::ndof * s + j] = double(sols.q[std::size_t(s)](j));
-    }}
-    return sols.count;
-}}
-extern "C" int cpp_{robot}_ik_nearest(const double* T, const double* q_ref, double* q) {{
-    Eigen::Matrix<SCALAR, 4, 4> m;
-    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = SCALAR(T[k]);
-    {robot}::Joints<SCALAR> ref, out = {robot}::Joints<SCALAR>::Zero();
-    for (int j = 0; j < {robot}::ndof; ++j) ref(j) = SCALAR(q_ref[j]);
-    const int status = {robot}::ik_nearest<SCALAR>(m, ref, out);
-    for (int j = 0; j < {robot}::ndof; ++j) q[j] = double(out(j));
-    return status;
-}}
-"""
-
-
-def cpp_ik_library(robot_dirs, out, scalar="double"):
-    """One shared library with the C++ headers' ik and ik_nearest of every robot in
-    `robot_dirs` (each in its own namespace) behind extern "C" shims."""
-    from test_cpp import CXX, CXX_STRICT, eigen_include
-    if CXX is None:
-        pytest.skip("no C++ compiler")
-    source = out.with_suffix(".cpp")
-    source.write_text("".join(CPP_IK_SHIM.format(robot=d.name) for d in robot_dirs))
-    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-DSCALAR={scalar}",
-           *[f"-I{d}" for d in robot_dirs], "-isystem", str(eigen_include()), str(source), "-o", str(out)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stderr[-4000:]}"
-    return out
-
-
-class CppIK(CIK):
-    """The C++ header's ik and ik_nearest through the shims: the same calls as CIK."""
-
-    def __init__(self, library, robot, ndof):
-        super().__init__(library, f"cpp_{robot}", ndof)
-
-
 @pytest.fixture(scope="module")
-def solvers(generated, tmp_path_factory):
+def solvers(generated, python_module, c_library, tmp_path_factory):
     out = {}
     cpp = cpp_ik_library([generated / p.stem for p in WITH_IK], tmp_path_factory.mktemp("cpp") / "ik.so")
     for path in WITH_IK:
         robot = path.stem
-        module = load_module(generated / robot / f"{robot}.py")
-        lib = compile_shared([generated / robot / f"{robot}.c"],
-                             tmp_path_factory.mktemp(robot) / "ik.so")
-        out[robot] = (module, CIK(lib, robot, module.NDOF), CppIK(cpp, robot, module.NDOF))
+        module = python_module(robot)
+        out[robot] = (module, CIK(c_library(robot), robot, module.NDOF), CppIK(cpp, robot, module.NDOF))
     return out
 
 
@@ -250,10 +180,10 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
     assert {"wrist"} <= kinds
 
 
-def test_robots_without_a_spherical_wrist_say_why(generated):
+def test_robots_without_a_spherical_wrist_say_why(generated, python_module):
     for path in SHIPPED:
         meta = json.loads((generated / path.stem / f"{path.stem}.json").read_text())
-        module = load_module(generated / path.stem / f"{path.stem}.py")
+        module = python_module(path.stem)
         assert meta["ik"]["closed_form"] == (path in WITH_IK)
         assert hasattr(module, "ik") == (path in WITH_IK)
         for name in (f"{path.stem}.h", f"{path.stem}.hpp"):     # C, C++: the same functions

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import SHIPPED, compile_shared, load_module, robot_id
+from conftest import SHIPPED, robot_id
 
 TOL = 1e-12
 ROBOT = "puma560"
@@ -71,8 +71,8 @@ ALL = random_rotations(2000) + edge_rotations()
 
 
 @pytest.fixture(scope="module")
-def py(generated):
-    return load_module(generated / ROBOT / f"{ROBOT}.py")
+def py(python_module):
+    return python_module(ROBOT)
 
 
 def test_quaternion_round_trip_and_form(py):
@@ -147,8 +147,8 @@ def test_axis_angle_round_trip(py):
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
-def test_fk_quat_and_euler_agree_with_fk(path, generated):
-    module = load_module(generated / path.stem / f"{path.stem}.py")
+def test_fk_quat_and_euler_agree_with_fk(path, python_module):
+    module = python_module(path.stem)
     rng = np.random.default_rng(3)
     for q in rng.uniform(-math.pi, math.pi, size=(50, module.NDOF)):
         T = module.fk(q)
@@ -217,10 +217,9 @@ class COrientation:
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_c_conversions(precision, generated, py, tmp_path):
+def test_c_conversions(precision, c_library, py):
     defines = ["KINEGEN_USE_FLOAT"] if precision == "float" else []
-    lib = ctypes.CDLL(str(compile_shared([generated / ROBOT / f"{ROBOT}.c"],
-                                         tmp_path / "orient.so", defines)))
+    lib = ctypes.CDLL(str(c_library(ROBOT, defines)))
     c = COrientation(lib, ROBOT, ctypes.c_float if precision == "float" else ctypes.c_double)
     tol = TOL if precision == "double" else 2e-6
     for R in ALL:
@@ -268,12 +267,12 @@ extern "C" void cpp_axis_angle_to_rot(const double* axis, double theta, double* 
 """
 
 
-def test_c_cpp_and_python_conversions_agree(generated, py, tmp_path):
+def test_c_cpp_and_python_conversions_agree(generated, c_library, py, tmp_path):
     """The conversions' hand-written parts (Shepperd's pivot, the Euler branches,
     the zero axis) live in one template per language: the three must agree, at
     random rotations and at every edge case, on every output."""
     import subprocess
-    from test_cpp import CXX, CXX_STRICT, eigen_include
+    from helpers import CXX, CXX_STRICT, eigen_include
     if CXX is None:
         pytest.skip("no C++ compiler")
     source = tmp_path / "orientation.cpp"
@@ -284,8 +283,7 @@ def test_c_cpp_and_python_conversions_agree(generated, py, tmp_path):
     result = subprocess.run(cmd, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr[-4000:]
     cpp = COrientation(ctypes.CDLL(str(library)), "cpp", ctypes.c_double)
-    c = COrientation(ctypes.CDLL(str(compile_shared([generated / ROBOT / f"{ROBOT}.c"],
-                                                    tmp_path / "orient.so"))), ROBOT, ctypes.c_double)
+    c = COrientation(ctypes.CDLL(str(c_library(ROBOT))), ROBOT, ctypes.c_double)
     rng = np.random.default_rng(5)
     for R in ALL:
         quats = [lang.rot_to_quat(R) for lang in (c, cpp)] + [np.asarray(py.rot_to_quat(R))]
@@ -298,7 +296,7 @@ def test_c_cpp_and_python_conversions_agree(generated, py, tmp_path):
                 assert np.abs(np.asarray(got) - want).max() < 1e-15
             assert np.abs(np.asarray(axes[k][0]) - axes[0][0]).max() < 1e-15
             assert abs(axes[k][1] - axes[0][1]) < 1e-15
-        quat, phi, (axis, theta) = rng.normal(size=4), rng.uniform(-4, 4, 3), axes[0]
+        quat, phi, theta = rng.normal(size=4), rng.uniform(-4, 4, 3), axes[0][1]
         for convert, args in (("quat_to_rot", (quat,)), ("euler_to_rot", (phi,)),
                               ("axis_angle_to_rot", (rng.normal(size=3), theta)),
                               ("axis_angle_to_rot", (np.zeros(3), theta))):

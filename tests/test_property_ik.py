@@ -20,7 +20,7 @@ import newton
 from dh_reference import Robot
 from robotgen import generate
 from strategies import budget, spherical_wrist_arms
-from test_ik import CIK, CppIK, cpp_ik_library
+from helpers import CIK, CppIK, cpp_ik_library
 
 POSES = 25
 NEWTON_POSES = 2

@@ -22,7 +22,7 @@ from generator.errors import SpecError
 import verify
 from reduction import unreduced_sums
 from robotgen import generate
-from test_ik import CIK
+from helpers import CIK
 
 ANTHROPOMORPHIC = """\
 name: {name}
@@ -305,7 +305,7 @@ def test_a_robot_whose_det_j_is_identically_zero_gets_working_code(tmp_path):
     assert "rank-deficient" in built.meta["jacobian_note"]
     assert "rank-deficient everywhere" in built.files["flat6.md"]
     assert built.module().jacobian_det(np.full(6, 0.2)) == 0
-    from test_cpp import compile_cpp_header
+    from helpers import compile_cpp_header
     compile_cpp_header(built.out / "flat6.hpp", tmp_path)
 
 
@@ -329,7 +329,7 @@ def test_every_macro_the_emitted_code_can_see_is_refused_as_a_name():
     """gcc's and g++'s own lists, for the headers the C and C++ code include, in
     strict and GNU modes; names with a leading underscore are refused by rule."""
     from generator.spec import names
-    from test_cpp import eigen_include
+    from helpers import eigen_include
     if CC is None:
         pytest.skip("no C compiler")
     seen = set()
@@ -481,7 +481,7 @@ joints:
 """)
     for defines in ((), ("KINEGEN_USE_FLOAT",)):
         built.library(defines)
-    from test_cpp import compile_cpp_header
+    from helpers import compile_cpp_header
     compile_cpp_header(built.out / "arcs.hpp", tmp_path)
     robot, module = Robot(built.path), built.module()
     for q in robot.random_q(np.random.default_rng(4), 20):
@@ -570,7 +570,7 @@ def test_det_j_of_generic_twists_is_evaluated_numerically_and_right(tmp_path):
     for precision, defines in (("double", ()), ("float", ("KINEGEN_USE_FLOAT",))):
         verify.check_c(built.library(defines), header, "generic", module, robot, qs, precision,
                        meta)
-    from test_cpp import compile_cpp_header
+    from helpers import compile_cpp_header
     compile_cpp_header(built.out / "generic.hpp", tmp_path)
 
 

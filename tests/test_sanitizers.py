@@ -21,7 +21,7 @@ import pytest
 
 from conftest import SHIPPED, load_module, robot_id
 from dh_reference import Robot
-from test_cpp import declarations
+from helpers import declarations
 from test_jacobian import PythonFactors, _singular_configuration
 
 SANITIZE = ["-fsanitize=address,undefined,float-divide-by-zero", "-fno-sanitize-recover=all",

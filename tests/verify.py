@@ -16,7 +16,7 @@ import numpy as np
 import sympy
 
 from dh_reference import Robot
-from test_cpp import declarations
+from helpers import declarations
 
 FLOAT_EPS = float(np.finfo(np.float32).eps)
 STEP = 1e-6

@@ -60,8 +60,8 @@ class Lines:
 def lines(context: EmitContext, optimized) -> Lines:
     sstr = SharedStrPrinter().doprint
     # The formulas' variable (q1 ...), whatever the joint's name in the robot file.
-    joints = tuple((q, j.type, j.name) for q, j in zip(context.derived.model.q,
-                                                        context.derived.spec.joints))
+    derived = context.derived
+    joints = tuple((q, j.type, j.name) for q, j in zip(derived.model.q, derived.spec.joints))
     params = tuple((p.name, f"{float_text(p.number)}  # {sstr(p.value)}") for p in context.parameters)
     trig = {}
     for opt in optimized:

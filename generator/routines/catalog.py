@@ -106,7 +106,7 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
              f"partial pivoting: its symbolic expansion would take up to {det.bound} products "
              f"(kinegen's budget is {jacobian.DET_BUDGET}), so there are no singularity factors."),
             (q,), (ReturnedDet(Argument("J", (6, 6), "Renaud's factor, as jacobian_renaud"),
-                            "det J, by LU of Renaud's factor"),),
+                               "det J, by LU of Renaud's factor"),),
             matrix_entries(jac.renaud)))
     elif det is not None:
         formula = " * ".join([sympy.sstr(det.constant)] + [
@@ -131,7 +131,7 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
             out.append(Routine("singularity_factors",
                                "Factors of det J; J loses rank where one is 0.",
                                docs, (q,), (Filled(Argument("f", (len(det.factors),),
-                                                           f"{len(det.factors)} factor values")),),
+                                                            f"{len(det.factors)} factor values")),),
                                tuple(f.expr for f in det.factors)))
     else:
         g = gram if gram is not None else jacobian.gram(jac, kmodel)
