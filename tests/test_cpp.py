@@ -15,26 +15,31 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import SHIPPED, compile_shared, robot_id
+from conftest import SHIPPED, robot_id
 from helpers import CXX, CXX_STRICT, declarations, eigen_include
 
 SHIM_HEAD = """
 #include <array>
 #include <cstddef>
-#include "{robot}.hpp"
 using S = SCALAR;
-template <typename M> static void put(const M& m, double* out) {{
-    for (int r = 0; r < m.rows(); ++r) for (int c = 0; c < m.cols(); ++c) *out++ = double(m(r, c)); }}
-template <typename M, std::size_t K> static void put(const std::array<M, K>& a, double* out) {{
-    for (const M& m : a) {{ put(m, out); out += m.size(); }} }}
-[[maybe_unused]] static void put(S x, double* out) {{ *out = double(x); }}
+template <typename M> static void put(const M& m, double* out) {
+    for (int r = 0; r < m.rows(); ++r) for (int c = 0; c < m.cols(); ++c) *out++ = double(m(r, c)); }
+template <typename M, std::size_t K> static void put(const std::array<M, K>& a, double* out) {
+    for (const M& m : a) { put(m, out); out += m.size(); } }
+[[maybe_unused]] static void put(S x, double* out) { *out = double(x); }
+"""
+
+SHIM_ROBOT = """
+#include "{robot}.hpp"
+namespace shim_{robot} {{
 static {robot}::Joints<S> joints(const double* q) {{
     {robot}::Joints<S> v; for (int i = 0; i < {robot}::ndof; ++i) v(i) = S(q[i]); return v; }}
 """
 
 
 def shim(robot: str, decls) -> str:
-    lines = [SHIM_HEAD.format(robot=robot)]
+    """extern "C" cpp_<robot>_<name>(q, outputs...) for each C function of the robot."""
+    lines = [SHIM_ROBOT.format(robot=robot)]
     for kind, name, outputs in decls:
         params = ", ".join(["const double* q"] + [f"double* {o}" for o, _ in outputs])
         call = f"{robot}::{name}<S>(joints(q))"
@@ -51,20 +56,31 @@ def shim(robot: str, decls) -> str:
         else:
             body = [f"const auto r = {call};"] + [f"put(r.{o}, {o});" for o, _ in outputs]
         result = {"real": "double", "int": "int", "void": "void"}[kind]
-        lines.append(f'extern "C" {result} cpp_{name}({params}) {{ {" ".join(body)} }}')
-    return "\n".join(lines) + "\n"
+        lines.append(f'extern "C" {result} cpp_{robot}_{name}({params}) {{ {" ".join(body)} }}')
+    return "\n".join(lines) + "\n}\n"
 
 
-def build(robot_dir: Path, robot: str, scalar: str, out: Path, decls) -> Path:
+def build(robots: dict, scalar: str, out: Path) -> Path:
+    """One library of the shims of every robot in `robots` (directory -> declarations)."""
     if CXX is None:
         pytest.skip("no C++ compiler")
     source = out.with_suffix(".cpp")
-    source.write_text(shim(robot, decls))
+    source.write_text(SHIM_HEAD + "".join(shim(d.name, decls) for d, decls in robots.items()))
     cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-DSCALAR={scalar}",
-           f"-I{robot_dir}", "-isystem", str(eigen_include()), str(source), "-o", str(out)]
+           *[f"-I{d}" for d in robots], "-isystem", str(eigen_include()), str(source), "-o", str(out)]
     result = subprocess.run(cmd, capture_output=True, text=True)
     assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stderr[-4000:]}"
     return out
+
+
+@pytest.fixture(scope="module")
+def shims(generated, tmp_path_factory):
+    """scalar -> the C++ shims of every shipped robot, one library each."""
+    robots = {generated / p.stem: declarations((generated / p.stem / f"{p.stem}.h").read_text(), p.stem)
+              for p in SHIPPED}
+    work = tmp_path_factory.mktemp("cpp")
+    return {scalar: ctypes.CDLL(str(build(robots, scalar, work / f"shims_{scalar}.so")))
+            for scalar in ("double", "float")}
 
 
 def call(lib, prefix: str, kind: str, name: str, outputs, q, real):
@@ -80,15 +96,15 @@ def call(lib, prefix: str, kind: str, name: str, outputs, q, real):
 
 @pytest.mark.parametrize("scalar", ["double", "float"])
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
-def test_cpp_matches_c(path, scalar, generated, tmp_path):
+def test_cpp_matches_c(path, scalar, generated, shims, c_library):
     robot = path.stem
     robot_dir = generated / robot
     decls = declarations((robot_dir / f"{robot}.h").read_text(), robot)
     names = {name for _, name, _ in decls}
     assert {"fk", "jacobian", "kinematics", "fk_quat", "fk_euler", "jacobian_analytical"} <= names
-    cpp = ctypes.CDLL(str(build(robot_dir, robot, scalar, tmp_path / f"{robot}_{scalar}.so", decls)))
+    cpp = shims[scalar]
     defines = ["KINEGEN_USE_FLOAT"] if scalar == "float" else []
-    c = ctypes.CDLL(str(compile_shared([robot_dir / f"{robot}.c"], tmp_path / "c.so", defines)))
+    c = ctypes.CDLL(str(c_library(robot, defines)))
     real = np.float32 if scalar == "float" else np.float64
     tol = 1e-12 if scalar == "double" else 2e-5
     rng = np.random.default_rng(4)
@@ -97,7 +113,8 @@ def test_cpp_matches_c(path, scalar, generated, tmp_path):
         q = q.astype(real).astype(float)
         for kind, name, outputs in decls:
             value_c, arrays_c = call(c, f"{robot}_", kind, name, outputs, q, real)
-            value_cpp, arrays_cpp = call(cpp, "cpp_", kind, name, outputs, np.asarray(q, float), np.float64)
+            value_cpp, arrays_cpp = call(cpp, f"cpp_{robot}_", kind, name, outputs, np.asarray(q, float),
+                                         np.float64)
             scale = 1 + max([abs(v) for v in value_c] + [np.abs(a).max() for a in arrays_c])
             if name == "manipulability":
                 # sqrt(det) turns a rounding difference d of the determinant into
@@ -146,42 +163,57 @@ int main() {{
     assert np.abs(np.array(values) - expected).max() < tol
 
 
-@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
-def test_no_heap_allocation(path, generated, tmp_path):
-    """Every function of the header under EIGEN_RUNTIME_NO_MALLOC with allocation
-    forbidden: Eigen asserts (and the program aborts) on any heap allocation."""
-    robot = path.stem
-    robot_dir = generated / robot
-    decls = declarations((robot_dir / f"{robot}.h").read_text(), robot)
-    calls = "\n".join(f"    (void){robot}::{name}<double>(q);" for kind, name, _ in decls
-                      if name != "jacobian_analytical")
+def _heap_free_calls(robot: str, robot_dir: Path) -> str:
+    """A function calling every function of the robot's header at one q."""
+    header = (robot_dir / f"{robot}.h").read_text()
+    calls = "\n".join(f"    (void){robot}::{name}<double>(q);" for kind, name, _ in
+                      declarations(header, robot) if name != "jacobian_analytical")
     ik_calls = ""
-    if "ik(" in (robot_dir / f"{robot}.h").read_text():
+    if "ik(" in header:
         ik_calls = (f"    const auto T = {robot}::fk<double>(q);\n"
                     f"    (void){robot}::ik<double>(T);\n"
                     f"    {robot}::Joints<double> near;\n"
                     f"    (void){robot}::ik_nearest<double>(T, q, near);\n")
-    source = tmp_path / "nomalloc.cpp"
-    source.write_text(f"""
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <cstdio>
-#include "{robot}.hpp"
-int main() {{
+    return f"""
+static void run_{robot}() {{
     {robot}::Joints<double> q = {robot}::Joints<double>::Constant(0.3);
-    Eigen::internal::set_is_malloc_allowed(false);
 {calls}
     bool singular = false;
     (void){robot}::jacobian_analytical<double>(q, &singular);
     (void){robot}::rot_to_euler<double>({robot}::Rotation<double>::Identity());
     (void){robot}::rot_to_axis_angle<double>({robot}::Rotation<double>::Identity());
-{ik_calls}    std::puts("ok");
-    return 0;
-}}
-""")
-    exe = tmp_path / "nomalloc"
-    cmd = [CXX, *CXX_STRICT, "-O1", f"-I{robot_dir}", "-isystem", str(eigen_include()),
+{ik_calls}}}
+"""
+
+
+@pytest.fixture(scope="module")
+def heap_free_program(generated, tmp_path_factory):
+    """One program calling every shipped robot's functions with heap allocation
+    forbidden; its argument picks the robot."""
+    if CXX is None:
+        pytest.skip("no C++ compiler")
+    work = tmp_path_factory.mktemp("nomalloc")
+    dirs = [generated / p.stem for p in SHIPPED]
+    source = work / "nomalloc.cpp"
+    source.write_text("#define EIGEN_RUNTIME_NO_MALLOC\n#include <cstdio>\n#include <cstring>\n" +
+                      "".join(f'#include "{d.name}.hpp"\n' for d in dirs) +
+                      "".join(_heap_free_calls(d.name, d) for d in dirs) +
+                      "int main(int argc, char** argv) {\n"
+                      "    Eigen::internal::set_is_malloc_allowed(false);\n" +
+                      "".join(f'    if (argc > 1 && std::strcmp(argv[1], "{d.name}") == 0) '
+                              f'{{ run_{d.name}(); std::puts("ok"); return 0; }}\n' for d in dirs) +
+                      "    return 2;\n}\n")
+    exe = work / "nomalloc"
+    cmd = [CXX, *CXX_STRICT, "-O1", *[f"-I{d}" for d in dirs], "-isystem", str(eigen_include()),
            str(source), "-o", str(exe)]
     result = subprocess.run(cmd, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr[-4000:]
-    run = subprocess.run([str(exe)], capture_output=True, text=True)
+    return exe
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_no_heap_allocation(path, heap_free_program):
+    """Every function of the header under EIGEN_RUNTIME_NO_MALLOC with allocation
+    forbidden: Eigen asserts (and the program aborts) on any heap allocation."""
+    run = subprocess.run([str(heap_free_program), path.stem], capture_output=True, text=True)
     assert run.returncode == 0 and run.stdout.strip() == "ok", run.stderr
