@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -99,38 +100,52 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
     """`on_stage(robot, stage)`, where given, is called as each stage begins.
     `formulas_only`: no files, only the formula file's content in `formulas` (what
     `kinegen diff` of a robot file compares)."""
+    timings: dict[str, float] = {}
+
+    @contextlib.contextmanager
     def stage(name):
         if on_stage is not None:
             on_stage(spec.name, name)
-    timings = {}
-    start = time.perf_counter()
-    stage("model")
-    kmodel = model.build(spec)
-    timings["model"] = time.perf_counter() - start
+        start = time.perf_counter()
+        yield
+        timings[name] = time.perf_counter() - start
 
-    start = time.perf_counter()
-    stage("derive")
-    kin = kinematics.derive(kmodel)
-    check_size(spec, kin)
-    timings["derive"] = time.perf_counter() - start
+    derived = _derive(spec, options, stage)
+    with stage("optimize"):
+        optimized, jac_form, form_ops = _routines(derived)
+    _check_representable(spec, optimized)
+    with stage("emit"):
+        context = EmitContext(robot=spec.name, ndof=spec.ndof, source_name=shown_name(spec.source_name),
+                              sha256=spec.sha256, params_mode=options.params,
+                              parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
+                              derived=derived, jacobian_form=jac_form.label)
+        formulas = writer.lines(context, optimized)
+        files = {} if formulas_only else _files(context, options, optimized, formulas, form_ops)
+    return Result(files=files, timings=timings, formulas=formulas if formulas_only else None)
 
-    start = time.perf_counter()
-    stage("jacobian")
-    split = options.renaud or spec.renaud
-    frames = options.jacobian_frames if options.jacobian_frames is not None else spec.jacobian_frames
-    split = split or jacobian.default_split(spec.ndof)
-    jac = jacobian.derive(kmodel, split, frames if frames is not None else (split[0],))
-    check_size(spec, kin, jac)
-    det = jacobian.determinant(kmodel, jac) if spec.ndof == 6 else None
-    timings["jacobian"] = time.perf_counter() - start
 
-    start = time.perf_counter()
-    stage("ik")
-    derived = Derived(model=kmodel, kinematics=kin, jacobians=jac, det=det, ik=ik.plan(kmodel))
-    timings["ik"] = time.perf_counter() - start
+def _derive(spec: RobotSpec, options: Options, stage) -> Derived:
+    """The derive stages, each timed by `stage`, the size budgets checked as they go."""
+    with stage("model"):
+        kmodel = model.build(spec)
+    with stage("derive"):
+        kin = kinematics.derive(kmodel)
+        check_size(spec, kin)
+    with stage("jacobian"):
+        split = options.renaud or spec.renaud or jacobian.default_split(spec.ndof)
+        frames = options.jacobian_frames if options.jacobian_frames is not None else spec.jacobian_frames
+        jac = jacobian.derive(kmodel, split, frames if frames is not None else (split[0],))
+        check_size(spec, kin, jac)
+        det = jacobian.determinant(kmodel, jac) if spec.ndof == 6 else None
+    with stage("ik"):
+        plan = ik.plan(kmodel)
+    return Derived(model=kmodel, kinematics=kin, jacobians=jac, det=det, ik=plan)
 
-    start = time.perf_counter()
-    stage("optimize")
+
+def _routines(derived: Derived):
+    """The emitted routines in their cheapest forms, optimised; the bJe form chosen and
+    every form's op counts."""
+    kmodel, kin, jac, det = derived.model, derived.kinematics, derived.jacobians, derived.det
     cache = {}   # entries -> optimized: candidates costed once, reused when emitted
     jac_form, form_ops = forms.cheapest_jacobian(kmodel, jac, cache)
     fk_forms = forms.fk_forms(kin, jac)
@@ -147,31 +162,24 @@ def run(spec: RobotSpec, options: Options = Options(), on_stage=None,
             optimized.append(dataclasses.replace(earlier, routine=routine,
                                                  delegate=earlier.routine.name))
             continue
-        seen[key] = optimize.optimize(routine, kmodel.trig, spec.parameters, cache)
+        seen[key] = optimize.optimize(routine, kmodel.trig, kmodel.spec.parameters, cache)
         optimized.append(seen[key])
-    timings["optimize"] = time.perf_counter() - start
-    _check_representable(spec, optimized)
+    return optimized, jac_form, form_ops
 
-    start = time.perf_counter()
-    stage("emit")
-    context = EmitContext(robot=spec.name, ndof=spec.ndof, source_name=shown_name(spec.source_name),
-                          sha256=spec.sha256, params_mode=options.params,
-                          parameters=spec.parameters, joint_docs=catalog.joint_docs(spec),
-                          derived=derived, jacobian_form=jac_form.label)
-    formulas = writer.lines(context, optimized)
-    if formulas_only:
-        timings["emit"] = time.perf_counter() - start
-        return Result(files={}, timings=timings, formulas=formulas)
+
+def _files(context: EmitContext, options: Options, optimized, formulas, form_ops) -> dict[str, str]:
+    """Every file of the robot's directory."""
+    derived, name = context.derived, context.robot
     files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
-    files[f"{spec.name}.casadi"] = casadi.serialized(spec)
-    files[f"{spec.name}.formulas"] = writer.serialized(formulas)
-    files[f"{spec.name}.md"] = report.text(context, optimized)
-    files[f"{spec.name}.json"] = _metadata(spec, options, optimized, jac, det, jac_form.label, form_ops,
-                                           context, sorted(files) + [f"{spec.name}.json"])
-    timings["emit"] = time.perf_counter() - start
-    return Result(files=files, timings=timings)
+    files[f"{name}.casadi"] = casadi.serialized(derived.spec)
+    files[f"{name}.formulas"] = writer.serialized(formulas)
+    files[f"{name}.md"] = report.text(context, optimized)
+    files[f"{name}.json"] = _metadata(derived.spec, options, optimized, derived.jacobians, derived.det,
+                                      context.jacobian_form, form_ops, context,
+                                      sorted(files) + [f"{name}.json"])
+    return files
 
 
 def _check_representable(spec: RobotSpec, optimized) -> None:

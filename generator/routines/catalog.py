@@ -21,6 +21,9 @@ def matrix_entries(m) -> tuple[sympy.Expr, ...]:
     return tuple(m[r, c] for r in range(m.shape[0]) for c in range(m.shape[1]))
 
 
+_Q_DOC = "joint positions (rad for revolute, m for prismatic joints)"
+
+
 def joint_docs(spec: RobotSpec) -> tuple[str, ...]:
     docs = [f"{spec.convention} DH (eq. 19.24{'' if spec.convention == 'modified' else ', classical form'})"]
     for j in spec.joints:
@@ -34,7 +37,7 @@ def routines(kin: kinematics.Kinematics, fk_form) -> list[Routine]:
     """`fk_form`: the `forms.Form` that `fk` is evaluated in."""
     spec = kin.model.spec
     n = kin.model.ndof
-    q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
+    q = Argument("q", (n,), _Q_DOC)
     base = "b (the robot file's base)" if spec.base else "b (here frame 0: the robot file has no base)"
     tool = "e (the robot file's tool)" if spec.tool else "e (here frame n: the robot file has no tool)"
     pose = "4x4 homogeneous transform [R p; 0 0 0 1]"
@@ -61,8 +64,15 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
                       gram=None) -> list[Routine]:
     """`form`, `combined`: the `forms.Form`s of `jacobian` and `kinematics`; `gram`:
     the Gram matrix for manipulability (n != 6), as `forms` chose it."""
+    out = _jacobians(kmodel, jac, form) + [_kinematics(kmodel, det, combined)]
+    if det is not None:
+        return out + _determinant(kmodel, jac, det)
+    return out + [_manipulability(kmodel, jac, gram)]
+
+
+def _jacobians(kmodel, jac: jacobian.Jacobians, form) -> list[Routine]:
     spec, n = kmodel.spec, kmodel.ndof
-    q = Argument("q", (n,), "joint positions (rad for revolute, m for prismatic joints)")
+    q = Argument("q", (n,), _Q_DOC)
     six = f"6x{n} matrix, rows vx vy vz wx wy wz, column k for joint k+1"
     base = "base frame b" + ("" if spec.base else " (here frame 0: the robot file has no base)")
     point = "origin of the end-effector frame e" + (
@@ -86,6 +96,11 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
         out.append(Routine(f"jacobian_frame{k}", f"Geometric Jacobian {k}Je in link frame {k} (eq. 19.60).",
                            (f"Reference point: {point}. Frame: link frame {k}.",),
                            (q,), (Filled(Argument("J", (6, n), six)),), matrix_entries(matrix)))
+    return out
+
+
+def _kinematics(kmodel, det, combined) -> Routine:
+    n, q = kmodel.ndof, Argument("q", (kmodel.ndof,), _Q_DOC)
     results = [Filled(Argument("T", (4, 4), "bTe, as fk")), Filled(Argument("J", (6, n), "bJe, as jacobian"))]
     if det is not None:     # `combined` ends with det J's entry unless det is numeric
         det_out = Argument("det", (), "det J, as jacobian_det")
@@ -94,10 +109,15 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
                ", sharing every common subexpression."]
     if det is not None and det.numeric:
         details.append("det is the determinant of J by LU with partial pivoting (see jacobian_det).")
-    out.append(Routine("kinematics", "FK, Jacobian" + (" and its determinant" if det else "") +
-                       " in one call: each joint's sine and cosine computed once.",
-                       tuple(details), (q,), tuple(results), combined.entries))
-    if det is not None and det.numeric:
+    return Routine("kinematics", "FK, Jacobian" + (" and its determinant" if det else "") +
+                   " in one call: each joint's sine and cosine computed once.",
+                   tuple(details), (q,), tuple(results), combined.entries)
+
+
+def _determinant(kmodel, jac: jacobian.Jacobians, det) -> list[Routine]:
+    """jacobian_det, numeric past the budget; else symbolic, with its factors."""
+    n, q, out = kmodel.ndof, Argument("q", (kmodel.ndof,), _Q_DOC), []
+    if det.numeric:
         out.append(Routine(
             "jacobian_det", "Determinant of the geometric Jacobian (n = 6), evaluated numerically.",
             ("det J = det iJ_{n,h} for any split: the front factors of eq. 19.65 have unit "
@@ -108,7 +128,7 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
             (q,), (ReturnedDet(Argument("J", (6, 6), "Renaud's factor, as jacobian_renaud"),
                                "det J, by LU of Renaud's factor"),),
             matrix_entries(jac.renaud)))
-    elif det is not None:
+    else:
         formula = " * ".join([sympy.sstr(det.constant)] + [
             f"f[{k}]" + (f"^{f.multiplicity}" if f.multiplicity > 1 else "")
             for k, f in enumerate(det.factors)])
@@ -133,12 +153,15 @@ def jacobian_routines(kmodel, jac: jacobian.Jacobians, det, form, combined,
                                docs, (q,), (Filled(Argument("f", (len(det.factors),),
                                                             f"{len(det.factors)} factor values")),),
                                tuple(f.expr for f in det.factors)))
-    else:
-        g = gram if gram is not None else jacobian.gram(jac, kmodel)
-        which = "J J^T (6x6)" if n > 6 else f"J^T J ({n}x{n}: J J^T is singular for n < 6)"
-        out.append(Routine("manipulability", "Manipulability measure (eq. 19.82).",
-                           (f"sqrt(det({which})), computed on Renaud's factor; 0 at singularities.",),
-                           (q,), (ReturnedSqrtDet(Argument("G", g.shape, "Gram matrix"),
-                                                  "w = sqrt(det G), the manipulability (G: the Gram matrix)"),),
-                           matrix_entries(g)))
     return out
+
+
+def _manipulability(kmodel, jac: jacobian.Jacobians, gram) -> Routine:
+    n, q = kmodel.ndof, Argument("q", (kmodel.ndof,), _Q_DOC)
+    g = gram if gram is not None else jacobian.gram(jac, kmodel)
+    which = "J J^T (6x6)" if n > 6 else f"J^T J ({n}x{n}: J J^T is singular for n < 6)"
+    return Routine("manipulability", "Manipulability measure (eq. 19.82).",
+                   (f"sqrt(det({which})), computed on Renaud's factor; 0 at singularities.",),
+                   (q,), (ReturnedSqrtDet(Argument("G", g.shape, "Gram matrix"),
+                                          "w = sqrt(det G), the manipulability (G: the Gram matrix)"),),
+                   matrix_entries(g))
