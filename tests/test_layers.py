@@ -91,3 +91,13 @@ def test_the_layer_check_sees_an_upward_import(tmp_path):
     module.write_text("from ..emit import casadi\n\ndef f():\n    from ..pipeline import run\n")
     found = [target for _, target in _imports(module, ("derive", "bad"))]
     assert found == [("emit",), ("pipeline",)]
+
+
+def test_every_package_is_installed():
+    """Regression: the derive/ik package was left out of pyproject's package list,
+    so `pip install .` (not editable) had no generator.derive.ik and every command
+    failed. Every directory of generator/ with an __init__.py must be listed."""
+    import tomllib
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "generator").rglob("__init__.py")}
+    assert found - listed == set()

@@ -994,8 +994,22 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
     IkSolutions<Scalar> out;
     Eigen::Matrix<Scalar, 4, 4> T06 = T;
-    T06 = ((Eigen::Matrix<Scalar, 4, 4>() << Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(-1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(-1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0)).finished() * T06).eval();    // 0T6 = bT0^-1 bTe nTe^-1
-    T06 = (T06 * (Eigen::Matrix<Scalar, 4, 4>() << Scalar(-1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(-1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0)).finished()).eval();
+    {   // 0T6 = bT0^-1 bTe nTe^-1: the base
+        Eigen::Matrix<Scalar, 4, 4> inverse;
+        inverse << Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(-1.0), Scalar(0.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(0.0), Scalar(-1.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0);
+        T06 = (inverse * T06).eval();
+    }
+    {   // and the tool
+        Eigen::Matrix<Scalar, 4, 4> inverse;
+        inverse << Scalar(-1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(1.0), Scalar(0.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(0.0), Scalar(-1.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0);
+        T06 = (T06 * inverse).eval();
+    }
     const Rotation<Scalar> R06 = T06.template topLeftCorner<3, 3>();
     Eigen::Matrix<Scalar, 3, 1> p = T06.template topRightCorner<3, 1>();
     p += R06 * Eigen::Matrix<Scalar, 3, 1>(Scalar(0.0), Scalar(0.0), Scalar(0.08));    // the wrist centre: p + R06 6p4
@@ -1034,9 +1048,14 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
             }
             const Scalar c2 = cos(theta2), s2 = sin(theta2);
             Rotation<Scalar> R03;
-            R03 << c1*c2*c3 - c1*s2*s3, s1, c1*c2*s3 + c1*c3*s2, c2*c3*s1 - s1*s2*s3, -c1, c2*s1*s3 + c3*s1*s2, c2*s3 + c3*s2, 0, -c2*c3 + s2*s3;
+            R03 << c1*c2*c3 - c1*s2*s3, s1, c1*c2*s3 + c1*c3*s2,
+                   c2*c3*s1 - s1*s2*s3, -c1, c2*s1*s3 + c3*s1*s2,
+                   c2*s3 + c3*s2, 0, -c2*c3 + s2*s3;
             const Rotation<Scalar> M = R03.transpose() * R06;    // 3R6(q4, q5, q6)
-            const Rotation<Scalar> rx6 = (Rotation<Scalar>() << Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(1.0)).finished();
+            Rotation<Scalar> rx6;
+            rx6 << Scalar(1.0), Scalar(0.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(1.0), Scalar(0.0),
+                   Scalar(0.0), Scalar(0.0), Scalar(1.0);
             const Scalar mc4 = 1 * M(0, 2);    // s5 c4
             const Scalar ms4 = 1 * M(1, 2);    // s5 s4
             const Scalar norm5 = sqrt(mc4 * mc4 + ms4 * ms4);
@@ -1058,7 +1077,9 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
                 const Scalar c4 = cos(theta4), s4 = sin(theta4), c5 = cos(theta5), s5 = sin(theta5);
                 // Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small.
                 Rotation<Scalar> R35;
-                R35 << c4*c5, -s4, c4*s5, c5*s4, c4, s4*s5, -s5, 0, c5;
+                R35 << c4*c5, -s4, c4*s5,
+                       c5*s4, c4, s4*s5,
+                       -s5, 0, c5;
                 const Rotation<Scalar> K = R35.transpose() * M * rx6.transpose();    // standard DH
                 const Scalar theta6 = atan2(K(1, 0), K(0, 0));
                 const Scalar values[6] = {theta1, theta2, v3, theta4, theta5, theta6};
