@@ -42,7 +42,8 @@ def compile_cpp_header(header: Path, work: Path, scalar: str = "double") -> None
 
 
 def declarations(header: str, prefix: str) -> list[tuple[str, str, list[tuple[str, int]]]]:
-    """(return type, name, outputs) of every C function whose first argument is q."""
+    """(return type, name, outputs) of every C function of q alone: q, then outputs
+    only (arrays or pointers). Functions with further inputs (dls) are left out."""
     out = []
     pattern = re.compile(rf"^(void|int|{prefix}_real) {prefix}_(\w+)\(const {prefix}_real q\[\d+\](.*)\);$",
                          re.M)
@@ -50,9 +51,11 @@ def declarations(header: str, prefix: str) -> list[tuple[str, str, list[tuple[st
         outputs = []
         for arg in filter(None, (a.strip() for a in rest.split(","))):
             m = re.fullmatch(rf"{prefix}_real (\*?)(\w+)(?:\[(\d+)\])?", arg)
-            assert m, arg
+            if m is None or not (m.group(1) or m.group(3)):
+                break       # an input: not a function of q alone
             outputs.append((m.group(2), int(m.group(3) or 1)))
-        out.append(("real" if kind.endswith("_real") else kind, name, outputs))
+        else:
+            out.append(("real" if kind.endswith("_real") else kind, name, outputs))
     return out
 
 

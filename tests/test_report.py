@@ -23,7 +23,7 @@ ROBOTS = ["anthropomorphic", "stanford", "kr6", "panda", "scara", "ur5"]
 COMMANDS = {r"\frac", r"\sqrt", r"\left", r"\right", r"\cos", r"\sin", r"\pi", r"\ell",
             r"\begin", r"\end", r"\mathbf", r"\mathrm", r"\det", r"\quad", r"\alpha",
             r"\vartheta", r"\boldsymbol", r"\dot", r"\omega", r"\pm", r"\arccos",
-            r"\arcsin", r"\arctan"}
+            r"\arcsin", r"\arctan", r"\lambda"}
 _TOKEN = re.compile(r"\s*(\\left\(|\\right\)|\\frac|\\sqrt|\\arc(?:cos|sin|tan)|\\cos|\\sin|\\pi|"
                     r"\\?[A-Za-z]+(?:_\{[0-9A-Za-z,]+\})?|\d+(?:\.\d+)?|[-+{}^])")
 
@@ -257,7 +257,7 @@ def test_latex_is_well_formed(name, reports):
     sections = re.findall(r"^## (.*)$", text, re.M)
     for expected in ("Denavit-Hartenberg", "Link transforms", "Direct kinematics",
                      "Geometric Jacobian", "Renaud's form", "Determinant", "Inverse kinematics",
-                     "Operation counts"):
+                     "Inverse differential kinematics", "Operation counts"):
         assert any(s.startswith(expected) for s in sections), expected
 
 

@@ -145,6 +145,7 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
         if math.hypot(rotation[0, 0], rotation[0, 1]) > 1e-2:
             _check_analytical(module, robot, q, size)
         _check_orientation(module, want["fk"][:3, :3])
+        _check_dls(module, want["jacobian"], q, size)
     batch = np.array(qs)
     _close(module.fk_batch(batch), [module.fk(q) for q in qs], 1e-12 * size, "fk_batch")
     results = module.kinematics_batch(batch)
@@ -152,6 +153,30 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
     if n == 6:
         _close(results[2], [module.jacobian_det(q) for q in qs], 1e-11 * size ** 3,
                "kinematics_batch.det")
+
+
+DAMPING = 0.1
+
+
+def dls_reference(J, v, damping) -> np.ndarray:
+    """eq. 19.86 (n >= 6) or 19.87 (n < 6), by numpy.linalg.solve."""
+    m, n = J.shape
+    if n >= m:
+        return J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(m), v)
+    return np.linalg.solve(J.T @ J + damping ** 2 * np.eye(n), J.T @ v)
+
+
+def _twist(q) -> np.ndarray:
+    return np.random.default_rng(abs(hash(np.asarray(q).tobytes())) % 2 ** 32).normal(size=6)
+
+
+def _check_dls(module, jac, q, size):
+    """dls against the formula on the oracle's J, and its bound |qdot| <= |v| / (2 damping)
+    (eq. 19.91)."""
+    v = _twist(q)
+    got, want = module.dls(q, v, DAMPING), dls_reference(jac, v, DAMPING)
+    _close(got, want, 1e-9 * size * (1 + np.abs(want).max()), "dls")
+    assert np.linalg.norm(got) <= np.linalg.norm(v) / (2 * DAMPING) * (1 + 1e-9)
 
 
 def _check_orientation(module, rotation):
@@ -249,3 +274,20 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
                 if name == "singularity_factors" and meta is not None:
                     bound = unit * np.maximum(1.0, factor_weights(meta, robot))
                 _close(g, w, bound, f"C {precision} {name}.{label}")
+        _check_c_dls(lib, prefix, module, q, real, ctype, precision)
+
+
+def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
+    """The C dls equals the Python one: to 1e-10 in double; in float to 1e-3 (the
+    damped system's condition, up to (|J|^2 + damping^2) / damping^2, times float's
+    epsilon)."""
+    fn = getattr(lib, f"{prefix}_dls")
+    fn.argtypes = [ctypes.POINTER(ctype), ctypes.POINTER(ctype), ctype, ctypes.POINTER(ctype)]
+    v = _twist(q)
+    qa, va = np.ascontiguousarray(q, dtype=real), np.ascontiguousarray(v, dtype=real)
+    out = np.zeros(len(q), dtype=real)
+    ptr = lambda a: a.ctypes.data_as(ctypes.POINTER(ctype))  # noqa: E731
+    assert fn(ptr(qa), ptr(va), DAMPING, ptr(out)) == 0
+    want = module.dls(qa.astype(float), va.astype(float), DAMPING)
+    tol = (1e-3 if precision == "float" else 1e-10) * (1 + np.abs(want).max())
+    _close(out, want, tol, f"C {precision} dls")

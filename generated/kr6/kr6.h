@@ -203,6 +203,20 @@ void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4]);
 int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
 
 /*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as kr6_jacobian). With J = bJe(q):
+ *     qdot = J^T (J J^T + damping^2 I_6)^-1 v       (n = 6 >= 6, eq. 19.86)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real qdot[6]);
+
+/*
  * Closed-form inverse kinematics (section 19.4): the spherical wrist decouples
  * position from orientation; theta1, joint 3 and theta2 come from equation types
  * (X s + Y c = Z, eq. 19.41-19.42), the wrist from 0R3^T 0R6 (eq. 19.44-19.52).

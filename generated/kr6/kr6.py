@@ -925,6 +925,28 @@ def jacobian_analytical(q):
     return Ja
 
 
+def dls(q, v, damping):
+    """Damped least squares (section 19.6, eq. 19.86-19.87).
+
+    Joint velocities for an end-effector twist v = [p_dot; omega] (6, base frame,
+    at the origin of frame e, as jacobian()). With J = jacobian(q):
+    qdot = J^T (J J^T + damping^2 I_6)^-1 v (n = 6 >= 6, eq. 19.86).
+    damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+    damping > 0 keeps |qdot| <= |v| / (2 damping) near singularities (eq. 19.91).
+    Returns qdot: numpy array of 6 floats (rad/s, m/s).
+    Raises numpy.linalg.LinAlgError where the system is not positive definite
+    (damping = 0 at a singularity) or an input is not finite.
+    """
+    J = jacobian(q)
+    v = np.asarray(v, dtype=float)
+    with np.errstate(all="ignore"):
+        L = np.linalg.cholesky(J @ J.T + damping * damping * np.eye(6))
+        qdot = J.T @ np.linalg.solve(L.T, np.linalg.solve(L, v))
+    if not np.all(np.isfinite(qdot)):
+        raise np.linalg.LinAlgError("dls: the damped system is singular or an input is not finite")
+    return qdot
+
+
 # Orientation (section 19.2). R: 3x3 rotation (a 4x4 pose is accepted: its
 # rotation block is used). quat: (eta, eps_x, eps_y, eps_z), scalar first,
 # eta >= 0. phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma).

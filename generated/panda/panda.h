@@ -189,6 +189,20 @@ void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
  */
 int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as panda_jacobian). With J = bJe(q):
+ *     qdot = J^T (J J^T + damping^2 I_6)^-1 v       (n = 7 >= 6, eq. 19.86)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int panda_dls(const panda_real q[7], const panda_real v[6], panda_real damping, panda_real qdot[7]);
+
 #if defined(PANDA_FAST_SINCOS)
 void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);
 #endif

@@ -185,6 +185,20 @@ void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
  */
 int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as planar3r_jacobian). With J = bJe(q):
+ *     qdot = (J^T J + damping^2 I_3)^-1 J^T v       (n = 3 < 6, eq. 19.87)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 3x3 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 3 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3]);
+
 #if defined(PLANAR3R_FAST_SINCOS)
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);
 #endif

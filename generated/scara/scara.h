@@ -186,6 +186,20 @@ void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4]);
  */
 int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as scara_jacobian). With J = bJe(q):
+ *     qdot = (J^T J + damping^2 I_4)^-1 J^T v       (n = 4 < 6, eq. 19.87)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 4x4 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 4 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4]);
+
 #if defined(SCARA_FAST_SINCOS)
 void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);
 #endif

@@ -136,7 +136,7 @@ class CBackend(Backend):
             ik = ik_code.context(self.context.derived,
                                  text=lambda e: self.printer.doprint(e), literal=self.printer.literal)
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
-                       orient=self.orientation(),
+                       orient=self.orientation(), dls_size=min(self.context.ndof, 6),
                        needs_lu_det=any(isinstance(r, LU_RESULTS) for o in optimized
                                         for r in o.routine.results),
                        uses_sincos=any(isinstance(a.value, sympy.cos) for o in optimized for a in o.trig),

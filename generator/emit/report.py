@@ -225,6 +225,17 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
     return lines
 
 
+def _inverse_differential(context: EmitContext) -> list[str]:
+    n = context.ndof
+    formula = (r"\dot{\mathbf{q}} = J^T (J J^T + \lambda^2 I_6)^{-1} \mathbf{v}" if n >= 6 else
+               rf"\dot{{\mathbf{{q}}}} = (J^T J + \lambda^2 I_{{{n}}})^{{-1}} J^T \mathbf{{v}}")
+    return (["## Inverse differential kinematics (section 19.6)", "",
+             f"`dls(q, v, damping)`: damped least squares, eq. {'19.86' if n >= 6 else '19.87'}, "
+             "with J the Jacobian in the base frame above and lambda the damping; lambda = 0 "
+             "is the pseudo-inverse (eq. 19.72-19.78) where J has full rank.", ""] +
+            _math(formula))
+
+
 def _op_counts(optimized) -> list[str]:
     lines = ["## Operation counts (after common-subexpression elimination)", "",
              "| function | mul | add | neg | div | sin/cos | other calls | arithmetic |",
@@ -250,5 +261,6 @@ def text(context: EmitContext, optimized) -> str:
     lines += _kinematics(context, tex)
     lines += _jacobians(context, tex)
     lines += _ik(context, tex)
+    lines += _inverse_differential(context)
     lines += _op_counts(optimized)
     return "\n".join(lines)

@@ -189,6 +189,20 @@ void franka_fr3_fk_quat(const franka_fr3_real q[7], franka_fr3_real p[3], franka
  */
 int franka_fr3_fk_euler(const franka_fr3_real q[7], franka_fr3_real p[3], franka_fr3_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as franka_fr3_jacobian). With J = bJe(q):
+ *     qdot = J^T (J J^T + damping^2 I_6)^-1 v       (n = 7 >= 6, eq. 19.86)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int franka_fr3_dls(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real damping, franka_fr3_real qdot[7]);
+
 #if defined(FRANKA_FR3_FAST_SINCOS)
 void franka_fr3_fast_sincos(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c);
 #endif

@@ -189,6 +189,20 @@ void kuka_lbr_iiwa14_r820_fk_quat(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr
  */
 int kuka_lbr_iiwa14_r820_fk_euler(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real p[3], kuka_lbr_iiwa14_r820_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as kuka_lbr_iiwa14_r820_jacobian). With J = bJe(q):
+ *     qdot = J^T (J J^T + damping^2 I_6)^-1 v       (n = 7 >= 6, eq. 19.86)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int kuka_lbr_iiwa14_r820_dls(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7]);
+
 #if defined(KUKA_LBR_IIWA14_R820_FAST_SINCOS)
 void kuka_lbr_iiwa14_r820_fast_sincos(kuka_lbr_iiwa14_r820_real x, kuka_lbr_iiwa14_r820_real *s, kuka_lbr_iiwa14_r820_real *c);
 #endif

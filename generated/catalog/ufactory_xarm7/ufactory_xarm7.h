@@ -189,6 +189,20 @@ void ufactory_xarm7_fk_quat(const ufactory_xarm7_real q[7], ufactory_xarm7_real 
  */
 int ufactory_xarm7_fk_euler(const ufactory_xarm7_real q[7], ufactory_xarm7_real p[3], ufactory_xarm7_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as ufactory_xarm7_jacobian). With J = bJe(q):
+ *     qdot = J^T (J J^T + damping^2 I_6)^-1 v       (n = 7 >= 6, eq. 19.86)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int ufactory_xarm7_dls(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real damping, ufactory_xarm7_real qdot[7]);
+
 #if defined(UFACTORY_XARM7_FAST_SINCOS)
 void ufactory_xarm7_fast_sincos(ufactory_xarm7_real x, ufactory_xarm7_real *s, ufactory_xarm7_real *c);
 #endif

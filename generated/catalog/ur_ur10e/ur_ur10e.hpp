@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
 
@@ -638,6 +639,36 @@ inline Eigen::Matrix<Scalar, 6, 6> jacobian_analytical(const Joints<Scalar>& q, 
         Ja(5, k) = (ca*wz - sa*wy)/cb;
     }
     return Ja;
+}
+
+// Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+// end-effector twist v = [p_dot; omega] (base frame, at the origin of frame e, as
+// jacobian()): qdot = J^T (J J^T + damping^2 I_6)^-1 v (n = 6 >= 6, eq. 19.86).
+// damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+// damping > 0 keeps |qdot| <= |v| / (2 damping) near singularities (eq. 19.91).
+// Fixed-size Cholesky (Eigen::LLT), no heap. *ok (if given) is false, and qdot zero,
+// where the system is not positive definite or an input is not finite.
+template <typename Scalar>
+inline Joints<Scalar> dls(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
+                          bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Joints<Scalar> qdot = Joints<Scalar>::Zero();
+    Eigen::Matrix<Scalar, 6, 6> A = J * J.transpose();
+    A.diagonal().array() += damping * damping;
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
+    bool good = llt.info() == Eigen::Success;
+    if (good) {
+        qdot = J.transpose() * llt.solve(v);
+    }
+    good = good && qdot.allFinite();
+    if (!good) {
+        qdot.setZero();
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return qdot;
 }
 
 // ---- Orientation (section 19.2), as in ur_ur10e.c. quat = (eta, eps_x, eps_y,

@@ -202,6 +202,20 @@ void ur_ur16e_fk_quat(const ur_ur16e_real q[6], ur_ur16e_real p[3], ur_ur16e_rea
  */
 int ur_ur16e_fk_euler(const ur_ur16e_real q[6], ur_ur16e_real p[3], ur_ur16e_real phi[3]);
 
+/*
+ * Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
+ * end-effector twist v = [p_dot; omega] (6, base frame, at the origin of frame e,
+ * as ur_ur16e_jacobian). With J = bJe(q):
+ *     qdot = J^T (J J^T + damping^2 I_6)^-1 v       (n = 6 >= 6, eq. 19.86)
+ * damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
+ * damping > 0 keeps |qdot| <= |v| / (2 damping) at and near singularities (eq. 19.91).
+ * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
+ * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
+ * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
+ * singularity) or an input is not finite.
+ */
+int ur_ur16e_dls(const ur_ur16e_real q[6], const ur_ur16e_real v[6], ur_ur16e_real damping, ur_ur16e_real qdot[6]);
+
 #if defined(UR_UR16E_FAST_SINCOS)
 void ur_ur16e_fast_sincos(ur_ur16e_real x, ur_ur16e_real *s, ur_ur16e_real *c);
 #endif
