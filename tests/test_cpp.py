@@ -182,6 +182,7 @@ static void run_{robot}() {{
     (void){robot}::jacobian_analytical<double>(q, &singular);
     (void){robot}::rot_to_euler<double>({robot}::Rotation<double>::Identity());
     (void){robot}::rot_to_axis_angle<double>({robot}::Rotation<double>::Identity());
+    (void){robot}::dls<double>(q, Eigen::Matrix<double, 6, 1>::Ones(), 0.1);
 {ik_calls}}}
 """
 
