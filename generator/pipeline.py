@@ -176,8 +176,7 @@ def _files(context: EmitContext, options: Options, optimized, formulas, form_ops
     files[f"{name}.casadi"] = casadi.serialized(derived.spec)
     files[f"{name}.formulas"] = writer.serialized(formulas)
     files[f"{name}.md"] = report.text(context, optimized)
-    files[f"{name}.json"] = _metadata(derived.spec, options, optimized, derived.jacobians, derived.det,
-                                      context.jacobian_form, form_ops, context,
+    files[f"{name}.json"] = _metadata(context, options, optimized, form_ops,
                                       sorted(files) + [f"{name}.json"])
     return files
 
@@ -200,8 +199,9 @@ def _check_representable(spec: RobotSpec, optimized) -> None:
                         file=spec.source_name, field="joints")
 
 
-def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form_ops,
-              context: EmitContext, names) -> str:
+def _metadata(context: EmitContext, options: Options, optimized, form_ops, names) -> str:
+    derived = context.derived
+    spec, jac, det = derived.spec, derived.jacobians, derived.det
     data = {
         # What this run writes in the robot's directory: a later run may replace them.
         "files": sorted(names),
@@ -220,10 +220,10 @@ def _metadata(spec: RobotSpec, options: Options, optimized, jac, det, form, form
         "functions": {opt.routine.name: opt.ops.as_dict() for opt in optimized},
         # bJe by every form derived; the cheapest is emitted as `jacobian`.
         "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},
-        "jacobian_form": form,
+        "jacobian_form": context.jacobian_form,
         "renaud": {"i": jac.i, "h": jac.h},
         "ik": {"closed_form": True, "method": "decoupled, spherical wrist"} if context.has_ik else
-              {"closed_form": False, "reason": context.derived.ik.reason or
+              {"closed_form": False, "reason": derived.ik.reason or
                "closed-form IK is emitted with parameters as constants only"},
     }
     if det is not None and det.numeric:

@@ -27,6 +27,22 @@ def eigen_include() -> Path:
     pytest.fail("Eigen headers not found: pip install cmeel-eigen (in the test extra)")
 
 
+def compile_cpp(source: Path, text: str, include_dirs, out: Path, scalar: str | None = None,
+                shared: bool = True) -> Path:
+    """`text` written to `source` and compiled under the strict flags against Eigen and
+    the headers in `include_dirs`: a shared library (or, `shared` False, a program) at
+    `out`. `scalar` defines SCALAR for the shims that are templates on it."""
+    if CXX is None:
+        pytest.skip("no C++ compiler")
+    source.write_text(text)
+    cmd = [CXX, *CXX_STRICT, "-O1", *(["-fPIC", "-shared"] if shared else []),
+           *([f"-DSCALAR={scalar}"] if scalar else []), *[f"-I{d}" for d in include_dirs],
+           "-isystem", str(eigen_include()), str(source), "-o", str(out)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stderr[-4000:]}"
+    return out
+
+
 def compile_cpp_header(header: Path, work: Path, scalar: str = "double") -> None:
     """The header alone, instantiated for `scalar`, under the strict flags."""
     source = work / f"{header.stem}_{scalar}.cpp"
@@ -107,15 +123,8 @@ extern "C" int cpp_{robot}_ik_nearest(const double* T, const double* q_ref, doub
 def cpp_ik_library(robot_dirs, out, scalar="double"):
     """One shared library with the C++ headers' ik and ik_nearest of every robot in
     `robot_dirs` (each in its own namespace) behind extern "C" shims."""
-    if CXX is None:
-        pytest.skip("no C++ compiler")
-    source = out.with_suffix(".cpp")
-    source.write_text("".join(CPP_IK_SHIM.format(robot=d.name) for d in robot_dirs))
-    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-DSCALAR={scalar}",
-           *[f"-I{d}" for d in robot_dirs], "-isystem", str(eigen_include()), str(source), "-o", str(out)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    assert result.returncode == 0, f"{' '.join(cmd)}\n{result.stderr[-4000:]}"
-    return out
+    return compile_cpp(out.with_suffix(".cpp"), "".join(CPP_IK_SHIM.format(robot=d.name) for d in robot_dirs),
+                       robot_dirs, out, scalar)
 
 
 class CppIK(CIK):
@@ -123,3 +132,110 @@ class CppIK(CIK):
 
     def __init__(self, library, robot, ndof):
         super().__init__(library, f"cpp_{robot}", ndof)
+
+
+# The C++ header's functions behind extern "C" shims of the C functions' signatures.
+SHIM_HEAD = """
+#include <array>
+#include <cstddef>
+using S = SCALAR;
+template <typename M> static void put(const M& m, double* out) {
+    for (int r = 0; r < m.rows(); ++r) for (int c = 0; c < m.cols(); ++c) *out++ = double(m(r, c)); }
+template <typename M, std::size_t K> static void put(const std::array<M, K>& a, double* out) {
+    for (const M& m : a) { put(m, out); out += m.size(); } }
+[[maybe_unused]] static void put(S x, double* out) { *out = double(x); }
+"""
+
+SHIM_ROBOT = """
+#include "{robot}.hpp"
+namespace shim_{robot} {{
+static {robot}::Joints<S> joints(const double* q) {{
+    {robot}::Joints<S> v; for (int i = 0; i < {robot}::ndof; ++i) v(i) = S(q[i]); return v; }}
+"""
+
+
+SHIM_DLS = """extern "C" int cpp_{robot}_dls(const double* q, const double* v, double damping, double* qdot) {{
+    Eigen::Matrix<S, 6, 1> twist;
+    for (int k = 0; k < 6; ++k) twist(k) = S(v[k]);
+    bool ok = false;
+    put({robot}::dls<S>(joints(q), twist, S(damping), &ok), qdot);
+    return ok ? 0 : -1; }}
+"""
+
+
+def shim(robot: str, decls) -> str:
+    """extern "C" cpp_<robot>_<name>(q, outputs...) for each C function of the robot
+    (`decls`), and cpp_<robot>_dls(q, v, damping, qdot) -> 0 or -1."""
+    lines = [SHIM_ROBOT.format(robot=robot), SHIM_DLS.format(robot=robot)]
+    for kind, name, outputs in decls:
+        params = ", ".join(["const double* q"] + [f"double* {o}" for o, _ in outputs])
+        call = f"{robot}::{name}<S>(joints(q))"
+        if name == "jacobian_analytical":
+            body = [f"bool singular = false; put({robot}::{name}<S>(joints(q), &singular), Ja);",
+                    "return singular ? 1 : 0;"]
+        elif name == "fk_euler":
+            body = [f"const auto r = {call};", "put(r.p, p); put(r.phi, phi);",
+                    "return r.degenerate ? 1 : 0;"]
+        elif kind == "real":
+            body = [f"return double({call});"]
+        elif len(outputs) == 1:
+            body = [f"put({call}, {outputs[0][0]});"]
+        else:
+            body = [f"const auto r = {call};"] + [f"put(r.{o}, {o});" for o, _ in outputs]
+        result = {"real": "double", "int": "int", "void": "void"}[kind]
+        lines.append(f'extern "C" {result} cpp_{robot}_{name}({params}) {{ {" ".join(body)} }}')
+    return "\n".join(lines) + "\n}\n"
+
+
+def cpp_function_library(robots: dict, scalar: str, out: Path) -> Path:
+    """One library of the shims of every robot in `robots` (directory -> declarations)."""
+    text = SHIM_HEAD + "".join(shim(d.name, decls) for d, decls in robots.items())
+    return compile_cpp(out.with_suffix(".cpp"), text, robots, out, scalar)
+
+
+def call(lib, prefix: str, kind: str, name: str, outputs, q, real):
+    ctype = ctypes.c_float if real == np.float32 else ctypes.c_double
+    fn = getattr(lib, f"{prefix}{name}")
+    arrays = [np.zeros(size, dtype=real) for _, size in outputs]
+    qa = np.ascontiguousarray(q, dtype=real)
+    fn.restype = {"real": ctype, "int": ctypes.c_int, "void": None}[kind]
+    value = fn(qa.ctypes.data_as(ctypes.POINTER(ctype)),
+               *[a.ctypes.data_as(ctypes.POINTER(ctype)) for a in arrays])
+    return [float(value)] if kind != "void" else [], [a.astype(float) for a in arrays]
+
+
+def _c_dls(lib, name, q, v, damping, real):
+    ctype = ctypes.c_float if real == np.float32 else ctypes.c_double
+    fn = getattr(lib, name)
+    fn.argtypes = [ctypes.POINTER(ctype), ctypes.POINTER(ctype), ctype, ctypes.POINTER(ctype)]
+    q, v = np.ascontiguousarray(q, dtype=real), np.ascontiguousarray(v, dtype=real)
+    out = np.zeros(len(q), dtype=real)
+    status = fn(*[a.ctypes.data_as(ctypes.POINTER(ctype)) for a in (q, v)], damping,
+                out.ctypes.data_as(ctypes.POINTER(ctype)))
+    return status, out.astype(float)
+
+
+def assert_cpp_matches_c(c, cpp, robot: str, decls, qs, real, tol: float) -> None:
+    """Every function of q and dls (damping 0.1) of the C library `c` (in `real`)
+    equal those of the C++ shims `cpp` (built for the same scalar) at each q, to tol of
+    the value's size."""
+    rng = np.random.default_rng(len(qs))
+    for q in qs:
+        q = np.asarray(q, dtype=real).astype(float)
+        for kind, name, outputs in decls:
+            value_c, arrays_c = call(c, f"{robot}_", kind, name, outputs, q, real)
+            value_cpp, arrays_cpp = call(cpp, f"cpp_{robot}_", kind, name, outputs, q, np.float64)
+            scale = 1 + max([abs(v) for v in value_c] + [np.abs(a).max() for a in arrays_c])
+            if name == "manipulability":
+                # sqrt(det) turns a rounding difference d of the determinant into
+                # sqrt(d) near a singularity: compare the determinants themselves.
+                value_c, value_cpp = [v * v for v in value_c], [v * v for v in value_cpp]
+            assert value_c == value_cpp or abs(value_c[0] - value_cpp[0]) <= tol * scale, name
+            for a, b in zip(arrays_c, arrays_cpp):
+                assert np.abs(a - b).max() <= tol * scale, (name, np.abs(a - b).max())
+        v = rng.normal(size=6).astype(real).astype(float)
+        status_c, qdot_c = _c_dls(c, f"{robot}_dls", q, v, 0.1, real)
+        status_cpp, qdot_cpp = _c_dls(cpp, f"cpp_{robot}_dls", q, v, 0.1, np.float64)
+        assert status_c == status_cpp == 0
+        # the damped system's condition number, up to (|J|^2 + 0.01) / 0.01, on top
+        assert np.abs(qdot_c - qdot_cpp).max() <= 1e3 * tol * (1 + np.abs(qdot_c).max()), "dls"

@@ -6,46 +6,23 @@ from __future__ import annotations
 
 import ctypes
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
 from conftest import SHIPPED, robot_id
 from dh_reference import Robot
-from helpers import CXX, CXX_STRICT, eigen_include
+from helpers import cpp_function_library, declarations
 from test_jacobian import PythonFactors, _singular_configuration
 from verify import dls_reference
-
-CPP_DLS_SHIM = """
-#include "{robot}.hpp"
-extern "C" int cpp_{robot}_dls(const double* q, const double* v, double damping, double* qdot) {{
-    {robot}::Joints<double> joints;
-    for (int j = 0; j < {robot}::ndof; ++j) joints(j) = q[j];
-    Eigen::Matrix<double, 6, 1> twist;
-    for (int k = 0; k < 6; ++k) twist(k) = v[k];
-    bool ok = false;
-    const {robot}::Joints<double> out = {robot}::dls<double>(joints, twist, damping, &ok);
-    for (int j = 0; j < {robot}::ndof; ++j) qdot[j] = out(j);
-    return ok ? 0 : -1;
-}}
-"""
 
 
 @pytest.fixture(scope="module")
 def cpp_library(generated, tmp_path_factory):
-    if CXX is None:
-        pytest.skip("no C++ compiler")
-    dirs = [generated / p.stem for p in SHIPPED]
-    work = tmp_path_factory.mktemp("dls")
-    source = work / "dls.cpp"
-    source.write_text("".join(CPP_DLS_SHIM.format(robot=d.name) for d in dirs))
-    library = work / "dls.so"
-    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", *[f"-I{d}" for d in dirs], "-isystem",
-           str(eigen_include()), str(source), "-o", str(library)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return ctypes.CDLL(str(library))
+    robots = {generated / p.stem: declarations((generated / p.stem / f"{p.stem}.h").read_text(), p.stem)
+              for p in SHIPPED}
+    library = tmp_path_factory.mktemp("dls") / "shims.so"
+    return ctypes.CDLL(str(cpp_function_library(robots, "double", library)))
 
 
 def _call(lib, name, q, v, damping):

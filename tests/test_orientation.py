@@ -271,17 +271,9 @@ def test_c_cpp_and_python_conversions_agree(generated, c_library, py, tmp_path):
     """The conversions' hand-written parts (Shepperd's pivot, the Euler branches,
     the zero axis) live in one template per language: the three must agree, at
     random rotations and at every edge case, on every output."""
-    import subprocess
-    from helpers import CXX, CXX_STRICT, eigen_include
-    if CXX is None:
-        pytest.skip("no C++ compiler")
-    source = tmp_path / "orientation.cpp"
-    source.write_text(CPP_ORIENTATION_SHIM.format(robot=ROBOT))
-    library = tmp_path / "orientation_cpp.so"
-    cmd = [CXX, *CXX_STRICT, "-O1", "-fPIC", "-shared", f"-I{generated / ROBOT}", "-isystem",
-           str(eigen_include()), str(source), "-o", str(library)]
-    result = subprocess.run(cmd, capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr[-4000:]
+    from helpers import compile_cpp
+    library = compile_cpp(tmp_path / "orientation.cpp", CPP_ORIENTATION_SHIM.format(robot=ROBOT),
+                          [generated / ROBOT], tmp_path / "orientation_cpp.so")
     cpp = COrientation(ctypes.CDLL(str(library)), "cpp", ctypes.c_double)
     c = COrientation(ctypes.CDLL(str(c_library(ROBOT))), ROBOT, ctypes.c_double)
     rng = np.random.default_rng(5)

@@ -1,7 +1,8 @@
 """Property-based: every emitted function over randomly drawn robot files.
 
 Each drawn robot (tests/strategies.py) is generated in process, its C compiled
-under the strict flags in double and float, its Python imported, and every
+under the strict flags in double and float (the first drawn robots' C++ header
+too), its Python imported, and every
 function checked at random configurations against the NumPy DH product and
 geometric Jacobian, numpy.linalg and finite differences (tests/verify.py); the
 report's det J and FK are read back, and no entry may keep a sum that
@@ -11,6 +12,7 @@ with KINEGEN_PROPERTY_EXAMPLES=2000.
 
 from __future__ import annotations
 
+import ctypes
 import itertools
 
 import numpy as np
@@ -18,13 +20,16 @@ from hypothesis import given, note
 
 import verify
 from dh_reference import Robot
+from helpers import assert_cpp_matches_c, cpp_function_library, declarations
 from reduction import unreduced_sums
 from robotgen import generate
 from strategies import budget, calibrated_arms, robot_files
 from test_report import _Reader, _env, _matrix, _named
 
 SAMPLES = 6
+CPP_ROBOTS = 10     # drawn robots whose C++ header is compiled too (about 3 s each)
 _counter = itertools.count()
+_cpp_counter = itertools.count()
 
 
 def _configurations(robot: Robot, rng, count):
@@ -64,6 +69,11 @@ def test_every_function_of_a_drawn_robot(drawn, tmp_path_factory):
     for precision, defines in (("double", ()), ("float", ("KINEGEN_USE_FLOAT",))):
         verify.check_c(built.library(defines), header, built.name, module, robot, qs, precision,
                        built.meta)
+    if next(_cpp_counter) < CPP_ROBOTS:      # the C++ header: every function and dls as the C
+        decls = declarations(header, built.name)
+        cpp = ctypes.CDLL(str(cpp_function_library({built.out: decls}, "double", built.out / "cpp.so")))
+        assert_cpp_matches_c(ctypes.CDLL(str(built.library())), cpp, built.name, decls, qs,
+                             np.float64, 1e-12 * verify.scale(robot) ** 3)
     _check_report(built.files[f"{built.name}.md"], robot, qs)
     assert unreduced_sums(built.files[f"{built.name}.formulas"]) == []
 

@@ -62,13 +62,12 @@ def _ops(kmodel, entries, cache) -> OpCount:
 
 
 def cheapest(kmodel, candidates, cache):
-    """The candidate (a Form, or an entry list) with fewest operations after CSE,
-    the first on ties.
+    """The Form with fewest operations after CSE, the first on ties.
 
     Branch and bound: each candidate's CSE gives a lower bound on its final
     count, and only those whose bound can still beat the best are finished.
     """
-    entries = [c.entries if isinstance(c, Form) else c for c in candidates]
+    entries = [c.entries for c in candidates]
     bounds = [optimize.lower_bound(e, kmodel.trig, kmodel.spec.parameters, cache) for e in entries]
     best, best_cost = None, None
     for index in sorted(range(len(candidates)), key=lambda k: (bounds[k], k)):
