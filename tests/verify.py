@@ -146,6 +146,7 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
             _check_analytical(module, robot, q, size)
         _check_orientation(module, want["fk"][:3, :3])
         _check_dls(module, want["jacobian"], q, size)
+    _check_differential(module, robot, qs[0], size)
     batch = np.array(qs)
     _close(module.fk_batch(batch), [module.fk(q) for q in qs], 1e-12 * size, "fk_batch")
     results = module.kinematics_batch(batch)
@@ -177,6 +178,43 @@ def _check_dls(module, jac, q, size):
     got, want = module.dls(q, v, DAMPING), dls_reference(jac, v, DAMPING)
     _close(got, want, 1e-9 * size * (1 + np.abs(want).max()), "dls")
     assert np.linalg.norm(got) <= np.linalg.norm(v) / (2 * DAMPING) * (1 + 1e-9)
+
+
+def nearby_start(robot: Robot, q) -> np.ndarray:
+    """q moved by 0.05 rad (revolute) or 5 mm (prismatic) per joint, kept in the limits:
+    a start from which a Newton-type IK must converge."""
+    rng = np.random.default_rng(abs(hash(np.asarray(q).tobytes())) % 2 ** 32)
+    step = np.array([0.05 if j["revolute"] else 0.005 for j in robot.joints])
+    out = np.asarray(q, float) + step * rng.choice([-1.0, 1.0], size=len(q))
+    for i, j in enumerate(robot.joints):
+        if j["limits"] is not None:
+            out[i] = min(max(out[i], j["limits"][0]), j["limits"][1])
+    return out
+
+
+def within_limits(robot: Robot, q, slack=0.0) -> bool:
+    return all(j["limits"] is None or j["limits"][0] - slack <= v <= j["limits"][1] + slack
+               for j, v in zip(robot.joints, q))
+
+
+def _check_differential(module, robot, q, size):
+    """Section 19.7 at one q: the quaternion and axis-angle errors between fk(q) and
+    fk(q0) agree by sin(theta) r = 2 eta sin(theta/2) r; clik_step is q0 + dt J^# v
+    with the oracle's J and v = [Kp e_p; Ko eps] (eq. 19.124-19.147); ik_numeric from
+    q0 (a nearby start) reproduces fk(q) to 1e-10 of the scale, within the limits."""
+    q0 = nearby_start(robot, q)
+    Td, Te = robot.fk(q), robot.fk(q0)
+    eps = module.orientation_error_quat(Td, Te)
+    e, _ = module.orientation_error_axis_angle(Td, Te)
+    _close(e, 2 * math.sqrt(max(0.0, 1 - eps @ eps)) * eps, 1e-12, "orientation errors")
+    v = np.concatenate([2.0 * (Td[:3, 3] - Te[:3, 3]), 3.0 * eps])
+    want = q0 + 0.01 * dls_reference(robot.jacobian(q0), v, DAMPING)
+    got = module.clik_step(q0, Td, np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat")
+    _close(got, want, 1e-11 * size * (1 + np.abs(want).max()), "clik_step")
+    solution, info = module.ik_numeric(Td, q0)
+    assert solution is not None, info
+    _close(robot.fk(solution), Td, 1e-10 * size, "ik_numeric")
+    assert within_limits(robot, solution)
 
 
 def _check_orientation(module, rotation):
@@ -275,6 +313,7 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
                     bound = unit * np.maximum(1.0, factor_weights(meta, robot))
                 _close(g, w, bound, f"C {precision} {name}.{label}")
         _check_c_dls(lib, prefix, module, q, real, ctype, precision)
+    _check_c_differential(lib, prefix, module, robot, qs[0], real, ctype, precision)
 
 
 def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
@@ -291,3 +330,28 @@ def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
     want = module.dls(qa.astype(float), va.astype(float), DAMPING)
     tol = (1e-3 if precision == "float" else 1e-10) * (1 + np.abs(want).max())
     _close(out, want, tol, f"C {precision} dls")
+
+
+def _check_c_differential(lib, prefix, module, robot, q, real, ctype, precision):
+    """The C clik_step equals the Python one (1e-10 in double, 1e-3 in float, as dls);
+    the C ik_numeric from a nearby start converges, to 1e-10 (double) or 1e-4 (float)
+    of the scale, within the limits."""
+    P = ctypes.POINTER(ctype)
+    ptr = lambda a: a.ctypes.data_as(P)  # noqa: E731
+    size, n = scale(robot), robot.ndof
+    q0 = nearby_start(robot, q)
+    Td = np.ascontiguousarray(robot.fk(q), dtype=real)
+    qa, vd, out = np.ascontiguousarray(q0, dtype=real), np.zeros(6, dtype=real), np.zeros(n, dtype=real)
+    step = getattr(lib, f"{prefix}_clik_step")
+    step.argtypes = [P, P, P, ctype, ctype, ctype, ctypes.c_int, ctype, ctypes.c_int, P]
+    assert step(ptr(qa), ptr(Td), ptr(vd), 2.0, 3.0, 0.01, 1, DAMPING, 3, ptr(out)) == 0
+    want = module.clik_step(q0, robot.fk(q), np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat")
+    tol = (1e-3 if precision == "float" else 1e-10) * (1 + np.abs(want).max())
+    _close(out, want, tol, f"C {precision} clik_step")
+    solve = getattr(lib, f"{prefix}_ik_numeric")
+    solve.argtypes = [P, P, ctypes.c_void_p, P]
+    status = solve(ptr(Td), ptr(qa), None, ptr(out))
+    assert status >= 0, f"C {precision} ik_numeric: status {status}"
+    bound = (1e-4 if precision == "float" else 1e-10) * size
+    _close(robot.fk(out.astype(float)), robot.fk(q), bound, f"C {precision} ik_numeric")
+    assert within_limits(robot, out.astype(float), 1e-6 if precision == "float" else 0.0)

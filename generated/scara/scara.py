@@ -727,6 +727,232 @@ def fk_euler(q):
     return T[:3, 3].copy(), phi, degenerate
 
 
+# Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). Rd: desired,
+# Re: current rotation (3x3, or the rotation block of a 4x4 pose), base frame.
+
+
+def orientation_error_euler(Rd, Re):
+    """phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
+    wrapped into (-pi, pi] (eq. 19.131). Returns (e, singular): singular True where
+    Rd or Re is at the representation singularity (see rot_to_euler)."""
+    pd, _, sd = rot_to_euler(Rd)
+    pe, _, se = rot_to_euler(Re)
+    return np.array([_wrap(pd[i] - pe[i]) for i in range(3)]), bool(sd or se)
+
+
+def orientation_error_euler_alt(Rd, Re):
+    """phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137).
+    Returns (e, singular): singular True at |beta_de| = pi/2."""
+    Rd = np.asarray(Rd, dtype=float)[:3, :3]
+    Re = np.asarray(Re, dtype=float)[:3, :3]
+    e, _, singular = rot_to_euler(Re.T @ Rd)
+    return e, bool(singular)
+
+
+def orientation_error_axis_angle(Rd, Re):
+    """e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
+    eq. 19.139-19.140), r_de, theta_de the axis and angle of Rd Re^T, and
+    L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142), with
+    d/dt e = L^T omega_d - L omega_e (eq. 19.141). Returns (e, L)."""
+    Rd = np.asarray(Rd, dtype=float)[:3, :3]
+    Re = np.asarray(Re, dtype=float)[:3, :3]
+    e = 0.5 * sum(np.cross(Re[:, k], Rd[:, k]) for k in range(3))
+    M = Re @ Rd.T
+    return e, 0.5 * (np.trace(M) * np.eye(3) - M)
+
+
+def orientation_error_quat(Rd, Re):
+    """eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
+    unit quaternions of Rd and Re: the vector part of the quaternion of Rd Re^T,
+    base frame, of the sign making eta_de >= 0 (the shorter way round; rot_to_quat
+    keeps eta >= 0, so the error would otherwise flip where Re's angle crosses pi).
+    Returns e, 3 floats."""
+    qd, qe = rot_to_quat(Rd), rot_to_quat(Re)
+    sign = -1.0 if qd @ qe < 0 else 1.0     # eta_de >= 0: the shorter way round
+    return sign * (qe[0] * qd[1:] - qd[0] * qe[1:] - np.cross(qd[1:], qe[1:]))
+
+
+def _euler_t(phi):
+    """T(phi) of XYZ Euler angles, omega = T(phi) phi_dot."""
+    ca, sa, cb, sb = cos(phi[0]), sin(phi[0]), cos(phi[1]), sin(phi[1])
+    return np.array([[1.0, 0.0, sb], [0.0, ca, -sa * cb], [0.0, sa, ca * cb]])
+
+
+def _solve3(A, b):
+    """A^-1 b, or None where |det A| <= EULER_EPS max|a_ij|^3 (as the C)."""
+    det = float(np.linalg.det(A))
+    if not abs(det) > EULER_EPS * float(np.max(np.abs(A))) ** 3:
+        return None
+    return np.linalg.solve(A, b)
+
+
+ORIENT_ERRORS = ("euler", "euler_alt", "axis_angle", "quat")
+INVERSES = ("pinv", "dls", "transpose")
+
+
+def _resolved_twist(Td, Te, vd, Kp, Ko, orient_error):
+    """v = [v_p; v_o] of eq. 19.124-19.147, or None where the error is singular."""
+    Rd, Re = Td[:3, :3], Te[:3, :3]
+    v = np.empty(6)
+    v[:3] = vd[:3] + Kp * (Td[:3, 3] - Te[:3, 3])
+    if orient_error == "euler":            # eq. 19.130
+        e, singular = orientation_error_euler(Rd, Re)
+        if singular:
+            return None
+        phi_dot_d = np.linalg.solve(_euler_t(rot_to_euler(Rd)[0]), vd[3:])
+        v[3:] = _euler_t(rot_to_euler(Re)[0]) @ (phi_dot_d + Ko * e)
+    elif orient_error == "euler_alt":      # eq. 19.136
+        e, singular = orientation_error_euler_alt(Rd, Re)
+        if singular:
+            return None
+        v[3:] = vd[3:] + Re @ (_euler_t(e) @ (Ko * e))
+    elif orient_error == "axis_angle":     # eq. 19.143
+        e, L = orientation_error_axis_angle(Rd, Re)
+        w = _solve3(L, L.T @ vd[3:] + Ko * e)
+        if w is None:
+            return None
+        v[3:] = w
+    elif orient_error == "quat":           # eq. 19.147
+        v[3:] = vd[3:] + Ko * orientation_error_quat(Rd, Re)
+    else:
+        raise ValueError(f"orient_error must be one of {ORIENT_ERRORS}, got {orient_error!r}")
+    return v
+
+
+def clik_step(q, Td, vd, Kp, Ko, dt, inverse="dls", damping=0.0, orient_error="quat"):
+    """One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150) in
+    its geometric form: with Te = fk(q),
+        v_p = pdot_d + Kp (p_d - p_e)                      (eq. 19.127-19.128)
+        v_o = eq. 19.130 (orient_error "euler"), 19.136 ("euler_alt"), 19.143
+              ("axis_angle") or 19.147 ("quat")
+        qdot = J^+ v ("pinv"), J^# v ("dls", at `damping`) or J^T v ("transpose",
+               eq. 19.110 in the geometric form of eq. 19.124)
+        q_next = q + dt qdot
+    Td: desired pose 4x4 (m, base frame); vd: desired twist [pdot_d; omega_d] (6,
+    base frame); Kp, Ko (1/s); dt (s). Returns q_next, 4 floats.
+    Raises numpy.linalg.LinAlgError where the inverse or the orientation error is
+    singular or an input is not finite (the C returns -1 or -2 and q).
+    """
+    q = np.asarray(q, dtype=float)
+    Td = np.asarray(Td, dtype=float)
+    vd = np.asarray(vd, dtype=float)
+    if inverse not in INVERSES:
+        raise ValueError(f"inverse must be one of {INVERSES}, got {inverse!r}")
+    Te = fk(q)
+    v = _resolved_twist(Td, Te, vd, Kp, Ko, orient_error)
+    if v is None:
+        raise np.linalg.LinAlgError(f"clik_step: the {orient_error} orientation error is singular")
+    if inverse == "transpose":
+        with np.errstate(all="ignore"):
+            qdot = jacobian(q).T @ v
+    else:
+        qdot = dls(q, v, damping if inverse == "dls" else 0.0)
+    with np.errstate(all="ignore"):
+        q_next = q + dt * qdot
+    if not np.all(np.isfinite(q_next)):
+        raise np.linalg.LinAlgError("clik_step: an input is not finite")
+    return q_next
+
+
+# Numerical IK: the seeds' ranges (the joint limits, else (-pi, pi] revolute and
+# +-1 m prismatic), as in the C.
+IK_ROWS = 39   # x, y, z, wz
+_SEED_LOW = np.array([-2.303834612632515, -2.4609142453120048, -0.2, -6.283185307179586])
+_SEED_HIGH = np.array([2.303834612632515, 2.4609142453120048, 0.0, 6.283185307179586])
+_SEED_LIMITED = np.array([1, 1, 1, 1], dtype=bool)
+_SEED_WRAPPED = np.array([0, 0, 0, 0], dtype=bool)
+_SEED_PRIMES = (2, 3, 5, 7,)
+
+
+def _halton(k, base):
+    f, r = 1.0, 0.0
+    while k > 0:
+        f /= base
+        r += f * (k % base)
+        k //= base
+    return r
+
+
+def _pose_error(Td, Te, rows):
+    """[p_d - p_e; theta r] (theta r of Rd Re^T, theta <= pi), rows outside `rows` 0."""
+    quat = rot_to_quat(Td[:3, :3] @ Te[:3, :3].T)
+    s = sqrt(quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2)
+    f = 2 * atan2(s, quat[0]) / s if s > 0 else 2.0
+    e = np.concatenate((Td[:3, 3] - Te[:3, 3], f * quat[1:]))
+    mask = np.array([bool(rows & (1 << k)) for k in range(6)])
+    return np.where(mask, e, 0.0), mask
+
+
+def _ik_bound(q, limits):
+    """Limited joints clipped (where `limits`), revolute joints without limits wrapped."""
+    if limits:
+        q = np.where(_SEED_LIMITED, np.clip(q, _SEED_LOW, _SEED_HIGH), q)
+    return np.where(_SEED_WRAPPED, np.arctan2(np.sin(q), np.cos(q)), q)
+
+
+def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot_tol=1e-12,
+               damping=0.0, rows=IK_ROWS, limits=True):
+    """Numerical inverse kinematics (section 19.7) for any pose, as the C <robot>_ik_numeric.
+
+    Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
+    lambda^2 = |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and
+    angle of Rd Re^T, base frame) on the task rows in `rows` (bit k: row k of
+    x, y, z, wx, wy, wz); q kept inside the joint limits (`limits`); from q0, then
+    from deterministic seeds over the joint ranges (a Halton sequence), each start
+    abandoned after max_iterations or when two steps cut |e|^2 by less than a quarter;
+    a joint at a limit that the descent direction J^T e would push beyond is held.
+    T: 4x4 pose (m, base frame). pos_tol (m), rot_tol (rad): on |p_d - p_e| and
+    |theta r| over the chosen rows.
+    Returns (q, info): q the 4 joint positions (revolute joints without limits in
+    (-pi, pi]) or None where no start converged; info a dict of status (iterations
+    used, or -1 not converged, -2 input not finite, as in C), iterations, restarts
+    (starts after the first), pos_err, rot_err (of q, or of the best start on failure).
+    """
+    T = np.asarray(T, dtype=float)
+    info = dict(status=-2, iterations=0, restarts=0, pos_err=float("nan"), rot_err=float("nan"))
+    if not np.all(np.isfinite(T)) or (q0 is not None and not np.all(np.isfinite(q0))):
+        return None, info
+    used, best, best_q = 0, None, None
+    for start in range(max_starts):
+        if q0 is not None and start == 0:
+            qc = np.array(q0, dtype=float)
+        else:
+            k = start + (0 if q0 is not None else 1)
+            qc = np.array([_SEED_LOW[j] + (_SEED_HIGH[j] - _SEED_LOW[j]) * _halton(k, _SEED_PRIMES[j])
+                           for j in range(4)])
+        qc = _ik_bound(qc, limits)
+        E1 = E2 = 0.0
+        it = 0
+        while True:
+            Te, J = kinematics(qc)[:2]
+            e, mask = _pose_error(T, Te, rows)
+            ep, eo = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
+            E = 0.5 * (ep * ep + eo * eo)
+            if best is None or E < best[0]:
+                best, best_q = (E, ep, eo), qc.copy()
+            if ep <= pos_tol and eo <= rot_tol:
+                info.update(status=used + it, iterations=used + it, restarts=start, pos_err=ep, rot_err=eo)
+                return qc, info
+            if it >= max_iterations or (it >= 2 and E > 1e-6 and E > 0.75 * E2):
+                break
+            E2, E1 = E1, E
+            J = np.where(mask[:, None], J, 0.0)
+            if limits:      # a joint at a limit that descent would push beyond is held
+                g = J.T @ e
+                held = _SEED_LIMITED & (((qc >= _SEED_HIGH) & (g > 0)) | ((qc <= _SEED_LOW) & (g < 0)))
+                J = np.where(held[None, :], 0.0, J)
+            try:
+                c = np.linalg.cholesky(J.T @ J + (E + damping) * np.eye(4))
+                step = np.linalg.solve(c.T, np.linalg.solve(c, J.T @ e))
+            except np.linalg.LinAlgError:
+                break
+            qc = _ik_bound(qc + step, limits)
+            it += 1
+        used += it
+    info.update(status=-1, iterations=used, restarts=max_starts - 1, pos_err=best[1], rot_err=best[2])
+    return None, info
+
+
 def _fk_batch_block(QT):
     """fk() on a block: QT of shape (4, N) -> (16, N)."""
     N = QT.shape[1]

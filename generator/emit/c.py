@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy
 
-from . import ik_code
+from . import ik_code, numeric_ik
 from .backend import Backend
 from .env import render
 from ..routines.routine import Filled, NumericDet, Returned, ReturnedDet, ReturnedSqrtDet
@@ -137,6 +137,7 @@ class CBackend(Backend):
                                  text=lambda e: self.printer.doprint(e), literal=self.printer.literal)
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
                        orient=self.orientation(), dls_size=min(self.context.ndof, 6),
+                       numeric=numeric_ik.context(self.context.derived, self.printer.literal),
                        needs_lu_det=any(isinstance(r, LU_RESULTS) for o in optimized
                                         for r in o.routine.results),
                        uses_sincos=any(isinstance(a.value, sympy.cos) for o in optimized for a in o.trig),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from . import ik_code
+from . import ik_code, numeric_ik
 from ..routines.routine import Filled, NumericDet, Returned, ReturnedDet, ReturnedSqrtDet
 from .backend import Backend
 from .env import render
@@ -144,6 +144,7 @@ class CppBackend(Backend):
                                  text=self.printer.doprint, literal=self.printer.literal)
         text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(), ik=ik,
                       orient=self.orientation(),
+                      numeric=numeric_ik.context(self.context.derived, self.printer.literal),
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.hpp": text}

@@ -6,7 +6,7 @@ import re
 
 from .backend import Backend
 from .env import render
-from . import ik_code
+from . import ik_code, numeric_ik
 from ..routines.routine import NumericDet, Returned, ReturnedDet, ReturnedSqrtDet
 from .printers import PyBatchPrinter, PyPrinter, float_text
 
@@ -77,6 +77,7 @@ class PythonBackend(Backend):
                                  text=lambda e: PyPrinter().doprint(e), literal="{}")
         text = render("python/robot.py.j2", ctx=self.context, batches=batches, ik=ik,
                       orient=self.orientation(),
+                      numeric=numeric_ik.context(self.context.derived, "{}"),
                       functions=[self.function(opt) for opt in optimized],
                       parameter_literals=[float_text(p.number) for p in self.context.parameters])
         return {f"{self.context.robot}.py": text}

@@ -16,6 +16,7 @@ import sympy
 
 from ..algebra.exprtools import Walker
 from ..derive import jacobian
+from . import numeric_ik
 from .backend import EmitContext
 from .latex import LatexPrinter
 
@@ -229,11 +230,27 @@ def _inverse_differential(context: EmitContext) -> list[str]:
     n = context.ndof
     formula = (r"\dot{\mathbf{q}} = J^T (J J^T + \lambda^2 I_6)^{-1} \mathbf{v}" if n >= 6 else
                rf"\dot{{\mathbf{{q}}}} = (J^T J + \lambda^2 I_{{{n}}})^{{-1}} J^T \mathbf{{v}}")
+    rows = numeric_ik.task_rows(context.derived)
+    names = ", ".join(name for k, name in enumerate(numeric_ik.ROW_NAMES) if rows & (1 << k))
     return (["## Inverse differential kinematics (section 19.6)", "",
              f"`dls(q, v, damping)`: damped least squares, eq. {'19.86' if n >= 6 else '19.87'}, "
              "with J the Jacobian in the base frame above and lambda the damping; lambda = 0 "
              "is the pseudo-inverse (eq. 19.72-19.78) where J has full rank.", ""] +
-            _math(formula))
+            _math(formula) +
+            ["## Closed-loop and numerical inverse kinematics (section 19.7)", "",
+             "Orientation errors between a desired Rd and the current Re: "
+             "`orientation_error_euler` (eq. 19.131), `orientation_error_euler_alt` (the Euler "
+             "angles of Re^T Rd, eq. 19.133-19.137), `orientation_error_axis_angle` "
+             "(sin(theta) r and L, eq. 19.139-19.142) and `orientation_error_quat` (eq. 19.145, "
+             "the sign making eta_de >= 0).", "",
+             "`clik_step(q, Td, vd, Kp, Ko, dt, inverse, damping, orient_error)`: one forward-"
+             "Euler step of CLIK in its geometric form (eq. 19.124-19.147), the inverse the "
+             "pseudo-inverse, DLS or the transpose (eq. 19.110).", "",
+             "`ik_numeric(T, q0)`: Levenberg-Marquardt steps with lambda^2 = |e|^2 / 2 + damping "
+             f"on the task rows {names} (the rows of J not identically zero), within the joint "
+             f"limits, from q0 and then from up to {numeric_ik.STARTS - 1} Halton seeds over the "
+             "joint ranges; " + ("the IK for this robot." if not context.has_ik else
+                                 "the refinement and fallback of the closed-form `ik`."), ""])
 
 
 def _op_counts(optimized) -> list[str]:

@@ -1161,8 +1161,9 @@ int fanuc_lrmate200id_fk_euler(const fanuc_lrmate200id_real q[6], fanuc_lrmate20
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
 /* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle), b becomes x. Returns 0, or -1
- * where a pivot is not positive (or not finite): A is then not positive definite. */
+ * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
+ * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
+ * (or not finite): A is then not positive definite. */
 static int fanuc_lrmate200id_cholesky_solve(fanuc_lrmate200id_real *A, int k, fanuc_lrmate200id_real *b)
 {
     int i, j, r;
@@ -1174,14 +1175,14 @@ static int fanuc_lrmate200id_cholesky_solve(fanuc_lrmate200id_real *A, int k, fa
         if (!(d > 0)) {     /* also NaN */
             return -1;
         }
-        d = FANUC_LRMATE200ID_SQRT(d);
+        d = 1 / FANUC_LRMATE200ID_SQRT(d);
         A[k * j + j] = d;
         for (i = j + 1; i < k; ++i) {
             fanuc_lrmate200id_real s = A[k * i + j];
             for (r = 0; r < j; ++r) {
                 s -= A[k * i + r] * A[k * j + r];
             }
-            A[k * i + j] = s / d;
+            A[k * i + j] = s * d;
         }
     }
     for (i = 0; i < k; ++i) {       /* L y = b */
@@ -1189,14 +1190,14 @@ static int fanuc_lrmate200id_cholesky_solve(fanuc_lrmate200id_real *A, int k, fa
         for (r = 0; r < i; ++r) {
             s -= A[k * i + r] * b[r];
         }
-        b[i] = s / A[k * i + i];
+        b[i] = s * A[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         fanuc_lrmate200id_real s = b[i];
         for (r = i + 1; r < k; ++r) {
             s -= A[k * r + i] * b[r];
         }
-        b[i] = s / A[k * i + i];
+        b[i] = s * A[k * i + i];
     }
     return 0;
 }
@@ -1240,6 +1241,431 @@ int fanuc_lrmate200id_dls(const fanuc_lrmate200id_real q[6], const fanuc_lrmate2
         }
     }
     return 0;
+}
+
+/* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */
+
+#ifndef FANUC_LRMATE200ID_IK_NUMERIC_POS_TOL
+#if defined(KINEGEN_USE_FLOAT) || defined(FANUC_LRMATE200ID_USE_FLOAT)
+#define FANUC_LRMATE200ID_IK_NUMERIC_POS_TOL 1e-5f
+#else
+#define FANUC_LRMATE200ID_IK_NUMERIC_POS_TOL 1e-12
+#endif
+#endif
+#ifndef FANUC_LRMATE200ID_IK_NUMERIC_ROT_TOL
+#if defined(KINEGEN_USE_FLOAT) || defined(FANUC_LRMATE200ID_USE_FLOAT)
+#define FANUC_LRMATE200ID_IK_NUMERIC_ROT_TOL 1e-5f
+#else
+#define FANUC_LRMATE200ID_IK_NUMERIC_ROT_TOL 1e-12
+#endif
+#endif
+
+/* A B^T of two 3x3 row-major rotations. */
+static void fanuc_lrmate200id_mul_abt(const fanuc_lrmate200id_real A[9], const fanuc_lrmate200id_real B[9], fanuc_lrmate200id_real C[9])
+{
+    int i, j;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            C[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+        }
+    }
+}
+
+/* The rotation block of a 4x4 row-major pose. */
+static void fanuc_lrmate200id_rotation_of(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_real R[9])
+{
+    int i, j;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            R[3 * i + j] = T[4 * i + j];
+        }
+    }
+}
+
+int fanuc_lrmate200id_orientation_error_euler(const fanuc_lrmate200id_real Rd[9], const fanuc_lrmate200id_real Re[9], fanuc_lrmate200id_real e[3])
+{
+    fanuc_lrmate200id_real pd[3], pe[3], alt[3];
+    int i;
+    const int singular = fanuc_lrmate200id_rot_to_euler(Rd, pd, alt) | fanuc_lrmate200id_rot_to_euler(Re, pe, alt);
+    for (i = 0; i < 3; ++i) {
+        e[i] = fanuc_lrmate200id_wrap(pd[i] - pe[i]);
+    }
+    return singular;
+}
+
+int fanuc_lrmate200id_orientation_error_euler_alt(const fanuc_lrmate200id_real Rd[9], const fanuc_lrmate200id_real Re[9], fanuc_lrmate200id_real e[3])
+{
+    fanuc_lrmate200id_real M[9], alt[3];
+    int i, j;
+    for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
+        for (j = 0; j < 3; ++j) {
+            M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
+        }
+    }
+    return fanuc_lrmate200id_rot_to_euler(M, e, alt);
+}
+
+void fanuc_lrmate200id_orientation_error_axis_angle(const fanuc_lrmate200id_real Rd[9], const fanuc_lrmate200id_real Re[9], fanuc_lrmate200id_real e[3], fanuc_lrmate200id_real L[9])
+{
+    /* Column k of R is n, s, a for k = 0, 1, 2; S(x) y = x cross y and
+     * S(x) S(y) = y x^T - (x . y) I, so L = (tr(Rd^T Re) I - Re Rd^T) / 2. */
+    fanuc_lrmate200id_real M[9];
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        e[i] = 0;
+    }
+    for (k = 0; k < 3; ++k) {
+        const fanuc_lrmate200id_real ex = Re[k], ey = Re[3 + k], ez = Re[6 + k];
+        const fanuc_lrmate200id_real dx = Rd[k], dy = Rd[3 + k], dz = Rd[6 + k];
+        e[0] += FANUC_LRMATE200ID_R(0.5) * (ey * dz - ez * dy);
+        e[1] += FANUC_LRMATE200ID_R(0.5) * (ez * dx - ex * dz);
+        e[2] += FANUC_LRMATE200ID_R(0.5) * (ex * dy - ey * dx);
+    }
+    if (L) {
+        fanuc_lrmate200id_mul_abt(Re, Rd, M);
+        for (i = 0; i < 3; ++i) {
+            for (j = 0; j < 3; ++j) {
+                L[3 * i + j] = FANUC_LRMATE200ID_R(-0.5) * M[3 * i + j];
+            }
+        }
+        for (i = 0; i < 3; ++i) {
+            L[4 * i] += FANUC_LRMATE200ID_R(0.5) * (M[0] + M[4] + M[8]);
+        }
+    }
+}
+
+void fanuc_lrmate200id_orientation_error_quat(const fanuc_lrmate200id_real Rd[9], const fanuc_lrmate200id_real Re[9], fanuc_lrmate200id_real e[3])
+{
+    fanuc_lrmate200id_real qd[4], qe[4];
+    fanuc_lrmate200id_rot_to_quat(Rd, qd);
+    fanuc_lrmate200id_rot_to_quat(Re, qe);
+    /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
+     * eta_e eta_d + eps_e . eps_d >= 0 */
+    fanuc_lrmate200id_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
+    e[0] = sign * (qe[0] * qd[1] - qd[0] * qe[1] - (qd[2] * qe[3] - qd[3] * qe[2]));
+    e[1] = sign * (qe[0] * qd[2] - qd[0] * qe[2] - (qd[3] * qe[1] - qd[1] * qe[3]));
+    e[2] = sign * (qe[0] * qd[3] - qd[0] * qe[3] - (qd[1] * qe[2] - qd[2] * qe[1]));
+}
+
+/* The XYZ Euler angles' T(phi) (omega = T(phi) phi_dot: columns x, Rx(alpha) y,
+ * Rx(alpha) Ry(beta) z) applied to x. */
+static void fanuc_lrmate200id_euler_t(const fanuc_lrmate200id_real phi[3], const fanuc_lrmate200id_real x[3], fanuc_lrmate200id_real w[3])
+{
+    const fanuc_lrmate200id_real ca = FANUC_LRMATE200ID_COS(phi[0]), sa = FANUC_LRMATE200ID_SIN(phi[0]);
+    const fanuc_lrmate200id_real cb = FANUC_LRMATE200ID_COS(phi[1]), sb = FANUC_LRMATE200ID_SIN(phi[1]);
+    w[0] = x[0] + sb * x[2];
+    w[1] = ca * x[1] - sa * cb * x[2];
+    w[2] = sa * x[1] + ca * cb * x[2];
+}
+
+/* x = A^-1 b for a 3x3 row-major A by its adjugate; -1 where A is singular or not
+ * finite (|det A| <= FANUC_LRMATE200ID_EULER_EPS max|a_ij|^3). */
+static int fanuc_lrmate200id_solve3(const fanuc_lrmate200id_real A[9], const fanuc_lrmate200id_real b[3], fanuc_lrmate200id_real x[3])
+{
+    const fanuc_lrmate200id_real c0 = A[4] * A[8] - A[5] * A[7];
+    const fanuc_lrmate200id_real c1 = A[5] * A[6] - A[3] * A[8];
+    const fanuc_lrmate200id_real c2 = A[3] * A[7] - A[4] * A[6];
+    const fanuc_lrmate200id_real det = A[0] * c0 + A[1] * c1 + A[2] * c2;
+    fanuc_lrmate200id_real scale = 0;
+    int i;
+    for (i = 0; i < 9; ++i) {
+        if (FANUC_LRMATE200ID_FABS(A[i]) > scale) {
+            scale = FANUC_LRMATE200ID_FABS(A[i]);
+        }
+    }
+    if (!(FANUC_LRMATE200ID_FABS(det) > FANUC_LRMATE200ID_EULER_EPS * scale * scale * scale)) {
+        return -1;
+    }
+    x[0] = (c0 * b[0] + (A[2] * A[7] - A[1] * A[8]) * b[1] + (A[1] * A[5] - A[2] * A[4]) * b[2]) / det;
+    x[1] = (c1 * b[0] + (A[0] * A[8] - A[2] * A[6]) * b[1] + (A[2] * A[3] - A[0] * A[5]) * b[2]) / det;
+    x[2] = (c2 * b[0] + (A[1] * A[6] - A[0] * A[7]) * b[1] + (A[0] * A[4] - A[1] * A[3]) * b[2]) / det;
+    return 0;
+}
+
+/* phi_dot = T(phi)^-1 w for XYZ Euler angles (cos beta != 0). */
+static void fanuc_lrmate200id_euler_t_inverse(const fanuc_lrmate200id_real phi[3], const fanuc_lrmate200id_real w[3], fanuc_lrmate200id_real x[3])
+{
+    const fanuc_lrmate200id_real ca = FANUC_LRMATE200ID_COS(phi[0]), sa = FANUC_LRMATE200ID_SIN(phi[0]);
+    const fanuc_lrmate200id_real cb = FANUC_LRMATE200ID_COS(phi[1]), sb = FANUC_LRMATE200ID_SIN(phi[1]);
+    x[1] = ca * w[1] + sa * w[2];
+    x[2] = (ca * w[2] - sa * w[1]) / cb;
+    x[0] = w[0] - sb * x[2];
+}
+
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+ * where the orientation error is singular, -1 for an unknown orient_error. */
+static int fanuc_lrmate200id_resolved_twist(const fanuc_lrmate200id_real Td[16], const fanuc_lrmate200id_real Te[16], const fanuc_lrmate200id_real vd[6],
+                                   fanuc_lrmate200id_real Kp, fanuc_lrmate200id_real Ko, int orient_error, fanuc_lrmate200id_real v[6])
+{
+    fanuc_lrmate200id_real Rd[9], Re[9], e[3], x[3], w[3], L[9], phi[3], alt[3];
+    int i;
+    fanuc_lrmate200id_rotation_of(Td, Rd);
+    fanuc_lrmate200id_rotation_of(Te, Re);
+    for (i = 0; i < 3; ++i) {
+        v[i] = vd[i] + Kp * (Td[4 * i + 3] - Te[4 * i + 3]);
+    }
+    switch (orient_error) {
+    case FANUC_LRMATE200ID_ORIENT_EULER:
+        if (fanuc_lrmate200id_orientation_error_euler(Rd, Re, e) != 0) {
+            return -2;
+        }
+        fanuc_lrmate200id_rot_to_euler(Rd, phi, alt);
+        fanuc_lrmate200id_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
+        for (i = 0; i < 3; ++i) {
+            x[i] += Ko * e[i];
+        }
+        fanuc_lrmate200id_rot_to_euler(Re, phi, alt);
+        fanuc_lrmate200id_euler_t(phi, x, v + 3);
+        return 0;
+    case FANUC_LRMATE200ID_ORIENT_EULER_ALT:
+        if (fanuc_lrmate200id_orientation_error_euler_alt(Rd, Re, e) != 0) {
+            return -2;
+        }
+        for (i = 0; i < 3; ++i) {
+            x[i] = Ko * e[i];
+        }
+        fanuc_lrmate200id_euler_t(e, x, w);                     /* in frame e */
+        for (i = 0; i < 3; ++i) {
+            v[3 + i] = vd[3 + i] + Re[3 * i] * w[0] + Re[3 * i + 1] * w[1] + Re[3 * i + 2] * w[2];
+        }
+        return 0;
+    case FANUC_LRMATE200ID_ORIENT_AXIS_ANGLE:
+        fanuc_lrmate200id_orientation_error_axis_angle(Rd, Re, e, L);
+        for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
+            x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
+        }
+        return fanuc_lrmate200id_solve3(L, x, v + 3) == 0 ? 0 : -2;
+    case FANUC_LRMATE200ID_ORIENT_QUAT:
+        fanuc_lrmate200id_orientation_error_quat(Rd, Re, e);
+        for (i = 0; i < 3; ++i) {
+            v[3 + i] = vd[3 + i] + Ko * e[i];
+        }
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+int fanuc_lrmate200id_clik_step(const fanuc_lrmate200id_real q[6], const fanuc_lrmate200id_real Td[16], const fanuc_lrmate200id_real vd[6], fanuc_lrmate200id_real Kp, fanuc_lrmate200id_real Ko, fanuc_lrmate200id_real dt, int inverse, fanuc_lrmate200id_real damping, int orient_error, fanuc_lrmate200id_real q_next[6])
+{
+    fanuc_lrmate200id_real Te[16], J[36], v[6], qdot[6];
+    int i, j, status;
+    for (j = 0; j < 6; ++j) {
+        qdot[j] = 0;
+    }
+    fanuc_lrmate200id_fk(q, Te);
+    status = fanuc_lrmate200id_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
+    if (status == 0) {
+        switch (inverse) {
+        case FANUC_LRMATE200ID_INVERSE_PINV:
+            status = fanuc_lrmate200id_dls(q, v, 0, qdot);
+            break;
+        case FANUC_LRMATE200ID_INVERSE_DLS:
+            status = fanuc_lrmate200id_dls(q, v, damping, qdot);
+            break;
+        case FANUC_LRMATE200ID_INVERSE_TRANSPOSE:
+            fanuc_lrmate200id_jacobian(q, J);
+            for (j = 0; j < 6; ++j) {
+                qdot[j] = 0;
+                for (i = 0; i < 6; ++i) {
+                    qdot[j] += J[6 * i + j] * v[i];
+                }
+            }
+            break;
+        default:
+            status = -1;
+        }
+    }
+    for (j = 0; j < 6; ++j) {
+        q_next[j] = q[j] + dt * qdot[j];
+        if (status == 0 && !(FANUC_LRMATE200ID_FABS(q_next[j]) <= FANUC_LRMATE200ID_REAL_MAX)) {
+            status = -1;        /* NaN or inf from the input */
+        }
+    }
+    if (status != 0) {
+        for (j = 0; j < 6; ++j) {
+            q_next[j] = q[j];
+        }
+    }
+    return status;
+}
+
+/* ---- Numerical inverse kinematics. ---- */
+
+/* The seeds' ranges: the joint limits, else (-pi, pi] for a revolute joint and
+ * +-1.16 m (the robot's reach) for a prismatic one. */
+static const fanuc_lrmate200id_real fanuc_lrmate200id_seed_low[6] = { FANUC_LRMATE200ID_R(-2.9670597283903604), FANUC_LRMATE200ID_R(-1.7453292519943295), FANUC_LRMATE200ID_R(-1.2217304763960306), FANUC_LRMATE200ID_R(-3.3161255787892263), FANUC_LRMATE200ID_R(-2.181661564992912), FANUC_LRMATE200ID_R(-6.283185307179586) };
+static const fanuc_lrmate200id_real fanuc_lrmate200id_seed_high[6] = { FANUC_LRMATE200ID_R(2.9670597283903604), FANUC_LRMATE200ID_R(2.530727415391778), FANUC_LRMATE200ID_R(3.5779249665883754), FANUC_LRMATE200ID_R(3.3161255787892263), FANUC_LRMATE200ID_R(2.181661564992912), FANUC_LRMATE200ID_R(6.283185307179586) };
+static const unsigned char fanuc_lrmate200id_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char fanuc_lrmate200id_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char fanuc_lrmate200id_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
+
+void fanuc_lrmate200id_ik_options_default(fanuc_lrmate200id_ik_options *options)
+{
+    options->max_iterations = 50;
+    options->max_starts = 200;
+    options->pos_tol = FANUC_LRMATE200ID_IK_NUMERIC_POS_TOL;
+    options->rot_tol = FANUC_LRMATE200ID_IK_NUMERIC_ROT_TOL;
+    options->damping = FANUC_LRMATE200ID_R(0.0);
+    options->rows = FANUC_LRMATE200ID_IK_ROWS;
+    options->limits = 1;
+}
+
+/* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
+static fanuc_lrmate200id_real fanuc_lrmate200id_halton(unsigned k, unsigned base)
+{
+    fanuc_lrmate200id_real f = 1, r = 0;
+    while (k > 0) {
+        f /= (fanuc_lrmate200id_real)base;
+        r += f * (fanuc_lrmate200id_real)(k % base);
+        k /= base;
+    }
+    return r;
+}
+
+/* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
+ * with the rows outside `rows` zero. */
+static void fanuc_lrmate200id_pose_error(const fanuc_lrmate200id_real Td[16], const fanuc_lrmate200id_real Te[16], unsigned rows, fanuc_lrmate200id_real e[6])
+{
+    fanuc_lrmate200id_real Rd[9], Re[9], M[9], quat[4], s, f;
+    int i;
+    fanuc_lrmate200id_rotation_of(Td, Rd);
+    fanuc_lrmate200id_rotation_of(Te, Re);
+    fanuc_lrmate200id_mul_abt(Rd, Re, M);
+    fanuc_lrmate200id_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    s = FANUC_LRMATE200ID_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
+    f = s > 0 ? 2 * FANUC_LRMATE200ID_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
+    for (i = 0; i < 3; ++i) {
+        e[i] = Td[4 * i + 3] - Te[4 * i + 3];
+        e[3 + i] = f * quat[1 + i];
+    }
+    for (i = 0; i < 6; ++i) {
+        if (!(rows & (1u << i))) {
+            e[i] = 0;
+        }
+    }
+}
+
+/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+static void fanuc_lrmate200id_ik_bound(fanuc_lrmate200id_real q[6], int limits)
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        if (limits && fanuc_lrmate200id_seed_limited[j]) {
+            q[j] = q[j] < fanuc_lrmate200id_seed_low[j] ? fanuc_lrmate200id_seed_low[j]
+                 : q[j] > fanuc_lrmate200id_seed_high[j] ? fanuc_lrmate200id_seed_high[j] : q[j];
+        } else if (fanuc_lrmate200id_seed_wrapped[j]) {
+            q[j] = FANUC_LRMATE200ID_ATAN2(FANUC_LRMATE200ID_SIN(q[j]), FANUC_LRMATE200ID_COS(q[j]));
+        }
+    }
+}
+
+int fanuc_lrmate200id_ik_numeric(const fanuc_lrmate200id_real T[16], const fanuc_lrmate200id_real *q0, const fanuc_lrmate200id_ik_options *options, fanuc_lrmate200id_real q[6])
+{
+    fanuc_lrmate200id_ik_options o;
+    fanuc_lrmate200id_real qc[6], Te[16], J[36], A[36], e[6], best = -1, E1 = 0, E2 = 0;
+    fanuc_lrmate200id_real det;
+    int start, it, used = 0, i, j, r;
+    if (options) {
+        o = *options;
+    } else {
+        fanuc_lrmate200id_ik_options_default(&o);
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = 0;
+    }
+    for (i = 0; i < 16; ++i) {
+        if (!(FANUC_LRMATE200ID_FABS(T[i]) <= FANUC_LRMATE200ID_REAL_MAX)) {
+            return -2;
+        }
+    }
+    for (j = 0; q0 && j < 6; ++j) {
+        if (!(FANUC_LRMATE200ID_FABS(q0[j]) <= FANUC_LRMATE200ID_REAL_MAX)) {
+            return -2;
+        }
+    }
+    for (start = 0; start < o.max_starts; ++start) {
+        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
+            qc[j] = q0 && start == 0 ? q0[j]
+                  : fanuc_lrmate200id_seed_low[j] + (fanuc_lrmate200id_seed_high[j] - fanuc_lrmate200id_seed_low[j])
+                    * fanuc_lrmate200id_halton((unsigned)(start + (q0 ? 0 : 1)), fanuc_lrmate200id_seed_primes[j]);
+        }
+        fanuc_lrmate200id_ik_bound(qc, o.limits);
+        for (it = 0;; ++it) {
+            fanuc_lrmate200id_real ep, eo, E;
+            fanuc_lrmate200id_kinematics(qc, Te, J, &det);
+            fanuc_lrmate200id_pose_error(T, Te, o.rows, e);
+            ep = FANUC_LRMATE200ID_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+            eo = FANUC_LRMATE200ID_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
+            E = FANUC_LRMATE200ID_R(0.5) * (ep * ep + eo * eo);
+            if (best < 0 || E < best) {
+                best = E;
+                for (j = 0; j < 6; ++j) {
+                    q[j] = qc[j];
+                }
+            }
+            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+                for (j = 0; j < 6; ++j) {
+                    q[j] = qc[j];
+                }
+                return used + it;
+            }
+            /* A start that has not cut E by a quarter in two steps is stalled (at a
+             * local minimum or a limit): the next seed is cheaper than waiting. */
+            if (it >= o.max_iterations || (it >= 2 && E > FANUC_LRMATE200ID_R(1e-6) && E > FANUC_LRMATE200ID_R(0.75) * E2)) {
+                break;
+            }
+            E2 = E1;
+            E1 = E;
+            for (i = 0; i < 6; ++i) {
+                if (!(o.rows & (1u << i))) {
+                    for (j = 0; j < 6; ++j) {
+                        J[6 * i + j] = 0;
+                    }
+                }
+            }
+            for (j = 0; o.limits && j < 6; ++j) {
+                /* A joint at a limit that descent (J^T e) would push beyond is held:
+                 * its column dropped, so the others take the step (clipping it after
+                 * the step would stall the start). */
+                fanuc_lrmate200id_real g = 0;
+                for (r = 0; r < 6; ++r) {
+                    g += J[6 * r + j] * e[r];
+                }
+                if (fanuc_lrmate200id_seed_limited[j] && ((qc[j] >= fanuc_lrmate200id_seed_high[j] && g > 0) ||
+                                               (qc[j] <= fanuc_lrmate200id_seed_low[j] && g < 0))) {
+                    for (r = 0; r < 6; ++r) {
+                        J[6 * r + j] = 0;
+                    }
+                }
+            }
+            /* dq = J^T (J J^T + lambda^2 I_6)^-1 e (eq. 19.86): the 6x6 form, whose
+             * step has no null-space part for rounding to blow up as lambda -> 0 */
+            for (i = 0; i < 6; ++i) {
+                for (j = 0; j <= i; ++j) {
+                    fanuc_lrmate200id_real s = i == j ? E + o.damping : 0;
+                    for (r = 0; r < 6; ++r) {
+                        s += J[6 * i + r] * J[6 * j + r];
+                    }
+                    A[6 * i + j] = s;
+                    A[6 * j + i] = s;
+                }
+            }
+            if (fanuc_lrmate200id_cholesky_solve(A, 6, e) != 0) {
+                break;
+            }
+            for (j = 0; j < 6; ++j) {
+                fanuc_lrmate200id_real t = 0;
+                for (r = 0; r < 6; ++r) {
+                    t += J[6 * r + j] * e[r];
+                }
+                qc[j] += t;
+            }
+            fanuc_lrmate200id_ik_bound(qc, o.limits);
+        }
+        used += it;
+    }
+    return -1;
 }
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */

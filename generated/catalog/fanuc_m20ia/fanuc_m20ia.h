@@ -217,6 +217,102 @@ int fanuc_m20ia_fk_euler(const fanuc_m20ia_real q[6], fanuc_m20ia_real p[3], fan
 int fanuc_m20ia_dls(const fanuc_m20ia_real q[6], const fanuc_m20ia_real v[6], fanuc_m20ia_real damping, fanuc_m20ia_real qdot[6]);
 
 /*
+ * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
+ * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
+ * when Rd = Re.
+ */
+
+/* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
+ * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
+ * representation singularity (see fanuc_m20ia_rot_to_euler), else 0. */
+int fanuc_m20ia_orientation_error_euler(const fanuc_m20ia_real Rd[9], const fanuc_m20ia_real Re[9], fanuc_m20ia_real e[3]);
+
+/* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
+ * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+int fanuc_m20ia_orientation_error_euler_alt(const fanuc_m20ia_real Rd[9], const fanuc_m20ia_real Re[9], fanuc_m20ia_real e[3]);
+
+/* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
+ * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
+ * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
+ * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+void fanuc_m20ia_orientation_error_axis_angle(const fanuc_m20ia_real Rd[9], const fanuc_m20ia_real Re[9], fanuc_m20ia_real e[3], fanuc_m20ia_real L[9]);
+
+/* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
+ * unit quaternions of Rd and Re: the vector part of the quaternion of Rd Re^T, in
+ * the base frame (the chapter calls it the mutual orientation eRd, whose vector part
+ * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
+ * shorter way round: fanuc_m20ia_rot_to_quat keeps eta >= 0, so without it the error
+ * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+void fanuc_m20ia_orientation_error_quat(const fanuc_m20ia_real Rd[9], const fanuc_m20ia_real Re[9], fanuc_m20ia_real e[3]);
+
+/* The orientation error of fanuc_m20ia_clik_step, and how it sets the resolved angular
+ * velocity v_o (omega_d the desired angular velocity, Ko the gain). */
+#define FANUC_M20IA_ORIENT_EULER      0     /* v_o = T(phi_e) (phi_dot_d + Ko e), eq. 19.130 */
+#define FANUC_M20IA_ORIENT_EULER_ALT  1     /* v_o = omega_d + Re T(phi_de) Ko e, eq. 19.136 */
+#define FANUC_M20IA_ORIENT_AXIS_ANGLE 2     /* v_o = L^-1 (L^T omega_d + Ko e), eq. 19.143 */
+#define FANUC_M20IA_ORIENT_QUAT       3     /* v_o = omega_d + Ko e, eq. 19.147 */
+
+/* The inverse of fanuc_m20ia_clik_step. */
+#define FANUC_M20IA_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), fanuc_m20ia_dls at damping 0 */
+#define FANUC_M20IA_INVERSE_DLS       1     /* qdot = J^# v, fanuc_m20ia_dls at `damping` (eq. 19.86-19.88) */
+#define FANUC_M20IA_INVERSE_TRANSPOSE 2     /* qdot = J^T v (eq. 19.110 in the geometric form of eq. 19.124) */
+
+/*
+ * One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150), in its
+ * geometric form: with the current pose Te = fanuc_m20ia_fk(q),
+ *     v_p = pdot_d + Kp (p_d - p_e)                           (eq. 19.127-19.128)
+ *     v_o = as orient_error says (FANUC_M20IA_ORIENT_*)
+ *     qdot = the inverse (FANUC_M20IA_INVERSE_*) applied to v = [v_p; v_o] (eq. 19.124)
+ *     q_next = q + dt qdot                                     (forward Euler)
+ * Td: desired pose, 4x4 row-major (m, base frame); vd: desired twist [pdot_d; omega_d]
+ * (6, base frame; zero for a constant pose); Kp (1/s), Ko (1/s): the gains; dt (s);
+ * damping: the DLS damping factor (used by FANUC_M20IA_INVERSE_DLS only).
+ * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
+ * (pinv at a singularity) or an input is not finite; -2 where the orientation error
+ * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
+ * is then q.
+ */
+int fanuc_m20ia_clik_step(const fanuc_m20ia_real q[6], const fanuc_m20ia_real Td[16], const fanuc_m20ia_real vd[6], fanuc_m20ia_real Kp, fanuc_m20ia_real Ko, fanuc_m20ia_real dt, int inverse, fanuc_m20ia_real damping, int orient_error, fanuc_m20ia_real q_next[6]);
+
+/*
+ * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
+ * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
+ * |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
+ * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
+ * limits (a joint at a limit that the descent direction J^T e would push beyond
+ * is held for the step); from q0, then from deterministic seeds spread over the
+ * joint ranges (a Halton sequence), until one start converges. A start is abandoned
+ * after max_iterations steps, or when two steps have not cut |e|^2 by a quarter.
+ */
+#define FANUC_M20IA_IK_ROWS 63u       /* x, y, z, wx, wy, wz */
+/* Default tolerances: 1e-12 (double) or 1e-5 (float), m and rad; define
+ * FANUC_M20IA_IK_NUMERIC_POS_TOL or _ROT_TOL when compiling fanuc_m20ia.c to change them. */
+
+typedef struct {
+    int max_iterations;     /* per start (50) */
+    int max_starts;         /* q0 (if given) and the seeds (200) */
+    fanuc_m20ia_real pos_tol;         /* m, on |p_d - p_e| over the chosen rows (FANUC_M20IA_IK_NUMERIC_POS_TOL) */
+    fanuc_m20ia_real rot_tol;         /* rad, on |theta r| over the chosen rows (FANUC_M20IA_IK_NUMERIC_ROT_TOL) */
+    fanuc_m20ia_real damping;         /* added to lambda^2 (0.0) */
+    unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (FANUC_M20IA_IK_ROWS) */
+    int limits;             /* nonzero: q within the joint limits (1) */
+} fanuc_m20ia_ik_options;
+
+/* *options set to the defaults above. */
+void fanuc_m20ia_ik_options_default(fanuc_m20ia_ik_options *options);
+
+/*
+ * T: desired pose, 4x4 row-major (m, base frame). q0: 6 joint positions to
+ * start from, or NULL for the seeds only. options: NULL for the defaults.
+ * q: out, 6 joint positions (rad, m); revolute joints without limits
+ * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
+ * the chosen rows of the error are within the tolerances; -1 when no start
+ * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
+ * then zero).
+ */
+int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real *q0, const fanuc_m20ia_ik_options *options, fanuc_m20ia_real q[6]);
+
+/*
  * Closed-form inverse kinematics (section 19.4): the spherical wrist decouples
  * position from orientation; theta1, joint 3 and theta2 come from equation types
  * (X s + Y c = Z, eq. 19.41-19.42), the wrist from 0R3^T 0R6 (eq. 19.44-19.52).

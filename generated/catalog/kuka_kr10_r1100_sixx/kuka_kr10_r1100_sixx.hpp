@@ -22,6 +22,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 namespace kuka_kr10_r1100_sixx {
@@ -880,6 +881,329 @@ inline PoseEuler<Scalar> fk_euler(const Joints<Scalar>& q)
     const Eigen::Matrix<Scalar, 4, 4> T = fk<Scalar>(q);
     const EulerResult<Scalar> euler = rot_to_euler<Scalar>(T.template block<3, 3>(0, 0));
     return {T.template block<3, 1>(0, 3), euler.phi, euler.degenerate};
+}
+
+// ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in kuka_kr10_r1100_sixx.c.
+// Rd: desired, Re: current rotation, base frame.
+
+template <typename Scalar>
+using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+template <typename Scalar>
+using Twist = Eigen::Matrix<Scalar, 6, 1>;
+
+// An orientation error and whether its representation is singular there.
+template <typename Scalar>
+struct OrientationError {
+    Vector3<Scalar> e;
+    bool singular;
+};
+
+// phi_d - phi_e, XYZ Euler angles (eq. 19.19), each wrapped into (-pi, pi] (eq. 19.131);
+// singular where Rd or Re is at the representation singularity.
+template <typename Scalar>
+inline OrientationError<Scalar> orientation_error_euler(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    const EulerResult<Scalar> d = rot_to_euler<Scalar>(Rd), c = rot_to_euler<Scalar>(Re);
+    OrientationError<Scalar> out;
+    for (int i = 0; i < 3; ++i) {
+        out.e(i) = detail::wrap(d.phi(i) - c.phi(i));
+    }
+    out.singular = d.degenerate || c.degenerate;
+    return out;
+}
+
+// phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137).
+template <typename Scalar>
+inline OrientationError<Scalar> orientation_error_euler_alt(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    const EulerResult<Scalar> r = rot_to_euler<Scalar>(Re.transpose() * Rd);
+    return OrientationError<Scalar>{r.phi, r.degenerate};
+}
+
+// e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
+// eq. 19.139-19.140) and L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2
+// (eq. 19.142), d/dt e = L^T omega_d - L omega_e (eq. 19.141).
+template <typename Scalar>
+struct AxisAngleError {
+    Vector3<Scalar> e;
+    Rotation<Scalar> L;
+};
+
+template <typename Scalar>
+inline AxisAngleError<Scalar> orientation_error_axis_angle(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    AxisAngleError<Scalar> out;
+    out.e.setZero();
+    for (int k = 0; k < 3; ++k) {
+        out.e += Scalar(0.5) * Vector3<Scalar>(Re.col(k)).cross(Vector3<Scalar>(Rd.col(k)));
+    }
+    const Rotation<Scalar> M = Re * Rd.transpose();
+    out.L = Scalar(0.5) * (M.trace() * Rotation<Scalar>::Identity() - M);
+    return out;
+}
+
+// eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146): the vector
+// part of the quaternion of Rd Re^T, base frame, of the sign making eta_de >= 0.
+template <typename Scalar>
+inline Vector3<Scalar> orientation_error_quat(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    const Eigen::Matrix<Scalar, 4, 1> qd = rot_to_quat<Scalar>(Rd), qe = rot_to_quat<Scalar>(Re);
+    const Vector3<Scalar> ed = qd.template tail<3>(), ee = qe.template tail<3>();
+    const Scalar sign = qd.dot(qe) < 0 ? Scalar(-1) : Scalar(1);   // eta_de >= 0: the shorter way
+    return sign * (qe(0) * ed - qd(0) * ee - ed.cross(ee));
+}
+
+enum class OrientError { euler, euler_alt, axis_angle, quat };     // eq. 19.130, 19.136, 19.143, 19.147
+enum class Inverse { pinv, dls, transpose };                        // J^+, J^#, J^T (eq. 19.110)
+
+namespace detail {
+// T(phi) of XYZ Euler angles: omega = T(phi) phi_dot.
+template <typename Scalar>
+inline Rotation<Scalar> euler_t(const Vector3<Scalar>& phi)
+{
+    using std::cos;
+    using std::sin;
+    const Scalar ca = cos(phi(0)), sa = sin(phi(0)), cb = cos(phi(1)), sb = sin(phi(1));
+    Rotation<Scalar> t;
+    t << 1, 0, sb, 0, ca, -sa * cb, 0, sa, ca * cb;
+    return t;
+}
+
+// The resolved twist of eq. 19.124-19.147; false where the orientation error is singular.
+template <typename Scalar>
+inline bool resolved_twist(const Eigen::Matrix<Scalar, 4, 4>& Td, const Eigen::Matrix<Scalar, 4, 4>& Te,
+                           const Twist<Scalar>& vd, Scalar Kp, Scalar Ko, OrientError kind, Twist<Scalar>& v)
+{
+    using std::abs;
+    const Rotation<Scalar> Rd = Td.template block<3, 3>(0, 0), Re = Te.template block<3, 3>(0, 0);
+    const Vector3<Scalar> wd = vd.template tail<3>();
+    v.template head<3>() = vd.template head<3>() + Kp * (Td.template block<3, 1>(0, 3) - Te.template block<3, 1>(0, 3));
+    switch (kind) {
+    case OrientError::euler: {
+        const OrientationError<Scalar> err = orientation_error_euler<Scalar>(Rd, Re);
+        if (err.singular) {
+            return false;
+        }
+        const Vector3<Scalar> phi_dot_d = euler_t<Scalar>(rot_to_euler<Scalar>(Rd).phi).inverse() * wd;
+        v.template tail<3>() = euler_t<Scalar>(rot_to_euler<Scalar>(Re).phi) * (phi_dot_d + Ko * err.e);
+        return true;
+    }
+    case OrientError::euler_alt: {
+        const OrientationError<Scalar> err = orientation_error_euler_alt<Scalar>(Rd, Re);
+        if (err.singular) {
+            return false;
+        }
+        v.template tail<3>() = wd + Re * (euler_t<Scalar>(err.e) * (Ko * err.e));
+        return true;
+    }
+    case OrientError::axis_angle: {
+        const AxisAngleError<Scalar> err = orientation_error_axis_angle<Scalar>(Rd, Re);
+        const Scalar det = err.L.determinant();
+        const Scalar scale = err.L.cwiseAbs().maxCoeff();
+        if (!(abs(det) > euler_eps<Scalar>() * scale * scale * scale)) {
+            return false;
+        }
+        v.template tail<3>() = err.L.inverse() * (err.L.transpose() * wd + Ko * err.e);
+        return true;
+    }
+    case OrientError::quat:
+        v.template tail<3>() = wd + Ko * orientation_error_quat<Scalar>(Rd, Re);
+        return true;
+    }
+    return false;
+}
+}  // namespace detail
+
+// One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150), geometric
+// form, as kuka_kr10_r1100_sixx_clik_step: v = [pdot_d + Kp (p_d - p_e); v_o(kind)], qdot = the
+// inverse of v, q_next = q + dt qdot. Td: desired pose (m, base frame); vd: desired twist
+// [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed or an
+// input is not finite), -2 (the orientation error is singular); q_next is q then.
+template <typename Scalar>
+inline Joints<Scalar> clik_step(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 4, 4>& Td, const Twist<Scalar>& vd,
+                                Scalar Kp, Scalar Ko, Scalar dt, Inverse inverse = Inverse::dls, Scalar damping = Scalar(0),
+                                OrientError orient_error = OrientError::quat, int* status = nullptr)
+{
+    Twist<Scalar> v;
+    int s = detail::resolved_twist<Scalar>(Td, fk<Scalar>(q), vd, Kp, Ko, orient_error, v) ? 0 : -2;
+    Joints<Scalar> qdot = Joints<Scalar>::Zero();
+    if (s == 0) {
+        bool ok = true;
+        if (inverse == Inverse::transpose) {
+            qdot = jacobian<Scalar>(q).transpose() * v;
+        } else {
+            qdot = dls<Scalar>(q, v, inverse == Inverse::dls ? damping : Scalar(0), &ok);
+        }
+        s = ok ? 0 : -1;
+    }
+    Joints<Scalar> q_next = q + dt * qdot;
+    if (s == 0 && !q_next.allFinite()) {
+        s = -1;
+    }
+    if (s != 0) {
+        q_next = q;
+    }
+    if (status) {
+        *status = s;
+    }
+    return q_next;
+}
+
+// ---- Numerical inverse kinematics, as kuka_kr10_r1100_sixx_ik_numeric (same seeds, same steps).
+
+constexpr unsigned IK_ROWS = 63u;     // x, y, z, wx, wy, wz
+
+template <typename Scalar>
+struct IkOptions {
+    int max_iterations = 50;     // per start
+    int max_starts = 200;         // q0 (if given) and the seeds
+    Scalar pos_tol = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-5 : 1e-12);    // m
+    Scalar rot_tol = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-5 : 1e-12);    // rad
+    Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
+    unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
+    bool limits = true;         // q within the joint limits
+};
+
+template <typename Scalar>
+struct IkNumericResult {
+    Joints<Scalar> q;           // the solution, or the best start's end on failure (zero: -2)
+    int status;                 // iterations used (>= 0), -1 not converged, -2 input not finite
+    int restarts;               // starts after the first
+    Scalar pos_err, rot_err;    // |p_d - p_e|, |theta r| over the chosen rows
+};
+
+namespace detail {
+template <typename Scalar>
+inline Scalar halton(unsigned k, unsigned base)
+{
+    Scalar f = 1, r = 0;
+    while (k > 0) {
+        f /= Scalar(base);
+        r += f * Scalar(k % base);
+        k /= base;
+    }
+    return r;
+}
+
+// The seeds' ranges: the joint limits, else (-pi, pi] revolute, +-1.615 m prismatic.
+template <typename Scalar>
+inline const std::array<Scalar, 6>& seed_low()
+{
+    static const std::array<Scalar, 6> low = { Scalar(-2.9670597283903604), Scalar(-3.3161255787892263), Scalar(-2.0943951023931957), Scalar(-3.22885911618951), Scalar(-2.0943951023931957), Scalar(-6.1086523819801535) };
+    return low;
+}
+
+template <typename Scalar>
+inline const std::array<Scalar, 6>& seed_high()
+{
+    static const std::array<Scalar, 6> high = { Scalar(2.9670597283903604), Scalar(0.7853981633974483), Scalar(2.7227136331111543), Scalar(3.22885911618951), Scalar(2.0943951023931957), Scalar(6.1086523819801535) };
+    return high;
+}
+
+template <typename Scalar>
+inline void ik_bound(Joints<Scalar>& q, bool limits)
+{
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    static const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+    static const std::array<unsigned char, 6> wrapped = { 0, 0, 0, 0, 0, 0 };
+    for (int j = 0; j < 6; ++j) {
+        if (limits && limited[j]) {
+            q(j) = q(j) < seed_low<Scalar>()[j] ? seed_low<Scalar>()[j]
+                 : q(j) > seed_high<Scalar>()[j] ? seed_high<Scalar>()[j] : q(j);
+        } else if (wrapped[j]) {
+            q(j) = atan2(sin(q(j)), cos(q(j)));
+        }
+    }
+}
+}  // namespace detail
+
+// Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
+// lambda^2 = |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
+// on the chosen rows; from *q0 (if given), then from Halton seeds over the joint ranges.
+template <typename Scalar>
+inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
+                                          const IkOptions<Scalar>& o = IkOptions<Scalar>())
+{
+    using std::atan2;
+    using std::sqrt;
+    const std::array<Scalar, 6>& low = detail::seed_low<Scalar>();
+    const std::array<Scalar, 6>& high = detail::seed_high<Scalar>();
+    static const std::array<unsigned, 6> primes = { 2, 3, 5, 7, 11, 13 };
+    IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), -2, 0, Scalar(0), Scalar(0)};
+    if (!T.allFinite() || (q0 && !q0->allFinite())) {
+        return out;
+    }
+    Scalar best = -1, E1 = 0, E2 = 0;
+    int used = 0;
+    for (int start = 0; start < o.max_starts; ++start) {
+        Joints<Scalar> qc;
+        for (int j = 0; j < 6; ++j) {
+            qc(j) = q0 && start == 0 ? (*q0)(j)
+                  : low[j] + (high[j] - low[j]) * detail::halton<Scalar>(unsigned(start + (q0 ? 0 : 1)), primes[j]);
+        }
+        detail::ik_bound<Scalar>(qc, o.limits);
+        int it = 0;
+        for (;; ++it) {
+            const KinematicsResult<Scalar> k = kinematics<Scalar>(qc);
+            const Rotation<Scalar> M = T.template block<3, 3>(0, 0) * k.T.template block<3, 3>(0, 0).transpose();
+            const Eigen::Matrix<Scalar, 4, 1> quat = rot_to_quat<Scalar>(M);
+            const Scalar s = quat.template tail<3>().norm();
+            const Scalar f = s > 0 ? 2 * atan2(s, quat(0)) / s : Scalar(2);
+            Twist<Scalar> e;
+            e << T.template block<3, 1>(0, 3) - k.T.template block<3, 1>(0, 3), f * quat.template tail<3>();
+            Eigen::Matrix<Scalar, 6, 6> J = k.J;
+            for (int i = 0; i < 6; ++i) {
+                if (!(o.rows & (1u << i))) {
+                    e(i) = 0;
+                    J.row(i).setZero();
+                }
+            }
+            const Scalar ep = e.template head<3>().norm(), eo = e.template tail<3>().norm();
+            const Scalar E = Scalar(0.5) * (ep * ep + eo * eo);
+            if (best < 0 || E < best) {
+                best = E;
+                out.q = qc;
+                out.pos_err = ep;
+                out.rot_err = eo;
+            }
+            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+                out.q = qc;
+                out.pos_err = ep;
+                out.rot_err = eo;
+                out.status = used + it;
+                out.restarts = start;
+                return out;
+            }
+            if (it >= o.max_iterations || (it >= 2 && E > Scalar(1e-6) && E > Scalar(0.75) * E2)) {
+                break;
+            }
+            E2 = E1;
+            E1 = E;
+            if (o.limits) {     // a joint at a limit that descent would push beyond is held
+                static const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+                const Joints<Scalar> g = J.transpose() * e;
+                for (int j = 0; j < 6; ++j) {
+                    if (limited[j] && ((qc(j) >= high[j] && g(j) > 0) || (qc(j) <= low[j] && g(j) < 0))) {
+                        J.col(j).setZero();
+                    }
+                }
+            }
+            Eigen::Matrix<Scalar, 6, 6> A = J * J.transpose();     // the 6x6 form (eq. 19.86)
+            A.diagonal().array() += E + o.damping;
+            const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
+            if (llt.info() != Eigen::Success) {
+                break;
+            }
+            qc += J.transpose() * llt.solve(e);
+            detail::ik_bound<Scalar>(qc, o.limits);
+        }
+        used += it;
+    }
+    out.status = -1;
+    out.restarts = o.max_starts - 1;
+    return out;
 }
 
 // ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ----

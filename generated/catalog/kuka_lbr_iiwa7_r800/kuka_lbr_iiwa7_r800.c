@@ -1381,8 +1381,9 @@ int kuka_lbr_iiwa7_r800_fk_euler(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_i
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
 /* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle), b becomes x. Returns 0, or -1
- * where a pivot is not positive (or not finite): A is then not positive definite. */
+ * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
+ * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
+ * (or not finite): A is then not positive definite. */
 static int kuka_lbr_iiwa7_r800_cholesky_solve(kuka_lbr_iiwa7_r800_real *A, int k, kuka_lbr_iiwa7_r800_real *b)
 {
     int i, j, r;
@@ -1394,14 +1395,14 @@ static int kuka_lbr_iiwa7_r800_cholesky_solve(kuka_lbr_iiwa7_r800_real *A, int k
         if (!(d > 0)) {     /* also NaN */
             return -1;
         }
-        d = KUKA_LBR_IIWA7_R800_SQRT(d);
+        d = 1 / KUKA_LBR_IIWA7_R800_SQRT(d);
         A[k * j + j] = d;
         for (i = j + 1; i < k; ++i) {
             kuka_lbr_iiwa7_r800_real s = A[k * i + j];
             for (r = 0; r < j; ++r) {
                 s -= A[k * i + r] * A[k * j + r];
             }
-            A[k * i + j] = s / d;
+            A[k * i + j] = s * d;
         }
     }
     for (i = 0; i < k; ++i) {       /* L y = b */
@@ -1409,14 +1410,14 @@ static int kuka_lbr_iiwa7_r800_cholesky_solve(kuka_lbr_iiwa7_r800_real *A, int k
         for (r = 0; r < i; ++r) {
             s -= A[k * i + r] * b[r];
         }
-        b[i] = s / A[k * i + i];
+        b[i] = s * A[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         kuka_lbr_iiwa7_r800_real s = b[i];
         for (r = i + 1; r < k; ++r) {
             s -= A[k * r + i] * b[r];
         }
-        b[i] = s / A[k * i + i];
+        b[i] = s * A[k * i + i];
     }
     return 0;
 }
@@ -1460,4 +1461,428 @@ int kuka_lbr_iiwa7_r800_dls(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_
         }
     }
     return 0;
+}
+
+/* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */
+
+#ifndef KUKA_LBR_IIWA7_R800_IK_NUMERIC_POS_TOL
+#if defined(KINEGEN_USE_FLOAT) || defined(KUKA_LBR_IIWA7_R800_USE_FLOAT)
+#define KUKA_LBR_IIWA7_R800_IK_NUMERIC_POS_TOL 1e-5f
+#else
+#define KUKA_LBR_IIWA7_R800_IK_NUMERIC_POS_TOL 1e-12
+#endif
+#endif
+#ifndef KUKA_LBR_IIWA7_R800_IK_NUMERIC_ROT_TOL
+#if defined(KINEGEN_USE_FLOAT) || defined(KUKA_LBR_IIWA7_R800_USE_FLOAT)
+#define KUKA_LBR_IIWA7_R800_IK_NUMERIC_ROT_TOL 1e-5f
+#else
+#define KUKA_LBR_IIWA7_R800_IK_NUMERIC_ROT_TOL 1e-12
+#endif
+#endif
+
+/* A B^T of two 3x3 row-major rotations. */
+static void kuka_lbr_iiwa7_r800_mul_abt(const kuka_lbr_iiwa7_r800_real A[9], const kuka_lbr_iiwa7_r800_real B[9], kuka_lbr_iiwa7_r800_real C[9])
+{
+    int i, j;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            C[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+        }
+    }
+}
+
+/* The rotation block of a 4x4 row-major pose. */
+static void kuka_lbr_iiwa7_r800_rotation_of(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real R[9])
+{
+    int i, j;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            R[3 * i + j] = T[4 * i + j];
+        }
+    }
+}
+
+int kuka_lbr_iiwa7_r800_orientation_error_euler(const kuka_lbr_iiwa7_r800_real Rd[9], const kuka_lbr_iiwa7_r800_real Re[9], kuka_lbr_iiwa7_r800_real e[3])
+{
+    kuka_lbr_iiwa7_r800_real pd[3], pe[3], alt[3];
+    int i;
+    const int singular = kuka_lbr_iiwa7_r800_rot_to_euler(Rd, pd, alt) | kuka_lbr_iiwa7_r800_rot_to_euler(Re, pe, alt);
+    for (i = 0; i < 3; ++i) {
+        e[i] = kuka_lbr_iiwa7_r800_wrap(pd[i] - pe[i]);
+    }
+    return singular;
+}
+
+int kuka_lbr_iiwa7_r800_orientation_error_euler_alt(const kuka_lbr_iiwa7_r800_real Rd[9], const kuka_lbr_iiwa7_r800_real Re[9], kuka_lbr_iiwa7_r800_real e[3])
+{
+    kuka_lbr_iiwa7_r800_real M[9], alt[3];
+    int i, j;
+    for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
+        for (j = 0; j < 3; ++j) {
+            M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
+        }
+    }
+    return kuka_lbr_iiwa7_r800_rot_to_euler(M, e, alt);
+}
+
+void kuka_lbr_iiwa7_r800_orientation_error_axis_angle(const kuka_lbr_iiwa7_r800_real Rd[9], const kuka_lbr_iiwa7_r800_real Re[9], kuka_lbr_iiwa7_r800_real e[3], kuka_lbr_iiwa7_r800_real L[9])
+{
+    /* Column k of R is n, s, a for k = 0, 1, 2; S(x) y = x cross y and
+     * S(x) S(y) = y x^T - (x . y) I, so L = (tr(Rd^T Re) I - Re Rd^T) / 2. */
+    kuka_lbr_iiwa7_r800_real M[9];
+    int i, j, k;
+    for (i = 0; i < 3; ++i) {
+        e[i] = 0;
+    }
+    for (k = 0; k < 3; ++k) {
+        const kuka_lbr_iiwa7_r800_real ex = Re[k], ey = Re[3 + k], ez = Re[6 + k];
+        const kuka_lbr_iiwa7_r800_real dx = Rd[k], dy = Rd[3 + k], dz = Rd[6 + k];
+        e[0] += KUKA_LBR_IIWA7_R800_R(0.5) * (ey * dz - ez * dy);
+        e[1] += KUKA_LBR_IIWA7_R800_R(0.5) * (ez * dx - ex * dz);
+        e[2] += KUKA_LBR_IIWA7_R800_R(0.5) * (ex * dy - ey * dx);
+    }
+    if (L) {
+        kuka_lbr_iiwa7_r800_mul_abt(Re, Rd, M);
+        for (i = 0; i < 3; ++i) {
+            for (j = 0; j < 3; ++j) {
+                L[3 * i + j] = KUKA_LBR_IIWA7_R800_R(-0.5) * M[3 * i + j];
+            }
+        }
+        for (i = 0; i < 3; ++i) {
+            L[4 * i] += KUKA_LBR_IIWA7_R800_R(0.5) * (M[0] + M[4] + M[8]);
+        }
+    }
+}
+
+void kuka_lbr_iiwa7_r800_orientation_error_quat(const kuka_lbr_iiwa7_r800_real Rd[9], const kuka_lbr_iiwa7_r800_real Re[9], kuka_lbr_iiwa7_r800_real e[3])
+{
+    kuka_lbr_iiwa7_r800_real qd[4], qe[4];
+    kuka_lbr_iiwa7_r800_rot_to_quat(Rd, qd);
+    kuka_lbr_iiwa7_r800_rot_to_quat(Re, qe);
+    /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
+     * eta_e eta_d + eps_e . eps_d >= 0 */
+    kuka_lbr_iiwa7_r800_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
+    e[0] = sign * (qe[0] * qd[1] - qd[0] * qe[1] - (qd[2] * qe[3] - qd[3] * qe[2]));
+    e[1] = sign * (qe[0] * qd[2] - qd[0] * qe[2] - (qd[3] * qe[1] - qd[1] * qe[3]));
+    e[2] = sign * (qe[0] * qd[3] - qd[0] * qe[3] - (qd[1] * qe[2] - qd[2] * qe[1]));
+}
+
+/* The XYZ Euler angles' T(phi) (omega = T(phi) phi_dot: columns x, Rx(alpha) y,
+ * Rx(alpha) Ry(beta) z) applied to x. */
+static void kuka_lbr_iiwa7_r800_euler_t(const kuka_lbr_iiwa7_r800_real phi[3], const kuka_lbr_iiwa7_r800_real x[3], kuka_lbr_iiwa7_r800_real w[3])
+{
+    const kuka_lbr_iiwa7_r800_real ca = KUKA_LBR_IIWA7_R800_COS(phi[0]), sa = KUKA_LBR_IIWA7_R800_SIN(phi[0]);
+    const kuka_lbr_iiwa7_r800_real cb = KUKA_LBR_IIWA7_R800_COS(phi[1]), sb = KUKA_LBR_IIWA7_R800_SIN(phi[1]);
+    w[0] = x[0] + sb * x[2];
+    w[1] = ca * x[1] - sa * cb * x[2];
+    w[2] = sa * x[1] + ca * cb * x[2];
+}
+
+/* x = A^-1 b for a 3x3 row-major A by its adjugate; -1 where A is singular or not
+ * finite (|det A| <= KUKA_LBR_IIWA7_R800_EULER_EPS max|a_ij|^3). */
+static int kuka_lbr_iiwa7_r800_solve3(const kuka_lbr_iiwa7_r800_real A[9], const kuka_lbr_iiwa7_r800_real b[3], kuka_lbr_iiwa7_r800_real x[3])
+{
+    const kuka_lbr_iiwa7_r800_real c0 = A[4] * A[8] - A[5] * A[7];
+    const kuka_lbr_iiwa7_r800_real c1 = A[5] * A[6] - A[3] * A[8];
+    const kuka_lbr_iiwa7_r800_real c2 = A[3] * A[7] - A[4] * A[6];
+    const kuka_lbr_iiwa7_r800_real det = A[0] * c0 + A[1] * c1 + A[2] * c2;
+    kuka_lbr_iiwa7_r800_real scale = 0;
+    int i;
+    for (i = 0; i < 9; ++i) {
+        if (KUKA_LBR_IIWA7_R800_FABS(A[i]) > scale) {
+            scale = KUKA_LBR_IIWA7_R800_FABS(A[i]);
+        }
+    }
+    if (!(KUKA_LBR_IIWA7_R800_FABS(det) > KUKA_LBR_IIWA7_R800_EULER_EPS * scale * scale * scale)) {
+        return -1;
+    }
+    x[0] = (c0 * b[0] + (A[2] * A[7] - A[1] * A[8]) * b[1] + (A[1] * A[5] - A[2] * A[4]) * b[2]) / det;
+    x[1] = (c1 * b[0] + (A[0] * A[8] - A[2] * A[6]) * b[1] + (A[2] * A[3] - A[0] * A[5]) * b[2]) / det;
+    x[2] = (c2 * b[0] + (A[1] * A[6] - A[0] * A[7]) * b[1] + (A[0] * A[4] - A[1] * A[3]) * b[2]) / det;
+    return 0;
+}
+
+/* phi_dot = T(phi)^-1 w for XYZ Euler angles (cos beta != 0). */
+static void kuka_lbr_iiwa7_r800_euler_t_inverse(const kuka_lbr_iiwa7_r800_real phi[3], const kuka_lbr_iiwa7_r800_real w[3], kuka_lbr_iiwa7_r800_real x[3])
+{
+    const kuka_lbr_iiwa7_r800_real ca = KUKA_LBR_IIWA7_R800_COS(phi[0]), sa = KUKA_LBR_IIWA7_R800_SIN(phi[0]);
+    const kuka_lbr_iiwa7_r800_real cb = KUKA_LBR_IIWA7_R800_COS(phi[1]), sb = KUKA_LBR_IIWA7_R800_SIN(phi[1]);
+    x[1] = ca * w[1] + sa * w[2];
+    x[2] = (ca * w[2] - sa * w[1]) / cb;
+    x[0] = w[0] - sb * x[2];
+}
+
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+ * where the orientation error is singular, -1 for an unknown orient_error. */
+static int kuka_lbr_iiwa7_r800_resolved_twist(const kuka_lbr_iiwa7_r800_real Td[16], const kuka_lbr_iiwa7_r800_real Te[16], const kuka_lbr_iiwa7_r800_real vd[6],
+                                   kuka_lbr_iiwa7_r800_real Kp, kuka_lbr_iiwa7_r800_real Ko, int orient_error, kuka_lbr_iiwa7_r800_real v[6])
+{
+    kuka_lbr_iiwa7_r800_real Rd[9], Re[9], e[3], x[3], w[3], L[9], phi[3], alt[3];
+    int i;
+    kuka_lbr_iiwa7_r800_rotation_of(Td, Rd);
+    kuka_lbr_iiwa7_r800_rotation_of(Te, Re);
+    for (i = 0; i < 3; ++i) {
+        v[i] = vd[i] + Kp * (Td[4 * i + 3] - Te[4 * i + 3]);
+    }
+    switch (orient_error) {
+    case KUKA_LBR_IIWA7_R800_ORIENT_EULER:
+        if (kuka_lbr_iiwa7_r800_orientation_error_euler(Rd, Re, e) != 0) {
+            return -2;
+        }
+        kuka_lbr_iiwa7_r800_rot_to_euler(Rd, phi, alt);
+        kuka_lbr_iiwa7_r800_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
+        for (i = 0; i < 3; ++i) {
+            x[i] += Ko * e[i];
+        }
+        kuka_lbr_iiwa7_r800_rot_to_euler(Re, phi, alt);
+        kuka_lbr_iiwa7_r800_euler_t(phi, x, v + 3);
+        return 0;
+    case KUKA_LBR_IIWA7_R800_ORIENT_EULER_ALT:
+        if (kuka_lbr_iiwa7_r800_orientation_error_euler_alt(Rd, Re, e) != 0) {
+            return -2;
+        }
+        for (i = 0; i < 3; ++i) {
+            x[i] = Ko * e[i];
+        }
+        kuka_lbr_iiwa7_r800_euler_t(e, x, w);                     /* in frame e */
+        for (i = 0; i < 3; ++i) {
+            v[3 + i] = vd[3 + i] + Re[3 * i] * w[0] + Re[3 * i + 1] * w[1] + Re[3 * i + 2] * w[2];
+        }
+        return 0;
+    case KUKA_LBR_IIWA7_R800_ORIENT_AXIS_ANGLE:
+        kuka_lbr_iiwa7_r800_orientation_error_axis_angle(Rd, Re, e, L);
+        for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
+            x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
+        }
+        return kuka_lbr_iiwa7_r800_solve3(L, x, v + 3) == 0 ? 0 : -2;
+    case KUKA_LBR_IIWA7_R800_ORIENT_QUAT:
+        kuka_lbr_iiwa7_r800_orientation_error_quat(Rd, Re, e);
+        for (i = 0; i < 3; ++i) {
+            v[3 + i] = vd[3 + i] + Ko * e[i];
+        }
+        return 0;
+    default:
+        return -1;
+    }
+}
+
+int kuka_lbr_iiwa7_r800_clik_step(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real Td[16], const kuka_lbr_iiwa7_r800_real vd[6], kuka_lbr_iiwa7_r800_real Kp, kuka_lbr_iiwa7_r800_real Ko, kuka_lbr_iiwa7_r800_real dt, int inverse, kuka_lbr_iiwa7_r800_real damping, int orient_error, kuka_lbr_iiwa7_r800_real q_next[7])
+{
+    kuka_lbr_iiwa7_r800_real Te[16], J[42], v[6], qdot[7];
+    int i, j, status;
+    for (j = 0; j < 7; ++j) {
+        qdot[j] = 0;
+    }
+    kuka_lbr_iiwa7_r800_fk(q, Te);
+    status = kuka_lbr_iiwa7_r800_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
+    if (status == 0) {
+        switch (inverse) {
+        case KUKA_LBR_IIWA7_R800_INVERSE_PINV:
+            status = kuka_lbr_iiwa7_r800_dls(q, v, 0, qdot);
+            break;
+        case KUKA_LBR_IIWA7_R800_INVERSE_DLS:
+            status = kuka_lbr_iiwa7_r800_dls(q, v, damping, qdot);
+            break;
+        case KUKA_LBR_IIWA7_R800_INVERSE_TRANSPOSE:
+            kuka_lbr_iiwa7_r800_jacobian(q, J);
+            for (j = 0; j < 7; ++j) {
+                qdot[j] = 0;
+                for (i = 0; i < 6; ++i) {
+                    qdot[j] += J[7 * i + j] * v[i];
+                }
+            }
+            break;
+        default:
+            status = -1;
+        }
+    }
+    for (j = 0; j < 7; ++j) {
+        q_next[j] = q[j] + dt * qdot[j];
+        if (status == 0 && !(KUKA_LBR_IIWA7_R800_FABS(q_next[j]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {
+            status = -1;        /* NaN or inf from the input */
+        }
+    }
+    if (status != 0) {
+        for (j = 0; j < 7; ++j) {
+            q_next[j] = q[j];
+        }
+    }
+    return status;
+}
+
+/* ---- Numerical inverse kinematics. ---- */
+
+/* The seeds' ranges: the joint limits, else (-pi, pi] for a revolute joint and
+ * +-1.266 m (the robot's reach) for a prismatic one. */
+static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_seed_low[7] = { KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-3.0543261909900767) };
+static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_seed_high[7] = { KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(3.0543261909900767) };
+static const unsigned char kuka_lbr_iiwa7_r800_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char kuka_lbr_iiwa7_r800_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
+static const unsigned char kuka_lbr_iiwa7_r800_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
+
+void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *options)
+{
+    options->max_iterations = 50;
+    options->max_starts = 200;
+    options->pos_tol = KUKA_LBR_IIWA7_R800_IK_NUMERIC_POS_TOL;
+    options->rot_tol = KUKA_LBR_IIWA7_R800_IK_NUMERIC_ROT_TOL;
+    options->damping = KUKA_LBR_IIWA7_R800_R(0.0);
+    options->rows = KUKA_LBR_IIWA7_R800_IK_ROWS;
+    options->limits = 1;
+}
+
+/* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
+static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_halton(unsigned k, unsigned base)
+{
+    kuka_lbr_iiwa7_r800_real f = 1, r = 0;
+    while (k > 0) {
+        f /= (kuka_lbr_iiwa7_r800_real)base;
+        r += f * (kuka_lbr_iiwa7_r800_real)(k % base);
+        k /= base;
+    }
+    return r;
+}
+
+/* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
+ * with the rows outside `rows` zero. */
+static void kuka_lbr_iiwa7_r800_pose_error(const kuka_lbr_iiwa7_r800_real Td[16], const kuka_lbr_iiwa7_r800_real Te[16], unsigned rows, kuka_lbr_iiwa7_r800_real e[6])
+{
+    kuka_lbr_iiwa7_r800_real Rd[9], Re[9], M[9], quat[4], s, f;
+    int i;
+    kuka_lbr_iiwa7_r800_rotation_of(Td, Rd);
+    kuka_lbr_iiwa7_r800_rotation_of(Te, Re);
+    kuka_lbr_iiwa7_r800_mul_abt(Rd, Re, M);
+    kuka_lbr_iiwa7_r800_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    s = KUKA_LBR_IIWA7_R800_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
+    f = s > 0 ? 2 * KUKA_LBR_IIWA7_R800_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
+    for (i = 0; i < 3; ++i) {
+        e[i] = Td[4 * i + 3] - Te[4 * i + 3];
+        e[3 + i] = f * quat[1 + i];
+    }
+    for (i = 0; i < 6; ++i) {
+        if (!(rows & (1u << i))) {
+            e[i] = 0;
+        }
+    }
+}
+
+/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+static void kuka_lbr_iiwa7_r800_ik_bound(kuka_lbr_iiwa7_r800_real q[7], int limits)
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        if (limits && kuka_lbr_iiwa7_r800_seed_limited[j]) {
+            q[j] = q[j] < kuka_lbr_iiwa7_r800_seed_low[j] ? kuka_lbr_iiwa7_r800_seed_low[j]
+                 : q[j] > kuka_lbr_iiwa7_r800_seed_high[j] ? kuka_lbr_iiwa7_r800_seed_high[j] : q[j];
+        } else if (kuka_lbr_iiwa7_r800_seed_wrapped[j]) {
+            q[j] = KUKA_LBR_IIWA7_R800_ATAN2(KUKA_LBR_IIWA7_R800_SIN(q[j]), KUKA_LBR_IIWA7_R800_COS(q[j]));
+        }
+    }
+}
+
+int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real *q0, const kuka_lbr_iiwa7_r800_ik_options *options, kuka_lbr_iiwa7_r800_real q[7])
+{
+    kuka_lbr_iiwa7_r800_ik_options o;
+    kuka_lbr_iiwa7_r800_real qc[7], Te[16], J[42], A[36], e[6], best = -1, E1 = 0, E2 = 0;
+    int start, it, used = 0, i, j, r;
+    if (options) {
+        o = *options;
+    } else {
+        kuka_lbr_iiwa7_r800_ik_options_default(&o);
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = 0;
+    }
+    for (i = 0; i < 16; ++i) {
+        if (!(KUKA_LBR_IIWA7_R800_FABS(T[i]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {
+            return -2;
+        }
+    }
+    for (j = 0; q0 && j < 7; ++j) {
+        if (!(KUKA_LBR_IIWA7_R800_FABS(q0[j]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {
+            return -2;
+        }
+    }
+    for (start = 0; start < o.max_starts; ++start) {
+        for (j = 0; j < 7; ++j) {         /* seed k = 1, 2, ... after q0 */
+            qc[j] = q0 && start == 0 ? q0[j]
+                  : kuka_lbr_iiwa7_r800_seed_low[j] + (kuka_lbr_iiwa7_r800_seed_high[j] - kuka_lbr_iiwa7_r800_seed_low[j])
+                    * kuka_lbr_iiwa7_r800_halton((unsigned)(start + (q0 ? 0 : 1)), kuka_lbr_iiwa7_r800_seed_primes[j]);
+        }
+        kuka_lbr_iiwa7_r800_ik_bound(qc, o.limits);
+        for (it = 0;; ++it) {
+            kuka_lbr_iiwa7_r800_real ep, eo, E;
+            kuka_lbr_iiwa7_r800_kinematics(qc, Te, J);
+            kuka_lbr_iiwa7_r800_pose_error(T, Te, o.rows, e);
+            ep = KUKA_LBR_IIWA7_R800_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+            eo = KUKA_LBR_IIWA7_R800_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
+            E = KUKA_LBR_IIWA7_R800_R(0.5) * (ep * ep + eo * eo);
+            if (best < 0 || E < best) {
+                best = E;
+                for (j = 0; j < 7; ++j) {
+                    q[j] = qc[j];
+                }
+            }
+            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+                for (j = 0; j < 7; ++j) {
+                    q[j] = qc[j];
+                }
+                return used + it;
+            }
+            /* A start that has not cut E by a quarter in two steps is stalled (at a
+             * local minimum or a limit): the next seed is cheaper than waiting. */
+            if (it >= o.max_iterations || (it >= 2 && E > KUKA_LBR_IIWA7_R800_R(1e-6) && E > KUKA_LBR_IIWA7_R800_R(0.75) * E2)) {
+                break;
+            }
+            E2 = E1;
+            E1 = E;
+            for (i = 0; i < 6; ++i) {
+                if (!(o.rows & (1u << i))) {
+                    for (j = 0; j < 7; ++j) {
+                        J[7 * i + j] = 0;
+                    }
+                }
+            }
+            for (j = 0; o.limits && j < 7; ++j) {
+                /* A joint at a limit that descent (J^T e) would push beyond is held:
+                 * its column dropped, so the others take the step (clipping it after
+                 * the step would stall the start). */
+                kuka_lbr_iiwa7_r800_real g = 0;
+                for (r = 0; r < 6; ++r) {
+                    g += J[7 * r + j] * e[r];
+                }
+                if (kuka_lbr_iiwa7_r800_seed_limited[j] && ((qc[j] >= kuka_lbr_iiwa7_r800_seed_high[j] && g > 0) ||
+                                               (qc[j] <= kuka_lbr_iiwa7_r800_seed_low[j] && g < 0))) {
+                    for (r = 0; r < 6; ++r) {
+                        J[7 * r + j] = 0;
+                    }
+                }
+            }
+            /* dq = J^T (J J^T + lambda^2 I_6)^-1 e (eq. 19.86): the 6x6 form, whose
+             * step has no null-space part for rounding to blow up as lambda -> 0 */
+            for (i = 0; i < 6; ++i) {
+                for (j = 0; j <= i; ++j) {
+                    kuka_lbr_iiwa7_r800_real s = i == j ? E + o.damping : 0;
+                    for (r = 0; r < 7; ++r) {
+                        s += J[7 * i + r] * J[7 * j + r];
+                    }
+                    A[6 * i + j] = s;
+                    A[6 * j + i] = s;
+                }
+            }
+            if (kuka_lbr_iiwa7_r800_cholesky_solve(A, 6, e) != 0) {
+                break;
+            }
+            for (j = 0; j < 7; ++j) {
+                kuka_lbr_iiwa7_r800_real t = 0;
+                for (r = 0; r < 6; ++r) {
+                    t += J[7 * r + j] * e[r];
+                }
+                qc[j] += t;
+            }
+            kuka_lbr_iiwa7_r800_ik_bound(qc, o.limits);
+        }
+        used += it;
+    }
+    return -1;
 }
