@@ -87,6 +87,22 @@ def python_module(generated):
 
 
 @pytest.fixture(scope="session")
+def cpp_differential(generated, tmp_path_factory):
+    """The section 19.6-19.7 C++ program's output over every shipped header (tests/
+    cpp_differential.py), compiled and run once per run (shared by the workers)."""
+    from cpp_differential import rows
+    from dh_reference import Robot
+    work = shared_dir(tmp_path_factory) / "cpp_differential"
+    done = work / "rows.txt"
+    with _locked(shared_dir(tmp_path_factory) / "cpp_differential.lock"):
+        if not done.exists():
+            robots = {p.stem: Robot(p).ndof for p in SHIPPED}
+            work.mkdir(parents=True, exist_ok=True)
+            done.write_text("\n".join(" ".join(row) for row in rows(generated, robots, work)))
+    return [line.split() for line in done.read_text().split("\n") if line]
+
+
+@pytest.fixture(scope="session")
 def c_library(generated, tmp_path_factory):
     """c_library(robot, defines=()): the generated robot's C as a shared library under
     the strict flags, compiled once per run (shared by the workers)."""

@@ -226,9 +226,9 @@ def assert_cpp_matches_c(c, cpp, robot: str, decls, qs, real, tol: float) -> Non
             value_c, arrays_c = call(c, f"{robot}_", kind, name, outputs, q, real)
             value_cpp, arrays_cpp = call(cpp, f"cpp_{robot}_", kind, name, outputs, q, np.float64)
             scale = 1 + max([abs(v) for v in value_c] + [np.abs(a).max() for a in arrays_c])
-            if name == "manipulability":
-                # sqrt(det) turns a rounding difference d of the determinant into
-                # sqrt(d) near a singularity: compare the determinants themselves.
+            if name in ("manipulability", "sigma_min"):
+                # sqrt(det) (or of an eigenvalue) turns a rounding difference d of the
+                # determinant into sqrt(d) near a singularity: compare the squares.
                 value_c, value_cpp = [v * v for v in value_c], [v * v for v in value_cpp]
             assert value_c == value_cpp or abs(value_c[0] - value_cpp[0]) <= tol * scale, name
             for a, b in zip(arrays_c, arrays_cpp):

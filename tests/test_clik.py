@@ -8,14 +8,12 @@ from __future__ import annotations
 
 import ctypes
 import math
-import subprocess
 
 import numpy as np
 import pytest
 
 from conftest import SHIPPED, robot_id
 from dh_reference import Robot, rot_x as _rot_x, rot_y as _rot_y, rot_z as _rot_z
-from helpers import compile_cpp
 from verify import euler_xyz
 
 ORIENT = {"euler": 0, "euler_alt": 1, "axis_angle": 2, "quat": 3}
@@ -392,51 +390,15 @@ def test_ik_task_rows_default(path, python_module):
     assert module.IK_ROWS == _jacobian_rows(robot, np.random.default_rng(1))
 
 
-CPP_PROGRAM = """#include <cstdio>
-{includes}
-template <typename Scalar, typename Fk, typename Ik>
-static void run(const char* name, int n, Fk fk, Ik ik)
-{{
-    for (int k = 0; k < 20; ++k) {{
-        const auto r = ik(fk(k));
-        std::printf("%s %d %d", name, k, r.status);
-        for (int j = 0; j < n; ++j) {{
-            std::printf(" %.17g", double(r.q(j)));
-        }}
-        std::printf("\\n");
-    }}
-}}
-
-int main()
-{{
-{calls}
-    return 0;
-}}
-"""
-
-CPP_CALL = """    run<double>("{r}", {n}, [](int k) {{
-        {r}::Joints<double> q;
-        for (int j = 0; j < {n}; ++j) {{
-            q(j) = 0.3 * std::sin(1.7 * k + 0.9 * j);
-        }}
-        return {r}::fk<double>(q);
-    }}, [](const Eigen::Matrix<double, 4, 4>& T) {{ return {r}::ik_numeric<double>(T); }});"""
-
-
-def test_cpp_ik_numeric_matches_c(generated, c_library, tmp_path):
+def test_cpp_ik_numeric_matches_c(cpp_differential, c_library):
     """The C++ ik_numeric (every shipped header in one program, strict flags) at 20 poses
     per robot: solves where the C does, with the same iterations in at least 90% and
     solutions reproducing T to 1e-10."""
-    robots = [Robot(p) for p in SHIPPED]
-    includes = "\n".join(f'#include "{p.stem}.hpp"' for p in SHIPPED)
-    calls = "\n".join(CPP_CALL.format(r=p.stem, n=r.ndof) for p, r in zip(SHIPPED, robots))
-    program = compile_cpp(tmp_path / "ik_numeric.cpp", CPP_PROGRAM.format(includes=includes, calls=calls),
-                          [generated / p.stem for p in SHIPPED], tmp_path / "ik_numeric", shared=False)
-    lines = subprocess.run([str(program)], capture_output=True, text=True, check=True).stdout.split("\n")
-    rows = [line.split() for line in lines if line]
+    rows = [r[1:] for r in cpp_differential if r[0] == "ik"]
     assert len(rows) == 20 * len(SHIPPED)
     same = 0
-    for p, robot in zip(SHIPPED, robots):
+    for p in SHIPPED:
+        robot = Robot(p)
         ik = CIk(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
         for row in (r for r in rows if r[0] == p.stem):
             k, status = int(row[1]), int(row[2])

@@ -147,6 +147,7 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
         _check_orientation(module, want["fk"][:3, :3])
         _check_dls(module, want["jacobian"], q, size)
     _check_differential(module, robot, qs[0], size)
+    _check_sigma(module, robot, qs[0])
     batch = np.array(qs)
     _close(module.fk_batch(batch), [module.fk(q) for q in qs], 1e-12 * size, "fk_batch")
     results = module.kinematics_batch(batch)
@@ -215,6 +216,28 @@ def _check_differential(module, robot, q, size):
     assert solution is not None, info
     _close(robot.fk(solution), Td, 1e-10 * size, "ik_numeric")
     assert within_limits(robot, solution)
+
+
+def _check_sigma(module, robot, q):
+    """sigma_min against the SVD of the oracle's J (sigma^2 to 1e-13 sigma_max^2); 30
+    estimate steps at q converge to it where the second smallest is at least twice it;
+    dls_variable inside its singular region (eps = 2 sigma_min) damps by eq. 19.92."""
+    J = robot.jacobian(q)
+    sv = np.linalg.svd(J, compute_uv=False)
+    k = min(robot.ndof, 6)
+    sigma = module.sigma_min(q)
+    assert abs(sigma ** 2 - sv[k - 1] ** 2) <= 1e-13 * max(sv[0], 1e-300) ** 2, (sigma, sv)
+    if k > 1 and sv[k - 2] >= 2 * sv[k - 1] > 0:
+        state = module.SigmaState()
+        for _ in range(30):
+            estimate = module.sigma_min_estimate(q, 0.01, state)
+        assert abs(estimate - sv[k - 1]) <= 1e-6 * sv[0], (estimate, sv)
+    if sv[k - 1] > 1e-6 * sv[0]:
+        v = _twist(q)
+        qdot, damping = module.dls_variable(q, v, 2 * sv[k - 1], 0.2)
+        assert abs(damping - 0.2 * math.sqrt(0.75)) <= 1e-9, damping
+        want = dls_reference(J, v, damping)
+        _close(qdot, want, 1e-9 * (1 + np.abs(want).max()), "dls_variable")
 
 
 def _check_orientation(module, rotation):
@@ -309,11 +332,14 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
                                                                "fk_quat") else 1)
                 if name == "manipulability":    # sqrt of a determinant: sqrt(e) near 0
                     bound = max(bound, math.sqrt(unit) * size ** 3)
+                if name == "sigma_min":         # root of the Gram matrix's eigenvalue: compare squares
+                    g, w, bound = g * g, w * w, 10 * unit * size ** 2
                 if name == "singularity_factors" and meta is not None:
                     bound = unit * np.maximum(1.0, factor_weights(meta, robot))
                 _close(g, w, bound, f"C {precision} {name}.{label}")
         _check_c_dls(lib, prefix, module, q, real, ctype, precision)
     _check_c_differential(lib, prefix, module, robot, qs[0], real, ctype, precision)
+    _check_c_sigma(lib, prefix, module, qs[0], real, ctype, precision)
 
 
 def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
@@ -355,3 +381,28 @@ def _check_c_differential(lib, prefix, module, robot, q, real, ctype, precision)
     bound = (1e-4 if precision == "float" else 1e-10) * size
     _close(robot.fk(out.astype(float)), robot.fk(q), bound, f"C {precision} ik_numeric")
     assert within_limits(robot, out.astype(float), 1e-6 if precision == "float" else 0.0)
+
+
+def _check_c_sigma(lib, prefix, module, q, real, ctype, precision):
+    """The C sigma_min equals the Python one (sigma^2 to 1e-12 sigma_max^2 in double,
+    1e-5 in float) and dls_variable at eps = 2 sigma_min damps as the Python one."""
+    P = ctypes.POINTER(ctype)
+    ptr = lambda a: a.ctypes.data_as(P)  # noqa: E731
+    exact = getattr(lib, f"{prefix}_sigma_min")
+    exact.restype, exact.argtypes = ctype, [P]
+    qa = np.ascontiguousarray(q, dtype=real)
+    J = module.jacobian(q)
+    sigma_max = max(np.linalg.norm(J, 2), 1e-300)
+    want = module.sigma_min(q)
+    got = exact(ptr(qa))
+    assert abs(got ** 2 - want ** 2) <= (1e-5 if precision == "float" else 1e-12) * sigma_max ** 2, (got, want)
+    if want > (5e-2 if precision == "float" else 1e-3) * sigma_max:    # float: sigma^2 to 1e-7 sigma_max^2
+        variable = getattr(lib, f"{prefix}_dls_variable")
+        variable.argtypes = [P, P, ctype, ctype, P, P]
+        v = np.ascontiguousarray(_twist(q), dtype=real)
+        qdot, damping = np.zeros(len(q), dtype=real), np.zeros(1, dtype=real)
+        assert variable(ptr(qa), ptr(v), 2 * want, 0.2, ptr(qdot), ptr(damping)) == 0
+        want_qdot, want_damping = module.dls_variable(q, v.astype(float), 2 * want, 0.2)
+        assert abs(damping[0] - want_damping) <= (1e-3 if precision == "float" else 1e-9)
+        tol = (1e-2 if precision == "float" else 1e-9) * (1 + np.abs(want_qdot).max())
+        _close(qdot, want_qdot, tol, f"C {precision} dls_variable")

@@ -204,6 +204,44 @@ int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
 int panda_dls(const panda_real q[7], const panda_real v[6], panda_real damping, panda_real qdot[7]);
 
 /*
+ * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
+ * smallest eigenvalue of the Gram matrix J J^T (6x6, n >= 6), by cyclic Jacobi
+ * rotations (fixed size, no heap). Its absolute error is about the rounding of
+ * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
+ * NaN for a non-finite q.
+ */
+panda_real panda_sigma_min(const panda_real q[7]);
+
+/*
+ * The recursive estimate of the smallest singular value (eq. 19.93-19.99) carried
+ * from one control step to the next: one step of inverse iteration on the Gram
+ * matrix plus damping^2 I per call, for the smallest and the second smallest, the
+ * two swapped where they cross. The caller owns the state: initialise it once with
+ * panda_sigma_state_init.
+ */
+typedef struct {
+    panda_real v[6];              /* unit estimate of the smallest one's singular vector */
+    panda_real v_next[6];         /* of the second smallest (kept orthogonal to v) */
+    panda_real sigma_sq;            /* sigma_min^2 estimate (eq. 19.94) */
+    panda_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
+} panda_sigma_state;
+
+void panda_sigma_state_init(panda_sigma_state *state);
+
+/* The estimate of sigma_min after one more step at q; damping > 0 where J may be
+ * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
+ * is not positive definite or an input is not finite (the state is then kept). */
+panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, panda_sigma_state *state);
+
+/*
+ * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
+ * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (panda_sigma_min);
+ * qdot as panda_dls at that damping, written to *damping (if not NULL).
+ * Returns 0, or -1 as panda_dls.
+ */
+int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real eps, panda_real damping_max, panda_real qdot[7], panda_real *damping);
+
+/*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
  * when Rd = Re.

@@ -796,11 +796,11 @@ int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int planar3r_cholesky_solve(planar3r_real *A, int k, planar3r_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int planar3r_cholesky_factor(planar3r_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -821,20 +821,37 @@ static int planar3r_cholesky_solve(planar3r_real *A, int k, planar3r_real *b)
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from planar3r_cholesky_factor. */
+static void planar3r_cholesky_apply(const planar3r_real *L, int k, planar3r_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         planar3r_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         planar3r_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * planar3r_cholesky_factor. */
+static int planar3r_cholesky_solve(planar3r_real *A, int k, planar3r_real *b)
+{
+    if (planar3r_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    planar3r_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -877,6 +894,173 @@ int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_re
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 3x3, of J = bJe(q). */
+static void planar3r_gram(const planar3r_real q[3], planar3r_real G[9])
+{
+    planar3r_real J[18];
+    int i, j, r;
+    planar3r_jacobian(q, J);
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j <= i; ++j) {
+            planar3r_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[3 * r + i] * J[3 * r + j];
+            }
+            G[3 * i + j] = s;
+            G[3 * j + i] = s;
+        }
+    }
+}
+
+planar3r_real planar3r_sigma_min(const planar3r_real q[3])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    planar3r_real G[9], smallest;
+    int sweep, i, j, r;
+    planar3r_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        planar3r_real off = 0, diag = 0;
+        for (i = 0; i < 3; ++i) {
+            diag += G[4 * i] * G[4 * i];
+            for (j = i + 1; j < 3; ++j) {
+                off += G[3 * i + j] * G[3 * i + j];
+            }
+        }
+        if (!(off > PLANAR3R_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 3; ++i) {
+            for (j = i + 1; j < 3; ++j) {
+                const planar3r_real gij = G[3 * i + j];
+                planar3r_real theta, t, c, s;
+                if (!(PLANAR3R_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[4 * j] - G[4 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (PLANAR3R_FABS(theta) + PLANAR3R_SQRT(theta * theta + 1));
+                c = 1 / PLANAR3R_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 3; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const planar3r_real gri = G[3 * r + i], grj = G[3 * r + j];
+                    G[3 * r + i] = c * gri - s * grj;
+                    G[3 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 3; ++r) {
+                    const planar3r_real gir = G[3 * i + r], gjr = G[3 * j + r];
+                    G[3 * i + r] = c * gir - s * gjr;
+                    G[3 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 3; ++i) {
+        if (G[4 * i] < smallest) {
+            smallest = G[4 * i];
+        }
+    }
+    if (smallest > 0) {
+        return PLANAR3R_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void planar3r_sigma_state_init(planar3r_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 3; ++i) {
+        state->v[i] = i == 2 ? 1 : 0;
+        state->v_next[i] = i == 1 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_real damping, planar3r_sigma_state *state)
+{
+    planar3r_real A[9], w[3], norm = 0;
+    planar3r_real w2[3], norm2 = 0, dot = 0;
+    const planar3r_real d2 = damping * damping;
+    int i;
+    planar3r_gram(q, A);
+    for (i = 0; i < 3; ++i) {
+        A[4 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (planar3r_cholesky_factor(A, 3) != 0) {
+        return -1;
+    }
+    planar3r_cholesky_apply(A, 3, w);
+    for (i = 0; i < 3; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = PLANAR3R_SQRT(norm);
+    if (!(norm > 0 && norm <= PLANAR3R_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 3; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 3; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    planar3r_cholesky_apply(A, 3, w2);
+    for (i = 0; i < 3; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 3; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = PLANAR3R_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 3; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const planar3r_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 3; ++i) {
+                const planar3r_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? PLANAR3R_SQRT(state->sigma_sq) : 0;
+}
+
+int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], planar3r_real eps, planar3r_real damping_max, planar3r_real qdot[3], planar3r_real *damping)
+{
+    const planar3r_real sigma = planar3r_sigma_min(q);
+    planar3r_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const planar3r_real r = sigma / eps;
+        d = damping_max * PLANAR3R_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 3; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return planar3r_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */

@@ -200,6 +200,44 @@ int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
 int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3]);
 
 /*
+ * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
+ * smallest eigenvalue of the Gram matrix J^T J (3x3, n < 6), by cyclic Jacobi
+ * rotations (fixed size, no heap). Its absolute error is about the rounding of
+ * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
+ * NaN for a non-finite q.
+ */
+planar3r_real planar3r_sigma_min(const planar3r_real q[3]);
+
+/*
+ * The recursive estimate of the smallest singular value (eq. 19.93-19.99) carried
+ * from one control step to the next: one step of inverse iteration on the Gram
+ * matrix plus damping^2 I per call, for the smallest and the second smallest, the
+ * two swapped where they cross. The caller owns the state: initialise it once with
+ * planar3r_sigma_state_init.
+ */
+typedef struct {
+    planar3r_real v[3];              /* unit estimate of the smallest one's singular vector */
+    planar3r_real v_next[3];         /* of the second smallest (kept orthogonal to v) */
+    planar3r_real sigma_sq;            /* sigma_min^2 estimate (eq. 19.94) */
+    planar3r_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
+} planar3r_sigma_state;
+
+void planar3r_sigma_state_init(planar3r_sigma_state *state);
+
+/* The estimate of sigma_min after one more step at q; damping > 0 where J may be
+ * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
+ * is not positive definite or an input is not finite (the state is then kept). */
+planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_real damping, planar3r_sigma_state *state);
+
+/*
+ * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
+ * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (planar3r_sigma_min);
+ * qdot as planar3r_dls at that damping, written to *damping (if not NULL).
+ * Returns 0, or -1 as planar3r_dls.
+ */
+int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], planar3r_real eps, planar3r_real damping_max, planar3r_real qdot[3], planar3r_real *damping);
+
+/*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
  * when Rd = Re.

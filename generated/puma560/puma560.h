@@ -217,6 +217,44 @@ int puma560_fk_euler(const puma560_real q[6], puma560_real p[3], puma560_real ph
 int puma560_dls(const puma560_real q[6], const puma560_real v[6], puma560_real damping, puma560_real qdot[6]);
 
 /*
+ * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
+ * smallest eigenvalue of the Gram matrix J J^T (6x6, n >= 6), by cyclic Jacobi
+ * rotations (fixed size, no heap). Its absolute error is about the rounding of
+ * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
+ * NaN for a non-finite q.
+ */
+puma560_real puma560_sigma_min(const puma560_real q[6]);
+
+/*
+ * The recursive estimate of the smallest singular value (eq. 19.93-19.99) carried
+ * from one control step to the next: one step of inverse iteration on the Gram
+ * matrix plus damping^2 I per call, for the smallest and the second smallest, the
+ * two swapped where they cross. The caller owns the state: initialise it once with
+ * puma560_sigma_state_init.
+ */
+typedef struct {
+    puma560_real v[6];              /* unit estimate of the smallest one's singular vector */
+    puma560_real v_next[6];         /* of the second smallest (kept orthogonal to v) */
+    puma560_real sigma_sq;            /* sigma_min^2 estimate (eq. 19.94) */
+    puma560_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
+} puma560_sigma_state;
+
+void puma560_sigma_state_init(puma560_sigma_state *state);
+
+/* The estimate of sigma_min after one more step at q; damping > 0 where J may be
+ * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
+ * is not positive definite or an input is not finite (the state is then kept). */
+puma560_real puma560_sigma_min_estimate(const puma560_real q[6], puma560_real damping, puma560_sigma_state *state);
+
+/*
+ * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
+ * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (puma560_sigma_min);
+ * qdot as puma560_dls at that damping, written to *damping (if not NULL).
+ * Returns 0, or -1 as puma560_dls.
+ */
+int puma560_dls_variable(const puma560_real q[6], const puma560_real v[6], puma560_real eps, puma560_real damping_max, puma560_real qdot[6], puma560_real *damping);
+
+/*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
  * when Rd = Re.

@@ -794,11 +794,11 @@ int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3])
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int scara_cholesky_solve(scara_real *A, int k, scara_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int scara_cholesky_factor(scara_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -819,20 +819,37 @@ static int scara_cholesky_solve(scara_real *A, int k, scara_real *b)
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from scara_cholesky_factor. */
+static void scara_cholesky_apply(const scara_real *L, int k, scara_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         scara_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         scara_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * scara_cholesky_factor. */
+static int scara_cholesky_solve(scara_real *A, int k, scara_real *b)
+{
+    if (scara_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    scara_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -875,6 +892,173 @@ int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, 
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 4x4, of J = bJe(q). */
+static void scara_gram(const scara_real q[4], scara_real G[16])
+{
+    scara_real J[24];
+    int i, j, r;
+    scara_jacobian(q, J);
+    for (i = 0; i < 4; ++i) {
+        for (j = 0; j <= i; ++j) {
+            scara_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[4 * r + i] * J[4 * r + j];
+            }
+            G[4 * i + j] = s;
+            G[4 * j + i] = s;
+        }
+    }
+}
+
+scara_real scara_sigma_min(const scara_real q[4])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    scara_real G[16], smallest;
+    int sweep, i, j, r;
+    scara_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        scara_real off = 0, diag = 0;
+        for (i = 0; i < 4; ++i) {
+            diag += G[5 * i] * G[5 * i];
+            for (j = i + 1; j < 4; ++j) {
+                off += G[4 * i + j] * G[4 * i + j];
+            }
+        }
+        if (!(off > SCARA_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 4; ++i) {
+            for (j = i + 1; j < 4; ++j) {
+                const scara_real gij = G[4 * i + j];
+                scara_real theta, t, c, s;
+                if (!(SCARA_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[5 * j] - G[5 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (SCARA_FABS(theta) + SCARA_SQRT(theta * theta + 1));
+                c = 1 / SCARA_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 4; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const scara_real gri = G[4 * r + i], grj = G[4 * r + j];
+                    G[4 * r + i] = c * gri - s * grj;
+                    G[4 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 4; ++r) {
+                    const scara_real gir = G[4 * i + r], gjr = G[4 * j + r];
+                    G[4 * i + r] = c * gir - s * gjr;
+                    G[4 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 4; ++i) {
+        if (G[5 * i] < smallest) {
+            smallest = G[5 * i];
+        }
+    }
+    if (smallest > 0) {
+        return SCARA_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void scara_sigma_state_init(scara_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 4; ++i) {
+        state->v[i] = i == 3 ? 1 : 0;
+        state->v_next[i] = i == 2 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, scara_sigma_state *state)
+{
+    scara_real A[16], w[4], norm = 0;
+    scara_real w2[4], norm2 = 0, dot = 0;
+    const scara_real d2 = damping * damping;
+    int i;
+    scara_gram(q, A);
+    for (i = 0; i < 4; ++i) {
+        A[5 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (scara_cholesky_factor(A, 4) != 0) {
+        return -1;
+    }
+    scara_cholesky_apply(A, 4, w);
+    for (i = 0; i < 4; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = SCARA_SQRT(norm);
+    if (!(norm > 0 && norm <= SCARA_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 4; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 4; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    scara_cholesky_apply(A, 4, w2);
+    for (i = 0; i < 4; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 4; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = SCARA_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 4; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const scara_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 4; ++i) {
+                const scara_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? SCARA_SQRT(state->sigma_sq) : 0;
+}
+
+int scara_dls_variable(const scara_real q[4], const scara_real v[6], scara_real eps, scara_real damping_max, scara_real qdot[4], scara_real *damping)
+{
+    const scara_real sigma = scara_sigma_min(q);
+    scara_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const scara_real r = sigma / eps;
+        d = damping_max * SCARA_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 4; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return scara_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */

@@ -237,6 +237,9 @@ def _inverse_differential(context: EmitContext) -> list[str]:
              "with J the Jacobian in the base frame above and lambda the damping; lambda = 0 "
              "is the pseudo-inverse (eq. 19.72-19.78) where J has full rank.", ""] +
             _math(formula) +
+            ["`sigma_min(q)`: the smallest singular value of J; `sigma_min_estimate(q, damping, "
+             "state)`: its recursive estimate (eq. 19.93-19.99); `dls_variable(q, v, eps, "
+             "damping_max)`: DLS with the variable damping of eq. 19.92.", ""] +
             ["## Closed-loop and numerical inverse kinematics (section 19.7)", "",
              "Orientation errors between a desired Rd and the current Re: "
              "`orientation_error_euler` (eq. 19.131), `orientation_error_euler_alt` (the Euler "

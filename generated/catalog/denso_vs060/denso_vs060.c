@@ -1095,11 +1095,11 @@ int denso_vs060_fk_euler(const denso_vs060_real q[6], denso_vs060_real p[3], den
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int denso_vs060_cholesky_solve(denso_vs060_real *A, int k, denso_vs060_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int denso_vs060_cholesky_factor(denso_vs060_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -1120,20 +1120,37 @@ static int denso_vs060_cholesky_solve(denso_vs060_real *A, int k, denso_vs060_re
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from denso_vs060_cholesky_factor. */
+static void denso_vs060_cholesky_apply(const denso_vs060_real *L, int k, denso_vs060_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         denso_vs060_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         denso_vs060_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * denso_vs060_cholesky_factor. */
+static int denso_vs060_cholesky_solve(denso_vs060_real *A, int k, denso_vs060_real *b)
+{
+    if (denso_vs060_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    denso_vs060_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -1176,6 +1193,173 @@ int denso_vs060_dls(const denso_vs060_real q[6], const denso_vs060_real v[6], de
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 6x6, of J = bJe(q). */
+static void denso_vs060_gram(const denso_vs060_real q[6], denso_vs060_real G[36])
+{
+    denso_vs060_real J[36];
+    int i, j, r;
+    denso_vs060_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            denso_vs060_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+}
+
+denso_vs060_real denso_vs060_sigma_min(const denso_vs060_real q[6])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    denso_vs060_real G[36], smallest;
+    int sweep, i, j, r;
+    denso_vs060_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        denso_vs060_real off = 0, diag = 0;
+        for (i = 0; i < 6; ++i) {
+            diag += G[7 * i] * G[7 * i];
+            for (j = i + 1; j < 6; ++j) {
+                off += G[6 * i + j] * G[6 * i + j];
+            }
+        }
+        if (!(off > DENSO_VS060_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 6; ++i) {
+            for (j = i + 1; j < 6; ++j) {
+                const denso_vs060_real gij = G[6 * i + j];
+                denso_vs060_real theta, t, c, s;
+                if (!(DENSO_VS060_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[7 * j] - G[7 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (DENSO_VS060_FABS(theta) + DENSO_VS060_SQRT(theta * theta + 1));
+                c = 1 / DENSO_VS060_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 6; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const denso_vs060_real gri = G[6 * r + i], grj = G[6 * r + j];
+                    G[6 * r + i] = c * gri - s * grj;
+                    G[6 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 6; ++r) {
+                    const denso_vs060_real gir = G[6 * i + r], gjr = G[6 * j + r];
+                    G[6 * i + r] = c * gir - s * gjr;
+                    G[6 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 6; ++i) {
+        if (G[7 * i] < smallest) {
+            smallest = G[7 * i];
+        }
+    }
+    if (smallest > 0) {
+        return DENSO_VS060_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void denso_vs060_sigma_state_init(denso_vs060_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = i == 5 ? 1 : 0;
+        state->v_next[i] = i == 4 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+denso_vs060_real denso_vs060_sigma_min_estimate(const denso_vs060_real q[6], denso_vs060_real damping, denso_vs060_sigma_state *state)
+{
+    denso_vs060_real A[36], w[6], norm = 0;
+    denso_vs060_real w2[6], norm2 = 0, dot = 0;
+    const denso_vs060_real d2 = damping * damping;
+    int i;
+    denso_vs060_gram(q, A);
+    for (i = 0; i < 6; ++i) {
+        A[7 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (denso_vs060_cholesky_factor(A, 6) != 0) {
+        return -1;
+    }
+    denso_vs060_cholesky_apply(A, 6, w);
+    for (i = 0; i < 6; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = DENSO_VS060_SQRT(norm);
+    if (!(norm > 0 && norm <= DENSO_VS060_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 6; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    denso_vs060_cholesky_apply(A, 6, w2);
+    for (i = 0; i < 6; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 6; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = DENSO_VS060_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 6; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const denso_vs060_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 6; ++i) {
+                const denso_vs060_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? DENSO_VS060_SQRT(state->sigma_sq) : 0;
+}
+
+int denso_vs060_dls_variable(const denso_vs060_real q[6], const denso_vs060_real v[6], denso_vs060_real eps, denso_vs060_real damping_max, denso_vs060_real qdot[6], denso_vs060_real *damping)
+{
+    const denso_vs060_real sigma = denso_vs060_sigma_min(q);
+    denso_vs060_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const denso_vs060_real r = sigma / eps;
+        d = damping_max * DENSO_VS060_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 6; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return denso_vs060_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */

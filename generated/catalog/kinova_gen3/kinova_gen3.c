@@ -1423,11 +1423,11 @@ int kinova_gen3_fk_euler(const kinova_gen3_real q[7], kinova_gen3_real p[3], kin
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int kinova_gen3_cholesky_solve(kinova_gen3_real *A, int k, kinova_gen3_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int kinova_gen3_cholesky_factor(kinova_gen3_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -1448,20 +1448,37 @@ static int kinova_gen3_cholesky_solve(kinova_gen3_real *A, int k, kinova_gen3_re
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from kinova_gen3_cholesky_factor. */
+static void kinova_gen3_cholesky_apply(const kinova_gen3_real *L, int k, kinova_gen3_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         kinova_gen3_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         kinova_gen3_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * kinova_gen3_cholesky_factor. */
+static int kinova_gen3_cholesky_solve(kinova_gen3_real *A, int k, kinova_gen3_real *b)
+{
+    if (kinova_gen3_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    kinova_gen3_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -1504,6 +1521,173 @@ int kinova_gen3_dls(const kinova_gen3_real q[7], const kinova_gen3_real v[6], ki
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 6x6, of J = bJe(q). */
+static void kinova_gen3_gram(const kinova_gen3_real q[7], kinova_gen3_real G[36])
+{
+    kinova_gen3_real J[42];
+    int i, j, r;
+    kinova_gen3_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            kinova_gen3_real s = 0;
+            for (r = 0; r < 7; ++r) {
+                s += J[7 * i + r] * J[7 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+}
+
+kinova_gen3_real kinova_gen3_sigma_min(const kinova_gen3_real q[7])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    kinova_gen3_real G[36], smallest;
+    int sweep, i, j, r;
+    kinova_gen3_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        kinova_gen3_real off = 0, diag = 0;
+        for (i = 0; i < 6; ++i) {
+            diag += G[7 * i] * G[7 * i];
+            for (j = i + 1; j < 6; ++j) {
+                off += G[6 * i + j] * G[6 * i + j];
+            }
+        }
+        if (!(off > KINOVA_GEN3_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 6; ++i) {
+            for (j = i + 1; j < 6; ++j) {
+                const kinova_gen3_real gij = G[6 * i + j];
+                kinova_gen3_real theta, t, c, s;
+                if (!(KINOVA_GEN3_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[7 * j] - G[7 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (KINOVA_GEN3_FABS(theta) + KINOVA_GEN3_SQRT(theta * theta + 1));
+                c = 1 / KINOVA_GEN3_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 6; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const kinova_gen3_real gri = G[6 * r + i], grj = G[6 * r + j];
+                    G[6 * r + i] = c * gri - s * grj;
+                    G[6 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 6; ++r) {
+                    const kinova_gen3_real gir = G[6 * i + r], gjr = G[6 * j + r];
+                    G[6 * i + r] = c * gir - s * gjr;
+                    G[6 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 6; ++i) {
+        if (G[7 * i] < smallest) {
+            smallest = G[7 * i];
+        }
+    }
+    if (smallest > 0) {
+        return KINOVA_GEN3_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void kinova_gen3_sigma_state_init(kinova_gen3_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = i == 5 ? 1 : 0;
+        state->v_next[i] = i == 4 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kinova_gen3_real damping, kinova_gen3_sigma_state *state)
+{
+    kinova_gen3_real A[36], w[6], norm = 0;
+    kinova_gen3_real w2[6], norm2 = 0, dot = 0;
+    const kinova_gen3_real d2 = damping * damping;
+    int i;
+    kinova_gen3_gram(q, A);
+    for (i = 0; i < 6; ++i) {
+        A[7 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (kinova_gen3_cholesky_factor(A, 6) != 0) {
+        return -1;
+    }
+    kinova_gen3_cholesky_apply(A, 6, w);
+    for (i = 0; i < 6; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = KINOVA_GEN3_SQRT(norm);
+    if (!(norm > 0 && norm <= KINOVA_GEN3_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 6; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    kinova_gen3_cholesky_apply(A, 6, w2);
+    for (i = 0; i < 6; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 6; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = KINOVA_GEN3_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 6; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const kinova_gen3_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 6; ++i) {
+                const kinova_gen3_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? KINOVA_GEN3_SQRT(state->sigma_sq) : 0;
+}
+
+int kinova_gen3_dls_variable(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real eps, kinova_gen3_real damping_max, kinova_gen3_real qdot[7], kinova_gen3_real *damping)
+{
+    const kinova_gen3_real sigma = kinova_gen3_sigma_min(q);
+    kinova_gen3_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const kinova_gen3_real r = sigma / eps;
+        d = damping_max * KINOVA_GEN3_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 7; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return kinova_gen3_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */

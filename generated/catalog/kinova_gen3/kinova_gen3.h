@@ -204,6 +204,44 @@ int kinova_gen3_fk_euler(const kinova_gen3_real q[7], kinova_gen3_real p[3], kin
 int kinova_gen3_dls(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real damping, kinova_gen3_real qdot[7]);
 
 /*
+ * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
+ * smallest eigenvalue of the Gram matrix J J^T (6x6, n >= 6), by cyclic Jacobi
+ * rotations (fixed size, no heap). Its absolute error is about the rounding of
+ * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
+ * NaN for a non-finite q.
+ */
+kinova_gen3_real kinova_gen3_sigma_min(const kinova_gen3_real q[7]);
+
+/*
+ * The recursive estimate of the smallest singular value (eq. 19.93-19.99) carried
+ * from one control step to the next: one step of inverse iteration on the Gram
+ * matrix plus damping^2 I per call, for the smallest and the second smallest, the
+ * two swapped where they cross. The caller owns the state: initialise it once with
+ * kinova_gen3_sigma_state_init.
+ */
+typedef struct {
+    kinova_gen3_real v[6];              /* unit estimate of the smallest one's singular vector */
+    kinova_gen3_real v_next[6];         /* of the second smallest (kept orthogonal to v) */
+    kinova_gen3_real sigma_sq;            /* sigma_min^2 estimate (eq. 19.94) */
+    kinova_gen3_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
+} kinova_gen3_sigma_state;
+
+void kinova_gen3_sigma_state_init(kinova_gen3_sigma_state *state);
+
+/* The estimate of sigma_min after one more step at q; damping > 0 where J may be
+ * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
+ * is not positive definite or an input is not finite (the state is then kept). */
+kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kinova_gen3_real damping, kinova_gen3_sigma_state *state);
+
+/*
+ * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
+ * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (kinova_gen3_sigma_min);
+ * qdot as kinova_gen3_dls at that damping, written to *damping (if not NULL).
+ * Returns 0, or -1 as kinova_gen3_dls.
+ */
+int kinova_gen3_dls_variable(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real eps, kinova_gen3_real damping_max, kinova_gen3_real qdot[7], kinova_gen3_real *damping);
+
+/*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
  * when Rd = Re.

@@ -217,6 +217,44 @@ int kuka_kr10_r1100_sixx_fk_euler(const kuka_kr10_r1100_sixx_real q[6], kuka_kr1
 int kuka_kr10_r1100_sixx_dls(const kuka_kr10_r1100_sixx_real q[6], const kuka_kr10_r1100_sixx_real v[6], kuka_kr10_r1100_sixx_real damping, kuka_kr10_r1100_sixx_real qdot[6]);
 
 /*
+ * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
+ * smallest eigenvalue of the Gram matrix J J^T (6x6, n >= 6), by cyclic Jacobi
+ * rotations (fixed size, no heap). Its absolute error is about the rounding of
+ * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
+ * NaN for a non-finite q.
+ */
+kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_sigma_min(const kuka_kr10_r1100_sixx_real q[6]);
+
+/*
+ * The recursive estimate of the smallest singular value (eq. 19.93-19.99) carried
+ * from one control step to the next: one step of inverse iteration on the Gram
+ * matrix plus damping^2 I per call, for the smallest and the second smallest, the
+ * two swapped where they cross. The caller owns the state: initialise it once with
+ * kuka_kr10_r1100_sixx_sigma_state_init.
+ */
+typedef struct {
+    kuka_kr10_r1100_sixx_real v[6];              /* unit estimate of the smallest one's singular vector */
+    kuka_kr10_r1100_sixx_real v_next[6];         /* of the second smallest (kept orthogonal to v) */
+    kuka_kr10_r1100_sixx_real sigma_sq;            /* sigma_min^2 estimate (eq. 19.94) */
+    kuka_kr10_r1100_sixx_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
+} kuka_kr10_r1100_sixx_sigma_state;
+
+void kuka_kr10_r1100_sixx_sigma_state_init(kuka_kr10_r1100_sixx_sigma_state *state);
+
+/* The estimate of sigma_min after one more step at q; damping > 0 where J may be
+ * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
+ * is not positive definite or an input is not finite (the state is then kept). */
+kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_sigma_min_estimate(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real damping, kuka_kr10_r1100_sixx_sigma_state *state);
+
+/*
+ * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
+ * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (kuka_kr10_r1100_sixx_sigma_min);
+ * qdot as kuka_kr10_r1100_sixx_dls at that damping, written to *damping (if not NULL).
+ * Returns 0, or -1 as kuka_kr10_r1100_sixx_dls.
+ */
+int kuka_kr10_r1100_sixx_dls_variable(const kuka_kr10_r1100_sixx_real q[6], const kuka_kr10_r1100_sixx_real v[6], kuka_kr10_r1100_sixx_real eps, kuka_kr10_r1100_sixx_real damping_max, kuka_kr10_r1100_sixx_real qdot[6], kuka_kr10_r1100_sixx_real *damping);
+
+/*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
  * when Rd = Re.

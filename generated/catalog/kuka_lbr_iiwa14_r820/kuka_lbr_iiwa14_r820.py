@@ -1318,6 +1318,73 @@ def fk_euler(q):
     return T[:3, 3].copy(), phi, degenerate
 
 
+def _gram(q):
+    J = jacobian(q)
+    return J @ J.T
+
+
+def sigma_min(q):
+    """Smallest singular value of J = jacobian(q) (section 19.6): the root of the
+    smallest eigenvalue of J J^T (n >= 6). NaN for a non-finite q."""
+    G = _gram(q)
+    if not np.all(np.isfinite(G)):
+        return float("nan")
+    return sqrt(max(0.0, float(np.linalg.eigvalsh(G)[0])))
+
+
+class SigmaState:
+    """What sigma_min_estimate carries from one call to the next (as the C struct):
+    v, v_next the unit estimates of the two smallest singular vectors, sigma_sq and
+    sigma_next_sq their sigma^2 estimates (eq. 19.94, 19.98)."""
+
+    def __init__(self):
+        self.v = np.zeros(6)
+        self.v[5] = 1.0
+        self.v_next = np.zeros(6)
+        self.v_next[4] = 1.0
+        self.sigma_sq = 0.0
+        self.sigma_next_sq = 0.0
+
+
+def sigma_min_estimate(q, damping, state):
+    """The recursive estimate of the smallest singular value (eq. 19.93-19.99): one
+    step of inverse iteration on the Gram matrix plus damping^2 I for the smallest
+    and (orthogonal to it) the second smallest, swapped where they cross; `state` (a
+    SigmaState) is updated. Returns the estimate; raises numpy.linalg.LinAlgError
+    where the system is not positive definite or an input is not finite."""
+    d2 = damping * damping
+    with np.errstate(all="ignore"):
+        A = _gram(q) + d2 * np.eye(6)
+        c = np.linalg.cholesky(A)
+        w = np.linalg.solve(c.T, np.linalg.solve(c, state.v))
+    norm = float(np.linalg.norm(w))
+    if not (norm > 0 and np.isfinite(norm)):
+        raise np.linalg.LinAlgError("sigma_min_estimate: the system is singular or an input is not finite")
+    state.v = w / norm
+    state.sigma_sq = 1 / norm - d2
+    w2 = np.linalg.solve(c.T, np.linalg.solve(c, state.v_next))
+    w2 = w2 - (w2 @ state.v) * state.v       # orthogonal to v (eq. 19.96 as printed converges to v)
+    norm2 = float(np.linalg.norm(w2))
+    if norm2 > 0:
+        state.v_next = w2 / norm2
+        state.sigma_next_sq = 1 / norm2 - d2
+        if state.sigma_next_sq < state.sigma_sq:
+            state.v, state.v_next = state.v_next, state.v
+            state.sigma_sq, state.sigma_next_sq = state.sigma_next_sq, state.sigma_sq
+    return sqrt(state.sigma_sq) if state.sigma_sq > 0 else 0.0
+
+
+def dls_variable(q, v, eps, damping_max):
+    """DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min(q) >=
+    eps, else (1 - (sigma_min / eps)^2) damping_max^2. Returns (qdot, damping); raises
+    numpy.linalg.LinAlgError as dls."""
+    sigma = sigma_min(q)
+    if not sigma >= 0:
+        raise np.linalg.LinAlgError("dls_variable: an input is not finite")
+    damping = damping_max * sqrt(1 - (sigma / eps) ** 2) if sigma < eps else 0.0
+    return dls(q, v, damping), damping
+
+
 # Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). Rd: desired,
 # Re: current rotation (3x3, or the rotation block of a 4x4 pose), base frame.
 

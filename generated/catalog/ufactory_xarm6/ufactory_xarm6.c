@@ -1174,11 +1174,11 @@ int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int ufactory_xarm6_cholesky_solve(ufactory_xarm6_real *A, int k, ufactory_xarm6_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int ufactory_xarm6_cholesky_factor(ufactory_xarm6_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -1199,20 +1199,37 @@ static int ufactory_xarm6_cholesky_solve(ufactory_xarm6_real *A, int k, ufactory
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from ufactory_xarm6_cholesky_factor. */
+static void ufactory_xarm6_cholesky_apply(const ufactory_xarm6_real *L, int k, ufactory_xarm6_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         ufactory_xarm6_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         ufactory_xarm6_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * ufactory_xarm6_cholesky_factor. */
+static int ufactory_xarm6_cholesky_solve(ufactory_xarm6_real *A, int k, ufactory_xarm6_real *b)
+{
+    if (ufactory_xarm6_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    ufactory_xarm6_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -1255,6 +1272,173 @@ int ufactory_xarm6_dls(const ufactory_xarm6_real q[6], const ufactory_xarm6_real
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 6x6, of J = bJe(q). */
+static void ufactory_xarm6_gram(const ufactory_xarm6_real q[6], ufactory_xarm6_real G[36])
+{
+    ufactory_xarm6_real J[36];
+    int i, j, r;
+    ufactory_xarm6_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            ufactory_xarm6_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+}
+
+ufactory_xarm6_real ufactory_xarm6_sigma_min(const ufactory_xarm6_real q[6])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    ufactory_xarm6_real G[36], smallest;
+    int sweep, i, j, r;
+    ufactory_xarm6_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        ufactory_xarm6_real off = 0, diag = 0;
+        for (i = 0; i < 6; ++i) {
+            diag += G[7 * i] * G[7 * i];
+            for (j = i + 1; j < 6; ++j) {
+                off += G[6 * i + j] * G[6 * i + j];
+            }
+        }
+        if (!(off > UFACTORY_XARM6_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 6; ++i) {
+            for (j = i + 1; j < 6; ++j) {
+                const ufactory_xarm6_real gij = G[6 * i + j];
+                ufactory_xarm6_real theta, t, c, s;
+                if (!(UFACTORY_XARM6_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[7 * j] - G[7 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (UFACTORY_XARM6_FABS(theta) + UFACTORY_XARM6_SQRT(theta * theta + 1));
+                c = 1 / UFACTORY_XARM6_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 6; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const ufactory_xarm6_real gri = G[6 * r + i], grj = G[6 * r + j];
+                    G[6 * r + i] = c * gri - s * grj;
+                    G[6 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 6; ++r) {
+                    const ufactory_xarm6_real gir = G[6 * i + r], gjr = G[6 * j + r];
+                    G[6 * i + r] = c * gir - s * gjr;
+                    G[6 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 6; ++i) {
+        if (G[7 * i] < smallest) {
+            smallest = G[7 * i];
+        }
+    }
+    if (smallest > 0) {
+        return UFACTORY_XARM6_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void ufactory_xarm6_sigma_state_init(ufactory_xarm6_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = i == 5 ? 1 : 0;
+        state->v_next[i] = i == 4 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real q[6], ufactory_xarm6_real damping, ufactory_xarm6_sigma_state *state)
+{
+    ufactory_xarm6_real A[36], w[6], norm = 0;
+    ufactory_xarm6_real w2[6], norm2 = 0, dot = 0;
+    const ufactory_xarm6_real d2 = damping * damping;
+    int i;
+    ufactory_xarm6_gram(q, A);
+    for (i = 0; i < 6; ++i) {
+        A[7 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (ufactory_xarm6_cholesky_factor(A, 6) != 0) {
+        return -1;
+    }
+    ufactory_xarm6_cholesky_apply(A, 6, w);
+    for (i = 0; i < 6; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = UFACTORY_XARM6_SQRT(norm);
+    if (!(norm > 0 && norm <= UFACTORY_XARM6_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 6; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    ufactory_xarm6_cholesky_apply(A, 6, w2);
+    for (i = 0; i < 6; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 6; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = UFACTORY_XARM6_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 6; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const ufactory_xarm6_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 6; ++i) {
+                const ufactory_xarm6_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? UFACTORY_XARM6_SQRT(state->sigma_sq) : 0;
+}
+
+int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real eps, ufactory_xarm6_real damping_max, ufactory_xarm6_real qdot[6], ufactory_xarm6_real *damping)
+{
+    const ufactory_xarm6_real sigma = ufactory_xarm6_sigma_min(q);
+    ufactory_xarm6_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const ufactory_xarm6_real r = sigma / eps;
+        d = damping_max * UFACTORY_XARM6_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 6; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return ufactory_xarm6_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */

@@ -19,9 +19,12 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -881,6 +884,95 @@ inline PoseEuler<Scalar> fk_euler(const Joints<Scalar>& q)
     const Eigen::Matrix<Scalar, 4, 4> T = fk<Scalar>(q);
     const EulerResult<Scalar> euler = rot_to_euler<Scalar>(T.template block<3, 3>(0, 0));
     return {T.template block<3, 1>(0, 3), euler.phi, euler.degenerate};
+}
+
+// ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99), as in ur_ur16e.c.
+
+namespace detail {
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 6> gram(const Joints<Scalar>& q)
+{
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    return J * J.transpose();
+}
+}  // namespace detail
+
+// Smallest singular value of J = bJe(q): the root of the smallest eigenvalue of
+// J J^T (n >= 6) (Eigen's SelfAdjointEigenSolver, fixed size). NaN for a non-finite q.
+template <typename Scalar>
+inline Scalar sigma_min(const Joints<Scalar>& q)
+{
+    using std::sqrt;
+    const Eigen::Matrix<Scalar, 6, 6> G = detail::gram<Scalar>(q);
+    if (!G.allFinite()) {
+        return std::numeric_limits<Scalar>::quiet_NaN();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 6, 6>> eig(G, Eigen::EigenvaluesOnly);
+    const Scalar smallest = eig.eigenvalues()(0);
+    return smallest > 0 ? sqrt(smallest) : Scalar(0);
+}
+
+// What sigma_min_estimate carries between calls (as ur_ur16e_sigma_state).
+template <typename Scalar>
+struct SigmaState {
+    Eigen::Matrix<Scalar, 6, 1> v = Eigen::Matrix<Scalar, 6, 1>::Unit(5);
+    Eigen::Matrix<Scalar, 6, 1> v_next = Eigen::Matrix<Scalar, 6, 1>::Unit(4);
+    Scalar sigma_sq = 0;
+    Scalar sigma_next_sq = 0;
+};
+
+// The recursive estimate (eq. 19.93-19.99), one inverse-iteration step per call;
+// -1 where G + damping^2 I is not positive definite or an input is not finite.
+template <typename Scalar>
+inline Scalar sigma_min_estimate(const Joints<Scalar>& q, Scalar damping, SigmaState<Scalar>& state)
+{
+    using std::sqrt;
+    Eigen::Matrix<Scalar, 6, 6> A = detail::gram<Scalar>(q);
+    A.diagonal().array() += damping * damping;
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
+    if (llt.info() != Eigen::Success || !A.allFinite()) {
+        return Scalar(-1);
+    }
+    const Eigen::Matrix<Scalar, 6, 1> w = llt.solve(state.v);
+    const Scalar norm = w.norm();
+    if (!(norm > 0) || !w.allFinite()) {
+        return Scalar(-1);
+    }
+    state.v = w / norm;
+    state.sigma_sq = 1 / norm - damping * damping;
+    Eigen::Matrix<Scalar, 6, 1> w2 = llt.solve(state.v_next);
+    w2 -= w2.dot(state.v) * state.v;      // orthogonal to v (eq. 19.96 as printed converges to v)
+    const Scalar norm2 = w2.norm();
+    if (norm2 > 0) {
+        state.v_next = w2 / norm2;
+        state.sigma_next_sq = 1 / norm2 - damping * damping;
+        if (state.sigma_next_sq < state.sigma_sq) {
+            std::swap(state.v, state.v_next);
+            std::swap(state.sigma_sq, state.sigma_next_sq);
+        }
+    }
+    return state.sigma_sq > 0 ? sqrt(state.sigma_sq) : Scalar(0);
+}
+
+// DLS with the variable damping of eq. 19.92 (sigma_min exact); *damping (if given)
+// receives the damping used, *ok as dls.
+template <typename Scalar>
+inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar eps,
+                                   Scalar damping_max, Scalar* damping = nullptr, bool* ok = nullptr)
+{
+    using std::sqrt;
+    const Scalar sigma = sigma_min<Scalar>(q);
+    const Scalar d = sigma < eps ? damping_max * sqrt(1 - (sigma / eps) * (sigma / eps)) : Scalar(0);
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {
+        if (ok) {
+            *ok = false;
+        }
+        return Joints<Scalar>::Zero();
+    }
+    return dls<Scalar>(q, v, d, ok);
 }
 
 // ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in ur_ur16e.c.

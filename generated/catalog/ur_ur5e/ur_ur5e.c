@@ -1107,11 +1107,11 @@ int ur_ur5e_fk_euler(const ur_ur5e_real q[6], ur_ur5e_real p[3], ur_ur5e_real ph
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int ur_ur5e_cholesky_solve(ur_ur5e_real *A, int k, ur_ur5e_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int ur_ur5e_cholesky_factor(ur_ur5e_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -1132,20 +1132,37 @@ static int ur_ur5e_cholesky_solve(ur_ur5e_real *A, int k, ur_ur5e_real *b)
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from ur_ur5e_cholesky_factor. */
+static void ur_ur5e_cholesky_apply(const ur_ur5e_real *L, int k, ur_ur5e_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         ur_ur5e_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         ur_ur5e_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * ur_ur5e_cholesky_factor. */
+static int ur_ur5e_cholesky_solve(ur_ur5e_real *A, int k, ur_ur5e_real *b)
+{
+    if (ur_ur5e_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    ur_ur5e_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -1188,6 +1205,173 @@ int ur_ur5e_dls(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real d
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 6x6, of J = bJe(q). */
+static void ur_ur5e_gram(const ur_ur5e_real q[6], ur_ur5e_real G[36])
+{
+    ur_ur5e_real J[36];
+    int i, j, r;
+    ur_ur5e_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            ur_ur5e_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+}
+
+ur_ur5e_real ur_ur5e_sigma_min(const ur_ur5e_real q[6])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    ur_ur5e_real G[36], smallest;
+    int sweep, i, j, r;
+    ur_ur5e_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        ur_ur5e_real off = 0, diag = 0;
+        for (i = 0; i < 6; ++i) {
+            diag += G[7 * i] * G[7 * i];
+            for (j = i + 1; j < 6; ++j) {
+                off += G[6 * i + j] * G[6 * i + j];
+            }
+        }
+        if (!(off > UR_UR5E_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 6; ++i) {
+            for (j = i + 1; j < 6; ++j) {
+                const ur_ur5e_real gij = G[6 * i + j];
+                ur_ur5e_real theta, t, c, s;
+                if (!(UR_UR5E_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[7 * j] - G[7 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (UR_UR5E_FABS(theta) + UR_UR5E_SQRT(theta * theta + 1));
+                c = 1 / UR_UR5E_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 6; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const ur_ur5e_real gri = G[6 * r + i], grj = G[6 * r + j];
+                    G[6 * r + i] = c * gri - s * grj;
+                    G[6 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 6; ++r) {
+                    const ur_ur5e_real gir = G[6 * i + r], gjr = G[6 * j + r];
+                    G[6 * i + r] = c * gir - s * gjr;
+                    G[6 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 6; ++i) {
+        if (G[7 * i] < smallest) {
+            smallest = G[7 * i];
+        }
+    }
+    if (smallest > 0) {
+        return UR_UR5E_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void ur_ur5e_sigma_state_init(ur_ur5e_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = i == 5 ? 1 : 0;
+        state->v_next[i] = i == 4 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+ur_ur5e_real ur_ur5e_sigma_min_estimate(const ur_ur5e_real q[6], ur_ur5e_real damping, ur_ur5e_sigma_state *state)
+{
+    ur_ur5e_real A[36], w[6], norm = 0;
+    ur_ur5e_real w2[6], norm2 = 0, dot = 0;
+    const ur_ur5e_real d2 = damping * damping;
+    int i;
+    ur_ur5e_gram(q, A);
+    for (i = 0; i < 6; ++i) {
+        A[7 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (ur_ur5e_cholesky_factor(A, 6) != 0) {
+        return -1;
+    }
+    ur_ur5e_cholesky_apply(A, 6, w);
+    for (i = 0; i < 6; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = UR_UR5E_SQRT(norm);
+    if (!(norm > 0 && norm <= UR_UR5E_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 6; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    ur_ur5e_cholesky_apply(A, 6, w2);
+    for (i = 0; i < 6; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 6; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = UR_UR5E_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 6; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const ur_ur5e_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 6; ++i) {
+                const ur_ur5e_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? UR_UR5E_SQRT(state->sigma_sq) : 0;
+}
+
+int ur_ur5e_dls_variable(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real eps, ur_ur5e_real damping_max, ur_ur5e_real qdot[6], ur_ur5e_real *damping)
+{
+    const ur_ur5e_real sigma = ur_ur5e_sigma_min(q);
+    ur_ur5e_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const ur_ur5e_real r = sigma / eps;
+        d = damping_max * UR_UR5E_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 6; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return ur_ur5e_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */

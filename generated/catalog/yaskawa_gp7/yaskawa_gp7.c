@@ -1160,11 +1160,11 @@ int yaskawa_gp7_fk_euler(const yaskawa_gp7_real q[6], yaskawa_gp7_real p[3], yas
 
 /* ---- Damped least squares (section 19.6, eq. 19.86-19.87). ---- */
 
-/* Solves A x = b for A (k x k, row-major, symmetric positive definite) in place:
- * A becomes its Cholesky factor L (lower triangle, the diagonal holding 1 / l_jj:
- * k divisions in all), b becomes x. Returns 0, or -1 where a pivot is not positive
- * (or not finite): A is then not positive definite. */
-static int yaskawa_gp7_cholesky_solve(yaskawa_gp7_real *A, int k, yaskawa_gp7_real *b)
+/* A (k x k, row-major, symmetric positive definite) becomes its Cholesky factor L
+ * in place (lower triangle, the diagonal holding 1 / l_jj: k divisions in all).
+ * Returns 0, or -1 where a pivot is not positive (or not finite): A is then not
+ * positive definite. */
+static int yaskawa_gp7_cholesky_factor(yaskawa_gp7_real *A, int k)
 {
     int i, j, r;
     for (j = 0; j < k; ++j) {
@@ -1185,20 +1185,37 @@ static int yaskawa_gp7_cholesky_solve(yaskawa_gp7_real *A, int k, yaskawa_gp7_re
             A[k * i + j] = s * d;
         }
     }
+    return 0;
+}
+
+/* b becomes x with L L^T x = b, L from yaskawa_gp7_cholesky_factor. */
+static void yaskawa_gp7_cholesky_apply(const yaskawa_gp7_real *L, int k, yaskawa_gp7_real *b)
+{
+    int i, r;
     for (i = 0; i < k; ++i) {       /* L y = b */
         yaskawa_gp7_real s = b[i];
         for (r = 0; r < i; ++r) {
-            s -= A[k * i + r] * b[r];
+            s -= L[k * i + r] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
     for (i = k - 1; i >= 0; --i) {  /* L^T x = y */
         yaskawa_gp7_real s = b[i];
         for (r = i + 1; r < k; ++r) {
-            s -= A[k * r + i] * b[r];
+            s -= L[k * r + i] * b[r];
         }
-        b[i] = s * A[k * i + i];
+        b[i] = s * L[k * i + i];
     }
+}
+
+/* Solves A x = b in place (A becomes its factor, b becomes x); 0 or -1 as
+ * yaskawa_gp7_cholesky_factor. */
+static int yaskawa_gp7_cholesky_solve(yaskawa_gp7_real *A, int k, yaskawa_gp7_real *b)
+{
+    if (yaskawa_gp7_cholesky_factor(A, k) != 0) {
+        return -1;
+    }
+    yaskawa_gp7_cholesky_apply(A, k, b);
     return 0;
 }
 
@@ -1241,6 +1258,173 @@ int yaskawa_gp7_dls(const yaskawa_gp7_real q[6], const yaskawa_gp7_real v[6], ya
         }
     }
     return 0;
+}
+
+/* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
+
+/* G = J J^T (n >= 6) or J^T J (n < 6), 6x6, of J = bJe(q). */
+static void yaskawa_gp7_gram(const yaskawa_gp7_real q[6], yaskawa_gp7_real G[36])
+{
+    yaskawa_gp7_real J[36];
+    int i, j, r;
+    yaskawa_gp7_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            yaskawa_gp7_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+}
+
+yaskawa_gp7_real yaskawa_gp7_sigma_min(const yaskawa_gp7_real q[6])
+{
+    /* Cyclic Jacobi rotations on the Gram matrix G until its off-diagonal part is
+     * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
+    yaskawa_gp7_real G[36], smallest;
+    int sweep, i, j, r;
+    yaskawa_gp7_gram(q, G);
+    for (sweep = 0; sweep < 30; ++sweep) {
+        yaskawa_gp7_real off = 0, diag = 0;
+        for (i = 0; i < 6; ++i) {
+            diag += G[7 * i] * G[7 * i];
+            for (j = i + 1; j < 6; ++j) {
+                off += G[6 * i + j] * G[6 * i + j];
+            }
+        }
+        if (!(off > YASKAWA_GP7_R(1e-30) * diag)) {    /* also NaN */
+            break;
+        }
+        for (i = 0; i < 6; ++i) {
+            for (j = i + 1; j < 6; ++j) {
+                const yaskawa_gp7_real gij = G[6 * i + j];
+                yaskawa_gp7_real theta, t, c, s;
+                if (!(YASKAWA_GP7_FABS(gij) > 0)) {
+                    continue;
+                }
+                theta = (G[7 * j] - G[7 * i]) / (2 * gij);
+                t = (theta >= 0 ? 1 : -1) / (YASKAWA_GP7_FABS(theta) + YASKAWA_GP7_SQRT(theta * theta + 1));
+                c = 1 / YASKAWA_GP7_SQRT(t * t + 1);
+                s = t * c;
+                for (r = 0; r < 6; ++r) {         /* G = R^T G R, R rotating i, j */
+                    const yaskawa_gp7_real gri = G[6 * r + i], grj = G[6 * r + j];
+                    G[6 * r + i] = c * gri - s * grj;
+                    G[6 * r + j] = s * gri + c * grj;
+                }
+                for (r = 0; r < 6; ++r) {
+                    const yaskawa_gp7_real gir = G[6 * i + r], gjr = G[6 * j + r];
+                    G[6 * i + r] = c * gir - s * gjr;
+                    G[6 * j + r] = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    smallest = G[0];
+    for (i = 1; i < 6; ++i) {
+        if (G[7 * i] < smallest) {
+            smallest = G[7 * i];
+        }
+    }
+    if (smallest > 0) {
+        return YASKAWA_GP7_SQRT(smallest);
+    }
+    return smallest <= 0 ? 0 : smallest;      /* rounding below 0; NaN stays NaN */
+}
+
+void yaskawa_gp7_sigma_state_init(yaskawa_gp7_sigma_state *state)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = i == 5 ? 1 : 0;
+        state->v_next[i] = i == 4 ? 1 : 0;
+    }
+    state->sigma_sq = 0;
+    state->sigma_next_sq = 0;
+}
+
+yaskawa_gp7_real yaskawa_gp7_sigma_min_estimate(const yaskawa_gp7_real q[6], yaskawa_gp7_real damping, yaskawa_gp7_sigma_state *state)
+{
+    yaskawa_gp7_real A[36], w[6], norm = 0;
+    yaskawa_gp7_real w2[6], norm2 = 0, dot = 0;
+    const yaskawa_gp7_real d2 = damping * damping;
+    int i;
+    yaskawa_gp7_gram(q, A);
+    for (i = 0; i < 6; ++i) {
+        A[7 * i] += d2;
+        w[i] = state->v[i];
+    }
+    /* One step of inverse iteration (eq. 19.93-19.95): (G + damping^2 I) w = v. */
+    if (yaskawa_gp7_cholesky_factor(A, 6) != 0) {
+        return -1;
+    }
+    yaskawa_gp7_cholesky_apply(A, 6, w);
+    for (i = 0; i < 6; ++i) {
+        norm += w[i] * w[i];
+    }
+    norm = YASKAWA_GP7_SQRT(norm);
+    if (!(norm > 0 && norm <= YASKAWA_GP7_REAL_MAX)) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        state->v[i] = w[i] / norm;
+    }
+    state->sigma_sq = 1 / norm - d2;    /* eq. 19.94 */
+    /* The second smallest (eq. 19.96-19.99), kept orthogonal to v by projection (the
+     * printed deflation converges to v itself: docs/errata.md); the factor of
+     * G + damping^2 I, now in A, solves for it too. */
+    for (i = 0; i < 6; ++i) {
+        w2[i] = state->v_next[i];
+    }
+    yaskawa_gp7_cholesky_apply(A, 6, w2);
+    for (i = 0; i < 6; ++i) {
+        dot += w2[i] * state->v[i];
+    }
+    for (i = 0; i < 6; ++i) {
+        w2[i] -= dot * state->v[i];
+        norm2 += w2[i] * w2[i];
+    }
+    norm2 = YASKAWA_GP7_SQRT(norm2);
+    if (norm2 > 0) {
+        for (i = 0; i < 6; ++i) {
+            state->v_next[i] = w2[i] / norm2;
+        }
+        state->sigma_next_sq = 1 / norm2 - d2;
+        if (state->sigma_next_sq < state->sigma_sq) {     /* the two smallest crossed: swap */
+            const yaskawa_gp7_real s = state->sigma_sq;
+            state->sigma_sq = state->sigma_next_sq;
+            state->sigma_next_sq = s;
+            for (i = 0; i < 6; ++i) {
+                const yaskawa_gp7_real t = state->v[i];
+                state->v[i] = state->v_next[i];
+                state->v_next[i] = t;
+            }
+        }
+    }
+    return state->sigma_sq > 0 ? YASKAWA_GP7_SQRT(state->sigma_sq) : 0;
+}
+
+int yaskawa_gp7_dls_variable(const yaskawa_gp7_real q[6], const yaskawa_gp7_real v[6], yaskawa_gp7_real eps, yaskawa_gp7_real damping_max, yaskawa_gp7_real qdot[6], yaskawa_gp7_real *damping)
+{
+    const yaskawa_gp7_real sigma = yaskawa_gp7_sigma_min(q);
+    yaskawa_gp7_real d = 0;
+    if (sigma < eps) {          /* eq. 19.92 */
+        const yaskawa_gp7_real r = sigma / eps;
+        d = damping_max * YASKAWA_GP7_SQRT(1 - r * r);
+    }
+    if (damping) {
+        *damping = d;
+    }
+    if (!(sigma >= 0)) {        /* NaN from the input */
+        int j;
+        for (j = 0; j < 6; ++j) {
+            qdot[j] = 0;
+        }
+        return -1;
+    }
+    return yaskawa_gp7_dls(q, v, d, qdot);
 }
 
 /* ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150). ---- */
