@@ -173,6 +173,8 @@ def shim(robot: str, decls) -> str:
         if name == "jacobian_analytical":
             body = [f"bool singular = false; put({robot}::{name}<S>(joints(q), &singular), Ja);",
                     "return singular ? 1 : 0;"]
+        elif name == "manipulability_gradient":
+            body = [f"bool ok = false; put({robot}::{name}<S>(joints(q), &ok), g);", "return ok ? 0 : -1;"]
         elif name == "fk_euler":
             body = [f"const auto r = {call};", "put(r.p, p); put(r.phi, phi);",
                     "return r.degenerate ? 1 : 0;"]
@@ -230,9 +232,19 @@ def assert_cpp_matches_c(c, cpp, robot: str, decls, qs, real, tol: float) -> Non
                 # sqrt(det) (or of an eigenvalue) turns a rounding difference d of the
                 # determinant into sqrt(d) near a singularity: compare the squares.
                 value_c, value_cpp = [v * v for v in value_c], [v * v for v in value_cpp]
+            bound = tol * scale
+            if name == "manipulability_gradient":
+                # two Cholesky codes solving with J J^T (or J^T J): rounding times its
+                # condition squared; where that reaches 1% the two are not comparable
+                _, (J,) = call(c, f"{robot}_", "void", "jacobian", [("J", 6 * len(q))], q, real)
+                sv = np.linalg.svd(J.reshape(6, -1), compute_uv=False)
+                condition = sv[0] / max(sv[min(len(q), 6) - 1], 1e-300)
+                if condition ** 2 * np.finfo(real).eps > 1e-2:
+                    continue
+                bound *= condition ** 2
             assert value_c == value_cpp or abs(value_c[0] - value_cpp[0]) <= tol * scale, name
             for a, b in zip(arrays_c, arrays_cpp):
-                assert np.abs(a - b).max() <= tol * scale, (name, np.abs(a - b).max())
+                assert np.abs(a - b).max() <= bound, (name, np.abs(a - b).max())
         v = rng.normal(size=6).astype(real).astype(float)
         status_c, qdot_c = _c_dls(c, f"{robot}_dls", q, v, 0.1, real)
         status_cpp, qdot_cpp = _c_dls(cpp, f"cpp_{robot}_dls", q, v, 0.1, np.float64)

@@ -148,6 +148,7 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
         _check_dls(module, want["jacobian"], q, size)
     _check_differential(module, robot, qs[0], size)
     _check_sigma(module, robot, qs[0])
+    _check_redundancy(module, robot, qs[0])
     batch = np.array(qs)
     _close(module.fk_batch(batch), [module.fk(q) for q in qs], 1e-12 * size, "fk_batch")
     results = module.kinematics_batch(batch)
@@ -240,6 +241,35 @@ def _check_sigma(module, robot, q):
         _close(qdot, want, 1e-9 * (1 + np.abs(want).max()), "dls_variable")
 
 
+def _check_redundancy(module, robot, q):
+    """The manipulability gradient against central differences of sqrt(det G) on the
+    oracle's J (where w is not near 0); the joint-limit gradient against eq. 19.83's
+    derivative (corrected denominator); dls_nullspace = J^# (v - J qdot0) + qdot0 with
+    the damped formula on the oracle's J."""
+    n = robot.ndof
+
+    def w(x):
+        J = robot.jacobian(x)
+        return math.sqrt(max(0.0, np.linalg.det(J @ J.T if n >= 6 else J.T @ J)))
+    size = scale(robot)
+    if w(q) > 1e-3 * size ** min(n, 6):
+        h = 1e-6
+        want = np.array([(w(q + h * e) - w(q - h * e)) / (2 * h) for e in np.eye(n)])
+        _close(module.manipulability_gradient(q), want, 1e-5 * (1 + np.abs(want).max()),
+               "manipulability_gradient")
+    want = np.zeros(n)
+    for i, j in enumerate(robot.joints):
+        if j["limits"] is not None:
+            low, high = j["limits"]
+            want[i] = -(q[i] - (low + high) / 2) / (n * (high - low) ** 2)
+    _close(module.joint_limit_gradient(q), want, 1e-12, "joint_limit_gradient")
+    J, v = robot.jacobian(q), _twist(q)
+    qdot0 = np.linspace(-1.0, 1.0, n)
+    want = dls_reference(J, v - J @ qdot0, DAMPING) + qdot0
+    _close(module.dls_nullspace(q, v, DAMPING, qdot0), want, 1e-9 * size * (1 + np.abs(want).max()),
+           "dls_nullspace")
+
+
 def _check_orientation(module, rotation):
     """The conversions on the robot's own rotations: against the formulas above and
     as round trips."""
@@ -309,6 +339,8 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
         for kind, name, outputs in functions:
             if name in ("fk_euler", "jacobian_analytical") and not euler_safe:
                 continue
+            if name == "manipulability_gradient":     # its conditioning: _check_c_redundancy
+                continue
             fn = getattr(lib, f"{prefix}_{name}")
             arrays = [np.zeros(count, dtype=real) for _, count in outputs]
             fn.restype = {"real": ctype, "int": ctypes.c_int, "void": None}[kind]
@@ -340,6 +372,7 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
         _check_c_dls(lib, prefix, module, q, real, ctype, precision)
     _check_c_differential(lib, prefix, module, robot, qs[0], real, ctype, precision)
     _check_c_sigma(lib, prefix, module, qs[0], real, ctype, precision)
+    _check_c_redundancy(lib, prefix, module, qs[0], real, ctype, precision)
 
 
 def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
@@ -406,3 +439,33 @@ def _check_c_sigma(lib, prefix, module, q, real, ctype, precision):
         assert abs(damping[0] - want_damping) <= (1e-3 if precision == "float" else 1e-9)
         tol = (1e-2 if precision == "float" else 1e-9) * (1 + np.abs(want_qdot).max())
         _close(qdot, want_qdot, tol, f"C {precision} dls_variable")
+
+
+def _check_c_redundancy(lib, prefix, module, q, real, ctype, precision):
+    """The C gradients and dls_nullspace equal the Python ones (1e-9 in double; float:
+    1e-3, the gradient's solve with G^-1 amplifying rounding like dls)."""
+    P = ctypes.POINTER(ctype)
+    ptr = lambda a: a.ctypes.data_as(P)  # noqa: E731
+    n = len(q)
+    qa = np.ascontiguousarray(q, dtype=real)
+    out = np.zeros(n, dtype=real)
+    tol = 1e-3 if precision == "float" else 1e-9
+    fn = getattr(lib, f"{prefix}_joint_limit_gradient")
+    fn.argtypes = [P, P]
+    fn(ptr(qa), ptr(out))
+    _close(out, module.joint_limit_gradient(q), tol * 1e-3, f"C {precision} joint_limit_gradient")
+    J = module.jacobian(q)
+    sv = np.linalg.svd(J, compute_uv=False)
+    if sv[min(n, 6) - 1] > (3e-2 if precision == "float" else 1e-4) * sv[0]:
+        fn = getattr(lib, f"{prefix}_manipulability_gradient")
+        fn.argtypes = [P, P]
+        assert fn(ptr(qa), ptr(out)) == 0
+        want = module.manipulability_gradient(q)
+        _close(out, want, tol * (1 + np.abs(want).max()), f"C {precision} manipulability_gradient")
+    fn = getattr(lib, f"{prefix}_dls_nullspace")
+    fn.argtypes = [P, P, ctype, P, P]
+    v = np.ascontiguousarray(_twist(q), dtype=real)
+    qdot0 = np.ascontiguousarray(np.linspace(-1.0, 1.0, n), dtype=real)
+    assert fn(ptr(qa), ptr(v), DAMPING, ptr(qdot0), ptr(out)) == 0
+    want = module.dls_nullspace(q, v.astype(float), DAMPING, qdot0.astype(float))
+    _close(out, want, tol * (1 + np.abs(want).max()), f"C {precision} dls_nullspace")

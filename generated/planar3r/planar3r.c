@@ -1486,3 +1486,146 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
     }
     return -1;
 }
+
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, const planar3r_real qdot0[3], planar3r_real qdot[3])
+{
+    planar3r_real J[18], u[6];
+    int i, j;
+    planar3r_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 3; ++j) {
+            u[i] -= J[3 * i + j] * qdot0[j];
+        }
+    }
+    if (planar3r_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 3; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {
+            for (i = 0; i < 3; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char planar3r_joint_revolute[3] = { 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void planar3r_axis_of(const planar3r_real J[18], int i, planar3r_real a[3])
+{
+    const int row = planar3r_joint_revolute[i] ? 3 : 0;
+    a[0] = J[3 * row + i];
+    a[1] = J[3 * (row + 1) + i];
+    a[2] = J[3 * (row + 2) + i];
+}
+
+static void planar3r_cross(const planar3r_real a[3], const planar3r_real b[3], planar3r_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 3), from J alone (see planar3r_manipulability_gradient). */
+static void planar3r_jacobian_derivative(const planar3r_real J[18], int k, planar3r_real dJ[18])
+{
+    planar3r_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    planar3r_axis_of(J, k, ak);
+    for (i = 0; i < 3; ++i) {
+        planar3r_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && planar3r_joint_revolute[k]) {            /* joint k turns axis i */
+            if (planar3r_joint_revolute[i]) {
+                planar3r_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[3 * r + i];
+                }
+                planar3r_cross(ak, jv, dv);
+            } else {
+                planar3r_cross(ak, ai, dv);
+            }
+        } else if (i <= k && planar3r_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[3 * r + k];
+            }
+            planar3r_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[3 * r + i] = dv[r];
+            dJ[3 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3])
+{
+    planar3r_real J[18], G[9], P[18], dJ[18], b[3], w = 1;
+    int i, j, r;
+    planar3r_jacobian(q, J);
+    for (j = 0; j < 3; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j <= i; ++j) {
+            planar3r_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[3 * r + i] * J[3 * r + j];
+            }
+            G[3 * i + j] = s;
+            G[3 * j + i] = s;
+        }
+    }
+    if (planar3r_cholesky_factor(G, 3) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 3; ++i) {
+        w /= G[4 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (r = 0; r < 6; ++r) {               /* P = J G^-1, a row at a time */
+        for (j = 0; j < 3; ++j) {
+            b[j] = J[3 * r + j];
+        }
+        planar3r_cholesky_apply(G, 3, b);
+        for (j = 0; j < 3; ++j) {
+            P[3 * r + j] = b[j];
+        }
+    }
+    for (j = 0; j < 3; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        planar3r_real s = 0;
+        planar3r_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 18; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 3; ++j) {
+        if (!(PLANAR3R_FABS(g[j]) <= PLANAR3R_REAL_MAX)) {
+            for (i = 0; i < 3; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3])
+{
+    int j;
+    for (j = 0; j < 3; ++j) {
+        const planar3r_real range = planar3r_seed_high[j] - planar3r_seed_low[j];
+        const planar3r_real mid = PLANAR3R_R(0.5) * (planar3r_seed_high[j] + planar3r_seed_low[j]);
+        g[j] = planar3r_seed_limited[j] ? -(q[j] - mid) / (3 * range * range) : 0;
+    }
+}

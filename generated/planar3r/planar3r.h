@@ -333,6 +333,34 @@ void planar3r_ik_options_default(planar3r_ik_options *options);
  */
 int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3]);
 
+/*
+ * Redundancy resolution (section 19.6, eq. 19.79-19.83).
+ * qdot = J^# (v - J qdot0) + qdot0 = J^# v + (I - J^# J) qdot0 (eq. 19.79 with
+ * J^# the DLS inverse of planar3r_dls: the pseudo-inverse at damping = 0, where
+ * I - J^+ J projects qdot0 onto the null space of J). qdot0 (3), e.g.
+ * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
+ * planar3r_dls (qdot zero).
+ */
+int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, const planar3r_real qdot0[3], planar3r_real qdot[3]);
+
+/*
+ * g = dw/dq of the manipulability w = sqrt(det(J^T J)) (eq. 19.82),
+ * dw/dq_k = w tr((J^T J)^-1 J^T dJ/dq_k), with dJ/dq_k from J itself
+ * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
+ * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
+ * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
+ * gradient of a root of 0 is not defined) or q is not finite.
+ */
+int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3]);
+
+/*
+ * g = dw/dq of the distance from the joint limits' mid-points, w = -1/(2n) sum_i
+ * ((q_i - qbar_i) / (q_iM - q_im))^2 (eq. 19.83, whose printed denominator is
+ * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
+ * the joints without limits.
+ */
+void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3]);
+
 #if defined(PLANAR3R_FAST_SINCOS)
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);
 #endif

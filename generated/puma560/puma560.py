@@ -1273,6 +1273,65 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     return None, info
 
 
+# Redundancy resolution (section 19.6, eq. 19.79-19.83).
+_JOINT_REVOLUTE = (True, True, True, True, True, True,)
+
+
+def dls_nullspace(q, v, damping, qdot0):
+    """qdot = J^# (v - J qdot0) + qdot0 = J^# v + (I - J^# J) qdot0 (eq. 19.79; the
+    pseudo-inverse at damping = 0, where I - J^+ J projects qdot0 onto J's null space).
+    Returns qdot; raises numpy.linalg.LinAlgError as dls."""
+    qdot0 = np.asarray(qdot0, dtype=float)
+    with np.errstate(all="ignore"):
+        u = np.asarray(v, dtype=float) - jacobian(q) @ qdot0
+    qdot = dls(q, u, damping) + qdot0
+    if not np.all(np.isfinite(qdot)):
+        raise np.linalg.LinAlgError("dls_nullspace: an input is not finite")
+    return qdot
+
+
+def _jacobian_derivative(J, k):
+    """dJ/dq_k of bJe from J alone: joint axes a_i (revolute: angular column,
+    prismatic: linear one); k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i;
+    k >= i: d Jv_i = a_i x Jv_k for a revolute joint i."""
+    axes = [J[3:, i] if _JOINT_REVOLUTE[i] else J[:3, i] for i in range(6)]
+    dJ = np.zeros_like(J)
+    for i in range(6):
+        if i > k and _JOINT_REVOLUTE[k]:
+            if _JOINT_REVOLUTE[i]:
+                dJ[3:, i] = np.cross(axes[k], axes[i])
+                dJ[:3, i] = np.cross(axes[k], J[:3, i])
+            else:
+                dJ[:3, i] = np.cross(axes[k], axes[i])
+        elif i <= k and _JOINT_REVOLUTE[i]:
+            dJ[:3, i] = np.cross(axes[i], J[:3, k])
+    return dJ
+
+
+def manipulability_gradient(q):
+    """dw/dq of w = sqrt(det(J J^T)) (eq. 19.82): dw/dq_k = w tr((J J^T)^-1 dJ/dq_k J^T).
+    Returns 6 floats; raises numpy.linalg.LinAlgError where w = 0 or q is not finite."""
+    J = jacobian(q)
+    with np.errstate(all="ignore"):
+        G = J @ J.T
+        c = np.linalg.cholesky(G)
+        w = float(np.prod(np.diag(c)))
+        P = np.linalg.solve(G, J)
+        g = np.array([w * float(np.sum(P * _jacobian_derivative(J, k))) for k in range(6)])
+    if not np.all(np.isfinite(g)):
+        raise np.linalg.LinAlgError("manipulability_gradient: w = 0 or an input is not finite")
+    return g
+
+
+def joint_limit_gradient(q):
+    """dw/dq of w = -1/(2n) sum ((q_i - qbar_i) / (q_iM - q_im))^2 (eq. 19.83, its
+    denominator corrected, see docs/errata.md): -(q_i - qbar_i) / (n (q_iM - q_im)^2),
+    0 for the joints without limits. Returns 6 floats."""
+    q = np.asarray(q, dtype=float)
+    mid, span = 0.5 * (_SEED_HIGH + _SEED_LOW), _SEED_HIGH - _SEED_LOW
+    return np.where(_SEED_LIMITED, -(q - mid) / (6 * span * span), 0.0)
+
+
 # Closed-form inverse kinematics (section 19.4): spherical wrist, decoupled.
 IK_MAX = 8
 IK_BRANCH_SHOULDER = 1    # the second solution for theta1

@@ -1484,3 +1484,146 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
     }
     return -1;
 }
+
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real damping, const scara_real qdot0[4], scara_real qdot[4])
+{
+    scara_real J[24], u[6];
+    int i, j;
+    scara_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 4; ++j) {
+            u[i] -= J[4 * i + j] * qdot0[j];
+        }
+    }
+    if (scara_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 4; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {
+            for (i = 0; i < 4; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char scara_joint_revolute[4] = { 1, 1, 0, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void scara_axis_of(const scara_real J[24], int i, scara_real a[3])
+{
+    const int row = scara_joint_revolute[i] ? 3 : 0;
+    a[0] = J[4 * row + i];
+    a[1] = J[4 * (row + 1) + i];
+    a[2] = J[4 * (row + 2) + i];
+}
+
+static void scara_cross(const scara_real a[3], const scara_real b[3], scara_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 4), from J alone (see scara_manipulability_gradient). */
+static void scara_jacobian_derivative(const scara_real J[24], int k, scara_real dJ[24])
+{
+    scara_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    scara_axis_of(J, k, ak);
+    for (i = 0; i < 4; ++i) {
+        scara_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && scara_joint_revolute[k]) {            /* joint k turns axis i */
+            if (scara_joint_revolute[i]) {
+                scara_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[4 * r + i];
+                }
+                scara_cross(ak, jv, dv);
+            } else {
+                scara_cross(ak, ai, dv);
+            }
+        } else if (i <= k && scara_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[4 * r + k];
+            }
+            scara_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[4 * r + i] = dv[r];
+            dJ[4 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int scara_manipulability_gradient(const scara_real q[4], scara_real g[4])
+{
+    scara_real J[24], G[16], P[24], dJ[24], b[4], w = 1;
+    int i, j, r;
+    scara_jacobian(q, J);
+    for (j = 0; j < 4; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 4; ++i) {
+        for (j = 0; j <= i; ++j) {
+            scara_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[4 * r + i] * J[4 * r + j];
+            }
+            G[4 * i + j] = s;
+            G[4 * j + i] = s;
+        }
+    }
+    if (scara_cholesky_factor(G, 4) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 4; ++i) {
+        w /= G[5 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (r = 0; r < 6; ++r) {               /* P = J G^-1, a row at a time */
+        for (j = 0; j < 4; ++j) {
+            b[j] = J[4 * r + j];
+        }
+        scara_cholesky_apply(G, 4, b);
+        for (j = 0; j < 4; ++j) {
+            P[4 * r + j] = b[j];
+        }
+    }
+    for (j = 0; j < 4; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        scara_real s = 0;
+        scara_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 24; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 4; ++j) {
+        if (!(SCARA_FABS(g[j]) <= SCARA_REAL_MAX)) {
+            for (i = 0; i < 4; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4])
+{
+    int j;
+    for (j = 0; j < 4; ++j) {
+        const scara_real range = scara_seed_high[j] - scara_seed_low[j];
+        const scara_real mid = SCARA_R(0.5) * (scara_seed_high[j] + scara_seed_low[j]);
+        g[j] = scara_seed_limited[j] ? -(q[j] - mid) / (4 * range * range) : 0;
+    }
+}

@@ -925,17 +925,19 @@ inline Scalar halton(unsigned k, unsigned base)
 }
 
 // The seeds' ranges: the joint limits, else (-pi, pi] revolute, +-1 m prismatic.
+// No function-local statics here: GCC makes them unique symbols shared by every
+// library in the process, so two builds of one robot (a recalibrated twin) would mix.
 template <typename Scalar>
-inline const std::array<Scalar, 4>& seed_low()
+inline std::array<Scalar, 4> seed_low()
 {
-    static const std::array<Scalar, 4> low = { Scalar(-2.303834612632515), Scalar(-2.4609142453120048), Scalar(-0.2), Scalar(-6.283185307179586) };
+    const std::array<Scalar, 4> low = { Scalar(-2.303834612632515), Scalar(-2.4609142453120048), Scalar(-0.2), Scalar(-6.283185307179586) };
     return low;
 }
 
 template <typename Scalar>
-inline const std::array<Scalar, 4>& seed_high()
+inline std::array<Scalar, 4> seed_high()
 {
-    static const std::array<Scalar, 4> high = { Scalar(2.303834612632515), Scalar(2.4609142453120048), Scalar(0.0), Scalar(6.283185307179586) };
+    const std::array<Scalar, 4> high = { Scalar(2.303834612632515), Scalar(2.4609142453120048), Scalar(0.0), Scalar(6.283185307179586) };
     return high;
 }
 
@@ -945,8 +947,8 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
     using std::atan2;
     using std::cos;
     using std::sin;
-    static const std::array<unsigned char, 4> limited = { 1, 1, 1, 1 };
-    static const std::array<unsigned char, 4> wrapped = { 0, 0, 0, 0 };
+    const std::array<unsigned char, 4> limited = { 1, 1, 1, 1 };
+    const std::array<unsigned char, 4> wrapped = { 0, 0, 0, 0 };
     for (int j = 0; j < 4; ++j) {
         if (limits && limited[j]) {
             q(j) = q(j) < seed_low<Scalar>()[j] ? seed_low<Scalar>()[j]
@@ -967,9 +969,9 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
 {
     using std::atan2;
     using std::sqrt;
-    const std::array<Scalar, 4>& low = detail::seed_low<Scalar>();
-    const std::array<Scalar, 4>& high = detail::seed_high<Scalar>();
-    static const std::array<unsigned, 4> primes = { 2, 3, 5, 7 };
+    const std::array<Scalar, 4> low = detail::seed_low<Scalar>();
+    const std::array<Scalar, 4> high = detail::seed_high<Scalar>();
+    const std::array<unsigned, 4> primes = { 2, 3, 5, 7 };
     IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), -2, 0, Scalar(0), Scalar(0)};
     if (!T.allFinite() || (q0 && !q0->allFinite())) {
         return out;
@@ -1021,7 +1023,7 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
             E2 = E1;
             E1 = E;
             if (o.limits) {     // a joint at a limit that descent would push beyond is held
-                static const std::array<unsigned char, 4> limited = { 1, 1, 1, 1 };
+                const std::array<unsigned char, 4> limited = { 1, 1, 1, 1 };
                 const Joints<Scalar> g = J.transpose() * e;
                 for (int j = 0; j < 4; ++j) {
                     if (limited[j] && ((qc(j) >= high[j] && g(j) > 0) || (qc(j) <= low[j] && g(j) < 0))) {
@@ -1043,6 +1045,91 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     out.status = -1;
     out.restarts = o.max_starts - 1;
     return out;
+}
+
+// ---- Redundancy resolution (section 19.6, eq. 19.79-19.83), as in scara.c.
+
+// qdot = J^# (v - J qdot0) + qdot0 (eq. 19.79); *ok as dls.
+template <typename Scalar>
+inline Joints<Scalar> dls_nullspace(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
+                                    const Joints<Scalar>& qdot0, bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 1> u = v - jacobian<Scalar>(q) * qdot0;
+    bool good = true;
+    Joints<Scalar> qdot = dls<Scalar>(q, u, damping, &good) + qdot0;
+    good = good && qdot.allFinite();
+    if (!good) {
+        qdot.setZero();
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return qdot;
+}
+
+namespace detail {
+// dJ/dq_k of bJe from J alone (see scara_manipulability_gradient).
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 4> jacobian_derivative(const Eigen::Matrix<Scalar, 6, 4>& J, int k)
+{
+    const std::array<unsigned char, 4> revolute = { 1, 1, 0, 1 };
+    const auto axis = [&](int i) { return Vector3<Scalar>(revolute[i] ? J.template block<3, 1>(3, i) : J.template block<3, 1>(0, i)); };
+    Eigen::Matrix<Scalar, 6, 4> dJ = Eigen::Matrix<Scalar, 6, 4>::Zero();
+    for (int i = 0; i < 4; ++i) {
+        if (i > k && revolute[k]) {
+            if (revolute[i]) {
+                dJ.template block<3, 1>(3, i) = axis(k).cross(axis(i));
+                dJ.template block<3, 1>(0, i) = axis(k).cross(Vector3<Scalar>(J.template block<3, 1>(0, i)));
+            } else {
+                dJ.template block<3, 1>(0, i) = axis(k).cross(axis(i));
+            }
+        } else if (i <= k && revolute[i]) {
+            dJ.template block<3, 1>(0, i) = axis(i).cross(Vector3<Scalar>(J.template block<3, 1>(0, k)));
+        }
+    }
+    return dJ;
+}
+}  // namespace detail
+
+// dw/dq of the manipulability (eq. 19.82); *ok (if given) false, and the gradient
+// zero, where w = 0 or q is not finite.
+template <typename Scalar>
+inline Joints<Scalar> manipulability_gradient(const Joints<Scalar>& q, bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 4> J = jacobian<Scalar>(q);
+    const Eigen::Matrix<Scalar, 4, 4> G = J.transpose() * J;
+    const Eigen::LLT<Eigen::Matrix<Scalar, 4, 4>> llt(G);
+    const Eigen::Matrix<Scalar, 6, 4> P = llt.solve(J.transpose()).transpose();
+    Joints<Scalar> g = Joints<Scalar>::Zero();
+    bool good = llt.info() == Eigen::Success;
+    if (good) {
+        const Scalar w = Eigen::Matrix<Scalar, 4, 4>(llt.matrixL()).diagonal().prod();
+        for (int k = 0; k < 4; ++k) {
+            g(k) = w * P.cwiseProduct(detail::jacobian_derivative<Scalar>(J, k)).sum();
+        }
+        good = g.allFinite();
+    }
+    if (!good) {
+        g.setZero();
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return g;
+}
+
+// dw/dq of the distance from the joint limits' mid-points (eq. 19.83, corrected).
+template <typename Scalar>
+inline Joints<Scalar> joint_limit_gradient(const Joints<Scalar>& q)
+{
+    const std::array<unsigned char, 4> limited = { 1, 1, 1, 1 };
+    Joints<Scalar> g = Joints<Scalar>::Zero();
+    for (int j = 0; j < 4; ++j) {
+        const Scalar range = detail::seed_high<Scalar>()[j] - detail::seed_low<Scalar>()[j];
+        const Scalar mid = Scalar(0.5) * (detail::seed_high<Scalar>()[j] + detail::seed_low<Scalar>()[j]);
+        g(j) = limited[j] ? -(q(j) - mid) / (Scalar(4) * range * range) : Scalar(0);
+    }
+    return g;
 }
 
 }  // namespace scara

@@ -1798,3 +1798,146 @@ int ur5_ik_numeric(const ur5_real T[16], const ur5_real *q0, const ur5_ik_option
     }
     return -1;
 }
+
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int ur5_dls_nullspace(const ur5_real q[6], const ur5_real v[6], ur5_real damping, const ur5_real qdot0[6], ur5_real qdot[6])
+{
+    ur5_real J[36], u[6];
+    int i, j;
+    ur5_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 6; ++j) {
+            u[i] -= J[6 * i + j] * qdot0[j];
+        }
+    }
+    if (ur5_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(UR5_FABS(qdot[j]) <= UR5_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char ur5_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void ur5_axis_of(const ur5_real J[36], int i, ur5_real a[3])
+{
+    const int row = ur5_joint_revolute[i] ? 3 : 0;
+    a[0] = J[6 * row + i];
+    a[1] = J[6 * (row + 1) + i];
+    a[2] = J[6 * (row + 2) + i];
+}
+
+static void ur5_cross(const ur5_real a[3], const ur5_real b[3], ur5_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 6), from J alone (see ur5_manipulability_gradient). */
+static void ur5_jacobian_derivative(const ur5_real J[36], int k, ur5_real dJ[36])
+{
+    ur5_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    ur5_axis_of(J, k, ak);
+    for (i = 0; i < 6; ++i) {
+        ur5_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && ur5_joint_revolute[k]) {            /* joint k turns axis i */
+            if (ur5_joint_revolute[i]) {
+                ur5_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[6 * r + i];
+                }
+                ur5_cross(ak, jv, dv);
+            } else {
+                ur5_cross(ak, ai, dv);
+            }
+        } else if (i <= k && ur5_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[6 * r + k];
+            }
+            ur5_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[6 * r + i] = dv[r];
+            dJ[6 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int ur5_manipulability_gradient(const ur5_real q[6], ur5_real g[6])
+{
+    ur5_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
+    int i, j, r;
+    ur5_jacobian(q, J);
+    for (j = 0; j < 6; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            ur5_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+    if (ur5_cholesky_factor(G, 6) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        w /= G[7 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (j = 0; j < 6; ++j) {         /* P = G^-1 J, a column at a time */
+        for (r = 0; r < 6; ++r) {
+            b[r] = J[6 * r + j];
+        }
+        ur5_cholesky_apply(G, 6, b);
+        for (r = 0; r < 6; ++r) {
+            P[6 * r + j] = b[r];
+        }
+    }
+    for (j = 0; j < 6; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        ur5_real s = 0;
+        ur5_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 36; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 6; ++j) {
+        if (!(UR5_FABS(g[j]) <= UR5_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void ur5_joint_limit_gradient(const ur5_real q[6], ur5_real g[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        const ur5_real range = ur5_seed_high[j] - ur5_seed_low[j];
+        const ur5_real mid = UR5_R(0.5) * (ur5_seed_high[j] + ur5_seed_low[j]);
+        g[j] = ur5_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}

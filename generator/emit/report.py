@@ -239,7 +239,11 @@ def _inverse_differential(context: EmitContext) -> list[str]:
             _math(formula) +
             ["`sigma_min(q)`: the smallest singular value of J; `sigma_min_estimate(q, damping, "
              "state)`: its recursive estimate (eq. 19.93-19.99); `dls_variable(q, v, eps, "
-             "damping_max)`: DLS with the variable damping of eq. 19.92.", ""] +
+             "damping_max)`: DLS with the variable damping of eq. 19.92.", "",
+             "`dls_nullspace(q, v, damping, qdot0)`: the null-space term of eq. 19.79; "
+             "`manipulability_gradient(q)` and `joint_limit_gradient(q)`: the gradients of "
+             "eq. 19.82 and 19.83 (its denominator corrected to the joint range) for eq. 19.81.",
+             ""] +
             ["## Closed-loop and numerical inverse kinematics (section 19.7)", "",
              "Orientation errors between a desired Rd and the current Re: "
              "`orientation_error_euler` (eq. 19.131), `orientation_error_euler_alt` (the Euler "

@@ -351,6 +351,34 @@ void abb_irb1600_10_145_ik_options_default(abb_irb1600_10_145_ik_options *option
 int abb_irb1600_10_145_ik_numeric(const abb_irb1600_10_145_real T[16], const abb_irb1600_10_145_real *q0, const abb_irb1600_10_145_ik_options *options, abb_irb1600_10_145_real q[6]);
 
 /*
+ * Redundancy resolution (section 19.6, eq. 19.79-19.83).
+ * qdot = J^# (v - J qdot0) + qdot0 = J^# v + (I - J^# J) qdot0 (eq. 19.79 with
+ * J^# the DLS inverse of abb_irb1600_10_145_dls: the pseudo-inverse at damping = 0, where
+ * I - J^+ J projects qdot0 onto the null space of J). qdot0 (6), e.g.
+ * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
+ * abb_irb1600_10_145_dls (qdot zero).
+ */
+int abb_irb1600_10_145_dls_nullspace(const abb_irb1600_10_145_real q[6], const abb_irb1600_10_145_real v[6], abb_irb1600_10_145_real damping, const abb_irb1600_10_145_real qdot0[6], abb_irb1600_10_145_real qdot[6]);
+
+/*
+ * g = dw/dq of the manipulability w = sqrt(det(J J^T)) (eq. 19.82),
+ * dw/dq_k = w tr((J J^T)^-1 dJ/dq_k J^T), with dJ/dq_k from J itself
+ * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
+ * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
+ * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
+ * gradient of a root of 0 is not defined) or q is not finite.
+ */
+int abb_irb1600_10_145_manipulability_gradient(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real g[6]);
+
+/*
+ * g = dw/dq of the distance from the joint limits' mid-points, w = -1/(2n) sum_i
+ * ((q_i - qbar_i) / (q_iM - q_im))^2 (eq. 19.83, whose printed denominator is
+ * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
+ * the joints without limits.
+ */
+void abb_irb1600_10_145_joint_limit_gradient(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real g[6]);
+
+/*
  * Closed-form inverse kinematics (section 19.4): the spherical wrist decouples
  * position from orientation; theta1, joint 3 and theta2 come from equation types
  * (X s + Y c = Z, eq. 19.41-19.42), the wrist from 0R3^T 0R6 (eq. 19.44-19.52).

@@ -1796,6 +1796,149 @@ int abb_irb6700_200_260_ik_numeric(const abb_irb6700_200_260_real T[16], const a
     return -1;
 }
 
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int abb_irb6700_200_260_dls_nullspace(const abb_irb6700_200_260_real q[6], const abb_irb6700_200_260_real v[6], abb_irb6700_200_260_real damping, const abb_irb6700_200_260_real qdot0[6], abb_irb6700_200_260_real qdot[6])
+{
+    abb_irb6700_200_260_real J[36], u[6];
+    int i, j;
+    abb_irb6700_200_260_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 6; ++j) {
+            u[i] -= J[6 * i + j] * qdot0[j];
+        }
+    }
+    if (abb_irb6700_200_260_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(ABB_IRB6700_200_260_FABS(qdot[j]) <= ABB_IRB6700_200_260_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char abb_irb6700_200_260_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void abb_irb6700_200_260_axis_of(const abb_irb6700_200_260_real J[36], int i, abb_irb6700_200_260_real a[3])
+{
+    const int row = abb_irb6700_200_260_joint_revolute[i] ? 3 : 0;
+    a[0] = J[6 * row + i];
+    a[1] = J[6 * (row + 1) + i];
+    a[2] = J[6 * (row + 2) + i];
+}
+
+static void abb_irb6700_200_260_cross(const abb_irb6700_200_260_real a[3], const abb_irb6700_200_260_real b[3], abb_irb6700_200_260_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 6), from J alone (see abb_irb6700_200_260_manipulability_gradient). */
+static void abb_irb6700_200_260_jacobian_derivative(const abb_irb6700_200_260_real J[36], int k, abb_irb6700_200_260_real dJ[36])
+{
+    abb_irb6700_200_260_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    abb_irb6700_200_260_axis_of(J, k, ak);
+    for (i = 0; i < 6; ++i) {
+        abb_irb6700_200_260_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && abb_irb6700_200_260_joint_revolute[k]) {            /* joint k turns axis i */
+            if (abb_irb6700_200_260_joint_revolute[i]) {
+                abb_irb6700_200_260_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[6 * r + i];
+                }
+                abb_irb6700_200_260_cross(ak, jv, dv);
+            } else {
+                abb_irb6700_200_260_cross(ak, ai, dv);
+            }
+        } else if (i <= k && abb_irb6700_200_260_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[6 * r + k];
+            }
+            abb_irb6700_200_260_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[6 * r + i] = dv[r];
+            dJ[6 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int abb_irb6700_200_260_manipulability_gradient(const abb_irb6700_200_260_real q[6], abb_irb6700_200_260_real g[6])
+{
+    abb_irb6700_200_260_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
+    int i, j, r;
+    abb_irb6700_200_260_jacobian(q, J);
+    for (j = 0; j < 6; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            abb_irb6700_200_260_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+    if (abb_irb6700_200_260_cholesky_factor(G, 6) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        w /= G[7 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (j = 0; j < 6; ++j) {         /* P = G^-1 J, a column at a time */
+        for (r = 0; r < 6; ++r) {
+            b[r] = J[6 * r + j];
+        }
+        abb_irb6700_200_260_cholesky_apply(G, 6, b);
+        for (r = 0; r < 6; ++r) {
+            P[6 * r + j] = b[r];
+        }
+    }
+    for (j = 0; j < 6; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        abb_irb6700_200_260_real s = 0;
+        abb_irb6700_200_260_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 36; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 6; ++j) {
+        if (!(ABB_IRB6700_200_260_FABS(g[j]) <= ABB_IRB6700_200_260_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void abb_irb6700_200_260_joint_limit_gradient(const abb_irb6700_200_260_real q[6], abb_irb6700_200_260_real g[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        const abb_irb6700_200_260_real range = abb_irb6700_200_260_seed_high[j] - abb_irb6700_200_260_seed_low[j];
+        const abb_irb6700_200_260_real mid = ABB_IRB6700_200_260_R(0.5) * (abb_irb6700_200_260_seed_high[j] + abb_irb6700_200_260_seed_low[j]);
+        g[j] = abb_irb6700_200_260_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}
+
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 #define ABB_IRB6700_200_260_IK_EPS ABB_IRB6700_200_260_R(1e-10)

@@ -1787,6 +1787,149 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
     return -1;
 }
 
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int denso_vs060_dls_nullspace(const denso_vs060_real q[6], const denso_vs060_real v[6], denso_vs060_real damping, const denso_vs060_real qdot0[6], denso_vs060_real qdot[6])
+{
+    denso_vs060_real J[36], u[6];
+    int i, j;
+    denso_vs060_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 6; ++j) {
+            u[i] -= J[6 * i + j] * qdot0[j];
+        }
+    }
+    if (denso_vs060_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(DENSO_VS060_FABS(qdot[j]) <= DENSO_VS060_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char denso_vs060_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void denso_vs060_axis_of(const denso_vs060_real J[36], int i, denso_vs060_real a[3])
+{
+    const int row = denso_vs060_joint_revolute[i] ? 3 : 0;
+    a[0] = J[6 * row + i];
+    a[1] = J[6 * (row + 1) + i];
+    a[2] = J[6 * (row + 2) + i];
+}
+
+static void denso_vs060_cross(const denso_vs060_real a[3], const denso_vs060_real b[3], denso_vs060_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 6), from J alone (see denso_vs060_manipulability_gradient). */
+static void denso_vs060_jacobian_derivative(const denso_vs060_real J[36], int k, denso_vs060_real dJ[36])
+{
+    denso_vs060_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    denso_vs060_axis_of(J, k, ak);
+    for (i = 0; i < 6; ++i) {
+        denso_vs060_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && denso_vs060_joint_revolute[k]) {            /* joint k turns axis i */
+            if (denso_vs060_joint_revolute[i]) {
+                denso_vs060_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[6 * r + i];
+                }
+                denso_vs060_cross(ak, jv, dv);
+            } else {
+                denso_vs060_cross(ak, ai, dv);
+            }
+        } else if (i <= k && denso_vs060_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[6 * r + k];
+            }
+            denso_vs060_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[6 * r + i] = dv[r];
+            dJ[6 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int denso_vs060_manipulability_gradient(const denso_vs060_real q[6], denso_vs060_real g[6])
+{
+    denso_vs060_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
+    int i, j, r;
+    denso_vs060_jacobian(q, J);
+    for (j = 0; j < 6; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            denso_vs060_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+    if (denso_vs060_cholesky_factor(G, 6) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        w /= G[7 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (j = 0; j < 6; ++j) {         /* P = G^-1 J, a column at a time */
+        for (r = 0; r < 6; ++r) {
+            b[r] = J[6 * r + j];
+        }
+        denso_vs060_cholesky_apply(G, 6, b);
+        for (r = 0; r < 6; ++r) {
+            P[6 * r + j] = b[r];
+        }
+    }
+    for (j = 0; j < 6; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        denso_vs060_real s = 0;
+        denso_vs060_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 36; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 6; ++j) {
+        if (!(DENSO_VS060_FABS(g[j]) <= DENSO_VS060_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void denso_vs060_joint_limit_gradient(const denso_vs060_real q[6], denso_vs060_real g[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        const denso_vs060_real range = denso_vs060_seed_high[j] - denso_vs060_seed_low[j];
+        const denso_vs060_real mid = DENSO_VS060_R(0.5) * (denso_vs060_seed_high[j] + denso_vs060_seed_low[j]);
+        g[j] = denso_vs060_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}
+
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 #define DENSO_VS060_IK_EPS DENSO_VS060_R(1e-10)

@@ -1166,17 +1166,19 @@ inline Scalar halton(unsigned k, unsigned base)
 }
 
 // The seeds' ranges: the joint limits, else (-pi, pi] revolute, +-1.03 m prismatic.
+// No function-local statics here: GCC makes them unique symbols shared by every
+// library in the process, so two builds of one robot (a recalibrated twin) would mix.
 template <typename Scalar>
-inline const std::array<Scalar, 6>& seed_low()
+inline std::array<Scalar, 6> seed_low()
 {
-    static const std::array<Scalar, 6> low = { Scalar(-2.9670597283903604), Scalar(-2.0943951023931957), Scalar(-2.181661564992912), Scalar(-4.71238898038469), Scalar(-2.0943951023931957), Scalar(-6.283185307179586) };
+    const std::array<Scalar, 6> low = { Scalar(-2.9670597283903604), Scalar(-2.0943951023931957), Scalar(-2.181661564992912), Scalar(-4.71238898038469), Scalar(-2.0943951023931957), Scalar(-6.283185307179586) };
     return low;
 }
 
 template <typename Scalar>
-inline const std::array<Scalar, 6>& seed_high()
+inline std::array<Scalar, 6> seed_high()
 {
-    static const std::array<Scalar, 6> high = { Scalar(2.9670597283903604), Scalar(2.0943951023931957), Scalar(2.705260340591211), Scalar(4.71238898038469), Scalar(2.0943951023931957), Scalar(6.283185307179586) };
+    const std::array<Scalar, 6> high = { Scalar(2.9670597283903604), Scalar(2.0943951023931957), Scalar(2.705260340591211), Scalar(4.71238898038469), Scalar(2.0943951023931957), Scalar(6.283185307179586) };
     return high;
 }
 
@@ -1186,8 +1188,8 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
     using std::atan2;
     using std::cos;
     using std::sin;
-    static const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
-    static const std::array<unsigned char, 6> wrapped = { 0, 0, 0, 0, 0, 0 };
+    const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+    const std::array<unsigned char, 6> wrapped = { 0, 0, 0, 0, 0, 0 };
     for (int j = 0; j < 6; ++j) {
         if (limits && limited[j]) {
             q(j) = q(j) < seed_low<Scalar>()[j] ? seed_low<Scalar>()[j]
@@ -1208,9 +1210,9 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
 {
     using std::atan2;
     using std::sqrt;
-    const std::array<Scalar, 6>& low = detail::seed_low<Scalar>();
-    const std::array<Scalar, 6>& high = detail::seed_high<Scalar>();
-    static const std::array<unsigned, 6> primes = { 2, 3, 5, 7, 11, 13 };
+    const std::array<Scalar, 6> low = detail::seed_low<Scalar>();
+    const std::array<Scalar, 6> high = detail::seed_high<Scalar>();
+    const std::array<unsigned, 6> primes = { 2, 3, 5, 7, 11, 13 };
     IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), -2, 0, Scalar(0), Scalar(0)};
     if (!T.allFinite() || (q0 && !q0->allFinite())) {
         return out;
@@ -1262,7 +1264,7 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
             E2 = E1;
             E1 = E;
             if (o.limits) {     // a joint at a limit that descent would push beyond is held
-                static const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+                const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
                 const Joints<Scalar> g = J.transpose() * e;
                 for (int j = 0; j < 6; ++j) {
                     if (limited[j] && ((qc(j) >= high[j] && g(j) > 0) || (qc(j) <= low[j] && g(j) < 0))) {
@@ -1284,6 +1286,91 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     out.status = -1;
     out.restarts = o.max_starts - 1;
     return out;
+}
+
+// ---- Redundancy resolution (section 19.6, eq. 19.79-19.83), as in denso_vs060.c.
+
+// qdot = J^# (v - J qdot0) + qdot0 (eq. 19.79); *ok as dls.
+template <typename Scalar>
+inline Joints<Scalar> dls_nullspace(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
+                                    const Joints<Scalar>& qdot0, bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 1> u = v - jacobian<Scalar>(q) * qdot0;
+    bool good = true;
+    Joints<Scalar> qdot = dls<Scalar>(q, u, damping, &good) + qdot0;
+    good = good && qdot.allFinite();
+    if (!good) {
+        qdot.setZero();
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return qdot;
+}
+
+namespace detail {
+// dJ/dq_k of bJe from J alone (see denso_vs060_manipulability_gradient).
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 6> jacobian_derivative(const Eigen::Matrix<Scalar, 6, 6>& J, int k)
+{
+    const std::array<unsigned char, 6> revolute = { 1, 1, 1, 1, 1, 1 };
+    const auto axis = [&](int i) { return Vector3<Scalar>(revolute[i] ? J.template block<3, 1>(3, i) : J.template block<3, 1>(0, i)); };
+    Eigen::Matrix<Scalar, 6, 6> dJ = Eigen::Matrix<Scalar, 6, 6>::Zero();
+    for (int i = 0; i < 6; ++i) {
+        if (i > k && revolute[k]) {
+            if (revolute[i]) {
+                dJ.template block<3, 1>(3, i) = axis(k).cross(axis(i));
+                dJ.template block<3, 1>(0, i) = axis(k).cross(Vector3<Scalar>(J.template block<3, 1>(0, i)));
+            } else {
+                dJ.template block<3, 1>(0, i) = axis(k).cross(axis(i));
+            }
+        } else if (i <= k && revolute[i]) {
+            dJ.template block<3, 1>(0, i) = axis(i).cross(Vector3<Scalar>(J.template block<3, 1>(0, k)));
+        }
+    }
+    return dJ;
+}
+}  // namespace detail
+
+// dw/dq of the manipulability (eq. 19.82); *ok (if given) false, and the gradient
+// zero, where w = 0 or q is not finite.
+template <typename Scalar>
+inline Joints<Scalar> manipulability_gradient(const Joints<Scalar>& q, bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    const Eigen::Matrix<Scalar, 6, 6> G = J * J.transpose();
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(G);
+    const Eigen::Matrix<Scalar, 6, 6> P = llt.solve(J);
+    Joints<Scalar> g = Joints<Scalar>::Zero();
+    bool good = llt.info() == Eigen::Success;
+    if (good) {
+        const Scalar w = Eigen::Matrix<Scalar, 6, 6>(llt.matrixL()).diagonal().prod();
+        for (int k = 0; k < 6; ++k) {
+            g(k) = w * P.cwiseProduct(detail::jacobian_derivative<Scalar>(J, k)).sum();
+        }
+        good = g.allFinite();
+    }
+    if (!good) {
+        g.setZero();
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return g;
+}
+
+// dw/dq of the distance from the joint limits' mid-points (eq. 19.83, corrected).
+template <typename Scalar>
+inline Joints<Scalar> joint_limit_gradient(const Joints<Scalar>& q)
+{
+    const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+    Joints<Scalar> g = Joints<Scalar>::Zero();
+    for (int j = 0; j < 6; ++j) {
+        const Scalar range = detail::seed_high<Scalar>()[j] - detail::seed_low<Scalar>()[j];
+        const Scalar mid = Scalar(0.5) * (detail::seed_high<Scalar>()[j] + detail::seed_low<Scalar>()[j]);
+        g(j) = limited[j] ? -(q(j) - mid) / (Scalar(6) * range * range) : Scalar(0);
+    }
+    return g;
 }
 
 // ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ----

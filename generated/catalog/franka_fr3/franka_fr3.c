@@ -2132,3 +2132,146 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
     }
     return -1;
 }
+
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int franka_fr3_dls_nullspace(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real damping, const franka_fr3_real qdot0[7], franka_fr3_real qdot[7])
+{
+    franka_fr3_real J[42], u[6];
+    int i, j;
+    franka_fr3_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 7; ++j) {
+            u[i] -= J[7 * i + j] * qdot0[j];
+        }
+    }
+    if (franka_fr3_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 7; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(FRANKA_FR3_FABS(qdot[j]) <= FRANKA_FR3_REAL_MAX)) {
+            for (i = 0; i < 7; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char franka_fr3_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void franka_fr3_axis_of(const franka_fr3_real J[42], int i, franka_fr3_real a[3])
+{
+    const int row = franka_fr3_joint_revolute[i] ? 3 : 0;
+    a[0] = J[7 * row + i];
+    a[1] = J[7 * (row + 1) + i];
+    a[2] = J[7 * (row + 2) + i];
+}
+
+static void franka_fr3_cross(const franka_fr3_real a[3], const franka_fr3_real b[3], franka_fr3_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 7), from J alone (see franka_fr3_manipulability_gradient). */
+static void franka_fr3_jacobian_derivative(const franka_fr3_real J[42], int k, franka_fr3_real dJ[42])
+{
+    franka_fr3_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    franka_fr3_axis_of(J, k, ak);
+    for (i = 0; i < 7; ++i) {
+        franka_fr3_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && franka_fr3_joint_revolute[k]) {            /* joint k turns axis i */
+            if (franka_fr3_joint_revolute[i]) {
+                franka_fr3_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[7 * r + i];
+                }
+                franka_fr3_cross(ak, jv, dv);
+            } else {
+                franka_fr3_cross(ak, ai, dv);
+            }
+        } else if (i <= k && franka_fr3_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[7 * r + k];
+            }
+            franka_fr3_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[7 * r + i] = dv[r];
+            dJ[7 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int franka_fr3_manipulability_gradient(const franka_fr3_real q[7], franka_fr3_real g[7])
+{
+    franka_fr3_real J[42], G[36], P[42], dJ[42], b[6], w = 1;
+    int i, j, r;
+    franka_fr3_jacobian(q, J);
+    for (j = 0; j < 7; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            franka_fr3_real s = 0;
+            for (r = 0; r < 7; ++r) {
+                s += J[7 * i + r] * J[7 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+    if (franka_fr3_cholesky_factor(G, 6) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        w /= G[7 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (j = 0; j < 7; ++j) {         /* P = G^-1 J, a column at a time */
+        for (r = 0; r < 6; ++r) {
+            b[r] = J[7 * r + j];
+        }
+        franka_fr3_cholesky_apply(G, 6, b);
+        for (r = 0; r < 6; ++r) {
+            P[7 * r + j] = b[r];
+        }
+    }
+    for (j = 0; j < 7; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        franka_fr3_real s = 0;
+        franka_fr3_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 42; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 7; ++j) {
+        if (!(FRANKA_FR3_FABS(g[j]) <= FRANKA_FR3_REAL_MAX)) {
+            for (i = 0; i < 7; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void franka_fr3_joint_limit_gradient(const franka_fr3_real q[7], franka_fr3_real g[7])
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        const franka_fr3_real range = franka_fr3_seed_high[j] - franka_fr3_seed_low[j];
+        const franka_fr3_real mid = FRANKA_FR3_R(0.5) * (franka_fr3_seed_high[j] + franka_fr3_seed_low[j]);
+        g[j] = franka_fr3_seed_limited[j] ? -(q[j] - mid) / (7 * range * range) : 0;
+    }
+}

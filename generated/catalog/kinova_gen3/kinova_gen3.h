@@ -337,6 +337,34 @@ void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options);
  */
 int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real *q0, const kinova_gen3_ik_options *options, kinova_gen3_real q[7]);
 
+/*
+ * Redundancy resolution (section 19.6, eq. 19.79-19.83).
+ * qdot = J^# (v - J qdot0) + qdot0 = J^# v + (I - J^# J) qdot0 (eq. 19.79 with
+ * J^# the DLS inverse of kinova_gen3_dls: the pseudo-inverse at damping = 0, where
+ * I - J^+ J projects qdot0 onto the null space of J). qdot0 (7), e.g.
+ * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
+ * kinova_gen3_dls (qdot zero).
+ */
+int kinova_gen3_dls_nullspace(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real damping, const kinova_gen3_real qdot0[7], kinova_gen3_real qdot[7]);
+
+/*
+ * g = dw/dq of the manipulability w = sqrt(det(J J^T)) (eq. 19.82),
+ * dw/dq_k = w tr((J J^T)^-1 dJ/dq_k J^T), with dJ/dq_k from J itself
+ * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
+ * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
+ * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
+ * gradient of a root of 0 is not defined) or q is not finite.
+ */
+int kinova_gen3_manipulability_gradient(const kinova_gen3_real q[7], kinova_gen3_real g[7]);
+
+/*
+ * g = dw/dq of the distance from the joint limits' mid-points, w = -1/(2n) sum_i
+ * ((q_i - qbar_i) / (q_iM - q_im))^2 (eq. 19.83, whose printed denominator is
+ * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
+ * the joints without limits.
+ */
+void kinova_gen3_joint_limit_gradient(const kinova_gen3_real q[7], kinova_gen3_real g[7]);
+
 #if defined(KINOVA_GEN3_FAST_SINCOS)
 void kinova_gen3_fast_sincos(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen3_real *c);
 #endif

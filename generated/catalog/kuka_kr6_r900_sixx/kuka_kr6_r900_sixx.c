@@ -1799,6 +1799,149 @@ int kuka_kr6_r900_sixx_ik_numeric(const kuka_kr6_r900_sixx_real T[16], const kuk
     return -1;
 }
 
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int kuka_kr6_r900_sixx_dls_nullspace(const kuka_kr6_r900_sixx_real q[6], const kuka_kr6_r900_sixx_real v[6], kuka_kr6_r900_sixx_real damping, const kuka_kr6_r900_sixx_real qdot0[6], kuka_kr6_r900_sixx_real qdot[6])
+{
+    kuka_kr6_r900_sixx_real J[36], u[6];
+    int i, j;
+    kuka_kr6_r900_sixx_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 6; ++j) {
+            u[i] -= J[6 * i + j] * qdot0[j];
+        }
+    }
+    if (kuka_kr6_r900_sixx_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(KUKA_KR6_R900_SIXX_FABS(qdot[j]) <= KUKA_KR6_R900_SIXX_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char kuka_kr6_r900_sixx_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void kuka_kr6_r900_sixx_axis_of(const kuka_kr6_r900_sixx_real J[36], int i, kuka_kr6_r900_sixx_real a[3])
+{
+    const int row = kuka_kr6_r900_sixx_joint_revolute[i] ? 3 : 0;
+    a[0] = J[6 * row + i];
+    a[1] = J[6 * (row + 1) + i];
+    a[2] = J[6 * (row + 2) + i];
+}
+
+static void kuka_kr6_r900_sixx_cross(const kuka_kr6_r900_sixx_real a[3], const kuka_kr6_r900_sixx_real b[3], kuka_kr6_r900_sixx_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 6), from J alone (see kuka_kr6_r900_sixx_manipulability_gradient). */
+static void kuka_kr6_r900_sixx_jacobian_derivative(const kuka_kr6_r900_sixx_real J[36], int k, kuka_kr6_r900_sixx_real dJ[36])
+{
+    kuka_kr6_r900_sixx_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    kuka_kr6_r900_sixx_axis_of(J, k, ak);
+    for (i = 0; i < 6; ++i) {
+        kuka_kr6_r900_sixx_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && kuka_kr6_r900_sixx_joint_revolute[k]) {            /* joint k turns axis i */
+            if (kuka_kr6_r900_sixx_joint_revolute[i]) {
+                kuka_kr6_r900_sixx_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[6 * r + i];
+                }
+                kuka_kr6_r900_sixx_cross(ak, jv, dv);
+            } else {
+                kuka_kr6_r900_sixx_cross(ak, ai, dv);
+            }
+        } else if (i <= k && kuka_kr6_r900_sixx_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[6 * r + k];
+            }
+            kuka_kr6_r900_sixx_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[6 * r + i] = dv[r];
+            dJ[6 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int kuka_kr6_r900_sixx_manipulability_gradient(const kuka_kr6_r900_sixx_real q[6], kuka_kr6_r900_sixx_real g[6])
+{
+    kuka_kr6_r900_sixx_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
+    int i, j, r;
+    kuka_kr6_r900_sixx_jacobian(q, J);
+    for (j = 0; j < 6; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            kuka_kr6_r900_sixx_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+    if (kuka_kr6_r900_sixx_cholesky_factor(G, 6) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        w /= G[7 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (j = 0; j < 6; ++j) {         /* P = G^-1 J, a column at a time */
+        for (r = 0; r < 6; ++r) {
+            b[r] = J[6 * r + j];
+        }
+        kuka_kr6_r900_sixx_cholesky_apply(G, 6, b);
+        for (r = 0; r < 6; ++r) {
+            P[6 * r + j] = b[r];
+        }
+    }
+    for (j = 0; j < 6; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        kuka_kr6_r900_sixx_real s = 0;
+        kuka_kr6_r900_sixx_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 36; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 6; ++j) {
+        if (!(KUKA_KR6_R900_SIXX_FABS(g[j]) <= KUKA_KR6_R900_SIXX_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void kuka_kr6_r900_sixx_joint_limit_gradient(const kuka_kr6_r900_sixx_real q[6], kuka_kr6_r900_sixx_real g[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        const kuka_kr6_r900_sixx_real range = kuka_kr6_r900_sixx_seed_high[j] - kuka_kr6_r900_sixx_seed_low[j];
+        const kuka_kr6_r900_sixx_real mid = KUKA_KR6_R900_SIXX_R(0.5) * (kuka_kr6_r900_sixx_seed_high[j] + kuka_kr6_r900_sixx_seed_low[j]);
+        g[j] = kuka_kr6_r900_sixx_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}
+
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 #define KUKA_KR6_R900_SIXX_IK_EPS KUKA_KR6_R900_SIXX_R(1e-10)

@@ -1798,3 +1798,146 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
     }
     return -1;
 }
+
+/* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
+
+int ur_ur5e_dls_nullspace(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real damping, const ur_ur5e_real qdot0[6], ur_ur5e_real qdot[6])
+{
+    ur_ur5e_real J[36], u[6];
+    int i, j;
+    ur_ur5e_jacobian(q, J);
+    for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
+        u[i] = v[i];
+        for (j = 0; j < 6; ++j) {
+            u[i] -= J[6 * i + j] * qdot0[j];
+        }
+    }
+    if (ur_ur5e_dls(q, u, damping, qdot) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        qdot[j] += qdot0[j];
+        if (!(UR_UR5E_FABS(qdot[j]) <= UR_UR5E_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                qdot[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static const unsigned char ur_ur5e_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
+
+/* Joint i's axis in the base frame, from J's column i. */
+static void ur_ur5e_axis_of(const ur_ur5e_real J[36], int i, ur_ur5e_real a[3])
+{
+    const int row = ur_ur5e_joint_revolute[i] ? 3 : 0;
+    a[0] = J[6 * row + i];
+    a[1] = J[6 * (row + 1) + i];
+    a[2] = J[6 * (row + 2) + i];
+}
+
+static void ur_ur5e_cross(const ur_ur5e_real a[3], const ur_ur5e_real b[3], ur_ur5e_real c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* dJ = dJ/dq_k of bJe (6 x 6), from J alone (see ur_ur5e_manipulability_gradient). */
+static void ur_ur5e_jacobian_derivative(const ur_ur5e_real J[36], int k, ur_ur5e_real dJ[36])
+{
+    ur_ur5e_real ak[3], ai[3], jv[3], dv[3], dw[3];
+    int i, r;
+    ur_ur5e_axis_of(J, k, ak);
+    for (i = 0; i < 6; ++i) {
+        ur_ur5e_axis_of(J, i, ai);
+        for (r = 0; r < 3; ++r) {
+            dv[r] = 0;
+            dw[r] = 0;
+        }
+        if (i > k && ur_ur5e_joint_revolute[k]) {            /* joint k turns axis i */
+            if (ur_ur5e_joint_revolute[i]) {
+                ur_ur5e_cross(ak, ai, dw);
+                for (r = 0; r < 3; ++r) {
+                    jv[r] = J[6 * r + i];
+                }
+                ur_ur5e_cross(ak, jv, dv);
+            } else {
+                ur_ur5e_cross(ak, ai, dv);
+            }
+        } else if (i <= k && ur_ur5e_joint_revolute[i]) {    /* joint k moves e, not axis i */
+            for (r = 0; r < 3; ++r) {
+                jv[r] = J[6 * r + k];
+            }
+            ur_ur5e_cross(ai, jv, dv);
+        }
+        for (r = 0; r < 3; ++r) {
+            dJ[6 * r + i] = dv[r];
+            dJ[6 * (3 + r) + i] = dw[r];
+        }
+    }
+}
+
+int ur_ur5e_manipulability_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6])
+{
+    ur_ur5e_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
+    int i, j, r;
+    ur_ur5e_jacobian(q, J);
+    for (j = 0; j < 6; ++j) {
+        g[j] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (j = 0; j <= i; ++j) {
+            ur_ur5e_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += J[6 * i + r] * J[6 * j + r];
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
+    }
+    if (ur_ur5e_cholesky_factor(G, 6) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 6; ++i) {
+        w /= G[7 * i];        /* sqrt(det G) = prod l_ii; the factor holds 1 / l_ii */
+    }
+    for (j = 0; j < 6; ++j) {         /* P = G^-1 J, a column at a time */
+        for (r = 0; r < 6; ++r) {
+            b[r] = J[6 * r + j];
+        }
+        ur_ur5e_cholesky_apply(G, 6, b);
+        for (r = 0; r < 6; ++r) {
+            P[6 * r + j] = b[r];
+        }
+    }
+    for (j = 0; j < 6; ++j) {         /* dw/dq_j = w sum P .* dJ/dq_j */
+        ur_ur5e_real s = 0;
+        ur_ur5e_jacobian_derivative(J, j, dJ);
+        for (i = 0; i < 36; ++i) {
+            s += P[i] * dJ[i];
+        }
+        g[j] = w * s;
+    }
+    for (j = 0; j < 6; ++j) {
+        if (!(UR_UR5E_FABS(g[j]) <= UR_UR5E_REAL_MAX)) {
+            for (i = 0; i < 6; ++i) {
+                g[i] = 0;
+            }
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void ur_ur5e_joint_limit_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        const ur_ur5e_real range = ur_ur5e_seed_high[j] - ur_ur5e_seed_low[j];
+        const ur_ur5e_real mid = UR_UR5E_R(0.5) * (ur_ur5e_seed_high[j] + ur_ur5e_seed_low[j]);
+        g[j] = ur_ur5e_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}
