@@ -4,6 +4,7 @@ ctypes, the emitted C header's declarations. Fixtures are in conftest.py."""
 from __future__ import annotations
 
 import ctypes
+import math
 import re
 import shutil
 import subprocess
@@ -239,7 +240,7 @@ def assert_cpp_matches_c(c, cpp, robot: str, decls, qs, real, tol: float) -> Non
                 _, (J,) = call(c, f"{robot}_", "void", "jacobian", [("J", 6 * len(q))], q, real)
                 sv = np.linalg.svd(J.reshape(6, -1), compute_uv=False)
                 condition = sv[0] / max(sv[min(len(q), 6) - 1], 1e-300)
-                if condition ** 2 * np.finfo(real).eps > 1e-2:
+                if condition > math.sqrt(1e-2 / np.finfo(real).eps):     # condition^2 eps > 1%
                     continue
                 bound *= condition ** 2
             assert value_c == value_cpp or abs(value_c[0] - value_cpp[0]) <= tol * scale, name
