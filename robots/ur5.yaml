@@ -1,4 +1,5 @@
-# Universal Robots UR5, standard (classical) DH as published by the maker.
+# Universal Robots UR5, standard (classical) DH as published by the maker;
+# joint speed limits 180 deg/s (UR5 technical specifications).
 name: ur5
 description: Universal Robots UR5 (standard DH)
 convention: standard
@@ -11,9 +12,9 @@ parameters:
   d5: 0.09465
   d6: 0.0823
 joints:
-  - {type: revolute, alpha: pi/2,  a: 0,  d: d1, limits: [-2*pi, 2*pi]}
-  - {type: revolute, alpha: 0,     a: a2, d: 0,  limits: [-2*pi, 2*pi]}
-  - {type: revolute, alpha: 0,     a: a3, d: 0,  limits: [-2*pi, 2*pi]}
-  - {type: revolute, alpha: pi/2,  a: 0,  d: d4, limits: [-2*pi, 2*pi]}
-  - {type: revolute, alpha: -pi/2, a: 0,  d: d5, limits: [-2*pi, 2*pi]}
-  - {type: revolute, alpha: 0,     a: 0,  d: d6, limits: [-2*pi, 2*pi]}
+  - {type: revolute, alpha: pi/2,  a: 0,  d: d1, limits: [-2*pi, 2*pi], velocity: pi}
+  - {type: revolute, alpha: 0,     a: a2, d: 0,  limits: [-2*pi, 2*pi], velocity: pi}
+  - {type: revolute, alpha: 0,     a: a3, d: 0,  limits: [-2*pi, 2*pi], velocity: pi}
+  - {type: revolute, alpha: pi/2,  a: 0,  d: d4, limits: [-2*pi, 2*pi], velocity: pi}
+  - {type: revolute, alpha: -pi/2, a: 0,  d: d5, limits: [-2*pi, 2*pi], velocity: pi}
+  - {type: revolute, alpha: 0,     a: 0,  d: d6, limits: [-2*pi, 2*pi], velocity: pi}

@@ -97,8 +97,9 @@ def cpp_differential(generated, tmp_path_factory):
     with _locked(shared_dir(tmp_path_factory) / "cpp_differential.lock"):
         if not done.exists():
             robots = {p.stem: Robot(p).ndof for p in SHIPPED}
+            wrists = {name: "_wrist_weight(" in (generated / name / f"{name}.h").read_text() for name in robots}
             work.mkdir(parents=True, exist_ok=True)
-            done.write_text("\n".join(" ".join(row) for row in rows(generated, robots, work)))
+            done.write_text("\n".join(" ".join(row) for row in rows(generated, robots, work, wrists)))
     return [line.split() for line in done.read_text().split("\n") if line]
 
 

@@ -92,12 +92,20 @@ class Robot:
             limits = None
             if "limits" in j:
                 limits = tuple(ev(v) * (scale if revolute else 1.0) for v in j["limits"])
+            velocity = ev(j["velocity"]) * (scale if revolute else 1.0) if "velocity" in j else None
             self.joints.append(dict(
                 revolute=revolute, alpha=ev(j["alpha"]) * scale, a=ev(j["a"]),
                 d=ev(j.get("d", 0)), theta=ev(j.get("theta", 0)) * scale,
-                offset=offset, limits=limits))
+                offset=offset, limits=limits, velocity=velocity))
         self.base = self._fixed(data.get("base"), scale, ev)
         self.tool = self._fixed(data.get("tool"), scale, ev)
+
+    def saturated(self, qdot) -> np.ndarray:
+        """qdot divided by max(1, max_j |qdot_j| / velocity_j) over the joints with a
+        speed limit (the robot file's `velocity`): the fastest at its limit."""
+        qdot = np.asarray(qdot, dtype=float)
+        ratios = [abs(x) / j["velocity"] for x, j in zip(qdot, self.joints) if j["velocity"]]
+        return qdot / max([1.0] + ratios)
 
     def _fixed(self, node, scale, ev):
         if node is None:

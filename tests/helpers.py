@@ -249,6 +249,6 @@ def assert_cpp_matches_c(c, cpp, robot: str, decls, qs, real, tol: float) -> Non
         v = rng.normal(size=6).astype(real).astype(float)
         status_c, qdot_c = _c_dls(c, f"{robot}_dls", q, v, 0.1, real)
         status_cpp, qdot_cpp = _c_dls(cpp, f"cpp_{robot}_dls", q, v, 0.1, np.float64)
-        assert status_c == status_cpp == 0
+        assert status_c in (0, 1) and status_cpp == 0   # C: 1 where scaled to the speed limits
         # the damped system's condition number, up to (|J|^2 + 0.01) / 0.01, on top
         assert np.abs(qdot_c - qdot_cpp).max() <= 1e3 * tol * (1 + np.abs(qdot_c).max()), "dls"

@@ -150,6 +150,9 @@ def robot_files(draw, max_joints: int = 16):
             fields.append(f"offset: {offset}")
         if draw(st.booleans()) or not revolute:
             fields.append(f"limits: {draw(_limits(revolute, unit))}")
+        if draw(st.sampled_from([False, False, True])):     # speed limits that the checks' twists exceed
+            speed = draw(st.sampled_from([0.3, 2.0, 10.0]))
+            fields.append(f"velocity: {speed * (180 / math.pi if revolute and unit == 'deg' else 1.0):.6g}")
         lines.append(f"  - {{{', '.join(fields)}}}")
     for key in ("base", "tool"):
         value = draw(_fixed(unit, params))

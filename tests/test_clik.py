@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import SHIPPED, robot_id
+from cpp_differential import tagged
 from dh_reference import Robot, rot_x as _rot_x, rot_y as _rot_y, rot_z as _rot_z
 from verify import euler_xyz
 
@@ -157,14 +158,14 @@ class CClik:
     def __init__(self, lib, prefix, n):
         self.fn = getattr(lib, f"{prefix}_clik_step")
         self.fn.argtypes = [DP, DP, DP, ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int,
-                            ctypes.c_double, ctypes.c_int, DP]
+                            ctypes.c_double, ctypes.c_int, ctypes.c_uint, DP]
         self.n = n
 
-    def __call__(self, q, Td, vd, Kp, Ko, dt, inverse, damping, orient):
+    def __call__(self, q, Td, vd, Kp, Ko, dt, inverse, damping, orient, rows=0x3F):
         q, Td, vd = (np.ascontiguousarray(a, dtype=float) for a in (q, Td, vd))
         out = np.full(self.n, np.nan)
         status = self.fn(_ptr(q), _ptr(Td), _ptr(vd), Kp, Ko, dt, INVERSE[inverse], damping,
-                         ORIENT[orient], _ptr(out))
+                         ORIENT[orient], rows, _ptr(out))
         return status, out
 
 
@@ -212,7 +213,7 @@ def test_clik_converges_to_a_reachable_pose(path, python_module, c_library):
                 elif orient == "axis_angle":
                     watched.append(np.linalg.norm(_sin_theta_r(Td[:3, :3] @ module.fk(q)[:3, :3].T)))
                 status, q_next = step(q, Td, np.zeros(6), 20.0, 20.0, 0.01, inverse, 0.01, orient)
-                assert status == 0, (orient, inverse, k)
+                assert status in (0, 1), (orient, inverse, k)   # 1: scaled to the speed limits
                 if k < 3:
                     want = module.clik_step(q, Td, np.zeros(6), 20.0, 20.0, 0.01, inverse, 0.01, orient)
                     assert np.allclose(q_next, want, atol=1e-12), (orient, inverse)
@@ -242,12 +243,12 @@ def test_clik_step_refuses_bad_input(path, python_module, c_library):
     with pytest.raises(np.linalg.LinAlgError):
         module.clik_step(q, bad, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "quat")
     status, q_next = step(q, Td, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "quat")
-    assert status == 0
+    assert status in (0, 1)
     fn = step.fn
     out = np.zeros(robot.ndof)
     qa, Ta, v = (np.ascontiguousarray(a, dtype=float) for a in (q, Td, np.zeros(6)))
-    assert fn(_ptr(qa), _ptr(Ta), _ptr(v), 1.0, 1.0, 0.01, 7, 0.1, 3, _ptr(out)) == -1
-    assert fn(_ptr(qa), _ptr(Ta), _ptr(v), 1.0, 1.0, 0.01, 1, 0.1, 9, _ptr(out)) == -1
+    assert fn(_ptr(qa), _ptr(Ta), _ptr(v), 1.0, 1.0, 0.01, 7, 0.1, 3, 0x3F, _ptr(out)) == -1
+    assert fn(_ptr(qa), _ptr(Ta), _ptr(v), 1.0, 1.0, 0.01, 1, 0.1, 9, 0x3F, _ptr(out)) == -1
     # theta_de = pi/2 about x: L is singular (eq. 19.144); beta = pi/2: T(phi) is
     turned = Td.copy()
     turned[:3, :3] = Td[:3, :3] @ rot_x(math.pi / 2)
@@ -394,19 +395,17 @@ def test_cpp_ik_numeric_matches_c(cpp_differential, c_library):
     """The C++ ik_numeric (every shipped header in one program, strict flags) at 20 poses
     per robot: solves where the C does, with the same iterations in at least 90% and
     solutions reproducing T to 1e-10."""
-    rows = [r[1:] for r in cpp_differential if r[0] == "ik"]
-    assert len(rows) == 20 * len(SHIPPED)
-    same = 0
-    for p in SHIPPED:
+    same = total = 0
+    for p, k, row in tagged(cpp_differential, "ik", SHIPPED, 20):
         robot = Robot(p)
         ik = CIk(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
-        for row in (r for r in rows if r[0] == p.stem):
-            k, status = int(row[1]), int(row[2])
-            q_star = np.array([0.3 * math.sin(1.7 * k + 0.9 * j) for j in range(robot.ndof)])
-            T = robot.fk(q_star)
-            c_status, _ = ik(T)
-            assert (status >= 0) == (c_status >= 0), (p.stem, k)
-            if status >= 0:
-                assert np.abs(robot.fk(np.array([float(v) for v in row[3:]])) - T).max() <= 1e-10
-            same += status == c_status
-    assert same >= 0.9 * len(rows)
+        status = int(row[0])
+        q_star = np.array([0.3 * math.sin(1.7 * k + 0.9 * j) for j in range(robot.ndof)])
+        T = robot.fk(q_star)
+        c_status, _ = ik(T)
+        assert (status >= 0) == (c_status >= 0), (p.stem, k)
+        if status >= 0:
+            assert np.abs(robot.fk(np.array(row[1:])) - T).max() <= 1e-10
+        same += status == c_status
+        total += 1
+    assert same >= 0.9 * total

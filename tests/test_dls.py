@@ -49,8 +49,8 @@ def _solvers(path, python_module, c_library, cpp_library):
     def compiled(lib, name):
         def solve(q, v, damping):
             status, out = _call(lib, name, q, v, damping)
-            assert status in (0, -1)
-            if status:
+            assert status in (0, 1, -1)     # 1: scaled to the speed limits
+            if status < 0:
                 assert np.all(out == 0), "qdot is zero on failure"
                 return None
             return out
@@ -73,7 +73,7 @@ def test_dls_is_the_pseudo_inverse_and_the_damped_formula(path, python_module, c
         for damping in (0.0, 0.05, 0.5):
             if damping == 0 and sigma[rank - 1] < 1e-2 * sigma[0]:
                 continue        # near a singularity the pseudo-inverse is ill-conditioned
-            want = np.linalg.pinv(J) @ v if damping == 0 else dls_reference(J, v, damping)
+            want = robot.saturated(np.linalg.pinv(J) @ v if damping == 0 else dls_reference(J, v, damping))
             for name, solve in solvers:
                 got = solve(q, v, damping)
                 assert got is not None, (name, damping)
@@ -107,7 +107,7 @@ def test_dls_stays_bounded_at_singularities(path, generated, python_module, c_li
         J = robot.jacobian(q)
         for _ in range(5):
             v = rng.normal(size=6)
-            want = dls_reference(J, v, 0.05)
+            want = robot.saturated(dls_reference(J, v, 0.05))
             for name, solve in solvers:
                 got = solve(q, v, 0.05)
                 assert got is not None, name

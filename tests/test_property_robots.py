@@ -40,8 +40,8 @@ def _configurations(robot: Robot, rng, count):
     return q
 
 
-def _check_report(text: str, robot: Robot, qs) -> None:
-    """The report's FK columns and det J, read back from its LaTeX."""
+def _check_report(text: str, robot: Robot, qs, meta) -> None:
+    """The report's FK columns and det J (where symbolic), read back from its LaTeX."""
     if r"\begin{gathered}" not in text:
         return          # no shorthands to define: nothing below reads them
     for q in qs[:2]:
@@ -50,7 +50,7 @@ def _check_report(text: str, robot: Robot, qs) -> None:
         for k, column in enumerate("nsap"):
             got = _matrix(_named(text, rf"{{}}^b\mathbf{{{column}}}_e ="), env)[:, 0]
             assert np.allclose(got, fk[:3, k], atol=1e-12 * verify.scale(robot)), column
-        if robot.ndof == 6:
+        if robot.ndof == 6 and meta.get("determinant") != "numeric":     # numeric: no formula to read
             det = _Reader(_named(text, r"\det J").split(" = ")[-1], env).value()
             want = np.linalg.det(robot.jacobian(q))
             assert abs(det - want) <= 1e-11 * verify.scale(robot) ** 3, (det, want)
@@ -74,7 +74,7 @@ def test_every_function_of_a_drawn_robot(drawn, tmp_path_factory):
         cpp = ctypes.CDLL(str(cpp_function_library({built.out: decls}, "double", built.out / "cpp.so")))
         assert_cpp_matches_c(ctypes.CDLL(str(built.library())), cpp, built.name, decls, qs,
                              np.float64, 1e-12 * verify.scale(robot) ** 3)
-    _check_report(built.files[f"{built.name}.md"], robot, qs)
+    _check_report(built.files[f"{built.name}.md"], robot, qs, built.meta)
     assert unreduced_sums(built.files[f"{built.name}.formulas"]) == []
 
 

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from conftest import SHIPPED, robot_id
+from cpp_differential import tagged
 from dh_reference import Robot
 
 D = ctypes.c_double
@@ -112,10 +113,10 @@ def test_nullspace_term_is_eq_19_79(path, python_module, c_library):
             continue
         v, qdot0 = rng.normal(size=6), rng.normal(size=robot.ndof)
         pinv = np.linalg.pinv(J)
-        want = pinv @ v + (np.eye(robot.ndof) - pinv @ J) @ qdot0
+        want = robot.saturated(pinv @ v + (np.eye(robot.ndof) - pinv @ J) @ qdot0)
         status, got = c.dls_nullspace(q, v, 0.0, qdot0)
         scale = 1e-9 * (1 + np.abs(want).max())
-        assert status == 0 and np.abs(got - want).max() <= scale
+        assert status >= 0 and np.abs(got - want).max() <= scale
         assert np.abs(module.dls_nullspace(q, v, 0.0, qdot0) - want).max() <= scale
         g = module.manipulability_gradient(q)
         status, motion = c.dls_nullspace(q, np.zeros(6), 0.0, g)
@@ -123,7 +124,8 @@ def test_nullspace_term_is_eq_19_79(path, python_module, c_library):
             assert np.abs(J @ motion).max() <= 1e-9 * (1 + np.abs(g).max())
             assert g @ motion >= -1e-12
         else:       # no null space: the motion is J^+ (-J g) + g, the part of g J cannot see
-            assert np.abs(motion - (np.eye(robot.ndof) - pinv @ J) @ g).max() <= 1e-9 * (1 + np.abs(g).max())
+            want = robot.saturated((np.eye(robot.ndof) - pinv @ J) @ g)
+            assert np.abs(motion - want).max() <= 1e-9 * (1 + np.abs(g).max())
     q = robot.random_q(rng, 1)[0]
     q[0] = np.nan
     assert c.dls_nullspace(q, np.ones(6), 0.1, np.zeros(robot.ndof))[0] == -1
@@ -132,17 +134,12 @@ def test_nullspace_term_is_eq_19_79(path, python_module, c_library):
 def test_cpp_redundancy_matches_c(cpp_differential, c_library):
     """The C++ manipulability_gradient, joint_limit_gradient and dls_nullspace (every
     shipped header, one program) equal the C's at 10 q per robot (1e-9)."""
-    rows = [r[1:] for r in cpp_differential if r[0] == "redundancy"]
-    assert len(rows) == 10 * len(SHIPPED)
-    for p in SHIPPED:
+    for p, k, got in tagged(cpp_differential, "redundancy", SHIPPED, 10):
         robot = Robot(p)
         c = CRedundancy(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
-        for row in (r for r in rows if r[0] == p.stem):
-            k = int(row[1])
-            q = np.array([0.4 * math.sin(1.1 * k + 0.6 * j) + 0.2 for j in range(robot.ndof)])
-            status, g = c.manipulability_gradient(q)
-            h = c.joint_limit_gradient(q)
-            _, qdot = c.dls_nullspace(q, np.ones(6), 0.1, h)
-            want = [status] + list(g) + list(h) + list(qdot)
-            got = [float(v) for v in row[2:]]
-            assert np.allclose(got, want, rtol=1e-9, atol=1e-9), (p.stem, k)
+        q = np.array([0.4 * math.sin(1.1 * k + 0.6 * j) + 0.2 for j in range(robot.ndof)])
+        status, g = c.manipulability_gradient(q)
+        h = c.joint_limit_gradient(q)
+        _, qdot = c.dls_nullspace(q, np.ones(6), 0.1, h)
+        want = [status] + list(g) + list(h) + list(qdot)
+        assert np.allclose(got, want, rtol=1e-9, atol=1e-9), (p.stem, k)

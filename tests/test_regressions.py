@@ -635,3 +635,17 @@ def test_a_long_chain_whose_jacobians_are_past_the_budget_is_refused(tmp_path):
                                "\n".join(rows) + "\n", tmp_path)
     assert "chain.yaml:4: field 'joints': too large to generate: its Jacobians" in stderr
     assert "(joints 1-3)" in stderr
+
+
+def test_degree_limits_are_the_exact_value_rounded_once(generated):
+    """A drawn robot's C ik_numeric returned q4 = 1.0471975511965979 for a 60 deg limit,
+    which the oracle, converting 60 * pi / 180 in floats, read as 1 ulp past
+    1.0471975511965976: the emitted limits are the exact values (pi/3) correctly rounded
+    (the oracle's within_limits now allows 2 ulps). Checked on PUMA 560's limits in deg."""
+    import re
+    text = (generated / "puma560" / "puma560.c").read_text()
+    lows = re.search(r"puma560_seed_low\[6\] = \{ (.*) \};", text).group(1)
+    got = [float(x) for x in re.findall(r"PUMA560_R\(([-0-9.e]+)\)", lows)]
+    degrees = [j["limits"][0] * 180 / math.pi for j in Robot(ROOT / "robots" / "puma560.yaml").joints]
+    want = [float(sympy.N(sympy.Rational(round(d)) * sympy.pi / 180, 40)) for d in degrees]
+    assert got == want

@@ -93,7 +93,7 @@ def harness(robot: str, ndof: int, decls, with_ik: bool) -> str:
               "        {",      # damped least squares on the twist (1, ..., 1)
               f"            const {real} v[6] = {{1, 1, 1, 1, 1, 1}};",
               f"            {real} qdot[{ndof}];",
-              f"            if ({robot}_dls(q, v, ({real})0.05, qdot) != 0) {{",
+              f"            if ({robot}_dls(q, v, ({real})0.05, qdot) < 0) {{",
               '                fprintf(stderr, "dls: failed at configuration %ld\\n", k);',
               "                bad = 1;",
               "            }",

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import SHIPPED, robot_id
+from cpp_differential import tagged
 from dh_reference import Robot
 from test_jacobian import PythonFactors, _singular_configuration
 from verify import dls_reference
@@ -136,8 +137,8 @@ def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
         py_qdot, py_damping = module.dls_variable(q, v, eps, 0.2)
         for d in (damping, py_damping):
             assert abs(d - want_damping) <= 1e-9
-        if status == 0:
-            want = dls_reference(robot.jacobian(q), v, want_damping)
+        if status >= 0:
+            want = robot.saturated(dls_reference(robot.jacobian(q), v, want_damping))
             scale = 1 + np.abs(want).max()
             assert np.abs(qdot - want).max() <= 1e-8 * scale and np.abs(py_qdot - want).max() <= 1e-8 * scale
         else:
@@ -154,18 +155,13 @@ def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
 def test_cpp_sigma_matches_c(cpp_differential, c_library):
     """The C++ sigma_min, sigma_min_estimate (30 steps at one q) and dls_variable of every
     shipped header (one program, strict flags) equal the C's at 10 q per robot (1e-9)."""
-    rows = [r[1:] for r in cpp_differential if r[0] == "sigma"]
-    assert len(rows) == 10 * len(SHIPPED)
-    for p in SHIPPED:
+    for p, k, got in tagged(cpp_differential, "sigma", SHIPPED, 10):
         robot = Robot(p)
         c = CSigma(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
-        for row in (r for r in rows if r[0] == p.stem):
-            k = int(row[1])
-            q = np.array([0.4 * math.sin(1.3 * k + 0.7 * j) for j in range(robot.ndof)])
-            state = c.state()
-            for _ in range(30):
-                estimate = c.step(_ptr(q), 0.01, ctypes.byref(state))
-            _, qdot, damping = c.dls_variable(q, np.ones(6), 0.2, 0.1)
-            want = [c.exact(_ptr(q)), estimate, damping, qdot[0]]
-            got = [float(v) for v in row[2:]]
-            assert np.allclose(got, want, rtol=1e-9, atol=1e-9), (p.stem, k, got, want)
+        q = np.array([0.4 * math.sin(1.3 * k + 0.7 * j) for j in range(robot.ndof)])
+        state = c.state()
+        for _ in range(30):
+            estimate = c.step(_ptr(q), 0.01, ctypes.byref(state))
+        _, qdot, damping = c.dls_variable(q, np.ones(6), 0.2, 0.1)
+        want = [c.exact(_ptr(q)), estimate, damping, qdot[0]]
+        assert np.allclose(got, want, rtol=1e-9, atol=1e-9), (p.stem, k, got, want)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import ctypes
 import math
 import re
+import zlib
 
 import numpy as np
 import sympy
@@ -20,6 +21,12 @@ from helpers import declarations
 
 FLOAT_EPS = float(np.finfo(np.float32).eps)
 STEP = 1e-6
+
+
+def _seed(q) -> int:
+    """A seed drawn from q, the same in every process (hash() of bytes is salted per
+    process: the draws below would change from run to run)."""
+    return zlib.crc32(np.asarray(q, dtype=float).tobytes())
 
 
 def _vee(m):
@@ -145,10 +152,12 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
         if math.hypot(rotation[0, 0], rotation[0, 1]) > 1e-2:
             _check_analytical(module, robot, q, size)
         _check_orientation(module, want["fk"][:3, :3])
-        _check_dls(module, want["jacobian"], q, size)
+        _check_dls(module, robot, want["jacobian"], q, size)
     _check_differential(module, robot, qs[0], size)
     _check_sigma(module, robot, qs[0])
     _check_redundancy(module, robot, qs[0])
+    _check_task(module, robot, qs[0])
+    _check_acceleration(module, robot, qs[0])
     batch = np.array(qs)
     _close(module.fk_batch(batch), [module.fk(q) for q in qs], 1e-12 * size, "fk_batch")
     results = module.kinematics_batch(batch)
@@ -170,14 +179,14 @@ def dls_reference(J, v, damping) -> np.ndarray:
 
 
 def _twist(q) -> np.ndarray:
-    return np.random.default_rng(abs(hash(np.asarray(q).tobytes())) % 2 ** 32).normal(size=6)
+    return np.random.default_rng(_seed(q)).normal(size=6)
 
 
-def _check_dls(module, jac, q, size):
+def _check_dls(module, robot, jac, q, size):
     """dls against the formula on the oracle's J, and its bound |qdot| <= |v| / (2 damping)
     (eq. 19.91)."""
     v = _twist(q)
-    got, want = module.dls(q, v, DAMPING), dls_reference(jac, v, DAMPING)
+    got, want = module.dls(q, v, DAMPING), robot.saturated(dls_reference(jac, v, DAMPING))
     _close(got, want, 1e-9 * size * (1 + np.abs(want).max()), "dls")
     assert np.linalg.norm(got) <= np.linalg.norm(v) / (2 * DAMPING) * (1 + 1e-9)
 
@@ -185,7 +194,7 @@ def _check_dls(module, jac, q, size):
 def nearby_start(robot: Robot, q) -> np.ndarray:
     """q moved by 0.05 rad (revolute) or 5 mm (prismatic) per joint, kept in the limits:
     a start from which a Newton-type IK must converge."""
-    rng = np.random.default_rng(abs(hash(np.asarray(q).tobytes())) % 2 ** 32)
+    rng = np.random.default_rng(_seed(q))
     step = np.array([0.05 if j["revolute"] else 0.005 for j in robot.joints])
     out = np.asarray(q, float) + step * rng.choice([-1.0, 1.0], size=len(q))
     for i, j in enumerate(robot.joints):
@@ -195,8 +204,12 @@ def nearby_start(robot: Robot, q) -> np.ndarray:
 
 
 def within_limits(robot: Robot, q, slack=0.0) -> bool:
-    return all(j["limits"] is None or j["limits"][0] - slack <= v <= j["limits"][1] + slack
-               for j, v in zip(robot.joints, q))
+    """q within the limits, to `slack` plus 2 ulps of each limit: the oracle converts a
+    limit in degrees in floats (60 * pi / 180 = 1.0471975511965976), the generator
+    rounds the exact value once (pi/3 = 1.0471975511965979)."""
+    def ok(v, low, high):
+        return low - slack - 4.5e-16 * abs(low) <= v <= high + slack + 4.5e-16 * abs(high)
+    return all(j["limits"] is None or ok(v, *j["limits"]) for j, v in zip(robot.joints, q))
 
 
 def _check_differential(module, robot, q, size):
@@ -210,7 +223,7 @@ def _check_differential(module, robot, q, size):
     e, _ = module.orientation_error_axis_angle(Td, Te)
     _close(e, 2 * math.sqrt(max(0.0, 1 - eps @ eps)) * eps, 1e-12, "orientation errors")
     v = np.concatenate([2.0 * (Td[:3, 3] - Te[:3, 3]), 3.0 * eps])
-    want = q0 + 0.01 * dls_reference(robot.jacobian(q0), v, DAMPING)
+    want = q0 + 0.01 * robot.saturated(dls_reference(robot.jacobian(q0), v, DAMPING))
     got = module.clik_step(q0, Td, np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat")
     _close(got, want, 1e-11 * size * (1 + np.abs(want).max()), "clik_step")
     solution, info = module.ik_numeric(Td, q0)
@@ -221,14 +234,17 @@ def _check_differential(module, robot, q, size):
 
 def _check_sigma(module, robot, q):
     """sigma_min against the SVD of the oracle's J (sigma^2 to 1e-13 sigma_max^2); 30
-    estimate steps at q converge to it where the second smallest is at least twice it;
+    estimate steps at q converge to it where inverse iteration separates it from the
+    second smallest in 30 steps (a contraction below 1e-6);
     dls_variable inside its singular region (eps = 2 sigma_min) damps by eq. 19.92."""
     J = robot.jacobian(q)
     sv = np.linalg.svd(J, compute_uv=False)
     k = min(robot.ndof, 6)
     sigma = module.sigma_min(q)
     assert abs(sigma ** 2 - sv[k - 1] ** 2) <= 1e-13 * max(sv[0], 1e-300) ** 2, (sigma, sv)
-    if k > 1 and sv[k - 2] >= 2 * sv[k - 1] > 0:
+    # inverse iteration on G + 0.01^2 I contracts by (s_k^2 + d^2) / (s_{k-1}^2 + d^2) a step:
+    # 30 steps separate the two smallest only where that is small (not where both are below d)
+    if k > 1 and sv[k - 1] > 0 and ((sv[k - 1] ** 2 + 1e-4) / (sv[k - 2] ** 2 + 1e-4)) ** 30 < 1e-6:
         state = module.SigmaState()
         for _ in range(30):
             estimate = module.sigma_min_estimate(q, 0.01, state)
@@ -237,7 +253,7 @@ def _check_sigma(module, robot, q):
         v = _twist(q)
         qdot, damping = module.dls_variable(q, v, 2 * sv[k - 1], 0.2)
         assert abs(damping - 0.2 * math.sqrt(0.75)) <= 1e-9, damping
-        want = dls_reference(J, v, damping)
+        want = robot.saturated(dls_reference(J, v, damping))
         _close(qdot, want, 1e-9 * (1 + np.abs(want).max()), "dls_variable")
 
 
@@ -265,9 +281,77 @@ def _check_redundancy(module, robot, q):
     _close(module.joint_limit_gradient(q), want, 1e-12, "joint_limit_gradient")
     J, v = robot.jacobian(q), _twist(q)
     qdot0 = np.linspace(-1.0, 1.0, n)
-    want = dls_reference(J, v - J @ qdot0, DAMPING) + qdot0
+    want = robot.saturated(dls_reference(J, v - J @ qdot0, DAMPING) + qdot0)
     _close(module.dls_nullspace(q, v, DAMPING, qdot0), want, 1e-9 * size * (1 + np.abs(want).max()),
            "dls_nullspace")
+
+
+def _check_acceleration(module, robot, q):
+    """jacobian_dot_qdot against central differences of the oracle's J along q + t qdot."""
+    qdot = np.random.default_rng(_seed(q)).normal(size=robot.ndof)
+    h = 1e-6
+    want = (robot.jacobian(q + h * qdot) - robot.jacobian(q - h * qdot)) @ qdot / (2 * h)
+    _close(module.jacobian_dot_qdot(q, qdot), want, 1e-7 * scale(robot) * (1 + qdot @ qdot), "jacobian_dot_qdot")
+
+
+def _rows_of(q) -> int:
+    """A nonempty task-row mask drawn from q (bit k: row k of x..wz)."""
+    return int(np.random.default_rng(_seed(q)).integers(1, 64))
+
+
+def _weight_of(q) -> np.ndarray:
+    return np.eye(6) + 0.3 * np.random.default_rng(_seed(q) + 1).normal(size=(6, 6))
+
+
+def damped_inverse(J, damping) -> np.ndarray:
+    """J^T (J J^T + damping^2 I)^-1 (damping > 0: equal to the other form)."""
+    return J.T @ np.linalg.inv(J @ J.T + damping ** 2 * np.eye(J.shape[0]))
+
+
+def _check_task(module, robot, q):
+    """dls_task on drawn rows and a drawn weight W = the damped formula on the rows of W J,
+    W v (eq. 19.100-19.102); dls_priority = J1^# v1 + (I - J1^# J1) J2^# v2 (eq. 19.122)
+    with position first, and J1 qdot = v1 at damping 0 where J1 has full rank;
+    clik_step on the position rows = q0 + dt J_p^# v_p; wrist_weight (spherical wrists)
+    against axes 4 and 5 of the oracle's J."""
+    size, n = scale(robot), robot.ndof
+    J, v = robot.jacobian(q), _twist(q)
+    rows, W = _rows_of(q), _weight_of(q)
+    mask = np.array([bool(rows >> k & 1) for k in range(6)])
+    want = robot.saturated(damped_inverse((W @ J)[mask], DAMPING) @ (W @ v)[mask])
+    _close(module.dls_task(q, v, rows, W, DAMPING), want, 1e-9 * size * (1 + np.abs(want).max()), "dls_task")
+    first = [k for k in range(3) if module.IK_ROWS >> k & 1]         # the rows J reaches
+    second = [k for k in range(3, 6) if module.IK_ROWS >> k & 1]
+    J1, J2 = J[first], J[second]
+    P1 = damped_inverse(J1, DAMPING)
+    want = P1 @ v[first]
+    if second:
+        want = want + (np.eye(n) - P1 @ J1) @ damped_inverse(J2, DAMPING) @ v[second]
+    want = robot.saturated(want)
+    _close(module.dls_priority(q, v, damping=DAMPING), want, 1e-9 * size * (1 + np.abs(want).max()),
+           "dls_priority")
+    sv = np.linalg.svd(J1, compute_uv=False)
+    full = 0 < len(first) <= n and len(sv) == len(first) and sv[-1] > 1e-3 * max(size, 1e-3)
+    if full and (not second or np.linalg.svd(J2, compute_uv=False)[-1] > 1e-3):
+        qdot = module.dls_priority(q, v)
+        c = float((J1 @ qdot) @ v[first] / (v[first] @ v[first]))   # < 1 where scaled to the speed limits
+        assert 0 < c <= 1 + 1e-9, c
+        _close(J1 @ qdot, c * v[first], 1e-8 * (1 + np.abs(qdot).max()) * max(size, 1.0), "dls_priority primary task")
+    q0 = nearby_start(robot, q)
+    Td, Te = robot.fk(q), robot.fk(q0)
+    step = damped_inverse(robot.jacobian(q0)[:3], DAMPING) @ (2.0 * (Td[:3, 3] - Te[:3, 3]))
+    want = q0 + 0.01 * robot.saturated(step)
+    got = module.clik_step(q0, Td, np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat", module.ROWS_POSITION)
+    _close(got, want, 1e-11 * size * (1 + np.abs(want).max()), "clik_step on the position rows")
+    if hasattr(module, "wrist_weight"):
+        W, w = module.wrist_weight(q, 0.05, 0.1, 0.2)
+        assert abs(w - (1 - 0.8 * math.sqrt(0.75))) <= 1e-15, w
+        a4, a5 = J[3:, 3], J[3:, 4]
+        u = np.cross(a4, a5) / np.linalg.norm(np.cross(a4, a5))
+        want = np.eye(6)
+        want[3:, 3:] -= (1 - w) * np.outer(u, u)
+        _close(W, want, 1e-12, "wrist_weight")
+        _close(module.wrist_weight(q, 0.2, 0.1, 0.2)[0], np.eye(6), 0.0, "wrist_weight outside eps")
 
 
 def _check_orientation(module, rotation):
@@ -373,6 +457,8 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
     _check_c_differential(lib, prefix, module, robot, qs[0], real, ctype, precision)
     _check_c_sigma(lib, prefix, module, qs[0], real, ctype, precision)
     _check_c_redundancy(lib, prefix, module, qs[0], real, ctype, precision)
+    _check_c_task(lib, prefix, module, qs[0], real, ctype, precision)
+    _check_c_acceleration(lib, prefix, module, qs[0], real, ctype, precision)
 
 
 def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
@@ -385,10 +471,57 @@ def _check_c_dls(lib, prefix, module, q, real, ctype, precision):
     qa, va = np.ascontiguousarray(q, dtype=real), np.ascontiguousarray(v, dtype=real)
     out = np.zeros(len(q), dtype=real)
     ptr = lambda a: a.ctypes.data_as(ctypes.POINTER(ctype))  # noqa: E731
-    assert fn(ptr(qa), ptr(va), DAMPING, ptr(out)) == 0
+    assert fn(ptr(qa), ptr(va), DAMPING, ptr(out)) >= 0
     want = module.dls(qa.astype(float), va.astype(float), DAMPING)
     tol = (1e-3 if precision == "float" else 1e-10) * (1 + np.abs(want).max())
     _close(out, want, tol, f"C {precision} dls")
+
+
+def _check_c_acceleration(lib, prefix, module, q, real, ctype, precision):
+    """The C jacobian_dot_qdot equals the Python one (1e-12 in double, 1e-4 in float, of
+    the size)."""
+    P = ctypes.POINTER(ctype)
+    fn = getattr(lib, f"{prefix}_jacobian_dot_qdot")
+    fn.argtypes, fn.restype = [P, P, P], None
+    qa = np.ascontiguousarray(q, dtype=real)
+    qdot = np.ascontiguousarray(np.linspace(-1.0, 1.0, len(q)), dtype=real)
+    out = np.zeros(6, dtype=real)
+    fn(qa.ctypes.data_as(P), qdot.ctypes.data_as(P), out.ctypes.data_as(P))
+    want = module.jacobian_dot_qdot(qa.astype(float), qdot.astype(float))
+    tol = (1e-4 if precision == "float" else 1e-12) * (1 + np.abs(want).max())
+    _close(out, want, tol, f"C {precision} jacobian_dot_qdot")
+
+
+def _check_c_task(lib, prefix, module, q, real, ctype, precision):
+    """The C dls_task (drawn rows and weight), dls_priority and wrist_weight equal the
+    Python ones (1e-10 in double, 1e-3 in float, as dls)."""
+    P = ctypes.POINTER(ctype)
+    ptr = lambda a: a.ctypes.data_as(P)  # noqa: E731
+    qa, va = np.ascontiguousarray(q, dtype=real), np.ascontiguousarray(_twist(q), dtype=real)
+    q64, v64 = qa.astype(float), va.astype(float)
+    W = np.ascontiguousarray(_weight_of(q), dtype=real)
+    out = np.zeros(len(q), dtype=real)
+    tol = 1e-3 if precision == "float" else 1e-10
+    task = getattr(lib, f"{prefix}_dls_task")
+    task.argtypes = [P, P, ctypes.c_uint, ctypes.c_void_p, ctype, P]
+    rows = _rows_of(q)
+    for weight in (None, W):
+        assert task(ptr(qa), ptr(va), rows, None if weight is None else ptr(weight), DAMPING, ptr(out)) >= 0
+        want = module.dls_task(q64, v64, rows, None if weight is None else weight.astype(float), DAMPING)
+        _close(out, want, tol * (1 + np.abs(want).max()), f"C {precision} dls_task")
+    priority = getattr(lib, f"{prefix}_dls_priority")
+    priority.argtypes = [P, P, ctypes.c_uint, ctypes.c_uint, ctype, P]
+    assert priority(ptr(qa), ptr(va), 0x07 & module.IK_ROWS, 0x38 & module.IK_ROWS, DAMPING, ptr(out)) >= 0
+    want = module.dls_priority(q64, v64, damping=DAMPING)
+    _close(out, want, tol * (1 + np.abs(want).max()), f"C {precision} dls_priority")
+    if hasattr(module, "wrist_weight"):
+        weight = getattr(lib, f"{prefix}_wrist_weight")
+        weight.argtypes, weight.restype = [P, ctype, ctype, ctype, P], ctype
+        Wc = np.zeros(36, dtype=real)
+        w = weight(ptr(qa), 0.05, 0.1, 0.2, ptr(Wc))
+        want, w_want = module.wrist_weight(q64, 0.05, 0.1, 0.2)
+        assert abs(w - w_want) <= tol, (w, w_want)
+        _close(Wc.reshape(6, 6), want, tol, f"C {precision} wrist_weight")
 
 
 def _check_c_differential(lib, prefix, module, robot, q, real, ctype, precision):
@@ -402,11 +535,12 @@ def _check_c_differential(lib, prefix, module, robot, q, real, ctype, precision)
     Td = np.ascontiguousarray(robot.fk(q), dtype=real)
     qa, vd, out = np.ascontiguousarray(q0, dtype=real), np.zeros(6, dtype=real), np.zeros(n, dtype=real)
     step = getattr(lib, f"{prefix}_clik_step")
-    step.argtypes = [P, P, P, ctype, ctype, ctype, ctypes.c_int, ctype, ctypes.c_int, P]
-    assert step(ptr(qa), ptr(Td), ptr(vd), 2.0, 3.0, 0.01, 1, DAMPING, 3, ptr(out)) == 0
-    want = module.clik_step(q0, robot.fk(q), np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat")
-    tol = (1e-3 if precision == "float" else 1e-10) * (1 + np.abs(want).max())
-    _close(out, want, tol, f"C {precision} clik_step")
+    step.argtypes = [P, P, P, ctype, ctype, ctype, ctypes.c_int, ctype, ctypes.c_int, ctypes.c_uint, P]
+    for rows in (0x3F, _rows_of(q)):
+        assert step(ptr(qa), ptr(Td), ptr(vd), 2.0, 3.0, 0.01, 1, DAMPING, 3, rows, ptr(out)) >= 0
+        want = module.clik_step(q0, robot.fk(q), np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat", rows)
+        tol = (1e-3 if precision == "float" else 1e-10) * (1 + np.abs(want).max())
+        _close(out, want, tol, f"C {precision} clik_step, rows {rows:#x}")
     solve = getattr(lib, f"{prefix}_ik_numeric")
     solve.argtypes = [P, P, ctypes.c_void_p, P]
     status = solve(ptr(Td), ptr(qa), None, ptr(out))
@@ -434,7 +568,7 @@ def _check_c_sigma(lib, prefix, module, q, real, ctype, precision):
         variable.argtypes = [P, P, ctype, ctype, P, P]
         v = np.ascontiguousarray(_twist(q), dtype=real)
         qdot, damping = np.zeros(len(q), dtype=real), np.zeros(1, dtype=real)
-        assert variable(ptr(qa), ptr(v), 2 * want, 0.2, ptr(qdot), ptr(damping)) == 0
+        assert variable(ptr(qa), ptr(v), 2 * want, 0.2, ptr(qdot), ptr(damping)) >= 0
         want_qdot, want_damping = module.dls_variable(q, v.astype(float), 2 * want, 0.2)
         assert abs(damping[0] - want_damping) <= (1e-3 if precision == "float" else 1e-9)
         tol = (1e-2 if precision == "float" else 1e-9) * (1 + np.abs(want_qdot).max())
@@ -466,6 +600,6 @@ def _check_c_redundancy(lib, prefix, module, q, real, ctype, precision):
     fn.argtypes = [P, P, ctype, P, P]
     v = np.ascontiguousarray(_twist(q), dtype=real)
     qdot0 = np.ascontiguousarray(np.linspace(-1.0, 1.0, n), dtype=real)
-    assert fn(ptr(qa), ptr(v), DAMPING, ptr(qdot0), ptr(out)) == 0
+    assert fn(ptr(qa), ptr(v), DAMPING, ptr(qdot0), ptr(out)) >= 0
     want = module.dls_nullspace(q, v.astype(float), DAMPING, qdot0.astype(float))
     _close(out, want, tol * (1 + np.abs(want).max()), f"C {precision} dls_nullspace")

@@ -24,7 +24,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -532,6 +531,59 @@ inline Eigen::Matrix<Scalar, 6, 6> jacobian_analytical(const Joints<Scalar>& q, 
     return Ja;
 }
 
+// Task rows, bit k: row k of (x, y, z, wx, wy, wz).
+constexpr unsigned ROWS_POSITION = 0x07u;
+constexpr unsigned ROWS_ORIENTATION = 0x38u;
+constexpr unsigned ROWS_ALL = 0x3Fu;
+
+namespace detail {
+// qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+// ignored, as
+// anthropomorphic.c. False where the system is not positive definite or qdot is not finite.
+template <typename Scalar>
+inline bool dls_solve(Eigen::Matrix<Scalar, 6, 6> J, Eigen::Matrix<Scalar, 6, 1> v, unsigned rows, Scalar d2,
+                      Joints<Scalar>& qdot)
+{
+    for (int i = 0; i < 6; ++i) {
+        if (!((rows >> i) & 1u)) {
+            J.row(i).setZero();
+            v(i) = 0;
+        }
+    }
+    bool good;
+    Eigen::Matrix<Scalar, 6, 6> A = J * J.transpose();
+    for (int i = 0; i < 6; ++i) {
+        A(i, i) += (rows >> i) & 1u ? d2 : Scalar(1);
+    }
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
+    good = llt.info() == Eigen::Success;
+    qdot = good ? Joints<Scalar>(J.transpose() * llt.solve(v)) : Joints<Scalar>::Zero();
+    return good && qdot.allFinite();
+}
+
+// No joint speed limits in the robot file: qdot as it is.
+template <typename Scalar>
+inline Joints<Scalar> saturate(const Joints<Scalar>& qdot)
+{
+    return qdot;
+}
+
+// The outcome of a solve: qdot zero where it failed, else saturated; *ok (if given) set.
+template <typename Scalar>
+inline Joints<Scalar> solved(bool good, Joints<Scalar> qdot, bool* ok)
+{
+    if (!good) {
+        qdot.setZero();
+    } else {
+        qdot = saturate<Scalar>(qdot);
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return qdot;
+}
+}  // namespace detail
+
 // Damped least squares (section 19.6, eq. 19.86-19.87): joint velocities for an
 // end-effector twist v = [p_dot; omega] (base frame, at the origin of frame e, as
 // jacobian()): qdot = J^T (J J^T + damping^2 I_6)^-1 v (n = 6 >= 6, eq. 19.86).
@@ -543,23 +595,69 @@ template <typename Scalar>
 inline Joints<Scalar> dls(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
                           bool* ok = nullptr)
 {
+    Joints<Scalar> qdot;
+    const bool good = detail::dls_solve<Scalar>(jacobian<Scalar>(q), v, ROWS_ALL, damping * damping, qdot);
+    return detail::solved<Scalar>(good, qdot, ok);
+}
+
+// ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123), as in anthropomorphic.c.
+
+// DLS on the task rows in `rows` of Jw = W J, vw = W v (W the task-space weight of
+// eq. 19.100, or nullptr for I): qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw (eq. 19.86,
+// 19.102).
+// *ok as dls.
+template <typename Scalar>
+inline Joints<Scalar> dls_task(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, unsigned rows,
+                               const Eigen::Matrix<Scalar, 6, 6>* W, Scalar damping, bool* ok = nullptr)
+{
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
-    Joints<Scalar> qdot = Joints<Scalar>::Zero();
-    Eigen::Matrix<Scalar, 6, 6> A = J * J.transpose();
-    A.diagonal().array() += damping * damping;
-    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
-    bool good = llt.info() == Eigen::Success;
+    Joints<Scalar> qdot;
+    const bool good = W ? detail::dls_solve<Scalar>(*W * J, *W * v, rows, damping * damping, qdot)
+                        : detail::dls_solve<Scalar>(J, v, rows, damping * damping, qdot);
+    return detail::solved<Scalar>(good, qdot, ok);
+}
+
+// Task priority (eq. 19.122): qdot = J1^# v1 + (I - J1^# J1) J2^# v2, the rows1 task
+// first, the rows2 task in what it leaves (J^# as dls_task). *ok as dls.
+template <typename Scalar>
+inline Joints<Scalar> dls_priority(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v,
+                                   unsigned rows1 = ROWS_POSITION, unsigned rows2 = ROWS_ORIENTATION,
+                                   Scalar damping = Scalar(0), bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Joints<Scalar> qdot2, qdot;
+    bool good = detail::dls_solve<Scalar>(J, v, rows2, damping * damping, qdot2);
     if (good) {
-        qdot = J.transpose() * llt.solve(v);
+        good = detail::dls_solve<Scalar>(J, v - J * qdot2, rows1, damping * damping, qdot);
+        qdot += qdot2;
     }
-    good = good && qdot.allFinite();
-    if (!good) {
-        qdot.setZero();
+    return detail::solved<Scalar>(good && qdot.allFinite(), qdot, ok);
+}
+
+// The weight of eq. 19.105-19.106 for the wrist singularity: W = diag(I_3, I - (1 - w) u u^T),
+// u = axis 4 x axis 5 normalised (base frame), w = 1 where sigma >= eps, else
+// 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). *w (if given) receives w; NaN in, NaN out.
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 6> wrist_weight(const Joints<Scalar>& q, Scalar sigma, Scalar eps, Scalar w_min,
+                                                Scalar* w_out = nullptr)
+{
+    using std::sqrt;
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Eigen::Matrix<Scalar, 3, 1> u = J.template block<3, 1>(3, 3).cross(J.template block<3, 1>(3, 4));
+    u /= u.norm();
+    Scalar w = 1;
+    if (sigma < eps) {
+        const Scalar r = sigma / eps;
+        w = 1 - (1 - w_min) * sqrt(1 - r * r);
+    } else if (!(sigma >= eps)) {   // sigma or eps NaN
+        w = sigma + eps;
     }
-    if (ok) {
-        *ok = good;
+    Eigen::Matrix<Scalar, 6, 6> W = Eigen::Matrix<Scalar, 6, 6>::Identity();
+    W.template block<3, 3>(3, 3) -= (1 - w) * u * u.transpose();
+    if (w_out) {
+        *w_out = w;
     }
-    return qdot;
+    return W;
 }
 
 // ---- Orientation (section 19.2), as in anthropomorphic.c. quat = (eta, eps_x, eps_y,
@@ -785,17 +883,50 @@ inline Eigen::Matrix<Scalar, 6, 6> gram(const Joints<Scalar>& q)
 }  // namespace detail
 
 // Smallest singular value of J = bJe(q): the root of the smallest eigenvalue of
-// J J^T (n >= 6) (Eigen's SelfAdjointEigenSolver, fixed size). NaN for a non-finite q.
+// J J^T (n >= 6), by cyclic Jacobi rotations as in anthropomorphic.c (Eigen's
+// SelfAdjointEigenSolver would triple the header's compile time). NaN for a non-finite q.
 template <typename Scalar>
 inline Scalar sigma_min(const Joints<Scalar>& q)
 {
+    using std::abs;
     using std::sqrt;
-    const Eigen::Matrix<Scalar, 6, 6> G = detail::gram<Scalar>(q);
+    Eigen::Matrix<Scalar, 6, 6> G = detail::gram<Scalar>(q);
     if (!G.allFinite()) {
         return std::numeric_limits<Scalar>::quiet_NaN();
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Scalar, 6, 6>> eig(G, Eigen::EigenvaluesOnly);
-    const Scalar smallest = eig.eigenvalues()(0);
+    for (int sweep = 0; sweep < 30; ++sweep) {
+        Scalar off = 0;
+        for (int i = 0; i < 6; ++i) {
+            for (int j = i + 1; j < 6; ++j) {
+                off += G(i, j) * G(i, j);
+            }
+        }
+        if (!(off > Scalar(1e-30) * G.diagonal().squaredNorm())) {    // also NaN
+            break;
+        }
+        for (int i = 0; i < 6; ++i) {
+            for (int j = i + 1; j < 6; ++j) {
+                const Scalar gij = G(i, j);
+                if (!(abs(gij) > 0)) {
+                    continue;
+                }
+                const Scalar theta = (G(j, j) - G(i, i)) / (2 * gij);
+                const Scalar t = (theta >= 0 ? Scalar(1) : Scalar(-1)) / (abs(theta) + sqrt(theta * theta + 1));
+                const Scalar c = 1 / sqrt(t * t + 1), s = t * c;
+                for (int r = 0; r < 6; ++r) {     // G = R^T G R, R rotating i, j
+                    const Scalar gri = G(r, i), grj = G(r, j);
+                    G(r, i) = c * gri - s * grj;
+                    G(r, j) = s * gri + c * grj;
+                }
+                for (int r = 0; r < 6; ++r) {
+                    const Scalar gir = G(i, r), gjr = G(j, r);
+                    G(i, r) = c * gir - s * gjr;
+                    G(j, r) = s * gir + c * gjr;
+                }
+            }
+        }
+    }
+    const Scalar smallest = G.diagonal().minCoeff();
     return smallest > 0 ? sqrt(smallest) : Scalar(0);
 }
 
@@ -995,31 +1126,37 @@ inline bool resolved_twist(const Eigen::Matrix<Scalar, 4, 4>& Td, const Eigen::M
 
 // One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150), geometric
 // form, as anthropomorphic_clik_step: v = [pdot_d + Kp (p_d - p_e); v_o(kind)], qdot = the
-// inverse of v, q_next = q + dt qdot. Td: desired pose (m, base frame); vd: desired twist
-// [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed or an
+// inverse of v on the task rows in `rows` (ROWS_*), q_next = q + dt qdot. Td: desired
+// pose (m, base frame); vd: desired twist [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed or an
 // input is not finite), -2 (the orientation error is singular); q_next is q then.
 template <typename Scalar>
 inline Joints<Scalar> clik_step(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 4, 4>& Td, const Twist<Scalar>& vd,
                                 Scalar Kp, Scalar Ko, Scalar dt, Inverse inverse = Inverse::dls, Scalar damping = Scalar(0),
-                                OrientError orient_error = OrientError::quat, int* status = nullptr)
+                                OrientError orient_error = OrientError::quat, unsigned rows = ROWS_ALL,
+                                int* status = nullptr)
 {
+    const KinematicsResult<Scalar> k = kinematics<Scalar>(q);
     Twist<Scalar> v;
-    int s = detail::resolved_twist<Scalar>(Td, fk<Scalar>(q), vd, Kp, Ko, orient_error, v) ? 0 : -2;
+    int s = detail::resolved_twist<Scalar>(Td, k.T, vd, Kp, Ko, orient_error, v) ? 0 : -2;
     Joints<Scalar> qdot = Joints<Scalar>::Zero();
     if (s == 0) {
         bool ok = true;
         if (inverse == Inverse::transpose) {
-            qdot = jacobian<Scalar>(q).transpose() * v;
+            for (int i = 0; i < 6; ++i) {
+                if ((rows >> i) & 1u) {
+                    qdot += k.J.row(i).transpose() * v(i);
+                }
+            }
         } else {
-            qdot = dls<Scalar>(q, v, inverse == Inverse::dls ? damping : Scalar(0), &ok);
+            ok = detail::dls_solve<Scalar>(k.J, v, rows, inverse == Inverse::dls ? damping * damping : Scalar(0), qdot);
         }
         s = ok ? 0 : -1;
     }
     Joints<Scalar> q_next = q + dt * qdot;
-    if (s == 0 && !q_next.allFinite()) {
+    if (s >= 0 && !q_next.allFinite()) {
         s = -1;
     }
-    if (s != 0) {
+    if (s < 0) {
         q_next = q;
     }
     if (status) {
@@ -1138,7 +1275,6 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
             for (int i = 0; i < 6; ++i) {
                 if (!(o.rows & (1u << i))) {
                     e(i) = 0;
-                    J.row(i).setZero();
                 }
             }
             const Scalar ep = e.template head<3>().norm(), eo = e.template tail<3>().norm();
@@ -1171,13 +1307,11 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
                     }
                 }
             }
-            Eigen::Matrix<Scalar, 6, 6> A = J * J.transpose();     // the 6x6 form (eq. 19.86)
-            A.diagonal().array() += E + o.damping;
-            const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
-            if (llt.info() != Eigen::Success) {
+            Joints<Scalar> dq;
+            if (!detail::dls_solve<Scalar>(J, e, o.rows, E + o.damping, dq)) {     // the rows form (eq. 19.86)
                 break;
             }
-            qc += J.transpose() * llt.solve(e);
+            qc += dq;
             detail::ik_bound<Scalar>(qc, o.limits);
         }
         used += it;
@@ -1194,17 +1328,11 @@ template <typename Scalar>
 inline Joints<Scalar> dls_nullspace(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
                                     const Joints<Scalar>& qdot0, bool* ok = nullptr)
 {
-    const Eigen::Matrix<Scalar, 6, 1> u = v - jacobian<Scalar>(q) * qdot0;
-    bool good = true;
-    Joints<Scalar> qdot = dls<Scalar>(q, u, damping, &good) + qdot0;
-    good = good && qdot.allFinite();
-    if (!good) {
-        qdot.setZero();
-    }
-    if (ok) {
-        *ok = good;
-    }
-    return qdot;
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Joints<Scalar> qdot;
+    bool good = detail::dls_solve<Scalar>(J, v - J * qdot0, ROWS_ALL, damping * damping, qdot);
+    qdot += qdot0;
+    return detail::solved<Scalar>(good && qdot.allFinite(), qdot, ok);
 }
 
 namespace detail {
@@ -1270,6 +1398,32 @@ inline Joints<Scalar> joint_limit_gradient(const Joints<Scalar>& q)
         g(j) = limited[j] ? -(q(j) - mid) / (Scalar(6) * range * range) : Scalar(0);
     }
     return g;
+}
+
+// The velocity-product term a = (d/dt J) qdot of J = jacobian(q) (base frame, at e;
+// [linear; angular]): [p_ddot; omega_dot] = J qddot + a. Exact, from J's columns in one
+// pass, as anthropomorphic.c.
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 1> jacobian_dot_qdot(const Joints<Scalar>& q, const Joints<Scalar>& qdot)
+{
+    const std::array<bool, 6> revolute = { true, true, true, true, true, true };
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Eigen::Matrix<Scalar, 6, 1> a = Eigen::Matrix<Scalar, 6, 1>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> w = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> s = J.template topRows<3>() * qdot;
+    for (int i = 0; i < 6; ++i) {
+        const Eigen::Matrix<Scalar, 3, 1> jv = J.template block<3, 1>(0, i);
+        if (revolute[i]) {
+            const Eigen::Matrix<Scalar, 3, 1> axis = J.template block<3, 1>(3, i);
+            a.template head<3>() += qdot(i) * (w.cross(jv) + axis.cross(s));
+            a.template tail<3>() += qdot(i) * w.cross(axis);
+            w += qdot(i) * axis;
+        } else {
+            a.template head<3>() += qdot(i) * w.cross(jv);
+        }
+        s -= jv * qdot(i);
+    }
+    return a;
 }
 
 // ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ----

@@ -217,6 +217,48 @@ int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
 int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real qdot[6]);
 
 /*
+ * Tasks (section 19.6-19.7): a task is the rows of v = J qdot chosen by a mask,
+ * bit k for row k of (x, y, z, wx, wy, wz) as KR6_IK_ROWS.
+ */
+#define KR6_ROWS_POSITION 0x07u       /* x, y, z */
+#define KR6_ROWS_ORIENTATION 0x38u    /* wx, wy, wz */
+#define KR6_ROWS_ALL 0x3Fu
+
+/*
+ * Damped least squares on the task rows in `rows`, weighted (eq. 19.100-19.104):
+ * with Jw = W J and vw = W v (W: 6x6 row-major, the task-space weight of eq.
+ * 19.100, or NULL for I), on the chosen rows of Jw and vw,
+ *     qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw      (eq. 19.86, 19.102)
+ * rows = KR6_ROWS_ALL and W = NULL is kr6_dls. v: 6, as kr6_dls (base
+ * frame, at e); the rows outside `rows` are not read. qdot: out, 6. Returns 0, or
+ * -1 (qdot zero) where the system is not positive definite (damping 0 with the
+ * chosen rows of Jw dependent) or an input is not finite.
+ */
+int kr6_dls_task(const kr6_real q[6], const kr6_real v[6], unsigned rows, const kr6_real *W, kr6_real damping, kr6_real qdot[6]);
+
+/*
+ * Task priority (eq. 19.122): the rows1 task first, the rows2 task in what it leaves,
+ *     qdot = J1^# v1 + (I - J1^# J1) J2^# v2,
+ * J1, v1 the rows1 rows of J and v, J2, v2 the rows2 rows, J^# the DLS inverse of
+ * kr6_dls_task (the pseudo-inverse at damping 0). Position over orientation:
+ * rows1 = KR6_ROWS_POSITION, rows2 = KR6_ROWS_ORIENTATION. At damping 0,
+ * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
+ * kr6_dls_task.
+ */
+int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, unsigned rows2, kr6_real damping, kr6_real qdot[6]);
+
+/*
+ * The weight of eq. 19.105-19.106 for the wrist singularity (axes 4 and 6 aligned),
+ * for kr6_dls_task: W = diag(I_3, I - (1 - w) u u^T), u = axis 4 x axis 5 /
+ * |axis 4 x axis 5| (base frame: the angular velocity the wrist cannot give there;
+ * the chapter's R4 diag(w, 1, 1) R4^T), w = 1 where sigma >= eps, else
+ * 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). sigma: the smallest singular value
+ * (kr6_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
+ * NaN in, NaN out.
+ */
+kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6_real w_min, kr6_real W[36]);
+
+/*
  * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
  * smallest eigenvalue of the Gram matrix J J^T (6x6, n >= 6), by cyclic Jacobi
  * rotations (fixed size, no heap). Its absolute error is about the rounding of
@@ -291,8 +333,8 @@ void kr6_orientation_error_quat(const kr6_real Rd[9], const kr6_real Re[9], kr6_
 #define KR6_ORIENT_QUAT       3     /* v_o = omega_d + Ko e, eq. 19.147 */
 
 /* The inverse of kr6_clik_step. */
-#define KR6_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), kr6_dls at damping 0 */
-#define KR6_INVERSE_DLS       1     /* qdot = J^# v, kr6_dls at `damping` (eq. 19.86-19.88) */
+#define KR6_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), kr6_dls_task at damping 0 */
+#define KR6_INVERSE_DLS       1     /* qdot = J^# v, kr6_dls_task at `damping` (eq. 19.86-19.88) */
 #define KR6_INVERSE_TRANSPOSE 2     /* qdot = J^T v (eq. 19.110 in the geometric form of eq. 19.124) */
 
 /*
@@ -300,17 +342,19 @@ void kr6_orientation_error_quat(const kr6_real Rd[9], const kr6_real Re[9], kr6_
  * geometric form: with the current pose Te = kr6_fk(q),
  *     v_p = pdot_d + Kp (p_d - p_e)                           (eq. 19.127-19.128)
  *     v_o = as orient_error says (KR6_ORIENT_*)
- *     qdot = the inverse (KR6_INVERSE_*) applied to v = [v_p; v_o] (eq. 19.124)
+ *     qdot = the inverse (KR6_INVERSE_*) applied to the task rows of v = [v_p; v_o]
+ *            chosen by `rows` (eq. 19.124; KR6_ROWS_*, bit k: row k of x..wz)
  *     q_next = q + dt qdot                                     (forward Euler)
  * Td: desired pose, 4x4 row-major (m, base frame); vd: desired twist [pdot_d; omega_d]
  * (6, base frame; zero for a constant pose); Kp (1/s), Ko (1/s): the gains; dt (s);
- * damping: the DLS damping factor (used by KR6_INVERSE_DLS only).
+ * damping: the DLS damping factor (used by KR6_INVERSE_DLS only); rows:
+ * KR6_ROWS_ALL for the whole pose, KR6_ROWS_POSITION for the position only.
  * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
  * (pinv at a singularity) or an input is not finite; -2 where the orientation error
  * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
  * is then q.
  */
-int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[6], kr6_real Kp, kr6_real Ko, kr6_real dt, int inverse, kr6_real damping, int orient_error, kr6_real q_next[6]);
+int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[6], kr6_real Kp, kr6_real Ko, kr6_real dt, int inverse, kr6_real damping, int orient_error, unsigned rows, kr6_real q_next[6]);
 
 /*
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
@@ -377,6 +421,18 @@ int kr6_manipulability_gradient(const kr6_real q[6], kr6_real g[6]);
  * the joints without limits.
  */
 void kr6_joint_limit_gradient(const kr6_real q[6], kr6_real g[6]);
+
+/*
+ * The velocity-product term for acceleration-level control: a = (d/dt J) qdot of
+ * J = bJe (6: [linear; angular], base frame, at the origin of frame e; m/s^2, rad/s^2),
+ * so that the end-effector acceleration is [p_ddot; omega_dot] = J qddot + a (the time
+ * derivative of eq. 19.56). Exact, from J's columns in one pass (O(n)): with
+ * w_i = sum_{k<i revolute} qdot_k z_k and s_i = sum_{k>=i} Jv_k qdot_k,
+ *     a = sum_i qdot_i [w_i x Jv_i + z_i x s_i; w_i x z_i]   (revolute i)
+ *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
+ * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
+ */
+void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real a[6]);
 
 /*
  * Closed-form inverse kinematics (section 19.4): the spherical wrist decouples

@@ -855,45 +855,162 @@ static int planar3r_cholesky_solve(planar3r_real *A, int k, planar3r_real *b)
     return 0;
 }
 
-int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3])
+/* The 6x6 matrix J J^T + d2 I on the task rows in `rows` (bit i: row i of J), an
+ * identity row and column for each row outside: eq. 19.86's matrix (d2 = damping^2),
+ * sigma_min's and the manipulability's with d2 = 0. */
+static void planar3r_gram_rows(const planar3r_real J[18], unsigned rows, planar3r_real d2, planar3r_real G[36])
 {
-    planar3r_real J[18], A[9], b[3];
-    const planar3r_real d2 = damping * damping;
     int i, j, r;
-    planar3r_jacobian(q, J);
-    for (j = 0; j < 3; ++j) {
-        qdot[j] = 0;
+    for (i = 0; i < 6; ++i) {
+        const int in_i = (rows >> i) & 1u;
+        for (j = 0; j <= i; ++j) {
+            planar3r_real s = i == j ? (in_i ? d2 : 1) : 0;
+            if (in_i && ((rows >> j) & 1u)) {
+                for (r = 0; r < 3; ++r) {
+                    s += J[3 * i + r] * J[3 * j + r];
+                }
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
     }
-    for (i = 0; i < 3; ++i) {   /* A = J^T J + damping^2 I, b = J^T v */
-        planar3r_real t = 0;
+}
+
+/* The 3x3 matrix J^T J + d2 I over the task rows in `rows`: eq. 19.87's. */
+static void planar3r_gram_cols(const planar3r_real J[18], unsigned rows, planar3r_real d2, planar3r_real G[9])
+{
+    int i, j, r;
+    for (i = 0; i < 3; ++i) {
         for (j = 0; j <= i; ++j) {
             planar3r_real s = i == j ? d2 : 0;
             for (r = 0; r < 6; ++r) {
-                s += J[3 * r + i] * J[3 * r + j];
+                if ((rows >> r) & 1u) {
+                    s += J[3 * r + i] * J[3 * r + j];
+                }
             }
-            A[3 * i + j] = s;
-            A[3 * j + i] = s;
+            G[3 * i + j] = s;
+            G[3 * j + i] = s;
         }
-        for (r = 0; r < 6; ++r) {
-            t += J[3 * r + i] * v[r];
-        }
-        b[i] = t;
     }
-    if (planar3r_cholesky_solve(A, 3, b) != 0) {
-        return -1;
+}
+
+/* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+ * ignored (eq. 19.86); (J^T J + d2 I)^-1 J^T v (eq. 19.87) where the task has
+ * more rows than J has columns. 0, or -1 where the system is not positive
+ * definite (qdot is then not written). */
+static int planar3r_dls_solve(const planar3r_real J[18], const planar3r_real v[6], unsigned rows, planar3r_real d2, planar3r_real qdot[3])
+{
+    planar3r_real A[36], b[6];
+    int i, j;
+    int m = 0;
+    for (i = 0; i < 6; ++i) {
+        m += (int)((rows >> i) & 1u);
     }
-    for (j = 0; j < 3; ++j) {
-        qdot[j] = b[j];
-    }
-    for (j = 0; j < 3; ++j) {
-        if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {   /* NaN or inf from the input */
-            for (i = 0; i < 3; ++i) {
-                qdot[i] = 0;
+    if (m > 3) {
+        for (i = 0; i < 3; ++i) {    /* b = J^T v */
+            planar3r_real t = 0;
+            for (j = 0; j < 6; ++j) {
+                if ((rows >> j) & 1u) {
+                    t += J[3 * j + i] * v[j];
+                }
             }
+            b[i] = t;
+        }
+        planar3r_gram_cols(J, rows, d2, A);
+        if (planar3r_cholesky_solve(A, 3, b) != 0) {
             return -1;
         }
+        for (i = 0; i < 3; ++i) {
+            qdot[i] = b[i];
+        }
+        return 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        b[i] = (rows >> i) & 1u ? v[i] : 0;
+    }
+    planar3r_gram_rows(J, rows, d2, A);
+    if (planar3r_cholesky_solve(A, 6, b) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 3; ++j) {        /* qdot = J^T b, b zero outside the rows */
+        planar3r_real s = 0;
+        for (i = 0; i < 6; ++i) {
+            s += J[3 * i + j] * b[i];
+        }
+        qdot[j] = s;
     }
     return 0;
+}
+
+/* status 0 with qdot finite: 0; else qdot zeroed and -1. */
+static int planar3r_finish(planar3r_real qdot[3], int status)
+{
+    int j;
+    for (j = 0; status == 0 && j < 3; ++j) {
+        if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {   /* NaN or inf from the input */
+            status = -1;
+        }
+    }
+    for (j = 0; status != 0 && j < 3; ++j) {
+        qdot[j] = 0;
+    }
+    return status;
+}
+
+int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3])
+{
+    planar3r_real J[18];
+    planar3r_jacobian(q, J);
+    return planar3r_finish(qdot, planar3r_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
+}
+
+/* ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123). ---- */
+
+int planar3r_dls_task(const planar3r_real q[3], const planar3r_real v[6], unsigned rows, const planar3r_real *W, planar3r_real damping, planar3r_real qdot[3])
+{
+    planar3r_real J[18], Jw[18], vw[6];
+    int i, j, r;
+    planar3r_jacobian(q, J);
+    if (!W) {
+        return planar3r_finish(qdot, planar3r_dls_solve(J, v, rows, damping * damping, qdot));
+    }
+    for (i = 0; i < 6; ++i) {               /* vw = W v, Jw = W J (eq. 19.100-19.101) */
+        vw[i] = 0;
+        for (r = 0; r < 6; ++r) {
+            vw[i] += W[6 * i + r] * v[r];
+        }
+        for (j = 0; j < 3; ++j) {
+            planar3r_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += W[6 * i + r] * J[3 * r + j];
+            }
+            Jw[3 * i + j] = s;
+        }
+    }
+    return planar3r_finish(qdot, planar3r_dls_solve(Jw, vw, rows, damping * damping, qdot));
+}
+
+int planar3r_dls_priority(const planar3r_real q[3], const planar3r_real v[6], unsigned rows1, unsigned rows2, planar3r_real damping, planar3r_real qdot[3])
+{
+    planar3r_real J[18], u[6], qdot2[3];
+    const planar3r_real d2 = damping * damping;
+    int i, j, status;
+    planar3r_jacobian(q, J);
+    status = planar3r_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
+    if (status == 0) {
+        /* J1^# v1 + (I - J1^# J1) J2^# v2 = J1^# (v1 - J1 qdot2) + qdot2 (eq. 19.122) */
+        for (i = 0; i < 6; ++i) {
+            u[i] = v[i];
+            for (j = 0; j < 3; ++j) {
+                u[i] -= J[3 * i + j] * qdot2[j];
+            }
+        }
+        status = planar3r_dls_solve(J, u, rows1, d2, qdot);
+        for (j = 0; status == 0 && j < 3; ++j) {
+            qdot[j] += qdot2[j];
+        }
+    }
+    return planar3r_finish(qdot, status);
 }
 
 /* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
@@ -902,18 +1019,8 @@ int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_re
 static void planar3r_gram(const planar3r_real q[3], planar3r_real G[9])
 {
     planar3r_real J[18];
-    int i, j, r;
     planar3r_jacobian(q, J);
-    for (i = 0; i < 3; ++i) {
-        for (j = 0; j <= i; ++j) {
-            planar3r_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[3 * r + i] * J[3 * r + j];
-            }
-            G[3 * i + j] = s;
-            G[3 * j + i] = s;
-        }
-    }
+    planar3r_gram_cols(J, 0x3Fu, 0, G);
 }
 
 planar3r_real planar3r_sigma_min(const planar3r_real q[3])
@@ -1266,29 +1373,25 @@ static int planar3r_resolved_twist(const planar3r_real Td[16], const planar3r_re
     }
 }
 
-int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], const planar3r_real vd[6], planar3r_real Kp, planar3r_real Ko, planar3r_real dt, int inverse, planar3r_real damping, int orient_error, planar3r_real q_next[3])
+int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], const planar3r_real vd[6], planar3r_real Kp, planar3r_real Ko, planar3r_real dt, int inverse, planar3r_real damping, int orient_error, unsigned rows, planar3r_real q_next[3])
 {
     planar3r_real Te[16], J[18], v[6], qdot[3];
     int i, j, status;
     for (j = 0; j < 3; ++j) {
         qdot[j] = 0;
     }
-    planar3r_fk(q, Te);
+    planar3r_kinematics(q, Te, J);
     status = planar3r_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
     if (status == 0) {
         switch (inverse) {
         case PLANAR3R_INVERSE_PINV:
-            status = planar3r_dls(q, v, 0, qdot);
-            break;
         case PLANAR3R_INVERSE_DLS:
-            status = planar3r_dls(q, v, damping, qdot);
+            status = planar3r_dls_solve(J, v, rows, inverse == PLANAR3R_INVERSE_DLS ? damping * damping : 0, qdot);
             break;
         case PLANAR3R_INVERSE_TRANSPOSE:
-            planar3r_jacobian(q, J);
             for (j = 0; j < 3; ++j) {
-                qdot[j] = 0;
                 for (i = 0; i < 6; ++i) {
-                    qdot[j] += J[3 * i + j] * v[i];
+                    qdot[j] += (rows >> i) & 1u ? J[3 * i + j] * v[i] : 0;
                 }
             }
             break;
@@ -1298,11 +1401,11 @@ int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], con
     }
     for (j = 0; j < 3; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
-        if (status == 0 && !(PLANAR3R_FABS(q_next[j]) <= PLANAR3R_REAL_MAX)) {
+        if (status >= 0 && !(PLANAR3R_FABS(q_next[j]) <= PLANAR3R_REAL_MAX)) {
             status = -1;        /* NaN or inf from the input */
         }
     }
-    if (status != 0) {
+    if (status < 0) {
         for (j = 0; j < 3; ++j) {
             q_next[j] = q[j];
         }
@@ -1383,7 +1486,7 @@ static void planar3r_ik_bound(planar3r_real q[3], int limits)
 int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3])
 {
     planar3r_ik_options o;
-    planar3r_real qc[3], Te[16], J[18], A[9], b[3], e[6], best = -1, E1 = 0, E2 = 0;
+    planar3r_real qc[3], dq[3], Te[16], J[18], e[6], best = -1, E1 = 0, E2 = 0;
     int start, it, used = 0, i, j, r;
     if (options) {
         o = *options;
@@ -1436,13 +1539,6 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
             }
             E2 = E1;
             E1 = E;
-            for (i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    for (j = 0; j < 3; ++j) {
-                        J[3 * i + j] = 0;
-                    }
-                }
-            }
             for (j = 0; o.limits && j < 3; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
@@ -1458,27 +1554,14 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
                     }
                 }
             }
-            /* dq = (J^T J + lambda^2 I_3)^-1 J^T e (eq. 19.87) */
-            for (i = 0; i < 3; ++i) {
-                planar3r_real t = 0;
-                for (j = 0; j <= i; ++j) {
-                    planar3r_real s = i == j ? E + o.damping : 0;
-                    for (r = 0; r < 6; ++r) {
-                        s += J[3 * r + i] * J[3 * r + j];
-                    }
-                    A[3 * i + j] = s;
-                    A[3 * j + i] = s;
-                }
-                for (r = 0; r < 6; ++r) {
-                    t += J[3 * r + i] * e[r];
-                }
-                b[i] = t;
-            }
-            if (planar3r_cholesky_solve(A, 3, b) != 0) {
+            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+             * rows form, whose step has no null-space part for rounding to blow up
+             * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
+            if (planar3r_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 3; ++j) {
-                qc[j] += b[j];
+                qc[j] += dq[j];
             }
             planar3r_ik_bound(qc, o.limits);
         }
@@ -1492,7 +1575,7 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
 int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, const planar3r_real qdot0[3], planar3r_real qdot[3])
 {
     planar3r_real J[18], u[6];
-    int i, j;
+    int i, j, status;
     planar3r_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -1500,19 +1583,11 @@ int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], p
             u[i] -= J[3 * i + j] * qdot0[j];
         }
     }
-    if (planar3r_dls(q, u, damping, qdot) != 0) {
-        return -1;
-    }
-    for (j = 0; j < 3; ++j) {
+    status = planar3r_dls_solve(J, u, 0x3Fu, damping * damping, qdot);
+    for (j = 0; status == 0 && j < 3; ++j) {
         qdot[j] += qdot0[j];
-        if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {
-            for (i = 0; i < 3; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
-        }
     }
-    return 0;
+    return planar3r_finish(qdot, status);
 }
 
 static const unsigned char planar3r_joint_revolute[3] = { 1, 1, 1 };
@@ -1576,16 +1651,7 @@ int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3
     for (j = 0; j < 3; ++j) {
         g[j] = 0;
     }
-    for (i = 0; i < 3; ++i) {
-        for (j = 0; j <= i; ++j) {
-            planar3r_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[3 * r + i] * J[3 * r + j];
-            }
-            G[3 * i + j] = s;
-            G[3 * j + i] = s;
-        }
-    }
+    planar3r_gram_cols(J, 0x3Fu, 0, G);
     if (planar3r_cholesky_factor(G, 3) != 0) {
         return -1;
     }
@@ -1627,5 +1693,53 @@ void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3])
         const planar3r_real range = planar3r_seed_high[j] - planar3r_seed_low[j];
         const planar3r_real mid = PLANAR3R_R(0.5) * (planar3r_seed_high[j] + planar3r_seed_low[j]);
         g[j] = planar3r_seed_limited[j] ? -(q[j] - mid) / (3 * range * range) : 0;
+    }
+}
+
+/* ---- The velocity-product term for acceleration-level control (beyond the chapter). ---- */
+
+void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qdot[3], planar3r_real a[6])
+{
+    /* a = sum_i qdot_i sum_k qdot_k dJ_i/dq_k with the derivatives of
+     * planar3r_jacobian_derivative, summed in one pass: w the angular velocity of the
+     * link carrying axis i, s the velocity of e that joints i..n give. */
+    planar3r_real J[18], w[3] = {0, 0, 0}, s[3] = {0, 0, 0}, axis[3], jv[3], t[3], u[3];
+    int i, r;
+    planar3r_jacobian(q, J);
+    for (r = 0; r < 6; ++r) {
+        a[r] = 0;
+    }
+    for (i = 0; i < 3; ++i) {
+        for (r = 0; r < 3; ++r) {
+            s[r] += J[3 * r + i] * qdot[i];
+        }
+    }
+    for (i = 0; i < 3; ++i) {
+        planar3r_axis_of(J, i, axis);
+        for (r = 0; r < 3; ++r) {
+            jv[r] = J[3 * r + i];
+        }
+        if (planar3r_joint_revolute[i]) {
+            /* d/dt Jv_i = w x Jv_i + axis_i x s, d/dt axis_i = w x axis_i */
+            planar3r_cross(w, jv, t);
+            planar3r_cross(axis, s, u);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * (t[r] + u[r]);
+            }
+            planar3r_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[3 + r] += qdot[i] * t[r];
+                w[r] += qdot[i] * axis[r];
+            }
+        } else {
+            /* d/dt Jv_i = d/dt axis_i = w x axis_i */
+            planar3r_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * t[r];
+            }
+        }
+        for (r = 0; r < 3; ++r) {
+            s[r] -= jv[r] * qdot[i];
+        }
     }
 }

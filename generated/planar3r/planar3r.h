@@ -200,6 +200,38 @@ int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
 int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3]);
 
 /*
+ * Tasks (section 19.6-19.7): a task is the rows of v = J qdot chosen by a mask,
+ * bit k for row k of (x, y, z, wx, wy, wz) as PLANAR3R_IK_ROWS.
+ */
+#define PLANAR3R_ROWS_POSITION 0x07u       /* x, y, z */
+#define PLANAR3R_ROWS_ORIENTATION 0x38u    /* wx, wy, wz */
+#define PLANAR3R_ROWS_ALL 0x3Fu
+
+/*
+ * Damped least squares on the task rows in `rows`, weighted (eq. 19.100-19.104):
+ * with Jw = W J and vw = W v (W: 6x6 row-major, the task-space weight of eq.
+ * 19.100, or NULL for I), on the chosen rows of Jw and vw,
+ *     qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw      (eq. 19.86, 19.102)
+ *     or (Jw^T Jw + damping^2 I)^-1 Jw^T vw where the rows outnumber the 3 joints (eq. 19.87);
+ * rows = PLANAR3R_ROWS_ALL and W = NULL is planar3r_dls. v: 6, as planar3r_dls (base
+ * frame, at e); the rows outside `rows` are not read. qdot: out, 3. Returns 0, or
+ * -1 (qdot zero) where the system is not positive definite (damping 0 with the
+ * chosen rows of Jw dependent) or an input is not finite.
+ */
+int planar3r_dls_task(const planar3r_real q[3], const planar3r_real v[6], unsigned rows, const planar3r_real *W, planar3r_real damping, planar3r_real qdot[3]);
+
+/*
+ * Task priority (eq. 19.122): the rows1 task first, the rows2 task in what it leaves,
+ *     qdot = J1^# v1 + (I - J1^# J1) J2^# v2,
+ * J1, v1 the rows1 rows of J and v, J2, v2 the rows2 rows, J^# the DLS inverse of
+ * planar3r_dls_task (the pseudo-inverse at damping 0). Position over orientation:
+ * rows1 = PLANAR3R_ROWS_POSITION & PLANAR3R_IK_ROWS, rows2 = PLANAR3R_ROWS_ORIENTATION & PLANAR3R_IK_ROWS. At damping 0,
+ * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
+ * planar3r_dls_task.
+ */
+int planar3r_dls_priority(const planar3r_real q[3], const planar3r_real v[6], unsigned rows1, unsigned rows2, planar3r_real damping, planar3r_real qdot[3]);
+
+/*
  * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
  * smallest eigenvalue of the Gram matrix J^T J (3x3, n < 6), by cyclic Jacobi
  * rotations (fixed size, no heap). Its absolute error is about the rounding of
@@ -274,8 +306,8 @@ void planar3r_orientation_error_quat(const planar3r_real Rd[9], const planar3r_r
 #define PLANAR3R_ORIENT_QUAT       3     /* v_o = omega_d + Ko e, eq. 19.147 */
 
 /* The inverse of planar3r_clik_step. */
-#define PLANAR3R_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), planar3r_dls at damping 0 */
-#define PLANAR3R_INVERSE_DLS       1     /* qdot = J^# v, planar3r_dls at `damping` (eq. 19.86-19.88) */
+#define PLANAR3R_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), planar3r_dls_task at damping 0 */
+#define PLANAR3R_INVERSE_DLS       1     /* qdot = J^# v, planar3r_dls_task at `damping` (eq. 19.86-19.88) */
 #define PLANAR3R_INVERSE_TRANSPOSE 2     /* qdot = J^T v (eq. 19.110 in the geometric form of eq. 19.124) */
 
 /*
@@ -283,17 +315,19 @@ void planar3r_orientation_error_quat(const planar3r_real Rd[9], const planar3r_r
  * geometric form: with the current pose Te = planar3r_fk(q),
  *     v_p = pdot_d + Kp (p_d - p_e)                           (eq. 19.127-19.128)
  *     v_o = as orient_error says (PLANAR3R_ORIENT_*)
- *     qdot = the inverse (PLANAR3R_INVERSE_*) applied to v = [v_p; v_o] (eq. 19.124)
+ *     qdot = the inverse (PLANAR3R_INVERSE_*) applied to the task rows of v = [v_p; v_o]
+ *            chosen by `rows` (eq. 19.124; PLANAR3R_ROWS_*, bit k: row k of x..wz)
  *     q_next = q + dt qdot                                     (forward Euler)
  * Td: desired pose, 4x4 row-major (m, base frame); vd: desired twist [pdot_d; omega_d]
  * (6, base frame; zero for a constant pose); Kp (1/s), Ko (1/s): the gains; dt (s);
- * damping: the DLS damping factor (used by PLANAR3R_INVERSE_DLS only).
+ * damping: the DLS damping factor (used by PLANAR3R_INVERSE_DLS only); rows:
+ * PLANAR3R_ROWS_ALL for the whole pose, PLANAR3R_ROWS_POSITION for the position only.
  * q_next: out, 3 joint positions. Returns 0; -1 where the inverse fails
  * (pinv at a singularity) or an input is not finite; -2 where the orientation error
  * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
  * is then q.
  */
-int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], const planar3r_real vd[6], planar3r_real Kp, planar3r_real Ko, planar3r_real dt, int inverse, planar3r_real damping, int orient_error, planar3r_real q_next[3]);
+int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], const planar3r_real vd[6], planar3r_real Kp, planar3r_real Ko, planar3r_real dt, int inverse, planar3r_real damping, int orient_error, unsigned rows, planar3r_real q_next[3]);
 
 /*
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
@@ -360,6 +394,18 @@ int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3
  * the joints without limits.
  */
 void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3]);
+
+/*
+ * The velocity-product term for acceleration-level control: a = (d/dt J) qdot of
+ * J = bJe (6: [linear; angular], base frame, at the origin of frame e; m/s^2, rad/s^2),
+ * so that the end-effector acceleration is [p_ddot; omega_dot] = J qddot + a (the time
+ * derivative of eq. 19.56). Exact, from J's columns in one pass (O(n)): with
+ * w_i = sum_{k<i revolute} qdot_k z_k and s_i = sum_{k>=i} Jv_k qdot_k,
+ *     a = sum_i qdot_i [w_i x Jv_i + z_i x s_i; w_i x z_i]   (revolute i)
+ *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
+ * qdot: 3 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
+ */
+void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qdot[3], planar3r_real a[6]);
 
 #if defined(PLANAR3R_FAST_SINCOS)
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);

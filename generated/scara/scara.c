@@ -853,45 +853,162 @@ static int scara_cholesky_solve(scara_real *A, int k, scara_real *b)
     return 0;
 }
 
-int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4])
+/* The 6x6 matrix J J^T + d2 I on the task rows in `rows` (bit i: row i of J), an
+ * identity row and column for each row outside: eq. 19.86's matrix (d2 = damping^2),
+ * sigma_min's and the manipulability's with d2 = 0. */
+static void scara_gram_rows(const scara_real J[24], unsigned rows, scara_real d2, scara_real G[36])
 {
-    scara_real J[24], A[16], b[4];
-    const scara_real d2 = damping * damping;
     int i, j, r;
-    scara_jacobian(q, J);
-    for (j = 0; j < 4; ++j) {
-        qdot[j] = 0;
+    for (i = 0; i < 6; ++i) {
+        const int in_i = (rows >> i) & 1u;
+        for (j = 0; j <= i; ++j) {
+            scara_real s = i == j ? (in_i ? d2 : 1) : 0;
+            if (in_i && ((rows >> j) & 1u)) {
+                for (r = 0; r < 4; ++r) {
+                    s += J[4 * i + r] * J[4 * j + r];
+                }
+            }
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
+        }
     }
-    for (i = 0; i < 4; ++i) {   /* A = J^T J + damping^2 I, b = J^T v */
-        scara_real t = 0;
+}
+
+/* The 4x4 matrix J^T J + d2 I over the task rows in `rows`: eq. 19.87's. */
+static void scara_gram_cols(const scara_real J[24], unsigned rows, scara_real d2, scara_real G[16])
+{
+    int i, j, r;
+    for (i = 0; i < 4; ++i) {
         for (j = 0; j <= i; ++j) {
             scara_real s = i == j ? d2 : 0;
             for (r = 0; r < 6; ++r) {
-                s += J[4 * r + i] * J[4 * r + j];
+                if ((rows >> r) & 1u) {
+                    s += J[4 * r + i] * J[4 * r + j];
+                }
             }
-            A[4 * i + j] = s;
-            A[4 * j + i] = s;
+            G[4 * i + j] = s;
+            G[4 * j + i] = s;
         }
-        for (r = 0; r < 6; ++r) {
-            t += J[4 * r + i] * v[r];
-        }
-        b[i] = t;
     }
-    if (scara_cholesky_solve(A, 4, b) != 0) {
-        return -1;
+}
+
+/* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+ * ignored (eq. 19.86); (J^T J + d2 I)^-1 J^T v (eq. 19.87) where the task has
+ * more rows than J has columns. 0, or -1 where the system is not positive
+ * definite (qdot is then not written). */
+static int scara_dls_solve(const scara_real J[24], const scara_real v[6], unsigned rows, scara_real d2, scara_real qdot[4])
+{
+    scara_real A[36], b[6];
+    int i, j;
+    int m = 0;
+    for (i = 0; i < 6; ++i) {
+        m += (int)((rows >> i) & 1u);
     }
-    for (j = 0; j < 4; ++j) {
-        qdot[j] = b[j];
-    }
-    for (j = 0; j < 4; ++j) {
-        if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {   /* NaN or inf from the input */
-            for (i = 0; i < 4; ++i) {
-                qdot[i] = 0;
+    if (m > 4) {
+        for (i = 0; i < 4; ++i) {    /* b = J^T v */
+            scara_real t = 0;
+            for (j = 0; j < 6; ++j) {
+                if ((rows >> j) & 1u) {
+                    t += J[4 * j + i] * v[j];
+                }
             }
+            b[i] = t;
+        }
+        scara_gram_cols(J, rows, d2, A);
+        if (scara_cholesky_solve(A, 4, b) != 0) {
             return -1;
         }
+        for (i = 0; i < 4; ++i) {
+            qdot[i] = b[i];
+        }
+        return 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        b[i] = (rows >> i) & 1u ? v[i] : 0;
+    }
+    scara_gram_rows(J, rows, d2, A);
+    if (scara_cholesky_solve(A, 6, b) != 0) {
+        return -1;
+    }
+    for (j = 0; j < 4; ++j) {        /* qdot = J^T b, b zero outside the rows */
+        scara_real s = 0;
+        for (i = 0; i < 6; ++i) {
+            s += J[4 * i + j] * b[i];
+        }
+        qdot[j] = s;
     }
     return 0;
+}
+
+/* status 0 with qdot finite: 0; else qdot zeroed and -1. */
+static int scara_finish(scara_real qdot[4], int status)
+{
+    int j;
+    for (j = 0; status == 0 && j < 4; ++j) {
+        if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {   /* NaN or inf from the input */
+            status = -1;
+        }
+    }
+    for (j = 0; status != 0 && j < 4; ++j) {
+        qdot[j] = 0;
+    }
+    return status;
+}
+
+int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4])
+{
+    scara_real J[24];
+    scara_jacobian(q, J);
+    return scara_finish(qdot, scara_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
+}
+
+/* ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123). ---- */
+
+int scara_dls_task(const scara_real q[4], const scara_real v[6], unsigned rows, const scara_real *W, scara_real damping, scara_real qdot[4])
+{
+    scara_real J[24], Jw[24], vw[6];
+    int i, j, r;
+    scara_jacobian(q, J);
+    if (!W) {
+        return scara_finish(qdot, scara_dls_solve(J, v, rows, damping * damping, qdot));
+    }
+    for (i = 0; i < 6; ++i) {               /* vw = W v, Jw = W J (eq. 19.100-19.101) */
+        vw[i] = 0;
+        for (r = 0; r < 6; ++r) {
+            vw[i] += W[6 * i + r] * v[r];
+        }
+        for (j = 0; j < 4; ++j) {
+            scara_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += W[6 * i + r] * J[4 * r + j];
+            }
+            Jw[4 * i + j] = s;
+        }
+    }
+    return scara_finish(qdot, scara_dls_solve(Jw, vw, rows, damping * damping, qdot));
+}
+
+int scara_dls_priority(const scara_real q[4], const scara_real v[6], unsigned rows1, unsigned rows2, scara_real damping, scara_real qdot[4])
+{
+    scara_real J[24], u[6], qdot2[4];
+    const scara_real d2 = damping * damping;
+    int i, j, status;
+    scara_jacobian(q, J);
+    status = scara_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
+    if (status == 0) {
+        /* J1^# v1 + (I - J1^# J1) J2^# v2 = J1^# (v1 - J1 qdot2) + qdot2 (eq. 19.122) */
+        for (i = 0; i < 6; ++i) {
+            u[i] = v[i];
+            for (j = 0; j < 4; ++j) {
+                u[i] -= J[4 * i + j] * qdot2[j];
+            }
+        }
+        status = scara_dls_solve(J, u, rows1, d2, qdot);
+        for (j = 0; status == 0 && j < 4; ++j) {
+            qdot[j] += qdot2[j];
+        }
+    }
+    return scara_finish(qdot, status);
 }
 
 /* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
@@ -900,18 +1017,8 @@ int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, 
 static void scara_gram(const scara_real q[4], scara_real G[16])
 {
     scara_real J[24];
-    int i, j, r;
     scara_jacobian(q, J);
-    for (i = 0; i < 4; ++i) {
-        for (j = 0; j <= i; ++j) {
-            scara_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[4 * r + i] * J[4 * r + j];
-            }
-            G[4 * i + j] = s;
-            G[4 * j + i] = s;
-        }
-    }
+    scara_gram_cols(J, 0x3Fu, 0, G);
 }
 
 scara_real scara_sigma_min(const scara_real q[4])
@@ -1264,29 +1371,25 @@ static int scara_resolved_twist(const scara_real Td[16], const scara_real Te[16]
     }
 }
 
-int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_real vd[6], scara_real Kp, scara_real Ko, scara_real dt, int inverse, scara_real damping, int orient_error, scara_real q_next[4])
+int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_real vd[6], scara_real Kp, scara_real Ko, scara_real dt, int inverse, scara_real damping, int orient_error, unsigned rows, scara_real q_next[4])
 {
     scara_real Te[16], J[24], v[6], qdot[4];
     int i, j, status;
     for (j = 0; j < 4; ++j) {
         qdot[j] = 0;
     }
-    scara_fk(q, Te);
+    scara_kinematics(q, Te, J);
     status = scara_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
     if (status == 0) {
         switch (inverse) {
         case SCARA_INVERSE_PINV:
-            status = scara_dls(q, v, 0, qdot);
-            break;
         case SCARA_INVERSE_DLS:
-            status = scara_dls(q, v, damping, qdot);
+            status = scara_dls_solve(J, v, rows, inverse == SCARA_INVERSE_DLS ? damping * damping : 0, qdot);
             break;
         case SCARA_INVERSE_TRANSPOSE:
-            scara_jacobian(q, J);
             for (j = 0; j < 4; ++j) {
-                qdot[j] = 0;
                 for (i = 0; i < 6; ++i) {
-                    qdot[j] += J[4 * i + j] * v[i];
+                    qdot[j] += (rows >> i) & 1u ? J[4 * i + j] * v[i] : 0;
                 }
             }
             break;
@@ -1296,11 +1399,11 @@ int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_
     }
     for (j = 0; j < 4; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
-        if (status == 0 && !(SCARA_FABS(q_next[j]) <= SCARA_REAL_MAX)) {
+        if (status >= 0 && !(SCARA_FABS(q_next[j]) <= SCARA_REAL_MAX)) {
             status = -1;        /* NaN or inf from the input */
         }
     }
-    if (status != 0) {
+    if (status < 0) {
         for (j = 0; j < 4; ++j) {
             q_next[j] = q[j];
         }
@@ -1381,7 +1484,7 @@ static void scara_ik_bound(scara_real q[4], int limits)
 int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_ik_options *options, scara_real q[4])
 {
     scara_ik_options o;
-    scara_real qc[4], Te[16], J[24], A[16], b[4], e[6], best = -1, E1 = 0, E2 = 0;
+    scara_real qc[4], dq[4], Te[16], J[24], e[6], best = -1, E1 = 0, E2 = 0;
     int start, it, used = 0, i, j, r;
     if (options) {
         o = *options;
@@ -1434,13 +1537,6 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
             }
             E2 = E1;
             E1 = E;
-            for (i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    for (j = 0; j < 4; ++j) {
-                        J[4 * i + j] = 0;
-                    }
-                }
-            }
             for (j = 0; o.limits && j < 4; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
@@ -1456,27 +1552,14 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
                     }
                 }
             }
-            /* dq = (J^T J + lambda^2 I_4)^-1 J^T e (eq. 19.87) */
-            for (i = 0; i < 4; ++i) {
-                scara_real t = 0;
-                for (j = 0; j <= i; ++j) {
-                    scara_real s = i == j ? E + o.damping : 0;
-                    for (r = 0; r < 6; ++r) {
-                        s += J[4 * r + i] * J[4 * r + j];
-                    }
-                    A[4 * i + j] = s;
-                    A[4 * j + i] = s;
-                }
-                for (r = 0; r < 6; ++r) {
-                    t += J[4 * r + i] * e[r];
-                }
-                b[i] = t;
-            }
-            if (scara_cholesky_solve(A, 4, b) != 0) {
+            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+             * rows form, whose step has no null-space part for rounding to blow up
+             * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
+            if (scara_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 4; ++j) {
-                qc[j] += b[j];
+                qc[j] += dq[j];
             }
             scara_ik_bound(qc, o.limits);
         }
@@ -1490,7 +1573,7 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
 int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real damping, const scara_real qdot0[4], scara_real qdot[4])
 {
     scara_real J[24], u[6];
-    int i, j;
+    int i, j, status;
     scara_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -1498,19 +1581,11 @@ int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real
             u[i] -= J[4 * i + j] * qdot0[j];
         }
     }
-    if (scara_dls(q, u, damping, qdot) != 0) {
-        return -1;
-    }
-    for (j = 0; j < 4; ++j) {
+    status = scara_dls_solve(J, u, 0x3Fu, damping * damping, qdot);
+    for (j = 0; status == 0 && j < 4; ++j) {
         qdot[j] += qdot0[j];
-        if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {
-            for (i = 0; i < 4; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
-        }
     }
-    return 0;
+    return scara_finish(qdot, status);
 }
 
 static const unsigned char scara_joint_revolute[4] = { 1, 1, 0, 1 };
@@ -1574,16 +1649,7 @@ int scara_manipulability_gradient(const scara_real q[4], scara_real g[4])
     for (j = 0; j < 4; ++j) {
         g[j] = 0;
     }
-    for (i = 0; i < 4; ++i) {
-        for (j = 0; j <= i; ++j) {
-            scara_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[4 * r + i] * J[4 * r + j];
-            }
-            G[4 * i + j] = s;
-            G[4 * j + i] = s;
-        }
-    }
+    scara_gram_cols(J, 0x3Fu, 0, G);
     if (scara_cholesky_factor(G, 4) != 0) {
         return -1;
     }
@@ -1625,5 +1691,53 @@ void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4])
         const scara_real range = scara_seed_high[j] - scara_seed_low[j];
         const scara_real mid = SCARA_R(0.5) * (scara_seed_high[j] + scara_seed_low[j]);
         g[j] = scara_seed_limited[j] ? -(q[j] - mid) / (4 * range * range) : 0;
+    }
+}
+
+/* ---- The velocity-product term for acceleration-level control (beyond the chapter). ---- */
+
+void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], scara_real a[6])
+{
+    /* a = sum_i qdot_i sum_k qdot_k dJ_i/dq_k with the derivatives of
+     * scara_jacobian_derivative, summed in one pass: w the angular velocity of the
+     * link carrying axis i, s the velocity of e that joints i..n give. */
+    scara_real J[24], w[3] = {0, 0, 0}, s[3] = {0, 0, 0}, axis[3], jv[3], t[3], u[3];
+    int i, r;
+    scara_jacobian(q, J);
+    for (r = 0; r < 6; ++r) {
+        a[r] = 0;
+    }
+    for (i = 0; i < 4; ++i) {
+        for (r = 0; r < 3; ++r) {
+            s[r] += J[4 * r + i] * qdot[i];
+        }
+    }
+    for (i = 0; i < 4; ++i) {
+        scara_axis_of(J, i, axis);
+        for (r = 0; r < 3; ++r) {
+            jv[r] = J[4 * r + i];
+        }
+        if (scara_joint_revolute[i]) {
+            /* d/dt Jv_i = w x Jv_i + axis_i x s, d/dt axis_i = w x axis_i */
+            scara_cross(w, jv, t);
+            scara_cross(axis, s, u);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * (t[r] + u[r]);
+            }
+            scara_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[3 + r] += qdot[i] * t[r];
+                w[r] += qdot[i] * axis[r];
+            }
+        } else {
+            /* d/dt Jv_i = d/dt axis_i = w x axis_i */
+            scara_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * t[r];
+            }
+        }
+        for (r = 0; r < 3; ++r) {
+            s[r] -= jv[r] * qdot[i];
+        }
     }
 }

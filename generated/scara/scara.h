@@ -201,6 +201,38 @@ int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
 int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4]);
 
 /*
+ * Tasks (section 19.6-19.7): a task is the rows of v = J qdot chosen by a mask,
+ * bit k for row k of (x, y, z, wx, wy, wz) as SCARA_IK_ROWS.
+ */
+#define SCARA_ROWS_POSITION 0x07u       /* x, y, z */
+#define SCARA_ROWS_ORIENTATION 0x38u    /* wx, wy, wz */
+#define SCARA_ROWS_ALL 0x3Fu
+
+/*
+ * Damped least squares on the task rows in `rows`, weighted (eq. 19.100-19.104):
+ * with Jw = W J and vw = W v (W: 6x6 row-major, the task-space weight of eq.
+ * 19.100, or NULL for I), on the chosen rows of Jw and vw,
+ *     qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw      (eq. 19.86, 19.102)
+ *     or (Jw^T Jw + damping^2 I)^-1 Jw^T vw where the rows outnumber the 4 joints (eq. 19.87);
+ * rows = SCARA_ROWS_ALL and W = NULL is scara_dls. v: 6, as scara_dls (base
+ * frame, at e); the rows outside `rows` are not read. qdot: out, 4. Returns 0, or
+ * -1 (qdot zero) where the system is not positive definite (damping 0 with the
+ * chosen rows of Jw dependent) or an input is not finite.
+ */
+int scara_dls_task(const scara_real q[4], const scara_real v[6], unsigned rows, const scara_real *W, scara_real damping, scara_real qdot[4]);
+
+/*
+ * Task priority (eq. 19.122): the rows1 task first, the rows2 task in what it leaves,
+ *     qdot = J1^# v1 + (I - J1^# J1) J2^# v2,
+ * J1, v1 the rows1 rows of J and v, J2, v2 the rows2 rows, J^# the DLS inverse of
+ * scara_dls_task (the pseudo-inverse at damping 0). Position over orientation:
+ * rows1 = SCARA_ROWS_POSITION & SCARA_IK_ROWS, rows2 = SCARA_ROWS_ORIENTATION & SCARA_IK_ROWS. At damping 0,
+ * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
+ * scara_dls_task.
+ */
+int scara_dls_priority(const scara_real q[4], const scara_real v[6], unsigned rows1, unsigned rows2, scara_real damping, scara_real qdot[4]);
+
+/*
  * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
  * smallest eigenvalue of the Gram matrix J^T J (4x4, n < 6), by cyclic Jacobi
  * rotations (fixed size, no heap). Its absolute error is about the rounding of
@@ -275,8 +307,8 @@ void scara_orientation_error_quat(const scara_real Rd[9], const scara_real Re[9]
 #define SCARA_ORIENT_QUAT       3     /* v_o = omega_d + Ko e, eq. 19.147 */
 
 /* The inverse of scara_clik_step. */
-#define SCARA_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), scara_dls at damping 0 */
-#define SCARA_INVERSE_DLS       1     /* qdot = J^# v, scara_dls at `damping` (eq. 19.86-19.88) */
+#define SCARA_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), scara_dls_task at damping 0 */
+#define SCARA_INVERSE_DLS       1     /* qdot = J^# v, scara_dls_task at `damping` (eq. 19.86-19.88) */
 #define SCARA_INVERSE_TRANSPOSE 2     /* qdot = J^T v (eq. 19.110 in the geometric form of eq. 19.124) */
 
 /*
@@ -284,17 +316,19 @@ void scara_orientation_error_quat(const scara_real Rd[9], const scara_real Re[9]
  * geometric form: with the current pose Te = scara_fk(q),
  *     v_p = pdot_d + Kp (p_d - p_e)                           (eq. 19.127-19.128)
  *     v_o = as orient_error says (SCARA_ORIENT_*)
- *     qdot = the inverse (SCARA_INVERSE_*) applied to v = [v_p; v_o] (eq. 19.124)
+ *     qdot = the inverse (SCARA_INVERSE_*) applied to the task rows of v = [v_p; v_o]
+ *            chosen by `rows` (eq. 19.124; SCARA_ROWS_*, bit k: row k of x..wz)
  *     q_next = q + dt qdot                                     (forward Euler)
  * Td: desired pose, 4x4 row-major (m, base frame); vd: desired twist [pdot_d; omega_d]
  * (6, base frame; zero for a constant pose); Kp (1/s), Ko (1/s): the gains; dt (s);
- * damping: the DLS damping factor (used by SCARA_INVERSE_DLS only).
+ * damping: the DLS damping factor (used by SCARA_INVERSE_DLS only); rows:
+ * SCARA_ROWS_ALL for the whole pose, SCARA_ROWS_POSITION for the position only.
  * q_next: out, 4 joint positions. Returns 0; -1 where the inverse fails
  * (pinv at a singularity) or an input is not finite; -2 where the orientation error
  * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
  * is then q.
  */
-int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_real vd[6], scara_real Kp, scara_real Ko, scara_real dt, int inverse, scara_real damping, int orient_error, scara_real q_next[4]);
+int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_real vd[6], scara_real Kp, scara_real Ko, scara_real dt, int inverse, scara_real damping, int orient_error, unsigned rows, scara_real q_next[4]);
 
 /*
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
@@ -361,6 +395,18 @@ int scara_manipulability_gradient(const scara_real q[4], scara_real g[4]);
  * the joints without limits.
  */
 void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4]);
+
+/*
+ * The velocity-product term for acceleration-level control: a = (d/dt J) qdot of
+ * J = bJe (6: [linear; angular], base frame, at the origin of frame e; m/s^2, rad/s^2),
+ * so that the end-effector acceleration is [p_ddot; omega_dot] = J qddot + a (the time
+ * derivative of eq. 19.56). Exact, from J's columns in one pass (O(n)): with
+ * w_i = sum_{k<i revolute} qdot_k z_k and s_i = sum_{k>=i} Jv_k qdot_k,
+ *     a = sum_i qdot_i [w_i x Jv_i + z_i x s_i; w_i x z_i]   (revolute i)
+ *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
+ * qdot: 4 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
+ */
+void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], scara_real a[6]);
 
 #if defined(SCARA_FAST_SINCOS)
 void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..algebra import exprtools
 from ..derive.derived import Derived
+from ..derive.ik import wrist_is_spherical
 from .printers import float_text
 
 ROW_NAMES = ("x", "y", "z", "wx", "wy", "wz")
@@ -29,6 +30,15 @@ def task_rows(derived: Derived) -> int:
         if any(entry != 0 for entry in jac[k, :]):
             mask |= 1 << k
     return mask
+
+
+def wrist_weighted(spec) -> bool:
+    """A spherical wrist whose axes 4 and 5 are not parallel, so that axis 4 x axis 5
+    (the direction eq. 19.105 weights) is defined: wrist_weight is emitted."""
+    if not wrist_is_spherical(spec):
+        return False
+    alpha = spec.joints[4 if spec.convention == "modified" else 3].alpha     # between axes 4 and 5
+    return abs(math.sin(exprtools.number(alpha, spec.values))) > 1e-9
 
 
 def reach(derived: Derived) -> float:
@@ -71,4 +81,7 @@ def context(derived: Derived, literal: str) -> dict:
         revolute=[j.revolute for j in spec.joints],
         primes=list(PRIMES[:spec.ndof]),
         iterations=ITERATIONS, starts=STARTS, damping=DAMPING,
+        wrist_weight=wrist_weighted(spec),
+        velocity=[literal.format(float_text(j.velocity or 0.0)) for j in spec.joints],
+        velocity_limited=any(j.velocity is not None for j in spec.joints),
     )

@@ -226,6 +226,17 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
     return lines
 
 
+def _speed_limits(context: EmitContext) -> list[str]:
+    joints = context.derived.spec.joints
+    if all(j.velocity is None for j in joints):
+        return []
+    limits = ", ".join(f"{j.name} {j.velocity:.6g} {'rad/s' if j.revolute else 'm/s'}"
+                       for j in joints if j.velocity is not None)
+    return [f"Joint speed limits (the robot file's `velocity`): {limits}. Every qdot above, and "
+            "`clik_step`'s, is scaled uniformly where a joint would exceed its limit (the "
+            "fastest joint then at it, the direction kept); the C returns 1 then.", ""]
+
+
 def _inverse_differential(context: EmitContext) -> list[str]:
     n = context.ndof
     formula = (r"\dot{\mathbf{q}} = J^T (J J^T + \lambda^2 I_6)^{-1} \mathbf{v}" if n >= 6 else
@@ -243,16 +254,27 @@ def _inverse_differential(context: EmitContext) -> list[str]:
              "`dls_nullspace(q, v, damping, qdot0)`: the null-space term of eq. 19.79; "
              "`manipulability_gradient(q)` and `joint_limit_gradient(q)`: the gradients of "
              "eq. 19.82 and 19.83 (its denominator corrected to the joint range) for eq. 19.81.",
-             ""] +
+             "",
+             "`dls_task(q, v, rows, W, damping)`: DLS on the chosen task rows of W J and W v "
+             "(the weighted DLS of eq. 19.100-19.104); `dls_priority(q, v, rows1, rows2, "
+             "damping)`: the rows1 task first and the rows2 task in its null space (eq. 19.122; "
+             "position over orientation by default)" +
+             ("; `wrist_weight(q, sigma, eps, w_min)`: the weight of eq. 19.105-19.106 for the "
+              "wrist singularity (axis 4 x axis 5 weighted by w)." if numeric_ik.wrist_weighted(
+                  context.derived.spec) else "."),
+             "",
+             "`jacobian_dot_qdot(q, qdot)`: the velocity-product term (d/dt J) qdot, so that "
+             "the end-effector acceleration is J qddot + (d/dt J) qdot, exact from J's columns.",
+             ""] + _speed_limits(context) +
             ["## Closed-loop and numerical inverse kinematics (section 19.7)", "",
              "Orientation errors between a desired Rd and the current Re: "
              "`orientation_error_euler` (eq. 19.131), `orientation_error_euler_alt` (the Euler "
              "angles of Re^T Rd, eq. 19.133-19.137), `orientation_error_axis_angle` "
              "(sin(theta) r and L, eq. 19.139-19.142) and `orientation_error_quat` (eq. 19.145, "
              "the sign making eta_de >= 0).", "",
-             "`clik_step(q, Td, vd, Kp, Ko, dt, inverse, damping, orient_error)`: one forward-"
-             "Euler step of CLIK in its geometric form (eq. 19.124-19.147), the inverse the "
-             "pseudo-inverse, DLS or the transpose (eq. 19.110).", "",
+             "`clik_step(q, Td, vd, Kp, Ko, dt, inverse, damping, orient_error, rows)`: one "
+             "forward-Euler step of CLIK in its geometric form (eq. 19.124-19.147) on the chosen "
+             "task rows, the inverse the pseudo-inverse, DLS or the transpose (eq. 19.110).", "",
              "`ik_numeric(T, q0)`: Levenberg-Marquardt steps with lambda^2 = |e|^2 / 2 + damping "
              f"on the task rows {names} (the rows of J not identically zero), within the joint "
              f"limits, from q0 and then from up to {numeric_ik.STARTS - 1} Halton seeds over the "

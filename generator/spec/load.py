@@ -27,7 +27,7 @@ ANGLE_UNITS = ("rad", "deg")
 TOP_FIELDS = {"name", "description", "convention", "angle_unit", "parameters",
               "joints", "base", "tool", "jacobian"}
 JACOBIAN_FIELDS = {"renaud", "frames"}
-JOINT_FIELDS = {"name", "type", "alpha", "a", "d", "theta", "offset", "limits"}
+JOINT_FIELDS = {"name", "type", "alpha", "a", "d", "theta", "offset", "limits", "velocity"}
 POSE_FIELDS = {"xyz", "rpy"}
 DH_FIELDS = {"alpha", "a", "theta", "d"}
 
@@ -56,6 +56,7 @@ class Joint:
     offset: sympy.Expr
     limits: tuple[float, float] | None
     line: int
+    velocity: float | None = None   # |qdot| limit, rad/s or m/s
 
     @property
     def revolute(self) -> bool:
@@ -266,10 +267,21 @@ class _Loader:
         offset = self.value(get("offset"), label, "offset", angle=(jtype == "revolute")) \
             if "offset" in node.items else zero
         limits = self.limits(get("limits"), label, jtype == "revolute") if "limits" in node.items else None
+        velocity = self.velocity(get("velocity"), label, jtype == "revolute") if "velocity" in node.items else None
         return Joint(index=index, name=name, type=jtype, alpha=alpha, a=a,
                      d=fixed if jtype == "revolute" else zero,
                      theta=fixed if jtype == "prismatic" else zero,
-                     offset=offset, limits=limits, line=node.line)
+                     offset=offset, limits=limits, line=node.line, velocity=velocity)
+
+    def velocity(self, node, label, angular) -> float:
+        """The joint's speed limit, > 0: angle_unit per second (revolute) or m/s."""
+        line = getattr(node, "line", None)
+        value = self.value(node, label, "velocity")
+        speed = self.number(value * (sympy.pi / 180 if angular and self.unit == "deg" else 1), line,
+                            label, "velocity")
+        if not speed > 0:
+            raise self.fail(f"velocity must be a speed limit > 0, got {node.text}", line, label, "velocity")
+        return speed
 
     def limits(self, node, label, angular) -> tuple[float, float]:
         if not isinstance(node, Sequence) or len(node.items) != 2:

@@ -994,14 +994,92 @@ def dls(q, v, damping):
     Raises numpy.linalg.LinAlgError where the system is not positive definite
     (damping = 0 at a singularity) or an input is not finite.
     """
+    return _saturate(_dls_solve(jacobian(q), v, ROWS_ALL, damping * damping, "dls"))
+
+
+ROWS_POSITION = 0x07      # task rows, bit k: row k of x, y, z, wx, wy, wz
+ROWS_ORIENTATION = 0x38
+ROWS_ALL = 0x3F
+
+
+def _dls_solve(J, v, rows, d2, name):
+    """J^T (J J^T + d2 I)^-1 v on the task rows in `rows` (the others of J and v
+    ignored), as the C."""
+    mask = np.array([bool(rows & (1 << k)) for k in range(6)])
+    Js, vs = J[mask], np.asarray(v, dtype=float)[mask]
+    if not mask.any():
+        return np.zeros(6)
+    with np.errstate(all="ignore"):
+        try:
+            L = np.linalg.cholesky(Js @ Js.T + d2 * np.eye(len(vs)))
+            qdot = Js.T @ np.linalg.solve(L.T, np.linalg.solve(L, vs))
+        except np.linalg.LinAlgError:
+            qdot = None
+    if qdot is None or not np.all(np.isfinite(qdot)):
+        raise np.linalg.LinAlgError(f"{name}: the damped system is singular or an input is not finite")
+    return qdot
+
+
+def _saturate(qdot):
+    """No joint speed limits in the robot file: qdot as it is."""
+    return qdot
+
+
+def dls_task(q, v, rows=ROWS_ALL, weight=None, damping=0.0):
+    """Damped least squares on the task rows in `rows`, weighted (eq. 19.100-19.104).
+
+    With Jw = W J and vw = W v (weight W: 6x6, the task-space weight of eq. 19.100,
+    or None for I), on the chosen rows of Jw and vw:
+    qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw (eq. 19.86, 19.102).
+    rows=ROWS_ALL, weight=None is dls(). v: 6 (base frame, at e, as jacobian()).
+    Returns qdot, 6 floats. Raises numpy.linalg.LinAlgError as dls().
+    """
     J = jacobian(q)
     v = np.asarray(v, dtype=float)
+    if weight is not None:
+        W = np.asarray(weight, dtype=float).reshape(6, 6)
+        with np.errstate(all="ignore"):
+            J, v = W @ J, W @ v
+    return _saturate(_dls_solve(J, v, rows, damping * damping, "dls_task"))
+
+
+def dls_priority(q, v, rows1=ROWS_POSITION, rows2=ROWS_ORIENTATION, damping=0.0):
+    """Task priority (eq. 19.122): qdot = J1^# v1 + (I - J1^# J1) J2^# v2, the rows1
+    task first and the rows2 task in what it leaves (J^# as dls_task; the
+    pseudo-inverse at damping 0, where J1 qdot = v1 exactly if J1 has full rank).
+    The defaults: position over orientation. Returns qdot, 6 floats; raises
+    numpy.linalg.LinAlgError as dls().
+    """
+    J = jacobian(q)
+    v = np.asarray(v, dtype=float)
+    d2 = damping * damping
+    qdot2 = _dls_solve(J, v, rows2, d2, "dls_priority")
     with np.errstate(all="ignore"):
-        L = np.linalg.cholesky(J @ J.T + damping * damping * np.eye(6))
-        qdot = J.T @ np.linalg.solve(L.T, np.linalg.solve(L, v))
-    if not np.all(np.isfinite(qdot)):
-        raise np.linalg.LinAlgError("dls: the damped system is singular or an input is not finite")
-    return qdot
+        u = v - J @ qdot2
+    return _saturate(_dls_solve(J, u, rows1, d2, "dls_priority") + qdot2)
+
+
+def wrist_weight(q, sigma, eps, w_min):
+    """The weight of eq. 19.105-19.106 for the wrist singularity, for dls_task.
+
+    W = diag(I_3, I - (1 - w) u u^T), u = axis 4 x axis 5 normalised (base frame: the
+    angular velocity the wrist cannot give at its singularity), w = 1 where sigma >=
+    eps, else 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2); sigma the smallest singular
+    value (sigma_min or sigma_min_estimate). Returns (W 6x6, w); NaN in, NaN out.
+    """
+    J = jacobian(q)
+    with np.errstate(all="ignore"):
+        u = np.cross(J[3:, 3], J[3:, 4])
+        u = u / np.sqrt(u @ u)
+        if sigma < eps:
+            w = 1.0 - (1.0 - w_min) * np.sqrt(1.0 - (sigma / eps) ** 2)
+        elif sigma >= eps:
+            w = 1.0
+        else:       # sigma or eps NaN
+            w = sigma + eps
+        W = np.eye(6)
+        W[3:, 3:] -= (1.0 - w) * np.outer(u, u)
+    return W, float(w)
 
 
 # Orientation (section 19.2). R: 3x3 rotation (a 4x4 pose is accepted: its
@@ -1303,14 +1381,15 @@ def _resolved_twist(Td, Te, vd, Kp, Ko, orient_error):
     return v
 
 
-def clik_step(q, Td, vd, Kp, Ko, dt, inverse="dls", damping=0.0, orient_error="quat"):
+def clik_step(q, Td, vd, Kp, Ko, dt, inverse="dls", damping=0.0, orient_error="quat", rows=ROWS_ALL):
     """One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150) in
     its geometric form: with Te = fk(q),
         v_p = pdot_d + Kp (p_d - p_e)                      (eq. 19.127-19.128)
         v_o = eq. 19.130 (orient_error "euler"), 19.136 ("euler_alt"), 19.143
               ("axis_angle") or 19.147 ("quat")
         qdot = J^+ v ("pinv"), J^# v ("dls", at `damping`) or J^T v ("transpose",
-               eq. 19.110 in the geometric form of eq. 19.124)
+               eq. 19.110 in the geometric form of eq. 19.124) on the task rows
+               in `rows` (ROWS_ALL, ROWS_POSITION, ...; bit k: row k of x..wz)
         q_next = q + dt qdot
     Td: desired pose 4x4 (m, base frame); vd: desired twist [pdot_d; omega_d] (6,
     base frame); Kp, Ko (1/s); dt (s). Returns q_next, 6 floats.
@@ -1326,11 +1405,14 @@ def clik_step(q, Td, vd, Kp, Ko, dt, inverse="dls", damping=0.0, orient_error="q
     v = _resolved_twist(Td, Te, vd, Kp, Ko, orient_error)
     if v is None:
         raise np.linalg.LinAlgError(f"clik_step: the {orient_error} orientation error is singular")
+    J = jacobian(q)
     if inverse == "transpose":
+        mask = np.array([bool(rows & (1 << k)) for k in range(6)])
         with np.errstate(all="ignore"):
-            qdot = jacobian(q).T @ v
+            qdot = J[mask].T @ v[mask]
     else:
-        qdot = dls(q, v, damping if inverse == "dls" else 0.0)
+        qdot = _dls_solve(J, v, rows, damping * damping if inverse == "dls" else 0.0, "clik_step")
+    qdot = _saturate(qdot)
     with np.errstate(all="ignore"):
         q_next = q + dt * qdot
     if not np.all(np.isfinite(q_next)):
@@ -1409,7 +1491,7 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
         it = 0
         while True:
             Te, J = kinematics(qc)[:2]
-            e, mask = _pose_error(T, Te, rows)
+            e, _ = _pose_error(T, Te, rows)
             ep, eo = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
             E = 0.5 * (ep * ep + eo * eo)
             if best is None or E < best[0]:
@@ -1420,15 +1502,12 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
             if it >= max_iterations or (it >= 2 and E > 1e-6 and E > 0.75 * E2):
                 break
             E2, E1 = E1, E
-            J = np.where(mask[:, None], J, 0.0)
             if limits:      # a joint at a limit that descent would push beyond is held
                 g = J.T @ e
                 held = _SEED_LIMITED & (((qc >= _SEED_HIGH) & (g > 0)) | ((qc <= _SEED_LOW) & (g < 0)))
                 J = np.where(held[None, :], 0.0, J)
-            try:
-                # the 6x6 form (eq. 19.86): no null-space part for rounding to blow up
-                c = np.linalg.cholesky(J @ J.T + (E + damping) * np.eye(6))
-                step = J.T @ np.linalg.solve(c.T, np.linalg.solve(c, e))
+            try:    # the rows form of eq. 19.86: no null-space part for rounding to blow up
+                step = _dls_solve(J, e, rows, E + damping, "ik_numeric")
             except np.linalg.LinAlgError:
                 break
             qc = _ik_bound(qc + step, limits)
@@ -1447,12 +1526,13 @@ def dls_nullspace(q, v, damping, qdot0):
     pseudo-inverse at damping = 0, where I - J^+ J projects qdot0 onto J's null space).
     Returns qdot; raises numpy.linalg.LinAlgError as dls."""
     qdot0 = np.asarray(qdot0, dtype=float)
+    J = jacobian(q)
     with np.errstate(all="ignore"):
-        u = np.asarray(v, dtype=float) - jacobian(q) @ qdot0
-    qdot = dls(q, u, damping) + qdot0
+        u = np.asarray(v, dtype=float) - J @ qdot0
+        qdot = _dls_solve(J, u, ROWS_ALL, damping * damping, "dls_nullspace") + qdot0
     if not np.all(np.isfinite(qdot)):
         raise np.linalg.LinAlgError("dls_nullspace: an input is not finite")
-    return qdot
+    return _saturate(qdot)
 
 
 def _jacobian_derivative(J, k):
@@ -1495,6 +1575,32 @@ def joint_limit_gradient(q):
     q = np.asarray(q, dtype=float)
     mid, span = 0.5 * (_SEED_HIGH + _SEED_LOW), _SEED_HIGH - _SEED_LOW
     return np.where(_SEED_LIMITED, -(q - mid) / (6 * span * span), 0.0)
+
+
+def jacobian_dot_qdot(q, qdot):
+    """The velocity-product term a = (d/dt J) qdot of J = jacobian(q) (6: [linear;
+    angular], base frame, at e; m/s^2, rad/s^2): [p_ddot; omega_dot] = J qddot + a.
+
+    Exact, from J's columns in one pass, as the C: w_i the angular velocity of the link
+    carrying axis i, s_i = sum_{k>=i} Jv_k qdot_k; a = sum_i qdot_i [w_i x Jv_i + z_i x
+    s_i; w_i x z_i] for revolute i, qdot_i [w_i x z_i; 0] for prismatic i.
+    """
+    J = jacobian(q)
+    qdot = np.asarray(qdot, dtype=float)
+    a, w = np.zeros(6), np.zeros(3)
+    with np.errstate(all="ignore"):
+        s = J[:3] @ qdot
+        for i in range(6):
+            jv = J[:3, i]
+            if _JOINT_REVOLUTE[i]:
+                axis = J[3:, i]
+                a[:3] += qdot[i] * (np.cross(w, jv) + np.cross(axis, s))
+                a[3:] += qdot[i] * np.cross(w, axis)
+                w = w + qdot[i] * axis
+            else:
+                a[:3] += qdot[i] * np.cross(w, jv)
+            s = s - jv * qdot[i]
+    return a
 
 
 # Closed-form inverse kinematics (section 19.4): spherical wrist, decoupled.

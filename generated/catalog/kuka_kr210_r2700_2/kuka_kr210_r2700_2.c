@@ -1166,45 +1166,151 @@ static int kuka_kr210_r2700_2_cholesky_solve(kuka_kr210_r2700_2_real *A, int k, 
     return 0;
 }
 
-int kuka_kr210_r2700_2_dls(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], kuka_kr210_r2700_2_real damping, kuka_kr210_r2700_2_real qdot[6])
+/* The 6x6 matrix J J^T + d2 I on the task rows in `rows` (bit i: row i of J), an
+ * identity row and column for each row outside: eq. 19.86's matrix (d2 = damping^2),
+ * sigma_min's and the manipulability's with d2 = 0. */
+static void kuka_kr210_r2700_2_gram_rows(const kuka_kr210_r2700_2_real J[36], unsigned rows, kuka_kr210_r2700_2_real d2, kuka_kr210_r2700_2_real G[36])
 {
-    kuka_kr210_r2700_2_real J[36], A[36], b[6];
-    const kuka_kr210_r2700_2_real d2 = damping * damping;
     int i, j, r;
-    kuka_kr210_r2700_2_jacobian(q, J);
-    for (j = 0; j < 6; ++j) {
-        qdot[j] = 0;
-    }
-    for (i = 0; i < 6; ++i) {       /* A = J J^T + damping^2 I, b = v */
+    for (i = 0; i < 6; ++i) {
+        const int in_i = (rows >> i) & 1u;
         for (j = 0; j <= i; ++j) {
-            kuka_kr210_r2700_2_real s = i == j ? d2 : 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[6 * i + r] * J[6 * j + r];
+            kuka_kr210_r2700_2_real s = i == j ? (in_i ? d2 : 1) : 0;
+            if (in_i && ((rows >> j) & 1u)) {
+                for (r = 0; r < 6; ++r) {
+                    s += J[6 * i + r] * J[6 * j + r];
+                }
             }
-            A[6 * i + j] = s;
-            A[6 * j + i] = s;
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
         }
-        b[i] = v[i];
     }
+}
+
+/* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+ * ignored (eq. 19.86). 0, or -1 where the system is not positive
+ * definite (qdot is then not written). */
+static int kuka_kr210_r2700_2_dls_solve(const kuka_kr210_r2700_2_real J[36], const kuka_kr210_r2700_2_real v[6], unsigned rows, kuka_kr210_r2700_2_real d2, kuka_kr210_r2700_2_real qdot[6])
+{
+    kuka_kr210_r2700_2_real A[36], b[6];
+    int i, j;
+    for (i = 0; i < 6; ++i) {
+        b[i] = (rows >> i) & 1u ? v[i] : 0;
+    }
+    kuka_kr210_r2700_2_gram_rows(J, rows, d2, A);
     if (kuka_kr210_r2700_2_cholesky_solve(A, 6, b) != 0) {
         return -1;
     }
-    for (j = 0; j < 6; ++j) {   /* qdot = J^T b */
+    for (j = 0; j < 6; ++j) {        /* qdot = J^T b, b zero outside the rows */
         kuka_kr210_r2700_2_real s = 0;
-        for (r = 0; r < 6; ++r) {
-            s += J[6 * r + j] * b[r];
+        for (i = 0; i < 6; ++i) {
+            s += J[6 * i + j] * b[i];
         }
         qdot[j] = s;
     }
-    for (j = 0; j < 6; ++j) {
+    return 0;
+}
+
+/* status 0 with qdot finite: 0; else qdot zeroed and -1. */
+static int kuka_kr210_r2700_2_finish(kuka_kr210_r2700_2_real qdot[6], int status)
+{
+    int j;
+    for (j = 0; status == 0 && j < 6; ++j) {
         if (!(KUKA_KR210_R2700_2_FABS(qdot[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {   /* NaN or inf from the input */
-            for (i = 0; i < 6; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
+            status = -1;
         }
     }
-    return 0;
+    for (j = 0; status != 0 && j < 6; ++j) {
+        qdot[j] = 0;
+    }
+    return status;
+}
+
+int kuka_kr210_r2700_2_dls(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], kuka_kr210_r2700_2_real damping, kuka_kr210_r2700_2_real qdot[6])
+{
+    kuka_kr210_r2700_2_real J[36];
+    kuka_kr210_r2700_2_jacobian(q, J);
+    return kuka_kr210_r2700_2_finish(qdot, kuka_kr210_r2700_2_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
+}
+
+/* ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123). ---- */
+
+int kuka_kr210_r2700_2_dls_task(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], unsigned rows, const kuka_kr210_r2700_2_real *W, kuka_kr210_r2700_2_real damping, kuka_kr210_r2700_2_real qdot[6])
+{
+    kuka_kr210_r2700_2_real J[36], Jw[36], vw[6];
+    int i, j, r;
+    kuka_kr210_r2700_2_jacobian(q, J);
+    if (!W) {
+        return kuka_kr210_r2700_2_finish(qdot, kuka_kr210_r2700_2_dls_solve(J, v, rows, damping * damping, qdot));
+    }
+    for (i = 0; i < 6; ++i) {               /* vw = W v, Jw = W J (eq. 19.100-19.101) */
+        vw[i] = 0;
+        for (r = 0; r < 6; ++r) {
+            vw[i] += W[6 * i + r] * v[r];
+        }
+        for (j = 0; j < 6; ++j) {
+            kuka_kr210_r2700_2_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += W[6 * i + r] * J[6 * r + j];
+            }
+            Jw[6 * i + j] = s;
+        }
+    }
+    return kuka_kr210_r2700_2_finish(qdot, kuka_kr210_r2700_2_dls_solve(Jw, vw, rows, damping * damping, qdot));
+}
+
+int kuka_kr210_r2700_2_dls_priority(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], unsigned rows1, unsigned rows2, kuka_kr210_r2700_2_real damping, kuka_kr210_r2700_2_real qdot[6])
+{
+    kuka_kr210_r2700_2_real J[36], u[6], qdot2[6];
+    const kuka_kr210_r2700_2_real d2 = damping * damping;
+    int i, j, status;
+    kuka_kr210_r2700_2_jacobian(q, J);
+    status = kuka_kr210_r2700_2_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
+    if (status == 0) {
+        /* J1^# v1 + (I - J1^# J1) J2^# v2 = J1^# (v1 - J1 qdot2) + qdot2 (eq. 19.122) */
+        for (i = 0; i < 6; ++i) {
+            u[i] = v[i];
+            for (j = 0; j < 6; ++j) {
+                u[i] -= J[6 * i + j] * qdot2[j];
+            }
+        }
+        status = kuka_kr210_r2700_2_dls_solve(J, u, rows1, d2, qdot);
+        for (j = 0; status == 0 && j < 6; ++j) {
+            qdot[j] += qdot2[j];
+        }
+    }
+    return kuka_kr210_r2700_2_finish(qdot, status);
+}
+
+kuka_kr210_r2700_2_real kuka_kr210_r2700_2_wrist_weight(const kuka_kr210_r2700_2_real q[6], kuka_kr210_r2700_2_real sigma, kuka_kr210_r2700_2_real eps, kuka_kr210_r2700_2_real w_min, kuka_kr210_r2700_2_real W[36])
+{
+    kuka_kr210_r2700_2_real J[36], u[3], norm, w = 1;
+    int i, j;
+    kuka_kr210_r2700_2_jacobian(q, J);
+    /* the angular velocity the wrist cannot give at its singularity: along
+     * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
+    u[0] = J[6 * 4 + 3] * J[6 * 5 + 4] - J[6 * 5 + 3] * J[6 * 4 + 4];
+    u[1] = J[6 * 5 + 3] * J[6 * 3 + 4] - J[6 * 3 + 3] * J[6 * 5 + 4];
+    u[2] = J[6 * 3 + 3] * J[6 * 4 + 4] - J[6 * 4 + 3] * J[6 * 3 + 4];
+    norm = KUKA_KR210_R2700_2_SQRT(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    for (i = 0; i < 3; ++i) {
+        u[i] /= norm;
+    }
+    if (sigma < eps) {                      /* eq. 19.106 */
+        const kuka_kr210_r2700_2_real r = sigma / eps;
+        w = 1 - (1 - w_min) * KUKA_KR210_R2700_2_SQRT(1 - r * r);
+    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
+        w = sigma + eps;
+    }
+    for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
+        for (j = 0; j < 6; ++j) {
+            W[6 * i + j] = i == j ? 1 : 0;
+            if (i >= 3 && j >= 3) {
+                W[6 * i + j] -= (1 - w) * u[i - 3] * u[j - 3];
+            }
+        }
+    }
+    return w;
 }
 
 /* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
@@ -1213,18 +1319,8 @@ int kuka_kr210_r2700_2_dls(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_
 static void kuka_kr210_r2700_2_gram(const kuka_kr210_r2700_2_real q[6], kuka_kr210_r2700_2_real G[36])
 {
     kuka_kr210_r2700_2_real J[36];
-    int i, j, r;
     kuka_kr210_r2700_2_jacobian(q, J);
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            kuka_kr210_r2700_2_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[6 * i + r] * J[6 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    kuka_kr210_r2700_2_gram_rows(J, 0x3Fu, 0, G);
 }
 
 kuka_kr210_r2700_2_real kuka_kr210_r2700_2_sigma_min(const kuka_kr210_r2700_2_real q[6])
@@ -1577,29 +1673,26 @@ static int kuka_kr210_r2700_2_resolved_twist(const kuka_kr210_r2700_2_real Td[16
     }
 }
 
-int kuka_kr210_r2700_2_clik_step(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real Td[16], const kuka_kr210_r2700_2_real vd[6], kuka_kr210_r2700_2_real Kp, kuka_kr210_r2700_2_real Ko, kuka_kr210_r2700_2_real dt, int inverse, kuka_kr210_r2700_2_real damping, int orient_error, kuka_kr210_r2700_2_real q_next[6])
+int kuka_kr210_r2700_2_clik_step(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real Td[16], const kuka_kr210_r2700_2_real vd[6], kuka_kr210_r2700_2_real Kp, kuka_kr210_r2700_2_real Ko, kuka_kr210_r2700_2_real dt, int inverse, kuka_kr210_r2700_2_real damping, int orient_error, unsigned rows, kuka_kr210_r2700_2_real q_next[6])
 {
     kuka_kr210_r2700_2_real Te[16], J[36], v[6], qdot[6];
+    kuka_kr210_r2700_2_real det;
     int i, j, status;
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
-    kuka_kr210_r2700_2_fk(q, Te);
+    kuka_kr210_r2700_2_kinematics(q, Te, J, &det);
     status = kuka_kr210_r2700_2_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
     if (status == 0) {
         switch (inverse) {
         case KUKA_KR210_R2700_2_INVERSE_PINV:
-            status = kuka_kr210_r2700_2_dls(q, v, 0, qdot);
-            break;
         case KUKA_KR210_R2700_2_INVERSE_DLS:
-            status = kuka_kr210_r2700_2_dls(q, v, damping, qdot);
+            status = kuka_kr210_r2700_2_dls_solve(J, v, rows, inverse == KUKA_KR210_R2700_2_INVERSE_DLS ? damping * damping : 0, qdot);
             break;
         case KUKA_KR210_R2700_2_INVERSE_TRANSPOSE:
-            kuka_kr210_r2700_2_jacobian(q, J);
             for (j = 0; j < 6; ++j) {
-                qdot[j] = 0;
                 for (i = 0; i < 6; ++i) {
-                    qdot[j] += J[6 * i + j] * v[i];
+                    qdot[j] += (rows >> i) & 1u ? J[6 * i + j] * v[i] : 0;
                 }
             }
             break;
@@ -1609,11 +1702,11 @@ int kuka_kr210_r2700_2_clik_step(const kuka_kr210_r2700_2_real q[6], const kuka_
     }
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
-        if (status == 0 && !(KUKA_KR210_R2700_2_FABS(q_next[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {
+        if (status >= 0 && !(KUKA_KR210_R2700_2_FABS(q_next[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {
             status = -1;        /* NaN or inf from the input */
         }
     }
-    if (status != 0) {
+    if (status < 0) {
         for (j = 0; j < 6; ++j) {
             q_next[j] = q[j];
         }
@@ -1694,7 +1787,7 @@ static void kuka_kr210_r2700_2_ik_bound(kuka_kr210_r2700_2_real q[6], int limits
 int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuka_kr210_r2700_2_real *q0, const kuka_kr210_r2700_2_ik_options *options, kuka_kr210_r2700_2_real q[6])
 {
     kuka_kr210_r2700_2_ik_options o;
-    kuka_kr210_r2700_2_real qc[6], Te[16], J[36], A[36], e[6], best = -1, E1 = 0, E2 = 0;
+    kuka_kr210_r2700_2_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kuka_kr210_r2700_2_real det;
     int start, it, used = 0, i, j, r;
     if (options) {
@@ -1748,13 +1841,6 @@ int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuk
             }
             E2 = E1;
             E1 = E;
-            for (i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    for (j = 0; j < 6; ++j) {
-                        J[6 * i + j] = 0;
-                    }
-                }
-            }
             for (j = 0; o.limits && j < 6; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
@@ -1770,27 +1856,14 @@ int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuk
                     }
                 }
             }
-            /* dq = J^T (J J^T + lambda^2 I_6)^-1 e (eq. 19.86): the 6x6 form, whose
-             * step has no null-space part for rounding to blow up as lambda -> 0 */
-            for (i = 0; i < 6; ++i) {
-                for (j = 0; j <= i; ++j) {
-                    kuka_kr210_r2700_2_real s = i == j ? E + o.damping : 0;
-                    for (r = 0; r < 6; ++r) {
-                        s += J[6 * i + r] * J[6 * j + r];
-                    }
-                    A[6 * i + j] = s;
-                    A[6 * j + i] = s;
-                }
-            }
-            if (kuka_kr210_r2700_2_cholesky_solve(A, 6, e) != 0) {
+            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+             * rows form, whose step has no null-space part for rounding to blow up
+             * as lambda -> 0 */
+            if (kuka_kr210_r2700_2_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {
-                kuka_kr210_r2700_2_real t = 0;
-                for (r = 0; r < 6; ++r) {
-                    t += J[6 * r + j] * e[r];
-                }
-                qc[j] += t;
+                qc[j] += dq[j];
             }
             kuka_kr210_r2700_2_ik_bound(qc, o.limits);
         }
@@ -1804,7 +1877,7 @@ int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuk
 int kuka_kr210_r2700_2_dls_nullspace(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], kuka_kr210_r2700_2_real damping, const kuka_kr210_r2700_2_real qdot0[6], kuka_kr210_r2700_2_real qdot[6])
 {
     kuka_kr210_r2700_2_real J[36], u[6];
-    int i, j;
+    int i, j, status;
     kuka_kr210_r2700_2_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -1812,19 +1885,11 @@ int kuka_kr210_r2700_2_dls_nullspace(const kuka_kr210_r2700_2_real q[6], const k
             u[i] -= J[6 * i + j] * qdot0[j];
         }
     }
-    if (kuka_kr210_r2700_2_dls(q, u, damping, qdot) != 0) {
-        return -1;
-    }
-    for (j = 0; j < 6; ++j) {
+    status = kuka_kr210_r2700_2_dls_solve(J, u, 0x3Fu, damping * damping, qdot);
+    for (j = 0; status == 0 && j < 6; ++j) {
         qdot[j] += qdot0[j];
-        if (!(KUKA_KR210_R2700_2_FABS(qdot[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {
-            for (i = 0; i < 6; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
-        }
     }
-    return 0;
+    return kuka_kr210_r2700_2_finish(qdot, status);
 }
 
 static const unsigned char kuka_kr210_r2700_2_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
@@ -1888,16 +1953,7 @@ int kuka_kr210_r2700_2_manipulability_gradient(const kuka_kr210_r2700_2_real q[6
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
     }
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            kuka_kr210_r2700_2_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[6 * i + r] * J[6 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    kuka_kr210_r2700_2_gram_rows(J, 0x3Fu, 0, G);
     if (kuka_kr210_r2700_2_cholesky_factor(G, 6) != 0) {
         return -1;
     }
@@ -1939,6 +1995,54 @@ void kuka_kr210_r2700_2_joint_limit_gradient(const kuka_kr210_r2700_2_real q[6],
         const kuka_kr210_r2700_2_real range = kuka_kr210_r2700_2_seed_high[j] - kuka_kr210_r2700_2_seed_low[j];
         const kuka_kr210_r2700_2_real mid = KUKA_KR210_R2700_2_R(0.5) * (kuka_kr210_r2700_2_seed_high[j] + kuka_kr210_r2700_2_seed_low[j]);
         g[j] = kuka_kr210_r2700_2_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}
+
+/* ---- The velocity-product term for acceleration-level control (beyond the chapter). ---- */
+
+void kuka_kr210_r2700_2_jacobian_dot_qdot(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real qdot[6], kuka_kr210_r2700_2_real a[6])
+{
+    /* a = sum_i qdot_i sum_k qdot_k dJ_i/dq_k with the derivatives of
+     * kuka_kr210_r2700_2_jacobian_derivative, summed in one pass: w the angular velocity of the
+     * link carrying axis i, s the velocity of e that joints i..n give. */
+    kuka_kr210_r2700_2_real J[36], w[3] = {0, 0, 0}, s[3] = {0, 0, 0}, axis[3], jv[3], t[3], u[3];
+    int i, r;
+    kuka_kr210_r2700_2_jacobian(q, J);
+    for (r = 0; r < 6; ++r) {
+        a[r] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (r = 0; r < 3; ++r) {
+            s[r] += J[6 * r + i] * qdot[i];
+        }
+    }
+    for (i = 0; i < 6; ++i) {
+        kuka_kr210_r2700_2_axis_of(J, i, axis);
+        for (r = 0; r < 3; ++r) {
+            jv[r] = J[6 * r + i];
+        }
+        if (kuka_kr210_r2700_2_joint_revolute[i]) {
+            /* d/dt Jv_i = w x Jv_i + axis_i x s, d/dt axis_i = w x axis_i */
+            kuka_kr210_r2700_2_cross(w, jv, t);
+            kuka_kr210_r2700_2_cross(axis, s, u);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * (t[r] + u[r]);
+            }
+            kuka_kr210_r2700_2_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[3 + r] += qdot[i] * t[r];
+                w[r] += qdot[i] * axis[r];
+            }
+        } else {
+            /* d/dt Jv_i = d/dt axis_i = w x axis_i */
+            kuka_kr210_r2700_2_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * t[r];
+            }
+        }
+        for (r = 0; r < 3; ++r) {
+            s[r] -= jv[r] * qdot[i];
+        }
     }
 }
 

@@ -1439,45 +1439,120 @@ static int kuka_lbr_iiwa14_r820_cholesky_solve(kuka_lbr_iiwa14_r820_real *A, int
     return 0;
 }
 
-int kuka_lbr_iiwa14_r820_dls(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7])
+/* The 6x6 matrix J J^T + d2 I on the task rows in `rows` (bit i: row i of J), an
+ * identity row and column for each row outside: eq. 19.86's matrix (d2 = damping^2),
+ * sigma_min's and the manipulability's with d2 = 0. */
+static void kuka_lbr_iiwa14_r820_gram_rows(const kuka_lbr_iiwa14_r820_real J[42], unsigned rows, kuka_lbr_iiwa14_r820_real d2, kuka_lbr_iiwa14_r820_real G[36])
 {
-    kuka_lbr_iiwa14_r820_real J[42], A[36], b[6];
-    const kuka_lbr_iiwa14_r820_real d2 = damping * damping;
     int i, j, r;
-    kuka_lbr_iiwa14_r820_jacobian(q, J);
-    for (j = 0; j < 7; ++j) {
-        qdot[j] = 0;
-    }
-    for (i = 0; i < 6; ++i) {       /* A = J J^T + damping^2 I, b = v */
+    for (i = 0; i < 6; ++i) {
+        const int in_i = (rows >> i) & 1u;
         for (j = 0; j <= i; ++j) {
-            kuka_lbr_iiwa14_r820_real s = i == j ? d2 : 0;
-            for (r = 0; r < 7; ++r) {
-                s += J[7 * i + r] * J[7 * j + r];
+            kuka_lbr_iiwa14_r820_real s = i == j ? (in_i ? d2 : 1) : 0;
+            if (in_i && ((rows >> j) & 1u)) {
+                for (r = 0; r < 7; ++r) {
+                    s += J[7 * i + r] * J[7 * j + r];
+                }
             }
-            A[6 * i + j] = s;
-            A[6 * j + i] = s;
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
         }
-        b[i] = v[i];
     }
+}
+
+/* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+ * ignored (eq. 19.86). 0, or -1 where the system is not positive
+ * definite (qdot is then not written). */
+static int kuka_lbr_iiwa14_r820_dls_solve(const kuka_lbr_iiwa14_r820_real J[42], const kuka_lbr_iiwa14_r820_real v[6], unsigned rows, kuka_lbr_iiwa14_r820_real d2, kuka_lbr_iiwa14_r820_real qdot[7])
+{
+    kuka_lbr_iiwa14_r820_real A[36], b[6];
+    int i, j;
+    for (i = 0; i < 6; ++i) {
+        b[i] = (rows >> i) & 1u ? v[i] : 0;
+    }
+    kuka_lbr_iiwa14_r820_gram_rows(J, rows, d2, A);
     if (kuka_lbr_iiwa14_r820_cholesky_solve(A, 6, b) != 0) {
         return -1;
     }
-    for (j = 0; j < 7; ++j) {   /* qdot = J^T b */
+    for (j = 0; j < 7; ++j) {        /* qdot = J^T b, b zero outside the rows */
         kuka_lbr_iiwa14_r820_real s = 0;
-        for (r = 0; r < 6; ++r) {
-            s += J[7 * r + j] * b[r];
+        for (i = 0; i < 6; ++i) {
+            s += J[7 * i + j] * b[i];
         }
         qdot[j] = s;
     }
-    for (j = 0; j < 7; ++j) {
+    return 0;
+}
+
+/* status 0 with qdot finite: 0; else qdot zeroed and -1. */
+static int kuka_lbr_iiwa14_r820_finish(kuka_lbr_iiwa14_r820_real qdot[7], int status)
+{
+    int j;
+    for (j = 0; status == 0 && j < 7; ++j) {
         if (!(KUKA_LBR_IIWA14_R820_FABS(qdot[j]) <= KUKA_LBR_IIWA14_R820_REAL_MAX)) {   /* NaN or inf from the input */
-            for (i = 0; i < 7; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
+            status = -1;
         }
     }
-    return 0;
+    for (j = 0; status != 0 && j < 7; ++j) {
+        qdot[j] = 0;
+    }
+    return status;
+}
+
+int kuka_lbr_iiwa14_r820_dls(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7])
+{
+    kuka_lbr_iiwa14_r820_real J[42];
+    kuka_lbr_iiwa14_r820_jacobian(q, J);
+    return kuka_lbr_iiwa14_r820_finish(qdot, kuka_lbr_iiwa14_r820_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
+}
+
+/* ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123). ---- */
+
+int kuka_lbr_iiwa14_r820_dls_task(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], unsigned rows, const kuka_lbr_iiwa14_r820_real *W, kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7])
+{
+    kuka_lbr_iiwa14_r820_real J[42], Jw[42], vw[6];
+    int i, j, r;
+    kuka_lbr_iiwa14_r820_jacobian(q, J);
+    if (!W) {
+        return kuka_lbr_iiwa14_r820_finish(qdot, kuka_lbr_iiwa14_r820_dls_solve(J, v, rows, damping * damping, qdot));
+    }
+    for (i = 0; i < 6; ++i) {               /* vw = W v, Jw = W J (eq. 19.100-19.101) */
+        vw[i] = 0;
+        for (r = 0; r < 6; ++r) {
+            vw[i] += W[6 * i + r] * v[r];
+        }
+        for (j = 0; j < 7; ++j) {
+            kuka_lbr_iiwa14_r820_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += W[6 * i + r] * J[7 * r + j];
+            }
+            Jw[7 * i + j] = s;
+        }
+    }
+    return kuka_lbr_iiwa14_r820_finish(qdot, kuka_lbr_iiwa14_r820_dls_solve(Jw, vw, rows, damping * damping, qdot));
+}
+
+int kuka_lbr_iiwa14_r820_dls_priority(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], unsigned rows1, unsigned rows2, kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7])
+{
+    kuka_lbr_iiwa14_r820_real J[42], u[6], qdot2[7];
+    const kuka_lbr_iiwa14_r820_real d2 = damping * damping;
+    int i, j, status;
+    kuka_lbr_iiwa14_r820_jacobian(q, J);
+    status = kuka_lbr_iiwa14_r820_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
+    if (status == 0) {
+        /* J1^# v1 + (I - J1^# J1) J2^# v2 = J1^# (v1 - J1 qdot2) + qdot2 (eq. 19.122) */
+        for (i = 0; i < 6; ++i) {
+            u[i] = v[i];
+            for (j = 0; j < 7; ++j) {
+                u[i] -= J[7 * i + j] * qdot2[j];
+            }
+        }
+        status = kuka_lbr_iiwa14_r820_dls_solve(J, u, rows1, d2, qdot);
+        for (j = 0; status == 0 && j < 7; ++j) {
+            qdot[j] += qdot2[j];
+        }
+    }
+    return kuka_lbr_iiwa14_r820_finish(qdot, status);
 }
 
 /* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
@@ -1486,18 +1561,8 @@ int kuka_lbr_iiwa14_r820_dls(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lb
 static void kuka_lbr_iiwa14_r820_gram(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real G[36])
 {
     kuka_lbr_iiwa14_r820_real J[42];
-    int i, j, r;
     kuka_lbr_iiwa14_r820_jacobian(q, J);
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            kuka_lbr_iiwa14_r820_real s = 0;
-            for (r = 0; r < 7; ++r) {
-                s += J[7 * i + r] * J[7 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    kuka_lbr_iiwa14_r820_gram_rows(J, 0x3Fu, 0, G);
 }
 
 kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_sigma_min(const kuka_lbr_iiwa14_r820_real q[7])
@@ -1850,29 +1915,25 @@ static int kuka_lbr_iiwa14_r820_resolved_twist(const kuka_lbr_iiwa14_r820_real T
     }
 }
 
-int kuka_lbr_iiwa14_r820_clik_step(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real Td[16], const kuka_lbr_iiwa14_r820_real vd[6], kuka_lbr_iiwa14_r820_real Kp, kuka_lbr_iiwa14_r820_real Ko, kuka_lbr_iiwa14_r820_real dt, int inverse, kuka_lbr_iiwa14_r820_real damping, int orient_error, kuka_lbr_iiwa14_r820_real q_next[7])
+int kuka_lbr_iiwa14_r820_clik_step(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real Td[16], const kuka_lbr_iiwa14_r820_real vd[6], kuka_lbr_iiwa14_r820_real Kp, kuka_lbr_iiwa14_r820_real Ko, kuka_lbr_iiwa14_r820_real dt, int inverse, kuka_lbr_iiwa14_r820_real damping, int orient_error, unsigned rows, kuka_lbr_iiwa14_r820_real q_next[7])
 {
     kuka_lbr_iiwa14_r820_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
-    kuka_lbr_iiwa14_r820_fk(q, Te);
+    kuka_lbr_iiwa14_r820_kinematics(q, Te, J);
     status = kuka_lbr_iiwa14_r820_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
     if (status == 0) {
         switch (inverse) {
         case KUKA_LBR_IIWA14_R820_INVERSE_PINV:
-            status = kuka_lbr_iiwa14_r820_dls(q, v, 0, qdot);
-            break;
         case KUKA_LBR_IIWA14_R820_INVERSE_DLS:
-            status = kuka_lbr_iiwa14_r820_dls(q, v, damping, qdot);
+            status = kuka_lbr_iiwa14_r820_dls_solve(J, v, rows, inverse == KUKA_LBR_IIWA14_R820_INVERSE_DLS ? damping * damping : 0, qdot);
             break;
         case KUKA_LBR_IIWA14_R820_INVERSE_TRANSPOSE:
-            kuka_lbr_iiwa14_r820_jacobian(q, J);
             for (j = 0; j < 7; ++j) {
-                qdot[j] = 0;
                 for (i = 0; i < 6; ++i) {
-                    qdot[j] += J[7 * i + j] * v[i];
+                    qdot[j] += (rows >> i) & 1u ? J[7 * i + j] * v[i] : 0;
                 }
             }
             break;
@@ -1882,11 +1943,11 @@ int kuka_lbr_iiwa14_r820_clik_step(const kuka_lbr_iiwa14_r820_real q[7], const k
     }
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
-        if (status == 0 && !(KUKA_LBR_IIWA14_R820_FABS(q_next[j]) <= KUKA_LBR_IIWA14_R820_REAL_MAX)) {
+        if (status >= 0 && !(KUKA_LBR_IIWA14_R820_FABS(q_next[j]) <= KUKA_LBR_IIWA14_R820_REAL_MAX)) {
             status = -1;        /* NaN or inf from the input */
         }
     }
-    if (status != 0) {
+    if (status < 0) {
         for (j = 0; j < 7; ++j) {
             q_next[j] = q[j];
         }
@@ -1967,7 +2028,7 @@ static void kuka_lbr_iiwa14_r820_ik_bound(kuka_lbr_iiwa14_r820_real q[7], int li
 int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const kuka_lbr_iiwa14_r820_real *q0, const kuka_lbr_iiwa14_r820_ik_options *options, kuka_lbr_iiwa14_r820_real q[7])
 {
     kuka_lbr_iiwa14_r820_ik_options o;
-    kuka_lbr_iiwa14_r820_real qc[7], Te[16], J[42], A[36], e[6], best = -1, E1 = 0, E2 = 0;
+    kuka_lbr_iiwa14_r820_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
     int start, it, used = 0, i, j, r;
     if (options) {
         o = *options;
@@ -2020,13 +2081,6 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
             }
             E2 = E1;
             E1 = E;
-            for (i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    for (j = 0; j < 7; ++j) {
-                        J[7 * i + j] = 0;
-                    }
-                }
-            }
             for (j = 0; o.limits && j < 7; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
@@ -2042,27 +2096,14 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
                     }
                 }
             }
-            /* dq = J^T (J J^T + lambda^2 I_6)^-1 e (eq. 19.86): the 6x6 form, whose
-             * step has no null-space part for rounding to blow up as lambda -> 0 */
-            for (i = 0; i < 6; ++i) {
-                for (j = 0; j <= i; ++j) {
-                    kuka_lbr_iiwa14_r820_real s = i == j ? E + o.damping : 0;
-                    for (r = 0; r < 7; ++r) {
-                        s += J[7 * i + r] * J[7 * j + r];
-                    }
-                    A[6 * i + j] = s;
-                    A[6 * j + i] = s;
-                }
-            }
-            if (kuka_lbr_iiwa14_r820_cholesky_solve(A, 6, e) != 0) {
+            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+             * rows form, whose step has no null-space part for rounding to blow up
+             * as lambda -> 0 */
+            if (kuka_lbr_iiwa14_r820_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {
-                kuka_lbr_iiwa14_r820_real t = 0;
-                for (r = 0; r < 6; ++r) {
-                    t += J[7 * r + j] * e[r];
-                }
-                qc[j] += t;
+                qc[j] += dq[j];
             }
             kuka_lbr_iiwa14_r820_ik_bound(qc, o.limits);
         }
@@ -2076,7 +2117,7 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
 int kuka_lbr_iiwa14_r820_dls_nullspace(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real damping, const kuka_lbr_iiwa14_r820_real qdot0[7], kuka_lbr_iiwa14_r820_real qdot[7])
 {
     kuka_lbr_iiwa14_r820_real J[42], u[6];
-    int i, j;
+    int i, j, status;
     kuka_lbr_iiwa14_r820_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2084,19 +2125,11 @@ int kuka_lbr_iiwa14_r820_dls_nullspace(const kuka_lbr_iiwa14_r820_real q[7], con
             u[i] -= J[7 * i + j] * qdot0[j];
         }
     }
-    if (kuka_lbr_iiwa14_r820_dls(q, u, damping, qdot) != 0) {
-        return -1;
-    }
-    for (j = 0; j < 7; ++j) {
+    status = kuka_lbr_iiwa14_r820_dls_solve(J, u, 0x3Fu, damping * damping, qdot);
+    for (j = 0; status == 0 && j < 7; ++j) {
         qdot[j] += qdot0[j];
-        if (!(KUKA_LBR_IIWA14_R820_FABS(qdot[j]) <= KUKA_LBR_IIWA14_R820_REAL_MAX)) {
-            for (i = 0; i < 7; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
-        }
     }
-    return 0;
+    return kuka_lbr_iiwa14_r820_finish(qdot, status);
 }
 
 static const unsigned char kuka_lbr_iiwa14_r820_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
@@ -2160,16 +2193,7 @@ int kuka_lbr_iiwa14_r820_manipulability_gradient(const kuka_lbr_iiwa14_r820_real
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
     }
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            kuka_lbr_iiwa14_r820_real s = 0;
-            for (r = 0; r < 7; ++r) {
-                s += J[7 * i + r] * J[7 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    kuka_lbr_iiwa14_r820_gram_rows(J, 0x3Fu, 0, G);
     if (kuka_lbr_iiwa14_r820_cholesky_factor(G, 6) != 0) {
         return -1;
     }
@@ -2211,5 +2235,53 @@ void kuka_lbr_iiwa14_r820_joint_limit_gradient(const kuka_lbr_iiwa14_r820_real q
         const kuka_lbr_iiwa14_r820_real range = kuka_lbr_iiwa14_r820_seed_high[j] - kuka_lbr_iiwa14_r820_seed_low[j];
         const kuka_lbr_iiwa14_r820_real mid = KUKA_LBR_IIWA14_R820_R(0.5) * (kuka_lbr_iiwa14_r820_seed_high[j] + kuka_lbr_iiwa14_r820_seed_low[j]);
         g[j] = kuka_lbr_iiwa14_r820_seed_limited[j] ? -(q[j] - mid) / (7 * range * range) : 0;
+    }
+}
+
+/* ---- The velocity-product term for acceleration-level control (beyond the chapter). ---- */
+
+void kuka_lbr_iiwa14_r820_jacobian_dot_qdot(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real qdot[7], kuka_lbr_iiwa14_r820_real a[6])
+{
+    /* a = sum_i qdot_i sum_k qdot_k dJ_i/dq_k with the derivatives of
+     * kuka_lbr_iiwa14_r820_jacobian_derivative, summed in one pass: w the angular velocity of the
+     * link carrying axis i, s the velocity of e that joints i..n give. */
+    kuka_lbr_iiwa14_r820_real J[42], w[3] = {0, 0, 0}, s[3] = {0, 0, 0}, axis[3], jv[3], t[3], u[3];
+    int i, r;
+    kuka_lbr_iiwa14_r820_jacobian(q, J);
+    for (r = 0; r < 6; ++r) {
+        a[r] = 0;
+    }
+    for (i = 0; i < 7; ++i) {
+        for (r = 0; r < 3; ++r) {
+            s[r] += J[7 * r + i] * qdot[i];
+        }
+    }
+    for (i = 0; i < 7; ++i) {
+        kuka_lbr_iiwa14_r820_axis_of(J, i, axis);
+        for (r = 0; r < 3; ++r) {
+            jv[r] = J[7 * r + i];
+        }
+        if (kuka_lbr_iiwa14_r820_joint_revolute[i]) {
+            /* d/dt Jv_i = w x Jv_i + axis_i x s, d/dt axis_i = w x axis_i */
+            kuka_lbr_iiwa14_r820_cross(w, jv, t);
+            kuka_lbr_iiwa14_r820_cross(axis, s, u);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * (t[r] + u[r]);
+            }
+            kuka_lbr_iiwa14_r820_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[3 + r] += qdot[i] * t[r];
+                w[r] += qdot[i] * axis[r];
+            }
+        } else {
+            /* d/dt Jv_i = d/dt axis_i = w x axis_i */
+            kuka_lbr_iiwa14_r820_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * t[r];
+            }
+        }
+        for (r = 0; r < 3; ++r) {
+            s[r] -= jv[r] * qdot[i];
+        }
     }
 }

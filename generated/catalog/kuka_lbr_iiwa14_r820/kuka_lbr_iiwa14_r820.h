@@ -204,6 +204,37 @@ int kuka_lbr_iiwa14_r820_fk_euler(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr
 int kuka_lbr_iiwa14_r820_dls(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7]);
 
 /*
+ * Tasks (section 19.6-19.7): a task is the rows of v = J qdot chosen by a mask,
+ * bit k for row k of (x, y, z, wx, wy, wz) as KUKA_LBR_IIWA14_R820_IK_ROWS.
+ */
+#define KUKA_LBR_IIWA14_R820_ROWS_POSITION 0x07u       /* x, y, z */
+#define KUKA_LBR_IIWA14_R820_ROWS_ORIENTATION 0x38u    /* wx, wy, wz */
+#define KUKA_LBR_IIWA14_R820_ROWS_ALL 0x3Fu
+
+/*
+ * Damped least squares on the task rows in `rows`, weighted (eq. 19.100-19.104):
+ * with Jw = W J and vw = W v (W: 6x6 row-major, the task-space weight of eq.
+ * 19.100, or NULL for I), on the chosen rows of Jw and vw,
+ *     qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw      (eq. 19.86, 19.102)
+ * rows = KUKA_LBR_IIWA14_R820_ROWS_ALL and W = NULL is kuka_lbr_iiwa14_r820_dls. v: 6, as kuka_lbr_iiwa14_r820_dls (base
+ * frame, at e); the rows outside `rows` are not read. qdot: out, 7. Returns 0, or
+ * -1 (qdot zero) where the system is not positive definite (damping 0 with the
+ * chosen rows of Jw dependent) or an input is not finite.
+ */
+int kuka_lbr_iiwa14_r820_dls_task(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], unsigned rows, const kuka_lbr_iiwa14_r820_real *W, kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7]);
+
+/*
+ * Task priority (eq. 19.122): the rows1 task first, the rows2 task in what it leaves,
+ *     qdot = J1^# v1 + (I - J1^# J1) J2^# v2,
+ * J1, v1 the rows1 rows of J and v, J2, v2 the rows2 rows, J^# the DLS inverse of
+ * kuka_lbr_iiwa14_r820_dls_task (the pseudo-inverse at damping 0). Position over orientation:
+ * rows1 = KUKA_LBR_IIWA14_R820_ROWS_POSITION, rows2 = KUKA_LBR_IIWA14_R820_ROWS_ORIENTATION. At damping 0,
+ * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
+ * kuka_lbr_iiwa14_r820_dls_task.
+ */
+int kuka_lbr_iiwa14_r820_dls_priority(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], unsigned rows1, unsigned rows2, kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_real qdot[7]);
+
+/*
  * Smallest singular value of J = bJe(q) (section 19.6): the square root of the
  * smallest eigenvalue of the Gram matrix J J^T (6x6, n >= 6), by cyclic Jacobi
  * rotations (fixed size, no heap). Its absolute error is about the rounding of
@@ -278,8 +309,8 @@ void kuka_lbr_iiwa14_r820_orientation_error_quat(const kuka_lbr_iiwa14_r820_real
 #define KUKA_LBR_IIWA14_R820_ORIENT_QUAT       3     /* v_o = omega_d + Ko e, eq. 19.147 */
 
 /* The inverse of kuka_lbr_iiwa14_r820_clik_step. */
-#define KUKA_LBR_IIWA14_R820_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), kuka_lbr_iiwa14_r820_dls at damping 0 */
-#define KUKA_LBR_IIWA14_R820_INVERSE_DLS       1     /* qdot = J^# v, kuka_lbr_iiwa14_r820_dls at `damping` (eq. 19.86-19.88) */
+#define KUKA_LBR_IIWA14_R820_INVERSE_PINV      0     /* qdot = J^+ v (eq. 19.124), kuka_lbr_iiwa14_r820_dls_task at damping 0 */
+#define KUKA_LBR_IIWA14_R820_INVERSE_DLS       1     /* qdot = J^# v, kuka_lbr_iiwa14_r820_dls_task at `damping` (eq. 19.86-19.88) */
 #define KUKA_LBR_IIWA14_R820_INVERSE_TRANSPOSE 2     /* qdot = J^T v (eq. 19.110 in the geometric form of eq. 19.124) */
 
 /*
@@ -287,17 +318,19 @@ void kuka_lbr_iiwa14_r820_orientation_error_quat(const kuka_lbr_iiwa14_r820_real
  * geometric form: with the current pose Te = kuka_lbr_iiwa14_r820_fk(q),
  *     v_p = pdot_d + Kp (p_d - p_e)                           (eq. 19.127-19.128)
  *     v_o = as orient_error says (KUKA_LBR_IIWA14_R820_ORIENT_*)
- *     qdot = the inverse (KUKA_LBR_IIWA14_R820_INVERSE_*) applied to v = [v_p; v_o] (eq. 19.124)
+ *     qdot = the inverse (KUKA_LBR_IIWA14_R820_INVERSE_*) applied to the task rows of v = [v_p; v_o]
+ *            chosen by `rows` (eq. 19.124; KUKA_LBR_IIWA14_R820_ROWS_*, bit k: row k of x..wz)
  *     q_next = q + dt qdot                                     (forward Euler)
  * Td: desired pose, 4x4 row-major (m, base frame); vd: desired twist [pdot_d; omega_d]
  * (6, base frame; zero for a constant pose); Kp (1/s), Ko (1/s): the gains; dt (s);
- * damping: the DLS damping factor (used by KUKA_LBR_IIWA14_R820_INVERSE_DLS only).
+ * damping: the DLS damping factor (used by KUKA_LBR_IIWA14_R820_INVERSE_DLS only); rows:
+ * KUKA_LBR_IIWA14_R820_ROWS_ALL for the whole pose, KUKA_LBR_IIWA14_R820_ROWS_POSITION for the position only.
  * q_next: out, 7 joint positions. Returns 0; -1 where the inverse fails
  * (pinv at a singularity) or an input is not finite; -2 where the orientation error
  * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
  * is then q.
  */
-int kuka_lbr_iiwa14_r820_clik_step(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real Td[16], const kuka_lbr_iiwa14_r820_real vd[6], kuka_lbr_iiwa14_r820_real Kp, kuka_lbr_iiwa14_r820_real Ko, kuka_lbr_iiwa14_r820_real dt, int inverse, kuka_lbr_iiwa14_r820_real damping, int orient_error, kuka_lbr_iiwa14_r820_real q_next[7]);
+int kuka_lbr_iiwa14_r820_clik_step(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real Td[16], const kuka_lbr_iiwa14_r820_real vd[6], kuka_lbr_iiwa14_r820_real Kp, kuka_lbr_iiwa14_r820_real Ko, kuka_lbr_iiwa14_r820_real dt, int inverse, kuka_lbr_iiwa14_r820_real damping, int orient_error, unsigned rows, kuka_lbr_iiwa14_r820_real q_next[7]);
 
 /*
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
@@ -364,6 +397,18 @@ int kuka_lbr_iiwa14_r820_manipulability_gradient(const kuka_lbr_iiwa14_r820_real
  * the joints without limits.
  */
 void kuka_lbr_iiwa14_r820_joint_limit_gradient(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real g[7]);
+
+/*
+ * The velocity-product term for acceleration-level control: a = (d/dt J) qdot of
+ * J = bJe (6: [linear; angular], base frame, at the origin of frame e; m/s^2, rad/s^2),
+ * so that the end-effector acceleration is [p_ddot; omega_dot] = J qddot + a (the time
+ * derivative of eq. 19.56). Exact, from J's columns in one pass (O(n)): with
+ * w_i = sum_{k<i revolute} qdot_k z_k and s_i = sum_{k>=i} Jv_k qdot_k,
+ *     a = sum_i qdot_i [w_i x Jv_i + z_i x s_i; w_i x z_i]   (revolute i)
+ *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
+ * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
+ */
+void kuka_lbr_iiwa14_r820_jacobian_dot_qdot(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real qdot[7], kuka_lbr_iiwa14_r820_real a[6]);
 
 #if defined(KUKA_LBR_IIWA14_R820_FAST_SINCOS)
 void kuka_lbr_iiwa14_r820_fast_sincos(kuka_lbr_iiwa14_r820_real x, kuka_lbr_iiwa14_r820_real *s, kuka_lbr_iiwa14_r820_real *c);

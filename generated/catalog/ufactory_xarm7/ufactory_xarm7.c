@@ -1507,45 +1507,120 @@ static int ufactory_xarm7_cholesky_solve(ufactory_xarm7_real *A, int k, ufactory
     return 0;
 }
 
-int ufactory_xarm7_dls(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real damping, ufactory_xarm7_real qdot[7])
+/* The 6x6 matrix J J^T + d2 I on the task rows in `rows` (bit i: row i of J), an
+ * identity row and column for each row outside: eq. 19.86's matrix (d2 = damping^2),
+ * sigma_min's and the manipulability's with d2 = 0. */
+static void ufactory_xarm7_gram_rows(const ufactory_xarm7_real J[42], unsigned rows, ufactory_xarm7_real d2, ufactory_xarm7_real G[36])
 {
-    ufactory_xarm7_real J[42], A[36], b[6];
-    const ufactory_xarm7_real d2 = damping * damping;
     int i, j, r;
-    ufactory_xarm7_jacobian(q, J);
-    for (j = 0; j < 7; ++j) {
-        qdot[j] = 0;
-    }
-    for (i = 0; i < 6; ++i) {       /* A = J J^T + damping^2 I, b = v */
+    for (i = 0; i < 6; ++i) {
+        const int in_i = (rows >> i) & 1u;
         for (j = 0; j <= i; ++j) {
-            ufactory_xarm7_real s = i == j ? d2 : 0;
-            for (r = 0; r < 7; ++r) {
-                s += J[7 * i + r] * J[7 * j + r];
+            ufactory_xarm7_real s = i == j ? (in_i ? d2 : 1) : 0;
+            if (in_i && ((rows >> j) & 1u)) {
+                for (r = 0; r < 7; ++r) {
+                    s += J[7 * i + r] * J[7 * j + r];
+                }
             }
-            A[6 * i + j] = s;
-            A[6 * j + i] = s;
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
         }
-        b[i] = v[i];
     }
+}
+
+/* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+ * ignored (eq. 19.86). 0, or -1 where the system is not positive
+ * definite (qdot is then not written). */
+static int ufactory_xarm7_dls_solve(const ufactory_xarm7_real J[42], const ufactory_xarm7_real v[6], unsigned rows, ufactory_xarm7_real d2, ufactory_xarm7_real qdot[7])
+{
+    ufactory_xarm7_real A[36], b[6];
+    int i, j;
+    for (i = 0; i < 6; ++i) {
+        b[i] = (rows >> i) & 1u ? v[i] : 0;
+    }
+    ufactory_xarm7_gram_rows(J, rows, d2, A);
     if (ufactory_xarm7_cholesky_solve(A, 6, b) != 0) {
         return -1;
     }
-    for (j = 0; j < 7; ++j) {   /* qdot = J^T b */
+    for (j = 0; j < 7; ++j) {        /* qdot = J^T b, b zero outside the rows */
         ufactory_xarm7_real s = 0;
-        for (r = 0; r < 6; ++r) {
-            s += J[7 * r + j] * b[r];
+        for (i = 0; i < 6; ++i) {
+            s += J[7 * i + j] * b[i];
         }
         qdot[j] = s;
     }
-    for (j = 0; j < 7; ++j) {
+    return 0;
+}
+
+/* status 0 with qdot finite: 0; else qdot zeroed and -1. */
+static int ufactory_xarm7_finish(ufactory_xarm7_real qdot[7], int status)
+{
+    int j;
+    for (j = 0; status == 0 && j < 7; ++j) {
         if (!(UFACTORY_XARM7_FABS(qdot[j]) <= UFACTORY_XARM7_REAL_MAX)) {   /* NaN or inf from the input */
-            for (i = 0; i < 7; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
+            status = -1;
         }
     }
-    return 0;
+    for (j = 0; status != 0 && j < 7; ++j) {
+        qdot[j] = 0;
+    }
+    return status;
+}
+
+int ufactory_xarm7_dls(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real damping, ufactory_xarm7_real qdot[7])
+{
+    ufactory_xarm7_real J[42];
+    ufactory_xarm7_jacobian(q, J);
+    return ufactory_xarm7_finish(qdot, ufactory_xarm7_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
+}
+
+/* ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123). ---- */
+
+int ufactory_xarm7_dls_task(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], unsigned rows, const ufactory_xarm7_real *W, ufactory_xarm7_real damping, ufactory_xarm7_real qdot[7])
+{
+    ufactory_xarm7_real J[42], Jw[42], vw[6];
+    int i, j, r;
+    ufactory_xarm7_jacobian(q, J);
+    if (!W) {
+        return ufactory_xarm7_finish(qdot, ufactory_xarm7_dls_solve(J, v, rows, damping * damping, qdot));
+    }
+    for (i = 0; i < 6; ++i) {               /* vw = W v, Jw = W J (eq. 19.100-19.101) */
+        vw[i] = 0;
+        for (r = 0; r < 6; ++r) {
+            vw[i] += W[6 * i + r] * v[r];
+        }
+        for (j = 0; j < 7; ++j) {
+            ufactory_xarm7_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += W[6 * i + r] * J[7 * r + j];
+            }
+            Jw[7 * i + j] = s;
+        }
+    }
+    return ufactory_xarm7_finish(qdot, ufactory_xarm7_dls_solve(Jw, vw, rows, damping * damping, qdot));
+}
+
+int ufactory_xarm7_dls_priority(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], unsigned rows1, unsigned rows2, ufactory_xarm7_real damping, ufactory_xarm7_real qdot[7])
+{
+    ufactory_xarm7_real J[42], u[6], qdot2[7];
+    const ufactory_xarm7_real d2 = damping * damping;
+    int i, j, status;
+    ufactory_xarm7_jacobian(q, J);
+    status = ufactory_xarm7_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
+    if (status == 0) {
+        /* J1^# v1 + (I - J1^# J1) J2^# v2 = J1^# (v1 - J1 qdot2) + qdot2 (eq. 19.122) */
+        for (i = 0; i < 6; ++i) {
+            u[i] = v[i];
+            for (j = 0; j < 7; ++j) {
+                u[i] -= J[7 * i + j] * qdot2[j];
+            }
+        }
+        status = ufactory_xarm7_dls_solve(J, u, rows1, d2, qdot);
+        for (j = 0; status == 0 && j < 7; ++j) {
+            qdot[j] += qdot2[j];
+        }
+    }
+    return ufactory_xarm7_finish(qdot, status);
 }
 
 /* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
@@ -1554,18 +1629,8 @@ int ufactory_xarm7_dls(const ufactory_xarm7_real q[7], const ufactory_xarm7_real
 static void ufactory_xarm7_gram(const ufactory_xarm7_real q[7], ufactory_xarm7_real G[36])
 {
     ufactory_xarm7_real J[42];
-    int i, j, r;
     ufactory_xarm7_jacobian(q, J);
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            ufactory_xarm7_real s = 0;
-            for (r = 0; r < 7; ++r) {
-                s += J[7 * i + r] * J[7 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    ufactory_xarm7_gram_rows(J, 0x3Fu, 0, G);
 }
 
 ufactory_xarm7_real ufactory_xarm7_sigma_min(const ufactory_xarm7_real q[7])
@@ -1918,29 +1983,25 @@ static int ufactory_xarm7_resolved_twist(const ufactory_xarm7_real Td[16], const
     }
 }
 
-int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm7_real Td[16], const ufactory_xarm7_real vd[6], ufactory_xarm7_real Kp, ufactory_xarm7_real Ko, ufactory_xarm7_real dt, int inverse, ufactory_xarm7_real damping, int orient_error, ufactory_xarm7_real q_next[7])
+int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm7_real Td[16], const ufactory_xarm7_real vd[6], ufactory_xarm7_real Kp, ufactory_xarm7_real Ko, ufactory_xarm7_real dt, int inverse, ufactory_xarm7_real damping, int orient_error, unsigned rows, ufactory_xarm7_real q_next[7])
 {
     ufactory_xarm7_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
-    ufactory_xarm7_fk(q, Te);
+    ufactory_xarm7_kinematics(q, Te, J);
     status = ufactory_xarm7_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
     if (status == 0) {
         switch (inverse) {
         case UFACTORY_XARM7_INVERSE_PINV:
-            status = ufactory_xarm7_dls(q, v, 0, qdot);
-            break;
         case UFACTORY_XARM7_INVERSE_DLS:
-            status = ufactory_xarm7_dls(q, v, damping, qdot);
+            status = ufactory_xarm7_dls_solve(J, v, rows, inverse == UFACTORY_XARM7_INVERSE_DLS ? damping * damping : 0, qdot);
             break;
         case UFACTORY_XARM7_INVERSE_TRANSPOSE:
-            ufactory_xarm7_jacobian(q, J);
             for (j = 0; j < 7; ++j) {
-                qdot[j] = 0;
                 for (i = 0; i < 6; ++i) {
-                    qdot[j] += J[7 * i + j] * v[i];
+                    qdot[j] += (rows >> i) & 1u ? J[7 * i + j] * v[i] : 0;
                 }
             }
             break;
@@ -1950,11 +2011,11 @@ int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm
     }
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
-        if (status == 0 && !(UFACTORY_XARM7_FABS(q_next[j]) <= UFACTORY_XARM7_REAL_MAX)) {
+        if (status >= 0 && !(UFACTORY_XARM7_FABS(q_next[j]) <= UFACTORY_XARM7_REAL_MAX)) {
             status = -1;        /* NaN or inf from the input */
         }
     }
-    if (status != 0) {
+    if (status < 0) {
         for (j = 0; j < 7; ++j) {
             q_next[j] = q[j];
         }
@@ -2035,7 +2096,7 @@ static void ufactory_xarm7_ik_bound(ufactory_xarm7_real q[7], int limits)
 int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q0, const ufactory_xarm7_ik_options *options, ufactory_xarm7_real q[7])
 {
     ufactory_xarm7_ik_options o;
-    ufactory_xarm7_real qc[7], Te[16], J[42], A[36], e[6], best = -1, E1 = 0, E2 = 0;
+    ufactory_xarm7_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
     int start, it, used = 0, i, j, r;
     if (options) {
         o = *options;
@@ -2088,13 +2149,6 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
             }
             E2 = E1;
             E1 = E;
-            for (i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    for (j = 0; j < 7; ++j) {
-                        J[7 * i + j] = 0;
-                    }
-                }
-            }
             for (j = 0; o.limits && j < 7; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
@@ -2110,27 +2164,14 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
                     }
                 }
             }
-            /* dq = J^T (J J^T + lambda^2 I_6)^-1 e (eq. 19.86): the 6x6 form, whose
-             * step has no null-space part for rounding to blow up as lambda -> 0 */
-            for (i = 0; i < 6; ++i) {
-                for (j = 0; j <= i; ++j) {
-                    ufactory_xarm7_real s = i == j ? E + o.damping : 0;
-                    for (r = 0; r < 7; ++r) {
-                        s += J[7 * i + r] * J[7 * j + r];
-                    }
-                    A[6 * i + j] = s;
-                    A[6 * j + i] = s;
-                }
-            }
-            if (ufactory_xarm7_cholesky_solve(A, 6, e) != 0) {
+            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+             * rows form, whose step has no null-space part for rounding to blow up
+             * as lambda -> 0 */
+            if (ufactory_xarm7_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {
-                ufactory_xarm7_real t = 0;
-                for (r = 0; r < 6; ++r) {
-                    t += J[7 * r + j] * e[r];
-                }
-                qc[j] += t;
+                qc[j] += dq[j];
             }
             ufactory_xarm7_ik_bound(qc, o.limits);
         }
@@ -2144,7 +2185,7 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
 int ufactory_xarm7_dls_nullspace(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real damping, const ufactory_xarm7_real qdot0[7], ufactory_xarm7_real qdot[7])
 {
     ufactory_xarm7_real J[42], u[6];
-    int i, j;
+    int i, j, status;
     ufactory_xarm7_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2152,19 +2193,11 @@ int ufactory_xarm7_dls_nullspace(const ufactory_xarm7_real q[7], const ufactory_
             u[i] -= J[7 * i + j] * qdot0[j];
         }
     }
-    if (ufactory_xarm7_dls(q, u, damping, qdot) != 0) {
-        return -1;
-    }
-    for (j = 0; j < 7; ++j) {
+    status = ufactory_xarm7_dls_solve(J, u, 0x3Fu, damping * damping, qdot);
+    for (j = 0; status == 0 && j < 7; ++j) {
         qdot[j] += qdot0[j];
-        if (!(UFACTORY_XARM7_FABS(qdot[j]) <= UFACTORY_XARM7_REAL_MAX)) {
-            for (i = 0; i < 7; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
-        }
     }
-    return 0;
+    return ufactory_xarm7_finish(qdot, status);
 }
 
 static const unsigned char ufactory_xarm7_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
@@ -2228,16 +2261,7 @@ int ufactory_xarm7_manipulability_gradient(const ufactory_xarm7_real q[7], ufact
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
     }
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            ufactory_xarm7_real s = 0;
-            for (r = 0; r < 7; ++r) {
-                s += J[7 * i + r] * J[7 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    ufactory_xarm7_gram_rows(J, 0x3Fu, 0, G);
     if (ufactory_xarm7_cholesky_factor(G, 6) != 0) {
         return -1;
     }
@@ -2279,5 +2303,53 @@ void ufactory_xarm7_joint_limit_gradient(const ufactory_xarm7_real q[7], ufactor
         const ufactory_xarm7_real range = ufactory_xarm7_seed_high[j] - ufactory_xarm7_seed_low[j];
         const ufactory_xarm7_real mid = UFACTORY_XARM7_R(0.5) * (ufactory_xarm7_seed_high[j] + ufactory_xarm7_seed_low[j]);
         g[j] = ufactory_xarm7_seed_limited[j] ? -(q[j] - mid) / (7 * range * range) : 0;
+    }
+}
+
+/* ---- The velocity-product term for acceleration-level control (beyond the chapter). ---- */
+
+void ufactory_xarm7_jacobian_dot_qdot(const ufactory_xarm7_real q[7], const ufactory_xarm7_real qdot[7], ufactory_xarm7_real a[6])
+{
+    /* a = sum_i qdot_i sum_k qdot_k dJ_i/dq_k with the derivatives of
+     * ufactory_xarm7_jacobian_derivative, summed in one pass: w the angular velocity of the
+     * link carrying axis i, s the velocity of e that joints i..n give. */
+    ufactory_xarm7_real J[42], w[3] = {0, 0, 0}, s[3] = {0, 0, 0}, axis[3], jv[3], t[3], u[3];
+    int i, r;
+    ufactory_xarm7_jacobian(q, J);
+    for (r = 0; r < 6; ++r) {
+        a[r] = 0;
+    }
+    for (i = 0; i < 7; ++i) {
+        for (r = 0; r < 3; ++r) {
+            s[r] += J[7 * r + i] * qdot[i];
+        }
+    }
+    for (i = 0; i < 7; ++i) {
+        ufactory_xarm7_axis_of(J, i, axis);
+        for (r = 0; r < 3; ++r) {
+            jv[r] = J[7 * r + i];
+        }
+        if (ufactory_xarm7_joint_revolute[i]) {
+            /* d/dt Jv_i = w x Jv_i + axis_i x s, d/dt axis_i = w x axis_i */
+            ufactory_xarm7_cross(w, jv, t);
+            ufactory_xarm7_cross(axis, s, u);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * (t[r] + u[r]);
+            }
+            ufactory_xarm7_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[3 + r] += qdot[i] * t[r];
+                w[r] += qdot[i] * axis[r];
+            }
+        } else {
+            /* d/dt Jv_i = d/dt axis_i = w x axis_i */
+            ufactory_xarm7_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * t[r];
+            }
+        }
+        for (r = 0; r < 3; ++r) {
+            s[r] -= jv[r] * qdot[i];
+        }
     }
 }

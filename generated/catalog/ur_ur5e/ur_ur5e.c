@@ -1166,45 +1166,120 @@ static int ur_ur5e_cholesky_solve(ur_ur5e_real *A, int k, ur_ur5e_real *b)
     return 0;
 }
 
-int ur_ur5e_dls(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real damping, ur_ur5e_real qdot[6])
+/* The 6x6 matrix J J^T + d2 I on the task rows in `rows` (bit i: row i of J), an
+ * identity row and column for each row outside: eq. 19.86's matrix (d2 = damping^2),
+ * sigma_min's and the manipulability's with d2 = 0. */
+static void ur_ur5e_gram_rows(const ur_ur5e_real J[36], unsigned rows, ur_ur5e_real d2, ur_ur5e_real G[36])
 {
-    ur_ur5e_real J[36], A[36], b[6];
-    const ur_ur5e_real d2 = damping * damping;
     int i, j, r;
-    ur_ur5e_jacobian(q, J);
-    for (j = 0; j < 6; ++j) {
-        qdot[j] = 0;
-    }
-    for (i = 0; i < 6; ++i) {       /* A = J J^T + damping^2 I, b = v */
+    for (i = 0; i < 6; ++i) {
+        const int in_i = (rows >> i) & 1u;
         for (j = 0; j <= i; ++j) {
-            ur_ur5e_real s = i == j ? d2 : 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[6 * i + r] * J[6 * j + r];
+            ur_ur5e_real s = i == j ? (in_i ? d2 : 1) : 0;
+            if (in_i && ((rows >> j) & 1u)) {
+                for (r = 0; r < 6; ++r) {
+                    s += J[6 * i + r] * J[6 * j + r];
+                }
             }
-            A[6 * i + j] = s;
-            A[6 * j + i] = s;
+            G[6 * i + j] = s;
+            G[6 * j + i] = s;
         }
-        b[i] = v[i];
     }
+}
+
+/* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
+ * ignored (eq. 19.86). 0, or -1 where the system is not positive
+ * definite (qdot is then not written). */
+static int ur_ur5e_dls_solve(const ur_ur5e_real J[36], const ur_ur5e_real v[6], unsigned rows, ur_ur5e_real d2, ur_ur5e_real qdot[6])
+{
+    ur_ur5e_real A[36], b[6];
+    int i, j;
+    for (i = 0; i < 6; ++i) {
+        b[i] = (rows >> i) & 1u ? v[i] : 0;
+    }
+    ur_ur5e_gram_rows(J, rows, d2, A);
     if (ur_ur5e_cholesky_solve(A, 6, b) != 0) {
         return -1;
     }
-    for (j = 0; j < 6; ++j) {   /* qdot = J^T b */
+    for (j = 0; j < 6; ++j) {        /* qdot = J^T b, b zero outside the rows */
         ur_ur5e_real s = 0;
-        for (r = 0; r < 6; ++r) {
-            s += J[6 * r + j] * b[r];
+        for (i = 0; i < 6; ++i) {
+            s += J[6 * i + j] * b[i];
         }
         qdot[j] = s;
     }
-    for (j = 0; j < 6; ++j) {
+    return 0;
+}
+
+/* status 0 with qdot finite: 0; else qdot zeroed and -1. */
+static int ur_ur5e_finish(ur_ur5e_real qdot[6], int status)
+{
+    int j;
+    for (j = 0; status == 0 && j < 6; ++j) {
         if (!(UR_UR5E_FABS(qdot[j]) <= UR_UR5E_REAL_MAX)) {   /* NaN or inf from the input */
-            for (i = 0; i < 6; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
+            status = -1;
         }
     }
-    return 0;
+    for (j = 0; status != 0 && j < 6; ++j) {
+        qdot[j] = 0;
+    }
+    return status;
+}
+
+int ur_ur5e_dls(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real damping, ur_ur5e_real qdot[6])
+{
+    ur_ur5e_real J[36];
+    ur_ur5e_jacobian(q, J);
+    return ur_ur5e_finish(qdot, ur_ur5e_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
+}
+
+/* ---- Tasks: chosen rows, weighting, priority (eq. 19.100-19.106, 19.115-19.123). ---- */
+
+int ur_ur5e_dls_task(const ur_ur5e_real q[6], const ur_ur5e_real v[6], unsigned rows, const ur_ur5e_real *W, ur_ur5e_real damping, ur_ur5e_real qdot[6])
+{
+    ur_ur5e_real J[36], Jw[36], vw[6];
+    int i, j, r;
+    ur_ur5e_jacobian(q, J);
+    if (!W) {
+        return ur_ur5e_finish(qdot, ur_ur5e_dls_solve(J, v, rows, damping * damping, qdot));
+    }
+    for (i = 0; i < 6; ++i) {               /* vw = W v, Jw = W J (eq. 19.100-19.101) */
+        vw[i] = 0;
+        for (r = 0; r < 6; ++r) {
+            vw[i] += W[6 * i + r] * v[r];
+        }
+        for (j = 0; j < 6; ++j) {
+            ur_ur5e_real s = 0;
+            for (r = 0; r < 6; ++r) {
+                s += W[6 * i + r] * J[6 * r + j];
+            }
+            Jw[6 * i + j] = s;
+        }
+    }
+    return ur_ur5e_finish(qdot, ur_ur5e_dls_solve(Jw, vw, rows, damping * damping, qdot));
+}
+
+int ur_ur5e_dls_priority(const ur_ur5e_real q[6], const ur_ur5e_real v[6], unsigned rows1, unsigned rows2, ur_ur5e_real damping, ur_ur5e_real qdot[6])
+{
+    ur_ur5e_real J[36], u[6], qdot2[6];
+    const ur_ur5e_real d2 = damping * damping;
+    int i, j, status;
+    ur_ur5e_jacobian(q, J);
+    status = ur_ur5e_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
+    if (status == 0) {
+        /* J1^# v1 + (I - J1^# J1) J2^# v2 = J1^# (v1 - J1 qdot2) + qdot2 (eq. 19.122) */
+        for (i = 0; i < 6; ++i) {
+            u[i] = v[i];
+            for (j = 0; j < 6; ++j) {
+                u[i] -= J[6 * i + j] * qdot2[j];
+            }
+        }
+        status = ur_ur5e_dls_solve(J, u, rows1, d2, qdot);
+        for (j = 0; status == 0 && j < 6; ++j) {
+            qdot[j] += qdot2[j];
+        }
+    }
+    return ur_ur5e_finish(qdot, status);
 }
 
 /* ---- Singular values and variable damping (section 19.6, eq. 19.92-19.99). ---- */
@@ -1213,18 +1288,8 @@ int ur_ur5e_dls(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real d
 static void ur_ur5e_gram(const ur_ur5e_real q[6], ur_ur5e_real G[36])
 {
     ur_ur5e_real J[36];
-    int i, j, r;
     ur_ur5e_jacobian(q, J);
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            ur_ur5e_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[6 * i + r] * J[6 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    ur_ur5e_gram_rows(J, 0x3Fu, 0, G);
 }
 
 ur_ur5e_real ur_ur5e_sigma_min(const ur_ur5e_real q[6])
@@ -1577,29 +1642,26 @@ static int ur_ur5e_resolved_twist(const ur_ur5e_real Td[16], const ur_ur5e_real 
     }
 }
 
-int ur_ur5e_clik_step(const ur_ur5e_real q[6], const ur_ur5e_real Td[16], const ur_ur5e_real vd[6], ur_ur5e_real Kp, ur_ur5e_real Ko, ur_ur5e_real dt, int inverse, ur_ur5e_real damping, int orient_error, ur_ur5e_real q_next[6])
+int ur_ur5e_clik_step(const ur_ur5e_real q[6], const ur_ur5e_real Td[16], const ur_ur5e_real vd[6], ur_ur5e_real Kp, ur_ur5e_real Ko, ur_ur5e_real dt, int inverse, ur_ur5e_real damping, int orient_error, unsigned rows, ur_ur5e_real q_next[6])
 {
     ur_ur5e_real Te[16], J[36], v[6], qdot[6];
+    ur_ur5e_real det;
     int i, j, status;
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
-    ur_ur5e_fk(q, Te);
+    ur_ur5e_kinematics(q, Te, J, &det);
     status = ur_ur5e_resolved_twist(Td, Te, vd, Kp, Ko, orient_error, v);
     if (status == 0) {
         switch (inverse) {
         case UR_UR5E_INVERSE_PINV:
-            status = ur_ur5e_dls(q, v, 0, qdot);
-            break;
         case UR_UR5E_INVERSE_DLS:
-            status = ur_ur5e_dls(q, v, damping, qdot);
+            status = ur_ur5e_dls_solve(J, v, rows, inverse == UR_UR5E_INVERSE_DLS ? damping * damping : 0, qdot);
             break;
         case UR_UR5E_INVERSE_TRANSPOSE:
-            ur_ur5e_jacobian(q, J);
             for (j = 0; j < 6; ++j) {
-                qdot[j] = 0;
                 for (i = 0; i < 6; ++i) {
-                    qdot[j] += J[6 * i + j] * v[i];
+                    qdot[j] += (rows >> i) & 1u ? J[6 * i + j] * v[i] : 0;
                 }
             }
             break;
@@ -1609,11 +1671,11 @@ int ur_ur5e_clik_step(const ur_ur5e_real q[6], const ur_ur5e_real Td[16], const 
     }
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
-        if (status == 0 && !(UR_UR5E_FABS(q_next[j]) <= UR_UR5E_REAL_MAX)) {
+        if (status >= 0 && !(UR_UR5E_FABS(q_next[j]) <= UR_UR5E_REAL_MAX)) {
             status = -1;        /* NaN or inf from the input */
         }
     }
-    if (status != 0) {
+    if (status < 0) {
         for (j = 0; j < 6; ++j) {
             q_next[j] = q[j];
         }
@@ -1694,7 +1756,7 @@ static void ur_ur5e_ik_bound(ur_ur5e_real q[6], int limits)
 int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const ur_ur5e_ik_options *options, ur_ur5e_real q[6])
 {
     ur_ur5e_ik_options o;
-    ur_ur5e_real qc[6], Te[16], J[36], A[36], e[6], best = -1, E1 = 0, E2 = 0;
+    ur_ur5e_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ur_ur5e_real det;
     int start, it, used = 0, i, j, r;
     if (options) {
@@ -1748,13 +1810,6 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
             }
             E2 = E1;
             E1 = E;
-            for (i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    for (j = 0; j < 6; ++j) {
-                        J[6 * i + j] = 0;
-                    }
-                }
-            }
             for (j = 0; o.limits && j < 6; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
@@ -1770,27 +1825,14 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
                     }
                 }
             }
-            /* dq = J^T (J J^T + lambda^2 I_6)^-1 e (eq. 19.86): the 6x6 form, whose
-             * step has no null-space part for rounding to blow up as lambda -> 0 */
-            for (i = 0; i < 6; ++i) {
-                for (j = 0; j <= i; ++j) {
-                    ur_ur5e_real s = i == j ? E + o.damping : 0;
-                    for (r = 0; r < 6; ++r) {
-                        s += J[6 * i + r] * J[6 * j + r];
-                    }
-                    A[6 * i + j] = s;
-                    A[6 * j + i] = s;
-                }
-            }
-            if (ur_ur5e_cholesky_solve(A, 6, e) != 0) {
+            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+             * rows form, whose step has no null-space part for rounding to blow up
+             * as lambda -> 0 */
+            if (ur_ur5e_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {
-                ur_ur5e_real t = 0;
-                for (r = 0; r < 6; ++r) {
-                    t += J[6 * r + j] * e[r];
-                }
-                qc[j] += t;
+                qc[j] += dq[j];
             }
             ur_ur5e_ik_bound(qc, o.limits);
         }
@@ -1804,7 +1846,7 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
 int ur_ur5e_dls_nullspace(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real damping, const ur_ur5e_real qdot0[6], ur_ur5e_real qdot[6])
 {
     ur_ur5e_real J[36], u[6];
-    int i, j;
+    int i, j, status;
     ur_ur5e_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -1812,19 +1854,11 @@ int ur_ur5e_dls_nullspace(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_u
             u[i] -= J[6 * i + j] * qdot0[j];
         }
     }
-    if (ur_ur5e_dls(q, u, damping, qdot) != 0) {
-        return -1;
-    }
-    for (j = 0; j < 6; ++j) {
+    status = ur_ur5e_dls_solve(J, u, 0x3Fu, damping * damping, qdot);
+    for (j = 0; status == 0 && j < 6; ++j) {
         qdot[j] += qdot0[j];
-        if (!(UR_UR5E_FABS(qdot[j]) <= UR_UR5E_REAL_MAX)) {
-            for (i = 0; i < 6; ++i) {
-                qdot[i] = 0;
-            }
-            return -1;
-        }
     }
-    return 0;
+    return ur_ur5e_finish(qdot, status);
 }
 
 static const unsigned char ur_ur5e_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
@@ -1888,16 +1922,7 @@ int ur_ur5e_manipulability_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6])
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
     }
-    for (i = 0; i < 6; ++i) {
-        for (j = 0; j <= i; ++j) {
-            ur_ur5e_real s = 0;
-            for (r = 0; r < 6; ++r) {
-                s += J[6 * i + r] * J[6 * j + r];
-            }
-            G[6 * i + j] = s;
-            G[6 * j + i] = s;
-        }
-    }
+    ur_ur5e_gram_rows(J, 0x3Fu, 0, G);
     if (ur_ur5e_cholesky_factor(G, 6) != 0) {
         return -1;
     }
@@ -1939,5 +1964,53 @@ void ur_ur5e_joint_limit_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6])
         const ur_ur5e_real range = ur_ur5e_seed_high[j] - ur_ur5e_seed_low[j];
         const ur_ur5e_real mid = UR_UR5E_R(0.5) * (ur_ur5e_seed_high[j] + ur_ur5e_seed_low[j]);
         g[j] = ur_ur5e_seed_limited[j] ? -(q[j] - mid) / (6 * range * range) : 0;
+    }
+}
+
+/* ---- The velocity-product term for acceleration-level control (beyond the chapter). ---- */
+
+void ur_ur5e_jacobian_dot_qdot(const ur_ur5e_real q[6], const ur_ur5e_real qdot[6], ur_ur5e_real a[6])
+{
+    /* a = sum_i qdot_i sum_k qdot_k dJ_i/dq_k with the derivatives of
+     * ur_ur5e_jacobian_derivative, summed in one pass: w the angular velocity of the
+     * link carrying axis i, s the velocity of e that joints i..n give. */
+    ur_ur5e_real J[36], w[3] = {0, 0, 0}, s[3] = {0, 0, 0}, axis[3], jv[3], t[3], u[3];
+    int i, r;
+    ur_ur5e_jacobian(q, J);
+    for (r = 0; r < 6; ++r) {
+        a[r] = 0;
+    }
+    for (i = 0; i < 6; ++i) {
+        for (r = 0; r < 3; ++r) {
+            s[r] += J[6 * r + i] * qdot[i];
+        }
+    }
+    for (i = 0; i < 6; ++i) {
+        ur_ur5e_axis_of(J, i, axis);
+        for (r = 0; r < 3; ++r) {
+            jv[r] = J[6 * r + i];
+        }
+        if (ur_ur5e_joint_revolute[i]) {
+            /* d/dt Jv_i = w x Jv_i + axis_i x s, d/dt axis_i = w x axis_i */
+            ur_ur5e_cross(w, jv, t);
+            ur_ur5e_cross(axis, s, u);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * (t[r] + u[r]);
+            }
+            ur_ur5e_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[3 + r] += qdot[i] * t[r];
+                w[r] += qdot[i] * axis[r];
+            }
+        } else {
+            /* d/dt Jv_i = d/dt axis_i = w x axis_i */
+            ur_ur5e_cross(w, axis, t);
+            for (r = 0; r < 3; ++r) {
+                a[r] += qdot[i] * t[r];
+            }
+        }
+        for (r = 0; r < 3; ++r) {
+            s[r] -= jv[r] * qdot[i];
+        }
     }
 }

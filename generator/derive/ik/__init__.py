@@ -47,12 +47,10 @@ def without_offsets(kmodel: KinematicModel) -> KinematicModel:
     return build(dataclasses.replace(spec, joints=joints))
 
 
-def _spherical_wrist(kmodel: KinematicModel) -> str | None:
-    """Why the robot is not a 6R... arm with a spherical wrist, or None if it is."""
-    spec = kmodel.spec
+def wrist_is_spherical(spec) -> bool:
+    """Six joints, the last three revolute with axes meeting in one point (eq. 19.37)."""
     if spec.ndof != 6:
-        return (f"{spec.ndof} joints: closed-form IK is for 6-joint arms (redundant and "
-                f"deficient ones need numerical IK)")
+        return False
     j, values = spec.joints, spec.values
 
     def zero(e):
@@ -62,9 +60,18 @@ def _spherical_wrist(kmodel: KinematicModel) -> str | None:
         spherical = zero(j[4].a) and zero(j[4].d) and zero(j[5].a) and zero(j[5].d)
     else:                                 # z3, z4, z5 meet at the origin of frame 4
         spherical = zero(j[3].a) and zero(j[4].a) and zero(j[4].d)
-    if not all(x.revolute for x in j[3:]) or not spherical:
+    return spherical and all(x.revolute for x in j[3:])
+
+
+def _spherical_wrist(kmodel: KinematicModel) -> str | None:
+    """Why the robot is not a 6R... arm with a spherical wrist, or None if it is."""
+    spec = kmodel.spec
+    if spec.ndof != 6:
+        return (f"{spec.ndof} joints: closed-form IK is for 6-joint arms (redundant and "
+                f"deficient ones need numerical IK)")
+    if not wrist_is_spherical(spec):
         return "no spherical wrist: axes 4, 5, 6 do not meet in one point (eq. 19.37)"
-    if not (j[0].revolute and j[1].revolute):
+    if not (spec.joints[0].revolute and spec.joints[1].revolute):
         return "joints 1 and 2 must be revolute for the decoupled solver"
     return None
 
