@@ -1855,7 +1855,7 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kr6_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (kr6_dls_solve(J, e, o.rows, KR6_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

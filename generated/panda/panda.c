@@ -2187,7 +2187,7 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (panda_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (panda_dls_solve(J, e, o.rows, PANDA_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {

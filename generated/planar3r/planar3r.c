@@ -1557,7 +1557,7 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
-            if (planar3r_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (planar3r_dls_solve(J, e, o.rows, PLANAR3R_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 3; ++j) {

@@ -1749,7 +1749,7 @@ int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const p
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (puma560_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (puma560_dls_solve(J, e, o.rows, PUMA560_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

@@ -1555,7 +1555,7 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
-            if (scara_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (scara_dls_solve(J, e, o.rows, SCARA_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 4; ++j) {

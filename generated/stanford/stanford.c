@@ -1745,7 +1745,7 @@ int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, cons
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (stanford_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (stanford_dls_solve(J, e, o.rows, STANFORD_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

@@ -1854,7 +1854,7 @@ int ur5_ik_numeric(const ur5_real T[16], const ur5_real *q0, const ur5_ik_option
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (ur5_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (ur5_dls_solve(J, e, o.rows, UR5_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

@@ -19,6 +19,9 @@ PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67
 ITERATIONS = 50
 STARTS = 200
 DAMPING = "0.0"
+# lambda^2 = LAMBDA_SCALE |e|^2 / 2 + damping: Sugihara's |e|^2 / 2 over-damps steps far from
+# the solution (PUMA 560: 37.6 iterations a solve at 1, 25.6 at 0.1, no failure in 10,000).
+LAMBDA_SCALE = "0.1"
 
 
 def task_rows(derived: Derived) -> int:
@@ -80,7 +83,7 @@ def context(derived: Derived, literal: str) -> dict:
         wrapped=[int(j.limits is None and j.revolute) for j in spec.joints],
         revolute=[j.revolute for j in spec.joints],
         primes=list(PRIMES[:spec.ndof]),
-        iterations=ITERATIONS, starts=STARTS, damping=DAMPING,
+        iterations=ITERATIONS, starts=STARTS, damping=DAMPING, lambda_scale=LAMBDA_SCALE,
         wrist_weight=wrist_weighted(spec),
         velocity=[literal.format(float_text(j.velocity or 0.0)) for j in spec.joints],
         velocity_limited=any(j.velocity is not None for j in spec.joints),

@@ -275,7 +275,7 @@ def _inverse_differential(context: EmitContext) -> list[str]:
              "`clik_step(q, Td, vd, Kp, Ko, dt, inverse, damping, orient_error, rows)`: one "
              "forward-Euler step of CLIK in its geometric form (eq. 19.124-19.147) on the chosen "
              "task rows, the inverse the pseudo-inverse, DLS or the transpose (eq. 19.110).", "",
-             "`ik_numeric(T, q0)`: Levenberg-Marquardt steps with lambda^2 = |e|^2 / 2 + damping "
+             f"`ik_numeric(T, q0)`: Levenberg-Marquardt steps with lambda^2 = {numeric_ik.LAMBDA_SCALE} |e|^2 / 2 + damping "
              f"on the task rows {names} (the rows of J not identically zero), within the joint "
              f"limits, from q0 and then from up to {numeric_ik.STARTS - 1} Halton seeds over the "
              "joint ranges; " + ("the IK for this robot." if not context.has_ik else

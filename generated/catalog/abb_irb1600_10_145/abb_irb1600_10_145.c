@@ -1838,7 +1838,7 @@ int abb_irb1600_10_145_ik_numeric(const abb_irb1600_10_145_real T[16], const abb
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (abb_irb1600_10_145_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (abb_irb1600_10_145_dls_solve(J, e, o.rows, ABB_IRB1600_10_145_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

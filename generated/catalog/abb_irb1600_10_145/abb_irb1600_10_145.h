@@ -359,7 +359,7 @@ int abb_irb1600_10_145_clik_step(const abb_irb1600_10_145_real q[6], const abb_i
 /*
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
- * |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
+ * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
  * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
  * limits (a joint at a limit that the descent direction J^T e would push beyond
  * is held for the step); from q0, then from deterministic seeds spread over the

@@ -1847,7 +1847,7 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (denso_vs060_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (denso_vs060_dls_solve(J, e, o.rows, DENSO_VS060_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

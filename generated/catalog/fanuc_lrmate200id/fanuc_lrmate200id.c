@@ -1912,7 +1912,7 @@ int fanuc_lrmate200id_ik_numeric(const fanuc_lrmate200id_real T[16], const fanuc
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (fanuc_lrmate200id_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (fanuc_lrmate200id_dls_solve(J, e, o.rows, FANUC_LRMATE200ID_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

@@ -1912,7 +1912,7 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (fanuc_m20ia_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (fanuc_m20ia_dls_solve(J, e, o.rows, FANUC_M20IA_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

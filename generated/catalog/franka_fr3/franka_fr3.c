@@ -2161,7 +2161,7 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (franka_fr3_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (franka_fr3_dls_solve(J, e, o.rows, FRANKA_FR3_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {

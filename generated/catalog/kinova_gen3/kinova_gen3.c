@@ -2142,7 +2142,7 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kinova_gen3_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (kinova_gen3_dls_solve(J, e, o.rows, KINOVA_GEN3_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {

@@ -1859,7 +1859,7 @@ int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuk
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kuka_kr210_r2700_2_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (kuka_kr210_r2700_2_dls_solve(J, e, o.rows, KUKA_KR210_R2700_2_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

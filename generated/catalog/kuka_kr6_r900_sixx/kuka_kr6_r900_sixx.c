@@ -1859,7 +1859,7 @@ int kuka_kr6_r900_sixx_ik_numeric(const kuka_kr6_r900_sixx_real T[16], const kuk
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kuka_kr6_r900_sixx_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (kuka_kr6_r900_sixx_dls_solve(J, e, o.rows, KUKA_KR6_R900_SIXX_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

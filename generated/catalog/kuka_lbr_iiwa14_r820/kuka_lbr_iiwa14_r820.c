@@ -2099,7 +2099,7 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kuka_lbr_iiwa14_r820_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (kuka_lbr_iiwa14_r820_dls_solve(J, e, o.rows, KUKA_LBR_IIWA14_R820_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {

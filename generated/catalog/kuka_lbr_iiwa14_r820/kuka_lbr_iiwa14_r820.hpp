@@ -1468,7 +1468,7 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
 }  // namespace detail
 
 // Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
-// lambda^2 = |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
+// lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
 // on the chosen rows; from *q0 (if given), then from Halton seeds over the joint ranges.
 template <typename Scalar>
 inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
@@ -1538,7 +1538,7 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
                 }
             }
             Joints<Scalar> dq;
-            if (!detail::dls_solve<Scalar>(J, e, o.rows, E + o.damping, dq)) {     // the rows form (eq. 19.86)
+            if (!detail::dls_solve<Scalar>(J, e, o.rows, Scalar(0.1) * E + o.damping, dq)) {     // eq. 19.86
                 break;
             }
             qc += dq;

@@ -1842,7 +1842,7 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (staubli_tx2_60_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (staubli_tx2_60_dls_solve(J, e, o.rows, STAUBLI_TX2_60_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

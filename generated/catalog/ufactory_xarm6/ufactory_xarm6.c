@@ -1895,7 +1895,7 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (ufactory_xarm6_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (ufactory_xarm6_dls_solve(J, e, o.rows, UFACTORY_XARM6_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

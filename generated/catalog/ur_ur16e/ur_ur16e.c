@@ -1828,7 +1828,7 @@ int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, cons
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (ur_ur16e_dls_solve(J, e, o.rows, E + o.damping, dq) != 0) {
+            if (ur_ur16e_dls_solve(J, e, o.rows, UR_UR16E_R(0.1) * E + o.damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {

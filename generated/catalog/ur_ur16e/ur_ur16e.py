@@ -1385,7 +1385,7 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     """Numerical inverse kinematics (section 19.7) for any pose, as the C <robot>_ik_numeric.
 
     Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
-    lambda^2 = |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and
+    lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and
     angle of Rd Re^T, base frame) on the task rows in `rows` (bit k: row k of
     x, y, z, wx, wy, wz); q kept inside the joint limits (`limits`); from q0, then
     from deterministic seeds over the joint ranges (a Halton sequence), each start
@@ -1431,7 +1431,7 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
                 held = _SEED_LIMITED & (((qc >= _SEED_HIGH) & (g > 0)) | ((qc <= _SEED_LOW) & (g < 0)))
                 J = np.where(held[None, :], 0.0, J)
             try:    # the rows form of eq. 19.86: no null-space part for rounding to blow up
-                step = _dls_solve(J, e, rows, E + damping, "ik_numeric")
+                step = _dls_solve(J, e, rows, 0.1 * E + damping, "ik_numeric")
             except np.linalg.LinAlgError:
                 break
             qc = _ik_bound(qc + step, limits)

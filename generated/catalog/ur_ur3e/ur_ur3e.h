@@ -348,7 +348,7 @@ int ur_ur3e_clik_step(const ur_ur3e_real q[6], const ur_ur3e_real Td[16], const 
 /*
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
- * |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
+ * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
  * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
  * limits (a joint at a limit that the descent direction J^T e would push beyond
  * is held for the step); from q0, then from deterministic seeds spread over the
