@@ -88,7 +88,7 @@ REDUNDANCY = """    for (int k = 0; k < 10; ++k) {{
 #   <clik_step(q, fk(q + 0.05), 0, 2, 3, 0.01, dls, 0.1, quat, rows k)...> <dls(q, 30 v, 0.1)...>
 #   (interleaved by joint) [<wrist_weight(q, 0.05, 0.1, 0.2) 36>]
 # at q_j = 0.4 sin(0.9 k + 0.5 j) + 0.1, v_i = sin(k + i), rows k = 1 + (7 k mod 63),
-# W = I + 0.1 (i + 1) (j + 1) / 36 ... as task_weight() below
+# W_ij = [i == j] + 0.1 cos(1 + i + 2 j + k), as task_inputs() below
 TASK = """    for (int k = 0; k < 10; ++k) {{
         {r}::Joints<double> q, q1;
         Eigen::Matrix<double, 6, 1> v;

@@ -949,10 +949,15 @@ ROWS_ORIENTATION = 0x38
 ROWS_ALL = 0x3F
 
 
+def _row_mask(rows):
+    """The six task rows as booleans, bit k of `rows` for row k of x, y, z, wx, wy, wz."""
+    return np.array([bool(rows & (1 << k)) for k in range(6)])
+
+
 def _dls_solve(J, v, rows, d2, name):
     """J^T (J J^T + d2 I)^-1 v on the task rows in `rows` (the others of J and v
     ignored), as the C."""
-    mask = np.array([bool(rows & (1 << k)) for k in range(6)])
+    mask = _row_mask(rows)
     Js, vs = J[mask], np.asarray(v, dtype=float)[mask]
     if not mask.any():
         return np.zeros(6)
@@ -1354,7 +1359,7 @@ def clik_step(q, Td, vd, Kp, Ko, dt, inverse="dls", damping=0.0, orient_error="q
         raise np.linalg.LinAlgError(f"clik_step: the {orient_error} orientation error is singular")
     J = jacobian(q)
     if inverse == "transpose":
-        mask = np.array([bool(rows & (1 << k)) for k in range(6)])
+        mask = _row_mask(rows)
         with np.errstate(all="ignore"):
             qdot = J[mask].T @ v[mask]
     else:
@@ -1392,7 +1397,7 @@ def _pose_error(Td, Te, rows):
     s = sqrt(quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2)
     f = 2 * atan2(s, quat[0]) / s if s > 0 else 2.0
     e = np.concatenate((Td[:3, 3] - Te[:3, 3], f * quat[1:]))
-    mask = np.array([bool(rows & (1 << k)) for k in range(6)])
+    mask = _row_mask(rows)
     return np.where(mask, e, 0.0), mask
 
 
