@@ -26,18 +26,23 @@ int main()
 }}
 """
 
-# ik <robot> <k> <status> <q...>: ik_numeric of fk(q*), q*_j = 0.3 sin(1.7 k + 0.9 j)
+# ik <robot> <k> <status> <q...>: ik_numeric of fk(q*), q*_j = 0.3 sin(1.7 k + 0.9 j), default
+# options; ikn: the same with closed_form false (damped Newton alone)
 IK = """    for (int k = 0; k < 20; ++k) {{
         {r}::Joints<double> q;
         for (int j = 0; j < {n}; ++j) {{
             q(j) = 0.3 * std::sin(1.7 * k + 0.9 * j);
         }}
-        const auto result = {r}::ik_numeric<double>({r}::fk<double>(q));
-        std::printf("ik {r} %d %d", k, result.status);
-        for (int j = 0; j < {n}; ++j) {{
-            std::printf(" %.17g", result.q(j));
+        for (int mode = 0; mode < 2; ++mode) {{
+            {r}::IkOptions<double> options;
+            options.closed_form = options.closed_form && mode == 0;
+            const auto result = {r}::ik_numeric<double>({r}::fk<double>(q), nullptr, options);
+            std::printf("%s {r} %d %d", mode == 0 ? "ik" : "ikn", k, result.status);
+            for (int j = 0; j < {n}; ++j) {{
+                std::printf(" %.17g", result.q(j));
+            }}
+            std::printf("\\n");
         }}
-        std::printf("\\n");
     }}"""
 
 # sigma <robot> <k> <sigma_min> <estimate after 30 steps> <dls_variable damping> <its qdot_0>

@@ -15,19 +15,11 @@ import pytest
 from conftest import SHIPPED, robot_id
 from cpp_differential import tagged
 from dh_reference import Robot, rot_x as _rot_x, rot_y as _rot_y, rot_z as _rot_z
-from verify import euler_xyz
+from verify import euler_xyz, ik_options_type as _options_type
 
 ORIENT = {"euler": 0, "euler_alt": 1, "axis_angle": 2, "quat": 3}
 INVERSE = {"pinv": 0, "dls": 1, "transpose": 2}
 DP = ctypes.POINTER(ctypes.c_double)
-
-
-def _options_type(ctype):
-    class Options(ctypes.Structure):
-        _fields_ = [("max_iterations", ctypes.c_int), ("max_starts", ctypes.c_int),
-                    ("pos_tol", ctype), ("rot_tol", ctype), ("damping", ctype),
-                    ("rows", ctypes.c_uint), ("limits", ctypes.c_int)]
-    return Options
 
 
 def _ptr(a, ctype=ctypes.c_double):
@@ -305,21 +297,24 @@ def test_ik_numeric_10000_poses(path, c_library, record_property):
     count = 10_000
     qs, poses = _reachable_poses(robot, rng, count)
     starts = robot.random_q(rng, count)
-    solutions, solved = np.zeros((count, robot.ndof)), np.zeros(count, dtype=bool)
-    for k in range(count):
-        status, q = ik(poses[k], starts[k])
-        assert status >= -1
-        solved[k] = status >= 0
-        solutions[k] = q
-        assert _within_limits(robot, q), (k, q)
-    rate = solved.mean()
-    record_property("success_rate", float(rate))
-    assert rate >= 0.995, f"{path.stem}: {rate:.4f} of the poses solved"
-    reached = robot.fk_batch(solutions[solved])
-    assert np.abs(reached - poses[solved]).max() <= 1e-10
-    if not solved.all():
-        missed = robot.fk_batch(solutions[~solved])
-        assert np.abs(missed[:, :3, 3] - poses[~solved][:, :3, 3]).max() > 0
+    for closed_form in sorted({ik.defaults.closed_form, 0}, reverse=True):     # damped Newton alone too
+        options = ik.Options.from_buffer_copy(ik.defaults)
+        options.closed_form = closed_form
+        solutions, solved = np.zeros((count, robot.ndof)), np.zeros(count, dtype=bool)
+        for k in range(count):
+            status, q = ik(poses[k], starts[k], options)
+            assert status >= -1
+            solved[k] = status >= 0
+            solutions[k] = q
+            assert _within_limits(robot, q), (k, q)
+        rate = solved.mean()
+        record_property(f"success_rate_closed_form_{closed_form}", float(rate))
+        assert rate >= 0.995, f"{path.stem}, closed_form {closed_form}: {rate:.4f} of the poses solved"
+        reached = robot.fk_batch(solutions[solved])
+        assert np.abs(reached - poses[solved]).max() <= 1e-10
+        if not solved.all():
+            missed = robot.fk_batch(solutions[~solved])
+            assert np.abs(missed[:, :3, 3] - poses[~solved][:, :3, 3]).max() > 0
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
@@ -351,25 +346,92 @@ def test_ik_numeric_python_and_seeds(path, python_module, c_library):
     ik = CIk(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(7)
     qs, poses = _reachable_poses(robot, rng, 40)
-    same = 0
-    for T in poses:
-        status, q_c = ik(T)
-        q_py, info = module.ik_numeric(T)
-        assert status >= 0 and q_py is not None, (status, info)
-        assert np.abs(robot.fk(q_py) - T).max() <= 1e-10
-        assert info["status"] == info["iterations"] >= 0 and info["pos_err"] <= 1e-12
-        same += info["iterations"] == status
-    assert same >= 36, same
+    for closed_form in sorted({ik.defaults.closed_form, 0}, reverse=True):
+        options = ik.Options.from_buffer_copy(ik.defaults)
+        options.closed_form = closed_form
+        same = 0
+        for T in poses:
+            status, q_c = ik(T, None, options)
+            q_py, info = module.ik_numeric(T, closed_form=bool(closed_form))
+            assert status >= 0 and q_py is not None, (status, info)
+            assert np.abs(robot.fk(q_py) - T).max() <= 1e-10
+            assert info["status"] == info["iterations"] >= 0 and info["pos_err"] <= 1e-12
+            same += info["iterations"] == status
+        assert same >= 36, (closed_form, same)
     T = poses[0].copy()
     T[1, 2] = np.nan
     assert ik(T)[0] == -2 and module.ik_numeric(T)[1]["status"] == -2
     assert ik(poses[0], np.full(robot.ndof, np.inf))[0] == -2
     options = ik.Options.from_buffer_copy(ik.defaults)
-    options.max_starts, options.max_iterations = 1, 0
+    options.max_starts, options.max_iterations, options.closed_form = 1, 0, 0
     status, _ = ik(poses[0], qs[1] + 0.5, options)
     assert status == -1
-    q, info = module.ik_numeric(poses[0], qs[1] + 0.5, max_starts=1, max_iterations=0)
+    q, info = module.ik_numeric(poses[0], qs[1] + 0.5, max_starts=1, max_iterations=0, closed_form=False)
     assert q is None and info["status"] == -1
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_ik_numeric_closed_form_seed(path, python_module, c_library):
+    """Where the closed form is emitted, ik_numeric's first start is ik_nearest(T, q0)
+    (the default; closed_form 0 turns it off, and robots without one default to 0):
+    at 200 poses from random starts, C and Python return that solution refined (within
+    1e-9 of it, at most 2 iterations, no restart) wherever it is inside the limits, and
+    it reproduces T to 1e-10 (the NumPy DH product)."""
+    robot, module = Robot(path), python_module(path.stem)
+    ik = CIk(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    has_ik = hasattr(module, "ik_nearest")
+    assert ik.defaults.closed_form == int(has_ik)
+    if not has_ik:
+        return
+    rng = np.random.default_rng(41)
+    qs, poses = _reachable_poses(robot, rng, 200)
+    starts = robot.random_q(rng, 200)
+    seeded = 0
+    for T, q0 in zip(poses, starts):
+        status, q_c = ik(T, q0)
+        q_py, info = module.ik_numeric(T, q0)
+        nearest = module.ik_nearest(T, q0)
+        assert status >= 0 and q_py is not None
+        assert np.abs(robot.fk(q_c) - T).max() <= 1e-10 and np.abs(robot.fk(q_py) - T).max() <= 1e-10
+        if nearest is not None and not nearest[1] & module.IK_OUTSIDE_LIMITS:
+            expected = np.array([math.atan2(math.sin(v), math.cos(v)) if j["revolute"] and not j["limits"]
+                                 else v for v, j in zip(nearest[0], robot.joints)])
+            assert np.abs(q_c - expected).max() <= 1e-9 and np.abs(q_py - expected).max() <= 1e-9
+            assert status <= 2 and info["iterations"] <= 2 and info["restarts"] == 0
+            seeded += 1
+    assert seeded >= 150, seeded
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_ik_numeric_bound_turns_joints_back(path, python_module):
+    """The bound a step is put through: against a brute-force oracle over whole turns at
+    2,000 random q from three times the seed ranges, a limited revolute joint becomes
+    its turn q + 2 pi k nearest q inside its limits where one is, else the limit nearer round the
+    circle; a limited prismatic joint is clipped; an unlimited revolute one is wrapped
+    into (-pi, pi]; every result is inside the limits."""
+    robot, module = Robot(path), python_module(path.stem)
+    low, high = module._SEED_LOW, module._SEED_HIGH
+    rng = np.random.default_rng(5)
+    mid, span = (low + high) / 2, high - low
+    for q in mid + 1.5 * span * rng.uniform(-1, 1, size=(2000, robot.ndof)):
+        bounded = module._ik_bound(q, True)
+        for j, joint in enumerate(robot.joints):
+            lo, hi, v = low[j], high[j], q[j]
+            if joint["limits"] is None:
+                expected = math.atan2(math.sin(v), math.cos(v)) if joint["revolute"] else v
+            elif not joint["revolute"]:
+                expected = min(max(v, lo), hi)
+            elif lo <= v <= hi:
+                expected = v
+            else:
+                turns = [v + 2 * math.pi * k for k in range(-8, 9) if lo <= v + 2 * math.pi * k <= hi]
+                if turns:
+                    expected = min(turns, key=lambda t: abs(t - v))
+                else:       # the limit nearer round the circle
+                    gap = lambda t: abs(math.remainder(v - t, 2 * math.pi))     # noqa: E731
+                    expected = lo if gap(lo) < gap(hi) else hi
+            assert joint["limits"] is None or lo <= bounded[j] <= hi
+            assert abs(bounded[j] - expected) <= 1e-9, (path.stem, j, v, bounded[j], expected)
 
 
 def _jacobian_rows(robot, rng) -> int:
@@ -391,18 +453,22 @@ def test_ik_task_rows_default(path, python_module):
     assert module.IK_ROWS == _jacobian_rows(robot, np.random.default_rng(1))
 
 
-def test_cpp_ik_numeric_matches_c(cpp_differential, c_library):
+@pytest.mark.parametrize("tag", ["ik", "ikn"])
+def test_cpp_ik_numeric_matches_c(cpp_differential, c_library, tag):
     """The C++ ik_numeric (every shipped header in one program, strict flags) at 20 poses
-    per robot: solves where the C does, with the same iterations in at least 90% and
-    solutions reproducing T to 1e-10."""
+    per robot, with the default options (ik) and with closed_form off (ikn): solves
+    where the C does with the same options, with the same iterations in at least 90%
+    and solutions reproducing T to 1e-10."""
     same = total = 0
-    for p, k, row in tagged(cpp_differential, "ik", SHIPPED, 20):
+    for p, k, row in tagged(cpp_differential, tag, SHIPPED, 20):
         robot = Robot(p)
         ik = CIk(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
+        options = ik.Options.from_buffer_copy(ik.defaults)
+        options.closed_form = options.closed_form if tag == "ik" else 0
         status = int(row[0])
         q_star = np.array([0.3 * math.sin(1.7 * k + 0.9 * j) for j in range(robot.ndof)])
         T = robot.fk(q_star)
-        c_status, _ = ik(T)
+        c_status, _ = ik(T, None, options)
         assert (status >= 0) == (c_status >= 0), (p.stem, k)
         if status >= 0:
             assert np.abs(robot.fk(np.array(row[1:])) - T).max() <= 1e-10

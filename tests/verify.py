@@ -212,11 +212,22 @@ def within_limits(robot: Robot, q, slack=0.0) -> bool:
     return all(j["limits"] is None or ok(v, *j["limits"]) for j, v in zip(robot.joints, q))
 
 
+def ik_options_type(ctype):
+    """The C <robot>_ik_options as a ctypes structure, for `ctype` the robot's real."""
+    class Options(ctypes.Structure):
+        _fields_ = [("max_iterations", ctypes.c_int), ("max_starts", ctypes.c_int),
+                    ("pos_tol", ctype), ("rot_tol", ctype), ("damping", ctype),
+                    ("rows", ctypes.c_uint), ("limits", ctypes.c_int),
+                    ("closed_form", ctypes.c_int)]
+    return Options
+
+
 def _check_differential(module, robot, q, size):
     """Section 19.7 at one q: the quaternion and axis-angle errors between fk(q) and
     fk(q0) agree by sin(theta) r = 2 eta sin(theta/2) r; clik_step is q0 + dt J^# v
     with the oracle's J and v = [Kp e_p; Ko eps] (eq. 19.124-19.147); ik_numeric from
-    q0 (a nearby start) reproduces fk(q) to 1e-10 of the scale, within the limits."""
+    q0 (a nearby start), seeded by the closed form where there is one and by damped
+    Newton alone, reproduces fk(q) to 1e-10 of the scale, within the limits."""
     q0 = nearby_start(robot, q)
     Td, Te = robot.fk(q), robot.fk(q0)
     eps = module.orientation_error_quat(Td, Te)
@@ -226,10 +237,11 @@ def _check_differential(module, robot, q, size):
     want = q0 + 0.01 * robot.saturated(dls_reference(robot.jacobian(q0), v, DAMPING))
     got = module.clik_step(q0, Td, np.zeros(6), 2.0, 3.0, 0.01, "dls", DAMPING, "quat")
     _close(got, want, 1e-11 * size * (1 + np.abs(want).max()), "clik_step")
-    solution, info = module.ik_numeric(Td, q0)
-    assert solution is not None, info
-    _close(robot.fk(solution), Td, 1e-10 * size, "ik_numeric")
-    assert within_limits(robot, solution)
+    for closed_form in (True, False):
+        solution, info = module.ik_numeric(Td, q0, closed_form=closed_form)
+        assert solution is not None, (closed_form, info)
+        _close(robot.fk(solution), Td, 1e-10 * size, f"ik_numeric, closed_form {closed_form}")
+        assert within_limits(robot, solution)
 
 
 def _check_sigma(module, robot, q):
@@ -526,8 +538,8 @@ def _check_c_task(lib, prefix, module, q, real, ctype, precision):
 
 def _check_c_differential(lib, prefix, module, robot, q, real, ctype, precision):
     """The C clik_step equals the Python one (1e-10 in double, 1e-3 in float, as dls);
-    the C ik_numeric from a nearby start converges, to 1e-10 (double) or 1e-4 (float)
-    of the scale, within the limits."""
+    the C ik_numeric from a nearby start converges, with the default options and with
+    closed_form 0, to 1e-10 (double) or 1e-4 (float) of the scale, within the limits."""
     P = ctypes.POINTER(ctype)
     ptr = lambda a: a.ctypes.data_as(P)  # noqa: E731
     size, n = scale(robot), robot.ndof
@@ -543,11 +555,16 @@ def _check_c_differential(lib, prefix, module, robot, q, real, ctype, precision)
         _close(out, want, tol, f"C {precision} clik_step, rows {rows:#x}")
     solve = getattr(lib, f"{prefix}_ik_numeric")
     solve.argtypes = [P, P, ctypes.c_void_p, P]
-    status = solve(ptr(Td), ptr(qa), None, ptr(out))
-    assert status >= 0, f"C {precision} ik_numeric: status {status}"
-    bound = (1e-4 if precision == "float" else 1e-10) * size
-    _close(robot.fk(out.astype(float)), robot.fk(q), bound, f"C {precision} ik_numeric")
-    assert within_limits(robot, out.astype(float), 1e-6 if precision == "float" else 0.0)
+    newton = ik_options_type(ctype)()
+    getattr(lib, f"{prefix}_ik_options_default")(ctypes.byref(newton))
+    newton.closed_form = 0
+    for options in (None, ctypes.byref(newton)):
+        status = solve(ptr(Td), ptr(qa), options, ptr(out))
+        label = f"C {precision} ik_numeric{'' if options is None else ', closed_form 0'}"
+        assert status >= 0, f"{label}: status {status}"
+        bound = (1e-4 if precision == "float" else 1e-10) * size
+        _close(robot.fk(out.astype(float)), robot.fk(q), bound, label)
+        assert within_limits(robot, out.astype(float), 1e-6 if precision == "float" else 0.0)
 
 
 def _check_c_sigma(lib, prefix, module, q, real, ctype, precision):

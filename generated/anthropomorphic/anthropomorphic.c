@@ -16,6 +16,8 @@
 #define ANTHROPOMORPHIC_ATAN atanf
 #define ANTHROPOMORPHIC_POW powf
 #define ANTHROPOMORPHIC_FABS fabsf
+#define ANTHROPOMORPHIC_FLOOR floorf
+#define ANTHROPOMORPHIC_CEIL ceilf
 #define ANTHROPOMORPHIC_REAL_MAX FLT_MAX
 #ifndef ANTHROPOMORPHIC_EULER_EPS
 #define ANTHROPOMORPHIC_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define ANTHROPOMORPHIC_ATAN atan
 #define ANTHROPOMORPHIC_POW pow
 #define ANTHROPOMORPHIC_FABS fabs
+#define ANTHROPOMORPHIC_FLOOR floor
+#define ANTHROPOMORPHIC_CEIL ceil
 #define ANTHROPOMORPHIC_REAL_MAX DBL_MAX
 #ifndef ANTHROPOMORPHIC_EULER_EPS
 #define ANTHROPOMORPHIC_EULER_EPS 1e-9
 #endif
 #endif
+#define ANTHROPOMORPHIC_TWO_PI ANTHROPOMORPHIC_R(6.283185307179586)
 
 #if defined(ANTHROPOMORPHIC_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
@@ -1584,6 +1589,7 @@ static const anthropomorphic_real anthropomorphic_seed_low[6] = { ANTHROPOMORPHI
 static const anthropomorphic_real anthropomorphic_seed_high[6] = { ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793) };
 static const unsigned char anthropomorphic_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char anthropomorphic_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char anthropomorphic_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char anthropomorphic_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void anthropomorphic_ik_options_default(anthropomorphic_ik_options *options)
@@ -1595,6 +1601,7 @@ void anthropomorphic_ik_options_default(anthropomorphic_ik_options *options)
     options->damping = ANTHROPOMORPHIC_R(0.0);
     options->rows = ANTHROPOMORPHIC_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1607,6 +1614,16 @@ static anthropomorphic_real anthropomorphic_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void anthropomorphic_ik_seed(unsigned k, anthropomorphic_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = anthropomorphic_seed_low[j]
+              + (anthropomorphic_seed_high[j] - anthropomorphic_seed_low[j]) * anthropomorphic_halton(k, anthropomorphic_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1632,14 +1649,31 @@ static void anthropomorphic_pose_error(const anthropomorphic_real Td[16], const 
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void anthropomorphic_ik_bound(anthropomorphic_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && anthropomorphic_seed_limited[j]) {
-            q[j] = q[j] < anthropomorphic_seed_low[j] ? anthropomorphic_seed_low[j]
-                 : q[j] > anthropomorphic_seed_high[j] ? anthropomorphic_seed_high[j] : q[j];
+            const anthropomorphic_real lo = anthropomorphic_seed_low[j], hi = anthropomorphic_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (anthropomorphic_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    anthropomorphic_real r = q[j] - ANTHROPOMORPHIC_TWO_PI * ANTHROPOMORPHIC_FLOOR((q[j] - lo) / ANTHROPOMORPHIC_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += ANTHROPOMORPHIC_TWO_PI * ANTHROPOMORPHIC_FLOOR((hi - r) / ANTHROPOMORPHIC_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + ANTHROPOMORPHIC_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (anthropomorphic_seed_wrapped[j]) {
             q[j] = ANTHROPOMORPHIC_ATAN2(ANTHROPOMORPHIC_SIN(q[j]), ANTHROPOMORPHIC_COS(q[j]));
         }
@@ -1651,7 +1685,7 @@ int anthropomorphic_ik_numeric(const anthropomorphic_real T[16], const anthropom
     anthropomorphic_ik_options o;
     anthropomorphic_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     anthropomorphic_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1670,11 +1704,20 @@ int anthropomorphic_ik_numeric(const anthropomorphic_real T[16], const anthropom
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : anthropomorphic_seed_low[j] + (anthropomorphic_seed_high[j] - anthropomorphic_seed_low[j])
-                    * anthropomorphic_halton((unsigned)(start + (q0 ? 0 : 1)), anthropomorphic_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const anthropomorphic_real zero[6] = { 0 };
+            const int flags = anthropomorphic_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            anthropomorphic_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         anthropomorphic_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1707,12 +1750,15 @@ int anthropomorphic_ik_numeric(const anthropomorphic_real T[16], const anthropom
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= anthropomorphic_seed_high[j], at_low = qc[j] <= anthropomorphic_seed_low[j];
                 anthropomorphic_real g = 0;
+                if (!anthropomorphic_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (anthropomorphic_seed_limited[j] && ((qc[j] >= anthropomorphic_seed_high[j] && g > 0) ||
-                                               (qc[j] <= anthropomorphic_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -1940,19 +1986,16 @@ static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_r
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static anthropomorphic_real anthropomorphic_angle(anthropomorphic_real x)
 {
-    return ANTHROPOMORPHIC_ATAN2(ANTHROPOMORPHIC_SIN(x), ANTHROPOMORPHIC_COS(x));
+    if (x > -ANTHROPOMORPHIC_PI && x <= ANTHROPOMORPHIC_PI) {
+        return x;
+    }
+    x -= ANTHROPOMORPHIC_TWO_PI * ANTHROPOMORPHIC_FLOOR((x + ANTHROPOMORPHIC_PI) / ANTHROPOMORPHIC_TWO_PI);
+    return x > -ANTHROPOMORPHIC_PI ? (x > ANTHROPOMORPHIC_PI ? ANTHROPOMORPHIC_PI : x) : x + ANTHROPOMORPHIC_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
-#define ANTHROPOMORPHIC_FLOOR floorf
-#define ANTHROPOMORPHIC_CEIL ceilf
-#else
-#define ANTHROPOMORPHIC_FLOOR floor
-#define ANTHROPOMORPHIC_CEIL ceil
-#endif
-#define ANTHROPOMORPHIC_TWO_PI ANTHROPOMORPHIC_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

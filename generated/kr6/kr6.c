@@ -16,6 +16,8 @@
 #define KR6_ATAN atanf
 #define KR6_POW powf
 #define KR6_FABS fabsf
+#define KR6_FLOOR floorf
+#define KR6_CEIL ceilf
 #define KR6_REAL_MAX FLT_MAX
 #ifndef KR6_EULER_EPS
 #define KR6_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define KR6_ATAN atan
 #define KR6_POW pow
 #define KR6_FABS fabs
+#define KR6_FLOOR floor
+#define KR6_CEIL ceil
 #define KR6_REAL_MAX DBL_MAX
 #ifndef KR6_EULER_EPS
 #define KR6_EULER_EPS 1e-9
 #endif
 #endif
+#define KR6_TWO_PI KR6_R(6.283185307179586)
 
 #if defined(KR6_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
@@ -1718,6 +1723,7 @@ static const kr6_real kr6_seed_low[6] = { KR6_R(-2.9670597283903604), KR6_R(-3.3
 static const kr6_real kr6_seed_high[6] = { KR6_R(2.9670597283903604), KR6_R(0.7853981633974483), KR6_R(2.7227136331111543), KR6_R(3.22885911618951), KR6_R(2.0943951023931957), KR6_R(6.1086523819801535) };
 static const unsigned char kr6_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kr6_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char kr6_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kr6_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void kr6_ik_options_default(kr6_ik_options *options)
@@ -1729,6 +1735,7 @@ void kr6_ik_options_default(kr6_ik_options *options)
     options->damping = KR6_R(0.0);
     options->rows = KR6_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1741,6 +1748,16 @@ static kr6_real kr6_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void kr6_ik_seed(unsigned k, kr6_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = kr6_seed_low[j]
+              + (kr6_seed_high[j] - kr6_seed_low[j]) * kr6_halton(k, kr6_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1766,14 +1783,31 @@ static void kr6_pose_error(const kr6_real Td[16], const kr6_real Te[16], unsigne
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void kr6_ik_bound(kr6_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && kr6_seed_limited[j]) {
-            q[j] = q[j] < kr6_seed_low[j] ? kr6_seed_low[j]
-                 : q[j] > kr6_seed_high[j] ? kr6_seed_high[j] : q[j];
+            const kr6_real lo = kr6_seed_low[j], hi = kr6_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (kr6_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    kr6_real r = q[j] - KR6_TWO_PI * KR6_FLOOR((q[j] - lo) / KR6_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += KR6_TWO_PI * KR6_FLOOR((hi - r) / KR6_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + KR6_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (kr6_seed_wrapped[j]) {
             q[j] = KR6_ATAN2(KR6_SIN(q[j]), KR6_COS(q[j]));
         }
@@ -1785,7 +1819,7 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
     kr6_ik_options o;
     kr6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kr6_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1804,11 +1838,20 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : kr6_seed_low[j] + (kr6_seed_high[j] - kr6_seed_low[j])
-                    * kr6_halton((unsigned)(start + (q0 ? 0 : 1)), kr6_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const kr6_real zero[6] = { 0 };
+            const int flags = kr6_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & KR6_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            kr6_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kr6_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1841,12 +1884,15 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= kr6_seed_high[j], at_low = qc[j] <= kr6_seed_low[j];
                 kr6_real g = 0;
+                if (!kr6_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (kr6_seed_limited[j] && ((qc[j] >= kr6_seed_high[j] && g > 0) ||
-                                               (qc[j] <= kr6_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2074,19 +2120,16 @@ static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real t[2], in
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static kr6_real kr6_angle(kr6_real x)
 {
-    return KR6_ATAN2(KR6_SIN(x), KR6_COS(x));
+    if (x > -KR6_PI && x <= KR6_PI) {
+        return x;
+    }
+    x -= KR6_TWO_PI * KR6_FLOOR((x + KR6_PI) / KR6_TWO_PI);
+    return x > -KR6_PI ? (x > KR6_PI ? KR6_PI : x) : x + KR6_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
-#define KR6_FLOOR floorf
-#define KR6_CEIL ceilf
-#else
-#define KR6_FLOOR floor
-#define KR6_CEIL ceil
-#endif
-#define KR6_TWO_PI KR6_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

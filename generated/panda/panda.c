@@ -16,6 +16,8 @@
 #define PANDA_ATAN atanf
 #define PANDA_POW powf
 #define PANDA_FABS fabsf
+#define PANDA_FLOOR floorf
+#define PANDA_CEIL ceilf
 #define PANDA_REAL_MAX FLT_MAX
 #ifndef PANDA_EULER_EPS
 #define PANDA_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define PANDA_ATAN atan
 #define PANDA_POW pow
 #define PANDA_FABS fabs
+#define PANDA_FLOOR floor
+#define PANDA_CEIL ceil
 #define PANDA_REAL_MAX DBL_MAX
 #ifndef PANDA_EULER_EPS
 #define PANDA_EULER_EPS 1e-9
 #endif
 #endif
+#define PANDA_TWO_PI PANDA_R(6.283185307179586)
 
 #if defined(PANDA_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
@@ -2051,6 +2056,7 @@ static const panda_real panda_seed_low[7] = { PANDA_R(-2.8973), PANDA_R(-1.7628)
 static const panda_real panda_seed_high[7] = { PANDA_R(2.8973), PANDA_R(1.7628), PANDA_R(2.8973), PANDA_R(-0.0698), PANDA_R(2.8973), PANDA_R(3.7525), PANDA_R(2.8973) };
 static const unsigned char panda_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char panda_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
+static const unsigned char panda_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char panda_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void panda_ik_options_default(panda_ik_options *options)
@@ -2062,6 +2068,7 @@ void panda_ik_options_default(panda_ik_options *options)
     options->damping = PANDA_R(0.0);
     options->rows = PANDA_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2074,6 +2081,16 @@ static panda_real panda_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void panda_ik_seed(unsigned k, panda_real qc[7])
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        qc[j] = panda_seed_low[j]
+              + (panda_seed_high[j] - panda_seed_low[j]) * panda_halton(k, panda_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -2099,14 +2116,31 @@ static void panda_pose_error(const panda_real Td[16], const panda_real Te[16], u
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void panda_ik_bound(panda_real q[7], int limits)
 {
     int j;
     for (j = 0; j < 7; ++j) {
         if (limits && panda_seed_limited[j]) {
-            q[j] = q[j] < panda_seed_low[j] ? panda_seed_low[j]
-                 : q[j] > panda_seed_high[j] ? panda_seed_high[j] : q[j];
+            const panda_real lo = panda_seed_low[j], hi = panda_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (panda_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    panda_real r = q[j] - PANDA_TWO_PI * PANDA_FLOOR((q[j] - lo) / PANDA_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += PANDA_TWO_PI * PANDA_FLOOR((hi - r) / PANDA_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + PANDA_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (panda_seed_wrapped[j]) {
             q[j] = PANDA_ATAN2(PANDA_SIN(q[j]), PANDA_COS(q[j]));
         }
@@ -2117,7 +2151,7 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
 {
     panda_ik_options o;
     panda_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -2136,11 +2170,13 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 7; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : panda_seed_low[j] + (panda_seed_high[j] - panda_seed_low[j])
-                    * panda_halton((unsigned)(start + (q0 ? 0 : 1)), panda_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 7; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            panda_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         panda_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -2173,12 +2209,15 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= panda_seed_high[j], at_low = qc[j] <= panda_seed_low[j];
                 panda_real g = 0;
+                if (!panda_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[7 * r + j] * e[r];
                 }
-                if (panda_seed_limited[j] && ((qc[j] >= panda_seed_high[j] && g > 0) ||
-                                               (qc[j] <= panda_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[7 * r + j] = 0;
                     }

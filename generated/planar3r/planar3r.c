@@ -16,6 +16,8 @@
 #define PLANAR3R_ATAN atanf
 #define PLANAR3R_POW powf
 #define PLANAR3R_FABS fabsf
+#define PLANAR3R_FLOOR floorf
+#define PLANAR3R_CEIL ceilf
 #define PLANAR3R_REAL_MAX FLT_MAX
 #ifndef PLANAR3R_EULER_EPS
 #define PLANAR3R_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define PLANAR3R_ATAN atan
 #define PLANAR3R_POW pow
 #define PLANAR3R_FABS fabs
+#define PLANAR3R_FLOOR floor
+#define PLANAR3R_CEIL ceil
 #define PLANAR3R_REAL_MAX DBL_MAX
 #ifndef PLANAR3R_EULER_EPS
 #define PLANAR3R_EULER_EPS 1e-9
 #endif
 #endif
+#define PLANAR3R_TWO_PI PLANAR3R_R(6.283185307179586)
 
 #if defined(PLANAR3R_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
@@ -1421,6 +1426,7 @@ static const planar3r_real planar3r_seed_low[3] = { PLANAR3R_R(-3.14159265358979
 static const planar3r_real planar3r_seed_high[3] = { PLANAR3R_R(3.141592653589793), PLANAR3R_R(3.141592653589793), PLANAR3R_R(3.141592653589793) };
 static const unsigned char planar3r_seed_limited[3] = { 0, 0, 0 };
 static const unsigned char planar3r_seed_wrapped[3] = { 1, 1, 1 };
+static const unsigned char planar3r_seed_turns[3] = { 1, 1, 1 };
 static const unsigned char planar3r_seed_primes[3] = { 2, 3, 5 };
 
 void planar3r_ik_options_default(planar3r_ik_options *options)
@@ -1432,6 +1438,7 @@ void planar3r_ik_options_default(planar3r_ik_options *options)
     options->damping = PLANAR3R_R(0.0);
     options->rows = PLANAR3R_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1444,6 +1451,16 @@ static planar3r_real planar3r_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void planar3r_ik_seed(unsigned k, planar3r_real qc[3])
+{
+    int j;
+    for (j = 0; j < 3; ++j) {
+        qc[j] = planar3r_seed_low[j]
+              + (planar3r_seed_high[j] - planar3r_seed_low[j]) * planar3r_halton(k, planar3r_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1469,14 +1486,31 @@ static void planar3r_pose_error(const planar3r_real Td[16], const planar3r_real 
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void planar3r_ik_bound(planar3r_real q[3], int limits)
 {
     int j;
     for (j = 0; j < 3; ++j) {
         if (limits && planar3r_seed_limited[j]) {
-            q[j] = q[j] < planar3r_seed_low[j] ? planar3r_seed_low[j]
-                 : q[j] > planar3r_seed_high[j] ? planar3r_seed_high[j] : q[j];
+            const planar3r_real lo = planar3r_seed_low[j], hi = planar3r_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (planar3r_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    planar3r_real r = q[j] - PLANAR3R_TWO_PI * PLANAR3R_FLOOR((q[j] - lo) / PLANAR3R_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += PLANAR3R_TWO_PI * PLANAR3R_FLOOR((hi - r) / PLANAR3R_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + PLANAR3R_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (planar3r_seed_wrapped[j]) {
             q[j] = PLANAR3R_ATAN2(PLANAR3R_SIN(q[j]), PLANAR3R_COS(q[j]));
         }
@@ -1487,7 +1521,7 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
 {
     planar3r_ik_options o;
     planar3r_real qc[3], dq[3], Te[16], J[18], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1506,11 +1540,13 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 3; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : planar3r_seed_low[j] + (planar3r_seed_high[j] - planar3r_seed_low[j])
-                    * planar3r_halton((unsigned)(start + (q0 ? 0 : 1)), planar3r_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 3; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            planar3r_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         planar3r_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1543,12 +1579,15 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= planar3r_seed_high[j], at_low = qc[j] <= planar3r_seed_low[j];
                 planar3r_real g = 0;
+                if (!planar3r_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[3 * r + j] * e[r];
                 }
-                if (planar3r_seed_limited[j] && ((qc[j] >= planar3r_seed_high[j] && g > 0) ||
-                                               (qc[j] <= planar3r_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[3 * r + j] = 0;
                     }

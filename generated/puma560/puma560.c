@@ -16,6 +16,8 @@
 #define PUMA560_ATAN atanf
 #define PUMA560_POW powf
 #define PUMA560_FABS fabsf
+#define PUMA560_FLOOR floorf
+#define PUMA560_CEIL ceilf
 #define PUMA560_REAL_MAX FLT_MAX
 #ifndef PUMA560_EULER_EPS
 #define PUMA560_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define PUMA560_ATAN atan
 #define PUMA560_POW pow
 #define PUMA560_FABS fabs
+#define PUMA560_FLOOR floor
+#define PUMA560_CEIL ceil
 #define PUMA560_REAL_MAX DBL_MAX
 #ifndef PUMA560_EULER_EPS
 #define PUMA560_EULER_EPS 1e-9
 #endif
 #endif
+#define PUMA560_TWO_PI PUMA560_R(6.283185307179586)
 
 #if defined(PUMA560_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
@@ -1612,6 +1617,7 @@ static const puma560_real puma560_seed_low[6] = { PUMA560_R(-2.792526803190927),
 static const puma560_real puma560_seed_high[6] = { PUMA560_R(2.792526803190927), PUMA560_R(0.7853981633974483), PUMA560_R(3.9269908169872414), PUMA560_R(2.9670597283903604), PUMA560_R(1.7453292519943295), PUMA560_R(4.642575810304916) };
 static const unsigned char puma560_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char puma560_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char puma560_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char puma560_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void puma560_ik_options_default(puma560_ik_options *options)
@@ -1623,6 +1629,7 @@ void puma560_ik_options_default(puma560_ik_options *options)
     options->damping = PUMA560_R(0.0);
     options->rows = PUMA560_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1635,6 +1642,16 @@ static puma560_real puma560_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void puma560_ik_seed(unsigned k, puma560_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = puma560_seed_low[j]
+              + (puma560_seed_high[j] - puma560_seed_low[j]) * puma560_halton(k, puma560_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1660,14 +1677,31 @@ static void puma560_pose_error(const puma560_real Td[16], const puma560_real Te[
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void puma560_ik_bound(puma560_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && puma560_seed_limited[j]) {
-            q[j] = q[j] < puma560_seed_low[j] ? puma560_seed_low[j]
-                 : q[j] > puma560_seed_high[j] ? puma560_seed_high[j] : q[j];
+            const puma560_real lo = puma560_seed_low[j], hi = puma560_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (puma560_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    puma560_real r = q[j] - PUMA560_TWO_PI * PUMA560_FLOOR((q[j] - lo) / PUMA560_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += PUMA560_TWO_PI * PUMA560_FLOOR((hi - r) / PUMA560_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + PUMA560_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (puma560_seed_wrapped[j]) {
             q[j] = PUMA560_ATAN2(PUMA560_SIN(q[j]), PUMA560_COS(q[j]));
         }
@@ -1679,7 +1713,7 @@ int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const p
     puma560_ik_options o;
     puma560_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     puma560_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1698,11 +1732,20 @@ int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const p
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : puma560_seed_low[j] + (puma560_seed_high[j] - puma560_seed_low[j])
-                    * puma560_halton((unsigned)(start + (q0 ? 0 : 1)), puma560_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const puma560_real zero[6] = { 0 };
+            const int flags = puma560_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & PUMA560_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            puma560_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         puma560_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1735,12 +1778,15 @@ int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const p
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= puma560_seed_high[j], at_low = qc[j] <= puma560_seed_low[j];
                 puma560_real g = 0;
+                if (!puma560_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (puma560_seed_limited[j] && ((qc[j] >= puma560_seed_high[j] && g > 0) ||
-                                               (qc[j] <= puma560_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -1968,19 +2014,16 @@ static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, p
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static puma560_real puma560_angle(puma560_real x)
 {
-    return PUMA560_ATAN2(PUMA560_SIN(x), PUMA560_COS(x));
+    if (x > -PUMA560_PI && x <= PUMA560_PI) {
+        return x;
+    }
+    x -= PUMA560_TWO_PI * PUMA560_FLOOR((x + PUMA560_PI) / PUMA560_TWO_PI);
+    return x > -PUMA560_PI ? (x > PUMA560_PI ? PUMA560_PI : x) : x + PUMA560_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
-#define PUMA560_FLOOR floorf
-#define PUMA560_CEIL ceilf
-#else
-#define PUMA560_FLOOR floor
-#define PUMA560_CEIL ceil
-#endif
-#define PUMA560_TWO_PI PUMA560_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

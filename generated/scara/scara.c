@@ -16,6 +16,8 @@
 #define SCARA_ATAN atanf
 #define SCARA_POW powf
 #define SCARA_FABS fabsf
+#define SCARA_FLOOR floorf
+#define SCARA_CEIL ceilf
 #define SCARA_REAL_MAX FLT_MAX
 #ifndef SCARA_EULER_EPS
 #define SCARA_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define SCARA_ATAN atan
 #define SCARA_POW pow
 #define SCARA_FABS fabs
+#define SCARA_FLOOR floor
+#define SCARA_CEIL ceil
 #define SCARA_REAL_MAX DBL_MAX
 #ifndef SCARA_EULER_EPS
 #define SCARA_EULER_EPS 1e-9
 #endif
 #endif
+#define SCARA_TWO_PI SCARA_R(6.283185307179586)
 
 #if defined(SCARA_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
@@ -1419,6 +1424,7 @@ static const scara_real scara_seed_low[4] = { SCARA_R(-2.303834612632515), SCARA
 static const scara_real scara_seed_high[4] = { SCARA_R(2.303834612632515), SCARA_R(2.4609142453120048), SCARA_R(0.0), SCARA_R(6.283185307179586) };
 static const unsigned char scara_seed_limited[4] = { 1, 1, 1, 1 };
 static const unsigned char scara_seed_wrapped[4] = { 0, 0, 0, 0 };
+static const unsigned char scara_seed_turns[4] = { 1, 1, 0, 1 };
 static const unsigned char scara_seed_primes[4] = { 2, 3, 5, 7 };
 
 void scara_ik_options_default(scara_ik_options *options)
@@ -1430,6 +1436,7 @@ void scara_ik_options_default(scara_ik_options *options)
     options->damping = SCARA_R(0.0);
     options->rows = SCARA_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1442,6 +1449,16 @@ static scara_real scara_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void scara_ik_seed(unsigned k, scara_real qc[4])
+{
+    int j;
+    for (j = 0; j < 4; ++j) {
+        qc[j] = scara_seed_low[j]
+              + (scara_seed_high[j] - scara_seed_low[j]) * scara_halton(k, scara_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1467,14 +1484,31 @@ static void scara_pose_error(const scara_real Td[16], const scara_real Te[16], u
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void scara_ik_bound(scara_real q[4], int limits)
 {
     int j;
     for (j = 0; j < 4; ++j) {
         if (limits && scara_seed_limited[j]) {
-            q[j] = q[j] < scara_seed_low[j] ? scara_seed_low[j]
-                 : q[j] > scara_seed_high[j] ? scara_seed_high[j] : q[j];
+            const scara_real lo = scara_seed_low[j], hi = scara_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (scara_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    scara_real r = q[j] - SCARA_TWO_PI * SCARA_FLOOR((q[j] - lo) / SCARA_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += SCARA_TWO_PI * SCARA_FLOOR((hi - r) / SCARA_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + SCARA_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (scara_seed_wrapped[j]) {
             q[j] = SCARA_ATAN2(SCARA_SIN(q[j]), SCARA_COS(q[j]));
         }
@@ -1485,7 +1519,7 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
 {
     scara_ik_options o;
     scara_real qc[4], dq[4], Te[16], J[24], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1504,11 +1538,13 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 4; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : scara_seed_low[j] + (scara_seed_high[j] - scara_seed_low[j])
-                    * scara_halton((unsigned)(start + (q0 ? 0 : 1)), scara_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 4; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            scara_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         scara_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1541,12 +1577,15 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= scara_seed_high[j], at_low = qc[j] <= scara_seed_low[j];
                 scara_real g = 0;
+                if (!scara_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[4 * r + j] * e[r];
                 }
-                if (scara_seed_limited[j] && ((qc[j] >= scara_seed_high[j] && g > 0) ||
-                                               (qc[j] <= scara_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[4 * r + j] = 0;
                     }

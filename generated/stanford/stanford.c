@@ -16,6 +16,8 @@
 #define STANFORD_ATAN atanf
 #define STANFORD_POW powf
 #define STANFORD_FABS fabsf
+#define STANFORD_FLOOR floorf
+#define STANFORD_CEIL ceilf
 #define STANFORD_REAL_MAX FLT_MAX
 #ifndef STANFORD_EULER_EPS
 #define STANFORD_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define STANFORD_ATAN atan
 #define STANFORD_POW pow
 #define STANFORD_FABS fabs
+#define STANFORD_FLOOR floor
+#define STANFORD_CEIL ceil
 #define STANFORD_REAL_MAX DBL_MAX
 #ifndef STANFORD_EULER_EPS
 #define STANFORD_EULER_EPS 1e-9
 #endif
 #endif
+#define STANFORD_TWO_PI STANFORD_R(6.283185307179586)
 
 #if defined(STANFORD_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
@@ -1608,6 +1613,7 @@ static const stanford_real stanford_seed_low[6] = { STANFORD_R(-3.14159265358979
 static const stanford_real stanford_seed_high[6] = { STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(1.2), STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(3.141592653589793) };
 static const unsigned char stanford_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char stanford_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char stanford_seed_turns[6] = { 1, 1, 0, 1, 1, 1 };
 static const unsigned char stanford_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void stanford_ik_options_default(stanford_ik_options *options)
@@ -1619,6 +1625,7 @@ void stanford_ik_options_default(stanford_ik_options *options)
     options->damping = STANFORD_R(0.0);
     options->rows = STANFORD_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1631,6 +1638,16 @@ static stanford_real stanford_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void stanford_ik_seed(unsigned k, stanford_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = stanford_seed_low[j]
+              + (stanford_seed_high[j] - stanford_seed_low[j]) * stanford_halton(k, stanford_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1656,14 +1673,31 @@ static void stanford_pose_error(const stanford_real Td[16], const stanford_real 
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void stanford_ik_bound(stanford_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && stanford_seed_limited[j]) {
-            q[j] = q[j] < stanford_seed_low[j] ? stanford_seed_low[j]
-                 : q[j] > stanford_seed_high[j] ? stanford_seed_high[j] : q[j];
+            const stanford_real lo = stanford_seed_low[j], hi = stanford_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (stanford_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    stanford_real r = q[j] - STANFORD_TWO_PI * STANFORD_FLOOR((q[j] - lo) / STANFORD_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += STANFORD_TWO_PI * STANFORD_FLOOR((hi - r) / STANFORD_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + STANFORD_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (stanford_seed_wrapped[j]) {
             q[j] = STANFORD_ATAN2(STANFORD_SIN(q[j]), STANFORD_COS(q[j]));
         }
@@ -1675,7 +1709,7 @@ int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, cons
     stanford_ik_options o;
     stanford_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     stanford_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1694,11 +1728,20 @@ int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, cons
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : stanford_seed_low[j] + (stanford_seed_high[j] - stanford_seed_low[j])
-                    * stanford_halton((unsigned)(start + (q0 ? 0 : 1)), stanford_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const stanford_real zero[6] = { 0 };
+            const int flags = stanford_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & STANFORD_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            stanford_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         stanford_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1731,12 +1774,15 @@ int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, cons
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= stanford_seed_high[j], at_low = qc[j] <= stanford_seed_low[j];
                 stanford_real g = 0;
+                if (!stanford_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (stanford_seed_limited[j] && ((qc[j] >= stanford_seed_high[j] && g > 0) ||
-                                               (qc[j] <= stanford_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -1964,19 +2010,16 @@ static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real 
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static stanford_real stanford_angle(stanford_real x)
 {
-    return STANFORD_ATAN2(STANFORD_SIN(x), STANFORD_COS(x));
+    if (x > -STANFORD_PI && x <= STANFORD_PI) {
+        return x;
+    }
+    x -= STANFORD_TWO_PI * STANFORD_FLOOR((x + STANFORD_PI) / STANFORD_TWO_PI);
+    return x > -STANFORD_PI ? (x > STANFORD_PI ? STANFORD_PI : x) : x + STANFORD_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
-#define STANFORD_FLOOR floorf
-#define STANFORD_CEIL ceilf
-#else
-#define STANFORD_FLOOR floor
-#define STANFORD_CEIL ceil
-#endif
-#define STANFORD_TWO_PI STANFORD_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

@@ -16,6 +16,8 @@
 #define UR5_ATAN atanf
 #define UR5_POW powf
 #define UR5_FABS fabsf
+#define UR5_FLOOR floorf
+#define UR5_CEIL ceilf
 #define UR5_REAL_MAX FLT_MAX
 #ifndef UR5_EULER_EPS
 #define UR5_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define UR5_ATAN atan
 #define UR5_POW pow
 #define UR5_FABS fabs
+#define UR5_FLOOR floor
+#define UR5_CEIL ceil
 #define UR5_REAL_MAX DBL_MAX
 #ifndef UR5_EULER_EPS
 #define UR5_EULER_EPS 1e-9
 #endif
 #endif
+#define UR5_TWO_PI UR5_R(6.283185307179586)
 
 #if defined(UR5_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UR5_USE_FLOAT)
@@ -1717,6 +1722,7 @@ static const ur5_real ur5_seed_low[6] = { UR5_R(-6.283185307179586), UR5_R(-6.28
 static const ur5_real ur5_seed_high[6] = { UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586) };
 static const unsigned char ur5_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur5_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char ur5_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur5_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void ur5_ik_options_default(ur5_ik_options *options)
@@ -1728,6 +1734,7 @@ void ur5_ik_options_default(ur5_ik_options *options)
     options->damping = UR5_R(0.0);
     options->rows = UR5_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1740,6 +1747,16 @@ static ur5_real ur5_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void ur5_ik_seed(unsigned k, ur5_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = ur5_seed_low[j]
+              + (ur5_seed_high[j] - ur5_seed_low[j]) * ur5_halton(k, ur5_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1765,14 +1782,31 @@ static void ur5_pose_error(const ur5_real Td[16], const ur5_real Te[16], unsigne
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void ur5_ik_bound(ur5_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && ur5_seed_limited[j]) {
-            q[j] = q[j] < ur5_seed_low[j] ? ur5_seed_low[j]
-                 : q[j] > ur5_seed_high[j] ? ur5_seed_high[j] : q[j];
+            const ur5_real lo = ur5_seed_low[j], hi = ur5_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (ur5_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    ur5_real r = q[j] - UR5_TWO_PI * UR5_FLOOR((q[j] - lo) / UR5_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += UR5_TWO_PI * UR5_FLOOR((hi - r) / UR5_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + UR5_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (ur5_seed_wrapped[j]) {
             q[j] = UR5_ATAN2(UR5_SIN(q[j]), UR5_COS(q[j]));
         }
@@ -1784,7 +1818,7 @@ int ur5_ik_numeric(const ur5_real T[16], const ur5_real *q0, const ur5_ik_option
     ur5_ik_options o;
     ur5_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ur5_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1803,11 +1837,13 @@ int ur5_ik_numeric(const ur5_real T[16], const ur5_real *q0, const ur5_ik_option
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : ur5_seed_low[j] + (ur5_seed_high[j] - ur5_seed_low[j])
-                    * ur5_halton((unsigned)(start + (q0 ? 0 : 1)), ur5_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            ur5_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ur5_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1840,12 +1876,15 @@ int ur5_ik_numeric(const ur5_real T[16], const ur5_real *q0, const ur5_ik_option
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= ur5_seed_high[j], at_low = qc[j] <= ur5_seed_low[j];
                 ur5_real g = 0;
+                if (!ur5_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (ur5_seed_limited[j] && ((qc[j] >= ur5_seed_high[j] && g > 0) ||
-                                               (qc[j] <= ur5_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }

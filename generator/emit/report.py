@@ -277,7 +277,10 @@ def _inverse_differential(context: EmitContext) -> list[str]:
              "task rows, the inverse the pseudo-inverse, DLS or the transpose (eq. 19.110).", "",
              f"`ik_numeric(T, q0)`: Levenberg-Marquardt steps with lambda^2 = {numeric_ik.LAMBDA_SCALE} |e|^2 / 2 + damping "
              f"on the task rows {names} (the rows of J not identically zero), within the joint "
-             f"limits, from q0 and then from up to {numeric_ik.STARTS - 1} Halton seeds over the "
+             "limits (a revolute joint stepped past one moved to its nearest turn within them), "
+             + ("" if not context.has_ik else "first from the closed-form solution nearest q0 "
+                "(`ik_nearest`, refined; option `closed_form`), then ")
+             + f"from q0 and then from up to {numeric_ik.STARTS - 1} Halton seeds over the "
              "joint ranges; " + ("the IK for this robot." if not context.has_ik else
                                  "the refinement and fallback of the closed-form `ik`."), ""])
 

@@ -16,6 +16,8 @@
 #define ABB_IRB2600_12_165_ATAN atanf
 #define ABB_IRB2600_12_165_POW powf
 #define ABB_IRB2600_12_165_FABS fabsf
+#define ABB_IRB2600_12_165_FLOOR floorf
+#define ABB_IRB2600_12_165_CEIL ceilf
 #define ABB_IRB2600_12_165_REAL_MAX FLT_MAX
 #ifndef ABB_IRB2600_12_165_EULER_EPS
 #define ABB_IRB2600_12_165_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define ABB_IRB2600_12_165_ATAN atan
 #define ABB_IRB2600_12_165_POW pow
 #define ABB_IRB2600_12_165_FABS fabs
+#define ABB_IRB2600_12_165_FLOOR floor
+#define ABB_IRB2600_12_165_CEIL ceil
 #define ABB_IRB2600_12_165_REAL_MAX DBL_MAX
 #ifndef ABB_IRB2600_12_165_EULER_EPS
 #define ABB_IRB2600_12_165_EULER_EPS 1e-9
 #endif
 #endif
+#define ABB_IRB2600_12_165_TWO_PI ABB_IRB2600_12_165_R(6.283185307179586)
 
 #if defined(ABB_IRB2600_12_165_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB2600_12_165_USE_FLOAT)
@@ -1719,6 +1724,7 @@ static const abb_irb2600_12_165_real abb_irb2600_12_165_seed_low[6] = { ABB_IRB2
 static const abb_irb2600_12_165_real abb_irb2600_12_165_seed_high[6] = { ABB_IRB2600_12_165_R(3.141592653589793), ABB_IRB2600_12_165_R(2.705260340591211), ABB_IRB2600_12_165_R(1.3089969389957472), ABB_IRB2600_12_165_R(6.981317007977318), ABB_IRB2600_12_165_R(2.0943951023931957), ABB_IRB2600_12_165_R(6.981317007977318) };
 static const unsigned char abb_irb2600_12_165_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb2600_12_165_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char abb_irb2600_12_165_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb2600_12_165_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void abb_irb2600_12_165_ik_options_default(abb_irb2600_12_165_ik_options *options)
@@ -1730,6 +1736,7 @@ void abb_irb2600_12_165_ik_options_default(abb_irb2600_12_165_ik_options *option
     options->damping = ABB_IRB2600_12_165_R(0.0);
     options->rows = ABB_IRB2600_12_165_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1742,6 +1749,16 @@ static abb_irb2600_12_165_real abb_irb2600_12_165_halton(unsigned k, unsigned ba
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void abb_irb2600_12_165_ik_seed(unsigned k, abb_irb2600_12_165_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = abb_irb2600_12_165_seed_low[j]
+              + (abb_irb2600_12_165_seed_high[j] - abb_irb2600_12_165_seed_low[j]) * abb_irb2600_12_165_halton(k, abb_irb2600_12_165_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1767,14 +1784,31 @@ static void abb_irb2600_12_165_pose_error(const abb_irb2600_12_165_real Td[16], 
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void abb_irb2600_12_165_ik_bound(abb_irb2600_12_165_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && abb_irb2600_12_165_seed_limited[j]) {
-            q[j] = q[j] < abb_irb2600_12_165_seed_low[j] ? abb_irb2600_12_165_seed_low[j]
-                 : q[j] > abb_irb2600_12_165_seed_high[j] ? abb_irb2600_12_165_seed_high[j] : q[j];
+            const abb_irb2600_12_165_real lo = abb_irb2600_12_165_seed_low[j], hi = abb_irb2600_12_165_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (abb_irb2600_12_165_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    abb_irb2600_12_165_real r = q[j] - ABB_IRB2600_12_165_TWO_PI * ABB_IRB2600_12_165_FLOOR((q[j] - lo) / ABB_IRB2600_12_165_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += ABB_IRB2600_12_165_TWO_PI * ABB_IRB2600_12_165_FLOOR((hi - r) / ABB_IRB2600_12_165_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + ABB_IRB2600_12_165_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (abb_irb2600_12_165_seed_wrapped[j]) {
             q[j] = ABB_IRB2600_12_165_ATAN2(ABB_IRB2600_12_165_SIN(q[j]), ABB_IRB2600_12_165_COS(q[j]));
         }
@@ -1786,7 +1820,7 @@ int abb_irb2600_12_165_ik_numeric(const abb_irb2600_12_165_real T[16], const abb
     abb_irb2600_12_165_ik_options o;
     abb_irb2600_12_165_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     abb_irb2600_12_165_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1805,11 +1839,20 @@ int abb_irb2600_12_165_ik_numeric(const abb_irb2600_12_165_real T[16], const abb
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : abb_irb2600_12_165_seed_low[j] + (abb_irb2600_12_165_seed_high[j] - abb_irb2600_12_165_seed_low[j])
-                    * abb_irb2600_12_165_halton((unsigned)(start + (q0 ? 0 : 1)), abb_irb2600_12_165_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const abb_irb2600_12_165_real zero[6] = { 0 };
+            const int flags = abb_irb2600_12_165_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & ABB_IRB2600_12_165_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            abb_irb2600_12_165_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         abb_irb2600_12_165_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1842,12 +1885,15 @@ int abb_irb2600_12_165_ik_numeric(const abb_irb2600_12_165_real T[16], const abb
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= abb_irb2600_12_165_seed_high[j], at_low = qc[j] <= abb_irb2600_12_165_seed_low[j];
                 abb_irb2600_12_165_real g = 0;
+                if (!abb_irb2600_12_165_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (abb_irb2600_12_165_seed_limited[j] && ((qc[j] >= abb_irb2600_12_165_seed_high[j] && g > 0) ||
-                                               (qc[j] <= abb_irb2600_12_165_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2075,19 +2121,16 @@ static int abb_irb2600_12_165_x_sin_y_cos(abb_irb2600_12_165_real X, abb_irb2600
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static abb_irb2600_12_165_real abb_irb2600_12_165_angle(abb_irb2600_12_165_real x)
 {
-    return ABB_IRB2600_12_165_ATAN2(ABB_IRB2600_12_165_SIN(x), ABB_IRB2600_12_165_COS(x));
+    if (x > -ABB_IRB2600_12_165_PI && x <= ABB_IRB2600_12_165_PI) {
+        return x;
+    }
+    x -= ABB_IRB2600_12_165_TWO_PI * ABB_IRB2600_12_165_FLOOR((x + ABB_IRB2600_12_165_PI) / ABB_IRB2600_12_165_TWO_PI);
+    return x > -ABB_IRB2600_12_165_PI ? (x > ABB_IRB2600_12_165_PI ? ABB_IRB2600_12_165_PI : x) : x + ABB_IRB2600_12_165_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB2600_12_165_USE_FLOAT)
-#define ABB_IRB2600_12_165_FLOOR floorf
-#define ABB_IRB2600_12_165_CEIL ceilf
-#else
-#define ABB_IRB2600_12_165_FLOOR floor
-#define ABB_IRB2600_12_165_CEIL ceil
-#endif
-#define ABB_IRB2600_12_165_TWO_PI ABB_IRB2600_12_165_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

@@ -361,8 +361,11 @@ int abb_irb2600_12_165_clik_step(const abb_irb2600_12_165_real q[6], const abb_i
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
  * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
  * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
- * limits (a joint at a limit that the descent direction J^T e would push beyond
- * is held for the step); from q0, then from deterministic seeds spread over the
+ * limits (a revolute joint that a step takes past a limit moved to its nearest turn
+ * q + 2 pi k within them where one is, else to the limit nearer round the circle; a joint
+ * at a limit that the descent direction J^T e would push beyond is held for the
+ * step); from the closed-form solution nearest q0 (options->closed_form),
+ * then q0, then from deterministic seeds spread over the
  * joint ranges (a Halton sequence), until one start converges. A start is abandoned
  * after max_iterations steps, or when two steps have not cut |e|^2 by a quarter.
  */
@@ -378,6 +381,7 @@ typedef struct {
     abb_irb2600_12_165_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (ABB_IRB2600_12_165_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
+    int closed_form;        /* nonzero: the first start is abb_irb2600_12_165_ik_nearest's solution (1) */
 } abb_irb2600_12_165_ik_options;
 
 /* *options set to the defaults above. */

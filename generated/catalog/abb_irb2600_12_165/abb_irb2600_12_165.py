@@ -1376,6 +1376,7 @@ _SEED_LOW = np.array([-3.141592653589793, -1.6580627893946132, -3.14159265358979
 _SEED_HIGH = np.array([3.141592653589793, 2.705260340591211, 1.3089969389957472, 6.981317007977318, 2.0943951023931957, 6.981317007977318])
 _SEED_LIMITED = np.array([1, 1, 1, 1, 1, 1], dtype=bool)
 _SEED_WRAPPED = np.array([0, 0, 0, 0, 0, 0], dtype=bool)
+_SEED_TURNS = np.array([1, 1, 1, 1, 1, 1], dtype=bool)
 _SEED_PRIMES = (2, 3, 5, 7, 11, 13,)
 
 
@@ -1399,21 +1400,32 @@ def _pose_error(Td, Te, rows):
 
 
 def _ik_bound(q, limits):
-    """Limited joints clipped (where `limits`), revolute joints without limits wrapped."""
+    """q into the joint limits (where `limits`): a revolute joint to its turn q + 2 pi k
+    nearest q within them (the same pose), else to the limit nearer round the circle; a
+    prismatic one clipped. Revolute joints without limits wrapped into (-pi, pi]."""
     if limits:
-        q = np.where(_SEED_LIMITED, np.clip(q, _SEED_LOW, _SEED_HIGH), q)
+        two_pi = 6.283185307179586
+        r = np.maximum(q - two_pi * np.floor((q - _SEED_LOW) / two_pi), _SEED_LOW)     # the lowest turn >= low
+        top = np.minimum(r + two_pi * np.floor((_SEED_HIGH - r) / two_pi), _SEED_HIGH)  # the highest <= high
+        r = np.where((r <= _SEED_HIGH) & (q > _SEED_HIGH), top, r)     # the nearest turn within
+        circle = np.where(r <= _SEED_HIGH, r, np.where(r - _SEED_HIGH < _SEED_LOW + two_pi - r, _SEED_HIGH, _SEED_LOW))
+        outside = _SEED_LIMITED & ((q < _SEED_LOW) | (q > _SEED_HIGH))
+        q = np.where(outside, np.where(_SEED_TURNS, circle, np.clip(q, _SEED_LOW, _SEED_HIGH)), q)
     return np.where(_SEED_WRAPPED, np.arctan2(np.sin(q), np.cos(q)), q)
 
 
 def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot_tol=1e-12,
-               damping=0.0, rows=IK_ROWS, limits=True):
+               damping=0.0, rows=IK_ROWS, limits=True, closed_form=True):
     """Numerical inverse kinematics (section 19.7) for any pose, as the C <robot>_ik_numeric.
 
     Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
     lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and
     angle of Rd Re^T, base frame) on the task rows in `rows` (bit k: row k of
-    x, y, z, wx, wy, wz); q kept inside the joint limits (`limits`); from q0, then
-    from deterministic seeds over the joint ranges (a Halton sequence), each start
+    x, y, z, wx, wy, wz); q kept inside the joint limits (`limits`: a revolute joint
+    stepped past a limit is moved to its nearest turn (q + 2 pi k) within them where one is,
+    else to the limit nearer round the circle); from the closed-form solution
+    nearest q0 (ik_nearest, where `closed_form`; refined, so within the tolerances),
+    then from q0, then from deterministic seeds over the joint ranges (a Halton sequence), each start
     abandoned after max_iterations or when two steps cut |e|^2 by less than a quarter;
     a joint at a limit that the descent direction J^T e would push beyond is held.
     T: 4x4 pose (m, base frame). pos_tol (m), rot_tol (rad): on |p_d - p_e| and
@@ -1427,12 +1439,18 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     info = dict(status=-2, iterations=0, restarts=0, pos_err=float("nan"), rot_err=float("nan"))
     if not np.all(np.isfinite(T)) or (q0 is not None and not np.all(np.isfinite(q0))):
         return None, info
-    used, best, best_q = 0, None, None
-    for start in range(max_starts):
-        if q0 is not None and start == 0:
+    used, best = 0, None
+    first = 1 if closed_form else 0
+    for start in range(first + max_starts):
+        if start < first:   # the closed form's solution nearest q0 (or 0), refined
+            nearest = ik_nearest(T, np.zeros(6) if q0 is None else q0)
+            if nearest is None or (limits and nearest[1] & IK_OUTSIDE_LIMITS):
+                continue
+            qc = np.array(nearest[0], dtype=float)
+        elif q0 is not None and start == first:
             qc = np.array(q0, dtype=float)
         else:
-            k = start + (0 if q0 is not None else 1)
+            k = start - first + (0 if q0 is not None else 1)
             qc = np.array([_SEED_LOW[j] + (_SEED_HIGH[j] - _SEED_LOW[j]) * _halton(k, _SEED_PRIMES[j])
                            for j in range(6)])
         qc = _ik_bound(qc, limits)
@@ -1444,7 +1462,7 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
             ep, eo = float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))
             E = 0.5 * (ep * ep + eo * eo)
             if best is None or E < best[0]:
-                best, best_q = (E, ep, eo), qc.copy()
+                best = (E, ep, eo)
             if ep <= pos_tol and eo <= rot_tol:
                 info.update(status=used + it, iterations=used + it, restarts=start, pos_err=ep, rot_err=eo)
                 return qc, info
@@ -1462,7 +1480,7 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
             qc = _ik_bound(qc + step, limits)
             it += 1
         used += it
-    info.update(status=-1, iterations=used, restarts=max_starts - 1, pos_err=best[1], rot_err=best[2])
+    info.update(status=-1, iterations=used, restarts=first + max_starts - 1, pos_err=best[1], rot_err=best[2])
     return None, info
 
 
@@ -1580,7 +1598,13 @@ def _x_sin_y_cos(X, Y, Z):
 
 
 def _angle(x):
-    return atan2(sin(x), cos(x))
+    """x wrapped into (-pi, pi] by whole turns, as the C."""
+    if -pi < x <= pi:
+        return x
+    if not abs(x) < float("inf"):
+        return float("nan")     # NaN or inf, as atan2(sin x, cos x)
+    x -= 2 * pi * floor((x + pi) / (2 * pi))
+    return (pi if x > pi else x) if x > -pi else x + 2 * pi
 
 
 TWO_PI = 2 * pi

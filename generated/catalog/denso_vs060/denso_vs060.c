@@ -16,6 +16,8 @@
 #define DENSO_VS060_ATAN atanf
 #define DENSO_VS060_POW powf
 #define DENSO_VS060_FABS fabsf
+#define DENSO_VS060_FLOOR floorf
+#define DENSO_VS060_CEIL ceilf
 #define DENSO_VS060_REAL_MAX FLT_MAX
 #ifndef DENSO_VS060_EULER_EPS
 #define DENSO_VS060_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define DENSO_VS060_ATAN atan
 #define DENSO_VS060_POW pow
 #define DENSO_VS060_FABS fabs
+#define DENSO_VS060_FLOOR floor
+#define DENSO_VS060_CEIL ceil
 #define DENSO_VS060_REAL_MAX DBL_MAX
 #ifndef DENSO_VS060_EULER_EPS
 #define DENSO_VS060_EULER_EPS 1e-9
 #endif
 #endif
+#define DENSO_VS060_TWO_PI DENSO_VS060_R(6.283185307179586)
 
 #if defined(DENSO_VS060_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
@@ -1710,6 +1715,7 @@ static const denso_vs060_real denso_vs060_seed_low[6] = { DENSO_VS060_R(-2.96705
 static const denso_vs060_real denso_vs060_seed_high[6] = { DENSO_VS060_R(2.9670597283903604), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(2.705260340591211), DENSO_VS060_R(4.71238898038469), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(6.283185307179586) };
 static const unsigned char denso_vs060_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char denso_vs060_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char denso_vs060_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char denso_vs060_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void denso_vs060_ik_options_default(denso_vs060_ik_options *options)
@@ -1721,6 +1727,7 @@ void denso_vs060_ik_options_default(denso_vs060_ik_options *options)
     options->damping = DENSO_VS060_R(0.0);
     options->rows = DENSO_VS060_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1733,6 +1740,16 @@ static denso_vs060_real denso_vs060_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void denso_vs060_ik_seed(unsigned k, denso_vs060_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = denso_vs060_seed_low[j]
+              + (denso_vs060_seed_high[j] - denso_vs060_seed_low[j]) * denso_vs060_halton(k, denso_vs060_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1758,14 +1775,31 @@ static void denso_vs060_pose_error(const denso_vs060_real Td[16], const denso_vs
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void denso_vs060_ik_bound(denso_vs060_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && denso_vs060_seed_limited[j]) {
-            q[j] = q[j] < denso_vs060_seed_low[j] ? denso_vs060_seed_low[j]
-                 : q[j] > denso_vs060_seed_high[j] ? denso_vs060_seed_high[j] : q[j];
+            const denso_vs060_real lo = denso_vs060_seed_low[j], hi = denso_vs060_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (denso_vs060_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    denso_vs060_real r = q[j] - DENSO_VS060_TWO_PI * DENSO_VS060_FLOOR((q[j] - lo) / DENSO_VS060_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += DENSO_VS060_TWO_PI * DENSO_VS060_FLOOR((hi - r) / DENSO_VS060_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + DENSO_VS060_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (denso_vs060_seed_wrapped[j]) {
             q[j] = DENSO_VS060_ATAN2(DENSO_VS060_SIN(q[j]), DENSO_VS060_COS(q[j]));
         }
@@ -1777,7 +1811,7 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
     denso_vs060_ik_options o;
     denso_vs060_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     denso_vs060_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1796,11 +1830,20 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : denso_vs060_seed_low[j] + (denso_vs060_seed_high[j] - denso_vs060_seed_low[j])
-                    * denso_vs060_halton((unsigned)(start + (q0 ? 0 : 1)), denso_vs060_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const denso_vs060_real zero[6] = { 0 };
+            const int flags = denso_vs060_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & DENSO_VS060_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            denso_vs060_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         denso_vs060_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1833,12 +1876,15 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= denso_vs060_seed_high[j], at_low = qc[j] <= denso_vs060_seed_low[j];
                 denso_vs060_real g = 0;
+                if (!denso_vs060_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (denso_vs060_seed_limited[j] && ((qc[j] >= denso_vs060_seed_high[j] && g > 0) ||
-                                               (qc[j] <= denso_vs060_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2066,19 +2112,16 @@ static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static denso_vs060_real denso_vs060_angle(denso_vs060_real x)
 {
-    return DENSO_VS060_ATAN2(DENSO_VS060_SIN(x), DENSO_VS060_COS(x));
+    if (x > -DENSO_VS060_PI && x <= DENSO_VS060_PI) {
+        return x;
+    }
+    x -= DENSO_VS060_TWO_PI * DENSO_VS060_FLOOR((x + DENSO_VS060_PI) / DENSO_VS060_TWO_PI);
+    return x > -DENSO_VS060_PI ? (x > DENSO_VS060_PI ? DENSO_VS060_PI : x) : x + DENSO_VS060_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
-#define DENSO_VS060_FLOOR floorf
-#define DENSO_VS060_CEIL ceilf
-#else
-#define DENSO_VS060_FLOOR floor
-#define DENSO_VS060_CEIL ceil
-#endif
-#define DENSO_VS060_TWO_PI DENSO_VS060_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

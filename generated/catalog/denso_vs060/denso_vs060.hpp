@@ -1094,439 +1094,6 @@ inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<
     return dls<Scalar>(q, v, d, ok);
 }
 
-// ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in denso_vs060.c.
-// Rd: desired, Re: current rotation, base frame.
-
-template <typename Scalar>
-using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
-template <typename Scalar>
-using Twist = Eigen::Matrix<Scalar, 6, 1>;
-
-// An orientation error and whether its representation is singular there.
-template <typename Scalar>
-struct OrientationError {
-    Vector3<Scalar> e;
-    bool singular;
-};
-
-// phi_d - phi_e, XYZ Euler angles (eq. 19.19), each wrapped into (-pi, pi] (eq. 19.131);
-// singular where Rd or Re is at the representation singularity.
-template <typename Scalar>
-inline OrientationError<Scalar> orientation_error_euler(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
-{
-    const EulerResult<Scalar> d = rot_to_euler<Scalar>(Rd), c = rot_to_euler<Scalar>(Re);
-    OrientationError<Scalar> out;
-    for (int i = 0; i < 3; ++i) {
-        out.e(i) = detail::wrap(d.phi(i) - c.phi(i));
-    }
-    out.singular = d.degenerate || c.degenerate;
-    return out;
-}
-
-// phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137).
-template <typename Scalar>
-inline OrientationError<Scalar> orientation_error_euler_alt(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
-{
-    const EulerResult<Scalar> r = rot_to_euler<Scalar>(Re.transpose() * Rd);
-    return OrientationError<Scalar>{r.phi, r.degenerate};
-}
-
-// e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
-// eq. 19.139-19.140) and L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2
-// (eq. 19.142), d/dt e = L^T omega_d - L omega_e (eq. 19.141).
-template <typename Scalar>
-struct AxisAngleError {
-    Vector3<Scalar> e;
-    Rotation<Scalar> L;
-};
-
-template <typename Scalar>
-inline AxisAngleError<Scalar> orientation_error_axis_angle(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
-{
-    AxisAngleError<Scalar> out;
-    out.e.setZero();
-    for (int k = 0; k < 3; ++k) {
-        out.e += Scalar(0.5) * Vector3<Scalar>(Re.col(k)).cross(Vector3<Scalar>(Rd.col(k)));
-    }
-    const Rotation<Scalar> M = Re * Rd.transpose();
-    out.L = Scalar(0.5) * (M.trace() * Rotation<Scalar>::Identity() - M);
-    return out;
-}
-
-// eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146): the vector
-// part of the quaternion of Rd Re^T, base frame, of the sign making eta_de >= 0.
-template <typename Scalar>
-inline Vector3<Scalar> orientation_error_quat(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
-{
-    const Eigen::Matrix<Scalar, 4, 1> qd = rot_to_quat<Scalar>(Rd), qe = rot_to_quat<Scalar>(Re);
-    const Vector3<Scalar> ed = qd.template tail<3>(), ee = qe.template tail<3>();
-    const Scalar sign = qd.dot(qe) < 0 ? Scalar(-1) : Scalar(1);   // eta_de >= 0: the shorter way
-    return sign * (qe(0) * ed - qd(0) * ee - ed.cross(ee));
-}
-
-enum class OrientError { euler, euler_alt, axis_angle, quat };     // eq. 19.130, 19.136, 19.143, 19.147
-enum class Inverse { pinv, dls, transpose };                        // J^+, J^#, J^T (eq. 19.110)
-
-namespace detail {
-// T(phi) of XYZ Euler angles: omega = T(phi) phi_dot.
-template <typename Scalar>
-inline Rotation<Scalar> euler_t(const Vector3<Scalar>& phi)
-{
-    using std::cos;
-    using std::sin;
-    const Scalar ca = cos(phi(0)), sa = sin(phi(0)), cb = cos(phi(1)), sb = sin(phi(1));
-    Rotation<Scalar> t;
-    t << 1, 0, sb, 0, ca, -sa * cb, 0, sa, ca * cb;
-    return t;
-}
-
-// The resolved twist of eq. 19.124-19.147; false where the orientation error is singular.
-template <typename Scalar>
-inline bool resolved_twist(const Eigen::Matrix<Scalar, 4, 4>& Td, const Eigen::Matrix<Scalar, 4, 4>& Te,
-                           const Twist<Scalar>& vd, Scalar Kp, Scalar Ko, OrientError kind, Twist<Scalar>& v)
-{
-    using std::abs;
-    const Rotation<Scalar> Rd = Td.template block<3, 3>(0, 0), Re = Te.template block<3, 3>(0, 0);
-    const Vector3<Scalar> wd = vd.template tail<3>();
-    v.template head<3>() = vd.template head<3>() + Kp * (Td.template block<3, 1>(0, 3) - Te.template block<3, 1>(0, 3));
-    switch (kind) {
-    case OrientError::euler: {
-        const OrientationError<Scalar> err = orientation_error_euler<Scalar>(Rd, Re);
-        if (err.singular) {
-            return false;
-        }
-        const Vector3<Scalar> phi_dot_d = euler_t<Scalar>(rot_to_euler<Scalar>(Rd).phi).inverse() * wd;
-        v.template tail<3>() = euler_t<Scalar>(rot_to_euler<Scalar>(Re).phi) * (phi_dot_d + Ko * err.e);
-        return true;
-    }
-    case OrientError::euler_alt: {
-        const OrientationError<Scalar> err = orientation_error_euler_alt<Scalar>(Rd, Re);
-        if (err.singular) {
-            return false;
-        }
-        v.template tail<3>() = wd + Re * (euler_t<Scalar>(err.e) * (Ko * err.e));
-        return true;
-    }
-    case OrientError::axis_angle: {
-        const AxisAngleError<Scalar> err = orientation_error_axis_angle<Scalar>(Rd, Re);
-        const Scalar det = err.L.determinant();
-        const Scalar scale = err.L.cwiseAbs().maxCoeff();
-        if (!(abs(det) > euler_eps<Scalar>() * scale * scale * scale)) {
-            return false;
-        }
-        v.template tail<3>() = err.L.inverse() * (err.L.transpose() * wd + Ko * err.e);
-        return true;
-    }
-    case OrientError::quat:
-        v.template tail<3>() = wd + Ko * orientation_error_quat<Scalar>(Rd, Re);
-        return true;
-    }
-    return false;
-}
-}  // namespace detail
-
-// One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150), geometric
-// form, as denso_vs060_clik_step: v = [pdot_d + Kp (p_d - p_e); v_o(kind)], qdot = the
-// inverse of v on the task rows in `rows` (ROWS_*), q_next = q + dt qdot. Td: desired
-// pose (m, base frame); vd: desired twist [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed or an
-// input is not finite), -2 (the orientation error is singular); q_next is q then.
-template <typename Scalar>
-inline Joints<Scalar> clik_step(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 4, 4>& Td, const Twist<Scalar>& vd,
-                                Scalar Kp, Scalar Ko, Scalar dt, Inverse inverse = Inverse::dls, Scalar damping = Scalar(0),
-                                OrientError orient_error = OrientError::quat, unsigned rows = ROWS_ALL,
-                                int* status = nullptr)
-{
-    const KinematicsResult<Scalar> k = kinematics<Scalar>(q);
-    Twist<Scalar> v;
-    int s = detail::resolved_twist<Scalar>(Td, k.T, vd, Kp, Ko, orient_error, v) ? 0 : -2;
-    Joints<Scalar> qdot = Joints<Scalar>::Zero();
-    if (s == 0) {
-        bool ok = true;
-        if (inverse == Inverse::transpose) {
-            for (int i = 0; i < 6; ++i) {
-                if ((rows >> i) & 1u) {
-                    qdot += k.J.row(i).transpose() * v(i);
-                }
-            }
-        } else {
-            ok = detail::dls_solve<Scalar>(k.J, v, rows, inverse == Inverse::dls ? damping * damping : Scalar(0), qdot);
-        }
-        s = ok ? 0 : -1;
-    }
-    Joints<Scalar> q_next = q + dt * qdot;
-    if (s >= 0 && !q_next.allFinite()) {
-        s = -1;
-    }
-    if (s < 0) {
-        q_next = q;
-    }
-    if (status) {
-        *status = s;
-    }
-    return q_next;
-}
-
-// ---- Numerical inverse kinematics, as denso_vs060_ik_numeric (same seeds, same steps).
-
-constexpr unsigned IK_ROWS = 63u;     // x, y, z, wx, wy, wz
-
-template <typename Scalar>
-struct IkOptions {
-    int max_iterations = 50;     // per start
-    int max_starts = 200;         // q0 (if given) and the seeds
-    Scalar pos_tol = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-5 : 1e-12);    // m
-    Scalar rot_tol = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-5 : 1e-12);    // rad
-    Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
-    unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
-    bool limits = true;         // q within the joint limits
-};
-
-template <typename Scalar>
-struct IkNumericResult {
-    Joints<Scalar> q;           // the solution, or the best start's end on failure (zero: -2)
-    int status;                 // iterations used (>= 0), -1 not converged, -2 input not finite
-    int restarts;               // starts after the first
-    Scalar pos_err, rot_err;    // |p_d - p_e|, |theta r| over the chosen rows
-};
-
-namespace detail {
-template <typename Scalar>
-inline Scalar halton(unsigned k, unsigned base)
-{
-    Scalar f = 1, r = 0;
-    while (k > 0) {
-        f /= Scalar(base);
-        r += f * Scalar(k % base);
-        k /= base;
-    }
-    return r;
-}
-
-// The seeds' ranges: the joint limits, else (-pi, pi] revolute, +-1.03 m prismatic.
-// No function-local statics here: GCC makes them unique symbols shared by every
-// library in the process, so two builds of one robot (a recalibrated twin) would mix.
-template <typename Scalar>
-inline std::array<Scalar, 6> seed_low()
-{
-    const std::array<Scalar, 6> low = { Scalar(-2.9670597283903604), Scalar(-2.0943951023931957), Scalar(-2.181661564992912), Scalar(-4.71238898038469), Scalar(-2.0943951023931957), Scalar(-6.283185307179586) };
-    return low;
-}
-
-template <typename Scalar>
-inline std::array<Scalar, 6> seed_high()
-{
-    const std::array<Scalar, 6> high = { Scalar(2.9670597283903604), Scalar(2.0943951023931957), Scalar(2.705260340591211), Scalar(4.71238898038469), Scalar(2.0943951023931957), Scalar(6.283185307179586) };
-    return high;
-}
-
-template <typename Scalar>
-inline void ik_bound(Joints<Scalar>& q, bool limits)
-{
-    using std::atan2;
-    using std::cos;
-    using std::sin;
-    const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
-    const std::array<unsigned char, 6> wrapped = { 0, 0, 0, 0, 0, 0 };
-    for (int j = 0; j < 6; ++j) {
-        if (limits && limited[j]) {
-            q(j) = q(j) < seed_low<Scalar>()[j] ? seed_low<Scalar>()[j]
-                 : q(j) > seed_high<Scalar>()[j] ? seed_high<Scalar>()[j] : q(j);
-        } else if (wrapped[j]) {
-            q(j) = atan2(sin(q(j)), cos(q(j)));
-        }
-    }
-}
-}  // namespace detail
-
-// Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
-// lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
-// on the chosen rows; from *q0 (if given), then from Halton seeds over the joint ranges.
-template <typename Scalar>
-inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
-                                          const IkOptions<Scalar>& o = IkOptions<Scalar>())
-{
-    using std::atan2;
-    using std::sqrt;
-    const std::array<Scalar, 6> low = detail::seed_low<Scalar>();
-    const std::array<Scalar, 6> high = detail::seed_high<Scalar>();
-    const std::array<unsigned, 6> primes = { 2, 3, 5, 7, 11, 13 };
-    IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), -2, 0, Scalar(0), Scalar(0)};
-    if (!T.allFinite() || (q0 && !q0->allFinite())) {
-        return out;
-    }
-    Scalar best = -1, E1 = 0, E2 = 0;
-    int used = 0;
-    for (int start = 0; start < o.max_starts; ++start) {
-        Joints<Scalar> qc;
-        for (int j = 0; j < 6; ++j) {
-            qc(j) = q0 && start == 0 ? (*q0)(j)
-                  : low[j] + (high[j] - low[j]) * detail::halton<Scalar>(unsigned(start + (q0 ? 0 : 1)), primes[j]);
-        }
-        detail::ik_bound<Scalar>(qc, o.limits);
-        int it = 0;
-        for (;; ++it) {
-            const KinematicsResult<Scalar> k = kinematics<Scalar>(qc);
-            const Rotation<Scalar> M = T.template block<3, 3>(0, 0) * k.T.template block<3, 3>(0, 0).transpose();
-            const Eigen::Matrix<Scalar, 4, 1> quat = rot_to_quat<Scalar>(M);
-            const Scalar s = quat.template tail<3>().norm();
-            const Scalar f = s > 0 ? 2 * atan2(s, quat(0)) / s : Scalar(2);
-            Twist<Scalar> e;
-            e << T.template block<3, 1>(0, 3) - k.T.template block<3, 1>(0, 3), f * quat.template tail<3>();
-            Eigen::Matrix<Scalar, 6, 6> J = k.J;
-            for (int i = 0; i < 6; ++i) {
-                if (!(o.rows & (1u << i))) {
-                    e(i) = 0;
-                }
-            }
-            const Scalar ep = e.template head<3>().norm(), eo = e.template tail<3>().norm();
-            const Scalar E = Scalar(0.5) * (ep * ep + eo * eo);
-            if (best < 0 || E < best) {
-                best = E;
-                out.q = qc;
-                out.pos_err = ep;
-                out.rot_err = eo;
-            }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
-                out.q = qc;
-                out.pos_err = ep;
-                out.rot_err = eo;
-                out.status = used + it;
-                out.restarts = start;
-                return out;
-            }
-            if (it >= o.max_iterations || (it >= 2 && E > Scalar(1e-6) && E > Scalar(0.75) * E2)) {
-                break;
-            }
-            E2 = E1;
-            E1 = E;
-            if (o.limits) {     // a joint at a limit that descent would push beyond is held
-                const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
-                const Joints<Scalar> g = J.transpose() * e;
-                for (int j = 0; j < 6; ++j) {
-                    if (limited[j] && ((qc(j) >= high[j] && g(j) > 0) || (qc(j) <= low[j] && g(j) < 0))) {
-                        J.col(j).setZero();
-                    }
-                }
-            }
-            Joints<Scalar> dq;
-            if (!detail::dls_solve<Scalar>(J, e, o.rows, Scalar(0.1) * E + o.damping, dq)) {     // eq. 19.86
-                break;
-            }
-            qc += dq;
-            detail::ik_bound<Scalar>(qc, o.limits);
-        }
-        used += it;
-    }
-    out.status = -1;
-    out.restarts = o.max_starts - 1;
-    return out;
-}
-
-// ---- Redundancy resolution (section 19.6, eq. 19.79-19.83), as in denso_vs060.c.
-
-// qdot = J^# (v - J qdot0) + qdot0 (eq. 19.79); *ok as dls.
-template <typename Scalar>
-inline Joints<Scalar> dls_nullspace(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
-                                    const Joints<Scalar>& qdot0, bool* ok = nullptr)
-{
-    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
-    Joints<Scalar> qdot;
-    bool good = detail::dls_solve<Scalar>(J, v - J * qdot0, ROWS_ALL, damping * damping, qdot);
-    qdot += qdot0;
-    return detail::solved<Scalar>(good && qdot.allFinite(), qdot, ok);
-}
-
-namespace detail {
-// dJ/dq_k of bJe from J alone (see denso_vs060_manipulability_gradient).
-template <typename Scalar>
-inline Eigen::Matrix<Scalar, 6, 6> jacobian_derivative(const Eigen::Matrix<Scalar, 6, 6>& J, int k)
-{
-    const std::array<unsigned char, 6> revolute = { 1, 1, 1, 1, 1, 1 };
-    const auto axis = [&](int i) { return Vector3<Scalar>(revolute[i] ? J.template block<3, 1>(3, i) : J.template block<3, 1>(0, i)); };
-    Eigen::Matrix<Scalar, 6, 6> dJ = Eigen::Matrix<Scalar, 6, 6>::Zero();
-    for (int i = 0; i < 6; ++i) {
-        if (i > k && revolute[k]) {
-            if (revolute[i]) {
-                dJ.template block<3, 1>(3, i) = axis(k).cross(axis(i));
-                dJ.template block<3, 1>(0, i) = axis(k).cross(Vector3<Scalar>(J.template block<3, 1>(0, i)));
-            } else {
-                dJ.template block<3, 1>(0, i) = axis(k).cross(axis(i));
-            }
-        } else if (i <= k && revolute[i]) {
-            dJ.template block<3, 1>(0, i) = axis(i).cross(Vector3<Scalar>(J.template block<3, 1>(0, k)));
-        }
-    }
-    return dJ;
-}
-}  // namespace detail
-
-// dw/dq of the manipulability (eq. 19.82); *ok (if given) false, and the gradient
-// zero, where w = 0 or q is not finite.
-template <typename Scalar>
-inline Joints<Scalar> manipulability_gradient(const Joints<Scalar>& q, bool* ok = nullptr)
-{
-    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
-    const Eigen::Matrix<Scalar, 6, 6> G = J * J.transpose();
-    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(G);
-    const Eigen::Matrix<Scalar, 6, 6> P = llt.solve(J);
-    Joints<Scalar> g = Joints<Scalar>::Zero();
-    bool good = llt.info() == Eigen::Success;
-    if (good) {
-        const Scalar w = Eigen::Matrix<Scalar, 6, 6>(llt.matrixL()).diagonal().prod();
-        for (int k = 0; k < 6; ++k) {
-            g(k) = w * P.cwiseProduct(detail::jacobian_derivative<Scalar>(J, k)).sum();
-        }
-        good = g.allFinite();
-    }
-    if (!good) {
-        g.setZero();
-    }
-    if (ok) {
-        *ok = good;
-    }
-    return g;
-}
-
-// dw/dq of the distance from the joint limits' mid-points (eq. 19.83, corrected).
-template <typename Scalar>
-inline Joints<Scalar> joint_limit_gradient(const Joints<Scalar>& q)
-{
-    const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
-    Joints<Scalar> g = Joints<Scalar>::Zero();
-    for (int j = 0; j < 6; ++j) {
-        const Scalar range = detail::seed_high<Scalar>()[j] - detail::seed_low<Scalar>()[j];
-        const Scalar mid = Scalar(0.5) * (detail::seed_high<Scalar>()[j] + detail::seed_low<Scalar>()[j]);
-        g(j) = limited[j] ? -(q(j) - mid) / (Scalar(6) * range * range) : Scalar(0);
-    }
-    return g;
-}
-
-// The velocity-product term a = (d/dt J) qdot of J = jacobian(q) (base frame, at e;
-// [linear; angular]): [p_ddot; omega_dot] = J qddot + a. Exact, from J's columns in one
-// pass, as denso_vs060.c.
-template <typename Scalar>
-inline Eigen::Matrix<Scalar, 6, 1> jacobian_dot_qdot(const Joints<Scalar>& q, const Joints<Scalar>& qdot)
-{
-    const std::array<bool, 6> revolute = { true, true, true, true, true, true };
-    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
-    Eigen::Matrix<Scalar, 6, 1> a = Eigen::Matrix<Scalar, 6, 1>::Zero();
-    Eigen::Matrix<Scalar, 3, 1> w = Eigen::Matrix<Scalar, 3, 1>::Zero();
-    Eigen::Matrix<Scalar, 3, 1> s = J.template topRows<3>() * qdot;
-    for (int i = 0; i < 6; ++i) {
-        const Eigen::Matrix<Scalar, 3, 1> jv = J.template block<3, 1>(0, i);
-        if (revolute[i]) {
-            const Eigen::Matrix<Scalar, 3, 1> axis = J.template block<3, 1>(3, i);
-            a.template head<3>() += qdot(i) * (w.cross(jv) + axis.cross(s));
-            a.template tail<3>() += qdot(i) * w.cross(axis);
-            w += qdot(i) * axis;
-        } else {
-            a.template head<3>() += qdot(i) * w.cross(jv);
-        }
-        s -= jv * qdot(i);
-    }
-    return a;
-}
-
 // ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ----
 // theta1, joint 3 and theta2 come from equation types (X s + Y c = Z, eq. 19.41-19.42),
 // the wrist from 0R3^T 0R6 (eq. 19.44-19.52). The same solver, branch order and flags
@@ -1596,13 +1163,18 @@ inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], bool& special)
     return 2;
 }
 
+// x wrapped into (-pi, pi] by whole turns (not atan2(sin x, cos x): three libm calls for
+// each of the up to 48 angles of a solve, where most are already in range).
 template <typename Scalar>
 inline Scalar angle(Scalar x)
 {
-    using std::atan2;
-    using std::cos;
-    using std::sin;
-    return atan2(sin(x), cos(x));
+    using std::floor;
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    if (x > -pi && x <= pi) {
+        return x;
+    }
+    x -= two_pi * floor((x + pi) / two_pi);
+    return x > -pi ? (x > pi ? pi : x) : x + two_pi;
 }
 
 // The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -1805,6 +1377,467 @@ inline int ik_nearest(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>
     }
     q = sols.q[std::size_t(pick)];
     return sols.flags[std::size_t(pick)];
+}
+
+// ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in denso_vs060.c.
+// Rd: desired, Re: current rotation, base frame.
+
+template <typename Scalar>
+using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
+template <typename Scalar>
+using Twist = Eigen::Matrix<Scalar, 6, 1>;
+
+// An orientation error and whether its representation is singular there.
+template <typename Scalar>
+struct OrientationError {
+    Vector3<Scalar> e;
+    bool singular;
+};
+
+// phi_d - phi_e, XYZ Euler angles (eq. 19.19), each wrapped into (-pi, pi] (eq. 19.131);
+// singular where Rd or Re is at the representation singularity.
+template <typename Scalar>
+inline OrientationError<Scalar> orientation_error_euler(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    const EulerResult<Scalar> d = rot_to_euler<Scalar>(Rd), c = rot_to_euler<Scalar>(Re);
+    OrientationError<Scalar> out;
+    for (int i = 0; i < 3; ++i) {
+        out.e(i) = detail::wrap(d.phi(i) - c.phi(i));
+    }
+    out.singular = d.degenerate || c.degenerate;
+    return out;
+}
+
+// phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137).
+template <typename Scalar>
+inline OrientationError<Scalar> orientation_error_euler_alt(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    const EulerResult<Scalar> r = rot_to_euler<Scalar>(Re.transpose() * Rd);
+    return OrientationError<Scalar>{r.phi, r.degenerate};
+}
+
+// e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
+// eq. 19.139-19.140) and L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2
+// (eq. 19.142), d/dt e = L^T omega_d - L omega_e (eq. 19.141).
+template <typename Scalar>
+struct AxisAngleError {
+    Vector3<Scalar> e;
+    Rotation<Scalar> L;
+};
+
+template <typename Scalar>
+inline AxisAngleError<Scalar> orientation_error_axis_angle(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    AxisAngleError<Scalar> out;
+    out.e.setZero();
+    for (int k = 0; k < 3; ++k) {
+        out.e += Scalar(0.5) * Vector3<Scalar>(Re.col(k)).cross(Vector3<Scalar>(Rd.col(k)));
+    }
+    const Rotation<Scalar> M = Re * Rd.transpose();
+    out.L = Scalar(0.5) * (M.trace() * Rotation<Scalar>::Identity() - M);
+    return out;
+}
+
+// eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146): the vector
+// part of the quaternion of Rd Re^T, base frame, of the sign making eta_de >= 0.
+template <typename Scalar>
+inline Vector3<Scalar> orientation_error_quat(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+{
+    const Eigen::Matrix<Scalar, 4, 1> qd = rot_to_quat<Scalar>(Rd), qe = rot_to_quat<Scalar>(Re);
+    const Vector3<Scalar> ed = qd.template tail<3>(), ee = qe.template tail<3>();
+    const Scalar sign = qd.dot(qe) < 0 ? Scalar(-1) : Scalar(1);   // eta_de >= 0: the shorter way
+    return sign * (qe(0) * ed - qd(0) * ee - ed.cross(ee));
+}
+
+enum class OrientError { euler, euler_alt, axis_angle, quat };     // eq. 19.130, 19.136, 19.143, 19.147
+enum class Inverse { pinv, dls, transpose };                        // J^+, J^#, J^T (eq. 19.110)
+
+namespace detail {
+// T(phi) of XYZ Euler angles: omega = T(phi) phi_dot.
+template <typename Scalar>
+inline Rotation<Scalar> euler_t(const Vector3<Scalar>& phi)
+{
+    using std::cos;
+    using std::sin;
+    const Scalar ca = cos(phi(0)), sa = sin(phi(0)), cb = cos(phi(1)), sb = sin(phi(1));
+    Rotation<Scalar> t;
+    t << 1, 0, sb, 0, ca, -sa * cb, 0, sa, ca * cb;
+    return t;
+}
+
+// The resolved twist of eq. 19.124-19.147; false where the orientation error is singular.
+template <typename Scalar>
+inline bool resolved_twist(const Eigen::Matrix<Scalar, 4, 4>& Td, const Eigen::Matrix<Scalar, 4, 4>& Te,
+                           const Twist<Scalar>& vd, Scalar Kp, Scalar Ko, OrientError kind, Twist<Scalar>& v)
+{
+    using std::abs;
+    const Rotation<Scalar> Rd = Td.template block<3, 3>(0, 0), Re = Te.template block<3, 3>(0, 0);
+    const Vector3<Scalar> wd = vd.template tail<3>();
+    v.template head<3>() = vd.template head<3>() + Kp * (Td.template block<3, 1>(0, 3) - Te.template block<3, 1>(0, 3));
+    switch (kind) {
+    case OrientError::euler: {
+        const OrientationError<Scalar> err = orientation_error_euler<Scalar>(Rd, Re);
+        if (err.singular) {
+            return false;
+        }
+        const Vector3<Scalar> phi_dot_d = euler_t<Scalar>(rot_to_euler<Scalar>(Rd).phi).inverse() * wd;
+        v.template tail<3>() = euler_t<Scalar>(rot_to_euler<Scalar>(Re).phi) * (phi_dot_d + Ko * err.e);
+        return true;
+    }
+    case OrientError::euler_alt: {
+        const OrientationError<Scalar> err = orientation_error_euler_alt<Scalar>(Rd, Re);
+        if (err.singular) {
+            return false;
+        }
+        v.template tail<3>() = wd + Re * (euler_t<Scalar>(err.e) * (Ko * err.e));
+        return true;
+    }
+    case OrientError::axis_angle: {
+        const AxisAngleError<Scalar> err = orientation_error_axis_angle<Scalar>(Rd, Re);
+        const Scalar det = err.L.determinant();
+        const Scalar scale = err.L.cwiseAbs().maxCoeff();
+        if (!(abs(det) > euler_eps<Scalar>() * scale * scale * scale)) {
+            return false;
+        }
+        v.template tail<3>() = err.L.inverse() * (err.L.transpose() * wd + Ko * err.e);
+        return true;
+    }
+    case OrientError::quat:
+        v.template tail<3>() = wd + Ko * orientation_error_quat<Scalar>(Rd, Re);
+        return true;
+    }
+    return false;
+}
+}  // namespace detail
+
+// One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150), geometric
+// form, as denso_vs060_clik_step: v = [pdot_d + Kp (p_d - p_e); v_o(kind)], qdot = the
+// inverse of v on the task rows in `rows` (ROWS_*), q_next = q + dt qdot. Td: desired
+// pose (m, base frame); vd: desired twist [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed or an
+// input is not finite), -2 (the orientation error is singular); q_next is q then.
+template <typename Scalar>
+inline Joints<Scalar> clik_step(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 4, 4>& Td, const Twist<Scalar>& vd,
+                                Scalar Kp, Scalar Ko, Scalar dt, Inverse inverse = Inverse::dls, Scalar damping = Scalar(0),
+                                OrientError orient_error = OrientError::quat, unsigned rows = ROWS_ALL,
+                                int* status = nullptr)
+{
+    const KinematicsResult<Scalar> k = kinematics<Scalar>(q);
+    Twist<Scalar> v;
+    int s = detail::resolved_twist<Scalar>(Td, k.T, vd, Kp, Ko, orient_error, v) ? 0 : -2;
+    Joints<Scalar> qdot = Joints<Scalar>::Zero();
+    if (s == 0) {
+        bool ok = true;
+        if (inverse == Inverse::transpose) {
+            for (int i = 0; i < 6; ++i) {
+                if ((rows >> i) & 1u) {
+                    qdot += k.J.row(i).transpose() * v(i);
+                }
+            }
+        } else {
+            ok = detail::dls_solve<Scalar>(k.J, v, rows, inverse == Inverse::dls ? damping * damping : Scalar(0), qdot);
+        }
+        s = ok ? 0 : -1;
+    }
+    Joints<Scalar> q_next = q + dt * qdot;
+    if (s >= 0 && !q_next.allFinite()) {
+        s = -1;
+    }
+    if (s < 0) {
+        q_next = q;
+    }
+    if (status) {
+        *status = s;
+    }
+    return q_next;
+}
+
+// ---- Numerical inverse kinematics, as denso_vs060_ik_numeric (same seeds, same steps).
+
+constexpr unsigned IK_ROWS = 63u;     // x, y, z, wx, wy, wz
+
+template <typename Scalar>
+struct IkOptions {
+    int max_iterations = 50;     // per start
+    int max_starts = 200;         // q0 (if given) and the seeds
+    Scalar pos_tol = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-5 : 1e-12);    // m
+    Scalar rot_tol = Scalar(sizeof(Scalar) < sizeof(double) ? 1e-5 : 1e-12);    // rad
+    Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
+    unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
+    bool limits = true;         // q within the joint limits
+    bool closed_form = true;         // the first start is ik_nearest's solution
+};
+
+template <typename Scalar>
+struct IkNumericResult {
+    Joints<Scalar> q;           // the solution, or the best start's end on failure (zero: -2)
+    int status;                 // iterations used (>= 0), -1 not converged, -2 input not finite
+    int restarts;               // starts after the first
+    Scalar pos_err, rot_err;    // |p_d - p_e|, |theta r| over the chosen rows
+};
+
+namespace detail {
+template <typename Scalar>
+inline Scalar halton(unsigned k, unsigned base)
+{
+    Scalar f = 1, r = 0;
+    while (k > 0) {
+        f /= Scalar(base);
+        r += f * Scalar(k % base);
+        k /= base;
+    }
+    return r;
+}
+
+// The seeds' ranges: the joint limits, else (-pi, pi] revolute, +-1.03 m prismatic.
+// No function-local statics here: GCC makes them unique symbols shared by every
+// library in the process, so two builds of one robot (a recalibrated twin) would mix.
+template <typename Scalar>
+inline std::array<Scalar, 6> seed_low()
+{
+    const std::array<Scalar, 6> low = { Scalar(-2.9670597283903604), Scalar(-2.0943951023931957), Scalar(-2.181661564992912), Scalar(-4.71238898038469), Scalar(-2.0943951023931957), Scalar(-6.283185307179586) };
+    return low;
+}
+
+template <typename Scalar>
+inline std::array<Scalar, 6> seed_high()
+{
+    const std::array<Scalar, 6> high = { Scalar(2.9670597283903604), Scalar(2.0943951023931957), Scalar(2.705260340591211), Scalar(4.71238898038469), Scalar(2.0943951023931957), Scalar(6.283185307179586) };
+    return high;
+}
+
+// q into the joint limits (where `limits`): a revolute joint to its turn q + 2 pi k
+// nearest q within them (the same pose), else to the limit nearer round the circle; a prismatic
+// one clipped. Revolute joints without limits into (-pi, pi].
+template <typename Scalar>
+inline void ik_bound(Joints<Scalar>& q, bool limits)
+{
+    using std::atan2;
+    using std::cos;
+    using std::floor;
+    using std::sin;
+    const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+    const std::array<unsigned char, 6> wrapped = { 0, 0, 0, 0, 0, 0 };
+    const std::array<unsigned char, 6> turns = { 1, 1, 1, 1, 1, 1 };
+    const Scalar two_pi = Scalar(6.283185307179586);
+    for (int j = 0; j < 6; ++j) {
+        const Scalar lo = seed_low<Scalar>()[j], hi = seed_high<Scalar>()[j];
+        if (limits && limited[j]) {
+            if (q(j) < lo || q(j) > hi) {
+                if (turns[j]) {
+                    Scalar r = q(j) - two_pi * floor((q(j) - lo) / two_pi);    // the lowest turn >= lo
+                    r = r < lo ? lo : r;    // rounding
+                    if (r <= hi && q(j) > hi) {     // the highest turn within: the nearest
+                        r += two_pi * floor((hi - r) / two_pi);
+                        r = r > hi ? hi : r;
+                    }
+                    q(j) = r <= hi ? r : r - hi < lo + two_pi - r ? hi : lo;
+                } else {
+                    q(j) = q(j) < lo ? lo : hi;
+                }
+            }
+        } else if (wrapped[j]) {
+            q(j) = atan2(sin(q(j)), cos(q(j)));
+        }
+    }
+}
+}  // namespace detail
+
+// Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
+// lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
+// on the chosen rows; from *q0 (if given), then from Halton seeds over the joint ranges.
+template <typename Scalar>
+inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
+                                          const IkOptions<Scalar>& o = IkOptions<Scalar>())
+{
+    using std::atan2;
+    using std::sqrt;
+    const std::array<Scalar, 6> low = detail::seed_low<Scalar>();
+    const std::array<Scalar, 6> high = detail::seed_high<Scalar>();
+    const std::array<unsigned, 6> primes = { 2, 3, 5, 7, 11, 13 };
+    IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), -2, 0, Scalar(0), Scalar(0)};
+    if (!T.allFinite() || (q0 && !q0->allFinite())) {
+        return out;
+    }
+    Scalar best = -1, E1 = 0, E2 = 0;
+    int used = 0;
+    const int first = o.closed_form ? 1 : 0;
+    for (int start = 0; start < first + o.max_starts; ++start) {
+        Joints<Scalar> qc;
+        if (start < first) {    // the closed form's solution nearest q0 (or 0), refined
+            const int flags = ik_nearest<Scalar>(T, q0 ? *q0 : Joints<Scalar>::Zero(), qc);
+            if (flags < 0 || (o.limits && (flags & IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            qc = *q0;
+        } else {    // seed k = 1, 2, ...
+            for (int j = 0; j < 6; ++j) {
+                qc(j) = low[j] + (high[j] - low[j]) * detail::halton<Scalar>(unsigned(start - first + (q0 ? 0 : 1)), primes[j]);
+            }
+        }
+        detail::ik_bound<Scalar>(qc, o.limits);
+        int it = 0;
+        for (;; ++it) {
+            const KinematicsResult<Scalar> k = kinematics<Scalar>(qc);
+            const Rotation<Scalar> M = T.template block<3, 3>(0, 0) * k.T.template block<3, 3>(0, 0).transpose();
+            const Eigen::Matrix<Scalar, 4, 1> quat = rot_to_quat<Scalar>(M);
+            const Scalar s = quat.template tail<3>().norm();
+            const Scalar f = s > 0 ? 2 * atan2(s, quat(0)) / s : Scalar(2);
+            Twist<Scalar> e;
+            e << T.template block<3, 1>(0, 3) - k.T.template block<3, 1>(0, 3), f * quat.template tail<3>();
+            Eigen::Matrix<Scalar, 6, 6> J = k.J;
+            for (int i = 0; i < 6; ++i) {
+                if (!(o.rows & (1u << i))) {
+                    e(i) = 0;
+                }
+            }
+            const Scalar ep = e.template head<3>().norm(), eo = e.template tail<3>().norm();
+            const Scalar E = Scalar(0.5) * (ep * ep + eo * eo);
+            if (best < 0 || E < best) {
+                best = E;
+                out.q = qc;
+                out.pos_err = ep;
+                out.rot_err = eo;
+            }
+            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+                out.q = qc;
+                out.pos_err = ep;
+                out.rot_err = eo;
+                out.status = used + it;
+                out.restarts = start;
+                return out;
+            }
+            if (it >= o.max_iterations || (it >= 2 && E > Scalar(1e-6) && E > Scalar(0.75) * E2)) {
+                break;
+            }
+            E2 = E1;
+            E1 = E;
+            if (o.limits) {     // a joint at a limit that descent would push beyond is held
+                const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+                const Joints<Scalar> g = J.transpose() * e;
+                for (int j = 0; j < 6; ++j) {
+                    if (limited[j] && ((qc(j) >= high[j] && g(j) > 0) || (qc(j) <= low[j] && g(j) < 0))) {
+                        J.col(j).setZero();
+                    }
+                }
+            }
+            Joints<Scalar> dq;
+            if (!detail::dls_solve<Scalar>(J, e, o.rows, Scalar(0.1) * E + o.damping, dq)) {     // eq. 19.86
+                break;
+            }
+            qc += dq;
+            detail::ik_bound<Scalar>(qc, o.limits);
+        }
+        used += it;
+    }
+    out.status = -1;
+    out.restarts = first + o.max_starts - 1;
+    return out;
+}
+
+// ---- Redundancy resolution (section 19.6, eq. 19.79-19.83), as in denso_vs060.c.
+
+// qdot = J^# (v - J qdot0) + qdot0 (eq. 19.79); *ok as dls.
+template <typename Scalar>
+inline Joints<Scalar> dls_nullspace(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
+                                    const Joints<Scalar>& qdot0, bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Joints<Scalar> qdot;
+    bool good = detail::dls_solve<Scalar>(J, v - J * qdot0, ROWS_ALL, damping * damping, qdot);
+    qdot += qdot0;
+    return detail::solved<Scalar>(good && qdot.allFinite(), qdot, ok);
+}
+
+namespace detail {
+// dJ/dq_k of bJe from J alone (see denso_vs060_manipulability_gradient).
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 6> jacobian_derivative(const Eigen::Matrix<Scalar, 6, 6>& J, int k)
+{
+    const std::array<unsigned char, 6> revolute = { 1, 1, 1, 1, 1, 1 };
+    const auto axis = [&](int i) { return Vector3<Scalar>(revolute[i] ? J.template block<3, 1>(3, i) : J.template block<3, 1>(0, i)); };
+    Eigen::Matrix<Scalar, 6, 6> dJ = Eigen::Matrix<Scalar, 6, 6>::Zero();
+    for (int i = 0; i < 6; ++i) {
+        if (i > k && revolute[k]) {
+            if (revolute[i]) {
+                dJ.template block<3, 1>(3, i) = axis(k).cross(axis(i));
+                dJ.template block<3, 1>(0, i) = axis(k).cross(Vector3<Scalar>(J.template block<3, 1>(0, i)));
+            } else {
+                dJ.template block<3, 1>(0, i) = axis(k).cross(axis(i));
+            }
+        } else if (i <= k && revolute[i]) {
+            dJ.template block<3, 1>(0, i) = axis(i).cross(Vector3<Scalar>(J.template block<3, 1>(0, k)));
+        }
+    }
+    return dJ;
+}
+}  // namespace detail
+
+// dw/dq of the manipulability (eq. 19.82); *ok (if given) false, and the gradient
+// zero, where w = 0 or q is not finite.
+template <typename Scalar>
+inline Joints<Scalar> manipulability_gradient(const Joints<Scalar>& q, bool* ok = nullptr)
+{
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    const Eigen::Matrix<Scalar, 6, 6> G = J * J.transpose();
+    const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(G);
+    const Eigen::Matrix<Scalar, 6, 6> P = llt.solve(J);
+    Joints<Scalar> g = Joints<Scalar>::Zero();
+    bool good = llt.info() == Eigen::Success;
+    if (good) {
+        const Scalar w = Eigen::Matrix<Scalar, 6, 6>(llt.matrixL()).diagonal().prod();
+        for (int k = 0; k < 6; ++k) {
+            g(k) = w * P.cwiseProduct(detail::jacobian_derivative<Scalar>(J, k)).sum();
+        }
+        good = g.allFinite();
+    }
+    if (!good) {
+        g.setZero();
+    }
+    if (ok) {
+        *ok = good;
+    }
+    return g;
+}
+
+// dw/dq of the distance from the joint limits' mid-points (eq. 19.83, corrected).
+template <typename Scalar>
+inline Joints<Scalar> joint_limit_gradient(const Joints<Scalar>& q)
+{
+    const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
+    Joints<Scalar> g = Joints<Scalar>::Zero();
+    for (int j = 0; j < 6; ++j) {
+        const Scalar range = detail::seed_high<Scalar>()[j] - detail::seed_low<Scalar>()[j];
+        const Scalar mid = Scalar(0.5) * (detail::seed_high<Scalar>()[j] + detail::seed_low<Scalar>()[j]);
+        g(j) = limited[j] ? -(q(j) - mid) / (Scalar(6) * range * range) : Scalar(0);
+    }
+    return g;
+}
+
+// The velocity-product term a = (d/dt J) qdot of J = jacobian(q) (base frame, at e;
+// [linear; angular]): [p_ddot; omega_dot] = J qddot + a. Exact, from J's columns in one
+// pass, as denso_vs060.c.
+template <typename Scalar>
+inline Eigen::Matrix<Scalar, 6, 1> jacobian_dot_qdot(const Joints<Scalar>& q, const Joints<Scalar>& qdot)
+{
+    const std::array<bool, 6> revolute = { true, true, true, true, true, true };
+    const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
+    Eigen::Matrix<Scalar, 6, 1> a = Eigen::Matrix<Scalar, 6, 1>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> w = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> s = J.template topRows<3>() * qdot;
+    for (int i = 0; i < 6; ++i) {
+        const Eigen::Matrix<Scalar, 3, 1> jv = J.template block<3, 1>(0, i);
+        if (revolute[i]) {
+            const Eigen::Matrix<Scalar, 3, 1> axis = J.template block<3, 1>(3, i);
+            a.template head<3>() += qdot(i) * (w.cross(jv) + axis.cross(s));
+            a.template tail<3>() += qdot(i) * w.cross(axis);
+            w += qdot(i) * axis;
+        } else {
+            a.template head<3>() += qdot(i) * w.cross(jv);
+        }
+        s -= jv * qdot(i);
+    }
+    return a;
 }
 
 }  // namespace denso_vs060

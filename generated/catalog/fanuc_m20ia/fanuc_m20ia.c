@@ -16,6 +16,8 @@
 #define FANUC_M20IA_ATAN atanf
 #define FANUC_M20IA_POW powf
 #define FANUC_M20IA_FABS fabsf
+#define FANUC_M20IA_FLOOR floorf
+#define FANUC_M20IA_CEIL ceilf
 #define FANUC_M20IA_REAL_MAX FLT_MAX
 #ifndef FANUC_M20IA_EULER_EPS
 #define FANUC_M20IA_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define FANUC_M20IA_ATAN atan
 #define FANUC_M20IA_POW pow
 #define FANUC_M20IA_FABS fabs
+#define FANUC_M20IA_FLOOR floor
+#define FANUC_M20IA_CEIL ceil
 #define FANUC_M20IA_REAL_MAX DBL_MAX
 #ifndef FANUC_M20IA_EULER_EPS
 #define FANUC_M20IA_EULER_EPS 1e-9
 #endif
 #endif
+#define FANUC_M20IA_TWO_PI FANUC_M20IA_R(6.283185307179586)
 
 #if defined(FANUC_M20IA_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
@@ -1775,6 +1780,7 @@ static const fanuc_m20ia_real fanuc_m20ia_seed_low[6] = { FANUC_M20IA_R(-2.96705
 static const fanuc_m20ia_real fanuc_m20ia_seed_high[6] = { FANUC_M20IA_R(2.9670597283903604), FANUC_M20IA_R(2.792526803190927), FANUC_M20IA_R(4.766843), FANUC_M20IA_R(3.490658503988659), FANUC_M20IA_R(2.443460952792061), FANUC_M20IA_R(4.71238898038469) };
 static const unsigned char fanuc_m20ia_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char fanuc_m20ia_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char fanuc_m20ia_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char fanuc_m20ia_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void fanuc_m20ia_ik_options_default(fanuc_m20ia_ik_options *options)
@@ -1786,6 +1792,7 @@ void fanuc_m20ia_ik_options_default(fanuc_m20ia_ik_options *options)
     options->damping = FANUC_M20IA_R(0.0);
     options->rows = FANUC_M20IA_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1798,6 +1805,16 @@ static fanuc_m20ia_real fanuc_m20ia_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void fanuc_m20ia_ik_seed(unsigned k, fanuc_m20ia_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = fanuc_m20ia_seed_low[j]
+              + (fanuc_m20ia_seed_high[j] - fanuc_m20ia_seed_low[j]) * fanuc_m20ia_halton(k, fanuc_m20ia_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1823,14 +1840,31 @@ static void fanuc_m20ia_pose_error(const fanuc_m20ia_real Td[16], const fanuc_m2
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void fanuc_m20ia_ik_bound(fanuc_m20ia_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && fanuc_m20ia_seed_limited[j]) {
-            q[j] = q[j] < fanuc_m20ia_seed_low[j] ? fanuc_m20ia_seed_low[j]
-                 : q[j] > fanuc_m20ia_seed_high[j] ? fanuc_m20ia_seed_high[j] : q[j];
+            const fanuc_m20ia_real lo = fanuc_m20ia_seed_low[j], hi = fanuc_m20ia_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (fanuc_m20ia_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    fanuc_m20ia_real r = q[j] - FANUC_M20IA_TWO_PI * FANUC_M20IA_FLOOR((q[j] - lo) / FANUC_M20IA_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += FANUC_M20IA_TWO_PI * FANUC_M20IA_FLOOR((hi - r) / FANUC_M20IA_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + FANUC_M20IA_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (fanuc_m20ia_seed_wrapped[j]) {
             q[j] = FANUC_M20IA_ATAN2(FANUC_M20IA_SIN(q[j]), FANUC_M20IA_COS(q[j]));
         }
@@ -1842,7 +1876,7 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
     fanuc_m20ia_ik_options o;
     fanuc_m20ia_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     fanuc_m20ia_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1861,11 +1895,20 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : fanuc_m20ia_seed_low[j] + (fanuc_m20ia_seed_high[j] - fanuc_m20ia_seed_low[j])
-                    * fanuc_m20ia_halton((unsigned)(start + (q0 ? 0 : 1)), fanuc_m20ia_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const fanuc_m20ia_real zero[6] = { 0 };
+            const int flags = fanuc_m20ia_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & FANUC_M20IA_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            fanuc_m20ia_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         fanuc_m20ia_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1898,12 +1941,15 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= fanuc_m20ia_seed_high[j], at_low = qc[j] <= fanuc_m20ia_seed_low[j];
                 fanuc_m20ia_real g = 0;
+                if (!fanuc_m20ia_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (fanuc_m20ia_seed_limited[j] && ((qc[j] >= fanuc_m20ia_seed_high[j] && g > 0) ||
-                                               (qc[j] <= fanuc_m20ia_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2131,19 +2177,16 @@ static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static fanuc_m20ia_real fanuc_m20ia_angle(fanuc_m20ia_real x)
 {
-    return FANUC_M20IA_ATAN2(FANUC_M20IA_SIN(x), FANUC_M20IA_COS(x));
+    if (x > -FANUC_M20IA_PI && x <= FANUC_M20IA_PI) {
+        return x;
+    }
+    x -= FANUC_M20IA_TWO_PI * FANUC_M20IA_FLOOR((x + FANUC_M20IA_PI) / FANUC_M20IA_TWO_PI);
+    return x > -FANUC_M20IA_PI ? (x > FANUC_M20IA_PI ? FANUC_M20IA_PI : x) : x + FANUC_M20IA_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
-#define FANUC_M20IA_FLOOR floorf
-#define FANUC_M20IA_CEIL ceilf
-#else
-#define FANUC_M20IA_FLOOR floor
-#define FANUC_M20IA_CEIL ceil
-#endif
-#define FANUC_M20IA_TWO_PI FANUC_M20IA_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

@@ -16,6 +16,8 @@
 #define FRANKA_FR3_ATAN atanf
 #define FRANKA_FR3_POW powf
 #define FRANKA_FR3_FABS fabsf
+#define FRANKA_FR3_FLOOR floorf
+#define FRANKA_FR3_CEIL ceilf
 #define FRANKA_FR3_REAL_MAX FLT_MAX
 #ifndef FRANKA_FR3_EULER_EPS
 #define FRANKA_FR3_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define FRANKA_FR3_ATAN atan
 #define FRANKA_FR3_POW pow
 #define FRANKA_FR3_FABS fabs
+#define FRANKA_FR3_FLOOR floor
+#define FRANKA_FR3_CEIL ceil
 #define FRANKA_FR3_REAL_MAX DBL_MAX
 #ifndef FRANKA_FR3_EULER_EPS
 #define FRANKA_FR3_EULER_EPS 1e-9
 #endif
 #endif
+#define FRANKA_FR3_TWO_PI FRANKA_FR3_R(6.283185307179586)
 
 #if defined(FRANKA_FR3_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(FRANKA_FR3_USE_FLOAT)
@@ -2025,6 +2030,7 @@ static const franka_fr3_real franka_fr3_seed_low[7] = { FRANKA_FR3_R(-2.7437), F
 static const franka_fr3_real franka_fr3_seed_high[7] = { FRANKA_FR3_R(2.7437), FRANKA_FR3_R(1.7837), FRANKA_FR3_R(2.9007), FRANKA_FR3_R(-0.1518), FRANKA_FR3_R(2.8065), FRANKA_FR3_R(4.5169), FRANKA_FR3_R(3.0159) };
 static const unsigned char franka_fr3_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char franka_fr3_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
+static const unsigned char franka_fr3_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char franka_fr3_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void franka_fr3_ik_options_default(franka_fr3_ik_options *options)
@@ -2036,6 +2042,7 @@ void franka_fr3_ik_options_default(franka_fr3_ik_options *options)
     options->damping = FRANKA_FR3_R(0.0);
     options->rows = FRANKA_FR3_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2048,6 +2055,16 @@ static franka_fr3_real franka_fr3_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void franka_fr3_ik_seed(unsigned k, franka_fr3_real qc[7])
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        qc[j] = franka_fr3_seed_low[j]
+              + (franka_fr3_seed_high[j] - franka_fr3_seed_low[j]) * franka_fr3_halton(k, franka_fr3_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -2073,14 +2090,31 @@ static void franka_fr3_pose_error(const franka_fr3_real Td[16], const franka_fr3
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void franka_fr3_ik_bound(franka_fr3_real q[7], int limits)
 {
     int j;
     for (j = 0; j < 7; ++j) {
         if (limits && franka_fr3_seed_limited[j]) {
-            q[j] = q[j] < franka_fr3_seed_low[j] ? franka_fr3_seed_low[j]
-                 : q[j] > franka_fr3_seed_high[j] ? franka_fr3_seed_high[j] : q[j];
+            const franka_fr3_real lo = franka_fr3_seed_low[j], hi = franka_fr3_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (franka_fr3_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    franka_fr3_real r = q[j] - FRANKA_FR3_TWO_PI * FRANKA_FR3_FLOOR((q[j] - lo) / FRANKA_FR3_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += FRANKA_FR3_TWO_PI * FRANKA_FR3_FLOOR((hi - r) / FRANKA_FR3_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + FRANKA_FR3_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (franka_fr3_seed_wrapped[j]) {
             q[j] = FRANKA_FR3_ATAN2(FRANKA_FR3_SIN(q[j]), FRANKA_FR3_COS(q[j]));
         }
@@ -2091,7 +2125,7 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
 {
     franka_fr3_ik_options o;
     franka_fr3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -2110,11 +2144,13 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 7; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : franka_fr3_seed_low[j] + (franka_fr3_seed_high[j] - franka_fr3_seed_low[j])
-                    * franka_fr3_halton((unsigned)(start + (q0 ? 0 : 1)), franka_fr3_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 7; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            franka_fr3_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         franka_fr3_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -2147,12 +2183,15 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= franka_fr3_seed_high[j], at_low = qc[j] <= franka_fr3_seed_low[j];
                 franka_fr3_real g = 0;
+                if (!franka_fr3_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[7 * r + j] * e[r];
                 }
-                if (franka_fr3_seed_limited[j] && ((qc[j] >= franka_fr3_seed_high[j] && g > 0) ||
-                                               (qc[j] <= franka_fr3_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[7 * r + j] = 0;
                     }

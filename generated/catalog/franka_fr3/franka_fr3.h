@@ -337,8 +337,10 @@ int franka_fr3_clik_step(const franka_fr3_real q[7], const franka_fr3_real Td[16
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
  * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
  * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
- * limits (a joint at a limit that the descent direction J^T e would push beyond
- * is held for the step); from q0, then from deterministic seeds spread over the
+ * limits (a revolute joint that a step takes past a limit moved to its nearest turn
+ * q + 2 pi k within them where one is, else to the limit nearer round the circle; a joint
+ * at a limit that the descent direction J^T e would push beyond is held for the
+ * step); from q0, then from deterministic seeds spread over the
  * joint ranges (a Halton sequence), until one start converges. A start is abandoned
  * after max_iterations steps, or when two steps have not cut |e|^2 by a quarter.
  */
@@ -354,6 +356,7 @@ typedef struct {
     franka_fr3_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (FRANKA_FR3_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
+    int closed_form;        /* nonzero: the first start is franka_fr3_ik_nearest's solution (0: no closed form for this robot) */
 } franka_fr3_ik_options;
 
 /* *options set to the defaults above. */

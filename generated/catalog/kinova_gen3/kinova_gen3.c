@@ -16,6 +16,8 @@
 #define KINOVA_GEN3_ATAN atanf
 #define KINOVA_GEN3_POW powf
 #define KINOVA_GEN3_FABS fabsf
+#define KINOVA_GEN3_FLOOR floorf
+#define KINOVA_GEN3_CEIL ceilf
 #define KINOVA_GEN3_REAL_MAX FLT_MAX
 #ifndef KINOVA_GEN3_EULER_EPS
 #define KINOVA_GEN3_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define KINOVA_GEN3_ATAN atan
 #define KINOVA_GEN3_POW pow
 #define KINOVA_GEN3_FABS fabs
+#define KINOVA_GEN3_FLOOR floor
+#define KINOVA_GEN3_CEIL ceil
 #define KINOVA_GEN3_REAL_MAX DBL_MAX
 #ifndef KINOVA_GEN3_EULER_EPS
 #define KINOVA_GEN3_EULER_EPS 1e-9
 #endif
 #endif
+#define KINOVA_GEN3_TWO_PI KINOVA_GEN3_R(6.283185307179586)
 
 #if defined(KINOVA_GEN3_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KINOVA_GEN3_USE_FLOAT)
@@ -2006,6 +2011,7 @@ static const kinova_gen3_real kinova_gen3_seed_low[7] = { KINOVA_GEN3_R(-3.14159
 static const kinova_gen3_real kinova_gen3_seed_high[7] = { KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(2.2497294058206907), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(2.5795966344476193), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(2.0996310901491784), KINOVA_GEN3_R(3.141592653589793) };
 static const unsigned char kinova_gen3_seed_limited[7] = { 0, 1, 0, 1, 0, 1, 0 };
 static const unsigned char kinova_gen3_seed_wrapped[7] = { 1, 0, 1, 0, 1, 0, 1 };
+static const unsigned char kinova_gen3_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kinova_gen3_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options)
@@ -2017,6 +2023,7 @@ void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options)
     options->damping = KINOVA_GEN3_R(0.0);
     options->rows = KINOVA_GEN3_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2029,6 +2036,16 @@ static kinova_gen3_real kinova_gen3_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void kinova_gen3_ik_seed(unsigned k, kinova_gen3_real qc[7])
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        qc[j] = kinova_gen3_seed_low[j]
+              + (kinova_gen3_seed_high[j] - kinova_gen3_seed_low[j]) * kinova_gen3_halton(k, kinova_gen3_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -2054,14 +2071,31 @@ static void kinova_gen3_pose_error(const kinova_gen3_real Td[16], const kinova_g
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void kinova_gen3_ik_bound(kinova_gen3_real q[7], int limits)
 {
     int j;
     for (j = 0; j < 7; ++j) {
         if (limits && kinova_gen3_seed_limited[j]) {
-            q[j] = q[j] < kinova_gen3_seed_low[j] ? kinova_gen3_seed_low[j]
-                 : q[j] > kinova_gen3_seed_high[j] ? kinova_gen3_seed_high[j] : q[j];
+            const kinova_gen3_real lo = kinova_gen3_seed_low[j], hi = kinova_gen3_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (kinova_gen3_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    kinova_gen3_real r = q[j] - KINOVA_GEN3_TWO_PI * KINOVA_GEN3_FLOOR((q[j] - lo) / KINOVA_GEN3_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += KINOVA_GEN3_TWO_PI * KINOVA_GEN3_FLOOR((hi - r) / KINOVA_GEN3_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + KINOVA_GEN3_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (kinova_gen3_seed_wrapped[j]) {
             q[j] = KINOVA_GEN3_ATAN2(KINOVA_GEN3_SIN(q[j]), KINOVA_GEN3_COS(q[j]));
         }
@@ -2072,7 +2106,7 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
 {
     kinova_gen3_ik_options o;
     kinova_gen3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -2091,11 +2125,13 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 7; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : kinova_gen3_seed_low[j] + (kinova_gen3_seed_high[j] - kinova_gen3_seed_low[j])
-                    * kinova_gen3_halton((unsigned)(start + (q0 ? 0 : 1)), kinova_gen3_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 7; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            kinova_gen3_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kinova_gen3_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -2128,12 +2164,15 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= kinova_gen3_seed_high[j], at_low = qc[j] <= kinova_gen3_seed_low[j];
                 kinova_gen3_real g = 0;
+                if (!kinova_gen3_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[7 * r + j] * e[r];
                 }
-                if (kinova_gen3_seed_limited[j] && ((qc[j] >= kinova_gen3_seed_high[j] && g > 0) ||
-                                               (qc[j] <= kinova_gen3_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[7 * r + j] = 0;
                     }

@@ -16,6 +16,8 @@
 #define KUKA_KR6_R900_SIXX_ATAN atanf
 #define KUKA_KR6_R900_SIXX_POW powf
 #define KUKA_KR6_R900_SIXX_FABS fabsf
+#define KUKA_KR6_R900_SIXX_FLOOR floorf
+#define KUKA_KR6_R900_SIXX_CEIL ceilf
 #define KUKA_KR6_R900_SIXX_REAL_MAX FLT_MAX
 #ifndef KUKA_KR6_R900_SIXX_EULER_EPS
 #define KUKA_KR6_R900_SIXX_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define KUKA_KR6_R900_SIXX_ATAN atan
 #define KUKA_KR6_R900_SIXX_POW pow
 #define KUKA_KR6_R900_SIXX_FABS fabs
+#define KUKA_KR6_R900_SIXX_FLOOR floor
+#define KUKA_KR6_R900_SIXX_CEIL ceil
 #define KUKA_KR6_R900_SIXX_REAL_MAX DBL_MAX
 #ifndef KUKA_KR6_R900_SIXX_EULER_EPS
 #define KUKA_KR6_R900_SIXX_EULER_EPS 1e-9
 #endif
 #endif
+#define KUKA_KR6_R900_SIXX_TWO_PI KUKA_KR6_R900_SIXX_R(6.283185307179586)
 
 #if defined(KUKA_KR6_R900_SIXX_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_KR6_R900_SIXX_USE_FLOAT)
@@ -1722,6 +1727,7 @@ static const kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_seed_low[6] = { KUKA_KR6
 static const kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_seed_high[6] = { KUKA_KR6_R900_SIXX_R(2.9670597283903604), KUKA_KR6_R900_SIXX_R(0.7853981633974483), KUKA_KR6_R900_SIXX_R(2.7227136331111543), KUKA_KR6_R900_SIXX_R(3.22885911618951), KUKA_KR6_R900_SIXX_R(2.0943951023931957), KUKA_KR6_R900_SIXX_R(6.1086523819801535) };
 static const unsigned char kuka_kr6_r900_sixx_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_kr6_r900_sixx_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char kuka_kr6_r900_sixx_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_kr6_r900_sixx_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void kuka_kr6_r900_sixx_ik_options_default(kuka_kr6_r900_sixx_ik_options *options)
@@ -1733,6 +1739,7 @@ void kuka_kr6_r900_sixx_ik_options_default(kuka_kr6_r900_sixx_ik_options *option
     options->damping = KUKA_KR6_R900_SIXX_R(0.0);
     options->rows = KUKA_KR6_R900_SIXX_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1745,6 +1752,16 @@ static kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_halton(unsigned k, unsigned ba
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void kuka_kr6_r900_sixx_ik_seed(unsigned k, kuka_kr6_r900_sixx_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = kuka_kr6_r900_sixx_seed_low[j]
+              + (kuka_kr6_r900_sixx_seed_high[j] - kuka_kr6_r900_sixx_seed_low[j]) * kuka_kr6_r900_sixx_halton(k, kuka_kr6_r900_sixx_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1770,14 +1787,31 @@ static void kuka_kr6_r900_sixx_pose_error(const kuka_kr6_r900_sixx_real Td[16], 
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void kuka_kr6_r900_sixx_ik_bound(kuka_kr6_r900_sixx_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && kuka_kr6_r900_sixx_seed_limited[j]) {
-            q[j] = q[j] < kuka_kr6_r900_sixx_seed_low[j] ? kuka_kr6_r900_sixx_seed_low[j]
-                 : q[j] > kuka_kr6_r900_sixx_seed_high[j] ? kuka_kr6_r900_sixx_seed_high[j] : q[j];
+            const kuka_kr6_r900_sixx_real lo = kuka_kr6_r900_sixx_seed_low[j], hi = kuka_kr6_r900_sixx_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (kuka_kr6_r900_sixx_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    kuka_kr6_r900_sixx_real r = q[j] - KUKA_KR6_R900_SIXX_TWO_PI * KUKA_KR6_R900_SIXX_FLOOR((q[j] - lo) / KUKA_KR6_R900_SIXX_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += KUKA_KR6_R900_SIXX_TWO_PI * KUKA_KR6_R900_SIXX_FLOOR((hi - r) / KUKA_KR6_R900_SIXX_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + KUKA_KR6_R900_SIXX_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (kuka_kr6_r900_sixx_seed_wrapped[j]) {
             q[j] = KUKA_KR6_R900_SIXX_ATAN2(KUKA_KR6_R900_SIXX_SIN(q[j]), KUKA_KR6_R900_SIXX_COS(q[j]));
         }
@@ -1789,7 +1823,7 @@ int kuka_kr6_r900_sixx_ik_numeric(const kuka_kr6_r900_sixx_real T[16], const kuk
     kuka_kr6_r900_sixx_ik_options o;
     kuka_kr6_r900_sixx_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kuka_kr6_r900_sixx_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1808,11 +1842,20 @@ int kuka_kr6_r900_sixx_ik_numeric(const kuka_kr6_r900_sixx_real T[16], const kuk
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : kuka_kr6_r900_sixx_seed_low[j] + (kuka_kr6_r900_sixx_seed_high[j] - kuka_kr6_r900_sixx_seed_low[j])
-                    * kuka_kr6_r900_sixx_halton((unsigned)(start + (q0 ? 0 : 1)), kuka_kr6_r900_sixx_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const kuka_kr6_r900_sixx_real zero[6] = { 0 };
+            const int flags = kuka_kr6_r900_sixx_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & KUKA_KR6_R900_SIXX_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            kuka_kr6_r900_sixx_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kuka_kr6_r900_sixx_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1845,12 +1888,15 @@ int kuka_kr6_r900_sixx_ik_numeric(const kuka_kr6_r900_sixx_real T[16], const kuk
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= kuka_kr6_r900_sixx_seed_high[j], at_low = qc[j] <= kuka_kr6_r900_sixx_seed_low[j];
                 kuka_kr6_r900_sixx_real g = 0;
+                if (!kuka_kr6_r900_sixx_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (kuka_kr6_r900_sixx_seed_limited[j] && ((qc[j] >= kuka_kr6_r900_sixx_seed_high[j] && g > 0) ||
-                                               (qc[j] <= kuka_kr6_r900_sixx_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2078,19 +2124,16 @@ static int kuka_kr6_r900_sixx_x_sin_y_cos(kuka_kr6_r900_sixx_real X, kuka_kr6_r9
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_angle(kuka_kr6_r900_sixx_real x)
 {
-    return KUKA_KR6_R900_SIXX_ATAN2(KUKA_KR6_R900_SIXX_SIN(x), KUKA_KR6_R900_SIXX_COS(x));
+    if (x > -KUKA_KR6_R900_SIXX_PI && x <= KUKA_KR6_R900_SIXX_PI) {
+        return x;
+    }
+    x -= KUKA_KR6_R900_SIXX_TWO_PI * KUKA_KR6_R900_SIXX_FLOOR((x + KUKA_KR6_R900_SIXX_PI) / KUKA_KR6_R900_SIXX_TWO_PI);
+    return x > -KUKA_KR6_R900_SIXX_PI ? (x > KUKA_KR6_R900_SIXX_PI ? KUKA_KR6_R900_SIXX_PI : x) : x + KUKA_KR6_R900_SIXX_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(KUKA_KR6_R900_SIXX_USE_FLOAT)
-#define KUKA_KR6_R900_SIXX_FLOOR floorf
-#define KUKA_KR6_R900_SIXX_CEIL ceilf
-#else
-#define KUKA_KR6_R900_SIXX_FLOOR floor
-#define KUKA_KR6_R900_SIXX_CEIL ceil
-#endif
-#define KUKA_KR6_R900_SIXX_TWO_PI KUKA_KR6_R900_SIXX_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

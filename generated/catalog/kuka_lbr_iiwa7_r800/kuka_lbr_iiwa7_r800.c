@@ -16,6 +16,8 @@
 #define KUKA_LBR_IIWA7_R800_ATAN atanf
 #define KUKA_LBR_IIWA7_R800_POW powf
 #define KUKA_LBR_IIWA7_R800_FABS fabsf
+#define KUKA_LBR_IIWA7_R800_FLOOR floorf
+#define KUKA_LBR_IIWA7_R800_CEIL ceilf
 #define KUKA_LBR_IIWA7_R800_REAL_MAX FLT_MAX
 #ifndef KUKA_LBR_IIWA7_R800_EULER_EPS
 #define KUKA_LBR_IIWA7_R800_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define KUKA_LBR_IIWA7_R800_ATAN atan
 #define KUKA_LBR_IIWA7_R800_POW pow
 #define KUKA_LBR_IIWA7_R800_FABS fabs
+#define KUKA_LBR_IIWA7_R800_FLOOR floor
+#define KUKA_LBR_IIWA7_R800_CEIL ceil
 #define KUKA_LBR_IIWA7_R800_REAL_MAX DBL_MAX
 #ifndef KUKA_LBR_IIWA7_R800_EULER_EPS
 #define KUKA_LBR_IIWA7_R800_EULER_EPS 1e-9
 #endif
 #endif
+#define KUKA_LBR_IIWA7_R800_TWO_PI KUKA_LBR_IIWA7_R800_R(6.283185307179586)
 
 #if defined(KUKA_LBR_IIWA7_R800_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_LBR_IIWA7_R800_USE_FLOAT)
@@ -1963,6 +1968,7 @@ static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_seed_low[7] = { KUKA_L
 static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_seed_high[7] = { KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(3.0543261909900767) };
 static const unsigned char kuka_lbr_iiwa7_r800_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_lbr_iiwa7_r800_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
+static const unsigned char kuka_lbr_iiwa7_r800_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_lbr_iiwa7_r800_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *options)
@@ -1974,6 +1980,7 @@ void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *opti
     options->damping = KUKA_LBR_IIWA7_R800_R(0.0);
     options->rows = KUKA_LBR_IIWA7_R800_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1986,6 +1993,16 @@ static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_halton(unsigned k, unsigned 
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void kuka_lbr_iiwa7_r800_ik_seed(unsigned k, kuka_lbr_iiwa7_r800_real qc[7])
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        qc[j] = kuka_lbr_iiwa7_r800_seed_low[j]
+              + (kuka_lbr_iiwa7_r800_seed_high[j] - kuka_lbr_iiwa7_r800_seed_low[j]) * kuka_lbr_iiwa7_r800_halton(k, kuka_lbr_iiwa7_r800_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -2011,14 +2028,31 @@ static void kuka_lbr_iiwa7_r800_pose_error(const kuka_lbr_iiwa7_r800_real Td[16]
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void kuka_lbr_iiwa7_r800_ik_bound(kuka_lbr_iiwa7_r800_real q[7], int limits)
 {
     int j;
     for (j = 0; j < 7; ++j) {
         if (limits && kuka_lbr_iiwa7_r800_seed_limited[j]) {
-            q[j] = q[j] < kuka_lbr_iiwa7_r800_seed_low[j] ? kuka_lbr_iiwa7_r800_seed_low[j]
-                 : q[j] > kuka_lbr_iiwa7_r800_seed_high[j] ? kuka_lbr_iiwa7_r800_seed_high[j] : q[j];
+            const kuka_lbr_iiwa7_r800_real lo = kuka_lbr_iiwa7_r800_seed_low[j], hi = kuka_lbr_iiwa7_r800_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (kuka_lbr_iiwa7_r800_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    kuka_lbr_iiwa7_r800_real r = q[j] - KUKA_LBR_IIWA7_R800_TWO_PI * KUKA_LBR_IIWA7_R800_FLOOR((q[j] - lo) / KUKA_LBR_IIWA7_R800_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += KUKA_LBR_IIWA7_R800_TWO_PI * KUKA_LBR_IIWA7_R800_FLOOR((hi - r) / KUKA_LBR_IIWA7_R800_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + KUKA_LBR_IIWA7_R800_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (kuka_lbr_iiwa7_r800_seed_wrapped[j]) {
             q[j] = KUKA_LBR_IIWA7_R800_ATAN2(KUKA_LBR_IIWA7_R800_SIN(q[j]), KUKA_LBR_IIWA7_R800_COS(q[j]));
         }
@@ -2029,7 +2063,7 @@ int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const k
 {
     kuka_lbr_iiwa7_r800_ik_options o;
     kuka_lbr_iiwa7_r800_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -2048,11 +2082,13 @@ int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const k
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 7; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : kuka_lbr_iiwa7_r800_seed_low[j] + (kuka_lbr_iiwa7_r800_seed_high[j] - kuka_lbr_iiwa7_r800_seed_low[j])
-                    * kuka_lbr_iiwa7_r800_halton((unsigned)(start + (q0 ? 0 : 1)), kuka_lbr_iiwa7_r800_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 7; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            kuka_lbr_iiwa7_r800_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kuka_lbr_iiwa7_r800_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -2085,12 +2121,15 @@ int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const k
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= kuka_lbr_iiwa7_r800_seed_high[j], at_low = qc[j] <= kuka_lbr_iiwa7_r800_seed_low[j];
                 kuka_lbr_iiwa7_r800_real g = 0;
+                if (!kuka_lbr_iiwa7_r800_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[7 * r + j] * e[r];
                 }
-                if (kuka_lbr_iiwa7_r800_seed_limited[j] && ((qc[j] >= kuka_lbr_iiwa7_r800_seed_high[j] && g > 0) ||
-                                               (qc[j] <= kuka_lbr_iiwa7_r800_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[7 * r + j] = 0;
                     }

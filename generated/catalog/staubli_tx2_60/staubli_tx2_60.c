@@ -16,6 +16,8 @@
 #define STAUBLI_TX2_60_ATAN atanf
 #define STAUBLI_TX2_60_POW powf
 #define STAUBLI_TX2_60_FABS fabsf
+#define STAUBLI_TX2_60_FLOOR floorf
+#define STAUBLI_TX2_60_CEIL ceilf
 #define STAUBLI_TX2_60_REAL_MAX FLT_MAX
 #ifndef STAUBLI_TX2_60_EULER_EPS
 #define STAUBLI_TX2_60_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define STAUBLI_TX2_60_ATAN atan
 #define STAUBLI_TX2_60_POW pow
 #define STAUBLI_TX2_60_FABS fabs
+#define STAUBLI_TX2_60_FLOOR floor
+#define STAUBLI_TX2_60_CEIL ceil
 #define STAUBLI_TX2_60_REAL_MAX DBL_MAX
 #ifndef STAUBLI_TX2_60_EULER_EPS
 #define STAUBLI_TX2_60_EULER_EPS 1e-9
 #endif
 #endif
+#define STAUBLI_TX2_60_TWO_PI STAUBLI_TX2_60_R(6.283185307179586)
 
 #if defined(STAUBLI_TX2_60_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(STAUBLI_TX2_60_USE_FLOAT)
@@ -1705,6 +1710,7 @@ static const staubli_tx2_60_real staubli_tx2_60_seed_low[6] = { STAUBLI_TX2_60_R
 static const staubli_tx2_60_real staubli_tx2_60_seed_high[6] = { STAUBLI_TX2_60_R(3.141592653589793), STAUBLI_TX2_60_R(2.2252947962927703), STAUBLI_TX2_60_R(2.6616271092913526), STAUBLI_TX2_60_R(4.71238898038469), STAUBLI_TX2_60_R(2.3125612588924866), STAUBLI_TX2_60_R(4.71238898038469) };
 static const unsigned char staubli_tx2_60_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char staubli_tx2_60_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char staubli_tx2_60_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char staubli_tx2_60_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options)
@@ -1716,6 +1722,7 @@ void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options)
     options->damping = STAUBLI_TX2_60_R(0.0);
     options->rows = STAUBLI_TX2_60_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1728,6 +1735,16 @@ static staubli_tx2_60_real staubli_tx2_60_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void staubli_tx2_60_ik_seed(unsigned k, staubli_tx2_60_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = staubli_tx2_60_seed_low[j]
+              + (staubli_tx2_60_seed_high[j] - staubli_tx2_60_seed_low[j]) * staubli_tx2_60_halton(k, staubli_tx2_60_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1753,14 +1770,31 @@ static void staubli_tx2_60_pose_error(const staubli_tx2_60_real Td[16], const st
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void staubli_tx2_60_ik_bound(staubli_tx2_60_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && staubli_tx2_60_seed_limited[j]) {
-            q[j] = q[j] < staubli_tx2_60_seed_low[j] ? staubli_tx2_60_seed_low[j]
-                 : q[j] > staubli_tx2_60_seed_high[j] ? staubli_tx2_60_seed_high[j] : q[j];
+            const staubli_tx2_60_real lo = staubli_tx2_60_seed_low[j], hi = staubli_tx2_60_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (staubli_tx2_60_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    staubli_tx2_60_real r = q[j] - STAUBLI_TX2_60_TWO_PI * STAUBLI_TX2_60_FLOOR((q[j] - lo) / STAUBLI_TX2_60_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += STAUBLI_TX2_60_TWO_PI * STAUBLI_TX2_60_FLOOR((hi - r) / STAUBLI_TX2_60_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + STAUBLI_TX2_60_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (staubli_tx2_60_seed_wrapped[j]) {
             q[j] = STAUBLI_TX2_60_ATAN2(STAUBLI_TX2_60_SIN(q[j]), STAUBLI_TX2_60_COS(q[j]));
         }
@@ -1772,7 +1806,7 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
     staubli_tx2_60_ik_options o;
     staubli_tx2_60_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     staubli_tx2_60_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1791,11 +1825,20 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : staubli_tx2_60_seed_low[j] + (staubli_tx2_60_seed_high[j] - staubli_tx2_60_seed_low[j])
-                    * staubli_tx2_60_halton((unsigned)(start + (q0 ? 0 : 1)), staubli_tx2_60_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const staubli_tx2_60_real zero[6] = { 0 };
+            const int flags = staubli_tx2_60_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & STAUBLI_TX2_60_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            staubli_tx2_60_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         staubli_tx2_60_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1828,12 +1871,15 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= staubli_tx2_60_seed_high[j], at_low = qc[j] <= staubli_tx2_60_seed_low[j];
                 staubli_tx2_60_real g = 0;
+                if (!staubli_tx2_60_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (staubli_tx2_60_seed_limited[j] && ((qc[j] >= staubli_tx2_60_seed_high[j] && g > 0) ||
-                                               (qc[j] <= staubli_tx2_60_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2061,19 +2107,16 @@ static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static staubli_tx2_60_real staubli_tx2_60_angle(staubli_tx2_60_real x)
 {
-    return STAUBLI_TX2_60_ATAN2(STAUBLI_TX2_60_SIN(x), STAUBLI_TX2_60_COS(x));
+    if (x > -STAUBLI_TX2_60_PI && x <= STAUBLI_TX2_60_PI) {
+        return x;
+    }
+    x -= STAUBLI_TX2_60_TWO_PI * STAUBLI_TX2_60_FLOOR((x + STAUBLI_TX2_60_PI) / STAUBLI_TX2_60_TWO_PI);
+    return x > -STAUBLI_TX2_60_PI ? (x > STAUBLI_TX2_60_PI ? STAUBLI_TX2_60_PI : x) : x + STAUBLI_TX2_60_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(STAUBLI_TX2_60_USE_FLOAT)
-#define STAUBLI_TX2_60_FLOOR floorf
-#define STAUBLI_TX2_60_CEIL ceilf
-#else
-#define STAUBLI_TX2_60_FLOOR floor
-#define STAUBLI_TX2_60_CEIL ceil
-#endif
-#define STAUBLI_TX2_60_TWO_PI STAUBLI_TX2_60_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

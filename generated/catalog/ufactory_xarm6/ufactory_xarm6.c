@@ -16,6 +16,8 @@
 #define UFACTORY_XARM6_ATAN atanf
 #define UFACTORY_XARM6_POW powf
 #define UFACTORY_XARM6_FABS fabsf
+#define UFACTORY_XARM6_FLOOR floorf
+#define UFACTORY_XARM6_CEIL ceilf
 #define UFACTORY_XARM6_REAL_MAX FLT_MAX
 #ifndef UFACTORY_XARM6_EULER_EPS
 #define UFACTORY_XARM6_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define UFACTORY_XARM6_ATAN atan
 #define UFACTORY_XARM6_POW pow
 #define UFACTORY_XARM6_FABS fabs
+#define UFACTORY_XARM6_FLOOR floor
+#define UFACTORY_XARM6_CEIL ceil
 #define UFACTORY_XARM6_REAL_MAX DBL_MAX
 #ifndef UFACTORY_XARM6_EULER_EPS
 #define UFACTORY_XARM6_EULER_EPS 1e-9
 #endif
 #endif
+#define UFACTORY_XARM6_TWO_PI UFACTORY_XARM6_R(6.283185307179586)
 
 #if defined(UFACTORY_XARM6_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM6_USE_FLOAT)
@@ -1758,6 +1763,7 @@ static const ufactory_xarm6_real ufactory_xarm6_seed_low[6] = { UFACTORY_XARM6_R
 static const ufactory_xarm6_real ufactory_xarm6_seed_high[6] = { UFACTORY_XARM6_R(6.283185307179586), UFACTORY_XARM6_R(2.0943951023931957), UFACTORY_XARM6_R(0.19198621771937624), UFACTORY_XARM6_R(6.283185307179586), UFACTORY_XARM6_R(3.141592653589793), UFACTORY_XARM6_R(6.283185307179586) };
 static const unsigned char ufactory_xarm6_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm6_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char ufactory_xarm6_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm6_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options)
@@ -1769,6 +1775,7 @@ void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options)
     options->damping = UFACTORY_XARM6_R(0.0);
     options->rows = UFACTORY_XARM6_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1781,6 +1788,16 @@ static ufactory_xarm6_real ufactory_xarm6_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void ufactory_xarm6_ik_seed(unsigned k, ufactory_xarm6_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = ufactory_xarm6_seed_low[j]
+              + (ufactory_xarm6_seed_high[j] - ufactory_xarm6_seed_low[j]) * ufactory_xarm6_halton(k, ufactory_xarm6_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1806,14 +1823,31 @@ static void ufactory_xarm6_pose_error(const ufactory_xarm6_real Td[16], const uf
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void ufactory_xarm6_ik_bound(ufactory_xarm6_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && ufactory_xarm6_seed_limited[j]) {
-            q[j] = q[j] < ufactory_xarm6_seed_low[j] ? ufactory_xarm6_seed_low[j]
-                 : q[j] > ufactory_xarm6_seed_high[j] ? ufactory_xarm6_seed_high[j] : q[j];
+            const ufactory_xarm6_real lo = ufactory_xarm6_seed_low[j], hi = ufactory_xarm6_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (ufactory_xarm6_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    ufactory_xarm6_real r = q[j] - UFACTORY_XARM6_TWO_PI * UFACTORY_XARM6_FLOOR((q[j] - lo) / UFACTORY_XARM6_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += UFACTORY_XARM6_TWO_PI * UFACTORY_XARM6_FLOOR((hi - r) / UFACTORY_XARM6_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + UFACTORY_XARM6_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (ufactory_xarm6_seed_wrapped[j]) {
             q[j] = UFACTORY_XARM6_ATAN2(UFACTORY_XARM6_SIN(q[j]), UFACTORY_XARM6_COS(q[j]));
         }
@@ -1825,7 +1859,7 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
     ufactory_xarm6_ik_options o;
     ufactory_xarm6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ufactory_xarm6_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1844,11 +1878,13 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : ufactory_xarm6_seed_low[j] + (ufactory_xarm6_seed_high[j] - ufactory_xarm6_seed_low[j])
-                    * ufactory_xarm6_halton((unsigned)(start + (q0 ? 0 : 1)), ufactory_xarm6_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            ufactory_xarm6_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ufactory_xarm6_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1881,12 +1917,15 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= ufactory_xarm6_seed_high[j], at_low = qc[j] <= ufactory_xarm6_seed_low[j];
                 ufactory_xarm6_real g = 0;
+                if (!ufactory_xarm6_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (ufactory_xarm6_seed_limited[j] && ((qc[j] >= ufactory_xarm6_seed_high[j] && g > 0) ||
-                                               (qc[j] <= ufactory_xarm6_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }

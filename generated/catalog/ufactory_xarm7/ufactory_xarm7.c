@@ -16,6 +16,8 @@
 #define UFACTORY_XARM7_ATAN atanf
 #define UFACTORY_XARM7_POW powf
 #define UFACTORY_XARM7_FABS fabsf
+#define UFACTORY_XARM7_FLOOR floorf
+#define UFACTORY_XARM7_CEIL ceilf
 #define UFACTORY_XARM7_REAL_MAX FLT_MAX
 #ifndef UFACTORY_XARM7_EULER_EPS
 #define UFACTORY_XARM7_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define UFACTORY_XARM7_ATAN atan
 #define UFACTORY_XARM7_POW pow
 #define UFACTORY_XARM7_FABS fabs
+#define UFACTORY_XARM7_FLOOR floor
+#define UFACTORY_XARM7_CEIL ceil
 #define UFACTORY_XARM7_REAL_MAX DBL_MAX
 #ifndef UFACTORY_XARM7_EULER_EPS
 #define UFACTORY_XARM7_EULER_EPS 1e-9
 #endif
 #endif
+#define UFACTORY_XARM7_TWO_PI UFACTORY_XARM7_R(6.283185307179586)
 
 #if defined(UFACTORY_XARM7_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM7_USE_FLOAT)
@@ -2031,6 +2036,7 @@ static const ufactory_xarm7_real ufactory_xarm7_seed_low[7] = { UFACTORY_XARM7_R
 static const ufactory_xarm7_real ufactory_xarm7_seed_high[7] = { UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(2.0943951023931957), UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(3.9269908169872414), UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(3.141592653589793), UFACTORY_XARM7_R(6.283185307179586) };
 static const unsigned char ufactory_xarm7_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm7_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
+static const unsigned char ufactory_xarm7_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm7_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void ufactory_xarm7_ik_options_default(ufactory_xarm7_ik_options *options)
@@ -2042,6 +2048,7 @@ void ufactory_xarm7_ik_options_default(ufactory_xarm7_ik_options *options)
     options->damping = UFACTORY_XARM7_R(0.0);
     options->rows = UFACTORY_XARM7_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2054,6 +2061,16 @@ static ufactory_xarm7_real ufactory_xarm7_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void ufactory_xarm7_ik_seed(unsigned k, ufactory_xarm7_real qc[7])
+{
+    int j;
+    for (j = 0; j < 7; ++j) {
+        qc[j] = ufactory_xarm7_seed_low[j]
+              + (ufactory_xarm7_seed_high[j] - ufactory_xarm7_seed_low[j]) * ufactory_xarm7_halton(k, ufactory_xarm7_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -2079,14 +2096,31 @@ static void ufactory_xarm7_pose_error(const ufactory_xarm7_real Td[16], const uf
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void ufactory_xarm7_ik_bound(ufactory_xarm7_real q[7], int limits)
 {
     int j;
     for (j = 0; j < 7; ++j) {
         if (limits && ufactory_xarm7_seed_limited[j]) {
-            q[j] = q[j] < ufactory_xarm7_seed_low[j] ? ufactory_xarm7_seed_low[j]
-                 : q[j] > ufactory_xarm7_seed_high[j] ? ufactory_xarm7_seed_high[j] : q[j];
+            const ufactory_xarm7_real lo = ufactory_xarm7_seed_low[j], hi = ufactory_xarm7_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (ufactory_xarm7_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    ufactory_xarm7_real r = q[j] - UFACTORY_XARM7_TWO_PI * UFACTORY_XARM7_FLOOR((q[j] - lo) / UFACTORY_XARM7_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += UFACTORY_XARM7_TWO_PI * UFACTORY_XARM7_FLOOR((hi - r) / UFACTORY_XARM7_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + UFACTORY_XARM7_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (ufactory_xarm7_seed_wrapped[j]) {
             q[j] = UFACTORY_XARM7_ATAN2(UFACTORY_XARM7_SIN(q[j]), UFACTORY_XARM7_COS(q[j]));
         }
@@ -2097,7 +2131,7 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
 {
     ufactory_xarm7_ik_options o;
     ufactory_xarm7_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -2116,11 +2150,13 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 7; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : ufactory_xarm7_seed_low[j] + (ufactory_xarm7_seed_high[j] - ufactory_xarm7_seed_low[j])
-                    * ufactory_xarm7_halton((unsigned)(start + (q0 ? 0 : 1)), ufactory_xarm7_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 7; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            ufactory_xarm7_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ufactory_xarm7_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -2153,12 +2189,15 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= ufactory_xarm7_seed_high[j], at_low = qc[j] <= ufactory_xarm7_seed_low[j];
                 ufactory_xarm7_real g = 0;
+                if (!ufactory_xarm7_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[7 * r + j] * e[r];
                 }
-                if (ufactory_xarm7_seed_limited[j] && ((qc[j] >= ufactory_xarm7_seed_high[j] && g > 0) ||
-                                               (qc[j] <= ufactory_xarm7_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[7 * r + j] = 0;
                     }

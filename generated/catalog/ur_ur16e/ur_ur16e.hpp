@@ -1265,6 +1265,7 @@ struct IkOptions {
     Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
     unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
     bool limits = true;         // q within the joint limits
+    bool closed_form = false;       // (no closed form for this robot)
 };
 
 template <typename Scalar>
@@ -1305,18 +1306,36 @@ inline std::array<Scalar, 6> seed_high()
     return high;
 }
 
+// q into the joint limits (where `limits`): a revolute joint to its turn q + 2 pi k
+// nearest q within them (the same pose), else to the limit nearer round the circle; a prismatic
+// one clipped. Revolute joints without limits into (-pi, pi].
 template <typename Scalar>
 inline void ik_bound(Joints<Scalar>& q, bool limits)
 {
     using std::atan2;
     using std::cos;
+    using std::floor;
     using std::sin;
     const std::array<unsigned char, 6> limited = { 1, 1, 1, 1, 1, 1 };
     const std::array<unsigned char, 6> wrapped = { 0, 0, 0, 0, 0, 0 };
+    const std::array<unsigned char, 6> turns = { 1, 1, 1, 1, 1, 1 };
+    const Scalar two_pi = Scalar(6.283185307179586);
     for (int j = 0; j < 6; ++j) {
+        const Scalar lo = seed_low<Scalar>()[j], hi = seed_high<Scalar>()[j];
         if (limits && limited[j]) {
-            q(j) = q(j) < seed_low<Scalar>()[j] ? seed_low<Scalar>()[j]
-                 : q(j) > seed_high<Scalar>()[j] ? seed_high<Scalar>()[j] : q(j);
+            if (q(j) < lo || q(j) > hi) {
+                if (turns[j]) {
+                    Scalar r = q(j) - two_pi * floor((q(j) - lo) / two_pi);    // the lowest turn >= lo
+                    r = r < lo ? lo : r;    // rounding
+                    if (r <= hi && q(j) > hi) {     // the highest turn within: the nearest
+                        r += two_pi * floor((hi - r) / two_pi);
+                        r = r > hi ? hi : r;
+                    }
+                    q(j) = r <= hi ? r : r - hi < lo + two_pi - r ? hi : lo;
+                } else {
+                    q(j) = q(j) < lo ? lo : hi;
+                }
+            }
         } else if (wrapped[j]) {
             q(j) = atan2(sin(q(j)), cos(q(j)));
         }
@@ -1342,11 +1361,15 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     }
     Scalar best = -1, E1 = 0, E2 = 0;
     int used = 0;
-    for (int start = 0; start < o.max_starts; ++start) {
+    const int first = 0;
+    for (int start = 0; start < first + o.max_starts; ++start) {
         Joints<Scalar> qc;
-        for (int j = 0; j < 6; ++j) {
-            qc(j) = q0 && start == 0 ? (*q0)(j)
-                  : low[j] + (high[j] - low[j]) * detail::halton<Scalar>(unsigned(start + (q0 ? 0 : 1)), primes[j]);
+if (q0 && start == first) {
+            qc = *q0;
+        } else {    // seed k = 1, 2, ...
+            for (int j = 0; j < 6; ++j) {
+                qc(j) = low[j] + (high[j] - low[j]) * detail::halton<Scalar>(unsigned(start - first + (q0 ? 0 : 1)), primes[j]);
+            }
         }
         detail::ik_bound<Scalar>(qc, o.limits);
         int it = 0;
@@ -1404,7 +1427,7 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
         used += it;
     }
     out.status = -1;
-    out.restarts = o.max_starts - 1;
+    out.restarts = first + o.max_starts - 1;
     return out;
 }
 

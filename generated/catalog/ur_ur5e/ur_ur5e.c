@@ -16,6 +16,8 @@
 #define UR_UR5E_ATAN atanf
 #define UR_UR5E_POW powf
 #define UR_UR5E_FABS fabsf
+#define UR_UR5E_FLOOR floorf
+#define UR_UR5E_CEIL ceilf
 #define UR_UR5E_REAL_MAX FLT_MAX
 #ifndef UR_UR5E_EULER_EPS
 #define UR_UR5E_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define UR_UR5E_ATAN atan
 #define UR_UR5E_POW pow
 #define UR_UR5E_FABS fabs
+#define UR_UR5E_FLOOR floor
+#define UR_UR5E_CEIL ceil
 #define UR_UR5E_REAL_MAX DBL_MAX
 #ifndef UR_UR5E_EULER_EPS
 #define UR_UR5E_EULER_EPS 1e-9
 #endif
 #endif
+#define UR_UR5E_TWO_PI UR_UR5E_R(6.283185307179586)
 
 #if defined(UR_UR5E_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UR_UR5E_USE_FLOAT)
@@ -1691,6 +1696,7 @@ static const ur_ur5e_real ur_ur5e_seed_low[6] = { UR_UR5E_R(-6.283185307179586),
 static const ur_ur5e_real ur_ur5e_seed_high[6] = { UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586) };
 static const unsigned char ur_ur5e_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur_ur5e_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char ur_ur5e_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur_ur5e_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void ur_ur5e_ik_options_default(ur_ur5e_ik_options *options)
@@ -1702,6 +1708,7 @@ void ur_ur5e_ik_options_default(ur_ur5e_ik_options *options)
     options->damping = UR_UR5E_R(0.0);
     options->rows = UR_UR5E_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 0;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1714,6 +1721,16 @@ static ur_ur5e_real ur_ur5e_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void ur_ur5e_ik_seed(unsigned k, ur_ur5e_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = ur_ur5e_seed_low[j]
+              + (ur_ur5e_seed_high[j] - ur_ur5e_seed_low[j]) * ur_ur5e_halton(k, ur_ur5e_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1739,14 +1756,31 @@ static void ur_ur5e_pose_error(const ur_ur5e_real Td[16], const ur_ur5e_real Te[
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void ur_ur5e_ik_bound(ur_ur5e_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && ur_ur5e_seed_limited[j]) {
-            q[j] = q[j] < ur_ur5e_seed_low[j] ? ur_ur5e_seed_low[j]
-                 : q[j] > ur_ur5e_seed_high[j] ? ur_ur5e_seed_high[j] : q[j];
+            const ur_ur5e_real lo = ur_ur5e_seed_low[j], hi = ur_ur5e_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (ur_ur5e_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    ur_ur5e_real r = q[j] - UR_UR5E_TWO_PI * UR_UR5E_FLOOR((q[j] - lo) / UR_UR5E_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += UR_UR5E_TWO_PI * UR_UR5E_FLOOR((hi - r) / UR_UR5E_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + UR_UR5E_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (ur_ur5e_seed_wrapped[j]) {
             q[j] = UR_UR5E_ATAN2(UR_UR5E_SIN(q[j]), UR_UR5E_COS(q[j]));
         }
@@ -1758,7 +1792,7 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
     ur_ur5e_ik_options o;
     ur_ur5e_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ur_ur5e_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1777,11 +1811,13 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : ur_ur5e_seed_low[j] + (ur_ur5e_seed_high[j] - ur_ur5e_seed_low[j])
-                    * ur_ur5e_halton((unsigned)(start + (q0 ? 0 : 1)), ur_ur5e_seed_primes[j]);
+    for (start = 0; start < first + o.max_starts; ++start) {
+if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            ur_ur5e_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ur_ur5e_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1814,12 +1850,15 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= ur_ur5e_seed_high[j], at_low = qc[j] <= ur_ur5e_seed_low[j];
                 ur_ur5e_real g = 0;
+                if (!ur_ur5e_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (ur_ur5e_seed_limited[j] && ((qc[j] >= ur_ur5e_seed_high[j] && g > 0) ||
-                                               (qc[j] <= ur_ur5e_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }

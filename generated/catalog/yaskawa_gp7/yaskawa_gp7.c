@@ -16,6 +16,8 @@
 #define YASKAWA_GP7_ATAN atanf
 #define YASKAWA_GP7_POW powf
 #define YASKAWA_GP7_FABS fabsf
+#define YASKAWA_GP7_FLOOR floorf
+#define YASKAWA_GP7_CEIL ceilf
 #define YASKAWA_GP7_REAL_MAX FLT_MAX
 #ifndef YASKAWA_GP7_EULER_EPS
 #define YASKAWA_GP7_EULER_EPS 1e-4f
@@ -32,11 +34,14 @@
 #define YASKAWA_GP7_ATAN atan
 #define YASKAWA_GP7_POW pow
 #define YASKAWA_GP7_FABS fabs
+#define YASKAWA_GP7_FLOOR floor
+#define YASKAWA_GP7_CEIL ceil
 #define YASKAWA_GP7_REAL_MAX DBL_MAX
 #ifndef YASKAWA_GP7_EULER_EPS
 #define YASKAWA_GP7_EULER_EPS 1e-9
 #endif
 #endif
+#define YASKAWA_GP7_TWO_PI YASKAWA_GP7_R(6.283185307179586)
 
 #if defined(YASKAWA_GP7_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(YASKAWA_GP7_USE_FLOAT)
@@ -1775,6 +1780,7 @@ static const yaskawa_gp7_real yaskawa_gp7_seed_low[6] = { YASKAWA_GP7_R(-2.96705
 static const yaskawa_gp7_real yaskawa_gp7_seed_high[6] = { YASKAWA_GP7_R(2.9670597283903604), YASKAWA_GP7_R(2.530727415391778), YASKAWA_GP7_R(3.3161255787892263), YASKAWA_GP7_R(3.3161255787892263), YASKAWA_GP7_R(2.356194490192345), YASKAWA_GP7_R(6.283185307179586) };
 static const unsigned char yaskawa_gp7_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char yaskawa_gp7_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
+static const unsigned char yaskawa_gp7_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char yaskawa_gp7_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void yaskawa_gp7_ik_options_default(yaskawa_gp7_ik_options *options)
@@ -1786,6 +1792,7 @@ void yaskawa_gp7_ik_options_default(yaskawa_gp7_ik_options *options)
     options->damping = YASKAWA_GP7_R(0.0);
     options->rows = YASKAWA_GP7_IK_ROWS;
     options->limits = 1;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1798,6 +1805,16 @@ static yaskawa_gp7_real yaskawa_gp7_halton(unsigned k, unsigned base)
         k /= base;
     }
     return r;
+}
+
+/* Seed k: joint j at the radical inverse of k in base prime j across its range. */
+static void yaskawa_gp7_ik_seed(unsigned k, yaskawa_gp7_real qc[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        qc[j] = yaskawa_gp7_seed_low[j]
+              + (yaskawa_gp7_seed_high[j] - yaskawa_gp7_seed_low[j]) * yaskawa_gp7_halton(k, yaskawa_gp7_seed_primes[j]);
+    }
 }
 
 /* e = [p_d - p_e; theta r], theta r the axis and angle of Rd Re^T (theta <= pi),
@@ -1823,14 +1840,31 @@ static void yaskawa_gp7_pose_error(const yaskawa_gp7_real Td[16], const yaskawa_
     }
 }
 
-/* q_j into the joint limits (where `limits`), revolute joints without limits into (-pi, pi]. */
+/* q_j into the joint limits (where `limits`): a revolute joint to its turn q_j + 2 pi k
+ * nearest q_j within them (the same pose; clipping instead leaves the start stalled at
+ * a limit), else to the limit nearer round the circle; a prismatic one clipped.
+ * Revolute joints without limits into (-pi, pi]. */
 static void yaskawa_gp7_ik_bound(yaskawa_gp7_real q[6], int limits)
 {
     int j;
     for (j = 0; j < 6; ++j) {
         if (limits && yaskawa_gp7_seed_limited[j]) {
-            q[j] = q[j] < yaskawa_gp7_seed_low[j] ? yaskawa_gp7_seed_low[j]
-                 : q[j] > yaskawa_gp7_seed_high[j] ? yaskawa_gp7_seed_high[j] : q[j];
+            const yaskawa_gp7_real lo = yaskawa_gp7_seed_low[j], hi = yaskawa_gp7_seed_high[j];
+            if (q[j] < lo || q[j] > hi) {
+                if (yaskawa_gp7_seed_turns[j]) {
+                    /* the same angle within the limits, else the limit nearer round the circle */
+                    /* r: the lowest turn of q_j at or above lo; above hi, none is within */
+                    yaskawa_gp7_real r = q[j] - YASKAWA_GP7_TWO_PI * YASKAWA_GP7_FLOOR((q[j] - lo) / YASKAWA_GP7_TWO_PI);
+                    r = r < lo ? lo : r;            /* rounding */
+                    if (r <= hi && q[j] > hi) {     /* the highest turn within: the nearest */
+                        r += YASKAWA_GP7_TWO_PI * YASKAWA_GP7_FLOOR((hi - r) / YASKAWA_GP7_TWO_PI);
+                        r = r > hi ? hi : r;
+                    }
+                    q[j] = r <= hi ? r : r - hi < lo + YASKAWA_GP7_TWO_PI - r ? hi : lo;
+                } else {
+                    q[j] = q[j] < lo ? lo : hi;
+                }
+            }
         } else if (yaskawa_gp7_seed_wrapped[j]) {
             q[j] = YASKAWA_GP7_ATAN2(YASKAWA_GP7_SIN(q[j]), YASKAWA_GP7_COS(q[j]));
         }
@@ -1842,7 +1876,7 @@ int yaskawa_gp7_ik_numeric(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
     yaskawa_gp7_ik_options o;
     yaskawa_gp7_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     yaskawa_gp7_real det;
-    int start, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, i, j, r;
     if (options) {
         o = *options;
     } else {
@@ -1861,11 +1895,20 @@ int yaskawa_gp7_ik_numeric(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
             return -2;
         }
     }
-    for (start = 0; start < o.max_starts; ++start) {
-        for (j = 0; j < 6; ++j) {         /* seed k = 1, 2, ... after q0 */
-            qc[j] = q0 && start == 0 ? q0[j]
-                  : yaskawa_gp7_seed_low[j] + (yaskawa_gp7_seed_high[j] - yaskawa_gp7_seed_low[j])
-                    * yaskawa_gp7_halton((unsigned)(start + (q0 ? 0 : 1)), yaskawa_gp7_seed_primes[j]);
+    first = o.closed_form != 0;
+    for (start = 0; start < first + o.max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const yaskawa_gp7_real zero[6] = { 0 };
+            const int flags = yaskawa_gp7_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & YASKAWA_GP7_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
+            for (j = 0; j < 6; ++j) {
+                qc[j] = q0[j];
+            }
+        } else {
+            yaskawa_gp7_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         yaskawa_gp7_ik_bound(qc, o.limits);
         for (it = 0;; ++it) {
@@ -1898,12 +1941,15 @@ int yaskawa_gp7_ik_numeric(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
+                const int at_high = qc[j] >= yaskawa_gp7_seed_high[j], at_low = qc[j] <= yaskawa_gp7_seed_low[j];
                 yaskawa_gp7_real g = 0;
+                if (!yaskawa_gp7_seed_limited[j] || !(at_high || at_low)) {
+                    continue;
+                }
                 for (r = 0; r < 6; ++r) {
                     g += J[6 * r + j] * e[r];
                 }
-                if (yaskawa_gp7_seed_limited[j] && ((qc[j] >= yaskawa_gp7_seed_high[j] && g > 0) ||
-                                               (qc[j] <= yaskawa_gp7_seed_low[j] && g < 0))) {
+                if ((at_high && g > 0) || (at_low && g < 0)) {
                     for (r = 0; r < 6; ++r) {
                         J[6 * r + j] = 0;
                     }
@@ -2131,19 +2177,16 @@ static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaska
     return 2;
 }
 
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
 static yaskawa_gp7_real yaskawa_gp7_angle(yaskawa_gp7_real x)
 {
-    return YASKAWA_GP7_ATAN2(YASKAWA_GP7_SIN(x), YASKAWA_GP7_COS(x));
+    if (x > -YASKAWA_GP7_PI && x <= YASKAWA_GP7_PI) {
+        return x;
+    }
+    x -= YASKAWA_GP7_TWO_PI * YASKAWA_GP7_FLOOR((x + YASKAWA_GP7_PI) / YASKAWA_GP7_TWO_PI);
+    return x > -YASKAWA_GP7_PI ? (x > YASKAWA_GP7_PI ? YASKAWA_GP7_PI : x) : x + YASKAWA_GP7_TWO_PI;
 }
-
-#if defined(KINEGEN_USE_FLOAT) || defined(YASKAWA_GP7_USE_FLOAT)
-#define YASKAWA_GP7_FLOOR floorf
-#define YASKAWA_GP7_CEIL ceilf
-#else
-#define YASKAWA_GP7_FLOOR floor
-#define YASKAWA_GP7_CEIL ceil
-#endif
-#define YASKAWA_GP7_TWO_PI YASKAWA_GP7_R(6.283185307179586)
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one

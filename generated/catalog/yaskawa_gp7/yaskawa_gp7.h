@@ -361,8 +361,11 @@ int yaskawa_gp7_clik_step(const yaskawa_gp7_real q[6], const yaskawa_gp7_real Td
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
  * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
  * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
- * limits (a joint at a limit that the descent direction J^T e would push beyond
- * is held for the step); from q0, then from deterministic seeds spread over the
+ * limits (a revolute joint that a step takes past a limit moved to its nearest turn
+ * q + 2 pi k within them where one is, else to the limit nearer round the circle; a joint
+ * at a limit that the descent direction J^T e would push beyond is held for the
+ * step); from the closed-form solution nearest q0 (options->closed_form),
+ * then q0, then from deterministic seeds spread over the
  * joint ranges (a Halton sequence), until one start converges. A start is abandoned
  * after max_iterations steps, or when two steps have not cut |e|^2 by a quarter.
  */
@@ -378,6 +381,7 @@ typedef struct {
     yaskawa_gp7_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (YASKAWA_GP7_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
+    int closed_form;        /* nonzero: the first start is yaskawa_gp7_ik_nearest's solution (1) */
 } yaskawa_gp7_ik_options;
 
 /* *options set to the defaults above. */
