@@ -360,14 +360,16 @@ int abb_irb1600_10_145_clik_step(const abb_irb1600_10_145_real q[6], const abb_i
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
  * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
- * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
- * limits (a revolute joint that a step takes past a limit moved to its nearest turn
- * q + 2 pi k within them where one is, else to the limit nearer round the circle; a joint
- * at a limit that the descent direction J^T e would push beyond is held for the
- * step); from the closed-form solution nearest q0 (options->closed_form),
- * then q0, then from deterministic seeds spread over the
- * joint ranges (a Halton sequence), until one start converges. A start is abandoned
- * after max_iterations steps, or when two steps have not cut |e|^2 by a quarter.
+ * Rd Re^T, base frame), on the task rows chosen in `rows`. q is kept inside the
+ * joint limits: a revolute joint that a step takes past a limit moves to its
+ * nearest turn q + 2 pi k within them where one is, else to the limit nearer round
+ * the circle; a joint at a limit that the descent direction J^T e would push
+ * beyond is held for the step.
+ * Starts: the closed-form solution nearest q0 (abb_irb1600_10_145_ik_nearest, nearest 0 when
+ * q0 is NULL; options->closed_form), then q0, then deterministic seeds spread over
+ * the joint ranges (a Halton sequence), until one start converges.
+ * A start is abandoned after max_iterations steps, or when two steps have not cut
+ * |e|^2 by a quarter.
  */
 #define ABB_IRB1600_10_145_IK_ROWS 63u       /* x, y, z, wx, wy, wz */
 /* Default tolerances: 1e-12 (double) or 1e-5 (float), m and rad; define
@@ -389,7 +391,8 @@ void abb_irb1600_10_145_ik_options_default(abb_irb1600_10_145_ik_options *option
 
 /*
  * T: desired pose, 4x4 row-major (m, base frame). q0: 6 joint positions to
- * start from, or NULL for the seeds only. options: NULL for the defaults.
+ * start from, or NULL for the closed form and the seeds only.
+ * options: NULL for the defaults.
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start

@@ -336,13 +336,15 @@ int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm
  * Numerical inverse kinematics (section 19.7) for any pose: damped Newton
  * (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e with lambda^2 =
  * 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and angle of
- * Rd Re^T, base frame), on the task rows chosen in `rows`; q kept inside the joint
- * limits (a revolute joint that a step takes past a limit moved to its nearest turn
- * q + 2 pi k within them where one is, else to the limit nearer round the circle; a joint
- * at a limit that the descent direction J^T e would push beyond is held for the
- * step); from q0, then from deterministic seeds spread over the
- * joint ranges (a Halton sequence), until one start converges. A start is abandoned
- * after max_iterations steps, or when two steps have not cut |e|^2 by a quarter.
+ * Rd Re^T, base frame), on the task rows chosen in `rows`. q is kept inside the
+ * joint limits: a revolute joint that a step takes past a limit moves to its
+ * nearest turn q + 2 pi k within them where one is, else to the limit nearer round
+ * the circle; a joint at a limit that the descent direction J^T e would push
+ * beyond is held for the step.
+ * Starts: q0, then deterministic seeds spread over the joint ranges (a Halton
+ * sequence), until one start converges.
+ * A start is abandoned after max_iterations steps, or when two steps have not cut
+ * |e|^2 by a quarter.
  */
 #define UFACTORY_XARM7_IK_ROWS 63u       /* x, y, z, wx, wy, wz */
 /* Default tolerances: 1e-12 (double) or 1e-5 (float), m and rad; define
@@ -364,7 +366,8 @@ void ufactory_xarm7_ik_options_default(ufactory_xarm7_ik_options *options);
 
 /*
  * T: desired pose, 4x4 row-major (m, base frame). q0: 7 joint positions to
- * start from, or NULL for the seeds only. options: NULL for the defaults.
+ * start from, or NULL for the seeds only.
+ * options: NULL for the defaults.
  * q: out, 7 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
