@@ -1285,12 +1285,13 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (theta r the axis and
     angle of Rd Re^T, base frame) on the task rows in `rows` (bit k: row k of
     x, y, z, wx, wy, wz); q kept inside the joint limits (`limits`: a revolute joint
-    stepped past a limit is moved to its nearest turn (q + 2 pi k) within them where one is,
-    else to the limit nearer round the circle); from the closed-form solution
-    nearest q0 (ik_nearest, where `closed_form`; refined, so within the tolerances),
-    then from q0, then from deterministic seeds over the joint ranges (a Halton sequence), each start
-    abandoned after max_iterations or when two steps cut |e|^2 by less than a quarter;
-    a joint at a limit that the descent direction J^T e would push beyond is held.
+    stepped past a limit is moved to its nearest turn q + 2 pi k within them where one
+    is, else to the limit nearer round the circle; a joint at a limit that the descent
+    direction J^T e would push beyond is held).
+    Starts: the closed-form solution nearest q0 (ik_nearest, nearest 0 when q0 is
+    None; `closed_form`), then q0, then deterministic seeds over the joint ranges (a
+    Halton sequence); each start abandoned after max_iterations or when two steps cut
+    |e|^2 by less than a quarter.
     T: 4x4 pose (m, base frame). pos_tol (m), rot_tol (rad): on |p_d - p_e| and
     |theta r| over the chosen rows.
     Returns (q, info): q the 6 joint positions (revolute joints without limits in

@@ -1672,7 +1672,8 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
 
 // Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
 // lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
-// on the chosen rows; from *q0 (if given), then from Halton seeds over the joint ranges.
+// on the chosen rows, as the C kuka_kr10_r1100_sixx_ik_numeric; from ik_nearest's solution (o.closed_form),
+// then from *q0 (if given), then from Halton seeds over the joint ranges.
 template <typename Scalar>
 inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
                                           const IkOptions<Scalar>& o = IkOptions<Scalar>())
