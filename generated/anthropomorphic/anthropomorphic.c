@@ -1589,7 +1589,7 @@ static const anthropomorphic_real anthropomorphic_seed_low[6] = { ANTHROPOMORPHI
 static const anthropomorphic_real anthropomorphic_seed_high[6] = { ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793) };
 static const unsigned char anthropomorphic_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char anthropomorphic_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char anthropomorphic_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char anthropomorphic_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char anthropomorphic_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void anthropomorphic_ik_options_default(anthropomorphic_ik_options *options)
@@ -1660,8 +1660,7 @@ static void anthropomorphic_ik_bound(anthropomorphic_real q[6], int limits)
         if (limits && anthropomorphic_seed_limited[j]) {
             const anthropomorphic_real lo = anthropomorphic_seed_low[j], hi = anthropomorphic_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (anthropomorphic_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (anthropomorphic_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     anthropomorphic_real r = q[j] - ANTHROPOMORPHIC_TWO_PI * ANTHROPOMORPHIC_FLOOR((q[j] - lo) / ANTHROPOMORPHIC_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1799,8 +1798,6 @@ int anthropomorphic_dls_nullspace(const anthropomorphic_real q[6], const anthrop
     }
     return anthropomorphic_finish(qdot, status);
 }
-
-static const unsigned char anthropomorphic_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void anthropomorphic_axis_of(const anthropomorphic_real J[36], int i, anthropomorphic_real a[3])

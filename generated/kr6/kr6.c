@@ -1723,7 +1723,7 @@ static const kr6_real kr6_seed_low[6] = { KR6_R(-2.9670597283903604), KR6_R(-3.3
 static const kr6_real kr6_seed_high[6] = { KR6_R(2.9670597283903604), KR6_R(0.7853981633974483), KR6_R(2.7227136331111543), KR6_R(3.22885911618951), KR6_R(2.0943951023931957), KR6_R(6.1086523819801535) };
 static const unsigned char kr6_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kr6_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char kr6_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char kr6_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kr6_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void kr6_ik_options_default(kr6_ik_options *options)
@@ -1794,8 +1794,7 @@ static void kr6_ik_bound(kr6_real q[6], int limits)
         if (limits && kr6_seed_limited[j]) {
             const kr6_real lo = kr6_seed_low[j], hi = kr6_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (kr6_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (kr6_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     kr6_real r = q[j] - KR6_TWO_PI * KR6_FLOOR((q[j] - lo) / KR6_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1933,8 +1932,6 @@ int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping
     }
     return kr6_finish(qdot, status);
 }
-
-static const unsigned char kr6_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void kr6_axis_of(const kr6_real J[36], int i, kr6_real a[3])

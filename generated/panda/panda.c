@@ -2056,7 +2056,7 @@ static const panda_real panda_seed_low[7] = { PANDA_R(-2.8973), PANDA_R(-1.7628)
 static const panda_real panda_seed_high[7] = { PANDA_R(2.8973), PANDA_R(1.7628), PANDA_R(2.8973), PANDA_R(-0.0698), PANDA_R(2.8973), PANDA_R(3.7525), PANDA_R(2.8973) };
 static const unsigned char panda_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char panda_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
-static const unsigned char panda_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char panda_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char panda_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void panda_ik_options_default(panda_ik_options *options)
@@ -2127,8 +2127,7 @@ static void panda_ik_bound(panda_real q[7], int limits)
         if (limits && panda_seed_limited[j]) {
             const panda_real lo = panda_seed_low[j], hi = panda_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (panda_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (panda_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     panda_real r = q[j] - PANDA_TWO_PI * PANDA_FLOOR((q[j] - lo) / PANDA_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -2258,8 +2257,6 @@ int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real
     }
     return panda_finish(qdot, status);
 }
-
-static const unsigned char panda_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void panda_axis_of(const panda_real J[42], int i, panda_real a[3])

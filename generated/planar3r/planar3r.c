@@ -1426,7 +1426,7 @@ static const planar3r_real planar3r_seed_low[3] = { PLANAR3R_R(-3.14159265358979
 static const planar3r_real planar3r_seed_high[3] = { PLANAR3R_R(3.141592653589793), PLANAR3R_R(3.141592653589793), PLANAR3R_R(3.141592653589793) };
 static const unsigned char planar3r_seed_limited[3] = { 0, 0, 0 };
 static const unsigned char planar3r_seed_wrapped[3] = { 1, 1, 1 };
-static const unsigned char planar3r_seed_turns[3] = { 1, 1, 1 };
+static const unsigned char planar3r_joint_revolute[3] = { 1, 1, 1 };
 static const unsigned char planar3r_seed_primes[3] = { 2, 3, 5 };
 
 void planar3r_ik_options_default(planar3r_ik_options *options)
@@ -1497,8 +1497,7 @@ static void planar3r_ik_bound(planar3r_real q[3], int limits)
         if (limits && planar3r_seed_limited[j]) {
             const planar3r_real lo = planar3r_seed_low[j], hi = planar3r_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (planar3r_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (planar3r_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     planar3r_real r = q[j] - PLANAR3R_TWO_PI * PLANAR3R_FLOOR((q[j] - lo) / PLANAR3R_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1628,8 +1627,6 @@ int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], p
     }
     return planar3r_finish(qdot, status);
 }
-
-static const unsigned char planar3r_joint_revolute[3] = { 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void planar3r_axis_of(const planar3r_real J[18], int i, planar3r_real a[3])

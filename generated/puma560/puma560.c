@@ -1617,7 +1617,7 @@ static const puma560_real puma560_seed_low[6] = { PUMA560_R(-2.792526803190927),
 static const puma560_real puma560_seed_high[6] = { PUMA560_R(2.792526803190927), PUMA560_R(0.7853981633974483), PUMA560_R(3.9269908169872414), PUMA560_R(2.9670597283903604), PUMA560_R(1.7453292519943295), PUMA560_R(4.642575810304916) };
 static const unsigned char puma560_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char puma560_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char puma560_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char puma560_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char puma560_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void puma560_ik_options_default(puma560_ik_options *options)
@@ -1688,8 +1688,7 @@ static void puma560_ik_bound(puma560_real q[6], int limits)
         if (limits && puma560_seed_limited[j]) {
             const puma560_real lo = puma560_seed_low[j], hi = puma560_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (puma560_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (puma560_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     puma560_real r = q[j] - PUMA560_TWO_PI * PUMA560_FLOOR((q[j] - lo) / PUMA560_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1827,8 +1826,6 @@ int puma560_dls_nullspace(const puma560_real q[6], const puma560_real v[6], puma
     }
     return puma560_finish(qdot, status);
 }
-
-static const unsigned char puma560_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void puma560_axis_of(const puma560_real J[36], int i, puma560_real a[3])

@@ -1424,7 +1424,7 @@ static const scara_real scara_seed_low[4] = { SCARA_R(-2.303834612632515), SCARA
 static const scara_real scara_seed_high[4] = { SCARA_R(2.303834612632515), SCARA_R(2.4609142453120048), SCARA_R(0.0), SCARA_R(6.283185307179586) };
 static const unsigned char scara_seed_limited[4] = { 1, 1, 1, 1 };
 static const unsigned char scara_seed_wrapped[4] = { 0, 0, 0, 0 };
-static const unsigned char scara_seed_turns[4] = { 1, 1, 0, 1 };
+static const unsigned char scara_joint_revolute[4] = { 1, 1, 0, 1 };
 static const unsigned char scara_seed_primes[4] = { 2, 3, 5, 7 };
 
 void scara_ik_options_default(scara_ik_options *options)
@@ -1495,8 +1495,7 @@ static void scara_ik_bound(scara_real q[4], int limits)
         if (limits && scara_seed_limited[j]) {
             const scara_real lo = scara_seed_low[j], hi = scara_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (scara_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (scara_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     scara_real r = q[j] - SCARA_TWO_PI * SCARA_FLOOR((q[j] - lo) / SCARA_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1626,8 +1625,6 @@ int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real
     }
     return scara_finish(qdot, status);
 }
-
-static const unsigned char scara_joint_revolute[4] = { 1, 1, 0, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void scara_axis_of(const scara_real J[24], int i, scara_real a[3])

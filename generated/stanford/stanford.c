@@ -1613,7 +1613,7 @@ static const stanford_real stanford_seed_low[6] = { STANFORD_R(-3.14159265358979
 static const stanford_real stanford_seed_high[6] = { STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(1.2), STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(3.141592653589793) };
 static const unsigned char stanford_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char stanford_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char stanford_seed_turns[6] = { 1, 1, 0, 1, 1, 1 };
+static const unsigned char stanford_joint_revolute[6] = { 1, 1, 0, 1, 1, 1 };
 static const unsigned char stanford_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void stanford_ik_options_default(stanford_ik_options *options)
@@ -1684,8 +1684,7 @@ static void stanford_ik_bound(stanford_real q[6], int limits)
         if (limits && stanford_seed_limited[j]) {
             const stanford_real lo = stanford_seed_low[j], hi = stanford_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (stanford_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (stanford_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     stanford_real r = q[j] - STANFORD_TWO_PI * STANFORD_FLOOR((q[j] - lo) / STANFORD_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1823,8 +1822,6 @@ int stanford_dls_nullspace(const stanford_real q[6], const stanford_real v[6], s
     }
     return stanford_finish(qdot, status);
 }
-
-static const unsigned char stanford_joint_revolute[6] = { 1, 1, 0, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void stanford_axis_of(const stanford_real J[36], int i, stanford_real a[3])

@@ -1722,7 +1722,7 @@ static const ur5_real ur5_seed_low[6] = { UR5_R(-6.283185307179586), UR5_R(-6.28
 static const ur5_real ur5_seed_high[6] = { UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586) };
 static const unsigned char ur5_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur5_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char ur5_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char ur5_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur5_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void ur5_ik_options_default(ur5_ik_options *options)
@@ -1793,8 +1793,7 @@ static void ur5_ik_bound(ur5_real q[6], int limits)
         if (limits && ur5_seed_limited[j]) {
             const ur5_real lo = ur5_seed_low[j], hi = ur5_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (ur5_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (ur5_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     ur5_real r = q[j] - UR5_TWO_PI * UR5_FLOOR((q[j] - lo) / UR5_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1925,8 +1924,6 @@ int ur5_dls_nullspace(const ur5_real q[6], const ur5_real v[6], ur5_real damping
     }
     return ur5_finish(qdot, status);
 }
-
-static const unsigned char ur5_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void ur5_axis_of(const ur5_real J[36], int i, ur5_real a[3])

@@ -1713,7 +1713,7 @@ static const abb_irb120_real abb_irb120_seed_low[6] = { ABB_IRB120_R(-2.87979326
 static const abb_irb120_real abb_irb120_seed_high[6] = { ABB_IRB120_R(2.879793265790644), ABB_IRB120_R(1.9198621771937625), ABB_IRB120_R(1.2217304763960306), ABB_IRB120_R(2.792526803190927), ABB_IRB120_R(2.0943951023931957), ABB_IRB120_R(6.981317007977318) };
 static const unsigned char abb_irb120_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb120_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char abb_irb120_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char abb_irb120_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb120_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void abb_irb120_ik_options_default(abb_irb120_ik_options *options)
@@ -1784,8 +1784,7 @@ static void abb_irb120_ik_bound(abb_irb120_real q[6], int limits)
         if (limits && abb_irb120_seed_limited[j]) {
             const abb_irb120_real lo = abb_irb120_seed_low[j], hi = abb_irb120_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (abb_irb120_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (abb_irb120_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     abb_irb120_real r = q[j] - ABB_IRB120_TWO_PI * ABB_IRB120_FLOOR((q[j] - lo) / ABB_IRB120_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1923,8 +1922,6 @@ int abb_irb120_dls_nullspace(const abb_irb120_real q[6], const abb_irb120_real v
     }
     return abb_irb120_finish(qdot, status);
 }
-
-static const unsigned char abb_irb120_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void abb_irb120_axis_of(const abb_irb120_real J[36], int i, abb_irb120_real a[3])

@@ -1706,7 +1706,7 @@ static const abb_irb1600_10_145_real abb_irb1600_10_145_seed_low[6] = { ABB_IRB1
 static const abb_irb1600_10_145_real abb_irb1600_10_145_seed_high[6] = { ABB_IRB1600_10_145_R(3.141592653589793), ABB_IRB1600_10_145_R(2.0943951023931957), ABB_IRB1600_10_145_R(1.1344640137963142), ABB_IRB1600_10_145_R(3.490658503988659), ABB_IRB1600_10_145_R(2.007128639793479), ABB_IRB1600_10_145_R(6.981317007977318) };
 static const unsigned char abb_irb1600_10_145_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb1600_10_145_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char abb_irb1600_10_145_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char abb_irb1600_10_145_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb1600_10_145_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void abb_irb1600_10_145_ik_options_default(abb_irb1600_10_145_ik_options *options)
@@ -1777,8 +1777,7 @@ static void abb_irb1600_10_145_ik_bound(abb_irb1600_10_145_real q[6], int limits
         if (limits && abb_irb1600_10_145_seed_limited[j]) {
             const abb_irb1600_10_145_real lo = abb_irb1600_10_145_seed_low[j], hi = abb_irb1600_10_145_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (abb_irb1600_10_145_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (abb_irb1600_10_145_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     abb_irb1600_10_145_real r = q[j] - ABB_IRB1600_10_145_TWO_PI * ABB_IRB1600_10_145_FLOOR((q[j] - lo) / ABB_IRB1600_10_145_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1916,8 +1915,6 @@ int abb_irb1600_10_145_dls_nullspace(const abb_irb1600_10_145_real q[6], const a
     }
     return abb_irb1600_10_145_finish(qdot, status);
 }
-
-static const unsigned char abb_irb1600_10_145_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void abb_irb1600_10_145_axis_of(const abb_irb1600_10_145_real J[36], int i, abb_irb1600_10_145_real a[3])

@@ -1724,7 +1724,7 @@ static const abb_irb2600_12_165_real abb_irb2600_12_165_seed_low[6] = { ABB_IRB2
 static const abb_irb2600_12_165_real abb_irb2600_12_165_seed_high[6] = { ABB_IRB2600_12_165_R(3.141592653589793), ABB_IRB2600_12_165_R(2.705260340591211), ABB_IRB2600_12_165_R(1.3089969389957472), ABB_IRB2600_12_165_R(6.981317007977318), ABB_IRB2600_12_165_R(2.0943951023931957), ABB_IRB2600_12_165_R(6.981317007977318) };
 static const unsigned char abb_irb2600_12_165_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb2600_12_165_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char abb_irb2600_12_165_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char abb_irb2600_12_165_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb2600_12_165_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void abb_irb2600_12_165_ik_options_default(abb_irb2600_12_165_ik_options *options)
@@ -1795,8 +1795,7 @@ static void abb_irb2600_12_165_ik_bound(abb_irb2600_12_165_real q[6], int limits
         if (limits && abb_irb2600_12_165_seed_limited[j]) {
             const abb_irb2600_12_165_real lo = abb_irb2600_12_165_seed_low[j], hi = abb_irb2600_12_165_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (abb_irb2600_12_165_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (abb_irb2600_12_165_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     abb_irb2600_12_165_real r = q[j] - ABB_IRB2600_12_165_TWO_PI * ABB_IRB2600_12_165_FLOOR((q[j] - lo) / ABB_IRB2600_12_165_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1934,8 +1933,6 @@ int abb_irb2600_12_165_dls_nullspace(const abb_irb2600_12_165_real q[6], const a
     }
     return abb_irb2600_12_165_finish(qdot, status);
 }
-
-static const unsigned char abb_irb2600_12_165_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void abb_irb2600_12_165_axis_of(const abb_irb2600_12_165_real J[36], int i, abb_irb2600_12_165_real a[3])

@@ -1724,7 +1724,7 @@ static const abb_irb6700_200_260_real abb_irb6700_200_260_seed_low[6] = { ABB_IR
 static const abb_irb6700_200_260_real abb_irb6700_200_260_seed_high[6] = { ABB_IRB6700_200_260_R(2.9670597283903604), ABB_IRB6700_200_260_R(1.4835298641951802), ABB_IRB6700_200_260_R(1.2217304763960306), ABB_IRB6700_200_260_R(5.235987755982989), ABB_IRB6700_200_260_R(2.2689280275926285), ABB_IRB6700_200_260_R(6.283185307179586) };
 static const unsigned char abb_irb6700_200_260_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb6700_200_260_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char abb_irb6700_200_260_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char abb_irb6700_200_260_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char abb_irb6700_200_260_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void abb_irb6700_200_260_ik_options_default(abb_irb6700_200_260_ik_options *options)
@@ -1795,8 +1795,7 @@ static void abb_irb6700_200_260_ik_bound(abb_irb6700_200_260_real q[6], int limi
         if (limits && abb_irb6700_200_260_seed_limited[j]) {
             const abb_irb6700_200_260_real lo = abb_irb6700_200_260_seed_low[j], hi = abb_irb6700_200_260_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (abb_irb6700_200_260_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (abb_irb6700_200_260_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     abb_irb6700_200_260_real r = q[j] - ABB_IRB6700_200_260_TWO_PI * ABB_IRB6700_200_260_FLOOR((q[j] - lo) / ABB_IRB6700_200_260_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1934,8 +1933,6 @@ int abb_irb6700_200_260_dls_nullspace(const abb_irb6700_200_260_real q[6], const
     }
     return abb_irb6700_200_260_finish(qdot, status);
 }
-
-static const unsigned char abb_irb6700_200_260_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void abb_irb6700_200_260_axis_of(const abb_irb6700_200_260_real J[36], int i, abb_irb6700_200_260_real a[3])

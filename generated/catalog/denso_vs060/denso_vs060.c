@@ -1715,7 +1715,7 @@ static const denso_vs060_real denso_vs060_seed_low[6] = { DENSO_VS060_R(-2.96705
 static const denso_vs060_real denso_vs060_seed_high[6] = { DENSO_VS060_R(2.9670597283903604), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(2.705260340591211), DENSO_VS060_R(4.71238898038469), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(6.283185307179586) };
 static const unsigned char denso_vs060_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char denso_vs060_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char denso_vs060_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char denso_vs060_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char denso_vs060_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void denso_vs060_ik_options_default(denso_vs060_ik_options *options)
@@ -1786,8 +1786,7 @@ static void denso_vs060_ik_bound(denso_vs060_real q[6], int limits)
         if (limits && denso_vs060_seed_limited[j]) {
             const denso_vs060_real lo = denso_vs060_seed_low[j], hi = denso_vs060_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (denso_vs060_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (denso_vs060_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     denso_vs060_real r = q[j] - DENSO_VS060_TWO_PI * DENSO_VS060_FLOOR((q[j] - lo) / DENSO_VS060_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1925,8 +1924,6 @@ int denso_vs060_dls_nullspace(const denso_vs060_real q[6], const denso_vs060_rea
     }
     return denso_vs060_finish(qdot, status);
 }
-
-static const unsigned char denso_vs060_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void denso_vs060_axis_of(const denso_vs060_real J[36], int i, denso_vs060_real a[3])

@@ -1780,7 +1780,7 @@ static const fanuc_lrmate200id_real fanuc_lrmate200id_seed_low[6] = { FANUC_LRMA
 static const fanuc_lrmate200id_real fanuc_lrmate200id_seed_high[6] = { FANUC_LRMATE200ID_R(2.9670597283903604), FANUC_LRMATE200ID_R(2.530727415391778), FANUC_LRMATE200ID_R(3.5779249665883754), FANUC_LRMATE200ID_R(3.3161255787892263), FANUC_LRMATE200ID_R(2.181661564992912), FANUC_LRMATE200ID_R(6.283185307179586) };
 static const unsigned char fanuc_lrmate200id_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char fanuc_lrmate200id_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char fanuc_lrmate200id_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char fanuc_lrmate200id_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char fanuc_lrmate200id_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void fanuc_lrmate200id_ik_options_default(fanuc_lrmate200id_ik_options *options)
@@ -1851,8 +1851,7 @@ static void fanuc_lrmate200id_ik_bound(fanuc_lrmate200id_real q[6], int limits)
         if (limits && fanuc_lrmate200id_seed_limited[j]) {
             const fanuc_lrmate200id_real lo = fanuc_lrmate200id_seed_low[j], hi = fanuc_lrmate200id_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (fanuc_lrmate200id_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (fanuc_lrmate200id_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     fanuc_lrmate200id_real r = q[j] - FANUC_LRMATE200ID_TWO_PI * FANUC_LRMATE200ID_FLOOR((q[j] - lo) / FANUC_LRMATE200ID_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1990,8 +1989,6 @@ int fanuc_lrmate200id_dls_nullspace(const fanuc_lrmate200id_real q[6], const fan
     }
     return fanuc_lrmate200id_finish(qdot, status);
 }
-
-static const unsigned char fanuc_lrmate200id_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void fanuc_lrmate200id_axis_of(const fanuc_lrmate200id_real J[36], int i, fanuc_lrmate200id_real a[3])

@@ -1780,7 +1780,7 @@ static const fanuc_m20ia_real fanuc_m20ia_seed_low[6] = { FANUC_M20IA_R(-2.96705
 static const fanuc_m20ia_real fanuc_m20ia_seed_high[6] = { FANUC_M20IA_R(2.9670597283903604), FANUC_M20IA_R(2.792526803190927), FANUC_M20IA_R(4.766843), FANUC_M20IA_R(3.490658503988659), FANUC_M20IA_R(2.443460952792061), FANUC_M20IA_R(4.71238898038469) };
 static const unsigned char fanuc_m20ia_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char fanuc_m20ia_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char fanuc_m20ia_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char fanuc_m20ia_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char fanuc_m20ia_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void fanuc_m20ia_ik_options_default(fanuc_m20ia_ik_options *options)
@@ -1851,8 +1851,7 @@ static void fanuc_m20ia_ik_bound(fanuc_m20ia_real q[6], int limits)
         if (limits && fanuc_m20ia_seed_limited[j]) {
             const fanuc_m20ia_real lo = fanuc_m20ia_seed_low[j], hi = fanuc_m20ia_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (fanuc_m20ia_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (fanuc_m20ia_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     fanuc_m20ia_real r = q[j] - FANUC_M20IA_TWO_PI * FANUC_M20IA_FLOOR((q[j] - lo) / FANUC_M20IA_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1990,8 +1989,6 @@ int fanuc_m20ia_dls_nullspace(const fanuc_m20ia_real q[6], const fanuc_m20ia_rea
     }
     return fanuc_m20ia_finish(qdot, status);
 }
-
-static const unsigned char fanuc_m20ia_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void fanuc_m20ia_axis_of(const fanuc_m20ia_real J[36], int i, fanuc_m20ia_real a[3])

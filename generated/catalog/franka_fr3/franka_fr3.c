@@ -2030,7 +2030,7 @@ static const franka_fr3_real franka_fr3_seed_low[7] = { FRANKA_FR3_R(-2.7437), F
 static const franka_fr3_real franka_fr3_seed_high[7] = { FRANKA_FR3_R(2.7437), FRANKA_FR3_R(1.7837), FRANKA_FR3_R(2.9007), FRANKA_FR3_R(-0.1518), FRANKA_FR3_R(2.8065), FRANKA_FR3_R(4.5169), FRANKA_FR3_R(3.0159) };
 static const unsigned char franka_fr3_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char franka_fr3_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
-static const unsigned char franka_fr3_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char franka_fr3_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char franka_fr3_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void franka_fr3_ik_options_default(franka_fr3_ik_options *options)
@@ -2101,8 +2101,7 @@ static void franka_fr3_ik_bound(franka_fr3_real q[7], int limits)
         if (limits && franka_fr3_seed_limited[j]) {
             const franka_fr3_real lo = franka_fr3_seed_low[j], hi = franka_fr3_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (franka_fr3_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (franka_fr3_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     franka_fr3_real r = q[j] - FRANKA_FR3_TWO_PI * FRANKA_FR3_FLOOR((q[j] - lo) / FRANKA_FR3_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -2232,8 +2231,6 @@ int franka_fr3_dls_nullspace(const franka_fr3_real q[7], const franka_fr3_real v
     }
     return franka_fr3_finish(qdot, status);
 }
-
-static const unsigned char franka_fr3_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void franka_fr3_axis_of(const franka_fr3_real J[42], int i, franka_fr3_real a[3])

@@ -2011,7 +2011,7 @@ static const kinova_gen3_real kinova_gen3_seed_low[7] = { KINOVA_GEN3_R(-3.14159
 static const kinova_gen3_real kinova_gen3_seed_high[7] = { KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(2.2497294058206907), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(2.5795966344476193), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(2.0996310901491784), KINOVA_GEN3_R(3.141592653589793) };
 static const unsigned char kinova_gen3_seed_limited[7] = { 0, 1, 0, 1, 0, 1, 0 };
 static const unsigned char kinova_gen3_seed_wrapped[7] = { 1, 0, 1, 0, 1, 0, 1 };
-static const unsigned char kinova_gen3_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char kinova_gen3_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kinova_gen3_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options)
@@ -2082,8 +2082,7 @@ static void kinova_gen3_ik_bound(kinova_gen3_real q[7], int limits)
         if (limits && kinova_gen3_seed_limited[j]) {
             const kinova_gen3_real lo = kinova_gen3_seed_low[j], hi = kinova_gen3_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (kinova_gen3_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (kinova_gen3_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     kinova_gen3_real r = q[j] - KINOVA_GEN3_TWO_PI * KINOVA_GEN3_FLOOR((q[j] - lo) / KINOVA_GEN3_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -2213,8 +2212,6 @@ int kinova_gen3_dls_nullspace(const kinova_gen3_real q[7], const kinova_gen3_rea
     }
     return kinova_gen3_finish(qdot, status);
 }
-
-static const unsigned char kinova_gen3_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void kinova_gen3_axis_of(const kinova_gen3_real J[42], int i, kinova_gen3_real a[3])

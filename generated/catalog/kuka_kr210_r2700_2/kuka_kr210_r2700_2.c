@@ -1727,7 +1727,7 @@ static const kuka_kr210_r2700_2_real kuka_kr210_r2700_2_seed_low[6] = { KUKA_KR2
 static const kuka_kr210_r2700_2_real kuka_kr210_r2700_2_seed_high[6] = { KUKA_KR210_R2700_2_R(3.22885911618951), KUKA_KR210_R2700_2_R(-0.08726646259971647), KUKA_KR210_R2700_2_R(2.9321531433504737), KUKA_KR210_R2700_2_R(6.1086523819801535), KUKA_KR210_R2700_2_R(2.181661564992912), KUKA_KR210_R2700_2_R(6.1086523819801535) };
 static const unsigned char kuka_kr210_r2700_2_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_kr210_r2700_2_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char kuka_kr210_r2700_2_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char kuka_kr210_r2700_2_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_kr210_r2700_2_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void kuka_kr210_r2700_2_ik_options_default(kuka_kr210_r2700_2_ik_options *options)
@@ -1798,8 +1798,7 @@ static void kuka_kr210_r2700_2_ik_bound(kuka_kr210_r2700_2_real q[6], int limits
         if (limits && kuka_kr210_r2700_2_seed_limited[j]) {
             const kuka_kr210_r2700_2_real lo = kuka_kr210_r2700_2_seed_low[j], hi = kuka_kr210_r2700_2_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (kuka_kr210_r2700_2_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (kuka_kr210_r2700_2_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     kuka_kr210_r2700_2_real r = q[j] - KUKA_KR210_R2700_2_TWO_PI * KUKA_KR210_R2700_2_FLOOR((q[j] - lo) / KUKA_KR210_R2700_2_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1937,8 +1936,6 @@ int kuka_kr210_r2700_2_dls_nullspace(const kuka_kr210_r2700_2_real q[6], const k
     }
     return kuka_kr210_r2700_2_finish(qdot, status);
 }
-
-static const unsigned char kuka_kr210_r2700_2_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void kuka_kr210_r2700_2_axis_of(const kuka_kr210_r2700_2_real J[36], int i, kuka_kr210_r2700_2_real a[3])

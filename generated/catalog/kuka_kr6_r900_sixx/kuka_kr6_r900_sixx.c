@@ -1727,7 +1727,7 @@ static const kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_seed_low[6] = { KUKA_KR6
 static const kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_seed_high[6] = { KUKA_KR6_R900_SIXX_R(2.9670597283903604), KUKA_KR6_R900_SIXX_R(0.7853981633974483), KUKA_KR6_R900_SIXX_R(2.7227136331111543), KUKA_KR6_R900_SIXX_R(3.22885911618951), KUKA_KR6_R900_SIXX_R(2.0943951023931957), KUKA_KR6_R900_SIXX_R(6.1086523819801535) };
 static const unsigned char kuka_kr6_r900_sixx_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_kr6_r900_sixx_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char kuka_kr6_r900_sixx_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char kuka_kr6_r900_sixx_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_kr6_r900_sixx_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void kuka_kr6_r900_sixx_ik_options_default(kuka_kr6_r900_sixx_ik_options *options)
@@ -1798,8 +1798,7 @@ static void kuka_kr6_r900_sixx_ik_bound(kuka_kr6_r900_sixx_real q[6], int limits
         if (limits && kuka_kr6_r900_sixx_seed_limited[j]) {
             const kuka_kr6_r900_sixx_real lo = kuka_kr6_r900_sixx_seed_low[j], hi = kuka_kr6_r900_sixx_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (kuka_kr6_r900_sixx_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (kuka_kr6_r900_sixx_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     kuka_kr6_r900_sixx_real r = q[j] - KUKA_KR6_R900_SIXX_TWO_PI * KUKA_KR6_R900_SIXX_FLOOR((q[j] - lo) / KUKA_KR6_R900_SIXX_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1937,8 +1936,6 @@ int kuka_kr6_r900_sixx_dls_nullspace(const kuka_kr6_r900_sixx_real q[6], const k
     }
     return kuka_kr6_r900_sixx_finish(qdot, status);
 }
-
-static const unsigned char kuka_kr6_r900_sixx_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void kuka_kr6_r900_sixx_axis_of(const kuka_kr6_r900_sixx_real J[36], int i, kuka_kr6_r900_sixx_real a[3])

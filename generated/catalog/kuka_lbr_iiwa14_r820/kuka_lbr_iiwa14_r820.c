@@ -1968,7 +1968,7 @@ static const kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_seed_low[7] = { KUKA
 static const kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_seed_high[7] = { KUKA_LBR_IIWA14_R820_R(2.9670597283903604), KUKA_LBR_IIWA14_R820_R(2.0943951023931957), KUKA_LBR_IIWA14_R820_R(2.9670597283903604), KUKA_LBR_IIWA14_R820_R(2.0943951023931957), KUKA_LBR_IIWA14_R820_R(2.9670597283903604), KUKA_LBR_IIWA14_R820_R(2.0943951023931957), KUKA_LBR_IIWA14_R820_R(3.0543261909900767) };
 static const unsigned char kuka_lbr_iiwa14_r820_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_lbr_iiwa14_r820_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
-static const unsigned char kuka_lbr_iiwa14_r820_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char kuka_lbr_iiwa14_r820_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_lbr_iiwa14_r820_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void kuka_lbr_iiwa14_r820_ik_options_default(kuka_lbr_iiwa14_r820_ik_options *options)
@@ -2039,8 +2039,7 @@ static void kuka_lbr_iiwa14_r820_ik_bound(kuka_lbr_iiwa14_r820_real q[7], int li
         if (limits && kuka_lbr_iiwa14_r820_seed_limited[j]) {
             const kuka_lbr_iiwa14_r820_real lo = kuka_lbr_iiwa14_r820_seed_low[j], hi = kuka_lbr_iiwa14_r820_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (kuka_lbr_iiwa14_r820_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (kuka_lbr_iiwa14_r820_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     kuka_lbr_iiwa14_r820_real r = q[j] - KUKA_LBR_IIWA14_R820_TWO_PI * KUKA_LBR_IIWA14_R820_FLOOR((q[j] - lo) / KUKA_LBR_IIWA14_R820_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -2170,8 +2169,6 @@ int kuka_lbr_iiwa14_r820_dls_nullspace(const kuka_lbr_iiwa14_r820_real q[7], con
     }
     return kuka_lbr_iiwa14_r820_finish(qdot, status);
 }
-
-static const unsigned char kuka_lbr_iiwa14_r820_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void kuka_lbr_iiwa14_r820_axis_of(const kuka_lbr_iiwa14_r820_real J[42], int i, kuka_lbr_iiwa14_r820_real a[3])

@@ -1968,7 +1968,7 @@ static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_seed_low[7] = { KUKA_L
 static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_seed_high[7] = { KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(3.0543261909900767) };
 static const unsigned char kuka_lbr_iiwa7_r800_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_lbr_iiwa7_r800_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
-static const unsigned char kuka_lbr_iiwa7_r800_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char kuka_lbr_iiwa7_r800_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char kuka_lbr_iiwa7_r800_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *options)
@@ -2039,8 +2039,7 @@ static void kuka_lbr_iiwa7_r800_ik_bound(kuka_lbr_iiwa7_r800_real q[7], int limi
         if (limits && kuka_lbr_iiwa7_r800_seed_limited[j]) {
             const kuka_lbr_iiwa7_r800_real lo = kuka_lbr_iiwa7_r800_seed_low[j], hi = kuka_lbr_iiwa7_r800_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (kuka_lbr_iiwa7_r800_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (kuka_lbr_iiwa7_r800_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     kuka_lbr_iiwa7_r800_real r = q[j] - KUKA_LBR_IIWA7_R800_TWO_PI * KUKA_LBR_IIWA7_R800_FLOOR((q[j] - lo) / KUKA_LBR_IIWA7_R800_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -2170,8 +2169,6 @@ int kuka_lbr_iiwa7_r800_dls_nullspace(const kuka_lbr_iiwa7_r800_real q[7], const
     }
     return kuka_lbr_iiwa7_r800_finish(qdot, status);
 }
-
-static const unsigned char kuka_lbr_iiwa7_r800_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void kuka_lbr_iiwa7_r800_axis_of(const kuka_lbr_iiwa7_r800_real J[42], int i, kuka_lbr_iiwa7_r800_real a[3])

@@ -1710,7 +1710,7 @@ static const staubli_tx2_60_real staubli_tx2_60_seed_low[6] = { STAUBLI_TX2_60_R
 static const staubli_tx2_60_real staubli_tx2_60_seed_high[6] = { STAUBLI_TX2_60_R(3.141592653589793), STAUBLI_TX2_60_R(2.2252947962927703), STAUBLI_TX2_60_R(2.6616271092913526), STAUBLI_TX2_60_R(4.71238898038469), STAUBLI_TX2_60_R(2.3125612588924866), STAUBLI_TX2_60_R(4.71238898038469) };
 static const unsigned char staubli_tx2_60_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char staubli_tx2_60_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char staubli_tx2_60_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char staubli_tx2_60_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char staubli_tx2_60_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options)
@@ -1781,8 +1781,7 @@ static void staubli_tx2_60_ik_bound(staubli_tx2_60_real q[6], int limits)
         if (limits && staubli_tx2_60_seed_limited[j]) {
             const staubli_tx2_60_real lo = staubli_tx2_60_seed_low[j], hi = staubli_tx2_60_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (staubli_tx2_60_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (staubli_tx2_60_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     staubli_tx2_60_real r = q[j] - STAUBLI_TX2_60_TWO_PI * STAUBLI_TX2_60_FLOOR((q[j] - lo) / STAUBLI_TX2_60_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1920,8 +1919,6 @@ int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_t
     }
     return staubli_tx2_60_finish(qdot, status);
 }
-
-static const unsigned char staubli_tx2_60_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void staubli_tx2_60_axis_of(const staubli_tx2_60_real J[36], int i, staubli_tx2_60_real a[3])

@@ -1763,7 +1763,7 @@ static const ufactory_xarm6_real ufactory_xarm6_seed_low[6] = { UFACTORY_XARM6_R
 static const ufactory_xarm6_real ufactory_xarm6_seed_high[6] = { UFACTORY_XARM6_R(6.283185307179586), UFACTORY_XARM6_R(2.0943951023931957), UFACTORY_XARM6_R(0.19198621771937624), UFACTORY_XARM6_R(6.283185307179586), UFACTORY_XARM6_R(3.141592653589793), UFACTORY_XARM6_R(6.283185307179586) };
 static const unsigned char ufactory_xarm6_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm6_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char ufactory_xarm6_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char ufactory_xarm6_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm6_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options)
@@ -1834,8 +1834,7 @@ static void ufactory_xarm6_ik_bound(ufactory_xarm6_real q[6], int limits)
         if (limits && ufactory_xarm6_seed_limited[j]) {
             const ufactory_xarm6_real lo = ufactory_xarm6_seed_low[j], hi = ufactory_xarm6_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (ufactory_xarm6_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (ufactory_xarm6_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     ufactory_xarm6_real r = q[j] - UFACTORY_XARM6_TWO_PI * UFACTORY_XARM6_FLOOR((q[j] - lo) / UFACTORY_XARM6_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1966,8 +1965,6 @@ int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_
     }
     return ufactory_xarm6_finish(qdot, status);
 }
-
-static const unsigned char ufactory_xarm6_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void ufactory_xarm6_axis_of(const ufactory_xarm6_real J[36], int i, ufactory_xarm6_real a[3])

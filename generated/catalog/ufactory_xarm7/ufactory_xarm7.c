@@ -2036,7 +2036,7 @@ static const ufactory_xarm7_real ufactory_xarm7_seed_low[7] = { UFACTORY_XARM7_R
 static const ufactory_xarm7_real ufactory_xarm7_seed_high[7] = { UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(2.0943951023931957), UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(3.9269908169872414), UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(3.141592653589793), UFACTORY_XARM7_R(6.283185307179586) };
 static const unsigned char ufactory_xarm7_seed_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm7_seed_wrapped[7] = { 0, 0, 0, 0, 0, 0, 0 };
-static const unsigned char ufactory_xarm7_seed_turns[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const unsigned char ufactory_xarm7_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const unsigned char ufactory_xarm7_seed_primes[7] = { 2, 3, 5, 7, 11, 13, 17 };
 
 void ufactory_xarm7_ik_options_default(ufactory_xarm7_ik_options *options)
@@ -2107,8 +2107,7 @@ static void ufactory_xarm7_ik_bound(ufactory_xarm7_real q[7], int limits)
         if (limits && ufactory_xarm7_seed_limited[j]) {
             const ufactory_xarm7_real lo = ufactory_xarm7_seed_low[j], hi = ufactory_xarm7_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (ufactory_xarm7_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (ufactory_xarm7_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     ufactory_xarm7_real r = q[j] - UFACTORY_XARM7_TWO_PI * UFACTORY_XARM7_FLOOR((q[j] - lo) / UFACTORY_XARM7_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -2238,8 +2237,6 @@ int ufactory_xarm7_dls_nullspace(const ufactory_xarm7_real q[7], const ufactory_
     }
     return ufactory_xarm7_finish(qdot, status);
 }
-
-static const unsigned char ufactory_xarm7_joint_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void ufactory_xarm7_axis_of(const ufactory_xarm7_real J[42], int i, ufactory_xarm7_real a[3])

@@ -1696,7 +1696,7 @@ static const ur_ur3e_real ur_ur3e_seed_low[6] = { UR_UR3E_R(-6.283185307179586),
 static const ur_ur3e_real ur_ur3e_seed_high[6] = { UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(3.141592653589793) };
 static const unsigned char ur_ur3e_seed_limited[6] = { 1, 1, 1, 1, 1, 0 };
 static const unsigned char ur_ur3e_seed_wrapped[6] = { 0, 0, 0, 0, 0, 1 };
-static const unsigned char ur_ur3e_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char ur_ur3e_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char ur_ur3e_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void ur_ur3e_ik_options_default(ur_ur3e_ik_options *options)
@@ -1767,8 +1767,7 @@ static void ur_ur3e_ik_bound(ur_ur3e_real q[6], int limits)
         if (limits && ur_ur3e_seed_limited[j]) {
             const ur_ur3e_real lo = ur_ur3e_seed_low[j], hi = ur_ur3e_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (ur_ur3e_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (ur_ur3e_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     ur_ur3e_real r = q[j] - UR_UR3E_TWO_PI * UR_UR3E_FLOOR((q[j] - lo) / UR_UR3E_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1899,8 +1898,6 @@ int ur_ur3e_dls_nullspace(const ur_ur3e_real q[6], const ur_ur3e_real v[6], ur_u
     }
     return ur_ur3e_finish(qdot, status);
 }
-
-static const unsigned char ur_ur3e_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void ur_ur3e_axis_of(const ur_ur3e_real J[36], int i, ur_ur3e_real a[3])

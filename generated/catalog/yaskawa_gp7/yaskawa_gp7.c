@@ -1780,7 +1780,7 @@ static const yaskawa_gp7_real yaskawa_gp7_seed_low[6] = { YASKAWA_GP7_R(-2.96705
 static const yaskawa_gp7_real yaskawa_gp7_seed_high[6] = { YASKAWA_GP7_R(2.9670597283903604), YASKAWA_GP7_R(2.530727415391778), YASKAWA_GP7_R(3.3161255787892263), YASKAWA_GP7_R(3.3161255787892263), YASKAWA_GP7_R(2.356194490192345), YASKAWA_GP7_R(6.283185307179586) };
 static const unsigned char yaskawa_gp7_seed_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char yaskawa_gp7_seed_wrapped[6] = { 0, 0, 0, 0, 0, 0 };
-static const unsigned char yaskawa_gp7_seed_turns[6] = { 1, 1, 1, 1, 1, 1 };
+static const unsigned char yaskawa_gp7_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const unsigned char yaskawa_gp7_seed_primes[6] = { 2, 3, 5, 7, 11, 13 };
 
 void yaskawa_gp7_ik_options_default(yaskawa_gp7_ik_options *options)
@@ -1851,8 +1851,7 @@ static void yaskawa_gp7_ik_bound(yaskawa_gp7_real q[6], int limits)
         if (limits && yaskawa_gp7_seed_limited[j]) {
             const yaskawa_gp7_real lo = yaskawa_gp7_seed_low[j], hi = yaskawa_gp7_seed_high[j];
             if (q[j] < lo || q[j] > hi) {
-                if (yaskawa_gp7_seed_turns[j]) {
-                    /* the same angle within the limits, else the limit nearer round the circle */
+                if (yaskawa_gp7_joint_revolute[j]) {
                     /* r: the lowest turn of q_j at or above lo; above hi, none is within */
                     yaskawa_gp7_real r = q[j] - YASKAWA_GP7_TWO_PI * YASKAWA_GP7_FLOOR((q[j] - lo) / YASKAWA_GP7_TWO_PI);
                     r = r < lo ? lo : r;            /* rounding */
@@ -1990,8 +1989,6 @@ int yaskawa_gp7_dls_nullspace(const yaskawa_gp7_real q[6], const yaskawa_gp7_rea
     }
     return yaskawa_gp7_finish(qdot, status);
 }
-
-static const unsigned char yaskawa_gp7_joint_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 
 /* Joint i's axis in the base frame, from J's column i. */
 static void yaskawa_gp7_axis_of(const yaskawa_gp7_real J[36], int i, yaskawa_gp7_real a[3])
