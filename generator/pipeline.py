@@ -199,6 +199,11 @@ def _check_representable(spec: RobotSpec, optimized) -> None:
                         file=spec.source_name, field="joints")
 
 
+IK_METHODS = {ik.SPHERICAL: "decoupled, spherical wrist",
+              ik.PARALLEL: "axes 2, 3, 4 parallel, axes 5 and 6 meeting: theta1, theta5, "
+                           "theta6, phi = theta2 + theta3 + theta4 (up to signs), planar 2R"}
+
+
 def _metadata(context: EmitContext, options: Options, optimized, form_ops, names) -> str:
     derived = context.derived
     spec, jac, det = derived.spec, derived.jacobians, derived.det
@@ -222,7 +227,8 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
         "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},
         "jacobian_form": context.jacobian_form,
         "renaud": {"i": jac.i, "h": jac.h},
-        "ik": {"closed_form": True, "method": "decoupled, spherical wrist"} if context.has_ik else
+        "ik": {"closed_form": True, "class": derived.ik.kind,
+               "method": IK_METHODS[derived.ik.kind]} if context.has_ik else
               {"closed_form": False, "reason": derived.ik.reason or
                "closed-form IK is emitted with parameters as constants only"},
     }

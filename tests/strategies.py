@@ -203,6 +203,45 @@ def spherical_wrist_arms(draw):
 
 
 @st.composite
+def parallel_axes_arms(draw):
+    """A 6R arm with axes 2, 3, 4 parallel (each twist between them 0 or pi) and axes 5,
+    6 meeting, d5 != 0 (no spherical wrist): twists of a quarter turn or pi/3 elsewhere,
+    random lengths and signs, offsets on any joint, both conventions and units, limits
+    past +-pi, sometimes base and tool."""
+    convention = draw(st.sampled_from(["modified", "standard"]))
+    unit = draw(st.sampled_from(["rad", "deg"]))
+    turn = lambda: draw(st.sampled_from(["90", "-90", "60", "-120"] if unit == "deg" else   # noqa: E731
+                                        ["pi/2", "-pi/2", "pi/3", "-2*pi/3"]))
+    flat = lambda: draw(st.sampled_from(["0", "0", "180" if unit == "deg" else "pi"]))   # noqa: E731
+    maybe = lambda: draw(st.sampled_from(["0", "0", draw(_positive(0.02, 0.2))]))  # noqa: E731
+    sign = lambda: draw(st.sampled_from(["", "-"]))   # noqa: E731
+    # screw form (alpha_i, a_i, d_i), i = 1..5, then the last row's own part
+    alpha = [turn(), flat(), flat(), turn(), turn()]
+    a = [maybe(), sign() + draw(_positive(0.2, 0.6)), sign() + draw(_positive(0.15, 0.5)), maybe(), "0"]
+    d = [draw(_positive(0.05, 0.4)), maybe(), maybe(), draw(_positive(0.05, 0.2)),
+         draw(_positive(0.05, 0.15)), draw(_positive(0.0, 0.15))]
+    if convention == "modified":
+        rows = [(draw(st.sampled_from(["0", turn()])), maybe(), d[0])]
+        rows += [(alpha[i], a[i], d[i + 1]) for i in range(5)]
+    else:
+        rows = [(alpha[i], a[i], d[i]) for i in range(5)]
+        rows.append((draw(st.sampled_from(["0", turn()])), maybe(), d[5]))
+    lines = ["name: arm", f"convention: {convention}", f"angle_unit: {unit}", "joints:"]
+    for alpha_k, a_k, d_k in rows:
+        fields = [f"type: revolute, alpha: {alpha_k}, a: {a_k}, d: {d_k}"]
+        if draw(st.sampled_from([False, False, True])):
+            fields.append(f"offset: {draw(_angle(unit, True))}")
+        if draw(st.sampled_from([False, True])):
+            fields.append(f"limits: {draw(_limits(True, unit))}")
+        lines.append(f"  - {{{', '.join(fields)}}}")
+    for key in ("base", "tool"):
+        value = draw(_fixed(unit, []))
+        if value is not None:
+            lines.append(f"{key}: {value}")
+    return "\n".join(lines) + "\n"
+
+
+@st.composite
 def calibrated_arms(draw):
     """A 6R as calibration leaves it: every twist a nominal quarter turn (or 0) plus a
     small error, or a generic value; every a and d non-zero. Its det J is past the

@@ -15,7 +15,7 @@ from helpers import CIK, CppIK, cpp_ik_library
 from dh_reference import Robot
 from test_jacobian import PythonFactors, _singular_configuration
 
-WITH_IK = [p for p in SHIPPED if p.stem in ("anthropomorphic", "puma560", "stanford", "kr6")]
+WITH_IK = [p for p in SHIPPED if p.stem in ("anthropomorphic", "puma560", "stanford", "kr6", "ur5")]
 POSES = 1000
 
 
@@ -34,12 +34,16 @@ def _distance(a, b, revolute):
     return float(np.abs(d).max())
 
 
-def _expected_count(path, T) -> int:
+def _expected_count(path, T) -> int | None:
     """How many solutions a pose has, from the geometry alone: 2 wrist x 2 elbow per
     shoulder branch that reaches the wrist centre. Without a shoulder offset a1
     both branches see the wrist centre at the same distance (8); the KR 6's a1
     moves the shoulder with theta1, so the branch reaching back over the base may
-    fall short (4)."""
+    fall short (4). None for the UR5: how many of its 2R branches reach depends on
+    the pose in no simpler way, so its count is held to multi-start Newton instead
+    (test_ik_parallel.py)."""
+    if path.stem == "ur5":
+        return None
     if path.stem != "kr6":
         return 8
     robot = Robot(path)
@@ -76,7 +80,7 @@ def test_every_solution_reaches_the_pose_and_the_original_is_among_them(path, la
     for q in _random_q(path, rng, POSES):
         T = module.fk(q)
         sols = solve(T)
-        assert len(sols) == _expected_count(path, T)
+        assert len(sols) == (_expected_count(path, T) or len(sols)) and sols
         for s, _ in sols:
             assert np.all(np.isfinite(s))
             assert np.abs(module.fk(s) - T).max() < 1e-10

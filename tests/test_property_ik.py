@@ -1,6 +1,7 @@
 """Property-based: the closed-form IK of randomly drawn 6R arms with a spherical
 wrist (random lengths, shoulder and elbow offsets, offsets on any joint, both
-conventions and units, limits past +-pi, base and tool).
+conventions and units, limits past +-pi, base and tool), and of drawn arms with
+axes 2, 3, 4 parallel and axes 5, 6 meeting (the UR family's class).
 
 At random poses fk(q), in Python, C and C++: every solution reproduces the pose
 (NumPy DH product) to 1e-10, the solutions are distinct, the original q is among
@@ -19,7 +20,7 @@ from hypothesis import given, note
 import newton
 from dh_reference import Robot
 from robotgen import generate
-from strategies import budget, spherical_wrist_arms
+from strategies import budget, parallel_axes_arms, spherical_wrist_arms
 from helpers import CIK, CppIK, cpp_ik_library
 
 POSES = 25
@@ -36,7 +37,7 @@ def in_limit_turn(value: float, limits) -> float:
     low, high = limits
     turns = [wrapped + 2 * math.pi * k for k in range(-3, 4)]
     allowed = [t for t in turns if low - 1e-12 <= t <= high + 1e-12]
-    return min(allowed, key=abs)
+    return min(allowed, key=lambda t: (abs(t), t < 0))     # pi, not -pi: (-pi, pi]
 
 
 def _wrapped_gap(a, b) -> float:
@@ -46,9 +47,19 @@ def _wrapped_gap(a, b) -> float:
 @budget(12)
 @given(text=spherical_wrist_arms())
 def test_closed_form_ik_of_a_drawn_arm(text, tmp_path_factory):
+    _check_drawn(text, tmp_path_factory, "spherical wrist")
+
+
+@budget(8)
+@given(text=parallel_axes_arms())
+def test_closed_form_ik_of_a_drawn_arm_with_three_parallel_axes(text, tmp_path_factory):
+    _check_drawn(text, tmp_path_factory, "three parallel axes")
+
+
+def _check_drawn(text, tmp_path_factory, kind):
     note(text)
     built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text)
-    assert built.meta["ik"]["closed_form"], built.meta["ik"]
+    assert built.meta["ik"]["closed_form"] and built.meta["ik"]["class"] == kind, built.meta["ik"]
     robot, module = Robot(built.path), built.module()
     c = CIK(built.library(), built.name, 6)
     cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, 6)

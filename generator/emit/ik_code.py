@@ -7,6 +7,8 @@ import sympy
 
 from ..algebra import exprtools
 from ..derive.derived import Derived
+from ..derive.ik import PARALLEL
+from . import ik_parallel as parallel
 from .printers import float_text
 
 
@@ -21,8 +23,29 @@ def _inverse(t: np.ndarray) -> np.ndarray:
     return out
 
 
+def _joints(spec, literal: str) -> dict:
+    """The joint table every class's template reads."""
+    def lit(expr) -> str:
+        return literal.format(float_text(exprtools.number(expr, spec.values)))
+
+    return dict(
+        offsets=[lit(j.offset) for j in spec.joints],
+        revolute=[j.revolute for j in spec.joints],
+        limited=[j.limits is not None for j in spec.joints],
+        low=[literal.format(float_text(j.limits[0] if j.limits else 0.0)) for j in spec.joints],
+        high=[literal.format(float_text(j.limits[1] if j.limits else 0.0)) for j in spec.joints],
+    )
+
+
 def context(derived: Derived, text, literal: str) -> dict:
     """Template values; `text` prints an expression, `literal` wraps a number."""
+    if derived.ik.kind == PARALLEL:
+        return dict(kind="parallel", **parallel.context(derived, text, literal),
+                    **_joints(derived.spec, literal))
+    return dict(kind="spherical", **_spherical(derived, text, literal), **_joints(derived.spec, literal))
+
+
+def _spherical(derived: Derived, text, literal: str) -> dict:
     kmodel, plan, spec = derived.model, derived.ik, derived.spec
     arm, wrist = plan.arm, plan.wrist
     values = spec.values
@@ -73,9 +96,4 @@ def context(derived: Derived, text, literal: str) -> dict:
         rx6=_literals(rx6, literal),
         wrist=dict(i=wrist.i, k=wrist.k, sign=wrist.sign, c4=wrist.c4, s4=wrist.s4,
                    c6=wrist.c6, s6=wrist.s6),
-        offsets=[lit(j.offset) for j in spec.joints],
-        revolute=[j.revolute for j in spec.joints],
-        limited=[j.limits is not None for j in spec.joints],
-        low=[literal.format(float_text(j.limits[0] if j.limits else 0.0)) for j in spec.joints],
-        high=[literal.format(float_text(j.limits[1] if j.limits else 0.0)) for j in spec.joints],
     )

@@ -197,6 +197,8 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
     lines = ["## Inverse kinematics (section 19.4)", ""]
     if plan is None or plan.reason is not None:
         return lines + [f"No closed form: {plan.reason if plan else 'not analysed'}.", ""]
+    if plan.parallel is not None:
+        return lines + _ik_parallel(plan.parallel, tex)
     kmodel, arm = context.derived.model, plan.arm
     c2, s2 = kmodel.trig.pairs[(2,)]
     k0, k1, k2 = arm.k0, arm.k1, arm.k2
@@ -224,6 +226,34 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
               "$c_5$ is one of its entries, two branches $\\pm s_5$; at $s_5 = 0$ only "
               "$q_4 \\pm q_6$ is defined, $q_4 = 0$ is chosen and reported.", ""]
     return lines
+
+
+def _ik_parallel(plan, tex: _Latex) -> list[str]:
+    phi = (rf"\varphi = \vartheta_2 {'+' if plan.e2 > 0 else '-'} \vartheta_3 "
+           rf"{'+' if plan.e > 0 else '-'} \vartheta_4")
+    return (["Axes 2, 3, 4 parallel and axes 5, 6 meeting in a point $W$ (Pieper's second "
+             "case, the Universal Robots family); the chain is rewritten as "
+             r"$C_0 R_z(\vartheta_1) C_1 \cdots R_z(\vartheta_6) C_6$ with "
+             r"$C_i = \mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i)$ "
+             r"in either convention, and $T' = C_0^{-1} T C_6^{-1}$ (rotation $R'$, position "
+             r"$W$) is solved; up to 8 solutions. $u$ is the direction of axes 2-4.", ""] +
+            _math(rf"u \cdot W = K = {tex(plan.k)}, \qquad {phi}") +
+            [r"1. $\vartheta_1$: $u(\vartheta_1) \cdot W = K$, an equation $X s_1 + Y c_1 = Z$, "
+             "two solutions; a double root where the line through $W$ parallel to axes 2-4 "
+             "meets axis 1 (shoulder singularity).",
+             r"2. $\vartheta_5$: $u \cdot z_6$ read from $R'$ fixes $\cos$ of the angle between "
+             "axes 6 and 2-4, $X s_5 + Y c_5 = Z$ with $X = 0$, two solutions; where axis 6 is "
+             r"parallel to axes 2-4 (wrist singularity) $\vartheta_6$ is free and taken from "
+             "`q_ref` (0 in `ik`).",
+             r"3. $\vartheta_6$: $R'^T u$ turned by $\vartheta_6$ is known in $\vartheta_5$: "
+             "atan2 of a pair.",
+             r"4. $\varphi$: $R_z(\varphi)$ is $R'$ with joints 1, 5, 6 and the constant twists "
+             "removed: atan2.",
+             r"5. $\vartheta_3$, $\vartheta_2$: $W$ in the frame before joint 2, less the link "
+             rf"${tex.column(plan.s)}$ turned by $\varphi$, is reached by a planar 2R with "
+             f"links ${tex(plan.a[1])}$ and ${tex(plan.a[2])}$: the law of cosines (two "
+             r"solutions, a double root stretched or folded: elbow singularity), then atan2; "
+             r"$\vartheta_4$ from $\varphi$.", ""])
 
 
 def _speed_limits(context: EmitContext) -> list[str]:

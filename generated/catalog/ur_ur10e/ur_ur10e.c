@@ -1708,7 +1708,7 @@ void ur_ur10e_ik_options_default(ur_ur10e_ik_options *options)
     options->damping = UR_UR10E_R(0.0);
     options->rows = UR_UR10E_IK_ROWS;
     options->limits = 1;
-    options->closed_form = 0;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1810,8 +1810,15 @@ int ur_ur10e_ik_numeric(const ur_ur10e_real T[16], const ur_ur10e_real *q0, cons
             return -2;
         }
     }
+    first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const ur_ur10e_real zero[6] = { 0 };
+            const int flags = ur_ur10e_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & UR_UR10E_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 6; ++j) {
                 qc[j] = q0[j];
             }
@@ -2049,4 +2056,288 @@ void ur_ur10e_jacobian_dot_qdot(const ur_ur10e_real q[6], const ur_ur10e_real qd
             s[r] -= jv[r] * qdot[i];
         }
     }
+}
+
+/* ---- Closed-form inverse kinematics (section 19.4), axes 2, 3, 4 parallel. ---- */
+
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
+static ur_ur10e_real ur_ur10e_angle(ur_ur10e_real x)
+{
+    if (x > -UR_UR10E_PI && x <= UR_UR10E_PI) {
+        return x;
+    }
+    x -= UR_UR10E_TWO_PI * UR_UR10E_FLOOR((x + UR_UR10E_PI) / UR_UR10E_TWO_PI);
+    return x > -UR_UR10E_PI ? (x > UR_UR10E_PI ? UR_UR10E_PI : x) : x + UR_UR10E_TWO_PI;
+}
+
+/* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+ * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
+ * nearest ref. */
+static int ur_ur10e_representative(ur_ur10e_real x, int limited, ur_ur10e_real low, ur_ur10e_real high,
+                                      ur_ur10e_real ref, ur_ur10e_real *out)
+{
+    ur_ur10e_real k = UR_UR10E_FLOOR((ref - x) / UR_UR10E_TWO_PI + UR_UR10E_R(0.5));
+    ur_ur10e_real k_low, k_high;
+    if (!limited) {
+        *out = x + UR_UR10E_TWO_PI * k;
+        return 1;
+    }
+    k_low = UR_UR10E_CEIL((low - x) / UR_UR10E_TWO_PI);
+    k_high = UR_UR10E_FLOOR((high - x) / UR_UR10E_TWO_PI);
+    if (k_low > k_high) {
+        *out = x + UR_UR10E_TWO_PI * k;
+        return 0;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    *out = x + UR_UR10E_TWO_PI * k;
+    if (*out > high) {            /* rounding at a limit */
+        *out -= UR_UR10E_TWO_PI;
+    } else if (*out < low) {
+        *out += UR_UR10E_TWO_PI;
+    }
+    return *out >= low && *out <= high;
+}
+
+/* Joint types and the robot file's limits (6 joints). */
+static const int ur_ur10e_revolute[6] = { 1, 1, 1, 1, 1, 1 };
+static const int ur_ur10e_limited[6] = { 1, 1, 1, 1, 1, 1 };
+static const ur_ur10e_real ur_ur10e_low[6] = { UR_UR10E_R(-6.283185307179586), UR_UR10E_R(-6.283185307179586), UR_UR10E_R(-6.283185307179586), UR_UR10E_R(-6.283185307179586), UR_UR10E_R(-6.283185307179586), UR_UR10E_R(-6.283185307179586) };
+static const ur_ur10e_real ur_ur10e_high[6] = { UR_UR10E_R(6.283185307179586), UR_UR10E_R(6.283185307179586), UR_UR10E_R(6.283185307179586), UR_UR10E_R(6.283185307179586), UR_UR10E_R(6.283185307179586), UR_UR10E_R(6.283185307179586) };
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
+ * IK_ROOT_EPS (rad) are one root, returned once. */
+#ifndef UR_UR10E_IK_EPS
+#define UR_UR10E_IK_EPS UR_UR10E_R(1e-12)
+#endif
+#ifndef UR_UR10E_IK_WRIST_EPS
+#define UR_UR10E_IK_WRIST_EPS UR_UR10E_R(1e-12)
+#endif
+#ifndef UR_UR10E_IK_ROOT_EPS
+#define UR_UR10E_IK_ROOT_EPS UR_UR10E_R(1e-7)
+#endif
+#define UR_UR10E_IK_SCALE UR_UR10E_R(1.7754999999999999)
+
+/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+ * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
+ * one root where D <= merge. Returns how many (1 or 2). */
+static int ur_ur10e_roots(ur_ur10e_real X, ur_ur10e_real Y, ur_ur10e_real Z, ur_ur10e_real D, ur_ur10e_real merge, ur_ur10e_real t[2])
+{
+    const ur_ur10e_real beta = UR_UR10E_ATAN2(X, Y);
+    ur_ur10e_real root;
+    if (D <= merge) {
+        t[0] = beta + UR_UR10E_ATAN2(UR_UR10E_R(0.0), Z);
+        return 1;
+    }
+    root = UR_UR10E_ATAN2(UR_UR10E_SQRT(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+/* At the wrist singularity only phi + sign(mz) theta6 is fixed: *phi becomes the phi
+ * nearest phi0 that puts the 2R's target (vx, vy) - Rz(phi) link mid-way in its reach;
+ * 0 where no phi reaches. |(vx, vy) - Rz(phi) link|^2 = rho^2 is X s + Y c = Z. */
+static int ur_ur10e_wrist_phi(ur_ur10e_real vx, ur_ur10e_real vy, ur_ur10e_real phi0, ur_ur10e_real tol, ur_ur10e_real *phi)
+{
+    const ur_ur10e_real r0 = UR_UR10E_R(0.0), r1 = UR_UR10E_R(-0.11985), length = UR_UR10E_R(0.11985);
+    const ur_ur10e_real norm = UR_UR10E_SQRT(vx * vx + vy * vy);
+    const ur_ur10e_real inner = UR_UR10E_FABS(norm - length), outer = norm + length;
+    const ur_ur10e_real low = inner > UR_UR10E_R(0.04115000000000002) ? inner : UR_UR10E_R(0.04115000000000002);
+    const ur_ur10e_real high = outer < UR_UR10E_R(1.18425) ? outer : UR_UR10E_R(1.18425);
+    const ur_ur10e_real rho = (low + high) / 2;
+    const ur_ur10e_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
+    const ur_ur10e_real Z = (norm * norm + length * length - rho * rho) / 2;
+    const ur_ur10e_real R = UR_UR10E_SQRT(X * X + Y * Y), D = (R - Z) * (R + Z);
+    ur_ur10e_real roots[2];
+    int n;
+    if (low > high + tol || norm * length <= tol * UR_UR10E_IK_SCALE) {
+        return 0;
+    }
+    n = ur_ur10e_roots(X, Y, Z, D > 0 ? D : 0, UR_UR10E_R(0.0), roots);
+    *phi = roots[0];
+    if (n == 2 && UR_UR10E_FABS(ur_ur10e_angle(roots[1] - phi0)) < UR_UR10E_FABS(ur_ur10e_angle(roots[0] - phi0))) {
+        *phi = roots[1];
+    }
+    return 1;
+}
+
+/* The solutions of ur_ur10e_ik. A free joint (theta1 with W on axis 1, theta6 at the wrist
+ * singularity, theta2 at the 2R's centre) takes q_ref's value, or 0 where q_ref is 0. */
+static int ur_ur10e_ik_solve(const ur_ur10e_real T[16], const ur_ur10e_real *q_ref, ur_ur10e_real q[48], int flags[8])
+{
+    static const ur_ur10e_real offsets[6] = { UR_UR10E_R(0.0), UR_UR10E_R(0.0), UR_UR10E_R(0.0), UR_UR10E_R(0.0), UR_UR10E_R(0.0), UR_UR10E_R(0.0) };
+    const ur_ur10e_real nx = T[0];
+    const ur_ur10e_real sx = T[1];
+    const ur_ur10e_real ax = T[2];
+    const ur_ur10e_real px = T[3];
+    const ur_ur10e_real ny = T[4];
+    const ur_ur10e_real sy = T[5];
+    const ur_ur10e_real ay = T[6];
+    const ur_ur10e_real py = T[7];
+    const ur_ur10e_real nz = T[8];
+    const ur_ur10e_real sz = T[9];
+    const ur_ur10e_real az = T[10];
+    const ur_ur10e_real pz = T[11];
+    /* T' = C0^-1 T C6^-1, the constant transforms before joint 1 and after joint 6
+     * stripped: its rotation r, its position W (where axes 5 and 6 meet) */
+    const ur_ur10e_real r11 = nx;
+    const ur_ur10e_real r12 = sx;
+    const ur_ur10e_real r13 = ax;
+    const ur_ur10e_real r21 = ny;
+    const ur_ur10e_real r22 = sy;
+    const ur_ur10e_real r23 = ay;
+    const ur_ur10e_real r31 = nz;
+    const ur_ur10e_real r32 = sz;
+    const ur_ur10e_real r33 = az;
+    const ur_ur10e_real wx = -UR_UR10E_R(0.11655)*ax + px;
+    const ur_ur10e_real wy = -UR_UR10E_R(0.11655)*ay + py;
+    const ur_ur10e_real wz = -UR_UR10E_R(0.11655)*az + pz;
+    const ur_ur10e_real tol = UR_UR10E_IK_EPS * UR_UR10E_IK_SCALE;
+    /* Step 1, theta1: u . W = K for the direction u(theta1) of axes 2-4: X s1 + Y c1 = Z */
+    const ur_ur10e_real X1 = wx, Y1 = -wy, Z1 = UR_UR10E_R(0.17415);
+    const ur_ur10e_real R1 = UR_UR10E_SQRT(X1 * X1 + Y1 * Y1);
+    ur_ur10e_real roots1[2];
+    int n1, b1, sing1, count = 0;
+    if (R1 <= tol) {              /* W on axis 1: theta1 free where Z = 0 */
+        if (UR_UR10E_FABS(Z1) > tol) {
+            return 0;
+        }
+        roots1[0] = q_ref ? q_ref[0] + offsets[0] : offsets[0];
+        n1 = 1;
+        sing1 = 1;
+    } else {
+        const ur_ur10e_real margin = R1 - UR_UR10E_FABS(Z1);    /* from the shoulder singularity */
+        if (margin < -tol) {
+            return 0;
+        }
+        sing1 = UR_UR10E_FABS(margin) <= tol;
+        n1 = ur_ur10e_roots(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), UR_UR10E_IK_ROOT_EPS * UR_UR10E_IK_ROOT_EPS * R1 * R1, roots1);
+    }
+    for (b1 = 0; b1 < n1; ++b1) {
+        const ur_ur10e_real theta1 = roots1[b1], c1 = UR_UR10E_COS(theta1), s1 = UR_UR10E_SIN(theta1);
+        /* m = r^T u: u seen from the tool; |m_xy| = |u x z6| */
+        const ur_ur10e_real mx = -c1*r21 + r11*s1, my = -c1*r22 + r12*s1, mz = -c1*r23 + r13*s1;
+        const int wrist = UR_UR10E_SQRT(mx * mx + my * my) <= UR_UR10E_IK_WRIST_EPS;   /* axis 6 parallel to axes 2-4 */
+        /* Step 2, theta5: mz = u . z6, X s5 + Y c5 = Z with X = 0; D by |m| = 1 */
+        const ur_ur10e_real Y5 = UR_UR10E_R(1.0), Z5 = mz, D5 = mx*mx + my*my;
+        ur_ur10e_real roots5[2];
+        int n5, b5;
+        if (D5 < -UR_UR10E_IK_WRIST_EPS * Y5 * Y5) {
+            continue;             /* no theta5 turns axis 6 to this angle with u */
+        }
+        n5 = ur_ur10e_roots(UR_UR10E_R(0.0), Y5, Z5, wrist ? UR_UR10E_R(0.0) : D5, UR_UR10E_R(0.0), roots5);
+        for (b5 = 0; b5 < n5; ++b5) {
+            const ur_ur10e_real theta5 = roots5[b5], c5 = UR_UR10E_COS(theta5), s5 = UR_UR10E_SIN(theta5);
+            /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
+            ur_ur10e_real theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) :
+                                UR_UR10E_ATAN2(-my*s5, mx*s5);
+            const ur_ur10e_real c6 = UR_UR10E_COS(theta6), s6 = UR_UR10E_SIN(theta6);
+            /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
+             * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
+            ur_ur10e_real phi = UR_UR10E_ATAN2(-c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6),
+                                       c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5));
+            ur_ur10e_real cphi = UR_UR10E_COS(phi), sphi = UR_UR10E_SIN(phi);
+            /* Step 5, a planar 2R (a2 = UR_UR10E_R(-0.6127), a3 = UR_UR10E_R(-0.57155)) to (ox, oy): W in the
+             * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
+            ur_ur10e_real ox = c1*wx + s1*wy - UR_UR10E_R(0.11985)*sphi, oy = UR_UR10E_R(0.11985)*cphi + wz + UR_UR10E_R(-0.1807);
+            ur_ur10e_real rho = UR_UR10E_SQRT(ox * ox + oy * oy);
+            ur_ur10e_real stretch = UR_UR10E_R(1.18425) - rho, fold = rho - UR_UR10E_R(0.04115000000000002);
+            ur_ur10e_real roots3[2], D3;
+            int n3, b3, sing3;
+            if (wrist && (stretch < -tol || fold < -tol)) {
+                /* The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it */
+                ur_ur10e_real moved;
+                if (!ur_ur10e_wrist_phi(c1*wx + s1*wy, wz + UR_UR10E_R(-0.1807), phi, tol, &moved)) {
+                    continue;
+                }
+                theta6 -= (mz > 0 ? UR_UR10E_R(1.0) : -UR_UR10E_R(1.0)) * (moved - phi);
+                phi = moved;
+                cphi = UR_UR10E_COS(phi);
+                sphi = UR_UR10E_SIN(phi);
+                ox = c1*wx + s1*wy - UR_UR10E_R(0.11985)*sphi;
+                oy = UR_UR10E_R(0.11985)*cphi + wz + UR_UR10E_R(-0.1807);
+                rho = UR_UR10E_SQRT(ox * ox + oy * oy);
+                stretch = UR_UR10E_R(1.18425) - rho;
+                fold = rho - UR_UR10E_R(0.04115000000000002);
+            }
+            if (stretch < -tol || fold < -tol) {
+                continue;
+            }
+            sing3 = stretch <= tol || fold <= tol;
+            /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
+            D3 = (stretch > 0 ? stretch : 0) * (UR_UR10E_R(1.18425) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR10E_R(0.04115000000000002));
+            n3 = ur_ur10e_roots(UR_UR10E_R(0.0), UR_UR10E_R(0.70037737), rho * rho - UR_UR10E_R(0.7020706925), D3,
+                                UR_UR10E_IK_ROOT_EPS * UR_UR10E_IK_ROOT_EPS * UR_UR10E_R(0.70037737) * UR_UR10E_R(0.70037737), roots3);
+            for (b3 = 0; b3 < n3; ++b3) {
+                const ur_ur10e_real theta3 = roots3[b3], c3 = UR_UR10E_COS(theta3), s3 = UR_UR10E_SIN(theta3);
+                const ur_ur10e_real k1 = -UR_UR10E_R(0.57155)*c3 + UR_UR10E_R(-0.6127), k2 = -UR_UR10E_R(0.57155)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */
+                ur_ur10e_real theta2, values[6];
+                int j, f = b1 * UR_UR10E_IK_BRANCH_SHOULDER + b3 * UR_UR10E_IK_BRANCH_ELBOW +
+                        b5 * UR_UR10E_IK_BRANCH_WRIST + (sing1 ? UR_UR10E_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? UR_UR10E_IK_ELBOW_SINGULAR : 0) + (wrist ? UR_UR10E_IK_WRIST_SINGULAR : 0);
+                if (UR_UR10E_SQRT(k1 * k1 + k2 * k2) > tol) {
+                    theta2 = UR_UR10E_ATAN2(k1 * oy - k2 * ox, k1 * ox + k2 * oy);
+                } else {          /* W on axis 2 with a2 = a3: theta2 free */
+                    theta2 = q_ref ? q_ref[1] + offsets[1] : offsets[1];
+                    f |= UR_UR10E_IK_ELBOW_SINGULAR;
+                }
+                values[0] = theta1;
+                values[1] = theta2;
+                values[2] = theta3;
+                values[3] = phi - theta2 - theta3;     /* Step 6 */
+                values[4] = theta5;
+                values[5] = theta6;
+                for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                    ur_ur10e_real *v = &q[6 * count + j];
+                    if (!ur_ur10e_representative(ur_ur10e_angle(values[j] - offsets[j]), ur_ur10e_limited[j],
+                                                  ur_ur10e_low[j], ur_ur10e_high[j], 0, v)) {
+                        f |= UR_UR10E_IK_OUTSIDE_LIMITS;
+                    }
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+int ur_ur10e_ik(const ur_ur10e_real T[16], ur_ur10e_real q[48], int flags[8])
+{
+    return ur_ur10e_ik_solve(T, 0, q, flags);
+}
+
+int ur_ur10e_ik_nearest(const ur_ur10e_real T[16], const ur_ur10e_real q_ref[6], ur_ur10e_real q[6])
+{
+    ur_ur10e_real sols[48], best = 0;
+    int flags[8], n = ur_ur10e_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            ur_ur10e_real dist = 0;
+            if (pass == 0 && (flags[s] & UR_UR10E_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                ur_ur10e_real *v = &sols[6 * s + j];
+                if (ur_ur10e_revolute[j] && !ur_ur10e_representative(*v, ur_ur10e_limited[j], ur_ur10e_low[j],
+                                                                         ur_ur10e_high[j], q_ref[j], v)) {
+                    ur_ur10e_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                }
+                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = sols[6 * pick + j];
+    }
+    return flags[pick];
 }

@@ -1080,6 +1080,370 @@ inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<
     return dls<Scalar>(q, v, d, ok);
 }
 
+// ---- Closed-form inverse kinematics, axes 2, 3, 4 parallel, axes 5 and 6 meeting in W ----
+// (the UR family): theta1 from u . W = K (u the direction of axes 2-4), theta5 from u . z6,
+// theta6 and phi = q2 + q3 + q4 (up to signs) from the orientation, then theta3, theta2 as
+// a planar 2R, each an equation type. The same solver, branch order and flags as
+// ur_ur10e_ik in ur_ur10e.c. Scalar: float or double.
+
+constexpr int IK_MAX = 8;
+constexpr int IK_BRANCH_SHOULDER = 1;    // the second solution for theta1
+constexpr int IK_BRANCH_ELBOW = 2;       // the second solution for theta3
+constexpr int IK_BRANCH_WRIST = 4;       // the theta5 with s5 < 0
+constexpr int IK_SHOULDER_SINGULAR = 8;  // theta1 a double root, or W on axis 1 (theta1 free)
+constexpr int IK_ELBOW_SINGULAR = 16;    // arm 2-3 stretched or folded, or theta2 free
+constexpr int IK_WRIST_SINGULAR = 32;    // axis 6 parallel to axes 2-4 (s5 = 0): theta6 free
+constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
+
+// Tolerances, as the C's UR_UR10E_IK_EPS, _IK_WRIST_EPS, _IK_ROOT_EPS and _IK_SCALE: lengths
+// are compared at ik_eps() * ik_scale(), unit vectors at ik_wrist_eps(); two roots closer
+// than ik_root_eps() (rad) are one, returned once.
+template <typename Scalar>
+inline Scalar ik_eps()
+{
+    return Scalar(1e-12);
+}
+
+template <typename Scalar>
+inline Scalar ik_wrist_eps()
+{
+    return Scalar(1e-12);
+}
+
+template <typename Scalar>
+inline Scalar ik_root_eps()
+{
+    return Scalar(1e-7);
+}
+
+template <typename Scalar>
+inline Scalar ik_scale()    // every constant length summed: a bound of the reach
+{
+    return Scalar(1.7754999999999999);
+}
+
+// Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count.
+template <typename Scalar>
+struct IkSolutions {
+    int count = 0;
+    std::array<Joints<Scalar>, IK_MAX> q;
+    std::array<int, IK_MAX> flags{};
+};
+
+namespace detail {
+
+// x wrapped into (-pi, pi] by whole turns (not atan2(sin x, cos x): three libm calls for
+// each of the up to 48 angles of a solve, where most are already in range).
+template <typename Scalar>
+inline Scalar angle(Scalar x)
+{
+    using std::floor;
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    if (x > -pi && x <= pi) {
+        return x;
+    }
+    x -= two_pi * floor((x + pi) / two_pi);
+    return x > -pi ? (x > pi ? pi : x) : x + two_pi;
+}
+
+// The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+// out is it and true is returned, or, where no turn of x is within, false and the
+// one nearest ref.
+template <typename Scalar>
+inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scalar ref, Scalar& out)
+{
+    using std::ceil;
+    using std::floor;
+    const Scalar two_pi = Scalar(6.283185307179586);
+    Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
+    if (!limited) {
+        out = x + two_pi * k;
+        return true;
+    }
+    const Scalar k_low = ceil((low - x) / two_pi);
+    const Scalar k_high = floor((high - x) / two_pi);
+    if (k_low > k_high) {
+        out = x + two_pi * k;
+        return false;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    out = x + two_pi * k;
+    if (out > high) {            // rounding at a limit
+        out -= two_pi;
+    } else if (out < low) {
+        out += two_pi;
+    }
+    return out >= low && out <= high;
+}
+
+// Joint types and the robot file's limits (6 joints).
+constexpr std::array<bool, 6> revolute = { true, true, true, true, true, true };
+constexpr std::array<bool, 6> limited = { true, true, true, true, true, true };
+
+template <typename Scalar>
+inline std::array<Scalar, 6> low()
+{
+    return { Scalar(-6.283185307179586), Scalar(-6.283185307179586), Scalar(-6.283185307179586), Scalar(-6.283185307179586), Scalar(-6.283185307179586), Scalar(-6.283185307179586) };
+}
+
+template <typename Scalar>
+inline std::array<Scalar, 6> high()
+{
+    return { Scalar(6.283185307179586), Scalar(6.283185307179586), Scalar(6.283185307179586), Scalar(6.283185307179586), Scalar(6.283185307179586), Scalar(6.283185307179586) };
+}
+
+}  // namespace detail
+
+namespace detail {
+
+// The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+// with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
+// where D <= merge. Returns how many (1 or 2).
+template <typename Scalar>
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2])
+{
+    using std::atan2;
+    using std::sqrt;
+    const Scalar beta = atan2(X, Y);
+    if (D <= merge) {
+        t[0] = beta + atan2(Scalar(0), Z);
+        return 1;
+    }
+    const Scalar root = atan2(sqrt(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+// At the wrist singularity only phi + sign(mz) theta6 is fixed: phi becomes the phi
+// nearest phi0 that puts the 2R's target (vx, vy) - Rz(phi) link mid-way in its reach;
+// false where no phi reaches. |(vx, vy) - Rz(phi) link|^2 = rho^2 is X s + Y c = Z.
+template <typename Scalar>
+inline bool wrist_phi(Scalar vx, Scalar vy, Scalar phi0, Scalar tol, Scalar& phi)
+{
+    using std::abs;
+    using std::sqrt;
+    const Scalar r0 = Scalar(0.0), r1 = Scalar(-0.11985), length = Scalar(0.11985);
+    const Scalar norm = sqrt(vx * vx + vy * vy);
+    const Scalar inner = abs(norm - length), outer = norm + length;
+    const Scalar low = inner > Scalar(0.04115000000000002) ? inner : Scalar(0.04115000000000002);
+    const Scalar high = outer < Scalar(1.18425) ? outer : Scalar(1.18425);
+    if (low > high + tol || norm * length <= tol * ik_scale<Scalar>()) {
+        return false;
+    }
+    const Scalar rho = (low + high) / Scalar(2);
+    const Scalar X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
+    const Scalar Z = (norm * norm + length * length - rho * rho) / Scalar(2);
+    const Scalar R = sqrt(X * X + Y * Y), D = (R - Z) * (R + Z);
+    Scalar t[2];
+    const int n = roots<Scalar>(X, Y, Z, D > Scalar(0) ? D : Scalar(0), Scalar(0), t);
+    phi = t[0];
+    if (n == 2 && abs(angle<Scalar>(t[1] - phi0)) < abs(angle<Scalar>(t[0] - phi0))) {
+        phi = t[1];
+    }
+    return true;
+}
+
+// The solutions of ik(T). A free joint (theta1 with W on axis 1, theta6 at the wrist
+// singularity, theta2 at the 2R's centre) takes (*q_ref)'s value, or 0 where q_ref is null.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q_ref)
+{
+    using std::abs;
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    const Scalar offsets[6] = { Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0) };
+    IkSolutions<Scalar> out;
+    const Scalar nx = T(0, 0);
+    const Scalar sx = T(0, 1);
+    const Scalar ax = T(0, 2);
+    const Scalar px = T(0, 3);
+    const Scalar ny = T(1, 0);
+    const Scalar sy = T(1, 1);
+    const Scalar ay = T(1, 2);
+    const Scalar py = T(1, 3);
+    const Scalar nz = T(2, 0);
+    const Scalar sz = T(2, 1);
+    const Scalar az = T(2, 2);
+    const Scalar pz = T(2, 3);
+    // T' = C0^-1 T C6^-1, the constant transforms before joint 1 and after joint 6
+    // stripped: its rotation r, its position W (where axes 5 and 6 meet)
+    const Scalar r11 = nx;
+    const Scalar r12 = sx;
+    const Scalar r13 = ax;
+    const Scalar r21 = ny;
+    const Scalar r22 = sy;
+    const Scalar r23 = ay;
+    const Scalar r31 = nz;
+    const Scalar r32 = sz;
+    const Scalar r33 = az;
+    const Scalar wx = -Scalar(0.11655)*ax + px;
+    const Scalar wy = -Scalar(0.11655)*ay + py;
+    const Scalar wz = -Scalar(0.11655)*az + pz;
+    const Scalar tol = ik_eps<Scalar>() * ik_scale<Scalar>(), root_eps = ik_root_eps<Scalar>();
+    // Step 1, theta1: u . W = K for the direction u(theta1) of axes 2-4: X s1 + Y c1 = Z
+    const Scalar X1 = wx, Y1 = -wy, Z1 = Scalar(0.17415);
+    const Scalar R1 = sqrt(X1 * X1 + Y1 * Y1);
+    Scalar roots1[2];
+    int n1 = 0;
+    bool sing1 = false;
+    if (R1 <= tol) {              // W on axis 1: theta1 free where Z = 0
+        if (abs(Z1) > tol) {
+            return out;
+        }
+        roots1[0] = q_ref ? (*q_ref)(0) + offsets[0] : offsets[0];
+        n1 = 1;
+        sing1 = true;
+    } else {
+        const Scalar margin = R1 - abs(Z1);    // from the shoulder singularity
+        if (margin < -tol) {
+            return out;
+        }
+        sing1 = abs(margin) <= tol;
+        n1 = roots<Scalar>(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), root_eps * root_eps * R1 * R1, roots1);
+    }
+    for (int b1 = 0; b1 < n1; ++b1) {
+        const Scalar theta1 = roots1[b1], c1 = cos(theta1), s1 = sin(theta1);
+        // m = r^T u: u seen from the tool; |m_xy| = |u x z6|
+        const Scalar mx = -c1*r21 + r11*s1, my = -c1*r22 + r12*s1, mz = -c1*r23 + r13*s1;
+        const bool wrist = sqrt(mx * mx + my * my) <= ik_wrist_eps<Scalar>();   // axis 6 parallel to axes 2-4
+        // Step 2, theta5: mz = u . z6, X s5 + Y c5 = Z with X = 0; D by |m| = 1
+        const Scalar Y5 = Scalar(1.0), Z5 = mz, D5 = mx*mx + my*my;
+        if (D5 < -ik_wrist_eps<Scalar>() * Y5 * Y5) {
+            continue;             // no theta5 turns axis 6 to this angle with u
+        }
+        Scalar roots5[2];
+        const int n5 = roots<Scalar>(Scalar(0), Y5, Z5, wrist ? Scalar(0) : D5, Scalar(0), roots5);
+        for (int b5 = 0; b5 < n5; ++b5) {
+            const Scalar theta5 = roots5[b5], c5 = cos(theta5), s5 = sin(theta5);
+            // Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity
+            Scalar theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) :
+                            atan2(-my*s5, mx*s5);
+            const Scalar c6 = cos(theta6), s6 = sin(theta6);
+            // Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
+            // A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T
+            Scalar phi = atan2(-c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6),
+                               c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5));
+            Scalar cphi = cos(phi), sphi = sin(phi);
+            // Step 5, a planar 2R (a2 = Scalar(-0.6127), a3 = Scalar(-0.57155)) to (ox, oy): W in the
+            // frame before Rz(theta2), less the third link; theta3 by the law of cosines
+            Scalar ox = c1*wx + s1*wy - Scalar(0.11985)*sphi, oy = Scalar(0.11985)*cphi + wz + Scalar(-0.1807);
+            Scalar rho = sqrt(ox * ox + oy * oy);
+            Scalar stretch = Scalar(1.18425) - rho, fold = rho - Scalar(0.04115000000000002);
+            if (wrist && (stretch < -tol || fold < -tol)) {
+                // The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it
+                Scalar moved;
+                if (!wrist_phi<Scalar>(c1*wx + s1*wy, wz + Scalar(-0.1807), phi, tol, moved)) {
+                    continue;
+                }
+                theta6 -= (mz > Scalar(0) ? Scalar(1) : Scalar(-1)) * (moved - phi);
+                phi = moved;
+                cphi = cos(phi);
+                sphi = sin(phi);
+                ox = c1*wx + s1*wy - Scalar(0.11985)*sphi;
+                oy = Scalar(0.11985)*cphi + wz + Scalar(-0.1807);
+                rho = sqrt(ox * ox + oy * oy);
+                stretch = Scalar(1.18425) - rho;
+                fold = rho - Scalar(0.04115000000000002);
+            }
+            if (stretch < -tol || fold < -tol) {
+                continue;
+            }
+            const bool sing3 = stretch <= tol || fold <= tol;
+            // Y^2 - Z^2 factored: exact near the stretched and the folded elbow
+            const Scalar D3 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(1.18425) + rho) *
+                              (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.04115000000000002));
+            Scalar roots3[2];
+            const int n3 = roots<Scalar>(Scalar(0), Scalar(0.70037737), rho * rho - Scalar(0.7020706925), D3,
+                                         root_eps * root_eps * Scalar(0.70037737) * Scalar(0.70037737), roots3);
+            for (int b3 = 0; b3 < n3; ++b3) {
+                const Scalar theta3 = roots3[b3], c3 = cos(theta3), s3 = sin(theta3);
+                const Scalar k1 = -Scalar(0.57155)*c3 + Scalar(-0.6127), k2 = -Scalar(0.57155)*s3;    // (ox, oy) = Rz(theta2)(k1, k2)
+                int f = b1 * IK_BRANCH_SHOULDER + b3 * IK_BRANCH_ELBOW + b5 * IK_BRANCH_WRIST +
+                        (sing1 ? IK_SHOULDER_SINGULAR : 0) + (sing3 ? IK_ELBOW_SINGULAR : 0) +
+                        (wrist ? IK_WRIST_SINGULAR : 0);
+                Scalar theta2;
+                if (sqrt(k1 * k1 + k2 * k2) > tol) {
+                    theta2 = atan2(k1 * oy - k2 * ox, k1 * ox + k2 * oy);
+                } else {          // W on axis 2 with a2 = a3: theta2 free
+                    theta2 = q_ref ? (*q_ref)(1) + offsets[1] : offsets[1];
+                    f |= IK_ELBOW_SINGULAR;
+                }
+                const Scalar values[6] = {theta1, theta2, theta3, phi - theta2 - theta3, theta5, theta6};
+                Joints<Scalar>& q = out.q[std::size_t(out.count)];
+                for (int j = 0; j < 6; ++j) {    // (-pi, pi], or the turn within the limits nearest 0
+                    const std::size_t u = std::size_t(j);
+                    if (!representative<Scalar>(angle<Scalar>(values[j] - offsets[j]), limited[u],
+                                                low[u], high[u], Scalar(0), q(j))) {
+                        f |= IK_OUTSIDE_LIMITS;
+                    }
+                }
+                out.flags[std::size_t(out.count)] = f;
+                ++out.count;
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace detail
+
+// All joint solutions for the end-effector pose T = bTe (4x4, base frame).
+// Returns count solutions (0 when the pose is out of reach) in q[0..count): a
+// revolute angle in (-pi, pi] where that is within its limits, else the turn
+// q + 2 pi k within them nearest 0 (IK_OUTSIDE_LIMITS where no turn is within);
+// flags[s]: one sum of IK_* bits per solution. A free joint is set to 0 (ik_nearest
+// sets it to q_ref's value). No heap.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
+{
+    return detail::ik_solve<Scalar>(T, nullptr);
+}
+
+// The solution of ik(T) nearest to q_ref, inside the joint limits if any is. Each
+// revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+// limits (nearest q_ref at all for a joint without limits, so a continuous joint is
+// not wrapped back); the distance is the sum of squared joint differences.
+// q: out. Returns its flags, or -1 if out of reach (q then unchanged).
+template <typename Scalar>
+inline int ik_nearest(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>& q_ref, Joints<Scalar>& q)
+{
+    IkSolutions<Scalar> sols = detail::ik_solve<Scalar>(T, &q_ref);
+    const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    Scalar best = Scalar(0);
+    int pick = -1;
+    for (int pass = 0; pass < 2 && pick < 0; ++pass) {   // inside the limits first
+        for (int s = 0; s < sols.count; ++s) {
+            const std::size_t us = std::size_t(s);
+            if (pass == 0 && (sols.flags[us] & IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            Joints<Scalar>& v = sols.q[us];
+            Scalar dist = Scalar(0);
+            for (int j = 0; j < 6; ++j) {
+                const std::size_t u = std::size_t(j);
+                if (detail::revolute[u] &&
+                    !detail::representative<Scalar>(v(j), detail::limited[u], low[u], high[u], q_ref(j), v(j))) {
+                    detail::representative<Scalar>(v(j), false, Scalar(0), Scalar(0), q_ref(j), v(j));   // no turn within
+                }
+                dist += (v(j) - q_ref(j)) * (v(j) - q_ref(j));
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    q = sols.q[std::size_t(pick)];
+    return sols.flags[std::size_t(pick)];
+}
+
 // ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in ur_ur10e.c.
 // Rd: desired, Re: current rotation, base frame.
 
@@ -1265,7 +1629,7 @@ struct IkOptions {
     Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
     unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
     bool limits = true;         // q within the joint limits
-    bool closed_form = false;       // (no closed form for this robot)
+    bool closed_form = true;         // the first start is ik_nearest's solution
 };
 
 template <typename Scalar>
@@ -1345,7 +1709,8 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
 
 // Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
 // lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
-// on the chosen rows, as the C ur_ur10e_ik_numeric; from *q0 (if given), then from Halton seeds over the joint ranges.
+// on the chosen rows, as the C ur_ur10e_ik_numeric; from ik_nearest's solution (o.closed_form),
+// then from *q0 (if given), then from Halton seeds over the joint ranges.
 template <typename Scalar>
 inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
                                           const IkOptions<Scalar>& o = IkOptions<Scalar>())
@@ -1361,10 +1726,15 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     }
     Scalar best = -1, E1 = 0, E2 = 0;
     int used = 0;
-    const int first = 0;
+    const int first = o.closed_form ? 1 : 0;
     for (int start = 0; start < first + o.max_starts; ++start) {
         Joints<Scalar> qc;
-if (q0 && start == first) {
+        if (start < first) {    // the closed form's solution nearest q0 (or 0), refined
+            const int flags = ik_nearest<Scalar>(T, q0 ? *q0 : Joints<Scalar>::Zero(), qc);
+            if (flags < 0 || (o.limits && (flags & IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             qc = *q0;
         } else {    // seed k = 1, 2, ...
             for (int j = 0; j < 6; ++j) {

@@ -354,8 +354,9 @@ int ur_ur3e_clik_step(const ur_ur3e_real q[6], const ur_ur3e_real Td[16], const 
  * nearest turn q + 2 pi k within them where one is, else to the limit nearer round
  * the circle; a joint at a limit that the descent direction J^T e would push
  * beyond is held for the step.
- * Starts: q0, then deterministic seeds spread over the joint ranges (a Halton
- * sequence), until one start converges.
+ * Starts: the closed-form solution nearest q0 (ur_ur3e_ik_nearest, nearest 0 when
+ * q0 is NULL; options->closed_form), then q0, then deterministic seeds spread over
+ * the joint ranges (a Halton sequence), until one start converges.
  * A start is abandoned after max_iterations steps, or when two steps have not cut
  * |e|^2 by a quarter.
  */
@@ -371,7 +372,7 @@ typedef struct {
     ur_ur3e_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (UR_UR3E_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
-    int closed_form;        /* nonzero: the first start is ur_ur3e_ik_nearest's solution (0: no closed form for this robot) */
+    int closed_form;        /* nonzero: the first start is ur_ur3e_ik_nearest's solution (1) */
 } ur_ur3e_ik_options;
 
 /* *options set to the defaults above. */
@@ -379,7 +380,7 @@ void ur_ur3e_ik_options_default(ur_ur3e_ik_options *options);
 
 /*
  * T: desired pose, 4x4 row-major (m, base frame). q0: 6 joint positions to
- * start from, or NULL for the seeds only.
+ * start from, or NULL for the closed form and the seeds only.
  * options: NULL for the defaults.
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
@@ -428,6 +429,42 @@ void ur_ur3e_joint_limit_gradient(const ur_ur3e_real q[6], ur_ur3e_real g[6]);
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
 void ur_ur3e_jacobian_dot_qdot(const ur_ur3e_real q[6], const ur_ur3e_real qdot[6], ur_ur3e_real a[6]);
+
+/*
+ * Closed-form inverse kinematics, axes 2, 3, 4 parallel and axes 5, 6 meeting in W
+ * (the UR family): theta1 from u . W = K (u the direction of axes 2-4), theta5 from
+ * u . z6, theta6 and phi = q2 + q3 + q4 (up to signs) from the orientation, then
+ * theta3, theta2 as a planar 2R, each an equation type (X s + Y c = Z, or atan2).
+ * A free joint is set to 0 here and to q_ref's value by ur_ur3e_ik_nearest.
+ */
+#define UR_UR3E_IK_MAX 8
+#define UR_UR3E_IK_BRANCH_SHOULDER 1    /* the second solution for theta1 */
+#define UR_UR3E_IK_BRANCH_ELBOW 2       /* the second solution for theta3 */
+#define UR_UR3E_IK_BRANCH_WRIST 4       /* the theta5 with s5 < 0 */
+#define UR_UR3E_IK_SHOULDER_SINGULAR 8  /* theta1 a double root, or W on axis 1 (theta1 free) */
+#define UR_UR3E_IK_ELBOW_SINGULAR 16    /* arm 2-3 stretched or folded, or theta2 free */
+#define UR_UR3E_IK_WRIST_SINGULAR 32    /* axis 6 parallel to axes 2-4 (s5 = 0): theta6 free */
+#define UR_UR3E_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
+
+/*
+ * All joint solutions for the end-effector pose T = bTe (4x4 row-major, base frame).
+ * q: out, up to 8 solutions, row-major 8 x 6: solution s is q[6*s + j]
+ *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
+ *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
+ *    flags: out, one sum of UR_UR3E_IK_* bits per solution.
+ * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ */
+int ur_ur3e_ik(const ur_ur3e_real T[16], ur_ur3e_real q[48], int flags[8]);
+
+/*
+ * The solution of ur_ur3e_ik nearest to q_ref, inside the joint limits if any is.
+ * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+ * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
+ * wrapped back), and the distance is the sum of squared joint differences.
+ * q: out. Returns its flags, or -1 if out of reach.
+ * A free joint (see ur_ur3e_ik) takes q_ref's value.
+ */
+int ur_ur3e_ik_nearest(const ur_ur3e_real T[16], const ur_ur3e_real q_ref[6], ur_ur3e_real q[6]);
 
 #if defined(UR_UR3E_FAST_SINCOS)
 void ur_ur3e_fast_sincos(ur_ur3e_real x, ur_ur3e_real *s, ur_ur3e_real *c);

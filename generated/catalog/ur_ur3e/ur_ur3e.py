@@ -1395,7 +1395,7 @@ def _ik_bound(q, limits):
 
 
 def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot_tol=1e-12,
-               damping=0.0, rows=IK_ROWS, limits=True, closed_form=False):
+               damping=0.0, rows=IK_ROWS, limits=True, closed_form=True):
     """Numerical inverse kinematics (section 19.7) for any pose, as the C <robot>_ik_numeric.
 
     Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
@@ -1405,9 +1405,10 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     stepped past a limit is moved to its nearest turn q + 2 pi k within them where one
     is, else to the limit nearer round the circle; a joint at a limit that the descent
     direction J^T e would push beyond is held).
-    Starts: q0, then deterministic seeds over the joint ranges (a Halton sequence);
-    each start abandoned after max_iterations or when two steps cut |e|^2 by less than
-    a quarter.
+    Starts: the closed-form solution nearest q0 (ik_nearest, nearest 0 when q0 is
+    None; `closed_form`), then q0, then deterministic seeds over the joint ranges (a
+    Halton sequence); each start abandoned after max_iterations or when two steps cut
+    |e|^2 by less than a quarter.
     T: 4x4 pose (m, base frame). pos_tol (m), rot_tol (rad): on |p_d - p_e| and
     |theta r| over the chosen rows.
     Returns (q, info): q the 6 joint positions (revolute joints without limits in
@@ -1420,9 +1421,14 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     if not np.all(np.isfinite(T)) or (q0 is not None and not np.all(np.isfinite(q0))):
         return None, info
     used, best = 0, None
-    first = 0
+    first = 1 if closed_form else 0
     for start in range(first + max_starts):
-        if q0 is not None and start == first:
+        if start < first:   # the closed form's solution nearest q0 (or 0), refined
+            nearest = ik_nearest(T, np.zeros(6) if q0 is None else q0)
+            if nearest is None or (limits and nearest[1] & IK_OUTSIDE_LIMITS):
+                continue
+            qc = np.array(nearest[0], dtype=float)
+        elif q0 is not None and start == first:
             qc = np.array(q0, dtype=float)
         else:
             k = start - first + (0 if q0 is not None else 1)
@@ -1543,6 +1549,235 @@ def jacobian_dot_qdot(q, qdot):
                 a[:3] += qdot[i] * np.cross(w, jv)
             s = s - jv * qdot[i]
     return a
+
+
+# Closed-form inverse kinematics: axes 2, 3, 4 parallel, axes 5 and 6 meeting (UR family).
+IK_MAX = 8
+IK_BRANCH_SHOULDER = 1    # the second solution for theta1
+IK_BRANCH_ELBOW = 2       # the second solution for theta3
+IK_BRANCH_WRIST = 4       # the theta5 with s5 < 0
+IK_SHOULDER_SINGULAR = 8  # theta1 a double root, or W on axis 1 (theta1 free)
+IK_ELBOW_SINGULAR = 16    # arm 2-3 stretched or folded, or theta2 free
+IK_WRIST_SINGULAR = 32    # axis 6 parallel to axes 2-4 (s5 = 0): theta6 free
+IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
+
+
+def _angle(x):
+    """x wrapped into (-pi, pi] by whole turns, as the C."""
+    if -pi < x <= pi:
+        return x
+    if not abs(x) < float("inf"):
+        return float("nan")     # NaN or inf, as atan2(sin x, cos x)
+    x -= 2 * pi * floor((x + pi) / (2 * pi))
+    return (pi if x > pi else x) if x > -pi else x + 2 * pi
+
+
+TWO_PI = 2 * pi
+_REVOLUTE = (1, 1, 1, 1, 1, 1,)
+# The robot file's limits per joint, or None.
+_LIMITS = ((-6.283185307179586, 6.283185307179586), (-6.283185307179586, 6.283185307179586), (-6.283185307179586, 6.283185307179586), (-6.283185307179586, 6.283185307179586), (-6.283185307179586, 6.283185307179586), None, )
+
+
+def _representative(x, limits, ref):
+    """(x + 2 pi k nearest ref within limits, True), or, where no turn of x is
+    within them, (the one nearest ref, False). limits None: nearest ref."""
+    k = floor((ref - x) / TWO_PI + 0.5)
+    if limits is None:
+        return x + TWO_PI * k, True
+    low, high = limits
+    k_low, k_high = ceil((low - x) / TWO_PI), floor((high - x) / TWO_PI)
+    if k_low > k_high:
+        return x + TWO_PI * k, False
+    v = x + TWO_PI * min(max(k, k_low), k_high)
+    if v > high:        # rounding at a limit
+        v -= TWO_PI
+    elif v < low:
+        v += TWO_PI
+    return v, low <= v <= high
+
+
+IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
+IK_WRIST_EPS = 1e-12      # unit vectors: |u x z6| below this is the wrist singularity
+IK_ROOT_EPS = 1e-7        # two roots closer than this (rad) are one, returned once
+IK_SCALE = 0.9171     # every constant length summed: a bound of the reach
+
+
+def _roots(X, Y, Z, D, merge):
+    """The roots beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+    with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one
+    root where D <= merge."""
+    beta = atan2(X, Y)
+    if D <= merge:
+        return [beta + atan2(0.0, Z)]
+    root = atan2(sqrt(D), Z)
+    return [beta + root, beta - root]
+
+
+def _wrist_phi(vx, vy, phi0, tol):
+    """At the wrist singularity only phi + sign(mz) theta6 is fixed: the phi nearest
+    phi0 that puts the 2R's target (vx, vy) - Rz(phi) link mid-way in its reach, or
+    None where no phi reaches. |(vx, vy) - Rz(phi) link|^2 = rho^2 is X s + Y c = Z."""
+    r0, r1 = 0.0, -0.08535
+    norm = sqrt(vx * vx + vy * vy)
+    low = max(0.030349999999999988, abs(norm - 0.08535))
+    high = min(0.45675, norm + 0.08535)
+    if low > high + tol or norm * 0.08535 <= tol * IK_SCALE:
+        return None
+    rho = (low + high) / 2
+    X, Y = vy * r0 - vx * r1, vx * r0 + vy * r1
+    Z = (norm * norm + 0.08535 * 0.08535 - rho * rho) / 2
+    R = sqrt(X * X + Y * Y)
+    roots = _roots(X, Y, Z, max((R - Z) * (R + Z), 0.0), 0.0)
+    return min(roots, key=lambda t: abs(_angle(t - phi0)))
+
+
+def _ik(T, q_ref):
+    """ik(T), with a free joint (theta1 with W on axis 1, theta6 at the wrist
+    singularity, theta2 at the 2R's centre) at q_ref's value, or 0 if q_ref is None."""
+    offsets = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    free = list(offsets) if q_ref is None else [float(v) + o for v, o in zip(q_ref, offsets)]
+    T = np.asarray(T, dtype=float)
+    nx = float(T[0, 0])
+    sx = float(T[0, 1])
+    ax = float(T[0, 2])
+    px = float(T[0, 3])
+    ny = float(T[1, 0])
+    sy = float(T[1, 1])
+    ay = float(T[1, 2])
+    py = float(T[1, 3])
+    nz = float(T[2, 0])
+    sz = float(T[2, 1])
+    az = float(T[2, 2])
+    pz = float(T[2, 3])
+    # T' = C0^-1 T C6^-1, the constant transforms before joint 1 and after joint 6
+    # stripped: its rotation r, its position W (where axes 5 and 6 meet)
+    r11 = nx
+    r12 = sx
+    r13 = ax
+    r21 = ny
+    r22 = sy
+    r23 = ay
+    r31 = nz
+    r32 = sz
+    r33 = az
+    wx = -0.0921*ax + px
+    wy = -0.0921*ay + py
+    wz = -0.0921*az + pz
+    tol = IK_EPS * IK_SCALE
+    out = []
+    # Step 1, theta1: u . W = K for the direction u(theta1) of axes 2-4: X s1 + Y c1 = Z
+    X1, Y1, Z1 = wx, -wy, 0.13105
+    R1 = sqrt(X1 * X1 + Y1 * Y1)
+    if R1 <= tol:               # W on axis 1: theta1 free where Z = 0
+        if abs(Z1) > tol:
+            return out
+        roots1, sing1 = [free[0]], True
+    else:
+        margin = R1 - abs(Z1)   # from the shoulder singularity
+        if margin < -tol:
+            return out
+        sing1 = abs(margin) <= tol
+        roots1 = _roots(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), (IK_ROOT_EPS * R1) ** 2)
+    for b1, theta1 in enumerate(roots1):
+        c1, s1 = cos(theta1), sin(theta1)
+        # m = r^T u: u seen from the tool; |m_xy| = |u x z6|
+        mx, my, mz = -c1*r21 + r11*s1, -c1*r22 + r12*s1, -c1*r23 + r13*s1
+        wrist = sqrt(mx * mx + my * my) <= IK_WRIST_EPS    # axis 6 parallel to axes 2-4
+        # Step 2, theta5: mz = u . z6, X s5 + Y c5 = Z with X = 0; D by |m| = 1
+        Y5, Z5, D5 = 1.0, mz, mx*mx + my*my
+        if D5 < -IK_WRIST_EPS * Y5 * Y5:
+            continue            # no theta5 turns axis 6 to this angle with u
+        roots5 = _roots(0.0, Y5, Z5, 0.0 if wrist else D5, 0.0)
+        for b5, theta5 in enumerate(roots5):
+            c5, s5 = cos(theta5), sin(theta5)
+            # Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity
+            theta6 = free[5] if wrist else atan2(-my*s5, mx*s5)
+            c6, s6 = cos(theta6), sin(theta6)
+            # Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
+            # A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T
+            phi = atan2(-c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6),
+                        c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5))
+            cphi, sphi = cos(phi), sin(phi)
+            # Step 5, a planar 2R (a2 = -0.24355, a3 = -0.2132) to (ox, oy): W in the frame
+            # before Rz(theta2), less the third link; theta3 by the law of cosines
+            ox, oy = c1*wx + s1*wy - 0.08535*sphi, 0.08535*cphi + wz - 0.15185
+            rho = sqrt(ox * ox + oy * oy)
+            stretch, fold = 0.45675 - rho, rho - 0.030349999999999988
+            if wrist and (stretch < -tol or fold < -tol):
+                # The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it
+                moved = _wrist_phi(c1*wx + s1*wy, wz - 0.15185, phi, tol)
+                if moved is None:
+                    continue
+                theta6 -= (1.0 if mz > 0 else -1.0) * (moved - phi)
+                phi = moved
+                cphi, sphi = cos(phi), sin(phi)
+                ox, oy = c1*wx + s1*wy - 0.08535*sphi, 0.08535*cphi + wz - 0.15185
+                rho = sqrt(ox * ox + oy * oy)
+                stretch, fold = 0.45675 - rho, rho - 0.030349999999999988
+            if stretch < -tol or fold < -tol:
+                continue
+            sing3 = stretch <= tol or fold <= tol
+            # Y^2 - Z^2 factored: exact near the stretched and the folded elbow
+            D3 = max(stretch, 0.0) * (0.45675 + rho) * max(fold, 0.0) * (rho + 0.030349999999999988)
+            roots3 = _roots(0.0, 0.10384971999999999, rho * rho - 0.10477084249999999, D3, (IK_ROOT_EPS * 0.10384971999999999) ** 2)
+            for b3, theta3 in enumerate(roots3):
+                c3, s3 = cos(theta3), sin(theta3)
+                k1, k2 = -0.2132*c3 - 0.24355, -0.2132*s3      # (ox, oy) = Rz(theta2)(k1, k2)
+                flags = (IK_BRANCH_SHOULDER * b1 + IK_BRANCH_ELBOW * b3 + IK_BRANCH_WRIST * b5 +
+                         (IK_SHOULDER_SINGULAR if sing1 else 0) + (IK_ELBOW_SINGULAR if sing3 else 0) +
+                         (IK_WRIST_SINGULAR if wrist else 0))
+                if sqrt(k1 * k1 + k2 * k2) > tol:
+                    theta2 = atan2(k1 * oy - k2 * ox, k1 * ox + k2 * oy)
+                else:           # W on axis 2 with a2 = a3: theta2 free
+                    theta2 = free[1]
+                    flags |= IK_ELBOW_SINGULAR
+                theta4 = phi - theta2 - theta3      # Step 6
+                q = np.array([theta1, theta2, theta3, theta4, theta5, theta6]) - np.array(offsets)
+                for j in range(6):      # (-pi, pi], or the turn within the limits nearest 0
+                    q[j], inside = _representative(_angle(q[j]), _LIMITS[j], 0.0)
+                    if not inside:
+                        flags |= IK_OUTSIDE_LIMITS
+                out.append((q, flags))
+    return out
+
+
+def ik(T):
+    """All joint solutions for the end-effector pose T = bTe (4x4, base frame).
+
+    Axes 2, 3, 4 parallel and axes 5, 6 meeting in W (the UR family): theta1 from
+    u . W = K, theta5 from u . z6, theta6 and phi = q2 + q3 + q4 (up to signs)
+    from the orientation, theta3 and theta2 as a planar 2R, each an equation type.
+    Returns a list of (q, flags), at most IK_MAX: q a numpy array of 6 joint
+    positions, flags a sum of IK_* bits. A revolute angle is its (-pi, pi] value
+    where that is within the joint's limits, else its turn q + 2 pi k within them
+    nearest 0 (IK_OUTSIDE_LIMITS where no turn is within). A free joint is set to
+    0 (ik_nearest sets it to q_ref's value). An empty list: out of reach.
+    """
+    return _ik(T, None)
+
+
+def ik_nearest(T, q_ref, within_limits=True):
+    """The solution of ik(T) nearest to q_ref, preferring solutions inside the joint
+    limits. Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within
+    the joint's limits (nearest q_ref at all for a joint without limits, so a
+    continuous joint is not wrapped back); the distance is the sum of squared joint
+    differences. within_limits=False ignores the limits: every solution counts and
+    each angle is its turn nearest q_ref. Returns (q, flags) or None."""
+    q_ref = np.asarray(q_ref, dtype=float)
+    sols = _ik(T, q_ref)
+    if within_limits and any(not f & IK_OUTSIDE_LIMITS for _, f in sols):
+        sols = [s for s in sols if not s[1] & IK_OUTSIDE_LIMITS]
+    if not sols:
+        return None
+    moved = []
+    for q, flags in sols:
+        q = q.copy()
+        for j in range(6):
+            if _REVOLUTE[j]:
+                v, inside = _representative(q[j], _LIMITS[j] if within_limits else None, q_ref[j])
+                q[j] = v if inside else _representative(q[j], None, q_ref[j])[0]
+        moved.append((q, flags))
+    return min(moved, key=lambda s: float((s[0] - q_ref) @ (s[0] - q_ref)))
 
 
 def _fk_batch_block(QT):

@@ -13,8 +13,9 @@ Joint offsets change no axis: the analysis runs on the same robot with every
 offset removed (`without_offsets`), so it solves for theta_i (d_i for a
 prismatic joint), and the emitted code subtracts each joint's whole offset. On
 the robot itself a quarter-turn offset would turn the wrist's c5 into s5 and
-hide the structure. Anything else gets a plan with the reason, and no IK is
-emitted. Every result is frozen.
+hide the structure. A robot that is not a spherical-wrist arm is tried as the
+other class (`parallel`: axes 2, 3, 4 parallel, the UR family). Anything else gets a
+plan with both reasons, and no IK is emitted. Every result is frozen.
 """
 
 from __future__ import annotations
@@ -27,16 +28,21 @@ import sympy
 from ..jacobian import Frames
 from ..model import KinematicModel, build
 from .arm import Arm, solve_arm
+from .parallel import CLASS as PARALLEL, Parallel, solve_parallel
 from .wrist import Wrist, solve_wrist
+
+SPHERICAL = "spherical wrist"
 
 
 @dataclass(frozen=True)
 class Plan:
     reason: str | None = None            # why there is no closed form, or None
+    kind: str | None = None              # SPHERICAL or PARALLEL where there is one
     model: KinematicModel | None = None  # the robot without offsets, analysed
     standard: bool = False               # standard DH (else modified)
     arm: Arm | None = None
     wrist: Wrist | None = None
+    parallel: Parallel | None = None
 
 
 def without_offsets(kmodel: KinematicModel) -> KinematicModel:
@@ -76,10 +82,7 @@ def _spherical_wrist(kmodel: KinematicModel) -> str | None:
     return None
 
 
-def plan(robot: KinematicModel) -> Plan:
-    """The closed-form analysis of `robot`, done on `without_offsets(robot)`."""
-    kmodel = without_offsets(robot)
-    standard = kmodel.spec.convention == "standard"
+def _spherical(kmodel: KinematicModel, standard: bool) -> Plan:
     reason = _spherical_wrist(kmodel)
     if reason is not None:
         return Plan(reason=reason, model=kmodel, standard=standard)
@@ -90,4 +93,18 @@ def plan(robot: KinematicModel) -> Plan:
     wrist = solve_wrist(kmodel, frames)
     if isinstance(wrist, str):
         return Plan(reason=wrist, model=kmodel, standard=standard)
-    return Plan(model=kmodel, standard=standard, arm=arm, wrist=wrist)
+    return Plan(kind=SPHERICAL, model=kmodel, standard=standard, arm=arm, wrist=wrist)
+
+
+def plan(robot: KinematicModel) -> Plan:
+    """The closed-form analysis of `robot`, done on `without_offsets(robot)`."""
+    kmodel = without_offsets(robot)
+    standard = kmodel.spec.convention == "standard"
+    found = _spherical(kmodel, standard)
+    if found.reason is None or kmodel.spec.ndof != 6:
+        return found
+    parallel = solve_parallel(kmodel)
+    if isinstance(parallel, str):
+        return Plan(reason=f"{found.reason}; not {PARALLEL}: {parallel}", model=kmodel,
+                    standard=standard)
+    return Plan(kind=PARALLEL, model=kmodel, standard=standard, parallel=parallel)
