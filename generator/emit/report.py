@@ -229,15 +229,16 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
 
 
 def _ik_parallel(plan, tex: _Latex) -> list[str]:
-    phi = (rf"\varphi = \vartheta_2 {'+' if plan.e2 > 0 else '-'} \vartheta_3 "
+    phi = (rf"\vartheta_2 {'+' if plan.e2 > 0 else '-'} \vartheta_3 "
            rf"{'+' if plan.e > 0 else '-'} \vartheta_4")
     return (["Axes 2, 3, 4 parallel and axes 5, 6 meeting in a point $W$ (Pieper's second "
              "case, the Universal Robots family); the chain is rewritten as "
              r"$C_0 R_z(\vartheta_1) C_1 \cdots R_z(\vartheta_6) C_6$ with "
-             r"$C_i = \mathrm{Trans}_z(d_i)\,\mathrm{Trans}_x(a_i)\,\mathrm{Rot}_x(\alpha_i)$ "
+             r"$C_i = \mathrm{Trans}_z(d_i) \mathrm{Trans}_x(a_i) \mathrm{Rot}_x(\alpha_i)$ "
              r"in either convention, and $T' = C_0^{-1} T C_6^{-1}$ (rotation $R'$, position "
              r"$W$) is solved; up to 8 solutions. $u$ is the direction of axes 2-4.", ""] +
-            _math(rf"u \cdot W = K = {tex(plan.k)}, \qquad {phi}") +
+            _math(rf"u^T W = K = {tex(plan.k)}") +
+            ["and the angle about axes 2-4 is phi:", ""] + _math(phi) +
             [r"1. $\vartheta_1$: $u(\vartheta_1) \cdot W = K$, an equation $X s_1 + Y c_1 = Z$, "
              "two solutions; a double root where the line through $W$ parallel to axes 2-4 "
              "meets axis 1 (shoulder singularity).",
@@ -250,7 +251,7 @@ def _ik_parallel(plan, tex: _Latex) -> list[str]:
              r"4. $\varphi$: $R_z(\varphi)$ is $R'$ with joints 1, 5, 6 and the constant twists "
              "removed: atan2.",
              r"5. $\vartheta_3$, $\vartheta_2$: $W$ in the frame before joint 2, less the link "
-             rf"${tex.column(plan.s)}$ turned by $\varphi$, is reached by a planar 2R with "
+             rf"$({', '.join(tex(x) for x in plan.s)})$ turned by $\varphi$, is reached by a planar 2R with "
              f"links ${tex(plan.a[1])}$ and ${tex(plan.a[2])}$: the law of cosines (two "
              r"solutions, a double root stretched or folded: elbow singularity), then atan2; "
              r"$\vartheta_4$ from $\varphi$.", ""])
