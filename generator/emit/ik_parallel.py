@@ -9,7 +9,6 @@ import sympy
 
 from ..algebra import exprtools
 from ..derive.derived import Derived
-from ..derive.ik.parallel import screw_form
 from .numeric_ik import reach
 from .printers import float_text, numeric
 
@@ -50,20 +49,19 @@ def context(derived: Derived, text, literal: str) -> dict:
     values = spec.values
 
     def exact(expr):
-        return sympy.expand(sympy.sympify(expr).xreplace(values))
-
-    def show(expr) -> str:
-        return text(numeric(exact(expr)))
+        return sympy.expand(expr.xreplace(values))
 
     def raw(expr) -> str:        # the constants are exact already: no expansion
         return text(numeric(expr))
 
-    def lit(expr) -> str:
-        return literal.format(float_text(exprtools.number(sympy.sympify(expr), values)))
+    def num(value: float) -> str:
+        return literal.format(float_text(value))
 
-    _, front, back = screw_form(spec)
-    c0 = derived.kinematics.base * front
-    c6 = back * derived.kinematics.tool
+    def lit(expr) -> str:
+        return num(exprtools.number(expr, values))
+
+    c0 = derived.kinematics.base * plan.front
+    c6 = plan.back * derived.kinematics.tool
     reduced = _inverse(sympy.Matrix(c0)) * POSE * _inverse(sympy.Matrix(c6))
     al = [exact(x) for x in plan.alpha]
     ca = [sympy.cos(x) for x in al]
@@ -97,7 +95,7 @@ def context(derived: Derived, text, literal: str) -> dict:
         k1=exact(plan.a[1] + plan.a[2] * C3), k2=exact(e2 * plan.a[2] * S3),
         theta4=exact(e * (PHI - TH2 - e2 * TH3)),
     )
-    used = set().union(*(sympy.sympify(x).free_symbols for v in steps.values()
+    used = set().union(*(x.free_symbols for v in steps.values()
                          for x in (v if isinstance(v, list) else [v])))
     pose = [(name, exact(reduced[r, c])) for r in range(3) for c, name in enumerate(RP[r, :])
             if name in used]
@@ -108,13 +106,13 @@ def context(derived: Derived, text, literal: str) -> dict:
                for key, v in steps.items()}
     return dict(
         printed,
-        scale=literal.format(float_text(max(reach(derived), 1e-300))),
+        scale=num(reach(derived)),     # > 0: a2, a3 != 0 in the class
         entries=[(str(POSE[r, c]), 4 * r + c) for r in range(3) for c in range(4)
                  if POSE[r, c] in used],
         pose=[(str(name), raw(x)) for name, x in pose],
         y5=lit(y5), y5_negative=bool(exprtools.number(y5, values) < 0),
-        a2=lit(a2), a3=lit(a3), stretched=lit(abs(a2) + abs(a3)), folded=lit(abs(abs(a2) - abs(a3))),
-        y3=lit(2 * a2 * a3), sq23=lit(a2 * a2 + a3 * a3),
+        a2=num(a2), a3=num(a3), stretched=num(abs(a2) + abs(a3)), folded=num(abs(abs(a2) - abs(a3))),
+        y3=num(2 * a2 * a3), sq23=num(a2 * a2 + a3 * a3),
         # the third link's in-plane part, turned by phi: the wrist case moves phi along it
         link=[lit(r23s[0]), lit(r23s[1])],
         link_norm=lit(sympy.sqrt(r23s[0] ** 2 + r23s[1] ** 2)),

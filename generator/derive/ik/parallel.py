@@ -81,7 +81,7 @@ def solve_parallel(kmodel: KinematicModel) -> Parallel | str:
     values = spec.values
 
     def zero(e) -> bool:
-        return sympy.simplify(sympy.sympify(e).xreplace(values)) == 0
+        return sympy.simplify(e.xreplace(values)) == 0
 
     if spec.ndof != 6 or not all(x.revolute for x in spec.joints):
         return "not six revolute joints"
