@@ -201,7 +201,9 @@ def _check_representable(spec: RobotSpec, optimized) -> None:
 
 IK_METHODS = {ik.SPHERICAL: "decoupled, spherical wrist",
               ik.PARALLEL: "axes 2, 3, 4 parallel, axes 5 and 6 meeting: theta1, theta5, "
-                           "theta6, phi = theta2 + theta3 + theta4 (up to signs), planar 2R"}
+                           "theta6, phi = theta2 + theta3 + theta4 (up to signs), planar 2R",
+              ik.PLANAR: "every axis parallel: a prismatic joint from the height, a planar 2R "
+                         "by the law of cosines, a third revolute joint from the yaw"}
 
 
 def _metadata(context: EmitContext, options: Options, optimized, form_ops, names) -> str:
@@ -228,7 +230,10 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
         "jacobian_form": context.jacobian_form,
         "renaud": {"i": jac.i, "h": jac.h},
         "ik": {"closed_form": True, "class": derived.ik.kind,
-               "method": IK_METHODS[derived.ik.kind]} if context.has_ik else
+               "method": IK_METHODS[derived.ik.kind],
+               # the pose components the arm sets (the others must match)
+               **({"task": derived.ik.planar.task} if derived.ik.planar else {})}
+              if context.has_ik else
               {"closed_form": False, "reason": derived.ik.reason or
                "closed-form IK is emitted with parameters as constants only"},
     }

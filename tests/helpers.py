@@ -128,6 +128,22 @@ def cpp_ik_library(robot_dirs, out, scalar="double"):
                        robot_dirs, out, scalar)
 
 
+def check_ik_languages_agree(robot, module, c, cpp, qs) -> None:
+    """At fk(q): Python, C and C++ ik return the same flags and solutions (to 1e-9), and
+    each language's ik_nearest(fk(q), q) returns q (to 1e-8)."""
+    for q in qs:
+        T = robot.fk(q)
+        py, cc, cx = module.ik(T), c.ik(T), cpp.ik(T)
+        assert [f for _, f in py] == [f for _, f in cc] == [f for _, f in cx]
+        for (a, _), (b, _), (h, _) in zip(py, cc, cx):
+            assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
+        near, _ = module.ik_nearest(T, q)
+        assert np.abs(near - q).max() < 1e-8
+        for nearest in (c.nearest, cpp.nearest):
+            status, nq = nearest(T, q)
+            assert status >= 0 and np.abs(nq - q).max() < 1e-8
+
+
 class CppIK(CIK):
     """The C++ header's ik and ik_nearest through the shims: the same calls as CIK."""
 

@@ -262,3 +262,57 @@ def calibrated_arms(draw):
             fields.append(f"offset: {draw(_angle(unit, True))}")
         lines.append(f"  - {{{', '.join(fields)}}}")
     return "\n".join(lines) + "\n"
+
+
+@st.composite
+def planar_arms(draw):
+    """An arm with every axis parallel: 2 or 3 revolute joints and at most one prismatic
+    one (along the axes) in any order (planar 2R and 3R, SCARA, a lift first or last);
+    the twists between axes 0 or pi (flipped axes), a tilt before the first axis
+    (modified) or after the last (standard), random lengths and signs, a prismatic
+    joint's constant theta, offsets on any joint, both conventions and units, limits
+    past +-pi, sometimes base and tool. The link after each revolute joint is drawn
+    from [0.2, 0.6] and a tool's x from [0.05, 0.15], so no two of them cancel."""
+    convention = draw(st.sampled_from(["modified", "standard"]))
+    unit = draw(st.sampled_from(["rad", "deg"]))
+    revolute = draw(st.sampled_from([2, 3]))
+    types = ["revolute"] * revolute
+    if draw(st.booleans()):
+        types.insert(draw(st.integers(0, revolute)), "prismatic")
+    n = len(types)
+    flat = lambda: draw(st.sampled_from(["0", "0", "180" if unit == "deg" else "pi"]))   # noqa: E731
+    tilt = lambda: draw(st.sampled_from(["0", "90", "-60"] if unit == "deg" else ["0", "pi/2", "-pi/3"]))  # noqa: E731
+    sign = lambda: draw(st.sampled_from(["", "-"]))   # noqa: E731
+    maybe = lambda: draw(st.sampled_from(["0", "0", sign() + draw(_positive(0.02, 0.15))]))  # noqa: E731
+    # screw form: after joint i, a'_i (the link) and alpha'_i (flat); the last has none
+    links = [sign() + draw(_positive(0.2, 0.6)) if t == "revolute" else maybe() for t in types]
+    twists = [flat() for _ in range(n - 1)]
+    tool_x = None
+    if convention == "modified":
+        rows = [(tilt(), maybe())] + list(zip(twists, links[:-1]))
+        tool_x = links[-1] if types[-1] == "revolute" else None    # the last link: in the tool
+    else:
+        rows = list(zip(twists, links[:-1])) + [(tilt(), links[-1])]
+    lines = ["name: flat", f"convention: {convention}", f"angle_unit: {unit}", "joints:"]
+    for (alpha, a), kind in zip(rows, types):
+        fields = [f"type: {kind}, alpha: {alpha}, a: {a}"]
+        if kind == "revolute":
+            fields.append(f"d: {maybe()}")
+        elif draw(st.booleans()):
+            fields.append(f"theta: {draw(_angle(unit, True))}")
+        if draw(st.sampled_from([False, False, True])):
+            fields.append(f"offset: {draw(_angle(unit, True)) if kind == 'revolute' else maybe()}")
+        if draw(st.booleans()) or kind == "prismatic":
+            fields.append(f"limits: {draw(_limits(kind == 'revolute', unit))}")
+        lines.append(f"  - {{{', '.join(fields)}}}")
+    base = draw(_fixed(unit, []))
+    if base is not None:
+        lines.append(f"base: {base}")
+    if tool_x is not None:
+        rpy = ", ".join(draw(_angle(unit, True)) for _ in range(3))
+        lines.append(f"tool: {{xyz: [{tool_x}, {maybe()}, {maybe()}], rpy: [{rpy}]}}")
+    elif draw(st.booleans()):
+        x = draw(_positive(0.05, 0.15))
+        rpy = ", ".join(draw(_angle(unit, True)) for _ in range(3))
+        lines.append(f"tool: {{xyz: [{x}, {maybe()}, {maybe()}], rpy: [{rpy}]}}")
+    return "\n".join(lines) + "\n"

@@ -16,7 +16,7 @@ import verify
 from conftest import ROOT, compile_shared, load_module, run_cli
 from dh_reference import Robot
 from helpers import CIK, CppIK, cpp_ik_library
-from test_property_ik import in_limit_turn
+from verify import in_limit_turn
 
 CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
 OUT = ROOT / "generated" / "catalog"

@@ -18,9 +18,9 @@ import pytest
 import newton
 from conftest import ROOT
 from dh_reference import Robot
-from helpers import CIK, CppIK, cpp_ik_library
+from helpers import CIK, CppIK, check_ik_languages_agree, cpp_ik_library
 from robotgen import generate
-from test_property_ik import in_limit_turn
+from verify import in_limit_turn
 
 UR5 = (ROOT / "robots" / "ur5.yaml").read_text()
 LENGTHS = """parameters:
@@ -116,19 +116,8 @@ def test_random_poses_in_c(name, arms):
 
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_python_c_and_cpp_agree(name, arms):
-    robot, module, c, cpp = arms[name]
-    rng = np.random.default_rng(18)
-    for q in robot.random_q(rng, 200):
-        T = robot.fk(q)
-        py, cc, cx = module.ik(T), c.ik(T), cpp.ik(T)
-        assert [f for _, f in py] == [f for _, f in cc] == [f for _, f in cx]
-        for (a, _), (b, _), (h, _) in zip(py, cc, cx):
-            assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
-        near, _ = module.ik_nearest(T, q)
-        assert np.abs(near - q).max() < 1e-8
-        for nearest in (c.nearest, cpp.nearest):
-            status, nq = nearest(T, q)
-            assert status >= 0 and np.abs(nq - q).max() < 1e-8
+    robot, module, c, cpp = arms[name][:4]
+    check_ik_languages_agree(robot, module, c, cpp, robot.random_q(np.random.default_rng(18), 200))
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))

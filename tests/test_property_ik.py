@@ -1,7 +1,9 @@
 """Property-based: the closed-form IK of randomly drawn 6R arms with a spherical
 wrist (random lengths, shoulder and elbow offsets, offsets on any joint, both
-conventions and units, limits past +-pi, base and tool), and of drawn arms with
-axes 2, 3, 4 parallel and axes 5, 6 meeting (the UR family's class).
+conventions and units, limits past +-pi, base and tool), of drawn arms with
+axes 2, 3, 4 parallel and axes 5, 6 meeting (the UR family's class), and of drawn
+arms with every axis parallel (planar 2R and 3R, SCARA, with a prismatic joint
+anywhere, flipped axes, tilted base and tool).
 
 At random poses fk(q), in Python, C and C++: every solution reproduces the pose
 (NumPy DH product) to 1e-10, the solutions are distinct, the original q is among
@@ -20,24 +22,13 @@ from hypothesis import given, note
 import newton
 from dh_reference import Robot
 from robotgen import generate
-from strategies import budget, parallel_axes_arms, spherical_wrist_arms
+from strategies import budget, parallel_axes_arms, planar_arms, spherical_wrist_arms
 from helpers import CIK, CppIK, cpp_ik_library
+from verify import ik_misses, reported
 
 POSES = 25
 NEWTON_POSES = 2
 _counter = itertools.count()
-
-
-def in_limit_turn(value: float, limits) -> float:
-    """The turn value + 2 pi k within limits nearest 0 (value itself when in (-pi, pi]
-    and allowed): what ik reports for a revolute joint."""
-    wrapped = math.remainder(value, 2 * math.pi)
-    if limits is None:
-        return wrapped
-    low, high = limits
-    turns = [wrapped + 2 * math.pi * k for k in range(-3, 4)]
-    allowed = [t for t in turns if low - 1e-12 <= t <= high + 1e-12]
-    return min(allowed, key=lambda t: (abs(t), t < 0))     # pi, not -pi: (-pi, pi]
 
 
 def _wrapped_gap(a, b) -> float:
@@ -56,15 +47,20 @@ def test_closed_form_ik_of_a_drawn_arm_with_three_parallel_axes(text, tmp_path_f
     _check_drawn(text, tmp_path_factory, "three parallel axes")
 
 
+@budget(10)
+@given(text=planar_arms())
+def test_closed_form_ik_of_a_drawn_arm_with_every_axis_parallel(text, tmp_path_factory):
+    _check_drawn(text, tmp_path_factory, "all axes parallel")
+
+
 def _check_drawn(text, tmp_path_factory, kind):
     note(text)
     built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text)
     assert built.meta["ik"]["closed_form"] and built.meta["ik"]["class"] == kind, built.meta["ik"]
     robot, module = Robot(built.path), built.module()
-    c = CIK(built.library(), built.name, 6)
-    cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, 6)
-    limits = [j["limits"] for j in robot.joints]
-    scale = max(1.0, robot.reach())
+    task = built.meta["ik"].get("task")
+    c = CIK(built.library(), built.name, robot.ndof)
+    cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, robot.ndof)
     rng = np.random.default_rng(len(text))
     for k, q in enumerate(robot.random_q(rng, POSES)):
         T = robot.fk(q)
@@ -73,13 +69,11 @@ def _check_drawn(text, tmp_path_factory, kind):
         for (a, _), (b, _), (h, _) in zip(python, compiled, header):
             assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
         assert python, "a reachable pose has solutions"
-        for s, _ in python:
-            miss = np.abs(robot.fk(s) - T)
-            assert miss[:3, :3].max() < 1e-10 and miss[:3, 3].max() < 1e-10 * scale, miss.max()
+        assert ik_misses(robot, [s for s, _ in python], T, task).max() < 1e-10, python
         sols = [s for s, _ in python]
         assert all(_wrapped_gap(a, b) > 1e-7 for a, b in itertools.combinations(sols, 2))
-        reported = np.array([in_limit_turn(v, lim) for v, lim in zip(q, limits)])
-        assert min(np.abs(s - reported).max() for s in sols) < 1e-8, (q, reported, sols)
+        want = reported(robot, q)
+        assert min(np.abs(s - want).max() for s in sols) < 1e-8, (q, want, sols)
         for solve in (lambda: module.ik_nearest(T, q), lambda: c.nearest(T, q)[::-1],
                       lambda: cpp.nearest(T, q)[::-1]):
             near, flags = solve()

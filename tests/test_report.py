@@ -23,7 +23,8 @@ ROBOTS = ["anthropomorphic", "stanford", "kr6", "panda", "scara", "ur5"]
 COMMANDS = {r"\frac", r"\sqrt", r"\left", r"\right", r"\cos", r"\sin", r"\pi", r"\ell",
             r"\begin", r"\end", r"\mathbf", r"\mathrm", r"\det", r"\quad", r"\alpha",
             r"\vartheta", r"\boldsymbol", r"\dot", r"\omega", r"\pm", r"\arccos",
-            r"\arcsin", r"\arctan", r"\lambda", r"\cdot", r"\cdots", r"\varphi"}
+            r"\arcsin", r"\arctan", r"\lambda", r"\cdot", r"\cdots", r"\varphi", r"\prod",
+            r"\sum", r"\sigma"}
 _TOKEN = re.compile(r"\s*(\\left\(|\\right\)|\\frac|\\sqrt|\\arc(?:cos|sin|tan)|\\cos|\\sin|\\pi|"
                     r"\\?[A-Za-z]+(?:_\{[0-9A-Za-z,]+\})?|\d+(?:\.\d+)?|[-+{}^])")
 

@@ -112,6 +112,53 @@ def scale(robot: Robot) -> float:
     return max(1.0, robot.reach())
 
 
+def in_limit_turn(value: float, limits) -> float:
+    """The turn value + 2 pi k within limits nearest 0 (value itself when in (-pi, pi]
+    and allowed): what ik reports for a revolute joint."""
+    wrapped = math.remainder(value, 2 * math.pi)
+    if limits is None:
+        return wrapped
+    low, high = limits
+    turns = [wrapped + 2 * math.pi * k for k in range(-3, 4)]
+    allowed = [t for t in turns if low - 1e-12 <= t <= high + 1e-12]
+    return min(allowed, key=lambda t: (abs(t), t < 0))     # pi, not -pi: (-pi, pi]
+
+
+def reported(robot: Robot, q) -> np.ndarray:
+    """q as ik reports it: each revolute angle its in-limit turn nearest 0."""
+    return np.array([in_limit_turn(v, j["limits"]) if j["revolute"] else v
+                     for v, j in zip(q, robot.joints)])
+
+
+def ik_misses(robot: Robot, sols, T, task: str | None) -> np.ndarray:
+    """How far each solution's fk is from T: rotation entries, and position over the
+    robot's scale. An arm that does not set the yaw (its JSON's ik task without yaw)
+    is held to T's position, its rotation to T's up to a turn about the joints' axis."""
+    got = robot.fk_batch(np.array(sols, dtype=float).reshape(-1, robot.ndof))
+    if task is None or "yaw" in task:
+        rotation = np.abs(got[:, :3, :3] - T[:3, :3]).max(axis=(1, 2))
+    else:         # fk(s) R T R^T turns about the joints' common axis: it keeps the axis
+        frames = robot.frames(np.zeros(robot.ndof))
+        axis = frames[1 if robot.convention == "modified" else 0][:3, 2]
+        turns = np.einsum("bij,kj->bik", got[:, :3, :3], T[:3, :3])
+        rotation = np.abs(turns @ axis - axis).max(axis=1)
+    return np.maximum(rotation, np.abs(got[:, :3, 3] - T[:3, 3]).max(axis=1) / scale(robot))
+
+
+def _check_ik(module, robot: Robot, qs, task) -> None:
+    """The closed-form ik at fk(q): every solution reproduces the pose (NumPy DH
+    product), q is among them, and ik_nearest(fk(q), q) is q."""
+    for q in qs:
+        T = robot.fk(q)
+        sols = module.ik(T)
+        assert sols, f"ik: no solution for the reachable pose of q = {list(q)}"
+        assert ik_misses(robot, [s for s, _ in sols], T, task).max() < 1e-10, ("ik", q, sols)
+        want = reported(robot, q)
+        assert min(np.abs(s - want).max() for s, _ in sols) < 1e-6, ("ik misses q", q, sols)
+        near, _ = module.ik_nearest(T, q, within_limits=False)
+        _close(near, q, 1e-6, "ik_nearest(fk(q), q)")
+
+
 def check_python(module, robot: Robot, meta: dict, qs) -> None:
     """Every function of the Python module at each q, against the oracle."""
     n, size = robot.ndof, scale(robot)
@@ -153,6 +200,8 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
             _check_analytical(module, robot, q, size)
         _check_orientation(module, want["fk"][:3, :3])
         _check_dls(module, robot, want["jacobian"], q, size)
+    if meta["ik"]["closed_form"]:
+        _check_ik(module, robot, qs, meta["ik"].get("task"))
     _check_differential(module, robot, qs[0], size)
     _check_sigma(module, robot, qs[0])
     _check_redundancy(module, robot, qs[0])
@@ -471,6 +520,22 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
     _check_c_redundancy(lib, prefix, module, qs[0], real, ctype, precision)
     _check_c_task(lib, prefix, module, qs[0], real, ctype, precision)
     _check_c_acceleration(lib, prefix, module, qs[0], real, ctype, precision)
+    if meta is not None and meta["ik"]["closed_form"] and precision == "double":
+        _check_c_ik(lib, prefix, module, robot, qs)
+
+
+def _check_c_ik(lib, prefix, module, robot, qs):
+    """The C ik equals the Python one at fk(q): the same flags, the same solutions."""
+    n, dp = robot.ndof, ctypes.POINTER(ctypes.c_double)
+    for q in qs:
+        T = np.ascontiguousarray(robot.fk(q), dtype=float).ravel()
+        out = np.full(8 * n, np.nan)
+        flags = (ctypes.c_int * 8)()
+        count = getattr(lib, f"{prefix}_ik")(T.ctypes.data_as(dp), out.ctypes.data_as(dp), flags)
+        want = module.ik(T.reshape(4, 4))
+        assert [f for _, f in want] == list(flags[:count]), ("C ik flags", want, list(flags[:count]))
+        for k, (s, _) in enumerate(want):
+            _close(out[n * k:n * (k + 1)], s, 1e-9, "C ik")
 
 
 def _check_c_dls(lib, prefix, module, q, real, ctype, precision):

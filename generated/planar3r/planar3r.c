@@ -1438,7 +1438,7 @@ void planar3r_ik_options_default(planar3r_ik_options *options)
     options->damping = PLANAR3R_R(0.0);
     options->rows = PLANAR3R_IK_ROWS;
     options->limits = 1;
-    options->closed_form = 0;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1539,8 +1539,15 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
             return -2;
         }
     }
+    first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const planar3r_real zero[3] = { 0 };
+            const int flags = planar3r_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & PLANAR3R_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 3; ++j) {
                 qc[j] = q0[j];
             }
@@ -1778,4 +1785,214 @@ void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qd
             s[r] -= jv[r] * qdot[i];
         }
     }
+}
+
+/* ---- Closed-form inverse kinematics (section 19.4), every axis parallel. ---- */
+
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
+static planar3r_real planar3r_angle(planar3r_real x)
+{
+    if (x > -PLANAR3R_PI && x <= PLANAR3R_PI) {
+        return x;
+    }
+    x -= PLANAR3R_TWO_PI * PLANAR3R_FLOOR((x + PLANAR3R_PI) / PLANAR3R_TWO_PI);
+    return x > -PLANAR3R_PI ? (x > PLANAR3R_PI ? PLANAR3R_PI : x) : x + PLANAR3R_TWO_PI;
+}
+
+/* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+ * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
+ * nearest ref. */
+static int planar3r_representative(planar3r_real x, int limited, planar3r_real low, planar3r_real high,
+                                      planar3r_real ref, planar3r_real *out)
+{
+    planar3r_real k = PLANAR3R_FLOOR((ref - x) / PLANAR3R_TWO_PI + PLANAR3R_R(0.5));
+    planar3r_real k_low, k_high;
+    if (!limited) {
+        *out = x + PLANAR3R_TWO_PI * k;
+        return 1;
+    }
+    k_low = PLANAR3R_CEIL((low - x) / PLANAR3R_TWO_PI);
+    k_high = PLANAR3R_FLOOR((high - x) / PLANAR3R_TWO_PI);
+    if (k_low > k_high) {
+        *out = x + PLANAR3R_TWO_PI * k;
+        return 0;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    *out = x + PLANAR3R_TWO_PI * k;
+    if (*out > high) {            /* rounding at a limit */
+        *out -= PLANAR3R_TWO_PI;
+    } else if (*out < low) {
+        *out += PLANAR3R_TWO_PI;
+    }
+    return *out >= low && *out <= high;
+}
+
+/* Joint types and the robot file's limits (3 joints). */
+static const int planar3r_revolute[3] = { 1, 1, 1 };
+static const int planar3r_limited[3] = { 0, 0, 0 };
+static const planar3r_real planar3r_low[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
+static const planar3r_real planar3r_high[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
+
+/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+ * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
+ * one root where D <= merge. Returns how many (1 or 2). */
+static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, planar3r_real D, planar3r_real merge, planar3r_real t[2])
+{
+    const planar3r_real beta = PLANAR3R_ATAN2(X, Y);
+    planar3r_real root;
+    if (D <= merge) {
+        t[0] = beta + PLANAR3R_ATAN2(PLANAR3R_R(0.0), Z);
+        return 1;
+    }
+    root = PLANAR3R_ATAN2(PLANAR3R_SQRT(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach); the pose's components the arm cannot set (tilt, height)
+ * must match within IK_POSE_EPS (rotation entries and radians; lengths at IK_POSE_EPS *
+ * IK_SCALE); two roots closer than IK_ROOT_EPS (rad) are one root, returned once. */
+#if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
+#ifndef PLANAR3R_IK_EPS
+#define PLANAR3R_IK_EPS 1e-6f
+#endif
+#ifndef PLANAR3R_IK_POSE_EPS
+#define PLANAR3R_IK_POSE_EPS 1e-4f
+#endif
+#else
+#ifndef PLANAR3R_IK_EPS
+#define PLANAR3R_IK_EPS 1e-12
+#endif
+#ifndef PLANAR3R_IK_POSE_EPS
+#define PLANAR3R_IK_POSE_EPS 1e-9
+#endif
+#endif
+#ifndef PLANAR3R_IK_ROOT_EPS
+#define PLANAR3R_IK_ROOT_EPS PLANAR3R_R(1e-7)
+#endif
+#define PLANAR3R_IK_SCALE PLANAR3R_R(1.1)
+
+/* The solutions of planar3r_ik. Where the target of the 2R is on the first revolute axis
+ * (equal links) that joint is free: q_ref's value, or 0 where q_ref is 0. */
+static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_ref, planar3r_real q[6], int flags[2])
+{
+    static const planar3r_real offsets[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
+    const planar3r_real nx = T[0];
+    const planar3r_real ax = T[2];
+    const planar3r_real px = T[3];
+    const planar3r_real ny = T[4];
+    const planar3r_real ay = T[6];
+    const planar3r_real py = T[7];
+    const planar3r_real nz = T[8];
+    const planar3r_real sz = T[9];
+    const planar3r_real az = T[10];
+    const planar3r_real pz = T[11];
+    /* T' = C0^-1 T: the rotation r = Rz(phi) F of the chain (Cn and the tool's turned
+     * away), the tool point (wx, wy, wz) */
+    const planar3r_real r11 = nx;
+    const planar3r_real r21 = ny;
+    const planar3r_real r13 = ax;
+    const planar3r_real r23 = ay;
+    const planar3r_real r31 = nz;
+    const planar3r_real r32 = sz;
+    const planar3r_real r33 = az;
+    const planar3r_real wx = px;
+    const planar3r_real wy = py;
+    const planar3r_real wz = pz;
+    const planar3r_real tol = PLANAR3R_IK_EPS * PLANAR3R_IK_SCALE;
+    const planar3r_real phi = PLANAR3R_ATAN2(r21, r11);     /* the yaw */
+    const planar3r_real cphi = PLANAR3R_COS(phi), sphi = PLANAR3R_SIN(phi);
+    /* The 2R's target: (vx, vy) = Rz(psi1) (l1 + Rz(psi2) l2) */
+    const planar3r_real vx = -PLANAR3R_R(0.2)*cphi + wx, vy = -PLANAR3R_R(0.2)*sphi + wy;
+    const planar3r_real dist = PLANAR3R_SQRT(vx * vx + vy * vy);
+    const planar3r_real stretch = PLANAR3R_R(0.9) - dist, fold = dist - PLANAR3R_R(0.1);
+    planar3r_real roots2[2], D2;
+    int n2, b2, sing2, count = 0;
+    if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > PLANAR3R_IK_POSE_EPS * PLANAR3R_IK_POSE_EPS || !(r33 > 0)) {
+        return 0;                 /* the tool is tilted off the axes' direction */
+    }
+    if (PLANAR3R_FABS(wz) > PLANAR3R_IK_POSE_EPS * PLANAR3R_IK_SCALE) {
+        return 0;                 /* off the arm's plane */
+    }
+    if (stretch < -tol || fold < -tol) {
+        return 0;
+    }
+    sing2 = stretch <= tol || fold <= tol;
+    /* |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
+     * exact near the stretched and the folded elbow */
+    D2 = (stretch > 0 ? stretch : 0) * (PLANAR3R_R(0.9) + dist) * (fold > 0 ? fold : 0) * (dist + PLANAR3R_R(0.1));
+    n2 = planar3r_roots(PLANAR3R_R(0.0), PLANAR3R_R(0.4), dist * dist - PLANAR3R_R(0.41), D2,
+                        PLANAR3R_IK_ROOT_EPS * PLANAR3R_IK_ROOT_EPS * PLANAR3R_R(0.4) * PLANAR3R_R(0.4), roots2);
+    for (b2 = 0; b2 < n2; ++b2) {
+        const planar3r_real psi2 = roots2[b2], cpsi2 = PLANAR3R_COS(psi2), spsi2 = PLANAR3R_SIN(psi2);
+        const planar3r_real kx = PLANAR3R_R(0.4)*cpsi2 + PLANAR3R_R(0.5), ky = PLANAR3R_R(0.4)*spsi2;
+        planar3r_real psi1, values[3];
+        int j, f = b2 * PLANAR3R_IK_BRANCH_ELBOW + (sing2 ? PLANAR3R_IK_ELBOW_SINGULAR : 0);
+        if (PLANAR3R_SQRT(kx * kx + ky * ky) > tol) {
+            psi1 = PLANAR3R_ATAN2(kx * vy - ky * vx, kx * vx + ky * vy);
+        } else {                  /* the target on the first axis (equal links) */
+            const planar3r_real theta_free = q_ref ? q_ref[0] + offsets[0] : offsets[0];
+            psi1 = theta_free;
+            f |= PLANAR3R_IK_SHOULDER_SINGULAR;
+        }
+        values[0] = psi1;
+        values[1] = psi2;
+        values[2] = phi - psi1 - psi2;
+        for (j = 0; j < 3; ++j) {
+            planar3r_real *v = &q[3 * count + j];
+            *v = values[j] - offsets[j];
+            if (planar3r_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                if (!planar3r_representative(planar3r_angle(*v), planar3r_limited[j], planar3r_low[j],
+                                              planar3r_high[j], 0, v)) {
+                    f |= PLANAR3R_IK_OUTSIDE_LIMITS;
+                }
+            } else if (planar3r_limited[j] && (*v < planar3r_low[j] || *v > planar3r_high[j])) {
+                f |= PLANAR3R_IK_OUTSIDE_LIMITS;
+            }
+        }
+        flags[count] = f;
+        ++count;
+    }
+    return count;
+}
+
+int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2])
+{
+    return planar3r_ik_solve(T, 0, q, flags);
+}
+
+int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3])
+{
+    planar3r_real sols[6], best = 0;
+    int flags[2], n = planar3r_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            planar3r_real dist = 0;
+            if (pass == 0 && (flags[s] & PLANAR3R_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 3; ++j) {
+                planar3r_real *v = &sols[3 * s + j];
+                if (planar3r_revolute[j] && !planar3r_representative(*v, planar3r_limited[j], planar3r_low[j],
+                                                                         planar3r_high[j], q_ref[j], v)) {
+                    planar3r_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                }
+                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 3; ++j) {
+        q[j] = sols[3 * pick + j];
+    }
+    return flags[pick];
 }

@@ -338,8 +338,9 @@ int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], con
  * nearest turn q + 2 pi k within them where one is, else to the limit nearer round
  * the circle; a joint at a limit that the descent direction J^T e would push
  * beyond is held for the step.
- * Starts: q0, then deterministic seeds spread over the joint ranges (a Halton
- * sequence), until one start converges.
+ * Starts: the closed-form solution nearest q0 (planar3r_ik_nearest, nearest 0 when
+ * q0 is NULL; options->closed_form), then q0, then deterministic seeds spread over
+ * the joint ranges (a Halton sequence), until one start converges.
  * A start is abandoned after max_iterations steps, or when two steps have not cut
  * |e|^2 by a quarter.
  */
@@ -355,7 +356,7 @@ typedef struct {
     planar3r_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (PLANAR3R_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
-    int closed_form;        /* nonzero: the first start is planar3r_ik_nearest's solution (0: no closed form for this robot) */
+    int closed_form;        /* nonzero: the first start is planar3r_ik_nearest's solution (1) */
 } planar3r_ik_options;
 
 /* *options set to the defaults above. */
@@ -363,7 +364,7 @@ void planar3r_ik_options_default(planar3r_ik_options *options);
 
 /*
  * T: desired pose, 4x4 row-major (m, base frame). q0: 3 joint positions to
- * start from, or NULL for the seeds only.
+ * start from, or NULL for the closed form and the seeds only.
  * options: NULL for the defaults.
  * q: out, 3 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
@@ -412,6 +413,39 @@ void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3])
  * qdot: 3 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
 void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qdot[3], planar3r_real a[6]);
+
+/*
+ * Closed-form inverse kinematics, every axis parallel (planar arm, SCARA): the arm
+ * sets x, y, yaw of the pose; the revolute joints as a planar 2R (the law of cosines,
+ * X s + Y c = Z) and the yaw. The pose's tilt and height must match (within
+ * IK_POSE_EPS), else there is no solution. A free joint is set to 0 by ik and to
+ * q_ref's value by ik_nearest.
+ */
+#define PLANAR3R_IK_MAX 2
+#define PLANAR3R_IK_BRANCH_ELBOW 2       /* the second solution of the 2R */
+#define PLANAR3R_IK_SHOULDER_SINGULAR 8  /* the 2R's target on the first axis (equal links): the joint free */
+#define PLANAR3R_IK_ELBOW_SINGULAR 16    /* the 2R stretched or folded: one solution */
+#define PLANAR3R_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
+
+/*
+ * All joint solutions for the end-effector pose T = bTe (4x4 row-major, base frame).
+ * q: out, up to 2 solutions, row-major 2 x 3: solution s is q[3*s + j]
+ *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
+ *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
+ *    flags: out, one sum of PLANAR3R_IK_* bits per solution.
+ * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ */
+int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2]);
+
+/*
+ * The solution of planar3r_ik nearest to q_ref, inside the joint limits if any is.
+ * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+ * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
+ * wrapped back), and the distance is the sum of squared joint differences.
+ * q: out. Returns its flags, or -1 if out of reach.
+ * A free joint (see planar3r_ik) takes q_ref's value.
+ */
+int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3]);
 
 #if defined(PLANAR3R_FAST_SINCOS)
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);

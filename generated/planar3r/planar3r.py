@@ -1039,7 +1039,7 @@ def _ik_bound(q, limits):
 
 
 def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot_tol=1e-12,
-               damping=0.0, rows=IK_ROWS, limits=True, closed_form=False):
+               damping=0.0, rows=IK_ROWS, limits=True, closed_form=True):
     """Numerical inverse kinematics (section 19.7) for any pose, as the C <robot>_ik_numeric.
 
     Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
@@ -1049,9 +1049,10 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     stepped past a limit is moved to its nearest turn q + 2 pi k within them where one
     is, else to the limit nearer round the circle; a joint at a limit that the descent
     direction J^T e would push beyond is held).
-    Starts: q0, then deterministic seeds over the joint ranges (a Halton sequence);
-    each start abandoned after max_iterations or when two steps cut |e|^2 by less than
-    a quarter.
+    Starts: the closed-form solution nearest q0 (ik_nearest, nearest 0 when q0 is
+    None; `closed_form`), then q0, then deterministic seeds over the joint ranges (a
+    Halton sequence); each start abandoned after max_iterations or when two steps cut
+    |e|^2 by less than a quarter.
     T: 4x4 pose (m, base frame). pos_tol (m), rot_tol (rad): on |p_d - p_e| and
     |theta r| over the chosen rows.
     Returns (q, info): q the 3 joint positions (revolute joints without limits in
@@ -1064,9 +1065,14 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     if not np.all(np.isfinite(T)) or (q0 is not None and not np.all(np.isfinite(q0))):
         return None, info
     used, best = 0, None
-    first = 0
+    first = 1 if closed_form else 0
     for start in range(first + max_starts):
-        if q0 is not None and start == first:
+        if start < first:   # the closed form's solution nearest q0 (or 0), refined
+            nearest = ik_nearest(T, np.zeros(3) if q0 is None else q0)
+            if nearest is None or (limits and nearest[1] & IK_OUTSIDE_LIMITS):
+                continue
+            qc = np.array(nearest[0], dtype=float)
+        elif q0 is not None and start == first:
             qc = np.array(q0, dtype=float)
         else:
             k = start - first + (0 if q0 is not None else 1)
@@ -1187,6 +1193,174 @@ def jacobian_dot_qdot(q, qdot):
                 a[:3] += qdot[i] * np.cross(w, jv)
             s = s - jv * qdot[i]
     return a
+
+
+# Closed-form inverse kinematics: every axis parallel (planar arm, SCARA).
+IK_MAX = 2
+IK_BRANCH_ELBOW = 2       # the second solution of the 2R
+IK_SHOULDER_SINGULAR = 8  # the 2R's target on the first axis (equal links): the joint free
+IK_ELBOW_SINGULAR = 16    # the 2R stretched or folded: one solution
+IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
+
+
+def _angle(x):
+    """x wrapped into (-pi, pi] by whole turns, as the C."""
+    if -pi < x <= pi:
+        return x
+    if not abs(x) < float("inf"):
+        return float("nan")     # NaN or inf, as atan2(sin x, cos x)
+    x -= 2 * pi * floor((x + pi) / (2 * pi))
+    return (pi if x > pi else x) if x > -pi else x + 2 * pi
+
+
+TWO_PI = 2 * pi
+_REVOLUTE = (1, 1, 1,)
+# The robot file's limits per joint, or None.
+_LIMITS = (None, None, None, )
+
+
+def _representative(x, limits, ref):
+    """(x + 2 pi k nearest ref within limits, True), or, where no turn of x is
+    within them, (the one nearest ref, False). limits None: nearest ref."""
+    k = floor((ref - x) / TWO_PI + 0.5)
+    if limits is None:
+        return x + TWO_PI * k, True
+    low, high = limits
+    k_low, k_high = ceil((low - x) / TWO_PI), floor((high - x) / TWO_PI)
+    if k_low > k_high:
+        return x + TWO_PI * k, False
+    v = x + TWO_PI * min(max(k, k_low), k_high)
+    if v > high:        # rounding at a limit
+        v -= TWO_PI
+    elif v < low:
+        v += TWO_PI
+    return v, low <= v <= high
+
+
+def _roots(X, Y, Z, D, merge):
+    """The roots beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+    with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one
+    root where D <= merge."""
+    beta = atan2(X, Y)
+    if D <= merge:
+        return [beta + atan2(0.0, Z)]
+    root = atan2(sqrt(D), Z)
+    return [beta + root, beta - root]
+
+
+IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
+IK_POSE_EPS = 1e-9        # the pose's components the arm cannot set: rotation entries, rad, lengths / IK_SCALE
+IK_ROOT_EPS = 1e-7        # two roots closer than this (rad) are one, returned once
+IK_SCALE = 1.1     # every constant length summed: a bound of the reach
+
+
+def _ik(T, q_ref):
+    """ik(T), with a free joint (the first revolute one where the 2R's target is on its
+    axis) at q_ref's value, or 0 if q_ref is None."""
+    offsets = (0.0, 0.0, 0.0)
+    T = np.asarray(T, dtype=float)
+    nx = float(T[0, 0])
+    ax = float(T[0, 2])
+    px = float(T[0, 3])
+    ny = float(T[1, 0])
+    ay = float(T[1, 2])
+    py = float(T[1, 3])
+    nz = float(T[2, 0])
+    sz = float(T[2, 1])
+    az = float(T[2, 2])
+    pz = float(T[2, 3])
+    # T' = C0^-1 T: the rotation r = Rz(phi) F of the chain (Cn and the tool's turned
+    # away), the tool point (wx, wy, wz)
+    r11 = nx
+    r21 = ny
+    r13 = ax
+    r23 = ay
+    r31 = nz
+    r32 = sz
+    r33 = az
+    wx = px
+    wy = py
+    wz = pz
+    tol = IK_EPS * IK_SCALE
+    out = []
+    if r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > IK_POSE_EPS ** 2 or not r33 > 0:
+        return out              # the tool is tilted off the axes' direction
+    if abs(wz) > IK_POSE_EPS * IK_SCALE:
+        return out              # off the arm's plane
+    phi = atan2(r21, r11)       # the yaw
+    cphi, sphi = cos(phi), sin(phi)
+    # The 2R's target: (vx, vy) = Rz(psi1) (l1 + Rz(psi2) l2)
+    vx, vy = -0.2*cphi + wx, -0.2*sphi + wy
+    dist = sqrt(vx * vx + vy * vy)
+    stretch, fold = 0.9 - dist, dist - 0.1
+    if stretch < -tol or fold < -tol:
+        return out
+    sing2 = stretch <= tol or fold <= tol
+    # |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
+    # exact near the stretched and the folded elbow
+    D2 = max(stretch, 0.0) * (0.9 + dist) * max(fold, 0.0) * (dist + 0.1)
+    roots2 = _roots(0.0, 0.4, dist * dist - 0.41, D2, (IK_ROOT_EPS * 0.4) ** 2)
+    for b2, psi2 in enumerate(roots2):
+        cpsi2, spsi2 = cos(psi2), sin(psi2)
+        kx, ky = 0.4*cpsi2 + 0.5, 0.4*spsi2
+        flags = IK_BRANCH_ELBOW * b2 + (IK_ELBOW_SINGULAR if sing2 else 0)
+        if sqrt(kx * kx + ky * ky) > tol:
+            psi1 = atan2(kx * vy - ky * vx, kx * vx + ky * vy)
+        else:                   # the target on the first axis (equal links)
+            theta_free = offsets[0] + (0.0 if q_ref is None else float(q_ref[0]))
+            psi1 = theta_free
+            flags |= IK_SHOULDER_SINGULAR
+        q = np.array([psi1, psi2, phi - psi1 - psi2]) - np.array(offsets)
+        for j in range(3):
+            if _REVOLUTE[j]:    # (-pi, pi], or the turn within the limits nearest 0
+                q[j], inside = _representative(_angle(q[j]), _LIMITS[j], 0.0)
+            else:
+                inside = _LIMITS[j] is None or _LIMITS[j][0] <= q[j] <= _LIMITS[j][1]
+            if not inside:
+                flags |= IK_OUTSIDE_LIMITS
+        out.append((q, flags))
+    return out
+
+
+def ik(T):
+    """All joint solutions for the end-effector pose T = bTe (4x4, base frame).
+
+    Closed-form inverse kinematics, every axis parallel (planar arm, SCARA): the arm
+    sets x, y, yaw of the pose; the revolute joints as a planar 2R (the law of cosines,
+    X s + Y c = Z) and the yaw. The pose's tilt and height must match (within
+    IK_POSE_EPS), else there is no solution. A free joint is set to 0 by ik and to
+    q_ref's value by ik_nearest.
+
+    Returns a list of (q, flags), at most IK_MAX: q a numpy array of 3 joint
+    positions, flags a sum of IK_* bits. A revolute angle is its (-pi, pi] value where
+    that is within the joint's limits, else its turn q + 2 pi k within them nearest 0
+    (IK_OUTSIDE_LIMITS where no turn is within). An empty list: out of reach.
+    """
+    return _ik(T, None)
+
+
+def ik_nearest(T, q_ref, within_limits=True):
+    """The solution of ik(T) nearest to q_ref, preferring solutions inside the joint
+    limits. Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within
+    the joint's limits (nearest q_ref at all for a joint without limits, so a
+    continuous joint is not wrapped back); the distance is the sum of squared joint
+    differences. within_limits=False ignores the limits: every solution counts and
+    each angle is its turn nearest q_ref. Returns (q, flags) or None."""
+    q_ref = np.asarray(q_ref, dtype=float)
+    sols = _ik(T, q_ref)
+    if within_limits and any(not f & IK_OUTSIDE_LIMITS for _, f in sols):
+        sols = [s for s in sols if not s[1] & IK_OUTSIDE_LIMITS]
+    if not sols:
+        return None
+    moved = []
+    for q, flags in sols:
+        q = q.copy()
+        for j in range(3):
+            if _REVOLUTE[j]:
+                v, inside = _representative(q[j], _LIMITS[j] if within_limits else None, q_ref[j])
+                q[j] = v if inside else _representative(q[j], None, q_ref[j])[0]
+        moved.append((q, flags))
+    return min(moved, key=lambda s: float((s[0] - q_ref) @ (s[0] - q_ref)))
 
 
 def _fk_batch_block(QT):

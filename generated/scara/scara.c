@@ -1436,7 +1436,7 @@ void scara_ik_options_default(scara_ik_options *options)
     options->damping = SCARA_R(0.0);
     options->rows = SCARA_IK_ROWS;
     options->limits = 1;
-    options->closed_form = 0;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -1537,8 +1537,15 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
             return -2;
         }
     }
+    first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const scara_real zero[4] = { 0 };
+            const int flags = scara_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & SCARA_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 4; ++j) {
                 qc[j] = q0[j];
             }
@@ -1776,4 +1783,211 @@ void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], sc
             s[r] -= jv[r] * qdot[i];
         }
     }
+}
+
+/* ---- Closed-form inverse kinematics (section 19.4), every axis parallel. ---- */
+
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
+static scara_real scara_angle(scara_real x)
+{
+    if (x > -SCARA_PI && x <= SCARA_PI) {
+        return x;
+    }
+    x -= SCARA_TWO_PI * SCARA_FLOOR((x + SCARA_PI) / SCARA_TWO_PI);
+    return x > -SCARA_PI ? (x > SCARA_PI ? SCARA_PI : x) : x + SCARA_TWO_PI;
+}
+
+/* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+ * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
+ * nearest ref. */
+static int scara_representative(scara_real x, int limited, scara_real low, scara_real high,
+                                      scara_real ref, scara_real *out)
+{
+    scara_real k = SCARA_FLOOR((ref - x) / SCARA_TWO_PI + SCARA_R(0.5));
+    scara_real k_low, k_high;
+    if (!limited) {
+        *out = x + SCARA_TWO_PI * k;
+        return 1;
+    }
+    k_low = SCARA_CEIL((low - x) / SCARA_TWO_PI);
+    k_high = SCARA_FLOOR((high - x) / SCARA_TWO_PI);
+    if (k_low > k_high) {
+        *out = x + SCARA_TWO_PI * k;
+        return 0;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    *out = x + SCARA_TWO_PI * k;
+    if (*out > high) {            /* rounding at a limit */
+        *out -= SCARA_TWO_PI;
+    } else if (*out < low) {
+        *out += SCARA_TWO_PI;
+    }
+    return *out >= low && *out <= high;
+}
+
+/* Joint types and the robot file's limits (4 joints). */
+static const int scara_revolute[4] = { 1, 1, 0, 1 };
+static const int scara_limited[4] = { 1, 1, 1, 1 };
+static const scara_real scara_low[4] = { SCARA_R(-2.303834612632515), SCARA_R(-2.4609142453120048), SCARA_R(-0.2), SCARA_R(-6.283185307179586) };
+static const scara_real scara_high[4] = { SCARA_R(2.303834612632515), SCARA_R(2.4609142453120048), SCARA_R(0.0), SCARA_R(6.283185307179586) };
+
+/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+ * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
+ * one root where D <= merge. Returns how many (1 or 2). */
+static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real D, scara_real merge, scara_real t[2])
+{
+    const scara_real beta = SCARA_ATAN2(X, Y);
+    scara_real root;
+    if (D <= merge) {
+        t[0] = beta + SCARA_ATAN2(SCARA_R(0.0), Z);
+        return 1;
+    }
+    root = SCARA_ATAN2(SCARA_SQRT(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach); the pose's components the arm cannot set (tilt)
+ * must match within IK_POSE_EPS (rotation entries and radians; lengths at IK_POSE_EPS *
+ * IK_SCALE); two roots closer than IK_ROOT_EPS (rad) are one root, returned once. */
+#if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
+#ifndef SCARA_IK_EPS
+#define SCARA_IK_EPS 1e-6f
+#endif
+#ifndef SCARA_IK_POSE_EPS
+#define SCARA_IK_POSE_EPS 1e-4f
+#endif
+#else
+#ifndef SCARA_IK_EPS
+#define SCARA_IK_EPS 1e-12
+#endif
+#ifndef SCARA_IK_POSE_EPS
+#define SCARA_IK_POSE_EPS 1e-9
+#endif
+#endif
+#ifndef SCARA_IK_ROOT_EPS
+#define SCARA_IK_ROOT_EPS SCARA_R(1e-7)
+#endif
+#define SCARA_IK_SCALE SCARA_R(1.0)
+
+/* The solutions of scara_ik. Where the target of the 2R is on the first revolute axis
+ * (equal links) that joint is free: q_ref's value, or 0 where q_ref is 0. */
+static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara_real q[8], int flags[2])
+{
+    static const scara_real offsets[4] = { SCARA_R(0.0), SCARA_R(0.0), SCARA_R(0.0), SCARA_R(0.0) };
+    const scara_real nx = T[0];
+    const scara_real ax = T[2];
+    const scara_real px = T[3];
+    const scara_real ny = T[4];
+    const scara_real ay = T[6];
+    const scara_real py = T[7];
+    const scara_real nz = T[8];
+    const scara_real sz = T[9];
+    const scara_real az = T[10];
+    const scara_real pz = T[11];
+    /* T' = C0^-1 T: the rotation r = Rz(phi) F of the chain (Cn and the tool's turned
+     * away), the tool point (wx, wy, wz) */
+    const scara_real r11 = nx;
+    const scara_real r21 = ny;
+    const scara_real r13 = -ax;
+    const scara_real r23 = -ay;
+    const scara_real r31 = nz;
+    const scara_real r32 = -sz;
+    const scara_real r33 = -az;
+    const scara_real wx = px;
+    const scara_real wy = py;
+    const scara_real wz = pz;
+    const scara_real tol = SCARA_IK_EPS * SCARA_IK_SCALE;
+    const scara_real phi = SCARA_ATAN2(r21, r11);     /* the yaw */
+    /* The 2R's target: (vx, vy) = Rz(psi1) (l1 + Rz(psi2) l2) */
+    const scara_real vx = wx, vy = wy;
+    const scara_real dist = SCARA_SQRT(vx * vx + vy * vy);
+    const scara_real stretch = SCARA_R(0.55) - dist, fold = dist - SCARA_R(0.1);
+    scara_real roots2[2], D2;
+    int n2, b2, sing2, count = 0;
+    if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > SCARA_IK_POSE_EPS * SCARA_IK_POSE_EPS || !(r33 > 0)) {
+        return 0;                 /* the tool is tilted off the axes' direction */
+    }
+    if (stretch < -tol || fold < -tol) {
+        return 0;
+    }
+    sing2 = stretch <= tol || fold <= tol;
+    /* |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
+     * exact near the stretched and the folded elbow */
+    D2 = (stretch > 0 ? stretch : 0) * (SCARA_R(0.55) + dist) * (fold > 0 ? fold : 0) * (dist + SCARA_R(0.1));
+    n2 = scara_roots(SCARA_R(0.0), SCARA_R(0.14625), dist * dist - SCARA_R(0.15625), D2,
+                        SCARA_IK_ROOT_EPS * SCARA_IK_ROOT_EPS * SCARA_R(0.14625) * SCARA_R(0.14625), roots2);
+    for (b2 = 0; b2 < n2; ++b2) {
+        const scara_real psi2 = roots2[b2], cpsi2 = SCARA_COS(psi2), spsi2 = SCARA_SIN(psi2);
+        const scara_real kx = SCARA_R(0.225)*cpsi2 + SCARA_R(0.325), ky = SCARA_R(0.225)*spsi2;
+        scara_real psi1, values[4];
+        int j, f = b2 * SCARA_IK_BRANCH_ELBOW + (sing2 ? SCARA_IK_ELBOW_SINGULAR : 0);
+        if (SCARA_SQRT(kx * kx + ky * ky) > tol) {
+            psi1 = SCARA_ATAN2(kx * vy - ky * vx, kx * vx + ky * vy);
+        } else {                  /* the target on the first axis (equal links) */
+            const scara_real theta_free = q_ref ? q_ref[0] + offsets[0] : offsets[0];
+            psi1 = theta_free;
+            f |= SCARA_IK_SHOULDER_SINGULAR;
+        }
+        values[0] = psi1;
+        values[1] = psi2;
+        values[2] = wz + SCARA_R(-0.35);
+        values[3] = phi - psi1 - psi2;
+        for (j = 0; j < 4; ++j) {
+            scara_real *v = &q[4 * count + j];
+            *v = values[j] - offsets[j];
+            if (scara_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                if (!scara_representative(scara_angle(*v), scara_limited[j], scara_low[j],
+                                              scara_high[j], 0, v)) {
+                    f |= SCARA_IK_OUTSIDE_LIMITS;
+                }
+            } else if (scara_limited[j] && (*v < scara_low[j] || *v > scara_high[j])) {
+                f |= SCARA_IK_OUTSIDE_LIMITS;
+            }
+        }
+        flags[count] = f;
+        ++count;
+    }
+    return count;
+}
+
+int scara_ik(const scara_real T[16], scara_real q[8], int flags[2])
+{
+    return scara_ik_solve(T, 0, q, flags);
+}
+
+int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4])
+{
+    scara_real sols[8], best = 0;
+    int flags[2], n = scara_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            scara_real dist = 0;
+            if (pass == 0 && (flags[s] & SCARA_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 4; ++j) {
+                scara_real *v = &sols[4 * s + j];
+                if (scara_revolute[j] && !scara_representative(*v, scara_limited[j], scara_low[j],
+                                                                         scara_high[j], q_ref[j], v)) {
+                    scara_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                }
+                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 4; ++j) {
+        q[j] = sols[4 * pick + j];
+    }
+    return flags[pick];
 }

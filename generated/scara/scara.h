@@ -339,8 +339,9 @@ int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_
  * nearest turn q + 2 pi k within them where one is, else to the limit nearer round
  * the circle; a joint at a limit that the descent direction J^T e would push
  * beyond is held for the step.
- * Starts: q0, then deterministic seeds spread over the joint ranges (a Halton
- * sequence), until one start converges.
+ * Starts: the closed-form solution nearest q0 (scara_ik_nearest, nearest 0 when
+ * q0 is NULL; options->closed_form), then q0, then deterministic seeds spread over
+ * the joint ranges (a Halton sequence), until one start converges.
  * A start is abandoned after max_iterations steps, or when two steps have not cut
  * |e|^2 by a quarter.
  */
@@ -356,7 +357,7 @@ typedef struct {
     scara_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (SCARA_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
-    int closed_form;        /* nonzero: the first start is scara_ik_nearest's solution (0: no closed form for this robot) */
+    int closed_form;        /* nonzero: the first start is scara_ik_nearest's solution (1) */
 } scara_ik_options;
 
 /* *options set to the defaults above. */
@@ -364,7 +365,7 @@ void scara_ik_options_default(scara_ik_options *options);
 
 /*
  * T: desired pose, 4x4 row-major (m, base frame). q0: 4 joint positions to
- * start from, or NULL for the seeds only.
+ * start from, or NULL for the closed form and the seeds only.
  * options: NULL for the defaults.
  * q: out, 4 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
@@ -413,6 +414,39 @@ void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4]);
  * qdot: 4 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
 void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], scara_real a[6]);
+
+/*
+ * Closed-form inverse kinematics, every axis parallel (planar arm, SCARA): the arm
+ * sets x, y, z, yaw of the pose; the prismatic joint from the height, the revolute
+ * joints as a planar 2R (the law of cosines, X s + Y c = Z) and the yaw. The pose's
+ * tilt must match (within IK_POSE_EPS), else there is no solution. A free joint is set
+ * to 0 by ik and to q_ref's value by ik_nearest.
+ */
+#define SCARA_IK_MAX 2
+#define SCARA_IK_BRANCH_ELBOW 2       /* the second solution of the 2R */
+#define SCARA_IK_SHOULDER_SINGULAR 8  /* the 2R's target on the first axis (equal links): the joint free */
+#define SCARA_IK_ELBOW_SINGULAR 16    /* the 2R stretched or folded: one solution */
+#define SCARA_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
+
+/*
+ * All joint solutions for the end-effector pose T = bTe (4x4 row-major, base frame).
+ * q: out, up to 2 solutions, row-major 2 x 4: solution s is q[4*s + j]
+ *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
+ *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
+ *    flags: out, one sum of SCARA_IK_* bits per solution.
+ * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ */
+int scara_ik(const scara_real T[16], scara_real q[8], int flags[2]);
+
+/*
+ * The solution of scara_ik nearest to q_ref, inside the joint limits if any is.
+ * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+ * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
+ * wrapped back), and the distance is the sum of squared joint differences.
+ * q: out. Returns its flags, or -1 if out of reach.
+ * A free joint (see scara_ik) takes q_ref's value.
+ */
+int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4]);
 
 #if defined(SCARA_FAST_SINCOS)
 void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);

@@ -839,6 +839,287 @@ inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<
     return dls<Scalar>(q, v, d, ok);
 }
 
+// ---- Closed-form inverse kinematics, every axis parallel (planar arm, SCARA). ----
+// Closed-form inverse kinematics, every axis parallel (planar arm, SCARA): the arm
+// sets x, y, z, yaw of the pose; the prismatic joint from the height, the revolute
+// joints as a planar 2R (the law of cosines, X s + Y c = Z) and the yaw. The pose's
+// tilt must match (within IK_POSE_EPS), else there is no solution. A free joint is set
+// to 0 by ik and to q_ref's value by ik_nearest.
+// The same solver, branch order and flags as scara_ik in scara.c. Scalar: float or double.
+
+constexpr int IK_MAX = 2;
+constexpr int IK_BRANCH_ELBOW = 2;       // the second solution of the 2R
+constexpr int IK_SHOULDER_SINGULAR = 8;  // the 2R's target on the first axis (equal links): the joint free
+constexpr int IK_ELBOW_SINGULAR = 16;    // the 2R stretched or folded: one solution
+constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
+
+// Tolerances, as the C's SCARA_IK_EPS, _IK_POSE_EPS, _IK_ROOT_EPS and _IK_SCALE (float
+// defaults below double): lengths are compared at ik_eps() * ik_scale(); the pose's components
+// the arm cannot set must match within ik_pose_eps() (lengths: times ik_scale()); two roots
+// closer than ik_root_eps() (rad) are one, returned once.
+template <typename Scalar>
+inline Scalar ik_eps()
+{
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1e-6) : Scalar(1e-12);
+}
+
+template <typename Scalar>
+inline Scalar ik_pose_eps()
+{
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1e-4) : Scalar(1e-9);
+}
+
+template <typename Scalar>
+inline Scalar ik_root_eps()
+{
+    return Scalar(1e-7);
+}
+
+template <typename Scalar>
+inline Scalar ik_scale()    // every constant length summed: a bound of the reach
+{
+    return Scalar(1.0);
+}
+
+// Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count.
+template <typename Scalar>
+struct IkSolutions {
+    int count = 0;
+    std::array<Joints<Scalar>, IK_MAX> q;
+    std::array<int, IK_MAX> flags{};
+};
+
+namespace detail {
+
+// x wrapped into (-pi, pi] by whole turns (not atan2(sin x, cos x): three libm calls for
+// each of the up to 48 angles of a solve, where most are already in range).
+template <typename Scalar>
+inline Scalar angle(Scalar x)
+{
+    using std::floor;
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    if (x > -pi && x <= pi) {
+        return x;
+    }
+    x -= two_pi * floor((x + pi) / two_pi);
+    return x > -pi ? (x > pi ? pi : x) : x + two_pi;
+}
+
+// The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+// out is it and true is returned, or, where no turn of x is within, false and the
+// one nearest ref.
+template <typename Scalar>
+inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scalar ref, Scalar& out)
+{
+    using std::ceil;
+    using std::floor;
+    const Scalar two_pi = Scalar(6.283185307179586);
+    Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
+    if (!limited) {
+        out = x + two_pi * k;
+        return true;
+    }
+    const Scalar k_low = ceil((low - x) / two_pi);
+    const Scalar k_high = floor((high - x) / two_pi);
+    if (k_low > k_high) {
+        out = x + two_pi * k;
+        return false;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    out = x + two_pi * k;
+    if (out > high) {            // rounding at a limit
+        out -= two_pi;
+    } else if (out < low) {
+        out += two_pi;
+    }
+    return out >= low && out <= high;
+}
+
+// Joint types and the robot file's limits (4 joints).
+constexpr std::array<bool, 4> revolute = { true, true, false, true };
+constexpr std::array<bool, 4> limited = { true, true, true, true };
+
+template <typename Scalar>
+inline std::array<Scalar, 4> low()
+{
+    return { Scalar(-2.303834612632515), Scalar(-2.4609142453120048), Scalar(-0.2), Scalar(-6.283185307179586) };
+}
+
+template <typename Scalar>
+inline std::array<Scalar, 4> high()
+{
+    return { Scalar(2.303834612632515), Scalar(2.4609142453120048), Scalar(0.0), Scalar(6.283185307179586) };
+}
+
+}  // namespace detail
+
+namespace detail {
+
+// The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+// with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
+// where D <= merge. Returns how many (1 or 2).
+template <typename Scalar>
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2])
+{
+    using std::atan2;
+    using std::sqrt;
+    const Scalar beta = atan2(X, Y);
+    if (D <= merge) {
+        t[0] = beta + atan2(Scalar(0), Z);
+        return 1;
+    }
+    const Scalar root = atan2(sqrt(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+// The solutions of ik(T). Where the target of the 2R is on the first revolute axis (equal
+// links) that joint is free: (*q_ref)'s value, or 0 where q_ref is null.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q_ref)
+{
+    using std::abs;
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const std::array<Scalar, 4> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    const Scalar offsets[4] = { Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0) };
+    IkSolutions<Scalar> out;
+    const Scalar nx = T(0, 0);
+    const Scalar ax = T(0, 2);
+    const Scalar px = T(0, 3);
+    const Scalar ny = T(1, 0);
+    const Scalar ay = T(1, 2);
+    const Scalar py = T(1, 3);
+    const Scalar nz = T(2, 0);
+    const Scalar sz = T(2, 1);
+    const Scalar az = T(2, 2);
+    const Scalar pz = T(2, 3);
+    // T' = C0^-1 T: the rotation r = Rz(phi) F of the chain (Cn and the tool's turned
+    // away), the tool point (wx, wy, wz)
+    const Scalar r11 = nx;
+    const Scalar r21 = ny;
+    const Scalar r13 = -ax;
+    const Scalar r23 = -ay;
+    const Scalar r31 = nz;
+    const Scalar r32 = -sz;
+    const Scalar r33 = -az;
+    const Scalar wx = px;
+    const Scalar wy = py;
+    const Scalar wz = pz;
+    const Scalar tol = ik_eps<Scalar>() * ik_scale<Scalar>(), root_eps = ik_root_eps<Scalar>();
+    const Scalar pose_eps = ik_pose_eps<Scalar>();
+    const Scalar phi = atan2(r21, r11);     // the yaw
+    // The 2R's target: (vx, vy) = Rz(psi1) (l1 + Rz(psi2) l2)
+    const Scalar vx = wx, vy = wy;
+    const Scalar dist = sqrt(vx * vx + vy * vy);
+    const Scalar stretch = Scalar(0.55) - dist, fold = dist - Scalar(0.1);
+    if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > pose_eps * pose_eps || !(r33 > Scalar(0))) {
+        return out;               // the tool is tilted off the axes' direction
+    }
+    if (stretch < -tol || fold < -tol) {
+        return out;
+    }
+    const bool sing2 = stretch <= tol || fold <= tol;
+    // |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
+    // exact near the stretched and the folded elbow
+    const Scalar D2 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(0.55) + dist) *
+                      (fold > Scalar(0) ? fold : Scalar(0)) * (dist + Scalar(0.1));
+    Scalar roots2[2];
+    const int n2 = roots<Scalar>(Scalar(0.0), Scalar(0.14625), dist * dist - Scalar(0.15625), D2,
+                                 root_eps * root_eps * Scalar(0.14625) * Scalar(0.14625), roots2);
+    for (int b2 = 0; b2 < n2; ++b2) {
+        const Scalar psi2 = roots2[b2], cpsi2 = cos(psi2), spsi2 = sin(psi2);
+        const Scalar kx = Scalar(0.225)*cpsi2 + Scalar(0.325), ky = Scalar(0.225)*spsi2;
+        int f = b2 * IK_BRANCH_ELBOW + (sing2 ? IK_ELBOW_SINGULAR : 0);
+        Scalar psi1;
+        if (sqrt(kx * kx + ky * ky) > tol) {
+            psi1 = atan2(kx * vy - ky * vx, kx * vx + ky * vy);
+        } else {                  // the target on the first axis (equal links)
+            const Scalar theta_free = q_ref ? (*q_ref)(0) + offsets[0] : offsets[0];
+            psi1 = theta_free;
+            f |= IK_SHOULDER_SINGULAR;
+        }
+        const Scalar values[4] = { psi1, psi2, wz + Scalar(-0.35), phi - psi1 - psi2 };
+        Joints<Scalar>& q = out.q[std::size_t(out.count)];
+        for (int j = 0; j < 4; ++j) {
+            const std::size_t u = std::size_t(j);
+            q(j) = values[j] - offsets[j];
+            if (revolute[u]) {    // (-pi, pi], or the turn within the limits nearest 0
+                if (!representative<Scalar>(angle<Scalar>(q(j)), limited[u], low[u], high[u], Scalar(0), q(j))) {
+                    f |= IK_OUTSIDE_LIMITS;
+                }
+            } else if (limited[u] && (q(j) < low[u] || q(j) > high[u])) {
+                f |= IK_OUTSIDE_LIMITS;
+            }
+        }
+        out.flags[std::size_t(out.count)] = f;
+        ++out.count;
+    }
+    return out;
+}
+
+}  // namespace detail
+
+// All joint solutions for the end-effector pose T = bTe (4x4, base frame).
+// Returns count solutions (0 when the pose is out of reach or not one the arm can
+// take) in q[0..count): a revolute angle in (-pi, pi] where that is within its
+// limits, else the turn q + 2 pi k within them nearest 0 (IK_OUTSIDE_LIMITS where
+// no turn is within); flags[s]: one sum of IK_* bits per solution. A free joint is
+// set to 0 (ik_nearest sets it to q_ref's value). No heap.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
+{
+    return detail::ik_solve<Scalar>(T, nullptr);
+}
+
+// The solution of ik(T) nearest to q_ref, inside the joint limits if any is. Each
+// revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+// limits (nearest q_ref at all for a joint without limits, so a continuous joint is
+// not wrapped back); the distance is the sum of squared joint differences.
+// q: out. Returns its flags, or -1 if out of reach (q then unchanged).
+template <typename Scalar>
+inline int ik_nearest(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>& q_ref, Joints<Scalar>& q)
+{
+    IkSolutions<Scalar> sols = detail::ik_solve<Scalar>(T, &q_ref);
+    const std::array<Scalar, 4> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    Scalar best = Scalar(0);
+    int pick = -1;
+    for (int pass = 0; pass < 2 && pick < 0; ++pass) {   // inside the limits first
+        for (int s = 0; s < sols.count; ++s) {
+            const std::size_t us = std::size_t(s);
+            if (pass == 0 && (sols.flags[us] & IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            Joints<Scalar>& v = sols.q[us];
+            Scalar dist = Scalar(0);
+            for (int j = 0; j < 4; ++j) {
+                const std::size_t u = std::size_t(j);
+                if (detail::revolute[u] &&
+                    !detail::representative<Scalar>(v(j), detail::limited[u], low[u], high[u], q_ref(j), v(j))) {
+                    detail::representative<Scalar>(v(j), false, Scalar(0), Scalar(0), q_ref(j), v(j));   // no turn within
+                }
+                dist += (v(j) - q_ref(j)) * (v(j) - q_ref(j));
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    q = sols.q[std::size_t(pick)];
+    return sols.flags[std::size_t(pick)];
+}
+
 // ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in scara.c.
 // Rd: desired, Re: current rotation, base frame.
 
@@ -1024,7 +1305,7 @@ struct IkOptions {
     Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
     unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
     bool limits = true;         // q within the joint limits
-    bool closed_form = false;       // (no closed form for this robot)
+    bool closed_form = true;         // the first start is ik_nearest's solution
 };
 
 template <typename Scalar>
@@ -1104,7 +1385,8 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
 
 // Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
 // lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
-// on the chosen rows, as the C scara_ik_numeric; from *q0 (if given), then from Halton seeds over the joint ranges.
+// on the chosen rows, as the C scara_ik_numeric; from ik_nearest's solution (o.closed_form),
+// then from *q0 (if given), then from Halton seeds over the joint ranges.
 template <typename Scalar>
 inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
                                           const IkOptions<Scalar>& o = IkOptions<Scalar>())
@@ -1120,10 +1402,15 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     }
     Scalar best = -1, E1 = 0, E2 = 0;
     int used = 0;
-    const int first = 0;
+    const int first = o.closed_form ? 1 : 0;
     for (int start = 0; start < first + o.max_starts; ++start) {
         Joints<Scalar> qc;
-if (q0 && start == first) {
+        if (start < first) {    // the closed form's solution nearest q0 (or 0), refined
+            const int flags = ik_nearest<Scalar>(T, q0 ? *q0 : Joints<Scalar>::Zero(), qc);
+            if (flags < 0 || (o.limits && (flags & IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             qc = *q0;
         } else {    // seed k = 1, 2, ...
             for (int j = 0; j < 4; ++j) {

@@ -2131,20 +2131,6 @@ static const int ur5_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const ur5_real ur5_low[6] = { UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586) };
 static const ur5_real ur5_high[6] = { UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586) };
 
-/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
- * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
- * IK_ROOT_EPS (rad) are one root, returned once. */
-#ifndef UR5_IK_EPS
-#define UR5_IK_EPS UR5_R(1e-12)
-#endif
-#ifndef UR5_IK_WRIST_EPS
-#define UR5_IK_WRIST_EPS UR5_R(1e-12)
-#endif
-#ifndef UR5_IK_ROOT_EPS
-#define UR5_IK_ROOT_EPS UR5_R(1e-7)
-#endif
-#define UR5_IK_SCALE UR5_R(1.192509)
-
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
  * one root where D <= merge. Returns how many (1 or 2). */
@@ -2161,6 +2147,20 @@ static int ur5_roots(ur5_real X, ur5_real Y, ur5_real Z, ur5_real D, ur5_real me
     t[1] = beta - root;
     return 2;
 }
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
+ * IK_ROOT_EPS (rad) are one root, returned once. */
+#ifndef UR5_IK_EPS
+#define UR5_IK_EPS UR5_R(1e-12)
+#endif
+#ifndef UR5_IK_WRIST_EPS
+#define UR5_IK_WRIST_EPS UR5_R(1e-12)
+#endif
+#ifndef UR5_IK_ROOT_EPS
+#define UR5_IK_ROOT_EPS UR5_R(1e-7)
+#endif
+#define UR5_IK_SCALE UR5_R(1.192509)
 
 /* At the wrist singularity only phi + sign(mz) theta6 is fixed: *phi becomes the phi
  * nearest phi0 that puts the 2R's target (vx, vy) - Rz(phi) link mid-way in its reach;

@@ -7,8 +7,8 @@ import sympy
 
 from ..algebra import exprtools
 from ..derive.derived import Derived
-from ..derive.ik import PARALLEL
-from . import ik_parallel as parallel
+from ..derive.ik import PARALLEL, PLANAR
+from . import ik_parallel as parallel, ik_planar as planar
 from .printers import float_text
 
 
@@ -39,10 +39,17 @@ def _joints(spec, literal: str) -> dict:
 
 def context(derived: Derived, text, literal: str) -> dict:
     """Template values; `text` prints an expression, `literal` wraps a number."""
+    # max: solutions at most; free: a joint can be free, taken from q_ref by ik_nearest;
+    # roots: the solver uses the roots helper
+    joints = _joints(derived.spec, literal)
     if derived.ik.kind == PARALLEL:
-        return dict(kind="parallel", **parallel.context(derived, text, literal),
-                    **_joints(derived.spec, literal))
-    return dict(kind="spherical", **_spherical(derived, text, literal), **_joints(derived.spec, literal))
+        return dict(kind="parallel", max=8, free=True, roots=True,
+                    **parallel.context(derived, text, literal), **joints)
+    if derived.ik.kind == PLANAR:
+        return dict(kind="planar", max=2, free=True, roots=True,
+                    **planar.context(derived, text, literal), **joints)
+    return dict(kind="spherical", max=8, free=False, roots=False, **_spherical(derived, text, literal),
+                **joints)
 
 
 def _spherical(derived: Derived, text, literal: str) -> dict:

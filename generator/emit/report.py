@@ -199,6 +199,8 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
         return lines + [f"No closed form: {plan.reason if plan else 'not analysed'}.", ""]
     if plan.parallel is not None:
         return lines + _ik_parallel(plan.parallel, tex)
+    if plan.planar is not None:
+        return lines + _ik_planar(plan.planar, tex)
     kmodel, arm = context.derived.model, plan.arm
     c2, s2 = kmodel.trig.pairs[(2,)]
     k0, k1, k2 = arm.k0, arm.k1, arm.k2
@@ -255,6 +257,39 @@ def _ik_parallel(plan, tex: _Latex) -> list[str]:
              f"links ${tex(plan.a[1])}$ and ${tex(plan.a[2])}$: the law of cosines (two "
              r"solutions, a double root stretched or folded: elbow singularity), then atan2; "
              r"$\vartheta_4$ from $\varphi$.", ""])
+
+
+def _ik_planar(plan, tex: _Latex) -> list[str]:
+    three = len(plan.revolute) == 3
+    joints = [str(i + 1) for i in plan.revolute]
+    other = (["the tilt"] + ([] if plan.prismatic is not None else ["the height"]) +
+             ([] if three else ["the yaw"]))
+    lines = [f"Every axis parallel (a planar arm or a SCARA): the arm sets {plan.task} of the "
+             "pose, up to 2 solutions; " + " and ".join(other) + " must match the arm's "
+             "(within `IK_POSE_EPS`), else there is no solution. The chain is rewritten as "
+             r"$C_0 \prod_i R_z(\vartheta_i) T_z(d_i) T_x(a_i') R_x(\alpha_i') C_n$ with every "
+             r"$\alpha_i'$ 0 or $\pi$ between the axes; the flips move to the end, so that "
+             r"$C_0^{-1} T$ has the yaw $\varphi = \sum_i \sigma_i \vartheta_i$ and the height "
+             r"$\sum_i \sigma_i d_i$ ($\sigma_i = \pm 1$).", ""]
+    steps = []
+    if plan.prismatic is not None:
+        z = sympy.Symbol("z", real=True)
+        steps.append(f"$d_{{{plan.prismatic + 1}}}$ from the height $z$ of $C_0^{{-1}} T$: "
+                     f"$d_{{{plan.prismatic + 1}}} = "
+                     f"{tex(plan.sigma[plan.prismatic] * (z - plan.height))}$.")
+    l1, l2 = plan.links[:2]
+    steps.append(f"Joints {joints[0]} and {joints[1]}: a planar 2R with links "
+                 f"$({tex(l1[0])}, {tex(l1[1])})$ and $({tex(l2[0])}, {tex(l2[1])})$ to the tool "
+                 "point" + (" less the last link turned by the yaw" if three and any(
+                     x != 0 for x in plan.links[2]) else "") +
+                 ": the law of cosines, an equation $X s + Y c = Z$ (two solutions, one where "
+                 "the arm is stretched or folded: elbow singularity), then atan2 for the first "
+                 "joint (free where the target is on its axis).")
+    if three:
+        steps.append(f"Joint {joints[2]} from the yaw $\\varphi$.")
+    else:
+        steps.append("The yaw of each solution is checked against the pose's.")
+    return lines + [f"{k}. {step}" for k, step in enumerate(steps, 1)] + [""]
 
 
 def _speed_limits(context: EmitContext) -> list[str]:

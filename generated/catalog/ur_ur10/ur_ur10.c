@@ -2105,20 +2105,6 @@ static const int ur_ur10_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const ur_ur10_real ur_ur10_low[6] = { UR_UR10_R(-6.283185307179586), UR_UR10_R(-6.283185307179586), UR_UR10_R(-6.283185307179586), UR_UR10_R(-6.283185307179586), UR_UR10_R(-6.283185307179586), UR_UR10_R(-6.283185307179586) };
 static const ur_ur10_real ur_ur10_high[6] = { UR_UR10_R(6.283185307179586), UR_UR10_R(6.283185307179586), UR_UR10_R(6.283185307179586), UR_UR10_R(6.283185307179586), UR_UR10_R(6.283185307179586), UR_UR10_R(6.283185307179586) };
 
-/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
- * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
- * IK_ROOT_EPS (rad) are one root, returned once. */
-#ifndef UR_UR10_IK_EPS
-#define UR_UR10_IK_EPS UR_UR10_R(1e-12)
-#endif
-#ifndef UR_UR10_IK_WRIST_EPS
-#define UR_UR10_IK_WRIST_EPS UR_UR10_R(1e-12)
-#endif
-#ifndef UR_UR10_IK_ROOT_EPS
-#define UR_UR10_IK_ROOT_EPS UR_UR10_R(1e-7)
-#endif
-#define UR_UR10_IK_SCALE UR_UR10_R(1.6834409999999997)
-
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
  * one root where D <= merge. Returns how many (1 or 2). */
@@ -2135,6 +2121,20 @@ static int ur_ur10_roots(ur_ur10_real X, ur_ur10_real Y, ur_ur10_real Z, ur_ur10
     t[1] = beta - root;
     return 2;
 }
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
+ * IK_ROOT_EPS (rad) are one root, returned once. */
+#ifndef UR_UR10_IK_EPS
+#define UR_UR10_IK_EPS UR_UR10_R(1e-12)
+#endif
+#ifndef UR_UR10_IK_WRIST_EPS
+#define UR_UR10_IK_WRIST_EPS UR_UR10_R(1e-12)
+#endif
+#ifndef UR_UR10_IK_ROOT_EPS
+#define UR_UR10_IK_ROOT_EPS UR_UR10_R(1e-7)
+#endif
+#define UR_UR10_IK_SCALE UR_UR10_R(1.6834409999999997)
 
 /* At the wrist singularity only phi + sign(mz) theta6 is fixed: *phi becomes the phi
  * nearest phi0 that puts the 2R's target (vx, vy) - Rz(phi) link mid-way in its reach;

@@ -1215,6 +1215,10 @@ inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[
     return 2;
 }
 
+}  // namespace detail
+
+namespace detail {
+
 // At the wrist singularity only phi + sign(mz) theta6 is fixed: phi becomes the phi
 // nearest phi0 that puts the 2R's target (vx, vy) - Rz(phi) link mid-way in its reach;
 // false where no phi reaches. |(vx, vy) - Rz(phi) link|^2 = rho^2 is X s + Y c = Z.

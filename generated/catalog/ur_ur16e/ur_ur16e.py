@@ -1596,12 +1596,6 @@ def _representative(x, limits, ref):
     return v, low <= v <= high
 
 
-IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
-IK_WRIST_EPS = 1e-12      # unit vectors: |u x z6| below this is the wrist singularity
-IK_ROOT_EPS = 1e-7        # two roots closer than this (rad) are one, returned once
-IK_SCALE = 1.4296499999999999     # every constant length summed: a bound of the reach
-
-
 def _roots(X, Y, Z, D, merge):
     """The roots beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
     with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one
@@ -1611,6 +1605,12 @@ def _roots(X, Y, Z, D, merge):
         return [beta + atan2(0.0, Z)]
     root = atan2(sqrt(D), Z)
     return [beta + root, beta - root]
+
+
+IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
+IK_WRIST_EPS = 1e-12      # unit vectors: |u x z6| below this is the wrist singularity
+IK_ROOT_EPS = 1e-7        # two roots closer than this (rad) are one, returned once
+IK_SCALE = 1.4296499999999999     # every constant length summed: a bound of the reach
 
 
 def _wrist_phi(vx, vy, phi0, tol):

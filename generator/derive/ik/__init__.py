@@ -13,9 +13,10 @@ Joint offsets change no axis: the analysis runs on the same robot with every
 offset removed (`without_offsets`), so it solves for theta_i (d_i for a
 prismatic joint), and the emitted code subtracts each joint's whole offset. On
 the robot itself a quarter-turn offset would turn the wrist's c5 into s5 and
-hide the structure. A robot that is not a spherical-wrist arm is tried as the
-other class (`parallel`: axes 2, 3, 4 parallel, the UR family). Anything else gets a
-plan with both reasons, and no IK is emitted. Every result is frozen.
+hide the structure. A 6-joint robot that is not a spherical-wrist arm is tried as
+the other class (`parallel`: axes 2, 3, 4 parallel, the UR family), a shorter one as
+an arm with every axis parallel (`planar`: planar 2R and 3R, SCARA). Anything else
+gets a plan with both reasons, and no IK is emitted. Every result is frozen.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from ..jacobian import Frames
 from ..model import KinematicModel, build
 from .arm import Arm, solve_arm
 from .parallel import CLASS as PARALLEL, Parallel, solve_parallel
+from .planar import CLASS as PLANAR, Planar, solve_planar
 from .wrist import Wrist, solve_wrist
 
 SPHERICAL = "spherical wrist"
@@ -37,12 +39,13 @@ SPHERICAL = "spherical wrist"
 @dataclass(frozen=True)
 class Plan:
     reason: str | None = None            # why there is no closed form, or None
-    kind: str | None = None              # SPHERICAL or PARALLEL where there is one
+    kind: str | None = None              # SPHERICAL, PARALLEL or PLANAR where there is one
     model: KinematicModel | None = None  # the robot without offsets, analysed
     standard: bool = False               # standard DH (else modified)
     arm: Arm | None = None
     wrist: Wrist | None = None
     parallel: Parallel | None = None
+    planar: Planar | None = None
 
 
 def without_offsets(kmodel: KinematicModel) -> KinematicModel:
@@ -73,8 +76,8 @@ def _spherical_wrist(kmodel: KinematicModel) -> str | None:
     """Why the robot is not a 6R... arm with a spherical wrist, or None if it is."""
     spec = kmodel.spec
     if spec.ndof != 6:
-        return (f"{spec.ndof} joints: closed-form IK is for 6-joint arms (redundant and "
-                f"deficient ones need numerical IK)")
+        return (f"{spec.ndof} joints: closed-form IK is for 6-joint arms and for 2-4-joint arms "
+                f"with every axis parallel (the others need numerical IK)")
     if not wrist_is_spherical(spec):
         return "no spherical wrist: axes 4, 5, 6 do not meet in one point (eq. 19.37)"
     if not (spec.joints[0].revolute and spec.joints[1].revolute):
@@ -101,8 +104,16 @@ def plan(robot: KinematicModel) -> Plan:
     kmodel = without_offsets(robot)
     standard = kmodel.spec.convention == "standard"
     found = _spherical(kmodel, standard)
-    if found.reason is None or kmodel.spec.ndof != 6:
+    if found.reason is None:
         return found
+    if kmodel.spec.ndof != 6:
+        if not 2 <= kmodel.spec.ndof <= 4:
+            return found
+        planar = solve_planar(kmodel)
+        if isinstance(planar, str):
+            return Plan(reason=f"{found.reason}; not {PLANAR}: {planar}", model=kmodel,
+                        standard=standard)
+        return Plan(kind=PLANAR, model=kmodel, standard=standard, planar=planar)
     parallel = solve_parallel(kmodel)
     if isinstance(parallel, str):
         return Plan(reason=f"{found.reason}; not {PARALLEL}: {parallel}", model=kmodel,
