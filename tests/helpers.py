@@ -77,24 +77,27 @@ def declarations(header: str, prefix: str) -> list[tuple[str, str, list[tuple[st
 
 
 class CIK:
-    def __init__(self, library, robot, ndof):
-        self.lib, self.robot, self.n = ctypes.CDLL(str(library)), robot, ndof
-        self.dp = ctypes.POINTER(ctypes.c_double)
+    """The C ik and ik_nearest of a compiled robot; `real` np.float32 for a float build
+    (the results are returned as doubles)."""
+
+    def __init__(self, library, robot, ndof, real=np.float64):
+        self.lib, self.robot, self.n, self.real = ctypes.CDLL(str(library)), robot, ndof, real
+        self.dp = ctypes.POINTER(ctypes.c_float if real == np.float32 else ctypes.c_double)
 
     def ik(self, T):
-        T = np.ascontiguousarray(T, dtype=float).ravel()
-        q = np.full(8 * self.n, np.nan)
+        T = np.ascontiguousarray(T, dtype=self.real).ravel()
+        q = np.full(8 * self.n, np.nan, dtype=self.real)
         flags = (ctypes.c_int * 8)()
         count = getattr(self.lib, f"{self.robot}_ik")(T.ctypes.data_as(self.dp), q.ctypes.data_as(self.dp), flags)
-        return [(q[self.n * s:self.n * (s + 1)].copy(), flags[s]) for s in range(count)]
+        return [(q[self.n * s:self.n * (s + 1)].astype(float), flags[s]) for s in range(count)]
 
     def nearest(self, T, q_ref):
-        T = np.ascontiguousarray(T, dtype=float).ravel()
-        q_ref = np.ascontiguousarray(q_ref, dtype=float)
-        q = np.zeros(self.n)
+        T = np.ascontiguousarray(T, dtype=self.real).ravel()
+        q_ref = np.ascontiguousarray(q_ref, dtype=self.real)
+        q = np.zeros(self.n, dtype=self.real)
         status = getattr(self.lib, f"{self.robot}_ik_nearest")(
             T.ctypes.data_as(self.dp), q_ref.ctypes.data_as(self.dp), q.ctypes.data_as(self.dp))
-        return status, q
+        return status, q.astype(float)
 
 
 CPP_IK_SHIM = """

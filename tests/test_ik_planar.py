@@ -14,11 +14,13 @@ from __future__ import annotations
 import itertools
 import math
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import newton
-from conftest import ROOT
+from conftest import ROOT, compile_shared
 from dh_reference import Robot
 from helpers import CIK, CppIK, check_ik_languages_agree, cpp_ik_library
 from robotgen import generate
@@ -248,8 +250,9 @@ def _turned(T, axis, angle):
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_poses_the_arm_cannot_take_have_no_solution(name, arms):
     """A pose tilted off the axes' direction, or off the arm's plane (no prismatic
-    joint), by 1e-6 has no solution in any language; tilted by 1e-12 it is solved
-    (within IK_POSE_EPS = 1e-9), and the solutions reach it."""
+    joint), by 1e-5 has no solution in any language; tilted by 1e-8 (a pose rounded
+    to float is off by that much) it is solved (within IK_POSE_EPS = 1e-6): the
+    solutions reach it but for the tilt."""
     robot, module, c, cpp, task = arms[name]
     revolute = [j["revolute"] for j in robot.joints]
     frames = robot.frames(np.zeros(robot.ndof))        # the joints' common axis, base frame
@@ -259,18 +262,42 @@ def test_poses_the_arm_cannot_take_have_no_solution(name, arms):
     rng = np.random.default_rng(36)
     for q in robot.random_q(rng, 50):
         T = robot.fk(q)
-        cases = [_turned(T, tilt_axis, 1e-6)]
+        cases = [_turned(T, tilt_axis, 1e-5)]
         if all(revolute):
             moved = T.copy()
-            moved[:3, 3] += 1e-6 * axis
+            moved[:3, 3] += 1e-5 * max(1.0, robot.reach()) * axis
             cases.append(moved)
         for case in cases:
             for solve in (module.ik, c.ik, cpp.ik):
                 assert solve(case) == []
             assert module.ik_nearest(case, q) is None and c.nearest(case, q)[0] == -1
-        slight = _turned(T, tilt_axis, 1e-12)
+        slight = _turned(T, tilt_axis, 1e-8)
         sols = c.ik(slight)
-        assert sols and ik_misses(robot, [s for s, _ in sols], slight, task).max() < 1e-10
+        # the nearest pose the arm takes: off by the tilt itself, 1e-8
+        assert sols and ik_misses(robot, [s for s, _ in sols], slight, task).max() < 1.5e-8
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_float_builds_reach_the_pose(name, arms, tmp_path):
+    """The C built with KINEGEN_USE_FLOAT and the C++ solver for float (their own
+    defaults, IK_EPS 1e-6 and IK_POSE_EPS 1e-4): at 1,000 poses rounded to float, the
+    same solution count as double away from the singular sets, and every solution
+    reproduces the pose to 1e-4 (of the scale for positions)."""
+    robot, module, _, _, task = arms[name]
+    out = Path(module.__file__).parent
+    c = CIK(compile_shared([out / f"{robot.name}.c"], tmp_path / "float.so", ["KINEGEN_USE_FLOAT"]),
+            robot.name, robot.ndof, np.float32)
+    cpp = CppIK(cpp_ik_library([out], tmp_path / "ik_float.so", "float"), robot.name, robot.ndof)
+    rng = np.random.default_rng(39)
+    for q in robot.random_q(rng, 1000):
+        T = robot.fk(q).astype(np.float32).astype(float)
+        want = module.ik(T)
+        for solve in (c.ik, cpp.ik):
+            sols = solve(T)
+            if not any(f & (SHOULDER | ELBOW) for _, f in want):
+                assert len(sols) == len(want), (q, sols, want)
+            if sols:
+                assert ik_misses(robot, [s for s, _ in sols], T, task).max() < 1e-4
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))

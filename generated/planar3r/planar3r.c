@@ -1867,7 +1867,7 @@ static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, pla
 #define PLANAR3R_IK_EPS 1e-12
 #endif
 #ifndef PLANAR3R_IK_POSE_EPS
-#define PLANAR3R_IK_POSE_EPS 1e-9
+#define PLANAR3R_IK_POSE_EPS 1e-6
 #endif
 #endif
 #ifndef PLANAR3R_IK_ROOT_EPS

@@ -914,7 +914,7 @@ inline Scalar ik_eps()
 template <typename Scalar>
 inline Scalar ik_pose_eps()
 {
-    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1e-4) : Scalar(1e-9);
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1e-4) : Scalar(1e-6);
 }
 
 template <typename Scalar>

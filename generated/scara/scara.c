@@ -1865,7 +1865,7 @@ static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real D, s
 #define SCARA_IK_EPS 1e-12
 #endif
 #ifndef SCARA_IK_POSE_EPS
-#define SCARA_IK_POSE_EPS 1e-9
+#define SCARA_IK_POSE_EPS 1e-6
 #endif
 #endif
 #ifndef SCARA_IK_ROOT_EPS

@@ -1246,7 +1246,7 @@ def _roots(X, Y, Z, D, merge):
 
 
 IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
-IK_POSE_EPS = 1e-9        # the pose's components the arm cannot set: rotation entries, rad, lengths / IK_SCALE
+IK_POSE_EPS = 1e-6        # the pose's components the arm cannot set: rotation entries, rad, lengths / IK_SCALE
 IK_ROOT_EPS = 1e-7        # two roots closer than this (rad) are one, returned once
 IK_SCALE = 1.0     # every constant length summed: a bound of the reach
 
