@@ -16,7 +16,7 @@ from .routines import catalog, forms, optimize
 from .derive import ik, jacobian, kinematics, model
 from .derive.derived import Derived
 from .algebra import exprtools, trig
-from .emit.backend import EmitContext, shown_name
+from .emit.backend import STRUCT_IK, EmitContext, shown_name
 from .emit import casadi, report
 from .formulas import writer
 from .emit.c import CBackend
@@ -138,7 +138,7 @@ def _derive(spec: RobotSpec, options: Options, stage) -> Derived:
         check_size(spec, kin, jac)
         det = jacobian.determinant(kmodel, jac) if spec.ndof == 6 else None
     with stage("ik"):
-        plan = ik.plan(kmodel)
+        plan = ik.plan(kmodel, structural=options.params == "struct")
     return Derived(model=kmodel, kinematics=kin, jacobians=jac, det=det, ik=plan)
 
 
@@ -206,6 +206,18 @@ IK_METHODS = {ik.SPHERICAL: "decoupled, spherical wrist",
                          "by the law of cosines, a third revolute joint from the yaw"}
 
 
+def _no_ik(plan: ik.Plan) -> str:
+    """Why no closed-form IK is emitted."""
+    if plan.reason is not None:
+        return plan.reason
+    if not plan.structural:
+        return (f"with --params struct: the class ({plan.kind}) holds for the robot file's "
+                "values only (a twist or a length that must be 0 is a parameter), so a "
+                "calibration can break it; ik_numeric is the IK")
+    return (f"with --params struct, closed-form IK is emitted for the class "
+            f"'{', '.join(STRUCT_IK)}' only so far (this robot: {plan.kind}); ik_numeric is the IK")
+
+
 def _metadata(context: EmitContext, options: Options, optimized, form_ops, names) -> str:
     derived = context.derived
     spec, jac, det = derived.spec, derived.jacobians, derived.det
@@ -234,8 +246,7 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
                # the pose components the arm sets (the others must match)
                **({"task": derived.ik.planar.task} if derived.ik.planar else {})}
               if context.has_ik else
-              {"closed_form": False, "reason": derived.ik.reason or
-               "closed-form IK is emitted with parameters as constants only"},
+              {"closed_form": False, "reason": _no_ik(derived.ik)},
     }
     if det is not None and det.numeric:
         data["determinant"] = "numeric"

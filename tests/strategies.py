@@ -265,14 +265,16 @@ def calibrated_arms(draw):
 
 
 @st.composite
-def planar_arms(draw):
+def planar_arms(draw, parametric: bool = False):
     """An arm with every axis parallel: 2 or 3 revolute joints and at most one prismatic
     one (along the axes) in any order (planar 2R and 3R, SCARA, a lift first or last);
     the twists between axes 0 or pi (flipped axes), a tilt before the first axis
     (modified) or after the last (standard), random lengths and signs, a prismatic
     joint's constant theta, offsets on any joint, both conventions and units, limits
     past +-pi, sometimes base and tool. The link after each revolute joint is drawn
-    from [0.2, 0.6] and a tool's x from [0.05, 0.15], so no two of them cancel."""
+    from [0.2, 0.6] and a tool's x from [0.05, 0.15], so no two of them cancel.
+    parametric: every non-zero link length is a parameter (l1, l2, ...), for
+    --params struct."""
     convention = draw(st.sampled_from(["modified", "standard"]))
     unit = draw(st.sampled_from(["rad", "deg"]))
     revolute = draw(st.sampled_from([2, 3]))
@@ -286,6 +288,12 @@ def planar_arms(draw):
     maybe = lambda: draw(st.sampled_from(["0", "0", sign() + draw(_positive(0.02, 0.15))]))  # noqa: E731
     # screw form: after joint i, a'_i (the link) and alpha'_i (flat); the last has none
     links = [sign() + draw(_positive(0.2, 0.6)) if t == "revolute" else maybe() for t in types]
+    parameters = {}
+    if parametric:
+        for k, value in enumerate(links):
+            if value != "0":
+                parameters[f"l{k + 1}"] = value
+                links[k] = f"l{k + 1}"
     twists = [flat() for _ in range(n - 1)]
     tool_x = None
     if convention == "modified":
@@ -293,7 +301,10 @@ def planar_arms(draw):
         tool_x = links[-1] if types[-1] == "revolute" else None    # the last link: in the tool
     else:
         rows = list(zip(twists, links[:-1])) + [(tilt(), links[-1])]
-    lines = ["name: flat", f"convention: {convention}", f"angle_unit: {unit}", "joints:"]
+    lines = ["name: flat", f"convention: {convention}", f"angle_unit: {unit}"]
+    if parameters:
+        lines += ["parameters:"] + [f"  {k}: {v}" for k, v in parameters.items()]
+    lines.append("joints:")
     for (alpha, a), kind in zip(rows, types):
         fields = [f"type: {kind}, alpha: {alpha}, a: {a}"]
         if kind == "revolute":

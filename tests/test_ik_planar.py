@@ -14,6 +14,7 @@ from __future__ import annotations
 import itertools
 import math
 
+import ctypes
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,7 @@ import pytest
 import newton
 from conftest import ROOT, compile_shared
 from dh_reference import Robot
-from helpers import CIK, CppIK, check_ik_languages_agree, cpp_ik_library
+from helpers import CIK, CppIK, check_ik_languages_agree, compile_cpp, cpp_ik_library
 from robotgen import generate
 from verify import ik_misses, reported, within_limits
 
@@ -335,3 +336,122 @@ def test_the_analysis_says_why_an_arm_is_not_in_the_class(tmp_path):
             "  - {type: revolute, alpha: 0, a: 0, d: 0.1}\n"
     meta = generate(tmp_path / "b", short).meta["ik"]
     assert not meta["closed_form"] and "no link between the revolute joint 2 and the tool" in meta["reason"]
+
+
+# --params struct: the geometry read at run time. The class holds for any value of
+# these parameters (every twist a literal), so the closed form is emitted reading them.
+STRUCT_VARIANTS = {
+    "scara": VARIANTS["scara"],
+    "planar3r": VARIANTS["planar3r"],
+    "calibrated": """name: calibrated
+convention: modified
+angle_unit: rad
+parameters:
+  lift_theta: 0.5
+  h: 0.12
+  l1: 0.35
+  l2: 0.27
+  o2: 0.3
+  tz: 0.09
+joints:
+  - {type: prismatic, alpha: 0,  a: 0,  theta: lift_theta, limits: [-0.2, 0.4]}
+  - {type: revolute,  alpha: pi, a: 0.05, d: h, offset: o2}
+  - {type: revolute,  alpha: 0,  a: l1, d: -0.04}
+  - {type: revolute,  alpha: pi, a: l2, d: 0.03}
+base: {xyz: [0.2, -0.1, 0.8], rpy: [0.3, -0.2, 0.9]}
+tool: {xyz: [0.04, -0.01, tz], rpy: [0.2, -0.3, 0.6]}
+""",
+}
+CPP_STRUCT_SHIM = """
+#include "{robot}.hpp"
+extern "C" int cpp_{robot}_ik(const double* T, const double* p, double* q, int* flags) {{
+    Eigen::Matrix<double, 4, 4> m;
+    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = T[k];
+    {robot}::Params<double> params;
+{assign}
+    const {robot}::IkSolutions<double> sols = {robot}::ik<double>(m, params);
+    for (int s = 0; s < sols.count; ++s) {{
+        flags[s] = sols.flags[std::size_t(s)];
+        for (int j = 0; j < {robot}::ndof; ++j) q[{robot}::ndof * s + j] = sols.q[std::size_t(s)](j);
+    }}
+    return sols.count;
+}}
+"""
+
+
+@pytest.fixture(scope="module")
+def struct_arms(tmp_path_factory):
+    """name -> (the robot file, its ik task, parameter names, Python module, C library,
+    C++ library)."""
+    from generator import pipeline
+
+    out = {}
+    for name, text in STRUCT_VARIANTS.items():
+        built = generate(tmp_path_factory.mktemp(f"struct_{name}"), text, pipeline.Options(params="struct"))
+        assert built.meta["ik"]["closed_form"], built.meta["ik"]
+        robot = Robot(built.path)
+        names = list(robot.data["parameters"])
+        assign = "\n".join(f"    params.{n} = p[{k}];" for k, n in enumerate(names))
+        cpp = compile_cpp(built.out / "shim.cpp", CPP_STRUCT_SHIM.format(robot=built.name, assign=assign),
+                          [built.out], built.out / "shim.so")
+        out[name] = (built.path, built.meta["ik"]["task"], names, built.module(),
+                     ctypes.CDLL(str(built.library())), ctypes.CDLL(str(cpp)))
+    return out
+
+
+@pytest.mark.parametrize("name", list(STRUCT_VARIANTS))
+def test_struct_parameters_calibrated_at_run_time(name, struct_arms):
+    """With every parameter moved by up to 10 %, in Python, C and C++: the same
+    flags and solutions, each reaching the calibrated robot's pose (the oracle built
+    with the moved values), q among them, and C's ik_nearest(T, q, params) is q."""
+    path, task, names, module, lib, cpp = struct_arms[name]
+    nominal = Robot(path)
+    n = nominal.ndof
+    dp = ctypes.POINTER(ctypes.c_double)
+
+    class Params(ctypes.Structure):
+        _fields_ = [(k, ctypes.c_double) for k in names]
+
+    rng = np.random.default_rng(40)
+    for trial in range(4):
+        values = {k: nominal.names[k] * (1 + 0.1 * rng.uniform(-1, 1)) for k in names}
+        robot = Robot(path, overrides=values)
+        params = Params(**values)
+        py_params = module.Params(**values)
+        packed = np.array([values[k] for k in names])
+        for q in robot.random_q(rng, 200):
+            T = robot.fk(q)
+            want = module.ik(T, py_params)
+            _check(robot, task, T, want, q)
+            flat = np.ascontiguousarray(T).ravel()
+            for call, extra in ((getattr(lib, f"{nominal.name}_ik"), ctypes.byref(params)),
+                                (getattr(cpp, f"cpp_{nominal.name}_ik"), packed.ctypes.data_as(dp))):
+                got, flags = np.full(2 * n, np.nan), (ctypes.c_int * 2)()
+                count = call(flat.ctypes.data_as(dp), extra, got.ctypes.data_as(dp), flags)
+                assert list(flags[:count]) == [f for _, f in want]
+                for k, (s, _) in enumerate(want):
+                    assert np.abs(got[n * k:n * (k + 1)] - s).max() < 1e-9
+            near = np.zeros(n)
+            status = getattr(lib, f"{nominal.name}_ik_nearest")(
+                flat.ctypes.data_as(dp), np.ascontiguousarray(q).ctypes.data_as(dp), ctypes.byref(params),
+                near.ctypes.data_as(dp))
+            assert status >= 0 and np.abs(near - q).max() < 1e-8
+        # the numerical IK, seeded by the closed form on the calibrated geometry
+        q = robot.random_q(rng, 1)[0]
+        solution, info = module.ik_numeric(robot.fk(q), q + 0.05, params=py_params)
+        assert solution is not None and info["iterations"] <= 3, info
+        assert ik_misses(robot, [solution], robot.fk(q), None).max() < 1e-10
+
+
+def test_struct_parameters_that_can_break_the_class_get_no_closed_form(tmp_path):
+    """A twist written as a parameter (nominally 0): a calibration can tilt the axis,
+    so with --params struct there is no closed form, and the JSON says why; with the
+    parameters as constants the nominal robot has one."""
+    from generator import pipeline
+
+    text = STRUCT_VARIANTS["planar3r"].replace("parameters:\n", "parameters:\n  tw: 0\n").replace(
+        "name: planar3r", "name: twisted").replace("{type: revolute, alpha: 0, a: l2, d: 0}",
+                                                  "{type: revolute, alpha: tw, a: l2, d: 0}")
+    meta = generate(tmp_path / "struct", text, pipeline.Options(params="struct")).meta["ik"]
+    assert not meta["closed_form"] and "holds for the robot file's values only" in meta["reason"]
+    assert generate(tmp_path / "const", text).meta["ik"]["closed_form"]

@@ -21,6 +21,7 @@ from hypothesis import given, note
 
 import newton
 from dh_reference import Robot
+from generator import pipeline
 from robotgen import generate
 from strategies import budget, parallel_axes_arms, planar_arms, spherical_wrist_arms
 from helpers import CIK, CppIK, cpp_ik_library
@@ -51,6 +52,30 @@ def test_closed_form_ik_of_a_drawn_arm_with_three_parallel_axes(text, tmp_path_f
 @given(text=planar_arms())
 def test_closed_form_ik_of_a_drawn_arm_with_every_axis_parallel(text, tmp_path_factory):
     _check_drawn(text, tmp_path_factory, "all axes parallel")
+
+
+@budget(6)
+@given(text=planar_arms(parametric=True))
+def test_closed_form_ik_of_a_drawn_flat_arm_with_run_time_parameters(text, tmp_path_factory):
+    """--params struct: with every length moved by up to 10 % at run time, the Python
+    ik's solutions reach the moved robot's poses and q is among them."""
+    note(text)
+    built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text, pipeline.Options(params="struct"))
+    meta = built.meta["ik"]
+    assert meta["closed_form"] and meta["class"] == "all axes parallel", meta
+    nominal, module = Robot(built.path), built.module()
+    rng = np.random.default_rng(len(text))
+    names = list(nominal.data.get("parameters") or {})
+    for _ in range(3):
+        values = {k: nominal.names[k] * (1 + 0.1 * rng.uniform(-1, 1)) for k in names}
+        robot, params = Robot(built.path, overrides=values), module.Params(**values)
+        for q in robot.random_q(rng, POSES):
+            T = robot.fk(q)
+            sols = module.ik(T, params)
+            assert sols, "a reachable pose has solutions"
+            assert ik_misses(robot, [s for s, _ in sols], T, meta["task"]).max() < 1e-10, sols
+            want = reported(robot, q)
+            assert min(np.abs(s - want).max() for s, _ in sols) < 1e-8, (q, want, sols)
 
 
 def _check_drawn(text, tmp_path_factory, kind):

@@ -10,6 +10,7 @@ import sympy
 from .. import __version__
 from ..algebra import exprtools
 from ..derive.derived import Derived
+from ..derive.ik import PLANAR
 from ..routines import orientation
 from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
@@ -32,6 +33,10 @@ def _escape(code: int) -> str:
     return f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
 
 
+# The closed-form IK classes emitted with parameters as a run-time struct.
+STRUCT_IK = (PLANAR,)
+
+
 @dataclass(frozen=True)
 class EmitContext:
     robot: str
@@ -49,9 +54,12 @@ class EmitContext:
 
     @property
     def has_ik(self) -> bool:
-        """Closed-form IK is emitted (parameters as constants only, so far)."""
-        return self.derived is not None and self.derived.ik.reason is None and \
-            self.params_mode == "const"
+        """Closed-form IK is emitted: parameters as constants, or (--params struct) a
+        class that holds for every parameter value, of the classes done so far."""
+        plan = self.derived.ik if self.derived is not None else None
+        if plan is None or plan.reason is not None:
+            return False
+        return self.params_mode == "const" or (plan.structural and plan.kind in STRUCT_IK)
 
     @property
     def banner(self) -> str:
@@ -80,6 +88,14 @@ class Backend:
         if key not in printed:
             printed[key] = self.printer.doprint(numeric(value))
         return printed[key]
+
+    def parameter_reads(self) -> dict | None:
+        """With --params struct, each parameter symbol -> a symbol printed as its read
+        from the struct (params->l1): for code that reads them in place."""
+        if self.context.params_mode != "struct":
+            return None
+        return {p.symbol: sympy.Symbol(self.struct_read.format(name=p.name), real=True)
+                for p in self.context.parameters}
 
     def parameter_value(self, parameter) -> str:
         if self.context.params_mode == "struct":

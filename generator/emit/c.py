@@ -134,7 +134,8 @@ class CBackend(Backend):
         ik = None
         if self.context.has_ik:
             ik = ik_code.context(self.context.derived,
-                                 text=lambda e: self.printer.doprint(e), literal=self.printer.literal)
+                                 text=lambda e: self.printer.doprint(e),
+                                 literal=self.printer.literal, reads=self.parameter_reads())
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
                        orient=self.orientation(), dls_size=min(self.context.ndof, 6),
                        numeric=numeric_ik.context(self.context.derived, self.printer.literal),

@@ -141,7 +141,8 @@ class CppBackend(Backend):
         ik = None
         if self.context.has_ik:
             ik = ik_code.context(self.context.derived,
-                                 text=self.printer.doprint, literal=self.printer.literal)
+                                 text=self.printer.doprint,
+                                 literal=self.printer.literal, reads=self.parameter_reads())
         text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(), ik=ik,
                       orient=self.orientation(),
                       numeric=numeric_ik.context(self.context.derived, self.printer.literal),

@@ -9,7 +9,7 @@ from ..algebra import exprtools
 from ..derive.derived import Derived
 from ..derive.ik import PARALLEL, PLANAR
 from . import ik_parallel as parallel, ik_planar as planar
-from .printers import float_text
+from .printers import float_text, numeric
 
 
 def _literals(array, literal: str) -> list[str]:
@@ -23,9 +23,12 @@ def _inverse(t: np.ndarray) -> np.ndarray:
     return out
 
 
-def _joints(spec, literal: str) -> dict:
-    """The joint table every class's template reads."""
+def _joints(spec, literal: str, text, reads: dict | None) -> dict:
+    """The joint table every class's template reads; with `reads` (--params struct)
+    an offset is the expression of the parameters read at run time."""
     def lit(expr) -> str:
+        if reads is not None:
+            return text(numeric(expr.xreplace(reads)))
         return literal.format(float_text(exprtools.number(expr, spec.values)))
 
     return dict(
@@ -37,17 +40,18 @@ def _joints(spec, literal: str) -> dict:
     )
 
 
-def context(derived: Derived, text, literal: str) -> dict:
-    """Template values; `text` prints an expression, `literal` wraps a number."""
+def context(derived: Derived, text, literal: str, reads: dict | None = None) -> dict:
+    """Template values; `text` prints an expression, `literal` wraps a number; `reads`
+    (--params struct): each parameter symbol -> the symbol printed as its run-time read."""
     # max: solutions at most; free: a joint can be free, taken from q_ref by ik_nearest;
     # roots: the solver uses the roots helper
-    joints = _joints(derived.spec, literal)
+    joints = _joints(derived.spec, literal, text, reads)
     if derived.ik.kind == PARALLEL:
         return dict(kind="parallel", max=8, free=True, roots=True,
                     **parallel.context(derived, text, literal), **joints)
     if derived.ik.kind == PLANAR:
         return dict(kind="planar", max=2, free=True, roots=True,
-                    **planar.context(derived, text, literal), **joints)
+                    **planar.context(derived, text, literal, reads), **joints)
     return dict(kind="spherical", max=8, free=False, roots=False, **_spherical(derived, text, literal),
                 **joints)
 

@@ -19,24 +19,28 @@ PSI1, PSI2, PHI, FREE = sympy.symbols("psi1 psi2 phi theta_free", real=True)
 CPSI2, SPSI2, CPHI, SPHI = sympy.symbols("cpsi2 spsi2 cphi sphi", real=True)
 
 
-def context(derived: Derived, text, literal: str) -> dict:
+def context(derived: Derived, text, literal: str, reads: dict | None = None) -> dict:
+    """`reads`: with --params struct, each parameter symbol -> the symbol printed as
+    its run-time read (params->l1); then every constant is an expression in them."""
     spec, plan = derived.spec, derived.ik.planar
     values = spec.values
 
     def exact(expr):
-        return sympy.expand(expr.xreplace(values))
+        return sympy.expand(expr.xreplace(reads if reads is not None else values))
 
     def raw(expr) -> str:
         return text(numeric(expr))
-
-    def number(expr) -> float:
-        return exprtools.number(expr, values)
 
     def num(value: float) -> str:
         return literal.format(float_text(value))
 
     def lit(expr) -> str:
-        return num(number(expr))
+        """A constant of the robot as an operand: a number, or (struct) the expression
+        of the parameters read, in parentheses where it is not a single term."""
+        if reads is None:
+            return num(exprtools.number(expr, values))
+        value = exact(expr)
+        return raw(value) if value.is_Atom or isinstance(value, sympy.Function) else f"({raw(value)})"
 
     front = derived.kinematics.base * plan.front
     reduced = _inverse(sympy.Matrix(front)) * POSE

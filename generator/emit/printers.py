@@ -96,6 +96,9 @@ class CPrinter(_KinegenMixin, C99CodePrinter):
     def _call(self, name, *args):
         return f"{self.function_names[name]}({', '.join(self._print(a) for a in args)})"
 
+    def _print_Abs(self, expr):     # the scalar's fabs (fabsf in float), not double fabs
+        return f"{self.function.format('FABS')}({self._print(expr.args[0])})"
+
 
 class CppPrinter(CPrinter):
     """C++ templated on the scalar: `Scalar(0.5)`, unqualified `sin` (found for double,
@@ -106,6 +109,9 @@ class CppPrinter(CPrinter):
         super().__init__(prefix)
         self.literal = "Scalar({})"
         self.function_names = {n: n for n in _FUNCTIONS + ("pow",)}
+
+    def _print_Abs(self, expr):     # unqualified: std::abs by the caller's using-declaration
+        return f"abs({self._print(expr.args[0])})"
 
 
 class PyPrinter(_KinegenMixin, PythonCodePrinter):

@@ -74,7 +74,8 @@ class PythonBackend(Backend):
         ik = None
         if self.context.has_ik:
             ik = ik_code.context(self.context.derived,
-                                 text=lambda e: PyPrinter().doprint(e), literal="{}")
+                                 text=lambda e: PyPrinter().doprint(e),
+                                 literal="{}", reads=self.parameter_reads())
         text = render("python/robot.py.j2", ctx=self.context, batches=batches, ik=ik,
                       orient=self.orientation(),
                       numeric=numeric_ik.context(self.context.derived, "{}"),

@@ -46,6 +46,8 @@ class Plan:
     wrist: Wrist | None = None
     parallel: Parallel | None = None
     planar: Planar | None = None
+    structural: bool = False             # the class holds for every parameter value (checked
+                                         # for --params struct: a calibrated robot)
 
 
 def without_offsets(kmodel: KinematicModel) -> KinematicModel:
@@ -99,8 +101,27 @@ def _spherical(kmodel: KinematicModel, standard: bool) -> Plan:
     return Plan(kind=SPHERICAL, model=kmodel, standard=standard, arm=arm, wrist=wrist)
 
 
-def plan(robot: KinematicModel) -> Plan:
-    """The closed-form analysis of `robot`, done on `without_offsets(robot)`."""
+def plan(robot: KinematicModel, structural: bool = False) -> Plan:
+    """The closed-form analysis of `robot`, done on `without_offsets(robot)`; with
+    `structural`, also whether its class survives any change of the parameters."""
+    found = _plan(robot)
+    if structural and found.reason is None:
+        return dataclasses.replace(found, structural=_plan(_moved(robot)).kind == found.kind)
+    return found
+
+
+def _moved(robot: KinematicModel) -> KinematicModel:
+    """The robot with every parameter moved off its value to a generic one (exact and
+    irrational, so a zero stays zero only where it is written as 0): a calibration."""
+    spec = robot.spec
+    parameters = []
+    for p in spec.parameters:
+        value = p.value * (1 + sympy.sqrt(2) / 97) + sympy.sqrt(3) / 89
+        parameters.append(dataclasses.replace(p, value=value, number=float(sympy.N(value, 30))))
+    return build(dataclasses.replace(spec, parameters=tuple(parameters)))
+
+
+def _plan(robot: KinematicModel) -> Plan:
     kmodel = without_offsets(robot)
     standard = kmodel.spec.convention == "standard"
     found = _spherical(kmodel, standard)
