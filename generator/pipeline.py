@@ -202,8 +202,17 @@ def _check_representable(spec: RobotSpec, optimized) -> None:
 IK_METHODS = {ik.SPHERICAL: "decoupled, spherical wrist",
               ik.PARALLEL: "axes 2, 3, 4 parallel, axes 5 and 6 meeting: theta1, theta5, "
                            "theta6, phi = theta2 + theta3 + theta4 (up to signs), planar 2R",
-              ik.PLANAR: "every axis parallel: a prismatic joint from the height, a planar 2R "
-                         "by the law of cosines, a third revolute joint from the yaw"}
+              ik.PLANAR: "every axis parallel"}
+
+
+def _method(plan: ik.Plan) -> str:
+    """How the closed form solves: the class's method, the steps of this robot."""
+    if plan.planar is None:
+        return IK_METHODS[plan.kind]
+    return (f"{IK_METHODS[plan.kind]}: "
+            + ("the prismatic joint from the height, " if plan.planar.prismatic is not None else "")
+            + "a planar 2R by the law of cosines"
+            + (", the third revolute joint from the yaw" if len(plan.planar.revolute) == 3 else ""))
 
 
 def _no_ik(plan: ik.Plan) -> str:
@@ -242,7 +251,7 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
         "jacobian_form": context.jacobian_form,
         "renaud": {"i": jac.i, "h": jac.h},
         "ik": {"closed_form": True, "class": derived.ik.kind,
-               "method": IK_METHODS[derived.ik.kind],
+               "method": _method(derived.ik),
                # the pose components the arm sets (the others must match)
                **({"task": derived.ik.planar.task} if derived.ik.planar else {})}
               if context.has_ik else

@@ -147,6 +147,84 @@ def check_ik_languages_agree(robot, module, c, cpp, qs) -> None:
             assert status >= 0 and np.abs(nq - q).max() < 1e-8
 
 
+CPP_STRUCT_SHIM = """
+#include "{robot}.hpp"
+static {robot}::Params<double> params_of(const double* p) {{
+    {robot}::Params<double> params;
+{assign}
+    return params;
+}}
+extern "C" int cpp_{robot}_ik(const double* T, const double* p, double* q, int* flags) {{
+    Eigen::Matrix<double, 4, 4> m;
+    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = T[k];
+    const {robot}::IkSolutions<double> sols = {robot}::ik<double>(m, params_of(p));
+    for (int s = 0; s < sols.count; ++s) {{
+        flags[s] = sols.flags[std::size_t(s)];
+        for (int j = 0; j < {robot}::ndof; ++j) q[{robot}::ndof * s + j] = sols.q[std::size_t(s)](j);
+    }}
+    return sols.count;
+}}
+"""
+
+
+class StructIK:
+    """A robot generated with --params struct (tests/robotgen.py's Generated), its C
+    and C++ compiled: ik with the parameters given at run time, in every language."""
+
+    def __init__(self, built):
+        from dh_reference import Robot
+
+        assert built.meta["ik"]["closed_form"], built.meta["ik"]
+        self.built = built
+        self.nominal = Robot(built.path)
+        self.names = list(self.nominal.data["parameters"])
+        assign = "\n".join(f"    params.{n} = p[{k}];" for k, n in enumerate(self.names))
+        cpp = compile_cpp(built.out / "shim.cpp", CPP_STRUCT_SHIM.format(robot=built.name, assign=assign),
+                          [built.out], built.out / "shim.so")
+        self.c, self.cpp = ctypes.CDLL(str(built.library())), ctypes.CDLL(str(cpp))
+        self.params_type = type("Params", (ctypes.Structure,),
+                                {"_fields_": [(k, ctypes.c_double) for k in self.names]})
+
+    def check(self, rng, misses, trials=4, poses=200) -> None:
+        """With every parameter moved by up to 10 % (the oracle built with the moved
+        values): Python, C and C++ return the same flags and solutions, each reaching
+        the pose (`misses`: verify.ik_misses), q among them; C's ik_nearest(T, q,
+        params) is q; ik_numeric from near q takes the closed form's seed."""
+        from dh_reference import Robot
+
+        name, module, n = self.built.name, self.built.module(), self.nominal.ndof
+        dp = ctypes.POINTER(ctypes.c_double)
+        for _ in range(trials):
+            values = {k: self.nominal.names[k] * (1 + 0.1 * rng.uniform(-1, 1)) for k in self.names}
+            robot = Robot(self.built.path, overrides=values)
+            params, py_params = self.params_type(**values), module.Params(**values)
+            packed = np.array([values[k] for k in self.names])
+            for q in robot.random_q(rng, poses):
+                T = robot.fk(q)
+                want = module.ik(T, py_params)
+                assert want and misses(robot, [s for s, _ in want], T).max() < 1e-10, (q, want)
+                reported = [v if not j["revolute"] else math.remainder(v, 2 * math.pi)
+                            for v, j in zip(q, robot.joints)]
+                assert min(np.abs(np.angle(np.exp(1j * (s - reported)))).max() for s, _ in want) < 1e-8
+                flat = np.ascontiguousarray(T).ravel()
+                for call, extra in ((getattr(self.c, f"{name}_ik"), ctypes.byref(params)),
+                                    (getattr(self.cpp, f"cpp_{name}_ik"), packed.ctypes.data_as(dp))):
+                    got, flags = np.full(8 * n, np.nan), (ctypes.c_int * 8)()
+                    count = call(flat.ctypes.data_as(dp), extra, got.ctypes.data_as(dp), flags)
+                    assert list(flags[:count]) == [f for _, f in want]
+                    for k, (s, _) in enumerate(want):
+                        assert np.abs(got[n * k:n * (k + 1)] - s).max() < 1e-9
+                near = np.zeros(n)
+                status = getattr(self.c, f"{name}_ik_nearest")(
+                    flat.ctypes.data_as(dp), np.ascontiguousarray(q).ctypes.data_as(dp), ctypes.byref(params),
+                    near.ctypes.data_as(dp))
+                assert status >= 0 and np.abs(near - q).max() < 1e-8
+            q = robot.random_q(rng, 1)[0]
+            solution, info = module.ik_numeric(robot.fk(q), q + 0.05, params=py_params)
+            assert solution is not None and info["iterations"] <= 3, info
+            assert misses(robot, [solution], robot.fk(q)).max() < 1e-10
+
+
 class CppIK(CIK):
     """The C++ header's ik and ik_nearest through the shims: the same calls as CIK."""
 

@@ -184,14 +184,19 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
     assert {"wrist"} <= kinds
 
 
-def test_robots_without_a_spherical_wrist_say_why(generated, python_module):
+# The shipped robots with a closed form: WITH_IK, and the arms with every axis
+# parallel (tests/test_ik_planar.py).
+CLOSED_FORM = WITH_IK + [p for p in SHIPPED if p.stem in ("scara", "planar3r")]
+
+
+def test_robots_without_a_closed_form_say_why(generated, python_module):
     for path in SHIPPED:
         meta = json.loads((generated / path.stem / f"{path.stem}.json").read_text())
         module = python_module(path.stem)
-        assert meta["ik"]["closed_form"] == (path in WITH_IK)
-        assert hasattr(module, "ik") == (path in WITH_IK)
+        assert meta["ik"]["closed_form"] == (path in CLOSED_FORM)
+        assert hasattr(module, "ik") == (path in CLOSED_FORM)
         for name in (f"{path.stem}.h", f"{path.stem}.hpp"):     # C, C++: the same functions
             text = (generated / path.stem / name).read_text()
-            assert (re.search(r"\b(\w+_)?ik(_nearest)?\(", text) is not None) == (path in WITH_IK), name
-        if path not in WITH_IK:
+            assert (re.search(r"\b(\w+_)?ik(_nearest)?\(", text) is not None) == (path in CLOSED_FORM), name
+        if path not in CLOSED_FORM:
             assert meta["ik"]["reason"]

@@ -18,9 +18,10 @@ import pytest
 import newton
 from conftest import ROOT
 from dh_reference import Robot
-from helpers import CIK, CppIK, check_ik_languages_agree, cpp_ik_library
+from generator import pipeline
+from helpers import CIK, CppIK, StructIK, check_ik_languages_agree, cpp_ik_library
 from robotgen import generate
-from verify import in_limit_turn
+from verify import ik_misses, in_limit_turn
 
 UR5 = (ROOT / "robots" / "ur5.yaml").read_text()
 LENGTHS = """parameters:
@@ -116,7 +117,7 @@ def test_random_poses_in_c(name, arms):
 
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_python_c_and_cpp_agree(name, arms):
-    robot, module, c, cpp = arms[name][:4]
+    robot, module, c, cpp = arms[name]
     check_ik_languages_agree(robot, module, c, cpp, robot.random_q(np.random.default_rng(18), 200))
 
 
@@ -292,3 +293,29 @@ def test_unreachable_poses_have_no_solution(name, arms):
     for solve in (module.ik, c.ik, cpp.ik):
         assert solve(far) == []
     assert module.ik_nearest(far, np.zeros(6)) is None and c.nearest(far, np.zeros(6))[0] == -1
+
+
+@pytest.mark.parametrize("name", ["ur5", "ur5_modified"])
+def test_struct_parameters_calibrated_at_run_time(name, tmp_path):
+    """--params struct: every length moved by up to 10 % at run time (a calibrated
+    UR5); Python, C and C++ agree, every solution reaches the calibrated pose, q is
+    among them, ik_nearest returns q, ik_numeric takes the closed form's seed."""
+    built = generate(tmp_path, VARIANTS[name], pipeline.Options(params="struct"))
+    StructIK(built).check(np.random.default_rng(23), ik_misses, trials=3, poses=150)
+
+
+def test_equal_links_nearly_folded_are_not_taken_for_theta2_free(tmp_path):
+    """Regression (as in the planar class): with a2 = a3, theta3 within 2e-7 rad of
+    folded was merged to pi by angle, making theta2 look free and missing the pose;
+    roots merge only where the 2R is folded within IK_EPS."""
+    text = UR5.replace("name: ur5", "name: ur5_equal").replace("a3: -0.39225", "a3: -0.425")
+    built = generate(tmp_path, text)
+    robot, module = Robot(built.path), built.module()
+    c = CIK(built.library(), built.name, 6)
+    rng = np.random.default_rng(24)
+    for delta in (1e-9, 3e-8, 9e-8, 1.1e-7, 1e-6):
+        q = robot.random_q(rng, 1)[0]
+        q[2] = math.pi - delta - robot.joints[2]["offset"]
+        T = robot.fk(q)
+        for solve in (module.ik, c.ik):
+            _check(robot, T, solve(T))

@@ -2,10 +2,12 @@
 the shipped SCARA and planar 3R and four class members written here: a planar 2R in
 standard DH (the yaw is not set by the arm: it must match); a SCARA in modified DH with
 the lift first, a flipped axis, offsets, a tilted base and a turned tool; an RRP arm
-(the lift last, standard DH, a constant theta, a tilt after the last axis); and a 2R
-and a 3R with equal links, whose first joint is free where the target is on its axis.
+(the lift last, standard DH, a constant theta, a tilt after the last axis); an RRRP
+(a constant turn after the last revolute joint, a DH-row tool); a flipped 2R with a
+tool off to the side; and a 2R and a 3R with equal links, whose first joint is free
+where the target is on its axis.
 An arm with two revolute joints does not set the yaw: its solutions are held to the
-pose's position and tool axis (verify.ik_misses).
+pose's position and to its rotation up to a turn about the axes (verify.ik_misses).
 Oracles: the NumPy DH product, multi-start Newton (tests/newton.py), and poses built
 in joint space onto each singular set."""
 
@@ -14,7 +16,6 @@ from __future__ import annotations
 import itertools
 import math
 
-import ctypes
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,8 @@ import pytest
 import newton
 from conftest import ROOT, compile_shared
 from dh_reference import Robot
-from helpers import CIK, CppIK, check_ik_languages_agree, compile_cpp, cpp_ik_library
+from generator import pipeline
+from helpers import CIK, CppIK, StructIK, check_ik_languages_agree, cpp_ik_library
 from robotgen import generate
 from verify import ik_misses, reported, within_limits
 
@@ -56,6 +58,24 @@ joints:
   - {type: revolute,  alpha: 0,  a: 0.25, d: 0.05}
   - {type: prismatic, alpha: pi/2, a: 0.06, theta: 0.7, limits: [0, 0.3]}
 """,
+    "rrrp": """name: rrrp
+convention: standard
+angle_unit: deg
+joints:
+  - {type: revolute,  alpha: 0,   a: 0.3,  d: 0.2}
+  - {type: revolute,  alpha: 180, a: 0.25, d: 0,    offset: 15}
+  - {type: revolute,  alpha: 0,   a: 0.1,  d: 0.02, limits: [-300, 300]}
+  - {type: prismatic, alpha: 0,   a: 0.04, theta: -40, limits: [0, 0.2]}
+tool: {alpha: 30, a: 0.03, theta: 20, d: 0.05}
+""",
+    "flip2r": """name: flip2r
+convention: modified
+angle_unit: rad
+joints:
+  - {type: revolute, alpha: 0,  a: 0,   d: 0.1}
+  - {type: revolute, alpha: pi, a: 0.4, d: 0.05, offset: 0.3}
+tool: {xyz: [0.25, 0.07, 0.03], rpy: [0.1, 0.2, 0.3]}
+""",
     "equal2r": """name: equal2r
 convention: standard
 angle_unit: rad
@@ -79,8 +99,7 @@ BRANCH_ELBOW, SHOULDER, ELBOW, OUTSIDE = 2, 8, 16, 64
 
 @pytest.fixture(scope="module")
 def arms(tmp_path_factory):
-    """name -> (Robot, Python module, C, C++, the JSON's ik task): each generated and
-    compiled once here."""
+    """name -> (Robot, Python module, C, C++): each generated and compiled once here."""
     built = {name: generate(tmp_path_factory.mktemp(name), text) for name, text in VARIANTS.items()}
     cpp = cpp_ik_library([b.out for b in built.values()], tmp_path_factory.mktemp("cpp") / "ik.so")
     out = {}
@@ -88,7 +107,7 @@ def arms(tmp_path_factory):
         assert b.meta["ik"]["closed_form"] and b.meta["ik"]["class"] == "all axes parallel", b.meta["ik"]
         robot = Robot(b.path)
         out[name] = (robot, b.module(), CIK(b.library(), b.name, robot.ndof),
-                     CppIK(cpp, b.name, robot.ndof), b.meta["ik"]["task"])
+                     CppIK(cpp, b.name, robot.ndof))
     return out
 
 
@@ -99,12 +118,12 @@ def _gap(robot, a, b) -> float:
     return float(np.abs(d).max())
 
 
-def _check(robot, task, T, sols, q=None, near=1e-8):
+def _check(robot, T, sols, q=None, near=1e-8):
     """Every solution reaches T, they are distinct, and q (if given) is among them."""
     assert sols, "a reachable pose has solutions"
     qs = [s for s, _ in sols]
     assert np.all(np.isfinite(qs))
-    assert ik_misses(robot, qs, T, task).max() < 1e-10
+    assert ik_misses(robot, qs, T).max() < 1e-10
     assert all(_gap(robot, a, b) > 1e-7 for a, b in itertools.combinations(qs, 2))
     if q is not None:         # as ik reports it; near a singularity, up to a turn (at +-pi)
         want = reported(robot, q)
@@ -116,20 +135,20 @@ def _check(robot, task, T, sols, q=None, near=1e-8):
 def test_random_poses_in_c(name, arms):
     """10,000 poses fk(q), q uniform within the limits: 2 solutions each (elbow up and
     down) unless singular, every one reaching the pose, q among them."""
-    robot, _, c, _, task = arms[name]
+    robot, _, c, _ = arms[name]
     rng = np.random.default_rng(31)
     counts = []
     for q in robot.random_q(rng, POSES):
         T = robot.fk(q)
         sols = c.ik(T)
-        _check(robot, task, T, sols, q, 1e-6 if any(f & (SHOULDER | ELBOW) for _, f in sols) else 1e-8)
+        _check(robot, T, sols, q, 1e-6 if any(f & (SHOULDER | ELBOW) for _, f in sols) else 1e-8)
         counts.append(len(sols))
     assert counts.count(2) > 0.99 * POSES
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_python_c_and_cpp_agree(name, arms):
-    robot, module, c, cpp = arms[name][:4]
+    robot, module, c, cpp = arms[name]
     check_ik_languages_agree(robot, module, c, cpp, robot.random_q(np.random.default_rng(32), 300))
 
 
@@ -137,7 +156,7 @@ def test_python_c_and_cpp_agree(name, arms):
 def test_degenerate_angles(name, arms):
     """Every revolute joint at 0, +-pi/2 or pi (a prismatic one in its range): every
     solution reaches the pose, in every language, and ik_nearest(T, q) returns q."""
-    robot, module, c, cpp, task = arms[name]
+    robot, module, c, cpp = arms[name]
     values = [0.0, math.pi / 2, -math.pi / 2, math.pi]
     rng = np.random.default_rng(33)
     for combo in itertools.product(values, repeat=robot.ndof):
@@ -147,7 +166,7 @@ def test_degenerate_angles(name, arms):
                 q[k] = robot.random_q(rng, 1)[0][k]
         T = robot.fk(q)
         for solve in (module.ik, c.ik, cpp.ik):
-            _check(robot, task, T, solve(T))
+            _check(robot, T, solve(T))
         near, _ = module.ik_nearest(T, q, within_limits=False)
         assert _gap(robot, near, q) < 1e-6, (q, near)
 
@@ -204,14 +223,14 @@ def test_stretched_and_folded_elbow(name, arms):
     """Poses with the 2R stretched or folded (searched in joint space on the oracle's
     geometry): one solution, flagged _IK_ELBOW_SINGULAR, that reaches the pose, and
     q (where it is within the limits and joint 1 is not free)."""
-    robot, module, c, cpp, task = arms[name]
+    robot, module, c, cpp = arms[name]
     rng = np.random.default_rng(34)
     for q in _elbow_singular(robot, rng, 20):
         T = robot.fk(q)
         for solve in (module.ik, c.ik, cpp.ik):
             sols = solve(T)
             free = any(f & SHOULDER for _, f in sols)      # equal links folded: joint 1 free
-            _check(robot, task, T, sols, None if free or not within_limits(robot, q) else q, 1e-6)
+            _check(robot, T, sols, None if free or not within_limits(robot, q) else q, 1e-6)
             assert len(sols) == 1 and sols[0][1] & ELBOW, sols
 
 
@@ -219,7 +238,7 @@ def test_stretched_and_folded_elbow(name, arms):
 def test_first_joint_free_where_the_target_is_on_its_axis(name, arms):
     """Equal links folded, the 2R's target on axis 1: joint 1 is free (0 in ik, q_ref's
     value in ik_nearest), flagged _IK_SHOULDER_SINGULAR and _IK_ELBOW_SINGULAR."""
-    robot, module, c, cpp, task = arms[name]
+    robot, module, c, cpp = arms[name]
     rng = np.random.default_rng(35)
     for _ in range(20):
         q = robot.random_q(rng, 1)[0]
@@ -227,7 +246,7 @@ def test_first_joint_free_where_the_target_is_on_its_axis(name, arms):
         T = robot.fk(q)
         for solve in (module.ik, c.ik, cpp.ik):
             sols = solve(T)
-            _check(robot, task, T, sols)
+            _check(robot, T, sols)
             assert len(sols) == 1 and sols[0][1] & SHOULDER and sols[0][1] & ELBOW
             assert abs(sols[0][0][0]) < 1e-12
         for nearest in (c.nearest, cpp.nearest):
@@ -254,7 +273,7 @@ def test_poses_the_arm_cannot_take_have_no_solution(name, arms):
     joint), by 1e-5 has no solution in any language; tilted by 1e-8 (a pose rounded
     to float is off by that much) it is solved (within IK_POSE_EPS = 1e-6): the
     solutions reach it but for the tilt."""
-    robot, module, c, cpp, task = arms[name]
+    robot, module, c, cpp = arms[name]
     revolute = [j["revolute"] for j in robot.joints]
     frames = robot.frames(np.zeros(robot.ndof))        # the joints' common axis, base frame
     axis = frames[1 if robot.convention == "modified" else 0][:3, 2]
@@ -275,7 +294,7 @@ def test_poses_the_arm_cannot_take_have_no_solution(name, arms):
         slight = _turned(T, tilt_axis, 1e-8)
         sols = c.ik(slight)
         # the nearest pose the arm takes: off by the tilt itself, 1e-8
-        assert sols and ik_misses(robot, [s for s, _ in sols], slight, task).max() < 1.5e-8
+        assert sols and ik_misses(robot, [s for s, _ in sols], slight).max() < 1.5e-8
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))
@@ -284,7 +303,7 @@ def test_float_builds_reach_the_pose(name, arms, tmp_path):
     defaults, IK_EPS 1e-6 and IK_POSE_EPS 1e-4): at 1,000 poses rounded to float, the
     same solution count as double away from the singular sets, and every solution
     reproduces the pose to 1e-4 (of the scale for positions)."""
-    robot, module, _, _, task = arms[name]
+    robot, module, _, _ = arms[name]
     out = Path(module.__file__).parent
     c = CIK(compile_shared([out / f"{robot.name}.c"], tmp_path / "float.so", ["KINEGEN_USE_FLOAT"]),
             robot.name, robot.ndof, np.float32)
@@ -298,14 +317,14 @@ def test_float_builds_reach_the_pose(name, arms, tmp_path):
             if not any(f & (SHOULDER | ELBOW) for _, f in want):
                 assert len(sols) == len(want), (q, sols, want)
             if sols:
-                assert ik_misses(robot, [s for s, _ in sols], T, task).max() < 1e-4
+                assert ik_misses(robot, [s for s, _ in sols], T).max() < 1e-4
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_newton_finds_no_solution_the_ik_missed(name, arms):
     """The solutions are all there is: multi-start Newton from 200 starts finds none
     that the IK does not return."""
-    robot, _, c, _, task = arms[name]
+    robot, _, c, _ = arms[name]
     rng = np.random.default_rng(37)
     for q in robot.random_q(rng, 4):
         T = robot.fk(q)
@@ -316,7 +335,7 @@ def test_newton_finds_no_solution_the_ik_missed(name, arms):
 
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_unreachable_poses_have_no_solution(name, arms):
-    robot, module, c, cpp, task = arms[name]
+    robot, module, c, cpp = arms[name]
     q = robot.random_q(np.random.default_rng(38), 1)[0]
     far = robot.fk(q)
     far[:3, 3] += 3 * robot.reach() * far[:3, 0]        # in the arm's plane, out of reach
@@ -362,96 +381,46 @@ base: {xyz: [0.2, -0.1, 0.8], rpy: [0.3, -0.2, 0.9]}
 tool: {xyz: [0.04, -0.01, tz], rpy: [0.2, -0.3, 0.6]}
 """,
 }
-CPP_STRUCT_SHIM = """
-#include "{robot}.hpp"
-extern "C" int cpp_{robot}_ik(const double* T, const double* p, double* q, int* flags) {{
-    Eigen::Matrix<double, 4, 4> m;
-    for (int k = 0; k < 16; ++k) m(k / 4, k % 4) = T[k];
-    {robot}::Params<double> params;
-{assign}
-    const {robot}::IkSolutions<double> sols = {robot}::ik<double>(m, params);
-    for (int s = 0; s < sols.count; ++s) {{
-        flags[s] = sols.flags[std::size_t(s)];
-        for (int j = 0; j < {robot}::ndof; ++j) q[{robot}::ndof * s + j] = sols.q[std::size_t(s)](j);
-    }}
-    return sols.count;
-}}
-"""
-
-
 @pytest.fixture(scope="module")
 def struct_arms(tmp_path_factory):
-    """name -> (the robot file, its ik task, parameter names, Python module, C library,
-    C++ library)."""
-    from generator import pipeline
-
-    out = {}
-    for name, text in STRUCT_VARIANTS.items():
-        built = generate(tmp_path_factory.mktemp(f"struct_{name}"), text, pipeline.Options(params="struct"))
-        assert built.meta["ik"]["closed_form"], built.meta["ik"]
-        robot = Robot(built.path)
-        names = list(robot.data["parameters"])
-        assign = "\n".join(f"    params.{n} = p[{k}];" for k, n in enumerate(names))
-        cpp = compile_cpp(built.out / "shim.cpp", CPP_STRUCT_SHIM.format(robot=built.name, assign=assign),
-                          [built.out], built.out / "shim.so")
-        out[name] = (built.path, built.meta["ik"]["task"], names, built.module(),
-                     ctypes.CDLL(str(built.library())), ctypes.CDLL(str(cpp)))
-    return out
+    """name -> the robot generated with --params struct, and compiled (helpers.StructIK)."""
+    return {name: StructIK(generate(tmp_path_factory.mktemp(f"struct_{name}"), text,
+                                    pipeline.Options(params="struct")))
+            for name, text in STRUCT_VARIANTS.items()}
 
 
 @pytest.mark.parametrize("name", list(STRUCT_VARIANTS))
 def test_struct_parameters_calibrated_at_run_time(name, struct_arms):
-    """With every parameter moved by up to 10 %, in Python, C and C++: the same
-    flags and solutions, each reaching the calibrated robot's pose (the oracle built
-    with the moved values), q among them, and C's ik_nearest(T, q, params) is q."""
-    path, task, names, module, lib, cpp = struct_arms[name]
-    nominal = Robot(path)
-    n = nominal.ndof
-    dp = ctypes.POINTER(ctypes.c_double)
-
-    class Params(ctypes.Structure):
-        _fields_ = [(k, ctypes.c_double) for k in names]
-
-    rng = np.random.default_rng(40)
-    for trial in range(4):
-        values = {k: nominal.names[k] * (1 + 0.1 * rng.uniform(-1, 1)) for k in names}
-        robot = Robot(path, overrides=values)
-        params = Params(**values)
-        py_params = module.Params(**values)
-        packed = np.array([values[k] for k in names])
-        for q in robot.random_q(rng, 200):
-            T = robot.fk(q)
-            want = module.ik(T, py_params)
-            _check(robot, task, T, want, q)
-            flat = np.ascontiguousarray(T).ravel()
-            for call, extra in ((getattr(lib, f"{nominal.name}_ik"), ctypes.byref(params)),
-                                (getattr(cpp, f"cpp_{nominal.name}_ik"), packed.ctypes.data_as(dp))):
-                got, flags = np.full(2 * n, np.nan), (ctypes.c_int * 2)()
-                count = call(flat.ctypes.data_as(dp), extra, got.ctypes.data_as(dp), flags)
-                assert list(flags[:count]) == [f for _, f in want]
-                for k, (s, _) in enumerate(want):
-                    assert np.abs(got[n * k:n * (k + 1)] - s).max() < 1e-9
-            near = np.zeros(n)
-            status = getattr(lib, f"{nominal.name}_ik_nearest")(
-                flat.ctypes.data_as(dp), np.ascontiguousarray(q).ctypes.data_as(dp), ctypes.byref(params),
-                near.ctypes.data_as(dp))
-            assert status >= 0 and np.abs(near - q).max() < 1e-8
-        # the numerical IK, seeded by the closed form on the calibrated geometry
-        q = robot.random_q(rng, 1)[0]
-        solution, info = module.ik_numeric(robot.fk(q), q + 0.05, params=py_params)
-        assert solution is not None and info["iterations"] <= 3, info
-        assert ik_misses(robot, [solution], robot.fk(q), None).max() < 1e-10
+    """With every parameter moved by up to 10 %: Python, C and C++ agree, every
+    solution reaches the calibrated robot's pose, q is among them, ik_nearest returns
+    q, ik_numeric is seeded by the closed form (helpers.StructIK.check)."""
+    struct_arms[name].check(np.random.default_rng(40), ik_misses)
 
 
 def test_struct_parameters_that_can_break_the_class_get_no_closed_form(tmp_path):
     """A twist written as a parameter (nominally 0): a calibration can tilt the axis,
     so with --params struct there is no closed form, and the JSON says why; with the
     parameters as constants the nominal robot has one."""
-    from generator import pipeline
-
     text = STRUCT_VARIANTS["planar3r"].replace("parameters:\n", "parameters:\n  tw: 0\n").replace(
         "name: planar3r", "name: twisted").replace("{type: revolute, alpha: 0, a: l2, d: 0}",
                                                   "{type: revolute, alpha: tw, a: l2, d: 0}")
     meta = generate(tmp_path / "struct", text, pipeline.Options(params="struct")).meta["ik"]
     assert not meta["closed_form"] and "holds for the robot file's values only" in meta["reason"]
     assert generate(tmp_path / "const", text).meta["ik"]["closed_form"]
+
+
+@pytest.mark.parametrize("name", ["equal2r", "equal3r"])
+def test_equal_links_nearly_folded_are_not_taken_for_the_axis(name, arms):
+    """Regression: the elbow's two roots were merged by angle (closer than 2e-7 rad)
+    even where the target was not on the first axis by the length test; the merged
+    root pi made joint 1 look free (set to 0), missing the pose by up to 1e-7 of the
+    reach. Now roots merge only where the 2R is stretched or folded within IK_EPS."""
+    robot, module, c, cpp = arms[name]
+    for delta in (1e-9, 3e-8, 9e-8, 1.1e-7, 1e-6):
+        q = np.zeros(robot.ndof)
+        q[0], q[1] = 0.3, math.pi - delta
+        T = robot.fk(q)
+        for solve in (module.ik, c.ik, cpp.ik):
+            sols = solve(T)
+            _check(robot, T, sols, q, 1e-6)
+            assert not any(f & SHOULDER for _, f in sols), (delta, sols)

@@ -14,7 +14,6 @@ tests finds no solution the IK missed, and ik_nearest(fk(q), q) returns q.
 from __future__ import annotations
 
 import itertools
-import math
 
 import numpy as np
 from hypothesis import given, note
@@ -73,7 +72,7 @@ def test_closed_form_ik_of_a_drawn_flat_arm_with_run_time_parameters(text, tmp_p
             T = robot.fk(q)
             sols = module.ik(T, params)
             assert sols, "a reachable pose has solutions"
-            assert ik_misses(robot, [s for s, _ in sols], T, meta["task"]).max() < 1e-10, sols
+            assert ik_misses(robot, [s for s, _ in sols], T).max() < 1e-10, sols
             want = reported(robot, q)
             assert min(np.abs(s - want).max() for s, _ in sols) < 1e-8, (q, want, sols)
 
@@ -83,7 +82,6 @@ def _check_drawn(text, tmp_path_factory, kind):
     built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text)
     assert built.meta["ik"]["closed_form"] and built.meta["ik"]["class"] == kind, built.meta["ik"]
     robot, module = Robot(built.path), built.module()
-    task = built.meta["ik"].get("task")
     c = CIK(built.library(), built.name, robot.ndof)
     cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, robot.ndof)
     rng = np.random.default_rng(len(text))
@@ -94,7 +92,7 @@ def _check_drawn(text, tmp_path_factory, kind):
         for (a, _), (b, _), (h, _) in zip(python, compiled, header):
             assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
         assert python, "a reachable pose has solutions"
-        assert ik_misses(robot, [s for s, _ in python], T, task).max() < 1e-10, python
+        assert ik_misses(robot, [s for s, _ in python], T).max() < 1e-10, python
         sols = [s for s, _ in python]
         assert all(_wrapped_gap(a, b) > 1e-7 for a, b in itertools.combinations(sols, 2))
         want = reported(robot, q)

@@ -130,12 +130,19 @@ def reported(robot: Robot, q) -> np.ndarray:
                      for v, j in zip(q, robot.joints)])
 
 
-def ik_misses(robot: Robot, sols, T, task: str | None) -> np.ndarray:
+def sets_yaw(robot: Robot) -> bool:
+    """Whether the arm sets the yaw of its pose, from the robot file alone: every arm
+    of 6 joints or more, and an arm with three revolute joints; an arm with two (a
+    planar 2R, an RRP) reaches a position at a yaw of its own."""
+    return robot.ndof >= 6 or sum(j["revolute"] for j in robot.joints) >= 3
+
+
+def ik_misses(robot: Robot, sols, T) -> np.ndarray:
     """How far each solution's fk is from T: rotation entries, and position over the
-    robot's scale. An arm that does not set the yaw (its JSON's ik task without yaw)
-    is held to T's position, its rotation to T's up to a turn about the joints' axis."""
+    robot's scale. An arm that does not set the yaw (sets_yaw) is held to T's
+    position, its rotation to T's up to a turn about the joints' axis."""
     got = robot.fk_batch(np.array(sols, dtype=float).reshape(-1, robot.ndof))
-    if task is None or "yaw" in task:
+    if sets_yaw(robot):
         rotation = np.abs(got[:, :3, :3] - T[:3, :3]).max(axis=(1, 2))
     else:         # fk(s) R T R^T turns about the joints' common axis: it keeps the axis
         frames = robot.frames(np.zeros(robot.ndof))
@@ -145,14 +152,14 @@ def ik_misses(robot: Robot, sols, T, task: str | None) -> np.ndarray:
     return np.maximum(rotation, np.abs(got[:, :3, 3] - T[:3, 3]).max(axis=1) / scale(robot))
 
 
-def _check_ik(module, robot: Robot, qs, task) -> None:
+def _check_ik(module, robot: Robot, qs) -> None:
     """The closed-form ik at fk(q): every solution reproduces the pose (NumPy DH
     product), q is among them, and ik_nearest(fk(q), q) is q."""
     for q in qs:
         T = robot.fk(q)
         sols = module.ik(T)
         assert sols, f"ik: no solution for the reachable pose of q = {list(q)}"
-        assert ik_misses(robot, [s for s, _ in sols], T, task).max() < 1e-10, ("ik", q, sols)
+        assert ik_misses(robot, [s for s, _ in sols], T).max() < 1e-10, ("ik", q, sols)
         want = reported(robot, q)
         assert min(np.abs(s - want).max() for s, _ in sols) < 1e-6, ("ik misses q", q, sols)
         near, _ = module.ik_nearest(T, q, within_limits=False)
@@ -201,7 +208,7 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
         _check_orientation(module, want["fk"][:3, :3])
         _check_dls(module, robot, want["jacobian"], q, size)
     if meta["ik"]["closed_form"]:
-        _check_ik(module, robot, qs, meta["ik"].get("task"))
+        _check_ik(module, robot, qs)
     _check_differential(module, robot, qs[0], size)
     _check_sigma(module, robot, qs[0])
     _check_redundancy(module, robot, qs[0])

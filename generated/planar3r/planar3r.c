@@ -1854,7 +1854,8 @@ static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, pla
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach); the pose's components the arm cannot set (tilt, height)
  * must match within IK_POSE_EPS (rotation entries and radians; lengths at IK_POSE_EPS *
- * IK_SCALE); two roots closer than IK_ROOT_EPS (rad) are one root, returned once. */
+ * IK_SCALE); where the 2R is stretched or folded (within IK_EPS), its two roots are returned
+ * once if they are less than 2 IK_ROOT_EPS (rad) apart. */
 #if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
 #ifndef PLANAR3R_IK_EPS
 #define PLANAR3R_IK_EPS 1e-6f
@@ -1925,7 +1926,7 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
      * exact near the stretched and the folded elbow */
     D2 = (stretch > 0 ? stretch : 0) * (PLANAR3R_R(0.9) + dist) * (fold > 0 ? fold : 0) * (dist + PLANAR3R_R(0.1));
     n2 = planar3r_roots(PLANAR3R_R(0.0), PLANAR3R_R(0.4), dist * dist - PLANAR3R_R(0.41), D2,
-                        PLANAR3R_IK_ROOT_EPS * PLANAR3R_IK_ROOT_EPS * PLANAR3R_R(0.4) * PLANAR3R_R(0.4), roots2);
+                        sing2 ? PLANAR3R_IK_ROOT_EPS * PLANAR3R_IK_ROOT_EPS * PLANAR3R_R(0.4) * PLANAR3R_R(0.4) : PLANAR3R_R(-1.0), roots2);
     for (b2 = 0; b2 < n2; ++b2) {
         const planar3r_real psi2 = roots2[b2], cpsi2 = PLANAR3R_COS(psi2), spsi2 = PLANAR3R_SIN(psi2);
         const planar3r_real kx = PLANAR3R_R(0.4)*cpsi2 + PLANAR3R_R(0.5), ky = PLANAR3R_R(0.4)*spsi2;

@@ -424,7 +424,7 @@ void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qd
 #define PLANAR3R_IK_MAX 2
 #define PLANAR3R_IK_BRANCH_ELBOW 2       /* the second solution of the 2R */
 #define PLANAR3R_IK_SHOULDER_SINGULAR 8  /* the 2R's target on the first axis (equal links): the joint free */
-#define PLANAR3R_IK_ELBOW_SINGULAR 16    /* the 2R stretched or folded: one solution */
+#define PLANAR3R_IK_ELBOW_SINGULAR 16    /* the 2R stretched or folded: a double root */
 #define PLANAR3R_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
 
 /*

@@ -898,13 +898,13 @@ inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<
 constexpr int IK_MAX = 2;
 constexpr int IK_BRANCH_ELBOW = 2;       // the second solution of the 2R
 constexpr int IK_SHOULDER_SINGULAR = 8;  // the 2R's target on the first axis (equal links): the joint free
-constexpr int IK_ELBOW_SINGULAR = 16;    // the 2R stretched or folded: one solution
+constexpr int IK_ELBOW_SINGULAR = 16;    // the 2R stretched or folded: a double root
 constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
 
 // Tolerances, as the C's PLANAR3R_IK_EPS, _IK_POSE_EPS, _IK_ROOT_EPS and _IK_SCALE (float
 // defaults below double): lengths are compared at ik_eps() * ik_scale(); the pose's components
-// the arm cannot set must match within ik_pose_eps() (lengths: times ik_scale()); two roots
-// closer than ik_root_eps() (rad) are one, returned once.
+// the arm cannot set must match within ik_pose_eps() (lengths: times ik_scale()); where the
+// 2R is stretched or folded, its two roots are returned once if less than 2 ik_root_eps() apart.
 template <typename Scalar>
 inline Scalar ik_eps()
 {
@@ -1085,7 +1085,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
                       (fold > Scalar(0) ? fold : Scalar(0)) * (dist + Scalar(0.1));
     Scalar roots2[2];
     const int n2 = roots<Scalar>(Scalar(0.0), Scalar(0.4), dist * dist - Scalar(0.41), D2,
-                                 root_eps * root_eps * Scalar(0.4) * Scalar(0.4), roots2);
+                                 sing2 ? root_eps * root_eps * Scalar(0.4) * Scalar(0.4) : Scalar(-1), roots2);
     for (int b2 = 0; b2 < n2; ++b2) {
         const Scalar psi2 = roots2[b2], cpsi2 = cos(psi2), spsi2 = sin(psi2);
         const Scalar kx = Scalar(0.4)*cpsi2 + Scalar(0.5), ky = Scalar(0.4)*spsi2;

@@ -1852,7 +1852,8 @@ static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real D, s
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach); the pose's components the arm cannot set (tilt)
  * must match within IK_POSE_EPS (rotation entries and radians; lengths at IK_POSE_EPS *
- * IK_SCALE); two roots closer than IK_ROOT_EPS (rad) are one root, returned once. */
+ * IK_SCALE); where the 2R is stretched or folded (within IK_EPS), its two roots are returned
+ * once if they are less than 2 IK_ROOT_EPS (rad) apart. */
 #if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
 #ifndef SCARA_IK_EPS
 #define SCARA_IK_EPS 1e-6f
@@ -1919,7 +1920,7 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
      * exact near the stretched and the folded elbow */
     D2 = (stretch > 0 ? stretch : 0) * (SCARA_R(0.55) + dist) * (fold > 0 ? fold : 0) * (dist + SCARA_R(0.1));
     n2 = scara_roots(SCARA_R(0.0), SCARA_R(0.14625), dist * dist - SCARA_R(0.15625), D2,
-                        SCARA_IK_ROOT_EPS * SCARA_IK_ROOT_EPS * SCARA_R(0.14625) * SCARA_R(0.14625), roots2);
+                        sing2 ? SCARA_IK_ROOT_EPS * SCARA_IK_ROOT_EPS * SCARA_R(0.14625) * SCARA_R(0.14625) : SCARA_R(-1.0), roots2);
     for (b2 = 0; b2 < n2; ++b2) {
         const scara_real psi2 = roots2[b2], cpsi2 = SCARA_COS(psi2), spsi2 = SCARA_SIN(psi2);
         const scara_real kx = SCARA_R(0.225)*cpsi2 + SCARA_R(0.325), ky = SCARA_R(0.225)*spsi2;

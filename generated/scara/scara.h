@@ -425,7 +425,7 @@ void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], sc
 #define SCARA_IK_MAX 2
 #define SCARA_IK_BRANCH_ELBOW 2       /* the second solution of the 2R */
 #define SCARA_IK_SHOULDER_SINGULAR 8  /* the 2R's target on the first axis (equal links): the joint free */
-#define SCARA_IK_ELBOW_SINGULAR 16    /* the 2R stretched or folded: one solution */
+#define SCARA_IK_ELBOW_SINGULAR 16    /* the 2R stretched or folded: a double root */
 #define SCARA_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
 
 /*

@@ -1196,7 +1196,7 @@ def jacobian_dot_qdot(q, qdot):
 IK_MAX = 2
 IK_BRANCH_ELBOW = 2       # the second solution of the 2R
 IK_SHOULDER_SINGULAR = 8  # the 2R's target on the first axis (equal links): the joint free
-IK_ELBOW_SINGULAR = 16    # the 2R stretched or folded: one solution
+IK_ELBOW_SINGULAR = 16    # the 2R stretched or folded: a double root
 IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
 
 
@@ -1247,7 +1247,7 @@ def _roots(X, Y, Z, D, merge):
 
 IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
 IK_POSE_EPS = 1e-6        # the pose's components the arm cannot set: rotation entries, rad, lengths / IK_SCALE
-IK_ROOT_EPS = 1e-7        # two roots closer than this (rad) are one, returned once
+IK_ROOT_EPS = 1e-7        # the 2R stretched or folded: roots less than 2 IK_ROOT_EPS apart returned once
 IK_SCALE = 1.0     # every constant length summed: a bound of the reach
 
 
@@ -1293,7 +1293,8 @@ def _ik(T, q_ref):
     # |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
     # exact near the stretched and the folded elbow
     D2 = max(stretch, 0.0) * (0.55 + dist) * max(fold, 0.0) * (dist + 0.1)
-    roots2 = _roots(0.0, 0.14625, dist * dist - 0.15625, D2, (IK_ROOT_EPS * 0.14625) ** 2)
+    roots2 = _roots(0.0, 0.14625, dist * dist - 0.15625, D2,
+                    (IK_ROOT_EPS * 0.14625) ** 2 if sing2 else -1.0)
     for b2, psi2 in enumerate(roots2):
         cpsi2, spsi2 = cos(psi2), sin(psi2)
         kx, ky = 0.225*cpsi2 + 0.325, 0.225*spsi2

@@ -2295,7 +2295,7 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
             D3 = (stretch > 0 ? stretch : 0) * (UR5_R(0.81725) + rho) * (fold > 0 ? fold : 0) * (rho + UR5_R(0.03275));
             n3 = ur5_roots(UR5_R(0.0), UR5_R(0.3334125), rho * rho - UR5_R(0.3344850625), D3,
-                                UR5_IK_ROOT_EPS * UR5_IK_ROOT_EPS * UR5_R(0.3334125) * UR5_R(0.3334125), roots3);
+                                sing3 ? UR5_IK_ROOT_EPS * UR5_IK_ROOT_EPS * UR5_R(0.3334125) * UR5_R(0.3334125) : UR5_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur5_real theta3 = roots3[b3], c3 = UR5_COS(theta3), s3 = UR5_SIN(theta3);
                 const ur5_real k1 = -UR5_R(0.39225)*c3 + UR5_R(-0.425), k2 = -UR5_R(0.39225)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

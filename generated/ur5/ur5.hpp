@@ -1371,7 +1371,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
                               (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.03275));
             Scalar roots3[2];
             const int n3 = roots<Scalar>(Scalar(0), Scalar(0.3334125), rho * rho - Scalar(0.3344850625), D3,
-                                         root_eps * root_eps * Scalar(0.3334125) * Scalar(0.3334125), roots3);
+                                         sing3 ? root_eps * root_eps * Scalar(0.3334125) * Scalar(0.3334125) : Scalar(-1), roots3);
             for (int b3 = 0; b3 < n3; ++b3) {
                 const Scalar theta3 = roots3[b3], c3 = cos(theta3), s3 = sin(theta3);
                 const Scalar k1 = -Scalar(0.39225)*c3 + Scalar(-0.425), k2 = -Scalar(0.39225)*s3;    // (ox, oy) = Rz(theta2)(k1, k2)

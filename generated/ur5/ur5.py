@@ -1725,7 +1725,8 @@ def _ik(T, q_ref):
             sing3 = stretch <= tol or fold <= tol
             # Y^2 - Z^2 factored: exact near the stretched and the folded elbow
             D3 = max(stretch, 0.0) * (0.81725 + rho) * max(fold, 0.0) * (rho + 0.03275)
-            roots3 = _roots(0.0, 0.3334125, rho * rho - 0.3344850625, D3, (IK_ROOT_EPS * 0.3334125) ** 2)
+            roots3 = _roots(0.0, 0.3334125, rho * rho - 0.3344850625, D3,
+                            (IK_ROOT_EPS * 0.3334125) ** 2 if sing3 else -1.0)
             for b3, theta3 in enumerate(roots3):
                 c3, s3 = cos(theta3), sin(theta3)
                 k1, k2 = -0.39225*c3 - 0.425, -0.39225*s3      # (ox, oy) = Rz(theta2)(k1, k2)

@@ -10,7 +10,7 @@ import sympy
 from .. import __version__
 from ..algebra import exprtools
 from ..derive.derived import Derived
-from ..derive.ik import PLANAR
+from ..derive.ik import PARALLEL, PLANAR
 from ..routines import orientation
 from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
@@ -34,7 +34,7 @@ def _escape(code: int) -> str:
 
 
 # The closed-form IK classes emitted with parameters as a run-time struct.
-STRUCT_IK = (PLANAR,)
+STRUCT_IK = (PLANAR, PARALLEL)
 
 
 @dataclass(frozen=True)

@@ -48,7 +48,7 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
     joints = _joints(derived.spec, literal, text, reads)
     if derived.ik.kind == PARALLEL:
         return dict(kind="parallel", max=8, free=True, roots=True,
-                    **parallel.context(derived, text, literal), **joints)
+                    **parallel.context(derived, text, literal, reads), **joints)
     if derived.ik.kind == PLANAR:
         return dict(kind="planar", max=2, free=True, roots=True,
                     **planar.context(derived, text, literal, reads), **joints)

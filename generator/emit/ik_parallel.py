@@ -10,7 +10,7 @@ import sympy
 from ..algebra import exprtools
 from ..derive.derived import Derived
 from .numeric_ik import reach
-from .printers import float_text, numeric
+from .ik_terms import Terms
 
 S = sympy.Symbol
 # The pose T's columns n, s, a and position p (the textbook's names).
@@ -44,21 +44,13 @@ def _dot(u, v):
     return sum((x * y for x, y in zip(u, v)), sympy.Integer(0))
 
 
-def context(derived: Derived, text, literal: str) -> dict:
+def context(derived: Derived, text, literal: str, reads: dict | None = None) -> dict:
+    """`reads`: with --params struct, each parameter symbol -> the symbol printed as
+    its run-time read (params->d4); then every constant is an expression in them."""
     spec, plan = derived.spec, derived.ik.parallel
     values = spec.values
-
-    def exact(expr):
-        return sympy.expand(expr.xreplace(values))
-
-    def raw(expr) -> str:        # the constants are exact already: no expansion
-        return text(numeric(expr))
-
-    def num(value: float) -> str:
-        return literal.format(float_text(value))
-
-    def lit(expr) -> str:
-        return num(exprtools.number(expr, values))
+    terms = Terms(spec, text, literal, reads)
+    exact, raw, lit = terms.exact, terms.raw, terms.lit
 
     c0 = derived.kinematics.base * plan.front
     c6 = plan.back * derived.kinematics.tool
@@ -82,7 +74,7 @@ def context(derived: Derived, text, literal: str) -> dict:
     pw = _rx(al[0]).T * v
     target = (pw[0] - (CPHI * r23s[0] - SPHI * r23s[1]), pw[1] - (SPHI * r23s[0] + CPHI * r23s[1]))
     gx, gy = e * sa[3] * S5, e * (sa[3] * ca[4] * C5 + ca[3] * sa[4])
-    a2, a3 = (exprtools.number(x, values) for x in plan.a[1:3])
+    a2, a3 = (exact(x) for x in plan.a[1:3])
     steps = dict(
         x1=exact(sa[0] * W[0]), y1=exact(-sa[0] * W[1]), z1=exact(plan.k - ca[0] * W[2]),
         m=[exact(x) for x in m],
@@ -106,13 +98,13 @@ def context(derived: Derived, text, literal: str) -> dict:
                for key, v in steps.items()}
     return dict(
         printed,
-        scale=num(reach(derived)),     # > 0: a2, a3 != 0 in the class
+        scale=terms.num(reach(derived)),     # > 0: a2, a3 != 0 in the class
         entries=[(str(POSE[r, c]), 4 * r + c) for r in range(3) for c in range(4)
                  if POSE[r, c] in used],
         pose=[(str(name), raw(x)) for name, x in pose],
         y5=lit(y5), y5_negative=bool(exprtools.number(y5, values) < 0),
-        a2=num(a2), a3=num(a3), stretched=num(abs(a2) + abs(a3)), folded=num(abs(abs(a2) - abs(a3))),
-        y3=num(2 * a2 * a3), sq23=num(a2 * a2 + a3 * a3),
+        a2=lit(a2), a3=lit(a3), stretched=lit(abs(a2) + abs(a3)), folded=lit(abs(abs(a2) - abs(a3))),
+        y3=lit(2 * a2 * a3), sq23=lit(a2 * a2 + a3 * a3),
         # the third link's in-plane part, turned by phi: the wrist case moves phi along it
         link=[lit(r23s[0]), lit(r23s[1])],
         link_norm=lit(sympy.sqrt(r23s[0] ** 2 + r23s[1] ** 2)),

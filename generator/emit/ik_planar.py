@@ -8,11 +8,10 @@ import textwrap
 
 import sympy
 
-from ..algebra import exprtools
 from ..derive.derived import Derived
 from .ik_parallel import POSE, RP, W, _inverse
+from .ik_terms import Terms
 from .numeric_ik import reach
-from .printers import float_text, numeric
 
 S = sympy.Symbol
 PSI1, PSI2, PHI, FREE = sympy.symbols("psi1 psi2 phi theta_free", real=True)
@@ -23,24 +22,8 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
     """`reads`: with --params struct, each parameter symbol -> the symbol printed as
     its run-time read (params->l1); then every constant is an expression in them."""
     spec, plan = derived.spec, derived.ik.planar
-    values = spec.values
-
-    def exact(expr):
-        return sympy.expand(expr.xreplace(reads if reads is not None else values))
-
-    def raw(expr) -> str:
-        return text(numeric(expr))
-
-    def num(value: float) -> str:
-        return literal.format(float_text(value))
-
-    def lit(expr) -> str:
-        """A constant of the robot as an operand: a number, or (struct) the expression
-        of the parameters read, in parentheses where it is not a single term."""
-        if reads is None:
-            return num(exprtools.number(expr, values))
-        value = exact(expr)
-        return raw(value) if value.is_Atom or isinstance(value, sympy.Function) else f"({raw(value)})"
+    terms = Terms(spec, text, literal, reads)
+    exact, raw, lit = terms.exact, terms.raw, terms.lit
 
     front = derived.kinematics.base * plan.front
     reduced = _inverse(sympy.Matrix(front)) * POSE
@@ -71,7 +54,7 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
               W[1] - plan.b0[1] - (SPHI * l3[0] + CPHI * l3[1])]
     k = [l1[0] + CPSI2 * l2[0] - SPSI2 * l2[1], l1[1] + SPSI2 * l2[0] + CPSI2 * l2[1]]
     return dict(
-        scale=num(reach(derived)),       # > 0: the class has two links
+        scale=terms.num(reach(derived)),       # > 0: the class has two links
         entries=[(str(POSE[r, c]), 4 * r + c) for r in range(3) for c in range(4)
                  if POSE[r, c] in used],
         pose=pose,

@@ -262,15 +262,17 @@ def _ik_parallel(plan, tex: _Latex) -> list[str]:
 def _ik_planar(plan, tex: _Latex) -> list[str]:
     three = len(plan.revolute) == 3
     joints = [str(i + 1) for i in plan.revolute]
-    other = (["the tilt"] + ([] if plan.prismatic is not None else ["the height"]) +
-             ([] if three else ["the yaw"]))
+    other = ["the tilt"] + ([] if plan.prismatic is not None else ["the height"])
     lines = [f"Every axis parallel (a planar arm or a SCARA): the arm sets {plan.task} of the "
              "pose, up to 2 solutions; " + " and ".join(other) + " must match the arm's "
-             "(within `IK_POSE_EPS`), else there is no solution. The chain is rewritten as "
+             "(within `IK_POSE_EPS`), else there is no solution"
+             + ("" if three else "; the arm does not set the yaw: each solution reaches the "
+                "pose's position at its own yaw") + ". The chain is rewritten as "
              r"$C_0 \prod_i R_z(\vartheta_i) T_z(d_i) T_x(a_i') R_x(\alpha_i') C_n$ with every "
              r"$\alpha_i'$ 0 or $\pi$ between the axes; the flips move to the end, so that "
-             r"$C_0^{-1} T$ has the yaw $\varphi = \sum_i \sigma_i \vartheta_i$ and the height "
-             r"$\sum_i \sigma_i d_i$ ($\sigma_i = \pm 1$).", ""]
+             r"$C_0^{-1} T$ has the yaw $\varphi = \sum_i \sigma_i \vartheta_i$ (a prismatic "
+             r"joint's constant $\vartheta_i$ included) and the height $\sum_i \sigma_i d_i$ "
+             r"($\sigma_i = \pm 1$; the tool's offset included).", ""]
     steps = []
     if plan.prismatic is not None:
         z = sympy.Symbol("z", real=True)
@@ -287,8 +289,6 @@ def _ik_planar(plan, tex: _Latex) -> list[str]:
                  "joint (free where the target is on its axis).")
     if three:
         steps.append(f"Joint {joints[2]} from the yaw $\\varphi$.")
-    else:
-        steps.append("The yaw of each solution is checked against the pose's.")
     return lines + [f"{k}. {step}" for k, step in enumerate(steps, 1)] + [""]
 
 

@@ -2144,7 +2144,7 @@ static int ur_ur10_wrist_phi(ur_ur10_real vx, ur_ur10_real vy, ur_ur10_real phi0
     const ur_ur10_real r0 = UR_UR10_R(0.0), r1 = UR_UR10_R(-0.1157), length = UR_UR10_R(0.1157);
     const ur_ur10_real norm = UR_UR10_SQRT(vx * vx + vy * vy);
     const ur_ur10_real inner = UR_UR10_FABS(norm - length), outer = norm + length;
-    const ur_ur10_real low = inner > UR_UR10_R(0.03969999999999996) ? inner : UR_UR10_R(0.03969999999999996);
+    const ur_ur10_real low = inner > UR_UR10_R(0.0397) ? inner : UR_UR10_R(0.0397);
     const ur_ur10_real high = outer < UR_UR10_R(1.1843) ? outer : UR_UR10_R(1.1843);
     const ur_ur10_real rho = (low + high) / 2;
     const ur_ur10_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
@@ -2243,7 +2243,7 @@ static int ur_ur10_ik_solve(const ur_ur10_real T[16], const ur_ur10_real *q_ref,
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur10_real ox = c1*wx + s1*wy - UR_UR10_R(0.1157)*sphi, oy = UR_UR10_R(0.1157)*cphi + wz + UR_UR10_R(-0.1273);
             ur_ur10_real rho = UR_UR10_SQRT(ox * ox + oy * oy);
-            ur_ur10_real stretch = UR_UR10_R(1.1843) - rho, fold = rho - UR_UR10_R(0.03969999999999996);
+            ur_ur10_real stretch = UR_UR10_R(1.1843) - rho, fold = rho - UR_UR10_R(0.0397);
             ur_ur10_real roots3[2], D3;
             int n3, b3, sing3;
             if (wrist && (stretch < -tol || fold < -tol)) {
@@ -2260,16 +2260,16 @@ static int ur_ur10_ik_solve(const ur_ur10_real T[16], const ur_ur10_real *q_ref,
                 oy = UR_UR10_R(0.1157)*cphi + wz + UR_UR10_R(-0.1273);
                 rho = UR_UR10_SQRT(ox * ox + oy * oy);
                 stretch = UR_UR10_R(1.1843) - rho;
-                fold = rho - UR_UR10_R(0.03969999999999996);
+                fold = rho - UR_UR10_R(0.0397);
             }
             if (stretch < -tol || fold < -tol) {
                 continue;
             }
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
-            D3 = (stretch > 0 ? stretch : 0) * (UR_UR10_R(1.1843) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR10_R(0.03969999999999996));
+            D3 = (stretch > 0 ? stretch : 0) * (UR_UR10_R(1.1843) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR10_R(0.0397));
             n3 = ur_ur10_roots(UR_UR10_R(0.0), UR_UR10_R(0.7004952), rho * rho - UR_UR10_R(0.70207129), D3,
-                                UR_UR10_IK_ROOT_EPS * UR_UR10_IK_ROOT_EPS * UR_UR10_R(0.7004952) * UR_UR10_R(0.7004952), roots3);
+                                sing3 ? UR_UR10_IK_ROOT_EPS * UR_UR10_IK_ROOT_EPS * UR_UR10_R(0.7004952) * UR_UR10_R(0.7004952) : UR_UR10_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur10_real theta3 = roots3[b3], c3 = UR_UR10_COS(theta3), s3 = UR_UR10_SIN(theta3);
                 const ur_ur10_real k1 = -UR_UR10_R(0.5723)*c3 + UR_UR10_R(-0.612), k2 = -UR_UR10_R(0.5723)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

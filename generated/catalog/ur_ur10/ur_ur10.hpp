@@ -1230,7 +1230,7 @@ inline bool wrist_phi(Scalar vx, Scalar vy, Scalar phi0, Scalar tol, Scalar& phi
     const Scalar r0 = Scalar(0.0), r1 = Scalar(-0.1157), length = Scalar(0.1157);
     const Scalar norm = sqrt(vx * vx + vy * vy);
     const Scalar inner = abs(norm - length), outer = norm + length;
-    const Scalar low = inner > Scalar(0.03969999999999996) ? inner : Scalar(0.03969999999999996);
+    const Scalar low = inner > Scalar(0.0397) ? inner : Scalar(0.0397);
     const Scalar high = outer < Scalar(1.1843) ? outer : Scalar(1.1843);
     if (low > high + tol || norm * length <= tol * ik_scale<Scalar>()) {
         return false;
@@ -1336,7 +1336,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             // frame before Rz(theta2), less the third link; theta3 by the law of cosines
             Scalar ox = c1*wx + s1*wy - Scalar(0.1157)*sphi, oy = Scalar(0.1157)*cphi + wz + Scalar(-0.1273);
             Scalar rho = sqrt(ox * ox + oy * oy);
-            Scalar stretch = Scalar(1.1843) - rho, fold = rho - Scalar(0.03969999999999996);
+            Scalar stretch = Scalar(1.1843) - rho, fold = rho - Scalar(0.0397);
             if (wrist && (stretch < -tol || fold < -tol)) {
                 // The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it
                 Scalar moved;
@@ -1351,7 +1351,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
                 oy = Scalar(0.1157)*cphi + wz + Scalar(-0.1273);
                 rho = sqrt(ox * ox + oy * oy);
                 stretch = Scalar(1.1843) - rho;
-                fold = rho - Scalar(0.03969999999999996);
+                fold = rho - Scalar(0.0397);
             }
             if (stretch < -tol || fold < -tol) {
                 continue;
@@ -1359,10 +1359,10 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             const bool sing3 = stretch <= tol || fold <= tol;
             // Y^2 - Z^2 factored: exact near the stretched and the folded elbow
             const Scalar D3 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(1.1843) + rho) *
-                              (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.03969999999999996));
+                              (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.0397));
             Scalar roots3[2];
             const int n3 = roots<Scalar>(Scalar(0), Scalar(0.7004952), rho * rho - Scalar(0.70207129), D3,
-                                         root_eps * root_eps * Scalar(0.7004952) * Scalar(0.7004952), roots3);
+                                         sing3 ? root_eps * root_eps * Scalar(0.7004952) * Scalar(0.7004952) : Scalar(-1), roots3);
             for (int b3 = 0; b3 < n3; ++b3) {
                 const Scalar theta3 = roots3[b3], c3 = cos(theta3), s3 = sin(theta3);
                 const Scalar k1 = -Scalar(0.5723)*c3 + Scalar(-0.612), k2 = -Scalar(0.5723)*s3;    // (ox, oy) = Rz(theta2)(k1, k2)

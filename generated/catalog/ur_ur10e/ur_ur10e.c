@@ -2144,7 +2144,7 @@ static int ur_ur10e_wrist_phi(ur_ur10e_real vx, ur_ur10e_real vy, ur_ur10e_real 
     const ur_ur10e_real r0 = UR_UR10E_R(0.0), r1 = UR_UR10E_R(-0.11985), length = UR_UR10E_R(0.11985);
     const ur_ur10e_real norm = UR_UR10E_SQRT(vx * vx + vy * vy);
     const ur_ur10e_real inner = UR_UR10E_FABS(norm - length), outer = norm + length;
-    const ur_ur10e_real low = inner > UR_UR10E_R(0.04115000000000002) ? inner : UR_UR10E_R(0.04115000000000002);
+    const ur_ur10e_real low = inner > UR_UR10E_R(0.04115) ? inner : UR_UR10E_R(0.04115);
     const ur_ur10e_real high = outer < UR_UR10E_R(1.18425) ? outer : UR_UR10E_R(1.18425);
     const ur_ur10e_real rho = (low + high) / 2;
     const ur_ur10e_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
@@ -2243,7 +2243,7 @@ static int ur_ur10e_ik_solve(const ur_ur10e_real T[16], const ur_ur10e_real *q_r
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur10e_real ox = c1*wx + s1*wy - UR_UR10E_R(0.11985)*sphi, oy = UR_UR10E_R(0.11985)*cphi + wz + UR_UR10E_R(-0.1807);
             ur_ur10e_real rho = UR_UR10E_SQRT(ox * ox + oy * oy);
-            ur_ur10e_real stretch = UR_UR10E_R(1.18425) - rho, fold = rho - UR_UR10E_R(0.04115000000000002);
+            ur_ur10e_real stretch = UR_UR10E_R(1.18425) - rho, fold = rho - UR_UR10E_R(0.04115);
             ur_ur10e_real roots3[2], D3;
             int n3, b3, sing3;
             if (wrist && (stretch < -tol || fold < -tol)) {
@@ -2260,16 +2260,16 @@ static int ur_ur10e_ik_solve(const ur_ur10e_real T[16], const ur_ur10e_real *q_r
                 oy = UR_UR10E_R(0.11985)*cphi + wz + UR_UR10E_R(-0.1807);
                 rho = UR_UR10E_SQRT(ox * ox + oy * oy);
                 stretch = UR_UR10E_R(1.18425) - rho;
-                fold = rho - UR_UR10E_R(0.04115000000000002);
+                fold = rho - UR_UR10E_R(0.04115);
             }
             if (stretch < -tol || fold < -tol) {
                 continue;
             }
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
-            D3 = (stretch > 0 ? stretch : 0) * (UR_UR10E_R(1.18425) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR10E_R(0.04115000000000002));
+            D3 = (stretch > 0 ? stretch : 0) * (UR_UR10E_R(1.18425) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR10E_R(0.04115));
             n3 = ur_ur10e_roots(UR_UR10E_R(0.0), UR_UR10E_R(0.70037737), rho * rho - UR_UR10E_R(0.7020706925), D3,
-                                UR_UR10E_IK_ROOT_EPS * UR_UR10E_IK_ROOT_EPS * UR_UR10E_R(0.70037737) * UR_UR10E_R(0.70037737), roots3);
+                                sing3 ? UR_UR10E_IK_ROOT_EPS * UR_UR10E_IK_ROOT_EPS * UR_UR10E_R(0.70037737) * UR_UR10E_R(0.70037737) : UR_UR10E_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur10e_real theta3 = roots3[b3], c3 = UR_UR10E_COS(theta3), s3 = UR_UR10E_SIN(theta3);
                 const ur_ur10e_real k1 = -UR_UR10E_R(0.57155)*c3 + UR_UR10E_R(-0.6127), k2 = -UR_UR10E_R(0.57155)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

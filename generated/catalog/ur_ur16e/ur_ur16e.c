@@ -2269,7 +2269,7 @@ static int ur_ur16e_ik_solve(const ur_ur16e_real T[16], const ur_ur16e_real *q_r
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
             D3 = (stretch > 0 ? stretch : 0) * (UR_UR16E_R(0.8384) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR16E_R(0.1184));
             n3 = ur_ur16e_roots(UR_UR16E_R(0.0), UR_UR16E_R(0.344448), rho * rho - UR_UR16E_R(0.35846656), D3,
-                                UR_UR16E_IK_ROOT_EPS * UR_UR16E_IK_ROOT_EPS * UR_UR16E_R(0.344448) * UR_UR16E_R(0.344448), roots3);
+                                sing3 ? UR_UR16E_IK_ROOT_EPS * UR_UR16E_IK_ROOT_EPS * UR_UR16E_R(0.344448) * UR_UR16E_R(0.344448) : UR_UR16E_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur16e_real theta3 = roots3[b3], c3 = UR_UR16E_COS(theta3), s3 = UR_UR16E_SIN(theta3);
                 const ur_ur16e_real k1 = -UR_UR16E_R(0.36)*c3 + UR_UR16E_R(-0.4784), k2 = -UR_UR16E_R(0.36)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

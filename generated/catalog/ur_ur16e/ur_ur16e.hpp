@@ -1362,7 +1362,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
                               (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.1184));
             Scalar roots3[2];
             const int n3 = roots<Scalar>(Scalar(0), Scalar(0.344448), rho * rho - Scalar(0.35846656), D3,
-                                         root_eps * root_eps * Scalar(0.344448) * Scalar(0.344448), roots3);
+                                         sing3 ? root_eps * root_eps * Scalar(0.344448) * Scalar(0.344448) : Scalar(-1), roots3);
             for (int b3 = 0; b3 < n3; ++b3) {
                 const Scalar theta3 = roots3[b3], c3 = cos(theta3), s3 = sin(theta3);
                 const Scalar k1 = -Scalar(0.36)*c3 + Scalar(-0.4784), k2 = -Scalar(0.36)*s3;    // (ox, oy) = Rz(theta2)(k1, k2)

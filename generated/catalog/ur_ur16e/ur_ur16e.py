@@ -1719,7 +1719,8 @@ def _ik(T, q_ref):
             sing3 = stretch <= tol or fold <= tol
             # Y^2 - Z^2 factored: exact near the stretched and the folded elbow
             D3 = max(stretch, 0.0) * (0.8384 + rho) * max(fold, 0.0) * (rho + 0.1184)
-            roots3 = _roots(0.0, 0.344448, rho * rho - 0.35846656, D3, (IK_ROOT_EPS * 0.344448) ** 2)
+            roots3 = _roots(0.0, 0.344448, rho * rho - 0.35846656, D3,
+                            (IK_ROOT_EPS * 0.344448) ** 2 if sing3 else -1.0)
             for b3, theta3 in enumerate(roots3):
                 c3, s3 = cos(theta3), sin(theta3)
                 k1, k2 = -0.36*c3 - 0.4784, -0.36*s3      # (ox, oy) = Rz(theta2)(k1, k2)

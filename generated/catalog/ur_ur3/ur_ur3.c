@@ -2144,7 +2144,7 @@ static int ur_ur3_wrist_phi(ur_ur3_real vx, ur_ur3_real vy, ur_ur3_real phi0, ur
     const ur_ur3_real r0 = UR_UR3_R(0.0), r1 = UR_UR3_R(-0.08535), length = UR_UR3_R(0.08535);
     const ur_ur3_real norm = UR_UR3_SQRT(vx * vx + vy * vy);
     const ur_ur3_real inner = UR_UR3_FABS(norm - length), outer = norm + length;
-    const ur_ur3_real low = inner > UR_UR3_R(0.03040000000000001) ? inner : UR_UR3_R(0.03040000000000001);
+    const ur_ur3_real low = inner > UR_UR3_R(0.0304) ? inner : UR_UR3_R(0.0304);
     const ur_ur3_real high = outer < UR_UR3_R(0.4569) ? outer : UR_UR3_R(0.4569);
     const ur_ur3_real rho = (low + high) / 2;
     const ur_ur3_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
@@ -2243,7 +2243,7 @@ static int ur_ur3_ik_solve(const ur_ur3_real T[16], const ur_ur3_real *q_ref, ur
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur3_real ox = c1*wx + s1*wy - UR_UR3_R(0.08535)*sphi, oy = UR_UR3_R(0.08535)*cphi + wz + UR_UR3_R(-0.1519);
             ur_ur3_real rho = UR_UR3_SQRT(ox * ox + oy * oy);
-            ur_ur3_real stretch = UR_UR3_R(0.4569) - rho, fold = rho - UR_UR3_R(0.03040000000000001);
+            ur_ur3_real stretch = UR_UR3_R(0.4569) - rho, fold = rho - UR_UR3_R(0.0304);
             ur_ur3_real roots3[2], D3;
             int n3, b3, sing3;
             if (wrist && (stretch < -tol || fold < -tol)) {
@@ -2260,16 +2260,16 @@ static int ur_ur3_ik_solve(const ur_ur3_real T[16], const ur_ur3_real *q_ref, ur
                 oy = UR_UR3_R(0.08535)*cphi + wz + UR_UR3_R(-0.1519);
                 rho = UR_UR3_SQRT(ox * ox + oy * oy);
                 stretch = UR_UR3_R(0.4569) - rho;
-                fold = rho - UR_UR3_R(0.03040000000000001);
+                fold = rho - UR_UR3_R(0.0304);
             }
             if (stretch < -tol || fold < -tol) {
                 continue;
             }
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
-            D3 = (stretch > 0 ? stretch : 0) * (UR_UR3_R(0.4569) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR3_R(0.03040000000000001));
+            D3 = (stretch > 0 ? stretch : 0) * (UR_UR3_R(0.4569) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR3_R(0.0304));
             n3 = ur_ur3_roots(UR_UR3_R(0.0), UR_UR3_R(0.103916725), rho * rho - UR_UR3_R(0.104840885), D3,
-                                UR_UR3_IK_ROOT_EPS * UR_UR3_IK_ROOT_EPS * UR_UR3_R(0.103916725) * UR_UR3_R(0.103916725), roots3);
+                                sing3 ? UR_UR3_IK_ROOT_EPS * UR_UR3_IK_ROOT_EPS * UR_UR3_R(0.103916725) * UR_UR3_R(0.103916725) : UR_UR3_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur3_real theta3 = roots3[b3], c3 = UR_UR3_COS(theta3), s3 = UR_UR3_SIN(theta3);
                 const ur_ur3_real k1 = -UR_UR3_R(0.21325)*c3 + UR_UR3_R(-0.24365), k2 = -UR_UR3_R(0.21325)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

@@ -2144,7 +2144,7 @@ static int ur_ur3e_wrist_phi(ur_ur3e_real vx, ur_ur3e_real vy, ur_ur3e_real phi0
     const ur_ur3e_real r0 = UR_UR3E_R(0.0), r1 = UR_UR3E_R(-0.08535), length = UR_UR3E_R(0.08535);
     const ur_ur3e_real norm = UR_UR3E_SQRT(vx * vx + vy * vy);
     const ur_ur3e_real inner = UR_UR3E_FABS(norm - length), outer = norm + length;
-    const ur_ur3e_real low = inner > UR_UR3E_R(0.030349999999999988) ? inner : UR_UR3E_R(0.030349999999999988);
+    const ur_ur3e_real low = inner > UR_UR3E_R(0.03035) ? inner : UR_UR3E_R(0.03035);
     const ur_ur3e_real high = outer < UR_UR3E_R(0.45675) ? outer : UR_UR3E_R(0.45675);
     const ur_ur3e_real rho = (low + high) / 2;
     const ur_ur3e_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
@@ -2243,7 +2243,7 @@ static int ur_ur3e_ik_solve(const ur_ur3e_real T[16], const ur_ur3e_real *q_ref,
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur3e_real ox = c1*wx + s1*wy - UR_UR3E_R(0.08535)*sphi, oy = UR_UR3E_R(0.08535)*cphi + wz + UR_UR3E_R(-0.15185);
             ur_ur3e_real rho = UR_UR3E_SQRT(ox * ox + oy * oy);
-            ur_ur3e_real stretch = UR_UR3E_R(0.45675) - rho, fold = rho - UR_UR3E_R(0.030349999999999988);
+            ur_ur3e_real stretch = UR_UR3E_R(0.45675) - rho, fold = rho - UR_UR3E_R(0.03035);
             ur_ur3e_real roots3[2], D3;
             int n3, b3, sing3;
             if (wrist && (stretch < -tol || fold < -tol)) {
@@ -2260,16 +2260,16 @@ static int ur_ur3e_ik_solve(const ur_ur3e_real T[16], const ur_ur3e_real *q_ref,
                 oy = UR_UR3E_R(0.08535)*cphi + wz + UR_UR3E_R(-0.15185);
                 rho = UR_UR3E_SQRT(ox * ox + oy * oy);
                 stretch = UR_UR3E_R(0.45675) - rho;
-                fold = rho - UR_UR3E_R(0.030349999999999988);
+                fold = rho - UR_UR3E_R(0.03035);
             }
             if (stretch < -tol || fold < -tol) {
                 continue;
             }
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
-            D3 = (stretch > 0 ? stretch : 0) * (UR_UR3E_R(0.45675) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR3E_R(0.030349999999999988));
-            n3 = ur_ur3e_roots(UR_UR3E_R(0.0), UR_UR3E_R(0.10384971999999999), rho * rho - UR_UR3E_R(0.10477084249999999), D3,
-                                UR_UR3E_IK_ROOT_EPS * UR_UR3E_IK_ROOT_EPS * UR_UR3E_R(0.10384971999999999) * UR_UR3E_R(0.10384971999999999), roots3);
+            D3 = (stretch > 0 ? stretch : 0) * (UR_UR3E_R(0.45675) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR3E_R(0.03035));
+            n3 = ur_ur3e_roots(UR_UR3E_R(0.0), UR_UR3E_R(0.10384972), rho * rho - UR_UR3E_R(0.1047708425), D3,
+                                sing3 ? UR_UR3E_IK_ROOT_EPS * UR_UR3E_IK_ROOT_EPS * UR_UR3E_R(0.10384972) * UR_UR3E_R(0.10384972) : UR_UR3E_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur3e_real theta3 = roots3[b3], c3 = UR_UR3E_COS(theta3), s3 = UR_UR3E_SIN(theta3);
                 const ur_ur3e_real k1 = -UR_UR3E_R(0.2132)*c3 + UR_UR3E_R(-0.24355), k2 = -UR_UR3E_R(0.2132)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

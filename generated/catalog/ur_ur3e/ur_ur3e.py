@@ -1619,7 +1619,7 @@ def _wrist_phi(vx, vy, phi0, tol):
     None where no phi reaches. |(vx, vy) - Rz(phi) link|^2 = rho^2 is X s + Y c = Z."""
     r0, r1 = 0.0, -0.08535
     norm = sqrt(vx * vx + vy * vy)
-    low = max(0.030349999999999988, abs(norm - 0.08535))
+    low = max(0.03035, abs(norm - 0.08535))
     high = min(0.45675, norm + 0.08535)
     if low > high + tol or norm * 0.08535 <= tol * IK_SCALE:
         return None
@@ -1702,7 +1702,7 @@ def _ik(T, q_ref):
             # before Rz(theta2), less the third link; theta3 by the law of cosines
             ox, oy = c1*wx + s1*wy - 0.08535*sphi, 0.08535*cphi + wz - 0.15185
             rho = sqrt(ox * ox + oy * oy)
-            stretch, fold = 0.45675 - rho, rho - 0.030349999999999988
+            stretch, fold = 0.45675 - rho, rho - 0.03035
             if wrist and (stretch < -tol or fold < -tol):
                 # The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it
                 moved = _wrist_phi(c1*wx + s1*wy, wz - 0.15185, phi, tol)
@@ -1713,13 +1713,14 @@ def _ik(T, q_ref):
                 cphi, sphi = cos(phi), sin(phi)
                 ox, oy = c1*wx + s1*wy - 0.08535*sphi, 0.08535*cphi + wz - 0.15185
                 rho = sqrt(ox * ox + oy * oy)
-                stretch, fold = 0.45675 - rho, rho - 0.030349999999999988
+                stretch, fold = 0.45675 - rho, rho - 0.03035
             if stretch < -tol or fold < -tol:
                 continue
             sing3 = stretch <= tol or fold <= tol
             # Y^2 - Z^2 factored: exact near the stretched and the folded elbow
-            D3 = max(stretch, 0.0) * (0.45675 + rho) * max(fold, 0.0) * (rho + 0.030349999999999988)
-            roots3 = _roots(0.0, 0.10384971999999999, rho * rho - 0.10477084249999999, D3, (IK_ROOT_EPS * 0.10384971999999999) ** 2)
+            D3 = max(stretch, 0.0) * (0.45675 + rho) * max(fold, 0.0) * (rho + 0.03035)
+            roots3 = _roots(0.0, 0.10384972, rho * rho - 0.1047708425, D3,
+                            (IK_ROOT_EPS * 0.10384972) ** 2 if sing3 else -1.0)
             for b3, theta3 in enumerate(roots3):
                 c3, s3 = cos(theta3), sin(theta3)
                 k1, k2 = -0.2132*c3 - 0.24355, -0.2132*s3      # (ox, oy) = Rz(theta2)(k1, k2)

@@ -2144,8 +2144,8 @@ static int ur_ur5e_wrist_phi(ur_ur5e_real vx, ur_ur5e_real vy, ur_ur5e_real phi0
     const ur_ur5e_real r0 = UR_UR5E_R(0.0), r1 = UR_UR5E_R(-0.0997), length = UR_UR5E_R(0.0997);
     const ur_ur5e_real norm = UR_UR5E_SQRT(vx * vx + vy * vy);
     const ur_ur5e_real inner = UR_UR5E_FABS(norm - length), outer = norm + length;
-    const ur_ur5e_real low = inner > UR_UR5E_R(0.032799999999999996) ? inner : UR_UR5E_R(0.032799999999999996);
-    const ur_ur5e_real high = outer < UR_UR5E_R(0.8171999999999999) ? outer : UR_UR5E_R(0.8171999999999999);
+    const ur_ur5e_real low = inner > UR_UR5E_R(0.0328) ? inner : UR_UR5E_R(0.0328);
+    const ur_ur5e_real high = outer < UR_UR5E_R(0.8172) ? outer : UR_UR5E_R(0.8172);
     const ur_ur5e_real rho = (low + high) / 2;
     const ur_ur5e_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
     const ur_ur5e_real Z = (norm * norm + length * length - rho * rho) / 2;
@@ -2243,7 +2243,7 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur5e_real ox = c1*wx + s1*wy - UR_UR5E_R(0.0997)*sphi, oy = UR_UR5E_R(0.0997)*cphi + wz + UR_UR5E_R(-0.1625);
             ur_ur5e_real rho = UR_UR5E_SQRT(ox * ox + oy * oy);
-            ur_ur5e_real stretch = UR_UR5E_R(0.8171999999999999) - rho, fold = rho - UR_UR5E_R(0.032799999999999996);
+            ur_ur5e_real stretch = UR_UR5E_R(0.8172) - rho, fold = rho - UR_UR5E_R(0.0328);
             ur_ur5e_real roots3[2], D3;
             int n3, b3, sing3;
             if (wrist && (stretch < -tol || fold < -tol)) {
@@ -2259,17 +2259,17 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
                 ox = c1*wx + s1*wy - UR_UR5E_R(0.0997)*sphi;
                 oy = UR_UR5E_R(0.0997)*cphi + wz + UR_UR5E_R(-0.1625);
                 rho = UR_UR5E_SQRT(ox * ox + oy * oy);
-                stretch = UR_UR5E_R(0.8171999999999999) - rho;
-                fold = rho - UR_UR5E_R(0.032799999999999996);
+                stretch = UR_UR5E_R(0.8172) - rho;
+                fold = rho - UR_UR5E_R(0.0328);
             }
             if (stretch < -tol || fold < -tol) {
                 continue;
             }
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
-            D3 = (stretch > 0 ? stretch : 0) * (UR_UR5E_R(0.8171999999999999) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR5E_R(0.032799999999999996));
+            D3 = (stretch > 0 ? stretch : 0) * (UR_UR5E_R(0.8172) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR5E_R(0.0328));
             n3 = ur_ur5e_roots(UR_UR5E_R(0.0), UR_UR5E_R(0.33337), rho * rho - UR_UR5E_R(0.33444584), D3,
-                                UR_UR5E_IK_ROOT_EPS * UR_UR5E_IK_ROOT_EPS * UR_UR5E_R(0.33337) * UR_UR5E_R(0.33337), roots3);
+                                sing3 ? UR_UR5E_IK_ROOT_EPS * UR_UR5E_IK_ROOT_EPS * UR_UR5E_R(0.33337) * UR_UR5E_R(0.33337) : UR_UR5E_R(-1.0), roots3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur5e_real theta3 = roots3[b3], c3 = UR_UR5E_COS(theta3), s3 = UR_UR5E_SIN(theta3);
                 const ur_ur5e_real k1 = -UR_UR5E_R(0.3922)*c3 + UR_UR5E_R(-0.425), k2 = -UR_UR5E_R(0.3922)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */

@@ -1619,8 +1619,8 @@ def _wrist_phi(vx, vy, phi0, tol):
     None where no phi reaches. |(vx, vy) - Rz(phi) link|^2 = rho^2 is X s + Y c = Z."""
     r0, r1 = 0.0, -0.0997
     norm = sqrt(vx * vx + vy * vy)
-    low = max(0.032799999999999996, abs(norm - 0.0997))
-    high = min(0.8171999999999999, norm + 0.0997)
+    low = max(0.0328, abs(norm - 0.0997))
+    high = min(0.8172, norm + 0.0997)
     if low > high + tol or norm * 0.0997 <= tol * IK_SCALE:
         return None
     rho = (low + high) / 2
@@ -1702,7 +1702,7 @@ def _ik(T, q_ref):
             # before Rz(theta2), less the third link; theta3 by the law of cosines
             ox, oy = c1*wx + s1*wy - 0.0997*sphi, 0.0997*cphi + wz - 0.1625
             rho = sqrt(ox * ox + oy * oy)
-            stretch, fold = 0.8171999999999999 - rho, rho - 0.032799999999999996
+            stretch, fold = 0.8172 - rho, rho - 0.0328
             if wrist and (stretch < -tol or fold < -tol):
                 # The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it
                 moved = _wrist_phi(c1*wx + s1*wy, wz - 0.1625, phi, tol)
@@ -1713,13 +1713,14 @@ def _ik(T, q_ref):
                 cphi, sphi = cos(phi), sin(phi)
                 ox, oy = c1*wx + s1*wy - 0.0997*sphi, 0.0997*cphi + wz - 0.1625
                 rho = sqrt(ox * ox + oy * oy)
-                stretch, fold = 0.8171999999999999 - rho, rho - 0.032799999999999996
+                stretch, fold = 0.8172 - rho, rho - 0.0328
             if stretch < -tol or fold < -tol:
                 continue
             sing3 = stretch <= tol or fold <= tol
             # Y^2 - Z^2 factored: exact near the stretched and the folded elbow
-            D3 = max(stretch, 0.0) * (0.8171999999999999 + rho) * max(fold, 0.0) * (rho + 0.032799999999999996)
-            roots3 = _roots(0.0, 0.33337, rho * rho - 0.33444584, D3, (IK_ROOT_EPS * 0.33337) ** 2)
+            D3 = max(stretch, 0.0) * (0.8172 + rho) * max(fold, 0.0) * (rho + 0.0328)
+            roots3 = _roots(0.0, 0.33337, rho * rho - 0.33444584, D3,
+                            (IK_ROOT_EPS * 0.33337) ** 2 if sing3 else -1.0)
             for b3, theta3 in enumerate(roots3):
                 c3, s3 = cos(theta3), sin(theta3)
                 k1, k2 = -0.3922*c3 - 0.425, -0.3922*s3      # (ox, oy) = Rz(theta2)(k1, k2)

@@ -48,7 +48,7 @@ class Planar:
     rho: sympy.Expr                    # the constant turn after the last one
     b0: tuple[sympy.Expr, sympy.Expr]  # the links before R1
     links: tuple[tuple[sympy.Expr, sympy.Expr], ...]   # l1, l2 (, l3' = Rz(-rho) l3)
-    height: sympy.Expr                 # sum of sigma_i d_i over the constant d's
+    height: sympy.Expr                 # sum of sigma_i d_i over the constant d's, and the tool's F bz
     front: sympy.ImmutableMatrix       # C0 after the base
     back: sympy.ImmutableMatrix        # the rotation of Cn tool (its translation is in the last link)
 
