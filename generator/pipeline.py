@@ -16,7 +16,7 @@ from .routines import catalog, forms, optimize
 from .derive import ik, jacobian, kinematics, model
 from .derive.derived import Derived
 from .algebra import exprtools, trig
-from .emit.backend import STRUCT_IK, EmitContext, shown_name
+from .emit.backend import EmitContext, shown_name
 from .emit import casadi, report
 from .formulas import writer
 from .emit.c import CBackend
@@ -219,12 +219,9 @@ def _no_ik(plan: ik.Plan) -> str:
     """Why no closed-form IK is emitted."""
     if plan.reason is not None:
         return plan.reason
-    if not plan.structural:
-        return (f"with --params struct: the class ({plan.kind}) holds for the robot file's "
-                "values only (a twist or a length that must be 0 is a parameter), so a "
-                "calibration can break it; ik_numeric is the IK")
-    return (f"with --params struct, closed-form IK is emitted for the class "
-            f"'{', '.join(STRUCT_IK)}' only so far (this robot: {plan.kind}); ik_numeric is the IK")
+    return (f"with --params struct: the class ({plan.kind}) holds for the robot file's "
+            "values only (a twist or a length that must be 0 is a parameter), so a "
+            "calibration can break it; ik_numeric is the IK")
 
 
 def _metadata(context: EmitContext, options: Options, optimized, form_ops, names) -> str:

@@ -10,8 +10,11 @@ import re
 import numpy as np
 import pytest
 
-from conftest import SHIPPED, robot_id
-from helpers import CIK, CppIK, cpp_ik_library
+from conftest import ROOT, SHIPPED, robot_id
+from generator import pipeline
+from helpers import CIK, CppIK, StructIK, cpp_ik_library
+from robotgen import generate
+from verify import ik_misses
 from dh_reference import Robot
 from test_jacobian import PythonFactors, _singular_configuration
 
@@ -200,3 +203,28 @@ def test_robots_without_a_closed_form_say_why(generated, python_module):
             assert (re.search(r"\b(\w+_)?ik(_nearest)?\(", text) is not None) == (path in CLOSED_FORM), name
         if path not in CLOSED_FORM:
             assert meta["ik"]["reason"]
+
+
+@pytest.mark.parametrize("path", [p for p in WITH_IK if p.stem != "ur5"], ids=robot_id)
+def test_struct_parameters_calibrated_at_run_time(path, tmp_path):
+    """--params struct: every parameter moved by up to 10 % at run time (a calibrated
+    arm); Python, C and C++ agree, every solution reaches the calibrated pose, q is
+    among them, ik_nearest returns q, ik_numeric takes the closed form's seed (the UR5:
+    tests/test_ik_parallel.py)."""
+    built = generate(tmp_path, path.read_text(), pipeline.Options(params="struct"))
+    StructIK(built).check(np.random.default_rng(15), ik_misses, trials=3, poses=150)
+
+
+def test_struct_parameters_that_can_break_the_class_get_no_closed_form(tmp_path):
+    """Pieper's condition written with a parameter: the UR5's a5 (row 5's a, nominally
+    0) as a parameter. A calibrated a5 != 0 would part axes 5 and 6, so with --params
+    struct there is no closed form, and the JSON says why; with the parameters as
+    constants the nominal robot has one. (A spherical wrist's zero length written as a
+    parameter leaves even the nominal robot without one: its analysis keeps the
+    parameters symbolic.)"""
+    text = (ROOT / "robots" / "ur5.yaml").read_text().replace("parameters:\n", "parameters:\n  a5: 0\n")
+    text = text.replace("{type: revolute, alpha: -pi/2, a: 0,  d: d5,", "{type: revolute, alpha: -pi/2, a: a5, d: d5,")
+    assert "a: a5" in text
+    struct = generate(tmp_path / "struct", text, pipeline.Options(params="struct")).meta["ik"]
+    assert not struct["closed_form"] and "holds for the robot file's values only" in struct["reason"], struct
+    assert generate(tmp_path / "const", text).meta["ik"]["closed_form"]

@@ -10,7 +10,6 @@ import sympy
 from .. import __version__
 from ..algebra import exprtools
 from ..derive.derived import Derived
-from ..derive.ik import PARALLEL, PLANAR
 from ..routines import orientation
 from ..routines.routine import OptimizedRoutine
 from .printers import JOINT, float_text, numeric
@@ -33,10 +32,6 @@ def _escape(code: int) -> str:
     return f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
 
 
-# The closed-form IK classes emitted with parameters as a run-time struct.
-STRUCT_IK = (PLANAR, PARALLEL)
-
-
 @dataclass(frozen=True)
 class EmitContext:
     robot: str
@@ -55,11 +50,11 @@ class EmitContext:
     @property
     def has_ik(self) -> bool:
         """Closed-form IK is emitted: parameters as constants, or (--params struct) a
-        class that holds for every parameter value, of the classes done so far."""
+        class that holds for every parameter value."""
         plan = self.derived.ik if self.derived is not None else None
         if plan is None or plan.reason is not None:
             return False
-        return self.params_mode == "const" or (plan.structural and plan.kind in STRUCT_IK)
+        return self.params_mode == "const" or plan.structural
 
     @property
     def banner(self) -> str:

@@ -8,7 +8,9 @@ import sympy
 from ..algebra import exprtools
 from ..derive.derived import Derived
 from ..derive.ik import PARALLEL, PLANAR
+from ..derive.ik.parallel import _rx as rx4
 from . import ik_parallel as parallel, ik_planar as planar
+from .ik_terms import Terms
 from .printers import float_text, numeric
 
 
@@ -52,59 +54,90 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
     if derived.ik.kind == PLANAR:
         return dict(kind="planar", max=2, free=True, roots=True,
                     **planar.context(derived, text, literal, reads), **joints)
-    return dict(kind="spherical", max=8, free=False, roots=False, **_spherical(derived, text, literal),
-                **joints)
+    return dict(kind="spherical", max=8, free=False, roots=False,
+                **_spherical(derived, text, literal, reads), **joints)
 
 
-def _spherical(derived: Derived, text, literal: str) -> dict:
+def _spherical(derived: Derived, text, literal: str, reads: dict | None) -> dict:
     kmodel, plan, spec = derived.model, derived.ik, derived.spec
     arm, wrist = plan.arm, plan.wrist
     values = spec.values
+    terms = Terms(spec, text, literal, reads)
 
     def show(expr):
+        if reads is not None:
+            return terms.raw(terms.exact(expr))
         return text(sympy.N(expr.xreplace(values), 30))
 
-    def number(expr) -> float:
-        return exprtools.number(expr, values)
+    def zero(expr) -> bool:
+        return terms.exact(expr) == 0 if reads is not None else not exprtools.number(expr, values)
 
-    def lit(expr) -> str:
-        return literal.format(float_text(number(expr)))
-
-    base = exprtools.numbers(derived.kinematics.base, values)
-    tool = exprtools.numbers(derived.kinematics.tool, values)
-    front = np.eye(4)
-    if arm.front is not None:      # modified DH: Rx(alpha1) Tx(a1) before Rz(theta1)
-        alpha1, a1 = number(arm.front[0]), number(arm.front[1])
-        ca, sa = np.cos(alpha1), np.sin(alpha1)
-        front = np.array([[1, 0, 0, a1], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
-        front[np.abs(front) < 1e-15] = 0.0
-    p64 = np.array([number(e) for e in arm.p64])
     q3 = kmodel.q[2]
 
     def in_d3(expr):     # the plan's model has no offsets: its q3 is d3 itself
         return expr.xreplace({q3: arm.d3}) if arm.prismatic3 else expr
 
-    a6 = number(wrist.alpha6)
-    rx6 = np.array([[1, 0, 0], [0, np.cos(a6), -np.sin(a6)], [0, np.sin(a6), np.cos(a6)]])
-    rx6[np.abs(rx6) < 1e-15] = 0.0
     ka, kz = arm.shoulder
+    constants = (_numeric_constants(derived, literal) if reads is None else
+                 _struct_constants(derived, terms))
     return dict(
-        tb_inv=None if np.array_equal(base, np.eye(4)) else _literals(_inverse(base), literal),
-        tt_inv=None if np.array_equal(tool, np.eye(4)) else _literals(_inverse(tool), literal),
-        front_inv=None if np.array_equal(front, np.eye(4)) else _literals(_inverse(front), literal),
-        row=arm.q1_row, k1=lit(arm.q1_const),
+        constants,
+        row=arm.q1_row, k1=terms.lit(arm.q1_const),
         # " - k" after A and B, or nothing where the shoulder constant is 0
-        ka=f" - {lit(ka)}" if number(ka) else "",
-        kz=f" - {lit(kz)}" if number(kz) else "",
-        p64=None if not p64.any() else _literals(p64, literal),
+        ka="" if zero(ka) else f" - {terms.lit(ka)}",
+        kz="" if zero(kz) else f" - {terms.lit(kz)}",
         standard=plan.standard,
         prismatic3=arm.prismatic3,
-        g={"K0": lit(arm.k0), "K1": lit(arm.k1), "K2": lit(arm.k2)},
+        g={"K0": terms.lit(arm.k0), "K1": terms.lit(arm.k1), "K2": terms.lit(arm.k2)},
         linear={name: [show(in_d3(e)) for e in (lin.c, lin.s, lin.e)]
                 for name, lin in (("a", arm.a), ("z", arm.z))},
         r03=[show(in_d3(e)) for e in arm.r03],
         r35=[show(e) for e in wrist.r35],
-        rx6=_literals(rx6, literal),
         wrist=dict(i=wrist.i, k=wrist.k, sign=wrist.sign, c4=wrist.c4, s4=wrist.s4,
                    c6=wrist.c6, s6=wrist.s6),
+    )
+
+
+def _front(arm) -> sympy.Matrix:
+    """Modified DH: Rx(alpha1) Tx(a1), before Rz(theta1)."""
+    return rx4(arm.front[0]) * sympy.Matrix(
+        [[1, 0, 0, arm.front[1]], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
+def _numeric_constants(derived: Derived, literal: str) -> dict:
+    """The transforms the spherical solver strips, the wrist centre in frame 6 and
+    Rx(alpha6), as numbers (parameters as constants); None for an identity or 0."""
+    arm, values = derived.ik.arm, derived.spec.values
+    base = exprtools.numbers(derived.kinematics.base, values)
+    tool = exprtools.numbers(derived.kinematics.tool, values)
+    front = np.eye(4)
+    if arm.front is not None:
+        front = exprtools.numbers(_front(arm), values)
+        front[np.abs(front) < 1e-15] = 0.0
+    p64 = np.array([exprtools.number(e, values) for e in arm.p64])
+    rx6 = exprtools.numbers(parallel._rx(derived.ik.wrist.alpha6)[:3, :3], values)
+    rx6[np.abs(rx6) < 1e-15] = 0.0
+    return dict(
+        tb_inv=None if np.array_equal(base, np.eye(4)) else _literals(_inverse(base), literal),
+        tt_inv=None if np.array_equal(tool, np.eye(4)) else _literals(_inverse(tool), literal),
+        front_inv=None if np.array_equal(front, np.eye(4)) else _literals(_inverse(front), literal),
+        p64=None if not p64.any() else _literals(p64, literal),
+        rx6=_literals(rx6, literal),
+    )
+
+
+def _struct_constants(derived: Derived, terms: Terms) -> dict:
+    """The same, as expressions of the parameters read at run time (--params struct)."""
+    arm = derived.ik.arm
+
+    def inverse(m) -> list[str] | None:
+        m = parallel._inverse(sympy.Matrix(m)).applyfunc(terms.exact)
+        return None if m == sympy.eye(4) else [terms.lit(e) for e in m]
+
+    p64 = [terms.exact(e) for e in arm.p64]
+    return dict(
+        tb_inv=inverse(derived.kinematics.base), tt_inv=inverse(derived.kinematics.tool),
+        front_inv=None if arm.front is None else inverse(_front(arm)),
+        p64=None if all(e == 0 for e in p64) else [terms.lit(e) for e in p64],
+        rx6=[terms.lit(e) for e in parallel._rx(derived.ik.wrist.alpha6)[:3, :3]],
     )
