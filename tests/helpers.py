@@ -131,6 +131,22 @@ def cpp_ik_library(robot_dirs, out, scalar="double"):
                        robot_dirs, out, scalar)
 
 
+def ik_arms(tmp_path_factory, variants: dict, kind: str) -> dict:
+    """name -> (Robot, Python module, C, C++) of each robot file text in `variants`,
+    generated and compiled once, its closed form of class `kind` (the JSON's)."""
+    from dh_reference import Robot
+    from robotgen import generate
+
+    built = {name: generate(tmp_path_factory.mktemp(name), text) for name, text in variants.items()}
+    cpp = cpp_ik_library([b.out for b in built.values()], tmp_path_factory.mktemp("cpp") / "ik.so")
+    out = {}
+    for name, b in built.items():
+        assert b.meta["ik"]["closed_form"] and b.meta["ik"]["class"] == kind, b.meta["ik"]
+        robot = Robot(b.path)
+        out[name] = (robot, b.module(), CIK(b.library(), b.name, robot.ndof), CppIK(cpp, b.name, robot.ndof))
+    return out
+
+
 def check_ik_languages_agree(robot, module, c, cpp, qs) -> None:
     """At fk(q): Python, C and C++ ik return the same flags and solutions (to 1e-9), and
     each language's ik_nearest(fk(q), q) returns q (to 1e-8)."""

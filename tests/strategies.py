@@ -11,6 +11,7 @@ deg. `spherical_wrist_arms` draws 6R arms the closed-form IK must solve.
 from __future__ import annotations
 
 import math
+import re
 import os
 
 from hypothesis import HealthCheck, Phase, seed, settings
@@ -327,3 +328,28 @@ def planar_arms(draw, parametric: bool = False):
         rpy = ", ".join(draw(_angle(unit, True)) for _ in range(3))
         lines.append(f"tool: {{xyz: [{x}, {maybe()}, {maybe()}], rpy: [{rpy}]}}")
     return "\n".join(lines) + "\n"
+
+
+_LENGTH_FIELD = re.compile(r"\b(a|d): (-?[0-9.]+)(?=[,}])")
+
+
+@st.composite
+def with_length_parameters(draw, arms):
+    """An arm drawn by `arms` with every non-zero length of its joint table written as a
+    parameter (p1, p2, ...): for --params struct, where the closed form must hold for
+    any calibrated value of them."""
+    text = draw(arms)
+    names: dict[str, str] = {}
+
+    def parameter(match):
+        if float(match.group(2)) == 0:
+            return match.group(0)
+        name = f"p{len(names) + 1}"
+        names[name] = match.group(2)
+        return f"{match.group(1)}: {name}"
+
+    lines = [_LENGTH_FIELD.sub(parameter, line) if line.startswith("  - {") else line
+             for line in text.splitlines()]
+    at = lines.index("joints:")
+    block = ["parameters:"] + [f"  {k}: {v}" for k, v in names.items()] if names else []
+    return "\n".join(lines[:at] + block + lines[at:]) + "\n"

@@ -19,7 +19,7 @@ import newton
 from conftest import ROOT
 from dh_reference import Robot
 from generator import pipeline
-from helpers import CIK, CppIK, StructIK, check_ik_languages_agree, cpp_ik_library
+from helpers import CIK, StructIK, check_ik_languages_agree, ik_arms
 from robotgen import generate
 from verify import ik_misses, in_limit_turn
 
@@ -68,13 +68,7 @@ POSES = 10000
 @pytest.fixture(scope="module")
 def arms(tmp_path_factory):
     """name -> (Robot, Python module, C, C++): each generated and compiled once here."""
-    built = {name: generate(tmp_path_factory.mktemp(name), text) for name, text in VARIANTS.items()}
-    cpp = cpp_ik_library([b.out for b in built.values()], tmp_path_factory.mktemp("cpp") / "ik.so")
-    out = {}
-    for name, b in built.items():
-        assert b.meta["ik"]["closed_form"] and b.meta["ik"]["class"] == "three parallel axes", b.meta["ik"]
-        out[name] = (Robot(b.path), b.module(), CIK(b.library(), b.name, 6), CppIK(cpp, b.name, 6))
-    return out
+    return ik_arms(tmp_path_factory, VARIANTS, "three parallel axes")
 
 
 def _misses(robot, sols, T):

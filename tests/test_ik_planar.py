@@ -23,9 +23,8 @@ import pytest
 
 import newton
 from conftest import ROOT, compile_shared
-from dh_reference import Robot
 from generator import pipeline
-from helpers import CIK, CppIK, StructIK, check_ik_languages_agree, cpp_ik_library
+from helpers import CIK, CppIK, StructIK, check_ik_languages_agree, cpp_ik_library, ik_arms
 from robotgen import generate
 from verify import ik_misses, reported, within_limits
 
@@ -100,15 +99,7 @@ BRANCH_ELBOW, SHOULDER, ELBOW, OUTSIDE = 2, 8, 16, 64
 @pytest.fixture(scope="module")
 def arms(tmp_path_factory):
     """name -> (Robot, Python module, C, C++): each generated and compiled once here."""
-    built = {name: generate(tmp_path_factory.mktemp(name), text) for name, text in VARIANTS.items()}
-    cpp = cpp_ik_library([b.out for b in built.values()], tmp_path_factory.mktemp("cpp") / "ik.so")
-    out = {}
-    for name, b in built.items():
-        assert b.meta["ik"]["closed_form"] and b.meta["ik"]["class"] == "all axes parallel", b.meta["ik"]
-        robot = Robot(b.path)
-        out[name] = (robot, b.module(), CIK(b.library(), b.name, robot.ndof),
-                     CppIK(cpp, b.name, robot.ndof))
-    return out
+    return ik_arms(tmp_path_factory, VARIANTS, "all axes parallel")
 
 
 def _gap(robot, a, b) -> float:

@@ -22,8 +22,9 @@ import newton
 from dh_reference import Robot
 from generator import pipeline
 from robotgen import generate
-from strategies import budget, parallel_axes_arms, planar_arms, spherical_wrist_arms
-from helpers import CIK, CppIK, cpp_ik_library
+import hypothesis.strategies as st
+from strategies import budget, parallel_axes_arms, planar_arms, spherical_wrist_arms, with_length_parameters
+from helpers import CIK, CppIK, StructIK, cpp_ik_library
 from verify import ik_misses, reported
 
 POSES = 25
@@ -54,27 +55,18 @@ def test_closed_form_ik_of_a_drawn_arm_with_every_axis_parallel(text, tmp_path_f
 
 
 @budget(6)
-@given(text=planar_arms(parametric=True))
-def test_closed_form_ik_of_a_drawn_flat_arm_with_run_time_parameters(text, tmp_path_factory):
-    """--params struct: with every length moved by up to 10 % at run time, the Python
-    ik's solutions reach the moved robot's poses and q is among them."""
+@given(text=st.one_of(with_length_parameters(spherical_wrist_arms()),
+                      with_length_parameters(parallel_axes_arms()), planar_arms(parametric=True)))
+def test_closed_form_ik_of_a_drawn_arm_with_run_time_parameters(text, tmp_path_factory):
+    """--params struct: every length of a drawn arm of each class a parameter, moved
+    by up to 10 % at run time: Python, C and C++ agree, every solution reaches the
+    moved robot's poses, q is among them, ik_nearest returns q, ik_numeric takes the
+    closed form's seed (helpers.StructIK)."""
     note(text)
     built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text, pipeline.Options(params="struct"))
-    meta = built.meta["ik"]
-    assert meta["closed_form"] and meta["class"] == "all axes parallel", meta
-    nominal, module = Robot(built.path), built.module()
-    rng = np.random.default_rng(len(text))
-    names = list(nominal.data.get("parameters") or {})
-    for _ in range(3):
-        values = {k: nominal.names[k] * (1 + 0.1 * rng.uniform(-1, 1)) for k in names}
-        robot, params = Robot(built.path, overrides=values), module.Params(**values)
-        for q in robot.random_q(rng, POSES):
-            T = robot.fk(q)
-            sols = module.ik(T, params)
-            assert sols, "a reachable pose has solutions"
-            assert ik_misses(robot, [s for s, _ in sols], T).max() < 1e-10, sols
-            want = reported(robot, q)
-            assert min(np.abs(s - want).max() for s, _ in sols) < 1e-8, (q, want, sols)
+    if not built.meta["params"] or not Robot(built.path).data.get("parameters"):
+        return                  # every length 0: nothing to calibrate
+    StructIK(built).check(np.random.default_rng(len(text)), ik_misses, trials=2, poses=POSES)
 
 
 def _check_drawn(text, tmp_path_factory, kind):
