@@ -221,7 +221,8 @@ def _no_ik(plan: ik.Plan) -> str:
         return plan.reason
     return (f"with --params struct: the class ({plan.kind}) holds for the robot file's "
             "values only (a twist or a length that must be 0 is a parameter), so a "
-            "calibration can break it; ik_numeric is the IK")
+            "calibration can break it; ik_numeric is the IK, seeded by ik_nominal, the "
+            "closed form of the robot file's values")
 
 
 def _metadata(context: EmitContext, options: Options, optimized, form_ops, names) -> str:

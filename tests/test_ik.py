@@ -3,6 +3,7 @@ a spherical wrist. Oracle: the emitted FK (itself held to the NumPy DH product).
 
 from __future__ import annotations
 
+import ctypes
 import json
 import math
 import re
@@ -215,16 +216,40 @@ def test_struct_parameters_calibrated_at_run_time(path, tmp_path):
     StructIK(built).check(np.random.default_rng(15), ik_misses, trials=3, poses=150)
 
 
-def test_struct_parameters_that_can_break_the_class_get_no_closed_form(tmp_path):
+def test_struct_parameters_that_can_break_the_class_seed_ik_numeric_nominally(tmp_path):
     """Pieper's condition written with a parameter: the UR5's a5 (row 5's a, nominally
-    0) as a parameter. A calibrated a5 != 0 would part axes 5 and 6, so with --params
-    struct there is no closed form, and the JSON says why; with the parameters as
-    constants the nominal robot has one. (A spherical wrist's zero length written as a
-    parameter leaves even the nominal robot without one: its analysis keeps the
-    parameters symbolic.)"""
+    0) as a parameter. A calibrated a5 != 0 parts axes 5 and 6, so with --params struct
+    there is no closed form of the calibrated robot: the JSON says why, and the robot
+    file's closed form is emitted as ik_nominal (C, C++, Python), the seed of
+    ik_numeric. With a5 = 2 mm and the other lengths moved by 1 %, ik_numeric from
+    that seed reaches every calibrated pose (the oracle built with the moved values)
+    in at most 6 iterations without a q0 or a restart; ik_nominal itself solves the nominal robot. With the
+    parameters as constants the robot has its closed form. (A spherical wrist's zero
+    length written as a parameter leaves even the nominal robot without one: its
+    analysis keeps the parameters symbolic.)"""
     text = (ROOT / "robots" / "ur5.yaml").read_text().replace("parameters:\n", "parameters:\n  a5: 0\n")
     text = text.replace("{type: revolute, alpha: -pi/2, a: 0,  d: d5,", "{type: revolute, alpha: -pi/2, a: a5, d: d5,")
     assert "a: a5" in text
-    struct = generate(tmp_path / "struct", text, pipeline.Options(params="struct")).meta["ik"]
-    assert not struct["closed_form"] and "holds for the robot file's values only" in struct["reason"], struct
+    built = generate(tmp_path / "struct", text, pipeline.Options(params="struct"))
+    meta, module = built.meta["ik"], built.module()
+    assert not meta["closed_form"] and "holds for the robot file's values only" in meta["reason"], meta
+    assert "seeded by ik_nominal" in meta["reason"] and not hasattr(module, "ik")
+    lib = ctypes.CDLL(str(built.library()))
+    assert hasattr(lib, "ur5_ik_nominal") and not hasattr(lib, "ur5_ik")
+    assert "ik_nominal_nearest<Scalar>(" in (built.out / "ur5.hpp").read_text()
+    nominal = Robot(built.path)
+    rng = np.random.default_rng(16)
+    for q in nominal.random_q(rng, 20):
+        T = nominal.fk(q)
+        assert module.ik_nominal(T) and ik_misses(nominal, [s for s, _ in module.ik_nominal(T)], T).max() < 1e-10
+    values = {k: v * (1 + 0.01 * rng.uniform(-1, 1)) for k, v in nominal.names.items()}
+    values["a5"] = 0.002
+    robot, params = Robot(built.path, overrides=values), module.Params(**values)
+    seeded = 0
+    for q in robot.random_q(rng, 100):
+        T = robot.fk(q)
+        solution, info = module.ik_numeric(T, params=params)      # no q0: the seed is all
+        assert solution is not None and ik_misses(robot, [solution], T).max() < 1e-10, info
+        seeded += info["restarts"] == 0 and info["iterations"] <= 6
+    assert seeded >= 90       # the rest: poses the nominal robot cannot reach (4 % measured)
     assert generate(tmp_path / "const", text).meta["ik"]["closed_form"]

@@ -48,6 +48,16 @@ class EmitContext:
     jacobian_form: str = ""     # the form `jacobian` is evaluated in
 
     @property
+    def ik_mode(self) -> str | None:
+        """"full": the closed form is emitted (reading the struct with --params struct);
+        "nominal": with the struct, where a calibration can break the class, the robot
+        file's closed form is emitted as ik_nominal, the seed of ik_numeric; else None."""
+        plan = self.derived.ik if self.derived is not None else None
+        if plan is None or plan.reason is not None:
+            return None
+        return "full" if self.params_mode == "const" or plan.structural else "nominal"
+
+    @property
     def has_ik(self) -> bool:
         """Closed-form IK is emitted: parameters as constants, or (--params struct) a
         class that holds for every parameter value."""
@@ -91,6 +101,12 @@ class Backend:
             return None
         return {p.symbol: sympy.Symbol(self.struct_read.format(name=p.name), real=True)
                 for p in self.context.parameters}
+
+    def ik_options(self) -> dict:
+        """How the closed-form IK is written (ik_code.context): reading the struct, or
+        as the nominal robot's ik_nominal (EmitContext.ik_mode)."""
+        full = self.context.ik_mode == "full"
+        return dict(reads=self.parameter_reads() if full else None, name="ik" if full else "ik_nominal")
 
     def parameter_value(self, parameter) -> str:
         if self.context.params_mode == "struct":

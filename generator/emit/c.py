@@ -132,10 +132,10 @@ class CBackend(Backend):
 
     def files(self, optimized) -> dict[str, str]:
         ik = None
-        if self.context.has_ik:
+        if self.context.ik_mode:
             ik = ik_code.context(self.context.derived,
                                  text=lambda e: self.printer.doprint(e),
-                                 literal=self.printer.literal, reads=self.parameter_reads())
+                                 literal=self.printer.literal, **self.ik_options())
         context = dict(ctx=self.context, upper=self.upper, prefix=self.prefix, real=self.real, ik=ik,
                        orient=self.orientation(), dls_size=min(self.context.ndof, 6),
                        numeric=numeric_ik.context(self.context.derived, self.printer.literal),

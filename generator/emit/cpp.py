@@ -139,10 +139,10 @@ class CppBackend(Backend):
 
     def files(self, optimized) -> dict[str, str]:
         ik = None
-        if self.context.has_ik:
+        if self.context.ik_mode:
             ik = ik_code.context(self.context.derived,
                                  text=self.printer.doprint,
-                                 literal=self.printer.literal, reads=self.parameter_reads())
+                                 literal=self.printer.literal, **self.ik_options())
         text = render("cpp/robot.hpp.j2", ctx=self.context, upper=self.context.robot.upper(), ik=ik,
                       orient=self.orientation(),
                       numeric=numeric_ik.context(self.context.derived, self.printer.literal),

@@ -42,9 +42,14 @@ def _joints(spec, literal: str, text, reads: dict | None) -> dict:
     )
 
 
-def context(derived: Derived, text, literal: str, reads: dict | None = None) -> dict:
+def context(derived: Derived, text, literal: str, reads: dict | None = None, name: str = "ik") -> dict:
     """Template values; `text` prints an expression, `literal` wraps a number; `reads`
-    (--params struct): each parameter symbol -> the symbol printed as its run-time read."""
+    (--params struct): each parameter symbol -> the symbol printed as its run-time read;
+    `name`: of the functions (ik, ik_nearest; ik_nominal, ik_nominal_nearest)."""
+    return dict(_context(derived, text, literal, reads), name=name, struct=reads is not None)
+
+
+def _context(derived: Derived, text, literal: str, reads: dict | None) -> dict:
     # max: solutions at most; free: a joint can be free, taken from q_ref by ik_nearest;
     # roots: the solver uses the roots helper
     joints = _joints(derived.spec, literal, text, reads)

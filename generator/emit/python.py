@@ -72,10 +72,10 @@ class PythonBackend(Backend):
         batches = [self.batch(opt) for opt in optimized
                    if opt.routine.name in BATCHED and not opt.delegate]
         ik = None
-        if self.context.has_ik:
+        if self.context.ik_mode:
             ik = ik_code.context(self.context.derived,
                                  text=lambda e: PyPrinter().doprint(e),
-                                 literal="{}", reads=self.parameter_reads())
+                                 literal="{}", **self.ik_options())
         text = render("python/robot.py.j2", ctx=self.context, batches=batches, ik=ik,
                       orient=self.orientation(),
                       numeric=numeric_ik.context(self.context.derived, "{}"),
