@@ -224,9 +224,7 @@ def test_struct_parameters_that_can_break_the_class_seed_ik_numeric_nominally(tm
     ik_numeric. With a5 = 2 mm and the other lengths moved by 1 %, ik_numeric from
     that seed reaches every calibrated pose (the oracle built with the moved values)
     in at most 6 iterations without a q0 or a restart; ik_nominal itself solves the nominal robot. With the
-    parameters as constants the robot has its closed form. (A spherical wrist's zero
-    length written as a parameter leaves even the nominal robot without one: its
-    analysis keeps the parameters symbolic.)"""
+    parameters as constants the robot has its closed form."""
     text = (ROOT / "robots" / "ur5.yaml").read_text().replace("parameters:\n", "parameters:\n  a5: 0\n")
     text = text.replace("{type: revolute, alpha: -pi/2, a: 0,  d: d5,", "{type: revolute, alpha: -pi/2, a: a5, d: d5,")
     assert "a: a5" in text
@@ -253,3 +251,34 @@ def test_struct_parameters_that_can_break_the_class_seed_ik_numeric_nominally(tm
         seeded += info["restarts"] == 0 and info["iterations"] <= 6
     assert seeded >= 90       # the rest: poses the nominal robot cannot reach (4 % measured)
     assert generate(tmp_path / "const", text).meta["ik"]["closed_form"]
+
+
+def test_a_zero_wrist_length_given_as_a_parameter(tmp_path):
+    """Regression: the PUMA 560 with a5 and d5 (its wrist's zero lengths) written as
+    parameters of value 0 had no closed form at all: the analysis kept them symbolic,
+    as lengths that can be anything. With the parameters as constants a parameter 0
+    is a 0: the closed form is emitted and reaches every pose (NumPy DH product), q
+    among the solutions; with --params struct a calibration can break the wrist, so
+    the IK is ik_numeric seeded by ik_nominal, which reaches a calibrated a5 = 1 mm."""
+    text = (ROOT / "robots" / "puma560.yaml").read_text().replace("parameters:\n", "parameters:\n  a5: 0\n  d5: 0\n")
+    text = text.replace("{name: wrist2,   type: revolute, alpha: 90,  a: 0,  d: 0,",
+                        "{name: wrist2,   type: revolute, alpha: 90,  a: a5, d: d5,")
+    assert "a: a5, d: d5" in text
+    built = generate(tmp_path / "const", text)
+    assert built.meta["ik"]["closed_form"] and built.meta["ik"]["class"] == "spherical wrist", built.meta["ik"]
+    robot, module = Robot(built.path), built.module()
+    rng = np.random.default_rng(17)
+    for q in robot.random_q(rng, 200):
+        T = robot.fk(q)
+        sols = module.ik(T)
+        assert sols and ik_misses(robot, [s for s, _ in sols], T).max() < 1e-10
+        assert min(_distance(s, q, [True] * 6) for s, _ in sols) < 1e-8
+    struct = generate(tmp_path / "struct", text, pipeline.Options(params="struct"))
+    assert not struct.meta["ik"]["closed_form"] and "seeded by ik_nominal" in struct.meta["ik"]["reason"]
+    module = struct.module()
+    values = dict(Robot(struct.path).names, a5=0.001)
+    robot, params = Robot(struct.path, overrides=values), module.Params(**values)
+    for q in robot.random_q(rng, 50):
+        T = robot.fk(q)
+        solution, info = module.ik_numeric(T, params=params)
+        assert solution is not None and ik_misses(robot, [solution], T).max() < 1e-10, info

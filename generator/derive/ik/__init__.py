@@ -104,10 +104,37 @@ def _spherical(kmodel: KinematicModel, standard: bool) -> Plan:
 def plan(robot: KinematicModel, structural: bool = False) -> Plan:
     """The closed-form analysis of `robot`, done on `without_offsets(robot)`; with
     `structural`, also whether its class survives any change of the parameters."""
+    if not structural:        # the parameters are constants: a parameter 0 is a 0
+        return _plan(_zeroed(robot))
     found = _plan(robot)
-    if structural and found.reason is None:
-        return dataclasses.replace(found, structural=_plan(_moved(robot)).kind == found.kind)
-    return found
+    if found.reason is None and _plan(_moved(robot)).kind == found.kind:
+        return dataclasses.replace(found, structural=True)
+    # a calibration can break the class: the robot file's own values decide (ik_nominal)
+    return found if found.reason is None else _plan(_zeroed(robot))
+
+
+def _zeroed(robot: KinematicModel) -> KinematicModel:
+    """The robot with every parameter whose value is 0 written as 0 in the joint table,
+    base and tool: the analysis keeps the other parameters symbolic, and would read
+    a5 = 0 given as a parameter as a length that can be anything."""
+    spec = robot.spec
+    zero = {p.symbol: sympy.Integer(0) for p in spec.parameters if p.value == 0}
+    if not zero:
+        return robot
+
+    def put(item):
+        if item is None:
+            return None
+        def zeroed(v):
+            if isinstance(v, sympy.Basic):
+                return v.xreplace(zero)
+            return tuple(zeroed(x) for x in v) if isinstance(v, tuple) else v
+
+        return dataclasses.replace(item, **{f.name: zeroed(getattr(item, f.name))
+                                            for f in dataclasses.fields(item)})
+
+    return build(dataclasses.replace(spec, joints=tuple(put(j) for j in spec.joints),
+                                     base=put(spec.base), tool=put(spec.tool)))
 
 
 def _moved(robot: KinematicModel) -> KinematicModel:
