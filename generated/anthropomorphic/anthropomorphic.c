@@ -2028,26 +2028,6 @@ static const int anthropomorphic_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const anthropomorphic_real anthropomorphic_low[6] = { ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793) };
 static const anthropomorphic_real anthropomorphic_high[6] = { ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int anthropomorphic_ik_store(const anthropomorphic_real values[6], const anthropomorphic_real offsets[6], anthropomorphic_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (anthropomorphic_revolute[j]) {
-            if (!anthropomorphic_representative(anthropomorphic_angle(q[j]), anthropomorphic_limited[j], anthropomorphic_low[j],
-                                          anthropomorphic_high[j], 0, &q[j])) {
-                f = ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
-            }
-        } else if (anthropomorphic_limited[j] && (q[j] < anthropomorphic_low[j] || q[j] > anthropomorphic_high[j])) {
-            f = ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: ANTHROPOMORPHIC_IK_* bits per solution (see anthropomorphic.h). */
 int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
@@ -2117,7 +2097,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 const anthropomorphic_real sign5 = b5 ? -ANTHROPOMORPHIC_R(1.0) : ANTHROPOMORPHIC_R(1.0);
                 static const anthropomorphic_real offsets[6] = { ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0) };
                 anthropomorphic_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * ANTHROPOMORPHIC_IK_BRANCH_SHOULDER + b3 * ANTHROPOMORPHIC_IK_BRANCH_ELBOW +
+                int j, f = b1 * ANTHROPOMORPHIC_IK_BRANCH_SHOULDER + b3 * ANTHROPOMORPHIC_IK_BRANCH_ELBOW +
                         b5 * ANTHROPOMORPHIC_IK_BRANCH_WRIST + (sing1 ? ANTHROPOMORPHIC_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? ANTHROPOMORPHIC_IK_ELBOW_SINGULAR : 0);
                 theta5 = ANTHROPOMORPHIC_ATAN2(sign5 * norm5, 1 * M[5]);
@@ -2161,7 +2141,18 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= anthropomorphic_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    anthropomorphic_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (anthropomorphic_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!anthropomorphic_representative(anthropomorphic_angle(*v), anthropomorphic_limited[j], anthropomorphic_low[j],
+                                                      anthropomorphic_high[j], 0, v)) {
+                            f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (anthropomorphic_limited[j] && (*v < anthropomorphic_low[j] || *v > anthropomorphic_high[j])) {
+                        f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -1122,28 +1122,6 @@ inline std::array<Scalar, 6> high()
     return { Scalar(3.141592653589793), Scalar(3.141592653589793), Scalar(3.141592653589793), Scalar(3.141592653589793), Scalar(3.141592653589793), Scalar(3.141592653589793) };
 }
 
-// One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
-// that is within its limits, else its turn within them nearest 0. Returns
-// IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0.
-template <typename Scalar>
-inline int store(const Scalar values[6], const Scalar offsets[6], Joints<Scalar>& q)
-{
-    const std::array<Scalar, 6> lo = low<Scalar>(), hi = high<Scalar>();
-    int f = 0;
-    for (int j = 0; j < 6; ++j) {
-        const std::size_t u = std::size_t(j);
-        q(j) = values[j] - offsets[j];
-        if (revolute[u]) {
-            if (!representative<Scalar>(angle<Scalar>(q(j)), limited[u], lo[u], hi[u], Scalar(0), q(j))) {
-                f = IK_OUTSIDE_LIMITS;
-            }
-        } else if (limited[u] && (q(j) < lo[u] || q(j) > hi[u])) {
-            f = IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 }  // namespace detail
 
 // All joint solutions for the end-effector pose T = bTe (4x4, base frame).
@@ -1160,6 +1138,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     using std::sin;
     using std::sqrt;
     const Scalar eps = ik_eps<Scalar>();
+    const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
     IkSolutions<Scalar> out;
     Eigen::Matrix<Scalar, 4, 4> T06 = T;
     const Rotation<Scalar> R06 = T06.template topLeftCorner<3, 3>();
@@ -1235,7 +1214,20 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
                 const Scalar theta6 = atan2(K(1, 0), K(0, 0));
                 const Scalar values[6] = {theta1, theta2, v3, theta4, theta5, theta6};
                 const Scalar offsets[6] = { Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0) };
-                f |= detail::store<Scalar>(values, offsets, out.q[std::size_t(out.count)]);
+                Joints<Scalar>& q = out.q[std::size_t(out.count)];
+                for (int j = 0; j < 6; ++j) {
+                    const std::size_t u = std::size_t(j);
+                    q(j) = values[j] - offsets[j];
+                    if (detail::revolute[u]) {    // (-pi, pi], or the turn within the limits nearest 0
+                        if (!detail::representative<Scalar>(detail::angle<Scalar>(q(j)), detail::limited[u],
+                                                            low[u], high[u],
+                                                            Scalar(0), q(j))) {
+                            f |= IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (detail::limited[u] && (q(j) < low[u] || q(j) > high[u])) {
+                        f |= IK_OUTSIDE_LIMITS;
+                    }
+                }
                 out.flags[std::size_t(out.count)] = f;
                 ++out.count;
             }

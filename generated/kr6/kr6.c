@@ -2162,26 +2162,6 @@ static const int kr6_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const kr6_real kr6_low[6] = { KR6_R(-2.9670597283903604), KR6_R(-3.3161255787892263), KR6_R(-2.0943951023931957), KR6_R(-3.22885911618951), KR6_R(-2.0943951023931957), KR6_R(-6.1086523819801535) };
 static const kr6_real kr6_high[6] = { KR6_R(2.9670597283903604), KR6_R(0.7853981633974483), KR6_R(2.7227136331111543), KR6_R(3.22885911618951), KR6_R(2.0943951023931957), KR6_R(6.1086523819801535) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int kr6_ik_store(const kr6_real values[6], const kr6_real offsets[6], kr6_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (kr6_revolute[j]) {
-            if (!kr6_representative(kr6_angle(q[j]), kr6_limited[j], kr6_low[j],
-                                          kr6_high[j], 0, &q[j])) {
-                f = KR6_IK_OUTSIDE_LIMITS;
-            }
-        } else if (kr6_limited[j] && (q[j] < kr6_low[j] || q[j] > kr6_high[j])) {
-            f = KR6_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: KR6_IK_* bits per solution (see kr6.h). */
 int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
@@ -2257,7 +2237,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
                 const kr6_real sign5 = b5 ? -KR6_R(1.0) : KR6_R(1.0);
                 static const kr6_real offsets[6] = { KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0) };
                 kr6_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * KR6_IK_BRANCH_SHOULDER + b3 * KR6_IK_BRANCH_ELBOW +
+                int j, f = b1 * KR6_IK_BRANCH_SHOULDER + b3 * KR6_IK_BRANCH_ELBOW +
                         b5 * KR6_IK_BRANCH_WRIST + (sing1 ? KR6_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? KR6_IK_ELBOW_SINGULAR : 0);
                 theta5 = KR6_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2301,7 +2281,18 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= kr6_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    kr6_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (kr6_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!kr6_representative(kr6_angle(*v), kr6_limited[j], kr6_low[j],
+                                                      kr6_high[j], 0, v)) {
+                            f |= KR6_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (kr6_limited[j] && (*v < kr6_low[j] || *v > kr6_high[j])) {
+                        f |= KR6_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

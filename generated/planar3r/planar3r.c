@@ -1834,26 +1834,6 @@ static const int planar3r_limited[3] = { 0, 0, 0 };
 static const planar3r_real planar3r_low[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
 static const planar3r_real planar3r_high[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int planar3r_ik_store(const planar3r_real values[3], const planar3r_real offsets[3], planar3r_real q[3])
-{
-    int j, f = 0;
-    for (j = 0; j < 3; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (planar3r_revolute[j]) {
-            if (!planar3r_representative(planar3r_angle(q[j]), planar3r_limited[j], planar3r_low[j],
-                                          planar3r_high[j], 0, &q[j])) {
-                f = PLANAR3R_IK_OUTSIDE_LIMITS;
-            }
-        } else if (planar3r_limited[j] && (q[j] < planar3r_low[j] || q[j] > planar3r_high[j])) {
-            f = PLANAR3R_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
  * one root where D <= merge. Returns how many (1 or 2). */
@@ -1951,7 +1931,7 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
         const planar3r_real psi2 = roots2[b2], cpsi2 = PLANAR3R_COS(psi2), spsi2 = PLANAR3R_SIN(psi2);
         const planar3r_real kx = PLANAR3R_R(0.4)*cpsi2 + PLANAR3R_R(0.5), ky = PLANAR3R_R(0.4)*spsi2;
         planar3r_real psi1, values[3];
-        int f = b2 * PLANAR3R_IK_BRANCH_ELBOW + (sing2 ? PLANAR3R_IK_ELBOW_SINGULAR : 0);
+        int j, f = b2 * PLANAR3R_IK_BRANCH_ELBOW + (sing2 ? PLANAR3R_IK_ELBOW_SINGULAR : 0);
         if (PLANAR3R_SQRT(kx * kx + ky * ky) > tol) {
             psi1 = PLANAR3R_ATAN2(kx * vy - ky * vx, kx * vx + ky * vy);
         } else {                  /* the target on the first axis (equal links) */
@@ -1962,7 +1942,18 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
         values[0] = psi1;
         values[1] = psi2;
         values[2] = phi - psi1 - psi2;
-        f |= planar3r_ik_store(values, offsets, &q[3 * count]);
+        for (j = 0; j < 3; ++j) {
+            planar3r_real *v = &q[3 * count + j];
+            *v = values[j] - offsets[j];
+            if (planar3r_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                if (!planar3r_representative(planar3r_angle(*v), planar3r_limited[j], planar3r_low[j],
+                                              planar3r_high[j], 0, v)) {
+                    f |= PLANAR3R_IK_OUTSIDE_LIMITS;
+                }
+            } else if (planar3r_limited[j] && (*v < planar3r_low[j] || *v > planar3r_high[j])) {
+                f |= PLANAR3R_IK_OUTSIDE_LIMITS;
+            }
+        }
         flags[count] = f;
         ++count;
     }

@@ -2056,26 +2056,6 @@ static const int puma560_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const puma560_real puma560_low[6] = { PUMA560_R(-2.792526803190927), PUMA560_R(-3.9269908169872414), PUMA560_R(-0.7853981633974483), PUMA560_R(-1.9198621771937625), PUMA560_R(-1.7453292519943295), PUMA560_R(-4.642575810304916) };
 static const puma560_real puma560_high[6] = { PUMA560_R(2.792526803190927), PUMA560_R(0.7853981633974483), PUMA560_R(3.9269908169872414), PUMA560_R(2.9670597283903604), PUMA560_R(1.7453292519943295), PUMA560_R(4.642575810304916) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int puma560_ik_store(const puma560_real values[6], const puma560_real offsets[6], puma560_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (puma560_revolute[j]) {
-            if (!puma560_representative(puma560_angle(q[j]), puma560_limited[j], puma560_low[j],
-                                          puma560_high[j], 0, &q[j])) {
-                f = PUMA560_IK_OUTSIDE_LIMITS;
-            }
-        } else if (puma560_limited[j] && (q[j] < puma560_low[j] || q[j] > puma560_high[j])) {
-            f = PUMA560_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: PUMA560_IK_* bits per solution (see puma560.h). */
 int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
@@ -2145,7 +2125,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 const puma560_real sign5 = b5 ? -PUMA560_R(1.0) : PUMA560_R(1.0);
                 static const puma560_real offsets[6] = { PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0) };
                 puma560_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * PUMA560_IK_BRANCH_SHOULDER + b3 * PUMA560_IK_BRANCH_ELBOW +
+                int j, f = b1 * PUMA560_IK_BRANCH_SHOULDER + b3 * PUMA560_IK_BRANCH_ELBOW +
                         b5 * PUMA560_IK_BRANCH_WRIST + (sing1 ? PUMA560_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? PUMA560_IK_ELBOW_SINGULAR : 0);
                 theta5 = PUMA560_ATAN2(sign5 * norm5, 1 * M[5]);
@@ -2189,7 +2169,18 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= puma560_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    puma560_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (puma560_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!puma560_representative(puma560_angle(*v), puma560_limited[j], puma560_low[j],
+                                                      puma560_high[j], 0, v)) {
+                            f |= PUMA560_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (puma560_limited[j] && (*v < puma560_low[j] || *v > puma560_high[j])) {
+                        f |= PUMA560_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -1832,26 +1832,6 @@ static const int scara_limited[4] = { 1, 1, 1, 1 };
 static const scara_real scara_low[4] = { SCARA_R(-2.303834612632515), SCARA_R(-2.4609142453120048), SCARA_R(-0.2), SCARA_R(-6.283185307179586) };
 static const scara_real scara_high[4] = { SCARA_R(2.303834612632515), SCARA_R(2.4609142453120048), SCARA_R(0.0), SCARA_R(6.283185307179586) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int scara_ik_store(const scara_real values[4], const scara_real offsets[4], scara_real q[4])
-{
-    int j, f = 0;
-    for (j = 0; j < 4; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (scara_revolute[j]) {
-            if (!scara_representative(scara_angle(q[j]), scara_limited[j], scara_low[j],
-                                          scara_high[j], 0, &q[j])) {
-                f = SCARA_IK_OUTSIDE_LIMITS;
-            }
-        } else if (scara_limited[j] && (q[j] < scara_low[j] || q[j] > scara_high[j])) {
-            f = SCARA_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
  * one root where D <= merge. Returns how many (1 or 2). */
@@ -1945,7 +1925,7 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
         const scara_real psi2 = roots2[b2], cpsi2 = SCARA_COS(psi2), spsi2 = SCARA_SIN(psi2);
         const scara_real kx = SCARA_R(0.225)*cpsi2 + SCARA_R(0.325), ky = SCARA_R(0.225)*spsi2;
         scara_real psi1, values[4];
-        int f = b2 * SCARA_IK_BRANCH_ELBOW + (sing2 ? SCARA_IK_ELBOW_SINGULAR : 0);
+        int j, f = b2 * SCARA_IK_BRANCH_ELBOW + (sing2 ? SCARA_IK_ELBOW_SINGULAR : 0);
         if (SCARA_SQRT(kx * kx + ky * ky) > tol) {
             psi1 = SCARA_ATAN2(kx * vy - ky * vx, kx * vx + ky * vy);
         } else {                  /* the target on the first axis (equal links) */
@@ -1957,7 +1937,18 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
         values[1] = psi2;
         values[2] = wz + SCARA_R(-0.35);
         values[3] = phi - psi1 - psi2;
-        f |= scara_ik_store(values, offsets, &q[4 * count]);
+        for (j = 0; j < 4; ++j) {
+            scara_real *v = &q[4 * count + j];
+            *v = values[j] - offsets[j];
+            if (scara_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                if (!scara_representative(scara_angle(*v), scara_limited[j], scara_low[j],
+                                              scara_high[j], 0, v)) {
+                    f |= SCARA_IK_OUTSIDE_LIMITS;
+                }
+            } else if (scara_limited[j] && (*v < scara_low[j] || *v > scara_high[j])) {
+                f |= SCARA_IK_OUTSIDE_LIMITS;
+            }
+        }
         flags[count] = f;
         ++count;
     }

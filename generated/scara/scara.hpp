@@ -951,28 +951,6 @@ inline std::array<Scalar, 4> high()
     return { Scalar(2.303834612632515), Scalar(2.4609142453120048), Scalar(0.0), Scalar(6.283185307179586) };
 }
 
-// One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
-// that is within its limits, else its turn within them nearest 0. Returns
-// IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0.
-template <typename Scalar>
-inline int store(const Scalar values[4], const Scalar offsets[4], Joints<Scalar>& q)
-{
-    const std::array<Scalar, 4> lo = low<Scalar>(), hi = high<Scalar>();
-    int f = 0;
-    for (int j = 0; j < 4; ++j) {
-        const std::size_t u = std::size_t(j);
-        q(j) = values[j] - offsets[j];
-        if (revolute[u]) {
-            if (!representative<Scalar>(angle<Scalar>(q(j)), limited[u], lo[u], hi[u], Scalar(0), q(j))) {
-                f = IK_OUTSIDE_LIMITS;
-            }
-        } else if (limited[u] && (q(j) < lo[u] || q(j) > hi[u])) {
-            f = IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 }  // namespace detail
 
 namespace detail {
@@ -1010,6 +988,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
     using std::cos;
     using std::sin;
     using std::sqrt;
+    const std::array<Scalar, 4> low = detail::low<Scalar>(), high = detail::high<Scalar>();
     const Scalar offsets[4] = { Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0) };
     IkSolutions<Scalar> out;
     const Scalar nx = T(0, 0);
@@ -1068,7 +1047,18 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             f |= IK_SHOULDER_SINGULAR;
         }
         const Scalar values[4] = { psi1, psi2, wz + Scalar(-0.35), phi - psi1 - psi2 };
-        f |= store<Scalar>(values, offsets, out.q[std::size_t(out.count)]);
+        Joints<Scalar>& q = out.q[std::size_t(out.count)];
+        for (int j = 0; j < 4; ++j) {
+            const std::size_t u = std::size_t(j);
+            q(j) = values[j] - offsets[j];
+            if (revolute[u]) {    // (-pi, pi], or the turn within the limits nearest 0
+                if (!representative<Scalar>(angle<Scalar>(q(j)), limited[u], low[u], high[u], Scalar(0), q(j))) {
+                    f |= IK_OUTSIDE_LIMITS;
+                }
+            } else if (limited[u] && (q(j) < low[u] || q(j) > high[u])) {
+                f |= IK_OUTSIDE_LIMITS;
+            }
+        }
         out.flags[std::size_t(out.count)] = f;
         ++out.count;
     }

@@ -2052,26 +2052,6 @@ static const int stanford_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const stanford_real stanford_low[6] = { STANFORD_R(-3.141592653589793), STANFORD_R(-1.5707963267948966), STANFORD_R(0.3), STANFORD_R(-3.141592653589793), STANFORD_R(-1.5707963267948966), STANFORD_R(-3.141592653589793) };
 static const stanford_real stanford_high[6] = { STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(1.2), STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(3.141592653589793) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int stanford_ik_store(const stanford_real values[6], const stanford_real offsets[6], stanford_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (stanford_revolute[j]) {
-            if (!stanford_representative(stanford_angle(q[j]), stanford_limited[j], stanford_low[j],
-                                          stanford_high[j], 0, &q[j])) {
-                f = STANFORD_IK_OUTSIDE_LIMITS;
-            }
-        } else if (stanford_limited[j] && (q[j] < stanford_low[j] || q[j] > stanford_high[j])) {
-            f = STANFORD_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 static void stanford_mul4(stanford_real out[16], const stanford_real a[16], const stanford_real b[16])
 {
     int r, c, k;
@@ -2172,7 +2152,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 const stanford_real sign5 = b5 ? -STANFORD_R(1.0) : STANFORD_R(1.0);
                 static const stanford_real offsets[6] = { STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0) };
                 stanford_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * STANFORD_IK_BRANCH_SHOULDER + b3 * STANFORD_IK_BRANCH_ELBOW +
+                int j, f = b1 * STANFORD_IK_BRANCH_SHOULDER + b3 * STANFORD_IK_BRANCH_ELBOW +
                         b5 * STANFORD_IK_BRANCH_WRIST + (sing1 ? STANFORD_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? STANFORD_IK_ELBOW_SINGULAR : 0);
                 theta5 = STANFORD_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2216,7 +2196,18 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= stanford_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    stanford_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (stanford_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!stanford_representative(stanford_angle(*v), stanford_limited[j], stanford_low[j],
+                                                      stanford_high[j], 0, v)) {
+                            f |= STANFORD_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (stanford_limited[j] && (*v < stanford_low[j] || *v > stanford_high[j])) {
+                        f |= STANFORD_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -2131,26 +2131,6 @@ static const int ur5_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const ur5_real ur5_low[6] = { UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586) };
 static const ur5_real ur5_high[6] = { UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int ur5_ik_store(const ur5_real values[6], const ur5_real offsets[6], ur5_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (ur5_revolute[j]) {
-            if (!ur5_representative(ur5_angle(q[j]), ur5_limited[j], ur5_low[j],
-                                          ur5_high[j], 0, &q[j])) {
-                f = UR5_IK_OUTSIDE_LIMITS;
-            }
-        } else if (ur5_limited[j] && (q[j] < ur5_low[j] || q[j] > ur5_high[j])) {
-            f = UR5_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
  * one root where D <= merge. Returns how many (1 or 2). */
@@ -2320,7 +2300,7 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
                 const ur5_real theta3 = roots3[b3], c3 = UR5_COS(theta3), s3 = UR5_SIN(theta3);
                 const ur5_real k1 = -UR5_R(0.39225)*c3 + UR5_R(-0.425), k2 = -UR5_R(0.39225)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */
                 ur5_real theta2, values[6];
-                int f = b1 * UR5_IK_BRANCH_SHOULDER + b3 * UR5_IK_BRANCH_ELBOW +
+                int j, f = b1 * UR5_IK_BRANCH_SHOULDER + b3 * UR5_IK_BRANCH_ELBOW +
                         b5 * UR5_IK_BRANCH_WRIST + (sing1 ? UR5_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? UR5_IK_ELBOW_SINGULAR : 0) + (wrist ? UR5_IK_WRIST_SINGULAR : 0);
                 if (UR5_SQRT(k1 * k1 + k2 * k2) > tol) {
@@ -2335,7 +2315,13 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
                 values[3] = phi - theta2 - theta3;     /* Step 6 */
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= ur5_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                    ur5_real *v = &q[6 * count + j];
+                    if (!ur5_representative(ur5_angle(values[j] - offsets[j]), ur5_limited[j],
+                                                  ur5_low[j], ur5_high[j], 0, v)) {
+                        f |= UR5_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -59,8 +59,12 @@ class EmitContext:
 
     @property
     def has_ik(self) -> bool:
-        """The robot's own closed-form IK is emitted (ik_mode "full")."""
-        return self.ik_mode == "full"
+        """Closed-form IK is emitted: parameters as constants, or (--params struct) a
+        class that holds for every parameter value."""
+        plan = self.derived.ik if self.derived is not None else None
+        if plan is None or plan.reason is not None:
+            return False
+        return self.params_mode == "const" or plan.structural
 
     @property
     def banner(self) -> str:

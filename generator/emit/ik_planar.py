@@ -13,6 +13,7 @@ from .ik_parallel import POSE, RP, W, _inverse
 from .ik_terms import Terms
 from .numeric_ik import reach
 
+S = sympy.Symbol
 PSI1, PSI2, PHI, FREE = sympy.symbols("psi1 psi2 phi theta_free", real=True)
 CPSI2, SPSI2, CPHI, SPHI = sympy.symbols("cpsi2 spsi2 cphi sphi", real=True)
 

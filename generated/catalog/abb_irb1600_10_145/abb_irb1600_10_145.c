@@ -2145,26 +2145,6 @@ static const int abb_irb1600_10_145_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const abb_irb1600_10_145_real abb_irb1600_10_145_low[6] = { ABB_IRB1600_10_145_R(-3.141592653589793), ABB_IRB1600_10_145_R(-1.5707963267948966), ABB_IRB1600_10_145_R(-4.276056667386108), ABB_IRB1600_10_145_R(-3.490658503988659), ABB_IRB1600_10_145_R(-2.007128639793479), ABB_IRB1600_10_145_R(-6.981317007977318) };
 static const abb_irb1600_10_145_real abb_irb1600_10_145_high[6] = { ABB_IRB1600_10_145_R(3.141592653589793), ABB_IRB1600_10_145_R(2.0943951023931957), ABB_IRB1600_10_145_R(1.1344640137963142), ABB_IRB1600_10_145_R(3.490658503988659), ABB_IRB1600_10_145_R(2.007128639793479), ABB_IRB1600_10_145_R(6.981317007977318) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int abb_irb1600_10_145_ik_store(const abb_irb1600_10_145_real values[6], const abb_irb1600_10_145_real offsets[6], abb_irb1600_10_145_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (abb_irb1600_10_145_revolute[j]) {
-            if (!abb_irb1600_10_145_representative(abb_irb1600_10_145_angle(q[j]), abb_irb1600_10_145_limited[j], abb_irb1600_10_145_low[j],
-                                          abb_irb1600_10_145_high[j], 0, &q[j])) {
-                f = ABB_IRB1600_10_145_IK_OUTSIDE_LIMITS;
-            }
-        } else if (abb_irb1600_10_145_limited[j] && (q[j] < abb_irb1600_10_145_low[j] || q[j] > abb_irb1600_10_145_high[j])) {
-            f = ABB_IRB1600_10_145_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: ABB_IRB1600_10_145_IK_* bits per solution (see abb_irb1600_10_145.h). */
 int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_145_real q[48], int flags[8])
@@ -2240,7 +2220,7 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
                 const abb_irb1600_10_145_real sign5 = b5 ? -ABB_IRB1600_10_145_R(1.0) : ABB_IRB1600_10_145_R(1.0);
                 static const abb_irb1600_10_145_real offsets[6] = { ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_R(-1.5707963267948966), ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_R(3.141592653589793) };
                 abb_irb1600_10_145_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * ABB_IRB1600_10_145_IK_BRANCH_SHOULDER + b3 * ABB_IRB1600_10_145_IK_BRANCH_ELBOW +
+                int j, f = b1 * ABB_IRB1600_10_145_IK_BRANCH_SHOULDER + b3 * ABB_IRB1600_10_145_IK_BRANCH_ELBOW +
                         b5 * ABB_IRB1600_10_145_IK_BRANCH_WRIST + (sing1 ? ABB_IRB1600_10_145_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? ABB_IRB1600_10_145_IK_ELBOW_SINGULAR : 0);
                 theta5 = ABB_IRB1600_10_145_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2284,7 +2264,18 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= abb_irb1600_10_145_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    abb_irb1600_10_145_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (abb_irb1600_10_145_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!abb_irb1600_10_145_representative(abb_irb1600_10_145_angle(*v), abb_irb1600_10_145_limited[j], abb_irb1600_10_145_low[j],
+                                                      abb_irb1600_10_145_high[j], 0, v)) {
+                            f |= ABB_IRB1600_10_145_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (abb_irb1600_10_145_limited[j] && (*v < abb_irb1600_10_145_low[j] || *v > abb_irb1600_10_145_high[j])) {
+                        f |= ABB_IRB1600_10_145_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

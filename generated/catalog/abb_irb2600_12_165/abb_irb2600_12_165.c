@@ -2163,26 +2163,6 @@ static const int abb_irb2600_12_165_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const abb_irb2600_12_165_real abb_irb2600_12_165_low[6] = { ABB_IRB2600_12_165_R(-3.141592653589793), ABB_IRB2600_12_165_R(-1.6580627893946132), ABB_IRB2600_12_165_R(-3.141592653589793), ABB_IRB2600_12_165_R(-6.981317007977318), ABB_IRB2600_12_165_R(-2.0943951023931957), ABB_IRB2600_12_165_R(-6.981317007977318) };
 static const abb_irb2600_12_165_real abb_irb2600_12_165_high[6] = { ABB_IRB2600_12_165_R(3.141592653589793), ABB_IRB2600_12_165_R(2.705260340591211), ABB_IRB2600_12_165_R(1.3089969389957472), ABB_IRB2600_12_165_R(6.981317007977318), ABB_IRB2600_12_165_R(2.0943951023931957), ABB_IRB2600_12_165_R(6.981317007977318) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int abb_irb2600_12_165_ik_store(const abb_irb2600_12_165_real values[6], const abb_irb2600_12_165_real offsets[6], abb_irb2600_12_165_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (abb_irb2600_12_165_revolute[j]) {
-            if (!abb_irb2600_12_165_representative(abb_irb2600_12_165_angle(q[j]), abb_irb2600_12_165_limited[j], abb_irb2600_12_165_low[j],
-                                          abb_irb2600_12_165_high[j], 0, &q[j])) {
-                f = ABB_IRB2600_12_165_IK_OUTSIDE_LIMITS;
-            }
-        } else if (abb_irb2600_12_165_limited[j] && (q[j] < abb_irb2600_12_165_low[j] || q[j] > abb_irb2600_12_165_high[j])) {
-            f = ABB_IRB2600_12_165_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: ABB_IRB2600_12_165_IK_* bits per solution (see abb_irb2600_12_165.h). */
 int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_165_real q[48], int flags[8])
@@ -2258,7 +2238,7 @@ int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_16
                 const abb_irb2600_12_165_real sign5 = b5 ? -ABB_IRB2600_12_165_R(1.0) : ABB_IRB2600_12_165_R(1.0);
                 static const abb_irb2600_12_165_real offsets[6] = { ABB_IRB2600_12_165_R(0.0), ABB_IRB2600_12_165_R(-1.5707963267948966), ABB_IRB2600_12_165_R(0.0), ABB_IRB2600_12_165_R(0.0), ABB_IRB2600_12_165_R(0.0), ABB_IRB2600_12_165_R(3.141592653589793) };
                 abb_irb2600_12_165_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * ABB_IRB2600_12_165_IK_BRANCH_SHOULDER + b3 * ABB_IRB2600_12_165_IK_BRANCH_ELBOW +
+                int j, f = b1 * ABB_IRB2600_12_165_IK_BRANCH_SHOULDER + b3 * ABB_IRB2600_12_165_IK_BRANCH_ELBOW +
                         b5 * ABB_IRB2600_12_165_IK_BRANCH_WRIST + (sing1 ? ABB_IRB2600_12_165_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? ABB_IRB2600_12_165_IK_ELBOW_SINGULAR : 0);
                 theta5 = ABB_IRB2600_12_165_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2302,7 +2282,18 @@ int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_16
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= abb_irb2600_12_165_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    abb_irb2600_12_165_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (abb_irb2600_12_165_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!abb_irb2600_12_165_representative(abb_irb2600_12_165_angle(*v), abb_irb2600_12_165_limited[j], abb_irb2600_12_165_low[j],
+                                                      abb_irb2600_12_165_high[j], 0, v)) {
+                            f |= ABB_IRB2600_12_165_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (abb_irb2600_12_165_limited[j] && (*v < abb_irb2600_12_165_low[j] || *v > abb_irb2600_12_165_high[j])) {
+                        f |= ABB_IRB2600_12_165_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -2154,26 +2154,6 @@ static const int denso_vs060_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const denso_vs060_real denso_vs060_low[6] = { DENSO_VS060_R(-2.9670597283903604), DENSO_VS060_R(-2.0943951023931957), DENSO_VS060_R(-2.181661564992912), DENSO_VS060_R(-4.71238898038469), DENSO_VS060_R(-2.0943951023931957), DENSO_VS060_R(-6.283185307179586) };
 static const denso_vs060_real denso_vs060_high[6] = { DENSO_VS060_R(2.9670597283903604), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(2.705260340591211), DENSO_VS060_R(4.71238898038469), DENSO_VS060_R(2.0943951023931957), DENSO_VS060_R(6.283185307179586) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int denso_vs060_ik_store(const denso_vs060_real values[6], const denso_vs060_real offsets[6], denso_vs060_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (denso_vs060_revolute[j]) {
-            if (!denso_vs060_representative(denso_vs060_angle(q[j]), denso_vs060_limited[j], denso_vs060_low[j],
-                                          denso_vs060_high[j], 0, &q[j])) {
-                f = DENSO_VS060_IK_OUTSIDE_LIMITS;
-            }
-        } else if (denso_vs060_limited[j] && (q[j] < denso_vs060_low[j] || q[j] > denso_vs060_high[j])) {
-            f = DENSO_VS060_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: DENSO_VS060_IK_* bits per solution (see denso_vs060.h). */
 int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int flags[8])
@@ -2249,7 +2229,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
                 const denso_vs060_real sign5 = b5 ? -DENSO_VS060_R(1.0) : DENSO_VS060_R(1.0);
                 static const denso_vs060_real offsets[6] = { DENSO_VS060_R(0.0), DENSO_VS060_R(-1.5707963267948966), DENSO_VS060_R(1.5707963267948966), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0) };
                 denso_vs060_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * DENSO_VS060_IK_BRANCH_SHOULDER + b3 * DENSO_VS060_IK_BRANCH_ELBOW +
+                int j, f = b1 * DENSO_VS060_IK_BRANCH_SHOULDER + b3 * DENSO_VS060_IK_BRANCH_ELBOW +
                         b5 * DENSO_VS060_IK_BRANCH_WRIST + (sing1 ? DENSO_VS060_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? DENSO_VS060_IK_ELBOW_SINGULAR : 0);
                 theta5 = DENSO_VS060_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2293,7 +2273,18 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= denso_vs060_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    denso_vs060_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (denso_vs060_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!denso_vs060_representative(denso_vs060_angle(*v), denso_vs060_limited[j], denso_vs060_low[j],
+                                                      denso_vs060_high[j], 0, v)) {
+                            f |= DENSO_VS060_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (denso_vs060_limited[j] && (*v < denso_vs060_low[j] || *v > denso_vs060_high[j])) {
+                        f |= DENSO_VS060_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

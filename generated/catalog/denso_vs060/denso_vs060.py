@@ -1623,20 +1623,6 @@ def _representative(x, limits, ref):
     return v, low <= v <= high
 
 
-def _store(q, flags):
-    """q (values less offsets) with each revolute angle its (-pi, pi] value where that
-    is within its limits, else its turn within them nearest 0, and flags with
-    IK_OUTSIDE_LIMITS where some joint is outside its limits."""
-    for j in range(6):
-        if _REVOLUTE[j]:
-            q[j], inside = _representative(_angle(q[j]), _LIMITS[j], 0.0)
-        else:
-            inside = _LIMITS[j] is None or _LIMITS[j][0] <= q[j] <= _LIMITS[j][1]
-        if not inside:
-            flags |= IK_OUTSIDE_LIMITS
-    return q, flags
-
-
 def _mat(values, rows):
     return np.array([float(v) for v in values]).reshape(rows, -1)
 
@@ -1703,7 +1689,14 @@ def ik(T):
                 theta6 = atan2(K[1, 0], K[0, 0])
                 values = (theta1, theta2, v3, theta4, theta5, theta6)
                 q = np.array(values) - np.array([0.0, -1.5707963267948966, 1.5707963267948966, 0.0, 0.0, 0.0])
-                out.append(_store(q, flags))
+                for j in range(6):
+                    if _REVOLUTE[j]:    # (-pi, pi], or the turn within the limits nearest 0
+                        q[j], inside = _representative(_angle(q[j]), _LIMITS[j], 0.0)
+                    else:
+                        inside = _LIMITS[j] is None or _LIMITS[j][0] <= q[j] <= _LIMITS[j][1]
+                    if not inside:
+                        flags |= IK_OUTSIDE_LIMITS
+                out.append((q, flags))
     return out[:IK_MAX]
 
 

@@ -2219,26 +2219,6 @@ static const int fanuc_lrmate200id_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const fanuc_lrmate200id_real fanuc_lrmate200id_low[6] = { FANUC_LRMATE200ID_R(-2.9670597283903604), FANUC_LRMATE200ID_R(-1.7453292519943295), FANUC_LRMATE200ID_R(-1.2217304763960306), FANUC_LRMATE200ID_R(-3.3161255787892263), FANUC_LRMATE200ID_R(-2.181661564992912), FANUC_LRMATE200ID_R(-6.283185307179586) };
 static const fanuc_lrmate200id_real fanuc_lrmate200id_high[6] = { FANUC_LRMATE200ID_R(2.9670597283903604), FANUC_LRMATE200ID_R(2.530727415391778), FANUC_LRMATE200ID_R(3.5779249665883754), FANUC_LRMATE200ID_R(3.3161255787892263), FANUC_LRMATE200ID_R(2.181661564992912), FANUC_LRMATE200ID_R(6.283185307179586) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int fanuc_lrmate200id_ik_store(const fanuc_lrmate200id_real values[6], const fanuc_lrmate200id_real offsets[6], fanuc_lrmate200id_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (fanuc_lrmate200id_revolute[j]) {
-            if (!fanuc_lrmate200id_representative(fanuc_lrmate200id_angle(q[j]), fanuc_lrmate200id_limited[j], fanuc_lrmate200id_low[j],
-                                          fanuc_lrmate200id_high[j], 0, &q[j])) {
-                f = FANUC_LRMATE200ID_IK_OUTSIDE_LIMITS;
-            }
-        } else if (fanuc_lrmate200id_limited[j] && (q[j] < fanuc_lrmate200id_low[j] || q[j] > fanuc_lrmate200id_high[j])) {
-            f = FANUC_LRMATE200ID_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 static void fanuc_lrmate200id_mul4(fanuc_lrmate200id_real out[16], const fanuc_lrmate200id_real a[16], const fanuc_lrmate200id_real b[16])
 {
     int r, c, k;
@@ -2334,7 +2314,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
                 const fanuc_lrmate200id_real sign5 = b5 ? -FANUC_LRMATE200ID_R(1.0) : FANUC_LRMATE200ID_R(1.0);
                 static const fanuc_lrmate200id_real offsets[6] = { FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(-1.5707963267948966), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0) };
                 fanuc_lrmate200id_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * FANUC_LRMATE200ID_IK_BRANCH_SHOULDER + b3 * FANUC_LRMATE200ID_IK_BRANCH_ELBOW +
+                int j, f = b1 * FANUC_LRMATE200ID_IK_BRANCH_SHOULDER + b3 * FANUC_LRMATE200ID_IK_BRANCH_ELBOW +
                         b5 * FANUC_LRMATE200ID_IK_BRANCH_WRIST + (sing1 ? FANUC_LRMATE200ID_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? FANUC_LRMATE200ID_IK_ELBOW_SINGULAR : 0);
                 theta5 = FANUC_LRMATE200ID_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2378,7 +2358,18 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= fanuc_lrmate200id_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    fanuc_lrmate200id_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (fanuc_lrmate200id_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!fanuc_lrmate200id_representative(fanuc_lrmate200id_angle(*v), fanuc_lrmate200id_limited[j], fanuc_lrmate200id_low[j],
+                                                      fanuc_lrmate200id_high[j], 0, v)) {
+                            f |= FANUC_LRMATE200ID_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (fanuc_lrmate200id_limited[j] && (*v < fanuc_lrmate200id_low[j] || *v > fanuc_lrmate200id_high[j])) {
+                        f |= FANUC_LRMATE200ID_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

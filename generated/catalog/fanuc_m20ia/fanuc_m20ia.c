@@ -2219,26 +2219,6 @@ static const int fanuc_m20ia_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const fanuc_m20ia_real fanuc_m20ia_low[6] = { FANUC_M20IA_R(-2.9670597283903604), FANUC_M20IA_R(-1.7453292519943295), FANUC_M20IA_R(-3.22885911618951), FANUC_M20IA_R(-3.490658503988659), FANUC_M20IA_R(-2.443460952792061), FANUC_M20IA_R(-4.71238898038469) };
 static const fanuc_m20ia_real fanuc_m20ia_high[6] = { FANUC_M20IA_R(2.9670597283903604), FANUC_M20IA_R(2.792526803190927), FANUC_M20IA_R(4.766843), FANUC_M20IA_R(3.490658503988659), FANUC_M20IA_R(2.443460952792061), FANUC_M20IA_R(4.71238898038469) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int fanuc_m20ia_ik_store(const fanuc_m20ia_real values[6], const fanuc_m20ia_real offsets[6], fanuc_m20ia_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (fanuc_m20ia_revolute[j]) {
-            if (!fanuc_m20ia_representative(fanuc_m20ia_angle(q[j]), fanuc_m20ia_limited[j], fanuc_m20ia_low[j],
-                                          fanuc_m20ia_high[j], 0, &q[j])) {
-                f = FANUC_M20IA_IK_OUTSIDE_LIMITS;
-            }
-        } else if (fanuc_m20ia_limited[j] && (q[j] < fanuc_m20ia_low[j] || q[j] > fanuc_m20ia_high[j])) {
-            f = FANUC_M20IA_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 static void fanuc_m20ia_mul4(fanuc_m20ia_real out[16], const fanuc_m20ia_real a[16], const fanuc_m20ia_real b[16])
 {
     int r, c, k;
@@ -2334,7 +2314,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                 const fanuc_m20ia_real sign5 = b5 ? -FANUC_M20IA_R(1.0) : FANUC_M20IA_R(1.0);
                 static const fanuc_m20ia_real offsets[6] = { FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.5707963267948966), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0) };
                 fanuc_m20ia_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * FANUC_M20IA_IK_BRANCH_SHOULDER + b3 * FANUC_M20IA_IK_BRANCH_ELBOW +
+                int j, f = b1 * FANUC_M20IA_IK_BRANCH_SHOULDER + b3 * FANUC_M20IA_IK_BRANCH_ELBOW +
                         b5 * FANUC_M20IA_IK_BRANCH_WRIST + (sing1 ? FANUC_M20IA_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? FANUC_M20IA_IK_ELBOW_SINGULAR : 0);
                 theta5 = FANUC_M20IA_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2378,7 +2358,18 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= fanuc_m20ia_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    fanuc_m20ia_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (fanuc_m20ia_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!fanuc_m20ia_representative(fanuc_m20ia_angle(*v), fanuc_m20ia_limited[j], fanuc_m20ia_low[j],
+                                                      fanuc_m20ia_high[j], 0, v)) {
+                            f |= FANUC_M20IA_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (fanuc_m20ia_limited[j] && (*v < fanuc_m20ia_low[j] || *v > fanuc_m20ia_high[j])) {
+                        f |= FANUC_M20IA_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

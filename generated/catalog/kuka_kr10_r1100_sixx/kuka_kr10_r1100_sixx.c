@@ -2166,26 +2166,6 @@ static const int kuka_kr10_r1100_sixx_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_low[6] = { KUKA_KR10_R1100_SIXX_R(-2.9670597283903604), KUKA_KR10_R1100_SIXX_R(-3.3161255787892263), KUKA_KR10_R1100_SIXX_R(-2.0943951023931957), KUKA_KR10_R1100_SIXX_R(-3.22885911618951), KUKA_KR10_R1100_SIXX_R(-2.0943951023931957), KUKA_KR10_R1100_SIXX_R(-6.1086523819801535) };
 static const kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_high[6] = { KUKA_KR10_R1100_SIXX_R(2.9670597283903604), KUKA_KR10_R1100_SIXX_R(0.7853981633974483), KUKA_KR10_R1100_SIXX_R(2.7227136331111543), KUKA_KR10_R1100_SIXX_R(3.22885911618951), KUKA_KR10_R1100_SIXX_R(2.0943951023931957), KUKA_KR10_R1100_SIXX_R(6.1086523819801535) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int kuka_kr10_r1100_sixx_ik_store(const kuka_kr10_r1100_sixx_real values[6], const kuka_kr10_r1100_sixx_real offsets[6], kuka_kr10_r1100_sixx_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (kuka_kr10_r1100_sixx_revolute[j]) {
-            if (!kuka_kr10_r1100_sixx_representative(kuka_kr10_r1100_sixx_angle(q[j]), kuka_kr10_r1100_sixx_limited[j], kuka_kr10_r1100_sixx_low[j],
-                                          kuka_kr10_r1100_sixx_high[j], 0, &q[j])) {
-                f = KUKA_KR10_R1100_SIXX_IK_OUTSIDE_LIMITS;
-            }
-        } else if (kuka_kr10_r1100_sixx_limited[j] && (q[j] < kuka_kr10_r1100_sixx_low[j] || q[j] > kuka_kr10_r1100_sixx_high[j])) {
-            f = KUKA_KR10_R1100_SIXX_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 static void kuka_kr10_r1100_sixx_mul4(kuka_kr10_r1100_sixx_real out[16], const kuka_kr10_r1100_sixx_real a[16], const kuka_kr10_r1100_sixx_real b[16])
 {
     int r, c, k;
@@ -2286,7 +2266,7 @@ int kuka_kr10_r1100_sixx_ik(const kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r11
                 const kuka_kr10_r1100_sixx_real sign5 = b5 ? -KUKA_KR10_R1100_SIXX_R(1.0) : KUKA_KR10_R1100_SIXX_R(1.0);
                 static const kuka_kr10_r1100_sixx_real offsets[6] = { KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_R(-1.5707963267948966), KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_R(0.0) };
                 kuka_kr10_r1100_sixx_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * KUKA_KR10_R1100_SIXX_IK_BRANCH_SHOULDER + b3 * KUKA_KR10_R1100_SIXX_IK_BRANCH_ELBOW +
+                int j, f = b1 * KUKA_KR10_R1100_SIXX_IK_BRANCH_SHOULDER + b3 * KUKA_KR10_R1100_SIXX_IK_BRANCH_ELBOW +
                         b5 * KUKA_KR10_R1100_SIXX_IK_BRANCH_WRIST + (sing1 ? KUKA_KR10_R1100_SIXX_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? KUKA_KR10_R1100_SIXX_IK_ELBOW_SINGULAR : 0);
                 theta5 = KUKA_KR10_R1100_SIXX_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2330,7 +2310,18 @@ int kuka_kr10_r1100_sixx_ik(const kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r11
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= kuka_kr10_r1100_sixx_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    kuka_kr10_r1100_sixx_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (kuka_kr10_r1100_sixx_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!kuka_kr10_r1100_sixx_representative(kuka_kr10_r1100_sixx_angle(*v), kuka_kr10_r1100_sixx_limited[j], kuka_kr10_r1100_sixx_low[j],
+                                                      kuka_kr10_r1100_sixx_high[j], 0, v)) {
+                            f |= KUKA_KR10_R1100_SIXX_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (kuka_kr10_r1100_sixx_limited[j] && (*v < kuka_kr10_r1100_sixx_low[j] || *v > kuka_kr10_r1100_sixx_high[j])) {
+                        f |= KUKA_KR10_R1100_SIXX_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -2166,26 +2166,6 @@ static const int kuka_kr210_r2700_2_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const kuka_kr210_r2700_2_real kuka_kr210_r2700_2_low[6] = { KUKA_KR210_R2700_2_R(-3.22885911618951), KUKA_KR210_R2700_2_R(-2.443460952792061), KUKA_KR210_R2700_2_R(-2.0943951023931957), KUKA_KR210_R2700_2_R(-6.1086523819801535), KUKA_KR210_R2700_2_R(-2.181661564992912), KUKA_KR210_R2700_2_R(-6.1086523819801535) };
 static const kuka_kr210_r2700_2_real kuka_kr210_r2700_2_high[6] = { KUKA_KR210_R2700_2_R(3.22885911618951), KUKA_KR210_R2700_2_R(-0.08726646259971647), KUKA_KR210_R2700_2_R(2.9321531433504737), KUKA_KR210_R2700_2_R(6.1086523819801535), KUKA_KR210_R2700_2_R(2.181661564992912), KUKA_KR210_R2700_2_R(6.1086523819801535) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int kuka_kr210_r2700_2_ik_store(const kuka_kr210_r2700_2_real values[6], const kuka_kr210_r2700_2_real offsets[6], kuka_kr210_r2700_2_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (kuka_kr210_r2700_2_revolute[j]) {
-            if (!kuka_kr210_r2700_2_representative(kuka_kr210_r2700_2_angle(q[j]), kuka_kr210_r2700_2_limited[j], kuka_kr210_r2700_2_low[j],
-                                          kuka_kr210_r2700_2_high[j], 0, &q[j])) {
-                f = KUKA_KR210_R2700_2_IK_OUTSIDE_LIMITS;
-            }
-        } else if (kuka_kr210_r2700_2_limited[j] && (q[j] < kuka_kr210_r2700_2_low[j] || q[j] > kuka_kr210_r2700_2_high[j])) {
-            f = KUKA_KR210_R2700_2_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 static void kuka_kr210_r2700_2_mul4(kuka_kr210_r2700_2_real out[16], const kuka_kr210_r2700_2_real a[16], const kuka_kr210_r2700_2_real b[16])
 {
     int r, c, k;
@@ -2286,7 +2266,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
                 const kuka_kr210_r2700_2_real sign5 = b5 ? -KUKA_KR210_R2700_2_R(1.0) : KUKA_KR210_R2700_2_R(1.0);
                 static const kuka_kr210_r2700_2_real offsets[6] = { KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(-1.5707963267948966), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0) };
                 kuka_kr210_r2700_2_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * KUKA_KR210_R2700_2_IK_BRANCH_SHOULDER + b3 * KUKA_KR210_R2700_2_IK_BRANCH_ELBOW +
+                int j, f = b1 * KUKA_KR210_R2700_2_IK_BRANCH_SHOULDER + b3 * KUKA_KR210_R2700_2_IK_BRANCH_ELBOW +
                         b5 * KUKA_KR210_R2700_2_IK_BRANCH_WRIST + (sing1 ? KUKA_KR210_R2700_2_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? KUKA_KR210_R2700_2_IK_ELBOW_SINGULAR : 0);
                 theta5 = KUKA_KR210_R2700_2_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2330,7 +2310,18 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= kuka_kr210_r2700_2_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    kuka_kr210_r2700_2_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (kuka_kr210_r2700_2_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!kuka_kr210_r2700_2_representative(kuka_kr210_r2700_2_angle(*v), kuka_kr210_r2700_2_limited[j], kuka_kr210_r2700_2_low[j],
+                                                      kuka_kr210_r2700_2_high[j], 0, v)) {
+                            f |= KUKA_KR210_R2700_2_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (kuka_kr210_r2700_2_limited[j] && (*v < kuka_kr210_r2700_2_low[j] || *v > kuka_kr210_r2700_2_high[j])) {
+                        f |= KUKA_KR210_R2700_2_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

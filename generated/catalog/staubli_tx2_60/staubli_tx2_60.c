@@ -2149,26 +2149,6 @@ static const int staubli_tx2_60_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const staubli_tx2_60_real staubli_tx2_60_low[6] = { STAUBLI_TX2_60_R(-3.141592653589793), STAUBLI_TX2_60_R(-2.2252947962927703), STAUBLI_TX2_60_R(-2.6616271092913526), STAUBLI_TX2_60_R(-4.71238898038469), STAUBLI_TX2_60_R(-2.111848394913139), STAUBLI_TX2_60_R(-4.71238898038469) };
 static const staubli_tx2_60_real staubli_tx2_60_high[6] = { STAUBLI_TX2_60_R(3.141592653589793), STAUBLI_TX2_60_R(2.2252947962927703), STAUBLI_TX2_60_R(2.6616271092913526), STAUBLI_TX2_60_R(4.71238898038469), STAUBLI_TX2_60_R(2.3125612588924866), STAUBLI_TX2_60_R(4.71238898038469) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int staubli_tx2_60_ik_store(const staubli_tx2_60_real values[6], const staubli_tx2_60_real offsets[6], staubli_tx2_60_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (staubli_tx2_60_revolute[j]) {
-            if (!staubli_tx2_60_representative(staubli_tx2_60_angle(q[j]), staubli_tx2_60_limited[j], staubli_tx2_60_low[j],
-                                          staubli_tx2_60_high[j], 0, &q[j])) {
-                f = STAUBLI_TX2_60_IK_OUTSIDE_LIMITS;
-            }
-        } else if (staubli_tx2_60_limited[j] && (q[j] < staubli_tx2_60_low[j] || q[j] > staubli_tx2_60_high[j])) {
-            f = STAUBLI_TX2_60_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
  * row-major, flags: STAUBLI_TX2_60_IK_* bits per solution (see staubli_tx2_60.h). */
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8])
@@ -2244,7 +2224,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
                 const staubli_tx2_60_real sign5 = b5 ? -STAUBLI_TX2_60_R(1.0) : STAUBLI_TX2_60_R(1.0);
                 static const staubli_tx2_60_real offsets[6] = { STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(-1.5707963267948966), STAUBLI_TX2_60_R(1.5707963267948966), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0) };
                 staubli_tx2_60_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * STAUBLI_TX2_60_IK_BRANCH_SHOULDER + b3 * STAUBLI_TX2_60_IK_BRANCH_ELBOW +
+                int j, f = b1 * STAUBLI_TX2_60_IK_BRANCH_SHOULDER + b3 * STAUBLI_TX2_60_IK_BRANCH_ELBOW +
                         b5 * STAUBLI_TX2_60_IK_BRANCH_WRIST + (sing1 ? STAUBLI_TX2_60_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? STAUBLI_TX2_60_IK_ELBOW_SINGULAR : 0);
                 theta5 = STAUBLI_TX2_60_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2288,7 +2268,18 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= staubli_tx2_60_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    staubli_tx2_60_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (staubli_tx2_60_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!staubli_tx2_60_representative(staubli_tx2_60_angle(*v), staubli_tx2_60_limited[j], staubli_tx2_60_low[j],
+                                                      staubli_tx2_60_high[j], 0, v)) {
+                            f |= STAUBLI_TX2_60_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (staubli_tx2_60_limited[j] && (*v < staubli_tx2_60_low[j] || *v > staubli_tx2_60_high[j])) {
+                        f |= STAUBLI_TX2_60_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -2105,26 +2105,6 @@ static const int ur_ur3e_limited[6] = { 1, 1, 1, 1, 1, 0 };
 static const ur_ur3e_real ur_ur3e_low[6] = { UR_UR3E_R(-6.283185307179586), UR_UR3E_R(-6.283185307179586), UR_UR3E_R(-6.283185307179586), UR_UR3E_R(-6.283185307179586), UR_UR3E_R(-6.283185307179586), UR_UR3E_R(0.0) };
 static const ur_ur3e_real ur_ur3e_high[6] = { UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(6.283185307179586), UR_UR3E_R(0.0) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int ur_ur3e_ik_store(const ur_ur3e_real values[6], const ur_ur3e_real offsets[6], ur_ur3e_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (ur_ur3e_revolute[j]) {
-            if (!ur_ur3e_representative(ur_ur3e_angle(q[j]), ur_ur3e_limited[j], ur_ur3e_low[j],
-                                          ur_ur3e_high[j], 0, &q[j])) {
-                f = UR_UR3E_IK_OUTSIDE_LIMITS;
-            }
-        } else if (ur_ur3e_limited[j] && (q[j] < ur_ur3e_low[j] || q[j] > ur_ur3e_high[j])) {
-            f = UR_UR3E_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
  * one root where D <= merge. Returns how many (1 or 2). */
@@ -2294,7 +2274,7 @@ static int ur_ur3e_ik_solve(const ur_ur3e_real T[16], const ur_ur3e_real *q_ref,
                 const ur_ur3e_real theta3 = roots3[b3], c3 = UR_UR3E_COS(theta3), s3 = UR_UR3E_SIN(theta3);
                 const ur_ur3e_real k1 = -UR_UR3E_R(0.2132)*c3 + UR_UR3E_R(-0.24355), k2 = -UR_UR3E_R(0.2132)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */
                 ur_ur3e_real theta2, values[6];
-                int f = b1 * UR_UR3E_IK_BRANCH_SHOULDER + b3 * UR_UR3E_IK_BRANCH_ELBOW +
+                int j, f = b1 * UR_UR3E_IK_BRANCH_SHOULDER + b3 * UR_UR3E_IK_BRANCH_ELBOW +
                         b5 * UR_UR3E_IK_BRANCH_WRIST + (sing1 ? UR_UR3E_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? UR_UR3E_IK_ELBOW_SINGULAR : 0) + (wrist ? UR_UR3E_IK_WRIST_SINGULAR : 0);
                 if (UR_UR3E_SQRT(k1 * k1 + k2 * k2) > tol) {
@@ -2309,7 +2289,13 @@ static int ur_ur3e_ik_solve(const ur_ur3e_real T[16], const ur_ur3e_real *q_ref,
                 values[3] = phi - theta2 - theta3;     /* Step 6 */
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= ur_ur3e_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                    ur_ur3e_real *v = &q[6 * count + j];
+                    if (!ur_ur3e_representative(ur_ur3e_angle(values[j] - offsets[j]), ur_ur3e_limited[j],
+                                                  ur_ur3e_low[j], ur_ur3e_high[j], 0, v)) {
+                        f |= UR_UR3E_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }

@@ -1596,20 +1596,6 @@ def _representative(x, limits, ref):
     return v, low <= v <= high
 
 
-def _store(q, flags):
-    """q (values less offsets) with each revolute angle its (-pi, pi] value where that
-    is within its limits, else its turn within them nearest 0, and flags with
-    IK_OUTSIDE_LIMITS where some joint is outside its limits."""
-    for j in range(6):
-        if _REVOLUTE[j]:
-            q[j], inside = _representative(_angle(q[j]), _LIMITS[j], 0.0)
-        else:
-            inside = _LIMITS[j] is None or _LIMITS[j][0] <= q[j] <= _LIMITS[j][1]
-        if not inside:
-            flags |= IK_OUTSIDE_LIMITS
-    return q, flags
-
-
 def _roots(X, Y, Z, D, merge):
     """The roots beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
     with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one
@@ -1748,7 +1734,11 @@ def _ik(T, q_ref):
                     flags |= IK_ELBOW_SINGULAR
                 theta4 = phi - theta2 - theta3      # Step 6
                 q = np.array([theta1, theta2, theta3, theta4, theta5, theta6]) - np.array(offsets)
-                out.append(_store(q, flags))
+                for j in range(6):      # (-pi, pi], or the turn within the limits nearest 0
+                    q[j], inside = _representative(_angle(q[j]), _LIMITS[j], 0.0)
+                    if not inside:
+                        flags |= IK_OUTSIDE_LIMITS
+                out.append((q, flags))
     return out
 
 

@@ -2219,26 +2219,6 @@ static const int yaskawa_gp7_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const yaskawa_gp7_real yaskawa_gp7_low[6] = { YASKAWA_GP7_R(-2.9670597283903604), YASKAWA_GP7_R(-1.1344640137963142), YASKAWA_GP7_R(-1.2217304763960306), YASKAWA_GP7_R(-3.3161255787892263), YASKAWA_GP7_R(-2.356194490192345), YASKAWA_GP7_R(-6.283185307179586) };
 static const yaskawa_gp7_real yaskawa_gp7_high[6] = { YASKAWA_GP7_R(2.9670597283903604), YASKAWA_GP7_R(2.530727415391778), YASKAWA_GP7_R(3.3161255787892263), YASKAWA_GP7_R(3.3161255787892263), YASKAWA_GP7_R(2.356194490192345), YASKAWA_GP7_R(6.283185307179586) };
 
-/* One solution into q: values less offsets, each revolute angle its (-pi, pi] value where
- * that is within its limits, else its turn within them nearest 0. Returns
- * _IK_OUTSIDE_LIMITS where some joint is outside its limits (no turn within), else 0. */
-static int yaskawa_gp7_ik_store(const yaskawa_gp7_real values[6], const yaskawa_gp7_real offsets[6], yaskawa_gp7_real q[6])
-{
-    int j, f = 0;
-    for (j = 0; j < 6; ++j) {
-        q[j] = values[j] - offsets[j];
-        if (yaskawa_gp7_revolute[j]) {
-            if (!yaskawa_gp7_representative(yaskawa_gp7_angle(q[j]), yaskawa_gp7_limited[j], yaskawa_gp7_low[j],
-                                          yaskawa_gp7_high[j], 0, &q[j])) {
-                f = YASKAWA_GP7_IK_OUTSIDE_LIMITS;
-            }
-        } else if (yaskawa_gp7_limited[j] && (q[j] < yaskawa_gp7_low[j] || q[j] > yaskawa_gp7_high[j])) {
-            f = YASKAWA_GP7_IK_OUTSIDE_LIMITS;
-        }
-    }
-    return f;
-}
-
 static void yaskawa_gp7_mul4(yaskawa_gp7_real out[16], const yaskawa_gp7_real a[16], const yaskawa_gp7_real b[16])
 {
     int r, c, k;
@@ -2334,7 +2314,7 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
                 const yaskawa_gp7_real sign5 = b5 ? -YASKAWA_GP7_R(1.0) : YASKAWA_GP7_R(1.0);
                 static const yaskawa_gp7_real offsets[6] = { YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.5707963267948966), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0) };
                 yaskawa_gp7_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int f = b1 * YASKAWA_GP7_IK_BRANCH_SHOULDER + b3 * YASKAWA_GP7_IK_BRANCH_ELBOW +
+                int j, f = b1 * YASKAWA_GP7_IK_BRANCH_SHOULDER + b3 * YASKAWA_GP7_IK_BRANCH_ELBOW +
                         b5 * YASKAWA_GP7_IK_BRANCH_WRIST + (sing1 ? YASKAWA_GP7_IK_SHOULDER_SINGULAR : 0) +
                         (sing3 ? YASKAWA_GP7_IK_ELBOW_SINGULAR : 0);
                 theta5 = YASKAWA_GP7_ATAN2(sign5 * norm5, 1 * M[8]);
@@ -2378,7 +2358,18 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
                 values[3] = theta4;
                 values[4] = theta5;
                 values[5] = theta6;
-                f |= yaskawa_gp7_ik_store(values, offsets, &q[6 * count]);
+                for (j = 0; j < 6; ++j) {
+                    yaskawa_gp7_real *v = &q[6 * count + j];
+                    *v = values[j] - offsets[j];
+                    if (yaskawa_gp7_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
+                        if (!yaskawa_gp7_representative(yaskawa_gp7_angle(*v), yaskawa_gp7_limited[j], yaskawa_gp7_low[j],
+                                                      yaskawa_gp7_high[j], 0, v)) {
+                            f |= YASKAWA_GP7_IK_OUTSIDE_LIMITS;
+                        }
+                    } else if (yaskawa_gp7_limited[j] && (*v < yaskawa_gp7_low[j] || *v > yaskawa_gp7_high[j])) {
+                        f |= YASKAWA_GP7_IK_OUTSIDE_LIMITS;
+                    }
+                }
                 flags[count] = f;
                 ++count;
             }
