@@ -44,6 +44,9 @@ def _parser() -> argparse.ArgumentParser:
         cmd.add_argument("--jacobian-frames", metavar="K,...", type=_indices,
                          help="link frames to emit the end-effector Jacobian in "
                               "(default: robot file, else Renaud's frame i)")
+        cmd.add_argument("--ik-free", metavar="K", type=int,
+                         help="a 7-joint arm's closed-form IK: the joint given as q_free "
+                              "(1-based; default: chosen by the analysis)")
         cmd.add_argument("--quiet", action="store_true",
                          help="no progress lines on stderr (printed when stderr is a terminal "
                               "and the run takes more than 2 s)")
@@ -230,7 +233,7 @@ def _run(args) -> int:
                   f"{robot.convention} DH")
         return 0
     options = pipeline.Options(params=args.params, renaud=args.renaud,
-                               jacobian_frames=args.jacobian_frames)
+                               jacobian_frames=args.jacobian_frames, ik_free=args.ik_free)
     for robot in specs:
         pipeline.check_frames(robot, options, "the command line")
     start = time.perf_counter()

@@ -35,6 +35,7 @@ class Options:
     params: str = "const"     # const: numbers in the code; struct: a run-time argument
     renaud: tuple[int, int] | None = None        # overrides the robot file's jacobian.renaud
     jacobian_frames: tuple[int, ...] | None = None
+    ik_free: int | None = None    # a 7R arm's given joint (1-based); None: the analysis picks
 
 
 @dataclass
@@ -49,6 +50,10 @@ def check_frames(robot: RobotSpec, options: Options, origin: str) -> None:
     frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
     if any(f > robot.ndof for f in frames):
         raise SpecError(f"frame index out of range 0..{robot.ndof} (from {origin})",
+                        file=robot.source_name)
+    if options.ik_free is not None and (robot.ndof != 7 or not 1 <= options.ik_free <= 7):
+        raise SpecError(f"--ik-free {options.ik_free}: a free joint is for 7-joint arms, "
+                        f"1..7 (this robot has {robot.ndof} joints; from {origin})",
                         file=robot.source_name)
 
 
@@ -138,7 +143,8 @@ def _derive(spec: RobotSpec, options: Options, stage) -> Derived:
         check_size(spec, kin, jac)
         det = jacobian.determinant(kmodel, jac) if spec.ndof == 6 else None
     with stage("ik"):
-        plan = ik.plan(kmodel, structural=options.params == "struct")
+        plan = ik.plan(kmodel, structural=options.params == "struct",
+                       free=options.ik_free - 1 if options.ik_free is not None else None)
     return Derived(model=kmodel, kinematics=kin, jacobians=jac, det=det, ik=plan)
 
 
@@ -202,11 +208,19 @@ def _check_representable(spec: RobotSpec, optimized) -> None:
 IK_METHODS = {ik.SPHERICAL: "decoupled, spherical wrist",
               ik.PARALLEL: "axes 2, 3, 4 parallel, axes 5 and 6 meeting: theta1, theta5, "
                            "theta6, phi = theta2 + theta3 + theta4 (up to signs), planar 2R",
-              ik.PLANAR: "every axis parallel"}
+              ik.PLANAR: "every axis parallel",
+              ik.FREE: "one joint given (q_free), the six others as a chain with two meeting "
+                       "axes at one end and three at the other"}
 
 
 def _method(plan: ik.Plan) -> str:
     """How the closed form solves: the class's method, the steps of this robot."""
+    if plan.free is not None:
+        j = [i + 1 for i in plan.free.order]
+        return (f"{IK_METHODS[plan.kind]}: joint {plan.free.joint + 1} given"
+                + (", T^-1 solved (the chain reversed)" if plan.free.reversed else "")
+                + f"; joint {j[2]} from the distance of the meeting points, joints {j[1]}, "
+                  f"{j[0]} from its direction, joints {j[4]}, {j[3]}, {j[5]} from the orientation")
     if plan.planar is None:
         return IK_METHODS[plan.kind]
     return (f"{IK_METHODS[plan.kind]}: "
@@ -242,7 +256,8 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
         # the same way (the robot file's own settings it reads itself).
         "overrides": {"renaud": list(options.renaud) if options.renaud else None,
                       "jacobian_frames": (list(options.jacobian_frames)
-                                          if options.jacobian_frames is not None else None)},
+                                          if options.jacobian_frames is not None else None),
+                      "ik_free": options.ik_free},
         "functions": {opt.routine.name: opt.ops.as_dict() for opt in optimized},
         # bJe by every form derived; the cheapest is emitted as `jacobian`.
         "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},
@@ -251,7 +266,9 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
         "ik": {"closed_form": True, "class": derived.ik.kind,
                "method": _method(derived.ik),
                # the pose components the arm sets (the others must match)
-               **({"task": derived.ik.planar.task} if derived.ik.planar else {})}
+               **({"task": derived.ik.planar.task} if derived.ik.planar else {}),
+               # the joint given to ik (1-based): q_free, ik(T, q_free)
+               **({"free_joint": derived.ik.free.joint + 1} if derived.ik.free else {})}
               if context.has_ik else
               {"closed_form": False, "reason": _no_ik(derived.ik)},
     }

@@ -75,7 +75,8 @@ def _recorded_options(formulas: Path) -> pipeline.Options | None:
         return pipeline.Options(
             params=str(meta.get("params", "const")),
             renaud=(int(renaud[0]), int(renaud[1])) if renaud is not None else None,
-            jacobian_frames=tuple(int(f) for f in frames) if frames is not None else None)
+            jacobian_frames=tuple(int(f) for f in frames) if frames is not None else None,
+            ik_free=int(meta["overrides"]["ik_free"]) if meta["overrides"].get("ik_free") else None)
     except (SpecError, ValueError, KeyError, TypeError, IndexError, RecursionError):
         return None           # no .json, or one older than "overrides": the defaults
 

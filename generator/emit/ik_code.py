@@ -7,9 +7,9 @@ import sympy
 
 from ..algebra import exprtools
 from ..derive.derived import Derived
-from ..derive.ik import PARALLEL, PLANAR
+from ..derive.ik import FREE, PARALLEL, PLANAR
 from ..derive.ik.parallel import _rx as rx4
-from . import ik_parallel as parallel, ik_planar as planar
+from . import ik_free as free, ik_parallel as parallel, ik_planar as planar
 from .ik_terms import Terms
 from .printers import float_text, numeric
 
@@ -56,6 +56,9 @@ def _context(derived: Derived, text, literal: str, reads: dict | None) -> dict:
     if derived.ik.kind == PARALLEL:
         return dict(kind="parallel", max=8, free=True, roots=True,
                     **parallel.context(derived, text, literal, reads), **joints)
+    if derived.ik.kind == FREE:
+        return dict(kind="free", max=8, free=True, roots=True,
+                    **free.context(derived, text, literal, reads), **joints)
     if derived.ik.kind == PLANAR:
         return dict(kind="planar", max=2, free=True, roots=True,
                     **planar.context(derived, text, literal, reads), **joints)

@@ -201,6 +201,8 @@ def _ik(context: EmitContext, tex: _Latex) -> list[str]:
         return lines + _ik_parallel(plan.parallel, tex)
     if plan.planar is not None:
         return lines + _ik_planar(plan.planar, tex)
+    if plan.free is not None:
+        return lines + _ik_free(plan.free, tex)
     kmodel, arm = context.derived.model, plan.arm
     c2, s2 = kmodel.trig.pairs[(2,)]
     k0, k1, k2 = arm.k0, arm.k1, arm.k2
@@ -257,6 +259,29 @@ def _ik_parallel(plan, tex: _Latex) -> list[str]:
              f"links ${tex(plan.a[1])}$ and ${tex(plan.a[2])}$: the law of cosines (two "
              r"solutions, a double root stretched or folded: elbow singularity), then atan2; "
              r"$\vartheta_4$ from $\varphi$.", ""])
+
+
+def _ik_free(plan, tex: _Latex) -> list[str]:
+    j = [i + 1 for i in plan.order]
+    sign = "-" if plan.reversed else ""
+    return ([f"A 7R arm with joint {plan.joint + 1} given: `ik(T, q_free)` solves the six "
+             "others, up to 8 solutions for each value of $q_{" + str(plan.joint + 1) + "}$ "
+             "(the arm's self-motion is the choice of it). With it given, its turn is one of "
+             "the constant transforms of the chain "
+             + (r"$T^{-1}$ (the chain reversed: its angles are $-\vartheta_k$)" if plan.reversed else "$T$")
+             + r" $= D_0 R_z(v_1) D_1 \cdots R_z(v_6) D_6$, where "
+             rf"$v_1$ to $v_6$ are joints {', '.join(map(str, j))}. Axes {j[0]} and {j[1]} meet "
+             f"in a point $S$, axes {j[3]}, {j[4]}, {j[5]} in a point $W$:", "",
+             f"1. joint {j[2]}: rotations about axes through $S$ or $W$ keep $|W - S|$, so it "
+             "depends on this joint alone: $X s + Y c = Z$, two solutions (a double root: "
+             "the elbow stretched or folded).",
+             f"2. joints {j[1]}, {j[0]}: $R_z(v_1) R_1 R_z(v_2) g = W - S$, whose third row is "
+             f"$X s + Y c = Z$ in $v_2$ (two solutions), then atan2 for $v_1$; where $W$ is on "
+             "an axis that joint is free, taken from `q_ref` (0 in `ik`).",
+             f"3. joints {j[4]}, {j[3]}, {j[5]}: the orientation left, "
+             r"$N = R_z(v_4) R_4 R_z(v_5) R_5 R_z(v_6)$; its third column is the same "
+             "two-angle problem, then atan2 for the last joint; where the first and last of "
+             "these axes line up (a double root) the first is free.", ""])
 
 
 def _ik_planar(plan, tex: _Latex) -> list[str]:

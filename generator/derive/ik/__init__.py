@@ -15,7 +15,8 @@ prismatic joint), and the emitted code subtracts each joint's whole offset. On
 the robot itself a quarter-turn offset would turn the wrist's c5 into s5 and
 hide the structure. A 6-joint robot that is not a spherical-wrist arm is tried as
 the other class (`parallel`: axes 2, 3, 4 parallel, the UR family), a shorter one as
-an arm with every axis parallel (`planar`: planar 2R and 3R, SCARA). Anything else
+an arm with every axis parallel (`planar`: planar 2R and 3R, SCARA), a 7R arm as
+six joints with one given (`free`: the iiwa, the Panda). Anything else
 gets a plan with both reasons, and no IK is emitted. Every result is frozen.
 """
 
@@ -29,6 +30,7 @@ import sympy
 from ..jacobian import Frames
 from ..model import KinematicModel, build
 from .arm import Arm, solve_arm
+from .free import CLASS as FREE, Free, solve_free
 from .parallel import CLASS as PARALLEL, Parallel, solve_parallel
 from .planar import CLASS as PLANAR, Planar, solve_planar
 from .wrist import Wrist, solve_wrist
@@ -46,6 +48,7 @@ class Plan:
     wrist: Wrist | None = None
     parallel: Parallel | None = None
     planar: Planar | None = None
+    free: Free | None = None
     structural: bool = False             # the class holds for every parameter value (checked
                                          # for --params struct: a calibrated robot)
 
@@ -101,16 +104,19 @@ def _spherical(kmodel: KinematicModel, standard: bool) -> Plan:
     return Plan(kind=SPHERICAL, model=kmodel, standard=standard, arm=arm, wrist=wrist)
 
 
-def plan(robot: KinematicModel, structural: bool = False) -> Plan:
+def plan(robot: KinematicModel, structural: bool = False, free: int | None = None) -> Plan:
     """The closed-form analysis of `robot`, done on `without_offsets(robot)`; with
-    `structural`, also whether its class survives any change of the parameters."""
+    `structural`, also whether its class survives any change of the parameters;
+    `free`: the given joint of a 7R arm (0-based; None: the analysis picks)."""
     if not structural:        # the parameters are constants: a parameter 0 is a 0
-        return _plan(_zeroed(robot))
-    found = _plan(robot)
-    if found.reason is None and _plan(_moved(robot)).kind == found.kind:
-        return dataclasses.replace(found, structural=True)
+        return _plan(_zeroed(robot), free)
+    found = _plan(robot, free)
+    if found.reason is None:
+        moved = _plan(_moved(robot), found.free.joint if found.free else free)
+        if moved.kind == found.kind:
+            return dataclasses.replace(found, structural=True)
     # a calibration can break the class: the robot file's own values decide (ik_nominal)
-    return found if found.reason is None else _plan(_zeroed(robot))
+    return found if found.reason is None else _plan(_zeroed(robot), free)
 
 
 def _zeroed(robot: KinematicModel) -> KinematicModel:
@@ -148,9 +154,14 @@ def _moved(robot: KinematicModel) -> KinematicModel:
     return build(dataclasses.replace(spec, parameters=tuple(parameters)))
 
 
-def _plan(robot: KinematicModel) -> Plan:
+def _plan(robot: KinematicModel, free: int | None = None) -> Plan:
     kmodel = without_offsets(robot)
     standard = kmodel.spec.convention == "standard"
+    if kmodel.spec.ndof == 7:
+        solved = solve_free(kmodel, free)
+        if isinstance(solved, str):
+            return Plan(reason=f"not {FREE}: {solved}", model=kmodel, standard=standard)
+        return Plan(kind=FREE, model=kmodel, standard=standard, free=solved)
     found = _spherical(kmodel, standard)
     if found.reason is None:
         return found
