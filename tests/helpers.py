@@ -4,6 +4,7 @@ ctypes, the emitted C header's declarations. Fixtures are in conftest.py."""
 from __future__ import annotations
 
 import ctypes
+import json
 import math
 import re
 import shutil
@@ -76,19 +77,36 @@ def declarations(header: str, prefix: str) -> list[tuple[str, str, list[tuple[st
     return out
 
 
+def free_joint(meta: dict) -> int | None:
+    """The joint a 7R arm's ik takes as q_free (0-based), from the JSON; else None."""
+    joint = meta["ik"].get("free_joint")
+    return None if joint is None else joint - 1
+
+
+def free_argument(module) -> int | None:
+    """The same from a generated Python module (IK_FREE_JOINT)."""
+    joint = getattr(module, "IK_FREE_JOINT", None)
+    return None if joint is None else joint - 1
+
+
 class CIK:
     """The C ik and ik_nearest of a compiled robot; `real` np.float32 for a float build
-    (the results are returned as doubles)."""
+    (the results are returned as doubles); `free`: a 7R arm's given joint (0-based),
+    then ik(T, q_free)."""
 
-    def __init__(self, library, robot, ndof, real=np.float64):
+    def __init__(self, library, robot, ndof, real=np.float64, free=None):
         self.lib, self.robot, self.n, self.real = ctypes.CDLL(str(library)), robot, ndof, real
         self.dp = ctypes.POINTER(ctypes.c_float if real == np.float32 else ctypes.c_double)
+        self.free = free
+        self.scalar = ctypes.c_float if real == np.float32 else ctypes.c_double
 
-    def ik(self, T):
+    def ik(self, T, q_free=None):
         T = np.ascontiguousarray(T, dtype=self.real).ravel()
         q = np.full(8 * self.n, np.nan, dtype=self.real)
         flags = (ctypes.c_int * 8)()
-        count = getattr(self.lib, f"{self.robot}_ik")(T.ctypes.data_as(self.dp), q.ctypes.data_as(self.dp), flags)
+        given = () if self.free is None else (self.scalar(q_free),)
+        count = getattr(self.lib, f"{self.robot}_ik")(T.ctypes.data_as(self.dp), *given,
+                                                      q.ctypes.data_as(self.dp), flags)
         return [(q[self.n * s:self.n * (s + 1)].astype(float), flags[s]) for s in range(count)]
 
     def nearest(self, T, q_ref):
@@ -124,35 +142,52 @@ extern "C" int cpp_{robot}_ik_nearest(const double* T, const double* q_ref, doub
 """
 
 
+def _shim(robot_dir) -> str:
+    """A robot's C++ ik shim; for a 7R arm with a free joint ik takes q_free too."""
+    meta = json.loads((robot_dir / f"{robot_dir.name}.json").read_text())
+    text = CPP_IK_SHIM.format(robot=robot_dir.name)
+    if free_joint(meta) is None:
+        return text
+    return (text.replace("(const double* T, double* q, int* flags)",
+                         "(const double* T, double q_free, double* q, int* flags)")
+            .replace("ik<SCALAR>(m);", "ik<SCALAR>(m, SCALAR(q_free));"))
+
+
 def cpp_ik_library(robot_dirs, out, scalar="double"):
     """One shared library with the C++ headers' ik and ik_nearest of every robot in
     `robot_dirs` (each in its own namespace) behind extern "C" shims."""
-    return compile_cpp(out.with_suffix(".cpp"), "".join(CPP_IK_SHIM.format(robot=d.name) for d in robot_dirs),
+    return compile_cpp(out.with_suffix(".cpp"), "".join(_shim(d) for d in robot_dirs),
                        robot_dirs, out, scalar)
 
 
 def ik_arms(tmp_path_factory, variants: dict, kind: str) -> dict:
-    """name -> (Robot, Python module, C, C++) of each robot file text in `variants`,
-    generated and compiled once, its closed form of class `kind` (the JSON's)."""
+    """name -> (Robot, Python module, C, C++) of each robot file text in `variants` (or
+    (text, pipeline.Options)), generated and compiled once, its closed form of class
+    `kind` (the JSON's)."""
     from dh_reference import Robot
     from robotgen import generate
 
-    built = {name: generate(tmp_path_factory.mktemp(name), text) for name, text in variants.items()}
+    built = {name: generate(tmp_path_factory.mktemp(name), *((v,) if isinstance(v, str) else v))
+             for name, v in variants.items()}
     cpp = cpp_ik_library([b.out for b in built.values()], tmp_path_factory.mktemp("cpp") / "ik.so")
     out = {}
     for name, b in built.items():
         assert b.meta["ik"]["closed_form"] and b.meta["ik"]["class"] == kind, b.meta["ik"]
         robot = Robot(b.path)
-        out[name] = (robot, b.module(), CIK(b.library(), b.name, robot.ndof), CppIK(cpp, b.name, robot.ndof))
+        free = free_joint(b.meta)
+        out[name] = (robot, b.module(), CIK(b.library(), b.name, robot.ndof, free=free),
+                     CppIK(cpp, b.name, robot.ndof, free=free))
     return out
 
 
 def check_ik_languages_agree(robot, module, c, cpp, qs) -> None:
     """At fk(q): Python, C and C++ ik return the same flags and solutions (to 1e-9), and
     each language's ik_nearest(fk(q), q) returns q (to 1e-8)."""
+    free = free_argument(module)
     for q in qs:
         T = robot.fk(q)
-        py, cc, cx = module.ik(T), c.ik(T), cpp.ik(T)
+        given = () if free is None else (q[free],)
+        py, cc, cx = module.ik(T, *given), c.ik(T, *given), cpp.ik(T, *given)
         assert [f for _, f in py] == [f for _, f in cc] == [f for _, f in cx]
         for (a, _), (b, _), (h, _) in zip(py, cc, cx):
             assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
@@ -195,8 +230,12 @@ class StructIK:
         self.nominal = Robot(built.path)
         self.names = list(self.nominal.data["parameters"])
         assign = "\n".join(f"    params.{n} = p[{k}];" for k, n in enumerate(self.names))
-        cpp = compile_cpp(built.out / "shim.cpp", CPP_STRUCT_SHIM.format(robot=built.name, assign=assign),
-                          [built.out], built.out / "shim.so")
+        shim = CPP_STRUCT_SHIM.format(robot=built.name, assign=assign)
+        self.free = free_joint(built.meta)          # a 7R arm: ik(T, q_free, params)
+        if self.free is not None:
+            shim = (shim.replace("(const double* T, const double* p,", "(const double* T, double q_free, const double* p,")
+                    .replace("ik<double>(m, params_of(p))", "ik<double>(m, q_free, params_of(p))"))
+        cpp = compile_cpp(built.out / "shim.cpp", shim, [built.out], built.out / "shim.so")
         self.c, self.cpp = ctypes.CDLL(str(built.library())), ctypes.CDLL(str(cpp))
         self.params_type = type("Params", (ctypes.Structure,),
                                 {"_fields_": [(k, ctypes.c_double) for k in self.names]})
@@ -217,7 +256,8 @@ class StructIK:
             packed = np.array([values[k] for k in self.names])
             for q in robot.random_q(rng, poses):
                 T = robot.fk(q)
-                want = module.ik(T, py_params)
+                given = () if self.free is None else (q[self.free],)
+                want = module.ik(T, *given, py_params)
                 assert want and misses(robot, [s for s, _ in want], T).max() < 1e-10, (q, want)
                 reported = [v if not j["revolute"] else math.remainder(v, 2 * math.pi)
                             for v, j in zip(q, robot.joints)]
@@ -226,7 +266,8 @@ class StructIK:
                 for call, extra in ((getattr(self.c, f"{name}_ik"), ctypes.byref(params)),
                                     (getattr(self.cpp, f"cpp_{name}_ik"), packed.ctypes.data_as(dp))):
                     got, flags = np.full(8 * n, np.nan), (ctypes.c_int * 8)()
-                    count = call(flat.ctypes.data_as(dp), extra, got.ctypes.data_as(dp), flags)
+                    count = call(flat.ctypes.data_as(dp), *map(ctypes.c_double, given), extra,
+                                 got.ctypes.data_as(dp), flags)
                     assert list(flags[:count]) == [f for _, f in want]
                     for k, (s, _) in enumerate(want):
                         assert np.abs(got[n * k:n * (k + 1)] - s).max() < 1e-9
@@ -244,8 +285,8 @@ class StructIK:
 class CppIK(CIK):
     """The C++ header's ik and ik_nearest through the shims: the same calls as CIK."""
 
-    def __init__(self, library, robot, ndof):
-        super().__init__(library, f"cpp_{robot}", ndof)
+    def __init__(self, library, robot, ndof, free=None):
+        super().__init__(library, f"cpp_{robot}", ndof, free=free)
 
 
 # The C++ header's functions behind extern "C" shims of the C functions' signatures.

@@ -18,14 +18,19 @@ def _error(robot: Robot, q: np.ndarray, target: np.ndarray) -> np.ndarray:
 
 
 def solve(robot: Robot, target: np.ndarray, starts: np.ndarray, iterations: int = 80,
-          step: float = 1e-7) -> np.ndarray:
-    """The distinct solutions (angles wrapped into (-pi, pi]) Newton reaches from `starts`."""
+          step: float = 1e-7, fixed: tuple[int, float] | None = None) -> np.ndarray:
+    """The distinct solutions (angles wrapped into (-pi, pi]) Newton reaches from `starts`;
+    `fixed` (joint, value): that joint held at the value (a 7R arm's free joint)."""
     q = np.array(starts, dtype=float)
     n = q.shape[1]
+    if fixed is not None:
+        q[:, fixed[0]] = fixed[1]
     for _ in range(iterations):
         e = _error(robot, q, target)
-        jac = np.empty((len(q), 6, n))
+        jac = np.zeros((len(q), 6, n))
         for k in range(n):
+            if fixed is not None and k == fixed[0]:
+                continue          # a zero column: the damped step leaves the joint alone
             dq = np.zeros(n)
             dq[k] = step
             jac[:, :, k] = (_error(robot, q - dq, target) - _error(robot, q + dq, target)) / (2 * step)

@@ -188,9 +188,15 @@ def spherical_wrist_arms(draw):
         a = [maybe(), draw(_positive(0.2, 0.9)), maybe(), "0", "0", maybe()]
         d = [draw(_positive(0.0, 0.6)) if draw(st.booleans()) else "0", maybe(), maybe(),
              draw(_positive(0.2, 0.9)), "0", maybe()]
+    return _revolute_file(draw, convention, unit, list(zip(alpha, a, d)))
+
+
+def _revolute_file(draw, convention: str, unit: str, rows) -> str:
+    """A robot file of revolute joints with these (alpha, a, d) rows: offsets on some
+    joints, limits (past +-pi) on some, sometimes a base and a tool."""
     lines = ["name: arm", f"convention: {convention}", f"angle_unit: {unit}", "joints:"]
-    for k in range(6):
-        fields = [f"type: revolute, alpha: {alpha[k]}, a: {a[k]}, d: {d[k]}"]
+    for alpha_k, a_k, d_k in rows:
+        fields = [f"type: revolute, alpha: {alpha_k}, a: {a_k}, d: {d_k}"]
         if draw(st.sampled_from([False, False, True])):
             fields.append(f"offset: {draw(_angle(unit, True))}")
         if draw(st.sampled_from([False, True])):
@@ -227,19 +233,37 @@ def parallel_axes_arms(draw):
     else:
         rows = [(alpha[i], a[i], d[i]) for i in range(5)]
         rows.append((draw(st.sampled_from(["0", turn()])), maybe(), d[5]))
-    lines = ["name: arm", f"convention: {convention}", f"angle_unit: {unit}", "joints:"]
-    for alpha_k, a_k, d_k in rows:
-        fields = [f"type: revolute, alpha: {alpha_k}, a: {a_k}, d: {d_k}"]
-        if draw(st.sampled_from([False, False, True])):
-            fields.append(f"offset: {draw(_angle(unit, True))}")
-        if draw(st.sampled_from([False, True])):
-            fields.append(f"limits: {draw(_limits(True, unit))}")
-        lines.append(f"  - {{{', '.join(fields)}}}")
-    for key in ("base", "tool"):
-        value = draw(_fixed(unit, []))
-        if value is not None:
-            lines.append(f"{key}: {value}")
-    return "\n".join(lines) + "\n"
+    return _revolute_file(draw, convention, unit, rows)
+
+
+@st.composite
+def free_joint_arms(draw):
+    """A 7R arm of the one-free-joint class: axes 1, 2, 3 meeting in a shoulder point,
+    an elbow (joint 4) with random offsets and twists, then either axes 5, 6, 7 meeting
+    (the iiwa's S-R-S, solved forward) or axes 5 and 6 meeting and axis 7 off them (the
+    Panda's, solved reversed with joint 7 given). Written in screw form C_i = Tz(d_i)
+    Tx(a_i) Rx(alpha_i) and set down in either convention and unit; twists a quarter
+    turn or pi/3 or -2 pi/3, offsets on any joint, limits past +-pi, base and tool."""
+    convention = draw(st.sampled_from(["modified", "standard"]))
+    unit = draw(st.sampled_from(["rad", "deg"]))
+    panda = draw(st.booleans())
+    turn = lambda: draw(st.sampled_from(["90", "-90", "60", "-120"] if unit == "deg" else   # noqa: E731
+                                        ["pi/2", "-pi/2", "pi/3", "-2*pi/3"]))
+    maybe = lambda: draw(st.sampled_from(["0", "0", draw(_positive(0.02, 0.12))]))  # noqa: E731
+    sign = lambda: draw(st.sampled_from(["", "-"]))   # noqa: E731
+    # screw form (alpha_i, a_i, d_i), i = 1..6; d_i is joint i's d, d7 the last row's
+    alpha = [turn() for _ in range(6)]
+    a = ["0", "0", sign() + maybe(), sign() + maybe(), "0",
+         sign() + draw(_positive(0.04, 0.12)) if panda else "0"]
+    d = [draw(_positive(0.1, 0.4)), "0", draw(_positive(0.2, 0.5)), sign() + maybe(),
+         draw(_positive(0.2, 0.5)), maybe() if panda else "0", draw(_positive(0.0, 0.15))]
+    if convention == "modified":
+        rows = [(draw(st.sampled_from(["0", turn()])), maybe(), d[0])]
+        rows += [(alpha[i], a[i], d[i + 1]) for i in range(6)]
+    else:
+        rows = [(alpha[i], a[i], d[i]) for i in range(6)]
+        rows.append((draw(st.sampled_from(["0", turn()])), maybe(), d[6]))
+    return _revolute_file(draw, convention, unit, rows)
 
 
 @st.composite

@@ -15,7 +15,7 @@ import pytest
 import verify
 from conftest import ROOT, compile_shared, load_module, run_cli
 from dh_reference import Robot
-from helpers import CIK, CppIK, cpp_ik_library
+from helpers import CIK, CppIK, cpp_ik_library, free_joint
 from verify import in_limit_turn
 
 CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
@@ -76,19 +76,24 @@ def cpp_ik(tmp_path_factory):
 def test_closed_form_ik_of_a_catalogue_arm(path, libraries, cpp_ik):
     name = path.stem
     robot, module = Robot(path), load_module(OUT / name / f"{name}.py")
-    c, cpp = CIK(libraries["double"], name, 6), CppIK(cpp_ik, name, 6)
+    free = free_joint(_meta(path))          # a 7R arm: ik(T, q_free)
+    c, cpp = (CIK(libraries["double"], name, robot.ndof, free=free),
+              CppIK(cpp_ik, name, robot.ndof, free=free))
     limits = [j["limits"] for j in robot.joints]
     scale = max(1.0, robot.reach())
     for q in robot.random_q(np.random.default_rng(23), POSES):
         T = robot.fk(q)
-        sols = module.ik(T)
-        header = cpp.ik(T)
-        assert [f for _, f in sols] == [f for _, f in c.ik(T)] == [f for _, f in header]
+        given = () if free is None else (q[free],)
+        sols = module.ik(T, *given)
+        header = cpp.ik(T, *given)
+        assert [f for _, f in sols] == [f for _, f in c.ik(T, *given)] == [f for _, f in header]
         assert all(np.abs(a - b).max() < 1e-9 for (a, _), (b, _) in zip(sols, header))
         for s, _ in sols:
             miss = np.abs(robot.fk(s) - T)
             assert miss[:3, :3].max() < 1e-10 and miss[:3, 3].max() < 1e-10 * scale
         reported = np.array([in_limit_turn(v, lim) for v, lim in zip(q, limits)])
+        if free is not None:
+            reported[free] = q[free]        # q_free is copied as given
         assert min(np.abs(s - reported).max() for s, _ in sols) < 1e-8
         near, _ = module.ik_nearest(T, q)
         assert np.abs(near - q).max() < 1e-8

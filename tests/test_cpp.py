@@ -87,8 +87,9 @@ def _heap_free_calls(robot: str, robot_dir: Path) -> str:
                       declarations(header, robot) if name != "jacobian_analytical")
     ik_calls = ""
     if "ik(" in header:
+        given = f", q({robot}::IK_FREE_JOINT - 1)" if "IK_FREE_JOINT" in header else ""   # 7R: q_free
         ik_calls = (f"    const auto T = {robot}::fk<double>(q);\n"
-                    f"    (void){robot}::ik<double>(T);\n"
+                    f"    (void){robot}::ik<double>(T{given});\n"
                     f"    {robot}::Joints<double> near;\n"
                     f"    (void){robot}::ik_nearest<double>(T, q, near);\n")
     return f"""

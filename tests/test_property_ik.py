@@ -3,7 +3,9 @@ wrist (random lengths, shoulder and elbow offsets, offsets on any joint, both
 conventions and units, limits past +-pi, base and tool), of drawn arms with
 axes 2, 3, 4 parallel and axes 5, 6 meeting (the UR family's class), and of drawn
 arms with every axis parallel (planar 2R and 3R, SCARA, with a prismatic joint
-anywhere, flipped axes, tilted base and tool).
+anywhere, flipped axes, tilted base and tool), and of drawn 7R arms solved with one
+joint given (a shoulder point and a wrist point, or a wrist offset: the iiwa's and
+the Panda's kinds).
 
 At random poses fk(q), in Python, C and C++: every solution reproduces the pose
 (NumPy DH product) to 1e-10, the solutions are distinct, the original q is among
@@ -23,8 +25,9 @@ from dh_reference import Robot
 from generator import pipeline
 from robotgen import generate
 import hypothesis.strategies as st
-from strategies import budget, parallel_axes_arms, planar_arms, spherical_wrist_arms, with_length_parameters
-from helpers import CIK, CppIK, StructIK, cpp_ik_library
+from strategies import (budget, free_joint_arms, parallel_axes_arms, planar_arms, spherical_wrist_arms,
+                        with_length_parameters)
+from helpers import CIK, CppIK, StructIK, cpp_ik_library, free_joint
 from verify import ik_misses, reported
 
 POSES = 25
@@ -54,9 +57,19 @@ def test_closed_form_ik_of_a_drawn_arm_with_every_axis_parallel(text, tmp_path_f
     _check_drawn(text, tmp_path_factory, "all axes parallel")
 
 
+@budget(8)
+@given(text=free_joint_arms())
+def test_closed_form_ik_of_a_drawn_7r_arm_with_one_joint_given(text, tmp_path_factory):
+    """7R arms with a shoulder point and a wrist point (the iiwa's kind) or a wrist
+    offset (the Panda's): ik(T, q_free) at q_free = q's own value, Newton with that
+    joint held fixed as the oracle of the count."""
+    _check_drawn(text, tmp_path_factory, "one free joint")
+
+
 @budget(6)
 @given(text=st.one_of(with_length_parameters(spherical_wrist_arms()),
-                      with_length_parameters(parallel_axes_arms()), planar_arms(parametric=True)))
+                      with_length_parameters(parallel_axes_arms()), planar_arms(parametric=True),
+                      with_length_parameters(free_joint_arms())))
 def test_closed_form_ik_of_a_drawn_arm_with_run_time_parameters(text, tmp_path_factory):
     """--params struct: every length of a drawn arm of each class a parameter, moved
     by up to 10 % at run time: Python, C and C++ agree, every solution reaches the
@@ -74,12 +87,14 @@ def _check_drawn(text, tmp_path_factory, kind):
     built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text)
     assert built.meta["ik"]["closed_form"] and built.meta["ik"]["class"] == kind, built.meta["ik"]
     robot, module = Robot(built.path), built.module()
-    c = CIK(built.library(), built.name, robot.ndof)
-    cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, robot.ndof)
+    free = free_joint(built.meta)         # a 7R arm: ik(T, q_free), q_free copied as given
+    c = CIK(built.library(), built.name, robot.ndof, free=free)
+    cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, robot.ndof, free=free)
     rng = np.random.default_rng(len(text))
     for k, q in enumerate(robot.random_q(rng, POSES)):
         T = robot.fk(q)
-        python, compiled, header = module.ik(T), c.ik(T), cpp.ik(T)
+        given = () if free is None else (q[free],)
+        python, compiled, header = module.ik(T, *given), c.ik(T, *given), cpp.ik(T, *given)
         assert [f for _, f in python] == [f for _, f in compiled] == [f for _, f in header]
         for (a, _), (b, _), (h, _) in zip(python, compiled, header):
             assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
@@ -88,6 +103,8 @@ def _check_drawn(text, tmp_path_factory, kind):
         sols = [s for s, _ in python]
         assert all(_wrapped_gap(a, b) > 1e-7 for a, b in itertools.combinations(sols, 2))
         want = reported(robot, q)
+        if free is not None:
+            want[free] = q[free]
         assert min(np.abs(s - want).max() for s in sols) < 1e-8, (q, want, sols)
         for solve in (lambda: module.ik_nearest(T, q), lambda: c.nearest(T, q)[::-1],
                       lambda: cpp.nearest(T, q)[::-1]):
@@ -95,6 +112,6 @@ def _check_drawn(text, tmp_path_factory, kind):
             assert flags >= 0 and np.abs(np.asarray(near) - q).max() < 1e-8, (q, near)
         if k < NEWTON_POSES:
             starts = robot.random_q(rng, 150)
-            for found in newton.solve(robot, T, starts):
+            for found in newton.solve(robot, T, starts, fixed=None if free is None else (free, q[free])):
                 assert min(_wrapped_gap(found, s) for s in sols) < 1e-6, \
                     f"Newton found {found}, which the IK missed"

@@ -273,9 +273,17 @@ def test_report_command_writes_the_same_file_alone(tmp_path, generated):
     assert [p.name for p in tmp_path.iterdir()] == ["puma560"]
 
 
-def test_ik_section_says_when_there_is_no_closed_form(reports):
-    assert "No closed form: 7 joints" in reports["panda"]
+def test_ik_section_says_when_there_is_no_closed_form(reports, tmp_path):
+    """Every shipped robot has a closed form now: a robot file without one (the xArm 6's
+    wrist axes do not meet) gets the reason, the others their class's method."""
+    from generator import pipeline
+    from generator.spec import load
+
+    xarm6 = load(str(ROOT / "robots" / "catalog" / "ufactory_xarm6.yaml"))
+    text = pipeline.run(xarm6, pipeline.Options()).files["ufactory_xarm6.md"]
+    assert "No closed form: no spherical wrist: axes 4, 5, 6 do not meet" in text
     assert "Decoupled, spherical wrist" in reports["anthropomorphic"]
+    assert "A 7R arm with joint 7 given" in reports["panda"]
 
 
 def test_latex_printer_reads_back_on_random_expressions():

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 import subprocess
 
@@ -49,7 +50,7 @@ def configurations(path, generated) -> np.ndarray:
     return np.vstack([fixed, random])
 
 
-def harness(robot: str, ndof: int, decls, with_ik: bool) -> str:
+def harness(robot: str, ndof: int, decls, with_ik: bool, free: int | None = None) -> str:
     real = f"{robot}_real"
     lines = ['#include <math.h>', '#include <stdio.h>', f'#include "{robot}.h"', "",
              "static int bad = 0;",
@@ -102,7 +103,7 @@ def harness(robot: str, ndof: int, decls, with_ik: bool) -> str:
               *(["        {",
                  f"            {real} sols[{8 * ndof}];",
                  "            int flags[8];",
-                 f"            const int count = {robot}_ik(T, sols, flags);",
+                 f"            const int count = {robot}_ik(T, {'' if free is None else f'q[{free}], '}sols, flags);",
                  '            check("ik", sols, count * ' + str(ndof) + ', k);',
                  f"            (void){robot}_ik_nearest(T, q, sols);",
                  "        }"] if with_ik else []),
@@ -122,7 +123,9 @@ def test_sanitized_run(path, language, generated, tmp_path):
     decls = declarations(header, robot)
     ndof = Robot(path).ndof
     source = tmp_path / "harness.c"
-    source.write_text(harness(robot, ndof, decls, f"int {robot}_ik(" in header))
+    free = re.search(rf"#define {robot.upper()}_IK_FREE_JOINT (\d+)", header)
+    source.write_text(harness(robot, ndof, decls, f"int {robot}_ik(" in header,
+                              int(free.group(1)) - 1 if free else None))
     std = ["-std=c99", "-pedantic-errors"] if language == "c" else ["-x", "c++", "-std=c++11", "-pedantic"]
     exe = tmp_path / "harness"
     cmd = [compiler, *std, "-Wall", "-Wextra", "-Werror", *SANITIZE, f"-I{robot_dir}",

@@ -152,15 +152,23 @@ def ik_misses(robot: Robot, sols, T) -> np.ndarray:
     return np.maximum(rotation, np.abs(got[:, :3, 3] - T[:3, 3]).max(axis=1) / scale(robot))
 
 
+def _given(module, q) -> tuple:
+    """ik's argument besides T: a 7R arm's q_free (its IK_FREE_JOINT's value in q)."""
+    joint = getattr(module, "IK_FREE_JOINT", None)
+    return () if joint is None else (q[joint - 1],)
+
+
 def _check_ik(module, robot: Robot, qs) -> None:
     """The closed-form ik at fk(q): every solution reproduces the pose (NumPy DH
     product), q is among them, and ik_nearest(fk(q), q) is q."""
     for q in qs:
         T = robot.fk(q)
-        sols = module.ik(T)
+        sols = module.ik(T, *_given(module, q))
         assert sols, f"ik: no solution for the reachable pose of q = {list(q)}"
         assert ik_misses(robot, [s for s, _ in sols], T).max() < 1e-10, ("ik", q, sols)
         want = reported(robot, q)
+        if _given(module, q):       # q_free is copied as given, not wrapped
+            want[module.IK_FREE_JOINT - 1] = q[module.IK_FREE_JOINT - 1]
         assert min(np.abs(s - want).max() for s, _ in sols) < 1e-6, ("ik misses q", q, sols)
         near, _ = module.ik_nearest(T, q, within_limits=False)
         _close(near, q, 1e-6, "ik_nearest(fk(q), q)")
@@ -538,8 +546,10 @@ def _check_c_ik(lib, prefix, module, robot, qs):
         T = np.ascontiguousarray(robot.fk(q), dtype=float).ravel()
         out = np.full(8 * n, np.nan)
         flags = (ctypes.c_int * 8)()
-        count = getattr(lib, f"{prefix}_ik")(T.ctypes.data_as(dp), out.ctypes.data_as(dp), flags)
-        want = module.ik(T.reshape(4, 4))
+        given = _given(module, q)
+        count = getattr(lib, f"{prefix}_ik")(T.ctypes.data_as(dp), *map(ctypes.c_double, given),
+                                             out.ctypes.data_as(dp), flags)
+        want = module.ik(T.reshape(4, 4), *given)
         assert [f for _, f in want] == list(flags[:count]), ("C ik flags", want, list(flags[:count]))
         for k, (s, _) in enumerate(want):
             _close(out[n * k:n * (k + 1)], s, 1e-9, "C ik")
