@@ -4,8 +4,9 @@
 
 For each shipped robot with a closed-form IK, one executable (gcc -O3
 -march=native) computes FK poses of 1024 random configurations, then times
-<robot>_ik over them (all solutions, up to 8) and <robot>_ik_nearest; median
-of 9 rounds. IKFast's documentation claims about 4 us per call.
+<robot>_ik over them (all solutions, up to 8; a 7R arm at each pose's own value of
+its free joint) and <robot>_ik_nearest; median of 9 rounds. IKFast's documentation
+claims about 4 us per call.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ HARNESS = r"""
 #define M 1024
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec * 1e9 + t.tv_nsec; }
 static int cmp(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return (x > y) - (x < y); }
-static double T[M][16];
+static double T[M][16], Q[M][NDOF];
 volatile double sink;
 int main(int argc, char **argv) {
     int R = argc > 1 ? atoi(argv[1]) : 200, m, r, rep, total = 0;
@@ -40,10 +41,11 @@ int main(int argc, char **argv) {
 #if PRISMATIC >= 0
         q[PRISMATIC] = 0.3 + 0.5 * (q[PRISMATIC] / 6.0 + 0.5);   /* inside the stroke */
 #endif
+        for (k = 0; k < NDOF; ++k) Q[m][k] = q[k];
         ROBOT_fk(q, T[m]); }
     for (rep = 0; rep < 9; ++rep) {
         double t0 = now();
-        for (r = 0; r < R; ++r) for (m = 0; m < M; ++m) { total += ROBOT_ik(T[m], sols, flags); sink = sols[0]; }
+        for (r = 0; r < R; ++r) for (m = 0; m < M; ++m) { total += ROBOT_ik(T[m], FREE_ARG sols, flags); sink = sols[0]; }
         times[rep] = (now() - t0) / ((double)R * M);
         t0 = now();
         for (r = 0; r < R; ++r) for (m = 0; m < M; ++m) { ROBOT_ik_nearest(T[m], q, sols); sink = sols[0]; }
@@ -68,6 +70,10 @@ def main() -> None:
             continue
         header = (ROOT / "generated" / robot / f"{robot}.h").read_text()
         ndof = meta["ndof"]
+        # a 7R arm's q_free: the pose's own value of its free joint (the last q drawn
+        # is not that pose's: use joint K of the pose's configuration, kept per pose)
+        joint = meta["ik"].get("free_joint")
+        free_arg = "" if joint is None else f"Q[m][{joint - 1}], "
         prismatic = -1
         for line in header.splitlines():
             if "prismatic" in line and line.strip().startswith("*   q["):
@@ -75,7 +81,8 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             src = Path(tmp) / "ik.c"
             src.write_text(HARNESS.replace("ROBOT_", f"{robot}_").replace("ROBOT.h", f"{robot}.h")
-                           .replace("NDOF", str(ndof)).replace("PRISMATIC", str(prismatic)))
+                           .replace("NDOF", str(ndof)).replace("PRISMATIC", str(prismatic))
+                           .replace("FREE_ARG ", free_arg))
             exe = Path(tmp) / "ik"
             subprocess.run([shutil.which("gcc"), "-O3", "-march=native", "-std=gnu99",
                             f"-I{ROOT / 'generated' / robot}", str(src),

@@ -2068,7 +2068,7 @@ void panda_ik_options_default(panda_ik_options *options)
     options->damping = PANDA_R(0.0);
     options->rows = PANDA_IK_ROWS;
     options->limits = 1;
-    options->closed_form = 0;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2169,8 +2169,15 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
             return -2;
         }
     }
+    first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const panda_real zero[7] = { 0 };
+            const int flags = panda_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & PANDA_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
                 qc[j] = q0[j];
             }
@@ -2408,4 +2415,358 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
             s[r] -= jv[r] * qdot[i];
         }
     }
+}
+
+/* ---- Closed-form inverse kinematics (section 19.4), a 7R arm with one joint given. ---- */
+
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
+static panda_real panda_angle(panda_real x)
+{
+    if (x > -PANDA_PI && x <= PANDA_PI) {
+        return x;
+    }
+    x -= PANDA_TWO_PI * PANDA_FLOOR((x + PANDA_PI) / PANDA_TWO_PI);
+    return x > -PANDA_PI ? (x > PANDA_PI ? PANDA_PI : x) : x + PANDA_TWO_PI;
+}
+
+/* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+ * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
+ * nearest ref. */
+static int panda_representative(panda_real x, int limited, panda_real low, panda_real high,
+                                      panda_real ref, panda_real *out)
+{
+    panda_real k = PANDA_FLOOR((ref - x) / PANDA_TWO_PI + PANDA_R(0.5));
+    panda_real k_low, k_high;
+    if (!limited) {
+        *out = x + PANDA_TWO_PI * k;
+        return 1;
+    }
+    k_low = PANDA_CEIL((low - x) / PANDA_TWO_PI);
+    k_high = PANDA_FLOOR((high - x) / PANDA_TWO_PI);
+    if (k_low > k_high) {
+        *out = x + PANDA_TWO_PI * k;
+        return 0;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    *out = x + PANDA_TWO_PI * k;
+    if (*out > high) {            /* rounding at a limit */
+        *out -= PANDA_TWO_PI;
+    } else if (*out < low) {
+        *out += PANDA_TWO_PI;
+    }
+    return *out >= low && *out <= high;
+}
+
+/* Joint types and the robot file's limits (7 joints). */
+static const int panda_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const int panda_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const panda_real panda_low[7] = { PANDA_R(-2.8973), PANDA_R(-1.7628), PANDA_R(-2.8973), PANDA_R(-3.0718), PANDA_R(-2.8973), PANDA_R(-0.0175), PANDA_R(-2.8973) };
+static const panda_real panda_high[7] = { PANDA_R(2.8973), PANDA_R(1.7628), PANDA_R(2.8973), PANDA_R(-0.0698), PANDA_R(2.8973), PANDA_R(3.7525), PANDA_R(2.8973) };
+
+/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+ * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
+ * one root where D <= merge. Returns how many (1 or 2). */
+static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real D, panda_real merge, panda_real t[2])
+{
+    const panda_real beta = PANDA_ATAN2(X, Y);
+    panda_real root;
+    if (D <= merge) {
+        t[0] = beta + PANDA_ATAN2(PANDA_R(0.0), Z);
+        return 1;
+    }
+    root = PANDA_ATAN2(PANDA_SQRT(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
+ * IK_ROOT_EPS (rad) are one root, returned once. In float, 1e-5: the pose is inverted,
+ * composed and turned through some ten products before the wrist's equation, about
+ * 1e-6 of error in it, as wide as a 1e-6 band. */
+#if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
+#ifndef PANDA_IK_EPS
+#define PANDA_IK_EPS 1e-5f
+#endif
+#ifndef PANDA_IK_WRIST_EPS
+#define PANDA_IK_WRIST_EPS 1e-5f
+#endif
+#else
+#ifndef PANDA_IK_EPS
+#define PANDA_IK_EPS 1e-12
+#endif
+#ifndef PANDA_IK_WRIST_EPS
+#define PANDA_IK_WRIST_EPS 1e-12
+#endif
+#endif
+#ifndef PANDA_IK_ROOT_EPS
+#define PANDA_IK_ROOT_EPS PANDA_R(1e-7)
+#endif
+#define PANDA_IK_SCALE PANDA_R(1.393)
+
+/* out = a b, both rigid transforms as their top 3 rows (3x4 row-major). */
+static void panda_ik_compose(const panda_real a[12], const panda_real b[12], panda_real out[12])
+{
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 4; ++c) {
+            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
+                             (c == 3 ? a[4 * r + 3] : PANDA_R(0.0));
+        }
+    }
+}
+
+/* out = a^-1 of a rigid transform (3x4 row-major). */
+static void panda_ik_invert(const panda_real a[12], panda_real out[12])
+{
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 3; ++c) {
+            out[4 * r + c] = a[4 * c + r];
+        }
+        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+    }
+}
+
+/* out = R(d) Rz(c, s) v: the rotation of d (3x4 row-major) after a turn about z. */
+static void panda_ik_turned(const panda_real d[12], panda_real c, panda_real s, const panda_real v[3], panda_real out[3])
+{
+    const panda_real x = c * v[0] - s * v[1], y = s * v[0] + c * v[1];
+    int r;
+    for (r = 0; r < 3; ++r) {
+        out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+/* M = M Rz(c, s) R(d), M 3x3 row-major. */
+static void panda_ik_turn(panda_real M[9], panda_real c, panda_real s, const panda_real d[12])
+{
+    int r, k;
+    for (r = 0; r < 3; ++r) {
+        const panda_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
+        for (k = 0; k < 3; ++k) {
+            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
+        }
+    }
+}
+
+/* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
+ * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
+ * free: v[0] = free). Lengths compared at tol. */
+static int panda_ik_two(const panda_real d[12], const panda_real g[3], const panda_real w[3], panda_real tol, panda_real free,
+                            panda_real v[2], int *singular)
+{
+    const panda_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
+    const panda_real R = PANDA_SQRT(X * X + Y * Y), margin = R - PANDA_FABS(Z);
+    if (R <= tol) {
+        if (PANDA_FABS(Z) > tol) {
+            return 0;
+        }
+        v[0] = free;
+        *singular = 1;
+        return 1;
+    }
+    if (margin < -tol) {
+        return 0;
+    }
+    *singular = margin <= tol;
+    return panda_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : PANDA_R(0.0),
+                           *singular ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R * R : PANDA_R(-1.0), v);
+}
+
+/* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
+static panda_real panda_ik_first(const panda_real h[3], const panda_real w[3], panda_real tol, panda_real free, int *singular)
+{
+    if (PANDA_SQRT(h[0] * h[0] + h[1] * h[1]) <= tol) {
+        *singular = 1;
+        return free;
+    }
+    return PANDA_ATAN2(h[0] * w[1] - h[1] * w[0], h[0] * w[0] + h[1] * w[1]);
+}
+
+/* The solutions of panda_ik with joint 7 at q_free. A free angle (at a
+ * singularity) takes q_ref's value, or 0 where q_ref is 0. */
+static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const panda_real *q_ref, panda_real q[56], int flags[8])
+{
+    static const panda_real offsets[7] = { PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0) };
+    static const int order[6] = { 5, 4, 3, 2, 1, 0 };   /* the joints of v1..v6 */
+    const panda_real theta_f = q_free + offsets[6], cf = PANDA_COS(theta_f), sf = PANDA_SIN(theta_f);
+    /* The chain solved, T^-1 = D0 Rz(-theta6) D1 ... Rz(-theta1) D6 (reversed):
+     * D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in */
+    const panda_real D0[12] = { cf, 0, sf, -PANDA_R(0.088)*cf, -sf, 0, cf, PANDA_R(0.088)*sf, 0, -1, 0, PANDA_R(-0.107) };
+    static const panda_real D1[12] = { 1, 0, 0, 0, 0, 0, 1, PANDA_R(-0.384), 0, -1, 0, 0 };
+    static const panda_real D2[12] = { 1, 0, 0, PANDA_R(0.0825), 0, 0, -1, 0, 0, 1, 0, 0 };
+    static const panda_real D3[12] = { 1, 0, 0, PANDA_R(-0.0825), 0, 0, 1, PANDA_R(-0.316), 0, -1, 0, 0 };
+    static const panda_real D4[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0 };
+    static const panda_real D5[12] = { 1, 0, 0, 0, 0, 0, -1, PANDA_R(0.333), 0, 1, 0, 0 };
+    static const panda_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    /* S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
+     * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
+    const panda_real sz0 = PANDA_R(0.0), sz1 = PANDA_R(0.384), wz3 = PANDA_R(0.0), wz5 = PANDA_R(0.333);
+    const panda_real tol = PANDA_IK_EPS * PANDA_IK_SCALE;
+    panda_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    panda_real X3, Y3, Z3, R3, margin3;
+    int i, n3, b3, sing3 = 0, count = 0;
+    for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
+        ref[i] = -((q_ref ? q_ref[order[i]] : PANDA_R(0.0)) + offsets[order[i]]);
+    }
+    panda_ik_invert(T, P);
+    /* P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame */
+    panda_ik_invert(D0, A);
+    panda_ik_compose(A, P, B);
+    panda_ik_invert(D6, A);
+    panda_ik_compose(B, A, Pp);
+    for (i = 0; i < 3; ++i) {
+        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : PANDA_R(0.0));   /* W - S */
+        u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
+        tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : PANDA_R(0.0));                /* D2's origin - S */
+    }
+    for (i = 0; i < 3; ++i) {
+        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
+    }
+    /* Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z */
+    X3 = u[0] * m[1] - u[1] * m[0];
+    Y3 = u[0] * m[0] + u[1] * m[1];
+    Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
+          m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2];
+    R3 = PANDA_SQRT(X3 * X3 + Y3 * Y3);
+    margin3 = R3 - PANDA_FABS(Z3);
+    if (R3 <= tol * PANDA_IK_SCALE) {   /* this q_free leaves |W - S| to the elbow's axis */
+        if (PANDA_FABS(Z3) > tol * PANDA_IK_SCALE) {
+            return 0;
+        }
+        roots3[0] = ref[2];
+        n3 = 1;
+        sing3 = 1;
+    } else {
+        if (margin3 < -tol * PANDA_IK_SCALE) {
+            return 0;             /* W out of the elbow's reach */
+        }
+        sing3 = margin3 <= tol * PANDA_IK_SCALE;
+        n3 = panda_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : PANDA_R(0.0),
+                            sing3 ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R3 * R3 : PANDA_R(-1.0), roots3);
+    }
+    for (b3 = 0; b3 < n3; ++b3) {
+        const panda_real v3 = roots3[b3], c3 = PANDA_COS(v3), s3 = PANDA_SIN(v3);
+        panda_real g[3], roots2[2];
+        int n2, b2, sing2 = 0;
+        /* Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
+        panda_ik_turned(D2, c3, s3, u, g);
+        for (i = 0; i < 3; ++i) {
+            g[i] += tm[i];
+        }
+        n2 = panda_ik_two(D1, g, w, tol, ref[1], roots2, &sing2);
+        for (b2 = 0; b2 < n2; ++b2) {
+            const panda_real v2 = roots2[b2], c2 = PANDA_COS(v2), s2 = PANDA_SIN(v2);
+            panda_real h[3], L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, r, k;
+            /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+            panda_ik_turned(D1, c2, s2, g, h);
+            v1 = panda_ik_first(h, w, tol, ref[0], &sing1);
+            c1 = PANDA_COS(v1);
+            s1 = PANDA_SIN(v1);
+            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6) */
+            panda_ik_turn(L, c1, s1, D1);
+            panda_ik_turn(L, c2, s2, D2);
+            panda_ik_turn(L, c3, s3, D3);
+            for (r = 0; r < 3; ++r) {
+                for (k = 0; k < 3; ++k) {
+                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+                }
+            }
+            for (r = 0; r < 3; ++r) {
+                n[r] = N[3 * r + 2];
+                b[r] = D5[4 * r + 2];
+            }
+            /* v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z */
+            n5 = panda_ik_two(D4, b, n, PANDA_IK_WRIST_EPS, ref[4], roots5, &sing5);
+            for (b5 = 0; b5 < n5; ++b5) {
+                const panda_real v5 = roots5[b5], c5 = PANDA_COS(v5), s5 = PANDA_SIN(v5);
+                panda_real h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, v[6], v4, k00, k10;
+                int sing4 = sing5, j;
+                int f = b2 * PANDA_IK_BRANCH_WRIST + b3 * PANDA_IK_BRANCH_ELBOW + b5 * PANDA_IK_BRANCH_SHOULDER;
+                panda_ik_turned(D4, c5, s5, b, h5);
+                v4 = panda_ik_first(h5, n, PANDA_IK_WRIST_EPS, ref[3], &sing4);
+                /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                panda_ik_turn(M, PANDA_COS(v4), PANDA_SIN(v4), D4);
+                panda_ik_turn(M, c5, s5, D5);
+                k00 = M[0] * N[0] + M[3] * N[3] + M[6] * N[6];
+                k10 = M[1] * N[0] + M[4] * N[3] + M[7] * N[6];
+                v[0] = v1;
+                v[1] = v2;
+                v[2] = v3;
+                v[3] = v4;
+                v[4] = v5;
+                v[5] = PANDA_ATAN2(k10, k00);
+                if (sing1) {
+                    f |= PANDA_IK_WRIST_SINGULAR;
+                }
+                if (sing3) {
+                    f |= PANDA_IK_ELBOW_SINGULAR;
+                }
+                if (sing4) {
+                    f |= PANDA_IK_SHOULDER_SINGULAR;
+                }
+                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                    j = order[i];
+                    if (!panda_representative(panda_angle(-v[i] - offsets[j]), panda_limited[j],
+                                                  panda_low[j], panda_high[j], 0, &q[7 * count + j])) {
+                        f |= PANDA_IK_OUTSIDE_LIMITS;
+                    }
+                }
+                q[7 * count + 6] = q_free;     /* as given */
+                if (panda_limited[6] && (q_free < panda_low[6] || q_free > panda_high[6])) {
+                    f |= PANDA_IK_OUTSIDE_LIMITS;
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+static int panda_ik_solve(const panda_real T[16], const panda_real *q_ref, panda_real q[56], int flags[8])
+{
+    return panda_ik_solve_free(T, q_ref[6], q_ref, q, flags);
+}
+
+int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8])
+{
+    return panda_ik_solve_free(T, q_free, 0, q, flags);
+}
+
+int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7])
+{
+    panda_real sols[56], best = 0;
+    int flags[8], n = panda_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            panda_real dist = 0;
+            if (pass == 0 && (flags[s] & PANDA_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                panda_real *v = &sols[7 * s + j];
+                if (panda_revolute[j] && !panda_representative(*v, panda_limited[j], panda_low[j],
+                                                                         panda_high[j], q_ref[j], v)) {
+                    panda_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                }
+                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = sols[7 * pick + j];
+    }
+    return flags[pick];
 }

@@ -347,8 +347,9 @@ int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_
  * nearest turn q + 2 pi k within them where one is, else to the limit nearer round
  * the circle; a joint at a limit that the descent direction J^T e would push
  * beyond is held for the step.
- * Starts: q0, then deterministic seeds spread over the joint ranges (a Halton
- * sequence), until one start converges.
+ * Starts: the closed-form solution nearest q0 (panda_ik_nearest, nearest 0 when
+ * q0 is NULL; options->closed_form), then q0, then deterministic seeds spread over
+ * the joint ranges (a Halton sequence), until one start converges.
  * A start is abandoned after max_iterations steps, or when two steps have not cut
  * |e|^2 by a quarter.
  */
@@ -364,7 +365,7 @@ typedef struct {
     panda_real damping;         /* added to lambda^2 (0.0) */
     unsigned rows;          /* bit k: row k of (x, y, z, wx, wy, wz) (PANDA_IK_ROWS) */
     int limits;             /* nonzero: q within the joint limits (1) */
-    int closed_form;        /* nonzero: the first start is panda_ik_nearest's solution (0: no closed form for this robot) */
+    int closed_form;        /* nonzero: the first start is panda_ik_nearest's solution (1) */
 } panda_ik_options;
 
 /* *options set to the defaults above. */
@@ -372,7 +373,7 @@ void panda_ik_options_default(panda_ik_options *options);
 
 /*
  * T: desired pose, 4x4 row-major (m, base frame). q0: 7 joint positions to
- * start from, or NULL for the seeds only.
+ * start from, or NULL for the closed form and the seeds only.
  * options: NULL for the defaults.
  * q: out, 7 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
@@ -421,6 +422,46 @@ void panda_joint_limit_gradient(const panda_real q[7], panda_real g[7]);
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
 void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], panda_real a[6]);
+
+/*
+ * Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
+ * joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
+ * meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
+ * 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
+ * equation type. Up to 8 solutions for each q_free. An angle left free at a
+ * singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+ */
+#define PANDA_IK_MAX 8
+#define PANDA_IK_FREE_JOINT 7   /* the joint given as q_free (1-based) */
+#define PANDA_IK_BRANCH_SHOULDER 1    /* the second root of the block at the base */
+#define PANDA_IK_BRANCH_ELBOW 2       /* the second root of joint 4 */
+#define PANDA_IK_BRANCH_WRIST 4       /* the second root of the block at the tool */
+#define PANDA_IK_SHOULDER_SINGULAR 8  /* the base block's double root, or a joint of it free */
+#define PANDA_IK_ELBOW_SINGULAR 16    /* joint 4 a double root (stretched or folded) */
+#define PANDA_IK_WRIST_SINGULAR 32    /* the tool block's double root, or a joint of it free */
+#define PANDA_IK_OUTSIDE_LIMITS 64    /* a joint outside the robot file's limits */
+
+/*
+ * All joint solutions for the end-effector pose T = bTe (4x4 row-major, base frame).
+ * q_free: in, joint 7's value (rad), copied into every solution; each value
+ *    gives its own up to 8 solutions (the arm's self-motion is the choice of q_free).
+ * q: out, up to 8 solutions, row-major 8 x 7: solution s is q[7*s + j]
+ *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
+ *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
+ *    flags: out, one sum of PANDA_IK_* bits per solution.
+ * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ */
+int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8]);
+
+/*
+ * The solution of panda_ik nearest to q_ref, inside the joint limits if any is.
+ * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+ * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
+ * wrapped back), and the distance is the sum of squared joint differences.
+ * q: out. Returns its flags, or -1 if out of reach.
+ * A free joint (see panda_ik) takes q_ref's value; q_free is q_ref[6].
+ */
+int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7]);
 
 #if defined(PANDA_FAST_SINCOS)
 void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);

@@ -943,7 +943,7 @@ inline Joints<Scalar> dls_priority(const Joints<Scalar>& q, const Eigen::Matrix<
                                    Scalar damping = Scalar(0), bool* ok = nullptr)
 {
     const Eigen::Matrix<Scalar, 6, 7> J = jacobian<Scalar>(q);
-    Joints<Scalar> qdot2, qdot;
+    Joints<Scalar> qdot2 = Joints<Scalar>::Zero(), qdot = Joints<Scalar>::Zero();   // copied even where a solve fails
     bool good = detail::dls_solve<Scalar>(J, v, rows2, damping * damping, qdot2);
     if (good) {
         good = detail::dls_solve<Scalar>(J, v - J * qdot2, rows1, damping * damping, qdot);
@@ -1284,6 +1284,439 @@ inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<
     }
     return dls<Scalar>(q, v, d, ok);
 }
+// ---- Closed-form inverse kinematics, a 7R arm with one joint given (q_free). ----
+// Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
+// joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
+// meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
+// 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
+// equation type. Up to 8 solutions for each q_free. An angle left free at a
+// singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+// The same solver, branch order and flags as franka_fr3_ik in franka_fr3.c. Scalar: float or double.
+constexpr int IK_MAX = 8;
+constexpr int IK_FREE_JOINT = 7;   // the joint given as q_free (1-based)
+constexpr int IK_BRANCH_SHOULDER = 1;    // the second root of the block at the base
+constexpr int IK_BRANCH_ELBOW = 2;       // the second root of joint 4
+constexpr int IK_BRANCH_WRIST = 4;       // the second root of the block at the tool
+constexpr int IK_SHOULDER_SINGULAR = 8;  // the base block's double root, or a joint of it free
+constexpr int IK_ELBOW_SINGULAR = 16;    // joint 4 a double root (stretched or folded)
+constexpr int IK_WRIST_SINGULAR = 32;    // the tool block's double root, or a joint of it free
+constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
+// Tolerances, as the C's FRANKA_FR3_IK_EPS, _IK_WRIST_EPS, _IK_ROOT_EPS and _IK_SCALE (float
+// defaults 1e-5: some ten float products reach the wrist's equation): lengths are compared
+// at ik_eps() * ik_scale(), unit vectors at ik_wrist_eps(); two roots closer than
+// ik_root_eps() (rad) are one, returned once.
+template <typename Scalar>
+inline Scalar ik_eps()
+{
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1e-5) : Scalar(1e-12);
+}
+template <typename Scalar>
+inline Scalar ik_wrist_eps()
+{
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1e-5) : Scalar(1e-12);
+}
+template <typename Scalar>
+inline Scalar ik_root_eps()
+{
+    return Scalar(1e-7);
+}
+template <typename Scalar>
+inline Scalar ik_scale()    // every constant length summed: a bound of the reach
+{
+    return Scalar(1.393);
+}
+// Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count.
+template <typename Scalar>
+struct IkSolutions {
+    int count = 0;
+    std::array<Joints<Scalar>, IK_MAX> q;
+    std::array<int, IK_MAX> flags{};
+};
+
+namespace detail {
+
+// x wrapped into (-pi, pi] by whole turns (not atan2(sin x, cos x): three libm calls for
+// each of the up to 48 angles of a solve, where most are already in range).
+template <typename Scalar>
+inline Scalar angle(Scalar x)
+{
+    using std::floor;
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    if (x > -pi && x <= pi) {
+        return x;
+    }
+    x -= two_pi * floor((x + pi) / two_pi);
+    return x > -pi ? (x > pi ? pi : x) : x + two_pi;
+}
+
+// The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+// out is it and true is returned, or, where no turn of x is within, false and the
+// one nearest ref.
+template <typename Scalar>
+inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scalar ref, Scalar& out)
+{
+    using std::ceil;
+    using std::floor;
+    const Scalar two_pi = Scalar(6.283185307179586);
+    Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
+    if (!limited) {
+        out = x + two_pi * k;
+        return true;
+    }
+    const Scalar k_low = ceil((low - x) / two_pi);
+    const Scalar k_high = floor((high - x) / two_pi);
+    if (k_low > k_high) {
+        out = x + two_pi * k;
+        return false;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    out = x + two_pi * k;
+    if (out > high) {            // rounding at a limit
+        out -= two_pi;
+    } else if (out < low) {
+        out += two_pi;
+    }
+    return out >= low && out <= high;
+}
+
+// Joint types and the robot file's limits (7 joints).
+constexpr std::array<bool, 7> revolute = { true, true, true, true, true, true, true };
+constexpr std::array<bool, 7> limited = { true, true, true, true, true, true, true };
+
+template <typename Scalar>
+inline std::array<Scalar, 7> low()
+{
+    return { Scalar(-2.7437), Scalar(-1.7837), Scalar(-2.9007), Scalar(-3.0421), Scalar(-2.8065), Scalar(0.5445), Scalar(-3.0159) };
+}
+
+template <typename Scalar>
+inline std::array<Scalar, 7> high()
+{
+    return { Scalar(2.7437), Scalar(1.7837), Scalar(2.9007), Scalar(-0.1518), Scalar(2.8065), Scalar(4.5169), Scalar(3.0159) };
+}
+
+}  // namespace detail
+
+namespace detail {
+
+// The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+// with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
+// where D <= merge. Returns how many (1 or 2).
+template <typename Scalar>
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2])
+{
+    using std::atan2;
+    using std::sqrt;
+    const Scalar beta = atan2(X, Y);
+    if (D <= merge) {
+        t[0] = beta + atan2(Scalar(0), Z);
+        return 1;
+    }
+    const Scalar root = atan2(sqrt(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+// out = a b, both rigid transforms as their top 3 rows (3x4 row-major).
+template <typename Scalar>
+inline void ik_compose(const Scalar a[12], const Scalar b[12], Scalar out[12])
+{
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
+                             (c == 3 ? a[4 * r + 3] : Scalar(0));
+        }
+    }
+}
+
+// out = a^-1 of a rigid transform (3x4 row-major).
+template <typename Scalar>
+inline void ik_invert(const Scalar a[12], Scalar out[12])
+{
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+            out[4 * r + c] = a[4 * c + r];
+        }
+        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+    }
+}
+
+// out = R(d) Rz(c, s) v.
+template <typename Scalar>
+inline void ik_turned(const Scalar d[12], Scalar c, Scalar s, const Scalar v[3], Scalar out[3])
+{
+    const Scalar x = c * v[0] - s * v[1], y = s * v[0] + c * v[1];
+    for (int r = 0; r < 3; ++r) {
+        out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+// M = M Rz(c, s) R(d), M 3x3 row-major.
+template <typename Scalar>
+inline void ik_turn(Scalar M[9], Scalar c, Scalar s, const Scalar d[12])
+{
+    for (int r = 0; r < 3; ++r) {
+        const Scalar x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
+        for (int k = 0; k < 3; ++k) {
+            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
+        }
+    }
+}
+
+// The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
+// Returns how many v (0-2) in v[]; singular: a double root, or g on the axis of v (v free:
+// v[0] = free). Lengths compared at tol.
+template <typename Scalar>
+inline int ik_two(const Scalar d[12], const Scalar g[3], const Scalar w[3], Scalar tol, Scalar free, Scalar v[2],
+                  bool& singular)
+{
+    using std::abs;
+    using std::sqrt;
+    const Scalar X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
+    const Scalar R = sqrt(X * X + Y * Y), margin = R - abs(Z);
+    if (R <= tol) {
+        if (abs(Z) > tol) {
+            return 0;
+        }
+        v[0] = free;
+        singular = true;
+        return 1;
+    }
+    if (margin < -tol) {
+        return 0;
+    }
+    singular = margin <= tol;
+    const Scalar root_eps = ik_root_eps<Scalar>();
+    return roots<Scalar>(X, Y, Z, margin > Scalar(0) ? (R - Z) * (R + Z) : Scalar(0),
+                         singular ? root_eps * root_eps * R * R : Scalar(-1), v);
+}
+
+// x in Rz(x) h = w from the (x, y) of h and w; singular where h is on the axis (x = free).
+template <typename Scalar>
+inline Scalar ik_first(const Scalar h[3], const Scalar w[3], Scalar tol, Scalar free, bool& singular)
+{
+    using std::atan2;
+    using std::sqrt;
+    if (sqrt(h[0] * h[0] + h[1] * h[1]) <= tol) {
+        singular = true;
+        return free;
+    }
+    return atan2(h[0] * w[1] - h[1] * w[0], h[0] * w[0] + h[1] * w[1]);
+}
+
+// The solutions of ik(T, q_free). A free angle (at a singularity) takes (*q_ref)'s value,
+// or 0 where q_ref is null.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, Scalar q_free, const Joints<Scalar>* q_ref)
+{
+    using std::abs;
+    using std::atan2;
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const std::array<Scalar, 7> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    const Scalar offsets[7] = { Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(0.0) };
+    const int order[6] = { 5, 4, 3, 2, 1, 0 };   // the joints of v1..v6
+    const Scalar theta_f = q_free + offsets[6], cf = cos(theta_f), sf = sin(theta_f);
+    // The chain solved, T^-1 = D0 Rz(-theta6) D1 ... Rz(-theta1) D6 (reversed):
+    // D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in
+    const Scalar D0[12] = { cf, 0, sf, -Scalar(0.088)*cf, -sf, 0, cf, Scalar(0.088)*sf, 0, -1, 0, Scalar(-0.107) };
+    const Scalar D1[12] = { 1, 0, 0, 0, 0, 0, 1, Scalar(-0.384), 0, -1, 0, 0 };
+    const Scalar D2[12] = { 1, 0, 0, Scalar(0.0825), 0, 0, -1, 0, 0, 1, 0, 0 };
+    const Scalar D3[12] = { 1, 0, 0, Scalar(-0.0825), 0, 0, 1, Scalar(-0.316), 0, -1, 0, 0 };
+    const Scalar D4[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0 };
+    const Scalar D5[12] = { 1, 0, 0, 0, 0, 0, -1, Scalar(0.333), 0, 1, 0, 0 };
+    const Scalar D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    // S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
+    // where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts
+    const Scalar sz0 = Scalar(0.0), sz1 = Scalar(0.384), wz3 = Scalar(0.0), wz5 = Scalar(0.333);
+    const Scalar tol = ik_eps<Scalar>() * ik_scale<Scalar>(), wrist_eps = ik_wrist_eps<Scalar>();
+    const Scalar root_eps = ik_root_eps<Scalar>(), scale = ik_scale<Scalar>();
+    IkSolutions<Scalar> out;
+    (void)cf;
+    (void)sf;
+    Scalar ref[6], P[12], A[12], B[12], Pp[12], w[3], u[3], m[3], tm[3];
+    for (int i = 0; i < 6; ++i) {     // a free angle's value: q_ref's, in the chain's sign
+        ref[i] = -((q_ref ? (*q_ref)(order[i]) : Scalar(0)) + offsets[order[i]]);
+    }
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            A[4 * r + c] = T(r, c);
+        }
+    }
+    ik_invert<Scalar>(A, P);
+    // P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame
+    ik_invert<Scalar>(D0, A);
+    ik_compose<Scalar>(A, P, B);
+    ik_invert<Scalar>(D6, A);
+    ik_compose<Scalar>(B, A, Pp);
+    for (int i = 0; i < 3; ++i) {
+        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : Scalar(0));   // W - S
+        u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          // W where Rz(v3) acts
+        tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : Scalar(0));                // D2's origin - S
+    }
+    for (int i = 0; i < 3; ++i) {
+        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
+    }
+    // Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z
+    const Scalar X3 = u[0] * m[1] - u[1] * m[0], Y3 = u[0] * m[0] + u[1] * m[1];
+    const Scalar Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
+                       m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / Scalar(2) - u[2] * m[2];
+    const Scalar R3 = sqrt(X3 * X3 + Y3 * Y3), margin3 = R3 - abs(Z3);
+    Scalar roots3[2];
+    int n3;
+    bool sing3;
+    if (R3 <= tol * scale) {      // this q_free leaves |W - S| to the elbow's axis
+        if (abs(Z3) > tol * scale) {
+            return out;
+        }
+        roots3[0] = ref[2];
+        n3 = 1;
+        sing3 = true;
+    } else {
+        if (margin3 < -tol * scale) {
+            return out;           // W out of the elbow's reach
+        }
+        sing3 = margin3 <= tol * scale;
+        n3 = roots<Scalar>(X3, Y3, Z3, margin3 > Scalar(0) ? (R3 - Z3) * (R3 + Z3) : Scalar(0),
+                           sing3 ? root_eps * root_eps * R3 * R3 : Scalar(-1), roots3);
+    }
+    for (int b3 = 0; b3 < n3; ++b3) {
+        const Scalar v3 = roots3[b3], c3 = cos(v3), s3 = sin(v3);
+        // Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S
+        Scalar g[3], roots2[2];
+        ik_turned<Scalar>(D2, c3, s3, u, g);
+        for (int i = 0; i < 3; ++i) {
+            g[i] += tm[i];
+        }
+        bool sing2 = false;
+        const int n2 = ik_two<Scalar>(D1, g, w, tol, ref[1], roots2, sing2);
+        for (int b2 = 0; b2 < n2; ++b2) {
+            const Scalar v2 = roots2[b2], c2 = cos(v2), s2 = sin(v2);
+            // Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g
+            Scalar h[3];
+            bool sing1 = sing2;
+            ik_turned<Scalar>(D1, c2, s2, g, h);
+            const Scalar v1 = ik_first<Scalar>(h, w, tol, ref[0], sing1);
+            // Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6)
+            Scalar L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2];
+            ik_turn<Scalar>(L, cos(v1), sin(v1), D1);
+            ik_turn<Scalar>(L, c2, s2, D2);
+            ik_turn<Scalar>(L, c3, s3, D3);
+            for (int r = 0; r < 3; ++r) {
+                for (int k = 0; k < 3; ++k) {
+                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+                }
+            }
+            for (int r = 0; r < 3; ++r) {
+                n[r] = N[3 * r + 2];
+                b[r] = D5[4 * r + 2];
+            }
+            // v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z
+            bool sing5 = false;
+            const int n5 = ik_two<Scalar>(D4, b, n, wrist_eps, ref[4], roots5, sing5);
+            for (int b5 = 0; b5 < n5; ++b5) {
+                const Scalar v5 = roots5[b5], c5 = cos(v5), s5 = sin(v5);
+                Scalar h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+                bool sing4 = sing5;
+                ik_turned<Scalar>(D4, c5, s5, b, h5);
+                const Scalar v4 = ik_first<Scalar>(h5, n, wrist_eps, ref[3], sing4);
+                // v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column
+                ik_turn<Scalar>(M, cos(v4), sin(v4), D4);
+                ik_turn<Scalar>(M, c5, s5, D5);
+                const Scalar v[6] = { v1, v2, v3, v4, v5,
+                                      atan2(M[1] * N[0] + M[4] * N[3] + M[7] * N[6], M[0] * N[0] + M[3] * N[3] + M[6] * N[6]) };
+                int f = b2 * IK_BRANCH_WRIST + b3 * IK_BRANCH_ELBOW + b5 * IK_BRANCH_SHOULDER +
+                        (sing1 ? IK_WRIST_SINGULAR : 0) + (sing3 ? IK_ELBOW_SINGULAR : 0) +
+                        (sing4 ? IK_SHOULDER_SINGULAR : 0);
+                Joints<Scalar>& q = out.q[std::size_t(out.count)];
+                for (int i = 0; i < 6; ++i) {  // (-pi, pi], or the turn within the limits nearest 0
+                    const int j = order[i];
+                    const std::size_t uj = std::size_t(j);
+                    if (!representative<Scalar>(angle<Scalar>(-v[i] - offsets[j]), limited[uj], low[uj], high[uj],
+                                                Scalar(0), q(j))) {
+                        f |= IK_OUTSIDE_LIMITS;
+                    }
+                }
+                q(6) = q_free;     // as given
+                if (limited[6] && (q_free < low[6] || q_free > high[6])) {
+                    f |= IK_OUTSIDE_LIMITS;
+                }
+                out.flags[std::size_t(out.count)] = f;
+                ++out.count;
+            }
+        }
+    }
+    return out;
+}
+
+// The solutions of ik(T, q_ref(joint 7)), free angles at q_ref's values: for ik_nearest.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q_ref)
+{
+    return ik_solve_free<Scalar>(T, (*q_ref)(6), q_ref);
+}
+
+}  // namespace detail
+
+// All joint solutions for the end-effector pose T = bTe (4x4, base frame) with joint
+// 7 at q_free (rad, copied into every solution). Returns count solutions (0
+// when the pose is out of reach at this q_free) in q[0..count): a revolute angle in
+// (-pi, pi] where that is within its limits, else the turn q + 2 pi k within them nearest
+// 0 (IK_OUTSIDE_LIMITS where no turn is within, or where q_free is outside its limits);
+// flags[s]: one sum of IK_* bits per solution. An angle left free at a singularity is set
+// to 0 (ik_nearest sets it to q_ref's value). No heap.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T, Scalar q_free)
+{
+    return detail::ik_solve_free<Scalar>(T, q_free, nullptr);
+}
+
+// The solution of ik(T) nearest to q_ref, inside the joint limits if any is. Each
+// revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
+// limits (nearest q_ref at all for a joint without limits, so a continuous joint is
+// not wrapped back); the distance is the sum of squared joint differences.
+// q: out. Returns its flags, or -1 if out of reach (q then unchanged).
+template <typename Scalar>
+inline int ik_nearest(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>& q_ref, Joints<Scalar>& q)
+{
+    IkSolutions<Scalar> sols = detail::ik_solve<Scalar>(T, &q_ref);
+    const std::array<Scalar, 7> low = detail::low<Scalar>(), high = detail::high<Scalar>();
+    Scalar best = Scalar(0);
+    int pick = -1;
+    for (int pass = 0; pass < 2 && pick < 0; ++pass) {   // inside the limits first
+        for (int s = 0; s < sols.count; ++s) {
+            const std::size_t us = std::size_t(s);
+            if (pass == 0 && (sols.flags[us] & IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            Joints<Scalar>& v = sols.q[us];
+            Scalar dist = Scalar(0);
+            for (int j = 0; j < 7; ++j) {
+                const std::size_t u = std::size_t(j);
+                if (detail::revolute[u] &&
+                    !detail::representative<Scalar>(v(j), detail::limited[u], low[u], high[u], q_ref(j), v(j))) {
+                    detail::representative<Scalar>(v(j), false, Scalar(0), Scalar(0), q_ref(j), v(j));   // no turn within
+                }
+                dist += (v(j) - q_ref(j)) * (v(j) - q_ref(j));
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    q = sols.q[std::size_t(pick)];
+    return sols.flags[std::size_t(pick)];
+}
 
 // ---- Orientation errors and CLIK (section 19.7, eq. 19.107-19.150), as in franka_fr3.c.
 // Rd: desired, Re: current rotation, base frame.
@@ -1470,7 +1903,7 @@ struct IkOptions {
     Scalar damping = Scalar(0.0);     // added to lambda^2 = |e|^2 / 2
     unsigned rows = IK_ROWS;    // bit k: row k of (x, y, z, wx, wy, wz)
     bool limits = true;         // q within the joint limits
-    bool closed_form = false;       // (no closed form for this robot)
+    bool closed_form = true;         // the first start is ik_nearest's solution
 };
 
 template <typename Scalar>
@@ -1550,7 +1983,8 @@ inline void ik_bound(Joints<Scalar>& q, bool limits)
 
 // Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
 // lambda^2 = 0.1 |e|^2 / 2 + damping, e = [p_d - p_e; theta r] (axis and angle of Rd Re^T)
-// on the chosen rows, as the C franka_fr3_ik_numeric; from *q0 (if given), then from Halton seeds over the joint ranges.
+// on the chosen rows, as the C franka_fr3_ik_numeric; from ik_nearest's solution (o.closed_form),
+// then from *q0 (if given), then from Halton seeds over the joint ranges.
 template <typename Scalar>
 inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>* q0 = nullptr,
                                           const IkOptions<Scalar>& o = IkOptions<Scalar>())
@@ -1566,10 +2000,15 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     }
     Scalar best = -1, E1 = 0, E2 = 0;
     int used = 0;
-    const int first = 0;
+    const int first = o.closed_form ? 1 : 0;
     for (int start = 0; start < first + o.max_starts; ++start) {
         Joints<Scalar> qc;
-if (q0 && start == first) {
+        if (start < first) {    // the closed form's solution nearest q0 (or 0), refined
+            const int flags = ik_nearest<Scalar>(T, q0 ? *q0 : Joints<Scalar>::Zero(), qc);
+            if (flags < 0 || (o.limits && (flags & IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             qc = *q0;
         } else {    // seed k = 1, 2, ...
             for (int j = 0; j < 7; ++j) {

@@ -2023,7 +2023,7 @@ void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options)
     options->damping = KINOVA_GEN3_R(0.0);
     options->rows = KINOVA_GEN3_IK_ROWS;
     options->limits = 1;
-    options->closed_form = 0;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2124,8 +2124,15 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
             return -2;
         }
     }
+    first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const kinova_gen3_real zero[7] = { 0 };
+            const int flags = kinova_gen3_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & KINOVA_GEN3_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
                 qc[j] = q0[j];
             }
@@ -2363,4 +2370,360 @@ void kinova_gen3_jacobian_dot_qdot(const kinova_gen3_real q[7], const kinova_gen
             s[r] -= jv[r] * qdot[i];
         }
     }
+}
+
+/* ---- Closed-form inverse kinematics (section 19.4), a 7R arm with one joint given. ---- */
+
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
+static kinova_gen3_real kinova_gen3_angle(kinova_gen3_real x)
+{
+    if (x > -KINOVA_GEN3_PI && x <= KINOVA_GEN3_PI) {
+        return x;
+    }
+    x -= KINOVA_GEN3_TWO_PI * KINOVA_GEN3_FLOOR((x + KINOVA_GEN3_PI) / KINOVA_GEN3_TWO_PI);
+    return x > -KINOVA_GEN3_PI ? (x > KINOVA_GEN3_PI ? KINOVA_GEN3_PI : x) : x + KINOVA_GEN3_TWO_PI;
+}
+
+/* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+ * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
+ * nearest ref. */
+static int kinova_gen3_representative(kinova_gen3_real x, int limited, kinova_gen3_real low, kinova_gen3_real high,
+                                      kinova_gen3_real ref, kinova_gen3_real *out)
+{
+    kinova_gen3_real k = KINOVA_GEN3_FLOOR((ref - x) / KINOVA_GEN3_TWO_PI + KINOVA_GEN3_R(0.5));
+    kinova_gen3_real k_low, k_high;
+    if (!limited) {
+        *out = x + KINOVA_GEN3_TWO_PI * k;
+        return 1;
+    }
+    k_low = KINOVA_GEN3_CEIL((low - x) / KINOVA_GEN3_TWO_PI);
+    k_high = KINOVA_GEN3_FLOOR((high - x) / KINOVA_GEN3_TWO_PI);
+    if (k_low > k_high) {
+        *out = x + KINOVA_GEN3_TWO_PI * k;
+        return 0;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    *out = x + KINOVA_GEN3_TWO_PI * k;
+    if (*out > high) {            /* rounding at a limit */
+        *out -= KINOVA_GEN3_TWO_PI;
+    } else if (*out < low) {
+        *out += KINOVA_GEN3_TWO_PI;
+    }
+    return *out >= low && *out <= high;
+}
+
+/* Joint types and the robot file's limits (7 joints). */
+static const int kinova_gen3_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const int kinova_gen3_limited[7] = { 0, 1, 0, 1, 0, 1, 0 };
+static const kinova_gen3_real kinova_gen3_low[7] = { KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(-2.2497294058206907), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(-2.5795966344476193), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(-2.0996310901491784), KINOVA_GEN3_R(0.0) };
+static const kinova_gen3_real kinova_gen3_high[7] = { KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(2.2497294058206907), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(2.5795966344476193), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(2.0996310901491784), KINOVA_GEN3_R(0.0) };
+
+/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+ * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
+ * one root where D <= merge. Returns how many (1 or 2). */
+static int kinova_gen3_roots(kinova_gen3_real X, kinova_gen3_real Y, kinova_gen3_real Z, kinova_gen3_real D, kinova_gen3_real merge, kinova_gen3_real t[2])
+{
+    const kinova_gen3_real beta = KINOVA_GEN3_ATAN2(X, Y);
+    kinova_gen3_real root;
+    if (D <= merge) {
+        t[0] = beta + KINOVA_GEN3_ATAN2(KINOVA_GEN3_R(0.0), Z);
+        return 1;
+    }
+    root = KINOVA_GEN3_ATAN2(KINOVA_GEN3_SQRT(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
+ * IK_ROOT_EPS (rad) are one root, returned once. In float, 1e-5: the pose is inverted,
+ * composed and turned through some ten products before the wrist's equation, about
+ * 1e-6 of error in it, as wide as a 1e-6 band. */
+#if defined(KINEGEN_USE_FLOAT) || defined(KINOVA_GEN3_USE_FLOAT)
+#ifndef KINOVA_GEN3_IK_EPS
+#define KINOVA_GEN3_IK_EPS 1e-5f
+#endif
+#ifndef KINOVA_GEN3_IK_WRIST_EPS
+#define KINOVA_GEN3_IK_WRIST_EPS 1e-5f
+#endif
+#else
+#ifndef KINOVA_GEN3_IK_EPS
+#define KINOVA_GEN3_IK_EPS 1e-12
+#endif
+#ifndef KINOVA_GEN3_IK_WRIST_EPS
+#define KINOVA_GEN3_IK_WRIST_EPS 1e-12
+#endif
+#endif
+#ifndef KINOVA_GEN3_IK_ROOT_EPS
+#define KINOVA_GEN3_IK_ROOT_EPS KINOVA_GEN3_R(1e-7)
+#endif
+#define KINOVA_GEN3_IK_SCALE KINOVA_GEN3_R(1.2119000000000002)
+
+/* out = a b, both rigid transforms as their top 3 rows (3x4 row-major). */
+static void kinova_gen3_ik_compose(const kinova_gen3_real a[12], const kinova_gen3_real b[12], kinova_gen3_real out[12])
+{
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 4; ++c) {
+            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
+                             (c == 3 ? a[4 * r + 3] : KINOVA_GEN3_R(0.0));
+        }
+    }
+}
+
+/* out = a^-1 of a rigid transform (3x4 row-major). */
+static void kinova_gen3_ik_invert(const kinova_gen3_real a[12], kinova_gen3_real out[12])
+{
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 3; ++c) {
+            out[4 * r + c] = a[4 * c + r];
+        }
+        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+    }
+}
+
+/* out = R(d) Rz(c, s) v: the rotation of d (3x4 row-major) after a turn about z. */
+static void kinova_gen3_ik_turned(const kinova_gen3_real d[12], kinova_gen3_real c, kinova_gen3_real s, const kinova_gen3_real v[3], kinova_gen3_real out[3])
+{
+    const kinova_gen3_real x = c * v[0] - s * v[1], y = s * v[0] + c * v[1];
+    int r;
+    for (r = 0; r < 3; ++r) {
+        out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+/* M = M Rz(c, s) R(d), M 3x3 row-major. */
+static void kinova_gen3_ik_turn(kinova_gen3_real M[9], kinova_gen3_real c, kinova_gen3_real s, const kinova_gen3_real d[12])
+{
+    int r, k;
+    for (r = 0; r < 3; ++r) {
+        const kinova_gen3_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
+        for (k = 0; k < 3; ++k) {
+            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
+        }
+    }
+}
+
+/* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
+ * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
+ * free: v[0] = free). Lengths compared at tol. */
+static int kinova_gen3_ik_two(const kinova_gen3_real d[12], const kinova_gen3_real g[3], const kinova_gen3_real w[3], kinova_gen3_real tol, kinova_gen3_real free,
+                            kinova_gen3_real v[2], int *singular)
+{
+    const kinova_gen3_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
+    const kinova_gen3_real R = KINOVA_GEN3_SQRT(X * X + Y * Y), margin = R - KINOVA_GEN3_FABS(Z);
+    if (R <= tol) {
+        if (KINOVA_GEN3_FABS(Z) > tol) {
+            return 0;
+        }
+        v[0] = free;
+        *singular = 1;
+        return 1;
+    }
+    if (margin < -tol) {
+        return 0;
+    }
+    *singular = margin <= tol;
+    return kinova_gen3_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KINOVA_GEN3_R(0.0),
+                           *singular ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R * R : KINOVA_GEN3_R(-1.0), v);
+}
+
+/* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
+static kinova_gen3_real kinova_gen3_ik_first(const kinova_gen3_real h[3], const kinova_gen3_real w[3], kinova_gen3_real tol, kinova_gen3_real free, int *singular)
+{
+    if (KINOVA_GEN3_SQRT(h[0] * h[0] + h[1] * h[1]) <= tol) {
+        *singular = 1;
+        return free;
+    }
+    return KINOVA_GEN3_ATAN2(h[0] * w[1] - h[1] * w[0], h[0] * w[0] + h[1] * w[1]);
+}
+
+/* The solutions of kinova_gen3_ik with joint 3 at q_free. A free angle (at a
+ * singularity) takes q_ref's value, or 0 where q_ref is 0. */
+static int kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_real q_free, const kinova_gen3_real *q_ref, kinova_gen3_real q[56], int flags[8])
+{
+    static const kinova_gen3_real offsets[7] = { KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(3.141592653589793), KINOVA_GEN3_R(3.141592653589793) };
+    static const int order[6] = { 0, 1, 3, 4, 5, 6 };   /* the joints of v1..v6 */
+    const kinova_gen3_real theta_f = q_free + offsets[2], cf = KINOVA_GEN3_COS(theta_f), sf = KINOVA_GEN3_SIN(theta_f);
+    /* The chain solved, T = D0 Rz(theta1) D1 ... Rz(theta7) D6:
+     * D_k 3x4 row-major, joint 3's turn (cf, sf) inside the one it sits in */
+    static const kinova_gen3_real D0[12] = { 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0 };
+    static const kinova_gen3_real D1[12] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, KINOVA_GEN3_R(-0.2848) };
+    const kinova_gen3_real D2[12] = { cf, 0, sf, 0, 0, -1, 0, KINOVA_GEN3_R(0.4208), sf, 0, -cf, KINOVA_GEN3_R(-0.0118) };
+    static const kinova_gen3_real D3[12] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, KINOVA_GEN3_R(-0.0128) };
+    static const kinova_gen3_real D4[12] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, KINOVA_GEN3_R(-0.3143) };
+    static const kinova_gen3_real D5[12] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0 };
+    static const kinova_gen3_real D6[12] = { 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, KINOVA_GEN3_R(-0.1674) };
+    /* S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
+     * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
+    const kinova_gen3_real sz0 = KINOVA_GEN3_R(-0.2848), sz1 = KINOVA_GEN3_R(0.0), wz3 = KINOVA_GEN3_R(-0.3143), wz5 = KINOVA_GEN3_R(0.0);
+    const kinova_gen3_real tol = KINOVA_GEN3_IK_EPS * KINOVA_GEN3_IK_SCALE;
+    kinova_gen3_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    kinova_gen3_real X3, Y3, Z3, R3, margin3;
+    int i, n3, b3, sing3 = 0, count = 0;
+    for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
+        ref[i] = ((q_ref ? q_ref[order[i]] : KINOVA_GEN3_R(0.0)) + offsets[order[i]]);
+    }
+    for (i = 0; i < 12; ++i) {
+        P[i] = T[i];
+    }
+    /* P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame */
+    kinova_gen3_ik_invert(D0, A);
+    kinova_gen3_ik_compose(A, P, B);
+    kinova_gen3_ik_invert(D6, A);
+    kinova_gen3_ik_compose(B, A, Pp);
+    for (i = 0; i < 3; ++i) {
+        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : KINOVA_GEN3_R(0.0));   /* W - S */
+        u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
+        tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : KINOVA_GEN3_R(0.0));                /* D2's origin - S */
+    }
+    for (i = 0; i < 3; ++i) {
+        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
+    }
+    /* Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z */
+    X3 = u[0] * m[1] - u[1] * m[0];
+    Y3 = u[0] * m[0] + u[1] * m[1];
+    Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
+          m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2];
+    R3 = KINOVA_GEN3_SQRT(X3 * X3 + Y3 * Y3);
+    margin3 = R3 - KINOVA_GEN3_FABS(Z3);
+    if (R3 <= tol * KINOVA_GEN3_IK_SCALE) {   /* this q_free leaves |W - S| to the elbow's axis */
+        if (KINOVA_GEN3_FABS(Z3) > tol * KINOVA_GEN3_IK_SCALE) {
+            return 0;
+        }
+        roots3[0] = ref[2];
+        n3 = 1;
+        sing3 = 1;
+    } else {
+        if (margin3 < -tol * KINOVA_GEN3_IK_SCALE) {
+            return 0;             /* W out of the elbow's reach */
+        }
+        sing3 = margin3 <= tol * KINOVA_GEN3_IK_SCALE;
+        n3 = kinova_gen3_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KINOVA_GEN3_R(0.0),
+                            sing3 ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R3 * R3 : KINOVA_GEN3_R(-1.0), roots3);
+    }
+    for (b3 = 0; b3 < n3; ++b3) {
+        const kinova_gen3_real v3 = roots3[b3], c3 = KINOVA_GEN3_COS(v3), s3 = KINOVA_GEN3_SIN(v3);
+        kinova_gen3_real g[3], roots2[2];
+        int n2, b2, sing2 = 0;
+        /* Step 2, v2 (joint 2): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
+        kinova_gen3_ik_turned(D2, c3, s3, u, g);
+        for (i = 0; i < 3; ++i) {
+            g[i] += tm[i];
+        }
+        n2 = kinova_gen3_ik_two(D1, g, w, tol, ref[1], roots2, &sing2);
+        for (b2 = 0; b2 < n2; ++b2) {
+            const kinova_gen3_real v2 = roots2[b2], c2 = KINOVA_GEN3_COS(v2), s2 = KINOVA_GEN3_SIN(v2);
+            kinova_gen3_real h[3], L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, r, k;
+            /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+            kinova_gen3_ik_turned(D1, c2, s2, g, h);
+            v1 = kinova_gen3_ik_first(h, w, tol, ref[0], &sing1);
+            c1 = KINOVA_GEN3_COS(v1);
+            s1 = KINOVA_GEN3_SIN(v1);
+            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6) */
+            kinova_gen3_ik_turn(L, c1, s1, D1);
+            kinova_gen3_ik_turn(L, c2, s2, D2);
+            kinova_gen3_ik_turn(L, c3, s3, D3);
+            for (r = 0; r < 3; ++r) {
+                for (k = 0; k < 3; ++k) {
+                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+                }
+            }
+            for (r = 0; r < 3; ++r) {
+                n[r] = N[3 * r + 2];
+                b[r] = D5[4 * r + 2];
+            }
+            /* v5 (joint 6), then v4 (joint 5): N z = Rz(v4) R4 Rz(v5) R5 z */
+            n5 = kinova_gen3_ik_two(D4, b, n, KINOVA_GEN3_IK_WRIST_EPS, ref[4], roots5, &sing5);
+            for (b5 = 0; b5 < n5; ++b5) {
+                const kinova_gen3_real v5 = roots5[b5], c5 = KINOVA_GEN3_COS(v5), s5 = KINOVA_GEN3_SIN(v5);
+                kinova_gen3_real h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, v[6], v4, k00, k10;
+                int sing4 = sing5, j;
+                int f = b2 * KINOVA_GEN3_IK_BRANCH_SHOULDER + b3 * KINOVA_GEN3_IK_BRANCH_ELBOW + b5 * KINOVA_GEN3_IK_BRANCH_WRIST;
+                kinova_gen3_ik_turned(D4, c5, s5, b, h5);
+                v4 = kinova_gen3_ik_first(h5, n, KINOVA_GEN3_IK_WRIST_EPS, ref[3], &sing4);
+                /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                kinova_gen3_ik_turn(M, KINOVA_GEN3_COS(v4), KINOVA_GEN3_SIN(v4), D4);
+                kinova_gen3_ik_turn(M, c5, s5, D5);
+                k00 = M[0] * N[0] + M[3] * N[3] + M[6] * N[6];
+                k10 = M[1] * N[0] + M[4] * N[3] + M[7] * N[6];
+                v[0] = v1;
+                v[1] = v2;
+                v[2] = v3;
+                v[3] = v4;
+                v[4] = v5;
+                v[5] = KINOVA_GEN3_ATAN2(k10, k00);
+                if (sing1) {
+                    f |= KINOVA_GEN3_IK_SHOULDER_SINGULAR;
+                }
+                if (sing3) {
+                    f |= KINOVA_GEN3_IK_ELBOW_SINGULAR;
+                }
+                if (sing4) {
+                    f |= KINOVA_GEN3_IK_WRIST_SINGULAR;
+                }
+                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                    j = order[i];
+                    if (!kinova_gen3_representative(kinova_gen3_angle(v[i] - offsets[j]), kinova_gen3_limited[j],
+                                                  kinova_gen3_low[j], kinova_gen3_high[j], 0, &q[7 * count + j])) {
+                        f |= KINOVA_GEN3_IK_OUTSIDE_LIMITS;
+                    }
+                }
+                q[7 * count + 2] = q_free;     /* as given */
+                if (kinova_gen3_limited[2] && (q_free < kinova_gen3_low[2] || q_free > kinova_gen3_high[2])) {
+                    f |= KINOVA_GEN3_IK_OUTSIDE_LIMITS;
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+static int kinova_gen3_ik_solve(const kinova_gen3_real T[16], const kinova_gen3_real *q_ref, kinova_gen3_real q[56], int flags[8])
+{
+    return kinova_gen3_ik_solve_free(T, q_ref[2], q_ref, q, flags);
+}
+
+int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova_gen3_real q[56], int flags[8])
+{
+    return kinova_gen3_ik_solve_free(T, q_free, 0, q, flags);
+}
+
+int kinova_gen3_ik_nearest(const kinova_gen3_real T[16], const kinova_gen3_real q_ref[7], kinova_gen3_real q[7])
+{
+    kinova_gen3_real sols[56], best = 0;
+    int flags[8], n = kinova_gen3_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            kinova_gen3_real dist = 0;
+            if (pass == 0 && (flags[s] & KINOVA_GEN3_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                kinova_gen3_real *v = &sols[7 * s + j];
+                if (kinova_gen3_revolute[j] && !kinova_gen3_representative(*v, kinova_gen3_limited[j], kinova_gen3_low[j],
+                                                                         kinova_gen3_high[j], q_ref[j], v)) {
+                    kinova_gen3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                }
+                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = sols[7 * pick + j];
+    }
+    return flags[pick];
 }

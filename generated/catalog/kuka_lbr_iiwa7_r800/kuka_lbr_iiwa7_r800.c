@@ -1980,7 +1980,7 @@ void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *opti
     options->damping = KUKA_LBR_IIWA7_R800_R(0.0);
     options->rows = KUKA_LBR_IIWA7_R800_IK_ROWS;
     options->limits = 1;
-    options->closed_form = 0;
+    options->closed_form = 1;
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
@@ -2081,8 +2081,15 @@ int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const k
             return -2;
         }
     }
+    first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            const kuka_lbr_iiwa7_r800_real zero[7] = { 0 };
+            const int flags = kuka_lbr_iiwa7_r800_ik_nearest(T, q0 ? q0 : zero, qc);
+            if (flags < 0 || (o.limits && (flags & KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS))) {
+                continue;
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
                 qc[j] = q0[j];
             }
@@ -2320,4 +2327,360 @@ void kuka_lbr_iiwa7_r800_jacobian_dot_qdot(const kuka_lbr_iiwa7_r800_real q[7], 
             s[r] -= jv[r] * qdot[i];
         }
     }
+}
+
+/* ---- Closed-form inverse kinematics (section 19.4), a 7R arm with one joint given. ---- */
+
+/* x wrapped into (-pi, pi]: by whole turns, not atan2(sin x, cos x) (three libm calls
+ * for each of the up to 48 angles of a solve, where most are already in range). */
+static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_angle(kuka_lbr_iiwa7_r800_real x)
+{
+    if (x > -KUKA_LBR_IIWA7_R800_PI && x <= KUKA_LBR_IIWA7_R800_PI) {
+        return x;
+    }
+    x -= KUKA_LBR_IIWA7_R800_TWO_PI * KUKA_LBR_IIWA7_R800_FLOOR((x + KUKA_LBR_IIWA7_R800_PI) / KUKA_LBR_IIWA7_R800_TWO_PI);
+    return x > -KUKA_LBR_IIWA7_R800_PI ? (x > KUKA_LBR_IIWA7_R800_PI ? KUKA_LBR_IIWA7_R800_PI : x) : x + KUKA_LBR_IIWA7_R800_TWO_PI;
+}
+
+/* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
+ * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
+ * nearest ref. */
+static int kuka_lbr_iiwa7_r800_representative(kuka_lbr_iiwa7_r800_real x, int limited, kuka_lbr_iiwa7_r800_real low, kuka_lbr_iiwa7_r800_real high,
+                                      kuka_lbr_iiwa7_r800_real ref, kuka_lbr_iiwa7_r800_real *out)
+{
+    kuka_lbr_iiwa7_r800_real k = KUKA_LBR_IIWA7_R800_FLOOR((ref - x) / KUKA_LBR_IIWA7_R800_TWO_PI + KUKA_LBR_IIWA7_R800_R(0.5));
+    kuka_lbr_iiwa7_r800_real k_low, k_high;
+    if (!limited) {
+        *out = x + KUKA_LBR_IIWA7_R800_TWO_PI * k;
+        return 1;
+    }
+    k_low = KUKA_LBR_IIWA7_R800_CEIL((low - x) / KUKA_LBR_IIWA7_R800_TWO_PI);
+    k_high = KUKA_LBR_IIWA7_R800_FLOOR((high - x) / KUKA_LBR_IIWA7_R800_TWO_PI);
+    if (k_low > k_high) {
+        *out = x + KUKA_LBR_IIWA7_R800_TWO_PI * k;
+        return 0;
+    }
+    k = k < k_low ? k_low : (k > k_high ? k_high : k);
+    *out = x + KUKA_LBR_IIWA7_R800_TWO_PI * k;
+    if (*out > high) {            /* rounding at a limit */
+        *out -= KUKA_LBR_IIWA7_R800_TWO_PI;
+    } else if (*out < low) {
+        *out += KUKA_LBR_IIWA7_R800_TWO_PI;
+    }
+    return *out >= low && *out <= high;
+}
+
+/* Joint types and the robot file's limits (7 joints). */
+static const int kuka_lbr_iiwa7_r800_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const int kuka_lbr_iiwa7_r800_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
+static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_low[7] = { KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-3.0543261909900767) };
+static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_high[7] = { KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(3.0543261909900767) };
+
+/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+ * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
+ * one root where D <= merge. Returns how many (1 or 2). */
+static int kuka_lbr_iiwa7_r800_roots(kuka_lbr_iiwa7_r800_real X, kuka_lbr_iiwa7_r800_real Y, kuka_lbr_iiwa7_r800_real Z, kuka_lbr_iiwa7_r800_real D, kuka_lbr_iiwa7_r800_real merge, kuka_lbr_iiwa7_r800_real t[2])
+{
+    const kuka_lbr_iiwa7_r800_real beta = KUKA_LBR_IIWA7_R800_ATAN2(X, Y);
+    kuka_lbr_iiwa7_r800_real root;
+    if (D <= merge) {
+        t[0] = beta + KUKA_LBR_IIWA7_R800_ATAN2(KUKA_LBR_IIWA7_R800_R(0.0), Z);
+        return 1;
+    }
+    root = KUKA_LBR_IIWA7_R800_ATAN2(KUKA_LBR_IIWA7_R800_SQRT(D), Z);
+    t[0] = beta + root;
+    t[1] = beta - root;
+    return 2;
+}
+
+/* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
+ * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
+ * IK_ROOT_EPS (rad) are one root, returned once. In float, 1e-5: the pose is inverted,
+ * composed and turned through some ten products before the wrist's equation, about
+ * 1e-6 of error in it, as wide as a 1e-6 band. */
+#if defined(KINEGEN_USE_FLOAT) || defined(KUKA_LBR_IIWA7_R800_USE_FLOAT)
+#ifndef KUKA_LBR_IIWA7_R800_IK_EPS
+#define KUKA_LBR_IIWA7_R800_IK_EPS 1e-5f
+#endif
+#ifndef KUKA_LBR_IIWA7_R800_IK_WRIST_EPS
+#define KUKA_LBR_IIWA7_R800_IK_WRIST_EPS 1e-5f
+#endif
+#else
+#ifndef KUKA_LBR_IIWA7_R800_IK_EPS
+#define KUKA_LBR_IIWA7_R800_IK_EPS 1e-12
+#endif
+#ifndef KUKA_LBR_IIWA7_R800_IK_WRIST_EPS
+#define KUKA_LBR_IIWA7_R800_IK_WRIST_EPS 1e-12
+#endif
+#endif
+#ifndef KUKA_LBR_IIWA7_R800_IK_ROOT_EPS
+#define KUKA_LBR_IIWA7_R800_IK_ROOT_EPS KUKA_LBR_IIWA7_R800_R(1e-7)
+#endif
+#define KUKA_LBR_IIWA7_R800_IK_SCALE KUKA_LBR_IIWA7_R800_R(1.266)
+
+/* out = a b, both rigid transforms as their top 3 rows (3x4 row-major). */
+static void kuka_lbr_iiwa7_r800_ik_compose(const kuka_lbr_iiwa7_r800_real a[12], const kuka_lbr_iiwa7_r800_real b[12], kuka_lbr_iiwa7_r800_real out[12])
+{
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 4; ++c) {
+            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
+                             (c == 3 ? a[4 * r + 3] : KUKA_LBR_IIWA7_R800_R(0.0));
+        }
+    }
+}
+
+/* out = a^-1 of a rigid transform (3x4 row-major). */
+static void kuka_lbr_iiwa7_r800_ik_invert(const kuka_lbr_iiwa7_r800_real a[12], kuka_lbr_iiwa7_r800_real out[12])
+{
+    int r, c;
+    for (r = 0; r < 3; ++r) {
+        for (c = 0; c < 3; ++c) {
+            out[4 * r + c] = a[4 * c + r];
+        }
+        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+    }
+}
+
+/* out = R(d) Rz(c, s) v: the rotation of d (3x4 row-major) after a turn about z. */
+static void kuka_lbr_iiwa7_r800_ik_turned(const kuka_lbr_iiwa7_r800_real d[12], kuka_lbr_iiwa7_r800_real c, kuka_lbr_iiwa7_r800_real s, const kuka_lbr_iiwa7_r800_real v[3], kuka_lbr_iiwa7_r800_real out[3])
+{
+    const kuka_lbr_iiwa7_r800_real x = c * v[0] - s * v[1], y = s * v[0] + c * v[1];
+    int r;
+    for (r = 0; r < 3; ++r) {
+        out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+/* M = M Rz(c, s) R(d), M 3x3 row-major. */
+static void kuka_lbr_iiwa7_r800_ik_turn(kuka_lbr_iiwa7_r800_real M[9], kuka_lbr_iiwa7_r800_real c, kuka_lbr_iiwa7_r800_real s, const kuka_lbr_iiwa7_r800_real d[12])
+{
+    int r, k;
+    for (r = 0; r < 3; ++r) {
+        const kuka_lbr_iiwa7_r800_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
+        for (k = 0; k < 3; ++k) {
+            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
+        }
+    }
+}
+
+/* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
+ * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
+ * free: v[0] = free). Lengths compared at tol. */
+static int kuka_lbr_iiwa7_r800_ik_two(const kuka_lbr_iiwa7_r800_real d[12], const kuka_lbr_iiwa7_r800_real g[3], const kuka_lbr_iiwa7_r800_real w[3], kuka_lbr_iiwa7_r800_real tol, kuka_lbr_iiwa7_r800_real free,
+                            kuka_lbr_iiwa7_r800_real v[2], int *singular)
+{
+    const kuka_lbr_iiwa7_r800_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
+    const kuka_lbr_iiwa7_r800_real R = KUKA_LBR_IIWA7_R800_SQRT(X * X + Y * Y), margin = R - KUKA_LBR_IIWA7_R800_FABS(Z);
+    if (R <= tol) {
+        if (KUKA_LBR_IIWA7_R800_FABS(Z) > tol) {
+            return 0;
+        }
+        v[0] = free;
+        *singular = 1;
+        return 1;
+    }
+    if (margin < -tol) {
+        return 0;
+    }
+    *singular = margin <= tol;
+    return kuka_lbr_iiwa7_r800_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA7_R800_R(0.0),
+                           *singular ? KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * R * R : KUKA_LBR_IIWA7_R800_R(-1.0), v);
+}
+
+/* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
+static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_ik_first(const kuka_lbr_iiwa7_r800_real h[3], const kuka_lbr_iiwa7_r800_real w[3], kuka_lbr_iiwa7_r800_real tol, kuka_lbr_iiwa7_r800_real free, int *singular)
+{
+    if (KUKA_LBR_IIWA7_R800_SQRT(h[0] * h[0] + h[1] * h[1]) <= tol) {
+        *singular = 1;
+        return free;
+    }
+    return KUKA_LBR_IIWA7_R800_ATAN2(h[0] * w[1] - h[1] * w[0], h[0] * w[0] + h[1] * w[1]);
+}
+
+/* The solutions of kuka_lbr_iiwa7_r800_ik with joint 3 at q_free. A free angle (at a
+ * singularity) takes q_ref's value, or 0 where q_ref is 0. */
+static int kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, const kuka_lbr_iiwa7_r800_real *q_ref, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
+{
+    static const kuka_lbr_iiwa7_r800_real offsets[7] = { KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0) };
+    static const int order[6] = { 0, 1, 3, 4, 5, 6 };   /* the joints of v1..v6 */
+    const kuka_lbr_iiwa7_r800_real theta_f = q_free + offsets[2], cf = KUKA_LBR_IIWA7_R800_COS(theta_f), sf = KUKA_LBR_IIWA7_R800_SIN(theta_f);
+    /* The chain solved, T = D0 Rz(theta1) D1 ... Rz(theta7) D6:
+     * D_k 3x4 row-major, joint 3's turn (cf, sf) inside the one it sits in */
+    static const kuka_lbr_iiwa7_r800_real D0[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    static const kuka_lbr_iiwa7_r800_real D1[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, KUKA_LBR_IIWA7_R800_R(0.34) };
+    const kuka_lbr_iiwa7_r800_real D2[12] = { cf, 0, sf, 0, 0, -1, 0, KUKA_LBR_IIWA7_R800_R(-0.4), sf, 0, -cf, 0 };
+    static const kuka_lbr_iiwa7_r800_real D3[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0 };
+    static const kuka_lbr_iiwa7_r800_real D4[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, KUKA_LBR_IIWA7_R800_R(0.4) };
+    static const kuka_lbr_iiwa7_r800_real D5[12] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0 };
+    static const kuka_lbr_iiwa7_r800_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, KUKA_LBR_IIWA7_R800_R(0.126) };
+    /* S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
+     * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
+    const kuka_lbr_iiwa7_r800_real sz0 = KUKA_LBR_IIWA7_R800_R(0.34), sz1 = KUKA_LBR_IIWA7_R800_R(0.0), wz3 = KUKA_LBR_IIWA7_R800_R(0.4), wz5 = KUKA_LBR_IIWA7_R800_R(0.0);
+    const kuka_lbr_iiwa7_r800_real tol = KUKA_LBR_IIWA7_R800_IK_EPS * KUKA_LBR_IIWA7_R800_IK_SCALE;
+    kuka_lbr_iiwa7_r800_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    kuka_lbr_iiwa7_r800_real X3, Y3, Z3, R3, margin3;
+    int i, n3, b3, sing3 = 0, count = 0;
+    for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
+        ref[i] = ((q_ref ? q_ref[order[i]] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[order[i]]);
+    }
+    for (i = 0; i < 12; ++i) {
+        P[i] = T[i];
+    }
+    /* P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame */
+    kuka_lbr_iiwa7_r800_ik_invert(D0, A);
+    kuka_lbr_iiwa7_r800_ik_compose(A, P, B);
+    kuka_lbr_iiwa7_r800_ik_invert(D6, A);
+    kuka_lbr_iiwa7_r800_ik_compose(B, A, Pp);
+    for (i = 0; i < 3; ++i) {
+        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : KUKA_LBR_IIWA7_R800_R(0.0));   /* W - S */
+        u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
+        tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : KUKA_LBR_IIWA7_R800_R(0.0));                /* D2's origin - S */
+    }
+    for (i = 0; i < 3; ++i) {
+        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
+    }
+    /* Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z */
+    X3 = u[0] * m[1] - u[1] * m[0];
+    Y3 = u[0] * m[0] + u[1] * m[1];
+    Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
+          m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2];
+    R3 = KUKA_LBR_IIWA7_R800_SQRT(X3 * X3 + Y3 * Y3);
+    margin3 = R3 - KUKA_LBR_IIWA7_R800_FABS(Z3);
+    if (R3 <= tol * KUKA_LBR_IIWA7_R800_IK_SCALE) {   /* this q_free leaves |W - S| to the elbow's axis */
+        if (KUKA_LBR_IIWA7_R800_FABS(Z3) > tol * KUKA_LBR_IIWA7_R800_IK_SCALE) {
+            return 0;
+        }
+        roots3[0] = ref[2];
+        n3 = 1;
+        sing3 = 1;
+    } else {
+        if (margin3 < -tol * KUKA_LBR_IIWA7_R800_IK_SCALE) {
+            return 0;             /* W out of the elbow's reach */
+        }
+        sing3 = margin3 <= tol * KUKA_LBR_IIWA7_R800_IK_SCALE;
+        n3 = kuka_lbr_iiwa7_r800_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA7_R800_R(0.0),
+                            sing3 ? KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * R3 * R3 : KUKA_LBR_IIWA7_R800_R(-1.0), roots3);
+    }
+    for (b3 = 0; b3 < n3; ++b3) {
+        const kuka_lbr_iiwa7_r800_real v3 = roots3[b3], c3 = KUKA_LBR_IIWA7_R800_COS(v3), s3 = KUKA_LBR_IIWA7_R800_SIN(v3);
+        kuka_lbr_iiwa7_r800_real g[3], roots2[2];
+        int n2, b2, sing2 = 0;
+        /* Step 2, v2 (joint 2): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
+        kuka_lbr_iiwa7_r800_ik_turned(D2, c3, s3, u, g);
+        for (i = 0; i < 3; ++i) {
+            g[i] += tm[i];
+        }
+        n2 = kuka_lbr_iiwa7_r800_ik_two(D1, g, w, tol, ref[1], roots2, &sing2);
+        for (b2 = 0; b2 < n2; ++b2) {
+            const kuka_lbr_iiwa7_r800_real v2 = roots2[b2], c2 = KUKA_LBR_IIWA7_R800_COS(v2), s2 = KUKA_LBR_IIWA7_R800_SIN(v2);
+            kuka_lbr_iiwa7_r800_real h[3], L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, r, k;
+            /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+            kuka_lbr_iiwa7_r800_ik_turned(D1, c2, s2, g, h);
+            v1 = kuka_lbr_iiwa7_r800_ik_first(h, w, tol, ref[0], &sing1);
+            c1 = KUKA_LBR_IIWA7_R800_COS(v1);
+            s1 = KUKA_LBR_IIWA7_R800_SIN(v1);
+            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6) */
+            kuka_lbr_iiwa7_r800_ik_turn(L, c1, s1, D1);
+            kuka_lbr_iiwa7_r800_ik_turn(L, c2, s2, D2);
+            kuka_lbr_iiwa7_r800_ik_turn(L, c3, s3, D3);
+            for (r = 0; r < 3; ++r) {
+                for (k = 0; k < 3; ++k) {
+                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+                }
+            }
+            for (r = 0; r < 3; ++r) {
+                n[r] = N[3 * r + 2];
+                b[r] = D5[4 * r + 2];
+            }
+            /* v5 (joint 6), then v4 (joint 5): N z = Rz(v4) R4 Rz(v5) R5 z */
+            n5 = kuka_lbr_iiwa7_r800_ik_two(D4, b, n, KUKA_LBR_IIWA7_R800_IK_WRIST_EPS, ref[4], roots5, &sing5);
+            for (b5 = 0; b5 < n5; ++b5) {
+                const kuka_lbr_iiwa7_r800_real v5 = roots5[b5], c5 = KUKA_LBR_IIWA7_R800_COS(v5), s5 = KUKA_LBR_IIWA7_R800_SIN(v5);
+                kuka_lbr_iiwa7_r800_real h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, v[6], v4, k00, k10;
+                int sing4 = sing5, j;
+                int f = b2 * KUKA_LBR_IIWA7_R800_IK_BRANCH_SHOULDER + b3 * KUKA_LBR_IIWA7_R800_IK_BRANCH_ELBOW + b5 * KUKA_LBR_IIWA7_R800_IK_BRANCH_WRIST;
+                kuka_lbr_iiwa7_r800_ik_turned(D4, c5, s5, b, h5);
+                v4 = kuka_lbr_iiwa7_r800_ik_first(h5, n, KUKA_LBR_IIWA7_R800_IK_WRIST_EPS, ref[3], &sing4);
+                /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                kuka_lbr_iiwa7_r800_ik_turn(M, KUKA_LBR_IIWA7_R800_COS(v4), KUKA_LBR_IIWA7_R800_SIN(v4), D4);
+                kuka_lbr_iiwa7_r800_ik_turn(M, c5, s5, D5);
+                k00 = M[0] * N[0] + M[3] * N[3] + M[6] * N[6];
+                k10 = M[1] * N[0] + M[4] * N[3] + M[7] * N[6];
+                v[0] = v1;
+                v[1] = v2;
+                v[2] = v3;
+                v[3] = v4;
+                v[4] = v5;
+                v[5] = KUKA_LBR_IIWA7_R800_ATAN2(k10, k00);
+                if (sing1) {
+                    f |= KUKA_LBR_IIWA7_R800_IK_SHOULDER_SINGULAR;
+                }
+                if (sing3) {
+                    f |= KUKA_LBR_IIWA7_R800_IK_ELBOW_SINGULAR;
+                }
+                if (sing4) {
+                    f |= KUKA_LBR_IIWA7_R800_IK_WRIST_SINGULAR;
+                }
+                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                    j = order[i];
+                    if (!kuka_lbr_iiwa7_r800_representative(kuka_lbr_iiwa7_r800_angle(v[i] - offsets[j]), kuka_lbr_iiwa7_r800_limited[j],
+                                                  kuka_lbr_iiwa7_r800_low[j], kuka_lbr_iiwa7_r800_high[j], 0, &q[7 * count + j])) {
+                        f |= KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS;
+                    }
+                }
+                q[7 * count + 2] = q_free;     /* as given */
+                if (kuka_lbr_iiwa7_r800_limited[2] && (q_free < kuka_lbr_iiwa7_r800_low[2] || q_free > kuka_lbr_iiwa7_r800_high[2])) {
+                    f |= KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS;
+                }
+                flags[count] = f;
+                ++count;
+            }
+        }
+    }
+    return count;
+}
+
+static int kuka_lbr_iiwa7_r800_ik_solve(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real *q_ref, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
+{
+    return kuka_lbr_iiwa7_r800_ik_solve_free(T, q_ref[2], q_ref, q, flags);
+}
+
+int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
+{
+    return kuka_lbr_iiwa7_r800_ik_solve_free(T, q_free, 0, q, flags);
+}
+
+int kuka_lbr_iiwa7_r800_ik_nearest(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real q_ref[7], kuka_lbr_iiwa7_r800_real q[7])
+{
+    kuka_lbr_iiwa7_r800_real sols[56], best = 0;
+    int flags[8], n = kuka_lbr_iiwa7_r800_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
+        for (s = 0; s < n; ++s) {
+            kuka_lbr_iiwa7_r800_real dist = 0;
+            if (pass == 0 && (flags[s] & KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS)) {
+                continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                kuka_lbr_iiwa7_r800_real *v = &sols[7 * s + j];
+                if (kuka_lbr_iiwa7_r800_revolute[j] && !kuka_lbr_iiwa7_r800_representative(*v, kuka_lbr_iiwa7_r800_limited[j], kuka_lbr_iiwa7_r800_low[j],
+                                                                         kuka_lbr_iiwa7_r800_high[j], q_ref[j], v)) {
+                    kuka_lbr_iiwa7_r800_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                }
+                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
+            }
+            if (pick < 0 || dist < best) {
+                pick = s;
+                best = dist;
+            }
+        }
+    }
+    if (pick < 0) {
+        return -1;
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = sols[7 * pick + j];
+    }
+    return flags[pick];
 }

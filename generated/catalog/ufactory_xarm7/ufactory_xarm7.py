@@ -1690,7 +1690,7 @@ def _ik_bound(q, limits):
 
 
 def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot_tol=1e-12,
-               damping=0.0, rows=IK_ROWS, limits=True, closed_form=False):
+               damping=0.0, rows=IK_ROWS, limits=True, closed_form=True):
     """Numerical inverse kinematics (section 19.7) for any pose, as the C <robot>_ik_numeric.
 
     Damped Newton (Levenberg-Marquardt) steps dq = (J^T J + lambda^2 I)^-1 J^T e,
@@ -1700,9 +1700,10 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     stepped past a limit is moved to its nearest turn q + 2 pi k within them where one
     is, else to the limit nearer round the circle; a joint at a limit that the descent
     direction J^T e would push beyond is held).
-    Starts: q0, then deterministic seeds over the joint ranges (a Halton sequence);
-    each start abandoned after max_iterations or when two steps cut |e|^2 by less than
-    a quarter.
+    Starts: the closed-form solution nearest q0 (ik_nearest, nearest 0 when q0 is
+    None; `closed_form`), then q0, then deterministic seeds over the joint ranges (a
+    Halton sequence); each start abandoned after max_iterations or when two steps cut
+    |e|^2 by less than a quarter.
     T: 4x4 pose (m, base frame). pos_tol (m), rot_tol (rad): on |p_d - p_e| and
     |theta r| over the chosen rows.
     Returns (q, info): q the 7 joint positions (revolute joints without limits in
@@ -1715,9 +1716,14 @@ def ik_numeric(T, q0=None, max_iterations=50, max_starts=200, pos_tol=1e-12, rot
     if not np.all(np.isfinite(T)) or (q0 is not None and not np.all(np.isfinite(q0))):
         return None, info
     used, best = 0, None
-    first = 0
+    first = 1 if closed_form else 0
     for start in range(first + max_starts):
-        if q0 is not None and start == first:
+        if start < first:   # the closed form's solution nearest q0 (or 0), refined
+            nearest = ik_nearest(T, np.zeros(7) if q0 is None else q0)
+            if nearest is None or (limits and nearest[1] & IK_OUTSIDE_LIMITS):
+                continue
+            qc = np.array(nearest[0], dtype=float)
+        elif q0 is not None and start == first:
             qc = np.array(q0, dtype=float)
         else:
             k = start - first + (0 if q0 is not None else 1)
@@ -1838,6 +1844,252 @@ def jacobian_dot_qdot(q, qdot):
                 a[:3] += qdot[i] * np.cross(w, jv)
             s = s - jv * qdot[i]
     return a
+
+
+# Closed-form inverse kinematics: a 7R arm with one joint given (q_free).
+IK_MAX = 8
+IK_BRANCH_SHOULDER = 1    # the second root of the block at the base
+IK_BRANCH_ELBOW = 2       # the second root of joint 4
+IK_BRANCH_WRIST = 4       # the second root of the block at the tool
+IK_SHOULDER_SINGULAR = 8  # the base block's double root, or a joint of it free
+IK_ELBOW_SINGULAR = 16    # joint 4 a double root (stretched or folded)
+IK_WRIST_SINGULAR = 32    # the tool block's double root, or a joint of it free
+IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
+
+
+def _angle(x):
+    """x wrapped into (-pi, pi] by whole turns, as the C."""
+    if -pi < x <= pi:
+        return x
+    if not abs(x) < float("inf"):
+        return float("nan")     # NaN or inf, as atan2(sin x, cos x)
+    x -= 2 * pi * floor((x + pi) / (2 * pi))
+    return (pi if x > pi else x) if x > -pi else x + 2 * pi
+
+
+TWO_PI = 2 * pi
+_REVOLUTE = (1, 1, 1, 1, 1, 1, 1,)
+# The robot file's limits per joint, or None.
+_LIMITS = ((-6.283185307179586, 6.283185307179586), (-2.059488517353309, 2.0943951023931957), (-6.283185307179586, 6.283185307179586), (-0.19198621771937624, 3.9269908169872414), (-6.283185307179586, 6.283185307179586), (-1.6929693744344998, 3.141592653589793), (-6.283185307179586, 6.283185307179586), )
+
+
+def _representative(x, limits, ref):
+    """(x + 2 pi k nearest ref within limits, True), or, where no turn of x is
+    within them, (the one nearest ref, False). limits None: nearest ref."""
+    k = floor((ref - x) / TWO_PI + 0.5)
+    if limits is None:
+        return x + TWO_PI * k, True
+    low, high = limits
+    k_low, k_high = ceil((low - x) / TWO_PI), floor((high - x) / TWO_PI)
+    if k_low > k_high:
+        return x + TWO_PI * k, False
+    v = x + TWO_PI * min(max(k, k_low), k_high)
+    if v > high:        # rounding at a limit
+        v -= TWO_PI
+    elif v < low:
+        v += TWO_PI
+    return v, low <= v <= high
+
+
+def _roots(X, Y, Z, D, merge):
+    """The roots beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
+    with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one
+    root where D <= merge."""
+    beta = atan2(X, Y)
+    if D <= merge:
+        return [beta + atan2(0.0, Z)]
+    root = atan2(sqrt(D), Z)
+    return [beta + root, beta - root]
+
+
+# Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
+# joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
+# meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
+# 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
+# equation type. Up to 8 solutions for each q_free. An angle left free at a
+# singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+IK_FREE_JOINT = 7     # the joint given as q_free (1-based)
+IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
+IK_WRIST_EPS = 1e-12      # unit vectors
+IK_ROOT_EPS = 1e-7        # a double root: roots less than 2 IK_ROOT_EPS apart returned once
+IK_SCALE = 1.2055000000000002     # every constant length summed: a bound of the reach
+
+
+def _turned(d, c, s, v):
+    """R(d) Rz(c, s) v, d a 3x4 row-major rigid transform."""
+    x, y = c * v[0] - s * v[1], s * v[0] + c * v[1]
+    return [d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2] for r in range(3)]
+
+
+def _turn(M, c, s, d):
+    """M Rz(c, s) R(d), M 3x3 row-major."""
+    out = []
+    for r in range(3):
+        x, y, z = M[3 * r] * c + M[3 * r + 1] * s, M[3 * r + 1] * c - M[3 * r] * s, M[3 * r + 2]
+        out += [x * d[k] + y * d[4 + k] + z * d[8 + k] for k in range(3)]
+    return out
+
+
+def _compose(a, b):
+    """a b of rigid transforms as their top 3 rows (3x4 row-major)."""
+    return [a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] + (a[4 * r + 3] if c == 3 else 0.0)
+            for r in range(3) for c in range(4)]
+
+
+def _invert(a):
+    out = []
+    for r in range(3):
+        out += [a[4 * c + r] for c in range(3)] + [-(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11])]
+    return out
+
+
+def _two(d, g, w, tol, free):
+    """Rz(x) R(d) Rz(v) g = w, its z row X s + Y c = Z in v: (roots, singular); g on
+    the axis of v: v free ([free], True)."""
+    X, Y, Z = d[9] * g[0] - d[8] * g[1], d[8] * g[0] + d[9] * g[1], w[2] - d[10] * g[2]
+    R = sqrt(X * X + Y * Y)
+    margin = R - abs(Z)
+    if R <= tol:
+        return ([free], True) if abs(Z) <= tol else ([], False)
+    if margin < -tol:
+        return [], False
+    singular = margin <= tol
+    return _roots(X, Y, Z, (R - Z) * (R + Z) if margin > 0 else 0.0,
+                  IK_ROOT_EPS * IK_ROOT_EPS * R * R if singular else -1.0), singular
+
+
+def _first(h, w, tol, free):
+    """(x, free?) of Rz(x) h = w from their (x, y); h on the axis: x free."""
+    if sqrt(h[0] * h[0] + h[1] * h[1]) <= tol:
+        return free, True
+    return atan2(h[0] * w[1] - h[1] * w[0], h[0] * w[0] + h[1] * w[1]), False
+
+
+def _ik_free(T, q_free, q_ref):
+    """ik(T, q_free), a free angle (at a singularity) at q_ref's value, or 0 if q_ref is None."""
+    offsets = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    order = (5, 4, 3, 2, 1, 0)      # the joints of v1..v6
+    theta_f = float(q_free) + offsets[6]
+    cf, sf = cos(theta_f), sin(theta_f)
+    # The chain solved, T^-1 = D0 Rz(-theta6) D1 ... Rz(-theta1) D6 (reversed):
+    # D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in
+    D0 = (cf, 0, -sf, -0.076*cf, -sf, 0, -cf, 0.076*sf, 0, 1, 0, -0.097)
+    D1 = (1, 0, 0, 0, 0, 0, 1, -0.3425, 0, -1, 0, 0)
+    D2 = (1, 0, 0, -0.0775, 0, 0, 1, 0, 0, -1, 0, 0)
+    D3 = (1, 0, 0, -0.0525, 0, 0, 1, -0.293, 0, -1, 0, 0)
+    D4 = (1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0)
+    D5 = (1, 0, 0, 0, 0, 0, -1, 0.267, 0, 1, 0, 0)
+    D6 = (1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)
+    # S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
+    # where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts
+    sz0, sz1, wz3, wz5 = 0.0, 0.3425, 0.0, 0.267
+    tol = IK_EPS * IK_SCALE
+    ref = [-((0.0 if q_ref is None else float(q_ref[j])) + offsets[j]) for j in order]
+    P = [float(x) for x in np.asarray(T, dtype=float)[:3, :].ravel()]
+    P = _invert(P)
+    # P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame
+    Pp = _compose(_compose(_invert(D0), P), _invert(D6))
+    w = [Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (sz0 if i == 2 else 0.0) for i in range(3)]   # W - S
+    u = [D3[4 * i + 2] * wz3 + D3[4 * i + 3] for i in range(3)]     # W where Rz(v3) acts
+    tm = [D2[4 * i + 3] - (sz1 if i == 2 else 0.0) for i in range(3)]   # D2's origin - S
+    m = [D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2] for i in range(3)]
+    # Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z
+    X3, Y3 = u[0] * m[1] - u[1] * m[0], u[0] * m[0] + u[1] * m[1]
+    Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2]
+          - m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2]
+    R3 = sqrt(X3 * X3 + Y3 * Y3)
+    margin3 = R3 - abs(Z3)
+    out = []
+    if R3 <= tol * IK_SCALE:    # this q_free leaves |W - S| to the elbow's axis
+        if abs(Z3) > tol * IK_SCALE:
+            return out
+        roots3, sing3 = [ref[2]], True
+    else:
+        if margin3 < -tol * IK_SCALE:
+            return out          # W out of the elbow's reach
+        sing3 = margin3 <= tol * IK_SCALE
+        roots3 = _roots(X3, Y3, Z3, (R3 - Z3) * (R3 + Z3) if margin3 > 0 else 0.0,
+                        IK_ROOT_EPS * IK_ROOT_EPS * R3 * R3 if sing3 else -1.0)
+    for b3, v3 in enumerate(roots3):
+        c3, s3 = cos(v3), sin(v3)
+        # Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S
+        g = [x + y for x, y in zip(_turned(D2, c3, s3, u), tm)]
+        roots2, sing2 = _two(D1, g, w, tol, ref[1])
+        for b2, v2 in enumerate(roots2):
+            c2, s2 = cos(v2), sin(v2)
+            # Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g
+            v1, sing1 = _first(_turned(D1, c2, s2, g), w, tol, ref[0])
+            sing1 = sing1 or sing2
+            # Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6)
+            L = _turn(_turn(_turn([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], cos(v1), sin(v1), D1),
+                            c2, s2, D2), c3, s3, D3)
+            N = [L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k] for r in range(3) for k in range(3)]
+            n, b = [N[2], N[5], N[8]], [D5[2], D5[6], D5[10]]
+            # v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z
+            roots5, sing5 = _two(D4, b, n, IK_WRIST_EPS, ref[4])
+            for b5, v5 in enumerate(roots5):
+                c5, s5 = cos(v5), sin(v5)
+                v4, sing4 = _first(_turned(D4, c5, s5, b), n, IK_WRIST_EPS, ref[3])
+                sing4 = sing4 or sing5
+                # v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column
+                M = _turn(_turn([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0], cos(v4), sin(v4), D4), c5, s5, D5)
+                v6 = atan2(M[1] * N[0] + M[4] * N[3] + M[7] * N[6], M[0] * N[0] + M[3] * N[3] + M[6] * N[6])
+                flags = (b2 * IK_BRANCH_WRIST + b3 * IK_BRANCH_ELBOW + b5 * IK_BRANCH_SHOULDER
+                         + (IK_WRIST_SINGULAR if sing1 else 0) + (IK_ELBOW_SINGULAR if sing3 else 0)
+                         + (IK_SHOULDER_SINGULAR if sing4 else 0))
+                q = np.zeros(7)
+                for v, j in zip((v1, v2, v3, v4, v5, v6), order):   # (-pi, pi], or the turn within the limits nearest 0
+                    q[j], inside = _representative(_angle(-v - offsets[j]), _LIMITS[j], 0.0)
+                    if not inside:
+                        flags |= IK_OUTSIDE_LIMITS
+                q[6] = q_free        # as given
+                limits = _LIMITS[6]
+                if limits is not None and not limits[0] <= q_free <= limits[1]:
+                    flags |= IK_OUTSIDE_LIMITS
+                out.append((q, flags))
+    return out
+
+
+def _ik(T, q_ref):
+    return _ik_free(T, q_ref[6], q_ref)
+
+
+def ik(T, q_free):
+    """All joint solutions for the end-effector pose T = bTe (4x4, base frame) with
+    joint 7 at q_free (rad): the six others in closed form, q_free copied.
+
+    Returns a list of (q, flags), at most IK_MAX: q a numpy array of 7 joint
+    positions, flags a sum of IK_* bits. A revolute angle is its (-pi, pi] value
+    where that is within the joint's limits, else its turn q + 2 pi k within them
+    nearest 0 (IK_OUTSIDE_LIMITS where no turn is within, or where q_free is outside
+    joint 7's). An angle left free at a singularity is set to 0
+    (ik_nearest sets it to q_ref's value). An empty list: out of reach at this q_free.
+    """
+    return _ik_free(T, q_free, None)
+
+
+def ik_nearest(T, q_ref, within_limits=True):
+    """The solution of ik(T) nearest to q_ref, preferring solutions inside the joint
+    limits. Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within
+    the joint's limits (nearest q_ref at all for a joint without limits, so a
+    continuous joint is not wrapped back); the distance is the sum of squared joint
+    differences. within_limits=False ignores the limits: every solution counts and
+    each angle is its turn nearest q_ref. Returns (q, flags) or None."""
+    q_ref = np.asarray(q_ref, dtype=float)
+    sols = _ik(T, q_ref)
+    if within_limits and any(not f & IK_OUTSIDE_LIMITS for _, f in sols):
+        sols = [s for s in sols if not s[1] & IK_OUTSIDE_LIMITS]
+    if not sols:
+        return None
+    moved = []
+    for q, flags in sols:
+        q = q.copy()
+        for j in range(7):
+            if _REVOLUTE[j]:
+                v, inside = _representative(q[j], _LIMITS[j] if within_limits else None, q_ref[j])
+                q[j] = v if inside else _representative(q[j], None, q_ref[j])[0]
+        moved.append((q, flags))
+    return min(moved, key=lambda s: float((s[0] - q_ref) @ (s[0] - q_ref)))
 
 
 def _fk_batch_block(QT):

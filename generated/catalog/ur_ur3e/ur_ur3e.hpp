@@ -738,7 +738,7 @@ inline Joints<Scalar> dls_priority(const Joints<Scalar>& q, const Eigen::Matrix<
                                    Scalar damping = Scalar(0), bool* ok = nullptr)
 {
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
-    Joints<Scalar> qdot2, qdot;
+    Joints<Scalar> qdot2 = Joints<Scalar>::Zero(), qdot = Joints<Scalar>::Zero();   // copied even where a solve fails
     bool good = detail::dls_solve<Scalar>(J, v, rows2, damping * damping, qdot2);
     if (good) {
         good = detail::dls_solve<Scalar>(J, v - J * qdot2, rows1, damping * damping, qdot);
