@@ -425,11 +425,12 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
 
 /*
  * Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
- * joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
- * meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
- * 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
- * equation type. Up to 8 solutions for each q_free. An angle left free at a
- * singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+ * joint): the six others solve T^-1 (the chain reversed, angles negated; so S is at
+ * the tool's end and W at the base's): axes 6 and 5 meet in a point S, axes 3, 2, 1 in
+ * W; joint 4 from |W - S| (X s + Y c = Z), joints 5, 6 from the direction of W - S,
+ * joints 2, 3, 1 from the orientation left, each an equation type. Up to 8 solutions
+ * for each q_free. An angle left free at a singularity is set to 0 by ik and to
+ * q_ref's value by ik_nearest.
  */
 #define PANDA_IK_MAX 8
 #define PANDA_IK_FREE_JOINT 7   /* the joint given as q_free (1-based) */
@@ -449,7 +450,7 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of PANDA_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
  */
 int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8]);
 

@@ -69,7 +69,8 @@ def doc(plan) -> list[str]:
     j = [i + 1 for i in plan.order]
     text = (f"Closed-form inverse kinematics of a 7R arm with joint {plan.joint + 1} given "
             f"(q_free, the free joint): the six others solve "
-            + ("T^-1 (the chain reversed, angles negated): " if plan.reversed else "T: ")
+            + ("T^-1 (the chain reversed, angles negated; so S is at the tool's end and W "
+               "at the base's): " if plan.reversed else "T: ")
             + f"axes {j[0]} and {j[1]} meet in a point S, axes {j[3]}, {j[4]}, {j[5]} in W; "
             f"joint {j[2]} from |W - S| (X s + Y c = Z), joints {j[1]}, {j[0]} from the "
             f"direction of W - S, joints {j[4]}, {j[3]}, {j[5]} from the orientation left, "

@@ -419,11 +419,12 @@ void franka_fr3_jacobian_dot_qdot(const franka_fr3_real q[7], const franka_fr3_r
 
 /*
  * Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
- * joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
- * meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
- * 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
- * equation type. Up to 8 solutions for each q_free. An angle left free at a
- * singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+ * joint): the six others solve T^-1 (the chain reversed, angles negated; so S is at
+ * the tool's end and W at the base's): axes 6 and 5 meet in a point S, axes 3, 2, 1 in
+ * W; joint 4 from |W - S| (X s + Y c = Z), joints 5, 6 from the direction of W - S,
+ * joints 2, 3, 1 from the orientation left, each an equation type. Up to 8 solutions
+ * for each q_free. An angle left free at a singularity is set to 0 by ik and to
+ * q_ref's value by ik_nearest.
  */
 #define FRANKA_FR3_IK_MAX 8
 #define FRANKA_FR3_IK_FREE_JOINT 7   /* the joint given as q_free (1-based) */
@@ -443,7 +444,7 @@ void franka_fr3_jacobian_dot_qdot(const franka_fr3_real q[7], const franka_fr3_r
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of FRANKA_FR3_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
  */
 int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr3_real q[56], int flags[8]);
 

@@ -443,7 +443,7 @@ void kinova_gen3_jacobian_dot_qdot(const kinova_gen3_real q[7], const kinova_gen
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of KINOVA_GEN3_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
  */
 int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova_gen3_real q[56], int flags[8]);
 

@@ -443,7 +443,7 @@ void kuka_lbr_iiwa14_r820_jacobian_dot_qdot(const kuka_lbr_iiwa14_r820_real q[7]
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of KUKA_LBR_IIWA14_R820_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
  */
 int kuka_lbr_iiwa14_r820_ik(const kuka_lbr_iiwa14_r820_real T[16], kuka_lbr_iiwa14_r820_real q_free, kuka_lbr_iiwa14_r820_real q[56], int flags[8]);
 

@@ -1292,11 +1292,12 @@ inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<
 }
 // ---- Closed-form inverse kinematics, a 7R arm with one joint given (q_free). ----
 // Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
-// joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
-// meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
-// 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
-// equation type. Up to 8 solutions for each q_free. An angle left free at a
-// singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+// joint): the six others solve T^-1 (the chain reversed, angles negated; so S is at
+// the tool's end and W at the base's): axes 6 and 5 meet in a point S, axes 3, 2, 1 in
+// W; joint 4 from |W - S| (X s + Y c = Z), joints 5, 6 from the direction of W - S,
+// joints 2, 3, 1 from the orientation left, each an equation type. Up to 8 solutions
+// for each q_free. An angle left free at a singularity is set to 0 by ik and to
+// q_ref's value by ik_nearest.
 // The same solver, branch order and flags as ufactory_xarm7_ik in ufactory_xarm7.c. Scalar: float or double.
 constexpr int IK_MAX = 8;
 constexpr int IK_FREE_JOINT = 7;   // the joint given as q_free (1-based)

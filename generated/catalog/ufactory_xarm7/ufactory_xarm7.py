@@ -1903,11 +1903,12 @@ def _roots(X, Y, Z, D, merge):
 
 
 # Closed-form inverse kinematics of a 7R arm with joint 7 given (q_free, the free
-# joint): the six others solve T^-1 (the chain reversed, angles negated): axes 6 and 5
-# meet in a point S, axes 3, 2, 1 in W; joint 4 from |W - S| (X s + Y c = Z), joints
-# 5, 6 from the direction of W - S, joints 2, 3, 1 from the orientation left, each an
-# equation type. Up to 8 solutions for each q_free. An angle left free at a
-# singularity is set to 0 by ik and to q_ref's value by ik_nearest.
+# joint): the six others solve T^-1 (the chain reversed, angles negated; so S is at
+# the tool's end and W at the base's): axes 6 and 5 meet in a point S, axes 3, 2, 1 in
+# W; joint 4 from |W - S| (X s + Y c = Z), joints 5, 6 from the direction of W - S,
+# joints 2, 3, 1 from the orientation left, each an equation type. Up to 8 solutions
+# for each q_free. An angle left free at a singularity is set to 0 by ik and to
+# q_ref's value by ik_nearest.
 IK_FREE_JOINT = 7     # the joint given as q_free (1-based)
 IK_EPS = 1e-12            # lengths: compared at IK_EPS * IK_SCALE
 IK_WRIST_EPS = 1e-12      # unit vectors
