@@ -377,3 +377,24 @@ def with_length_parameters(draw, arms):
     at = lines.index("joints:")
     block = ["parameters:"] + [f"  {k}: {v}" for k, v in names.items()] if names else []
     return "\n".join(lines[:at] + block + lines[at:]) + "\n"
+
+
+@st.composite
+def with_a_zero_as_parameter(draw, arms):
+    """An arm drawn by `arms` (every non-zero length a parameter, as with_length_parameters)
+    with one zero a of its last three rows also written as a parameter, z0: 0 — the
+    kind of length the class needs to be 0 (Pieper's condition), so that a calibration
+    can break it and --params struct emits the robot file's closed form as ik_nominal."""
+    text = draw(with_length_parameters(arms))
+    lines = text.splitlines()
+    rows = [i for i, line in enumerate(lines) if line.startswith("  - {")][-3:]
+    spots = [(i, m) for i in rows for m in re.finditer(r"\b(a): 0\b(?![.\d])", lines[i])]
+    if not spots:
+        return text
+    i, m = draw(st.sampled_from(spots))
+    lines[i] = lines[i][:m.start()] + f"{m.group(1)}: z0" + lines[i][m.end():]
+    if "parameters:" in lines:
+        lines.insert(lines.index("parameters:") + 1, "  z0: 0")
+    else:
+        lines[lines.index("joints:"):lines.index("joints:")] = ["parameters:", "  z0: 0"]
+    return "\n".join(lines) + "\n"

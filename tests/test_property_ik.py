@@ -26,7 +26,7 @@ from generator import pipeline
 from robotgen import generate
 import hypothesis.strategies as st
 from strategies import (budget, free_joint_arms, parallel_axes_arms, planar_arms, spherical_wrist_arms,
-                        with_length_parameters)
+                        with_a_zero_as_parameter, with_length_parameters)
 from helpers import CIK, CppIK, StructIK, cpp_ik_library, free_joint
 from verify import ik_misses, reported
 
@@ -80,6 +80,39 @@ def test_closed_form_ik_of_a_drawn_arm_with_run_time_parameters(text, tmp_path_f
     if not built.meta["params"] or not Robot(built.path).data.get("parameters"):
         return                  # every length 0: nothing to calibrate
     StructIK(built).check(np.random.default_rng(len(text)), ik_misses, trials=2, poses=POSES)
+
+
+@budget(4)
+@given(text=st.one_of(with_a_zero_as_parameter(spherical_wrist_arms()),
+                      with_a_zero_as_parameter(parallel_axes_arms())))
+def test_a_drawn_arm_whose_zero_length_is_a_parameter_seeds_ik_numeric_nominally(text, tmp_path_factory):
+    """One of the wrist's zero lengths written as a parameter z0 (value 0): a calibration
+    can break the class, so --params struct emits no ik but ik_nominal, the robot file's
+    closed form, and the JSON says so. ik_nominal solves the nominal robot; with z0 = 2 mm
+    and the other lengths moved by 1 %, ik_numeric from its seed alone reaches the
+    calibrated poses (the oracle built with the moved values)."""
+    note(text)
+    built = generate(tmp_path_factory.mktemp(f"arm{next(_counter)}"), text, pipeline.Options(params="struct"))
+    meta, module = built.meta["ik"], built.module()
+    if "z0" not in text or meta["closed_form"]:
+        return                  # no zero in the wrist's rows, or one the class does not need
+    assert "seeded by ik_nominal" in meta["reason"] and not hasattr(module, "ik"), meta
+    nominal = Robot(built.path)
+    rng = np.random.default_rng(len(text))
+    for q in nominal.random_q(rng, POSES):
+        T = nominal.fk(q)
+        sols = module.ik_nominal(T)
+        assert sols and ik_misses(nominal, [s for s, _ in sols], T).max() < 1e-10
+    values = {k: v * (1 + 0.01 * rng.uniform(-1, 1)) for k, v in nominal.names.items()}
+    values["z0"] = 0.002
+    robot, params = Robot(built.path, overrides=values), module.Params(**values)
+    reached = 0
+    for q in robot.random_q(rng, POSES):
+        T = robot.fk(q)
+        solution, info = module.ik_numeric(T, params=params)      # no q0: the seed is all
+        assert solution is not None and ik_misses(robot, [solution], T).max() < 1e-10, info
+        reached += info["restarts"] == 0
+    assert reached >= 0.8 * POSES, reached
 
 
 def _check_drawn(text, tmp_path_factory, kind):
