@@ -235,7 +235,7 @@ def _run(args) -> int:
     options = pipeline.Options(params=args.params, renaud=args.renaud,
                                jacobian_frames=args.jacobian_frames, ik_free=args.ik_free)
     for robot in specs:
-        pipeline.check_frames(robot, options, "the command line")
+        pipeline.check_options(robot, options, "the command line")
     start = time.perf_counter()
     results = _generate_all(specs, options, args.quiet)
     elapsed = time.perf_counter() - start

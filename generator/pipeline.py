@@ -45,8 +45,9 @@ class Result:
     formulas: writer.Lines | None = None      # the formula file's content, before text
 
 
-def check_frames(robot: RobotSpec, options: Options, origin: str) -> None:
-    """Frame indices given from outside the robot file (`origin`) must exist."""
+def check_options(robot: RobotSpec, options: Options, origin: str) -> None:
+    """Options given from outside the robot file (`origin`) must fit it: frame indices
+    that exist, a free joint of a 7-joint arm."""
     frames = list(options.renaud or ()) + list(options.jacobian_frames or ())
     if any(f > robot.ndof for f in frames):
         raise SpecError(f"frame index out of range 0..{robot.ndof} (from {origin})",

@@ -17,7 +17,7 @@ import numpy as np
 import sympy
 
 from dh_reference import Robot
-from helpers import declarations
+from helpers import declarations, free_argument
 
 FLOAT_EPS = float(np.finfo(np.float32).eps)
 STEP = 1e-6
@@ -154,8 +154,8 @@ def ik_misses(robot: Robot, sols, T) -> np.ndarray:
 
 def _given(module, q) -> tuple:
     """ik's argument besides T: a 7R arm's q_free (its IK_FREE_JOINT's value in q)."""
-    joint = getattr(module, "IK_FREE_JOINT", None)
-    return () if joint is None else (q[joint - 1],)
+    free = free_argument(module)
+    return () if free is None else (q[free],)
 
 
 def _check_ik(module, robot: Robot, qs) -> None:
@@ -167,8 +167,9 @@ def _check_ik(module, robot: Robot, qs) -> None:
         assert sols, f"ik: no solution for the reachable pose of q = {list(q)}"
         assert ik_misses(robot, [s for s, _ in sols], T).max() < 1e-10, ("ik", q, sols)
         want = reported(robot, q)
-        if _given(module, q):       # q_free is copied as given, not wrapped
-            want[module.IK_FREE_JOINT - 1] = q[module.IK_FREE_JOINT - 1]
+        free = free_argument(module)
+        if free is not None:        # q_free is copied as given, not wrapped
+            want[free] = q[free]
         assert min(np.abs(s - want).max() for s, _ in sols) < 1e-6, ("ik misses q", q, sols)
         near, _ = module.ik_nearest(T, q, within_limits=False)
         _close(near, q, 1e-6, "ik_nearest(fk(q), q)")

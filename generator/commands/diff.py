@@ -54,7 +54,7 @@ def side(path_text: str, options: pipeline.Options | None = None,
     if path.suffix in (".yaml", ".yml"):
         robot = spec.load(path_text)
         chosen = options or (recorded or {}).get(robot.name) or pipeline.Options()
-        pipeline.check_frames(robot, chosen, "--renaud, --jacobian-frames or the other "
+        pipeline.check_options(robot, chosen, "--renaud, --jacobian-frames or the other "
                                                     "side's .json")
         content = pipeline.run(robot, chosen, formulas_only=True).formulas
         return Side({robot.name: writer.formula_file(content, path_text)}, root=False,

@@ -61,10 +61,7 @@ class EmitContext:
     def has_ik(self) -> bool:
         """Closed-form IK is emitted: parameters as constants, or (--params struct) a
         class that holds for every parameter value."""
-        plan = self.derived.ik if self.derived is not None else None
-        if plan is None or plan.reason is not None:
-            return False
-        return self.params_mode == "const" or plan.structural
+        return self.ik_mode == "full"
 
     @property
     def banner(self) -> str:

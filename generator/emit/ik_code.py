@@ -8,6 +8,7 @@ import sympy
 from ..algebra import exprtools
 from ..derive.derived import Derived
 from ..derive.ik import FREE, PARALLEL, PLANAR
+from ..derive.ik.common import inverse
 from ..derive.ik.parallel import _rx as rx4
 from . import ik_free as free, ik_parallel as parallel, ik_planar as planar
 from .ik_terms import Terms
@@ -138,14 +139,14 @@ def _struct_constants(derived: Derived, terms: Terms) -> dict:
     """The same, as expressions of the parameters read at run time (--params struct)."""
     arm = derived.ik.arm
 
-    def inverse(m) -> list[str] | None:
-        m = parallel._inverse(sympy.Matrix(m)).applyfunc(terms.exact)
+    def inverted(m) -> list[str] | None:
+        m = inverse(m).applyfunc(terms.exact)
         return None if m == sympy.eye(4) else [terms.lit(e) for e in m]
 
     p64 = [terms.exact(e) for e in arm.p64]
     return dict(
-        tb_inv=inverse(derived.kinematics.base), tt_inv=inverse(derived.kinematics.tool),
-        front_inv=None if arm.front is None else inverse(_front(arm)),
+        tb_inv=inverted(derived.kinematics.base), tt_inv=inverted(derived.kinematics.tool),
+        front_inv=None if arm.front is None else inverted(_front(arm)),
         p64=None if all(e == 0 for e in p64) else [terms.lit(e) for e in p64],
         rx6=[terms.lit(e) for e in parallel._rx(derived.ik.wrist.alpha6)[:3, :3]],
     )

@@ -10,7 +10,8 @@ import textwrap
 import sympy
 
 from ..derive.derived import Derived
-from ..derive.ik.free import THETA_F, inverse
+from ..derive.ik.common import inverse
+from ..derive.ik.free import THETA_F
 from .ik_terms import Terms
 from .numeric_ik import reach
 
@@ -38,7 +39,7 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
     trig = {sympy.cos(THETA_F): CF, sympy.sin(THETA_F): SF}
 
     def entry(e) -> sympy.Expr:
-        return terms.exact(sympy.expand_trig(sympy.sympify(e)).xreplace(trig))
+        return terms.exact(e.xreplace(trig))
 
     matrices = []
     for d in chain(derived):
@@ -50,7 +51,6 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
         scale=terms.num(reach(derived)),
         joint=plan.joint,
         order=list(plan.order),
-        sign=plan.sign,
         reversed=plan.reversed,
         chain=matrices,
         s0=terms.lit(plan.s0), s1=terms.lit(plan.s1), w3=terms.lit(plan.w3), w5=terms.lit(plan.w5),

@@ -9,6 +9,7 @@ import sympy
 
 from ..algebra import exprtools
 from ..derive.derived import Derived
+from ..derive.ik.common import inverse
 from .numeric_ik import reach
 from .ik_terms import Terms
 
@@ -33,13 +34,6 @@ def _rx(angle):
     return sympy.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
 
 
-def _inverse(t: sympy.Matrix) -> sympy.Matrix:
-    out = sympy.eye(4)
-    out[:3, :3] = t[:3, :3].T
-    out[:3, 3] = -t[:3, :3].T * t[:3, 3]
-    return out
-
-
 def _dot(u, v):
     return sum((x * y for x, y in zip(u, v)), sympy.Integer(0))
 
@@ -54,7 +48,7 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
 
     c0 = derived.kinematics.base * plan.front
     c6 = plan.back * derived.kinematics.tool
-    reduced = _inverse(sympy.Matrix(c0)) * POSE * _inverse(sympy.Matrix(c6))
+    reduced = inverse(c0) * POSE * inverse(c6)
     al = [exact(x) for x in plan.alpha]
     ca = [sympy.cos(x) for x in al]
     sa = [sympy.sin(x) for x in al]

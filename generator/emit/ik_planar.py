@@ -9,7 +9,8 @@ import textwrap
 import sympy
 
 from ..derive.derived import Derived
-from .ik_parallel import POSE, RP, W, _inverse
+from ..derive.ik.common import inverse
+from .ik_parallel import POSE, RP, W
 from .ik_terms import Terms
 from .numeric_ik import reach
 
@@ -26,7 +27,7 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
     exact, raw, lit = terms.exact, terms.raw, terms.lit
 
     front = derived.kinematics.base * plan.front
-    reduced = _inverse(sympy.Matrix(front)) * POSE
+    reduced = inverse(front) * POSE
     rotation = reduced[:3, :3] * sympy.Matrix(plan.back).T     # Rz(phi) F
     three = len(plan.revolute) == 3      # the yaw is read only where a joint is left to set it
     read = [(RP[r, c], exact(rotation[r, c])) for r, c in

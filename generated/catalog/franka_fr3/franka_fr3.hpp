@@ -1539,8 +1539,6 @@ inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, S
     const Scalar tol = ik_eps<Scalar>() * ik_scale<Scalar>(), wrist_eps = ik_wrist_eps<Scalar>();
     const Scalar root_eps = ik_root_eps<Scalar>(), scale = ik_scale<Scalar>();
     IkSolutions<Scalar> out;
-    (void)cf;
-    (void)sf;
     Scalar ref[6], P[12], A[12], B[12], Pp[12], w[3], u[3], m[3], tm[3];
     for (int i = 0; i < 6; ++i) {     // a free angle's value: q_ref's, in the chain's sign
         ref[i] = -((q_ref ? (*q_ref)(order[i]) : Scalar(0)) + offsets[order[i]]);

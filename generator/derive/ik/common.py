@@ -26,6 +26,15 @@ def pair(kmodel: KinematicModel, joint: int) -> tuple[sympy.Symbol, sympy.Symbol
     return kmodel.trig.pairs[(joint,)]
 
 
+def inverse(t) -> sympy.Matrix:
+    """The inverse of a rigid transform (4x4): R^T and -R^T p."""
+    t = sympy.Matrix(t)
+    out = sympy.eye(4)
+    out[:3, :3] = t[:3, :3].T
+    out[:3, 3] = -t[:3, :3].T * t[:3, 3]
+    return out
+
+
 def reduce_square(expr, c, s):
     """expr with s^2 -> 1 - c^2 everywhere, expanded."""
     return expand(expand(expr).subs(s ** 2, 1 - c ** 2))

@@ -30,7 +30,8 @@ from dataclasses import dataclass
 import sympy
 
 from ..model import KinematicModel
-from .parallel import _rx, _translation
+from .common import inverse
+from .parallel import screw, screw_form
 
 CLASS = "one free joint"
 THETA_F = sympy.Symbol("theta_f", real=True)     # the free joint's theta (q_free + offset)
@@ -48,39 +49,17 @@ class Free:
     w3: sympy.Expr                      # W = (0, 0, w3) where Rz(v4) acts, (0, 0, w5) where Rz(v6)
     w5: sympy.Expr
 
-    @property
-    def sign(self) -> int:
-        return -1 if self.reversed else 1
-
 
 def _rz(angle) -> sympy.Matrix:
     c, s = sympy.cos(angle), sympy.sin(angle)
     return sympy.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
-def inverse(t) -> sympy.Matrix:
-    t = sympy.Matrix(t)
-    out = sympy.eye(4)
-    out[:3, :3] = t[:3, :3].T
-    out[:3, 3] = -t[:3, :3].T * t[:3, 3]
-    return out
-
-
-def screw_constants(spec) -> list[sympy.Matrix]:
-    """C0..Cn of T = C0 Rz(th1) C1 ... Rz(th_n) Cn (base and tool not included)."""
-    j, n = spec.joints, spec.ndof
-    if spec.convention == "modified":
-        out = [_rx(j[0].alpha) * _translation(x=j[0].a)]
-        out += [_translation(z=j[i].d) * _translation(x=j[i + 1].a) * _rx(j[i + 1].alpha)
-                for i in range(n - 1)]
-        return out + [_translation(z=j[n - 1].d)]
-    return [sympy.eye(4)] + [_translation(z=j[i].d) * _translation(x=j[i].a) * _rx(j[i].alpha)
-                             for i in range(n)]
-
-
 def _chain(spec, free: int) -> tuple[list[sympy.Matrix], list[int]]:
-    """D0..D6 and the joints of v1..v6 with joint `free` given."""
-    constants = screw_constants(spec)
+    """D0..D6 and the joints of v1..v6 with joint `free` given, from the screw form
+    C0 Rz(th1) C1 ... Rz(th7) C7 (base and tool not included)."""
+    rows, front, back = screw_form(spec)
+    constants = [sympy.Matrix(front)] + [screw(*row) for row in rows] + [sympy.Matrix(back)]
     chain, order = [constants[0]], []
     for i in range(spec.ndof):
         if i == free:

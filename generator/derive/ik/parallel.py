@@ -62,17 +62,22 @@ def _translation(x=0, z=0) -> sympy.Matrix:
 
 
 def screw_form(spec):
-    """((alpha_i, a_i, d_i) for i = 1..5, front, back) of the chain above."""
-    j = spec.joints
+    """((alpha_i, a_i, d_i) for i = 1..n-1, front, back) of the chain above, for n joints."""
+    j, n = spec.joints, spec.ndof
     if spec.convention == "modified":
-        rows = tuple((j[i + 1].alpha, j[i + 1].a, j[i].d) for i in range(5))
+        rows = tuple((j[i + 1].alpha, j[i + 1].a, j[i].d) for i in range(n - 1))
         front = _rx(j[0].alpha) * _translation(x=j[0].a)
-        back = _translation(z=j[5].d)
+        back = _translation(z=j[n - 1].d)
     else:
-        rows = tuple((j[i].alpha, j[i].a, j[i].d) for i in range(5))
+        rows = tuple((j[i].alpha, j[i].a, j[i].d) for i in range(n - 1))
         front = sympy.eye(4)
-        back = _translation(z=j[5].d) * _translation(x=j[5].a) * _rx(j[5].alpha)
+        back = _translation(z=j[n - 1].d) * _translation(x=j[n - 1].a) * _rx(j[n - 1].alpha)
     return rows, sympy.ImmutableMatrix(front), sympy.ImmutableMatrix(back)
+
+
+def screw(alpha, a, d) -> sympy.Matrix:
+    """C = Tz(d) Tx(a) Rx(alpha), the constant part between two joint rotations."""
+    return _translation(z=d) * _translation(x=a) * _rx(alpha)
 
 
 def solve_parallel(kmodel: KinematicModel) -> Parallel | str:
