@@ -1957,15 +1957,18 @@ void anthropomorphic_jacobian_dot_qdot(const anthropomorphic_real q[6], const an
 #define ANTHROPOMORPHIC_IK_WRIST_EPS ANTHROPOMORPHIC_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real t[2], anthropomorphic_real cs[4], int *special)
 {
     const anthropomorphic_real r2 = X * X + Y * Y;
-    anthropomorphic_real disc, root, beta;
+    anthropomorphic_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_EPS) {
         if (ANTHROPOMORPHIC_FABS(Z) < ANTHROPOMORPHIC_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -1976,10 +1979,17 @@ static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_r
         return 0;
     }
     *special = disc <= ANTHROPOMORPHIC_IK_EPS * r2;
-    root = ANTHROPOMORPHIC_ATAN2(ANTHROPOMORPHIC_SQRT(disc > 0 ? disc : 0), Z);
+    w = ANTHROPOMORPHIC_SQRT(disc > 0 ? disc : 0);
+    root = ANTHROPOMORPHIC_ATAN2(w, Z);
     beta = ANTHROPOMORPHIC_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = ANTHROPOMORPHIC_R(1.0) / ANTHROPOMORPHIC_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -1997,11 +2007,11 @@ static anthropomorphic_real anthropomorphic_angle(anthropomorphic_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int anthropomorphic_representative(anthropomorphic_real x, int limited, anthropomorphic_real low, anthropomorphic_real high,
-                                      anthropomorphic_real ref, anthropomorphic_real *out)
+static int anthropomorphic_representative_turns(anthropomorphic_real x, int limited, anthropomorphic_real low, anthropomorphic_real high,
+                                            anthropomorphic_real ref, anthropomorphic_real *out)
 {
-    anthropomorphic_real k = ANTHROPOMORPHIC_FLOOR((ref - x) / ANTHROPOMORPHIC_TWO_PI + ANTHROPOMORPHIC_R(0.5));
-    anthropomorphic_real k_low, k_high;
+    anthropomorphic_real k, k_low, k_high;
+    k = ANTHROPOMORPHIC_FLOOR((ref - x) / ANTHROPOMORPHIC_TWO_PI + ANTHROPOMORPHIC_R(0.5));
     if (!limited) {
         *out = x + ANTHROPOMORPHIC_TWO_PI * k;
         return 1;
@@ -2022,6 +2032,18 @@ static int anthropomorphic_representative(anthropomorphic_real x, int limited, a
     return *out >= low && *out <= high;
 }
 
+/* anthropomorphic_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int anthropomorphic_representative(anthropomorphic_real x, int limited, anthropomorphic_real low, anthropomorphic_real high,
+                                      anthropomorphic_real ref, anthropomorphic_real *out)
+{
+    if (ref - x > -ANTHROPOMORPHIC_R(3.0) && ref - x < ANTHROPOMORPHIC_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return anthropomorphic_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int anthropomorphic_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int anthropomorphic_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2032,7 +2054,7 @@ static const anthropomorphic_real anthropomorphic_high[6] = { ANTHROPOMORPHIC_R(
  * row-major, flags: ANTHROPOMORPHIC_IK_* bits per solution (see anthropomorphic.h). */
 int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
 {
-    anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
@@ -2043,22 +2065,22 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), thetas1, &sing1);
+    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const anthropomorphic_real theta1 = thetas1[b1];
-        const anthropomorphic_real c1 = ANTHROPOMORPHIC_COS(theta1), s1 = ANTHROPOMORPHIC_SIN(theta1);
+        const anthropomorphic_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const anthropomorphic_real A = c1 * ux + s1 * uy;
         const anthropomorphic_real B = uz;
         int n3, b3, sing3 = 0;
-        n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625), roots3, &sing3);
+        n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const anthropomorphic_real v3 = roots3[b3];
-            const anthropomorphic_real c3 = ANTHROPOMORPHIC_COS(v3), s3 = ANTHROPOMORPHIC_SIN(v3);
+            const anthropomorphic_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const anthropomorphic_real a11 = ANTHROPOMORPHIC_R(0.45) - ANTHROPOMORPHIC_R(0.4)*s3, a12 = -ANTHROPOMORPHIC_R(0.4)*c3, a13 = 0;
             const anthropomorphic_real a21 = ANTHROPOMORPHIC_R(0.4)*c3, a22 = ANTHROPOMORPHIC_R(0.45) - ANTHROPOMORPHIC_R(0.4)*s3, a23 = 0;
             const anthropomorphic_real det = a11 * a22 - a12 * a21;
-            anthropomorphic_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            anthropomorphic_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (ANTHROPOMORPHIC_FABS(det) <= ANTHROPOMORPHIC_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2068,13 +2090,19 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = ANTHROPOMORPHIC_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const anthropomorphic_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const anthropomorphic_real h2 = ANTHROPOMORPHIC_SQRT(x2 * x2 + y2 * y2);
+                theta2 = ANTHROPOMORPHIC_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = anthropomorphic_angle(theta2 + ANTHROPOMORPHIC_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = ANTHROPOMORPHIC_COS(theta2);
-            s2 = ANTHROPOMORPHIC_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = -c1*c2*s3 - c1*c3*s2;
             R03[2] = s1;
@@ -2089,31 +2117,20 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const anthropomorphic_real rx6[9] = { ANTHROPOMORPHIC_R(1.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(1.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(-1.0), ANTHROPOMORPHIC_R(0.0) };
                 const anthropomorphic_real mc4 = -1 * M[2];    /* s5 c4 */
                 const anthropomorphic_real ms4 = 1 * M[8];    /* s5 s4 */
-                const anthropomorphic_real norm5 = ANTHROPOMORPHIC_SQRT(mc4 * mc4 + ms4 * ms4);
-                const anthropomorphic_real sign5 = b5 ? -ANTHROPOMORPHIC_R(1.0) : ANTHROPOMORPHIC_R(1.0);
-                static const anthropomorphic_real offsets[6] = { ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0) };
-                anthropomorphic_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * ANTHROPOMORPHIC_IK_BRANCH_SHOULDER + b3 * ANTHROPOMORPHIC_IK_BRANCH_ELBOW +
-                        b5 * ANTHROPOMORPHIC_IK_BRANCH_WRIST + (sing1 ? ANTHROPOMORPHIC_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? ANTHROPOMORPHIC_IK_ELBOW_SINGULAR : 0);
-                theta5 = ANTHROPOMORPHIC_ATAN2(sign5 * norm5, 1 * M[5]);
-                if (norm5 < ANTHROPOMORPHIC_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += ANTHROPOMORPHIC_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = ANTHROPOMORPHIC_ATAN2(sign5 * ms4, sign5 * mc4);
+                const anthropomorphic_real c5 = 1 * M[5];
+                const anthropomorphic_real s5 = ANTHROPOMORPHIC_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                anthropomorphic_real R35[9], N[9], K[9];
+                wrist = s5 < ANTHROPOMORPHIC_IK_WRIST_EPS;
+                theta5 = ANTHROPOMORPHIC_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = ANTHROPOMORPHIC_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = ANTHROPOMORPHIC_COS(theta4);
-                s4 = ANTHROPOMORPHIC_SIN(theta4);
-                c5 = ANTHROPOMORPHIC_COS(theta5);
-                s5 = ANTHROPOMORPHIC_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -c4*s5;
@@ -2135,12 +2152,22 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                     }
                 }
                 theta6 = ANTHROPOMORPHIC_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const anthropomorphic_real offsets[6] = { ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_R(0.0) };
+                anthropomorphic_real values[6];
+                int j, f = b1 * ANTHROPOMORPHIC_IK_BRANCH_SHOULDER + b3 * ANTHROPOMORPHIC_IK_BRANCH_ELBOW +
+                        b5 * ANTHROPOMORPHIC_IK_BRANCH_WRIST + (sing1 ? ANTHROPOMORPHIC_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? ANTHROPOMORPHIC_IK_ELBOW_SINGULAR : 0) + (wrist ? ANTHROPOMORPHIC_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - ANTHROPOMORPHIC_PI : theta4 + ANTHROPOMORPHIC_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - ANTHROPOMORPHIC_PI : theta6 + ANTHROPOMORPHIC_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     anthropomorphic_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

@@ -2091,15 +2091,18 @@ void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real
 #define KR6_IK_WRIST_EPS KR6_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real t[2], kr6_real cs[4], int *special)
 {
     const kr6_real r2 = X * X + Y * Y;
-    kr6_real disc, root, beta;
+    kr6_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < KR6_IK_EPS * KR6_IK_EPS) {
         if (KR6_FABS(Z) < KR6_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2110,10 +2113,17 @@ static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real t[2], in
         return 0;
     }
     *special = disc <= KR6_IK_EPS * r2;
-    root = KR6_ATAN2(KR6_SQRT(disc > 0 ? disc : 0), Z);
+    w = KR6_SQRT(disc > 0 ? disc : 0);
+    root = KR6_ATAN2(w, Z);
     beta = KR6_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = KR6_R(1.0) / KR6_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2131,11 +2141,11 @@ static kr6_real kr6_angle(kr6_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int kr6_representative(kr6_real x, int limited, kr6_real low, kr6_real high,
-                                      kr6_real ref, kr6_real *out)
+static int kr6_representative_turns(kr6_real x, int limited, kr6_real low, kr6_real high,
+                                            kr6_real ref, kr6_real *out)
 {
-    kr6_real k = KR6_FLOOR((ref - x) / KR6_TWO_PI + KR6_R(0.5));
-    kr6_real k_low, k_high;
+    kr6_real k, k_low, k_high;
+    k = KR6_FLOOR((ref - x) / KR6_TWO_PI + KR6_R(0.5));
     if (!limited) {
         *out = x + KR6_TWO_PI * k;
         return 1;
@@ -2156,6 +2166,18 @@ static int kr6_representative(kr6_real x, int limited, kr6_real low, kr6_real hi
     return *out >= low && *out <= high;
 }
 
+/* kr6_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int kr6_representative(kr6_real x, int limited, kr6_real low, kr6_real high,
+                                      kr6_real ref, kr6_real *out)
+{
+    if (ref - x > -KR6_R(3.0) && ref - x < KR6_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return kr6_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int kr6_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int kr6_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2166,7 +2188,7 @@ static const kr6_real kr6_high[6] = { KR6_R(2.9670597283903604), KR6_R(0.7853981
  * row-major, flags: KR6_IK_* bits per solution (see kr6.h). */
 int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
 {
-    kr6_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    kr6_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
@@ -2183,22 +2205,22 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kr6_x_sin_y_cos(-ux, uy, KR6_R(0.0), thetas1, &sing1);
+    n1 = kr6_x_sin_y_cos(-ux, uy, KR6_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kr6_real theta1 = thetas1[b1];
-        const kr6_real c1 = KR6_COS(theta1), s1 = KR6_SIN(theta1);
+        const kr6_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const kr6_real A = c1 * ux + s1 * uy - KR6_R(0.025);
         const kr6_real B = uz - KR6_R(0.4);
         int n3, b3, sing3 = 0;
-        n3 = kr6_x_sin_y_cos(KR6_R(-0.3822), KR6_R(0.03185), A * A + B * B - KR6_R(0.38465), roots3, &sing3);
+        n3 = kr6_x_sin_y_cos(KR6_R(-0.3822), KR6_R(0.03185), A * A + B * B - KR6_R(0.38465), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kr6_real v3 = roots3[b3];
-            const kr6_real c3 = KR6_COS(v3), s3 = KR6_SIN(v3);
+            const kr6_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const kr6_real a11 = KR6_R(0.035)*c3 - KR6_R(0.42)*s3 + KR6_R(0.455), a12 = -KR6_R(0.42)*c3 - KR6_R(0.035)*s3, a13 = 0;
             const kr6_real a21 = -KR6_R(0.42)*c3 - KR6_R(0.035)*s3, a22 = -KR6_R(0.035)*c3 + KR6_R(0.42)*s3 + KR6_R(-0.455), a23 = 0;
             const kr6_real det = a11 * a22 - a12 * a21;
-            kr6_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            kr6_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (KR6_FABS(det) <= KR6_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2208,13 +2230,19 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = KR6_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const kr6_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const kr6_real h2 = KR6_SQRT(x2 * x2 + y2 * y2);
+                theta2 = KR6_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = kr6_angle(theta2 + KR6_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = KR6_COS(theta2);
-            s2 = KR6_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = s1;
             R03[2] = -c1*c2*s3 - c1*c3*s2;
@@ -2229,31 +2257,20 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const kr6_real rx6[9] = { KR6_R(1.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(1.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(1.0) };
                 const kr6_real mc4 = -1 * M[2];    /* s5 c4 */
                 const kr6_real ms4 = -1 * M[5];    /* s5 s4 */
-                const kr6_real norm5 = KR6_SQRT(mc4 * mc4 + ms4 * ms4);
-                const kr6_real sign5 = b5 ? -KR6_R(1.0) : KR6_R(1.0);
-                static const kr6_real offsets[6] = { KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0) };
-                kr6_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * KR6_IK_BRANCH_SHOULDER + b3 * KR6_IK_BRANCH_ELBOW +
-                        b5 * KR6_IK_BRANCH_WRIST + (sing1 ? KR6_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? KR6_IK_ELBOW_SINGULAR : 0);
-                theta5 = KR6_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < KR6_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += KR6_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = KR6_ATAN2(sign5 * ms4, sign5 * mc4);
+                const kr6_real c5 = 1 * M[8];
+                const kr6_real s5 = KR6_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                kr6_real R35[9], N[9], K[9];
+                wrist = s5 < KR6_IK_WRIST_EPS;
+                theta5 = KR6_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = KR6_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = KR6_COS(theta4);
-                s4 = KR6_SIN(theta4);
-                c5 = KR6_COS(theta5);
-                s5 = KR6_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2275,12 +2292,22 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
                     }
                 }
                 theta6 = KR6_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const kr6_real offsets[6] = { KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0), KR6_R(0.0) };
+                kr6_real values[6];
+                int j, f = b1 * KR6_IK_BRANCH_SHOULDER + b3 * KR6_IK_BRANCH_ELBOW +
+                        b5 * KR6_IK_BRANCH_WRIST + (sing1 ? KR6_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? KR6_IK_ELBOW_SINGULAR : 0) + (wrist ? KR6_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - KR6_PI : theta4 + KR6_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - KR6_PI : theta6 + KR6_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     kr6_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

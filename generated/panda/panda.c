@@ -2433,11 +2433,11 @@ static panda_real panda_angle(panda_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int panda_representative(panda_real x, int limited, panda_real low, panda_real high,
-                                      panda_real ref, panda_real *out)
+static int panda_representative_turns(panda_real x, int limited, panda_real low, panda_real high,
+                                            panda_real ref, panda_real *out)
 {
-    panda_real k = PANDA_FLOOR((ref - x) / PANDA_TWO_PI + PANDA_R(0.5));
-    panda_real k_low, k_high;
+    panda_real k, k_low, k_high;
+    k = PANDA_FLOOR((ref - x) / PANDA_TWO_PI + PANDA_R(0.5));
     if (!limited) {
         *out = x + PANDA_TWO_PI * k;
         return 1;
@@ -2458,6 +2458,18 @@ static int panda_representative(panda_real x, int limited, panda_real low, panda
     return *out >= low && *out <= high;
 }
 
+/* panda_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int panda_representative(panda_real x, int limited, panda_real low, panda_real high,
+                                      panda_real ref, panda_real *out)
+{
+    if (ref - x > -PANDA_R(3.0) && ref - x < PANDA_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return panda_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int panda_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int panda_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
@@ -2466,18 +2478,35 @@ static const panda_real panda_high[7] = { PANDA_R(2.8973), PANDA_R(1.7628), PAND
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real D, panda_real merge, panda_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real D, panda_real merge, panda_real t[2], panda_real cs[4])
 {
     const panda_real beta = PANDA_ATAN2(X, Y);
-    panda_real root;
-    if (D <= merge) {
+    const panda_real w = PANDA_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    panda_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + PANDA_ATAN2(PANDA_R(0.0), Z);
+        cs[0] = PANDA_COS(t[0]);
+        cs[1] = PANDA_SIN(t[0]);
         return 1;
     }
-    root = PANDA_ATAN2(PANDA_SQRT(D), Z);
+    root = PANDA_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = PANDA_R(1.0) / PANDA_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = PANDA_COS(t[0]);
+        cs[1] = PANDA_SIN(t[0]);
+        cs[2] = PANDA_COS(t[1]);
+        cs[3] = PANDA_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -2560,6 +2589,7 @@ static int panda_ik_two(const panda_real d[12], const panda_real g[3], const pan
 {
     const panda_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const panda_real R = PANDA_SQRT(X * X + Y * Y), margin = R - PANDA_FABS(Z);
+    panda_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
     if (R <= tol) {
         if (PANDA_FABS(Z) > tol) {
             return 0;
@@ -2573,7 +2603,7 @@ static int panda_ik_two(const panda_real d[12], const panda_real g[3], const pan
     }
     *singular = margin <= tol;
     return panda_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : PANDA_R(0.0),
-                           *singular ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R * R : PANDA_R(-1.0), v);
+                           *singular ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R * R : PANDA_R(-1.0), v, cs);
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2606,7 +2636,7 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const panda_real sz0 = PANDA_R(0.0), sz1 = PANDA_R(0.384), wz3 = PANDA_R(0.0), wz5 = PANDA_R(0.333);
     const panda_real tol = PANDA_IK_EPS * PANDA_IK_SCALE;
-    panda_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    panda_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
     panda_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0, count = 0;
     for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
@@ -2638,6 +2668,8 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
             return 0;
         }
         roots3[0] = ref[2];
+        cs3[0] = PANDA_COS(roots3[0]);
+        cs3[1] = PANDA_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
@@ -2646,10 +2678,10 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
         }
         sing3 = margin3 <= tol * PANDA_IK_SCALE;
         n3 = panda_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : PANDA_R(0.0),
-                            sing3 ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R3 * R3 : PANDA_R(-1.0), roots3);
+                            sing3 ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R3 * R3 : PANDA_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
-        const panda_real v3 = roots3[b3], c3 = PANDA_COS(v3), s3 = PANDA_SIN(v3);
+        const panda_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
         panda_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */

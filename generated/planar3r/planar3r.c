@@ -1803,11 +1803,11 @@ static planar3r_real planar3r_angle(planar3r_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int planar3r_representative(planar3r_real x, int limited, planar3r_real low, planar3r_real high,
-                                      planar3r_real ref, planar3r_real *out)
+static int planar3r_representative_turns(planar3r_real x, int limited, planar3r_real low, planar3r_real high,
+                                            planar3r_real ref, planar3r_real *out)
 {
-    planar3r_real k = PLANAR3R_FLOOR((ref - x) / PLANAR3R_TWO_PI + PLANAR3R_R(0.5));
-    planar3r_real k_low, k_high;
+    planar3r_real k, k_low, k_high;
+    k = PLANAR3R_FLOOR((ref - x) / PLANAR3R_TWO_PI + PLANAR3R_R(0.5));
     if (!limited) {
         *out = x + PLANAR3R_TWO_PI * k;
         return 1;
@@ -1828,6 +1828,18 @@ static int planar3r_representative(planar3r_real x, int limited, planar3r_real l
     return *out >= low && *out <= high;
 }
 
+/* planar3r_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int planar3r_representative(planar3r_real x, int limited, planar3r_real low, planar3r_real high,
+                                      planar3r_real ref, planar3r_real *out)
+{
+    if (ref - x > -PLANAR3R_R(3.0) && ref - x < PLANAR3R_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return planar3r_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (3 joints). */
 static const int planar3r_revolute[3] = { 1, 1, 1 };
 static const int planar3r_limited[3] = { 0, 0, 0 };
@@ -1836,18 +1848,35 @@ static const planar3r_real planar3r_high[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0)
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, planar3r_real D, planar3r_real merge, planar3r_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, planar3r_real D, planar3r_real merge, planar3r_real t[2], planar3r_real cs[4])
 {
     const planar3r_real beta = PLANAR3R_ATAN2(X, Y);
-    planar3r_real root;
-    if (D <= merge) {
+    const planar3r_real w = PLANAR3R_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    planar3r_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + PLANAR3R_ATAN2(PLANAR3R_R(0.0), Z);
+        cs[0] = PLANAR3R_COS(t[0]);
+        cs[1] = PLANAR3R_SIN(t[0]);
         return 1;
     }
-    root = PLANAR3R_ATAN2(PLANAR3R_SQRT(D), Z);
+    root = PLANAR3R_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = PLANAR3R_R(1.0) / PLANAR3R_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = PLANAR3R_COS(t[0]);
+        cs[1] = PLANAR3R_SIN(t[0]);
+        cs[2] = PLANAR3R_COS(t[1]);
+        cs[3] = PLANAR3R_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -1910,7 +1939,7 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
     const planar3r_real vx = -PLANAR3R_R(0.2)*cphi + wx, vy = -PLANAR3R_R(0.2)*sphi + wy;
     const planar3r_real dist = PLANAR3R_SQRT(vx * vx + vy * vy);
     const planar3r_real stretch = PLANAR3R_R(0.9) - dist, fold = dist - PLANAR3R_R(0.1);
-    planar3r_real roots2[2], D2;
+    planar3r_real roots2[2], cs2[4], D2;
     int n2, b2, sing2, count = 0;
     if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > PLANAR3R_IK_POSE_EPS * PLANAR3R_IK_POSE_EPS || !(r33 > 0)) {
         return 0;                 /* the tool is tilted off the axes' direction */
@@ -1926,9 +1955,9 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
      * exact near the stretched and the folded elbow */
     D2 = (stretch > 0 ? stretch : 0) * (PLANAR3R_R(0.9) + dist) * (fold > 0 ? fold : 0) * (dist + PLANAR3R_R(0.1));
     n2 = planar3r_roots(PLANAR3R_R(0.0), PLANAR3R_R(0.4), dist * dist - PLANAR3R_R(0.41), D2,
-                        sing2 ? PLANAR3R_IK_ROOT_EPS * PLANAR3R_IK_ROOT_EPS * PLANAR3R_R(0.4) * PLANAR3R_R(0.4) : PLANAR3R_R(-1.0), roots2);
+                        sing2 ? PLANAR3R_IK_ROOT_EPS * PLANAR3R_IK_ROOT_EPS * PLANAR3R_R(0.4) * PLANAR3R_R(0.4) : PLANAR3R_R(-1.0), roots2, cs2);
     for (b2 = 0; b2 < n2; ++b2) {
-        const planar3r_real psi2 = roots2[b2], cpsi2 = PLANAR3R_COS(psi2), spsi2 = PLANAR3R_SIN(psi2);
+        const planar3r_real psi2 = roots2[b2], cpsi2 = cs2[2 * b2], spsi2 = cs2[2 * b2 + 1];
         const planar3r_real kx = PLANAR3R_R(0.4)*cpsi2 + PLANAR3R_R(0.5), ky = PLANAR3R_R(0.4)*spsi2;
         planar3r_real psi1, values[3];
         int j, f = b2 * PLANAR3R_IK_BRANCH_ELBOW + (sing2 ? PLANAR3R_IK_ELBOW_SINGULAR : 0);

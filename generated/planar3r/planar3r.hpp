@@ -962,6 +962,10 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     using std::ceil;
     using std::floor;
     const Scalar two_pi = Scalar(6.283185307179586);
+    if (ref - x > Scalar(-3) && ref - x < Scalar(3) && (!limited || (x >= low && x <= high))) {
+        out = x;                 // k = 0 below, for sure (3 < pi): the common case, no floor
+        return true;
+    }
     Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
     if (!limited) {
         out = x + two_pi * k;
@@ -1005,20 +1009,39 @@ namespace detail {
 
 // The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
 // with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
-// where D <= merge. Returns how many (1 or 2).
+// where D <= merge. Returns how many (1 or 2); cs holds their cosines and sines (c0, s0,
+// c1, s1).
 template <typename Scalar>
-inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2])
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
 {
     using std::atan2;
+    using std::cos;
+    using std::sin;
     using std::sqrt;
     const Scalar beta = atan2(X, Y);
-    if (D <= merge) {
+    const Scalar w = sqrt(D > Scalar(0) ? D : Scalar(0)), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    if (D <= merge) {            // one root: a singular pose, rare
         t[0] = beta + atan2(Scalar(0), Z);
+        cs[0] = cos(t[0]);
+        cs[1] = sin(t[0]);
         return 1;
     }
-    const Scalar root = atan2(sqrt(D), Z);
+    const Scalar root = atan2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > Scalar(0)) {
+        // cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call
+        const Scalar scale = Scalar(1) / sqrt(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = cos(t[0]);
+        cs[1] = sin(t[0]);
+        cs[2] = cos(t[1]);
+        cs[3] = sin(t[1]);
+    }
     return 2;
 }
 
@@ -1083,11 +1106,11 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
     // exact near the stretched and the folded elbow
     const Scalar D2 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(0.9) + dist) *
                       (fold > Scalar(0) ? fold : Scalar(0)) * (dist + Scalar(0.1));
-    Scalar roots2[2];
+    Scalar roots2[2], cs2[4];
     const int n2 = roots<Scalar>(Scalar(0.0), Scalar(0.4), dist * dist - Scalar(0.41), D2,
-                                 sing2 ? root_eps * root_eps * Scalar(0.4) * Scalar(0.4) : Scalar(-1), roots2);
+                                 sing2 ? root_eps * root_eps * Scalar(0.4) * Scalar(0.4) : Scalar(-1), roots2, cs2);
     for (int b2 = 0; b2 < n2; ++b2) {
-        const Scalar psi2 = roots2[b2], cpsi2 = cos(psi2), spsi2 = sin(psi2);
+        const Scalar psi2 = roots2[b2], cpsi2 = cs2[2 * b2], spsi2 = cs2[2 * b2 + 1];
         const Scalar kx = Scalar(0.4)*cpsi2 + Scalar(0.5), ky = Scalar(0.4)*spsi2;
         int f = b2 * IK_BRANCH_ELBOW + (sing2 ? IK_ELBOW_SINGULAR : 0);
         Scalar psi1;

@@ -1985,15 +1985,18 @@ void puma560_jacobian_dot_qdot(const puma560_real q[6], const puma560_real qdot[
 #define PUMA560_IK_WRIST_EPS PUMA560_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real t[2], puma560_real cs[4], int *special)
 {
     const puma560_real r2 = X * X + Y * Y;
-    puma560_real disc, root, beta;
+    puma560_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < PUMA560_IK_EPS * PUMA560_IK_EPS) {
         if (PUMA560_FABS(Z) < PUMA560_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2004,10 +2007,17 @@ static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, p
         return 0;
     }
     *special = disc <= PUMA560_IK_EPS * r2;
-    root = PUMA560_ATAN2(PUMA560_SQRT(disc > 0 ? disc : 0), Z);
+    w = PUMA560_SQRT(disc > 0 ? disc : 0);
+    root = PUMA560_ATAN2(w, Z);
     beta = PUMA560_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = PUMA560_R(1.0) / PUMA560_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2025,11 +2035,11 @@ static puma560_real puma560_angle(puma560_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int puma560_representative(puma560_real x, int limited, puma560_real low, puma560_real high,
-                                      puma560_real ref, puma560_real *out)
+static int puma560_representative_turns(puma560_real x, int limited, puma560_real low, puma560_real high,
+                                            puma560_real ref, puma560_real *out)
 {
-    puma560_real k = PUMA560_FLOOR((ref - x) / PUMA560_TWO_PI + PUMA560_R(0.5));
-    puma560_real k_low, k_high;
+    puma560_real k, k_low, k_high;
+    k = PUMA560_FLOOR((ref - x) / PUMA560_TWO_PI + PUMA560_R(0.5));
     if (!limited) {
         *out = x + PUMA560_TWO_PI * k;
         return 1;
@@ -2050,6 +2060,18 @@ static int puma560_representative(puma560_real x, int limited, puma560_real low,
     return *out >= low && *out <= high;
 }
 
+/* puma560_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int puma560_representative(puma560_real x, int limited, puma560_real low, puma560_real high,
+                                      puma560_real ref, puma560_real *out)
+{
+    if (ref - x > -PUMA560_R(3.0) && ref - x < PUMA560_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return puma560_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int puma560_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int puma560_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2060,7 +2082,7 @@ static const puma560_real puma560_high[6] = { PUMA560_R(2.792526803190927), PUMA
  * row-major, flags: PUMA560_IK_* bits per solution (see puma560.h). */
 int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
 {
-    puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
@@ -2071,22 +2093,22 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), thetas1, &sing1);
+    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const puma560_real theta1 = thetas1[b1];
-        const puma560_real c1 = PUMA560_COS(theta1), s1 = PUMA560_SIN(theta1);
+        const puma560_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const puma560_real A = c1 * ux + s1 * uy;
         const puma560_real B = uz;
         int n3, b3, sing3 = 0;
-        n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457), roots3, &sing3);
+        n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const puma560_real v3 = roots3[b3];
-            const puma560_real c3 = PUMA560_COS(v3), s3 = PUMA560_SIN(v3);
+            const puma560_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const puma560_real a11 = PUMA560_R(0.0203)*c3 - PUMA560_R(0.4318)*s3 + PUMA560_R(0.4318), a12 = -PUMA560_R(0.4318)*c3 - PUMA560_R(0.0203)*s3, a13 = 0;
             const puma560_real a21 = -PUMA560_R(0.4318)*c3 - PUMA560_R(0.0203)*s3, a22 = -PUMA560_R(0.0203)*c3 + PUMA560_R(0.4318)*s3 + PUMA560_R(-0.4318), a23 = 0;
             const puma560_real det = a11 * a22 - a12 * a21;
-            puma560_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            puma560_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (PUMA560_FABS(det) <= PUMA560_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2096,13 +2118,19 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = PUMA560_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const puma560_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const puma560_real h2 = PUMA560_SQRT(x2 * x2 + y2 * y2);
+                theta2 = PUMA560_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = puma560_angle(theta2 + PUMA560_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = PUMA560_COS(theta2);
-            s2 = PUMA560_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = -c1*c2*s3 - c1*c3*s2;
             R03[2] = -s1;
@@ -2117,31 +2145,20 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const puma560_real rx6[9] = { PUMA560_R(1.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(1.0), PUMA560_R(0.0), PUMA560_R(-1.0), PUMA560_R(0.0) };
                 const puma560_real mc4 = -1 * M[2];    /* s5 c4 */
                 const puma560_real ms4 = 1 * M[8];    /* s5 s4 */
-                const puma560_real norm5 = PUMA560_SQRT(mc4 * mc4 + ms4 * ms4);
-                const puma560_real sign5 = b5 ? -PUMA560_R(1.0) : PUMA560_R(1.0);
-                static const puma560_real offsets[6] = { PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0) };
-                puma560_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * PUMA560_IK_BRANCH_SHOULDER + b3 * PUMA560_IK_BRANCH_ELBOW +
-                        b5 * PUMA560_IK_BRANCH_WRIST + (sing1 ? PUMA560_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? PUMA560_IK_ELBOW_SINGULAR : 0);
-                theta5 = PUMA560_ATAN2(sign5 * norm5, 1 * M[5]);
-                if (norm5 < PUMA560_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += PUMA560_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = PUMA560_ATAN2(sign5 * ms4, sign5 * mc4);
+                const puma560_real c5 = 1 * M[5];
+                const puma560_real s5 = PUMA560_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                puma560_real R35[9], N[9], K[9];
+                wrist = s5 < PUMA560_IK_WRIST_EPS;
+                theta5 = PUMA560_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = PUMA560_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = PUMA560_COS(theta4);
-                s4 = PUMA560_SIN(theta4);
-                c5 = PUMA560_COS(theta5);
-                s5 = PUMA560_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -c4*s5;
@@ -2163,12 +2180,22 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                     }
                 }
                 theta6 = PUMA560_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const puma560_real offsets[6] = { PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0), PUMA560_R(0.0) };
+                puma560_real values[6];
+                int j, f = b1 * PUMA560_IK_BRANCH_SHOULDER + b3 * PUMA560_IK_BRANCH_ELBOW +
+                        b5 * PUMA560_IK_BRANCH_WRIST + (sing1 ? PUMA560_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? PUMA560_IK_ELBOW_SINGULAR : 0) + (wrist ? PUMA560_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - PUMA560_PI : theta4 + PUMA560_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - PUMA560_PI : theta6 + PUMA560_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     puma560_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

@@ -1801,11 +1801,11 @@ static scara_real scara_angle(scara_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int scara_representative(scara_real x, int limited, scara_real low, scara_real high,
-                                      scara_real ref, scara_real *out)
+static int scara_representative_turns(scara_real x, int limited, scara_real low, scara_real high,
+                                            scara_real ref, scara_real *out)
 {
-    scara_real k = SCARA_FLOOR((ref - x) / SCARA_TWO_PI + SCARA_R(0.5));
-    scara_real k_low, k_high;
+    scara_real k, k_low, k_high;
+    k = SCARA_FLOOR((ref - x) / SCARA_TWO_PI + SCARA_R(0.5));
     if (!limited) {
         *out = x + SCARA_TWO_PI * k;
         return 1;
@@ -1826,6 +1826,18 @@ static int scara_representative(scara_real x, int limited, scara_real low, scara
     return *out >= low && *out <= high;
 }
 
+/* scara_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int scara_representative(scara_real x, int limited, scara_real low, scara_real high,
+                                      scara_real ref, scara_real *out)
+{
+    if (ref - x > -SCARA_R(3.0) && ref - x < SCARA_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return scara_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (4 joints). */
 static const int scara_revolute[4] = { 1, 1, 0, 1 };
 static const int scara_limited[4] = { 1, 1, 1, 1 };
@@ -1834,18 +1846,35 @@ static const scara_real scara_high[4] = { SCARA_R(2.303834612632515), SCARA_R(2.
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real D, scara_real merge, scara_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real D, scara_real merge, scara_real t[2], scara_real cs[4])
 {
     const scara_real beta = SCARA_ATAN2(X, Y);
-    scara_real root;
-    if (D <= merge) {
+    const scara_real w = SCARA_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    scara_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + SCARA_ATAN2(SCARA_R(0.0), Z);
+        cs[0] = SCARA_COS(t[0]);
+        cs[1] = SCARA_SIN(t[0]);
         return 1;
     }
-    root = SCARA_ATAN2(SCARA_SQRT(D), Z);
+    root = SCARA_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = SCARA_R(1.0) / SCARA_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = SCARA_COS(t[0]);
+        cs[1] = SCARA_SIN(t[0]);
+        cs[2] = SCARA_COS(t[1]);
+        cs[3] = SCARA_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -1907,7 +1936,7 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
     const scara_real vx = wx, vy = wy;
     const scara_real dist = SCARA_SQRT(vx * vx + vy * vy);
     const scara_real stretch = SCARA_R(0.55) - dist, fold = dist - SCARA_R(0.1);
-    scara_real roots2[2], D2;
+    scara_real roots2[2], cs2[4], D2;
     int n2, b2, sing2, count = 0;
     if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > SCARA_IK_POSE_EPS * SCARA_IK_POSE_EPS || !(r33 > 0)) {
         return 0;                 /* the tool is tilted off the axes' direction */
@@ -1920,9 +1949,9 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
      * exact near the stretched and the folded elbow */
     D2 = (stretch > 0 ? stretch : 0) * (SCARA_R(0.55) + dist) * (fold > 0 ? fold : 0) * (dist + SCARA_R(0.1));
     n2 = scara_roots(SCARA_R(0.0), SCARA_R(0.14625), dist * dist - SCARA_R(0.15625), D2,
-                        sing2 ? SCARA_IK_ROOT_EPS * SCARA_IK_ROOT_EPS * SCARA_R(0.14625) * SCARA_R(0.14625) : SCARA_R(-1.0), roots2);
+                        sing2 ? SCARA_IK_ROOT_EPS * SCARA_IK_ROOT_EPS * SCARA_R(0.14625) * SCARA_R(0.14625) : SCARA_R(-1.0), roots2, cs2);
     for (b2 = 0; b2 < n2; ++b2) {
-        const scara_real psi2 = roots2[b2], cpsi2 = SCARA_COS(psi2), spsi2 = SCARA_SIN(psi2);
+        const scara_real psi2 = roots2[b2], cpsi2 = cs2[2 * b2], spsi2 = cs2[2 * b2 + 1];
         const scara_real kx = SCARA_R(0.225)*cpsi2 + SCARA_R(0.325), ky = SCARA_R(0.225)*spsi2;
         scara_real psi1, values[4];
         int j, f = b2 * SCARA_IK_BRANCH_ELBOW + (sing2 ? SCARA_IK_ELBOW_SINGULAR : 0);

@@ -1981,15 +1981,18 @@ void stanford_jacobian_dot_qdot(const stanford_real q[6], const stanford_real qd
 #define STANFORD_IK_WRIST_EPS STANFORD_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real t[2], stanford_real cs[4], int *special)
 {
     const stanford_real r2 = X * X + Y * Y;
-    stanford_real disc, root, beta;
+    stanford_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < STANFORD_IK_EPS * STANFORD_IK_EPS) {
         if (STANFORD_FABS(Z) < STANFORD_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2000,10 +2003,17 @@ static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real 
         return 0;
     }
     *special = disc <= STANFORD_IK_EPS * r2;
-    root = STANFORD_ATAN2(STANFORD_SQRT(disc > 0 ? disc : 0), Z);
+    w = STANFORD_SQRT(disc > 0 ? disc : 0);
+    root = STANFORD_ATAN2(w, Z);
     beta = STANFORD_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = STANFORD_R(1.0) / STANFORD_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2021,11 +2031,11 @@ static stanford_real stanford_angle(stanford_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int stanford_representative(stanford_real x, int limited, stanford_real low, stanford_real high,
-                                      stanford_real ref, stanford_real *out)
+static int stanford_representative_turns(stanford_real x, int limited, stanford_real low, stanford_real high,
+                                            stanford_real ref, stanford_real *out)
 {
-    stanford_real k = STANFORD_FLOOR((ref - x) / STANFORD_TWO_PI + STANFORD_R(0.5));
-    stanford_real k_low, k_high;
+    stanford_real k, k_low, k_high;
+    k = STANFORD_FLOOR((ref - x) / STANFORD_TWO_PI + STANFORD_R(0.5));
     if (!limited) {
         *out = x + STANFORD_TWO_PI * k;
         return 1;
@@ -2044,6 +2054,18 @@ static int stanford_representative(stanford_real x, int limited, stanford_real l
         *out += STANFORD_TWO_PI;
     }
     return *out >= low && *out <= high;
+}
+
+/* stanford_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int stanford_representative(stanford_real x, int limited, stanford_real low, stanford_real high,
+                                      stanford_real ref, stanford_real *out)
+{
+    if (ref - x > -STANFORD_R(3.0) && ref - x < STANFORD_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return stanford_representative_turns(x, limited, low, high, ref, out);
 }
 
 /* Joint types and the robot file's limits (6 joints). */
@@ -2070,7 +2092,7 @@ static void stanford_mul4(stanford_real out[16], const stanford_real a[16], cons
  * row-major, flags: STANFORD_IK_* bits per solution (see stanford.h). */
 int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
 {
-    stanford_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    stanford_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2];
     int n1, b1, sing1, count = 0, r;
     stanford_real work[16];
     static const stanford_real tt_inv[16] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(-0.263), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0) };
@@ -2087,10 +2109,10 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), thetas1, &sing1);
+    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const stanford_real theta1 = thetas1[b1];
-        const stanford_real c1 = STANFORD_COS(theta1), s1 = STANFORD_SIN(theta1);
+        const stanford_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const stanford_real A = c1 * ux + s1 * uy;
         const stanford_real B = uz - STANFORD_R(0.412);
         int n3, b3, sing3 = 0;
@@ -2112,8 +2134,8 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
             const stanford_real a11 = 0, a12 = d3v, a13 = 0;
             const stanford_real a21 = d3v, a22 = 0, a23 = 0;
             const stanford_real det = a11 * a22 - a12 * a21;
-            stanford_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            stanford_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (STANFORD_FABS(det) <= STANFORD_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2123,13 +2145,19 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = STANFORD_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const stanford_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const stanford_real h2 = STANFORD_SQRT(x2 * x2 + y2 * y2);
+                theta2 = STANFORD_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = stanford_angle(theta2 + STANFORD_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = STANFORD_COS(theta2);
-            s2 = STANFORD_SIN(theta2);
             R03[0] = c1*c2;
             R03[1] = -s1;
             R03[2] = c1*s2;
@@ -2144,31 +2172,20 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const stanford_real rx6[9] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(-1.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0) };
                 const stanford_real mc4 = 1 * M[2];    /* s5 c4 */
                 const stanford_real ms4 = 1 * M[5];    /* s5 s4 */
-                const stanford_real norm5 = STANFORD_SQRT(mc4 * mc4 + ms4 * ms4);
-                const stanford_real sign5 = b5 ? -STANFORD_R(1.0) : STANFORD_R(1.0);
-                static const stanford_real offsets[6] = { STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0) };
-                stanford_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * STANFORD_IK_BRANCH_SHOULDER + b3 * STANFORD_IK_BRANCH_ELBOW +
-                        b5 * STANFORD_IK_BRANCH_WRIST + (sing1 ? STANFORD_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? STANFORD_IK_ELBOW_SINGULAR : 0);
-                theta5 = STANFORD_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < STANFORD_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += STANFORD_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = STANFORD_ATAN2(sign5 * ms4, sign5 * mc4);
+                const stanford_real c5 = 1 * M[8];
+                const stanford_real s5 = STANFORD_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                stanford_real R35[9], N[9], K[9];
+                wrist = s5 < STANFORD_IK_WRIST_EPS;
+                theta5 = STANFORD_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = STANFORD_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = STANFORD_COS(theta4);
-                s4 = STANFORD_SIN(theta4);
-                c5 = STANFORD_COS(theta5);
-                s5 = STANFORD_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -c4*s5;
@@ -2190,12 +2207,22 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                     }
                 }
                 theta6 = STANFORD_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const stanford_real offsets[6] = { STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0) };
+                stanford_real values[6];
+                int j, f = b1 * STANFORD_IK_BRANCH_SHOULDER + b3 * STANFORD_IK_BRANCH_ELBOW +
+                        b5 * STANFORD_IK_BRANCH_WRIST + (sing1 ? STANFORD_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? STANFORD_IK_ELBOW_SINGULAR : 0) + (wrist ? STANFORD_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - STANFORD_PI : theta4 + STANFORD_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - STANFORD_PI : theta6 + STANFORD_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     stanford_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

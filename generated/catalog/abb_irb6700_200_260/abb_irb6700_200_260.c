@@ -2092,15 +2092,18 @@ void abb_irb6700_200_260_jacobian_dot_qdot(const abb_irb6700_200_260_real q[6], 
 #define ABB_IRB6700_200_260_IK_WRIST_EPS ABB_IRB6700_200_260_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int abb_irb6700_200_260_x_sin_y_cos(abb_irb6700_200_260_real X, abb_irb6700_200_260_real Y, abb_irb6700_200_260_real Z, abb_irb6700_200_260_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int abb_irb6700_200_260_x_sin_y_cos(abb_irb6700_200_260_real X, abb_irb6700_200_260_real Y, abb_irb6700_200_260_real Z, abb_irb6700_200_260_real t[2], abb_irb6700_200_260_real cs[4], int *special)
 {
     const abb_irb6700_200_260_real r2 = X * X + Y * Y;
-    abb_irb6700_200_260_real disc, root, beta;
+    abb_irb6700_200_260_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < ABB_IRB6700_200_260_IK_EPS * ABB_IRB6700_200_260_IK_EPS) {
         if (ABB_IRB6700_200_260_FABS(Z) < ABB_IRB6700_200_260_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2111,10 +2114,17 @@ static int abb_irb6700_200_260_x_sin_y_cos(abb_irb6700_200_260_real X, abb_irb67
         return 0;
     }
     *special = disc <= ABB_IRB6700_200_260_IK_EPS * r2;
-    root = ABB_IRB6700_200_260_ATAN2(ABB_IRB6700_200_260_SQRT(disc > 0 ? disc : 0), Z);
+    w = ABB_IRB6700_200_260_SQRT(disc > 0 ? disc : 0);
+    root = ABB_IRB6700_200_260_ATAN2(w, Z);
     beta = ABB_IRB6700_200_260_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = ABB_IRB6700_200_260_R(1.0) / ABB_IRB6700_200_260_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2132,11 +2142,11 @@ static abb_irb6700_200_260_real abb_irb6700_200_260_angle(abb_irb6700_200_260_re
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int abb_irb6700_200_260_representative(abb_irb6700_200_260_real x, int limited, abb_irb6700_200_260_real low, abb_irb6700_200_260_real high,
-                                      abb_irb6700_200_260_real ref, abb_irb6700_200_260_real *out)
+static int abb_irb6700_200_260_representative_turns(abb_irb6700_200_260_real x, int limited, abb_irb6700_200_260_real low, abb_irb6700_200_260_real high,
+                                            abb_irb6700_200_260_real ref, abb_irb6700_200_260_real *out)
 {
-    abb_irb6700_200_260_real k = ABB_IRB6700_200_260_FLOOR((ref - x) / ABB_IRB6700_200_260_TWO_PI + ABB_IRB6700_200_260_R(0.5));
-    abb_irb6700_200_260_real k_low, k_high;
+    abb_irb6700_200_260_real k, k_low, k_high;
+    k = ABB_IRB6700_200_260_FLOOR((ref - x) / ABB_IRB6700_200_260_TWO_PI + ABB_IRB6700_200_260_R(0.5));
     if (!limited) {
         *out = x + ABB_IRB6700_200_260_TWO_PI * k;
         return 1;
@@ -2157,6 +2167,18 @@ static int abb_irb6700_200_260_representative(abb_irb6700_200_260_real x, int li
     return *out >= low && *out <= high;
 }
 
+/* abb_irb6700_200_260_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int abb_irb6700_200_260_representative(abb_irb6700_200_260_real x, int limited, abb_irb6700_200_260_real low, abb_irb6700_200_260_real high,
+                                      abb_irb6700_200_260_real ref, abb_irb6700_200_260_real *out)
+{
+    if (ref - x > -ABB_IRB6700_200_260_R(3.0) && ref - x < ABB_IRB6700_200_260_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return abb_irb6700_200_260_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int abb_irb6700_200_260_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int abb_irb6700_200_260_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2167,7 +2189,7 @@ static const abb_irb6700_200_260_real abb_irb6700_200_260_high[6] = { ABB_IRB670
  * row-major, flags: ABB_IRB6700_200_260_IK_* bits per solution (see abb_irb6700_200_260.h). */
 int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200_260_real q[48], int flags[8])
 {
-    abb_irb6700_200_260_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    abb_irb6700_200_260_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
@@ -2184,22 +2206,22 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = abb_irb6700_200_260_x_sin_y_cos(-ux, uy, ABB_IRB6700_200_260_R(0.0), thetas1, &sing1);
+    n1 = abb_irb6700_200_260_x_sin_y_cos(-ux, uy, ABB_IRB6700_200_260_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const abb_irb6700_200_260_real theta1 = thetas1[b1];
-        const abb_irb6700_200_260_real c1 = ABB_IRB6700_200_260_COS(theta1), s1 = ABB_IRB6700_200_260_SIN(theta1);
+        const abb_irb6700_200_260_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const abb_irb6700_200_260_real A = c1 * ux + s1 * uy - ABB_IRB6700_200_260_R(0.32);
         const abb_irb6700_200_260_real B = uz - ABB_IRB6700_200_260_R(0.78);
         int n3, b3, sing3 = 0;
-        n3 = abb_irb6700_200_260_x_sin_y_cos(ABB_IRB6700_200_260_R(-2.570625), ABB_IRB6700_200_260_R(0.45), A * A + B * B - ABB_IRB6700_200_260_R(2.61093125), roots3, &sing3);
+        n3 = abb_irb6700_200_260_x_sin_y_cos(ABB_IRB6700_200_260_R(-2.570625), ABB_IRB6700_200_260_R(0.45), A * A + B * B - ABB_IRB6700_200_260_R(2.61093125), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb6700_200_260_real v3 = roots3[b3];
-            const abb_irb6700_200_260_real c3 = ABB_IRB6700_200_260_COS(v3), s3 = ABB_IRB6700_200_260_SIN(v3);
+            const abb_irb6700_200_260_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const abb_irb6700_200_260_real a11 = ABB_IRB6700_200_260_R(0.2)*c3 - ABB_IRB6700_200_260_R(1.1425)*s3 + ABB_IRB6700_200_260_R(1.125), a12 = -ABB_IRB6700_200_260_R(1.1425)*c3 - ABB_IRB6700_200_260_R(0.2)*s3, a13 = 0;
             const abb_irb6700_200_260_real a21 = -ABB_IRB6700_200_260_R(1.1425)*c3 - ABB_IRB6700_200_260_R(0.2)*s3, a22 = -ABB_IRB6700_200_260_R(0.2)*c3 + ABB_IRB6700_200_260_R(1.1425)*s3 + ABB_IRB6700_200_260_R(-1.125), a23 = 0;
             const abb_irb6700_200_260_real det = a11 * a22 - a12 * a21;
-            abb_irb6700_200_260_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            abb_irb6700_200_260_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (ABB_IRB6700_200_260_FABS(det) <= ABB_IRB6700_200_260_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2209,13 +2231,19 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = ABB_IRB6700_200_260_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const abb_irb6700_200_260_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const abb_irb6700_200_260_real h2 = ABB_IRB6700_200_260_SQRT(x2 * x2 + y2 * y2);
+                theta2 = ABB_IRB6700_200_260_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = abb_irb6700_200_260_angle(theta2 + ABB_IRB6700_200_260_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = ABB_IRB6700_200_260_COS(theta2);
-            s2 = ABB_IRB6700_200_260_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = s1;
             R03[2] = -c1*c2*s3 - c1*c3*s2;
@@ -2230,31 +2258,20 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const abb_irb6700_200_260_real rx6[9] = { ABB_IRB6700_200_260_R(1.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(1.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(1.0) };
                 const abb_irb6700_200_260_real mc4 = -1 * M[2];    /* s5 c4 */
                 const abb_irb6700_200_260_real ms4 = -1 * M[5];    /* s5 s4 */
-                const abb_irb6700_200_260_real norm5 = ABB_IRB6700_200_260_SQRT(mc4 * mc4 + ms4 * ms4);
-                const abb_irb6700_200_260_real sign5 = b5 ? -ABB_IRB6700_200_260_R(1.0) : ABB_IRB6700_200_260_R(1.0);
-                static const abb_irb6700_200_260_real offsets[6] = { ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(-1.5707963267948966), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(3.141592653589793) };
-                abb_irb6700_200_260_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * ABB_IRB6700_200_260_IK_BRANCH_SHOULDER + b3 * ABB_IRB6700_200_260_IK_BRANCH_ELBOW +
-                        b5 * ABB_IRB6700_200_260_IK_BRANCH_WRIST + (sing1 ? ABB_IRB6700_200_260_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? ABB_IRB6700_200_260_IK_ELBOW_SINGULAR : 0);
-                theta5 = ABB_IRB6700_200_260_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < ABB_IRB6700_200_260_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += ABB_IRB6700_200_260_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = ABB_IRB6700_200_260_ATAN2(sign5 * ms4, sign5 * mc4);
+                const abb_irb6700_200_260_real c5 = 1 * M[8];
+                const abb_irb6700_200_260_real s5 = ABB_IRB6700_200_260_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                abb_irb6700_200_260_real R35[9], N[9], K[9];
+                wrist = s5 < ABB_IRB6700_200_260_IK_WRIST_EPS;
+                theta5 = ABB_IRB6700_200_260_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = ABB_IRB6700_200_260_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = ABB_IRB6700_200_260_COS(theta4);
-                s4 = ABB_IRB6700_200_260_SIN(theta4);
-                c5 = ABB_IRB6700_200_260_COS(theta5);
-                s5 = ABB_IRB6700_200_260_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2276,12 +2293,22 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
                     }
                 }
                 theta6 = ABB_IRB6700_200_260_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const abb_irb6700_200_260_real offsets[6] = { ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(-1.5707963267948966), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_R(3.141592653589793) };
+                abb_irb6700_200_260_real values[6];
+                int j, f = b1 * ABB_IRB6700_200_260_IK_BRANCH_SHOULDER + b3 * ABB_IRB6700_200_260_IK_BRANCH_ELBOW +
+                        b5 * ABB_IRB6700_200_260_IK_BRANCH_WRIST + (sing1 ? ABB_IRB6700_200_260_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? ABB_IRB6700_200_260_IK_ELBOW_SINGULAR : 0) + (wrist ? ABB_IRB6700_200_260_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - ABB_IRB6700_200_260_PI : theta4 + ABB_IRB6700_200_260_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - ABB_IRB6700_200_260_PI : theta6 + ABB_IRB6700_200_260_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     abb_irb6700_200_260_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

@@ -1142,9 +1142,10 @@ struct IkSolutions {
 namespace detail {
 
 // Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
-// in t; special is true when X = Y = 0 (t free, set to 0) or the roots coincide.
+// in t, their cosines and sines in cs (c0, s0, c1, s1); special is true when X = Y = 0
+// (t free, set to 0) or the roots coincide.
 template <typename Scalar>
-inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], bool& special)
+inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], Scalar cs[4], bool& special)
 {
     using std::abs;
     using std::atan2;
@@ -1155,6 +1156,8 @@ inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], bool& special)
     if (r2 < eps * eps) {
         if (abs(Z) < eps) {
             t[0] = Scalar(0);
+            cs[0] = Scalar(1);
+            cs[1] = Scalar(0);
             special = true;
             return 1;
         }
@@ -1165,10 +1168,17 @@ inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], bool& special)
         return 0;
     }
     special = disc <= eps * r2;
-    const Scalar root = atan2(sqrt(disc > Scalar(0) ? disc : Scalar(0)), Z);
+    const Scalar w = sqrt(disc > Scalar(0) ? disc : Scalar(0));
+    const Scalar root = atan2(w, Z);
     const Scalar beta = atan2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    // cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call
+    const Scalar scale = Scalar(1) / sqrt(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -1195,6 +1205,10 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     using std::ceil;
     using std::floor;
     const Scalar two_pi = Scalar(6.283185307179586);
+    if (ref - x > Scalar(-3) && ref - x < Scalar(3) && (!limited || (x >= low && x <= high))) {
+        out = x;                 // k = 0 below, for sure (3 < pi): the common case, no floor
+        return true;
+    }
     Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
     if (!limited) {
         out = x + two_pi * k;
@@ -1244,8 +1258,6 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
 {
     using std::abs;
     using std::atan2;
-    using std::cos;
-    using std::sin;
     using std::sqrt;
     const Scalar eps = ik_eps<Scalar>();
     const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
@@ -1255,24 +1267,24 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     Eigen::Matrix<Scalar, 3, 1> p = T06.template topRightCorner<3, 1>();
     p += R06 * Eigen::Matrix<Scalar, 3, 1>(Scalar(0.0), Scalar(0.0), Scalar(-0.2));    // the wrist centre: p + R06 6p4
     const Scalar ux = p(0), uy = p(1), uz = p(2);
-    Scalar thetas1[2], roots3[2];
+    Scalar thetas1[2], cs1[4], roots3[2], cs3[4];
     bool sing1 = false;
-    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.0), thetas1, sing1);
+    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.0), thetas1, cs1, sing1);
     for (int b1 = 0; b1 < n1; ++b1) {
         const Scalar theta1 = thetas1[b1];
-        const Scalar c1 = cos(theta1), s1 = sin(theta1);
+        const Scalar c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const Scalar A = c1 * ux + s1 * uy - Scalar(0.32);
         const Scalar B = uz - Scalar(0.78);
         int n3 = 0;
         bool sing3 = false;
-        n3 = detail::x_sin_y_cos<Scalar>(Scalar(-2.570625), Scalar(0.45), A * A + B * B - Scalar(2.61093125), roots3, sing3);
+        n3 = detail::x_sin_y_cos<Scalar>(Scalar(-2.570625), Scalar(0.45), A * A + B * B - Scalar(2.61093125), roots3, cs3, sing3);
         for (int b3 = 0; b3 < n3; ++b3) {
             const Scalar v3 = roots3[b3];
-            const Scalar c3 = cos(v3), s3 = sin(v3);
+            const Scalar c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const Scalar a11 = Scalar(0.2)*c3 - Scalar(1.1425)*s3 + Scalar(1.125), a12 = -Scalar(1.1425)*c3 - Scalar(0.2)*s3, a13 = 0;
             const Scalar a21 = -Scalar(1.1425)*c3 - Scalar(0.2)*s3, a22 = -Scalar(0.2)*c3 + Scalar(1.1425)*s3 + Scalar(-1.125), a23 = 0;
             const Scalar det = a11 * a22 - a12 * a21;
-            Scalar theta2;
+            Scalar theta2, c2 = Scalar(1), s2 = Scalar(0);
             if (abs(det) <= eps * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 // theta2 is free where both right-hand sides vanish (the wrist centre on
                 // axis 2), else this branch has no solution.
@@ -1282,12 +1294,19 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
                 theta2 = Scalar(0);
                 sing3 = true;
             } else {
-                theta2 = atan2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const Scalar y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const Scalar h2 = sqrt(x2 * x2 + y2 * y2);
+                theta2 = atan2(y2, x2);
+                if (h2 > Scalar(0)) {     // (c2, s2) det / |det|
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < Scalar(0)) {    // atan2 of (s2 det, c2 det): undo the sign of det
                     theta2 = detail::angle<Scalar>(theta2 + Scalar(3.141592653589793));
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            const Scalar c2 = cos(theta2), s2 = sin(theta2);
             Rotation<Scalar> R03;
             R03 << c1*c2*c3 - c1*s2*s3, s1, -c1*c2*s3 - c1*c3*s2,
                    c2*c3*s1 - s1*s2*s3, -c1, -c2*s1*s3 - c3*s1*s2,
@@ -1299,31 +1318,35 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
                    Scalar(0.0), Scalar(0.0), Scalar(1.0);
             const Scalar mc4 = -1 * M(0, 2);    // s5 c4
             const Scalar ms4 = -1 * M(1, 2);    // s5 s4
-            const Scalar norm5 = sqrt(mc4 * mc4 + ms4 * ms4);
-            for (int b5 = 0; b5 < 2; ++b5) {
-                const Scalar sign5 = b5 ? Scalar(-1) : Scalar(1);
+            const Scalar c5 = 1 * M(2, 2);
+            const Scalar s5 = sqrt(mc4 * mc4 + ms4 * ms4);    // >= 0: branch b5 = 0
+            const bool wrist = s5 < ik_wrist_eps<Scalar>();
+            const Scalar theta5 = atan2(s5, c5);
+            Scalar theta4 = Scalar(0), c4 = Scalar(1), s4 = Scalar(0);
+            if (!wrist) {
+                theta4 = atan2(ms4, mc4);
+                c4 = mc4 / s5;
+                s4 = ms4 / s5;
+            }
+            // Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small.
+            Rotation<Scalar> R35;
+            R35 << c4*c5, -s4, -c4*s5,
+                   c5*s4, c4, -s4*s5,
+                   s5, 0, c5;
+            const Rotation<Scalar> K = R35.transpose() * M * rx6.transpose();    // standard DH
+            const Scalar theta6 = atan2(K(1, 0), K(0, 0));
+            const Scalar pi = Scalar(3.141592653589793);
+            // b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+            // the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+            // of the class)
+            for (int b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
                 int f = b1 * IK_BRANCH_SHOULDER + b3 * IK_BRANCH_ELBOW + b5 * IK_BRANCH_WRIST +
-                        (sing1 ? IK_SHOULDER_SINGULAR : 0) + (sing3 ? IK_ELBOW_SINGULAR : 0);
-                const Scalar theta5 = atan2(sign5 * norm5, 1 * M(2, 2));
-                Scalar theta4;
-                if (norm5 < ik_wrist_eps<Scalar>()) {
-                    if (b5) {
-                        continue;    // one solution family, reported once
-                    }
-                    theta4 = Scalar(0);
-                    f += IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = atan2(sign5 * ms4, sign5 * mc4);
-                }
-                const Scalar c4 = cos(theta4), s4 = sin(theta4), c5 = cos(theta5), s5 = sin(theta5);
-                // Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small.
-                Rotation<Scalar> R35;
-                R35 << c4*c5, -s4, -c4*s5,
-                       c5*s4, c4, -s4*s5,
-                       s5, 0, c5;
-                const Rotation<Scalar> K = R35.transpose() * M * rx6.transpose();    // standard DH
-                const Scalar theta6 = atan2(K(1, 0), K(0, 0));
-                const Scalar values[6] = {theta1, theta2, v3, theta4, theta5, theta6};
+                        (sing1 ? IK_SHOULDER_SINGULAR : 0) + (sing3 ? IK_ELBOW_SINGULAR : 0) +
+                        (wrist ? IK_WRIST_SINGULAR : 0);
+                const Scalar values[6] = {theta1, theta2, v3,
+                                                       b5 ? (theta4 > Scalar(0) ? theta4 - pi : theta4 + pi) : theta4,
+                                                       b5 ? -theta5 : theta5,
+                                                       b5 ? (theta6 > Scalar(0) ? theta6 - pi : theta6 + pi) : theta6};
                 const Scalar offsets[6] = { Scalar(0.0), Scalar(-1.5707963267948966), Scalar(0.0), Scalar(0.0), Scalar(0.0), Scalar(3.141592653589793) };
                 Joints<Scalar>& q = out.q[std::size_t(out.count)];
                 for (int j = 0; j < 6; ++j) {

@@ -2083,15 +2083,18 @@ void denso_vs060_jacobian_dot_qdot(const denso_vs060_real q[6], const denso_vs06
 #define DENSO_VS060_IK_WRIST_EPS DENSO_VS060_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso_vs060_real Z, denso_vs060_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso_vs060_real Z, denso_vs060_real t[2], denso_vs060_real cs[4], int *special)
 {
     const denso_vs060_real r2 = X * X + Y * Y;
-    denso_vs060_real disc, root, beta;
+    denso_vs060_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < DENSO_VS060_IK_EPS * DENSO_VS060_IK_EPS) {
         if (DENSO_VS060_FABS(Z) < DENSO_VS060_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2102,10 +2105,17 @@ static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso
         return 0;
     }
     *special = disc <= DENSO_VS060_IK_EPS * r2;
-    root = DENSO_VS060_ATAN2(DENSO_VS060_SQRT(disc > 0 ? disc : 0), Z);
+    w = DENSO_VS060_SQRT(disc > 0 ? disc : 0);
+    root = DENSO_VS060_ATAN2(w, Z);
     beta = DENSO_VS060_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = DENSO_VS060_R(1.0) / DENSO_VS060_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2123,11 +2133,11 @@ static denso_vs060_real denso_vs060_angle(denso_vs060_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int denso_vs060_representative(denso_vs060_real x, int limited, denso_vs060_real low, denso_vs060_real high,
-                                      denso_vs060_real ref, denso_vs060_real *out)
+static int denso_vs060_representative_turns(denso_vs060_real x, int limited, denso_vs060_real low, denso_vs060_real high,
+                                            denso_vs060_real ref, denso_vs060_real *out)
 {
-    denso_vs060_real k = DENSO_VS060_FLOOR((ref - x) / DENSO_VS060_TWO_PI + DENSO_VS060_R(0.5));
-    denso_vs060_real k_low, k_high;
+    denso_vs060_real k, k_low, k_high;
+    k = DENSO_VS060_FLOOR((ref - x) / DENSO_VS060_TWO_PI + DENSO_VS060_R(0.5));
     if (!limited) {
         *out = x + DENSO_VS060_TWO_PI * k;
         return 1;
@@ -2148,6 +2158,18 @@ static int denso_vs060_representative(denso_vs060_real x, int limited, denso_vs0
     return *out >= low && *out <= high;
 }
 
+/* denso_vs060_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int denso_vs060_representative(denso_vs060_real x, int limited, denso_vs060_real low, denso_vs060_real high,
+                                      denso_vs060_real ref, denso_vs060_real *out)
+{
+    if (ref - x > -DENSO_VS060_R(3.0) && ref - x < DENSO_VS060_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return denso_vs060_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int denso_vs060_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int denso_vs060_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2158,7 +2180,7 @@ static const denso_vs060_real denso_vs060_high[6] = { DENSO_VS060_R(2.9670597283
  * row-major, flags: DENSO_VS060_IK_* bits per solution (see denso_vs060.h). */
 int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int flags[8])
 {
-    denso_vs060_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    denso_vs060_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
@@ -2175,22 +2197,22 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = denso_vs060_x_sin_y_cos(-ux, uy, DENSO_VS060_R(0.0), thetas1, &sing1);
+    n1 = denso_vs060_x_sin_y_cos(-ux, uy, DENSO_VS060_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const denso_vs060_real theta1 = thetas1[b1];
-        const denso_vs060_real c1 = DENSO_VS060_COS(theta1), s1 = DENSO_VS060_SIN(theta1);
+        const denso_vs060_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const denso_vs060_real A = c1 * ux + s1 * uy;
         const denso_vs060_real B = uz - DENSO_VS060_R(0.345);
         int n3, b3, sing3 = 0;
-        n3 = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125), roots3, &sing3);
+        n3 = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const denso_vs060_real v3 = roots3[b3];
-            const denso_vs060_real c3 = DENSO_VS060_COS(v3), s3 = DENSO_VS060_SIN(v3);
+            const denso_vs060_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const denso_vs060_real a11 = -DENSO_VS060_R(0.01)*c3 + DENSO_VS060_R(0.3)*s3 + DENSO_VS060_R(0.305), a12 = DENSO_VS060_R(0.3)*c3 + DENSO_VS060_R(0.01)*s3, a13 = 0;
             const denso_vs060_real a21 = DENSO_VS060_R(0.3)*c3 + DENSO_VS060_R(0.01)*s3, a22 = DENSO_VS060_R(0.01)*c3 - DENSO_VS060_R(0.3)*s3 + DENSO_VS060_R(-0.305), a23 = 0;
             const denso_vs060_real det = a11 * a22 - a12 * a21;
-            denso_vs060_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            denso_vs060_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (DENSO_VS060_FABS(det) <= DENSO_VS060_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2200,13 +2222,19 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = DENSO_VS060_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const denso_vs060_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const denso_vs060_real h2 = DENSO_VS060_SQRT(x2 * x2 + y2 * y2);
+                theta2 = DENSO_VS060_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = denso_vs060_angle(theta2 + DENSO_VS060_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = DENSO_VS060_COS(theta2);
-            s2 = DENSO_VS060_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = -s1;
             R03[2] = c1*c2*s3 + c1*c3*s2;
@@ -2221,31 +2249,20 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const denso_vs060_real rx6[9] = { DENSO_VS060_R(1.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(1.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(1.0) };
                 const denso_vs060_real mc4 = 1 * M[2];    /* s5 c4 */
                 const denso_vs060_real ms4 = 1 * M[5];    /* s5 s4 */
-                const denso_vs060_real norm5 = DENSO_VS060_SQRT(mc4 * mc4 + ms4 * ms4);
-                const denso_vs060_real sign5 = b5 ? -DENSO_VS060_R(1.0) : DENSO_VS060_R(1.0);
-                static const denso_vs060_real offsets[6] = { DENSO_VS060_R(0.0), DENSO_VS060_R(-1.5707963267948966), DENSO_VS060_R(1.5707963267948966), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0) };
-                denso_vs060_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * DENSO_VS060_IK_BRANCH_SHOULDER + b3 * DENSO_VS060_IK_BRANCH_ELBOW +
-                        b5 * DENSO_VS060_IK_BRANCH_WRIST + (sing1 ? DENSO_VS060_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? DENSO_VS060_IK_ELBOW_SINGULAR : 0);
-                theta5 = DENSO_VS060_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < DENSO_VS060_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += DENSO_VS060_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = DENSO_VS060_ATAN2(sign5 * ms4, sign5 * mc4);
+                const denso_vs060_real c5 = 1 * M[8];
+                const denso_vs060_real s5 = DENSO_VS060_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                denso_vs060_real R35[9], N[9], K[9];
+                wrist = s5 < DENSO_VS060_IK_WRIST_EPS;
+                theta5 = DENSO_VS060_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = DENSO_VS060_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = DENSO_VS060_COS(theta4);
-                s4 = DENSO_VS060_SIN(theta4);
-                c5 = DENSO_VS060_COS(theta5);
-                s5 = DENSO_VS060_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2267,12 +2284,22 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
                     }
                 }
                 theta6 = DENSO_VS060_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const denso_vs060_real offsets[6] = { DENSO_VS060_R(0.0), DENSO_VS060_R(-1.5707963267948966), DENSO_VS060_R(1.5707963267948966), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(0.0) };
+                denso_vs060_real values[6];
+                int j, f = b1 * DENSO_VS060_IK_BRANCH_SHOULDER + b3 * DENSO_VS060_IK_BRANCH_ELBOW +
+                        b5 * DENSO_VS060_IK_BRANCH_WRIST + (sing1 ? DENSO_VS060_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? DENSO_VS060_IK_ELBOW_SINGULAR : 0) + (wrist ? DENSO_VS060_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - DENSO_VS060_PI : theta4 + DENSO_VS060_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - DENSO_VS060_PI : theta6 + DENSO_VS060_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     denso_vs060_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

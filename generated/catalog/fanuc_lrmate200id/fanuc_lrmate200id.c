@@ -2148,15 +2148,18 @@ void fanuc_lrmate200id_jacobian_dot_qdot(const fanuc_lrmate200id_real q[6], cons
 #define FANUC_LRMATE200ID_IK_WRIST_EPS FANUC_LRMATE200ID_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate200id_real Y, fanuc_lrmate200id_real Z, fanuc_lrmate200id_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate200id_real Y, fanuc_lrmate200id_real Z, fanuc_lrmate200id_real t[2], fanuc_lrmate200id_real cs[4], int *special)
 {
     const fanuc_lrmate200id_real r2 = X * X + Y * Y;
-    fanuc_lrmate200id_real disc, root, beta;
+    fanuc_lrmate200id_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < FANUC_LRMATE200ID_IK_EPS * FANUC_LRMATE200ID_IK_EPS) {
         if (FANUC_LRMATE200ID_FABS(Z) < FANUC_LRMATE200ID_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2167,10 +2170,17 @@ static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate2
         return 0;
     }
     *special = disc <= FANUC_LRMATE200ID_IK_EPS * r2;
-    root = FANUC_LRMATE200ID_ATAN2(FANUC_LRMATE200ID_SQRT(disc > 0 ? disc : 0), Z);
+    w = FANUC_LRMATE200ID_SQRT(disc > 0 ? disc : 0);
+    root = FANUC_LRMATE200ID_ATAN2(w, Z);
     beta = FANUC_LRMATE200ID_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = FANUC_LRMATE200ID_R(1.0) / FANUC_LRMATE200ID_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2188,11 +2198,11 @@ static fanuc_lrmate200id_real fanuc_lrmate200id_angle(fanuc_lrmate200id_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int fanuc_lrmate200id_representative(fanuc_lrmate200id_real x, int limited, fanuc_lrmate200id_real low, fanuc_lrmate200id_real high,
-                                      fanuc_lrmate200id_real ref, fanuc_lrmate200id_real *out)
+static int fanuc_lrmate200id_representative_turns(fanuc_lrmate200id_real x, int limited, fanuc_lrmate200id_real low, fanuc_lrmate200id_real high,
+                                            fanuc_lrmate200id_real ref, fanuc_lrmate200id_real *out)
 {
-    fanuc_lrmate200id_real k = FANUC_LRMATE200ID_FLOOR((ref - x) / FANUC_LRMATE200ID_TWO_PI + FANUC_LRMATE200ID_R(0.5));
-    fanuc_lrmate200id_real k_low, k_high;
+    fanuc_lrmate200id_real k, k_low, k_high;
+    k = FANUC_LRMATE200ID_FLOOR((ref - x) / FANUC_LRMATE200ID_TWO_PI + FANUC_LRMATE200ID_R(0.5));
     if (!limited) {
         *out = x + FANUC_LRMATE200ID_TWO_PI * k;
         return 1;
@@ -2211,6 +2221,18 @@ static int fanuc_lrmate200id_representative(fanuc_lrmate200id_real x, int limite
         *out += FANUC_LRMATE200ID_TWO_PI;
     }
     return *out >= low && *out <= high;
+}
+
+/* fanuc_lrmate200id_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int fanuc_lrmate200id_representative(fanuc_lrmate200id_real x, int limited, fanuc_lrmate200id_real low, fanuc_lrmate200id_real high,
+                                      fanuc_lrmate200id_real ref, fanuc_lrmate200id_real *out)
+{
+    if (ref - x > -FANUC_LRMATE200ID_R(3.0) && ref - x < FANUC_LRMATE200ID_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return fanuc_lrmate200id_representative_turns(x, limited, low, high, ref, out);
 }
 
 /* Joint types and the robot file's limits (6 joints). */
@@ -2237,7 +2259,7 @@ static void fanuc_lrmate200id_mul4(fanuc_lrmate200id_real out[16], const fanuc_l
  * row-major, flags: FANUC_LRMATE200ID_IK_* bits per solution (see fanuc_lrmate200id.h). */
 int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_real q[48], int flags[8])
 {
-    fanuc_lrmate200id_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    fanuc_lrmate200id_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     fanuc_lrmate200id_real work[16];
     static const fanuc_lrmate200id_real tt_inv[16] = { FANUC_LRMATE200ID_R(1.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(-1.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(-1.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(1.0) };
@@ -2260,22 +2282,22 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = fanuc_lrmate200id_x_sin_y_cos(-ux, uy, FANUC_LRMATE200ID_R(0.0), thetas1, &sing1);
+    n1 = fanuc_lrmate200id_x_sin_y_cos(-ux, uy, FANUC_LRMATE200ID_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const fanuc_lrmate200id_real theta1 = thetas1[b1];
-        const fanuc_lrmate200id_real c1 = FANUC_LRMATE200ID_COS(theta1), s1 = FANUC_LRMATE200ID_SIN(theta1);
+        const fanuc_lrmate200id_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const fanuc_lrmate200id_real A = c1 * ux + s1 * uy - FANUC_LRMATE200ID_R(0.05);
         const fanuc_lrmate200id_real B = uz - FANUC_LRMATE200ID_R(0.33);
         int n3, b3, sing3 = 0;
-        n3 = fanuc_lrmate200id_x_sin_y_cos(FANUC_LRMATE200ID_R(0.2211), FANUC_LRMATE200ID_R(0.0231), A * A + B * B - FANUC_LRMATE200ID_R(0.22235), roots3, &sing3);
+        n3 = fanuc_lrmate200id_x_sin_y_cos(FANUC_LRMATE200ID_R(0.2211), FANUC_LRMATE200ID_R(0.0231), A * A + B * B - FANUC_LRMATE200ID_R(0.22235), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_lrmate200id_real v3 = roots3[b3];
-            const fanuc_lrmate200id_real c3 = FANUC_LRMATE200ID_COS(v3), s3 = FANUC_LRMATE200ID_SIN(v3);
+            const fanuc_lrmate200id_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const fanuc_lrmate200id_real a11 = FANUC_LRMATE200ID_R(0.035)*c3 + FANUC_LRMATE200ID_R(0.335)*s3 + FANUC_LRMATE200ID_R(0.33), a12 = -FANUC_LRMATE200ID_R(0.335)*c3 + FANUC_LRMATE200ID_R(0.035)*s3, a13 = 0;
             const fanuc_lrmate200id_real a21 = -FANUC_LRMATE200ID_R(0.335)*c3 + FANUC_LRMATE200ID_R(0.035)*s3, a22 = -FANUC_LRMATE200ID_R(0.035)*c3 - FANUC_LRMATE200ID_R(0.335)*s3 + FANUC_LRMATE200ID_R(-0.33), a23 = 0;
             const fanuc_lrmate200id_real det = a11 * a22 - a12 * a21;
-            fanuc_lrmate200id_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            fanuc_lrmate200id_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (FANUC_LRMATE200ID_FABS(det) <= FANUC_LRMATE200ID_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2285,13 +2307,19 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = FANUC_LRMATE200ID_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const fanuc_lrmate200id_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const fanuc_lrmate200id_real h2 = FANUC_LRMATE200ID_SQRT(x2 * x2 + y2 * y2);
+                theta2 = FANUC_LRMATE200ID_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = fanuc_lrmate200id_angle(theta2 + FANUC_LRMATE200ID_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = FANUC_LRMATE200ID_COS(theta2);
-            s2 = FANUC_LRMATE200ID_SIN(theta2);
             R03[0] = c1*c2*c3 + c1*s2*s3;
             R03[1] = -s1;
             R03[2] = -c1*c2*s3 + c1*c3*s2;
@@ -2306,31 +2334,20 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const fanuc_lrmate200id_real rx6[9] = { FANUC_LRMATE200ID_R(1.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(1.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(1.0) };
                 const fanuc_lrmate200id_real mc4 = -1 * M[2];    /* s5 c4 */
                 const fanuc_lrmate200id_real ms4 = -1 * M[5];    /* s5 s4 */
-                const fanuc_lrmate200id_real norm5 = FANUC_LRMATE200ID_SQRT(mc4 * mc4 + ms4 * ms4);
-                const fanuc_lrmate200id_real sign5 = b5 ? -FANUC_LRMATE200ID_R(1.0) : FANUC_LRMATE200ID_R(1.0);
-                static const fanuc_lrmate200id_real offsets[6] = { FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(-1.5707963267948966), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0) };
-                fanuc_lrmate200id_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * FANUC_LRMATE200ID_IK_BRANCH_SHOULDER + b3 * FANUC_LRMATE200ID_IK_BRANCH_ELBOW +
-                        b5 * FANUC_LRMATE200ID_IK_BRANCH_WRIST + (sing1 ? FANUC_LRMATE200ID_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? FANUC_LRMATE200ID_IK_ELBOW_SINGULAR : 0);
-                theta5 = FANUC_LRMATE200ID_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < FANUC_LRMATE200ID_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += FANUC_LRMATE200ID_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = FANUC_LRMATE200ID_ATAN2(sign5 * ms4, sign5 * mc4);
+                const fanuc_lrmate200id_real c5 = 1 * M[8];
+                const fanuc_lrmate200id_real s5 = FANUC_LRMATE200ID_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                fanuc_lrmate200id_real R35[9], N[9], K[9];
+                wrist = s5 < FANUC_LRMATE200ID_IK_WRIST_EPS;
+                theta5 = FANUC_LRMATE200ID_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = FANUC_LRMATE200ID_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = FANUC_LRMATE200ID_COS(theta4);
-                s4 = FANUC_LRMATE200ID_SIN(theta4);
-                c5 = FANUC_LRMATE200ID_COS(theta5);
-                s5 = FANUC_LRMATE200ID_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2352,12 +2369,22 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
                     }
                 }
                 theta6 = FANUC_LRMATE200ID_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const fanuc_lrmate200id_real offsets[6] = { FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(-1.5707963267948966), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0) };
+                fanuc_lrmate200id_real values[6];
+                int j, f = b1 * FANUC_LRMATE200ID_IK_BRANCH_SHOULDER + b3 * FANUC_LRMATE200ID_IK_BRANCH_ELBOW +
+                        b5 * FANUC_LRMATE200ID_IK_BRANCH_WRIST + (sing1 ? FANUC_LRMATE200ID_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? FANUC_LRMATE200ID_IK_ELBOW_SINGULAR : 0) + (wrist ? FANUC_LRMATE200ID_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - FANUC_LRMATE200ID_PI : theta4 + FANUC_LRMATE200ID_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - FANUC_LRMATE200ID_PI : theta6 + FANUC_LRMATE200ID_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     fanuc_lrmate200id_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

@@ -2407,11 +2407,11 @@ static franka_fr3_real franka_fr3_angle(franka_fr3_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int franka_fr3_representative(franka_fr3_real x, int limited, franka_fr3_real low, franka_fr3_real high,
-                                      franka_fr3_real ref, franka_fr3_real *out)
+static int franka_fr3_representative_turns(franka_fr3_real x, int limited, franka_fr3_real low, franka_fr3_real high,
+                                            franka_fr3_real ref, franka_fr3_real *out)
 {
-    franka_fr3_real k = FRANKA_FR3_FLOOR((ref - x) / FRANKA_FR3_TWO_PI + FRANKA_FR3_R(0.5));
-    franka_fr3_real k_low, k_high;
+    franka_fr3_real k, k_low, k_high;
+    k = FRANKA_FR3_FLOOR((ref - x) / FRANKA_FR3_TWO_PI + FRANKA_FR3_R(0.5));
     if (!limited) {
         *out = x + FRANKA_FR3_TWO_PI * k;
         return 1;
@@ -2432,6 +2432,18 @@ static int franka_fr3_representative(franka_fr3_real x, int limited, franka_fr3_
     return *out >= low && *out <= high;
 }
 
+/* franka_fr3_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int franka_fr3_representative(franka_fr3_real x, int limited, franka_fr3_real low, franka_fr3_real high,
+                                      franka_fr3_real ref, franka_fr3_real *out)
+{
+    if (ref - x > -FRANKA_FR3_R(3.0) && ref - x < FRANKA_FR3_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return franka_fr3_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int franka_fr3_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int franka_fr3_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
@@ -2440,18 +2452,35 @@ static const franka_fr3_real franka_fr3_high[7] = { FRANKA_FR3_R(2.7437), FRANKA
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int franka_fr3_roots(franka_fr3_real X, franka_fr3_real Y, franka_fr3_real Z, franka_fr3_real D, franka_fr3_real merge, franka_fr3_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int franka_fr3_roots(franka_fr3_real X, franka_fr3_real Y, franka_fr3_real Z, franka_fr3_real D, franka_fr3_real merge, franka_fr3_real t[2], franka_fr3_real cs[4])
 {
     const franka_fr3_real beta = FRANKA_FR3_ATAN2(X, Y);
-    franka_fr3_real root;
-    if (D <= merge) {
+    const franka_fr3_real w = FRANKA_FR3_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    franka_fr3_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + FRANKA_FR3_ATAN2(FRANKA_FR3_R(0.0), Z);
+        cs[0] = FRANKA_FR3_COS(t[0]);
+        cs[1] = FRANKA_FR3_SIN(t[0]);
         return 1;
     }
-    root = FRANKA_FR3_ATAN2(FRANKA_FR3_SQRT(D), Z);
+    root = FRANKA_FR3_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = FRANKA_FR3_R(1.0) / FRANKA_FR3_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = FRANKA_FR3_COS(t[0]);
+        cs[1] = FRANKA_FR3_SIN(t[0]);
+        cs[2] = FRANKA_FR3_COS(t[1]);
+        cs[3] = FRANKA_FR3_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -2534,6 +2563,7 @@ static int franka_fr3_ik_two(const franka_fr3_real d[12], const franka_fr3_real 
 {
     const franka_fr3_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const franka_fr3_real R = FRANKA_FR3_SQRT(X * X + Y * Y), margin = R - FRANKA_FR3_FABS(Z);
+    franka_fr3_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
     if (R <= tol) {
         if (FRANKA_FR3_FABS(Z) > tol) {
             return 0;
@@ -2547,7 +2577,7 @@ static int franka_fr3_ik_two(const franka_fr3_real d[12], const franka_fr3_real 
     }
     *singular = margin <= tol;
     return franka_fr3_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : FRANKA_FR3_R(0.0),
-                           *singular ? FRANKA_FR3_IK_ROOT_EPS * FRANKA_FR3_IK_ROOT_EPS * R * R : FRANKA_FR3_R(-1.0), v);
+                           *singular ? FRANKA_FR3_IK_ROOT_EPS * FRANKA_FR3_IK_ROOT_EPS * R * R : FRANKA_FR3_R(-1.0), v, cs);
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2580,7 +2610,7 @@ static int franka_fr3_ik_solve_free(const franka_fr3_real T[16], franka_fr3_real
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const franka_fr3_real sz0 = FRANKA_FR3_R(0.0), sz1 = FRANKA_FR3_R(0.384), wz3 = FRANKA_FR3_R(0.0), wz5 = FRANKA_FR3_R(0.333);
     const franka_fr3_real tol = FRANKA_FR3_IK_EPS * FRANKA_FR3_IK_SCALE;
-    franka_fr3_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    franka_fr3_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
     franka_fr3_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0, count = 0;
     for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
@@ -2612,6 +2642,8 @@ static int franka_fr3_ik_solve_free(const franka_fr3_real T[16], franka_fr3_real
             return 0;
         }
         roots3[0] = ref[2];
+        cs3[0] = FRANKA_FR3_COS(roots3[0]);
+        cs3[1] = FRANKA_FR3_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
@@ -2620,10 +2652,10 @@ static int franka_fr3_ik_solve_free(const franka_fr3_real T[16], franka_fr3_real
         }
         sing3 = margin3 <= tol * FRANKA_FR3_IK_SCALE;
         n3 = franka_fr3_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : FRANKA_FR3_R(0.0),
-                            sing3 ? FRANKA_FR3_IK_ROOT_EPS * FRANKA_FR3_IK_ROOT_EPS * R3 * R3 : FRANKA_FR3_R(-1.0), roots3);
+                            sing3 ? FRANKA_FR3_IK_ROOT_EPS * FRANKA_FR3_IK_ROOT_EPS * R3 * R3 : FRANKA_FR3_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
-        const franka_fr3_real v3 = roots3[b3], c3 = FRANKA_FR3_COS(v3), s3 = FRANKA_FR3_SIN(v3);
+        const franka_fr3_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
         franka_fr3_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */

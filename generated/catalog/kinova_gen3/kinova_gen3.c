@@ -2388,11 +2388,11 @@ static kinova_gen3_real kinova_gen3_angle(kinova_gen3_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int kinova_gen3_representative(kinova_gen3_real x, int limited, kinova_gen3_real low, kinova_gen3_real high,
-                                      kinova_gen3_real ref, kinova_gen3_real *out)
+static int kinova_gen3_representative_turns(kinova_gen3_real x, int limited, kinova_gen3_real low, kinova_gen3_real high,
+                                            kinova_gen3_real ref, kinova_gen3_real *out)
 {
-    kinova_gen3_real k = KINOVA_GEN3_FLOOR((ref - x) / KINOVA_GEN3_TWO_PI + KINOVA_GEN3_R(0.5));
-    kinova_gen3_real k_low, k_high;
+    kinova_gen3_real k, k_low, k_high;
+    k = KINOVA_GEN3_FLOOR((ref - x) / KINOVA_GEN3_TWO_PI + KINOVA_GEN3_R(0.5));
     if (!limited) {
         *out = x + KINOVA_GEN3_TWO_PI * k;
         return 1;
@@ -2413,6 +2413,18 @@ static int kinova_gen3_representative(kinova_gen3_real x, int limited, kinova_ge
     return *out >= low && *out <= high;
 }
 
+/* kinova_gen3_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int kinova_gen3_representative(kinova_gen3_real x, int limited, kinova_gen3_real low, kinova_gen3_real high,
+                                      kinova_gen3_real ref, kinova_gen3_real *out)
+{
+    if (ref - x > -KINOVA_GEN3_R(3.0) && ref - x < KINOVA_GEN3_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return kinova_gen3_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int kinova_gen3_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int kinova_gen3_limited[7] = { 0, 1, 0, 1, 0, 1, 0 };
@@ -2421,18 +2433,35 @@ static const kinova_gen3_real kinova_gen3_high[7] = { KINOVA_GEN3_R(0.0), KINOVA
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int kinova_gen3_roots(kinova_gen3_real X, kinova_gen3_real Y, kinova_gen3_real Z, kinova_gen3_real D, kinova_gen3_real merge, kinova_gen3_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int kinova_gen3_roots(kinova_gen3_real X, kinova_gen3_real Y, kinova_gen3_real Z, kinova_gen3_real D, kinova_gen3_real merge, kinova_gen3_real t[2], kinova_gen3_real cs[4])
 {
     const kinova_gen3_real beta = KINOVA_GEN3_ATAN2(X, Y);
-    kinova_gen3_real root;
-    if (D <= merge) {
+    const kinova_gen3_real w = KINOVA_GEN3_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    kinova_gen3_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + KINOVA_GEN3_ATAN2(KINOVA_GEN3_R(0.0), Z);
+        cs[0] = KINOVA_GEN3_COS(t[0]);
+        cs[1] = KINOVA_GEN3_SIN(t[0]);
         return 1;
     }
-    root = KINOVA_GEN3_ATAN2(KINOVA_GEN3_SQRT(D), Z);
+    root = KINOVA_GEN3_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = KINOVA_GEN3_R(1.0) / KINOVA_GEN3_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = KINOVA_GEN3_COS(t[0]);
+        cs[1] = KINOVA_GEN3_SIN(t[0]);
+        cs[2] = KINOVA_GEN3_COS(t[1]);
+        cs[3] = KINOVA_GEN3_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -2515,6 +2544,7 @@ static int kinova_gen3_ik_two(const kinova_gen3_real d[12], const kinova_gen3_re
 {
     const kinova_gen3_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const kinova_gen3_real R = KINOVA_GEN3_SQRT(X * X + Y * Y), margin = R - KINOVA_GEN3_FABS(Z);
+    kinova_gen3_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
     if (R <= tol) {
         if (KINOVA_GEN3_FABS(Z) > tol) {
             return 0;
@@ -2528,7 +2558,7 @@ static int kinova_gen3_ik_two(const kinova_gen3_real d[12], const kinova_gen3_re
     }
     *singular = margin <= tol;
     return kinova_gen3_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KINOVA_GEN3_R(0.0),
-                           *singular ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R * R : KINOVA_GEN3_R(-1.0), v);
+                           *singular ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R * R : KINOVA_GEN3_R(-1.0), v, cs);
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2561,7 +2591,7 @@ static int kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_r
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const kinova_gen3_real sz0 = KINOVA_GEN3_R(-0.2848), sz1 = KINOVA_GEN3_R(0.0), wz3 = KINOVA_GEN3_R(-0.3143), wz5 = KINOVA_GEN3_R(0.0);
     const kinova_gen3_real tol = KINOVA_GEN3_IK_EPS * KINOVA_GEN3_IK_SCALE;
-    kinova_gen3_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    kinova_gen3_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
     kinova_gen3_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0, count = 0;
     for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
@@ -2595,6 +2625,8 @@ static int kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_r
             return 0;
         }
         roots3[0] = ref[2];
+        cs3[0] = KINOVA_GEN3_COS(roots3[0]);
+        cs3[1] = KINOVA_GEN3_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
@@ -2603,10 +2635,10 @@ static int kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_r
         }
         sing3 = margin3 <= tol * KINOVA_GEN3_IK_SCALE;
         n3 = kinova_gen3_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KINOVA_GEN3_R(0.0),
-                            sing3 ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R3 * R3 : KINOVA_GEN3_R(-1.0), roots3);
+                            sing3 ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R3 * R3 : KINOVA_GEN3_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
-        const kinova_gen3_real v3 = roots3[b3], c3 = KINOVA_GEN3_COS(v3), s3 = KINOVA_GEN3_SIN(v3);
+        const kinova_gen3_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
         kinova_gen3_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 2): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */

@@ -2095,15 +2095,18 @@ void kuka_kr6_r900_sixx_jacobian_dot_qdot(const kuka_kr6_r900_sixx_real q[6], co
 #define KUKA_KR6_R900_SIXX_IK_WRIST_EPS KUKA_KR6_R900_SIXX_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int kuka_kr6_r900_sixx_x_sin_y_cos(kuka_kr6_r900_sixx_real X, kuka_kr6_r900_sixx_real Y, kuka_kr6_r900_sixx_real Z, kuka_kr6_r900_sixx_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int kuka_kr6_r900_sixx_x_sin_y_cos(kuka_kr6_r900_sixx_real X, kuka_kr6_r900_sixx_real Y, kuka_kr6_r900_sixx_real Z, kuka_kr6_r900_sixx_real t[2], kuka_kr6_r900_sixx_real cs[4], int *special)
 {
     const kuka_kr6_r900_sixx_real r2 = X * X + Y * Y;
-    kuka_kr6_r900_sixx_real disc, root, beta;
+    kuka_kr6_r900_sixx_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < KUKA_KR6_R900_SIXX_IK_EPS * KUKA_KR6_R900_SIXX_IK_EPS) {
         if (KUKA_KR6_R900_SIXX_FABS(Z) < KUKA_KR6_R900_SIXX_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2114,10 +2117,17 @@ static int kuka_kr6_r900_sixx_x_sin_y_cos(kuka_kr6_r900_sixx_real X, kuka_kr6_r9
         return 0;
     }
     *special = disc <= KUKA_KR6_R900_SIXX_IK_EPS * r2;
-    root = KUKA_KR6_R900_SIXX_ATAN2(KUKA_KR6_R900_SIXX_SQRT(disc > 0 ? disc : 0), Z);
+    w = KUKA_KR6_R900_SIXX_SQRT(disc > 0 ? disc : 0);
+    root = KUKA_KR6_R900_SIXX_ATAN2(w, Z);
     beta = KUKA_KR6_R900_SIXX_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = KUKA_KR6_R900_SIXX_R(1.0) / KUKA_KR6_R900_SIXX_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2135,11 +2145,11 @@ static kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_angle(kuka_kr6_r900_sixx_real 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int kuka_kr6_r900_sixx_representative(kuka_kr6_r900_sixx_real x, int limited, kuka_kr6_r900_sixx_real low, kuka_kr6_r900_sixx_real high,
-                                      kuka_kr6_r900_sixx_real ref, kuka_kr6_r900_sixx_real *out)
+static int kuka_kr6_r900_sixx_representative_turns(kuka_kr6_r900_sixx_real x, int limited, kuka_kr6_r900_sixx_real low, kuka_kr6_r900_sixx_real high,
+                                            kuka_kr6_r900_sixx_real ref, kuka_kr6_r900_sixx_real *out)
 {
-    kuka_kr6_r900_sixx_real k = KUKA_KR6_R900_SIXX_FLOOR((ref - x) / KUKA_KR6_R900_SIXX_TWO_PI + KUKA_KR6_R900_SIXX_R(0.5));
-    kuka_kr6_r900_sixx_real k_low, k_high;
+    kuka_kr6_r900_sixx_real k, k_low, k_high;
+    k = KUKA_KR6_R900_SIXX_FLOOR((ref - x) / KUKA_KR6_R900_SIXX_TWO_PI + KUKA_KR6_R900_SIXX_R(0.5));
     if (!limited) {
         *out = x + KUKA_KR6_R900_SIXX_TWO_PI * k;
         return 1;
@@ -2158,6 +2168,18 @@ static int kuka_kr6_r900_sixx_representative(kuka_kr6_r900_sixx_real x, int limi
         *out += KUKA_KR6_R900_SIXX_TWO_PI;
     }
     return *out >= low && *out <= high;
+}
+
+/* kuka_kr6_r900_sixx_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int kuka_kr6_r900_sixx_representative(kuka_kr6_r900_sixx_real x, int limited, kuka_kr6_r900_sixx_real low, kuka_kr6_r900_sixx_real high,
+                                      kuka_kr6_r900_sixx_real ref, kuka_kr6_r900_sixx_real *out)
+{
+    if (ref - x > -KUKA_KR6_R900_SIXX_R(3.0) && ref - x < KUKA_KR6_R900_SIXX_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return kuka_kr6_r900_sixx_representative_turns(x, limited, low, high, ref, out);
 }
 
 /* Joint types and the robot file's limits (6 joints). */
@@ -2184,7 +2206,7 @@ static void kuka_kr6_r900_sixx_mul4(kuka_kr6_r900_sixx_real out[16], const kuka_
  * row-major, flags: KUKA_KR6_R900_SIXX_IK_* bits per solution (see kuka_kr6_r900_sixx.h). */
 int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_sixx_real q[48], int flags[8])
 {
-    kuka_kr6_r900_sixx_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    kuka_kr6_r900_sixx_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     kuka_kr6_r900_sixx_real work[16];
     static const kuka_kr6_r900_sixx_real tb_inv[16] = { KUKA_KR6_R900_SIXX_R(1.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(-1.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(-1.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(1.0) };
@@ -2212,22 +2234,22 @@ int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_six
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kuka_kr6_r900_sixx_x_sin_y_cos(-ux, uy, KUKA_KR6_R900_SIXX_R(0.0), thetas1, &sing1);
+    n1 = kuka_kr6_r900_sixx_x_sin_y_cos(-ux, uy, KUKA_KR6_R900_SIXX_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kuka_kr6_r900_sixx_real theta1 = thetas1[b1];
-        const kuka_kr6_r900_sixx_real c1 = KUKA_KR6_R900_SIXX_COS(theta1), s1 = KUKA_KR6_R900_SIXX_SIN(theta1);
+        const kuka_kr6_r900_sixx_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const kuka_kr6_r900_sixx_real A = c1 * ux + s1 * uy - KUKA_KR6_R900_SIXX_R(0.025);
         const kuka_kr6_r900_sixx_real B = uz - KUKA_KR6_R900_SIXX_R(-0.4);
         int n3, b3, sing3 = 0;
-        n3 = kuka_kr6_r900_sixx_x_sin_y_cos(KUKA_KR6_R900_SIXX_R(-0.3822), KUKA_KR6_R900_SIXX_R(0.03185), A * A + B * B - KUKA_KR6_R900_SIXX_R(0.38465), roots3, &sing3);
+        n3 = kuka_kr6_r900_sixx_x_sin_y_cos(KUKA_KR6_R900_SIXX_R(-0.3822), KUKA_KR6_R900_SIXX_R(0.03185), A * A + B * B - KUKA_KR6_R900_SIXX_R(0.38465), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kuka_kr6_r900_sixx_real v3 = roots3[b3];
-            const kuka_kr6_r900_sixx_real c3 = KUKA_KR6_R900_SIXX_COS(v3), s3 = KUKA_KR6_R900_SIXX_SIN(v3);
+            const kuka_kr6_r900_sixx_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const kuka_kr6_r900_sixx_real a11 = KUKA_KR6_R900_SIXX_R(0.035)*c3 - KUKA_KR6_R900_SIXX_R(0.42)*s3 + KUKA_KR6_R900_SIXX_R(0.455), a12 = -KUKA_KR6_R900_SIXX_R(0.42)*c3 - KUKA_KR6_R900_SIXX_R(0.035)*s3, a13 = 0;
             const kuka_kr6_r900_sixx_real a21 = KUKA_KR6_R900_SIXX_R(0.42)*c3 + KUKA_KR6_R900_SIXX_R(0.035)*s3, a22 = KUKA_KR6_R900_SIXX_R(0.035)*c3 - KUKA_KR6_R900_SIXX_R(0.42)*s3 + KUKA_KR6_R900_SIXX_R(0.455), a23 = 0;
             const kuka_kr6_r900_sixx_real det = a11 * a22 - a12 * a21;
-            kuka_kr6_r900_sixx_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            kuka_kr6_r900_sixx_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (KUKA_KR6_R900_SIXX_FABS(det) <= KUKA_KR6_R900_SIXX_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2237,13 +2259,19 @@ int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_six
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = KUKA_KR6_R900_SIXX_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const kuka_kr6_r900_sixx_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const kuka_kr6_r900_sixx_real h2 = KUKA_KR6_R900_SIXX_SQRT(x2 * x2 + y2 * y2);
+                theta2 = KUKA_KR6_R900_SIXX_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = kuka_kr6_r900_sixx_angle(theta2 + KUKA_KR6_R900_SIXX_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = KUKA_KR6_R900_SIXX_COS(theta2);
-            s2 = KUKA_KR6_R900_SIXX_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = s1;
             R03[2] = c1*c2*s3 + c1*c3*s2;
@@ -2258,31 +2286,20 @@ int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_six
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const kuka_kr6_r900_sixx_real rx6[9] = { KUKA_KR6_R900_SIXX_R(1.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(1.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(1.0) };
                 const kuka_kr6_r900_sixx_real mc4 = 1 * M[2];    /* s5 c4 */
                 const kuka_kr6_r900_sixx_real ms4 = 1 * M[5];    /* s5 s4 */
-                const kuka_kr6_r900_sixx_real norm5 = KUKA_KR6_R900_SIXX_SQRT(mc4 * mc4 + ms4 * ms4);
-                const kuka_kr6_r900_sixx_real sign5 = b5 ? -KUKA_KR6_R900_SIXX_R(1.0) : KUKA_KR6_R900_SIXX_R(1.0);
-                static const kuka_kr6_r900_sixx_real offsets[6] = { KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(-1.5707963267948966), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0) };
-                kuka_kr6_r900_sixx_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * KUKA_KR6_R900_SIXX_IK_BRANCH_SHOULDER + b3 * KUKA_KR6_R900_SIXX_IK_BRANCH_ELBOW +
-                        b5 * KUKA_KR6_R900_SIXX_IK_BRANCH_WRIST + (sing1 ? KUKA_KR6_R900_SIXX_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? KUKA_KR6_R900_SIXX_IK_ELBOW_SINGULAR : 0);
-                theta5 = KUKA_KR6_R900_SIXX_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < KUKA_KR6_R900_SIXX_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += KUKA_KR6_R900_SIXX_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = KUKA_KR6_R900_SIXX_ATAN2(sign5 * ms4, sign5 * mc4);
+                const kuka_kr6_r900_sixx_real c5 = 1 * M[8];
+                const kuka_kr6_r900_sixx_real s5 = KUKA_KR6_R900_SIXX_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                kuka_kr6_r900_sixx_real R35[9], N[9], K[9];
+                wrist = s5 < KUKA_KR6_R900_SIXX_IK_WRIST_EPS;
+                theta5 = KUKA_KR6_R900_SIXX_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = KUKA_KR6_R900_SIXX_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = KUKA_KR6_R900_SIXX_COS(theta4);
-                s4 = KUKA_KR6_R900_SIXX_SIN(theta4);
-                c5 = KUKA_KR6_R900_SIXX_COS(theta5);
-                s5 = KUKA_KR6_R900_SIXX_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2304,12 +2321,22 @@ int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_six
                     }
                 }
                 theta6 = KUKA_KR6_R900_SIXX_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const kuka_kr6_r900_sixx_real offsets[6] = { KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(-1.5707963267948966), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0), KUKA_KR6_R900_SIXX_R(0.0) };
+                kuka_kr6_r900_sixx_real values[6];
+                int j, f = b1 * KUKA_KR6_R900_SIXX_IK_BRANCH_SHOULDER + b3 * KUKA_KR6_R900_SIXX_IK_BRANCH_ELBOW +
+                        b5 * KUKA_KR6_R900_SIXX_IK_BRANCH_WRIST + (sing1 ? KUKA_KR6_R900_SIXX_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? KUKA_KR6_R900_SIXX_IK_ELBOW_SINGULAR : 0) + (wrist ? KUKA_KR6_R900_SIXX_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - KUKA_KR6_R900_SIXX_PI : theta4 + KUKA_KR6_R900_SIXX_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - KUKA_KR6_R900_SIXX_PI : theta6 + KUKA_KR6_R900_SIXX_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     kuka_kr6_r900_sixx_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

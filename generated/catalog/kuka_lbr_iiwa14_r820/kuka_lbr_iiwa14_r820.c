@@ -2345,11 +2345,11 @@ static kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_angle(kuka_lbr_iiwa14_r820
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int kuka_lbr_iiwa14_r820_representative(kuka_lbr_iiwa14_r820_real x, int limited, kuka_lbr_iiwa14_r820_real low, kuka_lbr_iiwa14_r820_real high,
-                                      kuka_lbr_iiwa14_r820_real ref, kuka_lbr_iiwa14_r820_real *out)
+static int kuka_lbr_iiwa14_r820_representative_turns(kuka_lbr_iiwa14_r820_real x, int limited, kuka_lbr_iiwa14_r820_real low, kuka_lbr_iiwa14_r820_real high,
+                                            kuka_lbr_iiwa14_r820_real ref, kuka_lbr_iiwa14_r820_real *out)
 {
-    kuka_lbr_iiwa14_r820_real k = KUKA_LBR_IIWA14_R820_FLOOR((ref - x) / KUKA_LBR_IIWA14_R820_TWO_PI + KUKA_LBR_IIWA14_R820_R(0.5));
-    kuka_lbr_iiwa14_r820_real k_low, k_high;
+    kuka_lbr_iiwa14_r820_real k, k_low, k_high;
+    k = KUKA_LBR_IIWA14_R820_FLOOR((ref - x) / KUKA_LBR_IIWA14_R820_TWO_PI + KUKA_LBR_IIWA14_R820_R(0.5));
     if (!limited) {
         *out = x + KUKA_LBR_IIWA14_R820_TWO_PI * k;
         return 1;
@@ -2370,6 +2370,18 @@ static int kuka_lbr_iiwa14_r820_representative(kuka_lbr_iiwa14_r820_real x, int 
     return *out >= low && *out <= high;
 }
 
+/* kuka_lbr_iiwa14_r820_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int kuka_lbr_iiwa14_r820_representative(kuka_lbr_iiwa14_r820_real x, int limited, kuka_lbr_iiwa14_r820_real low, kuka_lbr_iiwa14_r820_real high,
+                                      kuka_lbr_iiwa14_r820_real ref, kuka_lbr_iiwa14_r820_real *out)
+{
+    if (ref - x > -KUKA_LBR_IIWA14_R820_R(3.0) && ref - x < KUKA_LBR_IIWA14_R820_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return kuka_lbr_iiwa14_r820_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int kuka_lbr_iiwa14_r820_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int kuka_lbr_iiwa14_r820_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
@@ -2378,18 +2390,35 @@ static const kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_high[7] = { KUKA_LBR
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int kuka_lbr_iiwa14_r820_roots(kuka_lbr_iiwa14_r820_real X, kuka_lbr_iiwa14_r820_real Y, kuka_lbr_iiwa14_r820_real Z, kuka_lbr_iiwa14_r820_real D, kuka_lbr_iiwa14_r820_real merge, kuka_lbr_iiwa14_r820_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int kuka_lbr_iiwa14_r820_roots(kuka_lbr_iiwa14_r820_real X, kuka_lbr_iiwa14_r820_real Y, kuka_lbr_iiwa14_r820_real Z, kuka_lbr_iiwa14_r820_real D, kuka_lbr_iiwa14_r820_real merge, kuka_lbr_iiwa14_r820_real t[2], kuka_lbr_iiwa14_r820_real cs[4])
 {
     const kuka_lbr_iiwa14_r820_real beta = KUKA_LBR_IIWA14_R820_ATAN2(X, Y);
-    kuka_lbr_iiwa14_r820_real root;
-    if (D <= merge) {
+    const kuka_lbr_iiwa14_r820_real w = KUKA_LBR_IIWA14_R820_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    kuka_lbr_iiwa14_r820_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + KUKA_LBR_IIWA14_R820_ATAN2(KUKA_LBR_IIWA14_R820_R(0.0), Z);
+        cs[0] = KUKA_LBR_IIWA14_R820_COS(t[0]);
+        cs[1] = KUKA_LBR_IIWA14_R820_SIN(t[0]);
         return 1;
     }
-    root = KUKA_LBR_IIWA14_R820_ATAN2(KUKA_LBR_IIWA14_R820_SQRT(D), Z);
+    root = KUKA_LBR_IIWA14_R820_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = KUKA_LBR_IIWA14_R820_R(1.0) / KUKA_LBR_IIWA14_R820_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = KUKA_LBR_IIWA14_R820_COS(t[0]);
+        cs[1] = KUKA_LBR_IIWA14_R820_SIN(t[0]);
+        cs[2] = KUKA_LBR_IIWA14_R820_COS(t[1]);
+        cs[3] = KUKA_LBR_IIWA14_R820_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -2472,6 +2501,7 @@ static int kuka_lbr_iiwa14_r820_ik_two(const kuka_lbr_iiwa14_r820_real d[12], co
 {
     const kuka_lbr_iiwa14_r820_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const kuka_lbr_iiwa14_r820_real R = KUKA_LBR_IIWA14_R820_SQRT(X * X + Y * Y), margin = R - KUKA_LBR_IIWA14_R820_FABS(Z);
+    kuka_lbr_iiwa14_r820_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
     if (R <= tol) {
         if (KUKA_LBR_IIWA14_R820_FABS(Z) > tol) {
             return 0;
@@ -2485,7 +2515,7 @@ static int kuka_lbr_iiwa14_r820_ik_two(const kuka_lbr_iiwa14_r820_real d[12], co
     }
     *singular = margin <= tol;
     return kuka_lbr_iiwa14_r820_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA14_R820_R(0.0),
-                           *singular ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R * R : KUKA_LBR_IIWA14_R820_R(-1.0), v);
+                           *singular ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R * R : KUKA_LBR_IIWA14_R820_R(-1.0), v, cs);
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2518,7 +2548,7 @@ static int kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T[
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const kuka_lbr_iiwa14_r820_real sz0 = KUKA_LBR_IIWA14_R820_R(0.36), sz1 = KUKA_LBR_IIWA14_R820_R(0.0), wz3 = KUKA_LBR_IIWA14_R820_R(0.4), wz5 = KUKA_LBR_IIWA14_R820_R(0.0);
     const kuka_lbr_iiwa14_r820_real tol = KUKA_LBR_IIWA14_R820_IK_EPS * KUKA_LBR_IIWA14_R820_IK_SCALE;
-    kuka_lbr_iiwa14_r820_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    kuka_lbr_iiwa14_r820_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
     kuka_lbr_iiwa14_r820_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0, count = 0;
     for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
@@ -2552,6 +2582,8 @@ static int kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T[
             return 0;
         }
         roots3[0] = ref[2];
+        cs3[0] = KUKA_LBR_IIWA14_R820_COS(roots3[0]);
+        cs3[1] = KUKA_LBR_IIWA14_R820_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
@@ -2560,10 +2592,10 @@ static int kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T[
         }
         sing3 = margin3 <= tol * KUKA_LBR_IIWA14_R820_IK_SCALE;
         n3 = kuka_lbr_iiwa14_r820_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA14_R820_R(0.0),
-                            sing3 ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R3 * R3 : KUKA_LBR_IIWA14_R820_R(-1.0), roots3);
+                            sing3 ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R3 * R3 : KUKA_LBR_IIWA14_R820_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
-        const kuka_lbr_iiwa14_r820_real v3 = roots3[b3], c3 = KUKA_LBR_IIWA14_R820_COS(v3), s3 = KUKA_LBR_IIWA14_R820_SIN(v3);
+        const kuka_lbr_iiwa14_r820_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
         kuka_lbr_iiwa14_r820_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 2): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */

@@ -2078,15 +2078,18 @@ void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const stau
 #define STAUBLI_TX2_60_IK_WRIST_EPS STAUBLI_TX2_60_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real Y, staubli_tx2_60_real Z, staubli_tx2_60_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real Y, staubli_tx2_60_real Z, staubli_tx2_60_real t[2], staubli_tx2_60_real cs[4], int *special)
 {
     const staubli_tx2_60_real r2 = X * X + Y * Y;
-    staubli_tx2_60_real disc, root, beta;
+    staubli_tx2_60_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < STAUBLI_TX2_60_IK_EPS * STAUBLI_TX2_60_IK_EPS) {
         if (STAUBLI_TX2_60_FABS(Z) < STAUBLI_TX2_60_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2097,10 +2100,17 @@ static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real
         return 0;
     }
     *special = disc <= STAUBLI_TX2_60_IK_EPS * r2;
-    root = STAUBLI_TX2_60_ATAN2(STAUBLI_TX2_60_SQRT(disc > 0 ? disc : 0), Z);
+    w = STAUBLI_TX2_60_SQRT(disc > 0 ? disc : 0);
+    root = STAUBLI_TX2_60_ATAN2(w, Z);
     beta = STAUBLI_TX2_60_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = STAUBLI_TX2_60_R(1.0) / STAUBLI_TX2_60_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2118,11 +2128,11 @@ static staubli_tx2_60_real staubli_tx2_60_angle(staubli_tx2_60_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int staubli_tx2_60_representative(staubli_tx2_60_real x, int limited, staubli_tx2_60_real low, staubli_tx2_60_real high,
-                                      staubli_tx2_60_real ref, staubli_tx2_60_real *out)
+static int staubli_tx2_60_representative_turns(staubli_tx2_60_real x, int limited, staubli_tx2_60_real low, staubli_tx2_60_real high,
+                                            staubli_tx2_60_real ref, staubli_tx2_60_real *out)
 {
-    staubli_tx2_60_real k = STAUBLI_TX2_60_FLOOR((ref - x) / STAUBLI_TX2_60_TWO_PI + STAUBLI_TX2_60_R(0.5));
-    staubli_tx2_60_real k_low, k_high;
+    staubli_tx2_60_real k, k_low, k_high;
+    k = STAUBLI_TX2_60_FLOOR((ref - x) / STAUBLI_TX2_60_TWO_PI + STAUBLI_TX2_60_R(0.5));
     if (!limited) {
         *out = x + STAUBLI_TX2_60_TWO_PI * k;
         return 1;
@@ -2143,6 +2153,18 @@ static int staubli_tx2_60_representative(staubli_tx2_60_real x, int limited, sta
     return *out >= low && *out <= high;
 }
 
+/* staubli_tx2_60_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int staubli_tx2_60_representative(staubli_tx2_60_real x, int limited, staubli_tx2_60_real low, staubli_tx2_60_real high,
+                                      staubli_tx2_60_real ref, staubli_tx2_60_real *out)
+{
+    if (ref - x > -STAUBLI_TX2_60_R(3.0) && ref - x < STAUBLI_TX2_60_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return staubli_tx2_60_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int staubli_tx2_60_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int staubli_tx2_60_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2153,7 +2175,7 @@ static const staubli_tx2_60_real staubli_tx2_60_high[6] = { STAUBLI_TX2_60_R(3.1
  * row-major, flags: STAUBLI_TX2_60_IK_* bits per solution (see staubli_tx2_60.h). */
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8])
 {
-    staubli_tx2_60_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    staubli_tx2_60_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
@@ -2170,22 +2192,22 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = staubli_tx2_60_x_sin_y_cos(-ux, uy, STAUBLI_TX2_60_R(0.02), thetas1, &sing1);
+    n1 = staubli_tx2_60_x_sin_y_cos(-ux, uy, STAUBLI_TX2_60_R(0.02), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const staubli_tx2_60_real theta1 = thetas1[b1];
-        const staubli_tx2_60_real c1 = STAUBLI_TX2_60_COS(theta1), s1 = STAUBLI_TX2_60_SIN(theta1);
+        const staubli_tx2_60_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const staubli_tx2_60_real A = c1 * ux + s1 * uy;
         const staubli_tx2_60_real B = uz - STAUBLI_TX2_60_R(0.375);
         int n3, b3, sing3 = 0;
-        n3 = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802), roots3, &sing3);
+        n3 = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const staubli_tx2_60_real v3 = roots3[b3];
-            const staubli_tx2_60_real c3 = STAUBLI_TX2_60_COS(v3), s3 = STAUBLI_TX2_60_SIN(v3);
+            const staubli_tx2_60_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const staubli_tx2_60_real a11 = STAUBLI_TX2_60_R(0.31)*s3 + STAUBLI_TX2_60_R(0.29), a12 = STAUBLI_TX2_60_R(0.31)*c3, a13 = 0;
             const staubli_tx2_60_real a21 = STAUBLI_TX2_60_R(0.31)*c3, a22 = -STAUBLI_TX2_60_R(0.31)*s3 + STAUBLI_TX2_60_R(-0.29), a23 = 0;
             const staubli_tx2_60_real det = a11 * a22 - a12 * a21;
-            staubli_tx2_60_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            staubli_tx2_60_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (STAUBLI_TX2_60_FABS(det) <= STAUBLI_TX2_60_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2195,13 +2217,19 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = STAUBLI_TX2_60_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const staubli_tx2_60_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const staubli_tx2_60_real h2 = STAUBLI_TX2_60_SQRT(x2 * x2 + y2 * y2);
+                theta2 = STAUBLI_TX2_60_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = staubli_tx2_60_angle(theta2 + STAUBLI_TX2_60_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = STAUBLI_TX2_60_COS(theta2);
-            s2 = STAUBLI_TX2_60_SIN(theta2);
             R03[0] = c1*c2*c3 - c1*s2*s3;
             R03[1] = -s1;
             R03[2] = c1*c2*s3 + c1*c3*s2;
@@ -2216,31 +2244,20 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const staubli_tx2_60_real rx6[9] = { STAUBLI_TX2_60_R(1.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(1.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(1.0) };
                 const staubli_tx2_60_real mc4 = 1 * M[2];    /* s5 c4 */
                 const staubli_tx2_60_real ms4 = 1 * M[5];    /* s5 s4 */
-                const staubli_tx2_60_real norm5 = STAUBLI_TX2_60_SQRT(mc4 * mc4 + ms4 * ms4);
-                const staubli_tx2_60_real sign5 = b5 ? -STAUBLI_TX2_60_R(1.0) : STAUBLI_TX2_60_R(1.0);
-                static const staubli_tx2_60_real offsets[6] = { STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(-1.5707963267948966), STAUBLI_TX2_60_R(1.5707963267948966), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0) };
-                staubli_tx2_60_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * STAUBLI_TX2_60_IK_BRANCH_SHOULDER + b3 * STAUBLI_TX2_60_IK_BRANCH_ELBOW +
-                        b5 * STAUBLI_TX2_60_IK_BRANCH_WRIST + (sing1 ? STAUBLI_TX2_60_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? STAUBLI_TX2_60_IK_ELBOW_SINGULAR : 0);
-                theta5 = STAUBLI_TX2_60_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < STAUBLI_TX2_60_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += STAUBLI_TX2_60_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = STAUBLI_TX2_60_ATAN2(sign5 * ms4, sign5 * mc4);
+                const staubli_tx2_60_real c5 = 1 * M[8];
+                const staubli_tx2_60_real s5 = STAUBLI_TX2_60_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                staubli_tx2_60_real R35[9], N[9], K[9];
+                wrist = s5 < STAUBLI_TX2_60_IK_WRIST_EPS;
+                theta5 = STAUBLI_TX2_60_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = STAUBLI_TX2_60_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = STAUBLI_TX2_60_COS(theta4);
-                s4 = STAUBLI_TX2_60_SIN(theta4);
-                c5 = STAUBLI_TX2_60_COS(theta5);
-                s5 = STAUBLI_TX2_60_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2262,12 +2279,22 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
                     }
                 }
                 theta6 = STAUBLI_TX2_60_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const staubli_tx2_60_real offsets[6] = { STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(-1.5707963267948966), STAUBLI_TX2_60_R(1.5707963267948966), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0) };
+                staubli_tx2_60_real values[6];
+                int j, f = b1 * STAUBLI_TX2_60_IK_BRANCH_SHOULDER + b3 * STAUBLI_TX2_60_IK_BRANCH_ELBOW +
+                        b5 * STAUBLI_TX2_60_IK_BRANCH_WRIST + (sing1 ? STAUBLI_TX2_60_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? STAUBLI_TX2_60_IK_ELBOW_SINGULAR : 0) + (wrist ? STAUBLI_TX2_60_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - STAUBLI_TX2_60_PI : theta4 + STAUBLI_TX2_60_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - STAUBLI_TX2_60_PI : theta6 + STAUBLI_TX2_60_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     staubli_tx2_60_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];

@@ -2413,11 +2413,11 @@ static ufactory_xarm7_real ufactory_xarm7_angle(ufactory_xarm7_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int ufactory_xarm7_representative(ufactory_xarm7_real x, int limited, ufactory_xarm7_real low, ufactory_xarm7_real high,
-                                      ufactory_xarm7_real ref, ufactory_xarm7_real *out)
+static int ufactory_xarm7_representative_turns(ufactory_xarm7_real x, int limited, ufactory_xarm7_real low, ufactory_xarm7_real high,
+                                            ufactory_xarm7_real ref, ufactory_xarm7_real *out)
 {
-    ufactory_xarm7_real k = UFACTORY_XARM7_FLOOR((ref - x) / UFACTORY_XARM7_TWO_PI + UFACTORY_XARM7_R(0.5));
-    ufactory_xarm7_real k_low, k_high;
+    ufactory_xarm7_real k, k_low, k_high;
+    k = UFACTORY_XARM7_FLOOR((ref - x) / UFACTORY_XARM7_TWO_PI + UFACTORY_XARM7_R(0.5));
     if (!limited) {
         *out = x + UFACTORY_XARM7_TWO_PI * k;
         return 1;
@@ -2438,6 +2438,18 @@ static int ufactory_xarm7_representative(ufactory_xarm7_real x, int limited, ufa
     return *out >= low && *out <= high;
 }
 
+/* ufactory_xarm7_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int ufactory_xarm7_representative(ufactory_xarm7_real x, int limited, ufactory_xarm7_real low, ufactory_xarm7_real high,
+                                      ufactory_xarm7_real ref, ufactory_xarm7_real *out)
+{
+    if (ref - x > -UFACTORY_XARM7_R(3.0) && ref - x < UFACTORY_XARM7_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return ufactory_xarm7_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int ufactory_xarm7_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int ufactory_xarm7_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
@@ -2446,18 +2458,35 @@ static const ufactory_xarm7_real ufactory_xarm7_high[7] = { UFACTORY_XARM7_R(6.2
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int ufactory_xarm7_roots(ufactory_xarm7_real X, ufactory_xarm7_real Y, ufactory_xarm7_real Z, ufactory_xarm7_real D, ufactory_xarm7_real merge, ufactory_xarm7_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int ufactory_xarm7_roots(ufactory_xarm7_real X, ufactory_xarm7_real Y, ufactory_xarm7_real Z, ufactory_xarm7_real D, ufactory_xarm7_real merge, ufactory_xarm7_real t[2], ufactory_xarm7_real cs[4])
 {
     const ufactory_xarm7_real beta = UFACTORY_XARM7_ATAN2(X, Y);
-    ufactory_xarm7_real root;
-    if (D <= merge) {
+    const ufactory_xarm7_real w = UFACTORY_XARM7_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    ufactory_xarm7_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + UFACTORY_XARM7_ATAN2(UFACTORY_XARM7_R(0.0), Z);
+        cs[0] = UFACTORY_XARM7_COS(t[0]);
+        cs[1] = UFACTORY_XARM7_SIN(t[0]);
         return 1;
     }
-    root = UFACTORY_XARM7_ATAN2(UFACTORY_XARM7_SQRT(D), Z);
+    root = UFACTORY_XARM7_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = UFACTORY_XARM7_R(1.0) / UFACTORY_XARM7_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = UFACTORY_XARM7_COS(t[0]);
+        cs[1] = UFACTORY_XARM7_SIN(t[0]);
+        cs[2] = UFACTORY_XARM7_COS(t[1]);
+        cs[3] = UFACTORY_XARM7_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -2540,6 +2569,7 @@ static int ufactory_xarm7_ik_two(const ufactory_xarm7_real d[12], const ufactory
 {
     const ufactory_xarm7_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const ufactory_xarm7_real R = UFACTORY_XARM7_SQRT(X * X + Y * Y), margin = R - UFACTORY_XARM7_FABS(Z);
+    ufactory_xarm7_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
     if (R <= tol) {
         if (UFACTORY_XARM7_FABS(Z) > tol) {
             return 0;
@@ -2553,7 +2583,7 @@ static int ufactory_xarm7_ik_two(const ufactory_xarm7_real d[12], const ufactory
     }
     *singular = margin <= tol;
     return ufactory_xarm7_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : UFACTORY_XARM7_R(0.0),
-                           *singular ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R * R : UFACTORY_XARM7_R(-1.0), v);
+                           *singular ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R * R : UFACTORY_XARM7_R(-1.0), v, cs);
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2586,7 +2616,7 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const ufactory_xarm7_real sz0 = UFACTORY_XARM7_R(0.0), sz1 = UFACTORY_XARM7_R(0.3425), wz3 = UFACTORY_XARM7_R(0.0), wz5 = UFACTORY_XARM7_R(0.267);
     const ufactory_xarm7_real tol = UFACTORY_XARM7_IK_EPS * UFACTORY_XARM7_IK_SCALE;
-    ufactory_xarm7_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2];
+    ufactory_xarm7_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
     ufactory_xarm7_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0, count = 0;
     for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
@@ -2618,6 +2648,8 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
             return 0;
         }
         roots3[0] = ref[2];
+        cs3[0] = UFACTORY_XARM7_COS(roots3[0]);
+        cs3[1] = UFACTORY_XARM7_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
@@ -2626,10 +2658,10 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
         }
         sing3 = margin3 <= tol * UFACTORY_XARM7_IK_SCALE;
         n3 = ufactory_xarm7_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : UFACTORY_XARM7_R(0.0),
-                            sing3 ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R3 * R3 : UFACTORY_XARM7_R(-1.0), roots3);
+                            sing3 ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R3 * R3 : UFACTORY_XARM7_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
-        const ufactory_xarm7_real v3 = roots3[b3], c3 = UFACTORY_XARM7_COS(v3), s3 = UFACTORY_XARM7_SIN(v3);
+        const ufactory_xarm7_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
         ufactory_xarm7_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */

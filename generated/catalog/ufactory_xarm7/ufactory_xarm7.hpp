@@ -1365,6 +1365,10 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     using std::ceil;
     using std::floor;
     const Scalar two_pi = Scalar(6.283185307179586);
+    if (ref - x > Scalar(-3) && ref - x < Scalar(3) && (!limited || (x >= low && x <= high))) {
+        out = x;                 // k = 0 below, for sure (3 < pi): the common case, no floor
+        return true;
+    }
     Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
     if (!limited) {
         out = x + two_pi * k;
@@ -1408,20 +1412,39 @@ namespace detail {
 
 // The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
 // with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
-// where D <= merge. Returns how many (1 or 2).
+// where D <= merge. Returns how many (1 or 2); cs holds their cosines and sines (c0, s0,
+// c1, s1).
 template <typename Scalar>
-inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2])
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
 {
     using std::atan2;
+    using std::cos;
+    using std::sin;
     using std::sqrt;
     const Scalar beta = atan2(X, Y);
-    if (D <= merge) {
+    const Scalar w = sqrt(D > Scalar(0) ? D : Scalar(0)), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    if (D <= merge) {            // one root: a singular pose, rare
         t[0] = beta + atan2(Scalar(0), Z);
+        cs[0] = cos(t[0]);
+        cs[1] = sin(t[0]);
         return 1;
     }
-    const Scalar root = atan2(sqrt(D), Z);
+    const Scalar root = atan2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > Scalar(0)) {
+        // cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call
+        const Scalar scale = Scalar(1) / sqrt(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = cos(t[0]);
+        cs[1] = sin(t[0]);
+        cs[2] = cos(t[1]);
+        cs[3] = sin(t[1]);
+    }
     return 2;
 }
 
@@ -1499,8 +1522,9 @@ inline int ik_two(const Scalar d[12], const Scalar g[3], const Scalar w[3], Scal
     }
     singular = margin <= tol;
     const Scalar root_eps = ik_root_eps<Scalar>();
+    Scalar cs[4];                 // unused: the callers turn by v, most by an atan2 of their own
     return roots<Scalar>(X, Y, Z, margin > Scalar(0) ? (R - Z) * (R + Z) : Scalar(0),
-                         singular ? root_eps * root_eps * R * R : Scalar(-1), v);
+                         singular ? root_eps * root_eps * R * R : Scalar(-1), v, cs);
 }
 
 // x in Rz(x) h = w from the (x, y) of h and w; singular where h is on the axis (x = free).
@@ -1573,7 +1597,7 @@ inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, S
     const Scalar Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
                        m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / Scalar(2) - u[2] * m[2];
     const Scalar R3 = sqrt(X3 * X3 + Y3 * Y3), margin3 = R3 - abs(Z3);
-    Scalar roots3[2];
+    Scalar roots3[2], cs3[4];
     int n3;
     bool sing3;
     if (R3 <= tol * scale) {      // this q_free leaves |W - S| to the elbow's axis
@@ -1581,6 +1605,8 @@ inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, S
             return out;
         }
         roots3[0] = ref[2];
+        cs3[0] = cos(roots3[0]);
+        cs3[1] = sin(roots3[0]);
         n3 = 1;
         sing3 = true;
     } else {
@@ -1589,10 +1615,10 @@ inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, S
         }
         sing3 = margin3 <= tol * scale;
         n3 = roots<Scalar>(X3, Y3, Z3, margin3 > Scalar(0) ? (R3 - Z3) * (R3 + Z3) : Scalar(0),
-                           sing3 ? root_eps * root_eps * R3 * R3 : Scalar(-1), roots3);
+                           sing3 ? root_eps * root_eps * R3 * R3 : Scalar(-1), roots3, cs3);
     }
     for (int b3 = 0; b3 < n3; ++b3) {
-        const Scalar v3 = roots3[b3], c3 = cos(v3), s3 = sin(v3);
+        const Scalar v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
         // Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S
         Scalar g[3], roots2[2];
         ik_turned<Scalar>(D2, c3, s3, u, g);

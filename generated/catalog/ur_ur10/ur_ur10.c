@@ -2074,11 +2074,11 @@ static ur_ur10_real ur_ur10_angle(ur_ur10_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int ur_ur10_representative(ur_ur10_real x, int limited, ur_ur10_real low, ur_ur10_real high,
-                                      ur_ur10_real ref, ur_ur10_real *out)
+static int ur_ur10_representative_turns(ur_ur10_real x, int limited, ur_ur10_real low, ur_ur10_real high,
+                                            ur_ur10_real ref, ur_ur10_real *out)
 {
-    ur_ur10_real k = UR_UR10_FLOOR((ref - x) / UR_UR10_TWO_PI + UR_UR10_R(0.5));
-    ur_ur10_real k_low, k_high;
+    ur_ur10_real k, k_low, k_high;
+    k = UR_UR10_FLOOR((ref - x) / UR_UR10_TWO_PI + UR_UR10_R(0.5));
     if (!limited) {
         *out = x + UR_UR10_TWO_PI * k;
         return 1;
@@ -2099,6 +2099,18 @@ static int ur_ur10_representative(ur_ur10_real x, int limited, ur_ur10_real low,
     return *out >= low && *out <= high;
 }
 
+/* ur_ur10_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int ur_ur10_representative(ur_ur10_real x, int limited, ur_ur10_real low, ur_ur10_real high,
+                                      ur_ur10_real ref, ur_ur10_real *out)
+{
+    if (ref - x > -UR_UR10_R(3.0) && ref - x < UR_UR10_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return ur_ur10_representative_turns(x, limited, low, high, ref, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int ur_ur10_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int ur_ur10_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2107,18 +2119,35 @@ static const ur_ur10_real ur_ur10_high[6] = { UR_UR10_R(6.283185307179586), UR_U
 
 /* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
  * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2). */
-static int ur_ur10_roots(ur_ur10_real X, ur_ur10_real Y, ur_ur10_real Z, ur_ur10_real D, ur_ur10_real merge, ur_ur10_real t[2])
+ * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
+ * sines (c0, s0, c1, s1). */
+static int ur_ur10_roots(ur_ur10_real X, ur_ur10_real Y, ur_ur10_real Z, ur_ur10_real D, ur_ur10_real merge, ur_ur10_real t[2], ur_ur10_real cs[4])
 {
     const ur_ur10_real beta = UR_UR10_ATAN2(X, Y);
-    ur_ur10_real root;
-    if (D <= merge) {
+    const ur_ur10_real w = UR_UR10_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    ur_ur10_real root, scale;
+    if (D <= merge) {             /* one root: a singular pose, rare */
         t[0] = beta + UR_UR10_ATAN2(UR_UR10_R(0.0), Z);
+        cs[0] = UR_UR10_COS(t[0]);
+        cs[1] = UR_UR10_SIN(t[0]);
         return 1;
     }
-    root = UR_UR10_ATAN2(UR_UR10_SQRT(D), Z);
+    root = UR_UR10_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > 0) {
+        /* cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call */
+        scale = UR_UR10_R(1.0) / UR_UR10_SQRT(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = UR_UR10_COS(t[0]);
+        cs[1] = UR_UR10_SIN(t[0]);
+        cs[2] = UR_UR10_COS(t[1]);
+        cs[3] = UR_UR10_SIN(t[1]);
+    }
     return 2;
 }
 
@@ -2150,12 +2179,12 @@ static int ur_ur10_wrist_phi(ur_ur10_real vx, ur_ur10_real vy, ur_ur10_real phi0
     const ur_ur10_real X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
     const ur_ur10_real Z = (norm * norm + length * length - rho * rho) / 2;
     const ur_ur10_real R = UR_UR10_SQRT(X * X + Y * Y), D = (R - Z) * (R + Z);
-    ur_ur10_real roots[2];
+    ur_ur10_real roots[2], cs[4];
     int n;
     if (low > high + tol || norm * length <= tol * UR_UR10_IK_SCALE) {
         return 0;
     }
-    n = ur_ur10_roots(X, Y, Z, D > 0 ? D : 0, UR_UR10_R(0.0), roots);
+    n = ur_ur10_roots(X, Y, Z, D > 0 ? D : 0, UR_UR10_R(0.0), roots, cs);
     *phi = roots[0];
     if (n == 2 && UR_UR10_FABS(ur_ur10_angle(roots[1] - phi0)) < UR_UR10_FABS(ur_ur10_angle(roots[0] - phi0))) {
         *phi = roots[1];
@@ -2198,13 +2227,15 @@ static int ur_ur10_ik_solve(const ur_ur10_real T[16], const ur_ur10_real *q_ref,
     /* Step 1, theta1: u . W = K for the direction u(theta1) of axes 2-4: X s1 + Y c1 = Z */
     const ur_ur10_real X1 = wx, Y1 = -wy, Z1 = UR_UR10_R(0.163941);
     const ur_ur10_real R1 = UR_UR10_SQRT(X1 * X1 + Y1 * Y1);
-    ur_ur10_real roots1[2];
+    ur_ur10_real roots1[2], cs1[4];
     int n1, b1, sing1, count = 0;
     if (R1 <= tol) {              /* W on axis 1: theta1 free where Z = 0 */
         if (UR_UR10_FABS(Z1) > tol) {
             return 0;
         }
         roots1[0] = q_ref ? q_ref[0] + offsets[0] : offsets[0];
+        cs1[0] = UR_UR10_COS(roots1[0]);
+        cs1[1] = UR_UR10_SIN(roots1[0]);
         n1 = 1;
         sing1 = 1;
     } else {
@@ -2213,38 +2244,49 @@ static int ur_ur10_ik_solve(const ur_ur10_real T[16], const ur_ur10_real *q_ref,
             return 0;
         }
         sing1 = UR_UR10_FABS(margin) <= tol;
-        n1 = ur_ur10_roots(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), UR_UR10_IK_ROOT_EPS * UR_UR10_IK_ROOT_EPS * R1 * R1, roots1);
+        n1 = ur_ur10_roots(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), UR_UR10_IK_ROOT_EPS * UR_UR10_IK_ROOT_EPS * R1 * R1, roots1, cs1);
     }
     for (b1 = 0; b1 < n1; ++b1) {
-        const ur_ur10_real theta1 = roots1[b1], c1 = UR_UR10_COS(theta1), s1 = UR_UR10_SIN(theta1);
+        const ur_ur10_real theta1 = roots1[b1], c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         /* m = r^T u: u seen from the tool; |m_xy| = |u x z6| */
         const ur_ur10_real mx = -c1*r21 + r11*s1, my = -c1*r22 + r12*s1, mz = -c1*r23 + r13*s1;
         const int wrist = UR_UR10_SQRT(mx * mx + my * my) <= UR_UR10_IK_WRIST_EPS;   /* axis 6 parallel to axes 2-4 */
         /* Step 2, theta5: mz = u . z6, X s5 + Y c5 = Z with X = 0; D by |m| = 1 */
         const ur_ur10_real Y5 = UR_UR10_R(1.0), Z5 = mz, D5 = mx*mx + my*my;
-        ur_ur10_real roots5[2];
+        ur_ur10_real roots5[2], cs5[4];
         int n5, b5;
         if (D5 < -UR_UR10_IK_WRIST_EPS * Y5 * Y5) {
             continue;             /* no theta5 turns axis 6 to this angle with u */
         }
-        n5 = ur_ur10_roots(UR_UR10_R(0.0), Y5, Z5, wrist ? UR_UR10_R(0.0) : D5, UR_UR10_R(0.0), roots5);
+        n5 = ur_ur10_roots(UR_UR10_R(0.0), Y5, Z5, wrist ? UR_UR10_R(0.0) : D5, UR_UR10_R(0.0), roots5, cs5);
         for (b5 = 0; b5 < n5; ++b5) {
-            const ur_ur10_real theta5 = roots5[b5], c5 = UR_UR10_COS(theta5), s5 = UR_UR10_SIN(theta5);
+            const ur_ur10_real theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
             /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
-            ur_ur10_real theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) :
-                                UR_UR10_ATAN2(-my*s5, mx*s5);
-            const ur_ur10_real c6 = UR_UR10_COS(theta6), s6 = UR_UR10_SIN(theta6);
+            const ur_ur10_real y6 = -my*s5, x6 = mx*s5, h6 = UR_UR10_SQRT(x6 * x6 + y6 * y6);
+            ur_ur10_real theta6, c6, s6, phi, cphi, sphi, yphi, xphi, hphi;
+            if (wrist || !(h6 > 0)) {
+                theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR_UR10_ATAN2(y6, x6);
+                c6 = UR_UR10_COS(theta6);
+                s6 = UR_UR10_SIN(theta6);
+            } else {
+                theta6 = UR_UR10_ATAN2(y6, x6);
+                c6 = x6 / h6;
+                s6 = y6 / h6;
+            }
             /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
              * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
-            ur_ur10_real phi = UR_UR10_ATAN2(-c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6),
-                                       c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5));
-            ur_ur10_real cphi = UR_UR10_COS(phi), sphi = UR_UR10_SIN(phi);
+            yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
+            xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
+            hphi = UR_UR10_SQRT(xphi * xphi + yphi * yphi);
+            phi = UR_UR10_ATAN2(yphi, xphi);
+            cphi = hphi > 0 ? xphi / hphi : UR_UR10_R(1.0);
+            sphi = hphi > 0 ? yphi / hphi : UR_UR10_R(0.0);
             /* Step 5, a planar 2R (a2 = UR_UR10_R(-0.612), a3 = UR_UR10_R(-0.5723)) to (ox, oy): W in the
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur10_real ox = c1*wx + s1*wy - UR_UR10_R(0.1157)*sphi, oy = UR_UR10_R(0.1157)*cphi + wz + UR_UR10_R(-0.1273);
             ur_ur10_real rho = UR_UR10_SQRT(ox * ox + oy * oy);
             ur_ur10_real stretch = UR_UR10_R(1.1843) - rho, fold = rho - UR_UR10_R(0.0397);
-            ur_ur10_real roots3[2], D3;
+            ur_ur10_real roots3[2], cs3[4], D3;
             int n3, b3, sing3;
             if (wrist && (stretch < -tol || fold < -tol)) {
                 /* The preferred theta6 leaves the 2R out of reach: move phi, and theta6 with it */
@@ -2269,9 +2311,9 @@ static int ur_ur10_ik_solve(const ur_ur10_real T[16], const ur_ur10_real *q_ref,
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
             D3 = (stretch > 0 ? stretch : 0) * (UR_UR10_R(1.1843) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR10_R(0.0397));
             n3 = ur_ur10_roots(UR_UR10_R(0.0), UR_UR10_R(0.7004952), rho * rho - UR_UR10_R(0.70207129), D3,
-                                sing3 ? UR_UR10_IK_ROOT_EPS * UR_UR10_IK_ROOT_EPS * UR_UR10_R(0.7004952) * UR_UR10_R(0.7004952) : UR_UR10_R(-1.0), roots3);
+                                sing3 ? UR_UR10_IK_ROOT_EPS * UR_UR10_IK_ROOT_EPS * UR_UR10_R(0.7004952) * UR_UR10_R(0.7004952) : UR_UR10_R(-1.0), roots3, cs3);
             for (b3 = 0; b3 < n3; ++b3) {
-                const ur_ur10_real theta3 = roots3[b3], c3 = UR_UR10_COS(theta3), s3 = UR_UR10_SIN(theta3);
+                const ur_ur10_real theta3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
                 const ur_ur10_real k1 = -UR_UR10_R(0.5723)*c3 + UR_UR10_R(-0.612), k2 = -UR_UR10_R(0.5723)*s3;    /* (ox, oy) = Rz(theta2)(k1, k2) */
                 ur_ur10_real theta2, values[6];
                 int j, f = b1 * UR_UR10_IK_BRANCH_SHOULDER + b3 * UR_UR10_IK_BRANCH_ELBOW +

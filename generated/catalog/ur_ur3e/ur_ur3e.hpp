@@ -1155,6 +1155,10 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     using std::ceil;
     using std::floor;
     const Scalar two_pi = Scalar(6.283185307179586);
+    if (ref - x > Scalar(-3) && ref - x < Scalar(3) && (!limited || (x >= low && x <= high))) {
+        out = x;                 // k = 0 below, for sure (3 < pi): the common case, no floor
+        return true;
+    }
     Scalar k = floor((ref - x) / two_pi + Scalar(0.5));
     if (!limited) {
         out = x + two_pi * k;
@@ -1198,20 +1202,39 @@ namespace detail {
 
 // The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
 // with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
-// where D <= merge. Returns how many (1 or 2).
+// where D <= merge. Returns how many (1 or 2); cs holds their cosines and sines (c0, s0,
+// c1, s1).
 template <typename Scalar>
-inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2])
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
 {
     using std::atan2;
+    using std::cos;
+    using std::sin;
     using std::sqrt;
     const Scalar beta = atan2(X, Y);
-    if (D <= merge) {
+    const Scalar w = sqrt(D > Scalar(0) ? D : Scalar(0)), norm = (X * X + Y * Y) * (Z * Z + w * w);
+    if (D <= merge) {            // one root: a singular pose, rare
         t[0] = beta + atan2(Scalar(0), Z);
+        cs[0] = cos(t[0]);
+        cs[1] = sin(t[0]);
         return 1;
     }
-    const Scalar root = atan2(sqrt(D), Z);
+    const Scalar root = atan2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
+    if (norm > Scalar(0)) {
+        // cos and sin of beta +- root from (Y, X) / |(X, Y)| and (Z, w) / |(Z, w)|: no libm call
+        const Scalar scale = Scalar(1) / sqrt(norm);
+        cs[0] = (Y * Z - X * w) * scale;
+        cs[1] = (X * Z + Y * w) * scale;
+        cs[2] = (Y * Z + X * w) * scale;
+        cs[3] = (X * Z - Y * w) * scale;
+    } else {
+        cs[0] = cos(t[0]);
+        cs[1] = sin(t[0]);
+        cs[2] = cos(t[1]);
+        cs[3] = sin(t[1]);
+    }
     return 2;
 }
 
@@ -1239,8 +1262,8 @@ inline bool wrist_phi(Scalar vx, Scalar vy, Scalar phi0, Scalar tol, Scalar& phi
     const Scalar X = vy * r0 - vx * r1, Y = vx * r0 + vy * r1;
     const Scalar Z = (norm * norm + length * length - rho * rho) / Scalar(2);
     const Scalar R = sqrt(X * X + Y * Y), D = (R - Z) * (R + Z);
-    Scalar t[2];
-    const int n = roots<Scalar>(X, Y, Z, D > Scalar(0) ? D : Scalar(0), Scalar(0), t);
+    Scalar t[2], cs[4];
+    const int n = roots<Scalar>(X, Y, Z, D > Scalar(0) ? D : Scalar(0), Scalar(0), t, cs);
     phi = t[0];
     if (n == 2 && abs(angle<Scalar>(t[1] - phi0)) < abs(angle<Scalar>(t[0] - phi0))) {
         phi = t[1];
@@ -1291,7 +1314,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
     // Step 1, theta1: u . W = K for the direction u(theta1) of axes 2-4: X s1 + Y c1 = Z
     const Scalar X1 = wx, Y1 = -wy, Z1 = Scalar(0.13105);
     const Scalar R1 = sqrt(X1 * X1 + Y1 * Y1);
-    Scalar roots1[2];
+    Scalar roots1[2], cs1[4];
     int n1 = 0;
     bool sing1 = false;
     if (R1 <= tol) {              // W on axis 1: theta1 free where Z = 0
@@ -1299,6 +1322,8 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             return out;
         }
         roots1[0] = q_ref ? (*q_ref)(0) + offsets[0] : offsets[0];
+        cs1[0] = cos(roots1[0]);
+        cs1[1] = sin(roots1[0]);
         n1 = 1;
         sing1 = true;
     } else {
@@ -1307,10 +1332,10 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             return out;
         }
         sing1 = abs(margin) <= tol;
-        n1 = roots<Scalar>(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), root_eps * root_eps * R1 * R1, roots1);
+        n1 = roots<Scalar>(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), root_eps * root_eps * R1 * R1, roots1, cs1);
     }
     for (int b1 = 0; b1 < n1; ++b1) {
-        const Scalar theta1 = roots1[b1], c1 = cos(theta1), s1 = sin(theta1);
+        const Scalar theta1 = roots1[b1], c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         // m = r^T u: u seen from the tool; |m_xy| = |u x z6|
         const Scalar mx = -c1*r21 + r11*s1, my = -c1*r22 + r12*s1, mz = -c1*r23 + r13*s1;
         const bool wrist = sqrt(mx * mx + my * my) <= ik_wrist_eps<Scalar>();   // axis 6 parallel to axes 2-4
@@ -1319,19 +1344,29 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
         if (D5 < -ik_wrist_eps<Scalar>() * Y5 * Y5) {
             continue;             // no theta5 turns axis 6 to this angle with u
         }
-        Scalar roots5[2];
-        const int n5 = roots<Scalar>(Scalar(0), Y5, Z5, wrist ? Scalar(0) : D5, Scalar(0), roots5);
+        Scalar roots5[2], cs5[4];
+        const int n5 = roots<Scalar>(Scalar(0), Y5, Z5, wrist ? Scalar(0) : D5, Scalar(0), roots5, cs5);
         for (int b5 = 0; b5 < n5; ++b5) {
-            const Scalar theta5 = roots5[b5], c5 = cos(theta5), s5 = sin(theta5);
+            const Scalar theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
             // Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity
-            Scalar theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) :
-                            atan2(-my*s5, mx*s5);
-            const Scalar c6 = cos(theta6), s6 = sin(theta6);
+            const Scalar y6 = -my*s5, x6 = mx*s5, h6 = sqrt(x6 * x6 + y6 * y6);
+            Scalar theta6, c6, s6;
+            if (wrist || !(h6 > Scalar(0))) {
+                theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) : atan2(y6, x6);
+                c6 = cos(theta6);
+                s6 = sin(theta6);
+            } else {
+                theta6 = atan2(y6, x6);
+                c6 = x6 / h6;
+                s6 = y6 / h6;
+            }
             // Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
             // A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T
-            Scalar phi = atan2(-c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6),
-                               c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5));
-            Scalar cphi = cos(phi), sphi = sin(phi);
+            const Scalar yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
+            const Scalar xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
+            const Scalar hphi = sqrt(xphi * xphi + yphi * yphi);
+            Scalar phi = atan2(yphi, xphi);
+            Scalar cphi = hphi > Scalar(0) ? xphi / hphi : Scalar(1), sphi = hphi > Scalar(0) ? yphi / hphi : Scalar(0);
             // Step 5, a planar 2R (a2 = Scalar(-0.24355), a3 = Scalar(-0.2132)) to (ox, oy): W in the
             // frame before Rz(theta2), less the third link; theta3 by the law of cosines
             Scalar ox = c1*wx + s1*wy - Scalar(0.08535)*sphi, oy = Scalar(0.08535)*cphi + wz + Scalar(-0.15185);
@@ -1360,11 +1395,11 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             // Y^2 - Z^2 factored: exact near the stretched and the folded elbow
             const Scalar D3 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(0.45675) + rho) *
                               (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.03035));
-            Scalar roots3[2];
+            Scalar roots3[2], cs3[4];
             const int n3 = roots<Scalar>(Scalar(0), Scalar(0.10384972), rho * rho - Scalar(0.1047708425), D3,
-                                         sing3 ? root_eps * root_eps * Scalar(0.10384972) * Scalar(0.10384972) : Scalar(-1), roots3);
+                                         sing3 ? root_eps * root_eps * Scalar(0.10384972) * Scalar(0.10384972) : Scalar(-1), roots3, cs3);
             for (int b3 = 0; b3 < n3; ++b3) {
-                const Scalar theta3 = roots3[b3], c3 = cos(theta3), s3 = sin(theta3);
+                const Scalar theta3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
                 const Scalar k1 = -Scalar(0.2132)*c3 + Scalar(-0.24355), k2 = -Scalar(0.2132)*s3;    // (ox, oy) = Rz(theta2)(k1, k2)
                 int f = b1 * IK_BRANCH_SHOULDER + b3 * IK_BRANCH_ELBOW + b5 * IK_BRANCH_WRIST +
                         (sing1 ? IK_SHOULDER_SINGULAR : 0) + (sing3 ? IK_ELBOW_SINGULAR : 0) +

@@ -2148,15 +2148,18 @@ void yaskawa_gp7_jacobian_dot_qdot(const yaskawa_gp7_real q[6], const yaskawa_gp
 #define YASKAWA_GP7_IK_WRIST_EPS YASKAWA_GP7_R(1e-9)   /* s5 below this: the wrist singularity */
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[]; *special is 1 when X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaskawa_gp7_real Z, yaskawa_gp7_real t[2], int *special)
+ * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
+ * X = Y = 0 (t free, set to 0) or the roots coincide. */
+static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaskawa_gp7_real Z, yaskawa_gp7_real t[2], yaskawa_gp7_real cs[4], int *special)
 {
     const yaskawa_gp7_real r2 = X * X + Y * Y;
-    yaskawa_gp7_real disc, root, beta;
+    yaskawa_gp7_real disc, w, root, beta, scale;
     *special = 0;
     if (r2 < YASKAWA_GP7_IK_EPS * YASKAWA_GP7_IK_EPS) {
         if (YASKAWA_GP7_FABS(Z) < YASKAWA_GP7_IK_EPS) {
             t[0] = 0;
+            cs[0] = 1;
+            cs[1] = 0;
             *special = 1;
             return 1;
         }
@@ -2167,10 +2170,17 @@ static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaska
         return 0;
     }
     *special = disc <= YASKAWA_GP7_IK_EPS * r2;
-    root = YASKAWA_GP7_ATAN2(YASKAWA_GP7_SQRT(disc > 0 ? disc : 0), Z);
+    w = YASKAWA_GP7_SQRT(disc > 0 ? disc : 0);
+    root = YASKAWA_GP7_ATAN2(w, Z);
     beta = YASKAWA_GP7_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
+    scale = YASKAWA_GP7_R(1.0) / YASKAWA_GP7_SQRT(r2 * (Z * Z + w * w));
+    cs[0] = (Y * Z - X * w) * scale;
+    cs[1] = (X * Z + Y * w) * scale;
+    cs[2] = (Y * Z + X * w) * scale;
+    cs[3] = (X * Z - Y * w) * scale;
     return 2;
 }
 
@@ -2188,11 +2198,11 @@ static yaskawa_gp7_real yaskawa_gp7_angle(yaskawa_gp7_real x)
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
  * *out is it and 1 is returned, or, where no turn of x is within, 0 and the one
  * nearest ref. */
-static int yaskawa_gp7_representative(yaskawa_gp7_real x, int limited, yaskawa_gp7_real low, yaskawa_gp7_real high,
-                                      yaskawa_gp7_real ref, yaskawa_gp7_real *out)
+static int yaskawa_gp7_representative_turns(yaskawa_gp7_real x, int limited, yaskawa_gp7_real low, yaskawa_gp7_real high,
+                                            yaskawa_gp7_real ref, yaskawa_gp7_real *out)
 {
-    yaskawa_gp7_real k = YASKAWA_GP7_FLOOR((ref - x) / YASKAWA_GP7_TWO_PI + YASKAWA_GP7_R(0.5));
-    yaskawa_gp7_real k_low, k_high;
+    yaskawa_gp7_real k, k_low, k_high;
+    k = YASKAWA_GP7_FLOOR((ref - x) / YASKAWA_GP7_TWO_PI + YASKAWA_GP7_R(0.5));
     if (!limited) {
         *out = x + YASKAWA_GP7_TWO_PI * k;
         return 1;
@@ -2211,6 +2221,18 @@ static int yaskawa_gp7_representative(yaskawa_gp7_real x, int limited, yaskawa_g
         *out += YASKAWA_GP7_TWO_PI;
     }
     return *out >= low && *out <= high;
+}
+
+/* yaskawa_gp7_representative_turns, with its common case first, small enough to inline:
+ * x within the limits and less than 3 (< pi) from ref is its own answer (k = 0). */
+static int yaskawa_gp7_representative(yaskawa_gp7_real x, int limited, yaskawa_gp7_real low, yaskawa_gp7_real high,
+                                      yaskawa_gp7_real ref, yaskawa_gp7_real *out)
+{
+    if (ref - x > -YASKAWA_GP7_R(3.0) && ref - x < YASKAWA_GP7_R(3.0) && (!limited || (x >= low && x <= high))) {
+        *out = x;
+        return 1;
+    }
+    return yaskawa_gp7_representative_turns(x, limited, low, high, ref, out);
 }
 
 /* Joint types and the robot file's limits (6 joints). */
@@ -2237,7 +2259,7 @@ static void yaskawa_gp7_mul4(yaskawa_gp7_real out[16], const yaskawa_gp7_real a[
  * row-major, flags: YASKAWA_GP7_IK_* bits per solution (see yaskawa_gp7.h). */
 int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int flags[8])
 {
-    yaskawa_gp7_real T06[16], R06[9], ux, uy, uz, thetas1[2], roots3[2];
+    yaskawa_gp7_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     yaskawa_gp7_real work[16];
     static const yaskawa_gp7_real tt_inv[16] = { YASKAWA_GP7_R(1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(1.0) };
@@ -2260,22 +2282,22 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = yaskawa_gp7_x_sin_y_cos(-ux, uy, YASKAWA_GP7_R(0.0), thetas1, &sing1);
+    n1 = yaskawa_gp7_x_sin_y_cos(-ux, uy, YASKAWA_GP7_R(0.0), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const yaskawa_gp7_real theta1 = thetas1[b1];
-        const yaskawa_gp7_real c1 = YASKAWA_GP7_COS(theta1), s1 = YASKAWA_GP7_SIN(theta1);
+        const yaskawa_gp7_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const yaskawa_gp7_real A = c1 * ux + s1 * uy - YASKAWA_GP7_R(0.04);
         const yaskawa_gp7_real B = uz - YASKAWA_GP7_R(0.33);
         int n3, b3, sing3 = 0;
-        n3 = yaskawa_gp7_x_sin_y_cos(YASKAWA_GP7_R(0.3916), YASKAWA_GP7_R(0.0356), A * A + B * B - YASKAWA_GP7_R(0.393225), roots3, &sing3);
+        n3 = yaskawa_gp7_x_sin_y_cos(YASKAWA_GP7_R(0.3916), YASKAWA_GP7_R(0.0356), A * A + B * B - YASKAWA_GP7_R(0.393225), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const yaskawa_gp7_real v3 = roots3[b3];
-            const yaskawa_gp7_real c3 = YASKAWA_GP7_COS(v3), s3 = YASKAWA_GP7_SIN(v3);
+            const yaskawa_gp7_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
             const yaskawa_gp7_real a11 = YASKAWA_GP7_R(0.04)*c3 + YASKAWA_GP7_R(0.44)*s3 + YASKAWA_GP7_R(0.445), a12 = -YASKAWA_GP7_R(0.44)*c3 + YASKAWA_GP7_R(0.04)*s3, a13 = 0;
             const yaskawa_gp7_real a21 = -YASKAWA_GP7_R(0.44)*c3 + YASKAWA_GP7_R(0.04)*s3, a22 = -YASKAWA_GP7_R(0.04)*c3 - YASKAWA_GP7_R(0.44)*s3 + YASKAWA_GP7_R(-0.445), a23 = 0;
             const yaskawa_gp7_real det = a11 * a22 - a12 * a21;
-            yaskawa_gp7_real theta2, c2, s2, R03[9], M[9];
-            int b5, i, k;
+            yaskawa_gp7_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            int b5, i, k, wrist;
             if (YASKAWA_GP7_FABS(det) <= YASKAWA_GP7_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
@@ -2285,13 +2307,19 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
                 theta2 = 0;
                 sing3 = 1;
             } else {
-                theta2 = YASKAWA_GP7_ATAN2(a11 * (B - a23) - (A - a13) * a21, (A - a13) * a22 - a12 * (B - a23));
+                const yaskawa_gp7_real y2 = a11 * (B - a23) - (A - a13) * a21, x2 = (A - a13) * a22 - a12 * (B - a23);
+                const yaskawa_gp7_real h2 = YASKAWA_GP7_SQRT(x2 * x2 + y2 * y2);
+                theta2 = YASKAWA_GP7_ATAN2(y2, x2);
+                if (h2 > 0) {     /* (c2, s2) det / |det| */
+                    c2 = x2 / h2;
+                    s2 = y2 / h2;
+                }
                 if (det < 0) {    /* atan2 of (s2 det, c2 det): undo the sign of det */
                     theta2 = yaskawa_gp7_angle(theta2 + YASKAWA_GP7_PI);
+                    c2 = -c2;
+                    s2 = -s2;
                 }
             }
-            c2 = YASKAWA_GP7_COS(theta2);
-            s2 = YASKAWA_GP7_SIN(theta2);
             R03[0] = c1*c2*c3 + c1*s2*s3;
             R03[1] = -s1;
             R03[2] = -c1*c2*s3 + c1*c3*s2;
@@ -2306,31 +2334,20 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
                     M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
                 }
             }
-            for (b5 = 0; b5 < 2; ++b5) {
+            {
                 static const yaskawa_gp7_real rx6[9] = { YASKAWA_GP7_R(1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(1.0) };
                 const yaskawa_gp7_real mc4 = -1 * M[2];    /* s5 c4 */
                 const yaskawa_gp7_real ms4 = -1 * M[5];    /* s5 s4 */
-                const yaskawa_gp7_real norm5 = YASKAWA_GP7_SQRT(mc4 * mc4 + ms4 * ms4);
-                const yaskawa_gp7_real sign5 = b5 ? -YASKAWA_GP7_R(1.0) : YASKAWA_GP7_R(1.0);
-                static const yaskawa_gp7_real offsets[6] = { YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.5707963267948966), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0) };
-                yaskawa_gp7_real c4, s4, c5, s5, theta4, theta5, theta6, values[6], R35[9], N[9], K[9];
-                int j, f = b1 * YASKAWA_GP7_IK_BRANCH_SHOULDER + b3 * YASKAWA_GP7_IK_BRANCH_ELBOW +
-                        b5 * YASKAWA_GP7_IK_BRANCH_WRIST + (sing1 ? YASKAWA_GP7_IK_SHOULDER_SINGULAR : 0) +
-                        (sing3 ? YASKAWA_GP7_IK_ELBOW_SINGULAR : 0);
-                theta5 = YASKAWA_GP7_ATAN2(sign5 * norm5, 1 * M[8]);
-                if (norm5 < YASKAWA_GP7_IK_WRIST_EPS) {
-                    if (b5) {
-                        continue;    /* one solution family, reported once */
-                    }
-                    theta4 = 0;
-                    f += YASKAWA_GP7_IK_WRIST_SINGULAR;
-                } else {
-                    theta4 = YASKAWA_GP7_ATAN2(sign5 * ms4, sign5 * mc4);
+                const yaskawa_gp7_real c5 = 1 * M[8];
+                const yaskawa_gp7_real s5 = YASKAWA_GP7_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
+                yaskawa_gp7_real R35[9], N[9], K[9];
+                wrist = s5 < YASKAWA_GP7_IK_WRIST_EPS;
+                theta5 = YASKAWA_GP7_ATAN2(s5, c5);
+                if (!wrist) {
+                    theta4 = YASKAWA_GP7_ATAN2(ms4, mc4);
+                    c4 = mc4 / s5;
+                    s4 = ms4 / s5;
                 }
-                c4 = YASKAWA_GP7_COS(theta4);
-                s4 = YASKAWA_GP7_SIN(theta4);
-                c5 = YASKAWA_GP7_COS(theta5);
-                s5 = YASKAWA_GP7_SIN(theta5);
                 /* Rz(theta6) = Rx(alpha6)^T 3R5^T M: exact also where s5 is small. */
                 R35[0] = c4*c5;
                 R35[1] = -s4;
@@ -2352,12 +2369,22 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
                     }
                 }
                 theta6 = YASKAWA_GP7_ATAN2(K[3], K[0]);
+            }
+            /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
+             * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
+             * of the class) */
+            for (b5 = 0; b5 < 2 && !(b5 && wrist); ++b5) {
+                static const yaskawa_gp7_real offsets[6] = { YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.5707963267948966), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0) };
+                yaskawa_gp7_real values[6];
+                int j, f = b1 * YASKAWA_GP7_IK_BRANCH_SHOULDER + b3 * YASKAWA_GP7_IK_BRANCH_ELBOW +
+                        b5 * YASKAWA_GP7_IK_BRANCH_WRIST + (sing1 ? YASKAWA_GP7_IK_SHOULDER_SINGULAR : 0) +
+                        (sing3 ? YASKAWA_GP7_IK_ELBOW_SINGULAR : 0) + (wrist ? YASKAWA_GP7_IK_WRIST_SINGULAR : 0);
                 values[0] = theta1;
                 values[1] = theta2;
                 values[2] = v3;
-                values[3] = theta4;
-                values[4] = theta5;
-                values[5] = theta6;
+                values[3] = b5 ? (theta4 > 0 ? theta4 - YASKAWA_GP7_PI : theta4 + YASKAWA_GP7_PI) : theta4;
+                values[4] = b5 ? -theta5 : theta5;
+                values[5] = b5 ? (theta6 > 0 ? theta6 - YASKAWA_GP7_PI : theta6 + YASKAWA_GP7_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
                     yaskawa_gp7_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
