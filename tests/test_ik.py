@@ -190,7 +190,9 @@ def test_singular_poses_give_finite_correct_solutions(path, solvers, generated):
 
 # The shipped robots with a closed form: WITH_IK, and the arms with every axis
 # parallel (tests/test_ik_planar.py).
-CLOSED_FORM = WITH_IK + [p for p in SHIPPED if p.stem in ("scara", "planar3r", "panda")]
+# the rest of the UR family: its IK is checked in test_ik_parallel.py
+CLOSED_FORM = WITH_IK + [p for p in SHIPPED if p.stem in ("scara", "planar3r", "panda") or
+                         (p.stem.startswith("ur") and p not in WITH_IK)]
 
 
 def test_robots_without_a_closed_form_say_why(generated, python_module):

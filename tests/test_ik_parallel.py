@@ -5,7 +5,8 @@ the solver reads (an antiparallel axis 3, twists that are not right angles, shou
 and elbow offsets, a skewed last link); and a UR5 with d4 = 0, where the wrist point
 W can reach axis 1 and theta1 is free. Oracles: the NumPy DH product, multi-start
 Newton (tests/newton.py), and bisection onto each singular set in joint space.
-The catalogue's UR arms (UR3, UR10, the e-series) are checked in test_catalog.py."""
+The rest of the UR family shipped in robots/ (UR3, UR10, UR3e, UR5e, UR10e, UR16e) gets
+every check here too."""
 
 from __future__ import annotations
 
@@ -62,6 +63,8 @@ tool: {xyz: [0.0, 0.0, 0.12], rpy: [0.5, 0.0, 0.0]}
 """,
     "ur5_d4zero": UR5.replace("name: ur5", "name: ur5_d4zero").replace("d4: 0.10915", "d4: 0.0"),
 }
+# the rest of the UR family shipped in robots/ (their tables: test_ur_family.py)
+VARIANTS.update({p.stem: p.read_text() for p in sorted((ROOT / "robots").glob("ur*.yaml")) if p.stem != "ur5"})
 POSES = 10000
 
 
