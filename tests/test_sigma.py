@@ -118,11 +118,23 @@ def test_sigma_estimate_tracks_the_svd_along_trajectories(path, python_module, c
     assert errors[gaps > 2].max(initial=0) <= 1e-3, errors[gaps > 2].max()
 
 
+def _damping_tolerance(sv, sigma, eps, damping_max):
+    """1e-9, and what sigma_min^2's own error (1e-13 sigma_max^2, the Gram matrix's
+    rounding: test_sigma_min_is_the_smallest_singular_value) moves eq. 19.92's damping
+    by, d damping / d sigma^2 = damping_max / (2 eps^2 sqrt(1 - sigma^2 / eps^2)): it
+    grows as sigma_max^2 / sigma_min^2 (the UR16e at sigma_max / sigma_min = 1.2e5
+    is off by 4e-9)."""
+    if sigma >= eps:
+        return 1e-9
+    return 1e-9 + damping_max * 1e-13 * sv[0] ** 2 / (2 * eps * eps * math.sqrt(1 - (sigma / eps) ** 2))
+
+
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
 def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
     """damping^2 = 0 where sigma_min >= eps, else (1 - (sigma_min / eps)^2) damping_max^2,
-    sigma_min from the SVD; qdot the damped formula on the oracle's J at that damping
-    (1e-9); a non-finite q gives -1 (C) and NaN LinAlgError (Python)."""
+    sigma_min from the SVD (to sigma_min's own accuracy, _damping_tolerance); qdot the
+    damped formula on the oracle's J at the damping returned (1e-8); a non-finite q
+    gives -1 (C) and NaN LinAlgError (Python)."""
     robot, module = Robot(path), python_module(path.stem)
     c = CSigma(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(1992)
@@ -136,11 +148,11 @@ def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
         status, qdot, damping = c.dls_variable(q, v, eps, 0.2)
         py_qdot, py_damping = module.dls_variable(q, v, eps, 0.2)
         for d in (damping, py_damping):
-            assert abs(d - want_damping) <= 1e-9
+            assert abs(d - want_damping) <= _damping_tolerance(_svd(robot, q), sigma, eps, 0.2), (d, want_damping)
         if status >= 0:
-            want = robot.saturated(dls_reference(robot.jacobian(q), v, want_damping))
-            scale = 1 + np.abs(want).max()
-            assert np.abs(qdot - want).max() <= 1e-8 * scale and np.abs(py_qdot - want).max() <= 1e-8 * scale
+            for got, d in ((qdot, damping), (py_qdot, py_damping)):
+                want = robot.saturated(dls_reference(robot.jacobian(q), v, d))
+                assert np.abs(got - want).max() <= 1e-8 * (1 + np.abs(want).max())
         else:
             assert want_damping == 0.0 and robot.ndof != 6   # undamped on a rank-deficient Gram
     assert 20 < inside < 80
