@@ -5,8 +5,10 @@
 For each shipped robot with a closed-form IK, one executable (gcc -O3
 -march=native) computes FK poses of 1024 random configurations, then times
 <robot>_ik over them (all solutions, up to 8; a 7R arm at each pose's own value of
-its free joint) and <robot>_ik_nearest; median of 9 rounds. IKFast's documentation
-claims about 4 us per call.
+its free joint) and <robot>_ik_nearest; median of 9 rounds. The same again built
+with -D<ROBOT>_FAST_ATAN2 (the emitted rational atan2 instead of libm's), run right
+after, so the two columns are side by side. IKFast's documentation claims about
+4 us per call.
 """
 
 from __future__ import annotations
@@ -62,7 +64,8 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--calls", type=int, default=200)
     args = parser.parse_args()
-    print(f"{'robot':16} {'ik ns':>8} {'ik_nearest ns':>14} {'solutions/call':>15}")
+    print(f"{'robot':16} {'ik ns':>8} {'ik_nearest ns':>14} {'FAST_ATAN2 ik':>14} "
+          f"{'ik_nearest':>11} {'solutions/call':>15}")
     for path in sorted((ROOT / "robots").glob("*.yaml")):
         robot = path.stem
         meta = json.loads((ROOT / "generated" / robot / f"{robot}.json").read_text())
@@ -83,14 +86,18 @@ def main() -> None:
             src.write_text(HARNESS.replace("ROBOT_", f"{robot}_").replace("ROBOT.h", f"{robot}.h")
                            .replace("NDOF", str(ndof)).replace("PRISMATIC", str(prismatic))
                            .replace("FREE_ARG ", free_arg))
-            exe = Path(tmp) / "ik"
-            subprocess.run([shutil.which("gcc"), "-O3", "-march=native", "-std=gnu99",
-                            f"-I{ROOT / 'generated' / robot}", str(src),
-                            str(ROOT / "generated" / robot / f"{robot}.c"), "-o", str(exe), "-lm"],
-                           check=True)
-            ik_ns, near_ns, count = subprocess.run([str(exe), str(args.calls)], check=True,
-                                                   capture_output=True, text=True).stdout.split()
-        print(f"{robot:16} {float(ik_ns):8.0f} {float(near_ns):14.0f} {float(count):15.2f}")
+            figures = []
+            for defines in ([], [f"-D{robot.upper()}_FAST_ATAN2"]):
+                exe = Path(tmp) / "ik"
+                subprocess.run([shutil.which("gcc"), "-O3", "-march=native", "-std=gnu99", *defines,
+                                f"-I{ROOT / 'generated' / robot}", str(src),
+                                str(ROOT / "generated" / robot / f"{robot}.c"), "-o", str(exe), "-lm"],
+                               check=True)
+                figures.append(subprocess.run([str(exe), str(args.calls)], check=True,
+                                              capture_output=True, text=True).stdout.split())
+        (ik_ns, near_ns, count), (fast_ns, fast_near_ns, _) = figures
+        print(f"{robot:16} {float(ik_ns):8.0f} {float(near_ns):14.0f} {float(fast_ns):14.0f} "
+              f"{float(fast_near_ns):11.0f} {float(count):15.2f}")
 
 
 if __name__ == "__main__":

@@ -123,14 +123,17 @@ def _check_drawn(text, tmp_path_factory, kind):
     free = free_joint(built.meta)         # a 7R arm: ik(T, q_free), q_free copied as given
     c = CIK(built.library(), built.name, robot.ndof, free=free)
     cpp = CppIK(cpp_ik_library([built.out], built.out / "ik_cpp.so"), built.name, robot.ndof, free=free)
+    fast = CIK(built.library([f"{built.name.upper()}_FAST_ATAN2"]), built.name, robot.ndof, free=free)
     rng = np.random.default_rng(len(text))
     for k, q in enumerate(robot.random_q(rng, POSES)):
         T = robot.fk(q)
         given = () if free is None else (q[free],)
         python, compiled, header = module.ik(T, *given), c.ik(T, *given), cpp.ik(T, *given)
-        assert [f for _, f in python] == [f for _, f in compiled] == [f for _, f in header]
-        for (a, _), (b, _), (h, _) in zip(python, compiled, header):
-            assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9
+        rational = fast.ik(T, *given)       # the C built with its own atan2
+        assert [f for _, f in python] == [f for _, f in compiled] == [f for _, f in header] == \
+            [f for _, f in rational]
+        for (a, _), (b, _), (h, _), (r, _) in zip(python, compiled, header, rational):
+            assert np.abs(a - b).max() < 1e-9 and np.abs(b - h).max() < 1e-9 and np.abs(b - r).max() < 1e-9
         assert python, "a reachable pose has solutions"
         assert ik_misses(robot, [s for s, _ in python], T).max() < 1e-10, python
         sols = [s for s, _ in python]

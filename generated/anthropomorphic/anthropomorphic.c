@@ -16,6 +16,7 @@
 #define ANTHROPOMORPHIC_ATAN atanf
 #define ANTHROPOMORPHIC_POW powf
 #define ANTHROPOMORPHIC_FABS fabsf
+#define ANTHROPOMORPHIC_COPYSIGN copysignf
 #define ANTHROPOMORPHIC_FLOOR floorf
 #define ANTHROPOMORPHIC_CEIL ceilf
 #define ANTHROPOMORPHIC_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define ANTHROPOMORPHIC_ATAN atan
 #define ANTHROPOMORPHIC_POW pow
 #define ANTHROPOMORPHIC_FABS fabs
+#define ANTHROPOMORPHIC_COPYSIGN copysign
 #define ANTHROPOMORPHIC_FLOOR floor
 #define ANTHROPOMORPHIC_CEIL ceil
 #define ANTHROPOMORPHIC_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define ANTHROPOMORPHIC_SINCOS(x, s, c) (*(s) = ANTHROPOMORPHIC_SIN(x), *(c) = ANTHROPOMORPHIC_COS(x))
+#endif
+
+#if defined(ANTHROPOMORPHIC_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline anthropomorphic_real anthropomorphic_atan2_poly(anthropomorphic_real y, anthropomorphic_real x)
+{
+    const anthropomorphic_real ax = ANTHROPOMORPHIC_FABS(x), ay = ANTHROPOMORPHIC_FABS(y);
+    const int swap = ay > ax;
+    const anthropomorphic_real num = swap ? ax : ay, den = swap ? ay : ax;
+    anthropomorphic_real t, z, r, base = ANTHROPOMORPHIC_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? ANTHROPOMORPHIC_COPYSIGN(ANTHROPOMORPHIC_R(3.14159265358979323846), y) : ANTHROPOMORPHIC_COPYSIGN(ANTHROPOMORPHIC_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > ANTHROPOMORPHIC_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = ANTHROPOMORPHIC_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((ANTHROPOMORPHIC_R(-8.750608600031904122785e-1) * z + ANTHROPOMORPHIC_R(-1.615753718733365076637e1)) * z +
+                                ANTHROPOMORPHIC_R(-7.500855792314704667340e1)) * z + ANTHROPOMORPHIC_R(-1.228866684490136173410e2)) * z +
+                              ANTHROPOMORPHIC_R(-6.485021904942025371773e1)) /
+                             (((((z + ANTHROPOMORPHIC_R(2.485846490142306297962e1)) * z + ANTHROPOMORPHIC_R(1.650270098316988542046e2)) * z +
+                                ANTHROPOMORPHIC_R(4.328810604912902668951e2)) * z + ANTHROPOMORPHIC_R(4.853903996359136964868e2)) * z +
+                              ANTHROPOMORPHIC_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = ANTHROPOMORPHIC_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = ANTHROPOMORPHIC_R(3.14159265358979323846) - r;
+    }
+    return ANTHROPOMORPHIC_COPYSIGN(r, y);
+}
+
+anthropomorphic_real anthropomorphic_fast_atan2(anthropomorphic_real y, anthropomorphic_real x)
+{
+    return anthropomorphic_atan2_poly(y, x);
+}
+#undef ANTHROPOMORPHIC_ATAN2
+#define ANTHROPOMORPHIC_ATAN2(y, x) anthropomorphic_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

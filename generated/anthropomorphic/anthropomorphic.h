@@ -27,7 +27,9 @@ typedef double anthropomorphic_real;
 #define ANTHROPOMORPHIC_NDOF 6
 
 /* Define ANTHROPOMORPHIC_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * anthropomorphic_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * anthropomorphic_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * ANTHROPOMORPHIC_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by anthropomorphic_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropom
 
 #if defined(ANTHROPOMORPHIC_FAST_SINCOS)
 void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c);
+#endif
+#if defined(ANTHROPOMORPHIC_FAST_ATAN2)
+anthropomorphic_real anthropomorphic_fast_atan2(anthropomorphic_real y, anthropomorphic_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define KR6_ATAN atanf
 #define KR6_POW powf
 #define KR6_FABS fabsf
+#define KR6_COPYSIGN copysignf
 #define KR6_FLOOR floorf
 #define KR6_CEIL ceilf
 #define KR6_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define KR6_ATAN atan
 #define KR6_POW pow
 #define KR6_FABS fabs
+#define KR6_COPYSIGN copysign
 #define KR6_FLOOR floor
 #define KR6_CEIL ceil
 #define KR6_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void kr6_fast_sincos(kr6_real x, kr6_real *s, kr6_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define KR6_SINCOS(x, s, c) (*(s) = KR6_SIN(x), *(c) = KR6_COS(x))
+#endif
+
+#if defined(KR6_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline kr6_real kr6_atan2_poly(kr6_real y, kr6_real x)
+{
+    const kr6_real ax = KR6_FABS(x), ay = KR6_FABS(y);
+    const int swap = ay > ax;
+    const kr6_real num = swap ? ax : ay, den = swap ? ay : ax;
+    kr6_real t, z, r, base = KR6_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? KR6_COPYSIGN(KR6_R(3.14159265358979323846), y) : KR6_COPYSIGN(KR6_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > KR6_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = KR6_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((KR6_R(-8.750608600031904122785e-1) * z + KR6_R(-1.615753718733365076637e1)) * z +
+                                KR6_R(-7.500855792314704667340e1)) * z + KR6_R(-1.228866684490136173410e2)) * z +
+                              KR6_R(-6.485021904942025371773e1)) /
+                             (((((z + KR6_R(2.485846490142306297962e1)) * z + KR6_R(1.650270098316988542046e2)) * z +
+                                KR6_R(4.328810604912902668951e2)) * z + KR6_R(4.853903996359136964868e2)) * z +
+                              KR6_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = KR6_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = KR6_R(3.14159265358979323846) - r;
+    }
+    return KR6_COPYSIGN(r, y);
+}
+
+kr6_real kr6_fast_atan2(kr6_real y, kr6_real x)
+{
+    return kr6_atan2_poly(y, x);
+}
+#undef KR6_ATAN2
+#define KR6_ATAN2(y, x) kr6_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double kr6_real;
 #define KR6_NDOF 6
 
 /* Define KR6_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * kr6_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * kr6_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * KR6_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by kr6_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int kr6_ik_nearest(const kr6_real T[16], const kr6_real q_ref[6], kr6_real q[6])
 
 #if defined(KR6_FAST_SINCOS)
 void kr6_fast_sincos(kr6_real x, kr6_real *s, kr6_real *c);
+#endif
+#if defined(KR6_FAST_ATAN2)
+kr6_real kr6_fast_atan2(kr6_real y, kr6_real x);
 #endif
 
 #ifdef __cplusplus

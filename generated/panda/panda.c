@@ -16,6 +16,7 @@
 #define PANDA_ATAN atanf
 #define PANDA_POW powf
 #define PANDA_FABS fabsf
+#define PANDA_COPYSIGN copysignf
 #define PANDA_FLOOR floorf
 #define PANDA_CEIL ceilf
 #define PANDA_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define PANDA_ATAN atan
 #define PANDA_POW pow
 #define PANDA_FABS fabs
+#define PANDA_COPYSIGN copysign
 #define PANDA_FLOOR floor
 #define PANDA_CEIL ceil
 #define PANDA_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define PANDA_SINCOS(x, s, c) (*(s) = PANDA_SIN(x), *(c) = PANDA_COS(x))
+#endif
+
+#if defined(PANDA_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline panda_real panda_atan2_poly(panda_real y, panda_real x)
+{
+    const panda_real ax = PANDA_FABS(x), ay = PANDA_FABS(y);
+    const int swap = ay > ax;
+    const panda_real num = swap ? ax : ay, den = swap ? ay : ax;
+    panda_real t, z, r, base = PANDA_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? PANDA_COPYSIGN(PANDA_R(3.14159265358979323846), y) : PANDA_COPYSIGN(PANDA_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > PANDA_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = PANDA_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((PANDA_R(-8.750608600031904122785e-1) * z + PANDA_R(-1.615753718733365076637e1)) * z +
+                                PANDA_R(-7.500855792314704667340e1)) * z + PANDA_R(-1.228866684490136173410e2)) * z +
+                              PANDA_R(-6.485021904942025371773e1)) /
+                             (((((z + PANDA_R(2.485846490142306297962e1)) * z + PANDA_R(1.650270098316988542046e2)) * z +
+                                PANDA_R(4.328810604912902668951e2)) * z + PANDA_R(4.853903996359136964868e2)) * z +
+                              PANDA_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = PANDA_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = PANDA_R(3.14159265358979323846) - r;
+    }
+    return PANDA_COPYSIGN(r, y);
+}
+
+panda_real panda_fast_atan2(panda_real y, panda_real x)
+{
+    return panda_atan2_poly(y, x);
+}
+#undef PANDA_ATAN2
+#define PANDA_ATAN2(y, x) panda_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

@@ -28,7 +28,9 @@ typedef double panda_real;
 #define PANDA_NDOF 7
 
 /* Define PANDA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * panda_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * panda_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * PANDA_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by panda_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -466,6 +468,9 @@ int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_re
 
 #if defined(PANDA_FAST_SINCOS)
 void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);
+#endif
+#if defined(PANDA_FAST_ATAN2)
+panda_real panda_fast_atan2(panda_real y, panda_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define PLANAR3R_ATAN atanf
 #define PLANAR3R_POW powf
 #define PLANAR3R_FABS fabsf
+#define PLANAR3R_COPYSIGN copysignf
 #define PLANAR3R_FLOOR floorf
 #define PLANAR3R_CEIL ceilf
 #define PLANAR3R_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define PLANAR3R_ATAN atan
 #define PLANAR3R_POW pow
 #define PLANAR3R_FABS fabs
+#define PLANAR3R_COPYSIGN copysign
 #define PLANAR3R_FLOOR floor
 #define PLANAR3R_CEIL ceil
 #define PLANAR3R_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define PLANAR3R_SINCOS(x, s, c) (*(s) = PLANAR3R_SIN(x), *(c) = PLANAR3R_COS(x))
+#endif
+
+#if defined(PLANAR3R_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline planar3r_real planar3r_atan2_poly(planar3r_real y, planar3r_real x)
+{
+    const planar3r_real ax = PLANAR3R_FABS(x), ay = PLANAR3R_FABS(y);
+    const int swap = ay > ax;
+    const planar3r_real num = swap ? ax : ay, den = swap ? ay : ax;
+    planar3r_real t, z, r, base = PLANAR3R_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? PLANAR3R_COPYSIGN(PLANAR3R_R(3.14159265358979323846), y) : PLANAR3R_COPYSIGN(PLANAR3R_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > PLANAR3R_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = PLANAR3R_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((PLANAR3R_R(-8.750608600031904122785e-1) * z + PLANAR3R_R(-1.615753718733365076637e1)) * z +
+                                PLANAR3R_R(-7.500855792314704667340e1)) * z + PLANAR3R_R(-1.228866684490136173410e2)) * z +
+                              PLANAR3R_R(-6.485021904942025371773e1)) /
+                             (((((z + PLANAR3R_R(2.485846490142306297962e1)) * z + PLANAR3R_R(1.650270098316988542046e2)) * z +
+                                PLANAR3R_R(4.328810604912902668951e2)) * z + PLANAR3R_R(4.853903996359136964868e2)) * z +
+                              PLANAR3R_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = PLANAR3R_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = PLANAR3R_R(3.14159265358979323846) - r;
+    }
+    return PLANAR3R_COPYSIGN(r, y);
+}
+
+planar3r_real planar3r_fast_atan2(planar3r_real y, planar3r_real x)
+{
+    return planar3r_atan2_poly(y, x);
+}
+#undef PLANAR3R_ATAN2
+#define PLANAR3R_ATAN2(y, x) planar3r_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

@@ -24,7 +24,9 @@ typedef double planar3r_real;
 #define PLANAR3R_NDOF 3
 
 /* Define PLANAR3R_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * planar3r_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * planar3r_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * PLANAR3R_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by planar3r_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -449,6 +451,9 @@ int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3],
 
 #if defined(PLANAR3R_FAST_SINCOS)
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);
+#endif
+#if defined(PLANAR3R_FAST_ATAN2)
+planar3r_real planar3r_fast_atan2(planar3r_real y, planar3r_real x);
 #endif
 
 #ifdef __cplusplus

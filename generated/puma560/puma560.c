@@ -16,6 +16,7 @@
 #define PUMA560_ATAN atanf
 #define PUMA560_POW powf
 #define PUMA560_FABS fabsf
+#define PUMA560_COPYSIGN copysignf
 #define PUMA560_FLOOR floorf
 #define PUMA560_CEIL ceilf
 #define PUMA560_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define PUMA560_ATAN atan
 #define PUMA560_POW pow
 #define PUMA560_FABS fabs
+#define PUMA560_COPYSIGN copysign
 #define PUMA560_FLOOR floor
 #define PUMA560_CEIL ceil
 #define PUMA560_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void puma560_fast_sincos(puma560_real x, puma560_real *s, puma560_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define PUMA560_SINCOS(x, s, c) (*(s) = PUMA560_SIN(x), *(c) = PUMA560_COS(x))
+#endif
+
+#if defined(PUMA560_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline puma560_real puma560_atan2_poly(puma560_real y, puma560_real x)
+{
+    const puma560_real ax = PUMA560_FABS(x), ay = PUMA560_FABS(y);
+    const int swap = ay > ax;
+    const puma560_real num = swap ? ax : ay, den = swap ? ay : ax;
+    puma560_real t, z, r, base = PUMA560_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? PUMA560_COPYSIGN(PUMA560_R(3.14159265358979323846), y) : PUMA560_COPYSIGN(PUMA560_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > PUMA560_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = PUMA560_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((PUMA560_R(-8.750608600031904122785e-1) * z + PUMA560_R(-1.615753718733365076637e1)) * z +
+                                PUMA560_R(-7.500855792314704667340e1)) * z + PUMA560_R(-1.228866684490136173410e2)) * z +
+                              PUMA560_R(-6.485021904942025371773e1)) /
+                             (((((z + PUMA560_R(2.485846490142306297962e1)) * z + PUMA560_R(1.650270098316988542046e2)) * z +
+                                PUMA560_R(4.328810604912902668951e2)) * z + PUMA560_R(4.853903996359136964868e2)) * z +
+                              PUMA560_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = PUMA560_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = PUMA560_R(3.14159265358979323846) - r;
+    }
+    return PUMA560_COPYSIGN(r, y);
+}
+
+puma560_real puma560_fast_atan2(puma560_real y, puma560_real x)
+{
+    return puma560_atan2_poly(y, x);
+}
+#undef PUMA560_ATAN2
+#define PUMA560_ATAN2(y, x) puma560_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double puma560_real;
 #define PUMA560_NDOF 6
 
 /* Define PUMA560_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * puma560_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * puma560_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * PUMA560_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by puma560_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int puma560_ik_nearest(const puma560_real T[16], const puma560_real q_ref[6], pu
 
 #if defined(PUMA560_FAST_SINCOS)
 void puma560_fast_sincos(puma560_real x, puma560_real *s, puma560_real *c);
+#endif
+#if defined(PUMA560_FAST_ATAN2)
+puma560_real puma560_fast_atan2(puma560_real y, puma560_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define SCARA_ATAN atanf
 #define SCARA_POW powf
 #define SCARA_FABS fabsf
+#define SCARA_COPYSIGN copysignf
 #define SCARA_FLOOR floorf
 #define SCARA_CEIL ceilf
 #define SCARA_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define SCARA_ATAN atan
 #define SCARA_POW pow
 #define SCARA_FABS fabs
+#define SCARA_COPYSIGN copysign
 #define SCARA_FLOOR floor
 #define SCARA_CEIL ceil
 #define SCARA_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define SCARA_SINCOS(x, s, c) (*(s) = SCARA_SIN(x), *(c) = SCARA_COS(x))
+#endif
+
+#if defined(SCARA_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline scara_real scara_atan2_poly(scara_real y, scara_real x)
+{
+    const scara_real ax = SCARA_FABS(x), ay = SCARA_FABS(y);
+    const int swap = ay > ax;
+    const scara_real num = swap ? ax : ay, den = swap ? ay : ax;
+    scara_real t, z, r, base = SCARA_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? SCARA_COPYSIGN(SCARA_R(3.14159265358979323846), y) : SCARA_COPYSIGN(SCARA_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > SCARA_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = SCARA_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((SCARA_R(-8.750608600031904122785e-1) * z + SCARA_R(-1.615753718733365076637e1)) * z +
+                                SCARA_R(-7.500855792314704667340e1)) * z + SCARA_R(-1.228866684490136173410e2)) * z +
+                              SCARA_R(-6.485021904942025371773e1)) /
+                             (((((z + SCARA_R(2.485846490142306297962e1)) * z + SCARA_R(1.650270098316988542046e2)) * z +
+                                SCARA_R(4.328810604912902668951e2)) * z + SCARA_R(4.853903996359136964868e2)) * z +
+                              SCARA_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = SCARA_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = SCARA_R(3.14159265358979323846) - r;
+    }
+    return SCARA_COPYSIGN(r, y);
+}
+
+scara_real scara_fast_atan2(scara_real y, scara_real x)
+{
+    return scara_atan2_poly(y, x);
+}
+#undef SCARA_ATAN2
+#define SCARA_ATAN2(y, x) scara_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

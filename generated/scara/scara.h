@@ -25,7 +25,9 @@ typedef double scara_real;
 #define SCARA_NDOF 4
 
 /* Define SCARA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * scara_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * scara_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * SCARA_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by scara_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -450,6 +452,9 @@ int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_re
 
 #if defined(SCARA_FAST_SINCOS)
 void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);
+#endif
+#if defined(SCARA_FAST_ATAN2)
+scara_real scara_fast_atan2(scara_real y, scara_real x);
 #endif
 
 #ifdef __cplusplus

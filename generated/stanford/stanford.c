@@ -16,6 +16,7 @@
 #define STANFORD_ATAN atanf
 #define STANFORD_POW powf
 #define STANFORD_FABS fabsf
+#define STANFORD_COPYSIGN copysignf
 #define STANFORD_FLOOR floorf
 #define STANFORD_CEIL ceilf
 #define STANFORD_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define STANFORD_ATAN atan
 #define STANFORD_POW pow
 #define STANFORD_FABS fabs
+#define STANFORD_COPYSIGN copysign
 #define STANFORD_FLOOR floor
 #define STANFORD_CEIL ceil
 #define STANFORD_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define STANFORD_SINCOS(x, s, c) (*(s) = STANFORD_SIN(x), *(c) = STANFORD_COS(x))
+#endif
+
+#if defined(STANFORD_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline stanford_real stanford_atan2_poly(stanford_real y, stanford_real x)
+{
+    const stanford_real ax = STANFORD_FABS(x), ay = STANFORD_FABS(y);
+    const int swap = ay > ax;
+    const stanford_real num = swap ? ax : ay, den = swap ? ay : ax;
+    stanford_real t, z, r, base = STANFORD_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? STANFORD_COPYSIGN(STANFORD_R(3.14159265358979323846), y) : STANFORD_COPYSIGN(STANFORD_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > STANFORD_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = STANFORD_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((STANFORD_R(-8.750608600031904122785e-1) * z + STANFORD_R(-1.615753718733365076637e1)) * z +
+                                STANFORD_R(-7.500855792314704667340e1)) * z + STANFORD_R(-1.228866684490136173410e2)) * z +
+                              STANFORD_R(-6.485021904942025371773e1)) /
+                             (((((z + STANFORD_R(2.485846490142306297962e1)) * z + STANFORD_R(1.650270098316988542046e2)) * z +
+                                STANFORD_R(4.328810604912902668951e2)) * z + STANFORD_R(4.853903996359136964868e2)) * z +
+                              STANFORD_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = STANFORD_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = STANFORD_R(3.14159265358979323846) - r;
+    }
+    return STANFORD_COPYSIGN(r, y);
+}
+
+stanford_real stanford_fast_atan2(stanford_real y, stanford_real x)
+{
+    return stanford_atan2_poly(y, x);
+}
+#undef STANFORD_ATAN2
+#define STANFORD_ATAN2(y, x) stanford_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double stanford_real;
 #define STANFORD_NDOF 6
 
 /* Define STANFORD_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * stanford_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * stanford_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * STANFORD_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by stanford_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6],
 
 #if defined(STANFORD_FAST_SINCOS)
 void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c);
+#endif
+#if defined(STANFORD_FAST_ATAN2)
+stanford_real stanford_fast_atan2(stanford_real y, stanford_real x);
 #endif
 
 #ifdef __cplusplus

@@ -27,7 +27,9 @@ typedef double ur10_real;
 #define UR10_NDOF 6
 
 /* Define UR10_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur10_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur10_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR10_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur10_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur10_ik_nearest(const ur10_real T[16], const ur10_real q_ref[6], ur10_real q
 
 #if defined(UR10_FAST_SINCOS)
 void ur10_fast_sincos(ur10_real x, ur10_real *s, ur10_real *c);
+#endif
+#if defined(UR10_FAST_ATAN2)
+ur10_real ur10_fast_atan2(ur10_real y, ur10_real x);
 #endif
 
 #ifdef __cplusplus

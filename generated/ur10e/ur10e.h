@@ -27,7 +27,9 @@ typedef double ur10e_real;
 #define UR10E_NDOF 6
 
 /* Define UR10E_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur10e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur10e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR10E_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur10e_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur10e_ik_nearest(const ur10e_real T[16], const ur10e_real q_ref[6], ur10e_re
 
 #if defined(UR10E_FAST_SINCOS)
 void ur10e_fast_sincos(ur10e_real x, ur10e_real *s, ur10e_real *c);
+#endif
+#if defined(UR10E_FAST_ATAN2)
+ur10e_real ur10e_fast_atan2(ur10e_real y, ur10e_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define UR16E_ATAN atanf
 #define UR16E_POW powf
 #define UR16E_FABS fabsf
+#define UR16E_COPYSIGN copysignf
 #define UR16E_FLOOR floorf
 #define UR16E_CEIL ceilf
 #define UR16E_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define UR16E_ATAN atan
 #define UR16E_POW pow
 #define UR16E_FABS fabs
+#define UR16E_COPYSIGN copysign
 #define UR16E_FLOOR floor
 #define UR16E_CEIL ceil
 #define UR16E_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void ur16e_fast_sincos(ur16e_real x, ur16e_real *s, ur16e_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR16E_SINCOS(x, s, c) (*(s) = UR16E_SIN(x), *(c) = UR16E_COS(x))
+#endif
+
+#if defined(UR16E_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline ur16e_real ur16e_atan2_poly(ur16e_real y, ur16e_real x)
+{
+    const ur16e_real ax = UR16E_FABS(x), ay = UR16E_FABS(y);
+    const int swap = ay > ax;
+    const ur16e_real num = swap ? ax : ay, den = swap ? ay : ax;
+    ur16e_real t, z, r, base = UR16E_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? UR16E_COPYSIGN(UR16E_R(3.14159265358979323846), y) : UR16E_COPYSIGN(UR16E_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > UR16E_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = UR16E_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((UR16E_R(-8.750608600031904122785e-1) * z + UR16E_R(-1.615753718733365076637e1)) * z +
+                                UR16E_R(-7.500855792314704667340e1)) * z + UR16E_R(-1.228866684490136173410e2)) * z +
+                              UR16E_R(-6.485021904942025371773e1)) /
+                             (((((z + UR16E_R(2.485846490142306297962e1)) * z + UR16E_R(1.650270098316988542046e2)) * z +
+                                UR16E_R(4.328810604912902668951e2)) * z + UR16E_R(4.853903996359136964868e2)) * z +
+                              UR16E_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = UR16E_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = UR16E_R(3.14159265358979323846) - r;
+    }
+    return UR16E_COPYSIGN(r, y);
+}
+
+ur16e_real ur16e_fast_atan2(ur16e_real y, ur16e_real x)
+{
+    return ur16e_atan2_poly(y, x);
+}
+#undef UR16E_ATAN2
+#define UR16E_ATAN2(y, x) ur16e_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double ur16e_real;
 #define UR16E_NDOF 6
 
 /* Define UR16E_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur16e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur16e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR16E_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur16e_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur16e_ik_nearest(const ur16e_real T[16], const ur16e_real q_ref[6], ur16e_re
 
 #if defined(UR16E_FAST_SINCOS)
 void ur16e_fast_sincos(ur16e_real x, ur16e_real *s, ur16e_real *c);
+#endif
+#if defined(UR16E_FAST_ATAN2)
+ur16e_real ur16e_fast_atan2(ur16e_real y, ur16e_real x);
 #endif
 
 #ifdef __cplusplus

@@ -27,7 +27,9 @@ typedef double ur3_real;
 #define UR3_NDOF 6
 
 /* Define UR3_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR3_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur3_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur3_ik_nearest(const ur3_real T[16], const ur3_real q_ref[6], ur3_real q[6])
 
 #if defined(UR3_FAST_SINCOS)
 void ur3_fast_sincos(ur3_real x, ur3_real *s, ur3_real *c);
+#endif
+#if defined(UR3_FAST_ATAN2)
+ur3_real ur3_fast_atan2(ur3_real y, ur3_real x);
 #endif
 
 #ifdef __cplusplus

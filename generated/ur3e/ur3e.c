@@ -16,6 +16,7 @@
 #define UR3E_ATAN atanf
 #define UR3E_POW powf
 #define UR3E_FABS fabsf
+#define UR3E_COPYSIGN copysignf
 #define UR3E_FLOOR floorf
 #define UR3E_CEIL ceilf
 #define UR3E_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define UR3E_ATAN atan
 #define UR3E_POW pow
 #define UR3E_FABS fabs
+#define UR3E_COPYSIGN copysign
 #define UR3E_FLOOR floor
 #define UR3E_CEIL ceil
 #define UR3E_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void ur3e_fast_sincos(ur3e_real x, ur3e_real *s, ur3e_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR3E_SINCOS(x, s, c) (*(s) = UR3E_SIN(x), *(c) = UR3E_COS(x))
+#endif
+
+#if defined(UR3E_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline ur3e_real ur3e_atan2_poly(ur3e_real y, ur3e_real x)
+{
+    const ur3e_real ax = UR3E_FABS(x), ay = UR3E_FABS(y);
+    const int swap = ay > ax;
+    const ur3e_real num = swap ? ax : ay, den = swap ? ay : ax;
+    ur3e_real t, z, r, base = UR3E_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? UR3E_COPYSIGN(UR3E_R(3.14159265358979323846), y) : UR3E_COPYSIGN(UR3E_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > UR3E_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = UR3E_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((UR3E_R(-8.750608600031904122785e-1) * z + UR3E_R(-1.615753718733365076637e1)) * z +
+                                UR3E_R(-7.500855792314704667340e1)) * z + UR3E_R(-1.228866684490136173410e2)) * z +
+                              UR3E_R(-6.485021904942025371773e1)) /
+                             (((((z + UR3E_R(2.485846490142306297962e1)) * z + UR3E_R(1.650270098316988542046e2)) * z +
+                                UR3E_R(4.328810604912902668951e2)) * z + UR3E_R(4.853903996359136964868e2)) * z +
+                              UR3E_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = UR3E_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = UR3E_R(3.14159265358979323846) - r;
+    }
+    return UR3E_COPYSIGN(r, y);
+}
+
+ur3e_real ur3e_fast_atan2(ur3e_real y, ur3e_real x)
+{
+    return ur3e_atan2_poly(y, x);
+}
+#undef UR3E_ATAN2
+#define UR3E_ATAN2(y, x) ur3e_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double ur3e_real;
 #define UR3E_NDOF 6
 
 /* Define UR3E_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur3e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur3e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR3E_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur3e_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur3e_ik_nearest(const ur3e_real T[16], const ur3e_real q_ref[6], ur3e_real q
 
 #if defined(UR3E_FAST_SINCOS)
 void ur3e_fast_sincos(ur3e_real x, ur3e_real *s, ur3e_real *c);
+#endif
+#if defined(UR3E_FAST_ATAN2)
+ur3e_real ur3e_fast_atan2(ur3e_real y, ur3e_real x);
 #endif
 
 #ifdef __cplusplus

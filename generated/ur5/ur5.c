@@ -16,6 +16,7 @@
 #define UR5_ATAN atanf
 #define UR5_POW powf
 #define UR5_FABS fabsf
+#define UR5_COPYSIGN copysignf
 #define UR5_FLOOR floorf
 #define UR5_CEIL ceilf
 #define UR5_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define UR5_ATAN atan
 #define UR5_POW pow
 #define UR5_FABS fabs
+#define UR5_COPYSIGN copysign
 #define UR5_FLOOR floor
 #define UR5_CEIL ceil
 #define UR5_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void ur5_fast_sincos(ur5_real x, ur5_real *s, ur5_real *c)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR5_SINCOS(x, s, c) (*(s) = UR5_SIN(x), *(c) = UR5_COS(x))
+#endif
+
+#if defined(UR5_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline ur5_real ur5_atan2_poly(ur5_real y, ur5_real x)
+{
+    const ur5_real ax = UR5_FABS(x), ay = UR5_FABS(y);
+    const int swap = ay > ax;
+    const ur5_real num = swap ? ax : ay, den = swap ? ay : ax;
+    ur5_real t, z, r, base = UR5_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? UR5_COPYSIGN(UR5_R(3.14159265358979323846), y) : UR5_COPYSIGN(UR5_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > UR5_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = UR5_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((UR5_R(-8.750608600031904122785e-1) * z + UR5_R(-1.615753718733365076637e1)) * z +
+                                UR5_R(-7.500855792314704667340e1)) * z + UR5_R(-1.228866684490136173410e2)) * z +
+                              UR5_R(-6.485021904942025371773e1)) /
+                             (((((z + UR5_R(2.485846490142306297962e1)) * z + UR5_R(1.650270098316988542046e2)) * z +
+                                UR5_R(4.328810604912902668951e2)) * z + UR5_R(4.853903996359136964868e2)) * z +
+                              UR5_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = UR5_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = UR5_R(3.14159265358979323846) - r;
+    }
+    return UR5_COPYSIGN(r, y);
+}
+
+ur5_real ur5_fast_atan2(ur5_real y, ur5_real x)
+{
+    return ur5_atan2_poly(y, x);
+}
+#undef UR5_ATAN2
+#define UR5_ATAN2(y, x) ur5_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

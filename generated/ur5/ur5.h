@@ -27,7 +27,9 @@ typedef double ur5_real;
 #define UR5_NDOF 6
 
 /* Define UR5_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur5_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur5_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR5_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur5_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -474,6 +476,9 @@ int ur5_ik_nearest(const ur5_real T[16], const ur5_real q_ref[6], ur5_real q[6])
 
 #if defined(UR5_FAST_SINCOS)
 void ur5_fast_sincos(ur5_real x, ur5_real *s, ur5_real *c);
+#endif
+#if defined(UR5_FAST_ATAN2)
+ur5_real ur5_fast_atan2(ur5_real y, ur5_real x);
 #endif
 
 #ifdef __cplusplus

@@ -27,7 +27,9 @@ typedef double ur5e_real;
 #define UR5E_NDOF 6
 
 /* Define UR5E_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur5e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur5e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR5E_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur5e_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur5e_ik_nearest(const ur5e_real T[16], const ur5e_real q_ref[6], ur5e_real q
 
 #if defined(UR5E_FAST_SINCOS)
 void ur5e_fast_sincos(ur5e_real x, ur5e_real *s, ur5e_real *c);
+#endif
+#if defined(UR5E_FAST_ATAN2)
+ur5e_real ur5e_fast_atan2(ur5e_real y, ur5e_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define ABB_IRB1600_10_145_ATAN atanf
 #define ABB_IRB1600_10_145_POW powf
 #define ABB_IRB1600_10_145_FABS fabsf
+#define ABB_IRB1600_10_145_COPYSIGN copysignf
 #define ABB_IRB1600_10_145_FLOOR floorf
 #define ABB_IRB1600_10_145_CEIL ceilf
 #define ABB_IRB1600_10_145_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define ABB_IRB1600_10_145_ATAN atan
 #define ABB_IRB1600_10_145_POW pow
 #define ABB_IRB1600_10_145_FABS fabs
+#define ABB_IRB1600_10_145_COPYSIGN copysign
 #define ABB_IRB1600_10_145_FLOOR floor
 #define ABB_IRB1600_10_145_CEIL ceil
 #define ABB_IRB1600_10_145_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void abb_irb1600_10_145_fast_sincos(abb_irb1600_10_145_real x, abb_irb1600_10_14
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define ABB_IRB1600_10_145_SINCOS(x, s, c) (*(s) = ABB_IRB1600_10_145_SIN(x), *(c) = ABB_IRB1600_10_145_COS(x))
+#endif
+
+#if defined(ABB_IRB1600_10_145_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline abb_irb1600_10_145_real abb_irb1600_10_145_atan2_poly(abb_irb1600_10_145_real y, abb_irb1600_10_145_real x)
+{
+    const abb_irb1600_10_145_real ax = ABB_IRB1600_10_145_FABS(x), ay = ABB_IRB1600_10_145_FABS(y);
+    const int swap = ay > ax;
+    const abb_irb1600_10_145_real num = swap ? ax : ay, den = swap ? ay : ax;
+    abb_irb1600_10_145_real t, z, r, base = ABB_IRB1600_10_145_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? ABB_IRB1600_10_145_COPYSIGN(ABB_IRB1600_10_145_R(3.14159265358979323846), y) : ABB_IRB1600_10_145_COPYSIGN(ABB_IRB1600_10_145_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > ABB_IRB1600_10_145_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = ABB_IRB1600_10_145_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((ABB_IRB1600_10_145_R(-8.750608600031904122785e-1) * z + ABB_IRB1600_10_145_R(-1.615753718733365076637e1)) * z +
+                                ABB_IRB1600_10_145_R(-7.500855792314704667340e1)) * z + ABB_IRB1600_10_145_R(-1.228866684490136173410e2)) * z +
+                              ABB_IRB1600_10_145_R(-6.485021904942025371773e1)) /
+                             (((((z + ABB_IRB1600_10_145_R(2.485846490142306297962e1)) * z + ABB_IRB1600_10_145_R(1.650270098316988542046e2)) * z +
+                                ABB_IRB1600_10_145_R(4.328810604912902668951e2)) * z + ABB_IRB1600_10_145_R(4.853903996359136964868e2)) * z +
+                              ABB_IRB1600_10_145_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = ABB_IRB1600_10_145_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = ABB_IRB1600_10_145_R(3.14159265358979323846) - r;
+    }
+    return ABB_IRB1600_10_145_COPYSIGN(r, y);
+}
+
+abb_irb1600_10_145_real abb_irb1600_10_145_fast_atan2(abb_irb1600_10_145_real y, abb_irb1600_10_145_real x)
+{
+    return abb_irb1600_10_145_atan2_poly(y, x);
+}
+#undef ABB_IRB1600_10_145_ATAN2
+#define ABB_IRB1600_10_145_ATAN2(y, x) abb_irb1600_10_145_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

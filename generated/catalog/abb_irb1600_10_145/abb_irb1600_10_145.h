@@ -27,7 +27,9 @@ typedef double abb_irb1600_10_145_real;
 #define ABB_IRB1600_10_145_NDOF 6
 
 /* Define ABB_IRB1600_10_145_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * abb_irb1600_10_145_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * abb_irb1600_10_145_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * ABB_IRB1600_10_145_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by abb_irb1600_10_145_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int abb_irb1600_10_145_ik_nearest(const abb_irb1600_10_145_real T[16], const abb
 
 #if defined(ABB_IRB1600_10_145_FAST_SINCOS)
 void abb_irb1600_10_145_fast_sincos(abb_irb1600_10_145_real x, abb_irb1600_10_145_real *s, abb_irb1600_10_145_real *c);
+#endif
+#if defined(ABB_IRB1600_10_145_FAST_ATAN2)
+abb_irb1600_10_145_real abb_irb1600_10_145_fast_atan2(abb_irb1600_10_145_real y, abb_irb1600_10_145_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define ABB_IRB2600_12_165_ATAN atanf
 #define ABB_IRB2600_12_165_POW powf
 #define ABB_IRB2600_12_165_FABS fabsf
+#define ABB_IRB2600_12_165_COPYSIGN copysignf
 #define ABB_IRB2600_12_165_FLOOR floorf
 #define ABB_IRB2600_12_165_CEIL ceilf
 #define ABB_IRB2600_12_165_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define ABB_IRB2600_12_165_ATAN atan
 #define ABB_IRB2600_12_165_POW pow
 #define ABB_IRB2600_12_165_FABS fabs
+#define ABB_IRB2600_12_165_COPYSIGN copysign
 #define ABB_IRB2600_12_165_FLOOR floor
 #define ABB_IRB2600_12_165_CEIL ceil
 #define ABB_IRB2600_12_165_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void abb_irb2600_12_165_fast_sincos(abb_irb2600_12_165_real x, abb_irb2600_12_16
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define ABB_IRB2600_12_165_SINCOS(x, s, c) (*(s) = ABB_IRB2600_12_165_SIN(x), *(c) = ABB_IRB2600_12_165_COS(x))
+#endif
+
+#if defined(ABB_IRB2600_12_165_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline abb_irb2600_12_165_real abb_irb2600_12_165_atan2_poly(abb_irb2600_12_165_real y, abb_irb2600_12_165_real x)
+{
+    const abb_irb2600_12_165_real ax = ABB_IRB2600_12_165_FABS(x), ay = ABB_IRB2600_12_165_FABS(y);
+    const int swap = ay > ax;
+    const abb_irb2600_12_165_real num = swap ? ax : ay, den = swap ? ay : ax;
+    abb_irb2600_12_165_real t, z, r, base = ABB_IRB2600_12_165_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? ABB_IRB2600_12_165_COPYSIGN(ABB_IRB2600_12_165_R(3.14159265358979323846), y) : ABB_IRB2600_12_165_COPYSIGN(ABB_IRB2600_12_165_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > ABB_IRB2600_12_165_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = ABB_IRB2600_12_165_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((ABB_IRB2600_12_165_R(-8.750608600031904122785e-1) * z + ABB_IRB2600_12_165_R(-1.615753718733365076637e1)) * z +
+                                ABB_IRB2600_12_165_R(-7.500855792314704667340e1)) * z + ABB_IRB2600_12_165_R(-1.228866684490136173410e2)) * z +
+                              ABB_IRB2600_12_165_R(-6.485021904942025371773e1)) /
+                             (((((z + ABB_IRB2600_12_165_R(2.485846490142306297962e1)) * z + ABB_IRB2600_12_165_R(1.650270098316988542046e2)) * z +
+                                ABB_IRB2600_12_165_R(4.328810604912902668951e2)) * z + ABB_IRB2600_12_165_R(4.853903996359136964868e2)) * z +
+                              ABB_IRB2600_12_165_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = ABB_IRB2600_12_165_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = ABB_IRB2600_12_165_R(3.14159265358979323846) - r;
+    }
+    return ABB_IRB2600_12_165_COPYSIGN(r, y);
+}
+
+abb_irb2600_12_165_real abb_irb2600_12_165_fast_atan2(abb_irb2600_12_165_real y, abb_irb2600_12_165_real x)
+{
+    return abb_irb2600_12_165_atan2_poly(y, x);
+}
+#undef ABB_IRB2600_12_165_ATAN2
+#define ABB_IRB2600_12_165_ATAN2(y, x) abb_irb2600_12_165_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double abb_irb2600_12_165_real;
 #define ABB_IRB2600_12_165_NDOF 6
 
 /* Define ABB_IRB2600_12_165_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * abb_irb2600_12_165_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * abb_irb2600_12_165_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * ABB_IRB2600_12_165_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by abb_irb2600_12_165_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int abb_irb2600_12_165_ik_nearest(const abb_irb2600_12_165_real T[16], const abb
 
 #if defined(ABB_IRB2600_12_165_FAST_SINCOS)
 void abb_irb2600_12_165_fast_sincos(abb_irb2600_12_165_real x, abb_irb2600_12_165_real *s, abb_irb2600_12_165_real *c);
+#endif
+#if defined(ABB_IRB2600_12_165_FAST_ATAN2)
+abb_irb2600_12_165_real abb_irb2600_12_165_fast_atan2(abb_irb2600_12_165_real y, abb_irb2600_12_165_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define DENSO_VS060_ATAN atanf
 #define DENSO_VS060_POW powf
 #define DENSO_VS060_FABS fabsf
+#define DENSO_VS060_COPYSIGN copysignf
 #define DENSO_VS060_FLOOR floorf
 #define DENSO_VS060_CEIL ceilf
 #define DENSO_VS060_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define DENSO_VS060_ATAN atan
 #define DENSO_VS060_POW pow
 #define DENSO_VS060_FABS fabs
+#define DENSO_VS060_COPYSIGN copysign
 #define DENSO_VS060_FLOOR floor
 #define DENSO_VS060_CEIL ceil
 #define DENSO_VS060_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void denso_vs060_fast_sincos(denso_vs060_real x, denso_vs060_real *s, denso_vs06
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define DENSO_VS060_SINCOS(x, s, c) (*(s) = DENSO_VS060_SIN(x), *(c) = DENSO_VS060_COS(x))
+#endif
+
+#if defined(DENSO_VS060_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline denso_vs060_real denso_vs060_atan2_poly(denso_vs060_real y, denso_vs060_real x)
+{
+    const denso_vs060_real ax = DENSO_VS060_FABS(x), ay = DENSO_VS060_FABS(y);
+    const int swap = ay > ax;
+    const denso_vs060_real num = swap ? ax : ay, den = swap ? ay : ax;
+    denso_vs060_real t, z, r, base = DENSO_VS060_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? DENSO_VS060_COPYSIGN(DENSO_VS060_R(3.14159265358979323846), y) : DENSO_VS060_COPYSIGN(DENSO_VS060_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > DENSO_VS060_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = DENSO_VS060_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((DENSO_VS060_R(-8.750608600031904122785e-1) * z + DENSO_VS060_R(-1.615753718733365076637e1)) * z +
+                                DENSO_VS060_R(-7.500855792314704667340e1)) * z + DENSO_VS060_R(-1.228866684490136173410e2)) * z +
+                              DENSO_VS060_R(-6.485021904942025371773e1)) /
+                             (((((z + DENSO_VS060_R(2.485846490142306297962e1)) * z + DENSO_VS060_R(1.650270098316988542046e2)) * z +
+                                DENSO_VS060_R(4.328810604912902668951e2)) * z + DENSO_VS060_R(4.853903996359136964868e2)) * z +
+                              DENSO_VS060_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = DENSO_VS060_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = DENSO_VS060_R(3.14159265358979323846) - r;
+    }
+    return DENSO_VS060_COPYSIGN(r, y);
+}
+
+denso_vs060_real denso_vs060_fast_atan2(denso_vs060_real y, denso_vs060_real x)
+{
+    return denso_vs060_atan2_poly(y, x);
+}
+#undef DENSO_VS060_ATAN2
+#define DENSO_VS060_ATAN2(y, x) denso_vs060_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

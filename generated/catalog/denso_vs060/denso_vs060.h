@@ -27,7 +27,9 @@ typedef double denso_vs060_real;
 #define DENSO_VS060_NDOF 6
 
 /* Define DENSO_VS060_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * denso_vs060_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * denso_vs060_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * DENSO_VS060_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by denso_vs060_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int denso_vs060_ik_nearest(const denso_vs060_real T[16], const denso_vs060_real 
 
 #if defined(DENSO_VS060_FAST_SINCOS)
 void denso_vs060_fast_sincos(denso_vs060_real x, denso_vs060_real *s, denso_vs060_real *c);
+#endif
+#if defined(DENSO_VS060_FAST_ATAN2)
+denso_vs060_real denso_vs060_fast_atan2(denso_vs060_real y, denso_vs060_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define FANUC_LRMATE200ID_ATAN atanf
 #define FANUC_LRMATE200ID_POW powf
 #define FANUC_LRMATE200ID_FABS fabsf
+#define FANUC_LRMATE200ID_COPYSIGN copysignf
 #define FANUC_LRMATE200ID_FLOOR floorf
 #define FANUC_LRMATE200ID_CEIL ceilf
 #define FANUC_LRMATE200ID_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define FANUC_LRMATE200ID_ATAN atan
 #define FANUC_LRMATE200ID_POW pow
 #define FANUC_LRMATE200ID_FABS fabs
+#define FANUC_LRMATE200ID_COPYSIGN copysign
 #define FANUC_LRMATE200ID_FLOOR floor
 #define FANUC_LRMATE200ID_CEIL ceil
 #define FANUC_LRMATE200ID_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void fanuc_lrmate200id_fast_sincos(fanuc_lrmate200id_real x, fanuc_lrmate200id_r
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define FANUC_LRMATE200ID_SINCOS(x, s, c) (*(s) = FANUC_LRMATE200ID_SIN(x), *(c) = FANUC_LRMATE200ID_COS(x))
+#endif
+
+#if defined(FANUC_LRMATE200ID_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline fanuc_lrmate200id_real fanuc_lrmate200id_atan2_poly(fanuc_lrmate200id_real y, fanuc_lrmate200id_real x)
+{
+    const fanuc_lrmate200id_real ax = FANUC_LRMATE200ID_FABS(x), ay = FANUC_LRMATE200ID_FABS(y);
+    const int swap = ay > ax;
+    const fanuc_lrmate200id_real num = swap ? ax : ay, den = swap ? ay : ax;
+    fanuc_lrmate200id_real t, z, r, base = FANUC_LRMATE200ID_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? FANUC_LRMATE200ID_COPYSIGN(FANUC_LRMATE200ID_R(3.14159265358979323846), y) : FANUC_LRMATE200ID_COPYSIGN(FANUC_LRMATE200ID_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > FANUC_LRMATE200ID_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = FANUC_LRMATE200ID_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((FANUC_LRMATE200ID_R(-8.750608600031904122785e-1) * z + FANUC_LRMATE200ID_R(-1.615753718733365076637e1)) * z +
+                                FANUC_LRMATE200ID_R(-7.500855792314704667340e1)) * z + FANUC_LRMATE200ID_R(-1.228866684490136173410e2)) * z +
+                              FANUC_LRMATE200ID_R(-6.485021904942025371773e1)) /
+                             (((((z + FANUC_LRMATE200ID_R(2.485846490142306297962e1)) * z + FANUC_LRMATE200ID_R(1.650270098316988542046e2)) * z +
+                                FANUC_LRMATE200ID_R(4.328810604912902668951e2)) * z + FANUC_LRMATE200ID_R(4.853903996359136964868e2)) * z +
+                              FANUC_LRMATE200ID_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = FANUC_LRMATE200ID_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = FANUC_LRMATE200ID_R(3.14159265358979323846) - r;
+    }
+    return FANUC_LRMATE200ID_COPYSIGN(r, y);
+}
+
+fanuc_lrmate200id_real fanuc_lrmate200id_fast_atan2(fanuc_lrmate200id_real y, fanuc_lrmate200id_real x)
+{
+    return fanuc_lrmate200id_atan2_poly(y, x);
+}
+#undef FANUC_LRMATE200ID_ATAN2
+#define FANUC_LRMATE200ID_ATAN2(y, x) fanuc_lrmate200id_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double fanuc_lrmate200id_real;
 #define FANUC_LRMATE200ID_NDOF 6
 
 /* Define FANUC_LRMATE200ID_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * fanuc_lrmate200id_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * fanuc_lrmate200id_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * FANUC_LRMATE200ID_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by fanuc_lrmate200id_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int fanuc_lrmate200id_ik_nearest(const fanuc_lrmate200id_real T[16], const fanuc
 
 #if defined(FANUC_LRMATE200ID_FAST_SINCOS)
 void fanuc_lrmate200id_fast_sincos(fanuc_lrmate200id_real x, fanuc_lrmate200id_real *s, fanuc_lrmate200id_real *c);
+#endif
+#if defined(FANUC_LRMATE200ID_FAST_ATAN2)
+fanuc_lrmate200id_real fanuc_lrmate200id_fast_atan2(fanuc_lrmate200id_real y, fanuc_lrmate200id_real x);
 #endif
 
 #ifdef __cplusplus

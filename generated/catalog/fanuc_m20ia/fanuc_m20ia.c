@@ -16,6 +16,7 @@
 #define FANUC_M20IA_ATAN atanf
 #define FANUC_M20IA_POW powf
 #define FANUC_M20IA_FABS fabsf
+#define FANUC_M20IA_COPYSIGN copysignf
 #define FANUC_M20IA_FLOOR floorf
 #define FANUC_M20IA_CEIL ceilf
 #define FANUC_M20IA_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define FANUC_M20IA_ATAN atan
 #define FANUC_M20IA_POW pow
 #define FANUC_M20IA_FABS fabs
+#define FANUC_M20IA_COPYSIGN copysign
 #define FANUC_M20IA_FLOOR floor
 #define FANUC_M20IA_CEIL ceil
 #define FANUC_M20IA_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void fanuc_m20ia_fast_sincos(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20i
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define FANUC_M20IA_SINCOS(x, s, c) (*(s) = FANUC_M20IA_SIN(x), *(c) = FANUC_M20IA_COS(x))
+#endif
+
+#if defined(FANUC_M20IA_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline fanuc_m20ia_real fanuc_m20ia_atan2_poly(fanuc_m20ia_real y, fanuc_m20ia_real x)
+{
+    const fanuc_m20ia_real ax = FANUC_M20IA_FABS(x), ay = FANUC_M20IA_FABS(y);
+    const int swap = ay > ax;
+    const fanuc_m20ia_real num = swap ? ax : ay, den = swap ? ay : ax;
+    fanuc_m20ia_real t, z, r, base = FANUC_M20IA_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? FANUC_M20IA_COPYSIGN(FANUC_M20IA_R(3.14159265358979323846), y) : FANUC_M20IA_COPYSIGN(FANUC_M20IA_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > FANUC_M20IA_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = FANUC_M20IA_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((FANUC_M20IA_R(-8.750608600031904122785e-1) * z + FANUC_M20IA_R(-1.615753718733365076637e1)) * z +
+                                FANUC_M20IA_R(-7.500855792314704667340e1)) * z + FANUC_M20IA_R(-1.228866684490136173410e2)) * z +
+                              FANUC_M20IA_R(-6.485021904942025371773e1)) /
+                             (((((z + FANUC_M20IA_R(2.485846490142306297962e1)) * z + FANUC_M20IA_R(1.650270098316988542046e2)) * z +
+                                FANUC_M20IA_R(4.328810604912902668951e2)) * z + FANUC_M20IA_R(4.853903996359136964868e2)) * z +
+                              FANUC_M20IA_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = FANUC_M20IA_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = FANUC_M20IA_R(3.14159265358979323846) - r;
+    }
+    return FANUC_M20IA_COPYSIGN(r, y);
+}
+
+fanuc_m20ia_real fanuc_m20ia_fast_atan2(fanuc_m20ia_real y, fanuc_m20ia_real x)
+{
+    return fanuc_m20ia_atan2_poly(y, x);
+}
+#undef FANUC_M20IA_ATAN2
+#define FANUC_M20IA_ATAN2(y, x) fanuc_m20ia_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double fanuc_m20ia_real;
 #define FANUC_M20IA_NDOF 6
 
 /* Define FANUC_M20IA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * fanuc_m20ia_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * fanuc_m20ia_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * FANUC_M20IA_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by fanuc_m20ia_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int fanuc_m20ia_ik_nearest(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
 
 #if defined(FANUC_M20IA_FAST_SINCOS)
 void fanuc_m20ia_fast_sincos(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c);
+#endif
+#if defined(FANUC_M20IA_FAST_ATAN2)
+fanuc_m20ia_real fanuc_m20ia_fast_atan2(fanuc_m20ia_real y, fanuc_m20ia_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define FRANKA_FR3_ATAN atanf
 #define FRANKA_FR3_POW powf
 #define FRANKA_FR3_FABS fabsf
+#define FRANKA_FR3_COPYSIGN copysignf
 #define FRANKA_FR3_FLOOR floorf
 #define FRANKA_FR3_CEIL ceilf
 #define FRANKA_FR3_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define FRANKA_FR3_ATAN atan
 #define FRANKA_FR3_POW pow
 #define FRANKA_FR3_FABS fabs
+#define FRANKA_FR3_COPYSIGN copysign
 #define FRANKA_FR3_FLOOR floor
 #define FRANKA_FR3_CEIL ceil
 #define FRANKA_FR3_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void franka_fr3_fast_sincos(franka_fr3_real x, franka_fr3_real *s, franka_fr3_re
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define FRANKA_FR3_SINCOS(x, s, c) (*(s) = FRANKA_FR3_SIN(x), *(c) = FRANKA_FR3_COS(x))
+#endif
+
+#if defined(FRANKA_FR3_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline franka_fr3_real franka_fr3_atan2_poly(franka_fr3_real y, franka_fr3_real x)
+{
+    const franka_fr3_real ax = FRANKA_FR3_FABS(x), ay = FRANKA_FR3_FABS(y);
+    const int swap = ay > ax;
+    const franka_fr3_real num = swap ? ax : ay, den = swap ? ay : ax;
+    franka_fr3_real t, z, r, base = FRANKA_FR3_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? FRANKA_FR3_COPYSIGN(FRANKA_FR3_R(3.14159265358979323846), y) : FRANKA_FR3_COPYSIGN(FRANKA_FR3_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > FRANKA_FR3_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = FRANKA_FR3_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((FRANKA_FR3_R(-8.750608600031904122785e-1) * z + FRANKA_FR3_R(-1.615753718733365076637e1)) * z +
+                                FRANKA_FR3_R(-7.500855792314704667340e1)) * z + FRANKA_FR3_R(-1.228866684490136173410e2)) * z +
+                              FRANKA_FR3_R(-6.485021904942025371773e1)) /
+                             (((((z + FRANKA_FR3_R(2.485846490142306297962e1)) * z + FRANKA_FR3_R(1.650270098316988542046e2)) * z +
+                                FRANKA_FR3_R(4.328810604912902668951e2)) * z + FRANKA_FR3_R(4.853903996359136964868e2)) * z +
+                              FRANKA_FR3_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = FRANKA_FR3_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = FRANKA_FR3_R(3.14159265358979323846) - r;
+    }
+    return FRANKA_FR3_COPYSIGN(r, y);
+}
+
+franka_fr3_real franka_fr3_fast_atan2(franka_fr3_real y, franka_fr3_real x)
+{
+    return franka_fr3_atan2_poly(y, x);
+}
+#undef FRANKA_FR3_ATAN2
+#define FRANKA_FR3_ATAN2(y, x) franka_fr3_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

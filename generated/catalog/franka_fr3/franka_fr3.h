@@ -28,7 +28,9 @@ typedef double franka_fr3_real;
 #define FRANKA_FR3_NDOF 7
 
 /* Define FRANKA_FR3_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * franka_fr3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * franka_fr3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * FRANKA_FR3_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by franka_fr3_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -460,6 +462,9 @@ int franka_fr3_ik_nearest(const franka_fr3_real T[16], const franka_fr3_real q_r
 
 #if defined(FRANKA_FR3_FAST_SINCOS)
 void franka_fr3_fast_sincos(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c);
+#endif
+#if defined(FRANKA_FR3_FAST_ATAN2)
+franka_fr3_real franka_fr3_fast_atan2(franka_fr3_real y, franka_fr3_real x);
 #endif
 
 #ifdef __cplusplus

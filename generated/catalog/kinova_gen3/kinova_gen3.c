@@ -16,6 +16,7 @@
 #define KINOVA_GEN3_ATAN atanf
 #define KINOVA_GEN3_POW powf
 #define KINOVA_GEN3_FABS fabsf
+#define KINOVA_GEN3_COPYSIGN copysignf
 #define KINOVA_GEN3_FLOOR floorf
 #define KINOVA_GEN3_CEIL ceilf
 #define KINOVA_GEN3_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define KINOVA_GEN3_ATAN atan
 #define KINOVA_GEN3_POW pow
 #define KINOVA_GEN3_FABS fabs
+#define KINOVA_GEN3_COPYSIGN copysign
 #define KINOVA_GEN3_FLOOR floor
 #define KINOVA_GEN3_CEIL ceil
 #define KINOVA_GEN3_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void kinova_gen3_fast_sincos(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define KINOVA_GEN3_SINCOS(x, s, c) (*(s) = KINOVA_GEN3_SIN(x), *(c) = KINOVA_GEN3_COS(x))
+#endif
+
+#if defined(KINOVA_GEN3_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline kinova_gen3_real kinova_gen3_atan2_poly(kinova_gen3_real y, kinova_gen3_real x)
+{
+    const kinova_gen3_real ax = KINOVA_GEN3_FABS(x), ay = KINOVA_GEN3_FABS(y);
+    const int swap = ay > ax;
+    const kinova_gen3_real num = swap ? ax : ay, den = swap ? ay : ax;
+    kinova_gen3_real t, z, r, base = KINOVA_GEN3_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? KINOVA_GEN3_COPYSIGN(KINOVA_GEN3_R(3.14159265358979323846), y) : KINOVA_GEN3_COPYSIGN(KINOVA_GEN3_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > KINOVA_GEN3_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = KINOVA_GEN3_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((KINOVA_GEN3_R(-8.750608600031904122785e-1) * z + KINOVA_GEN3_R(-1.615753718733365076637e1)) * z +
+                                KINOVA_GEN3_R(-7.500855792314704667340e1)) * z + KINOVA_GEN3_R(-1.228866684490136173410e2)) * z +
+                              KINOVA_GEN3_R(-6.485021904942025371773e1)) /
+                             (((((z + KINOVA_GEN3_R(2.485846490142306297962e1)) * z + KINOVA_GEN3_R(1.650270098316988542046e2)) * z +
+                                KINOVA_GEN3_R(4.328810604912902668951e2)) * z + KINOVA_GEN3_R(4.853903996359136964868e2)) * z +
+                              KINOVA_GEN3_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = KINOVA_GEN3_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = KINOVA_GEN3_R(3.14159265358979323846) - r;
+    }
+    return KINOVA_GEN3_COPYSIGN(r, y);
+}
+
+kinova_gen3_real kinova_gen3_fast_atan2(kinova_gen3_real y, kinova_gen3_real x)
+{
+    return kinova_gen3_atan2_poly(y, x);
+}
+#undef KINOVA_GEN3_ATAN2
+#define KINOVA_GEN3_ATAN2(y, x) kinova_gen3_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

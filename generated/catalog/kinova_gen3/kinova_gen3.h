@@ -28,7 +28,9 @@ typedef double kinova_gen3_real;
 #define KINOVA_GEN3_NDOF 7
 
 /* Define KINOVA_GEN3_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * kinova_gen3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * kinova_gen3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * KINOVA_GEN3_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by kinova_gen3_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -459,6 +461,9 @@ int kinova_gen3_ik_nearest(const kinova_gen3_real T[16], const kinova_gen3_real 
 
 #if defined(KINOVA_GEN3_FAST_SINCOS)
 void kinova_gen3_fast_sincos(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen3_real *c);
+#endif
+#if defined(KINOVA_GEN3_FAST_ATAN2)
+kinova_gen3_real kinova_gen3_fast_atan2(kinova_gen3_real y, kinova_gen3_real x);
 #endif
 
 #ifdef __cplusplus

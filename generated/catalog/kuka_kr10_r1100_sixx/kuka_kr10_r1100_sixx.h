@@ -27,7 +27,9 @@ typedef double kuka_kr10_r1100_sixx_real;
 #define KUKA_KR10_R1100_SIXX_NDOF 6
 
 /* Define KUKA_KR10_R1100_SIXX_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * kuka_kr10_r1100_sixx_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * kuka_kr10_r1100_sixx_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * KUKA_KR10_R1100_SIXX_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by kuka_kr10_r1100_sixx_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int kuka_kr10_r1100_sixx_ik_nearest(const kuka_kr10_r1100_sixx_real T[16], const
 
 #if defined(KUKA_KR10_R1100_SIXX_FAST_SINCOS)
 void kuka_kr10_r1100_sixx_fast_sincos(kuka_kr10_r1100_sixx_real x, kuka_kr10_r1100_sixx_real *s, kuka_kr10_r1100_sixx_real *c);
+#endif
+#if defined(KUKA_KR10_R1100_SIXX_FAST_ATAN2)
+kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_fast_atan2(kuka_kr10_r1100_sixx_real y, kuka_kr10_r1100_sixx_real x);
 #endif
 
 #ifdef __cplusplus

@@ -27,7 +27,9 @@ typedef double kuka_kr210_r2700_2_real;
 #define KUKA_KR210_R2700_2_NDOF 6
 
 /* Define KUKA_KR210_R2700_2_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * kuka_kr210_r2700_2_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * kuka_kr210_r2700_2_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * KUKA_KR210_R2700_2_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by kuka_kr210_r2700_2_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int kuka_kr210_r2700_2_ik_nearest(const kuka_kr210_r2700_2_real T[16], const kuk
 
 #if defined(KUKA_KR210_R2700_2_FAST_SINCOS)
 void kuka_kr210_r2700_2_fast_sincos(kuka_kr210_r2700_2_real x, kuka_kr210_r2700_2_real *s, kuka_kr210_r2700_2_real *c);
+#endif
+#if defined(KUKA_KR210_R2700_2_FAST_ATAN2)
+kuka_kr210_r2700_2_real kuka_kr210_r2700_2_fast_atan2(kuka_kr210_r2700_2_real y, kuka_kr210_r2700_2_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define KUKA_KR6_R900_SIXX_ATAN atanf
 #define KUKA_KR6_R900_SIXX_POW powf
 #define KUKA_KR6_R900_SIXX_FABS fabsf
+#define KUKA_KR6_R900_SIXX_COPYSIGN copysignf
 #define KUKA_KR6_R900_SIXX_FLOOR floorf
 #define KUKA_KR6_R900_SIXX_CEIL ceilf
 #define KUKA_KR6_R900_SIXX_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define KUKA_KR6_R900_SIXX_ATAN atan
 #define KUKA_KR6_R900_SIXX_POW pow
 #define KUKA_KR6_R900_SIXX_FABS fabs
+#define KUKA_KR6_R900_SIXX_COPYSIGN copysign
 #define KUKA_KR6_R900_SIXX_FLOOR floor
 #define KUKA_KR6_R900_SIXX_CEIL ceil
 #define KUKA_KR6_R900_SIXX_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void kuka_kr6_r900_sixx_fast_sincos(kuka_kr6_r900_sixx_real x, kuka_kr6_r900_six
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define KUKA_KR6_R900_SIXX_SINCOS(x, s, c) (*(s) = KUKA_KR6_R900_SIXX_SIN(x), *(c) = KUKA_KR6_R900_SIXX_COS(x))
+#endif
+
+#if defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_atan2_poly(kuka_kr6_r900_sixx_real y, kuka_kr6_r900_sixx_real x)
+{
+    const kuka_kr6_r900_sixx_real ax = KUKA_KR6_R900_SIXX_FABS(x), ay = KUKA_KR6_R900_SIXX_FABS(y);
+    const int swap = ay > ax;
+    const kuka_kr6_r900_sixx_real num = swap ? ax : ay, den = swap ? ay : ax;
+    kuka_kr6_r900_sixx_real t, z, r, base = KUKA_KR6_R900_SIXX_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? KUKA_KR6_R900_SIXX_COPYSIGN(KUKA_KR6_R900_SIXX_R(3.14159265358979323846), y) : KUKA_KR6_R900_SIXX_COPYSIGN(KUKA_KR6_R900_SIXX_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > KUKA_KR6_R900_SIXX_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = KUKA_KR6_R900_SIXX_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((KUKA_KR6_R900_SIXX_R(-8.750608600031904122785e-1) * z + KUKA_KR6_R900_SIXX_R(-1.615753718733365076637e1)) * z +
+                                KUKA_KR6_R900_SIXX_R(-7.500855792314704667340e1)) * z + KUKA_KR6_R900_SIXX_R(-1.228866684490136173410e2)) * z +
+                              KUKA_KR6_R900_SIXX_R(-6.485021904942025371773e1)) /
+                             (((((z + KUKA_KR6_R900_SIXX_R(2.485846490142306297962e1)) * z + KUKA_KR6_R900_SIXX_R(1.650270098316988542046e2)) * z +
+                                KUKA_KR6_R900_SIXX_R(4.328810604912902668951e2)) * z + KUKA_KR6_R900_SIXX_R(4.853903996359136964868e2)) * z +
+                              KUKA_KR6_R900_SIXX_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = KUKA_KR6_R900_SIXX_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = KUKA_KR6_R900_SIXX_R(3.14159265358979323846) - r;
+    }
+    return KUKA_KR6_R900_SIXX_COPYSIGN(r, y);
+}
+
+kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_fast_atan2(kuka_kr6_r900_sixx_real y, kuka_kr6_r900_sixx_real x)
+{
+    return kuka_kr6_r900_sixx_atan2_poly(y, x);
+}
+#undef KUKA_KR6_R900_SIXX_ATAN2
+#define KUKA_KR6_R900_SIXX_ATAN2(y, x) kuka_kr6_r900_sixx_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

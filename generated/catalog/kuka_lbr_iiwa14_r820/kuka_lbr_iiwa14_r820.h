@@ -28,7 +28,9 @@ typedef double kuka_lbr_iiwa14_r820_real;
 #define KUKA_LBR_IIWA14_R820_NDOF 7
 
 /* Define KUKA_LBR_IIWA14_R820_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * kuka_lbr_iiwa14_r820_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * kuka_lbr_iiwa14_r820_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * KUKA_LBR_IIWA14_R820_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by kuka_lbr_iiwa14_r820_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -459,6 +461,9 @@ int kuka_lbr_iiwa14_r820_ik_nearest(const kuka_lbr_iiwa14_r820_real T[16], const
 
 #if defined(KUKA_LBR_IIWA14_R820_FAST_SINCOS)
 void kuka_lbr_iiwa14_r820_fast_sincos(kuka_lbr_iiwa14_r820_real x, kuka_lbr_iiwa14_r820_real *s, kuka_lbr_iiwa14_r820_real *c);
+#endif
+#if defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)
+kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_fast_atan2(kuka_lbr_iiwa14_r820_real y, kuka_lbr_iiwa14_r820_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define KUKA_LBR_IIWA7_R800_ATAN atanf
 #define KUKA_LBR_IIWA7_R800_POW powf
 #define KUKA_LBR_IIWA7_R800_FABS fabsf
+#define KUKA_LBR_IIWA7_R800_COPYSIGN copysignf
 #define KUKA_LBR_IIWA7_R800_FLOOR floorf
 #define KUKA_LBR_IIWA7_R800_CEIL ceilf
 #define KUKA_LBR_IIWA7_R800_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define KUKA_LBR_IIWA7_R800_ATAN atan
 #define KUKA_LBR_IIWA7_R800_POW pow
 #define KUKA_LBR_IIWA7_R800_FABS fabs
+#define KUKA_LBR_IIWA7_R800_COPYSIGN copysign
 #define KUKA_LBR_IIWA7_R800_FLOOR floor
 #define KUKA_LBR_IIWA7_R800_CEIL ceil
 #define KUKA_LBR_IIWA7_R800_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void kuka_lbr_iiwa7_r800_fast_sincos(kuka_lbr_iiwa7_r800_real x, kuka_lbr_iiwa7_
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define KUKA_LBR_IIWA7_R800_SINCOS(x, s, c) (*(s) = KUKA_LBR_IIWA7_R800_SIN(x), *(c) = KUKA_LBR_IIWA7_R800_COS(x))
+#endif
+
+#if defined(KUKA_LBR_IIWA7_R800_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_atan2_poly(kuka_lbr_iiwa7_r800_real y, kuka_lbr_iiwa7_r800_real x)
+{
+    const kuka_lbr_iiwa7_r800_real ax = KUKA_LBR_IIWA7_R800_FABS(x), ay = KUKA_LBR_IIWA7_R800_FABS(y);
+    const int swap = ay > ax;
+    const kuka_lbr_iiwa7_r800_real num = swap ? ax : ay, den = swap ? ay : ax;
+    kuka_lbr_iiwa7_r800_real t, z, r, base = KUKA_LBR_IIWA7_R800_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? KUKA_LBR_IIWA7_R800_COPYSIGN(KUKA_LBR_IIWA7_R800_R(3.14159265358979323846), y) : KUKA_LBR_IIWA7_R800_COPYSIGN(KUKA_LBR_IIWA7_R800_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > KUKA_LBR_IIWA7_R800_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = KUKA_LBR_IIWA7_R800_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((KUKA_LBR_IIWA7_R800_R(-8.750608600031904122785e-1) * z + KUKA_LBR_IIWA7_R800_R(-1.615753718733365076637e1)) * z +
+                                KUKA_LBR_IIWA7_R800_R(-7.500855792314704667340e1)) * z + KUKA_LBR_IIWA7_R800_R(-1.228866684490136173410e2)) * z +
+                              KUKA_LBR_IIWA7_R800_R(-6.485021904942025371773e1)) /
+                             (((((z + KUKA_LBR_IIWA7_R800_R(2.485846490142306297962e1)) * z + KUKA_LBR_IIWA7_R800_R(1.650270098316988542046e2)) * z +
+                                KUKA_LBR_IIWA7_R800_R(4.328810604912902668951e2)) * z + KUKA_LBR_IIWA7_R800_R(4.853903996359136964868e2)) * z +
+                              KUKA_LBR_IIWA7_R800_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = KUKA_LBR_IIWA7_R800_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = KUKA_LBR_IIWA7_R800_R(3.14159265358979323846) - r;
+    }
+    return KUKA_LBR_IIWA7_R800_COPYSIGN(r, y);
+}
+
+kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_fast_atan2(kuka_lbr_iiwa7_r800_real y, kuka_lbr_iiwa7_r800_real x)
+{
+    return kuka_lbr_iiwa7_r800_atan2_poly(y, x);
+}
+#undef KUKA_LBR_IIWA7_R800_ATAN2
+#define KUKA_LBR_IIWA7_R800_ATAN2(y, x) kuka_lbr_iiwa7_r800_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

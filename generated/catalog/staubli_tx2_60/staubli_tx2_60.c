@@ -16,6 +16,7 @@
 #define STAUBLI_TX2_60_ATAN atanf
 #define STAUBLI_TX2_60_POW powf
 #define STAUBLI_TX2_60_FABS fabsf
+#define STAUBLI_TX2_60_COPYSIGN copysignf
 #define STAUBLI_TX2_60_FLOOR floorf
 #define STAUBLI_TX2_60_CEIL ceilf
 #define STAUBLI_TX2_60_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define STAUBLI_TX2_60_ATAN atan
 #define STAUBLI_TX2_60_POW pow
 #define STAUBLI_TX2_60_FABS fabs
+#define STAUBLI_TX2_60_COPYSIGN copysign
 #define STAUBLI_TX2_60_FLOOR floor
 #define STAUBLI_TX2_60_CEIL ceil
 #define STAUBLI_TX2_60_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void staubli_tx2_60_fast_sincos(staubli_tx2_60_real x, staubli_tx2_60_real *s, s
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define STAUBLI_TX2_60_SINCOS(x, s, c) (*(s) = STAUBLI_TX2_60_SIN(x), *(c) = STAUBLI_TX2_60_COS(x))
+#endif
+
+#if defined(STAUBLI_TX2_60_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline staubli_tx2_60_real staubli_tx2_60_atan2_poly(staubli_tx2_60_real y, staubli_tx2_60_real x)
+{
+    const staubli_tx2_60_real ax = STAUBLI_TX2_60_FABS(x), ay = STAUBLI_TX2_60_FABS(y);
+    const int swap = ay > ax;
+    const staubli_tx2_60_real num = swap ? ax : ay, den = swap ? ay : ax;
+    staubli_tx2_60_real t, z, r, base = STAUBLI_TX2_60_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? STAUBLI_TX2_60_COPYSIGN(STAUBLI_TX2_60_R(3.14159265358979323846), y) : STAUBLI_TX2_60_COPYSIGN(STAUBLI_TX2_60_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > STAUBLI_TX2_60_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = STAUBLI_TX2_60_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((STAUBLI_TX2_60_R(-8.750608600031904122785e-1) * z + STAUBLI_TX2_60_R(-1.615753718733365076637e1)) * z +
+                                STAUBLI_TX2_60_R(-7.500855792314704667340e1)) * z + STAUBLI_TX2_60_R(-1.228866684490136173410e2)) * z +
+                              STAUBLI_TX2_60_R(-6.485021904942025371773e1)) /
+                             (((((z + STAUBLI_TX2_60_R(2.485846490142306297962e1)) * z + STAUBLI_TX2_60_R(1.650270098316988542046e2)) * z +
+                                STAUBLI_TX2_60_R(4.328810604912902668951e2)) * z + STAUBLI_TX2_60_R(4.853903996359136964868e2)) * z +
+                              STAUBLI_TX2_60_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = STAUBLI_TX2_60_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = STAUBLI_TX2_60_R(3.14159265358979323846) - r;
+    }
+    return STAUBLI_TX2_60_COPYSIGN(r, y);
+}
+
+staubli_tx2_60_real staubli_tx2_60_fast_atan2(staubli_tx2_60_real y, staubli_tx2_60_real x)
+{
+    return staubli_tx2_60_atan2_poly(y, x);
+}
+#undef STAUBLI_TX2_60_ATAN2
+#define STAUBLI_TX2_60_ATAN2(y, x) staubli_tx2_60_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

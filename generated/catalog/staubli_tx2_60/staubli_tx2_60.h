@@ -27,7 +27,9 @@ typedef double staubli_tx2_60_real;
 #define STAUBLI_TX2_60_NDOF 6
 
 /* Define STAUBLI_TX2_60_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * staubli_tx2_60_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * staubli_tx2_60_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * STAUBLI_TX2_60_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by staubli_tx2_60_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int staubli_tx2_60_ik_nearest(const staubli_tx2_60_real T[16], const staubli_tx2
 
 #if defined(STAUBLI_TX2_60_FAST_SINCOS)
 void staubli_tx2_60_fast_sincos(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c);
+#endif
+#if defined(STAUBLI_TX2_60_FAST_ATAN2)
+staubli_tx2_60_real staubli_tx2_60_fast_atan2(staubli_tx2_60_real y, staubli_tx2_60_real x);
 #endif
 
 #ifdef __cplusplus

@@ -27,7 +27,9 @@ typedef double ufactory_xarm6_real;
 #define UFACTORY_XARM6_NDOF 6
 
 /* Define UFACTORY_XARM6_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ufactory_xarm6_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ufactory_xarm6_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UFACTORY_XARM6_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ufactory_xarm6_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -429,6 +431,9 @@ void ufactory_xarm6_jacobian_dot_qdot(const ufactory_xarm6_real q[6], const ufac
 
 #if defined(UFACTORY_XARM6_FAST_SINCOS)
 void ufactory_xarm6_fast_sincos(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c);
+#endif
+#if defined(UFACTORY_XARM6_FAST_ATAN2)
+ufactory_xarm6_real ufactory_xarm6_fast_atan2(ufactory_xarm6_real y, ufactory_xarm6_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define UFACTORY_XARM7_ATAN atanf
 #define UFACTORY_XARM7_POW powf
 #define UFACTORY_XARM7_FABS fabsf
+#define UFACTORY_XARM7_COPYSIGN copysignf
 #define UFACTORY_XARM7_FLOOR floorf
 #define UFACTORY_XARM7_CEIL ceilf
 #define UFACTORY_XARM7_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define UFACTORY_XARM7_ATAN atan
 #define UFACTORY_XARM7_POW pow
 #define UFACTORY_XARM7_FABS fabs
+#define UFACTORY_XARM7_COPYSIGN copysign
 #define UFACTORY_XARM7_FLOOR floor
 #define UFACTORY_XARM7_CEIL ceil
 #define UFACTORY_XARM7_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void ufactory_xarm7_fast_sincos(ufactory_xarm7_real x, ufactory_xarm7_real *s, u
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UFACTORY_XARM7_SINCOS(x, s, c) (*(s) = UFACTORY_XARM7_SIN(x), *(c) = UFACTORY_XARM7_COS(x))
+#endif
+
+#if defined(UFACTORY_XARM7_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline ufactory_xarm7_real ufactory_xarm7_atan2_poly(ufactory_xarm7_real y, ufactory_xarm7_real x)
+{
+    const ufactory_xarm7_real ax = UFACTORY_XARM7_FABS(x), ay = UFACTORY_XARM7_FABS(y);
+    const int swap = ay > ax;
+    const ufactory_xarm7_real num = swap ? ax : ay, den = swap ? ay : ax;
+    ufactory_xarm7_real t, z, r, base = UFACTORY_XARM7_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? UFACTORY_XARM7_COPYSIGN(UFACTORY_XARM7_R(3.14159265358979323846), y) : UFACTORY_XARM7_COPYSIGN(UFACTORY_XARM7_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > UFACTORY_XARM7_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = UFACTORY_XARM7_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((UFACTORY_XARM7_R(-8.750608600031904122785e-1) * z + UFACTORY_XARM7_R(-1.615753718733365076637e1)) * z +
+                                UFACTORY_XARM7_R(-7.500855792314704667340e1)) * z + UFACTORY_XARM7_R(-1.228866684490136173410e2)) * z +
+                              UFACTORY_XARM7_R(-6.485021904942025371773e1)) /
+                             (((((z + UFACTORY_XARM7_R(2.485846490142306297962e1)) * z + UFACTORY_XARM7_R(1.650270098316988542046e2)) * z +
+                                UFACTORY_XARM7_R(4.328810604912902668951e2)) * z + UFACTORY_XARM7_R(4.853903996359136964868e2)) * z +
+                              UFACTORY_XARM7_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = UFACTORY_XARM7_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = UFACTORY_XARM7_R(3.14159265358979323846) - r;
+    }
+    return UFACTORY_XARM7_COPYSIGN(r, y);
+}
+
+ufactory_xarm7_real ufactory_xarm7_fast_atan2(ufactory_xarm7_real y, ufactory_xarm7_real x)
+{
+    return ufactory_xarm7_atan2_poly(y, x);
+}
+#undef UFACTORY_XARM7_ATAN2
+#define UFACTORY_XARM7_ATAN2(y, x) ufactory_xarm7_atan2_poly((y), (x))
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

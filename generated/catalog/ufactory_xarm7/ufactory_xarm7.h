@@ -28,7 +28,9 @@ typedef double ufactory_xarm7_real;
 #define UFACTORY_XARM7_NDOF 7
 
 /* Define UFACTORY_XARM7_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ufactory_xarm7_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ufactory_xarm7_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UFACTORY_XARM7_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ufactory_xarm7_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -460,6 +462,9 @@ int ufactory_xarm7_ik_nearest(const ufactory_xarm7_real T[16], const ufactory_xa
 
 #if defined(UFACTORY_XARM7_FAST_SINCOS)
 void ufactory_xarm7_fast_sincos(ufactory_xarm7_real x, ufactory_xarm7_real *s, ufactory_xarm7_real *c);
+#endif
+#if defined(UFACTORY_XARM7_FAST_ATAN2)
+ufactory_xarm7_real ufactory_xarm7_fast_atan2(ufactory_xarm7_real y, ufactory_xarm7_real x);
 #endif
 
 #ifdef __cplusplus

@@ -27,7 +27,9 @@ typedef double ur_ur3e_real;
 #define UR_UR3E_NDOF 6
 
 /* Define UR_UR3E_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * ur_ur3e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * ur_ur3e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * UR_UR3E_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by ur_ur3e_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -468,6 +470,9 @@ int ur_ur3e_ik_nearest(const ur_ur3e_real T[16], const ur_ur3e_real q_ref[6], ur
 
 #if defined(UR_UR3E_FAST_SINCOS)
 void ur_ur3e_fast_sincos(ur_ur3e_real x, ur_ur3e_real *s, ur_ur3e_real *c);
+#endif
+#if defined(UR_UR3E_FAST_ATAN2)
+ur_ur3e_real ur_ur3e_fast_atan2(ur_ur3e_real y, ur_ur3e_real x);
 #endif
 
 #ifdef __cplusplus

@@ -16,6 +16,7 @@
 #define YASKAWA_GP7_ATAN atanf
 #define YASKAWA_GP7_POW powf
 #define YASKAWA_GP7_FABS fabsf
+#define YASKAWA_GP7_COPYSIGN copysignf
 #define YASKAWA_GP7_FLOOR floorf
 #define YASKAWA_GP7_CEIL ceilf
 #define YASKAWA_GP7_REAL_MAX FLT_MAX
@@ -34,6 +35,7 @@
 #define YASKAWA_GP7_ATAN atan
 #define YASKAWA_GP7_POW pow
 #define YASKAWA_GP7_FABS fabs
+#define YASKAWA_GP7_COPYSIGN copysign
 #define YASKAWA_GP7_FLOOR floor
 #define YASKAWA_GP7_CEIL ceil
 #define YASKAWA_GP7_REAL_MAX DBL_MAX
@@ -85,6 +87,56 @@ void yaskawa_gp7_fast_sincos(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define YASKAWA_GP7_SINCOS(x, s, c) (*(s) = YASKAWA_GP7_SIN(x), *(c) = YASKAWA_GP7_COS(x))
+#endif
+
+#if defined(YASKAWA_GP7_FAST_ATAN2)
+/* atan2 without a libm call (the closed-form IK spends half its time in libm's):
+ * y/x reduced to t in [0, 1] by the octant (|y| <= |x| or the swap, pi/2 - atan),
+ * t > tan(pi/8) to (t - 1) / (t + 1) about pi/4, then Cephes' rational atan
+ * t + t z P(z) / Q(z), z = t^2. Zeros as C99 (atan2(+-0, -0) = +-pi); NaN in, NaN
+ * out; both infinite: NaN (C99: +-pi/4 or +-3pi/4). Inline and free of calls, so the
+ * IK's independent angles overlap. Its error against libm is measured in
+ * tests/test_fast_atan2.py. */
+static inline yaskawa_gp7_real yaskawa_gp7_atan2_poly(yaskawa_gp7_real y, yaskawa_gp7_real x)
+{
+    const yaskawa_gp7_real ax = YASKAWA_GP7_FABS(x), ay = YASKAWA_GP7_FABS(y);
+    const int swap = ay > ax;
+    const yaskawa_gp7_real num = swap ? ax : ay, den = swap ? ay : ax;
+    yaskawa_gp7_real t, z, r, base = YASKAWA_GP7_R(0.0);
+    if (!(den > 0)) {             /* both zero, or NaN */
+        if (den == 0) {
+            return signbit(x) ? YASKAWA_GP7_COPYSIGN(YASKAWA_GP7_R(3.14159265358979323846), y) : YASKAWA_GP7_COPYSIGN(YASKAWA_GP7_R(0.0), y);
+        }
+        return x + y;
+    }
+    if (num > YASKAWA_GP7_R(0.41421356237309504880) * den) {
+        t = (num - den) / (num + den);
+        base = YASKAWA_GP7_R(0.78539816339744830962);
+    } else {
+        t = num / den;
+    }
+    z = t * t;
+    r = base + (t + t * z * (((((YASKAWA_GP7_R(-8.750608600031904122785e-1) * z + YASKAWA_GP7_R(-1.615753718733365076637e1)) * z +
+                                YASKAWA_GP7_R(-7.500855792314704667340e1)) * z + YASKAWA_GP7_R(-1.228866684490136173410e2)) * z +
+                              YASKAWA_GP7_R(-6.485021904942025371773e1)) /
+                             (((((z + YASKAWA_GP7_R(2.485846490142306297962e1)) * z + YASKAWA_GP7_R(1.650270098316988542046e2)) * z +
+                                YASKAWA_GP7_R(4.328810604912902668951e2)) * z + YASKAWA_GP7_R(4.853903996359136964868e2)) * z +
+                              YASKAWA_GP7_R(1.945506571482613964425e2))));
+    if (swap) {
+        r = YASKAWA_GP7_R(1.57079632679489661923) - r;
+    }
+    if (signbit(x)) {
+        r = YASKAWA_GP7_R(3.14159265358979323846) - r;
+    }
+    return YASKAWA_GP7_COPYSIGN(r, y);
+}
+
+yaskawa_gp7_real yaskawa_gp7_fast_atan2(yaskawa_gp7_real y, yaskawa_gp7_real x)
+{
+    return yaskawa_gp7_atan2_poly(y, x);
+}
+#undef YASKAWA_GP7_ATAN2
+#define YASKAWA_GP7_ATAN2(y, x) yaskawa_gp7_atan2_poly((y), (x))
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).

@@ -27,7 +27,9 @@ typedef double yaskawa_gp7_real;
 #define YASKAWA_GP7_NDOF 6
 
 /* Define YASKAWA_GP7_FAST_SINCOS to replace libm's sin/cos of the joint angles by
- * yaskawa_gp7_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c). */
+ * yaskawa_gp7_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
+ * YASKAWA_GP7_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
+ * orientation functions) by yaskawa_gp7_fast_atan2, a rational one (see the .c). */
 
 #ifdef __cplusplus
 extern "C" {
@@ -476,6 +478,9 @@ int yaskawa_gp7_ik_nearest(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
 
 #if defined(YASKAWA_GP7_FAST_SINCOS)
 void yaskawa_gp7_fast_sincos(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp7_real *c);
+#endif
+#if defined(YASKAWA_GP7_FAST_ATAN2)
+yaskawa_gp7_real yaskawa_gp7_fast_atan2(yaskawa_gp7_real y, yaskawa_gp7_real x);
 #endif
 
 #ifdef __cplusplus
