@@ -1350,15 +1350,14 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             const Scalar theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
             // Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity
             const Scalar y6 = -my*s5, x6 = mx*s5, h6 = sqrt(x6 * x6 + y6 * y6);
-            Scalar theta6, c6, s6;
-            if (wrist || !(h6 > Scalar(0))) {
-                theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) : atan2(y6, x6);
-                c6 = cos(theta6);
-                s6 = sin(theta6);
-            } else {
-                theta6 = atan2(y6, x6);
+            Scalar theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) : atan2(y6, x6);
+            Scalar c6, s6;
+            if (!wrist && h6 > Scalar(0)) {
                 c6 = x6 / h6;
                 s6 = y6 / h6;
+            } else {
+                c6 = cos(theta6);
+                s6 = sin(theta6);
             }
             // Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
             // A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T

@@ -2315,15 +2315,14 @@ static int ur_ur3_ik_solve(const ur_ur3_real T[16], const ur_ur3_real *q_ref, ur
             const ur_ur3_real theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
             /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
             const ur_ur3_real y6 = -my*s5, x6 = mx*s5, h6 = UR_UR3_SQRT(x6 * x6 + y6 * y6);
-            ur_ur3_real theta6, c6, s6, phi, cphi, sphi, yphi, xphi, hphi;
-            if (wrist || !(h6 > 0)) {
-                theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR_UR3_ATAN2(y6, x6);
-                c6 = UR_UR3_COS(theta6);
-                s6 = UR_UR3_SIN(theta6);
-            } else {
-                theta6 = UR_UR3_ATAN2(y6, x6);
+            ur_ur3_real theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR_UR3_ATAN2(y6, x6);
+            ur_ur3_real c6, s6, phi, cphi, sphi, yphi, xphi, hphi;
+            if (!wrist && h6 > 0) {
                 c6 = x6 / h6;
                 s6 = y6 / h6;
+            } else {
+                c6 = UR_UR3_COS(theta6);
+                s6 = UR_UR3_SIN(theta6);
             }
             /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
              * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
