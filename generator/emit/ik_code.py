@@ -98,6 +98,7 @@ def _spherical(derived: Derived, text, literal: str, reads: dict | None) -> dict
         standard=plan.standard,
         prismatic3=arm.prismatic3,
         g={"K0": terms.lit(arm.k0), "K1": terms.lit(arm.k1), "K2": terms.lit(arm.k2)},
+        beta3=terms.beta(arm.k1, arm.k2),
         linear={name: [show(in_d3(e)) for e in (lin.c, lin.s, lin.e)]
                 for name, lin in (("a", arm.a), ("z", arm.z))},
         r03=[show(in_d3(e)) for e in arm.r03],

@@ -81,6 +81,12 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
         k1=exact(plan.a[1] + plan.a[2] * C3), k2=exact(e2 * plan.a[2] * S3),
         theta4=exact(e * (PHI - TH2 - e2 * TH3)),
     )
+    # theta5's second root has the same c5 and -s5 (X = 0 in its equation); where the
+    # equations of theta6 and phi are odd in s5 (and in c6, s6), that branch's theta6
+    # and phi are the first's + pi, with no atan2 of their own
+    flip = {S5: -S5, C6: -C6, S6: -S6}
+    mirror = all(sympy.expand(x.xreplace(flip) + x) == 0
+                 for x in (steps["y6"], steps["x6"], steps["phi_y"], steps["phi_x"]))
     used = set().union(*(x.free_symbols for v in steps.values()
                          for x in (v if isinstance(v, list) else [v])))
     pose = [(name, exact(reduced[r, c])) for r in range(3) for c, name in enumerate(RP[r, :])
@@ -96,9 +102,11 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
         entries=[(str(POSE[r, c]), 4 * r + c) for r in range(3) for c in range(4)
                  if POSE[r, c] in used],
         pose=[(str(name), raw(x)) for name, x in pose],
+        mirror=mirror,
         y5=lit(y5), y5_negative=bool(exprtools.number(y5, values) < 0),
         a2=lit(a2), a3=lit(a3), stretched=lit(abs(a2) + abs(a3)), folded=lit(abs(abs(a2) - abs(a3))),
         y3=lit(2 * a2 * a3), sq23=lit(a2 * a2 + a3 * a3),
+        beta5=terms.beta(sympy.Integer(0), y5), beta3=terms.beta(sympy.Integer(0), 2 * a2 * a3),
         # the third link's in-plane part, turned by phi: the wrist case moves phi along it
         link=[lit(r23s[0]), lit(r23s[1])],
         link_norm=lit(sympy.sqrt(r23s[0] ** 2 + r23s[1] ** 2)),

@@ -68,6 +68,7 @@ def context(derived: Derived, text, literal: str, reads: dict | None = None) -> 
         kx=raw(exact(k[0])), ky=raw(exact(k[1])),
         # |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z with these X, Y
         x2=lit(2 * (l1y * l2x - l1x * l2y)), y2=lit(2 * (l1x * l2x + l1y * l2y)),
+        beta2=terms.beta(2 * (l1y * l2x - l1x * l2y), 2 * (l1x * l2x + l1y * l2y)),
         sq12=lit(len1 ** 2 + len2 ** 2), y12=lit(2 * len1 * len2),
         stretched=lit(len1 + len2), folded=lit(abs(len1 - len2)),
         # psi1 where the target is on the first axis: from q_ref

@@ -4,6 +4,8 @@ with --params struct, expressions of the parameters read at run time (params->l1
 
 from __future__ import annotations
 
+import math
+
 import sympy
 
 from ..algebra import exprtools
@@ -36,3 +38,13 @@ class Terms:
         if value.is_Atom or isinstance(value, sympy.Function):
             return self.raw(value)
         return f"({self.raw(value)})"
+
+    def beta(self, x, y) -> str | None:
+        """atan2(x, y) of two constants of the robot, as a literal (a solver's angle
+        offset, not worth an atan2 per call); None where either is read at run time."""
+        if self.reads is None:
+            return self.num(math.atan2(exprtools.number(x, self.values), exprtools.number(y, self.values)))
+        ex, ey = self.exact(x), self.exact(y)
+        if ex.is_Number and ey.is_Number:
+            return self.num(math.atan2(float(ex), float(ey)))
+        return None
