@@ -2008,13 +2008,14 @@ void anthropomorphic_jacobian_dot_qdot(const anthropomorphic_real q[6], const an
 #define ANTHROPOMORPHIC_IK_EPS ANTHROPOMORPHIC_R(1e-10)
 #define ANTHROPOMORPHIC_IK_WRIST_EPS ANTHROPOMORPHIC_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real t[2], anthropomorphic_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real beta, anthropomorphic_real t[2], anthropomorphic_real cs[4], int *special)
 {
     const anthropomorphic_real r2 = X * X + Y * Y;
-    anthropomorphic_real disc, w, root, beta, scale;
+    anthropomorphic_real disc, w, root, scale;
     *special = 0;
     if (r2 < ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_EPS) {
         if (ANTHROPOMORPHIC_FABS(Z) < ANTHROPOMORPHIC_IK_EPS) {
@@ -2033,7 +2034,6 @@ static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_r
     *special = disc <= ANTHROPOMORPHIC_IK_EPS * r2;
     w = ANTHROPOMORPHIC_SQRT(disc > 0 ? disc : 0);
     root = ANTHROPOMORPHIC_ATAN2(w, Z);
-    beta = ANTHROPOMORPHIC_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2096,6 +2096,34 @@ static int anthropomorphic_representative(anthropomorphic_real x, int limited, a
     return anthropomorphic_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int anthropomorphic_ik_angle(anthropomorphic_real x, int limited, anthropomorphic_real low, anthropomorphic_real high, anthropomorphic_real *out)
+{
+    anthropomorphic_real turn;
+    x = anthropomorphic_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -ANTHROPOMORPHIC_TWO_PI : ANTHROPOMORPHIC_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -ANTHROPOMORPHIC_R(3.0) * ANTHROPOMORPHIC_PI && high <= ANTHROPOMORPHIC_R(3.0) * ANTHROPOMORPHIC_PI) {
+        *out = x;
+        return 0;
+    }
+    return anthropomorphic_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int anthropomorphic_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int anthropomorphic_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2117,14 +2145,15 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), thetas1, cs1, &sing1);
+    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const anthropomorphic_real theta1 = thetas1[b1];
         const anthropomorphic_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const anthropomorphic_real A = c1 * ux + s1 * uy;
         const anthropomorphic_real B = uz;
         int n3, b3, sing3 = 0;
-        n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625), roots3, cs3, &sing3);
+        n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625),
+                                   ANTHROPOMORPHIC_R(-1.5707963267948966), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const anthropomorphic_real v3 = roots3[b3];
             const anthropomorphic_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2224,8 +2253,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                     anthropomorphic_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (anthropomorphic_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!anthropomorphic_representative(anthropomorphic_angle(*v), anthropomorphic_limited[j], anthropomorphic_low[j],
-                                                      anthropomorphic_high[j], 0, v)) {
+                        if (!anthropomorphic_ik_angle(*v, anthropomorphic_limited[j], anthropomorphic_low[j], anthropomorphic_high[j], v)) {
                             f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
                         }
                     } else if (anthropomorphic_limited[j] && (*v < anthropomorphic_low[j] || *v > anthropomorphic_high[j])) {

@@ -2142,13 +2142,14 @@ void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real
 #define KR6_IK_EPS KR6_R(1e-10)
 #define KR6_IK_WRIST_EPS KR6_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real t[2], kr6_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real beta, kr6_real t[2], kr6_real cs[4], int *special)
 {
     const kr6_real r2 = X * X + Y * Y;
-    kr6_real disc, w, root, beta, scale;
+    kr6_real disc, w, root, scale;
     *special = 0;
     if (r2 < KR6_IK_EPS * KR6_IK_EPS) {
         if (KR6_FABS(Z) < KR6_IK_EPS) {
@@ -2167,7 +2168,6 @@ static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real t[2], kr
     *special = disc <= KR6_IK_EPS * r2;
     w = KR6_SQRT(disc > 0 ? disc : 0);
     root = KR6_ATAN2(w, Z);
-    beta = KR6_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2230,6 +2230,34 @@ static int kr6_representative(kr6_real x, int limited, kr6_real low, kr6_real hi
     return kr6_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int kr6_ik_angle(kr6_real x, int limited, kr6_real low, kr6_real high, kr6_real *out)
+{
+    kr6_real turn;
+    x = kr6_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -KR6_TWO_PI : KR6_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -KR6_R(3.0) * KR6_PI && high <= KR6_R(3.0) * KR6_PI) {
+        *out = x;
+        return 0;
+    }
+    return kr6_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int kr6_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int kr6_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2257,14 +2285,15 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kr6_x_sin_y_cos(-ux, uy, KR6_R(0.0), thetas1, cs1, &sing1);
+    n1 = kr6_x_sin_y_cos(-ux, uy, KR6_R(0.0), KR6_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kr6_real theta1 = thetas1[b1];
         const kr6_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const kr6_real A = c1 * ux + s1 * uy - KR6_R(0.025);
         const kr6_real B = uz - KR6_R(0.4);
         int n3, b3, sing3 = 0;
-        n3 = kr6_x_sin_y_cos(KR6_R(-0.3822), KR6_R(0.03185), A * A + B * B - KR6_R(0.38465), roots3, cs3, &sing3);
+        n3 = kr6_x_sin_y_cos(KR6_R(-0.3822), KR6_R(0.03185), A * A + B * B - KR6_R(0.38465),
+                                   KR6_R(-1.4876550949064553), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kr6_real v3 = roots3[b3];
             const kr6_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2364,8 +2393,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
                     kr6_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (kr6_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!kr6_representative(kr6_angle(*v), kr6_limited[j], kr6_low[j],
-                                                      kr6_high[j], 0, v)) {
+                        if (!kr6_ik_angle(*v, kr6_limited[j], kr6_low[j], kr6_high[j], v)) {
                             f |= KR6_IK_OUTSIDE_LIMITS;
                         }
                     } else if (kr6_limited[j] && (*v < kr6_low[j] || *v > kr6_high[j])) {

@@ -2522,19 +2522,46 @@ static int panda_representative(panda_real x, int limited, panda_real low, panda
     return panda_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int panda_ik_angle(panda_real x, int limited, panda_real low, panda_real high, panda_real *out)
+{
+    panda_real turn;
+    x = panda_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -PANDA_TWO_PI : PANDA_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -PANDA_R(3.0) * PANDA_PI && high <= PANDA_R(3.0) * PANDA_PI) {
+        *out = x;
+        return 0;
+    }
+    return panda_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int panda_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int panda_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const panda_real panda_low[7] = { PANDA_R(-2.8973), PANDA_R(-1.7628), PANDA_R(-2.8973), PANDA_R(-3.0718), PANDA_R(-2.8973), PANDA_R(-0.0175), PANDA_R(-2.8973) };
 static const panda_real panda_high[7] = { PANDA_R(2.8973), PANDA_R(1.7628), PANDA_R(2.8973), PANDA_R(-0.0698), PANDA_R(2.8973), PANDA_R(3.7525), PANDA_R(2.8973) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real D, panda_real merge, panda_real t[2], panda_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real beta, panda_real D, panda_real merge, panda_real t[2], panda_real cs[4])
 {
-    const panda_real beta = PANDA_ATAN2(X, Y);
     const panda_real w = PANDA_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     panda_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2654,7 +2681,7 @@ static int panda_ik_two(const panda_real d[12], const panda_real g[3], const pan
         return 0;
     }
     *singular = margin <= tol;
-    return panda_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : PANDA_R(0.0),
+    return panda_roots(X, Y, Z, PANDA_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : PANDA_R(0.0),
                            *singular ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R * R : PANDA_R(-1.0), v, cs);
 }
 
@@ -2729,7 +2756,7 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
             return 0;             /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * PANDA_IK_SCALE;
-        n3 = panda_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : PANDA_R(0.0),
+        n3 = panda_roots(X3, Y3, Z3, PANDA_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : PANDA_R(0.0),
                             sing3 ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R3 * R3 : PANDA_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
@@ -2795,8 +2822,8 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!panda_representative(panda_angle(-v[i] - offsets[j]), panda_limited[j],
-                                                  panda_low[j], panda_high[j], 0, &q[7 * count + j])) {
+                    if (!panda_ik_angle(-v[i] - offsets[j], panda_limited[j],
+                                          panda_low[j], panda_high[j], &q[7 * count + j])) {
                         f |= PANDA_IK_OUTSIDE_LIMITS;
                     }
                 }

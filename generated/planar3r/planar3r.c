@@ -1892,19 +1892,46 @@ static int planar3r_representative(planar3r_real x, int limited, planar3r_real l
     return planar3r_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int planar3r_ik_angle(planar3r_real x, int limited, planar3r_real low, planar3r_real high, planar3r_real *out)
+{
+    planar3r_real turn;
+    x = planar3r_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -PLANAR3R_TWO_PI : PLANAR3R_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -PLANAR3R_R(3.0) * PLANAR3R_PI && high <= PLANAR3R_R(3.0) * PLANAR3R_PI) {
+        *out = x;
+        return 0;
+    }
+    return planar3r_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (3 joints). */
 static const int planar3r_revolute[3] = { 1, 1, 1 };
 static const int planar3r_limited[3] = { 0, 0, 0 };
 static const planar3r_real planar3r_low[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
 static const planar3r_real planar3r_high[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, planar3r_real D, planar3r_real merge, planar3r_real t[2], planar3r_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, planar3r_real beta, planar3r_real D, planar3r_real merge, planar3r_real t[2], planar3r_real cs[4])
 {
-    const planar3r_real beta = PLANAR3R_ATAN2(X, Y);
     const planar3r_real w = PLANAR3R_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     planar3r_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2006,7 +2033,8 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
     /* |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
      * exact near the stretched and the folded elbow */
     D2 = (stretch > 0 ? stretch : 0) * (PLANAR3R_R(0.9) + dist) * (fold > 0 ? fold : 0) * (dist + PLANAR3R_R(0.1));
-    n2 = planar3r_roots(PLANAR3R_R(0.0), PLANAR3R_R(0.4), dist * dist - PLANAR3R_R(0.41), D2,
+    n2 = planar3r_roots(PLANAR3R_R(0.0), PLANAR3R_R(0.4), dist * dist - PLANAR3R_R(0.41),
+                        PLANAR3R_R(0.0), D2,
                         sing2 ? PLANAR3R_IK_ROOT_EPS * PLANAR3R_IK_ROOT_EPS * PLANAR3R_R(0.4) * PLANAR3R_R(0.4) : PLANAR3R_R(-1.0), roots2, cs2);
     for (b2 = 0; b2 < n2; ++b2) {
         const planar3r_real psi2 = roots2[b2], cpsi2 = cs2[2 * b2], spsi2 = cs2[2 * b2 + 1];
@@ -2027,8 +2055,7 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
             planar3r_real *v = &q[3 * count + j];
             *v = values[j] - offsets[j];
             if (planar3r_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                if (!planar3r_representative(planar3r_angle(*v), planar3r_limited[j], planar3r_low[j],
-                                              planar3r_high[j], 0, v)) {
+                if (!planar3r_ik_angle(*v, planar3r_limited[j], planar3r_low[j], planar3r_high[j], v)) {
                     f |= PLANAR3R_IK_OUTSIDE_LIMITS;
                 }
             } else if (planar3r_limited[j] && (*v < planar3r_low[j] || *v > planar3r_high[j])) {

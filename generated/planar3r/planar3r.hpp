@@ -987,6 +987,35 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     return out >= low && out <= high;
 }
 
+// An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+// limits nearest 0 (then true is returned; else false, out the wrapped x). The turns one
+// away, the nearer first, are tried before the general case: narrow limits put many roots
+// there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is).
+template <typename Scalar>
+inline bool ik_angle(Scalar x, bool limited, Scalar low, Scalar high, Scalar& out)
+{
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    x = angle<Scalar>(x);
+    if (!limited || (x >= low && x <= high)) {
+        out = x;
+        return true;
+    }
+    const Scalar turn = x > Scalar(0) ? -two_pi : two_pi;
+    if (x + turn >= low && x + turn <= high) {
+        out = x + turn;
+        return true;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        out = x - turn;
+        return true;
+    }
+    if (low > -Scalar(3) * pi && high <= Scalar(3) * pi) {
+        out = x;
+        return false;
+    }
+    return representative<Scalar>(x, limited, low, high, Scalar(0), out);
+}
+
 // Joint types and the robot file's limits (3 joints).
 constexpr std::array<bool, 3> revolute = { true, true, true };
 constexpr std::array<bool, 3> limited = { false, false, false };
@@ -1007,18 +1036,17 @@ inline std::array<Scalar, 3> high()
 
 namespace detail {
 
-// The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
-// with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
-// where D <= merge. Returns how many (1 or 2); cs holds their cosines and sines (c0, s0,
-// c1, s1).
+// The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+// given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+// caller free of cancellation; one root where D <= merge. Returns how many (1 or 2); cs
+// holds their cosines and sines (c0, s0, c1, s1).
 template <typename Scalar>
-inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
 {
     using std::atan2;
     using std::cos;
     using std::sin;
     using std::sqrt;
-    const Scalar beta = atan2(X, Y);
     const Scalar w = sqrt(D > Scalar(0) ? D : Scalar(0)), norm = (X * X + Y * Y) * (Z * Z + w * w);
     if (D <= merge) {            // one root: a singular pose, rare
         t[0] = beta + atan2(Scalar(0), Z);
@@ -1107,7 +1135,8 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
     const Scalar D2 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(0.9) + dist) *
                       (fold > Scalar(0) ? fold : Scalar(0)) * (dist + Scalar(0.1));
     Scalar roots2[2], cs2[4];
-    const int n2 = roots<Scalar>(Scalar(0.0), Scalar(0.4), dist * dist - Scalar(0.41), D2,
+    const int n2 = roots<Scalar>(Scalar(0.0), Scalar(0.4), dist * dist - Scalar(0.41),
+                                   Scalar(0.0), D2,
                                  sing2 ? root_eps * root_eps * Scalar(0.4) * Scalar(0.4) : Scalar(-1), roots2, cs2);
     for (int b2 = 0; b2 < n2; ++b2) {
         const Scalar psi2 = roots2[b2], cpsi2 = cs2[2 * b2], spsi2 = cs2[2 * b2 + 1];
@@ -1127,7 +1156,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             const std::size_t u = std::size_t(j);
             q(j) = values[j] - offsets[j];
             if (revolute[u]) {    // (-pi, pi], or the turn within the limits nearest 0
-                if (!representative<Scalar>(angle<Scalar>(q(j)), limited[u], low[u], high[u], Scalar(0), q(j))) {
+                if (!ik_angle<Scalar>(q(j), limited[u], low[u], high[u], q(j))) {
                     f |= IK_OUTSIDE_LIMITS;
                 }
             } else if (limited[u] && (q(j) < low[u] || q(j) > high[u])) {

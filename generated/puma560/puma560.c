@@ -2036,13 +2036,14 @@ void puma560_jacobian_dot_qdot(const puma560_real q[6], const puma560_real qdot[
 #define PUMA560_IK_EPS PUMA560_R(1e-10)
 #define PUMA560_IK_WRIST_EPS PUMA560_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real t[2], puma560_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real beta, puma560_real t[2], puma560_real cs[4], int *special)
 {
     const puma560_real r2 = X * X + Y * Y;
-    puma560_real disc, w, root, beta, scale;
+    puma560_real disc, w, root, scale;
     *special = 0;
     if (r2 < PUMA560_IK_EPS * PUMA560_IK_EPS) {
         if (PUMA560_FABS(Z) < PUMA560_IK_EPS) {
@@ -2061,7 +2062,6 @@ static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, p
     *special = disc <= PUMA560_IK_EPS * r2;
     w = PUMA560_SQRT(disc > 0 ? disc : 0);
     root = PUMA560_ATAN2(w, Z);
-    beta = PUMA560_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2124,6 +2124,34 @@ static int puma560_representative(puma560_real x, int limited, puma560_real low,
     return puma560_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int puma560_ik_angle(puma560_real x, int limited, puma560_real low, puma560_real high, puma560_real *out)
+{
+    puma560_real turn;
+    x = puma560_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -PUMA560_TWO_PI : PUMA560_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -PUMA560_R(3.0) * PUMA560_PI && high <= PUMA560_R(3.0) * PUMA560_PI) {
+        *out = x;
+        return 0;
+    }
+    return puma560_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int puma560_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int puma560_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2145,14 +2173,15 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), thetas1, cs1, &sing1);
+    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), PUMA560_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const puma560_real theta1 = thetas1[b1];
         const puma560_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const puma560_real A = c1 * ux + s1 * uy;
         const puma560_real B = uz;
         int n3, b3, sing3 = 0;
-        n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457), roots3, cs3, &sing3);
+        n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457),
+                                   PUMA560_R(-1.5238184104468135), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const puma560_real v3 = roots3[b3];
             const puma560_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2252,8 +2281,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                     puma560_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (puma560_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!puma560_representative(puma560_angle(*v), puma560_limited[j], puma560_low[j],
-                                                      puma560_high[j], 0, v)) {
+                        if (!puma560_ik_angle(*v, puma560_limited[j], puma560_low[j], puma560_high[j], v)) {
                             f |= PUMA560_IK_OUTSIDE_LIMITS;
                         }
                     } else if (puma560_limited[j] && (*v < puma560_low[j] || *v > puma560_high[j])) {

@@ -1059,11 +1059,12 @@ struct IkSolutions {
 
 namespace detail {
 
-// Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
-// in t, their cosines and sines in cs (c0, s0, c1, s1); special is true when X = Y = 0
-// (t free, set to 0) or the roots coincide.
+// Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+// (a constant where X and Y are): returns how many (0-2) in t, their cosines and sines
+// in cs (c0, s0, c1, s1); special is true when X = Y = 0 (t free, set to 0) or the
+// roots coincide.
 template <typename Scalar>
-inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], Scalar cs[4], bool& special)
+inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar t[2], Scalar cs[4], bool& special)
 {
     using std::abs;
     using std::atan2;
@@ -1088,7 +1089,6 @@ inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar t[2], Scalar cs[4], 
     special = disc <= eps * r2;
     const Scalar w = sqrt(disc > Scalar(0) ? disc : Scalar(0));
     const Scalar root = atan2(w, Z);
-    const Scalar beta = atan2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     // cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call
@@ -1148,6 +1148,35 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     return out >= low && out <= high;
 }
 
+// An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+// limits nearest 0 (then true is returned; else false, out the wrapped x). The turns one
+// away, the nearer first, are tried before the general case: narrow limits put many roots
+// there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is).
+template <typename Scalar>
+inline bool ik_angle(Scalar x, bool limited, Scalar low, Scalar high, Scalar& out)
+{
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    x = angle<Scalar>(x);
+    if (!limited || (x >= low && x <= high)) {
+        out = x;
+        return true;
+    }
+    const Scalar turn = x > Scalar(0) ? -two_pi : two_pi;
+    if (x + turn >= low && x + turn <= high) {
+        out = x + turn;
+        return true;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        out = x - turn;
+        return true;
+    }
+    if (low > -Scalar(3) * pi && high <= Scalar(3) * pi) {
+        out = x;
+        return false;
+    }
+    return representative<Scalar>(x, limited, low, high, Scalar(0), out);
+}
+
 // Joint types and the robot file's limits (6 joints).
 constexpr std::array<bool, 6> revolute = { true, true, true, true, true, true };
 constexpr std::array<bool, 6> limited = { true, true, true, true, true, true };
@@ -1186,7 +1215,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     const Scalar ux = p(0), uy = p(1), uz = p(2);
     Scalar thetas1[2], cs1[4], roots3[2], cs3[4];
     bool sing1 = false;
-    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.15005), thetas1, cs1, sing1);
+    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.15005), atan2(-ux, uy), thetas1, cs1, sing1);
     for (int b1 = 0; b1 < n1; ++b1) {
         const Scalar theta1 = thetas1[b1];
         const Scalar c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -1194,7 +1223,8 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
         const Scalar B = uz;
         int n3 = 0;
         bool sing3 = false;
-        n3 = detail::x_sin_y_cos<Scalar>(Scalar(-0.37290248), Scalar(0.01753108), A * A + B * B - Scalar(0.37331457), roots3, cs3, sing3);
+        n3 = detail::x_sin_y_cos<Scalar>(Scalar(-0.37290248), Scalar(0.01753108), A * A + B * B - Scalar(0.37331457),
+                                            Scalar(-1.5238184104468135), roots3, cs3, sing3);
         for (int b3 = 0; b3 < n3; ++b3) {
             const Scalar v3 = roots3[b3];
             const Scalar c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -1270,9 +1300,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
                     const std::size_t u = std::size_t(j);
                     q(j) = values[j] - offsets[j];
                     if (detail::revolute[u]) {    // (-pi, pi], or the turn within the limits nearest 0
-                        if (!detail::representative<Scalar>(detail::angle<Scalar>(q(j)), detail::limited[u],
-                                                            low[u], high[u],
-                                                            Scalar(0), q(j))) {
+                        if (!detail::ik_angle<Scalar>(q(j), detail::limited[u], low[u], high[u], q(j))) {
                             f |= IK_OUTSIDE_LIMITS;
                         }
                     } else if (detail::limited[u] && (q(j) < low[u] || q(j) > high[u])) {

@@ -1890,19 +1890,46 @@ static int scara_representative(scara_real x, int limited, scara_real low, scara
     return scara_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int scara_ik_angle(scara_real x, int limited, scara_real low, scara_real high, scara_real *out)
+{
+    scara_real turn;
+    x = scara_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -SCARA_TWO_PI : SCARA_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -SCARA_R(3.0) * SCARA_PI && high <= SCARA_R(3.0) * SCARA_PI) {
+        *out = x;
+        return 0;
+    }
+    return scara_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (4 joints). */
 static const int scara_revolute[4] = { 1, 1, 0, 1 };
 static const int scara_limited[4] = { 1, 1, 1, 1 };
 static const scara_real scara_low[4] = { SCARA_R(-2.303834612632515), SCARA_R(-2.4609142453120048), SCARA_R(-0.2), SCARA_R(-6.283185307179586) };
 static const scara_real scara_high[4] = { SCARA_R(2.303834612632515), SCARA_R(2.4609142453120048), SCARA_R(0.0), SCARA_R(6.283185307179586) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real D, scara_real merge, scara_real t[2], scara_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real beta, scara_real D, scara_real merge, scara_real t[2], scara_real cs[4])
 {
-    const scara_real beta = SCARA_ATAN2(X, Y);
     const scara_real w = SCARA_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     scara_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2000,7 +2027,8 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
     /* |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
      * exact near the stretched and the folded elbow */
     D2 = (stretch > 0 ? stretch : 0) * (SCARA_R(0.55) + dist) * (fold > 0 ? fold : 0) * (dist + SCARA_R(0.1));
-    n2 = scara_roots(SCARA_R(0.0), SCARA_R(0.14625), dist * dist - SCARA_R(0.15625), D2,
+    n2 = scara_roots(SCARA_R(0.0), SCARA_R(0.14625), dist * dist - SCARA_R(0.15625),
+                        SCARA_R(0.0), D2,
                         sing2 ? SCARA_IK_ROOT_EPS * SCARA_IK_ROOT_EPS * SCARA_R(0.14625) * SCARA_R(0.14625) : SCARA_R(-1.0), roots2, cs2);
     for (b2 = 0; b2 < n2; ++b2) {
         const scara_real psi2 = roots2[b2], cpsi2 = cs2[2 * b2], spsi2 = cs2[2 * b2 + 1];
@@ -2022,8 +2050,7 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
             scara_real *v = &q[4 * count + j];
             *v = values[j] - offsets[j];
             if (scara_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                if (!scara_representative(scara_angle(*v), scara_limited[j], scara_low[j],
-                                              scara_high[j], 0, v)) {
+                if (!scara_ik_angle(*v, scara_limited[j], scara_low[j], scara_high[j], v)) {
                     f |= SCARA_IK_OUTSIDE_LIMITS;
                 }
             } else if (scara_limited[j] && (*v < scara_low[j] || *v > scara_high[j])) {

@@ -2032,13 +2032,14 @@ void stanford_jacobian_dot_qdot(const stanford_real q[6], const stanford_real qd
 #define STANFORD_IK_EPS STANFORD_R(1e-10)
 #define STANFORD_IK_WRIST_EPS STANFORD_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real t[2], stanford_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real beta, stanford_real t[2], stanford_real cs[4], int *special)
 {
     const stanford_real r2 = X * X + Y * Y;
-    stanford_real disc, w, root, beta, scale;
+    stanford_real disc, w, root, scale;
     *special = 0;
     if (r2 < STANFORD_IK_EPS * STANFORD_IK_EPS) {
         if (STANFORD_FABS(Z) < STANFORD_IK_EPS) {
@@ -2057,7 +2058,6 @@ static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real 
     *special = disc <= STANFORD_IK_EPS * r2;
     w = STANFORD_SQRT(disc > 0 ? disc : 0);
     root = STANFORD_ATAN2(w, Z);
-    beta = STANFORD_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2120,6 +2120,34 @@ static int stanford_representative(stanford_real x, int limited, stanford_real l
     return stanford_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int stanford_ik_angle(stanford_real x, int limited, stanford_real low, stanford_real high, stanford_real *out)
+{
+    stanford_real turn;
+    x = stanford_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -STANFORD_TWO_PI : STANFORD_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -STANFORD_R(3.0) * STANFORD_PI && high <= STANFORD_R(3.0) * STANFORD_PI) {
+        *out = x;
+        return 0;
+    }
+    return stanford_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int stanford_revolute[6] = { 1, 1, 0, 1, 1, 1 };
 static const int stanford_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2161,7 +2189,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), thetas1, cs1, &sing1);
+    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), STANFORD_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const stanford_real theta1 = thetas1[b1];
         const stanford_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2279,8 +2307,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                     stanford_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (stanford_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!stanford_representative(stanford_angle(*v), stanford_limited[j], stanford_low[j],
-                                                      stanford_high[j], 0, v)) {
+                        if (!stanford_ik_angle(*v, stanford_limited[j], stanford_low[j], stanford_high[j], v)) {
                             f |= STANFORD_IK_OUTSIDE_LIMITS;
                         }
                     } else if (stanford_limited[j] && (*v < stanford_low[j] || *v > stanford_high[j])) {

@@ -2189,19 +2189,46 @@ static int ur5_representative(ur5_real x, int limited, ur5_real low, ur5_real hi
     return ur5_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int ur5_ik_angle(ur5_real x, int limited, ur5_real low, ur5_real high, ur5_real *out)
+{
+    ur5_real turn;
+    x = ur5_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -UR5_TWO_PI : UR5_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -UR5_R(3.0) * UR5_PI && high <= UR5_R(3.0) * UR5_PI) {
+        *out = x;
+        return 0;
+    }
+    return ur5_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int ur5_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int ur5_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const ur5_real ur5_low[6] = { UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586), UR5_R(-6.283185307179586) };
 static const ur5_real ur5_high[6] = { UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586), UR5_R(6.283185307179586) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int ur5_roots(ur5_real X, ur5_real Y, ur5_real Z, ur5_real D, ur5_real merge, ur5_real t[2], ur5_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int ur5_roots(ur5_real X, ur5_real Y, ur5_real Z, ur5_real beta, ur5_real D, ur5_real merge, ur5_real t[2], ur5_real cs[4])
 {
-    const ur5_real beta = UR5_ATAN2(X, Y);
     const ur5_real w = UR5_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     ur5_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2262,7 +2289,7 @@ static int ur5_wrist_phi(ur5_real vx, ur5_real vy, ur5_real phi0, ur5_real tol, 
     if (low > high + tol || norm * length <= tol * UR5_IK_SCALE) {
         return 0;
     }
-    n = ur5_roots(X, Y, Z, D > 0 ? D : 0, UR5_R(0.0), roots, cs);
+    n = ur5_roots(X, Y, Z, UR5_ATAN2(X, Y), D > 0 ? D : 0, UR5_R(0.0), roots, cs);
     *phi = roots[0];
     if (n == 2 && UR5_FABS(ur5_angle(roots[1] - phi0)) < UR5_FABS(ur5_angle(roots[0] - phi0))) {
         *phi = roots[1];
@@ -2322,7 +2349,7 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
             return 0;
         }
         sing1 = UR5_FABS(margin) <= tol;
-        n1 = ur5_roots(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), UR5_IK_ROOT_EPS * UR5_IK_ROOT_EPS * R1 * R1, roots1, cs1);
+        n1 = ur5_roots(X1, Y1, Z1, UR5_ATAN2(X1, Y1), (R1 - Z1) * (R1 + Z1), UR5_IK_ROOT_EPS * UR5_IK_ROOT_EPS * R1 * R1, roots1, cs1);
     }
     for (b1 = 0; b1 < n1; ++b1) {
         const ur5_real theta1 = roots1[b1], c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2331,33 +2358,44 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
         const int wrist = UR5_SQRT(mx * mx + my * my) <= UR5_IK_WRIST_EPS;   /* axis 6 parallel to axes 2-4 */
         /* Step 2, theta5: mz = u . z6, X s5 + Y c5 = Z with X = 0; D by |m| = 1 */
         const ur5_real Y5 = UR5_R(1.0), Z5 = mz, D5 = mx*mx + my*my;
-        ur5_real roots5[2], cs5[4];
+        ur5_real roots5[2], cs5[4], theta6 = 0, c6 = 1, s6 = 0, phi = 0, cphi = 1, sphi = 0;
         int n5, b5;
         if (D5 < -UR5_IK_WRIST_EPS * Y5 * Y5) {
             continue;             /* no theta5 turns axis 6 to this angle with u */
         }
-        n5 = ur5_roots(UR5_R(0.0), Y5, Z5, wrist ? UR5_R(0.0) : D5, UR5_R(0.0), roots5, cs5);
+        n5 = ur5_roots(UR5_R(0.0), Y5, Z5, UR5_R(0.0), wrist ? UR5_R(0.0) : D5, UR5_R(0.0), roots5, cs5);
         for (b5 = 0; b5 < n5; ++b5) {
             const ur5_real theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
-            /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
-            const ur5_real y6 = -my*s5, x6 = mx*s5, h6 = UR5_SQRT(x6 * x6 + y6 * y6);
-            ur5_real theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR5_ATAN2(y6, x6);
-            ur5_real c6, s6, phi, cphi, sphi, yphi, xphi, hphi;
-            if (!wrist && h6 > 0) {
-                c6 = x6 / h6;
-                s6 = y6 / h6;
+            if (b5 == 1) {
+                /* The second theta5 has the same c5 and -s5. Steps 3 and 4 are odd in s5 (and
+                 * in c6, s6): theta6 and phi are the first's, turned by pi. */
+                theta6 = theta6 > 0 ? theta6 - UR5_PI : theta6 + UR5_PI;
+                phi = phi > 0 ? phi - UR5_PI : phi + UR5_PI;
+                c6 = -c6;
+                s6 = -s6;
+                cphi = -cphi;
+                sphi = -sphi;
             } else {
-                c6 = UR5_COS(theta6);
-                s6 = UR5_SIN(theta6);
+                /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
+                const ur5_real y6 = -my*s5, x6 = mx*s5, h6 = UR5_SQRT(x6 * x6 + y6 * y6);
+                ur5_real yphi, xphi, hphi;
+                theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR5_ATAN2(y6, x6);
+                if (!wrist && h6 > 0) {
+                    c6 = x6 / h6;
+                    s6 = y6 / h6;
+                } else {
+                    c6 = UR5_COS(theta6);
+                    s6 = UR5_SIN(theta6);
+                }
+                /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
+                 * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
+                yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
+                xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
+                hphi = UR5_SQRT(xphi * xphi + yphi * yphi);
+                phi = UR5_ATAN2(yphi, xphi);
+                cphi = hphi > 0 ? xphi / hphi : UR5_R(1.0);
+                sphi = hphi > 0 ? yphi / hphi : UR5_R(0.0);
             }
-            /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
-             * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
-            yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
-            xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
-            hphi = UR5_SQRT(xphi * xphi + yphi * yphi);
-            phi = UR5_ATAN2(yphi, xphi);
-            cphi = hphi > 0 ? xphi / hphi : UR5_R(1.0);
-            sphi = hphi > 0 ? yphi / hphi : UR5_R(0.0);
             /* Step 5, a planar 2R (a2 = UR5_R(-0.425), a3 = UR5_R(-0.39225)) to (ox, oy): W in the
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur5_real ox = c1*wx + s1*wy - UR5_R(0.09465)*sphi, oy = UR5_R(0.09465)*cphi + wz + UR5_R(-0.089159);
@@ -2387,7 +2425,8 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
             D3 = (stretch > 0 ? stretch : 0) * (UR5_R(0.81725) + rho) * (fold > 0 ? fold : 0) * (rho + UR5_R(0.03275));
-            n3 = ur5_roots(UR5_R(0.0), UR5_R(0.3334125), rho * rho - UR5_R(0.3344850625), D3,
+            n3 = ur5_roots(UR5_R(0.0), UR5_R(0.3334125), rho * rho - UR5_R(0.3344850625),
+                                UR5_R(0.0), D3,
                                 sing3 ? UR5_IK_ROOT_EPS * UR5_IK_ROOT_EPS * UR5_R(0.3334125) * UR5_R(0.3334125) : UR5_R(-1.0), roots3, cs3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur5_real theta3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2410,8 +2449,8 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
                 values[5] = theta6;
                 for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     ur5_real *v = &q[6 * count + j];
-                    if (!ur5_representative(ur5_angle(values[j] - offsets[j]), ur5_limited[j],
-                                                  ur5_low[j], ur5_high[j], 0, v)) {
+                    if (!ur5_ik_angle(values[j] - offsets[j], ur5_limited[j],
+                                          ur5_low[j], ur5_high[j], v)) {
                         f |= UR5_IK_OUTSIDE_LIMITS;
                     }
                 }

@@ -2132,13 +2132,14 @@ void abb_irb120_jacobian_dot_qdot(const abb_irb120_real q[6], const abb_irb120_r
 #define ABB_IRB120_IK_EPS ABB_IRB120_R(1e-10)
 #define ABB_IRB120_IK_WRIST_EPS ABB_IRB120_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int abb_irb120_x_sin_y_cos(abb_irb120_real X, abb_irb120_real Y, abb_irb120_real Z, abb_irb120_real t[2], abb_irb120_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int abb_irb120_x_sin_y_cos(abb_irb120_real X, abb_irb120_real Y, abb_irb120_real Z, abb_irb120_real beta, abb_irb120_real t[2], abb_irb120_real cs[4], int *special)
 {
     const abb_irb120_real r2 = X * X + Y * Y;
-    abb_irb120_real disc, w, root, beta, scale;
+    abb_irb120_real disc, w, root, scale;
     *special = 0;
     if (r2 < ABB_IRB120_IK_EPS * ABB_IRB120_IK_EPS) {
         if (ABB_IRB120_FABS(Z) < ABB_IRB120_IK_EPS) {
@@ -2157,7 +2158,6 @@ static int abb_irb120_x_sin_y_cos(abb_irb120_real X, abb_irb120_real Y, abb_irb1
     *special = disc <= ABB_IRB120_IK_EPS * r2;
     w = ABB_IRB120_SQRT(disc > 0 ? disc : 0);
     root = ABB_IRB120_ATAN2(w, Z);
-    beta = ABB_IRB120_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2220,6 +2220,34 @@ static int abb_irb120_representative(abb_irb120_real x, int limited, abb_irb120_
     return abb_irb120_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int abb_irb120_ik_angle(abb_irb120_real x, int limited, abb_irb120_real low, abb_irb120_real high, abb_irb120_real *out)
+{
+    abb_irb120_real turn;
+    x = abb_irb120_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -ABB_IRB120_TWO_PI : ABB_IRB120_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -ABB_IRB120_R(3.0) * ABB_IRB120_PI && high <= ABB_IRB120_R(3.0) * ABB_IRB120_PI) {
+        *out = x;
+        return 0;
+    }
+    return abb_irb120_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int abb_irb120_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int abb_irb120_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2247,14 +2275,15 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = abb_irb120_x_sin_y_cos(-ux, uy, ABB_IRB120_R(0.0), thetas1, cs1, &sing1);
+    n1 = abb_irb120_x_sin_y_cos(-ux, uy, ABB_IRB120_R(0.0), ABB_IRB120_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const abb_irb120_real theta1 = thetas1[b1];
         const abb_irb120_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const abb_irb120_real A = c1 * ux + s1 * uy;
         const abb_irb120_real B = uz - ABB_IRB120_R(0.29);
         int n3, b3, sing3 = 0;
-        n3 = abb_irb120_x_sin_y_cos(ABB_IRB120_R(-0.16308), ABB_IRB120_R(0.0378), A * A + B * B - ABB_IRB120_R(0.169004), roots3, cs3, &sing3);
+        n3 = abb_irb120_x_sin_y_cos(ABB_IRB120_R(-0.16308), ABB_IRB120_R(0.0378), A * A + B * B - ABB_IRB120_R(0.169004),
+                                   ABB_IRB120_R(-1.3430303610541368), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb120_real v3 = roots3[b3];
             const abb_irb120_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2354,8 +2383,7 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
                     abb_irb120_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (abb_irb120_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!abb_irb120_representative(abb_irb120_angle(*v), abb_irb120_limited[j], abb_irb120_low[j],
-                                                      abb_irb120_high[j], 0, v)) {
+                        if (!abb_irb120_ik_angle(*v, abb_irb120_limited[j], abb_irb120_low[j], abb_irb120_high[j], v)) {
                             f |= ABB_IRB120_IK_OUTSIDE_LIMITS;
                         }
                     } else if (abb_irb120_limited[j] && (*v < abb_irb120_low[j] || *v > abb_irb120_high[j])) {

@@ -2134,13 +2134,14 @@ void denso_vs060_jacobian_dot_qdot(const denso_vs060_real q[6], const denso_vs06
 #define DENSO_VS060_IK_EPS DENSO_VS060_R(1e-10)
 #define DENSO_VS060_IK_WRIST_EPS DENSO_VS060_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso_vs060_real Z, denso_vs060_real t[2], denso_vs060_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso_vs060_real Z, denso_vs060_real beta, denso_vs060_real t[2], denso_vs060_real cs[4], int *special)
 {
     const denso_vs060_real r2 = X * X + Y * Y;
-    denso_vs060_real disc, w, root, beta, scale;
+    denso_vs060_real disc, w, root, scale;
     *special = 0;
     if (r2 < DENSO_VS060_IK_EPS * DENSO_VS060_IK_EPS) {
         if (DENSO_VS060_FABS(Z) < DENSO_VS060_IK_EPS) {
@@ -2159,7 +2160,6 @@ static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso
     *special = disc <= DENSO_VS060_IK_EPS * r2;
     w = DENSO_VS060_SQRT(disc > 0 ? disc : 0);
     root = DENSO_VS060_ATAN2(w, Z);
-    beta = DENSO_VS060_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2222,6 +2222,34 @@ static int denso_vs060_representative(denso_vs060_real x, int limited, denso_vs0
     return denso_vs060_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int denso_vs060_ik_angle(denso_vs060_real x, int limited, denso_vs060_real low, denso_vs060_real high, denso_vs060_real *out)
+{
+    denso_vs060_real turn;
+    x = denso_vs060_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -DENSO_VS060_TWO_PI : DENSO_VS060_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -DENSO_VS060_R(3.0) * DENSO_VS060_PI && high <= DENSO_VS060_R(3.0) * DENSO_VS060_PI) {
+        *out = x;
+        return 0;
+    }
+    return denso_vs060_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int denso_vs060_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int denso_vs060_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2249,14 +2277,15 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = denso_vs060_x_sin_y_cos(-ux, uy, DENSO_VS060_R(0.0), thetas1, cs1, &sing1);
+    n1 = denso_vs060_x_sin_y_cos(-ux, uy, DENSO_VS060_R(0.0), DENSO_VS060_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const denso_vs060_real theta1 = thetas1[b1];
         const denso_vs060_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const denso_vs060_real A = c1 * ux + s1 * uy;
         const denso_vs060_real B = uz - DENSO_VS060_R(0.345);
         int n3, b3, sing3 = 0;
-        n3 = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125), roots3, cs3, &sing3);
+        n3 = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125),
+                                   DENSO_VS060_R(1.6041173226731438), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const denso_vs060_real v3 = roots3[b3];
             const denso_vs060_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2356,8 +2385,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
                     denso_vs060_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (denso_vs060_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!denso_vs060_representative(denso_vs060_angle(*v), denso_vs060_limited[j], denso_vs060_low[j],
-                                                      denso_vs060_high[j], 0, v)) {
+                        if (!denso_vs060_ik_angle(*v, denso_vs060_limited[j], denso_vs060_low[j], denso_vs060_high[j], v)) {
                             f |= DENSO_VS060_IK_OUTSIDE_LIMITS;
                         }
                     } else if (denso_vs060_limited[j] && (*v < denso_vs060_low[j] || *v > denso_vs060_high[j])) {

@@ -2199,13 +2199,14 @@ void fanuc_lrmate200id_jacobian_dot_qdot(const fanuc_lrmate200id_real q[6], cons
 #define FANUC_LRMATE200ID_IK_EPS FANUC_LRMATE200ID_R(1e-10)
 #define FANUC_LRMATE200ID_IK_WRIST_EPS FANUC_LRMATE200ID_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate200id_real Y, fanuc_lrmate200id_real Z, fanuc_lrmate200id_real t[2], fanuc_lrmate200id_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate200id_real Y, fanuc_lrmate200id_real Z, fanuc_lrmate200id_real beta, fanuc_lrmate200id_real t[2], fanuc_lrmate200id_real cs[4], int *special)
 {
     const fanuc_lrmate200id_real r2 = X * X + Y * Y;
-    fanuc_lrmate200id_real disc, w, root, beta, scale;
+    fanuc_lrmate200id_real disc, w, root, scale;
     *special = 0;
     if (r2 < FANUC_LRMATE200ID_IK_EPS * FANUC_LRMATE200ID_IK_EPS) {
         if (FANUC_LRMATE200ID_FABS(Z) < FANUC_LRMATE200ID_IK_EPS) {
@@ -2224,7 +2225,6 @@ static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate2
     *special = disc <= FANUC_LRMATE200ID_IK_EPS * r2;
     w = FANUC_LRMATE200ID_SQRT(disc > 0 ? disc : 0);
     root = FANUC_LRMATE200ID_ATAN2(w, Z);
-    beta = FANUC_LRMATE200ID_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2287,6 +2287,34 @@ static int fanuc_lrmate200id_representative(fanuc_lrmate200id_real x, int limite
     return fanuc_lrmate200id_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int fanuc_lrmate200id_ik_angle(fanuc_lrmate200id_real x, int limited, fanuc_lrmate200id_real low, fanuc_lrmate200id_real high, fanuc_lrmate200id_real *out)
+{
+    fanuc_lrmate200id_real turn;
+    x = fanuc_lrmate200id_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -FANUC_LRMATE200ID_TWO_PI : FANUC_LRMATE200ID_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -FANUC_LRMATE200ID_R(3.0) * FANUC_LRMATE200ID_PI && high <= FANUC_LRMATE200ID_R(3.0) * FANUC_LRMATE200ID_PI) {
+        *out = x;
+        return 0;
+    }
+    return fanuc_lrmate200id_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int fanuc_lrmate200id_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int fanuc_lrmate200id_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2334,14 +2362,15 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = fanuc_lrmate200id_x_sin_y_cos(-ux, uy, FANUC_LRMATE200ID_R(0.0), thetas1, cs1, &sing1);
+    n1 = fanuc_lrmate200id_x_sin_y_cos(-ux, uy, FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const fanuc_lrmate200id_real theta1 = thetas1[b1];
         const fanuc_lrmate200id_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const fanuc_lrmate200id_real A = c1 * ux + s1 * uy - FANUC_LRMATE200ID_R(0.05);
         const fanuc_lrmate200id_real B = uz - FANUC_LRMATE200ID_R(0.33);
         int n3, b3, sing3 = 0;
-        n3 = fanuc_lrmate200id_x_sin_y_cos(FANUC_LRMATE200ID_R(0.2211), FANUC_LRMATE200ID_R(0.0231), A * A + B * B - FANUC_LRMATE200ID_R(0.22235), roots3, cs3, &sing3);
+        n3 = fanuc_lrmate200id_x_sin_y_cos(FANUC_LRMATE200ID_R(0.2211), FANUC_LRMATE200ID_R(0.0231), A * A + B * B - FANUC_LRMATE200ID_R(0.22235),
+                                   FANUC_LRMATE200ID_R(1.4666963886852973), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_lrmate200id_real v3 = roots3[b3];
             const fanuc_lrmate200id_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2441,8 +2470,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
                     fanuc_lrmate200id_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (fanuc_lrmate200id_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!fanuc_lrmate200id_representative(fanuc_lrmate200id_angle(*v), fanuc_lrmate200id_limited[j], fanuc_lrmate200id_low[j],
-                                                      fanuc_lrmate200id_high[j], 0, v)) {
+                        if (!fanuc_lrmate200id_ik_angle(*v, fanuc_lrmate200id_limited[j], fanuc_lrmate200id_low[j], fanuc_lrmate200id_high[j], v)) {
                             f |= FANUC_LRMATE200ID_IK_OUTSIDE_LIMITS;
                         }
                     } else if (fanuc_lrmate200id_limited[j] && (*v < fanuc_lrmate200id_low[j] || *v > fanuc_lrmate200id_high[j])) {

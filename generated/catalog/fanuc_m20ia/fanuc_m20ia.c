@@ -2199,13 +2199,14 @@ void fanuc_m20ia_jacobian_dot_qdot(const fanuc_m20ia_real q[6], const fanuc_m20i
 #define FANUC_M20IA_IK_EPS FANUC_M20IA_R(1e-10)
 #define FANUC_M20IA_IK_WRIST_EPS FANUC_M20IA_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc_m20ia_real Z, fanuc_m20ia_real t[2], fanuc_m20ia_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc_m20ia_real Z, fanuc_m20ia_real beta, fanuc_m20ia_real t[2], fanuc_m20ia_real cs[4], int *special)
 {
     const fanuc_m20ia_real r2 = X * X + Y * Y;
-    fanuc_m20ia_real disc, w, root, beta, scale;
+    fanuc_m20ia_real disc, w, root, scale;
     *special = 0;
     if (r2 < FANUC_M20IA_IK_EPS * FANUC_M20IA_IK_EPS) {
         if (FANUC_M20IA_FABS(Z) < FANUC_M20IA_IK_EPS) {
@@ -2224,7 +2225,6 @@ static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc
     *special = disc <= FANUC_M20IA_IK_EPS * r2;
     w = FANUC_M20IA_SQRT(disc > 0 ? disc : 0);
     root = FANUC_M20IA_ATAN2(w, Z);
-    beta = FANUC_M20IA_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2287,6 +2287,34 @@ static int fanuc_m20ia_representative(fanuc_m20ia_real x, int limited, fanuc_m20
     return fanuc_m20ia_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int fanuc_m20ia_ik_angle(fanuc_m20ia_real x, int limited, fanuc_m20ia_real low, fanuc_m20ia_real high, fanuc_m20ia_real *out)
+{
+    fanuc_m20ia_real turn;
+    x = fanuc_m20ia_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -FANUC_M20IA_TWO_PI : FANUC_M20IA_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -FANUC_M20IA_R(3.0) * FANUC_M20IA_PI && high <= FANUC_M20IA_R(3.0) * FANUC_M20IA_PI) {
+        *out = x;
+        return 0;
+    }
+    return fanuc_m20ia_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int fanuc_m20ia_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int fanuc_m20ia_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2334,14 +2362,15 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = fanuc_m20ia_x_sin_y_cos(-ux, uy, FANUC_M20IA_R(0.0), thetas1, cs1, &sing1);
+    n1 = fanuc_m20ia_x_sin_y_cos(-ux, uy, FANUC_M20IA_R(0.0), FANUC_M20IA_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const fanuc_m20ia_real theta1 = thetas1[b1];
         const fanuc_m20ia_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const fanuc_m20ia_real A = c1 * ux + s1 * uy - FANUC_M20IA_R(0.15);
         const fanuc_m20ia_real B = uz - FANUC_M20IA_R(0.525);
         int n3, b3, sing3 = 0;
-        n3 = fanuc_m20ia_x_sin_y_cos(FANUC_M20IA_R(1.3193), FANUC_M20IA_R(0.395), A * A + B * B - FANUC_M20IA_R(1.383825), roots3, cs3, &sing3);
+        n3 = fanuc_m20ia_x_sin_y_cos(FANUC_M20IA_R(1.3193), FANUC_M20IA_R(0.395), A * A + B * B - FANUC_M20IA_R(1.383825),
+                                   FANUC_M20IA_R(1.2798889828111877), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_m20ia_real v3 = roots3[b3];
             const fanuc_m20ia_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2441,8 +2470,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                     fanuc_m20ia_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (fanuc_m20ia_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!fanuc_m20ia_representative(fanuc_m20ia_angle(*v), fanuc_m20ia_limited[j], fanuc_m20ia_low[j],
-                                                      fanuc_m20ia_high[j], 0, v)) {
+                        if (!fanuc_m20ia_ik_angle(*v, fanuc_m20ia_limited[j], fanuc_m20ia_low[j], fanuc_m20ia_high[j], v)) {
                             f |= FANUC_M20IA_IK_OUTSIDE_LIMITS;
                         }
                     } else if (fanuc_m20ia_limited[j] && (*v < fanuc_m20ia_low[j] || *v > fanuc_m20ia_high[j])) {

@@ -2496,19 +2496,46 @@ static int franka_fr3_representative(franka_fr3_real x, int limited, franka_fr3_
     return franka_fr3_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int franka_fr3_ik_angle(franka_fr3_real x, int limited, franka_fr3_real low, franka_fr3_real high, franka_fr3_real *out)
+{
+    franka_fr3_real turn;
+    x = franka_fr3_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -FRANKA_FR3_TWO_PI : FRANKA_FR3_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -FRANKA_FR3_R(3.0) * FRANKA_FR3_PI && high <= FRANKA_FR3_R(3.0) * FRANKA_FR3_PI) {
+        *out = x;
+        return 0;
+    }
+    return franka_fr3_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int franka_fr3_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int franka_fr3_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const franka_fr3_real franka_fr3_low[7] = { FRANKA_FR3_R(-2.7437), FRANKA_FR3_R(-1.7837), FRANKA_FR3_R(-2.9007), FRANKA_FR3_R(-3.0421), FRANKA_FR3_R(-2.8065), FRANKA_FR3_R(0.5445), FRANKA_FR3_R(-3.0159) };
 static const franka_fr3_real franka_fr3_high[7] = { FRANKA_FR3_R(2.7437), FRANKA_FR3_R(1.7837), FRANKA_FR3_R(2.9007), FRANKA_FR3_R(-0.1518), FRANKA_FR3_R(2.8065), FRANKA_FR3_R(4.5169), FRANKA_FR3_R(3.0159) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int franka_fr3_roots(franka_fr3_real X, franka_fr3_real Y, franka_fr3_real Z, franka_fr3_real D, franka_fr3_real merge, franka_fr3_real t[2], franka_fr3_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int franka_fr3_roots(franka_fr3_real X, franka_fr3_real Y, franka_fr3_real Z, franka_fr3_real beta, franka_fr3_real D, franka_fr3_real merge, franka_fr3_real t[2], franka_fr3_real cs[4])
 {
-    const franka_fr3_real beta = FRANKA_FR3_ATAN2(X, Y);
     const franka_fr3_real w = FRANKA_FR3_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     franka_fr3_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2628,7 +2655,7 @@ static int franka_fr3_ik_two(const franka_fr3_real d[12], const franka_fr3_real 
         return 0;
     }
     *singular = margin <= tol;
-    return franka_fr3_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : FRANKA_FR3_R(0.0),
+    return franka_fr3_roots(X, Y, Z, FRANKA_FR3_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : FRANKA_FR3_R(0.0),
                            *singular ? FRANKA_FR3_IK_ROOT_EPS * FRANKA_FR3_IK_ROOT_EPS * R * R : FRANKA_FR3_R(-1.0), v, cs);
 }
 
@@ -2703,7 +2730,7 @@ static int franka_fr3_ik_solve_free(const franka_fr3_real T[16], franka_fr3_real
             return 0;             /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * FRANKA_FR3_IK_SCALE;
-        n3 = franka_fr3_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : FRANKA_FR3_R(0.0),
+        n3 = franka_fr3_roots(X3, Y3, Z3, FRANKA_FR3_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : FRANKA_FR3_R(0.0),
                             sing3 ? FRANKA_FR3_IK_ROOT_EPS * FRANKA_FR3_IK_ROOT_EPS * R3 * R3 : FRANKA_FR3_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
@@ -2769,8 +2796,8 @@ static int franka_fr3_ik_solve_free(const franka_fr3_real T[16], franka_fr3_real
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!franka_fr3_representative(franka_fr3_angle(-v[i] - offsets[j]), franka_fr3_limited[j],
-                                                  franka_fr3_low[j], franka_fr3_high[j], 0, &q[7 * count + j])) {
+                    if (!franka_fr3_ik_angle(-v[i] - offsets[j], franka_fr3_limited[j],
+                                          franka_fr3_low[j], franka_fr3_high[j], &q[7 * count + j])) {
                         f |= FRANKA_FR3_IK_OUTSIDE_LIMITS;
                     }
                 }

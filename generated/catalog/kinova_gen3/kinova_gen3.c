@@ -2477,19 +2477,46 @@ static int kinova_gen3_representative(kinova_gen3_real x, int limited, kinova_ge
     return kinova_gen3_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int kinova_gen3_ik_angle(kinova_gen3_real x, int limited, kinova_gen3_real low, kinova_gen3_real high, kinova_gen3_real *out)
+{
+    kinova_gen3_real turn;
+    x = kinova_gen3_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -KINOVA_GEN3_TWO_PI : KINOVA_GEN3_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -KINOVA_GEN3_R(3.0) * KINOVA_GEN3_PI && high <= KINOVA_GEN3_R(3.0) * KINOVA_GEN3_PI) {
+        *out = x;
+        return 0;
+    }
+    return kinova_gen3_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int kinova_gen3_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int kinova_gen3_limited[7] = { 0, 1, 0, 1, 0, 1, 0 };
 static const kinova_gen3_real kinova_gen3_low[7] = { KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(-2.2497294058206907), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(-2.5795966344476193), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(-2.0996310901491784), KINOVA_GEN3_R(0.0) };
 static const kinova_gen3_real kinova_gen3_high[7] = { KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(2.2497294058206907), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(2.5795966344476193), KINOVA_GEN3_R(0.0), KINOVA_GEN3_R(2.0996310901491784), KINOVA_GEN3_R(0.0) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int kinova_gen3_roots(kinova_gen3_real X, kinova_gen3_real Y, kinova_gen3_real Z, kinova_gen3_real D, kinova_gen3_real merge, kinova_gen3_real t[2], kinova_gen3_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int kinova_gen3_roots(kinova_gen3_real X, kinova_gen3_real Y, kinova_gen3_real Z, kinova_gen3_real beta, kinova_gen3_real D, kinova_gen3_real merge, kinova_gen3_real t[2], kinova_gen3_real cs[4])
 {
-    const kinova_gen3_real beta = KINOVA_GEN3_ATAN2(X, Y);
     const kinova_gen3_real w = KINOVA_GEN3_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     kinova_gen3_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2609,7 +2636,7 @@ static int kinova_gen3_ik_two(const kinova_gen3_real d[12], const kinova_gen3_re
         return 0;
     }
     *singular = margin <= tol;
-    return kinova_gen3_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KINOVA_GEN3_R(0.0),
+    return kinova_gen3_roots(X, Y, Z, KINOVA_GEN3_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : KINOVA_GEN3_R(0.0),
                            *singular ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R * R : KINOVA_GEN3_R(-1.0), v, cs);
 }
 
@@ -2686,7 +2713,7 @@ static int kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_r
             return 0;             /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * KINOVA_GEN3_IK_SCALE;
-        n3 = kinova_gen3_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KINOVA_GEN3_R(0.0),
+        n3 = kinova_gen3_roots(X3, Y3, Z3, KINOVA_GEN3_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KINOVA_GEN3_R(0.0),
                             sing3 ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R3 * R3 : KINOVA_GEN3_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
@@ -2752,8 +2779,8 @@ static int kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_r
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!kinova_gen3_representative(kinova_gen3_angle(v[i] - offsets[j]), kinova_gen3_limited[j],
-                                                  kinova_gen3_low[j], kinova_gen3_high[j], 0, &q[7 * count + j])) {
+                    if (!kinova_gen3_ik_angle(v[i] - offsets[j], kinova_gen3_limited[j],
+                                          kinova_gen3_low[j], kinova_gen3_high[j], &q[7 * count + j])) {
                         f |= KINOVA_GEN3_IK_OUTSIDE_LIMITS;
                     }
                 }

@@ -1364,6 +1364,35 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     return out >= low && out <= high;
 }
 
+// An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+// limits nearest 0 (then true is returned; else false, out the wrapped x). The turns one
+// away, the nearer first, are tried before the general case: narrow limits put many roots
+// there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is).
+template <typename Scalar>
+inline bool ik_angle(Scalar x, bool limited, Scalar low, Scalar high, Scalar& out)
+{
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    x = angle<Scalar>(x);
+    if (!limited || (x >= low && x <= high)) {
+        out = x;
+        return true;
+    }
+    const Scalar turn = x > Scalar(0) ? -two_pi : two_pi;
+    if (x + turn >= low && x + turn <= high) {
+        out = x + turn;
+        return true;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        out = x - turn;
+        return true;
+    }
+    if (low > -Scalar(3) * pi && high <= Scalar(3) * pi) {
+        out = x;
+        return false;
+    }
+    return representative<Scalar>(x, limited, low, high, Scalar(0), out);
+}
+
 // Joint types and the robot file's limits (7 joints).
 constexpr std::array<bool, 7> revolute = { true, true, true, true, true, true, true };
 constexpr std::array<bool, 7> limited = { false, true, false, true, false, true, false };
@@ -1384,18 +1413,17 @@ inline std::array<Scalar, 7> high()
 
 namespace detail {
 
-// The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
-// with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
-// where D <= merge. Returns how many (1 or 2); cs holds their cosines and sines (c0, s0,
-// c1, s1).
+// The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+// given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+// caller free of cancellation; one root where D <= merge. Returns how many (1 or 2); cs
+// holds their cosines and sines (c0, s0, c1, s1).
 template <typename Scalar>
-inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
 {
     using std::atan2;
     using std::cos;
     using std::sin;
     using std::sqrt;
-    const Scalar beta = atan2(X, Y);
     const Scalar w = sqrt(D > Scalar(0) ? D : Scalar(0)), norm = (X * X + Y * Y) * (Z * Z + w * w);
     if (D <= merge) {            // one root: a singular pose, rare
         t[0] = beta + atan2(Scalar(0), Z);
@@ -1480,6 +1508,7 @@ inline int ik_two(const Scalar d[12], const Scalar g[3], const Scalar w[3], Scal
                   bool& singular)
 {
     using std::abs;
+    using std::atan2;
     using std::sqrt;
     const Scalar X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const Scalar R = sqrt(X * X + Y * Y), margin = R - abs(Z);
@@ -1497,7 +1526,7 @@ inline int ik_two(const Scalar d[12], const Scalar g[3], const Scalar w[3], Scal
     singular = margin <= tol;
     const Scalar root_eps = ik_root_eps<Scalar>();
     Scalar cs[4];                 // unused: the callers turn by v, most by an atan2 of their own
-    return roots<Scalar>(X, Y, Z, margin > Scalar(0) ? (R - Z) * (R + Z) : Scalar(0),
+    return roots<Scalar>(X, Y, Z, atan2(X, Y), margin > Scalar(0) ? (R - Z) * (R + Z) : Scalar(0),
                          singular ? root_eps * root_eps * R * R : Scalar(-1), v, cs);
 }
 
@@ -1587,7 +1616,7 @@ inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, S
             return out;           // W out of the elbow's reach
         }
         sing3 = margin3 <= tol * scale;
-        n3 = roots<Scalar>(X3, Y3, Z3, margin3 > Scalar(0) ? (R3 - Z3) * (R3 + Z3) : Scalar(0),
+        n3 = roots<Scalar>(X3, Y3, Z3, atan2(X3, Y3), margin3 > Scalar(0) ? (R3 - Z3) * (R3 + Z3) : Scalar(0),
                            sing3 ? root_eps * root_eps * R3 * R3 : Scalar(-1), roots3, cs3);
     }
     for (int b3 = 0; b3 < n3; ++b3) {
@@ -1642,8 +1671,7 @@ inline IkSolutions<Scalar> ik_solve_free(const Eigen::Matrix<Scalar, 4, 4>& T, S
                 for (int i = 0; i < 6; ++i) {  // (-pi, pi], or the turn within the limits nearest 0
                     const int j = order[i];
                     const std::size_t uj = std::size_t(j);
-                    if (!representative<Scalar>(angle<Scalar>(v[i] - offsets[j]), limited[uj], low[uj], high[uj],
-                                                Scalar(0), q(j))) {
+                    if (!ik_angle<Scalar>(v[i] - offsets[j], limited[uj], low[uj], high[uj], q(j))) {
                         f |= IK_OUTSIDE_LIMITS;
                     }
                 }

@@ -2146,13 +2146,14 @@ void kuka_kr10_r1100_sixx_jacobian_dot_qdot(const kuka_kr10_r1100_sixx_real q[6]
 #define KUKA_KR10_R1100_SIXX_IK_EPS KUKA_KR10_R1100_SIXX_R(1e-10)
 #define KUKA_KR10_R1100_SIXX_IK_WRIST_EPS KUKA_KR10_R1100_SIXX_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int kuka_kr10_r1100_sixx_x_sin_y_cos(kuka_kr10_r1100_sixx_real X, kuka_kr10_r1100_sixx_real Y, kuka_kr10_r1100_sixx_real Z, kuka_kr10_r1100_sixx_real t[2], kuka_kr10_r1100_sixx_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int kuka_kr10_r1100_sixx_x_sin_y_cos(kuka_kr10_r1100_sixx_real X, kuka_kr10_r1100_sixx_real Y, kuka_kr10_r1100_sixx_real Z, kuka_kr10_r1100_sixx_real beta, kuka_kr10_r1100_sixx_real t[2], kuka_kr10_r1100_sixx_real cs[4], int *special)
 {
     const kuka_kr10_r1100_sixx_real r2 = X * X + Y * Y;
-    kuka_kr10_r1100_sixx_real disc, w, root, beta, scale;
+    kuka_kr10_r1100_sixx_real disc, w, root, scale;
     *special = 0;
     if (r2 < KUKA_KR10_R1100_SIXX_IK_EPS * KUKA_KR10_R1100_SIXX_IK_EPS) {
         if (KUKA_KR10_R1100_SIXX_FABS(Z) < KUKA_KR10_R1100_SIXX_IK_EPS) {
@@ -2171,7 +2172,6 @@ static int kuka_kr10_r1100_sixx_x_sin_y_cos(kuka_kr10_r1100_sixx_real X, kuka_kr
     *special = disc <= KUKA_KR10_R1100_SIXX_IK_EPS * r2;
     w = KUKA_KR10_R1100_SIXX_SQRT(disc > 0 ? disc : 0);
     root = KUKA_KR10_R1100_SIXX_ATAN2(w, Z);
-    beta = KUKA_KR10_R1100_SIXX_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2234,6 +2234,34 @@ static int kuka_kr10_r1100_sixx_representative(kuka_kr10_r1100_sixx_real x, int 
     return kuka_kr10_r1100_sixx_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int kuka_kr10_r1100_sixx_ik_angle(kuka_kr10_r1100_sixx_real x, int limited, kuka_kr10_r1100_sixx_real low, kuka_kr10_r1100_sixx_real high, kuka_kr10_r1100_sixx_real *out)
+{
+    kuka_kr10_r1100_sixx_real turn;
+    x = kuka_kr10_r1100_sixx_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -KUKA_KR10_R1100_SIXX_TWO_PI : KUKA_KR10_R1100_SIXX_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -KUKA_KR10_R1100_SIXX_R(3.0) * KUKA_KR10_R1100_SIXX_PI && high <= KUKA_KR10_R1100_SIXX_R(3.0) * KUKA_KR10_R1100_SIXX_PI) {
+        *out = x;
+        return 0;
+    }
+    return kuka_kr10_r1100_sixx_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int kuka_kr10_r1100_sixx_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int kuka_kr10_r1100_sixx_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2286,14 +2314,15 @@ int kuka_kr10_r1100_sixx_ik(const kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r11
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kuka_kr10_r1100_sixx_x_sin_y_cos(-ux, uy, KUKA_KR10_R1100_SIXX_R(0.0), thetas1, cs1, &sing1);
+    n1 = kuka_kr10_r1100_sixx_x_sin_y_cos(-ux, uy, KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kuka_kr10_r1100_sixx_real theta1 = thetas1[b1];
         const kuka_kr10_r1100_sixx_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const kuka_kr10_r1100_sixx_real A = c1 * ux + s1 * uy - KUKA_KR10_R1100_SIXX_R(0.025);
         const kuka_kr10_r1100_sixx_real B = uz - KUKA_KR10_R1100_SIXX_R(-0.4);
         int n3, b3, sing3 = 0;
-        n3 = kuka_kr10_r1100_sixx_x_sin_y_cos(KUKA_KR10_R1100_SIXX_R(-0.5768), KUKA_KR10_R1100_SIXX_R(0.0392), A * A + B * B - KUKA_KR10_R1100_SIXX_R(0.58005), roots3, cs3, &sing3);
+        n3 = kuka_kr10_r1100_sixx_x_sin_y_cos(KUKA_KR10_R1100_SIXX_R(-0.5768), KUKA_KR10_R1100_SIXX_R(0.0392), A * A + B * B - KUKA_KR10_R1100_SIXX_R(0.58005),
+                                   KUKA_KR10_R1100_SIXX_R(-1.5029395039385927), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kuka_kr10_r1100_sixx_real v3 = roots3[b3];
             const kuka_kr10_r1100_sixx_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2393,8 +2422,7 @@ int kuka_kr10_r1100_sixx_ik(const kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r11
                     kuka_kr10_r1100_sixx_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (kuka_kr10_r1100_sixx_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!kuka_kr10_r1100_sixx_representative(kuka_kr10_r1100_sixx_angle(*v), kuka_kr10_r1100_sixx_limited[j], kuka_kr10_r1100_sixx_low[j],
-                                                      kuka_kr10_r1100_sixx_high[j], 0, v)) {
+                        if (!kuka_kr10_r1100_sixx_ik_angle(*v, kuka_kr10_r1100_sixx_limited[j], kuka_kr10_r1100_sixx_low[j], kuka_kr10_r1100_sixx_high[j], v)) {
                             f |= KUKA_KR10_R1100_SIXX_IK_OUTSIDE_LIMITS;
                         }
                     } else if (kuka_kr10_r1100_sixx_limited[j] && (*v < kuka_kr10_r1100_sixx_low[j] || *v > kuka_kr10_r1100_sixx_high[j])) {

@@ -2146,13 +2146,14 @@ void kuka_kr210_r2700_2_jacobian_dot_qdot(const kuka_kr210_r2700_2_real q[6], co
 #define KUKA_KR210_R2700_2_IK_EPS KUKA_KR210_R2700_2_R(1e-10)
 #define KUKA_KR210_R2700_2_IK_WRIST_EPS KUKA_KR210_R2700_2_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int kuka_kr210_r2700_2_x_sin_y_cos(kuka_kr210_r2700_2_real X, kuka_kr210_r2700_2_real Y, kuka_kr210_r2700_2_real Z, kuka_kr210_r2700_2_real t[2], kuka_kr210_r2700_2_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int kuka_kr210_r2700_2_x_sin_y_cos(kuka_kr210_r2700_2_real X, kuka_kr210_r2700_2_real Y, kuka_kr210_r2700_2_real Z, kuka_kr210_r2700_2_real beta, kuka_kr210_r2700_2_real t[2], kuka_kr210_r2700_2_real cs[4], int *special)
 {
     const kuka_kr210_r2700_2_real r2 = X * X + Y * Y;
-    kuka_kr210_r2700_2_real disc, w, root, beta, scale;
+    kuka_kr210_r2700_2_real disc, w, root, scale;
     *special = 0;
     if (r2 < KUKA_KR210_R2700_2_IK_EPS * KUKA_KR210_R2700_2_IK_EPS) {
         if (KUKA_KR210_R2700_2_FABS(Z) < KUKA_KR210_R2700_2_IK_EPS) {
@@ -2171,7 +2172,6 @@ static int kuka_kr210_r2700_2_x_sin_y_cos(kuka_kr210_r2700_2_real X, kuka_kr210_
     *special = disc <= KUKA_KR210_R2700_2_IK_EPS * r2;
     w = KUKA_KR210_R2700_2_SQRT(disc > 0 ? disc : 0);
     root = KUKA_KR210_R2700_2_ATAN2(w, Z);
-    beta = KUKA_KR210_R2700_2_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2234,6 +2234,34 @@ static int kuka_kr210_r2700_2_representative(kuka_kr210_r2700_2_real x, int limi
     return kuka_kr210_r2700_2_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int kuka_kr210_r2700_2_ik_angle(kuka_kr210_r2700_2_real x, int limited, kuka_kr210_r2700_2_real low, kuka_kr210_r2700_2_real high, kuka_kr210_r2700_2_real *out)
+{
+    kuka_kr210_r2700_2_real turn;
+    x = kuka_kr210_r2700_2_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -KUKA_KR210_R2700_2_TWO_PI : KUKA_KR210_R2700_2_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -KUKA_KR210_R2700_2_R(3.0) * KUKA_KR210_R2700_2_PI && high <= KUKA_KR210_R2700_2_R(3.0) * KUKA_KR210_R2700_2_PI) {
+        *out = x;
+        return 0;
+    }
+    return kuka_kr210_r2700_2_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int kuka_kr210_r2700_2_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int kuka_kr210_r2700_2_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2286,14 +2314,15 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kuka_kr210_r2700_2_x_sin_y_cos(-ux, uy, KUKA_KR210_R2700_2_R(0.0), thetas1, cs1, &sing1);
+    n1 = kuka_kr210_r2700_2_x_sin_y_cos(-ux, uy, KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kuka_kr210_r2700_2_real theta1 = thetas1[b1];
         const kuka_kr210_r2700_2_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const kuka_kr210_r2700_2_real A = c1 * ux + s1 * uy - KUKA_KR210_R2700_2_R(0.33);
         const kuka_kr210_r2700_2_real B = uz - KUKA_KR210_R2700_2_R(-0.645);
         int n3, b3, sing3 = 0;
-        n3 = kuka_kr210_r2700_2_x_sin_y_cos(KUKA_KR210_R2700_2_R(-2.806), KUKA_KR210_R2700_2_R(0.2645), A * A + B * B - KUKA_KR210_R2700_2_R(2.824125), roots3, cs3, &sing3);
+        n3 = kuka_kr210_r2700_2_x_sin_y_cos(KUKA_KR210_R2700_2_R(-2.806), KUKA_KR210_R2700_2_R(0.2645), A * A + B * B - KUKA_KR210_R2700_2_R(2.824125),
+                                   KUKA_KR210_R2700_2_R(-1.4768117381390145), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kuka_kr210_r2700_2_real v3 = roots3[b3];
             const kuka_kr210_r2700_2_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2393,8 +2422,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
                     kuka_kr210_r2700_2_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (kuka_kr210_r2700_2_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!kuka_kr210_r2700_2_representative(kuka_kr210_r2700_2_angle(*v), kuka_kr210_r2700_2_limited[j], kuka_kr210_r2700_2_low[j],
-                                                      kuka_kr210_r2700_2_high[j], 0, v)) {
+                        if (!kuka_kr210_r2700_2_ik_angle(*v, kuka_kr210_r2700_2_limited[j], kuka_kr210_r2700_2_low[j], kuka_kr210_r2700_2_high[j], v)) {
                             f |= KUKA_KR210_R2700_2_IK_OUTSIDE_LIMITS;
                         }
                     } else if (kuka_kr210_r2700_2_limited[j] && (*v < kuka_kr210_r2700_2_low[j] || *v > kuka_kr210_r2700_2_high[j])) {

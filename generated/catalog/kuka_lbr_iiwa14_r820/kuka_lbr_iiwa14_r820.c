@@ -2434,19 +2434,46 @@ static int kuka_lbr_iiwa14_r820_representative(kuka_lbr_iiwa14_r820_real x, int 
     return kuka_lbr_iiwa14_r820_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int kuka_lbr_iiwa14_r820_ik_angle(kuka_lbr_iiwa14_r820_real x, int limited, kuka_lbr_iiwa14_r820_real low, kuka_lbr_iiwa14_r820_real high, kuka_lbr_iiwa14_r820_real *out)
+{
+    kuka_lbr_iiwa14_r820_real turn;
+    x = kuka_lbr_iiwa14_r820_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -KUKA_LBR_IIWA14_R820_TWO_PI : KUKA_LBR_IIWA14_R820_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -KUKA_LBR_IIWA14_R820_R(3.0) * KUKA_LBR_IIWA14_R820_PI && high <= KUKA_LBR_IIWA14_R820_R(3.0) * KUKA_LBR_IIWA14_R820_PI) {
+        *out = x;
+        return 0;
+    }
+    return kuka_lbr_iiwa14_r820_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int kuka_lbr_iiwa14_r820_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int kuka_lbr_iiwa14_r820_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_low[7] = { KUKA_LBR_IIWA14_R820_R(-2.9670597283903604), KUKA_LBR_IIWA14_R820_R(-2.0943951023931957), KUKA_LBR_IIWA14_R820_R(-2.9670597283903604), KUKA_LBR_IIWA14_R820_R(-2.0943951023931957), KUKA_LBR_IIWA14_R820_R(-2.9670597283903604), KUKA_LBR_IIWA14_R820_R(-2.0943951023931957), KUKA_LBR_IIWA14_R820_R(-3.0543261909900767) };
 static const kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_high[7] = { KUKA_LBR_IIWA14_R820_R(2.9670597283903604), KUKA_LBR_IIWA14_R820_R(2.0943951023931957), KUKA_LBR_IIWA14_R820_R(2.9670597283903604), KUKA_LBR_IIWA14_R820_R(2.0943951023931957), KUKA_LBR_IIWA14_R820_R(2.9670597283903604), KUKA_LBR_IIWA14_R820_R(2.0943951023931957), KUKA_LBR_IIWA14_R820_R(3.0543261909900767) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int kuka_lbr_iiwa14_r820_roots(kuka_lbr_iiwa14_r820_real X, kuka_lbr_iiwa14_r820_real Y, kuka_lbr_iiwa14_r820_real Z, kuka_lbr_iiwa14_r820_real D, kuka_lbr_iiwa14_r820_real merge, kuka_lbr_iiwa14_r820_real t[2], kuka_lbr_iiwa14_r820_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int kuka_lbr_iiwa14_r820_roots(kuka_lbr_iiwa14_r820_real X, kuka_lbr_iiwa14_r820_real Y, kuka_lbr_iiwa14_r820_real Z, kuka_lbr_iiwa14_r820_real beta, kuka_lbr_iiwa14_r820_real D, kuka_lbr_iiwa14_r820_real merge, kuka_lbr_iiwa14_r820_real t[2], kuka_lbr_iiwa14_r820_real cs[4])
 {
-    const kuka_lbr_iiwa14_r820_real beta = KUKA_LBR_IIWA14_R820_ATAN2(X, Y);
     const kuka_lbr_iiwa14_r820_real w = KUKA_LBR_IIWA14_R820_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     kuka_lbr_iiwa14_r820_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2566,7 +2593,7 @@ static int kuka_lbr_iiwa14_r820_ik_two(const kuka_lbr_iiwa14_r820_real d[12], co
         return 0;
     }
     *singular = margin <= tol;
-    return kuka_lbr_iiwa14_r820_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA14_R820_R(0.0),
+    return kuka_lbr_iiwa14_r820_roots(X, Y, Z, KUKA_LBR_IIWA14_R820_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA14_R820_R(0.0),
                            *singular ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R * R : KUKA_LBR_IIWA14_R820_R(-1.0), v, cs);
 }
 
@@ -2643,7 +2670,7 @@ static int kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T[
             return 0;             /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * KUKA_LBR_IIWA14_R820_IK_SCALE;
-        n3 = kuka_lbr_iiwa14_r820_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA14_R820_R(0.0),
+        n3 = kuka_lbr_iiwa14_r820_roots(X3, Y3, Z3, KUKA_LBR_IIWA14_R820_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA14_R820_R(0.0),
                             sing3 ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R3 * R3 : KUKA_LBR_IIWA14_R820_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
@@ -2709,8 +2736,8 @@ static int kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T[
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!kuka_lbr_iiwa14_r820_representative(kuka_lbr_iiwa14_r820_angle(v[i] - offsets[j]), kuka_lbr_iiwa14_r820_limited[j],
-                                                  kuka_lbr_iiwa14_r820_low[j], kuka_lbr_iiwa14_r820_high[j], 0, &q[7 * count + j])) {
+                    if (!kuka_lbr_iiwa14_r820_ik_angle(v[i] - offsets[j], kuka_lbr_iiwa14_r820_limited[j],
+                                          kuka_lbr_iiwa14_r820_low[j], kuka_lbr_iiwa14_r820_high[j], &q[7 * count + j])) {
                         f |= KUKA_LBR_IIWA14_R820_IK_OUTSIDE_LIMITS;
                     }
                 }

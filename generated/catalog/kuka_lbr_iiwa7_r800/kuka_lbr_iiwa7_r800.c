@@ -2434,19 +2434,46 @@ static int kuka_lbr_iiwa7_r800_representative(kuka_lbr_iiwa7_r800_real x, int li
     return kuka_lbr_iiwa7_r800_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int kuka_lbr_iiwa7_r800_ik_angle(kuka_lbr_iiwa7_r800_real x, int limited, kuka_lbr_iiwa7_r800_real low, kuka_lbr_iiwa7_r800_real high, kuka_lbr_iiwa7_r800_real *out)
+{
+    kuka_lbr_iiwa7_r800_real turn;
+    x = kuka_lbr_iiwa7_r800_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -KUKA_LBR_IIWA7_R800_TWO_PI : KUKA_LBR_IIWA7_R800_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -KUKA_LBR_IIWA7_R800_R(3.0) * KUKA_LBR_IIWA7_R800_PI && high <= KUKA_LBR_IIWA7_R800_R(3.0) * KUKA_LBR_IIWA7_R800_PI) {
+        *out = x;
+        return 0;
+    }
+    return kuka_lbr_iiwa7_r800_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int kuka_lbr_iiwa7_r800_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int kuka_lbr_iiwa7_r800_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_low[7] = { KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-2.9670597283903604), KUKA_LBR_IIWA7_R800_R(-2.0943951023931957), KUKA_LBR_IIWA7_R800_R(-3.0543261909900767) };
 static const kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_high[7] = { KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(2.9670597283903604), KUKA_LBR_IIWA7_R800_R(2.0943951023931957), KUKA_LBR_IIWA7_R800_R(3.0543261909900767) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int kuka_lbr_iiwa7_r800_roots(kuka_lbr_iiwa7_r800_real X, kuka_lbr_iiwa7_r800_real Y, kuka_lbr_iiwa7_r800_real Z, kuka_lbr_iiwa7_r800_real D, kuka_lbr_iiwa7_r800_real merge, kuka_lbr_iiwa7_r800_real t[2], kuka_lbr_iiwa7_r800_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int kuka_lbr_iiwa7_r800_roots(kuka_lbr_iiwa7_r800_real X, kuka_lbr_iiwa7_r800_real Y, kuka_lbr_iiwa7_r800_real Z, kuka_lbr_iiwa7_r800_real beta, kuka_lbr_iiwa7_r800_real D, kuka_lbr_iiwa7_r800_real merge, kuka_lbr_iiwa7_r800_real t[2], kuka_lbr_iiwa7_r800_real cs[4])
 {
-    const kuka_lbr_iiwa7_r800_real beta = KUKA_LBR_IIWA7_R800_ATAN2(X, Y);
     const kuka_lbr_iiwa7_r800_real w = KUKA_LBR_IIWA7_R800_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     kuka_lbr_iiwa7_r800_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2566,7 +2593,7 @@ static int kuka_lbr_iiwa7_r800_ik_two(const kuka_lbr_iiwa7_r800_real d[12], cons
         return 0;
     }
     *singular = margin <= tol;
-    return kuka_lbr_iiwa7_r800_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA7_R800_R(0.0),
+    return kuka_lbr_iiwa7_r800_roots(X, Y, Z, KUKA_LBR_IIWA7_R800_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA7_R800_R(0.0),
                            *singular ? KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * R * R : KUKA_LBR_IIWA7_R800_R(-1.0), v, cs);
 }
 
@@ -2643,7 +2670,7 @@ static int kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16
             return 0;             /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * KUKA_LBR_IIWA7_R800_IK_SCALE;
-        n3 = kuka_lbr_iiwa7_r800_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA7_R800_R(0.0),
+        n3 = kuka_lbr_iiwa7_r800_roots(X3, Y3, Z3, KUKA_LBR_IIWA7_R800_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA7_R800_R(0.0),
                             sing3 ? KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * KUKA_LBR_IIWA7_R800_IK_ROOT_EPS * R3 * R3 : KUKA_LBR_IIWA7_R800_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
@@ -2709,8 +2736,8 @@ static int kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!kuka_lbr_iiwa7_r800_representative(kuka_lbr_iiwa7_r800_angle(v[i] - offsets[j]), kuka_lbr_iiwa7_r800_limited[j],
-                                                  kuka_lbr_iiwa7_r800_low[j], kuka_lbr_iiwa7_r800_high[j], 0, &q[7 * count + j])) {
+                    if (!kuka_lbr_iiwa7_r800_ik_angle(v[i] - offsets[j], kuka_lbr_iiwa7_r800_limited[j],
+                                          kuka_lbr_iiwa7_r800_low[j], kuka_lbr_iiwa7_r800_high[j], &q[7 * count + j])) {
                         f |= KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS;
                     }
                 }

@@ -2129,13 +2129,14 @@ void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const stau
 #define STAUBLI_TX2_60_IK_EPS STAUBLI_TX2_60_R(1e-10)
 #define STAUBLI_TX2_60_IK_WRIST_EPS STAUBLI_TX2_60_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real Y, staubli_tx2_60_real Z, staubli_tx2_60_real t[2], staubli_tx2_60_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real Y, staubli_tx2_60_real Z, staubli_tx2_60_real beta, staubli_tx2_60_real t[2], staubli_tx2_60_real cs[4], int *special)
 {
     const staubli_tx2_60_real r2 = X * X + Y * Y;
-    staubli_tx2_60_real disc, w, root, beta, scale;
+    staubli_tx2_60_real disc, w, root, scale;
     *special = 0;
     if (r2 < STAUBLI_TX2_60_IK_EPS * STAUBLI_TX2_60_IK_EPS) {
         if (STAUBLI_TX2_60_FABS(Z) < STAUBLI_TX2_60_IK_EPS) {
@@ -2154,7 +2155,6 @@ static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real
     *special = disc <= STAUBLI_TX2_60_IK_EPS * r2;
     w = STAUBLI_TX2_60_SQRT(disc > 0 ? disc : 0);
     root = STAUBLI_TX2_60_ATAN2(w, Z);
-    beta = STAUBLI_TX2_60_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2217,6 +2217,34 @@ static int staubli_tx2_60_representative(staubli_tx2_60_real x, int limited, sta
     return staubli_tx2_60_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int staubli_tx2_60_ik_angle(staubli_tx2_60_real x, int limited, staubli_tx2_60_real low, staubli_tx2_60_real high, staubli_tx2_60_real *out)
+{
+    staubli_tx2_60_real turn;
+    x = staubli_tx2_60_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -STAUBLI_TX2_60_TWO_PI : STAUBLI_TX2_60_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -STAUBLI_TX2_60_R(3.0) * STAUBLI_TX2_60_PI && high <= STAUBLI_TX2_60_R(3.0) * STAUBLI_TX2_60_PI) {
+        *out = x;
+        return 0;
+    }
+    return staubli_tx2_60_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int staubli_tx2_60_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int staubli_tx2_60_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2244,14 +2272,15 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = staubli_tx2_60_x_sin_y_cos(-ux, uy, STAUBLI_TX2_60_R(0.02), thetas1, cs1, &sing1);
+    n1 = staubli_tx2_60_x_sin_y_cos(-ux, uy, STAUBLI_TX2_60_R(0.02), STAUBLI_TX2_60_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const staubli_tx2_60_real theta1 = thetas1[b1];
         const staubli_tx2_60_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const staubli_tx2_60_real A = c1 * ux + s1 * uy;
         const staubli_tx2_60_real B = uz - STAUBLI_TX2_60_R(0.375);
         int n3, b3, sing3 = 0;
-        n3 = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802), roots3, cs3, &sing3);
+        n3 = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802),
+                                   STAUBLI_TX2_60_R(1.5707963267948966), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const staubli_tx2_60_real v3 = roots3[b3];
             const staubli_tx2_60_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2351,8 +2380,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
                     staubli_tx2_60_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (staubli_tx2_60_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!staubli_tx2_60_representative(staubli_tx2_60_angle(*v), staubli_tx2_60_limited[j], staubli_tx2_60_low[j],
-                                                      staubli_tx2_60_high[j], 0, v)) {
+                        if (!staubli_tx2_60_ik_angle(*v, staubli_tx2_60_limited[j], staubli_tx2_60_low[j], staubli_tx2_60_high[j], v)) {
                             f |= STAUBLI_TX2_60_IK_OUTSIDE_LIMITS;
                         }
                     } else if (staubli_tx2_60_limited[j] && (*v < staubli_tx2_60_low[j] || *v > staubli_tx2_60_high[j])) {

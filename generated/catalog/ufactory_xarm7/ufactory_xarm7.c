@@ -2502,19 +2502,46 @@ static int ufactory_xarm7_representative(ufactory_xarm7_real x, int limited, ufa
     return ufactory_xarm7_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int ufactory_xarm7_ik_angle(ufactory_xarm7_real x, int limited, ufactory_xarm7_real low, ufactory_xarm7_real high, ufactory_xarm7_real *out)
+{
+    ufactory_xarm7_real turn;
+    x = ufactory_xarm7_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -UFACTORY_XARM7_TWO_PI : UFACTORY_XARM7_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -UFACTORY_XARM7_R(3.0) * UFACTORY_XARM7_PI && high <= UFACTORY_XARM7_R(3.0) * UFACTORY_XARM7_PI) {
+        *out = x;
+        return 0;
+    }
+    return ufactory_xarm7_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (7 joints). */
 static const int ufactory_xarm7_revolute[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const int ufactory_xarm7_limited[7] = { 1, 1, 1, 1, 1, 1, 1 };
 static const ufactory_xarm7_real ufactory_xarm7_low[7] = { UFACTORY_XARM7_R(-6.283185307179586), UFACTORY_XARM7_R(-2.059488517353309), UFACTORY_XARM7_R(-6.283185307179586), UFACTORY_XARM7_R(-0.19198621771937624), UFACTORY_XARM7_R(-6.283185307179586), UFACTORY_XARM7_R(-1.6929693744344998), UFACTORY_XARM7_R(-6.283185307179586) };
 static const ufactory_xarm7_real ufactory_xarm7_high[7] = { UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(2.0943951023931957), UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(3.9269908169872414), UFACTORY_XARM7_R(6.283185307179586), UFACTORY_XARM7_R(3.141592653589793), UFACTORY_XARM7_R(6.283185307179586) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int ufactory_xarm7_roots(ufactory_xarm7_real X, ufactory_xarm7_real Y, ufactory_xarm7_real Z, ufactory_xarm7_real D, ufactory_xarm7_real merge, ufactory_xarm7_real t[2], ufactory_xarm7_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int ufactory_xarm7_roots(ufactory_xarm7_real X, ufactory_xarm7_real Y, ufactory_xarm7_real Z, ufactory_xarm7_real beta, ufactory_xarm7_real D, ufactory_xarm7_real merge, ufactory_xarm7_real t[2], ufactory_xarm7_real cs[4])
 {
-    const ufactory_xarm7_real beta = UFACTORY_XARM7_ATAN2(X, Y);
     const ufactory_xarm7_real w = UFACTORY_XARM7_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     ufactory_xarm7_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2634,7 +2661,7 @@ static int ufactory_xarm7_ik_two(const ufactory_xarm7_real d[12], const ufactory
         return 0;
     }
     *singular = margin <= tol;
-    return ufactory_xarm7_roots(X, Y, Z, margin > 0 ? (R - Z) * (R + Z) : UFACTORY_XARM7_R(0.0),
+    return ufactory_xarm7_roots(X, Y, Z, UFACTORY_XARM7_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : UFACTORY_XARM7_R(0.0),
                            *singular ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R * R : UFACTORY_XARM7_R(-1.0), v, cs);
 }
 
@@ -2709,7 +2736,7 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
             return 0;             /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * UFACTORY_XARM7_IK_SCALE;
-        n3 = ufactory_xarm7_roots(X3, Y3, Z3, margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : UFACTORY_XARM7_R(0.0),
+        n3 = ufactory_xarm7_roots(X3, Y3, Z3, UFACTORY_XARM7_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : UFACTORY_XARM7_R(0.0),
                             sing3 ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R3 * R3 : UFACTORY_XARM7_R(-1.0), roots3, cs3);
     }
     for (b3 = 0; b3 < n3; ++b3) {
@@ -2775,8 +2802,8 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!ufactory_xarm7_representative(ufactory_xarm7_angle(-v[i] - offsets[j]), ufactory_xarm7_limited[j],
-                                                  ufactory_xarm7_low[j], ufactory_xarm7_high[j], 0, &q[7 * count + j])) {
+                    if (!ufactory_xarm7_ik_angle(-v[i] - offsets[j], ufactory_xarm7_limited[j],
+                                          ufactory_xarm7_low[j], ufactory_xarm7_high[j], &q[7 * count + j])) {
                         f |= UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
                     }
                 }

@@ -1180,6 +1180,35 @@ inline bool representative(Scalar x, bool limited, Scalar low, Scalar high, Scal
     return out >= low && out <= high;
 }
 
+// An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+// limits nearest 0 (then true is returned; else false, out the wrapped x). The turns one
+// away, the nearer first, are tried before the general case: narrow limits put many roots
+// there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is).
+template <typename Scalar>
+inline bool ik_angle(Scalar x, bool limited, Scalar low, Scalar high, Scalar& out)
+{
+    const Scalar pi = Scalar(3.14159265358979323846), two_pi = Scalar(6.283185307179586);
+    x = angle<Scalar>(x);
+    if (!limited || (x >= low && x <= high)) {
+        out = x;
+        return true;
+    }
+    const Scalar turn = x > Scalar(0) ? -two_pi : two_pi;
+    if (x + turn >= low && x + turn <= high) {
+        out = x + turn;
+        return true;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        out = x - turn;
+        return true;
+    }
+    if (low > -Scalar(3) * pi && high <= Scalar(3) * pi) {
+        out = x;
+        return false;
+    }
+    return representative<Scalar>(x, limited, low, high, Scalar(0), out);
+}
+
 // Joint types and the robot file's limits (6 joints).
 constexpr std::array<bool, 6> revolute = { true, true, true, true, true, true };
 constexpr std::array<bool, 6> limited = { true, true, true, true, true, true };
@@ -1200,18 +1229,17 @@ inline std::array<Scalar, 6> high()
 
 namespace detail {
 
-// The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
-// with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller free of cancellation; one root
-// where D <= merge. Returns how many (1 or 2); cs holds their cosines and sines (c0, s0,
-// c1, s1).
+// The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+// given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+// caller free of cancellation; one root where D <= merge. Returns how many (1 or 2); cs
+// holds their cosines and sines (c0, s0, c1, s1).
 template <typename Scalar>
-inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
+inline int roots(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar D, Scalar merge, Scalar t[2], Scalar cs[4])
 {
     using std::atan2;
     using std::cos;
     using std::sin;
     using std::sqrt;
-    const Scalar beta = atan2(X, Y);
     const Scalar w = sqrt(D > Scalar(0) ? D : Scalar(0)), norm = (X * X + Y * Y) * (Z * Z + w * w);
     if (D <= merge) {            // one root: a singular pose, rare
         t[0] = beta + atan2(Scalar(0), Z);
@@ -1249,6 +1277,7 @@ template <typename Scalar>
 inline bool wrist_phi(Scalar vx, Scalar vy, Scalar phi0, Scalar tol, Scalar& phi)
 {
     using std::abs;
+    using std::atan2;
     using std::sqrt;
     const Scalar r0 = Scalar(0.0), r1 = Scalar(-0.08535), length = Scalar(0.08535);
     const Scalar norm = sqrt(vx * vx + vy * vy);
@@ -1263,7 +1292,7 @@ inline bool wrist_phi(Scalar vx, Scalar vy, Scalar phi0, Scalar tol, Scalar& phi
     const Scalar Z = (norm * norm + length * length - rho * rho) / Scalar(2);
     const Scalar R = sqrt(X * X + Y * Y), D = (R - Z) * (R + Z);
     Scalar t[2], cs[4];
-    const int n = roots<Scalar>(X, Y, Z, D > Scalar(0) ? D : Scalar(0), Scalar(0), t, cs);
+    const int n = roots<Scalar>(X, Y, Z, atan2(X, Y), D > Scalar(0) ? D : Scalar(0), Scalar(0), t, cs);
     phi = t[0];
     if (n == 2 && abs(angle<Scalar>(t[1] - phi0)) < abs(angle<Scalar>(t[0] - phi0))) {
         phi = t[1];
@@ -1332,7 +1361,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             return out;
         }
         sing1 = abs(margin) <= tol;
-        n1 = roots<Scalar>(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), root_eps * root_eps * R1 * R1, roots1, cs1);
+        n1 = roots<Scalar>(X1, Y1, Z1, atan2(X1, Y1), (R1 - Z1) * (R1 + Z1), root_eps * root_eps * R1 * R1, roots1, cs1);
     }
     for (int b1 = 0; b1 < n1; ++b1) {
         const Scalar theta1 = roots1[b1], c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -1345,27 +1374,40 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             continue;             // no theta5 turns axis 6 to this angle with u
         }
         Scalar roots5[2], cs5[4];
-        const int n5 = roots<Scalar>(Scalar(0), Y5, Z5, wrist ? Scalar(0) : D5, Scalar(0), roots5, cs5);
+        const int n5 = roots<Scalar>(Scalar(0), Y5, Z5, Scalar(0.0), wrist ? Scalar(0) : D5, Scalar(0), roots5, cs5);
+        Scalar theta6 = Scalar(0), c6 = Scalar(1), s6 = Scalar(0), phi = Scalar(0), cphi = Scalar(1), sphi = Scalar(0);
         for (int b5 = 0; b5 < n5; ++b5) {
             const Scalar theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
-            // Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity
-            const Scalar y6 = -my*s5, x6 = mx*s5, h6 = sqrt(x6 * x6 + y6 * y6);
-            Scalar theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) : atan2(y6, x6);
-            Scalar c6, s6;
-            if (!wrist && h6 > Scalar(0)) {
-                c6 = x6 / h6;
-                s6 = y6 / h6;
+            if (b5 == 1) {
+                // The second theta5 has the same c5 and -s5. Steps 3 and 4 are odd in s5 (and
+                // in c6, s6): theta6 and phi are the first's, turned by pi.
+                const Scalar pi = Scalar(3.14159265358979323846);
+                theta6 = theta6 > Scalar(0) ? theta6 - pi : theta6 + pi;
+                phi = phi > Scalar(0) ? phi - pi : phi + pi;
+                c6 = -c6;
+                s6 = -s6;
+                cphi = -cphi;
+                sphi = -sphi;
             } else {
-                c6 = cos(theta6);
-                s6 = sin(theta6);
+                // Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity
+                const Scalar y6 = -my*s5, x6 = mx*s5, h6 = sqrt(x6 * x6 + y6 * y6);
+                theta6 = wrist ? (q_ref ? (*q_ref)(5) + offsets[5] : offsets[5]) : atan2(y6, x6);
+                if (!wrist && h6 > Scalar(0)) {
+                    c6 = x6 / h6;
+                    s6 = y6 / h6;
+                } else {
+                    c6 = cos(theta6);
+                    s6 = sin(theta6);
+                }
+                // Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
+                // A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T
+                const Scalar yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
+                const Scalar xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
+                const Scalar hphi = sqrt(xphi * xphi + yphi * yphi);
+                phi = atan2(yphi, xphi);
+                cphi = hphi > Scalar(0) ? xphi / hphi : Scalar(1);
+                sphi = hphi > Scalar(0) ? yphi / hphi : Scalar(0);
             }
-            // Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
-            // A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T
-            const Scalar yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
-            const Scalar xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
-            const Scalar hphi = sqrt(xphi * xphi + yphi * yphi);
-            Scalar phi = atan2(yphi, xphi);
-            Scalar cphi = hphi > Scalar(0) ? xphi / hphi : Scalar(1), sphi = hphi > Scalar(0) ? yphi / hphi : Scalar(0);
             // Step 5, a planar 2R (a2 = Scalar(-0.24365), a3 = Scalar(-0.21325)) to (ox, oy): W in the
             // frame before Rz(theta2), less the third link; theta3 by the law of cosines
             Scalar ox = c1*wx + s1*wy - Scalar(0.08535)*sphi, oy = Scalar(0.08535)*cphi + wz + Scalar(-0.1519);
@@ -1395,7 +1437,8 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
             const Scalar D3 = (stretch > Scalar(0) ? stretch : Scalar(0)) * (Scalar(0.4569) + rho) *
                               (fold > Scalar(0) ? fold : Scalar(0)) * (rho + Scalar(0.0304));
             Scalar roots3[2], cs3[4];
-            const int n3 = roots<Scalar>(Scalar(0), Scalar(0.103916725), rho * rho - Scalar(0.104840885), D3,
+            const int n3 = roots<Scalar>(Scalar(0), Scalar(0.103916725), rho * rho - Scalar(0.104840885),
+                                             Scalar(0.0), D3,
                                          sing3 ? root_eps * root_eps * Scalar(0.103916725) * Scalar(0.103916725) : Scalar(-1), roots3, cs3);
             for (int b3 = 0; b3 < n3; ++b3) {
                 const Scalar theta3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -1414,8 +1457,7 @@ inline IkSolutions<Scalar> ik_solve(const Eigen::Matrix<Scalar, 4, 4>& T, const 
                 Joints<Scalar>& q = out.q[std::size_t(out.count)];
                 for (int j = 0; j < 6; ++j) {    // (-pi, pi], or the turn within the limits nearest 0
                     const std::size_t u = std::size_t(j);
-                    if (!representative<Scalar>(angle<Scalar>(values[j] - offsets[j]), limited[u],
-                                                low[u], high[u], Scalar(0), q(j))) {
+                    if (!ik_angle<Scalar>(values[j] - offsets[j], limited[u], low[u], high[u], q(j))) {
                         f |= IK_OUTSIDE_LIMITS;
                     }
                 }

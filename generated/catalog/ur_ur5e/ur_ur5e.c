@@ -2163,19 +2163,46 @@ static int ur_ur5e_representative(ur_ur5e_real x, int limited, ur_ur5e_real low,
     return ur_ur5e_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int ur_ur5e_ik_angle(ur_ur5e_real x, int limited, ur_ur5e_real low, ur_ur5e_real high, ur_ur5e_real *out)
+{
+    ur_ur5e_real turn;
+    x = ur_ur5e_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -UR_UR5E_TWO_PI : UR_UR5E_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -UR_UR5E_R(3.0) * UR_UR5E_PI && high <= UR_UR5E_R(3.0) * UR_UR5E_PI) {
+        *out = x;
+        return 0;
+    }
+    return ur_ur5e_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int ur_ur5e_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int ur_ur5e_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const ur_ur5e_real ur_ur5e_low[6] = { UR_UR5E_R(-6.283185307179586), UR_UR5E_R(-6.283185307179586), UR_UR5E_R(-6.283185307179586), UR_UR5E_R(-6.283185307179586), UR_UR5E_R(-6.283185307179586), UR_UR5E_R(-6.283185307179586) };
 static const ur_ur5e_real ur_ur5e_high[6] = { UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586), UR_UR5E_R(6.283185307179586) };
 
-/* The roots t = beta +- atan2(sqrt(D), Z), beta = atan2(X, Y), of X sin t + Y cos t = Z,
- * with D = X^2 + Y^2 - Z^2 >= 0 computed by the caller in a form free of cancellation;
- * one root where D <= merge. Returns how many (1 or 2); cs[] holds their cosines and
- * sines (c0, s0, c1, s1). */
-static int ur_ur5e_roots(ur_ur5e_real X, ur_ur5e_real Y, ur_ur5e_real Z, ur_ur5e_real D, ur_ur5e_real merge, ur_ur5e_real t[2], ur_ur5e_real cs[4])
+/* The roots t = beta +- atan2(sqrt(D), Z) of X sin t + Y cos t = Z, beta = atan2(X, Y)
+ * given (a constant where X and Y are), with D = X^2 + Y^2 - Z^2 >= 0 computed by the
+ * caller in a form free of cancellation; one root where D <= merge. Returns how many
+ * (1 or 2); cs[] holds their cosines and sines (c0, s0, c1, s1). */
+static int ur_ur5e_roots(ur_ur5e_real X, ur_ur5e_real Y, ur_ur5e_real Z, ur_ur5e_real beta, ur_ur5e_real D, ur_ur5e_real merge, ur_ur5e_real t[2], ur_ur5e_real cs[4])
 {
-    const ur_ur5e_real beta = UR_UR5E_ATAN2(X, Y);
     const ur_ur5e_real w = UR_UR5E_SQRT(D > 0 ? D : 0), norm = (X * X + Y * Y) * (Z * Z + w * w);
     ur_ur5e_real root, scale;
     if (D <= merge) {             /* one root: a singular pose, rare */
@@ -2236,7 +2263,7 @@ static int ur_ur5e_wrist_phi(ur_ur5e_real vx, ur_ur5e_real vy, ur_ur5e_real phi0
     if (low > high + tol || norm * length <= tol * UR_UR5E_IK_SCALE) {
         return 0;
     }
-    n = ur_ur5e_roots(X, Y, Z, D > 0 ? D : 0, UR_UR5E_R(0.0), roots, cs);
+    n = ur_ur5e_roots(X, Y, Z, UR_UR5E_ATAN2(X, Y), D > 0 ? D : 0, UR_UR5E_R(0.0), roots, cs);
     *phi = roots[0];
     if (n == 2 && UR_UR5E_FABS(ur_ur5e_angle(roots[1] - phi0)) < UR_UR5E_FABS(ur_ur5e_angle(roots[0] - phi0))) {
         *phi = roots[1];
@@ -2296,7 +2323,7 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
             return 0;
         }
         sing1 = UR_UR5E_FABS(margin) <= tol;
-        n1 = ur_ur5e_roots(X1, Y1, Z1, (R1 - Z1) * (R1 + Z1), UR_UR5E_IK_ROOT_EPS * UR_UR5E_IK_ROOT_EPS * R1 * R1, roots1, cs1);
+        n1 = ur_ur5e_roots(X1, Y1, Z1, UR_UR5E_ATAN2(X1, Y1), (R1 - Z1) * (R1 + Z1), UR_UR5E_IK_ROOT_EPS * UR_UR5E_IK_ROOT_EPS * R1 * R1, roots1, cs1);
     }
     for (b1 = 0; b1 < n1; ++b1) {
         const ur_ur5e_real theta1 = roots1[b1], c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2305,33 +2332,44 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
         const int wrist = UR_UR5E_SQRT(mx * mx + my * my) <= UR_UR5E_IK_WRIST_EPS;   /* axis 6 parallel to axes 2-4 */
         /* Step 2, theta5: mz = u . z6, X s5 + Y c5 = Z with X = 0; D by |m| = 1 */
         const ur_ur5e_real Y5 = UR_UR5E_R(1.0), Z5 = mz, D5 = mx*mx + my*my;
-        ur_ur5e_real roots5[2], cs5[4];
+        ur_ur5e_real roots5[2], cs5[4], theta6 = 0, c6 = 1, s6 = 0, phi = 0, cphi = 1, sphi = 0;
         int n5, b5;
         if (D5 < -UR_UR5E_IK_WRIST_EPS * Y5 * Y5) {
             continue;             /* no theta5 turns axis 6 to this angle with u */
         }
-        n5 = ur_ur5e_roots(UR_UR5E_R(0.0), Y5, Z5, wrist ? UR_UR5E_R(0.0) : D5, UR_UR5E_R(0.0), roots5, cs5);
+        n5 = ur_ur5e_roots(UR_UR5E_R(0.0), Y5, Z5, UR_UR5E_R(0.0), wrist ? UR_UR5E_R(0.0) : D5, UR_UR5E_R(0.0), roots5, cs5);
         for (b5 = 0; b5 < n5; ++b5) {
             const ur_ur5e_real theta5 = roots5[b5], c5 = cs5[2 * b5], s5 = cs5[2 * b5 + 1];
-            /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
-            const ur_ur5e_real y6 = -my*s5, x6 = mx*s5, h6 = UR_UR5E_SQRT(x6 * x6 + y6 * y6);
-            ur_ur5e_real theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR_UR5E_ATAN2(y6, x6);
-            ur_ur5e_real c6, s6, phi, cphi, sphi, yphi, xphi, hphi;
-            if (!wrist && h6 > 0) {
-                c6 = x6 / h6;
-                s6 = y6 / h6;
+            if (b5 == 1) {
+                /* The second theta5 has the same c5 and -s5. Steps 3 and 4 are odd in s5 (and
+                 * in c6, s6): theta6 and phi are the first's, turned by pi. */
+                theta6 = theta6 > 0 ? theta6 - UR_UR5E_PI : theta6 + UR_UR5E_PI;
+                phi = phi > 0 ? phi - UR_UR5E_PI : phi + UR_UR5E_PI;
+                c6 = -c6;
+                s6 = -s6;
+                cphi = -cphi;
+                sphi = -sphi;
             } else {
-                c6 = UR_UR5E_COS(theta6);
-                s6 = UR_UR5E_SIN(theta6);
+                /* Step 3, theta6: (mx, my) turned by theta6 is g(theta5); free at the wrist singularity */
+                const ur_ur5e_real y6 = -my*s5, x6 = mx*s5, h6 = UR_UR5E_SQRT(x6 * x6 + y6 * y6);
+                ur_ur5e_real yphi, xphi, hphi;
+                theta6 = wrist ? (q_ref ? q_ref[5] + offsets[5] : offsets[5]) : UR_UR5E_ATAN2(y6, x6);
+                if (!wrist && h6 > 0) {
+                    c6 = x6 / h6;
+                    s6 = y6 / h6;
+                } else {
+                    c6 = UR_UR5E_COS(theta6);
+                    s6 = UR_UR5E_SIN(theta6);
+                }
+                /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
+                 * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
+                yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
+                xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
+                hphi = UR_UR5E_SQRT(xphi * xphi + yphi * yphi);
+                phi = UR_UR5E_ATAN2(yphi, xphi);
+                cphi = hphi > 0 ? xphi / hphi : UR_UR5E_R(1.0);
+                sphi = hphi > 0 ? yphi / hphi : UR_UR5E_R(0.0);
             }
-            /* Step 4, phi = theta2 + e2 theta3 + e2 e3 theta4, from Rz(phi) = A^T r B:
-             * A = Rz(theta1) Rx(alpha1), B = Rz(-theta6) Rx(alpha5)^T Rz(-theta5) R234^T */
-            yphi = -c1*(c6*r12 + r11*s6) + c5*c6*r31 - c5*r32*s6 - r33*s5 - s1*(c6*r22 + r21*s6);
-            xphi = c1*(c5*c6*r11 - c5*r12*s6 - r13*s5) + c6*r32 + r31*s6 + s1*(c5*c6*r21 - c5*r22*s6 - r23*s5);
-            hphi = UR_UR5E_SQRT(xphi * xphi + yphi * yphi);
-            phi = UR_UR5E_ATAN2(yphi, xphi);
-            cphi = hphi > 0 ? xphi / hphi : UR_UR5E_R(1.0);
-            sphi = hphi > 0 ? yphi / hphi : UR_UR5E_R(0.0);
             /* Step 5, a planar 2R (a2 = UR_UR5E_R(-0.425), a3 = UR_UR5E_R(-0.3922)) to (ox, oy): W in the
              * frame before Rz(theta2), less the third link; theta3 by the law of cosines */
             ur_ur5e_real ox = c1*wx + s1*wy - UR_UR5E_R(0.0997)*sphi, oy = UR_UR5E_R(0.0997)*cphi + wz + UR_UR5E_R(-0.1625);
@@ -2361,7 +2399,8 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
             sing3 = stretch <= tol || fold <= tol;
             /* Y^2 - Z^2 factored: exact near the stretched and the folded elbow */
             D3 = (stretch > 0 ? stretch : 0) * (UR_UR5E_R(0.8172) + rho) * (fold > 0 ? fold : 0) * (rho + UR_UR5E_R(0.0328));
-            n3 = ur_ur5e_roots(UR_UR5E_R(0.0), UR_UR5E_R(0.33337), rho * rho - UR_UR5E_R(0.33444584), D3,
+            n3 = ur_ur5e_roots(UR_UR5E_R(0.0), UR_UR5E_R(0.33337), rho * rho - UR_UR5E_R(0.33444584),
+                                UR_UR5E_R(0.0), D3,
                                 sing3 ? UR_UR5E_IK_ROOT_EPS * UR_UR5E_IK_ROOT_EPS * UR_UR5E_R(0.33337) * UR_UR5E_R(0.33337) : UR_UR5E_R(-1.0), roots3, cs3);
             for (b3 = 0; b3 < n3; ++b3) {
                 const ur_ur5e_real theta3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2384,8 +2423,8 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
                 values[5] = theta6;
                 for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     ur_ur5e_real *v = &q[6 * count + j];
-                    if (!ur_ur5e_representative(ur_ur5e_angle(values[j] - offsets[j]), ur_ur5e_limited[j],
-                                                  ur_ur5e_low[j], ur_ur5e_high[j], 0, v)) {
+                    if (!ur_ur5e_ik_angle(values[j] - offsets[j], ur_ur5e_limited[j],
+                                          ur_ur5e_low[j], ur_ur5e_high[j], v)) {
                         f |= UR_UR5E_IK_OUTSIDE_LIMITS;
                     }
                 }

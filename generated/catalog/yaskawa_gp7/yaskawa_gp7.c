@@ -2199,13 +2199,14 @@ void yaskawa_gp7_jacobian_dot_qdot(const yaskawa_gp7_real q[6], const yaskawa_gp
 #define YASKAWA_GP7_IK_EPS YASKAWA_GP7_R(1e-10)
 #define YASKAWA_GP7_IK_WRIST_EPS YASKAWA_GP7_R(1e-9)   /* s5 below this: the wrist singularity */
 
-/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): returns how many (0-2)
- * in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1 when
- * X = Y = 0 (t free, set to 0) or the roots coincide. */
-static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaskawa_gp7_real Z, yaskawa_gp7_real t[2], yaskawa_gp7_real cs[4], int *special)
+/* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
+ * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
+ * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
+ * the roots coincide. */
+static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaskawa_gp7_real Z, yaskawa_gp7_real beta, yaskawa_gp7_real t[2], yaskawa_gp7_real cs[4], int *special)
 {
     const yaskawa_gp7_real r2 = X * X + Y * Y;
-    yaskawa_gp7_real disc, w, root, beta, scale;
+    yaskawa_gp7_real disc, w, root, scale;
     *special = 0;
     if (r2 < YASKAWA_GP7_IK_EPS * YASKAWA_GP7_IK_EPS) {
         if (YASKAWA_GP7_FABS(Z) < YASKAWA_GP7_IK_EPS) {
@@ -2224,7 +2225,6 @@ static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaska
     *special = disc <= YASKAWA_GP7_IK_EPS * r2;
     w = YASKAWA_GP7_SQRT(disc > 0 ? disc : 0);
     root = YASKAWA_GP7_ATAN2(w, Z);
-    beta = YASKAWA_GP7_ATAN2(X, Y);
     t[0] = beta + root;
     t[1] = beta - root;
     /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
@@ -2287,6 +2287,34 @@ static int yaskawa_gp7_representative(yaskawa_gp7_real x, int limited, yaskawa_g
     return yaskawa_gp7_representative_turns(x, limited, low, high, ref, out);
 }
 
+/* An angle as ik returns it: x wrapped into (-pi, pi], or the turn of it within the
+ * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
+ * the nearer first, are tried before the general case: narrow limits put many roots
+ * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
+static int yaskawa_gp7_ik_angle(yaskawa_gp7_real x, int limited, yaskawa_gp7_real low, yaskawa_gp7_real high, yaskawa_gp7_real *out)
+{
+    yaskawa_gp7_real turn;
+    x = yaskawa_gp7_angle(x);
+    if (!limited || (x >= low && x <= high)) {
+        *out = x;
+        return 1;
+    }
+    turn = x > 0 ? -YASKAWA_GP7_TWO_PI : YASKAWA_GP7_TWO_PI;
+    if (x + turn >= low && x + turn <= high) {
+        *out = x + turn;
+        return 1;
+    }
+    if (x - turn >= low && x - turn <= high) {
+        *out = x - turn;
+        return 1;
+    }
+    if (low > -YASKAWA_GP7_R(3.0) * YASKAWA_GP7_PI && high <= YASKAWA_GP7_R(3.0) * YASKAWA_GP7_PI) {
+        *out = x;
+        return 0;
+    }
+    return yaskawa_gp7_representative_turns(x, limited, low, high, 0, out);
+}
+
 /* Joint types and the robot file's limits (6 joints). */
 static const int yaskawa_gp7_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int yaskawa_gp7_limited[6] = { 1, 1, 1, 1, 1, 1 };
@@ -2334,14 +2362,15 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = yaskawa_gp7_x_sin_y_cos(-ux, uy, YASKAWA_GP7_R(0.0), thetas1, cs1, &sing1);
+    n1 = yaskawa_gp7_x_sin_y_cos(-ux, uy, YASKAWA_GP7_R(0.0), YASKAWA_GP7_ATAN2(-ux, uy), thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const yaskawa_gp7_real theta1 = thetas1[b1];
         const yaskawa_gp7_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
         const yaskawa_gp7_real A = c1 * ux + s1 * uy - YASKAWA_GP7_R(0.04);
         const yaskawa_gp7_real B = uz - YASKAWA_GP7_R(0.33);
         int n3, b3, sing3 = 0;
-        n3 = yaskawa_gp7_x_sin_y_cos(YASKAWA_GP7_R(0.3916), YASKAWA_GP7_R(0.0356), A * A + B * B - YASKAWA_GP7_R(0.393225), roots3, cs3, &sing3);
+        n3 = yaskawa_gp7_x_sin_y_cos(YASKAWA_GP7_R(0.3916), YASKAWA_GP7_R(0.0356), A * A + B * B - YASKAWA_GP7_R(0.393225),
+                                   YASKAWA_GP7_R(1.4801364395941514), roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const yaskawa_gp7_real v3 = roots3[b3];
             const yaskawa_gp7_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2441,8 +2470,7 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
                     yaskawa_gp7_real *v = &q[6 * count + j];
                     *v = values[j] - offsets[j];
                     if (yaskawa_gp7_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
-                        if (!yaskawa_gp7_representative(yaskawa_gp7_angle(*v), yaskawa_gp7_limited[j], yaskawa_gp7_low[j],
-                                                      yaskawa_gp7_high[j], 0, v)) {
+                        if (!yaskawa_gp7_ik_angle(*v, yaskawa_gp7_limited[j], yaskawa_gp7_low[j], yaskawa_gp7_high[j], v)) {
                             f |= YASKAWA_GP7_IK_OUTSIDE_LIMITS;
                         }
                     } else if (yaskawa_gp7_limited[j] && (*v < yaskawa_gp7_low[j] || *v > yaskawa_gp7_high[j])) {
