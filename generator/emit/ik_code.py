@@ -94,6 +94,8 @@ def _spherical(derived: Derived, text, literal: str, reads: dict | None) -> dict
         row=arm.q1_row, k1=terms.lit(arm.q1_const),
         # " - k" after A and B, or nothing where the shoulder constant is 0
         ka="" if zero(ka) else f" - {terms.lit(ka)}",
+        # A = (ux, uy) turned by theta1, one entry: A^2 the same at both roots of theta1
+        shared3=zero(ka) and not arm.prismatic3,
         kz="" if zero(kz) else f" - {terms.lit(kz)}",
         standard=plan.standard,
         prismatic3=arm.prismatic3,
