@@ -2135,7 +2135,7 @@ static const anthropomorphic_real anthropomorphic_high[6] = { ANTHROPOMORPHIC_R(
 int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
 {
     anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r;
+    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2152,8 +2152,14 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
         const anthropomorphic_real A = c1 * ux + s1 * uy;
         const anthropomorphic_real B = uz;
         int n3, b3, sing3 = 0;
-        n3 = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625),
-                                   ANTHROPOMORPHIC_R(-1.5707963267948966), roots3, cs3, &sing3);
+        if (b1 == 0) {
+            /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
+             * and so is theta3 */
+            n3_first = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625),
+                                               ANTHROPOMORPHIC_R(-1.5707963267948966), roots3, cs3, &sing3_first);
+        }
+        n3 = n3_first;
+        sing3 = sing3_first;
         for (b3 = 0; b3 < n3; ++b3) {
             const anthropomorphic_real v3 = roots3[b3];
             const anthropomorphic_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

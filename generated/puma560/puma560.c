@@ -2163,7 +2163,7 @@ static const puma560_real puma560_high[6] = { PUMA560_R(2.792526803190927), PUMA
 int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
 {
     puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r;
+    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2180,8 +2180,14 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
         const puma560_real A = c1 * ux + s1 * uy;
         const puma560_real B = uz;
         int n3, b3, sing3 = 0;
-        n3 = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457),
-                                   PUMA560_R(-1.5238184104468135), roots3, cs3, &sing3);
+        if (b1 == 0) {
+            /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
+             * and so is theta3 */
+            n3_first = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457),
+                                               PUMA560_R(-1.5238184104468135), roots3, cs3, &sing3_first);
+        }
+        n3 = n3_first;
+        sing3 = sing3_first;
         for (b3 = 0; b3 < n3; ++b3) {
             const puma560_real v3 = roots3[b3];
             const puma560_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

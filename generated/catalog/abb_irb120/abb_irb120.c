@@ -2259,7 +2259,7 @@ static const abb_irb120_real abb_irb120_high[6] = { ABB_IRB120_R(2.8797932657906
 int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[8])
 {
     abb_irb120_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r;
+    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2282,8 +2282,14 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
         const abb_irb120_real A = c1 * ux + s1 * uy;
         const abb_irb120_real B = uz - ABB_IRB120_R(0.29);
         int n3, b3, sing3 = 0;
-        n3 = abb_irb120_x_sin_y_cos(ABB_IRB120_R(-0.16308), ABB_IRB120_R(0.0378), A * A + B * B - ABB_IRB120_R(0.169004),
-                                   ABB_IRB120_R(-1.3430303610541368), roots3, cs3, &sing3);
+        if (b1 == 0) {
+            /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
+             * and so is theta3 */
+            n3_first = abb_irb120_x_sin_y_cos(ABB_IRB120_R(-0.16308), ABB_IRB120_R(0.0378), A * A + B * B - ABB_IRB120_R(0.169004),
+                                               ABB_IRB120_R(-1.3430303610541368), roots3, cs3, &sing3_first);
+        }
+        n3 = n3_first;
+        sing3 = sing3_first;
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb120_real v3 = roots3[b3];
             const abb_irb120_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

@@ -2261,7 +2261,7 @@ static const denso_vs060_real denso_vs060_high[6] = { DENSO_VS060_R(2.9670597283
 int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int flags[8])
 {
     denso_vs060_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r;
+    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2284,8 +2284,14 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
         const denso_vs060_real A = c1 * ux + s1 * uy;
         const denso_vs060_real B = uz - DENSO_VS060_R(0.345);
         int n3, b3, sing3 = 0;
-        n3 = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125),
-                                   DENSO_VS060_R(1.6041173226731438), roots3, cs3, &sing3);
+        if (b1 == 0) {
+            /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
+             * and so is theta3 */
+            n3_first = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125),
+                                               DENSO_VS060_R(1.6041173226731438), roots3, cs3, &sing3_first);
+        }
+        n3 = n3_first;
+        sing3 = sing3_first;
         for (b3 = 0; b3 < n3; ++b3) {
             const denso_vs060_real v3 = roots3[b3];
             const denso_vs060_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

@@ -2256,7 +2256,7 @@ static const staubli_tx2_60_real staubli_tx2_60_high[6] = { STAUBLI_TX2_60_R(3.1
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8])
 {
     staubli_tx2_60_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r;
+    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2279,8 +2279,14 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
         const staubli_tx2_60_real A = c1 * ux + s1 * uy;
         const staubli_tx2_60_real B = uz - STAUBLI_TX2_60_R(0.375);
         int n3, b3, sing3 = 0;
-        n3 = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802),
-                                   STAUBLI_TX2_60_R(1.5707963267948966), roots3, cs3, &sing3);
+        if (b1 == 0) {
+            /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
+             * and so is theta3 */
+            n3_first = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802),
+                                               STAUBLI_TX2_60_R(1.5707963267948966), roots3, cs3, &sing3_first);
+        }
+        n3 = n3_first;
+        sing3 = sing3_first;
         for (b3 = 0; b3 < n3; ++b3) {
             const staubli_tx2_60_real v3 = roots3[b3];
             const staubli_tx2_60_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

@@ -1283,6 +1283,8 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     p += R06 * Eigen::Matrix<Scalar, 3, 1>(Scalar(0.0), Scalar(0.0), Scalar(-0.07));    // the wrist centre: p + R06 6p4
     const Scalar ux = p(0), uy = p(1), uz = p(2);
     Scalar thetas1[2], cs1[4], roots3[2], cs3[4];
+    int n3_first = 0;
+    bool sing3_first = false;
     bool sing1 = false;
     const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.02), atan2(-ux, uy), thetas1, cs1, sing1);
     for (int b1 = 0; b1 < n1; ++b1) {
@@ -1292,8 +1294,14 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
         const Scalar B = uz - Scalar(0.375);
         int n3 = 0;
         bool sing3 = false;
-        n3 = detail::x_sin_y_cos<Scalar>(Scalar(0.1798), Scalar(0.0), A * A + B * B - Scalar(0.1802),
-                                            Scalar(1.5707963267948966), roots3, cs3, sing3);
+        if (b1 == 0) {
+            // (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
+            // and so is theta3
+            n3_first = detail::x_sin_y_cos<Scalar>(Scalar(0.1798), Scalar(0.0), A * A + B * B - Scalar(0.1802),
+                                                      Scalar(1.5707963267948966), roots3, cs3, sing3_first);
+        }
+        n3 = n3_first;
+        sing3 = sing3_first;
         for (int b3 = 0; b3 < n3; ++b3) {
             const Scalar v3 = roots3[b3];
             const Scalar c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
