@@ -99,6 +99,7 @@ static void run_{robot}() {{
     bool singular = false;
     (void){robot}::jacobian_analytical<double>(q, &singular);
     (void){robot}::rot_to_euler<double>({robot}::Rotation<double>::Identity());
+    (void){robot}::rot_to_rpy<double>({robot}::rpy_to_rot<double>(Eigen::Matrix<double, 3, 1>(0.1, 0.2, 0.3)));
     (void){robot}::rot_to_axis_angle<double>({robot}::Rotation<double>::Identity());
     (void){robot}::dls<double>(q, Eigen::Matrix<double, 6, 1>::Ones(), 0.1);
 {ik_calls}}}

@@ -1,8 +1,9 @@
 """Orientation conversions (section 19.2), emitted in C, C++ and Python.
 
-Oracles: rotations built here with NumPy (Rodrigues' formula, Rx Ry Rz
-products, the quaternion product formula), and identities (round trips,
-unit norm, eta >= 0, both Euler branches giving one R).
+Oracles: rotations built here with NumPy (Rodrigues' formula, Rx Ry Rz and
+URDF's Rz Ry Rx products, the quaternion product formula), and identities
+(round trips, unit norm, eta >= 0, both Euler and roll-pitch-yaw branches
+giving one R).
 """
 
 from __future__ import annotations
@@ -132,6 +133,55 @@ def test_euler_degenerate_case(py):
             assert abs(math.remainder(phi[2] - combined(a, g), 2 * math.pi)) < TOL
 
 
+def rpy(r, p, y):
+    """URDF's roll, pitch, yaw: rotations about the fixed axes x, then y, then z."""
+    return rz(y) @ ry(p) @ rx(r)
+
+
+def rpy_edges():
+    """pitch = +-pi/2 and just off it, the roll-pitch-yaw singularity."""
+    return [rpy(r, pitch + off, y) for pitch in (math.pi / 2, -math.pi / 2)
+            for off in (0.0, 1e-13, -1e-13, 1e-10, 1e-7, -1e-7, 1e-4)
+            for r, y in ((0.3, 1.1), (-2.0, 2.9), (math.pi, -math.pi / 2), (0.0, 0.0))]
+
+
+def test_rpy_both_branches(py):
+    for R in ALL + rpy_edges():
+        got, alt, degenerate = py.rot_to_rpy(R)
+        cp = math.hypot(R[0, 0], R[1, 0])
+        bound = TOL + (math.pi * cp if degenerate else 0)
+        assert np.abs(rpy(*got) - R).max() < bound
+        assert np.abs(rpy(*alt) - R).max() < bound
+        assert np.abs(py.rpy_to_rot(got) - rpy(*got)).max() < 1e-15
+        assert all(-math.pi < v <= math.pi for v in list(got) + list(alt))
+        assert -math.pi / 2 <= got[1] <= math.pi / 2
+        assert degenerate == (cp < py.EULER_EPS)
+        if not degenerate:
+            assert abs(alt[1]) >= math.pi / 2
+
+
+def test_rpy_recovers_the_angles(py):
+    rng = np.random.default_rng(4)
+    wrap = lambda x: math.atan2(math.sin(x), math.cos(x))    # noqa: E731
+    for _ in range(500):
+        r, p, y = rng.uniform(-math.pi, math.pi), rng.uniform(-1.5, 1.5), rng.uniform(-math.pi, math.pi)
+        got, alt, degenerate = py.rot_to_rpy(rpy(r, p, y))
+        assert not degenerate
+        assert np.abs(got - [r, p, y]).max() < 1e-11
+        # the other branch: (r + pi, pi - p, y + pi), wrapped
+        assert np.abs(np.array([wrap(v) for v in alt - [r + math.pi, math.pi - p, y + math.pi]])).max() < 1e-11
+
+
+def test_rpy_degenerate_case(py):
+    """At pitch = pi/2 only yaw - roll is defined, at -pi/2 yaw + roll; roll = 0."""
+    for pitch, combined in ((math.pi / 2, lambda r, y: y - r), (-math.pi / 2, lambda r, y: y + r)):
+        for r, y in ((0.3, 1.1), (-2.0, 0.4)):
+            got, alt, degenerate = py.rot_to_rpy(rpy(r, pitch, y))
+            assert degenerate and got[0] == 0 and np.array_equal(got, alt)
+            assert abs(math.remainder(got[2] - combined(r, y), 2 * math.pi)) < TOL
+            assert np.abs(rpy(*got) - rpy(r, pitch, y)).max() < TOL
+
+
 def test_axis_angle_round_trip(py):
     for R in ALL:
         axis, theta = py.rot_to_axis_angle(R)
@@ -201,6 +251,18 @@ class COrientation:
         self._fn("euler_to_rot")(self._ptr(phi), self._ptr(out))
         return out.astype(float).reshape(3, 3)
 
+    def rot_to_rpy(self, R):
+        R = np.ascontiguousarray(R, dtype=self.real).ravel()
+        got, alt = np.zeros(3, dtype=self.real), np.zeros(3, dtype=self.real)
+        status = self._fn("rot_to_rpy")(self._ptr(R), self._ptr(got), self._ptr(alt))
+        return got.astype(float), alt.astype(float), bool(status)
+
+    def rpy_to_rot(self, angles):
+        angles = np.ascontiguousarray(angles, dtype=self.real)
+        out = np.zeros(9, dtype=self.real)
+        self._fn("rpy_to_rot")(self._ptr(angles), self._ptr(out))
+        return out.astype(float).reshape(3, 3)
+
     def rot_to_axis_angle(self, R):
         R = np.ascontiguousarray(R, dtype=self.real).ravel()
         axis, theta = np.zeros(3, dtype=self.real), self.ctype()
@@ -232,6 +294,10 @@ def test_c_conversions(precision, c_library, py):
         bound = 10 * tol + (math.pi * math.hypot(R[0, 0], R[0, 1]) if degenerate else 0)
         assert np.abs(c.euler_to_rot(phi) - R).max() < bound
         assert np.abs(c.euler_to_rot(alt) - R).max() < bound
+        got, got_alt, degenerate = c.rot_to_rpy(R)
+        bound = 10 * tol + (math.pi * math.hypot(R[0, 0], R[1, 0]) if degenerate else 0)
+        assert np.abs(rpy(*got) - R).max() < bound and np.abs(rpy(*got_alt) - R).max() < bound
+        assert np.abs(c.rpy_to_rot(got) - rpy(*got)).max() < 10 * tol
         axis, theta = c.rot_to_axis_angle(R)
         assert np.abs(c.axis_angle_to_rot(axis, theta) - R).max() < 10 * tol
         if precision == "double":       # the same algorithm as the Python module
@@ -258,6 +324,12 @@ extern "C" int cpp_rot_to_euler(const double* R, double* phi, double* alt) {{
     return e.degenerate ? 1 : 0; }}
 extern "C" void cpp_euler_to_rot(const double* phi, double* R) {{
     put(r::euler_to_rot<double>(V3(phi[0], phi[1], phi[2])), R); }}
+extern "C" int cpp_rot_to_rpy(const double* R, double* rpy, double* alt) {{
+    const auto e = r::rot_to_rpy<double>(rot(R));
+    for (int k = 0; k < 3; ++k) {{ rpy[k] = e.phi(k); alt[k] = e.phi_alt(k); }}
+    return e.degenerate ? 1 : 0; }}
+extern "C" void cpp_rpy_to_rot(const double* rpy, double* R) {{
+    put(r::rpy_to_rot<double>(V3(rpy[0], rpy[1], rpy[2])), R); }}
 extern "C" int cpp_rot_to_axis_angle(const double* R, double* axis, double* theta) {{
     const auto a = r::rot_to_axis_angle<double>(rot(R));
     for (int k = 0; k < 3; ++k) axis[k] = a.axis(k);
@@ -280,16 +352,20 @@ def test_c_cpp_and_python_conversions_agree(generated, c_library, py, tmp_path):
     for R in ALL:
         quats = [lang.rot_to_quat(R) for lang in (c, cpp)] + [np.asarray(py.rot_to_quat(R))]
         eulers = [c.rot_to_euler(R), cpp.rot_to_euler(R), py.rot_to_euler(R)]
+        rpys = [c.rot_to_rpy(R), cpp.rot_to_rpy(R), py.rot_to_rpy(R)]
         axes = [c.rot_to_axis_angle(R), cpp.rot_to_axis_angle(R), py.rot_to_axis_angle(R)]
         for k in (1, 2):
             assert np.abs(quats[k] - quats[0]).max() < 1e-15
             assert eulers[k][2] == eulers[0][2]
             for got, want in zip(eulers[k][:2], eulers[0][:2]):
                 assert np.abs(np.asarray(got) - want).max() < 1e-15
+            assert rpys[k][2] == rpys[0][2]
+            for got, want in zip(rpys[k][:2], rpys[0][:2]):
+                assert np.abs(np.asarray(got) - want).max() < 1e-15
             assert np.abs(np.asarray(axes[k][0]) - axes[0][0]).max() < 1e-15
             assert abs(axes[k][1] - axes[0][1]) < 1e-15
         quat, phi, theta = rng.normal(size=4), rng.uniform(-4, 4, 3), axes[0][1]
-        for convert, args in (("quat_to_rot", (quat,)), ("euler_to_rot", (phi,)),
+        for convert, args in (("quat_to_rot", (quat,)), ("euler_to_rot", (phi,)), ("rpy_to_rot", (phi,)),
                               ("axis_angle_to_rot", (rng.normal(size=3), theta)),
                               ("axis_angle_to_rot", (np.zeros(3), theta))):
             want = getattr(c, convert)(*args)

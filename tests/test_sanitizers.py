@@ -88,6 +88,8 @@ def harness(robot: str, ndof: int, decls, with_ik: bool, free: int | None = None
               '        check("rot_to_quat", quat, 4, k);', '        check("quat_to_rot", back, 9, k);',
               f"        (void){robot}_rot_to_euler(R, phi, alt);", f"        {robot}_euler_to_rot(alt, back);",
               '        check("rot_to_euler", phi, 3, k);', '        check("euler_to_rot", back, 9, k);',
+              f"        (void){robot}_rot_to_rpy(R, phi, alt);", f"        {robot}_rpy_to_rot(alt, back);",
+              '        check("rot_to_rpy", phi, 3, k);', '        check("rpy_to_rot", back, 9, k);',
               f"        (void){robot}_rot_to_axis_angle(R, axis, &theta);",
               f"        {robot}_axis_angle_to_rot(axis, theta, back);",
               '        check("rot_to_axis_angle", axis, 3, k);', '        check("axis_angle_to_rot", back, 9, k);',

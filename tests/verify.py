@@ -58,6 +58,15 @@ def euler_xyz(r):
                      math.atan2(-r[0, 1], r[0, 0])])
 
 
+def rpy_rotation(rpy):
+    """URDF's fixed-axis roll, pitch, yaw: Rz(yaw) Ry(pitch) Rx(roll), a product written here."""
+    (cr, cp, cy), (sr, sp, sy) = np.cos(rpy), np.sin(rpy)
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
 def quaternion_rotation(quat):
     """R of the unit quaternion (eta, eps): the textbook formula, written here."""
     eta, x, y, z = np.asarray(quat, float) / np.linalg.norm(quat)
@@ -443,6 +452,11 @@ def _check_orientation(module, rotation):
     if not degenerate:
         _close(module.euler_to_rot(phi), rotation, 1e-12, "rot_to_euler")
         _close(module.euler_to_rot(phi_alt), rotation, 1e-12, "rot_to_euler (other branch)")
+    rpy, rpy_alt, degenerate = module.rot_to_rpy(rotation)
+    if not degenerate:
+        _close(rpy_rotation(rpy), rotation, 1e-12, "rot_to_rpy")
+        _close(rpy_rotation(rpy_alt), rotation, 1e-12, "rot_to_rpy (other branch)")
+    _close(module.rpy_to_rot(rpy), rpy_rotation(rpy), 1e-15, "rpy_to_rot")
 
 
 def _check_analytical(module, robot, q, size):

@@ -114,6 +114,7 @@ class Backend:
         """The orientation formulas (routines.orientation) in this language."""
         return {name: [self.text(e) for e in formula()] for name, formula in
                 (("quat_to_rot", orientation.quat_to_rot), ("euler_to_rot", orientation.euler_to_rot),
+                 ("rpy_to_rot", orientation.rpy_to_rot),
                  ("axis_angle_to_rot", orientation.axis_angle_to_rot),
                  ("euler_rates", orientation.euler_rates))}
 

@@ -13,6 +13,7 @@ import sympy
 # Local names in the emitted functions.
 W, X, Y, Z, S = sympy.symbols("w x y z s", real=True)        # quaternion, 2 / |quat|^2
 CA, SA, CB, SB, CG, SG = sympy.symbols("ca sa cb sb cg sg", real=True)
+CR, SR, CP, SP, CY, SY = sympy.symbols("cr sr cp sp cy sy", real=True)   # roll, pitch, yaw
 C, V = sympy.symbols("c v", real=True)                        # cos theta, 1 - cos theta
 WX, WY, WZ = sympy.symbols("wx wy wz", real=True)            # a column of J's angular rows
 
@@ -39,6 +40,15 @@ def euler_to_rot() -> tuple[sympy.Expr, ...]:
     ry = sympy.Matrix([[CB, 0, SB], [0, 1, 0], [-SB, 0, CB]])
     rz = sympy.Matrix([[CG, -SG, 0], [SG, CG, 0], [0, 0, 1]])
     return _entries(rx * ry * rz)
+
+
+def rpy_to_rot() -> tuple[sympy.Expr, ...]:
+    """R = Rz(yaw) Ry(pitch) Rx(roll) row-major in cr, sr, cp, sp, cy, sy: URDF's
+    fixed-axis roll, pitch, yaw (the XYZ Euler angles of R^T, negated)."""
+    rx = sympy.Matrix([[1, 0, 0], [0, CR, -SR], [0, SR, CR]])
+    ry = sympy.Matrix([[CP, 0, SP], [0, 1, 0], [-SP, 0, CP]])
+    rz = sympy.Matrix([[CY, -SY, 0], [SY, CY, 0], [0, 0, 1]])
+    return _entries(rz * ry * rx)
 
 
 def axis_angle_to_rot() -> tuple[sympy.Expr, ...]:
