@@ -958,6 +958,37 @@ void anthropomorphic_euler_to_rot(const anthropomorphic_real phi[3], anthropomor
     R[8] = ca*cb;
 }
 
+int anthropomorphic_rot_to_rpy(const anthropomorphic_real R[9], anthropomorphic_real rpy[3], anthropomorphic_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const anthropomorphic_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    anthropomorphic_real phi[3], phi_alt[3];
+    const int degenerate = anthropomorphic_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = anthropomorphic_wrap(-phi[i]);
+        rpy_alt[i] = anthropomorphic_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void anthropomorphic_rpy_to_rot(const anthropomorphic_real rpy[3], anthropomorphic_real R[9])
+{
+    const anthropomorphic_real cr = ANTHROPOMORPHIC_COS(rpy[0]), sr = ANTHROPOMORPHIC_SIN(rpy[0]);
+    const anthropomorphic_real cp = ANTHROPOMORPHIC_COS(rpy[1]), sp = ANTHROPOMORPHIC_SIN(rpy[1]);
+    const anthropomorphic_real cy = ANTHROPOMORPHIC_COS(rpy[2]), sy = ANTHROPOMORPHIC_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int anthropomorphic_rot_to_axis_angle(const anthropomorphic_real R[9], anthropomorphic_real axis[3], anthropomorphic_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

@@ -1092,6 +1092,37 @@ void kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9])
     R[8] = ca*cb;
 }
 
+int kr6_rot_to_rpy(const kr6_real R[9], kr6_real rpy[3], kr6_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const kr6_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    kr6_real phi[3], phi_alt[3];
+    const int degenerate = kr6_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = kr6_wrap(-phi[i]);
+        rpy_alt[i] = kr6_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9])
+{
+    const kr6_real cr = KR6_COS(rpy[0]), sr = KR6_SIN(rpy[0]);
+    const kr6_real cp = KR6_COS(rpy[1]), sp = KR6_SIN(rpy[1]);
+    const kr6_real cy = KR6_COS(rpy[2]), sy = KR6_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

@@ -785,6 +785,37 @@ void planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9])
     R[8] = ca*cb;
 }
 
+int planar3r_rot_to_rpy(const planar3r_real R[9], planar3r_real rpy[3], planar3r_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const planar3r_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    planar3r_real phi[3], phi_alt[3];
+    const int degenerate = planar3r_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = planar3r_wrap(-phi[i]);
+        rpy_alt[i] = planar3r_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9])
+{
+    const planar3r_real cr = PLANAR3R_COS(rpy[0]), sr = PLANAR3R_SIN(rpy[0]);
+    const planar3r_real cp = PLANAR3R_COS(rpy[1]), sp = PLANAR3R_SIN(rpy[1]);
+    const planar3r_real cy = PLANAR3R_COS(rpy[2]), sy = PLANAR3R_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], planar3r_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

@@ -986,6 +986,37 @@ void puma560_euler_to_rot(const puma560_real phi[3], puma560_real R[9])
     R[8] = ca*cb;
 }
 
+int puma560_rot_to_rpy(const puma560_real R[9], puma560_real rpy[3], puma560_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const puma560_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    puma560_real phi[3], phi_alt[3];
+    const int degenerate = puma560_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = puma560_wrap(-phi[i]);
+        rpy_alt[i] = puma560_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void puma560_rpy_to_rot(const puma560_real rpy[3], puma560_real R[9])
+{
+    const puma560_real cr = PUMA560_COS(rpy[0]), sr = PUMA560_SIN(rpy[0]);
+    const puma560_real cp = PUMA560_COS(rpy[1]), sp = PUMA560_SIN(rpy[1]);
+    const puma560_real cy = PUMA560_COS(rpy[2]), sy = PUMA560_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int puma560_rot_to_axis_angle(const puma560_real R[9], puma560_real axis[3], puma560_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

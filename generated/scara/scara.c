@@ -783,6 +783,37 @@ void scara_euler_to_rot(const scara_real phi[3], scara_real R[9])
     R[8] = ca*cb;
 }
 
+int scara_rot_to_rpy(const scara_real R[9], scara_real rpy[3], scara_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const scara_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    scara_real phi[3], phi_alt[3];
+    const int degenerate = scara_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = scara_wrap(-phi[i]);
+        rpy_alt[i] = scara_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9])
+{
+    const scara_real cr = SCARA_COS(rpy[0]), sr = SCARA_SIN(rpy[0]);
+    const scara_real cp = SCARA_COS(rpy[1]), sp = SCARA_SIN(rpy[1]);
+    const scara_real cy = SCARA_COS(rpy[2]), sy = SCARA_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

@@ -1104,6 +1104,33 @@ def euler_to_rot(phi):
         [-ca*cg*sb + sa*sg, ca*sb*sg + cg*sa, ca*cb]])
 
 
+def rot_to_rpy(R):
+    """Roll, pitch and yaw of R in URDF's convention, R = Rz(yaw) Ry(pitch) Rx(roll)
+    (fixed axes: roll about x first), both solutions.
+
+    Returns (rpy, rpy_alt, degenerate): rpy = (roll, pitch, yaw) with pitch in
+    [-pi/2, pi/2], rpy_alt with pitch in (pi/2, 3 pi/2) wrapped to (-pi, pi]; numpy
+    arrays of 3 floats. degenerate is True when |cos pitch| < EULER_EPS: only
+    yaw - roll (pitch = pi/2) or yaw + roll (pitch = -pi/2) is defined, and both
+    solutions hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
+    negated (rot_to_euler).
+    """
+    phi, alt, degenerate = rot_to_euler(np.asarray(R, dtype=float)[:3, :3].T)
+    return np.array([_wrap(-v) for v in phi]), np.array([_wrap(-v) for v in alt]), degenerate
+
+
+def rpy_to_rot(rpy):
+    """Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll).
+    Returns a 3x3 numpy array."""
+    cr, sr = cos(rpy[0]), sin(rpy[0])
+    cp, sp = cos(rpy[1]), sin(rpy[1])
+    cy, sy = cos(rpy[2]), sin(rpy[2])
+    return np.array([
+        [cp*cy, -cr*sy + cy*sp*sr, cr*cy*sp + sr*sy],
+        [cp*sy, cr*cy + sp*sr*sy, cr*sp*sy - cy*sr],
+        [-sp, cp*sr, cp*cr]])
+
+
 def rot_to_axis_angle(R):
     """Angle and axis of R (eq. 19.11-19.12), through the quaternion.
 

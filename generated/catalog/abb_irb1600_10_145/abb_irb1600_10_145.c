@@ -1075,6 +1075,37 @@ void abb_irb1600_10_145_euler_to_rot(const abb_irb1600_10_145_real phi[3], abb_i
     R[8] = ca*cb;
 }
 
+int abb_irb1600_10_145_rot_to_rpy(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real rpy[3], abb_irb1600_10_145_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const abb_irb1600_10_145_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    abb_irb1600_10_145_real phi[3], phi_alt[3];
+    const int degenerate = abb_irb1600_10_145_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = abb_irb1600_10_145_wrap(-phi[i]);
+        rpy_alt[i] = abb_irb1600_10_145_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void abb_irb1600_10_145_rpy_to_rot(const abb_irb1600_10_145_real rpy[3], abb_irb1600_10_145_real R[9])
+{
+    const abb_irb1600_10_145_real cr = ABB_IRB1600_10_145_COS(rpy[0]), sr = ABB_IRB1600_10_145_SIN(rpy[0]);
+    const abb_irb1600_10_145_real cp = ABB_IRB1600_10_145_COS(rpy[1]), sp = ABB_IRB1600_10_145_SIN(rpy[1]);
+    const abb_irb1600_10_145_real cy = ABB_IRB1600_10_145_COS(rpy[2]), sy = ABB_IRB1600_10_145_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int abb_irb1600_10_145_rot_to_axis_angle(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real axis[3], abb_irb1600_10_145_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

@@ -1084,6 +1084,37 @@ void denso_vs060_euler_to_rot(const denso_vs060_real phi[3], denso_vs060_real R[
     R[8] = ca*cb;
 }
 
+int denso_vs060_rot_to_rpy(const denso_vs060_real R[9], denso_vs060_real rpy[3], denso_vs060_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const denso_vs060_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    denso_vs060_real phi[3], phi_alt[3];
+    const int degenerate = denso_vs060_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = denso_vs060_wrap(-phi[i]);
+        rpy_alt[i] = denso_vs060_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void denso_vs060_rpy_to_rot(const denso_vs060_real rpy[3], denso_vs060_real R[9])
+{
+    const denso_vs060_real cr = DENSO_VS060_COS(rpy[0]), sr = DENSO_VS060_SIN(rpy[0]);
+    const denso_vs060_real cp = DENSO_VS060_COS(rpy[1]), sp = DENSO_VS060_SIN(rpy[1]);
+    const denso_vs060_real cy = DENSO_VS060_COS(rpy[2]), sy = DENSO_VS060_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int denso_vs060_rot_to_axis_angle(const denso_vs060_real R[9], denso_vs060_real axis[3], denso_vs060_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

@@ -1149,6 +1149,37 @@ void fanuc_m20ia_euler_to_rot(const fanuc_m20ia_real phi[3], fanuc_m20ia_real R[
     R[8] = ca*cb;
 }
 
+int fanuc_m20ia_rot_to_rpy(const fanuc_m20ia_real R[9], fanuc_m20ia_real rpy[3], fanuc_m20ia_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const fanuc_m20ia_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    fanuc_m20ia_real phi[3], phi_alt[3];
+    const int degenerate = fanuc_m20ia_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = fanuc_m20ia_wrap(-phi[i]);
+        rpy_alt[i] = fanuc_m20ia_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void fanuc_m20ia_rpy_to_rot(const fanuc_m20ia_real rpy[3], fanuc_m20ia_real R[9])
+{
+    const fanuc_m20ia_real cr = FANUC_M20IA_COS(rpy[0]), sr = FANUC_M20IA_SIN(rpy[0]);
+    const fanuc_m20ia_real cp = FANUC_M20IA_COS(rpy[1]), sp = FANUC_M20IA_SIN(rpy[1]);
+    const fanuc_m20ia_real cy = FANUC_M20IA_COS(rpy[2]), sy = FANUC_M20IA_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int fanuc_m20ia_rot_to_axis_angle(const fanuc_m20ia_real R[9], fanuc_m20ia_real axis[3], fanuc_m20ia_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

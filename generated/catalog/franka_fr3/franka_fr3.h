@@ -168,6 +168,20 @@ int franka_fr3_rot_to_euler(const franka_fr3_real R[9], franka_fr3_real phi[3], 
 void franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9]);
 
 /*
+ * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
+ * R = Rz(yaw) Ry(pitch) Rx(roll) (fixed axes: roll about x first): rpy with pitch in
+ * [-pi/2, pi/2], rpy_alt with pitch in (pi/2, 3 pi/2) wrapped, all angles in
+ * (-pi, pi]. Returns 0, or 1 when |cos pitch| < FRANKA_FR3_EULER_EPS: then only
+ * yaw - roll (pitch = pi/2) or yaw + roll (pitch = -pi/2) is defined, and both
+ * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
+ * negated (franka_fr3_rot_to_euler): as accurate, also near the singularity.
+ */
+int franka_fr3_rot_to_rpy(const franka_fr3_real R[9], franka_fr3_real rpy[3], franka_fr3_real rpy_alt[3]);
+
+/* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+void franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9]);
+
+/*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
  * Returns 0, or 1 when theta = 0 (no rotation; the axis is arbitrary and set to
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned

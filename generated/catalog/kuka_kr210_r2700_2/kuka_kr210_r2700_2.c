@@ -1096,6 +1096,37 @@ void kuka_kr210_r2700_2_euler_to_rot(const kuka_kr210_r2700_2_real phi[3], kuka_
     R[8] = ca*cb;
 }
 
+int kuka_kr210_r2700_2_rot_to_rpy(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real rpy[3], kuka_kr210_r2700_2_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const kuka_kr210_r2700_2_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    kuka_kr210_r2700_2_real phi[3], phi_alt[3];
+    const int degenerate = kuka_kr210_r2700_2_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = kuka_kr210_r2700_2_wrap(-phi[i]);
+        rpy_alt[i] = kuka_kr210_r2700_2_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void kuka_kr210_r2700_2_rpy_to_rot(const kuka_kr210_r2700_2_real rpy[3], kuka_kr210_r2700_2_real R[9])
+{
+    const kuka_kr210_r2700_2_real cr = KUKA_KR210_R2700_2_COS(rpy[0]), sr = KUKA_KR210_R2700_2_SIN(rpy[0]);
+    const kuka_kr210_r2700_2_real cp = KUKA_KR210_R2700_2_COS(rpy[1]), sp = KUKA_KR210_R2700_2_SIN(rpy[1]);
+    const kuka_kr210_r2700_2_real cy = KUKA_KR210_R2700_2_COS(rpy[2]), sy = KUKA_KR210_R2700_2_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int kuka_kr210_r2700_2_rot_to_axis_angle(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real axis[3], kuka_kr210_r2700_2_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

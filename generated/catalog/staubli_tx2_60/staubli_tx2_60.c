@@ -1079,6 +1079,37 @@ void staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_6
     R[8] = ca*cb;
 }
 
+int staubli_tx2_60_rot_to_rpy(const staubli_tx2_60_real R[9], staubli_tx2_60_real rpy[3], staubli_tx2_60_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const staubli_tx2_60_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    staubli_tx2_60_real phi[3], phi_alt[3];
+    const int degenerate = staubli_tx2_60_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = staubli_tx2_60_wrap(-phi[i]);
+        rpy_alt[i] = staubli_tx2_60_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_real R[9])
+{
+    const staubli_tx2_60_real cr = STAUBLI_TX2_60_COS(rpy[0]), sr = STAUBLI_TX2_60_SIN(rpy[0]);
+    const staubli_tx2_60_real cp = STAUBLI_TX2_60_COS(rpy[1]), sp = STAUBLI_TX2_60_SIN(rpy[1]);
+    const staubli_tx2_60_real cy = STAUBLI_TX2_60_COS(rpy[2]), sy = STAUBLI_TX2_60_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2_60_real axis[3], staubli_tx2_60_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

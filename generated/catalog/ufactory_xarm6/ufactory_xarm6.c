@@ -1163,6 +1163,37 @@ void ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm
     R[8] = ca*cb;
 }
 
+int ufactory_xarm6_rot_to_rpy(const ufactory_xarm6_real R[9], ufactory_xarm6_real rpy[3], ufactory_xarm6_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const ufactory_xarm6_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    ufactory_xarm6_real phi[3], phi_alt[3];
+    const int degenerate = ufactory_xarm6_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = ufactory_xarm6_wrap(-phi[i]);
+        rpy_alt[i] = ufactory_xarm6_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_real R[9])
+{
+    const ufactory_xarm6_real cr = UFACTORY_XARM6_COS(rpy[0]), sr = UFACTORY_XARM6_SIN(rpy[0]);
+    const ufactory_xarm6_real cp = UFACTORY_XARM6_COS(rpy[1]), sp = UFACTORY_XARM6_SIN(rpy[1]);
+    const ufactory_xarm6_real cy = UFACTORY_XARM6_COS(rpy[2]), sy = UFACTORY_XARM6_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xarm6_real axis[3], ufactory_xarm6_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

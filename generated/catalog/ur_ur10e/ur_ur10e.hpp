@@ -882,6 +882,37 @@ inline Rotation<Scalar> euler_to_rot(const Eigen::Matrix<Scalar, 3, 1>& phi)
     return R;
 }
 
+// Roll, pitch and yaw of R in URDF's convention, R = Rz(yaw) Ry(pitch) Rx(roll), as
+// phi = (roll, pitch, yaw), both solutions; see ur_ur10e_rot_to_rpy. The XYZ Euler
+// angles of R^T, negated.
+template <typename Scalar>
+inline EulerResult<Scalar> rot_to_rpy(const Rotation<Scalar>& R)
+{
+    const Rotation<Scalar> Rt = R.transpose();
+    EulerResult<Scalar> out = rot_to_euler<Scalar>(Rt);
+    for (int i = 0; i < 3; ++i) {
+        out.phi(i) = detail::wrap<Scalar>(-out.phi(i));
+        out.phi_alt(i) = detail::wrap<Scalar>(-out.phi_alt(i));
+    }
+    return out;
+}
+
+// Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll).
+template <typename Scalar>
+inline Rotation<Scalar> rpy_to_rot(const Eigen::Matrix<Scalar, 3, 1>& rpy)
+{
+    using std::cos;
+    using std::sin;
+    const Scalar cr = cos(rpy(0)), sr = sin(rpy(0));
+    const Scalar cp = cos(rpy(1)), sp = sin(rpy(1));
+    const Scalar cy = cos(rpy(2)), sy = sin(rpy(2));
+    Rotation<Scalar> R;
+    R << cp*cy, -cr*sy + cy*sp*sr, cr*cy*sp + sr*sy,
+         cp*sy, cr*cy + sp*sr*sy, cr*sp*sy - cy*sr,
+         -sp, cp*sr, cp*cr;
+    return R;
+}
+
 // Angle and axis of R (eq. 19.11-19.12), through the quaternion: theta in [0, pi]; for
 // theta = 0 the axis is arbitrary and returned as (0, 0, 1), with `identity` set.
 template <typename Scalar>

@@ -1096,6 +1096,37 @@ void ur_ur5e_euler_to_rot(const ur_ur5e_real phi[3], ur_ur5e_real R[9])
     R[8] = ca*cb;
 }
 
+int ur_ur5e_rot_to_rpy(const ur_ur5e_real R[9], ur_ur5e_real rpy[3], ur_ur5e_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const ur_ur5e_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    ur_ur5e_real phi[3], phi_alt[3];
+    const int degenerate = ur_ur5e_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = ur_ur5e_wrap(-phi[i]);
+        rpy_alt[i] = ur_ur5e_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void ur_ur5e_rpy_to_rot(const ur_ur5e_real rpy[3], ur_ur5e_real R[9])
+{
+    const ur_ur5e_real cr = UR_UR5E_COS(rpy[0]), sr = UR_UR5E_SIN(rpy[0]);
+    const ur_ur5e_real cp = UR_UR5E_COS(rpy[1]), sp = UR_UR5E_SIN(rpy[1]);
+    const ur_ur5e_real cy = UR_UR5E_COS(rpy[2]), sy = UR_UR5E_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int ur_ur5e_rot_to_axis_angle(const ur_ur5e_real R[9], ur_ur5e_real axis[3], ur_ur5e_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate

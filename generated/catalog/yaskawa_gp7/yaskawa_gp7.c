@@ -1149,6 +1149,37 @@ void yaskawa_gp7_euler_to_rot(const yaskawa_gp7_real phi[3], yaskawa_gp7_real R[
     R[8] = ca*cb;
 }
 
+int yaskawa_gp7_rot_to_rpy(const yaskawa_gp7_real R[9], yaskawa_gp7_real rpy[3], yaskawa_gp7_real rpy_alt[3])
+{
+    /* Rz(y) Ry(p) Rx(r) = (Rx(-r) Ry(-p) Rz(-y))^T: the XYZ Euler angles of R^T, negated */
+    const yaskawa_gp7_real Rt[9] = { R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8] };
+    yaskawa_gp7_real phi[3], phi_alt[3];
+    const int degenerate = yaskawa_gp7_rot_to_euler(Rt, phi, phi_alt);
+    int i;
+    for (i = 0; i < 3; ++i) {
+        rpy[i] = yaskawa_gp7_wrap(-phi[i]);
+        rpy_alt[i] = yaskawa_gp7_wrap(-phi_alt[i]);
+    }
+    return degenerate;
+}
+
+void yaskawa_gp7_rpy_to_rot(const yaskawa_gp7_real rpy[3], yaskawa_gp7_real R[9])
+{
+    const yaskawa_gp7_real cr = YASKAWA_GP7_COS(rpy[0]), sr = YASKAWA_GP7_SIN(rpy[0]);
+    const yaskawa_gp7_real cp = YASKAWA_GP7_COS(rpy[1]), sp = YASKAWA_GP7_SIN(rpy[1]);
+    const yaskawa_gp7_real cy = YASKAWA_GP7_COS(rpy[2]), sy = YASKAWA_GP7_SIN(rpy[2]);
+    /* Rz(yaw) Ry(pitch) Rx(roll) */
+    R[0] = cp*cy;
+    R[1] = -cr*sy + cy*sp*sr;
+    R[2] = cr*cy*sp + sr*sy;
+    R[3] = cp*sy;
+    R[4] = cr*cy + sp*sr*sy;
+    R[5] = cr*sp*sy - cy*sr;
+    R[6] = -sp;
+    R[7] = cp*sr;
+    R[8] = cp*cr;
+}
+
 int yaskawa_gp7_rot_to_axis_angle(const yaskawa_gp7_real R[9], yaskawa_gp7_real axis[3], yaskawa_gp7_real *theta)
 {
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
