@@ -5,8 +5,8 @@ or, where no turn is within, wrapped into (-pi, pi] with IK_OUTSIDE_LIMITS. The 
 C++ solvers try the turns one away from the wrapped angle before their general case
 and stop early where the limits are within (-3 pi, 3 pi]; a first version of that
 tried only the nearer of the two (-+ 2 pi), and a wrapped x = 0.5 under limits
-[1, 7] came out of limits instead of at 0.5 + 2 pi. The oracle here counts the turns
-one by one; C, C++ and Python must agree with it and with each other."""
+[1, 7] came out of limits instead of at 0.5 + 2 pi. The oracle (verify.in_limit_turn)
+counts the turns one by one; C, C++ and Python must agree with it and with each other."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ import pytest
 
 from conftest import ROOT
 from helpers import check_ik_languages_agree, ik_arms
-from verify import ik_misses
+from verify import ik_misses, in_limit_turn
 
 OUTSIDE_LIMITS = 64
 # rad, one per joint: 0 left out (both signs), past +-3 pi, a window around pi, plain,
@@ -43,16 +43,6 @@ VARIANTS = {
     "ur5_turns": _with_limits((ROOT / "robots" / "ur5.yaml").read_text(), "ur5_turns"),
 }
 KINDS = {"puma_turns": "spherical wrist", "ur5_turns": "three parallel axes"}
-
-
-def _turn_oracle(value: float, low: float, high: float):
-    """(the turn of value within [low, high] nearest 0, or None), counted turn by turn."""
-    wrapped = math.remainder(value, 2 * math.pi)
-    turns = [wrapped + 2 * math.pi * k for k in range(-5, 6)]
-    allowed = [t for t in turns if low - 1e-12 <= t <= high + 1e-12]
-    if not allowed:
-        return None
-    return min(allowed, key=lambda t: (abs(t), t < 0))
 
 
 def _limits_rad(robot):
@@ -88,7 +78,7 @@ def test_each_angle_is_its_turn_nearest_zero(arms, name):
             for s, flags in sols:
                 outside = False
                 for j, (lo, hi) in enumerate(limits):
-                    want = _turn_oracle(s[j], lo, hi)
+                    want = in_limit_turn(s[j], (lo, hi))
                     if want is None:
                         outside = True
                         assert -math.pi < s[j] <= math.pi + 1e-15, (language, j, s[j])
@@ -98,7 +88,7 @@ def test_each_angle_is_its_turn_nearest_zero(arms, name):
                 assert bool(flags & OUTSIDE_LIMITS) == outside, (language, s, flags)
                 seen_outside += outside
         # q (within every limit) is among the solutions, as its turns nearest 0
-        q_reported = np.array([_turn_oracle(v, lo, hi) for v, (lo, hi) in zip(q, limits)])
+        q_reported = np.array([in_limit_turn(v, (lo, hi)) for v, (lo, hi) in zip(q, limits)])
         assert min(np.abs(s - q_reported).max() for s, _ in module.ik(T)) < 1e-8, q
     assert seen_outside and seen_turned      # both cases were met
 

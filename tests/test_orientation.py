@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from conftest import SHIPPED, robot_id
+from verify import rpy_rotation
 
 TOL = 1e-12
 ROBOT = "puma560"
@@ -135,7 +136,7 @@ def test_euler_degenerate_case(py):
 
 def rpy(r, p, y):
     """URDF's roll, pitch, yaw: rotations about the fixed axes x, then y, then z."""
-    return rz(y) @ ry(p) @ rx(r)
+    return rpy_rotation([r, p, y])
 
 
 def rpy_edges():

@@ -121,15 +121,18 @@ def scale(robot: Robot) -> float:
     return max(1.0, robot.reach())
 
 
-def in_limit_turn(value: float, limits) -> float:
+def in_limit_turn(value: float, limits) -> float | None:
     """The turn value + 2 pi k within limits nearest 0 (value itself when in (-pi, pi]
-    and allowed): what ik reports for a revolute joint."""
+    and allowed): what ik reports for a revolute joint; None where no turn is within,
+    counted turn by turn."""
     wrapped = math.remainder(value, 2 * math.pi)
     if limits is None:
         return wrapped
     low, high = limits
-    turns = [wrapped + 2 * math.pi * k for k in range(-3, 4)]
+    turns = [wrapped + 2 * math.pi * k for k in range(-5, 6)]
     allowed = [t for t in turns if low - 1e-12 <= t <= high + 1e-12]
+    if not allowed:
+        return None
     return min(allowed, key=lambda t: (abs(t), t < 0))     # pi, not -pi: (-pi, pi]
 
 

@@ -42,9 +42,7 @@ class Terms:
     def beta(self, x, y) -> str | None:
         """atan2(x, y) of two constants of the robot, as a literal (a solver's angle
         offset, not worth an atan2 per call); None where either is read at run time."""
-        if self.reads is None:
-            return self.num(math.atan2(exprtools.number(x, self.values), exprtools.number(y, self.values)))
         ex, ey = self.exact(x), self.exact(y)
-        if ex.is_Number and ey.is_Number:
-            return self.num(math.atan2(float(ex), float(ey)))
-        return None
+        if not (ex.is_number and ey.is_number):
+            return None
+        return self.num(math.atan2(exprtools.number(ex), exprtools.number(ey)))

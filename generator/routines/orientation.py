@@ -26,6 +26,18 @@ def _entries(m) -> tuple[sympy.Expr, ...]:
     return tuple(m[r, c] for r in range(m.shape[0]) for c in range(m.shape[1]))
 
 
+def _rx(c, s) -> sympy.Matrix:
+    return sympy.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def _ry(c, s) -> sympy.Matrix:
+    return sympy.Matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def _rz(c, s) -> sympy.Matrix:
+    return sympy.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
 def quat_to_rot() -> tuple[sympy.Expr, ...]:
     """R row-major from (w, x, y, z) and s = 2 / |quat|^2: eq. 19.16 with +2 eta S(eps)
     (the chapter prints -, see docs/errata.md), I + s (w S(eps) + S(eps)^2), which is
@@ -36,19 +48,13 @@ def quat_to_rot() -> tuple[sympy.Expr, ...]:
 
 def euler_to_rot() -> tuple[sympy.Expr, ...]:
     """R = Rx(alpha) Ry(beta) Rz(gamma) row-major in ca, sa, ... (eq. 19.18)."""
-    rx = sympy.Matrix([[1, 0, 0], [0, CA, -SA], [0, SA, CA]])
-    ry = sympy.Matrix([[CB, 0, SB], [0, 1, 0], [-SB, 0, CB]])
-    rz = sympy.Matrix([[CG, -SG, 0], [SG, CG, 0], [0, 0, 1]])
-    return _entries(rx * ry * rz)
+    return _entries(_rx(CA, SA) * _ry(CB, SB) * _rz(CG, SG))
 
 
 def rpy_to_rot() -> tuple[sympy.Expr, ...]:
     """R = Rz(yaw) Ry(pitch) Rx(roll) row-major in cr, sr, cp, sp, cy, sy: URDF's
     fixed-axis roll, pitch, yaw (the XYZ Euler angles of R^T, negated)."""
-    rx = sympy.Matrix([[1, 0, 0], [0, CR, -SR], [0, SR, CR]])
-    ry = sympy.Matrix([[CP, 0, SP], [0, 1, 0], [-SP, 0, CP]])
-    rz = sympy.Matrix([[CY, -SY, 0], [SY, CY, 0], [0, 0, 1]])
-    return _entries(rz * ry * rx)
+    return _entries(_rz(CY, SY) * _ry(CP, SP) * _rx(CR, SR))
 
 
 def axis_angle_to_rot() -> tuple[sympy.Expr, ...]:
