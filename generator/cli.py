@@ -74,6 +74,14 @@ def _parser() -> argparse.ArgumentParser:
                           "else as `generate`)")
     cmd.add_argument("--jacobian-frames", metavar="K,...", type=_indices,
                      help="for a robot-file side (default: as --renaud)")
+    cmd = sub.add_parser(
+        "convert", help="the same robot in the other DH convention (bTe(q) unchanged)",
+        description="Writes ROBOT.yaml in the other convention: the rows' alpha and a move to "
+                    "the neighbouring row, base and tool take up the rest, so bTe(q) is "
+                    "identical; link frames, fk_0n and Jacobians in link frames change meaning.")
+    cmd.add_argument("robot", metavar="ROBOT.yaml")
+    cmd.add_argument("--to", required=True, choices=("standard", "modified"))
+    cmd.add_argument("-o", "--output", metavar="OUT.yaml", help="default: stdout")
     cmd = sub.add_parser("draw", help="a PNG of the links and every DH frame at q")
     cmd.add_argument("robot", metavar="ROBOT.yaml")
     cmd.add_argument("--q", type=_numbers, metavar="Q1,Q2,...",
@@ -199,6 +207,24 @@ def _draw(args) -> int:
     return 0
 
 
+def _write_text(text: str, output: str | None) -> int:
+    if output:
+        target = Path(output)
+        if not target.parent.is_dir():
+            raise SpecError(f"directory {target.parent} does not exist", file=output, field="-o")
+        write_file(target, text)
+        print(f"wrote {target}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _convert(args) -> int:
+    from .spec import convert
+    text = convert.convert(args.robot, args.to)
+    return _write_text(text, args.output)
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -223,8 +249,8 @@ def main(argv=None) -> int:
 
 
 def _run(args) -> int:
-    if args.command in ("diff", "draw"):
-        return _diff(args) if args.command == "diff" else _draw(args)
+    if args.command in ("diff", "draw", "convert"):
+        return {"diff": _diff, "draw": _draw, "convert": _convert}[args.command](args)
     specs = _load_all(args.robots)
     if args.command == "validate":
         for robot in specs:

@@ -110,6 +110,11 @@ class Robot:
     def _fixed(self, node, scale, ev):
         if node is None:
             return np.eye(4)
+        if isinstance(node, list):      # transforms applied left to right
+            out = np.eye(4)
+            for part in node:
+                out = out @ self._fixed(part, scale, ev)
+            return out
         if set(node) <= {"xyz", "rpy"}:
             x, y, z = (ev(v) for v in node.get("xyz", [0, 0, 0]))
             r, p, w = (ev(v) * scale for v in node.get("rpy", [0, 0, 0]))

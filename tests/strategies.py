@@ -101,10 +101,18 @@ def _limits(draw, revolute: bool, unit: str):
 
 @st.composite
 def _fixed(draw, unit: str, params: list[str]):
-    """base: or tool: as xyz/rpy or a DH row, or none."""
-    kind = draw(st.sampled_from(["none", "none", "pose", "dh"]))
+    """base: or tool: as xyz/rpy, a DH row, a list of both, or none."""
+    kind = draw(st.sampled_from(["none", "none", "pose", "dh", "list"]))
     if kind == "none":
         return None
+    if kind == "list":      # [pose, DH row] or [DH row, pose]: what kinegen convert writes
+        first, second = draw(st.permutations(["pose", "dh"]))
+        return f"[{draw(_single(unit, params, first))}, {draw(_single(unit, params, second))}]"
+    return draw(_single(unit, params, kind))
+
+
+@st.composite
+def _single(draw, unit: str, params: list[str], kind: str):
     if kind == "pose":
         xyz = [draw(_length(params)) for _ in range(3)]
         rpy = [draw(_angle(unit, True)) for _ in range(3)]

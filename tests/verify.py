@@ -204,7 +204,9 @@ def check_python(module, robot: Robot, meta: dict, qs) -> None:
         if n == 6 and "singularity_factors" in meta["functions"]:
             constant = float(sympy.sympify(meta["determinant_constant"]).subs(   # our own output
                 {sympy.Symbol(k): v for k, v in robot.names.items()}))
-            _close(constant * np.prod(module.singularity_factors(q)), want["jacobian_det"],
+            powers = [f["multiplicity"] for f in meta["singularities"]]    # q3^2: Stanford
+            _close(constant * np.prod(np.asarray(module.singularity_factors(q)) ** powers),
+                   want["jacobian_det"],
                    1e-11 * size ** 3, "det J = constant * factors")
         elif n == 6 and meta.get("determinant") != "numeric":   # numeric: jacobian_det above
             assert meta["determinant_constant"] == "0" and abs(want["jacobian_det"]) < 1e-9 * size ** 3

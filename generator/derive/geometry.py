@@ -49,8 +49,8 @@ def _constants(robot: RobotSpec) -> list[float]:
     values = [p.number for p in robot.parameters]
     values += [float(v.xreplace(robot.values).evalf(30)) for j in robot.joints
                for v in (j.alpha, j.a, j.d, j.theta, j.offset)]
-    for t in (robot.base, robot.tool):
-        if t is not None:
+    for fixed in (robot.base, robot.tool):
+        for t in (fixed.pieces if fixed is not None else ()):
             values += [float(v.xreplace(robot.values).evalf(30))
                        for v in (*t.xyz, *t.rpy, t.alpha, t.a, t.theta, t.d)]
     return [abs(v) for v in values if v != 0]

@@ -42,6 +42,8 @@ def _dh_ops(convention: str, alpha, a, rz: Op, d) -> list[Op]:
 def _fixed_ops(convention: str, transform: Transform | None) -> list[Op]:
     if transform is None:
         return []
+    if transform.kind == "chain":
+        return [op for part in transform.parts for op in _fixed_ops(convention, part)]
     if transform.kind == "dh":
         return _dh_ops(convention, transform.alpha, transform.a,
                        _z_rotation(transform.theta), transform.d)

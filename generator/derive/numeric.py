@@ -57,6 +57,11 @@ def _dh(ca, convention, alpha, a, theta, d):
 def _fixed(ca, spec: RobotSpec, transform, values):
     if transform is None:
         return ca.SX.eye(4)
+    if transform.kind == "chain":
+        out = ca.SX.eye(4)
+        for part in transform.parts:
+            out = out @ _fixed(ca, spec, part, values)
+        return out
     n = lambda e: number(e, values)    # noqa: E731
     if transform.kind == "dh":
         return _dh(ca, spec.convention, n(transform.alpha), n(transform.a),

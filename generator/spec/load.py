@@ -30,6 +30,7 @@ JACOBIAN_FIELDS = {"renaud", "frames"}
 JOINT_FIELDS = {"name", "type", "alpha", "a", "d", "theta", "offset", "limits", "velocity"}
 POSE_FIELDS = {"xyz", "rpy"}
 DH_FIELDS = {"alpha", "a", "theta", "d"}
+MAX_FIXED_PARTS = 8     # base: or tool: as a list
 
 
 def parameter_symbol(name: str) -> sympy.Symbol:
@@ -65,14 +66,22 @@ class Joint:
 
 @dataclass(frozen=True)
 class Transform:
-    """A fixed transform: URDF-style xyz + rpy, or a DH row."""
-    kind: str                       # pose | dh
+    """A fixed transform: URDF-style xyz + rpy, a DH row, or a list of those applied
+    left to right (`parts`, kind chain: what `kinegen convert` writes where a row of
+    one convention is two rows of the other)."""
+    kind: str                       # pose | dh | chain
     xyz: tuple[sympy.Expr, ...] = ()
     rpy: tuple[sympy.Expr, ...] = ()
     alpha: sympy.Expr = sympy.Integer(0)
     a: sympy.Expr = sympy.Integer(0)
     theta: sympy.Expr = sympy.Integer(0)
     d: sympy.Expr = sympy.Integer(0)
+    parts: tuple["Transform", ...] = ()
+
+    @property
+    def pieces(self) -> tuple["Transform", ...]:
+        """The single transforms, left to right."""
+        return self.parts if self.kind == "chain" else (self,)
 
 
 @dataclass(frozen=True)
@@ -297,6 +306,16 @@ class _Loader:
     def transform(self, node, field) -> Transform | None:
         if node is None:
             return None
+        if isinstance(node, Sequence):
+            if not 1 <= len(node.items) <= MAX_FIXED_PARTS:
+                raise self.fail(f"a list of transforms needs 1 to {MAX_FIXED_PARTS} items",
+                                node.line, field=field)
+            parts = tuple(self.single_transform(item, f"{field}[{k}]")
+                          for k, item in enumerate(node.items))
+            return Transform("chain", parts=parts)
+        return self.single_transform(node, field)
+
+    def single_transform(self, node, field) -> Transform:
         node = self.mapping(node, f"'{field}'", field=field)
         keys = set(node.items)
         if not keys:

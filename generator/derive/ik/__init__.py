@@ -134,6 +134,8 @@ def _zeroed(robot: KinematicModel) -> KinematicModel:
         def zeroed(v):
             if isinstance(v, sympy.Basic):
                 return v.xreplace(zero)
+            if dataclasses.is_dataclass(v):
+                return put(v)
             return tuple(zeroed(x) for x in v) if isinstance(v, tuple) else v
 
         return dataclasses.replace(item, **{f.name: zeroed(getattr(item, f.name))
