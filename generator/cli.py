@@ -7,6 +7,7 @@ Exit status: 0 success, 1 stale output (check) or a change in meaning (diff),
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import sys
@@ -32,7 +33,7 @@ def _parser() -> argparse.ArgumentParser:
                             ("report", "write only DIR/<name>/<name>.md, the formulas "
                                        "in the chapter's notation")):
         cmd = sub.add_parser(name, help=help_text)
-        cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
+        cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml|ROBOT.urdf")
         cmd.add_argument("--out", default="generated", metavar="DIR",
                          help="output root; each robot gets DIR/<name>/ (default: generated)")
         cmd.add_argument("--params", choices=pipeline.PARAM_MODES, default="const",
@@ -50,13 +51,15 @@ def _parser() -> argparse.ArgumentParser:
         cmd.add_argument("--quiet", action="store_true",
                          help="no progress lines on stderr (printed when stderr is a terminal "
                               "and the run takes more than 2 s)")
+        _import_options(cmd, recorded=name == "check")
         if name == "generate":
             cmd.add_argument("--timings", action="store_true", help="print time per stage")
             cmd.add_argument("--force", action="store_true",
                              help="replace DIR/<name>/ even where it holds files kinegen did "
                                   "not write (they are deleted)")
     cmd = sub.add_parser("validate", help="check robot files without generating")
-    cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml")
+    cmd.add_argument("robots", nargs="+", metavar="ROBOT.yaml|ROBOT.urdf")
+    _import_options(cmd)
     cmd = sub.add_parser(
         "diff", help="compare two versions' formulas entry by entry; exit 1 if any changed",
         description="OLD and NEW are each a robot file, a .formulas file, a robot's output "
@@ -82,6 +85,14 @@ def _parser() -> argparse.ArgumentParser:
     cmd.add_argument("robot", metavar="ROBOT.yaml")
     cmd.add_argument("--to", required=True, choices=("standard", "modified"))
     cmd.add_argument("-o", "--output", metavar="OUT.yaml", help="default: stdout")
+    cmd = sub.add_parser(
+        "import", help="a URDF serial chain as a DH robot file",
+        description="Writes the chain from --base to --tip of ROBOT.urdf as a kinegen robot "
+                    "file: one DH row per revolute, continuous or prismatic joint, fixed joints "
+                    "folded in, names and limits carried over; snaps listed on stderr.")
+    cmd.add_argument("urdf", metavar="ROBOT.urdf")
+    _import_options(cmd)
+    cmd.add_argument("-o", "--output", metavar="OUT.yaml", help="default: stdout")
     cmd = sub.add_parser("draw", help="a PNG of the links and every DH frame at q")
     cmd.add_argument("robot", metavar="ROBOT.yaml")
     cmd.add_argument("--q", type=_numbers, metavar="Q1,Q2,...",
@@ -90,6 +101,86 @@ def _parser() -> argparse.ArgumentParser:
     cmd.add_argument("--deg", action="store_true", help="revolute values of --q in degrees")
     cmd.add_argument("-o", "--output", metavar="FILE", help="default: <name>_frames.png")
     return parser
+
+
+def _import_options(cmd, recorded: bool = False) -> None:
+    """--base, --tip, ... (None when not given: the defaults, or for `check` what the
+    output's .json recorded)."""
+    from .spec.urdf_import import SNAP_ANGLE, SNAP_LENGTH
+    group = cmd.add_argument_group(
+        "URDF input" + (" (default: as the output's .json records)" if recorded else ""))
+    group.add_argument("--base", metavar="LINK", help="the chain's first link (default: the root)")
+    group.add_argument("--tip", metavar="LINK",
+                       help="the chain's last link (default: the single leaf below the base)")
+    group.add_argument("--convention", choices=("modified", "standard"),
+                       help="DH convention of the table (default: modified)")
+    group.add_argument("--name", metavar="NAME",
+                       help="robot name (default: the URDF's <robot name>, made valid)")
+    group.add_argument("--snap-angle", metavar="RAD", type=_tolerance,
+                       help=f"origin angles this close to a quarter turn become exact "
+                            f"(default {SNAP_ANGLE:g}; 0: none)")
+    group.add_argument("--snap-length", metavar="M", type=_tolerance,
+                       help=f"lengths this close to 0 become 0 (default {SNAP_LENGTH:g}; 0: none)")
+
+
+def _tolerance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}")
+    if not 0 <= value < 0.1:
+        raise argparse.ArgumentTypeError(f"a tolerance in [0, 0.1), got {text!r}")
+    return value
+
+
+_IMPORT_KEYS = ("base", "tip", "convention", "name", "snap_angle", "snap_length")
+
+
+def _import_options_of(args, recorded: dict | None = None):
+    """The import options of the command line, else `recorded`, else the defaults."""
+    from .spec.urdf_import import ImportOptions
+    given = {k: getattr(args, k) for k in _IMPORT_KEYS if getattr(args, k, None) is not None}
+    if not given and recorded:
+        given = {k: v for k, v in recorded.items() if k in _IMPORT_KEYS}
+    return ImportOptions(**given)
+
+
+def _load_urdf(path: str, options) -> spec.RobotSpec:
+    """A URDF as a robot spec, through the robot file `kinegen import` would write."""
+    from .spec import urdf_import
+    imported = urdf_import.import_urdf(path, options)
+    for line in imported.notes:
+        print(f"kinegen: note: {path}: {line}", file=sys.stderr)
+    robot = spec.load(path, imported.text.encode(), imported.sha256)
+    return robot
+
+
+def _recorded_import(out: Path, urdf: str) -> dict | None:
+    """The import options a URDF's output in `out` was generated with (its .json)."""
+    import hashlib
+    import json
+    try:
+        digest = hashlib.sha256(Path(urdf).read_bytes()).hexdigest()
+    except OSError:
+        return None
+    for meta_path in sorted(out.glob("*/*.json")) if out.is_dir() else ():
+        try:
+            meta = json.loads(meta_path.read_text(encoding="utf-8"))
+            if meta.get("source") == Path(urdf).name and meta.get("sha256") == digest:
+                return dict(meta["overrides"].get("urdf") or {})
+        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+            continue
+    return None
+
+
+def _import(args) -> int:
+    from .spec import urdf_import
+    imported = urdf_import.import_urdf(args.urdf, _import_options_of(args))
+    for line in imported.snaps:
+        print(f"kinegen: snapped: {line}", file=sys.stderr)
+    for line in imported.notes:
+        print(f"kinegen: note: {line}", file=sys.stderr)
+    return _write_text(imported.text, args.output)
 
 
 def _numbers(text: str) -> tuple[float, ...]:
@@ -126,8 +217,20 @@ def _pair(text: str) -> tuple[int, int]:
     return values
 
 
-def _load_all(paths) -> list[spec.RobotSpec]:
-    specs = [spec.load(path) for path in paths]
+def _is_urdf(path: str) -> bool:
+    return Path(path).suffix.lower() == ".urdf"
+
+
+def _load_all(paths, args=None) -> list[spec.RobotSpec]:
+    specs = []
+    for path in paths:
+        if not _is_urdf(path):
+            specs.append(spec.load(path))
+            continue
+        recorded = None
+        if args is not None and args.command == "check":
+            recorded = _recorded_import(Path(args.out), path)
+        specs.append(_load_urdf(path, _import_options_of(args, recorded)))
     for path, robot in zip(paths, specs):
         for warning in robot.warnings + tuple(geometry.geometry_warnings(robot, path)):
             print(f"kinegen: warning: {warning}", file=sys.stderr)
@@ -154,18 +257,13 @@ class _Progress:
             print(f"kinegen: {robot}: {stage}...", file=sys.stderr, flush=True)
 
 
-def _generate_all(specs, options, quiet: bool = False) -> list[pipeline.Result]:
-    progress = _Progress(quiet)
-    return [pipeline.run(robot, options, progress) for robot in specs]
-
-
 def _diff(args) -> int:
     given = None
     if args.renaud or args.jacobian_frames:
         given = pipeline.Options(renaud=args.renaud, jacobian_frames=args.jacobian_frames)
     # A robot file is generated the way the other side's output was (its .json):
     # read the side that is not a robot file first.
-    if Path(args.old).suffix in (".yaml", ".yml"):
+    if Path(args.old).suffix.lower() in (".yaml", ".yml", ".urdf"):
         new = diff.side(args.new, given)
         old = diff.side(args.old, given, new.options)
     else:
@@ -186,7 +284,7 @@ def _diff(args) -> int:
 
 
 def _draw(args) -> int:
-    robot = _load_all([args.robot])[0]
+    robot = _load_all([args.robot], args)[0]
     q = args.q if args.q is not None else (0.0,) * robot.ndof
     if len(q) != robot.ndof:
         raise SpecError(f"--q has {len(q)} values; '{robot.name}' has {robot.ndof} joints",
@@ -249,9 +347,10 @@ def main(argv=None) -> int:
 
 
 def _run(args) -> int:
-    if args.command in ("diff", "draw", "convert"):
-        return {"diff": _diff, "draw": _draw, "convert": _convert}[args.command](args)
-    specs = _load_all(args.robots)
+    if args.command in ("diff", "draw", "convert", "import"):
+        return {"diff": _diff, "draw": _draw, "convert": _convert,
+                "import": _import}[args.command](args)
+    specs = _load_all(args.robots, args)
     if args.command == "validate":
         for robot in specs:
             pipeline.check_size(robot, kinematics.derive(model.build(robot)))
@@ -262,8 +361,15 @@ def _run(args) -> int:
                                jacobian_frames=args.jacobian_frames, ik_free=args.ik_free)
     for robot in specs:
         pipeline.check_options(robot, options, "the command line")
+    per_robot = [options] * len(specs)
+    for k, path in enumerate(args.robots):
+        if _is_urdf(path):      # recorded in the .json, for check and diff
+            recorded = _recorded_import(Path(args.out), path) if args.command == "check" else None
+            chosen = _import_options_of(args, recorded).recorded()
+            per_robot[k] = dataclasses.replace(options, urdf=tuple(sorted(chosen.items())))
     start = time.perf_counter()
-    results = _generate_all(specs, options, args.quiet)
+    progress = _Progress(args.quiet)
+    results = [pipeline.run(robot, o, progress) for robot, o in zip(specs, per_robot)]
     elapsed = time.perf_counter() - start
     out = Path(args.out)
     if args.command == "report":

@@ -36,6 +36,7 @@ class Options:
     renaud: tuple[int, int] | None = None        # overrides the robot file's jacobian.renaud
     jacobian_frames: tuple[int, ...] | None = None
     ik_free: int | None = None    # a 7R arm's given joint (1-based); None: the analysis picks
+    urdf: tuple = ()              # a URDF source's import options, as (key, value) pairs
 
 
 @dataclass
@@ -258,7 +259,9 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
         "overrides": {"renaud": list(options.renaud) if options.renaud else None,
                       "jacobian_frames": (list(options.jacobian_frames)
                                           if options.jacobian_frames is not None else None),
-                      "ik_free": options.ik_free},
+                      "ik_free": options.ik_free,
+                      **({"urdf": dict(options.urdf)} if spec.source_name.endswith(".urdf")
+                         else {})},
         "functions": {opt.routine.name: opt.ops.as_dict() for opt in optimized},
         # bJe by every form derived; the cheapest is emitted as `jacobian`.
         "jacobian_forms": {label: ops.as_dict() for label, ops in form_ops.items()},

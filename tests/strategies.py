@@ -14,7 +14,7 @@ import math
 import re
 import os
 
-from hypothesis import HealthCheck, Phase, seed, settings
+from hypothesis import HealthCheck, Phase, note, seed, settings
 from hypothesis import strategies as st
 
 # Examples per run: a fixed budget in CI (derandomised), more on demand with
@@ -406,3 +406,14 @@ def with_a_zero_as_parameter(draw, arms):
     else:
         lines[lines.index("joints:"):lines.index("joints:")] = ["parameters:", "  z0: 0"]
     return "\n".join(lines) + "\n"
+
+
+def drawn_file(tmp_path_factory, drawn, tag: str):
+    """(directory, path) of a drawn robot file (`robot_files`' example) written to disk;
+    the text is noted for hypothesis' report."""
+    text, _ = drawn
+    note(text)
+    directory = tmp_path_factory.mktemp(tag)
+    path = directory / "robot.yaml"
+    path.write_text(text)
+    return directory, path

@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, note
+from hypothesis import given
 
 import verify
 from conftest import ROOT
 from dh_reference import Robot
 from robotgen import generate
-from strategies import budget, robot_files
+from strategies import budget, drawn_file, robot_files
 from generator.spec import convert, load
 
 SHIPPED = sorted((ROOT / "robots").glob("*.yaml")) + sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
@@ -72,11 +72,7 @@ def test_emitted_code_of_a_converted_robot_computes_the_original_bte(name, tmp_p
 @budget(40)
 @given(drawn=robot_files(max_joints=16))
 def test_convert_keeps_bte_of_drawn_robots(drawn, tmp_path_factory):
-    text, _ = drawn
-    note(text)
-    directory = tmp_path_factory.mktemp("convert")
-    path = directory / "robot.yaml"
-    path.write_text(text)
+    directory, path = drawn_file(tmp_path_factory, drawn, "convert")
     original = Robot(path)
     there = _converted(path, OTHER[original.convention], directory)
     back = _converted(there, original.convention, directory, "_back")

@@ -8,6 +8,7 @@ by name; two single robots are paired whatever their names.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -51,6 +52,8 @@ def side(path_text: str, options: pipeline.Options | None = None,
     if path.suffix == ".formulas":
         return Side({path.stem: _read(path)}, root=False,
                     options={path.stem: _recorded_options(path)})
+    if path.suffix.lower() == ".urdf":
+        return _urdf_side(path_text, options, recorded)
     if path.suffix in (".yaml", ".yml"):
         robot = spec.load(path_text)
         chosen = options or (recorded or {}).get(robot.name) or pipeline.Options()
@@ -65,6 +68,24 @@ def side(path_text: str, options: pipeline.Options | None = None,
                     file=path_text)
 
 
+def _urdf_side(path_text: str, options, recorded) -> Side:
+    """A URDF, imported as the other side's .json records (the first recorded import
+    whose robot has that side's name), else with the defaults."""
+    from ..spec import urdf_import
+    tries = [dict(o.urdf) for o in (recorded or {}).values() if o is not None and o.urdf]
+    robot = chosen = None
+    for given in tries + [{}]:
+        imported = urdf_import.import_urdf(path_text, urdf_import.ImportOptions(**given))
+        robot = spec.load(path_text, imported.text.encode(), imported.sha256)
+        chosen = (recorded or {}).get(robot.name)
+        if chosen is not None or not given:
+            break
+    chosen = dataclasses.replace(options or chosen or pipeline.Options(),
+                                 urdf=tuple(sorted(given.items())))
+    content = pipeline.run(robot, chosen, formulas_only=True).formulas
+    return Side({robot.name: writer.formula_file(content, path_text)}, root=False, options={})
+
+
 def _recorded_options(formulas: Path) -> pipeline.Options | None:
     """The command-line options a robot's output was generated with (its .json's
     "overrides"), so that a robot file diffed against it is generated the same way;
@@ -76,9 +97,23 @@ def _recorded_options(formulas: Path) -> pipeline.Options | None:
             params=str(meta.get("params", "const")),
             renaud=(int(renaud[0]), int(renaud[1])) if renaud is not None else None,
             jacobian_frames=tuple(int(f) for f in frames) if frames is not None else None,
-            ik_free=int(meta["overrides"]["ik_free"]) if meta["overrides"].get("ik_free") else None)
+            ik_free=int(meta["overrides"]["ik_free"]) if meta["overrides"].get("ik_free") else None,
+            urdf=_urdf_options(meta["overrides"].get("urdf")))
     except (SpecError, ValueError, KeyError, TypeError, IndexError, RecursionError):
         return None           # no .json, or one older than "overrides": the defaults
+
+
+_URDF_TYPES = {"base": str, "tip": str, "convention": str, "name": str, "snap_angle": float,
+               "snap_length": float}
+
+
+def _urdf_options(recorded) -> tuple:
+    """A .json's recorded import options, only the known keys with their types."""
+    if not isinstance(recorded, dict):
+        return ()
+    return tuple(sorted((k, _URDF_TYPES[k](v)) for k, v in recorded.items()
+                        if k in _URDF_TYPES and isinstance(v, (str, int, float))
+                        and not isinstance(v, bool)))
 
 
 def _read(path: Path) -> reader.FormulaFile:

@@ -75,14 +75,11 @@ def _leading_comments(data: bytes) -> list[str]:
     return out
 
 
-def convert(path: str, target: str) -> str:
-    """The robot file at `path` in convention `target`, as text."""
-    spec = load(path)       # validates, and names every mistake first
-    if spec.convention == target:
-        raise SpecError(f"the robot is already in {target} DH", file=path, field="convention")
-    root, data = read(path)
-    items = root.items
-    joints = [_texts(node) for node in items["joints"].items]
+def convert_rows(convention: str, target: str, joints: list[dict], base: list[dict],
+                 tool: list[dict]) -> tuple[list[dict], list[dict], list[dict]]:
+    """Joint rows and base/tool pieces (dicts of texts) of `convention` in `target`."""
+    if convention == target:
+        return joints, base, tool
     rows = []
     n = len(joints)
     for i, joint in enumerate(joints):
@@ -91,15 +88,28 @@ def convert(path: str, target: str) -> str:
         for key in _MOVING:
             row[key] = joints[source].get(key, "0") if 0 <= source < n else "0"
         rows.append(row)
-    convention = spec.convention
-    base = _fixed_rows(convention, target, _pieces(items.get("base")))
-    tool = _fixed_rows(convention, target, _pieces(items.get("tool")))
+    base = _fixed_rows(convention, target, base)
+    tool = _fixed_rows(convention, target, tool)
     end = joints[0] if target == "standard" else joints[-1]
     moved = {k: end[k] for k in _MOVING if not _is_zero(end.get(k))}
     if moved and target == "standard":
         base.append(moved)
     elif moved:
         tool.insert(0, moved)
+    return rows, base, tool
+
+
+def convert(path: str, target: str) -> str:
+    """The robot file at `path` in convention `target`, as text."""
+    spec = load(path)       # validates, and names every mistake first
+    if spec.convention == target:
+        raise SpecError(f"the robot is already in {target} DH", file=path, field="convention")
+    root, data = read(path)
+    items = root.items
+    convention = spec.convention
+    rows, base, tool = convert_rows(convention, target,
+                                    [_texts(node) for node in items["joints"].items],
+                                    _pieces(items.get("base")), _pieces(items.get("tool")))
     jacobian = None
     if "jacobian" in items:
         jacobian = {k: [_text(v) for v in node.items]

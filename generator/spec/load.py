@@ -414,10 +414,12 @@ class _Loader:
                     tool=self.transform(root.items.get("tool"), "tool"))
 
 
-def load(path: str) -> RobotSpec:
-    """Read and validate one robot file; raises `SpecError` on any problem."""
-    root, data = read(path)
+def load(path: str, data: bytes | None = None, sha256: str | None = None) -> RobotSpec:
+    """Read and validate one robot file (or `data`, a robot file's text named `path`: an
+    imported URDF, whose own `sha256` is recorded); raises `SpecError` on any problem."""
+    root, data = read(path, data)
     loader = _Loader(path)
     fields = loader.robot(root)
     return RobotSpec(**fields, source_name=os.path.basename(path),
-                     sha256=hashlib.sha256(data).hexdigest(), warnings=tuple(loader.warnings))
+                     sha256=sha256 or hashlib.sha256(data).hexdigest(),
+                     warnings=tuple(loader.warnings))

@@ -93,9 +93,10 @@ class _Reader:
         raise self.fail("unsupported YAML node", _line(node))
 
 
-def read(path: str) -> tuple[Node, bytes]:
-    """The document in `path` as located nodes, and the file's bytes."""
-    data = read_input(path, MAX_BYTES)
+def read(path: str, data: bytes | None = None) -> tuple[Node, bytes]:
+    """The document in `path` (or `data`, named `path`) as located nodes, and its bytes."""
+    if data is None:
+        data = read_input(path, MAX_BYTES)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -1,0 +1,5 @@
+<robot name="r">
+  <link name="b"/>
+  <link name="a"/>
+  <link name="a"/>
+</robot>

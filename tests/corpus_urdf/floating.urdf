@@ -1,0 +1,10 @@
+<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <!-- one joint -->
+  <!-- from a to b -->
+  <joint name="j1" type="floating">
+    <parent link="a"/>
+    <child link="b"/>
+  </joint>
+</robot>

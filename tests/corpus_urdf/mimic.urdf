@@ -1,0 +1,9 @@
+<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="j1" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <joint name="j2" type="continuous"><parent link="b"/><child link="c"/>
+    <mimic joint="j1" multiplier="1"/>
+  </joint>
+</robot>

@@ -1,0 +1,2 @@
+<robot name="r">
+</robot>
