@@ -151,8 +151,12 @@ def _load_urdf(path: str, options) -> spec.RobotSpec:
     imported = urdf_import.import_urdf(path, options)
     for line in imported.notes:
         print(f"kinegen: note: {path}: {line}", file=sys.stderr)
-    robot = spec.load(path, imported.text.encode(), imported.sha256)
-    return robot
+    # Warnings name the lines of the robot file that `kinegen import` writes.
+    return spec.load(path, imported.text.encode(), imported.sha256, shown=_imported_label(path))
+
+
+def _imported_label(path: str) -> str:
+    return f"{path} (as `kinegen import` writes it)"
 
 
 def _recorded_import(out: Path, urdf: str) -> dict | None:
@@ -232,7 +236,8 @@ def _load_all(paths, args=None) -> list[spec.RobotSpec]:
             recorded = _recorded_import(Path(args.out), path)
         specs.append(_load_urdf(path, _import_options_of(args, recorded)))
     for path, robot in zip(paths, specs):
-        for warning in robot.warnings + tuple(geometry.geometry_warnings(robot, path)):
+        shown = _imported_label(path) if _is_urdf(path) else path
+        for warning in robot.warnings + tuple(geometry.geometry_warnings(robot, shown)):
             print(f"kinegen: warning: {warning}", file=sys.stderr)
     seen = {}
     for path, robot in zip(paths, specs):

@@ -277,7 +277,10 @@ class StructIK:
                     near.ctypes.data_as(dp))
                 assert status >= 0 and np.abs(near - q).max() < 1e-8
             q = robot.random_q(rng, 1)[0]
-            solution, info = module.ik_numeric(robot.fk(q), q + 0.05, params=py_params)
+            start = q + 0.05
+            if self.free is not None:   # its closed-form seed is ik at q_free = start's: T is
+                start[self.free] = q[self.free]     # reachable at q's own, maybe not 0.05 off
+            solution, info = module.ik_numeric(robot.fk(q), start, params=py_params)
             assert solution is not None and info["iterations"] <= 3, info
             assert misses(robot, [solution], robot.fk(q)).max() < 1e-10
 

@@ -48,7 +48,7 @@ def test_convert_keeps_bte_both_ways(path, tmp_path):
     back = _converted(there, original.convention, tmp_path, "_back")
     for converted in (there, back):
         spec = load(str(converted))         # a valid robot file, no warnings added
-        assert spec.warnings == load(str(path)).warnings or not spec.warnings
+        assert len(spec.warnings) == len(load(str(path)).warnings), spec.warnings
         robot = Robot(converted)
         assert robot.convention != original.convention or converted == back
         assert [j["limits"] for j in robot.joints] == [j["limits"] for j in original.joints]

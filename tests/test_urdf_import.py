@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from hypothesis import given, note
+from hypothesis import strategies as st
 
 import urdf_reference
 import verify
@@ -28,6 +29,7 @@ from conftest import ROOT
 from dh_reference import Robot
 from robotgen import generate
 from strategies import budget, drawn_file, robot_files
+from generator.errors import SpecError
 from generator.spec import urdf_import
 
 import pinocchio as pin  # noqa: E402  (the test extra: a missing peer fails, never skips)
@@ -149,31 +151,54 @@ SHIPPED = sorted((ROOT / "robots").glob("*.yaml")) + sorted((ROOT / "robots" / "
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
 def test_a_urdf_written_from_a_shipped_robot_imports_to_the_same_bte(path, tmp_path):
     original = Robot(path)
-    urdf = tmp_path / f"{path.stem}.urdf"
-    urdf.write_text(urdf_reference.urdf_text(original))
-    chain = urdf_reference.Chain(urdf)
     qs = original.random_q(np.random.default_rng(5), SAMPLES)
     want = original.fk_batch(qs)
-    assert np.abs(_pin_fk(urdf, chain, qs) - want).max() < 1e-12 * verify.scale(original)
-    for convention in ("modified", "standard"):
-        written, _ = _import(urdf, tmp_path, convention=convention)
-        assert np.abs(Robot(written).fk_batch(qs) - want).max() < 1e-12 * verify.scale(original)
+    # axis z in every joint frame, then frames turned by quarter turns (axes -z, x, -y...)
+    quarter = urdf_reference.turns(original.ndof, np.random.default_rng(len(path.stem)), False)
+    for tag, turned in (("", None), ("_turned", quarter)):
+        urdf = tmp_path / f"{path.stem}{tag}.urdf"
+        urdf.write_text(urdf_reference.urdf_text(original, turned=turned))
+        chain = urdf_reference.Chain(urdf)
+        assert np.abs(_pin_fk(urdf, chain, qs) - want).max() < 1e-12 * verify.scale(original)
+        for convention in ("modified", "standard"):
+            written, imported = _import(urdf, tmp_path, convention=convention, tag=tag)
+            assert not imported.snaps       # exact quarter turns are written as such
+            assert np.abs(Robot(written).fk_batch(qs) - want).max() < 1e-12 * verify.scale(original)
 
 
 @budget(60)
-@given(drawn=robot_files(max_joints=16))
-def test_a_urdf_written_from_a_drawn_robot_imports_to_the_same_bte(drawn, tmp_path_factory):
+@given(drawn=robot_files(max_joints=16), frames=st.sampled_from(["z", "quarter", "generic"]),
+       seed=st.integers(0, 2 ** 16))
+def test_a_urdf_written_from_a_drawn_robot_imports_to_the_same_bte(drawn, frames, seed,
+                                                                    tmp_path_factory):
+    """Joint frames with axis z, turned by quarter turns (axes along -z, x, ...) or by
+    any rotation (axes in any direction)."""
     directory, path = drawn_file(tmp_path_factory, drawn, "urdf")
     original = Robot(path)
+    turned = None if frames == "z" else urdf_reference.turns(
+        original.ndof, np.random.default_rng(seed), frames == "generic")
     urdf = directory / "robot.urdf"
-    urdf.write_text(urdf_reference.urdf_text(original))
+    urdf.write_text(urdf_reference.urdf_text(original, turned=turned))
     note(urdf.read_text())
     q = original.random_q(np.random.default_rng(len(path.read_text())), 200)
     for convention in ("modified", "standard"):
-        written, _ = _import(urdf, directory, convention=convention)
+        written, imported = _import(urdf, directory, convention=convention)
         note(written.read_text())
         error = np.abs(Robot(written).fk_batch(q) - original.fk_batch(q)).max()
-        assert error < 1e-12 * verify.scale(original), error
+        assert error < 1e-12 * verify.scale(original) + _listed(imported, original), error
+
+
+def _listed(imported, robot) -> float:
+    """What the listed snaps may move the tip by: each length, each angle times the
+    reach. Axes a few 1e-4 rad from parallel leave the feet of their normal to within
+    ~1e-16 L / angle^2 in the URDF's own numbers (3.5e-11 m at 3.5e-4 rad): the import
+    then snaps such a d to 0, and says so."""
+    total = 0.0
+    for line in imported.snaps:
+        size, unit = re.search(r"\(([0-9.e+-]+) (m|rad)\)$", line).groups()
+        assert float(size) <= (1e-9 if unit == "m" else 1e-5), line     # within the tolerances
+        total += float(size) * (1.0 if unit == "m" else robot.reach())
+    return 1.01 * total
 
 
 # -- names, snaps and the command line ---------------------------------------------
@@ -311,3 +336,101 @@ def test_generate_takes_a_urdf_and_check_and_diff_regenerate_it_the_same(tmp_pat
     assert _cli("validate", written).returncode == 0
     diff = _cli("diff", written, out / "ur5")
     assert diff.returncode == 0 and " 0 changed" in diff.stdout
+
+
+@pytest.mark.parametrize("case", REAL, ids=[c[0] for c in REAL])
+def test_without_snaps_a_real_urdf_imports_to_its_raw_chain(case, tmp_path):
+    """--snap-angle 0 --snap-length 0: the numbers as written. Axes within 1e-9 rad of
+    parallel are still parallel rows (their normal would lie kilometres away): the
+    self-check's bound, 1e-9 of the reach; where nothing is listed, 1e-12."""
+    name, base, tip, _ = case
+    path = DATA / f"{name}.urdf"
+    imported = urdf_import.import_urdf(str(path), urdf_import.ImportOptions(
+        base=base, tip=tip, snap_angle=0, snap_length=0))
+    written = tmp_path / "raw.yaml"
+    written.write_text(imported.text)
+    raw = urdf_reference.Chain(path, base, tip)
+    qs = _qs(raw, seed=7, count=300)
+    error = np.abs(Robot(written).fk_batch(qs) - _pin_fk(path, raw, qs)).max()
+    assert error < (1e-12 if not imported.snaps else 1e-9) * raw.reach(), (error, imported.snaps)
+
+
+def _chain_urdf(path: Path, count: int, rpy: str = "0 0 0", axis: str = "0 0 1") -> Path:
+    lines = ['<robot name="chain">', '  <link name="l0"/>']
+    for i in range(count):
+        lines += [f'  <link name="l{i + 1}"/>',
+                  f'  <joint name="j{i + 1}" type="continuous"><parent link="l{i}"/>'
+                  f'<child link="l{i + 1}"/><origin xyz="0.1 0 0" rpy="{rpy}"/>'
+                  f'<axis xyz="{axis}"/></joint>']
+    path.write_text("\n".join(lines + ["</robot>"]) + "\n")
+    return path
+
+
+def test_a_chain_of_more_than_16_moving_joints_is_refused(tmp_path):
+    run = _cli("import", _chain_urdf(tmp_path / "long.urdf", 17))
+    assert run.returncode == 2 and "has 17 moving joints; at most 16" in run.stderr
+
+
+def test_warnings_about_a_urdf_name_the_file_import_writes(tmp_path):
+    """Three coincident axes (x, twisted about x): the rank warning, located in the
+    robot file `kinegen import` writes, not at a line of the URDF."""
+    urdf = _chain_urdf(tmp_path / "coincident.urdf", 3, rpy="1.5707 0 0", axis="1 0 0")
+    run = _cli("validate", urdf)
+    assert run.returncode == 0, run.stderr
+    assert f"{urdf} (as `kinegen import` writes it):" in run.stderr
+    assert "rank 1 < 3 at every configuration" in run.stderr
+    assert "j1_joint" in run.stderr          # j1 is a Bessel function of <math.h>
+
+
+def test_numbers_are_written_as_python_writes_them(tmp_path):
+    text = urdf_import.import_urdf(str(DATA / "so101.urdf"),
+                                   urdf_import.ImportOptions(tip="gripper_frame_link")).text
+    assert "velocity: 10}" in text and "1e1" not in text
+    for number in re.findall(r"(?<![\w.])-?\d[\d.]*(?:e-?\d+)?(?![\w.])", text.split("name:", 1)[1]):
+        python = repr(float(number))        # Python's shortest form that reads back
+        assert number == python.removesuffix(".0").replace("e-0", "e-").replace("e+", "e")
+
+
+def test_regression_nearly_parallel_intersecting_axes_import_to_1e_15(tmp_path):
+    """Axes 1 and 2 0.18 deg apart and meeting (a2 = 0): the feet of their normal by
+    1 - (u1.u2)^2 lost 2.4e-12 m (the suite's first run of the drawn check); by the
+    cross product 3e-15."""
+    text = ("name: drawn\nconvention: modified\nangle_unit: deg\nparameters:\n  l1: 0.183\njoints:\n"
+            "  - {type: revolute, alpha: -135, a: 0.883, d: -l1}\n"
+            "  - {type: prismatic, alpha: 0.18, a: 0, theta: 45, limits: [0.1, 0.4]}\n"
+            "  - {type: revolute, alpha: -135, a: l1 + 0.05, d: 0.183, offset: 180}\n")
+    path = tmp_path / "robot.yaml"
+    path.write_text(text)
+    original = Robot(path)
+    urdf = tmp_path / "robot.urdf"
+    urdf.write_text(urdf_reference.urdf_text(original))
+    q = original.random_q(np.random.default_rng(0), 500)
+    for convention in ("modified", "standard"):
+        written, _ = _import(urdf, tmp_path, convention=convention)
+        error = np.abs(Robot(written).fk_batch(q) - original.fk_batch(q)).max()
+        assert error < 2e-14 * verify.scale(original), error
+
+
+_SMALL = (DATA / "double_pendulum.urdf").read_text()
+
+
+@budget(200)
+@given(cut=st.integers(0, len(_SMALL)), length=st.integers(0, 40),
+       insert=st.text(alphabet='<>/="&;!- \n0123456789.eEnaifNxyzrp', max_size=30))
+def test_any_mangled_urdf_imports_or_gets_a_located_error(cut, length, insert, tmp_path_factory):
+    """A real URDF with a stretch cut out and other text put in: a robot file that
+    matches its chain, or a SpecError naming the file, never another exception."""
+    text = _SMALL[:cut] + insert + _SMALL[cut + length:]
+    note(text)
+    path = tmp_path_factory.mktemp("mangled") / "mangled.urdf"
+    path.write_text(text)
+    try:
+        imported = urdf_import.import_urdf(str(path))
+    except SpecError as exc:
+        assert str(exc).startswith(str(path)), exc
+        return
+    written = path.with_suffix(".yaml")
+    written.write_text(imported.text)
+    chain = urdf_reference.Chain(path, snapped=True)
+    q = _qs(chain, count=20)
+    assert np.abs(Robot(written).fk_batch(q) - np.array([chain.fk(x) for x in q])).max() < 1e-12 * chain.reach()

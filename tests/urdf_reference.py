@@ -145,9 +145,23 @@ def _origin(t) -> str:
     return f'<origin xyz="{xyz}" rpy="{rpy}"/>'
 
 
-def urdf_text(robot, name="written") -> str:
+def turns(count: int, rng, generic: bool):
+    """A rotation per joint: quarter turns (axes along -z, x, -y, ...) or any."""
+    out = []
+    for _ in range(count):
+        if generic:
+            r, p, y = rng.uniform(-math.pi, math.pi, 3)
+        else:
+            r, p, y = (math.pi / 2 * k for k in rng.integers(-2, 3, 3))
+        out.append(rot_z(y) @ rot_y(p) @ rot_x(r))
+    return out
+
+
+def urdf_text(robot, name="written", turned=None) -> str:
     """A URDF of a robot file (a dh_reference.Robot): one joint per DH row, with axis z,
-    the row's constant part in the joint origins, base and tool as fixed joints."""
+    the row's constant part in the joint origins, base and tool as fixed joints.
+    `turned`: a 4x4 rotation M per joint; the joint frame is then turned by M and its
+    axis is M^-1 z (Rz(q) = M Rot(M^-1 z, q) M^-1), the same chain."""
     lines = [f'<robot name="{name}">', '  <link name="base_link"/>']
     pending, link = robot.base, "base_link"
     for i, j in enumerate(robot.joints):
@@ -166,13 +180,18 @@ def urdf_text(robot, name="written") -> str:
                 after = trans(j["a"], 0, 0) @ rot_x(j["alpha"])
             else:
                 after = trans(0, 0, fixed) @ trans(j["a"], 0, 0) @ rot_x(j["alpha"])
+        axis = "0 0 1"
+        if turned is not None:
+            m = turned[i]
+            origin, after = origin @ m, m.T @ after
+            axis = " ".join(repr(float(v)) for v in m[:3, :3].T @ np.array([0.0, 0, 1]))
         kind = "prismatic" if not j["revolute"] else ("revolute" if j["limits"] else "continuous")
         limits = j["limits"] or (-0.5, 0.5)
         limit = (f'<limit lower="{limits[0]!r}" upper="{limits[1]!r}" effort="1" velocity="1"/>'
                  if kind != "continuous" else "")
         lines += [f'  <link name="link{i + 1}"/>',
                   f'  <joint name="j{i + 1}" type="{kind}"><parent link="{link}"/>'
-                  f'<child link="link{i + 1}"/>{_origin(origin)}<axis xyz="0 0 1"/>{limit}</joint>']
+                  f'<child link="link{i + 1}"/>{_origin(origin)}<axis xyz="{axis}"/>{limit}</joint>']
         pending, link = after, f"link{i + 1}"
     lines += ['  <link name="tool"/>',
               f'  <joint name="tool_joint" type="fixed"><parent link="{link}"/><child link="tool"/>'

@@ -414,11 +414,13 @@ class _Loader:
                     tool=self.transform(root.items.get("tool"), "tool"))
 
 
-def load(path: str, data: bytes | None = None, sha256: str | None = None) -> RobotSpec:
+def load(path: str, data: bytes | None = None, sha256: str | None = None,
+         shown: str | None = None) -> RobotSpec:
     """Read and validate one robot file (or `data`, a robot file's text named `path`: an
-    imported URDF, whose own `sha256` is recorded); raises `SpecError` on any problem."""
-    root, data = read(path, data)
-    loader = _Loader(path)
+    imported URDF, whose own `sha256` is recorded, with messages naming `shown`); raises
+    `SpecError` on any problem."""
+    root, data = read(shown or path, data)
+    loader = _Loader(shown or path)
     fields = loader.robot(root)
     return RobotSpec(**fields, source_name=os.path.basename(path),
                      sha256=sha256 or hashlib.sha256(data).hexdigest(),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..errors import SpecError
 from . import urdf_source
+from .load import MAX_JOINTS
 
 
 class Chain:
@@ -85,7 +86,11 @@ class Chain:
                 raise fail("mimic joints are not supported (a mimic joint is not an independent "
                            "DH variable): make it fixed or remove the <mimic>", joint.mimic,
                            joint.name, "mimic")
-        if not any(j.type != "fixed" for j in self.joints):
+        moving = sum(j.type != "fixed" for j in self.joints)
+        if moving > MAX_JOINTS:
+            raise fail(f"the chain from '{base}' to '{tip}' has {moving} moving joints; at most "
+                       f"{MAX_JOINTS} are supported")
+        if not moving:
             raise fail(f"no revolute, continuous or prismatic joint between '{base}' and '{tip}'")
 
     def fail(self, message, line=None, joint=None, field=None) -> SpecError:

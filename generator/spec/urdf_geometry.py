@@ -54,21 +54,22 @@ def pose(xyz, rpy) -> np.ndarray:
 
 
 def short(value: float) -> str:
-    """The shortest decimal within CLEAN of `value` (the extraction's rounding removed)."""
+    """The shortest decimal within CLEAN of `value` (the extraction's rounding removed),
+    as Python writes it (10, 0.0525, 1e-05 as 1e-5)."""
     if value == 0:
         return "0"
+    chosen = value
     for digits in range(1, 18):
-        text = f"{value:.{digits}g}"
-        if abs(float(text) - value) <= CLEAN:
-            return _plain(text)
-    return repr(value)
-
-
-def _plain(text: str) -> str:
-    """1e-05 as 1e-05, 0.5 as 0.5, 2 as 2: a float text the value grammar reads."""
+        candidate = float(f"{value:.{digits}g}")
+        if abs(candidate - value) <= CLEAN:
+            chosen = candidate
+            break
+    text = repr(chosen)
+    if text.endswith(".0"):
+        text = text[:-2]
     if "e" in text:
         mantissa, exponent = text.split("e")
-        return f"{mantissa}e{int(exponent)}"
+        text = f"{mantissa.removesuffix('.0')}e{int(exponent)}"
     return text
 
 
@@ -120,11 +121,13 @@ def _angle_about(a: np.ndarray, b: np.ndarray, axis: np.ndarray) -> float:
 
 def _closest(p1, u1, p2, u2) -> tuple[np.ndarray, np.ndarray]:
     """The feet of the common normal of two non-parallel lines, on line 1 and line 2."""
+    # By the cross product, not 1 - (u1.u2)^2: that cancels for nearly parallel axes
+    # (a twist of 0.003 rad lost 2e-12 m), while |u1 x u2|^2 keeps its relative precision.
     w = p2 - p1
-    b = float(np.dot(u1, u2))
-    den = 1.0 - b * b
-    t1 = (np.dot(w, u1) - b * np.dot(w, u2)) / den
-    t2 = (b * np.dot(w, u1) - np.dot(w, u2)) / den
+    n = np.cross(u1, u2)
+    den = float(np.dot(n, n))
+    t1 = float(np.dot(np.cross(w, u2), n)) / den
+    t2 = float(np.dot(np.cross(w, u1), n)) / den
     return p1 + t1 * u1, p2 + t2 * u2
 
 
