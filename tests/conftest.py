@@ -22,8 +22,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 SHIPPED = sorted((ROOT / "robots").glob("*.yaml"))
 TEST_ROBOTS = sorted((Path(__file__).parent / "robots").glob("*.yaml"))
 ALL_ROBOTS = SHIPPED + TEST_ROBOTS
+# Firmware teams' flags (issue 19): also valid for the C compiled as C++.
+STRICT_BOTH = ["-Wfloat-equal", "-Wcast-qual", "-Wundef", "-Wredundant-decls", "-Wvla",
+               "-Wunused-macros"]
 STRICT = ["-std=c99", "-pedantic-errors", "-Wall", "-Wextra", "-Werror", "-Wconversion",
-          "-Wdouble-promotion", "-Wshadow"]
+          "-Wdouble-promotion", "-Wshadow", *STRICT_BOTH, "-Wstrict-prototypes",
+          "-Wmissing-prototypes"]
 CC = shutil.which("cc") or shutil.which("gcc")
 
 

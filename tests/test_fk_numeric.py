@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import ALL_ROBOTS, CRobot, compile_shared, robot_id
+from conftest import ALL_ROBOTS, STRICT_BOTH, CRobot, compile_shared, robot_id
 from dh_reference import Robot
 
 SAMPLES = 200
@@ -88,7 +88,8 @@ def test_c_compiles_as_cxx(path, generated, tmp_path):
     name = Robot(path).name
     for define in ([], ["-DKINEGEN_USE_FLOAT"]):
         cmd = [cxx, "-x", "c++", "-std=c++11", "-pedantic-errors", "-Wall", "-Wextra", "-Werror",
-               "-Wconversion", "-Wdouble-promotion", "-Wshadow", "-O2", "-c", *define,
+               "-Wconversion", "-Wdouble-promotion", "-Wshadow", *STRICT_BOTH,
+               "-Wmissing-declarations", "-O2", "-c", *define,
                str(generated / name / f"{name}.c"), "-o", str(tmp_path / f"{name}.o")]
         result = subprocess.run(cmd, capture_output=True, text=True)
         assert result.returncode == 0, result.stderr

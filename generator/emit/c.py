@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import sympy
 
 from . import ik_code, numeric_ik
@@ -147,4 +149,20 @@ class CBackend(Backend):
                                            for p in self.context.parameters])
         robot = self.context.robot
         return {f"{robot}.h": render("c/robot.h.j2", **context),
-                f"{robot}.c": render("c/robot.c.j2", **context)}
+                f"{robot}.c": _unused_math_dropped(render("c/robot.c.j2", **context), self.upper)}
+
+
+# The libm table at the top of the .c names every function the templates may call;
+# a robot's code calls some. The others are dropped, as a macro defined and never
+# used fails -Wunused-macros.
+_MATH_DEFINE = re.compile(r"#define (?P<name>[A-Z0-9_]+_(?:TAN|ATAN|ASIN|ACOS|POW|COPYSIGN|FLOOR|CEIL"
+                          r"|ATAN2|SQRT|FABS|COS|SIN)) [a-z0-9]+\n")
+
+
+def _unused_math_dropped(text: str, upper: str) -> str:
+    def keep(match: re.Match) -> str:
+        name = match.group("name")
+        if not name.startswith(upper + "_"):
+            return match.group(0)
+        return match.group(0) if re.search(rf"\b{name}\(", text) else ""
+    return _MATH_DEFINE.sub(keep, text)
