@@ -8,15 +8,14 @@
 #define ANTHROPOMORPHIC_R(x) x##f
 #define ANTHROPOMORPHIC_COS cosf
 #define ANTHROPOMORPHIC_SIN sinf
-#define ANTHROPOMORPHIC_TAN tanf
 #define ANTHROPOMORPHIC_SQRT sqrtf
+#if !defined(ANTHROPOMORPHIC_FAST_ATAN2)    /* else the inline polynomial below */
 #define ANTHROPOMORPHIC_ATAN2 atan2f
-#define ANTHROPOMORPHIC_ASIN asinf
-#define ANTHROPOMORPHIC_ACOS acosf
-#define ANTHROPOMORPHIC_ATAN atanf
-#define ANTHROPOMORPHIC_POW powf
+#endif
 #define ANTHROPOMORPHIC_FABS fabsf
+#if defined(ANTHROPOMORPHIC_FAST_ATAN2)
 #define ANTHROPOMORPHIC_COPYSIGN copysignf
+#endif
 #define ANTHROPOMORPHIC_FLOOR floorf
 #define ANTHROPOMORPHIC_CEIL ceilf
 #define ANTHROPOMORPHIC_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define ANTHROPOMORPHIC_R(x) x
 #define ANTHROPOMORPHIC_COS cos
 #define ANTHROPOMORPHIC_SIN sin
-#define ANTHROPOMORPHIC_TAN tan
 #define ANTHROPOMORPHIC_SQRT sqrt
+#if !defined(ANTHROPOMORPHIC_FAST_ATAN2)    /* else the inline polynomial below */
 #define ANTHROPOMORPHIC_ATAN2 atan2
-#define ANTHROPOMORPHIC_ASIN asin
-#define ANTHROPOMORPHIC_ACOS acos
-#define ANTHROPOMORPHIC_ATAN atan
-#define ANTHROPOMORPHIC_POW pow
+#endif
 #define ANTHROPOMORPHIC_FABS fabs
+#if defined(ANTHROPOMORPHIC_FAST_ATAN2)
 #define ANTHROPOMORPHIC_COPYSIGN copysign
+#endif
 #define ANTHROPOMORPHIC_FLOOR floor
 #define ANTHROPOMORPHIC_CEIL ceil
 #define ANTHROPOMORPHIC_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline anthropomorphic_real anthropomorphic_atan2_poly(anthropomorphic_re
     const anthropomorphic_real num = swap ? ax : ay, den = swap ? ay : ax;
     anthropomorphic_real t, z, r, base = ANTHROPOMORPHIC_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? ANTHROPOMORPHIC_COPYSIGN(ANTHROPOMORPHIC_R(3.14159265358979323846), y) : ANTHROPOMORPHIC_COPYSIGN(ANTHROPOMORPHIC_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ anthropomorphic_real anthropomorphic_fast_atan2(anthropomorphic_real y, anthropo
 {
     return anthropomorphic_atan2_poly(y, x);
 }
-#undef ANTHROPOMORPHIC_ATAN2
 #define ANTHROPOMORPHIC_ATAN2(y, x) anthropomorphic_atan2_poly((y), (x))
 #endif
 
@@ -997,7 +994,7 @@ int anthropomorphic_rot_to_axis_angle(const anthropomorphic_real R[9], anthropom
     anthropomorphic_rot_to_quat(R, quat);
     n = ANTHROPOMORPHIC_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ANTHROPOMORPHIC_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define KR6_R(x) x##f
 #define KR6_COS cosf
 #define KR6_SIN sinf
-#define KR6_TAN tanf
 #define KR6_SQRT sqrtf
+#if !defined(KR6_FAST_ATAN2)    /* else the inline polynomial below */
 #define KR6_ATAN2 atan2f
-#define KR6_ASIN asinf
-#define KR6_ACOS acosf
-#define KR6_ATAN atanf
-#define KR6_POW powf
+#endif
 #define KR6_FABS fabsf
+#if defined(KR6_FAST_ATAN2)
 #define KR6_COPYSIGN copysignf
+#endif
 #define KR6_FLOOR floorf
 #define KR6_CEIL ceilf
 #define KR6_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define KR6_R(x) x
 #define KR6_COS cos
 #define KR6_SIN sin
-#define KR6_TAN tan
 #define KR6_SQRT sqrt
+#if !defined(KR6_FAST_ATAN2)    /* else the inline polynomial below */
 #define KR6_ATAN2 atan2
-#define KR6_ASIN asin
-#define KR6_ACOS acos
-#define KR6_ATAN atan
-#define KR6_POW pow
+#endif
 #define KR6_FABS fabs
+#if defined(KR6_FAST_ATAN2)
 #define KR6_COPYSIGN copysign
+#endif
 #define KR6_FLOOR floor
 #define KR6_CEIL ceil
 #define KR6_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline kr6_real kr6_atan2_poly(kr6_real y, kr6_real x)
     const kr6_real num = swap ? ax : ay, den = swap ? ay : ax;
     kr6_real t, z, r, base = KR6_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? KR6_COPYSIGN(KR6_R(3.14159265358979323846), y) : KR6_COPYSIGN(KR6_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ kr6_real kr6_fast_atan2(kr6_real y, kr6_real x)
 {
     return kr6_atan2_poly(y, x);
 }
-#undef KR6_ATAN2
 #define KR6_ATAN2(y, x) kr6_atan2_poly((y), (x))
 #endif
 
@@ -1131,7 +1128,7 @@ int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta
     kr6_rot_to_quat(R, quat);
     n = KR6_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KR6_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

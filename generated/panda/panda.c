@@ -8,15 +8,14 @@
 #define PANDA_R(x) x##f
 #define PANDA_COS cosf
 #define PANDA_SIN sinf
-#define PANDA_TAN tanf
 #define PANDA_SQRT sqrtf
+#if !defined(PANDA_FAST_ATAN2)    /* else the inline polynomial below */
 #define PANDA_ATAN2 atan2f
-#define PANDA_ASIN asinf
-#define PANDA_ACOS acosf
-#define PANDA_ATAN atanf
-#define PANDA_POW powf
+#endif
 #define PANDA_FABS fabsf
+#if defined(PANDA_FAST_ATAN2)
 #define PANDA_COPYSIGN copysignf
+#endif
 #define PANDA_FLOOR floorf
 #define PANDA_CEIL ceilf
 #define PANDA_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define PANDA_R(x) x
 #define PANDA_COS cos
 #define PANDA_SIN sin
-#define PANDA_TAN tan
 #define PANDA_SQRT sqrt
+#if !defined(PANDA_FAST_ATAN2)    /* else the inline polynomial below */
 #define PANDA_ATAN2 atan2
-#define PANDA_ASIN asin
-#define PANDA_ACOS acos
-#define PANDA_ATAN atan
-#define PANDA_POW pow
+#endif
 #define PANDA_FABS fabs
+#if defined(PANDA_FAST_ATAN2)
 #define PANDA_COPYSIGN copysign
+#endif
 #define PANDA_FLOOR floor
 #define PANDA_CEIL ceil
 #define PANDA_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline panda_real panda_atan2_poly(panda_real y, panda_real x)
     const panda_real num = swap ? ax : ay, den = swap ? ay : ax;
     panda_real t, z, r, base = PANDA_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? PANDA_COPYSIGN(PANDA_R(3.14159265358979323846), y) : PANDA_COPYSIGN(PANDA_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ panda_real panda_fast_atan2(panda_real y, panda_real x)
 {
     return panda_atan2_poly(y, x);
 }
-#undef PANDA_ATAN2
 #define PANDA_ATAN2(y, x) panda_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static panda_real panda_lu_det(panda_real *a, int n)
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (PANDA_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -1470,7 +1467,7 @@ int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_rea
     panda_rot_to_quat(R, quat);
     n = PANDA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * PANDA_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

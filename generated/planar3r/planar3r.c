@@ -8,15 +8,14 @@
 #define PLANAR3R_R(x) x##f
 #define PLANAR3R_COS cosf
 #define PLANAR3R_SIN sinf
-#define PLANAR3R_TAN tanf
 #define PLANAR3R_SQRT sqrtf
+#if !defined(PLANAR3R_FAST_ATAN2)    /* else the inline polynomial below */
 #define PLANAR3R_ATAN2 atan2f
-#define PLANAR3R_ASIN asinf
-#define PLANAR3R_ACOS acosf
-#define PLANAR3R_ATAN atanf
-#define PLANAR3R_POW powf
+#endif
 #define PLANAR3R_FABS fabsf
+#if defined(PLANAR3R_FAST_ATAN2)
 #define PLANAR3R_COPYSIGN copysignf
+#endif
 #define PLANAR3R_FLOOR floorf
 #define PLANAR3R_CEIL ceilf
 #define PLANAR3R_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define PLANAR3R_R(x) x
 #define PLANAR3R_COS cos
 #define PLANAR3R_SIN sin
-#define PLANAR3R_TAN tan
 #define PLANAR3R_SQRT sqrt
+#if !defined(PLANAR3R_FAST_ATAN2)    /* else the inline polynomial below */
 #define PLANAR3R_ATAN2 atan2
-#define PLANAR3R_ASIN asin
-#define PLANAR3R_ACOS acos
-#define PLANAR3R_ATAN atan
-#define PLANAR3R_POW pow
+#endif
 #define PLANAR3R_FABS fabs
+#if defined(PLANAR3R_FAST_ATAN2)
 #define PLANAR3R_COPYSIGN copysign
+#endif
 #define PLANAR3R_FLOOR floor
 #define PLANAR3R_CEIL ceil
 #define PLANAR3R_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline planar3r_real planar3r_atan2_poly(planar3r_real y, planar3r_real x
     const planar3r_real num = swap ? ax : ay, den = swap ? ay : ax;
     planar3r_real t, z, r, base = PLANAR3R_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? PLANAR3R_COPYSIGN(PLANAR3R_R(3.14159265358979323846), y) : PLANAR3R_COPYSIGN(PLANAR3R_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ planar3r_real planar3r_fast_atan2(planar3r_real y, planar3r_real x)
 {
     return planar3r_atan2_poly(y, x);
 }
-#undef PLANAR3R_ATAN2
 #define PLANAR3R_ATAN2(y, x) planar3r_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static planar3r_real planar3r_lu_det(planar3r_real *a, int n)
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (PLANAR3R_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -824,7 +821,7 @@ int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], 
     planar3r_rot_to_quat(R, quat);
     n = PLANAR3R_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * PLANAR3R_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define PUMA560_R(x) x##f
 #define PUMA560_COS cosf
 #define PUMA560_SIN sinf
-#define PUMA560_TAN tanf
 #define PUMA560_SQRT sqrtf
+#if !defined(PUMA560_FAST_ATAN2)    /* else the inline polynomial below */
 #define PUMA560_ATAN2 atan2f
-#define PUMA560_ASIN asinf
-#define PUMA560_ACOS acosf
-#define PUMA560_ATAN atanf
-#define PUMA560_POW powf
+#endif
 #define PUMA560_FABS fabsf
+#if defined(PUMA560_FAST_ATAN2)
 #define PUMA560_COPYSIGN copysignf
+#endif
 #define PUMA560_FLOOR floorf
 #define PUMA560_CEIL ceilf
 #define PUMA560_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define PUMA560_R(x) x
 #define PUMA560_COS cos
 #define PUMA560_SIN sin
-#define PUMA560_TAN tan
 #define PUMA560_SQRT sqrt
+#if !defined(PUMA560_FAST_ATAN2)    /* else the inline polynomial below */
 #define PUMA560_ATAN2 atan2
-#define PUMA560_ASIN asin
-#define PUMA560_ACOS acos
-#define PUMA560_ATAN atan
-#define PUMA560_POW pow
+#endif
 #define PUMA560_FABS fabs
+#if defined(PUMA560_FAST_ATAN2)
 #define PUMA560_COPYSIGN copysign
+#endif
 #define PUMA560_FLOOR floor
 #define PUMA560_CEIL ceil
 #define PUMA560_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline puma560_real puma560_atan2_poly(puma560_real y, puma560_real x)
     const puma560_real num = swap ? ax : ay, den = swap ? ay : ax;
     puma560_real t, z, r, base = PUMA560_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? PUMA560_COPYSIGN(PUMA560_R(3.14159265358979323846), y) : PUMA560_COPYSIGN(PUMA560_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ puma560_real puma560_fast_atan2(puma560_real y, puma560_real x)
 {
     return puma560_atan2_poly(y, x);
 }
-#undef PUMA560_ATAN2
 #define PUMA560_ATAN2(y, x) puma560_atan2_poly((y), (x))
 #endif
 
@@ -1025,7 +1022,7 @@ int puma560_rot_to_axis_angle(const puma560_real R[9], puma560_real axis[3], pum
     puma560_rot_to_quat(R, quat);
     n = PUMA560_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * PUMA560_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define SCARA_R(x) x##f
 #define SCARA_COS cosf
 #define SCARA_SIN sinf
-#define SCARA_TAN tanf
 #define SCARA_SQRT sqrtf
+#if !defined(SCARA_FAST_ATAN2)    /* else the inline polynomial below */
 #define SCARA_ATAN2 atan2f
-#define SCARA_ASIN asinf
-#define SCARA_ACOS acosf
-#define SCARA_ATAN atanf
-#define SCARA_POW powf
+#endif
 #define SCARA_FABS fabsf
+#if defined(SCARA_FAST_ATAN2)
 #define SCARA_COPYSIGN copysignf
+#endif
 #define SCARA_FLOOR floorf
 #define SCARA_CEIL ceilf
 #define SCARA_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define SCARA_R(x) x
 #define SCARA_COS cos
 #define SCARA_SIN sin
-#define SCARA_TAN tan
 #define SCARA_SQRT sqrt
+#if !defined(SCARA_FAST_ATAN2)    /* else the inline polynomial below */
 #define SCARA_ATAN2 atan2
-#define SCARA_ASIN asin
-#define SCARA_ACOS acos
-#define SCARA_ATAN atan
-#define SCARA_POW pow
+#endif
 #define SCARA_FABS fabs
+#if defined(SCARA_FAST_ATAN2)
 #define SCARA_COPYSIGN copysign
+#endif
 #define SCARA_FLOOR floor
 #define SCARA_CEIL ceil
 #define SCARA_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline scara_real scara_atan2_poly(scara_real y, scara_real x)
     const scara_real num = swap ? ax : ay, den = swap ? ay : ax;
     scara_real t, z, r, base = SCARA_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? SCARA_COPYSIGN(SCARA_R(3.14159265358979323846), y) : SCARA_COPYSIGN(SCARA_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ scara_real scara_fast_atan2(scara_real y, scara_real x)
 {
     return scara_atan2_poly(y, x);
 }
-#undef SCARA_ATAN2
 #define SCARA_ATAN2(y, x) scara_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static scara_real scara_lu_det(scara_real *a, int n)
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (SCARA_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -822,7 +819,7 @@ int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_rea
     scara_rot_to_quat(R, quat);
     n = SCARA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * SCARA_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define STANFORD_R(x) x##f
 #define STANFORD_COS cosf
 #define STANFORD_SIN sinf
-#define STANFORD_TAN tanf
 #define STANFORD_SQRT sqrtf
+#if !defined(STANFORD_FAST_ATAN2)    /* else the inline polynomial below */
 #define STANFORD_ATAN2 atan2f
-#define STANFORD_ASIN asinf
-#define STANFORD_ACOS acosf
-#define STANFORD_ATAN atanf
-#define STANFORD_POW powf
+#endif
 #define STANFORD_FABS fabsf
+#if defined(STANFORD_FAST_ATAN2)
 #define STANFORD_COPYSIGN copysignf
+#endif
 #define STANFORD_FLOOR floorf
 #define STANFORD_CEIL ceilf
 #define STANFORD_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define STANFORD_R(x) x
 #define STANFORD_COS cos
 #define STANFORD_SIN sin
-#define STANFORD_TAN tan
 #define STANFORD_SQRT sqrt
+#if !defined(STANFORD_FAST_ATAN2)    /* else the inline polynomial below */
 #define STANFORD_ATAN2 atan2
-#define STANFORD_ASIN asin
-#define STANFORD_ACOS acos
-#define STANFORD_ATAN atan
-#define STANFORD_POW pow
+#endif
 #define STANFORD_FABS fabs
+#if defined(STANFORD_FAST_ATAN2)
 #define STANFORD_COPYSIGN copysign
+#endif
 #define STANFORD_FLOOR floor
 #define STANFORD_CEIL ceil
 #define STANFORD_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline stanford_real stanford_atan2_poly(stanford_real y, stanford_real x
     const stanford_real num = swap ? ax : ay, den = swap ? ay : ax;
     stanford_real t, z, r, base = STANFORD_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? STANFORD_COPYSIGN(STANFORD_R(3.14159265358979323846), y) : STANFORD_COPYSIGN(STANFORD_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ stanford_real stanford_fast_atan2(stanford_real y, stanford_real x)
 {
     return stanford_atan2_poly(y, x);
 }
-#undef STANFORD_ATAN2
 #define STANFORD_ATAN2(y, x) stanford_atan2_poly((y), (x))
 #endif
 
@@ -1021,7 +1018,7 @@ int stanford_rot_to_axis_angle(const stanford_real R[9], stanford_real axis[3], 
     stanford_rot_to_quat(R, quat);
     n = STANFORD_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * STANFORD_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

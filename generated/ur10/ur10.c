@@ -8,15 +8,14 @@
 #define UR10_R(x) x##f
 #define UR10_COS cosf
 #define UR10_SIN sinf
-#define UR10_TAN tanf
 #define UR10_SQRT sqrtf
+#if !defined(UR10_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR10_ATAN2 atan2f
-#define UR10_ASIN asinf
-#define UR10_ACOS acosf
-#define UR10_ATAN atanf
-#define UR10_POW powf
+#endif
 #define UR10_FABS fabsf
+#if defined(UR10_FAST_ATAN2)
 #define UR10_COPYSIGN copysignf
+#endif
 #define UR10_FLOOR floorf
 #define UR10_CEIL ceilf
 #define UR10_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define UR10_R(x) x
 #define UR10_COS cos
 #define UR10_SIN sin
-#define UR10_TAN tan
 #define UR10_SQRT sqrt
+#if !defined(UR10_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR10_ATAN2 atan2
-#define UR10_ASIN asin
-#define UR10_ACOS acos
-#define UR10_ATAN atan
-#define UR10_POW pow
+#endif
 #define UR10_FABS fabs
+#if defined(UR10_FAST_ATAN2)
 #define UR10_COPYSIGN copysign
+#endif
 #define UR10_FLOOR floor
 #define UR10_CEIL ceil
 #define UR10_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline ur10_real ur10_atan2_poly(ur10_real y, ur10_real x)
     const ur10_real num = swap ? ax : ay, den = swap ? ay : ax;
     ur10_real t, z, r, base = UR10_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UR10_COPYSIGN(UR10_R(3.14159265358979323846), y) : UR10_COPYSIGN(UR10_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ ur10_real ur10_fast_atan2(ur10_real y, ur10_real x)
 {
     return ur10_atan2_poly(y, x);
 }
-#undef UR10_ATAN2
 #define UR10_ATAN2(y, x) ur10_atan2_poly((y), (x))
 #endif
 
@@ -1135,7 +1132,7 @@ int ur10_rot_to_axis_angle(const ur10_real R[9], ur10_real axis[3], ur10_real *t
     ur10_rot_to_quat(R, quat);
     n = UR10_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UR10_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define UR10E_R(x) x##f
 #define UR10E_COS cosf
 #define UR10E_SIN sinf
-#define UR10E_TAN tanf
 #define UR10E_SQRT sqrtf
+#if !defined(UR10E_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR10E_ATAN2 atan2f
-#define UR10E_ASIN asinf
-#define UR10E_ACOS acosf
-#define UR10E_ATAN atanf
-#define UR10E_POW powf
+#endif
 #define UR10E_FABS fabsf
+#if defined(UR10E_FAST_ATAN2)
 #define UR10E_COPYSIGN copysignf
+#endif
 #define UR10E_FLOOR floorf
 #define UR10E_CEIL ceilf
 #define UR10E_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define UR10E_R(x) x
 #define UR10E_COS cos
 #define UR10E_SIN sin
-#define UR10E_TAN tan
 #define UR10E_SQRT sqrt
+#if !defined(UR10E_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR10E_ATAN2 atan2
-#define UR10E_ASIN asin
-#define UR10E_ACOS acos
-#define UR10E_ATAN atan
-#define UR10E_POW pow
+#endif
 #define UR10E_FABS fabs
+#if defined(UR10E_FAST_ATAN2)
 #define UR10E_COPYSIGN copysign
+#endif
 #define UR10E_FLOOR floor
 #define UR10E_CEIL ceil
 #define UR10E_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline ur10e_real ur10e_atan2_poly(ur10e_real y, ur10e_real x)
     const ur10e_real num = swap ? ax : ay, den = swap ? ay : ax;
     ur10e_real t, z, r, base = UR10E_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UR10E_COPYSIGN(UR10E_R(3.14159265358979323846), y) : UR10E_COPYSIGN(UR10E_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ ur10e_real ur10e_fast_atan2(ur10e_real y, ur10e_real x)
 {
     return ur10e_atan2_poly(y, x);
 }
-#undef UR10E_ATAN2
 #define UR10E_ATAN2(y, x) ur10e_atan2_poly((y), (x))
 #endif
 
@@ -1135,7 +1132,7 @@ int ur10e_rot_to_axis_angle(const ur10e_real R[9], ur10e_real axis[3], ur10e_rea
     ur10e_rot_to_quat(R, quat);
     n = UR10E_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UR10E_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

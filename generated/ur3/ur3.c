@@ -8,15 +8,14 @@
 #define UR3_R(x) x##f
 #define UR3_COS cosf
 #define UR3_SIN sinf
-#define UR3_TAN tanf
 #define UR3_SQRT sqrtf
+#if !defined(UR3_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR3_ATAN2 atan2f
-#define UR3_ASIN asinf
-#define UR3_ACOS acosf
-#define UR3_ATAN atanf
-#define UR3_POW powf
+#endif
 #define UR3_FABS fabsf
+#if defined(UR3_FAST_ATAN2)
 #define UR3_COPYSIGN copysignf
+#endif
 #define UR3_FLOOR floorf
 #define UR3_CEIL ceilf
 #define UR3_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define UR3_R(x) x
 #define UR3_COS cos
 #define UR3_SIN sin
-#define UR3_TAN tan
 #define UR3_SQRT sqrt
+#if !defined(UR3_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR3_ATAN2 atan2
-#define UR3_ASIN asin
-#define UR3_ACOS acos
-#define UR3_ATAN atan
-#define UR3_POW pow
+#endif
 #define UR3_FABS fabs
+#if defined(UR3_FAST_ATAN2)
 #define UR3_COPYSIGN copysign
+#endif
 #define UR3_FLOOR floor
 #define UR3_CEIL ceil
 #define UR3_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline ur3_real ur3_atan2_poly(ur3_real y, ur3_real x)
     const ur3_real num = swap ? ax : ay, den = swap ? ay : ax;
     ur3_real t, z, r, base = UR3_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UR3_COPYSIGN(UR3_R(3.14159265358979323846), y) : UR3_COPYSIGN(UR3_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ ur3_real ur3_fast_atan2(ur3_real y, ur3_real x)
 {
     return ur3_atan2_poly(y, x);
 }
-#undef UR3_ATAN2
 #define UR3_ATAN2(y, x) ur3_atan2_poly((y), (x))
 #endif
 
@@ -1135,7 +1132,7 @@ int ur3_rot_to_axis_angle(const ur3_real R[9], ur3_real axis[3], ur3_real *theta
     ur3_rot_to_quat(R, quat);
     n = UR3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UR3_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

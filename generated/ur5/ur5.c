@@ -8,15 +8,14 @@
 #define UR5_R(x) x##f
 #define UR5_COS cosf
 #define UR5_SIN sinf
-#define UR5_TAN tanf
 #define UR5_SQRT sqrtf
+#if !defined(UR5_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR5_ATAN2 atan2f
-#define UR5_ASIN asinf
-#define UR5_ACOS acosf
-#define UR5_ATAN atanf
-#define UR5_POW powf
+#endif
 #define UR5_FABS fabsf
+#if defined(UR5_FAST_ATAN2)
 #define UR5_COPYSIGN copysignf
+#endif
 #define UR5_FLOOR floorf
 #define UR5_CEIL ceilf
 #define UR5_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define UR5_R(x) x
 #define UR5_COS cos
 #define UR5_SIN sin
-#define UR5_TAN tan
 #define UR5_SQRT sqrt
+#if !defined(UR5_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR5_ATAN2 atan2
-#define UR5_ASIN asin
-#define UR5_ACOS acos
-#define UR5_ATAN atan
-#define UR5_POW pow
+#endif
 #define UR5_FABS fabs
+#if defined(UR5_FAST_ATAN2)
 #define UR5_COPYSIGN copysign
+#endif
 #define UR5_FLOOR floor
 #define UR5_CEIL ceil
 #define UR5_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline ur5_real ur5_atan2_poly(ur5_real y, ur5_real x)
     const ur5_real num = swap ? ax : ay, den = swap ? ay : ax;
     ur5_real t, z, r, base = UR5_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UR5_COPYSIGN(UR5_R(3.14159265358979323846), y) : UR5_COPYSIGN(UR5_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ ur5_real ur5_fast_atan2(ur5_real y, ur5_real x)
 {
     return ur5_atan2_poly(y, x);
 }
-#undef UR5_ATAN2
 #define UR5_ATAN2(y, x) ur5_atan2_poly((y), (x))
 #endif
 
@@ -1135,7 +1132,7 @@ int ur5_rot_to_axis_angle(const ur5_real R[9], ur5_real axis[3], ur5_real *theta
     ur5_rot_to_quat(R, quat);
     n = UR5_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UR5_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

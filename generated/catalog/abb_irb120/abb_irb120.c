@@ -8,15 +8,14 @@
 #define ABB_IRB120_R(x) x##f
 #define ABB_IRB120_COS cosf
 #define ABB_IRB120_SIN sinf
-#define ABB_IRB120_TAN tanf
 #define ABB_IRB120_SQRT sqrtf
+#if !defined(ABB_IRB120_FAST_ATAN2)    /* else the inline polynomial below */
 #define ABB_IRB120_ATAN2 atan2f
-#define ABB_IRB120_ASIN asinf
-#define ABB_IRB120_ACOS acosf
-#define ABB_IRB120_ATAN atanf
-#define ABB_IRB120_POW powf
+#endif
 #define ABB_IRB120_FABS fabsf
+#if defined(ABB_IRB120_FAST_ATAN2)
 #define ABB_IRB120_COPYSIGN copysignf
+#endif
 #define ABB_IRB120_FLOOR floorf
 #define ABB_IRB120_CEIL ceilf
 #define ABB_IRB120_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define ABB_IRB120_R(x) x
 #define ABB_IRB120_COS cos
 #define ABB_IRB120_SIN sin
-#define ABB_IRB120_TAN tan
 #define ABB_IRB120_SQRT sqrt
+#if !defined(ABB_IRB120_FAST_ATAN2)    /* else the inline polynomial below */
 #define ABB_IRB120_ATAN2 atan2
-#define ABB_IRB120_ASIN asin
-#define ABB_IRB120_ACOS acos
-#define ABB_IRB120_ATAN atan
-#define ABB_IRB120_POW pow
+#endif
 #define ABB_IRB120_FABS fabs
+#if defined(ABB_IRB120_FAST_ATAN2)
 #define ABB_IRB120_COPYSIGN copysign
+#endif
 #define ABB_IRB120_FLOOR floor
 #define ABB_IRB120_CEIL ceil
 #define ABB_IRB120_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline abb_irb120_real abb_irb120_atan2_poly(abb_irb120_real y, abb_irb12
     const abb_irb120_real num = swap ? ax : ay, den = swap ? ay : ax;
     abb_irb120_real t, z, r, base = ABB_IRB120_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? ABB_IRB120_COPYSIGN(ABB_IRB120_R(3.14159265358979323846), y) : ABB_IRB120_COPYSIGN(ABB_IRB120_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ abb_irb120_real abb_irb120_fast_atan2(abb_irb120_real y, abb_irb120_real x)
 {
     return abb_irb120_atan2_poly(y, x);
 }
-#undef ABB_IRB120_ATAN2
 #define ABB_IRB120_ATAN2(y, x) abb_irb120_atan2_poly((y), (x))
 #endif
 
@@ -1121,7 +1118,7 @@ int abb_irb120_rot_to_axis_angle(const abb_irb120_real R[9], abb_irb120_real axi
     abb_irb120_rot_to_quat(R, quat);
     n = ABB_IRB120_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ABB_IRB120_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

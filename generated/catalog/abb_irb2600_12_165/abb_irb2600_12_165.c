@@ -8,15 +8,14 @@
 #define ABB_IRB2600_12_165_R(x) x##f
 #define ABB_IRB2600_12_165_COS cosf
 #define ABB_IRB2600_12_165_SIN sinf
-#define ABB_IRB2600_12_165_TAN tanf
 #define ABB_IRB2600_12_165_SQRT sqrtf
+#if !defined(ABB_IRB2600_12_165_FAST_ATAN2)    /* else the inline polynomial below */
 #define ABB_IRB2600_12_165_ATAN2 atan2f
-#define ABB_IRB2600_12_165_ASIN asinf
-#define ABB_IRB2600_12_165_ACOS acosf
-#define ABB_IRB2600_12_165_ATAN atanf
-#define ABB_IRB2600_12_165_POW powf
+#endif
 #define ABB_IRB2600_12_165_FABS fabsf
+#if defined(ABB_IRB2600_12_165_FAST_ATAN2)
 #define ABB_IRB2600_12_165_COPYSIGN copysignf
+#endif
 #define ABB_IRB2600_12_165_FLOOR floorf
 #define ABB_IRB2600_12_165_CEIL ceilf
 #define ABB_IRB2600_12_165_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define ABB_IRB2600_12_165_R(x) x
 #define ABB_IRB2600_12_165_COS cos
 #define ABB_IRB2600_12_165_SIN sin
-#define ABB_IRB2600_12_165_TAN tan
 #define ABB_IRB2600_12_165_SQRT sqrt
+#if !defined(ABB_IRB2600_12_165_FAST_ATAN2)    /* else the inline polynomial below */
 #define ABB_IRB2600_12_165_ATAN2 atan2
-#define ABB_IRB2600_12_165_ASIN asin
-#define ABB_IRB2600_12_165_ACOS acos
-#define ABB_IRB2600_12_165_ATAN atan
-#define ABB_IRB2600_12_165_POW pow
+#endif
 #define ABB_IRB2600_12_165_FABS fabs
+#if defined(ABB_IRB2600_12_165_FAST_ATAN2)
 #define ABB_IRB2600_12_165_COPYSIGN copysign
+#endif
 #define ABB_IRB2600_12_165_FLOOR floor
 #define ABB_IRB2600_12_165_CEIL ceil
 #define ABB_IRB2600_12_165_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline abb_irb2600_12_165_real abb_irb2600_12_165_atan2_poly(abb_irb2600_
     const abb_irb2600_12_165_real num = swap ? ax : ay, den = swap ? ay : ax;
     abb_irb2600_12_165_real t, z, r, base = ABB_IRB2600_12_165_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? ABB_IRB2600_12_165_COPYSIGN(ABB_IRB2600_12_165_R(3.14159265358979323846), y) : ABB_IRB2600_12_165_COPYSIGN(ABB_IRB2600_12_165_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ abb_irb2600_12_165_real abb_irb2600_12_165_fast_atan2(abb_irb2600_12_165_real y,
 {
     return abb_irb2600_12_165_atan2_poly(y, x);
 }
-#undef ABB_IRB2600_12_165_ATAN2
 #define ABB_IRB2600_12_165_ATAN2(y, x) abb_irb2600_12_165_atan2_poly((y), (x))
 #endif
 
@@ -1132,7 +1129,7 @@ int abb_irb2600_12_165_rot_to_axis_angle(const abb_irb2600_12_165_real R[9], abb
     abb_irb2600_12_165_rot_to_quat(R, quat);
     n = ABB_IRB2600_12_165_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ABB_IRB2600_12_165_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define ABB_IRB6700_200_260_R(x) x##f
 #define ABB_IRB6700_200_260_COS cosf
 #define ABB_IRB6700_200_260_SIN sinf
-#define ABB_IRB6700_200_260_TAN tanf
 #define ABB_IRB6700_200_260_SQRT sqrtf
+#if !defined(ABB_IRB6700_200_260_FAST_ATAN2)    /* else the inline polynomial below */
 #define ABB_IRB6700_200_260_ATAN2 atan2f
-#define ABB_IRB6700_200_260_ASIN asinf
-#define ABB_IRB6700_200_260_ACOS acosf
-#define ABB_IRB6700_200_260_ATAN atanf
-#define ABB_IRB6700_200_260_POW powf
+#endif
 #define ABB_IRB6700_200_260_FABS fabsf
+#if defined(ABB_IRB6700_200_260_FAST_ATAN2)
 #define ABB_IRB6700_200_260_COPYSIGN copysignf
+#endif
 #define ABB_IRB6700_200_260_FLOOR floorf
 #define ABB_IRB6700_200_260_CEIL ceilf
 #define ABB_IRB6700_200_260_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define ABB_IRB6700_200_260_R(x) x
 #define ABB_IRB6700_200_260_COS cos
 #define ABB_IRB6700_200_260_SIN sin
-#define ABB_IRB6700_200_260_TAN tan
 #define ABB_IRB6700_200_260_SQRT sqrt
+#if !defined(ABB_IRB6700_200_260_FAST_ATAN2)    /* else the inline polynomial below */
 #define ABB_IRB6700_200_260_ATAN2 atan2
-#define ABB_IRB6700_200_260_ASIN asin
-#define ABB_IRB6700_200_260_ACOS acos
-#define ABB_IRB6700_200_260_ATAN atan
-#define ABB_IRB6700_200_260_POW pow
+#endif
 #define ABB_IRB6700_200_260_FABS fabs
+#if defined(ABB_IRB6700_200_260_FAST_ATAN2)
 #define ABB_IRB6700_200_260_COPYSIGN copysign
+#endif
 #define ABB_IRB6700_200_260_FLOOR floor
 #define ABB_IRB6700_200_260_CEIL ceil
 #define ABB_IRB6700_200_260_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline abb_irb6700_200_260_real abb_irb6700_200_260_atan2_poly(abb_irb670
     const abb_irb6700_200_260_real num = swap ? ax : ay, den = swap ? ay : ax;
     abb_irb6700_200_260_real t, z, r, base = ABB_IRB6700_200_260_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? ABB_IRB6700_200_260_COPYSIGN(ABB_IRB6700_200_260_R(3.14159265358979323846), y) : ABB_IRB6700_200_260_COPYSIGN(ABB_IRB6700_200_260_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ abb_irb6700_200_260_real abb_irb6700_200_260_fast_atan2(abb_irb6700_200_260_real
 {
     return abb_irb6700_200_260_atan2_poly(y, x);
 }
-#undef ABB_IRB6700_200_260_ATAN2
 #define ABB_IRB6700_200_260_ATAN2(y, x) abb_irb6700_200_260_atan2_poly((y), (x))
 #endif
 
@@ -1132,7 +1129,7 @@ int abb_irb6700_200_260_rot_to_axis_angle(const abb_irb6700_200_260_real R[9], a
     abb_irb6700_200_260_rot_to_quat(R, quat);
     n = ABB_IRB6700_200_260_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ABB_IRB6700_200_260_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define DENSO_VS060_R(x) x##f
 #define DENSO_VS060_COS cosf
 #define DENSO_VS060_SIN sinf
-#define DENSO_VS060_TAN tanf
 #define DENSO_VS060_SQRT sqrtf
+#if !defined(DENSO_VS060_FAST_ATAN2)    /* else the inline polynomial below */
 #define DENSO_VS060_ATAN2 atan2f
-#define DENSO_VS060_ASIN asinf
-#define DENSO_VS060_ACOS acosf
-#define DENSO_VS060_ATAN atanf
-#define DENSO_VS060_POW powf
+#endif
 #define DENSO_VS060_FABS fabsf
+#if defined(DENSO_VS060_FAST_ATAN2)
 #define DENSO_VS060_COPYSIGN copysignf
+#endif
 #define DENSO_VS060_FLOOR floorf
 #define DENSO_VS060_CEIL ceilf
 #define DENSO_VS060_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define DENSO_VS060_R(x) x
 #define DENSO_VS060_COS cos
 #define DENSO_VS060_SIN sin
-#define DENSO_VS060_TAN tan
 #define DENSO_VS060_SQRT sqrt
+#if !defined(DENSO_VS060_FAST_ATAN2)    /* else the inline polynomial below */
 #define DENSO_VS060_ATAN2 atan2
-#define DENSO_VS060_ASIN asin
-#define DENSO_VS060_ACOS acos
-#define DENSO_VS060_ATAN atan
-#define DENSO_VS060_POW pow
+#endif
 #define DENSO_VS060_FABS fabs
+#if defined(DENSO_VS060_FAST_ATAN2)
 #define DENSO_VS060_COPYSIGN copysign
+#endif
 #define DENSO_VS060_FLOOR floor
 #define DENSO_VS060_CEIL ceil
 #define DENSO_VS060_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline denso_vs060_real denso_vs060_atan2_poly(denso_vs060_real y, denso_
     const denso_vs060_real num = swap ? ax : ay, den = swap ? ay : ax;
     denso_vs060_real t, z, r, base = DENSO_VS060_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? DENSO_VS060_COPYSIGN(DENSO_VS060_R(3.14159265358979323846), y) : DENSO_VS060_COPYSIGN(DENSO_VS060_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ denso_vs060_real denso_vs060_fast_atan2(denso_vs060_real y, denso_vs060_real x)
 {
     return denso_vs060_atan2_poly(y, x);
 }
-#undef DENSO_VS060_ATAN2
 #define DENSO_VS060_ATAN2(y, x) denso_vs060_atan2_poly((y), (x))
 #endif
 
@@ -1123,7 +1120,7 @@ int denso_vs060_rot_to_axis_angle(const denso_vs060_real R[9], denso_vs060_real 
     denso_vs060_rot_to_quat(R, quat);
     n = DENSO_VS060_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * DENSO_VS060_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

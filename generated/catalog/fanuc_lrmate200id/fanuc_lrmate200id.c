@@ -8,15 +8,14 @@
 #define FANUC_LRMATE200ID_R(x) x##f
 #define FANUC_LRMATE200ID_COS cosf
 #define FANUC_LRMATE200ID_SIN sinf
-#define FANUC_LRMATE200ID_TAN tanf
 #define FANUC_LRMATE200ID_SQRT sqrtf
+#if !defined(FANUC_LRMATE200ID_FAST_ATAN2)    /* else the inline polynomial below */
 #define FANUC_LRMATE200ID_ATAN2 atan2f
-#define FANUC_LRMATE200ID_ASIN asinf
-#define FANUC_LRMATE200ID_ACOS acosf
-#define FANUC_LRMATE200ID_ATAN atanf
-#define FANUC_LRMATE200ID_POW powf
+#endif
 #define FANUC_LRMATE200ID_FABS fabsf
+#if defined(FANUC_LRMATE200ID_FAST_ATAN2)
 #define FANUC_LRMATE200ID_COPYSIGN copysignf
+#endif
 #define FANUC_LRMATE200ID_FLOOR floorf
 #define FANUC_LRMATE200ID_CEIL ceilf
 #define FANUC_LRMATE200ID_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define FANUC_LRMATE200ID_R(x) x
 #define FANUC_LRMATE200ID_COS cos
 #define FANUC_LRMATE200ID_SIN sin
-#define FANUC_LRMATE200ID_TAN tan
 #define FANUC_LRMATE200ID_SQRT sqrt
+#if !defined(FANUC_LRMATE200ID_FAST_ATAN2)    /* else the inline polynomial below */
 #define FANUC_LRMATE200ID_ATAN2 atan2
-#define FANUC_LRMATE200ID_ASIN asin
-#define FANUC_LRMATE200ID_ACOS acos
-#define FANUC_LRMATE200ID_ATAN atan
-#define FANUC_LRMATE200ID_POW pow
+#endif
 #define FANUC_LRMATE200ID_FABS fabs
+#if defined(FANUC_LRMATE200ID_FAST_ATAN2)
 #define FANUC_LRMATE200ID_COPYSIGN copysign
+#endif
 #define FANUC_LRMATE200ID_FLOOR floor
 #define FANUC_LRMATE200ID_CEIL ceil
 #define FANUC_LRMATE200ID_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline fanuc_lrmate200id_real fanuc_lrmate200id_atan2_poly(fanuc_lrmate20
     const fanuc_lrmate200id_real num = swap ? ax : ay, den = swap ? ay : ax;
     fanuc_lrmate200id_real t, z, r, base = FANUC_LRMATE200ID_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? FANUC_LRMATE200ID_COPYSIGN(FANUC_LRMATE200ID_R(3.14159265358979323846), y) : FANUC_LRMATE200ID_COPYSIGN(FANUC_LRMATE200ID_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ fanuc_lrmate200id_real fanuc_lrmate200id_fast_atan2(fanuc_lrmate200id_real y, fa
 {
     return fanuc_lrmate200id_atan2_poly(y, x);
 }
-#undef FANUC_LRMATE200ID_ATAN2
 #define FANUC_LRMATE200ID_ATAN2(y, x) fanuc_lrmate200id_atan2_poly((y), (x))
 #endif
 
@@ -1188,7 +1185,7 @@ int fanuc_lrmate200id_rot_to_axis_angle(const fanuc_lrmate200id_real R[9], fanuc
     fanuc_lrmate200id_rot_to_quat(R, quat);
     n = FANUC_LRMATE200ID_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * FANUC_LRMATE200ID_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

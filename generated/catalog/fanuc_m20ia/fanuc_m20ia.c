@@ -8,15 +8,14 @@
 #define FANUC_M20IA_R(x) x##f
 #define FANUC_M20IA_COS cosf
 #define FANUC_M20IA_SIN sinf
-#define FANUC_M20IA_TAN tanf
 #define FANUC_M20IA_SQRT sqrtf
+#if !defined(FANUC_M20IA_FAST_ATAN2)    /* else the inline polynomial below */
 #define FANUC_M20IA_ATAN2 atan2f
-#define FANUC_M20IA_ASIN asinf
-#define FANUC_M20IA_ACOS acosf
-#define FANUC_M20IA_ATAN atanf
-#define FANUC_M20IA_POW powf
+#endif
 #define FANUC_M20IA_FABS fabsf
+#if defined(FANUC_M20IA_FAST_ATAN2)
 #define FANUC_M20IA_COPYSIGN copysignf
+#endif
 #define FANUC_M20IA_FLOOR floorf
 #define FANUC_M20IA_CEIL ceilf
 #define FANUC_M20IA_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define FANUC_M20IA_R(x) x
 #define FANUC_M20IA_COS cos
 #define FANUC_M20IA_SIN sin
-#define FANUC_M20IA_TAN tan
 #define FANUC_M20IA_SQRT sqrt
+#if !defined(FANUC_M20IA_FAST_ATAN2)    /* else the inline polynomial below */
 #define FANUC_M20IA_ATAN2 atan2
-#define FANUC_M20IA_ASIN asin
-#define FANUC_M20IA_ACOS acos
-#define FANUC_M20IA_ATAN atan
-#define FANUC_M20IA_POW pow
+#endif
 #define FANUC_M20IA_FABS fabs
+#if defined(FANUC_M20IA_FAST_ATAN2)
 #define FANUC_M20IA_COPYSIGN copysign
+#endif
 #define FANUC_M20IA_FLOOR floor
 #define FANUC_M20IA_CEIL ceil
 #define FANUC_M20IA_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline fanuc_m20ia_real fanuc_m20ia_atan2_poly(fanuc_m20ia_real y, fanuc_
     const fanuc_m20ia_real num = swap ? ax : ay, den = swap ? ay : ax;
     fanuc_m20ia_real t, z, r, base = FANUC_M20IA_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? FANUC_M20IA_COPYSIGN(FANUC_M20IA_R(3.14159265358979323846), y) : FANUC_M20IA_COPYSIGN(FANUC_M20IA_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ fanuc_m20ia_real fanuc_m20ia_fast_atan2(fanuc_m20ia_real y, fanuc_m20ia_real x)
 {
     return fanuc_m20ia_atan2_poly(y, x);
 }
-#undef FANUC_M20IA_ATAN2
 #define FANUC_M20IA_ATAN2(y, x) fanuc_m20ia_atan2_poly((y), (x))
 #endif
 
@@ -1188,7 +1185,7 @@ int fanuc_m20ia_rot_to_axis_angle(const fanuc_m20ia_real R[9], fanuc_m20ia_real 
     fanuc_m20ia_rot_to_quat(R, quat);
     n = FANUC_M20IA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * FANUC_M20IA_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

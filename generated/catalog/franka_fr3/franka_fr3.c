@@ -8,15 +8,14 @@
 #define FRANKA_FR3_R(x) x##f
 #define FRANKA_FR3_COS cosf
 #define FRANKA_FR3_SIN sinf
-#define FRANKA_FR3_TAN tanf
 #define FRANKA_FR3_SQRT sqrtf
+#if !defined(FRANKA_FR3_FAST_ATAN2)    /* else the inline polynomial below */
 #define FRANKA_FR3_ATAN2 atan2f
-#define FRANKA_FR3_ASIN asinf
-#define FRANKA_FR3_ACOS acosf
-#define FRANKA_FR3_ATAN atanf
-#define FRANKA_FR3_POW powf
+#endif
 #define FRANKA_FR3_FABS fabsf
+#if defined(FRANKA_FR3_FAST_ATAN2)
 #define FRANKA_FR3_COPYSIGN copysignf
+#endif
 #define FRANKA_FR3_FLOOR floorf
 #define FRANKA_FR3_CEIL ceilf
 #define FRANKA_FR3_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define FRANKA_FR3_R(x) x
 #define FRANKA_FR3_COS cos
 #define FRANKA_FR3_SIN sin
-#define FRANKA_FR3_TAN tan
 #define FRANKA_FR3_SQRT sqrt
+#if !defined(FRANKA_FR3_FAST_ATAN2)    /* else the inline polynomial below */
 #define FRANKA_FR3_ATAN2 atan2
-#define FRANKA_FR3_ASIN asin
-#define FRANKA_FR3_ACOS acos
-#define FRANKA_FR3_ATAN atan
-#define FRANKA_FR3_POW pow
+#endif
 #define FRANKA_FR3_FABS fabs
+#if defined(FRANKA_FR3_FAST_ATAN2)
 #define FRANKA_FR3_COPYSIGN copysign
+#endif
 #define FRANKA_FR3_FLOOR floor
 #define FRANKA_FR3_CEIL ceil
 #define FRANKA_FR3_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline franka_fr3_real franka_fr3_atan2_poly(franka_fr3_real y, franka_fr
     const franka_fr3_real num = swap ? ax : ay, den = swap ? ay : ax;
     franka_fr3_real t, z, r, base = FRANKA_FR3_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? FRANKA_FR3_COPYSIGN(FRANKA_FR3_R(3.14159265358979323846), y) : FRANKA_FR3_COPYSIGN(FRANKA_FR3_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ franka_fr3_real franka_fr3_fast_atan2(franka_fr3_real y, franka_fr3_real x)
 {
     return franka_fr3_atan2_poly(y, x);
 }
-#undef FRANKA_FR3_ATAN2
 #define FRANKA_FR3_ATAN2(y, x) franka_fr3_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static franka_fr3_real franka_fr3_lu_det(franka_fr3_real *a, int n)
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (FRANKA_FR3_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -1470,7 +1467,7 @@ int franka_fr3_rot_to_axis_angle(const franka_fr3_real R[9], franka_fr3_real axi
     franka_fr3_rot_to_quat(R, quat);
     n = FRANKA_FR3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * FRANKA_FR3_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

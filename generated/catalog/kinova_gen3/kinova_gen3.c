@@ -8,15 +8,14 @@
 #define KINOVA_GEN3_R(x) x##f
 #define KINOVA_GEN3_COS cosf
 #define KINOVA_GEN3_SIN sinf
-#define KINOVA_GEN3_TAN tanf
 #define KINOVA_GEN3_SQRT sqrtf
+#if !defined(KINOVA_GEN3_FAST_ATAN2)    /* else the inline polynomial below */
 #define KINOVA_GEN3_ATAN2 atan2f
-#define KINOVA_GEN3_ASIN asinf
-#define KINOVA_GEN3_ACOS acosf
-#define KINOVA_GEN3_ATAN atanf
-#define KINOVA_GEN3_POW powf
+#endif
 #define KINOVA_GEN3_FABS fabsf
+#if defined(KINOVA_GEN3_FAST_ATAN2)
 #define KINOVA_GEN3_COPYSIGN copysignf
+#endif
 #define KINOVA_GEN3_FLOOR floorf
 #define KINOVA_GEN3_CEIL ceilf
 #define KINOVA_GEN3_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define KINOVA_GEN3_R(x) x
 #define KINOVA_GEN3_COS cos
 #define KINOVA_GEN3_SIN sin
-#define KINOVA_GEN3_TAN tan
 #define KINOVA_GEN3_SQRT sqrt
+#if !defined(KINOVA_GEN3_FAST_ATAN2)    /* else the inline polynomial below */
 #define KINOVA_GEN3_ATAN2 atan2
-#define KINOVA_GEN3_ASIN asin
-#define KINOVA_GEN3_ACOS acos
-#define KINOVA_GEN3_ATAN atan
-#define KINOVA_GEN3_POW pow
+#endif
 #define KINOVA_GEN3_FABS fabs
+#if defined(KINOVA_GEN3_FAST_ATAN2)
 #define KINOVA_GEN3_COPYSIGN copysign
+#endif
 #define KINOVA_GEN3_FLOOR floor
 #define KINOVA_GEN3_CEIL ceil
 #define KINOVA_GEN3_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline kinova_gen3_real kinova_gen3_atan2_poly(kinova_gen3_real y, kinova
     const kinova_gen3_real num = swap ? ax : ay, den = swap ? ay : ax;
     kinova_gen3_real t, z, r, base = KINOVA_GEN3_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? KINOVA_GEN3_COPYSIGN(KINOVA_GEN3_R(3.14159265358979323846), y) : KINOVA_GEN3_COPYSIGN(KINOVA_GEN3_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ kinova_gen3_real kinova_gen3_fast_atan2(kinova_gen3_real y, kinova_gen3_real x)
 {
     return kinova_gen3_atan2_poly(y, x);
 }
-#undef KINOVA_GEN3_ATAN2
 #define KINOVA_GEN3_ATAN2(y, x) kinova_gen3_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static kinova_gen3_real kinova_gen3_lu_det(kinova_gen3_real *a, int n)
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (KINOVA_GEN3_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -1451,7 +1448,7 @@ int kinova_gen3_rot_to_axis_angle(const kinova_gen3_real R[9], kinova_gen3_real 
     kinova_gen3_rot_to_quat(R, quat);
     n = KINOVA_GEN3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KINOVA_GEN3_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define KUKA_KR10_R1100_SIXX_R(x) x##f
 #define KUKA_KR10_R1100_SIXX_COS cosf
 #define KUKA_KR10_R1100_SIXX_SIN sinf
-#define KUKA_KR10_R1100_SIXX_TAN tanf
 #define KUKA_KR10_R1100_SIXX_SQRT sqrtf
+#if !defined(KUKA_KR10_R1100_SIXX_FAST_ATAN2)    /* else the inline polynomial below */
 #define KUKA_KR10_R1100_SIXX_ATAN2 atan2f
-#define KUKA_KR10_R1100_SIXX_ASIN asinf
-#define KUKA_KR10_R1100_SIXX_ACOS acosf
-#define KUKA_KR10_R1100_SIXX_ATAN atanf
-#define KUKA_KR10_R1100_SIXX_POW powf
+#endif
 #define KUKA_KR10_R1100_SIXX_FABS fabsf
+#if defined(KUKA_KR10_R1100_SIXX_FAST_ATAN2)
 #define KUKA_KR10_R1100_SIXX_COPYSIGN copysignf
+#endif
 #define KUKA_KR10_R1100_SIXX_FLOOR floorf
 #define KUKA_KR10_R1100_SIXX_CEIL ceilf
 #define KUKA_KR10_R1100_SIXX_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define KUKA_KR10_R1100_SIXX_R(x) x
 #define KUKA_KR10_R1100_SIXX_COS cos
 #define KUKA_KR10_R1100_SIXX_SIN sin
-#define KUKA_KR10_R1100_SIXX_TAN tan
 #define KUKA_KR10_R1100_SIXX_SQRT sqrt
+#if !defined(KUKA_KR10_R1100_SIXX_FAST_ATAN2)    /* else the inline polynomial below */
 #define KUKA_KR10_R1100_SIXX_ATAN2 atan2
-#define KUKA_KR10_R1100_SIXX_ASIN asin
-#define KUKA_KR10_R1100_SIXX_ACOS acos
-#define KUKA_KR10_R1100_SIXX_ATAN atan
-#define KUKA_KR10_R1100_SIXX_POW pow
+#endif
 #define KUKA_KR10_R1100_SIXX_FABS fabs
+#if defined(KUKA_KR10_R1100_SIXX_FAST_ATAN2)
 #define KUKA_KR10_R1100_SIXX_COPYSIGN copysign
+#endif
 #define KUKA_KR10_R1100_SIXX_FLOOR floor
 #define KUKA_KR10_R1100_SIXX_CEIL ceil
 #define KUKA_KR10_R1100_SIXX_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_atan2_poly(kuka_kr1
     const kuka_kr10_r1100_sixx_real num = swap ? ax : ay, den = swap ? ay : ax;
     kuka_kr10_r1100_sixx_real t, z, r, base = KUKA_KR10_R1100_SIXX_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? KUKA_KR10_R1100_SIXX_COPYSIGN(KUKA_KR10_R1100_SIXX_R(3.14159265358979323846), y) : KUKA_KR10_R1100_SIXX_COPYSIGN(KUKA_KR10_R1100_SIXX_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_fast_atan2(kuka_kr10_r1100_sixx_r
 {
     return kuka_kr10_r1100_sixx_atan2_poly(y, x);
 }
-#undef KUKA_KR10_R1100_SIXX_ATAN2
 #define KUKA_KR10_R1100_SIXX_ATAN2(y, x) kuka_kr10_r1100_sixx_atan2_poly((y), (x))
 #endif
 
@@ -1135,7 +1132,7 @@ int kuka_kr10_r1100_sixx_rot_to_axis_angle(const kuka_kr10_r1100_sixx_real R[9],
     kuka_kr10_r1100_sixx_rot_to_quat(R, quat);
     n = KUKA_KR10_R1100_SIXX_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KUKA_KR10_R1100_SIXX_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

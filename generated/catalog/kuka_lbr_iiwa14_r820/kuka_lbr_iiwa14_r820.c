@@ -8,15 +8,14 @@
 #define KUKA_LBR_IIWA14_R820_R(x) x##f
 #define KUKA_LBR_IIWA14_R820_COS cosf
 #define KUKA_LBR_IIWA14_R820_SIN sinf
-#define KUKA_LBR_IIWA14_R820_TAN tanf
 #define KUKA_LBR_IIWA14_R820_SQRT sqrtf
+#if !defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)    /* else the inline polynomial below */
 #define KUKA_LBR_IIWA14_R820_ATAN2 atan2f
-#define KUKA_LBR_IIWA14_R820_ASIN asinf
-#define KUKA_LBR_IIWA14_R820_ACOS acosf
-#define KUKA_LBR_IIWA14_R820_ATAN atanf
-#define KUKA_LBR_IIWA14_R820_POW powf
+#endif
 #define KUKA_LBR_IIWA14_R820_FABS fabsf
+#if defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)
 #define KUKA_LBR_IIWA14_R820_COPYSIGN copysignf
+#endif
 #define KUKA_LBR_IIWA14_R820_FLOOR floorf
 #define KUKA_LBR_IIWA14_R820_CEIL ceilf
 #define KUKA_LBR_IIWA14_R820_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define KUKA_LBR_IIWA14_R820_R(x) x
 #define KUKA_LBR_IIWA14_R820_COS cos
 #define KUKA_LBR_IIWA14_R820_SIN sin
-#define KUKA_LBR_IIWA14_R820_TAN tan
 #define KUKA_LBR_IIWA14_R820_SQRT sqrt
+#if !defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)    /* else the inline polynomial below */
 #define KUKA_LBR_IIWA14_R820_ATAN2 atan2
-#define KUKA_LBR_IIWA14_R820_ASIN asin
-#define KUKA_LBR_IIWA14_R820_ACOS acos
-#define KUKA_LBR_IIWA14_R820_ATAN atan
-#define KUKA_LBR_IIWA14_R820_POW pow
+#endif
 #define KUKA_LBR_IIWA14_R820_FABS fabs
+#if defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)
 #define KUKA_LBR_IIWA14_R820_COPYSIGN copysign
+#endif
 #define KUKA_LBR_IIWA14_R820_FLOOR floor
 #define KUKA_LBR_IIWA14_R820_CEIL ceil
 #define KUKA_LBR_IIWA14_R820_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_atan2_poly(kuka_lbr
     const kuka_lbr_iiwa14_r820_real num = swap ? ax : ay, den = swap ? ay : ax;
     kuka_lbr_iiwa14_r820_real t, z, r, base = KUKA_LBR_IIWA14_R820_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? KUKA_LBR_IIWA14_R820_COPYSIGN(KUKA_LBR_IIWA14_R820_R(3.14159265358979323846), y) : KUKA_LBR_IIWA14_R820_COPYSIGN(KUKA_LBR_IIWA14_R820_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_fast_atan2(kuka_lbr_iiwa14_r820_r
 {
     return kuka_lbr_iiwa14_r820_atan2_poly(y, x);
 }
-#undef KUKA_LBR_IIWA14_R820_ATAN2
 #define KUKA_LBR_IIWA14_R820_ATAN2(y, x) kuka_lbr_iiwa14_r820_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_lu_det(kuka_lbr_iiwa14_r82
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (KUKA_LBR_IIWA14_R820_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -1408,7 +1405,7 @@ int kuka_lbr_iiwa14_r820_rot_to_axis_angle(const kuka_lbr_iiwa14_r820_real R[9],
     kuka_lbr_iiwa14_r820_rot_to_quat(R, quat);
     n = KUKA_LBR_IIWA14_R820_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KUKA_LBR_IIWA14_R820_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define STAUBLI_TX2_60_R(x) x##f
 #define STAUBLI_TX2_60_COS cosf
 #define STAUBLI_TX2_60_SIN sinf
-#define STAUBLI_TX2_60_TAN tanf
 #define STAUBLI_TX2_60_SQRT sqrtf
+#if !defined(STAUBLI_TX2_60_FAST_ATAN2)    /* else the inline polynomial below */
 #define STAUBLI_TX2_60_ATAN2 atan2f
-#define STAUBLI_TX2_60_ASIN asinf
-#define STAUBLI_TX2_60_ACOS acosf
-#define STAUBLI_TX2_60_ATAN atanf
-#define STAUBLI_TX2_60_POW powf
+#endif
 #define STAUBLI_TX2_60_FABS fabsf
+#if defined(STAUBLI_TX2_60_FAST_ATAN2)
 #define STAUBLI_TX2_60_COPYSIGN copysignf
+#endif
 #define STAUBLI_TX2_60_FLOOR floorf
 #define STAUBLI_TX2_60_CEIL ceilf
 #define STAUBLI_TX2_60_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define STAUBLI_TX2_60_R(x) x
 #define STAUBLI_TX2_60_COS cos
 #define STAUBLI_TX2_60_SIN sin
-#define STAUBLI_TX2_60_TAN tan
 #define STAUBLI_TX2_60_SQRT sqrt
+#if !defined(STAUBLI_TX2_60_FAST_ATAN2)    /* else the inline polynomial below */
 #define STAUBLI_TX2_60_ATAN2 atan2
-#define STAUBLI_TX2_60_ASIN asin
-#define STAUBLI_TX2_60_ACOS acos
-#define STAUBLI_TX2_60_ATAN atan
-#define STAUBLI_TX2_60_POW pow
+#endif
 #define STAUBLI_TX2_60_FABS fabs
+#if defined(STAUBLI_TX2_60_FAST_ATAN2)
 #define STAUBLI_TX2_60_COPYSIGN copysign
+#endif
 #define STAUBLI_TX2_60_FLOOR floor
 #define STAUBLI_TX2_60_CEIL ceil
 #define STAUBLI_TX2_60_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline staubli_tx2_60_real staubli_tx2_60_atan2_poly(staubli_tx2_60_real 
     const staubli_tx2_60_real num = swap ? ax : ay, den = swap ? ay : ax;
     staubli_tx2_60_real t, z, r, base = STAUBLI_TX2_60_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? STAUBLI_TX2_60_COPYSIGN(STAUBLI_TX2_60_R(3.14159265358979323846), y) : STAUBLI_TX2_60_COPYSIGN(STAUBLI_TX2_60_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ staubli_tx2_60_real staubli_tx2_60_fast_atan2(staubli_tx2_60_real y, staubli_tx2
 {
     return staubli_tx2_60_atan2_poly(y, x);
 }
-#undef STAUBLI_TX2_60_ATAN2
 #define STAUBLI_TX2_60_ATAN2(y, x) staubli_tx2_60_atan2_poly((y), (x))
 #endif
 
@@ -1118,7 +1115,7 @@ int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2
     staubli_tx2_60_rot_to_quat(R, quat);
     n = STAUBLI_TX2_60_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * STAUBLI_TX2_60_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,17 +8,15 @@
 #define UFACTORY_XARM6_R(x) x##f
 #define UFACTORY_XARM6_COS cosf
 #define UFACTORY_XARM6_SIN sinf
-#define UFACTORY_XARM6_TAN tanf
 #define UFACTORY_XARM6_SQRT sqrtf
+#if !defined(UFACTORY_XARM6_FAST_ATAN2)    /* else the inline polynomial below */
 #define UFACTORY_XARM6_ATAN2 atan2f
-#define UFACTORY_XARM6_ASIN asinf
-#define UFACTORY_XARM6_ACOS acosf
-#define UFACTORY_XARM6_ATAN atanf
-#define UFACTORY_XARM6_POW powf
+#endif
 #define UFACTORY_XARM6_FABS fabsf
+#if defined(UFACTORY_XARM6_FAST_ATAN2)
 #define UFACTORY_XARM6_COPYSIGN copysignf
+#endif
 #define UFACTORY_XARM6_FLOOR floorf
-#define UFACTORY_XARM6_CEIL ceilf
 #define UFACTORY_XARM6_REAL_MAX FLT_MAX
 #ifndef UFACTORY_XARM6_EULER_EPS
 #define UFACTORY_XARM6_EULER_EPS 1e-4f
@@ -27,17 +25,15 @@
 #define UFACTORY_XARM6_R(x) x
 #define UFACTORY_XARM6_COS cos
 #define UFACTORY_XARM6_SIN sin
-#define UFACTORY_XARM6_TAN tan
 #define UFACTORY_XARM6_SQRT sqrt
+#if !defined(UFACTORY_XARM6_FAST_ATAN2)    /* else the inline polynomial below */
 #define UFACTORY_XARM6_ATAN2 atan2
-#define UFACTORY_XARM6_ASIN asin
-#define UFACTORY_XARM6_ACOS acos
-#define UFACTORY_XARM6_ATAN atan
-#define UFACTORY_XARM6_POW pow
+#endif
 #define UFACTORY_XARM6_FABS fabs
+#if defined(UFACTORY_XARM6_FAST_ATAN2)
 #define UFACTORY_XARM6_COPYSIGN copysign
+#endif
 #define UFACTORY_XARM6_FLOOR floor
-#define UFACTORY_XARM6_CEIL ceil
 #define UFACTORY_XARM6_REAL_MAX DBL_MAX
 #ifndef UFACTORY_XARM6_EULER_EPS
 #define UFACTORY_XARM6_EULER_EPS 1e-9
@@ -104,7 +100,7 @@ static inline ufactory_xarm6_real ufactory_xarm6_atan2_poly(ufactory_xarm6_real 
     const ufactory_xarm6_real num = swap ? ax : ay, den = swap ? ay : ax;
     ufactory_xarm6_real t, z, r, base = UFACTORY_XARM6_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UFACTORY_XARM6_COPYSIGN(UFACTORY_XARM6_R(3.14159265358979323846), y) : UFACTORY_XARM6_COPYSIGN(UFACTORY_XARM6_R(0.0), y);
         }
         return x + y;
@@ -135,7 +131,6 @@ ufactory_xarm6_real ufactory_xarm6_fast_atan2(ufactory_xarm6_real y, ufactory_xa
 {
     return ufactory_xarm6_atan2_poly(y, x);
 }
-#undef UFACTORY_XARM6_ATAN2
 #define UFACTORY_XARM6_ATAN2(y, x) ufactory_xarm6_atan2_poly((y), (x))
 #endif
 
@@ -1202,7 +1197,7 @@ int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xa
     ufactory_xarm6_rot_to_quat(R, quat);
     n = UFACTORY_XARM6_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UFACTORY_XARM6_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

@@ -8,15 +8,14 @@
 #define UFACTORY_XARM7_R(x) x##f
 #define UFACTORY_XARM7_COS cosf
 #define UFACTORY_XARM7_SIN sinf
-#define UFACTORY_XARM7_TAN tanf
 #define UFACTORY_XARM7_SQRT sqrtf
+#if !defined(UFACTORY_XARM7_FAST_ATAN2)    /* else the inline polynomial below */
 #define UFACTORY_XARM7_ATAN2 atan2f
-#define UFACTORY_XARM7_ASIN asinf
-#define UFACTORY_XARM7_ACOS acosf
-#define UFACTORY_XARM7_ATAN atanf
-#define UFACTORY_XARM7_POW powf
+#endif
 #define UFACTORY_XARM7_FABS fabsf
+#if defined(UFACTORY_XARM7_FAST_ATAN2)
 #define UFACTORY_XARM7_COPYSIGN copysignf
+#endif
 #define UFACTORY_XARM7_FLOOR floorf
 #define UFACTORY_XARM7_CEIL ceilf
 #define UFACTORY_XARM7_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define UFACTORY_XARM7_R(x) x
 #define UFACTORY_XARM7_COS cos
 #define UFACTORY_XARM7_SIN sin
-#define UFACTORY_XARM7_TAN tan
 #define UFACTORY_XARM7_SQRT sqrt
+#if !defined(UFACTORY_XARM7_FAST_ATAN2)    /* else the inline polynomial below */
 #define UFACTORY_XARM7_ATAN2 atan2
-#define UFACTORY_XARM7_ASIN asin
-#define UFACTORY_XARM7_ACOS acos
-#define UFACTORY_XARM7_ATAN atan
-#define UFACTORY_XARM7_POW pow
+#endif
 #define UFACTORY_XARM7_FABS fabs
+#if defined(UFACTORY_XARM7_FAST_ATAN2)
 #define UFACTORY_XARM7_COPYSIGN copysign
+#endif
 #define UFACTORY_XARM7_FLOOR floor
 #define UFACTORY_XARM7_CEIL ceil
 #define UFACTORY_XARM7_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline ufactory_xarm7_real ufactory_xarm7_atan2_poly(ufactory_xarm7_real 
     const ufactory_xarm7_real num = swap ? ax : ay, den = swap ? ay : ax;
     ufactory_xarm7_real t, z, r, base = UFACTORY_XARM7_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UFACTORY_XARM7_COPYSIGN(UFACTORY_XARM7_R(3.14159265358979323846), y) : UFACTORY_XARM7_COPYSIGN(UFACTORY_XARM7_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ ufactory_xarm7_real ufactory_xarm7_fast_atan2(ufactory_xarm7_real y, ufactory_xa
 {
     return ufactory_xarm7_atan2_poly(y, x);
 }
-#undef UFACTORY_XARM7_ATAN2
 #define UFACTORY_XARM7_ATAN2(y, x) ufactory_xarm7_atan2_poly((y), (x))
 #endif
 
@@ -152,7 +149,7 @@ static ufactory_xarm7_real ufactory_xarm7_lu_det(ufactory_xarm7_real *a, int n)
                 pivot = i;
             }
         }
-        if (a[pivot * n + k] == 0) {
+        if (UFACTORY_XARM7_FABS(a[pivot * n + k]) <= 0) {     /* exactly 0; a NaN goes on */
             return 0;
         }
         if (pivot != k) {
@@ -1476,7 +1473,7 @@ int ufactory_xarm7_rot_to_axis_angle(const ufactory_xarm7_real R[9], ufactory_xa
     ufactory_xarm7_rot_to_quat(R, quat);
     n = UFACTORY_XARM7_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UFACTORY_XARM7_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

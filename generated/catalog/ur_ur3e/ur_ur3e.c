@@ -8,15 +8,14 @@
 #define UR_UR3E_R(x) x##f
 #define UR_UR3E_COS cosf
 #define UR_UR3E_SIN sinf
-#define UR_UR3E_TAN tanf
 #define UR_UR3E_SQRT sqrtf
+#if !defined(UR_UR3E_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR_UR3E_ATAN2 atan2f
-#define UR_UR3E_ASIN asinf
-#define UR_UR3E_ACOS acosf
-#define UR_UR3E_ATAN atanf
-#define UR_UR3E_POW powf
+#endif
 #define UR_UR3E_FABS fabsf
+#if defined(UR_UR3E_FAST_ATAN2)
 #define UR_UR3E_COPYSIGN copysignf
+#endif
 #define UR_UR3E_FLOOR floorf
 #define UR_UR3E_CEIL ceilf
 #define UR_UR3E_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define UR_UR3E_R(x) x
 #define UR_UR3E_COS cos
 #define UR_UR3E_SIN sin
-#define UR_UR3E_TAN tan
 #define UR_UR3E_SQRT sqrt
+#if !defined(UR_UR3E_FAST_ATAN2)    /* else the inline polynomial below */
 #define UR_UR3E_ATAN2 atan2
-#define UR_UR3E_ASIN asin
-#define UR_UR3E_ACOS acos
-#define UR_UR3E_ATAN atan
-#define UR_UR3E_POW pow
+#endif
 #define UR_UR3E_FABS fabs
+#if defined(UR_UR3E_FAST_ATAN2)
 #define UR_UR3E_COPYSIGN copysign
+#endif
 #define UR_UR3E_FLOOR floor
 #define UR_UR3E_CEIL ceil
 #define UR_UR3E_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline ur_ur3e_real ur_ur3e_atan2_poly(ur_ur3e_real y, ur_ur3e_real x)
     const ur_ur3e_real num = swap ? ax : ay, den = swap ? ay : ax;
     ur_ur3e_real t, z, r, base = UR_UR3E_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? UR_UR3E_COPYSIGN(UR_UR3E_R(3.14159265358979323846), y) : UR_UR3E_COPYSIGN(UR_UR3E_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ ur_ur3e_real ur_ur3e_fast_atan2(ur_ur3e_real y, ur_ur3e_real x)
 {
     return ur_ur3e_atan2_poly(y, x);
 }
-#undef UR_UR3E_ATAN2
 #define UR_UR3E_ATAN2(y, x) ur_ur3e_atan2_poly((y), (x))
 #endif
 
@@ -1135,7 +1132,7 @@ int ur_ur3e_rot_to_axis_angle(const ur_ur3e_real R[9], ur_ur3e_real axis[3], ur_
     ur_ur3e_rot_to_quat(R, quat);
     n = UR_UR3E_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UR_UR3E_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;

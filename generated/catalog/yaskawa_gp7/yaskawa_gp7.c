@@ -8,15 +8,14 @@
 #define YASKAWA_GP7_R(x) x##f
 #define YASKAWA_GP7_COS cosf
 #define YASKAWA_GP7_SIN sinf
-#define YASKAWA_GP7_TAN tanf
 #define YASKAWA_GP7_SQRT sqrtf
+#if !defined(YASKAWA_GP7_FAST_ATAN2)    /* else the inline polynomial below */
 #define YASKAWA_GP7_ATAN2 atan2f
-#define YASKAWA_GP7_ASIN asinf
-#define YASKAWA_GP7_ACOS acosf
-#define YASKAWA_GP7_ATAN atanf
-#define YASKAWA_GP7_POW powf
+#endif
 #define YASKAWA_GP7_FABS fabsf
+#if defined(YASKAWA_GP7_FAST_ATAN2)
 #define YASKAWA_GP7_COPYSIGN copysignf
+#endif
 #define YASKAWA_GP7_FLOOR floorf
 #define YASKAWA_GP7_CEIL ceilf
 #define YASKAWA_GP7_REAL_MAX FLT_MAX
@@ -27,15 +26,14 @@
 #define YASKAWA_GP7_R(x) x
 #define YASKAWA_GP7_COS cos
 #define YASKAWA_GP7_SIN sin
-#define YASKAWA_GP7_TAN tan
 #define YASKAWA_GP7_SQRT sqrt
+#if !defined(YASKAWA_GP7_FAST_ATAN2)    /* else the inline polynomial below */
 #define YASKAWA_GP7_ATAN2 atan2
-#define YASKAWA_GP7_ASIN asin
-#define YASKAWA_GP7_ACOS acos
-#define YASKAWA_GP7_ATAN atan
-#define YASKAWA_GP7_POW pow
+#endif
 #define YASKAWA_GP7_FABS fabs
+#if defined(YASKAWA_GP7_FAST_ATAN2)
 #define YASKAWA_GP7_COPYSIGN copysign
+#endif
 #define YASKAWA_GP7_FLOOR floor
 #define YASKAWA_GP7_CEIL ceil
 #define YASKAWA_GP7_REAL_MAX DBL_MAX
@@ -104,7 +102,7 @@ static inline yaskawa_gp7_real yaskawa_gp7_atan2_poly(yaskawa_gp7_real y, yaskaw
     const yaskawa_gp7_real num = swap ? ax : ay, den = swap ? ay : ax;
     yaskawa_gp7_real t, z, r, base = YASKAWA_GP7_R(0.0);
     if (!(den > 0)) {             /* both zero, or NaN */
-        if (den == 0) {
+        if (den <= 0) {           /* den >= 0: exactly 0 */
             return signbit(x) ? YASKAWA_GP7_COPYSIGN(YASKAWA_GP7_R(3.14159265358979323846), y) : YASKAWA_GP7_COPYSIGN(YASKAWA_GP7_R(0.0), y);
         }
         return x + y;
@@ -135,7 +133,6 @@ yaskawa_gp7_real yaskawa_gp7_fast_atan2(yaskawa_gp7_real y, yaskawa_gp7_real x)
 {
     return yaskawa_gp7_atan2_poly(y, x);
 }
-#undef YASKAWA_GP7_ATAN2
 #define YASKAWA_GP7_ATAN2(y, x) yaskawa_gp7_atan2_poly((y), (x))
 #endif
 
@@ -1188,7 +1185,7 @@ int yaskawa_gp7_rot_to_axis_angle(const yaskawa_gp7_real R[9], yaskawa_gp7_real 
     yaskawa_gp7_rot_to_quat(R, quat);
     n = YASKAWA_GP7_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * YASKAWA_GP7_ATAN2(n, quat[0]);
-    if (n == 0) {
+    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
