@@ -100,3 +100,17 @@ def test_convert_writes_nothing_for_a_bad_file_or_a_missing_directory(tmp_path):
         assert run.returncode == 2, run.stderr
         assert "bad.yaml:4" in run.stderr or "missing" in run.stderr
     assert not out.exists() and not (tmp_path / "missing").exists()
+
+
+def test_regression_a_conversion_past_eight_base_parts_is_refused(tmp_path):
+    """Five fixed DH rows are ten in the other convention: a file validate refuses."""
+    rows = "".join(f"  - {{alpha: 0.{k}, a: 0.1, theta: 0.1, d: 0.2}}\n" for k in range(1, 6))
+    path = tmp_path / "five.yaml"
+    path.write_text("name: five\nconvention: standard\njoints:\n"
+                    "  - {type: revolute, alpha: pi/2, a: 0.1, d: 0}\nbase:\n" + rows)
+    out = tmp_path / "out.yaml"
+    run = subprocess.run([sys.executable, "-m", "generator", "convert", str(path), "--to",
+                          "modified", "-o", str(out)], capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode == 2 and "five.yaml: field 'base': in modified DH the base is 10 " \
+        "transforms, more than the 8" in run.stderr, run.stderr
+    assert not out.exists()

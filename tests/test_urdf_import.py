@@ -30,7 +30,7 @@ from dh_reference import Robot
 from robotgen import generate
 from strategies import budget, drawn_file, robot_files
 from generator.errors import SpecError
-from generator.spec import urdf_import
+from generator.spec import load, urdf_import
 
 import pinocchio as pin  # noqa: E402  (the test extra: a missing peer fails, never skips)
 
@@ -434,3 +434,75 @@ def test_any_mangled_urdf_imports_or_gets_a_located_error(cut, length, insert, t
     chain = urdf_reference.Chain(path, snapped=True)
     q = _qs(chain, count=20)
     assert np.abs(Robot(written).fk_batch(q) - np.array([chain.fk(x) for x in q])).max() < 1e-12 * chain.reach()
+
+
+# -- found by review (each once an exit 3, a refused valid URDF or a file that would
+# not read back) ---------------------------------------------------------------------
+
+
+def _two_joints(name="r", first="j1", second="j2", xyz="0.1 0 0.2", rpy="0 0 0", axis="0 1 0",
+                link="l0") -> str:
+    return (f'<robot name="{name}">\n  <link name="{link}"/>\n  <link name="l1"/>\n'
+            f'  <link name="l2"/>\n'
+            f'  <joint name="{first}" type="continuous"><parent link="{link}"/><child link="l1"/>'
+            f'<axis xyz="0 0 1"/></joint>\n'
+            f'  <joint name="{second}" type="continuous"><parent link="l1"/><child link="l2"/>'
+            f'<origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/></joint>\n</robot>\n')
+
+
+def test_regression_a_name_outside_the_bmp_reads_back_and_generates(tmp_path):
+    urdf = tmp_path / "emoji.urdf"
+    urdf.write_text(_two_joints(name="arm \U0001f916"), encoding="utf-8")
+    written, _ = _import(urdf, tmp_path)
+    robot = load(str(written))
+    assert robot.description.startswith("arm \U0001f916 ")
+    out = tmp_path / "out"
+    assert _cli("generate", written, "--out", out).returncode == 0
+    assert "arm \U0001f916" in (out / "arm" / "arm.md").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("field, origin", [("xyz", dict(xyz="1e300 0 0")), ("xyz", dict(xyz="0 2e6 0")),
+                                           ("rpy", dict(rpy="1e300 0 0")), ("rpy", dict(rpy="0 1e20 0"))])
+def test_regression_huge_origins_are_refused_not_a_crash_or_a_silent_snap(field, origin, tmp_path):
+    urdf = tmp_path / "huge.urdf"
+    urdf.write_text(_two_joints(**origin))
+    run = _cli("import", urdf)
+    assert run.returncode == 2 and f"huge.urdf:6: joint j2, field '{field}'" in run.stderr, run.stderr
+    assert "beyond" in run.stderr
+
+
+def test_regression_an_axis_of_1e300s_is_normalised():
+    robot = urdf_import.urdf_source._Reader("x.urdf").robot(
+        _two_joints(axis="0 1e300 1e300").encode())
+    assert robot.joints[1].axis == pytest.approx((0, 2 ** -0.5, 2 ** -0.5), abs=1e-15)
+
+
+def test_regression_nearly_parallel_axes_without_snaps_are_refused_by_name(tmp_path):
+    """A tilt of 1e-8 rad: a common normal 1e8 times away, the self-check's exit 3."""
+    urdf = tmp_path / "tilt.urdf"
+    urdf.write_text(_two_joints(axis="0 1e-8 1"))
+    run = _cli("import", urdf, "--snap-angle", "0", "--snap-length", "0")
+    assert run.returncode == 2, run.stderr
+    assert "tilt.urdf:6: joint j2, field 'axis': the axes of joints 'j1' and 'j2' are 1e-08 rad " \
+           "from parallel" in run.stderr
+    assert _cli("import", urdf).returncode == 0        # snapped: the component 1e-8 is 0
+
+
+def test_regression_line_breaks_in_urdf_names_stay_in_their_comment(tmp_path):
+    urdf = tmp_path / "breaks.urdf"
+    urdf.write_text(_two_joints(link="l0&#10;x: 1").replace(
+        "</robot>", '  <link name="side"/>\n  <joint name="s&#x2028;y: 2" type="fixed">'
+                    '<parent link="l1"/><child link="side"/></joint>\n</robot>'))
+    out = tmp_path / "breaks.yaml"
+    run = _cli("import", urdf, "--tip", "l2", "-o", out)
+    assert run.returncode == 0, run.stderr
+    assert _cli("validate", out).returncode == 0
+    assert "# Ignored branches (joints off the chain): s y: 2." in out.read_text()
+
+
+def test_regression_a_robot_named_like_a_length_renames_the_parameter(tmp_path):
+    urdf = tmp_path / "d1.urdf"
+    urdf.write_text(_two_joints(name="d1", xyz="0.1 0 0.2", axis="1 0 0"))
+    written, _ = _import(urdf, tmp_path)
+    robot = load(str(written))          # d1 would be in robot d1's API namespace
+    assert robot.name == "d1" and [p.name for p in robot.parameters] == ["p_d1", "d2"]

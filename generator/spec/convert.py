@@ -18,7 +18,7 @@ import hashlib
 import os
 
 from ..errors import SpecError
-from .load import load
+from .load import MAX_FIXED_PARTS, load
 from .robot_file import RobotFile
 from .yaml_source import Mapping, Scalar, Sequence, read
 
@@ -96,6 +96,11 @@ def convert_rows(convention: str, target: str, joints: list[dict], base: list[di
         base.append(moved)
     elif moved:
         tool.insert(0, moved)
+    for key, pieces in (("base", base), ("tool", tool)):
+        if len(pieces) > MAX_FIXED_PARTS:
+            raise SpecError(f"in {target} DH the {key} is {len(pieces)} transforms, more than "
+                            f"the {MAX_FIXED_PARTS} a robot file may list: merge the {key}'s DH "
+                            f"rows first", field=key)
     return rows, base, tool
 
 
@@ -107,9 +112,12 @@ def convert(path: str, target: str) -> str:
     root, data = read(path)
     items = root.items
     convention = spec.convention
-    rows, base, tool = convert_rows(convention, target,
-                                    [_texts(node) for node in items["joints"].items],
-                                    _pieces(items.get("base")), _pieces(items.get("tool")))
+    try:
+        rows, base, tool = convert_rows(convention, target,
+                                        [_texts(node) for node in items["joints"].items],
+                                        _pieces(items.get("base")), _pieces(items.get("tool")))
+    except SpecError as exc:
+        raise SpecError(exc.message, file=path, field=exc.field) from None
     jacobian = None
     if "jacobian" in items:
         jacobian = {k: [_text(v) for v in node.items]

@@ -6,7 +6,6 @@ plain YAML scalars where they read back as the same text, quoted otherwise.
 
 from __future__ import annotations
 
-import json
 import re
 from dataclasses import dataclass, field
 
@@ -26,7 +25,33 @@ def scalar(text: str) -> str:
                 return text
             if isinstance(value, (int, float)) and not isinstance(value, bool):
                 return text
-    return json.dumps(text)     # a JSON string is a YAML double-quoted scalar
+    return _quoted(text)
+
+
+def _quoted(text: str) -> str:
+    """A YAML double-quoted scalar of `text`: printable ASCII as it is, anything else
+    escaped (\\uXXXX, \\UXXXXXXXX: not JSON's surrogate pairs, which YAML reads as two
+    lone surrogates)."""
+    out = []
+    for char in text:
+        code = ord(char)
+        if char in '"\\':
+            out.append("\\" + char)
+        elif 0x20 <= code < 0x7F:
+            out.append(char)
+        elif code < 0x10000:
+            out.append(f"\\u{code:04x}")
+        else:
+            out.append(f"\\U{code:08x}")
+    return '"' + "".join(out) + '"'
+
+
+_LINE_BREAKS = str.maketrans({c: " " for c in "\r\n\x0b\x0c\x85\u2028\u2029"})
+
+
+def one_line(text: str) -> str:
+    """`text` on one comment line: a line break in a URDF name would end the comment."""
+    return text.translate(_LINE_BREAKS)
 
 
 def _flow(items: dict) -> str:
@@ -54,7 +79,7 @@ class RobotFile:
     comments: list[str] = field(default_factory=list)
 
     def text(self) -> str:
-        lines = [f"# {c}" if c else "#" for c in self.comments]
+        lines = [f"# {one_line(c)}" if c else "#" for c in self.comments]
         lines.append(f"name: {self.name}")
         if self.description:
             lines.append(f"description: {scalar(self.description)}")

@@ -77,7 +77,7 @@ def self_check(text: str, path: str, chain: Chain, options) -> None:
     error: a wrong table must never reach a user."""
     from .load import load
     snap = Snapper(options.snap_angle, options.snap_length)
-    spec = load(path + ".yaml", text.encode())
+    spec = load(path, text.encode(), shown=f"{path} (as `kinegen import` writes it)")
     scale = 1.0 + sum(abs(v) for j in chain.joints + chain.up for v in j.xyz)
     rng = np.random.default_rng(0)
     for _ in range(20):

@@ -16,10 +16,12 @@ import math
 
 import numpy as np
 
+from ..errors import SpecError
 from .urdf_chain import Chain
 
 CLEAN = 1e-15           # below the extraction's rounding: written short, not listed
 PARALLEL = 1e-9         # |z_i x z_i+1| below this: parallel axes
+NEARLY_PARALLEL = 1e-6  # from PARALLEL to this: refused (an ill-conditioned normal)
 QUARTERS = {0: "0", 1: "pi/2", 2: "pi", -1: "-pi/2", -2: "-pi", 3: "3*pi/2", -3: "-3*pi/2"}
 
 # -- numbers -------------------------------------------------------------------------
@@ -198,6 +200,7 @@ class Extractor:
                 foot = _foot(o0, p, u)
                 x_prev = None
             if i + 1 < n:
+                self.conditioned(axes[i], axes[i + 1])
                 origin, x = self.normal(foot, p, u, axes[i + 1][1], axes[i + 1][2], x_prev)
             else:
                 origin = _foot(tip[:3, 3], p, u)
@@ -212,6 +215,19 @@ class Extractor:
                              d=float(np.dot(origin - foot, u)), theta=_angle_about(x_prev, x, u)))
         tool = np.linalg.inv(_matrix(*frames[-1])) @ tip
         return rows, base, tool
+
+    def conditioned(self, this, following) -> None:
+        """Axes a hair from parallel have their common normal kilometres away, where
+        rounding moves the table by more than the self-check allows: refused, named."""
+        tilt = float(np.linalg.norm(np.cross(this[2], following[2])))
+        if PARALLEL <= tilt < NEARLY_PARALLEL:
+            raise SpecError(
+                f"the axes of joints '{this[0].name}' and '{following[0].name}' are {tilt:.2g} rad "
+                f"from parallel: their common normal lies about {1 / tilt:.0e} times their "
+                f"distance away, which no DH table reproduces to 1e-9; make them parallel in "
+                f"the URDF (or let --snap-angle snap the origin angles that tilt them)",
+                file=self.chain.robot.path, line=following[0].line, joint=following[0].name,
+                field="axis")
 
     def normal(self, foot, p, u, p_next, u_next, x_prev):
         """Frame i's origin and x: on the common normal of axes i and i+1."""

@@ -147,7 +147,7 @@ def import_urdf(path: str, options: ImportOptions = ImportOptions()) -> Imported
     tool_pieces = _pieces(tool, "tool", snap)
     joint_texts, base_pieces, tool_pieces = convert_rows(
         "modified", options.convention, joint_texts, base_pieces, tool_pieces)
-    parameters = _name_lengths(joint_texts, {t["name"] for t in joint_texts})
+    parameters = _name_lengths(joint_texts, {t["name"] for t in joint_texts}, name)
     data = robot.data
     notes = []
     if chain.ignored:
@@ -169,8 +169,9 @@ def import_urdf(path: str, options: ImportOptions = ImportOptions()) -> Imported
     return Imported(text, hashlib.sha256(data).hexdigest(), list(snap.snaps), notes)
 
 
-def _name_lengths(joints: list[dict], taken: set) -> list[tuple[str, str, str]]:
-    """Each non-zero a and revolute d becomes a parameter a<i>, d<i> (the chapter's names)."""
+def _name_lengths(joints: list[dict], taken: set, robot: str) -> list[tuple[str, str, str]]:
+    """Each non-zero a and revolute d becomes a parameter a<i>, d<i> (the chapter's
+    names; p_a<i>... where the robot's own name is a2 or a joint's is)."""
     parameters = []
     for index, joint in enumerate(joints, 1):
         for key in ("a", "d"):
@@ -178,7 +179,9 @@ def _name_lengths(joints: list[dict], taken: set) -> list[tuple[str, str, str]]:
             if value is None or value == "0" or (key == "d" and joint["type"] == "prismatic"):
                 continue
             name = f"{key}{index}"
-            while name in taken:
+            if name in taken or names.clash(name, robot):
+                name = f"p_{key}{index}"
+            while name in taken or names.clash(name, robot):
                 name += "_"
             taken.add(name)
             parameters.append((name, value, ""))

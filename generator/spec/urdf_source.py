@@ -20,6 +20,8 @@ from ..errors import SpecError
 from ..files import read_input
 
 MAX_BYTES = 8 << 20
+MAX_LENGTH = 1e6        # m, an origin's coordinates
+MAX_ANGLE = 1e3         # rad, an origin's angles (beyond, a quarter turn is not resolved)
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
 
@@ -96,7 +98,8 @@ class _Reader:
              field: str | None = None) -> SpecError:
         return SpecError(message, file=self.path, line=line, joint=joint, field=field)
 
-    def numbers(self, element: _Element, key: str, count: int, default, joint: str) -> tuple:
+    def numbers(self, element: _Element, key: str, count: int, default, joint: str,
+                bound: float | None = None) -> tuple:
         text = element.attrib.get(key)
         if text is None:
             return default
@@ -111,6 +114,10 @@ class _Reader:
                             key) from None
         if not all(math.isfinite(v) for v in values):
             raise self.fail(f"{what} holds a non-finite value: {text!r}", element.line, joint, key)
+        if bound is not None and any(abs(v) > bound for v in values):
+            raise self.fail(f"{what} holds a value beyond +-{bound:g}: {text!r} (an arm's "
+                            f"lengths in m and angles in rad are far smaller)", element.line,
+                            joint, key)
         return values
 
     def joint(self, node: _Element) -> UrdfJoint:
@@ -130,17 +137,19 @@ class _Reader:
         origin = node.find("origin")
         xyz = rpy = (0.0, 0.0, 0.0)
         if origin is not None:
-            xyz = self.numbers(origin, "xyz", 3, xyz, name)
-            rpy = self.numbers(origin, "rpy", 3, rpy, name)
+            xyz = self.numbers(origin, "xyz", 3, xyz, name, MAX_LENGTH)
+            rpy = self.numbers(origin, "rpy", 3, rpy, name, MAX_ANGLE)
         axis = (1.0, 0.0, 0.0)      # URDF's default
         element = node.find("axis")
         if element is not None:
             axis = self.numbers(element, "xyz", 3, axis, name)
-        norm = math.sqrt(sum(v * v for v in axis))
         if kind in ("revolute", "continuous", "prismatic"):
-            if norm < 1e-12:
+            largest = max(abs(v) for v in axis)
+            if largest < 1e-12:
                 raise self.fail(f"the axis {axis} is zero", (element or node).line, name, "axis")
-            axis = tuple(v / norm for v in axis)    # as urdfdom and Pinocchio do
+            scaled = [v / largest for v in axis]    # no overflow in the norm of 1e300s
+            norm = math.sqrt(sum(v * v for v in scaled))
+            axis = tuple(v / norm for v in scaled)    # as urdfdom and Pinocchio do
         limits = velocity = None
         limit = node.find("limit")
         if kind in ("revolute", "prismatic"):
