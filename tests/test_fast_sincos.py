@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import ctypes
+import subprocess
 
 import numpy as np
 import pytest
+
+from conftest import CC, SHIPPED, STRICT, robot_id
 
 
 ROBOT = "anthropomorphic"
@@ -41,3 +44,41 @@ def test_fast_sincos_error(precision, c_library, capsys):
     with capsys.disabled():
         print(f"\n{precision} fast sincos: max |error| {worst:.3g} over {len(x)} points")
     assert worst < BOUND[precision]
+
+
+def _main(name: str, header: str) -> str:
+    """A program calling the FK/Jacobian/det path of robot `name` (what its header has)."""
+    calls = [f"{name}_fk(q, T);", f"{name}_jacobian(q, J);"]
+    if f" {name}_jacobian_det(" in header:
+        calls.append(f"out[0] = {name}_jacobian_det(q);")
+    if f" {name}_singularity_factors(" in header:
+        calls.append(f"{name}_singularity_factors(q, out);")
+    det = ", &out[1]" if f"{name}_real *det)" in header else ""
+    calls.append(f"{name}_kinematics(q, T, J{det});")
+    body = "\n    ".join(calls)
+    return (f'#include "{name}.h"\n#include <stdio.h>\n'
+            f"int main(int argc, char **argv)\n{{\n"
+            f"    {name}_real q[{name.upper()}_NDOF] = {{0}}, T[16], J[6 * {name.upper()}_NDOF], out[16];\n"
+            f"    int i;\n    (void)argv;\n    (void)out;\n"
+            f"    for (i = 0; i < {name.upper()}_NDOF; ++i) q[i] = ({name}_real)(argc + i);\n"
+            f"    {body}\n    printf(\"%g\\n\", (double)(T[3] + J[0]));\n    return 0;\n}}\n")
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_the_fk_jacobian_det_path_links_without_libm_under_fast_sincos(path, generated, tmp_path):
+    """Item 5 of issue 19: with <ROBOT>_FAST_SINCOS, fk, jacobian, jacobian_det,
+    singularity_factors and kinematics call no libm function (a lone s5 of det J
+    included), so they link without -lm once unused functions are dropped; without
+    the define they need libm (the check can fail)."""
+    name = path.stem
+    robot_dir = generated / name
+    main = tmp_path / "main.c"
+    main.write_text(_main(name, (robot_dir / f"{name}.h").read_text()))
+    common = [CC, *STRICT, "-O2", "-ffunction-sections", "-fdata-sections", f"-I{robot_dir}",
+              str(main), str(robot_dir / f"{name}.c"), "-Wl,--gc-sections", "-o", str(tmp_path / "m")]
+    for precision in ([], ["-DKINEGEN_USE_FLOAT"]):
+        fast = subprocess.run([*common, f"-D{name.upper()}_FAST_SINCOS", *precision],
+                              capture_output=True, text=True)
+        assert fast.returncode == 0, fast.stderr
+    with_libm = subprocess.run(common, capture_output=True, text=True)
+    assert with_libm.returncode != 0 and "undefined reference to" in with_libm.stderr

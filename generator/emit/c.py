@@ -44,7 +44,16 @@ class CBackend(Backend):
                              f"&{b.symbol.name}, &{a.symbol.name});")
                 k += 2
                 continue
-            lines += super().trig_lines([a])
+            if isinstance(a.value, (sympy.sin, sympy.cos)):
+                # A lone sine or cosine of a joint: by the fast polynomial too under
+                # <ROBOT>_FAST_SINCOS, so the FK/Jacobian/det path needs no libm.
+                kind = "SIN" if isinstance(a.value, sympy.sin) else "COS"
+                self.lone.add(kind)
+                lines.append(self.declaration.format(
+                    name=a.symbol.name,
+                    value=f"{self.upper}_JOINT_{kind}({self.text(a.value.args[0])})"))
+            else:           # c23 = c2 c3 - s2 s3: products of the table's entries
+                lines += super().trig_lines([a])
             k += 1
         return lines
 
@@ -133,6 +142,8 @@ class CBackend(Backend):
         return dict(out, signature=self.signature(opt))
 
     def files(self, optimized) -> dict[str, str]:
+        self.lone = set()
+        functions = [self.function(opt) for opt in optimized]
         ik = None
         if self.context.ik_mode:
             ik = ik_code.context(self.context.derived,
@@ -143,8 +154,8 @@ class CBackend(Backend):
                        numeric=numeric_ik.context(self.context.derived, self.printer.literal),
                        needs_lu_det=any(isinstance(r, LU_RESULTS) for o in optimized
                                         for r in o.routine.results),
-                       uses_sincos=any(isinstance(a.value, sympy.cos) for o in optimized for a in o.trig),
-                       functions=[self.function(opt) for opt in optimized],
+                       uses_sincos=any(o.trig for o in optimized), lone_trig=sorted(self.lone),
+                       functions=functions,
                        parameter_literals=[self.printer.literal.format(float_text(p.number))
                                            for p in self.context.parameters])
         robot = self.context.robot
@@ -155,8 +166,8 @@ class CBackend(Backend):
 # The libm table at the top of the .c names every function the templates may call;
 # a robot's code calls some. The others are dropped, as a macro defined and never
 # used fails -Wunused-macros.
-_MATH_DEFINE = re.compile(r"#define (?P<name>[A-Z0-9_]+_(?:TAN|ATAN|ASIN|ACOS|POW|COPYSIGN|FLOOR|CEIL"
-                          r"|ATAN2|SQRT|FABS|COS|SIN)) [a-z0-9]+\n")
+_MATH_DEFINE = re.compile(r"#ifndef (?P<name>[A-Z0-9_]+_(?:TAN|ATAN|ASIN|ACOS|POW|COPYSIGN|FLOOR|CEIL"
+                          r"|ATAN2|SQRT|FABS|COS|SIN))\n#define (?P=name) [a-z0-9]+\n#endif\n")
 
 
 def _unused_math_dropped(text: str, upper: str) -> str:
