@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import CC, SHIPPED, STRICT, robot_id
+from conftest import CC, SHIPPED, STRICT, compile_shared, robot_id
 
 
 ROBOT = "anthropomorphic"
@@ -82,3 +82,63 @@ def test_the_fk_jacobian_det_path_links_without_libm_under_fast_sincos(path, gen
         assert fast.returncode == 0, fast.stderr
     with_libm = subprocess.run(common, capture_output=True, text=True)
     assert with_libm.returncode != 0 and "undefined reference to" in with_libm.stderr
+
+
+HOOKS_H = """#ifndef HOOKS_H
+#define HOOKS_H
+double hook_sin(double x);
+double hook_cos(double x);
+double hook_sqrt(double x);
+double hook_atan2(double y, double x);
+extern long hook_calls;
+#endif
+"""
+HOOKS_C = """#include <math.h>
+#include "hooks.h"
+long hook_calls;
+double hook_sin(double x) { ++hook_calls; return sin(x); }
+double hook_cos(double x) { ++hook_calls; return cos(x); }
+double hook_sqrt(double x) { ++hook_calls; return sqrt(x); }
+double hook_atan2(double y, double x) { ++hook_calls; return atan2(y, x); }
+"""
+
+
+def test_a_libm_hook_replaces_libm_in_every_call(generated, tmp_path):
+    """Item 5 of issue 19: -D<ROBOT>_SIN=hook_sin (and _COS, _SQRT, _ATAN2) before
+    compiling routes the robot's calls through the hooks (a vendor or CMSIS-DSP
+    library), fk and ik alike; the results are libm's."""
+    name, upper = "ur5", "UR5"
+    robot_dir = generated / name
+    (tmp_path / "hooks.h").write_text(HOOKS_H)
+    (tmp_path / "hooks.c").write_text(HOOKS_C)
+    (tmp_path / "main.c").write_text(f"""#include <stdio.h>
+#include "{name}.h"
+#include "hooks.h"
+int main(void)
+{{
+    double q[6] = {{0.1, -0.4, 0.7, 0.2, 0.9, -0.3}}, T[16], sols[48];
+    int flags[8], n;
+    long after_fk;
+    {name}_fk(q, T);
+    after_fk = hook_calls;
+    n = {name}_ik(T, sols, flags);
+    printf("%ld %ld %d %.17g\\n", after_fk, hook_calls, n, T[3]);
+    return 0;
+}}
+""")
+    hooks = [f"-D{upper}_{f.upper()}=hook_{f}" for f in ("sin", "cos", "sqrt", "atan2")]
+    exe = tmp_path / "m"
+    build = subprocess.run([CC, *STRICT, *hooks, "-include", str(tmp_path / "hooks.h"),
+                            f"-I{robot_dir}", f"-I{tmp_path}", str(tmp_path / "main.c"),
+                            str(tmp_path / "hooks.c"), str(robot_dir / f"{name}.c"), "-lm",
+                            "-o", str(exe)], capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    after_fk, total, count, x = subprocess.run([str(exe)], capture_output=True, text=True,
+                                               check=True).stdout.split()
+    assert int(after_fk) >= 6 and int(total) > int(after_fk) and int(count) >= 1
+    import math
+    lib = ctypes.CDLL(str(compile_shared([robot_dir / f"{name}.c"], tmp_path / "plain.so")))
+    q = (ctypes.c_double * 6)(0.1, -0.4, 0.7, 0.2, 0.9, -0.3)
+    T = (ctypes.c_double * 16)()
+    lib.ur5_fk(q, T)
+    assert float(x) == T[3] and math.isfinite(float(x))

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
 #define ANTHROPOMORPHIC_R(x) x##f
+#ifndef ANTHROPOMORPHIC_COS
 #define ANTHROPOMORPHIC_COS cosf
+#endif
+#ifndef ANTHROPOMORPHIC_SIN
 #define ANTHROPOMORPHIC_SIN sinf
+#endif
+#ifndef ANTHROPOMORPHIC_SQRT
 #define ANTHROPOMORPHIC_SQRT sqrtf
+#endif
 #if !defined(ANTHROPOMORPHIC_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef ANTHROPOMORPHIC_ATAN2
 #define ANTHROPOMORPHIC_ATAN2 atan2f
 #endif
+#endif
+#ifndef ANTHROPOMORPHIC_FABS
 #define ANTHROPOMORPHIC_FABS fabsf
+#endif
 #if defined(ANTHROPOMORPHIC_FAST_ATAN2)
+#ifndef ANTHROPOMORPHIC_COPYSIGN
 #define ANTHROPOMORPHIC_COPYSIGN copysignf
 #endif
+#endif
+#ifndef ANTHROPOMORPHIC_FLOOR
 #define ANTHROPOMORPHIC_FLOOR floorf
+#endif
+#ifndef ANTHROPOMORPHIC_CEIL
 #define ANTHROPOMORPHIC_CEIL ceilf
+#endif
 #define ANTHROPOMORPHIC_REAL_MAX FLT_MAX
 #ifndef ANTHROPOMORPHIC_EULER_EPS
 #define ANTHROPOMORPHIC_EULER_EPS 1e-4f
 #endif
 #else
 #define ANTHROPOMORPHIC_R(x) x
+#ifndef ANTHROPOMORPHIC_COS
 #define ANTHROPOMORPHIC_COS cos
+#endif
+#ifndef ANTHROPOMORPHIC_SIN
 #define ANTHROPOMORPHIC_SIN sin
+#endif
+#ifndef ANTHROPOMORPHIC_SQRT
 #define ANTHROPOMORPHIC_SQRT sqrt
+#endif
 #if !defined(ANTHROPOMORPHIC_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef ANTHROPOMORPHIC_ATAN2
 #define ANTHROPOMORPHIC_ATAN2 atan2
 #endif
+#endif
+#ifndef ANTHROPOMORPHIC_FABS
 #define ANTHROPOMORPHIC_FABS fabs
+#endif
 #if defined(ANTHROPOMORPHIC_FAST_ATAN2)
+#ifndef ANTHROPOMORPHIC_COPYSIGN
 #define ANTHROPOMORPHIC_COPYSIGN copysign
 #endif
+#endif
+#ifndef ANTHROPOMORPHIC_FLOOR
 #define ANTHROPOMORPHIC_FLOOR floor
+#endif
+#ifndef ANTHROPOMORPHIC_CEIL
 #define ANTHROPOMORPHIC_CEIL ceil
+#endif
 #define ANTHROPOMORPHIC_REAL_MAX DBL_MAX
 #ifndef ANTHROPOMORPHIC_EULER_EPS
 #define ANTHROPOMORPHIC_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s
     anthropomorphic_sincos_poly(x, s, c);
 }
 #define ANTHROPOMORPHIC_SINCOS(x, s, c) anthropomorphic_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline anthropomorphic_real anthropomorphic_joint_sin(anthropomorphic_real x)
+{
+    anthropomorphic_real s, c;
+    anthropomorphic_sincos_poly(x, &s, &c);
+    return s;
+}
+#define ANTHROPOMORPHIC_JOINT_SIN(x) anthropomorphic_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define ANTHROPOMORPHIC_SINCOS(x, s, c) (*(s) = ANTHROPOMORPHIC_SIN(x), *(c) = ANTHROPOMORPHIC_COS(x))
+#define ANTHROPOMORPHIC_JOINT_SIN(x) ANTHROPOMORPHIC_SIN(x)
 #endif
 
 #if defined(ANTHROPOMORPHIC_FAST_ATAN2)
@@ -133,7 +176,9 @@ anthropomorphic_real anthropomorphic_fast_atan2(anthropomorphic_real y, anthropo
 {
     return anthropomorphic_atan2_poly(y, x);
 }
+#ifndef ANTHROPOMORPHIC_ATAN2
 #define ANTHROPOMORPHIC_ATAN2(y, x) anthropomorphic_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -769,7 +814,7 @@ anthropomorphic_real anthropomorphic_jacobian_det(const anthropomorphic_real q[6
     ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
     anthropomorphic_real c3, s3;
     ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_JOINT_SIN(q[4]);
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     return c3*d4*l3*s5*(c2*l3 - d4*s23);
 }
@@ -784,7 +829,7 @@ void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthro
     ANTHROPOMORPHIC_SINCOS(q[1], &s2, &c2);
     anthropomorphic_real c3, s3;
     ANTHROPOMORPHIC_SINCOS(q[2], &s3, &c3);
-    const anthropomorphic_real s5 = ANTHROPOMORPHIC_SIN(q[4]);
+    const anthropomorphic_real s5 = ANTHROPOMORPHIC_JOINT_SIN(q[4]);
     const anthropomorphic_real s23 = c2*s3 + c3*s2;
     f[0] = c2*l3 - d4*s23;
     f[1] = c3;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
 #define KR6_R(x) x##f
+#ifndef KR6_COS
 #define KR6_COS cosf
+#endif
+#ifndef KR6_SIN
 #define KR6_SIN sinf
+#endif
+#ifndef KR6_SQRT
 #define KR6_SQRT sqrtf
+#endif
 #if !defined(KR6_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KR6_ATAN2
 #define KR6_ATAN2 atan2f
 #endif
+#endif
+#ifndef KR6_FABS
 #define KR6_FABS fabsf
+#endif
 #if defined(KR6_FAST_ATAN2)
+#ifndef KR6_COPYSIGN
 #define KR6_COPYSIGN copysignf
 #endif
+#endif
+#ifndef KR6_FLOOR
 #define KR6_FLOOR floorf
+#endif
+#ifndef KR6_CEIL
 #define KR6_CEIL ceilf
+#endif
 #define KR6_REAL_MAX FLT_MAX
 #ifndef KR6_EULER_EPS
 #define KR6_EULER_EPS 1e-4f
 #endif
 #else
 #define KR6_R(x) x
+#ifndef KR6_COS
 #define KR6_COS cos
+#endif
+#ifndef KR6_SIN
 #define KR6_SIN sin
+#endif
+#ifndef KR6_SQRT
 #define KR6_SQRT sqrt
+#endif
 #if !defined(KR6_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KR6_ATAN2
 #define KR6_ATAN2 atan2
 #endif
+#endif
+#ifndef KR6_FABS
 #define KR6_FABS fabs
+#endif
 #if defined(KR6_FAST_ATAN2)
+#ifndef KR6_COPYSIGN
 #define KR6_COPYSIGN copysign
 #endif
+#endif
+#ifndef KR6_FLOOR
 #define KR6_FLOOR floor
+#endif
+#ifndef KR6_CEIL
 #define KR6_CEIL ceil
+#endif
 #define KR6_REAL_MAX DBL_MAX
 #ifndef KR6_EULER_EPS
 #define KR6_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void kr6_fast_sincos(kr6_real x, kr6_real *s, kr6_real *c)
     kr6_sincos_poly(x, s, c);
 }
 #define KR6_SINCOS(x, s, c) kr6_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline kr6_real kr6_joint_sin(kr6_real x)
+{
+    kr6_real s, c;
+    kr6_sincos_poly(x, &s, &c);
+    return s;
+}
+#define KR6_JOINT_SIN(x) kr6_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define KR6_SINCOS(x, s, c) (*(s) = KR6_SIN(x), *(c) = KR6_COS(x))
+#define KR6_JOINT_SIN(x) KR6_SIN(x)
 #endif
 
 #if defined(KR6_FAST_ATAN2)
@@ -133,7 +176,9 @@ kr6_real kr6_fast_atan2(kr6_real y, kr6_real x)
 {
     return kr6_atan2_poly(y, x);
 }
+#ifndef KR6_ATAN2
 #define KR6_ATAN2(y, x) kr6_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -899,7 +944,7 @@ kr6_real kr6_jacobian_det(const kr6_real q[6])
     KR6_SINCOS(q[1], &s2, &c2);
     kr6_real c3, s3;
     KR6_SINCOS(q[2], &s3, &c3);
-    const kr6_real s5 = KR6_SIN(q[4]);
+    const kr6_real s5 = KR6_JOINT_SIN(q[4]);
     const kr6_real c23 = c2*c3 - s2*s3;
     const kr6_real s23 = c2*s3 + c3*s2;
     return -a2*s5*(a3*s3 + c3*d4)*(a1 + a2*c2 + a3*c23 - d4*s23);
@@ -917,7 +962,7 @@ void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3])
     KR6_SINCOS(q[1], &s2, &c2);
     kr6_real c3, s3;
     KR6_SINCOS(q[2], &s3, &c3);
-    const kr6_real s5 = KR6_SIN(q[4]);
+    const kr6_real s5 = KR6_JOINT_SIN(q[4]);
     const kr6_real c23 = c2*c3 - s2*s3;
     const kr6_real s23 = c2*s3 + c3*s2;
     f[0] = a1 + a2*c2 + a3*c23 - d4*s23;

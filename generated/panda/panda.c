@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
 #define PANDA_R(x) x##f
+#ifndef PANDA_COS
 #define PANDA_COS cosf
+#endif
+#ifndef PANDA_SIN
 #define PANDA_SIN sinf
+#endif
+#ifndef PANDA_SQRT
 #define PANDA_SQRT sqrtf
+#endif
 #if !defined(PANDA_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef PANDA_ATAN2
 #define PANDA_ATAN2 atan2f
 #endif
+#endif
+#ifndef PANDA_FABS
 #define PANDA_FABS fabsf
+#endif
 #if defined(PANDA_FAST_ATAN2)
+#ifndef PANDA_COPYSIGN
 #define PANDA_COPYSIGN copysignf
 #endif
+#endif
+#ifndef PANDA_FLOOR
 #define PANDA_FLOOR floorf
+#endif
+#ifndef PANDA_CEIL
 #define PANDA_CEIL ceilf
+#endif
 #define PANDA_REAL_MAX FLT_MAX
 #ifndef PANDA_EULER_EPS
 #define PANDA_EULER_EPS 1e-4f
 #endif
 #else
 #define PANDA_R(x) x
+#ifndef PANDA_COS
 #define PANDA_COS cos
+#endif
+#ifndef PANDA_SIN
 #define PANDA_SIN sin
+#endif
+#ifndef PANDA_SQRT
 #define PANDA_SQRT sqrt
+#endif
 #if !defined(PANDA_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef PANDA_ATAN2
 #define PANDA_ATAN2 atan2
 #endif
+#endif
+#ifndef PANDA_FABS
 #define PANDA_FABS fabs
+#endif
 #if defined(PANDA_FAST_ATAN2)
+#ifndef PANDA_COPYSIGN
 #define PANDA_COPYSIGN copysign
 #endif
+#endif
+#ifndef PANDA_FLOOR
 #define PANDA_FLOOR floor
+#endif
+#ifndef PANDA_CEIL
 #define PANDA_CEIL ceil
+#endif
 #define PANDA_REAL_MAX DBL_MAX
 #ifndef PANDA_EULER_EPS
 #define PANDA_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ panda_real panda_fast_atan2(panda_real y, panda_real x)
 {
     return panda_atan2_poly(y, x);
 }
+#ifndef PANDA_ATAN2
 #define PANDA_ATAN2(y, x) panda_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

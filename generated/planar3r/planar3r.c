@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
 #define PLANAR3R_R(x) x##f
+#ifndef PLANAR3R_COS
 #define PLANAR3R_COS cosf
+#endif
+#ifndef PLANAR3R_SIN
 #define PLANAR3R_SIN sinf
+#endif
+#ifndef PLANAR3R_SQRT
 #define PLANAR3R_SQRT sqrtf
+#endif
 #if !defined(PLANAR3R_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef PLANAR3R_ATAN2
 #define PLANAR3R_ATAN2 atan2f
 #endif
+#endif
+#ifndef PLANAR3R_FABS
 #define PLANAR3R_FABS fabsf
+#endif
 #if defined(PLANAR3R_FAST_ATAN2)
+#ifndef PLANAR3R_COPYSIGN
 #define PLANAR3R_COPYSIGN copysignf
 #endif
+#endif
+#ifndef PLANAR3R_FLOOR
 #define PLANAR3R_FLOOR floorf
+#endif
+#ifndef PLANAR3R_CEIL
 #define PLANAR3R_CEIL ceilf
+#endif
 #define PLANAR3R_REAL_MAX FLT_MAX
 #ifndef PLANAR3R_EULER_EPS
 #define PLANAR3R_EULER_EPS 1e-4f
 #endif
 #else
 #define PLANAR3R_R(x) x
+#ifndef PLANAR3R_COS
 #define PLANAR3R_COS cos
+#endif
+#ifndef PLANAR3R_SIN
 #define PLANAR3R_SIN sin
+#endif
+#ifndef PLANAR3R_SQRT
 #define PLANAR3R_SQRT sqrt
+#endif
 #if !defined(PLANAR3R_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef PLANAR3R_ATAN2
 #define PLANAR3R_ATAN2 atan2
 #endif
+#endif
+#ifndef PLANAR3R_FABS
 #define PLANAR3R_FABS fabs
+#endif
 #if defined(PLANAR3R_FAST_ATAN2)
+#ifndef PLANAR3R_COPYSIGN
 #define PLANAR3R_COPYSIGN copysign
 #endif
+#endif
+#ifndef PLANAR3R_FLOOR
 #define PLANAR3R_FLOOR floor
+#endif
+#ifndef PLANAR3R_CEIL
 #define PLANAR3R_CEIL ceil
+#endif
 #define PLANAR3R_REAL_MAX DBL_MAX
 #ifndef PLANAR3R_EULER_EPS
 #define PLANAR3R_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ planar3r_real planar3r_fast_atan2(planar3r_real y, planar3r_real x)
 {
     return planar3r_atan2_poly(y, x);
 }
+#ifndef PLANAR3R_ATAN2
 #define PLANAR3R_ATAN2(y, x) planar3r_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

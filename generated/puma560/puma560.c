@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
 #define PUMA560_R(x) x##f
+#ifndef PUMA560_COS
 #define PUMA560_COS cosf
+#endif
+#ifndef PUMA560_SIN
 #define PUMA560_SIN sinf
+#endif
+#ifndef PUMA560_SQRT
 #define PUMA560_SQRT sqrtf
+#endif
 #if !defined(PUMA560_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef PUMA560_ATAN2
 #define PUMA560_ATAN2 atan2f
 #endif
+#endif
+#ifndef PUMA560_FABS
 #define PUMA560_FABS fabsf
+#endif
 #if defined(PUMA560_FAST_ATAN2)
+#ifndef PUMA560_COPYSIGN
 #define PUMA560_COPYSIGN copysignf
 #endif
+#endif
+#ifndef PUMA560_FLOOR
 #define PUMA560_FLOOR floorf
+#endif
+#ifndef PUMA560_CEIL
 #define PUMA560_CEIL ceilf
+#endif
 #define PUMA560_REAL_MAX FLT_MAX
 #ifndef PUMA560_EULER_EPS
 #define PUMA560_EULER_EPS 1e-4f
 #endif
 #else
 #define PUMA560_R(x) x
+#ifndef PUMA560_COS
 #define PUMA560_COS cos
+#endif
+#ifndef PUMA560_SIN
 #define PUMA560_SIN sin
+#endif
+#ifndef PUMA560_SQRT
 #define PUMA560_SQRT sqrt
+#endif
 #if !defined(PUMA560_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef PUMA560_ATAN2
 #define PUMA560_ATAN2 atan2
 #endif
+#endif
+#ifndef PUMA560_FABS
 #define PUMA560_FABS fabs
+#endif
 #if defined(PUMA560_FAST_ATAN2)
+#ifndef PUMA560_COPYSIGN
 #define PUMA560_COPYSIGN copysign
 #endif
+#endif
+#ifndef PUMA560_FLOOR
 #define PUMA560_FLOOR floor
+#endif
+#ifndef PUMA560_CEIL
 #define PUMA560_CEIL ceil
+#endif
 #define PUMA560_REAL_MAX DBL_MAX
 #ifndef PUMA560_EULER_EPS
 #define PUMA560_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void puma560_fast_sincos(puma560_real x, puma560_real *s, puma560_real *c)
     puma560_sincos_poly(x, s, c);
 }
 #define PUMA560_SINCOS(x, s, c) puma560_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline puma560_real puma560_joint_sin(puma560_real x)
+{
+    puma560_real s, c;
+    puma560_sincos_poly(x, &s, &c);
+    return s;
+}
+#define PUMA560_JOINT_SIN(x) puma560_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define PUMA560_SINCOS(x, s, c) (*(s) = PUMA560_SIN(x), *(c) = PUMA560_COS(x))
+#define PUMA560_JOINT_SIN(x) PUMA560_SIN(x)
 #endif
 
 #if defined(PUMA560_FAST_ATAN2)
@@ -133,7 +176,9 @@ puma560_real puma560_fast_atan2(puma560_real y, puma560_real x)
 {
     return puma560_atan2_poly(y, x);
 }
+#ifndef PUMA560_ATAN2
 #define PUMA560_ATAN2(y, x) puma560_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -794,7 +839,7 @@ puma560_real puma560_jacobian_det(const puma560_real q[6])
     PUMA560_SINCOS(q[1], &s2, &c2);
     puma560_real c3, s3;
     PUMA560_SINCOS(q[2], &s3, &c3);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real s5 = PUMA560_JOINT_SIN(q[4]);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     return -a2*s5*(a3*s3 + c3*d4)*(a2*c2 + a3*c23 - d4*s23);
@@ -811,7 +856,7 @@ void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3])
     PUMA560_SINCOS(q[1], &s2, &c2);
     puma560_real c3, s3;
     PUMA560_SINCOS(q[2], &s3, &c3);
-    const puma560_real s5 = PUMA560_SIN(q[4]);
+    const puma560_real s5 = PUMA560_JOINT_SIN(q[4]);
     const puma560_real c23 = c2*c3 - s2*s3;
     const puma560_real s23 = c2*s3 + c3*s2;
     f[0] = a2*c2 + a3*c23 - d4*s23;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
 #define SCARA_R(x) x##f
+#ifndef SCARA_COS
 #define SCARA_COS cosf
+#endif
+#ifndef SCARA_SIN
 #define SCARA_SIN sinf
+#endif
+#ifndef SCARA_SQRT
 #define SCARA_SQRT sqrtf
+#endif
 #if !defined(SCARA_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef SCARA_ATAN2
 #define SCARA_ATAN2 atan2f
 #endif
+#endif
+#ifndef SCARA_FABS
 #define SCARA_FABS fabsf
+#endif
 #if defined(SCARA_FAST_ATAN2)
+#ifndef SCARA_COPYSIGN
 #define SCARA_COPYSIGN copysignf
 #endif
+#endif
+#ifndef SCARA_FLOOR
 #define SCARA_FLOOR floorf
+#endif
+#ifndef SCARA_CEIL
 #define SCARA_CEIL ceilf
+#endif
 #define SCARA_REAL_MAX FLT_MAX
 #ifndef SCARA_EULER_EPS
 #define SCARA_EULER_EPS 1e-4f
 #endif
 #else
 #define SCARA_R(x) x
+#ifndef SCARA_COS
 #define SCARA_COS cos
+#endif
+#ifndef SCARA_SIN
 #define SCARA_SIN sin
+#endif
+#ifndef SCARA_SQRT
 #define SCARA_SQRT sqrt
+#endif
 #if !defined(SCARA_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef SCARA_ATAN2
 #define SCARA_ATAN2 atan2
 #endif
+#endif
+#ifndef SCARA_FABS
 #define SCARA_FABS fabs
+#endif
 #if defined(SCARA_FAST_ATAN2)
+#ifndef SCARA_COPYSIGN
 #define SCARA_COPYSIGN copysign
 #endif
+#endif
+#ifndef SCARA_FLOOR
 #define SCARA_FLOOR floor
+#endif
+#ifndef SCARA_CEIL
 #define SCARA_CEIL ceil
+#endif
 #define SCARA_REAL_MAX DBL_MAX
 #ifndef SCARA_EULER_EPS
 #define SCARA_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ scara_real scara_fast_atan2(scara_real y, scara_real x)
 {
     return scara_atan2_poly(y, x);
 }
+#ifndef SCARA_ATAN2
 #define SCARA_ATAN2(y, x) scara_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
 #define STANFORD_R(x) x##f
+#ifndef STANFORD_COS
 #define STANFORD_COS cosf
+#endif
+#ifndef STANFORD_SIN
 #define STANFORD_SIN sinf
+#endif
+#ifndef STANFORD_SQRT
 #define STANFORD_SQRT sqrtf
+#endif
 #if !defined(STANFORD_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef STANFORD_ATAN2
 #define STANFORD_ATAN2 atan2f
 #endif
+#endif
+#ifndef STANFORD_FABS
 #define STANFORD_FABS fabsf
+#endif
 #if defined(STANFORD_FAST_ATAN2)
+#ifndef STANFORD_COPYSIGN
 #define STANFORD_COPYSIGN copysignf
 #endif
+#endif
+#ifndef STANFORD_FLOOR
 #define STANFORD_FLOOR floorf
+#endif
+#ifndef STANFORD_CEIL
 #define STANFORD_CEIL ceilf
+#endif
 #define STANFORD_REAL_MAX FLT_MAX
 #ifndef STANFORD_EULER_EPS
 #define STANFORD_EULER_EPS 1e-4f
 #endif
 #else
 #define STANFORD_R(x) x
+#ifndef STANFORD_COS
 #define STANFORD_COS cos
+#endif
+#ifndef STANFORD_SIN
 #define STANFORD_SIN sin
+#endif
+#ifndef STANFORD_SQRT
 #define STANFORD_SQRT sqrt
+#endif
 #if !defined(STANFORD_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef STANFORD_ATAN2
 #define STANFORD_ATAN2 atan2
 #endif
+#endif
+#ifndef STANFORD_FABS
 #define STANFORD_FABS fabs
+#endif
 #if defined(STANFORD_FAST_ATAN2)
+#ifndef STANFORD_COPYSIGN
 #define STANFORD_COPYSIGN copysign
 #endif
+#endif
+#ifndef STANFORD_FLOOR
 #define STANFORD_FLOOR floor
+#endif
+#ifndef STANFORD_CEIL
 #define STANFORD_CEIL ceil
+#endif
 #define STANFORD_REAL_MAX DBL_MAX
 #ifndef STANFORD_EULER_EPS
 #define STANFORD_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c)
     stanford_sincos_poly(x, s, c);
 }
 #define STANFORD_SINCOS(x, s, c) stanford_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline stanford_real stanford_joint_sin(stanford_real x)
+{
+    stanford_real s, c;
+    stanford_sincos_poly(x, &s, &c);
+    return s;
+}
+#define STANFORD_JOINT_SIN(x) stanford_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define STANFORD_SINCOS(x, s, c) (*(s) = STANFORD_SIN(x), *(c) = STANFORD_COS(x))
+#define STANFORD_JOINT_SIN(x) STANFORD_SIN(x)
 #endif
 
 #if defined(STANFORD_FAST_ATAN2)
@@ -133,7 +176,9 @@ stanford_real stanford_fast_atan2(stanford_real y, stanford_real x)
 {
     return stanford_atan2_poly(y, x);
 }
+#ifndef STANFORD_ATAN2
 #define STANFORD_ATAN2(y, x) stanford_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -799,8 +844,8 @@ void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford
  * Cost: 3 mul, 0 add, 0 neg, 0 div, 2 sin/cos. */
 stanford_real stanford_jacobian_det(const stanford_real q[6])
 {
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
+    const stanford_real s2 = STANFORD_JOINT_SIN(q[1]);
+    const stanford_real s5 = STANFORD_JOINT_SIN(q[4]);
     return q[2]*q[2]*s2*s5;
 }
 
@@ -808,8 +853,8 @@ stanford_real stanford_jacobian_det(const stanford_real q[6])
  * Cost: 0 mul, 0 add, 0 neg, 0 div, 2 sin/cos. */
 void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3])
 {
-    const stanford_real s2 = STANFORD_SIN(q[1]);
-    const stanford_real s5 = STANFORD_SIN(q[4]);
+    const stanford_real s2 = STANFORD_JOINT_SIN(q[1]);
+    const stanford_real s5 = STANFORD_JOINT_SIN(q[4]);
     f[0] = s2;
     f[1] = q[2];
     f[2] = s5;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR10_USE_FLOAT)
 #define UR10_R(x) x##f
+#ifndef UR10_COS
 #define UR10_COS cosf
+#endif
+#ifndef UR10_SIN
 #define UR10_SIN sinf
+#endif
+#ifndef UR10_SQRT
 #define UR10_SQRT sqrtf
+#endif
 #if !defined(UR10_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR10_ATAN2
 #define UR10_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR10_FABS
 #define UR10_FABS fabsf
+#endif
 #if defined(UR10_FAST_ATAN2)
+#ifndef UR10_COPYSIGN
 #define UR10_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR10_FLOOR
 #define UR10_FLOOR floorf
+#endif
+#ifndef UR10_CEIL
 #define UR10_CEIL ceilf
+#endif
 #define UR10_REAL_MAX FLT_MAX
 #ifndef UR10_EULER_EPS
 #define UR10_EULER_EPS 1e-4f
 #endif
 #else
 #define UR10_R(x) x
+#ifndef UR10_COS
 #define UR10_COS cos
+#endif
+#ifndef UR10_SIN
 #define UR10_SIN sin
+#endif
+#ifndef UR10_SQRT
 #define UR10_SQRT sqrt
+#endif
 #if !defined(UR10_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR10_ATAN2
 #define UR10_ATAN2 atan2
 #endif
+#endif
+#ifndef UR10_FABS
 #define UR10_FABS fabs
+#endif
 #if defined(UR10_FAST_ATAN2)
+#ifndef UR10_COPYSIGN
 #define UR10_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR10_FLOOR
 #define UR10_FLOOR floor
+#endif
+#ifndef UR10_CEIL
 #define UR10_CEIL ceil
+#endif
 #define UR10_REAL_MAX DBL_MAX
 #ifndef UR10_EULER_EPS
 #define UR10_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur10_fast_sincos(ur10_real x, ur10_real *s, ur10_real *c)
     ur10_sincos_poly(x, s, c);
 }
 #define UR10_SINCOS(x, s, c) ur10_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur10_real ur10_joint_sin(ur10_real x)
+{
+    ur10_real s, c;
+    ur10_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR10_JOINT_SIN(x) ur10_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR10_SINCOS(x, s, c) (*(s) = UR10_SIN(x), *(c) = UR10_COS(x))
+#define UR10_JOINT_SIN(x) UR10_SIN(x)
 #endif
 
 #if defined(UR10_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur10_real ur10_fast_atan2(ur10_real y, ur10_real x)
 {
     return ur10_atan2_poly(y, x);
 }
+#ifndef UR10_ATAN2
 #define UR10_ATAN2(y, x) ur10_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur10_real ur10_jacobian_det(const ur10_real q[6])
     UR10_SINCOS(q[2], &s3, &c3);
     ur10_real c4, s4;
     UR10_SINCOS(q[3], &s4, &c4);
-    const ur10_real s5 = UR10_SIN(q[4]);
+    const ur10_real s5 = UR10_JOINT_SIN(q[4]);
     const ur10_real c23 = c2*c3 - s2*s3;
     const ur10_real s23 = c2*s3 + c3*s2;
     const ur10_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur10_singularity_factors(const ur10_real q[6], ur10_real f[3])
     UR10_SINCOS(q[2], &s3, &c3);
     ur10_real c4, s4;
     UR10_SINCOS(q[3], &s4, &c4);
-    const ur10_real s5 = UR10_SIN(q[4]);
+    const ur10_real s5 = UR10_JOINT_SIN(q[4]);
     const ur10_real c23 = c2*c3 - s2*s3;
     const ur10_real s23 = c2*s3 + c3*s2;
     const ur10_real s234 = c23*s4 + c4*s23;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR10E_USE_FLOAT)
 #define UR10E_R(x) x##f
+#ifndef UR10E_COS
 #define UR10E_COS cosf
+#endif
+#ifndef UR10E_SIN
 #define UR10E_SIN sinf
+#endif
+#ifndef UR10E_SQRT
 #define UR10E_SQRT sqrtf
+#endif
 #if !defined(UR10E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR10E_ATAN2
 #define UR10E_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR10E_FABS
 #define UR10E_FABS fabsf
+#endif
 #if defined(UR10E_FAST_ATAN2)
+#ifndef UR10E_COPYSIGN
 #define UR10E_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR10E_FLOOR
 #define UR10E_FLOOR floorf
+#endif
+#ifndef UR10E_CEIL
 #define UR10E_CEIL ceilf
+#endif
 #define UR10E_REAL_MAX FLT_MAX
 #ifndef UR10E_EULER_EPS
 #define UR10E_EULER_EPS 1e-4f
 #endif
 #else
 #define UR10E_R(x) x
+#ifndef UR10E_COS
 #define UR10E_COS cos
+#endif
+#ifndef UR10E_SIN
 #define UR10E_SIN sin
+#endif
+#ifndef UR10E_SQRT
 #define UR10E_SQRT sqrt
+#endif
 #if !defined(UR10E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR10E_ATAN2
 #define UR10E_ATAN2 atan2
 #endif
+#endif
+#ifndef UR10E_FABS
 #define UR10E_FABS fabs
+#endif
 #if defined(UR10E_FAST_ATAN2)
+#ifndef UR10E_COPYSIGN
 #define UR10E_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR10E_FLOOR
 #define UR10E_FLOOR floor
+#endif
+#ifndef UR10E_CEIL
 #define UR10E_CEIL ceil
+#endif
 #define UR10E_REAL_MAX DBL_MAX
 #ifndef UR10E_EULER_EPS
 #define UR10E_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur10e_fast_sincos(ur10e_real x, ur10e_real *s, ur10e_real *c)
     ur10e_sincos_poly(x, s, c);
 }
 #define UR10E_SINCOS(x, s, c) ur10e_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur10e_real ur10e_joint_sin(ur10e_real x)
+{
+    ur10e_real s, c;
+    ur10e_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR10E_JOINT_SIN(x) ur10e_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR10E_SINCOS(x, s, c) (*(s) = UR10E_SIN(x), *(c) = UR10E_COS(x))
+#define UR10E_JOINT_SIN(x) UR10E_SIN(x)
 #endif
 
 #if defined(UR10E_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur10e_real ur10e_fast_atan2(ur10e_real y, ur10e_real x)
 {
     return ur10e_atan2_poly(y, x);
 }
+#ifndef UR10E_ATAN2
 #define UR10E_ATAN2(y, x) ur10e_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur10e_real ur10e_jacobian_det(const ur10e_real q[6])
     UR10E_SINCOS(q[2], &s3, &c3);
     ur10e_real c4, s4;
     UR10E_SINCOS(q[3], &s4, &c4);
-    const ur10e_real s5 = UR10E_SIN(q[4]);
+    const ur10e_real s5 = UR10E_JOINT_SIN(q[4]);
     const ur10e_real c23 = c2*c3 - s2*s3;
     const ur10e_real s23 = c2*s3 + c3*s2;
     const ur10e_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur10e_singularity_factors(const ur10e_real q[6], ur10e_real f[3])
     UR10E_SINCOS(q[2], &s3, &c3);
     ur10e_real c4, s4;
     UR10E_SINCOS(q[3], &s4, &c4);
-    const ur10e_real s5 = UR10E_SIN(q[4]);
+    const ur10e_real s5 = UR10E_JOINT_SIN(q[4]);
     const ur10e_real c23 = c2*c3 - s2*s3;
     const ur10e_real s23 = c2*s3 + c3*s2;
     const ur10e_real s234 = c23*s4 + c4*s23;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR16E_USE_FLOAT)
 #define UR16E_R(x) x##f
+#ifndef UR16E_COS
 #define UR16E_COS cosf
+#endif
+#ifndef UR16E_SIN
 #define UR16E_SIN sinf
+#endif
+#ifndef UR16E_SQRT
 #define UR16E_SQRT sqrtf
+#endif
 #if !defined(UR16E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR16E_ATAN2
 #define UR16E_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR16E_FABS
 #define UR16E_FABS fabsf
+#endif
 #if defined(UR16E_FAST_ATAN2)
+#ifndef UR16E_COPYSIGN
 #define UR16E_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR16E_FLOOR
 #define UR16E_FLOOR floorf
+#endif
+#ifndef UR16E_CEIL
 #define UR16E_CEIL ceilf
+#endif
 #define UR16E_REAL_MAX FLT_MAX
 #ifndef UR16E_EULER_EPS
 #define UR16E_EULER_EPS 1e-4f
 #endif
 #else
 #define UR16E_R(x) x
+#ifndef UR16E_COS
 #define UR16E_COS cos
+#endif
+#ifndef UR16E_SIN
 #define UR16E_SIN sin
+#endif
+#ifndef UR16E_SQRT
 #define UR16E_SQRT sqrt
+#endif
 #if !defined(UR16E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR16E_ATAN2
 #define UR16E_ATAN2 atan2
 #endif
+#endif
+#ifndef UR16E_FABS
 #define UR16E_FABS fabs
+#endif
 #if defined(UR16E_FAST_ATAN2)
+#ifndef UR16E_COPYSIGN
 #define UR16E_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR16E_FLOOR
 #define UR16E_FLOOR floor
+#endif
+#ifndef UR16E_CEIL
 #define UR16E_CEIL ceil
+#endif
 #define UR16E_REAL_MAX DBL_MAX
 #ifndef UR16E_EULER_EPS
 #define UR16E_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur16e_fast_sincos(ur16e_real x, ur16e_real *s, ur16e_real *c)
     ur16e_sincos_poly(x, s, c);
 }
 #define UR16E_SINCOS(x, s, c) ur16e_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur16e_real ur16e_joint_sin(ur16e_real x)
+{
+    ur16e_real s, c;
+    ur16e_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR16E_JOINT_SIN(x) ur16e_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR16E_SINCOS(x, s, c) (*(s) = UR16E_SIN(x), *(c) = UR16E_COS(x))
+#define UR16E_JOINT_SIN(x) UR16E_SIN(x)
 #endif
 
 #if defined(UR16E_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur16e_real ur16e_fast_atan2(ur16e_real y, ur16e_real x)
 {
     return ur16e_atan2_poly(y, x);
 }
+#ifndef UR16E_ATAN2
 #define UR16E_ATAN2(y, x) ur16e_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur16e_real ur16e_jacobian_det(const ur16e_real q[6])
     UR16E_SINCOS(q[2], &s3, &c3);
     ur16e_real c4, s4;
     UR16E_SINCOS(q[3], &s4, &c4);
-    const ur16e_real s5 = UR16E_SIN(q[4]);
+    const ur16e_real s5 = UR16E_JOINT_SIN(q[4]);
     const ur16e_real c23 = c2*c3 - s2*s3;
     const ur16e_real s23 = c2*s3 + c3*s2;
     const ur16e_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur16e_singularity_factors(const ur16e_real q[6], ur16e_real f[3])
     UR16E_SINCOS(q[2], &s3, &c3);
     ur16e_real c4, s4;
     UR16E_SINCOS(q[3], &s4, &c4);
-    const ur16e_real s5 = UR16E_SIN(q[4]);
+    const ur16e_real s5 = UR16E_JOINT_SIN(q[4]);
     const ur16e_real c23 = c2*c3 - s2*s3;
     const ur16e_real s23 = c2*s3 + c3*s2;
     const ur16e_real s234 = c23*s4 + c4*s23;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR3E_USE_FLOAT)
 #define UR3E_R(x) x##f
+#ifndef UR3E_COS
 #define UR3E_COS cosf
+#endif
+#ifndef UR3E_SIN
 #define UR3E_SIN sinf
+#endif
+#ifndef UR3E_SQRT
 #define UR3E_SQRT sqrtf
+#endif
 #if !defined(UR3E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR3E_ATAN2
 #define UR3E_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR3E_FABS
 #define UR3E_FABS fabsf
+#endif
 #if defined(UR3E_FAST_ATAN2)
+#ifndef UR3E_COPYSIGN
 #define UR3E_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR3E_FLOOR
 #define UR3E_FLOOR floorf
+#endif
+#ifndef UR3E_CEIL
 #define UR3E_CEIL ceilf
+#endif
 #define UR3E_REAL_MAX FLT_MAX
 #ifndef UR3E_EULER_EPS
 #define UR3E_EULER_EPS 1e-4f
 #endif
 #else
 #define UR3E_R(x) x
+#ifndef UR3E_COS
 #define UR3E_COS cos
+#endif
+#ifndef UR3E_SIN
 #define UR3E_SIN sin
+#endif
+#ifndef UR3E_SQRT
 #define UR3E_SQRT sqrt
+#endif
 #if !defined(UR3E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR3E_ATAN2
 #define UR3E_ATAN2 atan2
 #endif
+#endif
+#ifndef UR3E_FABS
 #define UR3E_FABS fabs
+#endif
 #if defined(UR3E_FAST_ATAN2)
+#ifndef UR3E_COPYSIGN
 #define UR3E_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR3E_FLOOR
 #define UR3E_FLOOR floor
+#endif
+#ifndef UR3E_CEIL
 #define UR3E_CEIL ceil
+#endif
 #define UR3E_REAL_MAX DBL_MAX
 #ifndef UR3E_EULER_EPS
 #define UR3E_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur3e_fast_sincos(ur3e_real x, ur3e_real *s, ur3e_real *c)
     ur3e_sincos_poly(x, s, c);
 }
 #define UR3E_SINCOS(x, s, c) ur3e_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur3e_real ur3e_joint_sin(ur3e_real x)
+{
+    ur3e_real s, c;
+    ur3e_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR3E_JOINT_SIN(x) ur3e_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR3E_SINCOS(x, s, c) (*(s) = UR3E_SIN(x), *(c) = UR3E_COS(x))
+#define UR3E_JOINT_SIN(x) UR3E_SIN(x)
 #endif
 
 #if defined(UR3E_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur3e_real ur3e_fast_atan2(ur3e_real y, ur3e_real x)
 {
     return ur3e_atan2_poly(y, x);
 }
+#ifndef UR3E_ATAN2
 #define UR3E_ATAN2(y, x) ur3e_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur3e_real ur3e_jacobian_det(const ur3e_real q[6])
     UR3E_SINCOS(q[2], &s3, &c3);
     ur3e_real c4, s4;
     UR3E_SINCOS(q[3], &s4, &c4);
-    const ur3e_real s5 = UR3E_SIN(q[4]);
+    const ur3e_real s5 = UR3E_JOINT_SIN(q[4]);
     const ur3e_real c23 = c2*c3 - s2*s3;
     const ur3e_real s23 = c2*s3 + c3*s2;
     const ur3e_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur3e_singularity_factors(const ur3e_real q[6], ur3e_real f[3])
     UR3E_SINCOS(q[2], &s3, &c3);
     ur3e_real c4, s4;
     UR3E_SINCOS(q[3], &s4, &c4);
-    const ur3e_real s5 = UR3E_SIN(q[4]);
+    const ur3e_real s5 = UR3E_JOINT_SIN(q[4]);
     const ur3e_real c23 = c2*c3 - s2*s3;
     const ur3e_real s23 = c2*s3 + c3*s2;
     const ur3e_real s234 = c23*s4 + c4*s23;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR5_USE_FLOAT)
 #define UR5_R(x) x##f
+#ifndef UR5_COS
 #define UR5_COS cosf
+#endif
+#ifndef UR5_SIN
 #define UR5_SIN sinf
+#endif
+#ifndef UR5_SQRT
 #define UR5_SQRT sqrtf
+#endif
 #if !defined(UR5_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR5_ATAN2
 #define UR5_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR5_FABS
 #define UR5_FABS fabsf
+#endif
 #if defined(UR5_FAST_ATAN2)
+#ifndef UR5_COPYSIGN
 #define UR5_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR5_FLOOR
 #define UR5_FLOOR floorf
+#endif
+#ifndef UR5_CEIL
 #define UR5_CEIL ceilf
+#endif
 #define UR5_REAL_MAX FLT_MAX
 #ifndef UR5_EULER_EPS
 #define UR5_EULER_EPS 1e-4f
 #endif
 #else
 #define UR5_R(x) x
+#ifndef UR5_COS
 #define UR5_COS cos
+#endif
+#ifndef UR5_SIN
 #define UR5_SIN sin
+#endif
+#ifndef UR5_SQRT
 #define UR5_SQRT sqrt
+#endif
 #if !defined(UR5_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR5_ATAN2
 #define UR5_ATAN2 atan2
 #endif
+#endif
+#ifndef UR5_FABS
 #define UR5_FABS fabs
+#endif
 #if defined(UR5_FAST_ATAN2)
+#ifndef UR5_COPYSIGN
 #define UR5_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR5_FLOOR
 #define UR5_FLOOR floor
+#endif
+#ifndef UR5_CEIL
 #define UR5_CEIL ceil
+#endif
 #define UR5_REAL_MAX DBL_MAX
 #ifndef UR5_EULER_EPS
 #define UR5_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur5_fast_sincos(ur5_real x, ur5_real *s, ur5_real *c)
     ur5_sincos_poly(x, s, c);
 }
 #define UR5_SINCOS(x, s, c) ur5_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur5_real ur5_joint_sin(ur5_real x)
+{
+    ur5_real s, c;
+    ur5_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR5_JOINT_SIN(x) ur5_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR5_SINCOS(x, s, c) (*(s) = UR5_SIN(x), *(c) = UR5_COS(x))
+#define UR5_JOINT_SIN(x) UR5_SIN(x)
 #endif
 
 #if defined(UR5_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur5_real ur5_fast_atan2(ur5_real y, ur5_real x)
 {
     return ur5_atan2_poly(y, x);
 }
+#ifndef UR5_ATAN2
 #define UR5_ATAN2(y, x) ur5_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur5_real ur5_jacobian_det(const ur5_real q[6])
     UR5_SINCOS(q[2], &s3, &c3);
     ur5_real c4, s4;
     UR5_SINCOS(q[3], &s4, &c4);
-    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real s5 = UR5_JOINT_SIN(q[4]);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur5_singularity_factors(const ur5_real q[6], ur5_real f[3])
     UR5_SINCOS(q[2], &s3, &c3);
     ur5_real c4, s4;
     UR5_SINCOS(q[3], &s4, &c4);
-    const ur5_real s5 = UR5_SIN(q[4]);
+    const ur5_real s5 = UR5_JOINT_SIN(q[4]);
     const ur5_real c23 = c2*c3 - s2*s3;
     const ur5_real s23 = c2*s3 + c3*s2;
     const ur5_real s234 = c23*s4 + c4*s23;

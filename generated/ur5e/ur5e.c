@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR5E_USE_FLOAT)
 #define UR5E_R(x) x##f
+#ifndef UR5E_COS
 #define UR5E_COS cosf
+#endif
+#ifndef UR5E_SIN
 #define UR5E_SIN sinf
+#endif
+#ifndef UR5E_SQRT
 #define UR5E_SQRT sqrtf
+#endif
 #if !defined(UR5E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR5E_ATAN2
 #define UR5E_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR5E_FABS
 #define UR5E_FABS fabsf
+#endif
 #if defined(UR5E_FAST_ATAN2)
+#ifndef UR5E_COPYSIGN
 #define UR5E_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR5E_FLOOR
 #define UR5E_FLOOR floorf
+#endif
+#ifndef UR5E_CEIL
 #define UR5E_CEIL ceilf
+#endif
 #define UR5E_REAL_MAX FLT_MAX
 #ifndef UR5E_EULER_EPS
 #define UR5E_EULER_EPS 1e-4f
 #endif
 #else
 #define UR5E_R(x) x
+#ifndef UR5E_COS
 #define UR5E_COS cos
+#endif
+#ifndef UR5E_SIN
 #define UR5E_SIN sin
+#endif
+#ifndef UR5E_SQRT
 #define UR5E_SQRT sqrt
+#endif
 #if !defined(UR5E_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR5E_ATAN2
 #define UR5E_ATAN2 atan2
 #endif
+#endif
+#ifndef UR5E_FABS
 #define UR5E_FABS fabs
+#endif
 #if defined(UR5E_FAST_ATAN2)
+#ifndef UR5E_COPYSIGN
 #define UR5E_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR5E_FLOOR
 #define UR5E_FLOOR floor
+#endif
+#ifndef UR5E_CEIL
 #define UR5E_CEIL ceil
+#endif
 #define UR5E_REAL_MAX DBL_MAX
 #ifndef UR5E_EULER_EPS
 #define UR5E_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur5e_fast_sincos(ur5e_real x, ur5e_real *s, ur5e_real *c)
     ur5e_sincos_poly(x, s, c);
 }
 #define UR5E_SINCOS(x, s, c) ur5e_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur5e_real ur5e_joint_sin(ur5e_real x)
+{
+    ur5e_real s, c;
+    ur5e_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR5E_JOINT_SIN(x) ur5e_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR5E_SINCOS(x, s, c) (*(s) = UR5E_SIN(x), *(c) = UR5E_COS(x))
+#define UR5E_JOINT_SIN(x) UR5E_SIN(x)
 #endif
 
 #if defined(UR5E_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur5e_real ur5e_fast_atan2(ur5e_real y, ur5e_real x)
 {
     return ur5e_atan2_poly(y, x);
 }
+#ifndef UR5E_ATAN2
 #define UR5E_ATAN2(y, x) ur5e_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur5e_real ur5e_jacobian_det(const ur5e_real q[6])
     UR5E_SINCOS(q[2], &s3, &c3);
     ur5e_real c4, s4;
     UR5E_SINCOS(q[3], &s4, &c4);
-    const ur5e_real s5 = UR5E_SIN(q[4]);
+    const ur5e_real s5 = UR5E_JOINT_SIN(q[4]);
     const ur5e_real c23 = c2*c3 - s2*s3;
     const ur5e_real s23 = c2*s3 + c3*s2;
     const ur5e_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur5e_singularity_factors(const ur5e_real q[6], ur5e_real f[3])
     UR5E_SINCOS(q[2], &s3, &c3);
     ur5e_real c4, s4;
     UR5E_SINCOS(q[3], &s4, &c4);
-    const ur5e_real s5 = UR5E_SIN(q[4]);
+    const ur5e_real s5 = UR5E_JOINT_SIN(q[4]);
     const ur5e_real c23 = c2*c3 - s2*s3;
     const ur5e_real s23 = c2*s3 + c3*s2;
     const ur5e_real s234 = c23*s4 + c4*s23;

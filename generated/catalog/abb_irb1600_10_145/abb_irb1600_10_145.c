@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB1600_10_145_USE_FLOAT)
 #define ABB_IRB1600_10_145_R(x) x##f
+#ifndef ABB_IRB1600_10_145_COS
 #define ABB_IRB1600_10_145_COS cosf
+#endif
+#ifndef ABB_IRB1600_10_145_SIN
 #define ABB_IRB1600_10_145_SIN sinf
+#endif
+#ifndef ABB_IRB1600_10_145_SQRT
 #define ABB_IRB1600_10_145_SQRT sqrtf
+#endif
 #if !defined(ABB_IRB1600_10_145_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef ABB_IRB1600_10_145_ATAN2
 #define ABB_IRB1600_10_145_ATAN2 atan2f
 #endif
+#endif
+#ifndef ABB_IRB1600_10_145_FABS
 #define ABB_IRB1600_10_145_FABS fabsf
+#endif
 #if defined(ABB_IRB1600_10_145_FAST_ATAN2)
+#ifndef ABB_IRB1600_10_145_COPYSIGN
 #define ABB_IRB1600_10_145_COPYSIGN copysignf
 #endif
+#endif
+#ifndef ABB_IRB1600_10_145_FLOOR
 #define ABB_IRB1600_10_145_FLOOR floorf
+#endif
+#ifndef ABB_IRB1600_10_145_CEIL
 #define ABB_IRB1600_10_145_CEIL ceilf
+#endif
 #define ABB_IRB1600_10_145_REAL_MAX FLT_MAX
 #ifndef ABB_IRB1600_10_145_EULER_EPS
 #define ABB_IRB1600_10_145_EULER_EPS 1e-4f
 #endif
 #else
 #define ABB_IRB1600_10_145_R(x) x
+#ifndef ABB_IRB1600_10_145_COS
 #define ABB_IRB1600_10_145_COS cos
+#endif
+#ifndef ABB_IRB1600_10_145_SIN
 #define ABB_IRB1600_10_145_SIN sin
+#endif
+#ifndef ABB_IRB1600_10_145_SQRT
 #define ABB_IRB1600_10_145_SQRT sqrt
+#endif
 #if !defined(ABB_IRB1600_10_145_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef ABB_IRB1600_10_145_ATAN2
 #define ABB_IRB1600_10_145_ATAN2 atan2
 #endif
+#endif
+#ifndef ABB_IRB1600_10_145_FABS
 #define ABB_IRB1600_10_145_FABS fabs
+#endif
 #if defined(ABB_IRB1600_10_145_FAST_ATAN2)
+#ifndef ABB_IRB1600_10_145_COPYSIGN
 #define ABB_IRB1600_10_145_COPYSIGN copysign
 #endif
+#endif
+#ifndef ABB_IRB1600_10_145_FLOOR
 #define ABB_IRB1600_10_145_FLOOR floor
+#endif
+#ifndef ABB_IRB1600_10_145_CEIL
 #define ABB_IRB1600_10_145_CEIL ceil
+#endif
 #define ABB_IRB1600_10_145_REAL_MAX DBL_MAX
 #ifndef ABB_IRB1600_10_145_EULER_EPS
 #define ABB_IRB1600_10_145_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void abb_irb1600_10_145_fast_sincos(abb_irb1600_10_145_real x, abb_irb1600_10_14
     abb_irb1600_10_145_sincos_poly(x, s, c);
 }
 #define ABB_IRB1600_10_145_SINCOS(x, s, c) abb_irb1600_10_145_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline abb_irb1600_10_145_real abb_irb1600_10_145_joint_sin(abb_irb1600_10_145_real x)
+{
+    abb_irb1600_10_145_real s, c;
+    abb_irb1600_10_145_sincos_poly(x, &s, &c);
+    return s;
+}
+#define ABB_IRB1600_10_145_JOINT_SIN(x) abb_irb1600_10_145_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define ABB_IRB1600_10_145_SINCOS(x, s, c) (*(s) = ABB_IRB1600_10_145_SIN(x), *(c) = ABB_IRB1600_10_145_COS(x))
+#define ABB_IRB1600_10_145_JOINT_SIN(x) ABB_IRB1600_10_145_SIN(x)
 #endif
 
 #if defined(ABB_IRB1600_10_145_FAST_ATAN2)
@@ -133,7 +176,9 @@ abb_irb1600_10_145_real abb_irb1600_10_145_fast_atan2(abb_irb1600_10_145_real y,
 {
     return abb_irb1600_10_145_atan2_poly(y, x);
 }
+#ifndef ABB_IRB1600_10_145_ATAN2
 #define ABB_IRB1600_10_145_ATAN2(y, x) abb_irb1600_10_145_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -885,7 +930,7 @@ abb_irb1600_10_145_real abb_irb1600_10_145_jacobian_det(const abb_irb1600_10_145
     ABB_IRB1600_10_145_SINCOS(q[1], &s2, &c2);
     abb_irb1600_10_145_real c3, s3;
     ABB_IRB1600_10_145_SINCOS(q[2], &s3, &c3);
-    const abb_irb1600_10_145_real s5 = ABB_IRB1600_10_145_SIN(q[4]);
+    const abb_irb1600_10_145_real s5 = ABB_IRB1600_10_145_JOINT_SIN(q[4]);
     const abb_irb1600_10_145_real c23 = c2*c3 - s2*s3;
     return -a2*c3*d4*s5*(a1 + a2*s2 + c23*d4);
 }
@@ -901,7 +946,7 @@ void abb_irb1600_10_145_singularity_factors(const abb_irb1600_10_145_real q[6], 
     ABB_IRB1600_10_145_SINCOS(q[1], &s2, &c2);
     abb_irb1600_10_145_real c3, s3;
     ABB_IRB1600_10_145_SINCOS(q[2], &s3, &c3);
-    const abb_irb1600_10_145_real s5 = ABB_IRB1600_10_145_SIN(q[4]);
+    const abb_irb1600_10_145_real s5 = ABB_IRB1600_10_145_JOINT_SIN(q[4]);
     const abb_irb1600_10_145_real c23 = c2*c3 - s2*s3;
     f[0] = a1 + a2*s2 + c23*d4;
     f[1] = c3;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB6700_200_260_USE_FLOAT)
 #define ABB_IRB6700_200_260_R(x) x##f
+#ifndef ABB_IRB6700_200_260_COS
 #define ABB_IRB6700_200_260_COS cosf
+#endif
+#ifndef ABB_IRB6700_200_260_SIN
 #define ABB_IRB6700_200_260_SIN sinf
+#endif
+#ifndef ABB_IRB6700_200_260_SQRT
 #define ABB_IRB6700_200_260_SQRT sqrtf
+#endif
 #if !defined(ABB_IRB6700_200_260_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef ABB_IRB6700_200_260_ATAN2
 #define ABB_IRB6700_200_260_ATAN2 atan2f
 #endif
+#endif
+#ifndef ABB_IRB6700_200_260_FABS
 #define ABB_IRB6700_200_260_FABS fabsf
+#endif
 #if defined(ABB_IRB6700_200_260_FAST_ATAN2)
+#ifndef ABB_IRB6700_200_260_COPYSIGN
 #define ABB_IRB6700_200_260_COPYSIGN copysignf
 #endif
+#endif
+#ifndef ABB_IRB6700_200_260_FLOOR
 #define ABB_IRB6700_200_260_FLOOR floorf
+#endif
+#ifndef ABB_IRB6700_200_260_CEIL
 #define ABB_IRB6700_200_260_CEIL ceilf
+#endif
 #define ABB_IRB6700_200_260_REAL_MAX FLT_MAX
 #ifndef ABB_IRB6700_200_260_EULER_EPS
 #define ABB_IRB6700_200_260_EULER_EPS 1e-4f
 #endif
 #else
 #define ABB_IRB6700_200_260_R(x) x
+#ifndef ABB_IRB6700_200_260_COS
 #define ABB_IRB6700_200_260_COS cos
+#endif
+#ifndef ABB_IRB6700_200_260_SIN
 #define ABB_IRB6700_200_260_SIN sin
+#endif
+#ifndef ABB_IRB6700_200_260_SQRT
 #define ABB_IRB6700_200_260_SQRT sqrt
+#endif
 #if !defined(ABB_IRB6700_200_260_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef ABB_IRB6700_200_260_ATAN2
 #define ABB_IRB6700_200_260_ATAN2 atan2
 #endif
+#endif
+#ifndef ABB_IRB6700_200_260_FABS
 #define ABB_IRB6700_200_260_FABS fabs
+#endif
 #if defined(ABB_IRB6700_200_260_FAST_ATAN2)
+#ifndef ABB_IRB6700_200_260_COPYSIGN
 #define ABB_IRB6700_200_260_COPYSIGN copysign
 #endif
+#endif
+#ifndef ABB_IRB6700_200_260_FLOOR
 #define ABB_IRB6700_200_260_FLOOR floor
+#endif
+#ifndef ABB_IRB6700_200_260_CEIL
 #define ABB_IRB6700_200_260_CEIL ceil
+#endif
 #define ABB_IRB6700_200_260_REAL_MAX DBL_MAX
 #ifndef ABB_IRB6700_200_260_EULER_EPS
 #define ABB_IRB6700_200_260_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void abb_irb6700_200_260_fast_sincos(abb_irb6700_200_260_real x, abb_irb6700_200
     abb_irb6700_200_260_sincos_poly(x, s, c);
 }
 #define ABB_IRB6700_200_260_SINCOS(x, s, c) abb_irb6700_200_260_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline abb_irb6700_200_260_real abb_irb6700_200_260_joint_sin(abb_irb6700_200_260_real x)
+{
+    abb_irb6700_200_260_real s, c;
+    abb_irb6700_200_260_sincos_poly(x, &s, &c);
+    return s;
+}
+#define ABB_IRB6700_200_260_JOINT_SIN(x) abb_irb6700_200_260_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define ABB_IRB6700_200_260_SINCOS(x, s, c) (*(s) = ABB_IRB6700_200_260_SIN(x), *(c) = ABB_IRB6700_200_260_COS(x))
+#define ABB_IRB6700_200_260_JOINT_SIN(x) ABB_IRB6700_200_260_SIN(x)
 #endif
 
 #if defined(ABB_IRB6700_200_260_FAST_ATAN2)
@@ -133,7 +176,9 @@ abb_irb6700_200_260_real abb_irb6700_200_260_fast_atan2(abb_irb6700_200_260_real
 {
     return abb_irb6700_200_260_atan2_poly(y, x);
 }
+#ifndef ABB_IRB6700_200_260_ATAN2
 #define ABB_IRB6700_200_260_ATAN2(y, x) abb_irb6700_200_260_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ abb_irb6700_200_260_real abb_irb6700_200_260_jacobian_det(const abb_irb6700_200_
     ABB_IRB6700_200_260_SINCOS(q[1], &s2, &c2);
     abb_irb6700_200_260_real c3, s3;
     ABB_IRB6700_200_260_SINCOS(q[2], &s3, &c3);
-    const abb_irb6700_200_260_real s5 = ABB_IRB6700_200_260_SIN(q[4]);
+    const abb_irb6700_200_260_real s5 = ABB_IRB6700_200_260_JOINT_SIN(q[4]);
     const abb_irb6700_200_260_real c23 = c2*c3 - s2*s3;
     const abb_irb6700_200_260_real s23 = c2*s3 + c3*s2;
     return -a2*s5*(a3*s3 + c3*d4)*(a1 + a2*s2 + a3*s23 + c23*d4);
@@ -918,7 +963,7 @@ void abb_irb6700_200_260_singularity_factors(const abb_irb6700_200_260_real q[6]
     ABB_IRB6700_200_260_SINCOS(q[1], &s2, &c2);
     abb_irb6700_200_260_real c3, s3;
     ABB_IRB6700_200_260_SINCOS(q[2], &s3, &c3);
-    const abb_irb6700_200_260_real s5 = ABB_IRB6700_200_260_SIN(q[4]);
+    const abb_irb6700_200_260_real s5 = ABB_IRB6700_200_260_JOINT_SIN(q[4]);
     const abb_irb6700_200_260_real c23 = c2*c3 - s2*s3;
     const abb_irb6700_200_260_real s23 = c2*s3 + c3*s2;
     f[0] = a1 + a2*s2 + a3*s23 + c23*d4;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
 #define DENSO_VS060_R(x) x##f
+#ifndef DENSO_VS060_COS
 #define DENSO_VS060_COS cosf
+#endif
+#ifndef DENSO_VS060_SIN
 #define DENSO_VS060_SIN sinf
+#endif
+#ifndef DENSO_VS060_SQRT
 #define DENSO_VS060_SQRT sqrtf
+#endif
 #if !defined(DENSO_VS060_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef DENSO_VS060_ATAN2
 #define DENSO_VS060_ATAN2 atan2f
 #endif
+#endif
+#ifndef DENSO_VS060_FABS
 #define DENSO_VS060_FABS fabsf
+#endif
 #if defined(DENSO_VS060_FAST_ATAN2)
+#ifndef DENSO_VS060_COPYSIGN
 #define DENSO_VS060_COPYSIGN copysignf
 #endif
+#endif
+#ifndef DENSO_VS060_FLOOR
 #define DENSO_VS060_FLOOR floorf
+#endif
+#ifndef DENSO_VS060_CEIL
 #define DENSO_VS060_CEIL ceilf
+#endif
 #define DENSO_VS060_REAL_MAX FLT_MAX
 #ifndef DENSO_VS060_EULER_EPS
 #define DENSO_VS060_EULER_EPS 1e-4f
 #endif
 #else
 #define DENSO_VS060_R(x) x
+#ifndef DENSO_VS060_COS
 #define DENSO_VS060_COS cos
+#endif
+#ifndef DENSO_VS060_SIN
 #define DENSO_VS060_SIN sin
+#endif
+#ifndef DENSO_VS060_SQRT
 #define DENSO_VS060_SQRT sqrt
+#endif
 #if !defined(DENSO_VS060_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef DENSO_VS060_ATAN2
 #define DENSO_VS060_ATAN2 atan2
 #endif
+#endif
+#ifndef DENSO_VS060_FABS
 #define DENSO_VS060_FABS fabs
+#endif
 #if defined(DENSO_VS060_FAST_ATAN2)
+#ifndef DENSO_VS060_COPYSIGN
 #define DENSO_VS060_COPYSIGN copysign
 #endif
+#endif
+#ifndef DENSO_VS060_FLOOR
 #define DENSO_VS060_FLOOR floor
+#endif
+#ifndef DENSO_VS060_CEIL
 #define DENSO_VS060_CEIL ceil
+#endif
 #define DENSO_VS060_REAL_MAX DBL_MAX
 #ifndef DENSO_VS060_EULER_EPS
 #define DENSO_VS060_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void denso_vs060_fast_sincos(denso_vs060_real x, denso_vs060_real *s, denso_vs06
     denso_vs060_sincos_poly(x, s, c);
 }
 #define DENSO_VS060_SINCOS(x, s, c) denso_vs060_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline denso_vs060_real denso_vs060_joint_sin(denso_vs060_real x)
+{
+    denso_vs060_real s, c;
+    denso_vs060_sincos_poly(x, &s, &c);
+    return s;
+}
+#define DENSO_VS060_JOINT_SIN(x) denso_vs060_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define DENSO_VS060_SINCOS(x, s, c) (*(s) = DENSO_VS060_SIN(x), *(c) = DENSO_VS060_COS(x))
+#define DENSO_VS060_JOINT_SIN(x) DENSO_VS060_SIN(x)
 #endif
 
 #if defined(DENSO_VS060_FAST_ATAN2)
@@ -133,7 +176,9 @@ denso_vs060_real denso_vs060_fast_atan2(denso_vs060_real y, denso_vs060_real x)
 {
     return denso_vs060_atan2_poly(y, x);
 }
+#ifndef DENSO_VS060_ATAN2
 #define DENSO_VS060_ATAN2(y, x) denso_vs060_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -892,7 +937,7 @@ denso_vs060_real denso_vs060_jacobian_det(const denso_vs060_real q[6])
     DENSO_VS060_SINCOS(q[1], &s2, &c2);
     denso_vs060_real c3, s3;
     DENSO_VS060_SINCOS(q[2], &s3, &c3);
-    const denso_vs060_real s5 = DENSO_VS060_SIN(q[4]);
+    const denso_vs060_real s5 = DENSO_VS060_JOINT_SIN(q[4]);
     const denso_vs060_real c23 = c2*c3 - s2*s3;
     const denso_vs060_real s23 = c2*s3 + c3*s2;
     return -a2*s5*(a3*c3 + d4*s3)*(a2*s2 + a3*c23 + d4*s23);
@@ -909,7 +954,7 @@ void denso_vs060_singularity_factors(const denso_vs060_real q[6], denso_vs060_re
     DENSO_VS060_SINCOS(q[1], &s2, &c2);
     denso_vs060_real c3, s3;
     DENSO_VS060_SINCOS(q[2], &s3, &c3);
-    const denso_vs060_real s5 = DENSO_VS060_SIN(q[4]);
+    const denso_vs060_real s5 = DENSO_VS060_JOINT_SIN(q[4]);
     const denso_vs060_real c23 = c2*c3 - s2*s3;
     const denso_vs060_real s23 = c2*s3 + c3*s2;
     f[0] = a2*s2 + a3*c23 + d4*s23;

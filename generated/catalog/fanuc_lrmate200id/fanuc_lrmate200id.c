@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_LRMATE200ID_USE_FLOAT)
 #define FANUC_LRMATE200ID_R(x) x##f
+#ifndef FANUC_LRMATE200ID_COS
 #define FANUC_LRMATE200ID_COS cosf
+#endif
+#ifndef FANUC_LRMATE200ID_SIN
 #define FANUC_LRMATE200ID_SIN sinf
+#endif
+#ifndef FANUC_LRMATE200ID_SQRT
 #define FANUC_LRMATE200ID_SQRT sqrtf
+#endif
 #if !defined(FANUC_LRMATE200ID_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef FANUC_LRMATE200ID_ATAN2
 #define FANUC_LRMATE200ID_ATAN2 atan2f
 #endif
+#endif
+#ifndef FANUC_LRMATE200ID_FABS
 #define FANUC_LRMATE200ID_FABS fabsf
+#endif
 #if defined(FANUC_LRMATE200ID_FAST_ATAN2)
+#ifndef FANUC_LRMATE200ID_COPYSIGN
 #define FANUC_LRMATE200ID_COPYSIGN copysignf
 #endif
+#endif
+#ifndef FANUC_LRMATE200ID_FLOOR
 #define FANUC_LRMATE200ID_FLOOR floorf
+#endif
+#ifndef FANUC_LRMATE200ID_CEIL
 #define FANUC_LRMATE200ID_CEIL ceilf
+#endif
 #define FANUC_LRMATE200ID_REAL_MAX FLT_MAX
 #ifndef FANUC_LRMATE200ID_EULER_EPS
 #define FANUC_LRMATE200ID_EULER_EPS 1e-4f
 #endif
 #else
 #define FANUC_LRMATE200ID_R(x) x
+#ifndef FANUC_LRMATE200ID_COS
 #define FANUC_LRMATE200ID_COS cos
+#endif
+#ifndef FANUC_LRMATE200ID_SIN
 #define FANUC_LRMATE200ID_SIN sin
+#endif
+#ifndef FANUC_LRMATE200ID_SQRT
 #define FANUC_LRMATE200ID_SQRT sqrt
+#endif
 #if !defined(FANUC_LRMATE200ID_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef FANUC_LRMATE200ID_ATAN2
 #define FANUC_LRMATE200ID_ATAN2 atan2
 #endif
+#endif
+#ifndef FANUC_LRMATE200ID_FABS
 #define FANUC_LRMATE200ID_FABS fabs
+#endif
 #if defined(FANUC_LRMATE200ID_FAST_ATAN2)
+#ifndef FANUC_LRMATE200ID_COPYSIGN
 #define FANUC_LRMATE200ID_COPYSIGN copysign
 #endif
+#endif
+#ifndef FANUC_LRMATE200ID_FLOOR
 #define FANUC_LRMATE200ID_FLOOR floor
+#endif
+#ifndef FANUC_LRMATE200ID_CEIL
 #define FANUC_LRMATE200ID_CEIL ceil
+#endif
 #define FANUC_LRMATE200ID_REAL_MAX DBL_MAX
 #ifndef FANUC_LRMATE200ID_EULER_EPS
 #define FANUC_LRMATE200ID_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void fanuc_lrmate200id_fast_sincos(fanuc_lrmate200id_real x, fanuc_lrmate200id_r
     fanuc_lrmate200id_sincos_poly(x, s, c);
 }
 #define FANUC_LRMATE200ID_SINCOS(x, s, c) fanuc_lrmate200id_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline fanuc_lrmate200id_real fanuc_lrmate200id_joint_sin(fanuc_lrmate200id_real x)
+{
+    fanuc_lrmate200id_real s, c;
+    fanuc_lrmate200id_sincos_poly(x, &s, &c);
+    return s;
+}
+#define FANUC_LRMATE200ID_JOINT_SIN(x) fanuc_lrmate200id_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define FANUC_LRMATE200ID_SINCOS(x, s, c) (*(s) = FANUC_LRMATE200ID_SIN(x), *(c) = FANUC_LRMATE200ID_COS(x))
+#define FANUC_LRMATE200ID_JOINT_SIN(x) FANUC_LRMATE200ID_SIN(x)
 #endif
 
 #if defined(FANUC_LRMATE200ID_FAST_ATAN2)
@@ -133,7 +176,9 @@ fanuc_lrmate200id_real fanuc_lrmate200id_fast_atan2(fanuc_lrmate200id_real y, fa
 {
     return fanuc_lrmate200id_atan2_poly(y, x);
 }
+#ifndef FANUC_LRMATE200ID_ATAN2
 #define FANUC_LRMATE200ID_ATAN2(y, x) fanuc_lrmate200id_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -956,7 +1001,7 @@ fanuc_lrmate200id_real fanuc_lrmate200id_jacobian_det(const fanuc_lrmate200id_re
     FANUC_LRMATE200ID_SINCOS(q[1], &s2, &c2);
     fanuc_lrmate200id_real c3, s3;
     FANUC_LRMATE200ID_SINCOS(q[2], &s3, &c3);
-    const fanuc_lrmate200id_real s5 = FANUC_LRMATE200ID_SIN(q[4]);
+    const fanuc_lrmate200id_real s5 = FANUC_LRMATE200ID_JOINT_SIN(q[4]);
     const fanuc_lrmate200id_real t0 = a3*s3;
     const fanuc_lrmate200id_real t1 = c3*d4;
     return -a2*s5*(a3*s3 - t1)*(a1 + a2*s2 + a3*c3*s2 - c2*t0 + c2*t1 + d4*s2*s3);
@@ -974,7 +1019,7 @@ void fanuc_lrmate200id_singularity_factors(const fanuc_lrmate200id_real q[6], fa
     FANUC_LRMATE200ID_SINCOS(q[1], &s2, &c2);
     fanuc_lrmate200id_real c3, s3;
     FANUC_LRMATE200ID_SINCOS(q[2], &s3, &c3);
-    const fanuc_lrmate200id_real s5 = FANUC_LRMATE200ID_SIN(q[4]);
+    const fanuc_lrmate200id_real s5 = FANUC_LRMATE200ID_JOINT_SIN(q[4]);
     const fanuc_lrmate200id_real t0 = a3*s3;
     const fanuc_lrmate200id_real t1 = c3*d4;
     f[0] = a1 + a2*s2 + a3*c3*s2 - c2*t0 + c2*t1 + d4*s2*s3;

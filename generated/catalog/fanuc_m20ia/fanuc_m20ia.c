@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
 #define FANUC_M20IA_R(x) x##f
+#ifndef FANUC_M20IA_COS
 #define FANUC_M20IA_COS cosf
+#endif
+#ifndef FANUC_M20IA_SIN
 #define FANUC_M20IA_SIN sinf
+#endif
+#ifndef FANUC_M20IA_SQRT
 #define FANUC_M20IA_SQRT sqrtf
+#endif
 #if !defined(FANUC_M20IA_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef FANUC_M20IA_ATAN2
 #define FANUC_M20IA_ATAN2 atan2f
 #endif
+#endif
+#ifndef FANUC_M20IA_FABS
 #define FANUC_M20IA_FABS fabsf
+#endif
 #if defined(FANUC_M20IA_FAST_ATAN2)
+#ifndef FANUC_M20IA_COPYSIGN
 #define FANUC_M20IA_COPYSIGN copysignf
 #endif
+#endif
+#ifndef FANUC_M20IA_FLOOR
 #define FANUC_M20IA_FLOOR floorf
+#endif
+#ifndef FANUC_M20IA_CEIL
 #define FANUC_M20IA_CEIL ceilf
+#endif
 #define FANUC_M20IA_REAL_MAX FLT_MAX
 #ifndef FANUC_M20IA_EULER_EPS
 #define FANUC_M20IA_EULER_EPS 1e-4f
 #endif
 #else
 #define FANUC_M20IA_R(x) x
+#ifndef FANUC_M20IA_COS
 #define FANUC_M20IA_COS cos
+#endif
+#ifndef FANUC_M20IA_SIN
 #define FANUC_M20IA_SIN sin
+#endif
+#ifndef FANUC_M20IA_SQRT
 #define FANUC_M20IA_SQRT sqrt
+#endif
 #if !defined(FANUC_M20IA_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef FANUC_M20IA_ATAN2
 #define FANUC_M20IA_ATAN2 atan2
 #endif
+#endif
+#ifndef FANUC_M20IA_FABS
 #define FANUC_M20IA_FABS fabs
+#endif
 #if defined(FANUC_M20IA_FAST_ATAN2)
+#ifndef FANUC_M20IA_COPYSIGN
 #define FANUC_M20IA_COPYSIGN copysign
 #endif
+#endif
+#ifndef FANUC_M20IA_FLOOR
 #define FANUC_M20IA_FLOOR floor
+#endif
+#ifndef FANUC_M20IA_CEIL
 #define FANUC_M20IA_CEIL ceil
+#endif
 #define FANUC_M20IA_REAL_MAX DBL_MAX
 #ifndef FANUC_M20IA_EULER_EPS
 #define FANUC_M20IA_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void fanuc_m20ia_fast_sincos(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20i
     fanuc_m20ia_sincos_poly(x, s, c);
 }
 #define FANUC_M20IA_SINCOS(x, s, c) fanuc_m20ia_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline fanuc_m20ia_real fanuc_m20ia_joint_sin(fanuc_m20ia_real x)
+{
+    fanuc_m20ia_real s, c;
+    fanuc_m20ia_sincos_poly(x, &s, &c);
+    return s;
+}
+#define FANUC_M20IA_JOINT_SIN(x) fanuc_m20ia_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define FANUC_M20IA_SINCOS(x, s, c) (*(s) = FANUC_M20IA_SIN(x), *(c) = FANUC_M20IA_COS(x))
+#define FANUC_M20IA_JOINT_SIN(x) FANUC_M20IA_SIN(x)
 #endif
 
 #if defined(FANUC_M20IA_FAST_ATAN2)
@@ -133,7 +176,9 @@ fanuc_m20ia_real fanuc_m20ia_fast_atan2(fanuc_m20ia_real y, fanuc_m20ia_real x)
 {
     return fanuc_m20ia_atan2_poly(y, x);
 }
+#ifndef FANUC_M20IA_ATAN2
 #define FANUC_M20IA_ATAN2(y, x) fanuc_m20ia_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -956,7 +1001,7 @@ fanuc_m20ia_real fanuc_m20ia_jacobian_det(const fanuc_m20ia_real q[6])
     FANUC_M20IA_SINCOS(q[1], &s2, &c2);
     fanuc_m20ia_real c3, s3;
     FANUC_M20IA_SINCOS(q[2], &s3, &c3);
-    const fanuc_m20ia_real s5 = FANUC_M20IA_SIN(q[4]);
+    const fanuc_m20ia_real s5 = FANUC_M20IA_JOINT_SIN(q[4]);
     const fanuc_m20ia_real t0 = a3*s3;
     const fanuc_m20ia_real t1 = c3*d4;
     return -a2*s5*(a3*s3 - t1)*(a1 + a2*s2 + a3*c3*s2 - c2*t0 + c2*t1 + d4*s2*s3);
@@ -974,7 +1019,7 @@ void fanuc_m20ia_singularity_factors(const fanuc_m20ia_real q[6], fanuc_m20ia_re
     FANUC_M20IA_SINCOS(q[1], &s2, &c2);
     fanuc_m20ia_real c3, s3;
     FANUC_M20IA_SINCOS(q[2], &s3, &c3);
-    const fanuc_m20ia_real s5 = FANUC_M20IA_SIN(q[4]);
+    const fanuc_m20ia_real s5 = FANUC_M20IA_JOINT_SIN(q[4]);
     const fanuc_m20ia_real t0 = a3*s3;
     const fanuc_m20ia_real t1 = c3*d4;
     f[0] = a1 + a2*s2 + a3*c3*s2 - c2*t0 + c2*t1 + d4*s2*s3;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(FRANKA_FR3_USE_FLOAT)
 #define FRANKA_FR3_R(x) x##f
+#ifndef FRANKA_FR3_COS
 #define FRANKA_FR3_COS cosf
+#endif
+#ifndef FRANKA_FR3_SIN
 #define FRANKA_FR3_SIN sinf
+#endif
+#ifndef FRANKA_FR3_SQRT
 #define FRANKA_FR3_SQRT sqrtf
+#endif
 #if !defined(FRANKA_FR3_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef FRANKA_FR3_ATAN2
 #define FRANKA_FR3_ATAN2 atan2f
 #endif
+#endif
+#ifndef FRANKA_FR3_FABS
 #define FRANKA_FR3_FABS fabsf
+#endif
 #if defined(FRANKA_FR3_FAST_ATAN2)
+#ifndef FRANKA_FR3_COPYSIGN
 #define FRANKA_FR3_COPYSIGN copysignf
 #endif
+#endif
+#ifndef FRANKA_FR3_FLOOR
 #define FRANKA_FR3_FLOOR floorf
+#endif
+#ifndef FRANKA_FR3_CEIL
 #define FRANKA_FR3_CEIL ceilf
+#endif
 #define FRANKA_FR3_REAL_MAX FLT_MAX
 #ifndef FRANKA_FR3_EULER_EPS
 #define FRANKA_FR3_EULER_EPS 1e-4f
 #endif
 #else
 #define FRANKA_FR3_R(x) x
+#ifndef FRANKA_FR3_COS
 #define FRANKA_FR3_COS cos
+#endif
+#ifndef FRANKA_FR3_SIN
 #define FRANKA_FR3_SIN sin
+#endif
+#ifndef FRANKA_FR3_SQRT
 #define FRANKA_FR3_SQRT sqrt
+#endif
 #if !defined(FRANKA_FR3_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef FRANKA_FR3_ATAN2
 #define FRANKA_FR3_ATAN2 atan2
 #endif
+#endif
+#ifndef FRANKA_FR3_FABS
 #define FRANKA_FR3_FABS fabs
+#endif
 #if defined(FRANKA_FR3_FAST_ATAN2)
+#ifndef FRANKA_FR3_COPYSIGN
 #define FRANKA_FR3_COPYSIGN copysign
 #endif
+#endif
+#ifndef FRANKA_FR3_FLOOR
 #define FRANKA_FR3_FLOOR floor
+#endif
+#ifndef FRANKA_FR3_CEIL
 #define FRANKA_FR3_CEIL ceil
+#endif
 #define FRANKA_FR3_REAL_MAX DBL_MAX
 #ifndef FRANKA_FR3_EULER_EPS
 #define FRANKA_FR3_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ franka_fr3_real franka_fr3_fast_atan2(franka_fr3_real y, franka_fr3_real x)
 {
     return franka_fr3_atan2_poly(y, x);
 }
+#ifndef FRANKA_FR3_ATAN2
 #define FRANKA_FR3_ATAN2(y, x) franka_fr3_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(KINOVA_GEN3_USE_FLOAT)
 #define KINOVA_GEN3_R(x) x##f
+#ifndef KINOVA_GEN3_COS
 #define KINOVA_GEN3_COS cosf
+#endif
+#ifndef KINOVA_GEN3_SIN
 #define KINOVA_GEN3_SIN sinf
+#endif
+#ifndef KINOVA_GEN3_SQRT
 #define KINOVA_GEN3_SQRT sqrtf
+#endif
 #if !defined(KINOVA_GEN3_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KINOVA_GEN3_ATAN2
 #define KINOVA_GEN3_ATAN2 atan2f
 #endif
+#endif
+#ifndef KINOVA_GEN3_FABS
 #define KINOVA_GEN3_FABS fabsf
+#endif
 #if defined(KINOVA_GEN3_FAST_ATAN2)
+#ifndef KINOVA_GEN3_COPYSIGN
 #define KINOVA_GEN3_COPYSIGN copysignf
 #endif
+#endif
+#ifndef KINOVA_GEN3_FLOOR
 #define KINOVA_GEN3_FLOOR floorf
+#endif
+#ifndef KINOVA_GEN3_CEIL
 #define KINOVA_GEN3_CEIL ceilf
+#endif
 #define KINOVA_GEN3_REAL_MAX FLT_MAX
 #ifndef KINOVA_GEN3_EULER_EPS
 #define KINOVA_GEN3_EULER_EPS 1e-4f
 #endif
 #else
 #define KINOVA_GEN3_R(x) x
+#ifndef KINOVA_GEN3_COS
 #define KINOVA_GEN3_COS cos
+#endif
+#ifndef KINOVA_GEN3_SIN
 #define KINOVA_GEN3_SIN sin
+#endif
+#ifndef KINOVA_GEN3_SQRT
 #define KINOVA_GEN3_SQRT sqrt
+#endif
 #if !defined(KINOVA_GEN3_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KINOVA_GEN3_ATAN2
 #define KINOVA_GEN3_ATAN2 atan2
 #endif
+#endif
+#ifndef KINOVA_GEN3_FABS
 #define KINOVA_GEN3_FABS fabs
+#endif
 #if defined(KINOVA_GEN3_FAST_ATAN2)
+#ifndef KINOVA_GEN3_COPYSIGN
 #define KINOVA_GEN3_COPYSIGN copysign
 #endif
+#endif
+#ifndef KINOVA_GEN3_FLOOR
 #define KINOVA_GEN3_FLOOR floor
+#endif
+#ifndef KINOVA_GEN3_CEIL
 #define KINOVA_GEN3_CEIL ceil
+#endif
 #define KINOVA_GEN3_REAL_MAX DBL_MAX
 #ifndef KINOVA_GEN3_EULER_EPS
 #define KINOVA_GEN3_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ kinova_gen3_real kinova_gen3_fast_atan2(kinova_gen3_real y, kinova_gen3_real x)
 {
     return kinova_gen3_atan2_poly(y, x);
 }
+#ifndef KINOVA_GEN3_ATAN2
 #define KINOVA_GEN3_ATAN2(y, x) kinova_gen3_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_KR6_R900_SIXX_USE_FLOAT)
 #define KUKA_KR6_R900_SIXX_R(x) x##f
+#ifndef KUKA_KR6_R900_SIXX_COS
 #define KUKA_KR6_R900_SIXX_COS cosf
+#endif
+#ifndef KUKA_KR6_R900_SIXX_SIN
 #define KUKA_KR6_R900_SIXX_SIN sinf
+#endif
+#ifndef KUKA_KR6_R900_SIXX_SQRT
 #define KUKA_KR6_R900_SIXX_SQRT sqrtf
+#endif
 #if !defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KUKA_KR6_R900_SIXX_ATAN2
 #define KUKA_KR6_R900_SIXX_ATAN2 atan2f
 #endif
+#endif
+#ifndef KUKA_KR6_R900_SIXX_FABS
 #define KUKA_KR6_R900_SIXX_FABS fabsf
+#endif
 #if defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)
+#ifndef KUKA_KR6_R900_SIXX_COPYSIGN
 #define KUKA_KR6_R900_SIXX_COPYSIGN copysignf
 #endif
+#endif
+#ifndef KUKA_KR6_R900_SIXX_FLOOR
 #define KUKA_KR6_R900_SIXX_FLOOR floorf
+#endif
+#ifndef KUKA_KR6_R900_SIXX_CEIL
 #define KUKA_KR6_R900_SIXX_CEIL ceilf
+#endif
 #define KUKA_KR6_R900_SIXX_REAL_MAX FLT_MAX
 #ifndef KUKA_KR6_R900_SIXX_EULER_EPS
 #define KUKA_KR6_R900_SIXX_EULER_EPS 1e-4f
 #endif
 #else
 #define KUKA_KR6_R900_SIXX_R(x) x
+#ifndef KUKA_KR6_R900_SIXX_COS
 #define KUKA_KR6_R900_SIXX_COS cos
+#endif
+#ifndef KUKA_KR6_R900_SIXX_SIN
 #define KUKA_KR6_R900_SIXX_SIN sin
+#endif
+#ifndef KUKA_KR6_R900_SIXX_SQRT
 #define KUKA_KR6_R900_SIXX_SQRT sqrt
+#endif
 #if !defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KUKA_KR6_R900_SIXX_ATAN2
 #define KUKA_KR6_R900_SIXX_ATAN2 atan2
 #endif
+#endif
+#ifndef KUKA_KR6_R900_SIXX_FABS
 #define KUKA_KR6_R900_SIXX_FABS fabs
+#endif
 #if defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)
+#ifndef KUKA_KR6_R900_SIXX_COPYSIGN
 #define KUKA_KR6_R900_SIXX_COPYSIGN copysign
 #endif
+#endif
+#ifndef KUKA_KR6_R900_SIXX_FLOOR
 #define KUKA_KR6_R900_SIXX_FLOOR floor
+#endif
+#ifndef KUKA_KR6_R900_SIXX_CEIL
 #define KUKA_KR6_R900_SIXX_CEIL ceil
+#endif
 #define KUKA_KR6_R900_SIXX_REAL_MAX DBL_MAX
 #ifndef KUKA_KR6_R900_SIXX_EULER_EPS
 #define KUKA_KR6_R900_SIXX_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void kuka_kr6_r900_sixx_fast_sincos(kuka_kr6_r900_sixx_real x, kuka_kr6_r900_six
     kuka_kr6_r900_sixx_sincos_poly(x, s, c);
 }
 #define KUKA_KR6_R900_SIXX_SINCOS(x, s, c) kuka_kr6_r900_sixx_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_joint_sin(kuka_kr6_r900_sixx_real x)
+{
+    kuka_kr6_r900_sixx_real s, c;
+    kuka_kr6_r900_sixx_sincos_poly(x, &s, &c);
+    return s;
+}
+#define KUKA_KR6_R900_SIXX_JOINT_SIN(x) kuka_kr6_r900_sixx_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define KUKA_KR6_R900_SIXX_SINCOS(x, s, c) (*(s) = KUKA_KR6_R900_SIXX_SIN(x), *(c) = KUKA_KR6_R900_SIXX_COS(x))
+#define KUKA_KR6_R900_SIXX_JOINT_SIN(x) KUKA_KR6_R900_SIXX_SIN(x)
 #endif
 
 #if defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)
@@ -133,7 +176,9 @@ kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_fast_atan2(kuka_kr6_r900_sixx_real y,
 {
     return kuka_kr6_r900_sixx_atan2_poly(y, x);
 }
+#ifndef KUKA_KR6_R900_SIXX_ATAN2
 #define KUKA_KR6_R900_SIXX_ATAN2(y, x) kuka_kr6_r900_sixx_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -903,7 +948,7 @@ kuka_kr6_r900_sixx_real kuka_kr6_r900_sixx_jacobian_det(const kuka_kr6_r900_sixx
     KUKA_KR6_R900_SIXX_SINCOS(q[1], &s2, &c2);
     kuka_kr6_r900_sixx_real c3, s3;
     KUKA_KR6_R900_SIXX_SINCOS(q[2], &s3, &c3);
-    const kuka_kr6_r900_sixx_real s5 = KUKA_KR6_R900_SIXX_SIN(q[4]);
+    const kuka_kr6_r900_sixx_real s5 = KUKA_KR6_R900_SIXX_JOINT_SIN(q[4]);
     const kuka_kr6_r900_sixx_real c23 = c2*c3 - s2*s3;
     const kuka_kr6_r900_sixx_real s23 = c2*s3 + c3*s2;
     return -a2*s5*(a3*c3 - d4*s3)*(a1 + a2*c2 + a3*s23 + c23*d4);
@@ -921,7 +966,7 @@ void kuka_kr6_r900_sixx_singularity_factors(const kuka_kr6_r900_sixx_real q[6], 
     KUKA_KR6_R900_SIXX_SINCOS(q[1], &s2, &c2);
     kuka_kr6_r900_sixx_real c3, s3;
     KUKA_KR6_R900_SIXX_SINCOS(q[2], &s3, &c3);
-    const kuka_kr6_r900_sixx_real s5 = KUKA_KR6_R900_SIXX_SIN(q[4]);
+    const kuka_kr6_r900_sixx_real s5 = KUKA_KR6_R900_SIXX_JOINT_SIN(q[4]);
     const kuka_kr6_r900_sixx_real c23 = c2*c3 - s2*s3;
     const kuka_kr6_r900_sixx_real s23 = c2*s3 + c3*s2;
     f[0] = a1 + a2*c2 + a3*s23 + c23*d4;

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_LBR_IIWA14_R820_USE_FLOAT)
 #define KUKA_LBR_IIWA14_R820_R(x) x##f
+#ifndef KUKA_LBR_IIWA14_R820_COS
 #define KUKA_LBR_IIWA14_R820_COS cosf
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_SIN
 #define KUKA_LBR_IIWA14_R820_SIN sinf
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_SQRT
 #define KUKA_LBR_IIWA14_R820_SQRT sqrtf
+#endif
 #if !defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KUKA_LBR_IIWA14_R820_ATAN2
 #define KUKA_LBR_IIWA14_R820_ATAN2 atan2f
 #endif
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_FABS
 #define KUKA_LBR_IIWA14_R820_FABS fabsf
+#endif
 #if defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)
+#ifndef KUKA_LBR_IIWA14_R820_COPYSIGN
 #define KUKA_LBR_IIWA14_R820_COPYSIGN copysignf
 #endif
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_FLOOR
 #define KUKA_LBR_IIWA14_R820_FLOOR floorf
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_CEIL
 #define KUKA_LBR_IIWA14_R820_CEIL ceilf
+#endif
 #define KUKA_LBR_IIWA14_R820_REAL_MAX FLT_MAX
 #ifndef KUKA_LBR_IIWA14_R820_EULER_EPS
 #define KUKA_LBR_IIWA14_R820_EULER_EPS 1e-4f
 #endif
 #else
 #define KUKA_LBR_IIWA14_R820_R(x) x
+#ifndef KUKA_LBR_IIWA14_R820_COS
 #define KUKA_LBR_IIWA14_R820_COS cos
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_SIN
 #define KUKA_LBR_IIWA14_R820_SIN sin
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_SQRT
 #define KUKA_LBR_IIWA14_R820_SQRT sqrt
+#endif
 #if !defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef KUKA_LBR_IIWA14_R820_ATAN2
 #define KUKA_LBR_IIWA14_R820_ATAN2 atan2
 #endif
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_FABS
 #define KUKA_LBR_IIWA14_R820_FABS fabs
+#endif
 #if defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)
+#ifndef KUKA_LBR_IIWA14_R820_COPYSIGN
 #define KUKA_LBR_IIWA14_R820_COPYSIGN copysign
 #endif
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_FLOOR
 #define KUKA_LBR_IIWA14_R820_FLOOR floor
+#endif
+#ifndef KUKA_LBR_IIWA14_R820_CEIL
 #define KUKA_LBR_IIWA14_R820_CEIL ceil
+#endif
 #define KUKA_LBR_IIWA14_R820_REAL_MAX DBL_MAX
 #ifndef KUKA_LBR_IIWA14_R820_EULER_EPS
 #define KUKA_LBR_IIWA14_R820_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_fast_atan2(kuka_lbr_iiwa14_r820_r
 {
     return kuka_lbr_iiwa14_r820_atan2_poly(y, x);
 }
+#ifndef KUKA_LBR_IIWA14_R820_ATAN2
 #define KUKA_LBR_IIWA14_R820_ATAN2(y, x) kuka_lbr_iiwa14_r820_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

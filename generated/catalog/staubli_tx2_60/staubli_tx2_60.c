@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(STAUBLI_TX2_60_USE_FLOAT)
 #define STAUBLI_TX2_60_R(x) x##f
+#ifndef STAUBLI_TX2_60_COS
 #define STAUBLI_TX2_60_COS cosf
+#endif
+#ifndef STAUBLI_TX2_60_SIN
 #define STAUBLI_TX2_60_SIN sinf
+#endif
+#ifndef STAUBLI_TX2_60_SQRT
 #define STAUBLI_TX2_60_SQRT sqrtf
+#endif
 #if !defined(STAUBLI_TX2_60_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef STAUBLI_TX2_60_ATAN2
 #define STAUBLI_TX2_60_ATAN2 atan2f
 #endif
+#endif
+#ifndef STAUBLI_TX2_60_FABS
 #define STAUBLI_TX2_60_FABS fabsf
+#endif
 #if defined(STAUBLI_TX2_60_FAST_ATAN2)
+#ifndef STAUBLI_TX2_60_COPYSIGN
 #define STAUBLI_TX2_60_COPYSIGN copysignf
 #endif
+#endif
+#ifndef STAUBLI_TX2_60_FLOOR
 #define STAUBLI_TX2_60_FLOOR floorf
+#endif
+#ifndef STAUBLI_TX2_60_CEIL
 #define STAUBLI_TX2_60_CEIL ceilf
+#endif
 #define STAUBLI_TX2_60_REAL_MAX FLT_MAX
 #ifndef STAUBLI_TX2_60_EULER_EPS
 #define STAUBLI_TX2_60_EULER_EPS 1e-4f
 #endif
 #else
 #define STAUBLI_TX2_60_R(x) x
+#ifndef STAUBLI_TX2_60_COS
 #define STAUBLI_TX2_60_COS cos
+#endif
+#ifndef STAUBLI_TX2_60_SIN
 #define STAUBLI_TX2_60_SIN sin
+#endif
+#ifndef STAUBLI_TX2_60_SQRT
 #define STAUBLI_TX2_60_SQRT sqrt
+#endif
 #if !defined(STAUBLI_TX2_60_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef STAUBLI_TX2_60_ATAN2
 #define STAUBLI_TX2_60_ATAN2 atan2
 #endif
+#endif
+#ifndef STAUBLI_TX2_60_FABS
 #define STAUBLI_TX2_60_FABS fabs
+#endif
 #if defined(STAUBLI_TX2_60_FAST_ATAN2)
+#ifndef STAUBLI_TX2_60_COPYSIGN
 #define STAUBLI_TX2_60_COPYSIGN copysign
 #endif
+#endif
+#ifndef STAUBLI_TX2_60_FLOOR
 #define STAUBLI_TX2_60_FLOOR floor
+#endif
+#ifndef STAUBLI_TX2_60_CEIL
 #define STAUBLI_TX2_60_CEIL ceil
+#endif
 #define STAUBLI_TX2_60_REAL_MAX DBL_MAX
 #ifndef STAUBLI_TX2_60_EULER_EPS
 #define STAUBLI_TX2_60_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void staubli_tx2_60_fast_sincos(staubli_tx2_60_real x, staubli_tx2_60_real *s, s
     staubli_tx2_60_sincos_poly(x, s, c);
 }
 #define STAUBLI_TX2_60_SINCOS(x, s, c) staubli_tx2_60_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline staubli_tx2_60_real staubli_tx2_60_joint_sin(staubli_tx2_60_real x)
+{
+    staubli_tx2_60_real s, c;
+    staubli_tx2_60_sincos_poly(x, &s, &c);
+    return s;
+}
+#define STAUBLI_TX2_60_JOINT_SIN(x) staubli_tx2_60_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define STAUBLI_TX2_60_SINCOS(x, s, c) (*(s) = STAUBLI_TX2_60_SIN(x), *(c) = STAUBLI_TX2_60_COS(x))
+#define STAUBLI_TX2_60_JOINT_SIN(x) STAUBLI_TX2_60_SIN(x)
 #endif
 
 #if defined(STAUBLI_TX2_60_FAST_ATAN2)
@@ -133,7 +176,9 @@ staubli_tx2_60_real staubli_tx2_60_fast_atan2(staubli_tx2_60_real y, staubli_tx2
 {
     return staubli_tx2_60_atan2_poly(y, x);
 }
+#ifndef STAUBLI_TX2_60_ATAN2
 #define STAUBLI_TX2_60_ATAN2(y, x) staubli_tx2_60_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -890,7 +935,7 @@ staubli_tx2_60_real staubli_tx2_60_jacobian_det(const staubli_tx2_60_real q[6])
     STAUBLI_TX2_60_SINCOS(q[1], &s2, &c2);
     staubli_tx2_60_real c3, s3;
     STAUBLI_TX2_60_SINCOS(q[2], &s3, &c3);
-    const staubli_tx2_60_real s5 = STAUBLI_TX2_60_SIN(q[4]);
+    const staubli_tx2_60_real s5 = STAUBLI_TX2_60_JOINT_SIN(q[4]);
     const staubli_tx2_60_real s23 = c2*s3 + c3*s2;
     return -a2*d4*s3*s5*(a2*s2 + d4*s23);
 }
@@ -905,7 +950,7 @@ void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_
     STAUBLI_TX2_60_SINCOS(q[1], &s2, &c2);
     staubli_tx2_60_real c3, s3;
     STAUBLI_TX2_60_SINCOS(q[2], &s3, &c3);
-    const staubli_tx2_60_real s5 = STAUBLI_TX2_60_SIN(q[4]);
+    const staubli_tx2_60_real s5 = STAUBLI_TX2_60_JOINT_SIN(q[4]);
     const staubli_tx2_60_real s23 = c2*s3 + c3*s2;
     f[0] = a2*s2 + d4*s23;
     f[1] = s3;

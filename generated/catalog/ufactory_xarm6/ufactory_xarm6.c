@@ -4,36 +4,66 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM6_USE_FLOAT)
 #define UFACTORY_XARM6_R(x) x##f
+#ifndef UFACTORY_XARM6_COS
 #define UFACTORY_XARM6_COS cosf
+#endif
+#ifndef UFACTORY_XARM6_SIN
 #define UFACTORY_XARM6_SIN sinf
+#endif
+#ifndef UFACTORY_XARM6_SQRT
 #define UFACTORY_XARM6_SQRT sqrtf
+#endif
 #if !defined(UFACTORY_XARM6_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UFACTORY_XARM6_ATAN2
 #define UFACTORY_XARM6_ATAN2 atan2f
 #endif
+#endif
+#ifndef UFACTORY_XARM6_FABS
 #define UFACTORY_XARM6_FABS fabsf
+#endif
 #if defined(UFACTORY_XARM6_FAST_ATAN2)
+#ifndef UFACTORY_XARM6_COPYSIGN
 #define UFACTORY_XARM6_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UFACTORY_XARM6_FLOOR
 #define UFACTORY_XARM6_FLOOR floorf
+#endif
 #define UFACTORY_XARM6_REAL_MAX FLT_MAX
 #ifndef UFACTORY_XARM6_EULER_EPS
 #define UFACTORY_XARM6_EULER_EPS 1e-4f
 #endif
 #else
 #define UFACTORY_XARM6_R(x) x
+#ifndef UFACTORY_XARM6_COS
 #define UFACTORY_XARM6_COS cos
+#endif
+#ifndef UFACTORY_XARM6_SIN
 #define UFACTORY_XARM6_SIN sin
+#endif
+#ifndef UFACTORY_XARM6_SQRT
 #define UFACTORY_XARM6_SQRT sqrt
+#endif
 #if !defined(UFACTORY_XARM6_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UFACTORY_XARM6_ATAN2
 #define UFACTORY_XARM6_ATAN2 atan2
 #endif
+#endif
+#ifndef UFACTORY_XARM6_FABS
 #define UFACTORY_XARM6_FABS fabs
+#endif
 #if defined(UFACTORY_XARM6_FAST_ATAN2)
+#ifndef UFACTORY_XARM6_COPYSIGN
 #define UFACTORY_XARM6_COPYSIGN copysign
 #endif
+#endif
+#ifndef UFACTORY_XARM6_FLOOR
 #define UFACTORY_XARM6_FLOOR floor
+#endif
 #define UFACTORY_XARM6_REAL_MAX DBL_MAX
 #ifndef UFACTORY_XARM6_EULER_EPS
 #define UFACTORY_XARM6_EULER_EPS 1e-9
@@ -80,9 +110,18 @@ void ufactory_xarm6_fast_sincos(ufactory_xarm6_real x, ufactory_xarm6_real *s, u
     ufactory_xarm6_sincos_poly(x, s, c);
 }
 #define UFACTORY_XARM6_SINCOS(x, s, c) ufactory_xarm6_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ufactory_xarm6_real ufactory_xarm6_joint_sin(ufactory_xarm6_real x)
+{
+    ufactory_xarm6_real s, c;
+    ufactory_xarm6_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UFACTORY_XARM6_JOINT_SIN(x) ufactory_xarm6_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UFACTORY_XARM6_SINCOS(x, s, c) (*(s) = UFACTORY_XARM6_SIN(x), *(c) = UFACTORY_XARM6_COS(x))
+#define UFACTORY_XARM6_JOINT_SIN(x) UFACTORY_XARM6_SIN(x)
 #endif
 
 #if defined(UFACTORY_XARM6_FAST_ATAN2)
@@ -131,7 +170,9 @@ ufactory_xarm6_real ufactory_xarm6_fast_atan2(ufactory_xarm6_real y, ufactory_xa
 {
     return ufactory_xarm6_atan2_poly(y, x);
 }
+#ifndef UFACTORY_XARM6_ATAN2
 #define UFACTORY_XARM6_ATAN2(y, x) ufactory_xarm6_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -948,8 +989,8 @@ ufactory_xarm6_real ufactory_xarm6_jacobian_det(const ufactory_xarm6_real q[6])
     UFACTORY_XARM6_SINCOS(q[1] - UFACTORY_XARM6_ATAN2(l2y, l2x), &s2, &c2);
     ufactory_xarm6_real c3, s3;
     UFACTORY_XARM6_SINCOS(q[2] + UFACTORY_XARM6_ATAN2(l2y, l2x), &s3, &c3);
-    const ufactory_xarm6_real s4 = UFACTORY_XARM6_SIN(q[3]);
-    const ufactory_xarm6_real s5 = UFACTORY_XARM6_SIN(q[4]);
+    const ufactory_xarm6_real s4 = UFACTORY_XARM6_JOINT_SIN(q[3]);
+    const ufactory_xarm6_real s5 = UFACTORY_XARM6_JOINT_SIN(q[4]);
     const ufactory_xarm6_real c23 = c2*c3 - s2*s3;
     const ufactory_xarm6_real s23 = c2*s3 + c3*s2;
     const ufactory_xarm6_real t0 = s4*s4;
@@ -978,8 +1019,8 @@ void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory
     UFACTORY_XARM6_SINCOS(q[1] - UFACTORY_XARM6_ATAN2(l2y, l2x), &s2, &c2);
     ufactory_xarm6_real c3, s3;
     UFACTORY_XARM6_SINCOS(q[2] + UFACTORY_XARM6_ATAN2(l2y, l2x), &s3, &c3);
-    const ufactory_xarm6_real s4 = UFACTORY_XARM6_SIN(q[3]);
-    const ufactory_xarm6_real s5 = UFACTORY_XARM6_SIN(q[4]);
+    const ufactory_xarm6_real s4 = UFACTORY_XARM6_JOINT_SIN(q[3]);
+    const ufactory_xarm6_real s5 = UFACTORY_XARM6_JOINT_SIN(q[4]);
     const ufactory_xarm6_real c23 = c2*c3 - s2*s3;
     const ufactory_xarm6_real s23 = c2*s3 + c3*s2;
     const ufactory_xarm6_real t0 = s4*s4;

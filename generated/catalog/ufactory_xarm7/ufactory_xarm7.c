@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM7_USE_FLOAT)
 #define UFACTORY_XARM7_R(x) x##f
+#ifndef UFACTORY_XARM7_COS
 #define UFACTORY_XARM7_COS cosf
+#endif
+#ifndef UFACTORY_XARM7_SIN
 #define UFACTORY_XARM7_SIN sinf
+#endif
+#ifndef UFACTORY_XARM7_SQRT
 #define UFACTORY_XARM7_SQRT sqrtf
+#endif
 #if !defined(UFACTORY_XARM7_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UFACTORY_XARM7_ATAN2
 #define UFACTORY_XARM7_ATAN2 atan2f
 #endif
+#endif
+#ifndef UFACTORY_XARM7_FABS
 #define UFACTORY_XARM7_FABS fabsf
+#endif
 #if defined(UFACTORY_XARM7_FAST_ATAN2)
+#ifndef UFACTORY_XARM7_COPYSIGN
 #define UFACTORY_XARM7_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UFACTORY_XARM7_FLOOR
 #define UFACTORY_XARM7_FLOOR floorf
+#endif
+#ifndef UFACTORY_XARM7_CEIL
 #define UFACTORY_XARM7_CEIL ceilf
+#endif
 #define UFACTORY_XARM7_REAL_MAX FLT_MAX
 #ifndef UFACTORY_XARM7_EULER_EPS
 #define UFACTORY_XARM7_EULER_EPS 1e-4f
 #endif
 #else
 #define UFACTORY_XARM7_R(x) x
+#ifndef UFACTORY_XARM7_COS
 #define UFACTORY_XARM7_COS cos
+#endif
+#ifndef UFACTORY_XARM7_SIN
 #define UFACTORY_XARM7_SIN sin
+#endif
+#ifndef UFACTORY_XARM7_SQRT
 #define UFACTORY_XARM7_SQRT sqrt
+#endif
 #if !defined(UFACTORY_XARM7_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UFACTORY_XARM7_ATAN2
 #define UFACTORY_XARM7_ATAN2 atan2
 #endif
+#endif
+#ifndef UFACTORY_XARM7_FABS
 #define UFACTORY_XARM7_FABS fabs
+#endif
 #if defined(UFACTORY_XARM7_FAST_ATAN2)
+#ifndef UFACTORY_XARM7_COPYSIGN
 #define UFACTORY_XARM7_COPYSIGN copysign
 #endif
+#endif
+#ifndef UFACTORY_XARM7_FLOOR
 #define UFACTORY_XARM7_FLOOR floor
+#endif
+#ifndef UFACTORY_XARM7_CEIL
 #define UFACTORY_XARM7_CEIL ceil
+#endif
 #define UFACTORY_XARM7_REAL_MAX DBL_MAX
 #ifndef UFACTORY_XARM7_EULER_EPS
 #define UFACTORY_XARM7_EULER_EPS 1e-9
@@ -133,7 +167,9 @@ ufactory_xarm7_real ufactory_xarm7_fast_atan2(ufactory_xarm7_real y, ufactory_xa
 {
     return ufactory_xarm7_atan2_poly(y, x);
 }
+#ifndef UFACTORY_XARM7_ATAN2
 #define UFACTORY_XARM7_ATAN2(y, x) ufactory_xarm7_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination

@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR_UR10_USE_FLOAT)
 #define UR_UR10_R(x) x##f
+#ifndef UR_UR10_COS
 #define UR_UR10_COS cosf
+#endif
+#ifndef UR_UR10_SIN
 #define UR_UR10_SIN sinf
+#endif
+#ifndef UR_UR10_SQRT
 #define UR_UR10_SQRT sqrtf
+#endif
 #if !defined(UR_UR10_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR_UR10_ATAN2
 #define UR_UR10_ATAN2 atan2f
 #endif
+#endif
+#ifndef UR_UR10_FABS
 #define UR_UR10_FABS fabsf
+#endif
 #if defined(UR_UR10_FAST_ATAN2)
+#ifndef UR_UR10_COPYSIGN
 #define UR_UR10_COPYSIGN copysignf
 #endif
+#endif
+#ifndef UR_UR10_FLOOR
 #define UR_UR10_FLOOR floorf
+#endif
+#ifndef UR_UR10_CEIL
 #define UR_UR10_CEIL ceilf
+#endif
 #define UR_UR10_REAL_MAX FLT_MAX
 #ifndef UR_UR10_EULER_EPS
 #define UR_UR10_EULER_EPS 1e-4f
 #endif
 #else
 #define UR_UR10_R(x) x
+#ifndef UR_UR10_COS
 #define UR_UR10_COS cos
+#endif
+#ifndef UR_UR10_SIN
 #define UR_UR10_SIN sin
+#endif
+#ifndef UR_UR10_SQRT
 #define UR_UR10_SQRT sqrt
+#endif
 #if !defined(UR_UR10_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef UR_UR10_ATAN2
 #define UR_UR10_ATAN2 atan2
 #endif
+#endif
+#ifndef UR_UR10_FABS
 #define UR_UR10_FABS fabs
+#endif
 #if defined(UR_UR10_FAST_ATAN2)
+#ifndef UR_UR10_COPYSIGN
 #define UR_UR10_COPYSIGN copysign
 #endif
+#endif
+#ifndef UR_UR10_FLOOR
 #define UR_UR10_FLOOR floor
+#endif
+#ifndef UR_UR10_CEIL
 #define UR_UR10_CEIL ceil
+#endif
 #define UR_UR10_REAL_MAX DBL_MAX
 #ifndef UR_UR10_EULER_EPS
 #define UR_UR10_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void ur_ur10_fast_sincos(ur_ur10_real x, ur_ur10_real *s, ur_ur10_real *c)
     ur_ur10_sincos_poly(x, s, c);
 }
 #define UR_UR10_SINCOS(x, s, c) ur_ur10_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline ur_ur10_real ur_ur10_joint_sin(ur_ur10_real x)
+{
+    ur_ur10_real s, c;
+    ur_ur10_sincos_poly(x, &s, &c);
+    return s;
+}
+#define UR_UR10_JOINT_SIN(x) ur_ur10_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define UR_UR10_SINCOS(x, s, c) (*(s) = UR_UR10_SIN(x), *(c) = UR_UR10_COS(x))
+#define UR_UR10_JOINT_SIN(x) UR_UR10_SIN(x)
 #endif
 
 #if defined(UR_UR10_FAST_ATAN2)
@@ -133,7 +176,9 @@ ur_ur10_real ur_ur10_fast_atan2(ur_ur10_real y, ur_ur10_real x)
 {
     return ur_ur10_atan2_poly(y, x);
 }
+#ifndef UR_UR10_ATAN2
 #define UR_UR10_ATAN2(y, x) ur_ur10_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -900,7 +945,7 @@ ur_ur10_real ur_ur10_jacobian_det(const ur_ur10_real q[6])
     UR_UR10_SINCOS(q[2], &s3, &c3);
     ur_ur10_real c4, s4;
     UR_UR10_SINCOS(q[3], &s4, &c4);
-    const ur_ur10_real s5 = UR_UR10_SIN(q[4]);
+    const ur_ur10_real s5 = UR_UR10_JOINT_SIN(q[4]);
     const ur_ur10_real c23 = c2*c3 - s2*s3;
     const ur_ur10_real s23 = c2*s3 + c3*s2;
     const ur_ur10_real s234 = c23*s4 + c4*s23;
@@ -920,7 +965,7 @@ void ur_ur10_singularity_factors(const ur_ur10_real q[6], ur_ur10_real f[3])
     UR_UR10_SINCOS(q[2], &s3, &c3);
     ur_ur10_real c4, s4;
     UR_UR10_SINCOS(q[3], &s4, &c4);
-    const ur_ur10_real s5 = UR_UR10_SIN(q[4]);
+    const ur_ur10_real s5 = UR_UR10_JOINT_SIN(q[4]);
     const ur_ur10_real c23 = c2*c3 - s2*s3;
     const ur_ur10_real s23 = c2*s3 + c3*s2;
     const ur_ur10_real s234 = c23*s4 + c4*s23;

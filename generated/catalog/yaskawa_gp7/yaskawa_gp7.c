@@ -4,38 +4,72 @@
 #include <float.h>
 #include <math.h>
 
+/* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
+ * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
 #if defined(KINEGEN_USE_FLOAT) || defined(YASKAWA_GP7_USE_FLOAT)
 #define YASKAWA_GP7_R(x) x##f
+#ifndef YASKAWA_GP7_COS
 #define YASKAWA_GP7_COS cosf
+#endif
+#ifndef YASKAWA_GP7_SIN
 #define YASKAWA_GP7_SIN sinf
+#endif
+#ifndef YASKAWA_GP7_SQRT
 #define YASKAWA_GP7_SQRT sqrtf
+#endif
 #if !defined(YASKAWA_GP7_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef YASKAWA_GP7_ATAN2
 #define YASKAWA_GP7_ATAN2 atan2f
 #endif
+#endif
+#ifndef YASKAWA_GP7_FABS
 #define YASKAWA_GP7_FABS fabsf
+#endif
 #if defined(YASKAWA_GP7_FAST_ATAN2)
+#ifndef YASKAWA_GP7_COPYSIGN
 #define YASKAWA_GP7_COPYSIGN copysignf
 #endif
+#endif
+#ifndef YASKAWA_GP7_FLOOR
 #define YASKAWA_GP7_FLOOR floorf
+#endif
+#ifndef YASKAWA_GP7_CEIL
 #define YASKAWA_GP7_CEIL ceilf
+#endif
 #define YASKAWA_GP7_REAL_MAX FLT_MAX
 #ifndef YASKAWA_GP7_EULER_EPS
 #define YASKAWA_GP7_EULER_EPS 1e-4f
 #endif
 #else
 #define YASKAWA_GP7_R(x) x
+#ifndef YASKAWA_GP7_COS
 #define YASKAWA_GP7_COS cos
+#endif
+#ifndef YASKAWA_GP7_SIN
 #define YASKAWA_GP7_SIN sin
+#endif
+#ifndef YASKAWA_GP7_SQRT
 #define YASKAWA_GP7_SQRT sqrt
+#endif
 #if !defined(YASKAWA_GP7_FAST_ATAN2)    /* else the inline polynomial below */
+#ifndef YASKAWA_GP7_ATAN2
 #define YASKAWA_GP7_ATAN2 atan2
 #endif
+#endif
+#ifndef YASKAWA_GP7_FABS
 #define YASKAWA_GP7_FABS fabs
+#endif
 #if defined(YASKAWA_GP7_FAST_ATAN2)
+#ifndef YASKAWA_GP7_COPYSIGN
 #define YASKAWA_GP7_COPYSIGN copysign
 #endif
+#endif
+#ifndef YASKAWA_GP7_FLOOR
 #define YASKAWA_GP7_FLOOR floor
+#endif
+#ifndef YASKAWA_GP7_CEIL
 #define YASKAWA_GP7_CEIL ceil
+#endif
 #define YASKAWA_GP7_REAL_MAX DBL_MAX
 #ifndef YASKAWA_GP7_EULER_EPS
 #define YASKAWA_GP7_EULER_EPS 1e-9
@@ -82,9 +116,18 @@ void yaskawa_gp7_fast_sincos(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp
     yaskawa_gp7_sincos_poly(x, s, c);
 }
 #define YASKAWA_GP7_SINCOS(x, s, c) yaskawa_gp7_sincos_poly((x), (s), (c))
+/* a joint's sin alone (det J's s5) */
+static inline yaskawa_gp7_real yaskawa_gp7_joint_sin(yaskawa_gp7_real x)
+{
+    yaskawa_gp7_real s, c;
+    yaskawa_gp7_sincos_poly(x, &s, &c);
+    return s;
+}
+#define YASKAWA_GP7_JOINT_SIN(x) yaskawa_gp7_joint_sin(x)
 #else
 /* Compilers turn the pair into one libm sincos call. */
 #define YASKAWA_GP7_SINCOS(x, s, c) (*(s) = YASKAWA_GP7_SIN(x), *(c) = YASKAWA_GP7_COS(x))
+#define YASKAWA_GP7_JOINT_SIN(x) YASKAWA_GP7_SIN(x)
 #endif
 
 #if defined(YASKAWA_GP7_FAST_ATAN2)
@@ -133,7 +176,9 @@ yaskawa_gp7_real yaskawa_gp7_fast_atan2(yaskawa_gp7_real y, yaskawa_gp7_real x)
 {
     return yaskawa_gp7_atan2_poly(y, x);
 }
+#ifndef YASKAWA_GP7_ATAN2
 #define YASKAWA_GP7_ATAN2(y, x) yaskawa_gp7_atan2_poly((y), (x))
+#endif
 #endif
 
 /* Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
@@ -956,7 +1001,7 @@ yaskawa_gp7_real yaskawa_gp7_jacobian_det(const yaskawa_gp7_real q[6])
     YASKAWA_GP7_SINCOS(q[1], &s2, &c2);
     yaskawa_gp7_real c3, s3;
     YASKAWA_GP7_SINCOS(q[2], &s3, &c3);
-    const yaskawa_gp7_real s5 = YASKAWA_GP7_SIN(q[4]);
+    const yaskawa_gp7_real s5 = YASKAWA_GP7_JOINT_SIN(q[4]);
     const yaskawa_gp7_real t0 = a3*s3;
     const yaskawa_gp7_real t1 = c3*d4;
     return -a2*s5*(a3*s3 - t1)*(a1 + a2*s2 + a3*c3*s2 - c2*t0 + c2*t1 + d4*s2*s3);
@@ -974,7 +1019,7 @@ void yaskawa_gp7_singularity_factors(const yaskawa_gp7_real q[6], yaskawa_gp7_re
     YASKAWA_GP7_SINCOS(q[1], &s2, &c2);
     yaskawa_gp7_real c3, s3;
     YASKAWA_GP7_SINCOS(q[2], &s3, &c3);
-    const yaskawa_gp7_real s5 = YASKAWA_GP7_SIN(q[4]);
+    const yaskawa_gp7_real s5 = YASKAWA_GP7_JOINT_SIN(q[4]);
     const yaskawa_gp7_real t0 = a3*s3;
     const yaskawa_gp7_real t1 = c3*d4;
     f[0] = a1 + a2*s2 + a3*c3*s2 - c2*t0 + c2*t1 + d4*s2*s3;
