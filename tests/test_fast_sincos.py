@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ctypes
+import math
 import subprocess
 
 import numpy as np
@@ -136,7 +137,6 @@ int main(void)
     after_fk, total, count, x = subprocess.run([str(exe)], capture_output=True, text=True,
                                                check=True).stdout.split()
     assert int(after_fk) >= 6 and int(total) > int(after_fk) and int(count) >= 1
-    import math
     lib = ctypes.CDLL(str(compile_shared([robot_dir / f"{name}.c"], tmp_path / "plain.so")))
     q = (ctypes.c_double * 6)(0.1, -0.4, 0.7, 0.2, 0.9, -0.3)
     T = (ctypes.c_double * 16)()
