@@ -159,6 +159,15 @@ def _imported_label(path: str) -> str:
     return f"{path} (as `kinegen import` writes it)"
 
 
+def _urdf_options(path: str, args):
+    """A URDF's import options: the command line's, for `check` else what the output's
+    .json recorded, else the defaults."""
+    recorded = None
+    if args is not None and args.command == "check":
+        recorded = _recorded_import(Path(args.out), path)
+    return _import_options_of(args, recorded)
+
+
 def _recorded_import(out: Path, urdf: str) -> dict | None:
     """The import options a URDF's output in `out` was generated with (its .json)."""
     import hashlib
@@ -231,10 +240,7 @@ def _load_all(paths, args=None) -> list[spec.RobotSpec]:
         if not _is_urdf(path):
             specs.append(spec.load(path))
             continue
-        recorded = None
-        if args is not None and args.command == "check":
-            recorded = _recorded_import(Path(args.out), path)
-        specs.append(_load_urdf(path, _import_options_of(args, recorded)))
+        specs.append(_load_urdf(path, _urdf_options(path, args)))
     for path, robot in zip(paths, specs):
         shown = _imported_label(path) if _is_urdf(path) else path
         for warning in robot.warnings + tuple(geometry.geometry_warnings(robot, shown)):
@@ -369,8 +375,7 @@ def _run(args) -> int:
     per_robot = [options] * len(specs)
     for k, path in enumerate(args.robots):
         if _is_urdf(path):      # recorded in the .json, for check and diff
-            recorded = _recorded_import(Path(args.out), path) if args.command == "check" else None
-            chosen = _import_options_of(args, recorded).recorded()
+            chosen = _urdf_options(path, args).recorded()
             per_robot[k] = dataclasses.replace(options, urdf=tuple(sorted(chosen.items())))
     start = time.perf_counter()
     progress = _Progress(args.quiet)

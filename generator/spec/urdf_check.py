@@ -20,16 +20,12 @@ def urdf_fk(chain: Chain, snap: Snapper, q) -> np.ndarray:
     """bTtip of the snapped URDF chain at q: origins times joint motions."""
     t, k = np.eye(4), 0
     for joint in chain.up:
-        t = t @ np.linalg.inv(pose([snap.length(v, "") for v in joint.xyz],
-                                    [snap.angle(v, "") for v in joint.rpy]))
+        t = t @ np.linalg.inv(snap.origin(joint))
     for joint in chain.joints:
-        rpy = [snap.angle(v, "") for v in joint.rpy]
-        xyz = [snap.length(v, "") for v in joint.xyz]
-        t = t @ pose(xyz, rpy)
+        t = t @ snap.origin(joint)
         if joint.type == "fixed":
             continue
-        axis = np.array([snap.length(v, "", snap.angle_tol) for v in joint.axis])
-        axis /= np.linalg.norm(axis)
+        axis = snap.axis(joint)
         motion = np.eye(4)
         if joint.type == "prismatic":
             motion[:3, 3] = q[k] * axis

@@ -102,6 +102,19 @@ class Snapper:
             return 0.0
         return value
 
+    def origin(self, joint) -> np.ndarray:
+        """A joint's <origin> as a 4x4 transform, snapped."""
+        where = f"joint {joint.name} (line {joint.line}) origin"
+        rpy = [self.angle(v, f"{where} rpy[{k}]") for k, v in enumerate(joint.rpy)]
+        xyz = [self.length(v, f"{where} xyz[{k}]") for k, v in enumerate(joint.xyz)]
+        return pose(xyz, rpy)
+
+    def axis(self, joint) -> np.ndarray:
+        """A joint's unit axis in its frame, components within angle_tol of 0 made 0."""
+        axis = np.array([self.length(v, f"joint {joint.name} (line {joint.line}) axis[{k}]",
+                                     self.angle_tol) for k, v in enumerate(joint.axis)])
+        return axis / np.linalg.norm(axis)
+
     def angle_text(self, value: float, where: str) -> str:
         """An extracted angle: exact where within rounding of a quarter turn."""
         value = self.angle(value, where, max(min(self.angle_tol, 1e-9), 1e-13))
@@ -157,22 +170,11 @@ class Extractor:
         pose, in the base link's frame, from the snapped origins."""
         snap, t, axes = self.snap, np.eye(4), []
         for joint in self.chain.up:         # base -> the chain, up fixed joints
-            where = f"joint {joint.name} (line {joint.line}) origin"
-            rpy = [snap.angle(v, f"{where} rpy[{k}]") for k, v in enumerate(joint.rpy)]
-            xyz = [snap.length(v, f"{where} xyz[{k}]") for k, v in enumerate(joint.xyz)]
-            t = t @ np.linalg.inv(pose(xyz, rpy))
+            t = t @ np.linalg.inv(snap.origin(joint))
         for joint in self.chain.joints:
-            where = f"joint {joint.name} (line {joint.line}) origin"
-            rpy = [snap.angle(v, f"{where} rpy[{k}]") for k, v in enumerate(joint.rpy)]
-            xyz = [snap.length(v, f"{where} xyz[{k}]") for k, v in enumerate(joint.xyz)]
-            t = t @ pose(xyz, rpy)
-            if joint.type == "fixed":
-                continue
-            axis = np.array([snap.length(v, f"joint {joint.name} (line {joint.line}) axis[{k}]",
-                                         snap.angle_tol)
-                             for k, v in enumerate(joint.axis)])
-            axis /= np.linalg.norm(axis)
-            axes.append((joint, t[:3, 3].copy(), t[:3, :3] @ axis))
+            t = t @ snap.origin(joint)
+            if joint.type != "fixed":
+                axes.append((joint, t[:3, 3].copy(), t[:3, :3] @ snap.axis(joint)))
         return axes, t
 
     def table(self):
