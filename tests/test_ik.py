@@ -11,11 +11,11 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ROOT, SHIPPED, robot_id
+from conftest import ROOT, SHIPPED, CRobot, compile_shared, robot_id
 from generator import pipeline
 from helpers import CIK, CppIK, StructIK, cpp_ik_library
 from robotgen import generate
-from verify import ik_misses
+from verify import check_float_ik, ik_misses
 from dh_reference import Robot
 from test_jacobian import PythonFactors, _singular_configuration
 
@@ -116,23 +116,66 @@ def test_c_cpp_and_python_agree_and_nearest_picks_the_original(path, solvers):
             assert np.abs(module.fk(nq) - T).max() < 1e-10
 
 
+@pytest.fixture(scope="module")
+def float_solvers(generated, c_library, tmp_path_factory):
+    """robot -> (C built with KINEGEN_USE_FLOAT, the C++ solver for float)."""
+    cpp = cpp_ik_library([generated / p.stem for p in WITH_IK], tmp_path_factory.mktemp("cpp_float") / "ik.so",
+                         "float")
+    out = {}
+    for path in WITH_IK:
+        n = Robot(path).ndof
+        out[path.stem] = (CIK(c_library(path.stem, ["KINEGEN_USE_FLOAT"]), path.stem, n, np.float32),
+                          CppIK(cpp, path.stem, n))
+    return out
+
+
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
-def test_cpp_ik_in_float_reaches_the_pose(path, solvers, generated, tmp_path):
-    """The header's solver instantiated for float: every solution reproduces the pose
-    to float's precision. (How often float misses a reachable pose: issue 19.)"""
-    module, _, cpp = solvers[path.stem]
-    library = cpp_ik_library([generated / path.stem], tmp_path / "ik_float.so", "float")
-    single = CppIK(library, path.stem, module.NDOF)
-    rng = np.random.default_rng(14)
-    found = 0
-    for q in _random_q(path, rng, 100):
-        T = module.fk(q).astype(np.float32).astype(float)
-        sols = single.ik(T)
-        found += bool(sols)
-        for s, _ in sols:
-            miss = np.abs(module.fk(s) - T)
-            assert miss[:3, :3].max() < 1e-4 and miss[:3, 3].max() < 1e-4 * (1 + np.abs(T[:3, 3]).max())
-    assert found >= 95
+def test_float_ik_solves_every_reachable_pose(path, float_solvers):
+    """In float, C and C++: every pose fk(q) (rounded to float) at 1,000 random q has
+    solutions reaching it to verify.FLOAT_IK_BOUND. (Issue 19: with double's
+    tolerances the PUMA 560 missed 7 of 20,000.)"""
+    robot = Robot(path)
+    check_float_ik(robot, float_solvers[path.stem], _random_q(path, np.random.default_rng(14), 1000))
+
+
+@pytest.mark.parametrize("path", WITH_IK, ids=robot_id)
+def test_float_ik_at_singular_poses(path, float_solvers, c_library, generated):
+    """In float, C and C++, at 60 q bisected (in double) onto each singular set: every
+    pose has solutions reaching it, and the set's flag is set at 90 % of them at least.
+    (Issue 19: with double's tolerances the PUMA 560 found no solution at 225 of 500
+    poses at the elbow singularity, and flagged almost none.)"""
+    robot = Robot(path)
+    meta = json.loads((generated / path.stem / f"{path.stem}.json").read_text())
+    robot.singular_joints = [f["joints"] for f in meta["singularities"]]
+    double = CRobot(c_library(path.stem), path.stem, robot.ndof, np.float64)
+    rng = np.random.default_rng(21)
+    for index, factor in enumerate(meta["singularities"]):
+        qs = [_singular_configuration(robot, double, index, len(meta["singularities"]), rng) for _ in range(60)]
+        check_float_ik(robot, float_solvers[path.stem], qs, kind=factor["kind"])
+
+
+def test_float_ik_tolerances_are_set_at_build_time(generated, tmp_path):
+    """PUMA560_IK_EPS and _IK_WRIST_EPS given with -D replace the float defaults: a wrist
+    centre 1e-3 inside the shoulder offset's cylinder (theta1's margin -1.5e-4 m) has no
+    solution at the default (1.5e-5 * IK_SCALE) and solutions with the shoulder flag at
+    1e-3; s5 = 1e-3 is a wrist singularity at IK_WRIST_EPS 1e-2 only."""
+    source = generated / "puma560" / "puma560.c"
+    default = CIK(compile_shared([source], tmp_path / "default.so", ["KINEGEN_USE_FLOAT"]), "puma560", 6,
+                  np.float32)
+    loose = CIK(compile_shared([source], tmp_path / "loose.so", ["KINEGEN_USE_FLOAT", "PUMA560_IK_EPS=1e-3f",
+                                                                  "PUMA560_IK_WRIST_EPS=1e-2f"]),
+                "puma560", 6, np.float32)
+    robot = Robot(ROOT / "robots" / "puma560.yaml")
+    inside = np.eye(4)
+    inside[:3, 3] = [0.15005 * (1 - 1e-3), 0.0, 0.3]      # puma560: the wrist centre is T's origin
+    assert default.ik(inside) == []
+    sols = loose.ik(inside)
+    assert sols and all(f & 8 for _, f in sols)
+    assert ik_misses(robot, [s for s, _ in sols], inside).max() < 1e-3
+    q = np.array([0.3, -0.8, 1.1, 0.4, 1e-3, -0.2])
+    T = robot.fk(q)
+    assert not any(f & 32 for _, f in default.ik(T))
+    assert any(f & 32 for _, f in loose.ik(T))
 
 
 @pytest.mark.parametrize("path", WITH_IK, ids=robot_id)

@@ -17,12 +17,14 @@ import numpy as np
 import pytest
 
 import newton
-from conftest import ROOT
+from pathlib import Path
+
+from conftest import ROOT, compile_shared
 from dh_reference import Robot
 from generator import pipeline
-from helpers import CIK, StructIK, check_ik_languages_agree, ik_arms
+from helpers import CIK, CppIK, StructIK, check_ik_languages_agree, cpp_ik_library, ik_arms
 from robotgen import generate
-from verify import ik_misses, in_limit_turn
+from verify import check_float_ik, ik_misses, in_limit_turn
 
 UR5 = (ROOT / "robots" / "ur5.yaml").read_text()
 LENGTHS = """parameters:
@@ -248,6 +250,37 @@ def test_singular_poses(name, kind, arms):
     assert flagged == (0 if name == "generic" and kind == "wrist" else 25)
 
 
+@pytest.fixture(scope="module")
+def float_arms(arms, tmp_path_factory):
+    """name -> (C built with KINEGEN_USE_FLOAT, the C++ solver for float)."""
+    dirs = {name: Path(module.__file__).parent for name, (_, module, _, _) in arms.items()}
+    work = tmp_path_factory.mktemp("float")
+    cpp = cpp_ik_library(list(dirs.values()), work / "ik_cpp.so", "float")
+    out = {}
+    for name, (robot, _, _, _) in arms.items():
+        library = compile_shared([dirs[name] / f"{robot.name}.c"], work / f"{name}.so", ["KINEGEN_USE_FLOAT"])
+        out[name] = (CIK(library, robot.name, 6, np.float32), CppIK(cpp, robot.name, 6))
+    return out
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_float_ik_at_random_and_singular_poses(name, arms, float_arms):
+    """In float, C and C++, their own tolerances (128 float epsilons): every pose fk(q)
+    rounded to float has solutions reaching it to verify.FLOAT_IK_BOUND, at 300 random
+    q and 25 q bisected onto each singular set, whose flag is set at 90 % of them at
+    least (the generic member's axis 6 is never parallel to axes 2-4: no wrist flag).
+    (Issue 19: with double's tolerances the UR5 found no solution at 45 of 200 poses at
+    its shoulder singularity.)"""
+    robot = arms[name][0]
+    rng = np.random.default_rng(23)
+    check_float_ik(robot, float_arms[name], robot.random_q(rng, 300))
+    for kind in ("wrist", "shoulder", "elbow"):
+        if name == "ur5_d4zero" and kind == "shoulder":
+            continue    # W on axis 1: test_theta1_free_where_only_some_theta1_reach (a known gap)
+        share = 0.0 if name == "generic" and kind == "wrist" else 0.9
+        check_float_ik(robot, float_arms[name], _singular_poses(robot, kind, rng, 25), kind=kind, share=share)
+
+
 def test_theta1_free_where_w_is_on_axis_1(arms):
     """With d4 = 0, W on axis 1: theta1 is free, taken from q_ref (0 in ik)."""
     robot, module, c, cpp = arms["ur5_d4zero"]
@@ -269,6 +302,23 @@ def test_theta1_free_where_w_is_on_axis_1(arms):
             assert all(f & 8 for _, f in sols)
         status, nq = c.nearest(T, x)
         assert status & 8 and _gap(nq, x) < 1e-6
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: with W on axis 1, theta1 is taken as q_ref's (0 in "
+                   "ik) although the 2R reaches only from some theta1 (README, the parallel class)")
+def test_theta1_free_where_only_some_theta1_reach(arms):
+    """With d4 = 0 and W exactly on axis 1 near the top of the reach, theta1 is free only
+    within an interval: the pose fk(q) has q's own solution (ik_nearest(T, q) finds it),
+    so ik must return solutions too. Found by the float tests of issue 19 (there W is on
+    axis 1 within the tolerance at every pose bisected onto that set)."""
+    robot, module, c, cpp = arms["ur5_d4zero"]
+    q = np.array([-5.269598, -1.506588, 6.251814, 4.241504, -4.308738, 2.797798])
+    T = robot.fk(q)
+    w, _ = _wrist_point(robot, q)
+    T[:2, 3] -= w[:2]             # W onto axis 1 (the z axis here): q is off it by 1.3e-7
+    assert c.nearest(T, q)[0] >= 0
+    for solve in (module.ik, c.ik, cpp.ik):
+        assert solve(T), "a reachable pose with W on axis 1 has no solution"
 
 
 @pytest.mark.parametrize("name", list(VARIANTS))

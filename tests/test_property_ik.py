@@ -10,7 +10,10 @@ the Panda's kinds).
 At random poses fk(q), in Python, C and C++: every solution reproduces the pose
 (NumPy DH product) to 1e-10, the solutions are distinct, the original q is among
 them as its in-limit turn nearest 0, a multi-start Newton solver written in the
-tests finds no solution the IK missed, and ik_nearest(fk(q), q) returns q.
+tests finds no solution the IK missed, and ik_nearest(fk(q), q) returns q. The C
+built in float solves the same poses rounded to float, and poses bisected onto each
+singular set the JSON lists, within verify.FLOAT_IK_BOUND (none only where a pose
+within float's rounding has none in double).
 """
 
 from __future__ import annotations
@@ -27,11 +30,13 @@ from robotgen import generate
 import hypothesis.strategies as st
 from strategies import (budget, free_joint_arms, parallel_axes_arms, planar_arms, spherical_wrist_arms,
                         with_a_zero_as_parameter, with_length_parameters)
+from conftest import CRobot
 from helpers import CIK, CppIK, StructIK, cpp_ik_library, free_joint
-from verify import ik_misses, reported
+from verify import check_float_ik, ik_misses, reported, singular_qs
 
 POSES = 25
 NEWTON_POSES = 2
+FLOAT_SINGULAR = 4      # poses per singular set for the float build
 _counter = itertools.count()
 
 
@@ -151,3 +156,20 @@ def _check_drawn(text, tmp_path_factory, kind):
             for found in newton.solve(robot, T, starts, fixed=None if free is None else (free, q[free])):
                 assert min(_wrapped_gap(found, s) for s in sols) < 1e-6, \
                     f"Newton found {found}, which the IK missed"
+    _check_float(built, robot, free, rng)
+
+
+def _check_float(built, robot, free, rng):
+    """The C in float (its own tolerances) at poses rounded to float: random ones, and
+    ones bisected (in double) onto each singular set of the JSON."""
+    single = CIK(built.library(["KINEGEN_USE_FLOAT"]), built.name, robot.ndof, np.float32, free=free)
+    qs = list(robot.random_q(rng, POSES))
+    factors = built.meta.get("singularities", [])
+    if factors:
+        double = CRobot(built.library(), built.name, robot.ndof, np.float64)
+        for index, factor in enumerate(factors):
+            def value(x, index=index):
+                return double.call("singularity_factors", x, len(factors))[index]
+            qs += singular_qs(robot, value, factor["joints"], rng, FLOAT_SINGULAR)
+    check_float_ik(robot, [single], qs, free=free,
+                   double=CIK(built.library(), built.name, robot.ndof, free=free))

@@ -164,6 +164,90 @@ def ik_misses(robot: Robot, sols, T) -> np.ndarray:
     return np.maximum(rotation, np.abs(got[:, :3, 3] - T[:3, 3]).max(axis=1) / scale(robot))
 
 
+# A float build's solutions reach T = fk(q) rounded to float within this (rotation
+# entries, position over the scale): the pose's rounding carried through a solve next
+# to a singularity measured 2.2e-5 (PUMA 560, the elbow folded 0.5 mm from axis 2).
+FLOAT_IK_BOUND = 1e-4
+SINGULAR_FLAG = {"shoulder": 8, "elbow": 16, "wrist": 32}
+
+
+def _on_the_boundary(robot: Robot, double, T, given, rng) -> bool:
+    """Whether a pose within float's rounding of T (turned by 2e-7 rad about a random
+    axis, moved by 2e-7 of the scale) has no solution in double: then float cannot
+    tell T from an unreachable pose."""
+    for _ in range(40):
+        axis = rng.normal(size=3)
+        angle = 2e-7 / np.linalg.norm(axis)
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]]) * angle
+        moved = T.copy()
+        moved[:3, :3] = (np.eye(3) + k + k @ k / 2) @ T[:3, :3]
+        moved[:3, 3] += rng.normal(size=3) * 2e-7 * scale(robot) / math.sqrt(3)
+        if not double.ik(moved, *given):
+            return True
+    return False
+
+
+def check_float_ik(robot: Robot, solvers, qs, kind: str | None = None, share: float = 0.9,
+                   free: int | None = None, double=None) -> None:
+    """Float builds of a closed-form IK (CIK with float32, CppIK for float) at the poses
+    fk(q) rounded to float: every pose has solutions in each, all finite and reaching T
+    within FLOAT_IK_BOUND, and ik_nearest(T, q) finds one; with `kind` (the q lie on
+    that singular set) its flag is set at `share` of the poses at least. With `double`
+    (the double build's solver) a pose may have none where float cannot tell it from an
+    unreachable one (_on_the_boundary: a drawn arm's pose near two singular sets)."""
+    flagged = 0
+    rng = np.random.default_rng(0)
+    for q in qs:
+        T = robot.fk(q).astype(np.float32).astype(float)
+        given = () if free is None else (q[free],)
+        for solver in solvers:
+            sols = solver.ik(T, *given)
+            if not sols and double is not None and _on_the_boundary(robot, double, T, given, rng):
+                continue
+            assert sols, f"{robot.name}: the reachable pose fk({q.tolist()}) has no solution in float"
+            assert np.all(np.isfinite([s for s, _ in sols]))
+            miss = ik_misses(robot, [s for s, _ in sols], T).max()
+            assert miss < FLOAT_IK_BOUND, (q.tolist(), miss)
+            assert solver.nearest(T, q)[0] >= 0
+        if kind is not None:
+            flagged += any(f & SINGULAR_FLAG[kind] for _, f in solvers[0].ik(T, *given))
+    if kind is not None:
+        assert flagged >= share * len(qs), f"{kind} flagged at {flagged} of {len(qs)} poses"
+
+
+def singular_qs(robot: Robot, factors, joints, rng, count: int) -> list:
+    """Up to `count` q with `factors(q)` (a function of q) driven to zero along one of
+    `joints` (1-based) by bisection from a grid's sign change (revolute joints over
+    (-pi, pi], prismatic over [-2, 2]); fewer where no sign change is found."""
+    out = []
+    for _ in range(3 * count):
+        q = robot.random_q(rng, 1)[0]
+        for j in reversed(joints):
+            revolute = robot.joints[j - 1]["revolute"]
+            grid = np.linspace(-math.pi, math.pi, 65) if revolute else np.linspace(-2.0, 2.0, 65)
+
+            def at(v, j=j):
+                x = q.copy()
+                x[j - 1] = v
+                return factors(x)
+            values = [at(g) for g in grid]
+            cell = next(((a, b, fa) for a, b, fa, fb in zip(grid, grid[1:], values, values[1:])
+                         if fa * fb <= 0), None)
+            if cell is None:
+                continue
+            lo, hi, flo = cell
+            for _ in range(100):
+                mid = (lo + hi) / 2
+                fm = at(mid)
+                lo, hi, flo = (lo, mid, flo) if flo * fm <= 0 else (mid, hi, fm)
+            q[j - 1] = (lo + hi) / 2
+            out.append(q)
+            break
+        if len(out) == count:
+            break
+    return out
+
+
 def _given(module, q) -> tuple:
     """ik's argument besides T: a 7R arm's q_free (its IK_FREE_JOINT's value in q)."""
     free = free_argument(module)

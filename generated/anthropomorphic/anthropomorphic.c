@@ -2078,20 +2078,41 @@ void anthropomorphic_jacobian_dot_qdot(const anthropomorphic_real q[6], const an
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define ANTHROPOMORPHIC_IK_EPS ANTHROPOMORPHIC_R(1e-10)
-#define ANTHROPOMORPHIC_IK_WRIST_EPS ANTHROPOMORPHIC_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
+#ifndef ANTHROPOMORPHIC_IK_EPS
+#define ANTHROPOMORPHIC_IK_EPS 1.5e-5f
+#endif
+#ifndef ANTHROPOMORPHIC_IK_WRIST_EPS
+#define ANTHROPOMORPHIC_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef ANTHROPOMORPHIC_IK_EPS
+#define ANTHROPOMORPHIC_IK_EPS 1e-10
+#endif
+#ifndef ANTHROPOMORPHIC_IK_WRIST_EPS
+#define ANTHROPOMORPHIC_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define ANTHROPOMORPHIC_IK_SCALE ANTHROPOMORPHIC_R(0.8500000000000001)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real beta, anthropomorphic_real t[2], anthropomorphic_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_real Y, anthropomorphic_real Z, anthropomorphic_real beta, anthropomorphic_real tol,
+                                   anthropomorphic_real t[2], anthropomorphic_real cs[4], int *special)
 {
-    const anthropomorphic_real r2 = X * X + Y * Y;
-    anthropomorphic_real disc, w, root, scale;
+    const anthropomorphic_real r = ANTHROPOMORPHIC_SQRT(X * X + Y * Y), margin = r - ANTHROPOMORPHIC_FABS(Z);
+    anthropomorphic_real w, root, scale;
     *special = 0;
-    if (r2 < ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_EPS) {
-        if (ANTHROPOMORPHIC_FABS(Z) < ANTHROPOMORPHIC_IK_EPS) {
+    if (r <= tol) {
+        if (ANTHROPOMORPHIC_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2100,17 +2121,18 @@ static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_r
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -ANTHROPOMORPHIC_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= ANTHROPOMORPHIC_IK_EPS * r2;
-    w = ANTHROPOMORPHIC_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? ANTHROPOMORPHIC_SQRT(margin * (r + ANTHROPOMORPHIC_FABS(Z))) : 0;
     root = ANTHROPOMORPHIC_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = ANTHROPOMORPHIC_R(1.0) / ANTHROPOMORPHIC_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = ANTHROPOMORPHIC_R(1.0) / (r * (margin > 0 ? r : ANTHROPOMORPHIC_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2207,6 +2229,7 @@ static const anthropomorphic_real anthropomorphic_high[6] = { ANTHROPOMORPHIC_R(
  * row-major, flags: ANTHROPOMORPHIC_IK_* bits per solution (see anthropomorphic.h). */
 int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
 {
+    const anthropomorphic_real tol = ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_SCALE, tol2 = tol * ANTHROPOMORPHIC_IK_SCALE;  /* length, length^2 */
     anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
@@ -2218,7 +2241,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const anthropomorphic_real theta1 = thetas1[b1];
         const anthropomorphic_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2229,7 +2252,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = anthropomorphic_x_sin_y_cos(ANTHROPOMORPHIC_R(-0.36), ANTHROPOMORPHIC_R(0.0), A * A + B * B - ANTHROPOMORPHIC_R(0.3625),
-                                               ANTHROPOMORPHIC_R(-1.5707963267948966), roots3, cs3, &sing3_first);
+                                               ANTHROPOMORPHIC_R(-1.5707963267948966), tol2, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;
@@ -2244,7 +2267,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
             if (ANTHROPOMORPHIC_FABS(det) <= ANTHROPOMORPHIC_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (ANTHROPOMORPHIC_FABS(A - a13) > ANTHROPOMORPHIC_IK_EPS || ANTHROPOMORPHIC_FABS(B - a23) > ANTHROPOMORPHIC_IK_EPS) {
+                if (ANTHROPOMORPHIC_FABS(A - a13) > tol || ANTHROPOMORPHIC_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

@@ -2212,20 +2212,41 @@ void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define KR6_IK_EPS KR6_R(1e-10)
-#define KR6_IK_WRIST_EPS KR6_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
+#ifndef KR6_IK_EPS
+#define KR6_IK_EPS 1.5e-5f
+#endif
+#ifndef KR6_IK_WRIST_EPS
+#define KR6_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef KR6_IK_EPS
+#define KR6_IK_EPS 1e-10
+#endif
+#ifndef KR6_IK_WRIST_EPS
+#define KR6_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define KR6_IK_SCALE KR6_R(1.4150000000000003)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real beta, kr6_real t[2], kr6_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real beta, kr6_real tol,
+                                   kr6_real t[2], kr6_real cs[4], int *special)
 {
-    const kr6_real r2 = X * X + Y * Y;
-    kr6_real disc, w, root, scale;
+    const kr6_real r = KR6_SQRT(X * X + Y * Y), margin = r - KR6_FABS(Z);
+    kr6_real w, root, scale;
     *special = 0;
-    if (r2 < KR6_IK_EPS * KR6_IK_EPS) {
-        if (KR6_FABS(Z) < KR6_IK_EPS) {
+    if (r <= tol) {
+        if (KR6_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2234,17 +2255,18 @@ static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real beta, kr
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -KR6_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= KR6_IK_EPS * r2;
-    w = KR6_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? KR6_SQRT(margin * (r + KR6_FABS(Z))) : 0;
     root = KR6_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = KR6_R(1.0) / KR6_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = KR6_R(1.0) / (r * (margin > 0 ? r : KR6_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2341,6 +2363,7 @@ static const kr6_real kr6_high[6] = { KR6_R(2.9670597283903604), KR6_R(0.7853981
  * row-major, flags: KR6_IK_* bits per solution (see kr6.h). */
 int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
 {
+    const kr6_real tol = KR6_IK_EPS * KR6_IK_SCALE, tol2 = tol * KR6_IK_SCALE;  /* length, length^2 */
     kr6_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
@@ -2358,7 +2381,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kr6_x_sin_y_cos(-ux, uy, KR6_R(0.0), KR6_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = kr6_x_sin_y_cos(-ux, uy, KR6_R(0.0), KR6_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kr6_real theta1 = thetas1[b1];
         const kr6_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2366,7 +2389,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
         const kr6_real B = uz - KR6_R(0.4);
         int n3, b3, sing3 = 0;
         n3 = kr6_x_sin_y_cos(KR6_R(-0.3822), KR6_R(0.03185), A * A + B * B - KR6_R(0.38465),
-                                   KR6_R(-1.4876550949064553), roots3, cs3, &sing3);
+                                   KR6_R(-1.4876550949064553), tol2, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kr6_real v3 = roots3[b3];
             const kr6_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2378,7 +2401,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
             if (KR6_FABS(det) <= KR6_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (KR6_FABS(A - a13) > KR6_IK_EPS || KR6_FABS(B - a23) > KR6_IK_EPS) {
+                if (KR6_FABS(A - a13) > tol || KR6_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

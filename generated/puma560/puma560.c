@@ -2106,20 +2106,41 @@ void puma560_jacobian_dot_qdot(const puma560_real q[6], const puma560_real qdot[
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define PUMA560_IK_EPS PUMA560_R(1e-10)
-#define PUMA560_IK_WRIST_EPS PUMA560_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
+#ifndef PUMA560_IK_EPS
+#define PUMA560_IK_EPS 1.5e-5f
+#endif
+#ifndef PUMA560_IK_WRIST_EPS
+#define PUMA560_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef PUMA560_IK_EPS
+#define PUMA560_IK_EPS 1e-10
+#endif
+#ifndef PUMA560_IK_WRIST_EPS
+#define PUMA560_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define PUMA560_IK_SCALE PUMA560_R(1.03395)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real beta, puma560_real t[2], puma560_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, puma560_real beta, puma560_real tol,
+                                   puma560_real t[2], puma560_real cs[4], int *special)
 {
-    const puma560_real r2 = X * X + Y * Y;
-    puma560_real disc, w, root, scale;
+    const puma560_real r = PUMA560_SQRT(X * X + Y * Y), margin = r - PUMA560_FABS(Z);
+    puma560_real w, root, scale;
     *special = 0;
-    if (r2 < PUMA560_IK_EPS * PUMA560_IK_EPS) {
-        if (PUMA560_FABS(Z) < PUMA560_IK_EPS) {
+    if (r <= tol) {
+        if (PUMA560_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2128,17 +2149,18 @@ static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, p
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -PUMA560_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= PUMA560_IK_EPS * r2;
-    w = PUMA560_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? PUMA560_SQRT(margin * (r + PUMA560_FABS(Z))) : 0;
     root = PUMA560_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = PUMA560_R(1.0) / PUMA560_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = PUMA560_R(1.0) / (r * (margin > 0 ? r : PUMA560_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2235,6 +2257,7 @@ static const puma560_real puma560_high[6] = { PUMA560_R(2.792526803190927), PUMA
  * row-major, flags: PUMA560_IK_* bits per solution (see puma560.h). */
 int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
 {
+    const puma560_real tol = PUMA560_IK_EPS * PUMA560_IK_SCALE, tol2 = tol * PUMA560_IK_SCALE;  /* length, length^2 */
     puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
@@ -2246,7 +2269,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), PUMA560_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), PUMA560_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const puma560_real theta1 = thetas1[b1];
         const puma560_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2257,7 +2280,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = puma560_x_sin_y_cos(PUMA560_R(-0.37290248), PUMA560_R(0.01753108), A * A + B * B - PUMA560_R(0.37331457),
-                                               PUMA560_R(-1.5238184104468135), roots3, cs3, &sing3_first);
+                                               PUMA560_R(-1.5238184104468135), tol2, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;
@@ -2272,7 +2295,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
             if (PUMA560_FABS(det) <= PUMA560_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (PUMA560_FABS(A - a13) > PUMA560_IK_EPS || PUMA560_FABS(B - a23) > PUMA560_IK_EPS) {
+                if (PUMA560_FABS(A - a13) > tol || PUMA560_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

@@ -2102,20 +2102,41 @@ void stanford_jacobian_dot_qdot(const stanford_real q[6], const stanford_real qd
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define STANFORD_IK_EPS STANFORD_R(1e-10)
-#define STANFORD_IK_WRIST_EPS STANFORD_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
+#ifndef STANFORD_IK_EPS
+#define STANFORD_IK_EPS 1.5e-5f
+#endif
+#ifndef STANFORD_IK_WRIST_EPS
+#define STANFORD_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef STANFORD_IK_EPS
+#define STANFORD_IK_EPS 1e-10
+#endif
+#ifndef STANFORD_IK_WRIST_EPS
+#define STANFORD_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define STANFORD_IK_SCALE STANFORD_R(2.029)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real beta, stanford_real t[2], stanford_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real Z, stanford_real beta, stanford_real tol,
+                                   stanford_real t[2], stanford_real cs[4], int *special)
 {
-    const stanford_real r2 = X * X + Y * Y;
-    stanford_real disc, w, root, scale;
+    const stanford_real r = STANFORD_SQRT(X * X + Y * Y), margin = r - STANFORD_FABS(Z);
+    stanford_real w, root, scale;
     *special = 0;
-    if (r2 < STANFORD_IK_EPS * STANFORD_IK_EPS) {
-        if (STANFORD_FABS(Z) < STANFORD_IK_EPS) {
+    if (r <= tol) {
+        if (STANFORD_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2124,17 +2145,18 @@ static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real 
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -STANFORD_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= STANFORD_IK_EPS * r2;
-    w = STANFORD_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? STANFORD_SQRT(margin * (r + STANFORD_FABS(Z))) : 0;
     root = STANFORD_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = STANFORD_R(1.0) / STANFORD_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = STANFORD_R(1.0) / (r * (margin > 0 ? r : STANFORD_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2245,6 +2267,7 @@ static void stanford_mul4(stanford_real out[16], const stanford_real a[16], cons
  * row-major, flags: STANFORD_IK_* bits per solution (see stanford.h). */
 int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
 {
+    const stanford_real tol = STANFORD_IK_EPS * STANFORD_IK_SCALE, tol2 = tol * STANFORD_IK_SCALE;  /* length, length^2 */
     stanford_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2];
     int n1, b1, sing1, count = 0, r;
     stanford_real work[16];
@@ -2262,7 +2285,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), STANFORD_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), STANFORD_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const stanford_real theta1 = thetas1[b1];
         const stanford_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2271,13 +2294,15 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
         int n3, b3, sing3 = 0;
         const stanford_real qa = STANFORD_R(1.0), qb = STANFORD_R(0.0), qc = STANFORD_R(0.0) - (A * A + B * B);
         if (STANFORD_FABS(qa) < STANFORD_IK_EPS) {
-            n3 = STANFORD_FABS(qb) > STANFORD_IK_EPS;
+            n3 = STANFORD_FABS(qb) > tol;
             roots3[0] = n3 ? -qc / qb : 0;
         } else {
-            const stanford_real disc = qb * qb - 4 * qa * qc;
+            /* none where qc is more than tol2 past the double root, a double root within
+             * tol2 of it (as X sin t + Y cos t = Z: a rounding in the square of a length) */
+            const stanford_real disc = qb * qb - 4 * qa * qc, band = 4 * STANFORD_FABS(qa) * tol2;
             const stanford_real w = STANFORD_SQRT(disc > 0 ? disc : 0);
-            n3 = disc < -STANFORD_IK_EPS ? 0 : 2;
-            sing3 = disc <= STANFORD_IK_EPS;
+            n3 = disc < -band ? 0 : 2;
+            sing3 = disc <= band;
             roots3[0] = (-qb + w) / (2 * qa);
             roots3[1] = (-qb - w) / (2 * qa);
         }
@@ -2292,7 +2317,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
             if (STANFORD_FABS(det) <= STANFORD_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (STANFORD_FABS(A - a13) > STANFORD_IK_EPS || STANFORD_FABS(B - a23) > STANFORD_IK_EPS) {
+                if (STANFORD_FABS(A - a13) > tol || STANFORD_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

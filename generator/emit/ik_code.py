@@ -12,6 +12,7 @@ from ..derive.ik.common import inverse
 from ..derive.ik.parallel import _rx as rx4
 from . import ik_free as free, ik_parallel as parallel, ik_planar as planar
 from .ik_terms import Terms
+from .numeric_ik import reach
 from .printers import float_text, numeric
 
 
@@ -91,6 +92,7 @@ def _spherical(derived: Derived, text, literal: str, reads: dict | None) -> dict
                  _struct_constants(derived, terms))
     return dict(
         constants,
+        scale=terms.num(reach(derived, travel=True)),
         row=arm.q1_row, k1=terms.lit(arm.q1_const),
         # " - k" after A and B, or nothing where the shoulder constant is 0
         ka="" if zero(ka) else f" - {terms.lit(ka)}",

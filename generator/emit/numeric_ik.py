@@ -44,14 +44,17 @@ def wrist_weighted(spec) -> bool:
     return abs(math.sin(exprtools.number(alpha, spec.values))) > 1e-9
 
 
-def reach(derived: Derived) -> float:
-    """An upper bound of the distance from base to tool: every constant length summed."""
+def reach(derived: Derived, travel: bool = False) -> float:
+    """An upper bound of the distance from base to tool: every constant length summed;
+    with `travel`, and each prismatic joint's largest |limit| (none without limits)."""
     spec, values = derived.spec, derived.spec.values
     total = 0.0
     for joint in spec.joints:
         total += abs(exprtools.number(joint.a, values))
         if joint.revolute:
             total += abs(exprtools.number(joint.d, values))
+        elif travel and joint.limits is not None:
+            total += max(abs(joint.limits[0]), abs(joint.limits[1]))
     for matrix in (derived.kinematics.base, derived.kinematics.tool):
         total += float(np.linalg.norm(exprtools.numbers(matrix, values)[:3, 3]))
     return total

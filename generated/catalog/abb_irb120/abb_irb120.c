@@ -2202,20 +2202,41 @@ void abb_irb120_jacobian_dot_qdot(const abb_irb120_real q[6], const abb_irb120_r
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define ABB_IRB120_IK_EPS ABB_IRB120_R(1e-10)
-#define ABB_IRB120_IK_WRIST_EPS ABB_IRB120_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB120_USE_FLOAT)
+#ifndef ABB_IRB120_IK_EPS
+#define ABB_IRB120_IK_EPS 1.5e-5f
+#endif
+#ifndef ABB_IRB120_IK_WRIST_EPS
+#define ABB_IRB120_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef ABB_IRB120_IK_EPS
+#define ABB_IRB120_IK_EPS 1e-10
+#endif
+#ifndef ABB_IRB120_IK_WRIST_EPS
+#define ABB_IRB120_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define ABB_IRB120_IK_SCALE ABB_IRB120_R(1.0040000000000002)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int abb_irb120_x_sin_y_cos(abb_irb120_real X, abb_irb120_real Y, abb_irb120_real Z, abb_irb120_real beta, abb_irb120_real t[2], abb_irb120_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int abb_irb120_x_sin_y_cos(abb_irb120_real X, abb_irb120_real Y, abb_irb120_real Z, abb_irb120_real beta, abb_irb120_real tol,
+                                   abb_irb120_real t[2], abb_irb120_real cs[4], int *special)
 {
-    const abb_irb120_real r2 = X * X + Y * Y;
-    abb_irb120_real disc, w, root, scale;
+    const abb_irb120_real r = ABB_IRB120_SQRT(X * X + Y * Y), margin = r - ABB_IRB120_FABS(Z);
+    abb_irb120_real w, root, scale;
     *special = 0;
-    if (r2 < ABB_IRB120_IK_EPS * ABB_IRB120_IK_EPS) {
-        if (ABB_IRB120_FABS(Z) < ABB_IRB120_IK_EPS) {
+    if (r <= tol) {
+        if (ABB_IRB120_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2224,17 +2245,18 @@ static int abb_irb120_x_sin_y_cos(abb_irb120_real X, abb_irb120_real Y, abb_irb1
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -ABB_IRB120_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= ABB_IRB120_IK_EPS * r2;
-    w = ABB_IRB120_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? ABB_IRB120_SQRT(margin * (r + ABB_IRB120_FABS(Z))) : 0;
     root = ABB_IRB120_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = ABB_IRB120_R(1.0) / ABB_IRB120_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = ABB_IRB120_R(1.0) / (r * (margin > 0 ? r : ABB_IRB120_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2331,6 +2353,7 @@ static const abb_irb120_real abb_irb120_high[6] = { ABB_IRB120_R(2.8797932657906
  * row-major, flags: ABB_IRB120_IK_* bits per solution (see abb_irb120.h). */
 int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[8])
 {
+    const abb_irb120_real tol = ABB_IRB120_IK_EPS * ABB_IRB120_IK_SCALE, tol2 = tol * ABB_IRB120_IK_SCALE;  /* length, length^2 */
     abb_irb120_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
@@ -2348,7 +2371,7 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = abb_irb120_x_sin_y_cos(-ux, uy, ABB_IRB120_R(0.0), ABB_IRB120_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = abb_irb120_x_sin_y_cos(-ux, uy, ABB_IRB120_R(0.0), ABB_IRB120_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const abb_irb120_real theta1 = thetas1[b1];
         const abb_irb120_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2359,7 +2382,7 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = abb_irb120_x_sin_y_cos(ABB_IRB120_R(-0.16308), ABB_IRB120_R(0.0378), A * A + B * B - ABB_IRB120_R(0.169004),
-                                               ABB_IRB120_R(-1.3430303610541368), roots3, cs3, &sing3_first);
+                                               ABB_IRB120_R(-1.3430303610541368), tol2, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;
@@ -2374,7 +2397,7 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
             if (ABB_IRB120_FABS(det) <= ABB_IRB120_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (ABB_IRB120_FABS(A - a13) > ABB_IRB120_IK_EPS || ABB_IRB120_FABS(B - a23) > ABB_IRB120_IK_EPS) {
+                if (ABB_IRB120_FABS(A - a13) > tol || ABB_IRB120_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

@@ -2195,20 +2195,41 @@ void abb_irb1600_10_145_jacobian_dot_qdot(const abb_irb1600_10_145_real q[6], co
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define ABB_IRB1600_10_145_IK_EPS ABB_IRB1600_10_145_R(1e-10)
-#define ABB_IRB1600_10_145_IK_WRIST_EPS ABB_IRB1600_10_145_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB1600_10_145_USE_FLOAT)
+#ifndef ABB_IRB1600_10_145_IK_EPS
+#define ABB_IRB1600_10_145_IK_EPS 1.5e-5f
+#endif
+#ifndef ABB_IRB1600_10_145_IK_WRIST_EPS
+#define ABB_IRB1600_10_145_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef ABB_IRB1600_10_145_IK_EPS
+#define ABB_IRB1600_10_145_IK_EPS 1e-10
+#endif
+#ifndef ABB_IRB1600_10_145_IK_WRIST_EPS
+#define ABB_IRB1600_10_145_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define ABB_IRB1600_10_145_IK_SCALE ABB_IRB1600_10_145_R(2.0015)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int abb_irb1600_10_145_x_sin_y_cos(abb_irb1600_10_145_real X, abb_irb1600_10_145_real Y, abb_irb1600_10_145_real Z, abb_irb1600_10_145_real beta, abb_irb1600_10_145_real t[2], abb_irb1600_10_145_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int abb_irb1600_10_145_x_sin_y_cos(abb_irb1600_10_145_real X, abb_irb1600_10_145_real Y, abb_irb1600_10_145_real Z, abb_irb1600_10_145_real beta, abb_irb1600_10_145_real tol,
+                                   abb_irb1600_10_145_real t[2], abb_irb1600_10_145_real cs[4], int *special)
 {
-    const abb_irb1600_10_145_real r2 = X * X + Y * Y;
-    abb_irb1600_10_145_real disc, w, root, scale;
+    const abb_irb1600_10_145_real r = ABB_IRB1600_10_145_SQRT(X * X + Y * Y), margin = r - ABB_IRB1600_10_145_FABS(Z);
+    abb_irb1600_10_145_real w, root, scale;
     *special = 0;
-    if (r2 < ABB_IRB1600_10_145_IK_EPS * ABB_IRB1600_10_145_IK_EPS) {
-        if (ABB_IRB1600_10_145_FABS(Z) < ABB_IRB1600_10_145_IK_EPS) {
+    if (r <= tol) {
+        if (ABB_IRB1600_10_145_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2217,17 +2238,18 @@ static int abb_irb1600_10_145_x_sin_y_cos(abb_irb1600_10_145_real X, abb_irb1600
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -ABB_IRB1600_10_145_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= ABB_IRB1600_10_145_IK_EPS * r2;
-    w = ABB_IRB1600_10_145_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? ABB_IRB1600_10_145_SQRT(margin * (r + ABB_IRB1600_10_145_FABS(Z))) : 0;
     root = ABB_IRB1600_10_145_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = ABB_IRB1600_10_145_R(1.0) / ABB_IRB1600_10_145_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = ABB_IRB1600_10_145_R(1.0) / (r * (margin > 0 ? r : ABB_IRB1600_10_145_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2324,6 +2346,7 @@ static const abb_irb1600_10_145_real abb_irb1600_10_145_high[6] = { ABB_IRB1600_
  * row-major, flags: ABB_IRB1600_10_145_IK_* bits per solution (see abb_irb1600_10_145.h). */
 int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_145_real q[48], int flags[8])
 {
+    const abb_irb1600_10_145_real tol = ABB_IRB1600_10_145_IK_EPS * ABB_IRB1600_10_145_IK_SCALE, tol2 = tol * ABB_IRB1600_10_145_IK_SCALE;  /* length, length^2 */
     abb_irb1600_10_145_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
@@ -2341,7 +2364,7 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = abb_irb1600_10_145_x_sin_y_cos(-ux, uy, ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = abb_irb1600_10_145_x_sin_y_cos(-ux, uy, ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const abb_irb1600_10_145_real theta1 = thetas1[b1];
         const abb_irb1600_10_145_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2349,7 +2372,7 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
         const abb_irb1600_10_145_real B = uz - ABB_IRB1600_10_145_R(0.4865);
         int n3, b3, sing3 = 0;
         n3 = abb_irb1600_10_145_x_sin_y_cos(ABB_IRB1600_10_145_R(-0.84), ABB_IRB1600_10_145_R(0.0), A * A + B * B - ABB_IRB1600_10_145_R(0.85),
-                                   ABB_IRB1600_10_145_R(-1.5707963267948966), roots3, cs3, &sing3);
+                                   ABB_IRB1600_10_145_R(-1.5707963267948966), tol2, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb1600_10_145_real v3 = roots3[b3];
             const abb_irb1600_10_145_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2361,7 +2384,7 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
             if (ABB_IRB1600_10_145_FABS(det) <= ABB_IRB1600_10_145_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (ABB_IRB1600_10_145_FABS(A - a13) > ABB_IRB1600_10_145_IK_EPS || ABB_IRB1600_10_145_FABS(B - a23) > ABB_IRB1600_10_145_IK_EPS) {
+                if (ABB_IRB1600_10_145_FABS(A - a13) > tol || ABB_IRB1600_10_145_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

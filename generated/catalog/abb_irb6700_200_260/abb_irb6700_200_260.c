@@ -2213,20 +2213,41 @@ void abb_irb6700_200_260_jacobian_dot_qdot(const abb_irb6700_200_260_real q[6], 
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define ABB_IRB6700_200_260_IK_EPS ABB_IRB6700_200_260_R(1e-10)
-#define ABB_IRB6700_200_260_IK_WRIST_EPS ABB_IRB6700_200_260_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB6700_200_260_USE_FLOAT)
+#ifndef ABB_IRB6700_200_260_IK_EPS
+#define ABB_IRB6700_200_260_IK_EPS 1.5e-5f
+#endif
+#ifndef ABB_IRB6700_200_260_IK_WRIST_EPS
+#define ABB_IRB6700_200_260_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef ABB_IRB6700_200_260_IK_EPS
+#define ABB_IRB6700_200_260_IK_EPS 1e-10
+#endif
+#ifndef ABB_IRB6700_200_260_IK_WRIST_EPS
+#define ABB_IRB6700_200_260_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define ABB_IRB6700_200_260_IK_SCALE ABB_IRB6700_200_260_R(3.7675000000000005)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int abb_irb6700_200_260_x_sin_y_cos(abb_irb6700_200_260_real X, abb_irb6700_200_260_real Y, abb_irb6700_200_260_real Z, abb_irb6700_200_260_real beta, abb_irb6700_200_260_real t[2], abb_irb6700_200_260_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int abb_irb6700_200_260_x_sin_y_cos(abb_irb6700_200_260_real X, abb_irb6700_200_260_real Y, abb_irb6700_200_260_real Z, abb_irb6700_200_260_real beta, abb_irb6700_200_260_real tol,
+                                   abb_irb6700_200_260_real t[2], abb_irb6700_200_260_real cs[4], int *special)
 {
-    const abb_irb6700_200_260_real r2 = X * X + Y * Y;
-    abb_irb6700_200_260_real disc, w, root, scale;
+    const abb_irb6700_200_260_real r = ABB_IRB6700_200_260_SQRT(X * X + Y * Y), margin = r - ABB_IRB6700_200_260_FABS(Z);
+    abb_irb6700_200_260_real w, root, scale;
     *special = 0;
-    if (r2 < ABB_IRB6700_200_260_IK_EPS * ABB_IRB6700_200_260_IK_EPS) {
-        if (ABB_IRB6700_200_260_FABS(Z) < ABB_IRB6700_200_260_IK_EPS) {
+    if (r <= tol) {
+        if (ABB_IRB6700_200_260_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2235,17 +2256,18 @@ static int abb_irb6700_200_260_x_sin_y_cos(abb_irb6700_200_260_real X, abb_irb67
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -ABB_IRB6700_200_260_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= ABB_IRB6700_200_260_IK_EPS * r2;
-    w = ABB_IRB6700_200_260_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? ABB_IRB6700_200_260_SQRT(margin * (r + ABB_IRB6700_200_260_FABS(Z))) : 0;
     root = ABB_IRB6700_200_260_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = ABB_IRB6700_200_260_R(1.0) / ABB_IRB6700_200_260_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = ABB_IRB6700_200_260_R(1.0) / (r * (margin > 0 ? r : ABB_IRB6700_200_260_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2342,6 +2364,7 @@ static const abb_irb6700_200_260_real abb_irb6700_200_260_high[6] = { ABB_IRB670
  * row-major, flags: ABB_IRB6700_200_260_IK_* bits per solution (see abb_irb6700_200_260.h). */
 int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200_260_real q[48], int flags[8])
 {
+    const abb_irb6700_200_260_real tol = ABB_IRB6700_200_260_IK_EPS * ABB_IRB6700_200_260_IK_SCALE, tol2 = tol * ABB_IRB6700_200_260_IK_SCALE;  /* length, length^2 */
     abb_irb6700_200_260_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     for (r = 0; r < 16; ++r) {
@@ -2359,7 +2382,7 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = abb_irb6700_200_260_x_sin_y_cos(-ux, uy, ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = abb_irb6700_200_260_x_sin_y_cos(-ux, uy, ABB_IRB6700_200_260_R(0.0), ABB_IRB6700_200_260_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const abb_irb6700_200_260_real theta1 = thetas1[b1];
         const abb_irb6700_200_260_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2367,7 +2390,7 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
         const abb_irb6700_200_260_real B = uz - ABB_IRB6700_200_260_R(0.78);
         int n3, b3, sing3 = 0;
         n3 = abb_irb6700_200_260_x_sin_y_cos(ABB_IRB6700_200_260_R(-2.570625), ABB_IRB6700_200_260_R(0.45), A * A + B * B - ABB_IRB6700_200_260_R(2.61093125),
-                                   ABB_IRB6700_200_260_R(-1.3974975817863182), roots3, cs3, &sing3);
+                                   ABB_IRB6700_200_260_R(-1.3974975817863182), tol2, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb6700_200_260_real v3 = roots3[b3];
             const abb_irb6700_200_260_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2379,7 +2402,7 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
             if (ABB_IRB6700_200_260_FABS(det) <= ABB_IRB6700_200_260_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (ABB_IRB6700_200_260_FABS(A - a13) > ABB_IRB6700_200_260_IK_EPS || ABB_IRB6700_200_260_FABS(B - a23) > ABB_IRB6700_200_260_IK_EPS) {
+                if (ABB_IRB6700_200_260_FABS(A - a13) > tol || ABB_IRB6700_200_260_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

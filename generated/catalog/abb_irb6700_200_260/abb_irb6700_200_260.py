@@ -1607,22 +1607,28 @@ IK_SHOULDER_SINGULAR = 8  # wrist centre on axis 1: theta1 undetermined, set to 
 IK_ELBOW_SINGULAR = 16    # a double root for joint 3, or theta2 free (set to 0)
 IK_WRIST_SINGULAR = 32    # s5 = 0: only q4 +- q6 is defined; q4 set to its zero angle
 IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
+# Tolerances, as the C's: lengths are compared at IK_EPS * IK_SCALE, squared lengths at
+# IK_EPS * IK_SCALE**2 (IK_SCALE: every constant length and prismatic travel summed, a
+# bound of the reach); s5 below IK_WRIST_EPS is the wrist singularity.
 IK_EPS = 1e-10
-IK_WRIST_EPS = 1e-9       # s5 below this: the wrist singularity
+IK_WRIST_EPS = 1e-9
+IK_SCALE = 3.7675000000000005
 
 
-def _x_sin_y_cos(X, Y, Z):
-    """Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type): 0, 1 or 2, and
-    whether the equation was degenerate (X = Y = 0) or had a double root."""
-    r2 = X * X + Y * Y
-    if r2 < IK_EPS * IK_EPS:
-        return ([0.0], True) if abs(Z) < IK_EPS else ([], False)
-    disc = r2 - Z * Z
-    if disc < -IK_EPS * r2:
+def _x_sin_y_cos(X, Y, Z, tol):
+    """Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), tol: the rounding of
+    X, Y and Z (their unit): 0, 1 or 2, and whether the equation was degenerate
+    (X = Y = 0) or had a double root (|Z| within tol of |(X, Y)|)."""
+    r = sqrt(X * X + Y * Y)
+    if r <= tol:
+        return ([0.0], True) if abs(Z) <= tol else ([], False)
+    margin = r - abs(Z)
+    if margin < -tol:
         return [], False
-    root = atan2(sqrt(max(disc, 0.0)), Z)
+    # r^2 - Z^2 factored: no cancellation near the double root
+    root = atan2(sqrt(margin * (r + abs(Z))) if margin > 0 else 0.0, Z)
     beta = atan2(X, Y)
-    return [beta + root, beta - root], disc <= IK_EPS * r2
+    return [beta + root, beta - root], margin <= tol
 
 
 def _angle(x):
@@ -1678,13 +1684,15 @@ def ik(T):
     R06, p = T[:3, :3], T[:3, 3]
     p = p + R06 @ np.array([0.0, 0.0, -0.2])      # the wrist centre
     ux, uy, uz = float(p[0]), float(p[1]), float(p[2])
+    tol = IK_EPS * IK_SCALE
+    tol2 = tol * IK_SCALE         # tol a length, tol2 a squared length
     out = []
-    thetas1, sing1 = _x_sin_y_cos(-ux, uy, 0.0)
+    thetas1, sing1 = _x_sin_y_cos(-ux, uy, 0.0, tol)
     for b1, theta1 in enumerate(thetas1):
         c1, s1 = cos(theta1), sin(theta1)
         A = c1 * ux + s1 * uy - 0.32
         B = uz - 0.78
-        roots3, sing3 = _x_sin_y_cos(-2.570625, 0.45, A * A + B * B - 2.61093125)
+        roots3, sing3 = _x_sin_y_cos(-2.570625, 0.45, A * A + B * B - 2.61093125, tol2)
         for b3, v3 in enumerate(roots3):
             c3, s3 = cos(v3), sin(v3)
             a11, a12, a13 = 0.2*c3 - 1.1425*s3 + 1.125, -1.1425*c3 - 0.2*s3, 0
@@ -1693,7 +1701,7 @@ def ik(T):
             if abs(det) <= IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22):
                 # theta2 is free where both right-hand sides vanish (the wrist centre
                 # on axis 2), else this branch has no solution.
-                if abs(A - a13) > IK_EPS or abs(B - a23) > IK_EPS:
+                if abs(A - a13) > tol or abs(B - a23) > tol:
                     continue
                 theta2, sing3 = 0.0, True
             else:

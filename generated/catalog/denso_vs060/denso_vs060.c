@@ -2204,20 +2204,41 @@ void denso_vs060_jacobian_dot_qdot(const denso_vs060_real q[6], const denso_vs06
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define DENSO_VS060_IK_EPS DENSO_VS060_R(1e-10)
-#define DENSO_VS060_IK_WRIST_EPS DENSO_VS060_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
+#ifndef DENSO_VS060_IK_EPS
+#define DENSO_VS060_IK_EPS 1.5e-5f
+#endif
+#ifndef DENSO_VS060_IK_WRIST_EPS
+#define DENSO_VS060_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef DENSO_VS060_IK_EPS
+#define DENSO_VS060_IK_EPS 1e-10
+#endif
+#ifndef DENSO_VS060_IK_WRIST_EPS
+#define DENSO_VS060_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define DENSO_VS060_IK_SCALE DENSO_VS060_R(1.03)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso_vs060_real Z, denso_vs060_real beta, denso_vs060_real t[2], denso_vs060_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso_vs060_real Z, denso_vs060_real beta, denso_vs060_real tol,
+                                   denso_vs060_real t[2], denso_vs060_real cs[4], int *special)
 {
-    const denso_vs060_real r2 = X * X + Y * Y;
-    denso_vs060_real disc, w, root, scale;
+    const denso_vs060_real r = DENSO_VS060_SQRT(X * X + Y * Y), margin = r - DENSO_VS060_FABS(Z);
+    denso_vs060_real w, root, scale;
     *special = 0;
-    if (r2 < DENSO_VS060_IK_EPS * DENSO_VS060_IK_EPS) {
-        if (DENSO_VS060_FABS(Z) < DENSO_VS060_IK_EPS) {
+    if (r <= tol) {
+        if (DENSO_VS060_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2226,17 +2247,18 @@ static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -DENSO_VS060_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= DENSO_VS060_IK_EPS * r2;
-    w = DENSO_VS060_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? DENSO_VS060_SQRT(margin * (r + DENSO_VS060_FABS(Z))) : 0;
     root = DENSO_VS060_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = DENSO_VS060_R(1.0) / DENSO_VS060_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = DENSO_VS060_R(1.0) / (r * (margin > 0 ? r : DENSO_VS060_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2333,6 +2355,7 @@ static const denso_vs060_real denso_vs060_high[6] = { DENSO_VS060_R(2.9670597283
  * row-major, flags: DENSO_VS060_IK_* bits per solution (see denso_vs060.h). */
 int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int flags[8])
 {
+    const denso_vs060_real tol = DENSO_VS060_IK_EPS * DENSO_VS060_IK_SCALE, tol2 = tol * DENSO_VS060_IK_SCALE;  /* length, length^2 */
     denso_vs060_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
@@ -2350,7 +2373,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = denso_vs060_x_sin_y_cos(-ux, uy, DENSO_VS060_R(0.0), DENSO_VS060_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = denso_vs060_x_sin_y_cos(-ux, uy, DENSO_VS060_R(0.0), DENSO_VS060_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const denso_vs060_real theta1 = thetas1[b1];
         const denso_vs060_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2361,7 +2384,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125),
-                                               DENSO_VS060_R(1.6041173226731438), roots3, cs3, &sing3_first);
+                                               DENSO_VS060_R(1.6041173226731438), tol2, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;
@@ -2376,7 +2399,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
             if (DENSO_VS060_FABS(det) <= DENSO_VS060_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (DENSO_VS060_FABS(A - a13) > DENSO_VS060_IK_EPS || DENSO_VS060_FABS(B - a23) > DENSO_VS060_IK_EPS) {
+                if (DENSO_VS060_FABS(A - a13) > tol || DENSO_VS060_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

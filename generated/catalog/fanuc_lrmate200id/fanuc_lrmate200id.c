@@ -2269,20 +2269,41 @@ void fanuc_lrmate200id_jacobian_dot_qdot(const fanuc_lrmate200id_real q[6], cons
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define FANUC_LRMATE200ID_IK_EPS FANUC_LRMATE200ID_R(1e-10)
-#define FANUC_LRMATE200ID_IK_WRIST_EPS FANUC_LRMATE200ID_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(FANUC_LRMATE200ID_USE_FLOAT)
+#ifndef FANUC_LRMATE200ID_IK_EPS
+#define FANUC_LRMATE200ID_IK_EPS 1.5e-5f
+#endif
+#ifndef FANUC_LRMATE200ID_IK_WRIST_EPS
+#define FANUC_LRMATE200ID_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef FANUC_LRMATE200ID_IK_EPS
+#define FANUC_LRMATE200ID_IK_EPS 1e-10
+#endif
+#ifndef FANUC_LRMATE200ID_IK_WRIST_EPS
+#define FANUC_LRMATE200ID_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define FANUC_LRMATE200ID_IK_SCALE FANUC_LRMATE200ID_R(1.1600000000000001)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate200id_real Y, fanuc_lrmate200id_real Z, fanuc_lrmate200id_real beta, fanuc_lrmate200id_real t[2], fanuc_lrmate200id_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate200id_real Y, fanuc_lrmate200id_real Z, fanuc_lrmate200id_real beta, fanuc_lrmate200id_real tol,
+                                   fanuc_lrmate200id_real t[2], fanuc_lrmate200id_real cs[4], int *special)
 {
-    const fanuc_lrmate200id_real r2 = X * X + Y * Y;
-    fanuc_lrmate200id_real disc, w, root, scale;
+    const fanuc_lrmate200id_real r = FANUC_LRMATE200ID_SQRT(X * X + Y * Y), margin = r - FANUC_LRMATE200ID_FABS(Z);
+    fanuc_lrmate200id_real w, root, scale;
     *special = 0;
-    if (r2 < FANUC_LRMATE200ID_IK_EPS * FANUC_LRMATE200ID_IK_EPS) {
-        if (FANUC_LRMATE200ID_FABS(Z) < FANUC_LRMATE200ID_IK_EPS) {
+    if (r <= tol) {
+        if (FANUC_LRMATE200ID_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2291,17 +2312,18 @@ static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate2
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -FANUC_LRMATE200ID_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= FANUC_LRMATE200ID_IK_EPS * r2;
-    w = FANUC_LRMATE200ID_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? FANUC_LRMATE200ID_SQRT(margin * (r + FANUC_LRMATE200ID_FABS(Z))) : 0;
     root = FANUC_LRMATE200ID_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = FANUC_LRMATE200ID_R(1.0) / FANUC_LRMATE200ID_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = FANUC_LRMATE200ID_R(1.0) / (r * (margin > 0 ? r : FANUC_LRMATE200ID_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2412,6 +2434,7 @@ static void fanuc_lrmate200id_mul4(fanuc_lrmate200id_real out[16], const fanuc_l
  * row-major, flags: FANUC_LRMATE200ID_IK_* bits per solution (see fanuc_lrmate200id.h). */
 int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_real q[48], int flags[8])
 {
+    const fanuc_lrmate200id_real tol = FANUC_LRMATE200ID_IK_EPS * FANUC_LRMATE200ID_IK_SCALE, tol2 = tol * FANUC_LRMATE200ID_IK_SCALE;  /* length, length^2 */
     fanuc_lrmate200id_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     fanuc_lrmate200id_real work[16];
@@ -2435,7 +2458,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = fanuc_lrmate200id_x_sin_y_cos(-ux, uy, FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = fanuc_lrmate200id_x_sin_y_cos(-ux, uy, FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const fanuc_lrmate200id_real theta1 = thetas1[b1];
         const fanuc_lrmate200id_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2443,7 +2466,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
         const fanuc_lrmate200id_real B = uz - FANUC_LRMATE200ID_R(0.33);
         int n3, b3, sing3 = 0;
         n3 = fanuc_lrmate200id_x_sin_y_cos(FANUC_LRMATE200ID_R(0.2211), FANUC_LRMATE200ID_R(0.0231), A * A + B * B - FANUC_LRMATE200ID_R(0.22235),
-                                   FANUC_LRMATE200ID_R(1.4666963886852973), roots3, cs3, &sing3);
+                                   FANUC_LRMATE200ID_R(1.4666963886852973), tol2, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_lrmate200id_real v3 = roots3[b3];
             const fanuc_lrmate200id_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2455,7 +2478,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
             if (FANUC_LRMATE200ID_FABS(det) <= FANUC_LRMATE200ID_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (FANUC_LRMATE200ID_FABS(A - a13) > FANUC_LRMATE200ID_IK_EPS || FANUC_LRMATE200ID_FABS(B - a23) > FANUC_LRMATE200ID_IK_EPS) {
+                if (FANUC_LRMATE200ID_FABS(A - a13) > tol || FANUC_LRMATE200ID_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

@@ -2269,20 +2269,41 @@ void fanuc_m20ia_jacobian_dot_qdot(const fanuc_m20ia_real q[6], const fanuc_m20i
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define FANUC_M20IA_IK_EPS FANUC_M20IA_R(1e-10)
-#define FANUC_M20IA_IK_WRIST_EPS FANUC_M20IA_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
+#ifndef FANUC_M20IA_IK_EPS
+#define FANUC_M20IA_IK_EPS 1.5e-5f
+#endif
+#ifndef FANUC_M20IA_IK_WRIST_EPS
+#define FANUC_M20IA_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef FANUC_M20IA_IK_EPS
+#define FANUC_M20IA_IK_EPS 1e-10
+#endif
+#ifndef FANUC_M20IA_IK_WRIST_EPS
+#define FANUC_M20IA_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define FANUC_M20IA_IK_SCALE FANUC_M20IA_R(2.65)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc_m20ia_real Z, fanuc_m20ia_real beta, fanuc_m20ia_real t[2], fanuc_m20ia_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc_m20ia_real Z, fanuc_m20ia_real beta, fanuc_m20ia_real tol,
+                                   fanuc_m20ia_real t[2], fanuc_m20ia_real cs[4], int *special)
 {
-    const fanuc_m20ia_real r2 = X * X + Y * Y;
-    fanuc_m20ia_real disc, w, root, scale;
+    const fanuc_m20ia_real r = FANUC_M20IA_SQRT(X * X + Y * Y), margin = r - FANUC_M20IA_FABS(Z);
+    fanuc_m20ia_real w, root, scale;
     *special = 0;
-    if (r2 < FANUC_M20IA_IK_EPS * FANUC_M20IA_IK_EPS) {
-        if (FANUC_M20IA_FABS(Z) < FANUC_M20IA_IK_EPS) {
+    if (r <= tol) {
+        if (FANUC_M20IA_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2291,17 +2312,18 @@ static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -FANUC_M20IA_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= FANUC_M20IA_IK_EPS * r2;
-    w = FANUC_M20IA_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? FANUC_M20IA_SQRT(margin * (r + FANUC_M20IA_FABS(Z))) : 0;
     root = FANUC_M20IA_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = FANUC_M20IA_R(1.0) / FANUC_M20IA_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = FANUC_M20IA_R(1.0) / (r * (margin > 0 ? r : FANUC_M20IA_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2412,6 +2434,7 @@ static void fanuc_m20ia_mul4(fanuc_m20ia_real out[16], const fanuc_m20ia_real a[
  * row-major, flags: FANUC_M20IA_IK_* bits per solution (see fanuc_m20ia.h). */
 int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int flags[8])
 {
+    const fanuc_m20ia_real tol = FANUC_M20IA_IK_EPS * FANUC_M20IA_IK_SCALE, tol2 = tol * FANUC_M20IA_IK_SCALE;  /* length, length^2 */
     fanuc_m20ia_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     fanuc_m20ia_real work[16];
@@ -2435,7 +2458,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = fanuc_m20ia_x_sin_y_cos(-ux, uy, FANUC_M20IA_R(0.0), FANUC_M20IA_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = fanuc_m20ia_x_sin_y_cos(-ux, uy, FANUC_M20IA_R(0.0), FANUC_M20IA_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const fanuc_m20ia_real theta1 = thetas1[b1];
         const fanuc_m20ia_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2443,7 +2466,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
         const fanuc_m20ia_real B = uz - FANUC_M20IA_R(0.525);
         int n3, b3, sing3 = 0;
         n3 = fanuc_m20ia_x_sin_y_cos(FANUC_M20IA_R(1.3193), FANUC_M20IA_R(0.395), A * A + B * B - FANUC_M20IA_R(1.383825),
-                                   FANUC_M20IA_R(1.2798889828111877), roots3, cs3, &sing3);
+                                   FANUC_M20IA_R(1.2798889828111877), tol2, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_m20ia_real v3 = roots3[b3];
             const fanuc_m20ia_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2455,7 +2478,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
             if (FANUC_M20IA_FABS(det) <= FANUC_M20IA_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (FANUC_M20IA_FABS(A - a13) > FANUC_M20IA_IK_EPS || FANUC_M20IA_FABS(B - a23) > FANUC_M20IA_IK_EPS) {
+                if (FANUC_M20IA_FABS(A - a13) > tol || FANUC_M20IA_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

@@ -2216,20 +2216,41 @@ void kuka_kr210_r2700_2_jacobian_dot_qdot(const kuka_kr210_r2700_2_real q[6], co
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define KUKA_KR210_R2700_2_IK_EPS KUKA_KR210_R2700_2_R(1e-10)
-#define KUKA_KR210_R2700_2_IK_WRIST_EPS KUKA_KR210_R2700_2_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(KUKA_KR210_R2700_2_USE_FLOAT)
+#ifndef KUKA_KR210_R2700_2_IK_EPS
+#define KUKA_KR210_R2700_2_IK_EPS 1.5e-5f
+#endif
+#ifndef KUKA_KR210_R2700_2_IK_WRIST_EPS
+#define KUKA_KR210_R2700_2_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef KUKA_KR210_R2700_2_IK_EPS
+#define KUKA_KR210_R2700_2_IK_EPS 1e-10
+#endif
+#ifndef KUKA_KR210_R2700_2_IK_WRIST_EPS
+#define KUKA_KR210_R2700_2_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define KUKA_KR210_R2700_2_IK_SCALE KUKA_KR210_R2700_2_R(3.675)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int kuka_kr210_r2700_2_x_sin_y_cos(kuka_kr210_r2700_2_real X, kuka_kr210_r2700_2_real Y, kuka_kr210_r2700_2_real Z, kuka_kr210_r2700_2_real beta, kuka_kr210_r2700_2_real t[2], kuka_kr210_r2700_2_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int kuka_kr210_r2700_2_x_sin_y_cos(kuka_kr210_r2700_2_real X, kuka_kr210_r2700_2_real Y, kuka_kr210_r2700_2_real Z, kuka_kr210_r2700_2_real beta, kuka_kr210_r2700_2_real tol,
+                                   kuka_kr210_r2700_2_real t[2], kuka_kr210_r2700_2_real cs[4], int *special)
 {
-    const kuka_kr210_r2700_2_real r2 = X * X + Y * Y;
-    kuka_kr210_r2700_2_real disc, w, root, scale;
+    const kuka_kr210_r2700_2_real r = KUKA_KR210_R2700_2_SQRT(X * X + Y * Y), margin = r - KUKA_KR210_R2700_2_FABS(Z);
+    kuka_kr210_r2700_2_real w, root, scale;
     *special = 0;
-    if (r2 < KUKA_KR210_R2700_2_IK_EPS * KUKA_KR210_R2700_2_IK_EPS) {
-        if (KUKA_KR210_R2700_2_FABS(Z) < KUKA_KR210_R2700_2_IK_EPS) {
+    if (r <= tol) {
+        if (KUKA_KR210_R2700_2_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2238,17 +2259,18 @@ static int kuka_kr210_r2700_2_x_sin_y_cos(kuka_kr210_r2700_2_real X, kuka_kr210_
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -KUKA_KR210_R2700_2_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= KUKA_KR210_R2700_2_IK_EPS * r2;
-    w = KUKA_KR210_R2700_2_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? KUKA_KR210_R2700_2_SQRT(margin * (r + KUKA_KR210_R2700_2_FABS(Z))) : 0;
     root = KUKA_KR210_R2700_2_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = KUKA_KR210_R2700_2_R(1.0) / KUKA_KR210_R2700_2_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = KUKA_KR210_R2700_2_R(1.0) / (r * (margin > 0 ? r : KUKA_KR210_R2700_2_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2359,6 +2381,7 @@ static void kuka_kr210_r2700_2_mul4(kuka_kr210_r2700_2_real out[16], const kuka_
  * row-major, flags: KUKA_KR210_R2700_2_IK_* bits per solution (see kuka_kr210_r2700_2.h). */
 int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_2_real q[48], int flags[8])
 {
+    const kuka_kr210_r2700_2_real tol = KUKA_KR210_R2700_2_IK_EPS * KUKA_KR210_R2700_2_IK_SCALE, tol2 = tol * KUKA_KR210_R2700_2_IK_SCALE;  /* length, length^2 */
     kuka_kr210_r2700_2_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
     kuka_kr210_r2700_2_real work[16];
@@ -2387,7 +2410,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = kuka_kr210_r2700_2_x_sin_y_cos(-ux, uy, KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = kuka_kr210_r2700_2_x_sin_y_cos(-ux, uy, KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const kuka_kr210_r2700_2_real theta1 = thetas1[b1];
         const kuka_kr210_r2700_2_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2395,7 +2418,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
         const kuka_kr210_r2700_2_real B = uz - KUKA_KR210_R2700_2_R(-0.645);
         int n3, b3, sing3 = 0;
         n3 = kuka_kr210_r2700_2_x_sin_y_cos(KUKA_KR210_R2700_2_R(-2.806), KUKA_KR210_R2700_2_R(0.2645), A * A + B * B - KUKA_KR210_R2700_2_R(2.824125),
-                                   KUKA_KR210_R2700_2_R(-1.4768117381390145), roots3, cs3, &sing3);
+                                   KUKA_KR210_R2700_2_R(-1.4768117381390145), tol2, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kuka_kr210_r2700_2_real v3 = roots3[b3];
             const kuka_kr210_r2700_2_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
@@ -2407,7 +2430,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
             if (KUKA_KR210_R2700_2_FABS(det) <= KUKA_KR210_R2700_2_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (KUKA_KR210_R2700_2_FABS(A - a13) > KUKA_KR210_R2700_2_IK_EPS || KUKA_KR210_R2700_2_FABS(B - a23) > KUKA_KR210_R2700_2_IK_EPS) {
+                if (KUKA_KR210_R2700_2_FABS(A - a13) > tol || KUKA_KR210_R2700_2_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

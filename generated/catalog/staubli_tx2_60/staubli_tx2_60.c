@@ -2199,20 +2199,41 @@ void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const stau
 
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
-#define STAUBLI_TX2_60_IK_EPS STAUBLI_TX2_60_R(1e-10)
-#define STAUBLI_TX2_60_IK_WRIST_EPS STAUBLI_TX2_60_R(1e-9)   /* s5 below this: the wrist singularity */
+/* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
+ * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
+ * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
+ * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
+ * the pose's rounding, carried through some ten products to the equations of theta1 and
+ * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+#if defined(KINEGEN_USE_FLOAT) || defined(STAUBLI_TX2_60_USE_FLOAT)
+#ifndef STAUBLI_TX2_60_IK_EPS
+#define STAUBLI_TX2_60_IK_EPS 1.5e-5f
+#endif
+#ifndef STAUBLI_TX2_60_IK_WRIST_EPS
+#define STAUBLI_TX2_60_IK_WRIST_EPS 1.5e-5f
+#endif
+#else
+#ifndef STAUBLI_TX2_60_IK_EPS
+#define STAUBLI_TX2_60_IK_EPS 1e-10
+#endif
+#ifndef STAUBLI_TX2_60_IK_WRIST_EPS
+#define STAUBLI_TX2_60_IK_WRIST_EPS 1e-9
+#endif
+#endif
+#define STAUBLI_TX2_60_IK_SCALE STAUBLI_TX2_60_R(1.0650000000000002)
 
 /* Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
- * (a constant where X and Y are): returns how many (0-2) in t[], their cosines and
- * sines in cs[] (c0, s0, c1, s1); *special is 1 when X = Y = 0 (t free, set to 0) or
- * the roots coincide. */
-static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real Y, staubli_tx2_60_real Z, staubli_tx2_60_real beta, staubli_tx2_60_real t[2], staubli_tx2_60_real cs[4], int *special)
+ * (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+ * many (0-2) in t[], their cosines and sines in cs[] (c0, s0, c1, s1); *special is 1
+ * when X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|). */
+static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real Y, staubli_tx2_60_real Z, staubli_tx2_60_real beta, staubli_tx2_60_real tol,
+                                   staubli_tx2_60_real t[2], staubli_tx2_60_real cs[4], int *special)
 {
-    const staubli_tx2_60_real r2 = X * X + Y * Y;
-    staubli_tx2_60_real disc, w, root, scale;
+    const staubli_tx2_60_real r = STAUBLI_TX2_60_SQRT(X * X + Y * Y), margin = r - STAUBLI_TX2_60_FABS(Z);
+    staubli_tx2_60_real w, root, scale;
     *special = 0;
-    if (r2 < STAUBLI_TX2_60_IK_EPS * STAUBLI_TX2_60_IK_EPS) {
-        if (STAUBLI_TX2_60_FABS(Z) < STAUBLI_TX2_60_IK_EPS) {
+    if (r <= tol) {
+        if (STAUBLI_TX2_60_FABS(Z) <= tol) {
             t[0] = 0;
             cs[0] = 1;
             cs[1] = 0;
@@ -2221,17 +2242,18 @@ static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real
         }
         return 0;
     }
-    disc = r2 - Z * Z;
-    if (disc < -STAUBLI_TX2_60_IK_EPS * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    *special = disc <= STAUBLI_TX2_60_IK_EPS * r2;
-    w = STAUBLI_TX2_60_SQRT(disc > 0 ? disc : 0);
+    *special = margin <= tol;
+    /* r^2 - Z^2 factored: no cancellation near the double root */
+    w = margin > 0 ? STAUBLI_TX2_60_SQRT(margin * (r + STAUBLI_TX2_60_FABS(Z))) : 0;
     root = STAUBLI_TX2_60_ATAN2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call */
-    scale = STAUBLI_TX2_60_R(1.0) / STAUBLI_TX2_60_SQRT(r2 * (Z * Z + w * w));
+    /* cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+     * |Z| where w is clamped to 0: no libm call */
+    scale = STAUBLI_TX2_60_R(1.0) / (r * (margin > 0 ? r : STAUBLI_TX2_60_FABS(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -2328,6 +2350,7 @@ static const staubli_tx2_60_real staubli_tx2_60_high[6] = { STAUBLI_TX2_60_R(3.1
  * row-major, flags: STAUBLI_TX2_60_IK_* bits per solution (see staubli_tx2_60.h). */
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8])
 {
+    const staubli_tx2_60_real tol = STAUBLI_TX2_60_IK_EPS * STAUBLI_TX2_60_IK_SCALE, tol2 = tol * STAUBLI_TX2_60_IK_SCALE;  /* length, length^2 */
     staubli_tx2_60_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
     for (r = 0; r < 16; ++r) {
@@ -2345,7 +2368,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
     ux = T06[3];
     uy = T06[7];
     uz = T06[11];
-    n1 = staubli_tx2_60_x_sin_y_cos(-ux, uy, STAUBLI_TX2_60_R(0.02), STAUBLI_TX2_60_ATAN2(-ux, uy), thetas1, cs1, &sing1);
+    n1 = staubli_tx2_60_x_sin_y_cos(-ux, uy, STAUBLI_TX2_60_R(0.02), STAUBLI_TX2_60_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const staubli_tx2_60_real theta1 = thetas1[b1];
         const staubli_tx2_60_real c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -2356,7 +2379,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = staubli_tx2_60_x_sin_y_cos(STAUBLI_TX2_60_R(0.1798), STAUBLI_TX2_60_R(0.0), A * A + B * B - STAUBLI_TX2_60_R(0.1802),
-                                               STAUBLI_TX2_60_R(1.5707963267948966), roots3, cs3, &sing3_first);
+                                               STAUBLI_TX2_60_R(1.5707963267948966), tol2, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;
@@ -2371,7 +2394,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
             if (STAUBLI_TX2_60_FABS(det) <= STAUBLI_TX2_60_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
                  * axis 2), else this branch has no solution. */
-                if (STAUBLI_TX2_60_FABS(A - a13) > STAUBLI_TX2_60_IK_EPS || STAUBLI_TX2_60_FABS(B - a23) > STAUBLI_TX2_60_IK_EPS) {
+                if (STAUBLI_TX2_60_FABS(A - a13) > tol || STAUBLI_TX2_60_FABS(B - a23) > tol) {
                     continue;
                 }
                 theta2 = 0;

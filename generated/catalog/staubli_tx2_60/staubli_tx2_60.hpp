@@ -1135,17 +1135,25 @@ constexpr int IK_ELBOW_SINGULAR = 16;    // a double root for joint 3, or theta2
 constexpr int IK_WRIST_SINGULAR = 32;    // s5 = 0: only q4 +- q6 defined; theta4 set to 0
 constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
 
-// Tolerances of the solver, as the C's STAUBLI_TX2_60_IK_EPS and STAUBLI_TX2_60_IK_WRIST_EPS.
+// Tolerances, as the C's STAUBLI_TX2_60_IK_EPS, _IK_WRIST_EPS and _IK_SCALE (float defaults 128
+// float epsilons, as the C's): lengths are compared at ik_eps() * ik_scale(), squared lengths
+// at ik_eps() * ik_scale()^2; s5 below ik_wrist_eps() is the wrist singularity.
 template <typename Scalar>
 inline Scalar ik_eps()
 {
-    return Scalar(1e-10);
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1.5e-5) : Scalar(1e-10);
 }
 
 template <typename Scalar>
-inline Scalar ik_wrist_eps()    // s5 below this: the wrist singularity
+inline Scalar ik_wrist_eps()
 {
-    return Scalar(1e-9);
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1.5e-5) : Scalar(1e-9);
+}
+
+template <typename Scalar>
+inline Scalar ik_scale()    // every constant length and prismatic travel summed: a bound of the reach
+{
+    return Scalar(1.0650000000000002);
 }
 
 // Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count.
@@ -1159,20 +1167,19 @@ struct IkSolutions {
 namespace detail {
 
 // Angles t with X sin t + Y cos t = Z (eq. 19.41-19.42 type), beta = atan2(X, Y) given
-// (a constant where X and Y are): returns how many (0-2) in t, their cosines and sines
-// in cs (c0, s0, c1, s1); special is true when X = Y = 0 (t free, set to 0) or the
-// roots coincide.
+// (a constant where X and Y are), tol: X, Y and Z's rounding (their unit): returns how
+// many (0-2) in t, their cosines and sines in cs (c0, s0, c1, s1); special is true when
+// X = Y = 0 (t free, set to 0) or the roots coincide (|Z| within tol of |(X, Y)|).
 template <typename Scalar>
-inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar t[2], Scalar cs[4], bool& special)
+inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar tol, Scalar t[2], Scalar cs[4], bool& special)
 {
     using std::abs;
     using std::atan2;
     using std::sqrt;
-    const Scalar eps = ik_eps<Scalar>();
-    const Scalar r2 = X * X + Y * Y;
+    const Scalar r = sqrt(X * X + Y * Y), margin = r - abs(Z);
     special = false;
-    if (r2 < eps * eps) {
-        if (abs(Z) < eps) {
+    if (r <= tol) {
+        if (abs(Z) <= tol) {
             t[0] = Scalar(0);
             cs[0] = Scalar(1);
             cs[1] = Scalar(0);
@@ -1181,17 +1188,18 @@ inline int x_sin_y_cos(Scalar X, Scalar Y, Scalar Z, Scalar beta, Scalar t[2], S
         }
         return 0;
     }
-    const Scalar disc = r2 - Z * Z;
-    if (disc < -eps * r2) {
+    if (margin < -tol) {
         return 0;
     }
-    special = disc <= eps * r2;
-    const Scalar w = sqrt(disc > Scalar(0) ? disc : Scalar(0));
+    special = margin <= tol;
+    // r^2 - Z^2 factored: no cancellation near the double root
+    const Scalar w = margin > Scalar(0) ? sqrt(margin * (r + abs(Z))) : Scalar(0);
     const Scalar root = atan2(w, Z);
     t[0] = beta + root;
     t[1] = beta - root;
-    // cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|: no libm call
-    const Scalar scale = Scalar(1) / sqrt(r2 * (Z * Z + w * w));
+    // cos and sin of beta +- root from (Y, X) / r and (Z, w) / |(Z, w)|, |(Z, w)| = r, or
+    // |Z| where w is clamped to 0: no libm call
+    const Scalar scale = Scalar(1) / (r * (margin > Scalar(0) ? r : abs(Z)));
     cs[0] = (Y * Z - X * w) * scale;
     cs[1] = (X * Z + Y * w) * scale;
     cs[2] = (Y * Z + X * w) * scale;
@@ -1305,7 +1313,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     using std::abs;
     using std::atan2;
     using std::sqrt;
-    const Scalar eps = ik_eps<Scalar>();
+    const Scalar eps = ik_eps<Scalar>(), tol = eps * ik_scale<Scalar>(), tol2 = tol * ik_scale<Scalar>();  // length, length^2
     const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
     IkSolutions<Scalar> out;
     Eigen::Matrix<Scalar, 4, 4> T06 = T;
@@ -1317,7 +1325,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     int n3_first = 0;
     bool sing3_first = false;
     bool sing1 = false;
-    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.02), atan2(-ux, uy), thetas1, cs1, sing1);
+    const int n1 = detail::x_sin_y_cos<Scalar>(-ux, uy, Scalar(0.02), atan2(-ux, uy), tol, thetas1, cs1, sing1);
     for (int b1 = 0; b1 < n1; ++b1) {
         const Scalar theta1 = thetas1[b1];
         const Scalar c1 = cs1[2 * b1], s1 = cs1[2 * b1 + 1];
@@ -1329,7 +1337,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
             // (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
             // and so is theta3
             n3_first = detail::x_sin_y_cos<Scalar>(Scalar(0.1798), Scalar(0.0), A * A + B * B - Scalar(0.1802),
-                                                      Scalar(1.5707963267948966), roots3, cs3, sing3_first);
+                                                      Scalar(1.5707963267948966), tol2, roots3, cs3, sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;
@@ -1343,7 +1351,7 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
             if (abs(det) <= eps * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 // theta2 is free where both right-hand sides vanish (the wrist centre on
                 // axis 2), else this branch has no solution.
-                if (abs(A - a13) > eps || abs(B - a23) > eps) {
+                if (abs(A - a13) > tol || abs(B - a23) > tol) {
                     continue;
                 }
                 theta2 = Scalar(0);

@@ -1126,19 +1126,20 @@ constexpr int IK_ELBOW_SINGULAR = 16;    // arm 2-3 stretched or folded, or thet
 constexpr int IK_WRIST_SINGULAR = 32;    // axis 6 parallel to axes 2-4 (s5 = 0): theta6 free
 constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's limits
 
-// Tolerances, as the C's UR_UR10E_IK_EPS, _IK_WRIST_EPS, _IK_ROOT_EPS and _IK_SCALE: lengths
-// are compared at ik_eps() * ik_scale(), unit vectors at ik_wrist_eps(); two roots closer
-// than ik_root_eps() (rad) are one, returned once.
+// Tolerances, as the C's UR_UR10E_IK_EPS, _IK_WRIST_EPS, _IK_ROOT_EPS and _IK_SCALE (float
+// defaults 128 float epsilons, as the C's): lengths are compared at ik_eps() * ik_scale(),
+// unit vectors at ik_wrist_eps(); two roots closer than ik_root_eps() (rad) are one,
+// returned once.
 template <typename Scalar>
 inline Scalar ik_eps()
 {
-    return Scalar(1e-12);
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1.5e-5) : Scalar(1e-12);
 }
 
 template <typename Scalar>
 inline Scalar ik_wrist_eps()
 {
-    return Scalar(1e-12);
+    return std::numeric_limits<Scalar>::digits < 53 ? Scalar(1.5e-5) : Scalar(1e-12);
 }
 
 template <typename Scalar>
