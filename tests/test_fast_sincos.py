@@ -19,11 +19,16 @@ ROBOT = "anthropomorphic"
 BOUND = {"double": 5e-15, "float": 2e-7}
 
 
-def _points():
+# Where the polynomial's exact reduction ends (the .c's <ROBOT>_SINCOS_REDUCED): past it,
+# and for inf and NaN, libm's sin and cos are used.
+REDUCED = {"double": 1.6e6, "float": 1.2e4}
+
+
+def _points(limit):
     rng = np.random.default_rng(0)
     edges = np.array([k * np.pi / 4 + d for k in range(-400, 401) for d in (-1e-12, 0.0, 1e-12)])
     return np.concatenate([rng.uniform(-7, 7, 200_000), rng.uniform(-100, 100, 200_000),
-                           rng.uniform(-1e5, 1e5, 20_000), edges, [0.0, -0.0]])
+                           rng.uniform(-limit, limit, 20_000), edges, [0.0, -0.0, limit, -limit]])
 
 
 @pytest.mark.parametrize("precision", ["double", "float"])
@@ -35,9 +40,9 @@ def test_fast_sincos_error(precision, c_library, capsys):
     fn = getattr(lib, f"{ROBOT}_fast_sincos")
     fn.argtypes = [real, ctypes.POINTER(real), ctypes.POINTER(real)]
     s, c = real(), real()
-    x = _points()
+    x = _points(REDUCED[precision])
     if precision == "float":
-        x = x[np.abs(x) <= 1e3].astype(np.float32).astype(np.float64)
+        x = x.astype(np.float32).astype(np.float64)
     worst = 0.0
     for value in x:
         fn(value, ctypes.byref(s), ctypes.byref(c))
@@ -69,8 +74,9 @@ def _main(name: str, header: str) -> str:
 def test_the_fk_jacobian_det_path_links_without_libm_under_fast_sincos(path, generated, tmp_path):
     """Item 5 of issue 19: with <ROBOT>_FAST_SINCOS, fk, jacobian, jacobian_det,
     singularity_factors and kinematics call no libm function (a lone s5 of det J
-    included), so they link without -lm once unused functions are dropped; without
-    the define they need libm (the check can fail)."""
+    included), so they link without -lm once unused functions are dropped and the
+    large-argument fallback <ROBOT>_SINCOS_LARGE is defined (here: NaN); without the
+    define they need libm (the check can fail)."""
     name = path.stem
     robot_dir = generated / name
     main = tmp_path / "main.c"
@@ -78,11 +84,80 @@ def test_the_fk_jacobian_det_path_links_without_libm_under_fast_sincos(path, gen
     common = [CC, *STRICT, "-O2", "-ffunction-sections", "-fdata-sections", f"-I{robot_dir}",
               str(main), str(robot_dir / f"{name}.c"), "-Wl,--gc-sections", "-o", str(tmp_path / "m")]
     for precision in ([], ["-DKINEGEN_USE_FLOAT"]):
-        fast = subprocess.run([*common, f"-D{name.upper()}_FAST_SINCOS", *precision],
+        fast = subprocess.run([*common, f"-D{name.upper()}_FAST_SINCOS", *precision,
+                               f"-D{name.upper()}_SINCOS_LARGE(x,s,c)=(*(s)=*(c)=({name}_real)NAN)"],
                               capture_output=True, text=True)
         assert fast.returncode == 0, fast.stderr
     with_libm = subprocess.run(common, capture_output=True, text=True)
     assert with_libm.returncode != 0 and "undefined reference to" in with_libm.stderr
+
+
+# Past the exact reduction, and inf and NaN: where the old (long) conversion was undefined
+# (NaN, |x| > 3.4e9 with a 32-bit long) or the result wrong (1e6 off by 0.03 in float).
+LARGE = ["nan", "-nan", "inf", "-inf", "1.2e4", "1.20001e4", "-1.3e4", "1e5", "1e6", "1.6e6", "1.6000001e6",
+         "-2e6", "3.4e9", "3.5e9", "-1e10", "1e19", "1e300", "-1e300", "1e38", "3.4e38"]
+LARGE_MAIN = """#include <stdio.h>
+#include <stdlib.h>
+#include "{name}.h"
+int main(int argc, char **argv)
+{{
+    int i;
+    for (i = 1; i < argc; ++i) {{
+        {name}_real s, c;
+#if defined(KINEGEN_USE_FLOAT)
+        {name}_fast_sincos(strtof(argv[i], 0), &s, &c);    /* out of range: +-HUGE_VALF */
+#else
+        {name}_fast_sincos(strtod(argv[i], 0), &s, &c);
+#endif
+        printf("%a %a %d\\n", (double)s, (double)c, (int)sizeof(long));
+    }}
+    return 0;
+}}
+"""
+
+
+def _bits(value: float) -> str:
+    return "nan" if math.isnan(value) else value.hex()
+
+
+@pytest.mark.parametrize("arch", ["-m64", "-m32"])
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_fast_sincos_is_defined_for_every_input(precision, arch, generated, tmp_path):
+    """Item 4 of issue 19: NaN, inf and angles past the exact reduction go to libm's sin
+    and cos (bit for bit), also with a 32-bit long (-m32), under
+    -fsanitize=float-cast-overflow,undefined (any undefined conversion aborts)."""
+    name = ROBOT
+    robot_dir = generated / name
+    main = tmp_path / "main.c"
+    main.write_text(LARGE_MAIN.format(name=name))
+    exe = tmp_path / "large"
+    float_flag = ["-DKINEGEN_USE_FLOAT"] if precision == "float" else []
+    build = subprocess.run([CC, *STRICT, arch, "-O2", "-fsanitize=float-cast-overflow,undefined",
+                            "-fno-sanitize-recover=all", f"-D{name.upper()}_FAST_SINCOS", *float_flag,
+                            f"-I{robot_dir}", str(main), str(robot_dir / f"{name}.c"), "-lm", "-o", str(exe)],
+                           capture_output=True, text=True)
+    if arch == "-m32" and build.returncode and "cannot find" in build.stderr:
+        pytest.skip("no 32-bit C library here (Debian: gcc-multilib; .ci/run installs it)")
+    assert build.returncode == 0, build.stderr
+    run = subprocess.run([str(exe), *LARGE], capture_output=True, text=True)
+    assert run.returncode == 0 and not run.stderr, run.stderr
+    width = 4 if arch == "-m32" else 8
+    for text, line in zip(LARGE, run.stdout.split("\n")):
+        s, c, long_size = line.split()
+        assert int(long_size) == width
+        x = float(text)
+        if precision == "float":
+            with np.errstate(over="ignore"):
+                x = float(np.float32(x))    # as strtof reads it (1e300: inf)
+        got = [math.nan if "nan" in v else float.fromhex(v) for v in (s, c)]
+        if not math.isfinite(x):
+            assert all(math.isnan(v) for v in got), (text, got)
+            continue
+        want = [math.sin(x), math.cos(x)]
+        # the polynomial within the reduction's range, libm's beyond: bit for bit in
+        # double, within 1 ulp of float (sinf, cosf)
+        tol = BOUND[precision] if abs(x) <= REDUCED[precision] else (0.0 if precision == "double" else 1.2e-7)
+        assert abs(got[0] - want[0]) <= tol and abs(got[1] - want[1]) <= tol, (text, got, want)
 
 
 HOOKS_H = """#ifndef HOOKS_H

@@ -79,34 +79,51 @@
 
 #if defined(PLANAR3R_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
-/* pi/2 in three parts whose products with k are exact in float */
+/* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
 #define PLANAR3R_PIO2_1 1.5703125f
 #define PLANAR3R_PIO2_2 4.837512969970703125e-4f
 #define PLANAR3R_PIO2_3 7.54978995489188216e-8f
+#define PLANAR3R_SINCOS_REDUCED 1.2e4f
 #else
 /* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
 #define PLANAR3R_PIO2_1 1.57079632673412561417e+00
 #define PLANAR3R_PIO2_2 6.07710050630396597660e-11
 #define PLANAR3R_PIO2_3 2.02226624871116645580e-21
+#define PLANAR3R_SINCOS_REDUCED 1.6e6
+#endif
+/* |x| past SINCOS_REDUCED (where the reduction stops being exact), inf and NaN: libm's
+ * sin and cos, unless defined before (a libm-free build defines its own, e.g.
+ * (*(s) = *(c) = (planar3r_real)NAN)). */
+#ifndef PLANAR3R_SINCOS_LARGE
+#define PLANAR3R_SINCOS_LARGE(x, s, c) (*(s) = PLANAR3R_SIN(x), *(c) = PLANAR3R_COS(x))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
- * minimax polynomials, quadrant chosen without branches. Meant for joint
- * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py.
- * Static inline and free of calls (k is rounded by a truncating conversion,
- * not lround), so a function's joints are evaluated interleaved. */
+ * minimax polynomials, quadrant chosen without branches, for |x| up to
+ * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
+ * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
+ * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
+ * path (k is rounded by a truncating conversion, not lround), so a function's
+ * joints are evaluated interleaved. */
 static inline void planar3r_sincos_poly(planar3r_real x, planar3r_real *s, planar3r_real *c)
 {
-    const planar3r_real half = x >= 0 ? PLANAR3R_R(0.5) : PLANAR3R_R(-0.5);
-    const long k = (long)(x * PLANAR3R_R(0.63661977236758134) + half);
-    const planar3r_real kr = (planar3r_real)k;
-    const planar3r_real r = ((x - kr * PLANAR3R_PIO2_1) - kr * PLANAR3R_PIO2_2) - kr * PLANAR3R_PIO2_3;
-    const planar3r_real z = r * r;
-    const planar3r_real sr = r + r * z * (PLANAR3R_R(-1.6666666666666631e-01) + z * (PLANAR3R_R(8.3333333333322119e-03) + z * (PLANAR3R_R(-1.9841269829589539e-04) + z * (PLANAR3R_R(2.7557313621385722e-06) + z * (PLANAR3R_R(-2.5050747762857807e-08) + z * PLANAR3R_R(1.5896230157654657e-10))))));
-    const planar3r_real cr = PLANAR3R_R(1.0) - PLANAR3R_R(0.5) * z + z * z * (PLANAR3R_R(4.1666666666666593e-02) + z * (PLANAR3R_R(-1.3888888888873056e-03) + z * (PLANAR3R_R(2.4801587288851704e-05) + z * (PLANAR3R_R(-2.7557314179296739e-07) + z * (PLANAR3R_R(2.0875700841974732e-09) + z * PLANAR3R_R(-1.1358536521387682e-11))))));
-    const unsigned quadrant = (unsigned)((unsigned long)k & 3u);
-    const planar3r_real sn = (quadrant & 1u) ? cr : sr;
-    const planar3r_real cs = (quadrant & 1u) ? sr : cr;
+    planar3r_real half, kr, r, z, sr, cr, sn, cs;
+    long k;
+    unsigned quadrant;
+    if (!(x >= -PLANAR3R_SINCOS_REDUCED && x <= PLANAR3R_SINCOS_REDUCED)) {    /* NaN fails both */
+        PLANAR3R_SINCOS_LARGE(x, s, c);
+        return;
+    }
+    half = x >= 0 ? PLANAR3R_R(0.5) : PLANAR3R_R(-0.5);
+    k = (long)(x * PLANAR3R_R(0.63661977236758134) + half);
+    kr = (planar3r_real)k;
+    r = ((x - kr * PLANAR3R_PIO2_1) - kr * PLANAR3R_PIO2_2) - kr * PLANAR3R_PIO2_3;
+    z = r * r;
+    sr = r + r * z * (PLANAR3R_R(-1.6666666666666631e-01) + z * (PLANAR3R_R(8.3333333333322119e-03) + z * (PLANAR3R_R(-1.9841269829589539e-04) + z * (PLANAR3R_R(2.7557313621385722e-06) + z * (PLANAR3R_R(-2.5050747762857807e-08) + z * PLANAR3R_R(1.5896230157654657e-10))))));
+    cr = PLANAR3R_R(1.0) - PLANAR3R_R(0.5) * z + z * z * (PLANAR3R_R(4.1666666666666593e-02) + z * (PLANAR3R_R(-1.3888888888873056e-03) + z * (PLANAR3R_R(2.4801587288851704e-05) + z * (PLANAR3R_R(-2.7557314179296739e-07) + z * (PLANAR3R_R(2.0875700841974732e-09) + z * PLANAR3R_R(-1.1358536521387682e-11))))));
+    quadrant = (unsigned)((unsigned long)k & 3u);
+    sn = (quadrant & 1u) ? cr : sr;
+    cs = (quadrant & 1u) ? sr : cr;
     *s = (quadrant & 2u) ? -sn : sn;
     *c = ((quadrant + 1u) & 2u) ? -cs : cs;
 }

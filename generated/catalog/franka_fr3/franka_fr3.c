@@ -79,34 +79,51 @@
 
 #if defined(FRANKA_FR3_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(FRANKA_FR3_USE_FLOAT)
-/* pi/2 in three parts whose products with k are exact in float */
+/* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
 #define FRANKA_FR3_PIO2_1 1.5703125f
 #define FRANKA_FR3_PIO2_2 4.837512969970703125e-4f
 #define FRANKA_FR3_PIO2_3 7.54978995489188216e-8f
+#define FRANKA_FR3_SINCOS_REDUCED 1.2e4f
 #else
 /* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
 #define FRANKA_FR3_PIO2_1 1.57079632673412561417e+00
 #define FRANKA_FR3_PIO2_2 6.07710050630396597660e-11
 #define FRANKA_FR3_PIO2_3 2.02226624871116645580e-21
+#define FRANKA_FR3_SINCOS_REDUCED 1.6e6
+#endif
+/* |x| past SINCOS_REDUCED (where the reduction stops being exact), inf and NaN: libm's
+ * sin and cos, unless defined before (a libm-free build defines its own, e.g.
+ * (*(s) = *(c) = (franka_fr3_real)NAN)). */
+#ifndef FRANKA_FR3_SINCOS_LARGE
+#define FRANKA_FR3_SINCOS_LARGE(x, s, c) (*(s) = FRANKA_FR3_SIN(x), *(c) = FRANKA_FR3_COS(x))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
- * minimax polynomials, quadrant chosen without branches. Meant for joint
- * angles (|x| <= 1e5); the error is measured in tests/test_fast_sincos.py.
- * Static inline and free of calls (k is rounded by a truncating conversion,
- * not lround), so a function's joints are evaluated interleaved. */
+ * minimax polynomials, quadrant chosen without branches, for |x| up to
+ * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
+ * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
+ * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
+ * path (k is rounded by a truncating conversion, not lround), so a function's
+ * joints are evaluated interleaved. */
 static inline void franka_fr3_sincos_poly(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c)
 {
-    const franka_fr3_real half = x >= 0 ? FRANKA_FR3_R(0.5) : FRANKA_FR3_R(-0.5);
-    const long k = (long)(x * FRANKA_FR3_R(0.63661977236758134) + half);
-    const franka_fr3_real kr = (franka_fr3_real)k;
-    const franka_fr3_real r = ((x - kr * FRANKA_FR3_PIO2_1) - kr * FRANKA_FR3_PIO2_2) - kr * FRANKA_FR3_PIO2_3;
-    const franka_fr3_real z = r * r;
-    const franka_fr3_real sr = r + r * z * (FRANKA_FR3_R(-1.6666666666666631e-01) + z * (FRANKA_FR3_R(8.3333333333322119e-03) + z * (FRANKA_FR3_R(-1.9841269829589539e-04) + z * (FRANKA_FR3_R(2.7557313621385722e-06) + z * (FRANKA_FR3_R(-2.5050747762857807e-08) + z * FRANKA_FR3_R(1.5896230157654657e-10))))));
-    const franka_fr3_real cr = FRANKA_FR3_R(1.0) - FRANKA_FR3_R(0.5) * z + z * z * (FRANKA_FR3_R(4.1666666666666593e-02) + z * (FRANKA_FR3_R(-1.3888888888873056e-03) + z * (FRANKA_FR3_R(2.4801587288851704e-05) + z * (FRANKA_FR3_R(-2.7557314179296739e-07) + z * (FRANKA_FR3_R(2.0875700841974732e-09) + z * FRANKA_FR3_R(-1.1358536521387682e-11))))));
-    const unsigned quadrant = (unsigned)((unsigned long)k & 3u);
-    const franka_fr3_real sn = (quadrant & 1u) ? cr : sr;
-    const franka_fr3_real cs = (quadrant & 1u) ? sr : cr;
+    franka_fr3_real half, kr, r, z, sr, cr, sn, cs;
+    long k;
+    unsigned quadrant;
+    if (!(x >= -FRANKA_FR3_SINCOS_REDUCED && x <= FRANKA_FR3_SINCOS_REDUCED)) {    /* NaN fails both */
+        FRANKA_FR3_SINCOS_LARGE(x, s, c);
+        return;
+    }
+    half = x >= 0 ? FRANKA_FR3_R(0.5) : FRANKA_FR3_R(-0.5);
+    k = (long)(x * FRANKA_FR3_R(0.63661977236758134) + half);
+    kr = (franka_fr3_real)k;
+    r = ((x - kr * FRANKA_FR3_PIO2_1) - kr * FRANKA_FR3_PIO2_2) - kr * FRANKA_FR3_PIO2_3;
+    z = r * r;
+    sr = r + r * z * (FRANKA_FR3_R(-1.6666666666666631e-01) + z * (FRANKA_FR3_R(8.3333333333322119e-03) + z * (FRANKA_FR3_R(-1.9841269829589539e-04) + z * (FRANKA_FR3_R(2.7557313621385722e-06) + z * (FRANKA_FR3_R(-2.5050747762857807e-08) + z * FRANKA_FR3_R(1.5896230157654657e-10))))));
+    cr = FRANKA_FR3_R(1.0) - FRANKA_FR3_R(0.5) * z + z * z * (FRANKA_FR3_R(4.1666666666666593e-02) + z * (FRANKA_FR3_R(-1.3888888888873056e-03) + z * (FRANKA_FR3_R(2.4801587288851704e-05) + z * (FRANKA_FR3_R(-2.7557314179296739e-07) + z * (FRANKA_FR3_R(2.0875700841974732e-09) + z * FRANKA_FR3_R(-1.1358536521387682e-11))))));
+    quadrant = (unsigned)((unsigned long)k & 3u);
+    sn = (quadrant & 1u) ? cr : sr;
+    cs = (quadrant & 1u) ? sr : cr;
     *s = (quadrant & 2u) ? -sn : sn;
     *c = ((quadrant + 1u) & 2u) ? -cs : cs;
 }
