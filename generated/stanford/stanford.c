@@ -2120,11 +2120,12 @@ void stanford_jacobian_dot_qdot(const stanford_real q[6], const stanford_real qd
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
 #ifndef STANFORD_IK_EPS
 #define STANFORD_IK_EPS 1.5e-5f

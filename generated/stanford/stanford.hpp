@@ -1040,7 +1040,8 @@ constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's lim
 
 // Tolerances, as the C's STANFORD_IK_EPS, _IK_WRIST_EPS and _IK_SCALE (float defaults 128
 // float epsilons, as the C's): lengths are compared at ik_eps() * ik_scale(), squared lengths
-// at ik_eps() * ik_scale()^2; s5 below ik_wrist_eps() is the wrist singularity.
+// at ik_eps() * ik_scale()^2 (a prismatic joint 3; a revolute one's reach as a length, plus
+// an eighth of it); s5 below ik_wrist_eps() is the wrist singularity.
 template <typename Scalar>
 inline Scalar ik_eps()
 {

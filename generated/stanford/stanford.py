@@ -1496,9 +1496,10 @@ IK_SHOULDER_SINGULAR = 8  # wrist centre on axis 1: theta1 undetermined, set to 
 IK_ELBOW_SINGULAR = 16    # a double root for joint 3, or theta2 free (set to 0)
 IK_WRIST_SINGULAR = 32    # s5 = 0: only q4 +- q6 is defined; q4 set to its zero angle
 IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
-# Tolerances, as the C's: lengths are compared at IK_EPS * IK_SCALE, squared lengths at
-# IK_EPS * IK_SCALE**2 (IK_SCALE: every constant length and prismatic travel summed, a
-# bound of the reach); s5 below IK_WRIST_EPS is the wrist singularity.
+# Tolerances, as the C's: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every
+# constant length and prismatic travel summed, a bound of the reach), squared lengths at
+# IK_EPS * IK_SCALE**2 (a prismatic joint 3; a revolute one's reach as a length, plus an
+# eighth of it); s5 below IK_WRIST_EPS is the wrist singularity.
 IK_EPS = 1e-10
 IK_WRIST_EPS = 1e-9
 IK_SCALE = 2.029

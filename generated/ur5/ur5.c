@@ -2349,9 +2349,9 @@ static int ur5_roots(ur5_real X, ur5_real Y, ur5_real Z, ur5_real beta, ur5_real
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
  * IK_EPS * IK_SCALE (IK_SCALE: every constant length summed, a bound of the reach), unit
  * vectors at IK_WRIST_EPS; two roots closer than IK_ROOT_EPS (rad) are one, returned once.
- * Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): the pose's rounding,
- * carried to the equations of theta1, theta5 and the 2R, is below 30 of them at every
- * pose measured (bench/float_ik.py). */
+ * Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them solve every
+ * pose measured (bench/float_ik.py), the pose's rounding carried to the equations of
+ * theta1, theta5 and the 2R. */
 #if defined(KINEGEN_USE_FLOAT) || defined(UR5_USE_FLOAT)
 #ifndef UR5_IK_EPS
 #define UR5_IK_EPS 1.5e-5f

@@ -2220,11 +2220,12 @@ void abb_irb120_jacobian_dot_qdot(const abb_irb120_real q[6], const abb_irb120_r
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB120_USE_FLOAT)
 #ifndef ABB_IRB120_IK_EPS
 #define ABB_IRB120_IK_EPS 1.5e-5f
@@ -2395,11 +2396,14 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
         const abb_irb120_real A = c1 * ux + s1 * uy;
         const abb_irb120_real B = uz - ABB_IRB120_R(0.29);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const abb_irb120_real tol3 = tol * (2 * ABB_IRB120_SQRT(A * A + B * B) + tol) + tol2 / 8;
         if (b1 == 0) {
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = abb_irb120_x_sin_y_cos(ABB_IRB120_R(-0.16308), ABB_IRB120_R(0.0378), A * A + B * B - ABB_IRB120_R(0.169004),
-                                               ABB_IRB120_R(-1.3430303610541368), tol2, roots3, cs3, &sing3_first);
+                                               ABB_IRB120_R(-1.3430303610541368), tol3, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;

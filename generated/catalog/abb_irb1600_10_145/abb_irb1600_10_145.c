@@ -2213,11 +2213,12 @@ void abb_irb1600_10_145_jacobian_dot_qdot(const abb_irb1600_10_145_real q[6], co
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB1600_10_145_USE_FLOAT)
 #ifndef ABB_IRB1600_10_145_IK_EPS
 #define ABB_IRB1600_10_145_IK_EPS 1.5e-5f
@@ -2388,8 +2389,11 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
         const abb_irb1600_10_145_real A = c1 * ux + s1 * uy - ABB_IRB1600_10_145_R(0.15);
         const abb_irb1600_10_145_real B = uz - ABB_IRB1600_10_145_R(0.4865);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const abb_irb1600_10_145_real tol3 = tol * (2 * ABB_IRB1600_10_145_SQRT(A * A + B * B) + tol) + tol2 / 8;
         n3 = abb_irb1600_10_145_x_sin_y_cos(ABB_IRB1600_10_145_R(-0.84), ABB_IRB1600_10_145_R(0.0), A * A + B * B - ABB_IRB1600_10_145_R(0.85),
-                                   ABB_IRB1600_10_145_R(-1.5707963267948966), tol2, roots3, cs3, &sing3);
+                                   ABB_IRB1600_10_145_R(-1.5707963267948966), tol3, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb1600_10_145_real v3 = roots3[b3];
             const abb_irb1600_10_145_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

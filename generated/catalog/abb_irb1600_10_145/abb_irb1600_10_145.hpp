@@ -1133,7 +1133,8 @@ constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's lim
 
 // Tolerances, as the C's ABB_IRB1600_10_145_IK_EPS, _IK_WRIST_EPS and _IK_SCALE (float defaults 128
 // float epsilons, as the C's): lengths are compared at ik_eps() * ik_scale(), squared lengths
-// at ik_eps() * ik_scale()^2; s5 below ik_wrist_eps() is the wrist singularity.
+// at ik_eps() * ik_scale()^2 (a prismatic joint 3; a revolute one's reach as a length, plus
+// an eighth of it); s5 below ik_wrist_eps() is the wrist singularity.
 template <typename Scalar>
 inline Scalar ik_eps()
 {
@@ -1327,8 +1328,11 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
         const Scalar B = uz - Scalar(0.4865);
         int n3 = 0;
         bool sing3 = false;
+        // joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+        // within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding
+        const Scalar tol3 = tol * (2 * sqrt(A * A + B * B) + tol) + tol2 / 8;
         n3 = detail::x_sin_y_cos<Scalar>(Scalar(-0.84), Scalar(0.0), A * A + B * B - Scalar(0.85),
-                                            Scalar(-1.5707963267948966), tol2, roots3, cs3, sing3);
+                                            Scalar(-1.5707963267948966), tol3, roots3, cs3, sing3);
         for (int b3 = 0; b3 < n3; ++b3) {
             const Scalar v3 = roots3[b3];
             const Scalar c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

@@ -2231,11 +2231,12 @@ void abb_irb2600_12_165_jacobian_dot_qdot(const abb_irb2600_12_165_real q[6], co
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB2600_12_165_USE_FLOAT)
 #ifndef ABB_IRB2600_12_165_IK_EPS
 #define ABB_IRB2600_12_165_IK_EPS 1.5e-5f
@@ -2406,8 +2407,11 @@ int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_16
         const abb_irb2600_12_165_real A = c1 * ux + s1 * uy - ABB_IRB2600_12_165_R(0.15);
         const abb_irb2600_12_165_real B = uz - ABB_IRB2600_12_165_R(0.445);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const abb_irb2600_12_165_real tol3 = tol * (2 * ABB_IRB2600_12_165_SQRT(A * A + B * B) + tol) + tol2 / 8;
         n3 = abb_irb2600_12_165_x_sin_y_cos(ABB_IRB2600_12_165_R(-1.113), ABB_IRB2600_12_165_R(0.161), A * A + B * B - ABB_IRB2600_12_165_R(1.13525),
-                                   ABB_IRB2600_12_165_R(-1.427138710629452), tol2, roots3, cs3, &sing3);
+                                   ABB_IRB2600_12_165_R(-1.427138710629452), tol3, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const abb_irb2600_12_165_real v3 = roots3[b3];
             const abb_irb2600_12_165_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

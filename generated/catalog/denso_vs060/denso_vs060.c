@@ -2222,11 +2222,12 @@ void denso_vs060_jacobian_dot_qdot(const denso_vs060_real q[6], const denso_vs06
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
 #ifndef DENSO_VS060_IK_EPS
 #define DENSO_VS060_IK_EPS 1.5e-5f
@@ -2397,11 +2398,14 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
         const denso_vs060_real A = c1 * ux + s1 * uy;
         const denso_vs060_real B = uz - DENSO_VS060_R(0.345);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const denso_vs060_real tol3 = tol * (2 * DENSO_VS060_SQRT(A * A + B * B) + tol) + tol2 / 8;
         if (b1 == 0) {
             /* (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
              * and so is theta3 */
             n3_first = denso_vs060_x_sin_y_cos(DENSO_VS060_R(0.183), DENSO_VS060_R(-0.0061), A * A + B * B - DENSO_VS060_R(0.183125),
-                                               DENSO_VS060_R(1.6041173226731438), tol2, roots3, cs3, &sing3_first);
+                                               DENSO_VS060_R(1.6041173226731438), tol3, roots3, cs3, &sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;

@@ -2287,11 +2287,12 @@ void fanuc_lrmate200id_jacobian_dot_qdot(const fanuc_lrmate200id_real q[6], cons
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_LRMATE200ID_USE_FLOAT)
 #ifndef FANUC_LRMATE200ID_IK_EPS
 #define FANUC_LRMATE200ID_IK_EPS 1.5e-5f
@@ -2482,8 +2483,11 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
         const fanuc_lrmate200id_real A = c1 * ux + s1 * uy - FANUC_LRMATE200ID_R(0.05);
         const fanuc_lrmate200id_real B = uz - FANUC_LRMATE200ID_R(0.33);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const fanuc_lrmate200id_real tol3 = tol * (2 * FANUC_LRMATE200ID_SQRT(A * A + B * B) + tol) + tol2 / 8;
         n3 = fanuc_lrmate200id_x_sin_y_cos(FANUC_LRMATE200ID_R(0.2211), FANUC_LRMATE200ID_R(0.0231), A * A + B * B - FANUC_LRMATE200ID_R(0.22235),
-                                   FANUC_LRMATE200ID_R(1.4666963886852973), tol2, roots3, cs3, &sing3);
+                                   FANUC_LRMATE200ID_R(1.4666963886852973), tol3, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_lrmate200id_real v3 = roots3[b3];
             const fanuc_lrmate200id_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

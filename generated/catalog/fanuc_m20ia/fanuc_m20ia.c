@@ -2287,11 +2287,12 @@ void fanuc_m20ia_jacobian_dot_qdot(const fanuc_m20ia_real q[6], const fanuc_m20i
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
 #ifndef FANUC_M20IA_IK_EPS
 #define FANUC_M20IA_IK_EPS 1.5e-5f
@@ -2482,8 +2483,11 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
         const fanuc_m20ia_real A = c1 * ux + s1 * uy - FANUC_M20IA_R(0.15);
         const fanuc_m20ia_real B = uz - FANUC_M20IA_R(0.525);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const fanuc_m20ia_real tol3 = tol * (2 * FANUC_M20IA_SQRT(A * A + B * B) + tol) + tol2 / 8;
         n3 = fanuc_m20ia_x_sin_y_cos(FANUC_M20IA_R(1.3193), FANUC_M20IA_R(0.395), A * A + B * B - FANUC_M20IA_R(1.383825),
-                                   FANUC_M20IA_R(1.2798889828111877), tol2, roots3, cs3, &sing3);
+                                   FANUC_M20IA_R(1.2798889828111877), tol3, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const fanuc_m20ia_real v3 = roots3[b3];
             const fanuc_m20ia_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

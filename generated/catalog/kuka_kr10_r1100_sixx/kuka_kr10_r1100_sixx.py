@@ -1610,9 +1610,10 @@ IK_SHOULDER_SINGULAR = 8  # wrist centre on axis 1: theta1 undetermined, set to 
 IK_ELBOW_SINGULAR = 16    # a double root for joint 3, or theta2 free (set to 0)
 IK_WRIST_SINGULAR = 32    # s5 = 0: only q4 +- q6 is defined; q4 set to its zero angle
 IK_OUTSIDE_LIMITS = 64    # a joint outside the robot file's limits
-# Tolerances, as the C's: lengths are compared at IK_EPS * IK_SCALE, squared lengths at
-# IK_EPS * IK_SCALE**2 (IK_SCALE: every constant length and prismatic travel summed, a
-# bound of the reach); s5 below IK_WRIST_EPS is the wrist singularity.
+# Tolerances, as the C's: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every
+# constant length and prismatic travel summed, a bound of the reach), squared lengths at
+# IK_EPS * IK_SCALE**2 (a prismatic joint 3; a revolute one's reach as a length, plus an
+# eighth of it); s5 below IK_WRIST_EPS is the wrist singularity.
 IK_EPS = 1e-10
 IK_WRIST_EPS = 1e-9
 IK_SCALE = 1.6150000000000002
@@ -1697,7 +1698,10 @@ def ik(T):
         c1, s1 = cos(theta1), sin(theta1)
         A = c1 * ux + s1 * uy - 0.025
         B = uz - -0.4
-        roots3, sing3 = _x_sin_y_cos(-0.5768, 0.0392, A * A + B * B - 0.58005, tol2)
+        # joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+        # within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding
+        tol3 = tol * (2 * sqrt(A * A + B * B) + tol) + tol2 / 8
+        roots3, sing3 = _x_sin_y_cos(-0.5768, 0.0392, A * A + B * B - 0.58005, tol3)
         for b3, v3 in enumerate(roots3):
             c3, s3 = cos(v3), sin(v3)
             a11, a12, a13 = 0.035*c3 - 0.515*s3 + 0.56, -0.515*c3 - 0.035*s3, 0

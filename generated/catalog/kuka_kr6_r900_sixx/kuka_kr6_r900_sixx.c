@@ -2234,11 +2234,12 @@ void kuka_kr6_r900_sixx_jacobian_dot_qdot(const kuka_kr6_r900_sixx_real q[6], co
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_KR6_R900_SIXX_USE_FLOAT)
 #ifndef KUKA_KR6_R900_SIXX_IK_EPS
 #define KUKA_KR6_R900_SIXX_IK_EPS 1.5e-5f
@@ -2434,8 +2435,11 @@ int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_six
         const kuka_kr6_r900_sixx_real A = c1 * ux + s1 * uy - KUKA_KR6_R900_SIXX_R(0.025);
         const kuka_kr6_r900_sixx_real B = uz - KUKA_KR6_R900_SIXX_R(-0.4);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const kuka_kr6_r900_sixx_real tol3 = tol * (2 * KUKA_KR6_R900_SIXX_SQRT(A * A + B * B) + tol) + tol2 / 8;
         n3 = kuka_kr6_r900_sixx_x_sin_y_cos(KUKA_KR6_R900_SIXX_R(-0.3822), KUKA_KR6_R900_SIXX_R(0.03185), A * A + B * B - KUKA_KR6_R900_SIXX_R(0.38465),
-                                   KUKA_KR6_R900_SIXX_R(-1.4876550949064553), tol2, roots3, cs3, &sing3);
+                                   KUKA_KR6_R900_SIXX_R(-1.4876550949064553), tol3, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const kuka_kr6_r900_sixx_real v3 = roots3[b3];
             const kuka_kr6_r900_sixx_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];

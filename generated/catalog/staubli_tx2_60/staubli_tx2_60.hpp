@@ -1137,7 +1137,8 @@ constexpr int IK_OUTSIDE_LIMITS = 64;    // a joint outside the robot file's lim
 
 // Tolerances, as the C's STAUBLI_TX2_60_IK_EPS, _IK_WRIST_EPS and _IK_SCALE (float defaults 128
 // float epsilons, as the C's): lengths are compared at ik_eps() * ik_scale(), squared lengths
-// at ik_eps() * ik_scale()^2; s5 below ik_wrist_eps() is the wrist singularity.
+// at ik_eps() * ik_scale()^2 (a prismatic joint 3; a revolute one's reach as a length, plus
+// an eighth of it); s5 below ik_wrist_eps() is the wrist singularity.
 template <typename Scalar>
 inline Scalar ik_eps()
 {
@@ -1333,11 +1334,14 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
         const Scalar B = uz - Scalar(0.375);
         int n3 = 0;
         bool sing3 = false;
+        // joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+        // within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding
+        const Scalar tol3 = tol * (2 * sqrt(A * A + B * B) + tol) + tol2 / 8;
         if (b1 == 0) {
             // (A, k1) is (ux, uy) turned by theta1: A^2 = ux^2 + uy^2 - k1^2 at either theta1,
             // and so is theta3
             n3_first = detail::x_sin_y_cos<Scalar>(Scalar(0.1798), Scalar(0.0), A * A + B * B - Scalar(0.1802),
-                                                      Scalar(1.5707963267948966), tol2, roots3, cs3, sing3_first);
+                                                      Scalar(1.5707963267948966), tol3, roots3, cs3, sing3_first);
         }
         n3 = n3_first;
         sing3 = sing3_first;

@@ -2287,11 +2287,12 @@ void yaskawa_gp7_jacobian_dot_qdot(const yaskawa_gp7_real q[6], const yaskawa_gp
 /* ---- Closed-form inverse kinematics (section 19.4), spherical wrist, decoupled. ---- */
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
- * IK_EPS * IK_SCALE, squared lengths at IK_EPS * IK_SCALE^2 (IK_SCALE: every constant
- * length and prismatic travel summed, a bound of the reach); s5 below IK_WRIST_EPS is the
- * wrist singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7):
- * the pose's rounding, carried through some ten products to the equations of theta1 and
- * joint 3, is below 30 of them at every pose measured (bench/float_ik.py). */
+ * IK_EPS * IK_SCALE (IK_SCALE: every constant length and prismatic travel summed, a bound
+ * of the reach), squared lengths at IK_EPS * IK_SCALE^2 (a prismatic joint 3; a revolute
+ * one's reach as a length, plus an eighth of it); s5 below IK_WRIST_EPS is the wrist
+ * singularity. Float's defaults are 128 float epsilons (FLT_EPSILON = 1.19e-7): 5 of them
+ * solve every pose measured (bench/float_ik.py), the pose's rounding carried through some
+ * ten products to the equations of theta1 and joint 3. */
 #if defined(KINEGEN_USE_FLOAT) || defined(YASKAWA_GP7_USE_FLOAT)
 #ifndef YASKAWA_GP7_IK_EPS
 #define YASKAWA_GP7_IK_EPS 1.5e-5f
@@ -2482,8 +2483,11 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
         const yaskawa_gp7_real A = c1 * ux + s1 * uy - YASKAWA_GP7_R(0.04);
         const yaskawa_gp7_real B = uz - YASKAWA_GP7_R(0.33);
         int n3, b3, sing3 = 0;
+        /* joint 3: Z = |(A, B)|^2 - K0 within tol (2 |(A, B)| + tol) of its bound is |(A, B)|
+         * within tol of the folded or the stretched reach; tol2 / 8 more: Z's rounding */
+        const yaskawa_gp7_real tol3 = tol * (2 * YASKAWA_GP7_SQRT(A * A + B * B) + tol) + tol2 / 8;
         n3 = yaskawa_gp7_x_sin_y_cos(YASKAWA_GP7_R(0.3916), YASKAWA_GP7_R(0.0356), A * A + B * B - YASKAWA_GP7_R(0.393225),
-                                   YASKAWA_GP7_R(1.4801364395941514), tol2, roots3, cs3, &sing3);
+                                   YASKAWA_GP7_R(1.4801364395941514), tol3, roots3, cs3, &sing3);
         for (b3 = 0; b3 < n3; ++b3) {
             const yaskawa_gp7_real v3 = roots3[b3];
             const yaskawa_gp7_real c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
