@@ -77,6 +77,13 @@
 #endif
 #define ANTHROPOMORPHIC_TWO_PI ANTHROPOMORPHIC_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void anthropomorphic_sincos_libm(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c)
+{
+    *s = ANTHROPOMORPHIC_SIN(x);
+    *c = ANTHROPOMORPHIC_COS(x);
+}
+
 #if defined(ANTHROPOMORPHIC_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (anthropomorphic_real)NAN)). */
 #ifndef ANTHROPOMORPHIC_SINCOS_LARGE
-#define ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c) (*(s) = ANTHROPOMORPHIC_SIN(x), *(c) = ANTHROPOMORPHIC_COS(x))
+#define ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c) anthropomorphic_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline anthropomorphic_real anthropomorphic_joint_sin(anthropomorphic_rea
 }
 #define ANTHROPOMORPHIC_JOINT_SIN(x) anthropomorphic_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define ANTHROPOMORPHIC_SINCOS(x, s, c) (*(s) = ANTHROPOMORPHIC_SIN(x), *(c) = ANTHROPOMORPHIC_COS(x))
+#define ANTHROPOMORPHIC_SINCOS(x, s, c) anthropomorphic_sincos_libm((x), (s), (c))
 #define ANTHROPOMORPHIC_JOINT_SIN(x) ANTHROPOMORPHIC_SIN(x)
 #endif
 
@@ -2253,8 +2259,10 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     ux = T06[3];
     uy = T06[7];

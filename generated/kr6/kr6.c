@@ -77,6 +77,13 @@
 #endif
 #define KR6_TWO_PI KR6_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void kr6_sincos_libm(kr6_real x, kr6_real *s, kr6_real *c)
+{
+    *s = KR6_SIN(x);
+    *c = KR6_COS(x);
+}
+
 #if defined(KR6_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (kr6_real)NAN)). */
 #ifndef KR6_SINCOS_LARGE
-#define KR6_SINCOS_LARGE(x, s, c) (*(s) = KR6_SIN(x), *(c) = KR6_COS(x))
+#define KR6_SINCOS_LARGE(x, s, c) kr6_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline kr6_real kr6_joint_sin(kr6_real x)
 }
 #define KR6_JOINT_SIN(x) kr6_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define KR6_SINCOS(x, s, c) (*(s) = KR6_SIN(x), *(c) = KR6_COS(x))
+#define KR6_SINCOS(x, s, c) kr6_sincos_libm((x), (s), (c))
 #define KR6_JOINT_SIN(x) KR6_SIN(x)
 #endif
 
@@ -2387,8 +2393,10 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const kr6_real w[3] = { KR6_R(0.0), KR6_R(0.0), KR6_R(-0.08) };

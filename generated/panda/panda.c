@@ -77,6 +77,13 @@
 #endif
 #define PANDA_TWO_PI PANDA_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void panda_sincos_libm(panda_real x, panda_real *s, panda_real *c)
+{
+    *s = PANDA_SIN(x);
+    *c = PANDA_COS(x);
+}
+
 #if defined(PANDA_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (panda_real)NAN)). */
 #ifndef PANDA_SINCOS_LARGE
-#define PANDA_SINCOS_LARGE(x, s, c) (*(s) = PANDA_SIN(x), *(c) = PANDA_COS(x))
+#define PANDA_SINCOS_LARGE(x, s, c) panda_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c)
 }
 #define PANDA_SINCOS(x, s, c) panda_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define PANDA_SINCOS(x, s, c) (*(s) = PANDA_SIN(x), *(c) = PANDA_COS(x))
+#define PANDA_SINCOS(x, s, c) panda_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(PANDA_FAST_ATAN2)

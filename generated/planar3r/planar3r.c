@@ -77,6 +77,13 @@
 #endif
 #define PLANAR3R_TWO_PI PLANAR3R_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void planar3r_sincos_libm(planar3r_real x, planar3r_real *s, planar3r_real *c)
+{
+    *s = PLANAR3R_SIN(x);
+    *c = PLANAR3R_COS(x);
+}
+
 #if defined(PLANAR3R_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (planar3r_real)NAN)). */
 #ifndef PLANAR3R_SINCOS_LARGE
-#define PLANAR3R_SINCOS_LARGE(x, s, c) (*(s) = PLANAR3R_SIN(x), *(c) = PLANAR3R_COS(x))
+#define PLANAR3R_SINCOS_LARGE(x, s, c) planar3r_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c)
 }
 #define PLANAR3R_SINCOS(x, s, c) planar3r_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define PLANAR3R_SINCOS(x, s, c) (*(s) = PLANAR3R_SIN(x), *(c) = PLANAR3R_COS(x))
+#define PLANAR3R_SINCOS(x, s, c) planar3r_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(PLANAR3R_FAST_ATAN2)

@@ -77,6 +77,13 @@
 #endif
 #define PUMA560_TWO_PI PUMA560_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void puma560_sincos_libm(puma560_real x, puma560_real *s, puma560_real *c)
+{
+    *s = PUMA560_SIN(x);
+    *c = PUMA560_COS(x);
+}
+
 #if defined(PUMA560_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (puma560_real)NAN)). */
 #ifndef PUMA560_SINCOS_LARGE
-#define PUMA560_SINCOS_LARGE(x, s, c) (*(s) = PUMA560_SIN(x), *(c) = PUMA560_COS(x))
+#define PUMA560_SINCOS_LARGE(x, s, c) puma560_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline puma560_real puma560_joint_sin(puma560_real x)
 }
 #define PUMA560_JOINT_SIN(x) puma560_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define PUMA560_SINCOS(x, s, c) (*(s) = PUMA560_SIN(x), *(c) = PUMA560_COS(x))
+#define PUMA560_SINCOS(x, s, c) puma560_sincos_libm((x), (s), (c))
 #define PUMA560_JOINT_SIN(x) PUMA560_SIN(x)
 #endif
 
@@ -2281,8 +2287,10 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     ux = T06[3];
     uy = T06[7];

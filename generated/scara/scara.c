@@ -77,6 +77,13 @@
 #endif
 #define SCARA_TWO_PI SCARA_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void scara_sincos_libm(scara_real x, scara_real *s, scara_real *c)
+{
+    *s = SCARA_SIN(x);
+    *c = SCARA_COS(x);
+}
+
 #if defined(SCARA_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (scara_real)NAN)). */
 #ifndef SCARA_SINCOS_LARGE
-#define SCARA_SINCOS_LARGE(x, s, c) (*(s) = SCARA_SIN(x), *(c) = SCARA_COS(x))
+#define SCARA_SINCOS_LARGE(x, s, c) scara_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c)
 }
 #define SCARA_SINCOS(x, s, c) scara_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define SCARA_SINCOS(x, s, c) (*(s) = SCARA_SIN(x), *(c) = SCARA_COS(x))
+#define SCARA_SINCOS(x, s, c) scara_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(SCARA_FAST_ATAN2)

@@ -77,6 +77,13 @@
 #endif
 #define STANFORD_TWO_PI STANFORD_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void stanford_sincos_libm(stanford_real x, stanford_real *s, stanford_real *c)
+{
+    *s = STANFORD_SIN(x);
+    *c = STANFORD_COS(x);
+}
+
 #if defined(STANFORD_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (stanford_real)NAN)). */
 #ifndef STANFORD_SINCOS_LARGE
-#define STANFORD_SINCOS_LARGE(x, s, c) (*(s) = STANFORD_SIN(x), *(c) = STANFORD_COS(x))
+#define STANFORD_SINCOS_LARGE(x, s, c) stanford_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline stanford_real stanford_joint_sin(stanford_real x)
 }
 #define STANFORD_JOINT_SIN(x) stanford_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define STANFORD_SINCOS(x, s, c) (*(s) = STANFORD_SIN(x), *(c) = STANFORD_COS(x))
+#define STANFORD_SINCOS(x, s, c) stanford_sincos_libm((x), (s), (c))
 #define STANFORD_JOINT_SIN(x) STANFORD_SIN(x)
 #endif
 
@@ -2297,8 +2303,10 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     for (r = 0; r < 16; ++r) {
         T06[r] = work[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     ux = T06[3];
     uy = T06[7];

@@ -77,6 +77,13 @@
 #endif
 #define UR16E_TWO_PI UR16E_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void ur16e_sincos_libm(ur16e_real x, ur16e_real *s, ur16e_real *c)
+{
+    *s = UR16E_SIN(x);
+    *c = UR16E_COS(x);
+}
+
 #if defined(UR16E_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UR16E_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (ur16e_real)NAN)). */
 #ifndef UR16E_SINCOS_LARGE
-#define UR16E_SINCOS_LARGE(x, s, c) (*(s) = UR16E_SIN(x), *(c) = UR16E_COS(x))
+#define UR16E_SINCOS_LARGE(x, s, c) ur16e_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline ur16e_real ur16e_joint_sin(ur16e_real x)
 }
 #define UR16E_JOINT_SIN(x) ur16e_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define UR16E_SINCOS(x, s, c) (*(s) = UR16E_SIN(x), *(c) = UR16E_COS(x))
+#define UR16E_SINCOS(x, s, c) ur16e_sincos_libm((x), (s), (c))
 #define UR16E_JOINT_SIN(x) UR16E_SIN(x)
 #endif
 

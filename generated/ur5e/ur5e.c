@@ -77,6 +77,13 @@
 #endif
 #define UR5E_TWO_PI UR5E_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void ur5e_sincos_libm(ur5e_real x, ur5e_real *s, ur5e_real *c)
+{
+    *s = UR5E_SIN(x);
+    *c = UR5E_COS(x);
+}
+
 #if defined(UR5E_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UR5E_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (ur5e_real)NAN)). */
 #ifndef UR5E_SINCOS_LARGE
-#define UR5E_SINCOS_LARGE(x, s, c) (*(s) = UR5E_SIN(x), *(c) = UR5E_COS(x))
+#define UR5E_SINCOS_LARGE(x, s, c) ur5e_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline ur5e_real ur5e_joint_sin(ur5e_real x)
 }
 #define UR5E_JOINT_SIN(x) ur5e_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define UR5E_SINCOS(x, s, c) (*(s) = UR5E_SIN(x), *(c) = UR5E_COS(x))
+#define UR5E_SINCOS(x, s, c) ur5e_sincos_libm((x), (s), (c))
 #define UR5E_JOINT_SIN(x) UR5E_SIN(x)
 #endif
 

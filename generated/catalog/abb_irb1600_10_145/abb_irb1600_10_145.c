@@ -77,6 +77,13 @@
 #endif
 #define ABB_IRB1600_10_145_TWO_PI ABB_IRB1600_10_145_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void abb_irb1600_10_145_sincos_libm(abb_irb1600_10_145_real x, abb_irb1600_10_145_real *s, abb_irb1600_10_145_real *c)
+{
+    *s = ABB_IRB1600_10_145_SIN(x);
+    *c = ABB_IRB1600_10_145_COS(x);
+}
+
 #if defined(ABB_IRB1600_10_145_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB1600_10_145_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (abb_irb1600_10_145_real)NAN)). */
 #ifndef ABB_IRB1600_10_145_SINCOS_LARGE
-#define ABB_IRB1600_10_145_SINCOS_LARGE(x, s, c) (*(s) = ABB_IRB1600_10_145_SIN(x), *(c) = ABB_IRB1600_10_145_COS(x))
+#define ABB_IRB1600_10_145_SINCOS_LARGE(x, s, c) abb_irb1600_10_145_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline abb_irb1600_10_145_real abb_irb1600_10_145_joint_sin(abb_irb1600_1
 }
 #define ABB_IRB1600_10_145_JOINT_SIN(x) abb_irb1600_10_145_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define ABB_IRB1600_10_145_SINCOS(x, s, c) (*(s) = ABB_IRB1600_10_145_SIN(x), *(c) = ABB_IRB1600_10_145_COS(x))
+#define ABB_IRB1600_10_145_SINCOS(x, s, c) abb_irb1600_10_145_sincos_libm((x), (s), (c))
 #define ABB_IRB1600_10_145_JOINT_SIN(x) ABB_IRB1600_10_145_SIN(x)
 #endif
 
@@ -2370,8 +2376,10 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const abb_irb1600_10_145_real w[3] = { ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_R(0.0), ABB_IRB1600_10_145_R(-0.065) };

@@ -77,6 +77,13 @@
 #endif
 #define DENSO_VS060_TWO_PI DENSO_VS060_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void denso_vs060_sincos_libm(denso_vs060_real x, denso_vs060_real *s, denso_vs060_real *c)
+{
+    *s = DENSO_VS060_SIN(x);
+    *c = DENSO_VS060_COS(x);
+}
+
 #if defined(DENSO_VS060_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (denso_vs060_real)NAN)). */
 #ifndef DENSO_VS060_SINCOS_LARGE
-#define DENSO_VS060_SINCOS_LARGE(x, s, c) (*(s) = DENSO_VS060_SIN(x), *(c) = DENSO_VS060_COS(x))
+#define DENSO_VS060_SINCOS_LARGE(x, s, c) denso_vs060_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline denso_vs060_real denso_vs060_joint_sin(denso_vs060_real x)
 }
 #define DENSO_VS060_JOINT_SIN(x) denso_vs060_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define DENSO_VS060_SINCOS(x, s, c) (*(s) = DENSO_VS060_SIN(x), *(c) = DENSO_VS060_COS(x))
+#define DENSO_VS060_SINCOS(x, s, c) denso_vs060_sincos_libm((x), (s), (c))
 #define DENSO_VS060_JOINT_SIN(x) DENSO_VS060_SIN(x)
 #endif
 
@@ -2379,8 +2385,10 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const denso_vs060_real w[3] = { DENSO_VS060_R(0.0), DENSO_VS060_R(0.0), DENSO_VS060_R(-0.07) };

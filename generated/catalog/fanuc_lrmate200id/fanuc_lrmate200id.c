@@ -77,6 +77,13 @@
 #endif
 #define FANUC_LRMATE200ID_TWO_PI FANUC_LRMATE200ID_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void fanuc_lrmate200id_sincos_libm(fanuc_lrmate200id_real x, fanuc_lrmate200id_real *s, fanuc_lrmate200id_real *c)
+{
+    *s = FANUC_LRMATE200ID_SIN(x);
+    *c = FANUC_LRMATE200ID_COS(x);
+}
+
 #if defined(FANUC_LRMATE200ID_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_LRMATE200ID_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (fanuc_lrmate200id_real)NAN)). */
 #ifndef FANUC_LRMATE200ID_SINCOS_LARGE
-#define FANUC_LRMATE200ID_SINCOS_LARGE(x, s, c) (*(s) = FANUC_LRMATE200ID_SIN(x), *(c) = FANUC_LRMATE200ID_COS(x))
+#define FANUC_LRMATE200ID_SINCOS_LARGE(x, s, c) fanuc_lrmate200id_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline fanuc_lrmate200id_real fanuc_lrmate200id_joint_sin(fanuc_lrmate200
 }
 #define FANUC_LRMATE200ID_JOINT_SIN(x) fanuc_lrmate200id_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define FANUC_LRMATE200ID_SINCOS(x, s, c) (*(s) = FANUC_LRMATE200ID_SIN(x), *(c) = FANUC_LRMATE200ID_COS(x))
+#define FANUC_LRMATE200ID_SINCOS(x, s, c) fanuc_lrmate200id_sincos_libm((x), (s), (c))
 #define FANUC_LRMATE200ID_JOINT_SIN(x) FANUC_LRMATE200ID_SIN(x)
 #endif
 
@@ -2464,8 +2470,10 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
     for (r = 0; r < 16; ++r) {
         T06[r] = work[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const fanuc_lrmate200id_real w[3] = { FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.0), FANUC_LRMATE200ID_R(0.08) };

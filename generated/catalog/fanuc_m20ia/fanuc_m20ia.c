@@ -77,6 +77,13 @@
 #endif
 #define FANUC_M20IA_TWO_PI FANUC_M20IA_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void fanuc_m20ia_sincos_libm(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c)
+{
+    *s = FANUC_M20IA_SIN(x);
+    *c = FANUC_M20IA_COS(x);
+}
+
 #if defined(FANUC_M20IA_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (fanuc_m20ia_real)NAN)). */
 #ifndef FANUC_M20IA_SINCOS_LARGE
-#define FANUC_M20IA_SINCOS_LARGE(x, s, c) (*(s) = FANUC_M20IA_SIN(x), *(c) = FANUC_M20IA_COS(x))
+#define FANUC_M20IA_SINCOS_LARGE(x, s, c) fanuc_m20ia_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline fanuc_m20ia_real fanuc_m20ia_joint_sin(fanuc_m20ia_real x)
 }
 #define FANUC_M20IA_JOINT_SIN(x) fanuc_m20ia_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define FANUC_M20IA_SINCOS(x, s, c) (*(s) = FANUC_M20IA_SIN(x), *(c) = FANUC_M20IA_COS(x))
+#define FANUC_M20IA_SINCOS(x, s, c) fanuc_m20ia_sincos_libm((x), (s), (c))
 #define FANUC_M20IA_JOINT_SIN(x) FANUC_M20IA_SIN(x)
 #endif
 
@@ -2464,8 +2470,10 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
     for (r = 0; r < 16; ++r) {
         T06[r] = work[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const fanuc_m20ia_real w[3] = { FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.1) };

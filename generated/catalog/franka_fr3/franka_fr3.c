@@ -77,6 +77,13 @@
 #endif
 #define FRANKA_FR3_TWO_PI FRANKA_FR3_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void franka_fr3_sincos_libm(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c)
+{
+    *s = FRANKA_FR3_SIN(x);
+    *c = FRANKA_FR3_COS(x);
+}
+
 #if defined(FRANKA_FR3_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(FRANKA_FR3_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (franka_fr3_real)NAN)). */
 #ifndef FRANKA_FR3_SINCOS_LARGE
-#define FRANKA_FR3_SINCOS_LARGE(x, s, c) (*(s) = FRANKA_FR3_SIN(x), *(c) = FRANKA_FR3_COS(x))
+#define FRANKA_FR3_SINCOS_LARGE(x, s, c) franka_fr3_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void franka_fr3_fast_sincos(franka_fr3_real x, franka_fr3_real *s, franka_fr3_re
 }
 #define FRANKA_FR3_SINCOS(x, s, c) franka_fr3_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define FRANKA_FR3_SINCOS(x, s, c) (*(s) = FRANKA_FR3_SIN(x), *(c) = FRANKA_FR3_COS(x))
+#define FRANKA_FR3_SINCOS(x, s, c) franka_fr3_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(FRANKA_FR3_FAST_ATAN2)

@@ -77,6 +77,13 @@
 #endif
 #define KINOVA_GEN3_TWO_PI KINOVA_GEN3_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void kinova_gen3_sincos_libm(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen3_real *c)
+{
+    *s = KINOVA_GEN3_SIN(x);
+    *c = KINOVA_GEN3_COS(x);
+}
+
 #if defined(KINOVA_GEN3_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KINOVA_GEN3_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (kinova_gen3_real)NAN)). */
 #ifndef KINOVA_GEN3_SINCOS_LARGE
-#define KINOVA_GEN3_SINCOS_LARGE(x, s, c) (*(s) = KINOVA_GEN3_SIN(x), *(c) = KINOVA_GEN3_COS(x))
+#define KINOVA_GEN3_SINCOS_LARGE(x, s, c) kinova_gen3_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void kinova_gen3_fast_sincos(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen
 }
 #define KINOVA_GEN3_SINCOS(x, s, c) kinova_gen3_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define KINOVA_GEN3_SINCOS(x, s, c) (*(s) = KINOVA_GEN3_SIN(x), *(c) = KINOVA_GEN3_COS(x))
+#define KINOVA_GEN3_SINCOS(x, s, c) kinova_gen3_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(KINOVA_GEN3_FAST_ATAN2)

@@ -77,6 +77,13 @@
 #endif
 #define KUKA_KR10_R1100_SIXX_TWO_PI KUKA_KR10_R1100_SIXX_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void kuka_kr10_r1100_sixx_sincos_libm(kuka_kr10_r1100_sixx_real x, kuka_kr10_r1100_sixx_real *s, kuka_kr10_r1100_sixx_real *c)
+{
+    *s = KUKA_KR10_R1100_SIXX_SIN(x);
+    *c = KUKA_KR10_R1100_SIXX_COS(x);
+}
+
 #if defined(KUKA_KR10_R1100_SIXX_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_KR10_R1100_SIXX_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (kuka_kr10_r1100_sixx_real)NAN)). */
 #ifndef KUKA_KR10_R1100_SIXX_SINCOS_LARGE
-#define KUKA_KR10_R1100_SIXX_SINCOS_LARGE(x, s, c) (*(s) = KUKA_KR10_R1100_SIXX_SIN(x), *(c) = KUKA_KR10_R1100_SIXX_COS(x))
+#define KUKA_KR10_R1100_SIXX_SINCOS_LARGE(x, s, c) kuka_kr10_r1100_sixx_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_joint_sin(kuka_kr10
 }
 #define KUKA_KR10_R1100_SIXX_JOINT_SIN(x) kuka_kr10_r1100_sixx_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define KUKA_KR10_R1100_SIXX_SINCOS(x, s, c) (*(s) = KUKA_KR10_R1100_SIXX_SIN(x), *(c) = KUKA_KR10_R1100_SIXX_COS(x))
+#define KUKA_KR10_R1100_SIXX_SINCOS(x, s, c) kuka_kr10_r1100_sixx_sincos_libm((x), (s), (c))
 #define KUKA_KR10_R1100_SIXX_JOINT_SIN(x) KUKA_KR10_R1100_SIXX_SIN(x)
 #endif
 
@@ -2416,8 +2422,10 @@ int kuka_kr10_r1100_sixx_ik(const kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r11
     for (r = 0; r < 16; ++r) {
         T06[r] = work[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const kuka_kr10_r1100_sixx_real w[3] = { KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_R(0.0), KUKA_KR10_R1100_SIXX_R(0.08) };

@@ -77,6 +77,13 @@
 #endif
 #define KUKA_LBR_IIWA14_R820_TWO_PI KUKA_LBR_IIWA14_R820_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void kuka_lbr_iiwa14_r820_sincos_libm(kuka_lbr_iiwa14_r820_real x, kuka_lbr_iiwa14_r820_real *s, kuka_lbr_iiwa14_r820_real *c)
+{
+    *s = KUKA_LBR_IIWA14_R820_SIN(x);
+    *c = KUKA_LBR_IIWA14_R820_COS(x);
+}
+
 #if defined(KUKA_LBR_IIWA14_R820_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(KUKA_LBR_IIWA14_R820_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (kuka_lbr_iiwa14_r820_real)NAN)). */
 #ifndef KUKA_LBR_IIWA14_R820_SINCOS_LARGE
-#define KUKA_LBR_IIWA14_R820_SINCOS_LARGE(x, s, c) (*(s) = KUKA_LBR_IIWA14_R820_SIN(x), *(c) = KUKA_LBR_IIWA14_R820_COS(x))
+#define KUKA_LBR_IIWA14_R820_SINCOS_LARGE(x, s, c) kuka_lbr_iiwa14_r820_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void kuka_lbr_iiwa14_r820_fast_sincos(kuka_lbr_iiwa14_r820_real x, kuka_lbr_iiwa
 }
 #define KUKA_LBR_IIWA14_R820_SINCOS(x, s, c) kuka_lbr_iiwa14_r820_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define KUKA_LBR_IIWA14_R820_SINCOS(x, s, c) (*(s) = KUKA_LBR_IIWA14_R820_SIN(x), *(c) = KUKA_LBR_IIWA14_R820_COS(x))
+#define KUKA_LBR_IIWA14_R820_SINCOS(x, s, c) kuka_lbr_iiwa14_r820_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(KUKA_LBR_IIWA14_R820_FAST_ATAN2)

@@ -77,6 +77,13 @@
 #endif
 #define STAUBLI_TX2_60_TWO_PI STAUBLI_TX2_60_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void staubli_tx2_60_sincos_libm(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c)
+{
+    *s = STAUBLI_TX2_60_SIN(x);
+    *c = STAUBLI_TX2_60_COS(x);
+}
+
 #if defined(STAUBLI_TX2_60_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(STAUBLI_TX2_60_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (staubli_tx2_60_real)NAN)). */
 #ifndef STAUBLI_TX2_60_SINCOS_LARGE
-#define STAUBLI_TX2_60_SINCOS_LARGE(x, s, c) (*(s) = STAUBLI_TX2_60_SIN(x), *(c) = STAUBLI_TX2_60_COS(x))
+#define STAUBLI_TX2_60_SINCOS_LARGE(x, s, c) staubli_tx2_60_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline staubli_tx2_60_real staubli_tx2_60_joint_sin(staubli_tx2_60_real x
 }
 #define STAUBLI_TX2_60_JOINT_SIN(x) staubli_tx2_60_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define STAUBLI_TX2_60_SINCOS(x, s, c) (*(s) = STAUBLI_TX2_60_SIN(x), *(c) = STAUBLI_TX2_60_COS(x))
+#define STAUBLI_TX2_60_SINCOS(x, s, c) staubli_tx2_60_sincos_libm((x), (s), (c))
 #define STAUBLI_TX2_60_JOINT_SIN(x) STAUBLI_TX2_60_SIN(x)
 #endif
 
@@ -2374,8 +2380,10 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const staubli_tx2_60_real w[3] = { STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(0.0), STAUBLI_TX2_60_R(-0.07) };

@@ -71,6 +71,13 @@
 #endif
 #define UFACTORY_XARM6_TWO_PI UFACTORY_XARM6_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void ufactory_xarm6_sincos_libm(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c)
+{
+    *s = UFACTORY_XARM6_SIN(x);
+    *c = UFACTORY_XARM6_COS(x);
+}
+
 #if defined(UFACTORY_XARM6_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM6_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -89,7 +96,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (ufactory_xarm6_real)NAN)). */
 #ifndef UFACTORY_XARM6_SINCOS_LARGE
-#define UFACTORY_XARM6_SINCOS_LARGE(x, s, c) (*(s) = UFACTORY_XARM6_SIN(x), *(c) = UFACTORY_XARM6_COS(x))
+#define UFACTORY_XARM6_SINCOS_LARGE(x, s, c) ufactory_xarm6_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -136,8 +143,7 @@ static inline ufactory_xarm6_real ufactory_xarm6_joint_sin(ufactory_xarm6_real x
 }
 #define UFACTORY_XARM6_JOINT_SIN(x) ufactory_xarm6_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define UFACTORY_XARM6_SINCOS(x, s, c) (*(s) = UFACTORY_XARM6_SIN(x), *(c) = UFACTORY_XARM6_COS(x))
+#define UFACTORY_XARM6_SINCOS(x, s, c) ufactory_xarm6_sincos_libm((x), (s), (c))
 #define UFACTORY_XARM6_JOINT_SIN(x) UFACTORY_XARM6_SIN(x)
 #endif
 

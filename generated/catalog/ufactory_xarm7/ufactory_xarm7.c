@@ -77,6 +77,13 @@
 #endif
 #define UFACTORY_XARM7_TWO_PI UFACTORY_XARM7_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void ufactory_xarm7_sincos_libm(ufactory_xarm7_real x, ufactory_xarm7_real *s, ufactory_xarm7_real *c)
+{
+    *s = UFACTORY_XARM7_SIN(x);
+    *c = UFACTORY_XARM7_COS(x);
+}
+
 #if defined(UFACTORY_XARM7_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM7_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (ufactory_xarm7_real)NAN)). */
 #ifndef UFACTORY_XARM7_SINCOS_LARGE
-#define UFACTORY_XARM7_SINCOS_LARGE(x, s, c) (*(s) = UFACTORY_XARM7_SIN(x), *(c) = UFACTORY_XARM7_COS(x))
+#define UFACTORY_XARM7_SINCOS_LARGE(x, s, c) ufactory_xarm7_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -134,8 +141,7 @@ void ufactory_xarm7_fast_sincos(ufactory_xarm7_real x, ufactory_xarm7_real *s, u
 }
 #define UFACTORY_XARM7_SINCOS(x, s, c) ufactory_xarm7_sincos_poly((x), (s), (c))
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define UFACTORY_XARM7_SINCOS(x, s, c) (*(s) = UFACTORY_XARM7_SIN(x), *(c) = UFACTORY_XARM7_COS(x))
+#define UFACTORY_XARM7_SINCOS(x, s, c) ufactory_xarm7_sincos_libm((x), (s), (c))
 #endif
 
 #if defined(UFACTORY_XARM7_FAST_ATAN2)

@@ -77,6 +77,13 @@
 #endif
 #define UR_UR3_TWO_PI UR_UR3_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void ur_ur3_sincos_libm(ur_ur3_real x, ur_ur3_real *s, ur_ur3_real *c)
+{
+    *s = UR_UR3_SIN(x);
+    *c = UR_UR3_COS(x);
+}
+
 #if defined(UR_UR3_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UR_UR3_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (ur_ur3_real)NAN)). */
 #ifndef UR_UR3_SINCOS_LARGE
-#define UR_UR3_SINCOS_LARGE(x, s, c) (*(s) = UR_UR3_SIN(x), *(c) = UR_UR3_COS(x))
+#define UR_UR3_SINCOS_LARGE(x, s, c) ur_ur3_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline ur_ur3_real ur_ur3_joint_sin(ur_ur3_real x)
 }
 #define UR_UR3_JOINT_SIN(x) ur_ur3_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define UR_UR3_SINCOS(x, s, c) (*(s) = UR_UR3_SIN(x), *(c) = UR_UR3_COS(x))
+#define UR_UR3_SINCOS(x, s, c) ur_ur3_sincos_libm((x), (s), (c))
 #define UR_UR3_JOINT_SIN(x) UR_UR3_SIN(x)
 #endif
 

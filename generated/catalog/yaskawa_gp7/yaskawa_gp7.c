@@ -77,6 +77,13 @@
 #endif
 #define YASKAWA_GP7_TWO_PI YASKAWA_GP7_R(6.283185307179586)
 
+/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
+static inline void yaskawa_gp7_sincos_libm(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp7_real *c)
+{
+    *s = YASKAWA_GP7_SIN(x);
+    *c = YASKAWA_GP7_COS(x);
+}
+
 #if defined(YASKAWA_GP7_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(YASKAWA_GP7_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -95,7 +102,7 @@
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (yaskawa_gp7_real)NAN)). */
 #ifndef YASKAWA_GP7_SINCOS_LARGE
-#define YASKAWA_GP7_SINCOS_LARGE(x, s, c) (*(s) = YASKAWA_GP7_SIN(x), *(c) = YASKAWA_GP7_COS(x))
+#define YASKAWA_GP7_SINCOS_LARGE(x, s, c) yaskawa_gp7_sincos_libm((x), (s), (c))
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -142,8 +149,7 @@ static inline yaskawa_gp7_real yaskawa_gp7_joint_sin(yaskawa_gp7_real x)
 }
 #define YASKAWA_GP7_JOINT_SIN(x) yaskawa_gp7_joint_sin(x)
 #else
-/* Compilers turn the pair into one libm sincos call. */
-#define YASKAWA_GP7_SINCOS(x, s, c) (*(s) = YASKAWA_GP7_SIN(x), *(c) = YASKAWA_GP7_COS(x))
+#define YASKAWA_GP7_SINCOS(x, s, c) yaskawa_gp7_sincos_libm((x), (s), (c))
 #define YASKAWA_GP7_JOINT_SIN(x) YASKAWA_GP7_SIN(x)
 #endif
 
@@ -2464,8 +2470,10 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
     for (r = 0; r < 16; ++r) {
         T06[r] = work[r];
     }
-    for (r = 0; r < 9; ++r) {
-        R06[r] = T06[4 * (r / 3) + r % 3];
+    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
+        R06[3 * r] = T06[4 * r];
+        R06[3 * r + 1] = T06[4 * r + 1];
+        R06[3 * r + 2] = T06[4 * r + 2];
     }
     {   /* the wrist centre: p + R06 6p4 */
         static const yaskawa_gp7_real w[3] = { YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.08) };

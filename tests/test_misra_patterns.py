@@ -1,0 +1,59 @@
+"""MISRA-relevant patterns of the emitted C (issue 19, item 8), over every shipped robot:
+no comma operator in a macro (rule 12.3; the SINCOS macros were the 116 hits of one
+file) and no integer division or remainder in the closed-form IK (a library call on a
+Cortex-M0+). The full rule-by-rule figures (cppcheck's MISRA addon) are
+bench/misra.py's, the deviations docs/misra.md's."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from conftest import SHIPPED, robot_id
+
+DEFINE = re.compile(r"^#define\s+\w+\(([^)]*)\)\s+(.*)$", re.M)
+
+
+def comma_operators(body: str) -> int:
+    """Commas of `body` (C expression text) that are the comma operator: at the top level
+    or inside parentheses that group rather than call (not after an identifier or ')')."""
+    count, stack, previous = 0, [], ""
+    for char in body:
+        if char == "(":
+            stack.append(bool(re.match(r"[\w)\]]", previous)))    # a call's argument list
+        elif char == ")":
+            stack.pop()
+        elif char == "," and not (stack and stack[-1]):
+            count += 1
+        if not char.isspace():
+            previous = char
+    return count
+
+
+def test_the_scanner_tells_the_comma_operator_from_argument_lists():
+    assert comma_operators("(*(s) = sin(x), *(c) = cos(x))") == 1
+    assert comma_operators("f((x), (s), (c))") == 0
+    assert comma_operators("a = b, c") == 1
+    assert comma_operators("g(h(a, b), (c, d))") == 1
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_no_comma_operator_in_a_macro(path, generated):
+    for suffix in (".c", ".h"):
+        text = (generated / path.stem / f"{path.stem}{suffix}").read_text()
+        for match in DEFINE.finditer(text):
+            assert comma_operators(match.group(2)) == 0, match.group(0)
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_no_integer_division_in_the_closed_form_ik(path, generated):
+    text = (generated / path.stem / f"{path.stem}.c").read_text()
+    start = text.find("---- Closed-form inverse kinematics")
+    if start < 0:
+        pytest.skip("no closed form")
+    end = text.find("\n/* ----", start + 1)
+    ik = re.sub(r"/\*.*?\*/", "", text[start:end if end > 0 else len(text)], flags=re.S)
+    assert not re.search(r"[\w)\]]\s*%\s*[\w(]", ik), "a remainder in the IK"
+    # indices are the IK's only integer arithmetic: none divides
+    assert not re.search(r"\[[^\]]*/[^\]]*\]", ik), "an integer division in an index of the IK"
