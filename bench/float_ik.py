@@ -29,10 +29,7 @@ from conftest import CRobot  # noqa: E402
 from dh_reference import Robot  # noqa: E402
 from helpers import CIK, free_joint  # noqa: E402
 from test_jacobian import _singular_configuration  # noqa: E402
-from verify import ik_misses  # noqa: E402
-
-FLAG = {"shoulder": 8, "elbow": 16, "wrist": 32}
-
+from verify import SINGULAR_FLAG as FLAG, ik_misses  # noqa: E402
 
 def _library(robot: str, work: pathlib.Path, defines=()) -> pathlib.Path:
     out = work / f"{robot}_{len(list(work.iterdir()))}.so"

@@ -116,10 +116,6 @@ int main(int argc, char **argv)
 """
 
 
-def _bits(value: float) -> str:
-    return "nan" if math.isnan(value) else value.hex()
-
-
 @pytest.mark.parametrize("arch", ["-m64", "-m32"])
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_fast_sincos_is_defined_for_every_input(precision, arch, generated, tmp_path):

@@ -16,6 +16,7 @@ import pytest
 
 from conftest import ALL_ROBOTS, CRobot, compile_shared, robot_id
 from dh_reference import Robot, evaluate
+from verify import singular_q
 
 SAMPLES = 200
 STEP = 1e-6
@@ -150,40 +151,10 @@ class PythonFactors:
 
 def _singular_configuration(robot, c, index, count, rng):
     """Random q with factor `index` driven to zero along its last joint (bisection)."""
-    joint = None
-    for _ in range(50):
-        q = robot.random_q(rng, 1)[0]
-        factor = lambda x: c.call("singularity_factors", x, count)[index]   # noqa: E731
-        for j in reversed(robot.singular_joints[index]):
-            # Outside the joint limits too: a singularity is a property of the geometry.
-            low, high = (-math.pi, math.pi) if robot.joints[j - 1]["revolute"] else (-2.0, 2.0)
-            grid = np.linspace(low, high, 65)
-            values = []
-            for g in grid:
-                x = q.copy()
-                x[j - 1] = g
-                values.append(factor(x))
-            for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]):
-                if fa == 0 or fa * fb < 0:
-                    joint, lo, hi = j, a, b
-                    break
-            if joint:
-                break
-        if joint:
-            break
-    assert joint, "no sign change found"
-    x = q.copy()
-    for _ in range(200):
-        mid = (lo + hi) / 2
-        x[joint - 1] = lo
-        f_lo = factor(x)
-        x[joint - 1] = mid
-        if f_lo * factor(x) <= 0:
-            hi = mid
-        else:
-            lo = mid
-    x[joint - 1] = (lo + hi) / 2
-    return x
+    q = singular_q(robot, lambda x: c.call("singularity_factors", x, count)[index],
+                   robot.singular_joints[index], rng)
+    assert q is not None, "no sign change found"
+    return q
 
 
 @pytest.mark.parametrize("path", SIX, ids=robot_id)

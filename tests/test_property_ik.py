@@ -32,7 +32,7 @@ from strategies import (budget, free_joint_arms, parallel_axes_arms, planar_arms
                         with_a_zero_as_parameter, with_length_parameters)
 from conftest import CRobot
 from helpers import CIK, CppIK, StructIK, cpp_ik_library, free_joint
-from verify import check_float_ik, ik_misses, reported, singular_qs
+from verify import check_float_ik, ik_misses, reported, singular_q
 
 POSES = 25
 NEWTON_POSES = 2
@@ -170,6 +170,7 @@ def _check_float(built, robot, free, rng):
         for index, factor in enumerate(factors):
             def value(x, index=index):
                 return double.call("singularity_factors", x, len(factors))[index]
-            qs += singular_qs(robot, value, factor["joints"], rng, FLOAT_SINGULAR)
+            found = (singular_q(robot, value, factor["joints"], rng, tries=3) for _ in range(FLOAT_SINGULAR))
+            qs += [q for q in found if q is not None]
     check_float_ik(robot, [single], qs, free=free,
                    double=CIK(built.library(), built.name, robot.ndof, free=free))

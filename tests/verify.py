@@ -200,8 +200,10 @@ def check_float_ik(robot: Robot, solvers, qs, kind: str | None = None, share: fl
     for q in qs:
         T = robot.fk(q).astype(np.float32).astype(float)
         given = () if free is None else (q[free],)
+        first = None
         for solver in solvers:
             sols = solver.ik(T, *given)
+            first = sols if first is None else first
             if not sols and double is not None and _on_the_boundary(robot, double, T, given, rng):
                 continue
             assert sols, f"{robot.name}: the reachable pose fk({q.tolist()}) has no solution in float"
@@ -210,42 +212,39 @@ def check_float_ik(robot: Robot, solvers, qs, kind: str | None = None, share: fl
             assert miss < FLOAT_IK_BOUND, (q.tolist(), miss)
             assert solver.nearest(T, q)[0] >= 0
         if kind is not None:
-            flagged += any(f & SINGULAR_FLAG[kind] for _, f in solvers[0].ik(T, *given))
+            flagged += any(f & SINGULAR_FLAG[kind] for _, f in first)
     if kind is not None:
         assert flagged >= share * len(qs), f"{kind} flagged at {flagged} of {len(qs)} poses"
 
 
-def singular_qs(robot: Robot, factors, joints, rng, count: int) -> list:
-    """Up to `count` q with `factors(q)` (a function of q) driven to zero along one of
-    `joints` (1-based) by bisection from a grid's sign change (revolute joints over
-    (-pi, pi], prismatic over [-2, 2]); fewer where no sign change is found."""
-    out = []
-    for _ in range(3 * count):
+def singular_q(robot: Robot, factor, joints, rng, tries: int = 50):
+    """A random q with factor(q) driven to zero along one of `joints` (1-based, the
+    last first) by bisection from a grid's sign change (revolute joints over
+    (-pi, pi], prismatic over [-2, 2], outside the limits too: a singularity is a
+    property of the geometry); None where `tries` draws of q show no sign change."""
+    for _ in range(tries):
         q = robot.random_q(rng, 1)[0]
         for j in reversed(joints):
-            revolute = robot.joints[j - 1]["revolute"]
-            grid = np.linspace(-math.pi, math.pi, 65) if revolute else np.linspace(-2.0, 2.0, 65)
+            low, high = (-math.pi, math.pi) if robot.joints[j - 1]["revolute"] else (-2.0, 2.0)
+            grid = np.linspace(low, high, 65)
 
             def at(v, j=j):
                 x = q.copy()
                 x[j - 1] = v
-                return factors(x)
+                return factor(x)
             values = [at(g) for g in grid]
             cell = next(((a, b, fa) for a, b, fa, fb in zip(grid, grid[1:], values, values[1:])
-                         if fa * fb <= 0), None)
+                         if fa == 0 or fa * fb < 0), None)
             if cell is None:
                 continue
             lo, hi, flo = cell
-            for _ in range(100):
+            for _ in range(200):
                 mid = (lo + hi) / 2
                 fm = at(mid)
                 lo, hi, flo = (lo, mid, flo) if flo * fm <= 0 else (mid, hi, fm)
             q[j - 1] = (lo + hi) / 2
-            out.append(q)
-            break
-        if len(out) == count:
-            break
-    return out
+            return q
+    return None
 
 
 def _given(module, q) -> tuple:
