@@ -222,8 +222,9 @@ def test_clik_converges_to_a_reachable_pose(path, python_module, c_library):
 
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
 def test_clik_step_refuses_bad_input(path, python_module, c_library):
-    """NaN in Td or q, an unknown kind, a singular orientation error: a negative status
-    and q_next = q in C; an exception in Python."""
+    """NaN in Td: NONFINITE (-2) and q_next NaN in C, NonFiniteInput in Python; an
+    unknown kind (-1) or a singular orientation error (-3): q_next = q in C, an
+    exception in Python."""
     robot, module = Robot(path), python_module(path.stem)
     step = CClik(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
     q = robot.random_q(np.random.default_rng(3), 1)[0]
@@ -231,8 +232,8 @@ def test_clik_step_refuses_bad_input(path, python_module, c_library):
     bad = Td.copy()
     bad[0, 3] = np.nan
     status, q_next = step(q, bad, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "quat")
-    assert status == -1 and np.array_equal(q_next, q)
-    with pytest.raises(np.linalg.LinAlgError):
+    assert status == -2 and np.isnan(q_next).all()
+    with pytest.raises(module.NonFiniteInput):
         module.clik_step(q, bad, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "quat")
     status, q_next = step(q, Td, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "quat")
     assert status in (0, 1)
@@ -248,12 +249,12 @@ def test_clik_step_refuses_bad_input(path, python_module, c_library):
     # the singularity is of the error between Td and fk(q): give Td = fk(q) turned
     status, q_next = step(q, turned, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "axis_angle")
     e, L = module.orientation_error_axis_angle(turned, Te)
-    assert abs(np.linalg.det(L)) < 1e-12 and status == -2 and np.array_equal(q_next, q)
+    assert abs(np.linalg.det(L)) < 1e-12 and status == -3 and np.array_equal(q_next, q)
     with pytest.raises(np.linalg.LinAlgError):
         module.clik_step(q, turned, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "axis_angle")
     pitched = Td.copy()
     pitched[:3, :3] = Td[:3, :3] @ rot_y(math.pi / 2)
-    assert step(q, pitched, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "euler_alt")[0] == -2
+    assert step(q, pitched, np.zeros(6), 1.0, 1.0, 0.01, "dls", 0.1, "euler_alt")[0] == -3
 
 
 class CIk:

@@ -43,13 +43,18 @@ def _solvers(path, python_module, c_library, cpp_library):
     def python(q, v, damping):
         try:
             return module.dls(q, v, damping)
+        except module.NonFiniteInput:
+            return "nonfinite"
         except np.linalg.LinAlgError:
             return None
 
     def compiled(lib, name):
         def solve(q, v, damping):
             status, out = _call(lib, name, q, v, damping)
-            assert status in (0, 1, -1)     # 1: scaled to the speed limits
+            assert status in (0, 1, -1, -2)     # 1: scaled to the speed limits; -2 C's NONFINITE
+            if status == -2 or (status == -1 and np.isnan(out).all()):    # C; the C++ shim's -1
+                assert not all(np.isfinite(np.atleast_1d(a)).all() for a in (q, v, damping)), "NaN for finite input"
+                return "nonfinite"
             if status < 0:
                 assert np.all(out == 0), "qdot is zero on failure"
                 return None
@@ -122,4 +127,4 @@ def test_dls_refuses_non_finite_input(path, python_module, c_library, cpp_librar
     for q, v, damping in ((np.full(n, np.nan), good_v, 0.1), (good_q, np.full(6, np.nan), 0.1),
                           (good_q, np.full(6, np.inf), 0.1), (good_q, good_v, np.nan)):
         for name, solve in _solvers(path, python_module, c_library, cpp_library):
-            assert solve(q, v, damping) is None, name
+            assert isinstance(solve(q, v, damping), str), name    # C NONFINITE, qdot NaN; Python NonFiniteInput

@@ -13,7 +13,9 @@ them as its in-limit turn nearest 0, a multi-start Newton solver written in the
 tests finds no solution the IK missed, and ik_nearest(fk(q), q) returns q. The C
 built in float solves the same poses rounded to float, and poses bisected onto each
 singular set the JSON lists, within verify.FLOAT_IK_BOUND (none only where a pose
-within float's rounding has none in double).
+within float's rounding has none in double). A NaN or infinite entry of T (or
+q_ref, q_free) gives NONFINITE and NaN solutions in C (double and float) and
+NonFiniteInput in Python.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import numpy as np
 from hypothesis import given, note
 
 import newton
+import nonfinite
 from dh_reference import Robot
 from generator import pipeline
 from robotgen import generate
@@ -157,6 +160,19 @@ def _check_drawn(text, tmp_path_factory, kind):
                 assert min(_wrapped_gap(found, s) for s in sols) < 1e-6, \
                     f"Newton found {found}, which the IK missed"
     _check_float(built, robot, free, rng)
+    _check_nonfinite(built, robot)
+
+
+def _check_nonfinite(built, robot):
+    """The non-finite policy (tests/nonfinite.py) for the arm's closed-form IK: the C
+    in double and float, and the Python."""
+    header = built.files[f"{built.name}.h"]
+    names = {f.name for f in nonfinite.parse(header, built.name, robot.ndof)
+             if f.name.startswith("ik") and f.name not in ("ik_numeric", "ik_options_default")}
+    assert names, "no closed-form IK to check"
+    for defines, real in (((), np.float64), (("KINEGEN_USE_FLOAT",), np.float32)):
+        nonfinite.check_library(built.library(defines), header, built.name, robot, real, names=names)
+    nonfinite.check_python(built.module(), header, built.name, robot, names=names)
 
 
 def _check_float(built, robot, free, rng):

@@ -4,7 +4,8 @@ Each drawn robot (tests/strategies.py) is generated in process, its C compiled
 under the strict flags in double and float (the first drawn robots' C++ header
 too), its Python imported, and every
 function checked at random configurations against the NumPy DH product and
-geometric Jacobian, numpy.linalg and finite differences (tests/verify.py); the
+geometric Jacobian, numpy.linalg and finite differences (tests/verify.py), and
+the non-finite policy (tests/nonfinite.py) in C and Python; the
 report's det J and FK are read back, and no entry may keep a sum that
 c^2 + s^2 = 1 would shorten. Derandomised, with a fixed budget; run thousands
 with KINEGEN_PROPERTY_EXAMPLES=2000.
@@ -18,6 +19,7 @@ import itertools
 import numpy as np
 from hypothesis import given, note
 
+import nonfinite
 import verify
 from dh_reference import Robot
 from helpers import assert_cpp_matches_c, cpp_function_library, declarations
@@ -69,6 +71,8 @@ def test_every_function_of_a_drawn_robot(drawn, tmp_path_factory):
     for precision, defines in (("double", ()), ("float", ("KINEGEN_USE_FLOAT",))):
         verify.check_c(built.library(defines), header, built.name, module, robot, qs, precision,
                        built.meta)
+    nonfinite.check_library(built.library(), header, built.name, robot, np.float64, seed=len(text))
+    nonfinite.check_python(module, header, built.name, robot, seed=len(text))
     if next(_cpp_counter) < CPP_ROBOTS:      # the C++ header: every function and dls as the C
         decls = declarations(header, built.name)
         cpp = ctypes.CDLL(str(cpp_function_library({built.out: decls}, "double", built.out / "cpp.so")))

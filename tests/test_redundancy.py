@@ -128,7 +128,8 @@ def test_nullspace_term_is_eq_19_79(path, python_module, c_library):
             assert np.abs(motion - want).max() <= 1e-9 * (1 + np.abs(g).max())
     q = robot.random_q(rng, 1)[0]
     q[0] = np.nan
-    assert c.dls_nullspace(q, np.ones(6), 0.1, np.zeros(robot.ndof))[0] == -1
+    status, qdot = c.dls_nullspace(q, np.ones(6), 0.1, np.zeros(robot.ndof))
+    assert status == -2 and np.isnan(qdot).all()       # <ROBOT>_NONFINITE
 
 
 def test_cpp_redundancy_matches_c(cpp_differential, c_library):

@@ -134,7 +134,7 @@ def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
     """damping^2 = 0 where sigma_min >= eps, else (1 - (sigma_min / eps)^2) damping_max^2,
     sigma_min from the SVD (to sigma_min's own accuracy, _damping_tolerance); qdot the
     damped formula on the oracle's J at the damping returned (1e-8); a non-finite q
-    gives -1 (C) and NaN LinAlgError (Python)."""
+    gives NONFINITE and NaN (C) and NonFiniteInput (Python)."""
     robot, module = Robot(path), python_module(path.stem)
     c = CSigma(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(1992)
@@ -159,9 +159,10 @@ def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
     q = robot.random_q(rng, 1)[0]
     for bad in (np.inf, np.nan):
         q[1] = bad
-        assert c.dls_variable(q, np.ones(6), 0.1, 0.2)[0] == -1
-    with pytest.raises(np.linalg.LinAlgError):       # (math.cos(inf) raises ValueError first)
-        module.dls_variable(q, np.ones(6), 0.1, 0.2)
+        status, qdot, damping = c.dls_variable(q, np.ones(6), 0.1, 0.2)
+        assert status == -2 and np.isnan(qdot).all() and math.isnan(damping)
+        with pytest.raises(module.NonFiniteInput):
+            module.dls_variable(q, np.ones(6), 0.1, 0.2)
 
 
 def test_cpp_sigma_matches_c(cpp_differential, c_library):

@@ -262,13 +262,17 @@ def test_tasks_refuse_non_finite_input(path, python_module, c_library):
     for bad_q, bad_v, W in ((np.full(n, np.nan), v, None), (q, np.full(6, np.inf), None),
                             (q, v, np.full((6, 6), np.nan))):
         status, out = c.dls_task(bad_q, bad_v, ALL, W, 0.1)
-        assert status == -1 and np.all(out == 0)
-        with pytest.raises(np.linalg.LinAlgError):
+        assert status == -2 and np.isnan(out).all()        # <ROBOT>_NONFINITE
+        with pytest.raises(module.NonFiniteInput):
             module.dls_task(bad_q, bad_v, ALL, W, 0.1)
     status, out = c.dls_priority(np.full(n, np.nan), v, POSITION, ORIENTATION, 0.1)
-    assert status == -1 and np.all(out == 0)
-    with pytest.raises(np.linalg.LinAlgError):
+    assert status == -2 and np.isnan(out).all()
+    with pytest.raises(module.NonFiniteInput):
         module.dls_priority(np.full(n, np.nan), v, damping=0.1)
+    masked = np.array([1.0, 1.0, 1.0, np.nan, np.nan, np.nan])     # rows outside `rows` are not read
+    status, out = c.dls_task(q, masked, POSITION, None, 0.1)
+    assert status in (0, 1) and np.isfinite(out).all()
+    assert np.isfinite(module.dls_task(q, masked, POSITION, None, 0.1)).all()
     if c.weight is not None:
         assert math.isnan(c.wrist_weight(q, math.nan, 0.1, 0.2)[0])
         assert math.isnan(module.wrist_weight(q, math.nan, 0.1, 0.2)[1])

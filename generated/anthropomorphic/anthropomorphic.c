@@ -77,6 +77,29 @@
 #endif
 #define ANTHROPOMORPHIC_TWO_PI ANTHROPOMORPHIC_R(6.283185307179586)
 
+/* The non-finite policy (see anthropomorphic.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int anthropomorphic_finite(const anthropomorphic_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int anthropomorphic_nonfinite(anthropomorphic_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (anthropomorphic_real)NAN;
+    }
+    return ANTHROPOMORPHIC_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void anthropomorphic_sincos_libm(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c)
 {
@@ -863,12 +886,16 @@ void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthro
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < ANTHROPOMORPHIC_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * ANTHROPOMORPHIC_NONFINITE (Ja NaN) for a non-finite q. */
 int anthropomorphic_jacobian_analytical(const anthropomorphic_real q[6], anthropomorphic_real Ja[36])
 {
     anthropomorphic_real T[16];
     anthropomorphic_real cb, sa, ca, sb;
     int k;
+    if (!anthropomorphic_finite(q, 6)) {
+        return anthropomorphic_nonfinite(Ja, 36);
+    }
     anthropomorphic_fk(q, T);
     anthropomorphic_jacobian(q, Ja);
     cb = ANTHROPOMORPHIC_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -905,7 +932,7 @@ static anthropomorphic_real anthropomorphic_wrap(anthropomorphic_real x)
     return x;
 }
 
-void anthropomorphic_rot_to_quat(const anthropomorphic_real R[9], anthropomorphic_real quat[4])
+int anthropomorphic_rot_to_quat(const anthropomorphic_real R[9], anthropomorphic_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -914,6 +941,9 @@ void anthropomorphic_rot_to_quat(const anthropomorphic_real R[9], anthropomorphi
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const anthropomorphic_real tr = R[0] + R[4] + R[8];
     anthropomorphic_real w, x, y, z, f;
+    if (!anthropomorphic_finite(R, 9)) {
+        return anthropomorphic_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = ANTHROPOMORPHIC_R(0.5) * ANTHROPOMORPHIC_SQRT(1 + tr);
         f = ANTHROPOMORPHIC_R(0.25) / w;
@@ -949,14 +979,18 @@ void anthropomorphic_rot_to_quat(const anthropomorphic_real R[9], anthropomorphi
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void anthropomorphic_quat_to_rot(const anthropomorphic_real quat[4], anthropomorphic_real R[9])
+int anthropomorphic_quat_to_rot(const anthropomorphic_real quat[4], anthropomorphic_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const anthropomorphic_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const anthropomorphic_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!anthropomorphic_finite(quat, 4)) {
+        return anthropomorphic_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -966,6 +1000,7 @@ void anthropomorphic_quat_to_rot(const anthropomorphic_real quat[4], anthropomor
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int anthropomorphic_rot_to_euler(const anthropomorphic_real R[9], anthropomorphic_real phi[3], anthropomorphic_real phi_alt[3])
@@ -973,6 +1008,10 @@ int anthropomorphic_rot_to_euler(const anthropomorphic_real R[9], anthropomorphi
     const anthropomorphic_real cb = ANTHROPOMORPHIC_SQRT(R[0] * R[0] + R[1] * R[1]);
     const anthropomorphic_real beta = ANTHROPOMORPHIC_ATAN2(R[2], cb);
     anthropomorphic_real alpha, gamma, e;
+    if (!anthropomorphic_finite(R, 9)) {
+        (void)anthropomorphic_nonfinite(phi_alt, 3);
+        return anthropomorphic_nonfinite(phi, 3);
+    }
     if (cb < ANTHROPOMORPHIC_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1006,11 +1045,14 @@ int anthropomorphic_rot_to_euler(const anthropomorphic_real R[9], anthropomorphi
     return 0;
 }
 
-void anthropomorphic_euler_to_rot(const anthropomorphic_real phi[3], anthropomorphic_real R[9])
+int anthropomorphic_euler_to_rot(const anthropomorphic_real phi[3], anthropomorphic_real R[9])
 {
     const anthropomorphic_real ca = ANTHROPOMORPHIC_COS(phi[0]), sa = ANTHROPOMORPHIC_SIN(phi[0]);
     const anthropomorphic_real cb = ANTHROPOMORPHIC_COS(phi[1]), sb = ANTHROPOMORPHIC_SIN(phi[1]);
     const anthropomorphic_real cg = ANTHROPOMORPHIC_COS(phi[2]), sg = ANTHROPOMORPHIC_SIN(phi[2]);
+    if (!anthropomorphic_finite(phi, 3)) {
+        return anthropomorphic_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1021,6 +1063,7 @@ void anthropomorphic_euler_to_rot(const anthropomorphic_real phi[3], anthropomor
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int anthropomorphic_rot_to_rpy(const anthropomorphic_real R[9], anthropomorphic_real rpy[3], anthropomorphic_real rpy_alt[3])
@@ -1037,11 +1080,14 @@ int anthropomorphic_rot_to_rpy(const anthropomorphic_real R[9], anthropomorphic_
     return degenerate;
 }
 
-void anthropomorphic_rpy_to_rot(const anthropomorphic_real rpy[3], anthropomorphic_real R[9])
+int anthropomorphic_rpy_to_rot(const anthropomorphic_real rpy[3], anthropomorphic_real R[9])
 {
     const anthropomorphic_real cr = ANTHROPOMORPHIC_COS(rpy[0]), sr = ANTHROPOMORPHIC_SIN(rpy[0]);
     const anthropomorphic_real cp = ANTHROPOMORPHIC_COS(rpy[1]), sp = ANTHROPOMORPHIC_SIN(rpy[1]);
     const anthropomorphic_real cy = ANTHROPOMORPHIC_COS(rpy[2]), sy = ANTHROPOMORPHIC_SIN(rpy[2]);
+    if (!anthropomorphic_finite(rpy, 3)) {
+        return anthropomorphic_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1052,6 +1098,7 @@ void anthropomorphic_rpy_to_rot(const anthropomorphic_real rpy[3], anthropomorph
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int anthropomorphic_rot_to_axis_angle(const anthropomorphic_real R[9], anthropomorphic_real axis[3], anthropomorphic_real *theta)
@@ -1059,10 +1106,13 @@ int anthropomorphic_rot_to_axis_angle(const anthropomorphic_real R[9], anthropom
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     anthropomorphic_real quat[4], n;
-    anthropomorphic_rot_to_quat(R, quat);
+    if (anthropomorphic_rot_to_quat(R, quat) != 0) {
+        *theta = (anthropomorphic_real)NAN;
+        return anthropomorphic_nonfinite(axis, 3);
+    }
     n = ANTHROPOMORPHIC_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ANTHROPOMORPHIC_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1074,7 +1124,7 @@ int anthropomorphic_rot_to_axis_angle(const anthropomorphic_real R[9], anthropom
     return 0;
 }
 
-void anthropomorphic_axis_angle_to_rot(const anthropomorphic_real axis[3], anthropomorphic_real theta, anthropomorphic_real R[9])
+int anthropomorphic_axis_angle_to_rot(const anthropomorphic_real axis[3], anthropomorphic_real theta, anthropomorphic_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const anthropomorphic_real n = ANTHROPOMORPHIC_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1082,6 +1132,9 @@ void anthropomorphic_axis_angle_to_rot(const anthropomorphic_real axis[3], anthr
     const anthropomorphic_real c = n > 0 ? ANTHROPOMORPHIC_COS(theta) : 1, s = n > 0 ? ANTHROPOMORPHIC_SIN(theta) : 0;
     const anthropomorphic_real v = 1 - c;
     const anthropomorphic_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!anthropomorphic_finite(axis, 3) || !anthropomorphic_finite(&theta, 1)) {
+        return anthropomorphic_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1091,6 +1144,7 @@ void anthropomorphic_axis_angle_to_rot(const anthropomorphic_real axis[3], anthr
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void anthropomorphic_pose_of(const anthropomorphic_real T[16], anthropomorphic_real p[3], anthropomorphic_real R[9])
@@ -1109,12 +1163,16 @@ void anthropomorphic_fk_quat(const anthropomorphic_real q[6], anthropomorphic_re
     anthropomorphic_real T[16], R[9];
     anthropomorphic_fk(q, T);
     anthropomorphic_pose_of(T, p, R);
-    anthropomorphic_rot_to_quat(R, quat);
+    (void)anthropomorphic_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int anthropomorphic_fk_euler(const anthropomorphic_real q[6], anthropomorphic_real p[3], anthropomorphic_real phi[3])
 {
     anthropomorphic_real T[16], R[9], phi_alt[3];
+    if (!anthropomorphic_finite(q, 6)) {
+        (void)anthropomorphic_nonfinite(p, 3);
+        return anthropomorphic_nonfinite(phi, 3);
+    }
     anthropomorphic_fk(q, T);
     anthropomorphic_pose_of(T, p, R);
     return anthropomorphic_rot_to_euler(R, phi, phi_alt);
@@ -1202,6 +1260,18 @@ static void anthropomorphic_gram_rows(const anthropomorphic_real J[36], unsigned
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int anthropomorphic_finite_rows(const anthropomorphic_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1231,7 +1301,7 @@ static int anthropomorphic_finish(anthropomorphic_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(ANTHROPOMORPHIC_FABS(qdot[j]) <= ANTHROPOMORPHIC_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(ANTHROPOMORPHIC_FABS(qdot[j]) <= ANTHROPOMORPHIC_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1244,6 +1314,9 @@ static int anthropomorphic_finish(anthropomorphic_real qdot[6], int status)
 int anthropomorphic_dls(const anthropomorphic_real q[6], const anthropomorphic_real v[6], anthropomorphic_real damping, anthropomorphic_real qdot[6])
 {
     anthropomorphic_real J[36];
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(v, 6) || !anthropomorphic_finite(&damping, 1)) {
+        return anthropomorphic_nonfinite(qdot, 6);
+    }
     anthropomorphic_jacobian(q, J);
     return anthropomorphic_finish(qdot, anthropomorphic_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1254,6 +1327,10 @@ int anthropomorphic_dls_task(const anthropomorphic_real q[6], const anthropomorp
 {
     anthropomorphic_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite_rows(v, rows) || (W && !anthropomorphic_finite(W, 36)) ||
+        !anthropomorphic_finite(&damping, 1)) {
+        return anthropomorphic_nonfinite(qdot, 6);
+    }
     anthropomorphic_jacobian(q, J);
     if (!W) {
         return anthropomorphic_finish(qdot, anthropomorphic_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1279,6 +1356,9 @@ int anthropomorphic_dls_priority(const anthropomorphic_real q[6], const anthropo
     anthropomorphic_real J[36], u[6], qdot2[6];
     const anthropomorphic_real d2 = damping * damping;
     int i, j, status;
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite_rows(v, rows1 | rows2) || !anthropomorphic_finite(&damping, 1)) {
+        return anthropomorphic_nonfinite(qdot, 6);
+    }
     anthropomorphic_jacobian(q, J);
     status = anthropomorphic_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1300,7 +1380,12 @@ int anthropomorphic_dls_priority(const anthropomorphic_real q[6], const anthropo
 anthropomorphic_real anthropomorphic_wrist_weight(const anthropomorphic_real q[6], anthropomorphic_real sigma, anthropomorphic_real eps, anthropomorphic_real w_min, anthropomorphic_real W[36])
 {
     anthropomorphic_real J[36], u[3], norm, w = 1;
+    const anthropomorphic_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(given, 3)) {
+        (void)anthropomorphic_nonfinite(W, 36);
+        return (anthropomorphic_real)NAN;
+    }
     anthropomorphic_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1314,8 +1399,6 @@ anthropomorphic_real anthropomorphic_wrist_weight(const anthropomorphic_real q[6
     if (sigma < eps) {                      /* eq. 19.106 */
         const anthropomorphic_real r = sigma / eps;
         w = 1 - (1 - w_min) * ANTHROPOMORPHIC_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1344,6 +1427,9 @@ anthropomorphic_real anthropomorphic_sigma_min(const anthropomorphic_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     anthropomorphic_real G[36], smallest;
     int sweep, i, j, r;
+    if (!anthropomorphic_finite(q, 6)) {
+        return (anthropomorphic_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     anthropomorphic_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         anthropomorphic_real off = 0, diag = 0;
@@ -1409,6 +1495,9 @@ anthropomorphic_real anthropomorphic_sigma_min_estimate(const anthropomorphic_re
     anthropomorphic_real w2[6], norm2 = 0, dot = 0;
     const anthropomorphic_real d2 = damping * damping;
     int i;
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(&damping, 1)) {
+        return (anthropomorphic_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     anthropomorphic_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1467,20 +1556,20 @@ anthropomorphic_real anthropomorphic_sigma_min_estimate(const anthropomorphic_re
 int anthropomorphic_dls_variable(const anthropomorphic_real q[6], const anthropomorphic_real v[6], anthropomorphic_real eps, anthropomorphic_real damping_max, anthropomorphic_real qdot[6], anthropomorphic_real *damping)
 {
     const anthropomorphic_real sigma = anthropomorphic_sigma_min(q);
+    const anthropomorphic_real given[2] = { eps, damping_max };
     anthropomorphic_real d = 0;
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(v, 6) || !anthropomorphic_finite(given, 2)) {
+        if (damping) {
+            *damping = (anthropomorphic_real)NAN;
+        }
+        return anthropomorphic_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const anthropomorphic_real r = sigma / eps;
         d = damping_max * ANTHROPOMORPHIC_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return anthropomorphic_dls(q, v, d, qdot);
 }
@@ -1527,8 +1616,11 @@ static void anthropomorphic_rotation_of(const anthropomorphic_real T[16], anthro
 int anthropomorphic_orientation_error_euler(const anthropomorphic_real Rd[9], const anthropomorphic_real Re[9], anthropomorphic_real e[3])
 {
     anthropomorphic_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = anthropomorphic_rot_to_euler(Rd, pd, alt) | anthropomorphic_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!anthropomorphic_finite(Rd, 9) || !anthropomorphic_finite(Re, 9)) {
+        return anthropomorphic_nonfinite(e, 3);
+    }
+    singular = anthropomorphic_rot_to_euler(Rd, pd, alt) | anthropomorphic_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = anthropomorphic_wrap(pd[i] - pe[i]);
     }
@@ -1539,6 +1631,9 @@ int anthropomorphic_orientation_error_euler_alt(const anthropomorphic_real Rd[9]
 {
     anthropomorphic_real M[9], alt[3];
     int i, j;
+    if (!anthropomorphic_finite(Rd, 9) || !anthropomorphic_finite(Re, 9)) {
+        return anthropomorphic_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1579,8 +1674,8 @@ void anthropomorphic_orientation_error_axis_angle(const anthropomorphic_real Rd[
 void anthropomorphic_orientation_error_quat(const anthropomorphic_real Rd[9], const anthropomorphic_real Re[9], anthropomorphic_real e[3])
 {
     anthropomorphic_real qd[4], qe[4];
-    anthropomorphic_rot_to_quat(Rd, qd);
-    anthropomorphic_rot_to_quat(Re, qe);
+    (void)anthropomorphic_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)anthropomorphic_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     anthropomorphic_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1634,7 +1729,7 @@ static void anthropomorphic_euler_t_inverse(const anthropomorphic_real phi[3], c
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int anthropomorphic_resolved_twist(const anthropomorphic_real Td[16], const anthropomorphic_real Te[16], const anthropomorphic_real vd[6],
                                    anthropomorphic_real Kp, anthropomorphic_real Ko, int orient_error, anthropomorphic_real v[6])
@@ -1649,19 +1744,19 @@ static int anthropomorphic_resolved_twist(const anthropomorphic_real Td[16], con
     switch (orient_error) {
     case ANTHROPOMORPHIC_ORIENT_EULER:
         if (anthropomorphic_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        anthropomorphic_rot_to_euler(Rd, phi, alt);
+        (void)anthropomorphic_rot_to_euler(Rd, phi, alt);
         anthropomorphic_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        anthropomorphic_rot_to_euler(Re, phi, alt);
+        (void)anthropomorphic_rot_to_euler(Re, phi, alt);
         anthropomorphic_euler_t(phi, x, v + 3);
         return 0;
     case ANTHROPOMORPHIC_ORIENT_EULER_ALT:
         if (anthropomorphic_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1676,7 +1771,7 @@ static int anthropomorphic_resolved_twist(const anthropomorphic_real Td[16], con
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return anthropomorphic_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return anthropomorphic_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case ANTHROPOMORPHIC_ORIENT_QUAT:
         anthropomorphic_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1693,6 +1788,11 @@ int anthropomorphic_clik_step(const anthropomorphic_real q[6], const anthropomor
     anthropomorphic_real Te[16], J[36], v[6], qdot[6];
     anthropomorphic_real det;
     int i, j, status;
+    const anthropomorphic_real gains[4] = { Kp, Ko, dt, damping };
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(Td, 16) || !anthropomorphic_finite(vd, 6) ||
+        !anthropomorphic_finite(gains, 4)) {
+        return anthropomorphic_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1718,7 +1818,7 @@ int anthropomorphic_clik_step(const anthropomorphic_real q[6], const anthropomor
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(ANTHROPOMORPHIC_FABS(q_next[j]) <= ANTHROPOMORPHIC_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1832,24 +1932,17 @@ int anthropomorphic_ik_numeric(const anthropomorphic_real T[16], const anthropom
     anthropomorphic_ik_options o;
     anthropomorphic_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     anthropomorphic_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         anthropomorphic_ik_options_default(&o);
     }
+    if (!anthropomorphic_finite(T, 16) || (q0 && !anthropomorphic_finite(q0, 6))) {
+        return anthropomorphic_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(ANTHROPOMORPHIC_FABS(T[i]) <= ANTHROPOMORPHIC_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(ANTHROPOMORPHIC_FABS(q0[j]) <= ANTHROPOMORPHIC_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -1933,6 +2026,10 @@ int anthropomorphic_dls_nullspace(const anthropomorphic_real q[6], const anthrop
 {
     anthropomorphic_real J[36], u[6];
     int i, j, status;
+    if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(v, 6) || !anthropomorphic_finite(&damping, 1) ||
+        !anthropomorphic_finite(qdot0, 6)) {
+        return anthropomorphic_nonfinite(qdot, 6);
+    }
     anthropomorphic_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2002,6 +2099,9 @@ int anthropomorphic_manipulability_gradient(const anthropomorphic_real q[6], ant
 {
     anthropomorphic_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!anthropomorphic_finite(q, 6)) {
+        return anthropomorphic_nonfinite(g, 6);
+    }
     anthropomorphic_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2256,6 +2356,9 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     const anthropomorphic_real tol = ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_SCALE, tol2 = tol * ANTHROPOMORPHIC_IK_SCALE;  /* length, length^2 */
     anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
+    if (!anthropomorphic_finite(T, 16)) {
+        return anthropomorphic_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2402,7 +2505,11 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
 int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropomorphic_real q_ref[6], anthropomorphic_real q[6])
 {
     anthropomorphic_real sols[48], best = 0;
-    int flags[8], n = anthropomorphic_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!anthropomorphic_finite(T, 16) || !anthropomorphic_finite(q_ref, 6)) {
+        return anthropomorphic_nonfinite(q, 6);
+    }
+    n = anthropomorphic_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             anthropomorphic_real dist = 0;

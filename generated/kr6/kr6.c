@@ -77,6 +77,29 @@
 #endif
 #define KR6_TWO_PI KR6_R(6.283185307179586)
 
+/* The non-finite policy (see kr6.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int kr6_finite(const kr6_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int kr6_nonfinite(kr6_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (kr6_real)NAN;
+    }
+    return KR6_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void kr6_sincos_libm(kr6_real x, kr6_real *s, kr6_real *c)
 {
@@ -997,12 +1020,16 @@ void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3])
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < KR6_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * KR6_NONFINITE (Ja NaN) for a non-finite q. */
 int kr6_jacobian_analytical(const kr6_real q[6], kr6_real Ja[36])
 {
     kr6_real T[16];
     kr6_real cb, sa, ca, sb;
     int k;
+    if (!kr6_finite(q, 6)) {
+        return kr6_nonfinite(Ja, 36);
+    }
     kr6_fk(q, T);
     kr6_jacobian(q, Ja);
     cb = KR6_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1039,7 +1066,7 @@ static kr6_real kr6_wrap(kr6_real x)
     return x;
 }
 
-void kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4])
+int kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1048,6 +1075,9 @@ void kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const kr6_real tr = R[0] + R[4] + R[8];
     kr6_real w, x, y, z, f;
+    if (!kr6_finite(R, 9)) {
+        return kr6_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = KR6_R(0.5) * KR6_SQRT(1 + tr);
         f = KR6_R(0.25) / w;
@@ -1083,14 +1113,18 @@ void kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9])
+int kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const kr6_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const kr6_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!kr6_finite(quat, 4)) {
+        return kr6_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1100,6 +1134,7 @@ void kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int kr6_rot_to_euler(const kr6_real R[9], kr6_real phi[3], kr6_real phi_alt[3])
@@ -1107,6 +1142,10 @@ int kr6_rot_to_euler(const kr6_real R[9], kr6_real phi[3], kr6_real phi_alt[3])
     const kr6_real cb = KR6_SQRT(R[0] * R[0] + R[1] * R[1]);
     const kr6_real beta = KR6_ATAN2(R[2], cb);
     kr6_real alpha, gamma, e;
+    if (!kr6_finite(R, 9)) {
+        (void)kr6_nonfinite(phi_alt, 3);
+        return kr6_nonfinite(phi, 3);
+    }
     if (cb < KR6_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1140,11 +1179,14 @@ int kr6_rot_to_euler(const kr6_real R[9], kr6_real phi[3], kr6_real phi_alt[3])
     return 0;
 }
 
-void kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9])
+int kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9])
 {
     const kr6_real ca = KR6_COS(phi[0]), sa = KR6_SIN(phi[0]);
     const kr6_real cb = KR6_COS(phi[1]), sb = KR6_SIN(phi[1]);
     const kr6_real cg = KR6_COS(phi[2]), sg = KR6_SIN(phi[2]);
+    if (!kr6_finite(phi, 3)) {
+        return kr6_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1155,6 +1197,7 @@ void kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int kr6_rot_to_rpy(const kr6_real R[9], kr6_real rpy[3], kr6_real rpy_alt[3])
@@ -1171,11 +1214,14 @@ int kr6_rot_to_rpy(const kr6_real R[9], kr6_real rpy[3], kr6_real rpy_alt[3])
     return degenerate;
 }
 
-void kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9])
+int kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9])
 {
     const kr6_real cr = KR6_COS(rpy[0]), sr = KR6_SIN(rpy[0]);
     const kr6_real cp = KR6_COS(rpy[1]), sp = KR6_SIN(rpy[1]);
     const kr6_real cy = KR6_COS(rpy[2]), sy = KR6_SIN(rpy[2]);
+    if (!kr6_finite(rpy, 3)) {
+        return kr6_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1186,6 +1232,7 @@ void kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta)
@@ -1193,10 +1240,13 @@ int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     kr6_real quat[4], n;
-    kr6_rot_to_quat(R, quat);
+    if (kr6_rot_to_quat(R, quat) != 0) {
+        *theta = (kr6_real)NAN;
+        return kr6_nonfinite(axis, 3);
+    }
     n = KR6_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KR6_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1208,7 +1258,7 @@ int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta
     return 0;
 }
 
-void kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9])
+int kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const kr6_real n = KR6_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1216,6 +1266,9 @@ void kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9]
     const kr6_real c = n > 0 ? KR6_COS(theta) : 1, s = n > 0 ? KR6_SIN(theta) : 0;
     const kr6_real v = 1 - c;
     const kr6_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!kr6_finite(axis, 3) || !kr6_finite(&theta, 1)) {
+        return kr6_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1225,6 +1278,7 @@ void kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9]
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void kr6_pose_of(const kr6_real T[16], kr6_real p[3], kr6_real R[9])
@@ -1243,12 +1297,16 @@ void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4])
     kr6_real T[16], R[9];
     kr6_fk(q, T);
     kr6_pose_of(T, p, R);
-    kr6_rot_to_quat(R, quat);
+    (void)kr6_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3])
 {
     kr6_real T[16], R[9], phi_alt[3];
+    if (!kr6_finite(q, 6)) {
+        (void)kr6_nonfinite(p, 3);
+        return kr6_nonfinite(phi, 3);
+    }
     kr6_fk(q, T);
     kr6_pose_of(T, p, R);
     return kr6_rot_to_euler(R, phi, phi_alt);
@@ -1336,6 +1394,18 @@ static void kr6_gram_rows(const kr6_real J[36], unsigned rows, kr6_real d2, kr6_
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int kr6_finite_rows(const kr6_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1365,7 +1435,7 @@ static int kr6_finish(kr6_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(KR6_FABS(qdot[j]) <= KR6_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(KR6_FABS(qdot[j]) <= KR6_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1378,6 +1448,9 @@ static int kr6_finish(kr6_real qdot[6], int status)
 int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real qdot[6])
 {
     kr6_real J[36];
+    if (!kr6_finite(q, 6) || !kr6_finite(v, 6) || !kr6_finite(&damping, 1)) {
+        return kr6_nonfinite(qdot, 6);
+    }
     kr6_jacobian(q, J);
     return kr6_finish(qdot, kr6_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1388,6 +1461,10 @@ int kr6_dls_task(const kr6_real q[6], const kr6_real v[6], unsigned rows, const 
 {
     kr6_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!kr6_finite(q, 6) || !kr6_finite_rows(v, rows) || (W && !kr6_finite(W, 36)) ||
+        !kr6_finite(&damping, 1)) {
+        return kr6_nonfinite(qdot, 6);
+    }
     kr6_jacobian(q, J);
     if (!W) {
         return kr6_finish(qdot, kr6_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1413,6 +1490,9 @@ int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, u
     kr6_real J[36], u[6], qdot2[6];
     const kr6_real d2 = damping * damping;
     int i, j, status;
+    if (!kr6_finite(q, 6) || !kr6_finite_rows(v, rows1 | rows2) || !kr6_finite(&damping, 1)) {
+        return kr6_nonfinite(qdot, 6);
+    }
     kr6_jacobian(q, J);
     status = kr6_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1434,7 +1514,12 @@ int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, u
 kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6_real w_min, kr6_real W[36])
 {
     kr6_real J[36], u[3], norm, w = 1;
+    const kr6_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!kr6_finite(q, 6) || !kr6_finite(given, 3)) {
+        (void)kr6_nonfinite(W, 36);
+        return (kr6_real)NAN;
+    }
     kr6_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1448,8 +1533,6 @@ kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6
     if (sigma < eps) {                      /* eq. 19.106 */
         const kr6_real r = sigma / eps;
         w = 1 - (1 - w_min) * KR6_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1478,6 +1561,9 @@ kr6_real kr6_sigma_min(const kr6_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     kr6_real G[36], smallest;
     int sweep, i, j, r;
+    if (!kr6_finite(q, 6)) {
+        return (kr6_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     kr6_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         kr6_real off = 0, diag = 0;
@@ -1543,6 +1629,9 @@ kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma
     kr6_real w2[6], norm2 = 0, dot = 0;
     const kr6_real d2 = damping * damping;
     int i;
+    if (!kr6_finite(q, 6) || !kr6_finite(&damping, 1)) {
+        return (kr6_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     kr6_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1601,20 +1690,20 @@ kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma
 int kr6_dls_variable(const kr6_real q[6], const kr6_real v[6], kr6_real eps, kr6_real damping_max, kr6_real qdot[6], kr6_real *damping)
 {
     const kr6_real sigma = kr6_sigma_min(q);
+    const kr6_real given[2] = { eps, damping_max };
     kr6_real d = 0;
+    if (!kr6_finite(q, 6) || !kr6_finite(v, 6) || !kr6_finite(given, 2)) {
+        if (damping) {
+            *damping = (kr6_real)NAN;
+        }
+        return kr6_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const kr6_real r = sigma / eps;
         d = damping_max * KR6_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return kr6_dls(q, v, d, qdot);
 }
@@ -1661,8 +1750,11 @@ static void kr6_rotation_of(const kr6_real T[16], kr6_real R[9])
 int kr6_orientation_error_euler(const kr6_real Rd[9], const kr6_real Re[9], kr6_real e[3])
 {
     kr6_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = kr6_rot_to_euler(Rd, pd, alt) | kr6_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!kr6_finite(Rd, 9) || !kr6_finite(Re, 9)) {
+        return kr6_nonfinite(e, 3);
+    }
+    singular = kr6_rot_to_euler(Rd, pd, alt) | kr6_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = kr6_wrap(pd[i] - pe[i]);
     }
@@ -1673,6 +1765,9 @@ int kr6_orientation_error_euler_alt(const kr6_real Rd[9], const kr6_real Re[9], 
 {
     kr6_real M[9], alt[3];
     int i, j;
+    if (!kr6_finite(Rd, 9) || !kr6_finite(Re, 9)) {
+        return kr6_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1713,8 +1808,8 @@ void kr6_orientation_error_axis_angle(const kr6_real Rd[9], const kr6_real Re[9]
 void kr6_orientation_error_quat(const kr6_real Rd[9], const kr6_real Re[9], kr6_real e[3])
 {
     kr6_real qd[4], qe[4];
-    kr6_rot_to_quat(Rd, qd);
-    kr6_rot_to_quat(Re, qe);
+    (void)kr6_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)kr6_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     kr6_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1768,7 +1863,7 @@ static void kr6_euler_t_inverse(const kr6_real phi[3], const kr6_real w[3], kr6_
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int kr6_resolved_twist(const kr6_real Td[16], const kr6_real Te[16], const kr6_real vd[6],
                                    kr6_real Kp, kr6_real Ko, int orient_error, kr6_real v[6])
@@ -1783,19 +1878,19 @@ static int kr6_resolved_twist(const kr6_real Td[16], const kr6_real Te[16], cons
     switch (orient_error) {
     case KR6_ORIENT_EULER:
         if (kr6_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        kr6_rot_to_euler(Rd, phi, alt);
+        (void)kr6_rot_to_euler(Rd, phi, alt);
         kr6_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        kr6_rot_to_euler(Re, phi, alt);
+        (void)kr6_rot_to_euler(Re, phi, alt);
         kr6_euler_t(phi, x, v + 3);
         return 0;
     case KR6_ORIENT_EULER_ALT:
         if (kr6_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1810,7 +1905,7 @@ static int kr6_resolved_twist(const kr6_real Td[16], const kr6_real Te[16], cons
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return kr6_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return kr6_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case KR6_ORIENT_QUAT:
         kr6_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1827,6 +1922,11 @@ int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[
     kr6_real Te[16], J[36], v[6], qdot[6];
     kr6_real det;
     int i, j, status;
+    const kr6_real gains[4] = { Kp, Ko, dt, damping };
+    if (!kr6_finite(q, 6) || !kr6_finite(Td, 16) || !kr6_finite(vd, 6) ||
+        !kr6_finite(gains, 4)) {
+        return kr6_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1852,7 +1952,7 @@ int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(KR6_FABS(q_next[j]) <= KR6_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1966,24 +2066,17 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
     kr6_ik_options o;
     kr6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kr6_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         kr6_ik_options_default(&o);
     }
+    if (!kr6_finite(T, 16) || (q0 && !kr6_finite(q0, 6))) {
+        return kr6_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(KR6_FABS(T[i]) <= KR6_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(KR6_FABS(q0[j]) <= KR6_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2067,6 +2160,10 @@ int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping
 {
     kr6_real J[36], u[6];
     int i, j, status;
+    if (!kr6_finite(q, 6) || !kr6_finite(v, 6) || !kr6_finite(&damping, 1) ||
+        !kr6_finite(qdot0, 6)) {
+        return kr6_nonfinite(qdot, 6);
+    }
     kr6_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2136,6 +2233,9 @@ int kr6_manipulability_gradient(const kr6_real q[6], kr6_real g[6])
 {
     kr6_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!kr6_finite(q, 6)) {
+        return kr6_nonfinite(g, 6);
+    }
     kr6_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2390,6 +2490,9 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
     const kr6_real tol = KR6_IK_EPS * KR6_IK_SCALE, tol2 = tol * KR6_IK_SCALE;  /* length, length^2 */
     kr6_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
+    if (!kr6_finite(T, 16)) {
+        return kr6_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2536,7 +2639,11 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
 int kr6_ik_nearest(const kr6_real T[16], const kr6_real q_ref[6], kr6_real q[6])
 {
     kr6_real sols[48], best = 0;
-    int flags[8], n = kr6_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!kr6_finite(T, 16) || !kr6_finite(q_ref, 6)) {
+        return kr6_nonfinite(q, 6);
+    }
+    n = kr6_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             kr6_real dist = 0;

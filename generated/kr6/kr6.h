@@ -26,6 +26,13 @@ typedef double kr6_real;
 
 #define KR6_NDOF 6
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns KR6_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define KR6_NONFINITE (-2)
+
 /* Define KR6_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * kr6_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * KR6_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -150,22 +157,25 @@ void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3]);
  * Reference point and frame as kr6_jacobian.
  * q: in, joint positions; Ja: out, 6x6 row-major, Ja[6*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < KR6_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * KR6_NONFINITE (Ja NaN) for a non-finite q.
  */
 int kr6_jacobian_analytical(const kr6_real q[6], kr6_real Ja[36]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or KR6_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4]);
+int kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9]);
+int kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -178,7 +188,7 @@ void kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9]);
 int kr6_rot_to_euler(const kr6_real R[9], kr6_real phi[3], kr6_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9]);
+int kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -192,7 +202,7 @@ void kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9]);
 int kr6_rot_to_rpy(const kr6_real R[9], kr6_real rpy[3], kr6_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9]);
+int kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -203,7 +213,7 @@ void kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9]);
 int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9]);
+int kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -214,7 +224,8 @@ void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4]);
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see kr6_rot_to_euler), else 0.
+ * representation singularity (see kr6_rot_to_euler), KR6_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
 
@@ -228,7 +239,7 @@ int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); KR6_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real qdot[6]);
 
@@ -248,7 +259,8 @@ int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real
  * rows = KR6_ROWS_ALL and W = NULL is kr6_dls. v: 6, as kr6_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 6. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); KR6_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int kr6_dls_task(const kr6_real q[6], const kr6_real v[6], unsigned rows, const kr6_real *W, kr6_real damping, kr6_real qdot[6]);
 
@@ -270,7 +282,7 @@ int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, u
  * the chapter's R4 diag(w, 1, 1) R4^T), w = 1 where sigma >= eps, else
  * 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). sigma: the smallest singular value
  * (kr6_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
- * NaN in, NaN out.
+ * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
 kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6_real w_min, kr6_real W[36]);
 
@@ -301,21 +313,24 @@ void kr6_sigma_state_init(kr6_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (kr6_sigma_min);
  * qdot as kr6_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as kr6_dls.
+ * Returns 0, or -1 as kr6_dls; KR6_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int kr6_dls_variable(const kr6_real q[6], const kr6_real v[6], kr6_real eps, kr6_real damping_max, kr6_real qdot[6], kr6_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return KR6_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -366,9 +381,10 @@ void kr6_orientation_error_quat(const kr6_real Rd[9], const kr6_real Re[9], kr6_
  * damping: the DLS damping factor (used by KR6_INVERSE_DLS only); rows:
  * KR6_ROWS_ALL for the whole pose, KR6_ROWS_POSITION for the position only.
  * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; KR6_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[6], kr6_real Kp, kr6_real Ko, kr6_real dt, int inverse, kr6_real damping, int orient_error, unsigned rows, kr6_real q_next[6]);
 
@@ -412,8 +428,8 @@ void kr6_ik_options_default(kr6_ik_options *options);
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); KR6_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_options *options, kr6_real q[6]);
 
@@ -423,7 +439,8 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
  * J^# the DLS inverse of kr6_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (6), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * kr6_dls (qdot zero).
+ * kr6_dls (qdot zero); KR6_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping, const kr6_real qdot0[6], kr6_real qdot[6]);
 
@@ -433,7 +450,8 @@ int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); KR6_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int kr6_manipulability_gradient(const kr6_real q[6], kr6_real g[6]);
 
@@ -477,7 +495,8 @@ void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of KR6_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach;
+ * KR6_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
 int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8]);
 
@@ -486,7 +505,8 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; KR6_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  */
 int kr6_ik_nearest(const kr6_real T[16], const kr6_real q_ref[6], kr6_real q[6]);
 

@@ -77,6 +77,29 @@
 #endif
 #define PANDA_TWO_PI PANDA_R(6.283185307179586)
 
+/* The non-finite policy (see panda.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int panda_finite(const panda_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int panda_nonfinite(panda_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (panda_real)NAN;
+    }
+    return PANDA_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void panda_sincos_libm(panda_real x, panda_real *s, panda_real *c)
 {
@@ -196,11 +219,14 @@ panda_real panda_fast_atan2(panda_real y, panda_real x)
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static panda_real panda_lu_det(panda_real *a, int n)
 {
     panda_real det = 1;
     int i, j, k;
+    if (!panda_finite(a, n * n)) {
+        return (panda_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -1320,19 +1346,23 @@ panda_real panda_manipulability(const panda_real q[7])
     G[34] = t57;
     G[35] = t34*t34 + t51*t6 + t52 + t53 + 1;
     const panda_real det = panda_lu_det(G, 6);
-    return det > 0 ? PANDA_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : PANDA_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < PANDA_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * PANDA_NONFINITE (Ja NaN) for a non-finite q. */
 int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42])
 {
     panda_real T[16];
     panda_real cb, sa, ca, sb;
     int k;
+    if (!panda_finite(q, 7)) {
+        return panda_nonfinite(Ja, 42);
+    }
     panda_fk(q, T);
     panda_jacobian(q, Ja);
     cb = PANDA_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1369,7 +1399,7 @@ static panda_real panda_wrap(panda_real x)
     return x;
 }
 
-void panda_rot_to_quat(const panda_real R[9], panda_real quat[4])
+int panda_rot_to_quat(const panda_real R[9], panda_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1378,6 +1408,9 @@ void panda_rot_to_quat(const panda_real R[9], panda_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const panda_real tr = R[0] + R[4] + R[8];
     panda_real w, x, y, z, f;
+    if (!panda_finite(R, 9)) {
+        return panda_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = PANDA_R(0.5) * PANDA_SQRT(1 + tr);
         f = PANDA_R(0.25) / w;
@@ -1413,14 +1446,18 @@ void panda_rot_to_quat(const panda_real R[9], panda_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void panda_quat_to_rot(const panda_real quat[4], panda_real R[9])
+int panda_quat_to_rot(const panda_real quat[4], panda_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const panda_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const panda_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!panda_finite(quat, 4)) {
+        return panda_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1430,6 +1467,7 @@ void panda_quat_to_rot(const panda_real quat[4], panda_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_alt[3])
@@ -1437,6 +1475,10 @@ int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_
     const panda_real cb = PANDA_SQRT(R[0] * R[0] + R[1] * R[1]);
     const panda_real beta = PANDA_ATAN2(R[2], cb);
     panda_real alpha, gamma, e;
+    if (!panda_finite(R, 9)) {
+        (void)panda_nonfinite(phi_alt, 3);
+        return panda_nonfinite(phi, 3);
+    }
     if (cb < PANDA_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1470,11 +1512,14 @@ int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_
     return 0;
 }
 
-void panda_euler_to_rot(const panda_real phi[3], panda_real R[9])
+int panda_euler_to_rot(const panda_real phi[3], panda_real R[9])
 {
     const panda_real ca = PANDA_COS(phi[0]), sa = PANDA_SIN(phi[0]);
     const panda_real cb = PANDA_COS(phi[1]), sb = PANDA_SIN(phi[1]);
     const panda_real cg = PANDA_COS(phi[2]), sg = PANDA_SIN(phi[2]);
+    if (!panda_finite(phi, 3)) {
+        return panda_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1485,6 +1530,7 @@ void panda_euler_to_rot(const panda_real phi[3], panda_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int panda_rot_to_rpy(const panda_real R[9], panda_real rpy[3], panda_real rpy_alt[3])
@@ -1501,11 +1547,14 @@ int panda_rot_to_rpy(const panda_real R[9], panda_real rpy[3], panda_real rpy_al
     return degenerate;
 }
 
-void panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9])
+int panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9])
 {
     const panda_real cr = PANDA_COS(rpy[0]), sr = PANDA_SIN(rpy[0]);
     const panda_real cp = PANDA_COS(rpy[1]), sp = PANDA_SIN(rpy[1]);
     const panda_real cy = PANDA_COS(rpy[2]), sy = PANDA_SIN(rpy[2]);
+    if (!panda_finite(rpy, 3)) {
+        return panda_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1516,6 +1565,7 @@ void panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_real *theta)
@@ -1523,10 +1573,13 @@ int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_rea
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     panda_real quat[4], n;
-    panda_rot_to_quat(R, quat);
+    if (panda_rot_to_quat(R, quat) != 0) {
+        *theta = (panda_real)NAN;
+        return panda_nonfinite(axis, 3);
+    }
     n = PANDA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * PANDA_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1538,7 +1591,7 @@ int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_rea
     return 0;
 }
 
-void panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9])
+int panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const panda_real n = PANDA_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1546,6 +1599,9 @@ void panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_r
     const panda_real c = n > 0 ? PANDA_COS(theta) : 1, s = n > 0 ? PANDA_SIN(theta) : 0;
     const panda_real v = 1 - c;
     const panda_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!panda_finite(axis, 3) || !panda_finite(&theta, 1)) {
+        return panda_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1555,6 +1611,7 @@ void panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void panda_pose_of(const panda_real T[16], panda_real p[3], panda_real R[9])
@@ -1573,12 +1630,16 @@ void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4])
     panda_real T[16], R[9];
     panda_fk(q, T);
     panda_pose_of(T, p, R);
-    panda_rot_to_quat(R, quat);
+    (void)panda_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3])
 {
     panda_real T[16], R[9], phi_alt[3];
+    if (!panda_finite(q, 7)) {
+        (void)panda_nonfinite(p, 3);
+        return panda_nonfinite(phi, 3);
+    }
     panda_fk(q, T);
     panda_pose_of(T, p, R);
     return panda_rot_to_euler(R, phi, phi_alt);
@@ -1666,6 +1727,18 @@ static void panda_gram_rows(const panda_real J[42], unsigned rows, panda_real d2
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int panda_finite_rows(const panda_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1718,7 +1791,7 @@ static int panda_finish(panda_real qdot[7], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 7; ++j) {
-        if (!(PANDA_FABS(qdot[j]) <= PANDA_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(PANDA_FABS(qdot[j]) <= PANDA_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1731,6 +1804,9 @@ static int panda_finish(panda_real qdot[7], int status)
 int panda_dls(const panda_real q[7], const panda_real v[6], panda_real damping, panda_real qdot[7])
 {
     panda_real J[42];
+    if (!panda_finite(q, 7) || !panda_finite(v, 6) || !panda_finite(&damping, 1)) {
+        return panda_nonfinite(qdot, 7);
+    }
     panda_jacobian(q, J);
     return panda_finish(qdot, panda_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1741,6 +1817,10 @@ int panda_dls_task(const panda_real q[7], const panda_real v[6], unsigned rows, 
 {
     panda_real J[42], Jw[42], vw[6];
     int i, j, r;
+    if (!panda_finite(q, 7) || !panda_finite_rows(v, rows) || (W && !panda_finite(W, 36)) ||
+        !panda_finite(&damping, 1)) {
+        return panda_nonfinite(qdot, 7);
+    }
     panda_jacobian(q, J);
     if (!W) {
         return panda_finish(qdot, panda_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1766,6 +1846,9 @@ int panda_dls_priority(const panda_real q[7], const panda_real v[6], unsigned ro
     panda_real J[42], u[6], qdot2[7];
     const panda_real d2 = damping * damping;
     int i, j, status;
+    if (!panda_finite(q, 7) || !panda_finite_rows(v, rows1 | rows2) || !panda_finite(&damping, 1)) {
+        return panda_nonfinite(qdot, 7);
+    }
     panda_jacobian(q, J);
     status = panda_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1800,6 +1883,9 @@ panda_real panda_sigma_min(const panda_real q[7])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     panda_real G[36], smallest;
     int sweep, i, j, r;
+    if (!panda_finite(q, 7)) {
+        return (panda_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     panda_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         panda_real off = 0, diag = 0;
@@ -1865,6 +1951,9 @@ panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, p
     panda_real w2[6], norm2 = 0, dot = 0;
     const panda_real d2 = damping * damping;
     int i;
+    if (!panda_finite(q, 7) || !panda_finite(&damping, 1)) {
+        return (panda_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     panda_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1923,20 +2012,20 @@ panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, p
 int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real eps, panda_real damping_max, panda_real qdot[7], panda_real *damping)
 {
     const panda_real sigma = panda_sigma_min(q);
+    const panda_real given[2] = { eps, damping_max };
     panda_real d = 0;
+    if (!panda_finite(q, 7) || !panda_finite(v, 6) || !panda_finite(given, 2)) {
+        if (damping) {
+            *damping = (panda_real)NAN;
+        }
+        return panda_nonfinite(qdot, 7);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const panda_real r = sigma / eps;
         d = damping_max * PANDA_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 7; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return panda_dls(q, v, d, qdot);
 }
@@ -1983,8 +2072,11 @@ static void panda_rotation_of(const panda_real T[16], panda_real R[9])
 int panda_orientation_error_euler(const panda_real Rd[9], const panda_real Re[9], panda_real e[3])
 {
     panda_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = panda_rot_to_euler(Rd, pd, alt) | panda_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!panda_finite(Rd, 9) || !panda_finite(Re, 9)) {
+        return panda_nonfinite(e, 3);
+    }
+    singular = panda_rot_to_euler(Rd, pd, alt) | panda_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = panda_wrap(pd[i] - pe[i]);
     }
@@ -1995,6 +2087,9 @@ int panda_orientation_error_euler_alt(const panda_real Rd[9], const panda_real R
 {
     panda_real M[9], alt[3];
     int i, j;
+    if (!panda_finite(Rd, 9) || !panda_finite(Re, 9)) {
+        return panda_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -2035,8 +2130,8 @@ void panda_orientation_error_axis_angle(const panda_real Rd[9], const panda_real
 void panda_orientation_error_quat(const panda_real Rd[9], const panda_real Re[9], panda_real e[3])
 {
     panda_real qd[4], qe[4];
-    panda_rot_to_quat(Rd, qd);
-    panda_rot_to_quat(Re, qe);
+    (void)panda_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)panda_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     panda_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -2090,7 +2185,7 @@ static void panda_euler_t_inverse(const panda_real phi[3], const panda_real w[3]
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int panda_resolved_twist(const panda_real Td[16], const panda_real Te[16], const panda_real vd[6],
                                    panda_real Kp, panda_real Ko, int orient_error, panda_real v[6])
@@ -2105,19 +2200,19 @@ static int panda_resolved_twist(const panda_real Td[16], const panda_real Te[16]
     switch (orient_error) {
     case PANDA_ORIENT_EULER:
         if (panda_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        panda_rot_to_euler(Rd, phi, alt);
+        (void)panda_rot_to_euler(Rd, phi, alt);
         panda_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        panda_rot_to_euler(Re, phi, alt);
+        (void)panda_rot_to_euler(Re, phi, alt);
         panda_euler_t(phi, x, v + 3);
         return 0;
     case PANDA_ORIENT_EULER_ALT:
         if (panda_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -2132,7 +2227,7 @@ static int panda_resolved_twist(const panda_real Td[16], const panda_real Te[16]
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return panda_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return panda_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case PANDA_ORIENT_QUAT:
         panda_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -2148,6 +2243,11 @@ int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_
 {
     panda_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
+    const panda_real gains[4] = { Kp, Ko, dt, damping };
+    if (!panda_finite(q, 7) || !panda_finite(Td, 16) || !panda_finite(vd, 6) ||
+        !panda_finite(gains, 4)) {
+        return panda_nonfinite(q_next, 7);
+    }
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
@@ -2176,7 +2276,7 @@ int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(PANDA_FABS(q_next[j]) <= PANDA_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2289,24 +2389,17 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
 {
     panda_ik_options o;
     panda_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         panda_ik_options_default(&o);
     }
+    if (!panda_finite(T, 16) || (q0 && !panda_finite(q0, 7))) {
+        return panda_nonfinite(q, 7);
+    }
     for (j = 0; j < 7; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(PANDA_FABS(T[i]) <= PANDA_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 7; ++j) {
-        if (!(PANDA_FABS(q0[j]) <= PANDA_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2390,6 +2483,10 @@ int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real
 {
     panda_real J[42], u[6];
     int i, j, status;
+    if (!panda_finite(q, 7) || !panda_finite(v, 6) || !panda_finite(&damping, 1) ||
+        !panda_finite(qdot0, 7)) {
+        return panda_nonfinite(qdot, 7);
+    }
     panda_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2459,6 +2556,9 @@ int panda_manipulability_gradient(const panda_real q[7], panda_real g[7])
 {
     panda_real J[42], G[36], P[42], dJ[42], b[6], w = 1;
     int i, j, r;
+    if (!panda_finite(q, 7)) {
+        return panda_nonfinite(g, 7);
+    }
     panda_jacobian(q, J);
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
@@ -2933,13 +3033,20 @@ static int panda_ik_solve(const panda_real T[16], const panda_real *q_ref, panda
 
 int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8])
 {
+    if (!panda_finite(T, 16) || !panda_finite(&q_free, 1)) {
+        return panda_nonfinite(q, 56);
+    }
     return panda_ik_solve_free(T, q_free, 0, q, flags);
 }
 
 int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7])
 {
     panda_real sols[56], best = 0;
-    int flags[8], n = panda_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!panda_finite(T, 16) || !panda_finite(q_ref, 7)) {
+        return panda_nonfinite(q, 7);
+    }
+    n = panda_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             panda_real dist = 0;

@@ -27,6 +27,13 @@ typedef double panda_real;
 
 #define PANDA_NDOF 7
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns PANDA_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define PANDA_NONFINITE (-2)
+
 /* Define PANDA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * panda_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * PANDA_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -137,22 +144,25 @@ panda_real panda_manipulability(const panda_real q[7]);
  * Reference point and frame as panda_jacobian.
  * q: in, joint positions; Ja: out, 6x7 row-major, Ja[7*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < PANDA_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * PANDA_NONFINITE (Ja NaN) for a non-finite q.
  */
 int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or PANDA_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void panda_rot_to_quat(const panda_real R[9], panda_real quat[4]);
+int panda_rot_to_quat(const panda_real R[9], panda_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void panda_quat_to_rot(const panda_real quat[4], panda_real R[9]);
+int panda_quat_to_rot(const panda_real quat[4], panda_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -165,7 +175,7 @@ void panda_quat_to_rot(const panda_real quat[4], panda_real R[9]);
 int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void panda_euler_to_rot(const panda_real phi[3], panda_real R[9]);
+int panda_euler_to_rot(const panda_real phi[3], panda_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -179,7 +189,7 @@ void panda_euler_to_rot(const panda_real phi[3], panda_real R[9]);
 int panda_rot_to_rpy(const panda_real R[9], panda_real rpy[3], panda_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9]);
+int panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -190,7 +200,7 @@ void panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9]);
 int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9]);
+int panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -201,7 +211,8 @@ void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see panda_rot_to_euler), else 0.
+ * representation singularity (see panda_rot_to_euler), PANDA_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
 
@@ -215,7 +226,7 @@ int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); PANDA_NONFINITE (qdot NaN) where q, v or damping is not finite.
  * Joint speed limits (the robot file's `velocity`, rad/s or m/s; 0: none):
  *     { PANDA_R(2.175), PANDA_R(2.175), PANDA_R(2.175), PANDA_R(2.175), PANDA_R(2.61), PANDA_R(2.61), PANDA_R(2.61) }
  * where a joint would exceed its limit, qdot is scaled uniformly so that the fastest
@@ -240,7 +251,8 @@ int panda_dls(const panda_real q[7], const panda_real v[6], panda_real damping, 
  * rows = PANDA_ROWS_ALL and W = NULL is panda_dls. v: 6, as panda_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 7. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); PANDA_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int panda_dls_task(const panda_real q[7], const panda_real v[6], unsigned rows, const panda_real *W, panda_real damping, panda_real qdot[7]);
 
@@ -282,21 +294,24 @@ void panda_sigma_state_init(panda_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, panda_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (panda_sigma_min);
  * qdot as panda_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as panda_dls.
+ * Returns 0, or -1 as panda_dls; PANDA_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real eps, panda_real damping_max, panda_real qdot[7], panda_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return PANDA_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -348,9 +363,10 @@ void panda_orientation_error_quat(const panda_real Rd[9], const panda_real Re[9]
  * PANDA_ROWS_ALL for the whole pose, PANDA_ROWS_POSITION for the position only.
  * q_next: out, 7 joint positions. Returns 0 (1 where qdot was scaled to the
  * speed limits, as panda_dls); -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; PANDA_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_real vd[6], panda_real Kp, panda_real Ko, panda_real dt, int inverse, panda_real damping, int orient_error, unsigned rows, panda_real q_next[7]);
 
@@ -394,8 +410,8 @@ void panda_ik_options_default(panda_ik_options *options);
  * q: out, 7 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); PANDA_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_ik_options *options, panda_real q[7]);
 
@@ -405,7 +421,8 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
  * J^# the DLS inverse of panda_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (7), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * panda_dls (qdot zero).
+ * panda_dls (qdot zero); PANDA_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real damping, const panda_real qdot0[7], panda_real qdot[7]);
 
@@ -415,7 +432,8 @@ int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); PANDA_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int panda_manipulability_gradient(const panda_real q[7], panda_real g[7]);
 
@@ -466,7 +484,8 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of PANDA_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
+ * PANDA_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
 int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8]);
 
@@ -475,7 +494,8 @@ int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int fl
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; PANDA_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  * A free joint (see panda_ik) takes q_ref's value; q_free is q_ref[6].
  */
 int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7]);

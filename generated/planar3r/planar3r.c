@@ -77,6 +77,29 @@
 #endif
 #define PLANAR3R_TWO_PI PLANAR3R_R(6.283185307179586)
 
+/* The non-finite policy (see planar3r.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int planar3r_finite(const planar3r_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int planar3r_nonfinite(planar3r_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (planar3r_real)NAN;
+    }
+    return PLANAR3R_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void planar3r_sincos_libm(planar3r_real x, planar3r_real *s, planar3r_real *c)
 {
@@ -196,11 +219,14 @@ planar3r_real planar3r_fast_atan2(planar3r_real y, planar3r_real x)
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static planar3r_real planar3r_lu_det(planar3r_real *a, int n)
 {
     planar3r_real det = 1;
     int i, j, k;
+    if (!planar3r_finite(a, n * n)) {
+        return (planar3r_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -674,19 +700,23 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3])
     G[7] = t10;
     G[8] = t1 + 1;
     const planar3r_real det = planar3r_lu_det(G, 3);
-    return det > 0 ? PLANAR3R_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : PLANAR3R_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < PLANAR3R_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * PLANAR3R_NONFINITE (Ja NaN) for a non-finite q. */
 int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18])
 {
     planar3r_real T[16];
     planar3r_real cb, sa, ca, sb;
     int k;
+    if (!planar3r_finite(q, 3)) {
+        return planar3r_nonfinite(Ja, 18);
+    }
     planar3r_fk(q, T);
     planar3r_jacobian(q, Ja);
     cb = PLANAR3R_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -723,7 +753,7 @@ static planar3r_real planar3r_wrap(planar3r_real x)
     return x;
 }
 
-void planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4])
+int planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -732,6 +762,9 @@ void planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const planar3r_real tr = R[0] + R[4] + R[8];
     planar3r_real w, x, y, z, f;
+    if (!planar3r_finite(R, 9)) {
+        return planar3r_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = PLANAR3R_R(0.5) * PLANAR3R_SQRT(1 + tr);
         f = PLANAR3R_R(0.25) / w;
@@ -767,14 +800,18 @@ void planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9])
+int planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const planar3r_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const planar3r_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!planar3r_finite(quat, 4)) {
+        return planar3r_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -784,6 +821,7 @@ void planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int planar3r_rot_to_euler(const planar3r_real R[9], planar3r_real phi[3], planar3r_real phi_alt[3])
@@ -791,6 +829,10 @@ int planar3r_rot_to_euler(const planar3r_real R[9], planar3r_real phi[3], planar
     const planar3r_real cb = PLANAR3R_SQRT(R[0] * R[0] + R[1] * R[1]);
     const planar3r_real beta = PLANAR3R_ATAN2(R[2], cb);
     planar3r_real alpha, gamma, e;
+    if (!planar3r_finite(R, 9)) {
+        (void)planar3r_nonfinite(phi_alt, 3);
+        return planar3r_nonfinite(phi, 3);
+    }
     if (cb < PLANAR3R_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -824,11 +866,14 @@ int planar3r_rot_to_euler(const planar3r_real R[9], planar3r_real phi[3], planar
     return 0;
 }
 
-void planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9])
+int planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9])
 {
     const planar3r_real ca = PLANAR3R_COS(phi[0]), sa = PLANAR3R_SIN(phi[0]);
     const planar3r_real cb = PLANAR3R_COS(phi[1]), sb = PLANAR3R_SIN(phi[1]);
     const planar3r_real cg = PLANAR3R_COS(phi[2]), sg = PLANAR3R_SIN(phi[2]);
+    if (!planar3r_finite(phi, 3)) {
+        return planar3r_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -839,6 +884,7 @@ void planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int planar3r_rot_to_rpy(const planar3r_real R[9], planar3r_real rpy[3], planar3r_real rpy_alt[3])
@@ -855,11 +901,14 @@ int planar3r_rot_to_rpy(const planar3r_real R[9], planar3r_real rpy[3], planar3r
     return degenerate;
 }
 
-void planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9])
+int planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9])
 {
     const planar3r_real cr = PLANAR3R_COS(rpy[0]), sr = PLANAR3R_SIN(rpy[0]);
     const planar3r_real cp = PLANAR3R_COS(rpy[1]), sp = PLANAR3R_SIN(rpy[1]);
     const planar3r_real cy = PLANAR3R_COS(rpy[2]), sy = PLANAR3R_SIN(rpy[2]);
+    if (!planar3r_finite(rpy, 3)) {
+        return planar3r_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -870,6 +919,7 @@ void planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], planar3r_real *theta)
@@ -877,10 +927,13 @@ int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], 
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     planar3r_real quat[4], n;
-    planar3r_rot_to_quat(R, quat);
+    if (planar3r_rot_to_quat(R, quat) != 0) {
+        *theta = (planar3r_real)NAN;
+        return planar3r_nonfinite(axis, 3);
+    }
     n = PLANAR3R_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * PLANAR3R_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -892,7 +945,7 @@ int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], 
     return 0;
 }
 
-void planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta, planar3r_real R[9])
+int planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta, planar3r_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const planar3r_real n = PLANAR3R_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -900,6 +953,9 @@ void planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta
     const planar3r_real c = n > 0 ? PLANAR3R_COS(theta) : 1, s = n > 0 ? PLANAR3R_SIN(theta) : 0;
     const planar3r_real v = 1 - c;
     const planar3r_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!planar3r_finite(axis, 3) || !planar3r_finite(&theta, 1)) {
+        return planar3r_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -909,6 +965,7 @@ void planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void planar3r_pose_of(const planar3r_real T[16], planar3r_real p[3], planar3r_real R[9])
@@ -927,12 +984,16 @@ void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
     planar3r_real T[16], R[9];
     planar3r_fk(q, T);
     planar3r_pose_of(T, p, R);
-    planar3r_rot_to_quat(R, quat);
+    (void)planar3r_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_real phi[3])
 {
     planar3r_real T[16], R[9], phi_alt[3];
+    if (!planar3r_finite(q, 3)) {
+        (void)planar3r_nonfinite(p, 3);
+        return planar3r_nonfinite(phi, 3);
+    }
     planar3r_fk(q, T);
     planar3r_pose_of(T, p, R);
     return planar3r_rot_to_euler(R, phi, phi_alt);
@@ -1038,6 +1099,18 @@ static void planar3r_gram_cols(const planar3r_real J[18], unsigned rows, planar3
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int planar3r_finite_rows(const planar3r_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86); (J^T J + d2 I)^-1 J^T v (eq. 19.87) where the task has
  * more rows than J has columns. 0, or -1 where the system is not positive
@@ -1091,7 +1164,7 @@ static int planar3r_finish(planar3r_real qdot[3], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 3; ++j) {
-        if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1104,6 +1177,9 @@ static int planar3r_finish(planar3r_real qdot[3], int status)
 int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3])
 {
     planar3r_real J[18];
+    if (!planar3r_finite(q, 3) || !planar3r_finite(v, 6) || !planar3r_finite(&damping, 1)) {
+        return planar3r_nonfinite(qdot, 3);
+    }
     planar3r_jacobian(q, J);
     return planar3r_finish(qdot, planar3r_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1114,6 +1190,10 @@ int planar3r_dls_task(const planar3r_real q[3], const planar3r_real v[6], unsign
 {
     planar3r_real J[18], Jw[18], vw[6];
     int i, j, r;
+    if (!planar3r_finite(q, 3) || !planar3r_finite_rows(v, rows) || (W && !planar3r_finite(W, 36)) ||
+        !planar3r_finite(&damping, 1)) {
+        return planar3r_nonfinite(qdot, 3);
+    }
     planar3r_jacobian(q, J);
     if (!W) {
         return planar3r_finish(qdot, planar3r_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1139,6 +1219,9 @@ int planar3r_dls_priority(const planar3r_real q[3], const planar3r_real v[6], un
     planar3r_real J[18], u[6], qdot2[3];
     const planar3r_real d2 = damping * damping;
     int i, j, status;
+    if (!planar3r_finite(q, 3) || !planar3r_finite_rows(v, rows1 | rows2) || !planar3r_finite(&damping, 1)) {
+        return planar3r_nonfinite(qdot, 3);
+    }
     planar3r_jacobian(q, J);
     status = planar3r_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1173,6 +1256,9 @@ planar3r_real planar3r_sigma_min(const planar3r_real q[3])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     planar3r_real G[9], smallest;
     int sweep, i, j, r;
+    if (!planar3r_finite(q, 3)) {
+        return (planar3r_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     planar3r_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         planar3r_real off = 0, diag = 0;
@@ -1238,6 +1324,9 @@ planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_rea
     planar3r_real w2[3], norm2 = 0, dot = 0;
     const planar3r_real d2 = damping * damping;
     int i;
+    if (!planar3r_finite(q, 3) || !planar3r_finite(&damping, 1)) {
+        return (planar3r_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     planar3r_gram(q, A);
     for (i = 0; i < 3; ++i) {
         A[4 * i] += d2;
@@ -1296,20 +1385,20 @@ planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_rea
 int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], planar3r_real eps, planar3r_real damping_max, planar3r_real qdot[3], planar3r_real *damping)
 {
     const planar3r_real sigma = planar3r_sigma_min(q);
+    const planar3r_real given[2] = { eps, damping_max };
     planar3r_real d = 0;
+    if (!planar3r_finite(q, 3) || !planar3r_finite(v, 6) || !planar3r_finite(given, 2)) {
+        if (damping) {
+            *damping = (planar3r_real)NAN;
+        }
+        return planar3r_nonfinite(qdot, 3);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const planar3r_real r = sigma / eps;
         d = damping_max * PLANAR3R_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 3; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return planar3r_dls(q, v, d, qdot);
 }
@@ -1356,8 +1445,11 @@ static void planar3r_rotation_of(const planar3r_real T[16], planar3r_real R[9])
 int planar3r_orientation_error_euler(const planar3r_real Rd[9], const planar3r_real Re[9], planar3r_real e[3])
 {
     planar3r_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = planar3r_rot_to_euler(Rd, pd, alt) | planar3r_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!planar3r_finite(Rd, 9) || !planar3r_finite(Re, 9)) {
+        return planar3r_nonfinite(e, 3);
+    }
+    singular = planar3r_rot_to_euler(Rd, pd, alt) | planar3r_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = planar3r_wrap(pd[i] - pe[i]);
     }
@@ -1368,6 +1460,9 @@ int planar3r_orientation_error_euler_alt(const planar3r_real Rd[9], const planar
 {
     planar3r_real M[9], alt[3];
     int i, j;
+    if (!planar3r_finite(Rd, 9) || !planar3r_finite(Re, 9)) {
+        return planar3r_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1408,8 +1503,8 @@ void planar3r_orientation_error_axis_angle(const planar3r_real Rd[9], const plan
 void planar3r_orientation_error_quat(const planar3r_real Rd[9], const planar3r_real Re[9], planar3r_real e[3])
 {
     planar3r_real qd[4], qe[4];
-    planar3r_rot_to_quat(Rd, qd);
-    planar3r_rot_to_quat(Re, qe);
+    (void)planar3r_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)planar3r_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     planar3r_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1463,7 +1558,7 @@ static void planar3r_euler_t_inverse(const planar3r_real phi[3], const planar3r_
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int planar3r_resolved_twist(const planar3r_real Td[16], const planar3r_real Te[16], const planar3r_real vd[6],
                                    planar3r_real Kp, planar3r_real Ko, int orient_error, planar3r_real v[6])
@@ -1478,19 +1573,19 @@ static int planar3r_resolved_twist(const planar3r_real Td[16], const planar3r_re
     switch (orient_error) {
     case PLANAR3R_ORIENT_EULER:
         if (planar3r_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        planar3r_rot_to_euler(Rd, phi, alt);
+        (void)planar3r_rot_to_euler(Rd, phi, alt);
         planar3r_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        planar3r_rot_to_euler(Re, phi, alt);
+        (void)planar3r_rot_to_euler(Re, phi, alt);
         planar3r_euler_t(phi, x, v + 3);
         return 0;
     case PLANAR3R_ORIENT_EULER_ALT:
         if (planar3r_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1505,7 +1600,7 @@ static int planar3r_resolved_twist(const planar3r_real Td[16], const planar3r_re
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return planar3r_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return planar3r_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case PLANAR3R_ORIENT_QUAT:
         planar3r_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1521,6 +1616,11 @@ int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], con
 {
     planar3r_real Te[16], J[18], v[6], qdot[3];
     int i, j, status;
+    const planar3r_real gains[4] = { Kp, Ko, dt, damping };
+    if (!planar3r_finite(q, 3) || !planar3r_finite(Td, 16) || !planar3r_finite(vd, 6) ||
+        !planar3r_finite(gains, 4)) {
+        return planar3r_nonfinite(q_next, 3);
+    }
     for (j = 0; j < 3; ++j) {
         qdot[j] = 0;
     }
@@ -1546,7 +1646,7 @@ int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], con
     for (j = 0; j < 3; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(PLANAR3R_FABS(q_next[j]) <= PLANAR3R_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1659,24 +1759,17 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
 {
     planar3r_ik_options o;
     planar3r_real qc[3], dq[3], Te[16], J[18], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         planar3r_ik_options_default(&o);
     }
+    if (!planar3r_finite(T, 16) || (q0 && !planar3r_finite(q0, 3))) {
+        return planar3r_nonfinite(q, 3);
+    }
     for (j = 0; j < 3; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(PLANAR3R_FABS(T[i]) <= PLANAR3R_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 3; ++j) {
-        if (!(PLANAR3R_FABS(q0[j]) <= PLANAR3R_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -1760,6 +1853,10 @@ int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], p
 {
     planar3r_real J[18], u[6];
     int i, j, status;
+    if (!planar3r_finite(q, 3) || !planar3r_finite(v, 6) || !planar3r_finite(&damping, 1) ||
+        !planar3r_finite(qdot0, 3)) {
+        return planar3r_nonfinite(qdot, 3);
+    }
     planar3r_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -1829,6 +1926,9 @@ int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3
 {
     planar3r_real J[18], G[9], P[18], dJ[18], b[3], w = 1;
     int i, j, r;
+    if (!planar3r_finite(q, 3)) {
+        return planar3r_nonfinite(g, 3);
+    }
     planar3r_jacobian(q, J);
     for (j = 0; j < 3; ++j) {
         g[j] = 0;
@@ -2157,13 +2257,20 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
 
 int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2])
 {
+    if (!planar3r_finite(T, 16)) {
+        return planar3r_nonfinite(q, 6);
+    }
     return planar3r_ik_solve(T, 0, q, flags);
 }
 
 int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3])
 {
     planar3r_real sols[6], best = 0;
-    int flags[2], n = planar3r_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[2], n, pick = -1, pass, s, j;
+    if (!planar3r_finite(T, 16) || !planar3r_finite(q_ref, 3)) {
+        return planar3r_nonfinite(q, 3);
+    }
+    n = planar3r_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             planar3r_real dist = 0;

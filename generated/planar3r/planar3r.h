@@ -23,6 +23,13 @@ typedef double planar3r_real;
 
 #define PLANAR3R_NDOF 3
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns PLANAR3R_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define PLANAR3R_NONFINITE (-2)
+
 /* Define PLANAR3R_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * planar3r_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * PLANAR3R_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -133,22 +140,25 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3]);
  * Reference point and frame as planar3r_jacobian.
  * q: in, joint positions; Ja: out, 6x3 row-major, Ja[3*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < PLANAR3R_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * PLANAR3R_NONFINITE (Ja NaN) for a non-finite q.
  */
 int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or PLANAR3R_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4]);
+int planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9]);
+int planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -161,7 +171,7 @@ void planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9]);
 int planar3r_rot_to_euler(const planar3r_real R[9], planar3r_real phi[3], planar3r_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9]);
+int planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -175,7 +185,7 @@ void planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9]);
 int planar3r_rot_to_rpy(const planar3r_real R[9], planar3r_real rpy[3], planar3r_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9]);
+int planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -186,7 +196,7 @@ void planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9]);
 int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], planar3r_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta, planar3r_real R[9]);
+int planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta, planar3r_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -197,7 +207,8 @@ void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see planar3r_rot_to_euler), else 0.
+ * representation singularity (see planar3r_rot_to_euler), PLANAR3R_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_real phi[3]);
 
@@ -211,7 +222,7 @@ int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
  * The 3x3 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 3 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); PLANAR3R_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3]);
 
@@ -232,7 +243,8 @@ int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_re
  * rows = PLANAR3R_ROWS_ALL and W = NULL is planar3r_dls. v: 6, as planar3r_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 3. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); PLANAR3R_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int planar3r_dls_task(const planar3r_real q[3], const planar3r_real v[6], unsigned rows, const planar3r_real *W, planar3r_real damping, planar3r_real qdot[3]);
 
@@ -274,21 +286,24 @@ void planar3r_sigma_state_init(planar3r_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_real damping, planar3r_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (planar3r_sigma_min);
  * qdot as planar3r_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as planar3r_dls.
+ * Returns 0, or -1 as planar3r_dls; PLANAR3R_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], planar3r_real eps, planar3r_real damping_max, planar3r_real qdot[3], planar3r_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return PLANAR3R_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -339,9 +354,10 @@ void planar3r_orientation_error_quat(const planar3r_real Rd[9], const planar3r_r
  * damping: the DLS damping factor (used by PLANAR3R_INVERSE_DLS only); rows:
  * PLANAR3R_ROWS_ALL for the whole pose, PLANAR3R_ROWS_POSITION for the position only.
  * q_next: out, 3 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; PLANAR3R_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], const planar3r_real vd[6], planar3r_real Kp, planar3r_real Ko, planar3r_real dt, int inverse, planar3r_real damping, int orient_error, unsigned rows, planar3r_real q_next[3]);
 
@@ -385,8 +401,8 @@ void planar3r_ik_options_default(planar3r_ik_options *options);
  * q: out, 3 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); PLANAR3R_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3]);
 
@@ -396,7 +412,8 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
  * J^# the DLS inverse of planar3r_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (3), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * planar3r_dls (qdot zero).
+ * planar3r_dls (qdot zero); PLANAR3R_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, const planar3r_real qdot0[3], planar3r_real qdot[3]);
 
@@ -406,7 +423,8 @@ int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], p
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); PLANAR3R_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3]);
 
@@ -449,7 +467,8 @@ void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qd
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of PLANAR3R_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach;
+ * PLANAR3R_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
 int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2]);
 
@@ -458,7 +477,8 @@ int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; PLANAR3R_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  * A free joint (see planar3r_ik) takes q_ref's value.
  */
 int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3]);

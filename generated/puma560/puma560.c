@@ -77,6 +77,29 @@
 #endif
 #define PUMA560_TWO_PI PUMA560_R(6.283185307179586)
 
+/* The non-finite policy (see puma560.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int puma560_finite(const puma560_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int puma560_nonfinite(puma560_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (puma560_real)NAN;
+    }
+    return PUMA560_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void puma560_sincos_libm(puma560_real x, puma560_real *s, puma560_real *c)
 {
@@ -891,12 +914,16 @@ void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3])
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < PUMA560_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * PUMA560_NONFINITE (Ja NaN) for a non-finite q. */
 int puma560_jacobian_analytical(const puma560_real q[6], puma560_real Ja[36])
 {
     puma560_real T[16];
     puma560_real cb, sa, ca, sb;
     int k;
+    if (!puma560_finite(q, 6)) {
+        return puma560_nonfinite(Ja, 36);
+    }
     puma560_fk(q, T);
     puma560_jacobian(q, Ja);
     cb = PUMA560_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -933,7 +960,7 @@ static puma560_real puma560_wrap(puma560_real x)
     return x;
 }
 
-void puma560_rot_to_quat(const puma560_real R[9], puma560_real quat[4])
+int puma560_rot_to_quat(const puma560_real R[9], puma560_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -942,6 +969,9 @@ void puma560_rot_to_quat(const puma560_real R[9], puma560_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const puma560_real tr = R[0] + R[4] + R[8];
     puma560_real w, x, y, z, f;
+    if (!puma560_finite(R, 9)) {
+        return puma560_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = PUMA560_R(0.5) * PUMA560_SQRT(1 + tr);
         f = PUMA560_R(0.25) / w;
@@ -977,14 +1007,18 @@ void puma560_rot_to_quat(const puma560_real R[9], puma560_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void puma560_quat_to_rot(const puma560_real quat[4], puma560_real R[9])
+int puma560_quat_to_rot(const puma560_real quat[4], puma560_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const puma560_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const puma560_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!puma560_finite(quat, 4)) {
+        return puma560_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -994,6 +1028,7 @@ void puma560_quat_to_rot(const puma560_real quat[4], puma560_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int puma560_rot_to_euler(const puma560_real R[9], puma560_real phi[3], puma560_real phi_alt[3])
@@ -1001,6 +1036,10 @@ int puma560_rot_to_euler(const puma560_real R[9], puma560_real phi[3], puma560_r
     const puma560_real cb = PUMA560_SQRT(R[0] * R[0] + R[1] * R[1]);
     const puma560_real beta = PUMA560_ATAN2(R[2], cb);
     puma560_real alpha, gamma, e;
+    if (!puma560_finite(R, 9)) {
+        (void)puma560_nonfinite(phi_alt, 3);
+        return puma560_nonfinite(phi, 3);
+    }
     if (cb < PUMA560_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1034,11 +1073,14 @@ int puma560_rot_to_euler(const puma560_real R[9], puma560_real phi[3], puma560_r
     return 0;
 }
 
-void puma560_euler_to_rot(const puma560_real phi[3], puma560_real R[9])
+int puma560_euler_to_rot(const puma560_real phi[3], puma560_real R[9])
 {
     const puma560_real ca = PUMA560_COS(phi[0]), sa = PUMA560_SIN(phi[0]);
     const puma560_real cb = PUMA560_COS(phi[1]), sb = PUMA560_SIN(phi[1]);
     const puma560_real cg = PUMA560_COS(phi[2]), sg = PUMA560_SIN(phi[2]);
+    if (!puma560_finite(phi, 3)) {
+        return puma560_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1049,6 +1091,7 @@ void puma560_euler_to_rot(const puma560_real phi[3], puma560_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int puma560_rot_to_rpy(const puma560_real R[9], puma560_real rpy[3], puma560_real rpy_alt[3])
@@ -1065,11 +1108,14 @@ int puma560_rot_to_rpy(const puma560_real R[9], puma560_real rpy[3], puma560_rea
     return degenerate;
 }
 
-void puma560_rpy_to_rot(const puma560_real rpy[3], puma560_real R[9])
+int puma560_rpy_to_rot(const puma560_real rpy[3], puma560_real R[9])
 {
     const puma560_real cr = PUMA560_COS(rpy[0]), sr = PUMA560_SIN(rpy[0]);
     const puma560_real cp = PUMA560_COS(rpy[1]), sp = PUMA560_SIN(rpy[1]);
     const puma560_real cy = PUMA560_COS(rpy[2]), sy = PUMA560_SIN(rpy[2]);
+    if (!puma560_finite(rpy, 3)) {
+        return puma560_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1080,6 +1126,7 @@ void puma560_rpy_to_rot(const puma560_real rpy[3], puma560_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int puma560_rot_to_axis_angle(const puma560_real R[9], puma560_real axis[3], puma560_real *theta)
@@ -1087,10 +1134,13 @@ int puma560_rot_to_axis_angle(const puma560_real R[9], puma560_real axis[3], pum
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     puma560_real quat[4], n;
-    puma560_rot_to_quat(R, quat);
+    if (puma560_rot_to_quat(R, quat) != 0) {
+        *theta = (puma560_real)NAN;
+        return puma560_nonfinite(axis, 3);
+    }
     n = PUMA560_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * PUMA560_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1102,7 +1152,7 @@ int puma560_rot_to_axis_angle(const puma560_real R[9], puma560_real axis[3], pum
     return 0;
 }
 
-void puma560_axis_angle_to_rot(const puma560_real axis[3], puma560_real theta, puma560_real R[9])
+int puma560_axis_angle_to_rot(const puma560_real axis[3], puma560_real theta, puma560_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const puma560_real n = PUMA560_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1110,6 +1160,9 @@ void puma560_axis_angle_to_rot(const puma560_real axis[3], puma560_real theta, p
     const puma560_real c = n > 0 ? PUMA560_COS(theta) : 1, s = n > 0 ? PUMA560_SIN(theta) : 0;
     const puma560_real v = 1 - c;
     const puma560_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!puma560_finite(axis, 3) || !puma560_finite(&theta, 1)) {
+        return puma560_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1119,6 +1172,7 @@ void puma560_axis_angle_to_rot(const puma560_real axis[3], puma560_real theta, p
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void puma560_pose_of(const puma560_real T[16], puma560_real p[3], puma560_real R[9])
@@ -1137,12 +1191,16 @@ void puma560_fk_quat(const puma560_real q[6], puma560_real p[3], puma560_real qu
     puma560_real T[16], R[9];
     puma560_fk(q, T);
     puma560_pose_of(T, p, R);
-    puma560_rot_to_quat(R, quat);
+    (void)puma560_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int puma560_fk_euler(const puma560_real q[6], puma560_real p[3], puma560_real phi[3])
 {
     puma560_real T[16], R[9], phi_alt[3];
+    if (!puma560_finite(q, 6)) {
+        (void)puma560_nonfinite(p, 3);
+        return puma560_nonfinite(phi, 3);
+    }
     puma560_fk(q, T);
     puma560_pose_of(T, p, R);
     return puma560_rot_to_euler(R, phi, phi_alt);
@@ -1230,6 +1288,18 @@ static void puma560_gram_rows(const puma560_real J[36], unsigned rows, puma560_r
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int puma560_finite_rows(const puma560_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1259,7 +1329,7 @@ static int puma560_finish(puma560_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(PUMA560_FABS(qdot[j]) <= PUMA560_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(PUMA560_FABS(qdot[j]) <= PUMA560_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1272,6 +1342,9 @@ static int puma560_finish(puma560_real qdot[6], int status)
 int puma560_dls(const puma560_real q[6], const puma560_real v[6], puma560_real damping, puma560_real qdot[6])
 {
     puma560_real J[36];
+    if (!puma560_finite(q, 6) || !puma560_finite(v, 6) || !puma560_finite(&damping, 1)) {
+        return puma560_nonfinite(qdot, 6);
+    }
     puma560_jacobian(q, J);
     return puma560_finish(qdot, puma560_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1282,6 +1355,10 @@ int puma560_dls_task(const puma560_real q[6], const puma560_real v[6], unsigned 
 {
     puma560_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!puma560_finite(q, 6) || !puma560_finite_rows(v, rows) || (W && !puma560_finite(W, 36)) ||
+        !puma560_finite(&damping, 1)) {
+        return puma560_nonfinite(qdot, 6);
+    }
     puma560_jacobian(q, J);
     if (!W) {
         return puma560_finish(qdot, puma560_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1307,6 +1384,9 @@ int puma560_dls_priority(const puma560_real q[6], const puma560_real v[6], unsig
     puma560_real J[36], u[6], qdot2[6];
     const puma560_real d2 = damping * damping;
     int i, j, status;
+    if (!puma560_finite(q, 6) || !puma560_finite_rows(v, rows1 | rows2) || !puma560_finite(&damping, 1)) {
+        return puma560_nonfinite(qdot, 6);
+    }
     puma560_jacobian(q, J);
     status = puma560_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1328,7 +1408,12 @@ int puma560_dls_priority(const puma560_real q[6], const puma560_real v[6], unsig
 puma560_real puma560_wrist_weight(const puma560_real q[6], puma560_real sigma, puma560_real eps, puma560_real w_min, puma560_real W[36])
 {
     puma560_real J[36], u[3], norm, w = 1;
+    const puma560_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!puma560_finite(q, 6) || !puma560_finite(given, 3)) {
+        (void)puma560_nonfinite(W, 36);
+        return (puma560_real)NAN;
+    }
     puma560_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1342,8 +1427,6 @@ puma560_real puma560_wrist_weight(const puma560_real q[6], puma560_real sigma, p
     if (sigma < eps) {                      /* eq. 19.106 */
         const puma560_real r = sigma / eps;
         w = 1 - (1 - w_min) * PUMA560_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1372,6 +1455,9 @@ puma560_real puma560_sigma_min(const puma560_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     puma560_real G[36], smallest;
     int sweep, i, j, r;
+    if (!puma560_finite(q, 6)) {
+        return (puma560_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     puma560_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         puma560_real off = 0, diag = 0;
@@ -1437,6 +1523,9 @@ puma560_real puma560_sigma_min_estimate(const puma560_real q[6], puma560_real da
     puma560_real w2[6], norm2 = 0, dot = 0;
     const puma560_real d2 = damping * damping;
     int i;
+    if (!puma560_finite(q, 6) || !puma560_finite(&damping, 1)) {
+        return (puma560_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     puma560_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1495,20 +1584,20 @@ puma560_real puma560_sigma_min_estimate(const puma560_real q[6], puma560_real da
 int puma560_dls_variable(const puma560_real q[6], const puma560_real v[6], puma560_real eps, puma560_real damping_max, puma560_real qdot[6], puma560_real *damping)
 {
     const puma560_real sigma = puma560_sigma_min(q);
+    const puma560_real given[2] = { eps, damping_max };
     puma560_real d = 0;
+    if (!puma560_finite(q, 6) || !puma560_finite(v, 6) || !puma560_finite(given, 2)) {
+        if (damping) {
+            *damping = (puma560_real)NAN;
+        }
+        return puma560_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const puma560_real r = sigma / eps;
         d = damping_max * PUMA560_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return puma560_dls(q, v, d, qdot);
 }
@@ -1555,8 +1644,11 @@ static void puma560_rotation_of(const puma560_real T[16], puma560_real R[9])
 int puma560_orientation_error_euler(const puma560_real Rd[9], const puma560_real Re[9], puma560_real e[3])
 {
     puma560_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = puma560_rot_to_euler(Rd, pd, alt) | puma560_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!puma560_finite(Rd, 9) || !puma560_finite(Re, 9)) {
+        return puma560_nonfinite(e, 3);
+    }
+    singular = puma560_rot_to_euler(Rd, pd, alt) | puma560_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = puma560_wrap(pd[i] - pe[i]);
     }
@@ -1567,6 +1659,9 @@ int puma560_orientation_error_euler_alt(const puma560_real Rd[9], const puma560_
 {
     puma560_real M[9], alt[3];
     int i, j;
+    if (!puma560_finite(Rd, 9) || !puma560_finite(Re, 9)) {
+        return puma560_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1607,8 +1702,8 @@ void puma560_orientation_error_axis_angle(const puma560_real Rd[9], const puma56
 void puma560_orientation_error_quat(const puma560_real Rd[9], const puma560_real Re[9], puma560_real e[3])
 {
     puma560_real qd[4], qe[4];
-    puma560_rot_to_quat(Rd, qd);
-    puma560_rot_to_quat(Re, qe);
+    (void)puma560_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)puma560_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     puma560_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1662,7 +1757,7 @@ static void puma560_euler_t_inverse(const puma560_real phi[3], const puma560_rea
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int puma560_resolved_twist(const puma560_real Td[16], const puma560_real Te[16], const puma560_real vd[6],
                                    puma560_real Kp, puma560_real Ko, int orient_error, puma560_real v[6])
@@ -1677,19 +1772,19 @@ static int puma560_resolved_twist(const puma560_real Td[16], const puma560_real 
     switch (orient_error) {
     case PUMA560_ORIENT_EULER:
         if (puma560_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        puma560_rot_to_euler(Rd, phi, alt);
+        (void)puma560_rot_to_euler(Rd, phi, alt);
         puma560_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        puma560_rot_to_euler(Re, phi, alt);
+        (void)puma560_rot_to_euler(Re, phi, alt);
         puma560_euler_t(phi, x, v + 3);
         return 0;
     case PUMA560_ORIENT_EULER_ALT:
         if (puma560_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1704,7 +1799,7 @@ static int puma560_resolved_twist(const puma560_real Td[16], const puma560_real 
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return puma560_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return puma560_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case PUMA560_ORIENT_QUAT:
         puma560_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1721,6 +1816,11 @@ int puma560_clik_step(const puma560_real q[6], const puma560_real Td[16], const 
     puma560_real Te[16], J[36], v[6], qdot[6];
     puma560_real det;
     int i, j, status;
+    const puma560_real gains[4] = { Kp, Ko, dt, damping };
+    if (!puma560_finite(q, 6) || !puma560_finite(Td, 16) || !puma560_finite(vd, 6) ||
+        !puma560_finite(gains, 4)) {
+        return puma560_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1746,7 +1846,7 @@ int puma560_clik_step(const puma560_real q[6], const puma560_real Td[16], const 
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(PUMA560_FABS(q_next[j]) <= PUMA560_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1860,24 +1960,17 @@ int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const p
     puma560_ik_options o;
     puma560_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     puma560_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         puma560_ik_options_default(&o);
     }
+    if (!puma560_finite(T, 16) || (q0 && !puma560_finite(q0, 6))) {
+        return puma560_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(PUMA560_FABS(T[i]) <= PUMA560_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(PUMA560_FABS(q0[j]) <= PUMA560_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -1961,6 +2054,10 @@ int puma560_dls_nullspace(const puma560_real q[6], const puma560_real v[6], puma
 {
     puma560_real J[36], u[6];
     int i, j, status;
+    if (!puma560_finite(q, 6) || !puma560_finite(v, 6) || !puma560_finite(&damping, 1) ||
+        !puma560_finite(qdot0, 6)) {
+        return puma560_nonfinite(qdot, 6);
+    }
     puma560_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2030,6 +2127,9 @@ int puma560_manipulability_gradient(const puma560_real q[6], puma560_real g[6])
 {
     puma560_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!puma560_finite(q, 6)) {
+        return puma560_nonfinite(g, 6);
+    }
     puma560_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2284,6 +2384,9 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     const puma560_real tol = PUMA560_IK_EPS * PUMA560_IK_SCALE, tol2 = tol * PUMA560_IK_SCALE;  /* length, length^2 */
     puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
+    if (!puma560_finite(T, 16)) {
+        return puma560_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2430,7 +2533,11 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
 int puma560_ik_nearest(const puma560_real T[16], const puma560_real q_ref[6], puma560_real q[6])
 {
     puma560_real sols[48], best = 0;
-    int flags[8], n = puma560_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!puma560_finite(T, 16) || !puma560_finite(q_ref, 6)) {
+        return puma560_nonfinite(q, 6);
+    }
+    n = puma560_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             puma560_real dist = 0;

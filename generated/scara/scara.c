@@ -77,6 +77,29 @@
 #endif
 #define SCARA_TWO_PI SCARA_R(6.283185307179586)
 
+/* The non-finite policy (see scara.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int scara_finite(const scara_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int scara_nonfinite(scara_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (scara_real)NAN;
+    }
+    return SCARA_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void scara_sincos_libm(scara_real x, scara_real *s, scara_real *c)
 {
@@ -196,11 +219,14 @@ scara_real scara_fast_atan2(scara_real y, scara_real x)
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static scara_real scara_lu_det(scara_real *a, int n)
 {
     scara_real det = 1;
     int i, j, k;
+    if (!scara_finite(a, n * n)) {
+        return (scara_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -672,19 +698,23 @@ scara_real scara_manipulability(const scara_real q[4])
     G[14] = 0;
     G[15] = 1;
     const scara_real det = scara_lu_det(G, 4);
-    return det > 0 ? SCARA_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : SCARA_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < SCARA_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * SCARA_NONFINITE (Ja NaN) for a non-finite q. */
 int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24])
 {
     scara_real T[16];
     scara_real cb, sa, ca, sb;
     int k;
+    if (!scara_finite(q, 4)) {
+        return scara_nonfinite(Ja, 24);
+    }
     scara_fk(q, T);
     scara_jacobian(q, Ja);
     cb = SCARA_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -721,7 +751,7 @@ static scara_real scara_wrap(scara_real x)
     return x;
 }
 
-void scara_rot_to_quat(const scara_real R[9], scara_real quat[4])
+int scara_rot_to_quat(const scara_real R[9], scara_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -730,6 +760,9 @@ void scara_rot_to_quat(const scara_real R[9], scara_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const scara_real tr = R[0] + R[4] + R[8];
     scara_real w, x, y, z, f;
+    if (!scara_finite(R, 9)) {
+        return scara_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = SCARA_R(0.5) * SCARA_SQRT(1 + tr);
         f = SCARA_R(0.25) / w;
@@ -765,14 +798,18 @@ void scara_rot_to_quat(const scara_real R[9], scara_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void scara_quat_to_rot(const scara_real quat[4], scara_real R[9])
+int scara_quat_to_rot(const scara_real quat[4], scara_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const scara_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const scara_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!scara_finite(quat, 4)) {
+        return scara_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -782,6 +819,7 @@ void scara_quat_to_rot(const scara_real quat[4], scara_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int scara_rot_to_euler(const scara_real R[9], scara_real phi[3], scara_real phi_alt[3])
@@ -789,6 +827,10 @@ int scara_rot_to_euler(const scara_real R[9], scara_real phi[3], scara_real phi_
     const scara_real cb = SCARA_SQRT(R[0] * R[0] + R[1] * R[1]);
     const scara_real beta = SCARA_ATAN2(R[2], cb);
     scara_real alpha, gamma, e;
+    if (!scara_finite(R, 9)) {
+        (void)scara_nonfinite(phi_alt, 3);
+        return scara_nonfinite(phi, 3);
+    }
     if (cb < SCARA_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -822,11 +864,14 @@ int scara_rot_to_euler(const scara_real R[9], scara_real phi[3], scara_real phi_
     return 0;
 }
 
-void scara_euler_to_rot(const scara_real phi[3], scara_real R[9])
+int scara_euler_to_rot(const scara_real phi[3], scara_real R[9])
 {
     const scara_real ca = SCARA_COS(phi[0]), sa = SCARA_SIN(phi[0]);
     const scara_real cb = SCARA_COS(phi[1]), sb = SCARA_SIN(phi[1]);
     const scara_real cg = SCARA_COS(phi[2]), sg = SCARA_SIN(phi[2]);
+    if (!scara_finite(phi, 3)) {
+        return scara_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -837,6 +882,7 @@ void scara_euler_to_rot(const scara_real phi[3], scara_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int scara_rot_to_rpy(const scara_real R[9], scara_real rpy[3], scara_real rpy_alt[3])
@@ -853,11 +899,14 @@ int scara_rot_to_rpy(const scara_real R[9], scara_real rpy[3], scara_real rpy_al
     return degenerate;
 }
 
-void scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9])
+int scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9])
 {
     const scara_real cr = SCARA_COS(rpy[0]), sr = SCARA_SIN(rpy[0]);
     const scara_real cp = SCARA_COS(rpy[1]), sp = SCARA_SIN(rpy[1]);
     const scara_real cy = SCARA_COS(rpy[2]), sy = SCARA_SIN(rpy[2]);
+    if (!scara_finite(rpy, 3)) {
+        return scara_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -868,6 +917,7 @@ void scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_real *theta)
@@ -875,10 +925,13 @@ int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_rea
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     scara_real quat[4], n;
-    scara_rot_to_quat(R, quat);
+    if (scara_rot_to_quat(R, quat) != 0) {
+        *theta = (scara_real)NAN;
+        return scara_nonfinite(axis, 3);
+    }
     n = SCARA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * SCARA_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -890,7 +943,7 @@ int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_rea
     return 0;
 }
 
-void scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_real R[9])
+int scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const scara_real n = SCARA_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -898,6 +951,9 @@ void scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_r
     const scara_real c = n > 0 ? SCARA_COS(theta) : 1, s = n > 0 ? SCARA_SIN(theta) : 0;
     const scara_real v = 1 - c;
     const scara_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!scara_finite(axis, 3) || !scara_finite(&theta, 1)) {
+        return scara_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -907,6 +963,7 @@ void scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void scara_pose_of(const scara_real T[16], scara_real p[3], scara_real R[9])
@@ -925,12 +982,16 @@ void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4])
     scara_real T[16], R[9];
     scara_fk(q, T);
     scara_pose_of(T, p, R);
-    scara_rot_to_quat(R, quat);
+    (void)scara_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3])
 {
     scara_real T[16], R[9], phi_alt[3];
+    if (!scara_finite(q, 4)) {
+        (void)scara_nonfinite(p, 3);
+        return scara_nonfinite(phi, 3);
+    }
     scara_fk(q, T);
     scara_pose_of(T, p, R);
     return scara_rot_to_euler(R, phi, phi_alt);
@@ -1036,6 +1097,18 @@ static void scara_gram_cols(const scara_real J[24], unsigned rows, scara_real d2
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int scara_finite_rows(const scara_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86); (J^T J + d2 I)^-1 J^T v (eq. 19.87) where the task has
  * more rows than J has columns. 0, or -1 where the system is not positive
@@ -1089,7 +1162,7 @@ static int scara_finish(scara_real qdot[4], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 4; ++j) {
-        if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1102,6 +1175,9 @@ static int scara_finish(scara_real qdot[4], int status)
 int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4])
 {
     scara_real J[24];
+    if (!scara_finite(q, 4) || !scara_finite(v, 6) || !scara_finite(&damping, 1)) {
+        return scara_nonfinite(qdot, 4);
+    }
     scara_jacobian(q, J);
     return scara_finish(qdot, scara_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1112,6 +1188,10 @@ int scara_dls_task(const scara_real q[4], const scara_real v[6], unsigned rows, 
 {
     scara_real J[24], Jw[24], vw[6];
     int i, j, r;
+    if (!scara_finite(q, 4) || !scara_finite_rows(v, rows) || (W && !scara_finite(W, 36)) ||
+        !scara_finite(&damping, 1)) {
+        return scara_nonfinite(qdot, 4);
+    }
     scara_jacobian(q, J);
     if (!W) {
         return scara_finish(qdot, scara_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1137,6 +1217,9 @@ int scara_dls_priority(const scara_real q[4], const scara_real v[6], unsigned ro
     scara_real J[24], u[6], qdot2[4];
     const scara_real d2 = damping * damping;
     int i, j, status;
+    if (!scara_finite(q, 4) || !scara_finite_rows(v, rows1 | rows2) || !scara_finite(&damping, 1)) {
+        return scara_nonfinite(qdot, 4);
+    }
     scara_jacobian(q, J);
     status = scara_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1171,6 +1254,9 @@ scara_real scara_sigma_min(const scara_real q[4])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     scara_real G[16], smallest;
     int sweep, i, j, r;
+    if (!scara_finite(q, 4)) {
+        return (scara_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     scara_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         scara_real off = 0, diag = 0;
@@ -1236,6 +1322,9 @@ scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, s
     scara_real w2[4], norm2 = 0, dot = 0;
     const scara_real d2 = damping * damping;
     int i;
+    if (!scara_finite(q, 4) || !scara_finite(&damping, 1)) {
+        return (scara_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     scara_gram(q, A);
     for (i = 0; i < 4; ++i) {
         A[5 * i] += d2;
@@ -1294,20 +1383,20 @@ scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, s
 int scara_dls_variable(const scara_real q[4], const scara_real v[6], scara_real eps, scara_real damping_max, scara_real qdot[4], scara_real *damping)
 {
     const scara_real sigma = scara_sigma_min(q);
+    const scara_real given[2] = { eps, damping_max };
     scara_real d = 0;
+    if (!scara_finite(q, 4) || !scara_finite(v, 6) || !scara_finite(given, 2)) {
+        if (damping) {
+            *damping = (scara_real)NAN;
+        }
+        return scara_nonfinite(qdot, 4);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const scara_real r = sigma / eps;
         d = damping_max * SCARA_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 4; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return scara_dls(q, v, d, qdot);
 }
@@ -1354,8 +1443,11 @@ static void scara_rotation_of(const scara_real T[16], scara_real R[9])
 int scara_orientation_error_euler(const scara_real Rd[9], const scara_real Re[9], scara_real e[3])
 {
     scara_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = scara_rot_to_euler(Rd, pd, alt) | scara_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!scara_finite(Rd, 9) || !scara_finite(Re, 9)) {
+        return scara_nonfinite(e, 3);
+    }
+    singular = scara_rot_to_euler(Rd, pd, alt) | scara_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = scara_wrap(pd[i] - pe[i]);
     }
@@ -1366,6 +1458,9 @@ int scara_orientation_error_euler_alt(const scara_real Rd[9], const scara_real R
 {
     scara_real M[9], alt[3];
     int i, j;
+    if (!scara_finite(Rd, 9) || !scara_finite(Re, 9)) {
+        return scara_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1406,8 +1501,8 @@ void scara_orientation_error_axis_angle(const scara_real Rd[9], const scara_real
 void scara_orientation_error_quat(const scara_real Rd[9], const scara_real Re[9], scara_real e[3])
 {
     scara_real qd[4], qe[4];
-    scara_rot_to_quat(Rd, qd);
-    scara_rot_to_quat(Re, qe);
+    (void)scara_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)scara_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     scara_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1461,7 +1556,7 @@ static void scara_euler_t_inverse(const scara_real phi[3], const scara_real w[3]
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int scara_resolved_twist(const scara_real Td[16], const scara_real Te[16], const scara_real vd[6],
                                    scara_real Kp, scara_real Ko, int orient_error, scara_real v[6])
@@ -1476,19 +1571,19 @@ static int scara_resolved_twist(const scara_real Td[16], const scara_real Te[16]
     switch (orient_error) {
     case SCARA_ORIENT_EULER:
         if (scara_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        scara_rot_to_euler(Rd, phi, alt);
+        (void)scara_rot_to_euler(Rd, phi, alt);
         scara_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        scara_rot_to_euler(Re, phi, alt);
+        (void)scara_rot_to_euler(Re, phi, alt);
         scara_euler_t(phi, x, v + 3);
         return 0;
     case SCARA_ORIENT_EULER_ALT:
         if (scara_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1503,7 +1598,7 @@ static int scara_resolved_twist(const scara_real Td[16], const scara_real Te[16]
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return scara_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return scara_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case SCARA_ORIENT_QUAT:
         scara_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1519,6 +1614,11 @@ int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_
 {
     scara_real Te[16], J[24], v[6], qdot[4];
     int i, j, status;
+    const scara_real gains[4] = { Kp, Ko, dt, damping };
+    if (!scara_finite(q, 4) || !scara_finite(Td, 16) || !scara_finite(vd, 6) ||
+        !scara_finite(gains, 4)) {
+        return scara_nonfinite(q_next, 4);
+    }
     for (j = 0; j < 4; ++j) {
         qdot[j] = 0;
     }
@@ -1544,7 +1644,7 @@ int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_
     for (j = 0; j < 4; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(SCARA_FABS(q_next[j]) <= SCARA_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1657,24 +1757,17 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
 {
     scara_ik_options o;
     scara_real qc[4], dq[4], Te[16], J[24], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         scara_ik_options_default(&o);
     }
+    if (!scara_finite(T, 16) || (q0 && !scara_finite(q0, 4))) {
+        return scara_nonfinite(q, 4);
+    }
     for (j = 0; j < 4; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(SCARA_FABS(T[i]) <= SCARA_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 4; ++j) {
-        if (!(SCARA_FABS(q0[j]) <= SCARA_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -1758,6 +1851,10 @@ int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real
 {
     scara_real J[24], u[6];
     int i, j, status;
+    if (!scara_finite(q, 4) || !scara_finite(v, 6) || !scara_finite(&damping, 1) ||
+        !scara_finite(qdot0, 4)) {
+        return scara_nonfinite(qdot, 4);
+    }
     scara_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -1827,6 +1924,9 @@ int scara_manipulability_gradient(const scara_real q[4], scara_real g[4])
 {
     scara_real J[24], G[16], P[24], dJ[24], b[4], w = 1;
     int i, j, r;
+    if (!scara_finite(q, 4)) {
+        return scara_nonfinite(g, 4);
+    }
     scara_jacobian(q, J);
     for (j = 0; j < 4; ++j) {
         g[j] = 0;
@@ -2152,13 +2252,20 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
 
 int scara_ik(const scara_real T[16], scara_real q[8], int flags[2])
 {
+    if (!scara_finite(T, 16)) {
+        return scara_nonfinite(q, 8);
+    }
     return scara_ik_solve(T, 0, q, flags);
 }
 
 int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4])
 {
     scara_real sols[8], best = 0;
-    int flags[2], n = scara_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[2], n, pick = -1, pass, s, j;
+    if (!scara_finite(T, 16) || !scara_finite(q_ref, 4)) {
+        return scara_nonfinite(q, 4);
+    }
+    n = scara_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             scara_real dist = 0;

@@ -24,6 +24,13 @@ typedef double scara_real;
 
 #define SCARA_NDOF 4
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns SCARA_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define SCARA_NONFINITE (-2)
+
 /* Define SCARA_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * scara_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * SCARA_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -134,22 +141,25 @@ scara_real scara_manipulability(const scara_real q[4]);
  * Reference point and frame as scara_jacobian.
  * q: in, joint positions; Ja: out, 6x4 row-major, Ja[4*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < SCARA_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * SCARA_NONFINITE (Ja NaN) for a non-finite q.
  */
 int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or SCARA_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void scara_rot_to_quat(const scara_real R[9], scara_real quat[4]);
+int scara_rot_to_quat(const scara_real R[9], scara_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void scara_quat_to_rot(const scara_real quat[4], scara_real R[9]);
+int scara_quat_to_rot(const scara_real quat[4], scara_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -162,7 +172,7 @@ void scara_quat_to_rot(const scara_real quat[4], scara_real R[9]);
 int scara_rot_to_euler(const scara_real R[9], scara_real phi[3], scara_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void scara_euler_to_rot(const scara_real phi[3], scara_real R[9]);
+int scara_euler_to_rot(const scara_real phi[3], scara_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -176,7 +186,7 @@ void scara_euler_to_rot(const scara_real phi[3], scara_real R[9]);
 int scara_rot_to_rpy(const scara_real R[9], scara_real rpy[3], scara_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9]);
+int scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -187,7 +197,7 @@ void scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9]);
 int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_real R[9]);
+int scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -198,7 +208,8 @@ void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4]);
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see scara_rot_to_euler), else 0.
+ * representation singularity (see scara_rot_to_euler), SCARA_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
 
@@ -212,7 +223,7 @@ int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
  * The 4x4 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 4 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); SCARA_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4]);
 
@@ -233,7 +244,8 @@ int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, 
  * rows = SCARA_ROWS_ALL and W = NULL is scara_dls. v: 6, as scara_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 4. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); SCARA_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int scara_dls_task(const scara_real q[4], const scara_real v[6], unsigned rows, const scara_real *W, scara_real damping, scara_real qdot[4]);
 
@@ -275,21 +287,24 @@ void scara_sigma_state_init(scara_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, scara_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (scara_sigma_min);
  * qdot as scara_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as scara_dls.
+ * Returns 0, or -1 as scara_dls; SCARA_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int scara_dls_variable(const scara_real q[4], const scara_real v[6], scara_real eps, scara_real damping_max, scara_real qdot[4], scara_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return SCARA_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -340,9 +355,10 @@ void scara_orientation_error_quat(const scara_real Rd[9], const scara_real Re[9]
  * damping: the DLS damping factor (used by SCARA_INVERSE_DLS only); rows:
  * SCARA_ROWS_ALL for the whole pose, SCARA_ROWS_POSITION for the position only.
  * q_next: out, 4 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; SCARA_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_real vd[6], scara_real Kp, scara_real Ko, scara_real dt, int inverse, scara_real damping, int orient_error, unsigned rows, scara_real q_next[4]);
 
@@ -386,8 +402,8 @@ void scara_ik_options_default(scara_ik_options *options);
  * q: out, 4 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); SCARA_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_ik_options *options, scara_real q[4]);
 
@@ -397,7 +413,8 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
  * J^# the DLS inverse of scara_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (4), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * scara_dls (qdot zero).
+ * scara_dls (qdot zero); SCARA_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real damping, const scara_real qdot0[4], scara_real qdot[4]);
 
@@ -407,7 +424,8 @@ int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); SCARA_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int scara_manipulability_gradient(const scara_real q[4], scara_real g[4]);
 
@@ -450,7 +468,8 @@ void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], sc
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of SCARA_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach;
+ * SCARA_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
 int scara_ik(const scara_real T[16], scara_real q[8], int flags[2]);
 
@@ -459,7 +478,8 @@ int scara_ik(const scara_real T[16], scara_real q[8], int flags[2]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; SCARA_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  * A free joint (see scara_ik) takes q_ref's value.
  */
 int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4]);

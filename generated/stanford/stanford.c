@@ -77,6 +77,29 @@
 #endif
 #define STANFORD_TWO_PI STANFORD_R(6.283185307179586)
 
+/* The non-finite policy (see stanford.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int stanford_finite(const stanford_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int stanford_nonfinite(stanford_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (stanford_real)NAN;
+    }
+    return STANFORD_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void stanford_sincos_libm(stanford_real x, stanford_real *s, stanford_real *c)
 {
@@ -887,12 +910,16 @@ void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3])
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < STANFORD_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * STANFORD_NONFINITE (Ja NaN) for a non-finite q. */
 int stanford_jacobian_analytical(const stanford_real q[6], stanford_real Ja[36])
 {
     stanford_real T[16];
     stanford_real cb, sa, ca, sb;
     int k;
+    if (!stanford_finite(q, 6)) {
+        return stanford_nonfinite(Ja, 36);
+    }
     stanford_fk(q, T);
     stanford_jacobian(q, Ja);
     cb = STANFORD_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -929,7 +956,7 @@ static stanford_real stanford_wrap(stanford_real x)
     return x;
 }
 
-void stanford_rot_to_quat(const stanford_real R[9], stanford_real quat[4])
+int stanford_rot_to_quat(const stanford_real R[9], stanford_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -938,6 +965,9 @@ void stanford_rot_to_quat(const stanford_real R[9], stanford_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const stanford_real tr = R[0] + R[4] + R[8];
     stanford_real w, x, y, z, f;
+    if (!stanford_finite(R, 9)) {
+        return stanford_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = STANFORD_R(0.5) * STANFORD_SQRT(1 + tr);
         f = STANFORD_R(0.25) / w;
@@ -973,14 +1003,18 @@ void stanford_rot_to_quat(const stanford_real R[9], stanford_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void stanford_quat_to_rot(const stanford_real quat[4], stanford_real R[9])
+int stanford_quat_to_rot(const stanford_real quat[4], stanford_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const stanford_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const stanford_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!stanford_finite(quat, 4)) {
+        return stanford_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -990,6 +1024,7 @@ void stanford_quat_to_rot(const stanford_real quat[4], stanford_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int stanford_rot_to_euler(const stanford_real R[9], stanford_real phi[3], stanford_real phi_alt[3])
@@ -997,6 +1032,10 @@ int stanford_rot_to_euler(const stanford_real R[9], stanford_real phi[3], stanfo
     const stanford_real cb = STANFORD_SQRT(R[0] * R[0] + R[1] * R[1]);
     const stanford_real beta = STANFORD_ATAN2(R[2], cb);
     stanford_real alpha, gamma, e;
+    if (!stanford_finite(R, 9)) {
+        (void)stanford_nonfinite(phi_alt, 3);
+        return stanford_nonfinite(phi, 3);
+    }
     if (cb < STANFORD_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1030,11 +1069,14 @@ int stanford_rot_to_euler(const stanford_real R[9], stanford_real phi[3], stanfo
     return 0;
 }
 
-void stanford_euler_to_rot(const stanford_real phi[3], stanford_real R[9])
+int stanford_euler_to_rot(const stanford_real phi[3], stanford_real R[9])
 {
     const stanford_real ca = STANFORD_COS(phi[0]), sa = STANFORD_SIN(phi[0]);
     const stanford_real cb = STANFORD_COS(phi[1]), sb = STANFORD_SIN(phi[1]);
     const stanford_real cg = STANFORD_COS(phi[2]), sg = STANFORD_SIN(phi[2]);
+    if (!stanford_finite(phi, 3)) {
+        return stanford_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1045,6 +1087,7 @@ void stanford_euler_to_rot(const stanford_real phi[3], stanford_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int stanford_rot_to_rpy(const stanford_real R[9], stanford_real rpy[3], stanford_real rpy_alt[3])
@@ -1061,11 +1104,14 @@ int stanford_rot_to_rpy(const stanford_real R[9], stanford_real rpy[3], stanford
     return degenerate;
 }
 
-void stanford_rpy_to_rot(const stanford_real rpy[3], stanford_real R[9])
+int stanford_rpy_to_rot(const stanford_real rpy[3], stanford_real R[9])
 {
     const stanford_real cr = STANFORD_COS(rpy[0]), sr = STANFORD_SIN(rpy[0]);
     const stanford_real cp = STANFORD_COS(rpy[1]), sp = STANFORD_SIN(rpy[1]);
     const stanford_real cy = STANFORD_COS(rpy[2]), sy = STANFORD_SIN(rpy[2]);
+    if (!stanford_finite(rpy, 3)) {
+        return stanford_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1076,6 +1122,7 @@ void stanford_rpy_to_rot(const stanford_real rpy[3], stanford_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int stanford_rot_to_axis_angle(const stanford_real R[9], stanford_real axis[3], stanford_real *theta)
@@ -1083,10 +1130,13 @@ int stanford_rot_to_axis_angle(const stanford_real R[9], stanford_real axis[3], 
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     stanford_real quat[4], n;
-    stanford_rot_to_quat(R, quat);
+    if (stanford_rot_to_quat(R, quat) != 0) {
+        *theta = (stanford_real)NAN;
+        return stanford_nonfinite(axis, 3);
+    }
     n = STANFORD_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * STANFORD_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1098,7 +1148,7 @@ int stanford_rot_to_axis_angle(const stanford_real R[9], stanford_real axis[3], 
     return 0;
 }
 
-void stanford_axis_angle_to_rot(const stanford_real axis[3], stanford_real theta, stanford_real R[9])
+int stanford_axis_angle_to_rot(const stanford_real axis[3], stanford_real theta, stanford_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const stanford_real n = STANFORD_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1106,6 +1156,9 @@ void stanford_axis_angle_to_rot(const stanford_real axis[3], stanford_real theta
     const stanford_real c = n > 0 ? STANFORD_COS(theta) : 1, s = n > 0 ? STANFORD_SIN(theta) : 0;
     const stanford_real v = 1 - c;
     const stanford_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!stanford_finite(axis, 3) || !stanford_finite(&theta, 1)) {
+        return stanford_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1115,6 +1168,7 @@ void stanford_axis_angle_to_rot(const stanford_real axis[3], stanford_real theta
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void stanford_pose_of(const stanford_real T[16], stanford_real p[3], stanford_real R[9])
@@ -1133,12 +1187,16 @@ void stanford_fk_quat(const stanford_real q[6], stanford_real p[3], stanford_rea
     stanford_real T[16], R[9];
     stanford_fk(q, T);
     stanford_pose_of(T, p, R);
-    stanford_rot_to_quat(R, quat);
+    (void)stanford_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int stanford_fk_euler(const stanford_real q[6], stanford_real p[3], stanford_real phi[3])
 {
     stanford_real T[16], R[9], phi_alt[3];
+    if (!stanford_finite(q, 6)) {
+        (void)stanford_nonfinite(p, 3);
+        return stanford_nonfinite(phi, 3);
+    }
     stanford_fk(q, T);
     stanford_pose_of(T, p, R);
     return stanford_rot_to_euler(R, phi, phi_alt);
@@ -1226,6 +1284,18 @@ static void stanford_gram_rows(const stanford_real J[36], unsigned rows, stanfor
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int stanford_finite_rows(const stanford_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1255,7 +1325,7 @@ static int stanford_finish(stanford_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(STANFORD_FABS(qdot[j]) <= STANFORD_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(STANFORD_FABS(qdot[j]) <= STANFORD_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1268,6 +1338,9 @@ static int stanford_finish(stanford_real qdot[6], int status)
 int stanford_dls(const stanford_real q[6], const stanford_real v[6], stanford_real damping, stanford_real qdot[6])
 {
     stanford_real J[36];
+    if (!stanford_finite(q, 6) || !stanford_finite(v, 6) || !stanford_finite(&damping, 1)) {
+        return stanford_nonfinite(qdot, 6);
+    }
     stanford_jacobian(q, J);
     return stanford_finish(qdot, stanford_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1278,6 +1351,10 @@ int stanford_dls_task(const stanford_real q[6], const stanford_real v[6], unsign
 {
     stanford_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!stanford_finite(q, 6) || !stanford_finite_rows(v, rows) || (W && !stanford_finite(W, 36)) ||
+        !stanford_finite(&damping, 1)) {
+        return stanford_nonfinite(qdot, 6);
+    }
     stanford_jacobian(q, J);
     if (!W) {
         return stanford_finish(qdot, stanford_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1303,6 +1380,9 @@ int stanford_dls_priority(const stanford_real q[6], const stanford_real v[6], un
     stanford_real J[36], u[6], qdot2[6];
     const stanford_real d2 = damping * damping;
     int i, j, status;
+    if (!stanford_finite(q, 6) || !stanford_finite_rows(v, rows1 | rows2) || !stanford_finite(&damping, 1)) {
+        return stanford_nonfinite(qdot, 6);
+    }
     stanford_jacobian(q, J);
     status = stanford_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1324,7 +1404,12 @@ int stanford_dls_priority(const stanford_real q[6], const stanford_real v[6], un
 stanford_real stanford_wrist_weight(const stanford_real q[6], stanford_real sigma, stanford_real eps, stanford_real w_min, stanford_real W[36])
 {
     stanford_real J[36], u[3], norm, w = 1;
+    const stanford_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!stanford_finite(q, 6) || !stanford_finite(given, 3)) {
+        (void)stanford_nonfinite(W, 36);
+        return (stanford_real)NAN;
+    }
     stanford_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1338,8 +1423,6 @@ stanford_real stanford_wrist_weight(const stanford_real q[6], stanford_real sigm
     if (sigma < eps) {                      /* eq. 19.106 */
         const stanford_real r = sigma / eps;
         w = 1 - (1 - w_min) * STANFORD_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1368,6 +1451,9 @@ stanford_real stanford_sigma_min(const stanford_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     stanford_real G[36], smallest;
     int sweep, i, j, r;
+    if (!stanford_finite(q, 6)) {
+        return (stanford_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     stanford_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         stanford_real off = 0, diag = 0;
@@ -1433,6 +1519,9 @@ stanford_real stanford_sigma_min_estimate(const stanford_real q[6], stanford_rea
     stanford_real w2[6], norm2 = 0, dot = 0;
     const stanford_real d2 = damping * damping;
     int i;
+    if (!stanford_finite(q, 6) || !stanford_finite(&damping, 1)) {
+        return (stanford_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     stanford_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1491,20 +1580,20 @@ stanford_real stanford_sigma_min_estimate(const stanford_real q[6], stanford_rea
 int stanford_dls_variable(const stanford_real q[6], const stanford_real v[6], stanford_real eps, stanford_real damping_max, stanford_real qdot[6], stanford_real *damping)
 {
     const stanford_real sigma = stanford_sigma_min(q);
+    const stanford_real given[2] = { eps, damping_max };
     stanford_real d = 0;
+    if (!stanford_finite(q, 6) || !stanford_finite(v, 6) || !stanford_finite(given, 2)) {
+        if (damping) {
+            *damping = (stanford_real)NAN;
+        }
+        return stanford_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const stanford_real r = sigma / eps;
         d = damping_max * STANFORD_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return stanford_dls(q, v, d, qdot);
 }
@@ -1551,8 +1640,11 @@ static void stanford_rotation_of(const stanford_real T[16], stanford_real R[9])
 int stanford_orientation_error_euler(const stanford_real Rd[9], const stanford_real Re[9], stanford_real e[3])
 {
     stanford_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = stanford_rot_to_euler(Rd, pd, alt) | stanford_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!stanford_finite(Rd, 9) || !stanford_finite(Re, 9)) {
+        return stanford_nonfinite(e, 3);
+    }
+    singular = stanford_rot_to_euler(Rd, pd, alt) | stanford_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = stanford_wrap(pd[i] - pe[i]);
     }
@@ -1563,6 +1655,9 @@ int stanford_orientation_error_euler_alt(const stanford_real Rd[9], const stanfo
 {
     stanford_real M[9], alt[3];
     int i, j;
+    if (!stanford_finite(Rd, 9) || !stanford_finite(Re, 9)) {
+        return stanford_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1603,8 +1698,8 @@ void stanford_orientation_error_axis_angle(const stanford_real Rd[9], const stan
 void stanford_orientation_error_quat(const stanford_real Rd[9], const stanford_real Re[9], stanford_real e[3])
 {
     stanford_real qd[4], qe[4];
-    stanford_rot_to_quat(Rd, qd);
-    stanford_rot_to_quat(Re, qe);
+    (void)stanford_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)stanford_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     stanford_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1658,7 +1753,7 @@ static void stanford_euler_t_inverse(const stanford_real phi[3], const stanford_
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int stanford_resolved_twist(const stanford_real Td[16], const stanford_real Te[16], const stanford_real vd[6],
                                    stanford_real Kp, stanford_real Ko, int orient_error, stanford_real v[6])
@@ -1673,19 +1768,19 @@ static int stanford_resolved_twist(const stanford_real Td[16], const stanford_re
     switch (orient_error) {
     case STANFORD_ORIENT_EULER:
         if (stanford_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        stanford_rot_to_euler(Rd, phi, alt);
+        (void)stanford_rot_to_euler(Rd, phi, alt);
         stanford_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        stanford_rot_to_euler(Re, phi, alt);
+        (void)stanford_rot_to_euler(Re, phi, alt);
         stanford_euler_t(phi, x, v + 3);
         return 0;
     case STANFORD_ORIENT_EULER_ALT:
         if (stanford_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1700,7 +1795,7 @@ static int stanford_resolved_twist(const stanford_real Td[16], const stanford_re
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return stanford_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return stanford_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case STANFORD_ORIENT_QUAT:
         stanford_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1717,6 +1812,11 @@ int stanford_clik_step(const stanford_real q[6], const stanford_real Td[16], con
     stanford_real Te[16], J[36], v[6], qdot[6];
     stanford_real det;
     int i, j, status;
+    const stanford_real gains[4] = { Kp, Ko, dt, damping };
+    if (!stanford_finite(q, 6) || !stanford_finite(Td, 16) || !stanford_finite(vd, 6) ||
+        !stanford_finite(gains, 4)) {
+        return stanford_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1742,7 +1842,7 @@ int stanford_clik_step(const stanford_real q[6], const stanford_real Td[16], con
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(STANFORD_FABS(q_next[j]) <= STANFORD_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1856,24 +1956,17 @@ int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, cons
     stanford_ik_options o;
     stanford_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     stanford_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         stanford_ik_options_default(&o);
     }
+    if (!stanford_finite(T, 16) || (q0 && !stanford_finite(q0, 6))) {
+        return stanford_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(STANFORD_FABS(T[i]) <= STANFORD_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(STANFORD_FABS(q0[j]) <= STANFORD_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -1957,6 +2050,10 @@ int stanford_dls_nullspace(const stanford_real q[6], const stanford_real v[6], s
 {
     stanford_real J[36], u[6];
     int i, j, status;
+    if (!stanford_finite(q, 6) || !stanford_finite(v, 6) || !stanford_finite(&damping, 1) ||
+        !stanford_finite(qdot0, 6)) {
+        return stanford_nonfinite(qdot, 6);
+    }
     stanford_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2026,6 +2123,9 @@ int stanford_manipulability_gradient(const stanford_real q[6], stanford_real g[6
 {
     stanford_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!stanford_finite(q, 6)) {
+        return stanford_nonfinite(g, 6);
+    }
     stanford_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2296,6 +2396,9 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     int n1, b1, sing1, count = 0, r;
     stanford_real work[16];
     static const stanford_real tt_inv[16] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(-0.263), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0) };
+    if (!stanford_finite(T, 16)) {
+        return stanford_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2449,7 +2552,11 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
 int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6], stanford_real q[6])
 {
     stanford_real sols[48], best = 0;
-    int flags[8], n = stanford_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!stanford_finite(T, 16) || !stanford_finite(q_ref, 6)) {
+        return stanford_nonfinite(q, 6);
+    }
+    n = stanford_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             stanford_real dist = 0;

@@ -26,6 +26,13 @@ typedef double ur10e_real;
 
 #define UR10E_NDOF 6
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns UR10E_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define UR10E_NONFINITE (-2)
+
 /* Define UR10E_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * ur10e_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * UR10E_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -150,22 +157,25 @@ void ur10e_singularity_factors(const ur10e_real q[6], ur10e_real f[3]);
  * Reference point and frame as ur10e_jacobian.
  * q: in, joint positions; Ja: out, 6x6 row-major, Ja[6*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < UR10E_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * UR10E_NONFINITE (Ja NaN) for a non-finite q.
  */
 int ur10e_jacobian_analytical(const ur10e_real q[6], ur10e_real Ja[36]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or UR10E_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void ur10e_rot_to_quat(const ur10e_real R[9], ur10e_real quat[4]);
+int ur10e_rot_to_quat(const ur10e_real R[9], ur10e_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void ur10e_quat_to_rot(const ur10e_real quat[4], ur10e_real R[9]);
+int ur10e_quat_to_rot(const ur10e_real quat[4], ur10e_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -178,7 +188,7 @@ void ur10e_quat_to_rot(const ur10e_real quat[4], ur10e_real R[9]);
 int ur10e_rot_to_euler(const ur10e_real R[9], ur10e_real phi[3], ur10e_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void ur10e_euler_to_rot(const ur10e_real phi[3], ur10e_real R[9]);
+int ur10e_euler_to_rot(const ur10e_real phi[3], ur10e_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -192,7 +202,7 @@ void ur10e_euler_to_rot(const ur10e_real phi[3], ur10e_real R[9]);
 int ur10e_rot_to_rpy(const ur10e_real R[9], ur10e_real rpy[3], ur10e_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void ur10e_rpy_to_rot(const ur10e_real rpy[3], ur10e_real R[9]);
+int ur10e_rpy_to_rot(const ur10e_real rpy[3], ur10e_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -203,7 +213,7 @@ void ur10e_rpy_to_rot(const ur10e_real rpy[3], ur10e_real R[9]);
 int ur10e_rot_to_axis_angle(const ur10e_real R[9], ur10e_real axis[3], ur10e_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void ur10e_axis_angle_to_rot(const ur10e_real axis[3], ur10e_real theta, ur10e_real R[9]);
+int ur10e_axis_angle_to_rot(const ur10e_real axis[3], ur10e_real theta, ur10e_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -214,7 +224,8 @@ void ur10e_fk_quat(const ur10e_real q[6], ur10e_real p[3], ur10e_real quat[4]);
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see ur10e_rot_to_euler), else 0.
+ * representation singularity (see ur10e_rot_to_euler), UR10E_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int ur10e_fk_euler(const ur10e_real q[6], ur10e_real p[3], ur10e_real phi[3]);
 
@@ -228,7 +239,7 @@ int ur10e_fk_euler(const ur10e_real q[6], ur10e_real p[3], ur10e_real phi[3]);
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); UR10E_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int ur10e_dls(const ur10e_real q[6], const ur10e_real v[6], ur10e_real damping, ur10e_real qdot[6]);
 
@@ -248,7 +259,8 @@ int ur10e_dls(const ur10e_real q[6], const ur10e_real v[6], ur10e_real damping, 
  * rows = UR10E_ROWS_ALL and W = NULL is ur10e_dls. v: 6, as ur10e_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 6. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); UR10E_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int ur10e_dls_task(const ur10e_real q[6], const ur10e_real v[6], unsigned rows, const ur10e_real *W, ur10e_real damping, ur10e_real qdot[6]);
 
@@ -290,21 +302,24 @@ void ur10e_sigma_state_init(ur10e_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 ur10e_real ur10e_sigma_min_estimate(const ur10e_real q[6], ur10e_real damping, ur10e_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (ur10e_sigma_min);
  * qdot as ur10e_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as ur10e_dls.
+ * Returns 0, or -1 as ur10e_dls; UR10E_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int ur10e_dls_variable(const ur10e_real q[6], const ur10e_real v[6], ur10e_real eps, ur10e_real damping_max, ur10e_real qdot[6], ur10e_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return UR10E_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -355,9 +370,10 @@ void ur10e_orientation_error_quat(const ur10e_real Rd[9], const ur10e_real Re[9]
  * damping: the DLS damping factor (used by UR10E_INVERSE_DLS only); rows:
  * UR10E_ROWS_ALL for the whole pose, UR10E_ROWS_POSITION for the position only.
  * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; UR10E_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int ur10e_clik_step(const ur10e_real q[6], const ur10e_real Td[16], const ur10e_real vd[6], ur10e_real Kp, ur10e_real Ko, ur10e_real dt, int inverse, ur10e_real damping, int orient_error, unsigned rows, ur10e_real q_next[6]);
 
@@ -401,8 +417,8 @@ void ur10e_ik_options_default(ur10e_ik_options *options);
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); UR10E_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int ur10e_ik_numeric(const ur10e_real T[16], const ur10e_real *q0, const ur10e_ik_options *options, ur10e_real q[6]);
 
@@ -412,7 +428,8 @@ int ur10e_ik_numeric(const ur10e_real T[16], const ur10e_real *q0, const ur10e_i
  * J^# the DLS inverse of ur10e_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (6), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * ur10e_dls (qdot zero).
+ * ur10e_dls (qdot zero); UR10E_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int ur10e_dls_nullspace(const ur10e_real q[6], const ur10e_real v[6], ur10e_real damping, const ur10e_real qdot0[6], ur10e_real qdot[6]);
 
@@ -422,7 +439,8 @@ int ur10e_dls_nullspace(const ur10e_real q[6], const ur10e_real v[6], ur10e_real
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); UR10E_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int ur10e_manipulability_gradient(const ur10e_real q[6], ur10e_real g[6]);
 
@@ -468,7 +486,8 @@ void ur10e_jacobian_dot_qdot(const ur10e_real q[6], const ur10e_real qdot[6], ur
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of UR10E_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach;
+ * UR10E_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
 int ur10e_ik(const ur10e_real T[16], ur10e_real q[48], int flags[8]);
 
@@ -477,7 +496,8 @@ int ur10e_ik(const ur10e_real T[16], ur10e_real q[48], int flags[8]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; UR10E_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  * A free joint (see ur10e_ik) takes q_ref's value.
  */
 int ur10e_ik_nearest(const ur10e_real T[16], const ur10e_real q_ref[6], ur10e_real q[6]);

@@ -77,6 +77,29 @@
 #endif
 #define UR16E_TWO_PI UR16E_R(6.283185307179586)
 
+/* The non-finite policy (see ur16e.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int ur16e_finite(const ur16e_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int ur16e_nonfinite(ur16e_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (ur16e_real)NAN;
+    }
+    return UR16E_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void ur16e_sincos_libm(ur16e_real x, ur16e_real *s, ur16e_real *c)
 {
@@ -1001,12 +1024,16 @@ void ur16e_singularity_factors(const ur16e_real q[6], ur16e_real f[3])
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < UR16E_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * UR16E_NONFINITE (Ja NaN) for a non-finite q. */
 int ur16e_jacobian_analytical(const ur16e_real q[6], ur16e_real Ja[36])
 {
     ur16e_real T[16];
     ur16e_real cb, sa, ca, sb;
     int k;
+    if (!ur16e_finite(q, 6)) {
+        return ur16e_nonfinite(Ja, 36);
+    }
     ur16e_fk(q, T);
     ur16e_jacobian(q, Ja);
     cb = UR16E_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1043,7 +1070,7 @@ static ur16e_real ur16e_wrap(ur16e_real x)
     return x;
 }
 
-void ur16e_rot_to_quat(const ur16e_real R[9], ur16e_real quat[4])
+int ur16e_rot_to_quat(const ur16e_real R[9], ur16e_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1052,6 +1079,9 @@ void ur16e_rot_to_quat(const ur16e_real R[9], ur16e_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const ur16e_real tr = R[0] + R[4] + R[8];
     ur16e_real w, x, y, z, f;
+    if (!ur16e_finite(R, 9)) {
+        return ur16e_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = UR16E_R(0.5) * UR16E_SQRT(1 + tr);
         f = UR16E_R(0.25) / w;
@@ -1087,14 +1117,18 @@ void ur16e_rot_to_quat(const ur16e_real R[9], ur16e_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void ur16e_quat_to_rot(const ur16e_real quat[4], ur16e_real R[9])
+int ur16e_quat_to_rot(const ur16e_real quat[4], ur16e_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const ur16e_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const ur16e_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!ur16e_finite(quat, 4)) {
+        return ur16e_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1104,6 +1138,7 @@ void ur16e_quat_to_rot(const ur16e_real quat[4], ur16e_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int ur16e_rot_to_euler(const ur16e_real R[9], ur16e_real phi[3], ur16e_real phi_alt[3])
@@ -1111,6 +1146,10 @@ int ur16e_rot_to_euler(const ur16e_real R[9], ur16e_real phi[3], ur16e_real phi_
     const ur16e_real cb = UR16E_SQRT(R[0] * R[0] + R[1] * R[1]);
     const ur16e_real beta = UR16E_ATAN2(R[2], cb);
     ur16e_real alpha, gamma, e;
+    if (!ur16e_finite(R, 9)) {
+        (void)ur16e_nonfinite(phi_alt, 3);
+        return ur16e_nonfinite(phi, 3);
+    }
     if (cb < UR16E_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1144,11 +1183,14 @@ int ur16e_rot_to_euler(const ur16e_real R[9], ur16e_real phi[3], ur16e_real phi_
     return 0;
 }
 
-void ur16e_euler_to_rot(const ur16e_real phi[3], ur16e_real R[9])
+int ur16e_euler_to_rot(const ur16e_real phi[3], ur16e_real R[9])
 {
     const ur16e_real ca = UR16E_COS(phi[0]), sa = UR16E_SIN(phi[0]);
     const ur16e_real cb = UR16E_COS(phi[1]), sb = UR16E_SIN(phi[1]);
     const ur16e_real cg = UR16E_COS(phi[2]), sg = UR16E_SIN(phi[2]);
+    if (!ur16e_finite(phi, 3)) {
+        return ur16e_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1159,6 +1201,7 @@ void ur16e_euler_to_rot(const ur16e_real phi[3], ur16e_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int ur16e_rot_to_rpy(const ur16e_real R[9], ur16e_real rpy[3], ur16e_real rpy_alt[3])
@@ -1175,11 +1218,14 @@ int ur16e_rot_to_rpy(const ur16e_real R[9], ur16e_real rpy[3], ur16e_real rpy_al
     return degenerate;
 }
 
-void ur16e_rpy_to_rot(const ur16e_real rpy[3], ur16e_real R[9])
+int ur16e_rpy_to_rot(const ur16e_real rpy[3], ur16e_real R[9])
 {
     const ur16e_real cr = UR16E_COS(rpy[0]), sr = UR16E_SIN(rpy[0]);
     const ur16e_real cp = UR16E_COS(rpy[1]), sp = UR16E_SIN(rpy[1]);
     const ur16e_real cy = UR16E_COS(rpy[2]), sy = UR16E_SIN(rpy[2]);
+    if (!ur16e_finite(rpy, 3)) {
+        return ur16e_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1190,6 +1236,7 @@ void ur16e_rpy_to_rot(const ur16e_real rpy[3], ur16e_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int ur16e_rot_to_axis_angle(const ur16e_real R[9], ur16e_real axis[3], ur16e_real *theta)
@@ -1197,10 +1244,13 @@ int ur16e_rot_to_axis_angle(const ur16e_real R[9], ur16e_real axis[3], ur16e_rea
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     ur16e_real quat[4], n;
-    ur16e_rot_to_quat(R, quat);
+    if (ur16e_rot_to_quat(R, quat) != 0) {
+        *theta = (ur16e_real)NAN;
+        return ur16e_nonfinite(axis, 3);
+    }
     n = UR16E_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UR16E_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1212,7 +1262,7 @@ int ur16e_rot_to_axis_angle(const ur16e_real R[9], ur16e_real axis[3], ur16e_rea
     return 0;
 }
 
-void ur16e_axis_angle_to_rot(const ur16e_real axis[3], ur16e_real theta, ur16e_real R[9])
+int ur16e_axis_angle_to_rot(const ur16e_real axis[3], ur16e_real theta, ur16e_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const ur16e_real n = UR16E_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1220,6 +1270,9 @@ void ur16e_axis_angle_to_rot(const ur16e_real axis[3], ur16e_real theta, ur16e_r
     const ur16e_real c = n > 0 ? UR16E_COS(theta) : 1, s = n > 0 ? UR16E_SIN(theta) : 0;
     const ur16e_real v = 1 - c;
     const ur16e_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!ur16e_finite(axis, 3) || !ur16e_finite(&theta, 1)) {
+        return ur16e_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1229,6 +1282,7 @@ void ur16e_axis_angle_to_rot(const ur16e_real axis[3], ur16e_real theta, ur16e_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void ur16e_pose_of(const ur16e_real T[16], ur16e_real p[3], ur16e_real R[9])
@@ -1247,12 +1301,16 @@ void ur16e_fk_quat(const ur16e_real q[6], ur16e_real p[3], ur16e_real quat[4])
     ur16e_real T[16], R[9];
     ur16e_fk(q, T);
     ur16e_pose_of(T, p, R);
-    ur16e_rot_to_quat(R, quat);
+    (void)ur16e_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int ur16e_fk_euler(const ur16e_real q[6], ur16e_real p[3], ur16e_real phi[3])
 {
     ur16e_real T[16], R[9], phi_alt[3];
+    if (!ur16e_finite(q, 6)) {
+        (void)ur16e_nonfinite(p, 3);
+        return ur16e_nonfinite(phi, 3);
+    }
     ur16e_fk(q, T);
     ur16e_pose_of(T, p, R);
     return ur16e_rot_to_euler(R, phi, phi_alt);
@@ -1340,6 +1398,18 @@ static void ur16e_gram_rows(const ur16e_real J[36], unsigned rows, ur16e_real d2
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int ur16e_finite_rows(const ur16e_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1369,7 +1439,7 @@ static int ur16e_finish(ur16e_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(UR16E_FABS(qdot[j]) <= UR16E_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(UR16E_FABS(qdot[j]) <= UR16E_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1382,6 +1452,9 @@ static int ur16e_finish(ur16e_real qdot[6], int status)
 int ur16e_dls(const ur16e_real q[6], const ur16e_real v[6], ur16e_real damping, ur16e_real qdot[6])
 {
     ur16e_real J[36];
+    if (!ur16e_finite(q, 6) || !ur16e_finite(v, 6) || !ur16e_finite(&damping, 1)) {
+        return ur16e_nonfinite(qdot, 6);
+    }
     ur16e_jacobian(q, J);
     return ur16e_finish(qdot, ur16e_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1392,6 +1465,10 @@ int ur16e_dls_task(const ur16e_real q[6], const ur16e_real v[6], unsigned rows, 
 {
     ur16e_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!ur16e_finite(q, 6) || !ur16e_finite_rows(v, rows) || (W && !ur16e_finite(W, 36)) ||
+        !ur16e_finite(&damping, 1)) {
+        return ur16e_nonfinite(qdot, 6);
+    }
     ur16e_jacobian(q, J);
     if (!W) {
         return ur16e_finish(qdot, ur16e_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1417,6 +1494,9 @@ int ur16e_dls_priority(const ur16e_real q[6], const ur16e_real v[6], unsigned ro
     ur16e_real J[36], u[6], qdot2[6];
     const ur16e_real d2 = damping * damping;
     int i, j, status;
+    if (!ur16e_finite(q, 6) || !ur16e_finite_rows(v, rows1 | rows2) || !ur16e_finite(&damping, 1)) {
+        return ur16e_nonfinite(qdot, 6);
+    }
     ur16e_jacobian(q, J);
     status = ur16e_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1451,6 +1531,9 @@ ur16e_real ur16e_sigma_min(const ur16e_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     ur16e_real G[36], smallest;
     int sweep, i, j, r;
+    if (!ur16e_finite(q, 6)) {
+        return (ur16e_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     ur16e_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         ur16e_real off = 0, diag = 0;
@@ -1516,6 +1599,9 @@ ur16e_real ur16e_sigma_min_estimate(const ur16e_real q[6], ur16e_real damping, u
     ur16e_real w2[6], norm2 = 0, dot = 0;
     const ur16e_real d2 = damping * damping;
     int i;
+    if (!ur16e_finite(q, 6) || !ur16e_finite(&damping, 1)) {
+        return (ur16e_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     ur16e_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1574,20 +1660,20 @@ ur16e_real ur16e_sigma_min_estimate(const ur16e_real q[6], ur16e_real damping, u
 int ur16e_dls_variable(const ur16e_real q[6], const ur16e_real v[6], ur16e_real eps, ur16e_real damping_max, ur16e_real qdot[6], ur16e_real *damping)
 {
     const ur16e_real sigma = ur16e_sigma_min(q);
+    const ur16e_real given[2] = { eps, damping_max };
     ur16e_real d = 0;
+    if (!ur16e_finite(q, 6) || !ur16e_finite(v, 6) || !ur16e_finite(given, 2)) {
+        if (damping) {
+            *damping = (ur16e_real)NAN;
+        }
+        return ur16e_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const ur16e_real r = sigma / eps;
         d = damping_max * UR16E_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return ur16e_dls(q, v, d, qdot);
 }
@@ -1634,8 +1720,11 @@ static void ur16e_rotation_of(const ur16e_real T[16], ur16e_real R[9])
 int ur16e_orientation_error_euler(const ur16e_real Rd[9], const ur16e_real Re[9], ur16e_real e[3])
 {
     ur16e_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = ur16e_rot_to_euler(Rd, pd, alt) | ur16e_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!ur16e_finite(Rd, 9) || !ur16e_finite(Re, 9)) {
+        return ur16e_nonfinite(e, 3);
+    }
+    singular = ur16e_rot_to_euler(Rd, pd, alt) | ur16e_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = ur16e_wrap(pd[i] - pe[i]);
     }
@@ -1646,6 +1735,9 @@ int ur16e_orientation_error_euler_alt(const ur16e_real Rd[9], const ur16e_real R
 {
     ur16e_real M[9], alt[3];
     int i, j;
+    if (!ur16e_finite(Rd, 9) || !ur16e_finite(Re, 9)) {
+        return ur16e_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1686,8 +1778,8 @@ void ur16e_orientation_error_axis_angle(const ur16e_real Rd[9], const ur16e_real
 void ur16e_orientation_error_quat(const ur16e_real Rd[9], const ur16e_real Re[9], ur16e_real e[3])
 {
     ur16e_real qd[4], qe[4];
-    ur16e_rot_to_quat(Rd, qd);
-    ur16e_rot_to_quat(Re, qe);
+    (void)ur16e_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)ur16e_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     ur16e_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1741,7 +1833,7 @@ static void ur16e_euler_t_inverse(const ur16e_real phi[3], const ur16e_real w[3]
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int ur16e_resolved_twist(const ur16e_real Td[16], const ur16e_real Te[16], const ur16e_real vd[6],
                                    ur16e_real Kp, ur16e_real Ko, int orient_error, ur16e_real v[6])
@@ -1756,19 +1848,19 @@ static int ur16e_resolved_twist(const ur16e_real Td[16], const ur16e_real Te[16]
     switch (orient_error) {
     case UR16E_ORIENT_EULER:
         if (ur16e_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        ur16e_rot_to_euler(Rd, phi, alt);
+        (void)ur16e_rot_to_euler(Rd, phi, alt);
         ur16e_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        ur16e_rot_to_euler(Re, phi, alt);
+        (void)ur16e_rot_to_euler(Re, phi, alt);
         ur16e_euler_t(phi, x, v + 3);
         return 0;
     case UR16E_ORIENT_EULER_ALT:
         if (ur16e_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1783,7 +1875,7 @@ static int ur16e_resolved_twist(const ur16e_real Td[16], const ur16e_real Te[16]
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return ur16e_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return ur16e_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case UR16E_ORIENT_QUAT:
         ur16e_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1800,6 +1892,11 @@ int ur16e_clik_step(const ur16e_real q[6], const ur16e_real Td[16], const ur16e_
     ur16e_real Te[16], J[36], v[6], qdot[6];
     ur16e_real det;
     int i, j, status;
+    const ur16e_real gains[4] = { Kp, Ko, dt, damping };
+    if (!ur16e_finite(q, 6) || !ur16e_finite(Td, 16) || !ur16e_finite(vd, 6) ||
+        !ur16e_finite(gains, 4)) {
+        return ur16e_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1825,7 +1922,7 @@ int ur16e_clik_step(const ur16e_real q[6], const ur16e_real Td[16], const ur16e_
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(UR16E_FABS(q_next[j]) <= UR16E_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1939,24 +2036,17 @@ int ur16e_ik_numeric(const ur16e_real T[16], const ur16e_real *q0, const ur16e_i
     ur16e_ik_options o;
     ur16e_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ur16e_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         ur16e_ik_options_default(&o);
     }
+    if (!ur16e_finite(T, 16) || (q0 && !ur16e_finite(q0, 6))) {
+        return ur16e_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(UR16E_FABS(T[i]) <= UR16E_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(UR16E_FABS(q0[j]) <= UR16E_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2040,6 +2130,10 @@ int ur16e_dls_nullspace(const ur16e_real q[6], const ur16e_real v[6], ur16e_real
 {
     ur16e_real J[36], u[6];
     int i, j, status;
+    if (!ur16e_finite(q, 6) || !ur16e_finite(v, 6) || !ur16e_finite(&damping, 1) ||
+        !ur16e_finite(qdot0, 6)) {
+        return ur16e_nonfinite(qdot, 6);
+    }
     ur16e_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2109,6 +2203,9 @@ int ur16e_manipulability_gradient(const ur16e_real q[6], ur16e_real g[6])
 {
     ur16e_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!ur16e_finite(q, 6)) {
+        return ur16e_nonfinite(g, 6);
+    }
     ur16e_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2546,13 +2643,20 @@ static int ur16e_ik_solve(const ur16e_real T[16], const ur16e_real *q_ref, ur16e
 
 int ur16e_ik(const ur16e_real T[16], ur16e_real q[48], int flags[8])
 {
+    if (!ur16e_finite(T, 16)) {
+        return ur16e_nonfinite(q, 48);
+    }
     return ur16e_ik_solve(T, 0, q, flags);
 }
 
 int ur16e_ik_nearest(const ur16e_real T[16], const ur16e_real q_ref[6], ur16e_real q[6])
 {
     ur16e_real sols[48], best = 0;
-    int flags[8], n = ur16e_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!ur16e_finite(T, 16) || !ur16e_finite(q_ref, 6)) {
+        return ur16e_nonfinite(q, 6);
+    }
+    n = ur16e_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             ur16e_real dist = 0;

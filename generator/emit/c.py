@@ -108,7 +108,7 @@ class CBackend(Backend):
         g = result.argument
         return self._local(result, values) + [
             f"const {self.real} det = {self.prefix}_lu_det({g.name}, {g.shape[0]});",
-            f"return det > 0 ? {self.upper}_SQRT(det) : 0;     /* rounding near 0 */"]
+            f"return det < 0 ? 0 : {self.upper}_SQRT(det);     /* rounding near 0; NaN stays NaN */"]
 
     def _returned_det(self, opt, result, values) -> list[str]:
         g = result.argument

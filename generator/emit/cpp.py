@@ -128,7 +128,7 @@ class CppBackend(Backend):
 
     def _returned_sqrt_det(self, r, values, target) -> list[str]:
         return self._local(r, values) + [f"const Scalar gram_det = {r.argument.name}.determinant();",
-                                         "return gram_det > Scalar(0) ? sqrt(gram_det) : Scalar(0);"]
+                                         "return gram_det < Scalar(0) ? Scalar(0) : sqrt(gram_det);   // NaN stays NaN"]
 
     def _returned_det(self, r, values, target) -> list[str]:
         return self._local(r, values) + [

@@ -100,7 +100,8 @@ def _local(argument, values) -> list[str]:
 
 
 def _return_sqrt_det(argument, values) -> list[str]:
-    return _local(argument, values) + [f"return sqrt(max(np.linalg.det({argument.name}), 0.0))"]
+    return _local(argument, values) + [f"det = np.linalg.det({argument.name})",
+                                       "return 0.0 if det < 0 else sqrt(det)    # rounding near 0; NaN stays NaN"]
 
 
 def _return_det(argument, values) -> list[str]:

@@ -77,6 +77,29 @@
 #endif
 #define ABB_IRB120_TWO_PI ABB_IRB120_R(6.283185307179586)
 
+/* The non-finite policy (see abb_irb120.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int abb_irb120_finite(const abb_irb120_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int abb_irb120_nonfinite(abb_irb120_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (abb_irb120_real)NAN;
+    }
+    return ABB_IRB120_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void abb_irb120_sincos_libm(abb_irb120_real x, abb_irb120_real *s, abb_irb120_real *c)
 {
@@ -987,12 +1010,16 @@ void abb_irb120_singularity_factors(const abb_irb120_real q[6], abb_irb120_real 
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < ABB_IRB120_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * ABB_IRB120_NONFINITE (Ja NaN) for a non-finite q. */
 int abb_irb120_jacobian_analytical(const abb_irb120_real q[6], abb_irb120_real Ja[36])
 {
     abb_irb120_real T[16];
     abb_irb120_real cb, sa, ca, sb;
     int k;
+    if (!abb_irb120_finite(q, 6)) {
+        return abb_irb120_nonfinite(Ja, 36);
+    }
     abb_irb120_fk(q, T);
     abb_irb120_jacobian(q, Ja);
     cb = ABB_IRB120_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1029,7 +1056,7 @@ static abb_irb120_real abb_irb120_wrap(abb_irb120_real x)
     return x;
 }
 
-void abb_irb120_rot_to_quat(const abb_irb120_real R[9], abb_irb120_real quat[4])
+int abb_irb120_rot_to_quat(const abb_irb120_real R[9], abb_irb120_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1038,6 +1065,9 @@ void abb_irb120_rot_to_quat(const abb_irb120_real R[9], abb_irb120_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const abb_irb120_real tr = R[0] + R[4] + R[8];
     abb_irb120_real w, x, y, z, f;
+    if (!abb_irb120_finite(R, 9)) {
+        return abb_irb120_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = ABB_IRB120_R(0.5) * ABB_IRB120_SQRT(1 + tr);
         f = ABB_IRB120_R(0.25) / w;
@@ -1073,14 +1103,18 @@ void abb_irb120_rot_to_quat(const abb_irb120_real R[9], abb_irb120_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void abb_irb120_quat_to_rot(const abb_irb120_real quat[4], abb_irb120_real R[9])
+int abb_irb120_quat_to_rot(const abb_irb120_real quat[4], abb_irb120_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const abb_irb120_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const abb_irb120_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!abb_irb120_finite(quat, 4)) {
+        return abb_irb120_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1090,6 +1124,7 @@ void abb_irb120_quat_to_rot(const abb_irb120_real quat[4], abb_irb120_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int abb_irb120_rot_to_euler(const abb_irb120_real R[9], abb_irb120_real phi[3], abb_irb120_real phi_alt[3])
@@ -1097,6 +1132,10 @@ int abb_irb120_rot_to_euler(const abb_irb120_real R[9], abb_irb120_real phi[3], 
     const abb_irb120_real cb = ABB_IRB120_SQRT(R[0] * R[0] + R[1] * R[1]);
     const abb_irb120_real beta = ABB_IRB120_ATAN2(R[2], cb);
     abb_irb120_real alpha, gamma, e;
+    if (!abb_irb120_finite(R, 9)) {
+        (void)abb_irb120_nonfinite(phi_alt, 3);
+        return abb_irb120_nonfinite(phi, 3);
+    }
     if (cb < ABB_IRB120_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1130,11 +1169,14 @@ int abb_irb120_rot_to_euler(const abb_irb120_real R[9], abb_irb120_real phi[3], 
     return 0;
 }
 
-void abb_irb120_euler_to_rot(const abb_irb120_real phi[3], abb_irb120_real R[9])
+int abb_irb120_euler_to_rot(const abb_irb120_real phi[3], abb_irb120_real R[9])
 {
     const abb_irb120_real ca = ABB_IRB120_COS(phi[0]), sa = ABB_IRB120_SIN(phi[0]);
     const abb_irb120_real cb = ABB_IRB120_COS(phi[1]), sb = ABB_IRB120_SIN(phi[1]);
     const abb_irb120_real cg = ABB_IRB120_COS(phi[2]), sg = ABB_IRB120_SIN(phi[2]);
+    if (!abb_irb120_finite(phi, 3)) {
+        return abb_irb120_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1145,6 +1187,7 @@ void abb_irb120_euler_to_rot(const abb_irb120_real phi[3], abb_irb120_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int abb_irb120_rot_to_rpy(const abb_irb120_real R[9], abb_irb120_real rpy[3], abb_irb120_real rpy_alt[3])
@@ -1161,11 +1204,14 @@ int abb_irb120_rot_to_rpy(const abb_irb120_real R[9], abb_irb120_real rpy[3], ab
     return degenerate;
 }
 
-void abb_irb120_rpy_to_rot(const abb_irb120_real rpy[3], abb_irb120_real R[9])
+int abb_irb120_rpy_to_rot(const abb_irb120_real rpy[3], abb_irb120_real R[9])
 {
     const abb_irb120_real cr = ABB_IRB120_COS(rpy[0]), sr = ABB_IRB120_SIN(rpy[0]);
     const abb_irb120_real cp = ABB_IRB120_COS(rpy[1]), sp = ABB_IRB120_SIN(rpy[1]);
     const abb_irb120_real cy = ABB_IRB120_COS(rpy[2]), sy = ABB_IRB120_SIN(rpy[2]);
+    if (!abb_irb120_finite(rpy, 3)) {
+        return abb_irb120_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1176,6 +1222,7 @@ void abb_irb120_rpy_to_rot(const abb_irb120_real rpy[3], abb_irb120_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int abb_irb120_rot_to_axis_angle(const abb_irb120_real R[9], abb_irb120_real axis[3], abb_irb120_real *theta)
@@ -1183,10 +1230,13 @@ int abb_irb120_rot_to_axis_angle(const abb_irb120_real R[9], abb_irb120_real axi
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     abb_irb120_real quat[4], n;
-    abb_irb120_rot_to_quat(R, quat);
+    if (abb_irb120_rot_to_quat(R, quat) != 0) {
+        *theta = (abb_irb120_real)NAN;
+        return abb_irb120_nonfinite(axis, 3);
+    }
     n = ABB_IRB120_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ABB_IRB120_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1198,7 +1248,7 @@ int abb_irb120_rot_to_axis_angle(const abb_irb120_real R[9], abb_irb120_real axi
     return 0;
 }
 
-void abb_irb120_axis_angle_to_rot(const abb_irb120_real axis[3], abb_irb120_real theta, abb_irb120_real R[9])
+int abb_irb120_axis_angle_to_rot(const abb_irb120_real axis[3], abb_irb120_real theta, abb_irb120_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const abb_irb120_real n = ABB_IRB120_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1206,6 +1256,9 @@ void abb_irb120_axis_angle_to_rot(const abb_irb120_real axis[3], abb_irb120_real
     const abb_irb120_real c = n > 0 ? ABB_IRB120_COS(theta) : 1, s = n > 0 ? ABB_IRB120_SIN(theta) : 0;
     const abb_irb120_real v = 1 - c;
     const abb_irb120_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!abb_irb120_finite(axis, 3) || !abb_irb120_finite(&theta, 1)) {
+        return abb_irb120_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1215,6 +1268,7 @@ void abb_irb120_axis_angle_to_rot(const abb_irb120_real axis[3], abb_irb120_real
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void abb_irb120_pose_of(const abb_irb120_real T[16], abb_irb120_real p[3], abb_irb120_real R[9])
@@ -1233,12 +1287,16 @@ void abb_irb120_fk_quat(const abb_irb120_real q[6], abb_irb120_real p[3], abb_ir
     abb_irb120_real T[16], R[9];
     abb_irb120_fk(q, T);
     abb_irb120_pose_of(T, p, R);
-    abb_irb120_rot_to_quat(R, quat);
+    (void)abb_irb120_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int abb_irb120_fk_euler(const abb_irb120_real q[6], abb_irb120_real p[3], abb_irb120_real phi[3])
 {
     abb_irb120_real T[16], R[9], phi_alt[3];
+    if (!abb_irb120_finite(q, 6)) {
+        (void)abb_irb120_nonfinite(p, 3);
+        return abb_irb120_nonfinite(phi, 3);
+    }
     abb_irb120_fk(q, T);
     abb_irb120_pose_of(T, p, R);
     return abb_irb120_rot_to_euler(R, phi, phi_alt);
@@ -1326,6 +1384,18 @@ static void abb_irb120_gram_rows(const abb_irb120_real J[36], unsigned rows, abb
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int abb_irb120_finite_rows(const abb_irb120_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1355,7 +1425,7 @@ static int abb_irb120_finish(abb_irb120_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(ABB_IRB120_FABS(qdot[j]) <= ABB_IRB120_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(ABB_IRB120_FABS(qdot[j]) <= ABB_IRB120_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1368,6 +1438,9 @@ static int abb_irb120_finish(abb_irb120_real qdot[6], int status)
 int abb_irb120_dls(const abb_irb120_real q[6], const abb_irb120_real v[6], abb_irb120_real damping, abb_irb120_real qdot[6])
 {
     abb_irb120_real J[36];
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(v, 6) || !abb_irb120_finite(&damping, 1)) {
+        return abb_irb120_nonfinite(qdot, 6);
+    }
     abb_irb120_jacobian(q, J);
     return abb_irb120_finish(qdot, abb_irb120_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1378,6 +1451,10 @@ int abb_irb120_dls_task(const abb_irb120_real q[6], const abb_irb120_real v[6], 
 {
     abb_irb120_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite_rows(v, rows) || (W && !abb_irb120_finite(W, 36)) ||
+        !abb_irb120_finite(&damping, 1)) {
+        return abb_irb120_nonfinite(qdot, 6);
+    }
     abb_irb120_jacobian(q, J);
     if (!W) {
         return abb_irb120_finish(qdot, abb_irb120_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1403,6 +1480,9 @@ int abb_irb120_dls_priority(const abb_irb120_real q[6], const abb_irb120_real v[
     abb_irb120_real J[36], u[6], qdot2[6];
     const abb_irb120_real d2 = damping * damping;
     int i, j, status;
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite_rows(v, rows1 | rows2) || !abb_irb120_finite(&damping, 1)) {
+        return abb_irb120_nonfinite(qdot, 6);
+    }
     abb_irb120_jacobian(q, J);
     status = abb_irb120_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1424,7 +1504,12 @@ int abb_irb120_dls_priority(const abb_irb120_real q[6], const abb_irb120_real v[
 abb_irb120_real abb_irb120_wrist_weight(const abb_irb120_real q[6], abb_irb120_real sigma, abb_irb120_real eps, abb_irb120_real w_min, abb_irb120_real W[36])
 {
     abb_irb120_real J[36], u[3], norm, w = 1;
+    const abb_irb120_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(given, 3)) {
+        (void)abb_irb120_nonfinite(W, 36);
+        return (abb_irb120_real)NAN;
+    }
     abb_irb120_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1438,8 +1523,6 @@ abb_irb120_real abb_irb120_wrist_weight(const abb_irb120_real q[6], abb_irb120_r
     if (sigma < eps) {                      /* eq. 19.106 */
         const abb_irb120_real r = sigma / eps;
         w = 1 - (1 - w_min) * ABB_IRB120_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1468,6 +1551,9 @@ abb_irb120_real abb_irb120_sigma_min(const abb_irb120_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     abb_irb120_real G[36], smallest;
     int sweep, i, j, r;
+    if (!abb_irb120_finite(q, 6)) {
+        return (abb_irb120_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     abb_irb120_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         abb_irb120_real off = 0, diag = 0;
@@ -1533,6 +1619,9 @@ abb_irb120_real abb_irb120_sigma_min_estimate(const abb_irb120_real q[6], abb_ir
     abb_irb120_real w2[6], norm2 = 0, dot = 0;
     const abb_irb120_real d2 = damping * damping;
     int i;
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(&damping, 1)) {
+        return (abb_irb120_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     abb_irb120_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1591,20 +1680,20 @@ abb_irb120_real abb_irb120_sigma_min_estimate(const abb_irb120_real q[6], abb_ir
 int abb_irb120_dls_variable(const abb_irb120_real q[6], const abb_irb120_real v[6], abb_irb120_real eps, abb_irb120_real damping_max, abb_irb120_real qdot[6], abb_irb120_real *damping)
 {
     const abb_irb120_real sigma = abb_irb120_sigma_min(q);
+    const abb_irb120_real given[2] = { eps, damping_max };
     abb_irb120_real d = 0;
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(v, 6) || !abb_irb120_finite(given, 2)) {
+        if (damping) {
+            *damping = (abb_irb120_real)NAN;
+        }
+        return abb_irb120_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const abb_irb120_real r = sigma / eps;
         d = damping_max * ABB_IRB120_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return abb_irb120_dls(q, v, d, qdot);
 }
@@ -1651,8 +1740,11 @@ static void abb_irb120_rotation_of(const abb_irb120_real T[16], abb_irb120_real 
 int abb_irb120_orientation_error_euler(const abb_irb120_real Rd[9], const abb_irb120_real Re[9], abb_irb120_real e[3])
 {
     abb_irb120_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = abb_irb120_rot_to_euler(Rd, pd, alt) | abb_irb120_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!abb_irb120_finite(Rd, 9) || !abb_irb120_finite(Re, 9)) {
+        return abb_irb120_nonfinite(e, 3);
+    }
+    singular = abb_irb120_rot_to_euler(Rd, pd, alt) | abb_irb120_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = abb_irb120_wrap(pd[i] - pe[i]);
     }
@@ -1663,6 +1755,9 @@ int abb_irb120_orientation_error_euler_alt(const abb_irb120_real Rd[9], const ab
 {
     abb_irb120_real M[9], alt[3];
     int i, j;
+    if (!abb_irb120_finite(Rd, 9) || !abb_irb120_finite(Re, 9)) {
+        return abb_irb120_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1703,8 +1798,8 @@ void abb_irb120_orientation_error_axis_angle(const abb_irb120_real Rd[9], const 
 void abb_irb120_orientation_error_quat(const abb_irb120_real Rd[9], const abb_irb120_real Re[9], abb_irb120_real e[3])
 {
     abb_irb120_real qd[4], qe[4];
-    abb_irb120_rot_to_quat(Rd, qd);
-    abb_irb120_rot_to_quat(Re, qe);
+    (void)abb_irb120_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)abb_irb120_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     abb_irb120_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1758,7 +1853,7 @@ static void abb_irb120_euler_t_inverse(const abb_irb120_real phi[3], const abb_i
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int abb_irb120_resolved_twist(const abb_irb120_real Td[16], const abb_irb120_real Te[16], const abb_irb120_real vd[6],
                                    abb_irb120_real Kp, abb_irb120_real Ko, int orient_error, abb_irb120_real v[6])
@@ -1773,19 +1868,19 @@ static int abb_irb120_resolved_twist(const abb_irb120_real Td[16], const abb_irb
     switch (orient_error) {
     case ABB_IRB120_ORIENT_EULER:
         if (abb_irb120_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        abb_irb120_rot_to_euler(Rd, phi, alt);
+        (void)abb_irb120_rot_to_euler(Rd, phi, alt);
         abb_irb120_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        abb_irb120_rot_to_euler(Re, phi, alt);
+        (void)abb_irb120_rot_to_euler(Re, phi, alt);
         abb_irb120_euler_t(phi, x, v + 3);
         return 0;
     case ABB_IRB120_ORIENT_EULER_ALT:
         if (abb_irb120_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1800,7 +1895,7 @@ static int abb_irb120_resolved_twist(const abb_irb120_real Td[16], const abb_irb
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return abb_irb120_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return abb_irb120_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case ABB_IRB120_ORIENT_QUAT:
         abb_irb120_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1817,6 +1912,11 @@ int abb_irb120_clik_step(const abb_irb120_real q[6], const abb_irb120_real Td[16
     abb_irb120_real Te[16], J[36], v[6], qdot[6];
     abb_irb120_real det;
     int i, j, status;
+    const abb_irb120_real gains[4] = { Kp, Ko, dt, damping };
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(Td, 16) || !abb_irb120_finite(vd, 6) ||
+        !abb_irb120_finite(gains, 4)) {
+        return abb_irb120_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1842,7 +1942,7 @@ int abb_irb120_clik_step(const abb_irb120_real q[6], const abb_irb120_real Td[16
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(ABB_IRB120_FABS(q_next[j]) <= ABB_IRB120_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1956,24 +2056,17 @@ int abb_irb120_ik_numeric(const abb_irb120_real T[16], const abb_irb120_real *q0
     abb_irb120_ik_options o;
     abb_irb120_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     abb_irb120_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         abb_irb120_ik_options_default(&o);
     }
+    if (!abb_irb120_finite(T, 16) || (q0 && !abb_irb120_finite(q0, 6))) {
+        return abb_irb120_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(ABB_IRB120_FABS(T[i]) <= ABB_IRB120_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(ABB_IRB120_FABS(q0[j]) <= ABB_IRB120_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2057,6 +2150,10 @@ int abb_irb120_dls_nullspace(const abb_irb120_real q[6], const abb_irb120_real v
 {
     abb_irb120_real J[36], u[6];
     int i, j, status;
+    if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(v, 6) || !abb_irb120_finite(&damping, 1) ||
+        !abb_irb120_finite(qdot0, 6)) {
+        return abb_irb120_nonfinite(qdot, 6);
+    }
     abb_irb120_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2126,6 +2223,9 @@ int abb_irb120_manipulability_gradient(const abb_irb120_real q[6], abb_irb120_re
 {
     abb_irb120_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!abb_irb120_finite(q, 6)) {
+        return abb_irb120_nonfinite(g, 6);
+    }
     abb_irb120_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2380,6 +2480,9 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
     const abb_irb120_real tol = ABB_IRB120_IK_EPS * ABB_IRB120_IK_SCALE, tol2 = tol * ABB_IRB120_IK_SCALE;  /* length, length^2 */
     abb_irb120_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
+    if (!abb_irb120_finite(T, 16)) {
+        return abb_irb120_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2532,7 +2635,11 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
 int abb_irb120_ik_nearest(const abb_irb120_real T[16], const abb_irb120_real q_ref[6], abb_irb120_real q[6])
 {
     abb_irb120_real sols[48], best = 0;
-    int flags[8], n = abb_irb120_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!abb_irb120_finite(T, 16) || !abb_irb120_finite(q_ref, 6)) {
+        return abb_irb120_nonfinite(q, 6);
+    }
+    n = abb_irb120_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             abb_irb120_real dist = 0;

@@ -77,6 +77,29 @@
 #endif
 #define ABB_IRB1600_10_145_TWO_PI ABB_IRB1600_10_145_R(6.283185307179586)
 
+/* The non-finite policy (see abb_irb1600_10_145.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int abb_irb1600_10_145_finite(const abb_irb1600_10_145_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int abb_irb1600_10_145_nonfinite(abb_irb1600_10_145_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (abb_irb1600_10_145_real)NAN;
+    }
+    return ABB_IRB1600_10_145_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void abb_irb1600_10_145_sincos_libm(abb_irb1600_10_145_real x, abb_irb1600_10_145_real *s, abb_irb1600_10_145_real *c)
 {
@@ -980,12 +1003,16 @@ void abb_irb1600_10_145_singularity_factors(const abb_irb1600_10_145_real q[6], 
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < ABB_IRB1600_10_145_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * ABB_IRB1600_10_145_NONFINITE (Ja NaN) for a non-finite q. */
 int abb_irb1600_10_145_jacobian_analytical(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real Ja[36])
 {
     abb_irb1600_10_145_real T[16];
     abb_irb1600_10_145_real cb, sa, ca, sb;
     int k;
+    if (!abb_irb1600_10_145_finite(q, 6)) {
+        return abb_irb1600_10_145_nonfinite(Ja, 36);
+    }
     abb_irb1600_10_145_fk(q, T);
     abb_irb1600_10_145_jacobian(q, Ja);
     cb = ABB_IRB1600_10_145_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1022,7 +1049,7 @@ static abb_irb1600_10_145_real abb_irb1600_10_145_wrap(abb_irb1600_10_145_real x
     return x;
 }
 
-void abb_irb1600_10_145_rot_to_quat(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real quat[4])
+int abb_irb1600_10_145_rot_to_quat(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1031,6 +1058,9 @@ void abb_irb1600_10_145_rot_to_quat(const abb_irb1600_10_145_real R[9], abb_irb1
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const abb_irb1600_10_145_real tr = R[0] + R[4] + R[8];
     abb_irb1600_10_145_real w, x, y, z, f;
+    if (!abb_irb1600_10_145_finite(R, 9)) {
+        return abb_irb1600_10_145_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = ABB_IRB1600_10_145_R(0.5) * ABB_IRB1600_10_145_SQRT(1 + tr);
         f = ABB_IRB1600_10_145_R(0.25) / w;
@@ -1066,14 +1096,18 @@ void abb_irb1600_10_145_rot_to_quat(const abb_irb1600_10_145_real R[9], abb_irb1
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void abb_irb1600_10_145_quat_to_rot(const abb_irb1600_10_145_real quat[4], abb_irb1600_10_145_real R[9])
+int abb_irb1600_10_145_quat_to_rot(const abb_irb1600_10_145_real quat[4], abb_irb1600_10_145_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const abb_irb1600_10_145_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const abb_irb1600_10_145_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!abb_irb1600_10_145_finite(quat, 4)) {
+        return abb_irb1600_10_145_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1083,6 +1117,7 @@ void abb_irb1600_10_145_quat_to_rot(const abb_irb1600_10_145_real quat[4], abb_i
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int abb_irb1600_10_145_rot_to_euler(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real phi[3], abb_irb1600_10_145_real phi_alt[3])
@@ -1090,6 +1125,10 @@ int abb_irb1600_10_145_rot_to_euler(const abb_irb1600_10_145_real R[9], abb_irb1
     const abb_irb1600_10_145_real cb = ABB_IRB1600_10_145_SQRT(R[0] * R[0] + R[1] * R[1]);
     const abb_irb1600_10_145_real beta = ABB_IRB1600_10_145_ATAN2(R[2], cb);
     abb_irb1600_10_145_real alpha, gamma, e;
+    if (!abb_irb1600_10_145_finite(R, 9)) {
+        (void)abb_irb1600_10_145_nonfinite(phi_alt, 3);
+        return abb_irb1600_10_145_nonfinite(phi, 3);
+    }
     if (cb < ABB_IRB1600_10_145_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1123,11 +1162,14 @@ int abb_irb1600_10_145_rot_to_euler(const abb_irb1600_10_145_real R[9], abb_irb1
     return 0;
 }
 
-void abb_irb1600_10_145_euler_to_rot(const abb_irb1600_10_145_real phi[3], abb_irb1600_10_145_real R[9])
+int abb_irb1600_10_145_euler_to_rot(const abb_irb1600_10_145_real phi[3], abb_irb1600_10_145_real R[9])
 {
     const abb_irb1600_10_145_real ca = ABB_IRB1600_10_145_COS(phi[0]), sa = ABB_IRB1600_10_145_SIN(phi[0]);
     const abb_irb1600_10_145_real cb = ABB_IRB1600_10_145_COS(phi[1]), sb = ABB_IRB1600_10_145_SIN(phi[1]);
     const abb_irb1600_10_145_real cg = ABB_IRB1600_10_145_COS(phi[2]), sg = ABB_IRB1600_10_145_SIN(phi[2]);
+    if (!abb_irb1600_10_145_finite(phi, 3)) {
+        return abb_irb1600_10_145_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1138,6 +1180,7 @@ void abb_irb1600_10_145_euler_to_rot(const abb_irb1600_10_145_real phi[3], abb_i
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int abb_irb1600_10_145_rot_to_rpy(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real rpy[3], abb_irb1600_10_145_real rpy_alt[3])
@@ -1154,11 +1197,14 @@ int abb_irb1600_10_145_rot_to_rpy(const abb_irb1600_10_145_real R[9], abb_irb160
     return degenerate;
 }
 
-void abb_irb1600_10_145_rpy_to_rot(const abb_irb1600_10_145_real rpy[3], abb_irb1600_10_145_real R[9])
+int abb_irb1600_10_145_rpy_to_rot(const abb_irb1600_10_145_real rpy[3], abb_irb1600_10_145_real R[9])
 {
     const abb_irb1600_10_145_real cr = ABB_IRB1600_10_145_COS(rpy[0]), sr = ABB_IRB1600_10_145_SIN(rpy[0]);
     const abb_irb1600_10_145_real cp = ABB_IRB1600_10_145_COS(rpy[1]), sp = ABB_IRB1600_10_145_SIN(rpy[1]);
     const abb_irb1600_10_145_real cy = ABB_IRB1600_10_145_COS(rpy[2]), sy = ABB_IRB1600_10_145_SIN(rpy[2]);
+    if (!abb_irb1600_10_145_finite(rpy, 3)) {
+        return abb_irb1600_10_145_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1169,6 +1215,7 @@ void abb_irb1600_10_145_rpy_to_rot(const abb_irb1600_10_145_real rpy[3], abb_irb
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int abb_irb1600_10_145_rot_to_axis_angle(const abb_irb1600_10_145_real R[9], abb_irb1600_10_145_real axis[3], abb_irb1600_10_145_real *theta)
@@ -1176,10 +1223,13 @@ int abb_irb1600_10_145_rot_to_axis_angle(const abb_irb1600_10_145_real R[9], abb
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     abb_irb1600_10_145_real quat[4], n;
-    abb_irb1600_10_145_rot_to_quat(R, quat);
+    if (abb_irb1600_10_145_rot_to_quat(R, quat) != 0) {
+        *theta = (abb_irb1600_10_145_real)NAN;
+        return abb_irb1600_10_145_nonfinite(axis, 3);
+    }
     n = ABB_IRB1600_10_145_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * ABB_IRB1600_10_145_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1191,7 +1241,7 @@ int abb_irb1600_10_145_rot_to_axis_angle(const abb_irb1600_10_145_real R[9], abb
     return 0;
 }
 
-void abb_irb1600_10_145_axis_angle_to_rot(const abb_irb1600_10_145_real axis[3], abb_irb1600_10_145_real theta, abb_irb1600_10_145_real R[9])
+int abb_irb1600_10_145_axis_angle_to_rot(const abb_irb1600_10_145_real axis[3], abb_irb1600_10_145_real theta, abb_irb1600_10_145_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const abb_irb1600_10_145_real n = ABB_IRB1600_10_145_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1199,6 +1249,9 @@ void abb_irb1600_10_145_axis_angle_to_rot(const abb_irb1600_10_145_real axis[3],
     const abb_irb1600_10_145_real c = n > 0 ? ABB_IRB1600_10_145_COS(theta) : 1, s = n > 0 ? ABB_IRB1600_10_145_SIN(theta) : 0;
     const abb_irb1600_10_145_real v = 1 - c;
     const abb_irb1600_10_145_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!abb_irb1600_10_145_finite(axis, 3) || !abb_irb1600_10_145_finite(&theta, 1)) {
+        return abb_irb1600_10_145_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1208,6 +1261,7 @@ void abb_irb1600_10_145_axis_angle_to_rot(const abb_irb1600_10_145_real axis[3],
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void abb_irb1600_10_145_pose_of(const abb_irb1600_10_145_real T[16], abb_irb1600_10_145_real p[3], abb_irb1600_10_145_real R[9])
@@ -1226,12 +1280,16 @@ void abb_irb1600_10_145_fk_quat(const abb_irb1600_10_145_real q[6], abb_irb1600_
     abb_irb1600_10_145_real T[16], R[9];
     abb_irb1600_10_145_fk(q, T);
     abb_irb1600_10_145_pose_of(T, p, R);
-    abb_irb1600_10_145_rot_to_quat(R, quat);
+    (void)abb_irb1600_10_145_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int abb_irb1600_10_145_fk_euler(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real p[3], abb_irb1600_10_145_real phi[3])
 {
     abb_irb1600_10_145_real T[16], R[9], phi_alt[3];
+    if (!abb_irb1600_10_145_finite(q, 6)) {
+        (void)abb_irb1600_10_145_nonfinite(p, 3);
+        return abb_irb1600_10_145_nonfinite(phi, 3);
+    }
     abb_irb1600_10_145_fk(q, T);
     abb_irb1600_10_145_pose_of(T, p, R);
     return abb_irb1600_10_145_rot_to_euler(R, phi, phi_alt);
@@ -1319,6 +1377,18 @@ static void abb_irb1600_10_145_gram_rows(const abb_irb1600_10_145_real J[36], un
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int abb_irb1600_10_145_finite_rows(const abb_irb1600_10_145_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1348,7 +1418,7 @@ static int abb_irb1600_10_145_finish(abb_irb1600_10_145_real qdot[6], int status
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(ABB_IRB1600_10_145_FABS(qdot[j]) <= ABB_IRB1600_10_145_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(ABB_IRB1600_10_145_FABS(qdot[j]) <= ABB_IRB1600_10_145_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1361,6 +1431,9 @@ static int abb_irb1600_10_145_finish(abb_irb1600_10_145_real qdot[6], int status
 int abb_irb1600_10_145_dls(const abb_irb1600_10_145_real q[6], const abb_irb1600_10_145_real v[6], abb_irb1600_10_145_real damping, abb_irb1600_10_145_real qdot[6])
 {
     abb_irb1600_10_145_real J[36];
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(v, 6) || !abb_irb1600_10_145_finite(&damping, 1)) {
+        return abb_irb1600_10_145_nonfinite(qdot, 6);
+    }
     abb_irb1600_10_145_jacobian(q, J);
     return abb_irb1600_10_145_finish(qdot, abb_irb1600_10_145_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1371,6 +1444,10 @@ int abb_irb1600_10_145_dls_task(const abb_irb1600_10_145_real q[6], const abb_ir
 {
     abb_irb1600_10_145_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite_rows(v, rows) || (W && !abb_irb1600_10_145_finite(W, 36)) ||
+        !abb_irb1600_10_145_finite(&damping, 1)) {
+        return abb_irb1600_10_145_nonfinite(qdot, 6);
+    }
     abb_irb1600_10_145_jacobian(q, J);
     if (!W) {
         return abb_irb1600_10_145_finish(qdot, abb_irb1600_10_145_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1396,6 +1473,9 @@ int abb_irb1600_10_145_dls_priority(const abb_irb1600_10_145_real q[6], const ab
     abb_irb1600_10_145_real J[36], u[6], qdot2[6];
     const abb_irb1600_10_145_real d2 = damping * damping;
     int i, j, status;
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite_rows(v, rows1 | rows2) || !abb_irb1600_10_145_finite(&damping, 1)) {
+        return abb_irb1600_10_145_nonfinite(qdot, 6);
+    }
     abb_irb1600_10_145_jacobian(q, J);
     status = abb_irb1600_10_145_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1417,7 +1497,12 @@ int abb_irb1600_10_145_dls_priority(const abb_irb1600_10_145_real q[6], const ab
 abb_irb1600_10_145_real abb_irb1600_10_145_wrist_weight(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real sigma, abb_irb1600_10_145_real eps, abb_irb1600_10_145_real w_min, abb_irb1600_10_145_real W[36])
 {
     abb_irb1600_10_145_real J[36], u[3], norm, w = 1;
+    const abb_irb1600_10_145_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(given, 3)) {
+        (void)abb_irb1600_10_145_nonfinite(W, 36);
+        return (abb_irb1600_10_145_real)NAN;
+    }
     abb_irb1600_10_145_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1431,8 +1516,6 @@ abb_irb1600_10_145_real abb_irb1600_10_145_wrist_weight(const abb_irb1600_10_145
     if (sigma < eps) {                      /* eq. 19.106 */
         const abb_irb1600_10_145_real r = sigma / eps;
         w = 1 - (1 - w_min) * ABB_IRB1600_10_145_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1461,6 +1544,9 @@ abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min(const abb_irb1600_10_145_re
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     abb_irb1600_10_145_real G[36], smallest;
     int sweep, i, j, r;
+    if (!abb_irb1600_10_145_finite(q, 6)) {
+        return (abb_irb1600_10_145_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     abb_irb1600_10_145_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         abb_irb1600_10_145_real off = 0, diag = 0;
@@ -1526,6 +1612,9 @@ abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min_estimate(const abb_irb1600_
     abb_irb1600_10_145_real w2[6], norm2 = 0, dot = 0;
     const abb_irb1600_10_145_real d2 = damping * damping;
     int i;
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(&damping, 1)) {
+        return (abb_irb1600_10_145_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     abb_irb1600_10_145_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1584,20 +1673,20 @@ abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min_estimate(const abb_irb1600_
 int abb_irb1600_10_145_dls_variable(const abb_irb1600_10_145_real q[6], const abb_irb1600_10_145_real v[6], abb_irb1600_10_145_real eps, abb_irb1600_10_145_real damping_max, abb_irb1600_10_145_real qdot[6], abb_irb1600_10_145_real *damping)
 {
     const abb_irb1600_10_145_real sigma = abb_irb1600_10_145_sigma_min(q);
+    const abb_irb1600_10_145_real given[2] = { eps, damping_max };
     abb_irb1600_10_145_real d = 0;
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(v, 6) || !abb_irb1600_10_145_finite(given, 2)) {
+        if (damping) {
+            *damping = (abb_irb1600_10_145_real)NAN;
+        }
+        return abb_irb1600_10_145_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const abb_irb1600_10_145_real r = sigma / eps;
         d = damping_max * ABB_IRB1600_10_145_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return abb_irb1600_10_145_dls(q, v, d, qdot);
 }
@@ -1644,8 +1733,11 @@ static void abb_irb1600_10_145_rotation_of(const abb_irb1600_10_145_real T[16], 
 int abb_irb1600_10_145_orientation_error_euler(const abb_irb1600_10_145_real Rd[9], const abb_irb1600_10_145_real Re[9], abb_irb1600_10_145_real e[3])
 {
     abb_irb1600_10_145_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = abb_irb1600_10_145_rot_to_euler(Rd, pd, alt) | abb_irb1600_10_145_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!abb_irb1600_10_145_finite(Rd, 9) || !abb_irb1600_10_145_finite(Re, 9)) {
+        return abb_irb1600_10_145_nonfinite(e, 3);
+    }
+    singular = abb_irb1600_10_145_rot_to_euler(Rd, pd, alt) | abb_irb1600_10_145_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = abb_irb1600_10_145_wrap(pd[i] - pe[i]);
     }
@@ -1656,6 +1748,9 @@ int abb_irb1600_10_145_orientation_error_euler_alt(const abb_irb1600_10_145_real
 {
     abb_irb1600_10_145_real M[9], alt[3];
     int i, j;
+    if (!abb_irb1600_10_145_finite(Rd, 9) || !abb_irb1600_10_145_finite(Re, 9)) {
+        return abb_irb1600_10_145_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1696,8 +1791,8 @@ void abb_irb1600_10_145_orientation_error_axis_angle(const abb_irb1600_10_145_re
 void abb_irb1600_10_145_orientation_error_quat(const abb_irb1600_10_145_real Rd[9], const abb_irb1600_10_145_real Re[9], abb_irb1600_10_145_real e[3])
 {
     abb_irb1600_10_145_real qd[4], qe[4];
-    abb_irb1600_10_145_rot_to_quat(Rd, qd);
-    abb_irb1600_10_145_rot_to_quat(Re, qe);
+    (void)abb_irb1600_10_145_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)abb_irb1600_10_145_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     abb_irb1600_10_145_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1751,7 +1846,7 @@ static void abb_irb1600_10_145_euler_t_inverse(const abb_irb1600_10_145_real phi
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int abb_irb1600_10_145_resolved_twist(const abb_irb1600_10_145_real Td[16], const abb_irb1600_10_145_real Te[16], const abb_irb1600_10_145_real vd[6],
                                    abb_irb1600_10_145_real Kp, abb_irb1600_10_145_real Ko, int orient_error, abb_irb1600_10_145_real v[6])
@@ -1766,19 +1861,19 @@ static int abb_irb1600_10_145_resolved_twist(const abb_irb1600_10_145_real Td[16
     switch (orient_error) {
     case ABB_IRB1600_10_145_ORIENT_EULER:
         if (abb_irb1600_10_145_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        abb_irb1600_10_145_rot_to_euler(Rd, phi, alt);
+        (void)abb_irb1600_10_145_rot_to_euler(Rd, phi, alt);
         abb_irb1600_10_145_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        abb_irb1600_10_145_rot_to_euler(Re, phi, alt);
+        (void)abb_irb1600_10_145_rot_to_euler(Re, phi, alt);
         abb_irb1600_10_145_euler_t(phi, x, v + 3);
         return 0;
     case ABB_IRB1600_10_145_ORIENT_EULER_ALT:
         if (abb_irb1600_10_145_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1793,7 +1888,7 @@ static int abb_irb1600_10_145_resolved_twist(const abb_irb1600_10_145_real Td[16
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return abb_irb1600_10_145_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return abb_irb1600_10_145_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case ABB_IRB1600_10_145_ORIENT_QUAT:
         abb_irb1600_10_145_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1810,6 +1905,11 @@ int abb_irb1600_10_145_clik_step(const abb_irb1600_10_145_real q[6], const abb_i
     abb_irb1600_10_145_real Te[16], J[36], v[6], qdot[6];
     abb_irb1600_10_145_real det;
     int i, j, status;
+    const abb_irb1600_10_145_real gains[4] = { Kp, Ko, dt, damping };
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(Td, 16) || !abb_irb1600_10_145_finite(vd, 6) ||
+        !abb_irb1600_10_145_finite(gains, 4)) {
+        return abb_irb1600_10_145_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1835,7 +1935,7 @@ int abb_irb1600_10_145_clik_step(const abb_irb1600_10_145_real q[6], const abb_i
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(ABB_IRB1600_10_145_FABS(q_next[j]) <= ABB_IRB1600_10_145_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1949,24 +2049,17 @@ int abb_irb1600_10_145_ik_numeric(const abb_irb1600_10_145_real T[16], const abb
     abb_irb1600_10_145_ik_options o;
     abb_irb1600_10_145_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     abb_irb1600_10_145_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         abb_irb1600_10_145_ik_options_default(&o);
     }
+    if (!abb_irb1600_10_145_finite(T, 16) || (q0 && !abb_irb1600_10_145_finite(q0, 6))) {
+        return abb_irb1600_10_145_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(ABB_IRB1600_10_145_FABS(T[i]) <= ABB_IRB1600_10_145_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(ABB_IRB1600_10_145_FABS(q0[j]) <= ABB_IRB1600_10_145_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2050,6 +2143,10 @@ int abb_irb1600_10_145_dls_nullspace(const abb_irb1600_10_145_real q[6], const a
 {
     abb_irb1600_10_145_real J[36], u[6];
     int i, j, status;
+    if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(v, 6) || !abb_irb1600_10_145_finite(&damping, 1) ||
+        !abb_irb1600_10_145_finite(qdot0, 6)) {
+        return abb_irb1600_10_145_nonfinite(qdot, 6);
+    }
     abb_irb1600_10_145_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2119,6 +2216,9 @@ int abb_irb1600_10_145_manipulability_gradient(const abb_irb1600_10_145_real q[6
 {
     abb_irb1600_10_145_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!abb_irb1600_10_145_finite(q, 6)) {
+        return abb_irb1600_10_145_nonfinite(g, 6);
+    }
     abb_irb1600_10_145_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2373,6 +2473,9 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
     const abb_irb1600_10_145_real tol = ABB_IRB1600_10_145_IK_EPS * ABB_IRB1600_10_145_IK_SCALE, tol2 = tol * ABB_IRB1600_10_145_IK_SCALE;  /* length, length^2 */
     abb_irb1600_10_145_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r;
+    if (!abb_irb1600_10_145_finite(T, 16)) {
+        return abb_irb1600_10_145_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2519,7 +2622,11 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
 int abb_irb1600_10_145_ik_nearest(const abb_irb1600_10_145_real T[16], const abb_irb1600_10_145_real q_ref[6], abb_irb1600_10_145_real q[6])
 {
     abb_irb1600_10_145_real sols[48], best = 0;
-    int flags[8], n = abb_irb1600_10_145_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!abb_irb1600_10_145_finite(T, 16) || !abb_irb1600_10_145_finite(q_ref, 6)) {
+        return abb_irb1600_10_145_nonfinite(q, 6);
+    }
+    n = abb_irb1600_10_145_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             abb_irb1600_10_145_real dist = 0;

@@ -26,6 +26,13 @@ typedef double abb_irb2600_12_165_real;
 
 #define ABB_IRB2600_12_165_NDOF 6
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns ABB_IRB2600_12_165_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define ABB_IRB2600_12_165_NONFINITE (-2)
+
 /* Define ABB_IRB2600_12_165_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * abb_irb2600_12_165_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * ABB_IRB2600_12_165_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -150,22 +157,25 @@ void abb_irb2600_12_165_singularity_factors(const abb_irb2600_12_165_real q[6], 
  * Reference point and frame as abb_irb2600_12_165_jacobian.
  * q: in, joint positions; Ja: out, 6x6 row-major, Ja[6*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < ABB_IRB2600_12_165_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * ABB_IRB2600_12_165_NONFINITE (Ja NaN) for a non-finite q.
  */
 int abb_irb2600_12_165_jacobian_analytical(const abb_irb2600_12_165_real q[6], abb_irb2600_12_165_real Ja[36]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or ABB_IRB2600_12_165_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void abb_irb2600_12_165_rot_to_quat(const abb_irb2600_12_165_real R[9], abb_irb2600_12_165_real quat[4]);
+int abb_irb2600_12_165_rot_to_quat(const abb_irb2600_12_165_real R[9], abb_irb2600_12_165_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void abb_irb2600_12_165_quat_to_rot(const abb_irb2600_12_165_real quat[4], abb_irb2600_12_165_real R[9]);
+int abb_irb2600_12_165_quat_to_rot(const abb_irb2600_12_165_real quat[4], abb_irb2600_12_165_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -178,7 +188,7 @@ void abb_irb2600_12_165_quat_to_rot(const abb_irb2600_12_165_real quat[4], abb_i
 int abb_irb2600_12_165_rot_to_euler(const abb_irb2600_12_165_real R[9], abb_irb2600_12_165_real phi[3], abb_irb2600_12_165_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void abb_irb2600_12_165_euler_to_rot(const abb_irb2600_12_165_real phi[3], abb_irb2600_12_165_real R[9]);
+int abb_irb2600_12_165_euler_to_rot(const abb_irb2600_12_165_real phi[3], abb_irb2600_12_165_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -192,7 +202,7 @@ void abb_irb2600_12_165_euler_to_rot(const abb_irb2600_12_165_real phi[3], abb_i
 int abb_irb2600_12_165_rot_to_rpy(const abb_irb2600_12_165_real R[9], abb_irb2600_12_165_real rpy[3], abb_irb2600_12_165_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void abb_irb2600_12_165_rpy_to_rot(const abb_irb2600_12_165_real rpy[3], abb_irb2600_12_165_real R[9]);
+int abb_irb2600_12_165_rpy_to_rot(const abb_irb2600_12_165_real rpy[3], abb_irb2600_12_165_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -203,7 +213,7 @@ void abb_irb2600_12_165_rpy_to_rot(const abb_irb2600_12_165_real rpy[3], abb_irb
 int abb_irb2600_12_165_rot_to_axis_angle(const abb_irb2600_12_165_real R[9], abb_irb2600_12_165_real axis[3], abb_irb2600_12_165_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void abb_irb2600_12_165_axis_angle_to_rot(const abb_irb2600_12_165_real axis[3], abb_irb2600_12_165_real theta, abb_irb2600_12_165_real R[9]);
+int abb_irb2600_12_165_axis_angle_to_rot(const abb_irb2600_12_165_real axis[3], abb_irb2600_12_165_real theta, abb_irb2600_12_165_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -214,7 +224,8 @@ void abb_irb2600_12_165_fk_quat(const abb_irb2600_12_165_real q[6], abb_irb2600_
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see abb_irb2600_12_165_rot_to_euler), else 0.
+ * representation singularity (see abb_irb2600_12_165_rot_to_euler), ABB_IRB2600_12_165_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int abb_irb2600_12_165_fk_euler(const abb_irb2600_12_165_real q[6], abb_irb2600_12_165_real p[3], abb_irb2600_12_165_real phi[3]);
 
@@ -228,7 +239,7 @@ int abb_irb2600_12_165_fk_euler(const abb_irb2600_12_165_real q[6], abb_irb2600_
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); ABB_IRB2600_12_165_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int abb_irb2600_12_165_dls(const abb_irb2600_12_165_real q[6], const abb_irb2600_12_165_real v[6], abb_irb2600_12_165_real damping, abb_irb2600_12_165_real qdot[6]);
 
@@ -248,7 +259,8 @@ int abb_irb2600_12_165_dls(const abb_irb2600_12_165_real q[6], const abb_irb2600
  * rows = ABB_IRB2600_12_165_ROWS_ALL and W = NULL is abb_irb2600_12_165_dls. v: 6, as abb_irb2600_12_165_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 6. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); ABB_IRB2600_12_165_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int abb_irb2600_12_165_dls_task(const abb_irb2600_12_165_real q[6], const abb_irb2600_12_165_real v[6], unsigned rows, const abb_irb2600_12_165_real *W, abb_irb2600_12_165_real damping, abb_irb2600_12_165_real qdot[6]);
 
@@ -270,7 +282,7 @@ int abb_irb2600_12_165_dls_priority(const abb_irb2600_12_165_real q[6], const ab
  * the chapter's R4 diag(w, 1, 1) R4^T), w = 1 where sigma >= eps, else
  * 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). sigma: the smallest singular value
  * (abb_irb2600_12_165_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
- * NaN in, NaN out.
+ * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
 abb_irb2600_12_165_real abb_irb2600_12_165_wrist_weight(const abb_irb2600_12_165_real q[6], abb_irb2600_12_165_real sigma, abb_irb2600_12_165_real eps, abb_irb2600_12_165_real w_min, abb_irb2600_12_165_real W[36]);
 
@@ -301,21 +313,24 @@ void abb_irb2600_12_165_sigma_state_init(abb_irb2600_12_165_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 abb_irb2600_12_165_real abb_irb2600_12_165_sigma_min_estimate(const abb_irb2600_12_165_real q[6], abb_irb2600_12_165_real damping, abb_irb2600_12_165_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (abb_irb2600_12_165_sigma_min);
  * qdot as abb_irb2600_12_165_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as abb_irb2600_12_165_dls.
+ * Returns 0, or -1 as abb_irb2600_12_165_dls; ABB_IRB2600_12_165_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int abb_irb2600_12_165_dls_variable(const abb_irb2600_12_165_real q[6], const abb_irb2600_12_165_real v[6], abb_irb2600_12_165_real eps, abb_irb2600_12_165_real damping_max, abb_irb2600_12_165_real qdot[6], abb_irb2600_12_165_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return ABB_IRB2600_12_165_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -366,9 +381,10 @@ void abb_irb2600_12_165_orientation_error_quat(const abb_irb2600_12_165_real Rd[
  * damping: the DLS damping factor (used by ABB_IRB2600_12_165_INVERSE_DLS only); rows:
  * ABB_IRB2600_12_165_ROWS_ALL for the whole pose, ABB_IRB2600_12_165_ROWS_POSITION for the position only.
  * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; ABB_IRB2600_12_165_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int abb_irb2600_12_165_clik_step(const abb_irb2600_12_165_real q[6], const abb_irb2600_12_165_real Td[16], const abb_irb2600_12_165_real vd[6], abb_irb2600_12_165_real Kp, abb_irb2600_12_165_real Ko, abb_irb2600_12_165_real dt, int inverse, abb_irb2600_12_165_real damping, int orient_error, unsigned rows, abb_irb2600_12_165_real q_next[6]);
 
@@ -412,8 +428,8 @@ void abb_irb2600_12_165_ik_options_default(abb_irb2600_12_165_ik_options *option
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); ABB_IRB2600_12_165_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int abb_irb2600_12_165_ik_numeric(const abb_irb2600_12_165_real T[16], const abb_irb2600_12_165_real *q0, const abb_irb2600_12_165_ik_options *options, abb_irb2600_12_165_real q[6]);
 
@@ -423,7 +439,8 @@ int abb_irb2600_12_165_ik_numeric(const abb_irb2600_12_165_real T[16], const abb
  * J^# the DLS inverse of abb_irb2600_12_165_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (6), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * abb_irb2600_12_165_dls (qdot zero).
+ * abb_irb2600_12_165_dls (qdot zero); ABB_IRB2600_12_165_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int abb_irb2600_12_165_dls_nullspace(const abb_irb2600_12_165_real q[6], const abb_irb2600_12_165_real v[6], abb_irb2600_12_165_real damping, const abb_irb2600_12_165_real qdot0[6], abb_irb2600_12_165_real qdot[6]);
 
@@ -433,7 +450,8 @@ int abb_irb2600_12_165_dls_nullspace(const abb_irb2600_12_165_real q[6], const a
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); ABB_IRB2600_12_165_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int abb_irb2600_12_165_manipulability_gradient(const abb_irb2600_12_165_real q[6], abb_irb2600_12_165_real g[6]);
 
@@ -477,7 +495,8 @@ void abb_irb2600_12_165_jacobian_dot_qdot(const abb_irb2600_12_165_real q[6], co
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of ABB_IRB2600_12_165_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach;
+ * ABB_IRB2600_12_165_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
 int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_165_real q[48], int flags[8]);
 
@@ -486,7 +505,8 @@ int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_16
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; ABB_IRB2600_12_165_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  */
 int abb_irb2600_12_165_ik_nearest(const abb_irb2600_12_165_real T[16], const abb_irb2600_12_165_real q_ref[6], abb_irb2600_12_165_real q[6]);
 

@@ -77,6 +77,29 @@
 #endif
 #define DENSO_VS060_TWO_PI DENSO_VS060_R(6.283185307179586)
 
+/* The non-finite policy (see denso_vs060.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int denso_vs060_finite(const denso_vs060_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int denso_vs060_nonfinite(denso_vs060_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (denso_vs060_real)NAN;
+    }
+    return DENSO_VS060_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void denso_vs060_sincos_libm(denso_vs060_real x, denso_vs060_real *s, denso_vs060_real *c)
 {
@@ -989,12 +1012,16 @@ void denso_vs060_singularity_factors(const denso_vs060_real q[6], denso_vs060_re
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < DENSO_VS060_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * DENSO_VS060_NONFINITE (Ja NaN) for a non-finite q. */
 int denso_vs060_jacobian_analytical(const denso_vs060_real q[6], denso_vs060_real Ja[36])
 {
     denso_vs060_real T[16];
     denso_vs060_real cb, sa, ca, sb;
     int k;
+    if (!denso_vs060_finite(q, 6)) {
+        return denso_vs060_nonfinite(Ja, 36);
+    }
     denso_vs060_fk(q, T);
     denso_vs060_jacobian(q, Ja);
     cb = DENSO_VS060_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1031,7 +1058,7 @@ static denso_vs060_real denso_vs060_wrap(denso_vs060_real x)
     return x;
 }
 
-void denso_vs060_rot_to_quat(const denso_vs060_real R[9], denso_vs060_real quat[4])
+int denso_vs060_rot_to_quat(const denso_vs060_real R[9], denso_vs060_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1040,6 +1067,9 @@ void denso_vs060_rot_to_quat(const denso_vs060_real R[9], denso_vs060_real quat[
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const denso_vs060_real tr = R[0] + R[4] + R[8];
     denso_vs060_real w, x, y, z, f;
+    if (!denso_vs060_finite(R, 9)) {
+        return denso_vs060_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = DENSO_VS060_R(0.5) * DENSO_VS060_SQRT(1 + tr);
         f = DENSO_VS060_R(0.25) / w;
@@ -1075,14 +1105,18 @@ void denso_vs060_rot_to_quat(const denso_vs060_real R[9], denso_vs060_real quat[
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void denso_vs060_quat_to_rot(const denso_vs060_real quat[4], denso_vs060_real R[9])
+int denso_vs060_quat_to_rot(const denso_vs060_real quat[4], denso_vs060_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const denso_vs060_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const denso_vs060_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!denso_vs060_finite(quat, 4)) {
+        return denso_vs060_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1092,6 +1126,7 @@ void denso_vs060_quat_to_rot(const denso_vs060_real quat[4], denso_vs060_real R[
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int denso_vs060_rot_to_euler(const denso_vs060_real R[9], denso_vs060_real phi[3], denso_vs060_real phi_alt[3])
@@ -1099,6 +1134,10 @@ int denso_vs060_rot_to_euler(const denso_vs060_real R[9], denso_vs060_real phi[3
     const denso_vs060_real cb = DENSO_VS060_SQRT(R[0] * R[0] + R[1] * R[1]);
     const denso_vs060_real beta = DENSO_VS060_ATAN2(R[2], cb);
     denso_vs060_real alpha, gamma, e;
+    if (!denso_vs060_finite(R, 9)) {
+        (void)denso_vs060_nonfinite(phi_alt, 3);
+        return denso_vs060_nonfinite(phi, 3);
+    }
     if (cb < DENSO_VS060_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1132,11 +1171,14 @@ int denso_vs060_rot_to_euler(const denso_vs060_real R[9], denso_vs060_real phi[3
     return 0;
 }
 
-void denso_vs060_euler_to_rot(const denso_vs060_real phi[3], denso_vs060_real R[9])
+int denso_vs060_euler_to_rot(const denso_vs060_real phi[3], denso_vs060_real R[9])
 {
     const denso_vs060_real ca = DENSO_VS060_COS(phi[0]), sa = DENSO_VS060_SIN(phi[0]);
     const denso_vs060_real cb = DENSO_VS060_COS(phi[1]), sb = DENSO_VS060_SIN(phi[1]);
     const denso_vs060_real cg = DENSO_VS060_COS(phi[2]), sg = DENSO_VS060_SIN(phi[2]);
+    if (!denso_vs060_finite(phi, 3)) {
+        return denso_vs060_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1147,6 +1189,7 @@ void denso_vs060_euler_to_rot(const denso_vs060_real phi[3], denso_vs060_real R[
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int denso_vs060_rot_to_rpy(const denso_vs060_real R[9], denso_vs060_real rpy[3], denso_vs060_real rpy_alt[3])
@@ -1163,11 +1206,14 @@ int denso_vs060_rot_to_rpy(const denso_vs060_real R[9], denso_vs060_real rpy[3],
     return degenerate;
 }
 
-void denso_vs060_rpy_to_rot(const denso_vs060_real rpy[3], denso_vs060_real R[9])
+int denso_vs060_rpy_to_rot(const denso_vs060_real rpy[3], denso_vs060_real R[9])
 {
     const denso_vs060_real cr = DENSO_VS060_COS(rpy[0]), sr = DENSO_VS060_SIN(rpy[0]);
     const denso_vs060_real cp = DENSO_VS060_COS(rpy[1]), sp = DENSO_VS060_SIN(rpy[1]);
     const denso_vs060_real cy = DENSO_VS060_COS(rpy[2]), sy = DENSO_VS060_SIN(rpy[2]);
+    if (!denso_vs060_finite(rpy, 3)) {
+        return denso_vs060_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1178,6 +1224,7 @@ void denso_vs060_rpy_to_rot(const denso_vs060_real rpy[3], denso_vs060_real R[9]
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int denso_vs060_rot_to_axis_angle(const denso_vs060_real R[9], denso_vs060_real axis[3], denso_vs060_real *theta)
@@ -1185,10 +1232,13 @@ int denso_vs060_rot_to_axis_angle(const denso_vs060_real R[9], denso_vs060_real 
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     denso_vs060_real quat[4], n;
-    denso_vs060_rot_to_quat(R, quat);
+    if (denso_vs060_rot_to_quat(R, quat) != 0) {
+        *theta = (denso_vs060_real)NAN;
+        return denso_vs060_nonfinite(axis, 3);
+    }
     n = DENSO_VS060_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * DENSO_VS060_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1200,7 +1250,7 @@ int denso_vs060_rot_to_axis_angle(const denso_vs060_real R[9], denso_vs060_real 
     return 0;
 }
 
-void denso_vs060_axis_angle_to_rot(const denso_vs060_real axis[3], denso_vs060_real theta, denso_vs060_real R[9])
+int denso_vs060_axis_angle_to_rot(const denso_vs060_real axis[3], denso_vs060_real theta, denso_vs060_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const denso_vs060_real n = DENSO_VS060_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1208,6 +1258,9 @@ void denso_vs060_axis_angle_to_rot(const denso_vs060_real axis[3], denso_vs060_r
     const denso_vs060_real c = n > 0 ? DENSO_VS060_COS(theta) : 1, s = n > 0 ? DENSO_VS060_SIN(theta) : 0;
     const denso_vs060_real v = 1 - c;
     const denso_vs060_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!denso_vs060_finite(axis, 3) || !denso_vs060_finite(&theta, 1)) {
+        return denso_vs060_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1217,6 +1270,7 @@ void denso_vs060_axis_angle_to_rot(const denso_vs060_real axis[3], denso_vs060_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void denso_vs060_pose_of(const denso_vs060_real T[16], denso_vs060_real p[3], denso_vs060_real R[9])
@@ -1235,12 +1289,16 @@ void denso_vs060_fk_quat(const denso_vs060_real q[6], denso_vs060_real p[3], den
     denso_vs060_real T[16], R[9];
     denso_vs060_fk(q, T);
     denso_vs060_pose_of(T, p, R);
-    denso_vs060_rot_to_quat(R, quat);
+    (void)denso_vs060_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int denso_vs060_fk_euler(const denso_vs060_real q[6], denso_vs060_real p[3], denso_vs060_real phi[3])
 {
     denso_vs060_real T[16], R[9], phi_alt[3];
+    if (!denso_vs060_finite(q, 6)) {
+        (void)denso_vs060_nonfinite(p, 3);
+        return denso_vs060_nonfinite(phi, 3);
+    }
     denso_vs060_fk(q, T);
     denso_vs060_pose_of(T, p, R);
     return denso_vs060_rot_to_euler(R, phi, phi_alt);
@@ -1328,6 +1386,18 @@ static void denso_vs060_gram_rows(const denso_vs060_real J[36], unsigned rows, d
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int denso_vs060_finite_rows(const denso_vs060_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1357,7 +1427,7 @@ static int denso_vs060_finish(denso_vs060_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(DENSO_VS060_FABS(qdot[j]) <= DENSO_VS060_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(DENSO_VS060_FABS(qdot[j]) <= DENSO_VS060_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1370,6 +1440,9 @@ static int denso_vs060_finish(denso_vs060_real qdot[6], int status)
 int denso_vs060_dls(const denso_vs060_real q[6], const denso_vs060_real v[6], denso_vs060_real damping, denso_vs060_real qdot[6])
 {
     denso_vs060_real J[36];
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(v, 6) || !denso_vs060_finite(&damping, 1)) {
+        return denso_vs060_nonfinite(qdot, 6);
+    }
     denso_vs060_jacobian(q, J);
     return denso_vs060_finish(qdot, denso_vs060_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1380,6 +1453,10 @@ int denso_vs060_dls_task(const denso_vs060_real q[6], const denso_vs060_real v[6
 {
     denso_vs060_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite_rows(v, rows) || (W && !denso_vs060_finite(W, 36)) ||
+        !denso_vs060_finite(&damping, 1)) {
+        return denso_vs060_nonfinite(qdot, 6);
+    }
     denso_vs060_jacobian(q, J);
     if (!W) {
         return denso_vs060_finish(qdot, denso_vs060_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1405,6 +1482,9 @@ int denso_vs060_dls_priority(const denso_vs060_real q[6], const denso_vs060_real
     denso_vs060_real J[36], u[6], qdot2[6];
     const denso_vs060_real d2 = damping * damping;
     int i, j, status;
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite_rows(v, rows1 | rows2) || !denso_vs060_finite(&damping, 1)) {
+        return denso_vs060_nonfinite(qdot, 6);
+    }
     denso_vs060_jacobian(q, J);
     status = denso_vs060_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1426,7 +1506,12 @@ int denso_vs060_dls_priority(const denso_vs060_real q[6], const denso_vs060_real
 denso_vs060_real denso_vs060_wrist_weight(const denso_vs060_real q[6], denso_vs060_real sigma, denso_vs060_real eps, denso_vs060_real w_min, denso_vs060_real W[36])
 {
     denso_vs060_real J[36], u[3], norm, w = 1;
+    const denso_vs060_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(given, 3)) {
+        (void)denso_vs060_nonfinite(W, 36);
+        return (denso_vs060_real)NAN;
+    }
     denso_vs060_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1440,8 +1525,6 @@ denso_vs060_real denso_vs060_wrist_weight(const denso_vs060_real q[6], denso_vs0
     if (sigma < eps) {                      /* eq. 19.106 */
         const denso_vs060_real r = sigma / eps;
         w = 1 - (1 - w_min) * DENSO_VS060_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1470,6 +1553,9 @@ denso_vs060_real denso_vs060_sigma_min(const denso_vs060_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     denso_vs060_real G[36], smallest;
     int sweep, i, j, r;
+    if (!denso_vs060_finite(q, 6)) {
+        return (denso_vs060_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     denso_vs060_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         denso_vs060_real off = 0, diag = 0;
@@ -1535,6 +1621,9 @@ denso_vs060_real denso_vs060_sigma_min_estimate(const denso_vs060_real q[6], den
     denso_vs060_real w2[6], norm2 = 0, dot = 0;
     const denso_vs060_real d2 = damping * damping;
     int i;
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(&damping, 1)) {
+        return (denso_vs060_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     denso_vs060_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1593,20 +1682,20 @@ denso_vs060_real denso_vs060_sigma_min_estimate(const denso_vs060_real q[6], den
 int denso_vs060_dls_variable(const denso_vs060_real q[6], const denso_vs060_real v[6], denso_vs060_real eps, denso_vs060_real damping_max, denso_vs060_real qdot[6], denso_vs060_real *damping)
 {
     const denso_vs060_real sigma = denso_vs060_sigma_min(q);
+    const denso_vs060_real given[2] = { eps, damping_max };
     denso_vs060_real d = 0;
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(v, 6) || !denso_vs060_finite(given, 2)) {
+        if (damping) {
+            *damping = (denso_vs060_real)NAN;
+        }
+        return denso_vs060_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const denso_vs060_real r = sigma / eps;
         d = damping_max * DENSO_VS060_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return denso_vs060_dls(q, v, d, qdot);
 }
@@ -1653,8 +1742,11 @@ static void denso_vs060_rotation_of(const denso_vs060_real T[16], denso_vs060_re
 int denso_vs060_orientation_error_euler(const denso_vs060_real Rd[9], const denso_vs060_real Re[9], denso_vs060_real e[3])
 {
     denso_vs060_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = denso_vs060_rot_to_euler(Rd, pd, alt) | denso_vs060_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!denso_vs060_finite(Rd, 9) || !denso_vs060_finite(Re, 9)) {
+        return denso_vs060_nonfinite(e, 3);
+    }
+    singular = denso_vs060_rot_to_euler(Rd, pd, alt) | denso_vs060_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = denso_vs060_wrap(pd[i] - pe[i]);
     }
@@ -1665,6 +1757,9 @@ int denso_vs060_orientation_error_euler_alt(const denso_vs060_real Rd[9], const 
 {
     denso_vs060_real M[9], alt[3];
     int i, j;
+    if (!denso_vs060_finite(Rd, 9) || !denso_vs060_finite(Re, 9)) {
+        return denso_vs060_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1705,8 +1800,8 @@ void denso_vs060_orientation_error_axis_angle(const denso_vs060_real Rd[9], cons
 void denso_vs060_orientation_error_quat(const denso_vs060_real Rd[9], const denso_vs060_real Re[9], denso_vs060_real e[3])
 {
     denso_vs060_real qd[4], qe[4];
-    denso_vs060_rot_to_quat(Rd, qd);
-    denso_vs060_rot_to_quat(Re, qe);
+    (void)denso_vs060_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)denso_vs060_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     denso_vs060_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1760,7 +1855,7 @@ static void denso_vs060_euler_t_inverse(const denso_vs060_real phi[3], const den
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int denso_vs060_resolved_twist(const denso_vs060_real Td[16], const denso_vs060_real Te[16], const denso_vs060_real vd[6],
                                    denso_vs060_real Kp, denso_vs060_real Ko, int orient_error, denso_vs060_real v[6])
@@ -1775,19 +1870,19 @@ static int denso_vs060_resolved_twist(const denso_vs060_real Td[16], const denso
     switch (orient_error) {
     case DENSO_VS060_ORIENT_EULER:
         if (denso_vs060_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        denso_vs060_rot_to_euler(Rd, phi, alt);
+        (void)denso_vs060_rot_to_euler(Rd, phi, alt);
         denso_vs060_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        denso_vs060_rot_to_euler(Re, phi, alt);
+        (void)denso_vs060_rot_to_euler(Re, phi, alt);
         denso_vs060_euler_t(phi, x, v + 3);
         return 0;
     case DENSO_VS060_ORIENT_EULER_ALT:
         if (denso_vs060_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1802,7 +1897,7 @@ static int denso_vs060_resolved_twist(const denso_vs060_real Td[16], const denso
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return denso_vs060_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return denso_vs060_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case DENSO_VS060_ORIENT_QUAT:
         denso_vs060_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1819,6 +1914,11 @@ int denso_vs060_clik_step(const denso_vs060_real q[6], const denso_vs060_real Td
     denso_vs060_real Te[16], J[36], v[6], qdot[6];
     denso_vs060_real det;
     int i, j, status;
+    const denso_vs060_real gains[4] = { Kp, Ko, dt, damping };
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(Td, 16) || !denso_vs060_finite(vd, 6) ||
+        !denso_vs060_finite(gains, 4)) {
+        return denso_vs060_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1844,7 +1944,7 @@ int denso_vs060_clik_step(const denso_vs060_real q[6], const denso_vs060_real Td
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(DENSO_VS060_FABS(q_next[j]) <= DENSO_VS060_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1958,24 +2058,17 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
     denso_vs060_ik_options o;
     denso_vs060_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     denso_vs060_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         denso_vs060_ik_options_default(&o);
     }
+    if (!denso_vs060_finite(T, 16) || (q0 && !denso_vs060_finite(q0, 6))) {
+        return denso_vs060_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(DENSO_VS060_FABS(T[i]) <= DENSO_VS060_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(DENSO_VS060_FABS(q0[j]) <= DENSO_VS060_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2059,6 +2152,10 @@ int denso_vs060_dls_nullspace(const denso_vs060_real q[6], const denso_vs060_rea
 {
     denso_vs060_real J[36], u[6];
     int i, j, status;
+    if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(v, 6) || !denso_vs060_finite(&damping, 1) ||
+        !denso_vs060_finite(qdot0, 6)) {
+        return denso_vs060_nonfinite(qdot, 6);
+    }
     denso_vs060_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2128,6 +2225,9 @@ int denso_vs060_manipulability_gradient(const denso_vs060_real q[6], denso_vs060
 {
     denso_vs060_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!denso_vs060_finite(q, 6)) {
+        return denso_vs060_nonfinite(g, 6);
+    }
     denso_vs060_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2382,6 +2482,9 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
     const denso_vs060_real tol = DENSO_VS060_IK_EPS * DENSO_VS060_IK_SCALE, tol2 = tol * DENSO_VS060_IK_SCALE;  /* length, length^2 */
     denso_vs060_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
+    if (!denso_vs060_finite(T, 16)) {
+        return denso_vs060_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2534,7 +2637,11 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
 int denso_vs060_ik_nearest(const denso_vs060_real T[16], const denso_vs060_real q_ref[6], denso_vs060_real q[6])
 {
     denso_vs060_real sols[48], best = 0;
-    int flags[8], n = denso_vs060_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!denso_vs060_finite(T, 16) || !denso_vs060_finite(q_ref, 6)) {
+        return denso_vs060_nonfinite(q, 6);
+    }
+    n = denso_vs060_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             denso_vs060_real dist = 0;

@@ -31,6 +31,12 @@ namespace denso_vs060 {
 
 constexpr int ndof = 6;
 
+// Non-finite inputs (NaN, +-inf; docs/nonfinite.md), as denso_vs060.h: where the C returns
+// DENSO_VS060_NONFINITE, the C++ returns NaN and reports it (*ok false, *singular true, a
+// status or count of NONFINITE); every other function sets each output that depends on
+// such an input to NaN or +-inf, never to a finite number.
+constexpr int NONFINITE = -2;
+
 template <typename Scalar>
 using Joints = Eigen::Matrix<Scalar, 6, 1>;
 
@@ -604,15 +610,63 @@ inline Eigen::Matrix<Scalar, 3, 1> singularity_factors(const Joints<Scalar>& q)
     return f;
 }
 
+namespace detail {
+template <typename Scalar>
+inline Scalar nan()
+{
+    return std::numeric_limits<Scalar>::quiet_NaN();
+}
+
+template <typename Scalar>
+inline bool finite(Scalar x)
+{
+    using std::isfinite;
+    return isfinite(x);
+}
+
+// *ok (if given) = good; returns good.
+inline bool report(bool good, bool* ok)
+{
+    if (ok) {
+        *ok = good;
+    }
+    return good;
+}
+
+// v's entries in the task rows `rows` finite (the others are not read).
+template <typename Scalar>
+inline bool finite_rows(const Eigen::Matrix<Scalar, 6, 1>& v, unsigned rows)
+{
+    for (int i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !finite(v(i))) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// NaN joint values and *ok false: the answer to a non-finite input.
+template <typename Scalar>
+inline Joints<Scalar> nonfinite(bool* ok)
+{
+    report(false, ok);
+    return Joints<Scalar>::Constant(nan<Scalar>());
+}
+}  // namespace detail
+
 // Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot with
 // x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), beta in (-pi/2, pi/2)
 // (eq. 19.19); Ja = blockdiag(I, T(phi)^-1) J, reference point and frame as jacobian().
 // *singular (if given) is set where |cos beta| < euler_eps(): T(phi) cannot be
-// inverted, and the geometric Jacobian is returned.
+// inverted, and the geometric Jacobian is returned; and where q is not finite (Ja NaN).
 template <typename Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> jacobian_analytical(const Joints<Scalar>& q, bool* singular = nullptr)
 {
     using std::sqrt;
+    if (!q.allFinite()) {
+        detail::report(true, singular);
+        return Eigen::Matrix<Scalar, 6, 6>::Constant(detail::nan<Scalar>());
+    }
     const Eigen::Matrix<Scalar, 4, 4> T = fk<Scalar>(q);
     Eigen::Matrix<Scalar, 6, 6> Ja = jacobian<Scalar>(q);
     const Scalar cb = sqrt(T(0, 0) * T(0, 0) + T(0, 1) * T(0, 1));
@@ -691,11 +745,14 @@ inline Joints<Scalar> solved(bool good, Joints<Scalar> qdot, bool* ok)
 // damping = 0 gives the pseudo-inverse (eq. 19.72-19.78) where J has full rank; a
 // damping > 0 keeps |qdot| <= |v| / (2 damping) near singularities (eq. 19.91).
 // Fixed-size Cholesky (Eigen::LLT), no heap. *ok (if given) is false, and qdot zero,
-// where the system is not positive definite or an input is not finite.
+// where the system is not positive definite; qdot NaN where an input is not finite.
 template <typename Scalar>
 inline Joints<Scalar> dls(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
                           bool* ok = nullptr)
 {
+    if (!(q.allFinite() && v.allFinite() && detail::finite(damping))) {
+        return detail::nonfinite<Scalar>(ok);
+    }
     Joints<Scalar> qdot;
     const bool good = detail::dls_solve<Scalar>(jacobian<Scalar>(q), v, ROWS_ALL, damping * damping, qdot);
     return detail::solved<Scalar>(good, qdot, ok);
@@ -706,11 +763,14 @@ inline Joints<Scalar> dls(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6
 // DLS on the task rows in `rows` of Jw = W J, vw = W v (W the task-space weight of
 // eq. 19.100, or nullptr for I): qdot = Jw^T (Jw Jw^T + damping^2 I)^-1 vw (eq. 19.86,
 // 19.102).
-// *ok as dls.
+// *ok as dls; v's rows outside `rows` are not read.
 template <typename Scalar>
 inline Joints<Scalar> dls_task(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, unsigned rows,
                                const Eigen::Matrix<Scalar, 6, 6>* W, Scalar damping, bool* ok = nullptr)
 {
+    if (!(q.allFinite() && detail::finite_rows<Scalar>(v, rows) && (!W || W->allFinite()) && detail::finite(damping))) {
+        return detail::nonfinite<Scalar>(ok);
+    }
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
     Joints<Scalar> qdot;
     const bool good = W ? detail::dls_solve<Scalar>(*W * J, *W * v, rows, damping * damping, qdot)
@@ -725,6 +785,9 @@ inline Joints<Scalar> dls_priority(const Joints<Scalar>& q, const Eigen::Matrix<
                                    unsigned rows1 = ROWS_POSITION, unsigned rows2 = ROWS_ORIENTATION,
                                    Scalar damping = Scalar(0), bool* ok = nullptr)
 {
+    if (!(q.allFinite() && detail::finite_rows<Scalar>(v, rows1 | rows2) && detail::finite(damping))) {
+        return detail::nonfinite<Scalar>(ok);
+    }
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
     Joints<Scalar> qdot2 = Joints<Scalar>::Zero(), qdot = Joints<Scalar>::Zero();   // copied even where a solve fails
     bool good = detail::dls_solve<Scalar>(J, v, rows2, damping * damping, qdot2);
@@ -737,12 +800,19 @@ inline Joints<Scalar> dls_priority(const Joints<Scalar>& q, const Eigen::Matrix<
 
 // The weight of eq. 19.105-19.106 for the wrist singularity: W = diag(I_3, I - (1 - w) u u^T),
 // u = axis 4 x axis 5 normalised (base frame), w = 1 where sigma >= eps, else
-// 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). *w (if given) receives w; NaN in, NaN out.
+// 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). *w (if given) receives w; W and w are
+// NaN where q, sigma, eps or w_min is not finite.
 template <typename Scalar>
 inline Eigen::Matrix<Scalar, 6, 6> wrist_weight(const Joints<Scalar>& q, Scalar sigma, Scalar eps, Scalar w_min,
                                                 Scalar* w_out = nullptr)
 {
     using std::sqrt;
+    if (!(q.allFinite() && detail::finite(sigma) && detail::finite(eps) && detail::finite(w_min))) {
+        if (w_out) {
+            *w_out = detail::nan<Scalar>();
+        }
+        return Eigen::Matrix<Scalar, 6, 6>::Constant(detail::nan<Scalar>());
+    }
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
     Eigen::Matrix<Scalar, 3, 1> u = J.template block<3, 1>(3, 3).cross(J.template block<3, 1>(3, 4));
     u /= u.norm();
@@ -750,8 +820,6 @@ inline Eigen::Matrix<Scalar, 6, 6> wrist_weight(const Joints<Scalar>& q, Scalar 
     if (sigma < eps) {
         const Scalar r = sigma / eps;
         w = 1 - (1 - w_min) * sqrt(1 - r * r);
-    } else if (!(sigma >= eps)) {   // sigma or eps NaN
-        w = sigma + eps;
     }
     Eigen::Matrix<Scalar, 6, 6> W = Eigen::Matrix<Scalar, 6, 6>::Identity();
     W.template block<3, 3>(3, 3) -= (1 - w) * u * u.transpose();
@@ -783,12 +851,18 @@ inline Scalar wrap(Scalar x)
 }
 }  // namespace detail
 
+// Every conversion takes an optional `ok`: *ok is false, and the result NaN, where an
+// input entry is NaN or infinite (the C's DENSO_VS060_NONFINITE).
+
 // Unit quaternion of R, eta >= 0, by Shepperd's method (robust for every rotation;
 // eq. 19.17 loses the signs at theta = pi).
 template <typename Scalar>
-inline Eigen::Matrix<Scalar, 4, 1> rot_to_quat(const Rotation<Scalar>& R)
+inline Eigen::Matrix<Scalar, 4, 1> rot_to_quat(const Rotation<Scalar>& R, bool* ok = nullptr)
 {
     using std::sqrt;
+    if (!detail::report(R.allFinite(), ok)) {
+        return Eigen::Matrix<Scalar, 4, 1>::Constant(detail::nan<Scalar>());
+    }
     const Scalar tr = R(0, 0) + R(1, 1) + R(2, 2);
     Scalar w, x, y, z;
     if (tr >= R(0, 0) && tr >= R(1, 1) && tr >= R(2, 2)) {
@@ -825,8 +899,11 @@ inline Eigen::Matrix<Scalar, 4, 1> rot_to_quat(const Rotation<Scalar>& R)
 
 // Rotation of a quaternion (eq. 19.16 with +2 eta S(eps)); any non-zero quat, normalised.
 template <typename Scalar>
-inline Rotation<Scalar> quat_to_rot(const Eigen::Matrix<Scalar, 4, 1>& quat)
+inline Rotation<Scalar> quat_to_rot(const Eigen::Matrix<Scalar, 4, 1>& quat, bool* ok = nullptr)
 {
+    if (!detail::report(quat.allFinite(), ok)) {
+        return Rotation<Scalar>::Constant(detail::nan<Scalar>());
+    }
     const Scalar w = quat(0), x = quat(1), y = quat(2), z = quat(3);
     const Scalar s = 2 / quat.squaredNorm();
     Rotation<Scalar> R;
@@ -845,7 +922,7 @@ struct EulerResult {
 };
 
 template <typename Scalar>
-inline EulerResult<Scalar> rot_to_euler(const Rotation<Scalar>& R)
+inline EulerResult<Scalar> rot_to_euler(const Rotation<Scalar>& R, bool* ok = nullptr)
 {
     using std::atan2;
     using std::sqrt;
@@ -853,6 +930,11 @@ inline EulerResult<Scalar> rot_to_euler(const Rotation<Scalar>& R)
     const Scalar cb = sqrt(R(0, 0) * R(0, 0) + R(0, 1) * R(0, 1));
     const Scalar beta = atan2(R(0, 2), cb);
     EulerResult<Scalar> out;
+    if (!detail::report(R.allFinite(), ok)) {
+        out.phi = out.phi_alt = Eigen::Matrix<Scalar, 3, 1>::Constant(detail::nan<Scalar>());
+        out.degenerate = false;
+        return out;
+    }
     if (cb < euler_eps<Scalar>()) {
         out.phi << Scalar(0), beta, atan2(R(1, 0), R(1, 1));
         out.phi_alt = out.phi;
@@ -882,10 +964,13 @@ inline EulerResult<Scalar> rot_to_euler(const Rotation<Scalar>& R)
 
 // Rotation of XYZ Euler angles (eq. 19.18).
 template <typename Scalar>
-inline Rotation<Scalar> euler_to_rot(const Eigen::Matrix<Scalar, 3, 1>& phi)
+inline Rotation<Scalar> euler_to_rot(const Eigen::Matrix<Scalar, 3, 1>& phi, bool* ok = nullptr)
 {
     using std::cos;
     using std::sin;
+    if (!detail::report(phi.allFinite(), ok)) {
+        return Rotation<Scalar>::Constant(detail::nan<Scalar>());
+    }
     const Scalar ca = cos(phi(0)), sa = sin(phi(0));
     const Scalar cb = cos(phi(1)), sb = sin(phi(1));
     const Scalar cg = cos(phi(2)), sg = sin(phi(2));
@@ -900,10 +985,10 @@ inline Rotation<Scalar> euler_to_rot(const Eigen::Matrix<Scalar, 3, 1>& phi)
 // phi = (roll, pitch, yaw), both solutions; see denso_vs060_rot_to_rpy. The XYZ Euler
 // angles of R^T, negated.
 template <typename Scalar>
-inline EulerResult<Scalar> rot_to_rpy(const Rotation<Scalar>& R)
+inline EulerResult<Scalar> rot_to_rpy(const Rotation<Scalar>& R, bool* ok = nullptr)
 {
     const Rotation<Scalar> Rt = R.transpose();
-    EulerResult<Scalar> out = rot_to_euler<Scalar>(Rt);
+    EulerResult<Scalar> out = rot_to_euler<Scalar>(Rt, ok);
     for (int i = 0; i < 3; ++i) {
         out.phi(i) = detail::wrap<Scalar>(-out.phi(i));
         out.phi_alt(i) = detail::wrap<Scalar>(-out.phi_alt(i));
@@ -913,10 +998,13 @@ inline EulerResult<Scalar> rot_to_rpy(const Rotation<Scalar>& R)
 
 // Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll).
 template <typename Scalar>
-inline Rotation<Scalar> rpy_to_rot(const Eigen::Matrix<Scalar, 3, 1>& rpy)
+inline Rotation<Scalar> rpy_to_rot(const Eigen::Matrix<Scalar, 3, 1>& rpy, bool* ok = nullptr)
 {
     using std::cos;
     using std::sin;
+    if (!detail::report(rpy.allFinite(), ok)) {
+        return Rotation<Scalar>::Constant(detail::nan<Scalar>());
+    }
     const Scalar cr = cos(rpy(0)), sr = sin(rpy(0));
     const Scalar cp = cos(rpy(1)), sp = sin(rpy(1));
     const Scalar cy = cos(rpy(2)), sy = sin(rpy(2));
@@ -937,10 +1025,10 @@ struct AxisAngleResult {
 };
 
 template <typename Scalar>
-inline AxisAngleResult<Scalar> rot_to_axis_angle(const Rotation<Scalar>& R)
+inline AxisAngleResult<Scalar> rot_to_axis_angle(const Rotation<Scalar>& R, bool* ok = nullptr)
 {
     using std::atan2;
-    const Eigen::Matrix<Scalar, 4, 1> quat = rot_to_quat<Scalar>(R);
+    const Eigen::Matrix<Scalar, 4, 1> quat = rot_to_quat<Scalar>(R, ok);     // NaN: all below NaN
     const Scalar n = quat.template tail<3>().norm();
     AxisAngleResult<Scalar> out;
     out.theta = 2 * atan2(n, quat(0));
@@ -955,10 +1043,13 @@ inline AxisAngleResult<Scalar> rot_to_axis_angle(const Rotation<Scalar>& R)
 
 // Rotation by theta about axis (eq. 19.9 with +s S(r)); axis need not be unit (zero: identity).
 template <typename Scalar>
-inline Rotation<Scalar> axis_angle_to_rot(const Eigen::Matrix<Scalar, 3, 1>& axis, Scalar theta)
+inline Rotation<Scalar> axis_angle_to_rot(const Eigen::Matrix<Scalar, 3, 1>& axis, Scalar theta, bool* ok = nullptr)
 {
     using std::cos;
     using std::sin;
+    if (!detail::report(axis.allFinite() && detail::finite(theta), ok)) {
+        return Rotation<Scalar>::Constant(detail::nan<Scalar>());
+    }
     const Scalar n = axis.norm();
     if (!(n > Scalar(0))) {    // a zero axis is no rotation
         return Rotation<Scalar>::Identity();
@@ -987,7 +1078,7 @@ inline PoseQuat<Scalar> fk_quat(const Joints<Scalar>& q)
 }
 
 // End-effector pose as position p = bpe (m, base frame) and the XYZ Euler angles of
-// bRe, beta in [-pi/2, pi/2]; degenerate as in rot_to_euler.
+// bRe, beta in [-pi/2, pi/2]; degenerate and ok as in rot_to_euler.
 template <typename Scalar>
 struct PoseEuler {
     Eigen::Matrix<Scalar, 3, 1> p;
@@ -996,8 +1087,12 @@ struct PoseEuler {
 };
 
 template <typename Scalar>
-inline PoseEuler<Scalar> fk_euler(const Joints<Scalar>& q)
+inline PoseEuler<Scalar> fk_euler(const Joints<Scalar>& q, bool* ok = nullptr)
 {
+    if (!detail::report(q.allFinite(), ok)) {
+        const Eigen::Matrix<Scalar, 3, 1> nan3 = Eigen::Matrix<Scalar, 3, 1>::Constant(detail::nan<Scalar>());
+        return {nan3, nan3, false};
+    }
     const Eigen::Matrix<Scalar, 4, 4> T = fk<Scalar>(q);
     const EulerResult<Scalar> euler = rot_to_euler<Scalar>(T.template block<3, 3>(0, 0));
     return {T.template block<3, 1>(0, 3), euler.phi, euler.degenerate};
@@ -1072,11 +1167,15 @@ struct SigmaState {
 };
 
 // The recursive estimate (eq. 19.93-19.99), one inverse-iteration step per call;
-// -1 where G + damping^2 I is not positive definite or an input is not finite.
+// -1 where G + damping^2 I is not positive definite; NaN where q or damping is not
+// finite, the state then kept (one bad sample spoils no later estimate).
 template <typename Scalar>
 inline Scalar sigma_min_estimate(const Joints<Scalar>& q, Scalar damping, SigmaState<Scalar>& state)
 {
     using std::sqrt;
+    if (!(q.allFinite() && detail::finite(damping))) {
+        return detail::nan<Scalar>();
+    }
     Eigen::Matrix<Scalar, 6, 6> A = detail::gram<Scalar>(q);
     A.diagonal().array() += damping * damping;
     const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(A);
@@ -1105,22 +1204,22 @@ inline Scalar sigma_min_estimate(const Joints<Scalar>& q, Scalar damping, SigmaS
 }
 
 // DLS with the variable damping of eq. 19.92 (sigma_min exact); *damping (if given)
-// receives the damping used, *ok as dls.
+// receives the damping used (NaN for a non-finite input), *ok as dls.
 template <typename Scalar>
 inline Joints<Scalar> dls_variable(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar eps,
                                    Scalar damping_max, Scalar* damping = nullptr, bool* ok = nullptr)
 {
     using std::sqrt;
+    if (!(q.allFinite() && v.allFinite() && detail::finite(eps) && detail::finite(damping_max))) {
+        if (damping) {
+            *damping = detail::nan<Scalar>();
+        }
+        return detail::nonfinite<Scalar>(ok);
+    }
     const Scalar sigma = sigma_min<Scalar>(q);
     const Scalar d = sigma < eps ? damping_max * sqrt(1 - (sigma / eps) * (sigma / eps)) : Scalar(0);
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {
-        if (ok) {
-            *ok = false;
-        }
-        return Joints<Scalar>::Zero();
     }
     return dls<Scalar>(q, v, d, ok);
 }
@@ -1162,13 +1261,26 @@ inline Scalar ik_scale()    // every constant length and prismatic travel summed
     return Scalar(1.03);
 }
 
-// Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count.
+// Up to IK_MAX solutions: q[s] and flags[s] (a sum of IK_* bits) for s < count;
+// count NONFINITE, and every q NaN, where the pose is not finite.
 template <typename Scalar>
 struct IkSolutions {
     int count = 0;
     std::array<Joints<Scalar>, IK_MAX> q;
     std::array<int, IK_MAX> flags{};
 };
+
+namespace detail {
+// ik's answer to a non-finite input.
+template <typename Scalar>
+inline IkSolutions<Scalar> ik_nonfinite()
+{
+    IkSolutions<Scalar> out;
+    out.count = NONFINITE;
+    out.q.fill(Joints<Scalar>::Constant(nan<Scalar>()));
+    return out;
+}
+}  // namespace detail
 
 namespace detail {
 
@@ -1319,6 +1431,9 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
     using std::abs;
     using std::atan2;
     using std::sqrt;
+    if (!T.allFinite()) {
+        return detail::ik_nonfinite<Scalar>();
+    }
     const Scalar eps = ik_eps<Scalar>(), tol = eps * ik_scale<Scalar>(), tol2 = tol * ik_scale<Scalar>();  // length, length^2
     const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
     IkSolutions<Scalar> out;
@@ -1444,10 +1559,15 @@ inline IkSolutions<Scalar> ik(const Eigen::Matrix<Scalar, 4, 4>& T)
 // revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
 // limits (nearest q_ref at all for a joint without limits, so a continuous joint is
 // not wrapped back); the distance is the sum of squared joint differences.
-// q: out. Returns its flags, or -1 if out of reach (q then unchanged).
+// q: out. Returns its flags, or -1 if out of reach (q then unchanged); NONFINITE (q NaN)
+// where T or q_ref is not finite.
 template <typename Scalar>
 inline int ik_nearest(const Eigen::Matrix<Scalar, 4, 4>& T, const Joints<Scalar>& q_ref, Joints<Scalar>& q)
 {
+    if (!(T.allFinite() && q_ref.allFinite())) {
+        q.setConstant(detail::nan<Scalar>());
+        return NONFINITE;
+    }
     IkSolutions<Scalar> sols = ik<Scalar>(T);
     const std::array<Scalar, 6> low = detail::low<Scalar>(), high = detail::high<Scalar>();
     Scalar best = Scalar(0);
@@ -1497,11 +1617,14 @@ struct OrientationError {
 };
 
 // phi_d - phi_e, XYZ Euler angles (eq. 19.19), each wrapped into (-pi, pi] (eq. 19.131);
-// singular where Rd or Re is at the representation singularity.
+// singular where Rd or Re is at the representation singularity; *ok (if given) false,
+// and e NaN, where Rd or Re is not finite.
 template <typename Scalar>
-inline OrientationError<Scalar> orientation_error_euler(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+inline OrientationError<Scalar> orientation_error_euler(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re,
+                                                        bool* ok = nullptr)
 {
-    const EulerResult<Scalar> d = rot_to_euler<Scalar>(Rd), c = rot_to_euler<Scalar>(Re);
+    detail::report(Rd.allFinite() && Re.allFinite(), ok);
+    const EulerResult<Scalar> d = rot_to_euler<Scalar>(Rd), c = rot_to_euler<Scalar>(Re);     // NaN: e NaN
     OrientationError<Scalar> out;
     for (int i = 0; i < 3; ++i) {
         out.e(i) = detail::wrap(d.phi(i) - c.phi(i));
@@ -1510,10 +1633,15 @@ inline OrientationError<Scalar> orientation_error_euler(const Rotation<Scalar>& 
     return out;
 }
 
-// phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137).
+// phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137); ok as
+// orientation_error_euler.
 template <typename Scalar>
-inline OrientationError<Scalar> orientation_error_euler_alt(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re)
+inline OrientationError<Scalar> orientation_error_euler_alt(const Rotation<Scalar>& Rd, const Rotation<Scalar>& Re,
+                                                            bool* ok = nullptr)
 {
+    if (!detail::report(Rd.allFinite() && Re.allFinite(), ok)) {
+        return OrientationError<Scalar>{Vector3<Scalar>::Constant(detail::nan<Scalar>()), false};
+    }
     const EulerResult<Scalar> r = rot_to_euler<Scalar>(Re.transpose() * Rd);
     return OrientationError<Scalar>{r.phi, r.degenerate};
 }
@@ -1615,17 +1743,25 @@ inline bool resolved_twist(const Eigen::Matrix<Scalar, 4, 4>& Td, const Eigen::M
 // One step of closed-loop inverse kinematics (section 19.7, eq. 19.107-19.150), geometric
 // form, as denso_vs060_clik_step: v = [pdot_d + Kp (p_d - p_e); v_o(kind)], qdot = the
 // inverse of v on the task rows in `rows` (ROWS_*), q_next = q + dt qdot. Td: desired
-// pose (m, base frame); vd: desired twist [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed or an
-// input is not finite), -2 (the orientation error is singular); q_next is q then.
+// pose (m, base frame); vd: desired twist [pdot_d; omega_d] (base frame). *status (if given): 0, -1 (the inverse failed, or an overflow), -3 (the
+// orientation error is singular): q_next is q then; NONFINITE (q_next NaN) where q, Td,
+// vd, Kp, Ko, dt or damping is not finite.
 template <typename Scalar>
 inline Joints<Scalar> clik_step(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 4, 4>& Td, const Twist<Scalar>& vd,
                                 Scalar Kp, Scalar Ko, Scalar dt, Inverse inverse = Inverse::dls, Scalar damping = Scalar(0),
                                 OrientError orient_error = OrientError::quat, unsigned rows = ROWS_ALL,
                                 int* status = nullptr)
 {
+    if (!(q.allFinite() && Td.allFinite() && vd.allFinite() && detail::finite(Kp) && detail::finite(Ko) &&
+          detail::finite(dt) && detail::finite(damping))) {
+        if (status) {
+            *status = NONFINITE;
+        }
+        return Joints<Scalar>::Constant(detail::nan<Scalar>());
+    }
     const KinematicsResult<Scalar> k = kinematics<Scalar>(q);
     Twist<Scalar> v;
-    int s = detail::resolved_twist<Scalar>(Td, k.T, vd, Kp, Ko, orient_error, v) ? 0 : -2;
+    int s = detail::resolved_twist<Scalar>(Td, k.T, vd, Kp, Ko, orient_error, v) ? 0 : -3;
     Joints<Scalar> qdot = Joints<Scalar>::Zero();
     if (s == 0) {
         bool ok = true;
@@ -1671,8 +1807,8 @@ struct IkOptions {
 
 template <typename Scalar>
 struct IkNumericResult {
-    Joints<Scalar> q;           // the solution, or the best start's end on failure (zero: -2)
-    int status;                 // iterations used (>= 0), -1 not converged, -2 input not finite
+    Joints<Scalar> q;           // the solution, or the best start's end on failure (NaN: NONFINITE)
+    int status;                 // iterations used (>= 0), -1 not converged, NONFINITE (q NaN)
     int restarts;               // starts after the first
     Scalar pos_err, rot_err;    // |p_d - p_e|, |theta r| over the chosen rows
 };
@@ -1757,8 +1893,9 @@ inline IkNumericResult<Scalar> ik_numeric(const Eigen::Matrix<Scalar, 4, 4>& T, 
     const std::array<Scalar, 6> low = detail::seed_low<Scalar>();
     const std::array<Scalar, 6> high = detail::seed_high<Scalar>();
     const std::array<unsigned, 6> primes = { 2, 3, 5, 7, 11, 13 };
-    IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), -2, 0, Scalar(0), Scalar(0)};
+    IkNumericResult<Scalar> out{Joints<Scalar>::Zero(), NONFINITE, 0, Scalar(0), Scalar(0)};
     if (!T.allFinite() || (q0 && !q0->allFinite())) {
+        out.q.setConstant(detail::nan<Scalar>());
         return out;
     }
     Scalar best = -1, E1 = 0, E2 = 0;
@@ -1845,6 +1982,9 @@ template <typename Scalar>
 inline Joints<Scalar> dls_nullspace(const Joints<Scalar>& q, const Eigen::Matrix<Scalar, 6, 1>& v, Scalar damping,
                                     const Joints<Scalar>& qdot0, bool* ok = nullptr)
 {
+    if (!(q.allFinite() && v.allFinite() && detail::finite(damping) && qdot0.allFinite())) {
+        return detail::nonfinite<Scalar>(ok);
+    }
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
     Joints<Scalar> qdot;
     bool good = detail::dls_solve<Scalar>(J, v - J * qdot0, ROWS_ALL, damping * damping, qdot);
@@ -1877,10 +2017,13 @@ inline Eigen::Matrix<Scalar, 6, 6> jacobian_derivative(const Eigen::Matrix<Scala
 }  // namespace detail
 
 // dw/dq of the manipulability (eq. 19.82); *ok (if given) false, and the gradient
-// zero, where w = 0 or q is not finite.
+// zero, where w = 0; NaN where q is not finite.
 template <typename Scalar>
 inline Joints<Scalar> manipulability_gradient(const Joints<Scalar>& q, bool* ok = nullptr)
 {
+    if (!q.allFinite()) {
+        return detail::nonfinite<Scalar>(ok);
+    }
     const Eigen::Matrix<Scalar, 6, 6> J = jacobian<Scalar>(q);
     const Eigen::Matrix<Scalar, 6, 6> G = J * J.transpose();
     const Eigen::LLT<Eigen::Matrix<Scalar, 6, 6>> llt(G);

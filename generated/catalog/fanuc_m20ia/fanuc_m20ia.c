@@ -77,6 +77,29 @@
 #endif
 #define FANUC_M20IA_TWO_PI FANUC_M20IA_R(6.283185307179586)
 
+/* The non-finite policy (see fanuc_m20ia.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int fanuc_m20ia_finite(const fanuc_m20ia_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int fanuc_m20ia_nonfinite(fanuc_m20ia_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (fanuc_m20ia_real)NAN;
+    }
+    return FANUC_M20IA_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void fanuc_m20ia_sincos_libm(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c)
 {
@@ -1054,12 +1077,16 @@ void fanuc_m20ia_singularity_factors(const fanuc_m20ia_real q[6], fanuc_m20ia_re
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < FANUC_M20IA_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * FANUC_M20IA_NONFINITE (Ja NaN) for a non-finite q. */
 int fanuc_m20ia_jacobian_analytical(const fanuc_m20ia_real q[6], fanuc_m20ia_real Ja[36])
 {
     fanuc_m20ia_real T[16];
     fanuc_m20ia_real cb, sa, ca, sb;
     int k;
+    if (!fanuc_m20ia_finite(q, 6)) {
+        return fanuc_m20ia_nonfinite(Ja, 36);
+    }
     fanuc_m20ia_fk(q, T);
     fanuc_m20ia_jacobian(q, Ja);
     cb = FANUC_M20IA_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1096,7 +1123,7 @@ static fanuc_m20ia_real fanuc_m20ia_wrap(fanuc_m20ia_real x)
     return x;
 }
 
-void fanuc_m20ia_rot_to_quat(const fanuc_m20ia_real R[9], fanuc_m20ia_real quat[4])
+int fanuc_m20ia_rot_to_quat(const fanuc_m20ia_real R[9], fanuc_m20ia_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1105,6 +1132,9 @@ void fanuc_m20ia_rot_to_quat(const fanuc_m20ia_real R[9], fanuc_m20ia_real quat[
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const fanuc_m20ia_real tr = R[0] + R[4] + R[8];
     fanuc_m20ia_real w, x, y, z, f;
+    if (!fanuc_m20ia_finite(R, 9)) {
+        return fanuc_m20ia_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = FANUC_M20IA_R(0.5) * FANUC_M20IA_SQRT(1 + tr);
         f = FANUC_M20IA_R(0.25) / w;
@@ -1140,14 +1170,18 @@ void fanuc_m20ia_rot_to_quat(const fanuc_m20ia_real R[9], fanuc_m20ia_real quat[
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void fanuc_m20ia_quat_to_rot(const fanuc_m20ia_real quat[4], fanuc_m20ia_real R[9])
+int fanuc_m20ia_quat_to_rot(const fanuc_m20ia_real quat[4], fanuc_m20ia_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const fanuc_m20ia_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const fanuc_m20ia_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!fanuc_m20ia_finite(quat, 4)) {
+        return fanuc_m20ia_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1157,6 +1191,7 @@ void fanuc_m20ia_quat_to_rot(const fanuc_m20ia_real quat[4], fanuc_m20ia_real R[
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int fanuc_m20ia_rot_to_euler(const fanuc_m20ia_real R[9], fanuc_m20ia_real phi[3], fanuc_m20ia_real phi_alt[3])
@@ -1164,6 +1199,10 @@ int fanuc_m20ia_rot_to_euler(const fanuc_m20ia_real R[9], fanuc_m20ia_real phi[3
     const fanuc_m20ia_real cb = FANUC_M20IA_SQRT(R[0] * R[0] + R[1] * R[1]);
     const fanuc_m20ia_real beta = FANUC_M20IA_ATAN2(R[2], cb);
     fanuc_m20ia_real alpha, gamma, e;
+    if (!fanuc_m20ia_finite(R, 9)) {
+        (void)fanuc_m20ia_nonfinite(phi_alt, 3);
+        return fanuc_m20ia_nonfinite(phi, 3);
+    }
     if (cb < FANUC_M20IA_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1197,11 +1236,14 @@ int fanuc_m20ia_rot_to_euler(const fanuc_m20ia_real R[9], fanuc_m20ia_real phi[3
     return 0;
 }
 
-void fanuc_m20ia_euler_to_rot(const fanuc_m20ia_real phi[3], fanuc_m20ia_real R[9])
+int fanuc_m20ia_euler_to_rot(const fanuc_m20ia_real phi[3], fanuc_m20ia_real R[9])
 {
     const fanuc_m20ia_real ca = FANUC_M20IA_COS(phi[0]), sa = FANUC_M20IA_SIN(phi[0]);
     const fanuc_m20ia_real cb = FANUC_M20IA_COS(phi[1]), sb = FANUC_M20IA_SIN(phi[1]);
     const fanuc_m20ia_real cg = FANUC_M20IA_COS(phi[2]), sg = FANUC_M20IA_SIN(phi[2]);
+    if (!fanuc_m20ia_finite(phi, 3)) {
+        return fanuc_m20ia_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1212,6 +1254,7 @@ void fanuc_m20ia_euler_to_rot(const fanuc_m20ia_real phi[3], fanuc_m20ia_real R[
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int fanuc_m20ia_rot_to_rpy(const fanuc_m20ia_real R[9], fanuc_m20ia_real rpy[3], fanuc_m20ia_real rpy_alt[3])
@@ -1228,11 +1271,14 @@ int fanuc_m20ia_rot_to_rpy(const fanuc_m20ia_real R[9], fanuc_m20ia_real rpy[3],
     return degenerate;
 }
 
-void fanuc_m20ia_rpy_to_rot(const fanuc_m20ia_real rpy[3], fanuc_m20ia_real R[9])
+int fanuc_m20ia_rpy_to_rot(const fanuc_m20ia_real rpy[3], fanuc_m20ia_real R[9])
 {
     const fanuc_m20ia_real cr = FANUC_M20IA_COS(rpy[0]), sr = FANUC_M20IA_SIN(rpy[0]);
     const fanuc_m20ia_real cp = FANUC_M20IA_COS(rpy[1]), sp = FANUC_M20IA_SIN(rpy[1]);
     const fanuc_m20ia_real cy = FANUC_M20IA_COS(rpy[2]), sy = FANUC_M20IA_SIN(rpy[2]);
+    if (!fanuc_m20ia_finite(rpy, 3)) {
+        return fanuc_m20ia_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1243,6 +1289,7 @@ void fanuc_m20ia_rpy_to_rot(const fanuc_m20ia_real rpy[3], fanuc_m20ia_real R[9]
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int fanuc_m20ia_rot_to_axis_angle(const fanuc_m20ia_real R[9], fanuc_m20ia_real axis[3], fanuc_m20ia_real *theta)
@@ -1250,10 +1297,13 @@ int fanuc_m20ia_rot_to_axis_angle(const fanuc_m20ia_real R[9], fanuc_m20ia_real 
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     fanuc_m20ia_real quat[4], n;
-    fanuc_m20ia_rot_to_quat(R, quat);
+    if (fanuc_m20ia_rot_to_quat(R, quat) != 0) {
+        *theta = (fanuc_m20ia_real)NAN;
+        return fanuc_m20ia_nonfinite(axis, 3);
+    }
     n = FANUC_M20IA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * FANUC_M20IA_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1265,7 +1315,7 @@ int fanuc_m20ia_rot_to_axis_angle(const fanuc_m20ia_real R[9], fanuc_m20ia_real 
     return 0;
 }
 
-void fanuc_m20ia_axis_angle_to_rot(const fanuc_m20ia_real axis[3], fanuc_m20ia_real theta, fanuc_m20ia_real R[9])
+int fanuc_m20ia_axis_angle_to_rot(const fanuc_m20ia_real axis[3], fanuc_m20ia_real theta, fanuc_m20ia_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const fanuc_m20ia_real n = FANUC_M20IA_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1273,6 +1323,9 @@ void fanuc_m20ia_axis_angle_to_rot(const fanuc_m20ia_real axis[3], fanuc_m20ia_r
     const fanuc_m20ia_real c = n > 0 ? FANUC_M20IA_COS(theta) : 1, s = n > 0 ? FANUC_M20IA_SIN(theta) : 0;
     const fanuc_m20ia_real v = 1 - c;
     const fanuc_m20ia_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!fanuc_m20ia_finite(axis, 3) || !fanuc_m20ia_finite(&theta, 1)) {
+        return fanuc_m20ia_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1282,6 +1335,7 @@ void fanuc_m20ia_axis_angle_to_rot(const fanuc_m20ia_real axis[3], fanuc_m20ia_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void fanuc_m20ia_pose_of(const fanuc_m20ia_real T[16], fanuc_m20ia_real p[3], fanuc_m20ia_real R[9])
@@ -1300,12 +1354,16 @@ void fanuc_m20ia_fk_quat(const fanuc_m20ia_real q[6], fanuc_m20ia_real p[3], fan
     fanuc_m20ia_real T[16], R[9];
     fanuc_m20ia_fk(q, T);
     fanuc_m20ia_pose_of(T, p, R);
-    fanuc_m20ia_rot_to_quat(R, quat);
+    (void)fanuc_m20ia_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int fanuc_m20ia_fk_euler(const fanuc_m20ia_real q[6], fanuc_m20ia_real p[3], fanuc_m20ia_real phi[3])
 {
     fanuc_m20ia_real T[16], R[9], phi_alt[3];
+    if (!fanuc_m20ia_finite(q, 6)) {
+        (void)fanuc_m20ia_nonfinite(p, 3);
+        return fanuc_m20ia_nonfinite(phi, 3);
+    }
     fanuc_m20ia_fk(q, T);
     fanuc_m20ia_pose_of(T, p, R);
     return fanuc_m20ia_rot_to_euler(R, phi, phi_alt);
@@ -1393,6 +1451,18 @@ static void fanuc_m20ia_gram_rows(const fanuc_m20ia_real J[36], unsigned rows, f
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int fanuc_m20ia_finite_rows(const fanuc_m20ia_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1422,7 +1492,7 @@ static int fanuc_m20ia_finish(fanuc_m20ia_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(FANUC_M20IA_FABS(qdot[j]) <= FANUC_M20IA_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(FANUC_M20IA_FABS(qdot[j]) <= FANUC_M20IA_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1435,6 +1505,9 @@ static int fanuc_m20ia_finish(fanuc_m20ia_real qdot[6], int status)
 int fanuc_m20ia_dls(const fanuc_m20ia_real q[6], const fanuc_m20ia_real v[6], fanuc_m20ia_real damping, fanuc_m20ia_real qdot[6])
 {
     fanuc_m20ia_real J[36];
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(v, 6) || !fanuc_m20ia_finite(&damping, 1)) {
+        return fanuc_m20ia_nonfinite(qdot, 6);
+    }
     fanuc_m20ia_jacobian(q, J);
     return fanuc_m20ia_finish(qdot, fanuc_m20ia_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1445,6 +1518,10 @@ int fanuc_m20ia_dls_task(const fanuc_m20ia_real q[6], const fanuc_m20ia_real v[6
 {
     fanuc_m20ia_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite_rows(v, rows) || (W && !fanuc_m20ia_finite(W, 36)) ||
+        !fanuc_m20ia_finite(&damping, 1)) {
+        return fanuc_m20ia_nonfinite(qdot, 6);
+    }
     fanuc_m20ia_jacobian(q, J);
     if (!W) {
         return fanuc_m20ia_finish(qdot, fanuc_m20ia_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1470,6 +1547,9 @@ int fanuc_m20ia_dls_priority(const fanuc_m20ia_real q[6], const fanuc_m20ia_real
     fanuc_m20ia_real J[36], u[6], qdot2[6];
     const fanuc_m20ia_real d2 = damping * damping;
     int i, j, status;
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite_rows(v, rows1 | rows2) || !fanuc_m20ia_finite(&damping, 1)) {
+        return fanuc_m20ia_nonfinite(qdot, 6);
+    }
     fanuc_m20ia_jacobian(q, J);
     status = fanuc_m20ia_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1491,7 +1571,12 @@ int fanuc_m20ia_dls_priority(const fanuc_m20ia_real q[6], const fanuc_m20ia_real
 fanuc_m20ia_real fanuc_m20ia_wrist_weight(const fanuc_m20ia_real q[6], fanuc_m20ia_real sigma, fanuc_m20ia_real eps, fanuc_m20ia_real w_min, fanuc_m20ia_real W[36])
 {
     fanuc_m20ia_real J[36], u[3], norm, w = 1;
+    const fanuc_m20ia_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(given, 3)) {
+        (void)fanuc_m20ia_nonfinite(W, 36);
+        return (fanuc_m20ia_real)NAN;
+    }
     fanuc_m20ia_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1505,8 +1590,6 @@ fanuc_m20ia_real fanuc_m20ia_wrist_weight(const fanuc_m20ia_real q[6], fanuc_m20
     if (sigma < eps) {                      /* eq. 19.106 */
         const fanuc_m20ia_real r = sigma / eps;
         w = 1 - (1 - w_min) * FANUC_M20IA_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1535,6 +1618,9 @@ fanuc_m20ia_real fanuc_m20ia_sigma_min(const fanuc_m20ia_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     fanuc_m20ia_real G[36], smallest;
     int sweep, i, j, r;
+    if (!fanuc_m20ia_finite(q, 6)) {
+        return (fanuc_m20ia_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     fanuc_m20ia_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         fanuc_m20ia_real off = 0, diag = 0;
@@ -1600,6 +1686,9 @@ fanuc_m20ia_real fanuc_m20ia_sigma_min_estimate(const fanuc_m20ia_real q[6], fan
     fanuc_m20ia_real w2[6], norm2 = 0, dot = 0;
     const fanuc_m20ia_real d2 = damping * damping;
     int i;
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(&damping, 1)) {
+        return (fanuc_m20ia_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     fanuc_m20ia_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1658,20 +1747,20 @@ fanuc_m20ia_real fanuc_m20ia_sigma_min_estimate(const fanuc_m20ia_real q[6], fan
 int fanuc_m20ia_dls_variable(const fanuc_m20ia_real q[6], const fanuc_m20ia_real v[6], fanuc_m20ia_real eps, fanuc_m20ia_real damping_max, fanuc_m20ia_real qdot[6], fanuc_m20ia_real *damping)
 {
     const fanuc_m20ia_real sigma = fanuc_m20ia_sigma_min(q);
+    const fanuc_m20ia_real given[2] = { eps, damping_max };
     fanuc_m20ia_real d = 0;
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(v, 6) || !fanuc_m20ia_finite(given, 2)) {
+        if (damping) {
+            *damping = (fanuc_m20ia_real)NAN;
+        }
+        return fanuc_m20ia_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const fanuc_m20ia_real r = sigma / eps;
         d = damping_max * FANUC_M20IA_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return fanuc_m20ia_dls(q, v, d, qdot);
 }
@@ -1718,8 +1807,11 @@ static void fanuc_m20ia_rotation_of(const fanuc_m20ia_real T[16], fanuc_m20ia_re
 int fanuc_m20ia_orientation_error_euler(const fanuc_m20ia_real Rd[9], const fanuc_m20ia_real Re[9], fanuc_m20ia_real e[3])
 {
     fanuc_m20ia_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = fanuc_m20ia_rot_to_euler(Rd, pd, alt) | fanuc_m20ia_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!fanuc_m20ia_finite(Rd, 9) || !fanuc_m20ia_finite(Re, 9)) {
+        return fanuc_m20ia_nonfinite(e, 3);
+    }
+    singular = fanuc_m20ia_rot_to_euler(Rd, pd, alt) | fanuc_m20ia_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = fanuc_m20ia_wrap(pd[i] - pe[i]);
     }
@@ -1730,6 +1822,9 @@ int fanuc_m20ia_orientation_error_euler_alt(const fanuc_m20ia_real Rd[9], const 
 {
     fanuc_m20ia_real M[9], alt[3];
     int i, j;
+    if (!fanuc_m20ia_finite(Rd, 9) || !fanuc_m20ia_finite(Re, 9)) {
+        return fanuc_m20ia_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1770,8 +1865,8 @@ void fanuc_m20ia_orientation_error_axis_angle(const fanuc_m20ia_real Rd[9], cons
 void fanuc_m20ia_orientation_error_quat(const fanuc_m20ia_real Rd[9], const fanuc_m20ia_real Re[9], fanuc_m20ia_real e[3])
 {
     fanuc_m20ia_real qd[4], qe[4];
-    fanuc_m20ia_rot_to_quat(Rd, qd);
-    fanuc_m20ia_rot_to_quat(Re, qe);
+    (void)fanuc_m20ia_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)fanuc_m20ia_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     fanuc_m20ia_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1825,7 +1920,7 @@ static void fanuc_m20ia_euler_t_inverse(const fanuc_m20ia_real phi[3], const fan
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int fanuc_m20ia_resolved_twist(const fanuc_m20ia_real Td[16], const fanuc_m20ia_real Te[16], const fanuc_m20ia_real vd[6],
                                    fanuc_m20ia_real Kp, fanuc_m20ia_real Ko, int orient_error, fanuc_m20ia_real v[6])
@@ -1840,19 +1935,19 @@ static int fanuc_m20ia_resolved_twist(const fanuc_m20ia_real Td[16], const fanuc
     switch (orient_error) {
     case FANUC_M20IA_ORIENT_EULER:
         if (fanuc_m20ia_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        fanuc_m20ia_rot_to_euler(Rd, phi, alt);
+        (void)fanuc_m20ia_rot_to_euler(Rd, phi, alt);
         fanuc_m20ia_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        fanuc_m20ia_rot_to_euler(Re, phi, alt);
+        (void)fanuc_m20ia_rot_to_euler(Re, phi, alt);
         fanuc_m20ia_euler_t(phi, x, v + 3);
         return 0;
     case FANUC_M20IA_ORIENT_EULER_ALT:
         if (fanuc_m20ia_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1867,7 +1962,7 @@ static int fanuc_m20ia_resolved_twist(const fanuc_m20ia_real Td[16], const fanuc
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return fanuc_m20ia_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return fanuc_m20ia_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case FANUC_M20IA_ORIENT_QUAT:
         fanuc_m20ia_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1884,6 +1979,11 @@ int fanuc_m20ia_clik_step(const fanuc_m20ia_real q[6], const fanuc_m20ia_real Td
     fanuc_m20ia_real Te[16], J[36], v[6], qdot[6];
     fanuc_m20ia_real det;
     int i, j, status;
+    const fanuc_m20ia_real gains[4] = { Kp, Ko, dt, damping };
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(Td, 16) || !fanuc_m20ia_finite(vd, 6) ||
+        !fanuc_m20ia_finite(gains, 4)) {
+        return fanuc_m20ia_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1909,7 +2009,7 @@ int fanuc_m20ia_clik_step(const fanuc_m20ia_real q[6], const fanuc_m20ia_real Td
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(FANUC_M20IA_FABS(q_next[j]) <= FANUC_M20IA_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2023,24 +2123,17 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
     fanuc_m20ia_ik_options o;
     fanuc_m20ia_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     fanuc_m20ia_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         fanuc_m20ia_ik_options_default(&o);
     }
+    if (!fanuc_m20ia_finite(T, 16) || (q0 && !fanuc_m20ia_finite(q0, 6))) {
+        return fanuc_m20ia_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(FANUC_M20IA_FABS(T[i]) <= FANUC_M20IA_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(FANUC_M20IA_FABS(q0[j]) <= FANUC_M20IA_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2124,6 +2217,10 @@ int fanuc_m20ia_dls_nullspace(const fanuc_m20ia_real q[6], const fanuc_m20ia_rea
 {
     fanuc_m20ia_real J[36], u[6];
     int i, j, status;
+    if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(v, 6) || !fanuc_m20ia_finite(&damping, 1) ||
+        !fanuc_m20ia_finite(qdot0, 6)) {
+        return fanuc_m20ia_nonfinite(qdot, 6);
+    }
     fanuc_m20ia_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2193,6 +2290,9 @@ int fanuc_m20ia_manipulability_gradient(const fanuc_m20ia_real q[6], fanuc_m20ia
 {
     fanuc_m20ia_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!fanuc_m20ia_finite(q, 6)) {
+        return fanuc_m20ia_nonfinite(g, 6);
+    }
     fanuc_m20ia_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2463,6 +2563,9 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
     int n1, b1, sing1, count = 0, r;
     fanuc_m20ia_real work[16];
     static const fanuc_m20ia_real tt_inv[16] = { FANUC_M20IA_R(1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(1.0) };
+    if (!fanuc_m20ia_finite(T, 16)) {
+        return fanuc_m20ia_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2613,7 +2716,11 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
 int fanuc_m20ia_ik_nearest(const fanuc_m20ia_real T[16], const fanuc_m20ia_real q_ref[6], fanuc_m20ia_real q[6])
 {
     fanuc_m20ia_real sols[48], best = 0;
-    int flags[8], n = fanuc_m20ia_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!fanuc_m20ia_finite(T, 16) || !fanuc_m20ia_finite(q_ref, 6)) {
+        return fanuc_m20ia_nonfinite(q, 6);
+    }
+    n = fanuc_m20ia_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             fanuc_m20ia_real dist = 0;

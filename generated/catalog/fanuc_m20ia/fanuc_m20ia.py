@@ -26,6 +26,19 @@ class RepresentationSingularity(ValueError):
     """The XYZ Euler angles are singular (beta = +-pi/2, eq. 19.69)."""
 
 
+class NonFiniteInput(np.linalg.LinAlgError):
+    """An input holds NaN or +-inf: raised by every function whose C returns a status
+    (the C's <ROBOT>_NONFINITE). A ValueError, and numpy's LinAlgError, which the
+    solvers raised for it before; the functions of q alone return NaN instead."""
+
+
+def _finite(name, *values):
+    """Raise NonFiniteInput unless every entry of every value (None: not given) is finite."""
+    for value in values:
+        if value is not None and not np.all(np.isfinite(np.asarray(value, dtype=float))):
+            raise NonFiniteInput(f"{name}: an input is NaN or infinite")
+
+
 def fk(q):
     """Direct kinematics bTe = bT0 0Tn(q) nTe (eq. 19.29).
 
@@ -967,8 +980,10 @@ def jacobian_analytical(q):
     (-pi/2, pi/2) (eq. 19.19); x_dot = Ja q_dot, Ja = blockdiag(I, T(phi)^-1) J.
     Reference point and frame as jacobian().
     Returns Ja: numpy array of shape (6, 6).
-    Raises RepresentationSingularity where |cos beta| < EULER_EPS.
+    Raises RepresentationSingularity where |cos beta| < EULER_EPS, NonFiniteInput
+    where q is not finite.
     """
+    _finite("jacobian_analytical", q)
     T = fk(q)
     Ja = jacobian(q)
     cb = sqrt(T[0, 0]*T[0, 0] + T[0, 1]*T[0, 1])
@@ -992,8 +1007,10 @@ def dls(q, v, damping):
     damping > 0 keeps |qdot| <= |v| / (2 damping) near singularities (eq. 19.91).
     Returns qdot: numpy array of 6 floats (rad/s, m/s).
     Raises numpy.linalg.LinAlgError where the system is not positive definite
-    (damping = 0 at a singularity) or an input is not finite.
+    (damping = 0 at a singularity), NonFiniteInput (a LinAlgError) where an input
+    is not finite.
     """
+    _finite("dls", q, v, damping)
     return _saturate(_dls_solve(jacobian(q), v, ROWS_ALL, damping * damping, "dls"))
 
 
@@ -1039,6 +1056,7 @@ def dls_task(q, v, rows=ROWS_ALL, weight=None, damping=0.0):
     rows=ROWS_ALL, weight=None is dls(). v: 6 (base frame, at e, as jacobian()).
     Returns qdot, 6 floats. Raises numpy.linalg.LinAlgError as dls().
     """
+    _finite("dls_task", q, np.asarray(v, dtype=float)[_row_mask(rows)], weight, damping)
     J = jacobian(q)
     v = np.asarray(v, dtype=float)
     if weight is not None:
@@ -1055,6 +1073,7 @@ def dls_priority(q, v, rows1=ROWS_POSITION, rows2=ROWS_ORIENTATION, damping=0.0)
     The defaults: position over orientation. Returns qdot, 6 floats; raises
     numpy.linalg.LinAlgError as dls().
     """
+    _finite("dls_priority", q, np.asarray(v, dtype=float)[_row_mask(rows1 | rows2)], damping)
     J = jacobian(q)
     v = np.asarray(v, dtype=float)
     d2 = damping * damping
@@ -1070,18 +1089,16 @@ def wrist_weight(q, sigma, eps, w_min):
     W = diag(I_3, I - (1 - w) u u^T), u = axis 4 x axis 5 normalised (base frame: the
     angular velocity the wrist cannot give at its singularity), w = 1 where sigma >=
     eps, else 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2); sigma the smallest singular
-    value (sigma_min or sigma_min_estimate). Returns (W 6x6, w); NaN in, NaN out.
+    value (sigma_min or sigma_min_estimate). Returns (W 6x6, w), both NaN where q,
+    sigma, eps or w_min is not finite.
     """
+    if not (np.all(np.isfinite(np.asarray(q, dtype=float))) and np.isfinite([sigma, eps, w_min]).all()):
+        return np.full((6, 6), np.nan), float("nan")
     J = jacobian(q)
     with np.errstate(all="ignore"):
         u = np.cross(J[3:, 3], J[3:, 4])
         u = u / np.sqrt(u @ u)
-        if sigma < eps:
-            w = 1.0 - (1.0 - w_min) * np.sqrt(1.0 - (sigma / eps) ** 2)
-        elif sigma >= eps:
-            w = 1.0
-        else:       # sigma or eps NaN
-            w = sigma + eps
+        w = 1.0 - (1.0 - w_min) * np.sqrt(1.0 - (sigma / eps) ** 2) if sigma < eps else 1.0
         W = np.eye(6)
         W[3:, 3:] -= (1.0 - w) * np.outer(u, u)
     return W, float(w)
@@ -1090,6 +1107,7 @@ def wrist_weight(q, sigma, eps, w_min):
 # Orientation (section 19.2). R: 3x3 rotation (a 4x4 pose is accepted: its
 # rotation block is used). quat: (eta, eps_x, eps_y, eps_z), scalar first,
 # eta >= 0. phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma).
+# Every conversion raises NonFiniteInput where an input entry is NaN or infinite.
 
 
 def _wrap(x):
@@ -1107,6 +1125,12 @@ def rot_to_quat(R):
 
     Returns a numpy array of 4 floats (eta, eps_x, eps_y, eps_z).
     """
+    _finite("rot_to_quat", R)
+    return _quat_of(R)
+
+
+def _quat_of(R):
+    """rot_to_quat() without the check: NaN in, NaN out (for the functions of q)."""
     R = np.asarray(R, dtype=float)[:3, :3]
     tr = R[0, 0] + R[1, 1] + R[2, 2]
     if tr >= R[0, 0] and tr >= R[1, 1] and tr >= R[2, 2]:
@@ -1132,6 +1156,7 @@ def rot_to_quat(R):
 def quat_to_rot(quat):
     """Rotation of a quaternion (eq. 19.16, with +2 eta S(eps); the chapter prints -).
     Any non-zero quaternion: it is normalised first. Returns a 3x3 numpy array."""
+    _finite("quat_to_rot", quat)
     w, x, y, z = (float(v) for v in quat)
     s = 2 / (w * w + x * x + y * y + z * z)
     return np.array([
@@ -1149,6 +1174,7 @@ def rot_to_euler(R):
     pi/2) or gamma - alpha (beta = -pi/2) is defined, and both solutions hold
     alpha = 0, gamma = atan2(r21, r22).
     """
+    _finite("rot_to_euler", R)
     R = np.asarray(R, dtype=float)[:3, :3]
     cb = sqrt(R[0, 0] ** 2 + R[0, 1] ** 2)
     beta = atan2(R[0, 2], cb)
@@ -1171,6 +1197,7 @@ def rot_to_euler(R):
 
 def euler_to_rot(phi):
     """Rotation of XYZ Euler angles (eq. 19.18). Returns a 3x3 numpy array."""
+    _finite("euler_to_rot", phi)
     ca, sa = cos(phi[0]), sin(phi[0])
     cb, sb = cos(phi[1]), sin(phi[1])
     cg, sg = cos(phi[2]), sin(phi[2])
@@ -1191,6 +1218,7 @@ def rot_to_rpy(R):
     solutions hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
     negated (rot_to_euler).
     """
+    _finite("rot_to_rpy", R)
     phi, alt, degenerate = rot_to_euler(np.asarray(R, dtype=float)[:3, :3].T)
     return np.array([_wrap(-v) for v in phi]), np.array([_wrap(-v) for v in alt]), degenerate
 
@@ -1198,6 +1226,7 @@ def rot_to_rpy(R):
 def rpy_to_rot(rpy):
     """Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll).
     Returns a 3x3 numpy array."""
+    _finite("rpy_to_rot", rpy)
     cr, sr = cos(rpy[0]), sin(rpy[0])
     cp, sp = cos(rpy[1]), sin(rpy[1])
     cy, sy = cos(rpy[2]), sin(rpy[2])
@@ -1214,6 +1243,7 @@ def rot_to_axis_angle(R):
     For theta = 0 the axis is arbitrary and returned as (0, 0, 1); at theta = pi,
     axis and -axis are one rotation.
     """
+    _finite("rot_to_axis_angle", R)
     quat = rot_to_quat(R)
     n = sqrt(quat[1] ** 2 + quat[2] ** 2 + quat[3] ** 2)
     theta = 2 * atan2(n, quat[0])
@@ -1225,6 +1255,7 @@ def rot_to_axis_angle(R):
 def axis_angle_to_rot(axis, theta):
     """Rotation by theta about axis (eq. 19.9 with +s S(r); the chapter prints -).
     The axis need not be unit (zero gives the identity). Returns a 3x3 numpy array."""
+    _finite("axis_angle_to_rot", axis, theta)
     axis = np.asarray(axis, dtype=float)
     n = sqrt(float(axis @ axis))
     if n == 0:
@@ -1242,13 +1273,14 @@ def fk_quat(q):
     """End-effector pose as (p, quat): p = bpe (m, base frame), quat the unit
     quaternion of bRe (eta >= 0), from fk(). Numpy arrays of 3 and 4 floats."""
     T = fk(q)
-    return T[:3, 3].copy(), rot_to_quat(T)
+    return T[:3, 3].copy(), _quat_of(T)
 
 
 def fk_euler(q):
     """End-effector pose as (p, phi, degenerate): p = bpe (m, base frame), phi the
     XYZ Euler angles of bRe with beta in [-pi/2, pi/2] (eq. 19.19); degenerate as
     in rot_to_euler()."""
+    _finite("fk_euler", q)
     T = fk(q)
     phi, _, degenerate = rot_to_euler(T)
     return T[:3, 3].copy(), phi, degenerate
@@ -1286,8 +1318,11 @@ def sigma_min_estimate(q, damping, state):
     """The recursive estimate of the smallest singular value (eq. 19.93-19.99): one
     step of inverse iteration on the Gram matrix plus damping^2 I for the smallest
     and (orthogonal to it) the second smallest, swapped where they cross; `state` (a
-    SigmaState) is updated. Returns the estimate; raises numpy.linalg.LinAlgError
-    where the system is not positive definite or an input is not finite."""
+    SigmaState) is updated. Returns the estimate, NaN where q or damping is not
+    finite (the state then kept: one bad sample spoils no later estimate); raises
+    numpy.linalg.LinAlgError where the system is not positive definite."""
+    if not (np.all(np.isfinite(np.asarray(q, dtype=float))) and np.isfinite(damping)):
+        return float("nan")
     d2 = damping * damping
     with np.errstate(all="ignore"):
         A = _gram(q) + d2 * np.eye(6)
@@ -1295,7 +1330,7 @@ def sigma_min_estimate(q, damping, state):
         w = np.linalg.solve(c.T, np.linalg.solve(c, state.v))
     norm = float(np.linalg.norm(w))
     if not (norm > 0 and np.isfinite(norm)):
-        raise np.linalg.LinAlgError("sigma_min_estimate: the system is singular or an input is not finite")
+        raise np.linalg.LinAlgError("sigma_min_estimate: the system is singular")
     state.v = w / norm
     state.sigma_sq = 1 / norm - d2
     w2 = np.linalg.solve(c.T, np.linalg.solve(c, state.v_next))
@@ -1314,6 +1349,7 @@ def dls_variable(q, v, eps, damping_max):
     """DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min(q) >=
     eps, else (1 - (sigma_min / eps)^2) damping_max^2. Returns (qdot, damping); raises
     numpy.linalg.LinAlgError as dls."""
+    _finite("dls_variable", q, v, eps, damping_max)
     sigma = sigma_min(q)
     if not sigma >= 0:
         raise np.linalg.LinAlgError("dls_variable: an input is not finite")
@@ -1329,6 +1365,7 @@ def orientation_error_euler(Rd, Re):
     """phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
     wrapped into (-pi, pi] (eq. 19.131). Returns (e, singular): singular True where
     Rd or Re is at the representation singularity (see rot_to_euler)."""
+    _finite("orientation_error_euler", Rd, Re)
     pd, _, sd = rot_to_euler(Rd)
     pe, _, se = rot_to_euler(Re)
     return np.array([_wrap(pd[i] - pe[i]) for i in range(3)]), bool(sd or se)
@@ -1337,6 +1374,7 @@ def orientation_error_euler(Rd, Re):
 def orientation_error_euler_alt(Rd, Re):
     """phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133, 19.137).
     Returns (e, singular): singular True at |beta_de| = pi/2."""
+    _finite("orientation_error_euler_alt", Rd, Re)
     Rd = np.asarray(Rd, dtype=float)[:3, :3]
     Re = np.asarray(Re, dtype=float)[:3, :3]
     e, _, singular = rot_to_euler(Re.T @ Rd)
@@ -1361,7 +1399,7 @@ def orientation_error_quat(Rd, Re):
     base frame, of the sign making eta_de >= 0 (the shorter way round; rot_to_quat
     keeps eta >= 0, so the error would otherwise flip where Re's angle crosses pi).
     Returns e, 3 floats."""
-    qd, qe = rot_to_quat(Rd), rot_to_quat(Re)
+    qd, qe = _quat_of(Rd), _quat_of(Re)     # NaN in, NaN out
     sign = -1.0 if qd @ qe < 0 else 1.0     # eta_de >= 0: the shorter way round
     return sign * (qe[0] * qd[1:] - qd[0] * qe[1:] - np.cross(qd[1:], qe[1:]))
 
@@ -1426,8 +1464,10 @@ def clik_step(q, Td, vd, Kp, Ko, dt, inverse="dls", damping=0.0, orient_error="q
     Td: desired pose 4x4 (m, base frame); vd: desired twist [pdot_d; omega_d] (6,
     base frame); Kp, Ko (1/s); dt (s). Returns q_next, 6 floats.
     Raises numpy.linalg.LinAlgError where the inverse or the orientation error is
-    singular or an input is not finite (the C returns -1 or -2 and q).
+    singular (the C returns -1 or -3 and q), NonFiniteInput where an input is not
+    finite.
     """
+    _finite("clik_step", q, Td, vd, Kp, Ko, dt, damping)
     q = np.asarray(q, dtype=float)
     Td = np.asarray(Td, dtype=float)
     vd = np.asarray(vd, dtype=float)
@@ -1576,6 +1616,7 @@ def dls_nullspace(q, v, damping, qdot0):
     """qdot = J^# (v - J qdot0) + qdot0 = J^# v + (I - J^# J) qdot0 (eq. 19.79; the
     pseudo-inverse at damping = 0, where I - J^+ J projects qdot0 onto J's null space).
     Returns qdot; raises numpy.linalg.LinAlgError as dls."""
+    _finite("dls_nullspace", q, v, damping, qdot0)
     qdot0 = np.asarray(qdot0, dtype=float)
     J = jacobian(q)
     with np.errstate(all="ignore"):
@@ -1606,7 +1647,9 @@ def _jacobian_derivative(J, k):
 
 def manipulability_gradient(q):
     """dw/dq of w = sqrt(det(J J^T)) (eq. 19.82): dw/dq_k = w tr((J J^T)^-1 dJ/dq_k J^T).
-    Returns 6 floats; raises numpy.linalg.LinAlgError where w = 0 or q is not finite."""
+    Returns 6 floats; raises numpy.linalg.LinAlgError where w = 0, NonFiniteInput
+    where q is not finite."""
+    _finite("manipulability_gradient", q)
     J = jacobian(q)
     with np.errstate(all="ignore"):
         G = J @ J.T
@@ -1735,8 +1778,9 @@ def ik(T):
     positions, flags a sum of IK_* bits. A revolute angle is its (-pi, pi] value where
     that is within the joint's limits, else its turn q + 2 pi k within them nearest 0
     (IK_OUTSIDE_LIMITS where no turn is within). An empty
-    list means the pose is out of reach.
+    list means the pose is out of reach. Raises NonFiniteInput where T is not finite.
     """
+    _finite("ik", T)
     T = np.asarray(T, dtype=float)
     T = T @ _mat([1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0], 4)
     R06, p = T[:3, :3], T[:3, 3]
@@ -1811,7 +1855,9 @@ def ik_nearest(T, q_ref, within_limits=True):
     the joint's limits (nearest q_ref at all for a joint without limits, so a
     continuous joint is not wrapped back); the distance is the sum of squared joint
     differences. within_limits=False ignores the limits: every solution counts and
-    each angle is its turn nearest q_ref. Returns (q, flags) or None."""
+    each angle is its turn nearest q_ref. Returns (q, flags) or None; raises
+    NonFiniteInput where T or q_ref is not finite."""
+    _finite("ik_nearest", T, q_ref)
     q_ref = np.asarray(q_ref, dtype=float)
     sols = ik(T)
     if within_limits and any(not f & IK_OUTSIDE_LIMITS for _, f in sols):

@@ -77,6 +77,29 @@
 #endif
 #define FRANKA_FR3_TWO_PI FRANKA_FR3_R(6.283185307179586)
 
+/* The non-finite policy (see franka_fr3.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int franka_fr3_finite(const franka_fr3_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int franka_fr3_nonfinite(franka_fr3_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (franka_fr3_real)NAN;
+    }
+    return FRANKA_FR3_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void franka_fr3_sincos_libm(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c)
 {
@@ -196,11 +219,14 @@ franka_fr3_real franka_fr3_fast_atan2(franka_fr3_real y, franka_fr3_real x)
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static franka_fr3_real franka_fr3_lu_det(franka_fr3_real *a, int n)
 {
     franka_fr3_real det = 1;
     int i, j, k;
+    if (!franka_fr3_finite(a, n * n)) {
+        return (franka_fr3_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -1320,19 +1346,23 @@ franka_fr3_real franka_fr3_manipulability(const franka_fr3_real q[7])
     G[34] = t57;
     G[35] = t34*t34 + t51*t6 + t52 + t53 + 1;
     const franka_fr3_real det = franka_fr3_lu_det(G, 6);
-    return det > 0 ? FRANKA_FR3_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : FRANKA_FR3_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < FRANKA_FR3_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * FRANKA_FR3_NONFINITE (Ja NaN) for a non-finite q. */
 int franka_fr3_jacobian_analytical(const franka_fr3_real q[7], franka_fr3_real Ja[42])
 {
     franka_fr3_real T[16];
     franka_fr3_real cb, sa, ca, sb;
     int k;
+    if (!franka_fr3_finite(q, 7)) {
+        return franka_fr3_nonfinite(Ja, 42);
+    }
     franka_fr3_fk(q, T);
     franka_fr3_jacobian(q, Ja);
     cb = FRANKA_FR3_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1369,7 +1399,7 @@ static franka_fr3_real franka_fr3_wrap(franka_fr3_real x)
     return x;
 }
 
-void franka_fr3_rot_to_quat(const franka_fr3_real R[9], franka_fr3_real quat[4])
+int franka_fr3_rot_to_quat(const franka_fr3_real R[9], franka_fr3_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1378,6 +1408,9 @@ void franka_fr3_rot_to_quat(const franka_fr3_real R[9], franka_fr3_real quat[4])
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const franka_fr3_real tr = R[0] + R[4] + R[8];
     franka_fr3_real w, x, y, z, f;
+    if (!franka_fr3_finite(R, 9)) {
+        return franka_fr3_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = FRANKA_FR3_R(0.5) * FRANKA_FR3_SQRT(1 + tr);
         f = FRANKA_FR3_R(0.25) / w;
@@ -1413,14 +1446,18 @@ void franka_fr3_rot_to_quat(const franka_fr3_real R[9], franka_fr3_real quat[4])
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void franka_fr3_quat_to_rot(const franka_fr3_real quat[4], franka_fr3_real R[9])
+int franka_fr3_quat_to_rot(const franka_fr3_real quat[4], franka_fr3_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const franka_fr3_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const franka_fr3_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!franka_fr3_finite(quat, 4)) {
+        return franka_fr3_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1430,6 +1467,7 @@ void franka_fr3_quat_to_rot(const franka_fr3_real quat[4], franka_fr3_real R[9])
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int franka_fr3_rot_to_euler(const franka_fr3_real R[9], franka_fr3_real phi[3], franka_fr3_real phi_alt[3])
@@ -1437,6 +1475,10 @@ int franka_fr3_rot_to_euler(const franka_fr3_real R[9], franka_fr3_real phi[3], 
     const franka_fr3_real cb = FRANKA_FR3_SQRT(R[0] * R[0] + R[1] * R[1]);
     const franka_fr3_real beta = FRANKA_FR3_ATAN2(R[2], cb);
     franka_fr3_real alpha, gamma, e;
+    if (!franka_fr3_finite(R, 9)) {
+        (void)franka_fr3_nonfinite(phi_alt, 3);
+        return franka_fr3_nonfinite(phi, 3);
+    }
     if (cb < FRANKA_FR3_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1470,11 +1512,14 @@ int franka_fr3_rot_to_euler(const franka_fr3_real R[9], franka_fr3_real phi[3], 
     return 0;
 }
 
-void franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9])
+int franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9])
 {
     const franka_fr3_real ca = FRANKA_FR3_COS(phi[0]), sa = FRANKA_FR3_SIN(phi[0]);
     const franka_fr3_real cb = FRANKA_FR3_COS(phi[1]), sb = FRANKA_FR3_SIN(phi[1]);
     const franka_fr3_real cg = FRANKA_FR3_COS(phi[2]), sg = FRANKA_FR3_SIN(phi[2]);
+    if (!franka_fr3_finite(phi, 3)) {
+        return franka_fr3_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1485,6 +1530,7 @@ void franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9])
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int franka_fr3_rot_to_rpy(const franka_fr3_real R[9], franka_fr3_real rpy[3], franka_fr3_real rpy_alt[3])
@@ -1501,11 +1547,14 @@ int franka_fr3_rot_to_rpy(const franka_fr3_real R[9], franka_fr3_real rpy[3], fr
     return degenerate;
 }
 
-void franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9])
+int franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9])
 {
     const franka_fr3_real cr = FRANKA_FR3_COS(rpy[0]), sr = FRANKA_FR3_SIN(rpy[0]);
     const franka_fr3_real cp = FRANKA_FR3_COS(rpy[1]), sp = FRANKA_FR3_SIN(rpy[1]);
     const franka_fr3_real cy = FRANKA_FR3_COS(rpy[2]), sy = FRANKA_FR3_SIN(rpy[2]);
+    if (!franka_fr3_finite(rpy, 3)) {
+        return franka_fr3_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1516,6 +1565,7 @@ void franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9])
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int franka_fr3_rot_to_axis_angle(const franka_fr3_real R[9], franka_fr3_real axis[3], franka_fr3_real *theta)
@@ -1523,10 +1573,13 @@ int franka_fr3_rot_to_axis_angle(const franka_fr3_real R[9], franka_fr3_real axi
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     franka_fr3_real quat[4], n;
-    franka_fr3_rot_to_quat(R, quat);
+    if (franka_fr3_rot_to_quat(R, quat) != 0) {
+        *theta = (franka_fr3_real)NAN;
+        return franka_fr3_nonfinite(axis, 3);
+    }
     n = FRANKA_FR3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * FRANKA_FR3_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1538,7 +1591,7 @@ int franka_fr3_rot_to_axis_angle(const franka_fr3_real R[9], franka_fr3_real axi
     return 0;
 }
 
-void franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real theta, franka_fr3_real R[9])
+int franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real theta, franka_fr3_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const franka_fr3_real n = FRANKA_FR3_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1546,6 +1599,9 @@ void franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real
     const franka_fr3_real c = n > 0 ? FRANKA_FR3_COS(theta) : 1, s = n > 0 ? FRANKA_FR3_SIN(theta) : 0;
     const franka_fr3_real v = 1 - c;
     const franka_fr3_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!franka_fr3_finite(axis, 3) || !franka_fr3_finite(&theta, 1)) {
+        return franka_fr3_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1555,6 +1611,7 @@ void franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void franka_fr3_pose_of(const franka_fr3_real T[16], franka_fr3_real p[3], franka_fr3_real R[9])
@@ -1573,12 +1630,16 @@ void franka_fr3_fk_quat(const franka_fr3_real q[7], franka_fr3_real p[3], franka
     franka_fr3_real T[16], R[9];
     franka_fr3_fk(q, T);
     franka_fr3_pose_of(T, p, R);
-    franka_fr3_rot_to_quat(R, quat);
+    (void)franka_fr3_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int franka_fr3_fk_euler(const franka_fr3_real q[7], franka_fr3_real p[3], franka_fr3_real phi[3])
 {
     franka_fr3_real T[16], R[9], phi_alt[3];
+    if (!franka_fr3_finite(q, 7)) {
+        (void)franka_fr3_nonfinite(p, 3);
+        return franka_fr3_nonfinite(phi, 3);
+    }
     franka_fr3_fk(q, T);
     franka_fr3_pose_of(T, p, R);
     return franka_fr3_rot_to_euler(R, phi, phi_alt);
@@ -1666,6 +1727,18 @@ static void franka_fr3_gram_rows(const franka_fr3_real J[42], unsigned rows, fra
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int franka_fr3_finite_rows(const franka_fr3_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1695,7 +1768,7 @@ static int franka_fr3_finish(franka_fr3_real qdot[7], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 7; ++j) {
-        if (!(FRANKA_FR3_FABS(qdot[j]) <= FRANKA_FR3_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(FRANKA_FR3_FABS(qdot[j]) <= FRANKA_FR3_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1708,6 +1781,9 @@ static int franka_fr3_finish(franka_fr3_real qdot[7], int status)
 int franka_fr3_dls(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real damping, franka_fr3_real qdot[7])
 {
     franka_fr3_real J[42];
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite(v, 6) || !franka_fr3_finite(&damping, 1)) {
+        return franka_fr3_nonfinite(qdot, 7);
+    }
     franka_fr3_jacobian(q, J);
     return franka_fr3_finish(qdot, franka_fr3_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1718,6 +1794,10 @@ int franka_fr3_dls_task(const franka_fr3_real q[7], const franka_fr3_real v[6], 
 {
     franka_fr3_real J[42], Jw[42], vw[6];
     int i, j, r;
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite_rows(v, rows) || (W && !franka_fr3_finite(W, 36)) ||
+        !franka_fr3_finite(&damping, 1)) {
+        return franka_fr3_nonfinite(qdot, 7);
+    }
     franka_fr3_jacobian(q, J);
     if (!W) {
         return franka_fr3_finish(qdot, franka_fr3_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1743,6 +1823,9 @@ int franka_fr3_dls_priority(const franka_fr3_real q[7], const franka_fr3_real v[
     franka_fr3_real J[42], u[6], qdot2[7];
     const franka_fr3_real d2 = damping * damping;
     int i, j, status;
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite_rows(v, rows1 | rows2) || !franka_fr3_finite(&damping, 1)) {
+        return franka_fr3_nonfinite(qdot, 7);
+    }
     franka_fr3_jacobian(q, J);
     status = franka_fr3_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1777,6 +1860,9 @@ franka_fr3_real franka_fr3_sigma_min(const franka_fr3_real q[7])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     franka_fr3_real G[36], smallest;
     int sweep, i, j, r;
+    if (!franka_fr3_finite(q, 7)) {
+        return (franka_fr3_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     franka_fr3_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         franka_fr3_real off = 0, diag = 0;
@@ -1842,6 +1928,9 @@ franka_fr3_real franka_fr3_sigma_min_estimate(const franka_fr3_real q[7], franka
     franka_fr3_real w2[6], norm2 = 0, dot = 0;
     const franka_fr3_real d2 = damping * damping;
     int i;
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite(&damping, 1)) {
+        return (franka_fr3_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     franka_fr3_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1900,20 +1989,20 @@ franka_fr3_real franka_fr3_sigma_min_estimate(const franka_fr3_real q[7], franka
 int franka_fr3_dls_variable(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real eps, franka_fr3_real damping_max, franka_fr3_real qdot[7], franka_fr3_real *damping)
 {
     const franka_fr3_real sigma = franka_fr3_sigma_min(q);
+    const franka_fr3_real given[2] = { eps, damping_max };
     franka_fr3_real d = 0;
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite(v, 6) || !franka_fr3_finite(given, 2)) {
+        if (damping) {
+            *damping = (franka_fr3_real)NAN;
+        }
+        return franka_fr3_nonfinite(qdot, 7);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const franka_fr3_real r = sigma / eps;
         d = damping_max * FRANKA_FR3_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 7; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return franka_fr3_dls(q, v, d, qdot);
 }
@@ -1960,8 +2049,11 @@ static void franka_fr3_rotation_of(const franka_fr3_real T[16], franka_fr3_real 
 int franka_fr3_orientation_error_euler(const franka_fr3_real Rd[9], const franka_fr3_real Re[9], franka_fr3_real e[3])
 {
     franka_fr3_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = franka_fr3_rot_to_euler(Rd, pd, alt) | franka_fr3_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!franka_fr3_finite(Rd, 9) || !franka_fr3_finite(Re, 9)) {
+        return franka_fr3_nonfinite(e, 3);
+    }
+    singular = franka_fr3_rot_to_euler(Rd, pd, alt) | franka_fr3_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = franka_fr3_wrap(pd[i] - pe[i]);
     }
@@ -1972,6 +2064,9 @@ int franka_fr3_orientation_error_euler_alt(const franka_fr3_real Rd[9], const fr
 {
     franka_fr3_real M[9], alt[3];
     int i, j;
+    if (!franka_fr3_finite(Rd, 9) || !franka_fr3_finite(Re, 9)) {
+        return franka_fr3_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -2012,8 +2107,8 @@ void franka_fr3_orientation_error_axis_angle(const franka_fr3_real Rd[9], const 
 void franka_fr3_orientation_error_quat(const franka_fr3_real Rd[9], const franka_fr3_real Re[9], franka_fr3_real e[3])
 {
     franka_fr3_real qd[4], qe[4];
-    franka_fr3_rot_to_quat(Rd, qd);
-    franka_fr3_rot_to_quat(Re, qe);
+    (void)franka_fr3_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)franka_fr3_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     franka_fr3_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -2067,7 +2162,7 @@ static void franka_fr3_euler_t_inverse(const franka_fr3_real phi[3], const frank
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int franka_fr3_resolved_twist(const franka_fr3_real Td[16], const franka_fr3_real Te[16], const franka_fr3_real vd[6],
                                    franka_fr3_real Kp, franka_fr3_real Ko, int orient_error, franka_fr3_real v[6])
@@ -2082,19 +2177,19 @@ static int franka_fr3_resolved_twist(const franka_fr3_real Td[16], const franka_
     switch (orient_error) {
     case FRANKA_FR3_ORIENT_EULER:
         if (franka_fr3_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        franka_fr3_rot_to_euler(Rd, phi, alt);
+        (void)franka_fr3_rot_to_euler(Rd, phi, alt);
         franka_fr3_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        franka_fr3_rot_to_euler(Re, phi, alt);
+        (void)franka_fr3_rot_to_euler(Re, phi, alt);
         franka_fr3_euler_t(phi, x, v + 3);
         return 0;
     case FRANKA_FR3_ORIENT_EULER_ALT:
         if (franka_fr3_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -2109,7 +2204,7 @@ static int franka_fr3_resolved_twist(const franka_fr3_real Td[16], const franka_
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return franka_fr3_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return franka_fr3_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case FRANKA_FR3_ORIENT_QUAT:
         franka_fr3_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -2125,6 +2220,11 @@ int franka_fr3_clik_step(const franka_fr3_real q[7], const franka_fr3_real Td[16
 {
     franka_fr3_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
+    const franka_fr3_real gains[4] = { Kp, Ko, dt, damping };
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite(Td, 16) || !franka_fr3_finite(vd, 6) ||
+        !franka_fr3_finite(gains, 4)) {
+        return franka_fr3_nonfinite(q_next, 7);
+    }
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
@@ -2150,7 +2250,7 @@ int franka_fr3_clik_step(const franka_fr3_real q[7], const franka_fr3_real Td[16
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(FRANKA_FR3_FABS(q_next[j]) <= FRANKA_FR3_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2263,24 +2363,17 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
 {
     franka_fr3_ik_options o;
     franka_fr3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         franka_fr3_ik_options_default(&o);
     }
+    if (!franka_fr3_finite(T, 16) || (q0 && !franka_fr3_finite(q0, 7))) {
+        return franka_fr3_nonfinite(q, 7);
+    }
     for (j = 0; j < 7; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(FRANKA_FR3_FABS(T[i]) <= FRANKA_FR3_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 7; ++j) {
-        if (!(FRANKA_FR3_FABS(q0[j]) <= FRANKA_FR3_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2364,6 +2457,10 @@ int franka_fr3_dls_nullspace(const franka_fr3_real q[7], const franka_fr3_real v
 {
     franka_fr3_real J[42], u[6];
     int i, j, status;
+    if (!franka_fr3_finite(q, 7) || !franka_fr3_finite(v, 6) || !franka_fr3_finite(&damping, 1) ||
+        !franka_fr3_finite(qdot0, 7)) {
+        return franka_fr3_nonfinite(qdot, 7);
+    }
     franka_fr3_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2433,6 +2530,9 @@ int franka_fr3_manipulability_gradient(const franka_fr3_real q[7], franka_fr3_re
 {
     franka_fr3_real J[42], G[36], P[42], dJ[42], b[6], w = 1;
     int i, j, r;
+    if (!franka_fr3_finite(q, 7)) {
+        return franka_fr3_nonfinite(g, 7);
+    }
     franka_fr3_jacobian(q, J);
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
@@ -2907,13 +3007,20 @@ static int franka_fr3_ik_solve(const franka_fr3_real T[16], const franka_fr3_rea
 
 int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr3_real q[56], int flags[8])
 {
+    if (!franka_fr3_finite(T, 16) || !franka_fr3_finite(&q_free, 1)) {
+        return franka_fr3_nonfinite(q, 56);
+    }
     return franka_fr3_ik_solve_free(T, q_free, 0, q, flags);
 }
 
 int franka_fr3_ik_nearest(const franka_fr3_real T[16], const franka_fr3_real q_ref[7], franka_fr3_real q[7])
 {
     franka_fr3_real sols[56], best = 0;
-    int flags[8], n = franka_fr3_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!franka_fr3_finite(T, 16) || !franka_fr3_finite(q_ref, 7)) {
+        return franka_fr3_nonfinite(q, 7);
+    }
+    n = franka_fr3_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             franka_fr3_real dist = 0;

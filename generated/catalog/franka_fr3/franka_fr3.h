@@ -27,6 +27,13 @@ typedef double franka_fr3_real;
 
 #define FRANKA_FR3_NDOF 7
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns FRANKA_FR3_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define FRANKA_FR3_NONFINITE (-2)
+
 /* Define FRANKA_FR3_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * franka_fr3_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * FRANKA_FR3_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -137,22 +144,25 @@ franka_fr3_real franka_fr3_manipulability(const franka_fr3_real q[7]);
  * Reference point and frame as franka_fr3_jacobian.
  * q: in, joint positions; Ja: out, 6x7 row-major, Ja[7*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < FRANKA_FR3_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * FRANKA_FR3_NONFINITE (Ja NaN) for a non-finite q.
  */
 int franka_fr3_jacobian_analytical(const franka_fr3_real q[7], franka_fr3_real Ja[42]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or FRANKA_FR3_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void franka_fr3_rot_to_quat(const franka_fr3_real R[9], franka_fr3_real quat[4]);
+int franka_fr3_rot_to_quat(const franka_fr3_real R[9], franka_fr3_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void franka_fr3_quat_to_rot(const franka_fr3_real quat[4], franka_fr3_real R[9]);
+int franka_fr3_quat_to_rot(const franka_fr3_real quat[4], franka_fr3_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -165,7 +175,7 @@ void franka_fr3_quat_to_rot(const franka_fr3_real quat[4], franka_fr3_real R[9])
 int franka_fr3_rot_to_euler(const franka_fr3_real R[9], franka_fr3_real phi[3], franka_fr3_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9]);
+int franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -179,7 +189,7 @@ void franka_fr3_euler_to_rot(const franka_fr3_real phi[3], franka_fr3_real R[9])
 int franka_fr3_rot_to_rpy(const franka_fr3_real R[9], franka_fr3_real rpy[3], franka_fr3_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9]);
+int franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -190,7 +200,7 @@ void franka_fr3_rpy_to_rot(const franka_fr3_real rpy[3], franka_fr3_real R[9]);
 int franka_fr3_rot_to_axis_angle(const franka_fr3_real R[9], franka_fr3_real axis[3], franka_fr3_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real theta, franka_fr3_real R[9]);
+int franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real theta, franka_fr3_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -201,7 +211,8 @@ void franka_fr3_fk_quat(const franka_fr3_real q[7], franka_fr3_real p[3], franka
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see franka_fr3_rot_to_euler), else 0.
+ * representation singularity (see franka_fr3_rot_to_euler), FRANKA_FR3_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int franka_fr3_fk_euler(const franka_fr3_real q[7], franka_fr3_real p[3], franka_fr3_real phi[3]);
 
@@ -215,7 +226,7 @@ int franka_fr3_fk_euler(const franka_fr3_real q[7], franka_fr3_real p[3], franka
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); FRANKA_FR3_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int franka_fr3_dls(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real damping, franka_fr3_real qdot[7]);
 
@@ -235,7 +246,8 @@ int franka_fr3_dls(const franka_fr3_real q[7], const franka_fr3_real v[6], frank
  * rows = FRANKA_FR3_ROWS_ALL and W = NULL is franka_fr3_dls. v: 6, as franka_fr3_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 7. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); FRANKA_FR3_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int franka_fr3_dls_task(const franka_fr3_real q[7], const franka_fr3_real v[6], unsigned rows, const franka_fr3_real *W, franka_fr3_real damping, franka_fr3_real qdot[7]);
 
@@ -277,21 +289,24 @@ void franka_fr3_sigma_state_init(franka_fr3_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 franka_fr3_real franka_fr3_sigma_min_estimate(const franka_fr3_real q[7], franka_fr3_real damping, franka_fr3_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (franka_fr3_sigma_min);
  * qdot as franka_fr3_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as franka_fr3_dls.
+ * Returns 0, or -1 as franka_fr3_dls; FRANKA_FR3_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int franka_fr3_dls_variable(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real eps, franka_fr3_real damping_max, franka_fr3_real qdot[7], franka_fr3_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return FRANKA_FR3_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -342,9 +357,10 @@ void franka_fr3_orientation_error_quat(const franka_fr3_real Rd[9], const franka
  * damping: the DLS damping factor (used by FRANKA_FR3_INVERSE_DLS only); rows:
  * FRANKA_FR3_ROWS_ALL for the whole pose, FRANKA_FR3_ROWS_POSITION for the position only.
  * q_next: out, 7 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; FRANKA_FR3_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int franka_fr3_clik_step(const franka_fr3_real q[7], const franka_fr3_real Td[16], const franka_fr3_real vd[6], franka_fr3_real Kp, franka_fr3_real Ko, franka_fr3_real dt, int inverse, franka_fr3_real damping, int orient_error, unsigned rows, franka_fr3_real q_next[7]);
 
@@ -388,8 +404,8 @@ void franka_fr3_ik_options_default(franka_fr3_ik_options *options);
  * q: out, 7 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); FRANKA_FR3_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0, const franka_fr3_ik_options *options, franka_fr3_real q[7]);
 
@@ -399,7 +415,8 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
  * J^# the DLS inverse of franka_fr3_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (7), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * franka_fr3_dls (qdot zero).
+ * franka_fr3_dls (qdot zero); FRANKA_FR3_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int franka_fr3_dls_nullspace(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real damping, const franka_fr3_real qdot0[7], franka_fr3_real qdot[7]);
 
@@ -409,7 +426,8 @@ int franka_fr3_dls_nullspace(const franka_fr3_real q[7], const franka_fr3_real v
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); FRANKA_FR3_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int franka_fr3_manipulability_gradient(const franka_fr3_real q[7], franka_fr3_real g[7]);
 
@@ -460,7 +478,8 @@ void franka_fr3_jacobian_dot_qdot(const franka_fr3_real q[7], const franka_fr3_r
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of FRANKA_FR3_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
+ * FRANKA_FR3_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
 int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr3_real q[56], int flags[8]);
 
@@ -469,7 +488,8 @@ int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; FRANKA_FR3_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  * A free joint (see franka_fr3_ik) takes q_ref's value; q_free is q_ref[6].
  */
 int franka_fr3_ik_nearest(const franka_fr3_real T[16], const franka_fr3_real q_ref[7], franka_fr3_real q[7]);

@@ -77,6 +77,29 @@
 #endif
 #define KINOVA_GEN3_TWO_PI KINOVA_GEN3_R(6.283185307179586)
 
+/* The non-finite policy (see kinova_gen3.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int kinova_gen3_finite(const kinova_gen3_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int kinova_gen3_nonfinite(kinova_gen3_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (kinova_gen3_real)NAN;
+    }
+    return KINOVA_GEN3_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void kinova_gen3_sincos_libm(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen3_real *c)
 {
@@ -196,11 +219,14 @@ kinova_gen3_real kinova_gen3_fast_atan2(kinova_gen3_real y, kinova_gen3_real x)
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static kinova_gen3_real kinova_gen3_lu_det(kinova_gen3_real *a, int n)
 {
     kinova_gen3_real det = 1;
     int i, j, k;
+    if (!kinova_gen3_finite(a, n * n)) {
+        return (kinova_gen3_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -1301,19 +1327,23 @@ kinova_gen3_real kinova_gen3_manipulability(const kinova_gen3_real q[7])
     G[34] = t61;
     G[35] = t10*t9 + t39*t40 + t4 + t7 + 1;
     const kinova_gen3_real det = kinova_gen3_lu_det(G, 6);
-    return det > 0 ? KINOVA_GEN3_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : KINOVA_GEN3_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < KINOVA_GEN3_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * KINOVA_GEN3_NONFINITE (Ja NaN) for a non-finite q. */
 int kinova_gen3_jacobian_analytical(const kinova_gen3_real q[7], kinova_gen3_real Ja[42])
 {
     kinova_gen3_real T[16];
     kinova_gen3_real cb, sa, ca, sb;
     int k;
+    if (!kinova_gen3_finite(q, 7)) {
+        return kinova_gen3_nonfinite(Ja, 42);
+    }
     kinova_gen3_fk(q, T);
     kinova_gen3_jacobian(q, Ja);
     cb = KINOVA_GEN3_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1350,7 +1380,7 @@ static kinova_gen3_real kinova_gen3_wrap(kinova_gen3_real x)
     return x;
 }
 
-void kinova_gen3_rot_to_quat(const kinova_gen3_real R[9], kinova_gen3_real quat[4])
+int kinova_gen3_rot_to_quat(const kinova_gen3_real R[9], kinova_gen3_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1359,6 +1389,9 @@ void kinova_gen3_rot_to_quat(const kinova_gen3_real R[9], kinova_gen3_real quat[
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const kinova_gen3_real tr = R[0] + R[4] + R[8];
     kinova_gen3_real w, x, y, z, f;
+    if (!kinova_gen3_finite(R, 9)) {
+        return kinova_gen3_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = KINOVA_GEN3_R(0.5) * KINOVA_GEN3_SQRT(1 + tr);
         f = KINOVA_GEN3_R(0.25) / w;
@@ -1394,14 +1427,18 @@ void kinova_gen3_rot_to_quat(const kinova_gen3_real R[9], kinova_gen3_real quat[
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void kinova_gen3_quat_to_rot(const kinova_gen3_real quat[4], kinova_gen3_real R[9])
+int kinova_gen3_quat_to_rot(const kinova_gen3_real quat[4], kinova_gen3_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const kinova_gen3_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const kinova_gen3_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!kinova_gen3_finite(quat, 4)) {
+        return kinova_gen3_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1411,6 +1448,7 @@ void kinova_gen3_quat_to_rot(const kinova_gen3_real quat[4], kinova_gen3_real R[
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int kinova_gen3_rot_to_euler(const kinova_gen3_real R[9], kinova_gen3_real phi[3], kinova_gen3_real phi_alt[3])
@@ -1418,6 +1456,10 @@ int kinova_gen3_rot_to_euler(const kinova_gen3_real R[9], kinova_gen3_real phi[3
     const kinova_gen3_real cb = KINOVA_GEN3_SQRT(R[0] * R[0] + R[1] * R[1]);
     const kinova_gen3_real beta = KINOVA_GEN3_ATAN2(R[2], cb);
     kinova_gen3_real alpha, gamma, e;
+    if (!kinova_gen3_finite(R, 9)) {
+        (void)kinova_gen3_nonfinite(phi_alt, 3);
+        return kinova_gen3_nonfinite(phi, 3);
+    }
     if (cb < KINOVA_GEN3_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1451,11 +1493,14 @@ int kinova_gen3_rot_to_euler(const kinova_gen3_real R[9], kinova_gen3_real phi[3
     return 0;
 }
 
-void kinova_gen3_euler_to_rot(const kinova_gen3_real phi[3], kinova_gen3_real R[9])
+int kinova_gen3_euler_to_rot(const kinova_gen3_real phi[3], kinova_gen3_real R[9])
 {
     const kinova_gen3_real ca = KINOVA_GEN3_COS(phi[0]), sa = KINOVA_GEN3_SIN(phi[0]);
     const kinova_gen3_real cb = KINOVA_GEN3_COS(phi[1]), sb = KINOVA_GEN3_SIN(phi[1]);
     const kinova_gen3_real cg = KINOVA_GEN3_COS(phi[2]), sg = KINOVA_GEN3_SIN(phi[2]);
+    if (!kinova_gen3_finite(phi, 3)) {
+        return kinova_gen3_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1466,6 +1511,7 @@ void kinova_gen3_euler_to_rot(const kinova_gen3_real phi[3], kinova_gen3_real R[
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int kinova_gen3_rot_to_rpy(const kinova_gen3_real R[9], kinova_gen3_real rpy[3], kinova_gen3_real rpy_alt[3])
@@ -1482,11 +1528,14 @@ int kinova_gen3_rot_to_rpy(const kinova_gen3_real R[9], kinova_gen3_real rpy[3],
     return degenerate;
 }
 
-void kinova_gen3_rpy_to_rot(const kinova_gen3_real rpy[3], kinova_gen3_real R[9])
+int kinova_gen3_rpy_to_rot(const kinova_gen3_real rpy[3], kinova_gen3_real R[9])
 {
     const kinova_gen3_real cr = KINOVA_GEN3_COS(rpy[0]), sr = KINOVA_GEN3_SIN(rpy[0]);
     const kinova_gen3_real cp = KINOVA_GEN3_COS(rpy[1]), sp = KINOVA_GEN3_SIN(rpy[1]);
     const kinova_gen3_real cy = KINOVA_GEN3_COS(rpy[2]), sy = KINOVA_GEN3_SIN(rpy[2]);
+    if (!kinova_gen3_finite(rpy, 3)) {
+        return kinova_gen3_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1497,6 +1546,7 @@ void kinova_gen3_rpy_to_rot(const kinova_gen3_real rpy[3], kinova_gen3_real R[9]
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int kinova_gen3_rot_to_axis_angle(const kinova_gen3_real R[9], kinova_gen3_real axis[3], kinova_gen3_real *theta)
@@ -1504,10 +1554,13 @@ int kinova_gen3_rot_to_axis_angle(const kinova_gen3_real R[9], kinova_gen3_real 
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     kinova_gen3_real quat[4], n;
-    kinova_gen3_rot_to_quat(R, quat);
+    if (kinova_gen3_rot_to_quat(R, quat) != 0) {
+        *theta = (kinova_gen3_real)NAN;
+        return kinova_gen3_nonfinite(axis, 3);
+    }
     n = KINOVA_GEN3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KINOVA_GEN3_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1519,7 +1572,7 @@ int kinova_gen3_rot_to_axis_angle(const kinova_gen3_real R[9], kinova_gen3_real 
     return 0;
 }
 
-void kinova_gen3_axis_angle_to_rot(const kinova_gen3_real axis[3], kinova_gen3_real theta, kinova_gen3_real R[9])
+int kinova_gen3_axis_angle_to_rot(const kinova_gen3_real axis[3], kinova_gen3_real theta, kinova_gen3_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const kinova_gen3_real n = KINOVA_GEN3_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1527,6 +1580,9 @@ void kinova_gen3_axis_angle_to_rot(const kinova_gen3_real axis[3], kinova_gen3_r
     const kinova_gen3_real c = n > 0 ? KINOVA_GEN3_COS(theta) : 1, s = n > 0 ? KINOVA_GEN3_SIN(theta) : 0;
     const kinova_gen3_real v = 1 - c;
     const kinova_gen3_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!kinova_gen3_finite(axis, 3) || !kinova_gen3_finite(&theta, 1)) {
+        return kinova_gen3_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1536,6 +1592,7 @@ void kinova_gen3_axis_angle_to_rot(const kinova_gen3_real axis[3], kinova_gen3_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void kinova_gen3_pose_of(const kinova_gen3_real T[16], kinova_gen3_real p[3], kinova_gen3_real R[9])
@@ -1554,12 +1611,16 @@ void kinova_gen3_fk_quat(const kinova_gen3_real q[7], kinova_gen3_real p[3], kin
     kinova_gen3_real T[16], R[9];
     kinova_gen3_fk(q, T);
     kinova_gen3_pose_of(T, p, R);
-    kinova_gen3_rot_to_quat(R, quat);
+    (void)kinova_gen3_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int kinova_gen3_fk_euler(const kinova_gen3_real q[7], kinova_gen3_real p[3], kinova_gen3_real phi[3])
 {
     kinova_gen3_real T[16], R[9], phi_alt[3];
+    if (!kinova_gen3_finite(q, 7)) {
+        (void)kinova_gen3_nonfinite(p, 3);
+        return kinova_gen3_nonfinite(phi, 3);
+    }
     kinova_gen3_fk(q, T);
     kinova_gen3_pose_of(T, p, R);
     return kinova_gen3_rot_to_euler(R, phi, phi_alt);
@@ -1647,6 +1708,18 @@ static void kinova_gen3_gram_rows(const kinova_gen3_real J[42], unsigned rows, k
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int kinova_gen3_finite_rows(const kinova_gen3_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1676,7 +1749,7 @@ static int kinova_gen3_finish(kinova_gen3_real qdot[7], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 7; ++j) {
-        if (!(KINOVA_GEN3_FABS(qdot[j]) <= KINOVA_GEN3_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(KINOVA_GEN3_FABS(qdot[j]) <= KINOVA_GEN3_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1689,6 +1762,9 @@ static int kinova_gen3_finish(kinova_gen3_real qdot[7], int status)
 int kinova_gen3_dls(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real damping, kinova_gen3_real qdot[7])
 {
     kinova_gen3_real J[42];
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite(v, 6) || !kinova_gen3_finite(&damping, 1)) {
+        return kinova_gen3_nonfinite(qdot, 7);
+    }
     kinova_gen3_jacobian(q, J);
     return kinova_gen3_finish(qdot, kinova_gen3_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1699,6 +1775,10 @@ int kinova_gen3_dls_task(const kinova_gen3_real q[7], const kinova_gen3_real v[6
 {
     kinova_gen3_real J[42], Jw[42], vw[6];
     int i, j, r;
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite_rows(v, rows) || (W && !kinova_gen3_finite(W, 36)) ||
+        !kinova_gen3_finite(&damping, 1)) {
+        return kinova_gen3_nonfinite(qdot, 7);
+    }
     kinova_gen3_jacobian(q, J);
     if (!W) {
         return kinova_gen3_finish(qdot, kinova_gen3_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1724,6 +1804,9 @@ int kinova_gen3_dls_priority(const kinova_gen3_real q[7], const kinova_gen3_real
     kinova_gen3_real J[42], u[6], qdot2[7];
     const kinova_gen3_real d2 = damping * damping;
     int i, j, status;
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite_rows(v, rows1 | rows2) || !kinova_gen3_finite(&damping, 1)) {
+        return kinova_gen3_nonfinite(qdot, 7);
+    }
     kinova_gen3_jacobian(q, J);
     status = kinova_gen3_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1758,6 +1841,9 @@ kinova_gen3_real kinova_gen3_sigma_min(const kinova_gen3_real q[7])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     kinova_gen3_real G[36], smallest;
     int sweep, i, j, r;
+    if (!kinova_gen3_finite(q, 7)) {
+        return (kinova_gen3_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     kinova_gen3_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         kinova_gen3_real off = 0, diag = 0;
@@ -1823,6 +1909,9 @@ kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kin
     kinova_gen3_real w2[6], norm2 = 0, dot = 0;
     const kinova_gen3_real d2 = damping * damping;
     int i;
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite(&damping, 1)) {
+        return (kinova_gen3_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     kinova_gen3_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1881,20 +1970,20 @@ kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kin
 int kinova_gen3_dls_variable(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real eps, kinova_gen3_real damping_max, kinova_gen3_real qdot[7], kinova_gen3_real *damping)
 {
     const kinova_gen3_real sigma = kinova_gen3_sigma_min(q);
+    const kinova_gen3_real given[2] = { eps, damping_max };
     kinova_gen3_real d = 0;
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite(v, 6) || !kinova_gen3_finite(given, 2)) {
+        if (damping) {
+            *damping = (kinova_gen3_real)NAN;
+        }
+        return kinova_gen3_nonfinite(qdot, 7);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const kinova_gen3_real r = sigma / eps;
         d = damping_max * KINOVA_GEN3_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 7; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return kinova_gen3_dls(q, v, d, qdot);
 }
@@ -1941,8 +2030,11 @@ static void kinova_gen3_rotation_of(const kinova_gen3_real T[16], kinova_gen3_re
 int kinova_gen3_orientation_error_euler(const kinova_gen3_real Rd[9], const kinova_gen3_real Re[9], kinova_gen3_real e[3])
 {
     kinova_gen3_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = kinova_gen3_rot_to_euler(Rd, pd, alt) | kinova_gen3_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!kinova_gen3_finite(Rd, 9) || !kinova_gen3_finite(Re, 9)) {
+        return kinova_gen3_nonfinite(e, 3);
+    }
+    singular = kinova_gen3_rot_to_euler(Rd, pd, alt) | kinova_gen3_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = kinova_gen3_wrap(pd[i] - pe[i]);
     }
@@ -1953,6 +2045,9 @@ int kinova_gen3_orientation_error_euler_alt(const kinova_gen3_real Rd[9], const 
 {
     kinova_gen3_real M[9], alt[3];
     int i, j;
+    if (!kinova_gen3_finite(Rd, 9) || !kinova_gen3_finite(Re, 9)) {
+        return kinova_gen3_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1993,8 +2088,8 @@ void kinova_gen3_orientation_error_axis_angle(const kinova_gen3_real Rd[9], cons
 void kinova_gen3_orientation_error_quat(const kinova_gen3_real Rd[9], const kinova_gen3_real Re[9], kinova_gen3_real e[3])
 {
     kinova_gen3_real qd[4], qe[4];
-    kinova_gen3_rot_to_quat(Rd, qd);
-    kinova_gen3_rot_to_quat(Re, qe);
+    (void)kinova_gen3_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)kinova_gen3_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     kinova_gen3_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -2048,7 +2143,7 @@ static void kinova_gen3_euler_t_inverse(const kinova_gen3_real phi[3], const kin
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int kinova_gen3_resolved_twist(const kinova_gen3_real Td[16], const kinova_gen3_real Te[16], const kinova_gen3_real vd[6],
                                    kinova_gen3_real Kp, kinova_gen3_real Ko, int orient_error, kinova_gen3_real v[6])
@@ -2063,19 +2158,19 @@ static int kinova_gen3_resolved_twist(const kinova_gen3_real Td[16], const kinov
     switch (orient_error) {
     case KINOVA_GEN3_ORIENT_EULER:
         if (kinova_gen3_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        kinova_gen3_rot_to_euler(Rd, phi, alt);
+        (void)kinova_gen3_rot_to_euler(Rd, phi, alt);
         kinova_gen3_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        kinova_gen3_rot_to_euler(Re, phi, alt);
+        (void)kinova_gen3_rot_to_euler(Re, phi, alt);
         kinova_gen3_euler_t(phi, x, v + 3);
         return 0;
     case KINOVA_GEN3_ORIENT_EULER_ALT:
         if (kinova_gen3_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -2090,7 +2185,7 @@ static int kinova_gen3_resolved_twist(const kinova_gen3_real Td[16], const kinov
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return kinova_gen3_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return kinova_gen3_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case KINOVA_GEN3_ORIENT_QUAT:
         kinova_gen3_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -2106,6 +2201,11 @@ int kinova_gen3_clik_step(const kinova_gen3_real q[7], const kinova_gen3_real Td
 {
     kinova_gen3_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
+    const kinova_gen3_real gains[4] = { Kp, Ko, dt, damping };
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite(Td, 16) || !kinova_gen3_finite(vd, 6) ||
+        !kinova_gen3_finite(gains, 4)) {
+        return kinova_gen3_nonfinite(q_next, 7);
+    }
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
@@ -2131,7 +2231,7 @@ int kinova_gen3_clik_step(const kinova_gen3_real q[7], const kinova_gen3_real Td
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(KINOVA_GEN3_FABS(q_next[j]) <= KINOVA_GEN3_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2244,24 +2344,17 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
 {
     kinova_gen3_ik_options o;
     kinova_gen3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         kinova_gen3_ik_options_default(&o);
     }
+    if (!kinova_gen3_finite(T, 16) || (q0 && !kinova_gen3_finite(q0, 7))) {
+        return kinova_gen3_nonfinite(q, 7);
+    }
     for (j = 0; j < 7; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(KINOVA_GEN3_FABS(T[i]) <= KINOVA_GEN3_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 7; ++j) {
-        if (!(KINOVA_GEN3_FABS(q0[j]) <= KINOVA_GEN3_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2345,6 +2438,10 @@ int kinova_gen3_dls_nullspace(const kinova_gen3_real q[7], const kinova_gen3_rea
 {
     kinova_gen3_real J[42], u[6];
     int i, j, status;
+    if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite(v, 6) || !kinova_gen3_finite(&damping, 1) ||
+        !kinova_gen3_finite(qdot0, 7)) {
+        return kinova_gen3_nonfinite(qdot, 7);
+    }
     kinova_gen3_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2414,6 +2511,9 @@ int kinova_gen3_manipulability_gradient(const kinova_gen3_real q[7], kinova_gen3
 {
     kinova_gen3_real J[42], G[36], P[42], dJ[42], b[6], w = 1;
     int i, j, r;
+    if (!kinova_gen3_finite(q, 7)) {
+        return kinova_gen3_nonfinite(g, 7);
+    }
     kinova_gen3_jacobian(q, J);
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
@@ -2890,13 +2990,20 @@ static int kinova_gen3_ik_solve(const kinova_gen3_real T[16], const kinova_gen3_
 
 int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova_gen3_real q[56], int flags[8])
 {
+    if (!kinova_gen3_finite(T, 16) || !kinova_gen3_finite(&q_free, 1)) {
+        return kinova_gen3_nonfinite(q, 56);
+    }
     return kinova_gen3_ik_solve_free(T, q_free, 0, q, flags);
 }
 
 int kinova_gen3_ik_nearest(const kinova_gen3_real T[16], const kinova_gen3_real q_ref[7], kinova_gen3_real q[7])
 {
     kinova_gen3_real sols[56], best = 0;
-    int flags[8], n = kinova_gen3_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!kinova_gen3_finite(T, 16) || !kinova_gen3_finite(q_ref, 7)) {
+        return kinova_gen3_nonfinite(q, 7);
+    }
+    n = kinova_gen3_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             kinova_gen3_real dist = 0;

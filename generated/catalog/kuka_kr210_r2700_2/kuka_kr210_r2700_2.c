@@ -77,6 +77,29 @@
 #endif
 #define KUKA_KR210_R2700_2_TWO_PI KUKA_KR210_R2700_2_R(6.283185307179586)
 
+/* The non-finite policy (see kuka_kr210_r2700_2.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int kuka_kr210_r2700_2_finite(const kuka_kr210_r2700_2_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int kuka_kr210_r2700_2_nonfinite(kuka_kr210_r2700_2_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (kuka_kr210_r2700_2_real)NAN;
+    }
+    return KUKA_KR210_R2700_2_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void kuka_kr210_r2700_2_sincos_libm(kuka_kr210_r2700_2_real x, kuka_kr210_r2700_2_real *s, kuka_kr210_r2700_2_real *c)
 {
@@ -1001,12 +1024,16 @@ void kuka_kr210_r2700_2_singularity_factors(const kuka_kr210_r2700_2_real q[6], 
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < KUKA_KR210_R2700_2_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * KUKA_KR210_R2700_2_NONFINITE (Ja NaN) for a non-finite q. */
 int kuka_kr210_r2700_2_jacobian_analytical(const kuka_kr210_r2700_2_real q[6], kuka_kr210_r2700_2_real Ja[36])
 {
     kuka_kr210_r2700_2_real T[16];
     kuka_kr210_r2700_2_real cb, sa, ca, sb;
     int k;
+    if (!kuka_kr210_r2700_2_finite(q, 6)) {
+        return kuka_kr210_r2700_2_nonfinite(Ja, 36);
+    }
     kuka_kr210_r2700_2_fk(q, T);
     kuka_kr210_r2700_2_jacobian(q, Ja);
     cb = KUKA_KR210_R2700_2_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1043,7 +1070,7 @@ static kuka_kr210_r2700_2_real kuka_kr210_r2700_2_wrap(kuka_kr210_r2700_2_real x
     return x;
 }
 
-void kuka_kr210_r2700_2_rot_to_quat(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real quat[4])
+int kuka_kr210_r2700_2_rot_to_quat(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1052,6 +1079,9 @@ void kuka_kr210_r2700_2_rot_to_quat(const kuka_kr210_r2700_2_real R[9], kuka_kr2
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const kuka_kr210_r2700_2_real tr = R[0] + R[4] + R[8];
     kuka_kr210_r2700_2_real w, x, y, z, f;
+    if (!kuka_kr210_r2700_2_finite(R, 9)) {
+        return kuka_kr210_r2700_2_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = KUKA_KR210_R2700_2_R(0.5) * KUKA_KR210_R2700_2_SQRT(1 + tr);
         f = KUKA_KR210_R2700_2_R(0.25) / w;
@@ -1087,14 +1117,18 @@ void kuka_kr210_r2700_2_rot_to_quat(const kuka_kr210_r2700_2_real R[9], kuka_kr2
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void kuka_kr210_r2700_2_quat_to_rot(const kuka_kr210_r2700_2_real quat[4], kuka_kr210_r2700_2_real R[9])
+int kuka_kr210_r2700_2_quat_to_rot(const kuka_kr210_r2700_2_real quat[4], kuka_kr210_r2700_2_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const kuka_kr210_r2700_2_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const kuka_kr210_r2700_2_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!kuka_kr210_r2700_2_finite(quat, 4)) {
+        return kuka_kr210_r2700_2_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1104,6 +1138,7 @@ void kuka_kr210_r2700_2_quat_to_rot(const kuka_kr210_r2700_2_real quat[4], kuka_
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int kuka_kr210_r2700_2_rot_to_euler(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real phi[3], kuka_kr210_r2700_2_real phi_alt[3])
@@ -1111,6 +1146,10 @@ int kuka_kr210_r2700_2_rot_to_euler(const kuka_kr210_r2700_2_real R[9], kuka_kr2
     const kuka_kr210_r2700_2_real cb = KUKA_KR210_R2700_2_SQRT(R[0] * R[0] + R[1] * R[1]);
     const kuka_kr210_r2700_2_real beta = KUKA_KR210_R2700_2_ATAN2(R[2], cb);
     kuka_kr210_r2700_2_real alpha, gamma, e;
+    if (!kuka_kr210_r2700_2_finite(R, 9)) {
+        (void)kuka_kr210_r2700_2_nonfinite(phi_alt, 3);
+        return kuka_kr210_r2700_2_nonfinite(phi, 3);
+    }
     if (cb < KUKA_KR210_R2700_2_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1144,11 +1183,14 @@ int kuka_kr210_r2700_2_rot_to_euler(const kuka_kr210_r2700_2_real R[9], kuka_kr2
     return 0;
 }
 
-void kuka_kr210_r2700_2_euler_to_rot(const kuka_kr210_r2700_2_real phi[3], kuka_kr210_r2700_2_real R[9])
+int kuka_kr210_r2700_2_euler_to_rot(const kuka_kr210_r2700_2_real phi[3], kuka_kr210_r2700_2_real R[9])
 {
     const kuka_kr210_r2700_2_real ca = KUKA_KR210_R2700_2_COS(phi[0]), sa = KUKA_KR210_R2700_2_SIN(phi[0]);
     const kuka_kr210_r2700_2_real cb = KUKA_KR210_R2700_2_COS(phi[1]), sb = KUKA_KR210_R2700_2_SIN(phi[1]);
     const kuka_kr210_r2700_2_real cg = KUKA_KR210_R2700_2_COS(phi[2]), sg = KUKA_KR210_R2700_2_SIN(phi[2]);
+    if (!kuka_kr210_r2700_2_finite(phi, 3)) {
+        return kuka_kr210_r2700_2_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1159,6 +1201,7 @@ void kuka_kr210_r2700_2_euler_to_rot(const kuka_kr210_r2700_2_real phi[3], kuka_
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int kuka_kr210_r2700_2_rot_to_rpy(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real rpy[3], kuka_kr210_r2700_2_real rpy_alt[3])
@@ -1175,11 +1218,14 @@ int kuka_kr210_r2700_2_rot_to_rpy(const kuka_kr210_r2700_2_real R[9], kuka_kr210
     return degenerate;
 }
 
-void kuka_kr210_r2700_2_rpy_to_rot(const kuka_kr210_r2700_2_real rpy[3], kuka_kr210_r2700_2_real R[9])
+int kuka_kr210_r2700_2_rpy_to_rot(const kuka_kr210_r2700_2_real rpy[3], kuka_kr210_r2700_2_real R[9])
 {
     const kuka_kr210_r2700_2_real cr = KUKA_KR210_R2700_2_COS(rpy[0]), sr = KUKA_KR210_R2700_2_SIN(rpy[0]);
     const kuka_kr210_r2700_2_real cp = KUKA_KR210_R2700_2_COS(rpy[1]), sp = KUKA_KR210_R2700_2_SIN(rpy[1]);
     const kuka_kr210_r2700_2_real cy = KUKA_KR210_R2700_2_COS(rpy[2]), sy = KUKA_KR210_R2700_2_SIN(rpy[2]);
+    if (!kuka_kr210_r2700_2_finite(rpy, 3)) {
+        return kuka_kr210_r2700_2_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1190,6 +1236,7 @@ void kuka_kr210_r2700_2_rpy_to_rot(const kuka_kr210_r2700_2_real rpy[3], kuka_kr
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int kuka_kr210_r2700_2_rot_to_axis_angle(const kuka_kr210_r2700_2_real R[9], kuka_kr210_r2700_2_real axis[3], kuka_kr210_r2700_2_real *theta)
@@ -1197,10 +1244,13 @@ int kuka_kr210_r2700_2_rot_to_axis_angle(const kuka_kr210_r2700_2_real R[9], kuk
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     kuka_kr210_r2700_2_real quat[4], n;
-    kuka_kr210_r2700_2_rot_to_quat(R, quat);
+    if (kuka_kr210_r2700_2_rot_to_quat(R, quat) != 0) {
+        *theta = (kuka_kr210_r2700_2_real)NAN;
+        return kuka_kr210_r2700_2_nonfinite(axis, 3);
+    }
     n = KUKA_KR210_R2700_2_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KUKA_KR210_R2700_2_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1212,7 +1262,7 @@ int kuka_kr210_r2700_2_rot_to_axis_angle(const kuka_kr210_r2700_2_real R[9], kuk
     return 0;
 }
 
-void kuka_kr210_r2700_2_axis_angle_to_rot(const kuka_kr210_r2700_2_real axis[3], kuka_kr210_r2700_2_real theta, kuka_kr210_r2700_2_real R[9])
+int kuka_kr210_r2700_2_axis_angle_to_rot(const kuka_kr210_r2700_2_real axis[3], kuka_kr210_r2700_2_real theta, kuka_kr210_r2700_2_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const kuka_kr210_r2700_2_real n = KUKA_KR210_R2700_2_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1220,6 +1270,9 @@ void kuka_kr210_r2700_2_axis_angle_to_rot(const kuka_kr210_r2700_2_real axis[3],
     const kuka_kr210_r2700_2_real c = n > 0 ? KUKA_KR210_R2700_2_COS(theta) : 1, s = n > 0 ? KUKA_KR210_R2700_2_SIN(theta) : 0;
     const kuka_kr210_r2700_2_real v = 1 - c;
     const kuka_kr210_r2700_2_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!kuka_kr210_r2700_2_finite(axis, 3) || !kuka_kr210_r2700_2_finite(&theta, 1)) {
+        return kuka_kr210_r2700_2_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1229,6 +1282,7 @@ void kuka_kr210_r2700_2_axis_angle_to_rot(const kuka_kr210_r2700_2_real axis[3],
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void kuka_kr210_r2700_2_pose_of(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_2_real p[3], kuka_kr210_r2700_2_real R[9])
@@ -1247,12 +1301,16 @@ void kuka_kr210_r2700_2_fk_quat(const kuka_kr210_r2700_2_real q[6], kuka_kr210_r
     kuka_kr210_r2700_2_real T[16], R[9];
     kuka_kr210_r2700_2_fk(q, T);
     kuka_kr210_r2700_2_pose_of(T, p, R);
-    kuka_kr210_r2700_2_rot_to_quat(R, quat);
+    (void)kuka_kr210_r2700_2_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int kuka_kr210_r2700_2_fk_euler(const kuka_kr210_r2700_2_real q[6], kuka_kr210_r2700_2_real p[3], kuka_kr210_r2700_2_real phi[3])
 {
     kuka_kr210_r2700_2_real T[16], R[9], phi_alt[3];
+    if (!kuka_kr210_r2700_2_finite(q, 6)) {
+        (void)kuka_kr210_r2700_2_nonfinite(p, 3);
+        return kuka_kr210_r2700_2_nonfinite(phi, 3);
+    }
     kuka_kr210_r2700_2_fk(q, T);
     kuka_kr210_r2700_2_pose_of(T, p, R);
     return kuka_kr210_r2700_2_rot_to_euler(R, phi, phi_alt);
@@ -1340,6 +1398,18 @@ static void kuka_kr210_r2700_2_gram_rows(const kuka_kr210_r2700_2_real J[36], un
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int kuka_kr210_r2700_2_finite_rows(const kuka_kr210_r2700_2_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1369,7 +1439,7 @@ static int kuka_kr210_r2700_2_finish(kuka_kr210_r2700_2_real qdot[6], int status
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(KUKA_KR210_R2700_2_FABS(qdot[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(KUKA_KR210_R2700_2_FABS(qdot[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1382,6 +1452,9 @@ static int kuka_kr210_r2700_2_finish(kuka_kr210_r2700_2_real qdot[6], int status
 int kuka_kr210_r2700_2_dls(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], kuka_kr210_r2700_2_real damping, kuka_kr210_r2700_2_real qdot[6])
 {
     kuka_kr210_r2700_2_real J[36];
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(v, 6) || !kuka_kr210_r2700_2_finite(&damping, 1)) {
+        return kuka_kr210_r2700_2_nonfinite(qdot, 6);
+    }
     kuka_kr210_r2700_2_jacobian(q, J);
     return kuka_kr210_r2700_2_finish(qdot, kuka_kr210_r2700_2_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1392,6 +1465,10 @@ int kuka_kr210_r2700_2_dls_task(const kuka_kr210_r2700_2_real q[6], const kuka_k
 {
     kuka_kr210_r2700_2_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite_rows(v, rows) || (W && !kuka_kr210_r2700_2_finite(W, 36)) ||
+        !kuka_kr210_r2700_2_finite(&damping, 1)) {
+        return kuka_kr210_r2700_2_nonfinite(qdot, 6);
+    }
     kuka_kr210_r2700_2_jacobian(q, J);
     if (!W) {
         return kuka_kr210_r2700_2_finish(qdot, kuka_kr210_r2700_2_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1417,6 +1494,9 @@ int kuka_kr210_r2700_2_dls_priority(const kuka_kr210_r2700_2_real q[6], const ku
     kuka_kr210_r2700_2_real J[36], u[6], qdot2[6];
     const kuka_kr210_r2700_2_real d2 = damping * damping;
     int i, j, status;
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite_rows(v, rows1 | rows2) || !kuka_kr210_r2700_2_finite(&damping, 1)) {
+        return kuka_kr210_r2700_2_nonfinite(qdot, 6);
+    }
     kuka_kr210_r2700_2_jacobian(q, J);
     status = kuka_kr210_r2700_2_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1438,7 +1518,12 @@ int kuka_kr210_r2700_2_dls_priority(const kuka_kr210_r2700_2_real q[6], const ku
 kuka_kr210_r2700_2_real kuka_kr210_r2700_2_wrist_weight(const kuka_kr210_r2700_2_real q[6], kuka_kr210_r2700_2_real sigma, kuka_kr210_r2700_2_real eps, kuka_kr210_r2700_2_real w_min, kuka_kr210_r2700_2_real W[36])
 {
     kuka_kr210_r2700_2_real J[36], u[3], norm, w = 1;
+    const kuka_kr210_r2700_2_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(given, 3)) {
+        (void)kuka_kr210_r2700_2_nonfinite(W, 36);
+        return (kuka_kr210_r2700_2_real)NAN;
+    }
     kuka_kr210_r2700_2_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1452,8 +1537,6 @@ kuka_kr210_r2700_2_real kuka_kr210_r2700_2_wrist_weight(const kuka_kr210_r2700_2
     if (sigma < eps) {                      /* eq. 19.106 */
         const kuka_kr210_r2700_2_real r = sigma / eps;
         w = 1 - (1 - w_min) * KUKA_KR210_R2700_2_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1482,6 +1565,9 @@ kuka_kr210_r2700_2_real kuka_kr210_r2700_2_sigma_min(const kuka_kr210_r2700_2_re
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     kuka_kr210_r2700_2_real G[36], smallest;
     int sweep, i, j, r;
+    if (!kuka_kr210_r2700_2_finite(q, 6)) {
+        return (kuka_kr210_r2700_2_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     kuka_kr210_r2700_2_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         kuka_kr210_r2700_2_real off = 0, diag = 0;
@@ -1547,6 +1633,9 @@ kuka_kr210_r2700_2_real kuka_kr210_r2700_2_sigma_min_estimate(const kuka_kr210_r
     kuka_kr210_r2700_2_real w2[6], norm2 = 0, dot = 0;
     const kuka_kr210_r2700_2_real d2 = damping * damping;
     int i;
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(&damping, 1)) {
+        return (kuka_kr210_r2700_2_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     kuka_kr210_r2700_2_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1605,20 +1694,20 @@ kuka_kr210_r2700_2_real kuka_kr210_r2700_2_sigma_min_estimate(const kuka_kr210_r
 int kuka_kr210_r2700_2_dls_variable(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], kuka_kr210_r2700_2_real eps, kuka_kr210_r2700_2_real damping_max, kuka_kr210_r2700_2_real qdot[6], kuka_kr210_r2700_2_real *damping)
 {
     const kuka_kr210_r2700_2_real sigma = kuka_kr210_r2700_2_sigma_min(q);
+    const kuka_kr210_r2700_2_real given[2] = { eps, damping_max };
     kuka_kr210_r2700_2_real d = 0;
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(v, 6) || !kuka_kr210_r2700_2_finite(given, 2)) {
+        if (damping) {
+            *damping = (kuka_kr210_r2700_2_real)NAN;
+        }
+        return kuka_kr210_r2700_2_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const kuka_kr210_r2700_2_real r = sigma / eps;
         d = damping_max * KUKA_KR210_R2700_2_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return kuka_kr210_r2700_2_dls(q, v, d, qdot);
 }
@@ -1665,8 +1754,11 @@ static void kuka_kr210_r2700_2_rotation_of(const kuka_kr210_r2700_2_real T[16], 
 int kuka_kr210_r2700_2_orientation_error_euler(const kuka_kr210_r2700_2_real Rd[9], const kuka_kr210_r2700_2_real Re[9], kuka_kr210_r2700_2_real e[3])
 {
     kuka_kr210_r2700_2_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = kuka_kr210_r2700_2_rot_to_euler(Rd, pd, alt) | kuka_kr210_r2700_2_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!kuka_kr210_r2700_2_finite(Rd, 9) || !kuka_kr210_r2700_2_finite(Re, 9)) {
+        return kuka_kr210_r2700_2_nonfinite(e, 3);
+    }
+    singular = kuka_kr210_r2700_2_rot_to_euler(Rd, pd, alt) | kuka_kr210_r2700_2_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = kuka_kr210_r2700_2_wrap(pd[i] - pe[i]);
     }
@@ -1677,6 +1769,9 @@ int kuka_kr210_r2700_2_orientation_error_euler_alt(const kuka_kr210_r2700_2_real
 {
     kuka_kr210_r2700_2_real M[9], alt[3];
     int i, j;
+    if (!kuka_kr210_r2700_2_finite(Rd, 9) || !kuka_kr210_r2700_2_finite(Re, 9)) {
+        return kuka_kr210_r2700_2_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1717,8 +1812,8 @@ void kuka_kr210_r2700_2_orientation_error_axis_angle(const kuka_kr210_r2700_2_re
 void kuka_kr210_r2700_2_orientation_error_quat(const kuka_kr210_r2700_2_real Rd[9], const kuka_kr210_r2700_2_real Re[9], kuka_kr210_r2700_2_real e[3])
 {
     kuka_kr210_r2700_2_real qd[4], qe[4];
-    kuka_kr210_r2700_2_rot_to_quat(Rd, qd);
-    kuka_kr210_r2700_2_rot_to_quat(Re, qe);
+    (void)kuka_kr210_r2700_2_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)kuka_kr210_r2700_2_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     kuka_kr210_r2700_2_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1772,7 +1867,7 @@ static void kuka_kr210_r2700_2_euler_t_inverse(const kuka_kr210_r2700_2_real phi
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int kuka_kr210_r2700_2_resolved_twist(const kuka_kr210_r2700_2_real Td[16], const kuka_kr210_r2700_2_real Te[16], const kuka_kr210_r2700_2_real vd[6],
                                    kuka_kr210_r2700_2_real Kp, kuka_kr210_r2700_2_real Ko, int orient_error, kuka_kr210_r2700_2_real v[6])
@@ -1787,19 +1882,19 @@ static int kuka_kr210_r2700_2_resolved_twist(const kuka_kr210_r2700_2_real Td[16
     switch (orient_error) {
     case KUKA_KR210_R2700_2_ORIENT_EULER:
         if (kuka_kr210_r2700_2_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        kuka_kr210_r2700_2_rot_to_euler(Rd, phi, alt);
+        (void)kuka_kr210_r2700_2_rot_to_euler(Rd, phi, alt);
         kuka_kr210_r2700_2_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        kuka_kr210_r2700_2_rot_to_euler(Re, phi, alt);
+        (void)kuka_kr210_r2700_2_rot_to_euler(Re, phi, alt);
         kuka_kr210_r2700_2_euler_t(phi, x, v + 3);
         return 0;
     case KUKA_KR210_R2700_2_ORIENT_EULER_ALT:
         if (kuka_kr210_r2700_2_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1814,7 +1909,7 @@ static int kuka_kr210_r2700_2_resolved_twist(const kuka_kr210_r2700_2_real Td[16
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return kuka_kr210_r2700_2_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return kuka_kr210_r2700_2_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case KUKA_KR210_R2700_2_ORIENT_QUAT:
         kuka_kr210_r2700_2_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1831,6 +1926,11 @@ int kuka_kr210_r2700_2_clik_step(const kuka_kr210_r2700_2_real q[6], const kuka_
     kuka_kr210_r2700_2_real Te[16], J[36], v[6], qdot[6];
     kuka_kr210_r2700_2_real det;
     int i, j, status;
+    const kuka_kr210_r2700_2_real gains[4] = { Kp, Ko, dt, damping };
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(Td, 16) || !kuka_kr210_r2700_2_finite(vd, 6) ||
+        !kuka_kr210_r2700_2_finite(gains, 4)) {
+        return kuka_kr210_r2700_2_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1856,7 +1956,7 @@ int kuka_kr210_r2700_2_clik_step(const kuka_kr210_r2700_2_real q[6], const kuka_
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(KUKA_KR210_R2700_2_FABS(q_next[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1970,24 +2070,17 @@ int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuk
     kuka_kr210_r2700_2_ik_options o;
     kuka_kr210_r2700_2_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kuka_kr210_r2700_2_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         kuka_kr210_r2700_2_ik_options_default(&o);
     }
+    if (!kuka_kr210_r2700_2_finite(T, 16) || (q0 && !kuka_kr210_r2700_2_finite(q0, 6))) {
+        return kuka_kr210_r2700_2_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(KUKA_KR210_R2700_2_FABS(T[i]) <= KUKA_KR210_R2700_2_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(KUKA_KR210_R2700_2_FABS(q0[j]) <= KUKA_KR210_R2700_2_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2071,6 +2164,10 @@ int kuka_kr210_r2700_2_dls_nullspace(const kuka_kr210_r2700_2_real q[6], const k
 {
     kuka_kr210_r2700_2_real J[36], u[6];
     int i, j, status;
+    if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(v, 6) || !kuka_kr210_r2700_2_finite(&damping, 1) ||
+        !kuka_kr210_r2700_2_finite(qdot0, 6)) {
+        return kuka_kr210_r2700_2_nonfinite(qdot, 6);
+    }
     kuka_kr210_r2700_2_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2140,6 +2237,9 @@ int kuka_kr210_r2700_2_manipulability_gradient(const kuka_kr210_r2700_2_real q[6
 {
     kuka_kr210_r2700_2_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!kuka_kr210_r2700_2_finite(q, 6)) {
+        return kuka_kr210_r2700_2_nonfinite(g, 6);
+    }
     kuka_kr210_r2700_2_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2411,6 +2511,9 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
     kuka_kr210_r2700_2_real work[16];
     static const kuka_kr210_r2700_2_real tb_inv[16] = { KUKA_KR210_R2700_2_R(1.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(-1.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(-1.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(1.0) };
     static const kuka_kr210_r2700_2_real tt_inv[16] = { KUKA_KR210_R2700_2_R(-1.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(1.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(-1.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(0.0), KUKA_KR210_R2700_2_R(1.0) };
+    if (!kuka_kr210_r2700_2_finite(T, 16)) {
+        return kuka_kr210_r2700_2_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2565,7 +2668,11 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
 int kuka_kr210_r2700_2_ik_nearest(const kuka_kr210_r2700_2_real T[16], const kuka_kr210_r2700_2_real q_ref[6], kuka_kr210_r2700_2_real q[6])
 {
     kuka_kr210_r2700_2_real sols[48], best = 0;
-    int flags[8], n = kuka_kr210_r2700_2_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!kuka_kr210_r2700_2_finite(T, 16) || !kuka_kr210_r2700_2_finite(q_ref, 6)) {
+        return kuka_kr210_r2700_2_nonfinite(q, 6);
+    }
+    n = kuka_kr210_r2700_2_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             kuka_kr210_r2700_2_real dist = 0;

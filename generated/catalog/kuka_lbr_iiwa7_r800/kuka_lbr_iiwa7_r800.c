@@ -77,6 +77,29 @@
 #endif
 #define KUKA_LBR_IIWA7_R800_TWO_PI KUKA_LBR_IIWA7_R800_R(6.283185307179586)
 
+/* The non-finite policy (see kuka_lbr_iiwa7_r800.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int kuka_lbr_iiwa7_r800_finite(const kuka_lbr_iiwa7_r800_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int kuka_lbr_iiwa7_r800_nonfinite(kuka_lbr_iiwa7_r800_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (kuka_lbr_iiwa7_r800_real)NAN;
+    }
+    return KUKA_LBR_IIWA7_R800_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void kuka_lbr_iiwa7_r800_sincos_libm(kuka_lbr_iiwa7_r800_real x, kuka_lbr_iiwa7_r800_real *s, kuka_lbr_iiwa7_r800_real *c)
 {
@@ -196,11 +219,14 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_fast_atan2(kuka_lbr_iiwa7_r800_real
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_lu_det(kuka_lbr_iiwa7_r800_real *a, int n)
 {
     kuka_lbr_iiwa7_r800_real det = 1;
     int i, j, k;
+    if (!kuka_lbr_iiwa7_r800_finite(a, n * n)) {
+        return (kuka_lbr_iiwa7_r800_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -1258,19 +1284,23 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_manipulability(const kuka_lbr_iiwa7
     G[34] = t56;
     G[35] = t0 + t3 + t5*t6 + t9 + 1;
     const kuka_lbr_iiwa7_r800_real det = kuka_lbr_iiwa7_r800_lu_det(G, 6);
-    return det > 0 ? KUKA_LBR_IIWA7_R800_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : KUKA_LBR_IIWA7_R800_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < KUKA_LBR_IIWA7_R800_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * KUKA_LBR_IIWA7_R800_NONFINITE (Ja NaN) for a non-finite q. */
 int kuka_lbr_iiwa7_r800_jacobian_analytical(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real Ja[42])
 {
     kuka_lbr_iiwa7_r800_real T[16];
     kuka_lbr_iiwa7_r800_real cb, sa, ca, sb;
     int k;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(Ja, 42);
+    }
     kuka_lbr_iiwa7_r800_fk(q, T);
     kuka_lbr_iiwa7_r800_jacobian(q, Ja);
     cb = KUKA_LBR_IIWA7_R800_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1307,7 +1337,7 @@ static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_wrap(kuka_lbr_iiwa7_r800_rea
     return x;
 }
 
-void kuka_lbr_iiwa7_r800_rot_to_quat(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real quat[4])
+int kuka_lbr_iiwa7_r800_rot_to_quat(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1316,6 +1346,9 @@ void kuka_lbr_iiwa7_r800_rot_to_quat(const kuka_lbr_iiwa7_r800_real R[9], kuka_l
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const kuka_lbr_iiwa7_r800_real tr = R[0] + R[4] + R[8];
     kuka_lbr_iiwa7_r800_real w, x, y, z, f;
+    if (!kuka_lbr_iiwa7_r800_finite(R, 9)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = KUKA_LBR_IIWA7_R800_R(0.5) * KUKA_LBR_IIWA7_R800_SQRT(1 + tr);
         f = KUKA_LBR_IIWA7_R800_R(0.25) / w;
@@ -1351,14 +1384,18 @@ void kuka_lbr_iiwa7_r800_rot_to_quat(const kuka_lbr_iiwa7_r800_real R[9], kuka_l
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuka_lbr_iiwa7_r800_real R[9])
+int kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuka_lbr_iiwa7_r800_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const kuka_lbr_iiwa7_r800_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const kuka_lbr_iiwa7_r800_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!kuka_lbr_iiwa7_r800_finite(quat, 4)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1368,6 +1405,7 @@ void kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuk
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int kuka_lbr_iiwa7_r800_rot_to_euler(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real phi_alt[3])
@@ -1375,6 +1413,10 @@ int kuka_lbr_iiwa7_r800_rot_to_euler(const kuka_lbr_iiwa7_r800_real R[9], kuka_l
     const kuka_lbr_iiwa7_r800_real cb = KUKA_LBR_IIWA7_R800_SQRT(R[0] * R[0] + R[1] * R[1]);
     const kuka_lbr_iiwa7_r800_real beta = KUKA_LBR_IIWA7_R800_ATAN2(R[2], cb);
     kuka_lbr_iiwa7_r800_real alpha, gamma, e;
+    if (!kuka_lbr_iiwa7_r800_finite(R, 9)) {
+        (void)kuka_lbr_iiwa7_r800_nonfinite(phi_alt, 3);
+        return kuka_lbr_iiwa7_r800_nonfinite(phi, 3);
+    }
     if (cb < KUKA_LBR_IIWA7_R800_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1408,11 +1450,14 @@ int kuka_lbr_iiwa7_r800_rot_to_euler(const kuka_lbr_iiwa7_r800_real R[9], kuka_l
     return 0;
 }
 
-void kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real R[9])
+int kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real R[9])
 {
     const kuka_lbr_iiwa7_r800_real ca = KUKA_LBR_IIWA7_R800_COS(phi[0]), sa = KUKA_LBR_IIWA7_R800_SIN(phi[0]);
     const kuka_lbr_iiwa7_r800_real cb = KUKA_LBR_IIWA7_R800_COS(phi[1]), sb = KUKA_LBR_IIWA7_R800_SIN(phi[1]);
     const kuka_lbr_iiwa7_r800_real cg = KUKA_LBR_IIWA7_R800_COS(phi[2]), sg = KUKA_LBR_IIWA7_R800_SIN(phi[2]);
+    if (!kuka_lbr_iiwa7_r800_finite(phi, 3)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1423,6 +1468,7 @@ void kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuk
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int kuka_lbr_iiwa7_r800_rot_to_rpy(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real rpy[3], kuka_lbr_iiwa7_r800_real rpy_alt[3])
@@ -1439,11 +1485,14 @@ int kuka_lbr_iiwa7_r800_rot_to_rpy(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr
     return degenerate;
 }
 
-void kuka_lbr_iiwa7_r800_rpy_to_rot(const kuka_lbr_iiwa7_r800_real rpy[3], kuka_lbr_iiwa7_r800_real R[9])
+int kuka_lbr_iiwa7_r800_rpy_to_rot(const kuka_lbr_iiwa7_r800_real rpy[3], kuka_lbr_iiwa7_r800_real R[9])
 {
     const kuka_lbr_iiwa7_r800_real cr = KUKA_LBR_IIWA7_R800_COS(rpy[0]), sr = KUKA_LBR_IIWA7_R800_SIN(rpy[0]);
     const kuka_lbr_iiwa7_r800_real cp = KUKA_LBR_IIWA7_R800_COS(rpy[1]), sp = KUKA_LBR_IIWA7_R800_SIN(rpy[1]);
     const kuka_lbr_iiwa7_r800_real cy = KUKA_LBR_IIWA7_R800_COS(rpy[2]), sy = KUKA_LBR_IIWA7_R800_SIN(rpy[2]);
+    if (!kuka_lbr_iiwa7_r800_finite(rpy, 3)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1454,6 +1503,7 @@ void kuka_lbr_iiwa7_r800_rpy_to_rot(const kuka_lbr_iiwa7_r800_real rpy[3], kuka_
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int kuka_lbr_iiwa7_r800_rot_to_axis_angle(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real *theta)
@@ -1461,10 +1511,13 @@ int kuka_lbr_iiwa7_r800_rot_to_axis_angle(const kuka_lbr_iiwa7_r800_real R[9], k
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     kuka_lbr_iiwa7_r800_real quat[4], n;
-    kuka_lbr_iiwa7_r800_rot_to_quat(R, quat);
+    if (kuka_lbr_iiwa7_r800_rot_to_quat(R, quat) != 0) {
+        *theta = (kuka_lbr_iiwa7_r800_real)NAN;
+        return kuka_lbr_iiwa7_r800_nonfinite(axis, 3);
+    }
     n = KUKA_LBR_IIWA7_R800_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * KUKA_LBR_IIWA7_R800_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1476,7 +1529,7 @@ int kuka_lbr_iiwa7_r800_rot_to_axis_angle(const kuka_lbr_iiwa7_r800_real R[9], k
     return 0;
 }
 
-void kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real theta, kuka_lbr_iiwa7_r800_real R[9])
+int kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real theta, kuka_lbr_iiwa7_r800_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const kuka_lbr_iiwa7_r800_real n = KUKA_LBR_IIWA7_R800_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1484,6 +1537,9 @@ void kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3
     const kuka_lbr_iiwa7_r800_real c = n > 0 ? KUKA_LBR_IIWA7_R800_COS(theta) : 1, s = n > 0 ? KUKA_LBR_IIWA7_R800_SIN(theta) : 0;
     const kuka_lbr_iiwa7_r800_real v = 1 - c;
     const kuka_lbr_iiwa7_r800_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!kuka_lbr_iiwa7_r800_finite(axis, 3) || !kuka_lbr_iiwa7_r800_finite(&theta, 1)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1493,6 +1549,7 @@ void kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void kuka_lbr_iiwa7_r800_pose_of(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real p[3], kuka_lbr_iiwa7_r800_real R[9])
@@ -1511,12 +1568,16 @@ void kuka_lbr_iiwa7_r800_fk_quat(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_i
     kuka_lbr_iiwa7_r800_real T[16], R[9];
     kuka_lbr_iiwa7_r800_fk(q, T);
     kuka_lbr_iiwa7_r800_pose_of(T, p, R);
-    kuka_lbr_iiwa7_r800_rot_to_quat(R, quat);
+    (void)kuka_lbr_iiwa7_r800_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int kuka_lbr_iiwa7_r800_fk_euler(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real p[3], kuka_lbr_iiwa7_r800_real phi[3])
 {
     kuka_lbr_iiwa7_r800_real T[16], R[9], phi_alt[3];
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7)) {
+        (void)kuka_lbr_iiwa7_r800_nonfinite(p, 3);
+        return kuka_lbr_iiwa7_r800_nonfinite(phi, 3);
+    }
     kuka_lbr_iiwa7_r800_fk(q, T);
     kuka_lbr_iiwa7_r800_pose_of(T, p, R);
     return kuka_lbr_iiwa7_r800_rot_to_euler(R, phi, phi_alt);
@@ -1604,6 +1665,18 @@ static void kuka_lbr_iiwa7_r800_gram_rows(const kuka_lbr_iiwa7_r800_real J[42], 
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int kuka_lbr_iiwa7_r800_finite_rows(const kuka_lbr_iiwa7_r800_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1633,7 +1706,7 @@ static int kuka_lbr_iiwa7_r800_finish(kuka_lbr_iiwa7_r800_real qdot[7], int stat
 {
     int j;
     for (j = 0; status == 0 && j < 7; ++j) {
-        if (!(KUKA_LBR_IIWA7_R800_FABS(qdot[j]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(KUKA_LBR_IIWA7_R800_FABS(qdot[j]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1646,6 +1719,9 @@ static int kuka_lbr_iiwa7_r800_finish(kuka_lbr_iiwa7_r800_real qdot[7], int stat
 int kuka_lbr_iiwa7_r800_dls(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real damping, kuka_lbr_iiwa7_r800_real qdot[7])
 {
     kuka_lbr_iiwa7_r800_real J[42];
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite(v, 6) || !kuka_lbr_iiwa7_r800_finite(&damping, 1)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(qdot, 7);
+    }
     kuka_lbr_iiwa7_r800_jacobian(q, J);
     return kuka_lbr_iiwa7_r800_finish(qdot, kuka_lbr_iiwa7_r800_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1656,6 +1732,10 @@ int kuka_lbr_iiwa7_r800_dls_task(const kuka_lbr_iiwa7_r800_real q[7], const kuka
 {
     kuka_lbr_iiwa7_r800_real J[42], Jw[42], vw[6];
     int i, j, r;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite_rows(v, rows) || (W && !kuka_lbr_iiwa7_r800_finite(W, 36)) ||
+        !kuka_lbr_iiwa7_r800_finite(&damping, 1)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(qdot, 7);
+    }
     kuka_lbr_iiwa7_r800_jacobian(q, J);
     if (!W) {
         return kuka_lbr_iiwa7_r800_finish(qdot, kuka_lbr_iiwa7_r800_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1681,6 +1761,9 @@ int kuka_lbr_iiwa7_r800_dls_priority(const kuka_lbr_iiwa7_r800_real q[7], const 
     kuka_lbr_iiwa7_r800_real J[42], u[6], qdot2[7];
     const kuka_lbr_iiwa7_r800_real d2 = damping * damping;
     int i, j, status;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite_rows(v, rows1 | rows2) || !kuka_lbr_iiwa7_r800_finite(&damping, 1)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(qdot, 7);
+    }
     kuka_lbr_iiwa7_r800_jacobian(q, J);
     status = kuka_lbr_iiwa7_r800_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1715,6 +1798,9 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min(const kuka_lbr_iiwa7_r800
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     kuka_lbr_iiwa7_r800_real G[36], smallest;
     int sweep, i, j, r;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7)) {
+        return (kuka_lbr_iiwa7_r800_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     kuka_lbr_iiwa7_r800_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         kuka_lbr_iiwa7_r800_real off = 0, diag = 0;
@@ -1780,6 +1866,9 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min_estimate(const kuka_lbr_i
     kuka_lbr_iiwa7_r800_real w2[6], norm2 = 0, dot = 0;
     const kuka_lbr_iiwa7_r800_real d2 = damping * damping;
     int i;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite(&damping, 1)) {
+        return (kuka_lbr_iiwa7_r800_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     kuka_lbr_iiwa7_r800_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1838,20 +1927,20 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min_estimate(const kuka_lbr_i
 int kuka_lbr_iiwa7_r800_dls_variable(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real eps, kuka_lbr_iiwa7_r800_real damping_max, kuka_lbr_iiwa7_r800_real qdot[7], kuka_lbr_iiwa7_r800_real *damping)
 {
     const kuka_lbr_iiwa7_r800_real sigma = kuka_lbr_iiwa7_r800_sigma_min(q);
+    const kuka_lbr_iiwa7_r800_real given[2] = { eps, damping_max };
     kuka_lbr_iiwa7_r800_real d = 0;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite(v, 6) || !kuka_lbr_iiwa7_r800_finite(given, 2)) {
+        if (damping) {
+            *damping = (kuka_lbr_iiwa7_r800_real)NAN;
+        }
+        return kuka_lbr_iiwa7_r800_nonfinite(qdot, 7);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const kuka_lbr_iiwa7_r800_real r = sigma / eps;
         d = damping_max * KUKA_LBR_IIWA7_R800_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 7; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return kuka_lbr_iiwa7_r800_dls(q, v, d, qdot);
 }
@@ -1898,8 +1987,11 @@ static void kuka_lbr_iiwa7_r800_rotation_of(const kuka_lbr_iiwa7_r800_real T[16]
 int kuka_lbr_iiwa7_r800_orientation_error_euler(const kuka_lbr_iiwa7_r800_real Rd[9], const kuka_lbr_iiwa7_r800_real Re[9], kuka_lbr_iiwa7_r800_real e[3])
 {
     kuka_lbr_iiwa7_r800_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = kuka_lbr_iiwa7_r800_rot_to_euler(Rd, pd, alt) | kuka_lbr_iiwa7_r800_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!kuka_lbr_iiwa7_r800_finite(Rd, 9) || !kuka_lbr_iiwa7_r800_finite(Re, 9)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(e, 3);
+    }
+    singular = kuka_lbr_iiwa7_r800_rot_to_euler(Rd, pd, alt) | kuka_lbr_iiwa7_r800_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = kuka_lbr_iiwa7_r800_wrap(pd[i] - pe[i]);
     }
@@ -1910,6 +2002,9 @@ int kuka_lbr_iiwa7_r800_orientation_error_euler_alt(const kuka_lbr_iiwa7_r800_re
 {
     kuka_lbr_iiwa7_r800_real M[9], alt[3];
     int i, j;
+    if (!kuka_lbr_iiwa7_r800_finite(Rd, 9) || !kuka_lbr_iiwa7_r800_finite(Re, 9)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1950,8 +2045,8 @@ void kuka_lbr_iiwa7_r800_orientation_error_axis_angle(const kuka_lbr_iiwa7_r800_
 void kuka_lbr_iiwa7_r800_orientation_error_quat(const kuka_lbr_iiwa7_r800_real Rd[9], const kuka_lbr_iiwa7_r800_real Re[9], kuka_lbr_iiwa7_r800_real e[3])
 {
     kuka_lbr_iiwa7_r800_real qd[4], qe[4];
-    kuka_lbr_iiwa7_r800_rot_to_quat(Rd, qd);
-    kuka_lbr_iiwa7_r800_rot_to_quat(Re, qe);
+    (void)kuka_lbr_iiwa7_r800_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)kuka_lbr_iiwa7_r800_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     kuka_lbr_iiwa7_r800_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -2005,7 +2100,7 @@ static void kuka_lbr_iiwa7_r800_euler_t_inverse(const kuka_lbr_iiwa7_r800_real p
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int kuka_lbr_iiwa7_r800_resolved_twist(const kuka_lbr_iiwa7_r800_real Td[16], const kuka_lbr_iiwa7_r800_real Te[16], const kuka_lbr_iiwa7_r800_real vd[6],
                                    kuka_lbr_iiwa7_r800_real Kp, kuka_lbr_iiwa7_r800_real Ko, int orient_error, kuka_lbr_iiwa7_r800_real v[6])
@@ -2020,19 +2115,19 @@ static int kuka_lbr_iiwa7_r800_resolved_twist(const kuka_lbr_iiwa7_r800_real Td[
     switch (orient_error) {
     case KUKA_LBR_IIWA7_R800_ORIENT_EULER:
         if (kuka_lbr_iiwa7_r800_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        kuka_lbr_iiwa7_r800_rot_to_euler(Rd, phi, alt);
+        (void)kuka_lbr_iiwa7_r800_rot_to_euler(Rd, phi, alt);
         kuka_lbr_iiwa7_r800_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        kuka_lbr_iiwa7_r800_rot_to_euler(Re, phi, alt);
+        (void)kuka_lbr_iiwa7_r800_rot_to_euler(Re, phi, alt);
         kuka_lbr_iiwa7_r800_euler_t(phi, x, v + 3);
         return 0;
     case KUKA_LBR_IIWA7_R800_ORIENT_EULER_ALT:
         if (kuka_lbr_iiwa7_r800_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -2047,7 +2142,7 @@ static int kuka_lbr_iiwa7_r800_resolved_twist(const kuka_lbr_iiwa7_r800_real Td[
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return kuka_lbr_iiwa7_r800_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return kuka_lbr_iiwa7_r800_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case KUKA_LBR_IIWA7_R800_ORIENT_QUAT:
         kuka_lbr_iiwa7_r800_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -2063,6 +2158,11 @@ int kuka_lbr_iiwa7_r800_clik_step(const kuka_lbr_iiwa7_r800_real q[7], const kuk
 {
     kuka_lbr_iiwa7_r800_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
+    const kuka_lbr_iiwa7_r800_real gains[4] = { Kp, Ko, dt, damping };
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite(Td, 16) || !kuka_lbr_iiwa7_r800_finite(vd, 6) ||
+        !kuka_lbr_iiwa7_r800_finite(gains, 4)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(q_next, 7);
+    }
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
@@ -2088,7 +2188,7 @@ int kuka_lbr_iiwa7_r800_clik_step(const kuka_lbr_iiwa7_r800_real q[7], const kuk
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(KUKA_LBR_IIWA7_R800_FABS(q_next[j]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2201,24 +2301,17 @@ int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const k
 {
     kuka_lbr_iiwa7_r800_ik_options o;
     kuka_lbr_iiwa7_r800_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         kuka_lbr_iiwa7_r800_ik_options_default(&o);
     }
+    if (!kuka_lbr_iiwa7_r800_finite(T, 16) || (q0 && !kuka_lbr_iiwa7_r800_finite(q0, 7))) {
+        return kuka_lbr_iiwa7_r800_nonfinite(q, 7);
+    }
     for (j = 0; j < 7; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(KUKA_LBR_IIWA7_R800_FABS(T[i]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 7; ++j) {
-        if (!(KUKA_LBR_IIWA7_R800_FABS(q0[j]) <= KUKA_LBR_IIWA7_R800_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2302,6 +2395,10 @@ int kuka_lbr_iiwa7_r800_dls_nullspace(const kuka_lbr_iiwa7_r800_real q[7], const
 {
     kuka_lbr_iiwa7_r800_real J[42], u[6];
     int i, j, status;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite(v, 6) || !kuka_lbr_iiwa7_r800_finite(&damping, 1) ||
+        !kuka_lbr_iiwa7_r800_finite(qdot0, 7)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(qdot, 7);
+    }
     kuka_lbr_iiwa7_r800_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2371,6 +2468,9 @@ int kuka_lbr_iiwa7_r800_manipulability_gradient(const kuka_lbr_iiwa7_r800_real q
 {
     kuka_lbr_iiwa7_r800_real J[42], G[36], P[42], dJ[42], b[6], w = 1;
     int i, j, r;
+    if (!kuka_lbr_iiwa7_r800_finite(q, 7)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(g, 7);
+    }
     kuka_lbr_iiwa7_r800_jacobian(q, J);
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
@@ -2847,13 +2947,20 @@ static int kuka_lbr_iiwa7_r800_ik_solve(const kuka_lbr_iiwa7_r800_real T[16], co
 
 int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
 {
+    if (!kuka_lbr_iiwa7_r800_finite(T, 16) || !kuka_lbr_iiwa7_r800_finite(&q_free, 1)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(q, 56);
+    }
     return kuka_lbr_iiwa7_r800_ik_solve_free(T, q_free, 0, q, flags);
 }
 
 int kuka_lbr_iiwa7_r800_ik_nearest(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real q_ref[7], kuka_lbr_iiwa7_r800_real q[7])
 {
     kuka_lbr_iiwa7_r800_real sols[56], best = 0;
-    int flags[8], n = kuka_lbr_iiwa7_r800_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!kuka_lbr_iiwa7_r800_finite(T, 16) || !kuka_lbr_iiwa7_r800_finite(q_ref, 7)) {
+        return kuka_lbr_iiwa7_r800_nonfinite(q, 7);
+    }
+    n = kuka_lbr_iiwa7_r800_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             kuka_lbr_iiwa7_r800_real dist = 0;

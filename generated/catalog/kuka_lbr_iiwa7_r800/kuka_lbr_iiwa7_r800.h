@@ -27,6 +27,13 @@ typedef double kuka_lbr_iiwa7_r800_real;
 
 #define KUKA_LBR_IIWA7_R800_NDOF 7
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns KUKA_LBR_IIWA7_R800_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define KUKA_LBR_IIWA7_R800_NONFINITE (-2)
+
 /* Define KUKA_LBR_IIWA7_R800_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * kuka_lbr_iiwa7_r800_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * KUKA_LBR_IIWA7_R800_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -137,22 +144,25 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_manipulability(const kuka_lbr_iiwa7
  * Reference point and frame as kuka_lbr_iiwa7_r800_jacobian.
  * q: in, joint positions; Ja: out, 6x7 row-major, Ja[7*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < KUKA_LBR_IIWA7_R800_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * KUKA_LBR_IIWA7_R800_NONFINITE (Ja NaN) for a non-finite q.
  */
 int kuka_lbr_iiwa7_r800_jacobian_analytical(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real Ja[42]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or KUKA_LBR_IIWA7_R800_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void kuka_lbr_iiwa7_r800_rot_to_quat(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real quat[4]);
+int kuka_lbr_iiwa7_r800_rot_to_quat(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuka_lbr_iiwa7_r800_real R[9]);
+int kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuka_lbr_iiwa7_r800_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -165,7 +175,7 @@ void kuka_lbr_iiwa7_r800_quat_to_rot(const kuka_lbr_iiwa7_r800_real quat[4], kuk
 int kuka_lbr_iiwa7_r800_rot_to_euler(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real R[9]);
+int kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuka_lbr_iiwa7_r800_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -179,7 +189,7 @@ void kuka_lbr_iiwa7_r800_euler_to_rot(const kuka_lbr_iiwa7_r800_real phi[3], kuk
 int kuka_lbr_iiwa7_r800_rot_to_rpy(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real rpy[3], kuka_lbr_iiwa7_r800_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void kuka_lbr_iiwa7_r800_rpy_to_rot(const kuka_lbr_iiwa7_r800_real rpy[3], kuka_lbr_iiwa7_r800_real R[9]);
+int kuka_lbr_iiwa7_r800_rpy_to_rot(const kuka_lbr_iiwa7_r800_real rpy[3], kuka_lbr_iiwa7_r800_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -190,7 +200,7 @@ void kuka_lbr_iiwa7_r800_rpy_to_rot(const kuka_lbr_iiwa7_r800_real rpy[3], kuka_
 int kuka_lbr_iiwa7_r800_rot_to_axis_angle(const kuka_lbr_iiwa7_r800_real R[9], kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real theta, kuka_lbr_iiwa7_r800_real R[9]);
+int kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3], kuka_lbr_iiwa7_r800_real theta, kuka_lbr_iiwa7_r800_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -201,7 +211,8 @@ void kuka_lbr_iiwa7_r800_fk_quat(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_i
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see kuka_lbr_iiwa7_r800_rot_to_euler), else 0.
+ * representation singularity (see kuka_lbr_iiwa7_r800_rot_to_euler), KUKA_LBR_IIWA7_R800_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int kuka_lbr_iiwa7_r800_fk_euler(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real p[3], kuka_lbr_iiwa7_r800_real phi[3]);
 
@@ -215,7 +226,7 @@ int kuka_lbr_iiwa7_r800_fk_euler(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_i
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 7 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); KUKA_LBR_IIWA7_R800_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int kuka_lbr_iiwa7_r800_dls(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real damping, kuka_lbr_iiwa7_r800_real qdot[7]);
 
@@ -235,7 +246,8 @@ int kuka_lbr_iiwa7_r800_dls(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_
  * rows = KUKA_LBR_IIWA7_R800_ROWS_ALL and W = NULL is kuka_lbr_iiwa7_r800_dls. v: 6, as kuka_lbr_iiwa7_r800_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 7. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); KUKA_LBR_IIWA7_R800_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int kuka_lbr_iiwa7_r800_dls_task(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], unsigned rows, const kuka_lbr_iiwa7_r800_real *W, kuka_lbr_iiwa7_r800_real damping, kuka_lbr_iiwa7_r800_real qdot[7]);
 
@@ -277,21 +289,24 @@ void kuka_lbr_iiwa7_r800_sigma_state_init(kuka_lbr_iiwa7_r800_sigma_state *state
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min_estimate(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real damping, kuka_lbr_iiwa7_r800_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (kuka_lbr_iiwa7_r800_sigma_min);
  * qdot as kuka_lbr_iiwa7_r800_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as kuka_lbr_iiwa7_r800_dls.
+ * Returns 0, or -1 as kuka_lbr_iiwa7_r800_dls; KUKA_LBR_IIWA7_R800_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int kuka_lbr_iiwa7_r800_dls_variable(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real eps, kuka_lbr_iiwa7_r800_real damping_max, kuka_lbr_iiwa7_r800_real qdot[7], kuka_lbr_iiwa7_r800_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return KUKA_LBR_IIWA7_R800_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -342,9 +357,10 @@ void kuka_lbr_iiwa7_r800_orientation_error_quat(const kuka_lbr_iiwa7_r800_real R
  * damping: the DLS damping factor (used by KUKA_LBR_IIWA7_R800_INVERSE_DLS only); rows:
  * KUKA_LBR_IIWA7_R800_ROWS_ALL for the whole pose, KUKA_LBR_IIWA7_R800_ROWS_POSITION for the position only.
  * q_next: out, 7 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; KUKA_LBR_IIWA7_R800_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int kuka_lbr_iiwa7_r800_clik_step(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real Td[16], const kuka_lbr_iiwa7_r800_real vd[6], kuka_lbr_iiwa7_r800_real Kp, kuka_lbr_iiwa7_r800_real Ko, kuka_lbr_iiwa7_r800_real dt, int inverse, kuka_lbr_iiwa7_r800_real damping, int orient_error, unsigned rows, kuka_lbr_iiwa7_r800_real q_next[7]);
 
@@ -388,8 +404,8 @@ void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *opti
  * q: out, 7 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); KUKA_LBR_IIWA7_R800_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real *q0, const kuka_lbr_iiwa7_r800_ik_options *options, kuka_lbr_iiwa7_r800_real q[7]);
 
@@ -399,7 +415,8 @@ int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const k
  * J^# the DLS inverse of kuka_lbr_iiwa7_r800_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (7), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * kuka_lbr_iiwa7_r800_dls (qdot zero).
+ * kuka_lbr_iiwa7_r800_dls (qdot zero); KUKA_LBR_IIWA7_R800_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int kuka_lbr_iiwa7_r800_dls_nullspace(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real damping, const kuka_lbr_iiwa7_r800_real qdot0[7], kuka_lbr_iiwa7_r800_real qdot[7]);
 
@@ -409,7 +426,8 @@ int kuka_lbr_iiwa7_r800_dls_nullspace(const kuka_lbr_iiwa7_r800_real q[7], const
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); KUKA_LBR_IIWA7_R800_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int kuka_lbr_iiwa7_r800_manipulability_gradient(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real g[7]);
 
@@ -459,7 +477,8 @@ void kuka_lbr_iiwa7_r800_jacobian_dot_qdot(const kuka_lbr_iiwa7_r800_real q[7], 
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of KUKA_LBR_IIWA7_R800_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach at this q_free. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
+ * KUKA_LBR_IIWA7_R800_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
 int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, kuka_lbr_iiwa7_r800_real q[56], int flags[8]);
 
@@ -468,7 +487,8 @@ int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; KUKA_LBR_IIWA7_R800_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  * A free joint (see kuka_lbr_iiwa7_r800_ik) takes q_ref's value; q_free is q_ref[2].
  */
 int kuka_lbr_iiwa7_r800_ik_nearest(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real q_ref[7], kuka_lbr_iiwa7_r800_real q[7]);

@@ -77,6 +77,29 @@
 #endif
 #define STAUBLI_TX2_60_TWO_PI STAUBLI_TX2_60_R(6.283185307179586)
 
+/* The non-finite policy (see staubli_tx2_60.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int staubli_tx2_60_finite(const staubli_tx2_60_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int staubli_tx2_60_nonfinite(staubli_tx2_60_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (staubli_tx2_60_real)NAN;
+    }
+    return STAUBLI_TX2_60_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void staubli_tx2_60_sincos_libm(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c)
 {
@@ -984,12 +1007,16 @@ void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < STAUBLI_TX2_60_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * STAUBLI_TX2_60_NONFINITE (Ja NaN) for a non-finite q. */
 int staubli_tx2_60_jacobian_analytical(const staubli_tx2_60_real q[6], staubli_tx2_60_real Ja[36])
 {
     staubli_tx2_60_real T[16];
     staubli_tx2_60_real cb, sa, ca, sb;
     int k;
+    if (!staubli_tx2_60_finite(q, 6)) {
+        return staubli_tx2_60_nonfinite(Ja, 36);
+    }
     staubli_tx2_60_fk(q, T);
     staubli_tx2_60_jacobian(q, Ja);
     cb = STAUBLI_TX2_60_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1026,7 +1053,7 @@ static staubli_tx2_60_real staubli_tx2_60_wrap(staubli_tx2_60_real x)
     return x;
 }
 
-void staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_real quat[4])
+int staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1035,6 +1062,9 @@ void staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_r
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const staubli_tx2_60_real tr = R[0] + R[4] + R[8];
     staubli_tx2_60_real w, x, y, z, f;
+    if (!staubli_tx2_60_finite(R, 9)) {
+        return staubli_tx2_60_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = STAUBLI_TX2_60_R(0.5) * STAUBLI_TX2_60_SQRT(1 + tr);
         f = STAUBLI_TX2_60_R(0.25) / w;
@@ -1070,14 +1100,18 @@ void staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_r
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_60_real R[9])
+int staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_60_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const staubli_tx2_60_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const staubli_tx2_60_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!staubli_tx2_60_finite(quat, 4)) {
+        return staubli_tx2_60_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1087,6 +1121,7 @@ void staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_6
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int staubli_tx2_60_rot_to_euler(const staubli_tx2_60_real R[9], staubli_tx2_60_real phi[3], staubli_tx2_60_real phi_alt[3])
@@ -1094,6 +1129,10 @@ int staubli_tx2_60_rot_to_euler(const staubli_tx2_60_real R[9], staubli_tx2_60_r
     const staubli_tx2_60_real cb = STAUBLI_TX2_60_SQRT(R[0] * R[0] + R[1] * R[1]);
     const staubli_tx2_60_real beta = STAUBLI_TX2_60_ATAN2(R[2], cb);
     staubli_tx2_60_real alpha, gamma, e;
+    if (!staubli_tx2_60_finite(R, 9)) {
+        (void)staubli_tx2_60_nonfinite(phi_alt, 3);
+        return staubli_tx2_60_nonfinite(phi, 3);
+    }
     if (cb < STAUBLI_TX2_60_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1127,11 +1166,14 @@ int staubli_tx2_60_rot_to_euler(const staubli_tx2_60_real R[9], staubli_tx2_60_r
     return 0;
 }
 
-void staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_60_real R[9])
+int staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_60_real R[9])
 {
     const staubli_tx2_60_real ca = STAUBLI_TX2_60_COS(phi[0]), sa = STAUBLI_TX2_60_SIN(phi[0]);
     const staubli_tx2_60_real cb = STAUBLI_TX2_60_COS(phi[1]), sb = STAUBLI_TX2_60_SIN(phi[1]);
     const staubli_tx2_60_real cg = STAUBLI_TX2_60_COS(phi[2]), sg = STAUBLI_TX2_60_SIN(phi[2]);
+    if (!staubli_tx2_60_finite(phi, 3)) {
+        return staubli_tx2_60_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1142,6 +1184,7 @@ void staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_6
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int staubli_tx2_60_rot_to_rpy(const staubli_tx2_60_real R[9], staubli_tx2_60_real rpy[3], staubli_tx2_60_real rpy_alt[3])
@@ -1158,11 +1201,14 @@ int staubli_tx2_60_rot_to_rpy(const staubli_tx2_60_real R[9], staubli_tx2_60_rea
     return degenerate;
 }
 
-void staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_real R[9])
+int staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_real R[9])
 {
     const staubli_tx2_60_real cr = STAUBLI_TX2_60_COS(rpy[0]), sr = STAUBLI_TX2_60_SIN(rpy[0]);
     const staubli_tx2_60_real cp = STAUBLI_TX2_60_COS(rpy[1]), sp = STAUBLI_TX2_60_SIN(rpy[1]);
     const staubli_tx2_60_real cy = STAUBLI_TX2_60_COS(rpy[2]), sy = STAUBLI_TX2_60_SIN(rpy[2]);
+    if (!staubli_tx2_60_finite(rpy, 3)) {
+        return staubli_tx2_60_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1173,6 +1219,7 @@ void staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2_60_real axis[3], staubli_tx2_60_real *theta)
@@ -1180,10 +1227,13 @@ int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     staubli_tx2_60_real quat[4], n;
-    staubli_tx2_60_rot_to_quat(R, quat);
+    if (staubli_tx2_60_rot_to_quat(R, quat) != 0) {
+        *theta = (staubli_tx2_60_real)NAN;
+        return staubli_tx2_60_nonfinite(axis, 3);
+    }
     n = STAUBLI_TX2_60_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * STAUBLI_TX2_60_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1195,7 +1245,7 @@ int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2
     return 0;
 }
 
-void staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli_tx2_60_real theta, staubli_tx2_60_real R[9])
+int staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli_tx2_60_real theta, staubli_tx2_60_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const staubli_tx2_60_real n = STAUBLI_TX2_60_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1203,6 +1253,9 @@ void staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli
     const staubli_tx2_60_real c = n > 0 ? STAUBLI_TX2_60_COS(theta) : 1, s = n > 0 ? STAUBLI_TX2_60_SIN(theta) : 0;
     const staubli_tx2_60_real v = 1 - c;
     const staubli_tx2_60_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!staubli_tx2_60_finite(axis, 3) || !staubli_tx2_60_finite(&theta, 1)) {
+        return staubli_tx2_60_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1212,6 +1265,7 @@ void staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void staubli_tx2_60_pose_of(const staubli_tx2_60_real T[16], staubli_tx2_60_real p[3], staubli_tx2_60_real R[9])
@@ -1230,12 +1284,16 @@ void staubli_tx2_60_fk_quat(const staubli_tx2_60_real q[6], staubli_tx2_60_real 
     staubli_tx2_60_real T[16], R[9];
     staubli_tx2_60_fk(q, T);
     staubli_tx2_60_pose_of(T, p, R);
-    staubli_tx2_60_rot_to_quat(R, quat);
+    (void)staubli_tx2_60_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int staubli_tx2_60_fk_euler(const staubli_tx2_60_real q[6], staubli_tx2_60_real p[3], staubli_tx2_60_real phi[3])
 {
     staubli_tx2_60_real T[16], R[9], phi_alt[3];
+    if (!staubli_tx2_60_finite(q, 6)) {
+        (void)staubli_tx2_60_nonfinite(p, 3);
+        return staubli_tx2_60_nonfinite(phi, 3);
+    }
     staubli_tx2_60_fk(q, T);
     staubli_tx2_60_pose_of(T, p, R);
     return staubli_tx2_60_rot_to_euler(R, phi, phi_alt);
@@ -1323,6 +1381,18 @@ static void staubli_tx2_60_gram_rows(const staubli_tx2_60_real J[36], unsigned r
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int staubli_tx2_60_finite_rows(const staubli_tx2_60_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1352,7 +1422,7 @@ static int staubli_tx2_60_finish(staubli_tx2_60_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(STAUBLI_TX2_60_FABS(qdot[j]) <= STAUBLI_TX2_60_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(STAUBLI_TX2_60_FABS(qdot[j]) <= STAUBLI_TX2_60_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1365,6 +1435,9 @@ static int staubli_tx2_60_finish(staubli_tx2_60_real qdot[6], int status)
 int staubli_tx2_60_dls(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real damping, staubli_tx2_60_real qdot[6])
 {
     staubli_tx2_60_real J[36];
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(v, 6) || !staubli_tx2_60_finite(&damping, 1)) {
+        return staubli_tx2_60_nonfinite(qdot, 6);
+    }
     staubli_tx2_60_jacobian(q, J);
     return staubli_tx2_60_finish(qdot, staubli_tx2_60_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1375,6 +1448,10 @@ int staubli_tx2_60_dls_task(const staubli_tx2_60_real q[6], const staubli_tx2_60
 {
     staubli_tx2_60_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite_rows(v, rows) || (W && !staubli_tx2_60_finite(W, 36)) ||
+        !staubli_tx2_60_finite(&damping, 1)) {
+        return staubli_tx2_60_nonfinite(qdot, 6);
+    }
     staubli_tx2_60_jacobian(q, J);
     if (!W) {
         return staubli_tx2_60_finish(qdot, staubli_tx2_60_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1400,6 +1477,9 @@ int staubli_tx2_60_dls_priority(const staubli_tx2_60_real q[6], const staubli_tx
     staubli_tx2_60_real J[36], u[6], qdot2[6];
     const staubli_tx2_60_real d2 = damping * damping;
     int i, j, status;
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite_rows(v, rows1 | rows2) || !staubli_tx2_60_finite(&damping, 1)) {
+        return staubli_tx2_60_nonfinite(qdot, 6);
+    }
     staubli_tx2_60_jacobian(q, J);
     status = staubli_tx2_60_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1421,7 +1501,12 @@ int staubli_tx2_60_dls_priority(const staubli_tx2_60_real q[6], const staubli_tx
 staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], staubli_tx2_60_real sigma, staubli_tx2_60_real eps, staubli_tx2_60_real w_min, staubli_tx2_60_real W[36])
 {
     staubli_tx2_60_real J[36], u[3], norm, w = 1;
+    const staubli_tx2_60_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(given, 3)) {
+        (void)staubli_tx2_60_nonfinite(W, 36);
+        return (staubli_tx2_60_real)NAN;
+    }
     staubli_tx2_60_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1435,8 +1520,6 @@ staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], 
     if (sigma < eps) {                      /* eq. 19.106 */
         const staubli_tx2_60_real r = sigma / eps;
         w = 1 - (1 - w_min) * STAUBLI_TX2_60_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1465,6 +1548,9 @@ staubli_tx2_60_real staubli_tx2_60_sigma_min(const staubli_tx2_60_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     staubli_tx2_60_real G[36], smallest;
     int sweep, i, j, r;
+    if (!staubli_tx2_60_finite(q, 6)) {
+        return (staubli_tx2_60_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     staubli_tx2_60_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         staubli_tx2_60_real off = 0, diag = 0;
@@ -1530,6 +1616,9 @@ staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real 
     staubli_tx2_60_real w2[6], norm2 = 0, dot = 0;
     const staubli_tx2_60_real d2 = damping * damping;
     int i;
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(&damping, 1)) {
+        return (staubli_tx2_60_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     staubli_tx2_60_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1588,20 +1677,20 @@ staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real 
 int staubli_tx2_60_dls_variable(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real eps, staubli_tx2_60_real damping_max, staubli_tx2_60_real qdot[6], staubli_tx2_60_real *damping)
 {
     const staubli_tx2_60_real sigma = staubli_tx2_60_sigma_min(q);
+    const staubli_tx2_60_real given[2] = { eps, damping_max };
     staubli_tx2_60_real d = 0;
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(v, 6) || !staubli_tx2_60_finite(given, 2)) {
+        if (damping) {
+            *damping = (staubli_tx2_60_real)NAN;
+        }
+        return staubli_tx2_60_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const staubli_tx2_60_real r = sigma / eps;
         d = damping_max * STAUBLI_TX2_60_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return staubli_tx2_60_dls(q, v, d, qdot);
 }
@@ -1648,8 +1737,11 @@ static void staubli_tx2_60_rotation_of(const staubli_tx2_60_real T[16], staubli_
 int staubli_tx2_60_orientation_error_euler(const staubli_tx2_60_real Rd[9], const staubli_tx2_60_real Re[9], staubli_tx2_60_real e[3])
 {
     staubli_tx2_60_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = staubli_tx2_60_rot_to_euler(Rd, pd, alt) | staubli_tx2_60_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!staubli_tx2_60_finite(Rd, 9) || !staubli_tx2_60_finite(Re, 9)) {
+        return staubli_tx2_60_nonfinite(e, 3);
+    }
+    singular = staubli_tx2_60_rot_to_euler(Rd, pd, alt) | staubli_tx2_60_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = staubli_tx2_60_wrap(pd[i] - pe[i]);
     }
@@ -1660,6 +1752,9 @@ int staubli_tx2_60_orientation_error_euler_alt(const staubli_tx2_60_real Rd[9], 
 {
     staubli_tx2_60_real M[9], alt[3];
     int i, j;
+    if (!staubli_tx2_60_finite(Rd, 9) || !staubli_tx2_60_finite(Re, 9)) {
+        return staubli_tx2_60_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1700,8 +1795,8 @@ void staubli_tx2_60_orientation_error_axis_angle(const staubli_tx2_60_real Rd[9]
 void staubli_tx2_60_orientation_error_quat(const staubli_tx2_60_real Rd[9], const staubli_tx2_60_real Re[9], staubli_tx2_60_real e[3])
 {
     staubli_tx2_60_real qd[4], qe[4];
-    staubli_tx2_60_rot_to_quat(Rd, qd);
-    staubli_tx2_60_rot_to_quat(Re, qe);
+    (void)staubli_tx2_60_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)staubli_tx2_60_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     staubli_tx2_60_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1755,7 +1850,7 @@ static void staubli_tx2_60_euler_t_inverse(const staubli_tx2_60_real phi[3], con
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int staubli_tx2_60_resolved_twist(const staubli_tx2_60_real Td[16], const staubli_tx2_60_real Te[16], const staubli_tx2_60_real vd[6],
                                    staubli_tx2_60_real Kp, staubli_tx2_60_real Ko, int orient_error, staubli_tx2_60_real v[6])
@@ -1770,19 +1865,19 @@ static int staubli_tx2_60_resolved_twist(const staubli_tx2_60_real Td[16], const
     switch (orient_error) {
     case STAUBLI_TX2_60_ORIENT_EULER:
         if (staubli_tx2_60_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        staubli_tx2_60_rot_to_euler(Rd, phi, alt);
+        (void)staubli_tx2_60_rot_to_euler(Rd, phi, alt);
         staubli_tx2_60_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        staubli_tx2_60_rot_to_euler(Re, phi, alt);
+        (void)staubli_tx2_60_rot_to_euler(Re, phi, alt);
         staubli_tx2_60_euler_t(phi, x, v + 3);
         return 0;
     case STAUBLI_TX2_60_ORIENT_EULER_ALT:
         if (staubli_tx2_60_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1797,7 +1892,7 @@ static int staubli_tx2_60_resolved_twist(const staubli_tx2_60_real Td[16], const
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return staubli_tx2_60_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return staubli_tx2_60_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case STAUBLI_TX2_60_ORIENT_QUAT:
         staubli_tx2_60_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1814,6 +1909,11 @@ int staubli_tx2_60_clik_step(const staubli_tx2_60_real q[6], const staubli_tx2_6
     staubli_tx2_60_real Te[16], J[36], v[6], qdot[6];
     staubli_tx2_60_real det;
     int i, j, status;
+    const staubli_tx2_60_real gains[4] = { Kp, Ko, dt, damping };
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(Td, 16) || !staubli_tx2_60_finite(vd, 6) ||
+        !staubli_tx2_60_finite(gains, 4)) {
+        return staubli_tx2_60_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1839,7 +1939,7 @@ int staubli_tx2_60_clik_step(const staubli_tx2_60_real q[6], const staubli_tx2_6
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(STAUBLI_TX2_60_FABS(q_next[j]) <= STAUBLI_TX2_60_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -1953,24 +2053,17 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
     staubli_tx2_60_ik_options o;
     staubli_tx2_60_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     staubli_tx2_60_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         staubli_tx2_60_ik_options_default(&o);
     }
+    if (!staubli_tx2_60_finite(T, 16) || (q0 && !staubli_tx2_60_finite(q0, 6))) {
+        return staubli_tx2_60_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(STAUBLI_TX2_60_FABS(T[i]) <= STAUBLI_TX2_60_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(STAUBLI_TX2_60_FABS(q0[j]) <= STAUBLI_TX2_60_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2054,6 +2147,10 @@ int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_t
 {
     staubli_tx2_60_real J[36], u[6];
     int i, j, status;
+    if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(v, 6) || !staubli_tx2_60_finite(&damping, 1) ||
+        !staubli_tx2_60_finite(qdot0, 6)) {
+        return staubli_tx2_60_nonfinite(qdot, 6);
+    }
     staubli_tx2_60_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2123,6 +2220,9 @@ int staubli_tx2_60_manipulability_gradient(const staubli_tx2_60_real q[6], staub
 {
     staubli_tx2_60_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!staubli_tx2_60_finite(q, 6)) {
+        return staubli_tx2_60_nonfinite(g, 6);
+    }
     staubli_tx2_60_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2377,6 +2477,9 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
     const staubli_tx2_60_real tol = STAUBLI_TX2_60_IK_EPS * STAUBLI_TX2_60_IK_SCALE, tol2 = tol * STAUBLI_TX2_60_IK_SCALE;  /* length, length^2 */
     staubli_tx2_60_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
     int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
+    if (!staubli_tx2_60_finite(T, 16)) {
+        return staubli_tx2_60_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2529,7 +2632,11 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
 int staubli_tx2_60_ik_nearest(const staubli_tx2_60_real T[16], const staubli_tx2_60_real q_ref[6], staubli_tx2_60_real q[6])
 {
     staubli_tx2_60_real sols[48], best = 0;
-    int flags[8], n = staubli_tx2_60_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!staubli_tx2_60_finite(T, 16) || !staubli_tx2_60_finite(q_ref, 6)) {
+        return staubli_tx2_60_nonfinite(q, 6);
+    }
+    n = staubli_tx2_60_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             staubli_tx2_60_real dist = 0;

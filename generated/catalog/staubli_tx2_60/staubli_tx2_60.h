@@ -26,6 +26,13 @@ typedef double staubli_tx2_60_real;
 
 #define STAUBLI_TX2_60_NDOF 6
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns STAUBLI_TX2_60_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define STAUBLI_TX2_60_NONFINITE (-2)
+
 /* Define STAUBLI_TX2_60_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * staubli_tx2_60_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * STAUBLI_TX2_60_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -150,22 +157,25 @@ void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_
  * Reference point and frame as staubli_tx2_60_jacobian.
  * q: in, joint positions; Ja: out, 6x6 row-major, Ja[6*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < STAUBLI_TX2_60_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * STAUBLI_TX2_60_NONFINITE (Ja NaN) for a non-finite q.
  */
 int staubli_tx2_60_jacobian_analytical(const staubli_tx2_60_real q[6], staubli_tx2_60_real Ja[36]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or STAUBLI_TX2_60_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_real quat[4]);
+int staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_60_real R[9]);
+int staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_60_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -178,7 +188,7 @@ void staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_6
 int staubli_tx2_60_rot_to_euler(const staubli_tx2_60_real R[9], staubli_tx2_60_real phi[3], staubli_tx2_60_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_60_real R[9]);
+int staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_60_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -192,7 +202,7 @@ void staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_6
 int staubli_tx2_60_rot_to_rpy(const staubli_tx2_60_real R[9], staubli_tx2_60_real rpy[3], staubli_tx2_60_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_real R[9]);
+int staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -203,7 +213,7 @@ void staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_
 int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2_60_real axis[3], staubli_tx2_60_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli_tx2_60_real theta, staubli_tx2_60_real R[9]);
+int staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli_tx2_60_real theta, staubli_tx2_60_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -214,7 +224,8 @@ void staubli_tx2_60_fk_quat(const staubli_tx2_60_real q[6], staubli_tx2_60_real 
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see staubli_tx2_60_rot_to_euler), else 0.
+ * representation singularity (see staubli_tx2_60_rot_to_euler), STAUBLI_TX2_60_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int staubli_tx2_60_fk_euler(const staubli_tx2_60_real q[6], staubli_tx2_60_real p[3], staubli_tx2_60_real phi[3]);
 
@@ -228,7 +239,7 @@ int staubli_tx2_60_fk_euler(const staubli_tx2_60_real q[6], staubli_tx2_60_real 
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); STAUBLI_TX2_60_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int staubli_tx2_60_dls(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real damping, staubli_tx2_60_real qdot[6]);
 
@@ -248,7 +259,8 @@ int staubli_tx2_60_dls(const staubli_tx2_60_real q[6], const staubli_tx2_60_real
  * rows = STAUBLI_TX2_60_ROWS_ALL and W = NULL is staubli_tx2_60_dls. v: 6, as staubli_tx2_60_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 6. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); STAUBLI_TX2_60_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int staubli_tx2_60_dls_task(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], unsigned rows, const staubli_tx2_60_real *W, staubli_tx2_60_real damping, staubli_tx2_60_real qdot[6]);
 
@@ -270,7 +282,7 @@ int staubli_tx2_60_dls_priority(const staubli_tx2_60_real q[6], const staubli_tx
  * the chapter's R4 diag(w, 1, 1) R4^T), w = 1 where sigma >= eps, else
  * 1 - (1 - w_min) sqrt(1 - (sigma / eps)^2). sigma: the smallest singular value
  * (staubli_tx2_60_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
- * NaN in, NaN out.
+ * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
 staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], staubli_tx2_60_real sigma, staubli_tx2_60_real eps, staubli_tx2_60_real w_min, staubli_tx2_60_real W[36]);
 
@@ -301,21 +313,24 @@ void staubli_tx2_60_sigma_state_init(staubli_tx2_60_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real q[6], staubli_tx2_60_real damping, staubli_tx2_60_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (staubli_tx2_60_sigma_min);
  * qdot as staubli_tx2_60_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as staubli_tx2_60_dls.
+ * Returns 0, or -1 as staubli_tx2_60_dls; STAUBLI_TX2_60_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int staubli_tx2_60_dls_variable(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real eps, staubli_tx2_60_real damping_max, staubli_tx2_60_real qdot[6], staubli_tx2_60_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return STAUBLI_TX2_60_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -366,9 +381,10 @@ void staubli_tx2_60_orientation_error_quat(const staubli_tx2_60_real Rd[9], cons
  * damping: the DLS damping factor (used by STAUBLI_TX2_60_INVERSE_DLS only); rows:
  * STAUBLI_TX2_60_ROWS_ALL for the whole pose, STAUBLI_TX2_60_ROWS_POSITION for the position only.
  * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; STAUBLI_TX2_60_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int staubli_tx2_60_clik_step(const staubli_tx2_60_real q[6], const staubli_tx2_60_real Td[16], const staubli_tx2_60_real vd[6], staubli_tx2_60_real Kp, staubli_tx2_60_real Ko, staubli_tx2_60_real dt, int inverse, staubli_tx2_60_real damping, int orient_error, unsigned rows, staubli_tx2_60_real q_next[6]);
 
@@ -412,8 +428,8 @@ void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options);
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); STAUBLI_TX2_60_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2_60_real *q0, const staubli_tx2_60_ik_options *options, staubli_tx2_60_real q[6]);
 
@@ -423,7 +439,8 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
  * J^# the DLS inverse of staubli_tx2_60_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (6), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * staubli_tx2_60_dls (qdot zero).
+ * staubli_tx2_60_dls (qdot zero); STAUBLI_TX2_60_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real damping, const staubli_tx2_60_real qdot0[6], staubli_tx2_60_real qdot[6]);
 
@@ -433,7 +450,8 @@ int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_t
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); STAUBLI_TX2_60_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int staubli_tx2_60_manipulability_gradient(const staubli_tx2_60_real q[6], staubli_tx2_60_real g[6]);
 
@@ -477,7 +495,8 @@ void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const stau
  *    (a revolute angle in (-pi, pi] where that is within its limits, else the turn
  *    q + 2 pi k within them nearest 0; _IK_OUTSIDE_LIMITS where no turn is within);
  *    flags: out, one sum of STAUBLI_TX2_60_IK_* bits per solution.
- * Returns the number of solutions, 0 when the pose is out of reach. No heap.
+ * Returns the number of solutions, 0 when the pose is out of reach;
+ * STAUBLI_TX2_60_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8]);
 
@@ -486,7 +505,8 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach.
+ * q: out. Returns its flags, or -1 if out of reach; STAUBLI_TX2_60_NONFINITE (q NaN) where
+ * T or q_ref is not finite.
  */
 int staubli_tx2_60_ik_nearest(const staubli_tx2_60_real T[16], const staubli_tx2_60_real q_ref[6], staubli_tx2_60_real q[6]);
 

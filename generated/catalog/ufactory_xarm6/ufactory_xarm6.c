@@ -71,6 +71,29 @@
 #endif
 #define UFACTORY_XARM6_TWO_PI UFACTORY_XARM6_R(6.283185307179586)
 
+/* The non-finite policy (see ufactory_xarm6.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int ufactory_xarm6_finite(const ufactory_xarm6_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int ufactory_xarm6_nonfinite(ufactory_xarm6_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (ufactory_xarm6_real)NAN;
+    }
+    return UFACTORY_XARM6_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void ufactory_xarm6_sincos_libm(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c)
 {
@@ -1062,12 +1085,16 @@ void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < UFACTORY_XARM6_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * UFACTORY_XARM6_NONFINITE (Ja NaN) for a non-finite q. */
 int ufactory_xarm6_jacobian_analytical(const ufactory_xarm6_real q[6], ufactory_xarm6_real Ja[36])
 {
     ufactory_xarm6_real T[16];
     ufactory_xarm6_real cb, sa, ca, sb;
     int k;
+    if (!ufactory_xarm6_finite(q, 6)) {
+        return ufactory_xarm6_nonfinite(Ja, 36);
+    }
     ufactory_xarm6_fk(q, T);
     ufactory_xarm6_jacobian(q, Ja);
     cb = UFACTORY_XARM6_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1104,7 +1131,7 @@ static ufactory_xarm6_real ufactory_xarm6_wrap(ufactory_xarm6_real x)
     return x;
 }
 
-void ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_real quat[4])
+int ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1113,6 +1140,9 @@ void ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_r
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const ufactory_xarm6_real tr = R[0] + R[4] + R[8];
     ufactory_xarm6_real w, x, y, z, f;
+    if (!ufactory_xarm6_finite(R, 9)) {
+        return ufactory_xarm6_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = UFACTORY_XARM6_R(0.5) * UFACTORY_XARM6_SQRT(1 + tr);
         f = UFACTORY_XARM6_R(0.25) / w;
@@ -1148,14 +1178,18 @@ void ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_r
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm6_real R[9])
+int ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm6_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const ufactory_xarm6_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const ufactory_xarm6_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!ufactory_xarm6_finite(quat, 4)) {
+        return ufactory_xarm6_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1165,6 +1199,7 @@ void ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int ufactory_xarm6_rot_to_euler(const ufactory_xarm6_real R[9], ufactory_xarm6_real phi[3], ufactory_xarm6_real phi_alt[3])
@@ -1172,6 +1207,10 @@ int ufactory_xarm6_rot_to_euler(const ufactory_xarm6_real R[9], ufactory_xarm6_r
     const ufactory_xarm6_real cb = UFACTORY_XARM6_SQRT(R[0] * R[0] + R[1] * R[1]);
     const ufactory_xarm6_real beta = UFACTORY_XARM6_ATAN2(R[2], cb);
     ufactory_xarm6_real alpha, gamma, e;
+    if (!ufactory_xarm6_finite(R, 9)) {
+        (void)ufactory_xarm6_nonfinite(phi_alt, 3);
+        return ufactory_xarm6_nonfinite(phi, 3);
+    }
     if (cb < UFACTORY_XARM6_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1205,11 +1244,14 @@ int ufactory_xarm6_rot_to_euler(const ufactory_xarm6_real R[9], ufactory_xarm6_r
     return 0;
 }
 
-void ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm6_real R[9])
+int ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm6_real R[9])
 {
     const ufactory_xarm6_real ca = UFACTORY_XARM6_COS(phi[0]), sa = UFACTORY_XARM6_SIN(phi[0]);
     const ufactory_xarm6_real cb = UFACTORY_XARM6_COS(phi[1]), sb = UFACTORY_XARM6_SIN(phi[1]);
     const ufactory_xarm6_real cg = UFACTORY_XARM6_COS(phi[2]), sg = UFACTORY_XARM6_SIN(phi[2]);
+    if (!ufactory_xarm6_finite(phi, 3)) {
+        return ufactory_xarm6_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1220,6 +1262,7 @@ void ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int ufactory_xarm6_rot_to_rpy(const ufactory_xarm6_real R[9], ufactory_xarm6_real rpy[3], ufactory_xarm6_real rpy_alt[3])
@@ -1236,11 +1279,14 @@ int ufactory_xarm6_rot_to_rpy(const ufactory_xarm6_real R[9], ufactory_xarm6_rea
     return degenerate;
 }
 
-void ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_real R[9])
+int ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_real R[9])
 {
     const ufactory_xarm6_real cr = UFACTORY_XARM6_COS(rpy[0]), sr = UFACTORY_XARM6_SIN(rpy[0]);
     const ufactory_xarm6_real cp = UFACTORY_XARM6_COS(rpy[1]), sp = UFACTORY_XARM6_SIN(rpy[1]);
     const ufactory_xarm6_real cy = UFACTORY_XARM6_COS(rpy[2]), sy = UFACTORY_XARM6_SIN(rpy[2]);
+    if (!ufactory_xarm6_finite(rpy, 3)) {
+        return ufactory_xarm6_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1251,6 +1297,7 @@ void ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xarm6_real axis[3], ufactory_xarm6_real *theta)
@@ -1258,10 +1305,13 @@ int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xa
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     ufactory_xarm6_real quat[4], n;
-    ufactory_xarm6_rot_to_quat(R, quat);
+    if (ufactory_xarm6_rot_to_quat(R, quat) != 0) {
+        *theta = (ufactory_xarm6_real)NAN;
+        return ufactory_xarm6_nonfinite(axis, 3);
+    }
     n = UFACTORY_XARM6_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UFACTORY_XARM6_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1273,7 +1323,7 @@ int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xa
     return 0;
 }
 
-void ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactory_xarm6_real theta, ufactory_xarm6_real R[9])
+int ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactory_xarm6_real theta, ufactory_xarm6_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const ufactory_xarm6_real n = UFACTORY_XARM6_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1281,6 +1331,9 @@ void ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactor
     const ufactory_xarm6_real c = n > 0 ? UFACTORY_XARM6_COS(theta) : 1, s = n > 0 ? UFACTORY_XARM6_SIN(theta) : 0;
     const ufactory_xarm6_real v = 1 - c;
     const ufactory_xarm6_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!ufactory_xarm6_finite(axis, 3) || !ufactory_xarm6_finite(&theta, 1)) {
+        return ufactory_xarm6_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1290,6 +1343,7 @@ void ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactor
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void ufactory_xarm6_pose_of(const ufactory_xarm6_real T[16], ufactory_xarm6_real p[3], ufactory_xarm6_real R[9])
@@ -1308,12 +1362,16 @@ void ufactory_xarm6_fk_quat(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
     ufactory_xarm6_real T[16], R[9];
     ufactory_xarm6_fk(q, T);
     ufactory_xarm6_pose_of(T, p, R);
-    ufactory_xarm6_rot_to_quat(R, quat);
+    (void)ufactory_xarm6_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real p[3], ufactory_xarm6_real phi[3])
 {
     ufactory_xarm6_real T[16], R[9], phi_alt[3];
+    if (!ufactory_xarm6_finite(q, 6)) {
+        (void)ufactory_xarm6_nonfinite(p, 3);
+        return ufactory_xarm6_nonfinite(phi, 3);
+    }
     ufactory_xarm6_fk(q, T);
     ufactory_xarm6_pose_of(T, p, R);
     return ufactory_xarm6_rot_to_euler(R, phi, phi_alt);
@@ -1401,6 +1459,18 @@ static void ufactory_xarm6_gram_rows(const ufactory_xarm6_real J[36], unsigned r
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int ufactory_xarm6_finite_rows(const ufactory_xarm6_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1430,7 +1500,7 @@ static int ufactory_xarm6_finish(ufactory_xarm6_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(UFACTORY_XARM6_FABS(qdot[j]) <= UFACTORY_XARM6_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(UFACTORY_XARM6_FABS(qdot[j]) <= UFACTORY_XARM6_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1443,6 +1513,9 @@ static int ufactory_xarm6_finish(ufactory_xarm6_real qdot[6], int status)
 int ufactory_xarm6_dls(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real damping, ufactory_xarm6_real qdot[6])
 {
     ufactory_xarm6_real J[36];
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite(v, 6) || !ufactory_xarm6_finite(&damping, 1)) {
+        return ufactory_xarm6_nonfinite(qdot, 6);
+    }
     ufactory_xarm6_jacobian(q, J);
     return ufactory_xarm6_finish(qdot, ufactory_xarm6_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1453,6 +1526,10 @@ int ufactory_xarm6_dls_task(const ufactory_xarm6_real q[6], const ufactory_xarm6
 {
     ufactory_xarm6_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite_rows(v, rows) || (W && !ufactory_xarm6_finite(W, 36)) ||
+        !ufactory_xarm6_finite(&damping, 1)) {
+        return ufactory_xarm6_nonfinite(qdot, 6);
+    }
     ufactory_xarm6_jacobian(q, J);
     if (!W) {
         return ufactory_xarm6_finish(qdot, ufactory_xarm6_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1478,6 +1555,9 @@ int ufactory_xarm6_dls_priority(const ufactory_xarm6_real q[6], const ufactory_x
     ufactory_xarm6_real J[36], u[6], qdot2[6];
     const ufactory_xarm6_real d2 = damping * damping;
     int i, j, status;
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite_rows(v, rows1 | rows2) || !ufactory_xarm6_finite(&damping, 1)) {
+        return ufactory_xarm6_nonfinite(qdot, 6);
+    }
     ufactory_xarm6_jacobian(q, J);
     status = ufactory_xarm6_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1512,6 +1592,9 @@ ufactory_xarm6_real ufactory_xarm6_sigma_min(const ufactory_xarm6_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     ufactory_xarm6_real G[36], smallest;
     int sweep, i, j, r;
+    if (!ufactory_xarm6_finite(q, 6)) {
+        return (ufactory_xarm6_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     ufactory_xarm6_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         ufactory_xarm6_real off = 0, diag = 0;
@@ -1577,6 +1660,9 @@ ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real 
     ufactory_xarm6_real w2[6], norm2 = 0, dot = 0;
     const ufactory_xarm6_real d2 = damping * damping;
     int i;
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite(&damping, 1)) {
+        return (ufactory_xarm6_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     ufactory_xarm6_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1635,20 +1721,20 @@ ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real 
 int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real eps, ufactory_xarm6_real damping_max, ufactory_xarm6_real qdot[6], ufactory_xarm6_real *damping)
 {
     const ufactory_xarm6_real sigma = ufactory_xarm6_sigma_min(q);
+    const ufactory_xarm6_real given[2] = { eps, damping_max };
     ufactory_xarm6_real d = 0;
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite(v, 6) || !ufactory_xarm6_finite(given, 2)) {
+        if (damping) {
+            *damping = (ufactory_xarm6_real)NAN;
+        }
+        return ufactory_xarm6_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const ufactory_xarm6_real r = sigma / eps;
         d = damping_max * UFACTORY_XARM6_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return ufactory_xarm6_dls(q, v, d, qdot);
 }
@@ -1695,8 +1781,11 @@ static void ufactory_xarm6_rotation_of(const ufactory_xarm6_real T[16], ufactory
 int ufactory_xarm6_orientation_error_euler(const ufactory_xarm6_real Rd[9], const ufactory_xarm6_real Re[9], ufactory_xarm6_real e[3])
 {
     ufactory_xarm6_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = ufactory_xarm6_rot_to_euler(Rd, pd, alt) | ufactory_xarm6_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!ufactory_xarm6_finite(Rd, 9) || !ufactory_xarm6_finite(Re, 9)) {
+        return ufactory_xarm6_nonfinite(e, 3);
+    }
+    singular = ufactory_xarm6_rot_to_euler(Rd, pd, alt) | ufactory_xarm6_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = ufactory_xarm6_wrap(pd[i] - pe[i]);
     }
@@ -1707,6 +1796,9 @@ int ufactory_xarm6_orientation_error_euler_alt(const ufactory_xarm6_real Rd[9], 
 {
     ufactory_xarm6_real M[9], alt[3];
     int i, j;
+    if (!ufactory_xarm6_finite(Rd, 9) || !ufactory_xarm6_finite(Re, 9)) {
+        return ufactory_xarm6_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1747,8 +1839,8 @@ void ufactory_xarm6_orientation_error_axis_angle(const ufactory_xarm6_real Rd[9]
 void ufactory_xarm6_orientation_error_quat(const ufactory_xarm6_real Rd[9], const ufactory_xarm6_real Re[9], ufactory_xarm6_real e[3])
 {
     ufactory_xarm6_real qd[4], qe[4];
-    ufactory_xarm6_rot_to_quat(Rd, qd);
-    ufactory_xarm6_rot_to_quat(Re, qe);
+    (void)ufactory_xarm6_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)ufactory_xarm6_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     ufactory_xarm6_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1802,7 +1894,7 @@ static void ufactory_xarm6_euler_t_inverse(const ufactory_xarm6_real phi[3], con
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int ufactory_xarm6_resolved_twist(const ufactory_xarm6_real Td[16], const ufactory_xarm6_real Te[16], const ufactory_xarm6_real vd[6],
                                    ufactory_xarm6_real Kp, ufactory_xarm6_real Ko, int orient_error, ufactory_xarm6_real v[6])
@@ -1817,19 +1909,19 @@ static int ufactory_xarm6_resolved_twist(const ufactory_xarm6_real Td[16], const
     switch (orient_error) {
     case UFACTORY_XARM6_ORIENT_EULER:
         if (ufactory_xarm6_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        ufactory_xarm6_rot_to_euler(Rd, phi, alt);
+        (void)ufactory_xarm6_rot_to_euler(Rd, phi, alt);
         ufactory_xarm6_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        ufactory_xarm6_rot_to_euler(Re, phi, alt);
+        (void)ufactory_xarm6_rot_to_euler(Re, phi, alt);
         ufactory_xarm6_euler_t(phi, x, v + 3);
         return 0;
     case UFACTORY_XARM6_ORIENT_EULER_ALT:
         if (ufactory_xarm6_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1844,7 +1936,7 @@ static int ufactory_xarm6_resolved_twist(const ufactory_xarm6_real Td[16], const
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return ufactory_xarm6_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return ufactory_xarm6_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case UFACTORY_XARM6_ORIENT_QUAT:
         ufactory_xarm6_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1861,6 +1953,11 @@ int ufactory_xarm6_clik_step(const ufactory_xarm6_real q[6], const ufactory_xarm
     ufactory_xarm6_real Te[16], J[36], v[6], qdot[6];
     ufactory_xarm6_real det;
     int i, j, status;
+    const ufactory_xarm6_real gains[4] = { Kp, Ko, dt, damping };
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite(Td, 16) || !ufactory_xarm6_finite(vd, 6) ||
+        !ufactory_xarm6_finite(gains, 4)) {
+        return ufactory_xarm6_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1886,7 +1983,7 @@ int ufactory_xarm6_clik_step(const ufactory_xarm6_real q[6], const ufactory_xarm
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(UFACTORY_XARM6_FABS(q_next[j]) <= UFACTORY_XARM6_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2000,24 +2097,17 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
     ufactory_xarm6_ik_options o;
     ufactory_xarm6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ufactory_xarm6_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         ufactory_xarm6_ik_options_default(&o);
     }
+    if (!ufactory_xarm6_finite(T, 16) || (q0 && !ufactory_xarm6_finite(q0, 6))) {
+        return ufactory_xarm6_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(UFACTORY_XARM6_FABS(T[i]) <= UFACTORY_XARM6_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(UFACTORY_XARM6_FABS(q0[j]) <= UFACTORY_XARM6_REAL_MAX)) {
-            return -2;
-        }
     }
     for (start = 0; start < first + o.max_starts; ++start) {
 if (q0 && start == first) {
@@ -2094,6 +2184,10 @@ int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_
 {
     ufactory_xarm6_real J[36], u[6];
     int i, j, status;
+    if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite(v, 6) || !ufactory_xarm6_finite(&damping, 1) ||
+        !ufactory_xarm6_finite(qdot0, 6)) {
+        return ufactory_xarm6_nonfinite(qdot, 6);
+    }
     ufactory_xarm6_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2163,6 +2257,9 @@ int ufactory_xarm6_manipulability_gradient(const ufactory_xarm6_real q[6], ufact
 {
     ufactory_xarm6_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!ufactory_xarm6_finite(q, 6)) {
+        return ufactory_xarm6_nonfinite(g, 6);
+    }
     ufactory_xarm6_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;

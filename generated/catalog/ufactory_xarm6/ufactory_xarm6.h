@@ -26,6 +26,13 @@ typedef double ufactory_xarm6_real;
 
 #define UFACTORY_XARM6_NDOF 6
 
+/* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
+ * returns UFACTORY_XARM6_NONFINITE for any non-finite entry of any input and sets every
+ * real output to NaN; any other function sets each output that depends on such an
+ * entry to NaN or +-inf, never to a finite number. Holds unless compiled with
+ * -ffinite-math-only (-ffast-math), which assumes there is no NaN to test for. */
+#define UFACTORY_XARM6_NONFINITE (-2)
+
 /* Define UFACTORY_XARM6_FAST_SINCOS to replace libm's sin/cos of the joint angles by
  * ufactory_xarm6_fast_sincos, a polynomial routine for |x| <= 1e5 (see the .c), and
  * UFACTORY_XARM6_FAST_ATAN2 to replace every atan2 (the closed-form IK's angles, the
@@ -148,22 +155,25 @@ void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory
  * Reference point and frame as ufactory_xarm6_jacobian.
  * q: in, joint positions; Ja: out, 6x6 row-major, Ja[6*r + c].
  * Returns 0, or 1 at a representation singularity (|cos beta| < UFACTORY_XARM6_EULER_EPS,
- * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J.
+ * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
+ * UFACTORY_XARM6_NONFINITE (Ja NaN) for a non-finite q.
  */
 int ufactory_xarm6_jacobian_analytical(const ufactory_xarm6_real q[6], ufactory_xarm6_real Ja[36]);
 
 /*
  * Orientation (section 19.2). R: 3x3 rotation, row-major, R[3*r + c].
+ * Every conversion returns 0, or UFACTORY_XARM6_NONFINITE (outputs NaN) where an input
+ * entry is NaN or infinite; the other return values are stated with each.
  * quat: unit quaternion (eta, eps_x, eps_y, eps_z) = (cos(theta/2), sin(theta/2) r),
  * scalar first, eta >= 0 (eq. 19.13-19.14).
  * phi: XYZ Euler angles (alpha, beta, gamma), R = Rx(alpha) Ry(beta) Rz(gamma) (eq. 19.18).
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
-void ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_real quat[4]);
+int ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
-void ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm6_real R[9]);
+int ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm6_real R[9]);
 
 /*
  * XYZ Euler angles of R: phi with beta in [-pi/2, pi/2] (eq. 19.19) and phi_alt with
@@ -176,7 +186,7 @@ void ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm
 int ufactory_xarm6_rot_to_euler(const ufactory_xarm6_real R[9], ufactory_xarm6_real phi[3], ufactory_xarm6_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
-void ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm6_real R[9]);
+int ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm6_real R[9]);
 
 /*
  * Roll, pitch and yaw of R in URDF's convention, rpy = (roll, pitch, yaw) with
@@ -190,7 +200,7 @@ void ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm
 int ufactory_xarm6_rot_to_rpy(const ufactory_xarm6_real R[9], ufactory_xarm6_real rpy[3], ufactory_xarm6_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
-void ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_real R[9]);
+int ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_real R[9]);
 
 /*
  * Angle and axis of R (eq. 19.11-19.12): *theta in [0, pi], axis a unit vector.
@@ -201,7 +211,7 @@ void ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_
 int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xarm6_real axis[3], ufactory_xarm6_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
-void ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactory_xarm6_real theta, ufactory_xarm6_real R[9]);
+int ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactory_xarm6_real theta, ufactory_xarm6_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
@@ -212,7 +222,8 @@ void ufactory_xarm6_fk_quat(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
 /*
  * End-effector pose as position and XYZ Euler angles: p = bpe (m, base frame),
  * phi of bRe with beta in [-pi/2, pi/2] (eq. 19.19). Returns 1 at the
- * representation singularity (see ufactory_xarm6_rot_to_euler), else 0.
+ * representation singularity (see ufactory_xarm6_rot_to_euler), UFACTORY_XARM6_NONFINITE
+ * (p and phi NaN) for a non-finite q, else 0.
  */
 int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real p[3], ufactory_xarm6_real phi[3]);
 
@@ -226,7 +237,7 @@ int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
  * The 6x6 system is solved by a fixed-size Cholesky factorisation, no heap.
  * qdot: out, 6 joint velocities (rad/s, m/s), zero on failure.
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
- * singularity) or an input is not finite.
+ * singularity); UFACTORY_XARM6_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
 int ufactory_xarm6_dls(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real damping, ufactory_xarm6_real qdot[6]);
 
@@ -246,7 +257,8 @@ int ufactory_xarm6_dls(const ufactory_xarm6_real q[6], const ufactory_xarm6_real
  * rows = UFACTORY_XARM6_ROWS_ALL and W = NULL is ufactory_xarm6_dls. v: 6, as ufactory_xarm6_dls (base
  * frame, at e); the rows outside `rows` are not read. qdot: out, 6. Returns 0, or
  * -1 (qdot zero) where the system is not positive definite (damping 0 with the
- * chosen rows of Jw dependent) or an input is not finite.
+ * chosen rows of Jw dependent); UFACTORY_XARM6_NONFINITE (qdot NaN) where q, v's chosen
+ * rows, W or damping is not finite.
  */
 int ufactory_xarm6_dls_task(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], unsigned rows, const ufactory_xarm6_real *W, ufactory_xarm6_real damping, ufactory_xarm6_real qdot[6]);
 
@@ -288,21 +300,24 @@ void ufactory_xarm6_sigma_state_init(ufactory_xarm6_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
- * is not positive definite or an input is not finite (the state is then kept). */
+ * is not positive definite, NaN where q or damping is not finite; the state is then
+ * kept, so one bad sample spoils no later estimate. */
 ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real q[6], ufactory_xarm6_real damping, ufactory_xarm6_sigma_state *state);
 
 /*
  * DLS with the variable damping of eq. 19.92: damping^2 = 0 where sigma_min >= eps,
  * else (1 - (sigma_min / eps)^2) damping_max^2, sigma_min exact (ufactory_xarm6_sigma_min);
  * qdot as ufactory_xarm6_dls at that damping, written to *damping (if not NULL).
- * Returns 0, or -1 as ufactory_xarm6_dls.
+ * Returns 0, or -1 as ufactory_xarm6_dls; UFACTORY_XARM6_NONFINITE (qdot and *damping NaN)
+ * where q, v, eps or damping_max is not finite.
  */
 int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real eps, ufactory_xarm6_real damping_max, ufactory_xarm6_real qdot[6], ufactory_xarm6_real *damping);
 
 /*
  * Orientation errors (section 19.7, eq. 19.124-19.150) between a desired rotation
  * Rd and the current Re (both 3x3 row-major, base frame). Each is zero exactly
- * when Rd = Re.
+ * when Rd = Re. Those returning int return UFACTORY_XARM6_NONFINITE (e NaN) where Rd or
+ * Re has a NaN or infinite entry; the others give NaN there.
  */
 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
@@ -353,9 +368,10 @@ void ufactory_xarm6_orientation_error_quat(const ufactory_xarm6_real Rd[9], cons
  * damping: the DLS damping factor (used by UFACTORY_XARM6_INVERSE_DLS only); rows:
  * UFACTORY_XARM6_ROWS_ALL for the whole pose, UFACTORY_XARM6_ROWS_POSITION for the position only.
  * q_next: out, 6 joint positions. Returns 0; -1 where the inverse fails
- * (pinv at a singularity) or an input is not finite; -2 where the orientation error
- * is singular (T(phi) at |beta| = pi/2, or L singular at |theta_de| = pi/2); q_next
- * is then q.
+ * (pinv at a singularity, or an overflow) or orient_error or inverse is unknown, and
+ * -3 where the orientation error is singular (T(phi) at |beta| = pi/2, or L singular
+ * at |theta_de| = pi/2): q_next is then q; UFACTORY_XARM6_NONFINITE (q_next NaN) where
+ * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
 int ufactory_xarm6_clik_step(const ufactory_xarm6_real q[6], const ufactory_xarm6_real Td[16], const ufactory_xarm6_real vd[6], ufactory_xarm6_real Kp, ufactory_xarm6_real Ko, ufactory_xarm6_real dt, int inverse, ufactory_xarm6_real damping, int orient_error, unsigned rows, ufactory_xarm6_real q_next[6]);
 
@@ -398,8 +414,8 @@ void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options);
  * q: out, 6 joint positions (rad, m); revolute joints without limits
  * wrapped into (-pi, pi]. Returns the iterations used (over every start, >= 0) when
  * the chosen rows of the error are within the tolerances; -1 when no start
- * converged (q then holds the best one found); -2 when T or q0 is not finite (q is
- * then zero).
+ * converged (q then holds the best one found); UFACTORY_XARM6_NONFINITE (-2) when T or
+ * q0 is not finite (q is then NaN).
  */
 int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *options, ufactory_xarm6_real q[6]);
 
@@ -409,7 +425,8 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
  * J^# the DLS inverse of ufactory_xarm6_dls: the pseudo-inverse at damping = 0, where
  * I - J^+ J projects qdot0 onto the null space of J). qdot0 (6), e.g.
  * alpha (dw/dq)^T of one of the objectives below (eq. 19.81). Returns 0, or -1 as
- * ufactory_xarm6_dls (qdot zero).
+ * ufactory_xarm6_dls (qdot zero); UFACTORY_XARM6_NONFINITE (qdot NaN) where q, v, damping or
+ * qdot0 is not finite.
  */
 int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real damping, const ufactory_xarm6_real qdot0[6], ufactory_xarm6_real qdot[6]);
 
@@ -419,7 +436,8 @@ int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_
  * (base frame, at e): for joint axes a_i (revolute: the angular column, prismatic:
  * the linear one), k < i revolute: d a_i = a_k x a_i, d Jv_i = a_k x Jv_i; k >= i:
  * d Jv_i = a_i x Jv_k (revolute i). Returns 0, or -1 (g zero) where w = 0 (the
- * gradient of a root of 0 is not defined) or q is not finite.
+ * gradient of a root of 0 is not defined); UFACTORY_XARM6_NONFINITE (g NaN) where q is
+ * not finite.
  */
 int ufactory_xarm6_manipulability_gradient(const ufactory_xarm6_real q[6], ufactory_xarm6_real g[6]);
 

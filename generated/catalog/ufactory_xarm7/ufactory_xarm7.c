@@ -77,6 +77,29 @@
 #endif
 #define UFACTORY_XARM7_TWO_PI UFACTORY_XARM7_R(6.283185307179586)
 
+/* The non-finite policy (see ufactory_xarm7.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int ufactory_xarm7_finite(const ufactory_xarm7_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int ufactory_xarm7_nonfinite(ufactory_xarm7_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (ufactory_xarm7_real)NAN;
+    }
+    return UFACTORY_XARM7_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void ufactory_xarm7_sincos_libm(ufactory_xarm7_real x, ufactory_xarm7_real *s, ufactory_xarm7_real *c)
 {
@@ -196,11 +219,14 @@ ufactory_xarm7_real ufactory_xarm7_fast_atan2(ufactory_xarm7_real y, ufactory_xa
 #endif
 
 /* Determinant of an n x n matrix (row-major, overwritten) by Gaussian elimination
- * with partial pivoting; 0 where a column has no pivot. */
+ * with partial pivoting; 0 where a column has no pivot, NaN for a non-finite a. */
 static ufactory_xarm7_real ufactory_xarm7_lu_det(ufactory_xarm7_real *a, int n)
 {
     ufactory_xarm7_real det = 1;
     int i, j, k;
+    if (!ufactory_xarm7_finite(a, n * n)) {
+        return (ufactory_xarm7_real)NAN;    /* else a NaN row could hide behind a zero pivot */
+    }
     for (k = 0; k < n; ++k) {
         int pivot = k;
         for (i = k + 1; i < n; ++i) {
@@ -1326,19 +1352,23 @@ ufactory_xarm7_real ufactory_xarm7_manipulability(const ufactory_xarm7_real q[7]
     G[34] = t57;
     G[35] = t34*t34 + t51*t6 + t52 + t53 + 1;
     const ufactory_xarm7_real det = ufactory_xarm7_lu_det(G, 6);
-    return det > 0 ? UFACTORY_XARM7_SQRT(det) : 0;     /* rounding near 0 */
+    return det < 0 ? 0 : UFACTORY_XARM7_SQRT(det);     /* rounding near 0; NaN stays NaN */
 }
 
 /* Analytical Jacobian for XYZ Euler angles (eq. 19.67-19.69): x_dot = Ja q_dot
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < UFACTORY_XARM7_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * UFACTORY_XARM7_NONFINITE (Ja NaN) for a non-finite q. */
 int ufactory_xarm7_jacobian_analytical(const ufactory_xarm7_real q[7], ufactory_xarm7_real Ja[42])
 {
     ufactory_xarm7_real T[16];
     ufactory_xarm7_real cb, sa, ca, sb;
     int k;
+    if (!ufactory_xarm7_finite(q, 7)) {
+        return ufactory_xarm7_nonfinite(Ja, 42);
+    }
     ufactory_xarm7_fk(q, T);
     ufactory_xarm7_jacobian(q, Ja);
     cb = UFACTORY_XARM7_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1375,7 +1405,7 @@ static ufactory_xarm7_real ufactory_xarm7_wrap(ufactory_xarm7_real x)
     return x;
 }
 
-void ufactory_xarm7_rot_to_quat(const ufactory_xarm7_real R[9], ufactory_xarm7_real quat[4])
+int ufactory_xarm7_rot_to_quat(const ufactory_xarm7_real R[9], ufactory_xarm7_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1384,6 +1414,9 @@ void ufactory_xarm7_rot_to_quat(const ufactory_xarm7_real R[9], ufactory_xarm7_r
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const ufactory_xarm7_real tr = R[0] + R[4] + R[8];
     ufactory_xarm7_real w, x, y, z, f;
+    if (!ufactory_xarm7_finite(R, 9)) {
+        return ufactory_xarm7_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = UFACTORY_XARM7_R(0.5) * UFACTORY_XARM7_SQRT(1 + tr);
         f = UFACTORY_XARM7_R(0.25) / w;
@@ -1419,14 +1452,18 @@ void ufactory_xarm7_rot_to_quat(const ufactory_xarm7_real R[9], ufactory_xarm7_r
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void ufactory_xarm7_quat_to_rot(const ufactory_xarm7_real quat[4], ufactory_xarm7_real R[9])
+int ufactory_xarm7_quat_to_rot(const ufactory_xarm7_real quat[4], ufactory_xarm7_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const ufactory_xarm7_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const ufactory_xarm7_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!ufactory_xarm7_finite(quat, 4)) {
+        return ufactory_xarm7_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1436,6 +1473,7 @@ void ufactory_xarm7_quat_to_rot(const ufactory_xarm7_real quat[4], ufactory_xarm
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int ufactory_xarm7_rot_to_euler(const ufactory_xarm7_real R[9], ufactory_xarm7_real phi[3], ufactory_xarm7_real phi_alt[3])
@@ -1443,6 +1481,10 @@ int ufactory_xarm7_rot_to_euler(const ufactory_xarm7_real R[9], ufactory_xarm7_r
     const ufactory_xarm7_real cb = UFACTORY_XARM7_SQRT(R[0] * R[0] + R[1] * R[1]);
     const ufactory_xarm7_real beta = UFACTORY_XARM7_ATAN2(R[2], cb);
     ufactory_xarm7_real alpha, gamma, e;
+    if (!ufactory_xarm7_finite(R, 9)) {
+        (void)ufactory_xarm7_nonfinite(phi_alt, 3);
+        return ufactory_xarm7_nonfinite(phi, 3);
+    }
     if (cb < UFACTORY_XARM7_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1476,11 +1518,14 @@ int ufactory_xarm7_rot_to_euler(const ufactory_xarm7_real R[9], ufactory_xarm7_r
     return 0;
 }
 
-void ufactory_xarm7_euler_to_rot(const ufactory_xarm7_real phi[3], ufactory_xarm7_real R[9])
+int ufactory_xarm7_euler_to_rot(const ufactory_xarm7_real phi[3], ufactory_xarm7_real R[9])
 {
     const ufactory_xarm7_real ca = UFACTORY_XARM7_COS(phi[0]), sa = UFACTORY_XARM7_SIN(phi[0]);
     const ufactory_xarm7_real cb = UFACTORY_XARM7_COS(phi[1]), sb = UFACTORY_XARM7_SIN(phi[1]);
     const ufactory_xarm7_real cg = UFACTORY_XARM7_COS(phi[2]), sg = UFACTORY_XARM7_SIN(phi[2]);
+    if (!ufactory_xarm7_finite(phi, 3)) {
+        return ufactory_xarm7_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1491,6 +1536,7 @@ void ufactory_xarm7_euler_to_rot(const ufactory_xarm7_real phi[3], ufactory_xarm
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int ufactory_xarm7_rot_to_rpy(const ufactory_xarm7_real R[9], ufactory_xarm7_real rpy[3], ufactory_xarm7_real rpy_alt[3])
@@ -1507,11 +1553,14 @@ int ufactory_xarm7_rot_to_rpy(const ufactory_xarm7_real R[9], ufactory_xarm7_rea
     return degenerate;
 }
 
-void ufactory_xarm7_rpy_to_rot(const ufactory_xarm7_real rpy[3], ufactory_xarm7_real R[9])
+int ufactory_xarm7_rpy_to_rot(const ufactory_xarm7_real rpy[3], ufactory_xarm7_real R[9])
 {
     const ufactory_xarm7_real cr = UFACTORY_XARM7_COS(rpy[0]), sr = UFACTORY_XARM7_SIN(rpy[0]);
     const ufactory_xarm7_real cp = UFACTORY_XARM7_COS(rpy[1]), sp = UFACTORY_XARM7_SIN(rpy[1]);
     const ufactory_xarm7_real cy = UFACTORY_XARM7_COS(rpy[2]), sy = UFACTORY_XARM7_SIN(rpy[2]);
+    if (!ufactory_xarm7_finite(rpy, 3)) {
+        return ufactory_xarm7_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1522,6 +1571,7 @@ void ufactory_xarm7_rpy_to_rot(const ufactory_xarm7_real rpy[3], ufactory_xarm7_
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int ufactory_xarm7_rot_to_axis_angle(const ufactory_xarm7_real R[9], ufactory_xarm7_real axis[3], ufactory_xarm7_real *theta)
@@ -1529,10 +1579,13 @@ int ufactory_xarm7_rot_to_axis_angle(const ufactory_xarm7_real R[9], ufactory_xa
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     ufactory_xarm7_real quat[4], n;
-    ufactory_xarm7_rot_to_quat(R, quat);
+    if (ufactory_xarm7_rot_to_quat(R, quat) != 0) {
+        *theta = (ufactory_xarm7_real)NAN;
+        return ufactory_xarm7_nonfinite(axis, 3);
+    }
     n = UFACTORY_XARM7_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * UFACTORY_XARM7_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1544,7 +1597,7 @@ int ufactory_xarm7_rot_to_axis_angle(const ufactory_xarm7_real R[9], ufactory_xa
     return 0;
 }
 
-void ufactory_xarm7_axis_angle_to_rot(const ufactory_xarm7_real axis[3], ufactory_xarm7_real theta, ufactory_xarm7_real R[9])
+int ufactory_xarm7_axis_angle_to_rot(const ufactory_xarm7_real axis[3], ufactory_xarm7_real theta, ufactory_xarm7_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const ufactory_xarm7_real n = UFACTORY_XARM7_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1552,6 +1605,9 @@ void ufactory_xarm7_axis_angle_to_rot(const ufactory_xarm7_real axis[3], ufactor
     const ufactory_xarm7_real c = n > 0 ? UFACTORY_XARM7_COS(theta) : 1, s = n > 0 ? UFACTORY_XARM7_SIN(theta) : 0;
     const ufactory_xarm7_real v = 1 - c;
     const ufactory_xarm7_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!ufactory_xarm7_finite(axis, 3) || !ufactory_xarm7_finite(&theta, 1)) {
+        return ufactory_xarm7_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1561,6 +1617,7 @@ void ufactory_xarm7_axis_angle_to_rot(const ufactory_xarm7_real axis[3], ufactor
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void ufactory_xarm7_pose_of(const ufactory_xarm7_real T[16], ufactory_xarm7_real p[3], ufactory_xarm7_real R[9])
@@ -1579,12 +1636,16 @@ void ufactory_xarm7_fk_quat(const ufactory_xarm7_real q[7], ufactory_xarm7_real 
     ufactory_xarm7_real T[16], R[9];
     ufactory_xarm7_fk(q, T);
     ufactory_xarm7_pose_of(T, p, R);
-    ufactory_xarm7_rot_to_quat(R, quat);
+    (void)ufactory_xarm7_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int ufactory_xarm7_fk_euler(const ufactory_xarm7_real q[7], ufactory_xarm7_real p[3], ufactory_xarm7_real phi[3])
 {
     ufactory_xarm7_real T[16], R[9], phi_alt[3];
+    if (!ufactory_xarm7_finite(q, 7)) {
+        (void)ufactory_xarm7_nonfinite(p, 3);
+        return ufactory_xarm7_nonfinite(phi, 3);
+    }
     ufactory_xarm7_fk(q, T);
     ufactory_xarm7_pose_of(T, p, R);
     return ufactory_xarm7_rot_to_euler(R, phi, phi_alt);
@@ -1672,6 +1733,18 @@ static void ufactory_xarm7_gram_rows(const ufactory_xarm7_real J[42], unsigned r
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int ufactory_xarm7_finite_rows(const ufactory_xarm7_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1701,7 +1774,7 @@ static int ufactory_xarm7_finish(ufactory_xarm7_real qdot[7], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 7; ++j) {
-        if (!(UFACTORY_XARM7_FABS(qdot[j]) <= UFACTORY_XARM7_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(UFACTORY_XARM7_FABS(qdot[j]) <= UFACTORY_XARM7_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1714,6 +1787,9 @@ static int ufactory_xarm7_finish(ufactory_xarm7_real qdot[7], int status)
 int ufactory_xarm7_dls(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real damping, ufactory_xarm7_real qdot[7])
 {
     ufactory_xarm7_real J[42];
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite(v, 6) || !ufactory_xarm7_finite(&damping, 1)) {
+        return ufactory_xarm7_nonfinite(qdot, 7);
+    }
     ufactory_xarm7_jacobian(q, J);
     return ufactory_xarm7_finish(qdot, ufactory_xarm7_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1724,6 +1800,10 @@ int ufactory_xarm7_dls_task(const ufactory_xarm7_real q[7], const ufactory_xarm7
 {
     ufactory_xarm7_real J[42], Jw[42], vw[6];
     int i, j, r;
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite_rows(v, rows) || (W && !ufactory_xarm7_finite(W, 36)) ||
+        !ufactory_xarm7_finite(&damping, 1)) {
+        return ufactory_xarm7_nonfinite(qdot, 7);
+    }
     ufactory_xarm7_jacobian(q, J);
     if (!W) {
         return ufactory_xarm7_finish(qdot, ufactory_xarm7_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1749,6 +1829,9 @@ int ufactory_xarm7_dls_priority(const ufactory_xarm7_real q[7], const ufactory_x
     ufactory_xarm7_real J[42], u[6], qdot2[7];
     const ufactory_xarm7_real d2 = damping * damping;
     int i, j, status;
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite_rows(v, rows1 | rows2) || !ufactory_xarm7_finite(&damping, 1)) {
+        return ufactory_xarm7_nonfinite(qdot, 7);
+    }
     ufactory_xarm7_jacobian(q, J);
     status = ufactory_xarm7_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1783,6 +1866,9 @@ ufactory_xarm7_real ufactory_xarm7_sigma_min(const ufactory_xarm7_real q[7])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     ufactory_xarm7_real G[36], smallest;
     int sweep, i, j, r;
+    if (!ufactory_xarm7_finite(q, 7)) {
+        return (ufactory_xarm7_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     ufactory_xarm7_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         ufactory_xarm7_real off = 0, diag = 0;
@@ -1848,6 +1934,9 @@ ufactory_xarm7_real ufactory_xarm7_sigma_min_estimate(const ufactory_xarm7_real 
     ufactory_xarm7_real w2[6], norm2 = 0, dot = 0;
     const ufactory_xarm7_real d2 = damping * damping;
     int i;
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite(&damping, 1)) {
+        return (ufactory_xarm7_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     ufactory_xarm7_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1906,20 +1995,20 @@ ufactory_xarm7_real ufactory_xarm7_sigma_min_estimate(const ufactory_xarm7_real 
 int ufactory_xarm7_dls_variable(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real eps, ufactory_xarm7_real damping_max, ufactory_xarm7_real qdot[7], ufactory_xarm7_real *damping)
 {
     const ufactory_xarm7_real sigma = ufactory_xarm7_sigma_min(q);
+    const ufactory_xarm7_real given[2] = { eps, damping_max };
     ufactory_xarm7_real d = 0;
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite(v, 6) || !ufactory_xarm7_finite(given, 2)) {
+        if (damping) {
+            *damping = (ufactory_xarm7_real)NAN;
+        }
+        return ufactory_xarm7_nonfinite(qdot, 7);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const ufactory_xarm7_real r = sigma / eps;
         d = damping_max * UFACTORY_XARM7_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 7; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return ufactory_xarm7_dls(q, v, d, qdot);
 }
@@ -1966,8 +2055,11 @@ static void ufactory_xarm7_rotation_of(const ufactory_xarm7_real T[16], ufactory
 int ufactory_xarm7_orientation_error_euler(const ufactory_xarm7_real Rd[9], const ufactory_xarm7_real Re[9], ufactory_xarm7_real e[3])
 {
     ufactory_xarm7_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = ufactory_xarm7_rot_to_euler(Rd, pd, alt) | ufactory_xarm7_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!ufactory_xarm7_finite(Rd, 9) || !ufactory_xarm7_finite(Re, 9)) {
+        return ufactory_xarm7_nonfinite(e, 3);
+    }
+    singular = ufactory_xarm7_rot_to_euler(Rd, pd, alt) | ufactory_xarm7_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = ufactory_xarm7_wrap(pd[i] - pe[i]);
     }
@@ -1978,6 +2070,9 @@ int ufactory_xarm7_orientation_error_euler_alt(const ufactory_xarm7_real Rd[9], 
 {
     ufactory_xarm7_real M[9], alt[3];
     int i, j;
+    if (!ufactory_xarm7_finite(Rd, 9) || !ufactory_xarm7_finite(Re, 9)) {
+        return ufactory_xarm7_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -2018,8 +2113,8 @@ void ufactory_xarm7_orientation_error_axis_angle(const ufactory_xarm7_real Rd[9]
 void ufactory_xarm7_orientation_error_quat(const ufactory_xarm7_real Rd[9], const ufactory_xarm7_real Re[9], ufactory_xarm7_real e[3])
 {
     ufactory_xarm7_real qd[4], qe[4];
-    ufactory_xarm7_rot_to_quat(Rd, qd);
-    ufactory_xarm7_rot_to_quat(Re, qe);
+    (void)ufactory_xarm7_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)ufactory_xarm7_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     ufactory_xarm7_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -2073,7 +2168,7 @@ static void ufactory_xarm7_euler_t_inverse(const ufactory_xarm7_real phi[3], con
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int ufactory_xarm7_resolved_twist(const ufactory_xarm7_real Td[16], const ufactory_xarm7_real Te[16], const ufactory_xarm7_real vd[6],
                                    ufactory_xarm7_real Kp, ufactory_xarm7_real Ko, int orient_error, ufactory_xarm7_real v[6])
@@ -2088,19 +2183,19 @@ static int ufactory_xarm7_resolved_twist(const ufactory_xarm7_real Td[16], const
     switch (orient_error) {
     case UFACTORY_XARM7_ORIENT_EULER:
         if (ufactory_xarm7_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        ufactory_xarm7_rot_to_euler(Rd, phi, alt);
+        (void)ufactory_xarm7_rot_to_euler(Rd, phi, alt);
         ufactory_xarm7_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        ufactory_xarm7_rot_to_euler(Re, phi, alt);
+        (void)ufactory_xarm7_rot_to_euler(Re, phi, alt);
         ufactory_xarm7_euler_t(phi, x, v + 3);
         return 0;
     case UFACTORY_XARM7_ORIENT_EULER_ALT:
         if (ufactory_xarm7_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -2115,7 +2210,7 @@ static int ufactory_xarm7_resolved_twist(const ufactory_xarm7_real Td[16], const
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return ufactory_xarm7_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return ufactory_xarm7_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case UFACTORY_XARM7_ORIENT_QUAT:
         ufactory_xarm7_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -2131,6 +2226,11 @@ int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm
 {
     ufactory_xarm7_real Te[16], J[42], v[6], qdot[7];
     int i, j, status;
+    const ufactory_xarm7_real gains[4] = { Kp, Ko, dt, damping };
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite(Td, 16) || !ufactory_xarm7_finite(vd, 6) ||
+        !ufactory_xarm7_finite(gains, 4)) {
+        return ufactory_xarm7_nonfinite(q_next, 7);
+    }
     for (j = 0; j < 7; ++j) {
         qdot[j] = 0;
     }
@@ -2156,7 +2256,7 @@ int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm
     for (j = 0; j < 7; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(UFACTORY_XARM7_FABS(q_next[j]) <= UFACTORY_XARM7_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2269,24 +2369,17 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
 {
     ufactory_xarm7_ik_options o;
     ufactory_xarm7_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         ufactory_xarm7_ik_options_default(&o);
     }
+    if (!ufactory_xarm7_finite(T, 16) || (q0 && !ufactory_xarm7_finite(q0, 7))) {
+        return ufactory_xarm7_nonfinite(q, 7);
+    }
     for (j = 0; j < 7; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(UFACTORY_XARM7_FABS(T[i]) <= UFACTORY_XARM7_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 7; ++j) {
-        if (!(UFACTORY_XARM7_FABS(q0[j]) <= UFACTORY_XARM7_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2370,6 +2463,10 @@ int ufactory_xarm7_dls_nullspace(const ufactory_xarm7_real q[7], const ufactory_
 {
     ufactory_xarm7_real J[42], u[6];
     int i, j, status;
+    if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite(v, 6) || !ufactory_xarm7_finite(&damping, 1) ||
+        !ufactory_xarm7_finite(qdot0, 7)) {
+        return ufactory_xarm7_nonfinite(qdot, 7);
+    }
     ufactory_xarm7_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2439,6 +2536,9 @@ int ufactory_xarm7_manipulability_gradient(const ufactory_xarm7_real q[7], ufact
 {
     ufactory_xarm7_real J[42], G[36], P[42], dJ[42], b[6], w = 1;
     int i, j, r;
+    if (!ufactory_xarm7_finite(q, 7)) {
+        return ufactory_xarm7_nonfinite(g, 7);
+    }
     ufactory_xarm7_jacobian(q, J);
     for (j = 0; j < 7; ++j) {
         g[j] = 0;
@@ -2913,13 +3013,20 @@ static int ufactory_xarm7_ik_solve(const ufactory_xarm7_real T[16], const ufacto
 
 int ufactory_xarm7_ik(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_free, ufactory_xarm7_real q[56], int flags[8])
 {
+    if (!ufactory_xarm7_finite(T, 16) || !ufactory_xarm7_finite(&q_free, 1)) {
+        return ufactory_xarm7_nonfinite(q, 56);
+    }
     return ufactory_xarm7_ik_solve_free(T, q_free, 0, q, flags);
 }
 
 int ufactory_xarm7_ik_nearest(const ufactory_xarm7_real T[16], const ufactory_xarm7_real q_ref[7], ufactory_xarm7_real q[7])
 {
     ufactory_xarm7_real sols[56], best = 0;
-    int flags[8], n = ufactory_xarm7_ik_solve(T, q_ref, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!ufactory_xarm7_finite(T, 16) || !ufactory_xarm7_finite(q_ref, 7)) {
+        return ufactory_xarm7_nonfinite(q, 7);
+    }
+    n = ufactory_xarm7_ik_solve(T, q_ref, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             ufactory_xarm7_real dist = 0;

@@ -77,6 +77,29 @@
 #endif
 #define YASKAWA_GP7_TWO_PI YASKAWA_GP7_R(6.283185307179586)
 
+/* The non-finite policy (see yaskawa_gp7.h): 1 if no x[i] is NaN or infinite.
+ * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
+static int yaskawa_gp7_finite(const yaskawa_gp7_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* x[0..n-1] = NaN, and the status for a non-finite input. */
+static int yaskawa_gp7_nonfinite(yaskawa_gp7_real *x, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = (yaskawa_gp7_real)NAN;
+    }
+    return YASKAWA_GP7_NONFINITE;
+}
+
 /* libm's sine and cosine of x: compilers turn the pair into one sincos call */
 static inline void yaskawa_gp7_sincos_libm(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp7_real *c)
 {
@@ -1054,12 +1077,16 @@ void yaskawa_gp7_singularity_factors(const yaskawa_gp7_real q[6], yaskawa_gp7_re
  * with x = [p; alpha beta gamma], bRe = Rx(alpha) Ry(beta) Rz(gamma), the
  * branch beta in (-pi/2, pi/2) of eq. 19.19. Ja = blockdiag(I, T(phi)^-1) J.
  * Returns 0, or 1 at a representation singularity (|cos beta| < YASKAWA_GP7_EULER_EPS),
- * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian. */
+ * where T(phi) cannot be inverted: Ja then holds the geometric Jacobian;
+ * YASKAWA_GP7_NONFINITE (Ja NaN) for a non-finite q. */
 int yaskawa_gp7_jacobian_analytical(const yaskawa_gp7_real q[6], yaskawa_gp7_real Ja[36])
 {
     yaskawa_gp7_real T[16];
     yaskawa_gp7_real cb, sa, ca, sb;
     int k;
+    if (!yaskawa_gp7_finite(q, 6)) {
+        return yaskawa_gp7_nonfinite(Ja, 36);
+    }
     yaskawa_gp7_fk(q, T);
     yaskawa_gp7_jacobian(q, Ja);
     cb = YASKAWA_GP7_SQRT(T[0]*T[0] + T[1]*T[1]);
@@ -1096,7 +1123,7 @@ static yaskawa_gp7_real yaskawa_gp7_wrap(yaskawa_gp7_real x)
     return x;
 }
 
-void yaskawa_gp7_rot_to_quat(const yaskawa_gp7_real R[9], yaskawa_gp7_real quat[4])
+int yaskawa_gp7_rot_to_quat(const yaskawa_gp7_real R[9], yaskawa_gp7_real quat[4])
 {
     /* Shepperd: the largest of 4 eta^2 = 1 + tr R and 4 eps_i^2 = 1 + 2 r_ii - tr R
      * goes under the square root and the rest come from sums and differences of
@@ -1105,6 +1132,9 @@ void yaskawa_gp7_rot_to_quat(const yaskawa_gp7_real R[9], yaskawa_gp7_real quat[
      * r32 - r23 etc., which vanish at theta = pi and leave the signs undefined. */
     const yaskawa_gp7_real tr = R[0] + R[4] + R[8];
     yaskawa_gp7_real w, x, y, z, f;
+    if (!yaskawa_gp7_finite(R, 9)) {
+        return yaskawa_gp7_nonfinite(quat, 4);
+    }
     if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
         w = YASKAWA_GP7_R(0.5) * YASKAWA_GP7_SQRT(1 + tr);
         f = YASKAWA_GP7_R(0.25) / w;
@@ -1140,14 +1170,18 @@ void yaskawa_gp7_rot_to_quat(const yaskawa_gp7_real R[9], yaskawa_gp7_real quat[
     quat[1] = x;
     quat[2] = y;
     quat[3] = z;
+    return 0;
 }
 
-void yaskawa_gp7_quat_to_rot(const yaskawa_gp7_real quat[4], yaskawa_gp7_real R[9])
+int yaskawa_gp7_quat_to_rot(const yaskawa_gp7_real quat[4], yaskawa_gp7_real R[9])
 {
     /* Eq. 19.16 (with +2 eta S(eps); the chapter prints -, see docs/errata.md),
      * divided by |quat|^2 so that any non-zero quaternion gives a rotation. */
     const yaskawa_gp7_real w = quat[0], x = quat[1], y = quat[2], z = quat[3];
     const yaskawa_gp7_real s = 2 / (w * w + x * x + y * y + z * z);
+    if (!yaskawa_gp7_finite(quat, 4)) {
+        return yaskawa_gp7_nonfinite(R, 9);
+    }
     R[0] = s*(-y*y - z*z) + 1;
     R[1] = s*(-w*z + x*y);
     R[2] = s*(w*y + x*z);
@@ -1157,6 +1191,7 @@ void yaskawa_gp7_quat_to_rot(const yaskawa_gp7_real quat[4], yaskawa_gp7_real R[
     R[6] = s*(-w*y + x*z);
     R[7] = s*(w*x + y*z);
     R[8] = s*(-x*x - y*y) + 1;
+    return 0;
 }
 
 int yaskawa_gp7_rot_to_euler(const yaskawa_gp7_real R[9], yaskawa_gp7_real phi[3], yaskawa_gp7_real phi_alt[3])
@@ -1164,6 +1199,10 @@ int yaskawa_gp7_rot_to_euler(const yaskawa_gp7_real R[9], yaskawa_gp7_real phi[3
     const yaskawa_gp7_real cb = YASKAWA_GP7_SQRT(R[0] * R[0] + R[1] * R[1]);
     const yaskawa_gp7_real beta = YASKAWA_GP7_ATAN2(R[2], cb);
     yaskawa_gp7_real alpha, gamma, e;
+    if (!yaskawa_gp7_finite(R, 9)) {
+        (void)yaskawa_gp7_nonfinite(phi_alt, 3);
+        return yaskawa_gp7_nonfinite(phi, 3);
+    }
     if (cb < YASKAWA_GP7_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
@@ -1197,11 +1236,14 @@ int yaskawa_gp7_rot_to_euler(const yaskawa_gp7_real R[9], yaskawa_gp7_real phi[3
     return 0;
 }
 
-void yaskawa_gp7_euler_to_rot(const yaskawa_gp7_real phi[3], yaskawa_gp7_real R[9])
+int yaskawa_gp7_euler_to_rot(const yaskawa_gp7_real phi[3], yaskawa_gp7_real R[9])
 {
     const yaskawa_gp7_real ca = YASKAWA_GP7_COS(phi[0]), sa = YASKAWA_GP7_SIN(phi[0]);
     const yaskawa_gp7_real cb = YASKAWA_GP7_COS(phi[1]), sb = YASKAWA_GP7_SIN(phi[1]);
     const yaskawa_gp7_real cg = YASKAWA_GP7_COS(phi[2]), sg = YASKAWA_GP7_SIN(phi[2]);
+    if (!yaskawa_gp7_finite(phi, 3)) {
+        return yaskawa_gp7_nonfinite(R, 9);
+    }
     /* eq. 19.18 */
     R[0] = cb*cg;
     R[1] = -cb*sg;
@@ -1212,6 +1254,7 @@ void yaskawa_gp7_euler_to_rot(const yaskawa_gp7_real phi[3], yaskawa_gp7_real R[
     R[6] = -ca*cg*sb + sa*sg;
     R[7] = ca*sb*sg + cg*sa;
     R[8] = ca*cb;
+    return 0;
 }
 
 int yaskawa_gp7_rot_to_rpy(const yaskawa_gp7_real R[9], yaskawa_gp7_real rpy[3], yaskawa_gp7_real rpy_alt[3])
@@ -1228,11 +1271,14 @@ int yaskawa_gp7_rot_to_rpy(const yaskawa_gp7_real R[9], yaskawa_gp7_real rpy[3],
     return degenerate;
 }
 
-void yaskawa_gp7_rpy_to_rot(const yaskawa_gp7_real rpy[3], yaskawa_gp7_real R[9])
+int yaskawa_gp7_rpy_to_rot(const yaskawa_gp7_real rpy[3], yaskawa_gp7_real R[9])
 {
     const yaskawa_gp7_real cr = YASKAWA_GP7_COS(rpy[0]), sr = YASKAWA_GP7_SIN(rpy[0]);
     const yaskawa_gp7_real cp = YASKAWA_GP7_COS(rpy[1]), sp = YASKAWA_GP7_SIN(rpy[1]);
     const yaskawa_gp7_real cy = YASKAWA_GP7_COS(rpy[2]), sy = YASKAWA_GP7_SIN(rpy[2]);
+    if (!yaskawa_gp7_finite(rpy, 3)) {
+        return yaskawa_gp7_nonfinite(R, 9);
+    }
     /* Rz(yaw) Ry(pitch) Rx(roll) */
     R[0] = cp*cy;
     R[1] = -cr*sy + cy*sp*sr;
@@ -1243,6 +1289,7 @@ void yaskawa_gp7_rpy_to_rot(const yaskawa_gp7_real rpy[3], yaskawa_gp7_real R[9]
     R[6] = -sp;
     R[7] = cp*sr;
     R[8] = cp*cr;
+    return 0;
 }
 
 int yaskawa_gp7_rot_to_axis_angle(const yaskawa_gp7_real R[9], yaskawa_gp7_real axis[3], yaskawa_gp7_real *theta)
@@ -1250,10 +1297,13 @@ int yaskawa_gp7_rot_to_axis_angle(const yaskawa_gp7_real R[9], yaskawa_gp7_real 
     /* Through the quaternion: theta = 2 atan2(|eps|, eta) in [0, pi] is accurate
      * at both ends, where eq. 19.12's acos and 1 / sin(theta) are not. */
     yaskawa_gp7_real quat[4], n;
-    yaskawa_gp7_rot_to_quat(R, quat);
+    if (yaskawa_gp7_rot_to_quat(R, quat) != 0) {
+        *theta = (yaskawa_gp7_real)NAN;
+        return yaskawa_gp7_nonfinite(axis, 3);
+    }
     n = YASKAWA_GP7_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     *theta = 2 * YASKAWA_GP7_ATAN2(n, quat[0]);
-    if (n <= 0) {       /* n >= 0: exactly 0 (a NaN goes on, to NaN out) */
+    if (n <= 0) {       /* n >= 0: exactly 0 */
         axis[0] = 0;
         axis[1] = 0;
         axis[2] = 1;
@@ -1265,7 +1315,7 @@ int yaskawa_gp7_rot_to_axis_angle(const yaskawa_gp7_real R[9], yaskawa_gp7_real 
     return 0;
 }
 
-void yaskawa_gp7_axis_angle_to_rot(const yaskawa_gp7_real axis[3], yaskawa_gp7_real theta, yaskawa_gp7_real R[9])
+int yaskawa_gp7_axis_angle_to_rot(const yaskawa_gp7_real axis[3], yaskawa_gp7_real theta, yaskawa_gp7_real R[9])
 {
     /* Eq. 19.9 with +s S(r) (the chapter prints -, see docs/errata.md). */
     const yaskawa_gp7_real n = YASKAWA_GP7_SQRT(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
@@ -1273,6 +1323,9 @@ void yaskawa_gp7_axis_angle_to_rot(const yaskawa_gp7_real axis[3], yaskawa_gp7_r
     const yaskawa_gp7_real c = n > 0 ? YASKAWA_GP7_COS(theta) : 1, s = n > 0 ? YASKAWA_GP7_SIN(theta) : 0;
     const yaskawa_gp7_real v = 1 - c;
     const yaskawa_gp7_real x = n > 0 ? axis[0] / n : 0, y = n > 0 ? axis[1] / n : 0, z = n > 0 ? axis[2] / n : 0;
+    if (!yaskawa_gp7_finite(axis, 3) || !yaskawa_gp7_finite(&theta, 1)) {
+        return yaskawa_gp7_nonfinite(R, 9);
+    }
     R[0] = c + v*x*x;
     R[1] = -s*z + v*x*y;
     R[2] = s*y + v*x*z;
@@ -1282,6 +1335,7 @@ void yaskawa_gp7_axis_angle_to_rot(const yaskawa_gp7_real axis[3], yaskawa_gp7_r
     R[6] = -s*y + v*x*z;
     R[7] = s*x + v*y*z;
     R[8] = c + v*z*z;
+    return 0;
 }
 
 static void yaskawa_gp7_pose_of(const yaskawa_gp7_real T[16], yaskawa_gp7_real p[3], yaskawa_gp7_real R[9])
@@ -1300,12 +1354,16 @@ void yaskawa_gp7_fk_quat(const yaskawa_gp7_real q[6], yaskawa_gp7_real p[3], yas
     yaskawa_gp7_real T[16], R[9];
     yaskawa_gp7_fk(q, T);
     yaskawa_gp7_pose_of(T, p, R);
-    yaskawa_gp7_rot_to_quat(R, quat);
+    (void)yaskawa_gp7_rot_to_quat(R, quat);    /* NaN R: NaN quat */
 }
 
 int yaskawa_gp7_fk_euler(const yaskawa_gp7_real q[6], yaskawa_gp7_real p[3], yaskawa_gp7_real phi[3])
 {
     yaskawa_gp7_real T[16], R[9], phi_alt[3];
+    if (!yaskawa_gp7_finite(q, 6)) {
+        (void)yaskawa_gp7_nonfinite(p, 3);
+        return yaskawa_gp7_nonfinite(phi, 3);
+    }
     yaskawa_gp7_fk(q, T);
     yaskawa_gp7_pose_of(T, p, R);
     return yaskawa_gp7_rot_to_euler(R, phi, phi_alt);
@@ -1393,6 +1451,18 @@ static void yaskawa_gp7_gram_rows(const yaskawa_gp7_real J[36], unsigned rows, y
     }
 }
 
+/* 1 if v's entries in the task rows `rows` are finite (the others are not read). */
+static int yaskawa_gp7_finite_rows(const yaskawa_gp7_real v[6], unsigned rows)
+{
+    int i;
+    for (i = 0; i < 6; ++i) {
+        if (((rows >> i) & 1u) && !isfinite(v[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 /* qdot = J^T (J J^T + d2 I)^-1 v on the task rows in `rows`, the others of J and v
  * ignored (eq. 19.86). 0, or -1 where the system is not positive
  * definite (qdot is then not written). */
@@ -1422,7 +1492,7 @@ static int yaskawa_gp7_finish(yaskawa_gp7_real qdot[6], int status)
 {
     int j;
     for (j = 0; status == 0 && j < 6; ++j) {
-        if (!(YASKAWA_GP7_FABS(qdot[j]) <= YASKAWA_GP7_REAL_MAX)) {   /* NaN or inf from the input */
+        if (!(YASKAWA_GP7_FABS(qdot[j]) <= YASKAWA_GP7_REAL_MAX)) {   /* overflow */
             status = -1;
         }
     }
@@ -1435,6 +1505,9 @@ static int yaskawa_gp7_finish(yaskawa_gp7_real qdot[6], int status)
 int yaskawa_gp7_dls(const yaskawa_gp7_real q[6], const yaskawa_gp7_real v[6], yaskawa_gp7_real damping, yaskawa_gp7_real qdot[6])
 {
     yaskawa_gp7_real J[36];
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(v, 6) || !yaskawa_gp7_finite(&damping, 1)) {
+        return yaskawa_gp7_nonfinite(qdot, 6);
+    }
     yaskawa_gp7_jacobian(q, J);
     return yaskawa_gp7_finish(qdot, yaskawa_gp7_dls_solve(J, v, 0x3Fu, damping * damping, qdot));
 }
@@ -1445,6 +1518,10 @@ int yaskawa_gp7_dls_task(const yaskawa_gp7_real q[6], const yaskawa_gp7_real v[6
 {
     yaskawa_gp7_real J[36], Jw[36], vw[6];
     int i, j, r;
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite_rows(v, rows) || (W && !yaskawa_gp7_finite(W, 36)) ||
+        !yaskawa_gp7_finite(&damping, 1)) {
+        return yaskawa_gp7_nonfinite(qdot, 6);
+    }
     yaskawa_gp7_jacobian(q, J);
     if (!W) {
         return yaskawa_gp7_finish(qdot, yaskawa_gp7_dls_solve(J, v, rows, damping * damping, qdot));
@@ -1470,6 +1547,9 @@ int yaskawa_gp7_dls_priority(const yaskawa_gp7_real q[6], const yaskawa_gp7_real
     yaskawa_gp7_real J[36], u[6], qdot2[6];
     const yaskawa_gp7_real d2 = damping * damping;
     int i, j, status;
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite_rows(v, rows1 | rows2) || !yaskawa_gp7_finite(&damping, 1)) {
+        return yaskawa_gp7_nonfinite(qdot, 6);
+    }
     yaskawa_gp7_jacobian(q, J);
     status = yaskawa_gp7_dls_solve(J, v, rows2, d2, qdot2);         /* J2^# v2 */
     if (status == 0) {
@@ -1491,7 +1571,12 @@ int yaskawa_gp7_dls_priority(const yaskawa_gp7_real q[6], const yaskawa_gp7_real
 yaskawa_gp7_real yaskawa_gp7_wrist_weight(const yaskawa_gp7_real q[6], yaskawa_gp7_real sigma, yaskawa_gp7_real eps, yaskawa_gp7_real w_min, yaskawa_gp7_real W[36])
 {
     yaskawa_gp7_real J[36], u[3], norm, w = 1;
+    const yaskawa_gp7_real given[3] = { sigma, eps, w_min };
     int i, j;
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(given, 3)) {
+        (void)yaskawa_gp7_nonfinite(W, 36);
+        return (yaskawa_gp7_real)NAN;
+    }
     yaskawa_gp7_jacobian(q, J);
     /* the angular velocity the wrist cannot give at its singularity: along
      * axis 4 x axis 5 (frame 4's x axis of the chapter's standard DH) */
@@ -1505,8 +1590,6 @@ yaskawa_gp7_real yaskawa_gp7_wrist_weight(const yaskawa_gp7_real q[6], yaskawa_g
     if (sigma < eps) {                      /* eq. 19.106 */
         const yaskawa_gp7_real r = sigma / eps;
         w = 1 - (1 - w_min) * YASKAWA_GP7_SQRT(1 - r * r);
-    } else if (!(sigma >= eps)) {           /* sigma or eps NaN */
-        w = sigma + eps;
     }
     for (i = 0; i < 6; ++i) {               /* eq. 19.105: R4 diag(w, 1, 1) R4^T = I - (1 - w) u u^T */
         for (j = 0; j < 6; ++j) {
@@ -1535,6 +1618,9 @@ yaskawa_gp7_real yaskawa_gp7_sigma_min(const yaskawa_gp7_real q[6])
      * below the rounding of its diagonal: the eigenvalues of G are the sigma_i^2. */
     yaskawa_gp7_real G[36], smallest;
     int sweep, i, j, r;
+    if (!yaskawa_gp7_finite(q, 6)) {
+        return (yaskawa_gp7_real)NAN;     /* a NaN row of G would drop out of the minimum */
+    }
     yaskawa_gp7_gram(q, G);
     for (sweep = 0; sweep < 30; ++sweep) {
         yaskawa_gp7_real off = 0, diag = 0;
@@ -1600,6 +1686,9 @@ yaskawa_gp7_real yaskawa_gp7_sigma_min_estimate(const yaskawa_gp7_real q[6], yas
     yaskawa_gp7_real w2[6], norm2 = 0, dot = 0;
     const yaskawa_gp7_real d2 = damping * damping;
     int i;
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(&damping, 1)) {
+        return (yaskawa_gp7_real)NAN;     /* and the state kept: one bad sample spoils no later one */
+    }
     yaskawa_gp7_gram(q, A);
     for (i = 0; i < 6; ++i) {
         A[7 * i] += d2;
@@ -1658,20 +1747,20 @@ yaskawa_gp7_real yaskawa_gp7_sigma_min_estimate(const yaskawa_gp7_real q[6], yas
 int yaskawa_gp7_dls_variable(const yaskawa_gp7_real q[6], const yaskawa_gp7_real v[6], yaskawa_gp7_real eps, yaskawa_gp7_real damping_max, yaskawa_gp7_real qdot[6], yaskawa_gp7_real *damping)
 {
     const yaskawa_gp7_real sigma = yaskawa_gp7_sigma_min(q);
+    const yaskawa_gp7_real given[2] = { eps, damping_max };
     yaskawa_gp7_real d = 0;
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(v, 6) || !yaskawa_gp7_finite(given, 2)) {
+        if (damping) {
+            *damping = (yaskawa_gp7_real)NAN;
+        }
+        return yaskawa_gp7_nonfinite(qdot, 6);
+    }
     if (sigma < eps) {          /* eq. 19.92 */
         const yaskawa_gp7_real r = sigma / eps;
         d = damping_max * YASKAWA_GP7_SQRT(1 - r * r);
     }
     if (damping) {
         *damping = d;
-    }
-    if (!(sigma >= 0)) {        /* NaN from the input */
-        int j;
-        for (j = 0; j < 6; ++j) {
-            qdot[j] = 0;
-        }
-        return -1;
     }
     return yaskawa_gp7_dls(q, v, d, qdot);
 }
@@ -1718,8 +1807,11 @@ static void yaskawa_gp7_rotation_of(const yaskawa_gp7_real T[16], yaskawa_gp7_re
 int yaskawa_gp7_orientation_error_euler(const yaskawa_gp7_real Rd[9], const yaskawa_gp7_real Re[9], yaskawa_gp7_real e[3])
 {
     yaskawa_gp7_real pd[3], pe[3], alt[3];
-    int i;
-    const int singular = yaskawa_gp7_rot_to_euler(Rd, pd, alt) | yaskawa_gp7_rot_to_euler(Re, pe, alt);
+    int i, singular;
+    if (!yaskawa_gp7_finite(Rd, 9) || !yaskawa_gp7_finite(Re, 9)) {
+        return yaskawa_gp7_nonfinite(e, 3);
+    }
+    singular = yaskawa_gp7_rot_to_euler(Rd, pd, alt) | yaskawa_gp7_rot_to_euler(Re, pe, alt);
     for (i = 0; i < 3; ++i) {
         e[i] = yaskawa_gp7_wrap(pd[i] - pe[i]);
     }
@@ -1730,6 +1822,9 @@ int yaskawa_gp7_orientation_error_euler_alt(const yaskawa_gp7_real Rd[9], const 
 {
     yaskawa_gp7_real M[9], alt[3];
     int i, j;
+    if (!yaskawa_gp7_finite(Rd, 9) || !yaskawa_gp7_finite(Re, 9)) {
+        return yaskawa_gp7_nonfinite(e, 3);
+    }
     for (i = 0; i < 3; ++i) {       /* M = Re^T Rd */
         for (j = 0; j < 3; ++j) {
             M[3 * i + j] = Re[i] * Rd[j] + Re[3 + i] * Rd[3 + j] + Re[6 + i] * Rd[6 + j];
@@ -1770,8 +1865,8 @@ void yaskawa_gp7_orientation_error_axis_angle(const yaskawa_gp7_real Rd[9], cons
 void yaskawa_gp7_orientation_error_quat(const yaskawa_gp7_real Rd[9], const yaskawa_gp7_real Re[9], yaskawa_gp7_real e[3])
 {
     yaskawa_gp7_real qd[4], qe[4];
-    yaskawa_gp7_rot_to_quat(Rd, qd);
-    yaskawa_gp7_rot_to_quat(Re, qe);
+    (void)yaskawa_gp7_rot_to_quat(Rd, qd);     /* NaN where not finite: e NaN */
+    (void)yaskawa_gp7_rot_to_quat(Re, qe);
     /* eta_e eps_d - eta_d eps_e - eps_d x eps_e, of the sign that makes eta_de =
      * eta_e eta_d + eps_e . eps_d >= 0 */
     yaskawa_gp7_real sign = qe[0] * qd[0] + qe[1] * qd[1] + qe[2] * qd[2] + qe[3] * qd[3] < 0 ? -1 : 1;
@@ -1825,7 +1920,7 @@ static void yaskawa_gp7_euler_t_inverse(const yaskawa_gp7_real phi[3], const yas
     x[0] = w[0] - sb * x[2];
 }
 
-/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -2
+/* v = [v_p; v_o], the resolved twist of eq. 19.124-19.147 at the pose Te: 0, -3
  * where the orientation error is singular, -1 for an unknown orient_error. */
 static int yaskawa_gp7_resolved_twist(const yaskawa_gp7_real Td[16], const yaskawa_gp7_real Te[16], const yaskawa_gp7_real vd[6],
                                    yaskawa_gp7_real Kp, yaskawa_gp7_real Ko, int orient_error, yaskawa_gp7_real v[6])
@@ -1840,19 +1935,19 @@ static int yaskawa_gp7_resolved_twist(const yaskawa_gp7_real Td[16], const yaska
     switch (orient_error) {
     case YASKAWA_GP7_ORIENT_EULER:
         if (yaskawa_gp7_orientation_error_euler(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
-        yaskawa_gp7_rot_to_euler(Rd, phi, alt);
+        (void)yaskawa_gp7_rot_to_euler(Rd, phi, alt);
         yaskawa_gp7_euler_t_inverse(phi, vd + 3, x);      /* phi_dot_d */
         for (i = 0; i < 3; ++i) {
             x[i] += Ko * e[i];
         }
-        yaskawa_gp7_rot_to_euler(Re, phi, alt);
+        (void)yaskawa_gp7_rot_to_euler(Re, phi, alt);
         yaskawa_gp7_euler_t(phi, x, v + 3);
         return 0;
     case YASKAWA_GP7_ORIENT_EULER_ALT:
         if (yaskawa_gp7_orientation_error_euler_alt(Rd, Re, e) != 0) {
-            return -2;
+            return -3;
         }
         for (i = 0; i < 3; ++i) {
             x[i] = Ko * e[i];
@@ -1867,7 +1962,7 @@ static int yaskawa_gp7_resolved_twist(const yaskawa_gp7_real Td[16], const yaska
         for (i = 0; i < 3; ++i) {               /* L^T omega_d + Ko e */
             x[i] = L[i] * vd[3] + L[3 + i] * vd[4] + L[6 + i] * vd[5] + Ko * e[i];
         }
-        return yaskawa_gp7_solve3(L, x, v + 3) == 0 ? 0 : -2;
+        return yaskawa_gp7_solve3(L, x, v + 3) == 0 ? 0 : -3;
     case YASKAWA_GP7_ORIENT_QUAT:
         yaskawa_gp7_orientation_error_quat(Rd, Re, e);
         for (i = 0; i < 3; ++i) {
@@ -1884,6 +1979,11 @@ int yaskawa_gp7_clik_step(const yaskawa_gp7_real q[6], const yaskawa_gp7_real Td
     yaskawa_gp7_real Te[16], J[36], v[6], qdot[6];
     yaskawa_gp7_real det;
     int i, j, status;
+    const yaskawa_gp7_real gains[4] = { Kp, Ko, dt, damping };
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(Td, 16) || !yaskawa_gp7_finite(vd, 6) ||
+        !yaskawa_gp7_finite(gains, 4)) {
+        return yaskawa_gp7_nonfinite(q_next, 6);
+    }
     for (j = 0; j < 6; ++j) {
         qdot[j] = 0;
     }
@@ -1909,7 +2009,7 @@ int yaskawa_gp7_clik_step(const yaskawa_gp7_real q[6], const yaskawa_gp7_real Td
     for (j = 0; j < 6; ++j) {
         q_next[j] = q[j] + dt * qdot[j];
         if (status >= 0 && !(YASKAWA_GP7_FABS(q_next[j]) <= YASKAWA_GP7_REAL_MAX)) {
-            status = -1;        /* NaN or inf from the input */
+            status = -1;        /* overflow */
         }
     }
     if (status < 0) {
@@ -2023,24 +2123,17 @@ int yaskawa_gp7_ik_numeric(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
     yaskawa_gp7_ik_options o;
     yaskawa_gp7_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     yaskawa_gp7_real det;
-    int start, first = 0, it, used = 0, i, j, r;
+    int start, first = 0, it, used = 0, j, r;
     if (options) {
         o = *options;
     } else {
         yaskawa_gp7_ik_options_default(&o);
     }
+    if (!yaskawa_gp7_finite(T, 16) || (q0 && !yaskawa_gp7_finite(q0, 6))) {
+        return yaskawa_gp7_nonfinite(q, 6);
+    }
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
-    }
-    for (i = 0; i < 16; ++i) {
-        if (!(YASKAWA_GP7_FABS(T[i]) <= YASKAWA_GP7_REAL_MAX)) {
-            return -2;
-        }
-    }
-    for (j = 0; q0 && j < 6; ++j) {
-        if (!(YASKAWA_GP7_FABS(q0[j]) <= YASKAWA_GP7_REAL_MAX)) {
-            return -2;
-        }
     }
     first = o.closed_form != 0;
     for (start = 0; start < first + o.max_starts; ++start) {
@@ -2124,6 +2217,10 @@ int yaskawa_gp7_dls_nullspace(const yaskawa_gp7_real q[6], const yaskawa_gp7_rea
 {
     yaskawa_gp7_real J[36], u[6];
     int i, j, status;
+    if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(v, 6) || !yaskawa_gp7_finite(&damping, 1) ||
+        !yaskawa_gp7_finite(qdot0, 6)) {
+        return yaskawa_gp7_nonfinite(qdot, 6);
+    }
     yaskawa_gp7_jacobian(q, J);
     for (i = 0; i < 6; ++i) {               /* u = v - J qdot0 */
         u[i] = v[i];
@@ -2193,6 +2290,9 @@ int yaskawa_gp7_manipulability_gradient(const yaskawa_gp7_real q[6], yaskawa_gp7
 {
     yaskawa_gp7_real J[36], G[36], P[36], dJ[36], b[6], w = 1;
     int i, j, r;
+    if (!yaskawa_gp7_finite(q, 6)) {
+        return yaskawa_gp7_nonfinite(g, 6);
+    }
     yaskawa_gp7_jacobian(q, J);
     for (j = 0; j < 6; ++j) {
         g[j] = 0;
@@ -2463,6 +2563,9 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
     int n1, b1, sing1, count = 0, r;
     yaskawa_gp7_real work[16];
     static const yaskawa_gp7_real tt_inv[16] = { YASKAWA_GP7_R(1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(-1.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(0.0), YASKAWA_GP7_R(1.0) };
+    if (!yaskawa_gp7_finite(T, 16)) {
+        return yaskawa_gp7_nonfinite(q, 48);
+    }
     for (r = 0; r < 16; ++r) {
         T06[r] = T[r];
     }
@@ -2613,7 +2716,11 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
 int yaskawa_gp7_ik_nearest(const yaskawa_gp7_real T[16], const yaskawa_gp7_real q_ref[6], yaskawa_gp7_real q[6])
 {
     yaskawa_gp7_real sols[48], best = 0;
-    int flags[8], n = yaskawa_gp7_ik(T, sols, flags), pick = -1, pass, s, j;
+    int flags[8], n, pick = -1, pass, s, j;
+    if (!yaskawa_gp7_finite(T, 16) || !yaskawa_gp7_finite(q_ref, 6)) {
+        return yaskawa_gp7_nonfinite(q, 6);
+    }
+    n = yaskawa_gp7_ik(T, sols, flags);
     for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
         for (s = 0; s < n; ++s) {
             yaskawa_gp7_real dist = 0;
