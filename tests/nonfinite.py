@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from clib import CLibrary
+
 BAD = (math.nan, math.inf, -math.inf)
 # libm's stand-ins keep C99's values at +-inf (atan2(inf, x) = pi/2): NaN only
 LIBM_LIKE = {"fast_atan2"}
@@ -101,9 +103,9 @@ def base_inputs(function: Function, robot, rng) -> dict:
             values[p.name] = (np.eye(6) + 0.1 * np.diag(rng.uniform(size=6))).ravel()
         elif p.name in ("q", "q_ref", "q0", "qdot", "qdot0"):
             values[p.name] = q if p.name.startswith("q") and "dot" not in p.name else rng.normal(size=p.size)
-        elif p.size == 16:
+        elif p.name in ("T", "Td"):
             values[p.name] = T.ravel()
-        elif p.size == 9:
+        elif p.name in ("R", "Rd", "Re"):
             values[p.name] = _rotation(rng).ravel()
         elif p.name in ("quat", "axis"):
             v = rng.normal(size=p.size)
@@ -119,7 +121,7 @@ class Caller:
     """Calls one library's functions with numpy inputs; outputs as float64 arrays."""
 
     def __init__(self, library, prefix: str, real):
-        self.lib = ctypes.CDLL(str(library))
+        self.lib = CLibrary(str(library))
         self.prefix, self.real = prefix, real
         self.ctype = ctypes.c_float if real == np.float32 else ctypes.c_double
 
@@ -262,8 +264,8 @@ def _python_args(function: Function, values: dict, ints: dict, module) -> list:
             v = values[p.name]
             if not np.isscalar(v):
                 v = np.asarray(v, dtype=float)
-                v = v.reshape(4, 4) if v.size == 16 else v.reshape(3, 3) if v.size == 9 else \
-                    v.reshape(6, 6) if p.name == "W" else v
+                shape = {"T": (4, 4), "Td": (4, 4), "R": (3, 3), "Rd": (3, 3), "Re": (3, 3), "W": (6, 6)}
+                v = v.reshape(shape[p.name]) if p.name in shape else v
             args.append(v)
         elif p.role == "int_in":
             choices = {"inverse": module.INVERSES if hasattr(module, "INVERSES") else None,
