@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from clib import CLibrary
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -148,7 +150,7 @@ class CRobot:
     """ctypes access to one robot's emitted C library."""
 
     def __init__(self, library: Path, name: str, ndof: int, real, params=None):
-        self.lib = ctypes.CDLL(str(library))
+        self.lib = CLibrary(str(library))
         self.name, self.ndof, self.real = name, ndof, real
         self.ctype = ctypes.c_float if real == np.float32 else ctypes.c_double
         self.params = params

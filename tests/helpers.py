@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from clib import CLibrary
+
 CXX = shutil.which("g++") or shutil.which("c++")
 CXX_STRICT = ["-std=c++17", "-Wall", "-Wextra", "-Werror", "-pedantic"]
 
@@ -95,7 +97,7 @@ class CIK:
     then ik(T, q_free)."""
 
     def __init__(self, library, robot, ndof, real=np.float64, free=None):
-        self.lib, self.robot, self.n, self.real = ctypes.CDLL(str(library)), robot, ndof, real
+        self.lib, self.robot, self.n, self.real = CLibrary(str(library)), robot, ndof, real
         self.dp = ctypes.POINTER(ctypes.c_float if real == np.float32 else ctypes.c_double)
         self.free = free
         self.scalar = ctypes.c_float if real == np.float32 else ctypes.c_double
@@ -236,7 +238,7 @@ class StructIK:
             shim = (shim.replace("(const double* T, const double* p,", "(const double* T, double q_free, const double* p,")
                     .replace("ik<double>(m, params_of(p))", "ik<double>(m, q_free, params_of(p))"))
         cpp = compile_cpp(built.out / "shim.cpp", shim, [built.out], built.out / "shim.so")
-        self.c, self.cpp = ctypes.CDLL(str(built.library())), ctypes.CDLL(str(cpp))
+        self.c, self.cpp = CLibrary(str(built.library())), CLibrary(str(cpp))
         self.params_type = type("Params", (ctypes.Structure,),
                                 {"_fields_": [(k, ctypes.c_double) for k in self.names]})
 

@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from cpp_differential import tagged
 from dh_reference import Robot
@@ -46,7 +47,7 @@ def test_jacobian_dot_qdot_is_the_derivative_of_j_along_the_motion(path, python_
     a(q, -qdot) = a(q, qdot) (a quadratic form); and the end-effector acceleration
     d/dt (J qdot) along q(t) = q + t qdot + t^2/2 qddot is J qddot + a."""
     robot, module = Robot(path), python_module(path.stem)
-    c = c_function(ctypes.CDLL(str(c_library(path.stem))), path.stem)
+    c = c_function(CLibrary(str(c_library(path.stem))), path.stem)
     size = max(1.0, sum(abs(j["a"]) + abs(j["d"]) for j in robot.joints))
     rng = np.random.default_rng(56)
     for q in robot.random_q(rng, 50):
@@ -68,7 +69,7 @@ def test_jacobian_dot_qdot_is_the_derivative_of_j_along_the_motion(path, python_
 @pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
 def test_jacobian_dot_qdot_propagates_nan(path, python_module, c_library):
     robot, module = Robot(path), python_module(path.stem)
-    c = c_function(ctypes.CDLL(str(c_library(path.stem))), path.stem)
+    c = c_function(CLibrary(str(c_library(path.stem))), path.stem)
     q = np.full(robot.ndof, 0.3)
     bad = q.copy()
     bad[0] = np.nan
@@ -81,7 +82,7 @@ def test_cpp_jacobian_dot_qdot_matches_c(cpp_differential, c_library):
     (q, qdot) per robot (1e-12 of the size)."""
     for p, k, got in tagged(cpp_differential, "jdot", SHIPPED, 10):
         robot = Robot(p)
-        c = c_function(ctypes.CDLL(str(c_library(p.stem))), p.stem)
+        c = c_function(CLibrary(str(c_library(p.stem))), p.stem)
         q = np.array([0.5 * math.sin(0.7 * k + 0.3 * j) for j in range(robot.ndof)])
         qdot = np.array([math.cos(1.1 * k + 0.4 * j) for j in range(robot.ndof)])
         want = c(q, qdot)

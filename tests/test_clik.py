@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from cpp_differential import tagged
 from dh_reference import Robot, rot_x as _rot_x, rot_y as _rot_y, rot_z as _rot_z
@@ -106,7 +107,7 @@ def test_orientation_errors_against_their_definitions(path, python_module, c_lib
     central differences); the Euler error is the wrapped difference of eq. 19.19's angles;
     the alternative one gives Re^T Rd by Rx Ry Rz. C equals Python; all zero at Rd = Re."""
     module = python_module(path.stem)
-    c = COrientation(ctypes.CDLL(str(c_library(path.stem))), path.stem)
+    c = COrientation(CLibrary(str(c_library(path.stem))), path.stem)
     rng = np.random.default_rng(19145)
     rotations = _rotations(rng, 400)
     for Rd, Re in zip(rotations[::2], rotations[1::2]):
@@ -187,7 +188,7 @@ def test_clik_converges_to_a_reachable_pose(path, python_module, c_library):
     and the axis-angle error's norm never increases (eq. 19.144, theta_de < pi/2).
     The C step equals the Python one to 1e-12."""
     robot, module = Robot(path), python_module(path.stem)
-    step = CClik(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    step = CClik(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(19107)
     scale = np.array([0.15 if j["revolute"] else 0.015 for j in robot.joints])
     for trial in range(2):
@@ -226,7 +227,7 @@ def test_clik_step_refuses_bad_input(path, python_module, c_library):
     unknown kind (-1) or a singular orientation error (-3): q_next = q in C, an
     exception in Python."""
     robot, module = Robot(path), python_module(path.stem)
-    step = CClik(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    step = CClik(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     q = robot.random_q(np.random.default_rng(3), 1)[0]
     Td = robot.fk(q)
     bad = Td.copy()
@@ -293,7 +294,7 @@ def test_ik_numeric_10000_poses(path, c_library, record_property):
     NumPy DH product) and lies within the limits; the rest report -1 and their q holds
     a pose no closer than the tolerance. The success rate is recorded."""
     robot = Robot(path)
-    ik = CIk(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    ik = CIk(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(20000 + robot.ndof)
     count = 10_000
     qs, poses = _reachable_poses(robot, rng, count)
@@ -323,7 +324,7 @@ def test_ik_numeric_float(path, c_library):
     """C, float: at 1,000 poses, at least 99% solved, each reproducing T to 1e-4 of the
     robot's reach (float's tolerance 1e-5 plus the rounding of the float FK)."""
     robot = Robot(path)
-    ik = CIk(ctypes.CDLL(str(c_library(path.stem, ("KINEGEN_USE_FLOAT",)))), path.stem, robot.ndof, "float")
+    ik = CIk(CLibrary(str(c_library(path.stem, ("KINEGEN_USE_FLOAT",)))), path.stem, robot.ndof, "float")
     rng = np.random.default_rng(32)
     qs, poses = _reachable_poses(robot, rng, 1000)
     starts = robot.random_q(rng, 1000)
@@ -344,7 +345,7 @@ def test_ik_numeric_python_and_seeds(path, python_module, c_library):
     solutions reproduce T to 1e-10. Non-finite T or q0: status -2 in both; options are
     obeyed (max_starts 1 and max_iterations 0 from a wrong start fails)."""
     robot, module = Robot(path), python_module(path.stem)
-    ik = CIk(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    ik = CIk(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(7)
     qs, poses = _reachable_poses(robot, rng, 40)
     for closed_form in sorted({ik.defaults.closed_form, 0}, reverse=True):
@@ -379,7 +380,7 @@ def test_ik_numeric_closed_form_seed(path, python_module, c_library):
     1e-9 of it, at most 2 iterations, no restart) wherever it is inside the limits, and
     it reproduces T to 1e-10 (the NumPy DH product)."""
     robot, module = Robot(path), python_module(path.stem)
-    ik = CIk(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    ik = CIk(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     has_ik = hasattr(module, "ik_nearest")
     assert ik.defaults.closed_form == int(has_ik)
     if not has_ik:
@@ -466,7 +467,7 @@ def test_cpp_ik_numeric_matches_c(cpp_differential, c_library, tag):
     same = total = 0
     for p, k, row in tagged(cpp_differential, tag, SHIPPED, 20):
         robot = Robot(p)
-        ik = CIk(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
+        ik = CIk(CLibrary(str(c_library(p.stem))), p.stem, robot.ndof)
         options = ik.Options.from_buffer_copy(ik.defaults)
         options.closed_form = options.closed_form if tag == "ik" else 0
         status = int(row[0])

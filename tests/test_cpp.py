@@ -7,7 +7,6 @@ function that takes q is compared with the C library's at random q.
 
 from __future__ import annotations
 
-import ctypes
 import re
 import subprocess
 from pathlib import Path
@@ -15,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from helpers import assert_cpp_matches_c, compile_cpp, cpp_function_library, declarations
 
@@ -25,7 +25,7 @@ def shims(generated, tmp_path_factory):
     robots = {generated / p.stem: declarations((generated / p.stem / f"{p.stem}.h").read_text(), p.stem)
               for p in SHIPPED}
     work = tmp_path_factory.mktemp("cpp")
-    return {scalar: ctypes.CDLL(str(cpp_function_library(robots, scalar, work / f"shims_{scalar}.so")))
+    return {scalar: CLibrary(str(cpp_function_library(robots, scalar, work / f"shims_{scalar}.so")))
             for scalar in ("double", "float")}
 
 
@@ -39,7 +39,7 @@ def test_cpp_matches_c(path, scalar, generated, shims, c_library):
     assert {"fk", "jacobian", "kinematics", "fk_quat", "fk_euler", "jacobian_analytical"} <= names
     cpp = shims[scalar]
     defines = ["KINEGEN_USE_FLOAT"] if scalar == "float" else []
-    c = ctypes.CDLL(str(c_library(robot, defines)))
+    c = CLibrary(str(c_library(robot, defines)))
     real = np.float32 if scalar == "float" else np.float64
     ndof = int(re.search(r"#define \w+_NDOF (\d+)", (robot_dir / f"{robot}.h").read_text()).group(1))
     qs = np.random.default_rng(4).uniform(-np.pi, np.pi, size=(100, ndof))

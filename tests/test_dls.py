@@ -10,6 +10,7 @@ import json
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from dh_reference import Robot
 from helpers import cpp_function_library, declarations
@@ -22,7 +23,7 @@ def cpp_library(generated, tmp_path_factory):
     robots = {generated / p.stem: declarations((generated / p.stem / f"{p.stem}.h").read_text(), p.stem)
               for p in SHIPPED}
     library = tmp_path_factory.mktemp("dls") / "shims.so"
-    return ctypes.CDLL(str(cpp_function_library(robots, "double", library)))
+    return CLibrary(str(cpp_function_library(robots, "double", library)))
 
 
 def _call(lib, name, q, v, damping):
@@ -38,7 +39,7 @@ def _call(lib, name, q, v, damping):
 def _solvers(path, python_module, c_library, cpp_library):
     """(name, dls(q, v, damping) -> qdot or None on failure) for the three languages."""
     robot, module = path.stem, python_module(path.stem)
-    c = ctypes.CDLL(str(c_library(robot)))
+    c = CLibrary(str(c_library(robot)))
 
     def python(q, v, damping):
         try:

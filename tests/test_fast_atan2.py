@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import ROOT, SHIPPED
 from dh_reference import Robot
 from helpers import CIK, free_joint
@@ -41,7 +42,7 @@ def _points():
 def _fast(precision, c_library):
     upper = ROBOT.upper()
     defines = [f"{upper}_FAST_ATAN2"] + (["KINEGEN_USE_FLOAT"] if precision == "float" else [])
-    lib = ctypes.CDLL(str(c_library(ROBOT, defines)))
+    lib = CLibrary(str(c_library(ROBOT, defines)))
     real = ctypes.c_float if precision == "float" else ctypes.c_double
     fn = getattr(lib, f"{ROBOT}_fast_atan2")
     fn.argtypes = [real, real]

@@ -9,6 +9,7 @@ import subprocess
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import CC, SHIPPED, STRICT, compile_shared, robot_id
 
 
@@ -35,7 +36,7 @@ def _points(limit):
 def test_fast_sincos_error(precision, c_library, capsys):
     upper = ROBOT.upper()
     defines = [f"{upper}_FAST_SINCOS"] + (["KINEGEN_USE_FLOAT"] if precision == "float" else [])
-    lib = ctypes.CDLL(str(c_library(ROBOT, defines)))
+    lib = CLibrary(str(c_library(ROBOT, defines)))
     real = ctypes.c_float if precision == "float" else ctypes.c_double
     fn = getattr(lib, f"{ROBOT}_fast_sincos")
     fn.argtypes = [real, ctypes.POINTER(real), ctypes.POINTER(real)]
@@ -208,7 +209,7 @@ int main(void)
     after_fk, total, count, x = subprocess.run([str(exe)], capture_output=True, text=True,
                                                check=True).stdout.split()
     assert int(after_fk) >= 6 and int(total) > int(after_fk) and int(count) >= 1
-    lib = ctypes.CDLL(str(compile_shared([robot_dir / f"{name}.c"], tmp_path / "plain.so")))
+    lib = CLibrary(str(compile_shared([robot_dir / f"{name}.c"], tmp_path / "plain.so")))
     q = (ctypes.c_double * 6)(0.1, -0.4, 0.7, 0.2, 0.9, -0.3)
     T = (ctypes.c_double * 16)()
     lib.ur5_fk(q, T)

@@ -3,7 +3,6 @@ a spherical wrist. Oracle: the emitted FK (itself held to the NumPy DH product).
 
 from __future__ import annotations
 
-import ctypes
 import json
 import math
 import re
@@ -11,6 +10,7 @@ import re
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import ROOT, SHIPPED, CRobot, compile_shared, robot_id
 from generator import pipeline
 from helpers import CIK, CppIK, StructIK, cpp_ik_library
@@ -277,7 +277,7 @@ def test_struct_parameters_that_can_break_the_class_seed_ik_numeric_nominally(tm
     meta, module = built.meta["ik"], built.module()
     assert not meta["closed_form"] and "holds for the robot file's values only" in meta["reason"], meta
     assert "seeded by ik_nominal" in meta["reason"] and not hasattr(module, "ik")
-    lib = ctypes.CDLL(str(built.library()))
+    lib = CLibrary(str(built.library()))
     assert hasattr(lib, "ur5_ik_nominal") and not hasattr(lib, "ur5_ik")
     assert "ik_nominal_nearest<Scalar>(" in (built.out / "ur5.hpp").read_text()
     nominal = Robot(built.path)

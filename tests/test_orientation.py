@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from verify import rpy_rotation
 
@@ -282,7 +283,7 @@ class COrientation:
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_c_conversions(precision, c_library, py):
     defines = ["KINEGEN_USE_FLOAT"] if precision == "float" else []
-    lib = ctypes.CDLL(str(c_library(ROBOT, defines)))
+    lib = CLibrary(str(c_library(ROBOT, defines)))
     c = COrientation(lib, ROBOT, ctypes.c_float if precision == "float" else ctypes.c_double)
     tol = TOL if precision == "double" else 2e-6
     for R in ALL:
@@ -347,8 +348,8 @@ def test_c_cpp_and_python_conversions_agree(generated, c_library, py, tmp_path):
     from helpers import compile_cpp
     library = compile_cpp(tmp_path / "orientation.cpp", CPP_ORIENTATION_SHIM.format(robot=ROBOT),
                           [generated / ROBOT], tmp_path / "orientation_cpp.so")
-    cpp = COrientation(ctypes.CDLL(str(library)), "cpp", ctypes.c_double)
-    c = COrientation(ctypes.CDLL(str(c_library(ROBOT))), ROBOT, ctypes.c_double)
+    cpp = COrientation(CLibrary(str(library)), "cpp", ctypes.c_double)
+    c = COrientation(CLibrary(str(c_library(ROBOT))), ROBOT, ctypes.c_double)
     rng = np.random.default_rng(5)
     for R in ALL:
         quats = [lang.rot_to_quat(R) for lang in (c, cpp)] + [np.asarray(py.rot_to_quat(R))]

@@ -13,12 +13,12 @@ with KINEGEN_PROPERTY_EXAMPLES=2000.
 
 from __future__ import annotations
 
-import ctypes
 import itertools
 
 import numpy as np
 from hypothesis import given, note
 
+from clib import CLibrary
 import nonfinite
 import verify
 from dh_reference import Robot
@@ -75,8 +75,8 @@ def test_every_function_of_a_drawn_robot(drawn, tmp_path_factory):
     nonfinite.check_python(module, header, built.name, robot, seed=len(text))
     if next(_cpp_counter) < CPP_ROBOTS:      # the C++ header: every function and dls as the C
         decls = declarations(header, built.name)
-        cpp = ctypes.CDLL(str(cpp_function_library({built.out: decls}, "double", built.out / "cpp.so")))
-        assert_cpp_matches_c(ctypes.CDLL(str(built.library())), cpp, built.name, decls, qs,
+        cpp = CLibrary(str(cpp_function_library({built.out: decls}, "double", built.out / "cpp.so")))
+        assert_cpp_matches_c(CLibrary(str(built.library())), cpp, built.name, decls, qs,
                              np.float64, 1e-12 * verify.scale(robot) ** 3)
     _check_report(built.files[f"{built.name}.md"], robot, qs, built.meta)
     assert unreduced_sums(built.files[f"{built.name}.formulas"]) == []

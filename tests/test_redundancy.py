@@ -11,6 +11,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from cpp_differential import tagged
 from dh_reference import Robot
@@ -75,7 +76,7 @@ def test_gradients_are_the_derivatives_of_the_objectives(path, python_module, c_
     joint_limit_gradient those of eq. 19.83 with the corrected denominator (1e-8; zero
     for joints without limits). Where w = 0 (a singular q): -1 and LinAlgError."""
     robot, module = Robot(path), python_module(path.stem)
-    c = CRedundancy(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    c = CRedundancy(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     for q in robot.random_q(np.random.default_rng(1982), 50):
         if manipulability(robot, q) < 1e-4:
             continue
@@ -105,7 +106,7 @@ def test_nullspace_term_is_eq_19_79(path, python_module, c_library):
     numpy's pinv (1e-9); with v = 0 and qdot0 = the manipulability gradient (eq. 19.81),
     J qdot = 0 and the motion does not decrease w (g . qdot >= 0); C = Python."""
     robot, module = Robot(path), python_module(path.stem)
-    c = CRedundancy(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    c = CRedundancy(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(1979)
     for q in robot.random_q(rng, 50):
         J = robot.jacobian(q)
@@ -137,7 +138,7 @@ def test_cpp_redundancy_matches_c(cpp_differential, c_library):
     shipped header, one program) equal the C's at 10 q per robot (1e-9)."""
     for p, k, got in tagged(cpp_differential, "redundancy", SHIPPED, 10):
         robot = Robot(p)
-        c = CRedundancy(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
+        c = CRedundancy(CLibrary(str(c_library(p.stem))), p.stem, robot.ndof)
         q = np.array([0.4 * math.sin(1.1 * k + 0.6 * j) + 0.2 for j in range(robot.ndof)])
         status, g = c.manipulability_gradient(q)
         h = c.joint_limit_gradient(q)

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from cpp_differential import tagged
 from dh_reference import Robot
@@ -69,7 +70,7 @@ def test_sigma_min_is_the_smallest_singular_value(path, python_module, c_library
     Python sigma_min^2 equal the SVD's to 1e-13 sigma_max^2 (the Gram matrix's
     rounding); NaN in, NaN out."""
     robot, module = Robot(path), python_module(path.stem)
-    c = CSigma(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    c = CSigma(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(1971)
     qs = list(robot.random_q(rng, 200))
     factors = json.loads((generated / path.stem / f"{path.stem}.json").read_text()).get("singularities", [])
@@ -94,7 +95,7 @@ def test_sigma_estimate_tracks_the_svd_along_trajectories(path, python_module, c
     smallest is at least twice the smallest; C and Python agree to 1e-9. The
     largest and the median tracking errors are recorded."""
     robot, module = Robot(path), python_module(path.stem)
-    c = CSigma(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    c = CSigma(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(1993)
     errors = []
     for _ in range(3):
@@ -136,7 +137,7 @@ def test_dls_variable_follows_eq_19_92(path, python_module, c_library):
     damped formula on the oracle's J at the damping returned (1e-8); a non-finite q
     gives NONFINITE and NaN (C) and NonFiniteInput (Python)."""
     robot, module = Robot(path), python_module(path.stem)
-    c = CSigma(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    c = CSigma(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
     rng = np.random.default_rng(1992)
     inside = 0
     for q in robot.random_q(rng, 100):
@@ -170,7 +171,7 @@ def test_cpp_sigma_matches_c(cpp_differential, c_library):
     shipped header (one program, strict flags) equal the C's at 10 q per robot (1e-9)."""
     for p, k, got in tagged(cpp_differential, "sigma", SHIPPED, 10):
         robot = Robot(p)
-        c = CSigma(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
+        c = CSigma(CLibrary(str(c_library(p.stem))), p.stem, robot.ndof)
         q = np.array([0.4 * math.sin(1.3 * k + 0.7 * j) for j in range(robot.ndof)])
         state = c.state()
         for _ in range(30):

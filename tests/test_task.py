@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 from conftest import SHIPPED, robot_id
 from cpp_differential import task_inputs, tagged
 from dh_reference import Robot
@@ -70,7 +71,7 @@ class CTask:
 
 def _both(path, python_module, c_library):
     robot, module = Robot(path), python_module(path.stem)
-    return robot, module, CTask(ctypes.CDLL(str(c_library(path.stem))), path.stem, robot.ndof)
+    return robot, module, CTask(CLibrary(str(c_library(path.stem))), path.stem, robot.ndof)
 
 
 def _full_rank(Js, bound=1e-3):
@@ -289,7 +290,7 @@ def test_speed_limits_scale_qdot_uniformly(path, python_module, c_library):
     direction kept, the fastest joint exactly at its limit) and C status 1; below the
     limits, status 0 and the oracle itself."""
     robot, module, c = _both(path, python_module, c_library)
-    lib = ctypes.CDLL(str(c_library(path.stem)))
+    lib = CLibrary(str(c_library(path.stem)))
     limit = np.array([j["velocity"] for j in robot.joints])
     assert np.all(limit > 0)
     nullspace = getattr(lib, f"{path.stem}_dls_nullspace")
@@ -333,7 +334,7 @@ def test_cpp_tasks_match_c(cpp_differential, python_module, c_library):
     C's at 10 q per robot (1e-9)."""
     for p, k, got in tagged(cpp_differential, "task", SHIPPED, 10):
         robot = Robot(p)
-        c = CTask(ctypes.CDLL(str(c_library(p.stem))), p.stem, robot.ndof)
+        c = CTask(CLibrary(str(c_library(p.stem))), p.stem, robot.ndof)
         q, q1, v, W, rows = task_inputs(k, robot.ndof)
         _, a = c.dls_task(q, v, rows, W, 0.1)
         reach = python_module(p.stem).IK_ROWS

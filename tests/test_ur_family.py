@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 import yaml
 
+from clib import CLibrary
 from conftest import ROOT
 from dh_reference import Robot, rot_x, rot_y, rot_z, trans
 
@@ -76,7 +77,7 @@ def test_fk_is_the_ros_description(model, python_module, c_library):
     roll (1.570796327) and calibration residues (2e-11 m) are that large."""
     robot = Robot(ROOT / "robots" / f"{model}.yaml")
     module = python_module(model)
-    lib = ctypes.CDLL(str(c_library(model)))
+    lib = CLibrary(str(c_library(model)))
     fk = getattr(lib, f"{model}_fk")
     fk.argtypes = [ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_double)]
     fk.restype = None

@@ -16,6 +16,7 @@ import zlib
 import numpy as np
 import sympy
 
+from clib import CLibrary
 from dh_reference import Robot
 from helpers import declarations, free_argument
 
@@ -587,7 +588,7 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
     of the robot's scale in double; in float to 32 n float-epsilons of it (the
     roundoff of n link products); both raised to the power of the lengths in the
     value (3 for det J, its factors and manipulability, else 1)."""
-    lib = ctypes.CDLL(str(library))
+    lib = CLibrary(str(library))
     real = np.float32 if precision == "float" else np.float64
     ctype = ctypes.c_float if precision == "float" else ctypes.c_double
     ptr = lambda a: a.ctypes.data_as(ctypes.POINTER(ctype))  # noqa: E731

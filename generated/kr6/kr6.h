@@ -24,6 +24,57 @@ typedef float kr6_real;
 typedef double kr6_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
+#define kr6_fk kr6_fk_f32
+#define kr6_fk_0n kr6_fk_0n_f32
+#define kr6_link_transforms kr6_link_transforms_f32
+#define kr6_link_inverses kr6_link_inverses_f32
+#define kr6_jacobian kr6_jacobian_f32
+#define kr6_jacobian_n kr6_jacobian_n_f32
+#define kr6_jacobian_renaud kr6_jacobian_renaud_f32
+#define kr6_jacobian_frame3 kr6_jacobian_frame3_f32
+#define kr6_kinematics kr6_kinematics_f32
+#define kr6_jacobian_det kr6_jacobian_det_f32
+#define kr6_singularity_factors kr6_singularity_factors_f32
+#define kr6_jacobian_analytical kr6_jacobian_analytical_f32
+#define kr6_rot_to_quat kr6_rot_to_quat_f32
+#define kr6_quat_to_rot kr6_quat_to_rot_f32
+#define kr6_rot_to_euler kr6_rot_to_euler_f32
+#define kr6_euler_to_rot kr6_euler_to_rot_f32
+#define kr6_rot_to_rpy kr6_rot_to_rpy_f32
+#define kr6_rpy_to_rot kr6_rpy_to_rot_f32
+#define kr6_rot_to_axis_angle kr6_rot_to_axis_angle_f32
+#define kr6_axis_angle_to_rot kr6_axis_angle_to_rot_f32
+#define kr6_fk_quat kr6_fk_quat_f32
+#define kr6_fk_euler kr6_fk_euler_f32
+#define kr6_dls kr6_dls_f32
+#define kr6_dls_task kr6_dls_task_f32
+#define kr6_dls_priority kr6_dls_priority_f32
+#define kr6_wrist_weight kr6_wrist_weight_f32
+#define kr6_sigma_min kr6_sigma_min_f32
+#define kr6_sigma_state_init kr6_sigma_state_init_f32
+#define kr6_sigma_min_estimate kr6_sigma_min_estimate_f32
+#define kr6_dls_variable kr6_dls_variable_f32
+#define kr6_orientation_error_euler kr6_orientation_error_euler_f32
+#define kr6_orientation_error_euler_alt kr6_orientation_error_euler_alt_f32
+#define kr6_orientation_error_axis_angle kr6_orientation_error_axis_angle_f32
+#define kr6_orientation_error_quat kr6_orientation_error_quat_f32
+#define kr6_clik_step kr6_clik_step_f32
+#define kr6_ik_options_default kr6_ik_options_default_f32
+#define kr6_ik_numeric kr6_ik_numeric_f32
+#define kr6_dls_nullspace kr6_dls_nullspace_f32
+#define kr6_manipulability_gradient kr6_manipulability_gradient_f32
+#define kr6_joint_limit_gradient kr6_joint_limit_gradient_f32
+#define kr6_jacobian_dot_qdot kr6_jacobian_dot_qdot_f32
+#define kr6_ik kr6_ik_f32
+#define kr6_ik_nearest kr6_ik_nearest_f32
+#define kr6_fast_sincos kr6_fast_sincos_f32
+#define kr6_fast_atan2 kr6_fast_atan2_f32
+#endif
+
 #define KR6_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -25,6 +25,55 @@ typedef float panda_real;
 typedef double panda_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
+#define panda_fk panda_fk_f32
+#define panda_fk_0n panda_fk_0n_f32
+#define panda_link_transforms panda_link_transforms_f32
+#define panda_link_inverses panda_link_inverses_f32
+#define panda_jacobian panda_jacobian_f32
+#define panda_jacobian_n panda_jacobian_n_f32
+#define panda_jacobian_renaud panda_jacobian_renaud_f32
+#define panda_jacobian_frame3 panda_jacobian_frame3_f32
+#define panda_kinematics panda_kinematics_f32
+#define panda_manipulability panda_manipulability_f32
+#define panda_jacobian_analytical panda_jacobian_analytical_f32
+#define panda_rot_to_quat panda_rot_to_quat_f32
+#define panda_quat_to_rot panda_quat_to_rot_f32
+#define panda_rot_to_euler panda_rot_to_euler_f32
+#define panda_euler_to_rot panda_euler_to_rot_f32
+#define panda_rot_to_rpy panda_rot_to_rpy_f32
+#define panda_rpy_to_rot panda_rpy_to_rot_f32
+#define panda_rot_to_axis_angle panda_rot_to_axis_angle_f32
+#define panda_axis_angle_to_rot panda_axis_angle_to_rot_f32
+#define panda_fk_quat panda_fk_quat_f32
+#define panda_fk_euler panda_fk_euler_f32
+#define panda_dls panda_dls_f32
+#define panda_dls_task panda_dls_task_f32
+#define panda_dls_priority panda_dls_priority_f32
+#define panda_sigma_min panda_sigma_min_f32
+#define panda_sigma_state_init panda_sigma_state_init_f32
+#define panda_sigma_min_estimate panda_sigma_min_estimate_f32
+#define panda_dls_variable panda_dls_variable_f32
+#define panda_orientation_error_euler panda_orientation_error_euler_f32
+#define panda_orientation_error_euler_alt panda_orientation_error_euler_alt_f32
+#define panda_orientation_error_axis_angle panda_orientation_error_axis_angle_f32
+#define panda_orientation_error_quat panda_orientation_error_quat_f32
+#define panda_clik_step panda_clik_step_f32
+#define panda_ik_options_default panda_ik_options_default_f32
+#define panda_ik_numeric panda_ik_numeric_f32
+#define panda_dls_nullspace panda_dls_nullspace_f32
+#define panda_manipulability_gradient panda_manipulability_gradient_f32
+#define panda_joint_limit_gradient panda_joint_limit_gradient_f32
+#define panda_jacobian_dot_qdot panda_jacobian_dot_qdot_f32
+#define panda_ik panda_ik_f32
+#define panda_ik_nearest panda_ik_nearest_f32
+#define panda_fast_sincos panda_fast_sincos_f32
+#define panda_fast_atan2 panda_fast_atan2_f32
+#endif
+
 #define PANDA_NDOF 7
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -21,6 +21,55 @@ typedef float planar3r_real;
 typedef double planar3r_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
+#define planar3r_fk planar3r_fk_f32
+#define planar3r_fk_0n planar3r_fk_0n_f32
+#define planar3r_link_transforms planar3r_link_transforms_f32
+#define planar3r_link_inverses planar3r_link_inverses_f32
+#define planar3r_jacobian planar3r_jacobian_f32
+#define planar3r_jacobian_n planar3r_jacobian_n_f32
+#define planar3r_jacobian_renaud planar3r_jacobian_renaud_f32
+#define planar3r_jacobian_frame1 planar3r_jacobian_frame1_f32
+#define planar3r_kinematics planar3r_kinematics_f32
+#define planar3r_manipulability planar3r_manipulability_f32
+#define planar3r_jacobian_analytical planar3r_jacobian_analytical_f32
+#define planar3r_rot_to_quat planar3r_rot_to_quat_f32
+#define planar3r_quat_to_rot planar3r_quat_to_rot_f32
+#define planar3r_rot_to_euler planar3r_rot_to_euler_f32
+#define planar3r_euler_to_rot planar3r_euler_to_rot_f32
+#define planar3r_rot_to_rpy planar3r_rot_to_rpy_f32
+#define planar3r_rpy_to_rot planar3r_rpy_to_rot_f32
+#define planar3r_rot_to_axis_angle planar3r_rot_to_axis_angle_f32
+#define planar3r_axis_angle_to_rot planar3r_axis_angle_to_rot_f32
+#define planar3r_fk_quat planar3r_fk_quat_f32
+#define planar3r_fk_euler planar3r_fk_euler_f32
+#define planar3r_dls planar3r_dls_f32
+#define planar3r_dls_task planar3r_dls_task_f32
+#define planar3r_dls_priority planar3r_dls_priority_f32
+#define planar3r_sigma_min planar3r_sigma_min_f32
+#define planar3r_sigma_state_init planar3r_sigma_state_init_f32
+#define planar3r_sigma_min_estimate planar3r_sigma_min_estimate_f32
+#define planar3r_dls_variable planar3r_dls_variable_f32
+#define planar3r_orientation_error_euler planar3r_orientation_error_euler_f32
+#define planar3r_orientation_error_euler_alt planar3r_orientation_error_euler_alt_f32
+#define planar3r_orientation_error_axis_angle planar3r_orientation_error_axis_angle_f32
+#define planar3r_orientation_error_quat planar3r_orientation_error_quat_f32
+#define planar3r_clik_step planar3r_clik_step_f32
+#define planar3r_ik_options_default planar3r_ik_options_default_f32
+#define planar3r_ik_numeric planar3r_ik_numeric_f32
+#define planar3r_dls_nullspace planar3r_dls_nullspace_f32
+#define planar3r_manipulability_gradient planar3r_manipulability_gradient_f32
+#define planar3r_joint_limit_gradient planar3r_joint_limit_gradient_f32
+#define planar3r_jacobian_dot_qdot planar3r_jacobian_dot_qdot_f32
+#define planar3r_ik planar3r_ik_f32
+#define planar3r_ik_nearest planar3r_ik_nearest_f32
+#define planar3r_fast_sincos planar3r_fast_sincos_f32
+#define planar3r_fast_atan2 planar3r_fast_atan2_f32
+#endif
+
 #define PLANAR3R_NDOF 3
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

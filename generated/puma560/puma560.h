@@ -24,6 +24,57 @@ typedef float puma560_real;
 typedef double puma560_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(PUMA560_USE_FLOAT)
+#define puma560_fk puma560_fk_f32
+#define puma560_fk_0n puma560_fk_0n_f32
+#define puma560_link_transforms puma560_link_transforms_f32
+#define puma560_link_inverses puma560_link_inverses_f32
+#define puma560_jacobian puma560_jacobian_f32
+#define puma560_jacobian_n puma560_jacobian_n_f32
+#define puma560_jacobian_renaud puma560_jacobian_renaud_f32
+#define puma560_jacobian_frame3 puma560_jacobian_frame3_f32
+#define puma560_kinematics puma560_kinematics_f32
+#define puma560_jacobian_det puma560_jacobian_det_f32
+#define puma560_singularity_factors puma560_singularity_factors_f32
+#define puma560_jacobian_analytical puma560_jacobian_analytical_f32
+#define puma560_rot_to_quat puma560_rot_to_quat_f32
+#define puma560_quat_to_rot puma560_quat_to_rot_f32
+#define puma560_rot_to_euler puma560_rot_to_euler_f32
+#define puma560_euler_to_rot puma560_euler_to_rot_f32
+#define puma560_rot_to_rpy puma560_rot_to_rpy_f32
+#define puma560_rpy_to_rot puma560_rpy_to_rot_f32
+#define puma560_rot_to_axis_angle puma560_rot_to_axis_angle_f32
+#define puma560_axis_angle_to_rot puma560_axis_angle_to_rot_f32
+#define puma560_fk_quat puma560_fk_quat_f32
+#define puma560_fk_euler puma560_fk_euler_f32
+#define puma560_dls puma560_dls_f32
+#define puma560_dls_task puma560_dls_task_f32
+#define puma560_dls_priority puma560_dls_priority_f32
+#define puma560_wrist_weight puma560_wrist_weight_f32
+#define puma560_sigma_min puma560_sigma_min_f32
+#define puma560_sigma_state_init puma560_sigma_state_init_f32
+#define puma560_sigma_min_estimate puma560_sigma_min_estimate_f32
+#define puma560_dls_variable puma560_dls_variable_f32
+#define puma560_orientation_error_euler puma560_orientation_error_euler_f32
+#define puma560_orientation_error_euler_alt puma560_orientation_error_euler_alt_f32
+#define puma560_orientation_error_axis_angle puma560_orientation_error_axis_angle_f32
+#define puma560_orientation_error_quat puma560_orientation_error_quat_f32
+#define puma560_clik_step puma560_clik_step_f32
+#define puma560_ik_options_default puma560_ik_options_default_f32
+#define puma560_ik_numeric puma560_ik_numeric_f32
+#define puma560_dls_nullspace puma560_dls_nullspace_f32
+#define puma560_manipulability_gradient puma560_manipulability_gradient_f32
+#define puma560_joint_limit_gradient puma560_joint_limit_gradient_f32
+#define puma560_jacobian_dot_qdot puma560_jacobian_dot_qdot_f32
+#define puma560_ik puma560_ik_f32
+#define puma560_ik_nearest puma560_ik_nearest_f32
+#define puma560_fast_sincos puma560_fast_sincos_f32
+#define puma560_fast_atan2 puma560_fast_atan2_f32
+#endif
+
 #define PUMA560_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -22,6 +22,55 @@ typedef float scara_real;
 typedef double scara_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
+#define scara_fk scara_fk_f32
+#define scara_fk_0n scara_fk_0n_f32
+#define scara_link_transforms scara_link_transforms_f32
+#define scara_link_inverses scara_link_inverses_f32
+#define scara_jacobian scara_jacobian_f32
+#define scara_jacobian_n scara_jacobian_n_f32
+#define scara_jacobian_renaud scara_jacobian_renaud_f32
+#define scara_jacobian_frame2 scara_jacobian_frame2_f32
+#define scara_kinematics scara_kinematics_f32
+#define scara_manipulability scara_manipulability_f32
+#define scara_jacobian_analytical scara_jacobian_analytical_f32
+#define scara_rot_to_quat scara_rot_to_quat_f32
+#define scara_quat_to_rot scara_quat_to_rot_f32
+#define scara_rot_to_euler scara_rot_to_euler_f32
+#define scara_euler_to_rot scara_euler_to_rot_f32
+#define scara_rot_to_rpy scara_rot_to_rpy_f32
+#define scara_rpy_to_rot scara_rpy_to_rot_f32
+#define scara_rot_to_axis_angle scara_rot_to_axis_angle_f32
+#define scara_axis_angle_to_rot scara_axis_angle_to_rot_f32
+#define scara_fk_quat scara_fk_quat_f32
+#define scara_fk_euler scara_fk_euler_f32
+#define scara_dls scara_dls_f32
+#define scara_dls_task scara_dls_task_f32
+#define scara_dls_priority scara_dls_priority_f32
+#define scara_sigma_min scara_sigma_min_f32
+#define scara_sigma_state_init scara_sigma_state_init_f32
+#define scara_sigma_min_estimate scara_sigma_min_estimate_f32
+#define scara_dls_variable scara_dls_variable_f32
+#define scara_orientation_error_euler scara_orientation_error_euler_f32
+#define scara_orientation_error_euler_alt scara_orientation_error_euler_alt_f32
+#define scara_orientation_error_axis_angle scara_orientation_error_axis_angle_f32
+#define scara_orientation_error_quat scara_orientation_error_quat_f32
+#define scara_clik_step scara_clik_step_f32
+#define scara_ik_options_default scara_ik_options_default_f32
+#define scara_ik_numeric scara_ik_numeric_f32
+#define scara_dls_nullspace scara_dls_nullspace_f32
+#define scara_manipulability_gradient scara_manipulability_gradient_f32
+#define scara_joint_limit_gradient scara_joint_limit_gradient_f32
+#define scara_jacobian_dot_qdot scara_jacobian_dot_qdot_f32
+#define scara_ik scara_ik_f32
+#define scara_ik_nearest scara_ik_nearest_f32
+#define scara_fast_sincos scara_fast_sincos_f32
+#define scara_fast_atan2 scara_fast_atan2_f32
+#endif
+
 #define SCARA_NDOF 4
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -24,6 +24,57 @@ typedef float stanford_real;
 typedef double stanford_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(STANFORD_USE_FLOAT)
+#define stanford_fk stanford_fk_f32
+#define stanford_fk_0n stanford_fk_0n_f32
+#define stanford_link_transforms stanford_link_transforms_f32
+#define stanford_link_inverses stanford_link_inverses_f32
+#define stanford_jacobian stanford_jacobian_f32
+#define stanford_jacobian_n stanford_jacobian_n_f32
+#define stanford_jacobian_renaud stanford_jacobian_renaud_f32
+#define stanford_jacobian_frame3 stanford_jacobian_frame3_f32
+#define stanford_kinematics stanford_kinematics_f32
+#define stanford_jacobian_det stanford_jacobian_det_f32
+#define stanford_singularity_factors stanford_singularity_factors_f32
+#define stanford_jacobian_analytical stanford_jacobian_analytical_f32
+#define stanford_rot_to_quat stanford_rot_to_quat_f32
+#define stanford_quat_to_rot stanford_quat_to_rot_f32
+#define stanford_rot_to_euler stanford_rot_to_euler_f32
+#define stanford_euler_to_rot stanford_euler_to_rot_f32
+#define stanford_rot_to_rpy stanford_rot_to_rpy_f32
+#define stanford_rpy_to_rot stanford_rpy_to_rot_f32
+#define stanford_rot_to_axis_angle stanford_rot_to_axis_angle_f32
+#define stanford_axis_angle_to_rot stanford_axis_angle_to_rot_f32
+#define stanford_fk_quat stanford_fk_quat_f32
+#define stanford_fk_euler stanford_fk_euler_f32
+#define stanford_dls stanford_dls_f32
+#define stanford_dls_task stanford_dls_task_f32
+#define stanford_dls_priority stanford_dls_priority_f32
+#define stanford_wrist_weight stanford_wrist_weight_f32
+#define stanford_sigma_min stanford_sigma_min_f32
+#define stanford_sigma_state_init stanford_sigma_state_init_f32
+#define stanford_sigma_min_estimate stanford_sigma_min_estimate_f32
+#define stanford_dls_variable stanford_dls_variable_f32
+#define stanford_orientation_error_euler stanford_orientation_error_euler_f32
+#define stanford_orientation_error_euler_alt stanford_orientation_error_euler_alt_f32
+#define stanford_orientation_error_axis_angle stanford_orientation_error_axis_angle_f32
+#define stanford_orientation_error_quat stanford_orientation_error_quat_f32
+#define stanford_clik_step stanford_clik_step_f32
+#define stanford_ik_options_default stanford_ik_options_default_f32
+#define stanford_ik_numeric stanford_ik_numeric_f32
+#define stanford_dls_nullspace stanford_dls_nullspace_f32
+#define stanford_manipulability_gradient stanford_manipulability_gradient_f32
+#define stanford_joint_limit_gradient stanford_joint_limit_gradient_f32
+#define stanford_jacobian_dot_qdot stanford_jacobian_dot_qdot_f32
+#define stanford_ik stanford_ik_f32
+#define stanford_ik_nearest stanford_ik_nearest_f32
+#define stanford_fast_sincos stanford_fast_sincos_f32
+#define stanford_fast_atan2 stanford_fast_atan2_f32
+#endif
+
 #define STANFORD_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -24,6 +24,56 @@ typedef float ur10_real;
 typedef double ur10_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR10_USE_FLOAT)
+#define ur10_fk ur10_fk_f32
+#define ur10_fk_0n ur10_fk_0n_f32
+#define ur10_link_transforms ur10_link_transforms_f32
+#define ur10_link_inverses ur10_link_inverses_f32
+#define ur10_jacobian ur10_jacobian_f32
+#define ur10_jacobian_n ur10_jacobian_n_f32
+#define ur10_jacobian_renaud ur10_jacobian_renaud_f32
+#define ur10_jacobian_frame3 ur10_jacobian_frame3_f32
+#define ur10_kinematics ur10_kinematics_f32
+#define ur10_jacobian_det ur10_jacobian_det_f32
+#define ur10_singularity_factors ur10_singularity_factors_f32
+#define ur10_jacobian_analytical ur10_jacobian_analytical_f32
+#define ur10_rot_to_quat ur10_rot_to_quat_f32
+#define ur10_quat_to_rot ur10_quat_to_rot_f32
+#define ur10_rot_to_euler ur10_rot_to_euler_f32
+#define ur10_euler_to_rot ur10_euler_to_rot_f32
+#define ur10_rot_to_rpy ur10_rot_to_rpy_f32
+#define ur10_rpy_to_rot ur10_rpy_to_rot_f32
+#define ur10_rot_to_axis_angle ur10_rot_to_axis_angle_f32
+#define ur10_axis_angle_to_rot ur10_axis_angle_to_rot_f32
+#define ur10_fk_quat ur10_fk_quat_f32
+#define ur10_fk_euler ur10_fk_euler_f32
+#define ur10_dls ur10_dls_f32
+#define ur10_dls_task ur10_dls_task_f32
+#define ur10_dls_priority ur10_dls_priority_f32
+#define ur10_sigma_min ur10_sigma_min_f32
+#define ur10_sigma_state_init ur10_sigma_state_init_f32
+#define ur10_sigma_min_estimate ur10_sigma_min_estimate_f32
+#define ur10_dls_variable ur10_dls_variable_f32
+#define ur10_orientation_error_euler ur10_orientation_error_euler_f32
+#define ur10_orientation_error_euler_alt ur10_orientation_error_euler_alt_f32
+#define ur10_orientation_error_axis_angle ur10_orientation_error_axis_angle_f32
+#define ur10_orientation_error_quat ur10_orientation_error_quat_f32
+#define ur10_clik_step ur10_clik_step_f32
+#define ur10_ik_options_default ur10_ik_options_default_f32
+#define ur10_ik_numeric ur10_ik_numeric_f32
+#define ur10_dls_nullspace ur10_dls_nullspace_f32
+#define ur10_manipulability_gradient ur10_manipulability_gradient_f32
+#define ur10_joint_limit_gradient ur10_joint_limit_gradient_f32
+#define ur10_jacobian_dot_qdot ur10_jacobian_dot_qdot_f32
+#define ur10_ik ur10_ik_f32
+#define ur10_ik_nearest ur10_ik_nearest_f32
+#define ur10_fast_sincos ur10_fast_sincos_f32
+#define ur10_fast_atan2 ur10_fast_atan2_f32
+#endif
+
 #define UR10_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

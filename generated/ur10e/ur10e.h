@@ -24,6 +24,56 @@ typedef float ur10e_real;
 typedef double ur10e_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR10E_USE_FLOAT)
+#define ur10e_fk ur10e_fk_f32
+#define ur10e_fk_0n ur10e_fk_0n_f32
+#define ur10e_link_transforms ur10e_link_transforms_f32
+#define ur10e_link_inverses ur10e_link_inverses_f32
+#define ur10e_jacobian ur10e_jacobian_f32
+#define ur10e_jacobian_n ur10e_jacobian_n_f32
+#define ur10e_jacobian_renaud ur10e_jacobian_renaud_f32
+#define ur10e_jacobian_frame3 ur10e_jacobian_frame3_f32
+#define ur10e_kinematics ur10e_kinematics_f32
+#define ur10e_jacobian_det ur10e_jacobian_det_f32
+#define ur10e_singularity_factors ur10e_singularity_factors_f32
+#define ur10e_jacobian_analytical ur10e_jacobian_analytical_f32
+#define ur10e_rot_to_quat ur10e_rot_to_quat_f32
+#define ur10e_quat_to_rot ur10e_quat_to_rot_f32
+#define ur10e_rot_to_euler ur10e_rot_to_euler_f32
+#define ur10e_euler_to_rot ur10e_euler_to_rot_f32
+#define ur10e_rot_to_rpy ur10e_rot_to_rpy_f32
+#define ur10e_rpy_to_rot ur10e_rpy_to_rot_f32
+#define ur10e_rot_to_axis_angle ur10e_rot_to_axis_angle_f32
+#define ur10e_axis_angle_to_rot ur10e_axis_angle_to_rot_f32
+#define ur10e_fk_quat ur10e_fk_quat_f32
+#define ur10e_fk_euler ur10e_fk_euler_f32
+#define ur10e_dls ur10e_dls_f32
+#define ur10e_dls_task ur10e_dls_task_f32
+#define ur10e_dls_priority ur10e_dls_priority_f32
+#define ur10e_sigma_min ur10e_sigma_min_f32
+#define ur10e_sigma_state_init ur10e_sigma_state_init_f32
+#define ur10e_sigma_min_estimate ur10e_sigma_min_estimate_f32
+#define ur10e_dls_variable ur10e_dls_variable_f32
+#define ur10e_orientation_error_euler ur10e_orientation_error_euler_f32
+#define ur10e_orientation_error_euler_alt ur10e_orientation_error_euler_alt_f32
+#define ur10e_orientation_error_axis_angle ur10e_orientation_error_axis_angle_f32
+#define ur10e_orientation_error_quat ur10e_orientation_error_quat_f32
+#define ur10e_clik_step ur10e_clik_step_f32
+#define ur10e_ik_options_default ur10e_ik_options_default_f32
+#define ur10e_ik_numeric ur10e_ik_numeric_f32
+#define ur10e_dls_nullspace ur10e_dls_nullspace_f32
+#define ur10e_manipulability_gradient ur10e_manipulability_gradient_f32
+#define ur10e_joint_limit_gradient ur10e_joint_limit_gradient_f32
+#define ur10e_jacobian_dot_qdot ur10e_jacobian_dot_qdot_f32
+#define ur10e_ik ur10e_ik_f32
+#define ur10e_ik_nearest ur10e_ik_nearest_f32
+#define ur10e_fast_sincos ur10e_fast_sincos_f32
+#define ur10e_fast_atan2 ur10e_fast_atan2_f32
+#endif
+
 #define UR10E_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -24,6 +24,56 @@ typedef float ur16e_real;
 typedef double ur16e_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR16E_USE_FLOAT)
+#define ur16e_fk ur16e_fk_f32
+#define ur16e_fk_0n ur16e_fk_0n_f32
+#define ur16e_link_transforms ur16e_link_transforms_f32
+#define ur16e_link_inverses ur16e_link_inverses_f32
+#define ur16e_jacobian ur16e_jacobian_f32
+#define ur16e_jacobian_n ur16e_jacobian_n_f32
+#define ur16e_jacobian_renaud ur16e_jacobian_renaud_f32
+#define ur16e_jacobian_frame3 ur16e_jacobian_frame3_f32
+#define ur16e_kinematics ur16e_kinematics_f32
+#define ur16e_jacobian_det ur16e_jacobian_det_f32
+#define ur16e_singularity_factors ur16e_singularity_factors_f32
+#define ur16e_jacobian_analytical ur16e_jacobian_analytical_f32
+#define ur16e_rot_to_quat ur16e_rot_to_quat_f32
+#define ur16e_quat_to_rot ur16e_quat_to_rot_f32
+#define ur16e_rot_to_euler ur16e_rot_to_euler_f32
+#define ur16e_euler_to_rot ur16e_euler_to_rot_f32
+#define ur16e_rot_to_rpy ur16e_rot_to_rpy_f32
+#define ur16e_rpy_to_rot ur16e_rpy_to_rot_f32
+#define ur16e_rot_to_axis_angle ur16e_rot_to_axis_angle_f32
+#define ur16e_axis_angle_to_rot ur16e_axis_angle_to_rot_f32
+#define ur16e_fk_quat ur16e_fk_quat_f32
+#define ur16e_fk_euler ur16e_fk_euler_f32
+#define ur16e_dls ur16e_dls_f32
+#define ur16e_dls_task ur16e_dls_task_f32
+#define ur16e_dls_priority ur16e_dls_priority_f32
+#define ur16e_sigma_min ur16e_sigma_min_f32
+#define ur16e_sigma_state_init ur16e_sigma_state_init_f32
+#define ur16e_sigma_min_estimate ur16e_sigma_min_estimate_f32
+#define ur16e_dls_variable ur16e_dls_variable_f32
+#define ur16e_orientation_error_euler ur16e_orientation_error_euler_f32
+#define ur16e_orientation_error_euler_alt ur16e_orientation_error_euler_alt_f32
+#define ur16e_orientation_error_axis_angle ur16e_orientation_error_axis_angle_f32
+#define ur16e_orientation_error_quat ur16e_orientation_error_quat_f32
+#define ur16e_clik_step ur16e_clik_step_f32
+#define ur16e_ik_options_default ur16e_ik_options_default_f32
+#define ur16e_ik_numeric ur16e_ik_numeric_f32
+#define ur16e_dls_nullspace ur16e_dls_nullspace_f32
+#define ur16e_manipulability_gradient ur16e_manipulability_gradient_f32
+#define ur16e_joint_limit_gradient ur16e_joint_limit_gradient_f32
+#define ur16e_jacobian_dot_qdot ur16e_jacobian_dot_qdot_f32
+#define ur16e_ik ur16e_ik_f32
+#define ur16e_ik_nearest ur16e_ik_nearest_f32
+#define ur16e_fast_sincos ur16e_fast_sincos_f32
+#define ur16e_fast_atan2 ur16e_fast_atan2_f32
+#endif
+
 #define UR16E_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

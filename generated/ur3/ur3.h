@@ -24,6 +24,56 @@ typedef float ur3_real;
 typedef double ur3_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR3_USE_FLOAT)
+#define ur3_fk ur3_fk_f32
+#define ur3_fk_0n ur3_fk_0n_f32
+#define ur3_link_transforms ur3_link_transforms_f32
+#define ur3_link_inverses ur3_link_inverses_f32
+#define ur3_jacobian ur3_jacobian_f32
+#define ur3_jacobian_n ur3_jacobian_n_f32
+#define ur3_jacobian_renaud ur3_jacobian_renaud_f32
+#define ur3_jacobian_frame3 ur3_jacobian_frame3_f32
+#define ur3_kinematics ur3_kinematics_f32
+#define ur3_jacobian_det ur3_jacobian_det_f32
+#define ur3_singularity_factors ur3_singularity_factors_f32
+#define ur3_jacobian_analytical ur3_jacobian_analytical_f32
+#define ur3_rot_to_quat ur3_rot_to_quat_f32
+#define ur3_quat_to_rot ur3_quat_to_rot_f32
+#define ur3_rot_to_euler ur3_rot_to_euler_f32
+#define ur3_euler_to_rot ur3_euler_to_rot_f32
+#define ur3_rot_to_rpy ur3_rot_to_rpy_f32
+#define ur3_rpy_to_rot ur3_rpy_to_rot_f32
+#define ur3_rot_to_axis_angle ur3_rot_to_axis_angle_f32
+#define ur3_axis_angle_to_rot ur3_axis_angle_to_rot_f32
+#define ur3_fk_quat ur3_fk_quat_f32
+#define ur3_fk_euler ur3_fk_euler_f32
+#define ur3_dls ur3_dls_f32
+#define ur3_dls_task ur3_dls_task_f32
+#define ur3_dls_priority ur3_dls_priority_f32
+#define ur3_sigma_min ur3_sigma_min_f32
+#define ur3_sigma_state_init ur3_sigma_state_init_f32
+#define ur3_sigma_min_estimate ur3_sigma_min_estimate_f32
+#define ur3_dls_variable ur3_dls_variable_f32
+#define ur3_orientation_error_euler ur3_orientation_error_euler_f32
+#define ur3_orientation_error_euler_alt ur3_orientation_error_euler_alt_f32
+#define ur3_orientation_error_axis_angle ur3_orientation_error_axis_angle_f32
+#define ur3_orientation_error_quat ur3_orientation_error_quat_f32
+#define ur3_clik_step ur3_clik_step_f32
+#define ur3_ik_options_default ur3_ik_options_default_f32
+#define ur3_ik_numeric ur3_ik_numeric_f32
+#define ur3_dls_nullspace ur3_dls_nullspace_f32
+#define ur3_manipulability_gradient ur3_manipulability_gradient_f32
+#define ur3_joint_limit_gradient ur3_joint_limit_gradient_f32
+#define ur3_jacobian_dot_qdot ur3_jacobian_dot_qdot_f32
+#define ur3_ik ur3_ik_f32
+#define ur3_ik_nearest ur3_ik_nearest_f32
+#define ur3_fast_sincos ur3_fast_sincos_f32
+#define ur3_fast_atan2 ur3_fast_atan2_f32
+#endif
+
 #define UR3_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

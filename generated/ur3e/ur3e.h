@@ -24,6 +24,56 @@ typedef float ur3e_real;
 typedef double ur3e_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR3E_USE_FLOAT)
+#define ur3e_fk ur3e_fk_f32
+#define ur3e_fk_0n ur3e_fk_0n_f32
+#define ur3e_link_transforms ur3e_link_transforms_f32
+#define ur3e_link_inverses ur3e_link_inverses_f32
+#define ur3e_jacobian ur3e_jacobian_f32
+#define ur3e_jacobian_n ur3e_jacobian_n_f32
+#define ur3e_jacobian_renaud ur3e_jacobian_renaud_f32
+#define ur3e_jacobian_frame3 ur3e_jacobian_frame3_f32
+#define ur3e_kinematics ur3e_kinematics_f32
+#define ur3e_jacobian_det ur3e_jacobian_det_f32
+#define ur3e_singularity_factors ur3e_singularity_factors_f32
+#define ur3e_jacobian_analytical ur3e_jacobian_analytical_f32
+#define ur3e_rot_to_quat ur3e_rot_to_quat_f32
+#define ur3e_quat_to_rot ur3e_quat_to_rot_f32
+#define ur3e_rot_to_euler ur3e_rot_to_euler_f32
+#define ur3e_euler_to_rot ur3e_euler_to_rot_f32
+#define ur3e_rot_to_rpy ur3e_rot_to_rpy_f32
+#define ur3e_rpy_to_rot ur3e_rpy_to_rot_f32
+#define ur3e_rot_to_axis_angle ur3e_rot_to_axis_angle_f32
+#define ur3e_axis_angle_to_rot ur3e_axis_angle_to_rot_f32
+#define ur3e_fk_quat ur3e_fk_quat_f32
+#define ur3e_fk_euler ur3e_fk_euler_f32
+#define ur3e_dls ur3e_dls_f32
+#define ur3e_dls_task ur3e_dls_task_f32
+#define ur3e_dls_priority ur3e_dls_priority_f32
+#define ur3e_sigma_min ur3e_sigma_min_f32
+#define ur3e_sigma_state_init ur3e_sigma_state_init_f32
+#define ur3e_sigma_min_estimate ur3e_sigma_min_estimate_f32
+#define ur3e_dls_variable ur3e_dls_variable_f32
+#define ur3e_orientation_error_euler ur3e_orientation_error_euler_f32
+#define ur3e_orientation_error_euler_alt ur3e_orientation_error_euler_alt_f32
+#define ur3e_orientation_error_axis_angle ur3e_orientation_error_axis_angle_f32
+#define ur3e_orientation_error_quat ur3e_orientation_error_quat_f32
+#define ur3e_clik_step ur3e_clik_step_f32
+#define ur3e_ik_options_default ur3e_ik_options_default_f32
+#define ur3e_ik_numeric ur3e_ik_numeric_f32
+#define ur3e_dls_nullspace ur3e_dls_nullspace_f32
+#define ur3e_manipulability_gradient ur3e_manipulability_gradient_f32
+#define ur3e_joint_limit_gradient ur3e_joint_limit_gradient_f32
+#define ur3e_jacobian_dot_qdot ur3e_jacobian_dot_qdot_f32
+#define ur3e_ik ur3e_ik_f32
+#define ur3e_ik_nearest ur3e_ik_nearest_f32
+#define ur3e_fast_sincos ur3e_fast_sincos_f32
+#define ur3e_fast_atan2 ur3e_fast_atan2_f32
+#endif
+
 #define UR3E_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -24,6 +24,56 @@ typedef float ur5_real;
 typedef double ur5_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR5_USE_FLOAT)
+#define ur5_fk ur5_fk_f32
+#define ur5_fk_0n ur5_fk_0n_f32
+#define ur5_link_transforms ur5_link_transforms_f32
+#define ur5_link_inverses ur5_link_inverses_f32
+#define ur5_jacobian ur5_jacobian_f32
+#define ur5_jacobian_n ur5_jacobian_n_f32
+#define ur5_jacobian_renaud ur5_jacobian_renaud_f32
+#define ur5_jacobian_frame3 ur5_jacobian_frame3_f32
+#define ur5_kinematics ur5_kinematics_f32
+#define ur5_jacobian_det ur5_jacobian_det_f32
+#define ur5_singularity_factors ur5_singularity_factors_f32
+#define ur5_jacobian_analytical ur5_jacobian_analytical_f32
+#define ur5_rot_to_quat ur5_rot_to_quat_f32
+#define ur5_quat_to_rot ur5_quat_to_rot_f32
+#define ur5_rot_to_euler ur5_rot_to_euler_f32
+#define ur5_euler_to_rot ur5_euler_to_rot_f32
+#define ur5_rot_to_rpy ur5_rot_to_rpy_f32
+#define ur5_rpy_to_rot ur5_rpy_to_rot_f32
+#define ur5_rot_to_axis_angle ur5_rot_to_axis_angle_f32
+#define ur5_axis_angle_to_rot ur5_axis_angle_to_rot_f32
+#define ur5_fk_quat ur5_fk_quat_f32
+#define ur5_fk_euler ur5_fk_euler_f32
+#define ur5_dls ur5_dls_f32
+#define ur5_dls_task ur5_dls_task_f32
+#define ur5_dls_priority ur5_dls_priority_f32
+#define ur5_sigma_min ur5_sigma_min_f32
+#define ur5_sigma_state_init ur5_sigma_state_init_f32
+#define ur5_sigma_min_estimate ur5_sigma_min_estimate_f32
+#define ur5_dls_variable ur5_dls_variable_f32
+#define ur5_orientation_error_euler ur5_orientation_error_euler_f32
+#define ur5_orientation_error_euler_alt ur5_orientation_error_euler_alt_f32
+#define ur5_orientation_error_axis_angle ur5_orientation_error_axis_angle_f32
+#define ur5_orientation_error_quat ur5_orientation_error_quat_f32
+#define ur5_clik_step ur5_clik_step_f32
+#define ur5_ik_options_default ur5_ik_options_default_f32
+#define ur5_ik_numeric ur5_ik_numeric_f32
+#define ur5_dls_nullspace ur5_dls_nullspace_f32
+#define ur5_manipulability_gradient ur5_manipulability_gradient_f32
+#define ur5_joint_limit_gradient ur5_joint_limit_gradient_f32
+#define ur5_jacobian_dot_qdot ur5_jacobian_dot_qdot_f32
+#define ur5_ik ur5_ik_f32
+#define ur5_ik_nearest ur5_ik_nearest_f32
+#define ur5_fast_sincos ur5_fast_sincos_f32
+#define ur5_fast_atan2 ur5_fast_atan2_f32
+#endif
+
 #define UR5_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -159,8 +159,15 @@ class CBackend(Backend):
                        parameter_literals=[self.printer.literal.format(float_text(p.number))
                                            for p in self.context.parameters])
         robot = self.context.robot
+        # The float build's names (<robot>_fk_f32) are the header's own prototypes.
+        context["float_names"] = _exported(render("c/robot.h.j2", **context, float_names=()), self.prefix)
         return {f"{robot}.h": render("c/robot.h.j2", **context),
                 f"{robot}.c": _unused_math_dropped(render("c/robot.c.j2", **context), self.upper)}
+
+
+def _exported(header: str, prefix: str) -> list[str]:
+    """Every function the header declares, in its order."""
+    return re.findall(rf"^[a-z0-9_ ]+?\b({prefix}_\w+)\(", header, re.M)
 
 
 # The libm table at the top of the .c names every function the templates may call;

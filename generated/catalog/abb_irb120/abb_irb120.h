@@ -24,6 +24,57 @@ typedef float abb_irb120_real;
 typedef double abb_irb120_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(ABB_IRB120_USE_FLOAT)
+#define abb_irb120_fk abb_irb120_fk_f32
+#define abb_irb120_fk_0n abb_irb120_fk_0n_f32
+#define abb_irb120_link_transforms abb_irb120_link_transforms_f32
+#define abb_irb120_link_inverses abb_irb120_link_inverses_f32
+#define abb_irb120_jacobian abb_irb120_jacobian_f32
+#define abb_irb120_jacobian_n abb_irb120_jacobian_n_f32
+#define abb_irb120_jacobian_renaud abb_irb120_jacobian_renaud_f32
+#define abb_irb120_jacobian_frame3 abb_irb120_jacobian_frame3_f32
+#define abb_irb120_kinematics abb_irb120_kinematics_f32
+#define abb_irb120_jacobian_det abb_irb120_jacobian_det_f32
+#define abb_irb120_singularity_factors abb_irb120_singularity_factors_f32
+#define abb_irb120_jacobian_analytical abb_irb120_jacobian_analytical_f32
+#define abb_irb120_rot_to_quat abb_irb120_rot_to_quat_f32
+#define abb_irb120_quat_to_rot abb_irb120_quat_to_rot_f32
+#define abb_irb120_rot_to_euler abb_irb120_rot_to_euler_f32
+#define abb_irb120_euler_to_rot abb_irb120_euler_to_rot_f32
+#define abb_irb120_rot_to_rpy abb_irb120_rot_to_rpy_f32
+#define abb_irb120_rpy_to_rot abb_irb120_rpy_to_rot_f32
+#define abb_irb120_rot_to_axis_angle abb_irb120_rot_to_axis_angle_f32
+#define abb_irb120_axis_angle_to_rot abb_irb120_axis_angle_to_rot_f32
+#define abb_irb120_fk_quat abb_irb120_fk_quat_f32
+#define abb_irb120_fk_euler abb_irb120_fk_euler_f32
+#define abb_irb120_dls abb_irb120_dls_f32
+#define abb_irb120_dls_task abb_irb120_dls_task_f32
+#define abb_irb120_dls_priority abb_irb120_dls_priority_f32
+#define abb_irb120_wrist_weight abb_irb120_wrist_weight_f32
+#define abb_irb120_sigma_min abb_irb120_sigma_min_f32
+#define abb_irb120_sigma_state_init abb_irb120_sigma_state_init_f32
+#define abb_irb120_sigma_min_estimate abb_irb120_sigma_min_estimate_f32
+#define abb_irb120_dls_variable abb_irb120_dls_variable_f32
+#define abb_irb120_orientation_error_euler abb_irb120_orientation_error_euler_f32
+#define abb_irb120_orientation_error_euler_alt abb_irb120_orientation_error_euler_alt_f32
+#define abb_irb120_orientation_error_axis_angle abb_irb120_orientation_error_axis_angle_f32
+#define abb_irb120_orientation_error_quat abb_irb120_orientation_error_quat_f32
+#define abb_irb120_clik_step abb_irb120_clik_step_f32
+#define abb_irb120_ik_options_default abb_irb120_ik_options_default_f32
+#define abb_irb120_ik_numeric abb_irb120_ik_numeric_f32
+#define abb_irb120_dls_nullspace abb_irb120_dls_nullspace_f32
+#define abb_irb120_manipulability_gradient abb_irb120_manipulability_gradient_f32
+#define abb_irb120_joint_limit_gradient abb_irb120_joint_limit_gradient_f32
+#define abb_irb120_jacobian_dot_qdot abb_irb120_jacobian_dot_qdot_f32
+#define abb_irb120_ik abb_irb120_ik_f32
+#define abb_irb120_ik_nearest abb_irb120_ik_nearest_f32
+#define abb_irb120_fast_sincos abb_irb120_fast_sincos_f32
+#define abb_irb120_fast_atan2 abb_irb120_fast_atan2_f32
+#endif
+
 #define ABB_IRB120_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -24,6 +24,57 @@ typedef float denso_vs060_real;
 typedef double denso_vs060_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(DENSO_VS060_USE_FLOAT)
+#define denso_vs060_fk denso_vs060_fk_f32
+#define denso_vs060_fk_0n denso_vs060_fk_0n_f32
+#define denso_vs060_link_transforms denso_vs060_link_transforms_f32
+#define denso_vs060_link_inverses denso_vs060_link_inverses_f32
+#define denso_vs060_jacobian denso_vs060_jacobian_f32
+#define denso_vs060_jacobian_n denso_vs060_jacobian_n_f32
+#define denso_vs060_jacobian_renaud denso_vs060_jacobian_renaud_f32
+#define denso_vs060_jacobian_frame3 denso_vs060_jacobian_frame3_f32
+#define denso_vs060_kinematics denso_vs060_kinematics_f32
+#define denso_vs060_jacobian_det denso_vs060_jacobian_det_f32
+#define denso_vs060_singularity_factors denso_vs060_singularity_factors_f32
+#define denso_vs060_jacobian_analytical denso_vs060_jacobian_analytical_f32
+#define denso_vs060_rot_to_quat denso_vs060_rot_to_quat_f32
+#define denso_vs060_quat_to_rot denso_vs060_quat_to_rot_f32
+#define denso_vs060_rot_to_euler denso_vs060_rot_to_euler_f32
+#define denso_vs060_euler_to_rot denso_vs060_euler_to_rot_f32
+#define denso_vs060_rot_to_rpy denso_vs060_rot_to_rpy_f32
+#define denso_vs060_rpy_to_rot denso_vs060_rpy_to_rot_f32
+#define denso_vs060_rot_to_axis_angle denso_vs060_rot_to_axis_angle_f32
+#define denso_vs060_axis_angle_to_rot denso_vs060_axis_angle_to_rot_f32
+#define denso_vs060_fk_quat denso_vs060_fk_quat_f32
+#define denso_vs060_fk_euler denso_vs060_fk_euler_f32
+#define denso_vs060_dls denso_vs060_dls_f32
+#define denso_vs060_dls_task denso_vs060_dls_task_f32
+#define denso_vs060_dls_priority denso_vs060_dls_priority_f32
+#define denso_vs060_wrist_weight denso_vs060_wrist_weight_f32
+#define denso_vs060_sigma_min denso_vs060_sigma_min_f32
+#define denso_vs060_sigma_state_init denso_vs060_sigma_state_init_f32
+#define denso_vs060_sigma_min_estimate denso_vs060_sigma_min_estimate_f32
+#define denso_vs060_dls_variable denso_vs060_dls_variable_f32
+#define denso_vs060_orientation_error_euler denso_vs060_orientation_error_euler_f32
+#define denso_vs060_orientation_error_euler_alt denso_vs060_orientation_error_euler_alt_f32
+#define denso_vs060_orientation_error_axis_angle denso_vs060_orientation_error_axis_angle_f32
+#define denso_vs060_orientation_error_quat denso_vs060_orientation_error_quat_f32
+#define denso_vs060_clik_step denso_vs060_clik_step_f32
+#define denso_vs060_ik_options_default denso_vs060_ik_options_default_f32
+#define denso_vs060_ik_numeric denso_vs060_ik_numeric_f32
+#define denso_vs060_dls_nullspace denso_vs060_dls_nullspace_f32
+#define denso_vs060_manipulability_gradient denso_vs060_manipulability_gradient_f32
+#define denso_vs060_joint_limit_gradient denso_vs060_joint_limit_gradient_f32
+#define denso_vs060_jacobian_dot_qdot denso_vs060_jacobian_dot_qdot_f32
+#define denso_vs060_ik denso_vs060_ik_f32
+#define denso_vs060_ik_nearest denso_vs060_ik_nearest_f32
+#define denso_vs060_fast_sincos denso_vs060_fast_sincos_f32
+#define denso_vs060_fast_atan2 denso_vs060_fast_atan2_f32
+#endif
+
 #define DENSO_VS060_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

@@ -24,6 +24,57 @@ typedef float fanuc_m20ia_real;
 typedef double fanuc_m20ia_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(FANUC_M20IA_USE_FLOAT)
+#define fanuc_m20ia_fk fanuc_m20ia_fk_f32
+#define fanuc_m20ia_fk_0n fanuc_m20ia_fk_0n_f32
+#define fanuc_m20ia_link_transforms fanuc_m20ia_link_transforms_f32
+#define fanuc_m20ia_link_inverses fanuc_m20ia_link_inverses_f32
+#define fanuc_m20ia_jacobian fanuc_m20ia_jacobian_f32
+#define fanuc_m20ia_jacobian_n fanuc_m20ia_jacobian_n_f32
+#define fanuc_m20ia_jacobian_renaud fanuc_m20ia_jacobian_renaud_f32
+#define fanuc_m20ia_jacobian_frame3 fanuc_m20ia_jacobian_frame3_f32
+#define fanuc_m20ia_kinematics fanuc_m20ia_kinematics_f32
+#define fanuc_m20ia_jacobian_det fanuc_m20ia_jacobian_det_f32
+#define fanuc_m20ia_singularity_factors fanuc_m20ia_singularity_factors_f32
+#define fanuc_m20ia_jacobian_analytical fanuc_m20ia_jacobian_analytical_f32
+#define fanuc_m20ia_rot_to_quat fanuc_m20ia_rot_to_quat_f32
+#define fanuc_m20ia_quat_to_rot fanuc_m20ia_quat_to_rot_f32
+#define fanuc_m20ia_rot_to_euler fanuc_m20ia_rot_to_euler_f32
+#define fanuc_m20ia_euler_to_rot fanuc_m20ia_euler_to_rot_f32
+#define fanuc_m20ia_rot_to_rpy fanuc_m20ia_rot_to_rpy_f32
+#define fanuc_m20ia_rpy_to_rot fanuc_m20ia_rpy_to_rot_f32
+#define fanuc_m20ia_rot_to_axis_angle fanuc_m20ia_rot_to_axis_angle_f32
+#define fanuc_m20ia_axis_angle_to_rot fanuc_m20ia_axis_angle_to_rot_f32
+#define fanuc_m20ia_fk_quat fanuc_m20ia_fk_quat_f32
+#define fanuc_m20ia_fk_euler fanuc_m20ia_fk_euler_f32
+#define fanuc_m20ia_dls fanuc_m20ia_dls_f32
+#define fanuc_m20ia_dls_task fanuc_m20ia_dls_task_f32
+#define fanuc_m20ia_dls_priority fanuc_m20ia_dls_priority_f32
+#define fanuc_m20ia_wrist_weight fanuc_m20ia_wrist_weight_f32
+#define fanuc_m20ia_sigma_min fanuc_m20ia_sigma_min_f32
+#define fanuc_m20ia_sigma_state_init fanuc_m20ia_sigma_state_init_f32
+#define fanuc_m20ia_sigma_min_estimate fanuc_m20ia_sigma_min_estimate_f32
+#define fanuc_m20ia_dls_variable fanuc_m20ia_dls_variable_f32
+#define fanuc_m20ia_orientation_error_euler fanuc_m20ia_orientation_error_euler_f32
+#define fanuc_m20ia_orientation_error_euler_alt fanuc_m20ia_orientation_error_euler_alt_f32
+#define fanuc_m20ia_orientation_error_axis_angle fanuc_m20ia_orientation_error_axis_angle_f32
+#define fanuc_m20ia_orientation_error_quat fanuc_m20ia_orientation_error_quat_f32
+#define fanuc_m20ia_clik_step fanuc_m20ia_clik_step_f32
+#define fanuc_m20ia_ik_options_default fanuc_m20ia_ik_options_default_f32
+#define fanuc_m20ia_ik_numeric fanuc_m20ia_ik_numeric_f32
+#define fanuc_m20ia_dls_nullspace fanuc_m20ia_dls_nullspace_f32
+#define fanuc_m20ia_manipulability_gradient fanuc_m20ia_manipulability_gradient_f32
+#define fanuc_m20ia_joint_limit_gradient fanuc_m20ia_joint_limit_gradient_f32
+#define fanuc_m20ia_jacobian_dot_qdot fanuc_m20ia_jacobian_dot_qdot_f32
+#define fanuc_m20ia_ik fanuc_m20ia_ik_f32
+#define fanuc_m20ia_ik_nearest fanuc_m20ia_ik_nearest_f32
+#define fanuc_m20ia_fast_sincos fanuc_m20ia_fast_sincos_f32
+#define fanuc_m20ia_fast_atan2 fanuc_m20ia_fast_atan2_f32
+#endif
+
 #define FANUC_M20IA_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

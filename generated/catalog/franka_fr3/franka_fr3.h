@@ -25,6 +25,55 @@ typedef float franka_fr3_real;
 typedef double franka_fr3_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(FRANKA_FR3_USE_FLOAT)
+#define franka_fr3_fk franka_fr3_fk_f32
+#define franka_fr3_fk_0n franka_fr3_fk_0n_f32
+#define franka_fr3_link_transforms franka_fr3_link_transforms_f32
+#define franka_fr3_link_inverses franka_fr3_link_inverses_f32
+#define franka_fr3_jacobian franka_fr3_jacobian_f32
+#define franka_fr3_jacobian_n franka_fr3_jacobian_n_f32
+#define franka_fr3_jacobian_renaud franka_fr3_jacobian_renaud_f32
+#define franka_fr3_jacobian_frame3 franka_fr3_jacobian_frame3_f32
+#define franka_fr3_kinematics franka_fr3_kinematics_f32
+#define franka_fr3_manipulability franka_fr3_manipulability_f32
+#define franka_fr3_jacobian_analytical franka_fr3_jacobian_analytical_f32
+#define franka_fr3_rot_to_quat franka_fr3_rot_to_quat_f32
+#define franka_fr3_quat_to_rot franka_fr3_quat_to_rot_f32
+#define franka_fr3_rot_to_euler franka_fr3_rot_to_euler_f32
+#define franka_fr3_euler_to_rot franka_fr3_euler_to_rot_f32
+#define franka_fr3_rot_to_rpy franka_fr3_rot_to_rpy_f32
+#define franka_fr3_rpy_to_rot franka_fr3_rpy_to_rot_f32
+#define franka_fr3_rot_to_axis_angle franka_fr3_rot_to_axis_angle_f32
+#define franka_fr3_axis_angle_to_rot franka_fr3_axis_angle_to_rot_f32
+#define franka_fr3_fk_quat franka_fr3_fk_quat_f32
+#define franka_fr3_fk_euler franka_fr3_fk_euler_f32
+#define franka_fr3_dls franka_fr3_dls_f32
+#define franka_fr3_dls_task franka_fr3_dls_task_f32
+#define franka_fr3_dls_priority franka_fr3_dls_priority_f32
+#define franka_fr3_sigma_min franka_fr3_sigma_min_f32
+#define franka_fr3_sigma_state_init franka_fr3_sigma_state_init_f32
+#define franka_fr3_sigma_min_estimate franka_fr3_sigma_min_estimate_f32
+#define franka_fr3_dls_variable franka_fr3_dls_variable_f32
+#define franka_fr3_orientation_error_euler franka_fr3_orientation_error_euler_f32
+#define franka_fr3_orientation_error_euler_alt franka_fr3_orientation_error_euler_alt_f32
+#define franka_fr3_orientation_error_axis_angle franka_fr3_orientation_error_axis_angle_f32
+#define franka_fr3_orientation_error_quat franka_fr3_orientation_error_quat_f32
+#define franka_fr3_clik_step franka_fr3_clik_step_f32
+#define franka_fr3_ik_options_default franka_fr3_ik_options_default_f32
+#define franka_fr3_ik_numeric franka_fr3_ik_numeric_f32
+#define franka_fr3_dls_nullspace franka_fr3_dls_nullspace_f32
+#define franka_fr3_manipulability_gradient franka_fr3_manipulability_gradient_f32
+#define franka_fr3_joint_limit_gradient franka_fr3_joint_limit_gradient_f32
+#define franka_fr3_jacobian_dot_qdot franka_fr3_jacobian_dot_qdot_f32
+#define franka_fr3_ik franka_fr3_ik_f32
+#define franka_fr3_ik_nearest franka_fr3_ik_nearest_f32
+#define franka_fr3_fast_sincos franka_fr3_fast_sincos_f32
+#define franka_fr3_fast_atan2 franka_fr3_fast_atan2_f32
+#endif
+
 #define FRANKA_FR3_NDOF 7
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

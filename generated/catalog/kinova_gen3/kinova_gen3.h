@@ -25,6 +25,55 @@ typedef float kinova_gen3_real;
 typedef double kinova_gen3_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(KINOVA_GEN3_USE_FLOAT)
+#define kinova_gen3_fk kinova_gen3_fk_f32
+#define kinova_gen3_fk_0n kinova_gen3_fk_0n_f32
+#define kinova_gen3_link_transforms kinova_gen3_link_transforms_f32
+#define kinova_gen3_link_inverses kinova_gen3_link_inverses_f32
+#define kinova_gen3_jacobian kinova_gen3_jacobian_f32
+#define kinova_gen3_jacobian_n kinova_gen3_jacobian_n_f32
+#define kinova_gen3_jacobian_renaud kinova_gen3_jacobian_renaud_f32
+#define kinova_gen3_jacobian_frame3 kinova_gen3_jacobian_frame3_f32
+#define kinova_gen3_kinematics kinova_gen3_kinematics_f32
+#define kinova_gen3_manipulability kinova_gen3_manipulability_f32
+#define kinova_gen3_jacobian_analytical kinova_gen3_jacobian_analytical_f32
+#define kinova_gen3_rot_to_quat kinova_gen3_rot_to_quat_f32
+#define kinova_gen3_quat_to_rot kinova_gen3_quat_to_rot_f32
+#define kinova_gen3_rot_to_euler kinova_gen3_rot_to_euler_f32
+#define kinova_gen3_euler_to_rot kinova_gen3_euler_to_rot_f32
+#define kinova_gen3_rot_to_rpy kinova_gen3_rot_to_rpy_f32
+#define kinova_gen3_rpy_to_rot kinova_gen3_rpy_to_rot_f32
+#define kinova_gen3_rot_to_axis_angle kinova_gen3_rot_to_axis_angle_f32
+#define kinova_gen3_axis_angle_to_rot kinova_gen3_axis_angle_to_rot_f32
+#define kinova_gen3_fk_quat kinova_gen3_fk_quat_f32
+#define kinova_gen3_fk_euler kinova_gen3_fk_euler_f32
+#define kinova_gen3_dls kinova_gen3_dls_f32
+#define kinova_gen3_dls_task kinova_gen3_dls_task_f32
+#define kinova_gen3_dls_priority kinova_gen3_dls_priority_f32
+#define kinova_gen3_sigma_min kinova_gen3_sigma_min_f32
+#define kinova_gen3_sigma_state_init kinova_gen3_sigma_state_init_f32
+#define kinova_gen3_sigma_min_estimate kinova_gen3_sigma_min_estimate_f32
+#define kinova_gen3_dls_variable kinova_gen3_dls_variable_f32
+#define kinova_gen3_orientation_error_euler kinova_gen3_orientation_error_euler_f32
+#define kinova_gen3_orientation_error_euler_alt kinova_gen3_orientation_error_euler_alt_f32
+#define kinova_gen3_orientation_error_axis_angle kinova_gen3_orientation_error_axis_angle_f32
+#define kinova_gen3_orientation_error_quat kinova_gen3_orientation_error_quat_f32
+#define kinova_gen3_clik_step kinova_gen3_clik_step_f32
+#define kinova_gen3_ik_options_default kinova_gen3_ik_options_default_f32
+#define kinova_gen3_ik_numeric kinova_gen3_ik_numeric_f32
+#define kinova_gen3_dls_nullspace kinova_gen3_dls_nullspace_f32
+#define kinova_gen3_manipulability_gradient kinova_gen3_manipulability_gradient_f32
+#define kinova_gen3_joint_limit_gradient kinova_gen3_joint_limit_gradient_f32
+#define kinova_gen3_jacobian_dot_qdot kinova_gen3_jacobian_dot_qdot_f32
+#define kinova_gen3_ik kinova_gen3_ik_f32
+#define kinova_gen3_ik_nearest kinova_gen3_ik_nearest_f32
+#define kinova_gen3_fast_sincos kinova_gen3_fast_sincos_f32
+#define kinova_gen3_fast_atan2 kinova_gen3_fast_atan2_f32
+#endif
+
 #define KINOVA_GEN3_NDOF 7
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

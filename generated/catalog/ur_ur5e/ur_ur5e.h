@@ -24,6 +24,56 @@ typedef float ur_ur5e_real;
 typedef double ur_ur5e_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(UR_UR5E_USE_FLOAT)
+#define ur_ur5e_fk ur_ur5e_fk_f32
+#define ur_ur5e_fk_0n ur_ur5e_fk_0n_f32
+#define ur_ur5e_link_transforms ur_ur5e_link_transforms_f32
+#define ur_ur5e_link_inverses ur_ur5e_link_inverses_f32
+#define ur_ur5e_jacobian ur_ur5e_jacobian_f32
+#define ur_ur5e_jacobian_n ur_ur5e_jacobian_n_f32
+#define ur_ur5e_jacobian_renaud ur_ur5e_jacobian_renaud_f32
+#define ur_ur5e_jacobian_frame3 ur_ur5e_jacobian_frame3_f32
+#define ur_ur5e_kinematics ur_ur5e_kinematics_f32
+#define ur_ur5e_jacobian_det ur_ur5e_jacobian_det_f32
+#define ur_ur5e_singularity_factors ur_ur5e_singularity_factors_f32
+#define ur_ur5e_jacobian_analytical ur_ur5e_jacobian_analytical_f32
+#define ur_ur5e_rot_to_quat ur_ur5e_rot_to_quat_f32
+#define ur_ur5e_quat_to_rot ur_ur5e_quat_to_rot_f32
+#define ur_ur5e_rot_to_euler ur_ur5e_rot_to_euler_f32
+#define ur_ur5e_euler_to_rot ur_ur5e_euler_to_rot_f32
+#define ur_ur5e_rot_to_rpy ur_ur5e_rot_to_rpy_f32
+#define ur_ur5e_rpy_to_rot ur_ur5e_rpy_to_rot_f32
+#define ur_ur5e_rot_to_axis_angle ur_ur5e_rot_to_axis_angle_f32
+#define ur_ur5e_axis_angle_to_rot ur_ur5e_axis_angle_to_rot_f32
+#define ur_ur5e_fk_quat ur_ur5e_fk_quat_f32
+#define ur_ur5e_fk_euler ur_ur5e_fk_euler_f32
+#define ur_ur5e_dls ur_ur5e_dls_f32
+#define ur_ur5e_dls_task ur_ur5e_dls_task_f32
+#define ur_ur5e_dls_priority ur_ur5e_dls_priority_f32
+#define ur_ur5e_sigma_min ur_ur5e_sigma_min_f32
+#define ur_ur5e_sigma_state_init ur_ur5e_sigma_state_init_f32
+#define ur_ur5e_sigma_min_estimate ur_ur5e_sigma_min_estimate_f32
+#define ur_ur5e_dls_variable ur_ur5e_dls_variable_f32
+#define ur_ur5e_orientation_error_euler ur_ur5e_orientation_error_euler_f32
+#define ur_ur5e_orientation_error_euler_alt ur_ur5e_orientation_error_euler_alt_f32
+#define ur_ur5e_orientation_error_axis_angle ur_ur5e_orientation_error_axis_angle_f32
+#define ur_ur5e_orientation_error_quat ur_ur5e_orientation_error_quat_f32
+#define ur_ur5e_clik_step ur_ur5e_clik_step_f32
+#define ur_ur5e_ik_options_default ur_ur5e_ik_options_default_f32
+#define ur_ur5e_ik_numeric ur_ur5e_ik_numeric_f32
+#define ur_ur5e_dls_nullspace ur_ur5e_dls_nullspace_f32
+#define ur_ur5e_manipulability_gradient ur_ur5e_manipulability_gradient_f32
+#define ur_ur5e_joint_limit_gradient ur_ur5e_joint_limit_gradient_f32
+#define ur_ur5e_jacobian_dot_qdot ur_ur5e_jacobian_dot_qdot_f32
+#define ur_ur5e_ik ur_ur5e_ik_f32
+#define ur_ur5e_ik_nearest ur_ur5e_ik_nearest_f32
+#define ur_ur5e_fast_sincos ur_ur5e_fast_sincos_f32
+#define ur_ur5e_fast_atan2 ur_ur5e_fast_atan2_f32
+#endif
+
 #define UR_UR5E_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int

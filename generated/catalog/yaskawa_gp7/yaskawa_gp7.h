@@ -24,6 +24,57 @@ typedef float yaskawa_gp7_real;
 typedef double yaskawa_gp7_real;
 #endif
 
+/* A float build's functions are named <name>_f32 (the macros below: write the
+ * names as ever), so a library and a caller compiled in different precisions fail
+ * to link instead of passing floats where doubles are read. */
+#if defined(KINEGEN_USE_FLOAT) || defined(YASKAWA_GP7_USE_FLOAT)
+#define yaskawa_gp7_fk yaskawa_gp7_fk_f32
+#define yaskawa_gp7_fk_0n yaskawa_gp7_fk_0n_f32
+#define yaskawa_gp7_link_transforms yaskawa_gp7_link_transforms_f32
+#define yaskawa_gp7_link_inverses yaskawa_gp7_link_inverses_f32
+#define yaskawa_gp7_jacobian yaskawa_gp7_jacobian_f32
+#define yaskawa_gp7_jacobian_n yaskawa_gp7_jacobian_n_f32
+#define yaskawa_gp7_jacobian_renaud yaskawa_gp7_jacobian_renaud_f32
+#define yaskawa_gp7_jacobian_frame3 yaskawa_gp7_jacobian_frame3_f32
+#define yaskawa_gp7_kinematics yaskawa_gp7_kinematics_f32
+#define yaskawa_gp7_jacobian_det yaskawa_gp7_jacobian_det_f32
+#define yaskawa_gp7_singularity_factors yaskawa_gp7_singularity_factors_f32
+#define yaskawa_gp7_jacobian_analytical yaskawa_gp7_jacobian_analytical_f32
+#define yaskawa_gp7_rot_to_quat yaskawa_gp7_rot_to_quat_f32
+#define yaskawa_gp7_quat_to_rot yaskawa_gp7_quat_to_rot_f32
+#define yaskawa_gp7_rot_to_euler yaskawa_gp7_rot_to_euler_f32
+#define yaskawa_gp7_euler_to_rot yaskawa_gp7_euler_to_rot_f32
+#define yaskawa_gp7_rot_to_rpy yaskawa_gp7_rot_to_rpy_f32
+#define yaskawa_gp7_rpy_to_rot yaskawa_gp7_rpy_to_rot_f32
+#define yaskawa_gp7_rot_to_axis_angle yaskawa_gp7_rot_to_axis_angle_f32
+#define yaskawa_gp7_axis_angle_to_rot yaskawa_gp7_axis_angle_to_rot_f32
+#define yaskawa_gp7_fk_quat yaskawa_gp7_fk_quat_f32
+#define yaskawa_gp7_fk_euler yaskawa_gp7_fk_euler_f32
+#define yaskawa_gp7_dls yaskawa_gp7_dls_f32
+#define yaskawa_gp7_dls_task yaskawa_gp7_dls_task_f32
+#define yaskawa_gp7_dls_priority yaskawa_gp7_dls_priority_f32
+#define yaskawa_gp7_wrist_weight yaskawa_gp7_wrist_weight_f32
+#define yaskawa_gp7_sigma_min yaskawa_gp7_sigma_min_f32
+#define yaskawa_gp7_sigma_state_init yaskawa_gp7_sigma_state_init_f32
+#define yaskawa_gp7_sigma_min_estimate yaskawa_gp7_sigma_min_estimate_f32
+#define yaskawa_gp7_dls_variable yaskawa_gp7_dls_variable_f32
+#define yaskawa_gp7_orientation_error_euler yaskawa_gp7_orientation_error_euler_f32
+#define yaskawa_gp7_orientation_error_euler_alt yaskawa_gp7_orientation_error_euler_alt_f32
+#define yaskawa_gp7_orientation_error_axis_angle yaskawa_gp7_orientation_error_axis_angle_f32
+#define yaskawa_gp7_orientation_error_quat yaskawa_gp7_orientation_error_quat_f32
+#define yaskawa_gp7_clik_step yaskawa_gp7_clik_step_f32
+#define yaskawa_gp7_ik_options_default yaskawa_gp7_ik_options_default_f32
+#define yaskawa_gp7_ik_numeric yaskawa_gp7_ik_numeric_f32
+#define yaskawa_gp7_dls_nullspace yaskawa_gp7_dls_nullspace_f32
+#define yaskawa_gp7_manipulability_gradient yaskawa_gp7_manipulability_gradient_f32
+#define yaskawa_gp7_joint_limit_gradient yaskawa_gp7_joint_limit_gradient_f32
+#define yaskawa_gp7_jacobian_dot_qdot yaskawa_gp7_jacobian_dot_qdot_f32
+#define yaskawa_gp7_ik yaskawa_gp7_ik_f32
+#define yaskawa_gp7_ik_nearest yaskawa_gp7_ik_nearest_f32
+#define yaskawa_gp7_fast_sincos yaskawa_gp7_fast_sincos_f32
+#define yaskawa_gp7_fast_atan2 yaskawa_gp7_fast_atan2_f32
+#endif
+
 #define YASKAWA_GP7_NDOF 6
 
 /* Non-finite inputs (NaN, +-inf; docs/nonfinite.md): a function that returns int
