@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Code size and worst-case stack of every emitted C function on a Cortex-M, run on
+purpose (issue 19): each shipped robot's committed C cross-compiled with
+arm-none-eabi-gcc -Os for the Cortex-M4F in float and the Cortex-M7 in double. The
+stack of a function is its own frame (-fstack-usage) plus the deepest chain of the
+robot's functions it calls (-fcallgraph-info); libm's frames are not included (newlib
+ships without stack data), which the table marks with +libm where a chain calls it.
+
+    .venv/bin/python bench/firmware.py [--target m4f-float|m7-double] [--fast] [robot ...]
+
+Instruction counts on QEMU and CasADi's C (the rest of issue 19's benchmark) are not
+measured here yet.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CPU = {"m4f-float": ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-DKINEGEN_USE_FLOAT"],
+       "m7-double": ["-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"]}
+
+
+def stack_of(callgraph: str) -> dict[str, tuple[int, bool]]:
+    """Exported function -> (worst-case stack in bytes, whether a chain calls libm),
+    from gcc's -fcallgraph-info=su output (VCG)."""
+    frames, calls = {}, {}
+    for title, label in re.findall(r'node: \{ title: "([^"]+)" label: "([^"]*)"', callgraph):
+        size = re.search(r"\\n(\d+) bytes", label)
+        frames[title] = int(size.group(1)) if size else None      # None: external (libm)
+    for source, target in re.findall(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"', callgraph):
+        calls.setdefault(source, set()).add(target)
+
+    @functools.lru_cache(maxsize=None)
+    def worst(node: str) -> tuple[int, bool]:
+        if frames.get(node) is None:
+            return 0, True
+        below = [worst(c) for c in calls.get(node, ())]
+        return frames[node] + max([b[0] for b in below] or [0]), any(b[1] for b in below)
+    return {n: worst(n) for n, size in frames.items() if size is not None and ":" not in n}
+
+
+def sizes_of(obj: pathlib.Path, nm: str) -> dict[str, int]:
+    """Function -> code size in bytes (nm --size-sort)."""
+    out = subprocess.run([nm, "--size-sort", "-S", str(obj)], capture_output=True, text=True, check=True).stdout
+    return {f[3]: int(f[1], 16) for f in (line.split() for line in out.splitlines()) if len(f) == 4 and f[2] in "Tt"}
+
+
+def measure(robot: str, target: str, fast: bool, work: pathlib.Path) -> list[tuple[str, int, int, bool]]:
+    upper = robot.upper()
+    options = [f"-D{upper}_FAST_SINCOS", f"-D{upper}_FAST_ATAN2"] if fast else []
+    obj = work / f"{robot}.o"
+    subprocess.run(["arm-none-eabi-gcc", "-std=c99", "-Os", *CPU[target], *options, "-fstack-usage",
+                    "-fcallgraph-info=su", "-c", str(ROOT / "generated" / robot / f"{robot}.c"), "-o", str(obj)],
+                   check=True, cwd=work)
+    stacks = stack_of(obj.with_suffix(".ci").read_text())
+    sizes = sizes_of(obj, "arm-none-eabi-nm")
+    return [(name, sizes.get(name, 0), *stacks[name]) for name in sorted(stacks, key=lambda n: -stacks[n][0])]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--target", choices=list(CPU), default="m4f-float")
+    parser.add_argument("--fast", action="store_true", help="FAST_SINCOS and FAST_ATAN2")
+    parser.add_argument("robots", nargs="*")
+    args = parser.parse_args()
+    if shutil.which("arm-none-eabi-gcc") is None:
+        print("arm-none-eabi-gcc not found: apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi")
+        return 1
+    robots = args.robots or sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+    print(f"target {args.target}, gcc -Os{' FAST_SINCOS FAST_ATAN2' if args.fast else ''}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for robot in robots:
+            rows = measure(robot, args.target, args.fast, pathlib.Path(tmp))
+            total = sum(size for _, size, _, _ in rows)
+            print(f"\n{robot}: {total} B of code in {len(rows)} functions\n")
+            print("| function | code (B) | stack (B) |\n|---|---|---|")
+            for name, size, stack, libm in rows:
+                print(f"| {name.removeprefix(robot + '_')} | {size} | {stack}{' +libm' if libm else ''} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
