@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from clib import CLibrary
 import nonfinite
 from conftest import ALL_ROBOTS, SHIPPED, _locked, compile_shared, shared_dir
 from dh_reference import Robot
@@ -108,7 +109,7 @@ def test_the_checker_fails_a_clamp_that_hides_nan(tmp_path):
 # ---- Named regressions: what the first run of the checks found (issue 19 item 2). ----
 
 def _lib(c_library, name, defines=()):
-    return ctypes.CDLL(str(c_library(name, list(defines))))
+    return CLibrary(str(c_library(name, list(defines))))
 
 
 def _ptr(a):
