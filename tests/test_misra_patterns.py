@@ -1,7 +1,7 @@
 """MISRA-relevant patterns of the emitted C (issue 19, item 8), over every shipped robot:
 no comma operator in a macro (rule 12.3; the SINCOS macros were the 116 hits of one
-file) and no integer division or remainder in the closed-form IK (a library call on a
-Cortex-M0+). The full rule-by-rule figures (cppcheck's MISRA addon) are
+file), no integer division or remainder in the closed-form IK (a library call on a
+Cortex-M0+), no chained assignment (13.4) and no switch clause without break (16.3). The full rule-by-rule figures (cppcheck's MISRA addon) are
 bench/misra.py's, the deviations docs/misra.md's."""
 
 from __future__ import annotations
@@ -57,3 +57,13 @@ def test_no_integer_division_in_the_closed_form_ik(path, generated):
     assert not re.search(r"[\w)\]]\s*%\s*[\w(]", ik), "a remainder in the IK"
     # indices are the IK's only integer arithmetic: none divides
     assert not re.search(r"\[[^\]]*/[^\]]*\]", ik), "an integer division in an index of the IK"
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_no_chained_assignment_and_no_switch_clause_without_break(path, generated):
+    """Rules 13.4 (an assignment's value used: `a = b = 0`) and 16.3 (a switch clause
+    that falls out of the switch without break or return)."""
+    text = re.sub(r"/\*.*?\*/", "", (generated / path.stem / f"{path.stem}.c").read_text(), flags=re.S)
+    assert not re.search(r"^\s*[\w\[\]*]+ = [\w\[\]*]+ = ", text, re.M), "a chained assignment"
+    for clause in re.finditer(r"\bdefault:\n((?:\s+[^\n]*\n)*?)\s*\}", text):
+        assert re.search(r"\b(break|return)\b[^\n]*;\s*$", clause.group(1).rstrip() + "\n"), clause.group(0)

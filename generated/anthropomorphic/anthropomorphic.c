@@ -1015,9 +1015,12 @@ int anthropomorphic_rot_to_euler(const anthropomorphic_real R[9], anthropomorphi
     if (cb < ANTHROPOMORPHIC_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = ANTHROPOMORPHIC_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = ANTHROPOMORPHIC_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = ANTHROPOMORPHIC_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1297,9 +1300,9 @@ static int anthropomorphic_dls_solve(const anthropomorphic_real J[36], const ant
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int anthropomorphic_finish(anthropomorphic_real qdot[6], int status)
+static int anthropomorphic_finish(anthropomorphic_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(ANTHROPOMORPHIC_FABS(qdot[j]) <= ANTHROPOMORPHIC_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1813,6 +1816,7 @@ int anthropomorphic_clik_step(const anthropomorphic_real q[6], const anthropomor
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1853,9 +1857,10 @@ void anthropomorphic_ik_options_default(anthropomorphic_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static anthropomorphic_real anthropomorphic_halton(unsigned k, unsigned base)
+static anthropomorphic_real anthropomorphic_halton(unsigned index, unsigned base)
 {
     anthropomorphic_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (anthropomorphic_real)base;
         r += f * (anthropomorphic_real)(k % base);
@@ -1883,7 +1888,7 @@ static void anthropomorphic_pose_error(const anthropomorphic_real Td[16], const 
     anthropomorphic_rotation_of(Td, Rd);
     anthropomorphic_rotation_of(Te, Re);
     anthropomorphic_mul_abt(Rd, Re, M);
-    anthropomorphic_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)anthropomorphic_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = ANTHROPOMORPHIC_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * ANTHROPOMORPHIC_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2268,11 +2273,12 @@ static int anthropomorphic_x_sin_y_cos(anthropomorphic_real X, anthropomorphic_r
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static anthropomorphic_real anthropomorphic_angle(anthropomorphic_real x)
 {
+    anthropomorphic_real y;
     if (x > -ANTHROPOMORPHIC_PI && x <= ANTHROPOMORPHIC_PI) {
         return x;
     }
-    x -= ANTHROPOMORPHIC_TWO_PI * ANTHROPOMORPHIC_FLOOR((x + ANTHROPOMORPHIC_PI) / ANTHROPOMORPHIC_TWO_PI);
-    return x > -ANTHROPOMORPHIC_PI ? (x > ANTHROPOMORPHIC_PI ? ANTHROPOMORPHIC_PI : x) : x + ANTHROPOMORPHIC_TWO_PI;
+    y = x - ANTHROPOMORPHIC_TWO_PI * ANTHROPOMORPHIC_FLOOR((x + ANTHROPOMORPHIC_PI) / ANTHROPOMORPHIC_TWO_PI);
+    return y > -ANTHROPOMORPHIC_PI ? (y > ANTHROPOMORPHIC_PI ? ANTHROPOMORPHIC_PI : y) : y + ANTHROPOMORPHIC_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2319,10 +2325,10 @@ static int anthropomorphic_representative(anthropomorphic_real x, int limited, a
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int anthropomorphic_ik_angle(anthropomorphic_real x, int limited, anthropomorphic_real low, anthropomorphic_real high, anthropomorphic_real *out)
+static int anthropomorphic_ik_angle(anthropomorphic_real value, int limited, anthropomorphic_real low, anthropomorphic_real high, anthropomorphic_real *out)
 {
+    const anthropomorphic_real x = anthropomorphic_angle(value);
     anthropomorphic_real turn;
-    x = anthropomorphic_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2520,7 +2526,7 @@ int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropom
                 anthropomorphic_real *v = &sols[6 * s + j];
                 if (anthropomorphic_revolute[j] && !anthropomorphic_representative(*v, anthropomorphic_limited[j], anthropomorphic_low[j],
                                                                          anthropomorphic_high[j], q_ref[j], v)) {
-                    anthropomorphic_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)anthropomorphic_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1149,9 +1149,12 @@ int kr6_rot_to_euler(const kr6_real R[9], kr6_real phi[3], kr6_real phi_alt[3])
     if (cb < KR6_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = KR6_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = KR6_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = KR6_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1431,9 +1434,9 @@ static int kr6_dls_solve(const kr6_real J[36], const kr6_real v[6], unsigned row
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int kr6_finish(kr6_real qdot[6], int status)
+static int kr6_finish(kr6_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(KR6_FABS(qdot[j]) <= KR6_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1947,6 +1950,7 @@ int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1987,9 +1991,10 @@ void kr6_ik_options_default(kr6_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static kr6_real kr6_halton(unsigned k, unsigned base)
+static kr6_real kr6_halton(unsigned index, unsigned base)
 {
     kr6_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (kr6_real)base;
         r += f * (kr6_real)(k % base);
@@ -2017,7 +2022,7 @@ static void kr6_pose_error(const kr6_real Td[16], const kr6_real Te[16], unsigne
     kr6_rotation_of(Td, Rd);
     kr6_rotation_of(Te, Re);
     kr6_mul_abt(Rd, Re, M);
-    kr6_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)kr6_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = KR6_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * KR6_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2402,11 +2407,12 @@ static int kr6_x_sin_y_cos(kr6_real X, kr6_real Y, kr6_real Z, kr6_real beta, kr
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static kr6_real kr6_angle(kr6_real x)
 {
+    kr6_real y;
     if (x > -KR6_PI && x <= KR6_PI) {
         return x;
     }
-    x -= KR6_TWO_PI * KR6_FLOOR((x + KR6_PI) / KR6_TWO_PI);
-    return x > -KR6_PI ? (x > KR6_PI ? KR6_PI : x) : x + KR6_TWO_PI;
+    y = x - KR6_TWO_PI * KR6_FLOOR((x + KR6_PI) / KR6_TWO_PI);
+    return y > -KR6_PI ? (y > KR6_PI ? KR6_PI : y) : y + KR6_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2453,10 +2459,10 @@ static int kr6_representative(kr6_real x, int limited, kr6_real low, kr6_real hi
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int kr6_ik_angle(kr6_real x, int limited, kr6_real low, kr6_real high, kr6_real *out)
+static int kr6_ik_angle(kr6_real value, int limited, kr6_real low, kr6_real high, kr6_real *out)
 {
+    const kr6_real x = kr6_angle(value);
     kr6_real turn;
-    x = kr6_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2654,7 +2660,7 @@ int kr6_ik_nearest(const kr6_real T[16], const kr6_real q_ref[6], kr6_real q[6])
                 kr6_real *v = &sols[6 * s + j];
                 if (kr6_revolute[j] && !kr6_representative(*v, kr6_limited[j], kr6_low[j],
                                                                          kr6_high[j], q_ref[j], v)) {
-                    kr6_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)kr6_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

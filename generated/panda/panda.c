@@ -1482,9 +1482,12 @@ int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_
     if (cb < PANDA_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = PANDA_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = PANDA_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = PANDA_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1787,9 +1790,9 @@ static int panda_saturate(panda_real qdot[7])
 }
 
 /* status 0 with qdot finite: qdot saturated, 0 or 1 (scaled); else qdot zeroed and -1. */
-static int panda_finish(panda_real qdot[7], int status)
+static int panda_finish(panda_real qdot[7], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 7; ++j) {
         if (!(PANDA_FABS(qdot[j]) <= PANDA_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2268,6 +2271,7 @@ int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_
             break;
         default:
             status = -1;
+            break;
         }
     }
     if (status == 0) {
@@ -2311,9 +2315,10 @@ void panda_ik_options_default(panda_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static panda_real panda_halton(unsigned k, unsigned base)
+static panda_real panda_halton(unsigned index, unsigned base)
 {
     panda_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (panda_real)base;
         r += f * (panda_real)(k % base);
@@ -2341,7 +2346,7 @@ static void panda_pose_error(const panda_real Td[16], const panda_real Te[16], u
     panda_rotation_of(Td, Rd);
     panda_rotation_of(Te, Re);
     panda_mul_abt(Rd, Re, M);
-    panda_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)panda_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = PANDA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * PANDA_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2662,11 +2667,12 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static panda_real panda_angle(panda_real x)
 {
+    panda_real y;
     if (x > -PANDA_PI && x <= PANDA_PI) {
         return x;
     }
-    x -= PANDA_TWO_PI * PANDA_FLOOR((x + PANDA_PI) / PANDA_TWO_PI);
-    return x > -PANDA_PI ? (x > PANDA_PI ? PANDA_PI : x) : x + PANDA_TWO_PI;
+    y = x - PANDA_TWO_PI * PANDA_FLOOR((x + PANDA_PI) / PANDA_TWO_PI);
+    return y > -PANDA_PI ? (y > PANDA_PI ? PANDA_PI : y) : y + PANDA_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2713,10 +2719,10 @@ static int panda_representative(panda_real x, int limited, panda_real low, panda
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int panda_ik_angle(panda_real x, int limited, panda_real low, panda_real high, panda_real *out)
+static int panda_ik_angle(panda_real value, int limited, panda_real low, panda_real high, panda_real *out)
 {
+    const panda_real x = panda_angle(value);
     panda_real turn;
-    x = panda_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -3057,7 +3063,7 @@ int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_re
                 panda_real *v = &sols[7 * s + j];
                 if (panda_revolute[j] && !panda_representative(*v, panda_limited[j], panda_low[j],
                                                                          panda_high[j], q_ref[j], v)) {
-                    panda_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)panda_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -836,9 +836,12 @@ int planar3r_rot_to_euler(const planar3r_real R[9], planar3r_real phi[3], planar
     if (cb < PLANAR3R_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = PLANAR3R_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = PLANAR3R_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = PLANAR3R_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1160,9 +1163,9 @@ static int planar3r_dls_solve(const planar3r_real J[18], const planar3r_real v[6
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int planar3r_finish(planar3r_real qdot[3], int status)
+static int planar3r_finish(planar3r_real qdot[3], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 3; ++j) {
         if (!(PLANAR3R_FABS(qdot[j]) <= PLANAR3R_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1641,6 +1644,7 @@ int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], con
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 3; ++j) {
@@ -1681,9 +1685,10 @@ void planar3r_ik_options_default(planar3r_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static planar3r_real planar3r_halton(unsigned k, unsigned base)
+static planar3r_real planar3r_halton(unsigned index, unsigned base)
 {
     planar3r_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (planar3r_real)base;
         r += f * (planar3r_real)(k % base);
@@ -1711,7 +1716,7 @@ static void planar3r_pose_error(const planar3r_real Td[16], const planar3r_real 
     planar3r_rotation_of(Td, Rd);
     planar3r_rotation_of(Te, Re);
     planar3r_mul_abt(Rd, Re, M);
-    planar3r_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)planar3r_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = PLANAR3R_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * PLANAR3R_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2032,11 +2037,12 @@ void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qd
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static planar3r_real planar3r_angle(planar3r_real x)
 {
+    planar3r_real y;
     if (x > -PLANAR3R_PI && x <= PLANAR3R_PI) {
         return x;
     }
-    x -= PLANAR3R_TWO_PI * PLANAR3R_FLOOR((x + PLANAR3R_PI) / PLANAR3R_TWO_PI);
-    return x > -PLANAR3R_PI ? (x > PLANAR3R_PI ? PLANAR3R_PI : x) : x + PLANAR3R_TWO_PI;
+    y = x - PLANAR3R_TWO_PI * PLANAR3R_FLOOR((x + PLANAR3R_PI) / PLANAR3R_TWO_PI);
+    return y > -PLANAR3R_PI ? (y > PLANAR3R_PI ? PLANAR3R_PI : y) : y + PLANAR3R_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2083,10 +2089,10 @@ static int planar3r_representative(planar3r_real x, int limited, planar3r_real l
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int planar3r_ik_angle(planar3r_real x, int limited, planar3r_real low, planar3r_real high, planar3r_real *out)
+static int planar3r_ik_angle(planar3r_real value, int limited, planar3r_real low, planar3r_real high, planar3r_real *out)
 {
+    const planar3r_real x = planar3r_angle(value);
     planar3r_real turn;
-    x = planar3r_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2281,7 +2287,7 @@ int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3],
                 planar3r_real *v = &sols[3 * s + j];
                 if (planar3r_revolute[j] && !planar3r_representative(*v, planar3r_limited[j], planar3r_low[j],
                                                                          planar3r_high[j], q_ref[j], v)) {
-                    planar3r_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)planar3r_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

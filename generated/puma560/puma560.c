@@ -1043,9 +1043,12 @@ int puma560_rot_to_euler(const puma560_real R[9], puma560_real phi[3], puma560_r
     if (cb < PUMA560_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = PUMA560_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = PUMA560_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = PUMA560_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1325,9 +1328,9 @@ static int puma560_dls_solve(const puma560_real J[36], const puma560_real v[6], 
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int puma560_finish(puma560_real qdot[6], int status)
+static int puma560_finish(puma560_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(PUMA560_FABS(qdot[j]) <= PUMA560_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1841,6 +1844,7 @@ int puma560_clik_step(const puma560_real q[6], const puma560_real Td[16], const 
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1881,9 +1885,10 @@ void puma560_ik_options_default(puma560_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static puma560_real puma560_halton(unsigned k, unsigned base)
+static puma560_real puma560_halton(unsigned index, unsigned base)
 {
     puma560_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (puma560_real)base;
         r += f * (puma560_real)(k % base);
@@ -1911,7 +1916,7 @@ static void puma560_pose_error(const puma560_real Td[16], const puma560_real Te[
     puma560_rotation_of(Td, Rd);
     puma560_rotation_of(Te, Re);
     puma560_mul_abt(Rd, Re, M);
-    puma560_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)puma560_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = PUMA560_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * PUMA560_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2296,11 +2301,12 @@ static int puma560_x_sin_y_cos(puma560_real X, puma560_real Y, puma560_real Z, p
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static puma560_real puma560_angle(puma560_real x)
 {
+    puma560_real y;
     if (x > -PUMA560_PI && x <= PUMA560_PI) {
         return x;
     }
-    x -= PUMA560_TWO_PI * PUMA560_FLOOR((x + PUMA560_PI) / PUMA560_TWO_PI);
-    return x > -PUMA560_PI ? (x > PUMA560_PI ? PUMA560_PI : x) : x + PUMA560_TWO_PI;
+    y = x - PUMA560_TWO_PI * PUMA560_FLOOR((x + PUMA560_PI) / PUMA560_TWO_PI);
+    return y > -PUMA560_PI ? (y > PUMA560_PI ? PUMA560_PI : y) : y + PUMA560_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2347,10 +2353,10 @@ static int puma560_representative(puma560_real x, int limited, puma560_real low,
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int puma560_ik_angle(puma560_real x, int limited, puma560_real low, puma560_real high, puma560_real *out)
+static int puma560_ik_angle(puma560_real value, int limited, puma560_real low, puma560_real high, puma560_real *out)
 {
+    const puma560_real x = puma560_angle(value);
     puma560_real turn;
-    x = puma560_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2548,7 +2554,7 @@ int puma560_ik_nearest(const puma560_real T[16], const puma560_real q_ref[6], pu
                 puma560_real *v = &sols[6 * s + j];
                 if (puma560_revolute[j] && !puma560_representative(*v, puma560_limited[j], puma560_low[j],
                                                                          puma560_high[j], q_ref[j], v)) {
-                    puma560_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)puma560_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

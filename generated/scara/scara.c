@@ -834,9 +834,12 @@ int scara_rot_to_euler(const scara_real R[9], scara_real phi[3], scara_real phi_
     if (cb < SCARA_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = SCARA_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = SCARA_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = SCARA_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1158,9 +1161,9 @@ static int scara_dls_solve(const scara_real J[24], const scara_real v[6], unsign
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int scara_finish(scara_real qdot[4], int status)
+static int scara_finish(scara_real qdot[4], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 4; ++j) {
         if (!(SCARA_FABS(qdot[j]) <= SCARA_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1639,6 +1642,7 @@ int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 4; ++j) {
@@ -1679,9 +1683,10 @@ void scara_ik_options_default(scara_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static scara_real scara_halton(unsigned k, unsigned base)
+static scara_real scara_halton(unsigned index, unsigned base)
 {
     scara_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (scara_real)base;
         r += f * (scara_real)(k % base);
@@ -1709,7 +1714,7 @@ static void scara_pose_error(const scara_real Td[16], const scara_real Te[16], u
     scara_rotation_of(Td, Rd);
     scara_rotation_of(Te, Re);
     scara_mul_abt(Rd, Re, M);
-    scara_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)scara_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = SCARA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * SCARA_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2030,11 +2035,12 @@ void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], sc
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static scara_real scara_angle(scara_real x)
 {
+    scara_real y;
     if (x > -SCARA_PI && x <= SCARA_PI) {
         return x;
     }
-    x -= SCARA_TWO_PI * SCARA_FLOOR((x + SCARA_PI) / SCARA_TWO_PI);
-    return x > -SCARA_PI ? (x > SCARA_PI ? SCARA_PI : x) : x + SCARA_TWO_PI;
+    y = x - SCARA_TWO_PI * SCARA_FLOOR((x + SCARA_PI) / SCARA_TWO_PI);
+    return y > -SCARA_PI ? (y > SCARA_PI ? SCARA_PI : y) : y + SCARA_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2081,10 +2087,10 @@ static int scara_representative(scara_real x, int limited, scara_real low, scara
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int scara_ik_angle(scara_real x, int limited, scara_real low, scara_real high, scara_real *out)
+static int scara_ik_angle(scara_real value, int limited, scara_real low, scara_real high, scara_real *out)
 {
+    const scara_real x = scara_angle(value);
     scara_real turn;
-    x = scara_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2276,7 +2282,7 @@ int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_re
                 scara_real *v = &sols[4 * s + j];
                 if (scara_revolute[j] && !scara_representative(*v, scara_limited[j], scara_low[j],
                                                                          scara_high[j], q_ref[j], v)) {
-                    scara_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)scara_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1039,9 +1039,12 @@ int stanford_rot_to_euler(const stanford_real R[9], stanford_real phi[3], stanfo
     if (cb < STANFORD_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = STANFORD_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = STANFORD_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = STANFORD_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1321,9 +1324,9 @@ static int stanford_dls_solve(const stanford_real J[36], const stanford_real v[6
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int stanford_finish(stanford_real qdot[6], int status)
+static int stanford_finish(stanford_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(STANFORD_FABS(qdot[j]) <= STANFORD_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1837,6 +1840,7 @@ int stanford_clik_step(const stanford_real q[6], const stanford_real Td[16], con
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1877,9 +1881,10 @@ void stanford_ik_options_default(stanford_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static stanford_real stanford_halton(unsigned k, unsigned base)
+static stanford_real stanford_halton(unsigned index, unsigned base)
 {
     stanford_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (stanford_real)base;
         r += f * (stanford_real)(k % base);
@@ -1907,7 +1912,7 @@ static void stanford_pose_error(const stanford_real Td[16], const stanford_real 
     stanford_rotation_of(Td, Rd);
     stanford_rotation_of(Te, Re);
     stanford_mul_abt(Rd, Re, M);
-    stanford_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)stanford_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = STANFORD_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * STANFORD_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2292,11 +2297,12 @@ static int stanford_x_sin_y_cos(stanford_real X, stanford_real Y, stanford_real 
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static stanford_real stanford_angle(stanford_real x)
 {
+    stanford_real y;
     if (x > -STANFORD_PI && x <= STANFORD_PI) {
         return x;
     }
-    x -= STANFORD_TWO_PI * STANFORD_FLOOR((x + STANFORD_PI) / STANFORD_TWO_PI);
-    return x > -STANFORD_PI ? (x > STANFORD_PI ? STANFORD_PI : x) : x + STANFORD_TWO_PI;
+    y = x - STANFORD_TWO_PI * STANFORD_FLOOR((x + STANFORD_PI) / STANFORD_TWO_PI);
+    return y > -STANFORD_PI ? (y > STANFORD_PI ? STANFORD_PI : y) : y + STANFORD_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2343,10 +2349,10 @@ static int stanford_representative(stanford_real x, int limited, stanford_real l
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int stanford_ik_angle(stanford_real x, int limited, stanford_real low, stanford_real high, stanford_real *out)
+static int stanford_ik_angle(stanford_real value, int limited, stanford_real low, stanford_real high, stanford_real *out)
 {
+    const stanford_real x = stanford_angle(value);
     stanford_real turn;
-    x = stanford_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2567,7 +2573,7 @@ int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6],
                 stanford_real *v = &sols[6 * s + j];
                 if (stanford_revolute[j] && !stanford_representative(*v, stanford_limited[j], stanford_low[j],
                                                                          stanford_high[j], q_ref[j], v)) {
-                    stanford_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)stanford_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1153,9 +1153,12 @@ int ur10_rot_to_euler(const ur10_real R[9], ur10_real phi[3], ur10_real phi_alt[
     if (cb < UR10_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = UR10_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = UR10_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = UR10_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1435,9 +1438,9 @@ static int ur10_dls_solve(const ur10_real J[36], const ur10_real v[6], unsigned 
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int ur10_finish(ur10_real qdot[6], int status)
+static int ur10_finish(ur10_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(UR10_FABS(qdot[j]) <= UR10_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1917,6 +1920,7 @@ int ur10_clik_step(const ur10_real q[6], const ur10_real Td[16], const ur10_real
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1957,9 +1961,10 @@ void ur10_ik_options_default(ur10_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static ur10_real ur10_halton(unsigned k, unsigned base)
+static ur10_real ur10_halton(unsigned index, unsigned base)
 {
     ur10_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (ur10_real)base;
         r += f * (ur10_real)(k % base);
@@ -1987,7 +1992,7 @@ static void ur10_pose_error(const ur10_real Td[16], const ur10_real Te[16], unsi
     ur10_rotation_of(Td, Rd);
     ur10_rotation_of(Te, Re);
     ur10_mul_abt(Rd, Re, M);
-    ur10_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)ur10_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = UR10_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * UR10_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2309,11 +2314,12 @@ void ur10_jacobian_dot_qdot(const ur10_real q[6], const ur10_real qdot[6], ur10_
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static ur10_real ur10_angle(ur10_real x)
 {
+    ur10_real y;
     if (x > -UR10_PI && x <= UR10_PI) {
         return x;
     }
-    x -= UR10_TWO_PI * UR10_FLOOR((x + UR10_PI) / UR10_TWO_PI);
-    return x > -UR10_PI ? (x > UR10_PI ? UR10_PI : x) : x + UR10_TWO_PI;
+    y = x - UR10_TWO_PI * UR10_FLOOR((x + UR10_PI) / UR10_TWO_PI);
+    return y > -UR10_PI ? (y > UR10_PI ? UR10_PI : y) : y + UR10_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2360,10 +2366,10 @@ static int ur10_representative(ur10_real x, int limited, ur10_real low, ur10_rea
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int ur10_ik_angle(ur10_real x, int limited, ur10_real low, ur10_real high, ur10_real *out)
+static int ur10_ik_angle(ur10_real value, int limited, ur10_real low, ur10_real high, ur10_real *out)
 {
+    const ur10_real x = ur10_angle(value);
     ur10_real turn;
-    x = ur10_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2667,7 +2673,7 @@ int ur10_ik_nearest(const ur10_real T[16], const ur10_real q_ref[6], ur10_real q
                 ur10_real *v = &sols[6 * s + j];
                 if (ur10_revolute[j] && !ur10_representative(*v, ur10_limited[j], ur10_low[j],
                                                                          ur10_high[j], q_ref[j], v)) {
-                    ur10_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)ur10_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

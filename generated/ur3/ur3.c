@@ -1153,9 +1153,12 @@ int ur3_rot_to_euler(const ur3_real R[9], ur3_real phi[3], ur3_real phi_alt[3])
     if (cb < UR3_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = UR3_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = UR3_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = UR3_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1435,9 +1438,9 @@ static int ur3_dls_solve(const ur3_real J[36], const ur3_real v[6], unsigned row
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int ur3_finish(ur3_real qdot[6], int status)
+static int ur3_finish(ur3_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(UR3_FABS(qdot[j]) <= UR3_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1917,6 +1920,7 @@ int ur3_clik_step(const ur3_real q[6], const ur3_real Td[16], const ur3_real vd[
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1957,9 +1961,10 @@ void ur3_ik_options_default(ur3_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static ur3_real ur3_halton(unsigned k, unsigned base)
+static ur3_real ur3_halton(unsigned index, unsigned base)
 {
     ur3_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (ur3_real)base;
         r += f * (ur3_real)(k % base);
@@ -1987,7 +1992,7 @@ static void ur3_pose_error(const ur3_real Td[16], const ur3_real Te[16], unsigne
     ur3_rotation_of(Td, Rd);
     ur3_rotation_of(Te, Re);
     ur3_mul_abt(Rd, Re, M);
-    ur3_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)ur3_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = UR3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * UR3_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2309,11 +2314,12 @@ void ur3_jacobian_dot_qdot(const ur3_real q[6], const ur3_real qdot[6], ur3_real
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static ur3_real ur3_angle(ur3_real x)
 {
+    ur3_real y;
     if (x > -UR3_PI && x <= UR3_PI) {
         return x;
     }
-    x -= UR3_TWO_PI * UR3_FLOOR((x + UR3_PI) / UR3_TWO_PI);
-    return x > -UR3_PI ? (x > UR3_PI ? UR3_PI : x) : x + UR3_TWO_PI;
+    y = x - UR3_TWO_PI * UR3_FLOOR((x + UR3_PI) / UR3_TWO_PI);
+    return y > -UR3_PI ? (y > UR3_PI ? UR3_PI : y) : y + UR3_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2360,10 +2366,10 @@ static int ur3_representative(ur3_real x, int limited, ur3_real low, ur3_real hi
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int ur3_ik_angle(ur3_real x, int limited, ur3_real low, ur3_real high, ur3_real *out)
+static int ur3_ik_angle(ur3_real value, int limited, ur3_real low, ur3_real high, ur3_real *out)
 {
+    const ur3_real x = ur3_angle(value);
     ur3_real turn;
-    x = ur3_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2667,7 +2673,7 @@ int ur3_ik_nearest(const ur3_real T[16], const ur3_real q_ref[6], ur3_real q[6])
                 ur3_real *v = &sols[6 * s + j];
                 if (ur3_revolute[j] && !ur3_representative(*v, ur3_limited[j], ur3_low[j],
                                                                          ur3_high[j], q_ref[j], v)) {
-                    ur3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)ur3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1153,9 +1153,12 @@ int ur5_rot_to_euler(const ur5_real R[9], ur5_real phi[3], ur5_real phi_alt[3])
     if (cb < UR5_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = UR5_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = UR5_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = UR5_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1458,9 +1461,9 @@ static int ur5_saturate(ur5_real qdot[6])
 }
 
 /* status 0 with qdot finite: qdot saturated, 0 or 1 (scaled); else qdot zeroed and -1. */
-static int ur5_finish(ur5_real qdot[6], int status)
+static int ur5_finish(ur5_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(UR5_FABS(qdot[j]) <= UR5_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1940,6 +1943,7 @@ int ur5_clik_step(const ur5_real q[6], const ur5_real Td[16], const ur5_real vd[
             break;
         default:
             status = -1;
+            break;
         }
     }
     if (status == 0) {
@@ -1983,9 +1987,10 @@ void ur5_ik_options_default(ur5_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static ur5_real ur5_halton(unsigned k, unsigned base)
+static ur5_real ur5_halton(unsigned index, unsigned base)
 {
     ur5_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (ur5_real)base;
         r += f * (ur5_real)(k % base);
@@ -2013,7 +2018,7 @@ static void ur5_pose_error(const ur5_real Td[16], const ur5_real Te[16], unsigne
     ur5_rotation_of(Td, Rd);
     ur5_rotation_of(Te, Re);
     ur5_mul_abt(Rd, Re, M);
-    ur5_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)ur5_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = UR5_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * UR5_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2335,11 +2340,12 @@ void ur5_jacobian_dot_qdot(const ur5_real q[6], const ur5_real qdot[6], ur5_real
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static ur5_real ur5_angle(ur5_real x)
 {
+    ur5_real y;
     if (x > -UR5_PI && x <= UR5_PI) {
         return x;
     }
-    x -= UR5_TWO_PI * UR5_FLOOR((x + UR5_PI) / UR5_TWO_PI);
-    return x > -UR5_PI ? (x > UR5_PI ? UR5_PI : x) : x + UR5_TWO_PI;
+    y = x - UR5_TWO_PI * UR5_FLOOR((x + UR5_PI) / UR5_TWO_PI);
+    return y > -UR5_PI ? (y > UR5_PI ? UR5_PI : y) : y + UR5_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2386,10 +2392,10 @@ static int ur5_representative(ur5_real x, int limited, ur5_real low, ur5_real hi
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int ur5_ik_angle(ur5_real x, int limited, ur5_real low, ur5_real high, ur5_real *out)
+static int ur5_ik_angle(ur5_real value, int limited, ur5_real low, ur5_real high, ur5_real *out)
 {
+    const ur5_real x = ur5_angle(value);
     ur5_real turn;
-    x = ur5_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2693,7 +2699,7 @@ int ur5_ik_nearest(const ur5_real T[16], const ur5_real q_ref[6], ur5_real q[6])
                 ur5_real *v = &sols[6 * s + j];
                 if (ur5_revolute[j] && !ur5_representative(*v, ur5_limited[j], ur5_low[j],
                                                                          ur5_high[j], q_ref[j], v)) {
-                    ur5_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)ur5_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1132,9 +1132,12 @@ int abb_irb1600_10_145_rot_to_euler(const abb_irb1600_10_145_real R[9], abb_irb1
     if (cb < ABB_IRB1600_10_145_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = ABB_IRB1600_10_145_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = ABB_IRB1600_10_145_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = ABB_IRB1600_10_145_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1414,9 +1417,9 @@ static int abb_irb1600_10_145_dls_solve(const abb_irb1600_10_145_real J[36], con
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int abb_irb1600_10_145_finish(abb_irb1600_10_145_real qdot[6], int status)
+static int abb_irb1600_10_145_finish(abb_irb1600_10_145_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(ABB_IRB1600_10_145_FABS(qdot[j]) <= ABB_IRB1600_10_145_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1930,6 +1933,7 @@ int abb_irb1600_10_145_clik_step(const abb_irb1600_10_145_real q[6], const abb_i
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1970,9 +1974,10 @@ void abb_irb1600_10_145_ik_options_default(abb_irb1600_10_145_ik_options *option
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static abb_irb1600_10_145_real abb_irb1600_10_145_halton(unsigned k, unsigned base)
+static abb_irb1600_10_145_real abb_irb1600_10_145_halton(unsigned index, unsigned base)
 {
     abb_irb1600_10_145_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (abb_irb1600_10_145_real)base;
         r += f * (abb_irb1600_10_145_real)(k % base);
@@ -2000,7 +2005,7 @@ static void abb_irb1600_10_145_pose_error(const abb_irb1600_10_145_real Td[16], 
     abb_irb1600_10_145_rotation_of(Td, Rd);
     abb_irb1600_10_145_rotation_of(Te, Re);
     abb_irb1600_10_145_mul_abt(Rd, Re, M);
-    abb_irb1600_10_145_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)abb_irb1600_10_145_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = ABB_IRB1600_10_145_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * ABB_IRB1600_10_145_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2385,11 +2390,12 @@ static int abb_irb1600_10_145_x_sin_y_cos(abb_irb1600_10_145_real X, abb_irb1600
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static abb_irb1600_10_145_real abb_irb1600_10_145_angle(abb_irb1600_10_145_real x)
 {
+    abb_irb1600_10_145_real y;
     if (x > -ABB_IRB1600_10_145_PI && x <= ABB_IRB1600_10_145_PI) {
         return x;
     }
-    x -= ABB_IRB1600_10_145_TWO_PI * ABB_IRB1600_10_145_FLOOR((x + ABB_IRB1600_10_145_PI) / ABB_IRB1600_10_145_TWO_PI);
-    return x > -ABB_IRB1600_10_145_PI ? (x > ABB_IRB1600_10_145_PI ? ABB_IRB1600_10_145_PI : x) : x + ABB_IRB1600_10_145_TWO_PI;
+    y = x - ABB_IRB1600_10_145_TWO_PI * ABB_IRB1600_10_145_FLOOR((x + ABB_IRB1600_10_145_PI) / ABB_IRB1600_10_145_TWO_PI);
+    return y > -ABB_IRB1600_10_145_PI ? (y > ABB_IRB1600_10_145_PI ? ABB_IRB1600_10_145_PI : y) : y + ABB_IRB1600_10_145_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2436,10 +2442,10 @@ static int abb_irb1600_10_145_representative(abb_irb1600_10_145_real x, int limi
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int abb_irb1600_10_145_ik_angle(abb_irb1600_10_145_real x, int limited, abb_irb1600_10_145_real low, abb_irb1600_10_145_real high, abb_irb1600_10_145_real *out)
+static int abb_irb1600_10_145_ik_angle(abb_irb1600_10_145_real value, int limited, abb_irb1600_10_145_real low, abb_irb1600_10_145_real high, abb_irb1600_10_145_real *out)
 {
+    const abb_irb1600_10_145_real x = abb_irb1600_10_145_angle(value);
     abb_irb1600_10_145_real turn;
-    x = abb_irb1600_10_145_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2637,7 +2643,7 @@ int abb_irb1600_10_145_ik_nearest(const abb_irb1600_10_145_real T[16], const abb
                 abb_irb1600_10_145_real *v = &sols[6 * s + j];
                 if (abb_irb1600_10_145_revolute[j] && !abb_irb1600_10_145_representative(*v, abb_irb1600_10_145_limited[j], abb_irb1600_10_145_low[j],
                                                                          abb_irb1600_10_145_high[j], q_ref[j], v)) {
-                    abb_irb1600_10_145_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)abb_irb1600_10_145_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

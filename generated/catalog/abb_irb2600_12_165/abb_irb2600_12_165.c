@@ -1150,9 +1150,12 @@ int abb_irb2600_12_165_rot_to_euler(const abb_irb2600_12_165_real R[9], abb_irb2
     if (cb < ABB_IRB2600_12_165_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = ABB_IRB2600_12_165_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = ABB_IRB2600_12_165_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = ABB_IRB2600_12_165_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1432,9 +1435,9 @@ static int abb_irb2600_12_165_dls_solve(const abb_irb2600_12_165_real J[36], con
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int abb_irb2600_12_165_finish(abb_irb2600_12_165_real qdot[6], int status)
+static int abb_irb2600_12_165_finish(abb_irb2600_12_165_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(ABB_IRB2600_12_165_FABS(qdot[j]) <= ABB_IRB2600_12_165_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1948,6 +1951,7 @@ int abb_irb2600_12_165_clik_step(const abb_irb2600_12_165_real q[6], const abb_i
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1988,9 +1992,10 @@ void abb_irb2600_12_165_ik_options_default(abb_irb2600_12_165_ik_options *option
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static abb_irb2600_12_165_real abb_irb2600_12_165_halton(unsigned k, unsigned base)
+static abb_irb2600_12_165_real abb_irb2600_12_165_halton(unsigned index, unsigned base)
 {
     abb_irb2600_12_165_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (abb_irb2600_12_165_real)base;
         r += f * (abb_irb2600_12_165_real)(k % base);
@@ -2018,7 +2023,7 @@ static void abb_irb2600_12_165_pose_error(const abb_irb2600_12_165_real Td[16], 
     abb_irb2600_12_165_rotation_of(Td, Rd);
     abb_irb2600_12_165_rotation_of(Te, Re);
     abb_irb2600_12_165_mul_abt(Rd, Re, M);
-    abb_irb2600_12_165_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)abb_irb2600_12_165_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = ABB_IRB2600_12_165_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * ABB_IRB2600_12_165_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2403,11 +2408,12 @@ static int abb_irb2600_12_165_x_sin_y_cos(abb_irb2600_12_165_real X, abb_irb2600
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static abb_irb2600_12_165_real abb_irb2600_12_165_angle(abb_irb2600_12_165_real x)
 {
+    abb_irb2600_12_165_real y;
     if (x > -ABB_IRB2600_12_165_PI && x <= ABB_IRB2600_12_165_PI) {
         return x;
     }
-    x -= ABB_IRB2600_12_165_TWO_PI * ABB_IRB2600_12_165_FLOOR((x + ABB_IRB2600_12_165_PI) / ABB_IRB2600_12_165_TWO_PI);
-    return x > -ABB_IRB2600_12_165_PI ? (x > ABB_IRB2600_12_165_PI ? ABB_IRB2600_12_165_PI : x) : x + ABB_IRB2600_12_165_TWO_PI;
+    y = x - ABB_IRB2600_12_165_TWO_PI * ABB_IRB2600_12_165_FLOOR((x + ABB_IRB2600_12_165_PI) / ABB_IRB2600_12_165_TWO_PI);
+    return y > -ABB_IRB2600_12_165_PI ? (y > ABB_IRB2600_12_165_PI ? ABB_IRB2600_12_165_PI : y) : y + ABB_IRB2600_12_165_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2454,10 +2460,10 @@ static int abb_irb2600_12_165_representative(abb_irb2600_12_165_real x, int limi
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int abb_irb2600_12_165_ik_angle(abb_irb2600_12_165_real x, int limited, abb_irb2600_12_165_real low, abb_irb2600_12_165_real high, abb_irb2600_12_165_real *out)
+static int abb_irb2600_12_165_ik_angle(abb_irb2600_12_165_real value, int limited, abb_irb2600_12_165_real low, abb_irb2600_12_165_real high, abb_irb2600_12_165_real *out)
 {
+    const abb_irb2600_12_165_real x = abb_irb2600_12_165_angle(value);
     abb_irb2600_12_165_real turn;
-    x = abb_irb2600_12_165_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2655,7 +2661,7 @@ int abb_irb2600_12_165_ik_nearest(const abb_irb2600_12_165_real T[16], const abb
                 abb_irb2600_12_165_real *v = &sols[6 * s + j];
                 if (abb_irb2600_12_165_revolute[j] && !abb_irb2600_12_165_representative(*v, abb_irb2600_12_165_limited[j], abb_irb2600_12_165_low[j],
                                                                          abb_irb2600_12_165_high[j], q_ref[j], v)) {
-                    abb_irb2600_12_165_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)abb_irb2600_12_165_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1141,9 +1141,12 @@ int denso_vs060_rot_to_euler(const denso_vs060_real R[9], denso_vs060_real phi[3
     if (cb < DENSO_VS060_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = DENSO_VS060_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = DENSO_VS060_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = DENSO_VS060_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1423,9 +1426,9 @@ static int denso_vs060_dls_solve(const denso_vs060_real J[36], const denso_vs060
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int denso_vs060_finish(denso_vs060_real qdot[6], int status)
+static int denso_vs060_finish(denso_vs060_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(DENSO_VS060_FABS(qdot[j]) <= DENSO_VS060_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1939,6 +1942,7 @@ int denso_vs060_clik_step(const denso_vs060_real q[6], const denso_vs060_real Td
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1979,9 +1983,10 @@ void denso_vs060_ik_options_default(denso_vs060_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static denso_vs060_real denso_vs060_halton(unsigned k, unsigned base)
+static denso_vs060_real denso_vs060_halton(unsigned index, unsigned base)
 {
     denso_vs060_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (denso_vs060_real)base;
         r += f * (denso_vs060_real)(k % base);
@@ -2009,7 +2014,7 @@ static void denso_vs060_pose_error(const denso_vs060_real Td[16], const denso_vs
     denso_vs060_rotation_of(Td, Rd);
     denso_vs060_rotation_of(Te, Re);
     denso_vs060_mul_abt(Rd, Re, M);
-    denso_vs060_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)denso_vs060_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = DENSO_VS060_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * DENSO_VS060_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2394,11 +2399,12 @@ static int denso_vs060_x_sin_y_cos(denso_vs060_real X, denso_vs060_real Y, denso
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static denso_vs060_real denso_vs060_angle(denso_vs060_real x)
 {
+    denso_vs060_real y;
     if (x > -DENSO_VS060_PI && x <= DENSO_VS060_PI) {
         return x;
     }
-    x -= DENSO_VS060_TWO_PI * DENSO_VS060_FLOOR((x + DENSO_VS060_PI) / DENSO_VS060_TWO_PI);
-    return x > -DENSO_VS060_PI ? (x > DENSO_VS060_PI ? DENSO_VS060_PI : x) : x + DENSO_VS060_TWO_PI;
+    y = x - DENSO_VS060_TWO_PI * DENSO_VS060_FLOOR((x + DENSO_VS060_PI) / DENSO_VS060_TWO_PI);
+    return y > -DENSO_VS060_PI ? (y > DENSO_VS060_PI ? DENSO_VS060_PI : y) : y + DENSO_VS060_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2445,10 +2451,10 @@ static int denso_vs060_representative(denso_vs060_real x, int limited, denso_vs0
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int denso_vs060_ik_angle(denso_vs060_real x, int limited, denso_vs060_real low, denso_vs060_real high, denso_vs060_real *out)
+static int denso_vs060_ik_angle(denso_vs060_real value, int limited, denso_vs060_real low, denso_vs060_real high, denso_vs060_real *out)
 {
+    const denso_vs060_real x = denso_vs060_angle(value);
     denso_vs060_real turn;
-    x = denso_vs060_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2652,7 +2658,7 @@ int denso_vs060_ik_nearest(const denso_vs060_real T[16], const denso_vs060_real 
                 denso_vs060_real *v = &sols[6 * s + j];
                 if (denso_vs060_revolute[j] && !denso_vs060_representative(*v, denso_vs060_limited[j], denso_vs060_low[j],
                                                                          denso_vs060_high[j], q_ref[j], v)) {
-                    denso_vs060_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)denso_vs060_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1206,9 +1206,12 @@ int fanuc_lrmate200id_rot_to_euler(const fanuc_lrmate200id_real R[9], fanuc_lrma
     if (cb < FANUC_LRMATE200ID_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = FANUC_LRMATE200ID_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = FANUC_LRMATE200ID_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = FANUC_LRMATE200ID_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1488,9 +1491,9 @@ static int fanuc_lrmate200id_dls_solve(const fanuc_lrmate200id_real J[36], const
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int fanuc_lrmate200id_finish(fanuc_lrmate200id_real qdot[6], int status)
+static int fanuc_lrmate200id_finish(fanuc_lrmate200id_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(FANUC_LRMATE200ID_FABS(qdot[j]) <= FANUC_LRMATE200ID_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2004,6 +2007,7 @@ int fanuc_lrmate200id_clik_step(const fanuc_lrmate200id_real q[6], const fanuc_l
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -2044,9 +2048,10 @@ void fanuc_lrmate200id_ik_options_default(fanuc_lrmate200id_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static fanuc_lrmate200id_real fanuc_lrmate200id_halton(unsigned k, unsigned base)
+static fanuc_lrmate200id_real fanuc_lrmate200id_halton(unsigned index, unsigned base)
 {
     fanuc_lrmate200id_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (fanuc_lrmate200id_real)base;
         r += f * (fanuc_lrmate200id_real)(k % base);
@@ -2074,7 +2079,7 @@ static void fanuc_lrmate200id_pose_error(const fanuc_lrmate200id_real Td[16], co
     fanuc_lrmate200id_rotation_of(Td, Rd);
     fanuc_lrmate200id_rotation_of(Te, Re);
     fanuc_lrmate200id_mul_abt(Rd, Re, M);
-    fanuc_lrmate200id_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)fanuc_lrmate200id_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = FANUC_LRMATE200ID_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * FANUC_LRMATE200ID_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2459,11 +2464,12 @@ static int fanuc_lrmate200id_x_sin_y_cos(fanuc_lrmate200id_real X, fanuc_lrmate2
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static fanuc_lrmate200id_real fanuc_lrmate200id_angle(fanuc_lrmate200id_real x)
 {
+    fanuc_lrmate200id_real y;
     if (x > -FANUC_LRMATE200ID_PI && x <= FANUC_LRMATE200ID_PI) {
         return x;
     }
-    x -= FANUC_LRMATE200ID_TWO_PI * FANUC_LRMATE200ID_FLOOR((x + FANUC_LRMATE200ID_PI) / FANUC_LRMATE200ID_TWO_PI);
-    return x > -FANUC_LRMATE200ID_PI ? (x > FANUC_LRMATE200ID_PI ? FANUC_LRMATE200ID_PI : x) : x + FANUC_LRMATE200ID_TWO_PI;
+    y = x - FANUC_LRMATE200ID_TWO_PI * FANUC_LRMATE200ID_FLOOR((x + FANUC_LRMATE200ID_PI) / FANUC_LRMATE200ID_TWO_PI);
+    return y > -FANUC_LRMATE200ID_PI ? (y > FANUC_LRMATE200ID_PI ? FANUC_LRMATE200ID_PI : y) : y + FANUC_LRMATE200ID_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2510,10 +2516,10 @@ static int fanuc_lrmate200id_representative(fanuc_lrmate200id_real x, int limite
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int fanuc_lrmate200id_ik_angle(fanuc_lrmate200id_real x, int limited, fanuc_lrmate200id_real low, fanuc_lrmate200id_real high, fanuc_lrmate200id_real *out)
+static int fanuc_lrmate200id_ik_angle(fanuc_lrmate200id_real value, int limited, fanuc_lrmate200id_real low, fanuc_lrmate200id_real high, fanuc_lrmate200id_real *out)
 {
+    const fanuc_lrmate200id_real x = fanuc_lrmate200id_angle(value);
     fanuc_lrmate200id_real turn;
-    x = fanuc_lrmate200id_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2731,7 +2737,7 @@ int fanuc_lrmate200id_ik_nearest(const fanuc_lrmate200id_real T[16], const fanuc
                 fanuc_lrmate200id_real *v = &sols[6 * s + j];
                 if (fanuc_lrmate200id_revolute[j] && !fanuc_lrmate200id_representative(*v, fanuc_lrmate200id_limited[j], fanuc_lrmate200id_low[j],
                                                                          fanuc_lrmate200id_high[j], q_ref[j], v)) {
-                    fanuc_lrmate200id_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)fanuc_lrmate200id_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

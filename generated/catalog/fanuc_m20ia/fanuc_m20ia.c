@@ -1206,9 +1206,12 @@ int fanuc_m20ia_rot_to_euler(const fanuc_m20ia_real R[9], fanuc_m20ia_real phi[3
     if (cb < FANUC_M20IA_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = FANUC_M20IA_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = FANUC_M20IA_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = FANUC_M20IA_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1488,9 +1491,9 @@ static int fanuc_m20ia_dls_solve(const fanuc_m20ia_real J[36], const fanuc_m20ia
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int fanuc_m20ia_finish(fanuc_m20ia_real qdot[6], int status)
+static int fanuc_m20ia_finish(fanuc_m20ia_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(FANUC_M20IA_FABS(qdot[j]) <= FANUC_M20IA_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2004,6 +2007,7 @@ int fanuc_m20ia_clik_step(const fanuc_m20ia_real q[6], const fanuc_m20ia_real Td
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -2044,9 +2048,10 @@ void fanuc_m20ia_ik_options_default(fanuc_m20ia_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static fanuc_m20ia_real fanuc_m20ia_halton(unsigned k, unsigned base)
+static fanuc_m20ia_real fanuc_m20ia_halton(unsigned index, unsigned base)
 {
     fanuc_m20ia_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (fanuc_m20ia_real)base;
         r += f * (fanuc_m20ia_real)(k % base);
@@ -2074,7 +2079,7 @@ static void fanuc_m20ia_pose_error(const fanuc_m20ia_real Td[16], const fanuc_m2
     fanuc_m20ia_rotation_of(Td, Rd);
     fanuc_m20ia_rotation_of(Te, Re);
     fanuc_m20ia_mul_abt(Rd, Re, M);
-    fanuc_m20ia_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)fanuc_m20ia_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = FANUC_M20IA_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * FANUC_M20IA_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2459,11 +2464,12 @@ static int fanuc_m20ia_x_sin_y_cos(fanuc_m20ia_real X, fanuc_m20ia_real Y, fanuc
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static fanuc_m20ia_real fanuc_m20ia_angle(fanuc_m20ia_real x)
 {
+    fanuc_m20ia_real y;
     if (x > -FANUC_M20IA_PI && x <= FANUC_M20IA_PI) {
         return x;
     }
-    x -= FANUC_M20IA_TWO_PI * FANUC_M20IA_FLOOR((x + FANUC_M20IA_PI) / FANUC_M20IA_TWO_PI);
-    return x > -FANUC_M20IA_PI ? (x > FANUC_M20IA_PI ? FANUC_M20IA_PI : x) : x + FANUC_M20IA_TWO_PI;
+    y = x - FANUC_M20IA_TWO_PI * FANUC_M20IA_FLOOR((x + FANUC_M20IA_PI) / FANUC_M20IA_TWO_PI);
+    return y > -FANUC_M20IA_PI ? (y > FANUC_M20IA_PI ? FANUC_M20IA_PI : y) : y + FANUC_M20IA_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2510,10 +2516,10 @@ static int fanuc_m20ia_representative(fanuc_m20ia_real x, int limited, fanuc_m20
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int fanuc_m20ia_ik_angle(fanuc_m20ia_real x, int limited, fanuc_m20ia_real low, fanuc_m20ia_real high, fanuc_m20ia_real *out)
+static int fanuc_m20ia_ik_angle(fanuc_m20ia_real value, int limited, fanuc_m20ia_real low, fanuc_m20ia_real high, fanuc_m20ia_real *out)
 {
+    const fanuc_m20ia_real x = fanuc_m20ia_angle(value);
     fanuc_m20ia_real turn;
-    x = fanuc_m20ia_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2731,7 +2737,7 @@ int fanuc_m20ia_ik_nearest(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
                 fanuc_m20ia_real *v = &sols[6 * s + j];
                 if (fanuc_m20ia_revolute[j] && !fanuc_m20ia_representative(*v, fanuc_m20ia_limited[j], fanuc_m20ia_low[j],
                                                                          fanuc_m20ia_high[j], q_ref[j], v)) {
-                    fanuc_m20ia_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)fanuc_m20ia_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1482,9 +1482,12 @@ int franka_fr3_rot_to_euler(const franka_fr3_real R[9], franka_fr3_real phi[3], 
     if (cb < FRANKA_FR3_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = FRANKA_FR3_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = FRANKA_FR3_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = FRANKA_FR3_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1764,9 +1767,9 @@ static int franka_fr3_dls_solve(const franka_fr3_real J[42], const franka_fr3_re
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int franka_fr3_finish(franka_fr3_real qdot[7], int status)
+static int franka_fr3_finish(franka_fr3_real qdot[7], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 7; ++j) {
         if (!(FRANKA_FR3_FABS(qdot[j]) <= FRANKA_FR3_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2245,6 +2248,7 @@ int franka_fr3_clik_step(const franka_fr3_real q[7], const franka_fr3_real Td[16
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 7; ++j) {
@@ -2285,9 +2289,10 @@ void franka_fr3_ik_options_default(franka_fr3_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static franka_fr3_real franka_fr3_halton(unsigned k, unsigned base)
+static franka_fr3_real franka_fr3_halton(unsigned index, unsigned base)
 {
     franka_fr3_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (franka_fr3_real)base;
         r += f * (franka_fr3_real)(k % base);
@@ -2315,7 +2320,7 @@ static void franka_fr3_pose_error(const franka_fr3_real Td[16], const franka_fr3
     franka_fr3_rotation_of(Td, Rd);
     franka_fr3_rotation_of(Te, Re);
     franka_fr3_mul_abt(Rd, Re, M);
-    franka_fr3_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)franka_fr3_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = FRANKA_FR3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * FRANKA_FR3_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2636,11 +2641,12 @@ void franka_fr3_jacobian_dot_qdot(const franka_fr3_real q[7], const franka_fr3_r
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static franka_fr3_real franka_fr3_angle(franka_fr3_real x)
 {
+    franka_fr3_real y;
     if (x > -FRANKA_FR3_PI && x <= FRANKA_FR3_PI) {
         return x;
     }
-    x -= FRANKA_FR3_TWO_PI * FRANKA_FR3_FLOOR((x + FRANKA_FR3_PI) / FRANKA_FR3_TWO_PI);
-    return x > -FRANKA_FR3_PI ? (x > FRANKA_FR3_PI ? FRANKA_FR3_PI : x) : x + FRANKA_FR3_TWO_PI;
+    y = x - FRANKA_FR3_TWO_PI * FRANKA_FR3_FLOOR((x + FRANKA_FR3_PI) / FRANKA_FR3_TWO_PI);
+    return y > -FRANKA_FR3_PI ? (y > FRANKA_FR3_PI ? FRANKA_FR3_PI : y) : y + FRANKA_FR3_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2687,10 +2693,10 @@ static int franka_fr3_representative(franka_fr3_real x, int limited, franka_fr3_
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int franka_fr3_ik_angle(franka_fr3_real x, int limited, franka_fr3_real low, franka_fr3_real high, franka_fr3_real *out)
+static int franka_fr3_ik_angle(franka_fr3_real value, int limited, franka_fr3_real low, franka_fr3_real high, franka_fr3_real *out)
 {
+    const franka_fr3_real x = franka_fr3_angle(value);
     franka_fr3_real turn;
-    x = franka_fr3_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -3031,7 +3037,7 @@ int franka_fr3_ik_nearest(const franka_fr3_real T[16], const franka_fr3_real q_r
                 franka_fr3_real *v = &sols[7 * s + j];
                 if (franka_fr3_revolute[j] && !franka_fr3_representative(*v, franka_fr3_limited[j], franka_fr3_low[j],
                                                                          franka_fr3_high[j], q_ref[j], v)) {
-                    franka_fr3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)franka_fr3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

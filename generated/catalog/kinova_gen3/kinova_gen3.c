@@ -1463,9 +1463,12 @@ int kinova_gen3_rot_to_euler(const kinova_gen3_real R[9], kinova_gen3_real phi[3
     if (cb < KINOVA_GEN3_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = KINOVA_GEN3_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = KINOVA_GEN3_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = KINOVA_GEN3_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1745,9 +1748,9 @@ static int kinova_gen3_dls_solve(const kinova_gen3_real J[42], const kinova_gen3
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int kinova_gen3_finish(kinova_gen3_real qdot[7], int status)
+static int kinova_gen3_finish(kinova_gen3_real qdot[7], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 7; ++j) {
         if (!(KINOVA_GEN3_FABS(qdot[j]) <= KINOVA_GEN3_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2226,6 +2229,7 @@ int kinova_gen3_clik_step(const kinova_gen3_real q[7], const kinova_gen3_real Td
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 7; ++j) {
@@ -2266,9 +2270,10 @@ void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static kinova_gen3_real kinova_gen3_halton(unsigned k, unsigned base)
+static kinova_gen3_real kinova_gen3_halton(unsigned index, unsigned base)
 {
     kinova_gen3_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (kinova_gen3_real)base;
         r += f * (kinova_gen3_real)(k % base);
@@ -2296,7 +2301,7 @@ static void kinova_gen3_pose_error(const kinova_gen3_real Td[16], const kinova_g
     kinova_gen3_rotation_of(Td, Rd);
     kinova_gen3_rotation_of(Te, Re);
     kinova_gen3_mul_abt(Rd, Re, M);
-    kinova_gen3_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)kinova_gen3_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = KINOVA_GEN3_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * KINOVA_GEN3_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2617,11 +2622,12 @@ void kinova_gen3_jacobian_dot_qdot(const kinova_gen3_real q[7], const kinova_gen
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static kinova_gen3_real kinova_gen3_angle(kinova_gen3_real x)
 {
+    kinova_gen3_real y;
     if (x > -KINOVA_GEN3_PI && x <= KINOVA_GEN3_PI) {
         return x;
     }
-    x -= KINOVA_GEN3_TWO_PI * KINOVA_GEN3_FLOOR((x + KINOVA_GEN3_PI) / KINOVA_GEN3_TWO_PI);
-    return x > -KINOVA_GEN3_PI ? (x > KINOVA_GEN3_PI ? KINOVA_GEN3_PI : x) : x + KINOVA_GEN3_TWO_PI;
+    y = x - KINOVA_GEN3_TWO_PI * KINOVA_GEN3_FLOOR((x + KINOVA_GEN3_PI) / KINOVA_GEN3_TWO_PI);
+    return y > -KINOVA_GEN3_PI ? (y > KINOVA_GEN3_PI ? KINOVA_GEN3_PI : y) : y + KINOVA_GEN3_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2668,10 +2674,10 @@ static int kinova_gen3_representative(kinova_gen3_real x, int limited, kinova_ge
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int kinova_gen3_ik_angle(kinova_gen3_real x, int limited, kinova_gen3_real low, kinova_gen3_real high, kinova_gen3_real *out)
+static int kinova_gen3_ik_angle(kinova_gen3_real value, int limited, kinova_gen3_real low, kinova_gen3_real high, kinova_gen3_real *out)
 {
+    const kinova_gen3_real x = kinova_gen3_angle(value);
     kinova_gen3_real turn;
-    x = kinova_gen3_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -3014,7 +3020,7 @@ int kinova_gen3_ik_nearest(const kinova_gen3_real T[16], const kinova_gen3_real 
                 kinova_gen3_real *v = &sols[7 * s + j];
                 if (kinova_gen3_revolute[j] && !kinova_gen3_representative(*v, kinova_gen3_limited[j], kinova_gen3_low[j],
                                                                          kinova_gen3_high[j], q_ref[j], v)) {
-                    kinova_gen3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)kinova_gen3_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1153,9 +1153,12 @@ int kuka_kr10_r1100_sixx_rot_to_euler(const kuka_kr10_r1100_sixx_real R[9], kuka
     if (cb < KUKA_KR10_R1100_SIXX_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = KUKA_KR10_R1100_SIXX_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = KUKA_KR10_R1100_SIXX_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = KUKA_KR10_R1100_SIXX_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1435,9 +1438,9 @@ static int kuka_kr10_r1100_sixx_dls_solve(const kuka_kr10_r1100_sixx_real J[36],
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int kuka_kr10_r1100_sixx_finish(kuka_kr10_r1100_sixx_real qdot[6], int status)
+static int kuka_kr10_r1100_sixx_finish(kuka_kr10_r1100_sixx_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(KUKA_KR10_R1100_SIXX_FABS(qdot[j]) <= KUKA_KR10_R1100_SIXX_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1951,6 +1954,7 @@ int kuka_kr10_r1100_sixx_clik_step(const kuka_kr10_r1100_sixx_real q[6], const k
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1991,9 +1995,10 @@ void kuka_kr10_r1100_sixx_ik_options_default(kuka_kr10_r1100_sixx_ik_options *op
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_halton(unsigned k, unsigned base)
+static kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_halton(unsigned index, unsigned base)
 {
     kuka_kr10_r1100_sixx_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (kuka_kr10_r1100_sixx_real)base;
         r += f * (kuka_kr10_r1100_sixx_real)(k % base);
@@ -2021,7 +2026,7 @@ static void kuka_kr10_r1100_sixx_pose_error(const kuka_kr10_r1100_sixx_real Td[1
     kuka_kr10_r1100_sixx_rotation_of(Td, Rd);
     kuka_kr10_r1100_sixx_rotation_of(Te, Re);
     kuka_kr10_r1100_sixx_mul_abt(Rd, Re, M);
-    kuka_kr10_r1100_sixx_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)kuka_kr10_r1100_sixx_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = KUKA_KR10_R1100_SIXX_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * KUKA_KR10_R1100_SIXX_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2406,11 +2411,12 @@ static int kuka_kr10_r1100_sixx_x_sin_y_cos(kuka_kr10_r1100_sixx_real X, kuka_kr
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_angle(kuka_kr10_r1100_sixx_real x)
 {
+    kuka_kr10_r1100_sixx_real y;
     if (x > -KUKA_KR10_R1100_SIXX_PI && x <= KUKA_KR10_R1100_SIXX_PI) {
         return x;
     }
-    x -= KUKA_KR10_R1100_SIXX_TWO_PI * KUKA_KR10_R1100_SIXX_FLOOR((x + KUKA_KR10_R1100_SIXX_PI) / KUKA_KR10_R1100_SIXX_TWO_PI);
-    return x > -KUKA_KR10_R1100_SIXX_PI ? (x > KUKA_KR10_R1100_SIXX_PI ? KUKA_KR10_R1100_SIXX_PI : x) : x + KUKA_KR10_R1100_SIXX_TWO_PI;
+    y = x - KUKA_KR10_R1100_SIXX_TWO_PI * KUKA_KR10_R1100_SIXX_FLOOR((x + KUKA_KR10_R1100_SIXX_PI) / KUKA_KR10_R1100_SIXX_TWO_PI);
+    return y > -KUKA_KR10_R1100_SIXX_PI ? (y > KUKA_KR10_R1100_SIXX_PI ? KUKA_KR10_R1100_SIXX_PI : y) : y + KUKA_KR10_R1100_SIXX_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2457,10 +2463,10 @@ static int kuka_kr10_r1100_sixx_representative(kuka_kr10_r1100_sixx_real x, int 
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int kuka_kr10_r1100_sixx_ik_angle(kuka_kr10_r1100_sixx_real x, int limited, kuka_kr10_r1100_sixx_real low, kuka_kr10_r1100_sixx_real high, kuka_kr10_r1100_sixx_real *out)
+static int kuka_kr10_r1100_sixx_ik_angle(kuka_kr10_r1100_sixx_real value, int limited, kuka_kr10_r1100_sixx_real low, kuka_kr10_r1100_sixx_real high, kuka_kr10_r1100_sixx_real *out)
 {
+    const kuka_kr10_r1100_sixx_real x = kuka_kr10_r1100_sixx_angle(value);
     kuka_kr10_r1100_sixx_real turn;
-    x = kuka_kr10_r1100_sixx_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2683,7 +2689,7 @@ int kuka_kr10_r1100_sixx_ik_nearest(const kuka_kr10_r1100_sixx_real T[16], const
                 kuka_kr10_r1100_sixx_real *v = &sols[6 * s + j];
                 if (kuka_kr10_r1100_sixx_revolute[j] && !kuka_kr10_r1100_sixx_representative(*v, kuka_kr10_r1100_sixx_limited[j], kuka_kr10_r1100_sixx_low[j],
                                                                          kuka_kr10_r1100_sixx_high[j], q_ref[j], v)) {
-                    kuka_kr10_r1100_sixx_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)kuka_kr10_r1100_sixx_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

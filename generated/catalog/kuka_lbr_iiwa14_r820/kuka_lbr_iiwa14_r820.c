@@ -1420,9 +1420,12 @@ int kuka_lbr_iiwa14_r820_rot_to_euler(const kuka_lbr_iiwa14_r820_real R[9], kuka
     if (cb < KUKA_LBR_IIWA14_R820_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = KUKA_LBR_IIWA14_R820_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = KUKA_LBR_IIWA14_R820_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = KUKA_LBR_IIWA14_R820_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1702,9 +1705,9 @@ static int kuka_lbr_iiwa14_r820_dls_solve(const kuka_lbr_iiwa14_r820_real J[42],
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int kuka_lbr_iiwa14_r820_finish(kuka_lbr_iiwa14_r820_real qdot[7], int status)
+static int kuka_lbr_iiwa14_r820_finish(kuka_lbr_iiwa14_r820_real qdot[7], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 7; ++j) {
         if (!(KUKA_LBR_IIWA14_R820_FABS(qdot[j]) <= KUKA_LBR_IIWA14_R820_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2183,6 +2186,7 @@ int kuka_lbr_iiwa14_r820_clik_step(const kuka_lbr_iiwa14_r820_real q[7], const k
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 7; ++j) {
@@ -2223,9 +2227,10 @@ void kuka_lbr_iiwa14_r820_ik_options_default(kuka_lbr_iiwa14_r820_ik_options *op
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_halton(unsigned k, unsigned base)
+static kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_halton(unsigned index, unsigned base)
 {
     kuka_lbr_iiwa14_r820_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (kuka_lbr_iiwa14_r820_real)base;
         r += f * (kuka_lbr_iiwa14_r820_real)(k % base);
@@ -2253,7 +2258,7 @@ static void kuka_lbr_iiwa14_r820_pose_error(const kuka_lbr_iiwa14_r820_real Td[1
     kuka_lbr_iiwa14_r820_rotation_of(Td, Rd);
     kuka_lbr_iiwa14_r820_rotation_of(Te, Re);
     kuka_lbr_iiwa14_r820_mul_abt(Rd, Re, M);
-    kuka_lbr_iiwa14_r820_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)kuka_lbr_iiwa14_r820_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = KUKA_LBR_IIWA14_R820_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * KUKA_LBR_IIWA14_R820_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2574,11 +2579,12 @@ void kuka_lbr_iiwa14_r820_jacobian_dot_qdot(const kuka_lbr_iiwa14_r820_real q[7]
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_angle(kuka_lbr_iiwa14_r820_real x)
 {
+    kuka_lbr_iiwa14_r820_real y;
     if (x > -KUKA_LBR_IIWA14_R820_PI && x <= KUKA_LBR_IIWA14_R820_PI) {
         return x;
     }
-    x -= KUKA_LBR_IIWA14_R820_TWO_PI * KUKA_LBR_IIWA14_R820_FLOOR((x + KUKA_LBR_IIWA14_R820_PI) / KUKA_LBR_IIWA14_R820_TWO_PI);
-    return x > -KUKA_LBR_IIWA14_R820_PI ? (x > KUKA_LBR_IIWA14_R820_PI ? KUKA_LBR_IIWA14_R820_PI : x) : x + KUKA_LBR_IIWA14_R820_TWO_PI;
+    y = x - KUKA_LBR_IIWA14_R820_TWO_PI * KUKA_LBR_IIWA14_R820_FLOOR((x + KUKA_LBR_IIWA14_R820_PI) / KUKA_LBR_IIWA14_R820_TWO_PI);
+    return y > -KUKA_LBR_IIWA14_R820_PI ? (y > KUKA_LBR_IIWA14_R820_PI ? KUKA_LBR_IIWA14_R820_PI : y) : y + KUKA_LBR_IIWA14_R820_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2625,10 +2631,10 @@ static int kuka_lbr_iiwa14_r820_representative(kuka_lbr_iiwa14_r820_real x, int 
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int kuka_lbr_iiwa14_r820_ik_angle(kuka_lbr_iiwa14_r820_real x, int limited, kuka_lbr_iiwa14_r820_real low, kuka_lbr_iiwa14_r820_real high, kuka_lbr_iiwa14_r820_real *out)
+static int kuka_lbr_iiwa14_r820_ik_angle(kuka_lbr_iiwa14_r820_real value, int limited, kuka_lbr_iiwa14_r820_real low, kuka_lbr_iiwa14_r820_real high, kuka_lbr_iiwa14_r820_real *out)
 {
+    const kuka_lbr_iiwa14_r820_real x = kuka_lbr_iiwa14_r820_angle(value);
     kuka_lbr_iiwa14_r820_real turn;
-    x = kuka_lbr_iiwa14_r820_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2971,7 +2977,7 @@ int kuka_lbr_iiwa14_r820_ik_nearest(const kuka_lbr_iiwa14_r820_real T[16], const
                 kuka_lbr_iiwa14_r820_real *v = &sols[7 * s + j];
                 if (kuka_lbr_iiwa14_r820_revolute[j] && !kuka_lbr_iiwa14_r820_representative(*v, kuka_lbr_iiwa14_r820_limited[j], kuka_lbr_iiwa14_r820_low[j],
                                                                          kuka_lbr_iiwa14_r820_high[j], q_ref[j], v)) {
-                    kuka_lbr_iiwa14_r820_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)kuka_lbr_iiwa14_r820_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

@@ -1136,9 +1136,12 @@ int staubli_tx2_60_rot_to_euler(const staubli_tx2_60_real R[9], staubli_tx2_60_r
     if (cb < STAUBLI_TX2_60_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = STAUBLI_TX2_60_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = STAUBLI_TX2_60_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = STAUBLI_TX2_60_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1418,9 +1421,9 @@ static int staubli_tx2_60_dls_solve(const staubli_tx2_60_real J[36], const staub
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int staubli_tx2_60_finish(staubli_tx2_60_real qdot[6], int status)
+static int staubli_tx2_60_finish(staubli_tx2_60_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(STAUBLI_TX2_60_FABS(qdot[j]) <= STAUBLI_TX2_60_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1934,6 +1937,7 @@ int staubli_tx2_60_clik_step(const staubli_tx2_60_real q[6], const staubli_tx2_6
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1974,9 +1978,10 @@ void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static staubli_tx2_60_real staubli_tx2_60_halton(unsigned k, unsigned base)
+static staubli_tx2_60_real staubli_tx2_60_halton(unsigned index, unsigned base)
 {
     staubli_tx2_60_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (staubli_tx2_60_real)base;
         r += f * (staubli_tx2_60_real)(k % base);
@@ -2004,7 +2009,7 @@ static void staubli_tx2_60_pose_error(const staubli_tx2_60_real Td[16], const st
     staubli_tx2_60_rotation_of(Td, Rd);
     staubli_tx2_60_rotation_of(Te, Re);
     staubli_tx2_60_mul_abt(Rd, Re, M);
-    staubli_tx2_60_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)staubli_tx2_60_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = STAUBLI_TX2_60_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * STAUBLI_TX2_60_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2389,11 +2394,12 @@ static int staubli_tx2_60_x_sin_y_cos(staubli_tx2_60_real X, staubli_tx2_60_real
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static staubli_tx2_60_real staubli_tx2_60_angle(staubli_tx2_60_real x)
 {
+    staubli_tx2_60_real y;
     if (x > -STAUBLI_TX2_60_PI && x <= STAUBLI_TX2_60_PI) {
         return x;
     }
-    x -= STAUBLI_TX2_60_TWO_PI * STAUBLI_TX2_60_FLOOR((x + STAUBLI_TX2_60_PI) / STAUBLI_TX2_60_TWO_PI);
-    return x > -STAUBLI_TX2_60_PI ? (x > STAUBLI_TX2_60_PI ? STAUBLI_TX2_60_PI : x) : x + STAUBLI_TX2_60_TWO_PI;
+    y = x - STAUBLI_TX2_60_TWO_PI * STAUBLI_TX2_60_FLOOR((x + STAUBLI_TX2_60_PI) / STAUBLI_TX2_60_TWO_PI);
+    return y > -STAUBLI_TX2_60_PI ? (y > STAUBLI_TX2_60_PI ? STAUBLI_TX2_60_PI : y) : y + STAUBLI_TX2_60_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2440,10 +2446,10 @@ static int staubli_tx2_60_representative(staubli_tx2_60_real x, int limited, sta
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int staubli_tx2_60_ik_angle(staubli_tx2_60_real x, int limited, staubli_tx2_60_real low, staubli_tx2_60_real high, staubli_tx2_60_real *out)
+static int staubli_tx2_60_ik_angle(staubli_tx2_60_real value, int limited, staubli_tx2_60_real low, staubli_tx2_60_real high, staubli_tx2_60_real *out)
 {
+    const staubli_tx2_60_real x = staubli_tx2_60_angle(value);
     staubli_tx2_60_real turn;
-    x = staubli_tx2_60_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2647,7 +2653,7 @@ int staubli_tx2_60_ik_nearest(const staubli_tx2_60_real T[16], const staubli_tx2
                 staubli_tx2_60_real *v = &sols[6 * s + j];
                 if (staubli_tx2_60_revolute[j] && !staubli_tx2_60_representative(*v, staubli_tx2_60_limited[j], staubli_tx2_60_low[j],
                                                                          staubli_tx2_60_high[j], q_ref[j], v)) {
-                    staubli_tx2_60_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)staubli_tx2_60_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

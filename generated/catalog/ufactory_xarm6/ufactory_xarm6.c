@@ -1214,9 +1214,12 @@ int ufactory_xarm6_rot_to_euler(const ufactory_xarm6_real R[9], ufactory_xarm6_r
     if (cb < UFACTORY_XARM6_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = UFACTORY_XARM6_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = UFACTORY_XARM6_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = UFACTORY_XARM6_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1496,9 +1499,9 @@ static int ufactory_xarm6_dls_solve(const ufactory_xarm6_real J[36], const ufact
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int ufactory_xarm6_finish(ufactory_xarm6_real qdot[6], int status)
+static int ufactory_xarm6_finish(ufactory_xarm6_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(UFACTORY_XARM6_FABS(qdot[j]) <= UFACTORY_XARM6_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1978,6 +1981,7 @@ int ufactory_xarm6_clik_step(const ufactory_xarm6_real q[6], const ufactory_xarm
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -2018,9 +2022,10 @@ void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static ufactory_xarm6_real ufactory_xarm6_halton(unsigned k, unsigned base)
+static ufactory_xarm6_real ufactory_xarm6_halton(unsigned index, unsigned base)
 {
     ufactory_xarm6_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (ufactory_xarm6_real)base;
         r += f * (ufactory_xarm6_real)(k % base);
@@ -2048,7 +2053,7 @@ static void ufactory_xarm6_pose_error(const ufactory_xarm6_real Td[16], const uf
     ufactory_xarm6_rotation_of(Td, Rd);
     ufactory_xarm6_rotation_of(Te, Re);
     ufactory_xarm6_mul_abt(Rd, Re, M);
-    ufactory_xarm6_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)ufactory_xarm6_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = UFACTORY_XARM6_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * UFACTORY_XARM6_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {

@@ -1488,9 +1488,12 @@ int ufactory_xarm7_rot_to_euler(const ufactory_xarm7_real R[9], ufactory_xarm7_r
     if (cb < UFACTORY_XARM7_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = UFACTORY_XARM7_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = UFACTORY_XARM7_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = UFACTORY_XARM7_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1770,9 +1773,9 @@ static int ufactory_xarm7_dls_solve(const ufactory_xarm7_real J[42], const ufact
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int ufactory_xarm7_finish(ufactory_xarm7_real qdot[7], int status)
+static int ufactory_xarm7_finish(ufactory_xarm7_real qdot[7], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 7; ++j) {
         if (!(UFACTORY_XARM7_FABS(qdot[j]) <= UFACTORY_XARM7_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2251,6 +2254,7 @@ int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 7; ++j) {
@@ -2291,9 +2295,10 @@ void ufactory_xarm7_ik_options_default(ufactory_xarm7_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static ufactory_xarm7_real ufactory_xarm7_halton(unsigned k, unsigned base)
+static ufactory_xarm7_real ufactory_xarm7_halton(unsigned index, unsigned base)
 {
     ufactory_xarm7_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (ufactory_xarm7_real)base;
         r += f * (ufactory_xarm7_real)(k % base);
@@ -2321,7 +2326,7 @@ static void ufactory_xarm7_pose_error(const ufactory_xarm7_real Td[16], const uf
     ufactory_xarm7_rotation_of(Td, Rd);
     ufactory_xarm7_rotation_of(Te, Re);
     ufactory_xarm7_mul_abt(Rd, Re, M);
-    ufactory_xarm7_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)ufactory_xarm7_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = UFACTORY_XARM7_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * UFACTORY_XARM7_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2642,11 +2647,12 @@ void ufactory_xarm7_jacobian_dot_qdot(const ufactory_xarm7_real q[7], const ufac
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static ufactory_xarm7_real ufactory_xarm7_angle(ufactory_xarm7_real x)
 {
+    ufactory_xarm7_real y;
     if (x > -UFACTORY_XARM7_PI && x <= UFACTORY_XARM7_PI) {
         return x;
     }
-    x -= UFACTORY_XARM7_TWO_PI * UFACTORY_XARM7_FLOOR((x + UFACTORY_XARM7_PI) / UFACTORY_XARM7_TWO_PI);
-    return x > -UFACTORY_XARM7_PI ? (x > UFACTORY_XARM7_PI ? UFACTORY_XARM7_PI : x) : x + UFACTORY_XARM7_TWO_PI;
+    y = x - UFACTORY_XARM7_TWO_PI * UFACTORY_XARM7_FLOOR((x + UFACTORY_XARM7_PI) / UFACTORY_XARM7_TWO_PI);
+    return y > -UFACTORY_XARM7_PI ? (y > UFACTORY_XARM7_PI ? UFACTORY_XARM7_PI : y) : y + UFACTORY_XARM7_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2693,10 +2699,10 @@ static int ufactory_xarm7_representative(ufactory_xarm7_real x, int limited, ufa
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int ufactory_xarm7_ik_angle(ufactory_xarm7_real x, int limited, ufactory_xarm7_real low, ufactory_xarm7_real high, ufactory_xarm7_real *out)
+static int ufactory_xarm7_ik_angle(ufactory_xarm7_real value, int limited, ufactory_xarm7_real low, ufactory_xarm7_real high, ufactory_xarm7_real *out)
 {
+    const ufactory_xarm7_real x = ufactory_xarm7_angle(value);
     ufactory_xarm7_real turn;
-    x = ufactory_xarm7_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -3037,7 +3043,7 @@ int ufactory_xarm7_ik_nearest(const ufactory_xarm7_real T[16], const ufactory_xa
                 ufactory_xarm7_real *v = &sols[7 * s + j];
                 if (ufactory_xarm7_revolute[j] && !ufactory_xarm7_representative(*v, ufactory_xarm7_limited[j], ufactory_xarm7_low[j],
                                                                          ufactory_xarm7_high[j], q_ref[j], v)) {
-                    ufactory_xarm7_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)ufactory_xarm7_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

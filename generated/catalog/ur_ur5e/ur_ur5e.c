@@ -1153,9 +1153,12 @@ int ur_ur5e_rot_to_euler(const ur_ur5e_real R[9], ur_ur5e_real phi[3], ur_ur5e_r
     if (cb < UR_UR5E_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = UR_UR5E_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = UR_UR5E_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = UR_UR5E_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1435,9 +1438,9 @@ static int ur_ur5e_dls_solve(const ur_ur5e_real J[36], const ur_ur5e_real v[6], 
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int ur_ur5e_finish(ur_ur5e_real qdot[6], int status)
+static int ur_ur5e_finish(ur_ur5e_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(UR_UR5E_FABS(qdot[j]) <= UR_UR5E_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -1917,6 +1920,7 @@ int ur_ur5e_clik_step(const ur_ur5e_real q[6], const ur_ur5e_real Td[16], const 
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -1957,9 +1961,10 @@ void ur_ur5e_ik_options_default(ur_ur5e_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static ur_ur5e_real ur_ur5e_halton(unsigned k, unsigned base)
+static ur_ur5e_real ur_ur5e_halton(unsigned index, unsigned base)
 {
     ur_ur5e_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (ur_ur5e_real)base;
         r += f * (ur_ur5e_real)(k % base);
@@ -1987,7 +1992,7 @@ static void ur_ur5e_pose_error(const ur_ur5e_real Td[16], const ur_ur5e_real Te[
     ur_ur5e_rotation_of(Td, Rd);
     ur_ur5e_rotation_of(Te, Re);
     ur_ur5e_mul_abt(Rd, Re, M);
-    ur_ur5e_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)ur_ur5e_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = UR_UR5E_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * UR_UR5E_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2309,11 +2314,12 @@ void ur_ur5e_jacobian_dot_qdot(const ur_ur5e_real q[6], const ur_ur5e_real qdot[
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static ur_ur5e_real ur_ur5e_angle(ur_ur5e_real x)
 {
+    ur_ur5e_real y;
     if (x > -UR_UR5E_PI && x <= UR_UR5E_PI) {
         return x;
     }
-    x -= UR_UR5E_TWO_PI * UR_UR5E_FLOOR((x + UR_UR5E_PI) / UR_UR5E_TWO_PI);
-    return x > -UR_UR5E_PI ? (x > UR_UR5E_PI ? UR_UR5E_PI : x) : x + UR_UR5E_TWO_PI;
+    y = x - UR_UR5E_TWO_PI * UR_UR5E_FLOOR((x + UR_UR5E_PI) / UR_UR5E_TWO_PI);
+    return y > -UR_UR5E_PI ? (y > UR_UR5E_PI ? UR_UR5E_PI : y) : y + UR_UR5E_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2360,10 +2366,10 @@ static int ur_ur5e_representative(ur_ur5e_real x, int limited, ur_ur5e_real low,
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int ur_ur5e_ik_angle(ur_ur5e_real x, int limited, ur_ur5e_real low, ur_ur5e_real high, ur_ur5e_real *out)
+static int ur_ur5e_ik_angle(ur_ur5e_real value, int limited, ur_ur5e_real low, ur_ur5e_real high, ur_ur5e_real *out)
 {
+    const ur_ur5e_real x = ur_ur5e_angle(value);
     ur_ur5e_real turn;
-    x = ur_ur5e_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2667,7 +2673,7 @@ int ur_ur5e_ik_nearest(const ur_ur5e_real T[16], const ur_ur5e_real q_ref[6], ur
                 ur_ur5e_real *v = &sols[6 * s + j];
                 if (ur_ur5e_revolute[j] && !ur_ur5e_representative(*v, ur_ur5e_limited[j], ur_ur5e_low[j],
                                                                          ur_ur5e_high[j], q_ref[j], v)) {
-                    ur_ur5e_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)ur_ur5e_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }

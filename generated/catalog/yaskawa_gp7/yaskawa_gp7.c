@@ -1206,9 +1206,12 @@ int yaskawa_gp7_rot_to_euler(const yaskawa_gp7_real R[9], yaskawa_gp7_real phi[3
     if (cb < YASKAWA_GP7_EULER_EPS) {
         /* Eq. 19.21: only alpha + gamma (beta = pi/2) or gamma - alpha (beta = -pi/2)
          * is defined, and atan2(r21, r22) is either; take alpha = 0. */
-        phi[0] = phi_alt[0] = 0;
-        phi[1] = phi_alt[1] = beta;
-        phi[2] = phi_alt[2] = YASKAWA_GP7_ATAN2(R[3], R[4]);
+        phi[0] = 0;
+        phi[1] = beta;
+        phi[2] = YASKAWA_GP7_ATAN2(R[3], R[4]);
+        phi_alt[0] = phi[0];
+        phi_alt[1] = phi[1];
+        phi_alt[2] = phi[2];
         return 1;
     }
     alpha = YASKAWA_GP7_ATAN2(-R[5], R[8]);       /* eq. 19.19 */
@@ -1488,9 +1491,9 @@ static int yaskawa_gp7_dls_solve(const yaskawa_gp7_real J[36], const yaskawa_gp7
 }
 
 /* status 0 with qdot finite: 0; else qdot zeroed and -1. */
-static int yaskawa_gp7_finish(yaskawa_gp7_real qdot[6], int status)
+static int yaskawa_gp7_finish(yaskawa_gp7_real qdot[6], int solved)
 {
-    int j;
+    int j, status = solved;
     for (j = 0; status == 0 && j < 6; ++j) {
         if (!(YASKAWA_GP7_FABS(qdot[j]) <= YASKAWA_GP7_REAL_MAX)) {   /* overflow */
             status = -1;
@@ -2004,6 +2007,7 @@ int yaskawa_gp7_clik_step(const yaskawa_gp7_real q[6], const yaskawa_gp7_real Td
             break;
         default:
             status = -1;
+            break;
         }
     }
     for (j = 0; j < 6; ++j) {
@@ -2044,9 +2048,10 @@ void yaskawa_gp7_ik_options_default(yaskawa_gp7_ik_options *options)
 }
 
 /* Element k of the Halton sequence in `base`: the radical inverse of k, in [0, 1). */
-static yaskawa_gp7_real yaskawa_gp7_halton(unsigned k, unsigned base)
+static yaskawa_gp7_real yaskawa_gp7_halton(unsigned index, unsigned base)
 {
     yaskawa_gp7_real f = 1, r = 0;
+    unsigned k = index;
     while (k > 0) {
         f /= (yaskawa_gp7_real)base;
         r += f * (yaskawa_gp7_real)(k % base);
@@ -2074,7 +2079,7 @@ static void yaskawa_gp7_pose_error(const yaskawa_gp7_real Td[16], const yaskawa_
     yaskawa_gp7_rotation_of(Td, Rd);
     yaskawa_gp7_rotation_of(Te, Re);
     yaskawa_gp7_mul_abt(Rd, Re, M);
-    yaskawa_gp7_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
+    (void)yaskawa_gp7_rot_to_quat(M, quat);      /* eta >= 0: the shorter way round */
     s = YASKAWA_GP7_SQRT(quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
     f = s > 0 ? 2 * YASKAWA_GP7_ATAN2(s, quat[0]) / s : 2;   /* theta = 2 atan2(|eps|, eta) */
     for (i = 0; i < 3; ++i) {
@@ -2459,11 +2464,12 @@ static int yaskawa_gp7_x_sin_y_cos(yaskawa_gp7_real X, yaskawa_gp7_real Y, yaska
  * for each of the up to 48 angles of a solve, where most are already in range). */
 static yaskawa_gp7_real yaskawa_gp7_angle(yaskawa_gp7_real x)
 {
+    yaskawa_gp7_real y;
     if (x > -YASKAWA_GP7_PI && x <= YASKAWA_GP7_PI) {
         return x;
     }
-    x -= YASKAWA_GP7_TWO_PI * YASKAWA_GP7_FLOOR((x + YASKAWA_GP7_PI) / YASKAWA_GP7_TWO_PI);
-    return x > -YASKAWA_GP7_PI ? (x > YASKAWA_GP7_PI ? YASKAWA_GP7_PI : x) : x + YASKAWA_GP7_TWO_PI;
+    y = x - YASKAWA_GP7_TWO_PI * YASKAWA_GP7_FLOOR((x + YASKAWA_GP7_PI) / YASKAWA_GP7_TWO_PI);
+    return y > -YASKAWA_GP7_PI ? (y > YASKAWA_GP7_PI ? YASKAWA_GP7_PI : y) : y + YASKAWA_GP7_TWO_PI;
 }
 
 /* The angle x + 2 pi k nearest ref; with limited, the nearest within [low, high]:
@@ -2510,10 +2516,10 @@ static int yaskawa_gp7_representative(yaskawa_gp7_real x, int limited, yaskawa_g
  * limits nearest 0 (then 1 is returned; else 0, *out the wrapped x). The turns one away,
  * the nearer first, are tried before the general case: narrow limits put many roots
  * there, or none, where the limits are within (-3 pi, 3 pi] (no other turn of x is). */
-static int yaskawa_gp7_ik_angle(yaskawa_gp7_real x, int limited, yaskawa_gp7_real low, yaskawa_gp7_real high, yaskawa_gp7_real *out)
+static int yaskawa_gp7_ik_angle(yaskawa_gp7_real value, int limited, yaskawa_gp7_real low, yaskawa_gp7_real high, yaskawa_gp7_real *out)
 {
+    const yaskawa_gp7_real x = yaskawa_gp7_angle(value);
     yaskawa_gp7_real turn;
-    x = yaskawa_gp7_angle(x);
     if (!limited || (x >= low && x <= high)) {
         *out = x;
         return 1;
@@ -2731,7 +2737,7 @@ int yaskawa_gp7_ik_nearest(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
                 yaskawa_gp7_real *v = &sols[6 * s + j];
                 if (yaskawa_gp7_revolute[j] && !yaskawa_gp7_representative(*v, yaskawa_gp7_limited[j], yaskawa_gp7_low[j],
                                                                          yaskawa_gp7_high[j], q_ref[j], v)) {
-                    yaskawa_gp7_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
+                    (void)yaskawa_gp7_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
                 }
                 dist += (*v - q_ref[j]) * (*v - q_ref[j]);
             }
