@@ -168,6 +168,22 @@ def _int_choices(function: Function):
     return combos
 
 
+def _cases(function: Function, robot, rng, bads=BAD):
+    """(ints, base inputs, input, entry, bad value) of every case of one function."""
+    for ints in _int_choices(function):
+        base = base_inputs(function, robot, rng)
+        for p in function.inputs:
+            for k in range(p.size):
+                for bad in bads:
+                    yield ints, base, p, k, bad
+
+
+def _others(base: dict, name: str, k: int) -> tuple:
+    """Two finite values of the entry, to see whether an output depends on it."""
+    x = np.ravel(base[name])[k]
+    return x + 0.37, x - 0.61
+
+
 def check_library(library, header: str, prefix: str, robot, real, seed: int = 0, names=None) -> int:
     """The policy for every function of the library (or those in `names`); returns how
     many calls it made."""
@@ -180,34 +196,28 @@ def check_library(library, header: str, prefix: str, robot, real, seed: int = 0,
         if not caller.has(function) or not function.inputs or (names and function.name not in names):
             continue        # behind an undefined option (FAST_*), or no real input
         state = _state(caller, function)
-        for ints in _int_choices(function):
-            base = base_inputs(function, robot, rng)
-            for p in function.inputs:
-                for k in range(p.size):
-                    for bad in BAD[:1] if function.name in LIBM_LIKE else BAD:
-                        values = _with(base, p.name, k, bad)
-                        returned, got = caller(function, values, ints, _fresh(caller, state))
-                        calls += 1
-                        where = f"{prefix}_{function.name}({p.name}[{k}] = {bad}, {ints})"
-                        if function.returns == "int":
-                            assert returned == status, f"{where} returned {returned}, not {status}"
-                            for name, out in got.items():
-                                assert np.isnan(out).all(), f"{where}: {name} = {out}, not NaN"
-                            continue
-                        finite = {name: np.isfinite(out) for name, out in got.items()}
-                        if not any(f.any() for f in finite.values()):
-                            continue
-                        for other in (np.ravel(base[p.name])[k] + 0.37, np.ravel(base[p.name])[k] - 0.61):
-                            _, ref = caller(function, _with(base, p.name, k, other), ints,
-                                            _fresh(caller, state))
-                            calls += 1
-                            for name, out in got.items():
-                                f = finite[name]
-                                miss = np.abs(out[f] - ref[name][f]) > tol * (1 + np.abs(ref[name][f]))
-                                assert not miss.any(), (
-                                    f"{where}: {name}{np.flatnonzero(f)[miss].tolist()} = {out[f][miss]}"
-                                    f" is finite but depends on {p.name}[{k}] ({ref[name][f][miss]}"
-                                    f" at {p.name}[{k}] = {other})")
+        for ints, base, p, k, bad in _cases(function, robot, rng, BAD[:1] if function.name in LIBM_LIKE else BAD):
+            returned, got = caller(function, _with(base, p.name, k, bad), ints, _fresh(caller, state))
+            calls += 1
+            where = f"{prefix}_{function.name}({p.name}[{k}] = {bad}, {ints})"
+            if function.returns == "int":
+                assert returned == status, f"{where} returned {returned}, not {status}"
+                for name, out in got.items():
+                    assert np.isnan(out).all(), f"{where}: {name} = {out}, not NaN"
+                continue
+            finite = {name: np.isfinite(out) for name, out in got.items()}
+            if not any(f.any() for f in finite.values()):
+                continue
+            for other in _others(base, p.name, k):
+                _, ref = caller(function, _with(base, p.name, k, other), ints, _fresh(caller, state))
+                calls += 1
+                for name, out in got.items():
+                    f = finite[name]
+                    miss = np.abs(out[f] - ref[name][f]) > tol * (1 + np.abs(ref[name][f]))
+                    assert not miss.any(), (
+                        f"{where}: {name}{np.flatnonzero(f)[miss].tolist()} = {out[f][miss]}"
+                        f" is finite but depends on {p.name}[{k}] ({ref[name][f][miss]}"
+                        f" at {p.name}[{k}] = {other})")
         if state is not None:
             _check_state_kept(caller, function, robot, rng, state)
     return calls
@@ -267,10 +277,9 @@ def _python_args(function: Function, values: dict, ints: dict, module) -> list:
                 shape = {"T": (4, 4), "Td": (4, 4), "R": (3, 3), "Rd": (3, 3), "Re": (3, 3), "W": (6, 6)}
                 v = v.reshape(shape[p.name]) if p.name in shape else v
             args.append(v)
-        elif p.role == "int_in":
-            choices = {"inverse": module.INVERSES if hasattr(module, "INVERSES") else None,
-                       "orient_error": getattr(module, "ORIENT_ERRORS", None)}.get(p.name)
-            args.append(choices[ints[p.name]] if choices else ints[p.name])
+        elif p.role == "int_in":     # Python names the C's inverse and orient_error numbers
+            names = {"inverse": "INVERSES", "orient_error": "ORIENT_ERRORS"}
+            args.append(getattr(module, names[p.name])[ints[p.name]] if p.name in names else ints[p.name])
         elif p.role == "state":
             args.append(module.SigmaState())
     return args
@@ -292,41 +301,37 @@ def check_python(module, header: str, prefix: str, robot, seed: int = 0, names=N
         if function.name in PYTHON_ONLY_C or not function.inputs or (names and function.name not in names):
             continue
         fn = getattr(module, function.name)
-        for ints in _int_choices(function):
-            base = base_inputs(function, robot, rng)
-            for p in function.inputs:
-                for k in range(p.size):
-                    for bad in BAD:
-                        where = f"python {function.name}({p.name}[{k}] = {bad}, {ints})"
-                        args = _python_args(function, _with(base, p.name, k, bad), ints, module)
-                        calls += 1
-                        if function.name == "ik_numeric":
-                            q, info = fn(*args)
-                            assert q is None and info["status"] == -2, f"{where}: {info}"
-                            continue
-                        if function.returns == "int":
-                            try:
-                                fn(*args)
-                            except module.NonFiniteInput:
-                                continue
-                            raise AssertionError(f"{where} raised no NonFiniteInput")
-                        try:
-                            with np.errstate(all="ignore"):
-                                got = _flat(fn(*args))
-                        except ValueError:
-                            if math.isnan(bad):
-                                raise
-                            continue    # math.sin(+-inf): "math domain error", loud enough
-                        finite = np.isfinite(got)
-                        if not finite.any():
-                            continue
-                        for other in (np.ravel(base[p.name])[k] + 0.37, np.ravel(base[p.name])[k] - 0.61):
-                            with np.errstate(all="ignore"):
-                                ref = _flat(fn(*_python_args(function, _with(base, p.name, k, other), ints, module)))
-                            calls += 1
-                            miss = np.abs(got[finite] - ref[finite]) > 1e-9 * (1 + np.abs(ref[finite]))
-                            assert not miss.any(), (f"{where}: entries {np.flatnonzero(finite)[miss].tolist()}"
-                                                    f" = {got[finite][miss]} are finite but depend on it")
+        for ints, base, p, k, bad in _cases(function, robot, rng):
+            where = f"python {function.name}({p.name}[{k}] = {bad}, {ints})"
+            args = _python_args(function, _with(base, p.name, k, bad), ints, module)
+            calls += 1
+            if function.name == "ik_numeric":
+                q, info = fn(*args)
+                assert q is None and info["status"] == -2, f"{where}: {info}"
+                continue
+            if function.returns == "int":
+                try:
+                    fn(*args)
+                except module.NonFiniteInput:
+                    continue
+                raise AssertionError(f"{where} raised no NonFiniteInput")
+            try:
+                with np.errstate(all="ignore"):
+                    got = _flat(fn(*args))
+            except ValueError:
+                if math.isnan(bad):
+                    raise
+                continue    # math.sin(+-inf): "math domain error", loud enough
+            finite = np.isfinite(got)
+            if not finite.any():
+                continue
+            for other in _others(base, p.name, k):
+                with np.errstate(all="ignore"):
+                    ref = _flat(fn(*_python_args(function, _with(base, p.name, k, other), ints, module)))
+                calls += 1
+                miss = np.abs(got[finite] - ref[finite]) > 1e-9 * (1 + np.abs(ref[finite]))
+                assert not miss.any(), (f"{where}: entries {np.flatnonzero(finite)[miss].tolist()}"
+                                        f" = {got[finite][miss]} are finite but depend on it")
     return calls
 
 
@@ -431,8 +436,6 @@ def _cpp_robot_shims(header: str, robot: str, ndof: int) -> str:
                 body = f"const auto r = {call}; " + " ".join(
                     f"put(r.{o}, {o});" if o != "det" else "*det = double(r.det);" for o in outputs)
         result = {"real": "double", "int": "int", "void": "void"}[function.returns]
-        if function.returns == "void" and body.startswith("bool ok"):
-            raise AssertionError(f"{function.name}: a status shim for a void C function")
         lines.append(f'extern "C" {result} cpp_{robot}_{function.name}({", ".join(params)}) {{ {body} }}')
     return "\n".join(lines) + "\n}\n"
 

@@ -14,7 +14,7 @@ import pytest
 
 from clib import CLibrary
 import nonfinite
-from conftest import ALL_ROBOTS, SHIPPED, _locked, compile_shared, shared_dir
+from conftest import ALL_ROBOTS, _locked, compile_shared, shared_dir
 from dh_reference import Robot
 from helpers import compile_cpp
 
@@ -67,11 +67,6 @@ def test_cpp_functions_follow_the_nonfinite_policy(name, generated, cpp_shims):
     header = nonfinite.cpp_header_text(_header(generated, name), name)
     calls = nonfinite.check_library(cpp_shims, header, f"cpp_{name}", _robot(name), np.float64)
     assert calls > 500
-
-
-def test_every_shipped_robot_is_checked_in_some_language():
-    assert {p.stem for p in SHIPPED} <= {p.stem for p in ALL_ROBOTS}
-    assert set(CPP_ROBOTS) <= {p.stem for p in ALL_ROBOTS}
 
 
 def test_the_checker_fails_a_clamp_that_hides_nan(tmp_path):

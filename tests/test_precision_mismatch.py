@@ -18,7 +18,7 @@ CALLER = """#include <stdio.h>
 #include "{robot}.h"
 int main(void)
 {{
-    {robot}_real q[{n}] = {{0}}, T[16];
+    {robot}_real q[{upper}_NDOF] = {{0}}, T[16];
     {robot}_fk(q, T);
     printf("%d %.6f\\n", (int)sizeof({robot}_real), (double)T[15]);
     return 0;
@@ -31,8 +31,7 @@ def _compile(args, cwd):
 
 
 def _objects(generated, robot, work, float_library: bool, float_caller: bool):
-    n = len(re.findall(r"^ \*   q\[\d+\]", (generated / robot / f"{robot}.h").read_text(), re.M))
-    (work / "main.c").write_text(CALLER.format(robot=robot, n=n))
+    (work / "main.c").write_text(CALLER.format(robot=robot, upper=robot.upper()))
     flag = ["-DKINEGEN_USE_FLOAT"]
     for source, out, is_float in ((generated / robot / f"{robot}.c", "lib.o", float_library),
                                   (work / "main.c", "main.o", float_caller)):

@@ -1558,15 +1558,15 @@ anthropomorphic_real anthropomorphic_sigma_min_estimate(const anthropomorphic_re
 
 int anthropomorphic_dls_variable(const anthropomorphic_real q[6], const anthropomorphic_real v[6], anthropomorphic_real eps, anthropomorphic_real damping_max, anthropomorphic_real qdot[6], anthropomorphic_real *damping)
 {
-    const anthropomorphic_real sigma = anthropomorphic_sigma_min(q);
     const anthropomorphic_real given[2] = { eps, damping_max };
-    anthropomorphic_real d = 0;
+    anthropomorphic_real sigma, d = 0;
     if (!anthropomorphic_finite(q, 6) || !anthropomorphic_finite(v, 6) || !anthropomorphic_finite(given, 2)) {
         if (damping) {
             *damping = (anthropomorphic_real)NAN;
         }
         return anthropomorphic_nonfinite(qdot, 6);
     }
+    sigma = anthropomorphic_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const anthropomorphic_real r = sigma / eps;
         d = damping_max * ANTHROPOMORPHIC_SQRT(1 - r * r);

@@ -1692,15 +1692,15 @@ kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma
 
 int kr6_dls_variable(const kr6_real q[6], const kr6_real v[6], kr6_real eps, kr6_real damping_max, kr6_real qdot[6], kr6_real *damping)
 {
-    const kr6_real sigma = kr6_sigma_min(q);
     const kr6_real given[2] = { eps, damping_max };
-    kr6_real d = 0;
+    kr6_real sigma, d = 0;
     if (!kr6_finite(q, 6) || !kr6_finite(v, 6) || !kr6_finite(given, 2)) {
         if (damping) {
             *damping = (kr6_real)NAN;
         }
         return kr6_nonfinite(qdot, 6);
     }
+    sigma = kr6_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const kr6_real r = sigma / eps;
         d = damping_max * KR6_SQRT(1 - r * r);

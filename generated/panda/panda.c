@@ -2014,15 +2014,15 @@ panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, p
 
 int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real eps, panda_real damping_max, panda_real qdot[7], panda_real *damping)
 {
-    const panda_real sigma = panda_sigma_min(q);
     const panda_real given[2] = { eps, damping_max };
-    panda_real d = 0;
+    panda_real sigma, d = 0;
     if (!panda_finite(q, 7) || !panda_finite(v, 6) || !panda_finite(given, 2)) {
         if (damping) {
             *damping = (panda_real)NAN;
         }
         return panda_nonfinite(qdot, 7);
     }
+    sigma = panda_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const panda_real r = sigma / eps;
         d = damping_max * PANDA_SQRT(1 - r * r);

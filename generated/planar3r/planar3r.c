@@ -1387,15 +1387,15 @@ planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_rea
 
 int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], planar3r_real eps, planar3r_real damping_max, planar3r_real qdot[3], planar3r_real *damping)
 {
-    const planar3r_real sigma = planar3r_sigma_min(q);
     const planar3r_real given[2] = { eps, damping_max };
-    planar3r_real d = 0;
+    planar3r_real sigma, d = 0;
     if (!planar3r_finite(q, 3) || !planar3r_finite(v, 6) || !planar3r_finite(given, 2)) {
         if (damping) {
             *damping = (planar3r_real)NAN;
         }
         return planar3r_nonfinite(qdot, 3);
     }
+    sigma = planar3r_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const planar3r_real r = sigma / eps;
         d = damping_max * PLANAR3R_SQRT(1 - r * r);

@@ -1586,15 +1586,15 @@ puma560_real puma560_sigma_min_estimate(const puma560_real q[6], puma560_real da
 
 int puma560_dls_variable(const puma560_real q[6], const puma560_real v[6], puma560_real eps, puma560_real damping_max, puma560_real qdot[6], puma560_real *damping)
 {
-    const puma560_real sigma = puma560_sigma_min(q);
     const puma560_real given[2] = { eps, damping_max };
-    puma560_real d = 0;
+    puma560_real sigma, d = 0;
     if (!puma560_finite(q, 6) || !puma560_finite(v, 6) || !puma560_finite(given, 2)) {
         if (damping) {
             *damping = (puma560_real)NAN;
         }
         return puma560_nonfinite(qdot, 6);
     }
+    sigma = puma560_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const puma560_real r = sigma / eps;
         d = damping_max * PUMA560_SQRT(1 - r * r);

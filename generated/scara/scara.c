@@ -1385,15 +1385,15 @@ scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, s
 
 int scara_dls_variable(const scara_real q[4], const scara_real v[6], scara_real eps, scara_real damping_max, scara_real qdot[4], scara_real *damping)
 {
-    const scara_real sigma = scara_sigma_min(q);
     const scara_real given[2] = { eps, damping_max };
-    scara_real d = 0;
+    scara_real sigma, d = 0;
     if (!scara_finite(q, 4) || !scara_finite(v, 6) || !scara_finite(given, 2)) {
         if (damping) {
             *damping = (scara_real)NAN;
         }
         return scara_nonfinite(qdot, 4);
     }
+    sigma = scara_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const scara_real r = sigma / eps;
         d = damping_max * SCARA_SQRT(1 - r * r);

@@ -1582,15 +1582,15 @@ stanford_real stanford_sigma_min_estimate(const stanford_real q[6], stanford_rea
 
 int stanford_dls_variable(const stanford_real q[6], const stanford_real v[6], stanford_real eps, stanford_real damping_max, stanford_real qdot[6], stanford_real *damping)
 {
-    const stanford_real sigma = stanford_sigma_min(q);
     const stanford_real given[2] = { eps, damping_max };
-    stanford_real d = 0;
+    stanford_real sigma, d = 0;
     if (!stanford_finite(q, 6) || !stanford_finite(v, 6) || !stanford_finite(given, 2)) {
         if (damping) {
             *damping = (stanford_real)NAN;
         }
         return stanford_nonfinite(qdot, 6);
     }
+    sigma = stanford_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const stanford_real r = sigma / eps;
         d = damping_max * STANFORD_SQRT(1 - r * r);

@@ -1662,15 +1662,15 @@ ur10_real ur10_sigma_min_estimate(const ur10_real q[6], ur10_real damping, ur10_
 
 int ur10_dls_variable(const ur10_real q[6], const ur10_real v[6], ur10_real eps, ur10_real damping_max, ur10_real qdot[6], ur10_real *damping)
 {
-    const ur10_real sigma = ur10_sigma_min(q);
     const ur10_real given[2] = { eps, damping_max };
-    ur10_real d = 0;
+    ur10_real sigma, d = 0;
     if (!ur10_finite(q, 6) || !ur10_finite(v, 6) || !ur10_finite(given, 2)) {
         if (damping) {
             *damping = (ur10_real)NAN;
         }
         return ur10_nonfinite(qdot, 6);
     }
+    sigma = ur10_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur10_real r = sigma / eps;
         d = damping_max * UR10_SQRT(1 - r * r);

@@ -1662,15 +1662,15 @@ ur10e_real ur10e_sigma_min_estimate(const ur10e_real q[6], ur10e_real damping, u
 
 int ur10e_dls_variable(const ur10e_real q[6], const ur10e_real v[6], ur10e_real eps, ur10e_real damping_max, ur10e_real qdot[6], ur10e_real *damping)
 {
-    const ur10e_real sigma = ur10e_sigma_min(q);
     const ur10e_real given[2] = { eps, damping_max };
-    ur10e_real d = 0;
+    ur10e_real sigma, d = 0;
     if (!ur10e_finite(q, 6) || !ur10e_finite(v, 6) || !ur10e_finite(given, 2)) {
         if (damping) {
             *damping = (ur10e_real)NAN;
         }
         return ur10e_nonfinite(qdot, 6);
     }
+    sigma = ur10e_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur10e_real r = sigma / eps;
         d = damping_max * UR10E_SQRT(1 - r * r);

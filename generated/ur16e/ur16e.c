@@ -1662,15 +1662,15 @@ ur16e_real ur16e_sigma_min_estimate(const ur16e_real q[6], ur16e_real damping, u
 
 int ur16e_dls_variable(const ur16e_real q[6], const ur16e_real v[6], ur16e_real eps, ur16e_real damping_max, ur16e_real qdot[6], ur16e_real *damping)
 {
-    const ur16e_real sigma = ur16e_sigma_min(q);
     const ur16e_real given[2] = { eps, damping_max };
-    ur16e_real d = 0;
+    ur16e_real sigma, d = 0;
     if (!ur16e_finite(q, 6) || !ur16e_finite(v, 6) || !ur16e_finite(given, 2)) {
         if (damping) {
             *damping = (ur16e_real)NAN;
         }
         return ur16e_nonfinite(qdot, 6);
     }
+    sigma = ur16e_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur16e_real r = sigma / eps;
         d = damping_max * UR16E_SQRT(1 - r * r);

@@ -1662,15 +1662,15 @@ ur3_real ur3_sigma_min_estimate(const ur3_real q[6], ur3_real damping, ur3_sigma
 
 int ur3_dls_variable(const ur3_real q[6], const ur3_real v[6], ur3_real eps, ur3_real damping_max, ur3_real qdot[6], ur3_real *damping)
 {
-    const ur3_real sigma = ur3_sigma_min(q);
     const ur3_real given[2] = { eps, damping_max };
-    ur3_real d = 0;
+    ur3_real sigma, d = 0;
     if (!ur3_finite(q, 6) || !ur3_finite(v, 6) || !ur3_finite(given, 2)) {
         if (damping) {
             *damping = (ur3_real)NAN;
         }
         return ur3_nonfinite(qdot, 6);
     }
+    sigma = ur3_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur3_real r = sigma / eps;
         d = damping_max * UR3_SQRT(1 - r * r);

@@ -1662,15 +1662,15 @@ ur3e_real ur3e_sigma_min_estimate(const ur3e_real q[6], ur3e_real damping, ur3e_
 
 int ur3e_dls_variable(const ur3e_real q[6], const ur3e_real v[6], ur3e_real eps, ur3e_real damping_max, ur3e_real qdot[6], ur3e_real *damping)
 {
-    const ur3e_real sigma = ur3e_sigma_min(q);
     const ur3e_real given[2] = { eps, damping_max };
-    ur3e_real d = 0;
+    ur3e_real sigma, d = 0;
     if (!ur3e_finite(q, 6) || !ur3e_finite(v, 6) || !ur3e_finite(given, 2)) {
         if (damping) {
             *damping = (ur3e_real)NAN;
         }
         return ur3e_nonfinite(qdot, 6);
     }
+    sigma = ur3e_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur3e_real r = sigma / eps;
         d = damping_max * UR3E_SQRT(1 - r * r);

@@ -1685,15 +1685,15 @@ ur5_real ur5_sigma_min_estimate(const ur5_real q[6], ur5_real damping, ur5_sigma
 
 int ur5_dls_variable(const ur5_real q[6], const ur5_real v[6], ur5_real eps, ur5_real damping_max, ur5_real qdot[6], ur5_real *damping)
 {
-    const ur5_real sigma = ur5_sigma_min(q);
     const ur5_real given[2] = { eps, damping_max };
-    ur5_real d = 0;
+    ur5_real sigma, d = 0;
     if (!ur5_finite(q, 6) || !ur5_finite(v, 6) || !ur5_finite(given, 2)) {
         if (damping) {
             *damping = (ur5_real)NAN;
         }
         return ur5_nonfinite(qdot, 6);
     }
+    sigma = ur5_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur5_real r = sigma / eps;
         d = damping_max * UR5_SQRT(1 - r * r);

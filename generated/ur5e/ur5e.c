@@ -1662,15 +1662,15 @@ ur5e_real ur5e_sigma_min_estimate(const ur5e_real q[6], ur5e_real damping, ur5e_
 
 int ur5e_dls_variable(const ur5e_real q[6], const ur5e_real v[6], ur5e_real eps, ur5e_real damping_max, ur5e_real qdot[6], ur5e_real *damping)
 {
-    const ur5e_real sigma = ur5e_sigma_min(q);
     const ur5e_real given[2] = { eps, damping_max };
-    ur5e_real d = 0;
+    ur5e_real sigma, d = 0;
     if (!ur5e_finite(q, 6) || !ur5e_finite(v, 6) || !ur5e_finite(given, 2)) {
         if (damping) {
             *damping = (ur5e_real)NAN;
         }
         return ur5e_nonfinite(qdot, 6);
     }
+    sigma = ur5e_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur5e_real r = sigma / eps;
         d = damping_max * UR5E_SQRT(1 - r * r);

@@ -1682,15 +1682,15 @@ abb_irb120_real abb_irb120_sigma_min_estimate(const abb_irb120_real q[6], abb_ir
 
 int abb_irb120_dls_variable(const abb_irb120_real q[6], const abb_irb120_real v[6], abb_irb120_real eps, abb_irb120_real damping_max, abb_irb120_real qdot[6], abb_irb120_real *damping)
 {
-    const abb_irb120_real sigma = abb_irb120_sigma_min(q);
     const abb_irb120_real given[2] = { eps, damping_max };
-    abb_irb120_real d = 0;
+    abb_irb120_real sigma, d = 0;
     if (!abb_irb120_finite(q, 6) || !abb_irb120_finite(v, 6) || !abb_irb120_finite(given, 2)) {
         if (damping) {
             *damping = (abb_irb120_real)NAN;
         }
         return abb_irb120_nonfinite(qdot, 6);
     }
+    sigma = abb_irb120_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const abb_irb120_real r = sigma / eps;
         d = damping_max * ABB_IRB120_SQRT(1 - r * r);

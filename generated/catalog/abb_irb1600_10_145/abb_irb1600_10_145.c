@@ -1675,15 +1675,15 @@ abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min_estimate(const abb_irb1600_
 
 int abb_irb1600_10_145_dls_variable(const abb_irb1600_10_145_real q[6], const abb_irb1600_10_145_real v[6], abb_irb1600_10_145_real eps, abb_irb1600_10_145_real damping_max, abb_irb1600_10_145_real qdot[6], abb_irb1600_10_145_real *damping)
 {
-    const abb_irb1600_10_145_real sigma = abb_irb1600_10_145_sigma_min(q);
     const abb_irb1600_10_145_real given[2] = { eps, damping_max };
-    abb_irb1600_10_145_real d = 0;
+    abb_irb1600_10_145_real sigma, d = 0;
     if (!abb_irb1600_10_145_finite(q, 6) || !abb_irb1600_10_145_finite(v, 6) || !abb_irb1600_10_145_finite(given, 2)) {
         if (damping) {
             *damping = (abb_irb1600_10_145_real)NAN;
         }
         return abb_irb1600_10_145_nonfinite(qdot, 6);
     }
+    sigma = abb_irb1600_10_145_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const abb_irb1600_10_145_real r = sigma / eps;
         d = damping_max * ABB_IRB1600_10_145_SQRT(1 - r * r);

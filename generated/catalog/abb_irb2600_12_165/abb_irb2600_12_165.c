@@ -1693,15 +1693,15 @@ abb_irb2600_12_165_real abb_irb2600_12_165_sigma_min_estimate(const abb_irb2600_
 
 int abb_irb2600_12_165_dls_variable(const abb_irb2600_12_165_real q[6], const abb_irb2600_12_165_real v[6], abb_irb2600_12_165_real eps, abb_irb2600_12_165_real damping_max, abb_irb2600_12_165_real qdot[6], abb_irb2600_12_165_real *damping)
 {
-    const abb_irb2600_12_165_real sigma = abb_irb2600_12_165_sigma_min(q);
     const abb_irb2600_12_165_real given[2] = { eps, damping_max };
-    abb_irb2600_12_165_real d = 0;
+    abb_irb2600_12_165_real sigma, d = 0;
     if (!abb_irb2600_12_165_finite(q, 6) || !abb_irb2600_12_165_finite(v, 6) || !abb_irb2600_12_165_finite(given, 2)) {
         if (damping) {
             *damping = (abb_irb2600_12_165_real)NAN;
         }
         return abb_irb2600_12_165_nonfinite(qdot, 6);
     }
+    sigma = abb_irb2600_12_165_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const abb_irb2600_12_165_real r = sigma / eps;
         d = damping_max * ABB_IRB2600_12_165_SQRT(1 - r * r);

@@ -1693,15 +1693,15 @@ abb_irb6700_200_260_real abb_irb6700_200_260_sigma_min_estimate(const abb_irb670
 
 int abb_irb6700_200_260_dls_variable(const abb_irb6700_200_260_real q[6], const abb_irb6700_200_260_real v[6], abb_irb6700_200_260_real eps, abb_irb6700_200_260_real damping_max, abb_irb6700_200_260_real qdot[6], abb_irb6700_200_260_real *damping)
 {
-    const abb_irb6700_200_260_real sigma = abb_irb6700_200_260_sigma_min(q);
     const abb_irb6700_200_260_real given[2] = { eps, damping_max };
-    abb_irb6700_200_260_real d = 0;
+    abb_irb6700_200_260_real sigma, d = 0;
     if (!abb_irb6700_200_260_finite(q, 6) || !abb_irb6700_200_260_finite(v, 6) || !abb_irb6700_200_260_finite(given, 2)) {
         if (damping) {
             *damping = (abb_irb6700_200_260_real)NAN;
         }
         return abb_irb6700_200_260_nonfinite(qdot, 6);
     }
+    sigma = abb_irb6700_200_260_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const abb_irb6700_200_260_real r = sigma / eps;
         d = damping_max * ABB_IRB6700_200_260_SQRT(1 - r * r);

@@ -1684,15 +1684,15 @@ denso_vs060_real denso_vs060_sigma_min_estimate(const denso_vs060_real q[6], den
 
 int denso_vs060_dls_variable(const denso_vs060_real q[6], const denso_vs060_real v[6], denso_vs060_real eps, denso_vs060_real damping_max, denso_vs060_real qdot[6], denso_vs060_real *damping)
 {
-    const denso_vs060_real sigma = denso_vs060_sigma_min(q);
     const denso_vs060_real given[2] = { eps, damping_max };
-    denso_vs060_real d = 0;
+    denso_vs060_real sigma, d = 0;
     if (!denso_vs060_finite(q, 6) || !denso_vs060_finite(v, 6) || !denso_vs060_finite(given, 2)) {
         if (damping) {
             *damping = (denso_vs060_real)NAN;
         }
         return denso_vs060_nonfinite(qdot, 6);
     }
+    sigma = denso_vs060_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const denso_vs060_real r = sigma / eps;
         d = damping_max * DENSO_VS060_SQRT(1 - r * r);

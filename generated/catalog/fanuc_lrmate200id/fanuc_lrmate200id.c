@@ -1749,15 +1749,15 @@ fanuc_lrmate200id_real fanuc_lrmate200id_sigma_min_estimate(const fanuc_lrmate20
 
 int fanuc_lrmate200id_dls_variable(const fanuc_lrmate200id_real q[6], const fanuc_lrmate200id_real v[6], fanuc_lrmate200id_real eps, fanuc_lrmate200id_real damping_max, fanuc_lrmate200id_real qdot[6], fanuc_lrmate200id_real *damping)
 {
-    const fanuc_lrmate200id_real sigma = fanuc_lrmate200id_sigma_min(q);
     const fanuc_lrmate200id_real given[2] = { eps, damping_max };
-    fanuc_lrmate200id_real d = 0;
+    fanuc_lrmate200id_real sigma, d = 0;
     if (!fanuc_lrmate200id_finite(q, 6) || !fanuc_lrmate200id_finite(v, 6) || !fanuc_lrmate200id_finite(given, 2)) {
         if (damping) {
             *damping = (fanuc_lrmate200id_real)NAN;
         }
         return fanuc_lrmate200id_nonfinite(qdot, 6);
     }
+    sigma = fanuc_lrmate200id_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const fanuc_lrmate200id_real r = sigma / eps;
         d = damping_max * FANUC_LRMATE200ID_SQRT(1 - r * r);

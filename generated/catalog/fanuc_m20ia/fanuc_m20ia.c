@@ -1749,15 +1749,15 @@ fanuc_m20ia_real fanuc_m20ia_sigma_min_estimate(const fanuc_m20ia_real q[6], fan
 
 int fanuc_m20ia_dls_variable(const fanuc_m20ia_real q[6], const fanuc_m20ia_real v[6], fanuc_m20ia_real eps, fanuc_m20ia_real damping_max, fanuc_m20ia_real qdot[6], fanuc_m20ia_real *damping)
 {
-    const fanuc_m20ia_real sigma = fanuc_m20ia_sigma_min(q);
     const fanuc_m20ia_real given[2] = { eps, damping_max };
-    fanuc_m20ia_real d = 0;
+    fanuc_m20ia_real sigma, d = 0;
     if (!fanuc_m20ia_finite(q, 6) || !fanuc_m20ia_finite(v, 6) || !fanuc_m20ia_finite(given, 2)) {
         if (damping) {
             *damping = (fanuc_m20ia_real)NAN;
         }
         return fanuc_m20ia_nonfinite(qdot, 6);
     }
+    sigma = fanuc_m20ia_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const fanuc_m20ia_real r = sigma / eps;
         d = damping_max * FANUC_M20IA_SQRT(1 - r * r);

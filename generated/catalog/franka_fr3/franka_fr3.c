@@ -1991,15 +1991,15 @@ franka_fr3_real franka_fr3_sigma_min_estimate(const franka_fr3_real q[7], franka
 
 int franka_fr3_dls_variable(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real eps, franka_fr3_real damping_max, franka_fr3_real qdot[7], franka_fr3_real *damping)
 {
-    const franka_fr3_real sigma = franka_fr3_sigma_min(q);
     const franka_fr3_real given[2] = { eps, damping_max };
-    franka_fr3_real d = 0;
+    franka_fr3_real sigma, d = 0;
     if (!franka_fr3_finite(q, 7) || !franka_fr3_finite(v, 6) || !franka_fr3_finite(given, 2)) {
         if (damping) {
             *damping = (franka_fr3_real)NAN;
         }
         return franka_fr3_nonfinite(qdot, 7);
     }
+    sigma = franka_fr3_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const franka_fr3_real r = sigma / eps;
         d = damping_max * FRANKA_FR3_SQRT(1 - r * r);

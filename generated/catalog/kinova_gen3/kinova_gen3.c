@@ -1972,15 +1972,15 @@ kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kin
 
 int kinova_gen3_dls_variable(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real eps, kinova_gen3_real damping_max, kinova_gen3_real qdot[7], kinova_gen3_real *damping)
 {
-    const kinova_gen3_real sigma = kinova_gen3_sigma_min(q);
     const kinova_gen3_real given[2] = { eps, damping_max };
-    kinova_gen3_real d = 0;
+    kinova_gen3_real sigma, d = 0;
     if (!kinova_gen3_finite(q, 7) || !kinova_gen3_finite(v, 6) || !kinova_gen3_finite(given, 2)) {
         if (damping) {
             *damping = (kinova_gen3_real)NAN;
         }
         return kinova_gen3_nonfinite(qdot, 7);
     }
+    sigma = kinova_gen3_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const kinova_gen3_real r = sigma / eps;
         d = damping_max * KINOVA_GEN3_SQRT(1 - r * r);

@@ -1696,15 +1696,15 @@ kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_sigma_min_estimate(const kuka_kr1
 
 int kuka_kr10_r1100_sixx_dls_variable(const kuka_kr10_r1100_sixx_real q[6], const kuka_kr10_r1100_sixx_real v[6], kuka_kr10_r1100_sixx_real eps, kuka_kr10_r1100_sixx_real damping_max, kuka_kr10_r1100_sixx_real qdot[6], kuka_kr10_r1100_sixx_real *damping)
 {
-    const kuka_kr10_r1100_sixx_real sigma = kuka_kr10_r1100_sixx_sigma_min(q);
     const kuka_kr10_r1100_sixx_real given[2] = { eps, damping_max };
-    kuka_kr10_r1100_sixx_real d = 0;
+    kuka_kr10_r1100_sixx_real sigma, d = 0;
     if (!kuka_kr10_r1100_sixx_finite(q, 6) || !kuka_kr10_r1100_sixx_finite(v, 6) || !kuka_kr10_r1100_sixx_finite(given, 2)) {
         if (damping) {
             *damping = (kuka_kr10_r1100_sixx_real)NAN;
         }
         return kuka_kr10_r1100_sixx_nonfinite(qdot, 6);
     }
+    sigma = kuka_kr10_r1100_sixx_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const kuka_kr10_r1100_sixx_real r = sigma / eps;
         d = damping_max * KUKA_KR10_R1100_SIXX_SQRT(1 - r * r);

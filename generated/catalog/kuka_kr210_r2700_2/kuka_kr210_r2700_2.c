@@ -1696,15 +1696,15 @@ kuka_kr210_r2700_2_real kuka_kr210_r2700_2_sigma_min_estimate(const kuka_kr210_r
 
 int kuka_kr210_r2700_2_dls_variable(const kuka_kr210_r2700_2_real q[6], const kuka_kr210_r2700_2_real v[6], kuka_kr210_r2700_2_real eps, kuka_kr210_r2700_2_real damping_max, kuka_kr210_r2700_2_real qdot[6], kuka_kr210_r2700_2_real *damping)
 {
-    const kuka_kr210_r2700_2_real sigma = kuka_kr210_r2700_2_sigma_min(q);
     const kuka_kr210_r2700_2_real given[2] = { eps, damping_max };
-    kuka_kr210_r2700_2_real d = 0;
+    kuka_kr210_r2700_2_real sigma, d = 0;
     if (!kuka_kr210_r2700_2_finite(q, 6) || !kuka_kr210_r2700_2_finite(v, 6) || !kuka_kr210_r2700_2_finite(given, 2)) {
         if (damping) {
             *damping = (kuka_kr210_r2700_2_real)NAN;
         }
         return kuka_kr210_r2700_2_nonfinite(qdot, 6);
     }
+    sigma = kuka_kr210_r2700_2_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const kuka_kr210_r2700_2_real r = sigma / eps;
         d = damping_max * KUKA_KR210_R2700_2_SQRT(1 - r * r);

@@ -1929,15 +1929,15 @@ kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_sigma_min_estimate(const kuka_lbr
 
 int kuka_lbr_iiwa14_r820_dls_variable(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real eps, kuka_lbr_iiwa14_r820_real damping_max, kuka_lbr_iiwa14_r820_real qdot[7], kuka_lbr_iiwa14_r820_real *damping)
 {
-    const kuka_lbr_iiwa14_r820_real sigma = kuka_lbr_iiwa14_r820_sigma_min(q);
     const kuka_lbr_iiwa14_r820_real given[2] = { eps, damping_max };
-    kuka_lbr_iiwa14_r820_real d = 0;
+    kuka_lbr_iiwa14_r820_real sigma, d = 0;
     if (!kuka_lbr_iiwa14_r820_finite(q, 7) || !kuka_lbr_iiwa14_r820_finite(v, 6) || !kuka_lbr_iiwa14_r820_finite(given, 2)) {
         if (damping) {
             *damping = (kuka_lbr_iiwa14_r820_real)NAN;
         }
         return kuka_lbr_iiwa14_r820_nonfinite(qdot, 7);
     }
+    sigma = kuka_lbr_iiwa14_r820_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const kuka_lbr_iiwa14_r820_real r = sigma / eps;
         d = damping_max * KUKA_LBR_IIWA14_R820_SQRT(1 - r * r);

@@ -1929,15 +1929,15 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min_estimate(const kuka_lbr_i
 
 int kuka_lbr_iiwa7_r800_dls_variable(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real eps, kuka_lbr_iiwa7_r800_real damping_max, kuka_lbr_iiwa7_r800_real qdot[7], kuka_lbr_iiwa7_r800_real *damping)
 {
-    const kuka_lbr_iiwa7_r800_real sigma = kuka_lbr_iiwa7_r800_sigma_min(q);
     const kuka_lbr_iiwa7_r800_real given[2] = { eps, damping_max };
-    kuka_lbr_iiwa7_r800_real d = 0;
+    kuka_lbr_iiwa7_r800_real sigma, d = 0;
     if (!kuka_lbr_iiwa7_r800_finite(q, 7) || !kuka_lbr_iiwa7_r800_finite(v, 6) || !kuka_lbr_iiwa7_r800_finite(given, 2)) {
         if (damping) {
             *damping = (kuka_lbr_iiwa7_r800_real)NAN;
         }
         return kuka_lbr_iiwa7_r800_nonfinite(qdot, 7);
     }
+    sigma = kuka_lbr_iiwa7_r800_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const kuka_lbr_iiwa7_r800_real r = sigma / eps;
         d = damping_max * KUKA_LBR_IIWA7_R800_SQRT(1 - r * r);

@@ -1679,15 +1679,15 @@ staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real 
 
 int staubli_tx2_60_dls_variable(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real eps, staubli_tx2_60_real damping_max, staubli_tx2_60_real qdot[6], staubli_tx2_60_real *damping)
 {
-    const staubli_tx2_60_real sigma = staubli_tx2_60_sigma_min(q);
     const staubli_tx2_60_real given[2] = { eps, damping_max };
-    staubli_tx2_60_real d = 0;
+    staubli_tx2_60_real sigma, d = 0;
     if (!staubli_tx2_60_finite(q, 6) || !staubli_tx2_60_finite(v, 6) || !staubli_tx2_60_finite(given, 2)) {
         if (damping) {
             *damping = (staubli_tx2_60_real)NAN;
         }
         return staubli_tx2_60_nonfinite(qdot, 6);
     }
+    sigma = staubli_tx2_60_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const staubli_tx2_60_real r = sigma / eps;
         d = damping_max * STAUBLI_TX2_60_SQRT(1 - r * r);

@@ -1723,15 +1723,15 @@ ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real 
 
 int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real eps, ufactory_xarm6_real damping_max, ufactory_xarm6_real qdot[6], ufactory_xarm6_real *damping)
 {
-    const ufactory_xarm6_real sigma = ufactory_xarm6_sigma_min(q);
     const ufactory_xarm6_real given[2] = { eps, damping_max };
-    ufactory_xarm6_real d = 0;
+    ufactory_xarm6_real sigma, d = 0;
     if (!ufactory_xarm6_finite(q, 6) || !ufactory_xarm6_finite(v, 6) || !ufactory_xarm6_finite(given, 2)) {
         if (damping) {
             *damping = (ufactory_xarm6_real)NAN;
         }
         return ufactory_xarm6_nonfinite(qdot, 6);
     }
+    sigma = ufactory_xarm6_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ufactory_xarm6_real r = sigma / eps;
         d = damping_max * UFACTORY_XARM6_SQRT(1 - r * r);

@@ -1997,15 +1997,15 @@ ufactory_xarm7_real ufactory_xarm7_sigma_min_estimate(const ufactory_xarm7_real 
 
 int ufactory_xarm7_dls_variable(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real eps, ufactory_xarm7_real damping_max, ufactory_xarm7_real qdot[7], ufactory_xarm7_real *damping)
 {
-    const ufactory_xarm7_real sigma = ufactory_xarm7_sigma_min(q);
     const ufactory_xarm7_real given[2] = { eps, damping_max };
-    ufactory_xarm7_real d = 0;
+    ufactory_xarm7_real sigma, d = 0;
     if (!ufactory_xarm7_finite(q, 7) || !ufactory_xarm7_finite(v, 6) || !ufactory_xarm7_finite(given, 2)) {
         if (damping) {
             *damping = (ufactory_xarm7_real)NAN;
         }
         return ufactory_xarm7_nonfinite(qdot, 7);
     }
+    sigma = ufactory_xarm7_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ufactory_xarm7_real r = sigma / eps;
         d = damping_max * UFACTORY_XARM7_SQRT(1 - r * r);

@@ -1662,15 +1662,15 @@ ur_ur3e_real ur_ur3e_sigma_min_estimate(const ur_ur3e_real q[6], ur_ur3e_real da
 
 int ur_ur3e_dls_variable(const ur_ur3e_real q[6], const ur_ur3e_real v[6], ur_ur3e_real eps, ur_ur3e_real damping_max, ur_ur3e_real qdot[6], ur_ur3e_real *damping)
 {
-    const ur_ur3e_real sigma = ur_ur3e_sigma_min(q);
     const ur_ur3e_real given[2] = { eps, damping_max };
-    ur_ur3e_real d = 0;
+    ur_ur3e_real sigma, d = 0;
     if (!ur_ur3e_finite(q, 6) || !ur_ur3e_finite(v, 6) || !ur_ur3e_finite(given, 2)) {
         if (damping) {
             *damping = (ur_ur3e_real)NAN;
         }
         return ur_ur3e_nonfinite(qdot, 6);
     }
+    sigma = ur_ur3e_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const ur_ur3e_real r = sigma / eps;
         d = damping_max * UR_UR3E_SQRT(1 - r * r);

@@ -1749,15 +1749,15 @@ yaskawa_gp7_real yaskawa_gp7_sigma_min_estimate(const yaskawa_gp7_real q[6], yas
 
 int yaskawa_gp7_dls_variable(const yaskawa_gp7_real q[6], const yaskawa_gp7_real v[6], yaskawa_gp7_real eps, yaskawa_gp7_real damping_max, yaskawa_gp7_real qdot[6], yaskawa_gp7_real *damping)
 {
-    const yaskawa_gp7_real sigma = yaskawa_gp7_sigma_min(q);
     const yaskawa_gp7_real given[2] = { eps, damping_max };
-    yaskawa_gp7_real d = 0;
+    yaskawa_gp7_real sigma, d = 0;
     if (!yaskawa_gp7_finite(q, 6) || !yaskawa_gp7_finite(v, 6) || !yaskawa_gp7_finite(given, 2)) {
         if (damping) {
             *damping = (yaskawa_gp7_real)NAN;
         }
         return yaskawa_gp7_nonfinite(qdot, 6);
     }
+    sigma = yaskawa_gp7_sigma_min(q);
     if (sigma < eps) {          /* eq. 19.92 */
         const yaskawa_gp7_real r = sigma / eps;
         d = damping_max * YASKAWA_GP7_SQRT(1 - r * r);
