@@ -15,36 +15,17 @@ measured here yet.
 from __future__ import annotations
 
 import argparse
-import functools
 import pathlib
-import re
 import shutil
 import subprocess
 import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from generator.stack import stack_of  # noqa: E402  (the figures the headers state)
 CPU = {"m4f-float": ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-DKINEGEN_USE_FLOAT"],
        "m7-double": ["-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"]}
-
-
-def stack_of(callgraph: str) -> dict[str, tuple[int, bool]]:
-    """Exported function -> (worst-case stack in bytes, whether a chain calls libm),
-    from gcc's -fcallgraph-info=su output (VCG)."""
-    frames, calls = {}, {}
-    for title, label in re.findall(r'node: \{ title: "([^"]+)" label: "([^"]*)"', callgraph):
-        size = re.search(r"\\n(\d+) bytes", label)
-        frames[title] = int(size.group(1)) if size else None      # None: external (libm)
-    for source, target in re.findall(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"', callgraph):
-        calls.setdefault(source, set()).add(target)
-
-    @functools.lru_cache(maxsize=None)
-    def worst(node: str) -> tuple[int, bool]:
-        if frames.get(node) is None:
-            return 0, True
-        below = [worst(c) for c in calls.get(node, ())]
-        return frames[node] + max([b[0] for b in below] or [0]), any(b[1] for b in below)
-    return {n: worst(n) for n, size in frames.items() if size is not None and ":" not in n}
 
 
 def sizes_of(obj: pathlib.Path, nm: str) -> dict[str, int]:

@@ -15,7 +15,7 @@ import time
 import traceback
 from pathlib import Path
 
-from . import __version__, pipeline, spec
+from . import __version__, pipeline, spec, stack
 from .derive import geometry, kinematics, model
 from .formulas import compare
 from .commands import diff, draw, orphans
@@ -52,6 +52,12 @@ def _parser() -> argparse.ArgumentParser:
                          help="no progress lines on stderr (printed when stderr is a terminal "
                               "and the run takes more than 2 s)")
         _import_options(cmd, recorded=name == "check")
+        if name != "report":
+            cmd.add_argument("--stack", action="store_true",
+                             help="state each C function's stack in the header, measured with "
+                                  "arm-none-eabi-gcc -Os for a Cortex-M4F (float) and a Cortex-M7 "
+                                  "(double)" + ("; default: as the output's .json records"
+                                                if name == "check" else ""))
         if name == "generate":
             cmd.add_argument("--timings", action="store_true", help="print time per stage")
             cmd.add_argument("--force", action="store_true",
@@ -184,6 +190,16 @@ def _recorded_import(out: Path, urdf: str) -> dict | None:
         except (OSError, ValueError, KeyError, TypeError, AttributeError):
             continue
     return None
+
+
+def _recorded_stack(out: Path, name: str) -> bool:
+    """Whether the robot's output in `out` states stack figures (its .json records it)."""
+    import json
+    try:
+        meta = json.loads((out / name / f"{name}.json").read_text(encoding="utf-8"))
+        return bool(meta["overrides"].get("stack"))
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return False
 
 
 def _import(args) -> int:
@@ -373,10 +389,17 @@ def _run(args) -> int:
     for robot in specs:
         pipeline.check_options(robot, options, "the command line")
     per_robot = [options] * len(specs)
+    for k, robot in enumerate(specs):
+        recorded = args.command == "check" and _recorded_stack(Path(args.out), robot.name)
+        if getattr(args, "stack", False) or recorded:
+            per_robot[k] = dataclasses.replace(options, stack=True)
+            # missing: exit 2 before any work
+            stack.compiler_version(*(("the stack figures it records (--stack)", str(Path(args.out) / robot.name / f"{robot.name}.json"))
+                                     if recorded and not args.stack else ("--stack", robot.source_name)))
     for k, path in enumerate(args.robots):
         if _is_urdf(path):      # recorded in the .json, for check and diff
             chosen = _urdf_options(path, args).recorded()
-            per_robot[k] = dataclasses.replace(options, urdf=tuple(sorted(chosen.items())))
+            per_robot[k] = dataclasses.replace(per_robot[k], urdf=tuple(sorted(chosen.items())))
     start = time.perf_counter()
     progress = _Progress(args.quiet)
     results = [pipeline.run(robot, o, progress) for robot, o in zip(specs, per_robot)]

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import sympy
 
-from . import __version__
+from . import __version__, stack
 from .routines import catalog, forms, optimize
 from .derive import ik, jacobian, kinematics, model
 from .derive.derived import Derived
@@ -37,6 +37,7 @@ class Options:
     jacobian_frames: tuple[int, ...] | None = None
     ik_free: int | None = None    # a 7R arm's given joint (1-based); None: the analysis picks
     urdf: tuple = ()              # a URDF source's import options, as (key, value) pairs
+    stack: bool = False           # state each C function's stack, measured (generator/stack.py)
 
 
 @dataclass
@@ -181,6 +182,10 @@ def _files(context: EmitContext, options: Options, optimized, formulas, form_ops
     files = {}
     for backend in BACKENDS:
         files.update(backend(context).files(optimized))
+    if options.stack:
+        header = f"{name}.h"
+        files[header] = stack.annotate(files[header], name, stack.measure(name, files[header], files[f"{name}.c"]),
+                                       stack.compiler_version())
     files[f"{name}.casadi"] = casadi.serialized(derived.spec)
     files[f"{name}.formulas"] = writer.serialized(formulas)
     files[f"{name}.md"] = report.text(context, optimized)
@@ -260,6 +265,7 @@ def _metadata(context: EmitContext, options: Options, optimized, form_ops, names
                       "jacobian_frames": (list(options.jacobian_frames)
                                           if options.jacobian_frames is not None else None),
                       "ik_free": options.ik_free,
+                      **({"stack": True} if options.stack else {}),
                       **({"urdf": dict(options.urdf)} if spec.source_name.endswith(".urdf")
                          else {})},
         "functions": {opt.routine.name: opt.ops.as_dict() for opt in optimized},

@@ -31,6 +31,17 @@ STRICT = ["-std=c99", "-pedantic-errors", "-Wall", "-Wextra", "-Werror", "-Wconv
           "-Wdouble-promotion", "-Wshadow", *STRICT_BOTH, "-Wstrict-prototypes",
           "-Wmissing-prototypes"]
 CC = shutil.which("cc") or shutil.which("gcc")
+ARM_CC = shutil.which("arm-none-eabi-gcc")
+
+
+def require_cross() -> None:
+    """Skip a test that needs arm-none-eabi-gcc (the committed headers' stack figures are
+    measured with it) where it is missing; under KINEGEN_REQUIRE_CROSS, which .ci/run
+    sets, fail instead."""
+    if ARM_CC is None:
+        if os.environ.get("KINEGEN_REQUIRE_CROSS"):
+            pytest.fail("arm-none-eabi-gcc is required (KINEGEN_REQUIRE_CROSS) but not found")
+        pytest.skip("no arm-none-eabi-gcc (apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi)")
 
 
 def robot_id(path: Path) -> str:

@@ -111,10 +111,11 @@ class CIK:
                                                       q.ctypes.data_as(self.dp), flags)
         return [(q[self.n * s:self.n * (s + 1)].astype(float), flags[s]) for s in range(count)]
 
-    def nearest(self, T, q_ref):
+    def nearest(self, T, q_ref, in_place=False):
+        """(status, q); in_place: q written over q_ref (one array passed as both)."""
         T = np.ascontiguousarray(T, dtype=self.real).ravel()
-        q_ref = np.ascontiguousarray(q_ref, dtype=self.real)
-        q = np.zeros(self.n, dtype=self.real)
+        q_ref = np.array(q_ref, dtype=self.real)
+        q = q_ref if in_place else np.zeros(self.n, dtype=self.real)
         status = getattr(self.lib, f"{self.robot}_ik_nearest")(
             T.ctypes.data_as(self.dp), q_ref.ctypes.data_as(self.dp), q.ctypes.data_as(self.dp))
         return status, q.astype(float)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import verify
-from conftest import ROOT, compile_shared, load_module, run_cli
+from conftest import ROOT, compile_shared, load_module, require_cross, run_cli
 from dh_reference import Robot
 from helpers import CIK, CppIK, cpp_ik_library, free_joint
 from verify import in_limit_turn
@@ -42,6 +42,7 @@ def test_each_arm_cites_its_sources(path):
 
 
 def test_the_committed_output_is_current(capsys):
+    require_cross()               # the headers' stack figures (--stack)
     assert run_cli("check", *CATALOG, "--out", OUT) == 0, capsys.readouterr().out
 
 

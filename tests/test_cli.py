@@ -8,7 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conftest import ALL_ROBOTS, ROOT, SHIPPED, run_cli
+from conftest import ALL_ROBOTS, ROOT, SHIPPED, require_cross, run_cli
 
 
 def _tree(root: Path) -> dict[str, bytes]:
@@ -16,14 +16,17 @@ def _tree(root: Path) -> dict[str, bytes]:
 
 
 def test_committed_output_is_current(capsys):
-    """generated/ in the repository is what the current generator writes."""
+    """generated/ in the repository is what the current generator writes (with --stack,
+    as its .json records)."""
+    require_cross()
     assert run_cli("check", *SHIPPED, "--out", ROOT / "generated") == 0, capsys.readouterr().out
 
 
 def test_every_shipped_robot_has_committed_output():
     for path in SHIPPED:
         files = sorted(p.name for p in (ROOT / "generated" / path.stem).iterdir())
-        assert files == sorted(f"{path.stem}.{ext}" for ext in ("c", "h", "hpp", "casadi", "formulas", "json", "md", "py"))
+        assert files == sorted(["CMakeLists.txt"] + [f"{path.stem}.{ext}" for ext in
+                                                     ("c", "h", "hpp", "casadi", "formulas", "json", "md", "py")])
 
 
 def test_check_reports_stale_output_with_a_diff(tmp_path, capsys):
@@ -142,7 +145,7 @@ def test_regeneration_replaces_the_directory_exactly(tmp_path):
     assert (target / "orphan.txt").read_text() == "old"
     assert run_cli("generate", robot, "--out", tmp_path, "--force") == 0
     assert sorted(p.name for p in target.iterdir()) == [
-        "planar3r.c", "planar3r.casadi", "planar3r.formulas", "planar3r.h", "planar3r.hpp",
+        "CMakeLists.txt", "planar3r.c", "planar3r.casadi", "planar3r.formulas", "planar3r.h", "planar3r.hpp",
         "planar3r.json", "planar3r.md", "planar3r.py"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["planar3r"]   # no staging left
 
@@ -155,9 +158,13 @@ def test_installed_package_generates_outside_the_source_tree(tmp_path):
     if probe.returncode != 0:
         import pytest
         pytest.skip("kinegen is not installed in this interpreter")
+    import json
     robot = ROOT / "robots" / "panda.yaml"
+    stack = json.loads((ROOT / "generated" / "panda" / "panda.json").read_text())["overrides"].get("stack")
+    if stack:
+        require_cross()           # the committed header's stack figures
     result = subprocess.run([sys.executable, "-m", "generator", "generate", str(robot),
-                             "--out", str(tmp_path / "out")], cwd=tmp_path,
+                             "--out", str(tmp_path / "out"), *(["--stack"] if stack else [])], cwd=tmp_path,
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert _tree(tmp_path / "out" / "panda") == _tree(ROOT / "generated" / "panda")

@@ -7,6 +7,7 @@ libnewlib-arm-none-eabi) where it is missing."""
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -14,7 +15,7 @@ import subprocess
 
 import pytest
 
-from conftest import SHIPPED, STRICT, robot_id
+from conftest import ROOT, SHIPPED, STRICT, robot_id
 
 ARM_CC = shutil.which("arm-none-eabi-gcc")
 ARM_NM = shutil.which("arm-none-eabi-nm")
@@ -71,3 +72,95 @@ def test_float_code_has_no_double_arithmetic(generated, tmp_path):
         assert cross_compile(generated / robot / f"{robot}.c", "m4f-float", obj).returncode == 0
         text = subprocess.run([objdump, "-d", str(obj)], capture_output=True, text=True, check=True).stdout
         assert not re.search(r"\.f64\b|__aeabi_d|__aeabi_f2d", text), robot
+
+
+# ---- Stack (issue 19 item 7) ----
+# The headers state each function's worst-case stack (kinegen generate --stack, whose
+# figures come from gcc's -fcallgraph-info). The oracle here is another route to it: the
+# frames of -fstack-usage and the calls read from the disassembly (bl, and the branches
+# by which gcc tail-calls), each callee's worst case added to the caller's frame.
+CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
+STATED = re.compile(r"/\* Stack: (\d+) B Cortex-M4F float(?: \+ libm)?, (\d+) B Cortex-M7 double(?: \+ libm)?\. \*/\n"
+                    r"[a-z0-9_ ]+?\b(\w+)\(")
+CLOSED_FORM_BUDGET = 512          # B, ik and ik_nearest in float on the M4F (issue 19)
+FREE_CLASS_BUDGET = 704           # the 7R solver: 640-680 B now; open (docs/firmware.md)
+
+
+def committed(path):
+    return ROOT / "generated" / ("catalog" if path.parent.name == "catalog" else "") / path.stem
+
+
+def stated_stacks(header: str) -> dict[str, tuple[int, int]]:
+    """Function -> (M4F float, M7 double) bytes, as the header states them."""
+    return {name: (int(m4), int(m7)) for m4, m7, name in STATED.findall(header)}
+
+
+def worst_case_stacks(source, target: str, tmp_path, extra=()) -> dict[str, int]:
+    """Function -> its frame plus its deepest chain of calls within the unit (libm left
+    out), from -fstack-usage and the disassembly, with the header's flags (-Os)."""
+    obj = tmp_path / f"{source.stem}-{target}.o"
+    options = [o.format(R=source.stem.upper()) for o in extra]
+    subprocess.run([ARM_CC, "-std=c99", "-Os", *CPU[target], *options, "-fstack-usage", "-c", str(source),
+                    "-o", str(obj)], check=True, capture_output=True)
+    frames = {}
+    for line in obj.with_suffix(".su").read_text().splitlines():
+        where, size, _ = line.split("\t")
+        frames[where.rsplit(":", 1)[1]] = int(size)
+    dump = subprocess.run([shutil.which("arm-none-eabi-objdump"), "-dr", str(obj)], capture_output=True,
+                          text=True, check=True).stdout
+    calls, current = {}, None
+    for line in dump.splitlines():
+        symbol = re.match(r"^[0-9a-f]+ <([\w.]+)>:$", line)
+        if symbol:
+            current = symbol.group(1)
+            calls[current] = set()
+            continue
+        # bl, or a branch to another function's entry (a tail call: b.n, b.w, beq.w, ...)
+        target_name = (re.search(r"\sb[a-z]{0,2}(?:\.n|\.w)?\s+[0-9a-f]+ <([\w.]+)>", line) or
+                       re.search(r"R_ARM_THM_(?:CALL|JUMP24)\s+([\w.]+)", line))
+        if current and target_name and target_name.group(1) != current:
+            calls[current].add(target_name.group(1))
+
+    def frame(symbol):            # gcc's clone suffixes: .constprop.0 in the object, .constprop in .su
+        return frames.get(symbol, frames.get(re.sub(r"\.\d+$", "", symbol)))
+
+    def worst(symbol, seen=()):
+        assert symbol not in seen, f"recursion through {symbol}"
+        below = [worst(c, seen + (symbol,)) for c in calls.get(symbol, ()) if frame(c) is not None]
+        return frame(symbol) + max(below, default=0)
+    return {s.removesuffix("_f32"): worst(s) for s in calls if frame(s) is not None and "." not in s}
+
+
+@pytest.fixture(scope="module")
+def objdump_present():
+    if shutil.which("arm-none-eabi-objdump") is None:
+        pytest.skip("no arm-none-eabi-objdump")
+
+
+@pytest.mark.parametrize("path", SHIPPED + CATALOG, ids=robot_id)
+def test_stated_stack_is_the_worst_case_measured(path, tmp_path, objdump_present):
+    directory, robot = committed(path), path.stem
+    stated = stated_stacks((directory / f"{robot}.h").read_text())
+    declared = set(re.findall(rf"^[a-z0-9_ ]+?\b({robot}_\w+)\(", (directory / f"{robot}.h").read_text(), re.M))
+    assert stated and set(stated) == declared, sorted(declared ^ set(stated))
+    for column, target in enumerate(CPU):
+        libm = worst_case_stacks(directory / f"{robot}.c", target, tmp_path)
+        fast = worst_case_stacks(directory / f"{robot}.c", target, tmp_path, OPTIONS["fast"])
+        for name, figures in stated.items():
+            measured = (fast if name.startswith(f"{robot}_fast_") else libm)[name]
+            assert figures[column] == measured, (name, target, figures[column], measured)
+
+
+@pytest.mark.parametrize("path", SHIPPED + CATALOG, ids=robot_id)
+def test_closed_form_ik_fits_512_bytes_in_float_on_the_m4f(path):
+    """ik and ik_nearest, each with its calls, in float on the M4F (libm's frames apart).
+    The 7R arms' solver (one joint given) is over it: it is held to its own bound until
+    its stack is reworked (docs/firmware.md)."""
+    directory, robot = committed(path), path.stem
+    stated = stated_stacks((directory / f"{robot}.h").read_text())
+    meta = json.loads((directory / f"{robot}.json").read_text())
+    if f"{robot}_ik" not in stated:
+        pytest.skip("no closed-form IK")
+    budget = FREE_CLASS_BUDGET if meta["ik"]["class"] == "one free joint" else CLOSED_FORM_BUDGET
+    for name in (f"{robot}_ik", f"{robot}_ik_nearest"):
+        assert stated[name][0] <= budget, (name, stated[name][0], budget)

@@ -14,7 +14,7 @@ import pytest
 from conftest import ROOT, run_cli
 
 TINY = (ROOT / "tests" / "robots" / "tiny.yaml").read_text()
-OURS = sorted(f"tiny.{ext}" for ext in ("c", "casadi", "formulas", "h", "hpp", "json", "md", "py"))
+OURS = sorted(["CMakeLists.txt"] + [f"tiny.{ext}" for ext in ("c", "casadi", "formulas", "h", "hpp", "json", "md", "py")])
 
 
 def _snapshot(root: Path) -> dict:

@@ -20,6 +20,7 @@ LAYERS = [
     {"routines"},
     {"emit"},
     {"formulas"},
+    {"stack"},
     {"pipeline"},
     {"commands"},
     {"cli", "__main__"},

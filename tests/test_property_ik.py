@@ -154,6 +154,7 @@ def _check_drawn(text, tmp_path_factory, kind):
                       lambda: cpp.nearest(T, q)[::-1]):
             near, flags = solve()
             assert flags >= 0 and np.abs(np.asarray(near) - q).max() < 1e-8, (q, near)
+        _check_nearest_choice(module, c, robot, T, robot.random_q(rng, 1)[0])
         if k < NEWTON_POSES:
             starts = robot.random_q(rng, 150)
             for found in newton.solve(robot, T, starts, fixed=None if free is None else (free, q[free])):
@@ -161,6 +162,24 @@ def _check_drawn(text, tmp_path_factory, kind):
                     f"Newton found {found}, which the IK missed"
     _check_float(built, robot, free, rng)
     _check_nonfinite(built, robot)
+
+
+def _check_nearest_choice(module, c, robot, T, ref):
+    """For any q_ref, C's ik_nearest (which keeps only the best solution as the solver
+    finds them) picks what Python's (which sorts them all) picks: a solution inside
+    the limits where one is, at the least distance from q_ref; also with q passed as
+    q_ref."""
+    want = module.ik_nearest(T, ref)
+    for in_place in (False, True):
+        status, got = c.nearest(T, ref, in_place=in_place)
+        if want is None:
+            assert status == -1
+            continue
+        best, flags = want
+        assert status >= 0 and (status & module.IK_OUTSIDE_LIMITS) == (flags & module.IK_OUTSIDE_LIMITS)
+        d_c, d_py = float((got - ref) @ (got - ref)), float((best - ref) @ (best - ref))
+        assert abs(d_c - d_py) <= 1e-9 * (1 + d_py), (ref, got, best)   # a tie may go either way
+        assert ik_misses(robot, [got], T).max() < 1e-10, (ref, got)
 
 
 def _check_nonfinite(built, robot):

@@ -2354,28 +2354,63 @@ static const int anthropomorphic_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int anthropomorphic_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const anthropomorphic_real anthropomorphic_low[6] = { ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793), ANTHROPOMORPHIC_R(-3.141592653589793) };
 static const anthropomorphic_real anthropomorphic_high[6] = { ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793), ANTHROPOMORPHIC_R(3.141592653589793) };
+/* Where a solve puts each solution: anthropomorphic_ik keeps every one (q: 8 x 6, flags:
+ * 8); anthropomorphic_ik_nearest (q_ref set) only the one nearest q_ref (q: 6, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const anthropomorphic_real *q_ref;
+    anthropomorphic_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    anthropomorphic_real best;                  /* nearest: the squared distance of q from q_ref */
+} anthropomorphic_ik_sink;
 
-/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
- * row-major, flags: ANTHROPOMORPHIC_IK_* bits per solution (see anthropomorphic.h). */
-int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void anthropomorphic_ik_put(anthropomorphic_ik_sink *sink, anthropomorphic_real v[6], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 6; ++j) {
+            sink->q[6 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+        anthropomorphic_real dist = 0;
+        for (j = 0; j < 6; ++j) {
+            const anthropomorphic_real ref = sink->q_ref[j];
+            if (anthropomorphic_revolute[j] && !anthropomorphic_representative(v[j], anthropomorphic_limited[j], anthropomorphic_low[j],
+                                                                     anthropomorphic_high[j], ref, &v[j])) {
+                (void)anthropomorphic_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 6; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
+
+/* The solutions for the pose T = bTe (4x4 row-major, base frame, finite), each put in sink. */
+static void anthropomorphic_ik_solve(const anthropomorphic_real T[16], anthropomorphic_ik_sink *sink)
 {
     const anthropomorphic_real tol = ANTHROPOMORPHIC_IK_EPS * ANTHROPOMORPHIC_IK_SCALE, tol2 = tol * ANTHROPOMORPHIC_IK_SCALE;  /* length, length^2 */
-    anthropomorphic_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
-    if (!anthropomorphic_finite(T, 16)) {
-        return anthropomorphic_nonfinite(q, 48);
-    }
-    for (r = 0; r < 16; ++r) {
-        T06[r] = T[r];
-    }
-    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
-        R06[3 * r] = T06[4 * r];
-        R06[3 * r + 1] = T06[4 * r + 1];
-        R06[3 * r + 2] = T06[4 * r + 2];
-    }
-    ux = T06[3];
-    uy = T06[7];
-    uz = T06[11];
+    const anthropomorphic_real *P = T;      /* 0T6's first three rows: bTe's, where b = 0 and e = 6 */
+    anthropomorphic_real px, py, pz, ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
+    int n1, b1, sing1, n3_first = 0, sing3_first = 0;
+    px = P[3];
+    py = P[7];
+    pz = P[11];
+    ux = px;
+    uy = py;
+    uz = pz;
     n1 = anthropomorphic_x_sin_y_cos(-ux, uy, ANTHROPOMORPHIC_R(0.0), ANTHROPOMORPHIC_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const anthropomorphic_real theta1 = thetas1[b1];
@@ -2400,7 +2435,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
             const anthropomorphic_real a11 = ANTHROPOMORPHIC_R(0.45) - ANTHROPOMORPHIC_R(0.4)*s3, a12 = -ANTHROPOMORPHIC_R(0.4)*c3, a13 = 0;
             const anthropomorphic_real a21 = ANTHROPOMORPHIC_R(0.4)*c3, a22 = ANTHROPOMORPHIC_R(0.45) - ANTHROPOMORPHIC_R(0.4)*s3, a23 = 0;
             const anthropomorphic_real det = a11 * a22 - a12 * a21;
-            anthropomorphic_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            anthropomorphic_real theta2, c2 = 1, s2 = 0, M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
             int b5, i, k, wrist;
             if (ANTHROPOMORPHIC_FABS(det) <= ANTHROPOMORPHIC_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
@@ -2424,18 +2459,21 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                     s2 = -s2;
                 }
             }
-            R03[0] = c1*c2*c3 - c1*s2*s3;
-            R03[1] = -c1*c2*s3 - c1*c3*s2;
-            R03[2] = s1;
-            R03[3] = c2*c3*s1 - s1*s2*s3;
-            R03[4] = -c2*s1*s3 - c3*s1*s2;
-            R03[5] = -c1;
-            R03[6] = c2*s3 + c3*s2;
-            R03[7] = c2*c3 - s2*s3;
-            R03[8] = 0;
-            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
-                for (k = 0; k < 3; ++k) {
-                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+            {   /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                anthropomorphic_real R03[9];
+                R03[0] = c1*c2*c3 - c1*s2*s3;
+                R03[1] = -c1*c2*s3 - c1*c3*s2;
+                R03[2] = s1;
+                R03[3] = c2*c3*s1 - s1*s2*s3;
+                R03[4] = -c2*s1*s3 - c3*s1*s2;
+                R03[5] = -c1;
+                R03[6] = c2*s3 + c3*s2;
+                R03[7] = c2*c3 - s2*s3;
+                R03[8] = 0;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        M[3 * i + k] = R03[i] * P[k] + R03[3 + i] * P[4 + k] + R03[6 + i] * P[8 + k];
+                    }
                 }
             }
             {
@@ -2444,7 +2482,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 const anthropomorphic_real ms4 = 1 * M[8];    /* s5 s4 */
                 const anthropomorphic_real c5 = 1 * M[5];
                 const anthropomorphic_real s5 = ANTHROPOMORPHIC_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
-                anthropomorphic_real R35[9], N[9], K[9];
+                anthropomorphic_real R35[9], n[3];
                 wrist = s5 < ANTHROPOMORPHIC_IK_WRIST_EPS;
                 theta5 = ANTHROPOMORPHIC_ATAN2(s5, c5);
                 if (!wrist) {
@@ -2462,17 +2500,11 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 R35[6] = -c5*s4;
                 R35[7] = s4*s5;
                 R35[8] = c4;
-                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
-                    for (k = 0; k < 3; ++k) {
-                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
-                    }
+                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M, its first column */
+                    n[i] = R35[i] * M[0] + R35[3 + i] * M[3] + R35[6 + i] * M[6];
                 }
-                for (i = 0; i < 3; ++i) {      /* K = Rx(alpha6)^T N */
-                    for (k = 0; k < 3; ++k) {
-                        K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
-                    }
-                }
-                theta6 = ANTHROPOMORPHIC_ATAN2(K[3], K[0]);
+                /* K = Rx(alpha6)^T N, its first column: (c6, s6) */
+                theta6 = ANTHROPOMORPHIC_ATAN2(rx6[1] * n[0] + rx6[4] * n[1] + rx6[7] * n[2], rx6[0] * n[0] + rx6[3] * n[1] + rx6[6] * n[2]);
             }
             /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
              * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
@@ -2490,8 +2522,8 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                 values[4] = b5 ? -theta5 : theta5;
                 values[5] = b5 ? (theta6 > 0 ? theta6 - ANTHROPOMORPHIC_PI : theta6 + ANTHROPOMORPHIC_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
-                    anthropomorphic_real *v = &q[6 * count + j];
-                    *v = values[j] - offsets[j];
+                    anthropomorphic_real *v = &values[j];
+                    *v -= offsets[j];
                     if (anthropomorphic_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
                         if (!anthropomorphic_ik_angle(*v, anthropomorphic_limited[j], anthropomorphic_low[j], anthropomorphic_high[j], v)) {
                             f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
@@ -2500,47 +2532,48 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
                         f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
                     }
                 }
-                flags[count] = f;
-                ++count;
+                anthropomorphic_ik_put(sink, values, f);
             }
         }
     }
-    return count;
+}
+
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: ANTHROPOMORPHIC_IK_* bits per solution (see anthropomorphic.h). */
+int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[48], int flags[8])
+{
+    anthropomorphic_ik_sink sink;
+    if (!anthropomorphic_finite(T, 16)) {
+        return anthropomorphic_nonfinite(q, 48);
+    }
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    anthropomorphic_ik_solve(T, &sink);
+    return sink.count;
 }
 
 int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropomorphic_real q_ref[6], anthropomorphic_real q[6])
 {
-    anthropomorphic_real sols[48], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    anthropomorphic_real best[6];
+    int flags = 0, j;
+    anthropomorphic_ik_sink sink;
     if (!anthropomorphic_finite(T, 16) || !anthropomorphic_finite(q_ref, 6)) {
         return anthropomorphic_nonfinite(q, 6);
     }
-    n = anthropomorphic_ik(T, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            anthropomorphic_real dist = 0;
-            if (pass == 0 && (flags[s] & ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 6; ++j) {
-                anthropomorphic_real *v = &sols[6 * s + j];
-                if (anthropomorphic_revolute[j] && !anthropomorphic_representative(*v, anthropomorphic_limited[j], anthropomorphic_low[j],
-                                                                         anthropomorphic_high[j], q_ref[j], v)) {
-                    (void)anthropomorphic_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    anthropomorphic_ik_solve(T, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 6; ++j) {
-        q[j] = sols[6 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

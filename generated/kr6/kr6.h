@@ -18,6 +18,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (kr6_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(KR6_USE_FLOAT)
 typedef float kr6_real;
 #else
@@ -102,6 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 112 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
 void kr6_fk(const kr6_real q[6], kr6_real T[16]);
 
 /*
@@ -111,6 +119,7 @@ void kr6_fk(const kr6_real q[6], kr6_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 136 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void kr6_fk_0n(const kr6_real q[6], kr6_real T[16]);
 
 /*
@@ -120,6 +129,7 @@ void kr6_fk_0n(const kr6_real q[6], kr6_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void kr6_link_transforms(const kr6_real q[6], kr6_real T[96]);
 
 /*
@@ -129,6 +139,7 @@ void kr6_link_transforms(const kr6_real q[6], kr6_real T[96]);
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void kr6_link_inverses(const kr6_real q[6], kr6_real T[96]);
 
 /*
@@ -139,6 +150,7 @@ void kr6_link_inverses(const kr6_real q[6], kr6_real T[96]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 136 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
 void kr6_jacobian(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -148,6 +160,7 @@ void kr6_jacobian(const kr6_real q[6], kr6_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 128 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void kr6_jacobian_n(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -158,6 +171,7 @@ void kr6_jacobian_n(const kr6_real q[6], kr6_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void kr6_jacobian_renaud(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -167,6 +181,7 @@ void kr6_jacobian_renaud(const kr6_real q[6], kr6_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void kr6_jacobian_frame3(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -180,6 +195,7 @@ void kr6_jacobian_frame3(const kr6_real q[6], kr6_real J[36]);
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
+/* Stack: 200 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
 void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_real *det);
 
 /*
@@ -188,6 +204,7 @@ void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_rea
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 kr6_real kr6_jacobian_det(const kr6_real q[6]);
 
 /*
@@ -199,6 +216,7 @@ kr6_real kr6_jacobian_det(const kr6_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
+/* Stack: 56 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3]);
 
 /*
@@ -211,6 +229,7 @@ void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * KR6_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 216 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
 int kr6_jacobian_analytical(const kr6_real q[6], kr6_real Ja[36]);
 
 /*
@@ -223,9 +242,11 @@ int kr6_jacobian_analytical(const kr6_real q[6], kr6_real Ja[36]);
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int kr6_rot_to_quat(const kr6_real R[9], kr6_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9]);
 
 /*
@@ -236,9 +257,11 @@ int kr6_quat_to_rot(const kr6_real quat[4], kr6_real R[9]);
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int kr6_rot_to_euler(const kr6_real R[9], kr6_real phi[3], kr6_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9]);
 
 /*
@@ -250,9 +273,11 @@ int kr6_euler_to_rot(const kr6_real phi[3], kr6_real R[9]);
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (kr6_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int kr6_rot_to_rpy(const kr6_real R[9], kr6_real rpy[3], kr6_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9]);
 
 /*
@@ -261,15 +286,18 @@ int kr6_rpy_to_rot(const kr6_real rpy[3], kr6_real R[9]);
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int kr6_rot_to_axis_angle(const kr6_real R[9], kr6_real axis[3], kr6_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from kr6_fk.
  */
+/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
 void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4]);
 
 /*
@@ -278,6 +306,7 @@ void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4]);
  * representation singularity (see kr6_rot_to_euler), KR6_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 240 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
 int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
 
 /*
@@ -292,6 +321,7 @@ int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
  * singularity); KR6_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
+/* Stack: 392 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
 int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real qdot[6]);
 
 /*
@@ -313,6 +343,7 @@ int kr6_dls(const kr6_real q[6], const kr6_real v[6], kr6_real damping, kr6_real
  * chosen rows of Jw dependent); KR6_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 584 B Cortex-M4F float + libm, 1080 B Cortex-M7 double + libm. */
 int kr6_dls_task(const kr6_real q[6], const kr6_real v[6], unsigned rows, const kr6_real *W, kr6_real damping, kr6_real qdot[6]);
 
 /*
@@ -324,6 +355,7 @@ int kr6_dls_task(const kr6_real q[6], const kr6_real v[6], unsigned rows, const 
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * kr6_dls_task.
  */
+/* Stack: 456 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, unsigned rows2, kr6_real damping, kr6_real qdot[6]);
 
 /*
@@ -335,6 +367,7 @@ int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, u
  * (kr6_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
+/* Stack: 344 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
 kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6_real w_min, kr6_real W[36]);
 
 /*
@@ -344,6 +377,7 @@ kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 480 B Cortex-M4F float + libm, 920 B Cortex-M7 double + libm. */
 kr6_real kr6_sigma_min(const kr6_real q[6]);
 
 /*
@@ -360,12 +394,14 @@ typedef struct {
     kr6_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } kr6_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void kr6_sigma_state_init(kr6_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 496 B Cortex-M4F float + libm, 944 B Cortex-M7 double + libm. */
 kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma_state *state);
 
 /*
@@ -375,6 +411,7 @@ kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma
  * Returns 0, or -1 as kr6_dls; KR6_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 520 B Cortex-M4F float + libm, 976 B Cortex-M7 double + libm. */
 int kr6_dls_variable(const kr6_real q[6], const kr6_real v[6], kr6_real eps, kr6_real damping_max, kr6_real qdot[6], kr6_real *damping);
 
 /*
@@ -387,16 +424,19 @@ int kr6_dls_variable(const kr6_real q[6], const kr6_real v[6], kr6_real eps, kr6
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see kr6_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int kr6_orientation_error_euler(const kr6_real Rd[9], const kr6_real Re[9], kr6_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int kr6_orientation_error_euler_alt(const kr6_real Rd[9], const kr6_real Re[9], kr6_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void kr6_orientation_error_axis_angle(const kr6_real Rd[9], const kr6_real Re[9], kr6_real e[3], kr6_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -405,6 +445,7 @@ void kr6_orientation_error_axis_angle(const kr6_real Rd[9], const kr6_real Re[9]
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: kr6_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void kr6_orientation_error_quat(const kr6_real Rd[9], const kr6_real Re[9], kr6_real e[3]);
 
 /* The orientation error of kr6_clik_step, and how it sets the resolved angular
@@ -437,6 +478,7 @@ void kr6_orientation_error_quat(const kr6_real Rd[9], const kr6_real Re[9], kr6_
  * at |theta_de| = pi/2): q_next is then q; KR6_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 712 B Cortex-M4F float + libm, 1360 B Cortex-M7 double + libm. */
 int kr6_clik_step(const kr6_real q[6], const kr6_real Td[16], const kr6_real vd[6], kr6_real Kp, kr6_real Ko, kr6_real dt, int inverse, kr6_real damping, int orient_error, unsigned rows, kr6_real q_next[6]);
 
 /*
@@ -470,6 +512,7 @@ typedef struct {
 } kr6_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void kr6_ik_options_default(kr6_ik_options *options);
 
 /*
@@ -482,6 +525,7 @@ void kr6_ik_options_default(kr6_ik_options *options);
  * converged (q then holds the best one found); KR6_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 1000 B Cortex-M4F float + libm, 1768 B Cortex-M7 double + libm. */
 int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_options *options, kr6_real q[6]);
 
 /*
@@ -493,6 +537,7 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
  * kr6_dls (qdot zero); KR6_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 424 B Cortex-M4F float + libm, 768 B Cortex-M7 double + libm. */
 int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping, const kr6_real qdot0[6], kr6_real qdot[6]);
 
 /*
@@ -504,6 +549,7 @@ int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping
  * gradient of a root of 0 is not defined); KR6_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 848 B Cortex-M4F float + libm, 1648 B Cortex-M7 double + libm. */
 int kr6_manipulability_gradient(const kr6_real q[6], kr6_real g[6]);
 
 /*
@@ -512,6 +558,7 @@ int kr6_manipulability_gradient(const kr6_real q[6], kr6_real g[6]);
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void kr6_joint_limit_gradient(const kr6_real q[6], kr6_real g[6]);
 
 /*
@@ -524,6 +571,7 @@ void kr6_joint_limit_gradient(const kr6_real q[6], kr6_real g[6]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 384 B Cortex-M4F float + libm, 728 B Cortex-M7 double + libm. */
 void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real a[6]);
 
 /*
@@ -549,6 +597,7 @@ void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real
  * Returns the number of solutions, 0 when the pose is out of reach;
  * KR6_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
+/* Stack: 408 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
 int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8]);
 
 /*
@@ -556,15 +605,19 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach; KR6_NONFINITE (q NaN) where
- * T or q_ref is not finite.
+ * q: out (it may be q_ref). Returns its flags, or -1 if out of reach; KR6_NONFINITE
+ * (q NaN) where T or q_ref is not finite. Each solution is weighed as the solver finds
+ * it: no buffer of 8 is held on the stack.
  */
+/* Stack: 440 B Cortex-M4F float + libm, 720 B Cortex-M7 double + libm. */
 int kr6_ik_nearest(const kr6_real T[16], const kr6_real q_ref[6], kr6_real q[6]);
 
 #if defined(KR6_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void kr6_fast_sincos(kr6_real x, kr6_real *s, kr6_real *c);
 #endif
 #if defined(KR6_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 kr6_real kr6_fast_atan2(kr6_real y, kr6_real x);
 #endif
 

@@ -2781,6 +2781,49 @@ static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real beta
     }
     return 2;
 }
+/* Where a solve puts each solution: panda_ik keeps every one (q: 8 x 7, flags:
+ * 8); panda_ik_nearest (q_ref set) only the one nearest q_ref (q: 7, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const panda_real *q_ref;
+    panda_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    panda_real best;                  /* nearest: the squared distance of q from q_ref */
+} panda_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void panda_ik_put(panda_ik_sink *sink, panda_real v[7], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 7; ++j) {
+            sink->q[7 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & PANDA_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & PANDA_IK_OUTSIDE_LIMITS;
+        panda_real dist = 0;
+        for (j = 0; j < 7; ++j) {
+            const panda_real ref = sink->q_ref[j];
+            if (panda_revolute[j] && !panda_representative(v[j], panda_limited[j], panda_low[j],
+                                                                     panda_high[j], ref, &v[j])) {
+                (void)panda_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 7; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
@@ -2807,27 +2850,33 @@ static int panda_roots(panda_real X, panda_real Y, panda_real Z, panda_real beta
 #endif
 #define PANDA_IK_SCALE PANDA_R(1.393)
 
-/* out = a b, both rigid transforms as their top 3 rows (3x4 row-major). */
-static void panda_ik_compose(const panda_real a[12], const panda_real b[12], panda_real out[12])
+/* Entry (r, c) of a^-1, a rigid transform as its top 3 rows (3x4 row-major). */
+static panda_real panda_ik_inverse_at(const panda_real a[12], int r, int c)
 {
-    int r, c;
-    for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {
-            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
-                             (c == 3 ? a[4 * r + 3] : PANDA_R(0.0));
-        }
-    }
+    return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* out = a^-1 of a rigid transform (3x4 row-major). */
-static void panda_ik_invert(const panda_real a[12], panda_real out[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T^-1 (3x4 row-major), row by row:
+ * row r of a product is row r of its left factor times the right, so no 3x4 is held
+ * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
+static void panda_ik_reduce(const panda_real T[16], panda_real cf, panda_real sf, panda_real Pp[12])
 {
-    int r, c;
+    const panda_real D0[12] = { cf, 0, sf, -PANDA_R(0.088)*cf, -sf, 0, cf, PANDA_R(0.088)*sf, 0, -1, 0, PANDA_R(-0.107) };
+    static const panda_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    panda_real row[4], p[3];
+    int r, c, k;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 3; ++c) {
-            out[4 * r + c] = a[4 * c + r];
+        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
+            for (k = 0; k < 3; ++k) {
+                p[k] = panda_ik_inverse_at(T, k, c);
+            }
+            row[c] = panda_ik_inverse_at(D0, r, 0) * p[0] + panda_ik_inverse_at(D0, r, 1) * p[1] +
+                     panda_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? panda_ik_inverse_at(D0, r, 3) : PANDA_R(0.0));
         }
-        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
+            Pp[4 * r + c] = row[0] * panda_ik_inverse_at(D6, 0, c) + row[1] * panda_ik_inverse_at(D6, 1, c) +
+                            row[2] * panda_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : PANDA_R(0.0));
+        }
     }
 }
 
@@ -2838,6 +2887,16 @@ static void panda_ik_turned(const panda_real d[12], panda_real c, panda_real s, 
     int r;
     for (r = 0; r < 3; ++r) {
         out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+/* out = (Rz(c, s) R(d))^T v: v turned back through a turn about z and the rotation of d. */
+static void panda_ik_back(const panda_real d[12], panda_real c, panda_real s, const panda_real v[3], panda_real out[3])
+{
+    const panda_real x = c * v[0] + s * v[1], y = c * v[1] - s * v[0];
+    int k;
+    for (k = 0; k < 3; ++k) {
+        out[k] = d[k] * x + d[4 + k] * y + d[8 + k] * v[2];
     }
 }
 
@@ -2890,63 +2949,56 @@ static panda_real panda_ik_first(const panda_real h[3], const panda_real w[3], p
 
 /* The solutions of panda_ik with joint 7 at q_free. A free angle (at a
  * singularity) takes q_ref's value, or 0 where q_ref is 0. */
-static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const panda_real *q_ref, panda_real q[56], int flags[8])
+static void panda_ik_solve_free(const panda_real T[16], panda_real q_free, const panda_real *q_ref, panda_ik_sink *sink)
 {
     static const panda_real offsets[7] = { PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0), PANDA_R(0.0) };
     static const int order[6] = { 5, 4, 3, 2, 1, 0 };   /* the joints of v1..v6 */
     const panda_real theta_f = q_free + offsets[6], cf = PANDA_COS(theta_f), sf = PANDA_SIN(theta_f);
     /* The chain solved, T^-1 = D0 Rz(-theta6) D1 ... Rz(-theta1) D6 (reversed):
-     * D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in */
-    const panda_real D0[12] = { cf, 0, sf, -PANDA_R(0.088)*cf, -sf, 0, cf, PANDA_R(0.088)*sf, 0, -1, 0, PANDA_R(-0.107) };
+     * D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in (D0 and D6 in
+     * panda_ik_reduce) */
     static const panda_real D1[12] = { 1, 0, 0, 0, 0, 0, 1, PANDA_R(-0.384), 0, -1, 0, 0 };
     static const panda_real D2[12] = { 1, 0, 0, PANDA_R(0.0825), 0, 0, -1, 0, 0, 1, 0, 0 };
     static const panda_real D3[12] = { 1, 0, 0, PANDA_R(-0.0825), 0, 0, 1, PANDA_R(-0.316), 0, -1, 0, 0 };
     static const panda_real D4[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0 };
     static const panda_real D5[12] = { 1, 0, 0, 0, 0, 0, -1, PANDA_R(0.333), 0, 1, 0, 0 };
-    static const panda_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    static const panda_real b[3] = { 0, -1, 0 };   /* D5's z axis */
     /* S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const panda_real sz0 = PANDA_R(0.0), sz1 = PANDA_R(0.384), wz3 = PANDA_R(0.0), wz5 = PANDA_R(0.333);
     const panda_real tol = PANDA_IK_EPS * PANDA_IK_SCALE;
-    panda_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
+    panda_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     panda_real X3, Y3, Z3, R3, margin3;
-    int i, n3, b3, sing3 = 0, count = 0;
-    for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
-        ref[i] = -((q_ref ? q_ref[order[i]] : PANDA_R(0.0)) + offsets[order[i]]);
-    }
-    panda_ik_invert(T, P);
-    /* P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame */
-    panda_ik_invert(D0, A);
-    panda_ik_compose(A, P, B);
-    panda_ik_invert(D6, A);
-    panda_ik_compose(B, A, Pp);
+    int i, n3, b3, sing3 = 0;
+    /* W = (0, 0, wz5) in Pp's last frame */
+    panda_ik_reduce(T, cf, sf, Pp);
     for (i = 0; i < 3; ++i) {
         w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : PANDA_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : PANDA_R(0.0));                /* D2's origin - S */
     }
-    for (i = 0; i < 3; ++i) {
-        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
-    }
+    m0 = D2[0] * tm[0] + D2[4] * tm[1] + D2[8] * tm[2];
+    m1 = D2[1] * tm[0] + D2[5] * tm[1] + D2[9] * tm[2];
+    m2 = D2[2] * tm[0] + D2[6] * tm[1] + D2[10] * tm[2];
     /* Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z */
-    X3 = u[0] * m[1] - u[1] * m[0];
-    Y3 = u[0] * m[0] + u[1] * m[1];
+    X3 = u[0] * m1 - u[1] * m0;
+    Y3 = u[0] * m0 + u[1] * m1;
     Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
-          m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2];
+          m0 * m0 - m1 * m1 - m2 * m2) / 2 - u[2] * m2;
     R3 = PANDA_SQRT(X3 * X3 + Y3 * Y3);
     margin3 = R3 - PANDA_FABS(Z3);
     if (R3 <= tol * PANDA_IK_SCALE) {   /* this q_free leaves |W - S| to the elbow's axis */
         if (PANDA_FABS(Z3) > tol * PANDA_IK_SCALE) {
-            return 0;
+            return;
         }
-        roots3[0] = ref[2];
+        roots3[0] = -((q_ref ? q_ref[3] : PANDA_R(0.0)) + offsets[3]);
         cs3[0] = PANDA_COS(roots3[0]);
         cs3[1] = PANDA_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
         if (margin3 < -tol * PANDA_IK_SCALE) {
-            return 0;             /* W out of the elbow's reach */
+            return;               /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * PANDA_IK_SCALE;
         n3 = panda_roots(X3, Y3, Z3, PANDA_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : PANDA_R(0.0),
@@ -2961,49 +3013,46 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
         for (i = 0; i < 3; ++i) {
             g[i] += tm[i];
         }
-        n2 = panda_ik_two(D1, g, w, tol, ref[1], roots2, &sing2);
+        n2 = panda_ik_two(D1, g, w, tol, -((q_ref ? q_ref[4] : PANDA_R(0.0)) + offsets[4]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const panda_real v2 = roots2[b2], c2 = PANDA_COS(v2), s2 = PANDA_SIN(v2);
-            panda_real h[3], L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r, k;
+            panda_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, r;
             /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
             panda_ik_turned(D1, c2, s2, g, h);
-            v1 = panda_ik_first(h, w, tol, ref[0], &sing1);
+            v1 = panda_ik_first(h, w, tol, -((q_ref ? q_ref[5] : PANDA_R(0.0)) + offsets[5]), &sing1);
             c1 = PANDA_COS(v1);
             s1 = PANDA_SIN(v1);
-            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6) */
-            panda_ik_turn(L, c1, s1, D1);
-            panda_ik_turn(L, c2, s2, D2);
-            panda_ik_turn(L, c3, s3, D3);
-            for (r = 0; r < 3; ++r) {
-                for (k = 0; k < 3; ++k) {
-                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
+             * its first column n0 and its last n */
+            {
+                panda_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+                panda_ik_turn(L, c1, s1, D1);
+                panda_ik_turn(L, c2, s2, D2);
+                panda_ik_turn(L, c3, s3, D3);
+                for (r = 0; r < 3; ++r) {
+                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
+                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
                 }
             }
-            for (r = 0; r < 3; ++r) {
-                n[r] = N[3 * r + 2];
-                b[r] = D5[4 * r + 2];
-            }
             /* v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z */
-            n5 = panda_ik_two(D4, b, n, PANDA_IK_WRIST_EPS, ref[4], roots5, &sing5);
+            n5 = panda_ik_two(D4, b, n, PANDA_IK_WRIST_EPS, -((q_ref ? q_ref[1] : PANDA_R(0.0)) + offsets[1]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const panda_real v5 = roots5[b5], c5 = PANDA_COS(v5), s5 = PANDA_SIN(v5);
-                panda_real h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, v[6], v4, k00, k10;
+                panda_real h5[3], k4[3], k[3], sol[7], v4;
                 int sing4 = sing5, j;
                 int f = b2 * PANDA_IK_BRANCH_WRIST + b3 * PANDA_IK_BRANCH_ELBOW + b5 * PANDA_IK_BRANCH_SHOULDER;
                 panda_ik_turned(D4, c5, s5, b, h5);
-                v4 = panda_ik_first(h5, n, PANDA_IK_WRIST_EPS, ref[3], &sing4);
+                v4 = panda_ik_first(h5, n, PANDA_IK_WRIST_EPS, -((q_ref ? q_ref[2] : PANDA_R(0.0)) + offsets[2]), &sing4);
                 /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                panda_ik_turn(M, PANDA_COS(v4), PANDA_SIN(v4), D4);
-                panda_ik_turn(M, c5, s5, D5);
-                k00 = M[0] * N[0] + M[3] * N[3] + M[6] * N[6];
-                k10 = M[1] * N[0] + M[4] * N[3] + M[7] * N[6];
-                v[0] = v1;
-                v[1] = v2;
-                v[2] = v3;
-                v[3] = v4;
-                v[4] = v5;
-                v[5] = PANDA_ATAN2(k10, k00);
+                panda_ik_back(D4, PANDA_COS(v4), PANDA_SIN(v4), n0, k4);
+                panda_ik_back(D5, c5, s5, k4, k);
+                sol[5] = v1;         /* v_i is joint order[i]'s */
+                sol[4] = v2;
+                sol[3] = v3;
+                sol[2] = v4;
+                sol[1] = v5;
+                sol[0] = PANDA_ATAN2(k[1], k[0]);
                 if (sing1) {
                     f |= PANDA_IK_WRIST_SINGULAR;
                 }
@@ -3015,69 +3064,60 @@ static int panda_ik_solve_free(const panda_real T[16], panda_real q_free, const 
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!panda_ik_angle(-v[i] - offsets[j], panda_limited[j],
-                                          panda_low[j], panda_high[j], &q[7 * count + j])) {
+                    if (!panda_ik_angle(-sol[j] - offsets[j], panda_limited[j],
+                                          panda_low[j], panda_high[j], &sol[j])) {
                         f |= PANDA_IK_OUTSIDE_LIMITS;
                     }
                 }
-                q[7 * count + 6] = q_free;     /* as given */
+                sol[6] = q_free;     /* as given */
                 if (panda_limited[6] && (q_free < panda_low[6] || q_free > panda_high[6])) {
                     f |= PANDA_IK_OUTSIDE_LIMITS;
                 }
-                flags[count] = f;
-                ++count;
+                panda_ik_put(sink, sol, f);
             }
         }
     }
-    return count;
 }
 
-static int panda_ik_solve(const panda_real T[16], const panda_real *q_ref, panda_real q[56], int flags[8])
+static void panda_ik_solve(const panda_real T[16], const panda_real *q_ref, panda_ik_sink *sink)
 {
-    return panda_ik_solve_free(T, q_ref[6], q_ref, q, flags);
+    panda_ik_solve_free(T, q_ref[6], q_ref, sink);
 }
 
 int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8])
 {
+    panda_ik_sink sink;
     if (!panda_finite(T, 16) || !panda_finite(&q_free, 1)) {
         return panda_nonfinite(q, 56);
     }
-    return panda_ik_solve_free(T, q_free, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    panda_ik_solve_free(T, q_free, 0, &sink);
+    return sink.count;
 }
 
 int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7])
 {
-    panda_real sols[56], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    panda_real best[7];
+    int flags = 0, j;
+    panda_ik_sink sink;
     if (!panda_finite(T, 16) || !panda_finite(q_ref, 7)) {
         return panda_nonfinite(q, 7);
     }
-    n = panda_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            panda_real dist = 0;
-            if (pass == 0 && (flags[s] & PANDA_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 7; ++j) {
-                panda_real *v = &sols[7 * s + j];
-                if (panda_revolute[j] && !panda_representative(*v, panda_limited[j], panda_low[j],
-                                                                         panda_high[j], q_ref[j], v)) {
-                    (void)panda_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    panda_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 7; ++j) {
-        q[j] = sols[7 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

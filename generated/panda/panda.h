@@ -19,6 +19,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (panda_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(PANDA_USE_FLOAT)
 typedef float panda_real;
 #else
@@ -101,6 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 128 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
 void panda_fk(const panda_real q[7], panda_real T[16]);
 
 /*
@@ -110,6 +118,7 @@ void panda_fk(const panda_real q[7], panda_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 136 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
 void panda_fk_0n(const panda_real q[7], panda_real T[16]);
 
 /*
@@ -119,6 +128,7 @@ void panda_fk_0n(const panda_real q[7], panda_real T[16]);
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
+/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void panda_link_transforms(const panda_real q[7], panda_real T[112]);
 
 /*
@@ -128,6 +138,7 @@ void panda_link_transforms(const panda_real q[7], panda_real T[112]);
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
+/* Stack: 96 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void panda_link_inverses(const panda_real q[7], panda_real T[112]);
 
 /*
@@ -138,6 +149,7 @@ void panda_link_inverses(const panda_real q[7], panda_real T[112]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
+/* Stack: 176 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
 void panda_jacobian(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -147,6 +159,7 @@ void panda_jacobian(const panda_real q[7], panda_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
+/* Stack: 224 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
 void panda_jacobian_n(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -157,6 +170,7 @@ void panda_jacobian_n(const panda_real q[7], panda_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
+/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
 void panda_jacobian_renaud(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -166,6 +180,7 @@ void panda_jacobian_renaud(const panda_real q[7], panda_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
+/* Stack: 152 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void panda_jacobian_frame3(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -177,6 +192,7 @@ void panda_jacobian_frame3(const panda_real q[7], panda_real J[42]);
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
+/* Stack: 192 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
 void panda_kinematics(const panda_real q[7], panda_real T[16], panda_real J[42]);
 
 /*
@@ -184,6 +200,7 @@ void panda_kinematics(const panda_real q[7], panda_real T[16], panda_real J[42])
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
+/* Stack: 376 B Cortex-M4F float + libm, 752 B Cortex-M7 double + libm. */
 panda_real panda_manipulability(const panda_real q[7]);
 
 /*
@@ -196,6 +213,7 @@ panda_real panda_manipulability(const panda_real q[7]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * PANDA_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
 int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
 
 /*
@@ -208,9 +226,11 @@ int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int panda_rot_to_quat(const panda_real R[9], panda_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int panda_quat_to_rot(const panda_real quat[4], panda_real R[9]);
 
 /*
@@ -221,9 +241,11 @@ int panda_quat_to_rot(const panda_real quat[4], panda_real R[9]);
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int panda_rot_to_euler(const panda_real R[9], panda_real phi[3], panda_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int panda_euler_to_rot(const panda_real phi[3], panda_real R[9]);
 
 /*
@@ -235,9 +257,11 @@ int panda_euler_to_rot(const panda_real phi[3], panda_real R[9]);
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (panda_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int panda_rot_to_rpy(const panda_real R[9], panda_real rpy[3], panda_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9]);
 
 /*
@@ -246,15 +270,18 @@ int panda_rpy_to_rot(const panda_real rpy[3], panda_real R[9]);
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int panda_rot_to_axis_angle(const panda_real R[9], panda_real axis[3], panda_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from panda_fk.
  */
+/* Stack: 248 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
 void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
 
 /*
@@ -263,6 +290,7 @@ void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
  * representation singularity (see panda_rot_to_euler), PANDA_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 256 B Cortex-M4F float + libm, 488 B Cortex-M7 double + libm. */
 int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
 
 /*
@@ -282,6 +310,7 @@ int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
  * is at it (the direction kept: the task is slowed, not distorted), and the return
  * value is 1. So for every function below that returns a qdot.
  */
+/* Stack: 420 B Cortex-M4F float + libm, 764 B Cortex-M7 double + libm. */
 int panda_dls(const panda_real q[7], const panda_real v[6], panda_real damping, panda_real qdot[7]);
 
 /*
@@ -303,6 +332,7 @@ int panda_dls(const panda_real q[7], const panda_real v[6], panda_real damping, 
  * chosen rows of Jw dependent); PANDA_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 636 B Cortex-M4F float + libm, 1180 B Cortex-M7 double + libm. */
 int panda_dls_task(const panda_real q[7], const panda_real v[6], unsigned rows, const panda_real *W, panda_real damping, panda_real qdot[7]);
 
 /*
@@ -314,6 +344,7 @@ int panda_dls_task(const panda_real q[7], const panda_real v[6], unsigned rows, 
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * panda_dls_task.
  */
+/* Stack: 492 B Cortex-M4F float + libm, 884 B Cortex-M7 double + libm. */
 int panda_dls_priority(const panda_real q[7], const panda_real v[6], unsigned rows1, unsigned rows2, panda_real damping, panda_real qdot[7]);
 
 /*
@@ -323,6 +354,7 @@ int panda_dls_priority(const panda_real q[7], const panda_real v[6], unsigned ro
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 544 B Cortex-M4F float + libm, 1040 B Cortex-M7 double + libm. */
 panda_real panda_sigma_min(const panda_real q[7]);
 
 /*
@@ -339,12 +371,14 @@ typedef struct {
     panda_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } panda_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void panda_sigma_state_init(panda_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 560 B Cortex-M4F float + libm, 1064 B Cortex-M7 double + libm. */
 panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, panda_sigma_state *state);
 
 /*
@@ -354,6 +388,7 @@ panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, p
  * Returns 0, or -1 as panda_dls; PANDA_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 584 B Cortex-M4F float + libm, 1096 B Cortex-M7 double + libm. */
 int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real eps, panda_real damping_max, panda_real qdot[7], panda_real *damping);
 
 /*
@@ -366,16 +401,19 @@ int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see panda_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int panda_orientation_error_euler(const panda_real Rd[9], const panda_real Re[9], panda_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int panda_orientation_error_euler_alt(const panda_real Rd[9], const panda_real Re[9], panda_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void panda_orientation_error_axis_angle(const panda_real Rd[9], const panda_real Re[9], panda_real e[3], panda_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -384,6 +422,7 @@ void panda_orientation_error_axis_angle(const panda_real Rd[9], const panda_real
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: panda_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void panda_orientation_error_quat(const panda_real Rd[9], const panda_real Re[9], panda_real e[3]);
 
 /* The orientation error of panda_clik_step, and how it sets the resolved angular
@@ -417,6 +456,7 @@ void panda_orientation_error_quat(const panda_real Rd[9], const panda_real Re[9]
  * at |theta_de| = pi/2): q_next is then q; PANDA_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 740 B Cortex-M4F float + libm, 1424 B Cortex-M7 double + libm. */
 int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_real vd[6], panda_real Kp, panda_real Ko, panda_real dt, int inverse, panda_real damping, int orient_error, unsigned rows, panda_real q_next[7]);
 
 /*
@@ -450,6 +490,7 @@ typedef struct {
 } panda_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void panda_ik_options_default(panda_ik_options *options);
 
 /*
@@ -462,6 +503,7 @@ void panda_ik_options_default(panda_ik_options *options);
  * converged (q then holds the best one found); PANDA_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 1232 B Cortex-M4F float + libm, 2160 B Cortex-M7 double + libm. */
 int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_ik_options *options, panda_real q[7]);
 
 /*
@@ -473,6 +515,7 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
  * panda_dls (qdot zero); PANDA_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 452 B Cortex-M4F float + libm, 820 B Cortex-M7 double + libm. */
 int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real damping, const panda_real qdot0[7], panda_real qdot[7]);
 
 /*
@@ -484,6 +527,7 @@ int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real
  * gradient of a root of 0 is not defined); PANDA_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 960 B Cortex-M4F float + libm, 1864 B Cortex-M7 double + libm. */
 int panda_manipulability_gradient(const panda_real q[7], panda_real g[7]);
 
 /*
@@ -492,6 +536,7 @@ int panda_manipulability_gradient(const panda_real q[7], panda_real g[7]);
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void panda_joint_limit_gradient(const panda_real q[7], panda_real g[7]);
 
 /*
@@ -504,6 +549,7 @@ void panda_joint_limit_gradient(const panda_real q[7], panda_real g[7]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 448 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
 void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], panda_real a[6]);
 
 /*
@@ -536,6 +582,7 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
  * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
  * PANDA_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
+/* Stack: 608 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
 int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8]);
 
 /*
@@ -543,16 +590,20 @@ int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int fl
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach; PANDA_NONFINITE (q NaN) where
- * T or q_ref is not finite.
+ * q: out (it may be q_ref). Returns its flags, or -1 if out of reach; PANDA_NONFINITE
+ * (q NaN) where T or q_ref is not finite. Each solution is weighed as the solver finds
+ * it: no buffer of 8 is held on the stack.
  * A free joint (see panda_ik) takes q_ref's value; q_free is q_ref[6].
  */
+/* Stack: 640 B Cortex-M4F float + libm, 1048 B Cortex-M7 double + libm. */
 int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7]);
 
 #if defined(PANDA_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);
 #endif
 #if defined(PANDA_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 panda_real panda_fast_atan2(panda_real y, panda_real x);
 #endif
 

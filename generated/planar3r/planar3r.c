@@ -2151,6 +2151,49 @@ static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, pla
     }
     return 2;
 }
+/* Where a solve puts each solution: planar3r_ik keeps every one (q: 2 x 3, flags:
+ * 2); planar3r_ik_nearest (q_ref set) only the one nearest q_ref (q: 3, flags: 1), so
+ * that no buffer of 2 solutions is held on the stack. */
+typedef struct {
+    const planar3r_real *q_ref;
+    planar3r_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    planar3r_real best;                  /* nearest: the squared distance of q from q_ref */
+} planar3r_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void planar3r_ik_put(planar3r_ik_sink *sink, planar3r_real v[3], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 3; ++j) {
+            sink->q[3 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & PLANAR3R_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & PLANAR3R_IK_OUTSIDE_LIMITS;
+        planar3r_real dist = 0;
+        for (j = 0; j < 3; ++j) {
+            const planar3r_real ref = sink->q_ref[j];
+            if (planar3r_revolute[j] && !planar3r_representative(v[j], planar3r_limited[j], planar3r_low[j],
+                                                                     planar3r_high[j], ref, &v[j])) {
+                (void)planar3r_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 3; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach); the pose's components the arm cannot set (tilt, height)
@@ -2179,7 +2222,7 @@ static int planar3r_roots(planar3r_real X, planar3r_real Y, planar3r_real Z, pla
 
 /* The solutions of planar3r_ik. Where the target of the 2R is on the first revolute axis
  * (equal links) that joint is free: q_ref's value, or 0 where q_ref is 0. */
-static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_ref, planar3r_real q[6], int flags[2])
+static void planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_ref, planar3r_ik_sink *sink)
 {
     static const planar3r_real offsets[3] = { PLANAR3R_R(0.0), PLANAR3R_R(0.0), PLANAR3R_R(0.0) };
     const planar3r_real nx = T[0];
@@ -2212,15 +2255,15 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
     const planar3r_real dist = PLANAR3R_SQRT(vx * vx + vy * vy);
     const planar3r_real stretch = PLANAR3R_R(0.9) - dist, fold = dist - PLANAR3R_R(0.1);
     planar3r_real roots2[2], cs2[4], D2;
-    int n2, b2, sing2, count = 0;
+    int n2, b2, sing2;
     if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > PLANAR3R_IK_POSE_EPS * PLANAR3R_IK_POSE_EPS || !(r33 > 0)) {
-        return 0;                 /* the tool is tilted off the axes' direction */
+        return;                   /* the tool is tilted off the axes' direction */
     }
     if (PLANAR3R_FABS(wz) > PLANAR3R_IK_POSE_EPS * PLANAR3R_IK_SCALE) {
-        return 0;                 /* off the arm's plane */
+        return;                   /* off the arm's plane */
     }
     if (stretch < -tol || fold < -tol) {
-        return 0;
+        return;
     }
     sing2 = stretch <= tol || fold <= tol;
     /* |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
@@ -2245,8 +2288,8 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
         values[1] = psi2;
         values[2] = phi - psi1 - psi2;
         for (j = 0; j < 3; ++j) {
-            planar3r_real *v = &q[3 * count + j];
-            *v = values[j] - offsets[j];
+            planar3r_real *v = &values[j];
+            *v -= offsets[j];
             if (planar3r_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
                 if (!planar3r_ik_angle(*v, planar3r_limited[j], planar3r_low[j], planar3r_high[j], v)) {
                     f |= PLANAR3R_IK_OUTSIDE_LIMITS;
@@ -2255,53 +2298,44 @@ static int planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_r
                 f |= PLANAR3R_IK_OUTSIDE_LIMITS;
             }
         }
-        flags[count] = f;
-        ++count;
+        planar3r_ik_put(sink, values, f);
     }
-    return count;
 }
 
 int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2])
 {
+    planar3r_ik_sink sink;
     if (!planar3r_finite(T, 16)) {
         return planar3r_nonfinite(q, 6);
     }
-    return planar3r_ik_solve(T, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    planar3r_ik_solve(T, 0, &sink);
+    return sink.count;
 }
 
 int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3])
 {
-    planar3r_real sols[6], best = 0;
-    int flags[2], n, pick = -1, pass, s, j;
+    planar3r_real best[3];
+    int flags = 0, j;
+    planar3r_ik_sink sink;
     if (!planar3r_finite(T, 16) || !planar3r_finite(q_ref, 3)) {
         return planar3r_nonfinite(q, 3);
     }
-    n = planar3r_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            planar3r_real dist = 0;
-            if (pass == 0 && (flags[s] & PLANAR3R_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 3; ++j) {
-                planar3r_real *v = &sols[3 * s + j];
-                if (planar3r_revolute[j] && !planar3r_representative(*v, planar3r_limited[j], planar3r_low[j],
-                                                                         planar3r_high[j], q_ref[j], v)) {
-                    (void)planar3r_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    planar3r_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 3; ++j) {
-        q[j] = sols[3 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

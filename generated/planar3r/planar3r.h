@@ -15,6 +15,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (planar3r_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(PLANAR3R_USE_FLOAT)
 typedef float planar3r_real;
 #else
@@ -97,6 +104,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void planar3r_fk(const planar3r_real q[3], planar3r_real T[16]);
 
 /*
@@ -106,6 +114,7 @@ void planar3r_fk(const planar3r_real q[3], planar3r_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void planar3r_fk_0n(const planar3r_real q[3], planar3r_real T[16]);
 
 /*
@@ -115,6 +124,7 @@ void planar3r_fk_0n(const planar3r_real q[3], planar3r_real T[16]);
  * T: out, 3 transforms i-1Ti, i = 1..3;
  *     3 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..2
  */
+/* Stack: 64 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void planar3r_link_transforms(const planar3r_real q[3], planar3r_real T[48]);
 
 /*
@@ -124,6 +134,7 @@ void planar3r_link_transforms(const planar3r_real q[3], planar3r_real T[48]);
  * T: out, 3 inverse transforms iTi-1, i = 1..3;
  *     3 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..2
  */
+/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48]);
 
 /*
@@ -134,6 +145,7 @@ void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -143,6 +155,7 @@ void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -153,6 +166,7 @@ void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
+/* Stack: 40 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -162,6 +176,7 @@ void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
+/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -173,6 +188,7 @@ void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, bJe, as jacobian;
  *     6x3 row-major, J[3*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r_real J[18]);
 
 /*
@@ -180,6 +196,7 @@ void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r
  * sqrt(det(J^T J (3x3: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
  */
+/* Stack: 112 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 planar3r_real planar3r_manipulability(const planar3r_real q[3]);
 
 /*
@@ -192,6 +209,7 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * PLANAR3R_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 144 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
 int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18]);
 
 /*
@@ -204,9 +222,11 @@ int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18])
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int planar3r_rot_to_quat(const planar3r_real R[9], planar3r_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9]);
 
 /*
@@ -217,9 +237,11 @@ int planar3r_quat_to_rot(const planar3r_real quat[4], planar3r_real R[9]);
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int planar3r_rot_to_euler(const planar3r_real R[9], planar3r_real phi[3], planar3r_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9]);
 
 /*
@@ -231,9 +253,11 @@ int planar3r_euler_to_rot(const planar3r_real phi[3], planar3r_real R[9]);
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (planar3r_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int planar3r_rot_to_rpy(const planar3r_real R[9], planar3r_real rpy[3], planar3r_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9]);
 
 /*
@@ -242,15 +266,18 @@ int planar3r_rpy_to_rot(const planar3r_real rpy[3], planar3r_real R[9]);
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int planar3r_rot_to_axis_angle(const planar3r_real R[9], planar3r_real axis[3], planar3r_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta, planar3r_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from planar3r_fk.
  */
+/* Stack: 184 B Cortex-M4F float + libm, 304 B Cortex-M7 double + libm. */
 void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_real quat[4]);
 
 /*
@@ -259,6 +286,7 @@ void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
  * representation singularity (see planar3r_rot_to_euler), PLANAR3R_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 192 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_real phi[3]);
 
 /*
@@ -273,6 +301,7 @@ int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
  * singularity); PLANAR3R_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
+/* Stack: 360 B Cortex-M4F float + libm, 600 B Cortex-M7 double + libm. */
 int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, planar3r_real qdot[3]);
 
 /*
@@ -295,6 +324,7 @@ int planar3r_dls(const planar3r_real q[3], const planar3r_real v[6], planar3r_re
  * chosen rows of Jw dependent); PLANAR3R_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 480 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int planar3r_dls_task(const planar3r_real q[3], const planar3r_real v[6], unsigned rows, const planar3r_real *W, planar3r_real damping, planar3r_real qdot[3]);
 
 /*
@@ -306,6 +336,7 @@ int planar3r_dls_task(const planar3r_real q[3], const planar3r_real v[6], unsign
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * planar3r_dls_task.
  */
+/* Stack: 416 B Cortex-M4F float + libm, 688 B Cortex-M7 double + libm. */
 int planar3r_dls_priority(const planar3r_real q[3], const planar3r_real v[6], unsigned rows1, unsigned rows2, planar3r_real damping, planar3r_real qdot[3]);
 
 /*
@@ -315,6 +346,7 @@ int planar3r_dls_priority(const planar3r_real q[3], const planar3r_real v[6], un
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 232 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
 planar3r_real planar3r_sigma_min(const planar3r_real q[3]);
 
 /*
@@ -331,12 +363,14 @@ typedef struct {
     planar3r_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } planar3r_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void planar3r_sigma_state_init(planar3r_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 232 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
 planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_real damping, planar3r_sigma_state *state);
 
 /*
@@ -346,6 +380,7 @@ planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_rea
  * Returns 0, or -1 as planar3r_dls; PLANAR3R_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 400 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
 int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], planar3r_real eps, planar3r_real damping_max, planar3r_real qdot[3], planar3r_real *damping);
 
 /*
@@ -358,16 +393,19 @@ int planar3r_dls_variable(const planar3r_real q[3], const planar3r_real v[6], pl
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see planar3r_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int planar3r_orientation_error_euler(const planar3r_real Rd[9], const planar3r_real Re[9], planar3r_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int planar3r_orientation_error_euler_alt(const planar3r_real Rd[9], const planar3r_real Re[9], planar3r_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void planar3r_orientation_error_axis_angle(const planar3r_real Rd[9], const planar3r_real Re[9], planar3r_real e[3], planar3r_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -376,6 +414,7 @@ void planar3r_orientation_error_axis_angle(const planar3r_real Rd[9], const plan
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: planar3r_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void planar3r_orientation_error_quat(const planar3r_real Rd[9], const planar3r_real Re[9], planar3r_real e[3]);
 
 /* The orientation error of planar3r_clik_step, and how it sets the resolved angular
@@ -408,6 +447,7 @@ void planar3r_orientation_error_quat(const planar3r_real Rd[9], const planar3r_r
  * at |theta_de| = pi/2): q_next is then q; PLANAR3R_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 664 B Cortex-M4F float + libm, 1216 B Cortex-M7 double + libm. */
 int planar3r_clik_step(const planar3r_real q[3], const planar3r_real Td[16], const planar3r_real vd[6], planar3r_real Kp, planar3r_real Ko, planar3r_real dt, int inverse, planar3r_real damping, int orient_error, unsigned rows, planar3r_real q_next[3]);
 
 /*
@@ -441,6 +481,7 @@ typedef struct {
 } planar3r_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void planar3r_ik_options_default(planar3r_ik_options *options);
 
 /*
@@ -453,6 +494,7 @@ void planar3r_ik_options_default(planar3r_ik_options *options);
  * converged (q then holds the best one found); PLANAR3R_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 712 B Cortex-M4F float + libm, 1256 B Cortex-M7 double + libm. */
 int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3]);
 
 /*
@@ -464,6 +506,7 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
  * planar3r_dls (qdot zero); PLANAR3R_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 392 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
 int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], planar3r_real damping, const planar3r_real qdot0[3], planar3r_real qdot[3]);
 
 /*
@@ -475,6 +518,7 @@ int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], p
  * gradient of a root of 0 is not defined); PLANAR3R_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 440 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3]);
 
 /*
@@ -483,6 +527,7 @@ int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3]);
 
 /*
@@ -495,6 +540,7 @@ void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3])
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 3 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 240 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
 void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qdot[3], planar3r_real a[6]);
 
 /*
@@ -519,6 +565,7 @@ void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qd
  * Returns the number of solutions, 0 when the pose is out of reach;
  * PLANAR3R_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
+/* Stack: 256 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
 int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2]);
 
 /*
@@ -526,16 +573,20 @@ int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach; PLANAR3R_NONFINITE (q NaN) where
- * T or q_ref is not finite.
+ * q: out (it may be q_ref). Returns its flags, or -1 if out of reach; PLANAR3R_NONFINITE
+ * (q NaN) where T or q_ref is not finite. Each solution is weighed as the solver finds
+ * it: no buffer of 2 is held on the stack.
  * A free joint (see planar3r_ik) takes q_ref's value.
  */
+/* Stack: 272 B Cortex-M4F float + libm, 312 B Cortex-M7 double + libm. */
 int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3]);
 
 #if defined(PLANAR3R_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);
 #endif
 #if defined(PLANAR3R_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 planar3r_real planar3r_fast_atan2(planar3r_real y, planar3r_real x);
 #endif
 

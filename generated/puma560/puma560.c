@@ -2382,28 +2382,63 @@ static const int puma560_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int puma560_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const puma560_real puma560_low[6] = { PUMA560_R(-2.792526803190927), PUMA560_R(-3.9269908169872414), PUMA560_R(-0.7853981633974483), PUMA560_R(-1.9198621771937625), PUMA560_R(-1.7453292519943295), PUMA560_R(-4.642575810304916) };
 static const puma560_real puma560_high[6] = { PUMA560_R(2.792526803190927), PUMA560_R(0.7853981633974483), PUMA560_R(3.9269908169872414), PUMA560_R(2.9670597283903604), PUMA560_R(1.7453292519943295), PUMA560_R(4.642575810304916) };
+/* Where a solve puts each solution: puma560_ik keeps every one (q: 8 x 6, flags:
+ * 8); puma560_ik_nearest (q_ref set) only the one nearest q_ref (q: 6, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const puma560_real *q_ref;
+    puma560_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    puma560_real best;                  /* nearest: the squared distance of q from q_ref */
+} puma560_ik_sink;
 
-/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
- * row-major, flags: PUMA560_IK_* bits per solution (see puma560.h). */
-int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void puma560_ik_put(puma560_ik_sink *sink, puma560_real v[6], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 6; ++j) {
+            sink->q[6 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & PUMA560_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & PUMA560_IK_OUTSIDE_LIMITS;
+        puma560_real dist = 0;
+        for (j = 0; j < 6; ++j) {
+            const puma560_real ref = sink->q_ref[j];
+            if (puma560_revolute[j] && !puma560_representative(v[j], puma560_limited[j], puma560_low[j],
+                                                                     puma560_high[j], ref, &v[j])) {
+                (void)puma560_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 6; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
+
+/* The solutions for the pose T = bTe (4x4 row-major, base frame, finite), each put in sink. */
+static void puma560_ik_solve(const puma560_real T[16], puma560_ik_sink *sink)
 {
     const puma560_real tol = PUMA560_IK_EPS * PUMA560_IK_SCALE, tol2 = tol * PUMA560_IK_SCALE;  /* length, length^2 */
-    puma560_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r, n3_first = 0, sing3_first = 0;
-    if (!puma560_finite(T, 16)) {
-        return puma560_nonfinite(q, 48);
-    }
-    for (r = 0; r < 16; ++r) {
-        T06[r] = T[r];
-    }
-    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
-        R06[3 * r] = T06[4 * r];
-        R06[3 * r + 1] = T06[4 * r + 1];
-        R06[3 * r + 2] = T06[4 * r + 2];
-    }
-    ux = T06[3];
-    uy = T06[7];
-    uz = T06[11];
+    const puma560_real *P = T;      /* 0T6's first three rows: bTe's, where b = 0 and e = 6 */
+    puma560_real px, py, pz, ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
+    int n1, b1, sing1, n3_first = 0, sing3_first = 0;
+    px = P[3];
+    py = P[7];
+    pz = P[11];
+    ux = px;
+    uy = py;
+    uz = pz;
     n1 = puma560_x_sin_y_cos(-ux, uy, PUMA560_R(0.15005), PUMA560_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const puma560_real theta1 = thetas1[b1];
@@ -2428,7 +2463,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
             const puma560_real a11 = PUMA560_R(0.0203)*c3 - PUMA560_R(0.4318)*s3 + PUMA560_R(0.4318), a12 = -PUMA560_R(0.4318)*c3 - PUMA560_R(0.0203)*s3, a13 = 0;
             const puma560_real a21 = -PUMA560_R(0.4318)*c3 - PUMA560_R(0.0203)*s3, a22 = -PUMA560_R(0.0203)*c3 + PUMA560_R(0.4318)*s3 + PUMA560_R(-0.4318), a23 = 0;
             const puma560_real det = a11 * a22 - a12 * a21;
-            puma560_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            puma560_real theta2, c2 = 1, s2 = 0, M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
             int b5, i, k, wrist;
             if (PUMA560_FABS(det) <= PUMA560_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
@@ -2452,18 +2487,21 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                     s2 = -s2;
                 }
             }
-            R03[0] = c1*c2*c3 - c1*s2*s3;
-            R03[1] = -c1*c2*s3 - c1*c3*s2;
-            R03[2] = -s1;
-            R03[3] = c2*c3*s1 - s1*s2*s3;
-            R03[4] = -c2*s1*s3 - c3*s1*s2;
-            R03[5] = c1;
-            R03[6] = -c2*s3 - c3*s2;
-            R03[7] = -c2*c3 + s2*s3;
-            R03[8] = 0;
-            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
-                for (k = 0; k < 3; ++k) {
-                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+            {   /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                puma560_real R03[9];
+                R03[0] = c1*c2*c3 - c1*s2*s3;
+                R03[1] = -c1*c2*s3 - c1*c3*s2;
+                R03[2] = -s1;
+                R03[3] = c2*c3*s1 - s1*s2*s3;
+                R03[4] = -c2*s1*s3 - c3*s1*s2;
+                R03[5] = c1;
+                R03[6] = -c2*s3 - c3*s2;
+                R03[7] = -c2*c3 + s2*s3;
+                R03[8] = 0;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        M[3 * i + k] = R03[i] * P[k] + R03[3 + i] * P[4 + k] + R03[6 + i] * P[8 + k];
+                    }
                 }
             }
             {
@@ -2472,7 +2510,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 const puma560_real ms4 = 1 * M[8];    /* s5 s4 */
                 const puma560_real c5 = 1 * M[5];
                 const puma560_real s5 = PUMA560_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
-                puma560_real R35[9], N[9], K[9];
+                puma560_real R35[9], n[3];
                 wrist = s5 < PUMA560_IK_WRIST_EPS;
                 theta5 = PUMA560_ATAN2(s5, c5);
                 if (!wrist) {
@@ -2490,17 +2528,11 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 R35[6] = -c5*s4;
                 R35[7] = s4*s5;
                 R35[8] = c4;
-                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
-                    for (k = 0; k < 3; ++k) {
-                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
-                    }
+                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M, its first column */
+                    n[i] = R35[i] * M[0] + R35[3 + i] * M[3] + R35[6 + i] * M[6];
                 }
-                for (i = 0; i < 3; ++i) {      /* K = Rx(alpha6)^T N */
-                    for (k = 0; k < 3; ++k) {
-                        K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
-                    }
-                }
-                theta6 = PUMA560_ATAN2(K[3], K[0]);
+                /* K = Rx(alpha6)^T N, its first column: (c6, s6) */
+                theta6 = PUMA560_ATAN2(rx6[1] * n[0] + rx6[4] * n[1] + rx6[7] * n[2], rx6[0] * n[0] + rx6[3] * n[1] + rx6[6] * n[2]);
             }
             /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
              * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
@@ -2518,8 +2550,8 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                 values[4] = b5 ? -theta5 : theta5;
                 values[5] = b5 ? (theta6 > 0 ? theta6 - PUMA560_PI : theta6 + PUMA560_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
-                    puma560_real *v = &q[6 * count + j];
-                    *v = values[j] - offsets[j];
+                    puma560_real *v = &values[j];
+                    *v -= offsets[j];
                     if (puma560_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
                         if (!puma560_ik_angle(*v, puma560_limited[j], puma560_low[j], puma560_high[j], v)) {
                             f |= PUMA560_IK_OUTSIDE_LIMITS;
@@ -2528,47 +2560,48 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
                         f |= PUMA560_IK_OUTSIDE_LIMITS;
                     }
                 }
-                flags[count] = f;
-                ++count;
+                puma560_ik_put(sink, values, f);
             }
         }
     }
-    return count;
+}
+
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: PUMA560_IK_* bits per solution (see puma560.h). */
+int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
+{
+    puma560_ik_sink sink;
+    if (!puma560_finite(T, 16)) {
+        return puma560_nonfinite(q, 48);
+    }
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    puma560_ik_solve(T, &sink);
+    return sink.count;
 }
 
 int puma560_ik_nearest(const puma560_real T[16], const puma560_real q_ref[6], puma560_real q[6])
 {
-    puma560_real sols[48], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    puma560_real best[6];
+    int flags = 0, j;
+    puma560_ik_sink sink;
     if (!puma560_finite(T, 16) || !puma560_finite(q_ref, 6)) {
         return puma560_nonfinite(q, 6);
     }
-    n = puma560_ik(T, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            puma560_real dist = 0;
-            if (pass == 0 && (flags[s] & PUMA560_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 6; ++j) {
-                puma560_real *v = &sols[6 * s + j];
-                if (puma560_revolute[j] && !puma560_representative(*v, puma560_limited[j], puma560_low[j],
-                                                                         puma560_high[j], q_ref[j], v)) {
-                    (void)puma560_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    puma560_ik_solve(T, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 6; ++j) {
-        q[j] = sols[6 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

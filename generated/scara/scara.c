@@ -2149,6 +2149,49 @@ static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real beta
     }
     return 2;
 }
+/* Where a solve puts each solution: scara_ik keeps every one (q: 2 x 4, flags:
+ * 2); scara_ik_nearest (q_ref set) only the one nearest q_ref (q: 4, flags: 1), so
+ * that no buffer of 2 solutions is held on the stack. */
+typedef struct {
+    const scara_real *q_ref;
+    scara_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    scara_real best;                  /* nearest: the squared distance of q from q_ref */
+} scara_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void scara_ik_put(scara_ik_sink *sink, scara_real v[4], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 4; ++j) {
+            sink->q[4 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & SCARA_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & SCARA_IK_OUTSIDE_LIMITS;
+        scara_real dist = 0;
+        for (j = 0; j < 4; ++j) {
+            const scara_real ref = sink->q_ref[j];
+            if (scara_revolute[j] && !scara_representative(v[j], scara_limited[j], scara_low[j],
+                                                                     scara_high[j], ref, &v[j])) {
+                (void)scara_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 4; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach); the pose's components the arm cannot set (tilt)
@@ -2177,7 +2220,7 @@ static int scara_roots(scara_real X, scara_real Y, scara_real Z, scara_real beta
 
 /* The solutions of scara_ik. Where the target of the 2R is on the first revolute axis
  * (equal links) that joint is free: q_ref's value, or 0 where q_ref is 0. */
-static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara_real q[8], int flags[2])
+static void scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara_ik_sink *sink)
 {
     static const scara_real offsets[4] = { SCARA_R(0.0), SCARA_R(0.0), SCARA_R(0.0), SCARA_R(0.0) };
     const scara_real nx = T[0];
@@ -2209,12 +2252,12 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
     const scara_real dist = SCARA_SQRT(vx * vx + vy * vy);
     const scara_real stretch = SCARA_R(0.55) - dist, fold = dist - SCARA_R(0.1);
     scara_real roots2[2], cs2[4], D2;
-    int n2, b2, sing2, count = 0;
+    int n2, b2, sing2;
     if (r13 * r13 + r23 * r23 + r31 * r31 + r32 * r32 > SCARA_IK_POSE_EPS * SCARA_IK_POSE_EPS || !(r33 > 0)) {
-        return 0;                 /* the tool is tilted off the axes' direction */
+        return;                   /* the tool is tilted off the axes' direction */
     }
     if (stretch < -tol || fold < -tol) {
-        return 0;
+        return;
     }
     sing2 = stretch <= tol || fold <= tol;
     /* |v|^2 = L1^2 + L2^2 + 2 l1 . Rz(psi2) l2: X s + Y c = Z; Y^2 + X^2 - Z^2 factored,
@@ -2240,8 +2283,8 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
         values[2] = wz + SCARA_R(-0.35);
         values[3] = phi - psi1 - psi2;
         for (j = 0; j < 4; ++j) {
-            scara_real *v = &q[4 * count + j];
-            *v = values[j] - offsets[j];
+            scara_real *v = &values[j];
+            *v -= offsets[j];
             if (scara_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
                 if (!scara_ik_angle(*v, scara_limited[j], scara_low[j], scara_high[j], v)) {
                     f |= SCARA_IK_OUTSIDE_LIMITS;
@@ -2250,53 +2293,44 @@ static int scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scara
                 f |= SCARA_IK_OUTSIDE_LIMITS;
             }
         }
-        flags[count] = f;
-        ++count;
+        scara_ik_put(sink, values, f);
     }
-    return count;
 }
 
 int scara_ik(const scara_real T[16], scara_real q[8], int flags[2])
 {
+    scara_ik_sink sink;
     if (!scara_finite(T, 16)) {
         return scara_nonfinite(q, 8);
     }
-    return scara_ik_solve(T, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    scara_ik_solve(T, 0, &sink);
+    return sink.count;
 }
 
 int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4])
 {
-    scara_real sols[8], best = 0;
-    int flags[2], n, pick = -1, pass, s, j;
+    scara_real best[4];
+    int flags = 0, j;
+    scara_ik_sink sink;
     if (!scara_finite(T, 16) || !scara_finite(q_ref, 4)) {
         return scara_nonfinite(q, 4);
     }
-    n = scara_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            scara_real dist = 0;
-            if (pass == 0 && (flags[s] & SCARA_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 4; ++j) {
-                scara_real *v = &sols[4 * s + j];
-                if (scara_revolute[j] && !scara_representative(*v, scara_limited[j], scara_low[j],
-                                                                         scara_high[j], q_ref[j], v)) {
-                    (void)scara_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    scara_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 4; ++j) {
-        q[j] = sols[4 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

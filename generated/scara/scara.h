@@ -16,6 +16,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (scara_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(SCARA_USE_FLOAT)
 typedef float scara_real;
 #else
@@ -98,6 +105,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void scara_fk(const scara_real q[4], scara_real T[16]);
 
 /*
@@ -107,6 +115,7 @@ void scara_fk(const scara_real q[4], scara_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void scara_fk_0n(const scara_real q[4], scara_real T[16]);
 
 /*
@@ -116,6 +125,7 @@ void scara_fk_0n(const scara_real q[4], scara_real T[16]);
  * T: out, 4 transforms i-1Ti, i = 1..4;
  *     4 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..3
  */
+/* Stack: 64 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void scara_link_transforms(const scara_real q[4], scara_real T[64]);
 
 /*
@@ -125,6 +135,7 @@ void scara_link_transforms(const scara_real q[4], scara_real T[64]);
  * T: out, 4 inverse transforms iTi-1, i = 1..4;
  *     4 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..3
  */
+/* Stack: 64 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
 void scara_link_inverses(const scara_real q[4], scara_real T[64]);
 
 /*
@@ -135,6 +146,7 @@ void scara_link_inverses(const scara_real q[4], scara_real T[64]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
+/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void scara_jacobian(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -144,6 +156,7 @@ void scara_jacobian(const scara_real q[4], scara_real J[24]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
+/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void scara_jacobian_n(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -154,6 +167,7 @@ void scara_jacobian_n(const scara_real q[4], scara_real J[24]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
+/* Stack: 40 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void scara_jacobian_renaud(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -163,6 +177,7 @@ void scara_jacobian_renaud(const scara_real q[4], scara_real J[24]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
+/* Stack: 40 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void scara_jacobian_frame2(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -174,6 +189,7 @@ void scara_jacobian_frame2(const scara_real q[4], scara_real J[24]);
  * J: out, bJe, as jacobian;
  *     6x4 row-major, J[4*r + c]
  */
+/* Stack: 64 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
 void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24]);
 
 /*
@@ -181,6 +197,7 @@ void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24])
  * sqrt(det(J^T J (4x4: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
  */
+/* Stack: 120 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 scara_real scara_manipulability(const scara_real q[4]);
 
 /*
@@ -193,6 +210,7 @@ scara_real scara_manipulability(const scara_real q[4]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * SCARA_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 144 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
 int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24]);
 
 /*
@@ -205,9 +223,11 @@ int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24]);
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int scara_rot_to_quat(const scara_real R[9], scara_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int scara_quat_to_rot(const scara_real quat[4], scara_real R[9]);
 
 /*
@@ -218,9 +238,11 @@ int scara_quat_to_rot(const scara_real quat[4], scara_real R[9]);
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int scara_rot_to_euler(const scara_real R[9], scara_real phi[3], scara_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int scara_euler_to_rot(const scara_real phi[3], scara_real R[9]);
 
 /*
@@ -232,9 +254,11 @@ int scara_euler_to_rot(const scara_real phi[3], scara_real R[9]);
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (scara_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int scara_rot_to_rpy(const scara_real R[9], scara_real rpy[3], scara_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9]);
 
 /*
@@ -243,15 +267,18 @@ int scara_rpy_to_rot(const scara_real rpy[3], scara_real R[9]);
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int scara_rot_to_axis_angle(const scara_real R[9], scara_real axis[3], scara_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from scara_fk.
  */
+/* Stack: 184 B Cortex-M4F float + libm, 304 B Cortex-M7 double + libm. */
 void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4]);
 
 /*
@@ -260,6 +287,7 @@ void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4]);
  * representation singularity (see scara_rot_to_euler), SCARA_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 192 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
 
 /*
@@ -274,6 +302,7 @@ int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
  * singularity); SCARA_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
+/* Stack: 384 B Cortex-M4F float + libm, 648 B Cortex-M7 double + libm. */
 int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, scara_real qdot[4]);
 
 /*
@@ -296,6 +325,7 @@ int scara_dls(const scara_real q[4], const scara_real v[6], scara_real damping, 
  * chosen rows of Jw dependent); SCARA_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 528 B Cortex-M4F float + libm, 920 B Cortex-M7 double + libm. */
 int scara_dls_task(const scara_real q[4], const scara_real v[6], unsigned rows, const scara_real *W, scara_real damping, scara_real qdot[4]);
 
 /*
@@ -307,6 +337,7 @@ int scara_dls_task(const scara_real q[4], const scara_real v[6], unsigned rows, 
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * scara_dls_task.
  */
+/* Stack: 440 B Cortex-M4F float + libm, 744 B Cortex-M7 double + libm. */
 int scara_dls_priority(const scara_real q[4], const scara_real v[6], unsigned rows1, unsigned rows2, scara_real damping, scara_real qdot[4]);
 
 /*
@@ -316,6 +347,7 @@ int scara_dls_priority(const scara_real q[4], const scara_real v[6], unsigned ro
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 280 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
 scara_real scara_sigma_min(const scara_real q[4]);
 
 /*
@@ -332,12 +364,14 @@ typedef struct {
     scara_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } scara_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void scara_sigma_state_init(scara_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 280 B Cortex-M4F float + libm, 480 B Cortex-M7 double + libm. */
 scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, scara_sigma_state *state);
 
 /*
@@ -347,6 +381,7 @@ scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, s
  * Returns 0, or -1 as scara_dls; SCARA_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 424 B Cortex-M4F float + libm, 704 B Cortex-M7 double + libm. */
 int scara_dls_variable(const scara_real q[4], const scara_real v[6], scara_real eps, scara_real damping_max, scara_real qdot[4], scara_real *damping);
 
 /*
@@ -359,16 +394,19 @@ int scara_dls_variable(const scara_real q[4], const scara_real v[6], scara_real 
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see scara_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int scara_orientation_error_euler(const scara_real Rd[9], const scara_real Re[9], scara_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int scara_orientation_error_euler_alt(const scara_real Rd[9], const scara_real Re[9], scara_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void scara_orientation_error_axis_angle(const scara_real Rd[9], const scara_real Re[9], scara_real e[3], scara_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -377,6 +415,7 @@ void scara_orientation_error_axis_angle(const scara_real Rd[9], const scara_real
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: scara_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void scara_orientation_error_quat(const scara_real Rd[9], const scara_real Re[9], scara_real e[3]);
 
 /* The orientation error of scara_clik_step, and how it sets the resolved angular
@@ -409,6 +448,7 @@ void scara_orientation_error_quat(const scara_real Rd[9], const scara_real Re[9]
  * at |theta_de| = pi/2): q_next is then q; SCARA_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 688 B Cortex-M4F float + libm, 1272 B Cortex-M7 double + libm. */
 int scara_clik_step(const scara_real q[4], const scara_real Td[16], const scara_real vd[6], scara_real Kp, scara_real Ko, scara_real dt, int inverse, scara_real damping, int orient_error, unsigned rows, scara_real q_next[4]);
 
 /*
@@ -442,6 +482,7 @@ typedef struct {
 } scara_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void scara_ik_options_default(scara_ik_options *options);
 
 /*
@@ -454,6 +495,7 @@ void scara_ik_options_default(scara_ik_options *options);
  * converged (q then holds the best one found); SCARA_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 768 B Cortex-M4F float + libm, 1328 B Cortex-M7 double + libm. */
 int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_ik_options *options, scara_real q[4]);
 
 /*
@@ -465,6 +507,7 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
  * scara_dls (qdot zero); SCARA_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 416 B Cortex-M4F float + libm, 704 B Cortex-M7 double + libm. */
 int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real damping, const scara_real qdot0[4], scara_real qdot[4]);
 
 /*
@@ -476,6 +519,7 @@ int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real
  * gradient of a root of 0 is not defined); SCARA_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 536 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
 int scara_manipulability_gradient(const scara_real q[4], scara_real g[4]);
 
 /*
@@ -484,6 +528,7 @@ int scara_manipulability_gradient(const scara_real q[4], scara_real g[4]);
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4]);
 
 /*
@@ -496,6 +541,7 @@ void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 4 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 256 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
 void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], scara_real a[6]);
 
 /*
@@ -520,6 +566,7 @@ void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], sc
  * Returns the number of solutions, 0 when the pose is out of reach;
  * SCARA_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
+/* Stack: 256 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 int scara_ik(const scara_real T[16], scara_real q[8], int flags[2]);
 
 /*
@@ -527,16 +574,20 @@ int scara_ik(const scara_real T[16], scara_real q[8], int flags[2]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach; SCARA_NONFINITE (q NaN) where
- * T or q_ref is not finite.
+ * q: out (it may be q_ref). Returns its flags, or -1 if out of reach; SCARA_NONFINITE
+ * (q NaN) where T or q_ref is not finite. Each solution is weighed as the solver finds
+ * it: no buffer of 2 is held on the stack.
  * A free joint (see scara_ik) takes q_ref's value.
  */
+/* Stack: 280 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4]);
 
 #if defined(SCARA_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);
 #endif
 #if defined(SCARA_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 scara_real scara_fast_atan2(scara_real y, scara_real x);
 #endif
 

@@ -2378,48 +2378,82 @@ static const int stanford_revolute[6] = { 1, 1, 0, 1, 1, 1 };
 static const int stanford_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const stanford_real stanford_low[6] = { STANFORD_R(-3.141592653589793), STANFORD_R(-1.5707963267948966), STANFORD_R(0.3), STANFORD_R(-3.141592653589793), STANFORD_R(-1.5707963267948966), STANFORD_R(-3.141592653589793) };
 static const stanford_real stanford_high[6] = { STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(1.2), STANFORD_R(3.141592653589793), STANFORD_R(1.5707963267948966), STANFORD_R(3.141592653589793) };
+/* Where a solve puts each solution: stanford_ik keeps every one (q: 8 x 6, flags:
+ * 8); stanford_ik_nearest (q_ref set) only the one nearest q_ref (q: 6, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const stanford_real *q_ref;
+    stanford_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    stanford_real best;                  /* nearest: the squared distance of q from q_ref */
+} stanford_ik_sink;
 
-static void stanford_mul4(stanford_real out[16], const stanford_real a[16], const stanford_real b[16])
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void stanford_ik_put(stanford_ik_sink *sink, stanford_real v[6], int f)
 {
-    int r, c, k;
-    for (r = 0; r < 4; ++r) {
-        for (c = 0; c < 4; ++c) {
-            stanford_real sum = 0;
-            for (k = 0; k < 4; ++k) {
-                sum += a[4 * r + k] * b[4 * k + c];
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 6; ++j) {
+            sink->q[6 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & STANFORD_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & STANFORD_IK_OUTSIDE_LIMITS;
+        stanford_real dist = 0;
+        for (j = 0; j < 6; ++j) {
+            const stanford_real ref = sink->q_ref[j];
+            if (stanford_revolute[j] && !stanford_representative(v[j], stanford_limited[j], stanford_low[j],
+                                                                     stanford_high[j], ref, &v[j])) {
+                (void)stanford_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
             }
-            out[4 * r + c] = sum;
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 6; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
         }
     }
+    ++sink->count;
 }
 
-/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
- * row-major, flags: STANFORD_IK_* bits per solution (see stanford.h). */
-int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
+/* The solutions for the pose T = bTe (4x4 row-major, base frame, finite), each put in sink. */
+static void stanford_ik_solve(const stanford_real T[16], stanford_ik_sink *sink)
 {
     const stanford_real tol = STANFORD_IK_EPS * STANFORD_IK_SCALE, tol2 = tol * STANFORD_IK_SCALE;  /* length, length^2 */
-    stanford_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2];
-    int n1, b1, sing1, count = 0, r;
-    stanford_real work[16];
-    static const stanford_real tt_inv[16] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(-0.263), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0) };
-    if (!stanford_finite(T, 16)) {
-        return stanford_nonfinite(q, 48);
+    stanford_real pose[12];
+    const stanford_real *P = pose;   /* 0T6's first three rows */
+    stanford_real px, py, pz, ux, uy, uz, thetas1[2], cs1[4], roots3[2];
+    int n1, b1, sing1;
+    {   /* 0T6 = bT0^-1 bTe nTe^-1, its first three rows: row r of a product is row r of its
+         * left factor times the right, so each row needs no more than a row of temporaries */
+        stanford_real row[4], sum;
+        int r, c, k;
+        static const stanford_real tt_inv[16] = { STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0), STANFORD_R(-0.263), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(0.0), STANFORD_R(1.0) };
+        for (r = 0; r < 3; ++r) {
+            for (c = 0; c < 4; ++c) {
+                row[c] = T[4 * r + c];
+            }
+            for (c = 0; c < 4; ++c) {
+                sum = 0;
+                for (k = 0; k < 4; ++k) {
+                    sum += row[k] * tt_inv[4 * k + c];
+                }
+                pose[4 * r + c] = sum;
+            }
+        }
     }
-    for (r = 0; r < 16; ++r) {
-        T06[r] = T[r];
-    }
-    stanford_mul4(work, T06, tt_inv);
-    for (r = 0; r < 16; ++r) {
-        T06[r] = work[r];
-    }
-    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
-        R06[3 * r] = T06[4 * r];
-        R06[3 * r + 1] = T06[4 * r + 1];
-        R06[3 * r + 2] = T06[4 * r + 2];
-    }
-    ux = T06[3];
-    uy = T06[7];
-    uz = T06[11];
+    px = P[3];
+    py = P[7];
+    pz = P[11];
+    ux = px;
+    uy = py;
+    uz = pz;
     n1 = stanford_x_sin_y_cos(-ux, uy, STANFORD_R(0.154), STANFORD_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const stanford_real theta1 = thetas1[b1];
@@ -2447,7 +2481,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
             const stanford_real a11 = 0, a12 = d3v, a13 = 0;
             const stanford_real a21 = d3v, a22 = 0, a23 = 0;
             const stanford_real det = a11 * a22 - a12 * a21;
-            stanford_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            stanford_real theta2, c2 = 1, s2 = 0, M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
             int b5, i, k, wrist;
             if (STANFORD_FABS(det) <= STANFORD_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
@@ -2471,18 +2505,21 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                     s2 = -s2;
                 }
             }
-            R03[0] = c1*c2;
-            R03[1] = -s1;
-            R03[2] = c1*s2;
-            R03[3] = c2*s1;
-            R03[4] = c1;
-            R03[5] = s1*s2;
-            R03[6] = -s2;
-            R03[7] = 0;
-            R03[8] = c2;
-            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
-                for (k = 0; k < 3; ++k) {
-                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+            {   /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                stanford_real R03[9];
+                R03[0] = c1*c2;
+                R03[1] = -s1;
+                R03[2] = c1*s2;
+                R03[3] = c2*s1;
+                R03[4] = c1;
+                R03[5] = s1*s2;
+                R03[6] = -s2;
+                R03[7] = 0;
+                R03[8] = c2;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        M[3 * i + k] = R03[i] * P[k] + R03[3 + i] * P[4 + k] + R03[6 + i] * P[8 + k];
+                    }
                 }
             }
             {
@@ -2491,7 +2528,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 const stanford_real ms4 = 1 * M[5];    /* s5 s4 */
                 const stanford_real c5 = 1 * M[8];
                 const stanford_real s5 = STANFORD_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
-                stanford_real R35[9], N[9], K[9];
+                stanford_real R35[9], n[3];
                 wrist = s5 < STANFORD_IK_WRIST_EPS;
                 theta5 = STANFORD_ATAN2(s5, c5);
                 if (!wrist) {
@@ -2509,17 +2546,11 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 R35[6] = -s5;
                 R35[7] = -c5;
                 R35[8] = 0;
-                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
-                    for (k = 0; k < 3; ++k) {
-                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
-                    }
+                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M, its first column */
+                    n[i] = R35[i] * M[0] + R35[3 + i] * M[3] + R35[6 + i] * M[6];
                 }
-                for (i = 0; i < 3; ++i) {      /* K = Rx(alpha6)^T N */
-                    for (k = 0; k < 3; ++k) {
-                        K[3 * i + k] = rx6[i] * N[k] + rx6[3 + i] * N[3 + k] + rx6[6 + i] * N[6 + k];
-                    }
-                }
-                theta6 = STANFORD_ATAN2(K[3], K[0]);
+                /* K = Rx(alpha6)^T N, its first column: (c6, s6) */
+                theta6 = STANFORD_ATAN2(rx6[1] * n[0] + rx6[4] * n[1] + rx6[7] * n[2], rx6[0] * n[0] + rx6[3] * n[1] + rx6[6] * n[2]);
             }
             /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
              * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
@@ -2537,8 +2568,8 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                 values[4] = b5 ? -theta5 : theta5;
                 values[5] = b5 ? (theta6 > 0 ? theta6 - STANFORD_PI : theta6 + STANFORD_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
-                    stanford_real *v = &q[6 * count + j];
-                    *v = values[j] - offsets[j];
+                    stanford_real *v = &values[j];
+                    *v -= offsets[j];
                     if (stanford_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
                         if (!stanford_ik_angle(*v, stanford_limited[j], stanford_low[j], stanford_high[j], v)) {
                             f |= STANFORD_IK_OUTSIDE_LIMITS;
@@ -2547,47 +2578,48 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
                         f |= STANFORD_IK_OUTSIDE_LIMITS;
                     }
                 }
-                flags[count] = f;
-                ++count;
+                stanford_ik_put(sink, values, f);
             }
         }
     }
-    return count;
+}
+
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: STANFORD_IK_* bits per solution (see stanford.h). */
+int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
+{
+    stanford_ik_sink sink;
+    if (!stanford_finite(T, 16)) {
+        return stanford_nonfinite(q, 48);
+    }
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    stanford_ik_solve(T, &sink);
+    return sink.count;
 }
 
 int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6], stanford_real q[6])
 {
-    stanford_real sols[48], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    stanford_real best[6];
+    int flags = 0, j;
+    stanford_ik_sink sink;
     if (!stanford_finite(T, 16) || !stanford_finite(q_ref, 6)) {
         return stanford_nonfinite(q, 6);
     }
-    n = stanford_ik(T, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            stanford_real dist = 0;
-            if (pass == 0 && (flags[s] & STANFORD_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 6; ++j) {
-                stanford_real *v = &sols[6 * s + j];
-                if (stanford_revolute[j] && !stanford_representative(*v, stanford_limited[j], stanford_low[j],
-                                                                         stanford_high[j], q_ref[j], v)) {
-                    (void)stanford_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    stanford_ik_solve(T, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 6; ++j) {
-        q[j] = sols[6 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

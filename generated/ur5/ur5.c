@@ -2454,6 +2454,49 @@ static int ur5_roots(ur5_real X, ur5_real Y, ur5_real Z, ur5_real beta, ur5_real
     }
     return 2;
 }
+/* Where a solve puts each solution: ur5_ik keeps every one (q: 8 x 6, flags:
+ * 8); ur5_ik_nearest (q_ref set) only the one nearest q_ref (q: 6, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const ur5_real *q_ref;
+    ur5_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    ur5_real best;                  /* nearest: the squared distance of q from q_ref */
+} ur5_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void ur5_ik_put(ur5_ik_sink *sink, ur5_real v[6], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 6; ++j) {
+            sink->q[6 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & UR5_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & UR5_IK_OUTSIDE_LIMITS;
+        ur5_real dist = 0;
+        for (j = 0; j < 6; ++j) {
+            const ur5_real ref = sink->q_ref[j];
+            if (ur5_revolute[j] && !ur5_representative(v[j], ur5_limited[j], ur5_low[j],
+                                                                     ur5_high[j], ref, &v[j])) {
+                (void)ur5_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 6; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
  * IK_EPS * IK_SCALE (IK_SCALE: every constant length summed, a bound of the reach), unit
@@ -2510,7 +2553,7 @@ static int ur5_wrist_phi(ur5_real vx, ur5_real vy, ur5_real phi0, ur5_real tol, 
 
 /* The solutions of ur5_ik. A free joint (theta1 with W on axis 1, theta6 at the wrist
  * singularity, theta2 at the 2R's centre) takes q_ref's value, or 0 where q_ref is 0. */
-static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[48], int flags[8])
+static void ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_ik_sink *sink)
 {
     static const ur5_real offsets[6] = { UR5_R(0.0), UR5_R(0.0), UR5_R(0.0), UR5_R(0.0), UR5_R(0.0), UR5_R(0.0) };
     const ur5_real nx = T[0];
@@ -2544,10 +2587,10 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
     const ur5_real X1 = wx, Y1 = -wy, Z1 = UR5_R(0.10915);
     const ur5_real R1 = UR5_SQRT(X1 * X1 + Y1 * Y1);
     ur5_real roots1[2], cs1[4];
-    int n1, b1, sing1, count = 0;
+    int n1, b1, sing1;
     if (R1 <= tol) {              /* W on axis 1: theta1 free where Z = 0 */
         if (UR5_FABS(Z1) > tol) {
-            return 0;
+            return;
         }
         roots1[0] = q_ref ? q_ref[0] + offsets[0] : offsets[0];
         cs1[0] = UR5_COS(roots1[0]);
@@ -2557,7 +2600,7 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
     } else {
         const ur5_real margin = R1 - UR5_FABS(Z1);    /* from the shoulder singularity */
         if (margin < -tol) {
-            return 0;
+            return;
         }
         sing1 = UR5_FABS(margin) <= tol;
         n1 = ur5_roots(X1, Y1, Z1, UR5_ATAN2(X1, Y1), (R1 - Z1) * (R1 + Z1), UR5_IK_ROOT_EPS * UR5_IK_ROOT_EPS * R1 * R1, roots1, cs1);
@@ -2659,61 +2702,52 @@ static int ur5_ik_solve(const ur5_real T[16], const ur5_real *q_ref, ur5_real q[
                 values[4] = theta5;
                 values[5] = theta6;
                 for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
-                    ur5_real *v = &q[6 * count + j];
-                    if (!ur5_ik_angle(values[j] - offsets[j], ur5_limited[j],
+                    ur5_real *v = &values[j];
+                    if (!ur5_ik_angle(*v - offsets[j], ur5_limited[j],
                                           ur5_low[j], ur5_high[j], v)) {
                         f |= UR5_IK_OUTSIDE_LIMITS;
                     }
                 }
-                flags[count] = f;
-                ++count;
+                ur5_ik_put(sink, values, f);
             }
         }
     }
-    return count;
 }
 
 int ur5_ik(const ur5_real T[16], ur5_real q[48], int flags[8])
 {
+    ur5_ik_sink sink;
     if (!ur5_finite(T, 16)) {
         return ur5_nonfinite(q, 48);
     }
-    return ur5_ik_solve(T, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    ur5_ik_solve(T, 0, &sink);
+    return sink.count;
 }
 
 int ur5_ik_nearest(const ur5_real T[16], const ur5_real q_ref[6], ur5_real q[6])
 {
-    ur5_real sols[48], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    ur5_real best[6];
+    int flags = 0, j;
+    ur5_ik_sink sink;
     if (!ur5_finite(T, 16) || !ur5_finite(q_ref, 6)) {
         return ur5_nonfinite(q, 6);
     }
-    n = ur5_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            ur5_real dist = 0;
-            if (pass == 0 && (flags[s] & UR5_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 6; ++j) {
-                ur5_real *v = &sols[6 * s + j];
-                if (ur5_revolute[j] && !ur5_representative(*v, ur5_limited[j], ur5_low[j],
-                                                                         ur5_high[j], q_ref[j], v)) {
-                    (void)ur5_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    ur5_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 6; ++j) {
-        q[j] = sols[6 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

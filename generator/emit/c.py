@@ -162,7 +162,8 @@ class CBackend(Backend):
         # The float build's names (<robot>_fk_f32) are the header's own prototypes.
         context["float_names"] = _exported(render("c/robot.h.j2", **context, float_names=()), self.prefix)
         return {f"{robot}.h": render("c/robot.h.j2", **context),
-                f"{robot}.c": _unused_math_dropped(render("c/robot.c.j2", **context), self.upper)}
+                f"{robot}.c": _unused_math_dropped(render("c/robot.c.j2", **context), self.upper),
+                "CMakeLists.txt": render("c/CMakeLists.txt.j2", **context)}
 
 
 def _exported(header: str, prefix: str) -> list[str]:

@@ -2545,54 +2545,88 @@ static const int fanuc_m20ia_revolute[6] = { 1, 1, 1, 1, 1, 1 };
 static const int fanuc_m20ia_limited[6] = { 1, 1, 1, 1, 1, 1 };
 static const fanuc_m20ia_real fanuc_m20ia_low[6] = { FANUC_M20IA_R(-2.9670597283903604), FANUC_M20IA_R(-1.7453292519943295), FANUC_M20IA_R(-3.22885911618951), FANUC_M20IA_R(-3.490658503988659), FANUC_M20IA_R(-2.443460952792061), FANUC_M20IA_R(-4.71238898038469) };
 static const fanuc_m20ia_real fanuc_m20ia_high[6] = { FANUC_M20IA_R(2.9670597283903604), FANUC_M20IA_R(2.792526803190927), FANUC_M20IA_R(4.766843), FANUC_M20IA_R(3.490658503988659), FANUC_M20IA_R(2.443460952792061), FANUC_M20IA_R(4.71238898038469) };
+/* Where a solve puts each solution: fanuc_m20ia_ik keeps every one (q: 8 x 6, flags:
+ * 8); fanuc_m20ia_ik_nearest (q_ref set) only the one nearest q_ref (q: 6, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const fanuc_m20ia_real *q_ref;
+    fanuc_m20ia_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    fanuc_m20ia_real best;                  /* nearest: the squared distance of q from q_ref */
+} fanuc_m20ia_ik_sink;
 
-static void fanuc_m20ia_mul4(fanuc_m20ia_real out[16], const fanuc_m20ia_real a[16], const fanuc_m20ia_real b[16])
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void fanuc_m20ia_ik_put(fanuc_m20ia_ik_sink *sink, fanuc_m20ia_real v[6], int f)
 {
-    int r, c, k;
-    for (r = 0; r < 4; ++r) {
-        for (c = 0; c < 4; ++c) {
-            fanuc_m20ia_real sum = 0;
-            for (k = 0; k < 4; ++k) {
-                sum += a[4 * r + k] * b[4 * k + c];
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 6; ++j) {
+            sink->q[6 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & FANUC_M20IA_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & FANUC_M20IA_IK_OUTSIDE_LIMITS;
+        fanuc_m20ia_real dist = 0;
+        for (j = 0; j < 6; ++j) {
+            const fanuc_m20ia_real ref = sink->q_ref[j];
+            if (fanuc_m20ia_revolute[j] && !fanuc_m20ia_representative(v[j], fanuc_m20ia_limited[j], fanuc_m20ia_low[j],
+                                                                     fanuc_m20ia_high[j], ref, &v[j])) {
+                (void)fanuc_m20ia_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
             }
-            out[4 * r + c] = sum;
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 6; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
         }
     }
+    ++sink->count;
 }
 
-/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
- * row-major, flags: FANUC_M20IA_IK_* bits per solution (see fanuc_m20ia.h). */
-int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int flags[8])
+/* The solutions for the pose T = bTe (4x4 row-major, base frame, finite), each put in sink. */
+static void fanuc_m20ia_ik_solve(const fanuc_m20ia_real T[16], fanuc_m20ia_ik_sink *sink)
 {
     const fanuc_m20ia_real tol = FANUC_M20IA_IK_EPS * FANUC_M20IA_IK_SCALE, tol2 = tol * FANUC_M20IA_IK_SCALE;  /* length, length^2 */
-    fanuc_m20ia_real T06[16], R06[9], ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
-    int n1, b1, sing1, count = 0, r;
-    fanuc_m20ia_real work[16];
-    static const fanuc_m20ia_real tt_inv[16] = { FANUC_M20IA_R(1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(1.0) };
-    if (!fanuc_m20ia_finite(T, 16)) {
-        return fanuc_m20ia_nonfinite(q, 48);
-    }
-    for (r = 0; r < 16; ++r) {
-        T06[r] = T[r];
-    }
-    fanuc_m20ia_mul4(work, T06, tt_inv);
-    for (r = 0; r < 16; ++r) {
-        T06[r] = work[r];
-    }
-    for (r = 0; r < 3; ++r) {     /* no division or remainder: a library call on a Cortex-M0+ */
-        R06[3 * r] = T06[4 * r];
-        R06[3 * r + 1] = T06[4 * r + 1];
-        R06[3 * r + 2] = T06[4 * r + 2];
-    }
-    {   /* the wrist centre: p + R06 6p4 */
-        static const fanuc_m20ia_real w[3] = { FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.1) };
+    fanuc_m20ia_real pose[12];
+    const fanuc_m20ia_real *P = pose;   /* 0T6's first three rows */
+    fanuc_m20ia_real px, py, pz, ux, uy, uz, thetas1[2], cs1[4], roots3[2], cs3[4];
+    int n1, b1, sing1;
+    {   /* 0T6 = bT0^-1 bTe nTe^-1, its first three rows: row r of a product is row r of its
+         * left factor times the right, so each row needs no more than a row of temporaries */
+        fanuc_m20ia_real row[4], sum;
+        int r, c, k;
+        static const fanuc_m20ia_real tt_inv[16] = { FANUC_M20IA_R(1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(-1.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(1.0) };
         for (r = 0; r < 3; ++r) {
-            T06[4 * r + 3] += R06[3 * r] * w[0] + R06[3 * r + 1] * w[1] + R06[3 * r + 2] * w[2];
+            for (c = 0; c < 4; ++c) {
+                row[c] = T[4 * r + c];
+            }
+            for (c = 0; c < 4; ++c) {
+                sum = 0;
+                for (k = 0; k < 4; ++k) {
+                    sum += row[k] * tt_inv[4 * k + c];
+                }
+                pose[4 * r + c] = sum;
+            }
         }
     }
-    ux = T06[3];
-    uy = T06[7];
-    uz = T06[11];
+    px = P[3];
+    py = P[7];
+    pz = P[11];
+    {   /* the wrist centre: p + 0R6 6p4 */
+        static const fanuc_m20ia_real w[3] = { FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.0), FANUC_M20IA_R(0.1) };
+        px += P[0] * w[0] + P[1] * w[1] + P[2] * w[2];
+        py += P[4] * w[0] + P[5] * w[1] + P[6] * w[2];
+        pz += P[8] * w[0] + P[9] * w[1] + P[10] * w[2];
+    }
+    ux = px;
+    uy = py;
+    uz = pz;
     n1 = fanuc_m20ia_x_sin_y_cos(-ux, uy, FANUC_M20IA_R(0.0), FANUC_M20IA_ATAN2(-ux, uy), tol, thetas1, cs1, &sing1);
     for (b1 = 0; b1 < n1; ++b1) {
         const fanuc_m20ia_real theta1 = thetas1[b1];
@@ -2611,7 +2645,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
             const fanuc_m20ia_real a11 = FANUC_M20IA_R(0.25)*c3 + FANUC_M20IA_R(0.835)*s3 + FANUC_M20IA_R(0.79), a12 = -FANUC_M20IA_R(0.835)*c3 + FANUC_M20IA_R(0.25)*s3, a13 = 0;
             const fanuc_m20ia_real a21 = -FANUC_M20IA_R(0.835)*c3 + FANUC_M20IA_R(0.25)*s3, a22 = -FANUC_M20IA_R(0.25)*c3 - FANUC_M20IA_R(0.835)*s3 + FANUC_M20IA_R(-0.79), a23 = 0;
             const fanuc_m20ia_real det = a11 * a22 - a12 * a21;
-            fanuc_m20ia_real theta2, c2 = 1, s2 = 0, R03[9], M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
+            fanuc_m20ia_real theta2, c2 = 1, s2 = 0, M[9], theta4 = 0, theta5, theta6 = 0, c4 = 1, s4 = 0;
             int b5, i, k, wrist;
             if (FANUC_M20IA_FABS(det) <= FANUC_M20IA_IK_EPS * (a11 * a11 + a12 * a12 + a21 * a21 + a22 * a22)) {
                 /* theta2 is free where both right-hand sides vanish (the wrist centre on
@@ -2635,18 +2669,21 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                     s2 = -s2;
                 }
             }
-            R03[0] = c1*c2*c3 + c1*s2*s3;
-            R03[1] = -s1;
-            R03[2] = -c1*c2*s3 + c1*c3*s2;
-            R03[3] = c2*c3*s1 + s1*s2*s3;
-            R03[4] = c1;
-            R03[5] = -c2*s1*s3 + c3*s1*s2;
-            R03[6] = c2*s3 - c3*s2;
-            R03[7] = 0;
-            R03[8] = c2*c3 + s2*s3;
-            for (i = 0; i < 3; ++i) {      /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
-                for (k = 0; k < 3; ++k) {
-                    M[3 * i + k] = R03[i] * R06[k] + R03[3 + i] * R06[3 + k] + R03[6 + i] * R06[6 + k];
+            {   /* M = 0R3^T 0R6 = 3R6(q4, q5, q6) */
+                fanuc_m20ia_real R03[9];
+                R03[0] = c1*c2*c3 + c1*s2*s3;
+                R03[1] = -s1;
+                R03[2] = -c1*c2*s3 + c1*c3*s2;
+                R03[3] = c2*c3*s1 + s1*s2*s3;
+                R03[4] = c1;
+                R03[5] = -c2*s1*s3 + c3*s1*s2;
+                R03[6] = c2*s3 - c3*s2;
+                R03[7] = 0;
+                R03[8] = c2*c3 + s2*s3;
+                for (i = 0; i < 3; ++i) {
+                    for (k = 0; k < 3; ++k) {
+                        M[3 * i + k] = R03[i] * P[k] + R03[3 + i] * P[4 + k] + R03[6 + i] * P[8 + k];
+                    }
                 }
             }
             {
@@ -2655,7 +2692,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                 const fanuc_m20ia_real ms4 = -1 * M[5];    /* s5 s4 */
                 const fanuc_m20ia_real c5 = 1 * M[8];
                 const fanuc_m20ia_real s5 = FANUC_M20IA_SQRT(mc4 * mc4 + ms4 * ms4);    /* >= 0: branch b5 = 0 */
-                fanuc_m20ia_real R35[9], N[9], K[9];
+                fanuc_m20ia_real R35[9], n[6];
                 wrist = s5 < FANUC_M20IA_IK_WRIST_EPS;
                 theta5 = FANUC_M20IA_ATAN2(s5, c5);
                 if (!wrist) {
@@ -2673,17 +2710,13 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                 R35[6] = s5;
                 R35[7] = 0;
                 R35[8] = c5;
-                for (i = 0; i < 3; ++i) {      /* N = 3R5^T M */
+                for (i = 0; i < 2; ++i) {      /* N = 3R5^T M, its first two rows */
                     for (k = 0; k < 3; ++k) {
-                        N[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
+                        n[3 * i + k] = R35[i] * M[k] + R35[3 + i] * M[3 + k] + R35[6 + i] * M[6 + k];
                     }
                 }
-                for (i = 0; i < 3; ++i) {      /* standard DH: K = N Rx(alpha6)^T */
-                    for (k = 0; k < 3; ++k) {
-                        K[3 * i + k] = N[3 * i] * rx6[3 * k] + N[3 * i + 1] * rx6[3 * k + 1] + N[3 * i + 2] * rx6[3 * k + 2];
-                    }
-                }
-                theta6 = FANUC_M20IA_ATAN2(K[3], K[0]);
+                /* K = N Rx(alpha6)^T (standard DH), its first column: (c6, s6) */
+                theta6 = FANUC_M20IA_ATAN2(n[3] * rx6[0] + n[4] * rx6[1] + n[5] * rx6[2], n[0] * rx6[0] + n[1] * rx6[1] + n[2] * rx6[2]);
             }
             /* b5 = 1 is the wrist's other branch, (theta4 + pi, -theta5, theta6 + pi): 3R6 is
              * the same with both wrist twists +-pi/2 (the entries c5, s5 (c4, s4), s5 (c6, s6)
@@ -2701,8 +2734,8 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                 values[4] = b5 ? -theta5 : theta5;
                 values[5] = b5 ? (theta6 > 0 ? theta6 - FANUC_M20IA_PI : theta6 + FANUC_M20IA_PI) : theta6;
                 for (j = 0; j < 6; ++j) {
-                    fanuc_m20ia_real *v = &q[6 * count + j];
-                    *v = values[j] - offsets[j];
+                    fanuc_m20ia_real *v = &values[j];
+                    *v -= offsets[j];
                     if (fanuc_m20ia_revolute[j]) {    /* (-pi, pi], or the turn within the limits nearest 0 */
                         if (!fanuc_m20ia_ik_angle(*v, fanuc_m20ia_limited[j], fanuc_m20ia_low[j], fanuc_m20ia_high[j], v)) {
                             f |= FANUC_M20IA_IK_OUTSIDE_LIMITS;
@@ -2711,47 +2744,48 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
                         f |= FANUC_M20IA_IK_OUTSIDE_LIMITS;
                     }
                 }
-                flags[count] = f;
-                ++count;
+                fanuc_m20ia_ik_put(sink, values, f);
             }
         }
     }
-    return count;
+}
+
+/* All joint solutions for the pose T = bTe (4x4 row-major, base frame); q: 8 x 6
+ * row-major, flags: FANUC_M20IA_IK_* bits per solution (see fanuc_m20ia.h). */
+int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int flags[8])
+{
+    fanuc_m20ia_ik_sink sink;
+    if (!fanuc_m20ia_finite(T, 16)) {
+        return fanuc_m20ia_nonfinite(q, 48);
+    }
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    fanuc_m20ia_ik_solve(T, &sink);
+    return sink.count;
 }
 
 int fanuc_m20ia_ik_nearest(const fanuc_m20ia_real T[16], const fanuc_m20ia_real q_ref[6], fanuc_m20ia_real q[6])
 {
-    fanuc_m20ia_real sols[48], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    fanuc_m20ia_real best[6];
+    int flags = 0, j;
+    fanuc_m20ia_ik_sink sink;
     if (!fanuc_m20ia_finite(T, 16) || !fanuc_m20ia_finite(q_ref, 6)) {
         return fanuc_m20ia_nonfinite(q, 6);
     }
-    n = fanuc_m20ia_ik(T, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            fanuc_m20ia_real dist = 0;
-            if (pass == 0 && (flags[s] & FANUC_M20IA_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 6; ++j) {
-                fanuc_m20ia_real *v = &sols[6 * s + j];
-                if (fanuc_m20ia_revolute[j] && !fanuc_m20ia_representative(*v, fanuc_m20ia_limited[j], fanuc_m20ia_low[j],
-                                                                         fanuc_m20ia_high[j], q_ref[j], v)) {
-                    (void)fanuc_m20ia_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    fanuc_m20ia_ik_solve(T, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 6; ++j) {
-        q[j] = sols[6 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

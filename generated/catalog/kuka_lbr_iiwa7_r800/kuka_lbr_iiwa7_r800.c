@@ -2693,6 +2693,49 @@ static int kuka_lbr_iiwa7_r800_roots(kuka_lbr_iiwa7_r800_real X, kuka_lbr_iiwa7_
     }
     return 2;
 }
+/* Where a solve puts each solution: kuka_lbr_iiwa7_r800_ik keeps every one (q: 8 x 7, flags:
+ * 8); kuka_lbr_iiwa7_r800_ik_nearest (q_ref set) only the one nearest q_ref (q: 7, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const kuka_lbr_iiwa7_r800_real *q_ref;
+    kuka_lbr_iiwa7_r800_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    kuka_lbr_iiwa7_r800_real best;                  /* nearest: the squared distance of q from q_ref */
+} kuka_lbr_iiwa7_r800_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void kuka_lbr_iiwa7_r800_ik_put(kuka_lbr_iiwa7_r800_ik_sink *sink, kuka_lbr_iiwa7_r800_real v[7], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 7; ++j) {
+            sink->q[7 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS;
+        kuka_lbr_iiwa7_r800_real dist = 0;
+        for (j = 0; j < 7; ++j) {
+            const kuka_lbr_iiwa7_r800_real ref = sink->q_ref[j];
+            if (kuka_lbr_iiwa7_r800_revolute[j] && !kuka_lbr_iiwa7_r800_representative(v[j], kuka_lbr_iiwa7_r800_limited[j], kuka_lbr_iiwa7_r800_low[j],
+                                                                     kuka_lbr_iiwa7_r800_high[j], ref, &v[j])) {
+                (void)kuka_lbr_iiwa7_r800_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 7; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
@@ -2719,27 +2762,33 @@ static int kuka_lbr_iiwa7_r800_roots(kuka_lbr_iiwa7_r800_real X, kuka_lbr_iiwa7_
 #endif
 #define KUKA_LBR_IIWA7_R800_IK_SCALE KUKA_LBR_IIWA7_R800_R(1.266)
 
-/* out = a b, both rigid transforms as their top 3 rows (3x4 row-major). */
-static void kuka_lbr_iiwa7_r800_ik_compose(const kuka_lbr_iiwa7_r800_real a[12], const kuka_lbr_iiwa7_r800_real b[12], kuka_lbr_iiwa7_r800_real out[12])
+/* Entry (r, c) of a^-1, a rigid transform as its top 3 rows (3x4 row-major). */
+static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_ik_inverse_at(const kuka_lbr_iiwa7_r800_real a[12], int r, int c)
 {
-    int r, c;
-    for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {
-            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
-                             (c == 3 ? a[4 * r + 3] : KUKA_LBR_IIWA7_R800_R(0.0));
-        }
-    }
+    return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* out = a^-1 of a rigid transform (3x4 row-major). */
-static void kuka_lbr_iiwa7_r800_ik_invert(const kuka_lbr_iiwa7_r800_real a[12], kuka_lbr_iiwa7_r800_real out[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T (3x4 row-major), row by row:
+ * row r of a product is row r of its left factor times the right, so no 3x4 is held
+ * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
+static void kuka_lbr_iiwa7_r800_ik_reduce(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real Pp[12])
 {
-    int r, c;
+    static const kuka_lbr_iiwa7_r800_real D0[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    static const kuka_lbr_iiwa7_r800_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, KUKA_LBR_IIWA7_R800_R(0.126) };
+    kuka_lbr_iiwa7_r800_real row[4], p[3];
+    int r, c, k;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 3; ++c) {
-            out[4 * r + c] = a[4 * c + r];
+        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
+            for (k = 0; k < 3; ++k) {
+                p[k] = T[4 * k + c];
+            }
+            row[c] = kuka_lbr_iiwa7_r800_ik_inverse_at(D0, r, 0) * p[0] + kuka_lbr_iiwa7_r800_ik_inverse_at(D0, r, 1) * p[1] +
+                     kuka_lbr_iiwa7_r800_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? kuka_lbr_iiwa7_r800_ik_inverse_at(D0, r, 3) : KUKA_LBR_IIWA7_R800_R(0.0));
         }
-        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
+            Pp[4 * r + c] = row[0] * kuka_lbr_iiwa7_r800_ik_inverse_at(D6, 0, c) + row[1] * kuka_lbr_iiwa7_r800_ik_inverse_at(D6, 1, c) +
+                            row[2] * kuka_lbr_iiwa7_r800_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : KUKA_LBR_IIWA7_R800_R(0.0));
+        }
     }
 }
 
@@ -2750,6 +2799,16 @@ static void kuka_lbr_iiwa7_r800_ik_turned(const kuka_lbr_iiwa7_r800_real d[12], 
     int r;
     for (r = 0; r < 3; ++r) {
         out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+/* out = (Rz(c, s) R(d))^T v: v turned back through a turn about z and the rotation of d. */
+static void kuka_lbr_iiwa7_r800_ik_back(const kuka_lbr_iiwa7_r800_real d[12], kuka_lbr_iiwa7_r800_real c, kuka_lbr_iiwa7_r800_real s, const kuka_lbr_iiwa7_r800_real v[3], kuka_lbr_iiwa7_r800_real out[3])
+{
+    const kuka_lbr_iiwa7_r800_real x = c * v[0] + s * v[1], y = c * v[1] - s * v[0];
+    int k;
+    for (k = 0; k < 3; ++k) {
+        out[k] = d[k] * x + d[4 + k] * y + d[8 + k] * v[2];
     }
 }
 
@@ -2802,65 +2861,56 @@ static kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_ik_first(const kuka_lbr_iiwa
 
 /* The solutions of kuka_lbr_iiwa7_r800_ik with joint 3 at q_free. A free angle (at a
  * singularity) takes q_ref's value, or 0 where q_ref is 0. */
-static int kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, const kuka_lbr_iiwa7_r800_real *q_ref, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
+static void kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, const kuka_lbr_iiwa7_r800_real *q_ref, kuka_lbr_iiwa7_r800_ik_sink *sink)
 {
     static const kuka_lbr_iiwa7_r800_real offsets[7] = { KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0), KUKA_LBR_IIWA7_R800_R(0.0) };
     static const int order[6] = { 0, 1, 3, 4, 5, 6 };   /* the joints of v1..v6 */
     const kuka_lbr_iiwa7_r800_real theta_f = q_free + offsets[2], cf = KUKA_LBR_IIWA7_R800_COS(theta_f), sf = KUKA_LBR_IIWA7_R800_SIN(theta_f);
     /* The chain solved, T = D0 Rz(theta1) D1 ... Rz(theta7) D6:
-     * D_k 3x4 row-major, joint 3's turn (cf, sf) inside the one it sits in */
-    static const kuka_lbr_iiwa7_r800_real D0[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+     * D_k 3x4 row-major, joint 3's turn (cf, sf) inside the one it sits in (D0 and D6 in
+     * kuka_lbr_iiwa7_r800_ik_reduce) */
     static const kuka_lbr_iiwa7_r800_real D1[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, KUKA_LBR_IIWA7_R800_R(0.34) };
     const kuka_lbr_iiwa7_r800_real D2[12] = { cf, 0, sf, 0, 0, -1, 0, KUKA_LBR_IIWA7_R800_R(-0.4), sf, 0, -cf, 0 };
     static const kuka_lbr_iiwa7_r800_real D3[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0 };
     static const kuka_lbr_iiwa7_r800_real D4[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, KUKA_LBR_IIWA7_R800_R(0.4) };
     static const kuka_lbr_iiwa7_r800_real D5[12] = { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0 };
-    static const kuka_lbr_iiwa7_r800_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, KUKA_LBR_IIWA7_R800_R(0.126) };
+    static const kuka_lbr_iiwa7_r800_real b[3] = { 0, -1, 0 };   /* D5's z axis */
     /* S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const kuka_lbr_iiwa7_r800_real sz0 = KUKA_LBR_IIWA7_R800_R(0.34), sz1 = KUKA_LBR_IIWA7_R800_R(0.0), wz3 = KUKA_LBR_IIWA7_R800_R(0.4), wz5 = KUKA_LBR_IIWA7_R800_R(0.0);
     const kuka_lbr_iiwa7_r800_real tol = KUKA_LBR_IIWA7_R800_IK_EPS * KUKA_LBR_IIWA7_R800_IK_SCALE;
-    kuka_lbr_iiwa7_r800_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
+    kuka_lbr_iiwa7_r800_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     kuka_lbr_iiwa7_r800_real X3, Y3, Z3, R3, margin3;
-    int i, n3, b3, sing3 = 0, count = 0;
-    for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
-        ref[i] = ((q_ref ? q_ref[order[i]] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[order[i]]);
-    }
-    for (i = 0; i < 12; ++i) {
-        P[i] = T[i];
-    }
-    /* P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame */
-    kuka_lbr_iiwa7_r800_ik_invert(D0, A);
-    kuka_lbr_iiwa7_r800_ik_compose(A, P, B);
-    kuka_lbr_iiwa7_r800_ik_invert(D6, A);
-    kuka_lbr_iiwa7_r800_ik_compose(B, A, Pp);
+    int i, n3, b3, sing3 = 0;
+    /* W = (0, 0, wz5) in Pp's last frame */
+    kuka_lbr_iiwa7_r800_ik_reduce(T, Pp);
     for (i = 0; i < 3; ++i) {
         w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : KUKA_LBR_IIWA7_R800_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : KUKA_LBR_IIWA7_R800_R(0.0));                /* D2's origin - S */
     }
-    for (i = 0; i < 3; ++i) {
-        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
-    }
+    m0 = D2[0] * tm[0] + D2[4] * tm[1] + D2[8] * tm[2];
+    m1 = D2[1] * tm[0] + D2[5] * tm[1] + D2[9] * tm[2];
+    m2 = D2[2] * tm[0] + D2[6] * tm[1] + D2[10] * tm[2];
     /* Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z */
-    X3 = u[0] * m[1] - u[1] * m[0];
-    Y3 = u[0] * m[0] + u[1] * m[1];
+    X3 = u[0] * m1 - u[1] * m0;
+    Y3 = u[0] * m0 + u[1] * m1;
     Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
-          m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2];
+          m0 * m0 - m1 * m1 - m2 * m2) / 2 - u[2] * m2;
     R3 = KUKA_LBR_IIWA7_R800_SQRT(X3 * X3 + Y3 * Y3);
     margin3 = R3 - KUKA_LBR_IIWA7_R800_FABS(Z3);
     if (R3 <= tol * KUKA_LBR_IIWA7_R800_IK_SCALE) {   /* this q_free leaves |W - S| to the elbow's axis */
         if (KUKA_LBR_IIWA7_R800_FABS(Z3) > tol * KUKA_LBR_IIWA7_R800_IK_SCALE) {
-            return 0;
+            return;
         }
-        roots3[0] = ref[2];
+        roots3[0] = ((q_ref ? q_ref[3] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[3]);
         cs3[0] = KUKA_LBR_IIWA7_R800_COS(roots3[0]);
         cs3[1] = KUKA_LBR_IIWA7_R800_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
         if (margin3 < -tol * KUKA_LBR_IIWA7_R800_IK_SCALE) {
-            return 0;             /* W out of the elbow's reach */
+            return;               /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * KUKA_LBR_IIWA7_R800_IK_SCALE;
         n3 = kuka_lbr_iiwa7_r800_roots(X3, Y3, Z3, KUKA_LBR_IIWA7_R800_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : KUKA_LBR_IIWA7_R800_R(0.0),
@@ -2875,49 +2925,46 @@ static int kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16
         for (i = 0; i < 3; ++i) {
             g[i] += tm[i];
         }
-        n2 = kuka_lbr_iiwa7_r800_ik_two(D1, g, w, tol, ref[1], roots2, &sing2);
+        n2 = kuka_lbr_iiwa7_r800_ik_two(D1, g, w, tol, ((q_ref ? q_ref[1] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[1]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const kuka_lbr_iiwa7_r800_real v2 = roots2[b2], c2 = KUKA_LBR_IIWA7_R800_COS(v2), s2 = KUKA_LBR_IIWA7_R800_SIN(v2);
-            kuka_lbr_iiwa7_r800_real h[3], L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r, k;
+            kuka_lbr_iiwa7_r800_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, r;
             /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
             kuka_lbr_iiwa7_r800_ik_turned(D1, c2, s2, g, h);
-            v1 = kuka_lbr_iiwa7_r800_ik_first(h, w, tol, ref[0], &sing1);
+            v1 = kuka_lbr_iiwa7_r800_ik_first(h, w, tol, ((q_ref ? q_ref[0] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[0]), &sing1);
             c1 = KUKA_LBR_IIWA7_R800_COS(v1);
             s1 = KUKA_LBR_IIWA7_R800_SIN(v1);
-            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6) */
-            kuka_lbr_iiwa7_r800_ik_turn(L, c1, s1, D1);
-            kuka_lbr_iiwa7_r800_ik_turn(L, c2, s2, D2);
-            kuka_lbr_iiwa7_r800_ik_turn(L, c3, s3, D3);
-            for (r = 0; r < 3; ++r) {
-                for (k = 0; k < 3; ++k) {
-                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
+             * its first column n0 and its last n */
+            {
+                kuka_lbr_iiwa7_r800_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+                kuka_lbr_iiwa7_r800_ik_turn(L, c1, s1, D1);
+                kuka_lbr_iiwa7_r800_ik_turn(L, c2, s2, D2);
+                kuka_lbr_iiwa7_r800_ik_turn(L, c3, s3, D3);
+                for (r = 0; r < 3; ++r) {
+                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
+                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
                 }
             }
-            for (r = 0; r < 3; ++r) {
-                n[r] = N[3 * r + 2];
-                b[r] = D5[4 * r + 2];
-            }
             /* v5 (joint 6), then v4 (joint 5): N z = Rz(v4) R4 Rz(v5) R5 z */
-            n5 = kuka_lbr_iiwa7_r800_ik_two(D4, b, n, KUKA_LBR_IIWA7_R800_IK_WRIST_EPS, ref[4], roots5, &sing5);
+            n5 = kuka_lbr_iiwa7_r800_ik_two(D4, b, n, KUKA_LBR_IIWA7_R800_IK_WRIST_EPS, ((q_ref ? q_ref[5] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[5]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const kuka_lbr_iiwa7_r800_real v5 = roots5[b5], c5 = KUKA_LBR_IIWA7_R800_COS(v5), s5 = KUKA_LBR_IIWA7_R800_SIN(v5);
-                kuka_lbr_iiwa7_r800_real h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, v[6], v4, k00, k10;
+                kuka_lbr_iiwa7_r800_real h5[3], k4[3], k[3], sol[7], v4;
                 int sing4 = sing5, j;
                 int f = b2 * KUKA_LBR_IIWA7_R800_IK_BRANCH_SHOULDER + b3 * KUKA_LBR_IIWA7_R800_IK_BRANCH_ELBOW + b5 * KUKA_LBR_IIWA7_R800_IK_BRANCH_WRIST;
                 kuka_lbr_iiwa7_r800_ik_turned(D4, c5, s5, b, h5);
-                v4 = kuka_lbr_iiwa7_r800_ik_first(h5, n, KUKA_LBR_IIWA7_R800_IK_WRIST_EPS, ref[3], &sing4);
+                v4 = kuka_lbr_iiwa7_r800_ik_first(h5, n, KUKA_LBR_IIWA7_R800_IK_WRIST_EPS, ((q_ref ? q_ref[4] : KUKA_LBR_IIWA7_R800_R(0.0)) + offsets[4]), &sing4);
                 /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                kuka_lbr_iiwa7_r800_ik_turn(M, KUKA_LBR_IIWA7_R800_COS(v4), KUKA_LBR_IIWA7_R800_SIN(v4), D4);
-                kuka_lbr_iiwa7_r800_ik_turn(M, c5, s5, D5);
-                k00 = M[0] * N[0] + M[3] * N[3] + M[6] * N[6];
-                k10 = M[1] * N[0] + M[4] * N[3] + M[7] * N[6];
-                v[0] = v1;
-                v[1] = v2;
-                v[2] = v3;
-                v[3] = v4;
-                v[4] = v5;
-                v[5] = KUKA_LBR_IIWA7_R800_ATAN2(k10, k00);
+                kuka_lbr_iiwa7_r800_ik_back(D4, KUKA_LBR_IIWA7_R800_COS(v4), KUKA_LBR_IIWA7_R800_SIN(v4), n0, k4);
+                kuka_lbr_iiwa7_r800_ik_back(D5, c5, s5, k4, k);
+                sol[0] = v1;         /* v_i is joint order[i]'s */
+                sol[1] = v2;
+                sol[3] = v3;
+                sol[4] = v4;
+                sol[5] = v5;
+                sol[6] = KUKA_LBR_IIWA7_R800_ATAN2(k[1], k[0]);
                 if (sing1) {
                     f |= KUKA_LBR_IIWA7_R800_IK_SHOULDER_SINGULAR;
                 }
@@ -2929,69 +2976,60 @@ static int kuka_lbr_iiwa7_r800_ik_solve_free(const kuka_lbr_iiwa7_r800_real T[16
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!kuka_lbr_iiwa7_r800_ik_angle(v[i] - offsets[j], kuka_lbr_iiwa7_r800_limited[j],
-                                          kuka_lbr_iiwa7_r800_low[j], kuka_lbr_iiwa7_r800_high[j], &q[7 * count + j])) {
+                    if (!kuka_lbr_iiwa7_r800_ik_angle(sol[j] - offsets[j], kuka_lbr_iiwa7_r800_limited[j],
+                                          kuka_lbr_iiwa7_r800_low[j], kuka_lbr_iiwa7_r800_high[j], &sol[j])) {
                         f |= KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS;
                     }
                 }
-                q[7 * count + 2] = q_free;     /* as given */
+                sol[2] = q_free;     /* as given */
                 if (kuka_lbr_iiwa7_r800_limited[2] && (q_free < kuka_lbr_iiwa7_r800_low[2] || q_free > kuka_lbr_iiwa7_r800_high[2])) {
                     f |= KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS;
                 }
-                flags[count] = f;
-                ++count;
+                kuka_lbr_iiwa7_r800_ik_put(sink, sol, f);
             }
         }
     }
-    return count;
 }
 
-static int kuka_lbr_iiwa7_r800_ik_solve(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real *q_ref, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
+static void kuka_lbr_iiwa7_r800_ik_solve(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real *q_ref, kuka_lbr_iiwa7_r800_ik_sink *sink)
 {
-    return kuka_lbr_iiwa7_r800_ik_solve_free(T, q_ref[2], q_ref, q, flags);
+    kuka_lbr_iiwa7_r800_ik_solve_free(T, q_ref[2], q_ref, sink);
 }
 
 int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, kuka_lbr_iiwa7_r800_real q[56], int flags[8])
 {
+    kuka_lbr_iiwa7_r800_ik_sink sink;
     if (!kuka_lbr_iiwa7_r800_finite(T, 16) || !kuka_lbr_iiwa7_r800_finite(&q_free, 1)) {
         return kuka_lbr_iiwa7_r800_nonfinite(q, 56);
     }
-    return kuka_lbr_iiwa7_r800_ik_solve_free(T, q_free, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    kuka_lbr_iiwa7_r800_ik_solve_free(T, q_free, 0, &sink);
+    return sink.count;
 }
 
 int kuka_lbr_iiwa7_r800_ik_nearest(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real q_ref[7], kuka_lbr_iiwa7_r800_real q[7])
 {
-    kuka_lbr_iiwa7_r800_real sols[56], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    kuka_lbr_iiwa7_r800_real best[7];
+    int flags = 0, j;
+    kuka_lbr_iiwa7_r800_ik_sink sink;
     if (!kuka_lbr_iiwa7_r800_finite(T, 16) || !kuka_lbr_iiwa7_r800_finite(q_ref, 7)) {
         return kuka_lbr_iiwa7_r800_nonfinite(q, 7);
     }
-    n = kuka_lbr_iiwa7_r800_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            kuka_lbr_iiwa7_r800_real dist = 0;
-            if (pass == 0 && (flags[s] & KUKA_LBR_IIWA7_R800_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 7; ++j) {
-                kuka_lbr_iiwa7_r800_real *v = &sols[7 * s + j];
-                if (kuka_lbr_iiwa7_r800_revolute[j] && !kuka_lbr_iiwa7_r800_representative(*v, kuka_lbr_iiwa7_r800_limited[j], kuka_lbr_iiwa7_r800_low[j],
-                                                                         kuka_lbr_iiwa7_r800_high[j], q_ref[j], v)) {
-                    (void)kuka_lbr_iiwa7_r800_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    kuka_lbr_iiwa7_r800_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 7; ++j) {
-        q[j] = sols[7 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

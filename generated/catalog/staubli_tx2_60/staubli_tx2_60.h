@@ -18,6 +18,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (staubli_tx2_60_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(STAUBLI_TX2_60_USE_FLOAT)
 typedef float staubli_tx2_60_real;
 #else
@@ -102,6 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 104 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fk(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16]);
 
 /*
@@ -111,6 +119,7 @@ void staubli_tx2_60_fk(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16]
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 128 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fk_0n(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16]);
 
 /*
@@ -120,6 +129,7 @@ void staubli_tx2_60_fk_0n(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void staubli_tx2_60_link_transforms(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[96]);
 
 /*
@@ -129,6 +139,7 @@ void staubli_tx2_60_link_transforms(const staubli_tx2_60_real q[6], staubli_tx2_
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void staubli_tx2_60_link_inverses(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[96]);
 
 /*
@@ -139,6 +150,7 @@ void staubli_tx2_60_link_inverses(const staubli_tx2_60_real q[6], staubli_tx2_60
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 120 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -148,6 +160,7 @@ void staubli_tx2_60_jacobian(const staubli_tx2_60_real q[6], staubli_tx2_60_real
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 144 B Cortex-M4F float + libm, 288 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_n(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -158,6 +171,7 @@ void staubli_tx2_60_jacobian_n(const staubli_tx2_60_real q[6], staubli_tx2_60_re
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_renaud(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -167,6 +181,7 @@ void staubli_tx2_60_jacobian_renaud(const staubli_tx2_60_real q[6], staubli_tx2_
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 72 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_frame3(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -180,6 +195,7 @@ void staubli_tx2_60_jacobian_frame3(const staubli_tx2_60_real q[6], staubli_tx2_
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
+/* Stack: 160 B Cortex-M4F float + libm, 320 B Cortex-M7 double + libm. */
 void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16], staubli_tx2_60_real J[36], staubli_tx2_60_real *det);
 
 /*
@@ -188,6 +204,7 @@ void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_re
  * det J = -a2*d4 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
+/* Stack: 48 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_jacobian_det(const staubli_tx2_60_real q[6]);
 
 /*
@@ -199,6 +216,7 @@ staubli_tx2_60_real staubli_tx2_60_jacobian_det(const staubli_tx2_60_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
+/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_tx2_60_real f[3]);
 
 /*
@@ -211,6 +229,7 @@ void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * STAUBLI_TX2_60_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 200 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
 int staubli_tx2_60_jacobian_analytical(const staubli_tx2_60_real q[6], staubli_tx2_60_real Ja[36]);
 
 /*
@@ -223,9 +242,11 @@ int staubli_tx2_60_jacobian_analytical(const staubli_tx2_60_real q[6], staubli_t
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int staubli_tx2_60_rot_to_quat(const staubli_tx2_60_real R[9], staubli_tx2_60_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_60_real R[9]);
 
 /*
@@ -236,9 +257,11 @@ int staubli_tx2_60_quat_to_rot(const staubli_tx2_60_real quat[4], staubli_tx2_60
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int staubli_tx2_60_rot_to_euler(const staubli_tx2_60_real R[9], staubli_tx2_60_real phi[3], staubli_tx2_60_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_60_real R[9]);
 
 /*
@@ -250,9 +273,11 @@ int staubli_tx2_60_euler_to_rot(const staubli_tx2_60_real phi[3], staubli_tx2_60
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (staubli_tx2_60_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int staubli_tx2_60_rot_to_rpy(const staubli_tx2_60_real R[9], staubli_tx2_60_real rpy[3], staubli_tx2_60_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_real R[9]);
 
 /*
@@ -261,15 +286,18 @@ int staubli_tx2_60_rpy_to_rot(const staubli_tx2_60_real rpy[3], staubli_tx2_60_r
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int staubli_tx2_60_rot_to_axis_angle(const staubli_tx2_60_real R[9], staubli_tx2_60_real axis[3], staubli_tx2_60_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli_tx2_60_real theta, staubli_tx2_60_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from staubli_tx2_60_fk.
  */
+/* Stack: 224 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fk_quat(const staubli_tx2_60_real q[6], staubli_tx2_60_real p[3], staubli_tx2_60_real quat[4]);
 
 /*
@@ -278,6 +306,7 @@ void staubli_tx2_60_fk_quat(const staubli_tx2_60_real q[6], staubli_tx2_60_real 
  * representation singularity (see staubli_tx2_60_rot_to_euler), STAUBLI_TX2_60_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
 int staubli_tx2_60_fk_euler(const staubli_tx2_60_real q[6], staubli_tx2_60_real p[3], staubli_tx2_60_real phi[3]);
 
 /*
@@ -292,6 +321,7 @@ int staubli_tx2_60_fk_euler(const staubli_tx2_60_real q[6], staubli_tx2_60_real 
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
  * singularity); STAUBLI_TX2_60_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
+/* Stack: 392 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
 int staubli_tx2_60_dls(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real damping, staubli_tx2_60_real qdot[6]);
 
 /*
@@ -313,6 +343,7 @@ int staubli_tx2_60_dls(const staubli_tx2_60_real q[6], const staubli_tx2_60_real
  * chosen rows of Jw dependent); STAUBLI_TX2_60_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 584 B Cortex-M4F float + libm, 1080 B Cortex-M7 double + libm. */
 int staubli_tx2_60_dls_task(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], unsigned rows, const staubli_tx2_60_real *W, staubli_tx2_60_real damping, staubli_tx2_60_real qdot[6]);
 
 /*
@@ -324,6 +355,7 @@ int staubli_tx2_60_dls_task(const staubli_tx2_60_real q[6], const staubli_tx2_60
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * staubli_tx2_60_dls_task.
  */
+/* Stack: 456 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int staubli_tx2_60_dls_priority(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], unsigned rows1, unsigned rows2, staubli_tx2_60_real damping, staubli_tx2_60_real qdot[6]);
 
 /*
@@ -335,6 +367,7 @@ int staubli_tx2_60_dls_priority(const staubli_tx2_60_real q[6], const staubli_tx
  * (staubli_tx2_60_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
+/* Stack: 328 B Cortex-M4F float + libm, 632 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], staubli_tx2_60_real sigma, staubli_tx2_60_real eps, staubli_tx2_60_real w_min, staubli_tx2_60_real W[36]);
 
 /*
@@ -344,6 +377,7 @@ staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], 
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 464 B Cortex-M4F float + libm, 896 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_sigma_min(const staubli_tx2_60_real q[6]);
 
 /*
@@ -360,12 +394,14 @@ typedef struct {
     staubli_tx2_60_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } staubli_tx2_60_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void staubli_tx2_60_sigma_state_init(staubli_tx2_60_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 480 B Cortex-M4F float + libm, 920 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real q[6], staubli_tx2_60_real damping, staubli_tx2_60_sigma_state *state);
 
 /*
@@ -375,6 +411,7 @@ staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real 
  * Returns 0, or -1 as staubli_tx2_60_dls; STAUBLI_TX2_60_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 504 B Cortex-M4F float + libm, 952 B Cortex-M7 double + libm. */
 int staubli_tx2_60_dls_variable(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real eps, staubli_tx2_60_real damping_max, staubli_tx2_60_real qdot[6], staubli_tx2_60_real *damping);
 
 /*
@@ -387,16 +424,19 @@ int staubli_tx2_60_dls_variable(const staubli_tx2_60_real q[6], const staubli_tx
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see staubli_tx2_60_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int staubli_tx2_60_orientation_error_euler(const staubli_tx2_60_real Rd[9], const staubli_tx2_60_real Re[9], staubli_tx2_60_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int staubli_tx2_60_orientation_error_euler_alt(const staubli_tx2_60_real Rd[9], const staubli_tx2_60_real Re[9], staubli_tx2_60_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void staubli_tx2_60_orientation_error_axis_angle(const staubli_tx2_60_real Rd[9], const staubli_tx2_60_real Re[9], staubli_tx2_60_real e[3], staubli_tx2_60_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -405,6 +445,7 @@ void staubli_tx2_60_orientation_error_axis_angle(const staubli_tx2_60_real Rd[9]
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: staubli_tx2_60_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void staubli_tx2_60_orientation_error_quat(const staubli_tx2_60_real Rd[9], const staubli_tx2_60_real Re[9], staubli_tx2_60_real e[3]);
 
 /* The orientation error of staubli_tx2_60_clik_step, and how it sets the resolved angular
@@ -437,6 +478,7 @@ void staubli_tx2_60_orientation_error_quat(const staubli_tx2_60_real Rd[9], cons
  * at |theta_de| = pi/2): q_next is then q; STAUBLI_TX2_60_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 712 B Cortex-M4F float + libm, 1360 B Cortex-M7 double + libm. */
 int staubli_tx2_60_clik_step(const staubli_tx2_60_real q[6], const staubli_tx2_60_real Td[16], const staubli_tx2_60_real vd[6], staubli_tx2_60_real Kp, staubli_tx2_60_real Ko, staubli_tx2_60_real dt, int inverse, staubli_tx2_60_real damping, int orient_error, unsigned rows, staubli_tx2_60_real q_next[6]);
 
 /*
@@ -470,6 +512,7 @@ typedef struct {
 } staubli_tx2_60_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options);
 
 /*
@@ -482,6 +525,7 @@ void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options);
  * converged (q then holds the best one found); STAUBLI_TX2_60_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 1008 B Cortex-M4F float + libm, 1776 B Cortex-M7 double + libm. */
 int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2_60_real *q0, const staubli_tx2_60_ik_options *options, staubli_tx2_60_real q[6]);
 
 /*
@@ -493,6 +537,7 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
  * staubli_tx2_60_dls (qdot zero); STAUBLI_TX2_60_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 424 B Cortex-M4F float + libm, 768 B Cortex-M7 double + libm. */
 int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real damping, const staubli_tx2_60_real qdot0[6], staubli_tx2_60_real qdot[6]);
 
 /*
@@ -504,6 +549,7 @@ int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_t
  * gradient of a root of 0 is not defined); STAUBLI_TX2_60_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 832 B Cortex-M4F float + libm, 1624 B Cortex-M7 double + libm. */
 int staubli_tx2_60_manipulability_gradient(const staubli_tx2_60_real q[6], staubli_tx2_60_real g[6]);
 
 /*
@@ -512,6 +558,7 @@ int staubli_tx2_60_manipulability_gradient(const staubli_tx2_60_real q[6], staub
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void staubli_tx2_60_joint_limit_gradient(const staubli_tx2_60_real q[6], staubli_tx2_60_real g[6]);
 
 /*
@@ -524,6 +571,7 @@ void staubli_tx2_60_joint_limit_gradient(const staubli_tx2_60_real q[6], staubli
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 368 B Cortex-M4F float + libm, 704 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const staubli_tx2_60_real qdot[6], staubli_tx2_60_real a[6]);
 
 /*
@@ -549,6 +597,7 @@ void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const stau
  * Returns the number of solutions, 0 when the pose is out of reach;
  * STAUBLI_TX2_60_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
+/* Stack: 416 B Cortex-M4F float + libm, 664 B Cortex-M7 double + libm. */
 int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48], int flags[8]);
 
 /*
@@ -556,15 +605,19 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach; STAUBLI_TX2_60_NONFINITE (q NaN) where
- * T or q_ref is not finite.
+ * q: out (it may be q_ref). Returns its flags, or -1 if out of reach; STAUBLI_TX2_60_NONFINITE
+ * (q NaN) where T or q_ref is not finite. Each solution is weighed as the solver finds
+ * it: no buffer of 8 is held on the stack.
  */
+/* Stack: 448 B Cortex-M4F float + libm, 728 B Cortex-M7 double + libm. */
 int staubli_tx2_60_ik_nearest(const staubli_tx2_60_real T[16], const staubli_tx2_60_real q_ref[6], staubli_tx2_60_real q[6]);
 
 #if defined(STAUBLI_TX2_60_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fast_sincos(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c);
 #endif
 #if defined(STAUBLI_TX2_60_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 staubli_tx2_60_real staubli_tx2_60_fast_atan2(staubli_tx2_60_real y, staubli_tx2_60_real x);
 #endif
 

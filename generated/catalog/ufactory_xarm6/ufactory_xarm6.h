@@ -18,6 +18,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (ufactory_xarm6_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(UFACTORY_XARM6_USE_FLOAT)
 typedef float ufactory_xarm6_real;
 #else
@@ -99,6 +106,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 112 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fk(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16]);
 
 /*
@@ -108,6 +116,7 @@ void ufactory_xarm6_fk(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16]
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 128 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fk_0n(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16]);
 
 /*
@@ -117,6 +126,7 @@ void ufactory_xarm6_fk_0n(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 96 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void ufactory_xarm6_link_transforms(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[96]);
 
 /*
@@ -126,6 +136,7 @@ void ufactory_xarm6_link_transforms(const ufactory_xarm6_real q[6], ufactory_xar
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 96 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void ufactory_xarm6_link_inverses(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[96]);
 
 /*
@@ -136,6 +147,7 @@ void ufactory_xarm6_link_inverses(const ufactory_xarm6_real q[6], ufactory_xarm6
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 144 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -145,6 +157,7 @@ void ufactory_xarm6_jacobian(const ufactory_xarm6_real q[6], ufactory_xarm6_real
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 136 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_n(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -155,6 +168,7 @@ void ufactory_xarm6_jacobian_n(const ufactory_xarm6_real q[6], ufactory_xarm6_re
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 80 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_renaud(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -164,6 +178,7 @@ void ufactory_xarm6_jacobian_renaud(const ufactory_xarm6_real q[6], ufactory_xar
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_frame3(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -177,6 +192,7 @@ void ufactory_xarm6_jacobian_frame3(const ufactory_xarm6_real q[6], ufactory_xar
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
+/* Stack: 200 B Cortex-M4F float + libm, 408 B Cortex-M7 double + libm. */
 void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16], ufactory_xarm6_real J[36], ufactory_xarm6_real *det);
 
 /*
@@ -185,6 +201,7 @@ void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_re
  * det J = -a2 * f[0], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
+/* Stack: 56 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 ufactory_xarm6_real ufactory_xarm6_jacobian_det(const ufactory_xarm6_real q[6]);
 
 /*
@@ -194,6 +211,7 @@ ufactory_xarm6_real ufactory_xarm6_jacobian_det(const ufactory_xarm6_real q[6]);
  * f: out, 1 factor values;
  *     f[i], i = 0..0
  */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory_xarm6_real f[1]);
 
 /*
@@ -206,6 +224,7 @@ void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * UFACTORY_XARM6_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 224 B Cortex-M4F float + libm, 432 B Cortex-M7 double + libm. */
 int ufactory_xarm6_jacobian_analytical(const ufactory_xarm6_real q[6], ufactory_xarm6_real Ja[36]);
 
 /*
@@ -218,9 +237,11 @@ int ufactory_xarm6_jacobian_analytical(const ufactory_xarm6_real q[6], ufactory_
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int ufactory_xarm6_rot_to_quat(const ufactory_xarm6_real R[9], ufactory_xarm6_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm6_real R[9]);
 
 /*
@@ -231,9 +252,11 @@ int ufactory_xarm6_quat_to_rot(const ufactory_xarm6_real quat[4], ufactory_xarm6
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int ufactory_xarm6_rot_to_euler(const ufactory_xarm6_real R[9], ufactory_xarm6_real phi[3], ufactory_xarm6_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm6_real R[9]);
 
 /*
@@ -245,9 +268,11 @@ int ufactory_xarm6_euler_to_rot(const ufactory_xarm6_real phi[3], ufactory_xarm6
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (ufactory_xarm6_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int ufactory_xarm6_rot_to_rpy(const ufactory_xarm6_real R[9], ufactory_xarm6_real rpy[3], ufactory_xarm6_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_real R[9]);
 
 /*
@@ -256,15 +281,18 @@ int ufactory_xarm6_rpy_to_rot(const ufactory_xarm6_real rpy[3], ufactory_xarm6_r
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int ufactory_xarm6_rot_to_axis_angle(const ufactory_xarm6_real R[9], ufactory_xarm6_real axis[3], ufactory_xarm6_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactory_xarm6_real theta, ufactory_xarm6_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from ufactory_xarm6_fk.
  */
+/* Stack: 232 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fk_quat(const ufactory_xarm6_real q[6], ufactory_xarm6_real p[3], ufactory_xarm6_real quat[4]);
 
 /*
@@ -273,6 +301,7 @@ void ufactory_xarm6_fk_quat(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
  * representation singularity (see ufactory_xarm6_rot_to_euler), UFACTORY_XARM6_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 240 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
 int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real p[3], ufactory_xarm6_real phi[3]);
 
 /*
@@ -287,6 +316,7 @@ int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
  * singularity); UFACTORY_XARM6_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
+/* Stack: 392 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
 int ufactory_xarm6_dls(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real damping, ufactory_xarm6_real qdot[6]);
 
 /*
@@ -308,6 +338,7 @@ int ufactory_xarm6_dls(const ufactory_xarm6_real q[6], const ufactory_xarm6_real
  * chosen rows of Jw dependent); UFACTORY_XARM6_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 584 B Cortex-M4F float + libm, 1080 B Cortex-M7 double + libm. */
 int ufactory_xarm6_dls_task(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], unsigned rows, const ufactory_xarm6_real *W, ufactory_xarm6_real damping, ufactory_xarm6_real qdot[6]);
 
 /*
@@ -319,6 +350,7 @@ int ufactory_xarm6_dls_task(const ufactory_xarm6_real q[6], const ufactory_xarm6
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * ufactory_xarm6_dls_task.
  */
+/* Stack: 456 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int ufactory_xarm6_dls_priority(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], unsigned rows1, unsigned rows2, ufactory_xarm6_real damping, ufactory_xarm6_real qdot[6]);
 
 /*
@@ -328,6 +360,7 @@ int ufactory_xarm6_dls_priority(const ufactory_xarm6_real q[6], const ufactory_x
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 488 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
 ufactory_xarm6_real ufactory_xarm6_sigma_min(const ufactory_xarm6_real q[6]);
 
 /*
@@ -344,12 +377,14 @@ typedef struct {
     ufactory_xarm6_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } ufactory_xarm6_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void ufactory_xarm6_sigma_state_init(ufactory_xarm6_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 504 B Cortex-M4F float + libm, 952 B Cortex-M7 double + libm. */
 ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real q[6], ufactory_xarm6_real damping, ufactory_xarm6_sigma_state *state);
 
 /*
@@ -359,6 +394,7 @@ ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real 
  * Returns 0, or -1 as ufactory_xarm6_dls; UFACTORY_XARM6_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 528 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
 int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real eps, ufactory_xarm6_real damping_max, ufactory_xarm6_real qdot[6], ufactory_xarm6_real *damping);
 
 /*
@@ -371,16 +407,19 @@ int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_x
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see ufactory_xarm6_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int ufactory_xarm6_orientation_error_euler(const ufactory_xarm6_real Rd[9], const ufactory_xarm6_real Re[9], ufactory_xarm6_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int ufactory_xarm6_orientation_error_euler_alt(const ufactory_xarm6_real Rd[9], const ufactory_xarm6_real Re[9], ufactory_xarm6_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void ufactory_xarm6_orientation_error_axis_angle(const ufactory_xarm6_real Rd[9], const ufactory_xarm6_real Re[9], ufactory_xarm6_real e[3], ufactory_xarm6_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -389,6 +428,7 @@ void ufactory_xarm6_orientation_error_axis_angle(const ufactory_xarm6_real Rd[9]
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: ufactory_xarm6_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void ufactory_xarm6_orientation_error_quat(const ufactory_xarm6_real Rd[9], const ufactory_xarm6_real Re[9], ufactory_xarm6_real e[3]);
 
 /* The orientation error of ufactory_xarm6_clik_step, and how it sets the resolved angular
@@ -421,6 +461,7 @@ void ufactory_xarm6_orientation_error_quat(const ufactory_xarm6_real Rd[9], cons
  * at |theta_de| = pi/2): q_next is then q; UFACTORY_XARM6_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 712 B Cortex-M4F float + libm, 1368 B Cortex-M7 double + libm. */
 int ufactory_xarm6_clik_step(const ufactory_xarm6_real q[6], const ufactory_xarm6_real Td[16], const ufactory_xarm6_real vd[6], ufactory_xarm6_real Kp, ufactory_xarm6_real Ko, ufactory_xarm6_real dt, int inverse, ufactory_xarm6_real damping, int orient_error, unsigned rows, ufactory_xarm6_real q_next[6]);
 
 /*
@@ -453,6 +494,7 @@ typedef struct {
 } ufactory_xarm6_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options);
 
 /*
@@ -465,6 +507,7 @@ void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options);
  * converged (q then holds the best one found); UFACTORY_XARM6_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 752 B Cortex-M4F float + libm, 1400 B Cortex-M7 double + libm. */
 int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *options, ufactory_xarm6_real q[6]);
 
 /*
@@ -476,6 +519,7 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
  * ufactory_xarm6_dls (qdot zero); UFACTORY_XARM6_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 424 B Cortex-M4F float + libm, 768 B Cortex-M7 double + libm. */
 int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real damping, const ufactory_xarm6_real qdot0[6], ufactory_xarm6_real qdot[6]);
 
 /*
@@ -487,6 +531,7 @@ int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_
  * gradient of a root of 0 is not defined); UFACTORY_XARM6_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 856 B Cortex-M4F float + libm, 1656 B Cortex-M7 double + libm. */
 int ufactory_xarm6_manipulability_gradient(const ufactory_xarm6_real q[6], ufactory_xarm6_real g[6]);
 
 /*
@@ -495,6 +540,7 @@ int ufactory_xarm6_manipulability_gradient(const ufactory_xarm6_real q[6], ufact
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void ufactory_xarm6_joint_limit_gradient(const ufactory_xarm6_real q[6], ufactory_xarm6_real g[6]);
 
 /*
@@ -507,12 +553,15 @@ void ufactory_xarm6_joint_limit_gradient(const ufactory_xarm6_real q[6], ufactor
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 392 B Cortex-M4F float + libm, 736 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_dot_qdot(const ufactory_xarm6_real q[6], const ufactory_xarm6_real qdot[6], ufactory_xarm6_real a[6]);
 
 #if defined(UFACTORY_XARM6_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fast_sincos(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c);
 #endif
 #if defined(UFACTORY_XARM6_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 ufactory_xarm6_real ufactory_xarm6_fast_atan2(ufactory_xarm6_real y, ufactory_xarm6_real x);
 #endif
 

@@ -2761,6 +2761,49 @@ static int ufactory_xarm7_roots(ufactory_xarm7_real X, ufactory_xarm7_real Y, uf
     }
     return 2;
 }
+/* Where a solve puts each solution: ufactory_xarm7_ik keeps every one (q: 8 x 7, flags:
+ * 8); ufactory_xarm7_ik_nearest (q_ref set) only the one nearest q_ref (q: 7, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const ufactory_xarm7_real *q_ref;
+    ufactory_xarm7_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    ufactory_xarm7_real best;                  /* nearest: the squared distance of q from q_ref */
+} ufactory_xarm7_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void ufactory_xarm7_ik_put(ufactory_xarm7_ik_sink *sink, ufactory_xarm7_real v[7], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 7; ++j) {
+            sink->q[7 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & UFACTORY_XARM7_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
+        ufactory_xarm7_real dist = 0;
+        for (j = 0; j < 7; ++j) {
+            const ufactory_xarm7_real ref = sink->q_ref[j];
+            if (ufactory_xarm7_revolute[j] && !ufactory_xarm7_representative(v[j], ufactory_xarm7_limited[j], ufactory_xarm7_low[j],
+                                                                     ufactory_xarm7_high[j], ref, &v[j])) {
+                (void)ufactory_xarm7_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 7; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances: lengths are compared at IK_EPS * IK_SCALE (IK_SCALE: every constant length
  * summed, a bound of the reach), unit vectors at IK_WRIST_EPS; two roots closer than
@@ -2787,27 +2830,33 @@ static int ufactory_xarm7_roots(ufactory_xarm7_real X, ufactory_xarm7_real Y, uf
 #endif
 #define UFACTORY_XARM7_IK_SCALE UFACTORY_XARM7_R(1.2055000000000002)
 
-/* out = a b, both rigid transforms as their top 3 rows (3x4 row-major). */
-static void ufactory_xarm7_ik_compose(const ufactory_xarm7_real a[12], const ufactory_xarm7_real b[12], ufactory_xarm7_real out[12])
+/* Entry (r, c) of a^-1, a rigid transform as its top 3 rows (3x4 row-major). */
+static ufactory_xarm7_real ufactory_xarm7_ik_inverse_at(const ufactory_xarm7_real a[12], int r, int c)
 {
-    int r, c;
-    for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {
-            out[4 * r + c] = a[4 * r] * b[c] + a[4 * r + 1] * b[4 + c] + a[4 * r + 2] * b[8 + c] +
-                             (c == 3 ? a[4 * r + 3] : UFACTORY_XARM7_R(0.0));
-        }
-    }
+    return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* out = a^-1 of a rigid transform (3x4 row-major). */
-static void ufactory_xarm7_ik_invert(const ufactory_xarm7_real a[12], ufactory_xarm7_real out[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T^-1 (3x4 row-major), row by row:
+ * row r of a product is row r of its left factor times the right, so no 3x4 is held
+ * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
+static void ufactory_xarm7_ik_reduce(const ufactory_xarm7_real T[16], ufactory_xarm7_real cf, ufactory_xarm7_real sf, ufactory_xarm7_real Pp[12])
 {
-    int r, c;
+    const ufactory_xarm7_real D0[12] = { cf, 0, -sf, -UFACTORY_XARM7_R(0.076)*cf, -sf, 0, -cf, UFACTORY_XARM7_R(0.076)*sf, 0, 1, 0, UFACTORY_XARM7_R(-0.097) };
+    static const ufactory_xarm7_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    ufactory_xarm7_real row[4], p[3];
+    int r, c, k;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 3; ++c) {
-            out[4 * r + c] = a[4 * c + r];
+        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
+            for (k = 0; k < 3; ++k) {
+                p[k] = ufactory_xarm7_ik_inverse_at(T, k, c);
+            }
+            row[c] = ufactory_xarm7_ik_inverse_at(D0, r, 0) * p[0] + ufactory_xarm7_ik_inverse_at(D0, r, 1) * p[1] +
+                     ufactory_xarm7_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? ufactory_xarm7_ik_inverse_at(D0, r, 3) : UFACTORY_XARM7_R(0.0));
         }
-        out[4 * r + 3] = -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
+        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
+            Pp[4 * r + c] = row[0] * ufactory_xarm7_ik_inverse_at(D6, 0, c) + row[1] * ufactory_xarm7_ik_inverse_at(D6, 1, c) +
+                            row[2] * ufactory_xarm7_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : UFACTORY_XARM7_R(0.0));
+        }
     }
 }
 
@@ -2818,6 +2867,16 @@ static void ufactory_xarm7_ik_turned(const ufactory_xarm7_real d[12], ufactory_x
     int r;
     for (r = 0; r < 3; ++r) {
         out[r] = d[4 * r] * x + d[4 * r + 1] * y + d[4 * r + 2] * v[2];
+    }
+}
+
+/* out = (Rz(c, s) R(d))^T v: v turned back through a turn about z and the rotation of d. */
+static void ufactory_xarm7_ik_back(const ufactory_xarm7_real d[12], ufactory_xarm7_real c, ufactory_xarm7_real s, const ufactory_xarm7_real v[3], ufactory_xarm7_real out[3])
+{
+    const ufactory_xarm7_real x = c * v[0] + s * v[1], y = c * v[1] - s * v[0];
+    int k;
+    for (k = 0; k < 3; ++k) {
+        out[k] = d[k] * x + d[4 + k] * y + d[8 + k] * v[2];
     }
 }
 
@@ -2870,63 +2929,56 @@ static ufactory_xarm7_real ufactory_xarm7_ik_first(const ufactory_xarm7_real h[3
 
 /* The solutions of ufactory_xarm7_ik with joint 7 at q_free. A free angle (at a
  * singularity) takes q_ref's value, or 0 where q_ref is 0. */
-static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_free, const ufactory_xarm7_real *q_ref, ufactory_xarm7_real q[56], int flags[8])
+static void ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_free, const ufactory_xarm7_real *q_ref, ufactory_xarm7_ik_sink *sink)
 {
     static const ufactory_xarm7_real offsets[7] = { UFACTORY_XARM7_R(0.0), UFACTORY_XARM7_R(0.0), UFACTORY_XARM7_R(0.0), UFACTORY_XARM7_R(0.0), UFACTORY_XARM7_R(0.0), UFACTORY_XARM7_R(0.0), UFACTORY_XARM7_R(0.0) };
     static const int order[6] = { 5, 4, 3, 2, 1, 0 };   /* the joints of v1..v6 */
     const ufactory_xarm7_real theta_f = q_free + offsets[6], cf = UFACTORY_XARM7_COS(theta_f), sf = UFACTORY_XARM7_SIN(theta_f);
     /* The chain solved, T^-1 = D0 Rz(-theta6) D1 ... Rz(-theta1) D6 (reversed):
-     * D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in */
-    const ufactory_xarm7_real D0[12] = { cf, 0, -sf, -UFACTORY_XARM7_R(0.076)*cf, -sf, 0, -cf, UFACTORY_XARM7_R(0.076)*sf, 0, 1, 0, UFACTORY_XARM7_R(-0.097) };
+     * D_k 3x4 row-major, joint 7's turn (cf, sf) inside the one it sits in (D0 and D6 in
+     * ufactory_xarm7_ik_reduce) */
     static const ufactory_xarm7_real D1[12] = { 1, 0, 0, 0, 0, 0, 1, UFACTORY_XARM7_R(-0.3425), 0, -1, 0, 0 };
     static const ufactory_xarm7_real D2[12] = { 1, 0, 0, UFACTORY_XARM7_R(-0.0775), 0, 0, 1, 0, 0, -1, 0, 0 };
     static const ufactory_xarm7_real D3[12] = { 1, 0, 0, UFACTORY_XARM7_R(-0.0525), 0, 0, 1, UFACTORY_XARM7_R(-0.293), 0, -1, 0, 0 };
     static const ufactory_xarm7_real D4[12] = { 1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0 };
     static const ufactory_xarm7_real D5[12] = { 1, 0, 0, 0, 0, 0, -1, UFACTORY_XARM7_R(0.267), 0, 1, 0, 0 };
-    static const ufactory_xarm7_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+    static const ufactory_xarm7_real b[3] = { 0, -1, 0 };   /* D5's z axis */
     /* S = (0, 0, sz0) where Rz(v1) acts, (0, 0, sz1) where Rz(v2) acts; W = (0, 0, wz3)
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const ufactory_xarm7_real sz0 = UFACTORY_XARM7_R(0.0), sz1 = UFACTORY_XARM7_R(0.3425), wz3 = UFACTORY_XARM7_R(0.0), wz5 = UFACTORY_XARM7_R(0.267);
     const ufactory_xarm7_real tol = UFACTORY_XARM7_IK_EPS * UFACTORY_XARM7_IK_SCALE;
-    ufactory_xarm7_real P[12], A[12], B[12], Pp[12], ref[6], w[3], u[3], m[3], tm[3], roots3[2], cs3[4];
+    ufactory_xarm7_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     ufactory_xarm7_real X3, Y3, Z3, R3, margin3;
-    int i, n3, b3, sing3 = 0, count = 0;
-    for (i = 0; i < 6; ++i) {     /* a free angle's value: q_ref's, in the chain's sign */
-        ref[i] = -((q_ref ? q_ref[order[i]] : UFACTORY_XARM7_R(0.0)) + offsets[order[i]]);
-    }
-    ufactory_xarm7_ik_invert(T, P);
-    /* P' = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6); W = (0, 0, wz5) in its last frame */
-    ufactory_xarm7_ik_invert(D0, A);
-    ufactory_xarm7_ik_compose(A, P, B);
-    ufactory_xarm7_ik_invert(D6, A);
-    ufactory_xarm7_ik_compose(B, A, Pp);
+    int i, n3, b3, sing3 = 0;
+    /* W = (0, 0, wz5) in Pp's last frame */
+    ufactory_xarm7_ik_reduce(T, cf, sf, Pp);
     for (i = 0; i < 3; ++i) {
         w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : UFACTORY_XARM7_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : UFACTORY_XARM7_R(0.0));                /* D2's origin - S */
     }
-    for (i = 0; i < 3; ++i) {
-        m[i] = D2[i] * tm[0] + D2[4 + i] * tm[1] + D2[8 + i] * tm[2];
-    }
+    m0 = D2[0] * tm[0] + D2[4] * tm[1] + D2[8] * tm[2];
+    m1 = D2[1] * tm[0] + D2[5] * tm[1] + D2[9] * tm[2];
+    m2 = D2[2] * tm[0] + D2[6] * tm[1] + D2[10] * tm[2];
     /* Step 1, v3 (joint 4): |W - S|^2 = |Rz(v3) u + m|^2, X s3 + Y c3 = Z */
-    X3 = u[0] * m[1] - u[1] * m[0];
-    Y3 = u[0] * m[0] + u[1] * m[1];
+    X3 = u[0] * m1 - u[1] * m0;
+    Y3 = u[0] * m0 + u[1] * m1;
     Z3 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2] - u[0] * u[0] - u[1] * u[1] - u[2] * u[2] -
-          m[0] * m[0] - m[1] * m[1] - m[2] * m[2]) / 2 - u[2] * m[2];
+          m0 * m0 - m1 * m1 - m2 * m2) / 2 - u[2] * m2;
     R3 = UFACTORY_XARM7_SQRT(X3 * X3 + Y3 * Y3);
     margin3 = R3 - UFACTORY_XARM7_FABS(Z3);
     if (R3 <= tol * UFACTORY_XARM7_IK_SCALE) {   /* this q_free leaves |W - S| to the elbow's axis */
         if (UFACTORY_XARM7_FABS(Z3) > tol * UFACTORY_XARM7_IK_SCALE) {
-            return 0;
+            return;
         }
-        roots3[0] = ref[2];
+        roots3[0] = -((q_ref ? q_ref[3] : UFACTORY_XARM7_R(0.0)) + offsets[3]);
         cs3[0] = UFACTORY_XARM7_COS(roots3[0]);
         cs3[1] = UFACTORY_XARM7_SIN(roots3[0]);
         n3 = 1;
         sing3 = 1;
     } else {
         if (margin3 < -tol * UFACTORY_XARM7_IK_SCALE) {
-            return 0;             /* W out of the elbow's reach */
+            return;               /* W out of the elbow's reach */
         }
         sing3 = margin3 <= tol * UFACTORY_XARM7_IK_SCALE;
         n3 = ufactory_xarm7_roots(X3, Y3, Z3, UFACTORY_XARM7_ATAN2(X3, Y3), margin3 > 0 ? (R3 - Z3) * (R3 + Z3) : UFACTORY_XARM7_R(0.0),
@@ -2941,49 +2993,46 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
         for (i = 0; i < 3; ++i) {
             g[i] += tm[i];
         }
-        n2 = ufactory_xarm7_ik_two(D1, g, w, tol, ref[1], roots2, &sing2);
+        n2 = ufactory_xarm7_ik_two(D1, g, w, tol, -((q_ref ? q_ref[4] : UFACTORY_XARM7_R(0.0)) + offsets[4]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const ufactory_xarm7_real v2 = roots2[b2], c2 = UFACTORY_XARM7_COS(v2), s2 = UFACTORY_XARM7_SIN(v2);
-            ufactory_xarm7_real h[3], L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, N[9], n[3], b[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r, k;
+            ufactory_xarm7_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, r;
             /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
             ufactory_xarm7_ik_turned(D1, c2, s2, g, h);
-            v1 = ufactory_xarm7_ik_first(h, w, tol, ref[0], &sing1);
+            v1 = ufactory_xarm7_ik_first(h, w, tol, -((q_ref ? q_ref[5] : UFACTORY_XARM7_R(0.0)) + offsets[5]), &sing1);
             c1 = UFACTORY_XARM7_COS(v1);
             s1 = UFACTORY_XARM7_SIN(v1);
-            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6) */
-            ufactory_xarm7_ik_turn(L, c1, s1, D1);
-            ufactory_xarm7_ik_turn(L, c2, s2, D2);
-            ufactory_xarm7_ik_turn(L, c3, s3, D3);
-            for (r = 0; r < 3; ++r) {
-                for (k = 0; k < 3; ++k) {
-                    N[3 * r + k] = L[r] * Pp[k] + L[3 + r] * Pp[4 + k] + L[6 + r] * Pp[8 + k];
+            /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
+             * its first column n0 and its last n */
+            {
+                ufactory_xarm7_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+                ufactory_xarm7_ik_turn(L, c1, s1, D1);
+                ufactory_xarm7_ik_turn(L, c2, s2, D2);
+                ufactory_xarm7_ik_turn(L, c3, s3, D3);
+                for (r = 0; r < 3; ++r) {
+                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
+                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
                 }
             }
-            for (r = 0; r < 3; ++r) {
-                n[r] = N[3 * r + 2];
-                b[r] = D5[4 * r + 2];
-            }
             /* v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z */
-            n5 = ufactory_xarm7_ik_two(D4, b, n, UFACTORY_XARM7_IK_WRIST_EPS, ref[4], roots5, &sing5);
+            n5 = ufactory_xarm7_ik_two(D4, b, n, UFACTORY_XARM7_IK_WRIST_EPS, -((q_ref ? q_ref[1] : UFACTORY_XARM7_R(0.0)) + offsets[1]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const ufactory_xarm7_real v5 = roots5[b5], c5 = UFACTORY_XARM7_COS(v5), s5 = UFACTORY_XARM7_SIN(v5);
-                ufactory_xarm7_real h5[3], M[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, v[6], v4, k00, k10;
+                ufactory_xarm7_real h5[3], k4[3], k[3], sol[7], v4;
                 int sing4 = sing5, j;
                 int f = b2 * UFACTORY_XARM7_IK_BRANCH_WRIST + b3 * UFACTORY_XARM7_IK_BRANCH_ELBOW + b5 * UFACTORY_XARM7_IK_BRANCH_SHOULDER;
                 ufactory_xarm7_ik_turned(D4, c5, s5, b, h5);
-                v4 = ufactory_xarm7_ik_first(h5, n, UFACTORY_XARM7_IK_WRIST_EPS, ref[3], &sing4);
+                v4 = ufactory_xarm7_ik_first(h5, n, UFACTORY_XARM7_IK_WRIST_EPS, -((q_ref ? q_ref[2] : UFACTORY_XARM7_R(0.0)) + offsets[2]), &sing4);
                 /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                ufactory_xarm7_ik_turn(M, UFACTORY_XARM7_COS(v4), UFACTORY_XARM7_SIN(v4), D4);
-                ufactory_xarm7_ik_turn(M, c5, s5, D5);
-                k00 = M[0] * N[0] + M[3] * N[3] + M[6] * N[6];
-                k10 = M[1] * N[0] + M[4] * N[3] + M[7] * N[6];
-                v[0] = v1;
-                v[1] = v2;
-                v[2] = v3;
-                v[3] = v4;
-                v[4] = v5;
-                v[5] = UFACTORY_XARM7_ATAN2(k10, k00);
+                ufactory_xarm7_ik_back(D4, UFACTORY_XARM7_COS(v4), UFACTORY_XARM7_SIN(v4), n0, k4);
+                ufactory_xarm7_ik_back(D5, c5, s5, k4, k);
+                sol[5] = v1;         /* v_i is joint order[i]'s */
+                sol[4] = v2;
+                sol[3] = v3;
+                sol[2] = v4;
+                sol[1] = v5;
+                sol[0] = UFACTORY_XARM7_ATAN2(k[1], k[0]);
                 if (sing1) {
                     f |= UFACTORY_XARM7_IK_WRIST_SINGULAR;
                 }
@@ -2995,69 +3044,60 @@ static int ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufactor
                 }
                 for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
                     j = order[i];
-                    if (!ufactory_xarm7_ik_angle(-v[i] - offsets[j], ufactory_xarm7_limited[j],
-                                          ufactory_xarm7_low[j], ufactory_xarm7_high[j], &q[7 * count + j])) {
+                    if (!ufactory_xarm7_ik_angle(-sol[j] - offsets[j], ufactory_xarm7_limited[j],
+                                          ufactory_xarm7_low[j], ufactory_xarm7_high[j], &sol[j])) {
                         f |= UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
                     }
                 }
-                q[7 * count + 6] = q_free;     /* as given */
+                sol[6] = q_free;     /* as given */
                 if (ufactory_xarm7_limited[6] && (q_free < ufactory_xarm7_low[6] || q_free > ufactory_xarm7_high[6])) {
                     f |= UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
                 }
-                flags[count] = f;
-                ++count;
+                ufactory_xarm7_ik_put(sink, sol, f);
             }
         }
     }
-    return count;
 }
 
-static int ufactory_xarm7_ik_solve(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q_ref, ufactory_xarm7_real q[56], int flags[8])
+static void ufactory_xarm7_ik_solve(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q_ref, ufactory_xarm7_ik_sink *sink)
 {
-    return ufactory_xarm7_ik_solve_free(T, q_ref[6], q_ref, q, flags);
+    ufactory_xarm7_ik_solve_free(T, q_ref[6], q_ref, sink);
 }
 
 int ufactory_xarm7_ik(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_free, ufactory_xarm7_real q[56], int flags[8])
 {
+    ufactory_xarm7_ik_sink sink;
     if (!ufactory_xarm7_finite(T, 16) || !ufactory_xarm7_finite(&q_free, 1)) {
         return ufactory_xarm7_nonfinite(q, 56);
     }
-    return ufactory_xarm7_ik_solve_free(T, q_free, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    ufactory_xarm7_ik_solve_free(T, q_free, 0, &sink);
+    return sink.count;
 }
 
 int ufactory_xarm7_ik_nearest(const ufactory_xarm7_real T[16], const ufactory_xarm7_real q_ref[7], ufactory_xarm7_real q[7])
 {
-    ufactory_xarm7_real sols[56], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    ufactory_xarm7_real best[7];
+    int flags = 0, j;
+    ufactory_xarm7_ik_sink sink;
     if (!ufactory_xarm7_finite(T, 16) || !ufactory_xarm7_finite(q_ref, 7)) {
         return ufactory_xarm7_nonfinite(q, 7);
     }
-    n = ufactory_xarm7_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            ufactory_xarm7_real dist = 0;
-            if (pass == 0 && (flags[s] & UFACTORY_XARM7_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 7; ++j) {
-                ufactory_xarm7_real *v = &sols[7 * s + j];
-                if (ufactory_xarm7_revolute[j] && !ufactory_xarm7_representative(*v, ufactory_xarm7_limited[j], ufactory_xarm7_low[j],
-                                                                         ufactory_xarm7_high[j], q_ref[j], v)) {
-                    (void)ufactory_xarm7_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    ufactory_xarm7_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 7; ++j) {
-        q[j] = sols[7 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

@@ -2428,6 +2428,49 @@ static int ur_ur5e_roots(ur_ur5e_real X, ur_ur5e_real Y, ur_ur5e_real Z, ur_ur5e
     }
     return 2;
 }
+/* Where a solve puts each solution: ur_ur5e_ik keeps every one (q: 8 x 6, flags:
+ * 8); ur_ur5e_ik_nearest (q_ref set) only the one nearest q_ref (q: 6, flags: 1), so
+ * that no buffer of 8 solutions is held on the stack. */
+typedef struct {
+    const ur_ur5e_real *q_ref;
+    ur_ur5e_real *q;
+    int *flags;
+    int count;                    /* solutions put */
+    ur_ur5e_real best;                  /* nearest: the squared distance of q from q_ref */
+} ur_ur5e_ik_sink;
+
+/* Puts the solution v with its flags f. For nearest, v's revolute angles are turned
+ * nearest q_ref (in place), within the limits where a turn is; a solution inside the
+ * limits is preferred to one outside, then the smaller distance, then the earlier. */
+static void ur_ur5e_ik_put(ur_ur5e_ik_sink *sink, ur_ur5e_real v[6], int f)
+{
+    int j;
+    if (sink->q_ref == 0) {
+        for (j = 0; j < 6; ++j) {
+            sink->q[6 * sink->count + j] = v[j];
+        }
+        sink->flags[sink->count] = f;
+    } else {
+        const int outside = f & UR_UR5E_IK_OUTSIDE_LIMITS, best_outside = sink->flags[0] & UR_UR5E_IK_OUTSIDE_LIMITS;
+        ur_ur5e_real dist = 0;
+        for (j = 0; j < 6; ++j) {
+            const ur_ur5e_real ref = sink->q_ref[j];
+            if (ur_ur5e_revolute[j] && !ur_ur5e_representative(v[j], ur_ur5e_limited[j], ur_ur5e_low[j],
+                                                                     ur_ur5e_high[j], ref, &v[j])) {
+                (void)ur_ur5e_representative(v[j], 0, 0, 0, ref, &v[j]);   /* no turn within */
+            }
+            dist += (v[j] - ref) * (v[j] - ref);
+        }
+        if (sink->count == 0 || outside < best_outside || (outside == best_outside && dist < sink->best)) {
+            for (j = 0; j < 6; ++j) {
+                sink->q[j] = v[j];
+            }
+            sink->flags[0] = f;
+            sink->best = dist;
+        }
+    }
+    ++sink->count;
+}
 
 /* Tolerances, each settable (-D) before this file is compiled: lengths are compared at
  * IK_EPS * IK_SCALE (IK_SCALE: every constant length summed, a bound of the reach), unit
@@ -2484,7 +2527,7 @@ static int ur_ur5e_wrist_phi(ur_ur5e_real vx, ur_ur5e_real vy, ur_ur5e_real phi0
 
 /* The solutions of ur_ur5e_ik. A free joint (theta1 with W on axis 1, theta6 at the wrist
  * singularity, theta2 at the 2R's centre) takes q_ref's value, or 0 where q_ref is 0. */
-static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref, ur_ur5e_real q[48], int flags[8])
+static void ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref, ur_ur5e_ik_sink *sink)
 {
     static const ur_ur5e_real offsets[6] = { UR_UR5E_R(0.0), UR_UR5E_R(0.0), UR_UR5E_R(0.0), UR_UR5E_R(0.0), UR_UR5E_R(0.0), UR_UR5E_R(0.0) };
     const ur_ur5e_real nx = T[0];
@@ -2518,10 +2561,10 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
     const ur_ur5e_real X1 = wx, Y1 = -wy, Z1 = UR_UR5E_R(0.1333);
     const ur_ur5e_real R1 = UR_UR5E_SQRT(X1 * X1 + Y1 * Y1);
     ur_ur5e_real roots1[2], cs1[4];
-    int n1, b1, sing1, count = 0;
+    int n1, b1, sing1;
     if (R1 <= tol) {              /* W on axis 1: theta1 free where Z = 0 */
         if (UR_UR5E_FABS(Z1) > tol) {
-            return 0;
+            return;
         }
         roots1[0] = q_ref ? q_ref[0] + offsets[0] : offsets[0];
         cs1[0] = UR_UR5E_COS(roots1[0]);
@@ -2531,7 +2574,7 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
     } else {
         const ur_ur5e_real margin = R1 - UR_UR5E_FABS(Z1);    /* from the shoulder singularity */
         if (margin < -tol) {
-            return 0;
+            return;
         }
         sing1 = UR_UR5E_FABS(margin) <= tol;
         n1 = ur_ur5e_roots(X1, Y1, Z1, UR_UR5E_ATAN2(X1, Y1), (R1 - Z1) * (R1 + Z1), UR_UR5E_IK_ROOT_EPS * UR_UR5E_IK_ROOT_EPS * R1 * R1, roots1, cs1);
@@ -2633,61 +2676,52 @@ static int ur_ur5e_ik_solve(const ur_ur5e_real T[16], const ur_ur5e_real *q_ref,
                 values[4] = theta5;
                 values[5] = theta6;
                 for (j = 0; j < 6; ++j) {  /* (-pi, pi], or the turn within the limits nearest 0 */
-                    ur_ur5e_real *v = &q[6 * count + j];
-                    if (!ur_ur5e_ik_angle(values[j] - offsets[j], ur_ur5e_limited[j],
+                    ur_ur5e_real *v = &values[j];
+                    if (!ur_ur5e_ik_angle(*v - offsets[j], ur_ur5e_limited[j],
                                           ur_ur5e_low[j], ur_ur5e_high[j], v)) {
                         f |= UR_UR5E_IK_OUTSIDE_LIMITS;
                     }
                 }
-                flags[count] = f;
-                ++count;
+                ur_ur5e_ik_put(sink, values, f);
             }
         }
     }
-    return count;
 }
 
 int ur_ur5e_ik(const ur_ur5e_real T[16], ur_ur5e_real q[48], int flags[8])
 {
+    ur_ur5e_ik_sink sink;
     if (!ur_ur5e_finite(T, 16)) {
         return ur_ur5e_nonfinite(q, 48);
     }
-    return ur_ur5e_ik_solve(T, 0, q, flags);
+    sink.q_ref = 0;
+    sink.q = q;
+    sink.flags = flags;
+    sink.count = 0;
+    sink.best = 0;
+    ur_ur5e_ik_solve(T, 0, &sink);
+    return sink.count;
 }
 
 int ur_ur5e_ik_nearest(const ur_ur5e_real T[16], const ur_ur5e_real q_ref[6], ur_ur5e_real q[6])
 {
-    ur_ur5e_real sols[48], best = 0;
-    int flags[8], n, pick = -1, pass, s, j;
+    ur_ur5e_real best[6];
+    int flags = 0, j;
+    ur_ur5e_ik_sink sink;
     if (!ur_ur5e_finite(T, 16) || !ur_ur5e_finite(q_ref, 6)) {
         return ur_ur5e_nonfinite(q, 6);
     }
-    n = ur_ur5e_ik_solve(T, q_ref, sols, flags);
-    for (pass = 0; pass < 2 && pick < 0; ++pass) {   /* inside the limits first */
-        for (s = 0; s < n; ++s) {
-            ur_ur5e_real dist = 0;
-            if (pass == 0 && (flags[s] & UR_UR5E_IK_OUTSIDE_LIMITS)) {
-                continue;
-            }
-            for (j = 0; j < 6; ++j) {
-                ur_ur5e_real *v = &sols[6 * s + j];
-                if (ur_ur5e_revolute[j] && !ur_ur5e_representative(*v, ur_ur5e_limited[j], ur_ur5e_low[j],
-                                                                         ur_ur5e_high[j], q_ref[j], v)) {
-                    (void)ur_ur5e_representative(*v, 0, 0, 0, q_ref[j], v);   /* no turn within */
-                }
-                dist += (*v - q_ref[j]) * (*v - q_ref[j]);
-            }
-            if (pick < 0 || dist < best) {
-                pick = s;
-                best = dist;
-            }
-        }
-    }
-    if (pick < 0) {
+    sink.q_ref = q_ref;
+    sink.q = best;                /* not q: q may be q_ref */
+    sink.flags = &flags;
+    sink.count = 0;
+    sink.best = 0;
+    ur_ur5e_ik_solve(T, q_ref, &sink);
+    if (sink.count == 0) {
         return -1;
     }
     for (j = 0; j < 6; ++j) {
-        q[j] = sols[6 * pick + j];
+        q[j] = best[j];
     }
-    return flags[pick];
+    return flags;
 }

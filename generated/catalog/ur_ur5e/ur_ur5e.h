@@ -18,6 +18,13 @@
  * to compute in single precision with sinf/cosf and float literals.
  */
 
+/* Stack: each function's worst case in bytes, its calls included, measured with
+ * arm-none-eabi-gcc 12.2.1 -Os -fstack-usage for a Cortex-M4F in float
+ * (-mfpu=fpv4-sp-d16) and a Cortex-M7 in double (-mfpu=fpv5-d16), in the build
+ * without FAST_SINCOS and FAST_ATAN2 (ur_ur5e_fast_sincos and _fast_atan2: in
+ * theirs). "+ libm": libm's own frames come on top. Other compilers and flags
+ * give other figures. */
+
 #if defined(KINEGEN_USE_FLOAT) || defined(UR_UR5E_USE_FLOAT)
 typedef float ur_ur5e_real;
 #else
@@ -101,6 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 104 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void ur_ur5e_fk(const ur_ur5e_real q[6], ur_ur5e_real T[16]);
 
 /*
@@ -110,6 +118,7 @@ void ur_ur5e_fk(const ur_ur5e_real q[6], ur_ur5e_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
+/* Stack: 120 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
 void ur_ur5e_fk_0n(const ur_ur5e_real q[6], ur_ur5e_real T[16]);
 
 /*
@@ -119,6 +128,7 @@ void ur_ur5e_fk_0n(const ur_ur5e_real q[6], ur_ur5e_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 88 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void ur_ur5e_link_transforms(const ur_ur5e_real q[6], ur_ur5e_real T[96]);
 
 /*
@@ -128,6 +138,7 @@ void ur_ur5e_link_transforms(const ur_ur5e_real q[6], ur_ur5e_real T[96]);
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
+/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void ur_ur5e_link_inverses(const ur_ur5e_real q[6], ur_ur5e_real T[96]);
 
 /*
@@ -138,6 +149,7 @@ void ur_ur5e_link_inverses(const ur_ur5e_real q[6], ur_ur5e_real T[96]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 96 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
 void ur_ur5e_jacobian(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
 
 /*
@@ -147,6 +159,7 @@ void ur_ur5e_jacobian(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 152 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void ur_ur5e_jacobian_n(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
 
 /*
@@ -157,6 +170,7 @@ void ur_ur5e_jacobian_n(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 72 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void ur_ur5e_jacobian_renaud(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
 
 /*
@@ -166,6 +180,7 @@ void ur_ur5e_jacobian_renaud(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
+/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void ur_ur5e_jacobian_frame3(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
 
 /*
@@ -179,6 +194,7 @@ void ur_ur5e_jacobian_frame3(const ur_ur5e_real q[6], ur_ur5e_real J[36]);
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
+/* Stack: 160 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void ur_ur5e_kinematics(const ur_ur5e_real q[6], ur_ur5e_real T[16], ur_ur5e_real J[36], ur_ur5e_real *det);
 
 /*
@@ -187,6 +203,7 @@ void ur_ur5e_kinematics(const ur_ur5e_real q[6], ur_ur5e_real T[16], ur_ur5e_rea
  * det J = a2*a3 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
+/* Stack: 56 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 ur_ur5e_real ur_ur5e_jacobian_det(const ur_ur5e_real q[6]);
 
 /*
@@ -198,6 +215,7 @@ ur_ur5e_real ur_ur5e_jacobian_det(const ur_ur5e_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
+/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void ur_ur5e_singularity_factors(const ur_ur5e_real q[6], ur_ur5e_real f[3]);
 
 /*
@@ -210,6 +228,7 @@ void ur_ur5e_singularity_factors(const ur_ur5e_real q[6], ur_ur5e_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * UR_UR5E_NONFINITE (Ja NaN) for a non-finite q.
  */
+/* Stack: 184 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 int ur_ur5e_jacobian_analytical(const ur_ur5e_real q[6], ur_ur5e_real Ja[36]);
 
 /*
@@ -222,9 +241,11 @@ int ur_ur5e_jacobian_analytical(const ur_ur5e_real q[6], ur_ur5e_real Ja[36]);
  */
 
 /* Unit quaternion of R, eta >= 0; robust for every rotation (Shepperd's method). */
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 int ur_ur5e_rot_to_quat(const ur_ur5e_real R[9], ur_ur5e_real quat[4]);
 
 /* Rotation of a quaternion (eq. 19.16); any non-zero quat, normalised first. */
+/* Stack: 8 B Cortex-M4F float, 56 B Cortex-M7 double. */
 int ur_ur5e_quat_to_rot(const ur_ur5e_real quat[4], ur_ur5e_real R[9]);
 
 /*
@@ -235,9 +256,11 @@ int ur_ur5e_quat_to_rot(const ur_ur5e_real quat[4], ur_ur5e_real R[9]);
  * outputs hold alpha = 0, gamma = atan2(r21, r22); they reproduce R to pi |cos beta|.
  * Elsewhere the angles reproduce R to rounding, also close to the singularity.
  */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int ur_ur5e_rot_to_euler(const ur_ur5e_real R[9], ur_ur5e_real phi[3], ur_ur5e_real phi_alt[3]);
 
 /* Rotation of XYZ Euler angles (eq. 19.18). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int ur_ur5e_euler_to_rot(const ur_ur5e_real phi[3], ur_ur5e_real R[9]);
 
 /*
@@ -249,9 +272,11 @@ int ur_ur5e_euler_to_rot(const ur_ur5e_real phi[3], ur_ur5e_real R[9]);
  * outputs hold roll = 0, yaw = atan2(-r12, r22). The XYZ Euler angles of R^T,
  * negated (ur_ur5e_rot_to_euler): as accurate, also near the singularity.
  */
+/* Stack: 136 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 int ur_ur5e_rot_to_rpy(const ur_ur5e_real R[9], ur_ur5e_real rpy[3], ur_ur5e_real rpy_alt[3]);
 
 /* Rotation of roll, pitch, yaw (URDF's rpy): R = Rz(yaw) Ry(pitch) Rx(roll). */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 int ur_ur5e_rpy_to_rot(const ur_ur5e_real rpy[3], ur_ur5e_real R[9]);
 
 /*
@@ -260,15 +285,18 @@ int ur_ur5e_rpy_to_rot(const ur_ur5e_real rpy[3], ur_ur5e_real R[9]);
  * (0, 0, 1)). At theta = pi, axis and -axis are the same rotation; the one returned
  * has the sign of the quaternion's largest component.
  */
+/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 int ur_ur5e_rot_to_axis_angle(const ur_ur5e_real R[9], ur_ur5e_real axis[3], ur_ur5e_real *theta);
 
 /* Rotation by theta about axis (eq. 19.9); axis need not be unit (zero: identity). */
+/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 int ur_ur5e_axis_angle_to_rot(const ur_ur5e_real axis[3], ur_ur5e_real theta, ur_ur5e_real R[9]);
 
 /*
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from ur_ur5e_fk.
  */
+/* Stack: 224 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
 void ur_ur5e_fk_quat(const ur_ur5e_real q[6], ur_ur5e_real p[3], ur_ur5e_real quat[4]);
 
 /*
@@ -277,6 +305,7 @@ void ur_ur5e_fk_quat(const ur_ur5e_real q[6], ur_ur5e_real p[3], ur_ur5e_real qu
  * representation singularity (see ur_ur5e_rot_to_euler), UR_UR5E_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
+/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
 int ur_ur5e_fk_euler(const ur_ur5e_real q[6], ur_ur5e_real p[3], ur_ur5e_real phi[3]);
 
 /*
@@ -291,6 +320,7 @@ int ur_ur5e_fk_euler(const ur_ur5e_real q[6], ur_ur5e_real p[3], ur_ur5e_real ph
  * Returns 0, or -1 where the system is not positive definite (damping = 0 at a
  * singularity); UR_UR5E_NONFINITE (qdot NaN) where q, v or damping is not finite.
  */
+/* Stack: 392 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
 int ur_ur5e_dls(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real damping, ur_ur5e_real qdot[6]);
 
 /*
@@ -312,6 +342,7 @@ int ur_ur5e_dls(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real d
  * chosen rows of Jw dependent); UR_UR5E_NONFINITE (qdot NaN) where q, v's chosen
  * rows, W or damping is not finite.
  */
+/* Stack: 584 B Cortex-M4F float + libm, 1080 B Cortex-M7 double + libm. */
 int ur_ur5e_dls_task(const ur_ur5e_real q[6], const ur_ur5e_real v[6], unsigned rows, const ur_ur5e_real *W, ur_ur5e_real damping, ur_ur5e_real qdot[6]);
 
 /*
@@ -323,6 +354,7 @@ int ur_ur5e_dls_task(const ur_ur5e_real q[6], const ur_ur5e_real v[6], unsigned 
  * J1 qdot = v1 exactly where J1 has full rank. Returns 0, or -1 (qdot zero) as
  * ur_ur5e_dls_task.
  */
+/* Stack: 456 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int ur_ur5e_dls_priority(const ur_ur5e_real q[6], const ur_ur5e_real v[6], unsigned rows1, unsigned rows2, ur_ur5e_real damping, ur_ur5e_real qdot[6]);
 
 /*
@@ -332,6 +364,7 @@ int ur_ur5e_dls_priority(const ur_ur5e_real q[6], const ur_ur5e_real v[6], unsig
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
+/* Stack: 440 B Cortex-M4F float + libm, 856 B Cortex-M7 double + libm. */
 ur_ur5e_real ur_ur5e_sigma_min(const ur_ur5e_real q[6]);
 
 /*
@@ -348,12 +381,14 @@ typedef struct {
     ur_ur5e_real sigma_next_sq;       /* second smallest sigma^2 estimate (eq. 19.98) */
 } ur_ur5e_sigma_state;
 
+/* Stack: 0 B Cortex-M4F float, 12 B Cortex-M7 double. */
 void ur_ur5e_sigma_state_init(ur_ur5e_sigma_state *state);
 
 /* The estimate of sigma_min after one more step at q; damping > 0 where J may be
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
+/* Stack: 456 B Cortex-M4F float + libm, 880 B Cortex-M7 double + libm. */
 ur_ur5e_real ur_ur5e_sigma_min_estimate(const ur_ur5e_real q[6], ur_ur5e_real damping, ur_ur5e_sigma_state *state);
 
 /*
@@ -363,6 +398,7 @@ ur_ur5e_real ur_ur5e_sigma_min_estimate(const ur_ur5e_real q[6], ur_ur5e_real da
  * Returns 0, or -1 as ur_ur5e_dls; UR_UR5E_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
+/* Stack: 480 B Cortex-M4F float + libm, 912 B Cortex-M7 double + libm. */
 int ur_ur5e_dls_variable(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real eps, ur_ur5e_real damping_max, ur_ur5e_real qdot[6], ur_ur5e_real *damping);
 
 /*
@@ -375,16 +411,19 @@ int ur_ur5e_dls_variable(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur
 /* phi_d - phi_e, the XYZ Euler angles of Rd and Re (eq. 19.19), each difference
  * wrapped into (-pi, pi] (eq. 19.131). Returns 1 where Rd or Re is at the
  * representation singularity (see ur_ur5e_rot_to_euler), else 0. */
+/* Stack: 104 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 int ur_ur5e_orientation_error_euler(const ur_ur5e_real Rd[9], const ur_ur5e_real Re[9], ur_ur5e_real e[3]);
 
 /* phi_de, the XYZ Euler angles of eRd = Re^T Rd (frame e, eq. 19.133 and 19.137).
  * Returns 1 at its representation singularity (|beta_de| = pi/2), else 0. */
+/* Stack: 120 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 int ur_ur5e_orientation_error_euler_alt(const ur_ur5e_real Rd[9], const ur_ur5e_real Re[9], ur_ur5e_real e[3]);
 
 /* e = (S(n_e) n_d + S(s_e) s_d + S(a_e) a_d) / 2 = sin(theta_de) r_de (base frame,
  * eq. 19.139-19.140), r_de and theta_de the axis and angle of Rd Re^T; and, where
  * L is not NULL, L = -(S(n_d) S(n_e) + S(s_d) S(s_e) + S(a_d) S(a_e)) / 2 (eq. 19.142),
  * 3x3 row-major, with d/dt e = L^T omega_d - L omega_e (eq. 19.141). */
+/* Stack: 72 B Cortex-M4F float, 120 B Cortex-M7 double. */
 void ur_ur5e_orientation_error_axis_angle(const ur_ur5e_real Rd[9], const ur_ur5e_real Re[9], ur_ur5e_real e[3], ur_ur5e_real L[9]);
 
 /* eps_de = eta_e eps_d - eta_d eps_e - S(eps_d) eps_e (eq. 19.145-19.146) from the
@@ -393,6 +432,7 @@ void ur_ur5e_orientation_error_axis_angle(const ur_ur5e_real Rd[9], const ur_ur5
  * would be in frame e: see docs/errata.md), with the sign making eta_de >= 0, the
  * shorter way round: ur_ur5e_rot_to_quat keeps eta >= 0, so without it the error
  * would flip sign where Re's angle crosses pi and CLIK would turn the long way. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void ur_ur5e_orientation_error_quat(const ur_ur5e_real Rd[9], const ur_ur5e_real Re[9], ur_ur5e_real e[3]);
 
 /* The orientation error of ur_ur5e_clik_step, and how it sets the resolved angular
@@ -425,6 +465,7 @@ void ur_ur5e_orientation_error_quat(const ur_ur5e_real Rd[9], const ur_ur5e_real
  * at |theta_de| = pi/2): q_next is then q; UR_UR5E_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
+/* Stack: 712 B Cortex-M4F float + libm, 1360 B Cortex-M7 double + libm. */
 int ur_ur5e_clik_step(const ur_ur5e_real q[6], const ur_ur5e_real Td[16], const ur_ur5e_real vd[6], ur_ur5e_real Kp, ur_ur5e_real Ko, ur_ur5e_real dt, int inverse, ur_ur5e_real damping, int orient_error, unsigned rows, ur_ur5e_real q_next[6]);
 
 /*
@@ -458,6 +499,7 @@ typedef struct {
 } ur_ur5e_ik_options;
 
 /* *options set to the defaults above. */
+/* Stack: 0 B Cortex-M4F float, 0 B Cortex-M7 double. */
 void ur_ur5e_ik_options_default(ur_ur5e_ik_options *options);
 
 /*
@@ -470,6 +512,7 @@ void ur_ur5e_ik_options_default(ur_ur5e_ik_options *options);
  * converged (q then holds the best one found); UR_UR5E_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
+/* Stack: 1032 B Cortex-M4F float + libm, 1792 B Cortex-M7 double + libm. */
 int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const ur_ur5e_ik_options *options, ur_ur5e_real q[6]);
 
 /*
@@ -481,6 +524,7 @@ int ur_ur5e_ik_numeric(const ur_ur5e_real T[16], const ur_ur5e_real *q0, const u
  * ur_ur5e_dls (qdot zero); UR_UR5E_NONFINITE (qdot NaN) where q, v, damping or
  * qdot0 is not finite.
  */
+/* Stack: 424 B Cortex-M4F float + libm, 768 B Cortex-M7 double + libm. */
 int ur_ur5e_dls_nullspace(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_ur5e_real damping, const ur_ur5e_real qdot0[6], ur_ur5e_real qdot[6]);
 
 /*
@@ -492,6 +536,7 @@ int ur_ur5e_dls_nullspace(const ur_ur5e_real q[6], const ur_ur5e_real v[6], ur_u
  * gradient of a root of 0 is not defined); UR_UR5E_NONFINITE (g NaN) where q is
  * not finite.
  */
+/* Stack: 808 B Cortex-M4F float + libm, 1584 B Cortex-M7 double + libm. */
 int ur_ur5e_manipulability_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6]);
 
 /*
@@ -500,6 +545,7 @@ int ur_ur5e_manipulability_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6]);
  * misprinted, see docs/errata.md): g_i = -(q_i - qbar_i) / (n (q_iM - q_im)^2), 0 for
  * the joints without limits.
  */
+/* Stack: 16 B Cortex-M4F float, 16 B Cortex-M7 double. */
 void ur_ur5e_joint_limit_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6]);
 
 /*
@@ -512,6 +558,7 @@ void ur_ur5e_joint_limit_gradient(const ur_ur5e_real q[6], ur_ur5e_real g[6]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
+/* Stack: 344 B Cortex-M4F float + libm, 664 B Cortex-M7 double + libm. */
 void ur_ur5e_jacobian_dot_qdot(const ur_ur5e_real q[6], const ur_ur5e_real qdot[6], ur_ur5e_real a[6]);
 
 /*
@@ -539,6 +586,7 @@ void ur_ur5e_jacobian_dot_qdot(const ur_ur5e_real q[6], const ur_ur5e_real qdot[
  * Returns the number of solutions, 0 when the pose is out of reach;
  * UR_UR5E_NONFINITE (every q NaN) where T has a NaN or infinite entry. No heap.
  */
+/* Stack: 440 B Cortex-M4F float + libm, 680 B Cortex-M7 double + libm. */
 int ur_ur5e_ik(const ur_ur5e_real T[16], ur_ur5e_real q[48], int flags[8]);
 
 /*
@@ -546,16 +594,20 @@ int ur_ur5e_ik(const ur_ur5e_real T[16], ur_ur5e_real q[48], int flags[8]);
  * Each revolute angle is taken as its turn q + 2 pi k nearest q_ref within the joint's
  * limits (nearest q_ref at all for a joint without limits, so a continuous joint is not
  * wrapped back), and the distance is the sum of squared joint differences.
- * q: out. Returns its flags, or -1 if out of reach; UR_UR5E_NONFINITE (q NaN) where
- * T or q_ref is not finite.
+ * q: out (it may be q_ref). Returns its flags, or -1 if out of reach; UR_UR5E_NONFINITE
+ * (q NaN) where T or q_ref is not finite. Each solution is weighed as the solver finds
+ * it: no buffer of 8 is held on the stack.
  * A free joint (see ur_ur5e_ik) takes q_ref's value.
  */
+/* Stack: 472 B Cortex-M4F float + libm, 744 B Cortex-M7 double + libm. */
 int ur_ur5e_ik_nearest(const ur_ur5e_real T[16], const ur_ur5e_real q_ref[6], ur_ur5e_real q[6]);
 
 #if defined(UR_UR5E_FAST_SINCOS)
+/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
 void ur_ur5e_fast_sincos(ur_ur5e_real x, ur_ur5e_real *s, ur_ur5e_real *c);
 #endif
 #if defined(UR_UR5E_FAST_ATAN2)
+/* Stack: 0 B Cortex-M4F float, 16 B Cortex-M7 double. */
 ur_ur5e_real ur_ur5e_fast_atan2(ur_ur5e_real y, ur_ur5e_real x);
 #endif
 
