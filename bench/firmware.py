@@ -8,8 +8,7 @@ ships without stack data), which the table marks with +libm where a chain calls 
 
     .venv/bin/python bench/firmware.py [--target m4f-float|m7-double] [--fast] [robot ...]
 
-Instruction counts on QEMU and CasADi's C (the rest of issue 19's benchmark) are not
-measured here yet.
+Instructions per call on QEMU, against CasADi's C: bench/instructions.py.
 """
 
 from __future__ import annotations

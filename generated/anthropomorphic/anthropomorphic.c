@@ -100,13 +100,6 @@ static int anthropomorphic_nonfinite(anthropomorphic_real *x, int n)
     return ANTHROPOMORPHIC_NONFINITE;
 }
 
-/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
-static inline void anthropomorphic_sincos_libm(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c)
-{
-    *s = ANTHROPOMORPHIC_SIN(x);
-    *c = ANTHROPOMORPHIC_COS(x);
-}
-
 #if defined(ANTHROPOMORPHIC_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(ANTHROPOMORPHIC_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -114,18 +107,26 @@ static inline void anthropomorphic_sincos_libm(anthropomorphic_real x, anthropom
 #define ANTHROPOMORPHIC_PIO2_2 4.837512969970703125e-4f
 #define ANTHROPOMORPHIC_PIO2_3 7.54978995489188216e-8f
 #define ANTHROPOMORPHIC_SINCOS_REDUCED 1.2e4f
+/* Cephes' sinf and cosf polynomials on |r| <= pi/4: float needs no more terms */
+#define ANTHROPOMORPHIC_SIN_POLY(z) (-1.6666654611e-1f + (z) * (8.3321608736e-3f + (z) * -1.9515295891e-4f))
+#define ANTHROPOMORPHIC_COS_POLY(z) (4.166664568298827e-2f + (z) * (-1.388731625493765e-3f + (z) * 2.443315711809948e-5f))
 #else
 /* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
 #define ANTHROPOMORPHIC_PIO2_1 1.57079632673412561417e+00
 #define ANTHROPOMORPHIC_PIO2_2 6.07710050630396597660e-11
 #define ANTHROPOMORPHIC_PIO2_3 2.02226624871116645580e-21
 #define ANTHROPOMORPHIC_SINCOS_REDUCED 1.6e6
+/* Cephes' sin and cos polynomials on |r| <= pi/4 */
+#define ANTHROPOMORPHIC_SIN_POLY(z) (-1.6666666666666631e-01 + (z) * (8.3333333333322119e-03 + (z) * (-1.9841269829589539e-04 + \
+    (z) * (2.7557313621385722e-06 + (z) * (-2.5050747762857807e-08 + (z) * 1.5896230157654657e-10)))))
+#define ANTHROPOMORPHIC_COS_POLY(z) (4.1666666666666593e-02 + (z) * (-1.3888888888873056e-03 + (z) * (2.4801587288851704e-05 + \
+    (z) * (-2.7557314179296739e-07 + (z) * (2.0875700841974732e-09 + (z) * -1.1358536521387682e-11)))))
 #endif
 /* |x| past SINCOS_REDUCED (where the reduction stops being exact), inf and NaN: libm's
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (anthropomorphic_real)NAN)). */
 #ifndef ANTHROPOMORPHIC_SINCOS_LARGE
-#define ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c) anthropomorphic_sincos_libm((x), (s), (c))
+#define ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c) do { *(s) = ANTHROPOMORPHIC_SIN(x); *(c) = ANTHROPOMORPHIC_COS(x); } while (0)
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -149,8 +150,8 @@ static inline void anthropomorphic_sincos_poly(anthropomorphic_real x, anthropom
     kr = (anthropomorphic_real)k;
     r = ((x - kr * ANTHROPOMORPHIC_PIO2_1) - kr * ANTHROPOMORPHIC_PIO2_2) - kr * ANTHROPOMORPHIC_PIO2_3;
     z = r * r;
-    sr = r + r * z * (ANTHROPOMORPHIC_R(-1.6666666666666631e-01) + z * (ANTHROPOMORPHIC_R(8.3333333333322119e-03) + z * (ANTHROPOMORPHIC_R(-1.9841269829589539e-04) + z * (ANTHROPOMORPHIC_R(2.7557313621385722e-06) + z * (ANTHROPOMORPHIC_R(-2.5050747762857807e-08) + z * ANTHROPOMORPHIC_R(1.5896230157654657e-10))))));
-    cr = ANTHROPOMORPHIC_R(1.0) - ANTHROPOMORPHIC_R(0.5) * z + z * z * (ANTHROPOMORPHIC_R(4.1666666666666593e-02) + z * (ANTHROPOMORPHIC_R(-1.3888888888873056e-03) + z * (ANTHROPOMORPHIC_R(2.4801587288851704e-05) + z * (ANTHROPOMORPHIC_R(-2.7557314179296739e-07) + z * (ANTHROPOMORPHIC_R(2.0875700841974732e-09) + z * ANTHROPOMORPHIC_R(-1.1358536521387682e-11))))));
+    sr = r + r * z * ANTHROPOMORPHIC_SIN_POLY(z);
+    cr = ANTHROPOMORPHIC_R(1.0) - ANTHROPOMORPHIC_R(0.5) * z + z * z * ANTHROPOMORPHIC_COS_POLY(z);
     quadrant = (unsigned)((unsigned long)k & 3u);
     sn = (quadrant & 1u) ? cr : sr;
     cs = (quadrant & 1u) ? sr : cr;
@@ -172,7 +173,10 @@ static inline anthropomorphic_real anthropomorphic_joint_sin(anthropomorphic_rea
 }
 #define ANTHROPOMORPHIC_JOINT_SIN(x) anthropomorphic_joint_sin(x)
 #else
-#define ANTHROPOMORPHIC_SINCOS(x, s, c) anthropomorphic_sincos_libm((x), (s), (c))
+/* libm's sine and cosine of x, a statement (compilers turn the pair into one sincos
+ * call); a macro, not a function, which gcc -Os would call: 12 instructions a joint
+ * on a Cortex-M4. x is a joint's angle expression, without side effects. */
+#define ANTHROPOMORPHIC_SINCOS(x, s, c) do { *(s) = ANTHROPOMORPHIC_SIN(x); *(c) = ANTHROPOMORPHIC_COS(x); } while (0)
 #define ANTHROPOMORPHIC_JOINT_SIN(x) ANTHROPOMORPHIC_SIN(x)
 #endif
 

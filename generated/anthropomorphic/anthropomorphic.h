@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void anthropomorphic_fk(const anthropomorphic_real q[6], anthropomorphic_real T[
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void anthropomorphic_fk_0n(const anthropomorphic_real q[6], anthropomorphic_real
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void anthropomorphic_link_transforms(const anthropomorphic_real q[6], anthropomorphic_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void anthropomorphic_link_transforms(const anthropomorphic_real q[6], anthropomo
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void anthropomorphic_link_inverses(const anthropomorphic_real q[6], anthropomorphic_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void anthropomorphic_link_inverses(const anthropomorphic_real q[6], anthropomorp
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
 void anthropomorphic_jacobian(const anthropomorphic_real q[6], anthropomorphic_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void anthropomorphic_jacobian(const anthropomorphic_real q[6], anthropomorphic_r
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void anthropomorphic_jacobian_n(const anthropomorphic_real q[6], anthropomorphic
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void anthropomorphic_jacobian_renaud(const anthropomorphic_real q[6], anthropomorphic_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void anthropomorphic_jacobian_renaud(const anthropomorphic_real q[6], anthropomo
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void anthropomorphic_jacobian_frame3(const anthropomorphic_real q[6], anthropomorphic_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void anthropomorphic_jacobian_frame3(const anthropomorphic_real q[6], anthropomo
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 136 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic_real T[16], anthropomorphic_real J[36], anthropomorphic_real *det);
 
 /*
@@ -204,7 +204,7 @@ void anthropomorphic_kinematics(const anthropomorphic_real q[6], anthropomorphic
  * det J = d4*l3 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 anthropomorphic_real anthropomorphic_jacobian_det(const anthropomorphic_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ anthropomorphic_real anthropomorphic_jacobian_det(const anthropomorphic_real q[6
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthropomorphic_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void anthropomorphic_singularity_factors(const anthropomorphic_real q[6], anthro
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * ANTHROPOMORPHIC_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 176 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
 int anthropomorphic_jacobian_analytical(const anthropomorphic_real q[6], anthropomorphic_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int anthropomorphic_axis_angle_to_rot(const anthropomorphic_real axis[3], anthro
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from anthropomorphic_fk.
  */
-/* Stack: 216 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void anthropomorphic_fk_quat(const anthropomorphic_real q[6], anthropomorphic_real p[3], anthropomorphic_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void anthropomorphic_fk_quat(const anthropomorphic_real q[6], anthropomorphic_re
  * representation singularity (see anthropomorphic_rot_to_euler), ANTHROPOMORPHIC_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 int anthropomorphic_fk_euler(const anthropomorphic_real q[6], anthropomorphic_real p[3], anthropomorphic_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int anthropomorphic_dls_priority(const anthropomorphic_real q[6], const anthropo
  * (anthropomorphic_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 296 B Cortex-M4F float + libm, 576 B Cortex-M7 double + libm. */
+/* Stack: 264 B Cortex-M4F float + libm, 488 B Cortex-M7 double + libm. */
 anthropomorphic_real anthropomorphic_wrist_weight(const anthropomorphic_real q[6], anthropomorphic_real sigma, anthropomorphic_real eps, anthropomorphic_real w_min, anthropomorphic_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ anthropomorphic_real anthropomorphic_wrist_weight(const anthropomorphic_real q[6
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 432 B Cortex-M4F float + libm, 840 B Cortex-M7 double + libm. */
+/* Stack: 400 B Cortex-M4F float + libm, 752 B Cortex-M7 double + libm. */
 anthropomorphic_real anthropomorphic_sigma_min(const anthropomorphic_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void anthropomorphic_sigma_state_init(anthropomorphic_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 448 B Cortex-M4F float + libm, 864 B Cortex-M7 double + libm. */
+/* Stack: 416 B Cortex-M4F float + libm, 776 B Cortex-M7 double + libm. */
 anthropomorphic_real anthropomorphic_sigma_min_estimate(const anthropomorphic_real q[6], anthropomorphic_real damping, anthropomorphic_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ anthropomorphic_real anthropomorphic_sigma_min_estimate(const anthropomorphic_re
  * Returns 0, or -1 as anthropomorphic_dls; ANTHROPOMORPHIC_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 472 B Cortex-M4F float + libm, 896 B Cortex-M7 double + libm. */
+/* Stack: 440 B Cortex-M4F float + libm, 808 B Cortex-M7 double + libm. */
 int anthropomorphic_dls_variable(const anthropomorphic_real q[6], const anthropomorphic_real v[6], anthropomorphic_real eps, anthropomorphic_real damping_max, anthropomorphic_real qdot[6], anthropomorphic_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int anthropomorphic_dls_nullspace(const anthropomorphic_real q[6], const anthrop
  * gradient of a root of 0 is not defined); ANTHROPOMORPHIC_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 800 B Cortex-M4F float + libm, 1568 B Cortex-M7 double + libm. */
+/* Stack: 768 B Cortex-M4F float + libm, 1480 B Cortex-M7 double + libm. */
 int anthropomorphic_manipulability_gradient(const anthropomorphic_real q[6], anthropomorphic_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void anthropomorphic_joint_limit_gradient(const anthropomorphic_real q[6], anthr
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 336 B Cortex-M4F float + libm, 648 B Cortex-M7 double + libm. */
+/* Stack: 304 B Cortex-M4F float + libm, 560 B Cortex-M7 double + libm. */
 void anthropomorphic_jacobian_dot_qdot(const anthropomorphic_real q[6], const anthropomorphic_real qdot[6], anthropomorphic_real a[6]);
 
 /*

@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 112 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void kr6_fk(const kr6_real q[6], kr6_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void kr6_fk(const kr6_real q[6], kr6_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void kr6_fk_0n(const kr6_real q[6], kr6_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void kr6_fk_0n(const kr6_real q[6], kr6_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void kr6_link_transforms(const kr6_real q[6], kr6_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void kr6_link_transforms(const kr6_real q[6], kr6_real T[96]);
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void kr6_link_inverses(const kr6_real q[6], kr6_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void kr6_link_inverses(const kr6_real q[6], kr6_real T[96]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void kr6_jacobian(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void kr6_jacobian(const kr6_real q[6], kr6_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
 void kr6_jacobian_n(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void kr6_jacobian_n(const kr6_real q[6], kr6_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void kr6_jacobian_renaud(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void kr6_jacobian_renaud(const kr6_real q[6], kr6_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void kr6_jacobian_frame3(const kr6_real q[6], kr6_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void kr6_jacobian_frame3(const kr6_real q[6], kr6_real J[36]);
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 200 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
+/* Stack: 136 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
 void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_real *det);
 
 /*
@@ -204,7 +204,7 @@ void kr6_kinematics(const kr6_real q[6], kr6_real T[16], kr6_real J[36], kr6_rea
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 kr6_real kr6_jacobian_det(const kr6_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ kr6_real kr6_jacobian_det(const kr6_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void kr6_singularity_factors(const kr6_real q[6], kr6_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * KR6_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 216 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
+/* Stack: 152 B Cortex-M4F float + libm, 320 B Cortex-M7 double + libm. */
 int kr6_jacobian_analytical(const kr6_real q[6], kr6_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int kr6_axis_angle_to_rot(const kr6_real axis[3], kr6_real theta, kr6_real R[9])
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from kr6_fk.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void kr6_fk_quat(const kr6_real q[6], kr6_real p[3], kr6_real quat[4]);
  * representation singularity (see kr6_rot_to_euler), KR6_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 240 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 int kr6_fk_euler(const kr6_real q[6], kr6_real p[3], kr6_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int kr6_dls_priority(const kr6_real q[6], const kr6_real v[6], unsigned rows1, u
  * (kr6_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 344 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
+/* Stack: 280 B Cortex-M4F float + libm, 552 B Cortex-M7 double + libm. */
 kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6_real w_min, kr6_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ kr6_real kr6_wrist_weight(const kr6_real q[6], kr6_real sigma, kr6_real eps, kr6
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 480 B Cortex-M4F float + libm, 920 B Cortex-M7 double + libm. */
+/* Stack: 416 B Cortex-M4F float + libm, 816 B Cortex-M7 double + libm. */
 kr6_real kr6_sigma_min(const kr6_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void kr6_sigma_state_init(kr6_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 496 B Cortex-M4F float + libm, 944 B Cortex-M7 double + libm. */
+/* Stack: 432 B Cortex-M4F float + libm, 840 B Cortex-M7 double + libm. */
 kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ kr6_real kr6_sigma_min_estimate(const kr6_real q[6], kr6_real damping, kr6_sigma
  * Returns 0, or -1 as kr6_dls; KR6_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 520 B Cortex-M4F float + libm, 976 B Cortex-M7 double + libm. */
+/* Stack: 456 B Cortex-M4F float + libm, 872 B Cortex-M7 double + libm. */
 int kr6_dls_variable(const kr6_real q[6], const kr6_real v[6], kr6_real eps, kr6_real damping_max, kr6_real qdot[6], kr6_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int kr6_dls_nullspace(const kr6_real q[6], const kr6_real v[6], kr6_real damping
  * gradient of a root of 0 is not defined); KR6_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 848 B Cortex-M4F float + libm, 1648 B Cortex-M7 double + libm. */
+/* Stack: 784 B Cortex-M4F float + libm, 1544 B Cortex-M7 double + libm. */
 int kr6_manipulability_gradient(const kr6_real q[6], kr6_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void kr6_joint_limit_gradient(const kr6_real q[6], kr6_real g[6]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 384 B Cortex-M4F float + libm, 728 B Cortex-M7 double + libm. */
+/* Stack: 320 B Cortex-M4F float + libm, 624 B Cortex-M7 double + libm. */
 void kr6_jacobian_dot_qdot(const kr6_real q[6], const kr6_real qdot[6], kr6_real a[6]);
 
 /*

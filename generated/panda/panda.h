@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void panda_fk(const panda_real q[7], panda_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void panda_fk(const panda_real q[7], panda_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void panda_fk_0n(const panda_real q[7], panda_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void panda_fk_0n(const panda_real q[7], panda_real T[16]);
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void panda_link_transforms(const panda_real q[7], panda_real T[112]);
 
 /*
@@ -138,7 +138,7 @@ void panda_link_transforms(const panda_real q[7], panda_real T[112]);
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void panda_link_inverses(const panda_real q[7], panda_real T[112]);
 
 /*
@@ -149,7 +149,7 @@ void panda_link_inverses(const panda_real q[7], panda_real T[112]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 176 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
 void panda_jacobian(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -159,7 +159,7 @@ void panda_jacobian(const panda_real q[7], panda_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 224 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 160 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void panda_jacobian_n(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -170,7 +170,7 @@ void panda_jacobian_n(const panda_real q[7], panda_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void panda_jacobian_renaud(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -180,7 +180,7 @@ void panda_jacobian_renaud(const panda_real q[7], panda_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void panda_jacobian_frame3(const panda_real q[7], panda_real J[42]);
 
 /*
@@ -192,7 +192,7 @@ void panda_jacobian_frame3(const panda_real q[7], panda_real J[42]);
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 192 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 112 B Cortex-M4F float + libm, 304 B Cortex-M7 double + libm. */
 void panda_kinematics(const panda_real q[7], panda_real T[16], panda_real J[42]);
 
 /*
@@ -200,7 +200,7 @@ void panda_kinematics(const panda_real q[7], panda_real T[16], panda_real J[42])
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
-/* Stack: 376 B Cortex-M4F float + libm, 752 B Cortex-M7 double + libm. */
+/* Stack: 304 B Cortex-M4F float + libm, 632 B Cortex-M7 double + libm. */
 panda_real panda_manipulability(const panda_real q[7]);
 
 /*
@@ -213,7 +213,7 @@ panda_real panda_manipulability(const panda_real q[7]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * PANDA_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 384 B Cortex-M7 double + libm. */
 int panda_jacobian_analytical(const panda_real q[7], panda_real Ja[42]);
 
 /*
@@ -281,7 +281,7 @@ int panda_axis_angle_to_rot(const panda_real axis[3], panda_real theta, panda_re
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from panda_fk.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
 
 /*
@@ -290,7 +290,7 @@ void panda_fk_quat(const panda_real q[7], panda_real p[3], panda_real quat[4]);
  * representation singularity (see panda_rot_to_euler), PANDA_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 488 B Cortex-M7 double + libm. */
+/* Stack: 200 B Cortex-M4F float + libm, 376 B Cortex-M7 double + libm. */
 int panda_fk_euler(const panda_real q[7], panda_real p[3], panda_real phi[3]);
 
 /*
@@ -354,7 +354,7 @@ int panda_dls_priority(const panda_real q[7], const panda_real v[6], unsigned ro
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 544 B Cortex-M4F float + libm, 1040 B Cortex-M7 double + libm. */
+/* Stack: 464 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
 panda_real panda_sigma_min(const panda_real q[7]);
 
 /*
@@ -378,7 +378,7 @@ void panda_sigma_state_init(panda_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 560 B Cortex-M4F float + libm, 1064 B Cortex-M7 double + libm. */
+/* Stack: 480 B Cortex-M4F float + libm, 952 B Cortex-M7 double + libm. */
 panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, panda_sigma_state *state);
 
 /*
@@ -388,7 +388,7 @@ panda_real panda_sigma_min_estimate(const panda_real q[7], panda_real damping, p
  * Returns 0, or -1 as panda_dls; PANDA_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 584 B Cortex-M4F float + libm, 1096 B Cortex-M7 double + libm. */
+/* Stack: 504 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
 int panda_dls_variable(const panda_real q[7], const panda_real v[6], panda_real eps, panda_real damping_max, panda_real qdot[7], panda_real *damping);
 
 /*
@@ -456,7 +456,7 @@ void panda_orientation_error_quat(const panda_real Rd[9], const panda_real Re[9]
  * at |theta_de| = pi/2): q_next is then q; PANDA_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
-/* Stack: 740 B Cortex-M4F float + libm, 1424 B Cortex-M7 double + libm. */
+/* Stack: 740 B Cortex-M4F float + libm, 1412 B Cortex-M7 double + libm. */
 int panda_clik_step(const panda_real q[7], const panda_real Td[16], const panda_real vd[6], panda_real Kp, panda_real Ko, panda_real dt, int inverse, panda_real damping, int orient_error, unsigned rows, panda_real q_next[7]);
 
 /*
@@ -527,7 +527,7 @@ int panda_dls_nullspace(const panda_real q[7], const panda_real v[6], panda_real
  * gradient of a root of 0 is not defined); PANDA_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 960 B Cortex-M4F float + libm, 1864 B Cortex-M7 double + libm. */
+/* Stack: 880 B Cortex-M4F float + libm, 1752 B Cortex-M7 double + libm. */
 int panda_manipulability_gradient(const panda_real q[7], panda_real g[7]);
 
 /*
@@ -549,7 +549,7 @@ void panda_joint_limit_gradient(const panda_real q[7], panda_real g[7]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 448 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
+/* Stack: 368 B Cortex-M4F float + libm, 736 B Cortex-M7 double + libm. */
 void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], panda_real a[6]);
 
 /*

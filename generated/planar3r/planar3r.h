@@ -104,7 +104,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void planar3r_fk(const planar3r_real q[3], planar3r_real T[16]);
 
 /*
@@ -114,7 +114,7 @@ void planar3r_fk(const planar3r_real q[3], planar3r_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void planar3r_fk_0n(const planar3r_real q[3], planar3r_real T[16]);
 
 /*
@@ -124,7 +124,7 @@ void planar3r_fk_0n(const planar3r_real q[3], planar3r_real T[16]);
  * T: out, 3 transforms i-1Ti, i = 1..3;
  *     3 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..2
  */
-/* Stack: 64 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void planar3r_link_transforms(const planar3r_real q[3], planar3r_real T[48]);
 
 /*
@@ -134,7 +134,7 @@ void planar3r_link_transforms(const planar3r_real q[3], planar3r_real T[48]);
  * T: out, 3 inverse transforms iTi-1, i = 1..3;
  *     3 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..2
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48]);
 
 /*
@@ -145,7 +145,7 @@ void planar3r_link_inverses(const planar3r_real q[3], planar3r_real T[48]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -155,7 +155,7 @@ void planar3r_jacobian(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -166,7 +166,7 @@ void planar3r_jacobian_n(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
-/* Stack: 40 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
+/* Stack: 16 B Cortex-M4F float + libm, 24 B Cortex-M7 double + libm. */
 void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -176,7 +176,7 @@ void planar3r_jacobian_renaud(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, 6x3 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x3 row-major, J[3*r + c]
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18]);
 
 /*
@@ -188,7 +188,7 @@ void planar3r_jacobian_frame1(const planar3r_real q[3], planar3r_real J[18]);
  * J: out, bJe, as jacobian;
  *     6x3 row-major, J[3*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r_real J[18]);
 
 /*
@@ -196,7 +196,7 @@ void planar3r_kinematics(const planar3r_real q[3], planar3r_real T[16], planar3r
  * sqrt(det(J^T J (3x3: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..2
  */
-/* Stack: 112 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 planar3r_real planar3r_manipulability(const planar3r_real q[3]);
 
 /*
@@ -209,7 +209,7 @@ planar3r_real planar3r_manipulability(const planar3r_real q[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * PLANAR3R_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 144 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
+/* Stack: 120 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
 int planar3r_jacobian_analytical(const planar3r_real q[3], planar3r_real Ja[18]);
 
 /*
@@ -277,7 +277,7 @@ int planar3r_axis_angle_to_rot(const planar3r_real axis[3], planar3r_real theta,
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from planar3r_fk.
  */
-/* Stack: 184 B Cortex-M4F float + libm, 304 B Cortex-M7 double + libm. */
+/* Stack: 160 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_real quat[4]);
 
 /*
@@ -286,7 +286,7 @@ void planar3r_fk_quat(const planar3r_real q[3], planar3r_real p[3], planar3r_rea
  * representation singularity (see planar3r_rot_to_euler), PLANAR3R_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 192 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 312 B Cortex-M7 double + libm. */
 int planar3r_fk_euler(const planar3r_real q[3], planar3r_real p[3], planar3r_real phi[3]);
 
 /*
@@ -346,7 +346,7 @@ int planar3r_dls_priority(const planar3r_real q[3], const planar3r_real v[6], un
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
+/* Stack: 208 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 planar3r_real planar3r_sigma_min(const planar3r_real q[3]);
 
 /*
@@ -370,7 +370,7 @@ void planar3r_sigma_state_init(planar3r_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 232 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
+/* Stack: 224 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 planar3r_real planar3r_sigma_min_estimate(const planar3r_real q[3], planar3r_real damping, planar3r_sigma_state *state);
 
 /*
@@ -518,7 +518,7 @@ int planar3r_dls_nullspace(const planar3r_real q[3], const planar3r_real v[6], p
  * gradient of a root of 0 is not defined); PLANAR3R_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 440 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
+/* Stack: 432 B Cortex-M4F float + libm, 784 B Cortex-M7 double + libm. */
 int planar3r_manipulability_gradient(const planar3r_real q[3], planar3r_real g[3]);
 
 /*
@@ -540,7 +540,7 @@ void planar3r_joint_limit_gradient(const planar3r_real q[3], planar3r_real g[3])
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 3 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 240 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
+/* Stack: 216 B Cortex-M4F float + libm, 384 B Cortex-M7 double + libm. */
 void planar3r_jacobian_dot_qdot(const planar3r_real q[3], const planar3r_real qdot[3], planar3r_real a[6]);
 
 /*

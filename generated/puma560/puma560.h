@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void puma560_fk(const puma560_real q[6], puma560_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void puma560_fk(const puma560_real q[6], puma560_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void puma560_fk_0n(const puma560_real q[6], puma560_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void puma560_fk_0n(const puma560_real q[6], puma560_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void puma560_link_transforms(const puma560_real q[6], puma560_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void puma560_link_transforms(const puma560_real q[6], puma560_real T[96]);
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void puma560_link_inverses(const puma560_real q[6], puma560_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void puma560_link_inverses(const puma560_real q[6], puma560_real T[96]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void puma560_jacobian(const puma560_real q[6], puma560_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void puma560_jacobian(const puma560_real q[6], puma560_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void puma560_jacobian_n(const puma560_real q[6], puma560_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void puma560_jacobian_n(const puma560_real q[6], puma560_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void puma560_jacobian_renaud(const puma560_real q[6], puma560_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void puma560_jacobian_renaud(const puma560_real q[6], puma560_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void puma560_jacobian_frame3(const puma560_real q[6], puma560_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void puma560_jacobian_frame3(const puma560_real q[6], puma560_real J[36]);
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 160 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_real J[36], puma560_real *det);
 
 /*
@@ -204,7 +204,7 @@ void puma560_kinematics(const puma560_real q[6], puma560_real T[16], puma560_rea
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 puma560_real puma560_jacobian_det(const puma560_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ puma560_real puma560_jacobian_det(const puma560_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void puma560_singularity_factors(const puma560_real q[6], puma560_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * PUMA560_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 176 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
 int puma560_jacobian_analytical(const puma560_real q[6], puma560_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int puma560_axis_angle_to_rot(const puma560_real axis[3], puma560_real theta, pu
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from puma560_fk.
  */
-/* Stack: 216 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void puma560_fk_quat(const puma560_real q[6], puma560_real p[3], puma560_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void puma560_fk_quat(const puma560_real q[6], puma560_real p[3], puma560_real qu
  * representation singularity (see puma560_rot_to_euler), PUMA560_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 int puma560_fk_euler(const puma560_real q[6], puma560_real p[3], puma560_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int puma560_dls_priority(const puma560_real q[6], const puma560_real v[6], unsig
  * (puma560_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 304 B Cortex-M4F float + libm, 576 B Cortex-M7 double + libm. */
+/* Stack: 264 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
 puma560_real puma560_wrist_weight(const puma560_real q[6], puma560_real sigma, puma560_real eps, puma560_real w_min, puma560_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ puma560_real puma560_wrist_weight(const puma560_real q[6], puma560_real sigma, p
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 440 B Cortex-M4F float + libm, 840 B Cortex-M7 double + libm. */
+/* Stack: 400 B Cortex-M4F float + libm, 760 B Cortex-M7 double + libm. */
 puma560_real puma560_sigma_min(const puma560_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void puma560_sigma_state_init(puma560_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 456 B Cortex-M4F float + libm, 864 B Cortex-M7 double + libm. */
+/* Stack: 416 B Cortex-M4F float + libm, 784 B Cortex-M7 double + libm. */
 puma560_real puma560_sigma_min_estimate(const puma560_real q[6], puma560_real damping, puma560_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ puma560_real puma560_sigma_min_estimate(const puma560_real q[6], puma560_real da
  * Returns 0, or -1 as puma560_dls; PUMA560_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 480 B Cortex-M4F float + libm, 896 B Cortex-M7 double + libm. */
+/* Stack: 440 B Cortex-M4F float + libm, 816 B Cortex-M7 double + libm. */
 int puma560_dls_variable(const puma560_real q[6], const puma560_real v[6], puma560_real eps, puma560_real damping_max, puma560_real qdot[6], puma560_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int puma560_dls_nullspace(const puma560_real q[6], const puma560_real v[6], puma
  * gradient of a root of 0 is not defined); PUMA560_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 808 B Cortex-M4F float + libm, 1568 B Cortex-M7 double + libm. */
+/* Stack: 768 B Cortex-M4F float + libm, 1488 B Cortex-M7 double + libm. */
 int puma560_manipulability_gradient(const puma560_real q[6], puma560_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void puma560_joint_limit_gradient(const puma560_real q[6], puma560_real g[6]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 344 B Cortex-M4F float + libm, 648 B Cortex-M7 double + libm. */
+/* Stack: 304 B Cortex-M4F float + libm, 568 B Cortex-M7 double + libm. */
 void puma560_jacobian_dot_qdot(const puma560_real q[6], const puma560_real qdot[6], puma560_real a[6]);
 
 /*

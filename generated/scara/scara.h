@@ -105,7 +105,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void scara_fk(const scara_real q[4], scara_real T[16]);
 
 /*
@@ -115,7 +115,7 @@ void scara_fk(const scara_real q[4], scara_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void scara_fk_0n(const scara_real q[4], scara_real T[16]);
 
 /*
@@ -125,7 +125,7 @@ void scara_fk_0n(const scara_real q[4], scara_real T[16]);
  * T: out, 4 transforms i-1Ti, i = 1..4;
  *     4 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..3
  */
-/* Stack: 64 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void scara_link_transforms(const scara_real q[4], scara_real T[64]);
 
 /*
@@ -135,7 +135,7 @@ void scara_link_transforms(const scara_real q[4], scara_real T[64]);
  * T: out, 4 inverse transforms iTi-1, i = 1..4;
  *     4 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..3
  */
-/* Stack: 64 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void scara_link_inverses(const scara_real q[4], scara_real T[64]);
 
 /*
@@ -146,7 +146,7 @@ void scara_link_inverses(const scara_real q[4], scara_real T[64]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void scara_jacobian(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -156,7 +156,7 @@ void scara_jacobian(const scara_real q[4], scara_real J[24]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void scara_jacobian_n(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -167,7 +167,7 @@ void scara_jacobian_n(const scara_real q[4], scara_real J[24]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
-/* Stack: 40 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
+/* Stack: 16 B Cortex-M4F float + libm, 24 B Cortex-M7 double + libm. */
 void scara_jacobian_renaud(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -177,7 +177,7 @@ void scara_jacobian_renaud(const scara_real q[4], scara_real J[24]);
  * J: out, 6x4 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x4 row-major, J[4*r + c]
  */
-/* Stack: 40 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
+/* Stack: 16 B Cortex-M4F float + libm, 24 B Cortex-M7 double + libm. */
 void scara_jacobian_frame2(const scara_real q[4], scara_real J[24]);
 
 /*
@@ -189,7 +189,7 @@ void scara_jacobian_frame2(const scara_real q[4], scara_real J[24]);
  * J: out, bJe, as jacobian;
  *     6x4 row-major, J[4*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24]);
 
 /*
@@ -197,7 +197,7 @@ void scara_kinematics(const scara_real q[4], scara_real T[16], scara_real J[24])
  * sqrt(det(J^T J (4x4: J J^T is singular for n < 6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..3
  */
-/* Stack: 120 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
 scara_real scara_manipulability(const scara_real q[4]);
 
 /*
@@ -210,7 +210,7 @@ scara_real scara_manipulability(const scara_real q[4]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * SCARA_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 144 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 120 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
 int scara_jacobian_analytical(const scara_real q[4], scara_real Ja[24]);
 
 /*
@@ -278,7 +278,7 @@ int scara_axis_angle_to_rot(const scara_real axis[3], scara_real theta, scara_re
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from scara_fk.
  */
-/* Stack: 184 B Cortex-M4F float + libm, 304 B Cortex-M7 double + libm. */
+/* Stack: 160 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4]);
 
 /*
@@ -287,7 +287,7 @@ void scara_fk_quat(const scara_real q[4], scara_real p[3], scara_real quat[4]);
  * representation singularity (see scara_rot_to_euler), SCARA_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 192 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 312 B Cortex-M7 double + libm. */
 int scara_fk_euler(const scara_real q[4], scara_real p[3], scara_real phi[3]);
 
 /*
@@ -347,7 +347,7 @@ int scara_dls_priority(const scara_real q[4], const scara_real v[6], unsigned ro
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 280 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 256 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
 scara_real scara_sigma_min(const scara_real q[4]);
 
 /*
@@ -371,7 +371,7 @@ void scara_sigma_state_init(scara_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 280 B Cortex-M4F float + libm, 480 B Cortex-M7 double + libm. */
+/* Stack: 280 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
 scara_real scara_sigma_min_estimate(const scara_real q[4], scara_real damping, scara_sigma_state *state);
 
 /*
@@ -519,7 +519,7 @@ int scara_dls_nullspace(const scara_real q[4], const scara_real v[6], scara_real
  * gradient of a root of 0 is not defined); SCARA_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 536 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
+/* Stack: 536 B Cortex-M4F float + libm, 968 B Cortex-M7 double + libm. */
 int scara_manipulability_gradient(const scara_real q[4], scara_real g[4]);
 
 /*
@@ -541,7 +541,7 @@ void scara_joint_limit_gradient(const scara_real q[4], scara_real g[4]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 4 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
+/* Stack: 232 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
 void scara_jacobian_dot_qdot(const scara_real q[4], const scara_real qdot[4], scara_real a[6]);
 
 /*

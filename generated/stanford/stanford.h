@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
 void stanford_fk(const stanford_real q[6], stanford_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void stanford_fk(const stanford_real q[6], stanford_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void stanford_fk_0n(const stanford_real q[6], stanford_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void stanford_fk_0n(const stanford_real q[6], stanford_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 80 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void stanford_link_transforms(const stanford_real q[6], stanford_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void stanford_link_transforms(const stanford_real q[6], stanford_real T[96]);
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 80 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void stanford_link_inverses(const stanford_real q[6], stanford_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void stanford_link_inverses(const stanford_real q[6], stanford_real T[96]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void stanford_jacobian(const stanford_real q[6], stanford_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void stanford_jacobian(const stanford_real q[6], stanford_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void stanford_jacobian_n(const stanford_real q[6], stanford_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void stanford_jacobian_renaud(const stanford_real q[6], stanford_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void stanford_jacobian_renaud(const stanford_real q[6], stanford_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void stanford_jacobian_frame3(const stanford_real q[6], stanford_real J[36]);
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 136 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
 void stanford_kinematics(const stanford_real q[6], stanford_real T[16], stanford_real J[36], stanford_real *det);
 
 /*
@@ -229,7 +229,7 @@ void stanford_singularity_factors(const stanford_real q[6], stanford_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * STANFORD_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 184 B Cortex-M4F float + libm, 392 B Cortex-M7 double + libm. */
+/* Stack: 136 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
 int stanford_jacobian_analytical(const stanford_real q[6], stanford_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int stanford_axis_angle_to_rot(const stanford_real axis[3], stanford_real theta,
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from stanford_fk.
  */
-/* Stack: 208 B Cortex-M4F float + libm, 408 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 312 B Cortex-M7 double + libm. */
 void stanford_fk_quat(const stanford_real q[6], stanford_real p[3], stanford_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void stanford_fk_quat(const stanford_real q[6], stanford_real p[3], stanford_rea
  * representation singularity (see stanford_rot_to_euler), STANFORD_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 216 B Cortex-M4F float + libm, 432 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
 int stanford_fk_euler(const stanford_real q[6], stanford_real p[3], stanford_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int stanford_dls_priority(const stanford_real q[6], const stanford_real v[6], un
  * (stanford_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 312 B Cortex-M4F float + libm, 624 B Cortex-M7 double + libm. */
+/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
 stanford_real stanford_wrist_weight(const stanford_real q[6], stanford_real sigma, stanford_real eps, stanford_real w_min, stanford_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ stanford_real stanford_wrist_weight(const stanford_real q[6], stanford_real sigm
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 448 B Cortex-M4F float + libm, 888 B Cortex-M7 double + libm. */
+/* Stack: 392 B Cortex-M4F float + libm, 760 B Cortex-M7 double + libm. */
 stanford_real stanford_sigma_min(const stanford_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void stanford_sigma_state_init(stanford_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 464 B Cortex-M4F float + libm, 912 B Cortex-M7 double + libm. */
+/* Stack: 408 B Cortex-M4F float + libm, 784 B Cortex-M7 double + libm. */
 stanford_real stanford_sigma_min_estimate(const stanford_real q[6], stanford_real damping, stanford_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ stanford_real stanford_sigma_min_estimate(const stanford_real q[6], stanford_rea
  * Returns 0, or -1 as stanford_dls; STANFORD_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 488 B Cortex-M4F float + libm, 944 B Cortex-M7 double + libm. */
+/* Stack: 432 B Cortex-M4F float + libm, 816 B Cortex-M7 double + libm. */
 int stanford_dls_variable(const stanford_real q[6], const stanford_real v[6], stanford_real eps, stanford_real damping_max, stanford_real qdot[6], stanford_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int stanford_dls_nullspace(const stanford_real q[6], const stanford_real v[6], s
  * gradient of a root of 0 is not defined); STANFORD_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 816 B Cortex-M4F float + libm, 1608 B Cortex-M7 double + libm. */
+/* Stack: 760 B Cortex-M4F float + libm, 1480 B Cortex-M7 double + libm. */
 int stanford_manipulability_gradient(const stanford_real q[6], stanford_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void stanford_joint_limit_gradient(const stanford_real q[6], stanford_real g[6])
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 352 B Cortex-M4F float + libm, 696 B Cortex-M7 double + libm. */
+/* Stack: 296 B Cortex-M4F float + libm, 568 B Cortex-M7 double + libm. */
 void stanford_jacobian_dot_qdot(const stanford_real q[6], const stanford_real qdot[6], stanford_real a[6]);
 
 /*

@@ -100,13 +100,6 @@ static int ur5_nonfinite(ur5_real *x, int n)
     return UR5_NONFINITE;
 }
 
-/* libm's sine and cosine of x: compilers turn the pair into one sincos call */
-static inline void ur5_sincos_libm(ur5_real x, ur5_real *s, ur5_real *c)
-{
-    *s = UR5_SIN(x);
-    *c = UR5_COS(x);
-}
-
 #if defined(UR5_FAST_SINCOS)
 #if defined(KINEGEN_USE_FLOAT) || defined(UR5_USE_FLOAT)
 /* pi/2 in three parts: k * the first two is exact in float for |k| < 2^13 */
@@ -114,18 +107,26 @@ static inline void ur5_sincos_libm(ur5_real x, ur5_real *s, ur5_real *c)
 #define UR5_PIO2_2 4.837512969970703125e-4f
 #define UR5_PIO2_3 7.54978995489188216e-8f
 #define UR5_SINCOS_REDUCED 1.2e4f
+/* Cephes' sinf and cosf polynomials on |r| <= pi/4: float needs no more terms */
+#define UR5_SIN_POLY(z) (-1.6666654611e-1f + (z) * (8.3321608736e-3f + (z) * -1.9515295891e-4f))
+#define UR5_COS_POLY(z) (4.166664568298827e-2f + (z) * (-1.388731625493765e-3f + (z) * 2.443315711809948e-5f))
 #else
 /* pi/2 in three parts (fdlibm's): k * part is exact for |k| < 2^20 */
 #define UR5_PIO2_1 1.57079632673412561417e+00
 #define UR5_PIO2_2 6.07710050630396597660e-11
 #define UR5_PIO2_3 2.02226624871116645580e-21
 #define UR5_SINCOS_REDUCED 1.6e6
+/* Cephes' sin and cos polynomials on |r| <= pi/4 */
+#define UR5_SIN_POLY(z) (-1.6666666666666631e-01 + (z) * (8.3333333333322119e-03 + (z) * (-1.9841269829589539e-04 + \
+    (z) * (2.7557313621385722e-06 + (z) * (-2.5050747762857807e-08 + (z) * 1.5896230157654657e-10)))))
+#define UR5_COS_POLY(z) (4.1666666666666593e-02 + (z) * (-1.3888888888873056e-03 + (z) * (2.4801587288851704e-05 + \
+    (z) * (-2.7557314179296739e-07 + (z) * (2.0875700841974732e-09 + (z) * -1.1358536521387682e-11)))))
 #endif
 /* |x| past SINCOS_REDUCED (where the reduction stops being exact), inf and NaN: libm's
  * sin and cos, unless defined before (a libm-free build defines its own, e.g.
  * (*(s) = *(c) = (ur5_real)NAN)). */
 #ifndef UR5_SINCOS_LARGE
-#define UR5_SINCOS_LARGE(x, s, c) ur5_sincos_libm((x), (s), (c))
+#define UR5_SINCOS_LARGE(x, s, c) do { *(s) = UR5_SIN(x); *(c) = UR5_COS(x); } while (0)
 #endif
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
@@ -149,8 +150,8 @@ static inline void ur5_sincos_poly(ur5_real x, ur5_real *s, ur5_real *c)
     kr = (ur5_real)k;
     r = ((x - kr * UR5_PIO2_1) - kr * UR5_PIO2_2) - kr * UR5_PIO2_3;
     z = r * r;
-    sr = r + r * z * (UR5_R(-1.6666666666666631e-01) + z * (UR5_R(8.3333333333322119e-03) + z * (UR5_R(-1.9841269829589539e-04) + z * (UR5_R(2.7557313621385722e-06) + z * (UR5_R(-2.5050747762857807e-08) + z * UR5_R(1.5896230157654657e-10))))));
-    cr = UR5_R(1.0) - UR5_R(0.5) * z + z * z * (UR5_R(4.1666666666666593e-02) + z * (UR5_R(-1.3888888888873056e-03) + z * (UR5_R(2.4801587288851704e-05) + z * (UR5_R(-2.7557314179296739e-07) + z * (UR5_R(2.0875700841974732e-09) + z * UR5_R(-1.1358536521387682e-11))))));
+    sr = r + r * z * UR5_SIN_POLY(z);
+    cr = UR5_R(1.0) - UR5_R(0.5) * z + z * z * UR5_COS_POLY(z);
     quadrant = (unsigned)((unsigned long)k & 3u);
     sn = (quadrant & 1u) ? cr : sr;
     cs = (quadrant & 1u) ? sr : cr;
@@ -172,7 +173,10 @@ static inline ur5_real ur5_joint_sin(ur5_real x)
 }
 #define UR5_JOINT_SIN(x) ur5_joint_sin(x)
 #else
-#define UR5_SINCOS(x, s, c) ur5_sincos_libm((x), (s), (c))
+/* libm's sine and cosine of x, a statement (compilers turn the pair into one sincos
+ * call); a macro, not a function, which gcc -Os would call: 12 instructions a joint
+ * on a Cortex-M4. x is a joint's angle expression, without side effects. */
+#define UR5_SINCOS(x, s, c) do { *(s) = UR5_SIN(x); *(c) = UR5_COS(x); } while (0)
 #define UR5_JOINT_SIN(x) UR5_SIN(x)
 #endif
 

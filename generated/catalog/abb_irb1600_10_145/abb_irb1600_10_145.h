@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_fk(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void abb_irb1600_10_145_fk(const abb_irb1600_10_145_real q[6], abb_irb1600_10_14
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_fk_0n(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void abb_irb1600_10_145_fk_0n(const abb_irb1600_10_145_real q[6], abb_irb1600_10
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_link_transforms(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void abb_irb1600_10_145_link_transforms(const abb_irb1600_10_145_real q[6], abb_
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_link_inverses(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void abb_irb1600_10_145_link_inverses(const abb_irb1600_10_145_real q[6], abb_ir
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_jacobian(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void abb_irb1600_10_145_jacobian(const abb_irb1600_10_145_real q[6], abb_irb1600
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_jacobian_n(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void abb_irb1600_10_145_jacobian_n(const abb_irb1600_10_145_real q[6], abb_irb16
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_jacobian_renaud(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void abb_irb1600_10_145_jacobian_renaud(const abb_irb1600_10_145_real q[6], abb_
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_jacobian_frame3(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void abb_irb1600_10_145_jacobian_frame3(const abb_irb1600_10_145_real q[6], abb_
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 184 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
+/* Stack: 112 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_kinematics(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real T[16], abb_irb1600_10_145_real J[36], abb_irb1600_10_145_real *det);
 
 /*
@@ -204,7 +204,7 @@ void abb_irb1600_10_145_kinematics(const abb_irb1600_10_145_real q[6], abb_irb16
  * det J = -a2*d4 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 abb_irb1600_10_145_real abb_irb1600_10_145_jacobian_det(const abb_irb1600_10_145_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ abb_irb1600_10_145_real abb_irb1600_10_145_jacobian_det(const abb_irb1600_10_145
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_singularity_factors(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void abb_irb1600_10_145_singularity_factors(const abb_irb1600_10_145_real q[6], 
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * ABB_IRB1600_10_145_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 200 B Cortex-M4F float + libm, 408 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 int abb_irb1600_10_145_jacobian_analytical(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int abb_irb1600_10_145_axis_angle_to_rot(const abb_irb1600_10_145_real axis[3], 
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from abb_irb1600_10_145_fk.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_fk_quat(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real p[3], abb_irb1600_10_145_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void abb_irb1600_10_145_fk_quat(const abb_irb1600_10_145_real q[6], abb_irb1600_
  * representation singularity (see abb_irb1600_10_145_rot_to_euler), ABB_IRB1600_10_145_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 int abb_irb1600_10_145_fk_euler(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real p[3], abb_irb1600_10_145_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int abb_irb1600_10_145_dls_priority(const abb_irb1600_10_145_real q[6], const ab
  * (abb_irb1600_10_145_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 328 B Cortex-M4F float + libm, 640 B Cortex-M7 double + libm. */
+/* Stack: 264 B Cortex-M4F float + libm, 512 B Cortex-M7 double + libm. */
 abb_irb1600_10_145_real abb_irb1600_10_145_wrist_weight(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real sigma, abb_irb1600_10_145_real eps, abb_irb1600_10_145_real w_min, abb_irb1600_10_145_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ abb_irb1600_10_145_real abb_irb1600_10_145_wrist_weight(const abb_irb1600_10_145
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 464 B Cortex-M4F float + libm, 904 B Cortex-M7 double + libm. */
+/* Stack: 400 B Cortex-M4F float + libm, 776 B Cortex-M7 double + libm. */
 abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min(const abb_irb1600_10_145_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void abb_irb1600_10_145_sigma_state_init(abb_irb1600_10_145_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 480 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
+/* Stack: 416 B Cortex-M4F float + libm, 800 B Cortex-M7 double + libm. */
 abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min_estimate(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real damping, abb_irb1600_10_145_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ abb_irb1600_10_145_real abb_irb1600_10_145_sigma_min_estimate(const abb_irb1600_
  * Returns 0, or -1 as abb_irb1600_10_145_dls; ABB_IRB1600_10_145_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 504 B Cortex-M4F float + libm, 960 B Cortex-M7 double + libm. */
+/* Stack: 440 B Cortex-M4F float + libm, 832 B Cortex-M7 double + libm. */
 int abb_irb1600_10_145_dls_variable(const abb_irb1600_10_145_real q[6], const abb_irb1600_10_145_real v[6], abb_irb1600_10_145_real eps, abb_irb1600_10_145_real damping_max, abb_irb1600_10_145_real qdot[6], abb_irb1600_10_145_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int abb_irb1600_10_145_dls_nullspace(const abb_irb1600_10_145_real q[6], const a
  * gradient of a root of 0 is not defined); ABB_IRB1600_10_145_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 832 B Cortex-M4F float + libm, 1632 B Cortex-M7 double + libm. */
+/* Stack: 768 B Cortex-M4F float + libm, 1504 B Cortex-M7 double + libm. */
 int abb_irb1600_10_145_manipulability_gradient(const abb_irb1600_10_145_real q[6], abb_irb1600_10_145_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void abb_irb1600_10_145_joint_limit_gradient(const abb_irb1600_10_145_real q[6],
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 368 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
+/* Stack: 304 B Cortex-M4F float + libm, 584 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_jacobian_dot_qdot(const abb_irb1600_10_145_real q[6], const abb_irb1600_10_145_real qdot[6], abb_irb1600_10_145_real a[6]);
 
 /*

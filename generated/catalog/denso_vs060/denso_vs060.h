@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 112 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void denso_vs060_fk(const denso_vs060_real q[6], denso_vs060_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void denso_vs060_fk(const denso_vs060_real q[6], denso_vs060_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void denso_vs060_fk_0n(const denso_vs060_real q[6], denso_vs060_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void denso_vs060_fk_0n(const denso_vs060_real q[6], denso_vs060_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void denso_vs060_link_transforms(const denso_vs060_real q[6], denso_vs060_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void denso_vs060_link_transforms(const denso_vs060_real q[6], denso_vs060_real T
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void denso_vs060_link_inverses(const denso_vs060_real q[6], denso_vs060_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void denso_vs060_link_inverses(const denso_vs060_real q[6], denso_vs060_real T[9
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 256 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void denso_vs060_jacobian(const denso_vs060_real q[6], denso_vs060_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void denso_vs060_jacobian(const denso_vs060_real q[6], denso_vs060_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void denso_vs060_jacobian_n(const denso_vs060_real q[6], denso_vs060_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void denso_vs060_jacobian_n(const denso_vs060_real q[6], denso_vs060_real J[36])
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void denso_vs060_jacobian_renaud(const denso_vs060_real q[6], denso_vs060_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void denso_vs060_jacobian_renaud(const denso_vs060_real q[6], denso_vs060_real J
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void denso_vs060_jacobian_frame3(const denso_vs060_real q[6], denso_vs060_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void denso_vs060_jacobian_frame3(const denso_vs060_real q[6], denso_vs060_real J
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 184 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
+/* Stack: 120 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
 void denso_vs060_kinematics(const denso_vs060_real q[6], denso_vs060_real T[16], denso_vs060_real J[36], denso_vs060_real *det);
 
 /*
@@ -204,7 +204,7 @@ void denso_vs060_kinematics(const denso_vs060_real q[6], denso_vs060_real T[16],
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 denso_vs060_real denso_vs060_jacobian_det(const denso_vs060_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ denso_vs060_real denso_vs060_jacobian_det(const denso_vs060_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void denso_vs060_singularity_factors(const denso_vs060_real q[6], denso_vs060_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void denso_vs060_singularity_factors(const denso_vs060_real q[6], denso_vs060_re
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * DENSO_VS060_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 216 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 152 B Cortex-M4F float + libm, 320 B Cortex-M7 double + libm. */
 int denso_vs060_jacobian_analytical(const denso_vs060_real q[6], denso_vs060_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int denso_vs060_axis_angle_to_rot(const denso_vs060_real axis[3], denso_vs060_re
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from denso_vs060_fk.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
 void denso_vs060_fk_quat(const denso_vs060_real q[6], denso_vs060_real p[3], denso_vs060_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void denso_vs060_fk_quat(const denso_vs060_real q[6], denso_vs060_real p[3], den
  * representation singularity (see denso_vs060_rot_to_euler), DENSO_VS060_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 240 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 int denso_vs060_fk_euler(const denso_vs060_real q[6], denso_vs060_real p[3], denso_vs060_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int denso_vs060_dls_priority(const denso_vs060_real q[6], const denso_vs060_real
  * (denso_vs060_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 344 B Cortex-M4F float + libm, 648 B Cortex-M7 double + libm. */
+/* Stack: 280 B Cortex-M4F float + libm, 552 B Cortex-M7 double + libm. */
 denso_vs060_real denso_vs060_wrist_weight(const denso_vs060_real q[6], denso_vs060_real sigma, denso_vs060_real eps, denso_vs060_real w_min, denso_vs060_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ denso_vs060_real denso_vs060_wrist_weight(const denso_vs060_real q[6], denso_vs0
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 480 B Cortex-M4F float + libm, 912 B Cortex-M7 double + libm. */
+/* Stack: 416 B Cortex-M4F float + libm, 816 B Cortex-M7 double + libm. */
 denso_vs060_real denso_vs060_sigma_min(const denso_vs060_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void denso_vs060_sigma_state_init(denso_vs060_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 496 B Cortex-M4F float + libm, 936 B Cortex-M7 double + libm. */
+/* Stack: 432 B Cortex-M4F float + libm, 840 B Cortex-M7 double + libm. */
 denso_vs060_real denso_vs060_sigma_min_estimate(const denso_vs060_real q[6], denso_vs060_real damping, denso_vs060_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ denso_vs060_real denso_vs060_sigma_min_estimate(const denso_vs060_real q[6], den
  * Returns 0, or -1 as denso_vs060_dls; DENSO_VS060_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 520 B Cortex-M4F float + libm, 968 B Cortex-M7 double + libm. */
+/* Stack: 456 B Cortex-M4F float + libm, 872 B Cortex-M7 double + libm. */
 int denso_vs060_dls_variable(const denso_vs060_real q[6], const denso_vs060_real v[6], denso_vs060_real eps, denso_vs060_real damping_max, denso_vs060_real qdot[6], denso_vs060_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int denso_vs060_dls_nullspace(const denso_vs060_real q[6], const denso_vs060_rea
  * gradient of a root of 0 is not defined); DENSO_VS060_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 848 B Cortex-M4F float + libm, 1640 B Cortex-M7 double + libm. */
+/* Stack: 784 B Cortex-M4F float + libm, 1544 B Cortex-M7 double + libm. */
 int denso_vs060_manipulability_gradient(const denso_vs060_real q[6], denso_vs060_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void denso_vs060_joint_limit_gradient(const denso_vs060_real q[6], denso_vs060_r
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 384 B Cortex-M4F float + libm, 720 B Cortex-M7 double + libm. */
+/* Stack: 320 B Cortex-M4F float + libm, 624 B Cortex-M7 double + libm. */
 void denso_vs060_jacobian_dot_qdot(const denso_vs060_real q[6], const denso_vs060_real qdot[6], denso_vs060_real a[6]);
 
 /*

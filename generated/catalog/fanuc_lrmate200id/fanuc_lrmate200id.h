@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_fk(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void fanuc_lrmate200id_fk(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_r
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_fk_0n(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void fanuc_lrmate200id_fk_0n(const fanuc_lrmate200id_real q[6], fanuc_lrmate200i
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_link_transforms(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void fanuc_lrmate200id_link_transforms(const fanuc_lrmate200id_real q[6], fanuc_
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_link_inverses(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void fanuc_lrmate200id_link_inverses(const fanuc_lrmate200id_real q[6], fanuc_lr
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_jacobian(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void fanuc_lrmate200id_jacobian(const fanuc_lrmate200id_real q[6], fanuc_lrmate2
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 184 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
+/* Stack: 120 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_jacobian_n(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void fanuc_lrmate200id_jacobian_n(const fanuc_lrmate200id_real q[6], fanuc_lrmat
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_jacobian_renaud(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void fanuc_lrmate200id_jacobian_renaud(const fanuc_lrmate200id_real q[6], fanuc_
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_jacobian_frame3(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void fanuc_lrmate200id_jacobian_frame3(const fanuc_lrmate200id_real q[6], fanuc_
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 224 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 168 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real T[16], fanuc_lrmate200id_real J[36], fanuc_lrmate200id_real *det);
 
 /*
@@ -204,7 +204,7 @@ void fanuc_lrmate200id_kinematics(const fanuc_lrmate200id_real q[6], fanuc_lrmat
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 fanuc_lrmate200id_real fanuc_lrmate200id_jacobian_det(const fanuc_lrmate200id_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ fanuc_lrmate200id_real fanuc_lrmate200id_jacobian_det(const fanuc_lrmate200id_re
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_singularity_factors(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void fanuc_lrmate200id_singularity_factors(const fanuc_lrmate200id_real q[6], fa
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * FANUC_LRMATE200ID_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 488 B Cortex-M7 double + libm. */
+/* Stack: 168 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 int fanuc_lrmate200id_jacobian_analytical(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int fanuc_lrmate200id_axis_angle_to_rot(const fanuc_lrmate200id_real axis[3], fa
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from fanuc_lrmate200id_fk.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_fk_quat(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real p[3], fanuc_lrmate200id_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void fanuc_lrmate200id_fk_quat(const fanuc_lrmate200id_real q[6], fanuc_lrmate20
  * representation singularity (see fanuc_lrmate200id_rot_to_euler), FANUC_LRMATE200ID_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 376 B Cortex-M7 double + libm. */
 int fanuc_lrmate200id_fk_euler(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real p[3], fanuc_lrmate200id_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int fanuc_lrmate200id_dls_priority(const fanuc_lrmate200id_real q[6], const fanu
  * (fanuc_lrmate200id_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 360 B Cortex-M4F float + libm, 720 B Cortex-M7 double + libm. */
+/* Stack: 296 B Cortex-M4F float + libm, 600 B Cortex-M7 double + libm. */
 fanuc_lrmate200id_real fanuc_lrmate200id_wrist_weight(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real sigma, fanuc_lrmate200id_real eps, fanuc_lrmate200id_real w_min, fanuc_lrmate200id_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ fanuc_lrmate200id_real fanuc_lrmate200id_wrist_weight(const fanuc_lrmate200id_re
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 496 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
+/* Stack: 432 B Cortex-M4F float + libm, 864 B Cortex-M7 double + libm. */
 fanuc_lrmate200id_real fanuc_lrmate200id_sigma_min(const fanuc_lrmate200id_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void fanuc_lrmate200id_sigma_state_init(fanuc_lrmate200id_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 512 B Cortex-M4F float + libm, 1008 B Cortex-M7 double + libm. */
+/* Stack: 448 B Cortex-M4F float + libm, 888 B Cortex-M7 double + libm. */
 fanuc_lrmate200id_real fanuc_lrmate200id_sigma_min_estimate(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real damping, fanuc_lrmate200id_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ fanuc_lrmate200id_real fanuc_lrmate200id_sigma_min_estimate(const fanuc_lrmate20
  * Returns 0, or -1 as fanuc_lrmate200id_dls; FANUC_LRMATE200ID_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 536 B Cortex-M4F float + libm, 1040 B Cortex-M7 double + libm. */
+/* Stack: 472 B Cortex-M4F float + libm, 920 B Cortex-M7 double + libm. */
 int fanuc_lrmate200id_dls_variable(const fanuc_lrmate200id_real q[6], const fanuc_lrmate200id_real v[6], fanuc_lrmate200id_real eps, fanuc_lrmate200id_real damping_max, fanuc_lrmate200id_real qdot[6], fanuc_lrmate200id_real *damping);
 
 /*
@@ -478,7 +478,7 @@ void fanuc_lrmate200id_orientation_error_quat(const fanuc_lrmate200id_real Rd[9]
  * at |theta_de| = pi/2): q_next is then q; FANUC_LRMATE200ID_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
-/* Stack: 712 B Cortex-M4F float + libm, 1408 B Cortex-M7 double + libm. */
+/* Stack: 712 B Cortex-M4F float + libm, 1360 B Cortex-M7 double + libm. */
 int fanuc_lrmate200id_clik_step(const fanuc_lrmate200id_real q[6], const fanuc_lrmate200id_real Td[16], const fanuc_lrmate200id_real vd[6], fanuc_lrmate200id_real Kp, fanuc_lrmate200id_real Ko, fanuc_lrmate200id_real dt, int inverse, fanuc_lrmate200id_real damping, int orient_error, unsigned rows, fanuc_lrmate200id_real q_next[6]);
 
 /*
@@ -549,7 +549,7 @@ int fanuc_lrmate200id_dls_nullspace(const fanuc_lrmate200id_real q[6], const fan
  * gradient of a root of 0 is not defined); FANUC_LRMATE200ID_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 864 B Cortex-M4F float + libm, 1712 B Cortex-M7 double + libm. */
+/* Stack: 800 B Cortex-M4F float + libm, 1592 B Cortex-M7 double + libm. */
 int fanuc_lrmate200id_manipulability_gradient(const fanuc_lrmate200id_real q[6], fanuc_lrmate200id_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void fanuc_lrmate200id_joint_limit_gradient(const fanuc_lrmate200id_real q[6], f
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 400 B Cortex-M4F float + libm, 792 B Cortex-M7 double + libm. */
+/* Stack: 336 B Cortex-M4F float + libm, 672 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_jacobian_dot_qdot(const fanuc_lrmate200id_real q[6], const fanuc_lrmate200id_real qdot[6], fanuc_lrmate200id_real a[6]);
 
 /*

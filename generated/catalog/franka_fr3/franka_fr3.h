@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void franka_fr3_fk(const franka_fr3_real q[7], franka_fr3_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void franka_fr3_fk(const franka_fr3_real q[7], franka_fr3_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void franka_fr3_fk_0n(const franka_fr3_real q[7], franka_fr3_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void franka_fr3_fk_0n(const franka_fr3_real q[7], franka_fr3_real T[16]);
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void franka_fr3_link_transforms(const franka_fr3_real q[7], franka_fr3_real T[112]);
 
 /*
@@ -138,7 +138,7 @@ void franka_fr3_link_transforms(const franka_fr3_real q[7], franka_fr3_real T[11
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void franka_fr3_link_inverses(const franka_fr3_real q[7], franka_fr3_real T[112]);
 
 /*
@@ -149,7 +149,7 @@ void franka_fr3_link_inverses(const franka_fr3_real q[7], franka_fr3_real T[112]
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 176 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
 void franka_fr3_jacobian(const franka_fr3_real q[7], franka_fr3_real J[42]);
 
 /*
@@ -159,7 +159,7 @@ void franka_fr3_jacobian(const franka_fr3_real q[7], franka_fr3_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 224 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 160 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void franka_fr3_jacobian_n(const franka_fr3_real q[7], franka_fr3_real J[42]);
 
 /*
@@ -170,7 +170,7 @@ void franka_fr3_jacobian_n(const franka_fr3_real q[7], franka_fr3_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void franka_fr3_jacobian_renaud(const franka_fr3_real q[7], franka_fr3_real J[42]);
 
 /*
@@ -180,7 +180,7 @@ void franka_fr3_jacobian_renaud(const franka_fr3_real q[7], franka_fr3_real J[42
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void franka_fr3_jacobian_frame3(const franka_fr3_real q[7], franka_fr3_real J[42]);
 
 /*
@@ -192,7 +192,7 @@ void franka_fr3_jacobian_frame3(const franka_fr3_real q[7], franka_fr3_real J[42
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 192 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 112 B Cortex-M4F float + libm, 304 B Cortex-M7 double + libm. */
 void franka_fr3_kinematics(const franka_fr3_real q[7], franka_fr3_real T[16], franka_fr3_real J[42]);
 
 /*
@@ -200,7 +200,7 @@ void franka_fr3_kinematics(const franka_fr3_real q[7], franka_fr3_real T[16], fr
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
-/* Stack: 376 B Cortex-M4F float + libm, 752 B Cortex-M7 double + libm. */
+/* Stack: 304 B Cortex-M4F float + libm, 632 B Cortex-M7 double + libm. */
 franka_fr3_real franka_fr3_manipulability(const franka_fr3_real q[7]);
 
 /*
@@ -213,7 +213,7 @@ franka_fr3_real franka_fr3_manipulability(const franka_fr3_real q[7]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * FRANKA_FR3_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 384 B Cortex-M7 double + libm. */
 int franka_fr3_jacobian_analytical(const franka_fr3_real q[7], franka_fr3_real Ja[42]);
 
 /*
@@ -281,7 +281,7 @@ int franka_fr3_axis_angle_to_rot(const franka_fr3_real axis[3], franka_fr3_real 
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from franka_fr3_fk.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void franka_fr3_fk_quat(const franka_fr3_real q[7], franka_fr3_real p[3], franka_fr3_real quat[4]);
 
 /*
@@ -290,7 +290,7 @@ void franka_fr3_fk_quat(const franka_fr3_real q[7], franka_fr3_real p[3], franka
  * representation singularity (see franka_fr3_rot_to_euler), FRANKA_FR3_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 488 B Cortex-M7 double + libm. */
+/* Stack: 200 B Cortex-M4F float + libm, 376 B Cortex-M7 double + libm. */
 int franka_fr3_fk_euler(const franka_fr3_real q[7], franka_fr3_real p[3], franka_fr3_real phi[3]);
 
 /*
@@ -349,7 +349,7 @@ int franka_fr3_dls_priority(const franka_fr3_real q[7], const franka_fr3_real v[
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 544 B Cortex-M4F float + libm, 1040 B Cortex-M7 double + libm. */
+/* Stack: 464 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
 franka_fr3_real franka_fr3_sigma_min(const franka_fr3_real q[7]);
 
 /*
@@ -373,7 +373,7 @@ void franka_fr3_sigma_state_init(franka_fr3_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 560 B Cortex-M4F float + libm, 1064 B Cortex-M7 double + libm. */
+/* Stack: 480 B Cortex-M4F float + libm, 952 B Cortex-M7 double + libm. */
 franka_fr3_real franka_fr3_sigma_min_estimate(const franka_fr3_real q[7], franka_fr3_real damping, franka_fr3_sigma_state *state);
 
 /*
@@ -383,7 +383,7 @@ franka_fr3_real franka_fr3_sigma_min_estimate(const franka_fr3_real q[7], franka
  * Returns 0, or -1 as franka_fr3_dls; FRANKA_FR3_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 584 B Cortex-M4F float + libm, 1096 B Cortex-M7 double + libm. */
+/* Stack: 504 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
 int franka_fr3_dls_variable(const franka_fr3_real q[7], const franka_fr3_real v[6], franka_fr3_real eps, franka_fr3_real damping_max, franka_fr3_real qdot[7], franka_fr3_real *damping);
 
 /*
@@ -450,7 +450,7 @@ void franka_fr3_orientation_error_quat(const franka_fr3_real Rd[9], const franka
  * at |theta_de| = pi/2): q_next is then q; FRANKA_FR3_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
-/* Stack: 740 B Cortex-M4F float + libm, 1424 B Cortex-M7 double + libm. */
+/* Stack: 740 B Cortex-M4F float + libm, 1412 B Cortex-M7 double + libm. */
 int franka_fr3_clik_step(const franka_fr3_real q[7], const franka_fr3_real Td[16], const franka_fr3_real vd[6], franka_fr3_real Kp, franka_fr3_real Ko, franka_fr3_real dt, int inverse, franka_fr3_real damping, int orient_error, unsigned rows, franka_fr3_real q_next[7]);
 
 /*
@@ -521,7 +521,7 @@ int franka_fr3_dls_nullspace(const franka_fr3_real q[7], const franka_fr3_real v
  * gradient of a root of 0 is not defined); FRANKA_FR3_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 960 B Cortex-M4F float + libm, 1864 B Cortex-M7 double + libm. */
+/* Stack: 880 B Cortex-M4F float + libm, 1752 B Cortex-M7 double + libm. */
 int franka_fr3_manipulability_gradient(const franka_fr3_real q[7], franka_fr3_real g[7]);
 
 /*
@@ -543,7 +543,7 @@ void franka_fr3_joint_limit_gradient(const franka_fr3_real q[7], franka_fr3_real
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 448 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
+/* Stack: 368 B Cortex-M4F float + libm, 736 B Cortex-M7 double + libm. */
 void franka_fr3_jacobian_dot_qdot(const franka_fr3_real q[7], const franka_fr3_real qdot[7], franka_fr3_real a[6]);
 
 /*

@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 256 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void kinova_gen3_fk(const kinova_gen3_real q[7], kinova_gen3_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void kinova_gen3_fk(const kinova_gen3_real q[7], kinova_gen3_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
 void kinova_gen3_fk_0n(const kinova_gen3_real q[7], kinova_gen3_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void kinova_gen3_fk_0n(const kinova_gen3_real q[7], kinova_gen3_real T[16]);
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void kinova_gen3_link_transforms(const kinova_gen3_real q[7], kinova_gen3_real T[112]);
 
 /*
@@ -138,7 +138,7 @@ void kinova_gen3_link_transforms(const kinova_gen3_real q[7], kinova_gen3_real T
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void kinova_gen3_link_inverses(const kinova_gen3_real q[7], kinova_gen3_real T[112]);
 
 /*
@@ -149,7 +149,7 @@ void kinova_gen3_link_inverses(const kinova_gen3_real q[7], kinova_gen3_real T[1
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 168 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void kinova_gen3_jacobian(const kinova_gen3_real q[7], kinova_gen3_real J[42]);
 
 /*
@@ -159,7 +159,7 @@ void kinova_gen3_jacobian(const kinova_gen3_real q[7], kinova_gen3_real J[42]);
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 232 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 152 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 void kinova_gen3_jacobian_n(const kinova_gen3_real q[7], kinova_gen3_real J[42]);
 
 /*
@@ -170,7 +170,7 @@ void kinova_gen3_jacobian_n(const kinova_gen3_real q[7], kinova_gen3_real J[42])
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void kinova_gen3_jacobian_renaud(const kinova_gen3_real q[7], kinova_gen3_real J[42]);
 
 /*
@@ -180,7 +180,7 @@ void kinova_gen3_jacobian_renaud(const kinova_gen3_real q[7], kinova_gen3_real J
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 80 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void kinova_gen3_jacobian_frame3(const kinova_gen3_real q[7], kinova_gen3_real J[42]);
 
 /*
@@ -192,7 +192,7 @@ void kinova_gen3_jacobian_frame3(const kinova_gen3_real q[7], kinova_gen3_real J
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 192 B Cortex-M4F float + libm, 392 B Cortex-M7 double + libm. */
+/* Stack: 112 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
 void kinova_gen3_kinematics(const kinova_gen3_real q[7], kinova_gen3_real T[16], kinova_gen3_real J[42]);
 
 /*
@@ -200,7 +200,7 @@ void kinova_gen3_kinematics(const kinova_gen3_real q[7], kinova_gen3_real T[16],
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
-/* Stack: 368 B Cortex-M4F float + libm, 752 B Cortex-M7 double + libm. */
+/* Stack: 288 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
 kinova_gen3_real kinova_gen3_manipulability(const kinova_gen3_real q[7]);
 
 /*
@@ -213,7 +213,7 @@ kinova_gen3_real kinova_gen3_manipulability(const kinova_gen3_real q[7]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * KINOVA_GEN3_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 int kinova_gen3_jacobian_analytical(const kinova_gen3_real q[7], kinova_gen3_real Ja[42]);
 
 /*
@@ -281,7 +281,7 @@ int kinova_gen3_axis_angle_to_rot(const kinova_gen3_real axis[3], kinova_gen3_re
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from kinova_gen3_fk.
  */
-/* Stack: 240 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void kinova_gen3_fk_quat(const kinova_gen3_real q[7], kinova_gen3_real p[3], kinova_gen3_real quat[4]);
 
 /*
@@ -290,7 +290,7 @@ void kinova_gen3_fk_quat(const kinova_gen3_real q[7], kinova_gen3_real p[3], kin
  * representation singularity (see kinova_gen3_rot_to_euler), KINOVA_GEN3_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 200 B Cortex-M4F float + libm, 376 B Cortex-M7 double + libm. */
 int kinova_gen3_fk_euler(const kinova_gen3_real q[7], kinova_gen3_real p[3], kinova_gen3_real phi[3]);
 
 /*
@@ -349,7 +349,7 @@ int kinova_gen3_dls_priority(const kinova_gen3_real q[7], const kinova_gen3_real
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 536 B Cortex-M4F float + libm, 1040 B Cortex-M7 double + libm. */
+/* Stack: 464 B Cortex-M4F float + libm, 912 B Cortex-M7 double + libm. */
 kinova_gen3_real kinova_gen3_sigma_min(const kinova_gen3_real q[7]);
 
 /*
@@ -373,7 +373,7 @@ void kinova_gen3_sigma_state_init(kinova_gen3_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 552 B Cortex-M4F float + libm, 1064 B Cortex-M7 double + libm. */
+/* Stack: 480 B Cortex-M4F float + libm, 936 B Cortex-M7 double + libm. */
 kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kinova_gen3_real damping, kinova_gen3_sigma_state *state);
 
 /*
@@ -383,7 +383,7 @@ kinova_gen3_real kinova_gen3_sigma_min_estimate(const kinova_gen3_real q[7], kin
  * Returns 0, or -1 as kinova_gen3_dls; KINOVA_GEN3_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 576 B Cortex-M4F float + libm, 1096 B Cortex-M7 double + libm. */
+/* Stack: 504 B Cortex-M4F float + libm, 968 B Cortex-M7 double + libm. */
 int kinova_gen3_dls_variable(const kinova_gen3_real q[7], const kinova_gen3_real v[6], kinova_gen3_real eps, kinova_gen3_real damping_max, kinova_gen3_real qdot[7], kinova_gen3_real *damping);
 
 /*
@@ -521,7 +521,7 @@ int kinova_gen3_dls_nullspace(const kinova_gen3_real q[7], const kinova_gen3_rea
  * gradient of a root of 0 is not defined); KINOVA_GEN3_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 952 B Cortex-M4F float + libm, 1856 B Cortex-M7 double + libm. */
+/* Stack: 880 B Cortex-M4F float + libm, 1728 B Cortex-M7 double + libm. */
 int kinova_gen3_manipulability_gradient(const kinova_gen3_real q[7], kinova_gen3_real g[7]);
 
 /*
@@ -543,7 +543,7 @@ void kinova_gen3_joint_limit_gradient(const kinova_gen3_real q[7], kinova_gen3_r
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 440 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
+/* Stack: 368 B Cortex-M4F float + libm, 720 B Cortex-M7 double + libm. */
 void kinova_gen3_jacobian_dot_qdot(const kinova_gen3_real q[7], const kinova_gen3_real qdot[7], kinova_gen3_real a[6]);
 
 /*

@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_fk(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void kuka_kr10_r1100_sixx_fk(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r11
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_fk_0n(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void kuka_kr10_r1100_sixx_fk_0n(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_link_transforms(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void kuka_kr10_r1100_sixx_link_transforms(const kuka_kr10_r1100_sixx_real q[6], 
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_link_inverses(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void kuka_kr10_r1100_sixx_link_inverses(const kuka_kr10_r1100_sixx_real q[6], ku
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_jacobian(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void kuka_kr10_r1100_sixx_jacobian(const kuka_kr10_r1100_sixx_real q[6], kuka_kr
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_jacobian_n(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void kuka_kr10_r1100_sixx_jacobian_n(const kuka_kr10_r1100_sixx_real q[6], kuka_
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_jacobian_renaud(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void kuka_kr10_r1100_sixx_jacobian_renaud(const kuka_kr10_r1100_sixx_real q[6], 
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_jacobian_frame3(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void kuka_kr10_r1100_sixx_jacobian_frame3(const kuka_kr10_r1100_sixx_real q[6], 
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 208 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 288 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real T[16], kuka_kr10_r1100_sixx_real J[36], kuka_kr10_r1100_sixx_real *det);
 
 /*
@@ -204,7 +204,7 @@ void kuka_kr10_r1100_sixx_kinematics(const kuka_kr10_r1100_sixx_real q[6], kuka_
  * det J = -a2 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_jacobian_det(const kuka_kr10_r1100_sixx_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_jacobian_det(const kuka_kr10_r110
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_singularity_factors(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void kuka_kr10_r1100_sixx_singularity_factors(const kuka_kr10_r1100_sixx_real q[
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * KUKA_KR10_R1100_SIXX_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 208 B Cortex-M4F float + libm, 408 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
 int kuka_kr10_r1100_sixx_jacobian_analytical(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int kuka_kr10_r1100_sixx_axis_angle_to_rot(const kuka_kr10_r1100_sixx_real axis[
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from kuka_kr10_r1100_sixx_fk.
  */
-/* Stack: 240 B Cortex-M4F float + libm, 456 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 344 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_fk_quat(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real p[3], kuka_kr10_r1100_sixx_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void kuka_kr10_r1100_sixx_fk_quat(const kuka_kr10_r1100_sixx_real q[6], kuka_kr1
  * representation singularity (see kuka_kr10_r1100_sixx_rot_to_euler), KUKA_KR10_R1100_SIXX_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 480 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 int kuka_kr10_r1100_sixx_fk_euler(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real p[3], kuka_kr10_r1100_sixx_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int kuka_kr10_r1100_sixx_dls_priority(const kuka_kr10_r1100_sixx_real q[6], cons
  * (kuka_kr10_r1100_sixx_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 336 B Cortex-M4F float + libm, 640 B Cortex-M7 double + libm. */
+/* Stack: 272 B Cortex-M4F float + libm, 528 B Cortex-M7 double + libm. */
 kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_wrist_weight(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real sigma, kuka_kr10_r1100_sixx_real eps, kuka_kr10_r1100_sixx_real w_min, kuka_kr10_r1100_sixx_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_wrist_weight(const kuka_kr10_r110
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 472 B Cortex-M4F float + libm, 904 B Cortex-M7 double + libm. */
+/* Stack: 408 B Cortex-M4F float + libm, 792 B Cortex-M7 double + libm. */
 kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_sigma_min(const kuka_kr10_r1100_sixx_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void kuka_kr10_r1100_sixx_sigma_state_init(kuka_kr10_r1100_sixx_sigma_state *sta
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 488 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
+/* Stack: 424 B Cortex-M4F float + libm, 816 B Cortex-M7 double + libm. */
 kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_sigma_min_estimate(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real damping, kuka_kr10_r1100_sixx_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ kuka_kr10_r1100_sixx_real kuka_kr10_r1100_sixx_sigma_min_estimate(const kuka_kr1
  * Returns 0, or -1 as kuka_kr10_r1100_sixx_dls; KUKA_KR10_R1100_SIXX_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 512 B Cortex-M4F float + libm, 960 B Cortex-M7 double + libm. */
+/* Stack: 448 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
 int kuka_kr10_r1100_sixx_dls_variable(const kuka_kr10_r1100_sixx_real q[6], const kuka_kr10_r1100_sixx_real v[6], kuka_kr10_r1100_sixx_real eps, kuka_kr10_r1100_sixx_real damping_max, kuka_kr10_r1100_sixx_real qdot[6], kuka_kr10_r1100_sixx_real *damping);
 
 /*
@@ -478,7 +478,7 @@ void kuka_kr10_r1100_sixx_orientation_error_quat(const kuka_kr10_r1100_sixx_real
  * at |theta_de| = pi/2): q_next is then q; KUKA_KR10_R1100_SIXX_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
-/* Stack: 712 B Cortex-M4F float + libm, 1376 B Cortex-M7 double + libm. */
+/* Stack: 712 B Cortex-M4F float + libm, 1360 B Cortex-M7 double + libm. */
 int kuka_kr10_r1100_sixx_clik_step(const kuka_kr10_r1100_sixx_real q[6], const kuka_kr10_r1100_sixx_real Td[16], const kuka_kr10_r1100_sixx_real vd[6], kuka_kr10_r1100_sixx_real Kp, kuka_kr10_r1100_sixx_real Ko, kuka_kr10_r1100_sixx_real dt, int inverse, kuka_kr10_r1100_sixx_real damping, int orient_error, unsigned rows, kuka_kr10_r1100_sixx_real q_next[6]);
 
 /*
@@ -549,7 +549,7 @@ int kuka_kr10_r1100_sixx_dls_nullspace(const kuka_kr10_r1100_sixx_real q[6], con
  * gradient of a root of 0 is not defined); KUKA_KR10_R1100_SIXX_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 840 B Cortex-M4F float + libm, 1632 B Cortex-M7 double + libm. */
+/* Stack: 776 B Cortex-M4F float + libm, 1520 B Cortex-M7 double + libm. */
 int kuka_kr10_r1100_sixx_manipulability_gradient(const kuka_kr10_r1100_sixx_real q[6], kuka_kr10_r1100_sixx_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void kuka_kr10_r1100_sixx_joint_limit_gradient(const kuka_kr10_r1100_sixx_real q
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 376 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
+/* Stack: 312 B Cortex-M4F float + libm, 600 B Cortex-M7 double + libm. */
 void kuka_kr10_r1100_sixx_jacobian_dot_qdot(const kuka_kr10_r1100_sixx_real q[6], const kuka_kr10_r1100_sixx_real qdot[6], kuka_kr10_r1100_sixx_real a[6]);
 
 /*

@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 256 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_fk(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void kuka_lbr_iiwa14_r820_fk(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_fk_0n(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void kuka_lbr_iiwa14_r820_fk_0n(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_i
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_link_transforms(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real T[112]);
 
 /*
@@ -138,7 +138,7 @@ void kuka_lbr_iiwa14_r820_link_transforms(const kuka_lbr_iiwa14_r820_real q[7], 
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_link_inverses(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real T[112]);
 
 /*
@@ -149,7 +149,7 @@ void kuka_lbr_iiwa14_r820_link_inverses(const kuka_lbr_iiwa14_r820_real q[7], ku
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 288 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_jacobian(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real J[42]);
 
 /*
@@ -159,7 +159,7 @@ void kuka_lbr_iiwa14_r820_jacobian(const kuka_lbr_iiwa14_r820_real q[7], kuka_lb
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 224 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
+/* Stack: 152 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_jacobian_n(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real J[42]);
 
 /*
@@ -170,7 +170,7 @@ void kuka_lbr_iiwa14_r820_jacobian_n(const kuka_lbr_iiwa14_r820_real q[7], kuka_
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_jacobian_renaud(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real J[42]);
 
 /*
@@ -180,7 +180,7 @@ void kuka_lbr_iiwa14_r820_jacobian_renaud(const kuka_lbr_iiwa14_r820_real q[7], 
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 256 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_jacobian_frame3(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real J[42]);
 
 /*
@@ -192,7 +192,7 @@ void kuka_lbr_iiwa14_r820_jacobian_frame3(const kuka_lbr_iiwa14_r820_real q[7], 
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 160 B Cortex-M4F float + libm, 344 B Cortex-M7 double + libm. */
+/* Stack: 80 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_kinematics(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real T[16], kuka_lbr_iiwa14_r820_real J[42]);
 
 /*
@@ -200,7 +200,7 @@ void kuka_lbr_iiwa14_r820_kinematics(const kuka_lbr_iiwa14_r820_real q[7], kuka_
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
-/* Stack: 360 B Cortex-M4F float + libm, 696 B Cortex-M7 double + libm. */
+/* Stack: 272 B Cortex-M4F float + libm, 592 B Cortex-M7 double + libm. */
 kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_manipulability(const kuka_lbr_iiwa14_r820_real q[7]);
 
 /*
@@ -213,7 +213,7 @@ kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_manipulability(const kuka_lbr_iiw
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * KUKA_LBR_IIWA14_R820_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 168 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa14_r820_jacobian_analytical(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real Ja[42]);
 
 /*
@@ -281,7 +281,7 @@ int kuka_lbr_iiwa14_r820_axis_angle_to_rot(const kuka_lbr_iiwa14_r820_real axis[
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from kuka_lbr_iiwa14_r820_fk.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_fk_quat(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real p[3], kuka_lbr_iiwa14_r820_real quat[4]);
 
 /*
@@ -290,7 +290,7 @@ void kuka_lbr_iiwa14_r820_fk_quat(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr
  * representation singularity (see kuka_lbr_iiwa14_r820_rot_to_euler), KUKA_LBR_IIWA14_R820_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 200 B Cortex-M4F float + libm, 392 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa14_r820_fk_euler(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real p[3], kuka_lbr_iiwa14_r820_real phi[3]);
 
 /*
@@ -349,7 +349,7 @@ int kuka_lbr_iiwa14_r820_dls_priority(const kuka_lbr_iiwa14_r820_real q[7], cons
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 520 B Cortex-M4F float + libm, 992 B Cortex-M7 double + libm. */
+/* Stack: 456 B Cortex-M4F float + libm, 872 B Cortex-M7 double + libm. */
 kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_sigma_min(const kuka_lbr_iiwa14_r820_real q[7]);
 
 /*
@@ -373,7 +373,7 @@ void kuka_lbr_iiwa14_r820_sigma_state_init(kuka_lbr_iiwa14_r820_sigma_state *sta
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 536 B Cortex-M4F float + libm, 1016 B Cortex-M7 double + libm. */
+/* Stack: 472 B Cortex-M4F float + libm, 896 B Cortex-M7 double + libm. */
 kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_sigma_min_estimate(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real damping, kuka_lbr_iiwa14_r820_sigma_state *state);
 
 /*
@@ -383,7 +383,7 @@ kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_sigma_min_estimate(const kuka_lbr
  * Returns 0, or -1 as kuka_lbr_iiwa14_r820_dls; KUKA_LBR_IIWA14_R820_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 560 B Cortex-M4F float + libm, 1048 B Cortex-M7 double + libm. */
+/* Stack: 496 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa14_r820_dls_variable(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real v[6], kuka_lbr_iiwa14_r820_real eps, kuka_lbr_iiwa14_r820_real damping_max, kuka_lbr_iiwa14_r820_real qdot[7], kuka_lbr_iiwa14_r820_real *damping);
 
 /*
@@ -521,7 +521,7 @@ int kuka_lbr_iiwa14_r820_dls_nullspace(const kuka_lbr_iiwa14_r820_real q[7], con
  * gradient of a root of 0 is not defined); KUKA_LBR_IIWA14_R820_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 936 B Cortex-M4F float + libm, 1816 B Cortex-M7 double + libm. */
+/* Stack: 872 B Cortex-M4F float + libm, 1696 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa14_r820_manipulability_gradient(const kuka_lbr_iiwa14_r820_real q[7], kuka_lbr_iiwa14_r820_real g[7]);
 
 /*
@@ -543,7 +543,7 @@ void kuka_lbr_iiwa14_r820_joint_limit_gradient(const kuka_lbr_iiwa14_r820_real q
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 424 B Cortex-M4F float + libm, 800 B Cortex-M7 double + libm. */
+/* Stack: 360 B Cortex-M4F float + libm, 680 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa14_r820_jacobian_dot_qdot(const kuka_lbr_iiwa14_r820_real q[7], const kuka_lbr_iiwa14_r820_real qdot[7], kuka_lbr_iiwa14_r820_real a[6]);
 
 /*

@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_fk(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void kuka_lbr_iiwa7_r800_fk(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_fk_0n(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void kuka_lbr_iiwa7_r800_fk_0n(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiw
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_link_transforms(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real T[112]);
 
 /*
@@ -138,7 +138,7 @@ void kuka_lbr_iiwa7_r800_link_transforms(const kuka_lbr_iiwa7_r800_real q[7], ku
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_link_inverses(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real T[112]);
 
 /*
@@ -149,7 +149,7 @@ void kuka_lbr_iiwa7_r800_link_inverses(const kuka_lbr_iiwa7_r800_real q[7], kuka
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_jacobian(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real J[42]);
 
 /*
@@ -159,7 +159,7 @@ void kuka_lbr_iiwa7_r800_jacobian(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 224 B Cortex-M4F float + libm, 456 B Cortex-M7 double + libm. */
+/* Stack: 152 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_jacobian_n(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real J[42]);
 
 /*
@@ -170,7 +170,7 @@ void kuka_lbr_iiwa7_r800_jacobian_n(const kuka_lbr_iiwa7_r800_real q[7], kuka_lb
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_jacobian_renaud(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real J[42]);
 
 /*
@@ -180,7 +180,7 @@ void kuka_lbr_iiwa7_r800_jacobian_renaud(const kuka_lbr_iiwa7_r800_real q[7], ku
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 248 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_jacobian_frame3(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real J[42]);
 
 /*
@@ -192,7 +192,7 @@ void kuka_lbr_iiwa7_r800_jacobian_frame3(const kuka_lbr_iiwa7_r800_real q[7], ku
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 160 B Cortex-M4F float + libm, 344 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 216 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_kinematics(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real J[42]);
 
 /*
@@ -200,7 +200,7 @@ void kuka_lbr_iiwa7_r800_kinematics(const kuka_lbr_iiwa7_r800_real q[7], kuka_lb
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
-/* Stack: 360 B Cortex-M4F float + libm, 712 B Cortex-M7 double + libm. */
+/* Stack: 280 B Cortex-M4F float + libm, 616 B Cortex-M7 double + libm. */
 kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_manipulability(const kuka_lbr_iiwa7_r800_real q[7]);
 
 /*
@@ -213,7 +213,7 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_manipulability(const kuka_lbr_iiwa7
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * KUKA_LBR_IIWA7_R800_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 456 B Cortex-M7 double + libm. */
+/* Stack: 168 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_jacobian_analytical(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real Ja[42]);
 
 /*
@@ -281,7 +281,7 @@ int kuka_lbr_iiwa7_r800_axis_angle_to_rot(const kuka_lbr_iiwa7_r800_real axis[3]
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from kuka_lbr_iiwa7_r800_fk.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_fk_quat(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real p[3], kuka_lbr_iiwa7_r800_real quat[4]);
 
 /*
@@ -290,7 +290,7 @@ void kuka_lbr_iiwa7_r800_fk_quat(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_i
  * representation singularity (see kuka_lbr_iiwa7_r800_rot_to_euler), KUKA_LBR_IIWA7_R800_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 488 B Cortex-M7 double + libm. */
+/* Stack: 200 B Cortex-M4F float + libm, 392 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_fk_euler(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real p[3], kuka_lbr_iiwa7_r800_real phi[3]);
 
 /*
@@ -349,7 +349,7 @@ int kuka_lbr_iiwa7_r800_dls_priority(const kuka_lbr_iiwa7_r800_real q[7], const 
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 520 B Cortex-M4F float + libm, 1000 B Cortex-M7 double + libm. */
+/* Stack: 456 B Cortex-M4F float + libm, 880 B Cortex-M7 double + libm. */
 kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min(const kuka_lbr_iiwa7_r800_real q[7]);
 
 /*
@@ -373,7 +373,7 @@ void kuka_lbr_iiwa7_r800_sigma_state_init(kuka_lbr_iiwa7_r800_sigma_state *state
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 536 B Cortex-M4F float + libm, 1024 B Cortex-M7 double + libm. */
+/* Stack: 472 B Cortex-M4F float + libm, 904 B Cortex-M7 double + libm. */
 kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min_estimate(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real damping, kuka_lbr_iiwa7_r800_sigma_state *state);
 
 /*
@@ -383,7 +383,7 @@ kuka_lbr_iiwa7_r800_real kuka_lbr_iiwa7_r800_sigma_min_estimate(const kuka_lbr_i
  * Returns 0, or -1 as kuka_lbr_iiwa7_r800_dls; KUKA_LBR_IIWA7_R800_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 560 B Cortex-M4F float + libm, 1056 B Cortex-M7 double + libm. */
+/* Stack: 496 B Cortex-M4F float + libm, 936 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_dls_variable(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real v[6], kuka_lbr_iiwa7_r800_real eps, kuka_lbr_iiwa7_r800_real damping_max, kuka_lbr_iiwa7_r800_real qdot[7], kuka_lbr_iiwa7_r800_real *damping);
 
 /*
@@ -521,7 +521,7 @@ int kuka_lbr_iiwa7_r800_dls_nullspace(const kuka_lbr_iiwa7_r800_real q[7], const
  * gradient of a root of 0 is not defined); KUKA_LBR_IIWA7_R800_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 936 B Cortex-M4F float + libm, 1824 B Cortex-M7 double + libm. */
+/* Stack: 872 B Cortex-M4F float + libm, 1704 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_manipulability_gradient(const kuka_lbr_iiwa7_r800_real q[7], kuka_lbr_iiwa7_r800_real g[7]);
 
 /*
@@ -543,7 +543,7 @@ void kuka_lbr_iiwa7_r800_joint_limit_gradient(const kuka_lbr_iiwa7_r800_real q[7
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 424 B Cortex-M4F float + libm, 808 B Cortex-M7 double + libm. */
+/* Stack: 360 B Cortex-M4F float + libm, 688 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_jacobian_dot_qdot(const kuka_lbr_iiwa7_r800_real q[7], const kuka_lbr_iiwa7_r800_real qdot[7], kuka_lbr_iiwa7_r800_real a[6]);
 
 /*

@@ -109,7 +109,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fk(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16]);
 
 /*
@@ -119,7 +119,7 @@ void staubli_tx2_60_fk(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16]
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 264 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fk_0n(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16]);
 
 /*
@@ -129,7 +129,7 @@ void staubli_tx2_60_fk_0n(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void staubli_tx2_60_link_transforms(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[96]);
 
 /*
@@ -139,7 +139,7 @@ void staubli_tx2_60_link_transforms(const staubli_tx2_60_real q[6], staubli_tx2_
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
 void staubli_tx2_60_link_inverses(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[96]);
 
 /*
@@ -150,7 +150,7 @@ void staubli_tx2_60_link_inverses(const staubli_tx2_60_real q[6], staubli_tx2_60
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -160,7 +160,7 @@ void staubli_tx2_60_jacobian(const staubli_tx2_60_real q[6], staubli_tx2_60_real
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 288 B Cortex-M7 double + libm. */
+/* Stack: 80 B Cortex-M4F float + libm, 192 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_n(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -171,7 +171,7 @@ void staubli_tx2_60_jacobian_n(const staubli_tx2_60_real q[6], staubli_tx2_60_re
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 104 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_renaud(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -181,7 +181,7 @@ void staubli_tx2_60_jacobian_renaud(const staubli_tx2_60_real q[6], staubli_tx2_
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_frame3(const staubli_tx2_60_real q[6], staubli_tx2_60_real J[36]);
 
 /*
@@ -195,7 +195,7 @@ void staubli_tx2_60_jacobian_frame3(const staubli_tx2_60_real q[6], staubli_tx2_
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 160 B Cortex-M4F float + libm, 320 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 232 B Cortex-M7 double + libm. */
 void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_real T[16], staubli_tx2_60_real J[36], staubli_tx2_60_real *det);
 
 /*
@@ -204,7 +204,7 @@ void staubli_tx2_60_kinematics(const staubli_tx2_60_real q[6], staubli_tx2_60_re
  * det J = -a2*d4 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 48 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
+/* Stack: 24 B Cortex-M4F float + libm, 40 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_jacobian_det(const staubli_tx2_60_real q[6]);
 
 /*
@@ -216,7 +216,7 @@ staubli_tx2_60_real staubli_tx2_60_jacobian_det(const staubli_tx2_60_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 56 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 48 B Cortex-M7 double + libm. */
 void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_tx2_60_real f[3]);
 
 /*
@@ -229,7 +229,7 @@ void staubli_tx2_60_singularity_factors(const staubli_tx2_60_real q[6], staubli_
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * STAUBLI_TX2_60_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 200 B Cortex-M4F float + libm, 400 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
 int staubli_tx2_60_jacobian_analytical(const staubli_tx2_60_real q[6], staubli_tx2_60_real Ja[36]);
 
 /*
@@ -297,7 +297,7 @@ int staubli_tx2_60_axis_angle_to_rot(const staubli_tx2_60_real axis[3], staubli_
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from staubli_tx2_60_fk.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fk_quat(const staubli_tx2_60_real q[6], staubli_tx2_60_real p[3], staubli_tx2_60_real quat[4]);
 
 /*
@@ -306,7 +306,7 @@ void staubli_tx2_60_fk_quat(const staubli_tx2_60_real q[6], staubli_tx2_60_real 
  * representation singularity (see staubli_tx2_60_rot_to_euler), STAUBLI_TX2_60_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 int staubli_tx2_60_fk_euler(const staubli_tx2_60_real q[6], staubli_tx2_60_real p[3], staubli_tx2_60_real phi[3]);
 
 /*
@@ -367,7 +367,7 @@ int staubli_tx2_60_dls_priority(const staubli_tx2_60_real q[6], const staubli_tx
  * (staubli_tx2_60_sigma_min or _sigma_min_estimate). W: out, 6x6 row-major. Returns w;
  * w and W are NaN where q, sigma, eps or w_min is not finite.
  */
-/* Stack: 328 B Cortex-M4F float + libm, 632 B Cortex-M7 double + libm. */
+/* Stack: 272 B Cortex-M4F float + libm, 528 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], staubli_tx2_60_real sigma, staubli_tx2_60_real eps, staubli_tx2_60_real w_min, staubli_tx2_60_real W[36]);
 
 /*
@@ -377,7 +377,7 @@ staubli_tx2_60_real staubli_tx2_60_wrist_weight(const staubli_tx2_60_real q[6], 
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 464 B Cortex-M4F float + libm, 896 B Cortex-M7 double + libm. */
+/* Stack: 408 B Cortex-M4F float + libm, 792 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_sigma_min(const staubli_tx2_60_real q[6]);
 
 /*
@@ -401,7 +401,7 @@ void staubli_tx2_60_sigma_state_init(staubli_tx2_60_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 480 B Cortex-M4F float + libm, 920 B Cortex-M7 double + libm. */
+/* Stack: 424 B Cortex-M4F float + libm, 816 B Cortex-M7 double + libm. */
 staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real q[6], staubli_tx2_60_real damping, staubli_tx2_60_sigma_state *state);
 
 /*
@@ -411,7 +411,7 @@ staubli_tx2_60_real staubli_tx2_60_sigma_min_estimate(const staubli_tx2_60_real 
  * Returns 0, or -1 as staubli_tx2_60_dls; STAUBLI_TX2_60_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 504 B Cortex-M4F float + libm, 952 B Cortex-M7 double + libm. */
+/* Stack: 448 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
 int staubli_tx2_60_dls_variable(const staubli_tx2_60_real q[6], const staubli_tx2_60_real v[6], staubli_tx2_60_real eps, staubli_tx2_60_real damping_max, staubli_tx2_60_real qdot[6], staubli_tx2_60_real *damping);
 
 /*
@@ -549,7 +549,7 @@ int staubli_tx2_60_dls_nullspace(const staubli_tx2_60_real q[6], const staubli_t
  * gradient of a root of 0 is not defined); STAUBLI_TX2_60_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 832 B Cortex-M4F float + libm, 1624 B Cortex-M7 double + libm. */
+/* Stack: 776 B Cortex-M4F float + libm, 1520 B Cortex-M7 double + libm. */
 int staubli_tx2_60_manipulability_gradient(const staubli_tx2_60_real q[6], staubli_tx2_60_real g[6]);
 
 /*
@@ -571,7 +571,7 @@ void staubli_tx2_60_joint_limit_gradient(const staubli_tx2_60_real q[6], staubli
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 368 B Cortex-M4F float + libm, 704 B Cortex-M7 double + libm. */
+/* Stack: 312 B Cortex-M4F float + libm, 600 B Cortex-M7 double + libm. */
 void staubli_tx2_60_jacobian_dot_qdot(const staubli_tx2_60_real q[6], const staubli_tx2_60_real qdot[6], staubli_tx2_60_real a[6]);
 
 /*

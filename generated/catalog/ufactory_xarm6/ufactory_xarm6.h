@@ -106,7 +106,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 112 B Cortex-M4F float + libm, 224 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fk(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16]);
 
 /*
@@ -116,7 +116,7 @@ void ufactory_xarm6_fk(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16]
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fk_0n(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16]);
 
 /*
@@ -126,7 +126,7 @@ void ufactory_xarm6_fk_0n(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 96 B Cortex-M4F float + libm, 160 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ufactory_xarm6_link_transforms(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[96]);
 
 /*
@@ -136,7 +136,7 @@ void ufactory_xarm6_link_transforms(const ufactory_xarm6_real q[6], ufactory_xar
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 96 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ufactory_xarm6_link_inverses(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[96]);
 
 /*
@@ -147,7 +147,7 @@ void ufactory_xarm6_link_inverses(const ufactory_xarm6_real q[6], ufactory_xarm6
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
+/* Stack: 80 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -157,7 +157,7 @@ void ufactory_xarm6_jacobian(const ufactory_xarm6_real q[6], ufactory_xarm6_real
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 136 B Cortex-M4F float + libm, 296 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_n(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -168,7 +168,7 @@ void ufactory_xarm6_jacobian_n(const ufactory_xarm6_real q[6], ufactory_xarm6_re
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 80 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_renaud(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -178,7 +178,7 @@ void ufactory_xarm6_jacobian_renaud(const ufactory_xarm6_real q[6], ufactory_xar
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 96 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_frame3(const ufactory_xarm6_real q[6], ufactory_xarm6_real J[36]);
 
 /*
@@ -192,7 +192,7 @@ void ufactory_xarm6_jacobian_frame3(const ufactory_xarm6_real q[6], ufactory_xar
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 200 B Cortex-M4F float + libm, 408 B Cortex-M7 double + libm. */
+/* Stack: 136 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_real T[16], ufactory_xarm6_real J[36], ufactory_xarm6_real *det);
 
 /*
@@ -201,7 +201,7 @@ void ufactory_xarm6_kinematics(const ufactory_xarm6_real q[6], ufactory_xarm6_re
  * det J = -a2 * f[0], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 56 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 ufactory_xarm6_real ufactory_xarm6_jacobian_det(const ufactory_xarm6_real q[6]);
 
 /*
@@ -211,7 +211,7 @@ ufactory_xarm6_real ufactory_xarm6_jacobian_det(const ufactory_xarm6_real q[6]);
  * f: out, 1 factor values;
  *     f[i], i = 0..0
  */
-/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 72 B Cortex-M7 double + libm. */
 void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory_xarm6_real f[1]);
 
 /*
@@ -224,7 +224,7 @@ void ufactory_xarm6_singularity_factors(const ufactory_xarm6_real q[6], ufactory
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * UFACTORY_XARM6_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 432 B Cortex-M7 double + libm. */
+/* Stack: 160 B Cortex-M4F float + libm, 312 B Cortex-M7 double + libm. */
 int ufactory_xarm6_jacobian_analytical(const ufactory_xarm6_real q[6], ufactory_xarm6_real Ja[36]);
 
 /*
@@ -292,7 +292,7 @@ int ufactory_xarm6_axis_angle_to_rot(const ufactory_xarm6_real axis[3], ufactory
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from ufactory_xarm6_fk.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 440 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fk_quat(const ufactory_xarm6_real q[6], ufactory_xarm6_real p[3], ufactory_xarm6_real quat[4]);
 
 /*
@@ -301,7 +301,7 @@ void ufactory_xarm6_fk_quat(const ufactory_xarm6_real q[6], ufactory_xarm6_real 
  * representation singularity (see ufactory_xarm6_rot_to_euler), UFACTORY_XARM6_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 240 B Cortex-M4F float + libm, 464 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 360 B Cortex-M7 double + libm. */
 int ufactory_xarm6_fk_euler(const ufactory_xarm6_real q[6], ufactory_xarm6_real p[3], ufactory_xarm6_real phi[3]);
 
 /*
@@ -360,7 +360,7 @@ int ufactory_xarm6_dls_priority(const ufactory_xarm6_real q[6], const ufactory_x
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 488 B Cortex-M4F float + libm, 928 B Cortex-M7 double + libm. */
+/* Stack: 424 B Cortex-M4F float + libm, 808 B Cortex-M7 double + libm. */
 ufactory_xarm6_real ufactory_xarm6_sigma_min(const ufactory_xarm6_real q[6]);
 
 /*
@@ -384,7 +384,7 @@ void ufactory_xarm6_sigma_state_init(ufactory_xarm6_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 504 B Cortex-M4F float + libm, 952 B Cortex-M7 double + libm. */
+/* Stack: 440 B Cortex-M4F float + libm, 832 B Cortex-M7 double + libm. */
 ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real q[6], ufactory_xarm6_real damping, ufactory_xarm6_sigma_state *state);
 
 /*
@@ -394,7 +394,7 @@ ufactory_xarm6_real ufactory_xarm6_sigma_min_estimate(const ufactory_xarm6_real 
  * Returns 0, or -1 as ufactory_xarm6_dls; UFACTORY_XARM6_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 528 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
+/* Stack: 464 B Cortex-M4F float + libm, 864 B Cortex-M7 double + libm. */
 int ufactory_xarm6_dls_variable(const ufactory_xarm6_real q[6], const ufactory_xarm6_real v[6], ufactory_xarm6_real eps, ufactory_xarm6_real damping_max, ufactory_xarm6_real qdot[6], ufactory_xarm6_real *damping);
 
 /*
@@ -461,7 +461,7 @@ void ufactory_xarm6_orientation_error_quat(const ufactory_xarm6_real Rd[9], cons
  * at |theta_de| = pi/2): q_next is then q; UFACTORY_XARM6_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
-/* Stack: 712 B Cortex-M4F float + libm, 1368 B Cortex-M7 double + libm. */
+/* Stack: 712 B Cortex-M4F float + libm, 1360 B Cortex-M7 double + libm. */
 int ufactory_xarm6_clik_step(const ufactory_xarm6_real q[6], const ufactory_xarm6_real Td[16], const ufactory_xarm6_real vd[6], ufactory_xarm6_real Kp, ufactory_xarm6_real Ko, ufactory_xarm6_real dt, int inverse, ufactory_xarm6_real damping, int orient_error, unsigned rows, ufactory_xarm6_real q_next[6]);
 
 /*
@@ -507,7 +507,7 @@ void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options);
  * converged (q then holds the best one found); UFACTORY_XARM6_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 752 B Cortex-M4F float + libm, 1400 B Cortex-M7 double + libm. */
+/* Stack: 752 B Cortex-M4F float + libm, 1392 B Cortex-M7 double + libm. */
 int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *options, ufactory_xarm6_real q[6]);
 
 /*
@@ -531,7 +531,7 @@ int ufactory_xarm6_dls_nullspace(const ufactory_xarm6_real q[6], const ufactory_
  * gradient of a root of 0 is not defined); UFACTORY_XARM6_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 856 B Cortex-M4F float + libm, 1656 B Cortex-M7 double + libm. */
+/* Stack: 792 B Cortex-M4F float + libm, 1536 B Cortex-M7 double + libm. */
 int ufactory_xarm6_manipulability_gradient(const ufactory_xarm6_real q[6], ufactory_xarm6_real g[6]);
 
 /*
@@ -553,7 +553,7 @@ void ufactory_xarm6_joint_limit_gradient(const ufactory_xarm6_real q[6], ufactor
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 392 B Cortex-M4F float + libm, 736 B Cortex-M7 double + libm. */
+/* Stack: 328 B Cortex-M4F float + libm, 616 B Cortex-M7 double + libm. */
 void ufactory_xarm6_jacobian_dot_qdot(const ufactory_xarm6_real q[6], const ufactory_xarm6_real qdot[6], ufactory_xarm6_real a[6]);
 
 #if defined(UFACTORY_XARM6_FAST_SINCOS)

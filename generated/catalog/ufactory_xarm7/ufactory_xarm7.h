@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 128 B Cortex-M4F float + libm, 256 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void ufactory_xarm7_fk(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void ufactory_xarm7_fk(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[16]
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 144 B Cortex-M4F float + libm, 288 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
 void ufactory_xarm7_fk_0n(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void ufactory_xarm7_fk_0n(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[
  * T: out, 7 transforms i-1Ti, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void ufactory_xarm7_link_transforms(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[112]);
 
 /*
@@ -138,7 +138,7 @@ void ufactory_xarm7_link_transforms(const ufactory_xarm7_real q[7], ufactory_xar
  * T: out, 7 inverse transforms iTi-1, i = 1..7;
  *     7 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..6
  */
-/* Stack: 96 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
+/* Stack: 72 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
 void ufactory_xarm7_link_inverses(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[112]);
 
 /*
@@ -149,7 +149,7 @@ void ufactory_xarm7_link_inverses(const ufactory_xarm7_real q[7], ufactory_xarm7
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 176 B Cortex-M4F float + libm, 336 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void ufactory_xarm7_jacobian(const ufactory_xarm7_real q[7], ufactory_xarm7_real J[42]);
 
 /*
@@ -159,7 +159,7 @@ void ufactory_xarm7_jacobian(const ufactory_xarm7_real q[7], ufactory_xarm7_real
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 232 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 160 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 void ufactory_xarm7_jacobian_n(const ufactory_xarm7_real q[7], ufactory_xarm7_real J[42]);
 
 /*
@@ -170,7 +170,7 @@ void ufactory_xarm7_jacobian_n(const ufactory_xarm7_real q[7], ufactory_xarm7_re
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 184 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void ufactory_xarm7_jacobian_renaud(const ufactory_xarm7_real q[7], ufactory_xarm7_real J[42]);
 
 /*
@@ -180,7 +180,7 @@ void ufactory_xarm7_jacobian_renaud(const ufactory_xarm7_real q[7], ufactory_xar
  * J: out, 6x7 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
+/* Stack: 80 B Cortex-M4F float + libm, 168 B Cortex-M7 double + libm. */
 void ufactory_xarm7_jacobian_frame3(const ufactory_xarm7_real q[7], ufactory_xarm7_real J[42]);
 
 /*
@@ -192,7 +192,7 @@ void ufactory_xarm7_jacobian_frame3(const ufactory_xarm7_real q[7], ufactory_xar
  * J: out, bJe, as jacobian;
  *     6x7 row-major, J[7*r + c]
  */
-/* Stack: 192 B Cortex-M4F float + libm, 416 B Cortex-M7 double + libm. */
+/* Stack: 112 B Cortex-M4F float + libm, 280 B Cortex-M7 double + libm. */
 void ufactory_xarm7_kinematics(const ufactory_xarm7_real q[7], ufactory_xarm7_real T[16], ufactory_xarm7_real J[42]);
 
 /*
@@ -200,7 +200,7 @@ void ufactory_xarm7_kinematics(const ufactory_xarm7_real q[7], ufactory_xarm7_re
  * sqrt(det(J J^T (6x6))), computed on Renaud's factor; 0 at singularities.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..6
  */
-/* Stack: 376 B Cortex-M4F float + libm, 760 B Cortex-M7 double + libm. */
+/* Stack: 296 B Cortex-M4F float + libm, 656 B Cortex-M7 double + libm. */
 ufactory_xarm7_real ufactory_xarm7_manipulability(const ufactory_xarm7_real q[7]);
 
 /*
@@ -213,7 +213,7 @@ ufactory_xarm7_real ufactory_xarm7_manipulability(const ufactory_xarm7_real q[7]
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * UFACTORY_XARM7_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 176 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
 int ufactory_xarm7_jacobian_analytical(const ufactory_xarm7_real q[7], ufactory_xarm7_real Ja[42]);
 
 /*
@@ -281,7 +281,7 @@ int ufactory_xarm7_axis_angle_to_rot(const ufactory_xarm7_real axis[3], ufactory
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from ufactory_xarm7_fk.
  */
-/* Stack: 248 B Cortex-M4F float + libm, 472 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 void ufactory_xarm7_fk_quat(const ufactory_xarm7_real q[7], ufactory_xarm7_real p[3], ufactory_xarm7_real quat[4]);
 
 /*
@@ -290,7 +290,7 @@ void ufactory_xarm7_fk_quat(const ufactory_xarm7_real q[7], ufactory_xarm7_real 
  * representation singularity (see ufactory_xarm7_rot_to_euler), UFACTORY_XARM7_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 256 B Cortex-M4F float + libm, 496 B Cortex-M7 double + libm. */
+/* Stack: 200 B Cortex-M4F float + libm, 376 B Cortex-M7 double + libm. */
 int ufactory_xarm7_fk_euler(const ufactory_xarm7_real q[7], ufactory_xarm7_real p[3], ufactory_xarm7_real phi[3]);
 
 /*
@@ -349,7 +349,7 @@ int ufactory_xarm7_dls_priority(const ufactory_xarm7_real q[7], const ufactory_x
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 544 B Cortex-M4F float + libm, 1040 B Cortex-M7 double + libm. */
+/* Stack: 464 B Cortex-M4F float + libm, 912 B Cortex-M7 double + libm. */
 ufactory_xarm7_real ufactory_xarm7_sigma_min(const ufactory_xarm7_real q[7]);
 
 /*
@@ -373,7 +373,7 @@ void ufactory_xarm7_sigma_state_init(ufactory_xarm7_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 560 B Cortex-M4F float + libm, 1064 B Cortex-M7 double + libm. */
+/* Stack: 480 B Cortex-M4F float + libm, 936 B Cortex-M7 double + libm. */
 ufactory_xarm7_real ufactory_xarm7_sigma_min_estimate(const ufactory_xarm7_real q[7], ufactory_xarm7_real damping, ufactory_xarm7_sigma_state *state);
 
 /*
@@ -383,7 +383,7 @@ ufactory_xarm7_real ufactory_xarm7_sigma_min_estimate(const ufactory_xarm7_real 
  * Returns 0, or -1 as ufactory_xarm7_dls; UFACTORY_XARM7_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 584 B Cortex-M4F float + libm, 1096 B Cortex-M7 double + libm. */
+/* Stack: 504 B Cortex-M4F float + libm, 968 B Cortex-M7 double + libm. */
 int ufactory_xarm7_dls_variable(const ufactory_xarm7_real q[7], const ufactory_xarm7_real v[6], ufactory_xarm7_real eps, ufactory_xarm7_real damping_max, ufactory_xarm7_real qdot[7], ufactory_xarm7_real *damping);
 
 /*
@@ -450,7 +450,7 @@ void ufactory_xarm7_orientation_error_quat(const ufactory_xarm7_real Rd[9], cons
  * at |theta_de| = pi/2): q_next is then q; UFACTORY_XARM7_NONFINITE (q_next NaN) where
  * an input (q, Td, vd, Kp, Ko, dt or damping) is not finite.
  */
-/* Stack: 740 B Cortex-M4F float + libm, 1424 B Cortex-M7 double + libm. */
+/* Stack: 740 B Cortex-M4F float + libm, 1412 B Cortex-M7 double + libm. */
 int ufactory_xarm7_clik_step(const ufactory_xarm7_real q[7], const ufactory_xarm7_real Td[16], const ufactory_xarm7_real vd[6], ufactory_xarm7_real Kp, ufactory_xarm7_real Ko, ufactory_xarm7_real dt, int inverse, ufactory_xarm7_real damping, int orient_error, unsigned rows, ufactory_xarm7_real q_next[7]);
 
 /*
@@ -521,7 +521,7 @@ int ufactory_xarm7_dls_nullspace(const ufactory_xarm7_real q[7], const ufactory_
  * gradient of a root of 0 is not defined); UFACTORY_XARM7_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 960 B Cortex-M4F float + libm, 1864 B Cortex-M7 double + libm. */
+/* Stack: 880 B Cortex-M4F float + libm, 1736 B Cortex-M7 double + libm. */
 int ufactory_xarm7_manipulability_gradient(const ufactory_xarm7_real q[7], ufactory_xarm7_real g[7]);
 
 /*
@@ -543,7 +543,7 @@ void ufactory_xarm7_joint_limit_gradient(const ufactory_xarm7_real q[7], ufactor
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 7 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 448 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
+/* Stack: 368 B Cortex-M4F float + libm, 720 B Cortex-M7 double + libm. */
 void ufactory_xarm7_jacobian_dot_qdot(const ufactory_xarm7_real q[7], const ufactory_xarm7_real qdot[7], ufactory_xarm7_real a[6]);
 
 /*

@@ -108,7 +108,7 @@ extern "C" {
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 104 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void ur_ur3_fk(const ur_ur3_real q[6], ur_ur3_real T[16]);
 
 /*
@@ -118,7 +118,7 @@ void ur_ur3_fk(const ur_ur3_real q[6], ur_ur3_real T[16]);
  * T: out, 4x4 homogeneous transform [R p; 0 0 0 1];
  *     4x4 row-major, T[4*r + c]
  */
-/* Stack: 120 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 136 B Cortex-M7 double + libm. */
 void ur_ur3_fk_0n(const ur_ur3_real q[6], ur_ur3_real T[16]);
 
 /*
@@ -128,7 +128,7 @@ void ur_ur3_fk_0n(const ur_ur3_real q[6], ur_ur3_real T[16]);
  * T: out, 6 transforms i-1Ti, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 144 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ur_ur3_link_transforms(const ur_ur3_real q[6], ur_ur3_real T[96]);
 
 /*
@@ -138,7 +138,7 @@ void ur_ur3_link_transforms(const ur_ur3_real q[6], ur_ur3_real T[96]);
  * T: out, 6 inverse transforms iTi-1, i = 1..6;
  *     6 row-major 4x4 blocks, T[16*k + 4*r + c] for block k = 0..5
  */
-/* Stack: 88 B Cortex-M4F float + libm, 152 B Cortex-M7 double + libm. */
+/* Stack: 64 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ur_ur3_link_inverses(const ur_ur3_real q[6], ur_ur3_real T[96]);
 
 /*
@@ -149,7 +149,7 @@ void ur_ur3_link_inverses(const ur_ur3_real q[6], ur_ur3_real T[96]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 96 B Cortex-M4F float + libm, 200 B Cortex-M7 double + libm. */
+/* Stack: 56 B Cortex-M4F float + libm, 112 B Cortex-M7 double + libm. */
 void ur_ur3_jacobian(const ur_ur3_real q[6], ur_ur3_real J[36]);
 
 /*
@@ -159,7 +159,7 @@ void ur_ur3_jacobian(const ur_ur3_real q[6], ur_ur3_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 152 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
+/* Stack: 96 B Cortex-M4F float + libm, 240 B Cortex-M7 double + libm. */
 void ur_ur3_jacobian_n(const ur_ur3_real q[6], ur_ur3_real J[36]);
 
 /*
@@ -170,7 +170,7 @@ void ur_ur3_jacobian_n(const ur_ur3_real q[6], ur_ur3_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 72 B Cortex-M4F float + libm, 128 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
 void ur_ur3_jacobian_renaud(const ur_ur3_real q[6], ur_ur3_real J[36]);
 
 /*
@@ -180,7 +180,7 @@ void ur_ur3_jacobian_renaud(const ur_ur3_real q[6], ur_ur3_real J[36]);
  * J: out, 6x6 matrix, rows vx vy vz wx wy wz, column k for joint k+1;
  *     6x6 row-major, J[6*r + c]
  */
-/* Stack: 88 B Cortex-M4F float + libm, 176 B Cortex-M7 double + libm. */
+/* Stack: 48 B Cortex-M4F float + libm, 120 B Cortex-M7 double + libm. */
 void ur_ur3_jacobian_frame3(const ur_ur3_real q[6], ur_ur3_real J[36]);
 
 /*
@@ -194,7 +194,7 @@ void ur_ur3_jacobian_frame3(const ur_ur3_real q[6], ur_ur3_real J[36]);
  * det: out, det J, as jacobian_det;
  *     one value, *det
  */
-/* Stack: 160 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
+/* Stack: 88 B Cortex-M4F float + libm, 208 B Cortex-M7 double + libm. */
 void ur_ur3_kinematics(const ur_ur3_real q[6], ur_ur3_real T[16], ur_ur3_real J[36], ur_ur3_real *det);
 
 /*
@@ -203,7 +203,7 @@ void ur_ur3_kinematics(const ur_ur3_real q[6], ur_ur3_real T[16], ur_ur3_real J[
  * det J = a2*a3 * f[0] * f[1] * f[2], with f from singularity_factors.
  * q: in, joint positions (rad for revolute, m for prismatic joints); q[i], i = 0..5
  */
-/* Stack: 56 B Cortex-M4F float + libm, 80 B Cortex-M7 double + libm. */
+/* Stack: 32 B Cortex-M4F float + libm, 56 B Cortex-M7 double + libm. */
 ur_ur3_real ur_ur3_jacobian_det(const ur_ur3_real q[6]);
 
 /*
@@ -215,7 +215,7 @@ ur_ur3_real ur_ur3_jacobian_det(const ur_ur3_real q[6]);
  * f: out, 3 factor values;
  *     f[i], i = 0..2
  */
-/* Stack: 64 B Cortex-M4F float + libm, 88 B Cortex-M7 double + libm. */
+/* Stack: 40 B Cortex-M4F float + libm, 64 B Cortex-M7 double + libm. */
 void ur_ur3_singularity_factors(const ur_ur3_real q[6], ur_ur3_real f[3]);
 
 /*
@@ -228,7 +228,7 @@ void ur_ur3_singularity_factors(const ur_ur3_real q[6], ur_ur3_real f[3]);
  * 1e-9 in double and 1e-4 in float unless defined): Ja then holds the geometric J;
  * UR_UR3_NONFINITE (Ja NaN) for a non-finite q.
  */
-/* Stack: 184 B Cortex-M4F float + libm, 368 B Cortex-M7 double + libm. */
+/* Stack: 144 B Cortex-M4F float + libm, 272 B Cortex-M7 double + libm. */
 int ur_ur3_jacobian_analytical(const ur_ur3_real q[6], ur_ur3_real Ja[36]);
 
 /*
@@ -296,7 +296,7 @@ int ur_ur3_axis_angle_to_rot(const ur_ur3_real axis[3], ur_ur3_real theta, ur_ur
  * End-effector pose as position and quaternion: p = bpe (m, base frame),
  * quat = the unit quaternion of bRe (eta >= 0), from ur_ur3_fk.
  */
-/* Stack: 224 B Cortex-M4F float + libm, 424 B Cortex-M7 double + libm. */
+/* Stack: 184 B Cortex-M4F float + libm, 328 B Cortex-M7 double + libm. */
 void ur_ur3_fk_quat(const ur_ur3_real q[6], ur_ur3_real p[3], ur_ur3_real quat[4]);
 
 /*
@@ -305,7 +305,7 @@ void ur_ur3_fk_quat(const ur_ur3_real q[6], ur_ur3_real p[3], ur_ur3_real quat[4
  * representation singularity (see ur_ur3_rot_to_euler), UR_UR3_NONFINITE
  * (p and phi NaN) for a non-finite q, else 0.
  */
-/* Stack: 232 B Cortex-M4F float + libm, 448 B Cortex-M7 double + libm. */
+/* Stack: 192 B Cortex-M4F float + libm, 352 B Cortex-M7 double + libm. */
 int ur_ur3_fk_euler(const ur_ur3_real q[6], ur_ur3_real p[3], ur_ur3_real phi[3]);
 
 /*
@@ -364,7 +364,7 @@ int ur_ur3_dls_priority(const ur_ur3_real q[6], const ur_ur3_real v[6], unsigned
  * sigma_max^2 taken to the root: near a singularity about 1e-8 sigma_max in double.
  * NaN for a non-finite q.
  */
-/* Stack: 440 B Cortex-M4F float + libm, 856 B Cortex-M7 double + libm. */
+/* Stack: 400 B Cortex-M4F float + libm, 768 B Cortex-M7 double + libm. */
 ur_ur3_real ur_ur3_sigma_min(const ur_ur3_real q[6]);
 
 /*
@@ -388,7 +388,7 @@ void ur_ur3_sigma_state_init(ur_ur3_sigma_state *state);
  * singular (the iteration solves with G + damping^2 I). Returns -1 where that system
  * is not positive definite, NaN where q or damping is not finite; the state is then
  * kept, so one bad sample spoils no later estimate. */
-/* Stack: 456 B Cortex-M4F float + libm, 880 B Cortex-M7 double + libm. */
+/* Stack: 416 B Cortex-M4F float + libm, 792 B Cortex-M7 double + libm. */
 ur_ur3_real ur_ur3_sigma_min_estimate(const ur_ur3_real q[6], ur_ur3_real damping, ur_ur3_sigma_state *state);
 
 /*
@@ -398,7 +398,7 @@ ur_ur3_real ur_ur3_sigma_min_estimate(const ur_ur3_real q[6], ur_ur3_real dampin
  * Returns 0, or -1 as ur_ur3_dls; UR_UR3_NONFINITE (qdot and *damping NaN)
  * where q, v, eps or damping_max is not finite.
  */
-/* Stack: 480 B Cortex-M4F float + libm, 912 B Cortex-M7 double + libm. */
+/* Stack: 440 B Cortex-M4F float + libm, 824 B Cortex-M7 double + libm. */
 int ur_ur3_dls_variable(const ur_ur3_real q[6], const ur_ur3_real v[6], ur_ur3_real eps, ur_ur3_real damping_max, ur_ur3_real qdot[6], ur_ur3_real *damping);
 
 /*
@@ -536,7 +536,7 @@ int ur_ur3_dls_nullspace(const ur_ur3_real q[6], const ur_ur3_real v[6], ur_ur3_
  * gradient of a root of 0 is not defined); UR_UR3_NONFINITE (g NaN) where q is
  * not finite.
  */
-/* Stack: 808 B Cortex-M4F float + libm, 1584 B Cortex-M7 double + libm. */
+/* Stack: 768 B Cortex-M4F float + libm, 1496 B Cortex-M7 double + libm. */
 int ur_ur3_manipulability_gradient(const ur_ur3_real q[6], ur_ur3_real g[6]);
 
 /*
@@ -558,7 +558,7 @@ void ur_ur3_joint_limit_gradient(const ur_ur3_real q[6], ur_ur3_real g[6]);
  *       + sum_i qdot_i [w_i x z_i; 0]                          (prismatic i).
  * qdot: 6 joint velocities (rad/s, m/s). a: out, 6. NaN in, NaN out.
  */
-/* Stack: 344 B Cortex-M4F float + libm, 664 B Cortex-M7 double + libm. */
+/* Stack: 304 B Cortex-M4F float + libm, 576 B Cortex-M7 double + libm. */
 void ur_ur3_jacobian_dot_qdot(const ur_ur3_real q[6], const ur_ur3_real qdot[6], ur_ur3_real a[6]);
 
 /*
