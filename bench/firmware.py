@@ -22,9 +22,8 @@ import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from generator.stack import stack_of  # noqa: E402  (the figures the headers state)
-CPU = {"m4f-float": ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-DKINEGEN_USE_FLOAT"],
-       "m7-double": ["-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"]}
+from generator.stack import TARGETS, stack_of  # noqa: E402  (the figures the headers state)
+CPU = dict(zip(("m4f-float", "m7-double"), (flags for _, flags in TARGETS)))
 
 
 def sizes_of(obj: pathlib.Path, nm: str) -> dict[str, int]:

@@ -51,6 +51,11 @@ def compiler_version(why: str = "--stack", file: str | None = None) -> str:
     if shutil.which(COMPILER) is None:
         raise SpecError(f"{why}: {COMPILER} is not on PATH (Debian: apt-get install "
                         "gcc-arm-none-eabi libnewlib-arm-none-eabi)", file=file)
+    return _dumpversion()
+
+
+@functools.lru_cache(maxsize=1)
+def _dumpversion() -> str:        # once a run, not once per robot and per check
     return subprocess.run([COMPILER, "-dumpversion"], capture_output=True, text=True,
                           check=True).stdout.strip()
 

@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 SHIPPED = sorted((ROOT / "robots").glob("*.yaml"))
+CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
 TEST_ROBOTS = sorted((Path(__file__).parent / "robots").glob("*.yaml"))
 ALL_ROBOTS = SHIPPED + TEST_ROBOTS
 # Firmware teams' flags (issue 19): also valid for the C compiled as C++.

@@ -13,12 +13,11 @@ import numpy as np
 import pytest
 
 import verify
-from conftest import ROOT, compile_shared, load_module, require_cross, run_cli
+from conftest import CATALOG, ROOT, compile_shared, load_module, require_cross, run_cli
 from dh_reference import Robot
 from helpers import CIK, CppIK, cpp_ik_library, free_joint
 from verify import in_limit_turn
 
-CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
 OUT = ROOT / "generated" / "catalog"
 SAMPLES = 8
 POSES = 100

@@ -15,9 +15,8 @@ import subprocess
 
 import pytest
 
-from conftest import ROOT, SHIPPED, STRICT, robot_id
+from conftest import ARM_CC, CATALOG, ROOT, SHIPPED, STRICT, robot_id
 
-ARM_CC = shutil.which("arm-none-eabi-gcc")
 ARM_NM = shutil.which("arm-none-eabi-nm")
 CPU = {"m4f-float": ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16", "-DKINEGEN_USE_FLOAT"],
        "m7-double": ["-mcpu=cortex-m7", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv5-d16"]}
@@ -79,7 +78,6 @@ def test_float_code_has_no_double_arithmetic(generated, tmp_path):
 # figures come from gcc's -fcallgraph-info). The oracle here is another route to it: the
 # frames of -fstack-usage and the calls read from the disassembly (bl, and the branches
 # by which gcc tail-calls), each callee's worst case added to the caller's frame.
-CATALOG = sorted((ROOT / "robots" / "catalog").glob("*.yaml"))
 STATED = re.compile(r"/\* Stack: (\d+) B Cortex-M4F float(?: \+ libm)?, (\d+) B Cortex-M7 double(?: \+ libm)?\. \*/\n"
                     r"[a-z0-9_ ]+?\b(\w+)\(")
 CLOSED_FORM_BUDGET = 512          # B, ik and ik_nearest in float on the M4F (issue 19)

@@ -19,7 +19,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import ARM_CC, ROOT, SHIPPED, load_module, robot_id
+from conftest import ARM_CC, ROOT, SHIPPED, robot_id
 from dh_reference import Robot
 from verify import FLOAT_EPS, FLOAT_IK_BOUND, ik_misses, reported, scale
 
@@ -95,7 +95,7 @@ def _driver(robot: str, n: int, functions: dict, q, poses, free) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _parse(out: str, double: bool) -> dict[str, list]:
+def _parse(out: str) -> dict[str, list]:
     """tag -> one entry a case: (ints, reals) read back from the words."""
     read: dict[str, list] = {}
     for line in out.splitlines():
@@ -153,7 +153,7 @@ def runs(generated, tmp_path_factory):
                                    capture_output=True, text=True, timeout=600)
         out = printed.read_text() if printed.exists() else ""
         assert board_run.returncode == 0, (board_run.returncode, out[-2000:], board_run.stderr)
-        cache[path, target] = (robot, _parse(out, double), q, poses, free, double)
+        cache[path, target] = (robot, _parse(out), q, poses, free, double)
         return cache[path, target]
     return run
 
