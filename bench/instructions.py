@@ -26,10 +26,13 @@ import subprocess
 import sys
 import tempfile
 
+import numpy as np
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 FLAGS = ["-std=c99", "-Os", "-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]
 QEMU_DIR = ROOT / "tests" / "qemu"
+DRAWN, DRAW_SEED = 16, 19       # joint vectors drawn uniformly within the limits, and their seed
 
 
 def casadi_source(path: pathlib.Path, prefix: str, work: pathlib.Path) -> tuple[pathlib.Path, dict]:
@@ -47,9 +50,11 @@ def casadi_source(path: pathlib.Path, prefix: str, work: pathlib.Path) -> tuple[
     return source, {f.name(): (f.sz_iw() + 1, f.sz_w() + 16) for f in (fk, fk_jac)}
 
 
-def driver(robot: str, n: int, cas: str, sizes: dict, has_ik: bool, free, has_det: bool) -> str:
-    """main(): each measured call between two mark() calls, an empty pair first."""
-    q = ", ".join(f"{0.3 - 0.17 * j!r}f" for j in range(n))
+def driver(robot: str, qs, cas: str, sizes: dict, has_ik: bool, free, has_det: bool) -> str:
+    """main(): for each joint vector, an empty mark() pair, then each measured call
+    followed by a mark()."""
+    n = len(qs[0])
+    rows = ",\n    ".join("{ " + ", ".join(f"{float(x)!r}f" for x in q) + " }" for q in qs)
     iw = max(s[0] for s in sizes.values())
     w = max(s[1] for s in sizes.values())
     given = "q[%d], " % free if free is not None else ""
@@ -57,26 +62,31 @@ def driver(robot: str, n: int, cas: str, sizes: dict, has_ik: bool, free, has_de
              "int %sfk(const float** arg, float** res, int* iw, float* w, int mem);" % cas,
              "int %sfk_jac(const float** arg, float** res, int* iw, float* w, int mem);" % cas,
              "__attribute__((noinline)) void mark(void) { __asm__ volatile(\"\"); }",
-             f"static float q[{n}] = {{ {q} }};",
+             f"static const float qs[{len(qs)}][{n}] = {{\n    {rows}\n}};",
              f"static float T[16], pose[16], J[{6 * n}], det, sols[{8 * n}], w[{w}];", f"static int iw[{iw}], flags[8];",
              "int main(void)", "{",
-             "    const float *arg[1];", "    float *res[2];",
-             "    arg[0] = q; res[0] = T; res[1] = J;",
-             f"    {robot}_fk(q, pose);       /* ik's pose (CasADi's T is column-major) */",
-             "    mark(); mark();",
-             f"    {robot}_fk(q, T); mark();",
-             f"    {robot}_jacobian(q, J); mark();",
-             f"    {robot}_kinematics(q, T, J{', &det' if has_det else ''}); mark();",
-             f"    (void){cas}fk(arg, res, iw, w, 0); mark();",
-             f"    (void){cas}fk_jac(arg, res, iw, w, 0); mark();"]
+             "    const float *arg[1];", "    float *res[2];", "    int v;",
+             "    res[0] = T; res[1] = J;",
+             f"    for (v = 0; v < {len(qs)}; ++v) {{",
+             "        const float *q = qs[v];",
+             "        arg[0] = q;",
+             f"        {robot}_fk(q, pose);       /* ik's pose (CasADi's T is column-major) */",
+             "        mark(); mark();",
+             f"        {robot}_fk(q, T); mark();",
+             f"        {robot}_jacobian(q, J); mark();",
+             f"        {robot}_kinematics(q, T, J{', &det' if has_det else ''}); mark();",
+             f"        (void){cas}fk(arg, res, iw, w, 0); mark();",
+             f"        (void){cas}fk_jac(arg, res, iw, w, 0); mark();"]
     if has_ik:
-        lines.append(f"    (void){robot}_ik(pose, {given}sols, flags); mark();")
-    lines += ["    (void)det;", "    return 0;", "}"]
+        lines.append(f"        (void){robot}_ik(pose, {given}sols, flags); mark();")
+    lines += ["    }", "    (void)det;", "    return 0;", "}"]
     return "\n".join(lines) + "\n"
 
 
-def counts(path: pathlib.Path, fast: bool, work: pathlib.Path) -> dict[str, int]:
+def counts(path: pathlib.Path, fast: bool, work: pathlib.Path) -> tuple[dict, dict]:
+    """The counts for the fixed vector, and their means over the drawn ones."""
     import json
+    from dh_reference import Robot
     robot = path.stem
     gen = ROOT / "generated" / robot
     meta = json.loads((gen / f"{robot}.json").read_text())
@@ -86,7 +96,10 @@ def counts(path: pathlib.Path, fast: bool, work: pathlib.Path) -> dict[str, int]
     cas = f"cas_{robot}_"
     source, sizes = casadi_source(path, cas, work)
     has_det = re.search(rf"\b{robot}_kinematics\([^)]*\*det\)", header) is not None
-    (work / "main.c").write_text(driver(robot, meta["ndof"], cas, sizes, has_ik, free - 1 if free else None, has_det))
+    n = meta["ndof"]
+    rng = np.random.default_rng(DRAW_SEED)
+    qs = [[0.3 - 0.17 * j for j in range(n)], *Robot(path).random_q(rng, DRAWN)]
+    (work / "main.c").write_text(driver(robot, qs, cas, sizes, has_ik, free - 1 if free else None, has_det))
     options = [f"-D{robot.upper()}_FAST_SINCOS", f"-D{robot.upper()}_FAST_ATAN2"] if fast else []
     elf = work / f"{robot}.elf"
     objects = []
@@ -113,11 +126,16 @@ def counts(path: pathlib.Path, fast: bool, work: pathlib.Path) -> dict[str, int]
         count += 1
         if int(match.group(1), 16) == mark & ~1:
             hits.append(count)
-    gaps = [b - a for a, b in zip(hits, hits[1:])]
-    empty, measured = gaps[0], [g - gaps[0] for g in gaps[1:]]
     names = ["fk", "jacobian", "kinematics", "casadi fk", "casadi fk+J"] + (["ik"] if has_ik else [])
-    assert len(measured) == len(names), (len(measured), names, empty)
-    return dict(zip(names, measured))
+    block = 2 + len(names)                        # a vector's marks: the empty pair, then one per call
+    assert len(hits) == block * len(qs), (len(hits), block, len(qs))
+    per_vector = []
+    for v in range(len(qs)):
+        marks = hits[v * block:(v + 1) * block]
+        gaps = [b - a for a, b in zip(marks, marks[1:])]
+        per_vector.append({name: g - gaps[0] for name, g in zip(names, gaps[1:])})
+    drawn = per_vector[1:]
+    return per_vector[0], {name: sum(c[name] for c in drawn) / len(drawn) for name in names}
 
 
 def main() -> int:
@@ -131,14 +149,15 @@ def main() -> int:
             return 1
     print(f"instructions per call, QEMU mps2-an386 (Cortex-M4F), float, gcc -Os"
           f"{', kinegen with FAST_SINCOS and FAST_ATAN2' if args.fast else ''}\n")
-    print("| robot | fk | CasADi fk | ratio | kinematics (T, J, det J where square) | CasADi fk+J | ratio | jacobian | ik |")
+    print("| robot, q | fk | CasADi fk | ratio | kinematics (T, J, det J where square) | CasADi fk+J | ratio | jacobian | ik |")
     print("|---|---|---|---|---|---|---|---|---|")
     for robot in args.robots:
         with tempfile.TemporaryDirectory() as tmp:
-            c = counts(ROOT / "robots" / f"{robot}.yaml", args.fast, pathlib.Path(tmp))
-        print(f"| {robot} | {c['fk']:,} | {c['casadi fk']:,} | {c['fk'] / c['casadi fk']:.0%} | "
-              f"{c['kinematics']:,} | {c['casadi fk+J']:,} | {c['kinematics'] / c['casadi fk+J']:.0%} | "
-              f"{c['jacobian']:,} | {c.get('ik', 0):,} |")
+            rows = counts(ROOT / "robots" / f"{robot}.yaml", args.fast, pathlib.Path(tmp))
+        for label, c in zip(("q_j = 0.3 - 0.17 j", f"mean of {DRAWN} drawn"), rows):
+            print(f"| {robot}, {label} | {c['fk']:,.0f} | {c['casadi fk']:,.0f} | {c['fk'] / c['casadi fk']:.0%} | "
+                  f"{c['kinematics']:,.0f} | {c['casadi fk+J']:,.0f} | {c['kinematics'] / c['casadi fk+J']:.0%} | "
+                  f"{c['jacobian']:,.0f} | {c.get('ik', 0):,.0f} |")
     return 0
 
 

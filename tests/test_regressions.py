@@ -649,3 +649,79 @@ def test_degree_limits_are_the_exact_value_rounded_once(generated):
     degrees = [j["limits"][0] * 180 / math.pi for j in Robot(ROOT / "robots" / "puma560.yaml").joints]
     want = [float(sympy.N(sympy.Rational(round(d)) * sympy.pi / 180, 40)) for d in degrees]
     assert got == want
+
+
+# -- float checks near XYZ Euler's gimbal lock --------------------------------------
+
+NOVEL6 = """\
+name: novel6
+description: a drawn 6R arm, standard DH, offsets on every joint, limits past 180 deg, a tool
+convention: standard
+angle_unit: deg
+joints:
+  - {name: axis1, type: revolute, alpha: -90, a: 0.15, d: 0.45, offset: 10, limits: [-200, 200]}
+  - {name: axis2, type: revolute, alpha: 0, a: 0.61, d: 0, offset: -90, limits: [-190, 250]}
+  - {name: axis3, type: revolute, alpha: -90, a: 0.11, d: 0, offset: 25, limits: [-270, 100]}
+  - {name: axis4, type: revolute, alpha: 90, a: 0, d: 0.66, offset: -40, limits: [-350, 350]}
+  - {name: axis5, type: revolute, alpha: -90, a: 0, d: 0, offset: 15, limits: [-125, 125]}
+  - {name: axis6, type: revolute, alpha: 0, a: 0, d: 0.1, offset: 120, limits: [-360, 360]}
+tool: {xyz: [0.01, 0.0, 0.05], rpy: [0, 0, 0]}
+"""
+
+
+def _cos_beta(robot, q):
+    rotation = robot.fk(q)[:3, :3]
+    return math.hypot(rotation[0, 0], rotation[0, 1])
+
+
+def _near_gimbal_lock(robot, rng, targets, directions=6):
+    """Joint vectors with XYZ Euler's |cos beta| at each target: a q at the lock
+    (r00 = r01 = 0 by minimum-norm Gauss-Newton on the NumPy DH product), then
+    bisection along a random direction out of it."""
+    found = []
+    for _ in range(directions):
+        q = robot.random_q(rng, 1)[0]
+        for _ in range(50):
+            f = robot.fk(q)[0, :2]
+            if np.abs(f).max() < 1e-14:
+                break
+            jac = np.array([(robot.fk(q + 1e-7 * e)[0, :2] - robot.fk(q - 1e-7 * e)[0, :2]) / 2e-7
+                            for e in np.eye(robot.ndof)]).T
+            q = q - np.linalg.pinv(jac) @ f
+        assert _cos_beta(robot, q) < 1e-12
+        d = rng.normal(size=robot.ndof)
+        d /= np.linalg.norm(d)
+        for target in targets:
+            lo, hi = 0.0, 0.01
+            while _cos_beta(robot, q + hi * d) < target:
+                lo, hi = hi, hi + 0.01
+            for _ in range(60):
+                mid = (lo + hi) / 2
+                lo, hi = (mid, hi) if _cos_beta(robot, q + mid * d) < target else (lo, mid)
+            found.append(q + hi * d)
+    return found
+
+
+def test_float_euler_checks_allow_for_the_conditioning_near_gimbal_lock(tmp_path):
+    """check_c held float jacobian_analytical to a flat 10 * 32 n eps * size; this drawn
+    arm's missed it at cos beta = 0.0108 (1.1e-3 > 4.9e-4) with the C as accurate as
+    float allows: T(phi)^-1's entries go as 1/cos beta and their derivatives as
+    1/cos^2 beta, so the angular rows' roundoff does (measured err cos^2 beta / eps
+    0.3-5.5 from cos beta 0.3 to 0.011). The bound now grows so (fk_euler's alpha and
+    gamma: 1/cos beta); here the C passes it, and misses the flat one."""
+    built = generate(tmp_path, NOVEL6)
+    robot, module = Robot(built.path), built.module()
+    library = built.library(("KINEGEN_USE_FLOAT",))
+    qs = _near_gimbal_lock(robot, np.random.default_rng(7), (0.3, 0.03, 0.011))
+    header = (built.out / "novel6.h").read_text()
+    verify.check_c(library, header, "novel6", module, robot, qs, "float", built.meta)
+    import ctypes
+    fn = ctypes.CDLL(str(library)).novel6_jacobian_analytical_f32
+    fp = ctypes.POINTER(ctypes.c_float)
+    flat = 10 * 32 * 6 * verify.FLOAT_EPS * verify.scale(robot)
+    worst = 0.0
+    for q in qs:
+        qa, out = np.ascontiguousarray(q, np.float32), np.zeros(36, np.float32)
+        assert fn(qa.ctypes.data_as(fp), out.ctypes.data_as(fp)) == 0
+        worst = max(worst, np.abs(out - np.asarray(module.jacobian_analytical(q)).ravel()).max())
+    assert worst > flat, (worst, flat)

@@ -599,7 +599,8 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
     for q in qs:
         qa = np.ascontiguousarray(q, dtype=real)
         rotation = module.fk(q)[:3, :3]
-        euler_safe = math.hypot(rotation[0, 0], rotation[0, 1]) > (1e-2 if precision == "float" else 1e-6)
+        cos_beta = math.hypot(rotation[0, 0], rotation[0, 1])       # XYZ Euler's |cos beta|
+        euler_safe = cos_beta > (1e-2 if precision == "float" else 1e-6)
         for kind, name, outputs in functions:
             if name in ("fk_euler", "jacobian_analytical") and not euler_safe:
                 continue
@@ -626,6 +627,13 @@ def check_c(library, header: str, prefix: str, module, robot: Robot, qs, precisi
                     g = w + np.angle(np.exp(1j * (g - w)))     # alpha = pi and -pi
                 bound = unit * size ** power * (10 if name in ("fk_euler", "jacobian_analytical",
                                                                "fk_quat") else 1)
+                # near gimbal lock: alpha and gamma's roundoff grows as 1/cos beta; T(phi)^-1's
+                # entries go as 1/cos beta and their derivatives as 1/cos^2 beta, which
+                # the angular rows of Ja multiply by J's (unitless) angular rows
+                if name == "fk_euler" and label == "phi":
+                    bound += unit / cos_beta
+                if name == "jacobian_analytical":
+                    bound = np.concatenate([np.full(3 * n, bound), np.full(3 * n, bound + unit / cos_beta ** 2)])
                 if name == "manipulability":    # sqrt of a determinant: sqrt(e) near 0
                     bound = max(bound, math.sqrt(unit) * size ** 3)
                 if name == "sigma_min":         # root of the Gram matrix's eigenvalue: compare squares

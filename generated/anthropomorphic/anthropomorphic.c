@@ -128,21 +128,34 @@ static int anthropomorphic_nonfinite(anthropomorphic_real *x, int n)
 #ifndef ANTHROPOMORPHIC_SINCOS_LARGE
 #define ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c) do { *(s) = ANTHROPOMORPHIC_SIN(x); *(c) = ANTHROPOMORPHIC_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define ANTHROPOMORPHIC_NOINLINE __attribute__((noinline))
+#else
+#define ANTHROPOMORPHIC_NOINLINE
+#endif
+static ANTHROPOMORPHIC_NOINLINE void anthropomorphic_sincos_large(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void anthropomorphic_sincos_poly(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c)
 {
     anthropomorphic_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -ANTHROPOMORPHIC_SINCOS_REDUCED && x <= ANTHROPOMORPHIC_SINCOS_REDUCED)) {    /* NaN fails both */
-        ANTHROPOMORPHIC_SINCOS_LARGE(x, s, c);
+    if (!(ANTHROPOMORPHIC_FABS(x) <= ANTHROPOMORPHIC_SINCOS_REDUCED)) {    /* NaN fails it */
+        anthropomorphic_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? ANTHROPOMORPHIC_R(0.5) : ANTHROPOMORPHIC_R(-0.5);

@@ -613,7 +613,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
 int anthropomorphic_ik_nearest(const anthropomorphic_real T[16], const anthropomorphic_real q_ref[6], anthropomorphic_real q[6]);
 
 #if defined(ANTHROPOMORPHIC_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void anthropomorphic_fast_sincos(anthropomorphic_real x, anthropomorphic_real *s, anthropomorphic_real *c);
 #endif
 #if defined(ANTHROPOMORPHIC_FAST_ATAN2)

@@ -613,7 +613,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8]);
 int kr6_ik_nearest(const kr6_real T[16], const kr6_real q_ref[6], kr6_real q[6]);
 
 #if defined(KR6_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void kr6_fast_sincos(kr6_real x, kr6_real *s, kr6_real *c);
 #endif
 #if defined(KR6_FAST_ATAN2)

@@ -599,7 +599,7 @@ int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int fl
 int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7]);
 
 #if defined(PANDA_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void panda_fast_sincos(panda_real x, panda_real *s, panda_real *c);
 #endif
 #if defined(PANDA_FAST_ATAN2)

@@ -582,7 +582,7 @@ int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2]);
 int planar3r_ik_nearest(const planar3r_real T[16], const planar3r_real q_ref[3], planar3r_real q[3]);
 
 #if defined(PLANAR3R_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void planar3r_fast_sincos(planar3r_real x, planar3r_real *s, planar3r_real *c);
 #endif
 #if defined(PLANAR3R_FAST_ATAN2)

@@ -128,21 +128,34 @@ static int puma560_nonfinite(puma560_real *x, int n)
 #ifndef PUMA560_SINCOS_LARGE
 #define PUMA560_SINCOS_LARGE(x, s, c) do { *(s) = PUMA560_SIN(x); *(c) = PUMA560_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define PUMA560_NOINLINE __attribute__((noinline))
+#else
+#define PUMA560_NOINLINE
+#endif
+static PUMA560_NOINLINE void puma560_sincos_large(puma560_real x, puma560_real *s, puma560_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    PUMA560_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void puma560_sincos_poly(puma560_real x, puma560_real *s, puma560_real *c)
 {
     puma560_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -PUMA560_SINCOS_REDUCED && x <= PUMA560_SINCOS_REDUCED)) {    /* NaN fails both */
-        PUMA560_SINCOS_LARGE(x, s, c);
+    if (!(PUMA560_FABS(x) <= PUMA560_SINCOS_REDUCED)) {    /* NaN fails it */
+        puma560_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? PUMA560_R(0.5) : PUMA560_R(-0.5);

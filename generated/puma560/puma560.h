@@ -613,7 +613,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8]);
 int puma560_ik_nearest(const puma560_real T[16], const puma560_real q_ref[6], puma560_real q[6]);
 
 #if defined(PUMA560_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void puma560_fast_sincos(puma560_real x, puma560_real *s, puma560_real *c);
 #endif
 #if defined(PUMA560_FAST_ATAN2)

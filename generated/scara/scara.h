@@ -583,7 +583,7 @@ int scara_ik(const scara_real T[16], scara_real q[8], int flags[2]);
 int scara_ik_nearest(const scara_real T[16], const scara_real q_ref[4], scara_real q[4]);
 
 #if defined(SCARA_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void scara_fast_sincos(scara_real x, scara_real *s, scara_real *c);
 #endif
 #if defined(SCARA_FAST_ATAN2)

@@ -613,7 +613,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8]);
 int stanford_ik_nearest(const stanford_real T[16], const stanford_real q_ref[6], stanford_real q[6]);
 
 #if defined(STANFORD_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void stanford_fast_sincos(stanford_real x, stanford_real *s, stanford_real *c);
 #endif
 #if defined(STANFORD_FAST_ATAN2)

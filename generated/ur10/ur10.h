@@ -603,7 +603,7 @@ int ur10_ik(const ur10_real T[16], ur10_real q[48], int flags[8]);
 int ur10_ik_nearest(const ur10_real T[16], const ur10_real q_ref[6], ur10_real q[6]);
 
 #if defined(UR10_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur10_fast_sincos(ur10_real x, ur10_real *s, ur10_real *c);
 #endif
 #if defined(UR10_FAST_ATAN2)

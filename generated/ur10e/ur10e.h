@@ -603,7 +603,7 @@ int ur10e_ik(const ur10e_real T[16], ur10e_real q[48], int flags[8]);
 int ur10e_ik_nearest(const ur10e_real T[16], const ur10e_real q_ref[6], ur10e_real q[6]);
 
 #if defined(UR10E_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur10e_fast_sincos(ur10e_real x, ur10e_real *s, ur10e_real *c);
 #endif
 #if defined(UR10E_FAST_ATAN2)

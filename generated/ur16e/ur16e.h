@@ -603,7 +603,7 @@ int ur16e_ik(const ur16e_real T[16], ur16e_real q[48], int flags[8]);
 int ur16e_ik_nearest(const ur16e_real T[16], const ur16e_real q_ref[6], ur16e_real q[6]);
 
 #if defined(UR16E_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur16e_fast_sincos(ur16e_real x, ur16e_real *s, ur16e_real *c);
 #endif
 #if defined(UR16E_FAST_ATAN2)

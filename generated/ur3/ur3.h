@@ -603,7 +603,7 @@ int ur3_ik(const ur3_real T[16], ur3_real q[48], int flags[8]);
 int ur3_ik_nearest(const ur3_real T[16], const ur3_real q_ref[6], ur3_real q[6]);
 
 #if defined(UR3_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur3_fast_sincos(ur3_real x, ur3_real *s, ur3_real *c);
 #endif
 #if defined(UR3_FAST_ATAN2)

@@ -609,7 +609,7 @@ int ur5_ik(const ur5_real T[16], ur5_real q[48], int flags[8]);
 int ur5_ik_nearest(const ur5_real T[16], const ur5_real q_ref[6], ur5_real q[6]);
 
 #if defined(UR5_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur5_fast_sincos(ur5_real x, ur5_real *s, ur5_real *c);
 #endif
 #if defined(UR5_FAST_ATAN2)

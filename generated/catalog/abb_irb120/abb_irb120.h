@@ -613,7 +613,7 @@ int abb_irb120_ik(const abb_irb120_real T[16], abb_irb120_real q[48], int flags[
 int abb_irb120_ik_nearest(const abb_irb120_real T[16], const abb_irb120_real q_ref[6], abb_irb120_real q[6]);
 
 #if defined(ABB_IRB120_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void abb_irb120_fast_sincos(abb_irb120_real x, abb_irb120_real *s, abb_irb120_real *c);
 #endif
 #if defined(ABB_IRB120_FAST_ATAN2)

@@ -613,7 +613,7 @@ int abb_irb1600_10_145_ik(const abb_irb1600_10_145_real T[16], abb_irb1600_10_14
 int abb_irb1600_10_145_ik_nearest(const abb_irb1600_10_145_real T[16], const abb_irb1600_10_145_real q_ref[6], abb_irb1600_10_145_real q[6]);
 
 #if defined(ABB_IRB1600_10_145_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void abb_irb1600_10_145_fast_sincos(abb_irb1600_10_145_real x, abb_irb1600_10_145_real *s, abb_irb1600_10_145_real *c);
 #endif
 #if defined(ABB_IRB1600_10_145_FAST_ATAN2)

@@ -613,7 +613,7 @@ int abb_irb2600_12_165_ik(const abb_irb2600_12_165_real T[16], abb_irb2600_12_16
 int abb_irb2600_12_165_ik_nearest(const abb_irb2600_12_165_real T[16], const abb_irb2600_12_165_real q_ref[6], abb_irb2600_12_165_real q[6]);
 
 #if defined(ABB_IRB2600_12_165_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void abb_irb2600_12_165_fast_sincos(abb_irb2600_12_165_real x, abb_irb2600_12_165_real *s, abb_irb2600_12_165_real *c);
 #endif
 #if defined(ABB_IRB2600_12_165_FAST_ATAN2)

@@ -613,7 +613,7 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
 int abb_irb6700_200_260_ik_nearest(const abb_irb6700_200_260_real T[16], const abb_irb6700_200_260_real q_ref[6], abb_irb6700_200_260_real q[6]);
 
 #if defined(ABB_IRB6700_200_260_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void abb_irb6700_200_260_fast_sincos(abb_irb6700_200_260_real x, abb_irb6700_200_260_real *s, abb_irb6700_200_260_real *c);
 #endif
 #if defined(ABB_IRB6700_200_260_FAST_ATAN2)

@@ -613,7 +613,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
 int denso_vs060_ik_nearest(const denso_vs060_real T[16], const denso_vs060_real q_ref[6], denso_vs060_real q[6]);
 
 #if defined(DENSO_VS060_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void denso_vs060_fast_sincos(denso_vs060_real x, denso_vs060_real *s, denso_vs060_real *c);
 #endif
 #if defined(DENSO_VS060_FAST_ATAN2)

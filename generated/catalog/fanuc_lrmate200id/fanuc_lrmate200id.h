@@ -613,7 +613,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
 int fanuc_lrmate200id_ik_nearest(const fanuc_lrmate200id_real T[16], const fanuc_lrmate200id_real q_ref[6], fanuc_lrmate200id_real q[6]);
 
 #if defined(FANUC_LRMATE200ID_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void fanuc_lrmate200id_fast_sincos(fanuc_lrmate200id_real x, fanuc_lrmate200id_real *s, fanuc_lrmate200id_real *c);
 #endif
 #if defined(FANUC_LRMATE200ID_FAST_ATAN2)

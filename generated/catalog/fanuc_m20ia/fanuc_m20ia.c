@@ -128,21 +128,34 @@ static int fanuc_m20ia_nonfinite(fanuc_m20ia_real *x, int n)
 #ifndef FANUC_M20IA_SINCOS_LARGE
 #define FANUC_M20IA_SINCOS_LARGE(x, s, c) do { *(s) = FANUC_M20IA_SIN(x); *(c) = FANUC_M20IA_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define FANUC_M20IA_NOINLINE __attribute__((noinline))
+#else
+#define FANUC_M20IA_NOINLINE
+#endif
+static FANUC_M20IA_NOINLINE void fanuc_m20ia_sincos_large(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    FANUC_M20IA_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void fanuc_m20ia_sincos_poly(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c)
 {
     fanuc_m20ia_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -FANUC_M20IA_SINCOS_REDUCED && x <= FANUC_M20IA_SINCOS_REDUCED)) {    /* NaN fails both */
-        FANUC_M20IA_SINCOS_LARGE(x, s, c);
+    if (!(FANUC_M20IA_FABS(x) <= FANUC_M20IA_SINCOS_REDUCED)) {    /* NaN fails it */
+        fanuc_m20ia_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? FANUC_M20IA_R(0.5) : FANUC_M20IA_R(-0.5);

@@ -613,7 +613,7 @@ int fanuc_m20ia_ik(const fanuc_m20ia_real T[16], fanuc_m20ia_real q[48], int fla
 int fanuc_m20ia_ik_nearest(const fanuc_m20ia_real T[16], const fanuc_m20ia_real q_ref[6], fanuc_m20ia_real q[6]);
 
 #if defined(FANUC_M20IA_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void fanuc_m20ia_fast_sincos(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c);
 #endif
 #if defined(FANUC_M20IA_FAST_ATAN2)

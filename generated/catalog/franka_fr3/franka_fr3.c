@@ -128,21 +128,34 @@ static int franka_fr3_nonfinite(franka_fr3_real *x, int n)
 #ifndef FRANKA_FR3_SINCOS_LARGE
 #define FRANKA_FR3_SINCOS_LARGE(x, s, c) do { *(s) = FRANKA_FR3_SIN(x); *(c) = FRANKA_FR3_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define FRANKA_FR3_NOINLINE __attribute__((noinline))
+#else
+#define FRANKA_FR3_NOINLINE
+#endif
+static FRANKA_FR3_NOINLINE void franka_fr3_sincos_large(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    FRANKA_FR3_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void franka_fr3_sincos_poly(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c)
 {
     franka_fr3_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -FRANKA_FR3_SINCOS_REDUCED && x <= FRANKA_FR3_SINCOS_REDUCED)) {    /* NaN fails both */
-        FRANKA_FR3_SINCOS_LARGE(x, s, c);
+    if (!(FRANKA_FR3_FABS(x) <= FRANKA_FR3_SINCOS_REDUCED)) {    /* NaN fails it */
+        franka_fr3_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? FRANKA_FR3_R(0.5) : FRANKA_FR3_R(-0.5);

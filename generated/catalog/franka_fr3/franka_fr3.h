@@ -593,7 +593,7 @@ int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr
 int franka_fr3_ik_nearest(const franka_fr3_real T[16], const franka_fr3_real q_ref[7], franka_fr3_real q[7]);
 
 #if defined(FRANKA_FR3_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void franka_fr3_fast_sincos(franka_fr3_real x, franka_fr3_real *s, franka_fr3_real *c);
 #endif
 #if defined(FRANKA_FR3_FAST_ATAN2)

@@ -592,7 +592,7 @@ int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova
 int kinova_gen3_ik_nearest(const kinova_gen3_real T[16], const kinova_gen3_real q_ref[7], kinova_gen3_real q[7]);
 
 #if defined(KINOVA_GEN3_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void kinova_gen3_fast_sincos(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen3_real *c);
 #endif
 #if defined(KINOVA_GEN3_FAST_ATAN2)

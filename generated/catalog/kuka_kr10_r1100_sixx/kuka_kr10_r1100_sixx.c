@@ -128,21 +128,34 @@ static int kuka_kr10_r1100_sixx_nonfinite(kuka_kr10_r1100_sixx_real *x, int n)
 #ifndef KUKA_KR10_R1100_SIXX_SINCOS_LARGE
 #define KUKA_KR10_R1100_SIXX_SINCOS_LARGE(x, s, c) do { *(s) = KUKA_KR10_R1100_SIXX_SIN(x); *(c) = KUKA_KR10_R1100_SIXX_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define KUKA_KR10_R1100_SIXX_NOINLINE __attribute__((noinline))
+#else
+#define KUKA_KR10_R1100_SIXX_NOINLINE
+#endif
+static KUKA_KR10_R1100_SIXX_NOINLINE void kuka_kr10_r1100_sixx_sincos_large(kuka_kr10_r1100_sixx_real x, kuka_kr10_r1100_sixx_real *s, kuka_kr10_r1100_sixx_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    KUKA_KR10_R1100_SIXX_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void kuka_kr10_r1100_sixx_sincos_poly(kuka_kr10_r1100_sixx_real x, kuka_kr10_r1100_sixx_real *s, kuka_kr10_r1100_sixx_real *c)
 {
     kuka_kr10_r1100_sixx_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -KUKA_KR10_R1100_SIXX_SINCOS_REDUCED && x <= KUKA_KR10_R1100_SIXX_SINCOS_REDUCED)) {    /* NaN fails both */
-        KUKA_KR10_R1100_SIXX_SINCOS_LARGE(x, s, c);
+    if (!(KUKA_KR10_R1100_SIXX_FABS(x) <= KUKA_KR10_R1100_SIXX_SINCOS_REDUCED)) {    /* NaN fails it */
+        kuka_kr10_r1100_sixx_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? KUKA_KR10_R1100_SIXX_R(0.5) : KUKA_KR10_R1100_SIXX_R(-0.5);

@@ -613,7 +613,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
 int kuka_kr210_r2700_2_ik_nearest(const kuka_kr210_r2700_2_real T[16], const kuka_kr210_r2700_2_real q_ref[6], kuka_kr210_r2700_2_real q[6]);
 
 #if defined(KUKA_KR210_R2700_2_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void kuka_kr210_r2700_2_fast_sincos(kuka_kr210_r2700_2_real x, kuka_kr210_r2700_2_real *s, kuka_kr210_r2700_2_real *c);
 #endif
 #if defined(KUKA_KR210_R2700_2_FAST_ATAN2)

@@ -613,7 +613,7 @@ int kuka_kr6_r900_sixx_ik(const kuka_kr6_r900_sixx_real T[16], kuka_kr6_r900_six
 int kuka_kr6_r900_sixx_ik_nearest(const kuka_kr6_r900_sixx_real T[16], const kuka_kr6_r900_sixx_real q_ref[6], kuka_kr6_r900_sixx_real q[6]);
 
 #if defined(KUKA_KR6_R900_SIXX_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void kuka_kr6_r900_sixx_fast_sincos(kuka_kr6_r900_sixx_real x, kuka_kr6_r900_sixx_real *s, kuka_kr6_r900_sixx_real *c);
 #endif
 #if defined(KUKA_KR6_R900_SIXX_FAST_ATAN2)

@@ -592,7 +592,7 @@ int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_
 int kuka_lbr_iiwa7_r800_ik_nearest(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real q_ref[7], kuka_lbr_iiwa7_r800_real q[7]);
 
 #if defined(KUKA_LBR_IIWA7_R800_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void kuka_lbr_iiwa7_r800_fast_sincos(kuka_lbr_iiwa7_r800_real x, kuka_lbr_iiwa7_r800_real *s, kuka_lbr_iiwa7_r800_real *c);
 #endif
 #if defined(KUKA_LBR_IIWA7_R800_FAST_ATAN2)

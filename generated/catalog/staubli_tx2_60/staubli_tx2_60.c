@@ -128,21 +128,34 @@ static int staubli_tx2_60_nonfinite(staubli_tx2_60_real *x, int n)
 #ifndef STAUBLI_TX2_60_SINCOS_LARGE
 #define STAUBLI_TX2_60_SINCOS_LARGE(x, s, c) do { *(s) = STAUBLI_TX2_60_SIN(x); *(c) = STAUBLI_TX2_60_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define STAUBLI_TX2_60_NOINLINE __attribute__((noinline))
+#else
+#define STAUBLI_TX2_60_NOINLINE
+#endif
+static STAUBLI_TX2_60_NOINLINE void staubli_tx2_60_sincos_large(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    STAUBLI_TX2_60_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void staubli_tx2_60_sincos_poly(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c)
 {
     staubli_tx2_60_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -STAUBLI_TX2_60_SINCOS_REDUCED && x <= STAUBLI_TX2_60_SINCOS_REDUCED)) {    /* NaN fails both */
-        STAUBLI_TX2_60_SINCOS_LARGE(x, s, c);
+    if (!(STAUBLI_TX2_60_FABS(x) <= STAUBLI_TX2_60_SINCOS_REDUCED)) {    /* NaN fails it */
+        staubli_tx2_60_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? STAUBLI_TX2_60_R(0.5) : STAUBLI_TX2_60_R(-0.5);

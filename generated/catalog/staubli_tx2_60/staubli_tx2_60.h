@@ -613,7 +613,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
 int staubli_tx2_60_ik_nearest(const staubli_tx2_60_real T[16], const staubli_tx2_60_real q_ref[6], staubli_tx2_60_real q[6]);
 
 #if defined(STAUBLI_TX2_60_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void staubli_tx2_60_fast_sincos(staubli_tx2_60_real x, staubli_tx2_60_real *s, staubli_tx2_60_real *c);
 #endif
 #if defined(STAUBLI_TX2_60_FAST_ATAN2)

@@ -122,21 +122,34 @@ static int ufactory_xarm6_nonfinite(ufactory_xarm6_real *x, int n)
 #ifndef UFACTORY_XARM6_SINCOS_LARGE
 #define UFACTORY_XARM6_SINCOS_LARGE(x, s, c) do { *(s) = UFACTORY_XARM6_SIN(x); *(c) = UFACTORY_XARM6_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define UFACTORY_XARM6_NOINLINE __attribute__((noinline))
+#else
+#define UFACTORY_XARM6_NOINLINE
+#endif
+static UFACTORY_XARM6_NOINLINE void ufactory_xarm6_sincos_large(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    UFACTORY_XARM6_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void ufactory_xarm6_sincos_poly(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c)
 {
     ufactory_xarm6_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -UFACTORY_XARM6_SINCOS_REDUCED && x <= UFACTORY_XARM6_SINCOS_REDUCED)) {    /* NaN fails both */
-        UFACTORY_XARM6_SINCOS_LARGE(x, s, c);
+    if (!(UFACTORY_XARM6_FABS(x) <= UFACTORY_XARM6_SINCOS_REDUCED)) {    /* NaN fails it */
+        ufactory_xarm6_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? UFACTORY_XARM6_R(0.5) : UFACTORY_XARM6_R(-0.5);

@@ -557,7 +557,7 @@ void ufactory_xarm6_joint_limit_gradient(const ufactory_xarm6_real q[6], ufactor
 void ufactory_xarm6_jacobian_dot_qdot(const ufactory_xarm6_real q[6], const ufactory_xarm6_real qdot[6], ufactory_xarm6_real a[6]);
 
 #if defined(UFACTORY_XARM6_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ufactory_xarm6_fast_sincos(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c);
 #endif
 #if defined(UFACTORY_XARM6_FAST_ATAN2)

@@ -593,7 +593,7 @@ int ufactory_xarm7_ik(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_fre
 int ufactory_xarm7_ik_nearest(const ufactory_xarm7_real T[16], const ufactory_xarm7_real q_ref[7], ufactory_xarm7_real q[7]);
 
 #if defined(UFACTORY_XARM7_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ufactory_xarm7_fast_sincos(ufactory_xarm7_real x, ufactory_xarm7_real *s, ufactory_xarm7_real *c);
 #endif
 #if defined(UFACTORY_XARM7_FAST_ATAN2)

@@ -603,7 +603,7 @@ int ur_ur3e_ik(const ur_ur3e_real T[16], ur_ur3e_real q[48], int flags[8]);
 int ur_ur3e_ik_nearest(const ur_ur3e_real T[16], const ur_ur3e_real q_ref[6], ur_ur3e_real q[6]);
 
 #if defined(UR_UR3E_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur_ur3e_fast_sincos(ur_ur3e_real x, ur_ur3e_real *s, ur_ur3e_real *c);
 #endif
 #if defined(UR_UR3E_FAST_ATAN2)

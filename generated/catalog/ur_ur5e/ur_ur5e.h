@@ -603,7 +603,7 @@ int ur_ur5e_ik(const ur_ur5e_real T[16], ur_ur5e_real q[48], int flags[8]);
 int ur_ur5e_ik_nearest(const ur_ur5e_real T[16], const ur_ur5e_real q_ref[6], ur_ur5e_real q[6]);
 
 #if defined(UR_UR5E_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void ur_ur5e_fast_sincos(ur_ur5e_real x, ur_ur5e_real *s, ur_ur5e_real *c);
 #endif
 #if defined(UR_UR5E_FAST_ATAN2)

@@ -128,21 +128,34 @@ static int yaskawa_gp7_nonfinite(yaskawa_gp7_real *x, int n)
 #ifndef YASKAWA_GP7_SINCOS_LARGE
 #define YASKAWA_GP7_SINCOS_LARGE(x, s, c) do { *(s) = YASKAWA_GP7_SIN(x); *(c) = YASKAWA_GP7_COS(x); } while (0)
 #endif
+/* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
+ * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
+#if defined(__GNUC__)
+#define YASKAWA_GP7_NOINLINE __attribute__((noinline))
+#else
+#define YASKAWA_GP7_NOINLINE
+#endif
+static YASKAWA_GP7_NOINLINE void yaskawa_gp7_sincos_large(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp7_real *c)
+{
+    (void)x;    /* a libm-free SINCOS_LARGE need not read it */
+    YASKAWA_GP7_SINCOS_LARGE(x, s, c);
+}
+
 /* sin and cos of x together, without libm's general-purpose argument
  * reduction: x = k pi/2 + r (three-part Cody-Waite), |r| <= pi/4, Cephes
  * minimax polynomials, quadrant chosen without branches, for |x| up to
  * SINCOS_REDUCED (1.6e6 in double, 1.2e4 in float; k then fits a 32-bit long);
  * the rest (and NaN) goes to SINCOS_LARGE. The error is measured in
- * tests/test_fast_sincos.py. Static inline and free of calls on the joint angles'
- * path (k is rounded by a truncating conversion, not lround), so a function's
- * joints are evaluated interleaved. */
+ * tests/test_fast_sincos.py. Static inline, and a leaf for every |x| up to
+ * SINCOS_REDUCED (k is rounded by a truncating conversion, not lround): where
+ * gcc -Os does not inline it, a call costs no saved registers. */
 static inline void yaskawa_gp7_sincos_poly(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp7_real *c)
 {
     yaskawa_gp7_real half, kr, r, z, sr, cr, sn, cs;
     long k;
     unsigned quadrant;
-    if (!(x >= -YASKAWA_GP7_SINCOS_REDUCED && x <= YASKAWA_GP7_SINCOS_REDUCED)) {    /* NaN fails both */
-        YASKAWA_GP7_SINCOS_LARGE(x, s, c);
+    if (!(YASKAWA_GP7_FABS(x) <= YASKAWA_GP7_SINCOS_REDUCED)) {    /* NaN fails it */
+        yaskawa_gp7_sincos_large(x, s, c);
         return;
     }
     half = x >= 0 ? YASKAWA_GP7_R(0.5) : YASKAWA_GP7_R(-0.5);

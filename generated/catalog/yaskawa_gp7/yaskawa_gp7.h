@@ -613,7 +613,7 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
 int yaskawa_gp7_ik_nearest(const yaskawa_gp7_real T[16], const yaskawa_gp7_real q_ref[6], yaskawa_gp7_real q[6]);
 
 #if defined(YASKAWA_GP7_FAST_SINCOS)
-/* Stack: 24 B Cortex-M4F float + libm, 32 B Cortex-M7 double + libm. */
+/* Stack: 28 B Cortex-M4F float + libm, 28 B Cortex-M7 double + libm. */
 void yaskawa_gp7_fast_sincos(yaskawa_gp7_real x, yaskawa_gp7_real *s, yaskawa_gp7_real *c);
 #endif
 #if defined(YASKAWA_GP7_FAST_ATAN2)
