@@ -81,7 +81,7 @@ def test_float_code_has_no_double_arithmetic(generated, tmp_path):
 STATED = re.compile(r"/\* Stack: (\d+) B Cortex-M4F float(?: \+ libm)?, (\d+) B Cortex-M7 double(?: \+ libm)?\. \*/\n"
                     r"[a-z0-9_ ]+?\b(\w+)\(")
 CLOSED_FORM_BUDGET = 512          # B, ik and ik_nearest in float on the M4F (issue 19)
-FREE_CLASS_BUDGET = 704           # the 7R solver: 640-680 B now; open (docs/firmware.md)
+FREE_CLASS_NEAREST_BUDGET = 544   # the 7R solver's ik_nearest: 524-536 B now; open (docs/firmware.md)
 
 
 def committed(path):
@@ -152,13 +152,27 @@ def test_stated_stack_is_the_worst_case_measured(path, tmp_path, objdump_present
 @pytest.mark.parametrize("path", SHIPPED + CATALOG, ids=robot_id)
 def test_closed_form_ik_fits_512_bytes_in_float_on_the_m4f(path):
     """ik and ik_nearest, each with its calls, in float on the M4F (libm's frames apart).
-    The 7R arms' solver (one joint given) is over it: it is held to its own bound until
-    its stack is reworked (docs/firmware.md)."""
+    The 7R arms' ik_nearest (one joint given) is over it by up to 24 B: it is held to
+    its own bound until its stack is reworked (docs/firmware.md); their ik is not."""
     directory, robot = committed(path), path.stem
     stated = stated_stacks((directory / f"{robot}.h").read_text())
     meta = json.loads((directory / f"{robot}.json").read_text())
     if f"{robot}_ik" not in stated:
         pytest.skip("no closed-form IK")
-    budget = FREE_CLASS_BUDGET if meta["ik"]["class"] == "one free joint" else CLOSED_FORM_BUDGET
+    free_class = meta["ik"]["class"] == "one free joint"
     for name in (f"{robot}_ik", f"{robot}_ik_nearest"):
+        budget = FREE_CLASS_NEAREST_BUDGET if free_class and name.endswith("_nearest") else CLOSED_FORM_BUDGET
         assert stated[name][0] <= budget, (name, stated[name][0], budget)
+
+
+NUMERIC_BUDGET = 896              # B, ik_numeric in float on the M4F: 744-860 now (was up to 1,272)
+
+
+@pytest.mark.parametrize("path", SHIPPED + CATALOG, ids=robot_id)
+def test_ik_numeric_does_not_stack_the_closed_form_on_its_descent(path):
+    """ik_numeric called ik_nearest from inside its descent's frame (1,016 B for the
+    PUMA 560, 1,272 B for the iiwa); the seed is now found before the descent, whose
+    frame and J J^T's (dls_solve) are what is left (docs/firmware.md)."""
+    directory, robot = committed(path), path.stem
+    stated = stated_stacks((directory / f"{robot}.h").read_text())
+    assert stated[f"{robot}_ik_numeric"][0] <= NUMERIC_BUDGET, stated[f"{robot}_ik_numeric"]

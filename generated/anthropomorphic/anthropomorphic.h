@@ -525,7 +525,7 @@ void anthropomorphic_ik_options_default(anthropomorphic_ik_options *options);
  * converged (q then holds the best one found); ANTHROPOMORPHIC_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1016 B Cortex-M4F float + libm, 1736 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int anthropomorphic_ik_numeric(const anthropomorphic_real T[16], const anthropomorphic_real *q0, const anthropomorphic_ik_options *options, anthropomorphic_real q[6]);
 
 /*

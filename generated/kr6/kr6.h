@@ -525,7 +525,7 @@ void kr6_ik_options_default(kr6_ik_options *options);
  * converged (q then holds the best one found); KR6_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1000 B Cortex-M4F float + libm, 1768 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_options *options, kr6_real q[6]);
 
 /*

@@ -77,6 +77,18 @@
 #endif
 #define PANDA_TWO_PI PANDA_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef PANDA_NOINLINE
+#if defined(__GNUC__)
+#define PANDA_NOINLINE __attribute__((noinline))
+#else
+#define PANDA_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see panda.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int panda_finite(const panda_real *x, int n)
@@ -129,12 +141,7 @@ static int panda_nonfinite(panda_real *x, int n)
 #define PANDA_SINCOS_LARGE(x, s, c) do { *(s) = PANDA_SIN(x); *(c) = PANDA_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define PANDA_NOINLINE __attribute__((noinline))
-#else
-#define PANDA_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static PANDA_NOINLINE void panda_sincos_large(panda_real x, panda_real *s, panda_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2407,29 +2414,22 @@ static void panda_ik_bound(panda_real q[7], int limits)
     }
 }
 
-int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_ik_options *options, panda_real q[7])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static PANDA_NOINLINE int panda_ik_descend(const panda_real T[16], const panda_real *q0, const panda_ik_options *o,
+                                     const panda_real *seed, int first, panda_real q[7])
 {
-    panda_ik_options o;
     panda_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        panda_ik_options_default(&o);
-    }
-    if (!panda_finite(T, 16) || (q0 && !panda_finite(q0, 7))) {
-        return panda_nonfinite(q, 7);
-    }
-    for (j = 0; j < 7; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const panda_real zero[7] = { 0 };
-            const int flags = panda_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & PANDA_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
@@ -2438,11 +2438,11 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
         } else {
             panda_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        panda_ik_bound(qc, o.limits);
+        panda_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             panda_real ep, eo, E;
             panda_kinematics(qc, Te, J);
-            panda_pose_error(T, Te, o.rows, e);
+            panda_pose_error(T, Te, o->rows, e);
             ep = PANDA_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = PANDA_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = PANDA_R(0.5) * (ep * ep + eo * eo);
@@ -2452,7 +2452,7 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 7; ++j) {
                     q[j] = qc[j];
                 }
@@ -2460,12 +2460,12 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > PANDA_R(1e-6) && E > PANDA_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > PANDA_R(1e-6) && E > PANDA_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 7; ++j) {
+            for (j = 0; o->limits && j < 7; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2486,17 +2486,44 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (panda_dls_solve(J, e, o.rows, PANDA_R(0.1) * E + o.damping, dq) != 0) {
+            if (panda_dls_solve(J, e, o->rows, PANDA_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
-            panda_ik_bound(qc, o.limits);
+            panda_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_ik_options *options, panda_real q[7])
+{
+    panda_ik_options o;
+    panda_real seed[7];
+    const panda_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        panda_ik_options_default(&o);
+    }
+    if (!panda_finite(T, 16) || (q0 && !panda_finite(q0, 7))) {
+        return panda_nonfinite(q, 7);
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = panda_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & PANDA_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return panda_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
@@ -2873,26 +2900,31 @@ static panda_real panda_ik_inverse_at(const panda_real a[12], int r, int c)
     return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T^-1 (3x4 row-major), row by row:
- * row r of a product is row r of its left factor times the right, so no 3x4 is held
- * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
-static void panda_ik_reduce(const panda_real T[16], panda_real cf, panda_real sf, panda_real Pp[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T^-1 (3x4 row-major): the solve
+ * reads only its columns 0 (x), 2 (z) and 3 (o), each entry of row r of D0^-1 P
+ * added into them as it is made, so that no 3x4 and no row are held. Out of line
+ * (NOINLINE) so that D0 and D6 are not on the solve's stack. */
+static PANDA_NOINLINE void panda_ik_reduce(const panda_real T[16], panda_real cf, panda_real sf, panda_real x[3], panda_real z[3], panda_real o[3])
 {
     const panda_real D0[12] = { cf, 0, sf, -PANDA_R(0.088)*cf, -sf, 0, cf, PANDA_R(0.088)*sf, 0, -1, 0, PANDA_R(-0.107) };
     static const panda_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
-    panda_real row[4], p[3];
-    int r, c, k;
+    int r, c;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
-            for (k = 0; k < 3; ++k) {
-                p[k] = panda_ik_inverse_at(T, k, c);
+        x[r] = PANDA_R(0.0);
+        z[r] = PANDA_R(0.0);
+        o[r] = PANDA_R(0.0);
+        for (c = 0; c < 4; ++c) {      /* entry c of row r of D0^-1 P, times row c of D6^-1 */
+            const panda_real e = panda_ik_inverse_at(D0, r, 0) * panda_ik_inverse_at(T, 0, c) +
+                             panda_ik_inverse_at(D0, r, 1) * panda_ik_inverse_at(T, 1, c) +
+                             panda_ik_inverse_at(D0, r, 2) * panda_ik_inverse_at(T, 2, c) +
+                             (c == 3 ? panda_ik_inverse_at(D0, r, 3) : PANDA_R(0.0));
+            if (c < 3) {
+                x[r] += e * panda_ik_inverse_at(D6, c, 0);
+                z[r] += e * panda_ik_inverse_at(D6, c, 2);
+                o[r] += e * panda_ik_inverse_at(D6, c, 3);
+            } else {
+                o[r] += e;
             }
-            row[c] = panda_ik_inverse_at(D0, r, 0) * p[0] + panda_ik_inverse_at(D0, r, 1) * p[1] +
-                     panda_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? panda_ik_inverse_at(D0, r, 3) : PANDA_R(0.0));
-        }
-        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
-            Pp[4 * r + c] = row[0] * panda_ik_inverse_at(D6, 0, c) + row[1] * panda_ik_inverse_at(D6, 1, c) +
-                            row[2] * panda_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : PANDA_R(0.0));
         }
     }
 }
@@ -2917,27 +2949,16 @@ static void panda_ik_back(const panda_real d[12], panda_real c, panda_real s, co
     }
 }
 
-/* M = M Rz(c, s) R(d), M 3x3 row-major. */
-static void panda_ik_turn(panda_real M[9], panda_real c, panda_real s, const panda_real d[12])
-{
-    int r, k;
-    for (r = 0; r < 3; ++r) {
-        const panda_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
-        for (k = 0; k < 3; ++k) {
-            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
-        }
-    }
-}
-
 /* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
  * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
- * free: v[0] = free). Lengths compared at tol. */
+ * free: v[0] = free). Lengths compared at tol. The roots as panda_roots gives them, without
+ * their cosines and sines (the callers turn by v): no array and no call on the stack. */
 static int panda_ik_two(const panda_real d[12], const panda_real g[3], const panda_real w[3], panda_real tol, panda_real free,
                             panda_real v[2], int *singular)
 {
     const panda_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const panda_real R = PANDA_SQRT(X * X + Y * Y), margin = R - PANDA_FABS(Z);
-    panda_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
+    panda_real beta, D, root;
     if (R <= tol) {
         if (PANDA_FABS(Z) > tol) {
             return 0;
@@ -2950,8 +2971,16 @@ static int panda_ik_two(const panda_real d[12], const panda_real g[3], const pan
         return 0;
     }
     *singular = margin <= tol;
-    return panda_roots(X, Y, Z, PANDA_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : PANDA_R(0.0),
-                           *singular ? PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R * R : PANDA_R(-1.0), v, cs);
+    beta = PANDA_ATAN2(X, Y);
+    D = margin > 0 ? (R - Z) * (R + Z) : PANDA_R(0.0);     /* X^2 + Y^2 - Z^2 without cancellation */
+    if (*singular && D <= PANDA_IK_ROOT_EPS * PANDA_IK_ROOT_EPS * R * R) {     /* one root */
+        v[0] = beta + PANDA_ATAN2(PANDA_R(0.0), Z);
+        return 1;
+    }
+    root = PANDA_ATAN2(PANDA_SQRT(D), Z);
+    v[0] = beta + root;
+    v[1] = beta - root;
+    return 2;
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2984,13 +3013,13 @@ static void panda_ik_solve_free(const panda_real T[16], panda_real q_free, const
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const panda_real sz0 = PANDA_R(0.0), sz1 = PANDA_R(0.384), wz3 = PANDA_R(0.0), wz5 = PANDA_R(0.333);
     const panda_real tol = PANDA_IK_EPS * PANDA_IK_SCALE;
-    panda_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
+    panda_real px[3], pz[3], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     panda_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0;
-    /* W = (0, 0, wz5) in Pp's last frame */
-    panda_ik_reduce(T, cf, sf, Pp);
+    /* W = (0, 0, wz5) in Pp's last frame: w = Pp's origin first */
+    panda_ik_reduce(T, cf, sf, px, pz, w);
     for (i = 0; i < 3; ++i) {
-        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : PANDA_R(0.0));   /* W - S */
+        w[i] += pz[i] * wz5 - (i == 2 ? sz0 : PANDA_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : PANDA_R(0.0));                /* D2's origin - S */
     }
@@ -3023,6 +3052,8 @@ static void panda_ik_solve_free(const panda_real T[16], panda_real q_free, const
     }
     for (b3 = 0; b3 < n3; ++b3) {
         const panda_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
+        /* each level's branch and singular bits as it is passed: fewer values live below */
+        const int f3 = b3 * PANDA_IK_BRANCH_ELBOW + (sing3 ? PANDA_IK_ELBOW_SINGULAR : 0);
         panda_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
@@ -3033,64 +3064,69 @@ static void panda_ik_solve_free(const panda_real T[16], panda_real q_free, const
         n2 = panda_ik_two(D1, g, w, tol, -((q_ref ? q_ref[4] : PANDA_R(0.0)) + offsets[4]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const panda_real v2 = roots2[b2], c2 = PANDA_COS(v2), s2 = PANDA_SIN(v2);
-            panda_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r;
-            /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
-            panda_ik_turned(D1, c2, s2, g, h);
-            v1 = panda_ik_first(h, w, tol, -((q_ref ? q_ref[5] : PANDA_R(0.0)) + offsets[5]), &sing1);
+            panda_real n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, f1;
+            {   /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+                panda_real h[3];
+                panda_ik_turned(D1, c2, s2, g, h);
+                v1 = panda_ik_first(h, w, tol, -((q_ref ? q_ref[5] : PANDA_R(0.0)) + offsets[5]), &sing1);
+            }
             c1 = PANDA_COS(v1);
             s1 = PANDA_SIN(v1);
+            f1 = f3 + b2 * PANDA_IK_BRANCH_WRIST + (sing1 ? PANDA_IK_WRIST_SINGULAR : 0);
             /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
-             * its first column n0 and its last n */
+             * its first column n0 and its last n: Pp's turned back through the three */
             {
-                panda_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-                panda_ik_turn(L, c1, s1, D1);
-                panda_ik_turn(L, c2, s2, D2);
-                panda_ik_turn(L, c3, s3, D3);
-                for (r = 0; r < 3; ++r) {
-                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
-                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
-                }
+                panda_real t1[3], t2[3];
+                panda_ik_back(D1, c1, s1, px, t1);
+                panda_ik_back(D2, c2, s2, t1, t2);
+                panda_ik_back(D3, c3, s3, t2, n0);
+                panda_ik_back(D1, c1, s1, pz, t1);
+                panda_ik_back(D2, c2, s2, t1, t2);
+                panda_ik_back(D3, c3, s3, t2, n);
             }
             /* v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z */
             n5 = panda_ik_two(D4, b, n, PANDA_IK_WRIST_EPS, -((q_ref ? q_ref[1] : PANDA_R(0.0)) + offsets[1]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const panda_real v5 = roots5[b5], c5 = PANDA_COS(v5), s5 = PANDA_SIN(v5);
-                panda_real h5[3], k4[3], k[3], sol[7], v4;
-                int sing4 = sing5, j;
-                int f = b2 * PANDA_IK_BRANCH_WRIST + b3 * PANDA_IK_BRANCH_ELBOW + b5 * PANDA_IK_BRANCH_SHOULDER;
-                panda_ik_turned(D4, c5, s5, b, h5);
-                v4 = panda_ik_first(h5, n, PANDA_IK_WRIST_EPS, -((q_ref ? q_ref[2] : PANDA_R(0.0)) + offsets[2]), &sing4);
-                /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                panda_ik_back(D4, PANDA_COS(v4), PANDA_SIN(v4), n0, k4);
-                panda_ik_back(D5, c5, s5, k4, k);
-                sol[5] = v1;         /* v_i is joint order[i]'s */
-                sol[4] = v2;
-                sol[3] = v3;
-                sol[2] = v4;
-                sol[1] = v5;
-                sol[0] = PANDA_ATAN2(k[1], k[0]);
-                if (sing1) {
-                    f |= PANDA_IK_WRIST_SINGULAR;
+                panda_real v4, v6;
+                int f = f1 + b5 * PANDA_IK_BRANCH_SHOULDER, sing4 = sing5;
+                {   /* sibling blocks: their arrays may share the stack */
+                    panda_real h5[3];
+                    panda_ik_turned(D4, c5, s5, b, h5);
+                    v4 = panda_ik_first(h5, n, PANDA_IK_WRIST_EPS, -((q_ref ? q_ref[2] : PANDA_R(0.0)) + offsets[2]), &sing4);
                 }
-                if (sing3) {
-                    f |= PANDA_IK_ELBOW_SINGULAR;
+                {   /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                    panda_real k4[3], k[3];
+                    panda_ik_back(D4, PANDA_COS(v4), PANDA_SIN(v4), n0, k4);
+                    panda_ik_back(D5, c5, s5, k4, k);
+                    v6 = PANDA_ATAN2(k[1], k[0]);
                 }
                 if (sing4) {
                     f |= PANDA_IK_SHOULDER_SINGULAR;
                 }
-                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
-                    j = order[i];
-                    if (!panda_ik_angle(-sol[j] - offsets[j], panda_limited[j],
-                                          panda_low[j], panda_high[j], &sol[j])) {
+                {
+                    panda_real sol[7];
+                    int j;
+                    sol[5] = v1;         /* v_i is joint order[i]'s */
+                    sol[4] = v2;
+                    sol[3] = v3;
+                    sol[2] = v4;
+                    sol[1] = v5;
+                    sol[0] = v6;
+                    for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                        j = order[i];
+                        if (!panda_ik_angle(-sol[j] - offsets[j], panda_limited[j],
+                                              panda_low[j], panda_high[j], &sol[j])) {
+                            f |= PANDA_IK_OUTSIDE_LIMITS;
+                        }
+                    }
+                    sol[6] = q_free;     /* as given */
+                    if (panda_limited[6] && (q_free < panda_low[6] || q_free > panda_high[6])) {
                         f |= PANDA_IK_OUTSIDE_LIMITS;
                     }
+                    panda_ik_put(sink, sol, f);
                 }
-                sol[6] = q_free;     /* as given */
-                if (panda_limited[6] && (q_free < panda_low[6] || q_free > panda_high[6])) {
-                    f |= PANDA_IK_OUTSIDE_LIMITS;
-                }
-                panda_ik_put(sink, sol, f);
             }
         }
     }

@@ -503,7 +503,7 @@ void panda_ik_options_default(panda_ik_options *options);
  * converged (q then holds the best one found); PANDA_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1232 B Cortex-M4F float + libm, 2160 B Cortex-M7 double + libm. */
+/* Stack: 860 B Cortex-M4F float + libm, 1540 B Cortex-M7 double + libm. */
 int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_ik_options *options, panda_real q[7]);
 
 /*
@@ -582,7 +582,7 @@ void panda_jacobian_dot_qdot(const panda_real q[7], const panda_real qdot[7], pa
  * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
  * PANDA_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
-/* Stack: 608 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
+/* Stack: 492 B Cortex-M4F float + libm, 756 B Cortex-M7 double + libm. */
 int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int flags[8]);
 
 /*
@@ -595,7 +595,7 @@ int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int fl
  * it: no buffer of 8 is held on the stack.
  * A free joint (see panda_ik) takes q_ref's value; q_free is q_ref[6].
  */
-/* Stack: 640 B Cortex-M4F float + libm, 1048 B Cortex-M7 double + libm. */
+/* Stack: 524 B Cortex-M4F float + libm, 820 B Cortex-M7 double + libm. */
 int panda_ik_nearest(const panda_real T[16], const panda_real q_ref[7], panda_real q[7]);
 
 #if defined(PANDA_FAST_SINCOS)

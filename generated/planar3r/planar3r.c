@@ -77,6 +77,18 @@
 #endif
 #define PLANAR3R_TWO_PI PLANAR3R_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef PLANAR3R_NOINLINE
+#if defined(__GNUC__)
+#define PLANAR3R_NOINLINE __attribute__((noinline))
+#else
+#define PLANAR3R_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see planar3r.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int planar3r_finite(const planar3r_real *x, int n)
@@ -129,12 +141,7 @@ static int planar3r_nonfinite(planar3r_real *x, int n)
 #define PLANAR3R_SINCOS_LARGE(x, s, c) do { *(s) = PLANAR3R_SIN(x); *(c) = PLANAR3R_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define PLANAR3R_NOINLINE __attribute__((noinline))
-#else
-#define PLANAR3R_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static PLANAR3R_NOINLINE void planar3r_sincos_large(planar3r_real x, planar3r_real *s, planar3r_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -1777,29 +1784,22 @@ static void planar3r_ik_bound(planar3r_real q[3], int limits)
     }
 }
 
-int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static PLANAR3R_NOINLINE int planar3r_ik_descend(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *o,
+                                     const planar3r_real *seed, int first, planar3r_real q[3])
 {
-    planar3r_ik_options o;
     planar3r_real qc[3], dq[3], Te[16], J[18], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        planar3r_ik_options_default(&o);
-    }
-    if (!planar3r_finite(T, 16) || (q0 && !planar3r_finite(q0, 3))) {
-        return planar3r_nonfinite(q, 3);
-    }
-    for (j = 0; j < 3; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const planar3r_real zero[3] = { 0 };
-            const int flags = planar3r_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & PLANAR3R_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 3; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 3; ++j) {
@@ -1808,11 +1808,11 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
         } else {
             planar3r_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        planar3r_ik_bound(qc, o.limits);
+        planar3r_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             planar3r_real ep, eo, E;
             planar3r_kinematics(qc, Te, J);
-            planar3r_pose_error(T, Te, o.rows, e);
+            planar3r_pose_error(T, Te, o->rows, e);
             ep = PLANAR3R_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = PLANAR3R_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = PLANAR3R_R(0.5) * (ep * ep + eo * eo);
@@ -1822,7 +1822,7 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 3; ++j) {
                     q[j] = qc[j];
                 }
@@ -1830,12 +1830,12 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > PLANAR3R_R(1e-6) && E > PLANAR3R_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > PLANAR3R_R(1e-6) && E > PLANAR3R_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 3; ++j) {
+            for (j = 0; o->limits && j < 3; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -1856,17 +1856,44 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
-            if (planar3r_dls_solve(J, e, o.rows, PLANAR3R_R(0.1) * E + o.damping, dq) != 0) {
+            if (planar3r_dls_solve(J, e, o->rows, PLANAR3R_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 3; ++j) {
                 qc[j] += dq[j];
             }
-            planar3r_ik_bound(qc, o.limits);
+            planar3r_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3])
+{
+    planar3r_ik_options o;
+    planar3r_real seed[3];
+    const planar3r_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        planar3r_ik_options_default(&o);
+    }
+    if (!planar3r_finite(T, 16) || (q0 && !planar3r_finite(q0, 3))) {
+        return planar3r_nonfinite(q, 3);
+    }
+    for (j = 0; j < 3; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = planar3r_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & PLANAR3R_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return planar3r_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */

@@ -494,7 +494,7 @@ void planar3r_ik_options_default(planar3r_ik_options *options);
  * converged (q then holds the best one found); PLANAR3R_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 712 B Cortex-M4F float + libm, 1256 B Cortex-M7 double + libm. */
+/* Stack: 744 B Cortex-M4F float + libm, 1280 B Cortex-M7 double + libm. */
 int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, const planar3r_ik_options *options, planar3r_real q[3]);
 
 /*

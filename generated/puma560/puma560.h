@@ -525,7 +525,7 @@ void puma560_ik_options_default(puma560_ik_options *options);
  * converged (q then holds the best one found); PUMA560_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1016 B Cortex-M4F float + libm, 1736 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const puma560_ik_options *options, puma560_real q[6]);
 
 /*

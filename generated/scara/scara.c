@@ -77,6 +77,18 @@
 #endif
 #define SCARA_TWO_PI SCARA_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef SCARA_NOINLINE
+#if defined(__GNUC__)
+#define SCARA_NOINLINE __attribute__((noinline))
+#else
+#define SCARA_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see scara.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int scara_finite(const scara_real *x, int n)
@@ -129,12 +141,7 @@ static int scara_nonfinite(scara_real *x, int n)
 #define SCARA_SINCOS_LARGE(x, s, c) do { *(s) = SCARA_SIN(x); *(c) = SCARA_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define SCARA_NOINLINE __attribute__((noinline))
-#else
-#define SCARA_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static SCARA_NOINLINE void scara_sincos_large(scara_real x, scara_real *s, scara_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -1775,29 +1782,22 @@ static void scara_ik_bound(scara_real q[4], int limits)
     }
 }
 
-int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_ik_options *options, scara_real q[4])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static SCARA_NOINLINE int scara_ik_descend(const scara_real T[16], const scara_real *q0, const scara_ik_options *o,
+                                     const scara_real *seed, int first, scara_real q[4])
 {
-    scara_ik_options o;
     scara_real qc[4], dq[4], Te[16], J[24], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        scara_ik_options_default(&o);
-    }
-    if (!scara_finite(T, 16) || (q0 && !scara_finite(q0, 4))) {
-        return scara_nonfinite(q, 4);
-    }
-    for (j = 0; j < 4; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const scara_real zero[4] = { 0 };
-            const int flags = scara_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & SCARA_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 4; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 4; ++j) {
@@ -1806,11 +1806,11 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
         } else {
             scara_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        scara_ik_bound(qc, o.limits);
+        scara_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             scara_real ep, eo, E;
             scara_kinematics(qc, Te, J);
-            scara_pose_error(T, Te, o.rows, e);
+            scara_pose_error(T, Te, o->rows, e);
             ep = SCARA_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = SCARA_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = SCARA_R(0.5) * (ep * ep + eo * eo);
@@ -1820,7 +1820,7 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 4; ++j) {
                     q[j] = qc[j];
                 }
@@ -1828,12 +1828,12 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > SCARA_R(1e-6) && E > SCARA_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > SCARA_R(1e-6) && E > SCARA_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 4; ++j) {
+            for (j = 0; o->limits && j < 4; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -1854,17 +1854,44 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
-            if (scara_dls_solve(J, e, o.rows, SCARA_R(0.1) * E + o.damping, dq) != 0) {
+            if (scara_dls_solve(J, e, o->rows, SCARA_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 4; ++j) {
                 qc[j] += dq[j];
             }
-            scara_ik_bound(qc, o.limits);
+            scara_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_ik_options *options, scara_real q[4])
+{
+    scara_ik_options o;
+    scara_real seed[4];
+    const scara_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        scara_ik_options_default(&o);
+    }
+    if (!scara_finite(T, 16) || (q0 && !scara_finite(q0, 4))) {
+        return scara_nonfinite(q, 4);
+    }
+    for (j = 0; j < 4; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = scara_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & SCARA_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return scara_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */

@@ -495,7 +495,7 @@ void scara_ik_options_default(scara_ik_options *options);
  * converged (q then holds the best one found); SCARA_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 768 B Cortex-M4F float + libm, 1328 B Cortex-M7 double + libm. */
+/* Stack: 784 B Cortex-M4F float + libm, 1352 B Cortex-M7 double + libm. */
 int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_ik_options *options, scara_real q[4]);
 
 /*

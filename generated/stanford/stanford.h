@@ -525,7 +525,7 @@ void stanford_ik_options_default(stanford_ik_options *options);
  * converged (q then holds the best one found); STANFORD_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1024 B Cortex-M4F float + libm, 1704 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, const stanford_ik_options *options, stanford_real q[6]);
 
 /*

@@ -512,7 +512,7 @@ void ur3e_ik_options_default(ur3e_ik_options *options);
  * converged (q then holds the best one found); UR3E_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1032 B Cortex-M4F float + libm, 1792 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int ur3e_ik_numeric(const ur3e_real T[16], const ur3e_real *q0, const ur3e_ik_options *options, ur3e_real q[6]);
 
 /*

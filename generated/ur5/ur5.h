@@ -518,7 +518,7 @@ void ur5_ik_options_default(ur5_ik_options *options);
  * converged (q then holds the best one found); UR5_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1032 B Cortex-M4F float + libm, 1792 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int ur5_ik_numeric(const ur5_real T[16], const ur5_real *q0, const ur5_ik_options *options, ur5_real q[6]);
 
 /*

@@ -512,7 +512,7 @@ void ur5e_ik_options_default(ur5e_ik_options *options);
  * converged (q then holds the best one found); UR5E_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1032 B Cortex-M4F float + libm, 1792 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int ur5e_ik_numeric(const ur5e_real T[16], const ur5e_real *q0, const ur5e_ik_options *options, ur5e_real q[6]);
 
 /*

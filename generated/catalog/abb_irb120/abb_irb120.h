@@ -525,7 +525,7 @@ void abb_irb120_ik_options_default(abb_irb120_ik_options *options);
  * converged (q then holds the best one found); ABB_IRB120_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1008 B Cortex-M4F float + libm, 1776 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int abb_irb120_ik_numeric(const abb_irb120_real T[16], const abb_irb120_real *q0, const abb_irb120_ik_options *options, abb_irb120_real q[6]);
 
 /*

@@ -525,7 +525,7 @@ void abb_irb2600_12_165_ik_options_default(abb_irb2600_12_165_ik_options *option
  * converged (q then holds the best one found); ABB_IRB2600_12_165_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1000 B Cortex-M4F float + libm, 1768 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int abb_irb2600_12_165_ik_numeric(const abb_irb2600_12_165_real T[16], const abb_irb2600_12_165_real *q0, const abb_irb2600_12_165_ik_options *options, abb_irb2600_12_165_real q[6]);
 
 /*

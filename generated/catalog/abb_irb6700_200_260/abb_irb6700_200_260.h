@@ -525,7 +525,7 @@ void abb_irb6700_200_260_ik_options_default(abb_irb6700_200_260_ik_options *opti
  * converged (q then holds the best one found); ABB_IRB6700_200_260_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1000 B Cortex-M4F float + libm, 1768 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int abb_irb6700_200_260_ik_numeric(const abb_irb6700_200_260_real T[16], const abb_irb6700_200_260_real *q0, const abb_irb6700_200_260_ik_options *options, abb_irb6700_200_260_real q[6]);
 
 /*

@@ -525,7 +525,7 @@ void denso_vs060_ik_options_default(denso_vs060_ik_options *options);
  * converged (q then holds the best one found); DENSO_VS060_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1008 B Cortex-M4F float + libm, 1776 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real *q0, const denso_vs060_ik_options *options, denso_vs060_real q[6]);
 
 /*

@@ -525,7 +525,7 @@ void fanuc_lrmate200id_ik_options_default(fanuc_lrmate200id_ik_options *options)
  * converged (q then holds the best one found); FANUC_LRMATE200ID_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1048 B Cortex-M4F float + libm, 1848 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int fanuc_lrmate200id_ik_numeric(const fanuc_lrmate200id_real T[16], const fanuc_lrmate200id_real *q0, const fanuc_lrmate200id_ik_options *options, fanuc_lrmate200id_real q[6]);
 
 /*

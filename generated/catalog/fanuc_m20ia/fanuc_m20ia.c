@@ -77,6 +77,18 @@
 #endif
 #define FANUC_M20IA_TWO_PI FANUC_M20IA_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef FANUC_M20IA_NOINLINE
+#if defined(__GNUC__)
+#define FANUC_M20IA_NOINLINE __attribute__((noinline))
+#else
+#define FANUC_M20IA_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see fanuc_m20ia.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int fanuc_m20ia_finite(const fanuc_m20ia_real *x, int n)
@@ -129,12 +141,7 @@ static int fanuc_m20ia_nonfinite(fanuc_m20ia_real *x, int n)
 #define FANUC_M20IA_SINCOS_LARGE(x, s, c) do { *(s) = FANUC_M20IA_SIN(x); *(c) = FANUC_M20IA_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define FANUC_M20IA_NOINLINE __attribute__((noinline))
-#else
-#define FANUC_M20IA_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static FANUC_M20IA_NOINLINE void fanuc_m20ia_sincos_large(fanuc_m20ia_real x, fanuc_m20ia_real *s, fanuc_m20ia_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2140,30 +2147,23 @@ static void fanuc_m20ia_ik_bound(fanuc_m20ia_real q[6], int limits)
     }
 }
 
-int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real *q0, const fanuc_m20ia_ik_options *options, fanuc_m20ia_real q[6])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static FANUC_M20IA_NOINLINE int fanuc_m20ia_ik_descend(const fanuc_m20ia_real T[16], const fanuc_m20ia_real *q0, const fanuc_m20ia_ik_options *o,
+                                     const fanuc_m20ia_real *seed, int first, fanuc_m20ia_real q[6])
 {
-    fanuc_m20ia_ik_options o;
     fanuc_m20ia_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     fanuc_m20ia_real det;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        fanuc_m20ia_ik_options_default(&o);
-    }
-    if (!fanuc_m20ia_finite(T, 16) || (q0 && !fanuc_m20ia_finite(q0, 6))) {
-        return fanuc_m20ia_nonfinite(q, 6);
-    }
-    for (j = 0; j < 6; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const fanuc_m20ia_real zero[6] = { 0 };
-            const int flags = fanuc_m20ia_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & FANUC_M20IA_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 6; ++j) {
@@ -2172,11 +2172,11 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
         } else {
             fanuc_m20ia_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        fanuc_m20ia_ik_bound(qc, o.limits);
+        fanuc_m20ia_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             fanuc_m20ia_real ep, eo, E;
             fanuc_m20ia_kinematics(qc, Te, J, &det);
-            fanuc_m20ia_pose_error(T, Te, o.rows, e);
+            fanuc_m20ia_pose_error(T, Te, o->rows, e);
             ep = FANUC_M20IA_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = FANUC_M20IA_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = FANUC_M20IA_R(0.5) * (ep * ep + eo * eo);
@@ -2186,7 +2186,7 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 6; ++j) {
                     q[j] = qc[j];
                 }
@@ -2194,12 +2194,12 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > FANUC_M20IA_R(1e-6) && E > FANUC_M20IA_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > FANUC_M20IA_R(1e-6) && E > FANUC_M20IA_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 6; ++j) {
+            for (j = 0; o->limits && j < 6; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2220,17 +2220,44 @@ int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real 
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (fanuc_m20ia_dls_solve(J, e, o.rows, FANUC_M20IA_R(0.1) * E + o.damping, dq) != 0) {
+            if (fanuc_m20ia_dls_solve(J, e, o->rows, FANUC_M20IA_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
-            fanuc_m20ia_ik_bound(qc, o.limits);
+            fanuc_m20ia_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real *q0, const fanuc_m20ia_ik_options *options, fanuc_m20ia_real q[6])
+{
+    fanuc_m20ia_ik_options o;
+    fanuc_m20ia_real seed[6];
+    const fanuc_m20ia_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        fanuc_m20ia_ik_options_default(&o);
+    }
+    if (!fanuc_m20ia_finite(T, 16) || (q0 && !fanuc_m20ia_finite(q0, 6))) {
+        return fanuc_m20ia_nonfinite(q, 6);
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = fanuc_m20ia_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & FANUC_M20IA_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return fanuc_m20ia_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */

@@ -525,7 +525,7 @@ void fanuc_m20ia_ik_options_default(fanuc_m20ia_ik_options *options);
  * converged (q then holds the best one found); FANUC_M20IA_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1040 B Cortex-M4F float + libm, 1848 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int fanuc_m20ia_ik_numeric(const fanuc_m20ia_real T[16], const fanuc_m20ia_real *q0, const fanuc_m20ia_ik_options *options, fanuc_m20ia_real q[6]);
 
 /*

@@ -497,7 +497,7 @@ void franka_fr3_ik_options_default(franka_fr3_ik_options *options);
  * converged (q then holds the best one found); FRANKA_FR3_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1232 B Cortex-M4F float + libm, 2160 B Cortex-M7 double + libm. */
+/* Stack: 860 B Cortex-M4F float + libm, 1540 B Cortex-M7 double + libm. */
 int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0, const franka_fr3_ik_options *options, franka_fr3_real q[7]);
 
 /*
@@ -576,7 +576,7 @@ void franka_fr3_jacobian_dot_qdot(const franka_fr3_real q[7], const franka_fr3_r
  * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
  * FRANKA_FR3_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
-/* Stack: 608 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
+/* Stack: 492 B Cortex-M4F float + libm, 756 B Cortex-M7 double + libm. */
 int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr3_real q[56], int flags[8]);
 
 /*
@@ -589,7 +589,7 @@ int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr
  * it: no buffer of 8 is held on the stack.
  * A free joint (see franka_fr3_ik) takes q_ref's value; q_free is q_ref[6].
  */
-/* Stack: 640 B Cortex-M4F float + libm, 1048 B Cortex-M7 double + libm. */
+/* Stack: 524 B Cortex-M4F float + libm, 820 B Cortex-M7 double + libm. */
 int franka_fr3_ik_nearest(const franka_fr3_real T[16], const franka_fr3_real q_ref[7], franka_fr3_real q[7]);
 
 #if defined(FRANKA_FR3_FAST_SINCOS)

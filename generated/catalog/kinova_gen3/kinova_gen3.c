@@ -77,6 +77,18 @@
 #endif
 #define KINOVA_GEN3_TWO_PI KINOVA_GEN3_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef KINOVA_GEN3_NOINLINE
+#if defined(__GNUC__)
+#define KINOVA_GEN3_NOINLINE __attribute__((noinline))
+#else
+#define KINOVA_GEN3_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see kinova_gen3.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int kinova_gen3_finite(const kinova_gen3_real *x, int n)
@@ -129,12 +141,7 @@ static int kinova_gen3_nonfinite(kinova_gen3_real *x, int n)
 #define KINOVA_GEN3_SINCOS_LARGE(x, s, c) do { *(s) = KINOVA_GEN3_SIN(x); *(c) = KINOVA_GEN3_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define KINOVA_GEN3_NOINLINE __attribute__((noinline))
-#else
-#define KINOVA_GEN3_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static KINOVA_GEN3_NOINLINE void kinova_gen3_sincos_large(kinova_gen3_real x, kinova_gen3_real *s, kinova_gen3_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2362,29 +2369,22 @@ static void kinova_gen3_ik_bound(kinova_gen3_real q[7], int limits)
     }
 }
 
-int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real *q0, const kinova_gen3_ik_options *options, kinova_gen3_real q[7])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static KINOVA_GEN3_NOINLINE int kinova_gen3_ik_descend(const kinova_gen3_real T[16], const kinova_gen3_real *q0, const kinova_gen3_ik_options *o,
+                                     const kinova_gen3_real *seed, int first, kinova_gen3_real q[7])
 {
-    kinova_gen3_ik_options o;
     kinova_gen3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        kinova_gen3_ik_options_default(&o);
-    }
-    if (!kinova_gen3_finite(T, 16) || (q0 && !kinova_gen3_finite(q0, 7))) {
-        return kinova_gen3_nonfinite(q, 7);
-    }
-    for (j = 0; j < 7; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const kinova_gen3_real zero[7] = { 0 };
-            const int flags = kinova_gen3_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & KINOVA_GEN3_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
@@ -2393,11 +2393,11 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
         } else {
             kinova_gen3_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        kinova_gen3_ik_bound(qc, o.limits);
+        kinova_gen3_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             kinova_gen3_real ep, eo, E;
             kinova_gen3_kinematics(qc, Te, J);
-            kinova_gen3_pose_error(T, Te, o.rows, e);
+            kinova_gen3_pose_error(T, Te, o->rows, e);
             ep = KINOVA_GEN3_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = KINOVA_GEN3_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = KINOVA_GEN3_R(0.5) * (ep * ep + eo * eo);
@@ -2407,7 +2407,7 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 7; ++j) {
                     q[j] = qc[j];
                 }
@@ -2415,12 +2415,12 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > KINOVA_GEN3_R(1e-6) && E > KINOVA_GEN3_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > KINOVA_GEN3_R(1e-6) && E > KINOVA_GEN3_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 7; ++j) {
+            for (j = 0; o->limits && j < 7; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2441,17 +2441,44 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kinova_gen3_dls_solve(J, e, o.rows, KINOVA_GEN3_R(0.1) * E + o.damping, dq) != 0) {
+            if (kinova_gen3_dls_solve(J, e, o->rows, KINOVA_GEN3_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
-            kinova_gen3_ik_bound(qc, o.limits);
+            kinova_gen3_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real *q0, const kinova_gen3_ik_options *options, kinova_gen3_real q[7])
+{
+    kinova_gen3_ik_options o;
+    kinova_gen3_real seed[7];
+    const kinova_gen3_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        kinova_gen3_ik_options_default(&o);
+    }
+    if (!kinova_gen3_finite(T, 16) || (q0 && !kinova_gen3_finite(q0, 7))) {
+        return kinova_gen3_nonfinite(q, 7);
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = kinova_gen3_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & KINOVA_GEN3_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return kinova_gen3_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
@@ -2828,26 +2855,30 @@ static kinova_gen3_real kinova_gen3_ik_inverse_at(const kinova_gen3_real a[12], 
     return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T (3x4 row-major), row by row:
- * row r of a product is row r of its left factor times the right, so no 3x4 is held
- * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
-static void kinova_gen3_ik_reduce(const kinova_gen3_real T[16], kinova_gen3_real Pp[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T (3x4 row-major): the solve
+ * reads only its columns 0 (x), 2 (z) and 3 (o), each entry of row r of D0^-1 P
+ * added into them as it is made, so that no 3x4 and no row are held. Out of line
+ * (NOINLINE) so that D0 and D6 are not on the solve's stack. */
+static KINOVA_GEN3_NOINLINE void kinova_gen3_ik_reduce(const kinova_gen3_real T[16], kinova_gen3_real x[3], kinova_gen3_real z[3], kinova_gen3_real o[3])
 {
     static const kinova_gen3_real D0[12] = { 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0 };
     static const kinova_gen3_real D6[12] = { 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, KINOVA_GEN3_R(-0.1674) };
-    kinova_gen3_real row[4], p[3];
-    int r, c, k;
+    int r, c;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
-            for (k = 0; k < 3; ++k) {
-                p[k] = T[4 * k + c];
+        x[r] = KINOVA_GEN3_R(0.0);
+        z[r] = KINOVA_GEN3_R(0.0);
+        o[r] = KINOVA_GEN3_R(0.0);
+        for (c = 0; c < 4; ++c) {      /* entry c of row r of D0^-1 P, times row c of D6^-1 */
+            const kinova_gen3_real e = kinova_gen3_ik_inverse_at(D0, r, 0) * T[c] + kinova_gen3_ik_inverse_at(D0, r, 1) * T[4 + c] +
+                             kinova_gen3_ik_inverse_at(D0, r, 2) * T[8 + c] +
+                             (c == 3 ? kinova_gen3_ik_inverse_at(D0, r, 3) : KINOVA_GEN3_R(0.0));
+            if (c < 3) {
+                x[r] += e * kinova_gen3_ik_inverse_at(D6, c, 0);
+                z[r] += e * kinova_gen3_ik_inverse_at(D6, c, 2);
+                o[r] += e * kinova_gen3_ik_inverse_at(D6, c, 3);
+            } else {
+                o[r] += e;
             }
-            row[c] = kinova_gen3_ik_inverse_at(D0, r, 0) * p[0] + kinova_gen3_ik_inverse_at(D0, r, 1) * p[1] +
-                     kinova_gen3_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? kinova_gen3_ik_inverse_at(D0, r, 3) : KINOVA_GEN3_R(0.0));
-        }
-        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
-            Pp[4 * r + c] = row[0] * kinova_gen3_ik_inverse_at(D6, 0, c) + row[1] * kinova_gen3_ik_inverse_at(D6, 1, c) +
-                            row[2] * kinova_gen3_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : KINOVA_GEN3_R(0.0));
         }
     }
 }
@@ -2872,27 +2903,16 @@ static void kinova_gen3_ik_back(const kinova_gen3_real d[12], kinova_gen3_real c
     }
 }
 
-/* M = M Rz(c, s) R(d), M 3x3 row-major. */
-static void kinova_gen3_ik_turn(kinova_gen3_real M[9], kinova_gen3_real c, kinova_gen3_real s, const kinova_gen3_real d[12])
-{
-    int r, k;
-    for (r = 0; r < 3; ++r) {
-        const kinova_gen3_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
-        for (k = 0; k < 3; ++k) {
-            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
-        }
-    }
-}
-
 /* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
  * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
- * free: v[0] = free). Lengths compared at tol. */
+ * free: v[0] = free). Lengths compared at tol. The roots as kinova_gen3_roots gives them, without
+ * their cosines and sines (the callers turn by v): no array and no call on the stack. */
 static int kinova_gen3_ik_two(const kinova_gen3_real d[12], const kinova_gen3_real g[3], const kinova_gen3_real w[3], kinova_gen3_real tol, kinova_gen3_real free,
                             kinova_gen3_real v[2], int *singular)
 {
     const kinova_gen3_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const kinova_gen3_real R = KINOVA_GEN3_SQRT(X * X + Y * Y), margin = R - KINOVA_GEN3_FABS(Z);
-    kinova_gen3_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
+    kinova_gen3_real beta, D, root;
     if (R <= tol) {
         if (KINOVA_GEN3_FABS(Z) > tol) {
             return 0;
@@ -2905,8 +2925,16 @@ static int kinova_gen3_ik_two(const kinova_gen3_real d[12], const kinova_gen3_re
         return 0;
     }
     *singular = margin <= tol;
-    return kinova_gen3_roots(X, Y, Z, KINOVA_GEN3_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : KINOVA_GEN3_R(0.0),
-                           *singular ? KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R * R : KINOVA_GEN3_R(-1.0), v, cs);
+    beta = KINOVA_GEN3_ATAN2(X, Y);
+    D = margin > 0 ? (R - Z) * (R + Z) : KINOVA_GEN3_R(0.0);     /* X^2 + Y^2 - Z^2 without cancellation */
+    if (*singular && D <= KINOVA_GEN3_IK_ROOT_EPS * KINOVA_GEN3_IK_ROOT_EPS * R * R) {     /* one root */
+        v[0] = beta + KINOVA_GEN3_ATAN2(KINOVA_GEN3_R(0.0), Z);
+        return 1;
+    }
+    root = KINOVA_GEN3_ATAN2(KINOVA_GEN3_SQRT(D), Z);
+    v[0] = beta + root;
+    v[1] = beta - root;
+    return 2;
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2939,13 +2967,13 @@ static void kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const kinova_gen3_real sz0 = KINOVA_GEN3_R(-0.2848), sz1 = KINOVA_GEN3_R(0.0), wz3 = KINOVA_GEN3_R(-0.3143), wz5 = KINOVA_GEN3_R(0.0);
     const kinova_gen3_real tol = KINOVA_GEN3_IK_EPS * KINOVA_GEN3_IK_SCALE;
-    kinova_gen3_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
+    kinova_gen3_real px[3], pz[3], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     kinova_gen3_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0;
-    /* W = (0, 0, wz5) in Pp's last frame */
-    kinova_gen3_ik_reduce(T, Pp);
+    /* W = (0, 0, wz5) in Pp's last frame: w = Pp's origin first */
+    kinova_gen3_ik_reduce(T, px, pz, w);
     for (i = 0; i < 3; ++i) {
-        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : KINOVA_GEN3_R(0.0));   /* W - S */
+        w[i] += pz[i] * wz5 - (i == 2 ? sz0 : KINOVA_GEN3_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : KINOVA_GEN3_R(0.0));                /* D2's origin - S */
     }
@@ -2978,6 +3006,8 @@ static void kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_
     }
     for (b3 = 0; b3 < n3; ++b3) {
         const kinova_gen3_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
+        /* each level's branch and singular bits as it is passed: fewer values live below */
+        const int f3 = b3 * KINOVA_GEN3_IK_BRANCH_ELBOW + (sing3 ? KINOVA_GEN3_IK_ELBOW_SINGULAR : 0);
         kinova_gen3_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 2): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
@@ -2988,64 +3018,69 @@ static void kinova_gen3_ik_solve_free(const kinova_gen3_real T[16], kinova_gen3_
         n2 = kinova_gen3_ik_two(D1, g, w, tol, ((q_ref ? q_ref[1] : KINOVA_GEN3_R(0.0)) + offsets[1]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const kinova_gen3_real v2 = roots2[b2], c2 = KINOVA_GEN3_COS(v2), s2 = KINOVA_GEN3_SIN(v2);
-            kinova_gen3_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r;
-            /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
-            kinova_gen3_ik_turned(D1, c2, s2, g, h);
-            v1 = kinova_gen3_ik_first(h, w, tol, ((q_ref ? q_ref[0] : KINOVA_GEN3_R(0.0)) + offsets[0]), &sing1);
+            kinova_gen3_real n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, f1;
+            {   /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+                kinova_gen3_real h[3];
+                kinova_gen3_ik_turned(D1, c2, s2, g, h);
+                v1 = kinova_gen3_ik_first(h, w, tol, ((q_ref ? q_ref[0] : KINOVA_GEN3_R(0.0)) + offsets[0]), &sing1);
+            }
             c1 = KINOVA_GEN3_COS(v1);
             s1 = KINOVA_GEN3_SIN(v1);
+            f1 = f3 + b2 * KINOVA_GEN3_IK_BRANCH_SHOULDER + (sing1 ? KINOVA_GEN3_IK_SHOULDER_SINGULAR : 0);
             /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
-             * its first column n0 and its last n */
+             * its first column n0 and its last n: Pp's turned back through the three */
             {
-                kinova_gen3_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-                kinova_gen3_ik_turn(L, c1, s1, D1);
-                kinova_gen3_ik_turn(L, c2, s2, D2);
-                kinova_gen3_ik_turn(L, c3, s3, D3);
-                for (r = 0; r < 3; ++r) {
-                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
-                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
-                }
+                kinova_gen3_real t1[3], t2[3];
+                kinova_gen3_ik_back(D1, c1, s1, px, t1);
+                kinova_gen3_ik_back(D2, c2, s2, t1, t2);
+                kinova_gen3_ik_back(D3, c3, s3, t2, n0);
+                kinova_gen3_ik_back(D1, c1, s1, pz, t1);
+                kinova_gen3_ik_back(D2, c2, s2, t1, t2);
+                kinova_gen3_ik_back(D3, c3, s3, t2, n);
             }
             /* v5 (joint 6), then v4 (joint 5): N z = Rz(v4) R4 Rz(v5) R5 z */
             n5 = kinova_gen3_ik_two(D4, b, n, KINOVA_GEN3_IK_WRIST_EPS, ((q_ref ? q_ref[5] : KINOVA_GEN3_R(0.0)) + offsets[5]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const kinova_gen3_real v5 = roots5[b5], c5 = KINOVA_GEN3_COS(v5), s5 = KINOVA_GEN3_SIN(v5);
-                kinova_gen3_real h5[3], k4[3], k[3], sol[7], v4;
-                int sing4 = sing5, j;
-                int f = b2 * KINOVA_GEN3_IK_BRANCH_SHOULDER + b3 * KINOVA_GEN3_IK_BRANCH_ELBOW + b5 * KINOVA_GEN3_IK_BRANCH_WRIST;
-                kinova_gen3_ik_turned(D4, c5, s5, b, h5);
-                v4 = kinova_gen3_ik_first(h5, n, KINOVA_GEN3_IK_WRIST_EPS, ((q_ref ? q_ref[4] : KINOVA_GEN3_R(0.0)) + offsets[4]), &sing4);
-                /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                kinova_gen3_ik_back(D4, KINOVA_GEN3_COS(v4), KINOVA_GEN3_SIN(v4), n0, k4);
-                kinova_gen3_ik_back(D5, c5, s5, k4, k);
-                sol[0] = v1;         /* v_i is joint order[i]'s */
-                sol[1] = v2;
-                sol[3] = v3;
-                sol[4] = v4;
-                sol[5] = v5;
-                sol[6] = KINOVA_GEN3_ATAN2(k[1], k[0]);
-                if (sing1) {
-                    f |= KINOVA_GEN3_IK_SHOULDER_SINGULAR;
+                kinova_gen3_real v4, v6;
+                int f = f1 + b5 * KINOVA_GEN3_IK_BRANCH_WRIST, sing4 = sing5;
+                {   /* sibling blocks: their arrays may share the stack */
+                    kinova_gen3_real h5[3];
+                    kinova_gen3_ik_turned(D4, c5, s5, b, h5);
+                    v4 = kinova_gen3_ik_first(h5, n, KINOVA_GEN3_IK_WRIST_EPS, ((q_ref ? q_ref[4] : KINOVA_GEN3_R(0.0)) + offsets[4]), &sing4);
                 }
-                if (sing3) {
-                    f |= KINOVA_GEN3_IK_ELBOW_SINGULAR;
+                {   /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                    kinova_gen3_real k4[3], k[3];
+                    kinova_gen3_ik_back(D4, KINOVA_GEN3_COS(v4), KINOVA_GEN3_SIN(v4), n0, k4);
+                    kinova_gen3_ik_back(D5, c5, s5, k4, k);
+                    v6 = KINOVA_GEN3_ATAN2(k[1], k[0]);
                 }
                 if (sing4) {
                     f |= KINOVA_GEN3_IK_WRIST_SINGULAR;
                 }
-                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
-                    j = order[i];
-                    if (!kinova_gen3_ik_angle(sol[j] - offsets[j], kinova_gen3_limited[j],
-                                          kinova_gen3_low[j], kinova_gen3_high[j], &sol[j])) {
+                {
+                    kinova_gen3_real sol[7];
+                    int j;
+                    sol[0] = v1;         /* v_i is joint order[i]'s */
+                    sol[1] = v2;
+                    sol[3] = v3;
+                    sol[4] = v4;
+                    sol[5] = v5;
+                    sol[6] = v6;
+                    for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                        j = order[i];
+                        if (!kinova_gen3_ik_angle(sol[j] - offsets[j], kinova_gen3_limited[j],
+                                              kinova_gen3_low[j], kinova_gen3_high[j], &sol[j])) {
+                            f |= KINOVA_GEN3_IK_OUTSIDE_LIMITS;
+                        }
+                    }
+                    sol[2] = q_free;     /* as given */
+                    if (kinova_gen3_limited[2] && (q_free < kinova_gen3_low[2] || q_free > kinova_gen3_high[2])) {
                         f |= KINOVA_GEN3_IK_OUTSIDE_LIMITS;
                     }
+                    kinova_gen3_ik_put(sink, sol, f);
                 }
-                sol[2] = q_free;     /* as given */
-                if (kinova_gen3_limited[2] && (q_free < kinova_gen3_low[2] || q_free > kinova_gen3_high[2])) {
-                    f |= KINOVA_GEN3_IK_OUTSIDE_LIMITS;
-                }
-                kinova_gen3_ik_put(sink, sol, f);
             }
         }
     }

@@ -497,7 +497,7 @@ void kinova_gen3_ik_options_default(kinova_gen3_ik_options *options);
  * converged (q then holds the best one found); KINOVA_GEN3_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1272 B Cortex-M4F float + libm, 2232 B Cortex-M7 double + libm. */
+/* Stack: 860 B Cortex-M4F float + libm, 1540 B Cortex-M7 double + libm. */
 int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real *q0, const kinova_gen3_ik_options *options, kinova_gen3_real q[7]);
 
 /*
@@ -575,7 +575,7 @@ void kinova_gen3_jacobian_dot_qdot(const kinova_gen3_real q[7], const kinova_gen
  * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
  * KINOVA_GEN3_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
-/* Stack: 648 B Cortex-M4F float + libm, 1056 B Cortex-M7 double + libm. */
+/* Stack: 504 B Cortex-M4F float + libm, 792 B Cortex-M7 double + libm. */
 int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova_gen3_real q[56], int flags[8]);
 
 /*
@@ -588,7 +588,7 @@ int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova
  * it: no buffer of 8 is held on the stack.
  * A free joint (see kinova_gen3_ik) takes q_ref's value; q_free is q_ref[2].
  */
-/* Stack: 680 B Cortex-M4F float + libm, 1120 B Cortex-M7 double + libm. */
+/* Stack: 536 B Cortex-M4F float + libm, 856 B Cortex-M7 double + libm. */
 int kinova_gen3_ik_nearest(const kinova_gen3_real T[16], const kinova_gen3_real q_ref[7], kinova_gen3_real q[7]);
 
 #if defined(KINOVA_GEN3_FAST_SINCOS)

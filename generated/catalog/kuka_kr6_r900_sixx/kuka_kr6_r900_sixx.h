@@ -525,7 +525,7 @@ void kuka_kr6_r900_sixx_ik_options_default(kuka_kr6_r900_sixx_ik_options *option
  * converged (q then holds the best one found); KUKA_KR6_R900_SIXX_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1040 B Cortex-M4F float + libm, 1848 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int kuka_kr6_r900_sixx_ik_numeric(const kuka_kr6_r900_sixx_real T[16], const kuka_kr6_r900_sixx_real *q0, const kuka_kr6_r900_sixx_ik_options *options, kuka_kr6_r900_sixx_real q[6]);
 
 /*

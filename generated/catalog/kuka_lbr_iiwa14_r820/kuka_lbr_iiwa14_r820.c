@@ -77,6 +77,18 @@
 #endif
 #define KUKA_LBR_IIWA14_R820_TWO_PI KUKA_LBR_IIWA14_R820_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef KUKA_LBR_IIWA14_R820_NOINLINE
+#if defined(__GNUC__)
+#define KUKA_LBR_IIWA14_R820_NOINLINE __attribute__((noinline))
+#else
+#define KUKA_LBR_IIWA14_R820_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see kuka_lbr_iiwa14_r820.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int kuka_lbr_iiwa14_r820_finite(const kuka_lbr_iiwa14_r820_real *x, int n)
@@ -129,12 +141,7 @@ static int kuka_lbr_iiwa14_r820_nonfinite(kuka_lbr_iiwa14_r820_real *x, int n)
 #define KUKA_LBR_IIWA14_R820_SINCOS_LARGE(x, s, c) do { *(s) = KUKA_LBR_IIWA14_R820_SIN(x); *(c) = KUKA_LBR_IIWA14_R820_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define KUKA_LBR_IIWA14_R820_NOINLINE __attribute__((noinline))
-#else
-#define KUKA_LBR_IIWA14_R820_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static KUKA_LBR_IIWA14_R820_NOINLINE void kuka_lbr_iiwa14_r820_sincos_large(kuka_lbr_iiwa14_r820_real x, kuka_lbr_iiwa14_r820_real *s, kuka_lbr_iiwa14_r820_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2319,29 +2326,22 @@ static void kuka_lbr_iiwa14_r820_ik_bound(kuka_lbr_iiwa14_r820_real q[7], int li
     }
 }
 
-int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const kuka_lbr_iiwa14_r820_real *q0, const kuka_lbr_iiwa14_r820_ik_options *options, kuka_lbr_iiwa14_r820_real q[7])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static KUKA_LBR_IIWA14_R820_NOINLINE int kuka_lbr_iiwa14_r820_ik_descend(const kuka_lbr_iiwa14_r820_real T[16], const kuka_lbr_iiwa14_r820_real *q0, const kuka_lbr_iiwa14_r820_ik_options *o,
+                                     const kuka_lbr_iiwa14_r820_real *seed, int first, kuka_lbr_iiwa14_r820_real q[7])
 {
-    kuka_lbr_iiwa14_r820_ik_options o;
     kuka_lbr_iiwa14_r820_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        kuka_lbr_iiwa14_r820_ik_options_default(&o);
-    }
-    if (!kuka_lbr_iiwa14_r820_finite(T, 16) || (q0 && !kuka_lbr_iiwa14_r820_finite(q0, 7))) {
-        return kuka_lbr_iiwa14_r820_nonfinite(q, 7);
-    }
-    for (j = 0; j < 7; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const kuka_lbr_iiwa14_r820_real zero[7] = { 0 };
-            const int flags = kuka_lbr_iiwa14_r820_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & KUKA_LBR_IIWA14_R820_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
@@ -2350,11 +2350,11 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
         } else {
             kuka_lbr_iiwa14_r820_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        kuka_lbr_iiwa14_r820_ik_bound(qc, o.limits);
+        kuka_lbr_iiwa14_r820_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             kuka_lbr_iiwa14_r820_real ep, eo, E;
             kuka_lbr_iiwa14_r820_kinematics(qc, Te, J);
-            kuka_lbr_iiwa14_r820_pose_error(T, Te, o.rows, e);
+            kuka_lbr_iiwa14_r820_pose_error(T, Te, o->rows, e);
             ep = KUKA_LBR_IIWA14_R820_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = KUKA_LBR_IIWA14_R820_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = KUKA_LBR_IIWA14_R820_R(0.5) * (ep * ep + eo * eo);
@@ -2364,7 +2364,7 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 7; ++j) {
                     q[j] = qc[j];
                 }
@@ -2372,12 +2372,12 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > KUKA_LBR_IIWA14_R820_R(1e-6) && E > KUKA_LBR_IIWA14_R820_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > KUKA_LBR_IIWA14_R820_R(1e-6) && E > KUKA_LBR_IIWA14_R820_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 7; ++j) {
+            for (j = 0; o->limits && j < 7; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2398,17 +2398,44 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (kuka_lbr_iiwa14_r820_dls_solve(J, e, o.rows, KUKA_LBR_IIWA14_R820_R(0.1) * E + o.damping, dq) != 0) {
+            if (kuka_lbr_iiwa14_r820_dls_solve(J, e, o->rows, KUKA_LBR_IIWA14_R820_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
-            kuka_lbr_iiwa14_r820_ik_bound(qc, o.limits);
+            kuka_lbr_iiwa14_r820_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const kuka_lbr_iiwa14_r820_real *q0, const kuka_lbr_iiwa14_r820_ik_options *options, kuka_lbr_iiwa14_r820_real q[7])
+{
+    kuka_lbr_iiwa14_r820_ik_options o;
+    kuka_lbr_iiwa14_r820_real seed[7];
+    const kuka_lbr_iiwa14_r820_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        kuka_lbr_iiwa14_r820_ik_options_default(&o);
+    }
+    if (!kuka_lbr_iiwa14_r820_finite(T, 16) || (q0 && !kuka_lbr_iiwa14_r820_finite(q0, 7))) {
+        return kuka_lbr_iiwa14_r820_nonfinite(q, 7);
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = kuka_lbr_iiwa14_r820_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & KUKA_LBR_IIWA14_R820_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return kuka_lbr_iiwa14_r820_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
@@ -2785,26 +2812,30 @@ static kuka_lbr_iiwa14_r820_real kuka_lbr_iiwa14_r820_ik_inverse_at(const kuka_l
     return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T (3x4 row-major), row by row:
- * row r of a product is row r of its left factor times the right, so no 3x4 is held
- * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
-static void kuka_lbr_iiwa14_r820_ik_reduce(const kuka_lbr_iiwa14_r820_real T[16], kuka_lbr_iiwa14_r820_real Pp[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T (3x4 row-major): the solve
+ * reads only its columns 0 (x), 2 (z) and 3 (o), each entry of row r of D0^-1 P
+ * added into them as it is made, so that no 3x4 and no row are held. Out of line
+ * (NOINLINE) so that D0 and D6 are not on the solve's stack. */
+static KUKA_LBR_IIWA14_R820_NOINLINE void kuka_lbr_iiwa14_r820_ik_reduce(const kuka_lbr_iiwa14_r820_real T[16], kuka_lbr_iiwa14_r820_real x[3], kuka_lbr_iiwa14_r820_real z[3], kuka_lbr_iiwa14_r820_real o[3])
 {
     static const kuka_lbr_iiwa14_r820_real D0[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
     static const kuka_lbr_iiwa14_r820_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, KUKA_LBR_IIWA14_R820_R(0.126) };
-    kuka_lbr_iiwa14_r820_real row[4], p[3];
-    int r, c, k;
+    int r, c;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
-            for (k = 0; k < 3; ++k) {
-                p[k] = T[4 * k + c];
+        x[r] = KUKA_LBR_IIWA14_R820_R(0.0);
+        z[r] = KUKA_LBR_IIWA14_R820_R(0.0);
+        o[r] = KUKA_LBR_IIWA14_R820_R(0.0);
+        for (c = 0; c < 4; ++c) {      /* entry c of row r of D0^-1 P, times row c of D6^-1 */
+            const kuka_lbr_iiwa14_r820_real e = kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 0) * T[c] + kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 1) * T[4 + c] +
+                             kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 2) * T[8 + c] +
+                             (c == 3 ? kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 3) : KUKA_LBR_IIWA14_R820_R(0.0));
+            if (c < 3) {
+                x[r] += e * kuka_lbr_iiwa14_r820_ik_inverse_at(D6, c, 0);
+                z[r] += e * kuka_lbr_iiwa14_r820_ik_inverse_at(D6, c, 2);
+                o[r] += e * kuka_lbr_iiwa14_r820_ik_inverse_at(D6, c, 3);
+            } else {
+                o[r] += e;
             }
-            row[c] = kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 0) * p[0] + kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 1) * p[1] +
-                     kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? kuka_lbr_iiwa14_r820_ik_inverse_at(D0, r, 3) : KUKA_LBR_IIWA14_R820_R(0.0));
-        }
-        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
-            Pp[4 * r + c] = row[0] * kuka_lbr_iiwa14_r820_ik_inverse_at(D6, 0, c) + row[1] * kuka_lbr_iiwa14_r820_ik_inverse_at(D6, 1, c) +
-                            row[2] * kuka_lbr_iiwa14_r820_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : KUKA_LBR_IIWA14_R820_R(0.0));
         }
     }
 }
@@ -2829,27 +2860,16 @@ static void kuka_lbr_iiwa14_r820_ik_back(const kuka_lbr_iiwa14_r820_real d[12], 
     }
 }
 
-/* M = M Rz(c, s) R(d), M 3x3 row-major. */
-static void kuka_lbr_iiwa14_r820_ik_turn(kuka_lbr_iiwa14_r820_real M[9], kuka_lbr_iiwa14_r820_real c, kuka_lbr_iiwa14_r820_real s, const kuka_lbr_iiwa14_r820_real d[12])
-{
-    int r, k;
-    for (r = 0; r < 3; ++r) {
-        const kuka_lbr_iiwa14_r820_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
-        for (k = 0; k < 3; ++k) {
-            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
-        }
-    }
-}
-
 /* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
  * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
- * free: v[0] = free). Lengths compared at tol. */
+ * free: v[0] = free). Lengths compared at tol. The roots as kuka_lbr_iiwa14_r820_roots gives them, without
+ * their cosines and sines (the callers turn by v): no array and no call on the stack. */
 static int kuka_lbr_iiwa14_r820_ik_two(const kuka_lbr_iiwa14_r820_real d[12], const kuka_lbr_iiwa14_r820_real g[3], const kuka_lbr_iiwa14_r820_real w[3], kuka_lbr_iiwa14_r820_real tol, kuka_lbr_iiwa14_r820_real free,
                             kuka_lbr_iiwa14_r820_real v[2], int *singular)
 {
     const kuka_lbr_iiwa14_r820_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const kuka_lbr_iiwa14_r820_real R = KUKA_LBR_IIWA14_R820_SQRT(X * X + Y * Y), margin = R - KUKA_LBR_IIWA14_R820_FABS(Z);
-    kuka_lbr_iiwa14_r820_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
+    kuka_lbr_iiwa14_r820_real beta, D, root;
     if (R <= tol) {
         if (KUKA_LBR_IIWA14_R820_FABS(Z) > tol) {
             return 0;
@@ -2862,8 +2882,16 @@ static int kuka_lbr_iiwa14_r820_ik_two(const kuka_lbr_iiwa14_r820_real d[12], co
         return 0;
     }
     *singular = margin <= tol;
-    return kuka_lbr_iiwa14_r820_roots(X, Y, Z, KUKA_LBR_IIWA14_R820_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA14_R820_R(0.0),
-                           *singular ? KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R * R : KUKA_LBR_IIWA14_R820_R(-1.0), v, cs);
+    beta = KUKA_LBR_IIWA14_R820_ATAN2(X, Y);
+    D = margin > 0 ? (R - Z) * (R + Z) : KUKA_LBR_IIWA14_R820_R(0.0);     /* X^2 + Y^2 - Z^2 without cancellation */
+    if (*singular && D <= KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * KUKA_LBR_IIWA14_R820_IK_ROOT_EPS * R * R) {     /* one root */
+        v[0] = beta + KUKA_LBR_IIWA14_R820_ATAN2(KUKA_LBR_IIWA14_R820_R(0.0), Z);
+        return 1;
+    }
+    root = KUKA_LBR_IIWA14_R820_ATAN2(KUKA_LBR_IIWA14_R820_SQRT(D), Z);
+    v[0] = beta + root;
+    v[1] = beta - root;
+    return 2;
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2896,13 +2924,13 @@ static void kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const kuka_lbr_iiwa14_r820_real sz0 = KUKA_LBR_IIWA14_R820_R(0.36), sz1 = KUKA_LBR_IIWA14_R820_R(0.0), wz3 = KUKA_LBR_IIWA14_R820_R(0.4), wz5 = KUKA_LBR_IIWA14_R820_R(0.0);
     const kuka_lbr_iiwa14_r820_real tol = KUKA_LBR_IIWA14_R820_IK_EPS * KUKA_LBR_IIWA14_R820_IK_SCALE;
-    kuka_lbr_iiwa14_r820_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
+    kuka_lbr_iiwa14_r820_real px[3], pz[3], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     kuka_lbr_iiwa14_r820_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0;
-    /* W = (0, 0, wz5) in Pp's last frame */
-    kuka_lbr_iiwa14_r820_ik_reduce(T, Pp);
+    /* W = (0, 0, wz5) in Pp's last frame: w = Pp's origin first */
+    kuka_lbr_iiwa14_r820_ik_reduce(T, px, pz, w);
     for (i = 0; i < 3; ++i) {
-        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : KUKA_LBR_IIWA14_R820_R(0.0));   /* W - S */
+        w[i] += pz[i] * wz5 - (i == 2 ? sz0 : KUKA_LBR_IIWA14_R820_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : KUKA_LBR_IIWA14_R820_R(0.0));                /* D2's origin - S */
     }
@@ -2935,6 +2963,8 @@ static void kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T
     }
     for (b3 = 0; b3 < n3; ++b3) {
         const kuka_lbr_iiwa14_r820_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
+        /* each level's branch and singular bits as it is passed: fewer values live below */
+        const int f3 = b3 * KUKA_LBR_IIWA14_R820_IK_BRANCH_ELBOW + (sing3 ? KUKA_LBR_IIWA14_R820_IK_ELBOW_SINGULAR : 0);
         kuka_lbr_iiwa14_r820_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 2): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
@@ -2945,64 +2975,69 @@ static void kuka_lbr_iiwa14_r820_ik_solve_free(const kuka_lbr_iiwa14_r820_real T
         n2 = kuka_lbr_iiwa14_r820_ik_two(D1, g, w, tol, ((q_ref ? q_ref[1] : KUKA_LBR_IIWA14_R820_R(0.0)) + offsets[1]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const kuka_lbr_iiwa14_r820_real v2 = roots2[b2], c2 = KUKA_LBR_IIWA14_R820_COS(v2), s2 = KUKA_LBR_IIWA14_R820_SIN(v2);
-            kuka_lbr_iiwa14_r820_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r;
-            /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
-            kuka_lbr_iiwa14_r820_ik_turned(D1, c2, s2, g, h);
-            v1 = kuka_lbr_iiwa14_r820_ik_first(h, w, tol, ((q_ref ? q_ref[0] : KUKA_LBR_IIWA14_R820_R(0.0)) + offsets[0]), &sing1);
+            kuka_lbr_iiwa14_r820_real n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, f1;
+            {   /* Step 3, v1 (joint 1): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+                kuka_lbr_iiwa14_r820_real h[3];
+                kuka_lbr_iiwa14_r820_ik_turned(D1, c2, s2, g, h);
+                v1 = kuka_lbr_iiwa14_r820_ik_first(h, w, tol, ((q_ref ? q_ref[0] : KUKA_LBR_IIWA14_R820_R(0.0)) + offsets[0]), &sing1);
+            }
             c1 = KUKA_LBR_IIWA14_R820_COS(v1);
             s1 = KUKA_LBR_IIWA14_R820_SIN(v1);
+            f1 = f3 + b2 * KUKA_LBR_IIWA14_R820_IK_BRANCH_SHOULDER + (sing1 ? KUKA_LBR_IIWA14_R820_IK_SHOULDER_SINGULAR : 0);
             /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
-             * its first column n0 and its last n */
+             * its first column n0 and its last n: Pp's turned back through the three */
             {
-                kuka_lbr_iiwa14_r820_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-                kuka_lbr_iiwa14_r820_ik_turn(L, c1, s1, D1);
-                kuka_lbr_iiwa14_r820_ik_turn(L, c2, s2, D2);
-                kuka_lbr_iiwa14_r820_ik_turn(L, c3, s3, D3);
-                for (r = 0; r < 3; ++r) {
-                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
-                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
-                }
+                kuka_lbr_iiwa14_r820_real t1[3], t2[3];
+                kuka_lbr_iiwa14_r820_ik_back(D1, c1, s1, px, t1);
+                kuka_lbr_iiwa14_r820_ik_back(D2, c2, s2, t1, t2);
+                kuka_lbr_iiwa14_r820_ik_back(D3, c3, s3, t2, n0);
+                kuka_lbr_iiwa14_r820_ik_back(D1, c1, s1, pz, t1);
+                kuka_lbr_iiwa14_r820_ik_back(D2, c2, s2, t1, t2);
+                kuka_lbr_iiwa14_r820_ik_back(D3, c3, s3, t2, n);
             }
             /* v5 (joint 6), then v4 (joint 5): N z = Rz(v4) R4 Rz(v5) R5 z */
             n5 = kuka_lbr_iiwa14_r820_ik_two(D4, b, n, KUKA_LBR_IIWA14_R820_IK_WRIST_EPS, ((q_ref ? q_ref[5] : KUKA_LBR_IIWA14_R820_R(0.0)) + offsets[5]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const kuka_lbr_iiwa14_r820_real v5 = roots5[b5], c5 = KUKA_LBR_IIWA14_R820_COS(v5), s5 = KUKA_LBR_IIWA14_R820_SIN(v5);
-                kuka_lbr_iiwa14_r820_real h5[3], k4[3], k[3], sol[7], v4;
-                int sing4 = sing5, j;
-                int f = b2 * KUKA_LBR_IIWA14_R820_IK_BRANCH_SHOULDER + b3 * KUKA_LBR_IIWA14_R820_IK_BRANCH_ELBOW + b5 * KUKA_LBR_IIWA14_R820_IK_BRANCH_WRIST;
-                kuka_lbr_iiwa14_r820_ik_turned(D4, c5, s5, b, h5);
-                v4 = kuka_lbr_iiwa14_r820_ik_first(h5, n, KUKA_LBR_IIWA14_R820_IK_WRIST_EPS, ((q_ref ? q_ref[4] : KUKA_LBR_IIWA14_R820_R(0.0)) + offsets[4]), &sing4);
-                /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                kuka_lbr_iiwa14_r820_ik_back(D4, KUKA_LBR_IIWA14_R820_COS(v4), KUKA_LBR_IIWA14_R820_SIN(v4), n0, k4);
-                kuka_lbr_iiwa14_r820_ik_back(D5, c5, s5, k4, k);
-                sol[0] = v1;         /* v_i is joint order[i]'s */
-                sol[1] = v2;
-                sol[3] = v3;
-                sol[4] = v4;
-                sol[5] = v5;
-                sol[6] = KUKA_LBR_IIWA14_R820_ATAN2(k[1], k[0]);
-                if (sing1) {
-                    f |= KUKA_LBR_IIWA14_R820_IK_SHOULDER_SINGULAR;
+                kuka_lbr_iiwa14_r820_real v4, v6;
+                int f = f1 + b5 * KUKA_LBR_IIWA14_R820_IK_BRANCH_WRIST, sing4 = sing5;
+                {   /* sibling blocks: their arrays may share the stack */
+                    kuka_lbr_iiwa14_r820_real h5[3];
+                    kuka_lbr_iiwa14_r820_ik_turned(D4, c5, s5, b, h5);
+                    v4 = kuka_lbr_iiwa14_r820_ik_first(h5, n, KUKA_LBR_IIWA14_R820_IK_WRIST_EPS, ((q_ref ? q_ref[4] : KUKA_LBR_IIWA14_R820_R(0.0)) + offsets[4]), &sing4);
                 }
-                if (sing3) {
-                    f |= KUKA_LBR_IIWA14_R820_IK_ELBOW_SINGULAR;
+                {   /* v6 (joint 7): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                    kuka_lbr_iiwa14_r820_real k4[3], k[3];
+                    kuka_lbr_iiwa14_r820_ik_back(D4, KUKA_LBR_IIWA14_R820_COS(v4), KUKA_LBR_IIWA14_R820_SIN(v4), n0, k4);
+                    kuka_lbr_iiwa14_r820_ik_back(D5, c5, s5, k4, k);
+                    v6 = KUKA_LBR_IIWA14_R820_ATAN2(k[1], k[0]);
                 }
                 if (sing4) {
                     f |= KUKA_LBR_IIWA14_R820_IK_WRIST_SINGULAR;
                 }
-                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
-                    j = order[i];
-                    if (!kuka_lbr_iiwa14_r820_ik_angle(sol[j] - offsets[j], kuka_lbr_iiwa14_r820_limited[j],
-                                          kuka_lbr_iiwa14_r820_low[j], kuka_lbr_iiwa14_r820_high[j], &sol[j])) {
+                {
+                    kuka_lbr_iiwa14_r820_real sol[7];
+                    int j;
+                    sol[0] = v1;         /* v_i is joint order[i]'s */
+                    sol[1] = v2;
+                    sol[3] = v3;
+                    sol[4] = v4;
+                    sol[5] = v5;
+                    sol[6] = v6;
+                    for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                        j = order[i];
+                        if (!kuka_lbr_iiwa14_r820_ik_angle(sol[j] - offsets[j], kuka_lbr_iiwa14_r820_limited[j],
+                                              kuka_lbr_iiwa14_r820_low[j], kuka_lbr_iiwa14_r820_high[j], &sol[j])) {
+                            f |= KUKA_LBR_IIWA14_R820_IK_OUTSIDE_LIMITS;
+                        }
+                    }
+                    sol[2] = q_free;     /* as given */
+                    if (kuka_lbr_iiwa14_r820_limited[2] && (q_free < kuka_lbr_iiwa14_r820_low[2] || q_free > kuka_lbr_iiwa14_r820_high[2])) {
                         f |= KUKA_LBR_IIWA14_R820_IK_OUTSIDE_LIMITS;
                     }
+                    kuka_lbr_iiwa14_r820_ik_put(sink, sol, f);
                 }
-                sol[2] = q_free;     /* as given */
-                if (kuka_lbr_iiwa14_r820_limited[2] && (q_free < kuka_lbr_iiwa14_r820_low[2] || q_free > kuka_lbr_iiwa14_r820_high[2])) {
-                    f |= KUKA_LBR_IIWA14_R820_IK_OUTSIDE_LIMITS;
-                }
-                kuka_lbr_iiwa14_r820_ik_put(sink, sol, f);
             }
         }
     }

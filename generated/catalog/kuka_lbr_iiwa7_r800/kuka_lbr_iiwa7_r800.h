@@ -497,7 +497,7 @@ void kuka_lbr_iiwa7_r800_ik_options_default(kuka_lbr_iiwa7_r800_ik_options *opti
  * converged (q then holds the best one found); KUKA_LBR_IIWA7_R800_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1272 B Cortex-M4F float + libm, 2224 B Cortex-M7 double + libm. */
+/* Stack: 860 B Cortex-M4F float + libm, 1540 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_ik_numeric(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real *q0, const kuka_lbr_iiwa7_r800_ik_options *options, kuka_lbr_iiwa7_r800_real q[7]);
 
 /*
@@ -575,7 +575,7 @@ void kuka_lbr_iiwa7_r800_jacobian_dot_qdot(const kuka_lbr_iiwa7_r800_real q[7], 
  * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
  * KUKA_LBR_IIWA7_R800_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
-/* Stack: 648 B Cortex-M4F float + libm, 1048 B Cortex-M7 double + libm. */
+/* Stack: 496 B Cortex-M4F float + libm, 784 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_r800_real q_free, kuka_lbr_iiwa7_r800_real q[56], int flags[8]);
 
 /*
@@ -588,7 +588,7 @@ int kuka_lbr_iiwa7_r800_ik(const kuka_lbr_iiwa7_r800_real T[16], kuka_lbr_iiwa7_
  * it: no buffer of 8 is held on the stack.
  * A free joint (see kuka_lbr_iiwa7_r800_ik) takes q_ref's value; q_free is q_ref[2].
  */
-/* Stack: 680 B Cortex-M4F float + libm, 1112 B Cortex-M7 double + libm. */
+/* Stack: 528 B Cortex-M4F float + libm, 848 B Cortex-M7 double + libm. */
 int kuka_lbr_iiwa7_r800_ik_nearest(const kuka_lbr_iiwa7_r800_real T[16], const kuka_lbr_iiwa7_r800_real q_ref[7], kuka_lbr_iiwa7_r800_real q[7]);
 
 #if defined(KUKA_LBR_IIWA7_R800_FAST_SINCOS)

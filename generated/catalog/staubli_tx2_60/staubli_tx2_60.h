@@ -525,7 +525,7 @@ void staubli_tx2_60_ik_options_default(staubli_tx2_60_ik_options *options);
  * converged (q then holds the best one found); STAUBLI_TX2_60_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1008 B Cortex-M4F float + libm, 1776 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2_60_real *q0, const staubli_tx2_60_ik_options *options, staubli_tx2_60_real q[6]);
 
 /*

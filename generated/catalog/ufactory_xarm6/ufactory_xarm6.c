@@ -71,6 +71,18 @@
 #endif
 #define UFACTORY_XARM6_TWO_PI UFACTORY_XARM6_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef UFACTORY_XARM6_NOINLINE
+#if defined(__GNUC__)
+#define UFACTORY_XARM6_NOINLINE __attribute__((noinline))
+#else
+#define UFACTORY_XARM6_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see ufactory_xarm6.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int ufactory_xarm6_finite(const ufactory_xarm6_real *x, int n)
@@ -123,12 +135,7 @@ static int ufactory_xarm6_nonfinite(ufactory_xarm6_real *x, int n)
 #define UFACTORY_XARM6_SINCOS_LARGE(x, s, c) do { *(s) = UFACTORY_XARM6_SIN(x); *(c) = UFACTORY_XARM6_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define UFACTORY_XARM6_NOINLINE __attribute__((noinline))
-#else
-#define UFACTORY_XARM6_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static UFACTORY_XARM6_NOINLINE void ufactory_xarm6_sincos_large(ufactory_xarm6_real x, ufactory_xarm6_real *s, ufactory_xarm6_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2114,36 +2121,36 @@ static void ufactory_xarm6_ik_bound(ufactory_xarm6_real q[6], int limits)
     }
 }
 
-int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *options, ufactory_xarm6_real q[6])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static UFACTORY_XARM6_NOINLINE int ufactory_xarm6_ik_descend(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *o,
+                                     const ufactory_xarm6_real *seed, int first, ufactory_xarm6_real q[6])
 {
-    ufactory_xarm6_ik_options o;
     ufactory_xarm6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ufactory_xarm6_real det;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        ufactory_xarm6_ik_options_default(&o);
-    }
-    if (!ufactory_xarm6_finite(T, 16) || (q0 && !ufactory_xarm6_finite(q0, 6))) {
-        return ufactory_xarm6_nonfinite(q, 6);
-    }
-    for (j = 0; j < 6; ++j) {
-        q[j] = 0;
-    }
-    for (start = 0; start < first + o.max_starts; ++start) {
-if (q0 && start == first) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
+        if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
+            if (!seed) {
+                continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                qc[j] = seed[j];
+            }
+        } else if (q0 && start == first) {
             for (j = 0; j < 6; ++j) {
                 qc[j] = q0[j];
             }
         } else {
             ufactory_xarm6_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        ufactory_xarm6_ik_bound(qc, o.limits);
+        ufactory_xarm6_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             ufactory_xarm6_real ep, eo, E;
             ufactory_xarm6_kinematics(qc, Te, J, &det);
-            ufactory_xarm6_pose_error(T, Te, o.rows, e);
+            ufactory_xarm6_pose_error(T, Te, o->rows, e);
             ep = UFACTORY_XARM6_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = UFACTORY_XARM6_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = UFACTORY_XARM6_R(0.5) * (ep * ep + eo * eo);
@@ -2153,7 +2160,7 @@ if (q0 && start == first) {
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 6; ++j) {
                     q[j] = qc[j];
                 }
@@ -2161,12 +2168,12 @@ if (q0 && start == first) {
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > UFACTORY_XARM6_R(1e-6) && E > UFACTORY_XARM6_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > UFACTORY_XARM6_R(1e-6) && E > UFACTORY_XARM6_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 6; ++j) {
+            for (j = 0; o->limits && j < 6; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2187,17 +2194,35 @@ if (q0 && start == first) {
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (ufactory_xarm6_dls_solve(J, e, o.rows, UFACTORY_XARM6_R(0.1) * E + o.damping, dq) != 0) {
+            if (ufactory_xarm6_dls_solve(J, e, o->rows, UFACTORY_XARM6_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
-            ufactory_xarm6_ik_bound(qc, o.limits);
+            ufactory_xarm6_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *options, ufactory_xarm6_real q[6])
+{
+    ufactory_xarm6_ik_options o;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        ufactory_xarm6_ik_options_default(&o);
+    }
+    if (!ufactory_xarm6_finite(T, 16) || (q0 && !ufactory_xarm6_finite(q0, 6))) {
+        return ufactory_xarm6_nonfinite(q, 6);
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = 0;
+    }
+    return ufactory_xarm6_ik_descend(T, q0, &o, 0, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */

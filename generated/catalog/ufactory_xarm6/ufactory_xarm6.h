@@ -507,7 +507,7 @@ void ufactory_xarm6_ik_options_default(ufactory_xarm6_ik_options *options);
  * converged (q then holds the best one found); UFACTORY_XARM6_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 752 B Cortex-M4F float + libm, 1392 B Cortex-M7 double + libm. */
+/* Stack: 784 B Cortex-M4F float + libm, 1416 B Cortex-M7 double + libm. */
 int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xarm6_real *q0, const ufactory_xarm6_ik_options *options, ufactory_xarm6_real q[6]);
 
 /*

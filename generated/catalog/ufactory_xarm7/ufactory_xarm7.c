@@ -77,6 +77,18 @@
 #endif
 #define UFACTORY_XARM7_TWO_PI UFACTORY_XARM7_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef UFACTORY_XARM7_NOINLINE
+#if defined(__GNUC__)
+#define UFACTORY_XARM7_NOINLINE __attribute__((noinline))
+#else
+#define UFACTORY_XARM7_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see ufactory_xarm7.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int ufactory_xarm7_finite(const ufactory_xarm7_real *x, int n)
@@ -129,12 +141,7 @@ static int ufactory_xarm7_nonfinite(ufactory_xarm7_real *x, int n)
 #define UFACTORY_XARM7_SINCOS_LARGE(x, s, c) do { *(s) = UFACTORY_XARM7_SIN(x); *(c) = UFACTORY_XARM7_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define UFACTORY_XARM7_NOINLINE __attribute__((noinline))
-#else
-#define UFACTORY_XARM7_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static UFACTORY_XARM7_NOINLINE void ufactory_xarm7_sincos_large(ufactory_xarm7_real x, ufactory_xarm7_real *s, ufactory_xarm7_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2387,29 +2394,22 @@ static void ufactory_xarm7_ik_bound(ufactory_xarm7_real q[7], int limits)
     }
 }
 
-int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q0, const ufactory_xarm7_ik_options *options, ufactory_xarm7_real q[7])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static UFACTORY_XARM7_NOINLINE int ufactory_xarm7_ik_descend(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q0, const ufactory_xarm7_ik_options *o,
+                                     const ufactory_xarm7_real *seed, int first, ufactory_xarm7_real q[7])
 {
-    ufactory_xarm7_ik_options o;
     ufactory_xarm7_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        ufactory_xarm7_ik_options_default(&o);
-    }
-    if (!ufactory_xarm7_finite(T, 16) || (q0 && !ufactory_xarm7_finite(q0, 7))) {
-        return ufactory_xarm7_nonfinite(q, 7);
-    }
-    for (j = 0; j < 7; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const ufactory_xarm7_real zero[7] = { 0 };
-            const int flags = ufactory_xarm7_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & UFACTORY_XARM7_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 7; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 7; ++j) {
@@ -2418,11 +2418,11 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
         } else {
             ufactory_xarm7_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        ufactory_xarm7_ik_bound(qc, o.limits);
+        ufactory_xarm7_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             ufactory_xarm7_real ep, eo, E;
             ufactory_xarm7_kinematics(qc, Te, J);
-            ufactory_xarm7_pose_error(T, Te, o.rows, e);
+            ufactory_xarm7_pose_error(T, Te, o->rows, e);
             ep = UFACTORY_XARM7_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = UFACTORY_XARM7_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = UFACTORY_XARM7_R(0.5) * (ep * ep + eo * eo);
@@ -2432,7 +2432,7 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 7; ++j) {
                     q[j] = qc[j];
                 }
@@ -2440,12 +2440,12 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > UFACTORY_XARM7_R(1e-6) && E > UFACTORY_XARM7_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > UFACTORY_XARM7_R(1e-6) && E > UFACTORY_XARM7_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 7; ++j) {
+            for (j = 0; o->limits && j < 7; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2466,17 +2466,44 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (ufactory_xarm7_dls_solve(J, e, o.rows, UFACTORY_XARM7_R(0.1) * E + o.damping, dq) != 0) {
+            if (ufactory_xarm7_dls_solve(J, e, o->rows, UFACTORY_XARM7_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
-            ufactory_xarm7_ik_bound(qc, o.limits);
+            ufactory_xarm7_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q0, const ufactory_xarm7_ik_options *options, ufactory_xarm7_real q[7])
+{
+    ufactory_xarm7_ik_options o;
+    ufactory_xarm7_real seed[7];
+    const ufactory_xarm7_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        ufactory_xarm7_ik_options_default(&o);
+    }
+    if (!ufactory_xarm7_finite(T, 16) || (q0 && !ufactory_xarm7_finite(q0, 7))) {
+        return ufactory_xarm7_nonfinite(q, 7);
+    }
+    for (j = 0; j < 7; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = ufactory_xarm7_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & UFACTORY_XARM7_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return ufactory_xarm7_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
@@ -2853,26 +2880,31 @@ static ufactory_xarm7_real ufactory_xarm7_ik_inverse_at(const ufactory_xarm7_rea
     return c < 3 ? a[4 * c + r] : -(a[r] * a[3] + a[4 + r] * a[7] + a[8 + r] * a[11]);
 }
 
-/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T^-1 (3x4 row-major), row by row:
- * row r of a product is row r of its left factor times the right, so no 3x4 is held
- * but Pp. In a function of its own: D0 and D6 are not on the solve's stack. */
-static void ufactory_xarm7_ik_reduce(const ufactory_xarm7_real T[16], ufactory_xarm7_real cf, ufactory_xarm7_real sf, ufactory_xarm7_real Pp[12])
+/* Pp = D0^-1 P D6^-1 = Rz(v1) D1 ... Rz(v6), P = T^-1 (3x4 row-major): the solve
+ * reads only its columns 0 (x), 2 (z) and 3 (o), each entry of row r of D0^-1 P
+ * added into them as it is made, so that no 3x4 and no row are held. Out of line
+ * (NOINLINE) so that D0 and D6 are not on the solve's stack. */
+static UFACTORY_XARM7_NOINLINE void ufactory_xarm7_ik_reduce(const ufactory_xarm7_real T[16], ufactory_xarm7_real cf, ufactory_xarm7_real sf, ufactory_xarm7_real x[3], ufactory_xarm7_real z[3], ufactory_xarm7_real o[3])
 {
     const ufactory_xarm7_real D0[12] = { cf, 0, -sf, -UFACTORY_XARM7_R(0.076)*cf, -sf, 0, -cf, UFACTORY_XARM7_R(0.076)*sf, 0, 1, 0, UFACTORY_XARM7_R(-0.097) };
     static const ufactory_xarm7_real D6[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
-    ufactory_xarm7_real row[4], p[3];
-    int r, c, k;
+    int r, c;
     for (r = 0; r < 3; ++r) {
-        for (c = 0; c < 4; ++c) {      /* row r of D0^-1 P */
-            for (k = 0; k < 3; ++k) {
-                p[k] = ufactory_xarm7_ik_inverse_at(T, k, c);
+        x[r] = UFACTORY_XARM7_R(0.0);
+        z[r] = UFACTORY_XARM7_R(0.0);
+        o[r] = UFACTORY_XARM7_R(0.0);
+        for (c = 0; c < 4; ++c) {      /* entry c of row r of D0^-1 P, times row c of D6^-1 */
+            const ufactory_xarm7_real e = ufactory_xarm7_ik_inverse_at(D0, r, 0) * ufactory_xarm7_ik_inverse_at(T, 0, c) +
+                             ufactory_xarm7_ik_inverse_at(D0, r, 1) * ufactory_xarm7_ik_inverse_at(T, 1, c) +
+                             ufactory_xarm7_ik_inverse_at(D0, r, 2) * ufactory_xarm7_ik_inverse_at(T, 2, c) +
+                             (c == 3 ? ufactory_xarm7_ik_inverse_at(D0, r, 3) : UFACTORY_XARM7_R(0.0));
+            if (c < 3) {
+                x[r] += e * ufactory_xarm7_ik_inverse_at(D6, c, 0);
+                z[r] += e * ufactory_xarm7_ik_inverse_at(D6, c, 2);
+                o[r] += e * ufactory_xarm7_ik_inverse_at(D6, c, 3);
+            } else {
+                o[r] += e;
             }
-            row[c] = ufactory_xarm7_ik_inverse_at(D0, r, 0) * p[0] + ufactory_xarm7_ik_inverse_at(D0, r, 1) * p[1] +
-                     ufactory_xarm7_ik_inverse_at(D0, r, 2) * p[2] + (c == 3 ? ufactory_xarm7_ik_inverse_at(D0, r, 3) : UFACTORY_XARM7_R(0.0));
-        }
-        for (c = 0; c < 4; ++c) {      /* times D6^-1 */
-            Pp[4 * r + c] = row[0] * ufactory_xarm7_ik_inverse_at(D6, 0, c) + row[1] * ufactory_xarm7_ik_inverse_at(D6, 1, c) +
-                            row[2] * ufactory_xarm7_ik_inverse_at(D6, 2, c) + (c == 3 ? row[3] : UFACTORY_XARM7_R(0.0));
         }
     }
 }
@@ -2897,27 +2929,16 @@ static void ufactory_xarm7_ik_back(const ufactory_xarm7_real d[12], ufactory_xar
     }
 }
 
-/* M = M Rz(c, s) R(d), M 3x3 row-major. */
-static void ufactory_xarm7_ik_turn(ufactory_xarm7_real M[9], ufactory_xarm7_real c, ufactory_xarm7_real s, const ufactory_xarm7_real d[12])
-{
-    int r, k;
-    for (r = 0; r < 3; ++r) {
-        const ufactory_xarm7_real x = M[3 * r] * c + M[3 * r + 1] * s, y = M[3 * r + 1] * c - M[3 * r] * s, z = M[3 * r + 2];
-        for (k = 0; k < 3; ++k) {
-            M[3 * r + k] = x * d[k] + y * d[4 + k] + z * d[8 + k];
-        }
-    }
-}
-
 /* The spherical two-angle problem Rz(x) R(d) Rz(v) g = w: its z row is X s + Y c = Z in v.
  * Returns how many v (0-2) in v[]; *singular: a double root, or g on the axis of v (v is
- * free: v[0] = free). Lengths compared at tol. */
+ * free: v[0] = free). Lengths compared at tol. The roots as ufactory_xarm7_roots gives them, without
+ * their cosines and sines (the callers turn by v): no array and no call on the stack. */
 static int ufactory_xarm7_ik_two(const ufactory_xarm7_real d[12], const ufactory_xarm7_real g[3], const ufactory_xarm7_real w[3], ufactory_xarm7_real tol, ufactory_xarm7_real free,
                             ufactory_xarm7_real v[2], int *singular)
 {
     const ufactory_xarm7_real X = d[9] * g[0] - d[8] * g[1], Y = d[8] * g[0] + d[9] * g[1], Z = w[2] - d[10] * g[2];
     const ufactory_xarm7_real R = UFACTORY_XARM7_SQRT(X * X + Y * Y), margin = R - UFACTORY_XARM7_FABS(Z);
-    ufactory_xarm7_real cs[4];             /* unused: the callers turn by v, most by an atan2 of their own */
+    ufactory_xarm7_real beta, D, root;
     if (R <= tol) {
         if (UFACTORY_XARM7_FABS(Z) > tol) {
             return 0;
@@ -2930,8 +2951,16 @@ static int ufactory_xarm7_ik_two(const ufactory_xarm7_real d[12], const ufactory
         return 0;
     }
     *singular = margin <= tol;
-    return ufactory_xarm7_roots(X, Y, Z, UFACTORY_XARM7_ATAN2(X, Y), margin > 0 ? (R - Z) * (R + Z) : UFACTORY_XARM7_R(0.0),
-                           *singular ? UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R * R : UFACTORY_XARM7_R(-1.0), v, cs);
+    beta = UFACTORY_XARM7_ATAN2(X, Y);
+    D = margin > 0 ? (R - Z) * (R + Z) : UFACTORY_XARM7_R(0.0);     /* X^2 + Y^2 - Z^2 without cancellation */
+    if (*singular && D <= UFACTORY_XARM7_IK_ROOT_EPS * UFACTORY_XARM7_IK_ROOT_EPS * R * R) {     /* one root */
+        v[0] = beta + UFACTORY_XARM7_ATAN2(UFACTORY_XARM7_R(0.0), Z);
+        return 1;
+    }
+    root = UFACTORY_XARM7_ATAN2(UFACTORY_XARM7_SQRT(D), Z);
+    v[0] = beta + root;
+    v[1] = beta - root;
+    return 2;
 }
 
 /* x in Rz(x) h = w from the (x, y) of h and w; *free where h is on the axis (x = free). */
@@ -2964,13 +2993,13 @@ static void ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufacto
      * where Rz(v4) acts, (0, 0, wz5) where Rz(v6) acts */
     const ufactory_xarm7_real sz0 = UFACTORY_XARM7_R(0.0), sz1 = UFACTORY_XARM7_R(0.3425), wz3 = UFACTORY_XARM7_R(0.0), wz5 = UFACTORY_XARM7_R(0.267);
     const ufactory_xarm7_real tol = UFACTORY_XARM7_IK_EPS * UFACTORY_XARM7_IK_SCALE;
-    ufactory_xarm7_real Pp[12], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
+    ufactory_xarm7_real px[3], pz[3], w[3], u[3], tm[3], m0, m1, m2, roots3[2], cs3[4];
     ufactory_xarm7_real X3, Y3, Z3, R3, margin3;
     int i, n3, b3, sing3 = 0;
-    /* W = (0, 0, wz5) in Pp's last frame */
-    ufactory_xarm7_ik_reduce(T, cf, sf, Pp);
+    /* W = (0, 0, wz5) in Pp's last frame: w = Pp's origin first */
+    ufactory_xarm7_ik_reduce(T, cf, sf, px, pz, w);
     for (i = 0; i < 3; ++i) {
-        w[i] = Pp[4 * i + 2] * wz5 + Pp[4 * i + 3] - (i == 2 ? sz0 : UFACTORY_XARM7_R(0.0));   /* W - S */
+        w[i] += pz[i] * wz5 - (i == 2 ? sz0 : UFACTORY_XARM7_R(0.0));   /* W - S */
         u[i] = D3[4 * i + 2] * wz3 + D3[4 * i + 3];          /* W where Rz(v3) acts */
         tm[i] = D2[4 * i + 3] - (i == 2 ? sz1 : UFACTORY_XARM7_R(0.0));                /* D2's origin - S */
     }
@@ -3003,6 +3032,8 @@ static void ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufacto
     }
     for (b3 = 0; b3 < n3; ++b3) {
         const ufactory_xarm7_real v3 = roots3[b3], c3 = cs3[2 * b3], s3 = cs3[2 * b3 + 1];
+        /* each level's branch and singular bits as it is passed: fewer values live below */
+        const int f3 = b3 * UFACTORY_XARM7_IK_BRANCH_ELBOW + (sing3 ? UFACTORY_XARM7_IK_ELBOW_SINGULAR : 0);
         ufactory_xarm7_real g[3], roots2[2];
         int n2, b2, sing2 = 0;
         /* Step 2, v2 (joint 5): W - S = Rz(v1) R1 Rz(v2) g, g = R2 Rz(v3) u + D2's origin - S */
@@ -3013,64 +3044,69 @@ static void ufactory_xarm7_ik_solve_free(const ufactory_xarm7_real T[16], ufacto
         n2 = ufactory_xarm7_ik_two(D1, g, w, tol, -((q_ref ? q_ref[4] : UFACTORY_XARM7_R(0.0)) + offsets[4]), roots2, &sing2);
         for (b2 = 0; b2 < n2; ++b2) {
             const ufactory_xarm7_real v2 = roots2[b2], c2 = UFACTORY_XARM7_COS(v2), s2 = UFACTORY_XARM7_SIN(v2);
-            ufactory_xarm7_real h[3], n0[3], n[3], roots5[2], v1, c1, s1;
-            int n5, b5, sing1 = sing2, sing5 = 0, r;
-            /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
-            ufactory_xarm7_ik_turned(D1, c2, s2, g, h);
-            v1 = ufactory_xarm7_ik_first(h, w, tol, -((q_ref ? q_ref[5] : UFACTORY_XARM7_R(0.0)) + offsets[5]), &sing1);
+            ufactory_xarm7_real n0[3], n[3], roots5[2], v1, c1, s1;
+            int n5, b5, sing1 = sing2, sing5 = 0, f1;
+            {   /* Step 3, v1 (joint 6): Rz(v1) h = W - S, h = R1 Rz(v2) g */
+                ufactory_xarm7_real h[3];
+                ufactory_xarm7_ik_turned(D1, c2, s2, g, h);
+                v1 = ufactory_xarm7_ik_first(h, w, tol, -((q_ref ? q_ref[5] : UFACTORY_XARM7_R(0.0)) + offsets[5]), &sing1);
+            }
             c1 = UFACTORY_XARM7_COS(v1);
             s1 = UFACTORY_XARM7_SIN(v1);
+            f1 = f3 + b2 * UFACTORY_XARM7_IK_BRANCH_WRIST + (sing1 ? UFACTORY_XARM7_IK_WRIST_SINGULAR : 0);
             /* Step 4, the orientation left: N = (Rz(v1) R1 Rz(v2) R2 Rz(v3) R3)^T R' = Rz(v4) R4 Rz(v5) R5 Rz(v6),
-             * its first column n0 and its last n */
+             * its first column n0 and its last n: Pp's turned back through the three */
             {
-                ufactory_xarm7_real L[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-                ufactory_xarm7_ik_turn(L, c1, s1, D1);
-                ufactory_xarm7_ik_turn(L, c2, s2, D2);
-                ufactory_xarm7_ik_turn(L, c3, s3, D3);
-                for (r = 0; r < 3; ++r) {
-                    n0[r] = L[r] * Pp[0] + L[3 + r] * Pp[4] + L[6 + r] * Pp[8];
-                    n[r] = L[r] * Pp[2] + L[3 + r] * Pp[6] + L[6 + r] * Pp[10];
-                }
+                ufactory_xarm7_real t1[3], t2[3];
+                ufactory_xarm7_ik_back(D1, c1, s1, px, t1);
+                ufactory_xarm7_ik_back(D2, c2, s2, t1, t2);
+                ufactory_xarm7_ik_back(D3, c3, s3, t2, n0);
+                ufactory_xarm7_ik_back(D1, c1, s1, pz, t1);
+                ufactory_xarm7_ik_back(D2, c2, s2, t1, t2);
+                ufactory_xarm7_ik_back(D3, c3, s3, t2, n);
             }
             /* v5 (joint 2), then v4 (joint 3): N z = Rz(v4) R4 Rz(v5) R5 z */
             n5 = ufactory_xarm7_ik_two(D4, b, n, UFACTORY_XARM7_IK_WRIST_EPS, -((q_ref ? q_ref[1] : UFACTORY_XARM7_R(0.0)) + offsets[1]), roots5, &sing5);
             for (b5 = 0; b5 < n5; ++b5) {
                 const ufactory_xarm7_real v5 = roots5[b5], c5 = UFACTORY_XARM7_COS(v5), s5 = UFACTORY_XARM7_SIN(v5);
-                ufactory_xarm7_real h5[3], k4[3], k[3], sol[7], v4;
-                int sing4 = sing5, j;
-                int f = b2 * UFACTORY_XARM7_IK_BRANCH_WRIST + b3 * UFACTORY_XARM7_IK_BRANCH_ELBOW + b5 * UFACTORY_XARM7_IK_BRANCH_SHOULDER;
-                ufactory_xarm7_ik_turned(D4, c5, s5, b, h5);
-                v4 = ufactory_xarm7_ik_first(h5, n, UFACTORY_XARM7_IK_WRIST_EPS, -((q_ref ? q_ref[2] : UFACTORY_XARM7_R(0.0)) + offsets[2]), &sing4);
-                /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
-                ufactory_xarm7_ik_back(D4, UFACTORY_XARM7_COS(v4), UFACTORY_XARM7_SIN(v4), n0, k4);
-                ufactory_xarm7_ik_back(D5, c5, s5, k4, k);
-                sol[5] = v1;         /* v_i is joint order[i]'s */
-                sol[4] = v2;
-                sol[3] = v3;
-                sol[2] = v4;
-                sol[1] = v5;
-                sol[0] = UFACTORY_XARM7_ATAN2(k[1], k[0]);
-                if (sing1) {
-                    f |= UFACTORY_XARM7_IK_WRIST_SINGULAR;
+                ufactory_xarm7_real v4, v6;
+                int f = f1 + b5 * UFACTORY_XARM7_IK_BRANCH_SHOULDER, sing4 = sing5;
+                {   /* sibling blocks: their arrays may share the stack */
+                    ufactory_xarm7_real h5[3];
+                    ufactory_xarm7_ik_turned(D4, c5, s5, b, h5);
+                    v4 = ufactory_xarm7_ik_first(h5, n, UFACTORY_XARM7_IK_WRIST_EPS, -((q_ref ? q_ref[2] : UFACTORY_XARM7_R(0.0)) + offsets[2]), &sing4);
                 }
-                if (sing3) {
-                    f |= UFACTORY_XARM7_IK_ELBOW_SINGULAR;
+                {   /* v6 (joint 1): Rz(v6) = (Rz(v4) R4 Rz(v5) R5)^T N, its first column */
+                    ufactory_xarm7_real k4[3], k[3];
+                    ufactory_xarm7_ik_back(D4, UFACTORY_XARM7_COS(v4), UFACTORY_XARM7_SIN(v4), n0, k4);
+                    ufactory_xarm7_ik_back(D5, c5, s5, k4, k);
+                    v6 = UFACTORY_XARM7_ATAN2(k[1], k[0]);
                 }
                 if (sing4) {
                     f |= UFACTORY_XARM7_IK_SHOULDER_SINGULAR;
                 }
-                for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
-                    j = order[i];
-                    if (!ufactory_xarm7_ik_angle(-sol[j] - offsets[j], ufactory_xarm7_limited[j],
-                                          ufactory_xarm7_low[j], ufactory_xarm7_high[j], &sol[j])) {
+                {
+                    ufactory_xarm7_real sol[7];
+                    int j;
+                    sol[5] = v1;         /* v_i is joint order[i]'s */
+                    sol[4] = v2;
+                    sol[3] = v3;
+                    sol[2] = v4;
+                    sol[1] = v5;
+                    sol[0] = v6;
+                    for (i = 0; i < 6; ++i) {  /* (-pi, pi], or the turn within the limits nearest 0 */
+                        j = order[i];
+                        if (!ufactory_xarm7_ik_angle(-sol[j] - offsets[j], ufactory_xarm7_limited[j],
+                                              ufactory_xarm7_low[j], ufactory_xarm7_high[j], &sol[j])) {
+                            f |= UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
+                        }
+                    }
+                    sol[6] = q_free;     /* as given */
+                    if (ufactory_xarm7_limited[6] && (q_free < ufactory_xarm7_low[6] || q_free > ufactory_xarm7_high[6])) {
                         f |= UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
                     }
+                    ufactory_xarm7_ik_put(sink, sol, f);
                 }
-                sol[6] = q_free;     /* as given */
-                if (ufactory_xarm7_limited[6] && (q_free < ufactory_xarm7_low[6] || q_free > ufactory_xarm7_high[6])) {
-                    f |= UFACTORY_XARM7_IK_OUTSIDE_LIMITS;
-                }
-                ufactory_xarm7_ik_put(sink, sol, f);
             }
         }
     }

@@ -497,7 +497,7 @@ void ufactory_xarm7_ik_options_default(ufactory_xarm7_ik_options *options);
  * converged (q then holds the best one found); UFACTORY_XARM7_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1232 B Cortex-M4F float + libm, 2160 B Cortex-M7 double + libm. */
+/* Stack: 860 B Cortex-M4F float + libm, 1540 B Cortex-M7 double + libm. */
 int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xarm7_real *q0, const ufactory_xarm7_ik_options *options, ufactory_xarm7_real q[7]);
 
 /*
@@ -576,7 +576,7 @@ void ufactory_xarm7_jacobian_dot_qdot(const ufactory_xarm7_real q[7], const ufac
  * Returns the number of solutions, 0 when the pose is out of reach at this q_free;
  * UFACTORY_XARM7_NONFINITE (every q NaN) where T or q_free has a NaN or infinite entry. No heap.
  */
-/* Stack: 608 B Cortex-M4F float + libm, 984 B Cortex-M7 double + libm. */
+/* Stack: 492 B Cortex-M4F float + libm, 756 B Cortex-M7 double + libm. */
 int ufactory_xarm7_ik(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_free, ufactory_xarm7_real q[56], int flags[8]);
 
 /*
@@ -589,7 +589,7 @@ int ufactory_xarm7_ik(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_fre
  * it: no buffer of 8 is held on the stack.
  * A free joint (see ufactory_xarm7_ik) takes q_ref's value; q_free is q_ref[6].
  */
-/* Stack: 640 B Cortex-M4F float + libm, 1048 B Cortex-M7 double + libm. */
+/* Stack: 524 B Cortex-M4F float + libm, 820 B Cortex-M7 double + libm. */
 int ufactory_xarm7_ik_nearest(const ufactory_xarm7_real T[16], const ufactory_xarm7_real q_ref[7], ufactory_xarm7_real q[7]);
 
 #if defined(UFACTORY_XARM7_FAST_SINCOS)

@@ -77,6 +77,18 @@
 #endif
 #define UR_UR16E_TWO_PI UR_UR16E_R(6.283185307179586)
 
+/* A function kept out of line, so that its frame is not on its caller's stack while
+ * the caller's other calls run (gcc -Os inlines a static function called once): the
+ * closed-form seed of ik_numeric, the 7R solver's reduced pose, FAST_SINCOS's
+ * fallback. Define it before for another compiler's spelling. */
+#ifndef UR_UR16E_NOINLINE
+#if defined(__GNUC__)
+#define UR_UR16E_NOINLINE __attribute__((noinline))
+#else
+#define UR_UR16E_NOINLINE
+#endif
+#endif
+
 /* The non-finite policy (see ur_ur16e.h): 1 if no x[i] is NaN or infinite.
  * isfinite is a macro, no libm call (-ffinite-math-only folds it to 1). */
 static int ur_ur16e_finite(const ur_ur16e_real *x, int n)
@@ -129,12 +141,7 @@ static int ur_ur16e_nonfinite(ur_ur16e_real *x, int n)
 #define UR_UR16E_SINCOS_LARGE(x, s, c) do { *(s) = UR_UR16E_SIN(x); *(c) = UR_UR16E_COS(x); } while (0)
 #endif
 /* SINCOS_LARGE out of line: the fast path below is then a leaf (no registers saved,
- * 10 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
-#if defined(__GNUC__)
-#define UR_UR16E_NOINLINE __attribute__((noinline))
-#else
-#define UR_UR16E_NOINLINE
-#endif
+ * 5 instructions a call fewer on a Cortex-M4); gcc -Os would inline it back. */
 static UR_UR16E_NOINLINE void ur_ur16e_sincos_large(ur_ur16e_real x, ur_ur16e_real *s, ur_ur16e_real *c)
 {
     (void)x;    /* a libm-free SINCOS_LARGE need not read it */
@@ -2053,30 +2060,23 @@ static void ur_ur16e_ik_bound(ur_ur16e_real q[6], int limits)
     }
 }
 
-int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, const ur_ur16e_ik_options *options, ur_ur16e_real q[6])
+/* ik_numeric's descent from each start: where first is 1, seed first (the closed
+ * form's solution, or NULL where it has none that o allows: that start is then
+ * skipped), then q0, then the Halton seeds. Out of line, so that the closed form's
+ * frame and this one are not on the stack together. */
+static UR_UR16E_NOINLINE int ur_ur16e_ik_descend(const ur_ur16e_real T[16], const ur_ur16e_real *q0, const ur_ur16e_ik_options *o,
+                                     const ur_ur16e_real *seed, int first, ur_ur16e_real q[6])
 {
-    ur_ur16e_ik_options o;
     ur_ur16e_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ur_ur16e_real det;
-    int start, first = 0, it, used = 0, j, r;
-    if (options) {
-        o = *options;
-    } else {
-        ur_ur16e_ik_options_default(&o);
-    }
-    if (!ur_ur16e_finite(T, 16) || (q0 && !ur_ur16e_finite(q0, 6))) {
-        return ur_ur16e_nonfinite(q, 6);
-    }
-    for (j = 0; j < 6; ++j) {
-        q[j] = 0;
-    }
-    first = o.closed_form != 0;
-    for (start = 0; start < first + o.max_starts; ++start) {
+    int start, it, used = 0, j, r;
+    for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
-            const ur_ur16e_real zero[6] = { 0 };
-            const int flags = ur_ur16e_ik_nearest(T, q0 ? q0 : zero, qc);
-            if (flags < 0 || (o.limits && (flags & UR_UR16E_IK_OUTSIDE_LIMITS))) {
+            if (!seed) {
                 continue;
+            }
+            for (j = 0; j < 6; ++j) {
+                qc[j] = seed[j];
             }
         } else if (q0 && start == first) {
             for (j = 0; j < 6; ++j) {
@@ -2085,11 +2085,11 @@ int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, cons
         } else {
             ur_ur16e_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
-        ur_ur16e_ik_bound(qc, o.limits);
+        ur_ur16e_ik_bound(qc, o->limits);
         for (it = 0;; ++it) {
             ur_ur16e_real ep, eo, E;
             ur_ur16e_kinematics(qc, Te, J, &det);
-            ur_ur16e_pose_error(T, Te, o.rows, e);
+            ur_ur16e_pose_error(T, Te, o->rows, e);
             ep = UR_UR16E_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
             eo = UR_UR16E_SQRT(e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
             E = UR_UR16E_R(0.5) * (ep * ep + eo * eo);
@@ -2099,7 +2099,7 @@ int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, cons
                     q[j] = qc[j];
                 }
             }
-            if (ep <= o.pos_tol && eo <= o.rot_tol) {
+            if (ep <= o->pos_tol && eo <= o->rot_tol) {
                 for (j = 0; j < 6; ++j) {
                     q[j] = qc[j];
                 }
@@ -2107,12 +2107,12 @@ int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, cons
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o.max_iterations || (it >= 2 && E > UR_UR16E_R(1e-6) && E > UR_UR16E_R(0.75) * E2)) {
+            if (it >= o->max_iterations || (it >= 2 && E > UR_UR16E_R(1e-6) && E > UR_UR16E_R(0.75) * E2)) {
                 break;
             }
             E2 = E1;
             E1 = E;
-            for (j = 0; o.limits && j < 6; ++j) {
+            for (j = 0; o->limits && j < 6; ++j) {
                 /* A joint at a limit that descent (J^T e) would push beyond is held:
                  * its column dropped, so the others take the step (clipping it after
                  * the step would stall the start). */
@@ -2133,17 +2133,44 @@ int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, cons
             /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
              * rows form, whose step has no null-space part for rounding to blow up
              * as lambda -> 0 */
-            if (ur_ur16e_dls_solve(J, e, o.rows, UR_UR16E_R(0.1) * E + o.damping, dq) != 0) {
+            if (ur_ur16e_dls_solve(J, e, o->rows, UR_UR16E_R(0.1) * E + o->damping, dq) != 0) {
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
-            ur_ur16e_ik_bound(qc, o.limits);
+            ur_ur16e_ik_bound(qc, o->limits);
         }
         used += it;
     }
     return -1;
+}
+
+int ur_ur16e_ik_numeric(const ur_ur16e_real T[16], const ur_ur16e_real *q0, const ur_ur16e_ik_options *options, ur_ur16e_real q[6])
+{
+    ur_ur16e_ik_options o;
+    ur_ur16e_real seed[6];
+    const ur_ur16e_real *found = 0;
+    int j, first = 0;
+    if (options) {
+        o = *options;
+    } else {
+        ur_ur16e_ik_options_default(&o);
+    }
+    if (!ur_ur16e_finite(T, 16) || (q0 && !ur_ur16e_finite(q0, 6))) {
+        return ur_ur16e_nonfinite(q, 6);
+    }
+    for (j = 0; j < 6; ++j) {
+        q[j] = 0;
+    }
+    first = o.closed_form != 0;
+    if (first) {                  /* the closed form's solution nearest q0 (or 0) */
+        const int flags = ur_ur16e_ik_nearest(T, q0 ? q0 : q, seed);   /* q: 0 */
+        if (flags >= 0 && !(o.limits && (flags & UR_UR16E_IK_OUTSIDE_LIMITS))) {
+            found = seed;
+        }
+    }
+    return ur_ur16e_ik_descend(T, q0, &o, found, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */

@@ -525,7 +525,7 @@ void yaskawa_gp7_ik_options_default(yaskawa_gp7_ik_options *options);
  * converged (q then holds the best one found); YASKAWA_GP7_NONFINITE (-2) when T or
  * q0 is not finite (q is then NaN).
  */
-/* Stack: 1048 B Cortex-M4F float + libm, 1848 B Cortex-M7 double + libm. */
+/* Stack: 816 B Cortex-M4F float + libm, 1472 B Cortex-M7 double + libm. */
 int yaskawa_gp7_ik_numeric(const yaskawa_gp7_real T[16], const yaskawa_gp7_real *q0, const yaskawa_gp7_ik_options *options, yaskawa_gp7_real q[6]);
 
 /*
