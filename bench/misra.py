@@ -16,14 +16,21 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 HIT = re.compile(r"\[misra-c2012-(\d+)\.(\d+)\]")
 
 
 def findings(source: pathlib.Path, defines) -> collections.Counter:
-    run = subprocess.run(["cppcheck", "--addon=misra", "--std=c99", "--quiet",
-                          *[f"-D{d}" for d in defines], str(source)], capture_output=True, text=True)
+    """cppcheck on a copy of the robot's .c and .h: its addon writes .dump and
+    .ctu-info files beside the source, which must not land in generated/."""
+    with tempfile.TemporaryDirectory(prefix="kinegen-misra-") as tmp:
+        for file in (source, source.with_suffix(".h")):
+            shutil.copy(file, tmp)
+        run = subprocess.run(["cppcheck", "--addon=misra", "--std=c99", "--quiet",
+                              *[f"-D{d}" for d in defines], source.name], cwd=tmp,
+                             capture_output=True, text=True)
     return collections.Counter(f"{a}.{b}" for a, b in HIT.findall(run.stderr))
 
 

@@ -1,7 +1,9 @@
 """MISRA-relevant patterns of the emitted C (issue 19, item 8), over every shipped robot:
 no comma operator in a macro (rule 12.3; the SINCOS macros were the 116 hits of one
 file), no integer division or remainder in the closed-form IK (a library call on a
-Cortex-M0+), no chained assignment (13.4) and no switch clause without break (16.3). The full rule-by-rule figures (cppcheck's MISRA addon) are
+Cortex-M0+), no chained assignment (13.4), no switch clause without break (16.3), no
+`else if` chain without a final `else` (15.7) and no `for` with only some clauses
+empty (14.2). The full rule-by-rule figures (cppcheck's MISRA addon) are
 bench/misra.py's, the deviations docs/misra.md's."""
 
 from __future__ import annotations
@@ -67,3 +69,37 @@ def test_no_chained_assignment_and_no_switch_clause_without_break(path, generate
     assert not re.search(r"^\s*[\w\[\]*]+ = [\w\[\]*]+ = ", text, re.M), "a chained assignment"
     for clause in re.finditer(r"\bdefault:\n((?:\s+[^\n]*\n)*?)\s*\}", text):
         assert re.search(r"\b(break|return)\b[^\n]*;\s*$", clause.group(1).rstrip() + "\n"), clause.group(0)
+
+
+def else_if_chains_without_else(text: str) -> list[int]:
+    """Lines (1-based) of `} else if (...) {` whose chain ends without an `else`: the
+    block each opens is closed, and what follows its closing brace is not `else`."""
+    found = []
+    for match in re.finditer(r"\}\s*else\s+if\b", text):
+        start = text.index("{", text.index("(", match.end()))   # the block after the condition
+        depth, i = 0, start
+        while True:
+            depth += {"{": 1, "}": -1}.get(text[i], 0)
+            if depth == 0:
+                break
+            i += 1
+        if not re.match(r"\s*else\b", text[i + 1:]):
+            found.append(text.count("\n", 0, match.start()) + 1)
+    return found
+
+
+def test_the_else_if_scanner_finds_a_chain_left_open():
+    assert else_if_chains_without_else("if (a) {\n x();\n} else if (b) {\n y();\n}\nz();\n") == [3]
+    assert else_if_chains_without_else("if (a) {\n} else if (b) {\n if (c) { }\n} else {\n}\n") == []
+    assert else_if_chains_without_else("if (a) {\n} else if (b) {\n} else if (c) {\n} else {\n}\n") == []
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=robot_id)
+def test_every_else_if_chain_ends_in_else_and_every_for_is_well_formed(path, generated):
+    """Rules 15.7 (`if ... else if` ends in `else`) and 14.2 (a for loop's clauses: all
+    three, or `for (;;)`); cppcheck reported 96 and 28 over the shipped robots."""
+    text = re.sub(r"/\*.*?\*/", "", (generated / path.stem / f"{path.stem}.c").read_text(), flags=re.S)
+    assert else_if_chains_without_else(text) == []
+    for header in re.finditer(r"\bfor \(([^;]*);([^;]*);([^)]*)\)", text):
+        clauses = [c.strip() for c in header.groups()]
+        assert all(clauses) or not any(clauses), header.group(0)

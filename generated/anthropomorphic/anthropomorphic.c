@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -1952,6 +1953,31 @@ static void anthropomorphic_ik_bound(anthropomorphic_real q[6], int limits)
             }
         } else if (anthropomorphic_seed_wrapped[j]) {
             q[j] = ANTHROPOMORPHIC_ATAN2(ANTHROPOMORPHIC_SIN(q[j]), ANTHROPOMORPHIC_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void anthropomorphic_ik_hold(const anthropomorphic_real qc[6], const anthropomorphic_real e[6], anthropomorphic_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= anthropomorphic_seed_high[j], at_low = qc[j] <= anthropomorphic_seed_low[j];
+        anthropomorphic_real g = 0;
+        if (!anthropomorphic_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -1965,7 +1991,7 @@ static ANTHROPOMORPHIC_NOINLINE int anthropomorphic_ik_descend(const anthropomor
 {
     anthropomorphic_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     anthropomorphic_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -1982,8 +2008,10 @@ static ANTHROPOMORPHIC_NOINLINE int anthropomorphic_ik_descend(const anthropomor
             anthropomorphic_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         anthropomorphic_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             anthropomorphic_real ep, eo, E;
+            int stop;
             anthropomorphic_kinematics(qc, Te, J, &det);
             anthropomorphic_pose_error(T, Te, o->rows, e);
             ep = ANTHROPOMORPHIC_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2003,39 +2031,26 @@ static ANTHROPOMORPHIC_NOINLINE int anthropomorphic_ik_descend(const anthropomor
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > ANTHROPOMORPHIC_R(1e-6) && E > ANTHROPOMORPHIC_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > ANTHROPOMORPHIC_R(1e-6) && E > ANTHROPOMORPHIC_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    anthropomorphic_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = anthropomorphic_dls_solve(J, e, o->rows, ANTHROPOMORPHIC_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= anthropomorphic_seed_high[j], at_low = qc[j] <= anthropomorphic_seed_low[j];
-                anthropomorphic_real g = 0;
-                if (!anthropomorphic_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (anthropomorphic_dls_solve(J, e, o->rows, ANTHROPOMORPHIC_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             anthropomorphic_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2046,7 +2061,7 @@ int anthropomorphic_ik_numeric(const anthropomorphic_real T[16], const anthropom
 {
     anthropomorphic_ik_options o;
     anthropomorphic_real seed[6];
-    const anthropomorphic_real *found = 0;
+    const anthropomorphic_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2136,6 +2151,8 @@ static void anthropomorphic_jacobian_derivative(const anthropomorphic_real J[36]
                 jv[r] = J[6 * r + k];
             }
             anthropomorphic_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2349,6 +2366,8 @@ static int anthropomorphic_representative_turns(anthropomorphic_real x, int limi
         *out -= ANTHROPOMORPHIC_TWO_PI;
     } else if (*out < low) {
         *out += ANTHROPOMORPHIC_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2415,7 +2434,7 @@ typedef struct {
 static void anthropomorphic_ik_put(anthropomorphic_ik_sink *sink, anthropomorphic_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2574,6 +2593,8 @@ static void anthropomorphic_ik_solve(const anthropomorphic_real T[16], anthropom
                         }
                     } else if (anthropomorphic_limited[j] && (*v < anthropomorphic_low[j] || *v > anthropomorphic_high[j])) {
                         f |= ANTHROPOMORPHIC_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 anthropomorphic_ik_put(sink, values, f);
@@ -2590,7 +2611,7 @@ int anthropomorphic_ik(const anthropomorphic_real T[16], anthropomorphic_real q[
     if (!anthropomorphic_finite(T, 16)) {
         return anthropomorphic_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

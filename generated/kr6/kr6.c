@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2086,6 +2087,31 @@ static void kr6_ik_bound(kr6_real q[6], int limits)
             }
         } else if (kr6_seed_wrapped[j]) {
             q[j] = KR6_ATAN2(KR6_SIN(q[j]), KR6_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void kr6_ik_hold(const kr6_real qc[6], const kr6_real e[6], kr6_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= kr6_seed_high[j], at_low = qc[j] <= kr6_seed_low[j];
+        kr6_real g = 0;
+        if (!kr6_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2099,7 +2125,7 @@ static KR6_NOINLINE int kr6_ik_descend(const kr6_real T[16], const kr6_real *q0,
 {
     kr6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kr6_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2116,8 +2142,10 @@ static KR6_NOINLINE int kr6_ik_descend(const kr6_real T[16], const kr6_real *q0,
             kr6_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kr6_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             kr6_real ep, eo, E;
+            int stop;
             kr6_kinematics(qc, Te, J, &det);
             kr6_pose_error(T, Te, o->rows, e);
             ep = KR6_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2137,39 +2165,26 @@ static KR6_NOINLINE int kr6_ik_descend(const kr6_real T[16], const kr6_real *q0,
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > KR6_R(1e-6) && E > KR6_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > KR6_R(1e-6) && E > KR6_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    kr6_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = kr6_dls_solve(J, e, o->rows, KR6_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= kr6_seed_high[j], at_low = qc[j] <= kr6_seed_low[j];
-                kr6_real g = 0;
-                if (!kr6_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (kr6_dls_solve(J, e, o->rows, KR6_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             kr6_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2180,7 +2195,7 @@ int kr6_ik_numeric(const kr6_real T[16], const kr6_real *q0, const kr6_ik_option
 {
     kr6_ik_options o;
     kr6_real seed[6];
-    const kr6_real *found = 0;
+    const kr6_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2270,6 +2285,8 @@ static void kr6_jacobian_derivative(const kr6_real J[36], int k, kr6_real dJ[36]
                 jv[r] = J[6 * r + k];
             }
             kr6_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2483,6 +2500,8 @@ static int kr6_representative_turns(kr6_real x, int limited, kr6_real low, kr6_r
         *out -= KR6_TWO_PI;
     } else if (*out < low) {
         *out += KR6_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2549,7 +2568,7 @@ typedef struct {
 static void kr6_ik_put(kr6_ik_sink *sink, kr6_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2710,6 +2729,8 @@ static void kr6_ik_solve(const kr6_real T[16], kr6_ik_sink *sink)
                         }
                     } else if (kr6_limited[j] && (*v < kr6_low[j] || *v > kr6_high[j])) {
                         f |= KR6_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 kr6_ik_put(sink, values, f);
@@ -2726,7 +2747,7 @@ int kr6_ik(const kr6_real T[16], kr6_real q[48], int flags[8])
     if (!kr6_finite(T, 16)) {
         return kr6_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

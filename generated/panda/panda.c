@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2410,6 +2411,31 @@ static void panda_ik_bound(panda_real q[7], int limits)
             }
         } else if (panda_seed_wrapped[j]) {
             q[j] = PANDA_ATAN2(PANDA_SIN(q[j]), PANDA_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void panda_ik_hold(const panda_real qc[7], const panda_real e[6], panda_real J[42])
+{
+    int j, r;
+    for (j = 0; j < 7; ++j) {
+        const int at_high = qc[j] >= panda_seed_high[j], at_low = qc[j] <= panda_seed_low[j];
+        panda_real g = 0;
+        if (!panda_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[7 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[7 * r + j] = 0;
+            }
         }
     }
 }
@@ -2422,7 +2448,7 @@ static PANDA_NOINLINE int panda_ik_descend(const panda_real T[16], const panda_r
                                      const panda_real *seed, int first, panda_real q[7])
 {
     panda_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2439,8 +2465,10 @@ static PANDA_NOINLINE int panda_ik_descend(const panda_real T[16], const panda_r
             panda_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         panda_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             panda_real ep, eo, E;
+            int stop;
             panda_kinematics(qc, Te, J);
             panda_pose_error(T, Te, o->rows, e);
             ep = PANDA_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2460,39 +2488,26 @@ static PANDA_NOINLINE int panda_ik_descend(const panda_real T[16], const panda_r
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > PANDA_R(1e-6) && E > PANDA_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > PANDA_R(1e-6) && E > PANDA_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    panda_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = panda_dls_solve(J, e, o->rows, PANDA_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 7; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= panda_seed_high[j], at_low = qc[j] <= panda_seed_low[j];
-                panda_real g = 0;
-                if (!panda_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[7 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[7 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (panda_dls_solve(J, e, o->rows, PANDA_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
             panda_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2503,7 +2518,7 @@ int panda_ik_numeric(const panda_real T[16], const panda_real *q0, const panda_i
 {
     panda_ik_options o;
     panda_real seed[7];
-    const panda_real *found = 0;
+    const panda_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2593,6 +2608,8 @@ static void panda_jacobian_derivative(const panda_real J[42], int k, panda_real 
                 jv[r] = J[7 * r + k];
             }
             panda_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[7 * r + i] = dv[r];
@@ -2743,6 +2760,8 @@ static int panda_representative_turns(panda_real x, int limited, panda_real low,
         *out -= PANDA_TWO_PI;
     } else if (*out < low) {
         *out += PANDA_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2842,7 +2861,7 @@ typedef struct {
 static void panda_ik_put(panda_ik_sink *sink, panda_real v[7], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 7; ++j) {
             sink->q[7 * sink->count + j] = v[j];
         }
@@ -3143,12 +3162,12 @@ int panda_ik(const panda_real T[16], panda_real q_free, panda_real q[56], int fl
     if (!panda_finite(T, 16) || !panda_finite(&q_free, 1)) {
         return panda_nonfinite(q, 56);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;
     sink.best = 0;
-    panda_ik_solve_free(T, q_free, 0, &sink);
+    panda_ik_solve_free(T, q_free, NULL, &sink);
     return sink.count;
 }
 

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -1780,6 +1781,31 @@ static void planar3r_ik_bound(planar3r_real q[3], int limits)
             }
         } else if (planar3r_seed_wrapped[j]) {
             q[j] = PLANAR3R_ATAN2(PLANAR3R_SIN(q[j]), PLANAR3R_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void planar3r_ik_hold(const planar3r_real qc[3], const planar3r_real e[6], planar3r_real J[18])
+{
+    int j, r;
+    for (j = 0; j < 3; ++j) {
+        const int at_high = qc[j] >= planar3r_seed_high[j], at_low = qc[j] <= planar3r_seed_low[j];
+        planar3r_real g = 0;
+        if (!planar3r_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[3 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[3 * r + j] = 0;
+            }
         }
     }
 }
@@ -1792,7 +1818,7 @@ static PLANAR3R_NOINLINE int planar3r_ik_descend(const planar3r_real T[16], cons
                                      const planar3r_real *seed, int first, planar3r_real q[3])
 {
     planar3r_real qc[3], dq[3], Te[16], J[18], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -1809,8 +1835,10 @@ static PLANAR3R_NOINLINE int planar3r_ik_descend(const planar3r_real T[16], cons
             planar3r_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         planar3r_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             planar3r_real ep, eo, E;
+            int stop;
             planar3r_kinematics(qc, Te, J);
             planar3r_pose_error(T, Te, o->rows, e);
             ep = PLANAR3R_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -1830,39 +1858,26 @@ static PLANAR3R_NOINLINE int planar3r_ik_descend(const planar3r_real T[16], cons
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > PLANAR3R_R(1e-6) && E > PLANAR3R_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > PLANAR3R_R(1e-6) && E > PLANAR3R_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    planar3r_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
+                stop = planar3r_dls_solve(J, e, o->rows, PLANAR3R_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 3; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= planar3r_seed_high[j], at_low = qc[j] <= planar3r_seed_low[j];
-                planar3r_real g = 0;
-                if (!planar3r_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[3 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[3 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
-            if (planar3r_dls_solve(J, e, o->rows, PLANAR3R_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 3; ++j) {
                 qc[j] += dq[j];
             }
             planar3r_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -1873,7 +1888,7 @@ int planar3r_ik_numeric(const planar3r_real T[16], const planar3r_real *q0, cons
 {
     planar3r_ik_options o;
     planar3r_real seed[3];
-    const planar3r_real *found = 0;
+    const planar3r_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -1963,6 +1978,8 @@ static void planar3r_jacobian_derivative(const planar3r_real J[18], int k, plana
                 jv[r] = J[3 * r + k];
             }
             planar3r_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[3 * r + i] = dv[r];
@@ -2113,6 +2130,8 @@ static int planar3r_representative_turns(planar3r_real x, int limited, planar3r_
         *out -= PLANAR3R_TWO_PI;
     } else if (*out < low) {
         *out += PLANAR3R_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2212,7 +2231,7 @@ typedef struct {
 static void planar3r_ik_put(planar3r_ik_sink *sink, planar3r_real v[3], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 3; ++j) {
             sink->q[3 * sink->count + j] = v[j];
         }
@@ -2340,6 +2359,8 @@ static void planar3r_ik_solve(const planar3r_real T[16], const planar3r_real *q_
                 }
             } else if (planar3r_limited[j] && (*v < planar3r_low[j] || *v > planar3r_high[j])) {
                 f |= PLANAR3R_IK_OUTSIDE_LIMITS;
+            } else {
+                /* a prismatic joint within its limits */
             }
         }
         planar3r_ik_put(sink, values, f);
@@ -2352,7 +2373,7 @@ int planar3r_ik(const planar3r_real T[16], planar3r_real q[6], int flags[2])
     if (!planar3r_finite(T, 16)) {
         return planar3r_nonfinite(q, 6);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -1980,6 +1981,31 @@ static void puma560_ik_bound(puma560_real q[6], int limits)
             }
         } else if (puma560_seed_wrapped[j]) {
             q[j] = PUMA560_ATAN2(PUMA560_SIN(q[j]), PUMA560_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void puma560_ik_hold(const puma560_real qc[6], const puma560_real e[6], puma560_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= puma560_seed_high[j], at_low = qc[j] <= puma560_seed_low[j];
+        puma560_real g = 0;
+        if (!puma560_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -1993,7 +2019,7 @@ static PUMA560_NOINLINE int puma560_ik_descend(const puma560_real T[16], const p
 {
     puma560_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     puma560_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2010,8 +2036,10 @@ static PUMA560_NOINLINE int puma560_ik_descend(const puma560_real T[16], const p
             puma560_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         puma560_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             puma560_real ep, eo, E;
+            int stop;
             puma560_kinematics(qc, Te, J, &det);
             puma560_pose_error(T, Te, o->rows, e);
             ep = PUMA560_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2031,39 +2059,26 @@ static PUMA560_NOINLINE int puma560_ik_descend(const puma560_real T[16], const p
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > PUMA560_R(1e-6) && E > PUMA560_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > PUMA560_R(1e-6) && E > PUMA560_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    puma560_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = puma560_dls_solve(J, e, o->rows, PUMA560_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= puma560_seed_high[j], at_low = qc[j] <= puma560_seed_low[j];
-                puma560_real g = 0;
-                if (!puma560_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (puma560_dls_solve(J, e, o->rows, PUMA560_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             puma560_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2074,7 +2089,7 @@ int puma560_ik_numeric(const puma560_real T[16], const puma560_real *q0, const p
 {
     puma560_ik_options o;
     puma560_real seed[6];
-    const puma560_real *found = 0;
+    const puma560_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2164,6 +2179,8 @@ static void puma560_jacobian_derivative(const puma560_real J[36], int k, puma560
                 jv[r] = J[6 * r + k];
             }
             puma560_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2377,6 +2394,8 @@ static int puma560_representative_turns(puma560_real x, int limited, puma560_rea
         *out -= PUMA560_TWO_PI;
     } else if (*out < low) {
         *out += PUMA560_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2443,7 +2462,7 @@ typedef struct {
 static void puma560_ik_put(puma560_ik_sink *sink, puma560_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2602,6 +2621,8 @@ static void puma560_ik_solve(const puma560_real T[16], puma560_ik_sink *sink)
                         }
                     } else if (puma560_limited[j] && (*v < puma560_low[j] || *v > puma560_high[j])) {
                         f |= PUMA560_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 puma560_ik_put(sink, values, f);
@@ -2618,7 +2639,7 @@ int puma560_ik(const puma560_real T[16], puma560_real q[48], int flags[8])
     if (!puma560_finite(T, 16)) {
         return puma560_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

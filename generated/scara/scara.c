@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -1778,6 +1779,31 @@ static void scara_ik_bound(scara_real q[4], int limits)
             }
         } else if (scara_seed_wrapped[j]) {
             q[j] = SCARA_ATAN2(SCARA_SIN(q[j]), SCARA_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void scara_ik_hold(const scara_real qc[4], const scara_real e[6], scara_real J[24])
+{
+    int j, r;
+    for (j = 0; j < 4; ++j) {
+        const int at_high = qc[j] >= scara_seed_high[j], at_low = qc[j] <= scara_seed_low[j];
+        scara_real g = 0;
+        if (!scara_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[4 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[4 * r + j] = 0;
+            }
         }
     }
 }
@@ -1790,7 +1816,7 @@ static SCARA_NOINLINE int scara_ik_descend(const scara_real T[16], const scara_r
                                      const scara_real *seed, int first, scara_real q[4])
 {
     scara_real qc[4], dq[4], Te[16], J[24], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -1807,8 +1833,10 @@ static SCARA_NOINLINE int scara_ik_descend(const scara_real T[16], const scara_r
             scara_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         scara_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             scara_real ep, eo, E;
+            int stop;
             scara_kinematics(qc, Te, J);
             scara_pose_error(T, Te, o->rows, e);
             ep = SCARA_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -1828,39 +1856,26 @@ static SCARA_NOINLINE int scara_ik_descend(const scara_real T[16], const scara_r
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > SCARA_R(1e-6) && E > SCARA_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > SCARA_R(1e-6) && E > SCARA_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    scara_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
+                stop = scara_dls_solve(J, e, o->rows, SCARA_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 4; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= scara_seed_high[j], at_low = qc[j] <= scara_seed_low[j];
-                scara_real g = 0;
-                if (!scara_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[4 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[4 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0; eq. 19.87's form where the rows outnumber the joints */
-            if (scara_dls_solve(J, e, o->rows, SCARA_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 4; ++j) {
                 qc[j] += dq[j];
             }
             scara_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -1871,7 +1886,7 @@ int scara_ik_numeric(const scara_real T[16], const scara_real *q0, const scara_i
 {
     scara_ik_options o;
     scara_real seed[4];
-    const scara_real *found = 0;
+    const scara_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -1961,6 +1976,8 @@ static void scara_jacobian_derivative(const scara_real J[24], int k, scara_real 
                 jv[r] = J[4 * r + k];
             }
             scara_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[4 * r + i] = dv[r];
@@ -2111,6 +2128,8 @@ static int scara_representative_turns(scara_real x, int limited, scara_real low,
         *out -= SCARA_TWO_PI;
     } else if (*out < low) {
         *out += SCARA_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2210,7 +2229,7 @@ typedef struct {
 static void scara_ik_put(scara_ik_sink *sink, scara_real v[4], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 4; ++j) {
             sink->q[4 * sink->count + j] = v[j];
         }
@@ -2335,6 +2354,8 @@ static void scara_ik_solve(const scara_real T[16], const scara_real *q_ref, scar
                 }
             } else if (scara_limited[j] && (*v < scara_low[j] || *v > scara_high[j])) {
                 f |= SCARA_IK_OUTSIDE_LIMITS;
+            } else {
+                /* a prismatic joint within its limits */
             }
         }
         scara_ik_put(sink, values, f);
@@ -2347,7 +2368,7 @@ int scara_ik(const scara_real T[16], scara_real q[8], int flags[2])
     if (!scara_finite(T, 16)) {
         return scara_nonfinite(q, 8);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -1976,6 +1977,31 @@ static void stanford_ik_bound(stanford_real q[6], int limits)
             }
         } else if (stanford_seed_wrapped[j]) {
             q[j] = STANFORD_ATAN2(STANFORD_SIN(q[j]), STANFORD_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void stanford_ik_hold(const stanford_real qc[6], const stanford_real e[6], stanford_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= stanford_seed_high[j], at_low = qc[j] <= stanford_seed_low[j];
+        stanford_real g = 0;
+        if (!stanford_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -1989,7 +2015,7 @@ static STANFORD_NOINLINE int stanford_ik_descend(const stanford_real T[16], cons
 {
     stanford_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     stanford_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2006,8 +2032,10 @@ static STANFORD_NOINLINE int stanford_ik_descend(const stanford_real T[16], cons
             stanford_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         stanford_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             stanford_real ep, eo, E;
+            int stop;
             stanford_kinematics(qc, Te, J, &det);
             stanford_pose_error(T, Te, o->rows, e);
             ep = STANFORD_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2027,39 +2055,26 @@ static STANFORD_NOINLINE int stanford_ik_descend(const stanford_real T[16], cons
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > STANFORD_R(1e-6) && E > STANFORD_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > STANFORD_R(1e-6) && E > STANFORD_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    stanford_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = stanford_dls_solve(J, e, o->rows, STANFORD_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= stanford_seed_high[j], at_low = qc[j] <= stanford_seed_low[j];
-                stanford_real g = 0;
-                if (!stanford_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (stanford_dls_solve(J, e, o->rows, STANFORD_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             stanford_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2070,7 +2085,7 @@ int stanford_ik_numeric(const stanford_real T[16], const stanford_real *q0, cons
 {
     stanford_ik_options o;
     stanford_real seed[6];
-    const stanford_real *found = 0;
+    const stanford_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2160,6 +2175,8 @@ static void stanford_jacobian_derivative(const stanford_real J[36], int k, stanf
                 jv[r] = J[6 * r + k];
             }
             stanford_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2373,6 +2390,8 @@ static int stanford_representative_turns(stanford_real x, int limited, stanford_
         *out -= STANFORD_TWO_PI;
     } else if (*out < low) {
         *out += STANFORD_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2439,7 +2458,7 @@ typedef struct {
 static void stanford_ik_put(stanford_ik_sink *sink, stanford_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2620,6 +2639,8 @@ static void stanford_ik_solve(const stanford_real T[16], stanford_ik_sink *sink)
                         }
                     } else if (stanford_limited[j] && (*v < stanford_low[j] || *v > stanford_high[j])) {
                         f |= STANFORD_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 stanford_ik_put(sink, values, f);
@@ -2636,7 +2657,7 @@ int stanford_ik(const stanford_real T[16], stanford_real q[48], int flags[8])
     if (!stanford_finite(T, 16)) {
         return stanford_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2087,6 +2088,31 @@ static void abb_irb6700_200_260_ik_bound(abb_irb6700_200_260_real q[6], int limi
             }
         } else if (abb_irb6700_200_260_seed_wrapped[j]) {
             q[j] = ABB_IRB6700_200_260_ATAN2(ABB_IRB6700_200_260_SIN(q[j]), ABB_IRB6700_200_260_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void abb_irb6700_200_260_ik_hold(const abb_irb6700_200_260_real qc[6], const abb_irb6700_200_260_real e[6], abb_irb6700_200_260_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= abb_irb6700_200_260_seed_high[j], at_low = qc[j] <= abb_irb6700_200_260_seed_low[j];
+        abb_irb6700_200_260_real g = 0;
+        if (!abb_irb6700_200_260_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2100,7 +2126,7 @@ static ABB_IRB6700_200_260_NOINLINE int abb_irb6700_200_260_ik_descend(const abb
 {
     abb_irb6700_200_260_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     abb_irb6700_200_260_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2117,8 +2143,10 @@ static ABB_IRB6700_200_260_NOINLINE int abb_irb6700_200_260_ik_descend(const abb
             abb_irb6700_200_260_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         abb_irb6700_200_260_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             abb_irb6700_200_260_real ep, eo, E;
+            int stop;
             abb_irb6700_200_260_kinematics(qc, Te, J, &det);
             abb_irb6700_200_260_pose_error(T, Te, o->rows, e);
             ep = ABB_IRB6700_200_260_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2138,39 +2166,26 @@ static ABB_IRB6700_200_260_NOINLINE int abb_irb6700_200_260_ik_descend(const abb
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > ABB_IRB6700_200_260_R(1e-6) && E > ABB_IRB6700_200_260_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > ABB_IRB6700_200_260_R(1e-6) && E > ABB_IRB6700_200_260_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    abb_irb6700_200_260_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = abb_irb6700_200_260_dls_solve(J, e, o->rows, ABB_IRB6700_200_260_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= abb_irb6700_200_260_seed_high[j], at_low = qc[j] <= abb_irb6700_200_260_seed_low[j];
-                abb_irb6700_200_260_real g = 0;
-                if (!abb_irb6700_200_260_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (abb_irb6700_200_260_dls_solve(J, e, o->rows, ABB_IRB6700_200_260_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             abb_irb6700_200_260_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2181,7 +2196,7 @@ int abb_irb6700_200_260_ik_numeric(const abb_irb6700_200_260_real T[16], const a
 {
     abb_irb6700_200_260_ik_options o;
     abb_irb6700_200_260_real seed[6];
-    const abb_irb6700_200_260_real *found = 0;
+    const abb_irb6700_200_260_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2271,6 +2286,8 @@ static void abb_irb6700_200_260_jacobian_derivative(const abb_irb6700_200_260_re
                 jv[r] = J[6 * r + k];
             }
             abb_irb6700_200_260_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2484,6 +2501,8 @@ static int abb_irb6700_200_260_representative_turns(abb_irb6700_200_260_real x, 
         *out -= ABB_IRB6700_200_260_TWO_PI;
     } else if (*out < low) {
         *out += ABB_IRB6700_200_260_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2550,7 +2569,7 @@ typedef struct {
 static void abb_irb6700_200_260_ik_put(abb_irb6700_200_260_ik_sink *sink, abb_irb6700_200_260_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2711,6 +2730,8 @@ static void abb_irb6700_200_260_ik_solve(const abb_irb6700_200_260_real T[16], a
                         }
                     } else if (abb_irb6700_200_260_limited[j] && (*v < abb_irb6700_200_260_low[j] || *v > abb_irb6700_200_260_high[j])) {
                         f |= ABB_IRB6700_200_260_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 abb_irb6700_200_260_ik_put(sink, values, f);
@@ -2727,7 +2748,7 @@ int abb_irb6700_200_260_ik(const abb_irb6700_200_260_real T[16], abb_irb6700_200
     if (!abb_irb6700_200_260_finite(T, 16)) {
         return abb_irb6700_200_260_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

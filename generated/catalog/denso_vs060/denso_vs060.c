@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2078,6 +2079,31 @@ static void denso_vs060_ik_bound(denso_vs060_real q[6], int limits)
             }
         } else if (denso_vs060_seed_wrapped[j]) {
             q[j] = DENSO_VS060_ATAN2(DENSO_VS060_SIN(q[j]), DENSO_VS060_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void denso_vs060_ik_hold(const denso_vs060_real qc[6], const denso_vs060_real e[6], denso_vs060_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= denso_vs060_seed_high[j], at_low = qc[j] <= denso_vs060_seed_low[j];
+        denso_vs060_real g = 0;
+        if (!denso_vs060_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2091,7 +2117,7 @@ static DENSO_VS060_NOINLINE int denso_vs060_ik_descend(const denso_vs060_real T[
 {
     denso_vs060_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     denso_vs060_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2108,8 +2134,10 @@ static DENSO_VS060_NOINLINE int denso_vs060_ik_descend(const denso_vs060_real T[
             denso_vs060_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         denso_vs060_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             denso_vs060_real ep, eo, E;
+            int stop;
             denso_vs060_kinematics(qc, Te, J, &det);
             denso_vs060_pose_error(T, Te, o->rows, e);
             ep = DENSO_VS060_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2129,39 +2157,26 @@ static DENSO_VS060_NOINLINE int denso_vs060_ik_descend(const denso_vs060_real T[
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > DENSO_VS060_R(1e-6) && E > DENSO_VS060_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > DENSO_VS060_R(1e-6) && E > DENSO_VS060_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    denso_vs060_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = denso_vs060_dls_solve(J, e, o->rows, DENSO_VS060_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= denso_vs060_seed_high[j], at_low = qc[j] <= denso_vs060_seed_low[j];
-                denso_vs060_real g = 0;
-                if (!denso_vs060_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (denso_vs060_dls_solve(J, e, o->rows, DENSO_VS060_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             denso_vs060_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2172,7 +2187,7 @@ int denso_vs060_ik_numeric(const denso_vs060_real T[16], const denso_vs060_real 
 {
     denso_vs060_ik_options o;
     denso_vs060_real seed[6];
-    const denso_vs060_real *found = 0;
+    const denso_vs060_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2262,6 +2277,8 @@ static void denso_vs060_jacobian_derivative(const denso_vs060_real J[36], int k,
                 jv[r] = J[6 * r + k];
             }
             denso_vs060_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2475,6 +2492,8 @@ static int denso_vs060_representative_turns(denso_vs060_real x, int limited, den
         *out -= DENSO_VS060_TWO_PI;
     } else if (*out < low) {
         *out += DENSO_VS060_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2541,7 +2560,7 @@ typedef struct {
 static void denso_vs060_ik_put(denso_vs060_ik_sink *sink, denso_vs060_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2708,6 +2727,8 @@ static void denso_vs060_ik_solve(const denso_vs060_real T[16], denso_vs060_ik_si
                         }
                     } else if (denso_vs060_limited[j] && (*v < denso_vs060_low[j] || *v > denso_vs060_high[j])) {
                         f |= DENSO_VS060_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 denso_vs060_ik_put(sink, values, f);
@@ -2724,7 +2745,7 @@ int denso_vs060_ik(const denso_vs060_real T[16], denso_vs060_real q[48], int fla
     if (!denso_vs060_finite(T, 16)) {
         return denso_vs060_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

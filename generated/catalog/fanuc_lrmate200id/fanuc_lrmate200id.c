@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2143,6 +2144,31 @@ static void fanuc_lrmate200id_ik_bound(fanuc_lrmate200id_real q[6], int limits)
             }
         } else if (fanuc_lrmate200id_seed_wrapped[j]) {
             q[j] = FANUC_LRMATE200ID_ATAN2(FANUC_LRMATE200ID_SIN(q[j]), FANUC_LRMATE200ID_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void fanuc_lrmate200id_ik_hold(const fanuc_lrmate200id_real qc[6], const fanuc_lrmate200id_real e[6], fanuc_lrmate200id_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= fanuc_lrmate200id_seed_high[j], at_low = qc[j] <= fanuc_lrmate200id_seed_low[j];
+        fanuc_lrmate200id_real g = 0;
+        if (!fanuc_lrmate200id_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2156,7 +2182,7 @@ static FANUC_LRMATE200ID_NOINLINE int fanuc_lrmate200id_ik_descend(const fanuc_l
 {
     fanuc_lrmate200id_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     fanuc_lrmate200id_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2173,8 +2199,10 @@ static FANUC_LRMATE200ID_NOINLINE int fanuc_lrmate200id_ik_descend(const fanuc_l
             fanuc_lrmate200id_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         fanuc_lrmate200id_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             fanuc_lrmate200id_real ep, eo, E;
+            int stop;
             fanuc_lrmate200id_kinematics(qc, Te, J, &det);
             fanuc_lrmate200id_pose_error(T, Te, o->rows, e);
             ep = FANUC_LRMATE200ID_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2194,39 +2222,26 @@ static FANUC_LRMATE200ID_NOINLINE int fanuc_lrmate200id_ik_descend(const fanuc_l
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > FANUC_LRMATE200ID_R(1e-6) && E > FANUC_LRMATE200ID_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > FANUC_LRMATE200ID_R(1e-6) && E > FANUC_LRMATE200ID_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    fanuc_lrmate200id_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = fanuc_lrmate200id_dls_solve(J, e, o->rows, FANUC_LRMATE200ID_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= fanuc_lrmate200id_seed_high[j], at_low = qc[j] <= fanuc_lrmate200id_seed_low[j];
-                fanuc_lrmate200id_real g = 0;
-                if (!fanuc_lrmate200id_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (fanuc_lrmate200id_dls_solve(J, e, o->rows, FANUC_LRMATE200ID_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             fanuc_lrmate200id_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2237,7 +2252,7 @@ int fanuc_lrmate200id_ik_numeric(const fanuc_lrmate200id_real T[16], const fanuc
 {
     fanuc_lrmate200id_ik_options o;
     fanuc_lrmate200id_real seed[6];
-    const fanuc_lrmate200id_real *found = 0;
+    const fanuc_lrmate200id_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2327,6 +2342,8 @@ static void fanuc_lrmate200id_jacobian_derivative(const fanuc_lrmate200id_real J
                 jv[r] = J[6 * r + k];
             }
             fanuc_lrmate200id_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2540,6 +2557,8 @@ static int fanuc_lrmate200id_representative_turns(fanuc_lrmate200id_real x, int 
         *out -= FANUC_LRMATE200ID_TWO_PI;
     } else if (*out < low) {
         *out += FANUC_LRMATE200ID_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2606,7 +2625,7 @@ typedef struct {
 static void fanuc_lrmate200id_ik_put(fanuc_lrmate200id_ik_sink *sink, fanuc_lrmate200id_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2786,6 +2805,8 @@ static void fanuc_lrmate200id_ik_solve(const fanuc_lrmate200id_real T[16], fanuc
                         }
                     } else if (fanuc_lrmate200id_limited[j] && (*v < fanuc_lrmate200id_low[j] || *v > fanuc_lrmate200id_high[j])) {
                         f |= FANUC_LRMATE200ID_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 fanuc_lrmate200id_ik_put(sink, values, f);
@@ -2802,7 +2823,7 @@ int fanuc_lrmate200id_ik(const fanuc_lrmate200id_real T[16], fanuc_lrmate200id_r
     if (!fanuc_lrmate200id_finite(T, 16)) {
         return fanuc_lrmate200id_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2384,6 +2385,31 @@ static void franka_fr3_ik_bound(franka_fr3_real q[7], int limits)
             }
         } else if (franka_fr3_seed_wrapped[j]) {
             q[j] = FRANKA_FR3_ATAN2(FRANKA_FR3_SIN(q[j]), FRANKA_FR3_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void franka_fr3_ik_hold(const franka_fr3_real qc[7], const franka_fr3_real e[6], franka_fr3_real J[42])
+{
+    int j, r;
+    for (j = 0; j < 7; ++j) {
+        const int at_high = qc[j] >= franka_fr3_seed_high[j], at_low = qc[j] <= franka_fr3_seed_low[j];
+        franka_fr3_real g = 0;
+        if (!franka_fr3_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[7 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[7 * r + j] = 0;
+            }
         }
     }
 }
@@ -2396,7 +2422,7 @@ static FRANKA_FR3_NOINLINE int franka_fr3_ik_descend(const franka_fr3_real T[16]
                                      const franka_fr3_real *seed, int first, franka_fr3_real q[7])
 {
     franka_fr3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2413,8 +2439,10 @@ static FRANKA_FR3_NOINLINE int franka_fr3_ik_descend(const franka_fr3_real T[16]
             franka_fr3_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         franka_fr3_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             franka_fr3_real ep, eo, E;
+            int stop;
             franka_fr3_kinematics(qc, Te, J);
             franka_fr3_pose_error(T, Te, o->rows, e);
             ep = FRANKA_FR3_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2434,39 +2462,26 @@ static FRANKA_FR3_NOINLINE int franka_fr3_ik_descend(const franka_fr3_real T[16]
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > FRANKA_FR3_R(1e-6) && E > FRANKA_FR3_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > FRANKA_FR3_R(1e-6) && E > FRANKA_FR3_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    franka_fr3_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = franka_fr3_dls_solve(J, e, o->rows, FRANKA_FR3_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 7; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= franka_fr3_seed_high[j], at_low = qc[j] <= franka_fr3_seed_low[j];
-                franka_fr3_real g = 0;
-                if (!franka_fr3_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[7 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[7 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (franka_fr3_dls_solve(J, e, o->rows, FRANKA_FR3_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
             franka_fr3_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2477,7 +2492,7 @@ int franka_fr3_ik_numeric(const franka_fr3_real T[16], const franka_fr3_real *q0
 {
     franka_fr3_ik_options o;
     franka_fr3_real seed[7];
-    const franka_fr3_real *found = 0;
+    const franka_fr3_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2567,6 +2582,8 @@ static void franka_fr3_jacobian_derivative(const franka_fr3_real J[42], int k, f
                 jv[r] = J[7 * r + k];
             }
             franka_fr3_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[7 * r + i] = dv[r];
@@ -2717,6 +2734,8 @@ static int franka_fr3_representative_turns(franka_fr3_real x, int limited, frank
         *out -= FRANKA_FR3_TWO_PI;
     } else if (*out < low) {
         *out += FRANKA_FR3_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2816,7 +2835,7 @@ typedef struct {
 static void franka_fr3_ik_put(franka_fr3_ik_sink *sink, franka_fr3_real v[7], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 7; ++j) {
             sink->q[7 * sink->count + j] = v[j];
         }
@@ -3117,12 +3136,12 @@ int franka_fr3_ik(const franka_fr3_real T[16], franka_fr3_real q_free, franka_fr
     if (!franka_fr3_finite(T, 16) || !franka_fr3_finite(&q_free, 1)) {
         return franka_fr3_nonfinite(q, 56);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;
     sink.best = 0;
-    franka_fr3_ik_solve_free(T, q_free, 0, &sink);
+    franka_fr3_ik_solve_free(T, q_free, NULL, &sink);
     return sink.count;
 }
 

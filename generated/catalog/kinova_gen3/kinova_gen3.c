@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2365,6 +2366,31 @@ static void kinova_gen3_ik_bound(kinova_gen3_real q[7], int limits)
             }
         } else if (kinova_gen3_seed_wrapped[j]) {
             q[j] = KINOVA_GEN3_ATAN2(KINOVA_GEN3_SIN(q[j]), KINOVA_GEN3_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void kinova_gen3_ik_hold(const kinova_gen3_real qc[7], const kinova_gen3_real e[6], kinova_gen3_real J[42])
+{
+    int j, r;
+    for (j = 0; j < 7; ++j) {
+        const int at_high = qc[j] >= kinova_gen3_seed_high[j], at_low = qc[j] <= kinova_gen3_seed_low[j];
+        kinova_gen3_real g = 0;
+        if (!kinova_gen3_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[7 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[7 * r + j] = 0;
+            }
         }
     }
 }
@@ -2377,7 +2403,7 @@ static KINOVA_GEN3_NOINLINE int kinova_gen3_ik_descend(const kinova_gen3_real T[
                                      const kinova_gen3_real *seed, int first, kinova_gen3_real q[7])
 {
     kinova_gen3_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2394,8 +2420,10 @@ static KINOVA_GEN3_NOINLINE int kinova_gen3_ik_descend(const kinova_gen3_real T[
             kinova_gen3_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kinova_gen3_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             kinova_gen3_real ep, eo, E;
+            int stop;
             kinova_gen3_kinematics(qc, Te, J);
             kinova_gen3_pose_error(T, Te, o->rows, e);
             ep = KINOVA_GEN3_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2415,39 +2443,26 @@ static KINOVA_GEN3_NOINLINE int kinova_gen3_ik_descend(const kinova_gen3_real T[
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > KINOVA_GEN3_R(1e-6) && E > KINOVA_GEN3_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > KINOVA_GEN3_R(1e-6) && E > KINOVA_GEN3_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    kinova_gen3_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = kinova_gen3_dls_solve(J, e, o->rows, KINOVA_GEN3_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 7; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= kinova_gen3_seed_high[j], at_low = qc[j] <= kinova_gen3_seed_low[j];
-                kinova_gen3_real g = 0;
-                if (!kinova_gen3_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[7 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[7 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (kinova_gen3_dls_solve(J, e, o->rows, KINOVA_GEN3_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
             kinova_gen3_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2458,7 +2473,7 @@ int kinova_gen3_ik_numeric(const kinova_gen3_real T[16], const kinova_gen3_real 
 {
     kinova_gen3_ik_options o;
     kinova_gen3_real seed[7];
-    const kinova_gen3_real *found = 0;
+    const kinova_gen3_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2548,6 +2563,8 @@ static void kinova_gen3_jacobian_derivative(const kinova_gen3_real J[42], int k,
                 jv[r] = J[7 * r + k];
             }
             kinova_gen3_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[7 * r + i] = dv[r];
@@ -2698,6 +2715,8 @@ static int kinova_gen3_representative_turns(kinova_gen3_real x, int limited, kin
         *out -= KINOVA_GEN3_TWO_PI;
     } else if (*out < low) {
         *out += KINOVA_GEN3_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2797,7 +2816,7 @@ typedef struct {
 static void kinova_gen3_ik_put(kinova_gen3_ik_sink *sink, kinova_gen3_real v[7], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 7; ++j) {
             sink->q[7 * sink->count + j] = v[j];
         }
@@ -3097,12 +3116,12 @@ int kinova_gen3_ik(const kinova_gen3_real T[16], kinova_gen3_real q_free, kinova
     if (!kinova_gen3_finite(T, 16) || !kinova_gen3_finite(&q_free, 1)) {
         return kinova_gen3_nonfinite(q, 56);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;
     sink.best = 0;
-    kinova_gen3_ik_solve_free(T, q_free, 0, &sink);
+    kinova_gen3_ik_solve_free(T, q_free, NULL, &sink);
     return sink.count;
 }
 

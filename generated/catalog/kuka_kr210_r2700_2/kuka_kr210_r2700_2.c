@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2090,6 +2091,31 @@ static void kuka_kr210_r2700_2_ik_bound(kuka_kr210_r2700_2_real q[6], int limits
             }
         } else if (kuka_kr210_r2700_2_seed_wrapped[j]) {
             q[j] = KUKA_KR210_R2700_2_ATAN2(KUKA_KR210_R2700_2_SIN(q[j]), KUKA_KR210_R2700_2_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void kuka_kr210_r2700_2_ik_hold(const kuka_kr210_r2700_2_real qc[6], const kuka_kr210_r2700_2_real e[6], kuka_kr210_r2700_2_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= kuka_kr210_r2700_2_seed_high[j], at_low = qc[j] <= kuka_kr210_r2700_2_seed_low[j];
+        kuka_kr210_r2700_2_real g = 0;
+        if (!kuka_kr210_r2700_2_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2103,7 +2129,7 @@ static KUKA_KR210_R2700_2_NOINLINE int kuka_kr210_r2700_2_ik_descend(const kuka_
 {
     kuka_kr210_r2700_2_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     kuka_kr210_r2700_2_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2120,8 +2146,10 @@ static KUKA_KR210_R2700_2_NOINLINE int kuka_kr210_r2700_2_ik_descend(const kuka_
             kuka_kr210_r2700_2_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kuka_kr210_r2700_2_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             kuka_kr210_r2700_2_real ep, eo, E;
+            int stop;
             kuka_kr210_r2700_2_kinematics(qc, Te, J, &det);
             kuka_kr210_r2700_2_pose_error(T, Te, o->rows, e);
             ep = KUKA_KR210_R2700_2_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2141,39 +2169,26 @@ static KUKA_KR210_R2700_2_NOINLINE int kuka_kr210_r2700_2_ik_descend(const kuka_
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > KUKA_KR210_R2700_2_R(1e-6) && E > KUKA_KR210_R2700_2_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > KUKA_KR210_R2700_2_R(1e-6) && E > KUKA_KR210_R2700_2_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    kuka_kr210_r2700_2_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = kuka_kr210_r2700_2_dls_solve(J, e, o->rows, KUKA_KR210_R2700_2_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= kuka_kr210_r2700_2_seed_high[j], at_low = qc[j] <= kuka_kr210_r2700_2_seed_low[j];
-                kuka_kr210_r2700_2_real g = 0;
-                if (!kuka_kr210_r2700_2_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (kuka_kr210_r2700_2_dls_solve(J, e, o->rows, KUKA_KR210_R2700_2_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             kuka_kr210_r2700_2_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2184,7 +2199,7 @@ int kuka_kr210_r2700_2_ik_numeric(const kuka_kr210_r2700_2_real T[16], const kuk
 {
     kuka_kr210_r2700_2_ik_options o;
     kuka_kr210_r2700_2_real seed[6];
-    const kuka_kr210_r2700_2_real *found = 0;
+    const kuka_kr210_r2700_2_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2274,6 +2289,8 @@ static void kuka_kr210_r2700_2_jacobian_derivative(const kuka_kr210_r2700_2_real
                 jv[r] = J[6 * r + k];
             }
             kuka_kr210_r2700_2_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2487,6 +2504,8 @@ static int kuka_kr210_r2700_2_representative_turns(kuka_kr210_r2700_2_real x, in
         *out -= KUKA_KR210_R2700_2_TWO_PI;
     } else if (*out < low) {
         *out += KUKA_KR210_R2700_2_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2553,7 +2572,7 @@ typedef struct {
 static void kuka_kr210_r2700_2_ik_put(kuka_kr210_r2700_2_ik_sink *sink, kuka_kr210_r2700_2_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2738,6 +2757,8 @@ static void kuka_kr210_r2700_2_ik_solve(const kuka_kr210_r2700_2_real T[16], kuk
                         }
                     } else if (kuka_kr210_r2700_2_limited[j] && (*v < kuka_kr210_r2700_2_low[j] || *v > kuka_kr210_r2700_2_high[j])) {
                         f |= KUKA_KR210_R2700_2_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 kuka_kr210_r2700_2_ik_put(sink, values, f);
@@ -2754,7 +2775,7 @@ int kuka_kr210_r2700_2_ik(const kuka_kr210_r2700_2_real T[16], kuka_kr210_r2700_
     if (!kuka_kr210_r2700_2_finite(T, 16)) {
         return kuka_kr210_r2700_2_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2322,6 +2323,31 @@ static void kuka_lbr_iiwa14_r820_ik_bound(kuka_lbr_iiwa14_r820_real q[7], int li
             }
         } else if (kuka_lbr_iiwa14_r820_seed_wrapped[j]) {
             q[j] = KUKA_LBR_IIWA14_R820_ATAN2(KUKA_LBR_IIWA14_R820_SIN(q[j]), KUKA_LBR_IIWA14_R820_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void kuka_lbr_iiwa14_r820_ik_hold(const kuka_lbr_iiwa14_r820_real qc[7], const kuka_lbr_iiwa14_r820_real e[6], kuka_lbr_iiwa14_r820_real J[42])
+{
+    int j, r;
+    for (j = 0; j < 7; ++j) {
+        const int at_high = qc[j] >= kuka_lbr_iiwa14_r820_seed_high[j], at_low = qc[j] <= kuka_lbr_iiwa14_r820_seed_low[j];
+        kuka_lbr_iiwa14_r820_real g = 0;
+        if (!kuka_lbr_iiwa14_r820_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[7 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[7 * r + j] = 0;
+            }
         }
     }
 }
@@ -2334,7 +2360,7 @@ static KUKA_LBR_IIWA14_R820_NOINLINE int kuka_lbr_iiwa14_r820_ik_descend(const k
                                      const kuka_lbr_iiwa14_r820_real *seed, int first, kuka_lbr_iiwa14_r820_real q[7])
 {
     kuka_lbr_iiwa14_r820_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2351,8 +2377,10 @@ static KUKA_LBR_IIWA14_R820_NOINLINE int kuka_lbr_iiwa14_r820_ik_descend(const k
             kuka_lbr_iiwa14_r820_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         kuka_lbr_iiwa14_r820_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             kuka_lbr_iiwa14_r820_real ep, eo, E;
+            int stop;
             kuka_lbr_iiwa14_r820_kinematics(qc, Te, J);
             kuka_lbr_iiwa14_r820_pose_error(T, Te, o->rows, e);
             ep = KUKA_LBR_IIWA14_R820_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2372,39 +2400,26 @@ static KUKA_LBR_IIWA14_R820_NOINLINE int kuka_lbr_iiwa14_r820_ik_descend(const k
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > KUKA_LBR_IIWA14_R820_R(1e-6) && E > KUKA_LBR_IIWA14_R820_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > KUKA_LBR_IIWA14_R820_R(1e-6) && E > KUKA_LBR_IIWA14_R820_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    kuka_lbr_iiwa14_r820_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = kuka_lbr_iiwa14_r820_dls_solve(J, e, o->rows, KUKA_LBR_IIWA14_R820_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 7; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= kuka_lbr_iiwa14_r820_seed_high[j], at_low = qc[j] <= kuka_lbr_iiwa14_r820_seed_low[j];
-                kuka_lbr_iiwa14_r820_real g = 0;
-                if (!kuka_lbr_iiwa14_r820_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[7 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[7 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (kuka_lbr_iiwa14_r820_dls_solve(J, e, o->rows, KUKA_LBR_IIWA14_R820_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
             kuka_lbr_iiwa14_r820_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2415,7 +2430,7 @@ int kuka_lbr_iiwa14_r820_ik_numeric(const kuka_lbr_iiwa14_r820_real T[16], const
 {
     kuka_lbr_iiwa14_r820_ik_options o;
     kuka_lbr_iiwa14_r820_real seed[7];
-    const kuka_lbr_iiwa14_r820_real *found = 0;
+    const kuka_lbr_iiwa14_r820_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2505,6 +2520,8 @@ static void kuka_lbr_iiwa14_r820_jacobian_derivative(const kuka_lbr_iiwa14_r820_
                 jv[r] = J[7 * r + k];
             }
             kuka_lbr_iiwa14_r820_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[7 * r + i] = dv[r];
@@ -2655,6 +2672,8 @@ static int kuka_lbr_iiwa14_r820_representative_turns(kuka_lbr_iiwa14_r820_real x
         *out -= KUKA_LBR_IIWA14_R820_TWO_PI;
     } else if (*out < low) {
         *out += KUKA_LBR_IIWA14_R820_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2754,7 +2773,7 @@ typedef struct {
 static void kuka_lbr_iiwa14_r820_ik_put(kuka_lbr_iiwa14_r820_ik_sink *sink, kuka_lbr_iiwa14_r820_real v[7], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 7; ++j) {
             sink->q[7 * sink->count + j] = v[j];
         }
@@ -3054,12 +3073,12 @@ int kuka_lbr_iiwa14_r820_ik(const kuka_lbr_iiwa14_r820_real T[16], kuka_lbr_iiwa
     if (!kuka_lbr_iiwa14_r820_finite(T, 16) || !kuka_lbr_iiwa14_r820_finite(&q_free, 1)) {
         return kuka_lbr_iiwa14_r820_nonfinite(q, 56);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;
     sink.best = 0;
-    kuka_lbr_iiwa14_r820_ik_solve_free(T, q_free, 0, &sink);
+    kuka_lbr_iiwa14_r820_ik_solve_free(T, q_free, NULL, &sink);
     return sink.count;
 }
 

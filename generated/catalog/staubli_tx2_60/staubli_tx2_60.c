@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2073,6 +2074,31 @@ static void staubli_tx2_60_ik_bound(staubli_tx2_60_real q[6], int limits)
             }
         } else if (staubli_tx2_60_seed_wrapped[j]) {
             q[j] = STAUBLI_TX2_60_ATAN2(STAUBLI_TX2_60_SIN(q[j]), STAUBLI_TX2_60_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void staubli_tx2_60_ik_hold(const staubli_tx2_60_real qc[6], const staubli_tx2_60_real e[6], staubli_tx2_60_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= staubli_tx2_60_seed_high[j], at_low = qc[j] <= staubli_tx2_60_seed_low[j];
+        staubli_tx2_60_real g = 0;
+        if (!staubli_tx2_60_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2086,7 +2112,7 @@ static STAUBLI_TX2_60_NOINLINE int staubli_tx2_60_ik_descend(const staubli_tx2_6
 {
     staubli_tx2_60_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     staubli_tx2_60_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2103,8 +2129,10 @@ static STAUBLI_TX2_60_NOINLINE int staubli_tx2_60_ik_descend(const staubli_tx2_6
             staubli_tx2_60_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         staubli_tx2_60_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             staubli_tx2_60_real ep, eo, E;
+            int stop;
             staubli_tx2_60_kinematics(qc, Te, J, &det);
             staubli_tx2_60_pose_error(T, Te, o->rows, e);
             ep = STAUBLI_TX2_60_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2124,39 +2152,26 @@ static STAUBLI_TX2_60_NOINLINE int staubli_tx2_60_ik_descend(const staubli_tx2_6
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > STAUBLI_TX2_60_R(1e-6) && E > STAUBLI_TX2_60_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > STAUBLI_TX2_60_R(1e-6) && E > STAUBLI_TX2_60_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    staubli_tx2_60_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = staubli_tx2_60_dls_solve(J, e, o->rows, STAUBLI_TX2_60_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= staubli_tx2_60_seed_high[j], at_low = qc[j] <= staubli_tx2_60_seed_low[j];
-                staubli_tx2_60_real g = 0;
-                if (!staubli_tx2_60_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (staubli_tx2_60_dls_solve(J, e, o->rows, STAUBLI_TX2_60_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             staubli_tx2_60_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2167,7 +2182,7 @@ int staubli_tx2_60_ik_numeric(const staubli_tx2_60_real T[16], const staubli_tx2
 {
     staubli_tx2_60_ik_options o;
     staubli_tx2_60_real seed[6];
-    const staubli_tx2_60_real *found = 0;
+    const staubli_tx2_60_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2257,6 +2272,8 @@ static void staubli_tx2_60_jacobian_derivative(const staubli_tx2_60_real J[36], 
                 jv[r] = J[6 * r + k];
             }
             staubli_tx2_60_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2470,6 +2487,8 @@ static int staubli_tx2_60_representative_turns(staubli_tx2_60_real x, int limite
         *out -= STAUBLI_TX2_60_TWO_PI;
     } else if (*out < low) {
         *out += STAUBLI_TX2_60_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2536,7 +2555,7 @@ typedef struct {
 static void staubli_tx2_60_ik_put(staubli_tx2_60_ik_sink *sink, staubli_tx2_60_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2703,6 +2722,8 @@ static void staubli_tx2_60_ik_solve(const staubli_tx2_60_real T[16], staubli_tx2
                         }
                     } else if (staubli_tx2_60_limited[j] && (*v < staubli_tx2_60_low[j] || *v > staubli_tx2_60_high[j])) {
                         f |= STAUBLI_TX2_60_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 staubli_tx2_60_ik_put(sink, values, f);
@@ -2719,7 +2740,7 @@ int staubli_tx2_60_ik(const staubli_tx2_60_real T[16], staubli_tx2_60_real q[48]
     if (!staubli_tx2_60_finite(T, 16)) {
         return staubli_tx2_60_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

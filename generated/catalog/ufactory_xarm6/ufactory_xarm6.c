@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2117,6 +2118,31 @@ static void ufactory_xarm6_ik_bound(ufactory_xarm6_real q[6], int limits)
             }
         } else if (ufactory_xarm6_seed_wrapped[j]) {
             q[j] = UFACTORY_XARM6_ATAN2(UFACTORY_XARM6_SIN(q[j]), UFACTORY_XARM6_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void ufactory_xarm6_ik_hold(const ufactory_xarm6_real qc[6], const ufactory_xarm6_real e[6], ufactory_xarm6_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= ufactory_xarm6_seed_high[j], at_low = qc[j] <= ufactory_xarm6_seed_low[j];
+        ufactory_xarm6_real g = 0;
+        if (!ufactory_xarm6_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2130,7 +2156,7 @@ static UFACTORY_XARM6_NOINLINE int ufactory_xarm6_ik_descend(const ufactory_xarm
 {
     ufactory_xarm6_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ufactory_xarm6_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2147,8 +2173,10 @@ static UFACTORY_XARM6_NOINLINE int ufactory_xarm6_ik_descend(const ufactory_xarm
             ufactory_xarm6_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ufactory_xarm6_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             ufactory_xarm6_real ep, eo, E;
+            int stop;
             ufactory_xarm6_kinematics(qc, Te, J, &det);
             ufactory_xarm6_pose_error(T, Te, o->rows, e);
             ep = UFACTORY_XARM6_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2168,39 +2196,26 @@ static UFACTORY_XARM6_NOINLINE int ufactory_xarm6_ik_descend(const ufactory_xarm
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > UFACTORY_XARM6_R(1e-6) && E > UFACTORY_XARM6_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > UFACTORY_XARM6_R(1e-6) && E > UFACTORY_XARM6_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    ufactory_xarm6_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = ufactory_xarm6_dls_solve(J, e, o->rows, UFACTORY_XARM6_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= ufactory_xarm6_seed_high[j], at_low = qc[j] <= ufactory_xarm6_seed_low[j];
-                ufactory_xarm6_real g = 0;
-                if (!ufactory_xarm6_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (ufactory_xarm6_dls_solve(J, e, o->rows, UFACTORY_XARM6_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             ufactory_xarm6_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2222,7 +2237,7 @@ int ufactory_xarm6_ik_numeric(const ufactory_xarm6_real T[16], const ufactory_xa
     for (j = 0; j < 6; ++j) {
         q[j] = 0;
     }
-    return ufactory_xarm6_ik_descend(T, q0, &o, 0, first, q);
+    return ufactory_xarm6_ik_descend(T, q0, &o, NULL, first, q);
 }
 
 /* ---- Redundancy resolution (section 19.6, eq. 19.79-19.83). ---- */
@@ -2292,6 +2307,8 @@ static void ufactory_xarm6_jacobian_derivative(const ufactory_xarm6_real J[36], 
                 jv[r] = J[6 * r + k];
             }
             ufactory_xarm6_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2390,6 +2391,31 @@ static void ufactory_xarm7_ik_bound(ufactory_xarm7_real q[7], int limits)
             }
         } else if (ufactory_xarm7_seed_wrapped[j]) {
             q[j] = UFACTORY_XARM7_ATAN2(UFACTORY_XARM7_SIN(q[j]), UFACTORY_XARM7_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void ufactory_xarm7_ik_hold(const ufactory_xarm7_real qc[7], const ufactory_xarm7_real e[6], ufactory_xarm7_real J[42])
+{
+    int j, r;
+    for (j = 0; j < 7; ++j) {
+        const int at_high = qc[j] >= ufactory_xarm7_seed_high[j], at_low = qc[j] <= ufactory_xarm7_seed_low[j];
+        ufactory_xarm7_real g = 0;
+        if (!ufactory_xarm7_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[7 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[7 * r + j] = 0;
+            }
         }
     }
 }
@@ -2402,7 +2428,7 @@ static UFACTORY_XARM7_NOINLINE int ufactory_xarm7_ik_descend(const ufactory_xarm
                                      const ufactory_xarm7_real *seed, int first, ufactory_xarm7_real q[7])
 {
     ufactory_xarm7_real qc[7], dq[7], Te[16], J[42], e[6], best = -1, E1 = 0, E2 = 0;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2419,8 +2445,10 @@ static UFACTORY_XARM7_NOINLINE int ufactory_xarm7_ik_descend(const ufactory_xarm
             ufactory_xarm7_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ufactory_xarm7_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             ufactory_xarm7_real ep, eo, E;
+            int stop;
             ufactory_xarm7_kinematics(qc, Te, J);
             ufactory_xarm7_pose_error(T, Te, o->rows, e);
             ep = UFACTORY_XARM7_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2440,39 +2468,26 @@ static UFACTORY_XARM7_NOINLINE int ufactory_xarm7_ik_descend(const ufactory_xarm
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > UFACTORY_XARM7_R(1e-6) && E > UFACTORY_XARM7_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > UFACTORY_XARM7_R(1e-6) && E > UFACTORY_XARM7_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    ufactory_xarm7_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = ufactory_xarm7_dls_solve(J, e, o->rows, UFACTORY_XARM7_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 7; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= ufactory_xarm7_seed_high[j], at_low = qc[j] <= ufactory_xarm7_seed_low[j];
-                ufactory_xarm7_real g = 0;
-                if (!ufactory_xarm7_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[7 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[7 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (ufactory_xarm7_dls_solve(J, e, o->rows, UFACTORY_XARM7_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 7; ++j) {
                 qc[j] += dq[j];
             }
             ufactory_xarm7_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2483,7 +2498,7 @@ int ufactory_xarm7_ik_numeric(const ufactory_xarm7_real T[16], const ufactory_xa
 {
     ufactory_xarm7_ik_options o;
     ufactory_xarm7_real seed[7];
-    const ufactory_xarm7_real *found = 0;
+    const ufactory_xarm7_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2573,6 +2588,8 @@ static void ufactory_xarm7_jacobian_derivative(const ufactory_xarm7_real J[42], 
                 jv[r] = J[7 * r + k];
             }
             ufactory_xarm7_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[7 * r + i] = dv[r];
@@ -2723,6 +2740,8 @@ static int ufactory_xarm7_representative_turns(ufactory_xarm7_real x, int limite
         *out -= UFACTORY_XARM7_TWO_PI;
     } else if (*out < low) {
         *out += UFACTORY_XARM7_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2822,7 +2841,7 @@ typedef struct {
 static void ufactory_xarm7_ik_put(ufactory_xarm7_ik_sink *sink, ufactory_xarm7_real v[7], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 7; ++j) {
             sink->q[7 * sink->count + j] = v[j];
         }
@@ -3123,12 +3142,12 @@ int ufactory_xarm7_ik(const ufactory_xarm7_real T[16], ufactory_xarm7_real q_fre
     if (!ufactory_xarm7_finite(T, 16) || !ufactory_xarm7_finite(&q_free, 1)) {
         return ufactory_xarm7_nonfinite(q, 56);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;
     sink.best = 0;
-    ufactory_xarm7_ik_solve_free(T, q_free, 0, &sink);
+    ufactory_xarm7_ik_solve_free(T, q_free, NULL, &sink);
     return sink.count;
 }
 

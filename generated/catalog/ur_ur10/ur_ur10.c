@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2056,6 +2057,31 @@ static void ur_ur10_ik_bound(ur_ur10_real q[6], int limits)
             }
         } else if (ur_ur10_seed_wrapped[j]) {
             q[j] = UR_UR10_ATAN2(UR_UR10_SIN(q[j]), UR_UR10_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void ur_ur10_ik_hold(const ur_ur10_real qc[6], const ur_ur10_real e[6], ur_ur10_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= ur_ur10_seed_high[j], at_low = qc[j] <= ur_ur10_seed_low[j];
+        ur_ur10_real g = 0;
+        if (!ur_ur10_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2069,7 +2095,7 @@ static UR_UR10_NOINLINE int ur_ur10_ik_descend(const ur_ur10_real T[16], const u
 {
     ur_ur10_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     ur_ur10_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2086,8 +2112,10 @@ static UR_UR10_NOINLINE int ur_ur10_ik_descend(const ur_ur10_real T[16], const u
             ur_ur10_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         ur_ur10_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             ur_ur10_real ep, eo, E;
+            int stop;
             ur_ur10_kinematics(qc, Te, J, &det);
             ur_ur10_pose_error(T, Te, o->rows, e);
             ep = UR_UR10_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2107,39 +2135,26 @@ static UR_UR10_NOINLINE int ur_ur10_ik_descend(const ur_ur10_real T[16], const u
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > UR_UR10_R(1e-6) && E > UR_UR10_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > UR_UR10_R(1e-6) && E > UR_UR10_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    ur_ur10_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = ur_ur10_dls_solve(J, e, o->rows, UR_UR10_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= ur_ur10_seed_high[j], at_low = qc[j] <= ur_ur10_seed_low[j];
-                ur_ur10_real g = 0;
-                if (!ur_ur10_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (ur_ur10_dls_solve(J, e, o->rows, UR_UR10_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             ur_ur10_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2150,7 +2165,7 @@ int ur_ur10_ik_numeric(const ur_ur10_real T[16], const ur_ur10_real *q0, const u
 {
     ur_ur10_ik_options o;
     ur_ur10_real seed[6];
-    const ur_ur10_real *found = 0;
+    const ur_ur10_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2240,6 +2255,8 @@ static void ur_ur10_jacobian_derivative(const ur_ur10_real J[36], int k, ur_ur10
                 jv[r] = J[6 * r + k];
             }
             ur_ur10_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2390,6 +2407,8 @@ static int ur_ur10_representative_turns(ur_ur10_real x, int limited, ur_ur10_rea
         *out -= UR_UR10_TWO_PI;
     } else if (*out < low) {
         *out += UR_UR10_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2489,7 +2508,7 @@ typedef struct {
 static void ur_ur10_ik_put(ur_ur10_ik_sink *sink, ur_ur10_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2738,7 +2757,7 @@ int ur_ur10_ik(const ur_ur10_real T[16], ur_ur10_real q[48], int flags[8])
     if (!ur_ur10_finite(T, 16)) {
         return ur_ur10_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;

@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>          /* NULL */
 
 /* libm, one macro a function: define <ROBOT>_SIN, _COS, _SQRT, _ATAN2, ... before
  * compiling to plug in CMSIS-DSP or a vendor library (a hook wins over FAST_ATAN2). */
@@ -2143,6 +2144,31 @@ static void yaskawa_gp7_ik_bound(yaskawa_gp7_real q[6], int limits)
             }
         } else if (yaskawa_gp7_seed_wrapped[j]) {
             q[j] = YASKAWA_GP7_ATAN2(YASKAWA_GP7_SIN(q[j]), YASKAWA_GP7_COS(q[j]));
+        } else {
+            /* a prismatic joint without limits: as it is */
+        }
+    }
+}
+
+/* A joint at a limit that descent (J^T e) would push beyond is held: its column of J
+ * dropped, so the others take the step (clipping it after the step would stall the
+ * start). */
+static void yaskawa_gp7_ik_hold(const yaskawa_gp7_real qc[6], const yaskawa_gp7_real e[6], yaskawa_gp7_real J[36])
+{
+    int j, r;
+    for (j = 0; j < 6; ++j) {
+        const int at_high = qc[j] >= yaskawa_gp7_seed_high[j], at_low = qc[j] <= yaskawa_gp7_seed_low[j];
+        yaskawa_gp7_real g = 0;
+        if (!yaskawa_gp7_seed_limited[j] || !(at_high || at_low)) {
+            continue;
+        }
+        for (r = 0; r < 6; ++r) {
+            g += J[6 * r + j] * e[r];
+        }
+        if ((at_high && g > 0) || (at_low && g < 0)) {
+            for (r = 0; r < 6; ++r) {
+                J[6 * r + j] = 0;
+            }
         }
     }
 }
@@ -2156,7 +2182,7 @@ static YASKAWA_GP7_NOINLINE int yaskawa_gp7_ik_descend(const yaskawa_gp7_real T[
 {
     yaskawa_gp7_real qc[6], dq[6], Te[16], J[36], e[6], best = -1, E1 = 0, E2 = 0;
     yaskawa_gp7_real det;
-    int start, it, used = 0, j, r;
+    int start, it, used = 0, j;
     for (start = 0; start < first + o->max_starts; ++start) {
         if (start < first) {    /* the closed form's solution nearest q0 (or 0), refined */
             if (!seed) {
@@ -2173,8 +2199,10 @@ static YASKAWA_GP7_NOINLINE int yaskawa_gp7_ik_descend(const yaskawa_gp7_real T[
             yaskawa_gp7_ik_seed((unsigned)(start - first + (q0 ? 0 : 1)), qc);     /* seed k = 1, 2, ... */
         }
         yaskawa_gp7_ik_bound(qc, o->limits);
-        for (it = 0;; ++it) {
+        it = 0;
+        for (;;) {                        /* it: the iterations of this start */
             yaskawa_gp7_real ep, eo, E;
+            int stop;
             yaskawa_gp7_kinematics(qc, Te, J, &det);
             yaskawa_gp7_pose_error(T, Te, o->rows, e);
             ep = YASKAWA_GP7_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
@@ -2194,39 +2222,26 @@ static YASKAWA_GP7_NOINLINE int yaskawa_gp7_ik_descend(const yaskawa_gp7_real T[
             }
             /* A start that has not cut E by a quarter in two steps is stalled (at a
              * local minimum or a limit): the next seed is cheaper than waiting. */
-            if (it >= o->max_iterations || (it >= 2 && E > YASKAWA_GP7_R(1e-6) && E > YASKAWA_GP7_R(0.75) * E2)) {
-                break;
+            stop = it >= o->max_iterations || (it >= 2 && E > YASKAWA_GP7_R(1e-6) && E > YASKAWA_GP7_R(0.75) * E2);
+            if (!stop) {
+                E2 = E1;
+                E1 = E;
+                if (o->limits) {
+                    yaskawa_gp7_ik_hold(qc, e, J);
+                }
+                /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
+                 * rows form, whose step has no null-space part for rounding to blow up
+                 * as lambda -> 0 */
+                stop = yaskawa_gp7_dls_solve(J, e, o->rows, YASKAWA_GP7_R(0.1) * E + o->damping, dq) != 0;
             }
-            E2 = E1;
-            E1 = E;
-            for (j = 0; o->limits && j < 6; ++j) {
-                /* A joint at a limit that descent (J^T e) would push beyond is held:
-                 * its column dropped, so the others take the step (clipping it after
-                 * the step would stall the start). */
-                const int at_high = qc[j] >= yaskawa_gp7_seed_high[j], at_low = qc[j] <= yaskawa_gp7_seed_low[j];
-                yaskawa_gp7_real g = 0;
-                if (!yaskawa_gp7_seed_limited[j] || !(at_high || at_low)) {
-                    continue;
-                }
-                for (r = 0; r < 6; ++r) {
-                    g += J[6 * r + j] * e[r];
-                }
-                if ((at_high && g > 0) || (at_low && g < 0)) {
-                    for (r = 0; r < 6; ++r) {
-                        J[6 * r + j] = 0;
-                    }
-                }
-            }
-            /* dq = J^T (J J^T + lambda^2 I)^-1 e on the task rows (eq. 19.86): the
-             * rows form, whose step has no null-space part for rounding to blow up
-             * as lambda -> 0 */
-            if (yaskawa_gp7_dls_solve(J, e, o->rows, YASKAWA_GP7_R(0.1) * E + o->damping, dq) != 0) {
+            if (stop) {                   /* the one exit but convergence's */
                 break;
             }
             for (j = 0; j < 6; ++j) {
                 qc[j] += dq[j];
             }
             yaskawa_gp7_ik_bound(qc, o->limits);
+            ++it;
         }
         used += it;
     }
@@ -2237,7 +2252,7 @@ int yaskawa_gp7_ik_numeric(const yaskawa_gp7_real T[16], const yaskawa_gp7_real 
 {
     yaskawa_gp7_ik_options o;
     yaskawa_gp7_real seed[6];
-    const yaskawa_gp7_real *found = 0;
+    const yaskawa_gp7_real *found = NULL;
     int j, first = 0;
     if (options) {
         o = *options;
@@ -2327,6 +2342,8 @@ static void yaskawa_gp7_jacobian_derivative(const yaskawa_gp7_real J[36], int k,
                 jv[r] = J[6 * r + k];
             }
             yaskawa_gp7_cross(ai, jv, dv);
+        } else {
+            /* joint k moves neither axis i nor e along it: the column's derivative is 0 */
         }
         for (r = 0; r < 3; ++r) {
             dJ[6 * r + i] = dv[r];
@@ -2540,6 +2557,8 @@ static int yaskawa_gp7_representative_turns(yaskawa_gp7_real x, int limited, yas
         *out -= YASKAWA_GP7_TWO_PI;
     } else if (*out < low) {
         *out += YASKAWA_GP7_TWO_PI;
+    } else {
+        /* within */
     }
     return *out >= low && *out <= high;
 }
@@ -2606,7 +2625,7 @@ typedef struct {
 static void yaskawa_gp7_ik_put(yaskawa_gp7_ik_sink *sink, yaskawa_gp7_real v[6], int f)
 {
     int j;
-    if (sink->q_ref == 0) {
+    if (sink->q_ref == NULL) {
         for (j = 0; j < 6; ++j) {
             sink->q[6 * sink->count + j] = v[j];
         }
@@ -2786,6 +2805,8 @@ static void yaskawa_gp7_ik_solve(const yaskawa_gp7_real T[16], yaskawa_gp7_ik_si
                         }
                     } else if (yaskawa_gp7_limited[j] && (*v < yaskawa_gp7_low[j] || *v > yaskawa_gp7_high[j])) {
                         f |= YASKAWA_GP7_IK_OUTSIDE_LIMITS;
+                    } else {
+                        /* a prismatic joint within its limits */
                     }
                 }
                 yaskawa_gp7_ik_put(sink, values, f);
@@ -2802,7 +2823,7 @@ int yaskawa_gp7_ik(const yaskawa_gp7_real T[16], yaskawa_gp7_real q[48], int fla
     if (!yaskawa_gp7_finite(T, 16)) {
         return yaskawa_gp7_nonfinite(q, 48);
     }
-    sink.q_ref = 0;
+    sink.q_ref = NULL;
     sink.q = q;
     sink.flags = flags;
     sink.count = 0;
